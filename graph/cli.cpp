@@ -1,0 +1,449 @@
+#include "graph/cli.h"
+
+#include "graph/atomic_file.h"
+#include "graph/evaluator.h"
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+
+namespace soma::graph {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+constexpr int kExitNodeFailed = 1;
+constexpr int kExitUsage = 2;
+
+struct CommonOptions {
+    std::string cacheDir;
+    std::vector<std::string> sets;
+    bool quiet = false, jsonLog = false;
+
+    fs::path cache() const {
+        if (!cacheDir.empty()) return cacheDir;
+        if (const char* env = std::getenv("SOMA_CACHE")) return env;
+        return ".soma-cache";
+    }
+    std::vector<Override> overrides() const {
+        std::vector<Override> list;
+        for (const std::string& s : sets) list.push_back(Override::parse(s));
+        return list;
+    }
+};
+
+std::string describeParam(const ParamDecl& p) {
+    std::ostringstream text;
+    text << paramKindName(p.kind);
+    if (p.kind == ParamKind::Enum) {
+        text << " {";
+        for (std::size_t i = 0; i < p.choices.size(); ++i) text << (i ? "|" : "") << p.choices[i];
+        text << "}";
+    }
+    if (p.min || p.max)
+        text << " in [" << (p.min ? displayText(*p.min) : "-inf") << ", " << (p.max ? displayText(*p.max) : "inf") << "]";
+    return text.str();
+}
+
+std::string defaultText(const ParamDecl& p) { return p.defaultValue ? displayText(*p.defaultValue) : "(required)"; }
+
+void printNode(std::ostream& out, const NodeType& t) {
+    out << t.name << "  v" << t.version << (t.interface.empty() ? "" : "  interface " + t.interface) << "\n  " << t.doc
+        << "\n";
+    for (const PortDecl& p : t.inputs)
+        out << "  in   " << p.name << ": " << p.type << (p.optional ? " (optional)" : "") << "  " << p.doc << "\n";
+    for (const PortDecl& p : t.outputs) out << "  out  " << p.name << ": " << p.type << "  " << p.doc << "\n";
+    for (const ParamDecl& p : t.params)
+        out << "  param " << p.name << " = " << defaultText(p) << (p.unit.empty() ? "" : " " + p.unit) << "  ["
+            << describeParam(p) << "]  " << p.doc << "\n";
+}
+
+/// Serialises event output from worker threads: text lines, JSON lines, or progress bars.
+class Logger {
+public:
+    explicit Logger(const CommonOptions& o) : quiet_(o.quiet), json_(o.jsonLog), tty_(::isatty(2)) {}
+
+    void operator()(const NodeEvent& e) {
+        if (json_) {
+            json line = {{"event", kindName(e.kind)}, {"node", e.node}};
+            if (!e.message.empty()) line["message"] = e.message;
+            if (e.kind == NodeEvent::Progress) line["fraction"] = e.fraction;
+            if (e.kind == NodeEvent::Finished) line["state"] = nodeStateName(e.state), line["seconds"] = e.seconds;
+            std::cerr << line.dump() << "\n";
+            return;
+        }
+        if (e.kind == NodeEvent::Warning) {
+            std::cerr << "warning: " << e.node << ": " << e.message << "\n";
+            return;
+        }
+        if (quiet_) return;
+        if (e.kind == NodeEvent::Progress) {
+            if (tty_) std::fprintf(stderr, "\r  %-20s %3.0f%% %s\033[K", e.node.c_str(), 100 * e.fraction, e.message.c_str());
+            return;
+        }
+        if (e.kind == NodeEvent::Finished)
+            std::fprintf(stderr, "%s  %-20s %s in %.3f s\n", tty_ ? "\r\033[K" : "", e.node.c_str(), nodeStateName(e.state),
+                         e.seconds);
+    }
+    void message(const std::string& text) const {
+        if (!quiet_ && !json_) std::cerr << text << "\n";
+    }
+
+private:
+    static const char* kindName(NodeEvent::Kind k) {
+        return k == NodeEvent::Started ? "started" : k == NodeEvent::Progress ? "progress"
+                                                 : k == NodeEvent::Finished ? "finished" : "warning";
+    }
+    bool quiet_, json_, tty_;
+};
+
+std::vector<PortRef> parseTargets(const Pipeline& pipeline, const std::vector<std::string>& texts) {
+    std::vector<PortRef> targets;
+    std::vector<Diagnostic> problems;
+    for (const std::string& text : texts) {
+        std::size_t dot = text.find('.');
+        PortRef ref{text.substr(0, dot), dot == std::string::npos ? "" : text.substr(dot + 1), {"--target " + text, 0, 0}};
+        const NodeInstance* node = pipeline.find(ref.node);
+        if (!node) problems.push_back({ref.where, "no node '" + ref.node + "'"});
+        else if (ref.port.empty() && !node->type->isSink())
+            for (const PortDecl& port : node->type->outputs) targets.push_back({ref.node, port.name, ref.where});
+        else if (!ref.port.empty() && !node->type->output(ref.port))
+            problems.push_back({ref.where, "node '" + ref.node + "' has no output '" + ref.port + "'"});
+        else targets.push_back(ref);
+    }
+    if (!problems.empty()) throw PipelineError(problems);
+    return targets;
+}
+
+// Each result file is written beside its final name and renamed, so a failure mid-way never
+// leaves a half-written result or destroys the previous one.
+std::vector<fs::path> writeResults(const RunResult& result, const Registries& registries, const fs::path& dir) {
+    fs::create_directories(dir);
+    fs::path staging = uniqueTempName(dir, ".staging");
+    fs::create_directories(staging);
+    std::vector<fs::path> written;
+    try {
+        for (const auto& [name, value] : result.values) {
+            const ValueType& type = *registries.values.find(value->typeName());
+            for (const std::string& file : type.save(*value, staging, name)) {
+                fs::rename(staging / file, dir / file);
+                written.push_back(dir / file);
+            }
+        }
+    } catch (...) {
+        fs::remove_all(staging);
+        throw;
+    }
+    fs::remove_all(staging);
+    return written;
+}
+
+int commandRun(const Registries& registries, const CommonOptions& common, const std::string& file,
+               const std::vector<std::string>& targetTexts, int jobs, std::size_t memoryMb, const std::string& resultsDir) {
+    Pipeline pipeline = loadPipeline(file, registries.nodes, common.overrides());
+    std::vector<PortRef> targets = parseTargets(pipeline, targetTexts);
+    DiskCache disk(common.cache());
+    MemoryCache memory(memoryMb << 20);
+    FileHashes files(disk.root() / "files.json");
+    Evaluator evaluator(pipeline, registries.values, &disk, &memory, files);
+    files.save();
+    Logger logger(common);
+    RunOptions options;
+    options.targets = targets;
+    options.jobs = jobs;
+    options.onEvent = [&](const NodeEvent& e) { logger(e); };
+    auto start = std::chrono::steady_clock::now();
+    RunResult result = evaluator.run(options);
+    double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (!result.ok) {
+        std::cerr << "error: " << result.error << "\n";
+        return kExitNodeFailed;
+    }
+    std::vector<fs::path> written = writeResults(result, registries, fs::path(resultsDir) / pipeline.name);
+    if (common.jsonLog) {
+        json summary = {{"pipeline", pipeline.name}, {"seconds", seconds}, {"results", json::array()}, {"nodes", json::object()}};
+        for (const fs::path& p : written) summary["results"].push_back(p.string());
+        for (const auto& [id, report] : result.nodes)
+            summary["nodes"][id] = {{"state", nodeStateName(report.state)}, {"seconds", report.seconds}};
+        std::cout << summary.dump(1) << "\n";
+    } else if (!common.quiet) {
+        std::printf("%s: %zu computed, %zu from cache, %.3f s\n", pipeline.name.c_str(), result.count(NodeState::Computed),
+                    result.count(NodeState::DiskHit) + result.count(NodeState::MemoryHit), seconds);
+        for (const fs::path& p : written) std::printf("  %s\n", p.c_str());
+    }
+    return 0;
+}
+
+// A node is cached when all its outputs are on disk; otherwise it will compute when needed.
+std::string cacheState(const NodeInstance& node, const NodeKey& key, const DiskCache& disk) {
+    if (node.type->isSink()) return "sink";
+    std::size_t present = 0;
+    for (const auto& [port, hash] : key.outputs) present += disk.contains(hash);
+    return present == key.outputs.size() ? "cached" : present ? "partly cached" : "stale";
+}
+
+int commandGraph(const Registries& registries, const CommonOptions& common, const std::string& file, bool dot) {
+    Pipeline pipeline = loadPipeline(file, registries.nodes, common.overrides());
+    DiskCache disk(common.cache());
+    FileHashes files(disk.root() / "files.json");
+    std::map<std::string, NodeKey> keys = computeKeys(pipeline, files);
+    if (dot) {
+        std::cout << "digraph \"" << pipeline.name << "\" {\n  rankdir=LR;\n  node [shape=box, style=filled];\n";
+        for (const NodeInstance& node : pipeline.nodes) {
+            std::string state = cacheState(node, keys.at(node.id), disk);
+            std::cout << "  \"" << node.id << "\" [label=\"" << node.id << "\\n" << node.type->name << "\\n" << state
+                      << "\", fillcolor=\"" << (state == "cached" ? "palegreen" : state == "sink" ? "lightblue" : "khaki")
+                      << "\"];\n";
+            for (const auto& [port, ref] : node.inputs)
+                std::cout << "  \"" << ref.node << "\" -> \"" << node.id << "\" [label=\"" << ref.port << " -> " << port
+                          << "\"];\n";
+        }
+        std::cout << "}\n";
+        return 0;
+    }
+    std::cout << pipeline.name << " (" << pipeline.file.string() << ")\n";
+    for (const NodeInstance& node : pipeline.nodes) {
+        std::cout << "  " << node.id << "  " << node.type->name << "  [" << cacheState(node, keys.at(node.id), disk) << "]\n";
+        for (const auto& [port, ref] : node.inputs) std::cout << "      " << port << " <- " << ref.str() << "\n";
+    }
+    return 0;
+}
+
+void explainChanges(const json& now, const json& before, const Pipeline& pipeline, const DiskCache& disk,
+                    const std::map<std::string, NodeKey>& keys) {
+    if (now["type"] != before["type"]) std::cout << "  type changed: " << before["type"] << " -> " << now["type"] << "\n";
+    if (now["version"] != before["version"])
+        std::cout << "  algorithm version changed: " << before["version"] << " -> " << now["version"] << "\n";
+    for (const char* group : {"params", "files"})
+        for (const auto& [name, value] : now[group].items()) {
+            if (!before[group].contains(name)) std::cout << "  " << group << " '" << name << "' is new: " << value << "\n";
+            else if (before[group][name] != value)
+                std::cout << "  " << (std::string(group) == "files" ? "content of file parameter '" : "parameter '") << name
+                          << "' changed: " << before[group][name] << " -> " << value << "\n";
+        }
+    for (const auto& [port, input] : now["inputs"].items()) {
+        if (before["inputs"].contains(port) && before["inputs"][port]["key"] == input["key"]) continue;
+        std::string up = input["from"].get<std::string>();
+        up = up.substr(0, up.find('.'));
+        std::cout << "  input '" << port << "' changed: upstream " << input["from"].get<std::string>() << " is "
+                  << cacheState(*pipeline.find(up), keys.at(up), disk) << " with a new key (see `soma explain "
+                  << pipeline.file.string() << " " << up << "`)\n";
+    }
+}
+
+int commandExplain(const Registries& registries, const CommonOptions& common, const std::string& file,
+                   const std::string& id) {
+    Pipeline pipeline = loadPipeline(file, registries.nodes, common.overrides());
+    const NodeInstance* node = pipeline.find(id);
+    if (!node) {
+        std::cerr << "error: pipeline " << pipeline.name << " has no node '" << id << "'\n";
+        return kExitUsage;
+    }
+    DiskCache disk(common.cache());
+    FileHashes files(disk.root() / "files.json");
+    std::map<std::string, NodeKey> keys = computeKeys(pipeline, files);
+    const NodeKey& key = keys.at(id);
+    json now = keyComponents(*node, key);
+    std::cout << id << " (" << node->type->name << " v" << node->type->version << ")\n  key " << key.node.hex() << "\n";
+    for (const auto& [name, value] : now["params"].items()) std::cout << "  param " << name << " = " << value << "\n";
+    for (const auto& [name, value] : now["files"].items()) std::cout << "  file " << name << " content " << value << "\n";
+    for (const auto& [port, input] : now["inputs"].items())
+        std::cout << "  input " << port << " <- " << input["from"].get<std::string>() << " " << input["key"].get<std::string>() << "\n";
+    for (const auto& [port, hash] : key.outputs)
+        std::cout << "  output " << port << " " << hash.hex() << (disk.contains(hash) ? " cached" : " not cached") << "\n";
+    std::string state = cacheState(*node, key, disk);
+    std::cout << "state: " << state << "\n";
+    if (state == "cached" || state == "sink") return 0;
+    std::optional<json> before = disk.lastRun(pipeline.name, id);
+    if (!before) {
+        std::cout << "  no earlier run of this node is recorded in " << disk.root().string() << "\n";
+        return 0;
+    }
+    if ((*before)["key"] == now["key"]) {
+        std::cout << "  the key is unchanged since the last run, but its cache entry is gone (cleared, collected or damaged)\n";
+        return 0;
+    }
+    std::cout << "  since the last run:\n";
+    explainChanges(now, *before, pipeline, disk, keys);
+    return 0;
+}
+
+std::string humanBytes(std::uintmax_t bytes) {
+    char text[32];
+    const char* units[] = {"B", "KiB", "MiB", "GiB", "TiB"};
+    double value = static_cast<double>(bytes);
+    int unit = 0;
+    while (value >= 1024 && unit < 4) value /= 1024, ++unit;
+    std::snprintf(text, sizeof text, unit ? "%.1f %s" : "%.0f %s", value, units[unit]);
+    return text;
+}
+
+std::uintmax_t parseBytes(const std::string& text) {
+    std::size_t end = 0;
+    double value = std::stod(text, &end);
+    std::string suffix = text.substr(end);
+    std::uintmax_t scale = suffix.empty() || suffix == "B" ? 1 : suffix == "K" ? 1ull << 10 : suffix == "M" ? 1ull << 20
+                         : suffix == "G" ? 1ull << 30 : suffix == "T" ? 1ull << 40 : 0;
+    if (scale == 0 || value < 0) throw std::invalid_argument("size '" + text + "': expected a number with K, M, G or T");
+    return static_cast<std::uintmax_t>(value * static_cast<double>(scale));
+}
+
+int commandCache(const CommonOptions& common, const std::string& action, const std::string& maxSize) {
+    DiskCache disk(common.cache());
+    if (action == "ls") {
+        std::vector<json> entries = disk.list();
+        std::sort(entries.begin(), entries.end(), [](const json& a, const json& b) {
+            return a.value("last_used", 0) > b.value("last_used", 0);
+        });
+        for (const json& e : entries)
+            std::printf("%s  %10s  %-12s %s.%s (%s v%d)\n", e.value("key", "?").c_str(), humanBytes(e.value("bytes", 0)).c_str(),
+                        e.value("value_type", "?").c_str(), e.value("node", "?").c_str(), e.value("port", "?").c_str(),
+                        e.value("type", "?").c_str(), e.value("version", 0));
+        std::printf("%zu entries in %s\n", entries.size(), disk.root().c_str());
+    } else if (action == "du") {
+        std::printf("%s  %s\n", humanBytes(disk.diskUsage()).c_str(), disk.root().c_str());
+    } else if (action == "gc") {
+        DiskCache::GcReport r = disk.gc(parseBytes(maxSize));
+        std::printf("removed %zu entries and %zu abandoned writes, freed %s, kept %s\n", r.removedEntries, r.removedTemps,
+                    humanBytes(r.freedBytes).c_str(), humanBytes(r.keptBytes).c_str());
+    } else {
+        disk.clear();
+        std::printf("cleared %s\n", disk.root().c_str());
+    }
+    return 0;
+}
+
+int commandInspect(const Registries& registries, const std::string& file) {
+    std::string ext = fs::path(file).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+    auto it = registries.inspectors.find(ext);
+    if (it == registries.inspectors.end()) {
+        std::string known;
+        for (const auto& [e, f] : registries.inspectors) known += (known.empty() ? "" : ", ") + e;
+        std::cerr << "error: " << file << ": cannot inspect '" << ext << "' files; known: " << known << "\n";
+        return kExitUsage;
+    }
+    std::cout << it->second(file);
+    return 0;
+}
+
+void addCommon(CLI::App* app, CommonOptions& common, bool sets) {
+    app->add_option("--cache", common.cacheDir, "cache folder (default $SOMA_CACHE or .soma-cache)");
+    if (sets) app->add_option("--set", common.sets, "override: name=value, node.param=value or node.type=T");
+}
+
+} // namespace
+
+std::string nodeReferenceMarkdown(const NodeRegistry& nodes) {
+    std::ostringstream out;
+    out << "# Node reference\n\nGenerated by `soma nodes --markdown`; do not edit by hand.\n";
+    std::string family;
+    for (const NodeType* t : nodes.all()) {
+        if (t->family() != family) out << "\n## " << (family = t->family()) << "\n";
+        out << "\n### `" << t->name << "` (version " << t->version << ")\n\n" << t->doc << "\n";
+        if (!t->interface.empty()) out << "\nInterface: `" << t->interface << "` (swappable with types of the same interface).\n";
+        if (!t->inputs.empty() || !t->outputs.empty()) {
+            out << "\n| port | direction | type | doc |\n|---|---|---|---|\n";
+            for (const PortDecl& p : t->inputs)
+                out << "| `" << p.name << "` | in" << (p.optional ? " (optional)" : "") << " | " << p.type << " | " << p.doc << " |\n";
+            for (const PortDecl& p : t->outputs) out << "| `" << p.name << "` | out | " << p.type << " | " << p.doc << " |\n";
+        }
+        if (!t->params.empty()) {
+            out << "\n| parameter | type | default | unit | doc |\n|---|---|---|---|---|\n";
+            for (const ParamDecl& p : t->params)
+                out << "| `" << p.name << "` | " << describeParam(p) << " | " << defaultText(p) << " | " << p.unit << " | "
+                    << p.doc << " |\n";
+        }
+    }
+    return out.str();
+}
+
+int runCli(int argc, char** argv, const Registries& registries) {
+    CLI::App app{"soma: dataflow graphs for 3D body-scan analysis"};
+    app.require_subcommand(1);
+    CommonOptions common;
+    std::string file, node, action, maxSize = "10G", resultsDir = "results";
+    std::vector<std::string> targets;
+    int jobs = 0;
+    std::size_t memoryMb = 2048;
+    bool markdown = false, dot = false;
+
+    CLI::App* run = app.add_subcommand("run", "evaluate a pipeline's outputs (or --target)");
+    run->add_option("pipeline", file, "pipeline YAML file")->required();
+    addCommon(run, common, true);
+    run->add_option("--target", targets, "node.port (or node) to produce instead of the pipeline's outputs");
+    run->add_option("--jobs", jobs, "worker threads (default: all cores)")->check(CLI::Range(1, 1024));
+    run->add_option("--memory", memoryMb, "memory cache budget in MiB (default 2048)");
+    run->add_option("--results", resultsDir, "folder for readable copies of the outputs (default results)");
+    run->add_flag("--quiet", common.quiet, "print warnings and errors only");
+    run->add_flag("--json", common.jsonLog, "log events as JSON lines on stderr and a JSON summary on stdout");
+
+    CLI::App* nodes = app.add_subcommand("nodes", "list node types with ports and parameters");
+    nodes->add_option("type", node, "one node type");
+    nodes->add_flag("--markdown", markdown, "write the node reference as Markdown");
+
+    CLI::App* graph = app.add_subcommand("graph", "print a pipeline's DAG with each node's cache state");
+    graph->add_option("pipeline", file, "pipeline YAML file")->required();
+    addCommon(graph, common, true);
+    graph->add_flag("--dot", dot, "Graphviz dot output");
+
+    CLI::App* explain = app.add_subcommand("explain", "show a node's key components and why it is stale");
+    explain->add_option("pipeline", file, "pipeline YAML file")->required();
+    explain->add_option("node", node, "node id")->required();
+    addCommon(explain, common, true);
+
+    CLI::App* inspect = app.add_subcommand("inspect", "describe a .vdb grid file or a mesh");
+    inspect->add_option("file", file, "file to describe")->required();
+
+    CLI::App* cache = app.add_subcommand("cache", "list, measure, collect or clear the disk cache");
+    cache->add_option("action", action, "ls | du | gc | clear")->required()->check(CLI::IsMember({"ls", "du", "gc", "clear"}));
+    cache->add_option("--max-size", maxSize, "gc: keep at most this much, least recently used first (default 10G)");
+    addCommon(cache, common, false);
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        int rc = app.exit(e);
+        return rc == 0 ? 0 : kExitUsage;
+    }
+    try {
+        if (*run) return commandRun(registries, common, file, targets, jobs, memoryMb, resultsDir);
+        if (*graph) return commandGraph(registries, common, file, dot);
+        if (*explain) return commandExplain(registries, common, file, node);
+        if (*inspect) return commandInspect(registries, file);
+        if (*cache) return commandCache(common, action, maxSize);
+        if (markdown) {
+            std::cout << nodeReferenceMarkdown(registries.nodes);
+        } else if (!node.empty()) {
+            const NodeType* t = registries.nodes.find(node);
+            if (!t) {
+                std::string near = registries.nodes.nearest(node);
+                std::cerr << "error: unknown node type '" << node << "'" << (near.empty() ? "" : " (did you mean '" + near + "'?)")
+                          << "\n";
+                return kExitUsage;
+            }
+            printNode(std::cout, *t);
+        } else {
+            for (const NodeType* t : registries.nodes.all()) printNode(std::cout, *t), std::cout << "\n";
+        }
+        return 0;
+    } catch (const PipelineError& e) {
+        std::cerr << e.what() << "\n";
+        return kExitUsage;
+    } catch (const std::invalid_argument& e) {
+        std::cerr << "error: " << e.what() << "\n";
+        return kExitUsage;
+    } catch (const std::exception& e) {
+        std::cerr << "error: " << e.what() << "\n";
+        return kExitNodeFailed;
+    }
+}
+
+} // namespace soma::graph

@@ -1,0 +1,75 @@
+#pragma once
+/// \file evaluator.h
+/// \brief Lazy pull evaluation of a pipeline on TBB, through the memory and disk caches.
+///
+/// Only what the targets need is touched: a cached output is loaded and its producer never
+/// runs, nor anything upstream of it. Independent inputs are pulled in parallel; a node that
+/// several branches need at once is computed once while the others help (collaborative_call_once).
+
+#include "graph/cache.h"
+#include "graph/keys.h"
+#include "graph/pipeline.h"
+
+#include <atomic>
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace soma::graph {
+
+enum class NodeState { NotNeeded, MemoryHit, DiskHit, Computed, Ran, Failed };
+const char* nodeStateName(NodeState state);
+
+struct NodeEvent {
+    enum Kind { Started, Progress, Finished, Warning } kind;
+    std::string node;
+    std::string message;   ///< warning text, progress note, or failure
+    double fraction = 0;   ///< Progress only
+    NodeState state = NodeState::NotNeeded; ///< Finished only
+    double seconds = 0;    ///< Finished only
+};
+
+struct RunOptions {
+    std::vector<PortRef> targets;   ///< empty: the pipeline's outputs
+    int jobs = 0;                   ///< worker threads; 0: all cores
+    std::function<void(const NodeEvent&)> onEvent; ///< called from worker threads, serialised
+    const std::atomic<bool>* cancel = nullptr;
+};
+
+struct NodeReport {
+    NodeState state = NodeState::NotNeeded;
+    double seconds = 0;
+};
+
+struct RunResult {
+    bool ok = true;
+    std::string error;                          ///< the first node failure, naming the node
+    std::map<std::string, ValuePtr> values;     ///< "node.port" -> value, for each target
+    std::map<std::string, NodeReport> nodes;    ///< every node of the pipeline
+    std::size_t count(NodeState state) const;
+};
+
+class Evaluator {
+public:
+    /// `disk` and `memory` may be null (no caching at that level).
+    Evaluator(const Pipeline& pipeline, const ValueTypeRegistry& values, DiskCache* disk, MemoryCache* memory,
+              FileHashes& files);
+    ~Evaluator();
+    const std::map<std::string, NodeKey>& keys() const { return keys_; }
+    RunResult run(const RunOptions& options);
+
+private:
+    struct State;
+    const Pipeline& pipeline_;
+    const ValueTypeRegistry& values_;
+    DiskCache* disk_;
+    MemoryCache* memory_;
+    std::map<std::string, NodeKey> keys_;
+};
+
+/// The components of a node's key as JSON (for manifests and `soma explain`).
+nlohmann::json keyComponents(const NodeInstance& node, const NodeKey& key);
+
+} // namespace soma::graph

@@ -1,0 +1,45 @@
+#pragma once
+/// \file params.h
+/// \brief Typed parameter values of node instances, and their canonical text for cache keys.
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace soma::graph {
+
+enum class ParamKind { Bool, Int, Float, String, Enum, FloatList, Path };
+const char* paramKindName(ParamKind kind);
+
+using ParamValue = std::variant<bool, std::int64_t, double, std::string, std::vector<double>>;
+
+/// Exact, type-tagged text: the same value always gives the same text, different values never do.
+std::string canonicalText(const ParamValue& value);
+/// Human-readable form for docs and messages (shortest round-trip for numbers).
+std::string displayText(const ParamValue& value);
+
+/// The resolved parameters of one node instance (every declared parameter is present).
+class Params {
+public:
+    void set(const std::string& name, ParamValue value) { values_[name] = std::move(value); }
+    bool has(const std::string& name) const { return values_.count(name) != 0; }
+    const ParamValue& get(const std::string& name) const;
+
+    bool boolean(const std::string& name) const { return std::get<bool>(get(name)); }
+    std::int64_t integer(const std::string& name) const { return std::get<std::int64_t>(get(name)); }
+    double number(const std::string& name) const { return std::get<double>(get(name)); }
+    const std::string& text(const std::string& name) const { return std::get<std::string>(get(name)); }
+    const std::vector<double>& numbers(const std::string& name) const {
+        return std::get<std::vector<double>>(get(name));
+    }
+    const std::map<std::string, ParamValue>& all() const { return values_; }
+
+private:
+    std::map<std::string, ParamValue> values_;
+};
+
+} // namespace soma::graph

@@ -1,0 +1,68 @@
+#pragma once
+/// \file value.h
+/// \brief Values that travel on ports, and the registry of their types.
+///
+/// The engine knows values only through this interface: a stable type name, a content hash,
+/// a byte size (for the memory cache budget) and a disk form (for the disk cache and for the
+/// readable copies in results/). Concrete types (Mesh, Grid, Table...) live in nodes/.
+
+#include "graph/hash.h"
+
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace soma::graph {
+
+class Value {
+public:
+    virtual ~Value() = default;
+    virtual const std::string& typeName() const = 0;
+    virtual Hash128 contentHash() const = 0;
+    virtual std::size_t byteSize() const = 0;
+    /// One line for logs and `soma graph`, e.g. "12,480 vertices, 24,956 triangles".
+    virtual std::string summary() const { return {}; }
+};
+
+using ValuePtr = std::shared_ptr<const Value>;
+
+/// Thrown by a ValueType's load when a file on disk is not a valid value of that type.
+class ValueLoadError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+struct ValueType {
+    std::string name;
+    std::string doc;
+    /// Writes `value` as files named `<stem><extension>` inside `dir`; returns the file names.
+    std::function<std::vector<std::string>(const Value&, const std::filesystem::path& dir,
+                                           const std::string& stem)> save;
+    /// Reads back what save wrote; throws ValueLoadError on damaged or foreign files.
+    std::function<ValuePtr(const std::filesystem::path& dir, const std::string& stem)> load;
+};
+
+class ValueTypeRegistry {
+public:
+    void add(ValueType type);
+    const ValueType* find(const std::string& name) const;
+    std::vector<std::string> names() const;
+
+private:
+    std::map<std::string, ValueType> types_;
+};
+
+/// Checked downcast of a port value, with an error naming both types.
+template <typename T>
+std::shared_ptr<const T> valueAs(const ValuePtr& value) {
+    auto typed = std::dynamic_pointer_cast<const T>(value);
+    if (!typed)
+        throw std::logic_error("port value of type '" + (value ? value->typeName() : std::string("null")) +
+                               "' is not a " + T::kTypeName);
+    return typed;
+}
+
+} // namespace soma::graph

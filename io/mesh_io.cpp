@@ -1,0 +1,187 @@
+// Format dispatch and the post-processing every reader shares: non-finite coordinates, empty
+// results, units and up axis.
+
+#include "io/mesh_io.h"
+#include "io/parse_util.h"
+
+#include <spdlog/fmt/fmt.h>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+
+namespace soma::io {
+namespace {
+
+using detail::fail;
+
+std::string extensionOf(const std::string& path) {
+    const std::size_t dot = path.find_last_of('.');
+    const std::size_t slash = path.find_last_of("/\\");
+    if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
+    std::string ext = path.substr(dot + 1);
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+    return ext;
+}
+
+[[noreturn]] void failUnknownExtension(const std::string& path, const std::string& ext,
+                                       const char* expected) {
+    fail(path, fmt::format("unknown mesh file extension '{}' (expected {})", ext, expected));
+}
+
+std::string readWholeFile(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) fail(path, fmt::format("cannot open for reading ({})", std::strerror(errno)));
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (in.bad()) fail(path, "read error");
+    return bytes;
+}
+
+bool isFinite(const Vec3f& p) { return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]); }
+
+/// Fails on the first non-finite vertex, or drops them all (with the triangles using them).
+void handleNonFinite(detail::ParsedMesh& parsed, const std::string& path, bool drop) {
+    Mesh& mesh = parsed.mesh;
+    std::vector<bool> keep(mesh.positions.size());
+    std::size_t bad = 0;
+    for (std::size_t i = 0; i < keep.size(); ++i) {
+        keep[i] = isFinite(mesh.positions[i]);
+        if (keep[i] || drop) {
+            bad += !keep[i];
+            continue;
+        }
+        const Vec3f& p = mesh.positions[i];
+        const std::string what = fmt::format("non-finite coordinate ({} {} {})", p[0], p[1], p[2]);
+        if (i < parsed.vertexLines.size()) detail::failAt(path, parsed.vertexLines[i], "vertex: " + what);
+        fail(path, fmt::format("vertex {}: {}", i, what));
+    }
+    if (bad == 0) return;
+    const std::size_t droppedTriangles = detail::keepVertices(mesh, keep);
+    spdlog::warn("{}: dropped {} vertices with non-finite coordinates and {} triangles using them",
+                 path, bad, droppedTriangles);
+}
+
+/// Metres and z up: scale, then for a y-up file rotate by +90 degrees about x,
+/// (x, y, z) -> (x, -z, y), which takes the file's up (+y) to +z and keeps handedness.
+void toMetresZUp(Mesh& mesh, const ReadOptions& options) {
+    const double scale = metresPer(options.units);
+    const bool yUp = options.up == UpAxis::Y;
+    const auto rotate = [yUp](Vec3f& v) {
+        if (yUp) v = {v[0], -v[2], v[1]};
+    };
+    for (Vec3f& p : mesh.positions) {
+        if (scale != 1.0)
+            for (float& c : p) c = static_cast<float>(c * scale);
+        rotate(p);
+    }
+    for (Vec3f& n : mesh.normals) rotate(n);
+}
+
+detail::ParsedMesh parseByExtension(std::string_view bytes, const std::string& path, const ReadOptions& options) {
+    const std::string ext = extensionOf(path);
+    if (!options.objGroups.empty() && ext != "obj")
+        fail(path, "groups were requested, but only OBJ files have groups");
+    if (ext == "ply") return detail::readPly(bytes, path);
+    if (ext == "obj") return detail::readObj(bytes, path, options.objGroups);
+    if (ext == "off") return detail::readOff(bytes, path);
+    if (ext == "stl") return detail::readStl(bytes, path);
+    if (ext == "xyz") return detail::readXyz(bytes, path);
+    failUnknownExtension(path, ext, ".ply, .obj, .off, .stl or .xyz");
+}
+
+} // namespace
+
+Mesh readMeshFromMemory(std::string_view bytes, const std::string& path, const ReadOptions& options) {
+    if (bytes.empty()) fail(path, "empty file");
+    detail::ParsedMesh parsed = parseByExtension(bytes, path, options);
+    handleNonFinite(parsed, path, options.dropNonFinite);
+    if (parsed.mesh.positions.empty()) fail(path, "no vertices");
+    toMetresZUp(parsed.mesh, options);
+    return std::move(parsed.mesh);
+}
+
+Mesh readMesh(const std::string& path, const ReadOptions& options) {
+    const std::string ext = extensionOf(path);
+    if (ext != "ply" && ext != "obj" && ext != "off" && ext != "stl" && ext != "xyz")
+        failUnknownExtension(path, ext, ".ply, .obj, .off, .stl or .xyz"); // before touching the disk
+    return readMeshFromMemory(readWholeFile(path), path, options);
+}
+
+std::string writeMeshToMemory(const std::string& path, const Mesh& mesh) {
+    const std::string ext = extensionOf(path);
+    if (ext == "ply") return detail::encodePly(mesh, path);
+    if (ext == "obj") return detail::encodeObj(mesh, path);
+    if (ext == "stl") return detail::encodeStl(mesh, path);
+    failUnknownExtension(path, ext, ".ply, .obj or .stl");
+}
+
+void writeMesh(const std::string& path, const Mesh& mesh) {
+    const std::string bytes = writeMeshToMemory(path, mesh);
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    if (!out) fail(path, fmt::format("cannot open for writing ({})", std::strerror(errno)));
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    out.close();
+    if (!out) fail(path, "write error (disk full?)");
+}
+
+void checkBodyExtent(const Mesh& mesh, LengthUnit declared, const std::string& path) {
+    if (mesh.positions.empty()) fail(path, "no vertices, so no body extent");
+    constexpr double minBody = 0.3, maxBody = 2.6;
+    double extent = 0;
+    for (int axis = 0; axis < 3; ++axis) {
+        const auto [lo, hi] = std::minmax_element(mesh.positions.begin(), mesh.positions.end(),
+                                                  [axis](const Vec3f& a, const Vec3f& b) { return a[axis] < b[axis]; });
+        extent = std::max(extent, double((*hi)[axis]) - double((*lo)[axis]));
+    }
+    if (extent >= minBody && extent <= maxBody) return;
+    std::string message = fmt::format("extent {:.4g} m with units {} is outside the body range {}-{} m",
+                                      extent, lengthUnitName(declared), minBody, maxBody);
+    const double fileValue = extent / metresPer(declared); // the extent in the file's numbers
+    std::string fits;
+    for (LengthUnit unit : {LengthUnit::Millimetre, LengthUnit::Centimetre, LengthUnit::Decimetre, LengthUnit::Metre}) {
+        const double metres = fileValue * metresPer(unit);
+        if (unit != declared && metres >= minBody && metres <= maxBody)
+            fits += fmt::format("{}with units {} it would be {:.4g} m", fits.empty() ? "" : "; ",
+                                lengthUnitName(unit), metres);
+    }
+    fail(path, message + "; " + (fits.empty() ? std::string("no declared units would make it fit") : fits));
+}
+
+LengthUnit parseLengthUnit(const std::string& name) {
+    if (name == "mm") return LengthUnit::Millimetre;
+    if (name == "cm") return LengthUnit::Centimetre;
+    if (name == "dm") return LengthUnit::Decimetre;
+    if (name == "m") return LengthUnit::Metre;
+    throw MeshIoError(fmt::format("unknown length unit '{}' (expected mm, cm, dm or m)", name));
+}
+
+const char* lengthUnitName(LengthUnit unit) {
+    switch (unit) {
+    case LengthUnit::Millimetre: return "mm";
+    case LengthUnit::Centimetre: return "cm";
+    case LengthUnit::Decimetre: return "dm";
+    default: return "m";
+    }
+}
+
+double metresPer(LengthUnit unit) {
+    switch (unit) {
+    case LengthUnit::Millimetre: return 0.001;
+    case LengthUnit::Centimetre: return 0.01;
+    case LengthUnit::Decimetre: return 0.1;
+    default: return 1.0;
+    }
+}
+
+UpAxis parseUpAxis(const std::string& name) {
+    if (name == "y" || name == "Y") return UpAxis::Y;
+    if (name == "z" || name == "Z") return UpAxis::Z;
+    throw MeshIoError(fmt::format("unknown up axis '{}' (expected y or z)", name));
+}
+
+} // namespace soma::io

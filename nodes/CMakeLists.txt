@@ -1,0 +1,13 @@
+# Node families, one folder each; every family registers itself in register.cpp.
+add_library(soma_nodes STATIC
+  register.cpp
+  values/values.cpp values/mesh_stats.cpp
+  io/io_nodes.cpp
+  vdb/vdb_nodes.cpp
+  acquire/phantom_node.cpp)
+target_include_directories(soma_nodes PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(soma_nodes PUBLIC soma_graph soma_io soma_vdb soma_hw spdlog::spdlog)
+
+if(NOT stats IN_LIST SOMA_SKIP_SUITES AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/stats/CMakeLists.txt)
+  add_subdirectory(stats)
+endif()

@@ -1,0 +1,60 @@
+// io.read_mesh and io.write_mesh: meshes in and out of the graph.
+#include "nodes/register.h"
+#include "nodes/values/mesh_value.h"
+
+#include "io/mesh_io.h"
+
+#include <algorithm>
+
+namespace soma::nodes {
+
+using graph::ComputeContext;
+using graph::NodeBuilder;
+
+namespace {
+
+void declareReadMesh(NodeBuilder& b) {
+    b.doc("Reads a scanner mesh or point cloud (PLY, OBJ, OFF, STL, XYZ) into metres, z up.")
+        .version(1)
+        .compute([](ComputeContext& ctx) {
+            io::ReadOptions options;
+            options.units = io::parseLengthUnit(ctx.params().text("units"));
+            options.up = io::parseUpAxis(ctx.params().text("up"));
+            options.dropNonFinite = ctx.params().boolean("drop_non_finite");
+            const std::string& groups = ctx.params().text("groups");
+            for (std::size_t start = 0; start < groups.size();) {
+                std::size_t end = std::min(groups.find(',', start), groups.size());
+                if (end > start) options.objGroups.push_back(groups.substr(start, end - start));
+                start = end + 1;
+            }
+            io::Mesh mesh = io::readMesh(ctx.path("path").string(), options);
+            if (ctx.params().boolean("check_body_extent")) io::checkBodyExtent(mesh, options.units, ctx.path("path").string());
+            ctx.setOutput("mesh", std::make_shared<MeshValue>(std::move(mesh)));
+        });
+    b.output("mesh", "Mesh").doc("the mesh or point cloud, metres, z up");
+    b.path("path").doc("file to read; its content enters the cache key");
+    b.choice("units", "m", {"mm", "cm", "dm", "m"}).doc("length unit of the file's coordinates");
+    b.choice("up", "z", {"y", "z"}).doc("the file's up axis (converted to z up)");
+    b.text("groups", "").doc("OBJ only: comma-separated groups to keep, e.g. body (empty keeps all)");
+    b.boolean("drop_non_finite", false).doc("drop NaN/inf vertices with a warning instead of failing");
+    b.boolean("check_body_extent", false).doc("fail unless the extent is 0.3-2.6 m, naming units that would fit");
+}
+
+void declareWriteMesh(NodeBuilder& b) {
+    b.doc("Writes a mesh to a file (.ply binary with all attributes, .obj, .stl), atomically.")
+        .version(1)
+        .compute([](ComputeContext& ctx) {
+            io::writeMesh(ctx.path("path").string(), ctx.input<MeshValue>("mesh")->mesh());
+        });
+    b.input("mesh", "Mesh").doc("the mesh to write");
+    b.text("path", "mesh.ply").doc("output file, relative to the pipeline's folder; the extension picks the format");
+}
+
+} // namespace
+
+void registerIoNodes(graph::Registries& r) {
+    r.nodes.add("io.read_mesh", declareReadMesh);
+    r.nodes.add("io.write_mesh", declareWriteMesh);
+}
+
+} // namespace soma::nodes

@@ -1,0 +1,29 @@
+#include "nodes/register.h"
+
+#include "io/mesh_io.h"
+#include "nodes/values/grid_value.h"
+#include "nodes/values/mesh_stats.h"
+#include "nodes/values/mesh_value.h"
+#include "vdb/grid_io.h"
+
+namespace soma::nodes {
+
+void registerValueTypes(graph::Registries& r) {
+    vdb::initialize();
+    r.values.add(meshValueType());
+    r.values.add(gridValueType());
+    r.inspectors[".vdb"] = [](const std::filesystem::path& file) { return vdb::describeGrids(file); };
+    for (const char* ext : {".ply", ".obj", ".off", ".stl", ".xyz"})
+        r.inspectors[ext] = [](const std::filesystem::path& file) {
+            return file.string() + ":\n" + describeMesh(io::readMesh(file.string()));
+        };
+}
+
+void registerAll(graph::Registries& r) {
+    registerValueTypes(r);
+    registerIoNodes(r);
+    registerVdbNodes(r);
+    registerAcquireNodes(r);
+}
+
+} // namespace soma::nodes

@@ -1,0 +1,17 @@
+#pragma once
+/// \file register.h
+/// \brief Registers every value type, node type and file inspector with the engine.
+
+#include "graph/registry.h"
+
+namespace soma::nodes {
+
+void registerAll(graph::Registries& registries);
+
+// One per node family folder.
+void registerValueTypes(graph::Registries& registries);
+void registerIoNodes(graph::Registries& registries);
+void registerVdbNodes(graph::Registries& registries);
+void registerAcquireNodes(graph::Registries& registries);
+
+} // namespace soma::nodes

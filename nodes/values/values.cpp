@@ -1,0 +1,136 @@
+#include "nodes/values/grid_value.h"
+#include "nodes/values/mesh_value.h"
+
+#include "graph/node.h"
+#include "io/mesh_io.h"
+#include "vdb/grid_io.h"
+
+#include <openvdb/io/Stream.h>
+
+#include <fmt/format.h>
+
+#include <sstream>
+
+namespace soma::nodes {
+
+namespace fs = std::filesystem;
+using graph::Hash128;
+using graph::Hasher;
+
+template <typename T>
+static void hashArray(Hasher& h, const std::vector<T>& items) {
+    h.field(static_cast<std::uint64_t>(items.size())).bytes(items.data(), items.size() * sizeof(T));
+}
+
+const std::string& MeshValue::typeName() const {
+    static const std::string name = kTypeName;
+    return name;
+}
+
+Hash128 MeshValue::contentHash() const {
+    Hasher h;
+    hashArray(h, mesh_.positions);
+    hashArray(h, mesh_.triangles);
+    hashArray(h, mesh_.normals);
+    hashArray(h, mesh_.gray);
+    hashArray(h, mesh_.labels);
+    for (const auto& [name, values] : mesh_.scalars) h.field(name), hashArray(h, values);
+    return h.digest();
+}
+
+std::size_t MeshValue::byteSize() const {
+    std::size_t bytes = sizeof(*this) + mesh_.positions.size() * sizeof(io::Vec3f) +
+                        mesh_.triangles.size() * sizeof(io::Triangle) + mesh_.normals.size() * sizeof(io::Vec3f) +
+                        mesh_.gray.size() * sizeof(float) + mesh_.labels.size() * sizeof(std::int32_t);
+    for (const auto& [name, values] : mesh_.scalars) bytes += values.size() * sizeof(float);
+    return bytes;
+}
+
+std::string MeshValue::summary() const {
+    return fmt::format("{} vertices, {} triangles", mesh_.vertexCount(), mesh_.triangleCount());
+}
+
+graph::ValueType meshValueType() {
+    graph::ValueType type;
+    type.name = MeshValue::kTypeName;
+    type.doc = "triangle mesh or point cloud, metres, z up; binary PLY";
+    type.save = [](const graph::Value& value, const fs::path& dir, const std::string& stem) {
+        std::string name = stem + ".ply";
+        io::writeMesh((dir / name).string(), static_cast<const MeshValue&>(value).mesh());
+        return std::vector<std::string>{name};
+    };
+    type.load = [](const fs::path& dir, const std::string& stem) -> graph::ValuePtr {
+        try {
+            return std::make_shared<MeshValue>(io::readMesh((dir / (stem + ".ply")).string()));
+        } catch (const std::exception& e) {
+            throw graph::ValueLoadError(e.what());
+        }
+    };
+    return type;
+}
+
+GridValue::GridValue(openvdb::GridBase::ConstPtr grid) : grid_(std::move(grid)) {
+    if (!grid_) throw std::invalid_argument("GridValue needs a grid");
+}
+
+openvdb::FloatGrid::ConstPtr GridValue::floatGrid() const {
+    auto floats = openvdb::GridBase::constGrid<openvdb::FloatGrid>(grid_);
+    if (!floats) throw graph::NodeError("expected a float grid, got '" + grid_->getName() + "' of type " + grid_->valueType());
+    return floats;
+}
+
+const std::string& GridValue::typeName() const {
+    static const std::string name = kTypeName;
+    return name;
+}
+
+// The uncompressed stream form covers topology, values, transform and metadata.
+Hash128 GridValue::contentHash() const {
+    std::ostringstream bytes(std::ios::binary);
+    openvdb::io::Stream stream(bytes);
+    stream.setCompression(openvdb::io::COMPRESS_NONE);
+    stream.write(openvdb::GridCPtrVec{grid_});
+    std::string text = bytes.str();
+    return graph::hashBytes(text.data(), text.size());
+}
+
+std::size_t GridValue::byteSize() const { return static_cast<std::size_t>(grid_->memUsage()); }
+
+std::string GridValue::summary() const {
+    return fmt::format("{} '{}', {} active voxels of {} m", grid_->valueType(), grid_->getName(), grid_->activeVoxelCount(),
+                       grid_->voxelSize()[0]);
+}
+
+graph::ValueType gridValueType() {
+    graph::ValueType type;
+    type.name = GridValue::kTypeName;
+    type.doc = "one OpenVDB grid with name and provenance metadata; .vdb";
+    type.save = [](const graph::Value& value, const fs::path& dir, const std::string& stem) {
+        std::string name = stem + ".vdb";
+        vdb::writeGrids(dir / name, {static_cast<const GridValue&>(value).grid()});
+        return std::vector<std::string>{name};
+    };
+    type.load = [](const fs::path& dir, const std::string& stem) -> graph::ValuePtr {
+        try {
+            openvdb::GridPtrVec grids = vdb::readGrids(dir / (stem + ".vdb"));
+            if (grids.size() != 1) throw graph::ValueLoadError(fmt::format("expected 1 grid, found {}", grids.size()));
+            return std::make_shared<GridValue>(grids.front());
+        } catch (const graph::ValueLoadError&) {
+            throw;
+        } catch (const std::exception& e) {
+            throw graph::ValueLoadError(e.what());
+        }
+    };
+    return type;
+}
+
+void stampProvenance(openvdb::GridBase& grid, const graph::ComputeContext& context) {
+    grid.insertMeta("soma_node", openvdb::StringMetadata(context.nodeId()));
+    grid.insertMeta("soma_node_type",
+                    openvdb::StringMetadata(context.type().name + " v" + std::to_string(context.type().version)));
+    grid.insertMeta("soma_params", openvdb::StringMetadata(context.paramsText()));
+    grid.insertMeta("soma_cache_key", openvdb::StringMetadata(context.cacheKey()));
+    grid.insertMeta("soma_units", openvdb::StringMetadata("m"));
+}
+
+} // namespace soma::nodes

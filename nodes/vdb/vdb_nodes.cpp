@@ -1,0 +1,104 @@
+// vdb.mesh_to_sdf, vdb.sdf_to_mesh and vdb.filter: the mesh <-> level-set round trip.
+#include "nodes/register.h"
+#include "nodes/values/grid_value.h"
+#include "nodes/values/mesh_value.h"
+
+#include "vdb/filter.h"
+#include "vdb/mesh_volume.h"
+
+#include <fmt/format.h>
+
+namespace soma::nodes {
+
+using graph::ComputeContext;
+using graph::NodeBuilder;
+using graph::NodeError;
+
+namespace {
+
+vdb::TriangleSoup toSoup(const io::Mesh& mesh) {
+    vdb::TriangleSoup soup;
+    soup.points.reserve(mesh.vertexCount());
+    for (const io::Vec3f& p : mesh.positions) soup.points.emplace_back(p[0], p[1], p[2]);
+    soup.triangles.reserve(mesh.triangleCount());
+    for (const io::Triangle& t : mesh.triangles) soup.triangles.emplace_back(t[0], t[1], t[2]);
+    return soup;
+}
+
+io::Mesh fromSoup(const vdb::TriangleSoup& soup) {
+    io::Mesh mesh;
+    mesh.positions.reserve(soup.points.size());
+    for (const openvdb::Vec3s& p : soup.points) mesh.positions.push_back({p[0], p[1], p[2]});
+    mesh.triangles.reserve(soup.triangles.size());
+    for (const openvdb::Vec3I& t : soup.triangles) mesh.triangles.push_back({t[0], t[1], t[2]});
+    return mesh;
+}
+
+void declareMeshToSdf(NodeBuilder& b) {
+    b.doc("Narrow-band signed distance (m, negative inside) of a closed mesh: OpenVDB meshToVolume.")
+        .version(1)
+        .compute([](ComputeContext& ctx) {
+            const io::Mesh& mesh = ctx.input<MeshValue>("mesh")->mesh();
+            if (mesh.isPointCloud()) throw NodeError("input mesh has no triangles (a point cloud needs remeshing first)");
+            vdb::TriangleSoup soup = toSoup(mesh);
+            if (std::size_t open = vdb::countBoundaryEdges(soup.triangles))
+                ctx.warn(fmt::format("mesh is not closed ({} boundary edges): the sign inside holes is unreliable", open));
+            openvdb::FloatGrid::Ptr grid = vdb::meshToSignedDistance(soup, ctx.params().number("voxel"),
+                                                                     ctx.params().number("half_width"));
+            grid->setName("sdf");
+            stampProvenance(*grid, ctx);
+            ctx.setOutput("sdf", std::make_shared<GridValue>(grid));
+        });
+    b.input("mesh", "Mesh").doc("closed triangle mesh, metres");
+    b.output("sdf", "Grid").doc("level set 'sdf', metres, background = half width");
+    b.number("voxel", 0.005).range(1e-4, 1.0).unit("m").doc("voxel edge length");
+    b.number("half_width", 3.0).range(1.0, 64.0).unit("voxels").doc("narrow band half width on each side of the surface");
+}
+
+void declareSdfToMesh(NodeBuilder& b) {
+    b.doc("Isosurface of a scalar grid as a triangle mesh: OpenVDB volumeToMesh, quads split.")
+        .version(1)
+        .compute([](ComputeContext& ctx) {
+            openvdb::FloatGrid::ConstPtr grid = ctx.input<GridValue>("sdf")->floatGrid();
+            vdb::TriangleSoup soup = vdb::signedDistanceToMesh(*grid, ctx.params().number("isovalue"),
+                                                               ctx.params().number("adaptivity"));
+            if (soup.triangles.empty())
+                throw NodeError(fmt::format("grid '{}' has no isosurface at {}", grid->getName(), ctx.params().number("isovalue")));
+            ctx.setOutput("mesh", std::make_shared<MeshValue>(fromSoup(soup)));
+        });
+    b.input("sdf", "Grid").doc("float grid, usually a signed distance level set");
+    b.output("mesh", "Mesh").doc("the isosurface, triangles wound outward");
+    b.number("isovalue", 0.0).range(-1.0, 1.0).unit("m").doc("value of the surface to extract");
+    b.number("adaptivity", 0.0).range(0.0, 1.0).doc("0 keeps every voxel face; higher merges flat regions");
+}
+
+void declareFilter(NodeBuilder& b) {
+    b.doc("Smooths a float grid; level sets stay level sets (LevelSetFilter), others are dilated first.")
+        .version(1)
+        .compute([](ComputeContext& ctx) {
+            openvdb::FloatGrid::ConstPtr grid = ctx.input<GridValue>("grid")->floatGrid();
+            const std::string& op = ctx.params().text("op");
+            vdb::FilterKind kind = op == "gaussian" ? vdb::FilterKind::Gaussian
+                                 : op == "mean"     ? vdb::FilterKind::Mean
+                                                    : vdb::FilterKind::Median;
+            openvdb::FloatGrid::Ptr result = vdb::filterGrid(*grid, kind, static_cast<int>(ctx.params().integer("width")),
+                                                             static_cast<int>(ctx.params().integer("iterations")));
+            stampProvenance(*result, ctx);
+            ctx.setOutput("grid", std::make_shared<GridValue>(result));
+        });
+    b.input("grid", "Grid").doc("float grid");
+    b.output("grid", "Grid").doc("the filtered grid, same name and class");
+    b.choice("op", "gaussian", {"gaussian", "mean", "median"}).doc("kernel");
+    b.integer("width", 1).range(1, 16).unit("voxels").doc("kernel half width");
+    b.integer("iterations", 1).range(1, 100).doc("number of passes");
+}
+
+} // namespace
+
+void registerVdbNodes(graph::Registries& r) {
+    r.nodes.add("vdb.mesh_to_sdf", declareMeshToSdf);
+    r.nodes.add("vdb.sdf_to_mesh", declareSdfToMesh);
+    r.nodes.add("vdb.filter", declareFilter);
+}
+
+} // namespace soma::nodes

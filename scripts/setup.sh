@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# Installs Somagraph's Debian packages (idempotent) and builds it.
+#   scripts/setup.sh [--tests] [--build-dir DIR] [--build-type Release|Debug] [--sanitize]
+# --tests also installs what the test suite compares against (SciPy, R, clang, Chromium).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+build_dir=build/release
+build_type=Release
+sanitize=OFF
+tests=0
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --tests) tests=1 ;;
+    --build-dir) build_dir="$2"; shift ;;
+    --build-type) build_type="$2"; shift ;;
+    --sanitize) sanitize=ON ;;
+    *) echo "setup.sh: unknown option '$1'" >&2; exit 2 ;;
+  esac
+  shift
+done
+
+packages=(
+  cmake ninja-build ccache g++ pkg-config
+  libopenvdb-dev libopenvdb-tools libboost-iostreams-dev libtbb-dev libopenmesh-dev
+  libeigen3-dev libcgal-dev libyaml-cpp-dev libgtest-dev libbenchmark-dev libspdlog-dev
+  libcli11-dev nlohmann-json3-dev libxxhash-dev
+)
+test_packages=(python3 python3-scipy python3-numpy r-base-core r-cran-psych clang libclang-rt-14-dev)
+
+missing=()
+want=("${packages[@]}")
+[ "$tests" = 1 ] && want+=("${test_packages[@]}")
+for p in "${want[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup.sh: installing ${missing[*]}"
+  sudo=""
+  [ "$(id -u)" = 0 ] || sudo=sudo
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE="$build_type" -DSOMA_SANITIZE="$sanitize"
+cmake --build "$build_dir" -j"$(nproc)"

@@ -1,0 +1,62 @@
+#include "vdb/mesh_volume.h"
+
+#include <openvdb/tools/MeshToVolume.h>
+#include <openvdb/tools/VolumeToMesh.h>
+
+#include <algorithm>
+#include <stdexcept>
+#include <unordered_map>
+
+namespace soma::vdb {
+
+openvdb::FloatGrid::Ptr meshToSignedDistance(const TriangleSoup& mesh, double voxelSize, double halfWidthVoxels) {
+    if (!(voxelSize > 0)) throw std::invalid_argument("voxel size must be positive");
+    if (!(halfWidthVoxels >= 1)) throw std::invalid_argument("narrow-band half width must be at least 1 voxel");
+    if (mesh.triangles.empty()) throw std::invalid_argument("mesh has no triangles");
+    auto transform = openvdb::math::Transform::createLinearTransform(voxelSize);
+    // MeshToVolume works in index space; the transform maps voxel centres to metres.
+    std::vector<openvdb::Vec3s> indexPoints(mesh.points.size());
+    std::transform(mesh.points.begin(), mesh.points.end(), indexPoints.begin(),
+                   [&](const openvdb::Vec3s& p) { return openvdb::Vec3s(transform->worldToIndex(p)); });
+    openvdb::tools::QuadAndTriangleDataAdapter<openvdb::Vec3s, openvdb::Vec3I> adapter(indexPoints, mesh.triangles);
+    auto grid = openvdb::tools::meshToVolume<openvdb::FloatGrid>(adapter, *transform, static_cast<float>(halfWidthVoxels),
+                                                                 static_cast<float>(halfWidthVoxels));
+    grid->setGridClass(openvdb::GRID_LEVEL_SET);
+    return grid;
+}
+
+TriangleSoup signedDistanceToMesh(const openvdb::FloatGrid& grid, double isovalue, double adaptivity) {
+    std::vector<openvdb::Vec3s> points;
+    std::vector<openvdb::Vec3I> triangles;
+    std::vector<openvdb::Vec4I> quads;
+    openvdb::tools::volumeToMesh(grid, points, triangles, quads, isovalue, adaptivity);
+    TriangleSoup soup{std::move(points), {}};
+    soup.triangles.reserve(triangles.size() + 2 * quads.size());
+    // OpenVDB winds its polygons clockwise seen from outside a level set: reverse them.
+    for (const openvdb::Vec3I& t : triangles) soup.triangles.emplace_back(t[0], t[2], t[1]);
+    for (const openvdb::Vec4I& q : quads) {
+        const auto& p = soup.points;
+        bool splitAC = (p[q[0]] - p[q[2]]).lengthSqr() <= (p[q[1]] - p[q[3]]).lengthSqr();
+        if (splitAC) {
+            soup.triangles.emplace_back(q[0], q[2], q[1]);
+            soup.triangles.emplace_back(q[0], q[3], q[2]);
+        } else {
+            soup.triangles.emplace_back(q[0], q[3], q[1]);
+            soup.triangles.emplace_back(q[1], q[3], q[2]);
+        }
+    }
+    return soup;
+}
+
+std::size_t countBoundaryEdges(const std::vector<openvdb::Vec3I>& triangles) {
+    std::unordered_map<std::uint64_t, int> uses;
+    uses.reserve(triangles.size() * 2);
+    for (const openvdb::Vec3I& t : triangles)
+        for (int i = 0; i < 3; ++i) {
+            std::uint64_t a = t[i], b = t[(i + 1) % 3];
+            ++uses[std::min(a, b) << 32 | std::max(a, b)];
+        }
+    return static_cast<std::size_t>(std::count_if(uses.begin(), uses.end(), [](const auto& e) { return e.second == 1; }));
+}
+
+} // namespace soma::vdb

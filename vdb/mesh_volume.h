@@ -1,0 +1,29 @@
+#pragma once
+/// \file mesh_volume.h
+/// \brief Triangle mesh <-> narrow-band signed distance grid, via OpenVDB's MeshToVolume and
+/// VolumeToMesh, with the conventions Somagraph relies on: metres, negative inside, and
+/// output triangles wound counter-clockwise seen from outside.
+
+#include <openvdb/openvdb.h>
+
+#include <vector>
+
+namespace soma::vdb {
+
+struct TriangleSoup {
+    std::vector<openvdb::Vec3s> points;      ///< metres
+    std::vector<openvdb::Vec3I> triangles;   ///< counter-clockwise seen from outside
+};
+
+/// Signed distance (metres) in a band of `halfWidthVoxels` around a closed mesh, on a grid of
+/// `voxelSize` metres with cell-centred sampling. Throws std::invalid_argument on bad sizes.
+openvdb::FloatGrid::Ptr meshToSignedDistance(const TriangleSoup& mesh, double voxelSize, double halfWidthVoxels);
+
+/// The `isovalue` surface of a scalar grid as triangles; quads are split along the shorter
+/// diagonal. `adaptivity` in [0, 1] merges flat regions (0 keeps every voxel face).
+TriangleSoup signedDistanceToMesh(const openvdb::FloatGrid& grid, double isovalue, double adaptivity);
+
+/// Boundary edges (used by one triangle only): zero for a closed mesh.
+std::size_t countBoundaryEdges(const std::vector<openvdb::Vec3I>& triangles);
+
+} // namespace soma::vdb
