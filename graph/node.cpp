@@ -178,27 +178,27 @@ std::string NodeRegistry::nearest(const std::string& name) const {
     return nearestName(name, names);
 }
 
+// Optimal string alignment distance: Levenshtein plus adjacent transpositions, the most
+// common typo ("valeu" for "value").
 std::size_t editDistance(const std::string& a, const std::string& b) {
-    std::vector<std::size_t> row(b.size() + 1);
-    for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-    for (std::size_t i = 1; i <= a.size(); ++i) {
-        std::size_t diagonal = row[0];
-        row[0] = i;
+    std::vector<std::vector<std::size_t>> d(a.size() + 1, std::vector<std::size_t>(b.size() + 1));
+    for (std::size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
+    for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
+    for (std::size_t i = 1; i <= a.size(); ++i)
         for (std::size_t j = 1; j <= b.size(); ++j) {
-            std::size_t above = row[j];
-            row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] != b[j - 1])});
-            diagonal = above;
+            d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] != b[j - 1])});
+            if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
         }
-    }
-    return row[b.size()];
+    return d[a.size()][b.size()];
 }
 
 std::string nearestName(const std::string& name, const std::vector<std::string>& candidates) {
+    // Close means a third of the name at most, and never the whole of it ('c' is not a typo of 'a').
+    std::size_t limit = std::max<std::size_t>(1, name.size() / 3), bestDistance = limit + 1;
     std::string best;
-    std::size_t bestDistance = std::max<std::size_t>(2, name.size() / 3) + 1; // "close" cut-off
     for (const std::string& candidate : candidates) {
         std::size_t d = editDistance(name, candidate);
-        if (d < bestDistance) {
+        if (d < bestDistance && d < name.size()) {
             bestDistance = d;
             best = candidate;
         }

@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <functional>
+#include <optional>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -144,11 +145,12 @@ private:
                   "'outputs' must be a non-empty list of node.port (or a sink node's id)");
     }
 
-    YAML::Node findNode(const std::string& id) const {
-        if (!nodes_ || !nodes_.IsMap()) return {};
+    // A default YAML::Node is a defined null, so absence needs optional.
+    std::optional<YAML::Node> findNode(const std::string& id) const {
+        if (!nodes_ || !nodes_.IsMap()) return std::nullopt;
         for (auto it = nodes_.begin(); it != nodes_.end(); ++it)
             if (it->first.Scalar() == id) return it->second;
-        return {};
+        return std::nullopt;
     }
 
     std::vector<std::string> nodeIds() const {
@@ -182,11 +184,12 @@ private:
                 continue;
             }
             std::string id = o.key.substr(0, dot), field = o.key.substr(dot + 1);
-            YAML::Node node = findNode(id);
-            if (!node || !node.IsMap()) {
+            std::optional<YAML::Node> found = findNode(id);
+            if (!found || !found->IsMap()) {
                 error(where, "no node '" + id + "'" + didYouMean(id, nodeIds()));
                 continue;
             }
+            YAML::Node node = *found;
             if (field == "type") {
                 node["type"] = value;
                 overrideLocs_[id + "/type"] = where;
@@ -540,6 +543,7 @@ private:
             stack.push_back(node.id);
             for (const auto& [port, ref] : node.inputs) {
                 const NodeInstance* up = findInstance(pipeline, ref.node);
+                if (!up) continue; // reported by resolveInputs
                 if (state[up->id] == 1) {
                     auto start = std::find(stack.begin(), stack.end(), up->id);
                     std::vector<std::string> cycle(start, stack.end());
