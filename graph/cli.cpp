@@ -407,6 +407,13 @@ int runCli(int argc, char** argv, const Registries& registries) {
     cache->add_option("--max-size", maxSize, "gc: keep at most this much, least recently used first (default 10G)");
     addCommon(cache, common, false);
 
+    std::map<std::string, CLI::App*> extras;
+    for (const auto& [name, command] : registries.commands) {
+        CLI::App* sub = app.add_subcommand(name, command.doc);
+        sub->prefix_command(); // everything after the name belongs to the command
+        extras[name] = sub;
+    }
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -419,6 +426,8 @@ int runCli(int argc, char** argv, const Registries& registries) {
         if (*explain) return commandExplain(registries, common, file, node);
         if (*inspect) return commandInspect(registries, file);
         if (*cache) return commandCache(common, action, maxSize);
+        for (const auto& [name, sub] : extras)
+            if (*sub) return registries.commands.at(name).run(sub->remaining());
         if (markdown) {
             std::cout << nodeReferenceMarkdown(registries.nodes);
         } else if (!node.empty()) {

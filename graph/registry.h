@@ -9,16 +9,25 @@
 #include <functional>
 #include <map>
 #include <string>
+#include <vector>
 
 namespace soma::graph {
 
 /// Describes a file for `soma inspect`; throws std::runtime_error naming the file on bad input.
 using Inspector = std::function<std::string(const std::filesystem::path&)>;
 
+/// A subcommand contributed by a node family (e.g. `soma stats`): gets the arguments after
+/// its name and returns the exit code (0 ok, 1 failure, 2 bad usage).
+struct Command {
+    std::string doc;
+    std::function<int(const std::vector<std::string>& args)> run;
+};
+
 struct Registries {
     NodeRegistry nodes;
     ValueTypeRegistry values;
     std::map<std::string, Inspector> inspectors; ///< by lowercase extension, e.g. ".vdb"
+    std::map<std::string, Command> commands;     ///< extra `soma NAME ...` subcommands
 };
 
 } // namespace soma::graph

@@ -24,9 +24,9 @@ packages=(
   cmake ninja-build ccache g++ pkg-config
   libopenvdb-dev libopenvdb-tools libboost-iostreams-dev libtbb-dev libopenmesh-dev
   libeigen3-dev libcgal-dev libyaml-cpp-dev libgtest-dev libbenchmark-dev libspdlog-dev
-  libcli11-dev nlohmann-json3-dev libxxhash-dev
+  libcli11-dev nlohmann-json3-dev libxxhash-dev libboost-dev
 )
-test_packages=(python3 python3-scipy python3-numpy r-base-core r-cran-psych clang libclang-rt-14-dev)
+test_packages=(python3 python3-scipy python3-numpy r-base-core r-cran-psych r-cran-nortest chromium clang libclang-rt-14-dev)
 
 missing=()
 want=("${packages[@]}")
