@@ -5,7 +5,6 @@
 #include "io/mesh_io.h"
 #include "vdb/grid_io.h"
 
-#include <openvdb/io/Stream.h>
 
 #include <fmt/format.h>
 
@@ -84,12 +83,15 @@ const std::string& GridValue::typeName() const {
     return name;
 }
 
-// The uncompressed stream form covers topology, values, transform and metadata.
+// Topology, voxel values, transform and metadata, written the way a .vdb file stores them
+// but without the file header, whose random UUID would make the hash differ on every write.
 Hash128 GridValue::contentHash() const {
     std::ostringstream bytes(std::ios::binary);
-    openvdb::io::Stream stream(bytes);
-    stream.setCompression(openvdb::io::COMPRESS_NONE);
-    stream.write(openvdb::GridCPtrVec{grid_});
+    grid_->writeTopology(bytes);
+    grid_->writeBuffers(bytes);
+    grid_->transform().write(bytes);
+    static_cast<const openvdb::MetaMap&>(*grid_).writeMeta(bytes);
+    bytes << grid_->getName() << grid_->type();
     std::string text = bytes.str();
     return graph::hashBytes(text.data(), text.size());
 }

@@ -1,0 +1,237 @@
+// The `soma` executable as a user runs it: exit codes, results, concurrent runs on one cache,
+// and a process killed in the middle of a cache write.
+#include "nodes/values/grid_value.h"
+#include "vdb/grid_io.h"
+
+#include <gtest/gtest.h>
+
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+extern char** environ;
+
+namespace soma::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Output {
+    int rc;
+    std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+const char* kPipeline = R"(pipeline: roundtrip
+params: {voxel: 0.01}
+nodes:
+  shape:   {type: acquire.phantom, params: {shape: sphere, radius: 0.2, detail: 4}}
+  sdf:     {type: vdb.mesh_to_sdf, in: {mesh: shape.mesh}, params: {voxel: "${voxel}"}}
+  smooth:  {type: vdb.filter, in: {grid: sdf.sdf}}
+  surface: {type: vdb.sdf_to_mesh, in: {sdf: smooth.grid}}
+outputs: [smooth.grid, surface.mesh]
+)";
+
+class Cli : public ::testing::Test {
+protected:
+    Cli() : dir(fs::temp_directory_path() / ("soma-cli-" + std::to_string(::getpid()) + "-" +
+                                             ::testing::UnitTest::GetInstance()->current_test_info()->name())) {
+        fs::remove_all(dir);
+        fs::create_directories(dir);
+        std::ofstream(dir / "p.yaml") << kPipeline;
+    }
+    ~Cli() override { fs::remove_all(dir); }
+
+    // Runs soma in `dir` with the given arguments (a shell fragment).
+    Output soma(const std::string& args, const std::string& env = "") {
+        static int n = 0;
+        fs::path out = dir / ("out" + std::to_string(n) + ".txt"), err = dir / ("err" + std::to_string(n++) + ".txt");
+        std::string cmd = "cd '" + dir.string() + "' && " + env + " '" SOMA_BINARY "' " + args + " >'" + out.string() +
+                          "' 2>'" + err.string() + "'";
+        int status = std::system(cmd.c_str());
+        return {WEXITSTATUS(status), slurp(out), slurp(err)};
+    }
+
+    pid_t spawn(const std::vector<std::string>& args, const std::vector<std::string>& extraEnv = {}) {
+        std::vector<std::string> all = {SOMA_BINARY};
+        all.insert(all.end(), args.begin(), args.end());
+        std::vector<char*> argv;
+        for (std::string& a : all) argv.push_back(a.data());
+        argv.push_back(nullptr);
+        std::vector<std::string> envStore(extraEnv);
+        for (char** e = environ; *e; ++e) envStore.push_back(*e);
+        std::vector<char*> envp;
+        for (std::string& e : envStore) envp.push_back(e.data());
+        envp.push_back(nullptr);
+        posix_spawn_file_actions_t actions;
+        posix_spawn_file_actions_init(&actions);
+        posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+        posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
+        pid_t pid = 0;
+        fs::path cwd = fs::current_path();
+        fs::current_path(dir);
+        int rc = posix_spawn(&pid, SOMA_BINARY, &actions, nullptr, argv.data(), envp.data());
+        fs::current_path(cwd);
+        posix_spawn_file_actions_destroy(&actions);
+        EXPECT_EQ(rc, 0);
+        return pid;
+    }
+
+    static int wait(pid_t pid) {
+        int status = 0;
+        waitpid(pid, &status, 0);
+        return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    }
+
+    std::size_t entries(const fs::path& cache) {
+        std::size_t n = 0;
+        for (auto& shard : fs::directory_iterator(cache / "objects"))
+            for (auto& e : fs::directory_iterator(shard.path())) n += fs::exists(e.path() / "manifest.json");
+        return n;
+    }
+
+    fs::path dir;
+};
+
+TEST_F(Cli, RunWritesResultsAndRerunComputesNothing) {
+    Output first = soma("run p.yaml --cache c");
+    ASSERT_EQ(first.rc, 0) << first.err;
+    EXPECT_NE(first.out.find("roundtrip: 4 computed, 0 from cache"), std::string::npos) << first.out;
+    EXPECT_TRUE(fs::exists(dir / "results/roundtrip/smooth.grid.vdb"));
+    EXPECT_TRUE(fs::exists(dir / "results/roundtrip/surface.mesh.ply"));
+    Output second = soma("run p.yaml --cache c");
+    ASSERT_EQ(second.rc, 0) << second.err;
+    EXPECT_NE(second.out.find("roundtrip: 0 computed, 2 from cache"), std::string::npos) << second.out;
+    // One parameter edit recomputes the node and its descendants, not the phantom.
+    Output edited = soma("run p.yaml --cache c --set smooth.width=2 --json");
+    ASSERT_EQ(edited.rc, 0) << edited.err;
+    EXPECT_NE(edited.out.find("\"smooth\": {\n   \"seconds\""), std::string::npos);
+    EXPECT_NE(edited.out.find("\"state\": \"computed\""), std::string::npos);
+    Output graph = soma("graph p.yaml --cache c --set smooth.width=3");
+    EXPECT_NE(graph.out.find("smooth  vdb.filter  [stale]"), std::string::npos) << graph.out;
+    EXPECT_NE(graph.out.find("sdf  vdb.mesh_to_sdf  [cached]"), std::string::npos) << graph.out;
+}
+
+TEST_F(Cli, ExplainNamesTheChangedParameter) {
+    ASSERT_EQ(soma("run p.yaml --cache c").rc, 0);
+    Output explain = soma("explain p.yaml sdf --cache c --set voxel=0.02");
+    ASSERT_EQ(explain.rc, 0) << explain.err;
+    EXPECT_NE(explain.out.find("state: stale"), std::string::npos) << explain.out;
+    EXPECT_NE(explain.out.find("parameter 'voxel' changed: \"0.01\" -> \"0.02\""), std::string::npos) << explain.out;
+    Output down = soma("explain p.yaml smooth --cache c --set voxel=0.02");
+    EXPECT_NE(down.out.find("input 'grid' changed: upstream sdf.sdf is stale"), std::string::npos) << down.out;
+}
+
+TEST_F(Cli, ExitCodesSayWhatWentWrong) {
+    std::ofstream(dir / "bad.yaml") << "pipeline: bad\nnodes:\n  a: {type: vdb.filtr}\noutputs: [a.grid]\n";
+    Output invalid = soma("run bad.yaml --cache c");
+    EXPECT_EQ(invalid.rc, 2);
+    EXPECT_NE(invalid.err.find("bad.yaml:3:13: error: unknown node type 'vdb.filtr' (did you mean 'vdb.filter'?)"),
+              std::string::npos) << invalid.err;
+    EXPECT_EQ(soma("run --no-such-flag p.yaml").rc, 2);
+    EXPECT_EQ(soma("run p.yaml --target nowhere.mesh --cache c").rc, 2);
+    // A truncated input file fails its node: exit 1, naming the node and the file.
+    std::ofstream(dir / "broken.ply") << "ply\nformat binary_little_endian 1.0\nelement vertex 100\nproperty float x\n"
+                                         "property float y\nproperty float z\nend_header\n\x01\x02";
+    std::ofstream(dir / "read.yaml") << "pipeline: read\nnodes:\n  m: {type: io.read_mesh, params: {path: broken.ply}}\n"
+                                        "outputs: [m.mesh]\n";
+    Output failed = soma("run read.yaml --cache c");
+    EXPECT_EQ(failed.rc, 1);
+    EXPECT_NE(failed.err.find("node 'm' (io.read_mesh) failed"), std::string::npos) << failed.err;
+    EXPECT_NE(failed.err.find("broken.ply"), std::string::npos) << failed.err;
+    std::ofstream(dir / "missing.yaml") << "pipeline: m\nnodes:\n  m: {type: io.read_mesh, params: {path: nowhere.ply}}\n"
+                                           "outputs: [m.mesh]\n";
+    Output missing = soma("run missing.yaml --cache c");
+    EXPECT_EQ(missing.rc, 2);
+    EXPECT_NE(missing.err.find("missing.yaml:3:42: error: node 'm': cannot read file"), std::string::npos) << missing.err;
+}
+
+TEST_F(Cli, TwoProcessesOnOneCacheBothSucceedWithIdenticalResults) {
+    pid_t a = spawn({"run", "p.yaml", "--cache", "shared", "--results", "ra", "--quiet"});
+    pid_t b = spawn({"run", "p.yaml", "--cache", "shared", "--results", "rb", "--quiet"});
+    EXPECT_EQ(wait(a), 0);
+    EXPECT_EQ(wait(b), 0);
+    std::string x = slurp(dir / "ra/roundtrip/surface.mesh.ply"), y = slurp(dir / "rb/roundtrip/surface.mesh.ply");
+    EXPECT_FALSE(x.empty());
+    EXPECT_TRUE(x == y) << "the meshes differ between the two runs";
+    // .vdb files carry a random UUID, so compare the grids' content instead of the bytes.
+    auto gridHash = [&](const char* results) {
+        return nodes::GridValue(vdb::readGrids(dir / results / "roundtrip/smooth.grid.vdb").at(0)).contentHash();
+    };
+    EXPECT_EQ(gridHash("ra"), gridHash("rb"));
+    EXPECT_EQ(entries(dir / "shared"), 4u); // one entry per output port, none duplicated or torn
+    Output again = soma("run p.yaml --cache shared");
+    EXPECT_NE(again.out.find("0 computed"), std::string::npos) << again.out;
+}
+
+TEST_F(Cli, KillDuringACacheWriteLeavesNothingTrusted) {
+    pid_t victim = spawn({"run", "p.yaml", "--cache", "k", "--jobs", "1"}, {"SOMA_TEST_CACHE_WRITE_DELAY_MS=5000"});
+    // Wait until the first entry's payload is written and the writer sleeps before publishing.
+    bool writing = false;
+    for (int i = 0; i < 600 && !writing; ++i) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        std::error_code ec;
+        for (auto& t : fs::directory_iterator(dir / "k" / "tmp", ec))
+            writing |= t.path().extension() == ".tmp" && fs::exists(t.path() / "value.ply");
+    }
+    ASSERT_TRUE(writing) << "never saw a cache write in progress";
+    kill(victim, SIGKILL);
+    EXPECT_EQ(wait(victim), 128 + SIGKILL);
+    EXPECT_EQ(entries(dir / "k"), 0u); // the half-written entry never became visible
+    Output rerun = soma("run p.yaml --cache k");
+    ASSERT_EQ(rerun.rc, 0) << rerun.err;
+    EXPECT_NE(rerun.out.find("4 computed"), std::string::npos) << rerun.out;
+    EXPECT_EQ(rerun.err.find("warning"), std::string::npos) << rerun.err;
+    Output reference = soma("run p.yaml --cache fresh --results ref");
+    EXPECT_EQ(slurp(dir / "results/roundtrip/surface.mesh.ply"), slurp(dir / "ref/roundtrip/surface.mesh.ply"));
+    // gc removes the dead writer's temporary folder.
+    Output gc = soma("cache gc --cache k");
+    EXPECT_NE(gc.out.find("1 abandoned writes"), std::string::npos) << gc.out;
+}
+
+TEST_F(Cli, InspectAndVdbPrintReadTheCachedGrid) {
+    ASSERT_EQ(soma("run p.yaml --cache c").rc, 0);
+    Output inspect = soma("inspect results/roundtrip/smooth.grid.vdb");
+    ASSERT_EQ(inspect.rc, 0) << inspect.err;
+    EXPECT_NE(inspect.out.find("class level set"), std::string::npos) << inspect.out;
+    EXPECT_NE(inspect.out.find("voxel 0.01 x 0.01 x 0.01 m"), std::string::npos) << inspect.out;
+    EXPECT_NE(inspect.out.find("soma_node = smooth"), std::string::npos) << inspect.out;
+    Output mesh = soma("inspect results/roundtrip/surface.mesh.ply");
+    EXPECT_NE(mesh.out.find("1 component, 0 boundary loops"), std::string::npos) << mesh.out;
+    EXPECT_NE(mesh.out.find("genus 0"), std::string::npos) << mesh.out;
+    if (!fs::exists("/usr/bin/vdb_print")) GTEST_SKIP() << "vdb_print not installed (Debian libopenvdb-tools)";
+    std::size_t printed = 0;
+    for (auto& e : fs::recursive_directory_iterator(dir / "c" / "objects"))
+        if (e.path().extension() == ".vdb") {
+            std::string cmd = "/usr/bin/vdb_print '" + e.path().string() + "' >/dev/null 2>&1";
+            EXPECT_EQ(std::system(cmd.c_str()), 0) << e.path();
+            ++printed;
+        }
+    EXPECT_EQ(printed, 2u);
+}
+
+TEST_F(Cli, NodesListsEveryTypeWithParameters) {
+    Output nodes = soma("nodes vdb.mesh_to_sdf");
+    ASSERT_EQ(nodes.rc, 0);
+    EXPECT_NE(nodes.out.find("param voxel = 0.005 m  [float in [0.0001, 1]]  voxel edge length"), std::string::npos)
+        << nodes.out;
+    EXPECT_EQ(soma("nodes vdb.mesh_to_sfd").rc, 2);
+    Output markdown = soma("nodes --markdown");
+    EXPECT_NE(markdown.out.find("### `vdb.filter` (version 1)"), std::string::npos);
+}
+
+} // namespace
+} // namespace soma::test
