@@ -118,6 +118,7 @@ void BM_Keys1000Nodes(benchmark::State& state) {
 /// Collects real times by benchmark name so main can print ratios.
 class RatioReporter : public benchmark::ConsoleReporter {
 public:
+    RatioReporter() : ConsoleReporter(OO_Tabular) {}
     std::map<std::string, double> seconds;
     void ReportRuns(const std::vector<Run>& runs) override {
         for (const Run& r : runs)
