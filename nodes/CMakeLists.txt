@@ -1,7 +1,7 @@
 # Node families, one folder each; every family registers itself in register.cpp.
 add_library(soma_nodes STATIC
   register.cpp
-  values/values.cpp values/mesh_stats.cpp
+  values/values.cpp values/mesh_stats.cpp values/table_value.cpp
   io/io_nodes.cpp
   vdb/vdb_nodes.cpp
   acquire/phantom_node.cpp)
@@ -10,4 +10,8 @@ target_link_libraries(soma_nodes PUBLIC soma_graph soma_io soma_vdb soma_hw spdl
 
 if(NOT stats IN_LIST SOMA_SKIP_SUITES AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/stats/CMakeLists.txt)
   add_subdirectory(stats)
+  # The stats nodes and `soma stats` live in soma_nodes; the statistics library stays graph-free.
+  target_sources(soma_nodes PRIVATE stats/stats_analyses.cpp stats/stats_nodes.cpp stats/stats_command.cpp)
+  target_link_libraries(soma_nodes PUBLIC soma_stats CLI11::CLI11)
+  target_compile_definitions(soma_nodes PRIVATE SOMA_HAVE_STATS)
 endif()

@@ -4,6 +4,7 @@
 #include "nodes/values/grid_value.h"
 #include "nodes/values/mesh_stats.h"
 #include "nodes/values/mesh_value.h"
+#include "nodes/values/table_value.h"
 #include "vdb/grid_io.h"
 
 namespace soma::nodes {
@@ -12,6 +13,10 @@ void registerValueTypes(graph::Registries& r) {
     vdb::initialize();
     r.values.add(meshValueType());
     r.values.add(gridValueType());
+    r.values.add(tableValueType());
+    r.inspectors[".csv"] = [](const std::filesystem::path& file) {
+        return file.string() + ":\n" + describeTable(readTableCsv(file)); // errors name file:line
+    };
     r.inspectors[".vdb"] = [](const std::filesystem::path& file) { return vdb::describeGrids(file); };
     for (const char* ext : {".ply", ".obj", ".off", ".stl", ".xyz"})
         r.inspectors[ext] = [](const std::filesystem::path& file) {
@@ -24,6 +29,9 @@ void registerAll(graph::Registries& r) {
     registerIoNodes(r);
     registerVdbNodes(r);
     registerAcquireNodes(r);
+#ifdef SOMA_HAVE_STATS
+    registerStatsNodes(r);
+#endif
 }
 
 } // namespace soma::nodes

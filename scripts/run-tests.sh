@@ -1,11 +1,17 @@
 #!/usr/bin/env bash
 # Quick start 2: install (with the reference tools the tests compare against), build the
-# Debug + ASan/UBSan configuration and run the whole test suite.
+# Debug + ASan/UBSan configuration, run the whole test suite, then a short libFuzzer run of
+# every mesh reader (scripts/fuzz.sh does long runs).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh --tests --build-dir build/asan --build-type Debug --sanitize
-# TBB's and OpenVDB's own allocations outlive main in static objects; leaks are checked by
-# the sanitizer on our code paths through the tests' own scopes instead.
-export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=0:abort_on_error=0}
+export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=0}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1}
 ctest --test-dir build/asan --output-on-failure -j"$(nproc)" "$@"
+
+launcher=()
+command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+CXX=clang++ cmake -S tests/fuzz -B build/fuzz -G Ninja -DSOMA_FUZZ=ON -DSOMA_FUZZ_CI_SECONDS="${SOMA_FUZZ_CI_SECONDS:-5}" \
+  -DCMAKE_BUILD_TYPE=RelWithDebInfo "${launcher[@]}" >/dev/null
+cmake --build build/fuzz -j"$(nproc)"
+ctest --test-dir build/fuzz --output-on-failure -L fuzz

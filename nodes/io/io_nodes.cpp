@@ -2,6 +2,7 @@
 #include "nodes/register.h"
 #include "nodes/values/mesh_value.h"
 
+#include "graph/atomic_file.h"
 #include "io/mesh_io.h"
 
 #include <algorithm>
@@ -44,7 +45,10 @@ void declareWriteMesh(NodeBuilder& b) {
     b.doc("Writes a mesh to a file (.ply binary with all attributes, .obj, .stl), atomically.")
         .version(1)
         .compute([](ComputeContext& ctx) {
-            io::writeMesh(ctx.path("path").string(), ctx.input<MeshValue>("mesh")->mesh());
+            // Encoded in memory, then written beside the target and renamed: a failure never
+            // leaves a torn file or destroys the previous one.
+            std::string path = ctx.path("path").string();
+            graph::writeFileAtomically(path, io::writeMeshToMemory(path, ctx.input<MeshValue>("mesh")->mesh()));
         });
     b.input("mesh", "Mesh").doc("the mesh to write");
     b.text("path", "mesh.ply").doc("output file, relative to the pipeline's folder; the extension picks the format");

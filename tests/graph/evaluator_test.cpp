@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <sstream>
 
 namespace soma::test {
 namespace {
@@ -152,6 +153,23 @@ TEST_F(Evaluation, GarbledManifestIsRecomputedWithAWarning) {
     EXPECT_EQ(log.count("u"), 1);
     ASSERT_EQ(warnings.size(), 1u);
     EXPECT_NE(warnings[0].find("manifest"), std::string::npos) << warnings[0];
+}
+
+TEST_F(Evaluation, EntryOfTheWrongTypeIsNotTrusted) {
+    ASSERT_TRUE(run(kPipeline).ok);
+    fs::path manifest = entryOf("u", "sum") / "manifest.json";
+    std::stringstream text;
+    text << std::ifstream(manifest).rdbuf();
+    std::string edited = text.str();
+    edited.replace(edited.find("\"Number\""), 8, "\"Mesh\"");
+    std::ofstream(manifest) << edited;
+    log.clear();
+    std::vector<std::string> warnings;
+    graph::RunResult r = run(kPipeline, {}, &warnings);
+    EXPECT_EQ(num(r.values.at("u.sum")), 11);
+    EXPECT_EQ(log.count("u"), 1);
+    ASSERT_EQ(warnings.size(), 1u);
+    EXPECT_NE(warnings[0].find("holds a Mesh, expected a Number"), std::string::npos) << warnings[0];
 }
 
 TEST_F(Evaluation, SameSizeCorruptionIsCaughtByTheChecksum) {

@@ -125,6 +125,21 @@ TEST_F(Cli, RunWritesResultsAndRerunComputesNothing) {
     EXPECT_NE(graph.out.find("sdf  vdb.mesh_to_sdf  [cached]"), std::string::npos) << graph.out;
 }
 
+TEST_F(Cli, SinkWritesItsFileOnEveryRunFromCachedInputs) {
+    std::ofstream(dir / "w.yaml") << "pipeline: w\nnodes:\n  s: {type: acquire.phantom, params: {detail: 2}}\n"
+                                     "  w: {type: io.write_mesh, in: {mesh: s.mesh}, params: {path: out/ball.obj}}\n"
+                                     "outputs: [w]\n";
+    fs::create_directories(dir / "out");
+    ASSERT_EQ(soma("run w.yaml --cache c").rc, 0);
+    ASSERT_TRUE(fs::exists(dir / "out/ball.obj"));
+    fs::remove(dir / "out/ball.obj");
+    Output again = soma("run w.yaml --cache c");
+    ASSERT_EQ(again.rc, 0) << again.err;
+    EXPECT_NE(again.out.find("0 computed, 1 from cache"), std::string::npos) << again.out;
+    Output inspect = soma("inspect out/ball.obj");
+    EXPECT_NE(inspect.out.find("162 vertices, 320 triangles"), std::string::npos) << inspect.out;
+}
+
 TEST_F(Cli, ExplainNamesTheChangedParameter) {
     ASSERT_EQ(soma("run p.yaml --cache c").rc, 0);
     Output explain = soma("explain p.yaml sdf --cache c --set voxel=0.02");

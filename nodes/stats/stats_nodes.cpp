@@ -1,0 +1,219 @@
+// stats.reliability, stats.agreement, stats.correlate: validation statistics on Table values;
+// io.read_table: CSV files into the graph, so a study pipeline can start from spreadsheets.
+#include "nodes/register.h"
+#include "nodes/stats/stats_analyses.h"
+#include "nodes/stats/stats_command.h"
+#include "nodes/values/table_value.h"
+
+#include <optional>
+
+namespace soma::nodes {
+
+using graph::ComputeContext;
+using graph::NodeBuilder;
+namespace sn = statsnodes;
+
+namespace {
+
+std::vector<std::string> commaList(const std::string& text) {
+    std::vector<std::string> items;
+    for (std::size_t start = 0; start <= text.size();) {
+        std::size_t end = std::min(text.find(',', start), text.size());
+        std::string item = text.substr(start, end - start);
+        item.erase(0, item.find_first_not_of(' '));
+        item.erase(item.find_last_not_of(' ') + 1);
+        if (!item.empty()) items.push_back(item);
+        start = end + 1;
+    }
+    return items;
+}
+
+sn::TableInput tableInput(const ComputeContext& ctx, const std::string& port, const std::string& columnsParam) {
+    sn::TableInput in;
+    in.table = &ctx.input<TableValue>(port)->table();
+    in.source.file = "input '" + port + "'";
+    in.subject = ctx.params().text("subject");
+    in.columns = commaList(ctx.params().text(columnsParam));
+    return in;
+}
+
+sn::Options options(const ComputeContext& ctx) {
+    sn::Options o;
+    o.missing = ctx.params().text("missing") == "listwise" ? stats::MissingPolicy::Listwise : stats::MissingPolicy::Pairwise;
+    o.confidence = ctx.params().number("confidence");
+    return o;
+}
+
+sn::LongSpec longSpec(const ComputeContext& ctx) {
+    sn::LongSpec spec;
+    if (!ctx.params().text("subject").empty()) spec.subject = ctx.params().text("subject");
+    spec.measurement = ctx.params().text("measurement_column");
+    spec.rater = ctx.params().text("rater_column");
+    spec.trial = ctx.params().text("trial_column");
+    spec.value = ctx.params().text("value_column");
+    return spec;
+}
+
+void warnAll(const ComputeContext& ctx, const std::vector<std::string>& notes) {
+    for (const std::string& n : notes) ctx.warn(n);
+}
+
+// Bad data reads as a node error; the engine adds the node id.
+template <typename Fn>
+void guarded(Fn&& fn) {
+    try {
+        fn();
+    } catch (const stats::StatsError& e) {
+        throw graph::NodeError(e.what());
+    } catch (const std::invalid_argument& e) {
+        throw graph::NodeError(e.what());
+    }
+}
+
+void declareCommon(NodeBuilder& b) {
+    b.text("subject", "").doc("subject id column (empty: the first column; long form: 'subject')");
+    b.choice("missing", "pairwise", {"pairwise", "listwise"})
+        .doc("pairwise: each statistic uses the subjects it can; listwise: drop a subject missing any value");
+    b.number("confidence", 0.95).range(0.5, 0.999).doc("level of every confidence interval");
+}
+
+void declareLongColumns(NodeBuilder& b) {
+    b.choice("form", "wide", {"wide", "long"})
+        .doc("wide: subject, then one column per rater, trial or measurement; long: one row per observation");
+    b.text("measurement_column", "measurement").doc("long form: the measurement name column");
+    b.text("rater_column", "rater").doc("long form: the rater or method column ('method' is found too)");
+    b.text("trial_column", "trial").doc("long form: the trial column (optional in the table: trial 1)");
+    b.text("value_column", "value").doc("long form: the value column (its unit is the measurement unit)");
+}
+
+void declareReliability(NodeBuilder& b) {
+    b.doc("Reliability of repeated or multi-rater measurements: the six Shrout-Fleiss ICCs with F tests and CIs, "
+          "Cronbach's alpha, Pearson's r and the paired t test per pair of raters.")
+        .version(1)
+        .compute([](ComputeContext& ctx) {
+            guarded([&] {
+                sn::TableInput in = tableInput(ctx, "table", "columns");
+                const std::string across = ctx.params().text("across");
+                std::vector<sn::RatedMeasurement> rated;
+                if (ctx.params().text("form") == "long")
+                    rated = sn::ratedFromLong(in, longSpec(ctx),
+                                              across == "raters" ? sn::Across::Raters
+                                              : across == "trials" ? sn::Across::Trials : sn::Across::Auto);
+                else {
+                    std::string name = ctx.params().text("measurement");
+                    rated.push_back(sn::ratedFromWide(in, name.empty() ? "ratings" : name));
+                }
+                sn::ReliabilityResult r = sn::reliability(rated, options(ctx));
+                warnAll(ctx, r.notes);
+                ctx.setOutput("summary", std::make_shared<TableValue>(std::move(r.summary)));
+                ctx.setOutput("icc", std::make_shared<TableValue>(std::move(r.icc)));
+                ctx.setOutput("pairs", std::make_shared<TableValue>(std::move(r.pairs)));
+            });
+        });
+    b.input("table", "Table").doc("wide: subject, then one column per rater or trial of one measurement; or long form");
+    b.output("summary", "Table").doc("per measurement: n, raters, ICC1..ICC3k, alpha; r and paired t for two raters");
+    b.output("icc", "Table").doc("per measurement and Shrout-Fleiss form: ICC, F, df, p, CI");
+    b.output("pairs", "Table").doc("per measurement and pair of raters: Pearson r with CI, paired t test (a - b)");
+    declareCommon(b);
+    b.text("columns", "").doc("wide form: the rater or trial columns, comma-separated (empty: every numeric column)");
+    b.text("measurement", "").doc("wide form: the measurement's name in the results (empty: 'ratings')");
+    declareLongColumns(b);
+    b.choice("across", "auto", {"auto", "raters", "trials"})
+        .doc("long form: inter-rater (per trial) or test-retest (per rater); auto: raters when there are several");
+}
+
+sn::MethodPair methodPair(const ComputeContext& ctx) {
+    sn::TableInput a = tableInput(ctx, "a", "columns");
+    if (ctx.hasInput("b")) return sn::methodsFromTables(a, tableInput(ctx, "b", "columns"));
+    if (ctx.params().text("form") == "long") return sn::methodsFromLong(a, longSpec(ctx));
+    std::string ca = ctx.params().text("a_column"), cb = ctx.params().text("b_column");
+    if (ca.empty() || cb.empty()) {
+        stats::WideTable w = sn::wideTable(a);
+        if (w.columns.size() != 2)
+            throw graph::NodeError("one table holds two methods: set a_column and b_column (it has " +
+                                   std::to_string(w.columns.size()) + " numeric columns)");
+        ca = w.columns[0], cb = w.columns[1];
+    }
+    return sn::methodsFromColumns(a, ca, cb);
+}
+
+void declareAgreement(NodeBuilder& b) {
+    b.doc("Agreement of two measurement methods (a - b): Bland-Altman bias and limits of agreement with CIs, ICC, "
+          "paired t, Pearson r, and the ISO 20685-1 check of the bias CI against an allowable error.")
+        .version(1)
+        .compute([](ComputeContext& ctx) {
+            guarded([&] {
+                sn::Options o = options(ctx);
+                o.allowableError = ctx.params().number("allowable_error");
+                sn::AgreementResult r = sn::agreement(methodPair(ctx), o);
+                warnAll(ctx, r.notes);
+                ctx.setOutput("agreement", std::make_shared<TableValue>(std::move(r.agreement)));
+            });
+        });
+    b.input("a", "Table").doc("method a (e.g. scan): subject, then measurement columns; or both methods as columns");
+    b.input("b", "Table").optional().doc("method b (e.g. tape), with the same subjects and measurement columns");
+    b.output("agreement", "Table").doc("per measurement: Bland-Altman, ICC2/ICC3, paired t, r, ISO 20685-1 verdict");
+    declareCommon(b);
+    b.text("columns", "").doc("measurement columns to compare, comma-separated (empty: every numeric column in common)");
+    b.text("a_column", "").doc("one table: the column of method a (empty: the first of exactly two numeric columns)");
+    b.text("b_column", "").doc("one table: the column of method b");
+    b.number("allowable_error", 0).min(0).unit("data unit")
+        .doc("ISO 20685-1 maximum allowable error, in the data's unit (0: not checked)");
+    declareLongColumns(b);
+}
+
+void declareCorrelate(NodeBuilder& b) {
+    b.doc("Correlation of scan descriptors with reference variables (e.g. DXA trunk fat): r with p and CI, the "
+          "descriptors x references matrix (the thesis's Table 2), and a simple regression per pair.")
+        .version(1)
+        .compute([](ComputeContext& ctx) {
+            guarded([&] {
+                sn::Options o = options(ctx);
+                o.method = ctx.params().text("method") == "spearman" ? stats::CorrelationMethod::Spearman
+                                                                     : stats::CorrelationMethod::Pearson;
+                stats::WideTable d = sn::wideTable(tableInput(ctx, "descriptors", "descriptors"));
+                std::optional<stats::WideTable> ref;
+                if (ctx.hasInput("reference")) ref = sn::wideTable(tableInput(ctx, "reference", "references"));
+                sn::CorrelationResult r = sn::correlate(d, ref ? &*ref : nullptr, o);
+                warnAll(ctx, r.notes);
+                ctx.setOutput("correlations", std::make_shared<TableValue>(std::move(r.correlations)));
+                ctx.setOutput("matrix", std::make_shared<TableValue>(std::move(r.matrix)));
+                ctx.setOutput("regressions", std::make_shared<TableValue>(std::move(r.regressions)));
+            });
+        });
+    b.input("descriptors", "Table").doc("subject, then one column per scan descriptor");
+    b.input("reference", "Table").optional().doc("subject, then reference variables (absent: descriptors against each other)");
+    b.output("correlations", "Table").doc("per descriptor and reference: n, r, p, CI");
+    b.output("matrix", "Table").doc("r, descriptors in rows and references in columns");
+    b.output("regressions", "Table").doc("reference = intercept + slope x descriptor: coefficients, SE, t, p, R^2");
+    declareCommon(b);
+    b.text("descriptors", "").doc("descriptor columns, comma-separated (empty: every numeric column)");
+    b.text("references", "").doc("reference columns, comma-separated (empty: every numeric column)");
+    b.choice("method", "pearson", {"pearson", "spearman"}).doc("correlation coefficient");
+}
+
+void declareReadTable(NodeBuilder& b) {
+    b.doc("Reads a CSV table (header `name [unit]`; numbers, or text where a column holds any); missing: empty, NA, NaN.")
+        .version(1)
+        .compute([](ComputeContext& ctx) {
+            try {
+                ctx.setOutput("table", std::make_shared<TableValue>(readTableCsv(ctx.path("path"))));
+            } catch (const graph::ValueLoadError& e) {
+                throw graph::NodeError(e.what());
+            }
+        });
+    b.output("table", "Table").doc("the table, columns in file order");
+    b.path("path").doc("CSV file to read; its content enters the cache key");
+}
+
+} // namespace
+
+void registerStatsNodes(graph::Registries& r) {
+    r.nodes.add("io.read_table", declareReadTable);
+    r.nodes.add("stats.reliability", declareReliability);
+    r.nodes.add("stats.agreement", declareAgreement);
+    r.nodes.add("stats.correlate", declareCorrelate);
+    registerStatsCommand(r);
+}
+
+} // namespace soma::nodes
