@@ -4,7 +4,9 @@ add_library(soma_nodes STATIC
   values/values.cpp values/mesh_stats.cpp values/table_value.cpp
   io/io_nodes.cpp
   vdb/vdb_nodes.cpp
-  acquire/phantom_node.cpp)
+  acquire/phantom_node.cpp
+  values/grid_stack_value.cpp
+  apt/apt_nodes.cpp)
 target_include_directories(soma_nodes PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(soma_nodes PUBLIC soma_graph soma_io soma_vdb soma_hw spdlog::spdlog)
 

@@ -1,6 +1,7 @@
 #include "nodes/register.h"
 
 #include "io/mesh_io.h"
+#include "nodes/values/grid_stack_value.h"
 #include "nodes/values/grid_value.h"
 #include "nodes/values/mesh_stats.h"
 #include "nodes/values/mesh_value.h"
@@ -13,6 +14,7 @@ void registerValueTypes(graph::Registries& r) {
     vdb::initialize();
     r.values.add(meshValueType());
     r.values.add(gridValueType());
+    r.values.add(gridStackValueType());
     r.values.add(tableValueType());
     r.inspectors[".csv"] = [](const std::filesystem::path& file) {
         return file.string() + ":\n" + describeTable(readTableCsv(file)); // errors name file:line
@@ -29,6 +31,7 @@ void registerAll(graph::Registries& r) {
     registerIoNodes(r);
     registerVdbNodes(r);
     registerAcquireNodes(r);
+    registerAptNodes(r);
 #ifdef SOMA_HAVE_STATS
     registerStatsNodes(r);
 #endif

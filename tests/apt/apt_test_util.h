@@ -1,0 +1,70 @@
+#pragma once
+// Shared helpers for the APT tests: phantoms to samples, values at world points.
+
+#include "hw/phantoms.h"
+#include "io/mesh.h"
+#include "vdb/area_projection.h"
+
+#include <openvdb/openvdb.h>
+
+#include <algorithm>
+#include <random>
+
+namespace soma::test {
+
+inline std::vector<openvdb::Vec3s> pointsOf(const io::Mesh& mesh) {
+    std::vector<openvdb::Vec3s> points;
+    for (const io::Vec3f& p : mesh.positions) points.emplace_back(p[0], p[1], p[2]);
+    return points;
+}
+
+inline std::vector<openvdb::Vec3I> trianglesOf(const io::Mesh& mesh) {
+    std::vector<openvdb::Vec3I> triangles;
+    for (const io::Triangle& t : mesh.triangles) triangles.emplace_back(t[0], t[1], t[2]);
+    return triangles;
+}
+
+inline vdb::SurfaceSamples samplesOf(const io::Mesh& mesh, double spacing) {
+    return vdb::sampleTriangleMesh(pointsOf(mesh), trianglesOf(mesh), spacing);
+}
+
+inline io::Mesh scaled(io::Mesh mesh, double k) {
+    for (io::Vec3f& p : mesh.positions)
+        for (float& x : p) x = static_cast<float>(x * k);
+    return mesh;
+}
+
+/// Reverses the winding of about half the triangles (a mesh whose orientation cannot be trusted).
+inline io::Mesh flipHalf(io::Mesh mesh, unsigned seed) {
+    std::mt19937 rng(seed);
+    for (io::Triangle& t : mesh.triangles)
+        if (rng() & 1u) std::swap(t[1], t[2]);
+    return mesh;
+}
+
+inline vdb::AreaProjectionSettings settings(double voxel, vdb::ProjectionKernel kernel = vdb::ProjectionKernel::Sphere,
+                                            vdb::ProjectionSide side = vdb::ProjectionSide::Inward, double c = 0.5) {
+    vdb::AreaProjectionSettings s;
+    s.voxelSize = voxel;
+    s.kernel = kernel;
+    s.side = side;
+    s.kernelScale = c;
+    return s;
+}
+
+template <typename GridT>
+double valueAt(const GridT& grid, const openvdb::Vec3d& world) {
+    return grid.getConstAccessor().getValue(grid.transform().worldToIndexCellCentered(world));
+}
+
+/// The largest value of a grid and where it is (world).
+template <typename GridT>
+std::pair<double, openvdb::Vec3d> maximum(const GridT& grid) {
+    double best = -1;
+    openvdb::Coord at;
+    for (auto it = grid.cbeginValueOn(); it; ++it)
+        if (*it > best) best = *it, at = it.getCoord();
+    return {best, grid.transform().indexToWorld(at)};
+}
+
+} // namespace soma::test

@@ -1,0 +1,733 @@
+// Area Projection Transform: sampling, projection, kernel sums, multiscale joint grids and the
+// scale estimate. All heavy OpenVDB template use of the APT lives in this translation unit.
+#include "vdb/area_projection.h"
+
+#include <openvdb/tools/Merge.h>
+#include <openvdb/tools/Morphology.h>
+#include <openvdb/tree/LeafManager.h>
+#include <openvdb/tree/NodeManager.h>
+
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <set>
+
+namespace soma::vdb {
+
+using openvdb::Coord;
+using openvdb::CoordBBox;
+using openvdb::DoubleGrid;
+using openvdb::DoubleTree;
+using openvdb::Vec3d;
+using openvdb::Vec3I;
+using openvdb::Vec3s;
+using openvdb::util::NullInterrupter;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr int kLeafDim = 8; // DoubleTree / FloatTree leaves are 8^3
+
+/// Throws Interrupted when asked to; `percent` >= 0 only from the calling thread.
+void checkInterrupt(NullInterrupter* interrupter, int percent = -1) {
+    if (interrupter && interrupter->wasInterrupted(percent)) throw Interrupted();
+}
+
+/// Scoped start()/end() pair, so end() is called on every exit path.
+struct InterruptScope {
+    InterruptScope(NullInterrupter* i, const char* name) : interrupter(i) {
+        if (interrupter) interrupter->start(name);
+    }
+    ~InterruptScope() {
+        if (interrupter) interrupter->end();
+    }
+    NullInterrupter* interrupter;
+};
+
+openvdb::math::Transform::Ptr voxelTransform(double voxelSize) {
+    if (!(voxelSize > 0.0) || !std::isfinite(voxelSize))
+        throw std::invalid_argument("area projection: voxel size must be positive");
+    return openvdb::math::Transform::createLinearTransform(voxelSize);
+}
+
+Coord leafOrigin(const Coord& ijk) { return ijk & ~(kLeafDim - 1); }
+
+/// Leaf origins of `tree`, in a vector (for parallel loops over leaves that do not exist yet).
+template <typename TreeT>
+std::vector<Coord> leafOrigins(const TreeT& tree) {
+    std::vector<Coord> origins;
+    origins.reserve(tree.leafCount());
+    for (auto it = tree.cbeginLeaf(); it; ++it) origins.push_back(it->origin());
+    return origins;
+}
+
+/// Origins of every leaf within `reach` voxels (box distance) of a leaf of `tree`, found by
+/// dilating a coarse mask (one voxel per leaf) by ceil(reach / 8) in all 26 directions.
+template <typename TreeT>
+std::vector<Coord> dilatedLeafOrigins(const TreeT& tree, int reach) {
+    openvdb::MaskTree coarse;
+    for (auto it = tree.cbeginLeaf(); it; ++it) coarse.setValueOn(it->origin() >> 3);
+    int steps = (reach + kLeafDim - 1) / kLeafDim;
+    if (steps > 0)
+        openvdb::tools::dilateActiveValues(coarse, steps, openvdb::tools::NN_FACE_EDGE_VERTEX, openvdb::tools::EXPAND_TILES);
+    std::vector<Coord> origins;
+    origins.reserve(coarse.activeVoxelCount());
+    for (auto it = coarse.cbeginValueOn(); it; ++it) {
+        if (it.isVoxelValue()) {
+            origins.push_back(it.getCoord() << 3);
+        } else { // a tile of the coarse mask: every voxel in it
+            CoordBBox box;
+            it.getBoundingBox(box);
+            for (auto c = box.begin(); c; ++c) origins.push_back(*c << 3);
+        }
+    }
+    return origins;
+}
+
+/// Sums per-thread trees into one (PLATFORM.md: merge with Steal is the fastest).
+template <typename TreeT>
+std::unique_ptr<TreeT> mergeTrees(std::vector<std::unique_ptr<TreeT>> trees) {
+    trees.erase(std::remove(trees.begin(), trees.end(), nullptr), trees.end());
+    if (trees.empty()) return std::make_unique<TreeT>(0);
+    std::unique_ptr<TreeT> result = std::move(trees.front());
+    if (trees.size() > 1) {
+        std::vector<TreeT*> others;
+        for (std::size_t i = 1; i < trees.size(); ++i) others.push_back(trees[i].get());
+        openvdb::tree::DynamicNodeManager<TreeT> manager(*result);
+        openvdb::tools::SumMergeOp<TreeT> op(others, openvdb::Steal());
+        manager.foreachTopDown(op);
+    }
+    return result;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The sphere kernel stencil.
+
+/// Weights of the cells at offsets (dx, dy, dz) from a ball of radius rho (in voxels): the
+/// volume of the unit cell inside the ball. Stored per row (dy, dz) as a fully covered middle
+/// |dx| <= interior (weight 1) and the partly covered ends w[|dx|] for |dx| > interior.
+struct BallStencil {
+    struct Row {
+        int interior = -1;          ///< cells with |dx| <= interior have weight 1 (-1: none)
+        std::vector<double> weight; ///< weight[|dx|] for |dx| in (interior, weight.size())
+        bool empty() const { return weight.empty(); }
+    };
+    int reach = 0; ///< no weight beyond |offset| = reach on any axis
+    std::vector<Row> rows;
+    const Row& row(int dy, int dz) const { return rows[std::size_t((dy + reach) * (2 * reach + 1) + (dz + reach))]; }
+};
+
+/// Length of [lo, hi] inside [-h, h].
+double overlap(double lo, double hi, double h) { return std::max(0.0, std::min(hi, h) - std::max(lo, -h)); }
+
+BallStencil makeBallStencil(double rho) {
+    BallStencil stencil;
+    stencil.reach = static_cast<int>(std::ceil(rho + 0.5));
+    const int reach = stencil.reach, span = 2 * reach + 1;
+    stencil.rows.resize(std::size_t(span) * span);
+    constexpr int kSub = 16; // sub-samples per axis across a row cell; x is integrated exactly
+    const double rho2 = rho * rho;
+    // A ball smaller than a voxel fits inside the cell of a sample that sits at its centre; dividing
+    // by the ball's volume then makes that sample count fully, as a count of samples per voxel would.
+    const double norm = 1.0 / std::min(1.0, 4.0 / 3.0 * kPi * rho * rho * rho);
+    // Rows are symmetric in dy and dz; fill one octant and mirror.
+    for (int dy = 0; dy <= reach; ++dy) {
+        for (int dz = 0; dz <= reach; ++dz) {
+            // Nearest point of the row's cross-section square to the axis.
+            double ny = std::max(0.0, dy - 0.5), nz = std::max(0.0, dz - 0.5);
+            if (ny * ny + nz * nz >= rho2) continue;
+            double fy = dy + 0.5, fz = dz + 0.5; // farthest corner of the cross-section
+            BallStencil::Row row;
+            for (int dx = 0; dx <= reach; ++dx) {
+                double nx = std::max(0.0, dx - 0.5), fx = dx + 0.5;
+                if (nx * nx + ny * ny + nz * nz >= rho2) break; // this cell and all beyond are outside
+                double w;
+                if (fx * fx + fy * fy + fz * fz <= rho2) {
+                    w = 1.0;
+                } else {
+                    double sum = 0.0;
+                    for (int a = 0; a < kSub; ++a) {
+                        double y = dy - 0.5 + (a + 0.5) / kSub;
+                        for (int b = 0; b < kSub; ++b) {
+                            double z = dz - 0.5 + (b + 0.5) / kSub;
+                            double h2 = rho2 - y * y - z * z;
+                            if (h2 > 0) sum += overlap(dx - 0.5, dx + 0.5, std::sqrt(h2));
+                        }
+                    }
+                    w = sum / (kSub * kSub);
+                }
+                if (w == 1.0 && row.interior == dx - 1) row.interior = dx;
+                row.weight.push_back(w);
+            }
+            while (!row.weight.empty() && row.weight.back() <= 0.0) row.weight.pop_back();
+            if (row.weight.empty()) continue;
+            if (norm != 1.0) {
+                row.interior = -1;
+                for (double& w : row.weight) w *= norm;
+            }
+            for (int sy : {-1, 1})
+                for (int sz : {-1, 1}) stencil.rows[std::size_t((sy * dy + reach) * span + (sz * dz + reach))] = row;
+        }
+    }
+    return stencil;
+}
+
+/// Sphere kernel sum for one output leaf; see areaKernelSum's comment for the algorithm.
+/// Returns false when the leaf gets no area.
+bool ballSumLeaf(const DoubleTree& splat, const BallStencil& stencil, const Coord& origin, double (&out)[512]) {
+    const int reach = stencil.reach;
+    double diff[kLeafDim][kLeafDim][kLeafDim + 1] = {};
+    std::fill(std::begin(out), std::end(out), 0.0);
+    bool any = false;
+    openvdb::tree::ValueAccessor<const DoubleTree> acc(splat);
+    const Coord lo = leafOrigin(origin.offsetBy(-reach)), hi = leafOrigin(origin.offsetBy(kLeafDim - 1 + reach));
+    for (int lx = lo.x(); lx <= hi.x(); lx += kLeafDim)
+        for (int ly = lo.y(); ly <= hi.y(); ly += kLeafDim)
+            for (int lz = lo.z(); lz <= hi.z(); lz += kLeafDim) {
+                const auto* leaf = acc.probeConstLeaf(Coord(lx, ly, lz));
+                if (!leaf) continue;
+                for (auto it = leaf->cbeginValueOn(); it; ++it) {
+                    const double mass = *it;
+                    if (mass == 0.0) continue;
+                    const Coord v = it.getCoord() - origin; // the splat voxel in leaf-local coordinates
+                    const int y0 = std::max(0, v.y() - reach), y1 = std::min(kLeafDim - 1, v.y() + reach);
+                    const int z0 = std::max(0, v.z() - reach), z1 = std::min(kLeafDim - 1, v.z() + reach);
+                    if (y0 > y1 || z0 > z1 || v.x() + reach < 0 || v.x() - reach > kLeafDim - 1) continue;
+                    for (int y = y0; y <= y1; ++y)
+                        for (int z = z0; z <= z1; ++z) {
+                            const BallStencil::Row& row = stencil.row(y - v.y(), z - v.z());
+                            if (row.empty()) continue;
+                            any = true;
+                            if (row.interior >= 0) { // cells v.x - interior .. v.x + interior get the full mass
+                                int a = std::max(0, v.x() - row.interior), b = std::min(kLeafDim - 1, v.x() + row.interior);
+                                if (a <= b) {
+                                    diff[y][z][a] += mass;
+                                    diff[y][z][b + 1] -= mass;
+                                }
+                            }
+                            const int last = static_cast<int>(row.weight.size()) - 1;
+                            double* line = out + (0 * 64 + y * 8 + z); // out[x * 64 + y * 8 + z]
+                            // Partly covered ends: x = v.x +- k, k in (interior, last], clipped to the leaf.
+                            int k0 = std::max(row.interior + 1, -v.x()), k1 = std::min(last, kLeafDim - 1 - v.x());
+                            for (int k = k0; k <= k1; ++k) line[(v.x() + k) * 64] += mass * row.weight[std::size_t(k)];
+                            k0 = std::max(std::max(row.interior + 1, 1), v.x() - (kLeafDim - 1));
+                            k1 = std::min(last, v.x());
+                            for (int k = k0; k <= k1; ++k) line[(v.x() - k) * 64] += mass * row.weight[std::size_t(k)];
+                        }
+                }
+            }
+    if (!any) return false;
+    for (int y = 0; y < kLeafDim; ++y)
+        for (int z = 0; z < kLeafDim; ++z) {
+            double run = 0.0;
+            for (int x = 0; x < kLeafDim; ++x) {
+                run += diff[y][z][x];
+                out[x * 64 + y * 8 + z] += run;
+            }
+        }
+    return true;
+}
+
+template <typename TreeT>
+using LeafList = std::vector<typename TreeT::LeafNodeType*>;
+
+/// Runs `fill(origin, values) -> bool` for every origin in parallel and adds the leaves that
+/// got something to a new tree; voxels with a positive value are active.
+template <typename TreeT, typename Fill>
+std::unique_ptr<TreeT> buildLeaves(const std::vector<Coord>& origins, double scale, NullInterrupter* interrupter,
+                                   const Fill& fill) {
+    using LeafT = typename TreeT::LeafNodeType;
+    using ValueT = typename TreeT::ValueType;
+    std::vector<LeafT*> leaves(origins.size(), nullptr);
+    std::atomic<bool> stop{false};
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, origins.size(), 8), [&](const tbb::blocked_range<std::size_t>& r) {
+        if (stop || (interrupter && interrupter->wasInterrupted())) {
+            stop = true;
+            return;
+        }
+        double values[512];
+        for (std::size_t i = r.begin(); i != r.end(); ++i) {
+            if (!fill(origins[i], values)) continue;
+            auto leaf = std::make_unique<LeafT>(origins[i], ValueT(0), false);
+            bool any = false;
+            for (int n = 0; n < 512; ++n) {
+                if (values[n] > 0.0) {
+                    leaf->setValueOn(static_cast<openvdb::Index>(n), static_cast<ValueT>(values[n] * scale));
+                    any = true;
+                }
+            }
+            if (any) leaves[i] = leaf.release();
+        }
+    });
+    auto tree = std::make_unique<TreeT>(ValueT(0));
+    for (LeafT* leaf : leaves)
+        if (leaf) tree->addLeaf(leaf); // the tree takes ownership
+    if (stop) throw Interrupted();
+    return tree;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The Gaussian kernel: three sparse 1D passes.
+
+/// One pass of a symmetric 1D kernel `w` (w[0] at offset 0, w[k] at +-k) along `axis`.
+std::unique_ptr<DoubleTree> convolveAxis(const DoubleTree& in, int axis, const std::vector<double>& w,
+                                         NullInterrupter* interrupter) {
+    const int reach = static_cast<int>(w.size()) - 1;
+    const int steps = (reach + kLeafDim - 1) / kLeafDim;
+    std::vector<Coord> origins;
+    for (auto it = in.cbeginLeaf(); it; ++it)
+        for (int s = -steps; s <= steps; ++s) {
+            Coord o = it->origin();
+            o[axis] += s * kLeafDim;
+            origins.push_back(o);
+        }
+    std::sort(origins.begin(), origins.end(), [](const Coord& a, const Coord& b) { return a < b; });
+    origins.erase(std::unique(origins.begin(), origins.end()), origins.end());
+    const int len = kLeafDim + 2 * steps * kLeafDim;
+    auto fill = [&](const Coord& origin, double (&out)[512]) {
+        // The strip of input leaves along the axis, copied into 64 lines of `len` values.
+        std::vector<double> strip(std::size_t(64) * len, 0.0);
+        bool any = false;
+        openvdb::tree::ValueAccessor<const DoubleTree> acc(in);
+        for (int s = -steps; s <= steps; ++s) {
+            Coord o = origin;
+            o[axis] += s * kLeafDim;
+            const auto* leaf = acc.probeConstLeaf(o);
+            if (!leaf) continue;
+            any = true;
+            const double* values = leaf->buffer().data();
+            for (int n = 0; n < 512; ++n) {
+                int xyz[3] = {n >> 6, (n >> 3) & 7, n & 7};
+                int along = xyz[axis] + (s + steps) * kLeafDim;
+                int a = (axis + 1) % 3, b = (axis + 2) % 3;
+                strip[std::size_t(xyz[a] * 8 + xyz[b]) * len + along] = values[n];
+            }
+        }
+        if (!any) return false;
+        for (int n = 0; n < 512; ++n) {
+            int xyz[3] = {n >> 6, (n >> 3) & 7, n & 7};
+            int a = (axis + 1) % 3, b = (axis + 2) % 3;
+            const double* line = &strip[std::size_t(xyz[a] * 8 + xyz[b]) * len + xyz[axis] + steps * kLeafDim];
+            double sum = w[0] * line[0];
+            for (int k = 1; k <= reach; ++k) sum += w[std::size_t(k)] * (line[k] + line[-k]);
+            out[n] = sum;
+        }
+        return true;
+    };
+    return buildLeaves<DoubleTree>(origins, 1.0, interrupter, fill);
+}
+
+template <typename GridT>
+void describe(GridT& grid, double radius, const AreaProjectionSettings& settings) {
+    grid.insertMeta("soma_radius", openvdb::DoubleMetadata(radius));
+    grid.insertMeta("soma_kernel", openvdb::StringMetadata(settings.kernel == ProjectionKernel::Sphere ? "sphere" : "gaussian"));
+    grid.insertMeta("soma_kernel_scale", openvdb::DoubleMetadata(settings.kernelScale));
+    const char* side = settings.side == ProjectionSide::Inward ? "inward" : settings.side == ProjectionSide::Outward ? "outward" : "both";
+    grid.insertMeta("soma_side", openvdb::StringMetadata(side));
+    grid.insertMeta("soma_quantity", openvdb::StringMetadata(settings.normalize ? "MAPT (area / 4 pi R^2)" : "APT (m^2)"));
+}
+
+void checkSettings(const AreaProjectionSettings& s) {
+    if (!(s.voxelSize > 0.0)) throw std::invalid_argument("area projection: voxel size must be positive");
+    if (!(s.kernelScale > 0.0 && s.kernelScale < 1.0)) throw std::invalid_argument("area projection: kernel scale c must be in (0, 1)");
+}
+
+/// Simpson's rule on [a, b].
+template <typename F>
+double integrate(const F& f, double a, double b, int n = 2000) {
+    double h = (b - a) / n, sum = f(a) + f(b);
+    for (int i = 1; i < n; ++i) sum += f(a + i * h) * (i % 2 ? 4 : 2);
+    return sum * h / 3;
+}
+
+/// k for a k x k subdivision whose pieces have edges no longer than `spacing`.
+std::size_t subdivisions(double longestEdge, double spacing) {
+    return std::max<std::size_t>(1, std::size_t(std::ceil(longestEdge / spacing)));
+}
+
+/// Samples for one triangle: k^2 congruent pieces, unless the triangle is a sliver whose k^2
+/// would exceed 4 times its area in spacing^2 (then that many quasi-random samples instead).
+std::size_t sampleCount(double area, double longestEdge, double spacing) {
+    if (!(area > 0.0)) return 0;
+    std::size_t k = subdivisions(longestEdge, spacing);
+    std::size_t byArea = std::max<std::size_t>(1, std::size_t(std::ceil(area / (spacing * spacing))));
+    return k * k <= 4 * byArea ? k * k : byArea;
+}
+
+} // namespace
+
+// ---------------------------------------------------------------------------------------------
+
+double SurfaceSamples::totalArea() const {
+    double sum = 0.0;
+    for (float a : areas) sum += a;
+    return sum;
+}
+
+SurfaceSamples sampleTriangleMesh(const std::vector<Vec3s>& points, const std::vector<Vec3I>& triangles, double spacing,
+                                  const std::vector<Vec3s>* vertexNormals) {
+    if (!(spacing > 0.0)) throw std::invalid_argument("sampleTriangleMesh: spacing must be positive");
+    if (vertexNormals && vertexNormals->size() != points.size())
+        throw std::invalid_argument("sampleTriangleMesh: one vertex normal per point expected");
+    // Counts first, so the samples can be written in parallel without locks.
+    std::vector<std::size_t> first(triangles.size() + 1, 0);
+    for (std::size_t t = 0; t < triangles.size(); ++t) {
+        const Vec3I& f = triangles[t];
+        for (int i = 0; i < 3; ++i)
+            if (f[i] >= points.size()) throw std::invalid_argument("sampleTriangleMesh: triangle index out of range");
+        const Vec3d a(points[f[0]]), b(points[f[1]]), c(points[f[2]]);
+        double area = 0.5 * (b - a).cross(c - a).length();
+        double edge = std::max({(b - a).length(), (c - b).length(), (a - c).length()});
+        first[t + 1] = first[t] + sampleCount(area, edge, spacing);
+    }
+    SurfaceSamples samples;
+    samples.positions.resize(first.back());
+    samples.normals.resize(first.back());
+    samples.areas.resize(first.back());
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, triangles.size(), 1024), [&](const tbb::blocked_range<std::size_t>& r) {
+        for (std::size_t t = r.begin(); t != r.end(); ++t) {
+            std::size_t count = first[t + 1] - first[t];
+            if (count == 0) continue;
+            const Vec3I& f = triangles[t];
+            const Vec3d a(points[f[0]]), b(points[f[1]]), c(points[f[2]]);
+            Vec3d cross = (b - a).cross(c - a);
+            const double area = 0.5 * cross.length();
+            const Vec3d faceNormal = cross / cross.length();
+            const float piece = static_cast<float>(area / count);
+            std::size_t out = first[t];
+            auto emit = [&](double u, double v) { // barycentric (1 - u - v, u, v)
+                Vec3d p = a + u * (b - a) + v * (c - a);
+                Vec3d n = faceNormal;
+                if (vertexNormals) {
+                    n = (1 - u - v) * Vec3d((*vertexNormals)[f[0]]) + u * Vec3d((*vertexNormals)[f[1]]) +
+                        v * Vec3d((*vertexNormals)[f[2]]);
+                    double len = n.length();
+                    n = len > 0 ? n / len : faceNormal;
+                }
+                samples.positions[out] = Vec3s(p);
+                samples.normals[out] = Vec3s(n);
+                samples.areas[out] = piece;
+                ++out;
+            };
+            const double edge = std::max({(b - a).length(), (c - b).length(), (a - c).length()});
+            const std::size_t k = subdivisions(edge, spacing);
+            if (k * k == count) {
+                for (std::size_t i = 0; i < k; ++i)
+                    for (std::size_t j = 0; i + j < k; ++j) {
+                        emit((i + 1.0 / 3) / k, (j + 1.0 / 3) / k);                 // "upward" sub-triangle
+                        if (i + j + 1 < k) emit((i + 2.0 / 3) / k, (j + 2.0 / 3) / k); // "downward" one
+                    }
+            } else {
+                // A sliver: the R2 low-discrepancy sequence folded into the triangle (measure-preserving).
+                constexpr double a1 = 0.7548776662466927, a2 = 0.5698402909980532;
+                for (std::size_t i = 0; i < count; ++i) {
+                    double u = std::fmod(0.5 + a1 * double(i + 1), 1.0), v = std::fmod(0.5 + a2 * double(i + 1), 1.0);
+                    if (u + v > 1.0) u = 1.0 - u, v = 1.0 - v;
+                    emit(u, v);
+                }
+            }
+        }
+    });
+    return samples;
+}
+
+SurfaceSamples samplePointCloud(const std::vector<Vec3s>& points, const std::vector<Vec3s>& normals, double areaPerPoint) {
+    if (normals.size() != points.size()) throw std::invalid_argument("samplePointCloud: one normal per point expected");
+    if (!(areaPerPoint > 0.0)) throw std::invalid_argument("samplePointCloud: area per point must be positive");
+    SurfaceSamples samples;
+    samples.positions.reserve(points.size());
+    samples.normals.reserve(points.size());
+    samples.areas.reserve(points.size());
+    for (std::size_t i = 0; i < points.size(); ++i) {
+        double len = normals[i].length();
+        if (!(len > 0.0) || !std::isfinite(len)) continue;
+        samples.positions.push_back(points[i]);
+        samples.normals.push_back(normals[i] / static_cast<float>(len));
+        samples.areas.push_back(static_cast<float>(areaPerPoint));
+    }
+    return samples;
+}
+
+double estimateAreaPerPoint(const std::vector<Vec3s>& points, int k) {
+    if (k < 2) throw std::invalid_argument("estimateAreaPerPoint: k must be at least 2");
+    if (points.size() <= std::size_t(k)) throw std::invalid_argument("estimateAreaPerPoint: too few points");
+    const std::size_t probes = std::min<std::size_t>(2000, points.size());
+    const std::size_t stride = points.size() / probes;
+    std::vector<double> densities(probes);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, probes, 16), [&](const tbb::blocked_range<std::size_t>& r) {
+        std::vector<float> d2(points.size());
+        for (std::size_t i = r.begin(); i != r.end(); ++i) {
+            const Vec3s& p = points[i * stride];
+            for (std::size_t j = 0; j < points.size(); ++j) d2[j] = (points[j] - p).lengthSqr();
+            // d2 holds the point itself (0): the k-th neighbour is at index k.
+            std::nth_element(d2.begin(), d2.begin() + k, d2.end());
+            densities[i] = (k - 1) / (kPi * std::max(1e-30, double(d2[std::size_t(k)])));
+        }
+    });
+    std::nth_element(densities.begin(), densities.begin() + densities.size() / 2, densities.end());
+    return 1.0 / densities[densities.size() / 2];
+}
+
+double referenceLength(double area) {
+    if (!(area > 0.0)) throw std::invalid_argument("referenceLength: area must be positive");
+    return std::sqrt(area / (80.0 * kPi));
+}
+
+std::vector<double> thesisRadii(double s, int count) {
+    std::vector<double> radii;
+    for (int i = 1; i <= count; ++i) radii.push_back(s * i);
+    return radii;
+}
+
+std::string scaleGridName(const std::string& prefix, double radius, int decimals) {
+    char text[64];
+    std::snprintf(text, sizeof text, "%s_r%.*f", prefix.c_str(), decimals, radius);
+    return text;
+}
+
+DoubleGrid::Ptr projectArea(const SurfaceSamples& samples, double radius, double voxelSize, ProjectionSide side,
+                            NullInterrupter* interrupter) {
+    openvdb::math::Transform::Ptr xform = voxelTransform(voxelSize);
+    if (!(radius > 0.0)) throw std::invalid_argument("projectArea: radius must be positive");
+    const double inv = 1.0 / voxelSize;
+    using Trees = tbb::enumerable_thread_specific<std::unique_ptr<DoubleTree>>;
+    Trees perThread([] { return std::make_unique<DoubleTree>(0.0); });
+    std::atomic<bool> stop{false};
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, samples.size(), 8192), [&](const tbb::blocked_range<std::size_t>& r) {
+        if (stop || (interrupter && interrupter->wasInterrupted())) {
+            stop = true;
+            return;
+        }
+        openvdb::tree::ValueAccessor<DoubleTree> acc(*perThread.local());
+        auto add = [&](const Vec3d& q, double area) {
+            acc.modifyValue(Coord::round(q * inv), [area](double& v) { v += area; });
+        };
+        for (std::size_t i = r.begin(); i != r.end(); ++i) {
+            const Vec3d p(samples.positions[i]), n(samples.normals[i]);
+            const double area = samples.areas[i];
+            if (side != ProjectionSide::Outward) add(p - radius * n, area);
+            if (side != ProjectionSide::Inward) add(p + radius * n, area);
+        }
+    });
+    if (stop) throw Interrupted();
+    std::vector<std::unique_ptr<DoubleTree>> trees;
+    for (auto& tree : perThread) trees.push_back(std::move(tree));
+    DoubleGrid::Ptr grid = DoubleGrid::create(openvdb::SharedPtr<DoubleTree>(mergeTrees(std::move(trees)).release()));
+    grid->setTransform(xform);
+    grid->setName("projected_area");
+    return grid;
+}
+
+template <typename GridT>
+typename GridT::Ptr areaKernelSum(const DoubleGrid& splat, ProjectionKernel kernel, double sigma, double scale,
+                                  NullInterrupter* interrupter) {
+    using TreeT = typename GridT::TreeType;
+    const double voxel = splat.voxelSize()[0];
+    if (!(sigma > 0.0)) throw std::invalid_argument("areaKernelSum: sigma must be positive");
+    const double rho = sigma / voxel; // kernel radius in voxels
+    std::unique_ptr<TreeT> tree;
+    if (kernel == ProjectionKernel::Sphere) {
+        const BallStencil stencil = makeBallStencil(rho);
+        const std::vector<Coord> origins = dilatedLeafOrigins(splat.tree(), stencil.reach);
+        tree = buildLeaves<TreeT>(origins, scale, interrupter, [&](const Coord& origin, double (&out)[512]) {
+            return ballSumLeaf(splat.tree(), stencil, origin, out);
+        });
+    } else {
+        // g = sqrt(2/pi) sigma: a line through the kernel centre then collects 2 sigma, as the ball's chord.
+        const double g = std::sqrt(2.0 / kPi) * rho;
+        const int reach = std::max(1, static_cast<int>(std::ceil(4.0 * g)));
+        std::vector<double> w(std::size_t(reach) + 1);
+        for (int k = 0; k <= reach; ++k) w[std::size_t(k)] = std::exp(-0.5 * k * k / (g * g));
+        std::unique_ptr<DoubleTree> pass = convolveAxis(splat.tree(), 0, w, interrupter);
+        pass = convolveAxis(*pass, 1, w, interrupter);
+        pass = convolveAxis(*pass, 2, w, interrupter);
+        std::vector<Coord> origins = leafOrigins(*pass);
+        const DoubleTree& last = *pass;
+        tree = buildLeaves<TreeT>(origins, scale, interrupter, [&](const Coord& origin, double (&out)[512]) {
+            const auto* leaf = last.probeConstLeaf(origin);
+            for (int n = 0; n < 512; ++n) out[n] = leaf->isValueOn(openvdb::Index(n)) ? leaf->getValue(openvdb::Index(n)) : 0.0;
+            return true;
+        });
+    }
+    typename GridT::Ptr grid = GridT::create(openvdb::SharedPtr<TreeT>(tree.release()));
+    grid->setTransform(splat.transform().copy());
+    return grid;
+}
+
+template <typename GridT>
+typename GridT::Ptr areaProjection(const SurfaceSamples& samples, double radius, const AreaProjectionSettings& settings,
+                                   NullInterrupter* interrupter) {
+    checkSettings(settings);
+    InterruptScope scope(interrupter, "area projection transform");
+    checkInterrupt(interrupter, 0);
+    DoubleGrid::Ptr splat = projectArea(samples, radius, settings.voxelSize, settings.side, interrupter);
+    checkInterrupt(interrupter, 30);
+    const double scale = settings.normalize ? 1.0 / (4.0 * kPi * radius * radius) : 1.0;
+    typename GridT::Ptr grid = areaKernelSum<GridT>(*splat, settings.kernel, settings.kernelScale * radius, scale, interrupter);
+    grid->setName(scaleGridName(settings.normalize ? "mapt" : "apt", radius));
+    describe(*grid, radius, settings);
+    checkInterrupt(interrupter, 100);
+    return grid;
+}
+
+template <typename GridT>
+MultiscaleAreaProjection<GridT> multiscaleAreaProjection(const SurfaceSamples& samples, std::vector<double> radii,
+                                                         const AreaProjectionSettings& settings, bool keepScales,
+                                                         NullInterrupter* interrupter) {
+    using TreeT = typename GridT::TreeType;
+    using LeafT = typename TreeT::LeafNodeType;
+    using ValueT = typename GridT::ValueType;
+    checkSettings(settings);
+    std::sort(radii.begin(), radii.end());
+    radii.erase(std::unique(radii.begin(), radii.end()), radii.end());
+    if (radii.empty() || !(radii.front() > 0.0)) throw std::invalid_argument("multiscale area projection: radii must be positive");
+    // The fewest decimals (at least 3, i.e. millimetres) that keep every scale grid's name unique.
+    int decimals = 3;
+    for (; decimals < 9; ++decimals) {
+        std::set<std::string> names;
+        for (double r : radii) names.insert(scaleGridName("mapt", r, decimals));
+        if (names.size() == radii.size()) break;
+    }
+    InterruptScope scope(interrupter, "multiscale area projection transform");
+    MultiscaleAreaProjection<GridT> result;
+    result.radii = radii;
+    result.jmapt = GridT::create(ValueT(0));
+    result.smapt = GridT::create(ValueT(0));
+    for (std::size_t i = 0; i < radii.size(); ++i) {
+        checkInterrupt(interrupter, static_cast<int>(100.0 * i / radii.size()));
+        const double radius = radii[i];
+        DoubleGrid::Ptr splat = projectArea(samples, radius, settings.voxelSize, settings.side, interrupter);
+        const double scale = settings.normalize ? 1.0 / (4.0 * kPi * radius * radius) : 1.0;
+        typename GridT::Ptr mapt = areaKernelSum<GridT>(*splat, settings.kernel, settings.kernelScale * radius, scale, interrupter);
+        splat.reset();
+        if (i == 0) {
+            result.jmapt->setTransform(mapt->transform().copy());
+            result.smapt->setTransform(mapt->transform().copy());
+        }
+        // JMAPT = max, SMAPT = argmax radius: union the topology, then compare leaf by leaf.
+        TreeT& jtree = result.jmapt->tree();
+        TreeT& stree = result.smapt->tree();
+        jtree.topologyUnion(mapt->tree());
+        stree.topologyUnion(mapt->tree());
+        const TreeT& mtree = mapt->tree();
+        openvdb::tree::LeafManager<TreeT> leaves(jtree);
+        const ValueT r = static_cast<ValueT>(radius);
+        leaves.foreach([&](LeafT& jleaf, std::size_t) {
+            const LeafT* mleaf = mtree.probeConstLeaf(jleaf.origin());
+            if (!mleaf) return;
+            LeafT* sleaf = stree.probeLeaf(jleaf.origin());
+            for (auto it = mleaf->cbeginValueOn(); it; ++it) {
+                const openvdb::Index n = it.pos();
+                if (*it > jleaf.getValue(n)) {
+                    jleaf.setValueOnly(n, *it);
+                    sleaf->setValueOnly(n, r);
+                }
+            }
+        });
+        if (keepScales) {
+            mapt->setName(scaleGridName(settings.normalize ? "mapt" : "apt", radius, decimals));
+            describe(*mapt, radius, settings);
+            result.scales.push_back(mapt);
+        }
+    }
+    AreaProjectionSettings joint = settings;
+    result.jmapt->setName("jmapt");
+    describe(*result.jmapt, radii.back(), joint);
+    result.jmapt->removeMeta("soma_radius");
+    result.smapt->setName("smapt");
+    result.smapt->insertMeta("soma_quantity", openvdb::StringMetadata("radius (m) of the JMAPT maximum"));
+    std::string list;
+    for (double r : radii) list += (list.empty() ? "" : " ") + std::to_string(r);
+    result.jmapt->insertMeta("soma_radii", openvdb::StringMetadata(list));
+    result.smapt->insertMeta("soma_radii", openvdb::StringMetadata(list));
+    checkInterrupt(interrupter, 100);
+    return result;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Closed forms and the scale estimate.
+
+double sphereCentreMapt(double R, double r, double c) { return std::abs(R - r) <= c * r ? (R / r) * (R / r) : 0.0; }
+
+double cylinderAxisMapt(double R, double r, double c) {
+    double v = c * c * r * r - (R - r) * (R - r);
+    return v > 0 ? R * std::sqrt(v) / (r * r) : 0.0;
+}
+
+double sphereJmaptPeak(double c) { return (1 + c) * (1 + c); }
+double sphereJmaptPeakRatio(double c) { return 1 / (1 + c); }
+
+namespace {
+double cylinderPeakU(double c) { return (3 + std::sqrt(1 + 8 * c * c)) / 4; }
+} // namespace
+
+double cylinderJmaptPeak(double c) {
+    double u = cylinderPeakU(c);
+    return u * std::sqrt(std::max(0.0, c * c - (u - 1) * (u - 1)));
+}
+double cylinderJmaptPeakRatio(double c) { return 1 / cylinderPeakU(c); }
+
+SymmetryScale estimateSymmetryScale(const std::vector<double>& radii, const std::vector<double>& profile, double c) {
+    if (radii.size() != profile.size()) throw std::invalid_argument("estimateSymmetryScale: one value per radius expected");
+    SymmetryScale out;
+    const std::size_t n = radii.size();
+    if (n == 0) return out;
+    // Weighted harmonic mean with w = MAPT R^-1/2 dR (dR: the spacing around each radius).
+    double sw = 0.0, swu = 0.0;
+    std::size_t peak = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        double m = std::max(0.0, profile[i]);
+        if (m > profile[peak]) peak = i;
+        double dr = n == 1 ? 1.0 : (radii[std::min(n - 1, i + 1)] - radii[i == 0 ? 0 : i - 1]) / (i == 0 || i == n - 1 ? 1.0 : 2.0);
+        double w = m / std::sqrt(radii[i]) * dr;
+        sw += w;
+        swu += w / radii[i];
+    }
+    if (!(sw > 0.0)) return out;
+    out.meanRadius = sw / swu;
+    out.peakValue = profile[peak];
+    out.peakRadius = radii[peak];
+    if (peak > 0 && peak + 1 < n) {
+        double a = profile[peak - 1], b = profile[peak], d = profile[peak + 1];
+        double curvature = a - 2 * b + d;
+        // Only a rounded peak: at the sphere's step edge a parabola would move it half a step.
+        if (curvature < 0 && a >= 0.5 * b && d >= 0.5 * b) {
+            double delta = std::clamp(0.5 * (a - d) / curvature, -0.5, 0.5);
+            out.peakRadius = radii[peak] + delta * (delta > 0 ? radii[peak + 1] - radii[peak] : radii[peak] - radii[peak - 1]);
+        }
+    }
+    // Bias of the mean, E[u] under density A(u) sqrt(u) on [1 - c, 1 + c]: sphere A = 1,
+    // cylinder A = sqrt(c^2 - (u - 1)^2) / u.
+    auto semicircle = [c](double u) { return std::sqrt(std::max(0.0, c * c - (u - 1) * (u - 1))); };
+    const double lo = 1 - c, hi = 1 + c;
+    const double eSphere = integrate([](double u) { return u * std::sqrt(u); }, lo, hi) /
+                           integrate([](double u) { return std::sqrt(u); }, lo, hi);
+    const double eCylinder = integrate([&](double u) { return semicircle(u) * std::sqrt(u); }, lo, hi) /
+                             integrate([&](double u) { return semicircle(u) / std::sqrt(u); }, lo, hi);
+    // Where the peak sits relative to the mean tells the shapes apart.
+    const double tSphere = eSphere * sphereJmaptPeakRatio(c), tCylinder = eCylinder * cylinderJmaptPeakRatio(c);
+    const double t = out.peakRadius / out.meanRadius;
+    out.sphericity = std::clamp((t - tCylinder) / (tSphere - tCylinder), 0.0, 1.0);
+    out.radius = out.meanRadius * (eCylinder + out.sphericity * (eSphere - eCylinder));
+    return out;
+}
+
+// ---------------------------------------------------------------------------------------------
+
+#define SOMA_APT_INSTANTIATE(GridT)                                                                                   \
+    template GridT::Ptr areaKernelSum<GridT>(const DoubleGrid&, ProjectionKernel, double, double, NullInterrupter*);  \
+    template GridT::Ptr areaProjection<GridT>(const SurfaceSamples&, double, const AreaProjectionSettings&,          \
+                                              NullInterrupter*);                                                      \
+    template MultiscaleAreaProjection<GridT> multiscaleAreaProjection<GridT>(                                         \
+        const SurfaceSamples&, std::vector<double>, const AreaProjectionSettings&, bool, NullInterrupter*);
+SOMA_APT_INSTANTIATE(openvdb::FloatGrid)
+SOMA_APT_INSTANTIATE(openvdb::DoubleGrid)
+#undef SOMA_APT_INSTANTIATE
+
+} // namespace soma::vdb
