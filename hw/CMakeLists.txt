@@ -1,3 +1,6 @@
 # Acquisition: devices and virtual subjects with ground truth.
-add_library(soma_hw STATIC phantoms.cpp)
+add_library(soma_hw STATIC phantoms.cpp
+  subjects/body.cpp subjects/body_volume.cpp subjects/ansur.cpp subjects/ansur_table.cpp
+  subjects/mesh_subjects.cpp scanner/scanner.cpp scanner/scan_statistics.cpp)
 target_include_directories(soma_hw PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(soma_hw PUBLIC soma_io soma_vdb OpenVDB::openvdb TBB::tbb)

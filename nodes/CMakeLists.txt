@@ -5,6 +5,7 @@ add_library(soma_nodes STATIC
   io/io_nodes.cpp
   vdb/vdb_nodes.cpp
   acquire/phantom_node.cpp
+  acquire/acquire_nodes.cpp values/landmarks_value.cpp
   values/grid_stack_value.cpp
   apt/apt_nodes.cpp)
 target_include_directories(soma_nodes PUBLIC ${PROJECT_SOURCE_DIR})

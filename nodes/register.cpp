@@ -3,6 +3,7 @@
 #include "io/mesh_io.h"
 #include "nodes/values/grid_stack_value.h"
 #include "nodes/values/grid_value.h"
+#include "nodes/values/landmarks_value.h"
 #include "nodes/values/mesh_stats.h"
 #include "nodes/values/mesh_value.h"
 #include "nodes/values/table_value.h"
@@ -14,6 +15,7 @@ void registerValueTypes(graph::Registries& r) {
     vdb::initialize();
     r.values.add(meshValueType());
     r.values.add(gridValueType());
+    r.values.add(landmarksValueType());
     r.values.add(gridStackValueType());
     r.values.add(tableValueType());
     r.inspectors[".csv"] = [](const std::filesystem::path& file) {
@@ -31,6 +33,7 @@ void registerAll(graph::Registries& r) {
     registerIoNodes(r);
     registerVdbNodes(r);
     registerAcquireNodes(r);
+    registerAcquireScanNodes(r);
     registerAptNodes(r);
 #ifdef SOMA_HAVE_STATS
     registerStatsNodes(r);

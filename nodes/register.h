@@ -13,6 +13,7 @@ void registerValueTypes(graph::Registries& registries);
 void registerIoNodes(graph::Registries& registries);
 void registerVdbNodes(graph::Registries& registries);
 void registerAcquireNodes(graph::Registries& registries);
+void registerAcquireScanNodes(graph::Registries& registries); ///< acquire.virtual, acquire.file, `soma scan`
 void registerAptNodes(graph::Registries& registries);
 /// stats.* nodes, io.read_table and the `soma stats` command (when nodes/stats is built).
 void registerStatsNodes(graph::Registries& registries);

@@ -1,11 +1,14 @@
-# The default job. Until the virtual scanner (acquire.virtual) and the trunk-measurement nodes
-# land, it runs the stages that exist on an analytic stand-in for a trunk: a capsule of the
-# size of an adult torso. Each stage is real: mesh -> OpenVDB level set -> smoothing -> mesh.
+# The default job (issue 7): a virtual scan of the built-in body (holes, noise, floor, outliers),
+# cleaned, remeshed watertight, segmented into head, trunk, arms and legs, and measured along the
+# trunk axis: profile curves, the thesis's Table 1 descriptors and health indices.
+#   soma run pipelines/anthropometry.yaml                      # cold, then warm from the cache
+#   soma run pipelines/anthropometry.yaml --set trunk.step=10  # recomputes only `trunk`
 pipeline: anthropometry
-params: {voxel: 0.005}
+params: {voxel: 0.005, step: 5}
 nodes:
-  scan:    {type: acquire.phantom, params: {shape: capsule, radius: 0.15, height: 0.6}}
-  sdf:     {type: vdb.mesh_to_sdf, in: {mesh: scan.mesh}, params: {voxel: "${voxel}", half_width: 3}}
-  smooth:  {type: vdb.filter, in: {grid: sdf.sdf}, params: {op: gaussian, width: 1}}
-  surface: {type: vdb.sdf_to_mesh, in: {sdf: smooth.grid}}
-outputs: [scan.mesh, smooth.grid, surface.mesh]
+  scan:   {type: acquire.virtual, params: {subject: builtin, preset: female-obese, pose: arms-relaxed, seed: 7}}
+  clean:  {type: clean.scan, in: {mesh: scan.mesh}}
+  remesh: {type: remesh.vdb, in: {mesh: clean.mesh}, params: {voxel: "${voxel}"}}   # swap: remesh.poisson
+  body:   {type: segment.body, in: {mesh: remesh.mesh}}
+  trunk:  {type: measure.trunk_profiles, in: {body: body.segments, frame: body.frame}, params: {step: "${step}"}}
+outputs: [trunk.summary, trunk.profile, trunk.plot, body.segments, body.stick, body.landmarks, body.frame]

@@ -5,3 +5,6 @@ target_link_libraries(bench_apt PRIVATE soma_vdb soma_hw benchmark::benchmark_ma
 
 add_executable(bench_pipeline bench_pipeline.cpp)
 target_link_libraries(bench_pipeline PRIVATE soma_nodes benchmark::benchmark)
+
+add_executable(bench_scan bench_scan.cpp)
+target_link_libraries(bench_scan PRIVATE soma_hw benchmark::benchmark)

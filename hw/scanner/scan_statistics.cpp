@@ -1,0 +1,147 @@
+// Scan statistics and distances to the source surface, for the docs and the tests.
+#include "hw/scanner/scanner.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numeric>
+#include <unordered_map>
+
+namespace soma::hw {
+
+namespace {
+
+using Vec3 = openvdb::Vec3d;
+
+Vec3 at(const io::Mesh& m, std::uint32_t i) { return Vec3(m.positions[i][0], m.positions[i][1], m.positions[i][2]); }
+
+// Ericson, Real-Time Collision Detection 5.1.5: closest point on a triangle.
+Vec3 closestOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+    Vec3 ab = b - a, ac = c - a, ap = p - a;
+    double d1 = ab.dot(ap), d2 = ac.dot(ap);
+    if (d1 <= 0 && d2 <= 0) return a;
+    Vec3 bp = p - b;
+    double d3 = ab.dot(bp), d4 = ac.dot(bp);
+    if (d3 >= 0 && d4 <= d3) return b;
+    double vc = d1 * d4 - d3 * d2;
+    if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + ab * (d1 / (d1 - d3));
+    Vec3 cp = p - c;
+    double d5 = ab.dot(cp), d6 = ac.dot(cp);
+    if (d6 >= 0 && d5 <= d6) return c;
+    double vb = d5 * d2 - d1 * d6;
+    if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + ac * (d2 / (d2 - d6));
+    double va = d3 * d6 - d5 * d4;
+    if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
+    double denom = 1.0 / (va + vb + vc);
+    return a + ab * (vb * denom) + ac * (vc * denom);
+}
+
+std::uint64_t edgeKey(std::uint32_t a, std::uint32_t b) {
+    return (std::uint64_t(std::min(a, b)) << 32) | std::max(a, b);
+}
+
+} // namespace
+
+ScanStatistics scanStatistics(const io::Mesh& scan) {
+    ScanStatistics s;
+    s.points = scan.vertexCount();
+    s.triangles = scan.triangleCount();
+    std::unordered_map<std::uint64_t, int> uses;
+    uses.reserve(scan.triangles.size() * 2);
+    for (const io::Triangle& t : scan.triangles)
+        for (int e = 0; e < 3; ++e) ++uses[edgeKey(t[e], t[(e + 1) % 3])];
+    // Boundary loops: components of the graph of boundary edges (union-find on their vertices).
+    std::unordered_map<std::uint32_t, std::uint32_t> parent;
+    auto find = [&](std::uint32_t v) {
+        auto it = parent.find(v);
+        if (it == parent.end()) return parent[v] = v;
+        while (parent[v] != v) v = parent[v] = parent[parent[v]];
+        return v;
+    };
+    for (const auto& [key, count] : uses) {
+        if (count > 2) ++s.nonManifoldEdges;
+        if (count != 1) continue;
+        ++s.boundaryEdges;
+        std::uint32_t a = find(std::uint32_t(key >> 32)), b = find(std::uint32_t(key & 0xffffffffu));
+        if (a != b) parent[a] = b;
+    }
+    for (const auto& [v, p] : parent) s.boundaryLoops += (find(v) == v);
+    return s;
+}
+
+MeshDistance::MeshDistance(const io::Mesh& mesh, double reach) : mesh_(mesh), cell_(reach) {
+    openvdb::Coord hi(std::numeric_limits<int>::min());
+    lo_ = openvdb::Coord(std::numeric_limits<int>::max());
+    for (const io::Vec3f& p : mesh.positions) {
+        openvdb::Coord c = openvdb::Coord::floor(Vec3(p[0], p[1], p[2]) / cell_);
+        lo_.minComponent(c), hi.maxComponent(c);
+    }
+    lo_ -= openvdb::Coord(1), hi += openvdb::Coord(1);
+    dims_ = hi - lo_ + openvdb::Coord(1);
+    buckets_.resize(std::size_t(dims_.x()) * dims_.y() * dims_.z());
+    // A triangle goes to every cell its bounding box touches (triangles are small beside a cell).
+    for (std::uint32_t t = 0; t < mesh.triangles.size(); ++t) {
+        openvdb::Coord a(std::numeric_limits<int>::max()), b(std::numeric_limits<int>::min());
+        for (std::uint32_t v : mesh.triangles[t]) {
+            openvdb::Coord c = openvdb::Coord::floor(at(mesh, v) / cell_) - lo_;
+            a.minComponent(c), b.maxComponent(c);
+        }
+        for (int x = a.x(); x <= b.x(); ++x)
+            for (int y = a.y(); y <= b.y(); ++y)
+                for (int z = a.z(); z <= b.z(); ++z) buckets_[(std::size_t(x) * dims_.y() + y) * dims_.z() + z].push_back(t);
+    }
+}
+
+double MeshDistance::operator()(const openvdb::Vec3d& p) const {
+    openvdb::Coord c = openvdb::Coord::floor(p / cell_) - lo_;
+    double best = cell_;
+    for (int x = c.x() - 1; x <= c.x() + 1; ++x)
+        for (int y = c.y() - 1; y <= c.y() + 1; ++y)
+            for (int z = c.z() - 1; z <= c.z() + 1; ++z) {
+                if (x < 0 || y < 0 || z < 0 || x >= dims_.x() || y >= dims_.y() || z >= dims_.z()) continue;
+                for (std::uint32_t t : buckets_[(std::size_t(x) * dims_.y() + y) * dims_.z() + z]) {
+                    const io::Triangle& tri = mesh_.triangles[t];
+                    Vec3 q = closestOnTriangle(p, at(mesh_, tri[0]), at(mesh_, tri[1]), at(mesh_, tri[2]));
+                    best = std::min(best, (q - p).length());
+                }
+            }
+    return best;
+}
+
+std::vector<bool> coveredVertices(const io::Mesh& truth, const io::Mesh& scan, double radius) {
+    // Hash the scan points by cell; a truth vertex is covered when a point lies within radius.
+    std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells;
+    auto key = [&](const openvdb::Coord& c) {
+        return (std::uint64_t(c.x() + (1 << 20)) << 42) | (std::uint64_t(c.y() + (1 << 20)) << 21) | std::uint64_t(c.z() + (1 << 20));
+    };
+    for (std::uint32_t i = 0; i < scan.positions.size(); ++i)
+        cells[key(openvdb::Coord::floor(at(scan, i) / radius))].push_back(i);
+    std::vector<bool> covered(truth.vertexCount(), false);
+    for (std::uint32_t v = 0; v < truth.vertexCount(); ++v) {
+        Vec3 p = at(truth, v);
+        openvdb::Coord c = openvdb::Coord::floor(p / radius);
+        for (int dx = -1; dx <= 1 && !covered[v]; ++dx)
+            for (int dy = -1; dy <= 1 && !covered[v]; ++dy)
+                for (int dz = -1; dz <= 1 && !covered[v]; ++dz) {
+                    auto it = cells.find(key(c + openvdb::Coord(dx, dy, dz)));
+                    if (it == cells.end()) continue;
+                    for (std::uint32_t i : it->second)
+                        if ((at(scan, i) - p).lengthSqr() < radius * radius) {
+                            covered[v] = true;
+                            break;
+                        }
+                }
+    }
+    return covered;
+}
+
+std::vector<double> vertexAreas(const io::Mesh& mesh) {
+    std::vector<double> area(mesh.vertexCount(), 0.0);
+    for (const io::Triangle& t : mesh.triangles) {
+        double a = 0.5 * (at(mesh, t[1]) - at(mesh, t[0])).cross(at(mesh, t[2]) - at(mesh, t[0])).length() / 3;
+        for (std::uint32_t v : t) area[v] += a;
+    }
+    return area;
+}
+
+} // namespace soma::hw

@@ -1,0 +1,254 @@
+// The virtual structured-light scanner: ray casting on the subject's level set, per-head range
+// images, triangulation, registration errors, noise, outliers, markers and floor.
+#include "hw/scanner/scanner.h"
+
+#include <openvdb/math/Ray.h>
+#include <openvdb/tools/RayIntersector.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <cmath>
+#include <random>
+#include <stdexcept>
+
+namespace soma::hw {
+
+namespace {
+
+using Vec3 = openvdb::Vec3d;
+using Ray = openvdb::math::Ray<double>;
+using Intersector = openvdb::tools::LevelSetRayIntersector<openvdb::FloatGrid>;
+constexpr double kPi = 3.14159265358979323846;
+
+/// Counter-based random numbers: every pixel has its own stream, so the scan is the same
+/// whatever the thread schedule. splitmix64 (Steele et al. 2014) as the mixing function.
+struct PixelRandom {
+    std::uint64_t state;
+    PixelRandom(std::uint64_t seed, std::uint64_t head, std::uint64_t pixel)
+        : state(seed * 0x9E3779B97F4A7C15ull ^ (head << 40) ^ pixel) {}
+    std::uint64_t next() {
+        std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
+        z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+        z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+        return z ^ (z >> 31);
+    }
+    double uniform() { return (static_cast<double>(next() >> 11) + 0.5) * 0x1.0p-53; }
+    /// Standard normal by Box-Muller, redrawn beyond 3 SD (a scanner's stated accuracy bound).
+    double truncatedNormal() {
+        for (;;) {
+            double g = std::sqrt(-2 * std::log(uniform())) * std::cos(2 * kPi * uniform());
+            if (std::abs(g) <= 3) return g;
+        }
+    }
+};
+
+/// Box-Muller from a std::mt19937_64 (libstdc++'s normal_distribution is not specified by the standard).
+double engineNormal(std::mt19937_64& engine) {
+    auto u = [&] { return (static_cast<double>(engine() >> 11) + 0.5) * 0x1.0p-53; };
+    double u1 = u(), u2 = u();
+    return std::sqrt(-2 * std::log(u1)) * std::cos(2 * kPi * u2);
+}
+
+struct Registration {
+    openvdb::Mat3d rotation = openvdb::Mat3d::identity();
+    Vec3 centre, translation;
+    Vec3 apply(const Vec3& p) const { return rotation * (p - centre) + centre + translation; }
+};
+
+Registration drawRegistration(std::mt19937_64& engine, const ScannerParameters& sp, const Vec3& centre, double reach,
+                              double& bound) {
+    Vec3 axis(engineNormal(engine), engineNormal(engine), engineNormal(engine));
+    double angle = sp.registrationRotationDeg * kPi / 180 * engineNormal(engine);
+    Registration r;
+    if (axis.length() > 1e-9) r.rotation = openvdb::math::rotation<openvdb::Mat3d>(axis.unit(), angle);
+    r.centre = centre;
+    r.translation = Vec3(engineNormal(engine), engineNormal(engine), engineNormal(engine)) * sp.registrationTranslation;
+    bound = r.translation.length() + std::abs(angle) * reach;
+    return r;
+}
+
+struct Pixel {
+    bool valid = false, outlier = false, floor = false;
+    Vec3 point, normal;
+    float gray = 0, sd = 0;
+};
+
+struct HeadFrame {
+    Vec3 camera, projector, forward, right, up;
+};
+
+/// The point a camera pixel measures, or an invalid pixel.
+class HeadCamera {
+public:
+    HeadCamera(const openvdb::FloatGrid& grid, const ScannerParameters& sp, const HeadFrame& frame,
+               const std::vector<Landmark>& landmarks, std::uint64_t seed, std::uint64_t head)
+        : intersector_(grid), sp_(sp), f_(frame), landmarks_(landmarks), seed_(seed), head_(head),
+          cosLimit_(std::cos(sp.grazingLimitDeg * kPi / 180)) {}
+
+    Pixel measure(int row, int col) const {
+        Pixel px;
+        Vec3 dir = rayDirection(row, col);
+        PixelRandom rnd(seed_, head_, static_cast<std::uint64_t>(row) * 65536 + col);
+        Vec3 hit, normal;
+        double t = 0;
+        Ray ray(f_.camera, dir, 1e-3, 10.0);
+        bool body = intersector_.intersectsWS(ray, hit, normal, t);
+        double tFloor = sp_.floor && dir[2] < 0 ? -f_.camera[2] / dir[2] : 1e30;
+        Vec3 floorHit = f_.camera + dir * tFloor;
+        bool floor = tFloor < 1e29 && (!body || tFloor < t) && std::hypot(floorHit[0], floorHit[1]) < sp_.floorRadius;
+        if (floor) hit = floorHit, normal = Vec3(0, 0, 1), t = tFloor;
+        else if (!body) return px;
+        normal.normalize();
+        double cosCamera = -dir.dot(normal);
+        if (cosCamera < cosLimit_) return px;
+        if (!projectorSees(hit, normal, floor)) return px;
+        px.valid = true, px.floor = floor, px.normal = normal;
+        double grazing = (1 - cosCamera) / (1 - cosLimit_);
+        double range = std::clamp((t - 0.8) / 1.2, 0.0, 1.0);
+        px.sd = static_cast<float>(sp_.noiseMin + (sp_.noiseMax - sp_.noiseMin) * std::clamp(0.65 * grazing + 0.35 * range, 0.0, 1.0));
+        px.point = hit + dir * (px.sd * rnd.truncatedNormal());
+        if (rnd.uniform() < sp_.outlierFraction) {
+            double jump = 0.02 + 0.13 * rnd.uniform();
+            px.point = hit + dir * (rnd.uniform() < 0.5 ? -jump : jump);
+            px.outlier = true;
+        }
+        px.gray = static_cast<float>(floor ? sp_.floorGray : albedo(hit) * (0.55 + 0.45 * cosCamera));
+        px.gray = std::clamp(px.gray + static_cast<float>(0.01 * rnd.truncatedNormal()), 0.0f, 1.0f);
+        return px;
+    }
+
+private:
+    Vec3 rayDirection(int row, int col) const {
+        double tanV = std::tan(0.5 * sp_.fieldOfViewDeg * kPi / 180);
+        double tanH = tanV * sp_.imageWidth / sp_.imageHeight;
+        double x = (2.0 * (col + 0.5) / sp_.imageWidth - 1) * tanH, y = (1 - 2.0 * (row + 0.5) / sp_.imageHeight) * tanV;
+        return (f_.forward + f_.right * x + f_.up * y).unit();
+    }
+
+    // Structured light needs the projector's pattern on the point: a second ray.
+    bool projectorSees(const Vec3& hit, const Vec3& normal, bool floor) const {
+        Vec3 toPoint = hit - f_.projector;
+        double distance = toPoint.length();
+        toPoint /= distance;
+        if (-toPoint.dot(normal) < cosLimit_) return false;
+        Vec3 blocker;
+        double t = 0;
+        Vec3 n;
+        Ray ray(f_.projector, toPoint, 1e-3, distance + 1.0);
+        if (!intersector_.intersectsWS(ray, blocker, n, t)) return true; // only the floor can be missed
+        return t > distance - (floor ? 1e-3 : 2e-3);
+    }
+
+    double albedo(const Vec3& p) const {
+        double r2 = 0.25 * sp_.markerDiameter * sp_.markerDiameter;
+        for (const Landmark& l : landmarks_)
+            if ((p - l.position).lengthSqr() < r2) return sp_.markerGray;
+        return sp_.skinGray;
+    }
+
+    mutable Intersector intersector_; // its search state is per call; one copy per task
+    const ScannerParameters& sp_;
+    HeadFrame f_;
+    const std::vector<Landmark>& landmarks_;
+    std::uint64_t seed_, head_;
+    double cosLimit_;
+};
+
+std::vector<HeadFrame> headFrames(const ScannerParameters& sp, double subjectHeight) {
+    std::vector<HeadFrame> frames;
+    for (int c = 0; c < sp.columns; ++c) {
+        double angle = 2 * kPi * (c + 0.5) / sp.columns;
+        Vec3 radial(std::cos(angle), std::sin(angle), 0);
+        for (double h : sp.headHeights) {
+            HeadFrame f;
+            f.camera = radial * sp.columnDistance + Vec3(0, 0, h);
+            // Each head aims at the body a little towards the middle of its height range.
+            double aim = std::clamp(h, 0.35 * subjectHeight, 0.8 * subjectHeight);
+            f.forward = (Vec3(0, 0, aim) - f.camera).unit();
+            f.right = f.forward.cross(Vec3(0, 0, 1)).unit();
+            f.up = f.right.cross(f.forward);
+            f.projector = f.camera + f.up * sp.baseline;
+            frames.push_back(f);
+        }
+    }
+    return frames;
+}
+
+void validate(const ScannerParameters& sp) {
+    if (sp.columns < 1 || sp.headHeights.empty()) throw std::invalid_argument("scanner needs at least one column and one head");
+    if (sp.imageWidth < 2 || sp.imageHeight < 2 || sp.imageWidth > 8192 || sp.imageHeight > 8192)
+        throw std::invalid_argument("scanner image size must be within 2-8192 pixels");
+    if (!(sp.noiseMin >= 0 && sp.noiseMax >= sp.noiseMin)) throw std::invalid_argument("scanner noise: need 0 <= min <= max");
+    if (!(sp.columnDistance > 0.3)) throw std::invalid_argument("scanner columns must stand more than 0.3 m from the subject");
+}
+
+/// Appends one head's range image as vertices and grid triangles.
+void appendRangeImage(const std::vector<Pixel>& image, const ScannerParameters& sp, const Registration& reg, int head,
+                      const Vec3& camera, Scan& scan) {
+    io::Mesh& m = scan.mesh;
+    const int w = sp.imageWidth, h = sp.imageHeight;
+    std::vector<std::int64_t> index(image.size(), -1);
+    for (std::size_t i = 0; i < image.size(); ++i) {
+        const Pixel& px = image[i];
+        if (!px.valid) continue;
+        index[i] = static_cast<std::int64_t>(m.positions.size());
+        Vec3 p = reg.apply(px.point), n = reg.rotation * px.normal;
+        m.positions.push_back({float(p[0]), float(p[1]), float(p[2])});
+        m.normals.push_back({float(n[0]), float(n[1]), float(n[2])});
+        m.gray.push_back(px.gray);
+        m.labels.push_back(px.floor ? -1 : head);
+        m.scalars["noise_sd"].push_back(px.sd);
+        m.scalars["outlier"].push_back(px.outlier ? 1.0f : 0.0f);
+        m.scalars["floor"].push_back(px.floor ? 1.0f : 0.0f);
+        scan.outliers += px.outlier;
+        scan.floorPoints += px.floor;
+        ++scan.heads[head].points;
+    }
+    auto edgeOk = [&](std::int64_t a, std::int64_t b) {
+        const io::Vec3f &p = m.positions[a], &q = m.positions[b];
+        double dx = p[0] - q[0], dy = p[1] - q[1], dz = p[2] - q[2];
+        return dx * dx + dy * dy + dz * dz < sp.maxEdge * sp.maxEdge;
+    };
+    auto add = [&](std::int64_t a, std::int64_t b, std::int64_t c) {
+        if (a < 0 || b < 0 || c < 0 || !edgeOk(a, b) || !edgeOk(b, c) || !edgeOk(c, a)) return;
+        // Wind counter-clockwise as seen from the camera (the outside of the surface).
+        const io::Vec3f &pa = m.positions[a], &pb = m.positions[b], &pc = m.positions[c];
+        Vec3 A(pa[0], pa[1], pa[2]), B(pb[0], pb[1], pb[2]), C(pc[0], pc[1], pc[2]);
+        if ((B - A).cross(C - A).dot(camera - A) < 0) std::swap(b, c);
+        m.triangles.push_back({std::uint32_t(a), std::uint32_t(b), std::uint32_t(c)});
+    };
+    for (int r = 0; r + 1 < h; ++r)
+        for (int c = 0; c + 1 < w; ++c) {
+            std::int64_t i00 = index[r * w + c], i01 = index[r * w + c + 1], i10 = index[(r + 1) * w + c], i11 = index[(r + 1) * w + c + 1];
+            if (i00 >= 0 && i11 >= 0) add(i00, i10, i11), add(i00, i11, i01);
+            else if (i01 >= 0 && i10 >= 0) add(i00, i10, i01), add(i01, i10, i11);
+        }
+}
+
+} // namespace
+
+Scan scanSubject(Subject& subject, const ScannerParameters& sp, std::uint64_t seed) {
+    validate(sp);
+    openvdb::FloatGrid::ConstPtr grid = subjectLevelSet(subject, 0.003);
+    double height = subject.stature > 0 ? subject.stature : 1.7;
+    std::vector<HeadFrame> frames = headFrames(sp, height);
+    std::mt19937_64 engine(seed);
+    Scan scan;
+    scan.heads.resize(frames.size());
+    Vec3 centre(0, 0, 0.5 * height);
+    for (std::size_t h = 0; h < frames.size(); ++h) {
+        ScanHead& head = scan.heads[h];
+        head.camera = frames[h].camera, head.projector = frames[h].projector, head.forward = frames[h].forward;
+        Registration reg = drawRegistration(engine, sp, centre, 0.5 * height + 0.5, head.registrationBound);
+        std::vector<Pixel> image(static_cast<std::size_t>(sp.imageWidth) * sp.imageHeight);
+        tbb::parallel_for(tbb::blocked_range<int>(0, sp.imageHeight, 8), [&](const tbb::blocked_range<int>& rows) {
+            HeadCamera camera(*grid, sp, frames[h], subject.landmarks, seed, h);
+            for (int r = rows.begin(); r != rows.end(); ++r)
+                for (int c = 0; c < sp.imageWidth; ++c) image[std::size_t(r) * sp.imageWidth + c] = camera.measure(r, c);
+        });
+        appendRangeImage(image, sp, reg, static_cast<int>(h), frames[h].camera, scan);
+    }
+    return scan;
+}
+
+} // namespace soma::hw

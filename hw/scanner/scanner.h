@@ -1,0 +1,86 @@
+#pragma once
+/// \file scanner.h
+/// \brief A virtual multi-head structured-light body scanner in the manner of the Breuckmann
+/// bodySCAN: camera/projector heads on columns around the subject, ray-cast visibility on the
+/// subject's level set (OpenVDB LevelSetRayIntersector), so holes come from real occlusion.
+///
+/// Each head sees a point only when both its camera and its projector (offset vertically by
+/// `baseline`) see it at less than the grazing limit. Depth noise along the camera ray grows
+/// from `noiseMin` (facing, near) to `noiseMax` (grazing, far) and is truncated at 3 SD. Each
+/// head's range image is triangulated on its pixel grid; the patches are then moved by a small
+/// per-head rigid registration error and concatenated, as a scanner's merge would leave them
+/// (seams and duplicated layers where heads overlap). Outliers are pushed along their ray.
+/// Gray levels: skin albedo times shading, dark round markers at the landmarks, a gray floor.
+/// Everything is a pure function of the inputs and the seed.
+
+#include "hw/subjects/subject.h"
+
+#include <cstdint>
+#include <vector>
+
+namespace soma::hw {
+
+struct ScannerParameters {
+    int columns = 4;                          ///< around the subject, the first at 45 degrees
+    std::vector<double> headHeights = {0.55, 1.40}; ///< m: one head per height on each column
+    double columnDistance = 1.25;             ///< m, from the subject's axis to the cameras
+    double baseline = 0.20;                   ///< m, projector above the camera
+    int imageWidth = 280, imageHeight = 520;  ///< pixels per range image
+    double fieldOfViewDeg = 62;               ///< vertical; horizontal follows the aspect
+    double noiseMin = 0.2e-3, noiseMax = 1.4e-3; ///< m, SD along the ray
+    double grazingLimitDeg = 76;              ///< no point beyond this angle of incidence
+    double registrationTranslation = 0.25e-3; ///< m, SD per axis of each head's offset
+    double registrationRotationDeg = 0.02;    ///< SD of each head's rotation about the subject
+    double outlierFraction = 4e-4;            ///< of measured points
+    double maxEdge = 0.012;                   ///< m: longer triangles are depth jumps, not surface
+    bool floor = true;                        ///< a floor disc under the subject
+    double floorRadius = 0.55;                ///< m
+    double skinGray = 0.62, markerGray = 0.12, floorGray = 0.35;
+    double markerDiameter = 0.01;             ///< m, dermographic-pen dots at the landmarks
+};
+
+struct ScanHead {
+    openvdb::Vec3d camera, projector, forward;
+    double registrationBound = 0; ///< m: the most its registration error moves a point of this head
+    std::size_t points = 0;
+};
+
+/// The scan mesh carries: positions, normals (from each range image), gray, labels (the head
+/// index, or -1 for a floor point), and scalars "noise_sd" (m), "outlier" (1 for an added
+/// outlier) and "floor" (1 on the floor).
+struct Scan {
+    io::Mesh mesh;
+    std::vector<ScanHead> heads;
+    std::size_t outliers = 0, floorPoints = 0;
+};
+
+/// Scans `subject` (its level set is built at 3 mm from its mesh when absent).
+Scan scanSubject(Subject& subject, const ScannerParameters& parameters, std::uint64_t seed);
+
+/// Counts on a scan mesh: for the docs and the tests.
+struct ScanStatistics {
+    std::size_t points = 0, triangles = 0, boundaryEdges = 0, boundaryLoops = 0, nonManifoldEdges = 0;
+};
+ScanStatistics scanStatistics(const io::Mesh& scan);
+
+/// Distance from points to a triangle mesh, with a uniform hash grid of its triangles; exact
+/// up to `reach` m, returns `reach` beyond it.
+class MeshDistance {
+public:
+    MeshDistance(const io::Mesh& mesh, double reach);
+    double operator()(const openvdb::Vec3d& p) const;
+
+private:
+    const io::Mesh& mesh_;
+    double cell_;
+    std::vector<std::vector<std::uint32_t>> buckets_;
+    openvdb::Coord lo_, dims_;
+};
+
+/// Which source-surface vertices have a scan point within `radius` m (by area weights the
+/// uncovered part is the hole area).
+std::vector<bool> coveredVertices(const io::Mesh& truth, const io::Mesh& scan, double radius);
+/// Area (m^2) of each vertex's share (a third of its triangles).
+std::vector<double> vertexAreas(const io::Mesh& mesh);
+
+} // namespace soma::hw

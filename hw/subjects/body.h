@@ -1,0 +1,105 @@
+#pragma once
+/// \file body.h
+/// \brief The built-in parametric body: a smooth implicit surface (smooth-min blended
+/// ellipsoids, round cones, rounded boxes and a lofted elliptic trunk) driven by anthropometric
+/// parameters and posed by joint angles, meshed with OpenVDB. Needs no data files.
+///
+/// Frame: metres, z up, floor at z = 0, the subject faces +y, its left is +x.
+/// Chest, waist and hip girths are calibrated on the implicit surface (convex hull of the
+/// horizontal section, arms left out, as a tape takes it), so the meshed body matches the
+/// requested girths to within about 1% (see tests/hw/test_body.cpp for the measured errors).
+
+#include "hw/subjects/subject.h"
+
+#include <array>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace soma::hw {
+
+enum class Sex { Female, Male };
+
+/// What an anthropometrist would record; every length in metres. Defaults: ANSUR II female means.
+struct BodyParameters {
+    Sex sex = Sex::Female;
+    double stature = 1.628;
+    double chestGirth = 0.947;       ///< at the bust point level (ANSUR chest circumference)
+    double waistGirth = 0.861;       ///< at the omphalion (navel) level
+    double hipGirth = 1.021;         ///< at the buttock level (ANSUR buttock circumference)
+    double shoulderBreadth = 0.365;  ///< biacromial
+    double upperArmLength = 0.311;   ///< acromion-radiale
+    double forearmLength = 0.241;    ///< radiale-stylion
+    double crotchHeight = 0.782;
+    double thighGirth = 0.616;       ///< 3 cm below the crotch
+    double calfGirth = 0.373;        ///< at the calf's widest level
+    double upperArmGirth = 0.306;    ///< at mid upper arm
+    double forearmGirth = 0.264;     ///< at the forearm's widest level, below the elbow
+    double neckGirth = 0.330;        ///< at mid neck
+    double adiposity = 0.4;          ///< 0 thin (lean, flat belly) .. 1 obese (belly, large blend radii)
+};
+
+/// Posture. Symmetric: both arms and both legs take the same angles.
+struct Pose {
+    std::string name = "standard";
+    /// m. When finite, shoulder abduction is solved so that the arm's closest approach to the
+    /// trunk and legs is this clearance (negative: the arm presses into the trunk).
+    double armClearance = 0.06;
+    double minShoulderAbductionDeg = 15; ///< lower bound on the solved abduction
+    double shoulderAbductionDeg = 20;  ///< used when armClearance is NaN
+    double shoulderFlexionDeg = 0;     ///< forward
+    double elbowFlexionDeg = 5;
+    /// m. When finite, hip abduction is solved from the gap between the knees (negative: they press).
+    double kneeGap = 0.08;
+    double hipAbductionDeg = 4;        ///< used when kneeGap is NaN
+    bool handsJoined = false;          ///< forearms bend so the hands meet in front of the belly (arms form a ring)
+};
+
+std::vector<std::string> bodyPresetNames();   ///< "female-average", "male-average", "female-obese", ...
+BodyParameters bodyPreset(const std::string& name); ///< throws std::invalid_argument listing the names
+std::vector<std::string> poseNames();         ///< "standard", "arms-relaxed", "arms-touching", "hands-joined", "legs-apart", "legs-touching"
+Pose posePreset(const std::string& name);     ///< throws std::invalid_argument listing the names
+
+/// The implicit body: signed distance estimate (m, negative inside) and which part is closest.
+/// Built once per (parameters, pose); evaluation is thread-safe.
+class BodyShape {
+public:
+    BodyShape(const BodyParameters& parameters, const Pose& pose);
+    ~BodyShape();
+    BodyShape(BodyShape&&) noexcept;
+
+    double distance(const openvdb::Vec3d& p) const;
+    BodyPart part(const openvdb::Vec3d& p) const;
+    /// World bounding box of the surface, with a margin of `margin` m.
+    openvdb::BBoxd bounds(double margin) const;
+    /// Named landmarks, projected onto the implicit surface.
+    std::vector<Landmark> landmarks() const;
+    /// Heights (m) at which the girths were calibrated: "chest", "waist", "hip", "thigh", "calf".
+    std::map<std::string, double> levels() const;
+    const BodyParameters& parameters() const;
+    const Pose& pose() const;
+
+    struct Impl;
+private:
+    std::unique_ptr<Impl> impl_;
+};
+
+struct BodyMeshOptions {
+    double voxel = 0.004;       ///< m: level-set voxel; the mesh has vertices about this far apart
+    double halfWidth = 3;       ///< voxels of narrow band on each side
+};
+
+/// The built-in subject: level set, watertight labelled mesh, landmarks, stature, and the
+/// girths measured on the mesh at the calibration levels.
+Subject makeBodySubject(const BodyParameters& parameters, const Pose& pose, const BodyMeshOptions& options = {});
+
+/// Horizontal girth as a tape measures it: perimeter of the convex hull of the mesh's section
+/// by the plane z = height, using only edges whose both ends carry one of `parts` (all when
+/// empty). 0 when the plane misses.
+double sectionGirth(const io::Mesh& mesh, double height, const std::vector<BodyPart>& parts = {});
+
+/// Perimeter of the convex hull of 2D points (Andrew's monotone chain); 0 for fewer than 3.
+double convexHullPerimeter(std::vector<std::array<double, 2>> points);
+
+} // namespace soma::hw

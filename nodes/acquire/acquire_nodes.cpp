@@ -1,0 +1,221 @@
+// acquire.file, acquire.virtual and the `soma scan` command.
+#include "nodes/register.h"
+#include "nodes/values/landmarks_value.h"
+#include "nodes/values/mesh_value.h"
+
+#include "hw/device.h"
+#include "hw/subjects/ansur.h"
+#include "hw/subjects/body.h"
+#include "hw/subjects/mesh_subjects.h"
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+namespace soma::nodes {
+
+using graph::ComputeContext;
+using graph::NodeBuilder;
+using graph::NodeError;
+
+namespace {
+
+/// Everything acquire.virtual and `soma scan` need, with the node's defaults.
+struct VirtualScanRequest {
+    std::string subject = "builtin", preset = "female-average", pose = "standard", smplBody = "woman", dataDir;
+    std::map<std::string, double> overrides; ///< "stature", "chest_girth", ... (m); "adiposity"
+    double voxel = 0.004;
+    hw::MakeHumanBuild makehuman;
+    hw::ScannerParameters scanner;
+    std::uint64_t seed = 7;
+};
+
+hw::BodyParameters bodyFor(const VirtualScanRequest& r) {
+    hw::BodyParameters p = r.preset == "ansur-female" ? hw::drawAnsurBody(hw::Sex::Female, r.seed)
+                         : r.preset == "ansur-male"   ? hw::drawAnsurBody(hw::Sex::Male, r.seed)
+                                                      : hw::bodyPreset(r.preset);
+    std::map<std::string, double*> fields = {{"stature", &p.stature},       {"chest_girth", &p.chestGirth},
+                                             {"waist_girth", &p.waistGirth}, {"hip_girth", &p.hipGirth},
+                                             {"adiposity", &p.adiposity}};
+    for (const auto& [name, value] : r.overrides)
+        if (value > 0 && fields.count(name)) *fields[name] = value;
+    return p;
+}
+
+std::string sharedData(const VirtualScanRequest& r) {
+    std::string dir = r.dataDir.empty() ? hw::findSharedData() : r.dataDir;
+    if (dir.empty() || !std::filesystem::is_directory(dir))
+        throw NodeError("subject '" + r.subject + "' needs the shared data folder (../shared/data or $SOMA_SHARED_DATA); none found");
+    return dir;
+}
+
+hw::Subject subjectFor(const VirtualScanRequest& r) {
+    if (r.subject == "makehuman") return hw::makeHumanSubject(sharedData(r), r.makehuman);
+    if (r.subject == "smpl") return hw::smplSubject(sharedData(r) + "/smpl/human_" + r.smplBody + ".obj");
+    return hw::makeBodySubject(bodyFor(r), hw::posePreset(r.pose), {r.voxel, 3});
+}
+
+std::vector<NamedPoint> truthLandmarks(const hw::Subject& s) {
+    std::vector<NamedPoint> points;
+    for (const hw::Landmark& l : s.landmarks)
+        points.push_back({l.name, {l.position[0], l.position[1], l.position[2]}, LandmarkSource::Truth});
+    return points;
+}
+
+VirtualScanRequest requestFrom(const graph::Params& p) {
+    VirtualScanRequest r;
+    r.subject = p.text("subject"), r.preset = p.text("preset"), r.pose = p.text("pose");
+    r.smplBody = p.text("smpl_body"), r.dataDir = p.text("data_dir");
+    for (const char* name : {"stature", "chest_girth", "waist_girth", "hip_girth", "adiposity"}) r.overrides[name] = p.number(name);
+    r.voxel = p.number("voxel");
+    r.makehuman = {p.number("mh_gender"), p.number("mh_muscle"), p.number("mh_weight")};
+    hw::ScannerParameters& s = r.scanner;
+    s.columns = static_cast<int>(p.integer("columns"));
+    s.headHeights = p.integer("heads_per_column") == 1 ? std::vector<double>{0.95}
+                  : p.integer("heads_per_column") == 2 ? std::vector<double>{0.55, 1.40}
+                                                       : std::vector<double>{0.40, 0.95, 1.50};
+    s.imageHeight = static_cast<int>(p.integer("resolution"));
+    s.imageWidth = std::max(2, static_cast<int>(std::lround(0.54 * s.imageHeight)));
+    s.noiseMin = p.number("noise_min_mm") * 1e-3, s.noiseMax = p.number("noise_max_mm") * 1e-3;
+    s.outlierFraction = p.number("outliers");
+    s.registrationTranslation = p.number("registration_mm") * 1e-3;
+    s.registrationRotationDeg = p.number("registration_deg");
+    s.floor = p.boolean("floor");
+    if (!p.boolean("markers")) s.markerGray = s.skinGray;
+    if (s.noiseMax < s.noiseMin) throw NodeError("noise_max_mm must be at least noise_min_mm");
+    r.seed = static_cast<std::uint64_t>(p.integer("seed"));
+    return r;
+}
+
+void declareVirtual(NodeBuilder& b) {
+    b.doc("Scans a virtual subject with the virtual multi-head structured-light scanner; outputs the scan and the ground truth.")
+        .version(1)
+        .compute([](ComputeContext& ctx) {
+            VirtualScanRequest r = requestFrom(ctx.params());
+            ctx.progress(0.05, "subject");
+            hw::Subject subject = subjectFor(r);
+            ctx.progress(0.4, "scanning");
+            hw::Scan scan = hw::scanSubject(subject, r.scanner, r.seed);
+            if (scan.mesh.vertexCount() == 0) throw NodeError("the scanner saw nothing: check the head layout and resolution");
+            ctx.setOutput("mesh", std::make_shared<MeshValue>(std::move(scan.mesh)));
+            ctx.setOutput("landmarks", std::make_shared<LandmarksValue>(truthLandmarks(subject)));
+            ctx.setOutput("truth", std::make_shared<MeshValue>(std::move(subject.mesh)));
+        });
+    b.output("mesh", "Mesh").doc("the scan: range-image patches with gray, per-head labels, noise_sd/outlier/floor scalars; m, z up");
+    b.output("truth", "Mesh").doc("the watertight source surface with body-part labels (1 head .. 6 right leg)");
+    b.output("landmarks", "Landmarks").doc("the subject's landmarks on the source surface (source: truth)");
+    b.choice("subject", "builtin", {"builtin", "makehuman", "smpl"}).doc("built-in parametric body, or a mesh from the shared data");
+    std::vector<std::string> presets = hw::bodyPresetNames();
+    presets.push_back("ansur-female"), presets.push_back("ansur-male");
+    b.choice("preset", "female-average", presets).doc("built-in body; ansur-* draws one from ANSUR II statistics with the seed");
+    b.choice("pose", "standard", hw::poseNames()).doc("built-in body posture");
+    b.number("stature", 0).range(0, 2.4).unit("m").doc("override the preset (0 keeps it)");
+    b.number("chest_girth", 0).range(0, 2).unit("m").doc("override the preset (0 keeps it)");
+    b.number("waist_girth", 0).range(0, 2).unit("m").doc("override the preset (0 keeps it)");
+    b.number("hip_girth", 0).range(0, 2).unit("m").doc("override the preset (0 keeps it)");
+    b.number("adiposity", 0).range(0, 1).doc("override the preset: 0 thin .. 1 obese (0 keeps it)");
+    b.number("voxel", 0.004).range(0.001, 0.02).unit("m").doc("built-in body: level-set voxel of the source surface");
+    b.number("mh_gender", 0).range(0, 1).doc("makehuman: 0 female .. 1 male");
+    b.number("mh_muscle", 0.5).range(0, 1).doc("makehuman: muscle, 0.5 average");
+    b.number("mh_weight", 0.5).range(0, 1).doc("makehuman: weight, 0.5 average, 1 obese");
+    b.choice("smpl_body", "woman", {"woman", "man"}).doc("smpl: which body");
+    b.text("data_dir", "").doc("shared data folder for makehuman/smpl (empty: $SOMA_SHARED_DATA or ../shared/data)");
+    b.integer("columns", 4).range(1, 16).doc("scanner columns around the subject");
+    b.integer("heads_per_column", 2).range(1, 3).doc("camera/projector heads on each column");
+    b.integer("resolution", 520).range(16, 4096).unit("pixels").doc("range-image rows per head (columns: 0.54 x rows)");
+    b.number("noise_min_mm", 0.2).range(0, 10).unit("mm").doc("depth noise SD facing the head");
+    b.number("noise_max_mm", 1.4).range(0, 20).unit("mm").doc("depth noise SD at grazing incidence");
+    b.number("outliers", 4e-4).range(0, 0.1).doc("fraction of points thrown along their ray by 2-15 cm");
+    b.number("registration_mm", 0.25).range(0, 20).unit("mm").doc("SD of each head's registration offset");
+    b.number("registration_deg", 0.02).range(0, 5).unit("deg").doc("SD of each head's registration rotation");
+    b.boolean("floor", true).doc("scan the floor around the feet");
+    b.boolean("markers", true).doc("dark 1 cm skin markers at the landmarks");
+    b.integer("seed", 7).range(0, 1e15).doc("noise, outliers and registration errors follow from it");
+}
+
+void declareFile(NodeBuilder& b) {
+    b.doc("Reads a scanner's export (PLY, OBJ, OFF, STL, XYZ) as a scan: declared units and up axis, optional OBJ groups.")
+        .version(1)
+        .compute([](ComputeContext& ctx) {
+            io::ReadOptions options;
+            options.units = io::parseLengthUnit(ctx.params().text("units"));
+            options.up = io::parseUpAxis(ctx.params().text("up"));
+            std::stringstream groups(ctx.params().text("groups"));
+            for (std::string g; std::getline(groups, g, ',');)
+                if (!g.empty()) options.objGroups.push_back(g);
+            hw::FileDevice device(ctx.path("path").string(), options);
+            hw::Acquisition a = device.acquire();
+            io::checkBodyExtent(a.scan, options.units, ctx.path("path").string());
+            ctx.setOutput("mesh", std::make_shared<MeshValue>(std::move(a.scan)));
+        });
+    b.output("mesh", "Mesh").doc("the scan, metres, z up");
+    b.path("path").doc("scan file; its content enters the cache key");
+    b.choice("units", "mm", {"mm", "cm", "dm", "m"}).doc("length unit of the file (body scanners mostly write mm)");
+    b.choice("up", "z", {"y", "z"}).doc("the file's up axis");
+    b.text("groups", "").doc("OBJ only: comma-separated groups to keep (e.g. body)");
+}
+
+// soma scan [--preset P] [--pose Q] [--seed N] [--subject S] [--voxel V] [--resolution R] --out DIR
+int scanCommand(const std::vector<std::string>& args) {
+    VirtualScanRequest r;
+    std::string out;
+    r.scanner.imageWidth = 280;
+    for (std::size_t i = 0; i < args.size(); ++i) {
+        auto value = [&]() -> std::string {
+            if (i + 1 >= args.size()) throw std::invalid_argument(args[i] + " needs a value");
+            return args[++i];
+        };
+        const std::string& a = args[i];
+        if (a == "--preset") r.preset = value();
+        else if (a == "--pose") r.pose = value();
+        else if (a == "--seed") r.seed = std::stoull(value());
+        else if (a == "--subject") r.subject = value();
+        else if (a == "--voxel") r.voxel = std::stod(value());
+        else if (a == "--resolution") r.scanner.imageHeight = std::stoi(value()), r.scanner.imageWidth = int(0.54 * r.scanner.imageHeight);
+        else if (a == "--out") out = value();
+        else if (a == "-h" || a == "--help") {
+            std::cout << "soma scan [--subject builtin|makehuman|smpl] [--preset NAME] [--pose NAME] [--seed N]\n"
+                         "          [--voxel M] [--resolution ROWS] --out DIR\n"
+                         "writes DIR/scan.ply, DIR/truth.ply, DIR/landmarks.csv|json, DIR/truth.json\n";
+            return 0;
+        } else throw std::invalid_argument("unknown option '" + a + "' (try soma scan --help)");
+    }
+    if (out.empty()) throw std::invalid_argument("soma scan needs --out DIR");
+    hw::Subject subject = subjectFor(r);
+    hw::Scan scan = hw::scanSubject(subject, r.scanner, r.seed);
+    std::filesystem::create_directories(out);
+    io::writeMesh(out + "/scan.ply", scan.mesh);
+    io::writeMesh(out + "/truth.ply", subject.mesh);
+    std::vector<NamedPoint> points = truthLandmarks(subject);
+    writeLandmarksCsv(out + "/landmarks.csv", points);
+    std::ofstream(out + "/landmarks.json") << landmarksJson(points);
+    nlohmann::json truth = {{"subject", subject.name}, {"units", "m"}, {"measurements", subject.measurements},
+                            {"scan_points", scan.mesh.vertexCount()}, {"outliers", scan.outliers}, {"seed", r.seed}};
+    std::ofstream(out + "/truth.json") << truth.dump(2) << "\n";
+    std::cout << fmt::format("{}: {} scan points, {} triangles; truth {} vertices -> {}/\n", subject.name, scan.mesh.vertexCount(),
+                             scan.mesh.triangleCount(), subject.mesh.vertexCount(), out);
+    return 0;
+}
+
+} // namespace
+
+void registerAcquireScanNodes(graph::Registries& r) {
+    r.nodes.add("acquire.virtual", declareVirtual);
+    r.nodes.add("acquire.file", declareFile);
+    r.commands["scan"] = {"write a virtual scan and its ground truth to files", [](const std::vector<std::string>& args) {
+                              try {
+                                  return scanCommand(args);
+                              } catch (const std::invalid_argument& e) {
+                                  std::cerr << "soma scan: " << e.what() << "\n";
+                                  return 2;
+                              } catch (const std::exception& e) {
+                                  std::cerr << "soma scan: " << e.what() << "\n";
+                                  return 1;
+                              }
+                          }};
+}
+
+} // namespace soma::nodes
