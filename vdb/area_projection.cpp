@@ -69,7 +69,7 @@ std::vector<Coord> leafOrigins(const TreeT& tree) {
 
 /// Voxel origin of the leaf at a coarse (one voxel per leaf) coordinate. Multiplied, not
 /// shifted: a left shift of a negative coordinate is undefined behaviour.
-inline Coord leafOrigin(const Coord& coarse) { return Coord(coarse.x() * kLeafDim, coarse.y() * kLeafDim, coarse.z() * kLeafDim); }
+inline Coord coarseToLeafOrigin(const Coord& coarse) { return Coord(coarse.x() * kLeafDim, coarse.y() * kLeafDim, coarse.z() * kLeafDim); }
 
 /// Origins of every leaf within `reach` voxels (box distance) of a leaf of `tree`, found by
 /// dilating a coarse mask (one voxel per leaf) by ceil(reach / 8) in all 26 directions.
@@ -84,11 +84,11 @@ std::vector<Coord> dilatedLeafOrigins(const TreeT& tree, int reach) {
     origins.reserve(coarse.activeVoxelCount());
     for (auto it = coarse.cbeginValueOn(); it; ++it) {
         if (it.isVoxelValue()) {
-            origins.push_back(leafOrigin(it.getCoord()));
+            origins.push_back(coarseToLeafOrigin(it.getCoord()));
         } else { // a tile of the coarse mask: every voxel in it
             CoordBBox box;
             it.getBoundingBox(box);
-            for (auto c = box.begin(); c; ++c) origins.push_back(leafOrigin(*c));
+            for (auto c = box.begin(); c; ++c) origins.push_back(coarseToLeafOrigin(*c));
         }
     }
     return origins;
