@@ -18,3 +18,9 @@ if(NOT stats IN_LIST SOMA_SKIP_SUITES AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sta
   target_link_libraries(soma_nodes PUBLIC soma_stats CLI11::CLI11)
   target_compile_definitions(soma_nodes PRIVATE SOMA_HAVE_STATS)
 endif()
+
+# Clean and remesh families (issue 4): graph-free libraries plus their node declarations.
+add_subdirectory(clean)
+add_subdirectory(remesh)
+target_sources(soma_nodes PRIVATE clean/clean_nodes.cpp remesh/remesh_nodes.cpp remesh/surface_quality.cpp)
+target_link_libraries(soma_nodes PUBLIC soma_clean soma_remesh)

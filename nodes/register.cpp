@@ -34,6 +34,8 @@ void registerAll(graph::Registries& r) {
     registerVdbNodes(r);
     registerAcquireNodes(r);
     registerAcquireScanNodes(r);
+    registerCleanNodes(r);
+    registerRemeshNodes(r);
     registerAptNodes(r);
 #ifdef SOMA_HAVE_STATS
     registerStatsNodes(r);

@@ -14,6 +14,8 @@ void registerIoNodes(graph::Registries& registries);
 void registerVdbNodes(graph::Registries& registries);
 void registerAcquireNodes(graph::Registries& registries);
 void registerAcquireScanNodes(graph::Registries& registries); ///< acquire.virtual, acquire.file, `soma scan`
+void registerCleanNodes(graph::Registries& registries);
+void registerRemeshNodes(graph::Registries& registries);
 void registerAptNodes(graph::Registries& registries);
 /// stats.* nodes, io.read_table and the `soma stats` command (when nodes/stats is built).
 void registerStatsNodes(graph::Registries& registries);

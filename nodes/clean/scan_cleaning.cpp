@@ -1,0 +1,523 @@
+#include "nodes/clean/scan_cleaning.h"
+
+#include "io/mesh_io.h"
+#include "nodes/clean/mesh_geometry.h"
+#include "nodes/clean/point_index.h"
+#include "nodes/clean/surface_distance.h"
+
+#include <Eigen/Eigenvalues>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numeric>
+#include <random>
+#include <unordered_map>
+
+namespace soma::clean {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+double length(const io::Vec3f& a, const io::Vec3f& b) {
+    double dx = double(a[0]) - b[0], dy = double(a[1]) - b[1], dz = double(a[2]) - b[2];
+    return std::sqrt(dx * dx + dy * dy + dz * dz);
+}
+
+std::uint64_t edgeKey(std::uint32_t a, std::uint32_t b) { return std::uint64_t(std::min(a, b)) << 32 | std::max(a, b); }
+
+/// Removes the marked vertices (and their triangles) and the marked triangles; records the step.
+io::Mesh removeMarked(const io::Mesh& mesh, const std::vector<bool>& dropVertex, const std::vector<bool>& dropTriangle,
+                      CleanStep& step) {
+    std::vector<bool> keepV(mesh.vertexCount()), keepT(mesh.triangleCount());
+    for (std::size_t v = 0; v < keepV.size(); ++v) keepV[v] = !dropVertex[v], step.vertices += dropVertex[v];
+    for (std::size_t t = 0; t < keepT.size(); ++t) {
+        const io::Triangle& tri = mesh.triangles[t];
+        keepT[t] = !dropTriangle[t] && keepV[tri[0]] && keepV[tri[1]] && keepV[tri[2]];
+        if (!keepT[t]) ++step.triangles, step.area += triangleArea(mesh, tri);
+    }
+    return compactMesh(mesh, keepV, keepT, false);
+}
+
+io::Mesh removeVertices(const io::Mesh& mesh, const std::vector<bool>& drop, CleanStep& step) {
+    return removeMarked(mesh, drop, std::vector<bool>(mesh.triangleCount(), false), step);
+}
+
+io::Mesh removeTriangles(const io::Mesh& mesh, const std::vector<bool>& drop, CleanStep& step) {
+    return removeMarked(mesh, std::vector<bool>(mesh.vertexCount(), false), drop, step);
+}
+
+/// Replaces every index by its representative and drops the vertices that are not their own.
+io::Mesh mergeVertices(const io::Mesh& mesh, const std::vector<std::uint32_t>& representative) {
+    io::Mesh merged = mesh;
+    for (io::Triangle& t : merged.triangles)
+        for (std::uint32_t& v : t) v = representative[v];
+    std::vector<bool> keep(mesh.vertexCount());
+    for (std::size_t v = 0; v < keep.size(); ++v) keep[v] = representative[v] == v;
+    return compactMesh(merged, keep, std::vector<bool>(mesh.triangleCount(), true), false);
+}
+
+// --- 1. weld ---------------------------------------------------------------------------------
+
+io::Mesh weldVertices(const io::Mesh& mesh, double tolerance, CleanStep& step) {
+    std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells;
+    auto cellOf = [&](const io::Vec3f& p, int k) { return static_cast<std::int64_t>(std::floor(p[k] / tolerance)); };
+    auto key = [](std::int64_t x, std::int64_t y, std::int64_t z) {
+        return std::uint64_t(x & 0x1fffff) << 42 | std::uint64_t(y & 0x1fffff) << 21 | std::uint64_t(z & 0x1fffff);
+    };
+    std::vector<std::uint32_t> representative(mesh.vertexCount());
+    for (std::uint32_t v = 0; v < mesh.vertexCount(); ++v) {
+        const io::Vec3f& p = mesh.positions[v];
+        std::int64_t c[3] = {cellOf(p, 0), cellOf(p, 1), cellOf(p, 2)};
+        representative[v] = v;
+        for (int dx = -1; dx <= 1 && representative[v] == v; ++dx)
+            for (int dy = -1; dy <= 1 && representative[v] == v; ++dy)
+                for (int dz = -1; dz <= 1 && representative[v] == v; ++dz) {
+                    auto it = cells.find(key(c[0] + dx, c[1] + dy, c[2] + dz));
+                    if (it == cells.end()) continue;
+                    for (std::uint32_t u : it->second)
+                        if (length(p, mesh.positions[u]) <= tolerance) { representative[v] = u; break; }
+                }
+        if (representative[v] == v) cells[key(c[0], c[1], c[2])].push_back(v);
+        else ++step.vertices;
+    }
+    step.note = "merged into a coincident vertex";
+    return step.vertices ? mergeVertices(mesh, representative) : mesh;
+}
+
+// --- 2. degenerate and needle triangles -----------------------------------------------------------
+
+bool isDegenerate(const io::Mesh& mesh, const io::Triangle& t, double minArea) {
+    return t[0] == t[1] || t[1] == t[2] || t[0] == t[2] || triangleArea(mesh, t) < minArea;
+}
+
+io::Mesh collapseNeedles(const io::Mesh& mesh, double ratio, std::size_t& collapsed) {
+    std::vector<std::uint32_t> representative(mesh.vertexCount());
+    std::iota(representative.begin(), representative.end(), 0u);
+    std::vector<bool> touched(mesh.vertexCount(), false);
+    io::Mesh moved = mesh;
+    for (const io::Triangle& t : mesh.triangles) {
+        double e[3];
+        for (int i = 0; i < 3; ++i) e[i] = length(mesh.positions[t[i]], mesh.positions[t[(i + 1) % 3]]);
+        int shortest = int(std::min_element(e, e + 3) - e);
+        double longest = *std::max_element(e, e + 3);
+        std::uint32_t a = t[shortest], b = t[(shortest + 1) % 3];
+        // One collapse per vertex and pass, so chains of needles do not drift.
+        if (!(e[shortest] < ratio * longest) || touched[a] || touched[b] || a == b) continue;
+        touched[a] = touched[b] = true;
+        representative[b] = a;
+        for (int k = 0; k < 3; ++k) moved.positions[a][k] = 0.5f * (mesh.positions[a][k] + mesh.positions[b][k]);
+        ++collapsed;
+    }
+    return collapsed ? mergeVertices(moved, representative) : mesh;
+}
+
+io::Mesh removeDegenerate(const io::Mesh& mesh, const CleanOptions& o, CleanStep& step) {
+    std::size_t collapsed = 0;
+    io::Mesh out = collapseNeedles(mesh, o.needleRatio, collapsed);
+    step.vertices = collapsed;
+    std::vector<bool> drop(out.triangleCount(), false);
+    std::size_t caps = 0;
+    for (std::size_t t = 0; t < out.triangleCount(); ++t) {
+        const io::Triangle& tri = out.triangles[t];
+        if (isDegenerate(out, tri, o.minTriangleArea)) { drop[t] = true; continue; }
+        double longest = 0;
+        for (int i = 0; i < 3; ++i) longest = std::max(longest, length(out.positions[tri[i]], out.positions[tri[(i + 1) % 3]]));
+        // A cap has no short edge but a vanishing height over its longest one.
+        if (2 * triangleArea(out, tri) / longest < o.needleRatio * longest) drop[t] = true, ++caps;
+    }
+    CleanStep removed;
+    out = removeTriangles(out, drop, removed);
+    step.triangles = removed.triangles, step.area = removed.area;
+    step.note = std::to_string(collapsed) + " needle edges collapsed (vertices merged), " + std::to_string(caps) + " caps removed";
+    return out;
+}
+
+// --- 3. duplicate triangles ---------------------------------------------------------------------
+
+io::Mesh removeDuplicateTriangles(const io::Mesh& mesh, CleanStep& step) {
+    std::map<std::array<std::uint32_t, 3>, std::uint32_t> seen;
+    std::vector<bool> drop(mesh.triangleCount(), false);
+    for (std::uint32_t t = 0; t < mesh.triangleCount(); ++t) {
+        std::array<std::uint32_t, 3> sorted = mesh.triangles[t];
+        std::sort(sorted.begin(), sorted.end());
+        drop[t] = !seen.emplace(sorted, t).second;
+    }
+    step.note = "same three vertices as another triangle";
+    return removeTriangles(mesh, drop, step);
+}
+
+// --- 4. non-manifold edges --------------------------------------------------------------------
+
+io::Mesh removeNonManifoldEdges(const io::Mesh& mesh, CleanStep& step) {
+    std::unordered_map<std::uint64_t, int> uses;
+    for (const io::Triangle& t : mesh.triangles)
+        for (int i = 0; i < 3; ++i) ++uses[edgeKey(t[i], t[(i + 1) % 3])];
+    std::vector<std::uint32_t> suspects;
+    for (std::uint32_t t = 0; t < mesh.triangleCount(); ++t)
+        for (int i = 0; i < 3; ++i)
+            if (uses[edgeKey(mesh.triangles[t][i], mesh.triangles[t][(i + 1) % 3])] > 2) { suspects.push_back(t); break; }
+    // Skin triangles have manifold neighbours across their other edges, fins and flaps do not:
+    // accept the best connected first, larger first among equals.
+    auto connected = [&](std::uint32_t t) {
+        int n = 0;
+        for (int i = 0; i < 3; ++i) n += uses[edgeKey(mesh.triangles[t][i], mesh.triangles[t][(i + 1) % 3])] == 2;
+        return n;
+    };
+    std::sort(suspects.begin(), suspects.end(), [&](std::uint32_t a, std::uint32_t b) {
+        int ca = connected(a), cb = connected(b);
+        if (ca != cb) return ca > cb;
+        return triangleArea(mesh, mesh.triangles[a]) > triangleArea(mesh, mesh.triangles[b]);
+    });
+    std::unordered_map<std::uint64_t, int> accepted;
+    std::vector<bool> isSuspect(mesh.triangleCount(), false), drop(mesh.triangleCount(), false);
+    for (std::uint32_t t : suspects) isSuspect[t] = true;
+    for (std::uint32_t t = 0; t < mesh.triangleCount(); ++t)
+        if (!isSuspect[t])
+            for (int i = 0; i < 3; ++i) ++accepted[edgeKey(mesh.triangles[t][i], mesh.triangles[t][(i + 1) % 3])];
+    for (std::uint32_t t : suspects) {
+        const io::Triangle& tri = mesh.triangles[t];
+        bool fits = true;
+        for (int i = 0; i < 3; ++i) fits = fits && accepted[edgeKey(tri[i], tri[(i + 1) % 3])] < 2;
+        if (!fits) { drop[t] = true; continue; }
+        for (int i = 0; i < 3; ++i) ++accepted[edgeKey(tri[i], tri[(i + 1) % 3])];
+    }
+    step.note = "triangles beyond two on an edge (the least connected go)";
+    return removeTriangles(mesh, drop, step);
+}
+
+// --- 5. floor -------------------------------------------------------------------------------
+
+struct Plane {
+    Eigen::Vector3d n{0, 0, 1};
+    double d = 0;
+    double signedDistance(const io::Vec3f& p) const { return n.x() * p[0] + n.y() * p[1] + n.z() * p[2] + d; }
+};
+
+Plane fitPlane(const std::vector<io::Vec3f>& points, const std::vector<std::uint32_t>& ids) {
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (std::uint32_t i : ids) mean += Eigen::Vector3d(points[i][0], points[i][1], points[i][2]);
+    mean /= double(ids.size());
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (std::uint32_t i : ids) {
+        Eigen::Vector3d q = Eigen::Vector3d(points[i][0], points[i][1], points[i][2]) - mean;
+        cov += q * q.transpose();
+    }
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+    Plane plane;
+    plane.n = eig.eigenvectors().col(0);
+    if (plane.n.z() < 0) plane.n = -plane.n;
+    plane.d = -plane.n.dot(mean);
+    return plane;
+}
+
+std::vector<std::uint32_t> planeInliers(const std::vector<io::Vec3f>& points, const std::vector<std::uint32_t>& candidates,
+                                        const Plane& plane, double tolerance) {
+    std::vector<std::uint32_t> inliers;
+    for (std::uint32_t i : candidates)
+        if (std::abs(plane.signedDistance(points[i])) <= tolerance) inliers.push_back(i);
+    return inliers;
+}
+
+double horizontalArea(const std::vector<io::Vec3f>& points, const std::vector<std::uint32_t>& ids) {
+    float lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
+    for (std::uint32_t i : ids)
+        for (int k = 0; k < 2; ++k) lo[k] = std::min(lo[k], points[i][k]), hi[k] = std::max(hi[k], points[i][k]);
+    return ids.empty() ? 0.0 : double(hi[0] - lo[0]) * (hi[1] - lo[1]);
+}
+
+/// RANSAC over upward-facing points of the bottom slab (all of its points without normals).
+bool findFloor(const io::Mesh& mesh, const std::vector<io::Vec3f>& normals, const CleanOptions& o, Plane& floor) {
+    std::vector<float> z;
+    for (const io::Vec3f& p : mesh.positions) z.push_back(p[2]);
+    // A low quantile, not the minimum, so a few outliers under the floor do not move the slab.
+    std::size_t q = z.size() / 500;
+    std::nth_element(z.begin(), z.begin() + q, z.end());
+    double zLow = z[q] - o.floorTolerance;
+    double cosTilt = std::cos(o.floorMaxTiltDeg * kPi / 180);
+    std::vector<std::uint32_t> candidates;
+    for (std::uint32_t v = 0; v < mesh.vertexCount(); ++v)
+        if (mesh.positions[v][2] <= zLow + o.floorSearchHeight && (normals.empty() || normals[v][2] >= cosTilt)) candidates.push_back(v);
+    if (candidates.size() < std::max<std::size_t>(o.floorMinPoints, 3)) return false;
+    std::mt19937 rng(o.seed);
+    std::uniform_int_distribution<std::size_t> pick(0, candidates.size() - 1);
+    std::vector<std::uint32_t> best;
+    for (int iteration = 0; iteration < 256; ++iteration) {
+        std::vector<std::uint32_t> sample = {candidates[pick(rng)], candidates[pick(rng)], candidates[pick(rng)]};
+        const auto& p = mesh.positions;
+        Eigen::Vector3d a(p[sample[0]][0], p[sample[0]][1], p[sample[0]][2]), b(p[sample[1]][0], p[sample[1]][1], p[sample[1]][2]),
+            c(p[sample[2]][0], p[sample[2]][1], p[sample[2]][2]);
+        Eigen::Vector3d n = (b - a).cross(c - a);
+        if (!(n.norm() > 1e-12)) continue;
+        n.normalize();
+        if (std::abs(n.z()) < cosTilt) continue;
+        Plane plane{n.z() < 0 ? -n : n, 0};
+        plane.d = -plane.n.dot(a);
+        std::vector<std::uint32_t> inliers = planeInliers(mesh.positions, candidates, plane, o.floorTolerance);
+        if (inliers.size() > best.size()) best.swap(inliers);
+    }
+    if (best.size() < o.floorMinPoints) return false;
+    floor = fitPlane(mesh.positions, best); // least squares on the consensus set
+    best = planeInliers(mesh.positions, candidates, floor, o.floorTolerance);
+    return best.size() >= o.floorMinPoints && std::abs(floor.n.z()) >= cosTilt &&
+           horizontalArea(mesh.positions, best) >= o.floorMinArea;
+}
+
+io::Mesh removeFloor(const io::Mesh& mesh, const CleanOptions& o, CleanStep& step, CleanResult& result) {
+    std::vector<io::Vec3f> normals = !mesh.triangles.empty() ? vertexNormals(mesh) : mesh.normals;
+    Plane floor;
+    if (!findFloor(mesh, normals, o, floor)) {
+        step.note = "no floor found (nothing removed)";
+        return mesh;
+    }
+    result.floorFound = true;
+    result.floorPlane = {floor.n.x(), floor.n.y(), floor.n.z(), floor.d};
+    std::vector<bool> drop(mesh.vertexCount(), false);
+    for (std::uint32_t v = 0; v < mesh.vertexCount(); ++v) {
+        double s = floor.signedDistance(mesh.positions[v]);
+        // Soles touch the floor but face down: keep them; anything under the floor goes.
+        bool facesDown = !normals.empty() && normals[v][2] < -0.5;
+        drop[v] = s < -o.floorTolerance || (s <= o.floorTolerance && !facesDown);
+    }
+    step.note = "plane z = " + std::to_string(-floor.d / floor.n.z()) + " m, tilt " +
+                std::to_string(std::acos(std::min(1.0, floor.n.z())) * 180 / kPi) + " deg";
+    return removeVertices(mesh, drop, step);
+}
+
+// --- 6. outliers ----------------------------------------------------------------------------
+
+io::Mesh removeOutliers(const io::Mesh& mesh, const CleanOptions& o, CleanStep& statistical, CleanStep& radius) {
+    const std::size_t n = mesh.vertexCount();
+    if (n < 2) return mesh;
+    PointIndex index(mesh.positions);
+    const std::size_t k = std::min(n, std::max(o.outlierNeighbours, o.radiusNeighbours) + 1); // +1: the point itself
+    std::vector<double> meanDistance(n);
+    std::vector<bool> lonely(n, false);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 512), [&](const tbb::blocked_range<std::size_t>& r) {
+        std::vector<std::uint32_t> ids(k);
+        std::vector<float> d2(k);
+        for (std::size_t v = r.begin(); v != r.end(); ++v) {
+            std::size_t found = index.nearest(mesh.positions[v], k, ids.data(), d2.data());
+            std::size_t kStat = std::min(found, o.outlierNeighbours + 1);
+            double sum = 0;
+            for (std::size_t i = 1; i < kStat; ++i) sum += std::sqrt(d2[i]);
+            meanDistance[v] = kStat > 1 ? sum / double(kStat - 1) : 0;
+            std::size_t within = 0;
+            for (std::size_t i = 1; i < found; ++i) within += std::sqrt(d2[i]) <= o.outlierRadius;
+            lonely[v] = within < o.radiusNeighbours;
+        }
+    });
+    double mean = std::accumulate(meanDistance.begin(), meanDistance.end(), 0.0) / double(n), var = 0;
+    for (double d : meanDistance) var += (d - mean) * (d - mean);
+    double limit = mean + o.outlierSigma * std::sqrt(var / double(n));
+    // In a triangle mesh the largest component is the body: its sparse parts (large triangles)
+    // are not outliers. The point tests are for stray points and fragments.
+    std::vector<bool> exempt(n, false);
+    if (!mesh.triangles.empty()) {
+        std::uint32_t count = 0;
+        std::vector<std::uint32_t> component = vertexComponents(mesh, &count);
+        std::vector<std::size_t> size(count, 0);
+        for (std::uint32_t c : component) ++size[c];
+        std::uint32_t largest = std::uint32_t(std::max_element(size.begin(), size.end()) - size.begin());
+        for (std::size_t v = 0; v < n; ++v) exempt[v] = component[v] == largest;
+    }
+    std::vector<bool> dropStat(n), dropRadius(n);
+    for (std::size_t v = 0; v < n; ++v)
+        dropStat[v] = !exempt[v] && meanDistance[v] > limit, dropRadius[v] = !exempt[v] && !dropStat[v] && lonely[v];
+    statistical.note = "mean distance to " + std::to_string(o.outlierNeighbours) + " neighbours above " + std::to_string(limit) + " m";
+    radius.note = "fewer than " + std::to_string(o.radiusNeighbours) + " neighbours within " + std::to_string(o.outlierRadius) + " m";
+    io::Mesh out = removeVertices(mesh, dropStat, statistical);
+    std::vector<bool> keptRadius;
+    for (std::size_t v = 0; v < n; ++v)
+        if (!dropStat[v]) keptRadius.push_back(dropRadius[v]);
+    return removeVertices(out, keptRadius, radius);
+}
+
+// --- 7, 8. doubled layers and small components --------------------------------------------------
+
+io::Mesh removeLayersAndFragments(const io::Mesh& mesh, const CleanOptions& o, CleanStep& layers, CleanStep& fragments) {
+    std::uint32_t count = 0;
+    std::vector<std::uint32_t> component = vertexComponents(mesh, &count);
+    std::vector<std::size_t> size(count, 0);
+    for (std::uint32_t c : component) ++size[c];
+    std::uint32_t largest = std::uint32_t(std::max_element(size.begin(), size.end()) - size.begin());
+    std::vector<bool> drop(mesh.vertexCount(), false), isLayer(count, false), isFragment(count, false);
+    for (std::uint32_t c = 0; c < count; ++c) isFragment[c] = c != largest && size[c] < o.minComponentFraction * size[largest];
+    if (!mesh.triangles.empty() && count > 1) {
+        SurfaceDistance surface(mesh, 12);
+        std::vector<std::size_t> near(count, 0);
+        for (std::uint32_t v = 0; v < mesh.vertexCount(); ++v) {
+            std::uint32_t c = component[v];
+            if (c == largest || size[c] < 3) continue;
+            // Near a larger component's surface (ties broken by id, so of two equal layers one stays).
+            auto larger = [&](std::uint32_t t) {
+                std::uint32_t other = component[mesh.triangles[t][0]];
+                return other != c && (size[other] > size[c] || (size[other] == size[c] && other < c));
+            };
+            near[c] += surface.nearest(mesh.positions[v], larger).distance <= o.layerDistance;
+        }
+        for (std::uint32_t c = 0; c < count; ++c) isLayer[c] = c != largest && near[c] >= o.layerFraction * size[c];
+    }
+    std::size_t layerCount = 0, fragmentCount = 0;
+    for (std::uint32_t c = 0; c < count; ++c) layerCount += isLayer[c], fragmentCount += !isLayer[c] && isFragment[c];
+    std::vector<bool> dropLayer(mesh.vertexCount()), dropFragment;
+    for (std::uint32_t v = 0; v < mesh.vertexCount(); ++v) dropLayer[v] = isLayer[component[v]];
+    for (std::uint32_t v = 0; v < mesh.vertexCount(); ++v)
+        if (!dropLayer[v]) dropFragment.push_back(isFragment[component[v]]);
+    layers.note = std::to_string(layerCount) + " components within " + std::to_string(o.layerDistance) + " m of a larger one";
+    fragments.note = std::to_string(fragmentCount) + " components below " + std::to_string(o.minComponentFraction) + " of the largest";
+    io::Mesh out = removeVertices(mesh, dropLayer, layers);
+    return removeVertices(out, dropFragment, fragments);
+}
+
+// --- 9. non-manifold vertices -------------------------------------------------------------------
+
+io::Mesh splitNonManifoldVertices(const io::Mesh& mesh, CleanStep& step) {
+    std::vector<std::vector<std::uint32_t>> around(mesh.vertexCount());
+    for (std::uint32_t t = 0; t < mesh.triangleCount(); ++t)
+        for (std::uint32_t v : mesh.triangles[t]) around[v].push_back(t);
+    io::Mesh out = mesh;
+    for (std::uint32_t v = 0; v < mesh.vertexCount(); ++v) {
+        const std::vector<std::uint32_t>& fan = around[v];
+        if (fan.size() < 2) continue;
+        // Triangles around v are one fan when joined through edges (v, w).
+        std::vector<std::size_t> group(fan.size());
+        std::iota(group.begin(), group.end(), 0);
+        std::function<std::size_t(std::size_t)> root = [&](std::size_t i) { return group[i] == i ? i : group[i] = root(group[i]); };
+        for (std::size_t i = 0; i < fan.size(); ++i)
+            for (std::size_t j = i + 1; j < fan.size(); ++j) {
+                int shared = 0;
+                for (std::uint32_t a : mesh.triangles[fan[i]])
+                    for (std::uint32_t b : mesh.triangles[fan[j]]) shared += a == b && a != v;
+                if (shared > 0) group[root(i)] = root(j);
+            }
+        std::map<std::size_t, std::uint32_t> copyOf;
+        for (std::size_t i = 0; i < fan.size(); ++i) {
+            std::size_t g = root(i);
+            if (copyOf.empty()) copyOf[g] = v;
+            if (!copyOf.count(g)) copyOf[g] = duplicateVertex(out, v), ++step.vertices;
+            for (std::uint32_t& u : out.triangles[fan[i]])
+                if (u == v) u = copyOf[g];
+        }
+    }
+    step.note = "vertices added: one copy per extra triangle fan (nothing removed)";
+    return out;
+}
+
+// --- 10. denoising -------------------------------------------------------------------------------
+
+/// Bilateral mesh denoising (Fleishman, Drori and Cohen-Or 2003) over the one-ring: moves each
+/// vertex along its normal, weighting neighbours by distance and by offset, so edges survive.
+io::Mesh denoise(const io::Mesh& mesh, const CleanOptions& o, CleanStep& step) {
+    io::Mesh out = mesh;
+    std::vector<std::vector<std::uint32_t>> ring(mesh.vertexCount());
+    for (const io::Triangle& t : mesh.triangles)
+        for (int i = 0; i < 3; ++i) ring[t[i]].push_back(t[(i + 1) % 3]), ring[t[i]].push_back(t[(i + 2) % 3]);
+    const double sigmaC = std::max(1e-6, meanEdgeLength(mesh));
+    const double cosFeature = std::cos(o.denoiseFeatureDeg * kPi / 180);
+    double moved = 0;
+    for (int iteration = 0; iteration < o.denoiseIterations; ++iteration) {
+        std::vector<io::Vec3f> normals = vertexNormals(out), next = out.positions;
+        tbb::parallel_for(std::size_t(0), out.vertexCount(), [&](std::size_t v) {
+            const io::Vec3f& p = out.positions[v];
+            const io::Vec3f& n = normals[v];
+            std::vector<double> offsets;
+            for (std::uint32_t q : ring[v])
+                if (normals[q][0] * n[0] + normals[q][1] * n[1] + normals[q][2] * n[2] >= cosFeature)
+                    offsets.push_back(n[0] * (out.positions[q][0] - p[0]) + n[1] * (out.positions[q][1] - p[1]) + n[2] * (out.positions[q][2] - p[2]));
+            if (offsets.size() < 2) return;
+            double mean = std::accumulate(offsets.begin(), offsets.end(), 0.0) / offsets.size(), var = 0;
+            for (double h : offsets) var += (h - mean) * (h - mean);
+            double sigmaS = std::max(1e-6, std::sqrt(var / offsets.size()));
+            double sum = 0, weights = 0;
+            std::size_t i = 0;
+            for (std::uint32_t q : ring[v]) {
+                if (normals[q][0] * n[0] + normals[q][1] * n[1] + normals[q][2] * n[2] < cosFeature) continue;
+                double t = length(p, out.positions[q]), h = offsets[i++];
+                double w = std::exp(-t * t / (2 * sigmaC * sigmaC)) * std::exp(-h * h / (2 * sigmaS * sigmaS));
+                sum += w * h, weights += w;
+            }
+            if (weights > 0)
+                for (int k = 0; k < 3; ++k) next[v][k] = float(p[k] + n[k] * sum / weights);
+        });
+        for (std::size_t v = 0; v < next.size(); ++v) moved = std::max(moved, length(next[v], out.positions[v]));
+        out.positions.swap(next);
+    }
+    step.note = std::to_string(o.denoiseIterations) + " bilateral iterations, largest move " + std::to_string(moved) + " m";
+    return out;
+}
+
+io::Mesh dropIsolatedVertices(const io::Mesh& mesh, CleanStep& step) {
+    std::vector<bool> used(mesh.vertexCount(), false);
+    for (const io::Triangle& t : mesh.triangles)
+        for (std::uint32_t v : t) used[v] = true;
+    for (std::size_t v = 0; v < used.size(); ++v) used[v] = !used[v];
+    step.note = "vertices used by no triangle";
+    return removeVertices(mesh, used, step);
+}
+
+CleanStep namedStep(const char* name) {
+    CleanStep s;
+    s.step = name;
+    return s;
+}
+
+void checkInput(const io::Mesh& scan, const CleanOptions& o) {
+    if (scan.positions.empty()) throw CleanError("the scan is empty (no vertices)");
+    if (!o.expectBody) return;
+    try {
+        io::checkBodyExtent(scan, io::LengthUnit::Metre, "scan");
+    } catch (const io::MeshIoError& e) {
+        throw CleanError(std::string(e.what()) + " (set expect_body: false for a non-body object)");
+    }
+}
+
+} // namespace
+
+CleanResult cleanScan(const io::Mesh& scan, const CleanOptions& o, const std::function<void(double, const std::string&)>& progress) {
+    checkInput(scan, o);
+    auto report = [&](double f, const char* what) {
+        if (progress) progress(f, what);
+    };
+    CleanResult result;
+    auto step = [&](const char* name) -> CleanStep& {
+        result.steps.push_back(namedStep(name));
+        return result.steps.back();
+    };
+    const bool isMesh = !scan.triangles.empty();
+    io::Mesh mesh = scan;
+    report(0.0, "weld");
+    if (isMesh) {
+        mesh = weldVertices(mesh, o.weldTolerance, step("duplicate vertices"));
+        mesh = removeDegenerate(mesh, o, step("degenerate and needle triangles"));
+        mesh = removeDuplicateTriangles(mesh, step("duplicate triangles"));
+        mesh = removeNonManifoldEdges(mesh, step("non-manifold edges"));
+    }
+    report(0.3, "floor");
+    if (o.removeFloor) mesh = removeFloor(mesh, o, step("floor"), result);
+    report(0.45, "outliers");
+    std::size_t si = result.steps.size();
+    result.steps.push_back(namedStep("statistical outliers"));
+    result.steps.push_back(namedStep("radius outliers"));
+    mesh = removeOutliers(mesh, o, result.steps[si], result.steps[si + 1]);
+    report(0.65, "components");
+    if (isMesh) {
+        std::size_t li = result.steps.size();
+        result.steps.push_back(namedStep("doubled layers"));
+        result.steps.push_back(namedStep("small components"));
+        mesh = removeLayersAndFragments(mesh, o, result.steps[li], result.steps[li + 1]);
+        mesh = dropIsolatedVertices(mesh, step("isolated vertices"));
+        mesh = splitNonManifoldVertices(mesh, step("non-manifold vertices"));
+        if (o.denoiseIterations > 0) mesh = denoise(mesh, o, step("denoising"));
+    }
+    report(1.0, "done");
+    if (mesh.positions.empty() || (isMesh && mesh.triangles.empty()))
+        throw CleanError("nothing is left after cleaning " + std::to_string(scan.vertexCount()) +
+                         " vertices: every point was classed as floor, outlier or fragment (check units and the outlier parameters)");
+    result.mesh = std::move(mesh);
+    return result;
+}
+
+} // namespace soma::clean

@@ -1,0 +1,165 @@
+// The only translation unit of the remesh family that includes CGAL (29 s and 1.5 GB to compile).
+#include "nodes/remesh/cgal_tools.h"
+
+#include <CGAL/Eigen_solver_traits.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Poisson_reconstruction_function.h>
+#include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
+#include <CGAL/Polygon_mesh_processing/remesh.h>
+#include <CGAL/Polygon_mesh_processing/self_intersections.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/jet_estimate_normals.h>
+#include <CGAL/mst_orient_normals.h>
+#include <CGAL/property_map.h>
+
+
+#include <algorithm>
+
+namespace soma::remesh {
+
+namespace {
+
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Point = Kernel::Point_3;
+using Vector = Kernel::Vector_3;
+using PointNormal = std::pair<Point, Vector>;
+using PointMap = CGAL::First_of_pair_property_map<PointNormal>;
+using NormalMap = CGAL::Second_of_pair_property_map<PointNormal>;
+using Function = CGAL::Poisson_reconstruction_function<Kernel>;
+using SurfaceMesh = CGAL::Surface_mesh<Point>;
+namespace PMP = CGAL::Polygon_mesh_processing;
+
+/// CGAL's default Poisson solver is conjugate gradients with Eigen's defaults (2n iterations,
+/// machine-epsilon tolerance); this one is bounded, and accepts the last iterate when the bound
+/// is hit, since a nearly converged indicator function still contours well.
+struct BoundedConjugateGradient {
+    using Matrix = CGAL::Eigen_sparse_symmetric_matrix<double>;
+    using Vector = CGAL::Eigen_vector<double>;
+    using NT = double;
+    int maxIterations;
+    double tolerance;
+    std::size_t* iterations;
+
+    bool linear_solver(const Matrix& A, const Vector& B, Vector& X, NT& D) {
+        D = 1;
+        // CGAL stores only the lower triangle of the symmetric matrix.
+        Eigen::ConjugateGradient<Matrix::EigenType, Eigen::Lower> cg;
+        cg.setMaxIterations(maxIterations);
+        cg.setTolerance(tolerance);
+        cg.compute(A.eigen_object());
+        X = cg.solve(B);
+        *iterations = static_cast<std::size_t>(cg.iterations());
+        return (cg.info() == Eigen::Success || cg.info() == Eigen::NoConvergence) && X.allFinite();
+    }
+};
+
+Point toPoint(const io::Vec3f& p) { return Point(p[0], p[1], p[2]); }
+
+void orientOutward(OrientedPoints& out) {
+    double cx = 0, cy = 0, cz = 0;
+    for (const io::Vec3f& p : out.points) cx += p[0], cy += p[1], cz += p[2];
+    double n = double(out.points.size());
+    cx /= n, cy /= n, cz /= n;
+    double outward = 0;
+    for (std::size_t i = 0; i < out.points.size(); ++i)
+        outward += (out.points[i][0] - cx) * out.normals[i][0] + (out.points[i][1] - cy) * out.normals[i][1] +
+                   (out.points[i][2] - cz) * out.normals[i][2];
+    if (outward < 0)
+        for (io::Vec3f& normal : out.normals) normal = {-normal[0], -normal[1], -normal[2]};
+}
+
+SurfaceMesh toSurfaceMesh(const io::Mesh& mesh) {
+    std::vector<Point> points;
+    points.reserve(mesh.vertexCount());
+    for (const io::Vec3f& p : mesh.positions) points.push_back(toPoint(p));
+    std::vector<std::array<std::size_t, 3>> faces;
+    faces.reserve(mesh.triangleCount());
+    for (const io::Triangle& t : mesh.triangles) faces.push_back({t[0], t[1], t[2]});
+    SurfaceMesh out;
+    if (!PMP::is_polygon_soup_a_polygon_mesh(faces)) throw RemeshError("mesh is not an oriented 2-manifold: cannot build a halfedge mesh");
+    PMP::polygon_soup_to_polygon_mesh(points, faces, out);
+    return out;
+}
+
+io::Mesh fromSurfaceMesh(const SurfaceMesh& mesh) {
+    io::Mesh out;
+    std::vector<std::uint32_t> index(mesh.number_of_vertices() + mesh.number_of_removed_vertices(), 0);
+    for (SurfaceMesh::Vertex_index v : mesh.vertices()) {
+        index[v] = static_cast<std::uint32_t>(out.positions.size());
+        const Point& p = mesh.point(v);
+        out.positions.push_back({float(p.x()), float(p.y()), float(p.z())});
+    }
+    for (SurfaceMesh::Face_index f : mesh.faces()) {
+        io::Triangle t{};
+        int i = 0;
+        for (SurfaceMesh::Vertex_index v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) t[i++ % 3] = index[v];
+        out.triangles.push_back(t);
+    }
+    return out;
+}
+
+} // namespace
+
+OrientedPoints estimateNormals(const std::vector<io::Vec3f>& points, int neighbours, std::size_t* dropped) {
+    if (points.size() < std::size_t(neighbours) + 1) throw RemeshError("too few points to estimate normals");
+    std::vector<PointNormal> cloud;
+    cloud.reserve(points.size());
+    for (const io::Vec3f& p : points) cloud.emplace_back(toPoint(p), Vector(0, 0, 0));
+    auto params = CGAL::parameters::point_map(PointMap()).normal_map(NormalMap());
+    CGAL::jet_estimate_normals<CGAL::Parallel_if_available_tag>(cloud, neighbours, params);
+    auto unoriented = CGAL::mst_orient_normals(cloud, neighbours, params);
+    if (dropped) *dropped = static_cast<std::size_t>(std::distance(unoriented, cloud.end()));
+    cloud.erase(unoriented, cloud.end());
+    OrientedPoints out;
+    for (const PointNormal& pn : cloud) {
+        out.points.push_back({float(pn.first.x()), float(pn.first.y()), float(pn.first.z())});
+        out.normals.push_back({float(pn.second.x()), float(pn.second.y()), float(pn.second.z())});
+    }
+    if (out.points.empty()) throw RemeshError("no point could be given an oriented normal");
+    orientOutward(out);
+    return out;
+}
+
+struct PoissonFunction::Impl {
+    std::unique_ptr<Function> function;
+    std::size_t iterations = 0;
+};
+
+PoissonFunction::PoissonFunction(const OrientedPoints& input, const PoissonOptions& options) : impl_(std::make_unique<Impl>()) {
+    if (input.points.size() < 10) throw RemeshError("Poisson reconstruction needs at least 10 oriented points");
+    std::vector<PointNormal> cloud;
+    cloud.reserve(input.points.size());
+    for (std::size_t i = 0; i < input.points.size(); ++i)
+        cloud.emplace_back(toPoint(input.points[i]), Vector(input.normals[i][0], input.normals[i][1], input.normals[i][2]));
+    impl_->function = std::make_unique<Function>(cloud.begin(), cloud.end(), PointMap(), NormalMap());
+    BoundedConjugateGradient solver{options.maxSolverIterations, options.solverTolerance, &impl_->iterations};
+    if (!impl_->function->compute_implicit_function(solver))
+        throw RemeshError("the Poisson linear solver failed (non-finite solution): check the normals");
+}
+
+PoissonFunction::~PoissonFunction() = default;
+
+void PoissonFunction::evaluate(const std::vector<io::Vec3f>& points, std::vector<float>& values) const {
+    values.resize(points.size());
+    // Serial: the function's lazily filled barycentric cache is shared by all copies, so
+    // concurrent evaluation races on it. Points come in lattice order, so the hint walks are short.
+    const Function& f = *impl_->function;
+    for (std::size_t i = 0; i < points.size(); ++i) values[i] = static_cast<float>(f(toPoint(points[i])));
+}
+
+std::size_t PoissonFunction::solverIterations() const { return impl_->iterations; }
+std::size_t PoissonFunction::delaunayVertices() const { return impl_->function->tr().number_of_vertices(); }
+
+io::Mesh isotropicRemesh(const io::Mesh& mesh, double edgeLength, int iterations) {
+    SurfaceMesh sm = toSurfaceMesh(mesh);
+    PMP::isotropic_remeshing(faces(sm), edgeLength, sm, CGAL::parameters::number_of_iterations(iterations));
+    sm.collect_garbage();
+    return fromSurfaceMesh(sm);
+}
+
+bool selfIntersects(const io::Mesh& mesh) {
+    SurfaceMesh sm = toSurfaceMesh(mesh);
+    return PMP::does_self_intersect<CGAL::Parallel_if_available_tag>(sm);
+}
+
+} // namespace soma::remesh

@@ -1,0 +1,64 @@
+#pragma once
+/// \file cgal_tools.h
+/// \brief The CGAL parts of remeshing, behind plain types so that only cgal_tools.cpp pays
+/// CGAL's compile cost: normal estimation and orientation (jet fitting + minimum spanning tree),
+/// the Poisson implicit function (Kazhdan, Bolitho and Hoppe 2006, CGAL's Delaunay-refined
+/// variant), isotropic remeshing and the self-intersection test.
+
+#include "io/mesh.h"
+
+#include <cstddef>
+#include <memory>
+#include <stdexcept>
+#include <vector>
+
+namespace soma::remesh {
+
+class RemeshError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+struct OrientedPoints {
+    std::vector<io::Vec3f> points;  ///< m
+    std::vector<io::Vec3f> normals; ///< unit, pointing out of the body
+};
+
+/// Normals by jet fitting over `neighbours` nearest points, oriented by propagation along a
+/// minimum spanning tree (Hoppe 1992), then flipped as a whole if most point inward (from the
+/// centroid). Points that the tree cannot reach are dropped; `dropped` says how many.
+OrientedPoints estimateNormals(const std::vector<io::Vec3f>& points, int neighbours, std::size_t* dropped = nullptr);
+
+struct PoissonOptions {
+    int maxSolverIterations = 1000; ///< conjugate-gradient iterations (a bound, not a target)
+    double solverTolerance = 1e-6;  ///< relative residual
+};
+
+/// The Poisson indicator function of oriented points: negative inside, 0 on the surface
+/// (CGAL shifts it so that its median over the input points is 0), positive outside.
+class PoissonFunction {
+public:
+    /// Throws RemeshError when there are too few points or the solver fails.
+    PoissonFunction(const OrientedPoints& input, const PoissonOptions& options);
+    ~PoissonFunction();
+    PoissonFunction(const PoissonFunction&) = delete;
+    PoissonFunction& operator=(const PoissonFunction&) = delete;
+
+    /// Values at many points, in parallel (one hint per thread over the shared triangulation).
+    void evaluate(const std::vector<io::Vec3f>& points, std::vector<float>& values) const;
+    std::size_t solverIterations() const; ///< used by the solve
+    std::size_t delaunayVertices() const;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+/// Isotropic remeshing (Botsch and Kobbelt 2004, CGAL PMP) of a closed mesh to `edgeLength` m;
+/// the result stays closed. Per-vertex attributes are not carried over.
+io::Mesh isotropicRemesh(const io::Mesh& mesh, double edgeLength, int iterations);
+
+/// True when two non-adjacent triangles intersect (CGAL PMP, exact predicates).
+bool selfIntersects(const io::Mesh& mesh);
+
+} // namespace soma::remesh

@@ -1,0 +1,288 @@
+#include "nodes/remesh/level_set_remesh.h"
+
+#include "nodes/clean/mesh_geometry.h"
+#include "nodes/remesh/cgal_tools.h" // RemeshError only
+#include "vdb/mesh_volume.h"
+
+#include <openvdb/tools/LevelSetUtil.h>
+#include <openvdb/tools/MeshToVolume.h>
+#include <openvdb/tools/ParticlesToLevelSet.h>
+#include <openvdb/tools/SignedFloodFill.h>
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <unordered_set>
+
+namespace soma::remesh {
+
+namespace {
+
+using openvdb::Coord;
+
+io::Mesh fromSoup(const vdb::TriangleSoup& soup) {
+    io::Mesh mesh;
+    for (const openvdb::Vec3s& p : soup.points) mesh.positions.push_back({p[0], p[1], p[2]});
+    for (const openvdb::Vec3I& t : soup.triangles) mesh.triangles.push_back({t[0], t[1], t[2]});
+    return mesh;
+}
+
+vdb::TriangleSoup toSoup(const io::Mesh& mesh) {
+    vdb::TriangleSoup soup;
+    for (const io::Vec3f& p : mesh.positions) soup.points.emplace_back(p[0], p[1], p[2]);
+    for (const io::Triangle& t : mesh.triangles) soup.triangles.emplace_back(t[0], t[1], t[2]);
+    return soup;
+}
+
+/// Removes unreferenced vertices (volumeToMesh leaves some after adaptivity).
+io::Mesh dropUnused(const io::Mesh& mesh) {
+    return clean::compactMesh(mesh, std::vector<bool>(mesh.vertexCount(), true), std::vector<bool>(mesh.triangleCount(), true), true);
+}
+
+double signedVolume(const io::Mesh& m, const std::vector<std::uint32_t>& triangles) {
+    double v = 0;
+    for (std::uint32_t t : triangles) {
+        const io::Vec3f &a = m.positions[m.triangles[t][0]], &b = m.positions[m.triangles[t][1]], &c = m.positions[m.triangles[t][2]];
+        v += (double(a[0]) * (double(b[1]) * c[2] - double(b[2]) * c[1]) - double(a[1]) * (double(b[0]) * c[2] - double(b[2]) * c[0]) +
+              double(a[2]) * (double(b[0]) * c[1] - double(b[1]) * c[0])) / 6.0;
+    }
+    return v;
+}
+
+struct Lattice {
+    Coord lo, hi; ///< inclusive, in units of the step
+};
+
+Lattice latticeOver(const io::Vec3f& lo, const io::Vec3f& hi, double step, int pad) {
+    Lattice l;
+    for (int k = 0; k < 3; ++k) {
+        l.lo[k] = int(std::floor(lo[k] / step)) - pad;
+        l.hi[k] = int(std::ceil(hi[k] / step)) + pad;
+    }
+    return l;
+}
+
+std::size_t latticeSize(const Lattice& l) {
+    std::size_t n = 1;
+    for (int k = 0; k < 3; ++k) n *= std::size_t(l.hi[k] - l.lo[k] + 1);
+    return n;
+}
+
+io::Mesh closedPiecesOnly(const io::Mesh& mesh) {
+    std::unordered_map<std::uint64_t, int> uses;
+    for (const io::Triangle& t : mesh.triangles)
+        for (int i = 0; i < 3; ++i) {
+            std::uint64_t a = t[i], b = t[(i + 1) % 3];
+            ++uses[std::min(a, b) << 32 | std::max(a, b)];
+        }
+    std::uint32_t count = 0;
+    std::vector<std::uint32_t> component = clean::vertexComponents(mesh, &count);
+    std::vector<bool> open(count, false);
+    for (const io::Triangle& t : mesh.triangles)
+        for (int i = 0; i < 3; ++i) {
+            std::uint64_t a = t[i], b = t[(i + 1) % 3];
+            if (uses[std::min(a, b) << 32 | std::max(a, b)] != 2) open[component[t[i]]] = true;
+        }
+    std::vector<bool> keep(mesh.vertexCount());
+    for (std::size_t v = 0; v < keep.size(); ++v) keep[v] = !open[component[v]];
+    return clean::compactMesh(mesh, keep, std::vector<bool>(mesh.triangleCount(), true), true);
+}
+
+} // namespace
+
+io::Mesh contourImplicit(const ImplicitFunction& f, const io::Vec3f& lo, const io::Vec3f& hi, const ContourOptions& o) {
+    const int factor = std::max(1, o.coarseFactor);
+    const double coarse = o.voxel * factor;
+    Lattice c = latticeOver(lo, hi, coarse, 2);
+    const std::size_t coarseCount = latticeSize(c);
+    if (coarseCount > o.maxSamples)
+        throw RemeshError(fmt::format("the bounding box ({:.3g} x {:.3g} x {:.3g} m) needs {} coarse samples at {} m, over the "
+                                      "bound of {}: wrong units, or a larger voxel",
+                                      hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2], coarseCount, coarse, o.maxSamples));
+    const int nx = c.hi[0] - c.lo[0] + 1, ny = c.hi[1] - c.lo[1] + 1, nz = c.hi[2] - c.lo[2] + 1;
+    auto at = [&](int i, int j, int k) { return (std::size_t(k) * ny + j) * nx + i; };
+    std::vector<io::Vec3f> points(coarseCount);
+    for (int k = 0; k < nz; ++k)
+        for (int j = 0; j < ny; ++j)
+            for (int i = 0; i < nx; ++i)
+                points[at(i, j, k)] = {float((c.lo[0] + i) * coarse), float((c.lo[1] + j) * coarse), float((c.lo[2] + k) * coarse)};
+    std::vector<float> values;
+    f(points, values);
+    // Cells whose corners change sign, and their neighbours, so thin crossings are not missed.
+    std::vector<char> crossing(coarseCount, 0);
+    for (int k = 0; k + 1 < nz; ++k)
+        for (int j = 0; j + 1 < ny; ++j)
+            for (int i = 0; i + 1 < nx; ++i) {
+                bool neg = false, pos = false;
+                for (int d = 0; d < 8; ++d) (values[at(i + (d & 1), j + (d >> 1 & 1), k + (d >> 2))] < 0 ? neg : pos) = true;
+                if (neg && pos) crossing[at(i, j, k)] = 1;
+            }
+    std::vector<Coord> cells;
+    for (int k = 0; k + 1 < nz; ++k)
+        for (int j = 0; j + 1 < ny; ++j)
+            for (int i = 0; i + 1 < nx; ++i) {
+                bool near = false;
+                for (int dk = -1; dk <= 1 && !near; ++dk)
+                    for (int dj = -1; dj <= 1 && !near; ++dj)
+                        for (int di = -1; di <= 1 && !near; ++di) {
+                            int a = i + di, b = j + dj, e = k + dk;
+                            near = a >= 0 && b >= 0 && e >= 0 && a < nx && b < ny && e < nz && crossing[at(a, b, e)];
+                        }
+                if (near) cells.emplace_back(c.lo[0] + i, c.lo[1] + j, c.lo[2] + k);
+            }
+    if (cells.empty()) throw RemeshError("the implicit function has no zero crossing inside the scan's bounding box");
+    const std::size_t fineCount = cells.size() * std::size_t(factor) * factor * factor;
+    if (fineCount > o.maxSamples)
+        throw RemeshError(fmt::format("the surface band needs {} samples at {} m, over the bound of {}: wrong units, or a larger voxel",
+                                      fineCount, o.voxel, o.maxSamples));
+    std::vector<io::Vec3f> fine;
+    std::vector<Coord> fineIndex;
+    fine.reserve(fineCount), fineIndex.reserve(fineCount);
+    for (const Coord& cell : cells)
+        for (int dk = 0; dk < factor; ++dk)
+            for (int dj = 0; dj < factor; ++dj)
+                for (int di = 0; di < factor; ++di) {
+                    Coord ijk(cell[0] * factor + di, cell[1] * factor + dj, cell[2] * factor + dk);
+                    fineIndex.push_back(ijk);
+                    fine.push_back({float(ijk[0] * o.voxel), float(ijk[1] * o.voxel), float(ijk[2] * o.voxel)});
+                }
+    std::vector<float> fineValues;
+    f(fine, fineValues);
+    float background = 0;
+    for (float v : fineValues) background = std::max(background, std::abs(v));
+    auto grid = openvdb::FloatGrid::create(std::max(background, 1e-6f));
+    grid->setTransform(openvdb::math::Transform::createLinearTransform(o.voxel));
+    grid->setGridClass(openvdb::GRID_LEVEL_SET);
+    auto acc = grid->getAccessor();
+    for (std::size_t i = 0; i < fine.size(); ++i) acc.setValue(fineIndex[i], fineValues[i]);
+    // Inactive voxels take the sign of their side, so the band's edges are not read as surface.
+    openvdb::tools::signedFloodFill(grid->tree());
+    io::Mesh mesh = fromSoup(vdb::signedDistanceToMesh(*grid, 0.0, o.adaptivity));
+    // Where the band ends the flood-filled sign can disagree with f and leave open sheets, well
+    // away from the surface; the surface itself is closed. Keep the closed pieces only.
+    return closedPiecesOnly(dropUnused(mesh));
+}
+
+namespace {
+
+struct ParticleList {
+    const std::vector<io::Vec3f>* points;
+    double radius;
+    using PosType = openvdb::Vec3R;
+    std::size_t size() const { return points->size(); }
+    void getPos(std::size_t i, openvdb::Vec3R& p) const { p = openvdb::Vec3R((*points)[i][0], (*points)[i][1], (*points)[i][2]); }
+    void getPosRad(std::size_t i, openvdb::Vec3R& p, openvdb::Real& r) const { getPos(i, p), r = radius; }
+};
+
+/// phi = distance to the scan minus r: negative in a shell of half thickness r around it.
+openvdb::FloatGrid::Ptr dilatedShell(const io::Mesh& scan, double voxel, double r, float bandVoxels) {
+    auto transform = openvdb::math::Transform::createLinearTransform(voxel);
+    if (scan.triangles.empty()) {
+        auto grid = openvdb::createLevelSet<openvdb::FloatGrid>(voxel, bandVoxels);
+        openvdb::tools::ParticlesToLevelSet<openvdb::FloatGrid> raster(*grid);
+        raster.setRmin(1.0);
+        raster.rasterizeSpheres(ParticleList{&scan.positions, r});
+        raster.finalize();
+        return grid;
+    }
+    std::vector<openvdb::Vec3s> indexPoints;
+    for (const io::Vec3f& p : scan.positions) indexPoints.emplace_back(transform->worldToIndex(openvdb::Vec3d(p[0], p[1], p[2])));
+    std::vector<openvdb::Vec3I> triangles;
+    for (const io::Triangle& t : scan.triangles) triangles.emplace_back(t[0], t[1], t[2]);
+    openvdb::tools::QuadAndTriangleDataAdapter<openvdb::Vec3s, openvdb::Vec3I> adapter(indexPoints, triangles);
+    auto grid = openvdb::tools::meshToVolume<openvdb::FloatGrid>(adapter, *transform, bandVoxels, bandVoxels,
+                                                                 openvdb::tools::UNSIGNED_DISTANCE_FIELD);
+    const float shift = float(r);
+    for (auto it = grid->beginValueOn(); it; ++it) it.setValue(*it - shift);
+    grid->tree().root().setBackground(float(bandVoxels * voxel) - shift, true);
+    grid->setGridClass(openvdb::GRID_LEVEL_SET);
+    return grid;
+}
+
+/// Seals the lowest openings: a slab [zmin - r, zmin] under the scan's footprint near the bottom.
+void addBottomSlab(openvdb::FloatGrid& shell, const io::Mesh& scan, double voxel, double r) {
+    float zmin = INFINITY;
+    for (const io::Vec3f& p : scan.positions) zmin = std::min(zmin, p[2]);
+    std::set<std::pair<int, int>> columns;
+    const int reach = int(std::ceil(r / voxel));
+    for (const io::Vec3f& p : scan.positions) {
+        if (p[2] > zmin + r) continue;
+        int i = int(std::floor(p[0] / voxel)), j = int(std::floor(p[1] / voxel));
+        for (int dj = -reach; dj <= reach; ++dj)
+            for (int di = -reach; di <= reach; ++di)
+                if (di * di + dj * dj <= reach * reach) columns.emplace(i + di, j + dj);
+    }
+    auto acc = shell.getAccessor();
+    const int k0 = int(std::floor((zmin - r) / voxel)) - 3, k1 = int(std::ceil(zmin / voxel)) + 3;
+    for (const auto& [i, j] : columns)
+        for (int k = k0; k <= k1; ++k) {
+            double z = k * voxel;
+            float slab = float(std::max(z - zmin, (zmin - r) - z));
+            Coord ijk(i, j, k);
+            if (slab < acc.getValue(ijk)) acc.setValue(ijk, slab);
+        }
+}
+
+/// The outward-wound closed components of a shell surface (its inner walls wind inward).
+io::Mesh outerSurfaces(const io::Mesh& shellSurface) {
+    std::uint32_t count = 0;
+    std::vector<std::uint32_t> component = clean::vertexComponents(shellSurface, &count);
+    std::vector<std::vector<std::uint32_t>> trianglesOf(count);
+    for (std::uint32_t t = 0; t < shellSurface.triangleCount(); ++t) trianglesOf[component[shellSurface.triangles[t][0]]].push_back(t);
+    std::vector<bool> keepT(shellSurface.triangleCount(), false);
+    for (const auto& tris : trianglesOf)
+        if (signedVolume(shellSurface, tris) > 0)
+            for (std::uint32_t t : tris) keepT[t] = true;
+    return clean::compactMesh(shellSurface, std::vector<bool>(shellSurface.vertexCount(), true), keepT, true);
+}
+
+double meshArea(const io::Mesh& m) {
+    double a = 0;
+    for (const io::Triangle& t : m.triangles) a += clean::triangleArea(m, t);
+    return a;
+}
+
+} // namespace
+
+io::Mesh closeByLevelSet(const io::Mesh& scan, const ClosingOptions& o) {
+    if (scan.positions.empty()) throw RemeshError("the scan is empty");
+    if (!(o.voxel > 0) || !(o.holeSize > 2 * o.voxel))
+        throw RemeshError(fmt::format("hole_size ({} m) must exceed two voxels ({} m)", o.holeSize, 2 * o.voxel));
+    io::Vec3f lo = scan.positions.front(), hi = lo;
+    for (const io::Vec3f& p : scan.positions)
+        for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
+    const double r = o.holeSize / 2;
+    const float band = float(r / o.voxel + 3);
+    // The band around the bounding box's surface bounds the active voxels from above.
+    double ex = hi[0] - lo[0] + 2 * r, ey = hi[1] - lo[1] + 2 * r, ez = hi[2] - lo[2] + 2 * r;
+    double estimate = 2 * (ex * ey + ey * ez + ez * ex) / (o.voxel * o.voxel) * 2 * band;
+    if (estimate > double(o.maxVoxels))
+        throw RemeshError(fmt::format("the scan ({:.3g} x {:.3g} x {:.3g} m) would need about {:.3g} voxels at {} m, over the bound of {}: "
+                                      "wrong units, or a larger voxel",
+                                      hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2], estimate, o.voxel, double(o.maxVoxels)));
+    openvdb::FloatGrid::Ptr shell = dilatedShell(scan, o.voxel, r, band);
+    if (o.closeBottom) addBottomSlab(*shell, scan, o.voxel, r);
+    io::Mesh outer = outerSurfaces(fromSoup(vdb::signedDistanceToMesh(*shell, 0.0, 0.0)));
+    if (outer.triangles.empty()) throw RemeshError("the dilated scan has no outer surface");
+    // Erosion: the outer surface's signed distance, contoured r further in.
+    vdb::TriangleSoup soup = toSoup(outer);
+    auto transform = openvdb::math::Transform::createLinearTransform(o.voxel);
+    std::vector<openvdb::Vec3s> indexPoints;
+    for (const openvdb::Vec3s& p : soup.points) indexPoints.emplace_back(transform->worldToIndex(p));
+    openvdb::tools::QuadAndTriangleDataAdapter<openvdb::Vec3s, openvdb::Vec3I> adapter(indexPoints, soup.triangles);
+    auto sdf = openvdb::tools::meshToVolume<openvdb::FloatGrid>(adapter, *transform, 3.0f, band);
+    io::Mesh closed = dropUnused(fromSoup(vdb::signedDistanceToMesh(*sdf, -r, o.adaptivity)));
+    // A hole wider than holeSize leaves a sheet: eroded, it vanishes or comes back two-sided.
+    double scanArea = scan.triangles.empty() ? 0 : meshArea(scan);
+    std::uint32_t pieces = 0;
+    if (!closed.triangles.empty()) clean::vertexComponents(closed, &pieces);
+    if (closed.triangles.empty() || pieces > 1 || (scanArea > 0 && meshArea(closed) > 1.8 * scanArea))
+        throw RemeshError(fmt::format("a hole wider than hole_size = {} m stays open (closing leaves a sheet or fragments, not one solid): "
+                                      "raise hole_size or use remesh.poisson",
+                                      o.holeSize));
+    return closed;
+}
+
+} // namespace soma::remesh

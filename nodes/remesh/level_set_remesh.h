@@ -1,0 +1,42 @@
+#pragma once
+/// \file level_set_remesh.h
+/// \brief The sparse-volume side of remeshing (OpenVDB): contouring an implicit function on a
+/// two-level sparse band, and hole closing of a scan by morphological closing of its distance field.
+
+#include "io/mesh.h"
+
+#include <cstddef>
+#include <functional>
+#include <vector>
+
+namespace soma::remesh {
+
+/// Evaluates an implicit function (negative inside) at many points.
+using ImplicitFunction = std::function<void(const std::vector<io::Vec3f>&, std::vector<float>&)>;
+
+struct ContourOptions {
+    double voxel = 0.004;            ///< m, final sampling step
+    int coarseFactor = 4;            ///< the band is found on a grid this many times coarser
+    double adaptivity = 0.0;         ///< volumeToMesh adaptivity in [0, 1]
+    std::size_t maxSamples = 40'000'000; ///< bound on evaluations (memory and time)
+};
+
+/// Zero level of `f` inside the box [lo, hi]: f is sampled on a coarse lattice, the cells where
+/// it changes sign (and their neighbours) are resampled at `voxel`, and OpenVDB's volumeToMesh
+/// contours the sparse grid. Triangles wound outward. Throws RemeshError past maxSamples.
+io::Mesh contourImplicit(const ImplicitFunction& f, const io::Vec3f& lo, const io::Vec3f& hi, const ContourOptions& options);
+
+struct ClosingOptions {
+    double voxel = 0.004;            ///< m
+    double holeSize = 0.05;          ///< m: holes up to this diameter close (and gaps this narrow bridge)
+    double adaptivity = 0.0;
+    bool closeBottom = true;         ///< seal the lowest openings (soles on a removed floor) with a slab
+    std::size_t maxVoxels = 60'000'000;
+};
+
+/// Closed surface of a scan (triangles: unsigned distance to them; a point cloud: union of
+/// spheres) by morphological closing: dilate by holeSize/2, keep the outer boundary, erode back.
+/// Throws RemeshError when a hole wider than holeSize stays open or the grid would be too large.
+io::Mesh closeByLevelSet(const io::Mesh& scan, const ClosingOptions& options);
+
+} // namespace soma::remesh

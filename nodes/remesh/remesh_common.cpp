@@ -1,0 +1,156 @@
+#include "nodes/remesh/remesh_common.h"
+
+#include "nodes/clean/mesh_geometry.h"
+#include "nodes/clean/surface_distance.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <unordered_map>
+
+namespace soma::remesh {
+
+namespace {
+
+void bounds(const std::vector<io::Vec3f>& points, io::Vec3f& lo, io::Vec3f& hi) {
+    lo = hi = points.front();
+    for (const io::Vec3f& p : points)
+        for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
+}
+
+double signedVolume(const io::Mesh& m) {
+    double v = 0;
+    for (const io::Triangle& t : m.triangles) {
+        const io::Vec3f &a = m.positions[t[0]], &b = m.positions[t[1]], &c = m.positions[t[2]];
+        v += (double(a[0]) * (double(b[1]) * c[2] - double(b[2]) * c[1]) - double(a[1]) * (double(b[0]) * c[2] - double(b[2]) * c[0]) +
+              double(a[2]) * (double(b[0]) * c[1] - double(b[1]) * c[0])) / 6.0;
+    }
+    return v;
+}
+
+void checkClosedManifold(const io::Mesh& mesh) {
+    std::unordered_map<std::uint64_t, int> uses;
+    for (const io::Triangle& t : mesh.triangles)
+        for (int i = 0; i < 3; ++i) {
+            std::uint64_t a = t[i], b = t[(i + 1) % 3];
+            ++uses[std::min(a, b) << 32 | std::max(a, b)];
+        }
+    std::size_t open = 0, nonManifold = 0;
+    for (const auto& [edge, n] : uses) open += n == 1, nonManifold += n > 2;
+    if (open || nonManifold)
+        throw RemeshError(fmt::format("the surface is not closed and manifold ({} boundary, {} non-manifold edges)", open, nonManifold));
+}
+
+std::vector<io::Vec3f> subsample(const std::vector<io::Vec3f>& v, std::size_t n) {
+    std::vector<io::Vec3f> out;
+    for (std::size_t i = 0; i < n; ++i) out.push_back(v[i * v.size() / n]);
+    return out;
+}
+
+} // namespace
+
+OrientedPoints orientedScanPoints(const io::Mesh& scan, NormalSource source, int neighbours, std::vector<std::string>& notes) {
+    OrientedPoints out;
+    if (source != NormalSource::Estimate && scan.normals.size() == scan.positions.size() && !scan.normals.empty()) {
+        out.points = scan.positions, out.normals = scan.normals;
+        notes.push_back("normals: from the scan");
+        return out;
+    }
+    if (source != NormalSource::Estimate && !scan.triangles.empty()) {
+        std::vector<io::Vec3f> normals = clean::vertexNormals(scan);
+        for (std::size_t v = 0; v < normals.size(); ++v)
+            if (normals[v][0] != 0 || normals[v][1] != 0 || normals[v][2] != 0)
+                out.points.push_back(scan.positions[v]), out.normals.push_back(normals[v]);
+        notes.push_back("normals: from the scan's triangle winding");
+        return out;
+    }
+    if (source == NormalSource::Scan) throw RemeshError("normals: scan requested, but the scan has neither normals nor triangles");
+    std::size_t dropped = 0;
+    out = estimateNormals(scan.positions, neighbours, &dropped);
+    notes.push_back(fmt::format("normals: estimated (jet fitting, MST orientation over {} neighbours; {} points unoriented and dropped)",
+                                neighbours, dropped));
+    return out;
+}
+
+RemeshResult finishSurface(io::Mesh surface, const io::Mesh& scan, const FinishOptions& o) {
+    RemeshResult result;
+    if (surface.triangles.empty()) throw RemeshError("the reconstruction produced no surface");
+    if (signedVolume(surface) < 0)
+        for (io::Triangle& t : surface.triangles) std::swap(t[1], t[2]);
+    if (o.isotropicEdge > 0) surface = isotropicRemesh(surface, o.isotropicEdge, o.isotropicIterations);
+    clean::SurfaceDistance support(scan, 10);
+    std::vector<double> distance = support.distances(surface.positions);
+    // Trimming: closed pieces that no scan point supports are artefacts of the solve; drop them.
+    std::uint32_t count = 0;
+    std::vector<std::uint32_t> component = clean::vertexComponents(surface, &count);
+    std::vector<bool> supported(count, false);
+    for (std::size_t v = 0; v < distance.size(); ++v) supported[component[v]] = supported[component[v]] || distance[v] <= o.supportDistance;
+    std::vector<bool> keep(surface.vertexCount());
+    for (std::size_t v = 0; v < keep.size(); ++v) keep[v] = supported[component[v]];
+    result.droppedComponents = std::size_t(std::count(supported.begin(), supported.end(), false));
+    std::vector<float>& measured = surface.scalars[kMeasuredScalar];
+    measured.resize(surface.vertexCount());
+    for (std::size_t v = 0; v < distance.size(); ++v) measured[v] = distance[v] <= o.supportDistance ? 1.0f : 0.0f;
+    surface = clean::compactMesh(surface, keep, std::vector<bool>(surface.triangleCount(), true), true);
+    if (surface.triangles.empty()) throw RemeshError("no part of the reconstructed surface lies near the scan");
+    checkClosedManifold(surface);
+    if (o.checkSelfIntersections && selfIntersects(surface)) throw RemeshError("the reconstructed surface intersects itself");
+    const std::vector<float>& flags = surface.scalars[kMeasuredScalar];
+    result.measuredFraction = double(std::count(flags.begin(), flags.end(), 1.0f)) / double(flags.size());
+    if (result.droppedComponents) result.warnings.push_back(fmt::format("{} unsupported closed pieces trimmed", result.droppedComponents));
+    result.mesh = std::move(surface);
+    return result;
+}
+
+RemeshResult remeshPoisson(const io::Mesh& scan, const PoissonRemeshOptions& o, const Progress& progress) {
+    if (scan.positions.empty()) throw RemeshError("the scan is empty");
+    auto report = [&](double f, const char* what) {
+        if (progress) progress(f, what);
+    };
+    std::vector<std::string> notes;
+    report(0.0, "normals");
+    OrientedPoints input = orientedScanPoints(scan, o.normals, o.normalNeighbours, notes);
+    if (input.points.size() > o.maxPoints) {
+        notes.push_back(fmt::format("{} points subsampled evenly to {}", input.points.size(), o.maxPoints));
+        input.points = subsample(input.points, o.maxPoints), input.normals = subsample(input.normals, o.maxPoints);
+    }
+    io::Vec3f lo, hi;
+    bounds(input.points, lo, hi);
+    // The coarse lattice must fit before the solve is paid for.
+    double extent = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]}) + 0.0;
+    double coarse = o.contour.voxel * o.contour.coarseFactor;
+    double cells = std::pow(extent / coarse + 5, 3);
+    if (cells > double(o.contour.maxSamples))
+        throw RemeshError(fmt::format("a {:.3g} m scan would need about {:.3g} coarse samples at {} m, over the bound of {}: "
+                                      "wrong units, or a larger voxel",
+                                      extent, cells, coarse, double(o.contour.maxSamples)));
+    report(0.1, "Poisson solve");
+    PoissonFunction function(input, o.solver);
+    notes.push_back(fmt::format("Poisson: {} points, {} Delaunay vertices, {} solver iterations", input.points.size(),
+                                function.delaunayVertices(), function.solverIterations()));
+    bool bounded = function.solverIterations() >= std::size_t(o.solver.maxSolverIterations);
+    report(0.6, "contouring");
+    // Margin: a hole fill may bulge past the scan's box (top of the head, soles).
+    double margin = 0.05 * extent;
+    for (int k = 0; k < 3; ++k) lo[k] -= float(margin), hi[k] += float(margin);
+    io::Mesh surface = contourImplicit([&](const std::vector<io::Vec3f>& p, std::vector<float>& v) { function.evaluate(p, v); }, lo,
+                                       hi, o.contour);
+    report(0.85, "finishing");
+    RemeshResult result = finishSurface(std::move(surface), scan, o.finish);
+    result.notes = notes;
+    if (bounded) result.warnings.push_back("the Poisson solver stopped at its iteration bound (max_solver_iterations)");
+    report(1.0, "done");
+    return result;
+}
+
+RemeshResult remeshVdb(const io::Mesh& scan, const VdbRemeshOptions& o, const Progress& progress) {
+    if (progress) progress(0.0, "closing");
+    io::Mesh surface = closeByLevelSet(scan, o.closing);
+    if (progress) progress(0.8, "finishing");
+    RemeshResult result = finishSurface(std::move(surface), scan, o.finish);
+    if (progress) progress(1.0, "done");
+    return result;
+}
+
+} // namespace soma::remesh

@@ -1,0 +1,67 @@
+#pragma once
+/// \file remesh_common.h
+/// \brief The two remeshing routes behind the `remesh` interface, graph-free:
+/// remeshPoisson (CGAL Poisson indicator function contoured on a sparse OpenVDB band) and
+/// remeshVdb (morphological closing of the scan's distance field). Both return a closed,
+/// manifold, outward-wound triangle mesh with the per-vertex scalar `measured`:
+/// 1 where the vertex lies within support_distance of the scan (measured skin), 0 where the
+/// surface was invented to fill a hole.
+
+#include "io/mesh.h"
+#include "nodes/remesh/cgal_tools.h"
+#include "nodes/remesh/level_set_remesh.h"
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace soma::remesh {
+
+/// Name of the per-vertex scalar telling measured skin (1) from hole filling (0).
+inline constexpr const char* kMeasuredScalar = "measured";
+
+enum class NormalSource { Auto, Scan, Estimate };
+
+struct FinishOptions {
+    double supportDistance = 0.004; ///< m: a vertex this close to the scan is measured
+    double isotropicEdge = 0;       ///< m; 0 keeps volumeToMesh's triangles
+    int isotropicIterations = 3;
+    bool checkSelfIntersections = true;
+};
+
+struct PoissonRemeshOptions {
+    NormalSource normals = NormalSource::Auto;
+    int normalNeighbours = 18;      ///< k for jet fitting and MST orientation
+    PoissonOptions solver;
+    ContourOptions contour;
+    std::size_t maxPoints = 2'000'000; ///< beyond: evenly subsampled (documented fallback)
+    FinishOptions finish;
+};
+
+struct VdbRemeshOptions {
+    ClosingOptions closing;
+    FinishOptions finish;
+};
+
+struct RemeshResult {
+    io::Mesh mesh;
+    std::vector<std::string> warnings; ///< worth the user's attention
+    std::vector<std::string> notes;    ///< how it went (normals used, solver iterations)
+    std::size_t droppedComponents = 0; ///< closed pieces with no support in the scan (trimmed)
+    double measuredFraction = 0;       ///< of the vertices
+};
+
+using Progress = std::function<void(double, const std::string&)>;
+
+RemeshResult remeshPoisson(const io::Mesh& scan, const PoissonRemeshOptions& options, const Progress& progress = {});
+RemeshResult remeshVdb(const io::Mesh& scan, const VdbRemeshOptions& options, const Progress& progress = {});
+
+/// Oriented input points for Poisson: the scan's normals, its triangles' (area-weighted, from
+/// their winding) or estimated ones (jet + MST) when it has neither or `source` asks.
+OrientedPoints orientedScanPoints(const io::Mesh& scan, NormalSource source, int neighbours, std::vector<std::string>& notes);
+
+/// Drops closed components with no vertex near the scan, flags `measured`, optionally
+/// remeshes isotropically, and checks the promises of the interface (throws RemeshError).
+RemeshResult finishSurface(io::Mesh surface, const io::Mesh& scan, const FinishOptions& options);
+
+} // namespace soma::remesh

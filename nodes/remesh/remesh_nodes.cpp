@@ -1,0 +1,114 @@
+// remesh.poisson and remesh.vdb: one interface ("remesh"), the same ports, swappable by type.
+#include "nodes/register.h"
+#include "nodes/remesh/remesh_common.h"
+#include "nodes/values/mesh_value.h"
+
+#include <fmt/format.h>
+
+namespace soma::nodes {
+
+using graph::ComputeContext;
+using graph::NodeBuilder;
+using graph::NodeError;
+
+namespace {
+
+remesh::FinishOptions finishOptions(const graph::Params& p) {
+    remesh::FinishOptions o;
+    o.supportDistance = p.number("support_distance");
+    o.isotropicEdge = p.number("isotropic_edge");
+    o.isotropicIterations = int(p.integer("isotropic_iterations"));
+    o.checkSelfIntersections = p.boolean("check_self_intersections");
+    return o;
+}
+
+void declarePorts(NodeBuilder& b) {
+    b.interface("remesh");
+    b.input("mesh", "Mesh").doc("cleaned scan (triangles or points), metres, z up");
+    b.output("mesh", "Mesh").doc("closed, manifold, self-intersection-free triangle mesh wound outward, with per-vertex scalar "
+                                 "'measured': 1 on measured skin, 0 on surface invented to fill holes");
+}
+
+void declareFinishParams(NodeBuilder& b) {
+    b.number("support_distance", 0.004).range(1e-5, 0.1).unit("m").doc("output vertices this close to the scan count as measured");
+    b.number("isotropic_edge", 0.0).range(0.0, 0.1).unit("m").doc("target edge of isotropic remeshing (0: off)");
+    b.integer("isotropic_iterations", 3).range(1, 20).doc("isotropic remeshing passes");
+    b.boolean("check_self_intersections", true).doc("verify the result has no self-intersection (fails the node if it has)");
+}
+
+void publish(ComputeContext& ctx, remesh::RemeshResult result) {
+    for (const std::string& w : result.warnings) ctx.warn(w);
+    ctx.setOutput("mesh", std::make_shared<MeshValue>(std::move(result.mesh)));
+}
+
+template <typename Fn>
+void runGuarded(Fn&& fn) {
+    try {
+        fn();
+    } catch (const remesh::RemeshError& e) {
+        throw NodeError(e.what());
+    }
+}
+
+void declarePoisson(NodeBuilder& b) {
+    b.doc("Watertight surface by Poisson reconstruction (CGAL), contoured on a sparse OpenVDB band; unsupported pieces trimmed.")
+        .version(1)
+        .compute([](ComputeContext& ctx) {
+            const graph::Params& p = ctx.params();
+            remesh::PoissonRemeshOptions o;
+            const std::string& normals = p.text("normals");
+            o.normals = normals == "scan" ? remesh::NormalSource::Scan
+                      : normals == "estimate" ? remesh::NormalSource::Estimate
+                                              : remesh::NormalSource::Auto;
+            o.normalNeighbours = int(p.integer("normal_neighbours"));
+            o.solver.maxSolverIterations = int(p.integer("max_solver_iterations"));
+            o.contour.voxel = p.number("voxel");
+            o.contour.adaptivity = p.number("adaptivity");
+            o.contour.maxSamples = std::size_t(p.integer("max_samples"));
+            o.finish = finishOptions(p);
+            const io::Mesh& scan = ctx.input<MeshValue>("mesh")->mesh();
+            runGuarded([&] { publish(ctx, remesh::remeshPoisson(scan, o, [&](double f, const std::string& w) { ctx.progress(f, w); })); });
+        });
+    declarePorts(b);
+    b.choice("normals", "auto", {"auto", "scan", "estimate"}).doc("auto: the scan's normals or triangle winding, else estimated (jet + MST)");
+    b.integer("normal_neighbours", 18).range(6, 100).doc("neighbours for normal estimation and orientation");
+    b.integer("max_solver_iterations", 1000).range(10, 100000).doc("bound on conjugate-gradient iterations");
+    b.number("voxel", 0.004).range(1e-4, 0.1).unit("m").doc("contouring step of the implicit function");
+    b.number("adaptivity", 0.0).range(0.0, 1.0).doc("volumeToMesh adaptivity (0: uniform triangles)");
+    b.integer("max_samples", 40'000'000).range(1000, 1'000'000'000).doc("bound on function evaluations (memory, time)");
+    declareFinishParams(b);
+}
+
+void declareVdb(NodeBuilder& b) {
+    b.doc("Watertight surface by morphological closing on OpenVDB: scan to distance field, dilate by hole_size/2, keep the "
+          "outer boundary, erode back, volumeToMesh.")
+        .version(1)
+        .compute([](ComputeContext& ctx) {
+            const graph::Params& p = ctx.params();
+            remesh::VdbRemeshOptions o;
+            o.closing.voxel = p.number("voxel");
+            o.closing.holeSize = p.number("hole_size");
+            o.closing.adaptivity = p.number("adaptivity");
+            o.closing.closeBottom = p.boolean("close_bottom");
+            o.closing.maxVoxels = std::size_t(p.integer("max_voxels"));
+            o.finish = finishOptions(p);
+            const io::Mesh& scan = ctx.input<MeshValue>("mesh")->mesh();
+            runGuarded([&] { publish(ctx, remesh::remeshVdb(scan, o, [&](double f, const std::string& w) { ctx.progress(f, w); })); });
+        });
+    declarePorts(b);
+    b.number("voxel", 0.004).range(1e-4, 0.1).unit("m").doc("voxel edge");
+    b.number("hole_size", 0.05).range(0.001, 1.0).unit("m").doc("holes up to this width close; gaps narrower than it are bridged");
+    b.number("adaptivity", 0.0).range(0.0, 1.0).doc("volumeToMesh adaptivity (0: uniform triangles)");
+    b.boolean("close_bottom", true).doc("seal the lowest openings (soles left by floor removal) with a flat slab");
+    b.integer("max_voxels", 60'000'000).range(1000, 1'000'000'000).doc("bound on active voxels (memory, time)");
+    declareFinishParams(b);
+}
+
+} // namespace
+
+void registerRemeshNodes(graph::Registries& r) {
+    r.nodes.add("remesh.poisson", declarePoisson);
+    r.nodes.add("remesh.vdb", declareVdb);
+}
+
+} // namespace soma::nodes

@@ -1,0 +1,43 @@
+#pragma once
+/// \file surface_quality.h
+/// \brief Accuracy of a reconstructed surface against a known truth: one-sided distances both
+/// ways (split by the `measured` flag), topology, triangle quality and enclosed volume. Used by
+/// the tests, the benchmark and the peer comparison (tests/bench/remesh_peers.sh).
+
+#include "io/mesh.h"
+
+#include <string>
+#include <vector>
+
+namespace soma::remesh {
+
+struct DistanceStats {
+    double mean = 0, p95 = 0, max = 0; ///< m
+    std::size_t count = 0;
+};
+
+DistanceStats summarizeDistances(std::vector<double> distances);
+
+struct SurfaceAccuracy {
+    DistanceStats resultToTruth;         ///< every result vertex
+    DistanceStats measuredToTruth;       ///< result vertices with measured = 1 (all when no flag)
+    DistanceStats filledToTruth;         ///< result vertices with measured = 0
+    DistanceStats truthToResult;         ///< truth vertices and triangle centroids
+    double volume = 0, truthVolume = 0;  ///< m^3
+    double volumeErrorPercent = 0;       ///< 100 (volume - truth) / truth
+    std::size_t components = 0, boundaryEdges = 0, nonManifoldEdges = 0;
+    long genus = -1;                     ///< for one closed component, else -1
+    double minAngleDeg = 0;              ///< smallest triangle angle
+    double angleP5Deg = 0;               ///< 5th percentile of the triangles' smallest angle
+    double meanRadiusRatio = 0;          ///< 2 r_in / r_circ, 1 for equilateral
+    std::size_t triangles = 0;
+};
+
+SurfaceAccuracy compareToTruth(const io::Mesh& result, const io::Mesh& truth);
+
+/// One line per figure, millimetres and percent, for logs and the benchmark table.
+std::string describeAccuracy(const SurfaceAccuracy& a);
+/// The figures as a JSON object (metres converted to mm in keys ending _mm).
+std::string accuracyJson(const SurfaceAccuracy& a);
+
+} // namespace soma::remesh

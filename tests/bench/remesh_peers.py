@@ -1,0 +1,71 @@
+"""Driver of remesh_peers.sh: runs each tool under /usr/bin/time -v, scores it, prints one table."""
+import json, os, re, subprocess, sys
+
+tool, work = sys.argv[1], sys.argv[2]
+cleaned, truth = f"{work}/cleaned.ply", f"{work}/truth.ply"
+
+MLX = """<!DOCTYPE FilterScript>
+<FilterScript>
+ <filter name="Surface Reconstruction: Screened Poisson">
+  <Param type="RichBool" name="visibleLayer" value="false"/>
+  <Param type="RichInt" name="depth" value="10"/>
+  <Param type="RichInt" name="fullDepth" value="5"/>
+  <Param type="RichInt" name="cgDepth" value="0"/>
+  <Param type="RichFloat" name="scale" value="1.1"/>
+  <Param type="RichFloat" name="samplesPerNode" value="1.5"/>
+  <Param type="RichFloat" name="pointWeight" value="4"/>
+  <Param type="RichInt" name="iters" value="8"/>
+  <Param type="RichBool" name="confidence" value="false"/>
+  <Param type="RichBool" name="preClean" value="false"/>
+ </filter>
+</FilterScript>
+"""
+OPEN3D = """
+import open3d as o3d, sys
+m = o3d.io.read_triangle_mesh(sys.argv[1])
+pc = o3d.geometry.PointCloud(m.vertices); pc.normals = m.vertex_normals
+mesh, dens = o3d.geometry.TriangleMesh.create_from_point_cloud_poisson(pc, depth=10)
+o3d.io.write_triangle_mesh(sys.argv[2], mesh)
+"""
+
+def timed(cmd):
+    p = subprocess.run(["/usr/bin/time", "-v"] + cmd, capture_output=True, text=True)
+    if p.returncode != 0:
+        return None, None, p.stderr[-400:]
+    wall = re.search(r"Elapsed \(wall clock\) time.*: (?:(\d+):)?(\d+):([\d.]+)", p.stderr)
+    h, m, s = wall.groups()
+    seconds = (int(h or 0) * 60 + int(m)) * 60 + float(s)
+    rss = int(re.search(r"Maximum resident set size \(kbytes\): (\d+)", p.stderr).group(1)) / 1024
+    return seconds, rss, None
+
+runs = [
+    ("ours: remesh.poisson", [tool, "ours", "poisson", cleaned, f"{work}/ours_poisson.ply"], f"{work}/ours_poisson.ply"),
+    ("ours: remesh.vdb", [tool, "ours", "vdb", cleaned, f"{work}/ours_vdb.ply"], f"{work}/ours_vdb.ply"),
+]
+with open(f"{work}/screened.mlx", "w") as f:
+    f.write(MLX)
+runs.append(("MeshLab 2020.09 screened Poisson (depth 10)",
+             ["xvfb-run", "-a", "meshlabserver", "-i", cleaned, "-o", f"{work}/meshlab.ply", "-s", f"{work}/screened.mlx"], f"{work}/meshlab.ply"))
+with open(f"{work}/open3d_poisson.py", "w") as f:
+    f.write(OPEN3D)
+runs.append(("Open3D 0.16 Poisson (depth 10)", ["/usr/bin/python3", f"{work}/open3d_poisson.py", cleaned, f"{work}/open3d.ply"],
+             f"{work}/open3d.ply"))
+
+env = dict(os.environ, QT_QPA_PLATFORM="offscreen")
+os.environ.update(env)
+print("| tool | time s | peak MB | measured mean mm | p95 mm | max mm | truth->result mean mm | volume err % | components | genus | min angle deg |")
+print("|---|---|---|---|---|---|---|---|---|---|---|")
+for name, cmd, out in runs:
+    seconds, rss, err = timed(cmd)
+    if seconds is None:
+        lines = [l for l in err.splitlines() if l.strip() and not l.startswith("\t") and "Command" not in l]
+        print(f"| {name} | failed: {lines[-1] if lines else '?'} |")
+        continue
+    score = subprocess.run([tool, "compare", out, truth], capture_output=True, text=True)
+    if score.returncode != 0:
+        print(f"| {name} | {seconds:.1f} | {rss:.0f} | scoring failed: {score.stderr.strip()} |")
+        continue
+    a = json.loads(score.stdout)
+    print(f"| {name} | {seconds:.1f} | {rss:.0f} | {a['measured_to_truth_mean_mm']:.3f} | {a['measured_to_truth_p95_mm']:.3f} | "
+          f"{a['measured_to_truth_max_mm']:.2f} | {a['truth_to_result_mean_mm']:.3f} | {a['volume_error_percent']:+.2f} | "
+          f"{a['components']} | {a['genus']} | {a['min_angle_deg']:.1f} |", flush=True)

@@ -1,0 +1,59 @@
+// The C++ half of the peer comparison (remesh_peers.sh): makes the shared inputs, runs our
+// remeshers, and scores any result against the truth, so every tool is judged by one ruler.
+//   remesh_tool make-scan DIR            DIR/truth.ply, DIR/scan.ply, DIR/cleaned.ply (with normals)
+//   remesh_tool ours poisson|vdb IN OUT  remesh IN into OUT
+//   remesh_tool compare RESULT TRUTH     accuracy figures as JSON on stdout
+#include "../clean/synthetic_scan.h"
+
+#include "io/mesh_io.h"
+#include "nodes/clean/mesh_geometry.h"
+#include "nodes/clean/scan_cleaning.h"
+#include "nodes/remesh/remesh_common.h"
+#include "nodes/remesh/surface_quality.h"
+#include "vdb/grid_io.h"
+
+#include <filesystem>
+#include <iostream>
+
+using namespace soma;
+
+int main(int argc, char** argv) {
+    try {
+        std::string command = argc > 1 ? argv[1] : "";
+        if (command == "make-scan" && argc == 3) {
+            std::filesystem::create_directories(argv[2]);
+            std::string dir = argv[2];
+            io::Mesh body = test::makeHumanBody();
+            if (body.positions.empty()) throw std::runtime_error("needs ../shared/data/makehuman/base.obj");
+            test::ScanDefects d;
+            d.subdivisions = 2; // ~210k vertices: scanner density
+            test::SyntheticScan s = test::makeScan(body, d);
+            io::Mesh cleaned = clean::cleanScan(s.scan, clean::CleanOptions{}).mesh;
+            cleaned.normals = clean::vertexNormals(cleaned);
+            io::writeMesh(dir + "/truth.ply", s.truth);
+            io::writeMesh(dir + "/scan.ply", s.scan);
+            io::writeMesh(dir + "/cleaned.ply", cleaned);
+            std::cout << cleaned.vertexCount() << " cleaned vertices\n";
+            return 0;
+        }
+        if (command == "ours" && argc == 5) {
+            vdb::initialize();
+            io::Mesh scan = io::readMesh(argv[3]);
+            std::string kind = argv[2];
+            remesh::RemeshResult r = kind == "poisson" ? remesh::remeshPoisson(scan, remesh::PoissonRemeshOptions{})
+                                                       : remesh::remeshVdb(scan, remesh::VdbRemeshOptions{});
+            io::writeMesh(argv[4], r.mesh);
+            return 0;
+        }
+        if (command == "compare" && argc == 4) {
+            io::Mesh result = io::readMesh(argv[2]), truth = io::readMesh(argv[3]);
+            std::cout << remesh::accuracyJson(remesh::compareToTruth(result, truth)) << "\n";
+            return 0;
+        }
+        std::cerr << "usage: remesh_tool make-scan DIR | ours poisson|vdb IN OUT | compare RESULT TRUTH\n";
+        return 2;
+    } catch (const std::exception& e) {
+        std::cerr << "remesh_tool: " << e.what() << "\n";
+        return 1;
+    }
+}

@@ -1,0 +1,180 @@
+// clean.scan: each repair on a small hand-made mesh, then a synthetic body scan with every
+// defect at once, and bad input.
+#include "synthetic_scan.h"
+
+#include "graph/evaluator.h"
+#include "hw/phantoms.h"
+#include "nodes/clean/mesh_geometry.h"
+#include "nodes/clean/scan_cleaning.h"
+#include "nodes/clean/surface_distance.h"
+#include "nodes/register.h"
+#include "nodes/values/mesh_stats.h"
+#include "nodes/values/mesh_value.h"
+#include "nodes/values/table_value.h"
+
+#include <gtest/gtest.h>
+
+#include <iostream>
+#include <random>
+
+namespace soma::test {
+namespace {
+
+clean::CleanOptions objectOptions() {
+    clean::CleanOptions o;
+    o.expectBody = false;
+    return o;
+}
+
+const clean::CleanStep& stepNamed(const clean::CleanResult& r, const std::string& name) {
+    for (const clean::CleanStep& s : r.steps)
+        if (s.step == name) return s;
+    throw std::runtime_error("no step " + name);
+}
+
+// A body-sized closed surface standing on z = 0 (MakeHuman when present, else a capsule).
+io::Mesh bodyOrCapsule() {
+    io::Mesh body = makeHumanBody();
+    if (!body.positions.empty()) return body;
+    io::Mesh c = hw::capsule(0.15, 1.4, 48);
+    for (io::Vec3f& p : c.positions) p[2] += 0.85f;
+    return c;
+}
+
+TEST(CleanRepairs, NonManifoldEdgeLosesTheFin) {
+    io::Mesh m = hw::sphere(0.1, 2);
+    std::uint32_t a = m.triangles[0][0], b = m.triangles[0][1];
+    m.positions.push_back({0.0f, 0.0f, 0.0f}); // a fin into the centre: third triangle on edge ab
+    m.triangles.push_back({a, b, std::uint32_t(m.positions.size() - 1)});
+    clean::CleanOptions o = objectOptions();
+    o.removeFloor = false, o.radiusNeighbours = 0; // a coarse ball: 3 cm between vertices
+    clean::CleanResult r = clean::cleanScan(m, o);
+    EXPECT_EQ(stepNamed(r, "non-manifold edges").triangles, 1u);
+    nodes::MeshStats s = nodes::computeMeshStats(r.mesh);
+    EXPECT_EQ(s.nonManifoldEdges, 0u);
+    EXPECT_TRUE(s.closed());
+}
+
+TEST(CleanRepairs, BowtieVertexIsSplitAndDuplicatesWelded) {
+    // Two triangles touching at one vertex, plus an exact duplicate of one corner.
+    io::Mesh m;
+    m.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {-1, 0, 0}, {0, -1, 0}, {1, 0, 0}};
+    m.triangles = {{0, 1, 2}, {0, 3, 4}, {0, 5, 2}};
+    clean::CleanOptions o = objectOptions();
+    o.removeFloor = false, o.radiusNeighbours = 0, o.outlierSigma = 100, o.minComponentFraction = 0;
+    clean::CleanResult r = clean::cleanScan(m, o);
+    EXPECT_EQ(stepNamed(r, "duplicate vertices").vertices, 1u);
+    EXPECT_EQ(stepNamed(r, "duplicate triangles").triangles, 1u); // {0,5,2} became {0,1,2}
+    EXPECT_EQ(stepNamed(r, "non-manifold vertices").vertices, 1u);
+    EXPECT_EQ(r.mesh.vertexCount(), 6u);
+    EXPECT_EQ(nodes::computeMeshStats(r.mesh).components, 2u);
+}
+
+TEST(CleanRepairs, NeedleIsCollapsedAndZeroAreaTriangleRemoved) {
+    io::Mesh m;
+    m.positions = {{0, 0, 0}, {1, 0, 0}, {1, 0.001f, 0}, {0.5f, 1, 0}, {2, 0, 0}};
+    // Needle 0-1-2 (edge 1-2 is 1 mm of 1 m), its neighbour 1-3-2 and a collinear triangle 0-1-4.
+    m.triangles = {{0, 1, 2}, {2, 3, 0}, {1, 3, 2}, {0, 4, 1}};
+    clean::CleanOptions o = objectOptions();
+    o.removeFloor = false, o.radiusNeighbours = 0, o.outlierSigma = 100, o.minComponentFraction = 0;
+    clean::CleanResult r = clean::cleanScan(m, o);
+    const clean::CleanStep& s = stepNamed(r, "degenerate and needle triangles");
+    EXPECT_EQ(s.vertices, 1u);   // one needle edge collapsed
+    EXPECT_GE(s.triangles, 2u);  // the needle's two triangles and the collinear one
+    for (const io::Triangle& t : r.mesh.triangles) EXPECT_TRUE(t[0] != t[1] && t[1] != t[2] && t[0] != t[2]);
+}
+
+TEST(CleanScan, SyntheticBodyScanLosesEveryDefectAndKeepsTheSkin) {
+    io::Mesh body = bodyOrCapsule();
+    ScanDefects d;
+    SyntheticScan s = makeScan(body, d);
+    clean::CleanResult r = clean::cleanScan(s.scan, clean::CleanOptions{});
+    for (const clean::CleanStep& st : r.steps)
+        std::cout << "  " << st.step << ": " << st.vertices << " vertices, " << st.triangles << " triangles, " << st.area << " m^2; " << st.note << "\n";
+    EXPECT_TRUE(r.floorFound);
+    EXPECT_NEAR(-r.floorPlane[3] / r.floorPlane[2], 0.0, 0.002); // the floor is at z = 0
+    EXPECT_GT(stepNamed(r, "floor").vertices, 2000u);
+    EXPECT_GT(stepNamed(r, "floor").area, 0.9);                  // 1 m^2 of floor
+    EXPECT_GT(stepNamed(r, "doubled layers").vertices, 10u);
+    EXPECT_GT(stepNamed(r, "duplicate vertices").vertices, 10u);
+    // Nothing but skin is left: every vertex within 2 mm of the truth (noise is 0.3 mm).
+    clean::SurfaceDistance truth(s.truth);
+    std::vector<double> d2 = truth.distances(r.mesh.positions);
+    EXPECT_LT(*std::max_element(d2.begin(), d2.end()), 0.002);
+    // And almost all the skin stays (the floor band takes the lowest 5 mm of the feet).
+    EXPECT_GT(double(r.mesh.vertexCount()), 0.97 * double(s.skinVertices));
+    nodes::MeshStats stats = nodes::computeMeshStats(r.mesh);
+    EXPECT_EQ(stats.nonManifoldEdges, 0u);
+    // The floor band (5 mm) and the random holes (2 cm, through fingers or toes) may cut off a few
+    // small pieces; the body stays one piece holding nearly all vertices.
+    std::uint32_t count = 0;
+    std::vector<std::uint32_t> component = clean::vertexComponents(r.mesh, &count);
+    std::vector<std::size_t> size(count, 0);
+    for (std::uint32_t c : component) ++size[c];
+    EXPECT_GT(double(*std::max_element(size.begin(), size.end())), 0.97 * double(r.mesh.vertexCount()));
+}
+
+TEST(CleanScan, NodeOutputsMeshAndRemovalTable) {
+    graph::Registries registries;
+    nodes::registerAll(registries);
+    io::Mesh body = bodyOrCapsule();
+    SyntheticScan s = makeScan(body, ScanDefects{});
+    const graph::NodeType* type = registries.nodes.find("clean.scan");
+    ASSERT_NE(type, nullptr);
+    graph::Params params;
+    for (const graph::ParamDecl& p : type->params) params.set(p.name, *p.defaultValue);
+    std::vector<std::string> warnings;
+    graph::ComputeContext ctx(*type, "clean", "key", params, {{"mesh", std::make_shared<nodes::MeshValue>(s.scan)}}, ".",
+                              nullptr, [&](const std::string& w) { warnings.push_back(w); }, nullptr);
+    type->compute(ctx);
+    auto table = graph::valueAs<nodes::TableValue>(ctx.outputs().at("report"))->table();
+    EXPECT_EQ(table.column("area").unit, "m^2");
+    EXPECT_EQ(table.column("vertices").unit, "count");
+    EXPECT_GE(table.rowCount(), 10u);
+    EXPECT_TRUE(warnings.empty());
+}
+
+TEST(CleanBadInput, EmptyMeshIsAClearError) {
+    try {
+        clean::cleanScan(io::Mesh{}, clean::CleanOptions{});
+        FAIL();
+    } catch (const clean::CleanError& e) {
+        EXPECT_NE(std::string(e.what()).find("empty"), std::string::npos);
+    }
+}
+
+TEST(CleanBadInput, AllOutliersLeavesNothingAndSaysSo) {
+    io::Mesh m;
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<float> u(0.0f, 1.8f);
+    for (int i = 0; i < 300; ++i) m.positions.push_back({u(rng), u(rng), u(rng)}); // ~1 point per 2e-2 m^3
+    try {
+        clean::cleanScan(m, clean::CleanOptions{});
+        FAIL();
+    } catch (const clean::CleanError& e) {
+        EXPECT_NE(std::string(e.what()).find("nothing is left"), std::string::npos) << e.what();
+    }
+}
+
+TEST(CleanBadInput, NoFloorIsAFallbackNotAnError) {
+    SyntheticScan s = makeScan(bodyOrCapsule(), [] { ScanDefects d; d.floor = false; return d; }());
+    clean::CleanResult r = clean::cleanScan(s.scan, clean::CleanOptions{});
+    EXPECT_FALSE(r.floorFound);
+    EXPECT_EQ(stepNamed(r, "floor").vertices, 0u);
+    EXPECT_NE(stepNamed(r, "floor").note.find("no floor"), std::string::npos);
+}
+
+TEST(CleanBadInput, ThousandTimesTooLargeNamesTheUnits) {
+    io::Mesh body = bodyOrCapsule();
+    for (io::Vec3f& p : body.positions)
+        for (float& x : p) x *= 1000; // millimetres read as metres
+    try {
+        clean::cleanScan(body, clean::CleanOptions{});
+        FAIL();
+    } catch (const clean::CleanError& e) {
+        EXPECT_NE(std::string(e.what()).find("mm"), std::string::npos) << e.what();
+    }
+}
+
+} // namespace
+} // namespace soma::test

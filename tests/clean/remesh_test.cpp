@@ -1,0 +1,182 @@
+// remesh.poisson and remesh.vdb: closed, manifold, self-intersection-free output with the
+// `measured` flag, accuracy against the known truth, the shared interface, and bad input.
+#include "synthetic_scan.h"
+
+#include "graph/registry.h"
+#include "hw/phantoms.h"
+#include "nodes/clean/scan_cleaning.h"
+#include "nodes/register.h"
+#include "nodes/remesh/remesh_common.h"
+#include "nodes/remesh/surface_quality.h"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <iostream>
+
+namespace soma::test {
+namespace {
+
+using remesh::SurfaceAccuracy;
+
+ScanDefects holesAndNoiseOnly() {
+    ScanDefects d;
+    d.floor = d.layer = d.seams = d.cutSoles = false;
+    d.outliers = d.fragments = 0;
+    d.holes = 3;
+    return d;
+}
+
+SurfaceAccuracy report(const std::string& what, const io::Mesh& result, const io::Mesh& truth, double seconds) {
+    SurfaceAccuracy a = remesh::compareToTruth(result, truth);
+    std::cout << what << " (" << seconds << " s):\n" << remesh::describeAccuracy(a);
+    ::testing::Test::RecordProperty(what + "_measured_mean_mm", std::to_string(1e3 * a.measuredToTruth.mean));
+    ::testing::Test::RecordProperty(what + "_volume_error_percent", std::to_string(a.volumeErrorPercent));
+    return a;
+}
+
+void expectWatertight(const SurfaceAccuracy& a) {
+    EXPECT_EQ(a.boundaryEdges, 0u);
+    EXPECT_EQ(a.nonManifoldEdges, 0u);
+    EXPECT_EQ(a.components, 1u);
+    EXPECT_EQ(a.genus, 0);
+}
+
+template <typename Fn>
+double timed(Fn&& fn) {
+    auto t0 = std::chrono::steady_clock::now();
+    fn();
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+TEST(RemeshPoisson, SphereScanWithHolesIsClosedAndAccurate) {
+    SyntheticScan s = makeScan(hw::sphere(0.15, 4), holesAndNoiseOnly());
+    remesh::RemeshResult r;
+    double t = timed([&] { r = remesh::remeshPoisson(s.scan, remesh::PoissonRemeshOptions{}); });
+    SurfaceAccuracy a = report("poisson_sphere", r.mesh, s.truth, t);
+    expectWatertight(a);
+    EXPECT_LT(a.measuredToTruth.mean, 0.001);
+    EXPECT_LT(std::abs(a.volumeErrorPercent), 0.5);
+    EXPECT_GT(a.filledToTruth.count, 0u); // the holes are flagged as filled
+    EXPECT_GT(r.measuredFraction, 0.8);
+}
+
+TEST(RemeshVdb, SphereScanWithHolesIsClosedAndAccurate) {
+    SyntheticScan s = makeScan(hw::sphere(0.15, 4), holesAndNoiseOnly());
+    remesh::VdbRemeshOptions o;
+    o.closing.closeBottom = false;
+    remesh::RemeshResult r;
+    double t = timed([&] { r = remesh::remeshVdb(s.scan, o); });
+    SurfaceAccuracy a = report("vdb_sphere", r.mesh, s.truth, t);
+    expectWatertight(a);
+    EXPECT_LT(a.measuredToTruth.mean, 0.001);
+    EXPECT_LT(std::abs(a.volumeErrorPercent), 0.5);
+    EXPECT_GT(a.filledToTruth.count, 0u);
+}
+
+class RemeshBody : public ::testing::Test {
+protected:
+    void SetUp() override {
+        body = makeHumanBody();
+        if (body.positions.empty()) GTEST_SKIP() << "no " << sharedData() << "/makehuman/base.obj";
+        ScanDefects d;
+        d.holes = 3;
+        d.holeRadius = 0.015;
+        scan = makeScan(body, d);
+        cleaned = clean::cleanScan(scan.scan, clean::CleanOptions{}).mesh;
+    }
+    io::Mesh body, cleaned;
+    SyntheticScan scan;
+};
+
+TEST_F(RemeshBody, PoissonOnCleanedMakeHumanScan) {
+    remesh::RemeshResult r;
+    double t = timed([&] { r = remesh::remeshPoisson(cleaned, remesh::PoissonRemeshOptions{}); });
+    for (const std::string& n : r.notes) std::cout << "  " << n << "\n";
+    SurfaceAccuracy a = report("poisson_makehuman", r.mesh, scan.truth, t);
+    EXPECT_EQ(a.boundaryEdges, 0u);
+    EXPECT_EQ(a.nonManifoldEdges, 0u);
+    EXPECT_EQ(a.components, 1u);
+    // Not genus 0 yet: at a 4 mm voxel the nearly touching fingers join (docs/remesh.md).
+    EXPECT_LE(a.genus, 12);
+    EXPECT_LT(a.measuredToTruth.mean, 0.001);
+    EXPECT_LT(std::abs(a.volumeErrorPercent), 0.5);
+}
+
+TEST_F(RemeshBody, VdbOnCleanedMakeHumanScan) {
+    remesh::RemeshResult r;
+    double t = timed([&] { r = remesh::remeshVdb(cleaned, remesh::VdbRemeshOptions{}); });
+    SurfaceAccuracy a = report("vdb_makehuman", r.mesh, scan.truth, t);
+    expectWatertight(a);
+    EXPECT_LT(a.measuredToTruth.mean, 0.001);
+    // Closing fills concavities narrower than hole_size (crotch, armpits, between fingers).
+    EXPECT_LT(std::abs(a.volumeErrorPercent), 1.5);
+}
+
+TEST(RemeshInterface, BothTypesShareInterfaceAndPorts) {
+    graph::Registries registries;
+    nodes::registerAll(registries);
+    const graph::NodeType* poisson = registries.nodes.find("remesh.poisson");
+    const graph::NodeType* vdb = registries.nodes.find("remesh.vdb");
+    ASSERT_TRUE(poisson && vdb);
+    EXPECT_EQ(poisson->interface, "remesh");
+    EXPECT_EQ(vdb->interface, "remesh");
+    ASSERT_EQ(poisson->inputs.size(), vdb->inputs.size());
+    ASSERT_EQ(poisson->outputs.size(), vdb->outputs.size());
+    for (std::size_t i = 0; i < poisson->inputs.size(); ++i)
+        EXPECT_TRUE(poisson->inputs[i].name == vdb->inputs[i].name && poisson->inputs[i].type == vdb->inputs[i].type);
+    for (std::size_t i = 0; i < poisson->outputs.size(); ++i)
+        EXPECT_TRUE(poisson->outputs[i].name == vdb->outputs[i].name && poisson->outputs[i].type == vdb->outputs[i].type);
+}
+
+TEST(RemeshBadInput, PointCloudWithoutNormalsGetsEstimatedOutwardNormals) {
+    io::Mesh cloud = subdivide(hw::sphere(0.15, 3), 1);
+    cloud.triangles.clear(); // points only, no normals
+    remesh::RemeshResult r = remesh::remeshPoisson(cloud, remesh::PoissonRemeshOptions{});
+    SurfaceAccuracy a = remesh::compareToTruth(r.mesh, hw::sphere(0.15, 5));
+    expectWatertight(a);
+    EXPECT_GT(a.volume, 0); // wound outward
+    EXPECT_LT(std::abs(a.volumeErrorPercent), 1.0);
+    bool estimated = false;
+    for (const std::string& n : r.notes) estimated = estimated || n.find("estimated") != std::string::npos;
+    EXPECT_TRUE(estimated);
+}
+
+TEST(RemeshBadInput, EmptyScanIsAClearError) {
+    EXPECT_THROW(remesh::remeshPoisson(io::Mesh{}, remesh::PoissonRemeshOptions{}), remesh::RemeshError);
+    EXPECT_THROW(remesh::remeshVdb(io::Mesh{}, remesh::VdbRemeshOptions{}), remesh::RemeshError);
+}
+
+TEST(RemeshBadInput, ThousandTimesTooLargeFailsFastNamingUnits) {
+    io::Mesh big = hw::sphere(150.0, 3); // a 30 cm ball in millimetres read as metres
+    for (auto run : {0, 1}) {
+        auto t0 = std::chrono::steady_clock::now();
+        try {
+            if (run == 0) remesh::remeshPoisson(big, remesh::PoissonRemeshOptions{});
+            else remesh::remeshVdb(big, remesh::VdbRemeshOptions{});
+            FAIL();
+        } catch (const remesh::RemeshError& e) {
+            EXPECT_NE(std::string(e.what()).find("units"), std::string::npos) << e.what();
+        }
+        EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 5.0);
+    }
+}
+
+TEST(RemeshBadInput, HoleWiderThanHoleSizeIsAClearError) {
+    ScanDefects d = holesAndNoiseOnly();
+    d.holes = 0;
+    d.topCut = 0.06; // a 24 cm wide opening on a 30 cm ball
+    SyntheticScan s = makeScan(hw::sphere(0.15, 4), d);
+    remesh::VdbRemeshOptions o;
+    o.closing.closeBottom = false;
+    o.closing.holeSize = 0.03;
+    try {
+        remesh::remeshVdb(s.scan, o);
+        FAIL();
+    } catch (const remesh::RemeshError& e) {
+        EXPECT_NE(std::string(e.what()).find("hole_size"), std::string::npos) << e.what();
+    }
+}
+
+} // namespace
+} // namespace soma::test
