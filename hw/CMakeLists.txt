@@ -4,3 +4,5 @@ add_library(soma_hw STATIC phantoms.cpp
   subjects/mesh_subjects.cpp scanner/scanner.cpp scanner/scan_statistics.cpp)
 target_include_directories(soma_hw PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(soma_hw PUBLIC soma_io soma_vdb OpenVDB::openvdb TBB::tbb)
+# Analytic humanoid with closed-form trunk profiles (segment/measure tests, issue 7).
+target_sources(soma_hw PRIVATE humanoid_phantom.cpp)

@@ -24,3 +24,10 @@ add_subdirectory(clean)
 add_subdirectory(remesh)
 target_sources(soma_nodes PRIVATE clean/clean_nodes.cpp remesh/remesh_nodes.cpp remesh/surface_quality.cpp)
 target_link_libraries(soma_nodes PUBLIC soma_clean soma_remesh)
+
+# Segment and measure families (issue 7); CGAL (the curve skeleton) stays in nodes/segment's own library.
+add_subdirectory(segment)
+target_sources(soma_nodes PRIVATE values/graph_value.cpp values/document_value.cpp
+  segment/sections.cpp segment/body_segmentation.cpp segment/frame_table.cpp
+  segment/segment_nodes.cpp measure/trunk_profile.cpp measure/measure_nodes.cpp)
+target_link_libraries(soma_nodes PUBLIC soma_segment_cgal Eigen3::Eigen TBB::tbb)

@@ -2,6 +2,8 @@
 
 #include "io/mesh_io.h"
 #include "nodes/values/grid_stack_value.h"
+#include "nodes/values/document_value.h"
+#include "nodes/values/graph_value.h"
 #include "nodes/values/grid_value.h"
 #include "nodes/values/landmarks_value.h"
 #include "nodes/values/mesh_stats.h"
@@ -18,6 +20,8 @@ void registerValueTypes(graph::Registries& r) {
     r.values.add(landmarksValueType());
     r.values.add(gridStackValueType());
     r.values.add(tableValueType());
+    r.values.add(graphValueType());
+    r.values.add(documentValueType());
     r.inspectors[".csv"] = [](const std::filesystem::path& file) {
         return file.string() + ":\n" + describeTable(readTableCsv(file)); // errors name file:line
     };
@@ -37,6 +41,8 @@ void registerAll(graph::Registries& r) {
     registerCleanNodes(r);
     registerRemeshNodes(r);
     registerAptNodes(r);
+    registerSegmentNodes(r);
+    registerMeasureNodes(r);
 #ifdef SOMA_HAVE_STATS
     registerStatsNodes(r);
 #endif

@@ -17,6 +17,10 @@ void registerAcquireScanNodes(graph::Registries& registries); ///< acquire.virtu
 void registerCleanNodes(graph::Registries& registries);
 void registerRemeshNodes(graph::Registries& registries);
 void registerAptNodes(graph::Registries& registries);
+/// segment.skeleton, segment.body (issue 7).
+void registerSegmentNodes(graph::Registries& registries);
+/// measure.trunk_profiles (issue 7).
+void registerMeasureNodes(graph::Registries& registries);
 /// stats.* nodes, io.read_table and the `soma stats` command (when nodes/stats is built).
 void registerStatsNodes(graph::Registries& registries);
 

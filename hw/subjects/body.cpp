@@ -156,7 +156,7 @@ struct BodyShape::Impl {
     std::array<double, 3> halfBreadth{}, aspect{}; ///< chest, waist, hip
     Trunk trunk;
     Head head;
-    Leg legs[2];  ///< left (+x), right
+    Leg legs[2];  ///< left (-x), right (+x)
     Arm arms[2];
     double legBlend = 0.02;
     bool legsPosed = false;
@@ -241,7 +241,8 @@ struct BodyShape::Impl {
     }
 
     double Z(double fraction) const { return fraction * H - drop; }
-    double side(int s) const { return s == 0 ? 1.0 : -1.0; }
+    /// The subject faces +y, so its left side is -x (index 0 is left, 1 right).
+    double side(int s) const { return s == 0 ? -1.0 : 1.0; }
 
     // ----- legs -----
     double hipHalfSpacing() const {

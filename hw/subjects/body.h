@@ -4,7 +4,7 @@
 /// ellipsoids, round cones, rounded boxes and a lofted elliptic trunk) driven by anthropometric
 /// parameters and posed by joint angles, meshed with OpenVDB. Needs no data files.
 ///
-/// Frame: metres, z up, floor at z = 0, the subject faces +y, its left is +x.
+/// Frame: metres, z up, floor at z = 0, the subject faces +y, so its left is -x.
 /// Chest, waist and hip girths are calibrated on the implicit surface (convex hull of the
 /// horizontal section, arms left out, as a tape takes it), so the meshed body matches the
 /// requested girths to within about 1% (see tests/hw/test_body.cpp for the measured errors).

@@ -15,7 +15,8 @@ namespace soma::hw {
 
 /// Per-vertex body-part labels, stored in io::Mesh::labels. Stable numbers: they go to files.
 /// The neck belongs to the head; hands to their arm, feet to their leg. Left and right are the
-/// subject's own (the subject faces +y, so its left is +x).
+/// subject's own: for the built-in body, which faces +y, left is -x; MakeHuman and SMPL bodies face -y,
+/// so their left is +x.
 enum class BodyPart : std::int32_t { Unlabelled = 0, Head = 1, Trunk = 2, ArmLeft = 3, ArmRight = 4, LegLeft = 5, LegRight = 6 };
 constexpr int kBodyPartCount = 7;
 const char* bodyPartName(BodyPart part); ///< "head", "trunk", "arm_left", ...

@@ -77,7 +77,7 @@ TEST(BuiltinBody, LandmarksLieOnTheSurface) {
     // On the implicit surface; the mesh cuts creases (crotch, axillae) by up to half a voxel.
     for (const Landmark& l : s.landmarks) EXPECT_LT(distance(l.position), 0.5 * kVoxel) << l.name;
     EXPECT_NEAR(s.landmark("vertex")->position[2], s.stature, 1e-3);
-    EXPECT_GT(landmarkX(s, "acromion_l"), 0) << "the subject's left is +x";
+    EXPECT_LT(landmarkX(s, "acromion_l"), 0) << "the subject faces +y, so its left is -x";
 }
 
 TEST(BuiltinBody, LabelsCoverEveryPart) {
@@ -88,12 +88,12 @@ TEST(BuiltinBody, LabelsCoverEveryPart) {
     EXPECT_EQ(share[0], 0) << "every vertex has a part";
     for (int part = 1; part < kBodyPartCount; ++part) EXPECT_GT(share[part], 0.04) << bodyPartName(BodyPart(part));
     EXPECT_NEAR(share[3], share[4], 0.01) << "left and right arms alike";
-    // Parts sit where they belong.
+    // Parts sit where they belong; the body faces +y, so its left is -x.
     for (std::size_t i = 0; i < s.mesh.vertexCount(); ++i) {
         auto part = BodyPart(s.mesh.labels[i]);
         if (part == BodyPart::Head) ASSERT_GT(s.mesh.positions[i][2], 0.8 * s.stature);
-        if (part == BodyPart::ArmLeft) ASSERT_GT(s.mesh.positions[i][0], 0.1);
-        if (part == BodyPart::LegRight) ASSERT_LT(s.mesh.positions[i][0], 0.02);
+        if (part == BodyPart::ArmLeft) ASSERT_LT(s.mesh.positions[i][0], -0.1);
+        if (part == BodyPart::LegRight) ASSERT_GT(s.mesh.positions[i][0], -0.02);
     }
 }
 
@@ -102,9 +102,10 @@ TEST(BuiltinBody, PosturesMoveTheLimbs) {
     Subject touching = body("female-average", "arms-touching");
     Subject apart = body("female-average", "legs-apart");
     Subject together = body("female-average", "legs-touching");
-    EXPECT_LT(landmarkX(touching, "wrist_l"), landmarkX(standard, "wrist_l") - 0.03);
-    EXPECT_GT(landmarkX(apart, "ankle_l") - landmarkX(apart, "ankle_r"), landmarkX(standard, "ankle_l") - landmarkX(standard, "ankle_r") + 0.1);
-    EXPECT_LT(landmarkX(together, "knee_l") - landmarkX(together, "knee_r"), landmarkX(standard, "knee_l") - landmarkX(standard, "knee_r"));
+    // The subject's left is -x: widths are right minus left.
+    EXPECT_GT(landmarkX(touching, "wrist_l"), landmarkX(standard, "wrist_l") + 0.03);
+    EXPECT_GT(landmarkX(apart, "ankle_r") - landmarkX(apart, "ankle_l"), landmarkX(standard, "ankle_r") - landmarkX(standard, "ankle_l") + 0.1);
+    EXPECT_LT(landmarkX(together, "knee_r") - landmarkX(together, "knee_l"), landmarkX(standard, "knee_r") - landmarkX(standard, "knee_l"));
     // Touching arms join the trunk: each arm adds a handle.
     EXPECT_LT(test::eulerCharacteristic(touching.mesh), 2);
 }

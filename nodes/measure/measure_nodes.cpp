@@ -1,0 +1,107 @@
+// measure.trunk_profiles: trunk profile curves and the thesis's Table 1 descriptors.
+#include "nodes/measure/trunk_profile.h"
+#include "nodes/register.h"
+#include "nodes/segment/frame_table.h"
+#include "nodes/values/document_value.h"
+#include "nodes/values/mesh_stats.h"
+#include "nodes/values/mesh_value.h"
+#include "nodes/values/table_value.h"
+
+#include "graph/node.h"
+
+#include <cmath>
+
+namespace soma::nodes {
+
+using graph::ComputeContext;
+
+namespace {
+
+Table profileTable(const measure::TrunkProfile& profile) {
+    std::vector<double> s, ap, ll, md, ecc, circ, area;
+    for (const auto& x : profile.slices)
+        s.push_back(x.s), ap.push_back(x.ap), ll.push_back(x.lateral), md.push_back(x.mean()),
+            ecc.push_back(x.eccentricity()), circ.push_back(x.circumference), area.push_back(x.area);
+    Table t;
+    t.addNumbers("height", "m", s).addNumbers("ap_diameter", "m", ap).addNumbers("lateral_diameter", "m", ll);
+    t.addNumbers("mean_diameter", "m", md).addNumbers("eccentricity", "", ecc);
+    t.addNumbers("circumference", "m", circ).addNumbers("area", "m^2", area);
+    return t;
+}
+
+Table summaryTable(const measure::TrunkDescriptors& d, double bodyVolume, double stature, double weight,
+                   const Table& frame) {
+    Table t;
+    auto add = [&](const char* name, const char* unit, double v) { t.addNumbers(name, unit, {v}); };
+    add("ap_max", "m", d.apMax);
+    add("md_max", "m", d.mdMax);
+    add("area_max", "m^2", d.areaMax);
+    add("trunk_height", "m", d.trunkHeight);
+    add("height_md_ratio", "", d.heightMdRatio);
+    add("trunk_volume", "m^3", d.trunkVolume);
+    add("abdomen_subvolume", "m^3", d.abdomenVolume);
+    add("circ_min_max_ratio", "", d.circMinMaxRatio);
+    add("area_min_max_ratio", "", d.areaMinMaxRatio);
+    add("ap_curvature", "1/m", d.apCurvature);
+    add("md_curvature", "1/m", d.mdCurvature);
+    add("circ_curvature", "1/m", d.circCurvature);
+    add("waist_girth", "m", d.waistGirth);
+    add("hip_girth", "m", d.hipGirth);
+    add("waist_level", "m", d.waistLevel);
+    add("hip_level", "m", d.hipLevel);
+    add("waist_hip_ratio", "", d.waistGirth / d.hipGirth);
+    add("waist_height_ratio", "", d.waistGirth / stature);
+    add("stature", "m", stature);
+    add("body_volume", "m^3", bodyVolume);
+    add("trunk_body_volume_ratio", "", d.trunkVolume / bodyVolume);
+    add("weight", "kg", weight > 0 ? weight : std::nan(""));
+    add("absi", "m^(11/6)/kg^(2/3)", measure::bodyShapeIndex(d.waistGirth, weight, stature));
+    add("reliable", "", segment::frameReliable(frame) ? 1.0 : 0.0);
+    t.addText("issues", {segment::frameIssues(frame)});
+    return t;
+}
+
+void declareTrunkProfiles(graph::NodeBuilder& b) {
+    b.doc("Trunk profile curves (AP, lateral and mean diameter, eccentricity, tape circumference, area) on slices "
+          "perpendicular to the trunk axis, the thesis's Table 1 descriptors, waist and hip girths, WHR, WHtR, "
+          "body and trunk volumes, ABSI (when weight is given), and an SVG plot of the profiles.")
+        .version(1)
+        .compute([](ComputeContext& ctx) {
+            const io::Mesh& body = ctx.input<MeshValue>("body")->mesh();
+            const Table& frameTable = ctx.input<TableValue>("frame")->table();
+            if (body.labels.size() != body.positions.size())
+                throw graph::NodeError("the body mesh carries no part labels (connect segment.body's segments)");
+            segment::TrunkFrame frame;
+            try {
+                frame = segment::frameFromTable(frameTable);
+            } catch (const std::exception& e) {
+                throw graph::NodeError(std::string("frame is not a segment.body frame table: ") + e.what());
+            }
+            const graph::Params& p = ctx.params();
+            measure::TrunkProfile profile = measure::trunkProfile(body, frame, p.number("step") / 1000);
+            if (profile.slices.size() < 5) throw graph::NodeError("fewer than 5 trunk slices: is the trunk labelled?");
+            measure::TrunkDescriptors d =
+                measure::trunkDescriptors(profile, frame.shoulder - frame.crotch, p.number("curvature_window") / 1000);
+            MeshStats stats = computeMeshStats(body);
+            if (!stats.closed()) ctx.warn("body mesh is not closed: body volume is approximate");
+            if (!segment::frameReliable(frameTable)) ctx.warn("segmentation flagged unreliable: " + segment::frameIssues(frameTable));
+            ctx.setOutput("profile", std::make_shared<TableValue>(profileTable(profile)));
+            ctx.setOutput("summary", std::make_shared<TableValue>(
+                                         summaryTable(d, std::abs(stats.volume), frame.stature, p.number("weight"), frameTable)));
+            ctx.setOutput("plot", std::make_shared<DocumentValue>("svg", measure::profilePlotSvg(profile, "Trunk profiles")));
+        });
+    b.input("body", "Mesh").doc("labelled body from segment.body (segments)");
+    b.input("frame", "Table").doc("trunk frame from segment.body (frame)");
+    b.output("profile", "Table").doc("one row per slice: height along the axis, diameters, eccentricity, circumference, area");
+    b.output("summary", "Table").doc("one row: Table 1 descriptors, girths, indices, volumes, reliability");
+    b.output("plot", "Document").doc("SVG plot of the profile curves (thesis Figure 9)");
+    b.number("step", 5).range(1, 50).unit("mm").doc("spacing of the slices along the trunk axis");
+    b.number("curvature_window", 40).range(5, 200).unit("mm").doc("half width of the parabola fit at each maximum");
+    b.number("weight", 0).range(0, 400).unit("kg").doc("body mass for ABSI; 0 = unknown");
+}
+
+} // namespace
+
+void registerMeasureNodes(graph::Registries& r) { r.nodes.add("measure.trunk_profiles", declareTrunkProfiles); }
+
+} // namespace soma::nodes

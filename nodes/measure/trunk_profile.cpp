@@ -1,0 +1,191 @@
+#include "nodes/measure/trunk_profile.h"
+
+#include <Eigen/Dense>
+#include <fmt/format.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace soma::measure {
+
+using segment::Vec2;
+using segment::Vec3;
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kPi = 3.14159265358979323846;
+
+/// The trunk's share of one section: trunk-labelled points of every loop, each loop's run of
+/// them closed by a chord where an arm or the neck was cut away.
+bool measureSlice(const std::vector<segment::SectionLoop>& loops, const Vec2& axisPoint, TrunkSlice& slice) {
+    std::vector<Vec2> all;
+    slice.area = 0;
+    for (const auto& loop : loops) {
+        std::vector<Vec2> own;
+        if (loop.labels.empty()) {
+            if (loop.contains(axisPoint)) own = loop.points; // unlabelled: the loop around the axis
+        } else {
+            for (std::size_t i = 0; i < loop.points.size(); ++i)
+                if (loop.labels[i] == segment::kTrunk) own.push_back(loop.points[i]);
+        }
+        if (own.size() < 3) continue;
+        slice.area += segment::polygonArea(own);
+        all.insert(all.end(), own.begin(), own.end());
+    }
+    if (all.size() < 3) return false;
+    Vec2 lo = all.front(), hi = all.front();
+    for (const Vec2& p : all) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+    slice.lateral = hi.x() - lo.x();
+    slice.ap = hi.y() - lo.y();
+    slice.circumference = segment::closedPerimeter(segment::convexHull(all));
+    return slice.ap > 0 && slice.lateral > 0;
+}
+
+std::size_t argMax(const std::vector<double>& y, std::size_t end) {
+    return std::size_t(std::max_element(y.begin(), y.begin() + long(end)) - y.begin());
+}
+
+} // namespace
+
+TrunkProfile trunkProfile(const io::Mesh& mesh, const segment::TrunkFrame& frame, double step) {
+    TrunkProfile profile;
+    profile.step = step;
+    profile.axilla = frame.axilla - frame.crotch;
+    segment::MeshSlicer slicer(mesh, frame.axis, frame.left, frame.anterior);
+    const double base = frame.origin.dot(frame.axis);
+    const Vec2 axisPoint = slicer.project(frame.origin);
+    int n = int(std::ceil((frame.shoulder - frame.crotch) / step - 0.5)); // slices whose centre lies below the shoulders
+    std::vector<TrunkSlice> slices(std::size_t(std::max(n, 0)));
+    std::vector<char> valid(slices.size(), 0);
+    tbb::parallel_for(0, n, [&](int k) {
+        TrunkSlice& slice = slices[std::size_t(k)];
+        slice.s = (k + 0.5) * step;
+        valid[std::size_t(k)] = measureSlice(slicer.section(base + frame.crotch + slice.s), axisPoint, slice);
+    });
+    for (std::size_t k = 0; k < slices.size(); ++k)
+        if (valid[k]) profile.slices.push_back(slices[k]);
+    return profile;
+}
+
+double peakCurvature(const std::vector<double>& x, const std::vector<double>& y, std::size_t at, double window,
+                     double* vertex) {
+    // Fit, move the window's centre to the parabola's vertex, fit again: the result then
+    // depends on the curve, not on where the samples happen to fall.
+    double centre = x[at], curvature = kNaN;
+    for (int pass = 0; pass < 3; ++pass) {
+        Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
+        Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
+        int used = 0;
+        for (std::size_t i = 0; i < x.size(); ++i) {
+            double d = x[i] - centre;
+            if (std::abs(d) > window) continue;
+            Eigen::Vector3d row(1, d, d * d);
+            normal += row * row.transpose(), rhs += row * y[i], ++used;
+        }
+        if (used < 3) break;
+        Eigen::Vector3d c = normal.ldlt().solve(rhs);
+        curvature = 2 * c[2] / std::pow(1 + c[1] * c[1], 1.5);
+        if (c[2] == 0) break;
+        centre = std::clamp(centre - c[1] / (2 * c[2]), x[at] - window / 2, x[at] + window / 2);
+    }
+    if (vertex) *vertex = centre;
+    return curvature;
+}
+
+TrunkDescriptors trunkDescriptors(const TrunkProfile& profile, double trunkHeight, double window) {
+    TrunkDescriptors d;
+    const auto& sl = profile.slices;
+    if (sl.size() < 5) return d;
+    std::vector<double> s, ap, md, circ, area;
+    for (const auto& x : sl) s.push_back(x.s), ap.push_back(x.ap), md.push_back(x.mean()), circ.push_back(x.circumference), area.push_back(x.area);
+    // Girth range: crotch to axilla; above it the section is the shoulder girdle, not a girth.
+    std::size_t end = 0;
+    while (end < sl.size() && s[end] <= profile.axilla) ++end;
+    end = std::max<std::size_t>(end, 5);
+    std::size_t iAp = argMax(ap, end), iMd = argMax(md, end), iArea = argMax(area, end), iCirc = argMax(circ, end);
+    d.apMax = ap[iAp], d.mdMax = md[iMd], d.areaMax = area[iArea];
+    // Levels of the maxima between samples, from the parabolas the curvatures come from, so the
+    // abdomen sub-volume does not jump by half a slice with the sampling.
+    d.trunkHeight = trunkHeight;
+    d.heightMdRatio = trunkHeight / d.mdMax;
+    for (double a : area) d.trunkVolume += a * profile.step;
+    d.circMinMaxRatio = *std::min_element(circ.begin(), circ.begin() + long(end)) / circ[iCirc];
+    d.areaMinMaxRatio = *std::min_element(area.begin(), area.begin() + long(end)) / d.areaMax;
+    // Fits see the girth range only: above the axilla the arms are cut off at the lateral limits.
+    auto head = [&](const std::vector<double>& v) { return std::vector<double>(v.begin(), v.begin() + long(end)); };
+    const std::vector<double> sg = head(s);
+    d.apCurvature = peakCurvature(sg, head(ap), iAp, window, &d.apMaxLevel);
+    d.mdCurvature = peakCurvature(sg, head(md), iMd, window);
+    d.circCurvature = peakCurvature(sg, head(circ), iCirc, window);
+    // Hip: widest girth of the lower half; chest: widest of the upper half; waist: the
+    // narrowest between them (for an obese trunk with no narrowing, the least bulging level).
+    std::size_t half = 0;
+    while (half < end && s[half] <= profile.axilla / 2) ++half;
+    half = std::clamp<std::size_t>(half, 1, end - 1);
+    std::size_t iHip = argMax(circ, half);
+    std::size_t iChest = half + std::size_t(std::max_element(circ.begin() + long(half), circ.begin() + long(end)) - circ.begin() - long(half));
+    std::size_t iWaist = std::size_t(std::min_element(circ.begin() + long(iHip), circ.begin() + long(iChest) + 1) - circ.begin());
+    peakCurvature(sg, head(circ), iHip, window, &d.hipLevel);
+    d.hipGirth = circ[iHip];
+    d.waistLevel = s[iWaist], d.waistGirth = circ[iWaist];
+    // Abdomen: slice areas times the part of each slice's thickness between the two levels.
+    double lo = std::min(d.hipLevel, d.apMaxLevel), hi = std::max(d.hipLevel, d.apMaxLevel), h = profile.step / 2;
+    for (std::size_t i = 0; i < sl.size(); ++i)
+        d.abdomenVolume += area[i] * std::max(0.0, std::min(hi, s[i] + h) - std::max(lo, s[i] - h));
+    return d;
+}
+
+double bodyShapeIndex(double waist, double weight, double stature) {
+    if (!(weight > 0) || !(stature > 0)) return kNaN;
+    double bmi = weight / (stature * stature);
+    return waist / (std::pow(bmi, 2.0 / 3.0) * std::sqrt(stature));
+}
+
+std::string profilePlotSvg(const TrunkProfile& profile, const std::string& title) {
+    const double W = 760, H = 440, left = 70, right = 170, top = 40, bottom = 50;
+    const auto& sl = profile.slices;
+    double sMax = sl.empty() ? 1 : sl.back().s * 1000, yMax = 1;
+    for (const auto& x : sl) yMax = std::max({yMax, x.ap * 1000, x.lateral * 1000, x.circumference * 1000 / kPi, x.eccentricity() * 100});
+    yMax = std::ceil(yMax / 50) * 50, sMax = std::ceil(sMax / 50) * 50;
+    auto px = [&](double s) { return left + (W - left - right) * s / sMax; };
+    auto py = [&](double y) { return H - bottom - (H - top - bottom) * y / yMax; };
+    std::ostringstream svg;
+    svg << fmt::format("<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{}\" height=\"{}\" font-family=\"sans-serif\" font-size=\"12\">\n", W, H);
+    svg << fmt::format("<rect width=\"{}\" height=\"{}\" fill=\"white\"/>\n<text x=\"{}\" y=\"22\" font-size=\"15\">{}</text>\n", W, H, left, title);
+    for (double y = 0; y <= yMax; y += 50)
+        svg << fmt::format("<line x1=\"{:.1f}\" y1=\"{:.1f}\" x2=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"#ddd\"/><text x=\"{:.1f}\" y=\"{:.1f}\" text-anchor=\"end\">{:.0f}</text>\n",
+                           left, py(y), W - right, py(y), left - 6, py(y) + 4, y);
+    for (double s = 0; s <= sMax; s += 100)
+        svg << fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" text-anchor=\"middle\">{:.0f}</text>\n", px(s), H - bottom + 18, s);
+    svg << fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" text-anchor=\"middle\">height along the trunk axis from the crotch (mm)</text>\n", (left + W - right) / 2, H - 12);
+    svg << fmt::format("<text transform=\"translate(18,{:.1f}) rotate(-90)\" text-anchor=\"middle\">mm</text>\n", (top + H - bottom) / 2);
+    struct Curve { const char* name; const char* colour; const char* dash; double (*value)(const TrunkSlice&); };
+    const Curve curves[] = {
+        {"antero-posterior", "#d62728", "", [](const TrunkSlice& x) { return x.ap * 1000; }},
+        {"latero-lateral", "#1f77b4", "", [](const TrunkSlice& x) { return x.lateral * 1000; }},
+        {"mean diameter", "#2ca02c", "", [](const TrunkSlice& x) { return x.mean() * 1000; }},
+        {"circumference / pi", "#000000", "", [](const TrunkSlice& x) { return x.circumference * 1000 / kPi; }},
+        {"eccentricity x 100", "#7f7f7f", "6,4", [](const TrunkSlice& x) { return x.eccentricity() * 100; }},
+    };
+    int row = 0;
+    for (const Curve& c : curves) {
+        svg << "<polyline fill=\"none\" stroke=\"" << c.colour << "\" stroke-width=\"1.6\"";
+        if (*c.dash) svg << " stroke-dasharray=\"" << c.dash << "\"";
+        svg << " points=\"";
+        for (const auto& x : sl) svg << fmt::format("{:.1f},{:.1f} ", px(x.s * 1000), py(c.value(x)));
+        svg << "\"/>\n";
+        double ly = top + 20 + 20 * row++;
+        svg << fmt::format("<line x1=\"{:.1f}\" y1=\"{:.1f}\" x2=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"{}\" stroke-width=\"2\"/><text x=\"{:.1f}\" y=\"{:.1f}\">{}</text>\n",
+                           W - right + 12, ly, W - right + 36, ly, c.colour, W - right + 42, ly + 4, c.name);
+    }
+    svg << fmt::format("<line x1=\"{0:.1f}\" y1=\"{1:.1f}\" x2=\"{0:.1f}\" y2=\"{2:.1f}\" stroke=\"#999\" stroke-dasharray=\"2,3\"/><text x=\"{0:.1f}\" y=\"{3:.1f}\" text-anchor=\"middle\" fill=\"#666\">axilla</text>\n",
+                       px(profile.axilla * 1000), py(0), py(yMax), top - 4);
+    svg << "</svg>\n";
+    return svg.str();
+}
+
+} // namespace soma::measure

@@ -1,0 +1,65 @@
+#pragma once
+/// \file trunk_profile.h
+/// \brief Trunk profile curves along the trunk axis and the thesis's Table 1 descriptors
+/// (Experiment 2, Human Analyzer), plus the girth indices a clinician expects.
+///
+/// A slice is the section of the labelled body by a plane perpendicular to the trunk axis.
+/// Only trunk-labelled section points count, so arms (separate loops, or fused ones cut off at
+/// their label boundary by a chord) are excluded, as a tape around the trunk would leave them.
+
+#include "io/mesh.h"
+#include "nodes/segment/body_segmentation.h"
+
+#include <string>
+#include <vector>
+
+namespace soma::measure {
+
+struct TrunkSlice {
+    double s = 0;          ///< m along the axis from the crotch
+    double ap = 0;         ///< m: antero-posterior diameter (extent along the AP direction)
+    double lateral = 0;    ///< m: latero-lateral diameter
+    double mean() const { return (ap + lateral) / 2; }
+    double eccentricity() const { return std::max(ap, lateral) / std::min(ap, lateral); }
+    double circumference = 0; ///< m: perimeter of the convex hull (a tape)
+    double area = 0;          ///< m^2: area of the trunk's own section polygon
+};
+
+struct TrunkProfile {
+    double step = 0;   ///< m
+    double axilla = 0; ///< m along the axis: top of the girth range
+    std::vector<TrunkSlice> slices; ///< from the crotch up to the shoulders
+};
+
+/// Slices `mesh` (labels from segment.body, or truth labels) in `frame` every `step` m, at
+/// s = (k + 1/2) step from the crotch to the shoulder level.
+TrunkProfile trunkProfile(const io::Mesh& mesh, const segment::TrunkFrame& frame, double step);
+
+struct TrunkDescriptors {
+    double apMax = 0, mdMax = 0, areaMax = 0;   ///< m, m, m^2
+    double trunkHeight = 0, heightMdRatio = 0;  ///< m (crotch to shoulders along the axis), -
+    double trunkVolume = 0, abdomenVolume = 0;  ///< m^3: sum of slice areas x step; hips to max AP
+    double circMinMaxRatio = 0, areaMinMaxRatio = 0; ///< over crotch..axilla
+    double apCurvature = 0, mdCurvature = 0, circCurvature = 0; ///< 1/m, signed (negative at a peak)
+    double hipLevel = 0, waistLevel = 0, apMaxLevel = 0; ///< m along the axis
+    double hipGirth = 0, waistGirth = 0;        ///< m
+};
+
+/// `window`: half width (m) of the neighbourhood of the maximum where the curvature is taken:
+/// the second derivative of the least-squares parabola through the curve there.
+TrunkDescriptors trunkDescriptors(const TrunkProfile& profile, double trunkHeight, double window = 0.04);
+
+/// Curvature of the least-squares parabola through (x, y) within `window` of x[at], at its
+/// vertex; `vertex` receives the vertex's x (clamped to the window): the peak's level between
+/// samples.
+double peakCurvature(const std::vector<double>& x, const std::vector<double>& y, std::size_t at, double window,
+                     double* vertex = nullptr);
+
+/// A Body Shape Index (Krakauer and Krakauer 2012): WC / (BMI^(2/3) height^(1/2)), metres and kg.
+double bodyShapeIndex(double waist, double weight, double stature);
+
+/// The profile curves as an SVG plot like the thesis's Figure 9: diameters and circumference/pi
+/// in mm against height along the trunk, eccentricity scaled by 100.
+std::string profilePlotSvg(const TrunkProfile& profile, const std::string& title);
+
+} // namespace soma::measure

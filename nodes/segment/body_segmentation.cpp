@@ -1,0 +1,692 @@
+#include "nodes/segment/body_segmentation.h"
+
+#include <Eigen/Eigenvalues>
+#include <fmt/format.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <numeric>
+#include <queue>
+
+namespace soma::segment {
+
+const char* partName(std::int32_t part) {
+    static const char* const names[] = {"unlabelled", "head", "trunk", "arm_left", "arm_right", "leg_left", "leg_right"};
+    return part >= 0 && part <= 6 ? names[part] : "unknown";
+}
+
+std::vector<double> labelAgreement(const std::vector<std::int32_t>& truth, const std::vector<std::int32_t>& labels) {
+    std::vector<double> total(7, 0), right(7, 0), out(7, std::numeric_limits<double>::quiet_NaN());
+    for (std::size_t i = 0; i < truth.size() && i < labels.size(); ++i)
+        if (truth[i] >= 0 && truth[i] < 7) total[truth[i]] += 1, right[truth[i]] += labels[i] == truth[i];
+    for (int p = 0; p < 7; ++p)
+        if (total[p] > 0) out[p] = right[p] / total[p];
+    return out;
+}
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+const Vec3 kUp(0, 0, 1);
+
+/// The trunk's limit on one side of one section: how far from the midline the trunk reaches,
+/// and whether an arm lies beyond it there.
+struct SideLimit {
+    double edge = kNaN; ///< m from the midline
+    bool arm = false;
+};
+
+/// Mesh adjacency as compressed rows, with edge lengths, for the geodesic competition.
+struct Adjacency {
+    std::vector<std::uint32_t> start, next;
+    std::vector<float> length;
+};
+
+Adjacency adjacencyOf(const io::Mesh& mesh) {
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> edges;
+    edges.reserve(mesh.triangles.size() * 6);
+    for (const auto& f : mesh.triangles)
+        for (int e = 0; e < 3; ++e) edges.emplace_back(f[e], f[(e + 1) % 3]), edges.emplace_back(f[(e + 1) % 3], f[e]);
+    std::sort(edges.begin(), edges.end());
+    edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+    Adjacency adj;
+    adj.start.assign(mesh.positions.size() + 1, 0);
+    for (auto& [a, b] : edges) ++adj.start[a + 1];
+    std::partial_sum(adj.start.begin(), adj.start.end(), adj.start.begin());
+    for (auto& [a, b] : edges) {
+        adj.next.push_back(b);
+        adj.length.push_back(float((toVec3(mesh.positions[a]) - toVec3(mesh.positions[b])).norm()));
+    }
+    return adj;
+}
+
+std::size_t boundaryEdgeCount(const io::Mesh& mesh) {
+    std::map<std::pair<std::uint32_t, std::uint32_t>, int> uses;
+    for (const auto& f : mesh.triangles)
+        for (int e = 0; e < 3; ++e) ++uses[std::minmax(f[e], f[(e + 1) % 3])];
+    std::size_t boundary = 0;
+    for (auto& [edge, n] : uses) boundary += n == 1;
+    return boundary;
+}
+
+class Segmenter {
+public:
+    Segmenter(const io::Mesh& mesh, const SegmentationOptions& options) : mesh_(mesh), step_(options.step) {}
+    BodySegmentation run();
+
+private:
+    void checkShape();
+    void findHorizontalFrame();
+    void sliceBody();
+    void findCrotch();
+    void findNeck();
+    void findLateralLimits();
+    void findShoulders();
+    void labelVertices();
+    void growButtocks();
+    void assignLooseFragments(const Adjacency& adj);
+    void fitTrunkAxis();
+    void buildStickFigure();
+    void checkPlausibility();
+
+    int sliceIndex(double z) const { return std::clamp(int(std::floor((z - z0_) / step_)), 0, int(slices_.size()) - 1); }
+    double sliceHeight(int k) const { return z0_ + (k + 0.5) * step_; }
+    double midline(double z) const; ///< u of the body midline at height z
+    SideLimit sideLimit(const std::vector<double>& thickness, int centre, int side) const;
+    void issue(std::string what) { out_.issues.push_back(std::move(what)); }
+    void landmark(const std::string& name, const Vec3& p) { out_.landmarks.emplace_back(name, p); }
+    Vec3 lowestHitAbove(const Vec2& uv, double zMin, double zMax) const;
+
+    const io::Mesh& mesh_;
+    double step_;
+    BodySegmentation out_;
+    double z0_ = 0, height_ = 0;
+    Vec3 anterior_, left_;
+    std::unique_ptr<MeshSlicer> slicer_;
+    std::vector<std::vector<SectionLoop>> slices_;
+    Vec2 legLeft_, legRight_; ///< (u, v) leg centres at the crotch
+    Vec3 crotch_;
+    int kCrotch_ = 0, kNeck_ = 0, kNeckBase_ = 0;
+    Vec2 neckCentre_;
+    double neckU_ = 0;
+    std::vector<SideLimit> limits_[2]; ///< per slice, [0] left, [1] right
+    int kAxilla_[2] = {-1, -1};
+    double halfWidth_ = 0;
+    Vec3 shoulder_[2], axilla_[2], armRoot_[2];
+    std::vector<char> head_;
+    double headBottom_ = 0;
+    std::vector<float> geodesic_;
+};
+
+void Segmenter::checkShape() {
+    if (mesh_.triangles.empty()) throw SegmentationError("segmentation needs a triangle mesh, got a point cloud");
+    Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
+    for (const auto& p : mesh_.positions) lo = lo.cwiseMin(toVec3(p)), hi = hi.cwiseMax(toVec3(p));
+    z0_ = lo.z(), height_ = hi.z() - lo.z();
+    double breadth = std::max(hi.x() - lo.x(), hi.y() - lo.y());
+    if (height_ < 0.9)
+        throw SegmentationError(fmt::format("vertical extent {:.2f} m is too small for a standing adult body "
+                                            "(a lying subject, a partial scan, or wrong units or up axis?)", height_));
+    if (height_ > 2.6) throw SegmentationError(fmt::format("vertical extent {:.2f} m is too tall for a body (wrong units?)", height_));
+    if (breadth > 1.3 * height_)
+        throw SegmentationError(fmt::format("the body is {:.2f} m wide but {:.2f} m tall: a lying subject or wrong up axis?", breadth, height_));
+    out_.frame.stature = height_;
+    if (std::size_t holes = boundaryEdgeCount(mesh_); holes > 0)
+        issue(fmt::format("mesh is not watertight ({} boundary edges): sections and volumes near holes are unreliable", holes));
+}
+
+// Legs give the transverse direction (between the knees) and the feet the anterior one (toes
+// point forward), so no assumption about the file's facing is needed.
+void Segmenter::findHorizontalFrame() {
+    MeshSlicer flat(mesh_, kUp, Vec3::UnitX(), Vec3::UnitY());
+    std::vector<SectionLoop> knee = flat.section(z0_ + 0.27 * height_);
+    knee.erase(std::remove_if(knee.begin(), knee.end(), [](const SectionLoop& l) { return !l.closed; }), knee.end());
+    std::sort(knee.begin(), knee.end(), [](const SectionLoop& a, const SectionLoop& b) { return a.area() > b.area(); });
+    if (knee.empty()) throw SegmentationError("no closed section at knee height: not a standing body");
+    Vec2 c1, c2;
+    if (knee.size() >= 2 && knee[1].area() > 0.35 * knee[0].area()) {
+        c1 = knee[0].centroid(), c2 = knee[1].centroid();
+    } else { // touching knees: one loop, split across its major axis
+        Vec2 c = knee[0].centroid();
+        Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+        for (const Vec2& p : knee[0].points) cov += (p - c) * (p - c).transpose();
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
+        Vec2 major = eig.eigenvectors().col(1);
+        c1 = polygonCentroid(clipHalfPlane(knee[0].points, major, c.dot(major)));
+        c2 = polygonCentroid(clipHalfPlane(knee[0].points, -major, -c.dot(major)));
+    }
+    Vec2 lateral = (c2 - c1).normalized(), ap(-lateral.y(), lateral.x());
+    // Area centroids of the sections through the feet and through the ankles.
+    auto centroidAt = [&](double z) {
+        Vec2 sum(0, 0);
+        double area = 0;
+        for (const auto& loop : flat.section(z))
+            if (loop.closed) sum += loop.centroid() * loop.area(), area += loop.area();
+        return area > 0 ? Vec2(sum / area) : Vec2(kNaN, kNaN);
+    };
+    double forward = (centroidAt(z0_ + 0.015 * height_) - centroidAt(z0_ + 0.07 * height_)).dot(ap);
+    if (std::isnan(forward)) forward = 0;
+    if (std::abs(forward) < 0.01) issue("front and back are undetermined: the feet do not point forward");
+    if (forward < 0) ap = -ap;
+    anterior_ = Vec3(ap.x(), ap.y(), 0);
+    left_ = kUp.cross(anterior_);
+    Vec3 p1(c1.x(), c1.y(), 0), p2(c2.x(), c2.y(), 0);
+    Vec2 u1(p1.dot(left_), p1.dot(anterior_)), u2(p2.dot(left_), p2.dot(anterior_));
+    legLeft_ = u1.x() > u2.x() ? u1 : u2;
+    legRight_ = u1.x() > u2.x() ? u2 : u1;
+}
+
+void Segmenter::sliceBody() {
+    slicer_ = std::make_unique<MeshSlicer>(mesh_, kUp, left_, anterior_);
+    slices_.resize(std::size_t(std::max(1.0, std::floor(height_ / step_))));
+    tbb::parallel_for(std::size_t(0), slices_.size(), [&](std::size_t k) { slices_[k] = slicer_->section(sliceHeight(int(k))); });
+}
+
+int loopContaining(const std::vector<SectionLoop>& loops, const Vec2& p) {
+    for (std::size_t i = 0; i < loops.size(); ++i)
+        if (loops[i].closed && loops[i].contains(p)) return int(i);
+    return -1;
+}
+
+// The thesis's refinement: move up from the knees until the AP thickness midway between the
+// leg centres is no lower than at the centres themselves. Separate legs give no thickness
+// midway; touching legs give a waist between two humps; both close at the crotch.
+void Segmenter::findCrotch() {
+    const Vec2 apDir(0, 1);
+    Vec2 left = legLeft_, right = legRight_;
+    for (int k = sliceIndex(z0_ + 0.27 * height_); k <= sliceIndex(z0_ + 0.65 * height_); ++k) {
+        const auto& loops = slices_[k];
+        int li = loopContaining(loops, left), ri = loopContaining(loops, right);
+        if (li >= 0 && ri >= 0 && li != ri) left = loops[li].centroid(), right = loops[ri].centroid();
+        double tl = chordLength(loops, left, apDir), tr = chordLength(loops, right, apDir);
+        Vec2 mid = (left + right) / 2, interval;
+        double tm = chordLength(loops, mid, apDir, &interval);
+        if (tm > 0 && tm >= 0.98 * std::min(tl, tr)) {
+            kCrotch_ = k;
+            legLeft_ = left, legRight_ = right;
+            Vec2 uv(mid.x(), mid.y() + (interval.x() + interval.y()) / 2);
+            crotch_ = lowestHitAbove(uv, sliceHeight(k) - 4 * step_, sliceHeight(k) + step_);
+            double ratio = (crotch_.z() - z0_) / height_;
+            if (ratio < 0.3 || ratio > 0.62)
+                throw SegmentationError(fmt::format("the legs join at {:.0f}% of the height, outside 30-62%: "
+                                                    "not a whole standing body (partial scan or not a human?)", 100 * ratio));
+            landmark("crotch", crotch_);
+            return;
+        }
+    }
+    throw SegmentationError("no crotch found: two legs joining a trunk were not seen (partial scan or not a human?)");
+}
+
+Vec3 Segmenter::lowestHitAbove(const Vec2& uv, double zMin, double zMax) const {
+    Vec3 q = left_ * uv.x() + anterior_ * uv.y();
+    double best = kNaN;
+    for (const auto& f : mesh_.triangles) {
+        Vec3 a = toVec3(mesh_.positions[f[0]]), b = toVec3(mesh_.positions[f[1]]), c = toVec3(mesh_.positions[f[2]]);
+        double d = (b.x() - a.x()) * (c.y() - a.y()) - (c.x() - a.x()) * (b.y() - a.y());
+        if (std::abs(d) < 1e-16) continue;
+        double wb = ((q.x() - a.x()) * (c.y() - a.y()) - (c.x() - a.x()) * (q.y() - a.y())) / d;
+        double wc = ((b.x() - a.x()) * (q.y() - a.y()) - (q.x() - a.x()) * (b.y() - a.y())) / d;
+        if (wb < 0 || wc < 0 || wb + wc > 1) continue;
+        double z = a.z() + wb * (b.z() - a.z()) + wc * (c.z() - a.z());
+        if (z >= zMin && z <= zMax && !(z >= best)) best = z;
+    }
+    if (std::isnan(best)) best = (zMin + zMax) / 2;
+    return Vec3(q.x(), q.y(), best);
+}
+
+// The neck is the narrowest section on the way down from the head.
+void Segmenter::findNeck() {
+    int top = sliceIndex(z0_ + 0.97 * height_), bottom = sliceIndex(z0_ + 0.70 * height_);
+    std::vector<double> perimeter(slices_.size(), kNaN);
+    std::vector<Vec2> centre(slices_.size());
+    Vec2 previous(kNaN, kNaN);
+    for (int k = top; k >= bottom; --k) {
+        const SectionLoop* chosen = nullptr;
+        double best = 1e300;
+        for (const auto& loop : slices_[k]) {
+            if (!loop.closed) continue;
+            double score = std::isnan(previous.x()) ? -loop.area() : (loop.centroid() - previous).norm();
+            if (score < best) best = score, chosen = &loop;
+        }
+        if (!chosen) continue;
+        previous = chosen->centroid();
+        perimeter[k] = chosen->perimeter(), centre[k] = previous;
+    }
+    int kMin = -1;
+    for (int k = sliceIndex(z0_ + 0.78 * height_); k <= sliceIndex(z0_ + 0.94 * height_); ++k)
+        if (!std::isnan(perimeter[k]) && (kMin < 0 || perimeter[k] < perimeter[kMin])) kMin = k;
+    if (kMin < 0) throw SegmentationError("no neck found: no section below the top of the head");
+    kNeck_ = kMin, neckCentre_ = centre[kMin], neckU_ = centre[kMin].x();
+    kNeckBase_ = -1;
+    for (int k = kMin - 1; k >= bottom; --k)
+        if (!std::isnan(perimeter[k]) && perimeter[k] > 1.4 * perimeter[kMin]) {
+            kNeckBase_ = k + 1;
+            break;
+        }
+    if (kNeckBase_ < 0) {
+        issue("the neck does not widen into shoulders");
+        kNeckBase_ = sliceIndex(z0_ + 0.8 * height_);
+    }
+    landmark("neck_base", slicer_->point(centre[kNeckBase_], sliceHeight(kNeckBase_)));
+    // Head (with the neck, as hw::BodyPart has it): what lies above the neck base and is
+    // connected to the top of the head; below the narrowest section only within the neck's
+    // own width, so the slopes of the shoulders stay with the trunk.
+    double neckHalf = 0;
+    for (const auto& loop : slices_[kNeck_])
+        if (loop.closed && loop.contains(neckCentre_))
+            for (const Vec2& p : loop.points) neckHalf = std::max(neckHalf, std::abs(p.x() - neckCentre_.x()));
+    if (neckHalf <= 0) neckHalf = 0.06;
+    head_.assign(mesh_.positions.size(), 0);
+    // Halfway up the neck from its base: below that the rig's clavicles and trapezius still
+    // pull on the skin, as they do on a body.
+    const double zBase = (sliceHeight(kNeckBase_) + sliceHeight(kNeck_)) / 2, zNeck = sliceHeight(kNeck_);
+    auto inHead = [&](std::size_t i) {
+        Vec3 p = toVec3(mesh_.positions[i]);
+        if (p.z() < zBase) return false;
+        return p.z() >= zNeck || std::abs(slicer_->project(p).x() - neckCentre_.x()) <= 1.3 * neckHalf;
+    };
+    std::size_t topVertex = 0;
+    for (std::size_t i = 0; i < mesh_.positions.size(); ++i)
+        if (mesh_.positions[i][2] > mesh_.positions[topVertex][2]) topVertex = i;
+    landmark("head_top", toVec3(mesh_.positions[topVertex]));
+    std::vector<std::vector<std::uint32_t>> around(mesh_.positions.size());
+    for (const auto& f : mesh_.triangles)
+        for (int e = 0; e < 3; ++e) around[f[e]].push_back(f[(e + 1) % 3]), around[f[(e + 1) % 3]].push_back(f[e]);
+    std::vector<std::uint32_t> stack{std::uint32_t(topVertex)};
+    head_[topVertex] = 1;
+    while (!stack.empty()) {
+        std::uint32_t v = stack.back();
+        stack.pop_back();
+        for (std::uint32_t w : around[v])
+            if (!head_[w] && inHead(w)) head_[w] = 1, stack.push_back(w);
+    }
+    headBottom_ = zBase;
+}
+
+double Segmenter::midline(double z) const {
+    double za = crotch_.z(), zb = sliceHeight(kNeck_);
+    double t = std::clamp((z - za) / (zb - za), 0.0, 1.0);
+    double ua = (legLeft_.x() + legRight_.x()) / 2;
+    return ua + t * (neckU_ - ua);
+}
+
+// Walking out from the midline along the AP-thickness profile: the trunk ends at a gap, or at
+// a valley deep enough to be the seam of a touching arm, or where the body ends.
+SideLimit Segmenter::sideLimit(const std::vector<double>& t, int c, int side) const {
+    constexpr double du = 0.0025;
+    SideLimit limit;
+    const int n = int(t.size());
+    if (t[c] <= 0) return limit;
+    double peakBefore = t[c];
+    for (int i = c + side; i > 0 && i < n - 1; i += side) {
+        if (t[i] <= 1e-6) {
+            limit.edge = std::abs(i - c) * du;
+            for (int j = i; j > 0 && j < n && std::abs(j - i) * du < 0.4; j += side) limit.arm |= t[j] > 0.01;
+            return limit;
+        }
+        peakBefore = std::max(peakBefore, t[i]);
+        if (!(t[i] < t[i - side] && t[i] <= t[i + side])) continue;
+        double after = 0;
+        for (int j = i; j > 0 && j < n && t[j] > 1e-6 && std::abs(j - i) * du < 0.15; j += side) after = std::max(after, t[j]);
+        double depth = std::min(after, peakBefore) - t[i];
+        if (after >= 0.03 && depth >= std::max(0.25 * after, 0.012)) {
+            limit.edge = std::abs(i - c) * du, limit.arm = true;
+            return limit;
+        }
+    }
+    return limit;
+}
+
+void Segmenter::findLateralLimits() {
+    constexpr double du = 0.0025, reach = 0.6;
+    const int samples = int(2 * reach / du) + 1, centre = samples / 2;
+    for (auto& l : limits_) l.assign(slices_.size(), SideLimit{});
+    tbb::parallel_for(kCrotch_ + 1, kNeckBase_ + 1, [&](int k) {
+        double x0 = midline(sliceHeight(k));
+        std::vector<double> raw = thicknessAcross(slices_[k], x0 - reach, du, samples), t(raw.size());
+        for (int i = 0; i < samples; ++i) // 3-tap smoothing against scan noise; keeps zeros (gaps) exact
+            t[i] = raw[i] <= 0 ? 0 : (raw[std::max(i - 1, 0)] + raw[i] + raw[std::min(i + 1, samples - 1)]) / 3;
+        limits_[0][k] = sideLimit(t, centre, +1);
+        limits_[1][k] = sideLimit(t, centre, -1);
+    });
+    // Axilla: the highest section with an arm beside the trunk, or (arms raised) the section
+    // below the one where the body's reach jumps outward.
+    double edges[2] = {kNaN, kNaN};
+    for (int s = 0; s < 2; ++s) {
+        const auto& lim = limits_[s];
+        // Start below the shoulder line: the neck-to-deltoid dip above it is not an axilla.
+        for (int k = kNeckBase_ - 1 - int(0.04 * height_ / step_); k > kCrotch_ + 1; --k) {
+            bool jump = !std::isnan(lim[k + 1].edge) && !std::isnan(lim[k].edge) && lim[k + 1].edge - lim[k].edge > 0.08;
+            if (lim[k].arm || jump) {
+                kAxilla_[s] = k;
+                std::vector<double> near;
+                for (int j = k; j > k - 3 && j > kCrotch_; --j)
+                    if (!std::isnan(lim[j].edge)) near.push_back(lim[j].edge);
+                std::sort(near.begin(), near.end());
+                edges[s] = near.empty() ? lim[k].edge : near[near.size() / 2];
+                break;
+            }
+        }
+    }
+    if (kAxilla_[0] < 0 && kAxilla_[1] < 0) {
+        issue("no arm found beside the trunk: lateral trunk limits are guessed");
+        int k = sliceIndex(z0_ + 0.7 * height_);
+        edges[0] = limits_[0][k].edge, edges[1] = limits_[1][k].edge;
+        kAxilla_[0] = kAxilla_[1] = k;
+    }
+    for (int s = 0; s < 2; ++s)
+        if (kAxilla_[s] < 0) {
+            issue(fmt::format("no {} arm found: its trunk limit mirrors the other side", s == 0 ? "left" : "right"));
+            kAxilla_[s] = kAxilla_[1 - s], edges[s] = edges[1 - s];
+        }
+    halfWidth_ = (edges[0] + edges[1]) / 2; // symmetrised, as in the thesis
+    if (!(halfWidth_ > 0)) throw SegmentationError("no lateral trunk limits found");
+    if (std::abs(edges[0] - edges[1]) > 0.25 * halfWidth_)
+        issue(fmt::format("lateral trunk limits are asymmetric ({:.0f} and {:.0f} mm)", 1000 * edges[0], 1000 * edges[1]));
+    for (int s = 0; s < 2; ++s) {
+        double z = sliceHeight(kAxilla_[s]), sign = s == 0 ? 1 : -1, u = midline(z) + sign * halfWidth_;
+        double v = (legLeft_.y() + legRight_.y()) / 2;
+        axilla_[s] = left_ * u + anterior_ * v + kUp * z;
+    }
+}
+
+// The shoulders: the highest points of the trunk surface in the two lateral limit planes.
+void Segmenter::findShoulders() {
+    MeshSlicer side(mesh_, left_, anterior_, kUp);
+    for (int s = 0; s < 2; ++s) {
+        double sign = s == 0 ? 1 : -1, z = axilla_[s].z(), u = midline(z) + sign * halfWidth_;
+        double best = -1e300, v = 0;
+        for (const auto& loop : side.section(u))
+            for (const Vec2& p : loop.points)
+                if (p.y() >= z && p.y() <= z + 0.25 && p.y() > best) best = p.y(), v = p.x();
+        if (best < z) {
+            issue(fmt::format("no {} shoulder found above the axilla", s == 0 ? "left" : "right"));
+            best = z + 0.05, v = axilla_[s].dot(anterior_);
+        }
+        shoulder_[s] = left_ * u + anterior_ * v + kUp * best;
+        double vMid = axilla_[s].dot(anterior_);
+        armRoot_[s] = left_ * u + anterior_ * vMid + kUp * ((z + best) / 2);
+    }
+    landmark("axilla_l", axilla_[0]), landmark("axilla_r", axilla_[1]);
+    landmark("shoulder_l", shoulder_[0]), landmark("shoulder_r", shoulder_[1]);
+    landmark("arm_attachment_l", armRoot_[0]), landmark("arm_attachment_r", armRoot_[1]);
+    double zc = crotch_.z();
+    landmark("leg_attachment_l", slicer_->point(legLeft_, zc));
+    landmark("leg_attachment_r", slicer_->point(legRight_, zc));
+}
+
+void Segmenter::labelVertices() {
+    const std::size_t n = mesh_.positions.size();
+    auto& labels = out_.labels;
+    labels.assign(n, kUnlabelled);
+    const double zCrotch = crotch_.z(), zNeck = sliceHeight(kNeck_) + 0.05; // trunk may reach above the neck base beside it
+    for (std::size_t i = 0; i < n; ++i) {
+        Vec3 p = toVec3(mesh_.positions[i]);
+        if (head_[i]) {
+            labels[i] = kHead;
+            continue;
+        }
+        if (p.z() < zCrotch || p.z() > zNeck) continue;
+        int k = sliceIndex(p.z());
+        double d = p.dot(left_) - midline(p.z());
+        int s = d >= 0 ? 0 : 1;
+        double limit = k >= kAxilla_[s] || std::isnan(limits_[s][k].edge) ? halfWidth_ : limits_[s][k].edge;
+        if (std::abs(d) <= limit + step_ / 2) labels[i] = kTrunk;
+    }
+    growButtocks();
+    // Arms and legs compete for the rest by geodesic distance from seeds at their roots, so a
+    // hand resting on a thigh stays with its arm and touching legs split along their seam.
+    using Item = std::pair<float, std::uint32_t>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
+    geodesic_.assign(n, std::numeric_limits<float>::infinity());
+    std::vector<std::int32_t> owner(n, kUnlabelled);
+    // Leg seeds: the skin of the leg loops just below the crotch (a merged loop of touching legs
+    // is shared at the midline), so a hand hanging there, a loop of its own, seeds nothing.
+    const double zSeed = zCrotch - 0.025, uMid = (legLeft_.x() + legRight_.x()) / 2;
+    std::vector<const SectionLoop*> legLoops;
+    const std::vector<SectionLoop> seedSection = slicer_->section(zSeed);
+    for (const Vec2& centre : {legLeft_, legRight_}) {
+        const SectionLoop* best = nullptr;
+        double bestDistance = 1e300;
+        for (const auto& loop : seedSection)
+            if (loop.closed) {
+                double d = loop.contains(centre) ? 0 : (loop.centroid() - centre).norm();
+                if (d < bestDistance) bestDistance = d, best = &loop;
+            }
+        if (best) legLoops.push_back(best);
+    }
+    auto onLegLoop = [&](const Vec2& uv) {
+        for (const SectionLoop* loop : legLoops) {
+            Vec2 c = loop->centroid();
+            double reach = 0;
+            for (const Vec2& q : loop->points) reach = std::max(reach, (q - c).norm());
+            if ((uv - c).norm() <= 1.05 * reach + 0.005) return true;
+        }
+        return false;
+    };
+    for (std::size_t i = 0; i < n; ++i) {
+        if (labels[i] != kUnlabelled) continue;
+        Vec3 p = toVec3(mesh_.positions[i]);
+        Vec2 uv = slicer_->project(p);
+        double d = uv.x() - midline(p.z());
+        std::int32_t seed = kUnlabelled;
+        for (int s = 0; s < 2; ++s) {
+            double sign = s == 0 ? 1 : -1, za = axilla_[s].z();
+            if (sign * d > halfWidth_ && p.z() >= za - 0.03 && p.z() <= za + 0.1) seed = s == 0 ? kArmLeft : kArmRight;
+        }
+        if (p.z() < zCrotch && p.z() > zCrotch - 0.05 && onLegLoop(uv)) seed = uv.x() >= uMid ? kLegLeft : kLegRight;
+        if (seed != kUnlabelled) owner[i] = seed, geodesic_[i] = 0, queue.emplace(0.0f, std::uint32_t(i));
+    }
+    Adjacency adj = adjacencyOf(mesh_);
+    while (!queue.empty()) {
+        auto [d, v] = queue.top();
+        queue.pop();
+        if (d > geodesic_[v]) continue;
+        for (std::uint32_t e = adj.start[v]; e < adj.start[v + 1]; ++e) {
+            std::uint32_t w = adj.next[e];
+            float dw = d + adj.length[e];
+            if (labels[w] != kUnlabelled || dw >= geodesic_[w]) continue;
+            geodesic_[w] = dw, owner[w] = owner[v];
+            queue.emplace(dw, w);
+        }
+    }
+    for (std::size_t i = 0; i < n; ++i)
+        if (labels[i] == kUnlabelled) labels[i] = owner[i];
+    assignLooseFragments(adj);
+}
+
+// The buttocks hang below the crotch level behind it, down to the gluteal folds (about 4% of
+// the stature): the surface there that is contiguous with the trunk joins it.
+void Segmenter::growButtocks() {
+    auto& labels = out_.labels;
+    const double zCrotch = crotch_.z(), vCrotch = crotch_.dot(anterior_);
+    auto candidate = [&](std::uint32_t i) {
+        Vec3 p = toVec3(mesh_.positions[i]);
+        return labels[i] == kUnlabelled && p.z() < zCrotch && p.z() > zCrotch - 0.04 * height_ && p.dot(anterior_) < vCrotch;
+    };
+    std::vector<std::vector<std::uint32_t>> around(mesh_.positions.size());
+    for (const auto& f : mesh_.triangles)
+        for (int e = 0; e < 3; ++e) around[f[e]].push_back(f[(e + 1) % 3]), around[f[(e + 1) % 3]].push_back(f[e]);
+    std::vector<std::uint32_t> stack;
+    for (std::uint32_t i = 0; i < labels.size(); ++i)
+        if (labels[i] == kTrunk) stack.push_back(i);
+    while (!stack.empty()) {
+        std::uint32_t v = stack.back();
+        stack.pop_back();
+        for (std::uint32_t w : around[v])
+            if (candidate(w)) labels[w] = kTrunk, stack.push_back(w);
+    }
+}
+
+// A piece no seed reached (a separate fragment: a foot of a phantom, a scan island) takes the
+// label of the labelled vertex nearest to its centroid.
+void Segmenter::assignLooseFragments(const Adjacency& adj) {
+    auto& labels = out_.labels;
+    std::vector<std::uint32_t> labelled;
+    for (std::uint32_t i = 0; i < labels.size(); ++i)
+        if (labels[i] != kUnlabelled) labelled.push_back(i);
+    if (labelled.empty()) return;
+    std::vector<char> seen(labels.size(), 0);
+    for (std::uint32_t start = 0; start < labels.size(); ++start) {
+        if (labels[start] != kUnlabelled || seen[start]) continue;
+        std::vector<std::uint32_t> piece{start};
+        seen[start] = 1;
+        Vec3 centre = Vec3::Zero();
+        for (std::size_t q = 0; q < piece.size(); ++q) {
+            std::uint32_t v = piece[q];
+            centre += toVec3(mesh_.positions[v]);
+            for (std::uint32_t e = adj.start[v]; e < adj.start[v + 1]; ++e)
+                if (std::uint32_t w = adj.next[e]; labels[w] == kUnlabelled && !seen[w]) seen[w] = 1, piece.push_back(w);
+        }
+        centre /= double(piece.size());
+        std::uint32_t nearest = labelled.front();
+        double best = 1e300;
+        for (std::uint32_t i : labelled)
+            if (double d = (toVec3(mesh_.positions[i]) - centre).squaredNorm(); d < best) best = d, nearest = i;
+        for (std::uint32_t v : piece) labels[v] = labels[nearest];
+    }
+}
+
+// The trunk axis: a line through the centroids of the trunk's own sections (arms clipped off
+// at the lateral limits), between just above the crotch and the axillae.
+void Segmenter::fitTrunkAxis() {
+    std::vector<Vec3> centres;
+    int kTop = std::min(kAxilla_[0], kAxilla_[1]);
+    for (int k = kCrotch_ + sliceIndex(z0_ + 0.04 * height_) - sliceIndex(z0_); k < kTop; ++k) {
+        double z = sliceHeight(k), x0 = midline(z);
+        double limL = std::isnan(limits_[0][k].edge) ? halfWidth_ : limits_[0][k].edge;
+        double limR = std::isnan(limits_[1][k].edge) ? halfWidth_ : limits_[1][k].edge;
+        double bestArea = 0;
+        Vec2 best;
+        for (const auto& loop : slices_[k]) {
+            if (!loop.closed) continue;
+            auto part = clipHalfPlane(clipHalfPlane(loop.points, Vec2(1, 0), x0 + limL), Vec2(-1, 0), -(x0 - limR));
+            if (part.size() < 3) continue;
+            double area = polygonArea(part);
+            if (area > bestArea) bestArea = area, best = polygonCentroid(part);
+        }
+        if (bestArea > 0) centres.push_back(slicer_->point(best, z));
+    }
+    TrunkFrame& f = out_.frame;
+    Vec3 mean = crotch_, axis = kUp;
+    if (centres.size() >= 5) {
+        mean = Vec3::Zero();
+        for (const Vec3& c : centres) mean += c;
+        mean /= double(centres.size());
+        Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+        for (const Vec3& c : centres) cov += (c - mean) * (c - mean).transpose();
+        axis = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvectors().col(2);
+        if (axis.z() < 0) axis = -axis;
+    } else {
+        issue("too few trunk sections to fit the trunk axis: vertical assumed");
+    }
+    f.axis = axis;
+    f.anterior = (anterior_ - axis * anterior_.dot(axis)).normalized();
+    f.left = axis.cross(f.anterior);
+    f.origin = mean + axis * (crotch_ - mean).dot(axis);
+    auto along = [&](const Vec3& p) { return (p - f.origin).dot(axis); };
+    f.crotch = 0;
+    f.axilla = along((axilla_[0] + axilla_[1]) / 2);
+    f.shoulder = along((shoulder_[0] + shoulder_[1]) / 2);
+    f.neck = along(slicer_->point(neckCentre_, sliceHeight(kNeck_)));
+    f.lateralHalfWidth = halfWidth_;
+}
+
+void Segmenter::buildStickFigure() {
+    nodes::ShapeGraph& g = out_.stickFigure;
+    // Per limb: the farthest point from its root (hand, foot) and the middle band (elbow, knee).
+    const std::int32_t limbs[4] = {kArmLeft, kArmRight, kLegLeft, kLegRight};
+    Vec3 end[4], middle[4];
+    for (int l = 0; l < 4; ++l) {
+        float far = 0;
+        std::size_t farthest = 0;
+        for (std::size_t i = 0; i < out_.labels.size(); ++i)
+            if (out_.labels[i] == limbs[l] && std::isfinite(geodesic_[i]) && geodesic_[i] > far) far = geodesic_[i], farthest = i;
+        Vec3 sum = Vec3::Zero();
+        int count = 0;
+        for (std::size_t i = 0; i < out_.labels.size(); ++i)
+            if (out_.labels[i] == limbs[l] && geodesic_[i] > 0.45f * far && geodesic_[i] < 0.55f * far)
+                sum += toVec3(mesh_.positions[i]), ++count;
+        end[l] = toVec3(mesh_.positions[farthest]);
+        middle[l] = count ? Vec3(sum / count) : end[l];
+        if (far <= 0) issue(fmt::format("no {} found", partName(limbs[l])));
+    }
+    const TrunkFrame& f = out_.frame;
+    auto add = [&](const std::string& name, const Vec3& p) { return g.addNode(toVec3f(p), name); };
+    auto named = [&](const std::string& name) {
+        for (const auto& [n, p] : out_.landmarks)
+            if (n == name) return p;
+        return Vec3(f.origin);
+    };
+    Vec3 headTop = named("head_top"), neckBase = named("neck_base");
+    auto pelvis = add("pelvis", f.origin);
+    auto base = add("neck_base", neckBase);
+    auto neck = add("neck", slicer_->point(neckCentre_, sliceHeight(kNeck_)));
+    auto top = add("head_top", headTop);
+    g.addPolyline({pelvis, base, neck, top}, "spine");
+    const char* names[4] = {"l", "r", "l", "r"};
+    for (int l = 0; l < 4; ++l) {
+        bool arm = l < 2;
+        std::string side = names[l];
+        Vec3 root = arm ? armRoot_[l] : slicer_->point(l == 2 ? legLeft_ : legRight_, crotch_.z());
+        auto r = add((arm ? "shoulder_" : "hip_") + side, root);
+        auto m = add((arm ? "elbow_" : "knee_") + side, middle[l]);
+        auto e = add((arm ? "hand_" : "foot_") + side, end[l]);
+        g.addPolyline({arm ? base : pelvis, r, m, e}, (arm ? "arm_" : "leg_") + side);
+        landmark((arm ? "hand_" : "foot_") + side, end[l]);
+    }
+}
+
+void Segmenter::checkPlausibility() {
+    std::vector<double> area(7, 0.0);
+    for (const auto& f : mesh_.triangles) {
+        Vec3 a = toVec3(mesh_.positions[f[0]]), b = toVec3(mesh_.positions[f[1]]), c = toVec3(mesh_.positions[f[2]]);
+        double third = (b - a).cross(c - a).norm() / 6;
+        for (auto v : f) area[std::clamp(out_.labels[v], 0, 6)] += third;
+    }
+    auto ratioCheck = [&](std::int32_t a, std::int32_t b, const char* what) {
+        double r = area[a] / std::max(area[b], 1e-12);
+        if (!(r > 0.67 && r < 1.5)) issue(fmt::format("{} surfaces differ left to right (ratio {:.2f})", what, r));
+    };
+    ratioCheck(kArmLeft, kArmRight, "arm");
+    ratioCheck(kLegLeft, kLegRight, "leg");
+    auto fraction = [&](double z, double lo, double hi, const char* what) {
+        double r = (z - z0_) / height_;
+        if (r < lo || r > hi) issue(fmt::format("{} at {:.0f}% of the height, outside {:.0f}-{:.0f}%", what, 100 * r, 100 * lo, 100 * hi));
+    };
+    fraction(crotch_.z(), 0.38, 0.56, "crotch");
+    fraction(sliceHeight(kNeck_), 0.78, 0.92, "neck");
+    fraction(std::min(axilla_[0].z(), axilla_[1].z()), 0.62, 0.85, "axilla");
+    double w = halfWidth_ / height_;
+    if (w < 0.05 || w > 0.15) issue(fmt::format("trunk half width {:.0f}% of the height, outside 5-15%", 100 * w));
+    double tilt = std::acos(std::clamp(out_.frame.axis.z(), -1.0, 1.0)) * 180 / 3.14159265358979;
+    if (tilt > 20) issue(fmt::format("trunk axis {:.0f} degrees from vertical", tilt));
+    out_.reliable = out_.issues.empty();
+}
+
+BodySegmentation Segmenter::run() {
+    checkShape();
+    findHorizontalFrame();
+    sliceBody();
+    findCrotch();
+    findNeck();
+    findLateralLimits();
+    findShoulders();
+    labelVertices();
+    fitTrunkAxis();
+    buildStickFigure();
+    checkPlausibility();
+    return std::move(out_);
+}
+
+} // namespace
+
+BodySegmentation segmentBody(const io::Mesh& mesh, const SegmentationOptions& options) {
+    if (!(options.step > 0.0005 && options.step < 0.05)) throw SegmentationError("section step must be 0.5-50 mm");
+    return Segmenter(mesh, options).run();
+}
+
+} // namespace soma::segment

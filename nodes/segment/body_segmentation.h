@@ -1,0 +1,69 @@
+#pragma once
+/// \file body_segmentation.h
+/// \brief Head, trunk, arms and legs of a standing body from its horizontal sections, robust
+/// to arms that touch the trunk and legs that touch each other (docs/segmentation.md).
+///
+/// The method follows the thesis's Human Analyzer heuristics, but finds the limb attachments
+/// from section analysis instead of curve-skeleton leaves, which merge when limbs touch:
+/// - legs are followed up from the knees; the crotch is the lowest section where the AP
+///   thickness midway between the leg centres is no lower than at the leg centres;
+/// - along the transverse direction each section's AP thickness is a profile with one hump
+///   per body part; an arm is a gap or a valley beside the trunk's hump, and the axilla is the
+///   highest section showing one; the trunk's lateral limits there, symmetrised, give two
+///   planes whose highest intersection with the surface gives the shoulders;
+/// - the neck is the narrowest section below the head;
+/// - labels: trunk inside the per-section limits between crotch and neck, head above the neck,
+///   the rest shared among arms and legs by geodesic distance from seeds at their roots.
+
+#include "io/mesh.h"
+#include "nodes/segment/sections.h"
+#include "nodes/values/graph_value.h"
+
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace soma::segment {
+
+/// hw::BodyPart numbers (hw/subjects/subject.h), repeated so this header needs no OpenVDB.
+enum Part : std::int32_t { kUnlabelled = 0, kHead = 1, kTrunk = 2, kArmLeft = 3, kArmRight = 4, kLegLeft = 5, kLegRight = 6 };
+const char* partName(std::int32_t part);
+
+class SegmentationError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+struct SegmentationOptions {
+    double step = 0.005; ///< m between horizontal sections
+};
+
+/// The trunk's own frame: the axis fitted to the trunk sections' centroids.
+struct TrunkFrame {
+    Vec3 origin;   ///< on the axis, at the crotch level (m)
+    Vec3 axis;     ///< unit, upward
+    Vec3 anterior; ///< unit, perpendicular to axis, toward the front
+    Vec3 left;     ///< unit, axis x anterior: the subject's left
+    double crotch = 0, axilla = 0, shoulder = 0, neck = 0; ///< m along the axis from origin
+    double lateralHalfWidth = 0; ///< m: the symmetrised lateral trunk limit
+    double stature = 0;          ///< m: vertical extent of the body
+};
+
+struct BodySegmentation {
+    std::vector<std::int32_t> labels; ///< per vertex, Part numbers
+    TrunkFrame frame;
+    std::vector<std::pair<std::string, Vec3>> landmarks; ///< crotch, axilla_l, shoulder_l, neck_base, hip_l, ...
+    nodes::ShapeGraph stickFigure;
+    bool reliable = true;
+    std::vector<std::string> issues; ///< why it is not reliable, or other warnings
+};
+
+/// Throws SegmentationError when the mesh cannot be a standing human body (too flat or too
+/// tall, no legs, no neck); flags the result unreliable when a check fails but parts exist.
+BodySegmentation segmentBody(const io::Mesh& mesh, const SegmentationOptions& options = {});
+
+/// Fraction of vertices of each truth part whose label agrees (NaN where the truth has none).
+std::vector<double> labelAgreement(const std::vector<std::int32_t>& truth, const std::vector<std::int32_t>& labels);
+
+} // namespace soma::segment

@@ -1,0 +1,82 @@
+// segment.skeleton and segment.body: curve skeleton, body parts, stick figure, trunk frame.
+#include "nodes/register.h"
+#include "nodes/segment/body_segmentation.h"
+#include "nodes/segment/frame_table.h"
+#include "nodes/segment/mcf_skeleton.h"
+#include "nodes/values/graph_value.h"
+#include "nodes/values/landmarks_value.h"
+#include "nodes/values/mesh_value.h"
+#include "nodes/values/table_value.h"
+
+#include "graph/node.h"
+
+namespace soma::nodes {
+
+using graph::ComputeContext;
+
+namespace {
+
+void declareMcfSkeleton(graph::NodeBuilder& b) {
+    b.doc("Curve skeleton of a watertight body by CGAL's mean curvature flow (Tagliasacchi et al. 2012): "
+          "branches between junctions and leaves, node scalar `radius` (m).")
+        .version(1)
+        .interface("skeleton")
+        .compute([](ComputeContext& ctx) {
+            const io::Mesh& mesh = ctx.input<MeshValue>("mesh")->mesh();
+            segment::SkeletonOptions options;
+            options.qualitySpeedTradeoff = ctx.params().number("quality_speed_tradeoff");
+            options.mediallyCentered = ctx.params().boolean("medially_centered");
+            ctx.progress(0.0, "mean curvature flow");
+            try {
+                ctx.setOutput("skeleton", std::make_shared<GraphValue>(segment::meanCurvatureSkeleton(mesh, options)));
+            } catch (const std::invalid_argument& e) {
+                throw graph::NodeError(e.what());
+            }
+        });
+    b.input("mesh", "Mesh").doc("closed triangle mesh, metres");
+    b.output("skeleton", "Graph").doc("curve skeleton: polylines between junctions and leaves");
+    b.number("quality_speed_tradeoff", 0.1).range(0.01, 10).doc("CGAL w_H: larger is faster and less smooth");
+    b.boolean("medially_centered", true).doc("pull the skeleton onto the medial axis (slower)");
+}
+
+void declareBody(graph::NodeBuilder& b) {
+    b.doc("Head, trunk, arms and legs of a standing body from its horizontal sections (robust to touching "
+          "arms and legs), the stick figure, landmarks and the trunk axis with AP and transverse directions. "
+          "Fails on non-bodies; flags doubtful results (frame.reliable = 0) with reasons.")
+        .version(1)
+        .compute([](ComputeContext& ctx) {
+            const io::Mesh& mesh = ctx.input<MeshValue>("mesh")->mesh();
+            segment::SegmentationOptions options;
+            options.step = ctx.params().number("step") / 1000;
+            segment::BodySegmentation body;
+            try {
+                body = segment::segmentBody(mesh, options);
+            } catch (const segment::SegmentationError& e) {
+                throw graph::NodeError(std::string("not a segmentable standing body: ") + e.what());
+            }
+            for (const auto& issue : body.issues) ctx.warn(issue);
+            io::Mesh labelled = mesh;
+            labelled.labels = body.labels;
+            ctx.setOutput("segments", std::make_shared<MeshValue>(std::move(labelled)));
+            ctx.setOutput("stick", std::make_shared<GraphValue>(body.stickFigure));
+            std::vector<NamedPoint> points;
+            for (const auto& [name, p] : body.landmarks) points.push_back({name, {p.x(), p.y(), p.z()}, LandmarkSource::Automatic});
+            ctx.setOutput("landmarks", std::make_shared<LandmarksValue>(std::move(points)));
+            ctx.setOutput("frame", std::make_shared<TableValue>(segment::frameTable(body)));
+        });
+    b.input("mesh", "Mesh").doc("watertight body, metres, z up, standing");
+    b.output("segments", "Mesh").doc("the mesh with per-vertex labels: 1 head, 2 trunk, 3/4 arm left/right, 5/6 leg left/right");
+    b.output("stick", "Graph").doc("stick figure: spine, arms, legs");
+    b.output("landmarks", "Landmarks").doc("crotch, axillae, shoulders, neck base, limb attachments, hands, feet (m)");
+    b.output("frame", "Table").doc("trunk axis, anterior and left directions, levels along the axis, reliability");
+    b.number("step", 5).range(1, 20).unit("mm").doc("spacing of the horizontal sections");
+}
+
+} // namespace
+
+void registerSegmentNodes(graph::Registries& r) {
+    r.nodes.add("segment.skeleton", declareMcfSkeleton);
+    r.nodes.add("segment.body", declareBody);
+}
+
+} // namespace soma::nodes
