@@ -31,3 +31,10 @@ target_sources(soma_nodes PRIVATE values/graph_value.cpp values/document_value.c
   segment/sections.cpp segment/body_segmentation.cpp segment/frame_table.cpp
   segment/segment_nodes.cpp measure/trunk_profile.cpp measure/measure_nodes.cpp)
 target_link_libraries(soma_nodes PUBLIC soma_segment_cgal Eigen3::Eigen TBB::tbb)
+
+# Landmarks and standard measurements (issue 8): graph-free algorithms in soma_anthro, nodes in soma_nodes.
+add_library(soma_anthro STATIC landmarks/marker_detection.cpp landmarks/landmark_sets.cpp measure/standard_measures.cpp)
+target_include_directories(soma_anthro PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(soma_anthro PUBLIC soma_io soma_graph PRIVATE nlohmann_json::nlohmann_json)
+target_sources(soma_nodes PRIVATE landmarks/landmarks_nodes.cpp measure/standard_nodes.cpp)
+target_link_libraries(soma_nodes PUBLIC soma_anthro)

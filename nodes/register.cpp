@@ -43,6 +43,8 @@ void registerAll(graph::Registries& r) {
     registerAptNodes(r);
     registerSegmentNodes(r);
     registerMeasureNodes(r);
+    registerLandmarkNodes(r);
+    registerStandardMeasureNodes(r);
 #ifdef SOMA_HAVE_STATS
     registerStatsNodes(r);
 #endif

@@ -21,6 +21,10 @@ void registerAptNodes(graph::Registries& registries);
 void registerSegmentNodes(graph::Registries& registries);
 /// measure.trunk_profiles (issue 7).
 void registerMeasureNodes(graph::Registries& registries);
+/// landmarks.markers, landmarks.label, landmarks.file (issue 8).
+void registerLandmarkNodes(graph::Registries& registries);
+/// measure.standard (issue 8).
+void registerStandardMeasureNodes(graph::Registries& registries);
 /// stats.* nodes, io.read_table and the `soma stats` command (when nodes/stats is built).
 void registerStatsNodes(graph::Registries& registries);
 

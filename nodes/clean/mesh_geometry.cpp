@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <numeric>
+#include <stdexcept>
+#include <string>
 
 namespace soma::clean {
 
@@ -23,6 +25,9 @@ std::uint32_t findRoot(std::vector<std::uint32_t>& parent, std::uint32_t x) {
 template <typename T>
 void keepEntries(std::vector<T>& values, const std::vector<std::uint32_t>& newIndex, std::size_t kept) {
     if (values.empty()) return;
+    if (values.size() != newIndex.size())
+        throw std::invalid_argument("mesh attribute has " + std::to_string(values.size()) + " entries for " +
+                                    std::to_string(newIndex.size()) + " vertices");
     std::vector<T> out(kept);
     for (std::size_t v = 0; v < newIndex.size(); ++v)
         if (newIndex[v] != UINT32_MAX) out[newIndex[v]] = values[v];

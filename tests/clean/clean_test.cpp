@@ -45,6 +45,7 @@ TEST(CleanRepairs, NonManifoldEdgeLosesTheFin) {
     io::Mesh m = hw::sphere(0.1, 2);
     std::uint32_t a = m.triangles[0][0], b = m.triangles[0][1];
     m.positions.push_back({0.0f, 0.0f, 0.0f}); // a fin into the centre: third triangle on edge ab
+    m.normals.push_back({0.0f, 0.0f, 1.0f});
     m.triangles.push_back({a, b, std::uint32_t(m.positions.size() - 1)});
     clean::CleanOptions o = objectOptions();
     o.removeFloor = false, o.radiusNeighbours = 0; // a coarse ball: 3 cm between vertices

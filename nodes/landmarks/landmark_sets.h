@@ -1,0 +1,63 @@
+#pragma once
+/// \file landmark_sets.h
+/// \brief Named landmark sets without the graph: naming detected markers by the nearest
+/// expected position, and reading landmark files a user placed (CSV, JSON, CAESAR .lnd).
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace soma::landmarks {
+
+struct NamedPosition {
+    std::string name;
+    std::array<double, 3> position{}; ///< metres
+};
+
+// ---- naming markers ------------------------------------------------------------------------
+
+struct LabelParameters {
+    double maxDistance = 0.05; ///< m: a marker farther than this from every expected point stays unnamed
+    double sigma = 0.02;       ///< m: distance scale of the confidence
+};
+
+struct LabelledMarker {
+    std::string name;          ///< the expected landmark, "" when unassigned
+    std::size_t marker = 0;    ///< index into the markers
+    double distance = 0;       ///< m, to the expected position
+    double confidence = 0;     ///< in [0, 1]
+};
+
+struct Labelling {
+    std::vector<LabelledMarker> assigned;   ///< one per named marker
+    std::vector<std::string> missing;       ///< expected names with no marker within maxDistance
+    std::vector<std::size_t> unassigned;    ///< markers near no expected point (off the body, extra dots)
+};
+
+/// Greedy global assignment by increasing distance (each marker and each name used once).
+/// Confidence = exp(-d^2 / 2 sigma^2) x (d2 - d) / (d2 + d), d2 the distance from the expected
+/// point to the next-nearest marker: low when the marker is far, or when another is as near.
+Labelling labelMarkers(const std::vector<std::array<double, 3>>& markers, const std::vector<NamedPosition>& expected,
+                       const LabelParameters& parameters = {});
+
+// ---- landmark files ------------------------------------------------------------------------
+
+/// Names every module knows (the built-in body's and the ISO 7250-1 / ISAK landmarks used by
+/// measure.standard), for "unknown landmark" warnings with a nearest-name suggestion.
+const std::vector<std::string>& knownLandmarkNames();
+
+struct LandmarkFile {
+    std::vector<NamedPosition> points;      ///< metres
+    std::vector<std::string> warnings;      ///< "file:line: unknown landmark 'x' (did you mean 'y'?)" ...
+};
+
+/// Reads by extension: `.csv` (header `name,x,y,z` with optional `[unit]` after each
+/// coordinate, which overrides `unit`), `.json` ({"units": "mm", "landmarks": [{"name",
+/// "position": [x, y, z]}]} or {"name": [x, y, z], ...}), `.lnd` (CAESAR: lines between
+/// `AUX =` and `END =`, each `index quality visibility 0 x y z name`, millimetres).
+/// `unit` is "mm", "cm", "dm" or "m". Throws std::runtime_error "file:line: message" for an
+/// unreadable file, a bad number, a repeated name, or coordinates implausible for a body in the
+/// declared unit (e.g. millimetres declared as metres).
+LandmarkFile readLandmarkFile(const std::string& path, const std::string& unit);
+
+} // namespace soma::landmarks

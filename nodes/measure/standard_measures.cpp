@@ -1,0 +1,299 @@
+// Landmark-based measurement kinds and the thesis's Table 1 list.
+#include "nodes/measure/standard_measures.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <unordered_map>
+
+namespace soma::measure {
+namespace {
+
+Point sub(const Point& a, const Point& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+Point add(const Point& a, const Point& b) { return {a[0] + b[0], a[1] + b[1], a[2] + b[2]}; }
+Point scale(const Point& a, double s) { return {a[0] * s, a[1] * s, a[2] * s}; }
+double dot(const Point& a, const Point& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+Point cross(const Point& a, const Point& b) { return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}; }
+double norm(const Point& a) { return std::sqrt(dot(a, a)); }
+Point unit(const Point& a) {
+    double n = norm(a);
+    return n > 0 ? scale(a, 1 / n) : a;
+}
+Point toPoint(const io::Vec3f& v) { return {v[0], v[1], v[2]}; }
+
+/// Points where the plane crosses mesh edges whose two ends carry an allowed label.
+std::vector<Point> crossings(const io::Mesh& mesh, const SectionPlane& plane, const std::vector<int>& parts) {
+    Point n = unit(plane.normal);
+    auto allowed = [&](std::uint32_t v) {
+        return parts.empty() || mesh.labels.empty() || std::find(parts.begin(), parts.end(), mesh.labels[v]) != parts.end();
+    };
+    std::vector<Point> out;
+    for (const io::Triangle& t : mesh.triangles)
+        for (int e = 0; e < 3; ++e) {
+            std::uint32_t i = t[e], j = t[(e + 1) % 3];
+            if (i > j) continue; // each edge once per triangle side; duplicates across triangles are harmless
+            Point a = toPoint(mesh.positions[i]), b = toPoint(mesh.positions[j]);
+            double da = dot(sub(a, plane.point), n), db = dot(sub(b, plane.point), n);
+            if ((da < 0) == (db < 0) || !allowed(i) || !allowed(j)) continue;
+            out.push_back(add(a, scale(sub(b, a), da / (da - db))));
+        }
+    return out;
+}
+
+/// Single-linkage clusters at `gap` (hash grid with cells of `gap`).
+std::vector<std::size_t> clusterLabels(const std::vector<Point>& pts, double gap) {
+    std::vector<std::size_t> parent(pts.size());
+    std::iota(parent.begin(), parent.end(), std::size_t{0});
+    auto find = [&](std::size_t v) {
+        while (parent[v] != v) v = parent[v] = parent[parent[v]];
+        return v;
+    };
+    auto cell = [&](double c) { return static_cast<long long>(std::floor(c / gap)); };
+    auto key = [](long long x, long long y, long long z) {
+        auto u = [](long long c) { return static_cast<std::uint64_t>(c + (1LL << 20)) & 0x1FFFFFu; };
+        return u(x) * (std::uint64_t{1} << 42) + u(y) * (std::uint64_t{1} << 21) + u(z);
+    };
+    std::unordered_map<std::uint64_t, std::vector<std::size_t>> grid;
+    for (std::size_t i = 0; i < pts.size(); ++i) grid[key(cell(pts[i][0]), cell(pts[i][1]), cell(pts[i][2]))].push_back(i);
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+        long long cx = cell(pts[i][0]), cy = cell(pts[i][1]), cz = cell(pts[i][2]);
+        for (long long dx = -1; dx <= 1; ++dx)
+            for (long long dy = -1; dy <= 1; ++dy)
+                for (long long dz = -1; dz <= 1; ++dz) {
+                    auto it = grid.find(key(cx + dx, cy + dy, cz + dz));
+                    if (it == grid.end()) continue;
+                    for (std::size_t j : it->second)
+                        if (j > i && norm(sub(pts[i], pts[j])) <= gap) parent[find(i)] = find(j);
+                }
+    }
+    std::vector<std::size_t> labels(pts.size());
+    for (std::size_t i = 0; i < pts.size(); ++i) labels[i] = find(i);
+    return labels;
+}
+
+/// Convex hull (Andrew's monotone chain) in the plane's (u, v) coordinates; indices in order.
+std::vector<std::size_t> planarHull(const std::vector<Point>& pts, const Point& u, const Point& v, const Point& origin) {
+    std::vector<std::array<double, 2>> q(pts.size());
+    for (std::size_t i = 0; i < pts.size(); ++i) q[i] = {dot(sub(pts[i], origin), u), dot(sub(pts[i], origin), v)};
+    std::vector<std::size_t> order(pts.size());
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return q[a] < q[b]; });
+    auto turn = [&](std::size_t o, std::size_t a, std::size_t b) {
+        return (q[a][0] - q[o][0]) * (q[b][1] - q[o][1]) - (q[a][1] - q[o][1]) * (q[b][0] - q[o][0]);
+    };
+    std::vector<std::size_t> hull(2 * order.size());
+    std::size_t k = 0;
+    for (std::size_t i : order) {
+        while (k >= 2 && turn(hull[k - 2], hull[k - 1], i) <= 0) --k;
+        hull[k++] = i;
+    }
+    for (std::size_t idx = order.size() - 1, lower = k + 1; idx-- > 0;) {
+        std::size_t i = order[idx];
+        while (k >= lower && turn(hull[k - 2], hull[k - 1], i) <= 0) --k;
+        hull[k++] = i;
+    }
+    hull.resize(k > 1 ? k - 1 : k);
+    return hull;
+}
+
+bool resolve(const PointSpec& spec, const std::map<std::string, Point>& lm, Point& out, std::vector<std::string>& used, std::string& reason) {
+    auto get = [&](const std::string& name, Point& p) {
+        auto it = lm.find(name);
+        if (it == lm.end()) {
+            if (reason.empty()) reason = "landmark '" + name + "' not provided";
+            return false;
+        }
+        if (std::find(used.begin(), used.end(), name) == used.end()) used.push_back(name);
+        p = it->second;
+        return true;
+    };
+    Point a{}, b{};
+    if (!get(spec.a, a)) return false;
+    if (spec.b.empty()) return out = a, true;
+    if (!get(spec.b, b)) return false;
+    out = add(a, scale(sub(b, a), spec.t));
+    return true;
+}
+
+Point axisOf(const std::string& name, const BodyFrame& f) { return name == "ap" ? f.ap : name == "up" ? f.up : f.transverse; }
+
+double girthOf(const Section& s) { return s.girth; }
+
+} // namespace
+
+double heightAboveFloor(const Point& p) { return p[2]; }
+double distanceBetween(const Point& a, const Point& b) { return norm(sub(a, b)); }
+double projectedBreadth(const Point& a, const Point& b, const Point& axis) { return std::abs(dot(sub(b, a), unit(axis))); }
+
+Point tiltedNormal(const Point& hinge, double degrees) {
+    Point h = unit(Point{hinge[0], hinge[1], 0});
+    double r = degrees * M_PI / 180;
+    Point forward = cross(Point{0, 0, 1}, h); // in the floor, perpendicular to the hinge
+    return add(scale(Point{0, 0, 1}, std::cos(r)), scale(forward, std::sin(r)));
+}
+
+std::optional<Section> sectionThrough(const io::Mesh& mesh, const SectionPlane& plane, const std::vector<int>& parts, bool allClusters,
+                                      double gap) {
+    std::vector<Point> pts = crossings(mesh, plane, parts);
+    if (pts.size() < 3) return std::nullopt;
+    Section s;
+    if (allClusters) {
+        s.loop = std::move(pts);
+    } else {
+        std::vector<std::size_t> labels = clusterLabels(pts, gap);
+        std::size_t nearest = 0;
+        double best = INFINITY;
+        for (std::size_t i = 0; i < pts.size(); ++i)
+            if (double d = norm(sub(pts[i], plane.point)); d < best) best = d, nearest = labels[i];
+        for (std::size_t i = 0; i < pts.size(); ++i)
+            if (labels[i] == nearest) s.loop.push_back(pts[i]);
+    }
+    Point n = unit(plane.normal);
+    Point u = unit(cross(n, std::abs(n[2]) < 0.9 ? Point{0, 0, 1} : Point{1, 0, 0})), v = cross(n, u);
+    std::vector<std::size_t> hull = planarHull(s.loop, u, v, plane.point);
+    if (hull.size() < 3) return std::nullopt;
+    for (std::size_t k = 0; k < hull.size(); ++k) {
+        const Point& a = s.loop[hull[k]];
+        const Point& b = s.loop[hull[(k + 1) % hull.size()]];
+        s.hull.push_back(a);
+        s.girth += norm(sub(b, a));
+        s.largestGap = std::max(s.largestGap, norm(sub(b, a)));
+    }
+    return s;
+}
+
+double sectionExtent(const Section& section, const Point& axis) {
+    Point a = unit(axis);
+    double lo = INFINITY, hi = -INFINITY;
+    for (const Point& p : section.hull) lo = std::min(lo, dot(p, a)), hi = std::max(hi, dot(p, a));
+    return section.hull.empty() ? 0 : hi - lo;
+}
+
+double ellipsePerimeter(double a, double b) {
+    double h = (a - b) * (a - b) / ((a + b) * (a + b));
+    return M_PI * (a + b) * (1 + 3 * h / (10 + std::sqrt(4 - 3 * h)));
+}
+
+BodyFrame bodyFrame(const std::map<std::string, Point>& lm) {
+    BodyFrame f;
+    auto l = lm.find("acromion_l"), r = lm.find("acromion_r");
+    if (l == lm.end() || r == lm.end()) return f;
+    Point t = sub(l->second, r->second);
+    t[2] = 0;
+    if (norm(t) < 0.05) return f; // too close to give a direction
+    f.transverse = unit(t);
+    f.ap = cross(f.up, f.transverse);
+    return f;
+}
+
+Result measure(const Definition& d, const io::Mesh& mesh, const std::map<std::string, Point>& lm, const BodyFrame& frame) {
+    Result r;
+    r.id = d.id;
+    r.value = NAN;
+    Point at{}, to{};
+    if (!resolve(d.at, lm, at, r.landmarksUsed, r.missingReason)) return r;
+    bool needsTo = d.kind == Kind::Distance || d.kind == Kind::Breadth || d.kind == Kind::MinGirth || d.kind == Kind::MaxGirth;
+    if (needsTo && !resolve(d.to, lm, to, r.landmarksUsed, r.missingReason)) return r;
+    Point normal = frame.up;
+    if (d.normal == "line") {
+        Point a{}, b{};
+        if (!resolve({d.line[0]}, lm, a, r.landmarksUsed, r.missingReason) || !resolve({d.line[1]}, lm, b, r.landmarksUsed, r.missingReason))
+            return r;
+        normal = unit(sub(b, a));
+    }
+    switch (d.kind) {
+    case Kind::Height: r.value = heightAboveFloor(at), r.geometry = {at, {at[0], at[1], 0}}; return r;
+    case Kind::Distance: r.value = distanceBetween(at, to), r.geometry = {at, to}; return r;
+    case Kind::Breadth: r.value = projectedBreadth(at, to, axisOf(d.axis, frame)), r.geometry = {at, to}; return r;
+    default: break;
+    }
+    std::optional<Section> best;
+    int steps = d.kind == Kind::MinGirth || d.kind == Kind::MaxGirth ? std::max(2, d.searchSteps) : 1;
+    for (int i = 0; i < steps; ++i) {
+        Point p = steps == 1 ? at : add(at, scale(sub(to, at), double(i) / (steps - 1)));
+        std::optional<Section> s = sectionThrough(mesh, {p, normal}, d.parts, d.allClusters);
+        if (!s) continue;
+        bool better = !best || (d.kind == Kind::MinGirth ? s->girth < best->girth : s->girth > best->girth);
+        if (better) best = std::move(s);
+    }
+    if (!best) {
+        r.missingReason = "the section plane misses the body part at the landmark";
+        return r;
+    }
+    r.value = d.kind == Kind::SectionBreadth ? sectionExtent(*best, axisOf(d.axis, frame)) : girthOf(*best);
+    r.geometry = best->hull;
+    r.bridgedGap = best->largestGap;
+    return r;
+}
+
+const std::vector<Definition>& table1Definitions() {
+    // Labels: 1 head (with neck), 2 trunk, 4 right arm, 6 right leg (hw::BodyPart).
+    const std::vector<int> head{1}, trunk{2}, arm{4}, leg{6}, hips{2, 5, 6};
+    auto girth = [](std::string id, std::string t1, PointSpec at, std::vector<int> parts, double err) {
+        Definition d;
+        d.id = std::move(id), d.table1 = std::move(t1), d.kind = Kind::Girth, d.group = "circumference", d.at = std::move(at);
+        d.normal = "floor", d.parts = std::move(parts), d.allowableError = err;
+        return d;
+    };
+    auto along = [](Definition d, std::string a, std::string b) {
+        d.normal = "line", d.line = {std::move(a), std::move(b)};
+        return d;
+    };
+    auto search = [](Definition d, Kind k, PointSpec to, int steps) {
+        d.kind = k, d.to = std::move(to), d.searchSteps = steps;
+        return d;
+    };
+    auto length = [](std::string id, std::string t1, Kind k, PointSpec a, PointSpec b) {
+        Definition d;
+        d.id = std::move(id), d.table1 = std::move(t1), d.kind = k, d.group = "length", d.at = std::move(a), d.to = std::move(b);
+        d.allowableError = k == Kind::Height ? 0.004 : 0.005;
+        return d;
+    };
+    auto width = [](std::string id, std::string t1, Kind k, PointSpec a, PointSpec b, std::string axis, std::vector<int> parts, double err) {
+        Definition d;
+        d.id = std::move(id), d.table1 = std::move(t1), d.kind = k, d.group = "width", d.at = std::move(a), d.to = std::move(b);
+        d.axis = std::move(axis), d.normal = "floor";
+        d.parts = std::move(parts), d.allowableError = err;
+        return d;
+    };
+    static const std::vector<Definition> list = [&] {
+        PointSpec chest{"nipple_l", "nipple_r", 0.5};
+        std::vector<Definition> v;
+        v.push_back(girth("head_girth", "Head", {"glabella"}, head, 0.004));
+        v.push_back(girth("neck_girth", "Neck", {"cervicale", "vertex", 0.12}, head, 0.004));
+        v.push_back(along(girth("arm_girth_relaxed", "Arm (relaxed)", {"acromion_r", "elbow_r", 0.5}, arm, 0.004), "acromion_r", "elbow_r"));
+        v.push_back(along(search(girth("forearm_girth", "Forearm", {"elbow_r", "wrist_r", 0.1}, arm, 0.004), Kind::MaxGirth,
+                                 {"elbow_r", "wrist_r", 0.5}, 9), "elbow_r", "wrist_r"));
+        v.push_back(along(girth("wrist_girth", "Wrist", {"wrist_r"}, arm, 0.004), "elbow_r", "wrist_r"));
+        v.push_back(girth("chest_girth", "Chest", chest, trunk, 0.009));
+        v.push_back(girth("waist_girth", "Waist", {"navel"}, trunk, 0.009));
+        Definition hip = search(girth("hip_girth", "Gluteal (hip)", {"crotch", "navel", 0.0}, hips, 0.009), Kind::MaxGirth, {"crotch", "navel", 0.6}, 13);
+        hip.allClusters = true;
+        v.push_back(hip);
+        v.push_back(girth("mid_thigh_girth", "Mid-thigh", {"trochanterion_r", "knee_r", 0.5}, leg, 0.004));
+        v.push_back(search(girth("calf_girth", "Calf", {"knee_r", "ankle_r", 0.2}, leg, 0.004), Kind::MaxGirth, {"knee_r", "ankle_r", 0.6}, 13));
+        v.push_back(search(girth("ankle_girth", "Ankle", {"ankle_r", "knee_r", 0.05}, leg, 0.004), Kind::MinGirth, {"ankle_r", "knee_r", 0.35}, 11));
+        v.push_back(length("acromion_radiale_length", "Shoulder-Elbow", Kind::Distance, {"acromion_r"}, {"elbow_r"}));
+        v.push_back(length("radiale_stylion_length", "Radiale-stylion", Kind::Distance, {"elbow_r"}, {"wrist_r"}));
+        v.push_back(length("midstylion_dactylion_length", "Midstylion-dactylion", Kind::Distance, {"wrist_r"}, {"dactylion_r"}));
+        v.push_back(length("iliospinale_height", "Iliospinale to floor", Kind::Height, {"iliospinale_r"}, {}));
+        v.push_back(length("trochanterion_height", "Trochanterion", Kind::Height, {"trochanterion_r"}, {}));
+        v.push_back(length("trochanterion_tibiale_length", "Trochanterion-tibiale laterale", Kind::Distance, {"trochanterion_r"}, {"knee_r"}));
+        v.push_back(length("tibiale_height", "Tibiale laterale", Kind::Height, {"knee_r"}, {}));
+        v.push_back(length("tibiale_sphyrion_length", "Tibiale-sphyrion tibiale", Kind::Distance, {"knee_r"}, {"ankle_r"}));
+        v.push_back(length("foot_length", "Foot", Kind::Distance, {"pternion_r"}, {"akropodion_r"}));
+        v.push_back(width("biacromial_breadth", "Bi-acromial", Kind::Breadth, {"acromion_l"}, {"acromion_r"}, "transverse", {}, 0.004));
+        v.push_back(width("biiliocristal_breadth", "Bi-iliocrestal", Kind::Breadth, {"iliocristale_l"}, {"iliocristale_r"}, "transverse", {}, 0.004));
+        v.push_back(width("chest_breadth", "Chest (transverse)", Kind::SectionBreadth, chest, {}, "transverse", trunk, 0.004));
+        v.push_back(width("chest_depth", "Chest (A-P)", Kind::SectionBreadth, chest, {}, "ap", trunk, 0.005));
+        Definition humerus = width("humerus_breadth", "Bi-epicondylar (humerus)", Kind::SectionBreadth, {"elbow_r"}, {}, "transverse", arm, 0.004);
+        v.push_back(along(humerus, "acromion_r", "elbow_r"));
+        v.push_back(along(width("wrist_breadth", "Wrist", Kind::SectionBreadth, {"wrist_r"}, {}, "ap", arm, 0.004), "elbow_r", "wrist_r"));
+        v.push_back(width("knee_breadth", "Knee", Kind::SectionBreadth, {"knee_r"}, {}, "transverse", leg, 0.004));
+        v.push_back(width("bimalleolar_breadth", "Bi-malleolar", Kind::SectionBreadth, {"ankle_r"}, {}, "transverse", leg, 0.004));
+        return v;
+    }();
+    return list;
+}
+
+} // namespace soma::measure

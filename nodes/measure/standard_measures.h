@@ -1,0 +1,104 @@
+#pragma once
+/// \file standard_measures.h
+/// \brief Landmark-based anthropometric measurement kinds (thesis Experiment 1, BodyMeasure:
+/// height from the floor, distances, breadths, girths as a tape takes them), and the thesis's
+/// Table 1 list built from them. Graph-free. Metres, z up, floor at z = 0.
+
+#include "io/mesh.h"
+
+#include <array>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace soma::measure {
+
+using Point = std::array<double, 3>;
+
+// ---- kinds -------------------------------------------------------------------------------
+
+double heightAboveFloor(const Point& p);                 ///< m: z, the floor being z = 0
+double distanceBetween(const Point& a, const Point& b);  ///< m
+/// m: |(b - a) . axis| with axis normalised (a caliper's jaws held along `axis`).
+double projectedBreadth(const Point& a, const Point& b, const Point& axis);
+
+/// The plane of a tape: through `point`, normal `normal` (unit or not).
+struct SectionPlane {
+    Point point{}, normal{0, 0, 1};
+};
+/// A floor-parallel normal tilted by `degrees` about `hinge` (e.g. the transverse axis tilts
+/// the front of the tape down for positive angles).
+Point tiltedNormal(const Point& hinge, double degrees);
+
+struct Section {
+    std::vector<Point> loop;  ///< the chosen cluster's points (m), in the plane
+    std::vector<Point> hull;  ///< its convex hull, closed polygon order (m)
+    double girth = 0;         ///< m: hull perimeter, what a tape reads
+    double largestGap = 0;    ///< m: longest hull edge with no section point near it (a bridged hole)
+};
+
+/// Plane section of `mesh`, keeping only edges whose two ends carry one of `parts` (all when
+/// empty), clustered by single linkage at `gap` m (so holes in a raw scan do not split a
+/// loop but the two legs stay apart); the cluster nearest `plane.point` is taken unless
+/// `allClusters`, then the hull perimeter in the plane. nullopt when the plane misses.
+std::optional<Section> sectionThrough(const io::Mesh& mesh, const SectionPlane& plane, const std::vector<int>& parts,
+                                      bool allClusters = false, double gap = 0.02);
+
+/// Width of a section along `axis` (projected extent of its points), m.
+double sectionExtent(const Section& section, const Point& axis);
+
+/// Ramanujan's second approximation of an ellipse perimeter (semi-axes a, b), for tests.
+double ellipsePerimeter(double a, double b);
+
+// ---- the Table 1 list ----------------------------------------------------------------------
+
+enum class Kind { Height, Distance, Breadth, Girth, MinGirth, MaxGirth, SectionBreadth };
+
+/// A point from landmarks: `a`, or a + t (b - a) when `b` is set (midpoints, levels between).
+struct PointSpec {
+    PointSpec(std::string first = {}, std::string second = {}, double fraction = 0) : a(std::move(first)), b(std::move(second)), t(fraction) {}
+    std::string a, b;
+    double t = 0;
+};
+
+struct Definition {
+    std::string id;            ///< e.g. "arm_girth_relaxed"
+    std::string table1;        ///< the thesis's Table 1 name
+    Kind kind = Kind::Distance;
+    std::string group;         ///< "circumference", "length", "width"
+    PointSpec at, to;          ///< at: the point (or first end), to: the second end
+    std::string axis;          ///< Breadth/SectionBreadth: "transverse", "ap", "up"
+    std::string normal;        ///< sections: "floor", or "line": perpendicular to the skeletal line `line`
+    std::array<std::string, 2> line; ///< two landmarks along a limb (acromion -> elbow ...)
+    std::vector<int> parts;    ///< io::Mesh::labels values (hw::BodyPart) the section may use
+    bool allClusters = false;  ///< hip: the tape spans both buttocks
+    int searchSteps = 0;       ///< Min/MaxGirth: planes along at -> to
+    double allowableError = 0.004; ///< m: ISO 20685-1 maximum allowable error for its class
+};
+
+/// The thesis's 28 Table 1 measurements on the right side, with landmarks of the built-in
+/// body standing in where it has no anatomical equivalent (see docs/anthropometry.md).
+const std::vector<Definition>& table1Definitions();
+
+struct Result {
+    std::string id;
+    double value = 0;              ///< m; NaN when missing
+    std::string missingReason;     ///< "" when measured
+    std::vector<std::string> landmarksUsed;
+    std::vector<Point> geometry;   ///< the hull, or the two ends, for display
+    double bridgedGap = 0;         ///< m: a girth's longest unsupported hull edge (QC)
+};
+
+/// Body frame: transverse (subject's left), antero-posterior (front), up.
+struct BodyFrame {
+    Point transverse{1, 0, 0}, ap{0, 1, 0}, up{0, 0, 1};
+};
+/// The frame from the acromia when both are given (their line projected on the floor), else x/y.
+BodyFrame bodyFrame(const std::map<std::string, Point>& landmarks);
+
+/// Measures one definition. A missing landmark, a plane that misses the body or an empty
+/// section gives NaN with the reason; nothing throws for bad data.
+Result measure(const Definition& definition, const io::Mesh& mesh, const std::map<std::string, Point>& landmarks, const BodyFrame& frame);
+
+} // namespace soma::measure

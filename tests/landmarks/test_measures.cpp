@@ -1,0 +1,132 @@
+// Measurement kinds against closed forms on analytic phantoms; Table 1 on the virtual subject.
+#include "hw/phantoms.h"
+#include "hw/subjects/body.h"
+#include "nodes/measure/standard_measures.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace soma;
+using measure::Point;
+
+namespace {
+
+io::Mesh shifted(io::Mesh m, float dx, std::int32_t label) {
+    for (auto& p : m.positions) p[0] += dx;
+    m.labels.assign(m.vertexCount(), label);
+    return m;
+}
+
+io::Mesh joined(const io::Mesh& a, const io::Mesh& b) {
+    io::Mesh m = a;
+    auto offset = static_cast<std::uint32_t>(m.vertexCount());
+    m.positions.insert(m.positions.end(), b.positions.begin(), b.positions.end());
+    m.labels.insert(m.labels.end(), b.labels.begin(), b.labels.end());
+    for (io::Triangle t : b.triangles) m.triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
+    return m;
+}
+
+} // namespace
+
+TEST(MeasureKinds, HeightDistanceAndBreadthAreExact) {
+    EXPECT_DOUBLE_EQ(measure::heightAboveFloor({0.1, 0.2, 1.234}), 1.234);
+    EXPECT_NEAR(measure::distanceBetween({0, 0, 0}, {0.3, 0.4, 0}), 0.5, 1e-15);
+    EXPECT_NEAR(measure::projectedBreadth({-0.2, 0.05, 1.4}, {0.2, -0.03, 1.38}, {1, 0, 0}), 0.4, 1e-15);
+    EXPECT_NEAR(measure::projectedBreadth({0, 0, 0}, {1, 1, 0}, {2, 2, 0}), std::sqrt(2.0), 1e-12);
+}
+
+TEST(MeasureKinds, CylinderGirthIsTwoPiR) {
+    const double r = 0.15;
+    io::Mesh cyl = hw::cylinder(r, 0.6, 256);
+    auto s = measure::sectionThrough(cyl, {{0.05, 0, 0.1}, {0, 0, 1}}, {});
+    ASSERT_TRUE(s);
+    EXPECT_NEAR(s->girth / (2 * M_PI * r), 1, 0.005);
+    EXPECT_NEAR(measure::sectionExtent(*s, {1, 0, 0}), 2 * r, 1e-3);
+}
+
+TEST(MeasureKinds, TiltedPlaneOnCylinderIsAnEllipse) {
+    const double r = 0.1, tilt = 30;
+    io::Mesh cyl = hw::cylinder(r, 0.8, 256);
+    Point n = measure::tiltedNormal({1, 0, 0}, tilt);
+    auto s = measure::sectionThrough(cyl, {{0, 0, 0}, n}, {});
+    ASSERT_TRUE(s);
+    double truth = measure::ellipsePerimeter(r, r / std::cos(tilt * M_PI / 180));
+    EXPECT_NEAR(s->girth / truth, 1, 0.005);
+}
+
+TEST(MeasureKinds, EllipsoidEquatorMatchesRamanujan) {
+    io::Mesh e = hw::ellipsoid(0.16, 0.11, 0.3, 6);
+    auto s = measure::sectionThrough(e, {{0, 0, 0.0}, {0, 0, 1}}, {});
+    ASSERT_TRUE(s);
+    EXPECT_NEAR(s->girth / measure::ellipsePerimeter(0.16, 0.11), 1, 0.005);
+}
+
+TEST(MeasureKinds, SectionKeepsOnlyTheRightPartAndTheNearestCluster) {
+    const double r = 0.06;
+    io::Mesh two = joined(shifted(hw::cylinder(r, 0.6, 128), -0.1f, 5), shifted(hw::cylinder(r, 0.6, 128), 0.1f, 6));
+    double circle = 2 * M_PI * r;
+    auto byLabel = measure::sectionThrough(two, {{-0.1, 0, 0}, {0, 0, 1}}, {6});
+    ASSERT_TRUE(byLabel);
+    EXPECT_NEAR(byLabel->girth / circle, 1, 0.005); // the nearest point lies on the other part: labels decide
+    EXPECT_NEAR(byLabel->hull.front()[0], 0.1, r + 1e-3);
+    auto nearest = measure::sectionThrough(two, {{-0.1, 0, 0}, {0, 0, 1}}, {});
+    ASSERT_TRUE(nearest);
+    EXPECT_NEAR(nearest->girth / circle, 1, 0.005);
+    EXPECT_LT(nearest->hull.front()[0], 0);
+    auto both = measure::sectionThrough(two, {{0, 0, 0}, {0, 0, 1}}, {}, true);
+    ASSERT_TRUE(both);
+    EXPECT_NEAR(both->girth / (circle + 4 * 0.1), 1, 0.005); // a stadium around both
+    EXPECT_FALSE(measure::sectionThrough(two, {{0, 0, 2}, {0, 0, 1}}, {}));
+}
+
+TEST(StandardMeasures, MissingLandmarksAreReportedAndOthersStillMeasured) {
+    io::Mesh cyl = hw::cylinder(0.1, 1.0, 128);
+    for (auto& p : cyl.positions) p[2] += 0.5f;
+    cyl.labels.assign(cyl.vertexCount(), 2);
+    std::map<std::string, Point> lm = {{"navel", {0, 0.1, 0.9}}, {"acromion_l", {0.2, 0, 1.4}}};
+    measure::BodyFrame f = measure::bodyFrame(lm);
+    std::size_t measured = 0, missing = 0;
+    for (const measure::Definition& d : measure::table1Definitions()) {
+        measure::Result r = measure::measure(d, cyl, lm, f);
+        if (std::isnan(r.value)) {
+            ++missing;
+            EXPECT_FALSE(r.missingReason.empty()) << d.id;
+        } else {
+            ++measured;
+            EXPECT_EQ(d.id, "waist_girth");
+            EXPECT_NEAR(r.value / (2 * M_PI * 0.1), 1, 0.005);
+            EXPECT_EQ(r.landmarksUsed, std::vector<std::string>{"navel"});
+        }
+    }
+    EXPECT_EQ(measured, 1u);
+    EXPECT_EQ(missing, measure::table1Definitions().size() - 1);
+    measure::Result r = measure::measure(measure::table1Definitions()[0], cyl, lm, f);
+    EXPECT_EQ(r.missingReason, "landmark 'glabella' not provided");
+    std::map<std::string, Point> off = {{"navel", {0, 0.1, 3.0}}}; // far above the body
+    r = measure::measure(measure::table1Definitions()[6], cyl, off, f);
+    EXPECT_TRUE(std::isnan(r.value));
+    EXPECT_NE(r.missingReason.find("misses"), std::string::npos);
+}
+
+TEST(StandardMeasures, Table1OnTheVirtualSubjectMatchesItsTruth) {
+    hw::Subject s = hw::makeBodySubject(hw::bodyPreset("female-average"), hw::posePreset("standard"), {0.006, 3});
+    std::map<std::string, Point> lm;
+    for (const hw::Landmark& l : s.landmarks) lm[l.name] = {l.position[0], l.position[1], l.position[2]};
+    measure::BodyFrame f = measure::bodyFrame(lm);
+    std::map<std::string, double> v;
+    std::size_t measured = 0;
+    for (const measure::Definition& d : measure::table1Definitions()) {
+        measure::Result r = measure::measure(d, s.mesh, lm, f);
+        v[d.id] = r.value;
+        if (!std::isnan(r.value)) ++measured;
+        std::printf("%-30s %9.1f mm  %s\n", d.id.c_str(), r.value * 1e3, r.missingReason.c_str());
+    }
+    EXPECT_EQ(measured, 23u); // 28 less the 5 whose landmarks the built-in body lacks
+    // Same definitions as the body's own truth where they coincide.
+    EXPECT_NEAR(v["waist_girth"], s.measurements.at("waist_girth"), 0.01);
+    EXPECT_NEAR(v["biacromial_breadth"], s.measurements.at("biacromial_breadth"), 0.02);
+    EXPECT_NEAR(v["hip_girth"], s.measurements.at("hip_girth"), 0.03);
+    for (const char* id : {"arm_girth_relaxed", "forearm_girth", "wrist_girth", "calf_girth", "ankle_girth", "mid_thigh_girth", "neck_girth"})
+        EXPECT_TRUE(v[id] > 0.1 && v[id] < 0.7) << id << " " << v[id];
+}
