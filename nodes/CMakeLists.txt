@@ -38,3 +38,7 @@ target_include_directories(soma_anthro PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(soma_anthro PUBLIC soma_io soma_graph PRIVATE nlohmann_json::nlohmann_json)
 target_sources(soma_nodes PRIVATE landmarks/landmarks_nodes.cpp measure/standard_nodes.cpp)
 target_link_libraries(soma_nodes PUBLIC soma_anthro)
+
+# Salient points, fast marching and radial symmetry graphs (issue 6).
+target_sources(soma_nodes PRIVATE values/points_value.cpp cass/cass.cpp cass/cass_nodes.cpp fastmarch/fastmarch_nodes.cpp
+  lines/lines_nodes.cpp)

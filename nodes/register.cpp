@@ -8,6 +8,7 @@
 #include "nodes/values/landmarks_value.h"
 #include "nodes/values/mesh_stats.h"
 #include "nodes/values/mesh_value.h"
+#include "nodes/values/points_value.h"
 #include "nodes/values/table_value.h"
 #include "vdb/grid_io.h"
 
@@ -22,6 +23,7 @@ void registerValueTypes(graph::Registries& r) {
     r.values.add(tableValueType());
     r.values.add(graphValueType());
     r.values.add(documentValueType());
+    r.values.add(pointsValueType());
     r.inspectors[".csv"] = [](const std::filesystem::path& file) {
         return file.string() + ":\n" + describeTable(readTableCsv(file)); // errors name file:line
     };
@@ -43,6 +45,9 @@ void registerAll(graph::Registries& r) {
     registerAptNodes(r);
     registerSegmentNodes(r);
     registerMeasureNodes(r);
+    registerCassNodes(r);
+    registerFastMarchingNodes(r);
+    registerLinesNodes(r);
     registerLandmarkNodes(r);
     registerStandardMeasureNodes(r);
 #ifdef SOMA_HAVE_STATS

@@ -25,6 +25,12 @@ void registerMeasureNodes(graph::Registries& registries);
 void registerLandmarkNodes(graph::Registries& registries);
 /// measure.standard (issue 8).
 void registerStandardMeasureNodes(graph::Registries& registries);
+/// cass.extract (issue 6).
+void registerCassNodes(graph::Registries& registries);
+/// fastmarch.solve, fastmarch.paths, rsg.build, rsg.clean (issue 6).
+void registerFastMarchingNodes(graph::Registries& registries);
+/// lines.vesselness (issue 6).
+void registerLinesNodes(graph::Registries& registries);
 /// stats.* nodes, io.read_table and the `soma stats` command (when nodes/stats is built).
 void registerStatsNodes(graph::Registries& registries);
 

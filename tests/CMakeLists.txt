@@ -2,7 +2,7 @@ include(GoogleTest)
 set(SOMA_SHARED_DATA ${PROJECT_SOURCE_DIR}/../shared/data)
 
 set(SOMA_SKIP_SUITES "" CACHE STRING "test suites to leave out of this build (e.g. work in progress)")
-foreach(suite graph nodes io stats apt hw clean segment landmarks)
+foreach(suite graph nodes io stats apt hw clean segment landmarks cass)
   if(NOT suite IN_LIST SOMA_SKIP_SUITES AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/CMakeLists.txt)
     add_subdirectory(${suite})
   endif()

@@ -17,3 +17,7 @@ target_compile_definitions(bench_remesh PRIVATE SOMA_SHARED_DATA_DIR="${PROJECT_
 add_executable(remesh_tool remesh_tool.cpp ../clean/synthetic_scan.cpp)
 target_link_libraries(remesh_tool PRIVATE soma_nodes)
 target_compile_definitions(remesh_tool PRIVATE SOMA_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+
+# Fast marching (issue 6): voxels/s against tools::FastSweeping sdfToSdf on the same active set.
+add_executable(bench_fastmarch bench_fastmarch.cpp)
+target_link_libraries(bench_fastmarch PRIVATE soma_vdb benchmark::benchmark_main)

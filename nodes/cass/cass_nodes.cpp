@@ -1,0 +1,79 @@
+// cass.extract: centres of approximate spherical symmetry of a MAPT stack, as Points.
+#include "nodes/cass/cass.h"
+#include "nodes/cass/context_interrupter.h"
+#include "nodes/register.h"
+#include "nodes/values/grid_stack_value.h"
+#include "nodes/values/points_value.h"
+
+#include "vdb/area_projection.h"
+
+namespace soma::nodes {
+
+using graph::ComputeContext;
+using graph::NodeBuilder;
+using graph::NodeError;
+
+SalientPoints cassToPoints(const std::vector<cass::CassPoint>& cass) {
+    SalientPoints out;
+    std::vector<double> cols[8];
+    for (const cass::CassPoint& p : cass) {
+        out.positions.push_back({p.position[0], p.position[1], p.position[2]});
+        const double values[8] = {p.intensity, p.response, p.scale, p.peakScale, p.sphericity, p.elongation, p.flatness, p.profileSphericity};
+        for (int c = 0; c < 8; ++c) cols[c].push_back(values[c]);
+    }
+    const char* names[8] = {"intensity", "response", "scale", "peak_scale", "sphericity", "elongation", "flatness", "profile_sphericity"};
+    for (int c = 0; c < 8; ++c) out.addColumn(names[c], std::move(cols[c]));
+    return out;
+}
+
+namespace {
+
+void declareExtract(NodeBuilder& b) {
+    b.doc("Centres of approximate spherical symmetry: smoothed 4D MAPT (or 3D JMAPT) maxima with intensity, "
+          "bias-corrected scale and inertia shape (sphericity, elongation, flatness).")
+        .version(1)
+        .compute([](ComputeContext& ctx) {
+            auto stack = ctx.input<GridStackValue>("mapt");
+            cass::CassSettings s;
+            s.threshold = ctx.params().number("threshold");
+            s.smoothingVoxels = static_cast<int>(ctx.params().integer("smoothing"));
+            s.similarScale = ctx.params().number("similar_scale");
+            s.neighbourhood = ctx.params().number("neighbourhood");
+            s.kernelScale = ctx.params().number("kernel_scale");
+            s.joint = ctx.params().text("map") == "jmapt";
+            std::vector<double> radii;
+            std::vector<openvdb::FloatGrid::ConstPtr> grids;
+            for (const auto& scale : stack->scales()) {
+                radii.push_back(scale.radius);
+                grids.push_back(scale.grid);
+            }
+            if (!s.joint && grids.empty()) throw NodeError("the stack keeps no scale grids: set keep_scales on apt.multiscale or map=jmapt");
+            if (s.joint && !stack->jmapt()) throw NodeError("the stack has no jmapt grid");
+            ContextProgress progress(ctx, 0.0, 1.0, "salient points");
+            std::vector<cass::CassPoint> points;
+            try {
+                points = cass::extractCass(radii, grids, stack->jmapt(), stack->smapt(), s, &progress);
+            } catch (const vdb::Interrupted&) {
+                throw NodeError("cancelled");
+            }
+            const auto maxPoints = ctx.params().integer("max_points");
+            if (maxPoints > 0 && points.size() > static_cast<std::size_t>(maxPoints)) points.resize(maxPoints);
+            if (points.empty()) ctx.warn("no maximum reaches the threshold");
+            ctx.setOutput("points", std::make_shared<PointsValue>(cassToPoints(points)));
+        });
+    b.input("mapt", "GridStack").doc("apt.multiscale's stack (scale grids for map=mapt)");
+    b.output("points", "Points").doc("by decreasing response; columns intensity, response (smoothed), scale (m), peak_scale (m), sphericity, elongation, flatness, profile_sphericity");
+    b.choice("map", "mapt", {"mapt", "jmapt"}).doc("maxima of the 4D MAPT (space and scale) or of the 3D JMAPT");
+    b.number("threshold", 0.2).range(0.0, 10.0).doc("minimum smoothed transform value (1 = a whole sphere)");
+    b.integer("smoothing", 1).range(0, 8).unit("voxels").doc("Gaussian half-width before the maxima; 0: none");
+    b.number("similar_scale", 0.5).range(0.0, 10.0).doc("a stronger point claims weaker ones within its radius when scales differ by at most this ratio - 1");
+    b.number("neighbourhood", 1.0).range(0.05, 4.0).doc("inertia ball radius as a fraction of the scale");
+    b.number("kernel_scale", 0.5).range(0.05, 0.95).doc("c of the transform (sigma = c R), for the scale estimate");
+    b.integer("max_points", 0).range(0, 100000).doc("keep only the strongest; 0: all");
+}
+
+} // namespace
+
+void registerCassNodes(graph::Registries& r) { r.nodes.add("cass.extract", declareExtract); }
+
+} // namespace soma::nodes

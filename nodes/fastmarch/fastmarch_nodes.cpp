@@ -1,0 +1,283 @@
+// fastmarch.solve (arrival times under a speed map) and fastmarch.paths (minimal paths to targets);
+// rsg.build and rsg.clean (radial symmetry graphs joining CASS points along maximal symmetry).
+#include "nodes/cass/context_interrupter.h"
+#include "nodes/register.h"
+#include "nodes/values/graph_value.h"
+#include "nodes/values/grid_stack_value.h"
+#include "nodes/values/grid_value.h"
+#include "nodes/values/points_value.h"
+
+#include "vdb/fast_marching.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace soma::nodes {
+
+using graph::ComputeContext;
+using graph::NodeBuilder;
+using graph::NodeError;
+using openvdb::Vec3d;
+
+namespace {
+
+std::vector<Vec3d> positionsOf(const SalientPoints& points) {
+    std::vector<Vec3d> out;
+    for (const auto& p : points.positions) out.emplace_back(p[0], p[1], p[2]);
+    return out;
+}
+
+io::Vec3f toVec3f(const Vec3d& p) { return {static_cast<float>(p[0]), static_cast<float>(p[1]), static_cast<float>(p[2])}; }
+
+vdb::FastMarchingOrder orderParam(const ComputeContext& ctx) {
+    return ctx.params().text("order") == "first" ? vdb::FastMarchingOrder::First : vdb::FastMarchingOrder::Second;
+}
+
+void declareSolve(NodeBuilder& b) {
+    b.doc("Arrival time of a front from seeds with a speed map (eikonal |grad T| = 1/F), fast marching on the sparse grid.")
+        .version(1)
+        .compute([](ComputeContext& ctx) {
+            auto speed = ctx.input<GridValue>("speed")->floatGrid();
+            vdb::FastMarchingSeeds seeds;
+            if (ctx.hasInput("seeds")) seeds.points = positionsOf(ctx.input<PointsValue>("seeds")->points());
+            if (ctx.hasInput("region")) {
+                auto region = openvdb::MaskGrid::create();
+                region->tree().topologyUnion(ctx.input<GridValue>("region")->floatGrid()->tree());
+                seeds.region = region;
+            }
+            if (seeds.points.empty() && !seeds.region) throw NodeError("connect 'seeds' (points) or 'region' (a grid)");
+            vdb::FastMarchingSettings s;
+            s.order = orderParam(ctx);
+            const double maxTime = ctx.params().number("max_time");
+            if (maxTime > 0.0) s.maxTime = maxTime;
+            s.seedRadiusVoxels = ctx.params().number("seed_radius");
+            ContextProgress progress(ctx, 0.0, 1.0, "fast marching");
+            openvdb::FloatGrid::Ptr time;
+            try {
+                time = vdb::fastMarching(*speed, seeds, s, &progress);
+            } catch (const vdb::Interrupted&) {
+                throw NodeError("cancelled");
+            } catch (const std::invalid_argument& e) {
+                throw NodeError(e.what());
+            }
+            stampProvenance(*time, ctx);
+            ctx.setOutput("time", std::make_shared<GridValue>(time));
+        });
+    b.input("speed", "Grid").doc("float grid: speed > 0 on the active voxels that form the domain (m per time unit)");
+    b.input("seeds", "Points").optional().doc("start points (T = 0, sub-voxel)");
+    b.input("region", "Grid").optional().doc("start region: its active voxels (same index space as speed)");
+    b.output("time", "Grid").doc("'arrival_time', active where reached, background +inf");
+    b.choice("order", "second", {"first", "second"}).doc("finite-difference order of the upwind scheme");
+    b.number("max_time", 0.0).min(0.0).doc("stop beyond this arrival time; 0: march over the whole domain");
+    b.number("seed_radius", 3.0).range(0.0, 16.0).unit("voxels").doc("voxels this close to a seed point start at their exact time");
+}
+
+void declarePaths(NodeBuilder& b) {
+    b.doc("Minimal paths from target points back to the seeds by sub-voxel descent on an arrival time.")
+        .version(1)
+        .compute([](ComputeContext& ctx) {
+            auto time = ctx.input<GridValue>("time")->floatGrid();
+            const std::vector<Vec3d> targets = positionsOf(ctx.input<PointsValue>("targets")->points());
+            std::vector<Vec3d> seeds;
+            if (ctx.hasInput("seeds")) seeds = positionsOf(ctx.input<PointsValue>("seeds")->points());
+            vdb::MinimalPathSettings s;
+            s.stepVoxels = ctx.params().number("step");
+            double spacing = ctx.params().number("spacing");
+            if (spacing <= 0.0) spacing = time->voxelSize()[0];
+            ShapeGraph graph;
+            graph.nodeScalars["time"];
+            auto acc = time->getConstAccessor();
+            for (std::size_t t = 0; t < targets.size(); ++t) {
+                ctx.progress(double(t) / targets.size(), "minimal paths");
+                vdb::MinimalPath path = vdb::minimalPath(*time, targets[t], seeds, s);
+                if (!path.reachedSeed) {
+                    ctx.warn(fmt::format("target {} was not reached or its descent stalled", t));
+                    continue;
+                }
+                std::vector<std::uint32_t> line;
+                for (const Vec3d& p : vdb::resamplePolyline(path.points, spacing)) {
+                    line.push_back(graph.addNode(toVec3f(p)));
+                    graph.nodeScalars["time"].back() = acc.getValue(time->transform().worldToIndexCellCentered(p));
+                }
+                if (line.size() >= 2) graph.addPolyline(std::move(line), fmt::format("path{}", t));
+            }
+            ctx.setOutput("paths", std::make_shared<GraphValue>(std::move(graph)));
+        });
+    b.input("time", "Grid").doc("fastmarch.solve's arrival time");
+    b.input("targets", "Points").doc("where each path starts");
+    b.input("seeds", "Points").optional().doc("the seed points (paths end there); without them paths end where T = 0");
+    b.output("paths", "Graph").doc("one polyline per reached target, target to seed, node scalar 'time'");
+    b.number("step", 0.25).range(0.01, 1.0).unit("voxels").doc("descent step");
+    b.number("spacing", 0.0).min(0.0).unit("m").doc("resampling of the paths; 0: one voxel");
+}
+
+/// The speed of the thesis's radial symmetry graph: JMAPT mapped linearly from its range onto
+/// [floor, 1], squared, so paths follow symmetry axes and fall back to straight lines elsewhere.
+openvdb::FloatGrid::Ptr symmetrySpeed(const openvdb::FloatGrid& jmapt, double floor) {
+    float lo = 0.f, hi = 0.f;
+    bool first = true;
+    for (auto it = jmapt.cbeginValueOn(); it; ++it) {
+        lo = first ? *it : std::min(lo, *it);
+        hi = first ? *it : std::max(hi, *it);
+        first = false;
+    }
+    openvdb::FloatGrid::Ptr speed = jmapt.deepCopy();
+    const double range = hi > lo ? hi - lo : 1.0;
+    for (auto it = speed->beginValueOn(); it; ++it) {
+        const double m = floor + (1.0 - floor) * std::clamp((*it - lo) / range, 0.0, 1.0);
+        it.setValue(static_cast<float>(m * m));
+    }
+    speed->setName("rsg_speed");
+    return speed;
+}
+
+std::string cassName(std::size_t i) { return fmt::format("cass{}", i); }
+
+void declareBuild(NodeBuilder& b) {
+    b.doc("Radial symmetry graph: every CASS point joined to every other by the minimal path under speed "
+          "(JMAPT mapped to [floor, 1])^2; node scalar 'scale' is the SMAPT along each path.")
+        .version(1)
+        .compute([](ComputeContext& ctx) {
+            auto stack = ctx.input<GridStackValue>("stack");
+            if (!stack->jmapt()) throw NodeError("the stack has no jmapt grid");
+            const SalientPoints& cass = ctx.input<PointsValue>("points")->points();
+            const std::vector<Vec3d> pts = positionsOf(cass);
+            auto speed = symmetrySpeed(*stack->jmapt(), ctx.params().number("floor"));
+            const double spacing = ctx.params().number("spacing") > 0.0 ? ctx.params().number("spacing") : speed->voxelSize()[0];
+            ShapeGraph graph;
+            graph.nodeScalars["scale"];
+            graph.nodeScalars["jmapt"];
+            auto jacc = stack->jmapt()->getConstAccessor();
+            std::unique_ptr<openvdb::FloatGrid::ConstAccessor> sacc;
+            if (stack->smapt()) sacc = std::make_unique<openvdb::FloatGrid::ConstAccessor>(stack->smapt()->getConstAccessor());
+            auto addNode = [&](const Vec3d& p, const std::string& name) {
+                const std::uint32_t n = graph.addNode(toVec3f(p), name);
+                const openvdb::Coord c = speed->transform().worldToIndexCellCentered(p);
+                graph.nodeScalars["jmapt"][n] = jacc.getValue(c);
+                graph.nodeScalars["scale"][n] = sacc ? sacc->getValue(c) : 0.f;
+                return n;
+            };
+            for (std::size_t i = 0; i < pts.size(); ++i) addNode(pts[i], cassName(i));
+            vdb::FastMarchingSettings fm;
+            fm.order = orderParam(ctx);
+            std::size_t failed = 0;
+            for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
+                ctx.progress(double(i) / pts.size(), "radial symmetry graph");
+                vdb::FastMarchingSeeds seeds;
+                seeds.points = {pts[i]};
+                fm.stopPoints.assign(pts.begin() + i + 1, pts.end()); // no need to march past the last target
+                ContextProgress progress(ctx, double(i) / pts.size(), double(i + 1) / pts.size(), "radial symmetry graph");
+                openvdb::FloatGrid::Ptr time;
+                try {
+                    time = vdb::fastMarching(*speed, seeds, fm, &progress);
+                } catch (const vdb::Interrupted&) {
+                    throw NodeError("cancelled");
+                } catch (const std::invalid_argument&) {
+                    failed += pts.size() - i - 1; // the point lies outside the JMAPT support
+                    continue;
+                }
+                for (std::size_t j = i + 1; j < pts.size(); ++j) {
+                    vdb::MinimalPath path = vdb::minimalPath(*time, pts[j], {pts[i]});
+                    if (!path.reachedSeed) {
+                        ++failed;
+                        continue;
+                    }
+                    std::vector<Vec3d> line = vdb::resamplePolyline(path.points, spacing);
+                    std::reverse(line.begin(), line.end()); // from point i to point j
+                    std::vector<std::uint32_t> nodes{static_cast<std::uint32_t>(i)};
+                    for (std::size_t k = 1; k + 1 < line.size(); ++k) nodes.push_back(addNode(line[k], ""));
+                    nodes.push_back(static_cast<std::uint32_t>(j));
+                    graph.addPolyline(std::move(nodes), cassName(i) + "-" + cassName(j));
+                }
+            }
+            if (failed) ctx.warn(fmt::format("{} pairs of points could not be joined (outside the JMAPT support)", failed));
+            ctx.setOutput("graph", std::make_shared<GraphValue>(std::move(graph)));
+        });
+    b.input("points", "Points").doc("cass.extract's points (the graph's nodes)");
+    b.input("stack", "GridStack").doc("the MAPT stack: its jmapt gives the speed, its smapt the scale along paths");
+    b.output("graph", "Graph").doc("nodes cass<i> then path nodes; one polyline cass<i>-cass<j> per pair; scalars scale (m), jmapt");
+    b.number("floor", 0.001).range(1e-6, 0.5).doc("lowest mapped JMAPT (the thesis: 0.001) before squaring");
+    b.choice("order", "second", {"first", "second"}).doc("fast marching order");
+    b.number("spacing", 0.0).min(0.0).unit("m").doc("path node spacing; 0: one voxel");
+}
+
+/// Keeps only the polylines `keep` of `g`, with the nodes they use plus the first `fixedNodes`.
+ShapeGraph subgraph(const ShapeGraph& g, const std::vector<std::size_t>& keep, std::size_t fixedNodes) {
+    std::vector<long> remap(g.nodes.size(), -1);
+    ShapeGraph out;
+    for (const auto& [name, values] : g.nodeScalars) out.nodeScalars[name];
+    auto use = [&](std::uint32_t n) {
+        if (remap[n] < 0) {
+            remap[n] = out.addNode(g.nodes[n], g.nodeNames.empty() ? std::string() : g.nodeNames[n]);
+            for (const auto& [name, values] : g.nodeScalars) out.nodeScalars[name].back() = values[n];
+        }
+        return static_cast<std::uint32_t>(remap[n]);
+    };
+    for (std::size_t n = 0; n < std::min(fixedNodes, g.nodes.size()); ++n) use(static_cast<std::uint32_t>(n));
+    for (std::size_t p : keep) {
+        std::vector<std::uint32_t> line;
+        for (std::uint32_t n : g.polylines[p]) line.push_back(use(n));
+        out.addPolyline(std::move(line), g.polylineNames.empty() ? std::string() : g.polylineNames[p]);
+    }
+    return out;
+}
+
+void declareClean(NodeBuilder& b) {
+    b.doc("Cleans a radial symmetry graph: drops every path that passes near a CASS point other than its two ends.")
+        .version(1)
+        .compute([](ComputeContext& ctx) {
+            const ShapeGraph& g = ctx.input<GraphValue>("graph")->graph();
+            const SalientPoints& cass = ctx.input<PointsValue>("points")->points();
+            const std::vector<Vec3d> pts = positionsOf(cass);
+            const std::vector<double>* scale = cass.column("scale");
+            const double factor = ctx.params().number("radius_factor"), minRadius = ctx.params().number("min_radius");
+            auto nearestPoint = [&](const io::Vec3f& q) {
+                std::size_t best = 0;
+                double bestD = std::numeric_limits<double>::infinity();
+                for (std::size_t i = 0; i < pts.size(); ++i) {
+                    const double d = (pts[i] - Vec3d(q[0], q[1], q[2])).length();
+                    if (d < bestD) bestD = d, best = i;
+                }
+                return best;
+            };
+            std::vector<std::size_t> keep;
+            for (std::size_t p = 0; p < g.polylines.size(); ++p) {
+                const auto& line = g.polylines[p];
+                const std::size_t a = nearestPoint(g.nodes[line.front()]), z = nearestPoint(g.nodes[line.back()]);
+                bool near = false;
+                for (std::size_t k = 0; k < pts.size() && !near; ++k) {
+                    if (k == a || k == z) continue;
+                    const double radius = std::max(minRadius, factor * (scale ? (*scale)[k] : 0.0));
+                    for (std::uint32_t n : line) {
+                        const io::Vec3f& q = g.nodes[n];
+                        if ((pts[k] - Vec3d(q[0], q[1], q[2])).length() < radius) {
+                            near = true;
+                            break;
+                        }
+                    }
+                }
+                if (!near) keep.push_back(p);
+            }
+            std::size_t fixed = 0; // the CASS nodes of rsg.build come first; keep them all
+            while (fixed < g.nodes.size() && !g.nodeNames.empty() && g.nodeNames[fixed] == cassName(fixed)) ++fixed;
+            ctx.setOutput("graph", std::make_shared<GraphValue>(subgraph(g, keep, fixed)));
+        });
+    b.input("graph", "Graph").doc("rsg.build's graph");
+    b.input("points", "Points").doc("the CASS points the graph joins (column 'scale' sets each point's radius)");
+    b.output("graph", "Graph").doc("the paths that pass near no third CASS point");
+    b.number("radius_factor", 0.5).range(0.0, 4.0).doc("'near' means within this fraction of the third point's scale");
+    b.number("min_radius", 0.0).min(0.0).unit("m").doc("lower bound of that distance (for points without a scale)");
+}
+
+} // namespace
+
+void registerFastMarchingNodes(graph::Registries& r) {
+    r.nodes.add("fastmarch.solve", declareSolve);
+    r.nodes.add("fastmarch.paths", declarePaths);
+    r.nodes.add("rsg.build", declareBuild);
+    r.nodes.add("rsg.clean", declareClean);
+}
+
+} // namespace soma::nodes

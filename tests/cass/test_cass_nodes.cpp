@@ -1,0 +1,166 @@
+// The Points value and the cass.extract, fastmarch.* and rsg.* nodes, end to end on a capsule.
+#include "graph/registry.h"
+#include "hw/phantoms.h"
+#include "nodes/register.h"
+#include "nodes/values/graph_value.h"
+#include "nodes/values/grid_stack_value.h"
+#include "nodes/values/grid_value.h"
+#include "nodes/values/points_value.h"
+#include "vdb/area_projection.h"
+
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+using namespace soma;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct CassNodes : ::testing::Test {
+    graph::Registries registries;
+    fs::path dir;
+    void SetUp() override {
+        nodes::registerValueTypes(registries);
+        nodes::registerCassNodes(registries);
+        nodes::registerFastMarchingNodes(registries);
+        nodes::registerLinesNodes(registries);
+        dir = fs::temp_directory_path() / ("soma_cass_" + std::to_string(::getpid()) + "_" +
+                                           ::testing::UnitTest::GetInstance()->current_test_info()->name());
+        fs::create_directories(dir);
+    }
+    void TearDown() override { fs::remove_all(dir); }
+
+    std::map<std::string, graph::ValuePtr> run(const std::string& type, std::map<std::string, graph::ValuePtr> inputs,
+                                               const std::map<std::string, graph::ParamValue>& set = {}) {
+        const graph::NodeType* node = registries.nodes.find(type);
+        EXPECT_NE(node, nullptr) << type;
+        graph::Params params;
+        for (const graph::ParamDecl& p : node->params)
+            if (p.defaultValue) params.set(p.name, *p.defaultValue);
+        for (const auto& [name, value] : set) params.set(name, value);
+        graph::ComputeContext ctx(*node, "n1", "0123456789abcdef", params, std::move(inputs), dir,
+                                  [](double, const std::string&) {}, [](const std::string& w) { std::printf("warning: %s\n", w.c_str()); },
+                                  nullptr);
+        node->compute(ctx);
+        return ctx.outputs();
+    }
+};
+
+std::shared_ptr<nodes::GridStackValue> capsuleStack(double R, double L) {
+    const io::Mesh mesh = hw::capsule(R, L, 48);
+    std::vector<openvdb::Vec3s> points;
+    for (const auto& p : mesh.positions) points.emplace_back(p[0], p[1], p[2]);
+    std::vector<openvdb::Vec3I> triangles;
+    for (const auto& t : mesh.triangles) triangles.emplace_back(t[0], t[1], t[2]);
+    vdb::AreaProjectionSettings s;
+    s.voxelSize = 0.01;
+    std::vector<double> radii;
+    for (int i = 4; i <= 21; ++i) radii.push_back(0.01 * i);
+    auto result = vdb::multiscaleAreaProjection<openvdb::FloatGrid>(vdb::sampleTriangleMesh(points, triangles, 0.005), radii, s);
+    std::vector<nodes::GridStackValue::Scale> scales;
+    for (std::size_t i = 0; i < result.scales.size(); ++i) scales.push_back({result.radii[i], result.scales[i]});
+    return std::make_shared<nodes::GridStackValue>(scales, result.jmapt, result.smapt);
+}
+
+} // namespace
+
+TEST_F(CassNodes, PointsRoundTripThroughCsvAndWritePly) {
+    nodes::SalientPoints p;
+    p.positions = {{0.1, -0.2, 1.0 / 3.0}, {0, 0, 0}};
+    p.addColumn("intensity", {0.75, 1e-17});
+    p.addColumn("scale", {0.1, 0.2});
+    p.labels = {"head", ""};
+    const graph::ValueType* type = registries.values.find("Points");
+    ASSERT_NE(type, nullptr);
+    auto files = type->save(nodes::PointsValue(p), dir, "pts");
+    EXPECT_EQ(files, (std::vector<std::string>{"pts.ply", "pts.csv"}));
+    auto back = graph::valueAs<nodes::PointsValue>(type->load(dir, "pts"))->points();
+    EXPECT_EQ(back.positions, p.positions);
+    EXPECT_EQ(back.columnNames, p.columnNames);
+    EXPECT_EQ(back.columns, p.columns);
+    EXPECT_EQ(back.labels, p.labels);
+    std::ifstream ply(dir / "pts.ply");
+    std::string all((std::istreambuf_iterator<char>(ply)), {});
+    EXPECT_NE(all.find("element vertex 2"), std::string::npos);
+    EXPECT_NE(all.find("property double intensity"), std::string::npos);
+    EXPECT_NE(all.find("comment label 0 head"), std::string::npos);
+    EXPECT_THROW(p.addColumn("bad name", {1, 2}), std::invalid_argument);
+    std::ofstream(dir / "bad.csv") << "x [m],y [m],z [m],a\n1,2,3\n";
+    EXPECT_THROW(type->load(dir, "bad"), graph::ValueLoadError);
+}
+
+TEST_F(CassNodes, FastMarchNodesSolveAndTracePaths) {
+    openvdb::initialize();
+    auto speed = openvdb::FloatGrid::create(0.f);
+    speed->setTransform(openvdb::math::Transform::createLinearTransform(0.01));
+    speed->tree().fill(openvdb::CoordBBox(openvdb::Coord(0), openvdb::Coord(29)), 1.f, true);
+    nodes::SalientPoints seed, target;
+    seed.positions = {{0.05, 0.05, 0.05}};
+    target.positions = {{0.25, 0.2, 0.15}, {9, 9, 9}}; // the second is outside the domain
+    auto seeds = std::make_shared<nodes::PointsValue>(seed);
+    auto solved = run("fastmarch.solve", {{"speed", std::make_shared<nodes::GridValue>(speed)}, {"seeds", seeds}});
+    auto time = graph::valueAs<nodes::GridValue>(solved.at("time"))->floatGrid();
+    EXPECT_EQ(time->activeVoxelCount(), 30u * 30u * 30u);
+    auto paths = run("fastmarch.paths", {{"time", solved.at("time")}, {"targets", std::make_shared<nodes::PointsValue>(target)}, {"seeds", seeds}});
+    const nodes::ShapeGraph& g = graph::valueAs<nodes::GraphValue>(paths.at("paths"))->graph();
+    ASSERT_EQ(g.polylines.size(), 1u);
+    const auto& line = g.polylines[0];
+    const io::Vec3f a = g.nodes[line.front()], z = g.nodes[line.back()];
+    EXPECT_NEAR(a[0], 0.25, 1e-6);
+    EXPECT_NEAR(z[0], 0.05, 1e-6);
+    const double straight = std::sqrt(0.2 * 0.2 + 0.15 * 0.15 + 0.1 * 0.1);
+    double length = 0.0;
+    for (std::size_t i = 1; i < line.size(); ++i) {
+        const io::Vec3f p = g.nodes[line[i - 1]], q = g.nodes[line[i]];
+        length += std::sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2]));
+    }
+    EXPECT_NEAR(length, straight, 0.005);
+}
+
+TEST_F(CassNodes, CapsuleGraphJoinsCapsAlongTheAxisAndCleaningDropsTheDetour) {
+    const double R = 0.1, L = 0.3;
+    auto stack = capsuleStack(R, L);
+    auto cass = run("cass.extract", {{"mapt", stack}});
+    const nodes::SalientPoints& pts = graph::valueAs<nodes::PointsValue>(cass.at("points"))->points();
+    ASSERT_EQ(pts.size(), 3u); // both caps and the middle of the cylinder
+    auto built = run("rsg.build", {{"points", cass.at("points")}, {"stack", stack}});
+    const nodes::ShapeGraph& g = graph::valueAs<nodes::GraphValue>(built.at("graph"))->graph();
+    ASSERT_EQ(g.polylines.size(), 3u);
+    // Every path runs along the capsule's axis.
+    double offAxis = 0.0;
+    for (const auto& line : g.polylines)
+        for (std::uint32_t n : line) offAxis = std::max(offAxis, std::hypot(double(g.nodes[n][0]), double(g.nodes[n][1])));
+    std::printf("capsule graph: %zu nodes, %zu polylines, off-axis at most %.4f m\n", g.nodes.size(), g.polylines.size(), offAxis);
+    EXPECT_LT(offAxis, 0.01);
+    ASSERT_TRUE(g.nodeScalars.count("scale"));
+    // The cap-to-cap path passes through the middle point: cleaning removes it.
+    auto cleaned = run("rsg.clean", {{"graph", built.at("graph")}, {"points", cass.at("points")}});
+    const nodes::ShapeGraph& c = graph::valueAs<nodes::GraphValue>(cleaned.at("graph"))->graph();
+    EXPECT_EQ(c.polylines.size(), 2u);
+    for (const std::string& name : c.polylineNames) EXPECT_NE(name, "cass0-cass1");
+    EXPECT_NO_THROW(c.validate());
+    nodes::writeGraphPly(dir / "rsg.ply", c);
+    EXPECT_TRUE(fs::file_size(dir / "rsg.ply") > 100);
+}
+
+TEST_F(CassNodes, VesselnessIsHigherOnTheCylinderPartThanAtTheCaps) {
+    const double R = 0.1, L = 0.3;
+    auto stack = capsuleStack(R, L);
+    auto out = run("lines.vesselness", {{"mapt", stack}});
+    auto v = graph::valueAs<nodes::GridValue>(out.at("vesselness"))->floatGrid();
+    auto dir = graph::valueAs<nodes::GridValue>(out.at("direction"))->grid();
+    ASSERT_EQ(dir->valueType(), "vec3s");
+    const auto& xf = v->transform();
+    const double middle = v->tree().getValue(xf.worldToIndexCellCentered(openvdb::Vec3d(0, 0, 0)));
+    const double cap = v->tree().getValue(xf.worldToIndexCellCentered(openvdb::Vec3d(0, 0, L / 2 + 0.5 * R)));
+    const openvdb::Vec3s d = openvdb::gridConstPtrCast<openvdb::Vec3SGrid>(dir)->tree().getValue(xf.worldToIndexCellCentered(openvdb::Vec3d(0, 0, 0)));
+    std::printf("capsule vesselness: middle of the axis %.3f, inside the cap %.3f, direction (%.3f %.3f %.3f)\n", middle, cap, d[0], d[1], d[2]);
+    EXPECT_GT(middle, 0.3);
+    EXPECT_GT(middle, 2 * cap);
+    EXPECT_GT(std::abs(d[2]), 0.95); // along the capsule's axis
+}

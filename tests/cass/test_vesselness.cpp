@@ -1,0 +1,61 @@
+// Hessian from second central differences and Frangi vesselness against analytic fields.
+#include "vdb/vesselness.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+
+namespace soma::vdb {
+namespace {
+
+using openvdb::Coord;
+using openvdb::Vec3d;
+
+openvdb::FloatGrid::Ptr field(int n, double h, const std::function<double(const Vec3d&)>& f) {
+    openvdb::initialize();
+    auto grid = openvdb::FloatGrid::create(0.f);
+    grid->setTransform(openvdb::math::Transform::createLinearTransform(h));
+    auto acc = grid->getAccessor();
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j)
+            for (int k = 0; k < n; ++k) acc.setValue(Coord(i, j, k), static_cast<float>(f(grid->transform().indexToWorld(Coord(i, j, k)))));
+    return grid;
+}
+
+TEST(Hessian, ExactOnAQuadratic) {
+    // f = x^2 + 2 y^2 + 3 x y - z^2 (m): H = [[2, 3, 0], [3, 4, 0], [0, 0, -2]], exact for central differences.
+    auto grid = field(12, 0.1, [](const Vec3d& p) { return p.x() * p.x() + 2 * p.y() * p.y() + 3 * p.x() * p.y() - p.z() * p.z(); });
+    const auto H = hessianAt(*grid, Coord(5, 6, 4));
+    const double expect[3][3] = {{2, 3, 0}, {3, 4, 0}, {0, 0, -2}};
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) EXPECT_NEAR(H(i, j), expect[i][j], 1e-3) << i << j;
+}
+
+TEST(Vesselness, HighAlongATubeLowOnABlobWithTheTubeDirection) {
+    const double h = 0.01, s = 0.03;
+    const Vec3d a(0.05, 0.05, 0.2), d = Vec3d(1, 1, 0.3).unitSafe(), blob(0.3, 0.08, 0.1);
+    auto grid = field(40, h, [&](const Vec3d& p) {
+        const Vec3d q = p - a;
+        const double r2 = (q - q.dot(d) * d).lengthSqr();
+        return std::exp(-r2 / (2 * s * s)) + std::exp(-(p - blob).lengthSqr() / (2 * s * s));
+    });
+    auto v = frangiVesselness(*grid);
+    const Vec3d onAxis = a + 0.2 * d;
+    const Coord c = v.vesselness->transform().worldToIndexCellCentered(onAxis);
+    const double tube = v.vesselness->tree().getValue(c);
+    const double atBlob = v.vesselness->tree().getValue(v.vesselness->transform().worldToIndexCellCentered(blob));
+    const Vec3d dir(v.direction->tree().getValue(c));
+    std::printf("vesselness on the tube axis %.3f, at the blob centre %.3f, |cos| to the axis %.4f\n", tube, atBlob, std::abs(dir.dot(d)));
+    // Closed forms with a = b = 0.5 and c = half the blob's |H| = sqrt(3) / s^2 / 2: on the tube's axis
+    // Ra = 1, Rb = 0, S = sqrt(2) / s^2; at the blob's centre Ra = Rb = 1, S = 2c.
+    const double tubeExact = (1 - std::exp(-2.0)) * (1 - std::exp(-4.0 / 3.0));
+    const double blobExact = (1 - std::exp(-2.0)) * std::exp(-2.0) * (1 - std::exp(-2.0));
+    EXPECT_NEAR(tube, tubeExact, 0.05 * tubeExact); // the voxel is up to 0.9 voxel off the axis
+    EXPECT_NEAR(atBlob, blobExact, 0.05 * blobExact);
+    EXPECT_LT(atBlob, 0.2 * tube);
+    EXPECT_GT(std::abs(dir.dot(d)), 0.98);
+}
+
+} // namespace
+} // namespace soma::vdb
