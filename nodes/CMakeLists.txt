@@ -35,7 +35,7 @@ target_link_libraries(soma_nodes PUBLIC soma_segment_cgal Eigen3::Eigen TBB::tbb
 # Landmarks and standard measurements (issue 8): graph-free algorithms in soma_anthro, nodes in soma_nodes.
 add_library(soma_anthro STATIC landmarks/marker_detection.cpp landmarks/landmark_sets.cpp measure/standard_measures.cpp)
 target_include_directories(soma_anthro PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(soma_anthro PUBLIC soma_io soma_graph PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(soma_anthro PUBLIC soma_io soma_vdb soma_graph PRIVATE nlohmann_json::nlohmann_json)
 target_sources(soma_nodes PRIVATE landmarks/landmarks_nodes.cpp measure/standard_nodes.cpp)
 target_link_libraries(soma_nodes PUBLIC soma_anthro)
 

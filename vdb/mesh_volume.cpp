@@ -1,11 +1,11 @@
 #include "vdb/mesh_volume.h"
+#include "io/mesh_topology.h"
 
 #include <openvdb/tools/MeshToVolume.h>
 #include <openvdb/tools/VolumeToMesh.h>
 
 #include <algorithm>
 #include <stdexcept>
-#include <unordered_map>
 
 namespace soma::vdb {
 
@@ -49,14 +49,7 @@ TriangleSoup signedDistanceToMesh(const openvdb::FloatGrid& grid, double isovalu
 }
 
 std::size_t countBoundaryEdges(const std::vector<openvdb::Vec3I>& triangles) {
-    std::unordered_map<std::uint64_t, int> uses;
-    uses.reserve(triangles.size() * 2);
-    for (const openvdb::Vec3I& t : triangles)
-        for (int i = 0; i < 3; ++i) {
-            std::uint64_t a = t[i], b = t[(i + 1) % 3];
-            ++uses[std::min(a, b) << 32 | std::max(a, b)];
-        }
-    return static_cast<std::size_t>(std::count_if(uses.begin(), uses.end(), [](const auto& e) { return e.second == 1; }));
+    return io::countOpenEdges(io::countEdgeUses(triangles)).boundary;
 }
 
 } // namespace soma::vdb

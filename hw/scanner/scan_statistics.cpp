@@ -1,10 +1,11 @@
 // Scan statistics and distances to the source surface, for the docs and the tests.
 #include "hw/scanner/scanner.h"
+#include "io/mesh_topology.h"
+#include "vdb/proximity.h"
 
 #include <algorithm>
 #include <cmath>
-#include <map>
-#include <numeric>
+#include <limits>
 #include <unordered_map>
 
 namespace soma::hw {
@@ -15,57 +16,17 @@ using Vec3 = openvdb::Vec3d;
 
 Vec3 at(const io::Mesh& m, std::uint32_t i) { return Vec3(m.positions[i][0], m.positions[i][1], m.positions[i][2]); }
 
-// Ericson, Real-Time Collision Detection 5.1.5: closest point on a triangle.
-Vec3 closestOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
-    Vec3 ab = b - a, ac = c - a, ap = p - a;
-    double d1 = ab.dot(ap), d2 = ac.dot(ap);
-    if (d1 <= 0 && d2 <= 0) return a;
-    Vec3 bp = p - b;
-    double d3 = ab.dot(bp), d4 = ac.dot(bp);
-    if (d3 >= 0 && d4 <= d3) return b;
-    double vc = d1 * d4 - d3 * d2;
-    if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + ab * (d1 / (d1 - d3));
-    Vec3 cp = p - c;
-    double d5 = ab.dot(cp), d6 = ac.dot(cp);
-    if (d6 >= 0 && d5 <= d6) return c;
-    double vb = d5 * d2 - d1 * d6;
-    if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + ac * (d2 / (d2 - d6));
-    double va = d3 * d6 - d5 * d4;
-    if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
-    double denom = 1.0 / (va + vb + vc);
-    return a + ab * (vb * denom) + ac * (vc * denom);
-}
-
-std::uint64_t edgeKey(std::uint32_t a, std::uint32_t b) {
-    return (std::uint64_t(std::min(a, b)) << 32) | std::max(a, b);
-}
-
 } // namespace
 
 ScanStatistics scanStatistics(const io::Mesh& scan) {
     ScanStatistics s;
     s.points = scan.vertexCount();
     s.triangles = scan.triangleCount();
-    std::unordered_map<std::uint64_t, int> uses;
-    uses.reserve(scan.triangles.size() * 2);
-    for (const io::Triangle& t : scan.triangles)
-        for (int e = 0; e < 3; ++e) ++uses[edgeKey(t[e], t[(e + 1) % 3])];
-    // Boundary loops: components of the graph of boundary edges (union-find on their vertices).
-    std::unordered_map<std::uint32_t, std::uint32_t> parent;
-    auto find = [&](std::uint32_t v) {
-        auto it = parent.find(v);
-        if (it == parent.end()) return parent[v] = v;
-        while (parent[v] != v) v = parent[v] = parent[parent[v]];
-        return v;
-    };
-    for (const auto& [key, count] : uses) {
-        if (count > 2) ++s.nonManifoldEdges;
-        if (count != 1) continue;
-        ++s.boundaryEdges;
-        std::uint32_t a = find(std::uint32_t(key >> 32)), b = find(std::uint32_t(key & 0xffffffffu));
-        if (a != b) parent[a] = b;
-    }
-    for (const auto& [v, p] : parent) s.boundaryLoops += (find(v) == v);
+    io::EdgeUses uses = io::countEdgeUses(scan.triangles);
+    io::OpenEdges open = io::countOpenEdges(uses);
+    s.boundaryEdges = open.boundary;
+    s.nonManifoldEdges = open.nonManifold;
+    s.boundaryLoops = io::countBoundaryLoops(uses);
     return s;
 }
 
@@ -101,8 +62,8 @@ double MeshDistance::operator()(const openvdb::Vec3d& p) const {
                 if (x < 0 || y < 0 || z < 0 || x >= dims_.x() || y >= dims_.y() || z >= dims_.z()) continue;
                 for (std::uint32_t t : buckets_[(std::size_t(x) * dims_.y() + y) * dims_.z() + z]) {
                     const io::Triangle& tri = mesh_.triangles[t];
-                    Vec3 q = closestOnTriangle(p, at(mesh_, tri[0]), at(mesh_, tri[1]), at(mesh_, tri[2]));
-                    best = std::min(best, (q - p).length());
+                    double d2 = vdb::pointTriangleDistanceSquared(p, at(mesh_, tri[0]), at(mesh_, tri[1]), at(mesh_, tri[2]));
+                    best = std::min(best, std::sqrt(d2));
                 }
             }
     return best;

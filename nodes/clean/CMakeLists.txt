@@ -4,4 +4,4 @@
 find_path(NANOFLANN_INCLUDE_DIR nanoflann.hpp REQUIRED)
 add_library(soma_clean STATIC scan_cleaning.cpp mesh_geometry.cpp surface_distance.cpp)
 target_include_directories(soma_clean PUBLIC ${PROJECT_SOURCE_DIR} ${NANOFLANN_INCLUDE_DIR})
-target_link_libraries(soma_clean PUBLIC soma_io TBB::tbb Eigen3::Eigen)
+target_link_libraries(soma_clean PUBLIC soma_io soma_vdb TBB::tbb Eigen3::Eigen)

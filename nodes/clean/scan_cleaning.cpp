@@ -1,6 +1,7 @@
 #include "nodes/clean/scan_cleaning.h"
 
 #include "io/mesh_io.h"
+#include "io/mesh_topology.h"
 #include "nodes/clean/mesh_geometry.h"
 #include "nodes/clean/point_index.h"
 #include "nodes/clean/surface_distance.h"
@@ -26,7 +27,6 @@ double length(const io::Vec3f& a, const io::Vec3f& b) {
     return std::sqrt(dx * dx + dy * dy + dz * dz);
 }
 
-std::uint64_t edgeKey(std::uint32_t a, std::uint32_t b) { return std::uint64_t(std::min(a, b)) << 32 | std::max(a, b); }
 
 /// Removes the marked vertices (and their triangles) and the marked triangles; records the step.
 io::Mesh removeMarked(const io::Mesh& mesh, const std::vector<bool>& dropVertex, const std::vector<bool>& dropTriangle,
@@ -152,18 +152,16 @@ io::Mesh removeDuplicateTriangles(const io::Mesh& mesh, CleanStep& step) {
 // --- 4. non-manifold edges --------------------------------------------------------------------
 
 io::Mesh removeNonManifoldEdges(const io::Mesh& mesh, CleanStep& step) {
-    std::unordered_map<std::uint64_t, int> uses;
-    for (const io::Triangle& t : mesh.triangles)
-        for (int i = 0; i < 3; ++i) ++uses[edgeKey(t[i], t[(i + 1) % 3])];
+    io::EdgeUses uses = io::countEdgeUses(mesh.triangles);
     std::vector<std::uint32_t> suspects;
     for (std::uint32_t t = 0; t < mesh.triangleCount(); ++t)
         for (int i = 0; i < 3; ++i)
-            if (uses[edgeKey(mesh.triangles[t][i], mesh.triangles[t][(i + 1) % 3])] > 2) { suspects.push_back(t); break; }
+            if (uses[io::triangleEdgeKey(mesh.triangles[t], i)] > 2) { suspects.push_back(t); break; }
     // Skin triangles have manifold neighbours across their other edges, fins and flaps do not:
     // accept the best connected first, larger first among equals.
     auto connected = [&](std::uint32_t t) {
         int n = 0;
-        for (int i = 0; i < 3; ++i) n += uses[edgeKey(mesh.triangles[t][i], mesh.triangles[t][(i + 1) % 3])] == 2;
+        for (int i = 0; i < 3; ++i) n += uses[io::triangleEdgeKey(mesh.triangles[t], i)] == 2;
         return n;
     };
     std::sort(suspects.begin(), suspects.end(), [&](std::uint32_t a, std::uint32_t b) {
@@ -171,18 +169,18 @@ io::Mesh removeNonManifoldEdges(const io::Mesh& mesh, CleanStep& step) {
         if (ca != cb) return ca > cb;
         return triangleArea(mesh, mesh.triangles[a]) > triangleArea(mesh, mesh.triangles[b]);
     });
-    std::unordered_map<std::uint64_t, int> accepted;
+    io::EdgeUses accepted;
     std::vector<bool> isSuspect(mesh.triangleCount(), false), drop(mesh.triangleCount(), false);
     for (std::uint32_t t : suspects) isSuspect[t] = true;
     for (std::uint32_t t = 0; t < mesh.triangleCount(); ++t)
         if (!isSuspect[t])
-            for (int i = 0; i < 3; ++i) ++accepted[edgeKey(mesh.triangles[t][i], mesh.triangles[t][(i + 1) % 3])];
+            for (int i = 0; i < 3; ++i) ++accepted[io::triangleEdgeKey(mesh.triangles[t], i)];
     for (std::uint32_t t : suspects) {
         const io::Triangle& tri = mesh.triangles[t];
         bool fits = true;
-        for (int i = 0; i < 3; ++i) fits = fits && accepted[edgeKey(tri[i], tri[(i + 1) % 3])] < 2;
+        for (int i = 0; i < 3; ++i) fits = fits && accepted[io::triangleEdgeKey(tri, i)] < 2;
         if (!fits) { drop[t] = true; continue; }
-        for (int i = 0; i < 3; ++i) ++accepted[edgeKey(tri[i], tri[(i + 1) % 3])];
+        for (int i = 0; i < 3; ++i) ++accepted[io::triangleEdgeKey(tri, i)];
     }
     step.note = "triangles beyond two on an edge (the least connected go)";
     return removeTriangles(mesh, drop, step);

@@ -1,4 +1,5 @@
 #include "nodes/clean/surface_distance.h"
+#include "vdb/proximity.h"
 
 #include <tbb/parallel_for.h>
 
@@ -9,41 +10,12 @@ namespace soma::clean {
 
 namespace {
 
-using V = std::array<double, 3>;
-V vec(const io::Vec3f& a) { return {a[0], a[1], a[2]}; }
-V operator-(const V& a, const V& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-V operator+(const V& a, const V& b) { return {a[0] + b[0], a[1] + b[1], a[2] + b[2]}; }
-V operator*(double s, const V& a) { return {s * a[0], s * a[1], s * a[2]}; }
-double dot(const V& a, const V& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-
-V closestOnTriangle(const V& p, const V& a, const V& b, const V& c) {
-    V ab = b - a, ac = c - a, ap = p - a;
-    double d1 = dot(ab, ap), d2 = dot(ac, ap);
-    if (d1 <= 0 && d2 <= 0) return a;
-    V bp = p - b;
-    double d3 = dot(ab, bp), d4 = dot(ac, bp);
-    if (d3 >= 0 && d4 <= d3) return b;
-    double vc = d1 * d4 - d3 * d2;
-    if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + (d1 / (d1 - d3)) * ab;
-    V cp = p - c;
-    double d5 = dot(ab, cp), d6 = dot(ac, cp);
-    if (d6 >= 0 && d5 <= d6) return c;
-    double vb = d5 * d2 - d1 * d6;
-    if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + (d2 / (d2 - d6)) * ac;
-    double va = d3 * d6 - d5 * d4;
-    if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
-    double denom = va + vb + vc;
-    if (!(std::abs(denom) > 0)) return a; // degenerate triangle: its first corner
-    double v = vb / denom, w = vc / denom;
-    return a + v * ab + w * ac;
-}
+openvdb::Vec3d vec(const io::Vec3f& a) { return openvdb::Vec3d(a[0], a[1], a[2]); }
 
 } // namespace
 
 double pointTriangleDistanceSquared(const io::Vec3f& p, const io::Vec3f& a, const io::Vec3f& b, const io::Vec3f& c) {
-    V q = closestOnTriangle(vec(p), vec(a), vec(b), vec(c));
-    V d = vec(p) - q;
-    return dot(d, d);
+    return vdb::pointTriangleDistanceSquared(vec(p), vec(a), vec(b), vec(c));
 }
 
 SurfaceDistance::SurfaceDistance(const io::Mesh& surface, std::size_t vertexCandidates)

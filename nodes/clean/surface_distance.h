@@ -38,7 +38,7 @@ private:
     std::size_t candidates_;
 };
 
-/// Squared distance from p to triangle (a, b, c), doubles (Ericson, Real-Time Collision Detection 5.1.5).
+/// Squared distance from p to triangle (a, b, c), in doubles.
 double pointTriangleDistanceSquared(const io::Vec3f& p, const io::Vec3f& a, const io::Vec3f& b, const io::Vec3f& c);
 
 } // namespace soma::clean

@@ -1,6 +1,7 @@
 // Dark-marker detection: local-tone threshold, components on the mesh, clipped-area centroids,
 // merging across scanner patches, projection on the surface.
 #include "nodes/landmarks/marker_detection.h"
+#include "vdb/proximity.h"
 
 #include <algorithm>
 #include <cmath>
@@ -20,6 +21,8 @@ double dot(const P3& a, const P3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] *
 P3 cross(const P3& a, const P3& b) { return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}; }
 double norm(const P3& a) { return std::sqrt(dot(a, a)); }
 P3 toP3(const io::Vec3f& v) { return {v[0], v[1], v[2]}; }
+openvdb::Vec3d vdbVec(const P3& v) { return {v[0], v[1], v[2]}; }
+openvdb::Vec3d vdbVec(const io::Vec3f& v) { return {v[0], v[1], v[2]}; }
 
 struct UnionFind {
     std::vector<std::size_t> parent;
@@ -175,7 +178,9 @@ P3 projectOnSurface(const io::Mesh& scan, const std::vector<const Observation*>&
     for (const Observation* o : group)
         for (std::uint32_t t : o->triangles) {
             const io::Triangle& tri = scan.triangles[t];
-            P3 q = closestPointOnTriangle(p, toP3(scan.positions[tri[0]]), toP3(scan.positions[tri[1]]), toP3(scan.positions[tri[2]]));
+            openvdb::Vec3d c = vdb::closestPointOnTriangle(vdbVec(p), vdbVec(scan.positions[tri[0]]), vdbVec(scan.positions[tri[1]]),
+                                                           vdbVec(scan.positions[tri[2]]));
+            P3 q = {c[0], c[1], c[2]};
             double d = norm(q - p);
             if (d < bestDistance) bestDistance = d, best = q;
         }
@@ -214,26 +219,6 @@ std::vector<Marker> mergeObservations(const io::Mesh& scan, const std::vector<Ob
 }
 
 } // namespace
-
-P3 closestPointOnTriangle(const P3& p, const P3& a, const P3& b, const P3& c) {
-    P3 ab = b - a, ac = c - a, ap = p - a;
-    double d1 = dot(ab, ap), d2 = dot(ac, ap);
-    if (d1 <= 0 && d2 <= 0) return a;
-    P3 bp = p - b;
-    double d3 = dot(ab, bp), d4 = dot(ac, bp);
-    if (d3 >= 0 && d4 <= d3) return b;
-    double vc = d1 * d4 - d3 * d2;
-    if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + ab * (d1 / (d1 - d3));
-    P3 cp = p - c;
-    double d5 = dot(ab, cp), d6 = dot(ac, cp);
-    if (d6 >= 0 && d5 <= d6) return c;
-    double vb = d5 * d2 - d1 * d6;
-    if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + ac * (d2 / (d2 - d6));
-    double va = d3 * d6 - d5 * d4;
-    if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
-    double denom = 1.0 / (va + vb + vc);
-    return a + ab * (vb * denom) + ac * (vc * denom);
-}
 
 MarkerDetection detectMarkers(const io::Mesh& scan, const MarkerParameters& mp) {
     if (scan.gray.size() != scan.vertexCount() || scan.vertexCount() == 0)

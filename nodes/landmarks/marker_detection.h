@@ -49,8 +49,4 @@ struct MarkerDetection {
 /// Throws std::invalid_argument when the mesh has no gray levels or no triangles.
 MarkerDetection detectMarkers(const io::Mesh& scan, const MarkerParameters& parameters = {});
 
-/// Closest point to `p` on triangle (a, b, c) (Ericson, Real-Time Collision Detection 5.1.5).
-std::array<double, 3> closestPointOnTriangle(const std::array<double, 3>& p, const std::array<double, 3>& a,
-                                             const std::array<double, 3>& b, const std::array<double, 3>& c);
-
 } // namespace soma::landmarks

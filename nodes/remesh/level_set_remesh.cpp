@@ -1,5 +1,6 @@
 #include "nodes/remesh/level_set_remesh.h"
 
+#include "io/mesh_topology.h"
 #include "nodes/clean/mesh_geometry.h"
 #include "nodes/remesh/cgal_tools.h" // RemeshError only
 #include "vdb/mesh_volume.h"
@@ -71,20 +72,13 @@ std::size_t latticeSize(const Lattice& l) {
 }
 
 io::Mesh closedPiecesOnly(const io::Mesh& mesh) {
-    std::unordered_map<std::uint64_t, int> uses;
-    for (const io::Triangle& t : mesh.triangles)
-        for (int i = 0; i < 3; ++i) {
-            std::uint64_t a = t[i], b = t[(i + 1) % 3];
-            ++uses[std::min(a, b) << 32 | std::max(a, b)];
-        }
+    io::EdgeUses uses = io::countEdgeUses(mesh.triangles);
     std::uint32_t count = 0;
     std::vector<std::uint32_t> component = clean::vertexComponents(mesh, &count);
     std::vector<bool> open(count, false);
     for (const io::Triangle& t : mesh.triangles)
-        for (int i = 0; i < 3; ++i) {
-            std::uint64_t a = t[i], b = t[(i + 1) % 3];
-            if (uses[std::min(a, b) << 32 | std::max(a, b)] != 2) open[component[t[i]]] = true;
-        }
+        for (int i = 0; i < 3; ++i)
+            if (uses[io::triangleEdgeKey(t, i)] != 2) open[component[t[i]]] = true;
     std::vector<bool> keep(mesh.vertexCount());
     for (std::size_t v = 0; v < keep.size(); ++v) keep[v] = !open[component[v]];
     return clean::compactMesh(mesh, keep, std::vector<bool>(mesh.triangleCount(), true), true);

@@ -1,4 +1,5 @@
 #include "nodes/segment/sections.h"
+#include "io/mesh_topology.h"
 
 #include <algorithm>
 #include <cmath>
@@ -84,9 +85,8 @@ std::vector<SectionLoop> MeshSlicer::section(double h) const {
     };
     std::unordered_map<std::uint64_t, Crossing> crossings;
     const bool labelled = mesh_.labels.size() == mesh_.positions.size();
-    auto edgeKey = [](std::uint32_t a, std::uint32_t b) { return (std::uint64_t(std::min(a, b)) << 32) | std::max(a, b); };
     auto crossingOf = [&](std::uint32_t a, std::uint32_t b) -> std::uint64_t {
-        std::uint64_t key = edgeKey(a, b);
+        std::uint64_t key = io::edgeKey(a, b);
         auto [it, fresh] = crossings.try_emplace(key);
         if (fresh) {
             double ha = heights_[a], hb = heights_[b], t = (h - ha) / (hb - ha);

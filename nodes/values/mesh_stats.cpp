@@ -1,10 +1,10 @@
 #include "nodes/values/mesh_stats.h"
+#include "io/mesh_topology.h"
 
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <numeric>
-#include <unordered_map>
 
 namespace soma::nodes {
 
@@ -20,10 +20,6 @@ struct DisjointSets {
     void unite(std::uint32_t a, std::uint32_t b) { parent[find(a)] = find(b); }
 };
 
-std::uint64_t edgeKey(std::uint32_t a, std::uint32_t b) {
-    return static_cast<std::uint64_t>(std::min(a, b)) << 32 | std::max(a, b);
-}
-
 } // namespace
 
 MeshStats computeMeshStats(const io::Mesh& mesh) {
@@ -35,7 +31,6 @@ MeshStats computeMeshStats(const io::Mesh& mesh) {
         for (const io::Vec3f& p : mesh.positions)
             for (int k = 0; k < 3; ++k) s.min[k] = std::min(s.min[k], p[k]), s.max[k] = std::max(s.max[k], p[k]);
     }
-    std::unordered_map<std::uint64_t, int> edgeUses;
     DisjointSets vertexSets(mesh.vertexCount());
     std::vector<bool> referenced(mesh.vertexCount(), false);
     for (const io::Triangle& t : mesh.triangles) {
@@ -48,30 +43,18 @@ MeshStats computeMeshStats(const io::Mesh& mesh) {
         s.volume += (double(a[0]) * (double(b[1]) * c[2] - double(b[2]) * c[1]) -
                      double(a[1]) * (double(b[0]) * c[2] - double(b[2]) * c[0]) +
                      double(a[2]) * (double(b[0]) * c[1] - double(b[1]) * c[0])) / 6.0;
-        for (int i = 0; i < 3; ++i) {
-            ++edgeUses[edgeKey(t[i], t[(i + 1) % 3])];
-            referenced[t[i]] = true;
-        }
+        for (std::uint32_t v : t) referenced[v] = true;
         vertexSets.unite(t[0], t[1]);
         vertexSets.unite(t[1], t[2]);
     }
-    DisjointSets loopSets(mesh.vertexCount());
-    std::vector<bool> onBoundary(mesh.vertexCount(), false);
-    for (const auto& [key, uses] : edgeUses) {
-        auto a = static_cast<std::uint32_t>(key >> 32), b = static_cast<std::uint32_t>(key & 0xffffffffu);
-        if (uses == 1) {
-            ++s.boundaryEdges;
-            loopSets.unite(a, b);
-            onBoundary[a] = onBoundary[b] = true;
-        } else if (uses > 2) {
-            ++s.nonManifoldEdges;
-        }
-    }
+    io::EdgeUses edgeUses = io::countEdgeUses(mesh.triangles);
+    io::OpenEdges open = io::countOpenEdges(edgeUses);
+    s.boundaryEdges = open.boundary;
+    s.nonManifoldEdges = open.nonManifold;
+    s.boundaryLoops = io::countBoundaryLoops(edgeUses);
     std::size_t used = 0;
-    for (std::uint32_t v = 0; v < mesh.vertexCount(); ++v) {
+    for (std::uint32_t v = 0; v < mesh.vertexCount(); ++v)
         if (referenced[v]) ++used, s.components += vertexSets.find(v) == v;
-        if (onBoundary[v]) s.boundaryLoops += loopSets.find(v) == v;
-    }
     if (mesh.isPointCloud()) s.components = 0;
     s.eulerCharacteristic = static_cast<long>(used) - static_cast<long>(edgeUses.size()) + static_cast<long>(s.triangles);
     return s;

@@ -26,6 +26,23 @@ clean::CleanOptions objectOptions() {
     return o;
 }
 
+// Distances to one right triangle in the z = 0 plane, with legs 1 along x and y: closed forms.
+TEST(SurfaceDistance, PointTriangleDistanceInEveryVoronoiRegion) {
+    const io::Vec3f a{0, 0, 0}, b{1, 0, 0}, c{0, 1, 0};
+    EXPECT_NEAR(clean::pointTriangleDistanceSquared({0.25f, 0.25f, 2}, a, b, c), 4.0, 1e-9);  // face: height
+    EXPECT_NEAR(clean::pointTriangleDistanceSquared({-1, -1, 0}, a, b, c), 2.0, 1e-9);        // corner a
+    EXPECT_NEAR(clean::pointTriangleDistanceSquared({0.5f, -3, 0}, a, b, c), 9.0, 1e-9);      // edge ab
+    EXPECT_NEAR(clean::pointTriangleDistanceSquared({1, 1, 0}, a, b, c), 0.5, 1e-9);          // edge bc
+}
+
+TEST(SurfaceDistance, ZeroAreaTriangleIsItsLongestEdge) {
+    // Collinear corners (a scan's sliver): the distance is that to segment [0, 2] on the x axis.
+    const io::Vec3f a{0, 0, 0}, b{1, 0, 0}, c{2, 0, 0};
+    EXPECT_NEAR(clean::pointTriangleDistanceSquared({1.5f, 3, 4}, a, b, c), 25.0, 1e-9);
+    EXPECT_NEAR(clean::pointTriangleDistanceSquared({3, 0, 0}, a, b, c), 1.0, 1e-9);
+    EXPECT_NEAR(clean::pointTriangleDistanceSquared({1, 2, 0}, a, a, a), 5.0, 1e-9); // a point
+}
+
 const clean::CleanStep& stepNamed(const clean::CleanResult& r, const std::string& name) {
     for (const clean::CleanStep& s : r.steps)
         if (s.step == name) return s;

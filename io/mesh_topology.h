@@ -1,0 +1,75 @@
+#pragma once
+/// \file mesh_topology.h
+/// \brief Edge incidence of a triangle list: the one place that knows how an undirected edge is
+/// keyed and what its use count means (1: boundary, 2: manifold, more: non-manifold). Readers,
+/// cleaning, remeshing, scan statistics and mesh statistics all count edges this way.
+///
+/// Templates over the triangle type so that io::Triangle and openvdb::Vec3I both work.
+
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+#include <numeric>
+#include <unordered_map>
+#include <vector>
+
+namespace soma::io {
+
+/// The key of the undirected edge {a, b}: the same for (a, b) and (b, a).
+inline std::uint64_t edgeKey(std::uint32_t a, std::uint32_t b) {
+    return static_cast<std::uint64_t>(std::min(a, b)) << 32 | std::max(a, b);
+}
+
+/// The key of edge i (from corner i to corner i + 1) of triangle t.
+template <class Tri> std::uint64_t triangleEdgeKey(const Tri& t, int i) {
+    return edgeKey(static_cast<std::uint32_t>(t[i]), static_cast<std::uint32_t>(t[(i + 1) % 3]));
+}
+
+/// How many triangles use each undirected edge.
+using EdgeUses = std::unordered_map<std::uint64_t, int>;
+
+template <class Tri> EdgeUses countEdgeUses(const std::vector<Tri>& triangles) {
+    EdgeUses uses;
+    uses.reserve(triangles.size() * 2);
+    for (const Tri& t : triangles)
+        for (int i = 0; i < 3; ++i) ++uses[triangleEdgeKey(t, i)];
+    return uses;
+}
+
+struct OpenEdges {
+    std::size_t boundary = 0;    ///< edges used by one triangle
+    std::size_t nonManifold = 0; ///< edges used by three or more
+};
+
+inline OpenEdges countOpenEdges(const EdgeUses& uses) {
+    OpenEdges e;
+    for (const auto& [key, n] : uses) e.boundary += n == 1, e.nonManifold += n > 2;
+    return e;
+}
+
+/// Boundary loops: connected components of the graph of boundary edges (a hole is one loop).
+inline std::size_t countBoundaryLoops(const EdgeUses& uses) {
+    // Union-find over the boundary vertices only, renumbered densely.
+    std::unordered_map<std::uint32_t, std::uint32_t> dense;
+    std::vector<std::uint32_t> parent;
+    auto node = [&](std::uint32_t v) {
+        auto [it, added] = dense.try_emplace(v, static_cast<std::uint32_t>(parent.size()));
+        if (added) parent.push_back(it->second);
+        return it->second;
+    };
+    auto find = [&](std::uint32_t x) {
+        while (parent[x] != x) x = parent[x] = parent[parent[x]];
+        return x;
+    };
+    for (const auto& [key, n] : uses) {
+        if (n != 1) continue;
+        std::uint32_t a = find(node(static_cast<std::uint32_t>(key >> 32)));
+        std::uint32_t b = find(node(static_cast<std::uint32_t>(key & 0xffffffffu)));
+        parent[a] = b;
+    }
+    std::size_t loops = 0;
+    for (std::uint32_t x = 0; x < parent.size(); ++x) loops += find(x) == x;
+    return loops;
+}
+
+} // namespace soma::io

@@ -1,0 +1,50 @@
+// Edge incidence on meshes whose boundary is known by construction.
+#include "io/mesh_topology.h"
+#include "io/mesh.h"
+
+#include <gtest/gtest.h>
+
+namespace {
+
+using soma::io::Triangle;
+
+// A closed octahedron: 8 faces, 12 edges, each used twice.
+std::vector<Triangle> octahedron() {
+    // Vertices: 0 +x, 1 -x, 2 +y, 3 -y, 4 +z, 5 -z.
+    return {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}, {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
+}
+
+TEST(MeshTopology, EdgeKeyIgnoresDirection) {
+    EXPECT_EQ(soma::io::edgeKey(3, 7), soma::io::edgeKey(7, 3));
+    EXPECT_NE(soma::io::edgeKey(3, 7), soma::io::edgeKey(3, 8));
+}
+
+TEST(MeshTopology, ClosedOctahedronHasNoOpenEdges) {
+    soma::io::EdgeUses uses = soma::io::countEdgeUses(octahedron());
+    EXPECT_EQ(uses.size(), 12u);
+    soma::io::OpenEdges open = soma::io::countOpenEdges(uses);
+    EXPECT_EQ(open.boundary, 0u);
+    EXPECT_EQ(open.nonManifold, 0u);
+    EXPECT_EQ(soma::io::countBoundaryLoops(uses), 0u);
+}
+
+TEST(MeshTopology, TwoRemovedFacesThatShareNoVertexAreTwoHoles) {
+    std::vector<Triangle> t = octahedron();
+    t.erase(t.begin() + 6); // {3, 1, 5}
+    t.erase(t.begin());     // {0, 2, 4}: shares no vertex with the first
+    soma::io::EdgeUses uses = soma::io::countEdgeUses(t);
+    EXPECT_EQ(soma::io::countOpenEdges(uses).boundary, 6u);
+    EXPECT_EQ(soma::io::countBoundaryLoops(uses), 2u);
+}
+
+TEST(MeshTopology, FinOnAnEdgeIsNonManifold) {
+    std::vector<Triangle> t = octahedron();
+    t.push_back({0, 2, 6}); // a third face on edge {0, 2}; its two other edges are boundary
+    soma::io::EdgeUses uses = soma::io::countEdgeUses(t);
+    soma::io::OpenEdges open = soma::io::countOpenEdges(uses);
+    EXPECT_EQ(open.nonManifold, 1u);
+    EXPECT_EQ(open.boundary, 2u);
+    EXPECT_EQ(soma::io::countBoundaryLoops(uses), 1u);
+}
+
+} // namespace
