@@ -8,6 +8,7 @@
 #include <CGAL/Polygon_mesh_processing/remesh.h>
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
 #include <CGAL/Surface_mesh.h>
+#include <CGAL/grid_simplify_point_set.h>
 #include <CGAL/jet_estimate_normals.h>
 #include <CGAL/mst_orient_normals.h>
 #include <CGAL/property_map.h>
@@ -117,6 +118,21 @@ OrientedPoints estimateNormals(const std::vector<io::Vec3f>& points, int neighbo
     }
     if (out.points.empty()) throw RemeshError("no point could be given an oriented normal");
     orientOutward(out);
+    return out;
+}
+
+OrientedPoints thinOnGrid(const OrientedPoints& input, double spacing) {
+    if (!(spacing > 0) || input.points.empty()) return input;
+    std::vector<std::pair<Point, std::size_t>> indexed;
+    indexed.reserve(input.points.size());
+    for (std::size_t i = 0; i < input.points.size(); ++i) indexed.emplace_back(toPoint(input.points[i]), i);
+    auto removed = CGAL::grid_simplify_point_set(
+        indexed, spacing, CGAL::parameters::point_map(CGAL::First_of_pair_property_map<std::pair<Point, std::size_t>>()));
+    indexed.erase(removed, indexed.end());
+    std::sort(indexed.begin(), indexed.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
+    OrientedPoints out;
+    out.points.reserve(indexed.size()), out.normals.reserve(indexed.size());
+    for (const auto& [point, i] : indexed) out.points.push_back(input.points[i]), out.normals.push_back(input.normals[i]);
     return out;
 }
 

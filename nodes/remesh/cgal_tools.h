@@ -29,6 +29,11 @@ struct OrientedPoints {
 /// centroid). Points that the tree cannot reach are dropped; `dropped` says how many.
 OrientedPoints estimateNormals(const std::vector<io::Vec3f>& points, int neighbours, std::size_t* dropped = nullptr);
 
+/// One point per cell of a `spacing` grid (CGAL's grid_simplify_point_set): the input of a
+/// Poisson solve needs no more points than its contouring step resolves, and the Delaunay
+/// refinement and the solve cost grow with the point count. Order is kept.
+OrientedPoints thinOnGrid(const OrientedPoints& input, double spacing);
+
 struct PoissonOptions {
     int maxSolverIterations = 1000; ///< conjugate-gradient iterations (a bound, not a target)
     double solverTolerance = 1e-6;  ///< relative residual

@@ -1,5 +1,6 @@
 #include "nodes/remesh/remesh_common.h"
 
+#include "io/mesh_topology.h"
 #include "nodes/clean/mesh_geometry.h"
 #include "nodes/clean/surface_distance.h"
 
@@ -7,7 +8,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <unordered_map>
 
 namespace soma::remesh {
 
@@ -30,16 +30,10 @@ double signedVolume(const io::Mesh& m) {
 }
 
 void checkClosedManifold(const io::Mesh& mesh) {
-    std::unordered_map<std::uint64_t, int> uses;
-    for (const io::Triangle& t : mesh.triangles)
-        for (int i = 0; i < 3; ++i) {
-            std::uint64_t a = t[i], b = t[(i + 1) % 3];
-            ++uses[std::min(a, b) << 32 | std::max(a, b)];
-        }
-    std::size_t open = 0, nonManifold = 0;
-    for (const auto& [edge, n] : uses) open += n == 1, nonManifold += n > 2;
-    if (open || nonManifold)
-        throw RemeshError(fmt::format("the surface is not closed and manifold ({} boundary, {} non-manifold edges)", open, nonManifold));
+    io::OpenEdges open = io::countOpenEdges(io::countEdgeUses(mesh.triangles));
+    if (open.boundary || open.nonManifold)
+        throw RemeshError(fmt::format("the surface is not closed and manifold ({} boundary, {} non-manifold edges)", open.boundary,
+                                      open.nonManifold));
 }
 
 std::vector<io::Vec3f> subsample(const std::vector<io::Vec3f>& v, std::size_t n) {
@@ -111,6 +105,11 @@ RemeshResult remeshPoisson(const io::Mesh& scan, const PoissonRemeshOptions& o, 
     std::vector<std::string> notes;
     report(0.0, "normals");
     OrientedPoints input = orientedScanPoints(scan, o.normals, o.normalNeighbours, notes);
+    if (o.pointSpacing > 0) {
+        std::size_t before = input.points.size();
+        input = thinOnGrid(input, o.pointSpacing);
+        notes.push_back(fmt::format("{} points thinned to {} on a {} m grid", before, input.points.size(), o.pointSpacing));
+    }
     if (input.points.size() > o.maxPoints) {
         notes.push_back(fmt::format("{} points subsampled evenly to {}", input.points.size(), o.maxPoints));
         input.points = subsample(input.points, o.maxPoints), input.normals = subsample(input.normals, o.maxPoints);

@@ -34,6 +34,7 @@ struct PoissonRemeshOptions {
     int normalNeighbours = 18;      ///< k for jet fitting and MST orientation
     PoissonOptions solver;
     ContourOptions contour;
+    double pointSpacing = 0;         ///< m: thin the oriented points to one per cell this size (0: keep all)
     std::size_t maxPoints = 2'000'000; ///< beyond: evenly subsampled (documented fallback)
     FinishOptions finish;
 };

@@ -4,6 +4,7 @@
 
 #include "graph/registry.h"
 #include "hw/phantoms.h"
+#include "nodes/clean/mesh_geometry.h"
 #include "nodes/clean/scan_cleaning.h"
 #include "nodes/register.h"
 #include "nodes/remesh/remesh_common.h"
@@ -59,6 +60,27 @@ TEST(RemeshPoisson, SphereScanWithHolesIsClosedAndAccurate) {
     EXPECT_LT(std::abs(a.volumeErrorPercent), 0.5);
     EXPECT_GT(a.filledToTruth.count, 0u); // the holes are flagged as filled
     EXPECT_GT(r.measuredFraction, 0.8);
+}
+
+TEST(RemeshPoisson, GridThinningKeepsOnePointPerCellAndTheSurface) {
+    SyntheticScan s = makeScan(hw::sphere(0.15, 4), holesAndNoiseOnly());
+    remesh::OrientedPoints all{s.scan.positions, clean::vertexNormals(s.scan)};
+    const double spacing = 0.01;
+    remesh::OrientedPoints thin = remesh::thinOnGrid(all, spacing);
+    // A sphere of radius r crosses about 4 pi r^2 / spacing^2 x (3/2) cells of a cubic grid
+    // (mean projected area of a cube cell is 3/2 of a face): the count of kept points.
+    double cells = 4 * 3.141592653589793 * 0.15 * 0.15 / (spacing * spacing) * 1.5;
+    EXPECT_LT(double(thin.points.size()), 1.2 * cells);
+    EXPECT_GT(double(thin.points.size()), 0.5 * cells);
+    EXPECT_LT(thin.points.size() * 3, all.points.size());
+
+    remesh::PoissonRemeshOptions o;
+    o.pointSpacing = spacing;
+    remesh::RemeshResult r = remesh::remeshPoisson(s.scan, o);
+    SurfaceAccuracy a = report("poisson_sphere_thinned", r.mesh, s.truth, 0);
+    expectWatertight(a);
+    EXPECT_LT(a.measuredToTruth.mean, 0.001);
+    EXPECT_LT(std::abs(a.volumeErrorPercent), 0.5);
 }
 
 TEST(RemeshVdb, SphereScanWithHolesIsClosedAndAccurate) {
