@@ -27,7 +27,7 @@ packages=(
   libcli11-dev nlohmann-json3-dev libxxhash-dev libboost-dev
   libnanoflann-dev
 )
-test_packages=(python3 python3-scipy python3-numpy r-base-core r-cran-psych r-cran-nortest chromium clang libclang-rt-14-dev)
+test_packages=(python3 python3-scipy python3-numpy r-base-core r-cran-psych r-cran-nortest chromium clang libclang-rt-14-dev blender)
 
 missing=()
 want=("${packages[@]}")

@@ -3,7 +3,6 @@
 #include "vdb/area_projection.h"
 
 #include <openvdb/tools/Merge.h>
-#include <openvdb/tools/Morphology.h>
 #include <openvdb/tree/LeafManager.h>
 #include <openvdb/tree/NodeManager.h>
 
@@ -14,7 +13,10 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <limits>
+#include <tuple>
 #include <memory>
 #include <set>
 
@@ -56,41 +58,12 @@ openvdb::math::Transform::Ptr voxelTransform(double voxelSize) {
     return openvdb::math::Transform::createLinearTransform(voxelSize);
 }
 
-Coord leafOrigin(const Coord& ijk) { return ijk & ~(kLeafDim - 1); }
-
 /// Leaf origins of `tree`, in a vector (for parallel loops over leaves that do not exist yet).
 template <typename TreeT>
 std::vector<Coord> leafOrigins(const TreeT& tree) {
     std::vector<Coord> origins;
     origins.reserve(tree.leafCount());
     for (auto it = tree.cbeginLeaf(); it; ++it) origins.push_back(it->origin());
-    return origins;
-}
-
-/// Voxel origin of the leaf at a coarse (one voxel per leaf) coordinate. Multiplied, not
-/// shifted: a left shift of a negative coordinate is undefined behaviour.
-inline Coord coarseToLeafOrigin(const Coord& coarse) { return Coord(coarse.x() * kLeafDim, coarse.y() * kLeafDim, coarse.z() * kLeafDim); }
-
-/// Origins of every leaf within `reach` voxels (box distance) of a leaf of `tree`, found by
-/// dilating a coarse mask (one voxel per leaf) by ceil(reach / 8) in all 26 directions.
-template <typename TreeT>
-std::vector<Coord> dilatedLeafOrigins(const TreeT& tree, int reach) {
-    openvdb::MaskTree coarse;
-    for (auto it = tree.cbeginLeaf(); it; ++it) coarse.setValueOn(it->origin() >> 3);
-    int steps = (reach + kLeafDim - 1) / kLeafDim;
-    if (steps > 0)
-        openvdb::tools::dilateActiveValues(coarse, steps, openvdb::tools::NN_FACE_EDGE_VERTEX, openvdb::tools::EXPAND_TILES);
-    std::vector<Coord> origins;
-    origins.reserve(coarse.activeVoxelCount());
-    for (auto it = coarse.cbeginValueOn(); it; ++it) {
-        if (it.isVoxelValue()) {
-            origins.push_back(coarseToLeafOrigin(it.getCoord()));
-        } else { // a tile of the coarse mask: every voxel in it
-            CoordBBox box;
-            it.getBoundingBox(box);
-            for (auto c = box.begin(); c; ++c) origins.push_back(coarseToLeafOrigin(*c));
-        }
-    }
     return origins;
 }
 
@@ -182,69 +155,237 @@ BallStencil makeBallStencil(double rho) {
     return stencil;
 }
 
-/// Sphere kernel sum for one output leaf; see areaKernelSum's comment for the algorithm.
-/// Returns false when the leaf gets no area.
-bool ballSumLeaf(const DoubleTree& splat, const BallStencil& stencil, const Coord& origin, double (&out)[512]) {
-    const int reach = stencil.reach;
-    double diff[kLeafDim][kLeafDim][kLeafDim + 1] = {};
-    std::fill(std::begin(out), std::end(out), 0.0);
-    bool any = false;
-    openvdb::tree::ValueAccessor<const DoubleTree> acc(splat);
-    const Coord lo = leafOrigin(origin.offsetBy(-reach)), hi = leafOrigin(origin.offsetBy(kLeafDim - 1 + reach));
-    for (int lx = lo.x(); lx <= hi.x(); lx += kLeafDim)
-        for (int ly = lo.y(); ly <= hi.y(); ly += kLeafDim)
-            for (int lz = lo.z(); lz <= hi.z(); lz += kLeafDim) {
-                const auto* leaf = acc.probeConstLeaf(Coord(lx, ly, lz));
-                if (!leaf) continue;
-                for (auto it = leaf->cbeginValueOn(); it; ++it) {
-                    const double mass = *it;
-                    if (mass == 0.0) continue;
-                    const Coord v = it.getCoord() - origin; // the splat voxel in leaf-local coordinates
-                    const int y0 = std::max(0, v.y() - reach), y1 = std::min(kLeafDim - 1, v.y() + reach);
-                    const int z0 = std::max(0, v.z() - reach), z1 = std::min(kLeafDim - 1, v.z() + reach);
-                    if (y0 > y1 || z0 > z1 || v.x() + reach < 0 || v.x() - reach > kLeafDim - 1) continue;
-                    for (int y = y0; y <= y1; ++y)
-                        for (int z = z0; z <= z1; ++z) {
-                            const BallStencil::Row& row = stencil.row(y - v.y(), z - v.z());
-                            if (row.empty()) continue;
-                            any = true;
-                            if (row.interior >= 0) { // cells v.x - interior .. v.x + interior get the full mass
-                                int a = std::max(0, v.x() - row.interior), b = std::min(kLeafDim - 1, v.x() + row.interior);
-                                if (a <= b) {
-                                    diff[y][z][a] += mass;
-                                    diff[y][z][b + 1] -= mass;
-                                }
-                            }
-                            const int last = static_cast<int>(row.weight.size()) - 1;
-                            double* line = out + (0 * 64 + y * 8 + z); // out[x * 64 + y * 8 + z]
-                            // Partly covered ends: x = v.x +- k, k in (interior, last], clipped to the leaf.
-                            int k0 = std::max(row.interior + 1, -v.x()), k1 = std::min(last, kLeafDim - 1 - v.x());
-                            for (int k = k0; k <= k1; ++k) line[(v.x() + k) * 64] += mass * row.weight[std::size_t(k)];
-                            k0 = std::max(std::max(row.interior + 1, 1), v.x() - (kLeafDim - 1));
-                            k1 = std::min(last, v.x());
-                            for (int k = k0; k <= k1; ++k) line[(v.x() - k) * 64] += mass * row.weight[std::size_t(k)];
-                        }
-                }
+/// The non-zero voxels of a splat, grouped by the x-column of leaves (fixed leaf y and z) they
+/// sit in, with their mass also in fixed point: interior runs are summed as integers, so a
+/// difference array that spans a whole column cancels exactly (in doubles, +m then -m many cells
+/// later leaves round-off that would make voxels outside the kernel support non-zero).
+struct SplatColumns {
+    struct Voxel {
+        Coord ijk;
+        double mass;        ///< m^2
+        std::int64_t fixed; ///< mass * fixedScale, rounded
+    };
+    std::vector<Voxel> voxels;                       ///< grouped by column, in `columns` order
+    std::vector<std::pair<std::int64_t, std::size_t>> columns; ///< (column key, first voxel), sorted; one past-the-end entry
+    double fixedScale = 1.0;                         ///< fixed-point units per m^2
+
+    /// Increasing in (leafY, leafZ), as the columns are sorted (multiplied: no shift of negatives).
+    static std::int64_t key(int leafY, int leafZ) { return std::int64_t(leafY) * (std::int64_t(1) << 32) + (std::int64_t(leafZ) + (std::int64_t(1) << 31)); }
+    /// Voxels of the column with leaf origin (., leafY, leafZ): [first, last) in `voxels`.
+    std::pair<std::size_t, std::size_t> range(int leafY, int leafZ) const {
+        auto it = std::lower_bound(columns.begin(), columns.end() - 1, std::make_pair(key(leafY, leafZ), std::size_t(0)),
+                                   [](const auto& a, const auto& b) { return a.first < b.first; });
+        if (it == columns.end() - 1 || it->first != key(leafY, leafZ)) return {0, 0};
+        return {it->second, (it + 1)->second};
+    }
+};
+
+SplatColumns splatColumns(const DoubleTree& splat) {
+    SplatColumns out;
+    std::vector<const DoubleTree::LeafNodeType*> leaves;
+    for (auto it = splat.cbeginLeaf(); it; ++it) leaves.push_back(&*it);
+    std::sort(leaves.begin(), leaves.end(), [](const auto* a, const auto* b) {
+        const Coord &p = a->origin(), &q = b->origin();
+        return std::make_tuple(p.y(), p.z(), p.x()) < std::make_tuple(q.y(), q.z(), q.x());
+    });
+    double total = 0.0;
+    for (const auto* leaf : leaves) {
+        const Coord& o = leaf->origin();
+        const std::int64_t key = SplatColumns::key(o.y(), o.z());
+        for (auto it = leaf->cbeginValueOn(); it; ++it)
+            if (*it != 0.0) {
+                // A column starts with its first non-zero voxel: no column is empty.
+                if (out.columns.empty() || out.columns.back().first != key) out.columns.emplace_back(key, out.voxels.size());
+                out.voxels.push_back({it.getCoord(), *it, 0});
+                total += std::abs(*it);
             }
-    if (!any) return false;
-    for (int y = 0; y < kLeafDim; ++y)
-        for (int z = 0; z < kLeafDim; ++z) {
-            double run = 0.0;
-            for (int x = 0; x < kLeafDim; ++x) {
-                run += diff[y][z][x];
-                out[x * 64 + y * 8 + z] += run;
+    }
+    out.columns.emplace_back(std::numeric_limits<std::int64_t>::max(), out.voxels.size());
+    // No partial sum of the integers can exceed the total: 2^61 units for it leaves headroom.
+    out.fixedScale = total > 0.0 ? std::ldexp(1.0, 61) / total : 1.0;
+    for (auto& v : out.voxels) v.fixed = std::llround(v.mass * out.fixedScale);
+    return out;
+}
+
+/// Leaf origins (y, z) of the output columns: every column within `reach` voxels of a splat column.
+std::vector<std::pair<int, int>> outputColumns(const SplatColumns& splat, int reach) {
+    const int steps = (reach + kLeafDim - 1) / kLeafDim;
+    std::vector<std::pair<int, int>> out;
+    for (std::size_t c = 0; c + 1 < splat.columns.size(); ++c) {
+        const Coord& v = splat.voxels[splat.columns[c].second].ijk;
+        const int ly = v.y() & ~(kLeafDim - 1), lz = v.z() & ~(kLeafDim - 1);
+        for (int sy = -steps; sy <= steps; ++sy)
+            for (int sz = -steps; sz <= steps; ++sz) out.emplace_back(ly + sy * kLeafDim, lz + sz * kLeafDim);
+    }
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+    return out;
+}
+
+/// The stencil's rows packed for the inner loop: each row's partly covered cells as chunks of
+/// four weights (zero padded, so the loop has a fixed trip count and no branch per cell), for +dx
+/// and for -dx (there the centre cell is zeroed: it is counted once, on the +dx side).
+struct PackedBall {
+    static constexpr int kChunk = 4; ///< the inner loop below is written out for 4
+    struct Row {
+        int interior = -1;      ///< cells |dx| <= interior have weight 1 (-1: none)
+        int first = 0;          ///< |dx| of the first partly covered cell
+        int chunks = 0;         ///< of kChunk weights each, for +dx then for -dx
+        std::size_t offset = 0; ///< into `weights`
+        bool empty() const { return interior < 0 && chunks == 0; }
+    };
+    int reach = 0, span = 1;
+    std::vector<Row> rows; ///< by (dy + reach) * span + (dz + reach)
+    std::vector<double> weights;
+    /// The rows at offset dy, indexed by dz + reach.
+    const Row* rowsAt(int dy) const { return &rows[std::size_t((dy + reach) * span)]; }
+};
+
+PackedBall packBall(const BallStencil& stencil) {
+    PackedBall ball;
+    ball.reach = stencil.reach;
+    ball.span = 2 * stencil.reach + 1;
+    ball.rows.resize(stencil.rows.size());
+    for (std::size_t i = 0; i < stencil.rows.size(); ++i) {
+        const BallStencil::Row& in = stencil.rows[i];
+        if (in.empty()) continue;
+        PackedBall::Row& row = ball.rows[i];
+        row.interior = in.interior;
+        row.first = in.interior + 1;
+        const int count = static_cast<int>(in.weight.size()) - row.first;
+        row.chunks = (count + PackedBall::kChunk - 1) / PackedBall::kChunk;
+        row.offset = ball.weights.size();
+        const std::size_t width = std::size_t(row.chunks) * PackedBall::kChunk;
+        ball.weights.resize(ball.weights.size() + 2 * width, 0.0);
+        for (int k = 0; k < count; ++k) {
+            const int dx = row.first + k;
+            ball.weights[row.offset + std::size_t(k)] = in.weight[std::size_t(dx)];
+            ball.weights[row.offset + width + std::size_t(k)] = dx == 0 ? 0.0 : in.weight[std::size_t(dx)];
+        }
+    }
+    return ball;
+}
+
+/// Sphere kernel sum for one output column of leaves (leaf origin y, z; all x), written as leaves
+/// (values times `scale`, voxels with a positive value only). See areaKernelSum's comment.
+template <typename LeafT>
+void ballSumColumn(const SplatColumns& splat, const PackedBall& ball, int originY, int originZ, double scale,
+                   std::vector<LeafT*>& leavesOut) {
+    using ValueT = typename LeafT::ValueType;
+    constexpr int kChunk = PackedBall::kChunk;
+    const int reach = ball.reach, steps = (reach + kLeafDim - 1) / kLeafDim;
+    // The splat voxels within reach, and the x extent of what they touch.
+    std::vector<std::pair<std::size_t, std::size_t>> ranges;
+    int xMin = std::numeric_limits<int>::max(), xMax = std::numeric_limits<int>::min();
+    for (int sy = -steps; sy <= steps; ++sy)
+        for (int sz = -steps; sz <= steps; ++sz) {
+            auto r = splat.range(originY + sy * kLeafDim, originZ + sz * kLeafDim);
+            if (r.first == r.second) continue;
+            ranges.push_back(r);
+            for (std::size_t i = r.first; i < r.second; ++i) {
+                xMin = std::min(xMin, splat.voxels[i].ijk.x());
+                xMax = std::max(xMax, splat.voxels[i].ijk.x());
             }
         }
-    return true;
+    if (ranges.empty()) return;
+    // kChunk - 1 cells of margin for the zero padding of the last chunk.
+    const int x0 = (xMin - reach - (kChunk - 1)) & ~(kLeafDim - 1);
+    const int blocks = (((xMax + reach + kChunk - 1) & ~(kLeafDim - 1)) - x0) / kLeafDim + 1;
+    const int len = blocks * kLeafDim;
+    // Per line (y, z) of the column: interior runs as a fixed-point difference array, partly
+    // covered cells as plain sums.
+    std::vector<std::int64_t> diff(std::size_t(64) * (len + 1), 0);
+    std::vector<double> part(std::size_t(64) * len, 0.0);
+    bool any = false;
+    for (const auto& r : ranges)
+        for (std::size_t i = r.first; i < r.second; ++i) {
+            const SplatColumns::Voxel& v = splat.voxels[i];
+            const int vx = v.ijk.x() - x0, vy = v.ijk.y() - originY, vz = v.ijk.z() - originZ;
+            const int y0 = std::max(0, vy - reach), y1 = std::min(kLeafDim - 1, vy + reach);
+            const int z0 = std::max(0, vz - reach), z1 = std::min(kLeafDim - 1, vz + reach);
+            const double mass = v.mass;
+            for (int y = y0; y <= y1; ++y) {
+                const PackedBall::Row* rows = ball.rowsAt(y - vy) + (reach - vz); // rows[z]: offset (y - vy, z - vz)
+                for (int z = z0; z <= z1; ++z) {
+                    const PackedBall::Row& row = rows[z];
+                    if (row.empty()) continue;
+                    any = true;
+                    const std::size_t line = std::size_t(y * kLeafDim + z);
+                    if (row.interior >= 0) {
+                        std::int64_t* d = &diff[line * (len + 1)];
+                        d[vx - row.interior] += v.fixed;
+                        d[vx + row.interior + 1] -= v.fixed;
+                    }
+                    // Weights are loaded before the stores, so the compiler need not assume they alias.
+                    const double* w = &ball.weights[row.offset];
+                    double* cells = &part[line * len] + vx;
+                    for (int c = 0; c < row.chunks; ++c, w += kChunk) {
+                        double* right = cells + row.first + c * kChunk;
+                        const double w0 = w[0], w1 = w[1], w2 = w[2], w3 = w[3];
+                        right[0] += mass * w0, right[1] += mass * w1, right[2] += mass * w2, right[3] += mass * w3;
+                    }
+                    for (int c = 0; c < row.chunks; ++c, w += kChunk) {
+                        double* left = cells - row.first - c * kChunk - (kChunk - 1); // cells -dx .. -dx - 3, reversed
+                        const double w0 = w[0], w1 = w[1], w2 = w[2], w3 = w[3];
+                        left[3] += mass * w0, left[2] += mass * w1, left[1] += mass * w2, left[0] += mass * w3;
+                    }
+                }
+            }
+        }
+    if (!any) return;
+    const double unit = 1.0 / splat.fixedScale;
+    std::vector<double> values(std::size_t(blocks) * 512);
+    for (int line = 0; line < 64; ++line) {
+        const std::int64_t* d = &diff[std::size_t(line) * (len + 1)];
+        const double* p = &part[std::size_t(line) * len];
+        std::int64_t run = 0;
+        for (int x = 0; x < len; ++x) {
+            run += d[x];
+            values[std::size_t(x / kLeafDim) * 512 + (x % kLeafDim) * 64 + line] = double(run) * unit + p[x];
+        }
+    }
+    for (int b = 0; b < blocks; ++b) {
+        const double* block = &values[std::size_t(b) * 512];
+        std::unique_ptr<LeafT> leaf;
+        for (int n = 0; n < 512; ++n) {
+            if (!(block[n] > 0.0)) continue;
+            if (!leaf) leaf = std::make_unique<LeafT>(Coord(x0 + b * kLeafDim, originY, originZ), ValueT(0), false);
+            leaf->setValueOn(static_cast<openvdb::Index>(n), static_cast<ValueT>(block[n] * scale));
+        }
+        if (leaf) leavesOut.push_back(leaf.release());
+    }
+}
+
+/// The sphere kernel sum: one task per output column of leaves, no shared writes.
+template <typename TreeT>
+std::unique_ptr<TreeT> ballSum(const DoubleTree& splatTree, const PackedBall& ball, double scale, NullInterrupter* interrupter) {
+    using LeafT = typename TreeT::LeafNodeType;
+    const SplatColumns splat = splatColumns(splatTree);
+    const std::vector<std::pair<int, int>> columns = outputColumns(splat, ball.reach);
+    std::vector<std::vector<LeafT*>> leaves(columns.size());
+    std::atomic<bool> stop{false};
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, columns.size(), 1), [&](const tbb::blocked_range<std::size_t>& r) {
+        if (stop || (interrupter && interrupter->wasInterrupted())) {
+            stop = true;
+            return;
+        }
+        for (std::size_t c = r.begin(); c != r.end(); ++c)
+            ballSumColumn<LeafT>(splat, ball, columns[c].first, columns[c].second, scale, leaves[c]);
+    });
+    auto tree = std::make_unique<TreeT>(typename TreeT::ValueType(0));
+    for (auto& column : leaves)
+        for (LeafT* leaf : column) tree->addLeaf(leaf); // the tree takes ownership
+    if (stop) throw Interrupted();
+    return tree;
 }
 
 template <typename TreeT>
 using LeafList = std::vector<typename TreeT::LeafNodeType*>;
 
 /// Runs `fill(origin, values) -> bool` for every origin in parallel and adds the leaves that
-/// got something to a new tree; voxels with a positive value are active.
+/// got something to a new tree; voxels whose value times `scale` exceeds `threshold` (>= 0) are active.
 template <typename TreeT, typename Fill>
-std::unique_ptr<TreeT> buildLeaves(const std::vector<Coord>& origins, double scale, NullInterrupter* interrupter,
+std::unique_ptr<TreeT> buildLeaves(const std::vector<Coord>& origins, double scale, double threshold, NullInterrupter* interrupter,
                                    const Fill& fill) {
     using LeafT = typename TreeT::LeafNodeType;
     using ValueT = typename TreeT::ValueType;
@@ -261,7 +402,7 @@ std::unique_ptr<TreeT> buildLeaves(const std::vector<Coord>& origins, double sca
             auto leaf = std::make_unique<LeafT>(origins[i], ValueT(0), false);
             bool any = false;
             for (int n = 0; n < 512; ++n) {
-                if (values[n] > 0.0) {
+                if (values[n] > 0.0 && values[n] * scale > threshold) {
                     leaf->setValueOn(static_cast<openvdb::Index>(n), static_cast<ValueT>(values[n] * scale));
                     any = true;
                 }
@@ -324,7 +465,7 @@ std::unique_ptr<DoubleTree> convolveAxis(const DoubleTree& in, int axis, const s
         }
         return true;
     };
-    return buildLeaves<DoubleTree>(origins, 1.0, interrupter, fill);
+    return buildLeaves<DoubleTree>(origins, 1.0, 0.0, interrupter, fill);
 }
 
 template <typename GridT>
@@ -337,7 +478,13 @@ void describe(GridT& grid, double radius, const AreaProjectionSettings& settings
     grid.insertMeta("soma_quantity", openvdb::StringMetadata(settings.normalize ? "MAPT (area / 4 pi R^2)" : "APT (m^2)"));
 }
 
+/// settings.gaussianTolerance (MAPT units) in the output's units at `radius`.
+double gaussianPruneBelow(const AreaProjectionSettings& s, double radius) {
+    return s.normalize ? s.gaussianTolerance : s.gaussianTolerance * 4.0 * kPi * radius * radius;
+}
+
 void checkSettings(const AreaProjectionSettings& s) {
+    if (!(s.gaussianTolerance >= 0.0)) throw std::invalid_argument("area projection: the Gaussian tolerance must be >= 0");
     if (!(s.voxelSize > 0.0)) throw std::invalid_argument("area projection: voxel size must be positive");
     if (!(s.kernelScale > 0.0 && s.kernelScale < 1.0)) throw std::invalid_argument("area projection: kernel scale c must be in (0, 1)");
 }
@@ -530,18 +677,16 @@ DoubleGrid::Ptr projectArea(const SurfaceSamples& samples, double radius, double
 
 template <typename GridT>
 typename GridT::Ptr areaKernelSum(const DoubleGrid& splat, ProjectionKernel kernel, double sigma, double scale,
-                                  NullInterrupter* interrupter) {
+                                  NullInterrupter* interrupter, double pruneBelow) {
     using TreeT = typename GridT::TreeType;
     const double voxel = splat.voxelSize()[0];
     if (!(sigma > 0.0)) throw std::invalid_argument("areaKernelSum: sigma must be positive");
+    if (!(pruneBelow >= 0.0)) throw std::invalid_argument("areaKernelSum: the pruning tolerance must be >= 0");
     const double rho = sigma / voxel; // kernel radius in voxels
     std::unique_ptr<TreeT> tree;
     if (kernel == ProjectionKernel::Sphere) {
         const BallStencil stencil = makeBallStencil(rho);
-        const std::vector<Coord> origins = dilatedLeafOrigins(splat.tree(), stencil.reach);
-        tree = buildLeaves<TreeT>(origins, scale, interrupter, [&](const Coord& origin, double (&out)[512]) {
-            return ballSumLeaf(splat.tree(), stencil, origin, out);
-        });
+        tree = ballSum<TreeT>(splat.tree(), packBall(stencil), scale, interrupter);
     } else {
         // g = sqrt(2/pi) sigma: a line through the kernel centre then collects 2 sigma, as the ball's chord.
         const double g = std::sqrt(2.0 / kPi) * rho;
@@ -553,7 +698,7 @@ typename GridT::Ptr areaKernelSum(const DoubleGrid& splat, ProjectionKernel kern
         pass = convolveAxis(*pass, 2, w, interrupter);
         std::vector<Coord> origins = leafOrigins(*pass);
         const DoubleTree& last = *pass;
-        tree = buildLeaves<TreeT>(origins, scale, interrupter, [&](const Coord& origin, double (&out)[512]) {
+        tree = buildLeaves<TreeT>(origins, scale, pruneBelow, interrupter, [&](const Coord& origin, double (&out)[512]) {
             const auto* leaf = last.probeConstLeaf(origin);
             for (int n = 0; n < 512; ++n) out[n] = leaf->isValueOn(openvdb::Index(n)) ? leaf->getValue(openvdb::Index(n)) : 0.0;
             return true;
@@ -573,7 +718,8 @@ typename GridT::Ptr areaProjection(const SurfaceSamples& samples, double radius,
     DoubleGrid::Ptr splat = projectArea(samples, radius, settings.voxelSize, settings.side, interrupter);
     checkInterrupt(interrupter, 30);
     const double scale = settings.normalize ? 1.0 / (4.0 * kPi * radius * radius) : 1.0;
-    typename GridT::Ptr grid = areaKernelSum<GridT>(*splat, settings.kernel, settings.kernelScale * radius, scale, interrupter);
+    typename GridT::Ptr grid = areaKernelSum<GridT>(*splat, settings.kernel, settings.kernelScale * radius, scale, interrupter,
+                                                        gaussianPruneBelow(settings, radius));
     grid->setName(scaleGridName(settings.normalize ? "mapt" : "apt", radius));
     describe(*grid, radius, settings);
     checkInterrupt(interrupter, 100);
@@ -608,7 +754,8 @@ MultiscaleAreaProjection<GridT> multiscaleAreaProjection(const SurfaceSamples& s
         const double radius = radii[i];
         DoubleGrid::Ptr splat = projectArea(samples, radius, settings.voxelSize, settings.side, interrupter);
         const double scale = settings.normalize ? 1.0 / (4.0 * kPi * radius * radius) : 1.0;
-        typename GridT::Ptr mapt = areaKernelSum<GridT>(*splat, settings.kernel, settings.kernelScale * radius, scale, interrupter);
+        typename GridT::Ptr mapt = areaKernelSum<GridT>(*splat, settings.kernel, settings.kernelScale * radius, scale, interrupter,
+                                                        gaussianPruneBelow(settings, radius));
         splat.reset();
         if (i == 0) {
             result.jmapt->setTransform(mapt->transform().copy());
@@ -725,7 +872,8 @@ SymmetryScale estimateSymmetryScale(const std::vector<double>& radii, const std:
 // ---------------------------------------------------------------------------------------------
 
 #define SOMA_APT_INSTANTIATE(GridT)                                                                                   \
-    template GridT::Ptr areaKernelSum<GridT>(const DoubleGrid&, ProjectionKernel, double, double, NullInterrupter*);  \
+    template GridT::Ptr areaKernelSum<GridT>(const DoubleGrid&, ProjectionKernel, double, double, NullInterrupter*,   \
+                                             double);                                                                 \
     template GridT::Ptr areaProjection<GridT>(const SurfaceSamples&, double, const AreaProjectionSettings&,          \
                                               NullInterrupter*);                                                      \
     template MultiscaleAreaProjection<GridT> multiscaleAreaProjection<GridT>(                                         \

@@ -99,6 +99,11 @@ struct AreaProjectionSettings {
     ProjectionKernel kernel = ProjectionKernel::Sphere;
     ProjectionSide side = ProjectionSide::Inward;
     bool normalize = true;    ///< divide by 4 pi R^2 (MAPT, eq. 3); false leaves the APT in m^2 (eq. 1)
+    /// Gaussian kernel only: voxels whose MAPT value (area / 4 pi R^2, also when normalize is
+    /// false) is below this stay inactive, so the output is not the whole truncated (4 g) box.
+    /// 0 keeps every positive voxel. docs/apt.md gives the sparsity and error per tolerance; the
+    /// sphere kernel's support is exact already and ignores it.
+    double gaussianTolerance = 0.0;
 };
 
 /// The name of a per-scale grid, e.g. scaleGridName("mapt", 0.04) == "mapt_r0.040".
@@ -117,19 +122,22 @@ openvdb::DoubleGrid::Ptr projectArea(const SurfaceSamples& samples, double radiu
 /// voxel at offset o is the volume of cell(o) inside the ball divided by the cell volume
 /// (precomputed once per sigma, exact along x, 16 x 16 sub-samples across). This keeps the
 /// kernel's volume and every chord length right, so the cylinder value does not jump with
-/// sigma / voxel as a count of voxel centres would. The sum runs once per output leaf (8^3
-/// voxels, one task each, no write conflicts): each non-zero splat voxel within reach scatters
-/// into the leaf row by row, the fully covered middle of every row as two entries of a
-/// difference array and only the partly covered ends voxel by voxel. With r = sigma / voxel,
-/// the cost is O(N_splat r^2) rather than O(N_splat r^3) for a plain stencil, or
+/// sigma / voxel as a count of voxel centres would. The sum runs once per output column of
+/// leaves (8 x 8 lines along x, one task each, no write conflicts): each non-zero splat voxel
+/// within reach scatters into the column row by row, the fully covered middle of every row as
+/// two entries of a fixed-point difference array spanning the column (exact cancellation, so
+/// the support stays exact and the result does not depend on the thread count) and only the
+/// partly covered ends voxel by voxel. With r = sigma / voxel, the cost is O(N_splat r^2)
+/// (about 8 pi r^2 updates per splat voxel) rather than O(N_splat r^3) for a plain stencil, or
 /// O(N_output r^3) for a gather over the dilated support (N_output >> N_splat: the support is
 /// the projected surface thickened by 2r).
 ///
 /// Gaussian kernel: separable, three 1D passes (x, y, z) over sparse grids, each output leaf
 /// gathering from the row of input leaves along the axis; truncated at 4 g; O(N_output r).
+/// Output voxels below `pruneBelow` (in output units, i.e. after `scale`) stay inactive.
 template <typename GridT = openvdb::FloatGrid>
 typename GridT::Ptr areaKernelSum(const openvdb::DoubleGrid& splat, ProjectionKernel kernel, double sigma, double scale,
-                                  openvdb::util::NullInterrupter* interrupter = nullptr);
+                                  openvdb::util::NullInterrupter* interrupter = nullptr, double pruneBelow = 0.0);
 
 /// \brief The APT (settings.normalize false, m^2) or the MAPT at one radius (metres). The grid is
 /// named scaleGridName("mapt" or "apt", radius) and carries metadata soma_radius (m),
@@ -185,9 +193,9 @@ double cylinderJmaptPeak(double kernelScale);      ///< u sqrt(c^2 - (u - 1)^2),
 double cylinderJmaptPeakRatio(double kernelScale); ///< 1 / u
 
 extern template openvdb::FloatGrid::Ptr areaKernelSum<openvdb::FloatGrid>(const openvdb::DoubleGrid&, ProjectionKernel,
-                                                                          double, double, openvdb::util::NullInterrupter*);
+                                                                          double, double, openvdb::util::NullInterrupter*, double);
 extern template openvdb::DoubleGrid::Ptr areaKernelSum<openvdb::DoubleGrid>(const openvdb::DoubleGrid&, ProjectionKernel,
-                                                                            double, double, openvdb::util::NullInterrupter*);
+                                                                            double, double, openvdb::util::NullInterrupter*, double);
 extern template openvdb::FloatGrid::Ptr areaProjection<openvdb::FloatGrid>(const SurfaceSamples&, double,
                                                                            const AreaProjectionSettings&,
                                                                            openvdb::util::NullInterrupter*);

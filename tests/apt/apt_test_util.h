@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <random>
+#include <vector>
 
 namespace soma::test {
 
@@ -55,6 +56,46 @@ inline vdb::AreaProjectionSettings settings(double voxel, vdb::ProjectionKernel 
 template <typename GridT>
 double valueAt(const GridT& grid, const openvdb::Vec3d& world) {
     return grid.getConstAccessor().getValue(grid.transform().worldToIndexCellCentered(world));
+}
+
+/// A voxel whose value is at least that of each of its 26 neighbours.
+struct LocalMaximum {
+    openvdb::Coord ijk;
+    double value = 0.0;
+};
+
+/// Every local maximum of a grid's active voxels above `threshold`, strongest first.
+template <typename GridT>
+std::vector<LocalMaximum> localMaxima(const GridT& grid, double threshold) {
+    std::vector<LocalMaximum> maxima;
+    auto acc = grid.getConstAccessor();
+    for (auto it = grid.cbeginValueOn(); it; ++it) {
+        const double v = *it;
+        if (!(v > threshold)) continue;
+        bool isMax = true;
+        for (int dx = -1; dx <= 1 && isMax; ++dx)
+            for (int dy = -1; dy <= 1 && isMax; ++dy)
+                for (int dz = -1; dz <= 1 && isMax; ++dz)
+                    if ((dx || dy || dz) && acc.getValue(it.getCoord().offsetBy(dx, dy, dz)) > v) isMax = false;
+        if (isMax) maxima.push_back({it.getCoord(), v});
+    }
+    std::sort(maxima.begin(), maxima.end(), [](const LocalMaximum& a, const LocalMaximum& b) { return a.value > b.value; });
+    return maxima;
+}
+
+/// The strongest `count` local maxima after non-maximum suppression: a maximum is dropped when a
+/// stronger one kept already lies within `radiusVoxels` (Euclidean, index space).
+inline std::vector<LocalMaximum> strongestSeparated(const std::vector<LocalMaximum>& maxima, std::size_t count,
+                                                    double radiusVoxels) {
+    std::vector<LocalMaximum> kept;
+    for (const LocalMaximum& m : maxima) {
+        if (kept.size() == count) break;
+        bool near = false;
+        for (const LocalMaximum& k : kept)
+            if ((m.ijk - k.ijk).asVec3d().length() <= radiusVoxels) near = true;
+        if (!near) kept.push_back(m);
+    }
+    return kept;
 }
 
 /// The largest value of a grid and where it is (world).
