@@ -40,6 +40,34 @@ std::uint64_t edgeKey(std::uint32_t a, std::uint32_t b) {
     return (std::uint64_t(std::min(a, b)) << 32) | std::max(a, b);
 }
 
+std::size_t countDegenerateTriangles(const io::Mesh& m) {
+    std::size_t n = 0;
+    for (const io::Triangle& t : m.triangles) {
+        if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) { ++n; continue; }
+        Vec3 a = at(m, t[0]), b = at(m, t[1]), c = at(m, t[2]);
+        double area = 0.5 * (b - a).cross(c - a).length();
+        double longest = std::max({(b - a).length(), (c - b).length(), (a - c).length()});
+        n += area < 1e-12 || 2 * area / longest < 0.02 * longest;
+    }
+    return n;
+}
+
+std::size_t countDuplicateVertices(const io::Mesh& m) {
+    std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> seen; // hash of the exact coordinates
+    std::size_t n = 0;
+    for (std::uint32_t v = 0; v < m.vertexCount(); ++v) {
+        const io::Vec3f& p = m.positions[v];
+        std::uint64_t h = std::hash<float>()(p[0]) * 0x9E3779B97F4A7C15ull ^ std::hash<float>()(p[1]) * 0xBF58476D1CE4E5B9ull ^
+                          std::hash<float>()(p[2]);
+        std::vector<std::uint32_t>& same = seen[h];
+        bool duplicate = false;
+        for (std::uint32_t u : same) duplicate = duplicate || m.positions[u] == p;
+        n += duplicate;
+        if (!duplicate) same.push_back(v);
+    }
+    return n;
+}
+
 } // namespace
 
 ScanStatistics scanStatistics(const io::Mesh& scan) {
@@ -49,7 +77,8 @@ ScanStatistics scanStatistics(const io::Mesh& scan) {
     std::unordered_map<std::uint64_t, int> uses;
     uses.reserve(scan.triangles.size() * 2);
     for (const io::Triangle& t : scan.triangles)
-        for (int e = 0; e < 3; ++e) ++uses[edgeKey(t[e], t[(e + 1) % 3])];
+        if (t[0] != t[1] && t[1] != t[2] && t[2] != t[0]) // a repeated index has no edges; it counts as degenerate
+            for (int e = 0; e < 3; ++e) ++uses[edgeKey(t[e], t[(e + 1) % 3])];
     // Boundary loops: components of the graph of boundary edges (union-find on their vertices).
     std::unordered_map<std::uint32_t, std::uint32_t> parent;
     auto find = [&](std::uint32_t v) {
@@ -66,6 +95,8 @@ ScanStatistics scanStatistics(const io::Mesh& scan) {
         if (a != b) parent[a] = b;
     }
     for (const auto& [v, p] : parent) s.boundaryLoops += (find(v) == v);
+    s.degenerateTriangles = countDegenerateTriangles(scan);
+    s.duplicateVertices = countDuplicateVertices(scan);
     return s;
 }
 
@@ -92,9 +123,10 @@ MeshDistance::MeshDistance(const io::Mesh& mesh, double reach) : mesh_(mesh), ce
     }
 }
 
-double MeshDistance::operator()(const openvdb::Vec3d& p) const {
+double MeshDistance::nearest(const openvdb::Vec3d& p, openvdb::Vec3d& closest, std::int64_t& triangle) const {
     openvdb::Coord c = openvdb::Coord::floor(p / cell_) - lo_;
     double best = cell_;
+    triangle = -1;
     for (int x = c.x() - 1; x <= c.x() + 1; ++x)
         for (int y = c.y() - 1; y <= c.y() + 1; ++y)
             for (int z = c.z() - 1; z <= c.z() + 1; ++z) {
@@ -102,10 +134,27 @@ double MeshDistance::operator()(const openvdb::Vec3d& p) const {
                 for (std::uint32_t t : buckets_[(std::size_t(x) * dims_.y() + y) * dims_.z() + z]) {
                     const io::Triangle& tri = mesh_.triangles[t];
                     Vec3 q = closestOnTriangle(p, at(mesh_, tri[0]), at(mesh_, tri[1]), at(mesh_, tri[2]));
-                    best = std::min(best, (q - p).length());
+                    double d = (q - p).length();
+                    if (d < best) best = d, closest = q, triangle = t;
                 }
             }
     return best;
+}
+
+double MeshDistance::operator()(const openvdb::Vec3d& p) const {
+    Vec3 q;
+    std::int64_t t;
+    return nearest(p, q, t);
+}
+
+double MeshDistance::signedDistance(const openvdb::Vec3d& p) const {
+    Vec3 q;
+    std::int64_t t;
+    double d = nearest(p, q, t);
+    if (t < 0) return d;
+    const io::Triangle& tri = mesh_.triangles[t];
+    Vec3 n = (at(mesh_, tri[1]) - at(mesh_, tri[0])).cross(at(mesh_, tri[2]) - at(mesh_, tri[0]));
+    return n.dot(p - q) < 0 ? -d : d;
 }
 
 std::vector<bool> coveredVertices(const io::Mesh& truth, const io::Mesh& scan, double radius) {

@@ -7,9 +7,12 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <stdexcept>
+#include <unordered_map>
+#include <unordered_set>
 
 namespace soma::hw {
 
@@ -180,6 +183,8 @@ void validate(const ScannerParameters& sp) {
         throw std::invalid_argument("scanner image size must be within 2-8192 pixels");
     if (!(sp.noiseMin >= 0 && sp.noiseMax >= sp.noiseMin)) throw std::invalid_argument("scanner noise: need 0 <= min <= max");
     if (!(sp.columnDistance > 0.3)) throw std::invalid_argument("scanner columns must stand more than 0.3 m from the subject");
+    for (double f : {sp.badTriangleFraction, sp.nonManifoldFraction, sp.duplicateVertexFraction})
+        if (!(f >= 0 && f <= 0.1)) throw std::invalid_argument("scanner defect fractions must be within 0-0.1 of the triangles");
 }
 
 /// Appends one head's range image as vertices and grid triangles.
@@ -225,6 +230,138 @@ void appendRangeImage(const std::vector<Pixel>& image, const ScannerParameters& 
         }
 }
 
+// --- merge defects -------------------------------------------------------------------------
+
+std::uint64_t edgeKey(std::uint32_t a, std::uint32_t b) { return (std::uint64_t(std::min(a, b)) << 32) | std::max(a, b); }
+
+Vec3 vertexAt(const io::Mesh& m, std::uint32_t v) { return Vec3(m.positions[v][0], m.positions[v][1], m.positions[v][2]); }
+
+/// A new vertex at `p` with the attributes of vertex `like`.
+std::uint32_t appendVertexLike(io::Mesh& m, std::uint32_t like, const Vec3& p) {
+    m.positions.push_back({float(p[0]), float(p[1]), float(p[2])});
+    m.normals.push_back(m.normals[like]);
+    m.gray.push_back(m.gray[like]);
+    m.labels.push_back(m.labels[like]);
+    for (auto& [name, values] : m.scalars) values.push_back(values[like]);
+    return static_cast<std::uint32_t>(m.positions.size() - 1);
+}
+
+/// How many triangles use each edge of `candidates` (one pass over the mesh).
+std::unordered_map<std::uint64_t, int> edgeUses(const io::Mesh& m, const std::vector<std::uint32_t>& candidates) {
+    std::unordered_map<std::uint64_t, int> uses;
+    for (std::uint32_t t : candidates)
+        for (int e = 0; e < 3; ++e) uses[edgeKey(m.triangles[t][e], m.triangles[t][(e + 1) % 3])] = 0;
+    for (const io::Triangle& t : m.triangles)
+        for (int e = 0; e < 3; ++e)
+            if (auto it = uses.find(edgeKey(t[e], t[(e + 1) % 3])); it != uses.end()) ++it->second;
+    return uses;
+}
+
+/// On a patch border edge (b, a) of triangle (a, b, c): a sliver pointing off the border, a
+/// zero-area triangle through the edge's midpoint, or a triangle with a repeated index, in turn;
+/// what a range-image triangulation leaves at grazing borders and a careless export keeps.
+void addBadTriangle(io::Mesh& m, std::uint32_t a, std::uint32_t b, std::uint32_t c, std::size_t kind) {
+    Vec3 pa = vertexAt(m, a), pb = vertexAt(m, b), mid = 0.5 * (pa + pb), edge = pb - pa;
+    if (kind % 3 == 2) {
+        m.triangles.push_back({b, a, a});
+        return;
+    }
+    Vec3 away = mid - vertexAt(m, c);
+    if (edge.lengthSqr() > 0) away -= edge * (away.dot(edge) / edge.lengthSqr());
+    double height = kind % 3 == 0 ? 0.004 * edge.length() : 0; // 0.4% of the edge: a sliver by any criterion
+    Vec3 tip = away.length() > 0 ? mid + away.unit() * height : mid;
+    m.triangles.push_back({b, a, appendVertexLike(m, a, tip)});
+}
+
+/// Vertices of other heads (not the floor) within `radius` of `p`: the nearest, or -1.
+class OverlapFinder {
+public:
+    OverlapFinder(const io::Mesh& m, const std::vector<Vec3>& queries, double radius) : m_(m), radius_(radius) {
+        for (const Vec3& q : queries)
+            for (int dx = -1; dx <= 1; ++dx)
+                for (int dy = -1; dy <= 1; ++dy)
+                    for (int dz = -1; dz <= 1; ++dz) cells_[key(openvdb::Coord::floor(q / radius) + openvdb::Coord(dx, dy, dz))];
+        for (std::uint32_t v = 0; v < m.vertexCount(); ++v)
+            if (auto it = cells_.find(key(openvdb::Coord::floor(vertexAt(m, v) / radius))); it != cells_.end()) it->second.push_back(v);
+    }
+    std::int64_t nearestOtherHead(const Vec3& p, std::int32_t head) const {
+        std::int64_t best = -1;
+        double bestDistance = radius_;
+        auto it = cells_.find(key(openvdb::Coord::floor(p / radius_)));
+        if (it == cells_.end()) return -1;
+        for (int dx = -1; dx <= 1; ++dx)
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dz = -1; dz <= 1; ++dz) {
+                    auto cell = cells_.find(key(openvdb::Coord::floor(p / radius_) + openvdb::Coord(dx, dy, dz)));
+                    if (cell == cells_.end()) continue;
+                    for (std::uint32_t v : cell->second) {
+                        double d = (vertexAt(m_, v) - p).length();
+                        if (m_.labels[v] >= 0 && m_.labels[v] != head && d < bestDistance) bestDistance = d, best = v;
+                    }
+                }
+        return best;
+    }
+
+private:
+    static std::uint64_t key(const openvdb::Coord& c) {
+        return (std::uint64_t(c.x() + (1 << 20)) << 42) | (std::uint64_t(c.y() + (1 << 20)) << 21) | std::uint64_t(c.z() + (1 << 20));
+    }
+    const io::Mesh& m_;
+    double radius_;
+    std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells_;
+};
+
+/// Adds the merge defects of ScannerParameters at seeded random places: bad triangles on
+/// border edges, fins on interior edges where another head's patch overlaps, doubled vertices.
+void addMergeDefects(Scan& scan, const ScannerParameters& sp, std::uint64_t seed) {
+    io::Mesh& m = scan.mesh;
+    const std::size_t triangles = m.triangleCount();
+    if (triangles == 0) return;
+    auto wanted = [&](double fraction) { return static_cast<std::size_t>(std::llround(std::max(0.0, fraction) * triangles)); };
+    const std::size_t bad = wanted(sp.badTriangleFraction), fins = wanted(sp.nonManifoldFraction), doubles = wanted(sp.duplicateVertexFraction);
+    std::mt19937_64 engine(seed ^ 0xD1B54A32D192ED03ull); // its own stream: the scan itself does not change
+    auto draw = [&](std::size_t n) {
+        std::vector<std::uint32_t> t(n);
+        for (std::uint32_t& i : t) i = static_cast<std::uint32_t>(engine() % triangles);
+        return t;
+    };
+    // Most triangles are interior and a border is a few percent of them: draw plenty.
+    std::vector<std::uint32_t> badCandidates = draw(40 * bad), finCandidates = draw(8 * fins), doubleCandidates = draw(doubles);
+    std::vector<std::uint32_t> all(badCandidates);
+    all.insert(all.end(), finCandidates.begin(), finCandidates.end());
+    std::unordered_map<std::uint64_t, int> uses = edgeUses(m, all);
+    std::unordered_set<std::uint64_t> changed; // one defect per edge
+    for (std::uint32_t t : badCandidates)
+        for (int e = 0; e < 3 && scan.badTriangles < bad; ++e) {
+            io::Triangle tri = m.triangles[t];
+            std::uint64_t k = edgeKey(tri[e], tri[(e + 1) % 3]);
+            // Within one head's patch (not across the floor's edge), so the new vertex's attributes hold.
+            if (uses[k] != 1 || m.labels[tri[e]] != m.labels[tri[(e + 1) % 3]] || !changed.insert(k).second) continue;
+            addBadTriangle(m, tri[e], tri[(e + 1) % 3], tri[(e + 2) % 3], scan.badTriangles++);
+            break;
+        }
+    std::vector<Vec3> midpoints;
+    for (std::uint32_t t : finCandidates) midpoints.push_back(0.5 * (vertexAt(m, m.triangles[t][0]) + vertexAt(m, m.triangles[t][1])));
+    OverlapFinder overlap(m, midpoints, 0.006);
+    for (std::size_t i = 0; i < finCandidates.size() && scan.nonManifoldEdges < fins; ++i) {
+        io::Triangle tri = m.triangles[finCandidates[i]];
+        std::uint64_t k = edgeKey(tri[0], tri[1]);
+        if (uses[k] != 2 || m.labels[tri[0]] < 0 || changed.count(k)) continue;
+        std::int64_t other = overlap.nearestOtherHead(midpoints[i], m.labels[tri[0]]);
+        if (other < 0) continue;
+        changed.insert(k);
+        m.triangles.push_back({tri[1], tri[0], std::uint32_t(other)});
+        ++scan.nonManifoldEdges;
+    }
+    std::unordered_set<std::uint32_t> doubled;
+    for (std::uint32_t t : doubleCandidates) {
+        std::uint32_t v = m.triangles[t][0];
+        if (!doubled.insert(v).second) continue;
+        m.triangles[t][0] = appendVertexLike(m, v, vertexAt(m, v)); // the float position is copied exactly
+        ++scan.duplicateVertices;
+    }
+}
+
 } // namespace
 
 Scan scanSubject(Subject& subject, const ScannerParameters& sp, std::uint64_t seed) {
@@ -248,6 +385,7 @@ Scan scanSubject(Subject& subject, const ScannerParameters& sp, std::uint64_t se
         });
         appendRangeImage(image, sp, reg, static_cast<int>(h), frames[h].camera, scan);
     }
+    addMergeDefects(scan, sp, seed);
     return scan;
 }
 

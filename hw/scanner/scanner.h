@@ -37,6 +37,11 @@ struct ScannerParameters {
     double floorRadius = 0.55;                ///< m
     double skinGray = 0.62, markerGray = 0.12, floorGray = 0.35;
     double markerDiameter = 0.01;             ///< m, dermographic-pen dots at the landmarks
+    /// Merge defects, each a fraction of the merged scan's triangle count (0 turns one off); a
+    /// seeded draw picks where. Defaults give a few hundred of each on the default scan.
+    double badTriangleFraction = 3e-4;        ///< slivers, zero-area and repeated-index triangles on patch borders
+    double nonManifoldFraction = 2e-4;        ///< a third triangle on an edge, reaching a point of an overlapping head
+    double duplicateVertexFraction = 2e-4;    ///< a vertex doubled in place, one of its triangles moved onto the copy
 };
 
 struct ScanHead {
@@ -52,14 +57,20 @@ struct Scan {
     io::Mesh mesh;
     std::vector<ScanHead> heads;
     std::size_t outliers = 0, floorPoints = 0;
+    std::size_t badTriangles = 0, nonManifoldEdges = 0, duplicateVertices = 0; ///< the defects added
 };
 
 /// Scans `subject` (its level set is built at 3 mm from its mesh when absent).
 Scan scanSubject(Subject& subject, const ScannerParameters& parameters, std::uint64_t seed);
 
-/// Counts on a scan mesh: for the docs and the tests.
+/// Counts on a scan mesh: for the docs and the tests. Edges are those of triangles with three
+/// distinct vertices.
 struct ScanStatistics {
     std::size_t points = 0, triangles = 0, boundaryEdges = 0, boundaryLoops = 0, nonManifoldEdges = 0;
+    /// Triangles with a repeated index, under 1e-12 m^2, or whose height over the longest edge is
+    /// below 0.02 of it (slivers): the criteria of clean.scan's defaults.
+    std::size_t degenerateTriangles = 0;
+    std::size_t duplicateVertices = 0; ///< vertices at exactly the position of an earlier one
 };
 ScanStatistics scanStatistics(const io::Mesh& scan);
 
@@ -69,8 +80,13 @@ class MeshDistance {
 public:
     MeshDistance(const io::Mesh& mesh, double reach);
     double operator()(const openvdb::Vec3d& p) const;
+    /// The same distance, negative when p lies behind the nearest triangle (inside a closed
+    /// surface wound counter-clockwise seen from outside).
+    double signedDistance(const openvdb::Vec3d& p) const;
 
 private:
+    double nearest(const openvdb::Vec3d& p, openvdb::Vec3d& closest, std::int64_t& triangle) const;
+
     const io::Mesh& mesh_;
     double cell_;
     std::vector<std::vector<std::uint32_t>> buckets_;

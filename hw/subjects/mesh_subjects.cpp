@@ -1,6 +1,8 @@
 // MakeHuman and SMPL bodies as subjects with ground truth.
 #include "hw/subjects/mesh_subjects.h"
 
+#include "hw/scanner/scanner.h"
+#include "hw/subjects/body.h"
 #include "io/mesh_io.h"
 
 #include <algorithm>
@@ -40,7 +42,14 @@ void labelByGeometry(io::Mesh& m, double stature) {
     }
 }
 
-Subject finish(io::Mesh mesh, std::string name) {
+struct NamedVertex {
+    std::string name;
+    std::size_t vertex;
+};
+
+/// Stands the mesh on the floor and fills the truth. Without `landmarks` the only landmark is
+/// the vertex (the highest point); without labels they come from the geometric rule.
+Subject finish(io::Mesh mesh, std::string name, std::vector<NamedVertex> landmarks = {}) {
     standOnFloor(mesh);
     Subject s;
     s.name = std::move(name);
@@ -48,15 +57,38 @@ Subject finish(io::Mesh mesh, std::string name) {
     for (std::size_t i = 0; i < mesh.vertexCount(); ++i)
         if (mesh.positions[i][2] > mesh.positions[top][2]) top = i;
     s.stature = mesh.positions[top][2];
-    labelByGeometry(mesh, s.stature);
-    s.landmarks.push_back({"vertex", openvdb::Vec3d(mesh.positions[top][0], mesh.positions[top][1], mesh.positions[top][2])});
+    if (mesh.labels.size() != mesh.vertexCount()) labelByGeometry(mesh, s.stature);
+    if (landmarks.empty()) landmarks.push_back({"vertex", top});
+    for (const NamedVertex& l : landmarks) {
+        const io::Vec3f& p = mesh.positions[l.vertex];
+        s.landmarks.push_back({l.name, openvdb::Vec3d(p[0], p[1], p[2])});
+    }
     s.measurements["stature"] = s.stature;
     s.mesh = std::move(mesh);
     return s;
 }
 
-/// Adds weight * offsets of a MakeHuman target (lines "index dx dy dz", decimetres, y up).
-void applyTarget(io::Mesh& mesh, const fs::path& file, double weight) {
+/// Every vertex of an OBJ, converted like the mesh reader does: decimetres to metres,
+/// (x, y, z) y-up to (x, -z, y) z-up.
+std::vector<io::Vec3f> readObjVertices(const fs::path& file) {
+    std::ifstream in(file);
+    if (!in) throw std::runtime_error("cannot read MakeHuman mesh " + file.string());
+    std::vector<io::Vec3f> vertices;
+    std::string line;
+    for (std::size_t number = 1; std::getline(in, line); ++number) {
+        if (line.size() < 2 || line[0] != 'v' || line[1] != ' ') continue;
+        std::istringstream fields(line.substr(2));
+        double x, y, z;
+        if (!(fields >> x >> y >> z) || !std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z))
+            throw std::runtime_error(file.string() + ":" + std::to_string(number) + ": expected 'v x y z' with three finite numbers");
+        vertices.push_back({float(0.1 * x), float(-0.1 * z), float(0.1 * y)});
+    }
+    return vertices;
+}
+
+/// Adds weight * offsets of a MakeHuman target (lines "index dx dy dz", decimetres, y up) to
+/// every base.obj vertex, helpers included: the rig's joints sit on the helpers.
+void applyTarget(std::vector<io::Vec3f>& vertices, const fs::path& file, double weight) {
     if (weight <= 0) return;
     std::ifstream in(file);
     if (!in) throw std::runtime_error("cannot read MakeHuman target " + file.string());
@@ -67,9 +99,10 @@ void applyTarget(io::Mesh& mesh, const fs::path& file, double weight) {
         std::size_t index;
         double dx, dy, dz;
         if (!(fields >> index >> dx >> dy >> dz)) throw std::runtime_error(file.string() + ": malformed line '" + line + "'");
-        if (index >= mesh.vertexCount()) continue; // helper geometry beyond the body group
-        // Same conversion as the reader's: decimetres to metres, (x, y, z) y-up to (x, -z, y) z-up.
-        io::Vec3f& p = mesh.positions[index];
+        if (index >= vertices.size())
+            throw std::runtime_error(file.string() + ": vertex " + std::to_string(index) + " beyond base.obj's " +
+                                     std::to_string(vertices.size()) + " vertices");
+        io::Vec3f& p = vertices[index];
         p[0] += float(0.1 * weight * dx), p[1] += float(-0.1 * weight * dz), p[2] += float(0.1 * weight * dy);
     }
 }
@@ -81,19 +114,11 @@ double levelWeight(double value, int level) {
     return 1 - std::abs(2 * value - 1);
 }
 
-} // namespace
-
-Subject makeHumanSubject(const std::string& dataDir, const MakeHumanBuild& build) {
-    fs::path root = fs::path(dataDir) / "makehuman";
-    io::ReadOptions options;
-    options.units = io::LengthUnit::Decimetre, options.up = io::UpAxis::Y, options.objGroups = {"body"};
-    // The body group is the first 13,380 vertices of base.obj, kept in order by the reader, so
-    // target indices below that count address the same vertices.
-    io::Mesh mesh = io::readMesh((root / "base.obj").string(), options);
+void applyBuild(std::vector<io::Vec3f>& vertices, const fs::path& macro, const MakeHumanBuild& build) {
     // Sex comes from the ethnic targets; the universal targets shape muscle and weight (their
     // average-average ones are empty: the base mesh is that build).
-    applyTarget(mesh, root / "targets" / "macrodetails" / "caucasian-female-young.target", 1 - build.gender);
-    applyTarget(mesh, root / "targets" / "macrodetails" / "caucasian-male-young.target", build.gender);
+    applyTarget(vertices, macro / "caucasian-female-young.target", 1 - build.gender);
+    applyTarget(vertices, macro / "caucasian-male-young.target", build.gender);
     const char* levels[3] = {"min", "average", "max"};
     for (int g = 0; g < 2; ++g) {
         double wg = g == 0 ? 1 - build.gender : build.gender;
@@ -102,12 +127,190 @@ Subject makeHumanSubject(const std::string& dataDir, const MakeHumanBuild& build
                 double weight = wg * levelWeight(build.muscle, m) * levelWeight(build.weight, w);
                 std::string name = std::string("universal-") + (g == 0 ? "female" : "male") + "-young-" + levels[m] + "muscle-" +
                                    levels[w] + "weight.target";
-                applyTarget(mesh, root / "targets" / "macrodetails" / name, weight);
+                applyTarget(vertices, macro / name, weight);
             }
     }
-    mesh.normals.clear();
+}
+
+using Vec3 = Eigen::Vector3d;
+
+Vec3 position(const io::Mesh& m, std::size_t v) { return Vec3(m.positions[v][0], m.positions[v][1], m.positions[v][2]); }
+Vec3 joint(const MakeHumanBody& b, const std::string& bone) { return b.joints[b.rig.bones[b.rig.bone(bone)].head]; }
+bool isArm(std::int32_t l) { return l == std::int32_t(BodyPart::ArmLeft) || l == std::int32_t(BodyPart::ArmRight); }
+
+/// The skin vertex of `part` in the slice through `centre` across `axis` (3 cm thick) that
+/// lies farthest along `outward`.
+std::size_t extremeInSlice(const io::Mesh& m, BodyPart part, const Vec3& centre, const Vec3& axis, const Vec3& outward) {
+    std::size_t best = 0;
+    double bestReach = -1e9;
+    for (std::size_t v = 0; v < m.vertexCount(); ++v) {
+        Vec3 d = position(m, v) - centre;
+        if (m.labels[v] != std::int32_t(part) || std::abs(d.dot(axis)) > 0.015) continue;
+        if (d.dot(outward) > bestReach) bestReach = d.dot(outward), best = v;
+    }
+    return best;
+}
+
+Vec3 lateralTo(const Vec3& axis, double side) {
+    Vec3 x(side, 0, 0);
+    return (x - axis * axis.dot(x)).normalized();
+}
+
+/// Landmarks as skin vertices of the rest body: the lateral point of the elbow, wrist and ankle
+/// slices, the front of the knee slice, the highest point.
+std::vector<NamedVertex> makeHumanLandmarks(const MakeHumanBody& b) {
+    std::vector<NamedVertex> out;
+    std::size_t top = 0;
+    for (std::size_t v = 0; v < b.mesh.vertexCount(); ++v)
+        if (b.mesh.positions[v][2] > b.mesh.positions[top][2]) top = v;
+    out.push_back({"vertex", top});
+    const char* bones[2] = {".L", ".R"};
+    const char* names[2] = {"_l", "_r"};
+    for (int s = 0; s < 2; ++s) {
+        double side = s == 0 ? 1 : -1;
+        std::string x = bones[s], n = names[s];
+        BodyPart arm = s == 0 ? BodyPart::ArmLeft : BodyPart::ArmRight, leg = s == 0 ? BodyPart::LegLeft : BodyPart::LegRight;
+        Vec3 shoulder = joint(b, "upperarm01" + x), elbow = joint(b, "lowerarm01" + x), wrist = joint(b, "wrist" + x);
+        Vec3 hip = joint(b, "upperleg01" + x), knee = joint(b, "lowerleg01" + x), ankle = joint(b, "foot" + x);
+        Vec3 humerus = (elbow - shoulder).normalized(), forearm = (wrist - elbow).normalized();
+        Vec3 thigh = (knee - hip).normalized(), shank = (ankle - knee).normalized();
+        out.push_back({"elbow" + n, extremeInSlice(b.mesh, arm, elbow, humerus, lateralTo(humerus, side))});
+        out.push_back({"wrist" + n, extremeInSlice(b.mesh, arm, wrist, forearm, lateralTo(forearm, side))});
+        out.push_back({"knee" + n, extremeInSlice(b.mesh, leg, knee, thigh, Vec3(0, -1, 0))}); // MakeHuman faces -y
+        out.push_back({"ankle" + n, extremeInSlice(b.mesh, leg, ankle, shank, lateralTo(shank, side))});
+    }
+    return out;
+}
+
+/// Closest approach of the thighs and knees (m), negative where they overlap: per 1 cm band of
+/// rest height between mid-thigh and 5 cm below the knee, the left leg's innermost x less the
+/// right's (the legs are mirror images, so their fronts and backs line up).
+double kneeGap(const MakeHumanBody& b, const io::Mesh& posed) {
+    double zKnee = joint(b, "lowerleg01.L").z(), zTop = 0.5 * (joint(b, "upperleg01.L").z() + zKnee), zBottom = zKnee - 0.05;
+    const int bands = std::max(1, int((zTop - zBottom) / 0.01));
+    std::vector<double> leftInner(bands, 1e9), rightInner(bands, -1e9);
+    for (std::size_t v = 0; v < posed.vertexCount(); ++v) {
+        double zRest = b.mesh.positions[v][2];
+        if (zRest < zBottom || zRest >= zTop) continue;
+        int band = std::min(bands - 1, int((zRest - zBottom) / 0.01));
+        double x = posed.positions[v][0];
+        if (posed.labels[v] == std::int32_t(BodyPart::LegLeft)) leftInner[band] = std::min(leftInner[band], x);
+        if (posed.labels[v] == std::int32_t(BodyPart::LegRight)) rightInner[band] = std::max(rightInner[band], x);
+    }
+    double gap = 1e9;
+    for (int i = 0; i < bands; ++i)
+        if (leftInner[i] < 1e8 && rightInner[i] > -1e8) gap = std::min(gap, leftInner[i] - rightInner[i]);
+    return gap;
+}
+
+/// Smallest x in [lo, hi] where the non-decreasing f reaches target, to (hi - lo) / 2048.
+template <class F>
+double solveIncreasing(F f, double lo, double hi, double target) {
+    if (f(lo) >= target) return lo;
+    for (int i = 0; i < 11; ++i) {
+        double mid = 0.5 * (lo + hi);
+        (f(mid) < target ? lo : hi) = mid;
+    }
+    return hi;
+}
+
+} // namespace
+
+MakeHumanBody loadMakeHumanBody(const std::string& dataDir, const MakeHumanBuild& build) {
+    fs::path root = fs::path(dataDir) / "makehuman";
+    io::ReadOptions options;
+    options.units = io::LengthUnit::Decimetre, options.up = io::UpAxis::Y, options.objGroups = {"body"};
+    MakeHumanBody b;
+    b.mesh = io::readMesh((root / "base.obj").string(), options);
+    b.mesh.normals.clear();
+    b.objVertices = readObjVertices(root / "base.obj");
+    // The body group is the first vertices of base.obj, kept in order by the reader, so target,
+    // joint and weight indices below its count address the same vertices.
+    for (std::size_t v = 0; v < b.mesh.vertexCount(); ++v)
+        for (int k = 0; k < 3; ++k)
+            if (v >= b.objVertices.size() || std::abs(b.objVertices[v][k] - b.mesh.positions[v][k]) > 1e-6f)
+                throw std::runtime_error((root / "base.obj").string() + ": the body group is not the first vertices of the file (vertex " +
+                                         std::to_string(v) + ")");
+    applyBuild(b.objVertices, root / "targets" / "macrodetails", build);
+    std::copy(b.objVertices.begin(), b.objVertices.begin() + b.mesh.vertexCount(), b.mesh.positions.begin());
+    b.rig = loadMakeHumanRig((root / "rigs" / "default.mhskel").string(), (root / "rigs" / "default_weights.mhw").string(),
+                             b.objVertices.size(), b.mesh.vertexCount());
+    b.joints = b.rig.joints(b.objVertices);
+    b.mesh.labels = rigLabels(b.rig);
+    return b;
+}
+
+io::Mesh poseMakeHumanMesh(const MakeHumanBody& body, const LimbAngles& angles, SkeletonPose* skeleton) {
+    SkeletonPose pose = poseSkeleton(body.rig, body.joints, angles);
+    io::Mesh posed = body.mesh;
+    posed.positions = skinPositions(body.rig, body.mesh.positions, pose);
+    if (skeleton) *skeleton = std::move(pose);
+    return posed;
+}
+
+double makeHumanArmClearance(const MakeHumanBody& b, const io::Mesh& posed, BodyPart side) {
+    std::string x = side == BodyPart::ArmLeft ? ".L" : ".R";
+    Vec3 shoulder = joint(b, "upperarm01" + x), elbow = joint(b, "lowerarm01" + x);
+    double upperThird = (elbow - shoulder).norm() / 3;
+    Vec3 humerus = (elbow - shoulder).normalized();
+    io::Mesh obstacles; // trunk and legs
+    obstacles.positions = posed.positions;
+    for (const io::Triangle& t : posed.triangles) {
+        bool keep = true;
+        for (std::uint32_t v : t) keep = keep && !isArm(posed.labels[v]) && posed.labels[v] != std::int32_t(BodyPart::Head);
+        if (keep) obstacles.triangles.push_back(t);
+    }
+    const double reach = 0.05;
+    MeshDistance distance(obstacles, reach);
+    double clearance = reach;
+    for (std::size_t v = 0; v < posed.vertexCount(); ++v) {
+        if (posed.labels[v] != std::int32_t(side) || (position(b.mesh, v) - shoulder).dot(humerus) < upperThird) continue;
+        const io::Vec3f& p = posed.positions[v];
+        clearance = std::min(clearance, distance.signedDistance(openvdb::Vec3d(p[0], p[1], p[2])));
+    }
+    return clearance;
+}
+
+LimbAngles makeHumanPostureAngles(const MakeHumanBody& b, const std::string& name) {
+    const Pose pose = posePreset(name);
+    const double deepest = -0.002; // m: the most a posture may press one limb into another
+    LimbAngles a;
+    a.elbowFlexionDeg = pose.elbowFlexionDeg;
+    if (std::isfinite(pose.kneeGap))
+        a.hipAbductionDeg = solveIncreasing([&](double deg) {
+            LimbAngles t = a;
+            t.hipAbductionDeg = deg;
+            return kneeGap(b, poseMakeHumanMesh(b, t));
+        }, -15, 45, std::max(pose.kneeGap, deepest));
+    else a.hipAbductionDeg = pose.hipAbductionDeg;
+    if (pose.handsJoined) {
+        double z = joint(b, "lowerarm01.L").z(), front = 1e9;
+        for (std::size_t v = 0; v < b.mesh.vertexCount(); ++v)
+            if (b.mesh.labels[v] == std::int32_t(BodyPart::Trunk) && std::abs(b.mesh.positions[v][2] - z) < 0.02)
+                front = std::min(front, double(b.mesh.positions[v][1]));
+        a.handsJoined = true, a.handsAt = Vec3(0, front - 0.06, z), a.wristGap = 0.08;
+        return a;
+    }
+    if (!std::isfinite(pose.armClearance)) {
+        a.armAbductionDeg = pose.shoulderAbductionDeg;
+        return a;
+    }
+    a.armAbductionDeg = solveIncreasing([&](double deg) {
+        LimbAngles t = a;
+        t.armAbductionDeg = deg;
+        io::Mesh posed = poseMakeHumanMesh(b, t);
+        return std::min(makeHumanArmClearance(b, posed, BodyPart::ArmLeft), makeHumanArmClearance(b, posed, BodyPart::ArmRight));
+    }, std::max(pose.minShoulderAbductionDeg, -10.0), 80, std::max(pose.armClearance, deepest));
+    return a;
+}
+
+Subject makeHumanSubject(const std::string& dataDir, const MakeHumanBuild& build, const std::string& pose) {
+    MakeHumanBody body = loadMakeHumanBody(dataDir, build);
+    std::vector<NamedVertex> landmarks = makeHumanLandmarks(body);
+    io::Mesh mesh = pose == "rest" ? body.mesh : poseMakeHumanMesh(body, makeHumanPostureAngles(body, pose));
     return finish(std::move(mesh), "makehuman gender " + std::to_string(build.gender) + " muscle " + std::to_string(build.muscle) +
-                                       " weight " + std::to_string(build.weight));
+                                       " weight " + std::to_string(build.weight) + " " + pose,
+                  std::move(landmarks));
 }
 
 Subject smplSubject(const std::string& objPath) {

@@ -53,7 +53,8 @@ std::string sharedData(const VirtualScanRequest& r) {
 }
 
 hw::Subject subjectFor(const VirtualScanRequest& r) {
-    if (r.subject == "makehuman") return hw::makeHumanSubject(sharedData(r), r.makehuman);
+    if (r.subject == "makehuman") return hw::makeHumanSubject(sharedData(r), r.makehuman, r.pose);
+    if (r.pose == "rest") throw NodeError("pose 'rest' is MakeHuman's own A pose: only for subject makehuman");
     if (r.subject == "smpl") return hw::smplSubject(sharedData(r) + "/smpl/human_" + r.smplBody + ".obj");
     return hw::makeBodySubject(bodyFor(r), hw::posePreset(r.pose), {r.voxel, 3});
 }
@@ -83,6 +84,9 @@ VirtualScanRequest requestFrom(const graph::Params& p) {
     s.outlierFraction = p.number("outliers");
     s.registrationTranslation = p.number("registration_mm") * 1e-3;
     s.registrationRotationDeg = p.number("registration_deg");
+    s.badTriangleFraction = p.number("bad_triangles");
+    s.nonManifoldFraction = p.number("non_manifold");
+    s.duplicateVertexFraction = p.number("duplicate_vertices");
     s.floor = p.boolean("floor");
     if (!p.boolean("markers")) s.markerGray = s.skinGray;
     if (s.noiseMax < s.noiseMin) throw NodeError("noise_max_mm must be at least noise_min_mm");
@@ -92,7 +96,7 @@ VirtualScanRequest requestFrom(const graph::Params& p) {
 
 void declareVirtual(NodeBuilder& b) {
     b.doc("Scans a virtual subject with the virtual multi-head structured-light scanner; outputs the scan and the ground truth.")
-        .version(1)
+        .version(2) // 2: makehuman posed by its rig and labelled from its weights; scanner defects
         .compute([](ComputeContext& ctx) {
             VirtualScanRequest r = requestFrom(ctx.params());
             ctx.progress(0.05, "subject");
@@ -111,7 +115,10 @@ void declareVirtual(NodeBuilder& b) {
     std::vector<std::string> presets = hw::bodyPresetNames();
     presets.push_back("ansur-female"), presets.push_back("ansur-male");
     b.choice("preset", "female-average", presets).doc("built-in body; ansur-* draws one from ANSUR II statistics with the seed");
-    b.choice("pose", "standard", hw::poseNames()).doc("built-in body posture");
+    std::vector<std::string> poses = hw::poseNames();
+    poses.push_back("rest");
+    b.choice("pose", "standard", poses)
+        .doc("posture; makehuman is posed by linear blend skinning with its default rig, 'rest' (makehuman only) keeps its A pose");
     b.number("stature", 0).range(0, 2.4).unit("m").doc("override the preset (0 keeps it)");
     b.number("chest_girth", 0).range(0, 2).unit("m").doc("override the preset (0 keeps it)");
     b.number("waist_girth", 0).range(0, 2).unit("m").doc("override the preset (0 keeps it)");
@@ -131,6 +138,9 @@ void declareVirtual(NodeBuilder& b) {
     b.number("outliers", 4e-4).range(0, 0.1).doc("fraction of points thrown along their ray by 2-15 cm");
     b.number("registration_mm", 0.25).range(0, 20).unit("mm").doc("SD of each head's registration offset");
     b.number("registration_deg", 0.02).range(0, 5).unit("deg").doc("SD of each head's registration rotation");
+    b.number("bad_triangles", 3e-4).range(0, 0.1).doc("merge defects: slivers, zero-area and repeated-index border triangles, per triangle");
+    b.number("non_manifold", 2e-4).range(0, 0.1).doc("merge defects: third triangles on edges where patches overlap, per triangle");
+    b.number("duplicate_vertices", 2e-4).range(0, 0.1).doc("merge defects: vertices doubled in place (unwelded seams), per triangle");
     b.boolean("floor", true).doc("scan the floor around the feet");
     b.boolean("markers", true).doc("dark 1 cm skin markers at the landmarks");
     b.integer("seed", 7).range(0, 1e15).doc("noise, outliers and registration errors follow from it");
@@ -177,7 +187,7 @@ int scanCommand(const std::vector<std::string>& args) {
         else if (a == "--resolution") r.scanner.imageHeight = std::stoi(value()), r.scanner.imageWidth = int(0.54 * r.scanner.imageHeight);
         else if (a == "--out") out = value();
         else if (a == "-h" || a == "--help") {
-            std::cout << "soma scan [--subject builtin|makehuman|smpl] [--preset NAME] [--pose NAME] [--seed N]\n"
+            std::cout << "soma scan [--subject builtin|makehuman|smpl] [--preset NAME] [--pose NAME|rest] [--seed N]\n"
                          "          [--voxel M] [--resolution ROWS] --out DIR\n"
                          "writes DIR/scan.ply, DIR/truth.ply, DIR/landmarks.csv|json, DIR/truth.json\n";
             return 0;

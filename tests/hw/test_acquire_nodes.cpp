@@ -1,10 +1,12 @@
 // acquire.virtual and acquire.file through the registry, the Landmarks value on disk, `soma scan`.
+#include "io/mesh_io.h"
 #include "nodes/register.h"
 #include "nodes/values/landmarks_value.h"
 #include "nodes/values/mesh_value.h"
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 
 using namespace soma;
@@ -48,4 +50,21 @@ TEST(AcquireNodes, ScanCommandWritesScanAndTruth) {
     for (const char* f : {"scan.ply", "truth.ply", "landmarks.csv", "landmarks.json", "truth.json"})
         EXPECT_TRUE(std::filesystem::exists(out + "/" + f)) << f;
     EXPECT_EQ(r.commands.at("scan").run({"--bogus"}), 2);
+}
+
+TEST(AcquireNodes, ScanCommandPosesMakeHumanAndRefusesRestForTheBuiltinBody) {
+    graph::Registries r;
+    nodes::registerAll(r);
+    std::string out = ::testing::TempDir() + "/soma_scan_makehuman";
+    EXPECT_EQ(r.commands.at("scan").run({"--pose", "rest", "--voxel", "0.012", "--resolution", "40", "--out", out}), 1)
+        << "the built-in body has no rest pose";
+    if (!std::filesystem::is_directory(std::string(SOMA_SHARED_DATA) + "/makehuman/rigs"))
+        GTEST_SKIP() << "shared data not found at " SOMA_SHARED_DATA " (MakeHuman scan skipped)";
+    setenv("SOMA_SHARED_DATA", SOMA_SHARED_DATA, 0);
+    ASSERT_EQ(r.commands.at("scan").run({"--subject", "makehuman", "--pose", "hands-joined", "--resolution", "60", "--out", out}), 0);
+    io::Mesh truth = io::readMesh(out + "/truth.ply");
+    ASSERT_EQ(truth.labels.size(), 13380u);
+    std::size_t arm = 0;
+    for (std::int32_t l : truth.labels) arm += l == 3 || l == 4;
+    EXPECT_GT(arm, 1000u) << "rig labels: both arms, hands included";
 }
