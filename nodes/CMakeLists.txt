@@ -42,3 +42,4 @@ target_link_libraries(soma_nodes PUBLIC soma_anthro)
 # Salient points, fast marching and radial symmetry graphs (issue 6).
 target_sources(soma_nodes PRIVATE values/points_value.cpp cass/cass.cpp cass/cass_nodes.cpp fastmarch/fastmarch_nodes.cpp
   lines/lines_nodes.cpp)
+target_sources(soma_nodes PRIVATE fastmarch/rsg_label.cpp lines/centerlines.cpp)

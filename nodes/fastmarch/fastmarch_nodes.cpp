@@ -1,6 +1,7 @@
 // fastmarch.solve (arrival times under a speed map) and fastmarch.paths (minimal paths to targets);
 // rsg.build and rsg.clean (radial symmetry graphs joining CASS points along maximal symmetry).
 #include "nodes/cass/context_interrupter.h"
+#include "nodes/fastmarch/rsg_label.h"
 #include "nodes/register.h"
 #include "nodes/values/graph_value.h"
 #include "nodes/values/grid_stack_value.h"
@@ -271,6 +272,55 @@ void declareClean(NodeBuilder& b) {
     b.number("min_radius", 0.0).min(0.0).unit("m").doc("lower bound of that distance (for points without a scale)");
 }
 
+void declareLabel(NodeBuilder& b) {
+    b.doc("Semantic labels for CASS points by path voting: each path of the graph votes the labels of the ends of its "
+          "nearest template path (equation (4): SMAPT scale difference at N points plus length difference).")
+        .version(1)
+        .compute([](ComputeContext& ctx) {
+            const SalientPoints& templatePoints = ctx.input<PointsValue>("template_points")->points();
+            if (templatePoints.labels.empty()) throw NodeError("template_points has no label column: label the template first");
+            SalientPoints points = ctx.input<PointsValue>("points")->points();
+            rsg::LabelSettings s;
+            s.samples = static_cast<std::size_t>(ctx.params().integer("samples"));
+            s.lengthWeight = ctx.params().number("length_weight");
+            std::vector<rsg::SymmetryPath> templatePaths, paths;
+            try {
+                templatePaths = rsg::symmetryPaths(ctx.input<GraphValue>("template_graph")->graph(), s.samples);
+                paths = rsg::symmetryPaths(ctx.input<GraphValue>("graph")->graph(), s.samples);
+            } catch (const std::invalid_argument& e) {
+                throw NodeError(e.what());
+            }
+            if (templatePaths.empty()) throw NodeError("template_graph has no paths");
+            const std::vector<rsg::PointLabel> labels = rsg::labelByPathVoting(templatePaths, templatePoints.labels, paths, points.size(), s);
+            std::vector<double> confidence, votes;
+            points.labels.clear();
+            for (const char* name : {"label_confidence", "label_votes"}) { // relabelling replaces the old columns
+                auto it = std::find(points.columnNames.begin(), points.columnNames.end(), name);
+                if (it == points.columnNames.end()) continue;
+                points.columns.erase(points.columns.begin() + (it - points.columnNames.begin()));
+                points.columnNames.erase(it);
+            }
+            std::size_t unlabelled = 0;
+            for (const rsg::PointLabel& l : labels) {
+                points.labels.push_back(l.label);
+                confidence.push_back(l.confidence);
+                votes.push_back(double(l.votes));
+                unlabelled += l.label.empty();
+            }
+            points.addColumn("label_confidence", std::move(confidence));
+            points.addColumn("label_votes", std::move(votes));
+            if (unlabelled) ctx.warn(fmt::format("{} of {} points got no vote (no path ends there)", unlabelled, points.size()));
+            ctx.setOutput("points", std::make_shared<PointsValue>(std::move(points)));
+        });
+    b.input("template_points", "Points").doc("the template's CASS points with a label per point (non-unique: 'arm' on both arms)");
+    b.input("template_graph", "Graph").doc("the template's radial symmetry graph (rsg.build on template_points)");
+    b.input("points", "Points").doc("the new shape's CASS points");
+    b.input("graph", "Graph").doc("the new shape's radial symmetry graph (rsg.build on points)");
+    b.output("points", "Points").doc("the new points with labels and columns label_confidence (top votes / all votes) and label_votes");
+    b.integer("samples", 10).range(1, 1000).doc("N of equation (4): evenly spaced scale samples along each path");
+    b.number("length_weight", 1.0).range(0.0, 1000.0).doc("alpha of equation (4): weight of the path-length difference");
+}
+
 } // namespace
 
 void registerFastMarchingNodes(graph::Registries& r) {
@@ -278,6 +328,7 @@ void registerFastMarchingNodes(graph::Registries& r) {
     r.nodes.add("fastmarch.paths", declarePaths);
     r.nodes.add("rsg.build", declareBuild);
     r.nodes.add("rsg.clean", declareClean);
+    r.nodes.add("rsg.label", declareLabel);
 }
 
 } // namespace soma::nodes

@@ -164,3 +164,65 @@ TEST_F(CassNodes, VesselnessIsHigherOnTheCylinderPartThanAtTheCaps) {
     EXPECT_GT(middle, 2 * cap);
     EXPECT_GT(std::abs(d[2]), 0.95); // along the capsule's axis
 }
+
+/// Two capsules along z side by side, touching: a thick one (R 0.1 m) on the z axis and a thin
+/// one (R 0.06 m) at x = 0.16 m, as an arm lies against the trunk.
+io::Mesh touchingCapsules(double length) {
+    io::Mesh thick = hw::capsule(0.1, length, 32), thin = hw::capsule(0.06, length, 24), out = thick;
+    const std::uint32_t base = static_cast<std::uint32_t>(out.positions.size());
+    for (const auto& p : thin.positions) out.positions.push_back({p[0] + 0.16f, p[1], p[2]});
+    for (const auto& t : thin.triangles) out.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+    return out;
+}
+
+TEST_F(CassNodes, TouchingCapsulesGetOneCenterlineEach) {
+    const double length = 0.5, voxel = 0.015;
+    const io::Mesh mesh = touchingCapsules(length);
+    std::vector<openvdb::Vec3s> points;
+    for (const auto& p : mesh.positions) points.emplace_back(p[0], p[1], p[2]);
+    std::vector<openvdb::Vec3I> triangles;
+    for (const auto& t : mesh.triangles) triangles.emplace_back(t[0], t[1], t[2]);
+    vdb::AreaProjectionSettings s;
+    s.voxelSize = voxel;
+    std::vector<double> radii;
+    for (int i = 3; i <= 8; ++i) radii.push_back(0.015 * i);
+    auto r = vdb::multiscaleAreaProjection<openvdb::FloatGrid>(vdb::sampleTriangleMesh(points, triangles, voxel / 2), radii, s);
+    std::vector<nodes::GridStackValue::Scale> scales;
+    for (std::size_t i = 0; i < r.scales.size(); ++i) scales.push_back({r.radii[i], r.scales[i]});
+    auto stack = std::make_shared<nodes::GridStackValue>(scales, r.jmapt, r.smapt);
+    auto v = run("lines.vesselness", {{"mapt", stack}});
+    auto out = run("lines.centerlines", {{"vesselness", v.at("vesselness")}, {"direction", v.at("direction")}});
+    const nodes::ShapeGraph& g = graph::valueAs<nodes::GraphValue>(out.at("lines"))->graph();
+    // Per capsule: the longest line whose nodes all lie nearer that capsule's axis, and its largest distance to it.
+    const double axisX[2] = {0.0, 0.16};
+    double longest[2] = {0, 0}, off[2] = {0, 0};
+    std::size_t mixed = 0;
+    for (const auto& line : g.polylines) {
+        int side = -1;
+        double len = 0, worst = 0;
+        for (std::size_t i = 0; i < line.size(); ++i) {
+            const io::Vec3f& p = g.nodes[line[i]];
+            const int nearer = std::hypot(p[0] - axisX[0], p[1]) < std::hypot(p[0] - axisX[1], p[1]) ? 0 : 1;
+            if (side >= 0 && nearer != side) side = 2;
+            if (side < 0) side = nearer;
+            if (side < 2) worst = std::max(worst, std::hypot(p[0] - axisX[side], double(p[1])));
+            if (i) {
+                const io::Vec3f& q = g.nodes[line[i - 1]];
+                len += std::sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2]));
+            }
+        }
+        if (side == 2) {
+            ++mixed;
+            continue;
+        }
+        if (len > longest[side]) longest[side] = len, off[side] = worst;
+    }
+    std::printf("touching capsules: %zu lines, %zu crossing between the capsules; longest on the thick one %.3f m (%.2f voxel off its axis), "
+                "on the thin one %.3f m (%.2f voxel off)\n",
+                g.polylines.size(), mixed, longest[0], off[0] / voxel, longest[1], off[1] / voxel);
+    EXPECT_EQ(mixed, 0u);
+    EXPECT_GT(longest[1], 0.6 * length); // the thin capsule keeps its own line along its cylinder
+    EXPECT_GT(longest[0], 0.6 * length);
+    // Measured 1.15 voxel: the thick capsule's transform pulls the thin one's ridge a little toward it.
+    EXPECT_LT(off[1] / voxel, 1.5);
+}

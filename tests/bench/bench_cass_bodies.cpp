@@ -1,0 +1,355 @@
+// Issue 6 experiments on the built-in virtual body (hw/subjects/body.h), printed as tables for
+// docs/cass.md. Not a unit test (minutes, not seconds):
+//   labels        rsg.label from one labelled template (female-average, standard pose) to other
+//                 builds and poses; truth from the body's construction (the part whose primitive
+//                 is nearest to the point, refined by the nearest joint landmark).
+//   repeatability the 15 strongest CASS points of the full mesh vs. after removing 50% of the
+//                 faces at random (5 seeds): share with a match within one scale radius.
+//   centerline    lines.centerlines on a subject whose arms touch the trunk: mean distance of the
+//                 arm lines to the true arm axis, beside CGAL's mean-curvature skeleton.
+//   all           the three, in that order.
+//   labels-holes  the same with 50% of each target's faces removed (threshold 0.1).
+// Usage: bench_cass_bodies [labels|labels-holes|repeatability|centerline|all] [voxel_m, default 0.015]
+// Environment (centerline): LINES_MAP=mapt|jmapt, LINES_ANGLE (deg), LINES_THRESHOLD, NO_CGAL=1.
+#include "graph/registry.h"
+#include "hw/subjects/body.h"
+#include "nodes/register.h"
+#include "nodes/segment/mcf_skeleton.h"
+#include "nodes/values/graph_value.h"
+#include "nodes/values/grid_stack_value.h"
+#include "nodes/values/grid_value.h"
+#include "nodes/values/points_value.h"
+#include "vdb/area_projection.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <random>
+#include <string>
+
+using namespace soma;
+using openvdb::Vec3d;
+
+namespace {
+
+graph::Registries& registries() {
+    static graph::Registries r = [] {
+        graph::Registries reg;
+        nodes::registerValueTypes(reg);
+        nodes::registerCassNodes(reg);
+        nodes::registerFastMarchingNodes(reg);
+        nodes::registerLinesNodes(reg);
+        return reg;
+    }();
+    return r;
+}
+
+std::map<std::string, double> gTimes; // seconds per node type, summed
+
+std::map<std::string, graph::ValuePtr> runNode(const std::string& type, std::map<std::string, graph::ValuePtr> inputs,
+                                               const std::map<std::string, graph::ParamValue>& set = {}) {
+    const graph::NodeType* node = registries().nodes.find(type);
+    graph::Params params;
+    for (const graph::ParamDecl& p : node->params)
+        if (p.defaultValue) params.set(p.name, *p.defaultValue);
+    for (const auto& [name, value] : set) params.set(name, value);
+    graph::ComputeContext ctx(*node, "bench", "0123456789abcdef", params, std::move(inputs), std::filesystem::temp_directory_path(),
+                              [](double, const std::string&) {}, [&](const std::string& w) { std::fprintf(stderr, "  %s: %s\n", type.c_str(), w.c_str()); },
+                              nullptr);
+    const auto t0 = std::chrono::steady_clock::now();
+    node->compute(ctx);
+    gTimes[type] += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return ctx.outputs();
+}
+
+std::vector<double> gRadii = [] {
+    std::vector<double> r;
+    for (int i = 3; i <= 20; ++i) r.push_back(0.01 * i); // m: hands and feet (about 4 cm) to the trunk (15-20 cm)
+    return r;
+}();
+
+std::shared_ptr<nodes::GridStackValue> maptOf(const io::Mesh& mesh, double voxel) {
+    std::vector<openvdb::Vec3s> points;
+    for (const auto& p : mesh.positions) points.emplace_back(p[0], p[1], p[2]);
+    std::vector<openvdb::Vec3I> triangles;
+    for (const auto& t : mesh.triangles) triangles.emplace_back(t[0], t[1], t[2]);
+    vdb::AreaProjectionSettings s;
+    s.voxelSize = voxel;
+    const auto t0 = std::chrono::steady_clock::now();
+    auto r = vdb::multiscaleAreaProjection<openvdb::FloatGrid>(vdb::sampleTriangleMesh(points, triangles, voxel / 2), gRadii, s, true);
+    gTimes["apt.multiscale (library call)"] += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::vector<nodes::GridStackValue::Scale> scales;
+    for (std::size_t i = 0; i < r.scales.size(); ++i) scales.push_back({r.radii[i], r.scales[i]});
+    return std::make_shared<nodes::GridStackValue>(scales, r.jmapt, r.smapt);
+}
+
+struct Analysis {
+    std::shared_ptr<nodes::GridStackValue> stack;
+    graph::ValuePtr cass, rsg;
+    const nodes::SalientPoints& points() const { return graph::valueAs<nodes::PointsValue>(cass)->points(); }
+};
+
+Analysis analyse(const io::Mesh& mesh, double voxel, bool withGraph, double threshold = 0.2) {
+    Analysis a;
+    a.stack = maptOf(mesh, voxel);
+    a.cass = runNode("cass.extract", {{"mapt", a.stack}}, {{"max_points", std::int64_t(15)}, {"threshold", threshold}}).at("points");
+    if (withGraph) a.rsg = runNode("rsg.build", {{"points", a.cass}, {"stack", a.stack}}).at("graph");
+    return a;
+}
+
+hw::Subject bodySubject(const std::string& preset, const std::string& pose) {
+    hw::BodyMeshOptions o;
+    o.voxel = 0.008; // the mesh only feeds a 1-2 cm MAPT
+    return hw::makeBodySubject(hw::bodyPreset(preset), hw::posePreset(pose), o);
+}
+
+/// `mesh` with each face dropped with probability `share` (holes everywhere, area kept ~ 1 - share).
+io::Mesh withoutFaces(const io::Mesh& mesh, double share, unsigned seed) {
+    std::mt19937 rng(seed);
+    std::bernoulli_distribution drop(share);
+    io::Mesh out;
+    out.positions = mesh.positions;
+    for (const auto& t : mesh.triangles)
+        if (!drop(rng)) out.triangles.push_back(t);
+    return out;
+}
+
+// ---- labels -------------------------------------------------------------------------------
+
+const hw::Landmark* landmark(const std::vector<hw::Landmark>& all, const std::string& name) {
+    for (const auto& l : all)
+        if (l.name == name) return &l;
+    return nullptr;
+}
+
+/// The label a point gets from the body's construction: its part, refined for limbs by the
+/// nearest joint landmark of that side and for the trunk by the navel height.
+std::string truthLabel(const hw::BodyShape& body, const std::vector<hw::Landmark>& marks, const Vec3d& p, bool fine) {
+    const hw::BodyPart part = body.part(p);
+    if (part == hw::BodyPart::Head) return "head";
+    if (part == hw::BodyPart::Trunk) {
+        if (!fine) return "trunk";
+        const hw::Landmark* navel = landmark(marks, "navel");
+        return navel && p[2] < navel->position[2] ? "pelvis" : "chest";
+    }
+    const bool arm = part == hw::BodyPart::ArmLeft || part == hw::BodyPart::ArmRight;
+    if (!fine) return arm ? "arm" : "leg";
+    const std::string side = (part == hw::BodyPart::ArmLeft || part == hw::BodyPart::LegLeft) ? "_l" : "_r";
+    const std::vector<std::pair<std::string, std::string>> joints =
+        arm ? std::vector<std::pair<std::string, std::string>>{{"acromion", "shoulder"}, {"elbow", "elbow"}, {"wrist", "hand"}}
+            : std::vector<std::pair<std::string, std::string>>{{"trochanterion", "thigh"}, {"knee", "knee"}, {"ankle", "foot"}};
+    std::string best = arm ? "arm" : "leg";
+    double bestD = 1e300;
+    for (const auto& [mark, label] : joints) {
+        const hw::Landmark* l = landmark(marks, mark + side);
+        if (!l) continue;
+        const double d = (l->position - p).length();
+        if (d < bestD) bestD = d, best = label;
+    }
+    return best;
+}
+
+struct Body {
+    std::string preset, pose;
+};
+
+/// With `holes`, every target loses 50% of its faces (seed 1) and its CASS threshold halves to
+/// 0.1 with its area (the MAPT scales with the projected area); the template stays whole.
+void labelsExperiment(double voxel, bool holes) {
+    const Body templ{"female-average", "standard"};
+    const std::vector<Body> targets = {{"female-average", "arms-relaxed"}, {"female-average", "legs-apart"},
+                                       {"female-average", "arms-touching"}, {"female-thin", "standard"},
+                                       {"female-obese", "standard"},       {"female-obese", "arms-relaxed"},
+                                       {"male-average", "standard"},       {"male-average", "legs-apart"},
+                                       {"male-athletic", "standard"},      {"male-obese", "arms-relaxed"},
+                                       {"male-average", "hands-joined"}};
+    hw::Subject ts = bodySubject(templ.preset, templ.pose);
+    hw::BodyShape tshape(hw::bodyPreset(templ.preset), hw::posePreset(templ.pose));
+    Analysis ta = analyse(ts.mesh, voxel, true);
+    std::printf("\n## labels: template %s %s, voxel %.3f m, %zu CASS points%s\n", templ.preset.c_str(), templ.pose.c_str(), voxel, ta.points().size(),
+                holes ? "; targets with 50% of their faces removed, threshold 0.1" : "");
+    for (bool fine : {false, true}) {
+        nodes::SalientPoints labelled = ta.points();
+        labelled.labels.clear();
+        for (const auto& p : labelled.positions) labelled.labels.push_back(truthLabel(tshape, ts.landmarks, Vec3d(p[0], p[1], p[2]), fine));
+        std::printf("\n### %s labels; template:", fine ? "fine" : "coarse");
+        for (const auto& l : labelled.labels) std::printf(" %s", l.c_str());
+        std::printf("\n| subject | pose | points | correct | share |\n|---|---|---|---|---|\n");
+        std::size_t allPoints = 0, allCorrect = 0;
+        static std::map<std::string, Analysis> cache;
+        for (const Body& t : targets) {
+            const std::string key = t.preset + "/" + t.pose;
+            hw::Subject s = bodySubject(t.preset, t.pose);
+            hw::BodyShape shape(hw::bodyPreset(t.preset), hw::posePreset(t.pose));
+            if (!cache.count(key)) cache[key] = holes ? analyse(withoutFaces(s.mesh, 0.5, 1), voxel, true, 0.1) : analyse(s.mesh, voxel, true);
+            const Analysis& a = cache[key];
+            auto out = runNode("rsg.label", {{"template_points", std::make_shared<nodes::PointsValue>(labelled)}, {"template_graph", ta.rsg},
+                                             {"points", a.cass}, {"graph", a.rsg}})
+                           .at("points");
+            const nodes::SalientPoints& got = graph::valueAs<nodes::PointsValue>(out)->points();
+            std::size_t correct = 0;
+            for (std::size_t i = 0; i < got.size(); ++i)
+                correct += got.labels[i] == truthLabel(shape, s.landmarks, Vec3d(got.positions[i][0], got.positions[i][1], got.positions[i][2]), fine);
+            allPoints += got.size(), allCorrect += correct;
+            std::printf("| %s | %s | %zu | %zu | %.0f%% |\n", t.preset.c_str(), t.pose.c_str(), got.size(), correct, 100.0 * correct / std::max<std::size_t>(1, got.size()));
+        }
+        std::printf("| all | | %zu | %zu | %.1f%% |\n", allPoints, allCorrect, 100.0 * allCorrect / std::max<std::size_t>(1, allPoints));
+    }
+}
+
+// ---- repeatability --------------------------------------------------------------------------
+
+/// Share of `full`'s points with a point of `other` within the full point's scale.
+double matchedShare(const nodes::SalientPoints& full, const nodes::SalientPoints& other) {
+    const std::vector<double>& scale = *full.column("scale");
+    std::size_t matched = 0;
+    for (std::size_t i = 0; i < full.size(); ++i) {
+        const Vec3d p(full.positions[i][0], full.positions[i][1], full.positions[i][2]);
+        for (const auto& q : other.positions)
+            if ((Vec3d(q[0], q[1], q[2]) - p).length() <= scale[i]) {
+                ++matched;
+                break;
+            }
+    }
+    return full.size() ? double(matched) / full.size() : 0.0;
+}
+
+void repeatabilityExperiment(double voxel) {
+    std::printf("\n## repeatability: 15 strongest CASS points, 50%% of the faces removed, 5 seeds, voxel %.3f m\n", voxel);
+    std::printf("| subject | pose | faces | points | matched (threshold 0.2) | points | matched (threshold 0.1) |\n|---|---|---|---|---|---|---|\n");
+    for (const Body& b : std::vector<Body>{{"female-average", "standard"}, {"male-obese", "arms-relaxed"}}) {
+        hw::Subject s = bodySubject(b.preset, b.pose);
+        const Analysis full = analyse(s.mesh, voxel, false);
+        double share[2] = {0, 0}, points[2] = {0, 0};
+        for (unsigned seed = 1; seed <= 5; ++seed) {
+            const io::Mesh holey = withoutFaces(s.mesh, 0.5, seed);
+            for (int t = 0; t < 2; ++t) {
+                const Analysis h = analyse(holey, voxel, false, t == 0 ? 0.2 : 0.1);
+                share[t] += matchedShare(full.points(), h.points()) / 5;
+                points[t] += double(h.points().size()) / 5;
+            }
+        }
+        std::printf("| %s | %s | %zu | %.1f | %.0f%% | %.1f | %.0f%% |\n", b.preset.c_str(), b.pose.c_str(), s.mesh.triangles.size(), points[0],
+                    100 * share[0], points[1], 100 * share[1]);
+    }
+}
+
+// ---- centerline -----------------------------------------------------------------------------
+
+/// The true arm axis: centroids of horizontal slices (1 cm) of the interior points the body
+/// assigns to the arm. Slices of a round cone are ellipses centred on its axis, and the
+/// part assignment (nearest primitive) keeps the arm's whole section where it touches the trunk.
+std::vector<Vec3d> armAxis(const hw::BodyShape& body, hw::BodyPart arm, double step) {
+    const openvdb::BBoxd box = body.bounds(0.0);
+    std::map<int, std::pair<Vec3d, int>> slices;
+    for (double z = box.min()[2]; z <= box.max()[2]; z += step)
+        for (double y = box.min()[1]; y <= box.max()[1]; y += step)
+            for (double x = box.min()[0]; x <= box.max()[0]; x += step) {
+                const Vec3d p(x, y, z);
+                if (body.distance(p) >= 0 || body.part(p) != arm) continue;
+                auto& s = slices[int(std::lround(z / 0.01))];
+                s.first += p, s.second += 1;
+            }
+    std::vector<Vec3d> axis;
+    for (const auto& [k, s] : slices)
+        if (s.second >= 4) axis.push_back(s.first / s.second);
+    return axis;
+}
+
+double polylineDistance(const Vec3d& p, const std::vector<Vec3d>& line) {
+    double best = 1e300;
+    for (std::size_t i = 0; i + 1 < line.size(); ++i) {
+        const Vec3d ab = line[i + 1] - line[i];
+        const double t = std::clamp((p - line[i]).dot(ab) / std::max(1e-18, ab.lengthSqr()), 0.0, 1.0);
+        best = std::min(best, (p - (line[i] + t * ab)).length());
+    }
+    return best;
+}
+
+struct AxisFit {
+    double meanDistance = 0, coverage = 0; ///< m; share of the axis within 2 cm of the lines
+    std::size_t nodes = 0;
+};
+
+/// The graph's nodes the body assigns to `arm`, against the true axis of that arm.
+AxisFit fitToAxis(const nodes::ShapeGraph& g, const hw::BodyShape& body, hw::BodyPart arm, const std::vector<Vec3d>& axis) {
+    AxisFit f;
+    std::vector<Vec3d> nodesOnArm;
+    for (const auto& n : g.nodes) {
+        const Vec3d p(n[0], n[1], n[2]);
+        if (body.part(p) != arm) continue;
+        nodesOnArm.push_back(p);
+        f.meanDistance += polylineDistance(p, axis);
+    }
+    f.nodes = nodesOnArm.size();
+    if (f.nodes) f.meanDistance /= f.nodes;
+    std::size_t covered = 0;
+    for (const Vec3d& a : axis) {
+        double d = 1e300;
+        for (const Vec3d& p : nodesOnArm) d = std::min(d, (p - a).length());
+        covered += d < 0.02;
+    }
+    f.coverage = axis.empty() ? 0.0 : double(covered) / axis.size();
+    return f;
+}
+
+void centerlineExperiment(double voxel) {
+    for (const Body& b : std::vector<Body>{{"female-obese", "arms-touching"}, {"female-average", "arms-touching"}}) {
+        hw::Subject s = bodySubject(b.preset, b.pose);
+        hw::BodyShape body(hw::bodyPreset(b.preset), hw::posePreset(b.pose));
+        auto stack = maptOf(s.mesh, voxel);
+        const std::string map = getenv("LINES_MAP") ? getenv("LINES_MAP") : "mapt";
+        const double angle = getenv("LINES_ANGLE") ? std::stod(getenv("LINES_ANGLE")) : 30.0;
+        const double threshold = getenv("LINES_THRESHOLD") ? std::stod(getenv("LINES_THRESHOLD")) : 0.2;
+        auto v = runNode("lines.vesselness", {{"mapt", stack}}, {{"map", map}});
+        auto lines = runNode("lines.centerlines", {{"vesselness", v.at("vesselness")}, {"direction", v.at("direction")}},
+                             {{"max_angle", angle}, {"threshold", threshold}})
+                         .at("lines");
+        std::printf("\nlines.vesselness map=%s; lines.centerlines max_angle=%.0f threshold=%.2f\n", map.c_str(), angle, threshold);
+        const nodes::ShapeGraph& g = graph::valueAs<nodes::GraphValue>(lines)->graph();
+        const auto t0 = std::chrono::steady_clock::now();
+        nodes::ShapeGraph skeleton = getenv("NO_CGAL") ? nodes::ShapeGraph() : segment::meanCurvatureSkeleton(s.mesh);
+        const double tSkeleton = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        std::printf("\n## centerline: %s %s, voxel %.3f m, %zu lines; mesh %zu faces, CGAL skeleton %.1f s\n", b.preset.c_str(), b.pose.c_str(),
+                    voxel, g.polylines.size(), s.mesh.triangles.size(), tSkeleton);
+        std::printf("| line | length (m) | nodes | part at its middle | mean vesselness |\n|---|---|---|---|---|\n");
+        for (std::size_t k = 0; k < g.polylines.size(); ++k) {
+            const auto& line = g.polylines[k];
+            double length = 0, v = 0;
+            for (std::size_t i = 0; i < line.size(); ++i) {
+                v += g.nodeScalars.at("vesselness")[line[i]] / line.size();
+                if (i) {
+                    const auto &p = g.nodes[line[i - 1]], &q = g.nodes[line[i]];
+                    length += std::sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2]));
+                }
+            }
+            const auto& mid = g.nodes[line[line.size() / 2]];
+            std::printf("| %zu | %.3f | %zu | %s | %.3f |\n", k, length, line.size(), hw::bodyPartName(body.part(Vec3d(mid[0], mid[1], mid[2]))), v);
+        }
+        std::printf("| arm | method | nodes on the arm | mean distance to the axis (cm) | axis covered within 2 cm |\n|---|---|---|---|---|\n");
+        for (hw::BodyPart arm : {hw::BodyPart::ArmLeft, hw::BodyPart::ArmRight}) {
+            const std::vector<Vec3d> axis = armAxis(body, arm, 0.005);
+            const AxisFit ours = fitToAxis(g, body, arm, axis), cgal = fitToAxis(skeleton, body, arm, axis);
+            std::printf("| %s | lines.centerlines | %zu | %.2f | %.0f%% |\n", hw::bodyPartName(arm), ours.nodes, 100 * ours.meanDistance, 100 * ours.coverage);
+            std::printf("| %s | CGAL mean-curvature skeleton | %zu | %.2f | %.0f%% |\n", hw::bodyPartName(arm), cgal.nodes, 100 * cgal.meanDistance, 100 * cgal.coverage);
+        }
+    }
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    openvdb::initialize();
+    const std::string what = argc > 1 ? argv[1] : "all";
+    const double voxel = argc > 2 ? std::stod(argv[2]) : 0.015;
+    const auto t0 = std::chrono::steady_clock::now();
+    if (what == "labels" || what == "all") labelsExperiment(voxel, false);
+    if (what == "labels-holes" || what == "all") labelsExperiment(voxel, true);
+    if (what == "repeatability" || what == "all") repeatabilityExperiment(voxel);
+    if (what == "centerline" || what == "all") centerlineExperiment(voxel);
+    std::printf("\n## time per node (s, summed over the calls above; %.0f s in all)\n", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    for (const auto& [type, s] : gTimes) std::printf("| %s | %.1f |\n", type.c_str(), s);
+    return 0;
+}
