@@ -16,17 +16,52 @@ using Vec3 = openvdb::Vec3d;
 
 Vec3 at(const io::Mesh& m, std::uint32_t i) { return Vec3(m.positions[i][0], m.positions[i][1], m.positions[i][2]); }
 
+std::size_t countDegenerateTriangles(const io::Mesh& m) {
+    std::size_t n = 0;
+    for (const io::Triangle& t : m.triangles) {
+        if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) { ++n; continue; }
+        Vec3 a = at(m, t[0]), b = at(m, t[1]), c = at(m, t[2]);
+        double area = 0.5 * (b - a).cross(c - a).length();
+        double longest = std::max({(b - a).length(), (c - b).length(), (a - c).length()});
+        n += area < 1e-12 || 2 * area / longest < 0.02 * longest;
+    }
+    return n;
+}
+
+std::size_t countDuplicateVertices(const io::Mesh& m) {
+    std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> seen; // hash of the exact coordinates
+    std::size_t n = 0;
+    for (std::uint32_t v = 0; v < m.vertexCount(); ++v) {
+        const io::Vec3f& p = m.positions[v];
+        std::uint64_t h = std::hash<float>()(p[0]) * 0x9E3779B97F4A7C15ull ^ std::hash<float>()(p[1]) * 0xBF58476D1CE4E5B9ull ^
+                          std::hash<float>()(p[2]);
+        std::vector<std::uint32_t>& same = seen[h];
+        bool duplicate = false;
+        for (std::uint32_t u : same) duplicate = duplicate || m.positions[u] == p;
+        n += duplicate;
+        if (!duplicate) same.push_back(v);
+    }
+    return n;
+}
+
 } // namespace
 
 ScanStatistics scanStatistics(const io::Mesh& scan) {
     ScanStatistics s;
     s.points = scan.vertexCount();
     s.triangles = scan.triangleCount();
-    io::EdgeUses uses = io::countEdgeUses(scan.triangles);
+    // A triangle with a repeated index has no edges; it counts as degenerate.
+    std::vector<io::Triangle> proper;
+    proper.reserve(scan.triangles.size());
+    for (const io::Triangle& t : scan.triangles)
+        if (t[0] != t[1] && t[1] != t[2] && t[2] != t[0]) proper.push_back(t);
+    io::EdgeUses uses = io::countEdgeUses(proper);
     io::OpenEdges open = io::countOpenEdges(uses);
     s.boundaryEdges = open.boundary;
     s.nonManifoldEdges = open.nonManifold;
     s.boundaryLoops = io::countBoundaryLoops(uses);
+    s.degenerateTriangles = countDegenerateTriangles(scan);
+    s.duplicateVertices = countDuplicateVertices(scan);
     return s;
 }
 
@@ -53,20 +88,38 @@ MeshDistance::MeshDistance(const io::Mesh& mesh, double reach) : mesh_(mesh), ce
     }
 }
 
-double MeshDistance::operator()(const openvdb::Vec3d& p) const {
+double MeshDistance::nearest(const openvdb::Vec3d& p, openvdb::Vec3d& closest, std::int64_t& triangle) const {
     openvdb::Coord c = openvdb::Coord::floor(p / cell_) - lo_;
     double best = cell_;
+    triangle = -1;
     for (int x = c.x() - 1; x <= c.x() + 1; ++x)
         for (int y = c.y() - 1; y <= c.y() + 1; ++y)
             for (int z = c.z() - 1; z <= c.z() + 1; ++z) {
                 if (x < 0 || y < 0 || z < 0 || x >= dims_.x() || y >= dims_.y() || z >= dims_.z()) continue;
                 for (std::uint32_t t : buckets_[(std::size_t(x) * dims_.y() + y) * dims_.z() + z]) {
                     const io::Triangle& tri = mesh_.triangles[t];
-                    double d2 = vdb::pointTriangleDistanceSquared(p, at(mesh_, tri[0]), at(mesh_, tri[1]), at(mesh_, tri[2]));
-                    best = std::min(best, std::sqrt(d2));
+                    Vec3 q = vdb::closestPointOnTriangle(p, at(mesh_, tri[0]), at(mesh_, tri[1]), at(mesh_, tri[2]));
+                    double d = (q - p).length();
+                    if (d < best) best = d, closest = q, triangle = t;
                 }
             }
     return best;
+}
+
+double MeshDistance::operator()(const openvdb::Vec3d& p) const {
+    Vec3 q;
+    std::int64_t t;
+    return nearest(p, q, t);
+}
+
+double MeshDistance::signedDistance(const openvdb::Vec3d& p) const {
+    Vec3 q;
+    std::int64_t t;
+    double d = nearest(p, q, t);
+    if (t < 0) return d;
+    const io::Triangle& tri = mesh_.triangles[t];
+    Vec3 n = (at(mesh_, tri[1]) - at(mesh_, tri[0])).cross(at(mesh_, tri[2]) - at(mesh_, tri[0]));
+    return n.dot(p - q) < 0 ? -d : d;
 }
 
 std::vector<bool> coveredVertices(const io::Mesh& truth, const io::Mesh& scan, double radius) {
