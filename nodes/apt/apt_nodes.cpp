@@ -92,6 +92,7 @@ Prepared prepare(const ComputeContext& ctx) {
     out.settings.kernelScale = ctx.params().number("kernel_scale");
     out.settings.kernel = ctx.params().text("kernel") == "gaussian" ? vdb::ProjectionKernel::Gaussian : vdb::ProjectionKernel::Sphere;
     out.settings.side = sideParam(ctx);
+    out.settings.gaussianTolerance = ctx.params().number("gaussian_tolerance");
     return out;
 }
 
@@ -100,6 +101,7 @@ void declareCommon(NodeBuilder& b) {
     b.number("voxel", 0.0).range(0.0, 10.0).unit("m").doc("voxel edge; 0: the thesis's s = sqrt(A / (80 pi))");
     b.number("kernel_scale", 0.5).range(0.05, 0.95).doc("c: the kernel radius is sigma = c R");
     b.choice("kernel", "sphere", {"sphere", "gaussian"}).doc("sphere: eq. (1); gaussian: the generalised kernel, same cylinder value");
+    b.number("gaussian_tolerance", 0.0).range(0.0, 0.5).doc("gaussian kernel: MAPT values below this stay inactive (1e-2: as sparse as the sphere kernel)");
     b.choice("side", "inward", {"inward", "outward", "both"}).doc("parallel surface(s) to project onto; both for unoriented scans");
     b.number("density", 4.0).range(0.25, 256.0).unit("samples/voxel^2").doc("area samples per voxel face area (triangle meshes)");
     b.boolean("vertex_normals", false).doc("project along interpolated vertex normals instead of face normals");

@@ -104,6 +104,20 @@ TEST_F(Fixture, SingleNodeGivesOneAtTheCentreOfASphere) {
     EXPECT_TRUE(grid->getMetadata<openvdb::DoubleMetadata>("soma_radius"));
 }
 
+TEST_F(Fixture, GaussianToleranceLeavesOnlyValuesAboveItActive) {
+    auto grid = [&](double tolerance) {
+        auto out = run("apt.single", {{"mesh", sphereMesh(0.1)}},
+                       {{"radius", 0.1}, {"voxel", 0.01}, {"kernel", std::string("gaussian")}, {"gaussian_tolerance", tolerance}});
+        return graph::valueAs<nodes::GridValue>(out.at("grid"))->floatGrid();
+    };
+    auto all = grid(0.0), pruned = grid(1e-2);
+    EXPECT_LT(pruned->activeVoxelCount(), all->activeVoxelCount());
+    float lowest = 1;
+    for (auto it = pruned->cbeginValueOn(); it; ++it) lowest = std::min(lowest, *it);
+    EXPECT_GE(lowest, 1e-2f);
+    EXPECT_NEAR(test::valueAt(*pruned, {0, 0, 0}), test::valueAt(*all, {0, 0, 0}), 1e-6); // kept values unchanged
+}
+
 TEST_F(Fixture, MultiscaleNodeUsesTheThesisDefaults) {
     // Sphere of area A: s = sqrt(A / 80 pi) = R / sqrt(20); radii s .. 5s; voxel s.
     auto out = run("apt.multiscale", {{"mesh", sphereMesh(0.2)}}, {{"count", std::int64_t(5)}});
