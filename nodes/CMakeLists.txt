@@ -43,3 +43,9 @@ target_link_libraries(soma_nodes PUBLIC soma_anthro)
 target_sources(soma_nodes PRIVATE values/points_value.cpp cass/cass.cpp cass/cass_nodes.cpp fastmarch/fastmarch_nodes.cpp
   lines/lines_nodes.cpp)
 target_sources(soma_nodes PRIVATE fastmarch/rsg_label.cpp lines/centerlines.cpp)
+
+# soma validate (issue 8): the cohort harness needs the statistics library.
+if(TARGET soma_stats)
+  target_sources(soma_nodes PRIVATE measure/validation.cpp measure/validate_command.cpp)
+  set_source_files_properties(measure/validate_command.cpp PROPERTIES COMPILE_DEFINITIONS SOMA_PIPELINE_DIR="${PROJECT_SOURCE_DIR}/pipelines")
+endif()

@@ -52,6 +52,7 @@ void registerAll(graph::Registries& r) {
     registerStandardMeasureNodes(r);
 #ifdef SOMA_HAVE_STATS
     registerStatsNodes(r);
+    registerValidateCommand(r);
 #endif
 }
 

@@ -33,5 +33,7 @@ void registerFastMarchingNodes(graph::Registries& registries);
 void registerLinesNodes(graph::Registries& registries);
 /// stats.* nodes, io.read_table and the `soma stats` command (when nodes/stats is built).
 void registerStatsNodes(graph::Registries& registries);
+/// The `soma validate` command (issue 8; needs nodes/stats).
+void registerValidateCommand(graph::Registries& registries);
 
 } // namespace soma::nodes

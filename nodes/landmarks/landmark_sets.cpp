@@ -161,17 +161,22 @@ void checkPlausible(const std::vector<Row>& rows, const std::string& path, const
 } // namespace
 
 Labelling labelMarkers(const std::vector<std::array<double, 3>>& markers, const std::vector<NamedPosition>& expected,
-                       const LabelParameters& lp) {
+                       const LabelParameters& lp, const std::vector<bool>& merged) {
     struct Pair { double d; std::size_t name, marker; };
     std::vector<Pair> pairs;
-    for (std::size_t n = 0; n < expected.size(); ++n)
+    std::vector<bool> nameUsed(expected.size(), false), markerUsed(markers.size(), false);
+    Labelling out;
+    for (std::size_t n = 0; n < expected.size(); ++n) {
+        Pair nearest{lp.maxDistance, n, markers.size()};
         for (std::size_t m = 0; m < markers.size(); ++m) {
             double d = distance(expected[n].position, markers[m]);
             if (d <= lp.maxDistance) pairs.push_back({d, n, m});
+            if (d <= nearest.d) nearest = {d, n, m};
         }
+        if (nearest.marker < merged.size() && merged[nearest.marker]) nameUsed[n] = true, out.merged.push_back(expected[n].name);
+    }
+    for (std::size_t m = 0; m < std::min(merged.size(), markers.size()); ++m) markerUsed[m] = merged[m];
     std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) { return a.d < b.d; });
-    std::vector<bool> nameUsed(expected.size(), false), markerUsed(markers.size(), false);
-    Labelling out;
     for (const Pair& p : pairs) {
         if (nameUsed[p.name] || markerUsed[p.marker]) continue;
         nameUsed[p.name] = markerUsed[p.marker] = true;
@@ -186,6 +191,21 @@ Labelling labelMarkers(const std::vector<std::array<double, 3>>& markers, const 
         if (!nameUsed[n]) out.missing.push_back(expected[n].name);
     for (std::size_t m = 0; m < markers.size(); ++m)
         if (!markerUsed[m]) out.unassigned.push_back(m);
+    return out;
+}
+
+std::vector<NamedPosition> automaticStandIns(const std::vector<std::string>& missing, const std::vector<NamedPosition>& automatic) {
+    const std::map<std::string, std::string> alias = {{"vertex", "head_top"}};
+    std::vector<NamedPosition> out;
+    for (const std::string& name : missing) {
+        auto a = alias.find(name);
+        const std::string& source = a == alias.end() ? name : a->second;
+        for (const NamedPosition& p : automatic)
+            if (p.name == source) {
+                out.push_back({name, p.position});
+                break;
+            }
+    }
     return out;
 }
 

@@ -32,13 +32,21 @@ struct Labelling {
     std::vector<LabelledMarker> assigned;   ///< one per named marker
     std::vector<std::string> missing;       ///< expected names with no marker within maxDistance
     std::vector<std::size_t> unassigned;    ///< markers near no expected point (off the body, extra dots)
+    std::vector<std::string> merged;        ///< expected names whose nearest marker is a merged dot: not trusted
 };
 
 /// Greedy global assignment by increasing distance (each marker and each name used once).
 /// Confidence = exp(-d^2 / 2 sigma^2) x (d2 - d) / (d2 + d), d2 the distance from the expected
 /// point to the next-nearest marker: low when the marker is far, or when another is as near.
+/// `merged[m]` marks a dot too large for one marker (two touching, or a dark patch): its centre
+/// lies between the landmarks, so every name whose nearest marker it is goes to `merged`.
 Labelling labelMarkers(const std::vector<std::array<double, 3>>& markers, const std::vector<NamedPosition>& expected,
-                       const LabelParameters& parameters = {});
+                       const LabelParameters& parameters = {}, const std::vector<bool>& merged = {});
+
+/// Stand-ins for landmarks no marker gave: the automatic landmark of the same name (segment.body's
+/// crotch, axillae), the vertex from `head_top`. These lie in scanner holes (crotch, armpits, the
+/// top of the head), where a dot cannot be seen but the remeshed surface still has the point.
+std::vector<NamedPosition> automaticStandIns(const std::vector<std::string>& missing, const std::vector<NamedPosition>& automatic);
 
 // ---- landmark files ------------------------------------------------------------------------
 

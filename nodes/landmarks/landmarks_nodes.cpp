@@ -7,6 +7,7 @@
 #include "nodes/values/mesh_value.h"
 #include "nodes/values/table_value.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -17,15 +18,24 @@ using graph::ComputeContext;
 using graph::NodeBuilder;
 using graph::NodeError;
 
-std::string markerName(std::size_t i) {
+/// A merged dot keeps a `_merged` suffix so that landmarks.label, which sees only names and
+/// positions, can refuse to name it.
+constexpr const char* kMergedSuffix = "_merged";
+
+std::string markerName(std::size_t i, bool merged) {
     char buf[32];
     std::snprintf(buf, sizeof buf, "marker_%03zu", i);
-    return buf;
+    return buf + std::string(merged ? kMergedSuffix : "");
+}
+
+bool isMergedMarker(const std::string& name) {
+    const std::string suffix = kMergedSuffix;
+    return name.size() > suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
 void declareMarkers(NodeBuilder& b) {
     b.doc("Finds the dark skin markers in a scan's gray levels: one surface point per marker (sub-millimetre area-weighted centroid).")
-        .version(1)
+        .version(2)
         .compute([](ComputeContext& ctx) {
             landmarks::MarkerParameters mp;
             mp.darkRatio = ctx.params().number("dark_ratio");
@@ -43,10 +53,10 @@ void declareMarkers(NodeBuilder& b) {
             std::vector<double> area, contrast, views, merged;
             for (std::size_t i = 0; i < found.markers.size(); ++i) {
                 const landmarks::Marker& m = found.markers[i];
-                points.push_back({markerName(i), m.position, LandmarkSource::Marker});
-                names.push_back(markerName(i)), area.push_back(m.area * 1e6), contrast.push_back(m.contrast);
+                points.push_back({markerName(i, m.merged), m.position, LandmarkSource::Marker});
+                names.push_back(markerName(i, m.merged)), area.push_back(m.area * 1e6), contrast.push_back(m.contrast);
                 views.push_back(double(m.views)), merged.push_back(m.merged ? 1 : 0);
-                if (m.merged) ctx.warn(markerName(i) + " is larger than one dot: two markers touching, or a dark patch");
+                if (m.merged) ctx.warn(markerName(i, true) + " is larger than one dot: two markers touching, or a dark patch");
             }
             Table t;
             t.addText("marker", names).addNumbers("area", "mm2", area).addNumbers("contrast", "", contrast).addNumbers("views", "", views)
@@ -55,7 +65,7 @@ void declareMarkers(NodeBuilder& b) {
             ctx.setOutput("report", std::make_shared<TableValue>(std::move(t)));
         });
     b.input("mesh", "Mesh").doc("a scan with gray levels (floor points, scalar 'floor', are skipped)");
-    b.output("markers", "Landmarks").doc("marker_000 ... top to bottom, source: marker");
+    b.output("markers", "Landmarks").doc("marker_000 ... top to bottom, source: marker; a dot too large for one is marker_NNN_merged");
     b.output("report", "Table").doc("per marker: area (mm2), contrast, views merged, merged flag");
     b.number("dark_ratio", 0.5).range(0.05, 0.95).doc("dark: gray below this times the local skin tone");
     b.number("marker_diameter", 0.01).range(0.002, 0.05).unit("m").doc("expected dot diameter");
@@ -67,41 +77,74 @@ std::vector<landmarks::NamedPosition> named(const LandmarksValue& v) {
     return out;
 }
 
+/// The label node's report rows, built beside its output landmarks.
+struct LabelReport {
+    std::vector<std::string> names, status;
+    std::vector<double> distance, confidence;
+    void add(const std::string& name, const std::string& why, double mm, double c) {
+        names.push_back(name), status.push_back(why), distance.push_back(mm), confidence.push_back(c);
+    }
+    Table table() const {
+        Table t;
+        t.addText("landmark", names).addText("status", status).addNumbers("distance", "mm", distance).addNumbers("confidence", "", confidence);
+        return t;
+    }
+};
+
+/// Names still missing after the markers: stand-ins from the optional `automatic` input.
+std::vector<std::string> fillFromAutomatic(ComputeContext& ctx, const std::vector<std::string>& missing, std::vector<NamedPoint>& out,
+                                           LabelReport& report) {
+    if (!ctx.hasInput("automatic")) return missing;
+    std::vector<landmarks::NamedPosition> standIns = landmarks::automaticStandIns(missing, named(*ctx.input<LandmarksValue>("automatic")));
+    std::vector<std::string> still;
+    for (const std::string& n : missing) {
+        auto it = std::find_if(standIns.begin(), standIns.end(), [&](const landmarks::NamedPosition& p) { return p.name == n; });
+        if (it == standIns.end()) {
+            still.push_back(n);
+            continue;
+        }
+        out.push_back({n, it->position, LandmarkSource::Automatic});
+        report.add(n, "automatic: no marker, taken from the automatic landmarks", NAN, 0);
+    }
+    return still;
+}
+
 void declareLabel(NodeBuilder& b) {
-    b.doc("Names markers by the nearest expected landmark position (truth or a template on the body), with a confidence.")
-        .version(1)
+    b.doc("Names markers by the nearest expected landmark position (truth or a template on the body), with a confidence; "
+          "landmarks no marker gives may come from automatic ones (segment.body's crotch, axillae, head top as the vertex).")
+        .version(2)
         .compute([](ComputeContext& ctx) {
             auto markers = ctx.input<LandmarksValue>("markers");
             std::vector<std::array<double, 3>> positions;
-            for (const NamedPoint& p : markers->points()) positions.push_back(p.position);
+            std::vector<bool> merged;
+            for (const NamedPoint& p : markers->points()) positions.push_back(p.position), merged.push_back(isMergedMarker(p.name));
             landmarks::LabelParameters lp;
             lp.maxDistance = ctx.params().number("max_distance");
             lp.sigma = ctx.params().number("sigma");
-            landmarks::Labelling l = landmarks::labelMarkers(positions, named(*ctx.input<LandmarksValue>("expected")), lp);
+            landmarks::Labelling l = landmarks::labelMarkers(positions, named(*ctx.input<LandmarksValue>("expected")), lp, merged);
             std::vector<NamedPoint> out;
-            std::vector<std::string> names, status;
-            std::vector<double> distance, confidence;
+            LabelReport report;
             for (const landmarks::LabelledMarker& m : l.assigned) {
                 out.push_back({m.name, positions[m.marker], LandmarkSource::Marker});
-                names.push_back(m.name), status.push_back("found"), distance.push_back(m.distance * 1e3), confidence.push_back(m.confidence);
+                report.add(m.name, "found", m.distance * 1e3, m.confidence);
             }
-            for (const std::string& n : l.missing) {
-                names.push_back(n), status.push_back("missing: no marker within max_distance"), distance.push_back(NAN), confidence.push_back(0);
+            for (const std::string& n : l.merged) {
+                report.add(n, "missing: its marker merged with another dot (position not trusted)", NAN, 0);
+                ctx.warn("landmark '" + n + "': its marker is merged with another dot; not used");
+            }
+            for (const std::string& n : fillFromAutomatic(ctx, l.missing, out, report)) {
+                report.add(n, "missing: no marker within max_distance", NAN, 0);
                 ctx.warn("no marker found for landmark '" + n + "'");
             }
-            for (std::size_t m : l.unassigned) {
-                names.push_back(markers->points()[m].name), status.push_back("unassigned: near no expected landmark");
-                distance.push_back(NAN), confidence.push_back(0);
-            }
-            Table t;
-            t.addText("landmark", names).addText("status", status).addNumbers("distance", "mm", distance).addNumbers("confidence", "", confidence);
+            for (std::size_t m : l.unassigned) report.add(markers->points()[m].name, "unassigned: near no expected landmark", NAN, 0);
             ctx.setOutput("landmarks", std::make_shared<LandmarksValue>(std::move(out)));
-            ctx.setOutput("report", std::make_shared<TableValue>(std::move(t)));
+            ctx.setOutput("report", std::make_shared<TableValue>(report.table()));
         });
-    b.input("markers", "Landmarks").doc("unnamed markers (landmarks.markers)");
+    b.input("markers", "Landmarks").doc("unnamed markers (landmarks.markers); names ending in _merged are never used");
     b.input("expected", "Landmarks").doc("expected positions by name (acquire.virtual's truth, or a template placed on the body)");
-    b.output("landmarks", "Landmarks").doc("named markers");
-    b.output("report", "Table").doc("per landmark: found/missing/unassigned, distance (mm), confidence");
+    b.input("automatic", "Landmarks").optional().doc("stand-ins for names no marker gives (segment.body's landmarks; vertex <- head_top)");
+    b.output("landmarks", "Landmarks").doc("named markers, then automatic stand-ins");
+    b.output("report", "Table").doc("per landmark: found/automatic/missing/unassigned, distance (mm), confidence");
     b.number("max_distance", 0.05).range(0.001, 0.5).unit("m").doc("farther markers stay unnamed");
     b.number("sigma", 0.02).range(0.001, 0.5).unit("m").doc("distance scale of the confidence");
 }

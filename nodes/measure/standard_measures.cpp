@@ -259,14 +259,22 @@ const std::vector<Definition>& table1Definitions() {
     static const std::vector<Definition> list = [&] {
         PointSpec chest{"nipple_l", "nipple_r", 0.5};
         std::vector<Definition> v;
+        // The trunk is one part at any level, so its sections keep every trunk cluster: where the arms join
+        // (the chest level can lie above the axillae) the sides carry arm labels and split the loop into
+        // front and back; a tape still spans both (measured: 785 mm for one half vs 948 mm, the body's
+        // 947 mm chest, on female-average arms-relaxed).
+        auto wholeTrunk = [](Definition d) {
+            d.allClusters = true;
+            return d;
+        };
         v.push_back(girth("head_girth", "Head", {"glabella"}, head, 0.004));
         v.push_back(girth("neck_girth", "Neck", {"cervicale", "vertex", 0.12}, head, 0.004));
         v.push_back(along(girth("arm_girth_relaxed", "Arm (relaxed)", {"acromion_r", "elbow_r", 0.5}, arm, 0.004), "acromion_r", "elbow_r"));
         v.push_back(along(search(girth("forearm_girth", "Forearm", {"elbow_r", "wrist_r", 0.1}, arm, 0.004), Kind::MaxGirth,
                                  {"elbow_r", "wrist_r", 0.5}, 9), "elbow_r", "wrist_r"));
         v.push_back(along(girth("wrist_girth", "Wrist", {"wrist_r"}, arm, 0.004), "elbow_r", "wrist_r"));
-        v.push_back(girth("chest_girth", "Chest", chest, trunk, 0.009));
-        v.push_back(girth("waist_girth", "Waist", {"navel"}, trunk, 0.009));
+        v.push_back(wholeTrunk(girth("chest_girth", "Chest", chest, trunk, 0.009)));
+        v.push_back(wholeTrunk(girth("waist_girth", "Waist", {"navel"}, trunk, 0.009)));
         Definition hip = search(girth("hip_girth", "Gluteal (hip)", {"crotch", "navel", 0.0}, hips, 0.009), Kind::MaxGirth, {"crotch", "navel", 0.6}, 13);
         hip.allClusters = true;
         v.push_back(hip);
@@ -284,8 +292,8 @@ const std::vector<Definition>& table1Definitions() {
         v.push_back(length("foot_length", "Foot", Kind::Distance, {"pternion_r"}, {"akropodion_r"}));
         v.push_back(width("biacromial_breadth", "Bi-acromial", Kind::Breadth, {"acromion_l"}, {"acromion_r"}, "transverse", {}, 0.004));
         v.push_back(width("biiliocristal_breadth", "Bi-iliocrestal", Kind::Breadth, {"iliocristale_l"}, {"iliocristale_r"}, "transverse", {}, 0.004));
-        v.push_back(width("chest_breadth", "Chest (transverse)", Kind::SectionBreadth, chest, {}, "transverse", trunk, 0.004));
-        v.push_back(width("chest_depth", "Chest (A-P)", Kind::SectionBreadth, chest, {}, "ap", trunk, 0.005));
+        v.push_back(wholeTrunk(width("chest_breadth", "Chest (transverse)", Kind::SectionBreadth, chest, {}, "transverse", trunk, 0.004)));
+        v.push_back(wholeTrunk(width("chest_depth", "Chest (A-P)", Kind::SectionBreadth, chest, {}, "ap", trunk, 0.005)));
         Definition humerus = width("humerus_breadth", "Bi-epicondylar (humerus)", Kind::SectionBreadth, {"elbow_r"}, {}, "transverse", arm, 0.004);
         v.push_back(along(humerus, "acromion_r", "elbow_r"));
         v.push_back(along(width("wrist_breadth", "Wrist", Kind::SectionBreadth, {"wrist_r"}, {}, "ap", arm, 0.004), "elbow_r", "wrist_r"));

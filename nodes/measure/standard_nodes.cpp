@@ -47,7 +47,7 @@ std::string joined(const std::vector<std::string>& v) {
 
 void declareStandard(NodeBuilder& b) {
     b.doc("The thesis's Table 1 anthropometric measurements (girths as a tape, heights, lengths, breadths) from named landmarks on a body-part-labelled mesh.")
-        .version(1)
+        .version(2) // 2: trunk sections keep every trunk cluster
         .compute([](ComputeContext& ctx) {
             const io::Mesh& mesh = ctx.input<MeshValue>("mesh")->mesh();
             std::map<std::string, measure::Point> lm;

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 using namespace soma;
@@ -129,4 +130,19 @@ TEST(StandardMeasures, Table1OnTheVirtualSubjectMatchesItsTruth) {
     EXPECT_NEAR(v["hip_girth"], s.measurements.at("hip_girth"), 0.03);
     for (const char* id : {"arm_girth_relaxed", "forearm_girth", "wrist_girth", "calf_girth", "ankle_girth", "mid_thigh_girth", "neck_girth"})
         EXPECT_TRUE(v[id] > 0.1 && v[id] < 0.7) << id << " " << v[id];
+}
+
+TEST(StandardMeasures, ChestGirthSpansTheWholeTrunkWhereTheArmsJoinIt) {
+    // Arms hanging close: at the nipples (2 cm above the axillae on this body) the trunk's sides carry
+    // arm labels, so the trunk section comes in a front and a back half. The tape spans both: the
+    // body's calibrated chest girth (within its ~1% calibration), not one half (~17% short).
+    hw::BodyParameters p = hw::bodyPreset("female-average");
+    hw::Subject s = hw::makeBodySubject(p, hw::posePreset("arms-relaxed"), {0.008, 3});
+    std::map<std::string, Point> lm;
+    for (const hw::Landmark& l : s.landmarks) lm[l.name] = {l.position[0], l.position[1], l.position[2]};
+    const auto& defs = measure::table1Definitions();
+    auto chest = std::find_if(defs.begin(), defs.end(), [](const measure::Definition& d) { return d.id == "chest_girth"; });
+    ASSERT_NE(chest, defs.end());
+    measure::Result r = measure::measure(*chest, s.mesh, lm, measure::bodyFrame(lm));
+    EXPECT_NEAR(r.value / p.chestGirth, 1, 0.015) << r.value;
 }

@@ -1,0 +1,266 @@
+// soma validate: the cohort through the per-subject pipeline, then the agreement report.
+#include "nodes/measure/validate_command.h"
+
+#include "graph/cache.h"
+#include "graph/evaluator.h"
+#include "graph/pipeline.h"
+#include "nodes/values/table_value.h"
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <mutex>
+#include <optional>
+
+#ifndef SOMA_PIPELINE_DIR
+#define SOMA_PIPELINE_DIR "pipelines"
+#endif
+
+namespace soma::nodes {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr int kExitFailed = 1;
+constexpr int kExitUsage = 2;
+
+/// The working tree's copy first (so an edited pipeline is used), else the installed one.
+fs::path pipelineFile(const ValidateOptions& o) {
+    if (!o.pipeline.empty()) return o.pipeline;
+    fs::path local = "pipelines/validate_subject.yaml";
+    return fs::exists(local) ? local : fs::path(SOMA_PIPELINE_DIR) / "validate_subject.yaml";
+}
+
+fs::path cacheDir(const ValidateOptions& o) {
+    if (!o.cache.empty()) return o.cache;
+    if (const char* env = std::getenv("SOMA_CACHE")) return env;
+    return ".soma-cache";
+}
+
+int resolution(const ValidateOptions& o) { return o.resolution > 0 ? o.resolution : o.quick ? 200 : 520; }
+double remeshVoxel(const ValidateOptions& o) { return o.remeshVoxel > 0 ? o.remeshVoxel : o.quick ? 0.012 : 0.006; }
+double bodyVoxel(const ValidateOptions& o) { return o.quick ? 0.008 : 0.004; }
+
+/// The subject's settings, for those parameters the pipeline declares (a pipeline that replays stored
+/// scans may take only `subject`).
+std::vector<graph::Override> overridesFor(const measure::CohortSubject& s, const ValidateOptions& o,
+                                          const std::map<std::string, std::string>& declared) {
+    std::vector<graph::Override> list;
+    for (const std::string& kv : {"subject=" + s.id, "preset=" + s.preset, "pose=" + s.pose, "seed=" + std::to_string(s.seed),
+                                  "resolution=" + std::to_string(resolution(o)), fmt::format("body_voxel={}", bodyVoxel(o)),
+                                  fmt::format("remesh_voxel={}", remeshVoxel(o))})
+        if (declared.count(kv.substr(0, kv.find('=')))) list.push_back(graph::Override::parse(kv));
+    for (const std::string& kv : o.sets) list.push_back(graph::Override::parse(kv));
+    return list;
+}
+
+/// id -> (value mm, status) from a measure.standard details table.
+std::map<std::string, std::pair<double, std::string>> byId(const Table& details) {
+    std::map<std::string, std::pair<double, std::string>> out;
+    const auto& ids = details.text("id");
+    for (std::size_t i = 0; i < ids.size(); ++i) out[ids[i]] = {details.numbers("value")[i], details.text("status")[i]};
+    return out;
+}
+
+/// "missing: landmark 'crotch' not provided" -> "landmark 'crotch' not provided (marker: no marker within
+/// max_distance)": the naming report says why the scan has no such landmark.
+std::string scanReason(const std::string& status, const Table* naming) {
+    std::string reason = status.rfind("missing: ", 0) == 0 ? status.substr(9) : status;
+    std::size_t a = reason.find("landmark '"), b = a == std::string::npos ? a : reason.find('\'', a + 10);
+    if (!naming || b == std::string::npos) return reason;
+    std::string name = reason.substr(a + 10, b - a - 10);
+    const auto& names = naming->text("landmark");
+    for (std::size_t i = 0; i < names.size(); ++i)
+        if (names[i] == name) return reason + " (marker " + naming->text("status")[i] + ")";
+    return reason;
+}
+
+const Table* tableOf(const graph::RunResult& r, const std::string& port) {
+    auto it = r.values.find(port);
+    auto* v = it == r.values.end() ? nullptr : dynamic_cast<const TableValue*>(it->second.get());
+    return v ? &v->table() : nullptr;
+}
+
+std::vector<measure::PairedMeasurement> pairsOf(const std::string& subject, const graph::RunResult& r) {
+    std::vector<measure::PairedMeasurement> pairs;
+    const Table *truth = tableOf(r, "truth.details"), *scan = tableOf(r, "measured.details");
+    std::map<std::string, std::pair<double, std::string>> t, s;
+    if (r.ok && truth && scan) t = byId(*truth), s = byId(*scan);
+    for (const measure::Definition& d : measure::table1Definitions()) {
+        measure::PairedMeasurement p{subject, d.id, NAN, NAN, {}};
+        if (!r.ok) p.missingReason = "pipeline failed: " + r.error;
+        else if (!t.count(d.id) || !s.count(d.id)) p.missingReason = "not in the pipeline's details tables";
+        else {
+            p.truthMm = t[d.id].first, p.scanMm = s[d.id].first;
+            if (t[d.id].second != "measured") p.missingReason = "truth: " + scanReason(t[d.id].second, nullptr);
+            else if (s[d.id].second != "measured") p.missingReason = "scan: " + scanReason(s[d.id].second, tableOf(r, "named.report"));
+        }
+        pairs.push_back(std::move(p));
+    }
+    return pairs;
+}
+
+/// One subject through the pipeline, with caches of its own so that subjects can run side by side.
+graph::RunResult runSubject(const measure::CohortSubject& s, const ValidateOptions& o, const graph::Registries& registries) {
+    const std::map<std::string, std::string> declared = graph::loadPipeline(pipelineFile(o), registries.nodes).params;
+    graph::Pipeline pipeline = graph::loadPipeline(pipelineFile(o), registries.nodes, overridesFor(s, o, declared));
+    graph::DiskCache disk(cacheDir(o));
+    graph::MemoryCache memory(std::size_t(256) << 20);
+    graph::FileHashes files; // nothing remembered between subjects: each reads its own files, if any
+    std::optional<graph::Evaluator> evaluator;
+    try {
+        evaluator.emplace(pipeline, registries.values, &disk, &memory, files);
+    } catch (const std::runtime_error& e) { // an input file of this subject is unreadable: its cells go missing
+        graph::RunResult failed;
+        failed.ok = false, failed.error = e.what();
+        return failed;
+    }
+    graph::RunOptions run;
+    run.targets = {{"measured", "details", {}}, {"truth", "details", {}}};
+    if (pipeline.find("named")) run.targets.push_back({"named", "report", {}}); // why a landmark is missing
+    run.jobs = o.parallel > 1 ? 1 : o.threads;
+    return evaluator->run(run);
+}
+
+void writeText(const fs::path& file, const std::string& text) {
+    if (file.has_parent_path()) fs::create_directories(file.parent_path());
+    std::ofstream out(file);
+    out << text;
+    if (!out) throw std::runtime_error(file.string() + ": cannot write");
+}
+
+/// One SVG per measurement under out/ba/; returns id -> path relative to the report.
+std::map<std::string, std::string> writePlots(const measure::CohortAgreement& a, const fs::path& out, const fs::path& report) {
+    std::map<std::string, std::string> plots;
+    for (const measure::MeasurementAgreement& m : a.measurements) {
+        std::string svg = measure::blandAltmanPlot(m);
+        if (svg.empty()) continue;
+        fs::path file = out / "ba" / (m.id + ".svg");
+        writeText(file, svg);
+        plots[m.id] = fs::relative(fs::absolute(file), fs::absolute(report).parent_path()).generic_string();
+    }
+    return plots;
+}
+
+std::string settingsLine(const ValidateOptions& o) {
+    return fmt::format("Pipeline `{}`: scanner 8 heads at {} x {} pixels, source body voxel {} mm, remesh.poisson voxel {} mm, "
+                       "cohort seed {}.",
+                       pipelineFile(o).generic_string(), resolution(o), std::lround(0.54 * resolution(o)), bodyVoxel(o) * 1e3,
+                       remeshVoxel(o) * 1e3, o.seed);
+}
+
+std::string rerunCommand(const ValidateOptions& o) {
+    std::string c = fmt::format("soma validate --subjects {} --seed {}", o.subjects, o.seed);
+    if (o.quick) c += " --quick";
+    if (o.resolution > 0) c += fmt::format(" --resolution {}", o.resolution);
+    if (o.remeshVoxel > 0) c += fmt::format(" --remesh-voxel {}", o.remeshVoxel);
+    if (o.parallel > 1) c += fmt::format(" --parallel {}", o.parallel);
+    if (!o.pipeline.empty()) c += " --pipeline " + o.pipeline.generic_string();
+    for (const std::string& kv : o.sets) c += " --set " + kv;
+    c += " --out " + o.out.generic_string();
+    return o.report.empty() ? c : c + " --report " + o.report.generic_string();
+}
+
+} // namespace
+
+ValidateRun runValidation(const ValidateOptions& o, const graph::Registries& registries) {
+    using Clock = std::chrono::steady_clock;
+    ValidateRun result;
+    const std::vector<measure::CohortSubject>& cohort = result.description.subjects = measure::validationCohort(o.subjects, o.seed);
+    std::vector<std::vector<measure::PairedMeasurement>> perSubject(cohort.size());
+    std::vector<double> seconds(cohort.size());
+    std::vector<std::size_t> computed(cohort.size());
+    std::mutex log;
+    Clock::time_point start = Clock::now();
+    // Subjects side by side (--parallel) keep both cores busy while one waits in single-threaded Poisson.
+    tbb::task_arena lanes(std::max(1, o.parallel));
+    lanes.execute([&] {
+        tbb::parallel_for(std::size_t(0), cohort.size(), [&](std::size_t i) {
+            const measure::CohortSubject& s = cohort[i];
+            Clock::time_point t0 = Clock::now();
+            graph::RunResult r = runSubject(s, o, registries);
+            seconds[i] = std::chrono::duration<double>(Clock::now() - t0).count();
+            perSubject[i] = pairsOf(s.id, r);
+            computed[i] = r.count(graph::NodeState::Computed);
+            std::lock_guard<std::mutex> lock(log);
+            if (!o.quiet)
+                std::cerr << fmt::format("{} {} {} seed {}: {} ({} computed, {} cached) {:.1f} s\n", s.id, s.preset, s.pose, s.seed,
+                                         r.ok ? "ok" : "FAILED: " + r.error, r.count(graph::NodeState::Computed),
+                                         r.count(graph::NodeState::DiskHit) + r.count(graph::NodeState::MemoryHit), seconds[i]);
+        }, tbb::simple_partitioner());
+    });
+    for (std::size_t i = 0; i < cohort.size(); ++i) {
+        result.description.subjectSeconds[cohort[i].id] = seconds[i];
+        result.description.subjectComputed[cohort[i].id] = computed[i];
+        result.pairs.insert(result.pairs.end(), perSubject[i].begin(), perSubject[i].end());
+    }
+    result.description.totalSeconds = std::chrono::duration<double>(Clock::now() - start).count();
+    result.description.settings = settingsLine(o);
+    result.description.command = rerunCommand(o);
+    result.description.note = o.note;
+    result.agreement = measure::cohortAgreement(measure::table1Definitions(), result.pairs);
+    fs::path report = o.report.empty() ? o.out / "report.md" : o.report;
+    measure::writePairsCsv(o.out / "measurements.csv", result.pairs);
+    measure::writeAgreementCsv(o.out / "agreement.csv", result.agreement);
+    writeText(report, "# Validation: Table 1 on virtual scans against truth (ISO 20685-1)\n\n" +
+                          measure::markdownReport(result.agreement, result.pairs, result.description,
+                                                  writePlots(result.agreement, o.out, report)));
+    return result;
+}
+
+int runValidateCommand(const std::vector<std::string>& args, const graph::Registries& registries) {
+    CLI::App app{"validate Table 1 on a virtual cohort against truth (ISO 20685-1, Bland-Altman)", "soma validate"};
+    ValidateOptions o;
+    app.add_option("--subjects", o.subjects, "cohort size (default 30)")->check(CLI::Range(1, 1000));
+    app.add_option("--seed", o.seed, "cohort seed: scanner noise and ANSUR draws (default 1)");
+    app.add_option("--out", o.out, "folder for measurements.csv, agreement.csv, report.md, ba/*.svg (default results/validate)");
+    app.add_option("--report", o.report, "Markdown report path (default OUT/report.md)");
+    app.add_option("--pipeline", o.pipeline, "per-subject pipeline (default pipelines/validate_subject.yaml)")->check(CLI::ExistingFile);
+    app.add_option("--cache", o.cache, "cache folder (default $SOMA_CACHE or .soma-cache)");
+    app.add_flag("--quick", o.quick, "coarse scanner (200 rows) and voxels (body 8 mm, remesh 12 mm), for CI");
+    app.add_option("--resolution", o.resolution, "scanner rows per head (default 520)")->check(CLI::Range(16, 4096));
+    app.add_option("--remesh-voxel", o.remeshVoxel, "remesh.poisson voxel in m (default 0.006)")->check(CLI::Range(0.001, 0.05));
+    app.add_option("--threads", o.threads, "evaluator worker threads per subject (default: all cores)")->check(CLI::Range(0, 256));
+    app.add_option("--parallel", o.parallel, "subjects run side by side, one thread each (default 1)")->check(CLI::Range(1, 64));
+    app.add_flag("--quiet", o.quiet, "no per-subject lines on stderr");
+    app.add_option("--set", o.sets, "KEY=VALUE override for every subject's pipeline (as soma run --set)");
+    app.add_option("--note", o.note, "text added to the report under its introduction (e.g. what a cold run cost)");
+    try {
+        std::vector<std::string> reversed(args.rbegin(), args.rend()); // CLI11 takes them last first
+        app.parse(reversed);
+    } catch (const CLI::ParseError& e) {
+        return app.exit(e) == 0 ? 0 : kExitUsage;
+    }
+    try {
+        ValidateRun r = runValidation(o, registries);
+        std::cout << fmt::format("{} of {} measurements pass ISO 20685-1, overall MAE {:.2f} mm; report in {}\n", r.agreement.passing,
+                                 r.agreement.measurements.size(), r.agreement.overallMaeMm,
+                                 (o.report.empty() ? o.out / "report.md" : o.report).generic_string());
+        return 0;
+    } catch (const std::invalid_argument& e) { // a malformed --set
+        std::cerr << "error: " << e.what() << "\n";
+        return kExitUsage;
+    } catch (const graph::PipelineError& e) {
+        std::cerr << "error: " << e.what() << "\n";
+        return kExitUsage;
+    } catch (const std::exception& e) {
+        std::cerr << "error: " << e.what() << "\n";
+        return kExitFailed;
+    }
+}
+
+void registerValidateCommand(graph::Registries& registries) {
+    const graph::Registries* r = &registries; // lives as long as the CLI that runs the command
+    registries.commands["validate"] = {"run a virtual cohort through scan -> pipeline and report ISO 20685-1 agreement (--help)",
+                                       [r](const std::vector<std::string>& args) { return runValidateCommand(args, *r); }};
+}
+
+} // namespace soma::nodes

@@ -1,0 +1,49 @@
+#pragma once
+/// \file validate_command.h
+/// \brief `soma validate`: a virtual cohort through scan -> clean -> remesh -> segment ->
+/// markers -> naming -> measure.standard (pipelines/validate_subject.yaml, through the cache),
+/// the truth by the same definitions on each source mesh with its true landmarks, and the ISO
+/// 20685-1 report (Markdown, CSV, Bland-Altman SVGs).
+
+#include "graph/registry.h"
+#include "nodes/measure/validation.h"
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace soma::nodes {
+
+struct ValidateOptions {
+    std::size_t subjects = 30;
+    std::uint64_t seed = 1;
+    std::filesystem::path out = "results/validate"; ///< measurements.csv, agreement.csv, report.md, ba/*.svg
+    std::filesystem::path report;                   ///< the Markdown report; empty: out/report.md
+    std::filesystem::path pipeline;                 ///< per-subject pipeline; empty: pipelines/validate_subject.yaml
+    std::filesystem::path cache;                    ///< empty: $SOMA_CACHE or .soma-cache
+    bool quick = false;        ///< coarse scanner and voxels, for CI
+    int resolution = 0;        ///< scanner rows per head; 0: 520 (quick: 200)
+    double remeshVoxel = 0;    ///< m; 0: 0.006 (quick: 0.012)
+    int threads = 0;           ///< evaluator workers; 0: all cores
+    int parallel = 1;          ///< subjects evaluated side by side (each with one worker)
+    bool quiet = false;
+    std::string note;          ///< added to the report under its introduction
+    std::vector<std::string> sets; ///< extra KEY=VALUE overrides for every subject's pipeline
+};
+
+struct ValidateRun {
+    std::vector<measure::PairedMeasurement> pairs;
+    measure::CohortAgreement agreement;
+    measure::RunDescription description;
+};
+
+/// Runs the cohort and writes the report files. A subject whose pipeline fails has all its
+/// measurements missing with the node's error as the reason; the others go on. Throws
+/// std::runtime_error for an unreadable pipeline or unwritable output.
+ValidateRun runValidation(const ValidateOptions& options, const graph::Registries& registries);
+
+/// Exit codes: 0 success, 1 the run or its report failed, 2 bad usage.
+int runValidateCommand(const std::vector<std::string>& args, const graph::Registries& registries);
+void registerValidateCommand(graph::Registries& registries);
+
+} // namespace soma::nodes
