@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -27,7 +28,9 @@ void standOnFloor(io::Mesh& m) {
     for (io::Vec3f& p : m.positions) p = {p[0] - 0.5f * (lo[0] + hi[0]), p[1] - 0.5f * (lo[1] + hi[1]), p[2] - lo[2]};
 }
 
-// Height bands from standard proportions; arms are what reaches beyond the trunk's breadth.
+// Height bands from standard proportions; arms are what reaches beyond the trunk's breadth
+// above 0.65 of the stature (the SMPL bodies, the only unrigged ones, are in the T-pose; lower
+// down, the hips reach beyond that breadth).
 void labelByGeometry(io::Mesh& m, double stature) {
     m.labels.assign(m.vertexCount(), static_cast<std::int32_t>(BodyPart::Trunk));
     double trunkHalf = 0.105 * stature; // about half the biacromial breadth less the deltoids
@@ -35,7 +38,7 @@ void labelByGeometry(io::Mesh& m, double stature) {
         const io::Vec3f& p = m.positions[i];
         double z = p[2] / stature, x = p[0];
         BodyPart part = BodyPart::Trunk;
-        if (std::abs(x) > trunkHalf && z > 0.45) part = x > 0 ? BodyPart::ArmLeft : BodyPart::ArmRight;
+        if (std::abs(x) > trunkHalf && z > 0.65) part = x > 0 ? BodyPart::ArmLeft : BodyPart::ArmRight;
         else if (z > 0.845) part = BodyPart::Head;
         else if (z < 0.47) part = x > 0 ? BodyPart::LegLeft : BodyPart::LegRight;
         m.labels[i] = static_cast<std::int32_t>(part);
@@ -47,8 +50,66 @@ struct NamedVertex {
     std::size_t vertex;
 };
 
-/// Stands the mesh on the floor and fills the truth. Without `landmarks` the only landmark is
-/// the vertex (the highest point); without labels they come from the geometric rule.
+/// Trunk landmarks of a standing body that faces -y with its left at +x (MakeHuman, SMPL),
+/// found from its part labels and its shape, so posed and unposed meshes get them alike:
+/// - axilla: the lowest point where the arm's label meets the trunk's (the armpit's apex);
+/// - acromion: the highest point of the arm within 13 cm of the axilla (the top of the
+///   shoulder, lateral of the armpit: arms hang lower than it in every posture we make);
+/// - nipple: the most anterior trunk point between 12 cm below and 3 cm above the axilla, 3 cm
+///   or more from the midline and medial of the axilla;
+/// - crotch: the lowest trunk point next to a leg within 2.5 cm of the midline.
+/// A name already given (e.g. from the rig) is kept.
+void addTrunkLandmarks(const io::Mesh& m, std::vector<NamedVertex>& landmarks) {
+    auto has = [&](const std::string& name) {
+        return std::any_of(landmarks.begin(), landmarks.end(), [&](const NamedVertex& l) { return l.name == name; });
+    };
+    auto part = [&](std::size_t v) { return static_cast<BodyPart>(m.labels[v]); };
+    const auto& P = m.positions;
+    // Vertices labelled `from` with a neighbour labelled `to`.
+    auto border = [&](BodyPart from, auto&& isTo) {
+        std::vector<bool> on(m.vertexCount(), false);
+        for (const io::Triangle& t : m.triangles)
+            for (int i = 0; i < 3; ++i)
+                for (int j = 1; j < 3; ++j)
+                    if (part(t[i]) == from && isTo(part(t[(i + j) % 3]))) on[t[i]] = true;
+        return on;
+    };
+    auto lowest = [&](const std::vector<bool>& on, auto&& accept) {
+        std::size_t best = SIZE_MAX;
+        for (std::size_t v = 0; v < m.vertexCount(); ++v)
+            if (on[v] && accept(v) && (best == SIZE_MAX || P[v][2] < P[best][2])) best = v;
+        return best;
+    };
+    auto add = [&](const std::string& name, std::size_t v) {
+        if (v != SIZE_MAX && !has(name)) landmarks.push_back({name, v});
+    };
+    const BodyPart arms[2] = {BodyPart::ArmLeft, BodyPart::ArmRight};
+    const char* suffix[2] = {"_l", "_r"};
+    for (int s = 0; s < 2; ++s) {
+        const double side = s == 0 ? 1 : -1;
+        std::vector<bool> armside = border(arms[s], [](BodyPart p) { return p == BodyPart::Trunk; });
+        std::size_t axilla = lowest(armside, [](std::size_t) { return true; });
+        if (axilla == SIZE_MAX) continue;
+        const io::Vec3f& a = P[axilla];
+        std::size_t acromion = SIZE_MAX, nipple = SIZE_MAX;
+        for (std::size_t v = 0; v < m.vertexCount(); ++v) {
+            double dx = P[v][0] - a[0], dy = P[v][1] - a[1], dz = P[v][2] - a[2];
+            if (part(v) == arms[s] && dx * dx + dy * dy + dz * dz < 0.13 * 0.13 && (acromion == SIZE_MAX || P[v][2] > P[acromion][2]))
+                acromion = v;
+            bool chest = part(v) == BodyPart::Trunk && dz > -0.12 && dz < 0.03 && side * P[v][0] > 0.03 && side * dx < 0;
+            if (chest && (nipple == SIZE_MAX || P[v][1] < P[nipple][1])) nipple = v;
+        }
+        add(std::string("axilla") + suffix[s], axilla);
+        add(std::string("acromion") + suffix[s], acromion);
+        add(std::string("nipple") + suffix[s], nipple);
+    }
+    std::vector<bool> groin = border(BodyPart::Trunk, [](BodyPart p) { return p == BodyPart::LegLeft || p == BodyPart::LegRight; });
+    add("crotch", lowest(groin, [&](std::size_t v) { return std::abs(P[v][0]) < 0.025; }));
+}
+
+/// Stands the mesh on the floor and fills the truth. Without `landmarks` the vertex (the highest
+/// point) is the first; without labels they come from the geometric rule; the trunk landmarks
+/// are added from the labels.
 Subject finish(io::Mesh mesh, std::string name, std::vector<NamedVertex> landmarks = {}) {
     standOnFloor(mesh);
     Subject s;
@@ -59,6 +120,7 @@ Subject finish(io::Mesh mesh, std::string name, std::vector<NamedVertex> landmar
     s.stature = mesh.positions[top][2];
     if (mesh.labels.size() != mesh.vertexCount()) labelByGeometry(mesh, s.stature);
     if (landmarks.empty()) landmarks.push_back({"vertex", top});
+    addTrunkLandmarks(mesh, landmarks);
     for (const NamedVertex& l : landmarks) {
         const io::Vec3f& p = mesh.positions[l.vertex];
         s.landmarks.push_back({l.name, openvdb::Vec3d(p[0], p[1], p[2])});

@@ -96,7 +96,8 @@ VirtualScanRequest requestFrom(const graph::Params& p) {
 
 void declareVirtual(NodeBuilder& b) {
     b.doc("Scans a virtual subject with the virtual multi-head structured-light scanner; outputs the scan and the ground truth.")
-        .version(2) // 2: makehuman posed by its rig and labelled from its weights; scanner defects
+        .version(3) // 2: makehuman posed by its rig and labelled from its weights; scanner defects
+                    // 3: trunk landmarks (acromia, axillae, nipples, crotch) on makehuman/smpl; smpl arm labels above 0.65 H
         .compute([](ComputeContext& ctx) {
             VirtualScanRequest r = requestFrom(ctx.params());
             ctx.progress(0.05, "subject");

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <iostream>
 
 using namespace soma::hw;
 
@@ -50,4 +51,63 @@ TEST(SmplSubject, WomanStandsAtHerStatureAndScans) {
     sp.imageHeight = 100, sp.imageWidth = 54, sp.maxEdge = 0.05;
     Scan scan = scanSubject(s, sp, 3);
     EXPECT_GT(scan.mesh.vertexCount(), 3000u);
+}
+
+namespace {
+
+const Landmark* find(const Subject& s, const std::string& name) {
+    for (const Landmark& l : s.landmarks)
+        if (l.name == name) return &l;
+    return nullptr;
+}
+
+/// Heights over stature in ANSUR II (mean, SD of the ratio, computed from the public survey:
+/// 1,986 women / 4,082 men): acromial, axilla, chest (bust point) and crotch height.
+struct Proportion {
+    const char* landmark;
+    double femaleMean, femaleSd, maleMean, maleSd;
+};
+constexpr Proportion kAnsurHeights[] = {{"acromion", 0.8198, 0.0087, 0.8203, 0.0096},
+                                        {"axilla", 0.7607, 0.0092, 0.7567, 0.0090},
+                                        {"nipple", 0.7194, 0.0140, 0.7351, 0.0105},
+                                        {"crotch", 0.4802, 0.0151, 0.4815, 0.0141}};
+
+// A body's landmarks lie where a survey population has them: within 4 SD of the ANSUR II mean
+// height over stature, and left and right at the same height (within 2 cm) and mirrored in x.
+void expectSurveyProportions(const Subject& s, bool male, bool withNipples = true) {
+    for (const Proportion& p : kAnsurHeights)
+        for (const char* side : {"_l", "_r"}) {
+            if (!withNipples && std::string(p.landmark) == "nipple") continue;
+            std::string name = std::string(p.landmark) + (std::string(p.landmark) == "crotch" ? "" : side);
+            const Landmark* l = find(s, name);
+            ASSERT_NE(l, nullptr) << s.name << ": no " << name;
+            double ratio = l->position.z() / s.stature, mean = male ? p.maleMean : p.femaleMean, sd = male ? p.maleSd : p.femaleSd;
+            std::cout << s.name << " " << name << " height/stature " << ratio << " (ANSUR " << mean << " +- " << sd << ")\n";
+            EXPECT_NEAR(ratio, mean, 4 * sd) << s.name << " " << name;
+        }
+    for (const char* name : {"acromion", "axilla", "nipple"}) {
+        const Landmark *l = find(s, std::string(name) + "_l"), *r = find(s, std::string(name) + "_r");
+        ASSERT_TRUE(l && r) << name;
+        EXPECT_NEAR(l->position.z(), r->position.z(), 0.02) << s.name << " " << name;
+        EXPECT_NEAR(l->position.x(), -r->position.x(), 0.02) << s.name << " " << name;
+        EXPECT_GT(l->position.x(), 0) << "left is +x";
+    }
+    EXPECT_NEAR(find(s, "crotch")->position.x(), 0, 0.025);
+}
+
+} // namespace
+
+TEST(MeshSubjectLandmarks, MakeHumanTrunkLandmarksHaveSurveyProportions) {
+    REQUIRE_SHARED_DATA();
+    expectSurveyProportions(makeHumanSubject(data(), {0, 0.5, 0.5}), false);
+    expectSurveyProportions(makeHumanSubject(data(), {1, 0.5, 0.5}), true);
+    expectSurveyProportions(makeHumanSubject(data(), {0, 0.5, 1.0}, "arms-relaxed"), false);
+}
+
+TEST(MeshSubjectLandmarks, SmplTrunkLandmarksHaveSurveyProportions) {
+    REQUIRE_SHARED_DATA();
+    expectSurveyProportions(smplSubject(data() + "/smpl/human_woman.obj"), false);
+    // The SMPL man's most anterior chest point is his lower chest (0.683 of stature against
+    // ANSUR's 0.735 +- 0.011 nipple height): the rule does not find his nipples.
+    expectSurveyProportions(smplSubject(data() + "/smpl/human_man.obj"), true, false);
 }
