@@ -28,11 +28,15 @@ template <class Tri> std::uint64_t triangleEdgeKey(const Tri& t, int i) {
 /// How many triangles use each undirected edge.
 using EdgeUses = std::unordered_map<std::uint64_t, int>;
 
+/// Triangles with a repeated corner index have no proper edges (they are degenerate, counted
+/// elsewhere) and are left out: counting (a, a) or (a, b) twice would fake manifold edges.
 template <class Tri> EdgeUses countEdgeUses(const std::vector<Tri>& triangles) {
     EdgeUses uses;
     uses.reserve(triangles.size() * 2);
-    for (const Tri& t : triangles)
+    for (const Tri& t : triangles) {
+        if (t[0] == t[1] || t[1] == t[2] || t[2] == t[0]) continue;
         for (int i = 0; i < 3; ++i) ++uses[triangleEdgeKey(t, i)];
+    }
     return uses;
 }
 

@@ -50,12 +50,7 @@ ScanStatistics scanStatistics(const io::Mesh& scan) {
     ScanStatistics s;
     s.points = scan.vertexCount();
     s.triangles = scan.triangleCount();
-    // A triangle with a repeated index has no edges; it counts as degenerate.
-    std::vector<io::Triangle> proper;
-    proper.reserve(scan.triangles.size());
-    for (const io::Triangle& t : scan.triangles)
-        if (t[0] != t[1] && t[1] != t[2] && t[2] != t[0]) proper.push_back(t);
-    io::EdgeUses uses = io::countEdgeUses(proper);
+    io::EdgeUses uses = io::countEdgeUses(scan.triangles); // repeated-index triangles count as degenerate only
     io::OpenEdges open = io::countOpenEdges(uses);
     s.boundaryEdges = open.boundary;
     s.nonManifoldEdges = open.nonManifold;

@@ -48,3 +48,11 @@ TEST(MeshTopology, FinOnAnEdgeIsNonManifold) {
 }
 
 } // namespace
+
+TEST(MeshTopology, RepeatedIndexTriangleHasNoEdges) {
+    std::vector<Triangle> t = octahedron();
+    t.push_back({0, 2, 2}); // would otherwise make {0, 2} a third use and {2, 2} an edge
+    soma::io::EdgeUses uses = soma::io::countEdgeUses(t);
+    EXPECT_EQ(uses.size(), 12u);
+    EXPECT_EQ(soma::io::countOpenEdges(uses).nonManifold, 0u);
+}
