@@ -588,6 +588,16 @@ SurfaceSamples sampleTriangleMesh(const std::vector<Vec3s>& points, const std::v
     return samples;
 }
 
+SurfaceSamples sampleTriangleMesh(const io::Mesh& mesh, double spacing) {
+    std::vector<Vec3s> points;
+    points.reserve(mesh.vertexCount());
+    for (const io::Vec3f& p : mesh.positions) points.emplace_back(p[0], p[1], p[2]);
+    std::vector<Vec3I> triangles;
+    triangles.reserve(mesh.triangleCount());
+    for (const io::Triangle& t : mesh.triangles) triangles.emplace_back(t[0], t[1], t[2]);
+    return sampleTriangleMesh(points, triangles, spacing);
+}
+
 SurfaceSamples samplePointCloud(const std::vector<Vec3s>& points, const std::vector<Vec3s>& normals, double areaPerPoint) {
     if (normals.size() != points.size()) throw std::invalid_argument("samplePointCloud: one normal per point expected");
     if (!(areaPerPoint > 0.0)) throw std::invalid_argument("samplePointCloud: area per point must be positive");

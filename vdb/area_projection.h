@@ -28,6 +28,8 @@
 /// (so an interrupter can report progress there); worker threads call wasInterrupted() with no
 /// argument. An interrupted call throws vdb::Interrupted and returns nothing partial.
 
+#include "io/mesh.h"
+
 #include <openvdb/openvdb.h>
 #include <openvdb/util/NullInterrupter.h>
 
@@ -75,6 +77,9 @@ struct SurfaceSamples {
 SurfaceSamples sampleTriangleMesh(const std::vector<openvdb::Vec3s>& points,
                                   const std::vector<openvdb::Vec3I>& triangles, double spacing,
                                   const std::vector<openvdb::Vec3s>* vertexNormals = nullptr);
+
+/// sampleTriangleMesh on a Somagraph mesh (metres), with its face normals.
+SurfaceSamples sampleTriangleMesh(const io::Mesh& mesh, double spacing);
 
 /// \brief Area samples of a point cloud with normals, assuming a constant density: every point
 /// carries `areaPerPoint` m^2 (see estimateAreaPerPoint). Normals are normalised; points with a

@@ -26,7 +26,7 @@ inline std::vector<openvdb::Vec3I> trianglesOf(const io::Mesh& mesh) {
 }
 
 inline vdb::SurfaceSamples samplesOf(const io::Mesh& mesh, double spacing) {
-    return vdb::sampleTriangleMesh(pointsOf(mesh), trianglesOf(mesh), spacing);
+    return vdb::sampleTriangleMesh(mesh, spacing);
 }
 
 inline io::Mesh scaled(io::Mesh mesh, double k) {

@@ -71,14 +71,10 @@ std::vector<double> gRadii = [] {
 }();
 
 std::shared_ptr<nodes::GridStackValue> maptOf(const io::Mesh& mesh, double voxel) {
-    std::vector<openvdb::Vec3s> points;
-    for (const auto& p : mesh.positions) points.emplace_back(p[0], p[1], p[2]);
-    std::vector<openvdb::Vec3I> triangles;
-    for (const auto& t : mesh.triangles) triangles.emplace_back(t[0], t[1], t[2]);
     vdb::AreaProjectionSettings s;
     s.voxelSize = voxel;
     const auto t0 = std::chrono::steady_clock::now();
-    auto r = vdb::multiscaleAreaProjection<openvdb::FloatGrid>(vdb::sampleTriangleMesh(points, triangles, voxel / 2), gRadii, s, true);
+    auto r = vdb::multiscaleAreaProjection<openvdb::FloatGrid>(vdb::sampleTriangleMesh(mesh, voxel / 2), gRadii, s, true);
     gTimes["apt.multiscale (library call)"] += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::vector<nodes::GridStackValue::Scale> scales;
     for (std::size_t i = 0; i < r.scales.size(); ++i) scales.push_back({r.radii[i], r.scales[i]});

@@ -16,13 +16,9 @@ using openvdb::Vec3d;
 
 std::vector<CassPoint> cassOf(const io::Mesh& mesh, double voxel, std::vector<double> radii, const CassSettings& s = {}) {
     openvdb::initialize();
-    std::vector<openvdb::Vec3s> points;
-    for (const auto& p : mesh.positions) points.emplace_back(p[0], p[1], p[2]);
-    std::vector<openvdb::Vec3I> triangles;
-    for (const auto& t : mesh.triangles) triangles.emplace_back(t[0], t[1], t[2]);
     vdb::AreaProjectionSettings aps;
     aps.voxelSize = voxel;
-    const auto samples = vdb::sampleTriangleMesh(points, triangles, voxel / 2);
+    const auto samples = vdb::sampleTriangleMesh(mesh, voxel / 2);
     auto stack = vdb::multiscaleAreaProjection<openvdb::FloatGrid>(samples, radii, aps);
     std::vector<openvdb::FloatGrid::ConstPtr> scales(stack.scales.begin(), stack.scales.end());
     return extractCass(stack.radii, scales, stack.jmapt, stack.smapt, s);

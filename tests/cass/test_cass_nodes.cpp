@@ -53,15 +53,11 @@ struct CassNodes : ::testing::Test {
 
 std::shared_ptr<nodes::GridStackValue> capsuleStack(double R, double L) {
     const io::Mesh mesh = hw::capsule(R, L, 48);
-    std::vector<openvdb::Vec3s> points;
-    for (const auto& p : mesh.positions) points.emplace_back(p[0], p[1], p[2]);
-    std::vector<openvdb::Vec3I> triangles;
-    for (const auto& t : mesh.triangles) triangles.emplace_back(t[0], t[1], t[2]);
     vdb::AreaProjectionSettings s;
     s.voxelSize = 0.01;
     std::vector<double> radii;
     for (int i = 4; i <= 21; ++i) radii.push_back(0.01 * i);
-    auto result = vdb::multiscaleAreaProjection<openvdb::FloatGrid>(vdb::sampleTriangleMesh(points, triangles, 0.005), radii, s);
+    auto result = vdb::multiscaleAreaProjection<openvdb::FloatGrid>(vdb::sampleTriangleMesh(mesh, 0.005), radii, s);
     std::vector<nodes::GridStackValue::Scale> scales;
     for (std::size_t i = 0; i < result.scales.size(); ++i) scales.push_back({result.radii[i], result.scales[i]});
     return std::make_shared<nodes::GridStackValue>(scales, result.jmapt, result.smapt);
@@ -178,15 +174,11 @@ io::Mesh touchingCapsules(double length) {
 TEST_F(CassNodes, TouchingCapsulesGetOneCenterlineEach) {
     const double length = 0.5, voxel = 0.015;
     const io::Mesh mesh = touchingCapsules(length);
-    std::vector<openvdb::Vec3s> points;
-    for (const auto& p : mesh.positions) points.emplace_back(p[0], p[1], p[2]);
-    std::vector<openvdb::Vec3I> triangles;
-    for (const auto& t : mesh.triangles) triangles.emplace_back(t[0], t[1], t[2]);
     vdb::AreaProjectionSettings s;
     s.voxelSize = voxel;
     std::vector<double> radii;
     for (int i = 3; i <= 8; ++i) radii.push_back(0.015 * i);
-    auto r = vdb::multiscaleAreaProjection<openvdb::FloatGrid>(vdb::sampleTriangleMesh(points, triangles, voxel / 2), radii, s);
+    auto r = vdb::multiscaleAreaProjection<openvdb::FloatGrid>(vdb::sampleTriangleMesh(mesh, voxel / 2), radii, s);
     std::vector<nodes::GridStackValue::Scale> scales;
     for (std::size_t i = 0; i < r.scales.size(); ++i) scales.push_back({r.radii[i], r.scales[i]});
     auto stack = std::make_shared<nodes::GridStackValue>(scales, r.jmapt, r.smapt);

@@ -148,15 +148,11 @@ struct LabelNodes : ::testing::Test {
         return ctx.outputs();
     }
     std::shared_ptr<nodes::GridStackValue> stackOf(const io::Mesh& mesh) {
-        std::vector<openvdb::Vec3s> points;
-        for (const auto& p : mesh.positions) points.emplace_back(p[0], p[1], p[2]);
-        std::vector<openvdb::Vec3I> triangles;
-        for (const auto& t : mesh.triangles) triangles.emplace_back(t[0], t[1], t[2]);
         vdb::AreaProjectionSettings s;
         s.voxelSize = 0.01; // 5 voxels across the thin capsule's radius (at 0.015 m its points fall below the threshold)
         std::vector<double> radii;
         for (int i = 3; i <= 16; ++i) radii.push_back(0.01 * i);
-        auto r = vdb::multiscaleAreaProjection<openvdb::FloatGrid>(vdb::sampleTriangleMesh(points, triangles, s.voxelSize / 2), radii, s);
+        auto r = vdb::multiscaleAreaProjection<openvdb::FloatGrid>(vdb::sampleTriangleMesh(mesh, s.voxelSize / 2), radii, s);
         std::vector<nodes::GridStackValue::Scale> scales;
         for (std::size_t i = 0; i < r.scales.size(); ++i) scales.push_back({r.radii[i], r.scales[i]});
         return std::make_shared<nodes::GridStackValue>(scales, r.jmapt, r.smapt);
