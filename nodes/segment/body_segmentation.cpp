@@ -89,6 +89,7 @@ private:
     void labelVertices();
     void growButtocks();
     void assignLooseFragments(const Adjacency& adj);
+    void sideLegsBySection();
     void fitTrunkAxis();
     void buildStickFigure();
     void checkPlausibility();
@@ -510,6 +511,50 @@ void Segmenter::labelVertices() {
     for (std::size_t i = 0; i < n; ++i)
         if (labels[i] == kUnlabelled) labels[i] = owner[i];
     assignLooseFragments(adj);
+    sideLegsBySection();
+}
+
+// Left and right leg by the section loops below the crotch. The geodesic competition alone lets
+// one leg's front cross where touching thighs or knees fuse and run down the other's inner
+// side (seen on arms-relaxed validation bodies: a third of a thigh's section mislabelled, its
+// girth 7-11 cm too large). A standing body's legs do not cross its mid-sagittal plane: a loop
+// of one leg (or of a leg with a hand on it) lies on one side of that plane and takes that
+// side's label; a loop of touching legs spans the plane and is parted at it.
+void Segmenter::sideLegsBySection() {
+    auto& labels = out_.labels;
+    const double uMid = (legLeft_.x() + legRight_.x()) / 2;
+    struct LoopSide {
+        double lo = 1e300, hi = -1e300, centroid = 0;
+    };
+    std::vector<std::vector<LoopSide>> sides(slices_.size());
+    for (std::size_t k = 0; k < slices_.size(); ++k)
+        for (const SectionLoop& loop : slices_[k]) {
+            LoopSide s;
+            for (const Vec2& q : loop.points) s.lo = std::min(s.lo, q.x()), s.hi = std::max(s.hi, q.x());
+            s.centroid = loop.centroid().x();
+            sides[k].push_back(s);
+        }
+    tbb::parallel_for(std::size_t(0), labels.size(), [&](std::size_t i) {
+        if (labels[i] != kLegLeft && labels[i] != kLegRight) return;
+        Vec3 p = toVec3(mesh_.positions[i]);
+        if (p.z() >= crotch_.z()) return;
+        int k = std::clamp(int(std::lround((p.z() - z0_) / step_ - 0.5)), 0, int(slices_.size()) - 1);
+        Vec2 uv = slicer_->project(p);
+        const auto& loops = slices_[k];
+        int nearest = -1;
+        double best = 1e300;
+        for (std::size_t l = 0; l < loops.size(); ++l)
+            for (const Vec2& q : loops[l].points)
+                if (double d = (q - uv).squaredNorm(); d < best) best = d, nearest = int(l);
+        double u = uv.x();
+        if (nearest >= 0) {
+            const LoopSide& s = sides[k][std::size_t(nearest)];
+            // Spanning the plane by more than a quarter of its width on each side: touching legs.
+            double quarter = 0.25 * (s.hi - s.lo);
+            if (!(s.lo < uMid - quarter && s.hi > uMid + quarter)) u = s.centroid;
+        }
+        labels[i] = u >= uMid ? kLegLeft : kLegRight;
+    });
 }
 
 // The buttocks hang below the crotch level behind it, down to the gluteal folds (about 4% of
