@@ -8,6 +8,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <utility>
 
 using namespace soma;
 
@@ -48,20 +49,21 @@ INSTANTIATE_TEST_SUITE_P(Poses, BuiltinPose, ::testing::Values("arms-relaxed", "
 // Where the thighs touch, one section loop holds both legs and the mesh runs across the contact,
 // so a geodesic front from one leg's root could take part of the other thigh (subject s22 of
 // docs/validation.md). Each leg must keep at least 90% of its own vertices and give at most 1%
-// to the other leg (measured: 0.916 / 0.918 and 0.27% for the obese female, 0.928 / 0.932 and
-// 0.36% for the obese male, at 6 mm).
+// to the other leg (measured with segment.body 3: 0.917 / 0.918 and 0.16% for the obese female,
+// 0.930 / 0.932 and 0.15% for the obese male legs touching, 0.952-0.956 and 0 arms relaxed, at 6 mm).
 TEST(TouchingThighs, EachLegKeepsItsOwnVertices) {
-    for (const char* preset : {"female-obese", "male-obese"}) {
+    for (auto [preset, pose] : {std::pair{"female-obese", "legs-touching"}, {"male-obese", "legs-touching"}, {"female-average", "arms-relaxed"},
+                                {"male-average", "arms-relaxed"}}) {
         hw::BodyMeshOptions options;
         options.voxel = 0.006;
-        hw::Subject subject = hw::makeBodySubject(hw::bodyPreset(preset), hw::posePreset("legs-touching"), options);
+        hw::Subject subject = hw::makeBodySubject(hw::bodyPreset(preset), hw::posePreset(pose), options);
         segment::BodySegmentation body = segment::segmentBody(subject.mesh);
         std::vector<double> agree = segment::labelAgreement(subject.mesh.labels, body.labels);
         double crossed[2] = {0, 0}, total[2] = {0, 0};
         for (std::size_t i = 0; i < body.labels.size(); ++i)
             for (int s = 0; s < 2; ++s)
                 if (subject.mesh.labels[i] == segment::kLegLeft + s) total[s] += 1, crossed[s] += body.labels[i] == segment::kLegRight - s;
-        std::printf("  %s legs-touching: leg L %.3f R %.3f, given to the other leg: L %.4f R %.4f\n", preset, agree[segment::kLegLeft],
+        std::printf("  %s %s: leg L %.3f R %.3f, given to the other leg: L %.4f R %.4f\n", preset, pose, agree[segment::kLegLeft],
                     agree[segment::kLegRight], crossed[0] / total[0], crossed[1] / total[1]);
         EXPECT_GE(agree[segment::kLegLeft], 0.90) << preset;
         EXPECT_GE(agree[segment::kLegRight], 0.90) << preset;

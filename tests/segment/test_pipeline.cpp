@@ -3,10 +3,13 @@
 // non-body fails the run with a message naming the node.
 #include "support.h"
 
+#include "io/mesh_io.h"
+#include "nodes/segment/body_segmentation.h"
 #include "nodes/values/table_value.h"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -94,4 +97,42 @@ TEST(TrunkPipeline, ArmadilloFailsTheRunOrIsFlaggedUnreliable) {
         EXPECT_NE(r.output.find("node '"), std::string::npos) << r.output;
     }
     std::printf("  armadillo: rc %d: %s\n", r.rc, r.output.substr(0, 300).c_str());
+}
+
+// On a remeshed scan the Poisson fill can fuse the thighs where the scanner saw no gap, and a
+// geodesic front from one leg's root then ran down the other's inner thigh (validation subject
+// s02, female-average arms-relaxed seed 1002: a third of the left thigh's section labelled right
+// leg, its mid-thigh girth 90 mm too large). The body is symmetric about x = 0 (hw's left leg at
+// x < 0), so between the knees and the crotch a leg vertex more than 2 cm from the midline
+// belongs to that side's leg; at most 0.5% may not (measured: 0 after segment.body 3).
+TEST(TrunkPipeline, ScannedThighsKeepTheirSideWhereTheRemeshFusesThem) {
+    fs::path dir = workDir("thighs");
+    std::ofstream(dir / "p.yaml") << "pipeline: thighs\nnodes:\n"
+                                  << "  scan:   {type: acquire.virtual, params: {preset: female-average, pose: arms-relaxed, seed: 1002, "
+                                     "resolution: 520, voxel: 0.004}}\n"
+                                  << "  clean:  {type: clean.scan, in: {mesh: scan.mesh}}\n"
+                                  << "  remesh: {type: remesh.poisson, in: {mesh: clean.mesh}, params: {voxel: 0.006}}\n"
+                                  << "  body:   {type: segment.body, in: {mesh: remesh.mesh, floor: clean.report}}\n"
+                                  << "outputs: [body.segments, body.landmarks]\n";
+    SomaRun run = runSoma(dir, "run p.yaml --cache cache --quiet");
+    ASSERT_EQ(run.rc, 0) << run.output;
+    io::Mesh body = io::readMesh((dir / "results/thighs/body.segments.ply").string());
+    ASSERT_EQ(body.labels.size(), body.vertexCount());
+    double crotch = 0;
+    std::ifstream landmarks(dir / "results/thighs/body.landmarks.csv");
+    for (std::string line; std::getline(landmarks, line);)
+        if (line.rfind("crotch,", 0) == 0) crotch = std::stod(line.substr(line.rfind(',', line.rfind(',') - 1) + 1));
+    ASSERT_GT(crotch, 0.5);
+    std::size_t legs = 0, wrongSide = 0;
+    for (std::size_t i = 0; i < body.vertexCount(); ++i) {
+        const io::Vec3f& p = body.positions[i];
+        bool leg = body.labels[i] == segment::kLegLeft || body.labels[i] == segment::kLegRight;
+        if (!leg || p[2] < 0.55 || p[2] > crotch - 0.05 || std::abs(p[0]) < 0.02) continue;
+        ++legs;
+        wrongSide += (p[0] < 0) != (body.labels[i] == segment::kLegLeft);
+    }
+    ASSERT_GT(legs, 1000u);
+    std::printf("  %zu thigh vertices, %zu labelled as the other leg\n", legs, wrongSide);
+    EXPECT_LE(double(wrongSide) / double(legs), 0.005);
+    fs::remove_all(dir);
 }
