@@ -1,5 +1,5 @@
 #!/bin/sh
-# Accuracy and time of the default job's remesh on the three virtual subjects of docs/remesh.md
+# Accuracy and time of the default job's remesh on the five virtual subjects of docs/remesh.md
 # (manual, not in ctest): runs pipelines/anthropometry.yaml up to remesh.mesh with the subject
 # set on the command line, scores the result against the subject's source surface with
 # remesh_tool compare, and prints one line per subject: node times (s) and the figures of the
@@ -16,10 +16,11 @@ mkdir -p "$WORK"
 # nodes are not needed and may change their ports independently).
 job="$WORK/remesh_job.yaml"
 { echo "pipeline: anthropometry"; grep -E '^(params:|nodes:|  (scan|clean|remesh):)' pipelines/anthropometry.yaml; echo "outputs: [remesh.mesh]"; } >"$job"
-for subject in "female-obese arms-relaxed 7" "female-average standard 3" "male-obese arms-relaxed 5"; do
+for subject in "female-obese arms-relaxed 7" "female-average standard 3" "male-obese arms-relaxed 5" "male-average arms-touching 11" \
+    "female-average hands-joined 13"; do
     preset=${subject%% *}; rest=${subject#* }; pose=${rest%% *}; seed=${rest#* }
-    results="$WORK/results-$preset"
-    log="$WORK/$preset.log"
+    results="$WORK/results-$preset-$pose"
+    log="$WORK/$preset-$pose.log"
     "$BUILD/soma" run "$job" --cache "$WORK/cache" --results "$results" \
         --target remesh.mesh scan.truth --set scan.preset="$preset" scan.pose="$pose" scan.seed="$seed" "$@" >"$log" 2>&1 || {
         echo "$preset $pose $seed: failed: $(grep -m1 'error:' "$log")"
