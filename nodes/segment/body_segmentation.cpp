@@ -37,7 +37,26 @@ const Vec3 kUp(0, 0, 1);
 struct SideLimit {
     double edge = kNaN; ///< m from the midline
     bool arm = false;
+    bool valley = false; ///< the arm touches: the limit is a valley of the thickness profile, not a gap
 };
+
+// Where an arm lies against the trunk the scanner sees the trunk's side wall but not the arm's
+// inner face, so the crease is a hole, and a remesh's fill there (`measured` 0) follows neither
+// surface: on validation scans it ran the crease about 6 mm beyond the trunk wall the scan saw.
+// The trunk's measured skin on this side of the section, as a distance from the midline, up to
+// `edge`: a valley limit on fill moves in to it, and the fill beyond joins the arm whose unseen
+// inner face it stands for. NaN when the mesh has no `measured` scalar.
+double measuredTrunkReach(const std::vector<SectionLoop>& loops, double midline, int side, double edge) {
+    double reach = kNaN;
+    for (const SectionLoop& loop : loops) {
+        if (loop.measured.size() != loop.points.size()) return kNaN;
+        for (std::size_t i = 0; i < loop.points.size(); ++i) {
+            double d = side * (loop.points[i].x() - midline);
+            if (d >= 0 && d <= edge && loop.measured[i] >= 0.5 && !(d <= reach)) reach = d;
+        }
+    }
+    return reach;
+}
 
 /// Mesh adjacency as compressed rows, with edge lengths, for the geodesic competition.
 struct Adjacency {
@@ -110,6 +129,7 @@ private:
     std::unique_ptr<MeshSlicer> slicer_;
     std::vector<std::vector<SectionLoop>> slices_;
     Vec2 legLeft_, legRight_; ///< (u, v) leg centres at the crotch
+    double planeSlack_ = 0;   ///< labelling slack at the limit planes: 0 when both come from valleys (see labelVertices)
     Vec3 crotch_;
     int kCrotch_ = 0, kNeck_ = 0, kNeckBase_ = 0;
     Vec2 neckCentre_;
@@ -348,7 +368,7 @@ SideLimit Segmenter::sideLimit(const std::vector<double>& t, int c, int side) co
         for (int j = i; j > 0 && j < n && t[j] > 1e-6 && std::abs(j - i) * du < 0.15; j += side) after = std::max(after, t[j]);
         double depth = std::min(after, peakBefore) - t[i];
         if (after >= 0.03 && depth >= std::max(0.25 * after, 0.012)) {
-            limit.edge = std::abs(i - c) * du, limit.arm = true;
+            limit.edge = std::abs(i - c) * du, limit.arm = true, limit.valley = true;
             return limit;
         }
     }
@@ -357,6 +377,9 @@ SideLimit Segmenter::sideLimit(const std::vector<double>& t, int c, int side) co
 
 void Segmenter::findLateralLimits() {
     constexpr double du = 0.0025, reach = 0.6;
+    // A valley limit moves in to the measured trunk skin by more than the profile's step, and by
+    // less than a crease's depth: a larger gap means the trunk's side itself was not seen.
+    constexpr double kFillTolerance = 0.002, kMaxFillShift = 0.02;
     const int samples = int(2 * reach / du) + 1, centre = samples / 2;
     for (auto& l : limits_) l.assign(slices_.size(), SideLimit{});
     tbb::parallel_for(kCrotch_ + 1, kNeckBase_ + 1, [&](int k) {
@@ -364,12 +387,19 @@ void Segmenter::findLateralLimits() {
         std::vector<double> raw = thicknessAcross(slices_[k], x0 - reach, du, samples), t(raw.size());
         for (int i = 0; i < samples; ++i) // 3-tap smoothing against scan noise; keeps zeros (gaps) exact
             t[i] = raw[i] <= 0 ? 0 : (raw[std::max(i - 1, 0)] + raw[i] + raw[std::min(i + 1, samples - 1)]) / 3;
-        limits_[0][k] = sideLimit(t, centre, +1);
-        limits_[1][k] = sideLimit(t, centre, -1);
+        for (int s = 0; s < 2; ++s) {
+            int side = s == 0 ? +1 : -1;
+            SideLimit& limit = limits_[s][k];
+            limit = sideLimit(t, centre, side);
+            if (!limit.valley) continue;
+            double skin = measuredTrunkReach(slices_[k], x0, side, limit.edge);
+            if (skin < limit.edge - kFillTolerance && skin > limit.edge - kMaxFillShift) limit.edge = skin;
+        }
     });
     // Axilla: the highest section with an arm beside the trunk, or (arms raised) the section
     // below the one where the body's reach jumps outward.
     double edges[2] = {kNaN, kNaN};
+    bool valleys[2] = {false, false};
     for (int s = 0; s < 2; ++s) {
         const auto& lim = limits_[s];
         // Start below the shoulder line: the neck-to-deltoid dip above it is not an axilla.
@@ -382,6 +412,7 @@ void Segmenter::findLateralLimits() {
                     if (!std::isnan(lim[j].edge)) near.push_back(lim[j].edge);
                 std::sort(near.begin(), near.end());
                 edges[s] = near.empty() ? lim[k].edge : near[near.size() / 2];
+                valleys[s] = lim[k].valley;
                 break;
             }
         }
@@ -398,6 +429,7 @@ void Segmenter::findLateralLimits() {
             kAxilla_[s] = kAxilla_[1 - s], edges[s] = edges[1 - s];
         }
     halfWidth_ = (edges[0] + edges[1]) / 2; // symmetrised, as in the thesis
+    planeSlack_ = valleys[0] && valleys[1] ? 0 : step_ / 2;
     if (!(halfWidth_ > 0)) throw SegmentationError("no lateral trunk limits found");
     if (std::abs(edges[0] - edges[1]) > 0.25 * halfWidth_)
         issue(fmt::format("lateral trunk limits are asymmetric ({:.0f} and {:.0f} mm)", 1000 * edges[0], 1000 * edges[1]));
@@ -448,8 +480,14 @@ void Segmenter::labelVertices() {
         int k = sliceIndex(p.z());
         double d = p.dot(left_) - midline(p.z());
         int s = d >= 0 ? 0 : 1;
-        double limit = k >= kAxilla_[s] || std::isnan(limits_[s][k].edge) ? halfWidth_ : limits_[s][k].edge;
-        if (std::abs(d) <= limit + step_ / 2) labels[i] = kTrunk;
+        const SideLimit& own = limits_[s][k];
+        bool planes = k >= kAxilla_[s] || std::isnan(own.edge);
+        // A gap's edge is the last profile sample inside the trunk, up to one sample short of its
+        // wall: the slack takes the wall in. A valley is the seam itself: no slack, or the trunk
+        // takes a strip of the touching arm (chest breadth +2.0 mm and arm girth -0.7 mm on the
+        // validation cohort with it).
+        double limit = planes ? halfWidth_ : own.edge, slack = planes ? planeSlack_ : own.valley ? 0 : step_ / 2;
+        if (std::abs(d) <= limit + slack) labels[i] = kTrunk;
     }
     growButtocks();
     // Arms and legs compete for the rest by geodesic distance from seeds at their roots, so a

@@ -79,12 +79,15 @@ std::vector<SectionLoop> MeshSlicer::section(double h) const {
     struct Crossing {
         Vec2 uv;
         std::int32_t label = 0;
+        float measured = 0;
         std::uint64_t next[2] = {0, 0};
         int links = 0;
         bool used = false;
     };
     std::unordered_map<std::uint64_t, Crossing> crossings;
     const bool labelled = mesh_.labels.size() == mesh_.positions.size();
+    auto skin = mesh_.scalars.find("measured");
+    const std::vector<float>* measured = skin != mesh_.scalars.end() && skin->second.size() == mesh_.positions.size() ? &skin->second : nullptr;
     auto crossingOf = [&](std::uint32_t a, std::uint32_t b) -> std::uint64_t {
         std::uint64_t key = io::edgeKey(a, b);
         auto [it, fresh] = crossings.try_emplace(key);
@@ -93,6 +96,7 @@ std::vector<SectionLoop> MeshSlicer::section(double h) const {
             Vec3 p = toVec3(mesh_.positions[a]) * (1 - t) + toVec3(mesh_.positions[b]) * t;
             it->second.uv = {p.dot(u_), p.dot(v_)};
             if (labelled) it->second.label = mesh_.labels[t < 0.5 ? a : b];
+            if (measured) it->second.measured = float((*measured)[a] * (1 - t) + (*measured)[b] * t);
         }
         return key;
     };
@@ -120,6 +124,7 @@ std::vector<SectionLoop> MeshSlicer::section(double h) const {
             c.used = true;
             loop.points.push_back(c.uv);
             if (labelled) loop.labels.push_back(c.label);
+            if (measured) loop.measured.push_back(c.measured);
             std::uint64_t next = 0;
             bool found = false;
             for (int k = 0; k < c.links; ++k)

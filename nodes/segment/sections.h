@@ -23,6 +23,7 @@ inline io::Vec3f toVec3f(const Vec3& p) { return {float(p.x()), float(p.y()), fl
 struct SectionLoop {
     std::vector<Vec2> points;
     std::vector<std::int32_t> labels; ///< per point: the label of the crossed edge's nearer end (empty if unlabelled)
+    std::vector<float> measured;      ///< per point: the mesh's "measured" scalar along the edge (remesh: 1 skin, 0 fill; empty if none)
     bool closed = true;               ///< false where the mesh has a hole the plane passes through
 
     double area() const;      ///< |shoelace|, m^2

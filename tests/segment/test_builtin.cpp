@@ -105,3 +105,57 @@ TEST(Stature, FloorHeightIsReadFromCleanScansReport) {
     EXPECT_THROW(segment::floorHeightFromCleanReport(odd), std::invalid_argument);
     EXPECT_THROW(segment::floorHeightFromCleanReport(nodes::Table()), std::invalid_argument);
 }
+
+// Where an arm lies against the trunk the scanner cannot see the crease, and a remesh marks the
+// surface it invents there with `measured` 0. Such fill beyond the trunk's measured skin at the
+// seam goes to the arm (whose unseen inner face it stands for), while measured trunk skin stays
+// trunk. Here the fill is made by hand: every vertex within 8 mm of the seam the segmentation
+// finds on the unmarked mesh, between the crotch and the axillae (measured: 88 of the 108 fill
+// vertices go to the arm, 8142 of the 8146 measured trunk vertices stay; without the rule 0 and all).
+TEST(TouchingArms, FillAtTheSeamGoesToTheArm) {
+    hw::BodyMeshOptions options;
+    options.voxel = 0.006;
+    hw::Subject subject = hw::makeBodySubject(hw::bodyPreset("female-obese"), hw::posePreset("arms-touching"), options);
+    io::Mesh& mesh = subject.mesh;
+    mesh.labels.clear();
+    segment::BodySegmentation plain = segment::segmentBody(mesh);
+    double zLow = 0, zHigh = 0;
+    for (const auto& [name, p] : plain.landmarks) {
+        if (name == "crotch") zLow = p.z() + 0.1;
+        if (name == "axilla_l") zHigh = p.z() - 0.02;
+    }
+    ASSERT_LT(zLow, zHigh);
+    auto isArm = [](std::int32_t l) { return l == segment::kArmLeft || l == segment::kArmRight; };
+    std::vector<char> seam(mesh.vertexCount(), 0);
+    for (const io::Triangle& t : mesh.triangles)
+        for (int e = 0; e < 3; ++e) {
+            std::uint32_t a = t[e], b = t[(e + 1) % 3];
+            if (plain.labels[a] == segment::kTrunk && isArm(plain.labels[b]) && mesh.positions[a][2] > zLow && mesh.positions[a][2] < zHigh)
+                seam[a] = 1;
+        }
+    std::vector<io::Vec3f> seamPoints;
+    for (std::size_t i = 0; i < seam.size(); ++i)
+        if (seam[i]) seamPoints.push_back(mesh.positions[i]);
+    ASSERT_GT(seamPoints.size(), 20u);
+    std::vector<float> measured(mesh.vertexCount(), 1.0f);
+    for (std::size_t i = 0; i < measured.size(); ++i)
+        for (const io::Vec3f& q : seamPoints) {
+            const io::Vec3f& p = mesh.positions[i];
+            if ((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2]) < 0.008 * 0.008) {
+                measured[i] = 0;
+                break;
+            }
+        }
+    mesh.scalars["measured"] = measured;
+    segment::BodySegmentation marked = segment::segmentBody(mesh);
+    std::size_t fillTrunk = 0, fillToArm = 0, skinTrunk = 0, skinKept = 0;
+    for (std::size_t i = 0; i < mesh.vertexCount(); ++i) {
+        if (plain.labels[i] != segment::kTrunk || mesh.positions[i][2] <= zLow || mesh.positions[i][2] >= zHigh) continue;
+        if (measured[i] == 0) fillTrunk += 1, fillToArm += isArm(marked.labels[i]);
+        else skinTrunk += 1, skinKept += marked.labels[i] == segment::kTrunk;
+    }
+    std::printf("  fill once trunk: %zu, now arm: %zu; measured trunk skin: %zu, still trunk: %zu\n", fillTrunk, fillToArm, skinTrunk, skinKept);
+    ASSERT_GT(fillTrunk, 100u);
+    EXPECT_GE(double(fillToArm) / double(fillTrunk), 0.5);
+    EXPECT_GE(double(skinKept) / double(skinTrunk), 0.995);
+}
