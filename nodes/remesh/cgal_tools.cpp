@@ -19,6 +19,7 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <functional>
 #include <limits>
 
@@ -108,14 +109,27 @@ struct BoundedConjugateGradient {
     double tolerance;
     std::size_t* iterations;
 
+    bool parallel;
+    double* seconds;
+
     bool linear_solver(const Matrix& A, const Vector& B, Vector& X, NT& D) {
         D = 1;
-        // CGAL stores only the lower triangle of the symmetric matrix; rows of the full one let
-        // each thread compute its share of the product.
-        SparseRows full = A.eigen_object().selfadjointView<Eigen::Lower>();
+        auto start = std::chrono::steady_clock::now();
         Eigen::VectorXd x;
-        *iterations = static_cast<std::size_t>(conjugateGradient(full, B, x, maxIterations, tolerance));
+        if (parallel) {
+            // CGAL stores only the lower triangle of the symmetric matrix; rows of the full one
+            // let each thread compute its share of the product.
+            SparseRows full = A.eigen_object().selfadjointView<Eigen::Lower>();
+            *iterations = static_cast<std::size_t>(conjugateGradient(full, B, x, maxIterations, tolerance));
+        } else {
+            Eigen::ConjugateGradient<Matrix::EigenType, Eigen::Lower> cg;
+            cg.setMaxIterations(maxIterations), cg.setTolerance(tolerance);
+            cg.compute(A.eigen_object());
+            x = cg.solve(B);
+            *iterations = static_cast<std::size_t>(cg.iterations());
+        }
         X = x;
+        *seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         return X.allFinite();
     }
 };
@@ -205,6 +219,7 @@ OrientedPoints thinOnGrid(const OrientedPoints& input, double spacing) {
 struct PoissonFunction::Impl {
     std::unique_ptr<Function> function;
     std::size_t iterations = 0;
+    double solverSeconds = 0;
 };
 
 PoissonFunction::PoissonFunction(const OrientedPoints& input, const PoissonOptions& options) : impl_(std::make_unique<Impl>()) {
@@ -214,7 +229,8 @@ PoissonFunction::PoissonFunction(const OrientedPoints& input, const PoissonOptio
     for (std::size_t i = 0; i < input.points.size(); ++i)
         cloud.emplace_back(toPoint(input.points[i]), Vector(input.normals[i][0], input.normals[i][1], input.normals[i][2]));
     impl_->function = std::make_unique<Function>(cloud.begin(), cloud.end(), PointMap(), NormalMap());
-    BoundedConjugateGradient solver{options.maxSolverIterations, options.solverTolerance, &impl_->iterations};
+    BoundedConjugateGradient solver{options.maxSolverIterations, options.solverTolerance, &impl_->iterations, options.parallelSolve,
+                                    &impl_->solverSeconds};
     if (!impl_->function->compute_implicit_function(solver))
         throw RemeshError("the Poisson linear solver failed (non-finite solution): check the normals");
 }
@@ -258,6 +274,7 @@ void PoissonFunction::evaluate(const std::vector<io::Vec3f>& points, std::vector
 }
 
 std::size_t PoissonFunction::solverIterations() const { return impl_->iterations; }
+double PoissonFunction::solverSeconds() const { return impl_->solverSeconds; }
 std::size_t PoissonFunction::delaunayVertices() const { return impl_->function->tr().number_of_vertices(); }
 
 io::Mesh isotropicRemesh(const io::Mesh& mesh, double edgeLength, int iterations) {

@@ -37,6 +37,9 @@ OrientedPoints thinOnGrid(const OrientedPoints& input, double spacing);
 struct PoissonOptions {
     int maxSolverIterations = 1000; ///< conjugate-gradient iterations (a bound, not a target)
     double solverTolerance = 1e-6;  ///< relative residual
+    /// false: Eigen's serial ConjugateGradient (Jacobi preconditioner, the lower triangle), the
+    /// same iteration as CGAL's default solver, with the same bounds; the benchmark's baseline.
+    bool parallelSolve = true;
 };
 
 /// The Poisson indicator function of oriented points: negative inside, 0 on the surface
@@ -52,6 +55,7 @@ public:
     /// Values at many points, in parallel (one hint per thread over the shared triangulation).
     void evaluate(const std::vector<io::Vec3f>& points, std::vector<float>& values) const;
     std::size_t solverIterations() const; ///< used by the solve
+    double solverSeconds() const;         ///< wall time of the linear solve alone
     std::size_t delaunayVertices() const;
 
 private:

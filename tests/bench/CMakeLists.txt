@@ -9,11 +9,14 @@ target_link_libraries(bench_pipeline PRIVATE soma_nodes benchmark::benchmark)
 add_executable(bench_scan bench_scan.cpp)
 target_link_libraries(bench_scan PRIVATE soma_hw benchmark::benchmark)
 
-# Clean and remesh (issue 4): bench_remesh (Google Benchmark, ratios to a VDB round trip) and
+# Clean and remesh (issue 4): bench_remesh (Google Benchmark, ratios to a VDB round trip),
+# bench_poisson_solve (the parallel solve against Eigen's serial CG on one system) and
 # remesh_tool, the C++ side of the peer comparison tests/bench/remesh_peers.sh (not in ctest).
 add_executable(bench_remesh bench_remesh.cpp ../clean/synthetic_scan.cpp)
 target_link_libraries(bench_remesh PRIVATE soma_nodes benchmark::benchmark)
 target_compile_definitions(bench_remesh PRIVATE SOMA_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+add_executable(bench_poisson_solve bench_poisson_solve.cpp)
+target_link_libraries(bench_poisson_solve PRIVATE soma_nodes benchmark::benchmark)
 add_executable(remesh_tool remesh_tool.cpp ../clean/synthetic_scan.cpp)
 target_link_libraries(remesh_tool PRIVATE soma_nodes)
 target_compile_definitions(remesh_tool PRIVATE SOMA_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
