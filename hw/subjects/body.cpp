@@ -619,6 +619,7 @@ struct BodyShape::Impl {
     // Landmarks found as the extreme of the surface along a direction (see landmarks()).
     std::optional<Vec3> extremeAlong(const std::vector<Vec3>& origins, const Vec3& dir, double maxT) const;
     std::optional<Vec3> glabella() const;
+    std::optional<Vec3> crotch() const;
     std::optional<Vec3> dactylion(int s) const;
     std::optional<Vec3> iliospinale(int s) const;
     std::optional<Vec3> iliocristale(int s) const;
@@ -662,7 +663,7 @@ std::vector<Landmark> BodyShape::Impl::landmarks() const {
     project("vertex", head.skull.centre + Vec3(0, 0, 0.3), Vec3(0, 0, -1));
     project("cervicale", Vec3(0, -0.6, Z(pr.cervicale)), Vec3(0, 1, 0));
     project("navel", Vec3(0, 0.8, zWaist), Vec3(0, -1, 0));
-    project("crotch", Vec3(0, trunk.pelvis.centre[1], zBottom), Vec3(0, 0, -1));
+    if (std::optional<Vec3> c = crotch()) out.push_back({"crotch", *c});
     for (int s = 0; s < 2; ++s) {
         std::string x = sfx[s];
         double sd = side(s);
@@ -710,6 +711,26 @@ std::optional<Vec3> BodyShape::Impl::extremeAlong(const std::vector<Vec3>& origi
     for (const Vec3& h : hits)
         if (h.dot(dir) < best + 1e-4) tied.push_back(h);
     return tied[tied.size() / 2];
+}
+
+// Crotch: where a ray down the midline from the pelvis leaves the body. With the thighs touching
+// (blended at the midline) it stays inside the legs down to the floor; there the crotch is the
+// skin nearest, front or back, to where the midline passes from the trunk into the legs (the top
+// of the thighs' contact).
+std::optional<Vec3> BodyShape::Impl::crotch() const {
+    const Vec3 origin(0, trunk.pelvis.centre[1], zBottom), down(0, 0, -1);
+    const double reach = 0.1 * H;
+    if (std::optional<double> t = firstCrossing([&](const Vec3& p) { return distance(p); }, origin, down, reach)) return origin + down * *t;
+    auto inTrunk = [&](double t) { return part(origin + down * t) == BodyPart::Trunk; };
+    if (!inTrunk(0) || inTrunk(reach)) return std::nullopt;
+    double lo = 0, hi = reach;
+    for (int i = 0; i < 40; ++i) (inTrunk(0.5 * (lo + hi)) ? lo : hi) = 0.5 * (lo + hi);
+    const Vec3 junction = origin + down * (0.5 * (lo + hi));
+    std::optional<Vec3> skin;
+    for (double sign : {1.0, -1.0})
+        if (std::optional<double> u = firstCrossing([&](const Vec3& p) { return distance(p); }, junction, Vec3(0, sign, 0), 0.3))
+            if (!skin || *u < (*skin - junction).length()) skin = junction + Vec3(0, sign, 0) * *u;
+    return skin;
 }
 
 // Glabella: the most anterior point of the forehead in the mid-sagittal plane. The skull is an

@@ -173,3 +173,20 @@ TEST(BodyLandmarks, PternionToAkropodionIsTheFootLength) {
         }
     }
 }
+
+// The crotch is where a ray down the midline leaves the body; with the thighs touching that ray
+// never leaves them (it used to end on the floor, z = 0). There it is where the midline passes
+// from the trunk into the legs, which must lie near the same body's crotch with its legs apart
+// (measured: +8 mm obese female, +20 mm obese male, +15 mm average male, on the skin front or
+// back of the contact; the thighs meet above the apex of the gap they leave apart).
+TEST(BodyLandmarks, CrotchOfTouchingLegsIsAtTheTopOfTheirContact) {
+    for (const char* preset : {"female-obese", "male-obese", "male-average"}) {
+        BodyShape apart(bodyPreset(preset), posePreset("standard")), touching(bodyPreset(preset), posePreset("legs-touching"));
+        const std::vector<Landmark> a = apart.landmarks(), t = touching.landmarks();
+        ASSERT_TRUE(has(a, "crotch") && has(t, "crotch")) << preset;
+        double za = at(a, "crotch")[2], zt = at(t, "crotch")[2];
+        std::printf("  %s: crotch %.3f m with the legs touching, %.3f m standard\n", preset, zt, za);
+        EXPECT_NEAR(zt, za, 0.03) << preset;
+        EXPECT_LT(std::abs(touching.distance(at(t, "crotch"))), 1e-3) << preset; // m: on the skin
+    }
+}
