@@ -261,7 +261,11 @@ void PoissonFunction::evaluate(const std::vector<io::Vec3f>& points, std::vector
     values.resize(points.size());
     // Not CGAL's operator(): it keeps one walk hint for all callers (threads would fight over it)
     // and a lazily filled per-cell cache. Here each task walks the read-only triangulation from its
-    // own hint; points come in lattice order, so consecutive walks are short.
+    // own hint; points come in lattice order, so consecutive walks are short. A point on a face
+    // shared by two cells gets (nearly) the same value from either, but not the same bits, and the
+    // cell a walk ends in depends on where it starts: the simple partitioner splits the range the
+    // same way on every run, so the surface is bit-reproducible (the default partitioner made
+    // remeshes of one scan differ by up to 1e-5 mm).
     const Function::Triangulation& tr = impl_->function->tr();
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 4096), [&](const tbb::blocked_range<std::size_t>& r) {
         Function::Cell_handle hint;
@@ -270,7 +274,7 @@ void PoissonFunction::evaluate(const std::vector<io::Vec3f>& points, std::vector
             hint = tr.locate(p, hint);
             values[k] = static_cast<float>(interpolate(tr, hint, p));
         }
-    });
+    }, tbb::simple_partitioner());
 }
 
 std::size_t PoissonFunction::solverIterations() const { return impl_->iterations; }
