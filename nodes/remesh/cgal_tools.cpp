@@ -265,7 +265,7 @@ void PoissonFunction::evaluate(const std::vector<io::Vec3f>& points, std::vector
     // shared by two cells gets (nearly) the same value from either, but not the same bits, and the
     // cell a walk ends in depends on where it starts: the simple partitioner splits the range the
     // same way on every run, so the surface is bit-reproducible (the default partitioner made
-    // remeshes of one scan differ by up to 1e-5 mm).
+    // remeshes of one validation scan differ by up to 0.07 mm, 24,425 of 65,858 vertices).
     const Function::Triangulation& tr = impl_->function->tr();
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 4096), [&](const tbb::blocked_range<std::size_t>& r) {
         Function::Cell_handle hint;
