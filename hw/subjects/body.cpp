@@ -720,7 +720,8 @@ std::optional<Vec3> BodyShape::Impl::extremeAlong(const std::vector<Vec3>& origi
 std::optional<Vec3> BodyShape::Impl::crotch() const {
     const Vec3 origin(0, trunk.pelvis.centre[1], zBottom), down(0, 0, -1);
     const double reach = 0.1 * H;
-    if (std::optional<double> t = firstCrossing([&](const Vec3& p) { return distance(p); }, origin, down, reach)) return origin + down * *t;
+    auto f = [&](const Vec3& p) { return distance(p); };
+    if (std::optional<double> t = firstCrossing(f, origin, down, reach)) return origin + down * *t;
     auto inTrunk = [&](double t) { return part(origin + down * t) == BodyPart::Trunk; };
     if (!inTrunk(0) || inTrunk(reach)) return std::nullopt;
     double lo = 0, hi = reach;
@@ -728,7 +729,7 @@ std::optional<Vec3> BodyShape::Impl::crotch() const {
     const Vec3 junction = origin + down * (0.5 * (lo + hi));
     std::optional<Vec3> skin;
     for (double sign : {1.0, -1.0})
-        if (std::optional<double> u = firstCrossing([&](const Vec3& p) { return distance(p); }, junction, Vec3(0, sign, 0), 0.3))
+        if (std::optional<double> u = firstCrossing(f, junction, Vec3(0, sign, 0), 0.3))
             if (!skin || *u < (*skin - junction).length()) skin = junction + Vec3(0, sign, 0) * *u;
     return skin;
 }

@@ -564,8 +564,9 @@ void Segmenter::sideLegsBySection() {
     struct LoopSide {
         double lo = 1e300, hi = -1e300, centroid = 0;
     };
-    std::vector<std::vector<LoopSide>> sides(slices_.size());
-    for (std::size_t k = 0; k < slices_.size(); ++k)
+    const std::size_t below = std::size_t(sliceIndex(crotch_.z())) + 1; // the slices a leg vertex can use
+    std::vector<std::vector<LoopSide>> sides(below);
+    for (std::size_t k = 0; k < below; ++k)
         for (const SectionLoop& loop : slices_[k]) {
             LoopSide s;
             for (const Vec2& q : loop.points) s.lo = std::min(s.lo, q.x()), s.hi = std::max(s.hi, q.x());
@@ -576,7 +577,7 @@ void Segmenter::sideLegsBySection() {
         if (labels[i] != kLegLeft && labels[i] != kLegRight) return;
         Vec3 p = toVec3(mesh_.positions[i]);
         if (p.z() >= crotch_.z()) return;
-        int k = std::clamp(int(std::lround((p.z() - z0_) / step_ - 0.5)), 0, int(slices_.size()) - 1);
+        int k = std::clamp(int(std::lround((p.z() - z0_) / step_ - 0.5)), 0, int(below) - 1);
         Vec2 uv = slicer_->project(p);
         const auto& loops = slices_[k];
         int nearest = -1;
