@@ -58,11 +58,12 @@ Vec3f faceNormal(const Mesh& mesh, const Triangle& t) {
 
 } // namespace
 
-std::string encodePly(const Mesh& mesh, const std::string& path) {
+void encodePly(const Mesh& mesh, const std::string& path, ByteSink& sink) {
     checkWritable(mesh, path);
-    std::string out = fmt::format("ply\nformat binary_little_endian 1.0\ncomment written by Somagraph\n"
-                                  "element vertex {}\nproperty float x\nproperty float y\nproperty float z\n",
-                                  mesh.positions.size());
+    std::string& out = sink.buffer();
+    out += fmt::format("ply\nformat binary_little_endian 1.0\ncomment written by Somagraph\n"
+                       "element vertex {}\nproperty float x\nproperty float y\nproperty float z\n",
+                       mesh.positions.size());
     if (!mesh.normals.empty()) out += "property float nx\nproperty float ny\nproperty float nz\n";
     if (!mesh.gray.empty()) out += "property float gray\n";
     if (!mesh.labels.empty()) out += "property int label\n";
@@ -80,46 +81,57 @@ std::string encodePly(const Mesh& mesh, const std::string& path) {
         if (!mesh.gray.empty()) putLittleEndian(out, mesh.gray[i]);
         if (!mesh.labels.empty()) putLittleEndian(out, mesh.labels[i]);
         for (const auto* values : scalars) putLittleEndian(out, (*values)[i]);
+        sink.flushIfFull();
     }
     for (const Triangle& t : mesh.triangles) {
         putLittleEndian(out, std::uint8_t{3});
         for (std::uint32_t v : t) putLittleEndian(out, static_cast<std::int32_t>(v));
+        sink.flushIfFull();
     }
-    return out;
+    sink.flush();
 }
 
-std::string encodeObj(const Mesh& mesh, const std::string& path) {
+void encodeObj(const Mesh& mesh, const std::string& path, ByteSink& sink) {
     checkWritable(mesh, path);
     // %.9g keeps every float exactly.
-    std::string out = "# written by Somagraph\n";
-    for (const Vec3f& p : mesh.positions) out += fmt::format("v {:.9g} {:.9g} {:.9g}\n", p[0], p[1], p[2]);
-    for (const Vec3f& n : mesh.normals) out += fmt::format("vn {:.9g} {:.9g} {:.9g}\n", n[0], n[1], n[2]);
+    std::string& out = sink.buffer();
+    out += "# written by Somagraph\n";
+    for (const Vec3f& p : mesh.positions) {
+        out += fmt::format("v {:.9g} {:.9g} {:.9g}\n", p[0], p[1], p[2]);
+        sink.flushIfFull();
+    }
+    for (const Vec3f& n : mesh.normals) {
+        out += fmt::format("vn {:.9g} {:.9g} {:.9g}\n", n[0], n[1], n[2]);
+        sink.flushIfFull();
+    }
     const bool normals = !mesh.normals.empty();
     for (const Triangle& t : mesh.triangles) {
         if (normals)
             out += fmt::format("f {0}//{0} {1}//{1} {2}//{2}\n", t[0] + 1, t[1] + 1, t[2] + 1);
         else
             out += fmt::format("f {} {} {}\n", t[0] + 1, t[1] + 1, t[2] + 1);
+        sink.flushIfFull();
     }
-    return out;
+    sink.flush();
 }
 
-std::string encodeStl(const Mesh& mesh, const std::string& path) {
+void encodeStl(const Mesh& mesh, const std::string& path, ByteSink& sink) {
     checkWritable(mesh, path);
     if (mesh.triangles.empty()) fail(path, "cannot write a point cloud as STL (no triangles)");
     if (mesh.triangles.size() > 0xffffffffu) fail(path, "cannot write: too many triangles for STL");
     std::string header = "binary STL written by Somagraph";
     header.resize(80, ' ');
-    std::string out = header;
-    out.reserve(84 + 50 * mesh.triangles.size());
+    std::string& out = sink.buffer();
+    out += header;
     putLittleEndian(out, static_cast<std::uint32_t>(mesh.triangles.size()));
     for (const Triangle& t : mesh.triangles) {
         for (float c : faceNormal(mesh, t)) putLittleEndian(out, c);
         for (std::uint32_t v : t)
             for (float c : mesh.positions[v]) putLittleEndian(out, c);
         putLittleEndian(out, std::uint16_t{0});
+        sink.flushIfFull();
     }
-    return out;
+    sink.flush();
 }
 
 } // namespace soma::io::detail

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <cstring>
+#include <functional>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -131,9 +132,35 @@ ParsedMesh readOff(std::string_view bytes, const std::string& path);
 ParsedMesh readStl(std::string_view bytes, const std::string& path);
 ParsedMesh readXyz(std::string_view bytes, const std::string& path);
 
-// Format writers, returning the file's bytes.
-std::string encodePly(const Mesh& mesh, const std::string& path);
-std::string encodeObj(const Mesh& mesh, const std::string& path);
-std::string encodeStl(const Mesh& mesh, const std::string& path);
+/// Where a writer's bytes go. With a consumer, the buffer is handed on whenever it passes about
+/// 1 MB, so a file is written in pieces instead of being built whole in memory first (first
+/// touching those pages was most of the write time, bench_scan); without one it keeps them all.
+class ByteSink {
+public:
+    ByteSink() = default;
+    explicit ByteSink(std::function<void(std::string_view)> consume) : consume_(std::move(consume)) {}
+    std::string& buffer() { return buffer_; }
+    void flushIfFull() {
+        if (consume_ && buffer_.size() >= kChunkBytes) flush();
+    }
+    /// Hands on what is left; call once the writer is done.
+    void flush() {
+        if (!consume_) return;
+        if (!buffer_.empty()) consume_(buffer_);
+        buffer_.clear();
+    }
+    std::string take() { return std::move(buffer_); }
+
+private:
+    static constexpr std::size_t kChunkBytes = 1 << 20;
+    std::function<void(std::string_view)> consume_;
+    std::string buffer_;
+};
+
+// Format writers. Each checks the mesh before it emits a byte, so a mesh that cannot be
+// written never touches the sink.
+void encodePly(const Mesh& mesh, const std::string& path, ByteSink& sink);
+void encodeObj(const Mesh& mesh, const std::string& path, ByteSink& sink);
+void encodeStl(const Mesh& mesh, const std::string& path, ByteSink& sink);
 
 } // namespace soma::io::detail

@@ -49,7 +49,8 @@ void BM_CatToDevNull(benchmark::State& state) {
 }
 
 void BM_PlyRead(benchmark::State& state) {
-    for (auto _ : state) benchmark::DoNotOptimize(io::readMesh(scanFile()));
+    const std::string& path = scanFile(); // scanned before the clock starts
+    for (auto _ : state) benchmark::DoNotOptimize(io::readMesh(path));
     state.counters["MB/s"] = benchmark::Counter(fileMegabytes(), benchmark::Counter::kIsIterationInvariantRate);
 }
 
@@ -64,7 +65,9 @@ void BM_PlyWrite(benchmark::State& state) {
 
 BENCHMARK(BM_BuiltinSubject)->Unit(benchmark::kMillisecond)->Iterations(2)->UseRealTime();
 BENCHMARK(BM_VirtualScanDefault)->Unit(benchmark::kMillisecond)->Iterations(2)->UseRealTime();
-BENCHMARK(BM_CatToDevNull)->Unit(benchmark::kMillisecond)->Iterations(10)->UseRealTime();
-BENCHMARK(BM_PlyRead)->Unit(benchmark::kMillisecond)->Iterations(5)->UseRealTime();
-BENCHMARK(BM_PlyWrite)->Unit(benchmark::kMillisecond)->Iterations(5)->UseRealTime();
+// Repeated, and compared by median: a read's time is mostly first touches of fresh pages, whose
+// cost on this shared machine swings by 3x between runs.
+BENCHMARK(BM_CatToDevNull)->Unit(benchmark::kMillisecond)->Iterations(10)->Repetitions(5)->UseRealTime();
+BENCHMARK(BM_PlyRead)->Unit(benchmark::kMillisecond)->Iterations(5)->Repetitions(5)->UseRealTime();
+BENCHMARK(BM_PlyWrite)->Unit(benchmark::kMillisecond)->Iterations(5)->Repetitions(5)->UseRealTime();
 BENCHMARK_MAIN();

@@ -6,6 +6,10 @@
 #include <spdlog/spdlog.h>
 
 #include <sstream>
+#include <thread>
+
+#include <fcntl.h>
+#include <sys/stat.h>
 
 namespace soma::io::test {
 namespace {
@@ -24,6 +28,33 @@ TEST(MeshIoErrors, UnknownExtensionAndMissingFileAreNamed) {
     expectReadError("scan.abc", "whatever", {"unknown mesh file extension 'abc'", ".ply"});
     const std::string missing = scratchPath("does_not_exist.ply");
     EXPECT_EQ(readError(missing).rfind(missing + ": cannot open", 0), 0u);
+}
+
+TEST(MeshIoErrors, AFolderIsNamedAsUnreadable) {
+    const std::string folder = scratchPath("folder.ply");
+    std::filesystem::create_directories(folder);
+    const std::string message = readError(folder);
+    EXPECT_EQ(message.rfind(folder + ": ", 0), 0u) << message;
+    EXPECT_NE(message.find("read error"), std::string::npos) << message;
+}
+
+TEST(MeshIo, ReadsAMeshThroughAPipe) {
+    // A pipe cannot be mapped; it is read into memory instead.
+    const std::string bytes = writeMeshToMemory("t.ply", attributedTetrahedron());
+    const std::string fifo = scratchPath("pipe.ply");
+    std::filesystem::remove(fifo);
+    ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+    std::thread writer([&] { std::ofstream(fifo, std::ios::binary) << bytes; });
+    Mesh m;
+    try {
+        m = readMesh(fifo);
+    } catch (...) {
+        ::close(::open(fifo.c_str(), O_RDONLY | O_NONBLOCK)); // lets the writer finish
+        writer.join();
+        throw;
+    }
+    writer.join();
+    expectSameMesh(m, attributedTetrahedron());
 }
 
 TEST(MeshIoErrors, ExtensionIsCaseInsensitive) {
@@ -76,6 +107,15 @@ TEST(MeshWriterErrors, InconsistentMeshesAndUnknownFormatsAreRefused) {
     cloud.positions = {{0, 0, 0}};
     EXPECT_THROW(writeMesh(scratchPath("cloud.stl"), cloud), MeshIoError);
     EXPECT_THROW(writeMesh(scratchPath("empty.ply"), Mesh{}), MeshIoError);
+}
+
+TEST(MeshWriterErrors, ARefusedMeshLeavesTheExistingFileAsItWas) {
+    const std::string path = scratchPath("kept.ply");
+    writeMesh(path, attributedTetrahedron());
+    Mesh bad = attributedTetrahedron();
+    bad.labels.pop_back();
+    EXPECT_THROW(writeMesh(path, bad), MeshIoError);
+    expectSameMesh(readMesh(path), attributedTetrahedron());
 }
 
 } // namespace

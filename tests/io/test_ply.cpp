@@ -3,6 +3,7 @@
 #include "io_test_util.h"
 
 #include <cstring>
+#include <iterator>
 #include <limits>
 
 namespace soma::io::test {
@@ -86,6 +87,40 @@ TEST(PlyWriter, RoundTripsEveryAttributeBitForBit) {
     const std::string path = scratchPath("roundtrip.ply");
     writeMesh(path, original);
     expectSameMesh(readMesh(path), original);
+}
+
+/// A grid of quads big enough that every writer hands its bytes on in several chunks.
+Mesh largeAttributedGrid(int side) {
+    Mesh m;
+    for (int y = 0; y < side; ++y)
+        for (int x = 0; x < side; ++x) {
+            m.positions.push_back({x * 0.001f, y * 0.001f, float(x ^ y) * 1e-6f});
+            m.normals.push_back({0, 0, 1});
+            m.gray.push_back(float((x * y) % 256) / 255.0f);
+            m.labels.push_back(x % 7);
+            m.scalars["noise_sd"].push_back(float(y) * 1e-5f);
+        }
+    for (int y = 0; y + 1 < side; ++y)
+        for (int x = 0; x + 1 < side; ++x) {
+            const std::uint32_t v = std::uint32_t(y * side + x), up = v + std::uint32_t(side);
+            m.triangles.push_back({v, v + 1, up + 1});
+            m.triangles.push_back({v, up + 1, up});
+        }
+    return m;
+}
+
+TEST(MeshWriter, FilesWrittenInChunksHaveTheBytesOfTheInMemoryEncoding) {
+    const Mesh grid = largeAttributedGrid(300); // PLY 4.4 MB, OBJ about 8 MB, STL 8.9 MB
+    for (const char* name : {"grid.ply", "grid.obj", "grid.stl"}) {
+        const std::string path = scratchPath(name);
+        writeMesh(path, grid);
+        std::ifstream in(path, std::ios::binary);
+        const std::string onDisk((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+        const std::string inMemory = writeMeshToMemory(path, grid);
+        EXPECT_GT(inMemory.size(), 4u << 20) << name;
+        EXPECT_TRUE(onDisk == inMemory) << name << ": " << onDisk.size() << " vs " << inMemory.size() << " bytes";
+    }
+    expectSameMesh(readMesh(scratchPath("grid.ply")), grid);
 }
 
 TEST(PlyWriter, LittleAndBigEndianFilesReadTheSame) {
