@@ -1,6 +1,7 @@
 // Dark-marker detection: local-tone threshold, components on the mesh, clipped-area centroids,
 // merging across scanner patches, projection on the surface.
 #include "nodes/landmarks/marker_detection.h"
+#include "io/mesh_scalars.h"
 #include "vdb/proximity.h"
 
 #include <algorithm>
@@ -81,9 +82,9 @@ double median(std::vector<double> v) {
 /// Which vertices may carry a marker: with gray, not floor, above the floor height.
 std::vector<bool> bodyVertices(const io::Mesh& scan, const MarkerParameters& mp) {
     std::vector<bool> body(scan.vertexCount(), true);
-    auto floorIt = scan.scalars.find("floor");
+    const std::vector<float>* floor = io::vertexScalar(scan, "floor"); // the virtual scanner's floor flag
     for (std::size_t v = 0; v < scan.vertexCount(); ++v) {
-        bool isFloor = floorIt != scan.scalars.end() && floorIt->second[v] > 0.5f;
+        bool isFloor = floor && (*floor)[v] > 0.5f;
         body[v] = !isFloor && scan.positions[v][2] > mp.floorHeight;
     }
     return body;

@@ -16,6 +16,7 @@
 #include "nodes/measure/geodesic_length.h"
 
 #include "nodes/measure/geodesic_cgal.h"
+#include "io/mesh_scalars.h"
 
 #include <openvdb/math/Proximity.h>
 
@@ -38,15 +39,12 @@ Point lerp(const Point& a, const Point& b, double t) { return {a[0] + t * (b[0] 
 double dot(const Point& a, const Point& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 double dist(const Point& a, const Point& b) { return std::sqrt(dot(sub(a, b), sub(a, b))); }
 
-constexpr const char* kMeasured = "measured"; // nodes/remesh's kMeasuredScalar (1 skin, 0 hole filling)
-
 TriangleSoup soupOf(const io::Mesh& mesh) {
     TriangleSoup s;
     for (const io::Vec3f& p : mesh.positions) s.positions.push_back({p[0], p[1], p[2]});
     s.triangles = mesh.triangles;
-    auto it = mesh.scalars.find(kMeasured);
-    if (it != mesh.scalars.end() && it->second.size() == mesh.vertexCount())
-        s.measured.assign(it->second.begin(), it->second.end());
+    if (const std::vector<float>* measured = io::vertexScalar(mesh, io::kMeasuredScalar))
+        s.measured.assign(measured->begin(), measured->end());
     else
         s.measured.assign(mesh.vertexCount(), 1.0);
     return s;

@@ -1,5 +1,6 @@
 // Landmark-based measurement kinds and the thesis's Table 1 list.
 #include "nodes/measure/standard_measures.h"
+#include "io/mesh_scalars.h"
 
 #include <algorithm>
 #include <cmath>
@@ -29,11 +30,6 @@ struct Crossings {
     std::unordered_map<std::uint64_t, std::size_t> ofEdge; ///< edge key -> index in points
 };
 
-const std::vector<float>* measuredScalar(const io::Mesh& mesh) {
-    auto it = mesh.scalars.find("measured"); // nodes/remesh's kMeasuredScalar: 1 skin, 0 hole filling
-    return it != mesh.scalars.end() && it->second.size() == mesh.vertexCount() ? &it->second : nullptr;
-}
-
 std::uint64_t edgeKey(const io::Mesh& mesh, std::uint32_t i, std::uint32_t j) {
     return std::uint64_t{std::min(i, j)} * mesh.vertexCount() + std::max(i, j);
 }
@@ -43,7 +39,7 @@ Crossings crossings(const io::Mesh& mesh, const SectionPlane& plane, const std::
     auto allowed = [&](std::uint32_t v) {
         return parts.empty() || mesh.labels.empty() || std::find(parts.begin(), parts.end(), mesh.labels[v]) != parts.end();
     };
-    const std::vector<float>* measured = measuredScalar(mesh);
+    const std::vector<float>* measured = io::vertexScalar(mesh, io::kMeasuredScalar);
     Crossings out;
     for (const io::Triangle& t : mesh.triangles)
         for (int e = 0; e < 3; ++e) {

@@ -102,7 +102,25 @@ OrientedPoints orientedScanPoints(const io::Mesh& scan, NormalSource source, int
     return out;
 }
 
-RemeshResult finishSurface(io::Mesh surface, const io::Mesh& scan, const FinishOptions& o) {
+namespace {
+
+/// Per component, whether its bounding box reaches `size` m along some axis.
+std::vector<bool> piecesAtLeast(const io::Mesh& mesh, const std::vector<std::uint32_t>& component, std::uint32_t count, double size) {
+    std::vector<io::Vec3f> lo(count, {1e30f, 1e30f, 1e30f}), hi(count, {-1e30f, -1e30f, -1e30f});
+    for (std::size_t v = 0; v < component.size(); ++v)
+        for (int k = 0; k < 3; ++k) {
+            lo[component[v]][k] = std::min(lo[component[v]][k], mesh.positions[v][k]);
+            hi[component[v]][k] = std::max(hi[component[v]][k], mesh.positions[v][k]);
+        }
+    std::vector<bool> large(count, false);
+    for (std::uint32_t c = 0; c < count; ++c)
+        for (int k = 0; k < 3; ++k) large[c] = large[c] || hi[c][k] - lo[c][k] >= size;
+    return large;
+}
+
+} // namespace
+
+RemeshResult finishSurface(io::Mesh surface, const io::Mesh& scan, const FinishOptions& o, double voxel) {
     RemeshResult result;
     if (surface.triangles.empty()) throw RemeshError("the reconstruction produced no surface");
     if (signedVolume(surface) < 0)
@@ -110,14 +128,19 @@ RemeshResult finishSurface(io::Mesh surface, const io::Mesh& scan, const FinishO
     if (o.isotropicEdge > 0) surface = isotropicRemesh(surface, o.isotropicEdge, o.isotropicIterations);
     clean::SurfaceDistance support(scan, 10);
     std::vector<double> distance = support.distances(surface.positions);
-    // Trimming: closed pieces that no scan point supports are artefacts of the solve; drop them.
+    // Trimming: closed pieces that no scan point supports are artefacts of the solve, and so are
+    // pieces under two voxels across (8-vertex blobs of 1 mm beside the face and the feet of a
+    // synthetic MakeHuman scan): the contouring cannot resolve a shape that small. Drop both.
     std::uint32_t count = 0;
     std::vector<std::uint32_t> component = clean::vertexComponents(surface, &count);
     std::vector<bool> supported(count, false);
     for (std::size_t v = 0; v < distance.size(); ++v) supported[component[v]] = supported[component[v]] || distance[v] <= o.supportDistance;
+    const std::vector<bool> resolved = piecesAtLeast(surface, component, count, 2 * voxel);
     std::vector<bool> keep(surface.vertexCount());
-    for (std::size_t v = 0; v < keep.size(); ++v) keep[v] = supported[component[v]];
+    for (std::size_t v = 0; v < keep.size(); ++v) keep[v] = supported[component[v]] && resolved[component[v]];
     result.droppedComponents = std::size_t(std::count(supported.begin(), supported.end(), false));
+    std::size_t tinyPieces = 0;
+    for (std::uint32_t c = 0; c < count; ++c) tinyPieces += supported[c] && !resolved[c];
     std::vector<float>& measured = surface.scalars[kMeasuredScalar];
     measured.resize(surface.vertexCount());
     for (std::size_t v = 0; v < distance.size(); ++v) measured[v] = distance[v] <= o.supportDistance ? 1.0f : 0.0f;
@@ -128,6 +151,8 @@ RemeshResult finishSurface(io::Mesh surface, const io::Mesh& scan, const FinishO
     const std::vector<float>& flags = surface.scalars[kMeasuredScalar];
     result.measuredFraction = double(std::count(flags.begin(), flags.end(), 1.0f)) / double(flags.size());
     if (result.droppedComponents) result.warnings.push_back(fmt::format("{} unsupported closed pieces trimmed", result.droppedComponents));
+    if (tinyPieces) result.notes.push_back(fmt::format("{} closed pieces under {:.0f} mm across trimmed", tinyPieces, 2e3 * voxel));
+    result.droppedComponents += tinyPieces;
     result.mesh = std::move(surface);
     return result;
 }
@@ -176,8 +201,8 @@ RemeshResult remeshPoisson(const io::Mesh& scan, const PoissonRemeshOptions& o, 
     io::Mesh surface = contourImplicit([&](const std::vector<io::Vec3f>& p, std::vector<float>& v) { function.evaluate(p, v); }, lo,
                                        hi, o.contour);
     report(0.85, "finishing");
-    RemeshResult result = finishSurface(std::move(surface), scan, o.finish);
-    result.notes = notes;
+    RemeshResult result = finishSurface(std::move(surface), scan, o.finish, o.contour.voxel);
+    result.notes.insert(result.notes.begin(), notes.begin(), notes.end());
     if (bounded) result.warnings.push_back("the Poisson solver stopped at its iteration bound (max_solver_iterations)");
     report(1.0, "done");
     return result;
@@ -187,7 +212,7 @@ RemeshResult remeshVdb(const io::Mesh& scan, const VdbRemeshOptions& o, const Pr
     if (progress) progress(0.0, "closing");
     io::Mesh surface = closeByLevelSet(scan, o.closing);
     if (progress) progress(0.8, "finishing");
-    RemeshResult result = finishSurface(std::move(surface), scan, o.finish);
+    RemeshResult result = finishSurface(std::move(surface), scan, o.finish, o.closing.voxel);
     if (progress) progress(1.0, "done");
     return result;
 }

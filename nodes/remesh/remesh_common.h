@@ -8,6 +8,7 @@
 /// surface was invented to fill a hole.
 
 #include "io/mesh.h"
+#include "io/mesh_scalars.h"
 #include "nodes/remesh/cgal_tools.h"
 #include "nodes/remesh/level_set_remesh.h"
 
@@ -18,7 +19,7 @@
 namespace soma::remesh {
 
 /// Name of the per-vertex scalar telling measured skin (1) from hole filling (0).
-inline constexpr const char* kMeasuredScalar = "measured";
+using io::kMeasuredScalar;
 
 enum class NormalSource { Auto, Scan, Estimate };
 
@@ -34,7 +35,7 @@ struct PoissonRemeshOptions {
     int normalNeighbours = 18;      ///< k for jet fitting and MST orientation
     PoissonOptions solver;
     ContourOptions contour;
-    double minPointDistance = 0;     ///< m: drop points closer than this to a kept one (0: keep all)
+    double minPointDistance = 0.0015; ///< m: drop points closer than this to a kept one (0: keep all; 1.5 mm halves the time, docs/remesh.md)
     double pointSpacing = 0;         ///< m: thin the oriented points to one per cell this size (0: keep all)
     std::size_t maxPoints = 2'000'000; ///< beyond: evenly subsampled (documented fallback)
     FinishOptions finish;
@@ -49,7 +50,7 @@ struct RemeshResult {
     io::Mesh mesh;
     std::vector<std::string> warnings; ///< worth the user's attention
     std::vector<std::string> notes;    ///< how it went (normals used, solver iterations)
-    std::size_t droppedComponents = 0; ///< closed pieces with no support in the scan (trimmed)
+    std::size_t droppedComponents = 0; ///< closed pieces trimmed: no support in the scan, or under two voxels across
     double measuredFraction = 0;       ///< of the vertices
 };
 
@@ -68,8 +69,9 @@ OrientedPoints orientedScanPoints(const io::Mesh& scan, NormalSource source, int
 /// adding no shape at the contouring voxel. 0 keeps every point.
 OrientedPoints thinCloserThan(const OrientedPoints& input, double distance);
 
-/// Drops closed components with no vertex near the scan, flags `measured`, optionally
-/// remeshes isotropically, and checks the promises of the interface (throws RemeshError).
-RemeshResult finishSurface(io::Mesh surface, const io::Mesh& scan, const FinishOptions& options);
+/// Drops closed components with no vertex near the scan or under two `voxel`s across, flags
+/// `measured`, optionally remeshes isotropically, and checks the promises of the interface
+/// (throws RemeshError).
+RemeshResult finishSurface(io::Mesh surface, const io::Mesh& scan, const FinishOptions& options, double voxel);
 
 } // namespace soma::remesh

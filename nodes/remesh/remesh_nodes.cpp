@@ -29,11 +29,13 @@ void declarePorts(NodeBuilder& b) {
                                  "'measured': 1 on measured skin, 0 on surface invented to fill holes");
 }
 
+// The parameters' defaults are the option structs' own, so the library and the node agree.
 void declareFinishParams(NodeBuilder& b) {
-    b.number("support_distance", 0.004).range(1e-5, 0.1).unit("m").doc("output vertices this close to the scan count as measured");
-    b.number("isotropic_edge", 0.0).range(0.0, 0.1).unit("m").doc("target edge of isotropic remeshing (0: off)");
-    b.integer("isotropic_iterations", 3).range(1, 20).doc("isotropic remeshing passes");
-    b.boolean("check_self_intersections", true).doc("verify the result has no self-intersection (fails the node if it has)");
+    const remesh::FinishOptions d;
+    b.number("support_distance", d.supportDistance).range(1e-5, 0.1).unit("m").doc("output vertices this close to the scan count as measured");
+    b.number("isotropic_edge", d.isotropicEdge).range(0.0, 0.1).unit("m").doc("target edge of isotropic remeshing (0: off)");
+    b.integer("isotropic_iterations", d.isotropicIterations).range(1, 20).doc("isotropic remeshing passes");
+    b.boolean("check_self_intersections", d.checkSelfIntersections).doc("verify the result has no self-intersection (fails the node if it has)");
 }
 
 void publish(ComputeContext& ctx, remesh::RemeshResult result) {
@@ -52,7 +54,7 @@ void runGuarded(Fn&& fn) {
 
 void declarePoisson(NodeBuilder& b) {
     b.doc("Watertight surface by Poisson reconstruction (CGAL), contoured on a sparse OpenVDB band; unsupported pieces trimmed.")
-        .version(3) // 2: conjugate gradients and contouring on all threads (another, fixed, summation order); 3: the contouring's split fixed (bit-reproducible)
+        .version(4) // 2: conjugate gradients and contouring on all threads (another, fixed, summation order); 3: the contouring's split fixed (bit-reproducible); 4: pieces under two voxels across trimmed
         .compute([](ComputeContext& ctx) {
             const graph::Params& p = ctx.params();
             remesh::PoissonRemeshOptions o;
@@ -72,21 +74,22 @@ void declarePoisson(NodeBuilder& b) {
             runGuarded([&] { publish(ctx, remesh::remeshPoisson(scan, o, [&](double f, const std::string& w) { ctx.progress(f, w); })); });
         });
     declarePorts(b);
+    const remesh::PoissonRemeshOptions d;
     b.choice("normals", "auto", {"auto", "scan", "estimate"}).doc("auto: the scan's normals or triangle winding, else estimated (jet + MST)");
-    b.integer("normal_neighbours", 18).range(6, 100).doc("neighbours for normal estimation and orientation");
-    b.number("min_point_distance", 0.0015).range(0.0, 0.05).unit("m").doc("drop points closer than this to a kept one before the solve (0: all points; 1.5 mm halves the time, docs/remesh.md)");
-    b.number("point_spacing", 0.0).range(0.0, 0.05).unit("m").doc("thin the scan to one point per cell this size before the solve (0: all points)");
-    b.integer("max_solver_iterations", 1000).range(10, 100000).doc("bound on conjugate-gradient iterations");
-    b.number("voxel", 0.004).range(1e-4, 0.1).unit("m").doc("contouring step of the implicit function");
-    b.number("adaptivity", 0.0).range(0.0, 1.0).doc("volumeToMesh adaptivity (0: uniform triangles)");
-    b.integer("max_samples", 40'000'000).range(1000, 1'000'000'000).doc("bound on function evaluations (memory, time)");
+    b.integer("normal_neighbours", d.normalNeighbours).range(6, 100).doc("neighbours for normal estimation and orientation");
+    b.number("min_point_distance", d.minPointDistance).range(0.0, 0.05).unit("m").doc("drop points closer than this to a kept one before the solve (0: all points; 1.5 mm halves the time, docs/remesh.md)");
+    b.number("point_spacing", d.pointSpacing).range(0.0, 0.05).unit("m").doc("thin the scan to one point per cell this size before the solve (0: all points)");
+    b.integer("max_solver_iterations", d.solver.maxSolverIterations).range(10, 100000).doc("bound on conjugate-gradient iterations");
+    b.number("voxel", d.contour.voxel).range(1e-4, 0.1).unit("m").doc("contouring step of the implicit function");
+    b.number("adaptivity", d.contour.adaptivity).range(0.0, 1.0).doc("volumeToMesh adaptivity (0: uniform triangles)");
+    b.integer("max_samples", static_cast<std::int64_t>(d.contour.maxSamples)).range(1000, 1'000'000'000).doc("bound on function evaluations (memory, time)");
     declareFinishParams(b);
 }
 
 void declareVdb(NodeBuilder& b) {
     b.doc("Watertight surface by morphological closing on OpenVDB: scan to distance field, dilate by hole_size/2, keep the "
           "outer boundary, erode back, volumeToMesh.")
-        .version(1)
+        .version(2) // 2: pieces under two voxels across trimmed
         .compute([](ComputeContext& ctx) {
             const graph::Params& p = ctx.params();
             remesh::VdbRemeshOptions o;
@@ -100,11 +103,12 @@ void declareVdb(NodeBuilder& b) {
             runGuarded([&] { publish(ctx, remesh::remeshVdb(scan, o, [&](double f, const std::string& w) { ctx.progress(f, w); })); });
         });
     declarePorts(b);
-    b.number("voxel", 0.004).range(1e-4, 0.1).unit("m").doc("voxel edge");
-    b.number("hole_size", 0.05).range(0.001, 1.0).unit("m").doc("holes up to this width close; gaps narrower than it are bridged");
-    b.number("adaptivity", 0.0).range(0.0, 1.0).doc("volumeToMesh adaptivity (0: uniform triangles)");
-    b.boolean("close_bottom", true).doc("seal the lowest openings (soles left by floor removal) with a flat slab");
-    b.integer("max_voxels", 60'000'000).range(1000, 1'000'000'000).doc("bound on active voxels (memory, time)");
+    const remesh::ClosingOptions d;
+    b.number("voxel", d.voxel).range(1e-4, 0.1).unit("m").doc("voxel edge");
+    b.number("hole_size", d.holeSize).range(0.001, 1.0).unit("m").doc("holes up to this width close; gaps narrower than it are bridged");
+    b.number("adaptivity", d.adaptivity).range(0.0, 1.0).doc("volumeToMesh adaptivity (0: uniform triangles)");
+    b.boolean("close_bottom", d.closeBottom).doc("seal the lowest openings (soles left by floor removal) with a flat slab");
+    b.integer("max_voxels", static_cast<std::int64_t>(d.maxVoxels)).range(1000, 1'000'000'000).doc("bound on active voxels (memory, time)");
     declareFinishParams(b);
 }
 

@@ -66,10 +66,10 @@ SurfaceAccuracy compareToTruth(const io::Mesh& result, const io::Mesh& truth) {
     SurfaceAccuracy a;
     clean::SurfaceDistance toTruth(truth, 12), toResult(result, 12);
     std::vector<double> d = toTruth.distances(result.positions);
-    auto flag = result.scalars.find(kMeasuredScalar);
+    const std::vector<float>* flag = io::vertexScalar(result, kMeasuredScalar);
     std::vector<double> measured, filled;
     for (std::size_t v = 0; v < d.size(); ++v) {
-        bool isMeasured = flag == result.scalars.end() || flag->second[v] > 0.5f;
+        bool isMeasured = !flag || (*flag)[v] > 0.5f;
         (isMeasured ? measured : filled).push_back(d[v]);
     }
     a.resultToTruth = summarizeDistances(d);

@@ -1,4 +1,5 @@
 #include "nodes/segment/sections.h"
+#include "io/mesh_scalars.h"
 #include "io/mesh_topology.h"
 
 #include <algorithm>
@@ -86,8 +87,7 @@ std::vector<SectionLoop> MeshSlicer::section(double h) const {
     };
     std::unordered_map<std::uint64_t, Crossing> crossings;
     const bool labelled = mesh_.labels.size() == mesh_.positions.size();
-    auto skin = mesh_.scalars.find("measured");
-    const std::vector<float>* measured = skin != mesh_.scalars.end() && skin->second.size() == mesh_.positions.size() ? &skin->second : nullptr;
+    const std::vector<float>* measured = io::vertexScalar(mesh_, io::kMeasuredScalar);
     auto crossingOf = [&](std::uint32_t a, std::uint32_t b) -> std::uint64_t {
         std::uint64_t key = io::edgeKey(a, b);
         auto [it, fresh] = crossings.try_emplace(key);

@@ -40,9 +40,7 @@ int main(int argc, char** argv) {
             vdb::initialize();
             io::Mesh scan = io::readMesh(argv[3]);
             std::string kind = argv[2];
-            remesh::PoissonRemeshOptions poisson;
-            poisson.minPointDistance = 0.0015; // remesh.poisson's default, so the peers meet what a user gets
-            remesh::RemeshResult r = kind == "poisson" ? remesh::remeshPoisson(scan, poisson) : remesh::remeshVdb(scan, remesh::VdbRemeshOptions{});
+            remesh::RemeshResult r = kind == "poisson" ? remesh::remeshPoisson(scan, remesh::PoissonRemeshOptions{}) : remesh::remeshVdb(scan, remesh::VdbRemeshOptions{});
             io::writeMesh(argv[4], r.mesh);
             return 0;
         }

@@ -194,6 +194,32 @@ TEST_F(RemeshBody, VdbOnCleanedMakeHumanScan) {
     EXPECT_LT(std::abs(a.volumeErrorPercent), 1.5);
 }
 
+/// A closed octahedron of circumradius r about c, wound outward.
+void addOctahedron(io::Mesh& m, io::Vec3f c, float r) {
+    const auto base = std::uint32_t(m.positions.size());
+    for (int axis = 0; axis < 3; ++axis)
+        for (float sign : {1.0f, -1.0f}) {
+            io::Vec3f p = c;
+            p[axis] += sign * r;
+            m.positions.push_back(p);
+        }
+    // Vertices: 0 +x, 1 -x, 2 +y, 3 -y, 4 +z, 5 -z.
+    const std::uint32_t faces[8][3] = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}, {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
+    for (const auto& f : faces) m.triangles.push_back({base + f[0], base + f[1], base + f[2]});
+}
+
+TEST(RemeshFinish, PiecesUnderTwoVoxelsAcrossAreTrimmedLargerOnesKept) {
+    io::Mesh surface;
+    addOctahedron(surface, {0, 0, 0}, 0.05f);        // the body
+    addOctahedron(surface, {0.2f, 0, 0}, 0.0005f);   // 1 mm across: below a 4 mm voxel's resolution
+    addOctahedron(surface, {0, 0.2f, 0}, 0.005f);    // 10 mm across: kept
+    const io::Mesh scan = surface;                    // every piece is supported
+    remesh::RemeshResult r = remesh::finishSurface(surface, scan, remesh::FinishOptions{}, 0.004);
+    EXPECT_EQ(r.mesh.vertexCount(), 12u);
+    EXPECT_EQ(r.droppedComponents, 1u);
+    for (const io::Vec3f& p : r.mesh.positions) EXPECT_GT(std::abs(p[0] - 0.2f), 0.01f);
+}
+
 TEST(RemeshInterface, BothTypesShareInterfaceAndPorts) {
     graph::Registries registries;
     nodes::registerAll(registries);
