@@ -1,4 +1,5 @@
 #include "nodes/segment/body_segmentation.h"
+#include "io/mesh_scalars.h"
 
 #include <Eigen/Eigenvalues>
 #include <fmt/format.h>
@@ -120,6 +121,7 @@ private:
     void issue(std::string what) { out_.issues.push_back(std::move(what)); }
     void landmark(const std::string& name, const Vec3& p) { out_.landmarks.emplace_back(name, p); }
     Vec3 lowestHitAbove(const Vec2& uv, double zMin, double zMax) const;
+    Vec3 crotchInHole(const Vec2& mid, int kJoined, const Vec3& joined) const;
 
     const io::Mesh& mesh_;
     double step_, floor_;
@@ -248,11 +250,31 @@ void Segmenter::findCrotch() {
             if (ratio < 0.3 || ratio > 0.62)
                 throw SegmentationError(fmt::format("the legs join at {:.0f}% of the height, outside 30-62%: "
                                                     "not a whole standing body (partial scan or not a human?)", 100 * ratio));
-            landmark("crotch", crotch_);
+            landmark("crotch", crotchInHole(mid, k, crotch_));
             return;
         }
     }
     throw SegmentationError("no crotch found: two legs joining a trunk were not seen (partial scan or not a human?)");
+}
+
+// The crotch itself lies in the scanner's hole between the legs, below the level where the
+// criterion above finds the legs joined (5-118 mm on the validation cohort; that level stays the
+// trunk's start). On a remesh, going down the midline from there, the first section whose
+// midline chord ends on fill (`measured` < 0.5) or misses the body is the top of that hole: the
+// landmark goes there, at most 10% of the stature down. On a mesh without the flag, or when the
+// hole starts at the joined level, the criterion's point stays.
+Vec3 Segmenter::crotchInHole(const Vec2& mid, int kJoined, const Vec3& joined) const {
+    if (!io::vertexScalar(mesh_, io::kMeasuredScalar)) return joined;
+    const Vec2 apDir(0, 1);
+    const int lowest = std::max(0, sliceIndex(sliceHeight(kJoined) - 0.1 * height_));
+    for (int k = kJoined; k >= lowest; --k) {
+        const std::optional<ChordEnds> chord = outerChord(slices_[std::size_t(k)], mid, apDir);
+        if (chord && chord->measuredFirst >= 0.5f && chord->measuredLast >= 0.5f) continue;
+        const Vec2 uv = chord ? Vec2(mid.x(), mid.y() + (chord->first + chord->last) / 2) : mid;
+        const Vec3 top = lowestHitAbove(uv, sliceHeight(k) - step_, sliceHeight(k) + step_);
+        return top.z() < joined.z() ? top : joined;
+    }
+    return joined;
 }
 
 Vec3 Segmenter::lowestHitAbove(const Vec2& uv, double zMin, double zMax) const {

@@ -179,6 +179,26 @@ double chordLength(const std::vector<SectionLoop>& loops, const Vec2& p, const V
     return total;
 }
 
+std::optional<ChordEnds> outerChord(const std::vector<SectionLoop>& loops, const Vec2& p, const Vec2& dir) {
+    const Vec2 normal(-dir.y(), dir.x());
+    std::optional<ChordEnds> ends;
+    for (const SectionLoop& loop : loops) {
+        if (!loop.closed) continue;
+        for (std::size_t i = 0, n = loop.points.size(); i < n; ++i) {
+            const std::size_t j = (i + 1) % n;
+            Vec2 a = loop.points[i] - p, b = loop.points[j] - p;
+            double sa = a.dot(normal), sb = b.dot(normal);
+            if ((sa < 0) == (sb < 0)) continue;
+            double t = sa / (sa - sb), along = (a + (b - a) * t).dot(dir);
+            float measured = loop.measured.empty() ? 1.0f : float(loop.measured[i] * (1 - t) + loop.measured[j] * t);
+            if (!ends) ends = ChordEnds{along, along, measured, measured};
+            if (along < ends->first) ends->first = along, ends->measuredFirst = measured;
+            if (along > ends->last) ends->last = along, ends->measuredLast = measured;
+        }
+    }
+    return ends;
+}
+
 std::vector<double> thicknessAcross(const std::vector<SectionLoop>& loops, double u0, double du, int n) {
     std::vector<double> thickness(std::size_t(std::max(n, 0)), 0.0);
     std::vector<std::vector<double>> crossings(thickness.size());

@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 namespace soma::segment {
@@ -58,6 +59,14 @@ private:
 /// `interval`, when given, receives the [t0, t1] (along dir, from p) of the piece holding p, or
 /// stays empty ({0, 0}) when p is outside.
 double chordLength(const std::vector<SectionLoop>& loops, const Vec2& p, const Vec2& dir, Vec2* interval = nullptr);
+
+/// Where the line through p along unit dir first enters and last leaves the closed loops, as
+/// offsets along dir from p, with the loops' `measured` value there (1 when they carry none).
+struct ChordEnds {
+    double first = 0, last = 0;
+    float measuredFirst = 1, measuredLast = 1;
+};
+std::optional<ChordEnds> outerChord(const std::vector<SectionLoop>& loops, const Vec2& p, const Vec2& dir);
 
 /// Chord lengths along v of the lines u = u0 + i * du, i in [0, n): the "thickness" of the
 /// section across u. Cost: proportional to the loops' points plus n.

@@ -105,6 +105,9 @@ TEST(TrunkPipeline, ArmadilloFailsTheRunOrIsFlaggedUnreliable) {
 // leg, its mid-thigh girth 90 mm too large). The body is symmetric about x = 0 (hw's left leg at
 // x < 0), so between the knees and the crotch a leg vertex more than 2 cm from the midline
 // belongs to that side's leg; at most 0.5% may not (measured: 0 after segment.body 3).
+// The crotch landmark on the same scan: it lies in the scanner's hole between the legs, and is
+// put at the top of that hole, within 2 cm above the source's crotch (segment.body 4: 30 mm
+// above, the level where the legs have joined; 9: 13 mm).
 TEST(TrunkPipeline, ScannedThighsKeepTheirSideWhereTheRemeshFusesThem) {
     fs::path dir = workDir("thighs");
     std::ofstream(dir / "p.yaml") << "pipeline: thighs\nnodes:\n"
@@ -113,16 +116,23 @@ TEST(TrunkPipeline, ScannedThighsKeepTheirSideWhereTheRemeshFusesThem) {
                                   << "  clean:  {type: clean.scan, in: {mesh: scan.mesh}}\n"
                                   << "  remesh: {type: remesh.poisson, in: {mesh: clean.mesh}, params: {voxel: 0.006}}\n"
                                   << "  body:   {type: segment.body, in: {mesh: remesh.mesh, floor: clean.report}}\n"
-                                  << "outputs: [body.segments, body.landmarks]\n";
+                                  << "outputs: [body.segments, body.landmarks, scan.landmarks]\n";
     SomaRun run = runSoma(dir, "run p.yaml --cache cache --quiet");
     ASSERT_EQ(run.rc, 0) << run.output;
     io::Mesh body = io::readMesh((dir / "results/thighs/body.segments.ply").string());
     ASSERT_EQ(body.labels.size(), body.vertexCount());
-    double crotch = 0;
-    std::ifstream landmarks(dir / "results/thighs/body.landmarks.csv");
-    for (std::string line; std::getline(landmarks, line);)
-        if (line.rfind("crotch,", 0) == 0) crotch = std::stod(line.substr(line.rfind(',', line.rfind(',') - 1) + 1));
+    auto crotchHeight = [&](const char* file) { // landmark CSV rows: name,x,y,z,source
+        std::ifstream landmarks(dir / "results/thighs" / file);
+        for (std::string line; std::getline(landmarks, line);)
+            if (line.rfind("crotch,", 0) == 0) return std::stod(line.substr(line.rfind(',', line.rfind(',') - 1) + 1));
+        return 0.0;
+    };
+    const double crotch = crotchHeight("body.landmarks.csv"), truthCrotch = crotchHeight("scan.landmarks.csv");
     ASSERT_GT(crotch, 0.5);
+    ASSERT_GT(truthCrotch, 0.5);
+    std::printf("  crotch %.1f mm from the source's\n", 1e3 * (crotch - truthCrotch));
+    EXPECT_GT(crotch, truthCrotch - 0.01);
+    EXPECT_LT(crotch, truthCrotch + 0.02);
     std::size_t legs = 0, wrongSide = 0;
     for (std::size_t i = 0; i < body.vertexCount(); ++i) {
         const io::Vec3f& p = body.positions[i];
