@@ -9,10 +9,13 @@
 //                 arm lines to the true arm axis, beside CGAL's mean-curvature skeleton.
 //   all           the three, in that order.
 //   labels-holes  the same with 50% of each target's faces removed (threshold 0.1).
-// Usage: bench_cass_bodies [labels|labels-holes|repeatability|centerline|all] [voxel_m, default 0.015]
+//   labels-makehuman  the same from a MakeHuman body in its A pose to other builds and postures
+//                 posed by its rig (truth: the rig's labels; needs ../shared/data).
+// Usage: bench_cass_bodies [labels|labels-holes|labels-makehuman|repeatability|centerline|all] [voxel_m, default 0.015]
 // Environment (centerline): LINES_MAP=mapt|jmapt, LINES_ANGLE (deg), LINES_THRESHOLD, NO_CGAL=1.
 #include "graph/registry.h"
 #include "hw/subjects/body.h"
+#include "hw/subjects/mesh_subjects.h"
 #include "nodes/register.h"
 #include "nodes/segment/mcf_skeleton.h"
 #include "nodes/values/graph_value.h"
@@ -25,6 +28,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
+#include <memory>
 #include <map>
 #include <random>
 #include <string>
@@ -120,9 +125,44 @@ const hw::Landmark* landmark(const std::vector<hw::Landmark>& all, const std::st
     return nullptr;
 }
 
-/// The label a point gets from the body's construction: its part, refined for limbs by the
-/// nearest joint landmark of that side and for the trunk by the navel height.
-std::string truthLabel(const hw::BodyShape& body, const std::vector<hw::Landmark>& marks, const Vec3d& p, bool fine) {
+struct Body {
+    std::string preset, pose;
+};
+
+/// A target of the labelling experiment: the subject and the truth part of any point inside it.
+struct LabelledBody {
+    std::string name, pose;
+    hw::Subject subject;
+    std::function<hw::BodyPart(const Vec3d&)> part;
+    std::string thighMark; ///< the landmark that anchors "thigh" (sided, or the crotch)
+};
+
+LabelledBody builtinBody(const std::string& preset, const std::string& pose) {
+    auto shape = std::make_shared<hw::BodyShape>(hw::bodyPreset(preset), hw::posePreset(pose));
+    return {preset, pose, bodySubject(preset, pose), [shape](const Vec3d& p) { return shape->part(p); }, "trochanterion"};
+}
+
+/// A MakeHuman body posed by its rig; a point's part is the rig label of the nearest skin vertex.
+/// It has no trochanterion landmark, so the crotch anchors the thighs.
+LabelledBody makeHumanBody(const std::string& data, const std::string& name, const hw::MakeHumanBuild& build, const std::string& pose) {
+    auto subject = std::make_shared<hw::Subject>(hw::makeHumanSubject(data, build, pose));
+    auto part = [subject](const Vec3d& p) {
+        const io::Mesh& m = subject->mesh;
+        std::size_t best = 0;
+        double bestD = 1e300;
+        for (std::size_t v = 0; v < m.vertexCount(); ++v) {
+            const double d = (Vec3d(m.positions[v][0], m.positions[v][1], m.positions[v][2]) - p).lengthSqr();
+            if (d < bestD) bestD = d, best = v;
+        }
+        return hw::BodyPart(m.labels[best]);
+    };
+    return {"makehuman " + name, pose, *subject, part, "crotch"};
+}
+
+/// The label a point gets from the body's truth: its part, refined for limbs by the nearest
+/// joint landmark of that side and for the trunk by the navel height.
+std::string truthLabel(const LabelledBody& body, const Vec3d& p, bool fine) {
+    const std::vector<hw::Landmark>& marks = body.subject.landmarks;
     const hw::BodyPart part = body.part(p);
     if (part == hw::BodyPart::Head) return "head";
     if (part == hw::BodyPart::Trunk) {
@@ -135,11 +175,12 @@ std::string truthLabel(const hw::BodyShape& body, const std::vector<hw::Landmark
     const std::string side = (part == hw::BodyPart::ArmLeft || part == hw::BodyPart::LegLeft) ? "_l" : "_r";
     const std::vector<std::pair<std::string, std::string>> joints =
         arm ? std::vector<std::pair<std::string, std::string>>{{"acromion", "shoulder"}, {"elbow", "elbow"}, {"wrist", "hand"}}
-            : std::vector<std::pair<std::string, std::string>>{{"trochanterion", "thigh"}, {"knee", "knee"}, {"ankle", "foot"}};
+            : std::vector<std::pair<std::string, std::string>>{{body.thighMark, "thigh"}, {"knee", "knee"}, {"ankle", "foot"}};
     std::string best = arm ? "arm" : "leg";
     double bestD = 1e300;
     for (const auto& [mark, label] : joints) {
         const hw::Landmark* l = landmark(marks, mark + side);
+        if (!l) l = landmark(marks, mark); // the crotch has no side
         if (!l) continue;
         const double d = (l->position - p).length();
         if (d < bestD) bestD = d, best = label;
@@ -147,52 +188,67 @@ std::string truthLabel(const hw::BodyShape& body, const std::vector<hw::Landmark
     return best;
 }
 
-struct Body {
-    std::string preset, pose;
-};
-
 /// With `holes`, every target loses 50% of its faces (seed 1) and its CASS threshold halves to
 /// 0.1 with its area (the MAPT scales with the projected area); the template stays whole.
-void labelsExperiment(double voxel, bool holes) {
-    const Body templ{"female-average", "standard"};
-    const std::vector<Body> targets = {{"female-average", "arms-relaxed"}, {"female-average", "legs-apart"},
-                                       {"female-average", "arms-touching"}, {"female-thin", "standard"},
-                                       {"female-obese", "standard"},       {"female-obese", "arms-relaxed"},
-                                       {"male-average", "standard"},       {"male-average", "legs-apart"},
-                                       {"male-athletic", "standard"},      {"male-obese", "arms-relaxed"},
-                                       {"male-average", "hands-joined"}};
-    hw::Subject ts = bodySubject(templ.preset, templ.pose);
-    hw::BodyShape tshape(hw::bodyPreset(templ.preset), hw::posePreset(templ.pose));
-    Analysis ta = analyse(ts.mesh, voxel, true);
-    std::printf("\n## labels: template %s %s, voxel %.3f m, %zu CASS points%s\n", templ.preset.c_str(), templ.pose.c_str(), voxel, ta.points().size(),
+void labelsExperiment(const LabelledBody& templ, const std::vector<LabelledBody>& targets, double voxel, bool holes) {
+    Analysis ta = analyse(templ.subject.mesh, voxel, true);
+    std::printf("\n## labels: template %s %s, voxel %.3f m, %zu CASS points%s\n", templ.name.c_str(), templ.pose.c_str(), voxel, ta.points().size(),
                 holes ? "; targets with 50% of their faces removed, threshold 0.1" : "");
+    std::vector<Analysis> analyses;
+    for (const LabelledBody& t : targets)
+        analyses.push_back(holes ? analyse(withoutFaces(t.subject.mesh, 0.5, 1), voxel, true, 0.1) : analyse(t.subject.mesh, voxel, true));
     for (bool fine : {false, true}) {
         nodes::SalientPoints labelled = ta.points();
         labelled.labels.clear();
-        for (const auto& p : labelled.positions) labelled.labels.push_back(truthLabel(tshape, ts.landmarks, Vec3d(p[0], p[1], p[2]), fine));
+        for (const auto& p : labelled.positions) labelled.labels.push_back(truthLabel(templ, Vec3d(p[0], p[1], p[2]), fine));
         std::printf("\n### %s labels; template:", fine ? "fine" : "coarse");
         for (const auto& l : labelled.labels) std::printf(" %s", l.c_str());
         std::printf("\n| subject | pose | points | correct | share |\n|---|---|---|---|---|\n");
         std::size_t allPoints = 0, allCorrect = 0;
-        static std::map<std::string, Analysis> cache;
-        for (const Body& t : targets) {
-            const std::string key = t.preset + "/" + t.pose;
-            hw::Subject s = bodySubject(t.preset, t.pose);
-            hw::BodyShape shape(hw::bodyPreset(t.preset), hw::posePreset(t.pose));
-            if (!cache.count(key)) cache[key] = holes ? analyse(withoutFaces(s.mesh, 0.5, 1), voxel, true, 0.1) : analyse(s.mesh, voxel, true);
-            const Analysis& a = cache[key];
+        for (std::size_t k = 0; k < targets.size(); ++k) {
+            const LabelledBody& t = targets[k];
             auto out = runNode("rsg.label", {{"template_points", std::make_shared<nodes::PointsValue>(labelled)}, {"template_graph", ta.rsg},
-                                             {"points", a.cass}, {"graph", a.rsg}})
+                                             {"points", analyses[k].cass}, {"graph", analyses[k].rsg}})
                            .at("points");
             const nodes::SalientPoints& got = graph::valueAs<nodes::PointsValue>(out)->points();
             std::size_t correct = 0;
             for (std::size_t i = 0; i < got.size(); ++i)
-                correct += got.labels[i] == truthLabel(shape, s.landmarks, Vec3d(got.positions[i][0], got.positions[i][1], got.positions[i][2]), fine);
+                correct += got.labels[i] == truthLabel(t, Vec3d(got.positions[i][0], got.positions[i][1], got.positions[i][2]), fine);
             allPoints += got.size(), allCorrect += correct;
-            std::printf("| %s | %s | %zu | %zu | %.0f%% |\n", t.preset.c_str(), t.pose.c_str(), got.size(), correct, 100.0 * correct / std::max<std::size_t>(1, got.size()));
+            std::printf("| %s | %s | %zu | %zu | %.0f%% |\n", t.name.c_str(), t.pose.c_str(), got.size(), correct, 100.0 * correct / std::max<std::size_t>(1, got.size()));
         }
         std::printf("| all | | %zu | %zu | %.1f%% |\n", allPoints, allCorrect, 100.0 * allCorrect / std::max<std::size_t>(1, allPoints));
     }
+}
+
+void builtinLabelsExperiment(double voxel, bool holes) {
+    std::vector<LabelledBody> targets;
+    for (const auto& [preset, pose] : std::vector<std::pair<std::string, std::string>>{
+             {"female-average", "arms-relaxed"}, {"female-average", "legs-apart"}, {"female-average", "arms-touching"},
+             {"female-thin", "standard"},        {"female-obese", "standard"},     {"female-obese", "arms-relaxed"},
+             {"male-average", "standard"},       {"male-average", "legs-apart"},   {"male-athletic", "standard"},
+             {"male-obese", "arms-relaxed"},     {"male-average", "hands-joined"}})
+        targets.push_back(builtinBody(preset, pose));
+    labelsExperiment(builtinBody("female-average", "standard"), targets, voxel, holes);
+}
+
+/// The issue's own setting: a MakeHuman body in its A pose as the template, other builds and
+/// postures posed by the rig as targets, truth from the rig's labels.
+void makeHumanLabelsExperiment(double voxel) {
+    const std::string data = hw::findSharedData();
+    if (data.empty()) {
+        std::printf("\n## labels-makehuman: skipped, ../shared/data not found\n");
+        return;
+    }
+    const hw::MakeHumanBuild female{0, 0.5, 0.5}, male{1, 0.5, 0.5}, femaleObese{0, 0.5, 1}, maleObese{1, 0.5, 1}, maleMuscular{1, 1, 0.5};
+    std::vector<LabelledBody> targets = {
+        makeHumanBody(data, "female", female, "standard"),         makeHumanBody(data, "female", female, "arms-relaxed"),
+        makeHumanBody(data, "female", female, "arms-touching"),    makeHumanBody(data, "female", female, "legs-apart"),
+        makeHumanBody(data, "female obese", femaleObese, "rest"),  makeHumanBody(data, "female obese", femaleObese, "arms-relaxed"),
+        makeHumanBody(data, "male", male, "rest"),                 makeHumanBody(data, "male", male, "standard"),
+        makeHumanBody(data, "male", male, "legs-apart"),           makeHumanBody(data, "male muscular", maleMuscular, "rest"),
+        makeHumanBody(data, "male obese", maleObese, "arms-relaxed")};
+    labelsExperiment(makeHumanBody(data, "female", female, "rest"), targets, voxel, false);
 }
 
 // ---- repeatability --------------------------------------------------------------------------
@@ -341,8 +397,9 @@ int main(int argc, char** argv) {
     const std::string what = argc > 1 ? argv[1] : "all";
     const double voxel = argc > 2 ? std::stod(argv[2]) : 0.015;
     const auto t0 = std::chrono::steady_clock::now();
-    if (what == "labels" || what == "all") labelsExperiment(voxel, false);
-    if (what == "labels-holes" || what == "all") labelsExperiment(voxel, true);
+    if (what == "labels" || what == "all") builtinLabelsExperiment(voxel, false);
+    if (what == "labels-holes" || what == "all") builtinLabelsExperiment(voxel, true);
+    if (what == "labels-makehuman" || what == "all") makeHumanLabelsExperiment(voxel);
     if (what == "repeatability" || what == "all") repeatabilityExperiment(voxel);
     if (what == "centerline" || what == "all") centerlineExperiment(voxel);
     std::printf("\n## time per node (s, summed over the calls above; %.0f s in all)\n", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
