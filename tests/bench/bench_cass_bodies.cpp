@@ -11,11 +11,15 @@
 //   labels-holes  the same with 50% of each target's faces removed (threshold 0.1).
 //   labels-makehuman  the same from a MakeHuman body in its A pose to other builds and postures
 //                 posed by its rig (truth: the rig's labels; needs ../shared/data).
-// Usage: bench_cass_bodies [labels|labels-holes|labels-makehuman|repeatability|centerline|all] [voxel_m, default 0.015]
+//   labels-scans  the built-in targets as the virtual scanner sees them (holes, noise, seams),
+//                 the template whole; labels-cleaned-scans: the same scans through clean.scan.
+// Usage: bench_cass_bodies [labels|labels-holes|labels-makehuman|labels-scans|labels-cleaned-scans|repeatability|centerline|all] [voxel_m, default 0.015]
 // Environment (centerline): LINES_MAP=mapt|jmapt, LINES_ANGLE (deg), LINES_THRESHOLD, NO_CGAL=1.
 #include "graph/registry.h"
+#include "hw/scanner/scanner.h"
 #include "hw/subjects/body.h"
 #include "hw/subjects/mesh_subjects.h"
+#include "nodes/clean/scan_cleaning.h"
 #include "nodes/register.h"
 #include "nodes/segment/mcf_skeleton.h"
 #include "nodes/values/graph_value.h"
@@ -221,14 +225,36 @@ void labelsExperiment(const LabelledBody& templ, const std::vector<LabelledBody>
     }
 }
 
-void builtinLabelsExperiment(double voxel, bool holes) {
+/// `body` as the virtual scanner sees it (default scanner, seed 7): holes where no head sees,
+/// noise, seams and doubled layers where heads overlap. `clean`: then through clean.scan's
+/// defaults (floor, outliers, doubled layers, fragments); raw: only the floor's triangles
+/// dropped (apt.multiscale would project them too).
+LabelledBody scanned(LabelledBody body, bool clean) {
+    io::Mesh scan = hw::scanSubject(body.subject, {}, 7).mesh;
+    if (clean) {
+        scan = clean::cleanScan(scan, clean::CleanOptions{}).mesh;
+    } else {
+        const std::vector<float>& floor = scan.scalars.at("floor");
+        std::vector<io::Triangle> skin;
+        for (const io::Triangle& t : scan.triangles)
+            if (floor[t[0]] == 0 && floor[t[1]] == 0 && floor[t[2]] == 0) skin.push_back(t);
+        scan.triangles = std::move(skin);
+    }
+    body.subject.mesh = std::move(scan);
+    body.name += clean ? " (scanned, cleaned)" : " (scanned)";
+    return body;
+}
+
+enum class TargetMesh { Source, Scan, CleanedScan };
+
+void builtinLabelsExperiment(double voxel, bool holes, TargetMesh mesh = TargetMesh::Source) {
     std::vector<LabelledBody> targets;
     for (const auto& [preset, pose] : std::vector<std::pair<std::string, std::string>>{
              {"female-average", "arms-relaxed"}, {"female-average", "legs-apart"}, {"female-average", "arms-touching"},
              {"female-thin", "standard"},        {"female-obese", "standard"},     {"female-obese", "arms-relaxed"},
              {"male-average", "standard"},       {"male-average", "legs-apart"},   {"male-athletic", "standard"},
              {"male-obese", "arms-relaxed"},     {"male-average", "hands-joined"}})
-        targets.push_back(builtinBody(preset, pose));
+        targets.push_back(mesh == TargetMesh::Source ? builtinBody(preset, pose) : scanned(builtinBody(preset, pose), mesh == TargetMesh::CleanedScan));
     labelsExperiment(builtinBody("female-average", "standard"), targets, voxel, holes);
 }
 
@@ -400,6 +426,8 @@ int main(int argc, char** argv) {
     if (what == "labels" || what == "all") builtinLabelsExperiment(voxel, false);
     if (what == "labels-holes" || what == "all") builtinLabelsExperiment(voxel, true);
     if (what == "labels-makehuman" || what == "all") makeHumanLabelsExperiment(voxel);
+    if (what == "labels-scans" || what == "all") builtinLabelsExperiment(voxel, false, TargetMesh::Scan);
+    if (what == "labels-cleaned-scans" || what == "all") builtinLabelsExperiment(voxel, false, TargetMesh::CleanedScan);
     if (what == "repeatability" || what == "all") repeatabilityExperiment(voxel);
     if (what == "centerline" || what == "all") centerlineExperiment(voxel);
     std::printf("\n## time per node (s, summed over the calls above; %.0f s in all)\n", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
