@@ -225,12 +225,12 @@ void labelsExperiment(const LabelledBody& templ, const std::vector<LabelledBody>
     }
 }
 
-/// `body` as the virtual scanner sees it (default scanner, seed 7): holes where no head sees,
+/// `body` as the virtual scanner sees it (default scanner, seed 7 unless given): holes where no head sees,
 /// noise, seams and doubled layers where heads overlap. `clean`: then through clean.scan's
 /// defaults (floor, outliers, doubled layers, fragments); raw: only the floor's triangles
 /// dropped (apt.multiscale would project them too).
-LabelledBody scanned(LabelledBody body, bool clean) {
-    io::Mesh scan = hw::scanSubject(body.subject, {}, 7).mesh;
+LabelledBody scanned(LabelledBody body, bool clean, std::uint64_t seed = 7) {
+    io::Mesh scan = hw::scanSubject(body.subject, {}, seed).mesh;
     if (clean) {
         scan = clean::cleanScan(scan, clean::CleanOptions{}).mesh;
     } else {
@@ -311,6 +311,19 @@ void repeatabilityExperiment(double voxel) {
         }
         std::printf("| %s | %s | %zu | %.1f | %.0f%% | %.1f | %.0f%% |\n", b.preset.c_str(), b.pose.c_str(), s.mesh.triangles.size(), points[0],
                     100 * share[0], points[1], 100 * share[1]);
+    }
+    std::printf("\n## repeatability under the virtual scanner: source mesh vs. its scan through clean.scan, scanner seeds 1-5, threshold 0.2\n");
+    std::printf("| subject | pose | points | matched |\n|---|---|---|---|\n");
+    for (const Body& b : std::vector<Body>{{"female-average", "standard"}, {"male-obese", "arms-relaxed"}}) {
+        const LabelledBody source = builtinBody(b.preset, b.pose);
+        const Analysis full = analyse(source.subject.mesh, voxel, false);
+        double share = 0, points = 0;
+        for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+            const Analysis h = analyse(scanned(source, true, seed).subject.mesh, voxel, false);
+            share += matchedShare(full.points(), h.points()) / 5;
+            points += double(h.points().size()) / 5;
+        }
+        std::printf("| %s | %s | %.1f | %.0f%% |\n", b.preset.c_str(), b.pose.c_str(), points, 100 * share);
     }
 }
 
