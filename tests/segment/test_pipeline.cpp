@@ -81,6 +81,24 @@ TEST(TrunkPipeline, MakeHumanRunsColdThenWarmAfterAStepChange) {
     EXPECT_NE(warm.output.find("1 computed"), std::string::npos) << warm.output;
 }
 
+// The committed pipelines are what a user runs first; `soma graph` loads each (YAML, node types,
+// parameters, ports and their types) without computing, and fails on any mismatch. One that
+// reads files a user supplies (validate_replay: an exported cohort) may fail on those files only.
+TEST(CommittedPipelines, EveryOneLoadsWithItsNodesAndPortsConnected) {
+    std::size_t checked = 0;
+    for (const auto& entry : fs::directory_iterator(SOMA_PIPELINES)) {
+        if (entry.path().extension() != ".yaml") continue;
+        SomaRun r = runSoma(fs::temp_directory_path(), "graph '" + entry.path().string() + "'");
+        std::istringstream lines(r.output);
+        std::size_t errors = 0, missingInputs = 0;
+        for (std::string line; std::getline(lines, line);)
+            if (line.find("error:") != std::string::npos) ++errors, missingInputs += line.find("cannot read file") != std::string::npos;
+        EXPECT_TRUE(r.rc == 0 || (errors > 0 && errors == missingInputs)) << entry.path() << ":\n" << r.output;
+        ++checked;
+    }
+    EXPECT_GE(checked, 4u); // anthropometry, salient_points, validate_replay, validate_subject
+}
+
 TEST(TrunkPipeline, ArmadilloFailsTheRunOrIsFlaggedUnreliable) {
     std::string mesh = test::sharedData("armadillo/armadillo.obj");
     if (mesh.empty()) GTEST_SKIP() << "../shared/data/armadillo not found";
