@@ -14,6 +14,7 @@
 //   labels-scans  the built-in targets as the virtual scanner sees them (holes, noise, seams),
 //                 the template whole; labels-cleaned-scans: the same scans through clean.scan.
 // Usage: bench_cass_bodies [labels|labels-holes|labels-makehuman|labels-scans|labels-cleaned-scans|repeatability|centerline|all] [voxel_m, default 0.015]
+//        [CASS threshold for labels-makehuman, default 0.2]
 // Environment (centerline): LINES_MAP=mapt|jmapt, LINES_ANGLE (deg), LINES_THRESHOLD, NO_CGAL=1.
 #include "graph/registry.h"
 #include "hw/scanner/scanner.h"
@@ -194,13 +195,15 @@ std::string truthLabel(const LabelledBody& body, const Vec3d& p, bool fine) {
 
 /// With `holes`, every target loses 50% of its faces (seed 1) and its CASS threshold halves to
 /// 0.1 with its area (the MAPT scales with the projected area); the template stays whole.
-void labelsExperiment(const LabelledBody& templ, const std::vector<LabelledBody>& targets, double voxel, bool holes) {
-    Analysis ta = analyse(templ.subject.mesh, voxel, true);
-    std::printf("\n## labels: template %s %s, voxel %.3f m, %zu CASS points%s\n", templ.name.c_str(), templ.pose.c_str(), voxel, ta.points().size(),
+void labelsExperiment(const LabelledBody& templ, const std::vector<LabelledBody>& targets, double voxel, bool holes,
+                      double threshold = 0.2) {
+    Analysis ta = analyse(templ.subject.mesh, voxel, true, threshold);
+    std::printf("\n## labels: template %s %s, voxel %.3f m, threshold %.2f, %zu CASS points%s\n", templ.name.c_str(), templ.pose.c_str(), voxel,
+                threshold, ta.points().size(),
                 holes ? "; targets with 50% of their faces removed, threshold 0.1" : "");
     std::vector<Analysis> analyses;
     for (const LabelledBody& t : targets)
-        analyses.push_back(holes ? analyse(withoutFaces(t.subject.mesh, 0.5, 1), voxel, true, 0.1) : analyse(t.subject.mesh, voxel, true));
+        analyses.push_back(holes ? analyse(withoutFaces(t.subject.mesh, 0.5, 1), voxel, true, 0.1) : analyse(t.subject.mesh, voxel, true, threshold));
     for (bool fine : {false, true}) {
         nodes::SalientPoints labelled = ta.points();
         labelled.labels.clear();
@@ -260,7 +263,7 @@ void builtinLabelsExperiment(double voxel, bool holes, TargetMesh mesh = TargetM
 
 /// The issue's own setting: a MakeHuman body in its A pose as the template, other builds and
 /// postures posed by the rig as targets, truth from the rig's labels.
-void makeHumanLabelsExperiment(double voxel) {
+void makeHumanLabelsExperiment(double voxel, double threshold) {
     const std::string data = hw::findSharedData();
     if (data.empty()) {
         std::printf("\n## labels-makehuman: skipped, ../shared/data not found\n");
@@ -274,7 +277,7 @@ void makeHumanLabelsExperiment(double voxel) {
         makeHumanBody(data, "male", male, "rest"),                 makeHumanBody(data, "male", male, "standard"),
         makeHumanBody(data, "male", male, "legs-apart"),           makeHumanBody(data, "male muscular", maleMuscular, "rest"),
         makeHumanBody(data, "male obese", maleObese, "arms-relaxed")};
-    labelsExperiment(makeHumanBody(data, "female", female, "rest"), targets, voxel, false);
+    labelsExperiment(makeHumanBody(data, "female", female, "rest"), targets, voxel, false, threshold);
 }
 
 // ---- repeatability --------------------------------------------------------------------------
@@ -438,7 +441,7 @@ int main(int argc, char** argv) {
     const auto t0 = std::chrono::steady_clock::now();
     if (what == "labels" || what == "all") builtinLabelsExperiment(voxel, false);
     if (what == "labels-holes" || what == "all") builtinLabelsExperiment(voxel, true);
-    if (what == "labels-makehuman" || what == "all") makeHumanLabelsExperiment(voxel);
+    if (what == "labels-makehuman" || what == "all") makeHumanLabelsExperiment(voxel, argc > 3 ? std::stod(argv[3]) : 0.2);
     if (what == "labels-scans" || what == "all") builtinLabelsExperiment(voxel, false, TargetMesh::Scan);
     if (what == "labels-cleaned-scans" || what == "all") builtinLabelsExperiment(voxel, false, TargetMesh::CleanedScan);
     if (what == "repeatability" || what == "all") repeatabilityExperiment(voxel);
