@@ -1,18 +1,19 @@
-// Issue 6 experiments on the built-in virtual body (hw/subjects/body.h), printed as tables for
-// docs/cass.md. Not a unit test (minutes, not seconds):
+// Issue 6 experiments on the built-in virtual body (hw/subjects/body.h) and on MakeHuman bodies,
+// printed as tables for docs/cass.md. Not a unit test (minutes, not seconds):
 //   labels        rsg.label from one labelled template (female-average, standard pose) to other
 //                 builds and poses; truth from the body's construction (the part whose primitive
 //                 is nearest to the point, refined by the nearest joint landmark).
-//   repeatability the 15 strongest CASS points of the full mesh vs. after removing 50% of the
-//                 faces at random (5 seeds): share with a match within one scale radius.
-//   centerline    lines.centerlines on a subject whose arms touch the trunk: mean distance of the
-//                 arm lines to the true arm axis, beside CGAL's mean-curvature skeleton.
-//   all           the three, in that order.
 //   labels-holes  the same with 50% of each target's faces removed (threshold 0.1).
 //   labels-makehuman  the same from a MakeHuman body in its A pose to other builds and postures
 //                 posed by its rig (truth: the rig's labels; needs ../shared/data).
 //   labels-scans  the built-in targets as the virtual scanner sees them (holes, noise, seams),
 //                 the template whole; labels-cleaned-scans: the same scans through clean.scan.
+//   repeatability the 15 strongest CASS points of the full mesh vs. after removing 50% of the
+//                 faces at random (5 seeds), and vs. its cleaned virtual scans (scanner seeds
+//                 1-5): share with a match within one scale radius.
+//   centerline    lines.centerlines on a subject whose arms touch the trunk: mean distance of the
+//                 arm lines to the true arm axis, beside CGAL's mean-curvature skeleton.
+//   all           every experiment above.
 // Usage: bench_cass_bodies [labels|labels-holes|labels-makehuman|labels-scans|labels-cleaned-scans|repeatability|centerline|all] [voxel_m, default 0.015]
 //        [CASS threshold for labels-makehuman, default 0.2]
 // Environment (centerline): LINES_MAP=mapt|jmapt, LINES_ANGLE (deg), LINES_THRESHOLD, NO_CGAL=1.
