@@ -154,22 +154,32 @@ std::vector<SectionLoop> MeshSlicer::section(double h) const {
     return loops;
 }
 
-double chordLength(const std::vector<SectionLoop>& loops, const Vec2& p, const Vec2& dir, Vec2* interval) {
+namespace {
+
+/// Calls visit(along, i, t) for every edge (i, i + 1) of a closed loop that the line through p
+/// along unit dir crosses: `along` is the crossing's offset from p along dir, t its place on the
+/// edge from point i.
+template <class Visit> void forEachCrossing(const SectionLoop& loop, const Vec2& p, const Vec2& dir, Visit&& visit) {
     const Vec2 normal(-dir.y(), dir.x());
+    for (std::size_t i = 0, n = loop.points.size(); i < n; ++i) {
+        Vec2 a = loop.points[i] - p, b = loop.points[(i + 1) % n] - p;
+        double sa = a.dot(normal), sb = b.dot(normal);
+        if ((sa < 0) == (sb < 0)) continue;
+        double t = sa / (sa - sb);
+        visit((a + (b - a) * t).dot(dir), i, t);
+    }
+}
+
+} // namespace
+
+double chordLength(const std::vector<SectionLoop>& loops, const Vec2& p, const Vec2& dir, Vec2* interval) {
     double total = 0;
     if (interval) *interval = {0, 0};
     std::vector<double> ts;
     for (const SectionLoop& loop : loops) {
         if (!loop.closed) continue;
         ts.clear();
-        for (std::size_t i = 0, n = loop.points.size(); i < n; ++i) {
-            Vec2 a = loop.points[i] - p, b = loop.points[(i + 1) % n] - p;
-            double sa = a.dot(normal), sb = b.dot(normal);
-            if ((sa < 0) != (sb < 0)) {
-                double t = sa / (sa - sb);
-                ts.push_back((a + (b - a) * t).dot(dir));
-            }
-        }
+        forEachCrossing(loop, p, dir, [&](double along, std::size_t, double) { ts.push_back(along); });
         std::sort(ts.begin(), ts.end());
         for (std::size_t i = 0; i + 1 < ts.size(); i += 2) {
             total += ts[i + 1] - ts[i];
@@ -180,21 +190,16 @@ double chordLength(const std::vector<SectionLoop>& loops, const Vec2& p, const V
 }
 
 std::optional<ChordEnds> outerChord(const std::vector<SectionLoop>& loops, const Vec2& p, const Vec2& dir) {
-    const Vec2 normal(-dir.y(), dir.x());
     std::optional<ChordEnds> ends;
     for (const SectionLoop& loop : loops) {
         if (!loop.closed) continue;
-        for (std::size_t i = 0, n = loop.points.size(); i < n; ++i) {
-            const std::size_t j = (i + 1) % n;
-            Vec2 a = loop.points[i] - p, b = loop.points[j] - p;
-            double sa = a.dot(normal), sb = b.dot(normal);
-            if ((sa < 0) == (sb < 0)) continue;
-            double t = sa / (sa - sb), along = (a + (b - a) * t).dot(dir);
+        forEachCrossing(loop, p, dir, [&](double along, std::size_t i, double t) {
+            const std::size_t j = (i + 1) % loop.points.size();
             float measured = loop.measured.empty() ? 1.0f : float(loop.measured[i] * (1 - t) + loop.measured[j] * t);
             if (!ends) ends = ChordEnds{along, along, measured, measured};
             if (along < ends->first) ends->first = along, ends->measuredFirst = measured;
             if (along > ends->last) ends->last = along, ends->measuredLast = measured;
-        }
+        });
     }
     return ends;
 }
