@@ -2,6 +2,8 @@
 #include "nodes/measure/standard_measures.h"
 #include "io/mesh_scalars.h"
 
+#include <Eigen/Dense>
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -104,11 +106,9 @@ std::vector<std::size_t> clusterLabels(const std::vector<Point>& pts, double gap
     return labels;
 }
 
-/// Convex hull (Andrew's monotone chain) in the plane's (u, v) coordinates; indices in order.
-std::vector<std::size_t> planarHull(const std::vector<Point>& pts, const Point& u, const Point& v, const Point& origin) {
-    std::vector<std::array<double, 2>> q(pts.size());
-    for (std::size_t i = 0; i < pts.size(); ++i) q[i] = {dot(sub(pts[i], origin), u), dot(sub(pts[i], origin), v)};
-    std::vector<std::size_t> order(pts.size());
+/// Convex hull (Andrew's monotone chain) of points in a plane; indices in order.
+std::vector<std::size_t> planarHull(const std::vector<Point2>& q) {
+    std::vector<std::size_t> order(q.size());
     std::iota(order.begin(), order.end(), std::size_t{0});
     std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return q[a] < q[b]; });
     auto turn = [&](std::size_t o, std::size_t a, std::size_t b) {
@@ -127,6 +127,39 @@ std::vector<std::size_t> planarHull(const std::vector<Point>& pts, const Point& 
     }
     hull.resize(k > 1 ? k - 1 : k);
     return hull;
+}
+
+/// Where the measured skin of a section fits an ellipse, moves each filled point onto it along
+/// the ray from its centre; returns the largest move (0 when nothing moved). The fit is trusted
+/// only when it explains the skin: radial RMS residual under 5% of the mean radius, axis ratio
+/// under 3, and skin on every side of the centre (no angular gap over 150 degrees), so a loop
+/// that is mostly fill, or a part that is no limb-like oval, keeps the remesh's fill.
+double refitFilledArcs(std::vector<Point2>& q, const std::vector<double>& measured) {
+    std::vector<Point2> skin;
+    for (std::size_t i = 0; i < q.size(); ++i)
+        if (measured[i] >= 0.5) skin.push_back(q[i]);
+    if (skin.size() == q.size() || skin.size() < 12) return 0;
+    std::optional<Ellipse> e = fitEllipse(skin);
+    if (!e || e->a > 3 * e->b) return 0;
+    double squared = 0, radius = std::sqrt(e->a * e->b);
+    std::vector<double> angles;
+    for (const Point2& p : skin) {
+        Point2 on = e->alongRay(p);
+        squared += std::pow(std::hypot(p[0] - e->centre[0], p[1] - e->centre[1]) - std::hypot(on[0] - e->centre[0], on[1] - e->centre[1]), 2);
+        angles.push_back(std::atan2(p[1] - e->centre[1], p[0] - e->centre[0]));
+    }
+    std::sort(angles.begin(), angles.end());
+    double widest = angles.front() + 2 * M_PI - angles.back();
+    for (std::size_t i = 1; i < angles.size(); ++i) widest = std::max(widest, angles[i] - angles[i - 1]);
+    if (std::sqrt(squared / skin.size()) > 0.05 * radius || widest > 150 * M_PI / 180) return 0;
+    double shift = 0;
+    for (std::size_t i = 0; i < q.size(); ++i) {
+        if (measured[i] >= 0.5) continue;
+        Point2 on = e->alongRay(q[i]);
+        shift = std::max(shift, std::hypot(on[0] - q[i][0], on[1] - q[i][1]));
+        q[i] = on;
+    }
+    return shift;
 }
 
 bool resolve(const PointSpec& spec, const std::map<std::string, Point>& lm, Point& out, std::vector<std::string>& used, std::string& reason) {
@@ -186,27 +219,33 @@ Point tiltedNormal(const Point& hinge, double degrees) {
 }
 
 std::optional<Section> sectionThrough(const io::Mesh& mesh, const SectionPlane& plane, const std::vector<int>& parts, bool allClusters,
-                                      double gap) {
+                                      double gap, HoleModel holes) {
     Crossings cut = crossings(mesh, plane, parts);
     const std::vector<Point>& pts = cut.points;
     if (pts.size() < 3) return std::nullopt;
     Section s;
     std::vector<bool> inLoop(pts.size(), allClusters);
-    if (allClusters) {
-        s.loop = pts;
-    } else {
+    if (!allClusters) {
         std::vector<std::size_t> labels = clusterLabels(pts, gap);
         std::size_t nearest = 0;
         double best = INFINITY;
         for (std::size_t i = 0; i < pts.size(); ++i)
             if (double d = norm(sub(pts[i], plane.point)); d < best) best = d, nearest = labels[i];
-        for (std::size_t i = 0; i < pts.size(); ++i)
-            if (labels[i] == nearest) s.loop.push_back(pts[i]), inLoop[i] = true;
+        for (std::size_t i = 0; i < pts.size(); ++i) inLoop[i] = labels[i] == nearest;
     }
+    std::vector<double> measured;
+    for (std::size_t i = 0; i < pts.size(); ++i)
+        if (inLoop[i]) s.loop.push_back(pts[i]), measured.push_back(cut.measured.empty() ? 1.0 : cut.measured[i]);
     s.filledLength = filledLoopLength(mesh, cut, inLoop);
     Point n = unit(plane.normal);
     Point u = unit(cross(n, std::abs(n[2]) < 0.9 ? Point{0, 0, 1} : Point{1, 0, 0})), v = cross(n, u);
-    std::vector<std::size_t> hull = planarHull(s.loop, u, v, plane.point);
+    std::vector<Point2> q(s.loop.size());
+    for (std::size_t i = 0; i < q.size(); ++i) q[i] = {dot(sub(s.loop[i], plane.point), u), dot(sub(s.loop[i], plane.point), v)};
+    if (holes == HoleModel::Ellipse && !allClusters && s.filledLength > 0) {
+        s.refitShift = refitFilledArcs(q, measured);
+        for (std::size_t i = 0; i < q.size(); ++i) s.loop[i] = add(plane.point, add(scale(u, q[i][0]), scale(v, q[i][1])));
+    }
+    std::vector<std::size_t> hull = planarHull(q);
     if (hull.size() < 3) return std::nullopt;
     for (std::size_t k = 0; k < hull.size(); ++k) {
         const Point& a = s.loop[hull[k]];
@@ -216,6 +255,62 @@ std::optional<Section> sectionThrough(const io::Mesh& mesh, const SectionPlane& 
         s.largestGap = std::max(s.largestGap, norm(sub(b, a)));
     }
     return s;
+}
+
+Point2 Ellipse::alongRay(const Point2& p) const {
+    double dx = p[0] - centre[0], dy = p[1] - centre[1];
+    double c = std::cos(angle), sn = std::sin(angle);
+    double x = c * dx + sn * dy, y = -sn * dx + c * dy; // in the ellipse's own axes
+    double t = 1 / std::sqrt(x * x / (a * a) + y * y / (b * b));
+    return {centre[0] + t * dx, centre[1] + t * dy};
+}
+
+std::optional<Ellipse> fitEllipse(const std::vector<Point2>& points) {
+    if (points.size() < 6) return std::nullopt;
+    // Centre and scale to unit RMS radius first: the scatter matrices are then well conditioned.
+    Point2 mean{0, 0};
+    for (const Point2& p : points) mean[0] += p[0] / points.size(), mean[1] += p[1] / points.size();
+    double spread = 0;
+    for (const Point2& p : points) spread += (std::pow(p[0] - mean[0], 2) + std::pow(p[1] - mean[1], 2)) / points.size();
+    spread = std::sqrt(spread);
+    if (!(spread > 0)) return std::nullopt;
+    Eigen::MatrixXd quadratic(points.size(), 3), linear(points.size(), 3);
+    for (std::size_t i = 0; i < points.size(); ++i) {
+        double x = (points[i][0] - mean[0]) / spread, y = (points[i][1] - mean[1]) / spread;
+        quadratic.row(i) << x * x, x * y, y * y;
+        linear.row(i) << x, y, 1;
+    }
+    Eigen::Matrix3d s1 = quadratic.transpose() * quadratic, s2 = quadratic.transpose() * linear, s3 = linear.transpose() * linear;
+    Eigen::FullPivLU<Eigen::Matrix3d> s3lu(s3);
+    if (!s3lu.isInvertible()) return std::nullopt;
+    Eigen::Matrix3d t = -s3lu.solve(s2.transpose());
+    Eigen::Matrix3d m = s1 + s2 * t;
+    Eigen::Matrix3d reduced; // inverse of the constraint matrix 4ac - b^2 applied to m
+    reduced.row(0) = m.row(2) / 2, reduced.row(1) = -m.row(1), reduced.row(2) = m.row(0) / 2;
+    Eigen::EigenSolver<Eigen::Matrix3d> eig(reduced);
+    if (eig.info() != Eigen::Success) return std::nullopt;
+    for (int k = 0; k < 3; ++k) {
+        Eigen::Vector3d a1 = eig.eigenvectors().col(k).real();
+        if (4 * a1[0] * a1[2] - a1[1] * a1[1] <= 0) continue; // the one ellipse solution
+        Eigen::Vector3d a2 = t * a1;
+        double A = a1[0], B = a1[1], C = a1[2], D = a2[0], E = a2[1], F = a2[2];
+        Eigen::Matrix2d form;
+        form << A, B / 2, B / 2, C;
+        Eigen::Vector2d centre = form.ldlt().solve(Eigen::Vector2d(-D / 2, -E / 2));
+        double atCentre = A * centre[0] * centre[0] + B * centre[0] * centre[1] + C * centre[1] * centre[1] + D * centre[0] + E * centre[1] + F;
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> axes(form);
+        Eigen::Vector2d lambda = axes.eigenvalues();
+        double r0 = -atCentre / lambda[0], r1 = -atCentre / lambda[1]; // squared semi-axes
+        if (!(r0 > 0) || !(r1 > 0)) return std::nullopt;
+        int longAxis = r0 >= r1 ? 0 : 1;
+        Ellipse e;
+        e.centre = {mean[0] + spread * centre[0], mean[1] + spread * centre[1]};
+        e.a = spread * std::sqrt(std::max(r0, r1)), e.b = spread * std::sqrt(std::min(r0, r1));
+        e.angle = std::atan2(axes.eigenvectors()(1, longAxis), axes.eigenvectors()(0, longAxis));
+        if (!std::isfinite(e.a) || !std::isfinite(e.b) || !std::isfinite(e.angle)) return std::nullopt;
+        return e;
+    }
+    return std::nullopt;
 }
 
 double sectionExtent(const Section& section, const Point& axis) {
@@ -243,7 +338,7 @@ BodyFrame bodyFrame(const std::map<std::string, Point>& lm) {
 }
 
 Result measure(const Definition& d, const io::Mesh& mesh, const std::map<std::string, Point>& lm, const BodyFrame& frame,
-               const GeodesicOptions& geodesic) {
+               const GeodesicOptions& geodesic, HoleModel holes) {
     Result r;
     r.id = d.id;
     r.value = NAN;
@@ -269,7 +364,7 @@ Result measure(const Definition& d, const io::Mesh& mesh, const std::map<std::st
     int steps = d.kind == Kind::MinGirth || d.kind == Kind::MaxGirth ? std::max(2, d.searchSteps) : 1;
     for (int i = 0; i < steps; ++i) {
         Point p = steps == 1 ? at : add(at, scale(sub(to, at), double(i) / (steps - 1)));
-        std::optional<Section> s = sectionThrough(mesh, {p, normal}, d.parts, d.allClusters);
+        std::optional<Section> s = sectionThrough(mesh, {p, normal}, d.parts, d.allClusters, 0.02, holes);
         if (!s) continue;
         bool better = !best || (d.kind == Kind::MinGirth ? s->girth < best->girth : s->girth > best->girth);
         if (better) best = std::move(s);
@@ -282,6 +377,7 @@ Result measure(const Definition& d, const io::Mesh& mesh, const std::map<std::st
     r.geometry = best->hull;
     r.bridgedGap = best->largestGap;
     r.bridgedLength = best->filledLength;
+    r.refitShift = best->refitShift;
     return r;
 }
 

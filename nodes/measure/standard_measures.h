@@ -38,14 +38,38 @@ struct Section {
     double girth = 0;         ///< m: hull perimeter, what a tape reads
     double largestGap = 0;    ///< m: longest hull edge with no section point near it (a bridged hole)
     double filledLength = 0;  ///< m: length of the section loop over hole filling (`measured` < 0.5)
+    double refitShift = 0;    ///< m: HoleModel::Ellipse: the largest move of a filled point onto the ellipse
+};
+
+/// How a single-part section crosses a hole the remesh filled. A scanner does not see the skin of
+/// a limb that faces the trunk or the other limb, and the fill it gets there is flatter than the
+/// limb (a tape read on it is mm short: docs/anthropometry.md).
+enum class HoleModel {
+    Fill,    ///< the remesh's fill as it is
+    Ellipse, ///< filled points moved, along the ray from the centre, onto the ellipse fitted to the measured skin
 };
 
 /// Plane section of `mesh`, keeping only edges whose two ends carry one of `parts` (all when
 /// empty), clustered by single linkage at `gap` m (so holes in a raw scan do not split a
 /// loop but the two legs stay apart); the cluster nearest `plane.point` is taken unless
 /// `allClusters`, then the hull perimeter in the plane. nullopt when the plane misses.
+/// With HoleModel::Ellipse and a `measured` scalar, a single cluster's filled points are refitted
+/// when its measured skin fits an ellipse (see fitEllipse; the fill is kept otherwise).
 std::optional<Section> sectionThrough(const io::Mesh& mesh, const SectionPlane& plane, const std::vector<int>& parts,
-                                      bool allClusters = false, double gap = 0.02);
+                                      bool allClusters = false, double gap = 0.02, HoleModel holes = HoleModel::Fill);
+
+using Point2 = std::array<double, 2>;
+/// An ellipse in a plane: centre, semi-axes a >= b and the angle of the a axis (radians).
+struct Ellipse {
+    Point2 centre{};
+    double a = 0, b = 0, angle = 0;
+    /// The point of the ellipse on the ray from the centre through `p`.
+    Point2 alongRay(const Point2& p) const;
+};
+/// Direct least-squares ellipse fit (Fitzgibbon, Pilu and Fisher 1999, in Halir and Flusser's
+/// numerically stable form: ellipse-specific, no iteration). nullopt for fewer than 6 points or
+/// points no ellipse fits (a line, a hyperbola's arms). Exact on points of an ellipse.
+std::optional<Ellipse> fitEllipse(const std::vector<Point2>& points);
 
 /// Width of a section along `axis` (projected extent of its points), m.
 double sectionExtent(const Section& section, const Point& axis);
@@ -100,6 +124,7 @@ struct Result {
     /// m: the section loop's or surface path's length over hole filling (remesh's `measured`
     /// scalar < 0.5) plus a path's straight jumps across holes; > 0 sets the QC flag "bridged".
     double bridgedLength = 0;
+    double refitShift = 0;         ///< m: HoleModel::Ellipse: the largest move of a filled point (Section::refitShift)
 };
 
 /// Body frame: transverse (subject's left), antero-posterior (front), up.
@@ -111,8 +136,9 @@ BodyFrame bodyFrame(const std::map<std::string, Point>& landmarks);
 
 /// Measures one definition. A missing landmark, a plane that misses the body or an empty
 /// section gives NaN with the reason; nothing throws for bad data.
-/// `geodesic` chooses how SurfaceLength paths are found.
+/// `geodesic` chooses how SurfaceLength paths are found; `holes` how a single-part section
+/// (limbs, head, neck; not the trunk's) crosses hole filling.
 Result measure(const Definition& definition, const io::Mesh& mesh, const std::map<std::string, Point>& landmarks, const BodyFrame& frame,
-               const GeodesicOptions& geodesic = {});
+               const GeodesicOptions& geodesic = {}, HoleModel holes = HoleModel::Ellipse);
 
 } // namespace soma::measure

@@ -68,7 +68,7 @@ std::string joined(const std::vector<std::string>& v) {
 
 void declareStandard(NodeBuilder& b) {
     b.doc("The thesis's Table 1 anthropometric measurements (girths as a tape, heights, lengths, breadths) from named landmarks on a body-part-labelled mesh.")
-        .version(3) // 2: trunk sections keep every trunk cluster; 3: surface lengths, bridged-length QC
+        .version(4) // 2: trunk sections keep every trunk cluster; 3: surface lengths, bridged-length QC; 4: hole_model
         .compute([](ComputeContext& ctx) {
             const io::Mesh& mesh = ctx.input<MeshValue>("mesh")->mesh();
             std::map<std::string, measure::Point> lm;
@@ -77,26 +77,29 @@ void declareStandard(NodeBuilder& b) {
             measure::BodyFrame frame = measure::bodyFrame(lm);
             measure::GeodesicOptions geodesic;
             geodesic.method = measure::geodesicMethodFromName(ctx.params().text("geodesic"));
+            measure::HoleModel holes = ctx.params().text("hole_model") == "ellipse" ? measure::HoleModel::Ellipse : measure::HoleModel::Fill;
             Table row, details;
             row.addText("subject", {ctx.params().text("subject")});
             std::vector<std::string> ids, names, groups, used, status, qc;
-            std::vector<double> values, gaps, bridged, allowed;
+            std::vector<double> values, gaps, bridged, allowed, refit;
             nlohmann::json geometry = nlohmann::json::object();
             for (const measure::Definition* d : selected(ctx.params().text("measurements"))) {
-                measure::Result r = measure::measure(*d, mesh, lm, frame, geodesic);
+                measure::Result r = measure::measure(*d, mesh, lm, frame, geodesic, holes);
                 row.addNumbers(d->id, "mm", {r.value * 1e3});
                 ids.push_back(d->id), names.push_back(d->table1), groups.push_back(d->group), used.push_back(joined(r.landmarksUsed));
                 status.push_back(r.missingReason.empty() ? "measured" : "missing: " + r.missingReason);
                 values.push_back(r.value * 1e3), gaps.push_back(r.bridgedGap * 1e3), allowed.push_back(d->allowableError * 1e3);
-                bridged.push_back(r.bridgedLength * 1e3), qc.push_back(qcFlag(r));
+                bridged.push_back(r.bridgedLength * 1e3), qc.push_back(qcFlag(r)), refit.push_back(r.refitShift * 1e3);
                 geometry[d->id] = {{"value_mm", std::isnan(r.value) ? nlohmann::json() : nlohmann::json(r.value * 1e3)},
                                    {"landmarks", r.landmarksUsed}, {"points_m", r.geometry}, {"status", status.back()},
                                    {"shape", shapeOf(*d)}, {"longest_span_mm", r.bridgedGap * 1e3},
-                                   {"bridged_length_mm", r.bridgedLength * 1e3}, {"qc", qc.back()}};
+                                   {"bridged_length_mm", r.bridgedLength * 1e3}, {"qc", qc.back()},
+                                   {"refit_shift_mm", r.refitShift * 1e3}};
             }
             details.addText("id", ids).addText("table1", names).addText("group", groups).addNumbers("value", "mm", values)
                 .addText("landmarks", used).addText("status", status).addNumbers("longest_span", "mm", gaps)
-                .addNumbers("allowable_error", "mm", allowed).addNumbers("bridged_length", "mm", bridged).addText("qc", qc);
+                .addNumbers("allowable_error", "mm", allowed).addNumbers("bridged_length", "mm", bridged).addText("qc", qc)
+                .addNumbers("refit_shift", "mm", refit);
             ctx.setOutput("table", std::make_shared<TableValue>(std::move(row)));
             ctx.setOutput("details", std::make_shared<TableValue>(std::move(details)));
             ctx.setOutput("geometry", std::make_shared<DocumentValue>("txt", geometry.dump(1)));
@@ -105,7 +108,8 @@ void declareStandard(NodeBuilder& b) {
     b.input("landmarks", "Landmarks").doc("named landmarks (truth, landmarks.label or landmarks.file)");
     b.output("table", "Table").doc("one row: subject, then one column per measurement in mm (empty when missing)");
     b.output("details", "Table").doc("one row per measurement: id, Table 1 name, value, landmarks used, status or reason, longest hull span, ISO 20685-1 allowable error, "
-                                    "bridged length (section or path over hole filling or across holes) and QC flag (ok, bridged)");
+                                    "bridged length (section or path over hole filling or across holes), QC flag (ok, bridged) and refit shift (hole_model ellipse: "
+                                    "the largest move of a filled section point onto the fitted ellipse)");
     b.output("geometry", "Document").doc("JSON text (a .txt Document: the type has no json format): per measurement the section hull, the surface path or the end points (m), "
                                         "with its QC flag and bridged length, for display");
     b.text("subject", "subject").doc("the row's subject id");
@@ -114,6 +118,9 @@ void declareStandard(NodeBuilder& b) {
     b.choice("geodesic", "distance_map", {"distance_map", "heat", "exact"})
         .doc("surface lengths: distance_map (thesis: Dijkstra over 5 points per edge, jumps across holes; any mesh, ~0.2% long), "
              "heat (CGAL heat method, closed meshes, ~1-2% short), exact (CGAL shortest paths, minutes on a body)");
+    b.choice("hole_model", "ellipse", {"ellipse", "fill"})
+        .doc("limb, head and neck sections over hole filling (`measured` < 0.5): ellipse (filled points moved onto the ellipse fitted to the "
+             "section's measured skin, when it fits) or fill (the remesh's fill as it is; flatter than a limb where the scanner did not see)");
 }
 
 } // namespace

@@ -1,6 +1,7 @@
 // Measurement kinds against closed forms on analytic phantoms; Table 1 on the virtual subject.
 #include "hw/phantoms.h"
 #include "hw/subjects/body.h"
+#include "io/mesh_scalars.h"
 #include "nodes/measure/standard_measures.h"
 
 #include <gtest/gtest.h>
@@ -79,6 +80,70 @@ TEST(MeasureKinds, SectionKeepsOnlyTheRightPartAndTheNearestCluster) {
     ASSERT_TRUE(both);
     EXPECT_NEAR(both->girth / (circle + 4 * 0.1), 1, 0.005); // a stadium around both
     EXPECT_FALSE(measure::sectionThrough(two, {{0, 0, 2}, {0, 0, 1}}, {}));
+}
+
+TEST(EllipseFit, RecoversAnEllipseFromAThreeQuarterArc) {
+    const double a = 0.05, b = 0.035, angle = 0.4;
+    std::vector<measure::Point2> arc;
+    for (int i = 0; i < 60; ++i) {
+        double t = 1.5 * M_PI * i / 59; // 270 degrees
+        double x = a * std::cos(t), y = b * std::sin(t);
+        arc.push_back({0.03 + x * std::cos(angle) - y * std::sin(angle), -0.02 + x * std::sin(angle) + y * std::cos(angle)});
+    }
+    std::optional<measure::Ellipse> e = measure::fitEllipse(arc);
+    ASSERT_TRUE(e);
+    EXPECT_NEAR(e->centre[0], 0.03, 1e-9);
+    EXPECT_NEAR(e->centre[1], -0.02, 1e-9);
+    EXPECT_NEAR(e->a, a, 1e-9);
+    EXPECT_NEAR(e->b, b, 1e-9);
+    EXPECT_NEAR(std::remainder(e->angle - angle, M_PI), 0, 1e-7); // an axis, either way along it
+    measure::Point2 on = e->alongRay({0.03 + 0.01 * std::cos(angle), -0.02 + 0.01 * std::sin(angle)});
+    EXPECT_NEAR(std::hypot(on[0] - 0.03, on[1] + 0.02), a, 1e-9);
+}
+
+TEST(EllipseFit, PointsOnALineOrTooFewFitNoEllipse) {
+    std::vector<measure::Point2> line;
+    for (int i = 0; i < 20; ++i) line.push_back({0.01 * i, 0.02 * i});
+    EXPECT_FALSE(measure::fitEllipse(line));
+    EXPECT_FALSE(measure::fitEllipse({{0, 0}, {1, 0}, {0, 1}, {1, 1}, {0.5, 2}}));
+}
+
+namespace {
+
+/// An elliptic cylinder (semi-axes 1.3 r along x and r along y) whose side beyond x = `flatAt` a
+/// was not seen: flattened onto the plane x = flatAt a, as a remesh's fill, and marked unmeasured.
+io::Mesh cylinderWithFlatFill(double r, double flatAt) {
+    io::Mesh m = hw::cylinder(r, 0.6, 256);
+    std::vector<float> measured(m.vertexCount(), 1.0f);
+    for (std::size_t i = 0; i < m.vertexCount(); ++i) {
+        m.positions[i][0] *= 1.3f;
+        if (m.positions[i][0] > flatAt * 1.3 * r) m.positions[i][0] = static_cast<float>(flatAt * 1.3 * r), measured[i] = 0;
+    }
+    m.scalars[io::kMeasuredScalar] = measured;
+    return m;
+}
+
+} // namespace
+
+TEST(MeasureKinds, EllipseHoleModelRestoresAGirthAcrossAFlatFill) {
+    const double r = 0.045, truth = measure::ellipsePerimeter(1.3 * r, r);
+    io::Mesh m = cylinderWithFlatFill(r, 0.7); // about 90 degrees of fill, as on an arm's medial face
+    auto fill = measure::sectionThrough(m, {{0, 0, 0}, {0, 0, 1}}, {}, false, 0.02, measure::HoleModel::Fill);
+    auto ellipse = measure::sectionThrough(m, {{0, 0, 0}, {0, 0, 1}}, {}, false, 0.02, measure::HoleModel::Ellipse);
+    ASSERT_TRUE(fill && ellipse);
+    EXPECT_LT(fill->girth / truth, 0.98); // the flat fill reads short
+    EXPECT_NEAR(ellipse->girth / truth, 1, 0.003);
+    EXPECT_NEAR(ellipse->refitShift, 1.3 * r * 0.3, 1e-3); // the fill's deepest point, on the long axis
+    EXPECT_GT(ellipse->filledLength, 0);
+}
+
+TEST(MeasureKinds, EllipseHoleModelKeepsAFillThatCoversMostOfTheLoop) {
+    io::Mesh m = cylinderWithFlatFill(0.045, -0.6); // the skin seen on one side only
+    auto fill = measure::sectionThrough(m, {{0, 0, 0}, {0, 0, 1}}, {}, false, 0.02, measure::HoleModel::Fill);
+    auto ellipse = measure::sectionThrough(m, {{0, 0, 0}, {0, 0, 1}}, {}, false, 0.02, measure::HoleModel::Ellipse);
+    ASSERT_TRUE(fill && ellipse);
+    EXPECT_DOUBLE_EQ(ellipse->girth, fill->girth);
+    EXPECT_EQ(ellipse->refitShift, 0);
 }
 
 TEST(StandardMeasures, MissingLandmarksAreReportedAndOthersStillMeasured) {
