@@ -288,6 +288,19 @@ io::Mesh isotropicRemesh(const io::Mesh& mesh, double edgeLength, int iterations
     return fromSurfaceMesh(sm);
 }
 
+std::vector<std::uint32_t> selfIntersectionVertices(const io::Mesh& mesh) {
+    SurfaceMesh sm = toSurfaceMesh(mesh);
+    std::vector<std::pair<SurfaceMesh::Face_index, SurfaceMesh::Face_index>> pairs;
+    PMP::self_intersections<CGAL::Parallel_if_available_tag>(faces(sm), sm, std::back_inserter(pairs));
+    std::vector<std::uint32_t> out;
+    for (const auto& [f, g] : pairs)
+        for (SurfaceMesh::Face_index face : {f, g})
+            for (SurfaceMesh::Vertex_index v : CGAL::vertices_around_face(sm.halfedge(face), sm)) out.push_back(std::uint32_t(v)); // points kept their order
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+    return out;
+}
+
 bool selfIntersects(const io::Mesh& mesh) {
     SurfaceMesh sm = toSurfaceMesh(mesh);
     return PMP::does_self_intersect<CGAL::Parallel_if_available_tag>(sm);

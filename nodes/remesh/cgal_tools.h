@@ -69,5 +69,7 @@ io::Mesh isotropicRemesh(const io::Mesh& mesh, double edgeLength, int iterations
 
 /// True when two non-adjacent triangles intersect (CGAL PMP, exact predicates).
 bool selfIntersects(const io::Mesh& mesh);
+/// The vertices of every triangle that intersects a non-adjacent one (CGAL PMP), sorted, unique.
+std::vector<std::uint32_t> selfIntersectionVertices(const io::Mesh& mesh);
 
 } // namespace soma::remesh

@@ -2,7 +2,7 @@
 
 #include "io/mesh_topology.h"
 #include "nodes/clean/mesh_geometry.h"
-#include "nodes/remesh/cgal_tools.h" // RemeshError only
+#include "nodes/remesh/cgal_tools.h" // RemeshError, selfIntersectionVertices
 #include "vdb/mesh_volume.h"
 
 #include <openvdb/tools/LevelSetUtil.h>
@@ -84,6 +84,42 @@ io::Mesh closedPiecesOnly(const io::Mesh& mesh) {
     return clean::compactMesh(mesh, keep, std::vector<bool>(mesh.triangleCount(), true), true);
 }
 
+/// Moves every vertex onto the zero of f by `steps` Newton steps along the gradient (central
+/// differences at an eighth of a voxel), all vertices per batch so f is evaluated in parallel.
+/// The total move is clamped to half a voxel: volumeToMesh's vertex lies within its cell's
+/// crossing edge, so the zero it stands for is no farther away.
+void newtonTowardZero(const ImplicitFunction& f, io::Mesh& mesh, double voxel, int steps) {
+    const float h = float(voxel / 8), limit = float(voxel / 2);
+    const std::vector<io::Vec3f> start = mesh.positions;
+    std::vector<io::Vec3f> probes(mesh.vertexCount() * 7);
+    std::vector<float> values;
+    for (int step = 0; step < steps; ++step) {
+        for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
+            probes[7 * v] = mesh.positions[v];
+            for (int axis = 0; axis < 3; ++axis)
+                for (int side = 0; side < 2; ++side) {
+                    io::Vec3f q = mesh.positions[v];
+                    q[axis] += side ? h : -h;
+                    probes[7 * v + 1 + 2 * axis + side] = q;
+                }
+        }
+        f(probes, values);
+        for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
+            const float* x = &values[7 * v];
+            float g[3] = {(x[2] - x[1]) / (2 * h), (x[4] - x[3]) / (2 * h), (x[6] - x[5]) / (2 * h)};
+            float g2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
+            if (!(g2 > 0) || !std::isfinite(x[0])) continue;
+            io::Vec3f p = mesh.positions[v];
+            for (int axis = 0; axis < 3; ++axis) p[axis] -= x[0] * g[axis] / g2;
+            float d[3] = {p[0] - start[v][0], p[1] - start[v][1], p[2] - start[v][2]};
+            float moved = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+            if (moved > limit)
+                for (int axis = 0; axis < 3; ++axis) p[axis] = start[v][axis] + d[axis] * limit / moved;
+            mesh.positions[v] = p;
+        }
+    }
+}
+
 } // namespace
 
 io::Mesh contourImplicit(const ImplicitFunction& f, const io::Vec3f& lo, const io::Vec3f& hi, const ContourOptions& o) {
@@ -157,6 +193,31 @@ io::Mesh contourImplicit(const ImplicitFunction& f, const io::Vec3f& lo, const i
     // Where the band ends the flood-filled sign can disagree with f and leave open sheets, well
     // away from the surface; the surface itself is closed. Keep the closed pieces only.
     return closedPiecesOnly(dropUnused(mesh));
+}
+
+bool moveOntoZero(const ImplicitFunction& f, io::Mesh& mesh, double voxel, int steps) {
+    if (steps <= 0) return false;
+    const std::vector<io::Vec3f> contoured = mesh.positions;
+    newtonTowardZero(f, mesh, voxel, steps);
+    // Where two sheets of the surface lie within a voxel (fingers nearly touching) the moves can
+    // make them cross: the crossing triangles and two rings around them go back to where they were
+    // (one ring left 12 of 128 crossing vertices on the peers' MakeHuman input, two left none).
+    for (int round = 0; round < 3; ++round) {
+        std::vector<std::uint32_t> crossing = selfIntersectionVertices(mesh);
+        if (crossing.empty()) return true;
+        std::vector<bool> revert(mesh.vertexCount(), false);
+        for (std::uint32_t v : crossing) revert[v] = true;
+        for (int ring = 0; ring < 2; ++ring) {
+            std::vector<bool> grown = revert;
+            for (const io::Triangle& t : mesh.triangles)
+                if (revert[t[0]] || revert[t[1]] || revert[t[2]]) grown[t[0]] = grown[t[1]] = grown[t[2]] = true;
+            revert.swap(grown);
+        }
+        for (std::size_t v = 0; v < revert.size(); ++v)
+            if (revert[v]) mesh.positions[v] = contoured[v];
+    }
+    mesh.positions = contoured;
+    return false;
 }
 
 namespace {

@@ -19,12 +19,22 @@ struct ContourOptions {
     int coarseFactor = 4;            ///< the band is found on a grid this many times coarser
     double adaptivity = 0.0;         ///< volumeToMesh adaptivity in [0, 1]
     std::size_t maxSamples = 40'000'000; ///< bound on evaluations (memory and time)
+    /// moveOntoZero's Newton steps after contouring (0: volumeToMesh's positions, which
+    /// interpolate f linearly between samples and so miss the zero of a steep, curved f).
+    int zeroSteps = 2;
 };
 
 /// Zero level of `f` inside the box [lo, hi]: f is sampled on a coarse lattice, the cells where
 /// it changes sign (and their neighbours) are resampled at `voxel`, and OpenVDB's volumeToMesh
 /// contours the sparse grid. Triangles wound outward. Throws RemeshError past maxSamples.
 io::Mesh contourImplicit(const ImplicitFunction& f, const io::Vec3f& lo, const io::Vec3f& hi, const ContourOptions& options);
+
+/// Moves a contoured mesh's vertices onto f = 0: `steps` Newton steps along f's gradient
+/// (central differences at voxel / 8), at most half a voxel in all. Where the moves make the
+/// surface cross itself, those triangles and two rings around them go back (up to 3 rounds, then all).
+/// True when the result was checked free of self-intersections (CGAL PMP); false when nothing
+/// moved (steps <= 0, or every vertex went back).
+bool moveOntoZero(const ImplicitFunction& f, io::Mesh& mesh, double voxel, int steps);
 
 struct ClosingOptions {
     double voxel = 0.004;            ///< m

@@ -198,10 +198,13 @@ RemeshResult remeshPoisson(const io::Mesh& scan, const PoissonRemeshOptions& o, 
     // Margin: a hole fill may bulge past the scan's box (top of the head, soles).
     double margin = 0.05 * extent;
     for (int k = 0; k < 3; ++k) lo[k] -= float(margin), hi[k] += float(margin);
-    io::Mesh surface = contourImplicit([&](const std::vector<io::Vec3f>& p, std::vector<float>& v) { function.evaluate(p, v); }, lo,
-                                       hi, o.contour);
+    ImplicitFunction f = [&](const std::vector<io::Vec3f>& p, std::vector<float>& v) { function.evaluate(p, v); };
+    io::Mesh surface = contourImplicit(f, lo, hi, o.contour);
+    FinishOptions finish = o.finish;
+    // A surface moveOntoZero checked needs no second self-intersection test unless remeshed again.
+    if (moveOntoZero(f, surface, o.contour.voxel, o.contour.zeroSteps) && finish.isotropicEdge <= 0) finish.checkSelfIntersections = false;
     report(0.85, "finishing");
-    RemeshResult result = finishSurface(std::move(surface), scan, o.finish, o.contour.voxel);
+    RemeshResult result = finishSurface(std::move(surface), scan, finish, o.contour.voxel);
     result.notes.insert(result.notes.begin(), notes.begin(), notes.end());
     if (bounded) result.warnings.push_back("the Poisson solver stopped at its iteration bound (max_solver_iterations)");
     report(1.0, "done");

@@ -54,7 +54,7 @@ void runGuarded(Fn&& fn) {
 
 void declarePoisson(NodeBuilder& b) {
     b.doc("Watertight surface by Poisson reconstruction (CGAL), contoured on a sparse OpenVDB band; unsupported pieces trimmed.")
-        .version(4) // 2: conjugate gradients and contouring on all threads (another, fixed, summation order); 3: the contouring's split fixed (bit-reproducible); 4: pieces under two voxels across trimmed
+        .version(6) // 2: conjugate gradients and contouring on all threads (another, fixed, summation order); 3: the contouring's split fixed (bit-reproducible); 4: pieces under two voxels across trimmed; 6 (5 was an uncommitted experiment's): vertices moved onto the zero level (zero_steps)
         .compute([](ComputeContext& ctx) {
             const graph::Params& p = ctx.params();
             remesh::PoissonRemeshOptions o;
@@ -69,6 +69,7 @@ void declarePoisson(NodeBuilder& b) {
             o.contour.voxel = p.number("voxel");
             o.contour.adaptivity = p.number("adaptivity");
             o.contour.maxSamples = std::size_t(p.integer("max_samples"));
+            o.contour.zeroSteps = int(p.integer("zero_steps"));
             o.finish = finishOptions(p);
             const io::Mesh& scan = ctx.input<MeshValue>("mesh")->mesh();
             runGuarded([&] { publish(ctx, remesh::remeshPoisson(scan, o, [&](double f, const std::string& w) { ctx.progress(f, w); })); });
@@ -83,6 +84,7 @@ void declarePoisson(NodeBuilder& b) {
     b.number("voxel", d.contour.voxel).range(1e-4, 0.1).unit("m").doc("contouring step of the implicit function");
     b.number("adaptivity", d.contour.adaptivity).range(0.0, 1.0).doc("volumeToMesh adaptivity (0: uniform triangles)");
     b.integer("max_samples", static_cast<std::int64_t>(d.contour.maxSamples)).range(1000, 1'000'000'000).doc("bound on function evaluations (memory, time)");
+    b.integer("zero_steps", d.contour.zeroSteps).range(0, 10).doc("Newton steps moving the contour's vertices onto the function's zero (0: volumeToMesh's interpolated positions); steps that make the surface cross itself are undone");
     declareFinishParams(b);
 }
 

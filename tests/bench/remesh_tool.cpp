@@ -1,7 +1,8 @@
 // The C++ half of the peer comparison (remesh_peers.sh): makes the shared inputs, runs our
 // remeshers, and scores any result against the truth, so every tool is judged by one ruler.
 //   remesh_tool make-scan DIR            DIR/truth.ply, DIR/scan.ply, DIR/cleaned.ply (with normals)
-//   remesh_tool ours poisson|vdb IN OUT  remesh IN into OUT
+//   remesh_tool ours poisson|vdb IN OUT [VOXEL_M [ZERO_STEPS]]  remesh IN into OUT (Poisson: contouring
+//                                        voxel and Newton steps onto the zero, else the node's defaults)
 //   remesh_tool compare RESULT TRUTH     accuracy figures as JSON on stdout
 #include "../clean/synthetic_scan.h"
 
@@ -36,11 +37,14 @@ int main(int argc, char** argv) {
             std::cout << cleaned.vertexCount() << " cleaned vertices\n";
             return 0;
         }
-        if (command == "ours" && argc == 5) {
+        if (command == "ours" && argc >= 5 && argc <= 7) {
             vdb::initialize();
             io::Mesh scan = io::readMesh(argv[3]);
             std::string kind = argv[2];
-            remesh::RemeshResult r = kind == "poisson" ? remesh::remeshPoisson(scan, remesh::PoissonRemeshOptions{}) : remesh::remeshVdb(scan, remesh::VdbRemeshOptions{});
+            remesh::PoissonRemeshOptions poisson;
+            if (argc >= 6) poisson.contour.voxel = std::stod(argv[5]);
+            if (argc == 7) poisson.contour.zeroSteps = std::stoi(argv[6]);
+            remesh::RemeshResult r = kind == "poisson" ? remesh::remeshPoisson(scan, poisson) : remesh::remeshVdb(scan, remesh::VdbRemeshOptions{});
             io::writeMesh(argv[4], r.mesh);
             return 0;
         }
@@ -49,7 +53,7 @@ int main(int argc, char** argv) {
             std::cout << remesh::accuracyJson(remesh::compareToTruth(result, truth)) << "\n";
             return 0;
         }
-        std::cerr << "usage: remesh_tool make-scan DIR | ours poisson|vdb IN OUT | compare RESULT TRUTH\n";
+        std::cerr << "usage: remesh_tool make-scan DIR | ours poisson|vdb IN OUT [VOXEL_M [ZERO_STEPS]] | compare RESULT TRUTH\n";
         return 2;
     } catch (const std::exception& e) {
         std::cerr << "remesh_tool: " << e.what() << "\n";

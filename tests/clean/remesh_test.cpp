@@ -7,6 +7,8 @@
 #include "nodes/clean/mesh_geometry.h"
 #include "nodes/clean/scan_cleaning.h"
 #include "nodes/register.h"
+#include "nodes/remesh/cgal_tools.h"
+#include "nodes/remesh/level_set_remesh.h"
 #include "nodes/remesh/remesh_common.h"
 #include "nodes/remesh/surface_quality.h"
 
@@ -218,6 +220,49 @@ TEST(RemeshFinish, PiecesUnderTwoVoxelsAcrossAreTrimmedLargerOnesKept) {
     EXPECT_EQ(r.mesh.vertexCount(), 12u);
     EXPECT_EQ(r.droppedComponents, 1u);
     for (const io::Vec3f& p : r.mesh.positions) EXPECT_GT(std::abs(p[0] - 0.2f), 0.01f);
+}
+
+/// Largest | |p| - r | over the mesh's vertices, m.
+double radialError(const io::Mesh& m, double r) {
+    double worst = 0;
+    for (const io::Vec3f& p : m.positions) worst = std::max(worst, std::abs(std::sqrt(double(p[0]) * p[0] + double(p[1]) * p[1] + double(p[2]) * p[2]) - r));
+    return worst;
+}
+
+TEST(RemeshContour, VerticesMoveOntoTheZeroOfASteepFunction) {
+    // A smoothed step across a sphere (2 mm wide, like a Poisson indicator), sampled every 4 mm:
+    // linear interpolation between samples misses its zero, two Newton steps find it.
+    const double r = 0.05, width = 0.002, voxel = 0.004;
+    remesh::ImplicitFunction step = [&](const std::vector<io::Vec3f>& points, std::vector<float>& values) {
+        values.resize(points.size());
+        for (std::size_t i = 0; i < points.size(); ++i) {
+            const io::Vec3f& p = points[i];
+            values[i] = float(std::tanh((std::sqrt(double(p[0]) * p[0] + double(p[1]) * p[1] + double(p[2]) * p[2]) - r) / width));
+        }
+    };
+    remesh::ContourOptions o;
+    o.voxel = voxel;
+    io::Mesh m = remesh::contourImplicit(step, {-0.06f, -0.06f, -0.06f}, {0.06f, 0.06f, 0.06f}, o);
+    const double before = radialError(m, r);
+    EXPECT_GT(before, 1e-4);
+    EXPECT_TRUE(remesh::moveOntoZero(step, m, voxel, 2));
+    EXPECT_LT(radialError(m, r), 1e-5);
+    std::cout << "radial error " << before * 1e3 << " mm -> " << radialError(m, r) * 1e3 << " mm\n";
+}
+
+TEST(RemeshContour, MovesThatWouldMakeTheSurfaceCrossItselfAreUndone) {
+    // A disc 1.6 mm thick and a function whose zero is its mid-plane: every vertex would land on
+    // z = 0, the two faces on each other.
+    io::Mesh disc = hw::ellipsoid(0.05, 0.05, 0.0008, 4);
+    remesh::ImplicitFunction plane = [](const std::vector<io::Vec3f>& points, std::vector<float>& values) {
+        values.resize(points.size());
+        for (std::size_t i = 0; i < points.size(); ++i) values[i] = points[i][2];
+    };
+    remesh::moveOntoZero(plane, disc, 0.004, 2);
+    EXPECT_FALSE(remesh::selfIntersects(disc));
+    float thickness = 0;
+    for (const io::Vec3f& p : disc.positions) thickness = std::max(thickness, 2 * std::abs(p[2]));
+    EXPECT_GT(thickness, 0.0015f);
 }
 
 TEST(RemeshInterface, BothTypesShareInterfaceAndPorts) {
