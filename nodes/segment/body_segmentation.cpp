@@ -260,19 +260,30 @@ void Segmenter::findCrotch() {
 // The crotch itself lies in the scanner's hole between the legs, below the level where the
 // criterion above finds the legs joined (5-118 mm on the validation cohort; that level stays the
 // trunk's start). On a remesh, going down the midline from there, the first section whose
-// midline chord ends on fill (`measured` < 0.5) or misses the body is the top of that hole: the
-// landmark goes there, at most 10% of the stature down. On a mesh without the flag, or when the
-// hole starts at the joined level, the criterion's point stays.
+// midline chord ends on fill (`measured` < 0.5) or misses the body, and goes on doing so for 1 cm
+// (segment.body 10), is the top of that hole: the landmark goes there, at most 10% of the stature
+// down. On a mesh without the flag, or when the hole starts at the joined level, the criterion's
+// point stays.
 Vec3 Segmenter::crotchInHole(const Vec2& mid, int kJoined, const Vec3& joined) const {
     if (!io::vertexScalar(mesh_, io::kMeasuredScalar)) return joined;
     const Vec2 apDir(0, 1);
     const int lowest = std::max(0, sliceIndex(sliceHeight(kJoined) - 0.1 * height_));
+    // The hole must go on for 1 cm below its top: a sliver of fill in a crease above it (a few
+    // vertices just beyond the support distance) is not the hole.
+    const int run = 1 + int(std::ceil(0.01 / step_));
+    int top = -1;
+    std::optional<ChordEnds> topChord;
     for (int k = kJoined; k >= lowest; --k) {
         const std::optional<ChordEnds> chord = outerChord(slices_[std::size_t(k)], mid, apDir);
-        if (chord && chord->measuredFirst >= 0.5f && chord->measuredLast >= 0.5f) continue;
-        const Vec2 uv = chord ? Vec2(mid.x(), mid.y() + (chord->first + chord->last) / 2) : mid;
-        const Vec3 top = lowestHitAbove(uv, sliceHeight(k) - step_, sliceHeight(k) + step_);
-        return top.z() < joined.z() ? top : joined;
+        if (chord && chord->measuredFirst >= 0.5f && chord->measuredLast >= 0.5f) {
+            top = -1;
+            continue;
+        }
+        if (top < 0) top = k, topChord = chord;
+        if (top - k + 1 < run && k > lowest) continue;
+        const Vec2 uv = topChord ? Vec2(mid.x(), mid.y() + (topChord->first + topChord->last) / 2) : mid;
+        const Vec3 point = lowestHitAbove(uv, sliceHeight(top) - step_, sliceHeight(top) + step_);
+        return point.z() < joined.z() ? point : joined;
     }
     return joined;
 }
