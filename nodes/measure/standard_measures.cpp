@@ -265,6 +265,8 @@ Point2 Ellipse::alongRay(const Point2& p) const {
     return {centre[0] + t * dx, centre[1] + t * dy};
 }
 
+// Written here: Eigen, CGAL and OpenVDB have no conic fit (CGAL's Min_ellipse_2 encloses points,
+// it does not fit them).
 std::optional<Ellipse> fitEllipse(const std::vector<Point2>& points) {
     if (points.size() < 6) return std::nullopt;
     // Centre and scale to unit RMS radius first: the scatter matrices are then well conditioned.
