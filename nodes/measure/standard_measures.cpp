@@ -322,11 +322,6 @@ double sectionExtent(const Section& section, const Point& axis) {
     return section.hull.empty() ? 0 : hi - lo;
 }
 
-double ellipsePerimeter(double a, double b) {
-    double h = (a - b) * (a - b) / ((a + b) * (a + b));
-    return M_PI * (a + b) * (1 + 3 * h / (10 + std::sqrt(4 - 3 * h)));
-}
-
 BodyFrame bodyFrame(const std::map<std::string, Point>& lm) {
     BodyFrame f;
     auto l = lm.find("acromion_l"), r = lm.find("acromion_r");

@@ -74,9 +74,6 @@ std::optional<Ellipse> fitEllipse(const std::vector<Point2>& points);
 /// Width of a section along `axis` (projected extent of its points), m.
 double sectionExtent(const Section& section, const Point& axis);
 
-/// Ramanujan's second approximation of an ellipse perimeter (semi-axes a, b), for tests.
-double ellipsePerimeter(double a, double b);
-
 // ---- the Table 1 list ----------------------------------------------------------------------
 
 enum class Kind { Height, Distance, Breadth, Girth, MinGirth, MaxGirth, SectionBreadth,

@@ -86,11 +86,11 @@ io::Mesh closedPiecesOnly(const io::Mesh& mesh) {
 
 /// Moves every vertex onto the zero of f by `steps` Newton steps along the gradient (central
 /// differences at an eighth of a voxel), all vertices per batch so f is evaluated in parallel.
-/// The total move is clamped to half a voxel: volumeToMesh's vertex lies within its cell's
-/// crossing edge, so the zero it stands for is no farther away.
-void newtonTowardZero(const ImplicitFunction& f, io::Mesh& mesh, double voxel, int steps) {
+/// The total move from `start` (the contoured positions) is clamped to half a voxel:
+/// volumeToMesh's vertex lies within its cell's crossing edge, so the zero it stands for is no
+/// farther away.
+void newtonTowardZero(const ImplicitFunction& f, const std::vector<io::Vec3f>& start, io::Mesh& mesh, double voxel, int steps) {
     const float h = float(voxel / 8), limit = float(voxel / 2);
-    const std::vector<io::Vec3f> start = mesh.positions;
     std::vector<io::Vec3f> probes(mesh.vertexCount() * 7);
     std::vector<float> values;
     for (int step = 0; step < steps; ++step) {
@@ -198,7 +198,7 @@ io::Mesh contourImplicit(const ImplicitFunction& f, const io::Vec3f& lo, const i
 bool moveOntoZero(const ImplicitFunction& f, io::Mesh& mesh, double voxel, int steps) {
     if (steps <= 0) return false;
     const std::vector<io::Vec3f> contoured = mesh.positions;
-    newtonTowardZero(f, mesh, voxel, steps);
+    newtonTowardZero(f, contoured, mesh, voxel, steps);
     // Where two sheets of the surface lie within a voxel (fingers nearly touching) the moves can
     // make them cross: the crossing triangles and two rings around them go back to where they were
     // (one ring left 12 of 128 crossing vertices on the peers' MakeHuman input, two left none).

@@ -1,4 +1,5 @@
 // Measurement kinds against closed forms on analytic phantoms; Table 1 on the virtual subject.
+#include "hw/humanoid_phantom.h"
 #include "hw/phantoms.h"
 #include "hw/subjects/body.h"
 #include "io/mesh_scalars.h"
@@ -53,7 +54,7 @@ TEST(MeasureKinds, TiltedPlaneOnCylinderIsAnEllipse) {
     Point n = measure::tiltedNormal({1, 0, 0}, tilt);
     auto s = measure::sectionThrough(cyl, {{0, 0, 0}, n}, {});
     ASSERT_TRUE(s);
-    double truth = measure::ellipsePerimeter(r, r / std::cos(tilt * M_PI / 180));
+    double truth = hw::ellipsePerimeter(r, r / std::cos(tilt * M_PI / 180));
     EXPECT_NEAR(s->girth / truth, 1, 0.005);
 }
 
@@ -61,7 +62,7 @@ TEST(MeasureKinds, EllipsoidEquatorMatchesRamanujan) {
     io::Mesh e = hw::ellipsoid(0.16, 0.11, 0.3, 6);
     auto s = measure::sectionThrough(e, {{0, 0, 0.0}, {0, 0, 1}}, {});
     ASSERT_TRUE(s);
-    EXPECT_NEAR(s->girth / measure::ellipsePerimeter(0.16, 0.11), 1, 0.005);
+    EXPECT_NEAR(s->girth / hw::ellipsePerimeter(0.16, 0.11), 1, 0.005);
 }
 
 TEST(MeasureKinds, SectionKeepsOnlyTheRightPartAndTheNearestCluster) {
@@ -126,7 +127,7 @@ io::Mesh cylinderWithFlatFill(double r, double flatAt) {
 } // namespace
 
 TEST(MeasureKinds, EllipseHoleModelRestoresAGirthAcrossAFlatFill) {
-    const double r = 0.045, truth = measure::ellipsePerimeter(1.3 * r, r);
+    const double r = 0.045, truth = hw::ellipsePerimeter(1.3 * r, r);
     io::Mesh m = cylinderWithFlatFill(r, 0.7); // about 90 degrees of fill, as on an arm's medial face
     auto fill = measure::sectionThrough(m, {{0, 0, 0}, {0, 0, 1}}, {}, false, 0.02, measure::HoleModel::Fill);
     auto ellipse = measure::sectionThrough(m, {{0, 0, 0}, {0, 0, 1}}, {}, false, 0.02, measure::HoleModel::Ellipse);
