@@ -7,6 +7,7 @@
 #include "nodes/clean/surface_distance.h"
 
 #include <Eigen/Eigenvalues>
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -184,12 +185,13 @@ io::Mesh removeNonManifoldEdges(const io::Mesh& mesh, CleanStep& step) {
         if (ca != cb) return ca > cb;
         return triangleArea(mesh, mesh.triangles[a]) > triangleArea(mesh, mesh.triangles[b]);
     });
-    io::EdgeUses accepted;
-    std::vector<bool> isSuspect(mesh.triangleCount(), false), drop(mesh.triangleCount(), false);
-    for (std::uint32_t t : suspects) isSuspect[t] = true;
-    for (std::uint32_t t = 0; t < mesh.triangleCount(); ++t)
-        if (!isSuspect[t])
-            for (int i = 0; i < 3; ++i) ++accepted[io::triangleEdgeKey(mesh.triangles[t], i)];
+    step.note = "triangles beyond two on an edge (the least connected go)";
+    if (suspects.empty()) return mesh;
+    // The uses of the triangles that are not suspects: all uses less the suspects' own.
+    io::EdgeUses& accepted = uses;
+    for (std::uint32_t t : suspects)
+        for (int i = 0; i < 3; ++i) --accepted[io::triangleEdgeKey(mesh.triangles[t], i)];
+    std::vector<bool> drop(mesh.triangleCount(), false);
     for (std::uint32_t t : suspects) {
         const io::Triangle& tri = mesh.triangles[t];
         bool fits = true;
@@ -197,7 +199,6 @@ io::Mesh removeNonManifoldEdges(const io::Mesh& mesh, CleanStep& step) {
         if (!fits) { drop[t] = true; continue; }
         for (int i = 0; i < 3; ++i) ++accepted[io::triangleEdgeKey(tri, i)];
     }
-    step.note = "triangles beyond two on an edge (the least connected go)";
     return removeTriangles(mesh, drop, step);
 }
 
@@ -362,17 +363,20 @@ io::Mesh removeLayersAndFragments(const io::Mesh& mesh, const CleanOptions& o, C
     std::vector<std::size_t> near(count, 0);
     if (!mesh.triangles.empty() && count > 1) {
         SurfaceDistance surface(mesh, 12);
-        for (std::uint32_t v = 0; v < mesh.vertexCount(); ++v) {
-            std::uint32_t c = component[v];
-            if (c == largest || size[c] < 3) continue;
-            // Near a larger component's surface (ties broken by id, so of two equal layers one stays).
-            auto larger = [&](std::uint32_t t) {
-                std::uint32_t other = component[mesh.triangles[t][0]];
-                return other != c && (size[other] > size[c] || (size[other] == size[c] && other < c));
-            };
-            covered[v] = surface.nearest(mesh.positions[v], larger).distance <= o.layerDistance;
-            near[c] += covered[v];
-        }
+        std::vector<char> isCovered(mesh.vertexCount(), 0); // not vector<bool>: written by many threads
+        tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, mesh.vertexCount()), [&](const tbb::blocked_range<std::uint32_t>& r) {
+            for (std::uint32_t v = r.begin(); v != r.end(); ++v) {
+                std::uint32_t c = component[v];
+                if (c == largest || size[c] < 3) continue;
+                // Near a larger component's surface (ties broken by id, so of two equal layers one stays).
+                auto larger = [&](std::uint32_t t) {
+                    std::uint32_t other = component[mesh.triangles[t][0]];
+                    return other != c && (size[other] > size[c] || (size[other] == size[c] && other < c));
+                };
+                isCovered[v] = surface.nearest(mesh.positions[v], larger).distance <= o.layerDistance;
+            }
+        });
+        for (std::uint32_t v = 0; v < mesh.vertexCount(); ++v) covered[v] = isCovered[v], near[component[v]] += isCovered[v];
         for (std::uint32_t c = 0; c < count; ++c) isLayer[c] = c != largest && near[c] >= o.layerFraction * size[c];
     }
     // A layer loses the vertices that double a larger component, not its uncovered rest: scanner

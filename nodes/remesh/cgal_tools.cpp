@@ -1,7 +1,6 @@
 // The only translation unit of the remesh family that includes CGAL (29 s and 1.5 GB to compile).
 #include "nodes/remesh/cgal_tools.h"
 
-#include <CGAL/Eigen_solver_traits.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Poisson_reconstruction_function.h>
 #include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
@@ -12,6 +11,11 @@
 #include <CGAL/jet_estimate_normals.h>
 #include <CGAL/mst_orient_normals.h>
 #include <CGAL/property_map.h>
+#include <CGAL/spatial_sort.h>
+#include <CGAL/Spatial_sort_traits_adapter_3.h>
+
+#include <Eigen/IterativeLinearSolvers>
+#include <Eigen/SparseCore>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -22,6 +26,7 @@
 #include <chrono>
 #include <functional>
 #include <limits>
+#include <numeric>
 
 namespace soma::remesh {
 
@@ -97,42 +102,6 @@ int conjugateGradient(const SparseRows& a, const Eigen::VectorXd& b, Eigen::Vect
     }
     return iteration;
 }
-
-/// CGAL's default Poisson solver is conjugate gradients with Eigen's defaults (2n iterations,
-/// machine-epsilon tolerance); this one is bounded, and accepts the last iterate when the bound
-/// is hit, since a nearly converged indicator function still contours well.
-struct BoundedConjugateGradient {
-    using Matrix = CGAL::Eigen_sparse_symmetric_matrix<double>;
-    using Vector = CGAL::Eigen_vector<double>;
-    using NT = double;
-    int maxIterations;
-    double tolerance;
-    std::size_t* iterations;
-
-    bool parallel;
-    double* seconds;
-
-    bool linear_solver(const Matrix& A, const Vector& B, Vector& X, NT& D) {
-        D = 1;
-        auto start = std::chrono::steady_clock::now();
-        Eigen::VectorXd x;
-        if (parallel) {
-            // CGAL stores only the lower triangle of the symmetric matrix; rows of the full one
-            // let each thread compute its share of the product.
-            SparseRows full = A.eigen_object().selfadjointView<Eigen::Lower>();
-            *iterations = static_cast<std::size_t>(conjugateGradient(full, B, x, maxIterations, tolerance));
-        } else {
-            Eigen::ConjugateGradient<Matrix::EigenType, Eigen::Lower> cg;
-            cg.setMaxIterations(maxIterations), cg.setTolerance(tolerance);
-            cg.compute(A.eigen_object());
-            x = cg.solve(B);
-            *iterations = static_cast<std::size_t>(cg.iterations());
-        }
-        X = x;
-        *seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        return X.allFinite();
-    }
-};
 
 Point toPoint(const io::Vec3f& p) { return Point(p[0], p[1], p[2]); }
 
@@ -216,8 +185,250 @@ OrientedPoints thinOnGrid(const OrientedPoints& input, double spacing) {
     return out;
 }
 
+namespace {
+
+using Triangulation = Function::Triangulation;
+using Cell = Triangulation::Cell_handle;
+using Vertex = Triangulation::Vertex_handle;
+using Edge = Triangulation::Edge;
+
+/// Poisson_reconstruction_function::compute_implicit_function of CGAL 5 (Delaunay refinement,
+/// the Poisson system over the triangulation's vertices, then f shifted to 0 at the inputs'
+/// median), with the system assembled on all threads. CGAL assembles it row by row on one
+/// thread inside a private method: 3.8 s of the default job's 13 s remesh. The steps and the
+/// arithmetic are CGAL's (non-normalized divergence, cotan weight = Voronoi face area / primal
+/// edge length, screening lambda 0.1 on input vertices, one hull vertex fixed at 0, the lower
+/// triangle of the matrix kept), so the function is the same up to the summation order of the
+/// divergence.
+class PoissonSystem {
+public:
+    explicit PoissonSystem(Triangulation& tr) : tr_(tr) {}
+
+    /// CGAL's refinement: radius-edge ratio 2.5, cells under a fifth of the bounding radius, in a
+    /// sphere 1.5 times the input's, repeated after each fraction of the points is inserted.
+    void refine() {
+        CGAL::Poisson_visitor visitor;
+        const double radius = std::sqrt(tr_.bounding_sphere().squared_radius());
+        CGAL::internal::Poisson::Constant_sizing_field<Triangulation> cellRadius(CGAL::square(radius / 5));
+        Kernel::Sphere_3 bound(tr_.bounding_sphere().center(), tr_.bounding_sphere().squared_radius() * 1.5 * 1.5);
+        do {
+            CGAL::poisson_refine_triangulation(tr_, 2.5, cellRadius, CGAL::internal::Poisson::Constant_sizing_field<Triangulation>(),
+                                               10'000'000u, bound);
+        } while (tr_.insert_fraction(visitor));
+    }
+
+    /// Rows of the full symmetric matrix (from the lower triangle, as CGAL's symmetric matrix
+    /// stores it) and the right-hand side, over the unconstrained vertices in iteration order.
+    void assemble(SparseRows& a, Eigen::VectorXd& b) {
+        indexCells();
+        Cell hull = tr_.infinite_vertex()->cell();
+        Vertex fixed = hull->vertex((hull->index(tr_.infinite_vertex()) + 1) & 3);
+        tr_.constrain(fixed);
+        fixed->f() = 0;
+        const Eigen::Index n = tr_.index_unconstrained_vertices();
+        // Rows in Hilbert order of their vertices: neighbouring vertices share cells, and the
+        // cells lie in memory in no spatial order, so this order misses the cache less.
+        std::vector<std::pair<Point, Vertex>> vertices;
+        vertices.reserve(std::size_t(n));
+        for (auto v = tr_.finite_vertices_begin(); v != tr_.finite_vertices_end(); ++v)
+            if (!tr_.is_constrained(v)) vertices.emplace_back(v->point(), v);
+        using ByPoint = CGAL::First_of_pair_property_map<std::pair<Point, Vertex>>;
+        CGAL::spatial_sort(vertices.begin(), vertices.end(), CGAL::Spatial_sort_traits_adapter_3<Kernel, ByPoint>());
+        std::vector<std::vector<std::pair<int, double>>> lower(vertices.size()); // (column <= row, value)
+        b.resize(n);
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, vertices.size(), 256), [&](const tbb::blocked_range<std::size_t>& r) {
+            Star star;
+            for (std::size_t k = r.begin(); k != r.end(); ++k) {
+                const Vertex v = vertices[k].second;
+                star.gather(v);
+                double& rhs = b[Eigen::Index(v->index())];
+                rhs = divergence(star);
+                lower[v->index()] = row(star, rhs);
+            }
+        });
+        symmetricRows(lower, a);
+    }
+
+    /// Writes the solution to the vertices and shifts f to 0 at the median over the input
+    /// vertices, negative inside (CGAL's set_contouring_value).
+    void store(const Eigen::VectorXd& x) {
+        for (auto v = tr_.finite_vertices_begin(); v != tr_.finite_vertices_end(); ++v)
+            if (!tr_.is_constrained(v)) v->f() = x[v->index()];
+        std::vector<double> input;
+        for (auto v = tr_.finite_vertices_begin(); v != tr_.finite_vertices_end(); ++v)
+            if (v->type() == Triangulation::INPUT) input.push_back(v->f());
+        std::sort(input.begin(), input.end());
+        const std::size_t half = input.size() / 2;
+        const double median = 0.5 * (input[half] + input[std::min(half + 1, input.size() - 1)]);
+        for (auto v = tr_.finite_vertices_begin(); v != tr_.finite_vertices_end(); ++v) v->f() -= median;
+        std::vector<Vertex> hull;
+        tr_.adjacent_vertices(tr_.infinite_vertex(), std::back_inserter(hull));
+        const std::size_t negative = std::size_t(std::count_if(hull.begin(), hull.end(), [](Vertex v) { return v->f() < 0; }));
+        if (negative > hull.size() / 2)
+            for (auto v = tr_.finite_vertices_begin(); v != tr_.finite_vertices_end(); ++v) v->f() = -v->f();
+    }
+
+private:
+    void indexCells() {
+        int i = 0;
+        for (auto c = tr_.finite_cells_begin(); c != tr_.finite_cells_end(); ++c) c->info() = i++;
+        dual_.resize(std::size_t(i));
+        std::vector<Cell> cells;
+        cells.reserve(std::size_t(i));
+        for (auto c = tr_.finite_cells_begin(); c != tr_.finite_cells_end(); ++c) cells.push_back(c);
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cells.size(), 4096), [&](const tbb::blocked_range<std::size_t>& r) {
+            for (std::size_t k = r.begin(); k != r.end(); ++k) dual_[k] = tr_.dual(cells[k]);
+        });
+    }
+
+    /// The cells around a vertex and its neighbours, each with one cell it shares with the vertex.
+    /// Not the TDS's incident_cells: that walk marks cells, so it cannot run on many threads, and
+    /// its thread-safe variant allocates a hash set per call. A vertex has some 25 cells around it,
+    /// so a linear search is the cheaper test for a cell already found.
+    struct Star {
+        Vertex centre;
+        std::vector<Cell> cells;
+        std::vector<std::pair<Vertex, Cell>> neighbours;
+
+        void gather(Vertex v) {
+            centre = v;
+            cells.assign(1, v->cell());
+            neighbours.clear();
+            for (std::size_t head = 0; head < cells.size(); ++head) {
+                const Cell c = cells[head];
+                for (int i = 0; i < 4; ++i) {
+                    const Vertex u = c->vertex(i);
+                    if (u == v) continue;
+                    if (std::none_of(neighbours.begin(), neighbours.end(), [&](const auto& n) { return n.first == u; })) neighbours.emplace_back(u, c);
+                    const Cell next = c->neighbor(i);
+                    if (std::find(cells.begin(), cells.end(), next) == cells.end()) cells.push_back(next);
+                }
+            }
+        }
+    };
+
+    double divergence(const Star& star) const {
+        double div = 0;
+        for (Cell cell : star.cells) {
+            if (tr_.is_infinite(cell)) continue;
+            const int index = cell->index(star.centre);
+            const Point& a = cell->vertex(Triangulation::vertex_triple_index(index, 0))->point();
+            const Point& b = cell->vertex(Triangulation::vertex_triple_index(index, 1))->point();
+            const Point& c = cell->vertex(Triangulation::vertex_triple_index(index, 2))->point();
+            div += CGAL::cross_product(b - a, c - a) *
+                   (cell->vertex((index + 1) % 4)->normal() + cell->vertex((index + 2) % 4)->normal() + cell->vertex((index + 3) % 4)->normal());
+        }
+        return div;
+    }
+
+    /// Row vi's part of the lower triangle: -c_ij for the neighbours j < i, and the sum of those
+    /// c_ij and of those to the fixed vertex (which moves to the right-hand side) in place of the
+    /// diagonal; symmetricRows adds the c_ij of the rows below. Each weight is computed once,
+    /// where CGAL computes it from both ends and keeps one (its matrix stores the lower triangle).
+    std::vector<std::pair<int, double>> row(const Star& star, double& rhs) const {
+        const Vertex vi = star.centre;
+        std::vector<std::pair<int, double>> out;
+        out.reserve(star.neighbours.size() / 2 + 2);
+        double diagonal = 0;
+        for (const auto& [vj, cell] : star.neighbours) {
+            const bool fixed = tr_.is_constrained(vj);
+            if (tr_.is_infinite(vj) || !(fixed || vj->index() < vi->index())) continue;
+            const double cij = voronoiFaceArea(Edge(cell, cell->index(vi), cell->index(vj))) /
+                               std::sqrt(CGAL::squared_distance(vi->point(), vj->point()));
+            if (fixed)
+                rhs -= cij * vj->f();
+            else
+                out.emplace_back(int(vj->index()), -cij);
+            diagonal += cij;
+        }
+        out.emplace_back(int(vi->index()), vi->type() == Triangulation::INPUT ? diagonal + kScreening : diagonal);
+        return out;
+    }
+
+    /// The full symmetric matrix, row-major, from its lower triangle given row by row (each row's
+    /// diagonal entry last, still without the weights of the rows below).
+    static void symmetricRows(std::vector<std::vector<std::pair<int, double>>>& lower, SparseRows& a) {
+        for (std::size_t i = 0; i < lower.size(); ++i)
+            for (std::size_t k = 0; k + 1 < lower[i].size(); ++k) lower[std::size_t(lower[i][k].first)].back().second -= lower[i][k].second;
+        const Eigen::Index n = Eigen::Index(lower.size());
+        std::vector<int> start(lower.size() + 1, 0);
+        for (std::size_t i = 0; i < lower.size(); ++i)
+            for (const auto& [j, value] : lower[i]) ++start[i + 1], start[std::size_t(j) + 1] += j != int(i);
+        std::partial_sum(start.begin(), start.end(), start.begin());
+        a.resize(n, n);
+        a.resizeNonZeros(start.back());
+        std::copy(start.begin(), start.end(), a.outerIndexPtr());
+        std::vector<int> next(start.begin(), start.end() - 1);
+        auto put = [&](int i, int j, double value) {
+            a.innerIndexPtr()[next[std::size_t(i)]] = j;
+            a.valuePtr()[next[std::size_t(i)]++] = value;
+        };
+        for (std::size_t i = 0; i < lower.size(); ++i)
+            for (const auto& [j, value] : lower[i]) {
+                put(int(i), j, value);
+                if (j != int(i)) put(j, int(i), value);
+            }
+        // Columns in order within each row (Eigen's triangular views expect it).
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, lower.size(), 4096), [&](const tbb::blocked_range<std::size_t>& r) {
+            std::vector<std::pair<int, double>> entries;
+            for (std::size_t i = r.begin(); i != r.end(); ++i) {
+                entries.clear();
+                for (int k = start[i]; k < start[i + 1]; ++k) entries.emplace_back(a.innerIndexPtr()[k], a.valuePtr()[k]);
+                std::sort(entries.begin(), entries.end());
+                for (int k = start[i]; k < start[i + 1]; ++k)
+                    a.innerIndexPtr()[k] = entries[std::size_t(k - start[i])].first, a.valuePtr()[k] = entries[std::size_t(k - start[i])].second;
+            }
+        });
+    }
+
+    /// Area of the edge's dual Voronoi face (CGAL's area_voronoi_face and, on the hull,
+    /// area_voronoi_face_boundary).
+    double voronoiFaceArea(const Edge& edge) const {
+        std::array<Point, 16> around;
+        std::size_t count = 0;
+        auto circulator = tr_.incident_cells(edge), done = circulator;
+        do {
+            if (tr_.is_infinite(circulator) || count == around.size()) return hullVoronoiFaceArea(edge);
+            around[count++] = dual_[std::size_t(circulator->info())];
+        } while (++circulator != done);
+        double area = 0;
+        for (std::size_t i = 1; i + 1 < count; ++i) area += std::sqrt(CGAL::squared_area(around[0], around[i], around[i + 1]));
+        return area;
+    }
+
+    double hullVoronoiFaceArea(const Edge& edge) const {
+        const Vertex vi = edge.first->vertex(edge.second), vj = edge.first->vertex(edge.third);
+        const Point& pi = vi->point();
+        const Point& pj = vj->point();
+        const Point m = CGAL::midpoint(pi, pj);
+        double area = 0;
+        auto circulator = tr_.incident_cells(edge), done = circulator;
+        do {
+            Cell cell = circulator;
+            if (tr_.is_infinite(cell)) continue;
+            Point c = dual_[std::size_t(cell->info())];
+            const int i = cell->index(vi), j = cell->index(vj);
+            const Point& pk = cell->vertex(CGAL::Triangulation_utils_3::next_around_edge(i, j))->point();
+            const Point& pl = cell->vertex(CGAL::Triangulation_utils_3::next_around_edge(j, i))->point();
+            if (tr_.tetrahedron(cell).has_on_unbounded_side(c)) {
+                const Point corners[4] = {pi, pj, pk, pl};
+                c = CGAL::centroid(corners, corners + 4);
+            }
+            area += std::sqrt(CGAL::squared_area(m, c, CGAL::circumcenter(pi, pj, pk)));
+            area += std::sqrt(CGAL::squared_area(m, c, CGAL::circumcenter(pi, pj, pl)));
+        } while (++circulator != done);
+        return area;
+    }
+
+    static constexpr double kScreening = 0.1; // CGAL's lambda
+    Triangulation& tr_;
+    std::vector<Point> dual_; // circumcentre of each finite cell, by cell info()
+};
+
+} // namespace
+
 struct PoissonFunction::Impl {
-    std::unique_ptr<Function> function;
+    Triangulation tr;
     std::size_t iterations = 0;
     double solverSeconds = 0;
 };
@@ -228,11 +439,29 @@ PoissonFunction::PoissonFunction(const OrientedPoints& input, const PoissonOptio
     cloud.reserve(input.points.size());
     for (std::size_t i = 0; i < input.points.size(); ++i)
         cloud.emplace_back(toPoint(input.points[i]), Vector(input.normals[i][0], input.normals[i][1], input.normals[i][2]));
-    impl_->function = std::make_unique<Function>(cloud.begin(), cloud.end(), PointMap(), NormalMap());
-    BoundedConjugateGradient solver{options.maxSolverIterations, options.solverTolerance, &impl_->iterations, options.parallelSolve,
-                                    &impl_->solverSeconds};
-    if (!impl_->function->compute_implicit_function(solver))
-        throw RemeshError("the Poisson linear solver failed (non-finite solution): check the normals");
+    impl_->tr.insert(cloud.begin(), cloud.end(), PointMap(), NormalMap(), CGAL::Poisson_visitor());
+   
+    PoissonSystem system(impl_->tr);
+    system.refine();
+    SparseRows a;
+    Eigen::VectorXd b, x;
+    system.assemble(a, b);
+    // Bounded, unlike CGAL's default solver (Eigen's conjugate gradients at their defaults: 2n
+    // iterations, machine-epsilon tolerance): past the bound the last iterate is kept, since a
+    // nearly converged indicator function still contours well.
+    const auto start = std::chrono::steady_clock::now();
+    if (options.parallelSolve) {
+        impl_->iterations = std::size_t(conjugateGradient(a, b, x, options.maxSolverIterations, options.solverTolerance));
+    } else {
+        // Eigen's ConjugateGradient over the lower triangle: the iteration of CGAL's default solver.
+        Eigen::ConjugateGradient<SparseRows, Eigen::Lower> cg;
+        cg.setMaxIterations(options.maxSolverIterations), cg.setTolerance(options.solverTolerance);
+        x = cg.compute(a).solve(b);
+        impl_->iterations = std::size_t(cg.iterations());
+    }
+    impl_->solverSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (!x.allFinite()) throw RemeshError("the Poisson linear solver failed (non-finite solution): check the normals");
+    system.store(x);
 }
 
 PoissonFunction::~PoissonFunction() = default;
@@ -241,7 +470,7 @@ namespace {
 
 /// The function's value at p in cell c, with the arithmetic of CGAL's operator() (barycentric
 /// coordinates from the inverse of the cell's edge matrix), so the values are the same.
-double interpolate(const Function::Triangulation& tr, Function::Cell_handle c, const Point& p) {
+double interpolate(const Triangulation& tr, Cell c, const Point& p) {
     if (tr.is_infinite(c)) return c->vertex((c->index(tr.infinite_vertex()) + 1) & 3)->f();
     const Point &pa = c->vertex(0)->point(), &pb = c->vertex(1)->point(), &pc = c->vertex(2)->point(), &pd = c->vertex(3)->point();
     Vector va = pa - pd, vb = pb - pd, vc = pc - pd, vp = p - pd;
@@ -266,9 +495,9 @@ void PoissonFunction::evaluate(const std::vector<io::Vec3f>& points, std::vector
     // cell a walk ends in depends on where it starts: the simple partitioner splits the range the
     // same way on every run, so the surface is bit-reproducible (the default partitioner made
     // remeshes of one validation scan differ by up to 0.07 mm, 24,425 of 65,858 vertices).
-    const Function::Triangulation& tr = impl_->function->tr();
+    const Triangulation& tr = impl_->tr;
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 4096), [&](const tbb::blocked_range<std::size_t>& r) {
-        Function::Cell_handle hint;
+        Cell hint;
         for (std::size_t k = r.begin(); k != r.end(); ++k) {
             Point p = toPoint(points[k]);
             hint = tr.locate(p, hint);
@@ -279,7 +508,7 @@ void PoissonFunction::evaluate(const std::vector<io::Vec3f>& points, std::vector
 
 std::size_t PoissonFunction::solverIterations() const { return impl_->iterations; }
 double PoissonFunction::solverSeconds() const { return impl_->solverSeconds; }
-std::size_t PoissonFunction::delaunayVertices() const { return impl_->function->tr().number_of_vertices(); }
+std::size_t PoissonFunction::delaunayVertices() const { return impl_->tr.number_of_vertices(); }
 
 io::Mesh isotropicRemesh(const io::Mesh& mesh, double edgeLength, int iterations) {
     SurfaceMesh sm = toSurfaceMesh(mesh);
@@ -288,10 +517,26 @@ io::Mesh isotropicRemesh(const io::Mesh& mesh, double edgeLength, int iterations
     return fromSurfaceMesh(sm);
 }
 
-std::vector<std::uint32_t> selfIntersectionVertices(const io::Mesh& mesh) {
-    SurfaceMesh sm = toSurfaceMesh(mesh);
+struct SelfIntersectionTest::Impl {
+    SurfaceMesh mesh;
+};
+
+SelfIntersectionTest::SelfIntersectionTest(const io::Mesh& mesh) : impl_(std::make_unique<Impl>()) { impl_->mesh = toSurfaceMesh(mesh); }
+SelfIntersectionTest::~SelfIntersectionTest() = default;
+
+void SelfIntersectionTest::move(std::uint32_t vertex, const io::Vec3f& p) { impl_->mesh.point(SurfaceMesh::Vertex_index(vertex)) = toPoint(p); }
+
+std::vector<std::uint32_t> SelfIntersectionTest::crossingVertices(const std::vector<std::uint32_t>* triangles) const {
+    const SurfaceMesh& sm = impl_->mesh;
     std::vector<std::pair<SurfaceMesh::Face_index, SurfaceMesh::Face_index>> pairs;
-    PMP::self_intersections<CGAL::Parallel_if_available_tag>(faces(sm), sm, std::back_inserter(pairs));
+    if (triangles) {
+        std::vector<SurfaceMesh::Face_index> range; // faces were added in the triangles' order
+        range.reserve(triangles->size());
+        for (std::uint32_t t : *triangles) range.emplace_back(t);
+        PMP::self_intersections<CGAL::Parallel_if_available_tag>(range, sm, std::back_inserter(pairs));
+    } else {
+        PMP::self_intersections<CGAL::Parallel_if_available_tag>(faces(sm), sm, std::back_inserter(pairs));
+    }
     std::vector<std::uint32_t> out;
     for (const auto& [f, g] : pairs)
         for (SurfaceMesh::Face_index face : {f, g})

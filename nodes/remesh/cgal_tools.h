@@ -69,7 +69,23 @@ io::Mesh isotropicRemesh(const io::Mesh& mesh, double edgeLength, int iterations
 
 /// True when two non-adjacent triangles intersect (CGAL PMP, exact predicates).
 bool selfIntersects(const io::Mesh& mesh);
-/// The vertices of every triangle that intersects a non-adjacent one (CGAL PMP), sorted, unique.
-std::vector<std::uint32_t> selfIntersectionVertices(const io::Mesh& mesh);
+/// Self-intersection tests (CGAL PMP, exact predicates) of one triangle mesh whose vertices move
+/// between tests: the halfedge mesh is built once.
+class SelfIntersectionTest {
+public:
+    explicit SelfIntersectionTest(const io::Mesh& mesh);
+    ~SelfIntersectionTest();
+    SelfIntersectionTest(const SelfIntersectionTest&) = delete;
+    SelfIntersectionTest& operator=(const SelfIntersectionTest&) = delete;
+
+    void move(std::uint32_t vertex, const io::Vec3f& position);
+    /// The vertices of every triangle that intersects a non-adjacent one, sorted, unique; with
+    /// `triangles`, only pairs of those triangles are tested.
+    std::vector<std::uint32_t> crossingVertices(const std::vector<std::uint32_t>* triangles = nullptr) const;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
 
 } // namespace soma::remesh

@@ -2,7 +2,7 @@
 
 #include "io/mesh_topology.h"
 #include "nodes/clean/mesh_geometry.h"
-#include "nodes/remesh/cgal_tools.h" // RemeshError, selfIntersectionVertices
+#include "nodes/remesh/cgal_tools.h" // RemeshError, SelfIntersectionTest
 #include "vdb/mesh_volume.h"
 
 #include <openvdb/tools/LevelSetUtil.h>
@@ -120,6 +120,31 @@ void newtonTowardZero(const ImplicitFunction& f, const std::vector<io::Vec3f>& s
     }
 }
 
+/// The triangles whose bounding boxes share a cell (of `cell` m) with the box of a triangle that
+/// has a `moved` vertex: every triangle that a moved one can intersect, and the moved ones.
+std::vector<std::uint32_t> trianglesNear(const io::Mesh& mesh, const std::vector<bool>& moved, double cell) {
+    auto cellsOf = [&](const io::Triangle& t, auto&& visit) {
+        std::int64_t lo[3], hi[3];
+        for (int k = 0; k < 3; ++k) {
+            float a = std::min({mesh.positions[t[0]][k], mesh.positions[t[1]][k], mesh.positions[t[2]][k]});
+            float b = std::max({mesh.positions[t[0]][k], mesh.positions[t[1]][k], mesh.positions[t[2]][k]});
+            lo[k] = std::int64_t(std::floor(a / cell)), hi[k] = std::int64_t(std::floor(b / cell));
+        }
+        for (std::int64_t x = lo[0]; x <= hi[0]; ++x)
+            for (std::int64_t y = lo[1]; y <= hi[1]; ++y)
+                for (std::int64_t z = lo[2]; z <= hi[2]; ++z)
+                    if (visit(std::uint64_t(x & 0x1fffff) << 42 | std::uint64_t(y & 0x1fffff) << 21 | std::uint64_t(z & 0x1fffff))) return true;
+        return false;
+    };
+    std::unordered_set<std::uint64_t> marked;
+    for (const io::Triangle& t : mesh.triangles)
+        if (moved[t[0]] || moved[t[1]] || moved[t[2]]) cellsOf(t, [&](std::uint64_t key) { return marked.insert(key), false; });
+    std::vector<std::uint32_t> out;
+    for (std::uint32_t t = 0; t < mesh.triangleCount(); ++t)
+        if (cellsOf(mesh.triangles[t], [&](std::uint64_t key) { return marked.count(key) > 0; })) out.push_back(t);
+    return out;
+}
+
 } // namespace
 
 io::Mesh contourImplicit(const ImplicitFunction& f, const io::Vec3f& lo, const io::Vec3f& hi, const ContourOptions& o) {
@@ -202,8 +227,12 @@ bool moveOntoZero(const ImplicitFunction& f, io::Mesh& mesh, double voxel, int s
     // Where two sheets of the surface lie within a voxel (fingers nearly touching) the moves can
     // make them cross: the crossing triangles and two rings around them go back to where they were
     // (one ring left 12 of 128 crossing vertices on the peers' MakeHuman input, two left none).
+    // Every pair was tested once; after that, only triangles near those that went back.
+    SelfIntersectionTest test(mesh);
+    const std::vector<std::uint32_t>* suspects = nullptr;
+    std::vector<std::uint32_t> near;
     for (int round = 0; round < 3; ++round) {
-        std::vector<std::uint32_t> crossing = selfIntersectionVertices(mesh);
+        std::vector<std::uint32_t> crossing = test.crossingVertices(suspects);
         if (crossing.empty()) return true;
         std::vector<bool> revert(mesh.vertexCount(), false);
         for (std::uint32_t v : crossing) revert[v] = true;
@@ -213,8 +242,10 @@ bool moveOntoZero(const ImplicitFunction& f, io::Mesh& mesh, double voxel, int s
                 if (revert[t[0]] || revert[t[1]] || revert[t[2]]) grown[t[0]] = grown[t[1]] = grown[t[2]] = true;
             revert.swap(grown);
         }
-        for (std::size_t v = 0; v < revert.size(); ++v)
-            if (revert[v]) mesh.positions[v] = contoured[v];
+        for (std::uint32_t v = 0; v < revert.size(); ++v)
+            if (revert[v]) mesh.positions[v] = contoured[v], test.move(v, contoured[v]);
+        near = trianglesNear(mesh, revert, voxel);
+        suspects = &near;
     }
     mesh.positions = contoured;
     return false;
