@@ -204,15 +204,16 @@ class PoissonSystem {
 public:
     explicit PoissonSystem(Triangulation& tr) : tr_(tr) {}
 
-    /// CGAL's refinement: radius-edge ratio 2.5, cells under a fifth of the bounding radius, in a
-    /// sphere 1.5 times the input's, repeated after each fraction of the points is inserted.
-    void refine() {
+    /// CGAL's refinement: tetrahedra up to a radius-edge ratio (CGAL: 2.5), cells under a fifth of
+    /// the bounding radius, in a sphere 1.5 times the input's, after each fraction of the points is
+    /// inserted (refining once after all of them took 3.4 times as long on the default job).
+    void refine(double radiusEdgeRatio) {
         CGAL::Poisson_visitor visitor;
         const double radius = std::sqrt(tr_.bounding_sphere().squared_radius());
         CGAL::internal::Poisson::Constant_sizing_field<Triangulation> cellRadius(CGAL::square(radius / 5));
         Kernel::Sphere_3 bound(tr_.bounding_sphere().center(), tr_.bounding_sphere().squared_radius() * 1.5 * 1.5);
         do {
-            CGAL::poisson_refine_triangulation(tr_, 2.5, cellRadius, CGAL::internal::Poisson::Constant_sizing_field<Triangulation>(),
+            CGAL::poisson_refine_triangulation(tr_, radiusEdgeRatio, cellRadius, CGAL::internal::Poisson::Constant_sizing_field<Triangulation>(),
                                                10'000'000u, bound);
         } while (tr_.insert_fraction(visitor));
     }
@@ -442,7 +443,7 @@ PoissonFunction::PoissonFunction(const OrientedPoints& input, const PoissonOptio
     impl_->tr.insert(cloud.begin(), cloud.end(), PointMap(), NormalMap(), CGAL::Poisson_visitor());
    
     PoissonSystem system(impl_->tr);
-    system.refine();
+    system.refine(options.radiusEdgeRatio);
     SparseRows a;
     Eigen::VectorXd b, x;
     system.assemble(a, b);

@@ -35,6 +35,10 @@ OrientedPoints estimateNormals(const std::vector<io::Vec3f>& points, int neighbo
 OrientedPoints thinOnGrid(const OrientedPoints& input, double spacing);
 
 struct PoissonOptions {
+    /// Delaunay refinement's bound on a tetrahedron's circumradius over its shortest edge (CGAL's
+    /// 2.5): a looser bound inserts fewer Steiner points, faster but not always as accurate
+    /// (docs/remesh.md: 3.0 is about 18% faster).
+    double radiusEdgeRatio = 2.5;
     int maxSolverIterations = 1000; ///< conjugate-gradient iterations (a bound, not a target)
     double solverTolerance = 1e-6;  ///< relative residual
     /// false: Eigen's serial ConjugateGradient (Jacobi preconditioner, the lower triangle), the

@@ -54,7 +54,7 @@ void runGuarded(Fn&& fn) {
 
 void declarePoisson(NodeBuilder& b) {
     b.doc("Watertight surface by Poisson reconstruction (CGAL), contoured on a sparse OpenVDB band; unsupported pieces trimmed.")
-        .version(7) // 2: conjugate gradients and contouring on all threads (another, fixed, summation order); 3: the contouring's split fixed (bit-reproducible); 4: pieces under two voxels across trimmed; 6 (5 was an uncommitted experiment's): vertices moved onto the zero level (zero_steps); 7: the Poisson system assembled on all threads (the same function up to rounding: the default job moves under 0.001 mm)
+        .version(7) // 2: conjugate gradients and contouring on all threads (another, fixed, summation order); 3: the contouring's split fixed (bit-reproducible); 4: pieces under two voxels across trimmed; 6 (5 was an uncommitted experiment's): vertices moved onto the zero level (zero_steps); 7: the Poisson system assembled on all threads (the same function up to rounding: the default job moves under 0.001 mm), radius_edge_ratio
         .compute([](ComputeContext& ctx) {
             const graph::Params& p = ctx.params();
             remesh::PoissonRemeshOptions o;
@@ -65,6 +65,7 @@ void declarePoisson(NodeBuilder& b) {
             o.normalNeighbours = int(p.integer("normal_neighbours"));
             o.minPointDistance = p.number("min_point_distance");
             o.pointSpacing = p.number("point_spacing");
+            o.solver.radiusEdgeRatio = p.number("radius_edge_ratio");
             o.solver.maxSolverIterations = int(p.integer("max_solver_iterations"));
             o.contour.voxel = p.number("voxel");
             o.contour.adaptivity = p.number("adaptivity");
@@ -80,6 +81,7 @@ void declarePoisson(NodeBuilder& b) {
     b.integer("normal_neighbours", d.normalNeighbours).range(6, 100).doc("neighbours for normal estimation and orientation");
     b.number("min_point_distance", d.minPointDistance).range(0.0, 0.05).unit("m").doc("drop points closer than this to a kept one before the solve (0: all points; 1.5 mm halves the time, docs/remesh.md)");
     b.number("point_spacing", d.pointSpacing).range(0.0, 0.05).unit("m").doc("thin the scan to one point per cell this size before the solve (0: all points)");
+    b.number("radius_edge_ratio", d.solver.radiusEdgeRatio).range(2.0, 10.0).doc("Delaunay refinement's bound on circumradius / shortest edge of a tetrahedron (CGAL's 2.5; 3 is about 18% faster, docs/remesh.md)");
     b.integer("max_solver_iterations", d.solver.maxSolverIterations).range(10, 100000).doc("bound on conjugate-gradient iterations");
     b.number("voxel", d.contour.voxel).range(1e-4, 0.1).unit("m").doc("contouring step of the implicit function");
     b.number("adaptivity", d.contour.adaptivity).range(0.0, 1.0).doc("volumeToMesh adaptivity (0: uniform triangles)");

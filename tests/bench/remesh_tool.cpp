@@ -1,8 +1,9 @@
 // The C++ half of the peer comparison (remesh_peers.sh): makes the shared inputs, runs our
 // remeshers, and scores any result against the truth, so every tool is judged by one ruler.
 //   remesh_tool make-scan DIR            DIR/truth.ply, DIR/scan.ply, DIR/cleaned.ply (with normals)
-//   remesh_tool ours poisson|vdb IN OUT [VOXEL_M [ZERO_STEPS]]  remesh IN into OUT (Poisson: contouring
-//                                        voxel and Newton steps onto the zero, else the node's defaults)
+//   remesh_tool ours poisson|vdb IN OUT [VOXEL_M [ZERO_STEPS [RADIUS_EDGE_RATIO]]]  remesh IN into OUT
+//                                        (Poisson: contouring voxel, Newton steps onto the zero and the
+//                                        refinement's radius-edge bound, else the node's defaults)
 //   remesh_tool compare RESULT TRUTH     accuracy figures as JSON on stdout
 #include "../clean/synthetic_scan.h"
 
@@ -37,13 +38,14 @@ int main(int argc, char** argv) {
             std::cout << cleaned.vertexCount() << " cleaned vertices\n";
             return 0;
         }
-        if (command == "ours" && argc >= 5 && argc <= 7) {
+        if (command == "ours" && argc >= 5 && argc <= 8) {
             vdb::initialize();
             io::Mesh scan = io::readMesh(argv[3]);
             std::string kind = argv[2];
             remesh::PoissonRemeshOptions poisson;
             if (argc >= 6) poisson.contour.voxel = std::stod(argv[5]);
-            if (argc == 7) poisson.contour.zeroSteps = std::stoi(argv[6]);
+            if (argc >= 7) poisson.contour.zeroSteps = std::stoi(argv[6]);
+            if (argc == 8) poisson.solver.radiusEdgeRatio = std::stod(argv[7]);
             remesh::RemeshResult r = kind == "poisson" ? remesh::remeshPoisson(scan, poisson) : remesh::remeshVdb(scan, remesh::VdbRemeshOptions{});
             io::writeMesh(argv[4], r.mesh);
             return 0;
@@ -53,7 +55,7 @@ int main(int argc, char** argv) {
             std::cout << remesh::accuracyJson(remesh::compareToTruth(result, truth)) << "\n";
             return 0;
         }
-        std::cerr << "usage: remesh_tool make-scan DIR | ours poisson|vdb IN OUT [VOXEL_M [ZERO_STEPS]] | compare RESULT TRUTH\n";
+        std::cerr << "usage: remesh_tool make-scan DIR | ours poisson|vdb IN OUT [VOXEL_M [ZERO_STEPS [RADIUS_EDGE_RATIO]]] | compare RESULT TRUTH\n";
         return 2;
     } catch (const std::exception& e) {
         std::cerr << "remesh_tool: " << e.what() << "\n";

@@ -13,6 +13,7 @@
 #include "nodes/remesh/surface_quality.h"
 
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 
 #include <chrono>
 #include <cmath>
@@ -63,6 +64,34 @@ TEST(RemeshPoisson, SphereScanWithHolesIsClosedAndAccurate) {
     EXPECT_LT(std::abs(a.volumeErrorPercent), 0.5);
     EXPECT_GT(a.filledToTruth.count, 0u); // the holes are flagged as filled
     EXPECT_GT(r.measuredFraction, 0.8);
+}
+
+TEST(RemeshPoisson, FunctionIsTheSameOnOneThreadAndOnAll) {
+    const io::Mesh shape = hw::ellipsoid(0.12, 0.08, 0.05, 4);
+    const remesh::OrientedPoints input{shape.positions, clean::vertexNormals(shape)};
+    std::vector<io::Vec3f> samples;
+    for (int i = 0; i < 4000; ++i) samples.push_back({0.15f * std::sin(0.37f * i), 0.1f * std::cos(0.11f * i), 0.06f * std::sin(0.05f * i)});
+    std::vector<float> all, one;
+    remesh::PoissonFunction(input, remesh::PoissonOptions{}).evaluate(samples, all);
+    {
+        tbb::global_control single(tbb::global_control::max_allowed_parallelism, 1);
+        remesh::PoissonFunction(input, remesh::PoissonOptions{}).evaluate(samples, one);
+    }
+    EXPECT_EQ(all, one); // the same bits: rows, sums and evaluation are split the same way
+}
+
+TEST(RemeshPoisson, LooserRefinementInsertsFewerVerticesAndKeepsTheSurface) {
+    SyntheticScan s = makeScan(hw::sphere(0.15, 4), holesAndNoiseOnly());
+    const remesh::OrientedPoints input{s.scan.positions, clean::vertexNormals(s.scan)};
+    remesh::PoissonOptions loose;
+    loose.radiusEdgeRatio = 4;
+    EXPECT_LT(remesh::PoissonFunction(input, loose).delaunayVertices(), remesh::PoissonFunction(input, remesh::PoissonOptions{}).delaunayVertices());
+    remesh::PoissonRemeshOptions o;
+    o.solver = loose;
+    SurfaceAccuracy a = report("poisson_sphere_loose_refinement", remesh::remeshPoisson(s.scan, o).mesh, s.truth, 0);
+    expectWatertight(a);
+    EXPECT_LT(a.measuredToTruth.mean, 0.001);
+    EXPECT_LT(std::abs(a.volumeErrorPercent), 0.5);
 }
 
 TEST(RemeshPoisson, GridThinningKeepsOnePointPerCellAndTheSurface) {
