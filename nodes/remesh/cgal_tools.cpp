@@ -198,8 +198,8 @@ using Edge = Triangulation::Edge;
 /// thread inside a private method: 3.8 s of the default job's 13 s remesh. The steps and the
 /// arithmetic are CGAL's (non-normalized divergence, cotan weight = Voronoi face area / primal
 /// edge length, screening lambda 0.1 on input vertices, one hull vertex fixed at 0, the lower
-/// triangle of the matrix kept), so the function is the same up to the summation order of the
-/// divergence.
+/// triangle of the matrix kept), so the function is the same up to summation order (test
+/// PoissonReference: within 1.3e-7 of its range on an ellipsoid).
 class PoissonSystem {
 public:
     explicit PoissonSystem(Triangulation& tr) : tr_(tr) {}
