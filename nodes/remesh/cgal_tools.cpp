@@ -385,13 +385,19 @@ private:
     /// Area of the edge's dual Voronoi face (CGAL's area_voronoi_face and, on the hull,
     /// area_voronoi_face_boundary).
     double voronoiFaceArea(const Edge& edge) const {
-        std::array<Point, 16> around;
+        std::array<Point, 16> few; // an edge has some 5 cells around it: no allocation for most
+        std::vector<Point> many;
         std::size_t count = 0;
         auto circulator = tr_.incident_cells(edge), done = circulator;
         do {
-            if (tr_.is_infinite(circulator) || count == around.size()) return hullVoronoiFaceArea(edge);
-            around[count++] = dual_[std::size_t(circulator->info())];
+            if (tr_.is_infinite(circulator)) return hullVoronoiFaceArea(edge);
+            const Point& centre = dual_[std::size_t(circulator->info())];
+            if (count == few.size()) many.assign(few.begin(), few.end());
+            if (count < few.size()) few[count] = centre;
+            else many.push_back(centre);
+            ++count;
         } while (++circulator != done);
+        const Point* around = many.empty() ? few.data() : many.data();
         double area = 0;
         for (std::size_t i = 1; i + 1 < count; ++i) area += std::sqrt(CGAL::squared_area(around[0], around[i], around[i + 1]));
         return area;
