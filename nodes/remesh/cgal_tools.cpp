@@ -17,6 +17,7 @@
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCore>
 
+#include <fmt/format.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
@@ -447,6 +448,11 @@ PoissonFunction::PoissonFunction(const OrientedPoints& input, const PoissonOptio
     for (std::size_t i = 0; i < input.points.size(); ++i)
         cloud.emplace_back(toPoint(input.points[i]), Vector(input.normals[i][0], input.normals[i][1], input.normals[i][2]));
     impl_->tr.insert(cloud.begin(), cloud.end(), PointMap(), NormalMap(), CGAL::Poisson_visitor());
+    while (impl_->tr.dimension() < 3 && impl_->tr.insert_fraction(CGAL::Poisson_visitor())) {
+    }
+    if (impl_->tr.dimension() < 3)
+        throw RemeshError(fmt::format("the {} oriented points are {}: Poisson reconstruction needs points that span a volume",
+                                      input.points.size(), impl_->tr.dimension() == 2 ? "coplanar" : "collinear"));
    
     PoissonSystem system(impl_->tr);
     system.refine(options.radiusEdgeRatio);

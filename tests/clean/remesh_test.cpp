@@ -323,6 +323,14 @@ TEST(RemeshBadInput, PointCloudWithoutNormalsGetsEstimatedOutwardNormals) {
     EXPECT_TRUE(estimated);
 }
 
+TEST(RemeshBadInput, CoplanarPointsAreAClearError) {
+    // A flat patch spans no volume: the Delaunay triangulation is 2D and there is no indicator function.
+    remesh::OrientedPoints flat;
+    for (int i = 0; i < 30; ++i)
+        for (int j = 0; j < 30; ++j) flat.points.push_back({0.01f * i, 0.01f * j, 0.0f}), flat.normals.push_back({0, 0, 1});
+    EXPECT_THROW(remesh::PoissonFunction(flat, remesh::PoissonOptions{}), remesh::RemeshError);
+}
+
 TEST(RemeshBadInput, EmptyScanIsAClearError) {
     EXPECT_THROW(remesh::remeshPoisson(io::Mesh{}, remesh::PoissonRemeshOptions{}), remesh::RemeshError);
     EXPECT_THROW(remesh::remeshVdb(io::Mesh{}, remesh::VdbRemeshOptions{}), remesh::RemeshError);
