@@ -526,12 +526,24 @@ CleanResult cleanScan(const io::Mesh& scan, const CleanOptions& o, const std::fu
         mesh = removeNonManifoldEdges(mesh, step("non-manifold edges"));
     }
     report(0.3, "floor");
-    if (o.removeFloor) mesh = removeFloor(mesh, o, step("floor"), result);
+    // Each removal may take everything (a flat object is all floor): say which one did, before
+    // a later step meets an empty mesh.
+    auto requireLeft = [&](const char* after, const char* hint) {
+        if (mesh.positions.empty() || (isMesh && mesh.triangles.empty()))
+            throw CleanError("nothing is left of the scan's " + std::to_string(scan.vertexCount()) + " vertices after removing " +
+                             after + " (" + hint + ")");
+    };
+    if (isMesh) requireLeft("degenerate triangles", "every triangle is degenerate or a needle: check needle_ratio");
+    if (o.removeFloor) {
+        mesh = removeFloor(mesh, o, step("floor"), result);
+        requireLeft("the floor", "all of it lies in its lowest plane: a flat object, or the wrong up axis? floor: false keeps it");
+    }
     report(0.45, "outliers");
     std::size_t si = result.steps.size();
     result.steps.push_back(namedStep("statistical outliers"));
     result.steps.push_back(namedStep("radius outliers"));
     mesh = removeOutliers(mesh, o, result.steps[si], result.steps[si + 1]);
+    requireLeft("outliers", "check the units and outlier_radius");
     report(0.65, "components");
     if (isMesh) {
         std::size_t li = result.steps.size();
@@ -543,9 +555,7 @@ CleanResult cleanScan(const io::Mesh& scan, const CleanOptions& o, const std::fu
         if (o.denoiseIterations > 0) mesh = denoise(mesh, o, step("denoising"));
     }
     report(1.0, "done");
-    if (mesh.positions.empty() || (isMesh && mesh.triangles.empty()))
-        throw CleanError("nothing is left after cleaning " + std::to_string(scan.vertexCount()) +
-                         " vertices: every point was classed as floor, outlier or fragment (check units and the outlier parameters)");
+    requireLeft("layers and fragments", "check layer_distance and min_component_fraction");
     result.mesh = std::move(mesh);
     return result;
 }

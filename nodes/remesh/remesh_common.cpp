@@ -122,7 +122,10 @@ std::vector<bool> piecesAtLeast(const io::Mesh& mesh, const std::vector<std::uin
 
 RemeshResult finishSurface(io::Mesh surface, const io::Mesh& scan, const FinishOptions& o, double voxel) {
     RemeshResult result;
-    if (surface.triangles.empty()) throw RemeshError("the reconstruction produced no surface");
+    // Both failures below mean the same: the oriented points do not bound a volume.
+    const char* why = "the scan's points do not enclose a volume (an open sheet left in it, such as a floor or a wall, "
+                      "or normals that point inward?)";
+    if (surface.triangles.empty()) throw RemeshError(fmt::format("the reconstruction produced no surface: {}", why));
     if (signedVolume(surface) < 0)
         for (io::Triangle& t : surface.triangles) std::swap(t[1], t[2]);
     if (o.isotropicEdge > 0) surface = isotropicRemesh(surface, o.isotropicEdge, o.isotropicIterations);
@@ -145,7 +148,8 @@ RemeshResult finishSurface(io::Mesh surface, const io::Mesh& scan, const FinishO
     measured.resize(surface.vertexCount());
     for (std::size_t v = 0; v < distance.size(); ++v) measured[v] = distance[v] <= o.supportDistance ? 1.0f : 0.0f;
     surface = clean::compactMesh(surface, keep, std::vector<bool>(surface.triangleCount(), true), true);
-    if (surface.triangles.empty()) throw RemeshError("no part of the reconstructed surface lies near the scan");
+    if (surface.triangles.empty())
+        throw RemeshError(fmt::format("no closed part of the reconstructed surface lies within {} m of the scan: {}", o.supportDistance, why));
     checkClosedManifold(surface);
     if (o.checkSelfIntersections && selfIntersects(surface)) throw RemeshError("the reconstructed surface intersects itself");
     const std::vector<float>& flags = surface.scalars[kMeasuredScalar];

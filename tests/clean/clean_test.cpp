@@ -200,6 +200,30 @@ TEST(CleanBadInput, AllOutliersLeavesNothingAndSaysSo) {
     }
 }
 
+TEST(CleanBadInput, AFlatObjectIsAllFloorAndSaysSo) {
+    // A 1.7 m square lying flat: body sized, but every vertex is in the floor plane. This crashed
+    // in the component step when the floor left an empty mesh.
+    io::Mesh m;
+    const int n = 60;
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) m.positions.push_back({1.7f * i / (n - 1), 1.7f * j / (n - 1), 0.0f});
+    for (std::uint32_t i = 0; i + 1 < n; ++i)
+        for (std::uint32_t j = 0; j + 1 < n; ++j) {
+            std::uint32_t a = i * n + j;
+            m.triangles.push_back({a, a + n, a + 1}), m.triangles.push_back({a + 1, a + n, a + n + 1});
+        }
+    try {
+        clean::cleanScan(m, clean::CleanOptions{});
+        FAIL();
+    } catch (const clean::CleanError& e) {
+        EXPECT_NE(std::string(e.what()).find("nothing is left of the scan's 3600 vertices after removing the floor"), std::string::npos)
+            << e.what();
+    }
+    clean::CleanOptions keepFloor;
+    keepFloor.removeFloor = false;
+    EXPECT_EQ(clean::cleanScan(m, keepFloor).mesh.vertexCount(), 3600u);
+}
+
 TEST(CleanBadInput, NoFloorIsAFallbackNotAnError) {
     SyntheticScan s = makeScan(bodyOrCapsule(), [] { ScanDefects d; d.floor = false; return d; }());
     clean::CleanResult r = clean::cleanScan(s.scan, clean::CleanOptions{});

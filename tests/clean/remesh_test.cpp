@@ -331,6 +331,30 @@ TEST(RemeshBadInput, CoplanarPointsAreAClearError) {
     EXPECT_THROW(remesh::PoissonFunction(flat, remesh::PoissonOptions{}), remesh::RemeshError);
 }
 
+TEST(RemeshBadInput, AnOpenSheetEnclosesNoVolumeAndSaysSo) {
+    // A wavy 1 m sheet (a floor left in a scan): Poisson has no inside to find.
+    io::Mesh sheet;
+    const std::uint32_t n = 60;
+    for (std::uint32_t i = 0; i < n; ++i)
+        for (std::uint32_t j = 0; j < n; ++j) {
+            double x = double(i) / (n - 1), y = double(j) / (n - 1);
+            sheet.positions.push_back({float(x), float(y), float(0.03 * std::sin(6 * x) * std::cos(5 * y))});
+        }
+    for (std::uint32_t i = 0; i + 1 < n; ++i)
+        for (std::uint32_t j = 0; j + 1 < n; ++j) {
+            std::uint32_t a = i * n + j;
+            sheet.triangles.push_back({a, a + n, a + 1}), sheet.triangles.push_back({a + 1, a + n, a + n + 1});
+        }
+    remesh::PoissonRemeshOptions o;
+    o.contour.voxel = 0.01;
+    try {
+        remesh::remeshPoisson(sheet, o);
+        FAIL() << "an open sheet gave a surface";
+    } catch (const remesh::RemeshError& e) {
+        EXPECT_NE(std::string(e.what()).find("do not enclose a volume"), std::string::npos) << e.what();
+    }
+}
+
 TEST(RemeshBadInput, EmptyScanIsAClearError) {
     EXPECT_THROW(remesh::remeshPoisson(io::Mesh{}, remesh::PoissonRemeshOptions{}), remesh::RemeshError);
     EXPECT_THROW(remesh::remeshVdb(io::Mesh{}, remesh::VdbRemeshOptions{}), remesh::RemeshError);
