@@ -516,6 +516,10 @@ AgreementResult agreement(const MethodPair& methods, const Options& options) {
 }
 
 CorrelationResult correlate(const WideTable& descriptorsIn, const WideTable* referencesIn, const Options& options) {
+    // One file correlates its columns pairwise; a single column has no pair (its matrix would be a lone 1).
+    if (!referencesIn && descriptorsIn.columns.size() < 2)
+        throw StatsError(descriptorsIn.source + ": correlate needs at least 2 measurement columns, got " +
+                         std::to_string(descriptorsIn.columns.size()) + " (or a second file of reference measurements)");
     CorrelationResult result;
     WideTable descriptors = descriptorsIn, references = referencesIn ? *referencesIn : descriptorsIn;
     if (referencesIn) std::tie(descriptors, references) = stats::alignSubjects(descriptorsIn, *referencesIn, stats::SubjectMatching::Strict);

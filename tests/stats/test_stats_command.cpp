@@ -136,6 +136,11 @@ TEST(SomaStats, BadInputExitsTwoNamingTheFile) {
     EXPECT_EQ(r.exitCode, 2);
     EXPECT_NE(r.output.find(typo.string() + ":3: column 'b': not a number: '7x'"), std::string::npos) << r.output;
 
+    fs::path lone = writeFile("lone.csv", "subject,waist\n");
+    r = somaStats("correlate '" + lone.string() + "' --out '" + outDir("lone").string() + "'");
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_NE(r.output.find(lone.string() + ": correlate needs at least 2 measurement columns, got 1"), std::string::npos) << r.output;
+
     EXPECT_EQ(somaStats("reliability").exitCode, 2);                          // no file
     EXPECT_EQ(somaStats("variance '" + few.string() + "'").exitCode, 2);      // unknown analysis
     EXPECT_EQ(somaStats("reliability /no/such/file.csv").exitCode, 2);
