@@ -448,12 +448,13 @@ PoissonFunction::PoissonFunction(const OrientedPoints& input, const PoissonOptio
     for (std::size_t i = 0; i < input.points.size(); ++i)
         cloud.emplace_back(toPoint(input.points[i]), Vector(input.normals[i][0], input.normals[i][1], input.normals[i][2]));
     impl_->tr.insert(cloud.begin(), cloud.end(), PointMap(), NormalMap(), CGAL::Poisson_visitor());
+    // CGAL inserts a first fraction of the points; if that fraction is flat, take more before
+    // deciding that the input is (refinement and the solve need a 3D triangulation).
     while (impl_->tr.dimension() < 3 && impl_->tr.insert_fraction(CGAL::Poisson_visitor())) {
     }
     if (impl_->tr.dimension() < 3)
         throw RemeshError(fmt::format("the {} oriented points are {}: Poisson reconstruction needs points that span a volume",
                                       input.points.size(), impl_->tr.dimension() == 2 ? "coplanar" : "collinear"));
-   
     PoissonSystem system(impl_->tr);
     system.refine(options.radiusEdgeRatio);
     SparseRows a;
