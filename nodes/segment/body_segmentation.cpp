@@ -590,12 +590,15 @@ void Segmenter::labelVertices() {
 // side (seen on arms-relaxed validation bodies: a third of a thigh's section mislabelled, its
 // girth 7-11 cm too large). A standing body's legs do not cross its mid-sagittal plane: a loop
 // of one leg (or of a leg with a hand on it) lies on one side of that plane and takes that
-// side's label; a loop of touching legs spans the plane and is parted at it.
+// side's label; a loop of touching legs spans the plane and is parted at it. The plane is followed
+// down section by section (midway between the two legs' loops where they are apart), so that a
+// body leaning sideways keeps each leg on its side down to the foot.
 void Segmenter::sideLegsBySection() {
     auto& labels = out_.labels;
-    const double uMid = (legLeft_.x() + legRight_.x()) / 2;
     struct LoopSide {
-        double lo = 1e300, hi = -1e300, centroid = 0;
+        double lo = 1e300, hi = -1e300, centroid = 0, area = 0;
+        /// Spanning the plane by more than a quarter of its width on each side: touching legs.
+        bool spans(double mid) const { return lo < mid - 0.25 * (hi - lo) && hi > mid + 0.25 * (hi - lo); }
     };
     const std::size_t below = std::size_t(sliceIndex(crotch_.z())) + 1; // the slices a leg vertex can use
     std::vector<std::vector<LoopSide>> sides(below);
@@ -603,9 +606,23 @@ void Segmenter::sideLegsBySection() {
         for (const SectionLoop& loop : slices_[k]) {
             LoopSide s;
             for (const Vec2& q : loop.points) s.lo = std::min(s.lo, q.x()), s.hi = std::max(s.hi, q.x());
-            s.centroid = loop.centroid().x();
+            s.centroid = loop.centroid().x(), s.area = loop.area();
             sides[k].push_back(s);
         }
+    // The plane's offset per section, from the crotch down: midway between the two largest loops
+    // where the second is a leg's (half the largest's area at least: two legs at one height are
+    // alike, joined hands are less); a lone loop that spans the plane is touching legs, parted at
+    // its centroid; anything else (one leg's loop, no loop) keeps the offset of the section above.
+    std::vector<double> mid(below, (legLeft_.x() + legRight_.x()) / 2);
+    for (std::size_t k = below; k-- > 0;) {
+        if (k + 1 < below) mid[k] = mid[k + 1];
+        std::vector<LoopSide> loops = sides[k];
+        std::sort(loops.begin(), loops.end(), [](const LoopSide& a, const LoopSide& b) { return a.area > b.area; });
+        if (loops.size() >= 2 && loops[1].area >= 0.5 * loops[0].area)
+            mid[k] = (loops[0].centroid + loops[1].centroid) / 2;
+        else if (!loops.empty() && loops[0].spans(mid[k]))
+            mid[k] = loops[0].centroid;
+    }
     tbb::parallel_for(std::size_t(0), labels.size(), [&](std::size_t i) {
         if (labels[i] != kLegLeft && labels[i] != kLegRight) return;
         Vec3 p = toVec3(mesh_.positions[i]);
@@ -619,13 +636,8 @@ void Segmenter::sideLegsBySection() {
             for (const Vec2& q : loops[l].points)
                 if (double d = (q - uv).squaredNorm(); d < best) best = d, nearest = int(l);
         double u = uv.x();
-        if (nearest >= 0) {
-            const LoopSide& s = sides[k][std::size_t(nearest)];
-            // Spanning the plane by more than a quarter of its width on each side: touching legs.
-            double quarter = 0.25 * (s.hi - s.lo);
-            if (!(s.lo < uMid - quarter && s.hi > uMid + quarter)) u = s.centroid;
-        }
-        labels[i] = u >= uMid ? kLegLeft : kLegRight;
+        if (nearest >= 0 && !sides[k][std::size_t(nearest)].spans(mid[std::size_t(k)])) u = sides[k][std::size_t(nearest)].centroid;
+        labels[i] = u >= mid[std::size_t(k)] ? kLegLeft : kLegRight;
     });
 }
 

@@ -115,7 +115,7 @@ TEST(HumanoidPhantom, TrunkDescriptorsWithinOnePercentOfClosedForm) {
     EXPECT_LT(worst, 0.001);
 }
 
-TEST(HumanoidPhantom, TiltedTrunkAxisWithinThreeDegrees) {
+TEST(HumanoidPhantom, TiltedBodyKeepsItsAxisWithinThreeDegreesAndEachLegOnItsSide) {
     hw::HumanoidPhantomSpec spec;
     spec.tiltDeg = 8;
     hw::HumanoidPhantom ph = hw::humanoidPhantom(spec);
@@ -128,4 +128,9 @@ TEST(HumanoidPhantom, TiltedTrunkAxisWithinThreeDegrees) {
     std::vector<double> agree = segment::labelAgreement(ph.mesh.labels, body.labels);
     std::printf("  tilted 8 deg: trunk %.3f arm L %.3f R %.3f leg L %.3f R %.3f\n", agree[2], agree[3], agree[4], agree[5], agree[6]);
     EXPECT_GE(agree[segment::kTrunk], 0.95);
+    // Each leg keeps its side down to the foot (a fixed vertical plane through the crotch gave
+    // 0.771 / 0.776). What the right leg still misses is its top, which the lean lifts above the
+    // horizontal crotch section: that goes to the trunk.
+    EXPECT_GE(agree[segment::kLegLeft], 0.93);
+    EXPECT_GE(agree[segment::kLegRight], 0.77);
 }
