@@ -24,6 +24,9 @@ target_compile_definitions(remesh_tool PRIVATE SOMA_SHARED_DATA_DIR="${PROJECT_S
 # Fast marching (issue 6): voxels/s against tools::FastSweeping sdfToSdf on the same active set.
 add_executable(bench_fastmarch bench_fastmarch.cpp)
 target_link_libraries(bench_fastmarch PRIVATE soma_vdb benchmark::benchmark_main)
+# Grid smoothing (cass.extract's first step): our box passes against tools::Filter on a body's MAPT.
+add_executable(bench_filter bench_filter.cpp)
+target_link_libraries(bench_filter PRIVATE soma_vdb soma_hw benchmark::benchmark)
 # CASS repeatability, rsg.label transfer and arm centerlines on the built-in body (issue 6): a
 # plain program printing the tables of docs/cass.md (minutes; not in ctest).
 add_executable(bench_cass_bodies bench_cass_bodies.cpp)

@@ -8,9 +8,12 @@
 #include "vdb/filter.h"
 
 #include <gtest/gtest.h>
+#include <openvdb/tools/Filter.h>
 #include <openvdb/tools/Interpolation.h>
+#include <openvdb/tools/Morphology.h>
 
 #include <cmath>
+#include <random>
 
 namespace soma::test {
 namespace {
@@ -107,6 +110,33 @@ TEST(Filter, MeanOfAFogVolumeSpreadsBeyondTheOldActiveSet) {
         for (int y = -1; y <= 1; ++y)
             for (int z = -1; z <= 1; ++z) EXPECT_NEAR(acc.getValue(openvdb::Coord(x, y, z)), 1.0f, 1e-6f);
     EXPECT_NEAR(acc.getValue(openvdb::Coord(2, 0, 0)), 0.0f, 1e-6f);
+}
+
+TEST(Filter, BoxAndGaussianAreBitForBitOpenVdbsToolsFilter) {
+    // A sparse fog: random blobs over several leaves, inactive voxels holding values too (a box
+    // pass reads them), and an inactive tile beside the leaves, so every read path is taken.
+    openvdb::FloatGrid grid(0.0f);
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<float> value(0.0f, 1.0f);
+    std::uniform_int_distribution<int> at(-20, 27);
+    for (int n = 0; n < 3000; ++n) grid.tree().setValue(openvdb::Coord(at(rng), at(rng), at(rng)), value(rng));
+    for (int n = 0; n < 500; ++n) grid.tree().setValueOff(openvdb::Coord(at(rng), at(rng), at(rng)), value(rng));
+    grid.tree().addTile(1, openvdb::Coord(128, 0, 0), 0.25f, false);
+    for (int x = 120; x < 128; ++x) grid.tree().setValue(openvdb::Coord(x, 3, 4), value(rng));
+    for (vdb::FilterKind kind : {vdb::FilterKind::Mean, vdb::FilterKind::Gaussian})
+        for (int width : {1, 2, 9}) {
+            openvdb::FloatGrid::Ptr ours = vdb::filterGrid(grid, kind, width, 2);
+            // The reference: the same dilation, then tools::Filter.
+            openvdb::FloatGrid::Ptr theirs = grid.deepCopy();
+            openvdb::tools::dilateActiveValues(theirs->tree(), width * 2, openvdb::tools::NN_FACE_EDGE_VERTEX, openvdb::tools::EXPAND_TILES);
+            openvdb::tools::Filter<openvdb::FloatGrid> filter(*theirs);
+            for (int i = 0; i < 2; ++i) kind == vdb::FilterKind::Mean ? filter.mean(width) : filter.gaussian(width);
+            ASSERT_EQ(ours->activeVoxelCount(), theirs->activeVoxelCount());
+            auto acc = theirs->getConstAccessor();
+            std::size_t differ = 0;
+            for (auto it = ours->cbeginValueOn(); it; ++it) differ += *it != acc.getValue(it.getCoord()) || !acc.isValueOn(it.getCoord());
+            EXPECT_EQ(differ, 0u) << (kind == vdb::FilterKind::Mean ? "mean" : "gaussian") << " width " << width;
+        }
 }
 
 TEST(Phantoms, ClosedOutwardAndCloseToTheirAnalyticVolumes) {
