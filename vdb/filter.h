@@ -2,7 +2,8 @@
 /// \file filter.h
 /// \brief Smoothing of scalar grids: level sets stay level sets (OpenVDB's LevelSetFilter
 /// renormalises and keeps the narrow band); other grids are dilated by the kernel support
-/// first, because tools::Filter only writes where voxels are already active.
+/// first, because a filter only writes where voxels are already active. Mean and Gaussian on
+/// other grids give tools::Filter's values to the bit, from faster passes of our own.
 
 #include <openvdb/openvdb.h>
 #include <openvdb/util/NullInterrupter.h>
