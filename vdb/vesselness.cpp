@@ -1,6 +1,7 @@
 #include "vdb/vesselness.h"
 
 #include <openvdb/math/FiniteDifference.h>
+#include <openvdb/tools/Morphology.h>
 #include <openvdb/tree/LeafManager.h>
 
 #include <Eigen/Eigenvalues>
@@ -25,15 +26,16 @@ openvdb::math::Mat3d hessian(AccessorT& acc, const openvdb::Coord& ijk, double i
     return openvdb::math::Mat3d(xx, xy, xz, xy, yy, yz, xz, yz, zz) * invH2;
 }
 
-/// Whether the whole 3^3 stencil is active: next to the edge of a sparse grid the background
+/// The voxels whose whole 3^3 stencil is active: next to the edge of a sparse grid the background
 /// would read as a cliff, a huge fake Hessian that also inflates Frangi's c for the whole grid.
-template <typename AccessorT>
-bool stencilActive(AccessorT& acc, const openvdb::Coord& ijk) {
-    for (int i = -1; i <= 1; ++i)
-        for (int j = -1; j <= 1; ++j)
-            for (int k = -1; k <= 1; ++k)
-                if (!acc.isValueOn(ijk.offsetBy(i, j, k))) return false;
-    return true;
+/// One erosion of the topology over all 26 neighbours, instead of 27 accessor tests per voxel
+/// in each of the two passes (a third of the time).
+template <typename TreeT>
+openvdb::MaskTree stencilInterior(const TreeT& tree) {
+    openvdb::MaskTree mask(tree, false, openvdb::TopologyCopy());
+    mask.voxelizeActiveTiles();
+    openvdb::tools::erodeActiveValues(mask, 1, openvdb::tools::NN_FACE_EDGE_VERTEX, openvdb::tools::EXPAND_TILES);
+    return mask;
 }
 
 struct Eigen3 {
@@ -77,6 +79,9 @@ Vesselness<GridT> frangiVesselness(const GridT& grid, const VesselnessSettings& 
     openvdb::Vec3STree::Ptr dir = std::make_shared<openvdb::Vec3STree>(*out, openvdb::Vec3s(0.f), openvdb::TopologyCopy());
     openvdb::tree::LeafManager<openvdb::Vec3STree> dirLeaves(*dir);
 
+    const openvdb::MaskTree interior = stencilInterior(grid.tree());
+    auto inside = [&](const openvdb::Coord& origin) { return interior.probeConstLeaf(origin); };
+
     // c: half the largest Hessian norm (a first pass), unless given.
     double c = settings.structure;
     if (!(c > 0.0)) {
@@ -84,15 +89,17 @@ Vesselness<GridT> frangiVesselness(const GridT& grid, const VesselnessSettings& 
             tbb::blocked_range<std::size_t>(0, leaves.leafCount()), 0.0,
             [&](const tbb::blocked_range<std::size_t>& r, double best) {
                 auto acc = grid.getConstAccessor();
-                for (std::size_t i = r.begin(); i != r.end(); ++i)
-                    for (auto it = leaves.leaf(i).cbeginValueOn(); it; ++it) {
-                        if (!stencilActive(acc, it.getCoord())) continue;
+                for (std::size_t i = r.begin(); i != r.end(); ++i) {
+                    const openvdb::MaskTree::LeafNodeType* in = inside(leaves.leaf(i).origin());
+                    if (!in) continue;
+                    for (auto it = in->cbeginValueOn(); it; ++it) {
                         const auto H = hessian(acc, it.getCoord(), invH2);
                         double s = 0.0;
                         for (int a = 0; a < 3; ++a)
                             for (int b = 0; b < 3; ++b) s += H(a, b) * H(a, b);
                         best = std::max(best, std::sqrt(s));
                     }
+                }
                 return best;
             },
             [](double a, double b) { return std::max(a, b); });
@@ -107,11 +114,12 @@ Vesselness<GridT> frangiVesselness(const GridT& grid, const VesselnessSettings& 
         for (std::size_t i = r.begin(); i != r.end(); ++i) {
             auto& leaf = leaves.leaf(i);
             auto* dleaf = dir->probeLeaf(leaf.origin());
+            const openvdb::MaskTree::LeafNodeType* in = inside(leaf.origin());
             for (auto it = leaf.beginValueOn(); it; ++it) {
-                const bool inside = stencilActive(acc, it.getCoord());
-                const Eigen3 e = inside ? eigen(hessian(acc, it.getCoord(), invH2)) : Eigen3{{0.0, 0.0, 0.0}, openvdb::Vec3d(0.0)};
+                const bool interior = in && in->isValueOn(it.pos());
+                const Eigen3 e = interior ? eigen(hessian(acc, it.getCoord(), invH2)) : Eigen3{{0.0, 0.0, 0.0}, openvdb::Vec3d(0.0)};
                 double v = 0.0;
-                if (inside && e.l[1] < 0.0 && e.l[2] < 0.0 && c2 > 0.0) {
+                if (interior && e.l[1] < 0.0 && e.l[2] < 0.0 && c2 > 0.0) {
                     const double ra = std::abs(e.l[1]) / std::abs(e.l[2]);
                     const double rb = std::abs(e.l[0]) / std::sqrt(std::abs(e.l[1] * e.l[2]));
                     const double s2 = e.l[0] * e.l[0] + e.l[1] * e.l[1] + e.l[2] * e.l[2];
