@@ -57,5 +57,32 @@ TEST(Vesselness, HighAlongATubeLowOnABlobWithTheTubeDirection) {
     EXPECT_GT(std::abs(dir.dot(d)), 0.98);
 }
 
+TEST(Vesselness, ZeroWhereTheStencilLeavesTheActiveVoxels) {
+    // A tube in a sparse grid with holes punched along its axis: wherever one of the 27 stencil
+    // voxels is inactive, the background would read as a cliff, so the vesselness must be 0 there
+    // and the direction inactive. (An erosion over the 6 face neighbours only fails: 229 voxels.)
+    const double h = 0.01, s = 0.03;
+    const Vec3d a(0.05, 0.05, 0.2), d = Vec3d(1, 1, 0.3).unitSafe();
+    auto grid = field(40, h, [&](const Vec3d& p) {
+        const Vec3d q = p - a;
+        return std::exp(-(q - q.dot(d) * d).lengthSqr() / (2 * s * s));
+    });
+    for (int n = 0; n < 20; ++n) grid->tree().setValueOff(grid->transform().worldToIndexCellCentered(a + 0.015 * n * d)); // on the axis
+    auto v = frangiVesselness(*grid);
+    auto acc = grid->getConstAccessor();
+    std::size_t interior = 0, positive = 0, wrong = 0;
+    for (auto it = v.vesselness->cbeginValueOn(); it; ++it) {
+        bool whole = true;
+        for (int i = -1; i <= 1; ++i)
+            for (int j = -1; j <= 1; ++j)
+                for (int k = -1; k <= 1; ++k) whole = whole && acc.isValueOn(it.getCoord().offsetBy(i, j, k));
+        interior += whole, positive += *it > 0;
+        wrong += !whole && (*it != 0 || v.direction->tree().isValueOn(it.getCoord()));
+    }
+    EXPECT_EQ(wrong, 0u);
+    EXPECT_GT(interior, 10000u);
+    EXPECT_GT(positive, 1000u);
+}
+
 } // namespace
 } // namespace soma::vdb
