@@ -35,6 +35,7 @@ void boxPass(openvdb::tree::LeafManager<FloatTree>& leaves, const FloatTree& tre
     const float frac = 1.f / float(2 * w + 1);
     const int steps = (w + kDim - 1) / kDim, pad = steps * kDim, length = kDim + 2 * pad;
     const int a = (axis + 1) % 3, b = (axis + 2) % 3;
+    const openvdb::Index stride = openvdb::Index(1) << (3 * (2 - axis)); // along x: 64, y: 8, z: 1
     leaves.foreach([&](FloatLeaf& leaf, std::size_t index) {
         openvdb::tree::ValueAccessor<const FloatTree> acc(tree);
         // The strip of leaves along the axis: where a neighbour is not a leaf (a tile, or
@@ -54,29 +55,25 @@ void boxPass(openvdb::tree::LeafManager<FloatTree>& leaves, const FloatTree& tre
                 int xyz[3];
                 xyz[a] = i, xyz[b] = j, xyz[axis] = 0;
                 const openvdb::Index first = FloatLeaf::coordToOffset(Coord(xyz[0], xyz[1], xyz[2]));
-                const openvdb::Index stride = openvdb::Index(1) << (3 * (2 - axis)); // x: 64, y: 8, z: 1
                 bool any = false;
                 for (int k = 0; k < kDim; ++k) any |= mask.isOn(first + openvdb::Index(k) * stride);
                 if (!any) continue;
-                for (int s = -steps; s <= steps; ++s) {
-                    const float* src = strip[std::size_t(s + steps)];
-                    for (int k = 0; k < kDim; ++k) {
-                        const int at = pad + s * kDim + k;
-                        if (at < pad - w || at >= pad + kDim + w) continue;
-                        if (src) {
-                            values[at] = src[first + openvdb::Index(k) * stride];
-                        } else {
-                            Coord c = leaf.origin().offsetBy(xyz[0], xyz[1], xyz[2]);
-                            c[axis] += s * kDim + k;
-                            values[at] = acc.getValue(c);
-                        }
+                // values[at] is the voxel (at - pad) along the axis from this leaf's line start.
+                for (int at = pad - w; at < pad + kDim + w; ++at) {
+                    const int k = at % kDim;
+                    if (const float* src = strip[std::size_t(at / kDim)]) {
+                        values[std::size_t(at)] = src[first + openvdb::Index(k) * stride];
+                    } else {
+                        Coord c = leaf.origin().offsetBy(xyz[0], xyz[1], xyz[2]);
+                        c[axis] += at - pad;
+                        values[std::size_t(at)] = acc.getValue(c);
                     }
                 }
                 for (int k = 0; k < kDim; ++k) {
                     const openvdb::Index n = first + openvdb::Index(k) * stride;
                     if (!mask.isOn(n)) continue;
                     float sum = 0.f;
-                    for (int o = -w; o <= w; ++o) sum += values[pad + k + o];
+                    for (int o = -w; o <= w; ++o) sum += values[std::size_t(pad + k + o)];
                     out.setValue(n, sum * frac);
                 }
             }

@@ -80,7 +80,6 @@ Vesselness<GridT> frangiVesselness(const GridT& grid, const VesselnessSettings& 
     openvdb::tree::LeafManager<openvdb::Vec3STree> dirLeaves(*dir);
 
     const openvdb::MaskTree interior = stencilInterior(grid.tree());
-    auto inside = [&](const openvdb::Coord& origin) { return interior.probeConstLeaf(origin); };
 
     // c: half the largest Hessian norm (a first pass), unless given.
     double c = settings.structure;
@@ -90,7 +89,7 @@ Vesselness<GridT> frangiVesselness(const GridT& grid, const VesselnessSettings& 
             [&](const tbb::blocked_range<std::size_t>& r, double best) {
                 auto acc = grid.getConstAccessor();
                 for (std::size_t i = r.begin(); i != r.end(); ++i) {
-                    const openvdb::MaskTree::LeafNodeType* in = inside(leaves.leaf(i).origin());
+                    const openvdb::MaskTree::LeafNodeType* in = interior.probeConstLeaf(leaves.leaf(i).origin());
                     if (!in) continue;
                     for (auto it = in->cbeginValueOn(); it; ++it) {
                         const auto H = hessian(acc, it.getCoord(), invH2);
@@ -114,12 +113,12 @@ Vesselness<GridT> frangiVesselness(const GridT& grid, const VesselnessSettings& 
         for (std::size_t i = r.begin(); i != r.end(); ++i) {
             auto& leaf = leaves.leaf(i);
             auto* dleaf = dir->probeLeaf(leaf.origin());
-            const openvdb::MaskTree::LeafNodeType* in = inside(leaf.origin());
+            const openvdb::MaskTree::LeafNodeType* in = interior.probeConstLeaf(leaf.origin());
             for (auto it = leaf.beginValueOn(); it; ++it) {
-                const bool interior = in && in->isValueOn(it.pos());
-                const Eigen3 e = interior ? eigen(hessian(acc, it.getCoord(), invH2)) : Eigen3{{0.0, 0.0, 0.0}, openvdb::Vec3d(0.0)};
+                const bool whole = in && in->isValueOn(it.pos());
+                const Eigen3 e = whole ? eigen(hessian(acc, it.getCoord(), invH2)) : Eigen3{{0.0, 0.0, 0.0}, openvdb::Vec3d(0.0)};
                 double v = 0.0;
-                if (interior && e.l[1] < 0.0 && e.l[2] < 0.0 && c2 > 0.0) {
+                if (whole && e.l[1] < 0.0 && e.l[2] < 0.0 && c2 > 0.0) {
                     const double ra = std::abs(e.l[1]) / std::abs(e.l[2]);
                     const double rb = std::abs(e.l[0]) / std::sqrt(std::abs(e.l[1] * e.l[2]));
                     const double s2 = e.l[0] * e.l[0] + e.l[1] * e.l[1] + e.l[2] * e.l[2];

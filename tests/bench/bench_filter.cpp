@@ -40,22 +40,23 @@ double seconds(const std::function<void()>& run) {
 void BM_BodyMaptSmoothing(benchmark::State& state) {
     const openvdb::FloatGrid& mapt = bodyMapt();
     const vdb::FilterKind kind = state.range(0) == 0 ? vdb::FilterKind::Mean : vdb::FilterKind::Gaussian;
+    // What filterGrid does before its passes: a copy, dilated by the width.
+    auto dilatedCopy = [&] {
+        openvdb::FloatGrid::Ptr copy = mapt.deepCopy();
+        openvdb::tools::dilateActiveValues(copy->tree(), 1, openvdb::tools::NN_FACE_EDGE_VERTEX, openvdb::tools::EXPAND_TILES);
+        return copy;
+    };
     double ours = 0, theirs = 0, dilation = 0;
     for (auto _ : state) {
         theirs += seconds([&] {
-            openvdb::FloatGrid::Ptr copy = mapt.deepCopy();
-            openvdb::tools::dilateActiveValues(copy->tree(), 1, openvdb::tools::NN_FACE_EDGE_VERTEX, openvdb::tools::EXPAND_TILES);
+            openvdb::FloatGrid::Ptr copy = dilatedCopy();
             openvdb::tools::Filter<openvdb::FloatGrid> filter(*copy);
             filter.setGrainSize(1);
             kind == vdb::FilterKind::Mean ? filter.mean(1) : filter.gaussian(1);
             benchmark::DoNotOptimize(copy);
         });
         ours += seconds([&] { benchmark::DoNotOptimize(vdb::filterGrid(mapt, kind, 1, 1)); });
-        dilation += seconds([&] {
-            openvdb::FloatGrid::Ptr copy = mapt.deepCopy();
-            openvdb::tools::dilateActiveValues(copy->tree(), 1, openvdb::tools::NN_FACE_EDGE_VERTEX, openvdb::tools::EXPAND_TILES);
-            benchmark::DoNotOptimize(copy);
-        });
+        dilation += seconds([&] { benchmark::DoNotOptimize(dilatedCopy()); });
     }
     // Both start with the same copy and dilation; the passes alone are what differs.
     state.counters["passes_ours_x_openvdb"] = (ours - dilation) / (theirs - dilation);
