@@ -107,7 +107,7 @@ private:
     void findLateralLimits();
     void findShoulders();
     void labelVertices();
-    void growButtocks();
+    void growPelvis();
     void assignLooseFragments(const Adjacency& adj);
     void sideLegsBySection();
     void fitTrunkAxis();
@@ -132,7 +132,8 @@ private:
     std::vector<std::vector<SectionLoop>> slices_;
     Vec2 legLeft_, legRight_; ///< (u, v) leg centres at the crotch
     double planeSlack_ = 0;   ///< labelling slack at the limit planes: 0 when both come from valleys (see labelVertices)
-    Vec3 crotch_;
+    Vec3 crotch_;          ///< where the legs join (the trunk's start)
+    Vec3 crotchBottom_;    ///< the crotch landmark: the top of the gap between the legs, at or below crotch_
     int kCrotch_ = 0, kNeck_ = 0, kNeckBase_ = 0;
     Vec2 neckCentre_;
     double neckU_ = 0;
@@ -250,7 +251,8 @@ void Segmenter::findCrotch() {
             if (ratio < 0.3 || ratio > 0.62)
                 throw SegmentationError(fmt::format("the legs join at {:.0f}% of the height, outside 30-62%: "
                                                     "not a whole standing body (partial scan or not a human?)", 100 * ratio));
-            landmark("crotch", crotchInHole(mid, k, crotch_));
+            crotchBottom_ = crotchInHole(mid, k, crotch_);
+            landmark("crotch", crotchBottom_);
             return;
         }
     }
@@ -262,10 +264,10 @@ void Segmenter::findCrotch() {
 // trunk's start). On a remesh, going down the midline from there, the first section whose
 // midline chord ends on fill (`measured` < 0.5) or misses the body, and goes on doing so for 1 cm
 // (segment.body 10), is the top of that hole: the landmark goes there, at most 10% of the stature
-// down. On a mesh without the flag, or when the hole starts at the joined level, the criterion's
-// point stays.
+// down. A mesh without the flag is all skin, so there the top of the gap between the legs is the
+// first section whose chord misses the body (segment.body 13). Where there is no such section
+// (touching thighs) or it starts at the joined level, the criterion's point stays.
 Vec3 Segmenter::crotchInHole(const Vec2& mid, int kJoined, const Vec3& joined) const {
-    if (!io::vertexScalar(mesh_, io::kMeasuredScalar)) return joined;
     const Vec2 apDir(0, 1);
     const int lowest = std::max(0, sliceIndex(sliceHeight(kJoined) - 0.1 * height_));
     // The hole must go on for 1 cm below its top: a sliver of fill in a crease above it (a few
@@ -522,7 +524,7 @@ void Segmenter::labelVertices() {
         double limit = planes ? halfWidth_ : own.edge, slack = planes ? planeSlack_ : own.valley ? 0 : step_ / 2;
         if (std::abs(d) <= limit + slack) labels[i] = kTrunk;
     }
-    growButtocks();
+    growPelvis();
     // Arms and legs compete for the rest by geodesic distance from seeds at their roots, so a
     // hand resting on a thigh stays with its arm and touching legs split along their seam.
     using Item = std::pair<float, std::uint32_t>;
@@ -641,14 +643,22 @@ void Segmenter::sideLegsBySection() {
     });
 }
 
-// The buttocks hang below the crotch level behind it, down to the gluteal folds (about 4% of
-// the stature): the surface there that is contiguous with the trunk joins it.
-void Segmenter::growButtocks() {
+// Below the level where the legs join, the trunk goes on in two places the rig and an
+// anatomist give it: behind, the buttocks hang down to the gluteal folds (about 4% of the
+// stature); in the middle, the pubic region and perineum reach down to the crotch between the
+// thighs, bounded in front by the groin folds that run obliquely from the hips down to it.
+// The folds are modelled as a V from the leg centres at the joined level down to the crotch.
+// The surface in either region that is contiguous with the trunk joins it.
+void Segmenter::growPelvis() {
     auto& labels = out_.labels;
-    const double zCrotch = crotch_.z(), vCrotch = crotch_.dot(anterior_);
+    const double zCrotch = crotch_.z(), vCrotch = crotch_.dot(anterior_), zBottom = crotchBottom_.z();
+    const double uMid = (legLeft_.x() + legRight_.x()) / 2, halfSpan = (legLeft_.x() - legRight_.x()) / 2;
     auto candidate = [&](std::uint32_t i) {
         Vec3 p = toVec3(mesh_.positions[i]);
-        return labels[i] == kUnlabelled && p.z() < zCrotch && p.z() > zCrotch - 0.04 * height_ && p.dot(anterior_) < vCrotch;
+        if (labels[i] != kUnlabelled || p.z() >= zCrotch) return false;
+        bool buttock = p.z() > zCrotch - 0.04 * height_ && p.dot(anterior_) < vCrotch;
+        bool pubic = p.z() > zBottom && std::abs(p.dot(left_) - uMid) < halfSpan * (p.z() - zBottom) / (zCrotch - zBottom);
+        return buttock || pubic;
     };
     std::vector<std::vector<std::uint32_t>> around(mesh_.positions.size());
     for (const auto& f : mesh_.triangles)

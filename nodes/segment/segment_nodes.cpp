@@ -45,7 +45,7 @@ void declareBody(graph::NodeBuilder& b) {
     b.doc("Head, trunk, arms and legs of a standing body from its horizontal sections (robust to touching "
           "arms and legs), the stick figure, landmarks and the trunk axis with AP and transverse directions. "
           "Fails on non-bodies; flags doubtful results (frame.reliable = 0) with reasons.")
-        .version(11) // 2: stature above the optional floor (clean.scan's report); 3: legs sided by their section loops; 4: a touching arm's seam without labelling slack and, on a remesh, at the trunk's measured skin; 9 (5-8 were taken by uncommitted experiments' caches): on a remesh, the crotch landmark at the top of the hole between the legs; 10: a hole 1 cm deep at least; 11: the legs' parting plane followed down section by section
+        .version(13) // 2: stature above the optional floor (clean.scan's report); 3: legs sided by their section loops; 4: a touching arm's seam without labelling slack and, on a remesh, at the trunk's measured skin; 9 (5-8 were taken by uncommitted experiments' caches): on a remesh, the crotch landmark at the top of the hole between the legs; 10: a hole 1 cm deep at least; 11: the legs' parting plane followed down section by section; 13 (12 was an uncommitted experiment's): the pubic region and perineum go to the trunk, and on a mesh without the `measured` flag the crotch is the top of the gap between the legs
         .compute([](ComputeContext& ctx) {
             const io::Mesh& mesh = ctx.input<MeshValue>("mesh")->mesh();
             segment::SegmentationOptions options;

@@ -35,6 +35,16 @@ TEST_P(BuiltinPose, LimbsAndTrunkAgreeWithTheBodysParts) {
             std::printf("    %s at (%.3f, %.3f, %.3f)\n", name.c_str(), p.x(), p.y(), p.z());
     for (const auto& l : subject.landmarks)
         if (l.name == "crotch") std::printf("    truth crotch at (%.3f, %.3f, %.3f)\n", l.position.x(), l.position.y(), l.position.z());
+    // The crotch landmark is the top of the gap between the legs (the body's own: where its
+    // midline leaves the skin, or where it passes from trunk to legs when they touch). Measured
+    // with segment.body 13: -12 mm arms relaxed and touching, +9 mm legs touching (segment.body 12
+    // kept the legs' joined level on a mesh without the `measured` flag: +26 mm).
+    double ours = std::nan(""), truth = std::nan("");
+    for (const auto& [name, p] : body.landmarks)
+        if (name == "crotch") ours = p.z();
+    for (const auto& l : subject.landmarks)
+        if (l.name == "crotch") truth = l.position.z();
+    EXPECT_NEAR(ours, truth, 0.015);
     EXPECT_GE(agree[segment::kTrunk], 0.90);
     for (int p = segment::kArmLeft; p <= segment::kLegRight; ++p) EXPECT_GE(agree[p], 0.85) << segment::partName(p);
 }
@@ -50,7 +60,8 @@ INSTANTIATE_TEST_SUITE_P(Poses, BuiltinPose, ::testing::Values("arms-relaxed", "
 // so a geodesic front from one leg's root could take part of the other thigh (subject s22 of
 // docs/validation.md). Each leg must keep at least 90% of its own vertices and give at most 1%
 // to the other leg (measured with segment.body 3: 0.917 / 0.918 and 0.16% for the obese female,
-// 0.930 / 0.932 and 0.15% for the obese male legs touching, 0.952-0.956 and 0 arms relaxed, at 6 mm).
+// 0.930 / 0.932 and 0.15% for the obese male legs touching, 0.952-0.956 and 0 arms relaxed, at 6 mm;
+// segment.body 13: 0.941-0.943 arms relaxed, the pubic V giving the trunk the thighs' tops beside the gap).
 TEST(TouchingThighs, EachLegKeepsItsOwnVertices) {
     for (auto [preset, pose] : {std::pair{"female-obese", "legs-touching"}, {"male-obese", "legs-touching"}, {"female-average", "arms-relaxed"},
                                 {"male-average", "arms-relaxed"}}) {

@@ -22,7 +22,7 @@ struct Subject {
     const char* name;
     std::vector<std::pair<std::string, double>> targets;
     // Goals are 0.95 and 9 mm; where a subject misses them its measured figure is the bound,
-    // so a regression still fails (docs/segmentation.md discusses both shortfalls).
+    // so a regression still fails (docs/segmentation.md discusses the shortfalls).
     double trunkAgreement = 0.95;
     double circumferenceTolerance = 0.009; ///< m
 };
@@ -31,7 +31,7 @@ const std::vector<Subject>& subjects() {
     static const std::vector<Subject> all = {
         {"base", {}},
         {"female-thin", {{"macrodetails/caucasian-female-young", 1}, {"macrodetails/universal-female-young-averagemuscle-minweight", 1}}},
-        {"female-obese", {{"macrodetails/caucasian-female-young", 1}, {"macrodetails/universal-female-young-averagemuscle-maxweight", 1}}, 0.94},
+        {"female-obese", {{"macrodetails/caucasian-female-young", 1}, {"macrodetails/universal-female-young-averagemuscle-maxweight", 1}}},
         {"male-obese", {{"macrodetails/caucasian-male-young", 1}, {"macrodetails/universal-male-young-minmuscle-maxweight", 1}}},
     };
     return all;

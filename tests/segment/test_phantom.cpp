@@ -130,7 +130,9 @@ TEST(HumanoidPhantom, TiltedBodyKeepsItsAxisWithinThreeDegreesAndEachLegOnItsSid
     EXPECT_GE(agree[segment::kTrunk], 0.95);
     // Each leg keeps its side down to the foot (a fixed vertical plane through the crotch gave
     // 0.771 / 0.776). What the right leg still misses is its top, which the lean lifts above the
-    // horizontal crotch section: that goes to the trunk.
+    // horizontal crotch section: that goes to the trunk, and since segment.body 13 so does a
+    // little more of it next to the gap between the legs, which the pubic V takes (0.776 ->
+    // 0.750: a phantom has no groin folds).
     EXPECT_GE(agree[segment::kLegLeft], 0.93);
-    EXPECT_GE(agree[segment::kLegRight], 0.77);
+    EXPECT_GE(agree[segment::kLegRight], 0.74);
 }
