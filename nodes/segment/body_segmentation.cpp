@@ -531,29 +531,36 @@ void Segmenter::labelVertices() {
     std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
     geodesic_.assign(n, std::numeric_limits<float>::infinity());
     std::vector<std::int32_t> owner(n, kUnlabelled);
-    // Leg seeds: the skin of the leg loops just below the crotch (a merged loop of touching legs
-    // is shared at the midline), so a hand hanging there, a loop of its own, seeds nothing.
-    const double zSeed = zCrotch - 0.025, uMid = (legLeft_.x() + legRight_.x()) / 2;
-    std::vector<const SectionLoop*> legLoops;
-    const std::vector<SectionLoop> seedSection = slicer_->section(zSeed);
-    for (const Vec2& centre : {legLeft_, legRight_}) {
-        const SectionLoop* best = nullptr;
-        double bestDistance = 1e300;
-        for (const auto& loop : seedSection)
-            if (loop.closed) {
-                double d = loop.contains(centre) ? 0 : (loop.centroid() - centre).norm();
-                if (d < bestDistance) bestDistance = d, best = &loop;
-            }
-        if (best) legLoops.push_back(best);
-    }
-    auto onLegLoop = [&](const Vec2& uv) {
-        for (const SectionLoop* loop : legLoops) {
-            Vec2 c = loop->centroid();
-            double reach = 0;
-            for (const Vec2& q : loop->points) reach = std::max(reach, (q - c).norm());
-            if ((uv - c).norm() <= 1.05 * reach + 0.005) return true;
+    // Leg seeds: the skin of the leg loops in the 5 cm below the crotch, each vertex judged by the
+    // section loop it lies on at its own height (a merged loop of touching legs is shared at the
+    // midline), so a hand hanging there or resting on a thigh, a loop of its own, seeds nothing
+    // (segment.body 13: a test of distance from the leg loop's centre let the hand of MakeHuman's
+    // thin female, arms touching, seed a leg, which then took its forearm: arms 0.164).
+    const double zSeedLow = zCrotch - 0.05, uMid = (legLeft_.x() + legRight_.x()) / 2;
+    const int kSeedLow = sliceIndex(zSeedLow), kSeedHigh = sliceIndex(zCrotch);
+    std::vector<std::vector<std::size_t>> legLoops(std::size_t(kSeedHigh - kSeedLow + 1));
+    for (int k = kSeedLow; k <= kSeedHigh; ++k)
+        for (const Vec2& centre : {legLeft_, legRight_}) {
+            const auto& loops = slices_[std::size_t(k)];
+            std::optional<std::size_t> best;
+            double bestDistance = 1e300;
+            for (std::size_t l = 0; l < loops.size(); ++l)
+                if (loops[l].closed) {
+                    double d = loops[l].contains(centre) ? 0 : (loops[l].centroid() - centre).norm();
+                    if (d < bestDistance) bestDistance = d, best = l;
+                }
+            if (best) legLoops[std::size_t(k - kSeedLow)].push_back(*best);
         }
-        return false;
+    auto onLegLoop = [&](const Vec2& uv, double z) {
+        const int k = sliceIndex(z);
+        const auto& loops = slices_[std::size_t(k)];
+        std::optional<std::size_t> nearest;
+        double best = 1e300;
+        for (std::size_t l = 0; l < loops.size(); ++l)
+            for (const Vec2& q : loops[l].points)
+                if (double d = (q - uv).squaredNorm(); d < best) best = d, nearest = l;
+        const auto& legs = legLoops[std::size_t(k - kSeedLow)];
+        return nearest && std::find(legs.begin(), legs.end(), *nearest) != legs.end();
     };
     for (std::size_t i = 0; i < n; ++i) {
         if (labels[i] != kUnlabelled) continue;
@@ -565,7 +572,7 @@ void Segmenter::labelVertices() {
             double sign = s == 0 ? 1 : -1, za = axilla_[s].z();
             if (sign * d > halfWidth_ && p.z() >= za - 0.03 && p.z() <= za + 0.1) seed = s == 0 ? kArmLeft : kArmRight;
         }
-        if (p.z() < zCrotch && p.z() > zCrotch - 0.05 && onLegLoop(uv)) seed = uv.x() >= uMid ? kLegLeft : kLegRight;
+        if (p.z() < zCrotch && p.z() > zSeedLow && onLegLoop(uv, p.z())) seed = uv.x() >= uMid ? kLegLeft : kLegRight;
         if (seed != kUnlabelled) owner[i] = seed, geodesic_[i] = 0, queue.emplace(0.0f, std::uint32_t(i));
     }
     Adjacency adj = adjacencyOf(mesh_);

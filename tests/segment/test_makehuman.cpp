@@ -2,6 +2,7 @@
 // bodies: labels, trunk axis and the circumference profile against the true segmentation.
 #include "support.h"
 
+#include "hw/subjects/mesh_subjects.h"
 #include "nodes/measure/trunk_profile.h"
 #include "nodes/segment/body_segmentation.h"
 
@@ -165,3 +166,45 @@ TEST(SmplBody, TPoseIsSegmentedWithLateralArmsOrFlaggedUnreliable) {
         EXPECT_LT(armR / nR, -body.frame.lateralHalfWidth);
     }
 }
+
+namespace {
+
+struct PosedSubject {
+    const char* name;
+    hw::MakeHumanBuild build;
+    const char* pose;
+};
+
+class PosedMakeHuman : public ::testing::TestWithParam<PosedSubject> {};
+
+} // namespace
+
+// The issue's postures on MakeHuman builds, truth from the rig: trunk at least 95% and each limb
+// at least 90% correct. Measured with segment.body 14 on 5 builds x 4 postures (rest, arms
+// relaxed, arms touching, legs touching): trunk 0.958-1.000, arms 0.942-0.988, legs 0.960-0.998.
+// These four are the hardest of them: the thin female's hand rests on her thigh (it seeded the
+// leg, which took the forearm: arms 0.164 with segment.body 13), the average female's touching
+// thighs give the lowest trunk, the obese male's the lowest arms and legs.
+TEST_P(PosedMakeHuman, LabelsAgreeWithTheRigInTheIssuesPostures) {
+    const std::string data = hw::findSharedData();
+    if (data.empty()) GTEST_SKIP() << "../shared/data not found";
+    const PosedSubject& s = GetParam();
+    hw::Subject subject = hw::makeHumanSubject(data, s.build, s.pose);
+    segment::BodySegmentation body = segment::segmentBody(subject.mesh);
+    std::vector<double> agree = segment::labelAgreement(subject.mesh.labels, body.labels);
+    std::printf("  %s %s: trunk %.3f arm L %.3f R %.3f leg L %.3f R %.3f\n", s.name, s.pose, agree[segment::kTrunk],
+                agree[segment::kArmLeft], agree[segment::kArmRight], agree[segment::kLegLeft], agree[segment::kLegRight]);
+    EXPECT_GE(agree[segment::kTrunk], 0.95);
+    for (int p = segment::kArmLeft; p <= segment::kLegRight; ++p) EXPECT_GE(agree[p], 0.90) << segment::partName(p);
+}
+
+INSTANTIATE_TEST_SUITE_P(Postures, PosedMakeHuman,
+                         ::testing::Values(PosedSubject{"female_thin", {0, 0.5, 0}, "arms-touching"},
+                                           PosedSubject{"female_average", {0, 0.5, 0.5}, "legs-touching"},
+                                           PosedSubject{"male_obese", {1, 0, 1}, "legs-touching"},
+                                           PosedSubject{"male_obese", {1, 0, 1}, "arms-relaxed"}),
+                         [](const auto& info) {
+                             std::string name = std::string(info.param.name) + "_" + info.param.pose;
+                             for (char& c : name) if (c == '-') c = '_';
+                             return name;
+                         });
