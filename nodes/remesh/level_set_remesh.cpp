@@ -145,6 +145,20 @@ std::vector<std::uint32_t> trianglesNear(const io::Mesh& mesh, const std::vector
     return out;
 }
 
+/// The zero of f's samples on the fine lattice, by volumeToMesh: inactive voxels take the sign of
+/// their side, so the band's edges are not read as surface.
+io::Mesh contourSamples(const std::vector<Coord>& index, const std::vector<float>& values, const ContourOptions& o) {
+    float background = 0;
+    for (float v : values) background = std::max(background, std::abs(v));
+    auto grid = openvdb::FloatGrid::create(std::max(background, 1e-6f));
+    grid->setTransform(openvdb::math::Transform::createLinearTransform(o.voxel));
+    grid->setGridClass(openvdb::GRID_LEVEL_SET);
+    auto acc = grid->getAccessor();
+    for (std::size_t i = 0; i < index.size(); ++i) acc.setValue(index[i], values[i]);
+    openvdb::tools::signedFloodFill(grid->tree());
+    return fromSoup(vdb::signedDistanceToMesh(*grid, 0.0, o.adaptivity));
+}
+
 } // namespace
 
 io::Mesh contourImplicit(const ImplicitFunction& f, const io::Vec3f& lo, const io::Vec3f& hi, const ContourOptions& o) {
@@ -188,36 +202,51 @@ io::Mesh contourImplicit(const ImplicitFunction& f, const io::Vec3f& lo, const i
                 if (near) cells.emplace_back(c.lo[0] + i, c.lo[1] + j, c.lo[2] + k);
             }
     if (cells.empty()) throw RemeshError("the implicit function has no zero crossing inside the scan's bounding box");
-    const std::size_t fineCount = cells.size() * std::size_t(factor) * factor * factor;
-    if (fineCount > o.maxSamples)
-        throw RemeshError(fmt::format("the surface band needs {} samples at {} m, over the bound of {}: wrong units, or a larger voxel",
-                                      fineCount, o.voxel, o.maxSamples));
-    std::vector<io::Vec3f> fine;
+    // The coarse lattice misses zero sets thinner than a coarse cell (a gap of a few millimetres
+    // between touching thighs reads as inside at every coarse corner around it), so the surface
+    // can run out of the band, and a piece with such a hole is open: all of a MakeHuman body's
+    // surface was dropped for 36 edges of one (remesh.poisson 8). The band grows by the coarse
+    // cells around every open edge until the surface closes, a bounded number of times.
+    constexpr int kGrowthRounds = 16;
+    std::set<Coord> band(cells.begin(), cells.end());
     std::vector<Coord> fineIndex;
-    fine.reserve(fineCount), fineIndex.reserve(fineCount);
-    for (const Coord& cell : cells)
-        for (int dk = 0; dk < factor; ++dk)
-            for (int dj = 0; dj < factor; ++dj)
-                for (int di = 0; di < factor; ++di) {
-                    Coord ijk(cell[0] * factor + di, cell[1] * factor + dj, cell[2] * factor + dk);
-                    fineIndex.push_back(ijk);
-                    fine.push_back({float(ijk[0] * o.voxel), float(ijk[1] * o.voxel), float(ijk[2] * o.voxel)});
-                }
     std::vector<float> fineValues;
-    f(fine, fineValues);
-    float background = 0;
-    for (float v : fineValues) background = std::max(background, std::abs(v));
-    auto grid = openvdb::FloatGrid::create(std::max(background, 1e-6f));
-    grid->setTransform(openvdb::math::Transform::createLinearTransform(o.voxel));
-    grid->setGridClass(openvdb::GRID_LEVEL_SET);
-    auto acc = grid->getAccessor();
-    for (std::size_t i = 0; i < fine.size(); ++i) acc.setValue(fineIndex[i], fineValues[i]);
-    // Inactive voxels take the sign of their side, so the band's edges are not read as surface.
-    openvdb::tools::signedFloodFill(grid->tree());
-    io::Mesh mesh = fromSoup(vdb::signedDistanceToMesh(*grid, 0.0, o.adaptivity));
-    // Where the band ends the flood-filled sign can disagree with f and leave open sheets, well
-    // away from the surface; the surface itself is closed. Keep the closed pieces only.
-    return closedPiecesOnly(dropUnused(mesh));
+    for (int round = 0;; ++round) {
+        const std::size_t fineCount = fineIndex.size() + cells.size() * std::size_t(factor) * factor * factor;
+        if (fineCount > o.maxSamples)
+            throw RemeshError(fmt::format("the surface band needs {} samples at {} m, over the bound of {}: wrong units, or a larger voxel",
+                                          fineCount, o.voxel, o.maxSamples));
+        std::vector<io::Vec3f> added;
+        for (const Coord& cell : cells)
+            for (int dk = 0; dk < factor; ++dk)
+                for (int dj = 0; dj < factor; ++dj)
+                    for (int di = 0; di < factor; ++di) {
+                        Coord ijk(cell[0] * factor + di, cell[1] * factor + dj, cell[2] * factor + dk);
+                        fineIndex.push_back(ijk);
+                        added.push_back({float(ijk[0] * o.voxel), float(ijk[1] * o.voxel), float(ijk[2] * o.voxel)});
+                    }
+        std::vector<float> addedValues;
+        f(added, addedValues);
+        fineValues.insert(fineValues.end(), addedValues.begin(), addedValues.end());
+        io::Mesh mesh = dropUnused(contourSamples(fineIndex, fineValues, o));
+        cells.clear();
+        if (round < kGrowthRounds) {
+            io::EdgeUses uses = io::countEdgeUses(mesh.triangles);
+            for (const io::Triangle& t : mesh.triangles)
+                for (int i = 0; i < 3; ++i) {
+                    if (uses[io::triangleEdgeKey(t, i)] == 2) continue;
+                    const io::Vec3f& p = mesh.positions[t[i]];
+                    Coord home(int(std::floor(p[0] / coarse)), int(std::floor(p[1] / coarse)), int(std::floor(p[2] / coarse)));
+                    for (int dk = -1; dk <= 1; ++dk)
+                        for (int dj = -1; dj <= 1; ++dj)
+                            for (int di = -1; di <= 1; ++di)
+                                if (Coord next = home.offsetBy(di, dj, dk); band.insert(next).second) cells.push_back(next);
+                }
+        }
+        // Open sheets can remain where the flood-filled sign disagrees with f far from the
+        // surface (and on the last round); the closed pieces are the surface.
+        if (cells.empty()) return closedPiecesOnly(mesh);
+    }
 }
 
 bool moveOntoZero(const ImplicitFunction& f, io::Mesh& mesh, double voxel, int steps) {

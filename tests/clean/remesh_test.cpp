@@ -3,6 +3,7 @@
 #include "synthetic_scan.h"
 
 #include "graph/registry.h"
+#include "io/mesh_topology.h"
 #include "hw/phantoms.h"
 #include "nodes/clean/mesh_geometry.h"
 #include "nodes/clean/scan_cleaning.h"
@@ -277,6 +278,44 @@ TEST(RemeshContour, VerticesMoveOntoTheZeroOfASteepFunction) {
     EXPECT_TRUE(remesh::moveOntoZero(step, m, voxel, 2));
     EXPECT_LT(radialError(m, r), 1e-5);
     std::cout << "radial error " << before * 1e3 << " mm -> " << radialError(m, r) * 1e3 << " mm\n";
+}
+
+TEST(RemeshContour, AGapThinnerThanACoarseCellStillClosesTheSurface) {
+    // A ball of radius 6 cm cut by a 6 mm slab between two coarse lattice planes (coarse cell
+    // 16 mm, voxel 4 mm): every coarse sample around the slab is inside, so the band found on the
+    // coarse lattice reaches into the slab only at the rim, and the slab's faces ran out of it.
+    // The two halves came out open and were dropped: no surface at all (remesh.poisson 7).
+    const double r = 0.06, gapLo = 0.005, gapHi = 0.011;
+    remesh::ImplicitFunction cut = [&](const std::vector<io::Vec3f>& points, std::vector<float>& values) {
+        values.resize(points.size());
+        for (std::size_t i = 0; i < points.size(); ++i) {
+            const io::Vec3f& p = points[i];
+            double ball = std::sqrt(double(p[0]) * p[0] + double(p[1]) * p[1] + double(p[2]) * p[2]) - r;
+            double slab = std::min(p[0] - gapLo, gapHi - p[0]); // > 0 inside the slab
+            values[i] = float(std::max(ball, slab));
+        }
+    };
+    remesh::ContourOptions o;
+    o.voxel = 0.004;
+    io::Mesh m = remesh::contourImplicit(cut, {-0.07f, -0.07f, -0.07f}, {0.07f, 0.07f, 0.07f}, o);
+    std::uint32_t pieces = 0;
+    clean::vertexComponents(m, &pieces);
+    EXPECT_EQ(pieces, 2u);
+    io::EdgeUses uses = io::countEdgeUses(m.triangles);
+    for (const auto& [edge, n] : uses) ASSERT_EQ(n, 2) << "an open or non-manifold edge";
+    // Enclosed volume against the ball less the slab, pi (r^2 x - x^3 / 3) between its planes:
+    // within 3% (a 4 mm voxel rounds the slab's 6 mm and the ball's edge).
+    double volume = 0;
+    for (const io::Triangle& t : m.triangles) {
+        const io::Vec3f &a = m.positions[t[0]], &b = m.positions[t[1]], &c = m.positions[t[2]];
+        volume += (double(a[0]) * (double(b[1]) * c[2] - double(b[2]) * c[1]) - double(a[1]) * (double(b[0]) * c[2] - double(b[2]) * c[0]) +
+                   double(a[2]) * (double(b[0]) * c[1] - double(b[1]) * c[0])) / 6;
+    }
+    const double kPi = 3.14159265358979323846;
+    auto slice = [&](double x) { return kPi * (r * r * x - x * x * x / 3); };
+    const double truth = 4 * kPi * r * r * r / 3 - (slice(gapHi) - slice(gapLo));
+    std::cout << "volume " << std::abs(volume) * 1e6 << " cm^3 against " << truth * 1e6 << " cm^3\n";
+    EXPECT_NEAR(std::abs(volume), truth, 0.03 * truth);
 }
 
 TEST(RemeshContour, MovesThatWouldMakeTheSurfaceCrossItselfAreUndone) {
