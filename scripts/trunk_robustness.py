@@ -5,7 +5,7 @@ it (holes, noise, floor, outliers; cleaned, remeshed, segmented), by pipelines/t
 The report counts how often the scan's value leaves the ISO 20685-1 allowance around the source's.
 
 Usage: scripts/trunk_robustness.py [--soma build/rel/soma] [--cache DIR] [--report docs/trunk_robustness.md]
-       [--quick]   (2 subjects instead of 20)
+       [--quick]   (2 subjects instead of 20)   [--note TEXT]   (added under the introduction)
 Needs ../shared/data/makehuman (or $SOMA_SHARED_DATA). Cold: about 16 s per subject on 2 cores.
 """
 import argparse, csv, os, subprocess, sys, tempfile, time
@@ -57,6 +57,7 @@ def main():
     ap.add_argument("--cache", default=os.environ.get("SOMA_CACHE", ".soma-cache"))
     ap.add_argument("--report", default="docs/trunk_robustness.md")
     ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--note", default="", help="text added to the report under its introduction")
     a = ap.parse_args()
     subjects = [(b, p) for b in BUILDS for p in POSES]
     if a.quick:
@@ -85,7 +86,7 @@ def main():
            "pipeline `pipelines/trunk_robustness.yaml`. A difference is scan - source. Allowances: ISO 20685-1 "
            "by kind (4 mm breadths and heights, 5 mm depths and lengths, 9 mm large girths), 1% of the source's value for "
            "volumes and ratios (the issue's rule), also used here for areas and curvatures, which ISO 20685-1 does not list.",
-           "", f"{len(rows) + len(flagged)} subjects measured, {len(failures)} failed; {wall:.0f} s wall for the runs. "
+           "", *([a.note, ""] if a.note else []), f"{len(rows) + len(flagged)} subjects measured, {len(failures)} failed; {wall:.0f} s wall for the runs. "
            f"{len(flagged)} flagged unreliable by segment.body or measure.trunk_profiles (listed below, with their "
            "reason) are left out of the table: the tool says their figures are not to be used.", "",
            "| descriptor | allowance | n | mean diff | mean abs diff | largest abs diff (subject) | outside |",

@@ -223,6 +223,12 @@ void Segmenter::sliceBody() {
     tbb::parallel_for(std::size_t(0), slices_.size(), [&](std::size_t k) { slices_[k] = slicer_->section(sliceHeight(int(k))); });
 }
 
+double segmentDistanceSquared(const Vec2& p, const Vec2& a, const Vec2& b) {
+    const Vec2 ab = b - a;
+    const double t = ab.squaredNorm() > 0 ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+    return (a + t * ab - p).squaredNorm();
+}
+
 int loopContaining(const std::vector<SectionLoop>& loops, const Vec2& p) {
     for (std::size_t i = 0; i < loops.size(); ++i)
         if (loops[i].closed && loops[i].contains(p)) return int(i);
@@ -242,7 +248,13 @@ void Segmenter::findCrotch() {
         double tl = chordLength(loops, left, apDir), tr = chordLength(loops, right, apDir);
         Vec2 mid = (left + right) / 2, interval;
         double tm = chordLength(loops, mid, apDir, &interval);
-        if (tm > 0 && tm >= 0.98 * std::min(tl, tr)) {
+        // The thickness midway is taken just beside the midline, on both sides: on the midline a
+        // gluteal cleft shortens the chord on a source mesh, while a scan's remesh bridges it
+        // (the scanner does not see into it), and the legs joined 13 mm lower on the scans
+        // (docs/trunk_robustness.md; segment.body 18).
+        const Vec2 beside(0.1 * (left.x() - right.x()), 0);
+        double tBeside = std::min(chordLength(loops, mid + beside, apDir), chordLength(loops, mid - beside, apDir));
+        if (tm > 0 && tBeside >= 0.98 * std::min(tl, tr)) {
             kCrotch_ = k;
             legLeft_ = left, legRight_ = right;
             Vec2 uv(mid.x(), mid.y() + (interval.x() + interval.y()) / 2);
@@ -551,16 +563,24 @@ void Segmenter::labelVertices() {
                 }
             if (best) legLoops[std::size_t(k - kSeedLow)].push_back(*best);
         }
-    auto onLegLoop = [&](const Vec2& uv, double z) {
-        const int k = sliceIndex(z);
+    // A vertex lies on a loop when the loop's polyline passes within a section step of it in one
+    // of the two slices around it: one a few millimetres off a slice plane is that close to the
+    // loop of its own surface, while a finger beside a thigh is not, whichever loop is nearest.
+    auto nearestLoopIsLeg = [&](const Vec2& uv, int k) {
         const auto& loops = slices_[std::size_t(k)];
         std::optional<std::size_t> nearest;
-        double best = 1e300;
+        double best = step_ * step_;
         for (std::size_t l = 0; l < loops.size(); ++l)
-            for (const Vec2& q : loops[l].points)
-                if (double d = (q - uv).squaredNorm(); d < best) best = d, nearest = l;
+            for (std::size_t a = 0, m = loops[l].points.size(); a + (loops[l].closed ? 0 : 1) < m; ++a)
+                if (double d = segmentDistanceSquared(uv, loops[l].points[a], loops[l].points[(a + 1) % m]); d < best) best = d, nearest = l;
         const auto& legs = legLoops[std::size_t(k - kSeedLow)];
         return nearest && std::find(legs.begin(), legs.end(), *nearest) != legs.end();
+    };
+    auto onLegLoop = [&](const Vec2& uv, double z) {
+        const int below = int(std::floor((z - z0_) / step_ - 0.5));
+        for (int k : {below, below + 1})
+            if (k >= kSeedLow && k <= kSeedHigh && nearestLoopIsLeg(uv, k)) return true;
+        return false;
     };
     for (std::size_t i = 0; i < n; ++i) {
         if (labels[i] != kUnlabelled) continue;

@@ -37,7 +37,8 @@ TEST_P(BuiltinPose, LimbsAndTrunkAgreeWithTheBodysParts) {
         if (l.name == "crotch") std::printf("    truth crotch at (%.3f, %.3f, %.3f)\n", l.position.x(), l.position.y(), l.position.z());
     // The crotch landmark is the top of the gap between the legs (the body's own: where its
     // midline leaves the skin, or where it passes from trunk to legs when they touch). Measured
-    // with segment.body 13: -12 mm arms relaxed and touching, +9 mm legs touching (segment.body 12
+    // with segment.body 13: -12 mm arms relaxed and touching, +9 mm legs touching (+4 mm with
+    // segment.body 18, whose legs join at 0.770 m instead of 0.775 m; segment.body 12
     // kept the legs' joined level on a mesh without the `measured` flag: +26 mm).
     double ours = std::nan(""), truth = std::nan("");
     for (const auto& [name, p] : body.landmarks)
@@ -61,7 +62,8 @@ INSTANTIATE_TEST_SUITE_P(Poses, BuiltinPose, ::testing::Values("arms-relaxed", "
 // docs/validation.md). Each leg must keep at least 90% of its own vertices and give at most 1%
 // to the other leg (measured with segment.body 3: 0.917 / 0.918 and 0.16% for the obese female,
 // 0.930 / 0.932 and 0.15% for the obese male legs touching, 0.952-0.956 and 0 arms relaxed, at 6 mm;
-// segment.body 13: 0.941-0.943 arms relaxed, the pubic V giving the trunk the thighs' tops beside the gap).
+// segment.body 13: 0.941-0.943 arms relaxed, the pubic V giving the trunk the thighs' tops beside the gap;
+// segment.body 18: 0.911 / 0.912 obese female legs touching, 0.934 / 0.943 average female / male arms relaxed).
 TEST(TouchingThighs, EachLegKeepsItsOwnVertices) {
     for (auto [preset, pose] : {std::pair{"female-obese", "legs-touching"}, {"male-obese", "legs-touching"}, {"female-average", "arms-relaxed"},
                                 {"male-average", "arms-relaxed"}}) {

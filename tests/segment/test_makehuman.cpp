@@ -180,11 +180,11 @@ class PosedMakeHuman : public ::testing::TestWithParam<PosedSubject> {};
 } // namespace
 
 // The issue's postures on MakeHuman builds, truth from the rig: trunk at least 95% and each limb
-// at least 90% correct. Measured with segment.body 14 on 5 builds x 4 postures (rest, arms
-// relaxed, arms touching, legs touching): trunk 0.958-1.000, arms 0.942-0.988, legs 0.960-0.998.
-// These four are the hardest of them: the thin female's hand rests on her thigh (it seeded the
-// leg, which took the forearm: arms 0.164 with segment.body 13), the average female's touching
-// thighs give the lowest trunk, the obese male's the lowest arms and legs.
+// at least 90% correct. Measured with segment.body 18 on 5 builds x 4 postures (rest, arms
+// relaxed, arms touching, legs touching): trunk 0.975-1.000, arms 0.942-0.988, legs 0.957-0.994.
+// These four were the hardest with segment.body 14: the thin female's hand rests on her thigh (it
+// seeded the leg, which took the forearm: arms 0.164 with segment.body 13), the average female's
+// touching thighs gave the lowest trunk, the obese male's the lowest arms and legs.
 TEST_P(PosedMakeHuman, LabelsAgreeWithTheRigInTheIssuesPostures) {
     const std::string data = hw::findSharedData();
     if (data.empty()) GTEST_SKIP() << "../shared/data not found";
