@@ -59,6 +59,9 @@ def main():
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--note", default="", help="text added to the report under its introduction")
     a = ap.parse_args()
+    if not os.access(a.soma, os.X_OK):
+        print(f"{a.soma}: no soma binary there (build it with scripts/setup.sh, or pass --soma)", file=sys.stderr)
+        return 2
     subjects = [(b, p) for b in BUILDS for p in POSES]
     if a.quick:
         subjects = [subjects[0], subjects[-1]]
