@@ -15,6 +15,7 @@
 #include <unistd.h>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 namespace fs = std::filesystem;
@@ -162,5 +163,40 @@ TEST(TrunkPipeline, ScannedThighsKeepTheirSideWhereTheRemeshFusesThem) {
     ASSERT_GT(legs, 1000u);
     std::printf("  %zu thigh vertices, %zu labelled as the other leg\n", legs, wrongSide);
     EXPECT_LE(double(wrongSide) / double(legs), 0.005);
+    fs::remove_all(dir);
+}
+
+// The trunk measured on a virtual scan against the same tool on its source mesh (issue 7's
+// robustness criterion, one subject of pipelines/trunk_robustness.yaml): MakeHuman's average
+// male at rest, where the scan's remesh bridges the gluteal cleft. With segment.body 14 the legs
+// joined 30 mm lower on the scan: trunk height +30.1 mm, trunk volume +7.1%, hip girth +25.0 mm.
+// ISO 20685-1 allowances: 5 mm for a length, 9 mm for a large girth; 1% for a volume.
+TEST(TrunkPipeline, ScannedTrunkMatchesItsSourceWithinTheAllowances) {
+    if (test::sharedData("makehuman/base.obj").empty()) GTEST_SKIP() << "../shared/data/makehuman not found";
+    fs::path dir = workDir("robustness");
+    SomaRun run = runSoma(dir, std::string("run '") + SOMA_PIPELINES + "/trunk_robustness.yaml' --cache cache --quiet --set gender=1 "
+                                                                  "--set pose=rest --set seed=112 --set scan.data_dir='" SOMA_SHARED_DATA "'");
+    ASSERT_EQ(run.rc, 0) << run.output;
+    auto summary = [&](const char* file) {
+        std::ifstream in(dir / "results/trunk_robustness" / file);
+        std::string header, row;
+        std::getline(in, header), std::getline(in, row);
+        std::map<std::string, double> values;
+        std::stringstream h(header), r(row);
+        for (std::string name, cell; std::getline(h, name, ',') && std::getline(r, cell, ',');)
+            if (!cell.empty() && cell.front() != '"') values[name] = std::stod(cell);
+        return values;
+    };
+    auto scan = summary("trunk.summary.csv"), source = summary("source.summary.csv");
+    ASSERT_TRUE(scan.count("trunk_height [m]") && source.count("trunk_height [m]")) << run.output;
+    const double height = scan["trunk_height [m]"] - source["trunk_height [m]"];
+    const double volume = scan["trunk_volume [m^3]"] / source["trunk_volume [m^3]"] - 1;
+    const double hip = scan["hip_girth [m]"] - source["hip_girth [m]"], waist = scan["waist_girth [m]"] - source["waist_girth [m]"];
+    std::printf("  scan - source: trunk height %+.1f mm, trunk volume %+.2f%%, waist %+.1f mm, hip %+.1f mm\n", 1e3 * height, 100 * volume,
+                1e3 * waist, 1e3 * hip);
+    EXPECT_LT(std::abs(height), 0.005);
+    EXPECT_LT(std::abs(volume), 0.01);
+    EXPECT_LT(std::abs(waist), 0.009);
+    EXPECT_LT(std::abs(hip), 0.009);
     fs::remove_all(dir);
 }
