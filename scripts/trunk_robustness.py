@@ -62,13 +62,14 @@ def main():
     if not os.access(a.soma, os.X_OK):
         print(f"{a.soma}: no soma binary there (build it with scripts/setup.sh, or pass --soma)", file=sys.stderr)
         return 2
-    subjects = [(b, p) for b in BUILDS for p in POSES]
+    # Each subject keeps its scan seed in --quick, so the quick run is a part of the full one.
+    subjects = [(b, p, 100 + i) for i, (b, p) in enumerate((b, p) for b in BUILDS for p in POSES)]
     if a.quick:
         subjects = [subjects[0], subjects[-1]]
     rows, flagged, failures, wall = [], [], [], 0.0
     with tempfile.TemporaryDirectory() as tmp:
-        for i, (build, pose) in enumerate(subjects):
-            got, error = run_subject(a.soma, a.cache, os.path.join(tmp, str(i)), build, pose, 100 + i)
+        for i, (build, pose, seed) in enumerate(subjects):
+            got, error = run_subject(a.soma, a.cache, os.path.join(tmp, str(i)), build, pose, seed)
             label = f"{build[0]}, {pose}"
             if error:
                 failures.append((label, error))
