@@ -71,14 +71,14 @@ std::size_t latticeSize(const Lattice& l) {
     return n;
 }
 
-io::Mesh closedPiecesOnly(const io::Mesh& mesh) {
-    io::EdgeUses uses = io::countEdgeUses(mesh.triangles);
+/// `uses`: io::countEdgeUses(mesh.triangles).
+io::Mesh closedPiecesOnly(const io::Mesh& mesh, const io::EdgeUses& uses) {
     std::uint32_t count = 0;
     std::vector<std::uint32_t> component = clean::vertexComponents(mesh, &count);
     std::vector<bool> open(count, false);
     for (const io::Triangle& t : mesh.triangles)
         for (int i = 0; i < 3; ++i)
-            if (uses[io::triangleEdgeKey(t, i)] != 2) open[component[t[i]]] = true;
+            if (uses.at(io::triangleEdgeKey(t, i)) != 2) open[component[t[i]]] = true;
     std::vector<bool> keep(mesh.vertexCount());
     for (std::size_t v = 0; v < keep.size(); ++v) keep[v] = !open[component[v]];
     return clean::compactMesh(mesh, keep, std::vector<bool>(mesh.triangleCount(), true), true);
@@ -229,12 +229,12 @@ io::Mesh contourImplicit(const ImplicitFunction& f, const io::Vec3f& lo, const i
         f(added, addedValues);
         fineValues.insert(fineValues.end(), addedValues.begin(), addedValues.end());
         io::Mesh mesh = dropUnused(contourSamples(fineIndex, fineValues, o));
+        const io::EdgeUses uses = io::countEdgeUses(mesh.triangles);
         cells.clear();
         if (round < kGrowthRounds) {
-            io::EdgeUses uses = io::countEdgeUses(mesh.triangles);
             for (const io::Triangle& t : mesh.triangles)
                 for (int i = 0; i < 3; ++i) {
-                    if (uses[io::triangleEdgeKey(t, i)] == 2) continue;
+                    if (uses.at(io::triangleEdgeKey(t, i)) == 2) continue;
                     const io::Vec3f& p = mesh.positions[t[i]];
                     Coord home(int(std::floor(p[0] / coarse)), int(std::floor(p[1] / coarse)), int(std::floor(p[2] / coarse)));
                     for (int dk = -1; dk <= 1; ++dk)
@@ -245,7 +245,7 @@ io::Mesh contourImplicit(const ImplicitFunction& f, const io::Vec3f& lo, const i
         }
         // Open sheets can remain where the flood-filled sign disagrees with f far from the
         // surface (and on the last round); the closed pieces are the surface.
-        if (cells.empty()) return closedPiecesOnly(mesh);
+        if (cells.empty()) return closedPiecesOnly(mesh, uses);
     }
 }
 

@@ -117,6 +117,7 @@ private:
     int sliceIndex(double z) const { return std::clamp(int(std::floor((z - z0_) / step_)), 0, int(slices_.size()) - 1); }
     double sliceHeight(int k) const { return z0_ + (k + 0.5) * step_; }
     double midline(double z) const; ///< u of the body midline at height z
+    double legMidline() const { return (legLeft_.x() + legRight_.x()) / 2; } ///< u midway between the leg centres at the crotch
     SideLimit sideLimit(const std::vector<double>& thickness, int centre, int side) const;
     void issue(std::string what) { out_.issues.push_back(std::move(what)); }
     void landmark(const std::string& name, const Vec3& p) { out_.landmarks.emplace_back(name, p); }
@@ -391,7 +392,7 @@ void Segmenter::findNeck() {
 double Segmenter::midline(double z) const {
     double za = crotch_.z(), zb = sliceHeight(kNeck_);
     double t = std::clamp((z - za) / (zb - za), 0.0, 1.0);
-    double ua = (legLeft_.x() + legRight_.x()) / 2;
+    double ua = legMidline();
     return ua + t * (neckU_ - ua);
 }
 
@@ -548,7 +549,7 @@ void Segmenter::labelVertices() {
     // midline), so a hand hanging there or resting on a thigh, a loop of its own, seeds nothing
     // (segment.body 13: a test of distance from the leg loop's centre let the hand of MakeHuman's
     // thin female, arms touching, seed a leg, which then took its forearm: arms 0.164).
-    const double zSeedLow = zCrotch - 0.05, uMid = (legLeft_.x() + legRight_.x()) / 2;
+    const double zSeedLow = zCrotch - 0.05, uMid = legMidline();
     const int kSeedLow = sliceIndex(zSeedLow), kSeedHigh = sliceIndex(zCrotch);
     std::vector<std::vector<std::size_t>> legLoops(std::size_t(kSeedHigh - kSeedLow + 1));
     for (int k = kSeedLow; k <= kSeedHigh; ++k)
@@ -642,7 +643,7 @@ void Segmenter::sideLegsBySection() {
     // where the second is a leg's (half the largest's area at least: two legs at one height are
     // alike, joined hands are less); a lone loop that spans the plane is touching legs, parted at
     // its centroid; anything else (one leg's loop, no loop) keeps the offset of the section above.
-    std::vector<double> mid(below, (legLeft_.x() + legRight_.x()) / 2);
+    std::vector<double> mid(below, legMidline());
     for (std::size_t k = below; k-- > 0;) {
         if (k + 1 < below) mid[k] = mid[k + 1];
         std::vector<LoopSide> loops = sides[k];
@@ -679,7 +680,7 @@ void Segmenter::sideLegsBySection() {
 void Segmenter::growPelvis() {
     auto& labels = out_.labels;
     const double zCrotch = crotch_.z(), vCrotch = crotch_.dot(anterior_), zBottom = crotchBottom_.z();
-    const double uMid = (legLeft_.x() + legRight_.x()) / 2, halfSpan = (legLeft_.x() - legRight_.x()) / 2;
+    const double uMid = legMidline(), halfSpan = (legLeft_.x() - legRight_.x()) / 2;
     auto candidate = [&](std::uint32_t i) {
         Vec3 p = toVec3(mesh_.positions[i]);
         if (labels[i] != kUnlabelled || p.z() >= zCrotch) return false;
