@@ -55,10 +55,11 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--soma", default="build/release/soma", help="the soma binary (scripts/setup.sh builds build/release)")
     ap.add_argument("--cache", default=os.environ.get("SOMA_CACHE", ".soma-cache"))
-    ap.add_argument("--report", default="docs/trunk_robustness.md")
+    ap.add_argument("--report", help="default docs/trunk_robustness.md; with --quick, trunk_robustness_quick.md (the full report stays)")
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--note", default="", help="text added to the report under its introduction")
     a = ap.parse_args()
+    a.report = a.report or ("trunk_robustness_quick.md" if a.quick else "docs/trunk_robustness.md")
     if not os.access(a.soma, os.X_OK):
         print(f"{a.soma}: no soma binary there (build it with scripts/setup.sh, or pass --soma)", file=sys.stderr)
         return 2
