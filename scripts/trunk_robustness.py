@@ -13,6 +13,7 @@ import argparse, csv, os, subprocess, sys, tempfile, time
 BUILDS = [("female thin", 0, 0.5, 0), ("female average", 0, 0.5, 0.5), ("female obese", 0, 0.5, 1),
           ("male average", 1, 0.5, 0.5), ("male obese", 1, 0, 1)]
 POSES = ["rest", "arms-relaxed", "arms-touching", "legs-touching"]
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))  # the repository, whatever the working folder
 
 # (column, allowance, unit) -- absolute allowances from ISO 20685-1 by kind (4 mm breadths and
 # heights, 5 mm depths and lengths, 9 mm large girths); "%" is 1% of the source's value, the
@@ -35,7 +36,7 @@ def summary(path):
 
 def run_subject(soma, cache, results, build, pose, seed):
     _, gender, muscle, weight = build
-    cmd = [soma, "run", "pipelines/trunk_robustness.yaml", "--cache", cache, "--results", results, "--quiet",
+    cmd = [soma, "run", os.path.join(ROOT, "pipelines", "trunk_robustness.yaml"), "--cache", cache, "--results", results, "--quiet",
            "--set", f"pose={pose}", "--set", f"gender={gender}", "--set", f"muscle={muscle}",
            "--set", f"weight={weight}", "--set", f"seed={seed}"]
     start = time.time()
@@ -53,7 +54,7 @@ def fmt(value, unit):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--soma", default="build/release/soma", help="the soma binary (scripts/setup.sh builds build/release)")
+    ap.add_argument("--soma", default=os.path.join(ROOT, "build", "release", "soma"), help="the soma binary (scripts/setup.sh builds build/release)")
     ap.add_argument("--cache", default=os.environ.get("SOMA_CACHE", ".soma-cache"))
     ap.add_argument("--report", help="default docs/trunk_robustness.md; with --quick, trunk_robustness_quick.md (the full report stays)")
     ap.add_argument("--quick", action="store_true")
