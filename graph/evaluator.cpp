@@ -4,10 +4,13 @@
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
+#include <tbb/task_group.h>
 
 #include <chrono>
 #include <ctime>
+#include <functional>
 #include <mutex>
+#include <set>
 
 namespace soma::graph {
 
@@ -146,6 +149,60 @@ struct Evaluator::State {
               run.seconds});
     }
 
+    /// The nodes that must compute for `targets`: those with a wanted output in neither cache,
+    /// and, below them, the nodes whose outputs they need that are missing too.
+    std::set<std::string> nodesToCompute(const std::vector<PortRef>& targets) {
+        std::set<std::string> compute;
+        std::set<std::pair<std::string, std::string>> seen;
+        std::function<void(const std::string&, const std::string&)> want = [&](const std::string& id, const std::string& port) {
+            if (compute.count(id) || !seen.emplace(id, port).second) return;
+            if (!port.empty() && available(self.keys_.at(id).outputs.at(port))) return;
+            compute.insert(id);
+            for (const auto& [name, ref] : self.pipeline_.find(id)->inputs) want(ref.node, ref.port);
+        };
+        for (const PortRef& target : targets) want(target.node, target.port);
+        return compute;
+    }
+
+    bool available(const Hash128& key) const {
+        return (self.memory_ && self.memory_->get(key)) || (self.disk_ && self.disk_->contains(key));
+    }
+
+    /// Computes `ids` as a dataflow: a node starts once the nodes it takes inputs from are done,
+    /// so no compute waits for another inside its once-flag. A thread waiting there can help only
+    /// with that node's tasks, not with the loops of the node it waits for (a chain of nodes pulled
+    /// by several targets ran on one thread: the default job's remesh took 15.7 s, not 8.4 s).
+    /// Failures are kept in their NodeRun; the targets' pulls report them.
+    void computeInOrder(const std::set<std::string>& ids) {
+        const std::vector<std::string> order(ids.begin(), ids.end());
+        std::map<std::string, std::size_t> index;
+        for (std::size_t i = 0; i < order.size(); ++i) index[order[i]] = i;
+        std::vector<std::atomic<int>> pending(order.size());
+        std::vector<std::vector<std::size_t>> dependents(order.size());
+        for (std::size_t i = 0; i < order.size(); ++i) {
+            std::set<std::size_t> from;
+            for (const auto& [name, ref] : self.pipeline_.find(order[i])->inputs)
+                if (index.count(ref.node)) from.insert(index.at(ref.node));
+            pending[i] = int(from.size());
+            for (std::size_t j : from) dependents[j].push_back(i);
+        }
+        tbb::task_group group;
+        std::function<void(std::size_t)> start = [&](std::size_t i) {
+            group.run([&, i] {
+                try {
+                    computeOnce(*self.pipeline_.find(order[i]));
+                } catch (...) {
+                    return;
+                }
+                for (std::size_t next : dependents[i])
+                    if (--pending[next] == 0) start(next);
+            });
+        };
+        for (std::size_t i = 0; i < order.size(); ++i)
+            if (pending[i] == 0) start(i);
+        group.wait();
+    }
+
     void cache(const NodeInstance& node, const NodeRun& run) {
         const NodeKey& key = self.keys_.at(node.id);
         json manifest = keyComponents(node, key);
@@ -187,6 +244,7 @@ RunResult Evaluator::run(const RunOptions& options) {
     tbb::task_arena arena(jobs);
     try {
         arena.execute([&] {
+            state.computeInOrder(state.nodesToCompute(targets));
             tbb::parallel_for(std::size_t(0), targets.size(), [&](std::size_t i) {
                 const PortRef& target = targets[i];
                 if (target.port.empty()) state.computeOnce(*pipeline_.find(target.node)); // a sink

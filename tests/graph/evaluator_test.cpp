@@ -206,6 +206,26 @@ outputs: [z.sum]
     EXPECT_LT(seconds, 1.0) << "two 0.6 s branches took " << seconds << " s";
 }
 
+// Two targets over one chain: while one thread computes the chain, the other must not sit in a
+// node's once-flag, where it could help only that node (every node then ran on one thread).
+TEST_F(Evaluation, NodeBelowSeveralTargetsRunsItsLoopsOnAllThreads) {
+    if (std::thread::hardware_concurrency() < 2) GTEST_SKIP() << "needs 2 cores";
+    const char* yaml = R"(pipeline: chain
+nodes:
+  t: {type: test.threads}
+  x: {type: test.add, in: {a: t.out}}
+  y: {type: test.add, in: {a: x.sum}}
+  z: {type: test.add, in: {a: x.sum}}
+outputs: [y.sum, z.sum, x.sum]
+)";
+    graph::RunResult r = run(yaml);
+    ASSERT_TRUE(r.ok) << r.error;
+    // 64 steps of 5 ms leave the idle thread time to join even on a loaded machine.
+    EXPECT_GE(num(r.values.at("x.sum")), 2) << "the loop of t ran on one thread";
+    EXPECT_EQ(log.count("t"), 1);
+    EXPECT_EQ(log.count("x"), 1);
+}
+
 TEST_F(Evaluation, FailureNamesTheNodeAndKeepsGoodEntries) {
     const char* yaml = R"(pipeline: bad
 nodes:

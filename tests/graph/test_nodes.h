@@ -4,11 +4,14 @@
 
 #include "graph/registry.h"
 
+#include <tbb/parallel_for.h>
+
 #include <atomic>
 #include <chrono>
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <set>
 #include <thread>
 
 namespace soma::test {
@@ -70,7 +73,8 @@ inline graph::ValueType numberType() {
 inline double num(const graph::ValuePtr& v) { return graph::valueAs<Number>(v)->value; }
 
 /// test.const (value) -> out; test.add (a, b?, offset, delay_ms) -> sum; test.scale (in, factor) -> out;
-/// test.mul shares test.scale's interface; test.fail always throws; test.sink writes a file.
+/// test.mul shares test.scale's interface; test.threads -> out (threads its loop ran on); test.fail
+/// always throws; test.sink writes a file.
 inline void registerTestNodes(graph::Registries& r, ComputeLog& log) {
     r.values.add(numberType());
     auto delay = [](const graph::ComputeContext& ctx) {
@@ -113,6 +117,20 @@ inline void registerTestNodes(graph::Registries& r, ComputeLog& log) {
             b.number("factor", 2.0).range(0, 100).doc("multiplier");
         });
     }
+    r.nodes.add("test.threads", [&log](graph::NodeBuilder& b) {
+        b.doc("how many threads ran its parallel loop").compute([&log](graph::ComputeContext& ctx) {
+            log.record(ctx.nodeId());
+            std::mutex mutex;
+            std::set<std::thread::id> threads;
+            tbb::parallel_for(0, 64, [&](int) {
+                std::this_thread::sleep_for(std::chrono::milliseconds(5));
+                std::lock_guard<std::mutex> lock(mutex);
+                threads.insert(std::this_thread::get_id());
+            });
+            ctx.setOutput("out", std::make_shared<Number>(double(threads.size())));
+        });
+        b.output("out", "Number").doc("distinct threads seen by a 64-step parallel_for");
+    });
     r.nodes.add("test.fail", [](graph::NodeBuilder& b) {
         b.doc("always fails").compute([](graph::ComputeContext&) { throw graph::NodeError("deliberate failure"); });
         b.input("in", "Number").doc("input");
