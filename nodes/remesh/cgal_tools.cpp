@@ -27,6 +27,7 @@
 #include <chrono>
 #include <functional>
 #include <limits>
+#include <map>
 #include <numeric>
 
 namespace soma::remesh {
@@ -193,6 +194,55 @@ using Cell = Triangulation::Cell_handle;
 using Vertex = Triangulation::Vertex_handle;
 using Edge = Triangulation::Edge;
 
+using Delaunay = Triangulation; // inside CGAL's classes `Triangulation` names a CGAL template
+using SizingField = CGAL::internal::Poisson::Constant_sizing_field<Delaunay>;
+using CellCriteria = CGAL::Poisson_mesh_cell_criteria_3<Delaunay, SizingField, SizingField>;
+using RefinementBall = Kernel::Sphere_3;
+using BallOracle = CGAL::Surface_mesh_traits_generator_3<RefinementBall>::type;
+
+/// The queue of cells to refine, worst first and, among equal qualities, first come first
+/// served. CGAL's Double_map_container keeps it in a Boost.Bimap whose insertion is hinted by the
+/// cells' addresses, so cells of equal quality (congruent tetrahedra are common in the first
+/// rounds) were taken in an order set by the heap: one default job in five refined to 352,683
+/// Delaunay vertices instead of 352,681 and moved the surface by micrometres.
+class CellQueue {
+public:
+    using Quality = CellCriteria::Cell_quality;
+    using Element = Cell;
+
+    bool no_longer_element_to_refine_impl() const { return byQuality_.empty(); }
+    Cell get_next_element_impl() const { return byQuality_.begin()->second; }
+    void add_bad_element(Cell c, const Quality& q) {
+        if (!entry_.count(c)) entry_.emplace(c, byQuality_.emplace(q, c)); // emplace: after its equals
+    }
+    void pop_next_element_impl() {
+        entry_.erase(byQuality_.begin()->second);
+        byQuality_.erase(byQuality_.begin());
+    }
+    void remove_element(Cell c) {
+        auto it = entry_.find(c);
+        if (it == entry_.end()) return;
+        byQuality_.erase(it->second);
+        entry_.erase(it);
+    }
+    std::size_t size() const { return byQuality_.size(); }
+
+private:
+    std::multimap<Quality, Cell> byQuality_;
+    std::map<Cell, std::multimap<Quality, Cell>::iterator> entry_; // lookup only: its order is never used
+};
+
+using RefinerBase = CGAL::Poisson_mesher_level_impl_base<Delaunay, CellCriteria, RefinementBall, BallOracle, CellQueue>;
+using RefinerLevel = CGAL::Mesher_level<Delaunay, class Refiner, Cell, CGAL::Null_mesher_level,
+                                        CGAL::Triangulation_mesher_level_traits_3<Delaunay>>;
+
+/// CGAL's Poisson_mesher_level (what poisson_refine_triangulation runs) over CellQueue.
+class Refiner : public RefinerBase, public RefinerLevel {
+public:
+    Refiner(Delaunay& tr, CellCriteria criteria, RefinementBall& ball, BallOracle& oracle, CGAL::Null_mesher_level& none)
+        : RefinerBase(tr, criteria, 10'000'000u, ball, oracle), RefinerLevel(none) {}
+};
+
 /// Poisson_reconstruction_function::compute_implicit_function of CGAL 5 (Delaunay refinement,
 /// the Poisson system over the triangulation's vertices, then f shifted to 0 at the inputs'
 /// median), with the system assembled on all threads. CGAL assembles it row by row on one
@@ -211,11 +261,14 @@ public:
     void refine(double radiusEdgeRatio) {
         CGAL::Poisson_visitor visitor;
         const double radius = std::sqrt(tr_.bounding_sphere().squared_radius());
-        CGAL::internal::Poisson::Constant_sizing_field<Triangulation> cellRadius(CGAL::square(radius / 5));
-        Kernel::Sphere_3 bound(tr_.bounding_sphere().center(), tr_.bounding_sphere().squared_radius() * 1.5 * 1.5);
+        const CellCriteria criteria(radiusEdgeRatio * radiusEdgeRatio, SizingField(CGAL::square(radius / 5)), SizingField());
+        RefinementBall ball(tr_.bounding_sphere().center(), tr_.bounding_sphere().squared_radius() * 1.5 * 1.5);
+        BallOracle oracle;
+        CGAL::Null_mesher_level none;
         do {
-            CGAL::poisson_refine_triangulation(tr_, radiusEdgeRatio, cellRadius, CGAL::internal::Poisson::Constant_sizing_field<Triangulation>(),
-                                               10'000'000u, bound);
+            Refiner refiner(tr_, criteria, ball, oracle, none);
+            refiner.scan_triangulation();
+            refiner.refine(CGAL::Null_mesh_visitor());
         } while (tr_.insert_fraction(visitor));
     }
 

@@ -54,7 +54,7 @@ void runGuarded(Fn&& fn) {
 
 void declarePoisson(NodeBuilder& b) {
     b.doc("Watertight surface by Poisson reconstruction (CGAL), contoured on a sparse OpenVDB band; unsupported pieces trimmed.")
-        .version(8) // 2: conjugate gradients and contouring on all threads (another, fixed, summation order); 3: the contouring's split fixed (bit-reproducible); 4: pieces under two voxels across trimmed; 6 (5 was an uncommitted experiment's): vertices moved onto the zero level (zero_steps); 7: the Poisson system assembled on all threads (the same function up to rounding: the default job moves under 0.001 mm), radius_edge_ratio; 8: the contouring band grows around open edges until the surface closes (a thin gap between touching thighs left the band and the whole surface was dropped)
+        .version(9) // 2: conjugate gradients and contouring on all threads (another, fixed, summation order); 3: the contouring's split fixed (bit-reproducible); 4: pieces under two voxels across trimmed; 6 (5 was an uncommitted experiment's): vertices moved onto the zero level (zero_steps); 7: the Poisson system assembled on all threads (the same function up to rounding: the default job moves under 0.001 mm), radius_edge_ratio; 8: the contouring band grows around open edges until the surface closes (a thin gap between touching thighs left the band and the whole surface was dropped); 9: cells of equal quality refined in the order they were found, not in one set by their addresses (reproducible: the default job gave two surfaces micrometres apart)
         .compute([](ComputeContext& ctx) {
             const graph::Params& p = ctx.params();
             remesh::PoissonRemeshOptions o;
