@@ -3,7 +3,6 @@
 #include "synthetic_scan.h"
 
 #include "graph/registry.h"
-#include "io/mesh_topology.h"
 #include "hw/phantoms.h"
 #include "nodes/clean/mesh_geometry.h"
 #include "nodes/clean/scan_cleaning.h"
@@ -12,12 +11,14 @@
 #include "nodes/remesh/level_set_remesh.h"
 #include "nodes/remesh/remesh_common.h"
 #include "nodes/remesh/surface_quality.h"
+#include "nodes/values/mesh_stats.h"
 
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <iostream>
 
 namespace soma::test {
@@ -252,24 +253,28 @@ TEST(RemeshFinish, PiecesUnderTwoVoxelsAcrossAreTrimmedLargerOnesKept) {
     for (const io::Vec3f& p : r.mesh.positions) EXPECT_GT(std::abs(p[0] - 0.2f), 0.01f);
 }
 
+double distanceFromOrigin(const io::Vec3f& p) { return std::sqrt(double(p[0]) * p[0] + double(p[1]) * p[1] + double(p[2]) * p[2]); }
+
 /// Largest | |p| - r | over the mesh's vertices, m.
 double radialError(const io::Mesh& m, double r) {
     double worst = 0;
-    for (const io::Vec3f& p : m.positions) worst = std::max(worst, std::abs(std::sqrt(double(p[0]) * p[0] + double(p[1]) * p[1] + double(p[2]) * p[2]) - r));
+    for (const io::Vec3f& p : m.positions) worst = std::max(worst, std::abs(distanceFromOrigin(p) - r));
     return worst;
+}
+
+/// An implicit function evaluating `field` at each point.
+remesh::ImplicitFunction implicitOf(std::function<double(const io::Vec3f&)> field) {
+    return [field](const std::vector<io::Vec3f>& points, std::vector<float>& values) {
+        values.resize(points.size());
+        for (std::size_t i = 0; i < points.size(); ++i) values[i] = float(field(points[i]));
+    };
 }
 
 TEST(RemeshContour, VerticesMoveOntoTheZeroOfASteepFunction) {
     // A smoothed step across a sphere (2 mm wide, like a Poisson indicator), sampled every 4 mm:
     // linear interpolation between samples misses its zero, two Newton steps find it.
     const double r = 0.05, width = 0.002, voxel = 0.004;
-    remesh::ImplicitFunction step = [&](const std::vector<io::Vec3f>& points, std::vector<float>& values) {
-        values.resize(points.size());
-        for (std::size_t i = 0; i < points.size(); ++i) {
-            const io::Vec3f& p = points[i];
-            values[i] = float(std::tanh((std::sqrt(double(p[0]) * p[0] + double(p[1]) * p[1] + double(p[2]) * p[2]) - r) / width));
-        }
-    };
+    const remesh::ImplicitFunction step = implicitOf([&](const io::Vec3f& p) { return std::tanh((distanceFromOrigin(p) - r) / width); });
     remesh::ContourOptions o;
     o.voxel = voxel;
     io::Mesh m = remesh::contourImplicit(step, {-0.06f, -0.06f, -0.06f}, {0.06f, 0.06f, 0.06f}, o);
@@ -286,31 +291,20 @@ TEST(RemeshContour, AGapThinnerThanACoarseCellStillClosesTheSurface) {
     // coarse lattice reaches into the slab only at the rim, and the slab's faces ran out of it.
     // The two halves came out open and were dropped: no surface at all (remesh.poisson 7).
     const double r = 0.06, gapLo = 0.005, gapHi = 0.011;
-    remesh::ImplicitFunction cut = [&](const std::vector<io::Vec3f>& points, std::vector<float>& values) {
-        values.resize(points.size());
-        for (std::size_t i = 0; i < points.size(); ++i) {
-            const io::Vec3f& p = points[i];
-            double ball = std::sqrt(double(p[0]) * p[0] + double(p[1]) * p[1] + double(p[2]) * p[2]) - r;
-            double slab = std::min(p[0] - gapLo, gapHi - p[0]); // > 0 inside the slab
-            values[i] = float(std::max(ball, slab));
-        }
-    };
+    const remesh::ImplicitFunction cut = implicitOf([&](const io::Vec3f& p) {
+        const double slab = std::min(p[0] - gapLo, gapHi - p[0]); // > 0 inside the slab
+        return std::max(distanceFromOrigin(p) - r, slab);
+    });
     remesh::ContourOptions o;
     o.voxel = 0.004;
     io::Mesh m = remesh::contourImplicit(cut, {-0.07f, -0.07f, -0.07f}, {0.07f, 0.07f, 0.07f}, o);
-    std::uint32_t pieces = 0;
-    clean::vertexComponents(m, &pieces);
-    EXPECT_EQ(pieces, 2u);
-    io::EdgeUses uses = io::countEdgeUses(m.triangles);
-    for (const auto& [edge, n] : uses) ASSERT_EQ(n, 2) << "an open or non-manifold edge";
+    const nodes::MeshStats stats = nodes::computeMeshStats(m);
+    EXPECT_EQ(stats.components, 2u);
+    ASSERT_EQ(stats.boundaryEdges, 0u) << "an open edge";
+    ASSERT_EQ(stats.nonManifoldEdges, 0u);
     // Enclosed volume against the ball less the slab, pi (r^2 x - x^3 / 3) between its planes:
     // within 3% (a 4 mm voxel rounds the slab's 6 mm and the ball's edge).
-    double volume = 0;
-    for (const io::Triangle& t : m.triangles) {
-        const io::Vec3f &a = m.positions[t[0]], &b = m.positions[t[1]], &c = m.positions[t[2]];
-        volume += (double(a[0]) * (double(b[1]) * c[2] - double(b[2]) * c[1]) - double(a[1]) * (double(b[0]) * c[2] - double(b[2]) * c[0]) +
-                   double(a[2]) * (double(b[0]) * c[1] - double(b[1]) * c[0])) / 6;
-    }
+    const double volume = stats.volume;
     const double kPi = 3.14159265358979323846;
     auto slice = [&](double x) { return kPi * (r * r * x - x * x * x / 3); };
     const double truth = 4 * kPi * r * r * r / 3 - (slice(gapHi) - slice(gapLo));
@@ -322,10 +316,7 @@ TEST(RemeshContour, MovesThatWouldMakeTheSurfaceCrossItselfAreUndone) {
     // A disc 1.6 mm thick and a function whose zero is its mid-plane: every vertex would land on
     // z = 0, the two faces on each other.
     io::Mesh disc = hw::ellipsoid(0.05, 0.05, 0.0008, 4);
-    remesh::ImplicitFunction plane = [](const std::vector<io::Vec3f>& points, std::vector<float>& values) {
-        values.resize(points.size());
-        for (std::size_t i = 0; i < points.size(); ++i) values[i] = points[i][2];
-    };
+    const remesh::ImplicitFunction plane = implicitOf([](const io::Vec3f& p) { return p[2]; });
     remesh::moveOntoZero(plane, disc, 0.004, 2);
     EXPECT_FALSE(remesh::selfIntersects(disc));
     float thickness = 0;
