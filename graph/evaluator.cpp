@@ -76,6 +76,8 @@ struct Evaluator::State {
     ValuePtr pull(const std::string& id, const std::string& port) {
         const NodeInstance& node = *self.pipeline_.find(id);
         NodeRun& run = *runs.at(id);
+        // Computed in this run: its outputs are held here, whatever the memory cache kept.
+        if (run.state.load() == static_cast<int>(NodeState::Computed)) return run.outputs.at(port);
         const Hash128& key = self.keys_.at(id).outputs.at(port);
         if (self.memory_)
             if (ValuePtr value = self.memory_->get(key)) {
