@@ -4,6 +4,7 @@
 #include "graph/cache.h"
 #include "graph/evaluator.h"
 #include "graph/pipeline.h"
+#include "hw/subjects/body.h"
 #include "nodes/values/table_value.h"
 
 #include <CLI/CLI.hpp>
@@ -159,6 +160,7 @@ std::string settingsLine(const ValidateOptions& o) {
 
 std::string rerunCommand(const ValidateOptions& o) {
     std::string c = fmt::format("soma validate --subjects {} --seed {}", o.subjects, o.seed);
+    for (std::size_t i = 0; i < o.poses.size(); ++i) c += (i ? "," : " --poses ") + o.poses[i];
     if (o.quick) c += " --quick";
     if (o.resolution > 0) c += fmt::format(" --resolution {}", o.resolution);
     if (o.remeshVoxel > 0) c += fmt::format(" --remesh-voxel {}", o.remeshVoxel);
@@ -174,7 +176,7 @@ std::string rerunCommand(const ValidateOptions& o) {
 ValidateRun runValidation(const ValidateOptions& o, const graph::Registries& registries) {
     using Clock = std::chrono::steady_clock;
     ValidateRun result;
-    const std::vector<measure::CohortSubject>& cohort = result.description.subjects = measure::validationCohort(o.subjects, o.seed);
+    const std::vector<measure::CohortSubject>& cohort = result.description.subjects = measure::validationCohort(o.subjects, o.seed, o.poses);
     std::vector<std::vector<measure::PairedMeasurement>> perSubject(cohort.size());
     std::vector<double> seconds(cohort.size());
     std::vector<std::size_t> computed(cohort.size());
@@ -225,6 +227,10 @@ int runValidateCommand(const std::vector<std::string>& args, const graph::Regist
     app.add_option("--report", o.report, "Markdown report path (default OUT/report.md)");
     app.add_option("--pipeline", o.pipeline, "per-subject pipeline (default pipelines/validate_subject.yaml)")->check(CLI::ExistingFile);
     app.add_option("--cache", o.cache, "cache folder (default $SOMA_CACHE or .soma-cache)");
+    const std::vector<std::string> poses = hw::poseNames();
+    app.add_option("--poses", o.poses, "postures cycled over the subjects, comma-separated (default standard,arms-relaxed,legs-apart)")
+        ->delimiter(',')
+        ->check(CLI::IsMember(poses));
     app.add_flag("--quick", o.quick, "coarse scanner (200 rows) and voxels (body 8 mm, remesh 12 mm), for CI");
     app.add_option("--resolution", o.resolution, "scanner rows per head (default 520)")->check(CLI::Range(16, 4096));
     app.add_option("--remesh-voxel", o.remeshVoxel, "remesh.poisson voxel in m (default 0.006)")->check(CLI::Range(0.001, 0.05));

@@ -17,6 +17,7 @@ namespace soma::nodes {
 struct ValidateOptions {
     std::size_t subjects = 30;
     std::uint64_t seed = 1;
+    std::vector<std::string> poses; ///< postures cycled over the subjects; empty: the default three
     std::filesystem::path out = "results/validate"; ///< measurements.csv, agreement.csv, report.md, ba/*.svg
     std::filesystem::path report;                   ///< the Markdown report; empty: out/report.md
     std::filesystem::path pipeline;                 ///< per-subject pipeline; empty: pipelines/validate_subject.yaml

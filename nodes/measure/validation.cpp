@@ -40,13 +40,14 @@ std::string number(double v, int decimals) { return std::isnan(v) ? std::string(
 
 } // namespace
 
-std::vector<CohortSubject> validationCohort(std::size_t count, std::uint64_t seed) {
+std::vector<CohortSubject> validationCohort(std::size_t count, std::uint64_t seed, const std::vector<std::string>& poses) {
+    const std::vector<std::string>& cycle = poses.empty() ? kPoses : poses;
     std::vector<CohortSubject> cohort;
     for (std::size_t i = 0; i < count; ++i) {
         CohortSubject s;
         s.id = fmt::format("s{:02d}", i + 1);
         s.preset = i < kPresets.size() ? kPresets[i] : (i % 2 ? "ansur-male" : "ansur-female");
-        s.pose = kPoses[i % kPoses.size()];
+        s.pose = cycle[i % cycle.size()];
         s.seed = seed * 1000 + i + 1; // distinct scans and ANSUR draws per subject and cohort seed
         cohort.push_back(std::move(s));
     }

@@ -27,9 +27,10 @@ struct CohortSubject {
 };
 
 /// `count` subjects: the six presets first (female/male, thin to obese), then ANSUR II draws of
-/// alternating sex; postures cycle through standard, arms-relaxed, legs-apart; seeds follow
-/// from `seed` so that two cohorts with different seeds share no scan.
-std::vector<CohortSubject> validationCohort(std::size_t count, std::uint64_t seed);
+/// alternating sex; postures cycle through `poses` (empty: standard, arms-relaxed, legs-apart,
+/// ISO 20685-1's scanning posture and two common deviations); seeds follow from `seed` so that
+/// two cohorts with different seeds share no scan.
+std::vector<CohortSubject> validationCohort(std::size_t count, std::uint64_t seed, const std::vector<std::string>& poses = {});
 
 /// One measurement of one subject. Values in mm, NaN when missing; the reason says which
 /// side (truth or scan) could not take it and why.

@@ -91,6 +91,17 @@ TEST(ValidationCohort, CoversBothSexesThinToObeseSeveralPosturesAndDistinctSeeds
     EXPECT_NE(measure::validationCohort(1, 2)[0].seed, cohort[0].seed);
 }
 
+TEST(ValidationCohort, CyclesTheGivenPosturesWithTheSameBodiesAndSeeds) {
+    const std::vector<std::string> poses{"arms-touching", "hands-joined", "legs-touching"};
+    std::vector<measure::CohortSubject> standard = measure::validationCohort(7, 1), other = measure::validationCohort(7, 1, poses);
+    ASSERT_EQ(other.size(), 7u);
+    for (std::size_t i = 0; i < other.size(); ++i) {
+        EXPECT_EQ(other[i].pose, poses[i % 3]) << i;
+        EXPECT_EQ(other[i].preset, standard[i].preset) << i;
+        EXPECT_EQ(other[i].seed, standard[i].seed) << i;
+    }
+}
+
 // ---- the harness end to end ------------------------------------------------------------------
 
 namespace {
