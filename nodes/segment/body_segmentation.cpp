@@ -41,6 +41,12 @@ struct SideLimit {
     bool valley = false; ///< the arm touches: the limit is a valley of the thickness profile, not a gap
 };
 
+/// Sections where a limb is fused to the trunk's loop: the trunk's outline there is interpolated
+/// between the sections just below (`below`) and above (`above`) the span; -1 outside spans.
+struct FusedSpan {
+    int below = -1, above = -1;
+};
+
 // Where an arm lies against the trunk the scanner sees the trunk's side wall but not the arm's
 // inner face, so the crease is a hole, and a remesh's fill there (`measured` 0) follows neither
 // surface: on validation scans it ran the crease about 6 mm beyond the trunk wall the scan saw.
@@ -57,6 +63,40 @@ double measuredTrunkReach(const std::vector<SectionLoop>& loops, double midline,
         }
     }
     return reach;
+}
+
+// Spans where a per-section extent `out` (NaN: none) jumps out by more than `jump` over the
+// last section of its own and comes back within `maxSpan` sections: (the section below the span,
+// the first one above it). Sections [from, to).
+std::vector<std::pair<int, int>> jumpSpans(const std::vector<double>& out, int from, int to, double jump, int maxSpan) {
+    std::vector<std::pair<int, int>> spans;
+    int before = -1; // the last section with an extent of its own
+    for (int k = from; k < to; ++k) {
+        if (std::isnan(out[std::size_t(k)])) continue;
+        auto own = [&](int j) { return !std::isnan(out[std::size_t(j)]) && out[std::size_t(j)] <= out[std::size_t(before)] + jump; };
+        if (before < 0 || own(k)) {
+            before = k;
+            continue;
+        }
+        int after = k + 1;
+        while (after < to && after - before <= maxSpan && !own(after)) ++after;
+        if (after >= to || after - before > maxSpan) {
+            before = k; // a real widening, or one that runs on to the end
+            continue;
+        }
+        spans.emplace_back(before, after);
+        k = after - 1;
+    }
+    return spans;
+}
+
+double segmentDistanceSquared(const Vec2& p, const Vec2& a, const Vec2& b);
+
+/// Distance from p to a closed polygon's outline, negative inside.
+double signedDistance(const SectionLoop& loop, const Vec2& p) {
+    double best = 1e300;
+    for (std::size_t a = 0, m = loop.points.size(); a < m; ++a) best = std::min(best, segmentDistanceSquared(p, loop.points[a], loop.points[(a + 1) % m]));
+    return loop.contains(p) ? -std::sqrt(best) : std::sqrt(best);
 }
 
 /// Mesh adjacency as compressed rows, with edge lengths, for the geodesic competition.
@@ -104,7 +144,10 @@ private:
     void sliceBody();
     void findCrotch();
     void findNeck();
+    void findTrunkLoops();
     void findLateralLimits();
+    void bridgeFusedSpans();
+    bool outsideFusedOutline(const Vec3& p) const;
     void findShoulders();
     void labelVertices();
     void growPelvis();
@@ -118,11 +161,15 @@ private:
     double sliceHeight(int k) const { return z0_ + (k + 0.5) * step_; }
     double midline(double z) const; ///< u of the body midline at height z
     double legMidline() const { return (legLeft_.x() + legRight_.x()) / 2; } ///< u midway between the leg centres at the crotch
-    SideLimit sideLimit(const std::vector<double>& thickness, int centre, int side) const;
+    SideLimit sideLimit(const std::vector<double>& trunk, const std::vector<double>& all, int centre, int side) const;
     void issue(std::string what) { out_.issues.push_back(std::move(what)); }
     void landmark(const std::string& name, const Vec3& p) { out_.landmarks.emplace_back(name, p); }
     Vec3 lowestHitAbove(const Vec2& uv, double zMin, double zMax) const;
     Vec3 crotchInHole(const Vec2& mid, int kJoined, const Vec3& joined) const;
+    std::optional<std::size_t> nearestLoop(const Vec2& uv, int k) const;
+    enum class On { Nothing, Trunk, Limb };
+    On onWhat(const Vec2& uv, int k) const;
+    bool onLimbLoop(const Vec2& uv, double z) const;
 
     const io::Mesh& mesh_;
     double step_, floor_;
@@ -139,6 +186,8 @@ private:
     Vec2 neckCentre_;
     double neckU_ = 0;
     std::vector<SideLimit> limits_[2]; ///< per slice, [0] left, [1] right
+    std::vector<FusedSpan> fused_; ///< per slice
+    std::vector<int> trunkLoop_; ///< per slice from the crotch to the neck: the trunk's own loop (-1 elsewhere)
     int kAxilla_[2] = {-1, -1};
     double halfWidth_ = 0;
     Vec3 shoulder_[2], axilla_[2], armRoot_[2];
@@ -398,7 +447,7 @@ double Segmenter::midline(double z) const {
 
 // Walking out from the midline along the AP-thickness profile: the trunk ends at a gap, or at
 // a valley deep enough to be the seam of a touching arm, or where the body ends.
-SideLimit Segmenter::sideLimit(const std::vector<double>& t, int c, int side) const {
+SideLimit Segmenter::sideLimit(const std::vector<double>& t, const std::vector<double>& all, int c, int side) const {
     constexpr double du = 0.0025;
     SideLimit limit;
     const int n = int(t.size());
@@ -407,7 +456,7 @@ SideLimit Segmenter::sideLimit(const std::vector<double>& t, int c, int side) co
     for (int i = c + side; i > 0 && i < n - 1; i += side) {
         if (t[i] <= 1e-6) {
             limit.edge = std::abs(i - c) * du;
-            for (int j = i; j > 0 && j < n && std::abs(j - i) * du < 0.4; j += side) limit.arm |= t[j] > 0.01;
+            for (int j = i; j > 0 && j < n && std::abs(j - i) * du < 0.4; j += side) limit.arm |= all[j] > 0.01;
             return limit;
         }
         peakBefore = std::max(peakBefore, t[i]);
@@ -423,6 +472,108 @@ SideLimit Segmenter::sideLimit(const std::vector<double>& t, int c, int side) co
     return limit;
 }
 
+// Between the crotch and the neck the trunk crosses each section as one loop, its largest; an
+// arm touching it is part of that loop and parted from it by the lateral limits. Every other loop
+// is a limb's: an arm beside the trunk, or forearms and hands held in front of the abdomen (hands
+// joined) or behind the back, which lie within the trunk's lateral extent. The limits are found
+// on the trunk's loop alone and the other loops take no trunk label (segment.body 24: with
+// hands joined the trunk had taken the forearms and hands, which also hid the trunk's side
+// in the thickness profile, and the waist girth read 0.2-0.4 m long).
+void Segmenter::findTrunkLoops() {
+    trunkLoop_.assign(slices_.size(), -1);
+    const int kTop = sliceIndex(sliceHeight(kNeck_) + 0.05);
+    for (int k = kCrotch_ + 1; k <= kTop; ++k) {
+        const auto& loops = slices_[std::size_t(k)];
+        for (std::size_t l = 0; l < loops.size(); ++l)
+            if (loops[l].closed && (trunkLoop_[std::size_t(k)] < 0 || loops[l].area() > loops[std::size_t(trunkLoop_[std::size_t(k)])].area()))
+                trunkLoop_[std::size_t(k)] = int(l);
+    }
+}
+
+// The loop of slice k whose polyline passes nearest to uv, within a section step.
+std::optional<std::size_t> Segmenter::nearestLoop(const Vec2& uv, int k) const {
+    const auto& loops = slices_[std::size_t(k)];
+    std::optional<std::size_t> nearest;
+    double best = step_ * step_;
+    for (std::size_t l = 0; l < loops.size(); ++l)
+        for (std::size_t a = 0, m = loops[l].points.size(); a + (loops[l].closed ? 0 : 1) < m; ++a)
+            if (double d = segmentDistanceSquared(uv, loops[l].points[a], loops[l].points[(a + 1) % m]); d < best) best = d, nearest = l;
+    return nearest;
+}
+
+// What a vertex at uv lies on in slice k: inside a loop or within a step of its polyline (a
+// forearm held in front runs nearly level, so its upper skin lies over its section below, not
+// beside it). Slices without a trunk loop count as the trunk's, so they never take a label off.
+Segmenter::On Segmenter::onWhat(const Vec2& uv, int k) const {
+    if (k < 0 || k >= int(slices_.size()) || trunkLoop_[std::size_t(k)] < 0) return On::Trunk;
+    const auto& loops = slices_[std::size_t(k)];
+    std::optional<std::size_t> on;
+    for (std::size_t l = 0; l < loops.size() && !on; ++l)
+        if (loops[l].closed && loops[l].contains(uv)) on = l;
+    if (!on) on = nearestLoop(uv, k);
+    if (!on) return On::Nothing;
+    return int(*on) == trunkLoop_[std::size_t(k)] || !loops[*on].closed ? On::Trunk : On::Limb;
+}
+
+// A vertex lies on a limb's loop when one of the two slices around it has it on a closed loop
+// other than the trunk's and neither on the trunk's. A limb fused to the trunk's loop for a
+// slice or two (the remesh bridges a forearm held close to the belly where the scanner saw no
+// gap) puts its vertices on the trunk's loop; but a trunk is continuous in height, so a vertex
+// that 1.5 cm above and below lies off the trunk's loop, and on a limb's in one of them, is
+// the limb's.
+bool Segmenter::onLimbLoop(const Vec2& uv, double z) const {
+    const int below = int(std::floor((z - z0_) / step_ - 0.5)), reach = std::max(1, int(std::lround(0.015 / step_)));
+    bool limbs = false;
+    for (int k = below - reach; k <= below + 1 + reach && !limbs; ++k)
+        limbs = k >= 0 && k < int(slices_.size()) && trunkLoop_[std::size_t(k)] >= 0 && slices_[std::size_t(k)].size() > 1;
+    if (!limbs) return false;
+    On a = onWhat(uv, below), b = onWhat(uv, below + 1);
+    if (a != On::Trunk && b != On::Trunk) return a == On::Limb || b == On::Limb;
+    On lo = onWhat(uv, below - reach), hi = onWhat(uv, below + 1 + reach);
+    return lo != On::Trunk && hi != On::Trunk && (lo == On::Limb || hi == On::Limb);
+}
+
+// A forearm or elbow pressed against the trunk (hands joined; or bridged by the remesh where the
+// scanner saw no gap) joins the trunk's loop over a span of sections, and there the trunk's
+// lateral limit, or its front or back, jumps out to the limb's far side and back. A trunk's own
+// outline does not: below the axillae, a jump out by more than 1 cm that comes back within 10 cm
+// is a fused limb. Across it the lateral limits are interpolated from the sections just below
+// and above it, and so is the trunk's outline (labelVertices).
+void Segmenter::bridgeFusedSpans() {
+    constexpr double kJump = 0.01, kMaxSpan = 0.10;
+    const int maxSpan = int(std::lround(kMaxSpan / step_)), n = int(slices_.size());
+    const int top = std::min({kAxilla_[0], kAxilla_[1], n});
+    auto mark = [&](const std::vector<std::pair<int, int>>& spans) {
+        for (auto [below, above] : spans)
+            for (int k = below + 1; k < above; ++k) {
+                FusedSpan& f = fused_[std::size_t(k)];
+                f.below = f.below < 0 ? below : std::min(f.below, below), f.above = std::max(f.above, above);
+            }
+    };
+    for (int s = 0; s < 2; ++s) {
+        std::vector<double> edges(slices_.size(), kNaN);
+        for (int k = kCrotch_ + 1; k < top; ++k)
+            if (trunkLoop_[std::size_t(k)] >= 0) edges[std::size_t(k)] = limits_[s][std::size_t(k)].edge;
+        std::vector<std::pair<int, int>> spans = jumpSpans(edges, kCrotch_ + 1, top, kJump, maxSpan);
+        for (auto [below, above] : spans)
+            for (int k = below + 1; k < above; ++k) {
+                double t = double(k - below) / (above - below);
+                SideLimit& l = limits_[s][std::size_t(k)];
+                l.edge = (1 - t) * limits_[s][std::size_t(below)].edge + t * limits_[s][std::size_t(above)].edge, l.valley = false;
+            }
+        mark(spans);
+    }
+    std::vector<double> front(slices_.size(), kNaN), back(slices_.size(), kNaN); // back negated: out is up
+    for (int k = kCrotch_ + 1; k < top; ++k) {
+        if (trunkLoop_[std::size_t(k)] < 0) continue;
+        double lo = 1e300, hi = -1e300;
+        for (const Vec2& q : slices_[std::size_t(k)][std::size_t(trunkLoop_[std::size_t(k)])].points) lo = std::min(lo, q.y()), hi = std::max(hi, q.y());
+        front[std::size_t(k)] = hi, back[std::size_t(k)] = -lo;
+    }
+    mark(jumpSpans(front, kCrotch_ + 1, top, kJump, maxSpan));
+    mark(jumpSpans(back, kCrotch_ + 1, top, kJump, maxSpan));
+}
+
 void Segmenter::findLateralLimits() {
     constexpr double du = 0.0025, reach = 0.6;
     // A valley limit moves in to the measured trunk skin by more than the profile's step, and by
@@ -430,17 +581,20 @@ void Segmenter::findLateralLimits() {
     constexpr double kFillTolerance = 0.002, kMaxFillShift = 0.02;
     const int samples = int(2 * reach / du) + 1, centre = samples / 2;
     for (auto& l : limits_) l.assign(slices_.size(), SideLimit{});
+    fused_.assign(slices_.size(), FusedSpan{});
     tbb::parallel_for(kCrotch_ + 1, kNeckBase_ + 1, [&](int k) {
         double x0 = midline(sliceHeight(k));
-        std::vector<double> raw = thicknessAcross(slices_[k], x0 - reach, du, samples), t(raw.size());
+        const std::vector<SectionLoop> trunk = trunkLoop_[std::size_t(k)] < 0 ? slices_[k] : std::vector{slices_[k][std::size_t(trunkLoop_[k])]};
+        std::vector<double> raw = thicknessAcross(trunk, x0 - reach, du, samples), t(raw.size());
+        const std::vector<double> all = thicknessAcross(slices_[k], x0 - reach, du, samples);
         for (int i = 0; i < samples; ++i) // 3-tap smoothing against scan noise; keeps zeros (gaps) exact
             t[i] = raw[i] <= 0 ? 0 : (raw[std::max(i - 1, 0)] + raw[i] + raw[std::min(i + 1, samples - 1)]) / 3;
         for (int s = 0; s < 2; ++s) {
             int side = s == 0 ? +1 : -1;
             SideLimit& limit = limits_[s][k];
-            limit = sideLimit(t, centre, side);
+            limit = sideLimit(t, all, centre, side);
             if (!limit.valley) continue;
-            double skin = measuredTrunkReach(slices_[k], x0, side, limit.edge);
+            double skin = measuredTrunkReach(trunk, x0, side, limit.edge);
             if (skin < limit.edge - kFillTolerance && skin > limit.edge - kMaxFillShift) limit.edge = skin;
         }
     });
@@ -486,6 +640,7 @@ void Segmenter::findLateralLimits() {
         double v = (legLeft_.y() + legRight_.y()) / 2;
         axilla_[s] = left_ * u + anterior_ * v + kUp * z;
     }
+    bridgeFusedSpans();
 }
 
 // The shoulders: the highest points of the trunk surface in the two lateral limit planes.
@@ -513,6 +668,22 @@ void Segmenter::findShoulders() {
     landmark("leg_attachment_r", slicer_->point(legRight_, zc));
 }
 
+// Outside the trunk's outline, by more than a step, where a limb is fused to it in either slice
+// around p: the signed distances to the outlines below and above the span, interpolated.
+bool Segmenter::outsideFusedOutline(const Vec3& p) const {
+    const int below = int(std::floor((p.z() - z0_) / step_ - 0.5));
+    const Vec2 uv = slicer_->project(p);
+    for (int k : {below, below + 1}) {
+        if (k < 0 || k >= int(fused_.size()) || fused_[std::size_t(k)].below < 0) continue;
+        const FusedSpan& f = fused_[std::size_t(k)];
+        double t = (p.z() - sliceHeight(f.below)) / (sliceHeight(f.above) - sliceHeight(f.below));
+        double d = (1 - t) * signedDistance(slices_[std::size_t(f.below)][std::size_t(trunkLoop_[std::size_t(f.below)])], uv) +
+                   t * signedDistance(slices_[std::size_t(f.above)][std::size_t(trunkLoop_[std::size_t(f.above)])], uv);
+        if (d > step_) return true;
+    }
+    return false;
+}
+
 void Segmenter::labelVertices() {
     const std::size_t n = mesh_.positions.size();
     auto& labels = out_.labels;
@@ -535,7 +706,8 @@ void Segmenter::labelVertices() {
         // takes a strip of the touching arm (chest breadth +2.0 mm and arm girth -0.7 mm on the
         // validation cohort with it).
         double limit = planes ? halfWidth_ : own.edge, slack = planes ? planeSlack_ : own.valley ? 0 : step_ / 2;
-        if (std::abs(d) <= limit + slack) labels[i] = kTrunk;
+        if (outsideFusedOutline(p)) continue;
+        if (std::abs(d) <= limit + slack && !onLimbLoop(slicer_->project(p), p.z())) labels[i] = kTrunk;
     }
     growPelvis();
     // Arms and legs compete for the rest by geodesic distance from seeds at their roots, so a
@@ -568,12 +740,7 @@ void Segmenter::labelVertices() {
     // of the two slices around it: one a few millimetres off a slice plane is that close to the
     // loop of its own surface, while a finger beside a thigh is not, whichever loop is nearest.
     auto nearestLoopIsLeg = [&](const Vec2& uv, int k) {
-        const auto& loops = slices_[std::size_t(k)];
-        std::optional<std::size_t> nearest;
-        double best = step_ * step_;
-        for (std::size_t l = 0; l < loops.size(); ++l)
-            for (std::size_t a = 0, m = loops[l].points.size(); a + (loops[l].closed ? 0 : 1) < m; ++a)
-                if (double d = segmentDistanceSquared(uv, loops[l].points[a], loops[l].points[(a + 1) % m]); d < best) best = d, nearest = l;
+        std::optional<std::size_t> nearest = nearestLoop(uv, k);
         const auto& legs = legLoops[std::size_t(k - kSeedLow)];
         return nearest && std::find(legs.begin(), legs.end(), *nearest) != legs.end();
     };
@@ -741,7 +908,7 @@ void Segmenter::fitTrunkAxis() {
         double limL = std::isnan(limits_[0][k].edge) ? halfWidth_ : limits_[0][k].edge;
         double limR = std::isnan(limits_[1][k].edge) ? halfWidth_ : limits_[1][k].edge;
         double bestArea = 0;
-        Vec2 best;
+        Vec2 best = Vec2::Zero();
         for (const auto& loop : slices_[k]) {
             if (!loop.closed) continue;
             auto part = clipHalfPlane(clipHalfPlane(loop.points, Vec2(1, 0), x0 + limL), Vec2(-1, 0), -(x0 - limR));
@@ -854,6 +1021,7 @@ BodySegmentation Segmenter::run() {
     sliceBody();
     findCrotch();
     findNeck();
+    findTrunkLoops();
     findLateralLimits();
     findShoulders();
     labelVertices();

@@ -84,6 +84,27 @@ TEST(TouchingThighs, EachLegKeepsItsOwnVertices) {
     }
 }
 
+// With hands joined the forearms and hands lie in front of the abdomen, inside the trunk's
+// lateral limits: as loops of their own, or fused with the trunk's loop where they press against
+// it (the male's elbows and forearms over 5 cm of height). They belong to the arms (before
+// segment.body 36 the trunk took them: arms 0.43-0.52 of their vertices, and the default job's
+// waist girth read 0.2-0.4 m long on such scans). Measured with segment.body 36: trunk
+// 0.997 / 0.996, arms 0.865 / 0.861 (0.488 / 0.491 before), legs unchanged.
+TEST(JoinedHands, ForearmsAndHandsInFrontOfTheTrunkGoToTheArms) {
+    for (const char* preset : {"female-average", "male-average"}) {
+        hw::BodyMeshOptions options;
+        options.voxel = 0.006;
+        hw::Subject subject = hw::makeBodySubject(hw::bodyPreset(preset), hw::posePreset("hands-joined"), options);
+        segment::BodySegmentation body = segment::segmentBody(subject.mesh);
+        std::vector<double> agree = segment::labelAgreement(subject.mesh.labels, body.labels);
+        std::printf("  %s hands-joined: trunk %.3f arm L %.3f R %.3f leg L %.3f R %.3f reliable %d\n", preset, agree[2], agree[3], agree[4],
+                    agree[5], agree[6], int(body.reliable));
+        EXPECT_TRUE(body.reliable) << preset;
+        EXPECT_GE(agree[segment::kTrunk], 0.90) << preset;
+        for (int p = segment::kArmLeft; p <= segment::kLegRight; ++p) EXPECT_GE(agree[p], 0.85) << preset << " " << segment::partName(p);
+    }
+}
+
 // A watertight remesh closes the scanner's holes under the soles with a bulge below the floor;
 // the stature is the head's top above the floor (clean.scan's plane) when one is given.
 TEST(Stature, IsTakenFromTheFloorNotFromASoleBulge) {
