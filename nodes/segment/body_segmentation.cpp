@@ -608,6 +608,13 @@ void Segmenter::findLateralLimits() {
         for (int k = kNeckBase_ - 1 - int(0.04 * height_ / step_); k > kCrotch_ + 1; --k) {
             bool jump = !std::isnan(lim[k + 1].edge) && !std::isnan(lim[k].edge) && lim[k + 1].edge - lim[k].edge > 0.08;
             if (lim[k].arm || jump) {
+                // Arms raised to the side (T-pose: the reach just above is over 0.4 m, or beyond the
+                // profile): below the jump the armpit's web still widens the sections, by more than
+                // half a step per step; the trunk's own side is steeper.
+                bool raised = false;
+                for (int j = k + 1; j <= k + 4 && j < int(lim.size()); ++j) raised |= !(lim[j].edge <= 0.4);
+                if (jump && raised)
+                    while (k - 1 > kCrotch_ + 1 && !std::isnan(lim[k - 1].edge) && lim[k].edge - lim[k - 1].edge > 0.5 * step_) --k;
                 kAxilla_[s] = k;
                 std::vector<double> near;
                 for (int j = k; j > k - 3 && j > kCrotch_; --j)

@@ -139,31 +139,27 @@ INSTANTIATE_TEST_SUITE_P(Bodies, MakeHumanSubject, ::testing::ValuesIn(subjects(
                              return name;
                          });
 
-TEST(SmplBody, TPoseIsSegmentedWithLateralArmsOrFlaggedUnreliable) {
+// T-pose arms run level with the shoulders, where a section cannot part arm from trunk; below
+// them the armpit's web widens the sections into the arms. segment.body 41 takes the lateral
+// limits below that web (before, the limits took the web in: half width 0.29-0.36 m, flagged
+// unreliable, and the woman's right arm was not found). Truth: hw::smplSubject's labels (arms
+// beyond 0.105 of the stature from the midline above 0.65 of it).
+TEST(SmplBody, TPoseArmsArePartedBelowTheArmpitWeb) {
     for (const char* name : {"human_man", "human_woman"}) {
-        auto mesh = test::smpl(name);
-        if (!mesh) GTEST_SKIP() << "../shared/data/smpl not found";
-        segment::BodySegmentation body = segment::segmentBody(*mesh);
+        std::string path = test::sharedData(std::string("smpl/") + name + ".obj");
+        if (path.empty()) GTEST_SKIP() << "../shared/data/smpl not found";
+        hw::Subject subject = hw::smplSubject(path);
+        segment::BodySegmentation body = segment::segmentBody(subject.mesh);
+        std::vector<double> agree = segment::labelAgreement(subject.mesh.labels, body.labels);
         double tilt = degreesBetween(body.frame.axis, segment::Vec3::UnitZ());
-        std::printf("  %s: axis %.2f deg from vertical, reliable %d, half width %.0f mm\n", name, tilt, int(body.reliable),
-                    1000 * body.frame.lateralHalfWidth);
+        std::printf("  %s: axis %.2f deg from vertical, reliable %d, half width %.0f mm; trunk %.3f arm L %.3f R %.3f leg L %.3f R %.3f\n",
+                    name, tilt, int(body.reliable), 1000 * body.frame.lateralHalfWidth, agree[2], agree[3], agree[4], agree[5], agree[6]);
         for (const auto& issue : body.issues) std::printf("    issue: %s\n", issue.c_str());
-        // T-pose arms run level with the shoulders, where the sections cannot part arm from
-        // trunk: segment.body must then say the result is unreliable rather than pass it off.
-        if (!body.reliable) continue;
-        EXPECT_LT(tilt, 3.0);
-        // Each arm's vertices lie beyond the trunk limit on its own side.
-        segment::Vec3 centre = body.frame.origin;
-        double armL = 0, armR = 0, nL = 0, nR = 0;
-        for (std::size_t i = 0; i < mesh->positions.size(); ++i) {
-            double u = (segment::toVec3(mesh->positions[i]) - centre).dot(body.frame.left);
-            if (body.labels[i] == segment::kArmLeft) armL += u, ++nL;
-            if (body.labels[i] == segment::kArmRight) armR += u, ++nR;
-        }
-        ASSERT_GT(nL, 100);
-        ASSERT_GT(nR, 100);
-        EXPECT_GT(armL / nL, body.frame.lateralHalfWidth);
-        EXPECT_LT(armR / nR, -body.frame.lateralHalfWidth);
+        EXPECT_TRUE(body.reliable) << name;
+        EXPECT_LT(tilt, 3.0) << name;
+        EXPECT_NEAR(body.frame.lateralHalfWidth, 0.105 * body.frame.stature, 0.02) << name;
+        EXPECT_GE(agree[segment::kTrunk], 0.90) << name;
+        for (int p = segment::kArmLeft; p <= segment::kLegRight; ++p) EXPECT_GE(agree[p], 0.85) << name << " " << segment::partName(p);
     }
 }
 
