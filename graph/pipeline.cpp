@@ -212,6 +212,25 @@ private:
         }
     }
 
+    // Whether a parameter's value was given by --set: on the node itself, or through a pipeline
+    // parameter its ${...} names.
+    bool fromCommandLine(const std::string& nodeParam, const YAML::Node& raw) const {
+        if (overrideLocs_.count(nodeParam)) return true;
+        if (!raw.IsScalar()) return false;
+        static const std::regex reference(R"(\$\{([^}]*)\})");
+        const std::string& text = raw.Scalar();
+        for (std::sregex_iterator it(text.begin(), text.end(), reference), end; it != end; ++it)
+            if (overrideLocs_.count("params/" + (*it)[1].str())) return true;
+        return false;
+    }
+
+    // A relative path typed on the command line means one relative to where the command runs,
+    // not to the pipeline's folder (where paths written in the file resolve).
+    static YAML::Node fromWorkingDirectory(const YAML::Node& value) {
+        if (!value.IsScalar() || value.Scalar().empty() || std::filesystem::path(value.Scalar()).is_absolute()) return value;
+        return YAML::Node(std::filesystem::absolute(value.Scalar()).lexically_normal().string());
+    }
+
     // Replaces ${name} by the pipeline parameter: a whole-scalar reference keeps the
     // parameter's YAML type (number, list, map); an embedded one splices its text.
     YAML::Node substitute(const YAML::Node& value, const SourceLoc& where, bool& ok) {
@@ -425,6 +444,7 @@ private:
                 bool ok = true;
                 YAML::Node value = substitute(it->second, where, ok);
                 if (!ok) continue;
+                if (decl->kind == ParamKind::Path && fromCommandLine(node.id + "/" + name, it->second)) value = fromWorkingDirectory(value);
                 // A substituted value's problems are reported where the ${...} is used.
                 node.paramLocs[name] = where;
                 if (auto converted = convert(*decl, value, owner, where)) node.params.set(name, *converted);

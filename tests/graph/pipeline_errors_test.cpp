@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 namespace soma::test {
 namespace {
 
@@ -186,6 +188,23 @@ TEST_F(PipelineErrors, ValidPipelineResolvesSubstitutionsOverridesAndRanges) {
         return p.nodes.size();
     };
     EXPECT_LT(index("a"), index("s"));
+}
+
+// A path written in the pipeline file resolves against the file's folder (when the node reads
+// it); one typed with --set, on the node or through a pipeline parameter, means the working
+// directory's, as a shell user expects.
+TEST_F(PipelineErrors, PathsFromTheCommandLineAreRelativeToTheWorkingDirectory) {
+    const std::string yaml = "pipeline: p\nparams: {scan: in.txt}\nnodes:\n"
+                             "  a: {type: test.needs_file, params: {path: '${scan}'}}\n"
+                             "  b: {type: test.needs_file, params: {path: other.txt}}\noutputs: [a.out, b.out]\n";
+    const std::string here = std::filesystem::current_path().lexically_normal().string();
+    graph::Pipeline inFile = graph::parsePipeline(yaml, "p.yaml", "/pipelines", registries.nodes);
+    EXPECT_EQ(inFile.find("a")->params.text("path"), "in.txt");
+    graph::Pipeline set = graph::parsePipeline(yaml, "p.yaml", "/pipelines", registries.nodes, {{"scan", "scans/s1.txt"}, {"b.path", "b.txt"}});
+    EXPECT_EQ(set.find("a")->params.text("path"), (std::filesystem::path(here) / "scans/s1.txt").string());
+    EXPECT_EQ(set.find("b")->params.text("path"), (std::filesystem::path(here) / "b.txt").string());
+    graph::Pipeline absolute = graph::parsePipeline(yaml, "p.yaml", "/pipelines", registries.nodes, {{"scan", "/data/s1.txt"}});
+    EXPECT_EQ(absolute.find("a")->params.text("path"), "/data/s1.txt");
 }
 
 } // namespace

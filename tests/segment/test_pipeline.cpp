@@ -97,7 +97,30 @@ TEST(CommittedPipelines, EveryOneLoadsWithItsNodesAndPortsConnected) {
         EXPECT_TRUE(r.rc == 0 || (errors > 0 && errors == missingInputs)) << entry.path() << ":\n" << r.output;
         ++checked;
     }
-    EXPECT_GE(checked, 4u); // anthropometry, salient_points, validate_replay, validate_subject
+    EXPECT_GE(checked, 5u); // anthropometry, anthropometry_file, salient_points, validate_replay, validate_subject
+}
+
+// pipelines/anthropometry_file.yaml is the default job on a user's scan file. A virtual scan
+// written by `soma scan` (binary PLY, metres) and read back must give the summary the default
+// job gives on the same scan in memory, number for number (coarse scanner and voxel for time).
+TEST(FilePipeline, AScanFileGivesTheDefaultJobsSummaryOfTheSameScan) {
+    fs::path dir = workDir("file_pipeline");
+    const std::string subject = "--preset female-average --pose standard --seed 3 --resolution 200";
+    SomaRun scan = runSoma(dir, "scan " + subject + " --out scan");
+    ASSERT_EQ(scan.rc, 0) << scan.output;
+    SomaRun file = runSoma(dir, "run '" SOMA_PIPELINES "/anthropometry_file.yaml' --cache cache --set scan=scan/scan.ply units=m up=z voxel=0.008");
+    ASSERT_EQ(file.rc, 0) << file.output;
+    SomaRun virt = runSoma(dir, "run '" SOMA_PIPELINES "/anthropometry.yaml' --cache cache --set scan.preset=female-average scan.pose=standard "
+                                "scan.seed=3 scan.resolution=200 voxel=0.008");
+    ASSERT_EQ(virt.rc, 0) << virt.output;
+    nodes::Table a = nodes::readTableCsv(dir / "results" / "anthropometry_file" / "trunk.summary.csv");
+    nodes::Table b = nodes::readTableCsv(dir / "results" / "anthropometry" / "trunk.summary.csv");
+    EXPECT_EQ(a.numbers("reliable").at(0), 1.0) << a.text("issues").at(0);
+    for (const char* column : {"waist_girth", "hip_girth", "trunk_volume", "body_volume", "stature"}) {
+        EXPECT_EQ(a.numbers(column).at(0), b.numbers(column).at(0)) << column;
+        EXPECT_GT(a.numbers(column).at(0), 0) << column;
+    }
+    fs::remove_all(dir);
 }
 
 TEST(TrunkPipeline, ArmadilloFailsTheRunOrIsFlaggedUnreliable) {
