@@ -476,7 +476,7 @@ SideLimit Segmenter::sideLimit(const std::vector<double>& t, const std::vector<d
 // arm touching it is part of that loop and parted from it by the lateral limits. Every other loop
 // is a limb's: an arm beside the trunk, or forearms and hands held in front of the abdomen (hands
 // joined) or behind the back, which lie within the trunk's lateral extent. The limits are found
-// on the trunk's loop alone and the other loops take no trunk label (segment.body 24: with
+// on the trunk's loop alone and the other loops take no trunk label (segment.body 36: with
 // hands joined the trunk had taken the forearms and hands, which also hid the trunk's side
 // in the thickness profile, and the waist girth read 0.2-0.4 m long).
 void Segmenter::findTrunkLoops() {
