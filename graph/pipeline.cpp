@@ -23,6 +23,9 @@ std::string SourceLoc::str() const {
 
 namespace {
 
+/// A pipeline-parameter reference, ${name}, inside a scalar.
+const std::regex kReference(R"(\$\{([^}]*)\})");
+
 std::string joinDiagnostics(const std::vector<Diagnostic>& diagnostics) {
     std::string text;
     for (const Diagnostic& d : diagnostics) text += (text.empty() ? "" : "\n") + d.str();
@@ -217,9 +220,8 @@ private:
     bool fromCommandLine(const std::string& nodeParam, const YAML::Node& raw) const {
         if (overrideLocs_.count(nodeParam)) return true;
         if (!raw.IsScalar()) return false;
-        static const std::regex reference(R"(\$\{([^}]*)\})");
         const std::string& text = raw.Scalar();
-        for (std::sregex_iterator it(text.begin(), text.end(), reference), end; it != end; ++it)
+        for (std::sregex_iterator it(text.begin(), text.end(), kReference), end; it != end; ++it)
             if (overrideLocs_.count("params/" + (*it)[1].str())) return true;
         return false;
     }
@@ -234,7 +236,6 @@ private:
     // Replaces ${name} by the pipeline parameter: a whole-scalar reference keeps the
     // parameter's YAML type (number, list, map); an embedded one splices its text.
     YAML::Node substitute(const YAML::Node& value, const SourceLoc& where, bool& ok) {
-        static const std::regex reference(R"(\$\{([^}]*)\})");
         if (value.IsSequence()) {
             YAML::Node copy(YAML::NodeType::Sequence);
             for (const YAML::Node& item : value) copy.push_back(substitute(item, where, ok));
@@ -257,13 +258,13 @@ private:
             ok = false;
             return {};
         };
-        if (std::regex_match(text, match, reference)) {
+        if (std::regex_match(text, match, kReference)) {
             YAML::Node found = lookup(match[1]);
             return found ? YAML::Clone(found) : value;
         }
         std::string result;
         auto begin = text.cbegin();
-        for (std::sregex_iterator it(text.begin(), text.end(), reference), end; it != end; ++it) {
+        for (std::sregex_iterator it(text.begin(), text.end(), kReference), end; it != end; ++it) {
             result.append(begin, text.cbegin() + it->position());
             YAML::Node found = lookup((*it)[1]);
             if (found && !found.IsScalar()) {

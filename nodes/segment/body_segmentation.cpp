@@ -90,7 +90,11 @@ std::vector<std::pair<int, int>> jumpSpans(const std::vector<double>& out, int f
     return spans;
 }
 
-double segmentDistanceSquared(const Vec2& p, const Vec2& a, const Vec2& b);
+double segmentDistanceSquared(const Vec2& p, const Vec2& a, const Vec2& b) {
+    const Vec2 ab = b - a;
+    const double t = ab.squaredNorm() > 0 ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+    return (a + t * ab - p).squaredNorm();
+}
 
 /// Distance from p to a closed polygon's outline, negative inside.
 double signedDistance(const SectionLoop& loop, const Vec2& p) {
@@ -271,12 +275,6 @@ void Segmenter::sliceBody() {
     slicer_ = std::make_unique<MeshSlicer>(mesh_, kUp, left_, anterior_);
     slices_.resize(std::size_t(std::max(1.0, std::floor(height_ / step_))));
     tbb::parallel_for(std::size_t(0), slices_.size(), [&](std::size_t k) { slices_[k] = slicer_->section(sliceHeight(int(k))); });
-}
-
-double segmentDistanceSquared(const Vec2& p, const Vec2& a, const Vec2& b) {
-    const Vec2 ab = b - a;
-    const double t = ab.squaredNorm() > 0 ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
-    return (a + t * ab - p).squaredNorm();
 }
 
 int loopContaining(const std::vector<SectionLoop>& loops, const Vec2& p) {

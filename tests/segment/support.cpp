@@ -106,14 +106,6 @@ std::optional<MakeHumanBody> makeHuman(const std::vector<std::pair<std::string, 
     return body;
 }
 
-std::optional<io::Mesh> smpl(const std::string& name) {
-    std::string path = sharedData("smpl/" + name + ".obj");
-    if (path.empty()) return std::nullopt;
-    io::ReadOptions options;
-    options.up = io::UpAxis::Y;
-    return io::readMesh(path, options);
-}
-
 io::Mesh rotatedAboutX(io::Mesh mesh, double degrees) {
     double t = degrees * 3.14159265358979 / 180, c = std::cos(t), s = std::sin(t);
     for (auto& p : mesh.positions) {

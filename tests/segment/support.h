@@ -22,8 +22,6 @@ struct MakeHumanBody {
 };
 std::optional<MakeHumanBody> makeHuman(const std::vector<std::pair<std::string, double>>& targets = {});
 
-std::optional<io::Mesh> smpl(const std::string& name); ///< "human_man" or "human_woman"
-
 /// Rotates about the x axis through the origin by `degrees`.
 io::Mesh rotatedAboutX(io::Mesh mesh, double degrees);
 

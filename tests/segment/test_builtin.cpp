@@ -87,9 +87,9 @@ TEST(TouchingThighs, EachLegKeepsItsOwnVertices) {
 // With hands joined the forearms and hands lie in front of the abdomen, inside the trunk's
 // lateral limits: as loops of their own, or fused with the trunk's loop where they press against
 // it (the male's elbows and forearms over 5 cm of height). They belong to the arms (before
-// segment.body 36 the trunk took them: arms 0.43-0.52 of their vertices, and the default job's
-// waist girth read 0.2-0.4 m long on such scans). Measured with segment.body 36: trunk
-// 0.997 / 0.996, arms 0.865 / 0.861 (0.488 / 0.491 before), legs unchanged.
+// segment.body 36 the trunk took them: arms 0.488 / 0.491 of their vertices on the average
+// female / male, and the default job's waist girth read 0.2-0.4 m long on such scans).
+// Measured with segment.body 36: trunk 0.997 / 0.996, arms 0.865 / 0.861, legs unchanged.
 TEST(JoinedHands, ForearmsAndHandsInFrontOfTheTrunkGoToTheArms) {
     for (const char* preset : {"female-average", "male-average"}) {
         hw::BodyMeshOptions options;
