@@ -7,3 +7,9 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 target_link_libraries(soma_vdb PRIVATE Eigen3::Eigen)
 target_include_directories(soma_vdb PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(soma_vdb PUBLIC OpenVDB::openvdb TBB::tbb)
+# FFTW: the Fourier route of the sphere kernel's sum (area_projection.cpp). Debian ships no
+# CMake target with the threads library, so both come from pkg-config and find_library.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+find_library(FFTW3_THREADS_LIBRARY fftw3_threads REQUIRED HINTS ${FFTW3_LIBRARY_DIRS})
+target_link_libraries(soma_vdb PRIVATE ${FFTW3_THREADS_LIBRARY} PkgConfig::FFTW3)

@@ -9,8 +9,13 @@
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
+
+#include <fftw3.h>
+#include <sys/mman.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <cstdint>
@@ -18,6 +23,7 @@
 #include <limits>
 #include <tuple>
 #include <memory>
+#include <mutex>
 #include <set>
 
 namespace soma::vdb {
@@ -379,6 +385,271 @@ std::unique_ptr<TreeT> ballSum(const DoubleTree& splatTree, const PackedBall& ba
     return tree;
 }
 
+// ---------------------------------------------------------------------------------------------
+// The sphere kernel sum by FFT, for wide kernels.
+//
+// The direct sum pays about 8 pi r^2 updates per splat voxel, the ball's surface, and no exact
+// scatter, gather or difference scheme avoids that surface term (docs/apt.md). The same sum is
+// the linear convolution of the splat with the stencil, which FFTs give in O(N log N) for the N
+// voxels of the box around the splat and the kernel's reach, whatever r. OpenVDB has no FFT;
+// FFTW (Debian libfftw3-dev) does it.
+
+/// The smallest even n >= minimum whose prime factors are all 2, 3, 5 or 7: lengths FFTW transforms
+/// fast, and even, so that the spectrum of the even kernel is the DCT-I of one octant of it.
+int fftLength(int minimum) {
+    for (int n = std::max(2, minimum + (minimum & 1));; n += 2) {
+        int m = n;
+        for (int p : {2, 3, 5, 7})
+            while (m % p == 0) m /= p;
+        if (m == 1) return n;
+    }
+}
+
+/// The dense box of a Fourier sum: the splat's bounding box grown by the reach on every side, then
+/// by at least one voxel more, so that the circular convolution wraps nothing onto the output.
+struct FourierBox {
+    Coord origin;             ///< index of the box's first voxel
+    std::array<int, 3> n{};   ///< lengths, fftLength each
+    CoordBBox output;         ///< where the kernel reaches: the splat's box grown by the reach
+    std::size_t voxels() const { return std::size_t(n[0]) * std::size_t(n[1]) * std::size_t(n[2]); }
+};
+
+FourierBox fourierBox(const CoordBBox& splatBox, int reach) {
+    FourierBox box;
+    box.origin = splatBox.min() - Coord(reach);
+    box.output = CoordBBox(box.origin, splatBox.max() + Coord(reach));
+    for (int a = 0; a < 3; ++a) box.n[std::size_t(a)] = fftLength(splatBox.dim()[a] + 2 * reach + 1);
+    return box;
+}
+
+/// Stencil updates per splat voxel of the direct sum: two run ends per row with a full middle,
+/// and every (padded) partly covered cell.
+std::size_t directUpdates(const PackedBall& ball) {
+    std::size_t updates = 0;
+    for (const PackedBall::Row& row : ball.rows) updates += (row.interior >= 0 ? 2 : 0) + 2 * std::size_t(row.chunks) * PackedBall::kChunk;
+    return updates;
+}
+
+/// Cost models in nanoseconds of one core, fitted to the body study (docs/apt.md: 5 mm voxels,
+/// radii 2-30 cm, where the routes cost the same at r = 6-7 voxels): the direct sum per stencil
+/// update; the Fourier sum per box voxel, its three transforms growing with log2 N, plus the
+/// passes that zero, fill, multiply and read the box.
+double directSumCost(std::size_t splatVoxels, const PackedBall& ball) { return 0.7 * double(splatVoxels) * double(directUpdates(ball)); }
+double fourierSumCost(const FourierBox& box) {
+    const double n = double(box.voxels());
+    return n * (std::log2(n) + 20.0);
+}
+/// Boxes above this many voxels (8 bytes each, 1.5 of them) go to the direct sum, to bound memory.
+constexpr std::size_t kMaxFourierVoxels = std::size_t(1) << 27;
+/// Fourier values below this fraction of the largest are rounding, not kernel: left inactive.
+constexpr double kFourierRounding = 1e-12;
+
+/// FFTW keeps its planner in global state: plans are made and destroyed under one lock. Their
+/// parallel loops run on TBB (fftw_threads_set_callback) split into a fixed number of jobs, so a
+/// plan, and its rounding, do not depend on the machine's thread count.
+constexpr int kFftJobs = 8;
+void tbbParallelLoop(void* (*work)(char*), char* jobs, std::size_t jobSize, int count, void*) {
+    tbb::parallel_for(0, count, [&](int i) { work(jobs + jobSize * std::size_t(i)); });
+}
+std::mutex& fftwPlanner() {
+    static std::mutex mutex;
+    static std::once_flag once;
+    std::call_once(once, [] {
+        fftw_init_threads();
+        fftw_threads_set_callback(&tbbParallelLoop, nullptr);
+    });
+    return mutex;
+}
+
+struct FftwFree {
+    void operator()(double* p) const { fftw_free(p); }
+};
+using FftwBuffer = std::unique_ptr<double[], FftwFree>;
+
+/// An aligned buffer for FFTW. Large ones are backed by transparent huge pages where the kernel
+/// offers them on request (Linux, "madvise" mode): faulting in a few hundred MB of 4 kB pages
+/// costs about as much as the transforms that follow.
+FftwBuffer fftwBuffer(std::size_t count) {
+    FftwBuffer buffer(fftw_alloc_real(count));
+    if (!buffer) throw std::bad_alloc();
+#ifdef MADV_HUGEPAGE
+    constexpr std::uintptr_t kHuge = std::uintptr_t(1) << 21;
+    const std::uintptr_t begin = (reinterpret_cast<std::uintptr_t>(buffer.get()) + kHuge - 1) & ~(kHuge - 1);
+    const std::uintptr_t end = (reinterpret_cast<std::uintptr_t>(buffer.get() + count)) & ~(kHuge - 1);
+    if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE); // advice only: failure is harmless
+#endif
+    return buffer;
+}
+
+/// The Fourier route's two buffers, kept across the radii of a multiscale transform: faulting in
+/// fresh pages costs more than the transforms (zeroing a new 230 MB buffer: 0.28 s, against
+/// 0.13 s for the forward FFT into it). Grown by a quarter more than asked, so that the growing
+/// boxes of ascending radii reallocate rarely.
+class FourierWorkspace {
+public:
+    double* data(std::size_t count) { return reserve(data_, dataCount_, count); }
+    double* spectrum(std::size_t count) { return reserve(spectrum_, spectrumCount_, count); }
+
+private:
+    static double* reserve(FftwBuffer& buffer, std::size_t& have, std::size_t count) {
+        if (count > have) {
+            buffer.reset();
+            have = count + count / 4;
+            buffer = fftwBuffer(have);
+        }
+        return buffer.get();
+    }
+    FftwBuffer data_, spectrum_;
+    std::size_t dataCount_ = 0, spectrumCount_ = 0;
+};
+
+/// A plan, destroyed under the planner's lock.
+class FftwPlan {
+public:
+    template <typename MakePlan>
+    explicit FftwPlan(MakePlan make, int jobs = kFftJobs) {
+        std::lock_guard<std::mutex> lock(fftwPlanner());
+        fftw_plan_with_nthreads(jobs);
+        plan_ = make();
+        if (!plan_) throw std::runtime_error("area projection: FFTW could not plan a transform");
+    }
+    ~FftwPlan() {
+        std::lock_guard<std::mutex> lock(fftwPlanner());
+        fftw_destroy_plan(plan_);
+    }
+    FftwPlan(const FftwPlan&) = delete;
+    FftwPlan& operator=(const FftwPlan&) = delete;
+    void execute() const { fftw_execute(plan_); }
+    /// On another array laid out as the planned one (new-array execute; the plan is FFTW_UNALIGNED).
+    void execute(double* inOut) const { fftw_execute_r2r(plan_, inOut, inOut); }
+
+private:
+    fftw_plan plan_ = nullptr;
+};
+
+/// The spectrum of the stencil placed at the origin of the box (wrapped): the stencil is even in
+/// each axis, so its DFT is real and even, and equals the 3D DCT-I of its octant |offset| <=
+/// n / 2. Returned on that octant, (n0/2 + 1) x (n1/2 + 1) x (n2/2 + 1), z fastest.
+const double* stencilSpectrum(const BallStencil& stencil, const FourierBox& box, FourierWorkspace& workspace) {
+    const int h0 = box.n[0] / 2 + 1, h1 = box.n[1] / 2 + 1, h2 = box.n[2] / 2 + 1, reach = stencil.reach;
+    const std::size_t strideY = std::size_t(h2), strideX = std::size_t(h1) * std::size_t(h2);
+    double* k = workspace.spectrum(std::size_t(h0) * strideX);
+    // The 3D DCT-I as three passes of 1D ones: the stencil fills only the corner [0, reach]^3 of
+    // the octant (the box is at least 2 reach + 1 long on every axis), so the passes along z and
+    // y run on the slabs x <= reach only, where FFTW's 3D plan would transform every row three
+    // times. Each pass is one serial plan executed on its slabs in parallel: FFTW 3.3.10's own
+    // threaded DCT-I plans are 10-100 times slower than serial ones for some lengths.
+    auto plan = [&](int length, int rows, std::size_t stride, std::size_t distance) {
+        const int n[1] = {length};
+        const fftw_r2r_kind kind[1] = {FFTW_REDFT00};
+        return FftwPlan([&] {
+            return fftw_plan_many_r2r(1, n, rows, k, nullptr, int(stride), int(distance), k, nullptr, int(stride), int(distance), kind,
+                                      FFTW_ESTIMATE | FFTW_UNALIGNED);
+        }, 1);
+    };
+    const FftwPlan alongZ = plan(h2, reach + 1, 1, strideY);       // slab x: rows y <= reach
+    const FftwPlan alongY = plan(h1, h2, strideY, 1);              // slab x: every z
+    const FftwPlan alongX = plan(h0, h2, strideX, 1);              // slab y: every z
+    tbb::parallel_for(0, h0, [&](int x) { std::fill(k + std::size_t(x) * strideX, k + std::size_t(x + 1) * strideX, 0.0); });
+    for (int dy = 0; dy <= reach; ++dy)
+        for (int dz = 0; dz <= reach; ++dz) {
+            const BallStencil::Row& row = stencil.row(dy, dz);
+            for (std::size_t dx = 0; dx < row.weight.size(); ++dx) k[dx * strideX + std::size_t(dy) * strideY + std::size_t(dz)] = row.weight[dx];
+        }
+    tbb::parallel_for(0, reach + 1, [&](int x) {
+        double* slab = k + std::size_t(x) * strideX;
+        alongZ.execute(slab);
+        alongY.execute(slab);
+    });
+    tbb::parallel_for(0, h1, [&](int y) { alongX.execute(k + std::size_t(y) * strideY); });
+    return k;
+}
+
+/// The sphere kernel sum as a convolution by FFT over `box`. Values times `scale`; voxels above
+/// kFourierRounding of the largest value are active.
+template <typename TreeT>
+std::unique_ptr<TreeT> ballSumFourier(const DoubleTree& splat, const BallStencil& stencil, const FourierBox& box, double scale,
+                                      FourierWorkspace& workspace, NullInterrupter* interrupter) {
+    using LeafT = typename TreeT::LeafNodeType;
+    using ValueT = typename TreeT::ValueType;
+    const int n0 = box.n[0], n1 = box.n[1], n2 = box.n[2];
+    const std::size_t row = 2 * (std::size_t(n2) / 2 + 1); // real row length of FFTW's in-place layout
+    const std::size_t h1 = std::size_t(n1) / 2 + 1, h2 = std::size_t(n2) / 2 + 1;
+    auto at = [&](int i, int j, int k) { return (std::size_t(i) * std::size_t(n1) + std::size_t(j)) * row + std::size_t(k); };
+
+    const double* spectrum = stencilSpectrum(stencil, box, workspace);
+    checkInterrupt(interrupter);
+    double* data = workspace.data(std::size_t(n0) * std::size_t(n1) * row);
+    auto* complex = reinterpret_cast<fftw_complex*>(data);
+    FftwPlan forward([&] { return fftw_plan_dft_r2c_3d(n0, n1, n2, data, complex, FFTW_ESTIMATE); });
+    FftwPlan inverse([&] { return fftw_plan_dft_c2r_3d(n0, n1, n2, complex, data, FFTW_ESTIMATE); });
+    tbb::parallel_for(0, n0, [&](int i) { std::fill(data + at(i, 0, 0), data + at(i + 1, 0, 0), 0.0); });
+    for (auto it = splat.cbeginValueOn(); it; ++it) {
+        const Coord p = it.getCoord() - box.origin;
+        data[at(p.x(), p.y(), p.z())] = *it;
+    }
+    forward.execute();
+    checkInterrupt(interrupter);
+    // Multiply by the stencil's real spectrum, with the inverse transform's 1 / N.
+    const double norm = 1.0 / double(box.voxels());
+    tbb::parallel_for(0, n0, [&](int i) {
+        const std::size_t mi = std::size_t(std::min(i, n0 - i));
+        for (int j = 0; j < n1; ++j) {
+            const double* k = &spectrum[(mi * h1 + std::size_t(std::min(j, n1 - j))) * h2];
+            fftw_complex* c = complex + (std::size_t(i) * std::size_t(n1) + std::size_t(j)) * h2;
+            for (std::size_t m = 0; m < h2; ++m) {
+                c[m][0] *= k[m] * norm;
+                c[m][1] *= k[m] * norm;
+            }
+        }
+    });
+    inverse.execute();
+    checkInterrupt(interrupter);
+
+    const double largest = tbb::parallel_reduce(
+        tbb::blocked_range<int>(0, n0), 0.0,
+        [&](const tbb::blocked_range<int>& r, double m) {
+            for (int i = r.begin(); i != r.end(); ++i)
+                for (int j = 0; j < n1; ++j) {
+                    const double* line = data + at(i, j, 0);
+                    m = std::max(m, *std::max_element(line, line + n2));
+                }
+            return m;
+        },
+        [](double a, double b) { return std::max(a, b); });
+    const double threshold = kFourierRounding * largest;
+    // Leaves of the output region (the box's padding holds no kernel), aligned to the leaf grid.
+    const CoordBBox& region = box.output;
+    std::vector<Coord> origins;
+    const Coord lo = region.min() & ~(kLeafDim - 1);
+    for (int x = lo.x(); x <= region.max().x(); x += kLeafDim)
+        for (int y = lo.y(); y <= region.max().y(); y += kLeafDim)
+            for (int z = lo.z(); z <= region.max().z(); z += kLeafDim) origins.emplace_back(x, y, z);
+    std::vector<LeafT*> leaves(origins.size(), nullptr);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, origins.size(), 16), [&](const tbb::blocked_range<std::size_t>& r) {
+        for (std::size_t l = r.begin(); l != r.end(); ++l) {
+            const Coord a = Coord::maxComponent(origins[l], region.min());
+            const Coord b = Coord::minComponent(origins[l] + Coord(kLeafDim - 1), region.max());
+            std::unique_ptr<LeafT> leaf;
+            for (int x = a.x(); x <= b.x(); ++x)
+                for (int y = a.y(); y <= b.y(); ++y) {
+                    const double* line = data + at(x - box.origin.x(), y - box.origin.y(), 0);
+                    for (int z = a.z(); z <= b.z(); ++z) {
+                        const double value = line[z - box.origin.z()];
+                        if (!(value > threshold)) continue;
+                        if (!leaf) leaf = std::make_unique<LeafT>(origins[l], ValueT(0), false);
+                        leaf->setValueOn(LeafT::coordToOffset(Coord(x, y, z)), static_cast<ValueT>(value * scale));
+                    }
+                }
+            leaves[l] = leaf.release();
+        }
+    });
+    auto tree = std::make_unique<TreeT>(ValueT(0));
+    for (LeafT* leaf : leaves)
+        if (leaf) tree->addLeaf(leaf); // the tree takes ownership
+    return tree;
+}
+
 template <typename TreeT>
 using LeafList = std::vector<typename TreeT::LeafNodeType*>;
 
@@ -685,9 +956,12 @@ DoubleGrid::Ptr projectArea(const SurfaceSamples& samples, double radius, double
     return grid;
 }
 
+namespace {
+
+/// areaKernelSum, with the Fourier route's buffers from `workspace`.
 template <typename GridT>
-typename GridT::Ptr areaKernelSum(const DoubleGrid& splat, ProjectionKernel kernel, double sigma, double scale,
-                                  NullInterrupter* interrupter, double pruneBelow) {
+typename GridT::Ptr kernelSum(const DoubleGrid& splat, ProjectionKernel kernel, double sigma, double scale, NullInterrupter* interrupter,
+                              double pruneBelow, SphereSumMethod method, FourierWorkspace& workspace) {
     using TreeT = typename GridT::TreeType;
     const double voxel = splat.voxelSize()[0];
     if (!(sigma > 0.0)) throw std::invalid_argument("areaKernelSum: sigma must be positive");
@@ -696,7 +970,19 @@ typename GridT::Ptr areaKernelSum(const DoubleGrid& splat, ProjectionKernel kern
     std::unique_ptr<TreeT> tree;
     if (kernel == ProjectionKernel::Sphere) {
         const BallStencil stencil = makeBallStencil(rho);
-        tree = ballSum<TreeT>(splat.tree(), packBall(stencil), scale, interrupter);
+        const PackedBall ball = packBall(stencil);
+        CoordBBox bbox;
+        splat.tree().evalActiveVoxelBoundingBox(bbox);
+        const FourierBox box = fourierBox(bbox, stencil.reach);
+        const bool fits = !splat.tree().empty() && box.voxels() <= kMaxFourierVoxels;
+        if (method == SphereSumMethod::Fourier && !fits && !splat.tree().empty())
+            throw std::invalid_argument("areaKernelSum: the box of a Fourier sum would hold " + std::to_string(box.voxels()) +
+                                        " voxels, more than the " + std::to_string(kMaxFourierVoxels) + " allowed");
+        const bool fourier = fits && (method == SphereSumMethod::Fourier ||
+                                      (method == SphereSumMethod::Automatic &&
+                                       fourierSumCost(box) < directSumCost(splat.tree().activeVoxelCount(), ball)));
+        tree = fourier ? ballSumFourier<TreeT>(splat.tree(), stencil, box, scale, workspace, interrupter)
+                       : ballSum<TreeT>(splat.tree(), ball, scale, interrupter);
     } else {
         // g = sqrt(2/pi) sigma: a line through the kernel centre then collects 2 sigma, as the ball's chord.
         const double g = std::sqrt(2.0 / kPi) * rho;
@@ -719,6 +1005,15 @@ typename GridT::Ptr areaKernelSum(const DoubleGrid& splat, ProjectionKernel kern
     return grid;
 }
 
+} // namespace
+
+template <typename GridT>
+typename GridT::Ptr areaKernelSum(const DoubleGrid& splat, ProjectionKernel kernel, double sigma, double scale,
+                                  NullInterrupter* interrupter, double pruneBelow, SphereSumMethod method) {
+    FourierWorkspace workspace;
+    return kernelSum<GridT>(splat, kernel, sigma, scale, interrupter, pruneBelow, method, workspace);
+}
+
 template <typename GridT>
 typename GridT::Ptr areaProjection(const SurfaceSamples& samples, double radius, const AreaProjectionSettings& settings,
                                    NullInterrupter* interrupter) {
@@ -729,7 +1024,7 @@ typename GridT::Ptr areaProjection(const SurfaceSamples& samples, double radius,
     checkInterrupt(interrupter, 30);
     const double scale = settings.normalize ? 1.0 / (4.0 * kPi * radius * radius) : 1.0;
     typename GridT::Ptr grid = areaKernelSum<GridT>(*splat, settings.kernel, settings.kernelScale * radius, scale, interrupter,
-                                                        gaussianPruneBelow(settings, radius));
+                                                        gaussianPruneBelow(settings, radius), settings.sphereSum);
     grid->setName(scaleGridName(settings.normalize ? "mapt" : "apt", radius));
     describe(*grid, radius, settings);
     checkInterrupt(interrupter, 100);
@@ -759,13 +1054,14 @@ MultiscaleAreaProjection<GridT> multiscaleAreaProjection(const SurfaceSamples& s
     result.radii = radii;
     result.jmapt = GridT::create(ValueT(0));
     result.smapt = GridT::create(ValueT(0));
+    FourierWorkspace workspace;
     for (std::size_t i = 0; i < radii.size(); ++i) {
         checkInterrupt(interrupter, static_cast<int>(100.0 * i / radii.size()));
         const double radius = radii[i];
         DoubleGrid::Ptr splat = projectArea(samples, radius, settings.voxelSize, settings.side, interrupter);
         const double scale = settings.normalize ? 1.0 / (4.0 * kPi * radius * radius) : 1.0;
-        typename GridT::Ptr mapt = areaKernelSum<GridT>(*splat, settings.kernel, settings.kernelScale * radius, scale, interrupter,
-                                                        gaussianPruneBelow(settings, radius));
+        typename GridT::Ptr mapt = kernelSum<GridT>(*splat, settings.kernel, settings.kernelScale * radius, scale, interrupter,
+                                                    gaussianPruneBelow(settings, radius), settings.sphereSum, workspace);
         splat.reset();
         if (i == 0) {
             result.jmapt->setTransform(mapt->transform().copy());
@@ -883,7 +1179,7 @@ SymmetryScale estimateSymmetryScale(const std::vector<double>& radii, const std:
 
 #define SOMA_APT_INSTANTIATE(GridT)                                                                                   \
     template GridT::Ptr areaKernelSum<GridT>(const DoubleGrid&, ProjectionKernel, double, double, NullInterrupter*,   \
-                                             double);                                                                 \
+                                             double, SphereSumMethod);                                                \
     template GridT::Ptr areaProjection<GridT>(const SurfaceSamples&, double, const AreaProjectionSettings&,          \
                                               NullInterrupter*);                                                      \
     template MultiscaleAreaProjection<GridT> multiscaleAreaProjection<GridT>(                                         \

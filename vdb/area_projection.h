@@ -18,8 +18,9 @@
 ///     grid per thread, merged with tools::SumMergeOp (PLATFORM.md: concurrent writes into one tree
 ///     are unsafe);
 ///  3. kernel sum: the area in each voxel is taken as spread uniformly over that voxel, and
-///     summed over the ball of radius sigma = cR (sphere kernel: the definition), or weighted by
-///     a Gaussian (the generalised kernel). See areaKernelSum() for the algorithm and its cost.
+///     summed over the ball of radius sigma = cR (sphere kernel: the definition; by a scatter of
+///     the stencil or, for wide balls, by FFT: same values), or weighted by a Gaussian (the
+///     generalised kernel). See areaKernelSum() for the algorithms and their costs.
 ///
 /// Grids follow OpenVDB conventions: a linear transform with voxel centres at i * voxelSize
 /// (metres), background 0, active voxels only where projected area lands plus the kernel support.
@@ -56,6 +57,13 @@ enum class ProjectionSide {
 enum class ProjectionKernel {
     Sphere,  ///< indicator of the ball of radius sigma = cR (eq. 1, the definition)
     Gaussian ///< exp(-d^2 / (2 g^2)), peak 1, g = sqrt(2/pi) sigma, so the cylinder value is c too
+};
+
+/// How the sphere kernel's sum is computed; both give the same values (to 1e-12 of the largest).
+enum class SphereSumMethod {
+    Automatic, ///< whichever the cost model says is cheaper for the splat and the kernel width
+    Direct,    ///< a scatter of the stencil: O(N_splat r^2), the support exact
+    Fourier    ///< a convolution by FFT over the box around the splat: O(N_box log N_box)
 };
 
 /// Oriented area samples of a surface.
@@ -109,6 +117,7 @@ struct AreaProjectionSettings {
     /// 0 keeps every positive voxel. docs/apt.md gives the sparsity and error per tolerance; the
     /// sphere kernel's support is exact already and ignores it.
     double gaussianTolerance = 0.0;
+    SphereSumMethod sphereSum = SphereSumMethod::Automatic; ///< sphere kernel only
 };
 
 /// The name of a per-scale grid, e.g. scaleGridName("mapt", 0.04) == "mapt_r0.040".
@@ -137,12 +146,19 @@ openvdb::DoubleGrid::Ptr projectArea(const SurfaceSamples& samples, double radiu
 /// O(N_output r^3) for a gather over the dilated support (N_output >> N_splat: the support is
 /// the projected surface thickened by 2r).
 ///
+/// For wide kernels the same sum is cheaper as a convolution by FFT (FFTW) over the box that holds
+/// the splat and the kernel's reach, O(N_box log N_box) whatever r: `method` Automatic picks the
+/// cheaper by a cost model measured on the body study (docs/apt.md). Its values equal the direct
+/// sum's to rounding (about 1e-15 of the largest value); voxels below 1e-12 of the largest stay
+/// inactive, the level under which rounding could not be told from a kernel's outermost sliver.
+///
 /// Gaussian kernel: separable, three 1D passes (x, y, z) over sparse grids, each output leaf
 /// gathering from the row of input leaves along the axis; truncated at 4 g; O(N_output r).
 /// Output voxels below `pruneBelow` (in output units, i.e. after `scale`) stay inactive.
 template <typename GridT = openvdb::FloatGrid>
 typename GridT::Ptr areaKernelSum(const openvdb::DoubleGrid& splat, ProjectionKernel kernel, double sigma, double scale,
-                                  openvdb::util::NullInterrupter* interrupter = nullptr, double pruneBelow = 0.0);
+                                  openvdb::util::NullInterrupter* interrupter = nullptr, double pruneBelow = 0.0,
+                                  SphereSumMethod method = SphereSumMethod::Automatic);
 
 /// \brief The APT (settings.normalize false, m^2) or the MAPT at one radius (metres). The grid is
 /// named scaleGridName("mapt" or "apt", radius) and carries metadata soma_radius (m),
@@ -198,9 +214,11 @@ double cylinderJmaptPeak(double kernelScale);      ///< u sqrt(c^2 - (u - 1)^2),
 double cylinderJmaptPeakRatio(double kernelScale); ///< 1 / u
 
 extern template openvdb::FloatGrid::Ptr areaKernelSum<openvdb::FloatGrid>(const openvdb::DoubleGrid&, ProjectionKernel,
-                                                                          double, double, openvdb::util::NullInterrupter*, double);
+                                                                          double, double, openvdb::util::NullInterrupter*, double,
+                                                                          SphereSumMethod);
 extern template openvdb::DoubleGrid::Ptr areaKernelSum<openvdb::DoubleGrid>(const openvdb::DoubleGrid&, ProjectionKernel,
-                                                                            double, double, openvdb::util::NullInterrupter*, double);
+                                                                            double, double, openvdb::util::NullInterrupter*, double,
+                                                                            SphereSumMethod);
 extern template openvdb::FloatGrid::Ptr areaProjection<openvdb::FloatGrid>(const SurfaceSamples&, double,
                                                                            const AreaProjectionSettings&,
                                                                            openvdb::util::NullInterrupter*);

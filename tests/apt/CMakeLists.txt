@@ -3,7 +3,8 @@
 # Figure 12) and robustness to holes (Figure 21; shared data: the armadillo, a MakeHuman body).
 add_executable(apt_tests test_apt_values.cpp test_apt_reference.cpp test_apt_multiscale.cpp test_apt_nodes.cpp
                          test_apt_medial_axis.cpp test_apt_holes.cpp
-                         test_apt_pruning.cpp) # test_apt_pruning: output sparsity (issue 5, performance)
+                         test_apt_pruning.cpp # test_apt_pruning: output sparsity (issue 5, performance)
+                         test_apt_fourier.cpp) # the sphere kernel by FFT equals the direct sum
 target_link_libraries(apt_tests PRIVATE soma_nodes soma_vdb soma_hw GTest::gtest_main)
 target_compile_definitions(apt_tests PRIVATE SOMA_SHARED_DATA="${SOMA_SHARED_DATA}")
 gtest_discover_tests(apt_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

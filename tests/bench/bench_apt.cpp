@@ -6,14 +6,16 @@
 //     arms-relaxed, seed 7; cleaned by clean.scan as in the pipeline), 28 radii from 2 to 30 cm at
 //     5 mm voxels, sphere kernel, inward side. It reports time, peak memory, active voxels per
 //     grid, the written .vdb's size and the dense grid of the same extent, against (a) the floor
-//     and (b) the brute-force sum of equation (1) on a subset of voxels, extrapolated per voxel;
+//     and (b) the brute-force sum of equation (1) on a subset of voxels, extrapolated per voxel,
+//     and (c) the same transform with every radius's ball summed directly (no FFT route);
 //     and the Gaussian kernel's sparsity per pruning tolerance against the sphere kernel's.
 //
 //   bench_apt                         everything (the body study takes a few minutes on 2 cores)
 //   bench_apt --short                 the body study at 1 cm voxels and 8 radii only (< 1 min)
 //   bench_apt --benchmark_filter=Body the body study only
 // After the benchmarks the body study prints one line per radius (radius, kernel radius in voxels,
-// splat voxels, active voxels, splat and kernel-sum seconds).
+// splat voxels, active voxels, splat and kernel-sum seconds: the automatic choice, then the direct
+// and the Fourier route forced).
 #include "hw/phantoms.h"
 #include "hw/scanner/scanner.h"
 #include "hw/subjects/body.h"
@@ -285,15 +287,23 @@ BruteForceEstimate bruteForce(const Scene& scene, const vdb::MultiscaleAreaProje
 }
 
 struct PerRadius {
-    double radius = 0, splatSeconds = 0, sumSeconds = 0;
+    double radius = 0, splatSeconds = 0;
+    double sumSeconds = 0, directSeconds = 0, fourierSeconds = 0; ///< automatic choice, each route forced
     std::size_t splatVoxels = 0, activeVoxels = 0;
 };
 
-/// The per-radius split of the time (projection, kernel sum) and the splat's size, timed one
-/// radius at a time outside multiscaleAreaProjection (which adds the JMAPT/SMAPT merge).
+/// The per-radius split of the time (projection, kernel sum by the automatic choice and by each
+/// route forced) and the splat's size, timed one radius at a time outside
+/// multiscaleAreaProjection (which adds the JMAPT/SMAPT merge).
 std::vector<PerRadius> perRadiusBreakdown(const Scene& scene) {
     std::vector<PerRadius> rows;
     const vdb::AreaProjectionSettings settings = bodySettings();
+    auto kernelSum = [&](const openvdb::DoubleGrid& splat, double radius, vdb::SphereSumMethod method, double& seconds) {
+        auto start = std::chrono::steady_clock::now();
+        auto grid = vdb::areaKernelSum<openvdb::FloatGrid>(splat, settings.kernel, settings.kernelScale * radius, 1.0, nullptr, 0.0, method);
+        seconds = secondsSince(start);
+        return grid->activeVoxelCount();
+    };
     for (double radius : gStudy.radii()) {
         PerRadius row;
         row.radius = radius;
@@ -301,10 +311,9 @@ std::vector<PerRadius> perRadiusBreakdown(const Scene& scene) {
         openvdb::DoubleGrid::Ptr splat = vdb::projectArea(scene.samples, radius, settings.voxelSize, settings.side);
         row.splatSeconds = secondsSince(start);
         row.splatVoxels = splat->activeVoxelCount();
-        start = std::chrono::steady_clock::now();
-        auto grid = vdb::areaKernelSum<openvdb::FloatGrid>(*splat, settings.kernel, settings.kernelScale * radius, 1.0);
-        row.sumSeconds = secondsSince(start);
-        row.activeVoxels = grid->activeVoxelCount();
+        row.activeVoxels = kernelSum(*splat, radius, vdb::SphereSumMethod::Automatic, row.sumSeconds);
+        kernelSum(*splat, radius, vdb::SphereSumMethod::Direct, row.directSeconds);
+        kernelSum(*splat, radius, vdb::SphereSumMethod::Fourier, row.fourierSeconds);
         rows.push_back(row);
     }
     return rows;
@@ -346,6 +355,12 @@ void BM_BodyMapt(benchmark::State& state) {
         peak = memory.peak();
         before = memory.before();
     }
+    // The baseline in the same process: every radius by the direct sum (the route before FFTs).
+    vdb::AreaProjectionSettings direct = settings;
+    direct.sphereSum = vdb::SphereSumMethod::Direct;
+    auto start = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(vdb::multiscaleAreaProjection(scene.samples, radii, direct, false).jmapt);
+    const double directSeconds = secondsSince(start);
     std::size_t active = 0, minActive = SIZE_MAX, maxActive = 0, gridBytes = 0;
     for (const auto& g : result.scales) {
         active += g->activeVoxelCount();
@@ -367,6 +382,9 @@ void BM_BodyMapt(benchmark::State& state) {
     state.counters["radii"] = double(radii.size());
     state.counters["floor_s"] = floor;
     state.counters["x_floor"] = seconds / floor;
+    state.counters["direct_s"] = directSeconds;
+    state.counters["direct_x_floor"] = directSeconds / floor;
+    state.counters["direct_over_auto"] = directSeconds / seconds;
     state.counters["brute_s_est"] = bruteSeconds;
     state.counters["brute_over_fast"] = bruteSeconds / seconds;
     state.counters["brute_med_diff"] = brute.medianDifference;
@@ -421,15 +439,19 @@ void printPerRadius() {
     if (!gBodyStudyRan) return;
     const Scene& scene = bodyScene(gStudy.voxel);
     std::printf("\nbody study per radius (voxel %.3f m, sphere kernel, c = 0.5, inward)\n", gStudy.voxel);
-    std::printf("%8s %8s %12s %12s %10s %10s\n", "R_m", "sigma_vx", "splat_vox", "active_vox", "splat_s", "sum_s");
-    double splat = 0, sum = 0;
+    std::printf("%8s %8s %12s %12s %10s %10s %10s %10s\n", "R_m", "sigma_vx", "splat_vox", "active_vox", "splat_s", "sum_s",
+                "direct_s", "fourier_s");
+    double splat = 0, sum = 0, direct = 0, fourier = 0;
     for (const PerRadius& row : perRadiusBreakdown(scene)) {
-        std::printf("%8.4f %8.2f %12zu %12zu %10.4f %10.4f\n", row.radius, 0.5 * row.radius / gStudy.voxel, row.splatVoxels,
-                    row.activeVoxels, row.splatSeconds, row.sumSeconds);
+        std::printf("%8.4f %8.2f %12zu %12zu %10.4f %10.4f %10.4f %10.4f\n", row.radius, 0.5 * row.radius / gStudy.voxel,
+                    row.splatVoxels, row.activeVoxels, row.splatSeconds, row.sumSeconds, row.directSeconds, row.fourierSeconds);
         splat += row.splatSeconds;
         sum += row.sumSeconds;
+        direct += row.directSeconds;
+        fourier += row.fourierSeconds;
     }
-    std::printf("total: splat %.3f s, kernel sum %.3f s\n", splat, sum);
+    std::printf("total: splat %.3f s, kernel sum %.3f s (automatic), %.3f s (direct only), %.3f s (Fourier only)\n", splat, sum,
+                direct, fourier);
 }
 
 } // namespace
