@@ -431,7 +431,7 @@ std::size_t directUpdates(const PackedBall& ball) {
 }
 
 /// Cost models in nanoseconds of one core, fitted to the body study (docs/apt.md: 5 mm voxels,
-/// radii 2-30 cm, where the routes cost the same at r = 6-7 voxels): the direct sum per stencil
+/// radii 2-30 cm, where the routes cost the same at r = 6-8 voxels): the direct sum per stencil
 /// update; the Fourier sum per box voxel, its three transforms growing with log2 N, plus the
 /// passes that zero, fill, multiply and read the box.
 double directSumCost(std::size_t splatVoxels, const PackedBall& ball) { return 0.7 * double(splatVoxels) * double(directUpdates(ball)); }
@@ -439,7 +439,8 @@ double fourierSumCost(const FourierBox& box) {
     const double n = double(box.voxels());
     return n * (std::log2(n) + 20.0);
 }
-/// Boxes above this many voxels (8 bytes each, 1.5 of them) go to the direct sum, to bound memory.
+/// Boxes above this many voxels go to the direct sum, to bound memory: a box is held in doubles,
+/// its spectrum in an eighth of that, 1.2 GB together at the limit.
 constexpr std::size_t kMaxFourierVoxels = std::size_t(1) << 27;
 /// Fourier values below this fraction of the largest are rounding, not kernel: left inactive.
 constexpr double kFourierRounding = 1e-12;
