@@ -385,6 +385,41 @@ std::unique_ptr<TreeT> ballSum(const DoubleTree& splatTree, const PackedBall& ba
     return tree;
 }
 
+/// Runs `fill(origin, values) -> bool` for every origin in parallel and adds the leaves that
+/// got something to a new tree; voxels whose value times `scale` exceeds `threshold` (>= 0) are active.
+template <typename TreeT, typename Fill>
+std::unique_ptr<TreeT> buildLeaves(const std::vector<Coord>& origins, double scale, double threshold, NullInterrupter* interrupter,
+                                   const Fill& fill) {
+    using LeafT = typename TreeT::LeafNodeType;
+    using ValueT = typename TreeT::ValueType;
+    std::vector<LeafT*> leaves(origins.size(), nullptr);
+    std::atomic<bool> stop{false};
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, origins.size(), 8), [&](const tbb::blocked_range<std::size_t>& r) {
+        if (stop || (interrupter && interrupter->wasInterrupted())) {
+            stop = true;
+            return;
+        }
+        double values[512];
+        for (std::size_t i = r.begin(); i != r.end(); ++i) {
+            if (!fill(origins[i], values)) continue;
+            auto leaf = std::make_unique<LeafT>(origins[i], ValueT(0), false);
+            bool any = false;
+            for (int n = 0; n < 512; ++n) {
+                if (values[n] > 0.0 && values[n] * scale > threshold) {
+                    leaf->setValueOn(static_cast<openvdb::Index>(n), static_cast<ValueT>(values[n] * scale));
+                    any = true;
+                }
+            }
+            if (any) leaves[i] = leaf.release();
+        }
+    });
+    auto tree = std::make_unique<TreeT>(ValueT(0));
+    for (LeafT* leaf : leaves)
+        if (leaf) tree->addLeaf(leaf); // the tree takes ownership
+    if (stop) throw Interrupted();
+    return tree;
+}
+
 // ---------------------------------------------------------------------------------------------
 // The sphere kernel sum by FFT, for wide kernels.
 //
@@ -572,7 +607,6 @@ template <typename TreeT>
 std::unique_ptr<TreeT> ballSumFourier(const DoubleTree& splat, const BallStencil& stencil, const FourierBox& box, double scale,
                                       FourierWorkspace& workspace, NullInterrupter* interrupter) {
     using LeafT = typename TreeT::LeafNodeType;
-    using ValueT = typename TreeT::ValueType;
     const int n0 = box.n[0], n1 = box.n[1], n2 = box.n[2];
     const std::size_t row = 2 * (std::size_t(n2) / 2 + 1); // real row length of FFTW's in-place layout
     const std::size_t h1 = std::size_t(n1) / 2 + 1, h2 = std::size_t(n2) / 2 + 1;
@@ -618,7 +652,6 @@ std::unique_ptr<TreeT> ballSumFourier(const DoubleTree& splat, const BallStencil
             return m;
         },
         [](double a, double b) { return std::max(a, b); });
-    const double threshold = kFourierRounding * largest;
     // Leaves of the output region (the box's padding holds no kernel), aligned to the leaf grid.
     const CoordBBox& region = box.output;
     std::vector<Coord> origins;
@@ -626,67 +659,17 @@ std::unique_ptr<TreeT> ballSumFourier(const DoubleTree& splat, const BallStencil
     for (int x = lo.x(); x <= region.max().x(); x += kLeafDim)
         for (int y = lo.y(); y <= region.max().y(); y += kLeafDim)
             for (int z = lo.z(); z <= region.max().z(); z += kLeafDim) origins.emplace_back(x, y, z);
-    std::vector<LeafT*> leaves(origins.size(), nullptr);
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, origins.size(), 16), [&](const tbb::blocked_range<std::size_t>& r) {
-        for (std::size_t l = r.begin(); l != r.end(); ++l) {
-            const Coord a = Coord::maxComponent(origins[l], region.min());
-            const Coord b = Coord::minComponent(origins[l] + Coord(kLeafDim - 1), region.max());
-            std::unique_ptr<LeafT> leaf;
-            for (int x = a.x(); x <= b.x(); ++x)
-                for (int y = a.y(); y <= b.y(); ++y) {
-                    const double* line = data + at(x - box.origin.x(), y - box.origin.y(), 0);
-                    for (int z = a.z(); z <= b.z(); ++z) {
-                        const double value = line[z - box.origin.z()];
-                        if (!(value > threshold)) continue;
-                        if (!leaf) leaf = std::make_unique<LeafT>(origins[l], ValueT(0), false);
-                        leaf->setValueOn(LeafT::coordToOffset(Coord(x, y, z)), static_cast<ValueT>(value * scale));
-                    }
-                }
-            leaves[l] = leaf.release();
-        }
-    });
-    auto tree = std::make_unique<TreeT>(ValueT(0));
-    for (LeafT* leaf : leaves)
-        if (leaf) tree->addLeaf(leaf); // the tree takes ownership
-    return tree;
-}
-
-template <typename TreeT>
-using LeafList = std::vector<typename TreeT::LeafNodeType*>;
-
-/// Runs `fill(origin, values) -> bool` for every origin in parallel and adds the leaves that
-/// got something to a new tree; voxels whose value times `scale` exceeds `threshold` (>= 0) are active.
-template <typename TreeT, typename Fill>
-std::unique_ptr<TreeT> buildLeaves(const std::vector<Coord>& origins, double scale, double threshold, NullInterrupter* interrupter,
-                                   const Fill& fill) {
-    using LeafT = typename TreeT::LeafNodeType;
-    using ValueT = typename TreeT::ValueType;
-    std::vector<LeafT*> leaves(origins.size(), nullptr);
-    std::atomic<bool> stop{false};
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, origins.size(), 8), [&](const tbb::blocked_range<std::size_t>& r) {
-        if (stop || (interrupter && interrupter->wasInterrupted())) {
-            stop = true;
-            return;
-        }
-        double values[512];
-        for (std::size_t i = r.begin(); i != r.end(); ++i) {
-            if (!fill(origins[i], values)) continue;
-            auto leaf = std::make_unique<LeafT>(origins[i], ValueT(0), false);
-            bool any = false;
-            for (int n = 0; n < 512; ++n) {
-                if (values[n] > 0.0 && values[n] * scale > threshold) {
-                    leaf->setValueOn(static_cast<openvdb::Index>(n), static_cast<ValueT>(values[n] * scale));
-                    any = true;
-                }
+    return buildLeaves<TreeT>(origins, scale, kFourierRounding * largest * scale, interrupter, [&](const Coord& origin, double (&out)[512]) {
+        const Coord a = Coord::maxComponent(origin, region.min());
+        const Coord b = Coord::minComponent(origin + Coord(kLeafDim - 1), region.max());
+        std::fill(out, out + 512, 0.0);
+        for (int x = a.x(); x <= b.x(); ++x)
+            for (int y = a.y(); y <= b.y(); ++y) {
+                const double* line = data + at(x - box.origin.x(), y - box.origin.y(), 0);
+                for (int z = a.z(); z <= b.z(); ++z) out[LeafT::coordToOffset(Coord(x, y, z))] = line[z - box.origin.z()];
             }
-            if (any) leaves[i] = leaf.release();
-        }
+        return true;
     });
-    auto tree = std::make_unique<TreeT>(ValueT(0));
-    for (LeafT* leaf : leaves)
-        if (leaf) tree->addLeaf(leaf); // the tree takes ownership
-    if (stop) throw Interrupted();
-    return tree;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -975,13 +958,13 @@ typename GridT::Ptr kernelSum(const DoubleGrid& splat, ProjectionKernel kernel, 
         CoordBBox bbox;
         splat.tree().evalActiveVoxelBoundingBox(bbox);
         const FourierBox box = fourierBox(bbox, stencil.reach);
-        const bool fits = !splat.tree().empty() && box.voxels() <= kMaxFourierVoxels;
-        if (method == SphereSumMethod::Fourier && !fits && !splat.tree().empty())
+        const bool empty = splat.tree().empty(), fits = box.voxels() <= kMaxFourierVoxels;
+        if (method == SphereSumMethod::Fourier && !empty && !fits)
             throw std::invalid_argument("areaKernelSum: the box of a Fourier sum would hold " + std::to_string(box.voxels()) +
                                         " voxels, more than the " + std::to_string(kMaxFourierVoxels) + " allowed");
-        const bool fourier = fits && (method == SphereSumMethod::Fourier ||
-                                      (method == SphereSumMethod::Automatic &&
-                                       fourierSumCost(box) < directSumCost(splat.tree().activeVoxelCount(), ball)));
+        const bool fourier = !empty && fits && (method == SphereSumMethod::Fourier ||
+                                                (method == SphereSumMethod::Automatic &&
+                                                 fourierSumCost(box) < directSumCost(splat.tree().activeVoxelCount(), ball)));
         tree = fourier ? ballSumFourier<TreeT>(splat.tree(), stencil, box, scale, workspace, interrupter)
                        : ballSum<TreeT>(splat.tree(), ball, scale, interrupter);
     } else {

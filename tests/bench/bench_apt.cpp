@@ -356,6 +356,8 @@ void BM_BodyMapt(benchmark::State& state) {
         before = memory.before();
     }
     // The baseline in the same process: every radius by the direct sum (the route before FFTs).
+    // Its scale grids are not kept (keeping them as well would hold both stacks, 1.8 GB, at once),
+    // which spares it their memory and makes the ratio to the timed run a slight underestimate.
     vdb::AreaProjectionSettings direct = settings;
     direct.sphereSum = vdb::SphereSumMethod::Direct;
     auto start = std::chrono::steady_clock::now();
