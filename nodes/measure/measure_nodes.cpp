@@ -18,14 +18,14 @@ using graph::ComputeContext;
 namespace {
 
 Table profileTable(const measure::TrunkProfile& profile) {
-    std::vector<double> s, ap, ll, md, ecc, circ, area;
+    std::vector<double> s, ap, ll, md, ecc, circ, area, hip;
     for (const auto& x : profile.slices)
         s.push_back(x.s), ap.push_back(x.ap), ll.push_back(x.lateral), md.push_back(x.mean()),
-            ecc.push_back(x.eccentricity()), circ.push_back(x.circumference), area.push_back(x.area);
+            ecc.push_back(x.eccentricity()), circ.push_back(x.circumference), area.push_back(x.area), hip.push_back(x.hipCircumference);
     Table t;
     t.addNumbers("height", "m", s).addNumbers("ap_diameter", "m", ap).addNumbers("lateral_diameter", "m", ll);
     t.addNumbers("mean_diameter", "m", md).addNumbers("eccentricity", "", ecc);
-    t.addNumbers("circumference", "m", circ).addNumbers("area", "m^2", area);
+    t.addNumbers("circumference", "m", circ).addNumbers("area", "m^2", area).addNumbers("hip_circumference", "m", hip);
     return t;
 }
 
@@ -65,7 +65,7 @@ void declareTrunkProfiles(graph::NodeBuilder& b) {
     b.doc("Trunk profile curves (AP, lateral and mean diameter, eccentricity, tape circumference, area) on slices "
           "perpendicular to the trunk axis, the thesis's Table 1 descriptors, waist and hip girths, WHR, WHtR, "
           "body and trunk volumes, ABSI (when weight is given), and an SVG plot of the profiles.")
-        .version(1)
+        .version(2)
         .compute([](ComputeContext& ctx) {
             const io::Mesh& body = ctx.input<MeshValue>("body")->mesh();
             const Table& frameTable = ctx.input<TableValue>("frame")->table();
@@ -92,7 +92,7 @@ void declareTrunkProfiles(graph::NodeBuilder& b) {
         });
     b.input("body", "Mesh").doc("labelled body from segment.body (segments)");
     b.input("frame", "Table").doc("trunk frame from segment.body (frame)");
-    b.output("profile", "Table").doc("one row per slice: height along the axis, diameters, eccentricity, circumference, area");
+    b.output("profile", "Table").doc("one row per slice: height along the axis, diameters, eccentricity, circumference, area, hip tape (trunk and legs)");
     b.output("summary", "Table").doc("one row: Table 1 descriptors, girths, indices, volumes, reliability");
     b.output("plot", "Document").doc("SVG plot of the profile curves (thesis Figure 9)");
     b.number("step", 5).range(1, 50).unit("mm").doc("spacing of the slices along the trunk axis");

@@ -20,21 +20,27 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kPi = 3.14159265358979323846;
 
 /// The trunk's share of one section: trunk-labelled points of every loop, each loop's run of
-/// them closed by a chord where an arm or the neck was cut away.
+/// them closed by a chord where an arm or the neck was cut away. The hip tape also spans the
+/// leg-labelled points of the loops the trunk is part of (the sides of the hips below the groin
+/// line), not loops of their own: a thigh below the crotch, or a hand a scan's labels gave the leg.
 bool measureSlice(const std::vector<segment::SectionLoop>& loops, const Vec2& axisPoint, TrunkSlice& slice) {
-    std::vector<Vec2> all;
+    std::vector<Vec2> all, hips;
     slice.area = 0;
     for (const auto& loop : loops) {
-        std::vector<Vec2> own;
+        std::vector<Vec2> own, legs;
         if (loop.labels.empty()) {
             if (loop.contains(axisPoint)) own = loop.points; // unlabelled: the loop around the axis
         } else {
-            for (std::size_t i = 0; i < loop.points.size(); ++i)
-                if (loop.labels[i] == segment::kTrunk) own.push_back(loop.points[i]);
+            for (std::size_t i = 0; i < loop.points.size(); ++i) {
+                const std::int32_t part = loop.labels[i];
+                if (part == segment::kTrunk) own.push_back(loop.points[i]);
+                if (part == segment::kLegLeft || part == segment::kLegRight) legs.push_back(loop.points[i]);
+            }
         }
         if (own.size() < 3) continue;
         slice.area += segment::polygonArea(own);
         all.insert(all.end(), own.begin(), own.end());
+        hips.insert(hips.end(), legs.begin(), legs.end());
     }
     if (all.size() < 3) return false;
     Vec2 lo = all.front(), hi = all.front();
@@ -42,6 +48,8 @@ bool measureSlice(const std::vector<segment::SectionLoop>& loops, const Vec2& ax
     slice.lateral = hi.x() - lo.x();
     slice.ap = hi.y() - lo.y();
     slice.circumference = segment::closedPerimeter(segment::convexHull(all));
+    hips.insert(hips.end(), all.begin(), all.end());
+    slice.hipCircumference = segment::closedPerimeter(segment::convexHull(hips));
     return slice.ap > 0 && slice.lateral > 0;
 }
 
@@ -74,7 +82,8 @@ TrunkProfile trunkProfile(const io::Mesh& mesh, const segment::TrunkFrame& frame
 double peakCurvature(const std::vector<double>& x, const std::vector<double>& y, std::size_t at, double window,
                      double* vertex) {
     // Fit, move the window's centre to the parabola's vertex, fit again: the result then
-    // depends on the curve, not on where the samples happen to fall.
+    // depends on the curve, not on where the samples happen to fall. Only a peak's vertex: an
+    // upward parabola's lies at a minimum, away from the maximum the curvature is asked at.
     double centre = x[at], curvature = kNaN;
     for (int pass = 0; pass < 3; ++pass) {
         Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
@@ -89,7 +98,7 @@ double peakCurvature(const std::vector<double>& x, const std::vector<double>& y,
         if (used < 3) break;
         Eigen::Vector3d c = normal.ldlt().solve(rhs);
         curvature = 2 * c[2] / std::pow(1 + c[1] * c[1], 1.5);
-        if (c[2] == 0) break;
+        if (c[2] >= 0) break; // no peak here (a maximum at the end of a rising curve): stay at the sample
         centre = std::clamp(centre - c[1] / (2 * c[2]), x[at] - window / 2, x[at] + window / 2);
     }
     if (vertex) *vertex = centre;
@@ -113,25 +122,39 @@ TrunkDescriptors trunkDescriptors(const TrunkProfile& profile, double trunkHeigh
     d.trunkHeight = trunkHeight;
     d.heightMdRatio = trunkHeight / d.mdMax;
     for (double a : area) d.trunkVolume += a * profile.step;
-    d.circMinMaxRatio = *std::min_element(circ.begin(), circ.begin() + long(end)) / circ[iCirc];
-    d.areaMinMaxRatio = *std::min_element(area.begin(), area.begin() + long(end)) / d.areaMax;
     // Fits see the girth range only: above the axilla the arms are cut off at the lateral limits.
     auto head = [&](const std::vector<double>& v) { return std::vector<double>(v.begin(), v.begin() + long(end)); };
     const std::vector<double> sg = head(s);
     d.apCurvature = peakCurvature(sg, head(ap), iAp, window, &d.apMaxLevel);
     d.mdCurvature = peakCurvature(sg, head(md), iMd, window);
     d.circCurvature = peakCurvature(sg, head(circ), iCirc, window);
-    // Hip: widest girth of the lower half; chest: widest of the upper half; waist: the
-    // narrowest between them (for an obese trunk with no narrowing, the least bulging level).
+    // Hip: widest tape around trunk and legs in the lower half (ISO 8559-1 takes the buttocks
+    // with the thighs: near the crotch the trunk's own section narrows where segment.body's
+    // oblique groin line gives its sides to the legs, and that line, not the body, would set
+    // the maximum); chest: widest trunk girth of the upper half; waist: the narrowest between.
+    std::vector<double> tape;
+    for (const auto& x : sl) tape.push_back(x.hipCircumference);
     std::size_t half = 0;
     while (half < end && s[half] <= profile.axilla / 2) ++half;
     half = std::clamp<std::size_t>(half, 1, end - 1);
-    std::size_t iHip = argMax(circ, half);
+    std::size_t iHip = argMax(tape, half);
     std::size_t iChest = half + std::size_t(std::max_element(circ.begin() + long(half), circ.begin() + long(end)) - circ.begin() - long(half));
-    std::size_t iWaist = std::size_t(std::min_element(circ.begin() + long(iHip), circ.begin() + long(iChest) + 1) - circ.begin());
-    peakCurvature(sg, head(circ), iHip, window, &d.hipLevel);
-    d.hipGirth = circ[iHip];
+    // Above the hips the waist and the min/max ratios also skip the fork, the slices whose loop
+    // the legs still share (the hip tape wider than the trunk's own): there the trunk's section
+    // closes in on the crotch as the groin line, not the body, decides. At most up to the chest,
+    // should the legs' labels run that high.
+    std::size_t iLow = iHip;
+    while (iLow < iChest && tape[iLow] > circ[iLow] + 1e-6) ++iLow;
+    std::size_t iWaist = std::size_t(std::min_element(circ.begin() + long(iLow), circ.begin() + long(iChest) + 1) - circ.begin());
+    // Where the tape still widens below the crotch the level is the lowest slice's: a vertex
+    // extrapolated below it would lie where nothing was measured.
+    peakCurvature(sg, std::vector<double>(tape.begin(), tape.begin() + long(end)), iHip, window, &d.hipLevel);
+    d.hipLevel = std::clamp(d.hipLevel, s.front(), s[half - 1]);
+    d.hipGirth = tape[iHip];
     d.waistLevel = s[iWaist], d.waistGirth = circ[iWaist];
+    // Min/max ratios: the narrowest section from there up.
+    d.circMinMaxRatio = *std::min_element(circ.begin() + long(iLow), circ.begin() + long(end)) / circ[iCirc];
+    d.areaMinMaxRatio = *std::min_element(area.begin() + long(iLow), area.begin() + long(end)) / d.areaMax;
     // Abdomen: slice areas times the part of each slice's thickness between the two levels.
     double lo = std::min(d.hipLevel, d.apMaxLevel), hi = std::max(d.hipLevel, d.apMaxLevel), h = profile.step / 2;
     for (std::size_t i = 0; i < sl.size(); ++i)

@@ -23,6 +23,7 @@ struct TrunkSlice {
     double eccentricity() const { return std::max(ap, lateral) / std::min(ap, lateral); }
     double circumference = 0; ///< m: perimeter of the convex hull (a tape)
     double area = 0;          ///< m^2: area of the trunk's own section polygon
+    double hipCircumference = 0; ///< m: a tape around trunk and legs (arms excluded), where the hip girth is taken
 };
 
 struct TrunkProfile {
@@ -39,10 +40,10 @@ struct TrunkDescriptors {
     double apMax = 0, mdMax = 0, areaMax = 0;   ///< m, m, m^2
     double trunkHeight = 0, heightMdRatio = 0;  ///< m (crotch to shoulders along the axis), -
     double trunkVolume = 0, abdomenVolume = 0;  ///< m^3: sum of slice areas x step; hips to max AP
-    double circMinMaxRatio = 0, areaMinMaxRatio = 0; ///< over crotch..axilla
+    double circMinMaxRatio = 0, areaMinMaxRatio = 0; ///< narrowest above the hips and the crotch's fork, over the widest to the axilla
     double apCurvature = 0, mdCurvature = 0, circCurvature = 0; ///< 1/m, signed (negative at a peak)
     double hipLevel = 0, waistLevel = 0, apMaxLevel = 0; ///< m along the axis
-    double hipGirth = 0, waistGirth = 0;        ///< m
+    double hipGirth = 0, waistGirth = 0;        ///< m: hip = widest tape around trunk and legs in the lower half
 };
 
 /// `window`: half width (m) of the neighbourhood of the maximum where the curvature is taken:
@@ -51,7 +52,8 @@ TrunkDescriptors trunkDescriptors(const TrunkProfile& profile, double trunkHeigh
 
 /// Curvature of the least-squares parabola through (x, y) within `window` of x[at], at its
 /// vertex; `vertex` receives the vertex's x (clamped to the window): the peak's level between
-/// samples.
+/// samples. Where the fitted parabola opens upward (no peak: a maximum at the end of a rising
+/// curve) the window stays centred on x[at], and `vertex` receives x[at].
 double peakCurvature(const std::vector<double>& x, const std::vector<double>& y, std::size_t at, double window,
                      double* vertex = nullptr);
 
