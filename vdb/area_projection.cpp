@@ -402,15 +402,14 @@ std::unique_ptr<TreeT> buildLeaves(const std::vector<Coord>& origins, double sca
         double values[512];
         for (std::size_t i = r.begin(); i != r.end(); ++i) {
             if (!fill(origins[i], values)) continue;
-            auto leaf = std::make_unique<LeafT>(origins[i], ValueT(0), false);
-            bool any = false;
-            for (int n = 0; n < 512; ++n) {
-                if (values[n] > 0.0 && values[n] * scale > threshold) {
-                    leaf->setValueOn(static_cast<openvdb::Index>(n), static_cast<ValueT>(values[n] * scale));
-                    any = true;
-                }
-            }
-            if (any) leaves[i] = leaf.release();
+            auto active = [&](int n) { return values[n] > 0.0 && values[n] * scale > threshold; };
+            int n = 0;
+            while (n < 512 && !active(n)) ++n;
+            if (n == 512) continue; // allocate only leaves that get a voxel: many of a Fourier box's get none
+            auto* leaf = new LeafT(origins[i], ValueT(0), false);
+            for (; n < 512; ++n)
+                if (active(n)) leaf->setValueOn(static_cast<openvdb::Index>(n), static_cast<ValueT>(values[n] * scale));
+            leaves[i] = leaf;
         }
     });
     auto tree = std::make_unique<TreeT>(ValueT(0));
