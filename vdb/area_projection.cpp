@@ -24,6 +24,7 @@
 #include <tuple>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <set>
 
 namespace soma::vdb {
@@ -420,11 +421,12 @@ std::unique_ptr<TreeT> buildLeaves(const std::vector<Coord>& origins, double sca
 }
 
 // ---------------------------------------------------------------------------------------------
-// The sphere kernel sum by FFT, for wide kernels.
+// Kernel sums by FFT, for wide kernels.
 //
-// The direct sum pays about 8 pi r^2 updates per splat voxel, the ball's surface, and no exact
-// scatter, gather or difference scheme avoids that surface term (docs/apt.md). The same sum is
-// the linear convolution of the splat with the stencil, which FFTs give in O(N log N) for the N
+// The sphere's direct sum pays about 8 pi r^2 updates per splat voxel, the ball's surface, and
+// no exact scatter, gather or difference scheme avoids that surface term (docs/apt.md); the
+// Gaussian's passes pay 2 reach + 1 taps per voxel of their dense outputs. The same sum is the
+// linear convolution of the splat with the kernel, which FFTs give in O(N log N) for the N
 // voxels of the box around the splat and the kernel's reach, whatever r. OpenVDB has no FFT;
 // FFTW (Debian libfftw3-dev) does it.
 
@@ -473,6 +475,10 @@ double fourierSumCost(const FourierBox& box) {
     const double n = double(box.voxels());
     return n * (std::log2(n) + 20.0);
 }
+/// The Gaussian's passes per tap (one multiply-add of a gathered input), ns, set so that the
+/// choice follows the routes' measured ratio on the unit sphere at s / 4 and on the body at
+/// R = 10 cm, 5 mm (docs/apt.md).
+constexpr double kPassNsPerTap = 1.0;
 /// Boxes above this many voxels go to the direct sum, to bound memory: a box is held in doubles,
 /// its spectrum in an eighth of that, 1.2 GB together at the limit.
 constexpr std::size_t kMaxFourierVoxels = std::size_t(1) << 27;
@@ -600,19 +606,20 @@ const double* stencilSpectrum(const BallStencil& stencil, const FourierBox& box,
     return k;
 }
 
-/// The sphere kernel sum as a convolution by FFT over `box`. Values times `scale`; voxels above
-/// kFourierRounding of the largest value are active.
-template <typename TreeT>
-std::unique_ptr<TreeT> ballSumFourier(const DoubleTree& splat, const BallStencil& stencil, const FourierBox& box, double scale,
-                                      FourierWorkspace& workspace, NullInterrupter* interrupter) {
+/// A kernel sum as a convolution by FFT over `box`, for a kernel even in every axis, whose
+/// spectrum is real: `spectrumRow(mi, mj, buffer)` returns its n2 / 2 + 1 values at frequencies
+/// (mi, mj, 0..n2/2), mi <= n0 / 2, mj <= n1 / 2 (`buffer` has room for them). Values times
+/// `scale`; voxels above kFourierRounding of the largest value and above `pruneBelow` (output
+/// units) are active.
+template <typename TreeT, typename SpectrumRow>
+std::unique_ptr<TreeT> sumFourier(const DoubleTree& splat, const FourierBox& box, const SpectrumRow& spectrumRow, double scale,
+                                  double pruneBelow, FourierWorkspace& workspace, NullInterrupter* interrupter) {
     using LeafT = typename TreeT::LeafNodeType;
     const int n0 = box.n[0], n1 = box.n[1], n2 = box.n[2];
     const std::size_t row = 2 * (std::size_t(n2) / 2 + 1); // real row length of FFTW's in-place layout
-    const std::size_t h1 = std::size_t(n1) / 2 + 1, h2 = std::size_t(n2) / 2 + 1;
+    const std::size_t h2 = std::size_t(n2) / 2 + 1;
     auto at = [&](int i, int j, int k) { return (std::size_t(i) * std::size_t(n1) + std::size_t(j)) * row + std::size_t(k); };
 
-    const double* spectrum = stencilSpectrum(stencil, box, workspace);
-    checkInterrupt(interrupter);
     double* data = workspace.data(std::size_t(n0) * std::size_t(n1) * row);
     auto* complex = reinterpret_cast<fftw_complex*>(data);
     FftwPlan forward([&] { return fftw_plan_dft_r2c_3d(n0, n1, n2, data, complex, FFTW_ESTIMATE); });
@@ -628,8 +635,9 @@ std::unique_ptr<TreeT> ballSumFourier(const DoubleTree& splat, const BallStencil
     const double norm = 1.0 / double(box.voxels());
     tbb::parallel_for(0, n0, [&](int i) {
         const std::size_t mi = std::size_t(std::min(i, n0 - i));
+        std::vector<double> buffer(h2);
         for (int j = 0; j < n1; ++j) {
-            const double* k = &spectrum[(mi * h1 + std::size_t(std::min(j, n1 - j))) * h2];
+            const double* k = spectrumRow(mi, std::size_t(std::min(j, n1 - j)), buffer.data());
             fftw_complex* c = complex + (std::size_t(i) * std::size_t(n1) + std::size_t(j)) * h2;
             for (std::size_t m = 0; m < h2; ++m) {
                 c[m][0] *= k[m] * norm;
@@ -658,7 +666,8 @@ std::unique_ptr<TreeT> ballSumFourier(const DoubleTree& splat, const BallStencil
     for (int x = lo.x(); x <= region.max().x(); x += kLeafDim)
         for (int y = lo.y(); y <= region.max().y(); y += kLeafDim)
             for (int z = lo.z(); z <= region.max().z(); z += kLeafDim) origins.emplace_back(x, y, z);
-    return buildLeaves<TreeT>(origins, scale, kFourierRounding * largest * scale, interrupter, [&](const Coord& origin, double (&out)[512]) {
+    const double threshold = std::max(kFourierRounding * largest * scale, pruneBelow);
+    return buildLeaves<TreeT>(origins, scale, threshold, interrupter, [&](const Coord& origin, double (&out)[512]) {
         const Coord a = Coord::maxComponent(origin, region.min());
         const Coord b = Coord::minComponent(origin + Coord(kLeafDim - 1), region.max());
         std::fill(out, out + 512, 0.0);
@@ -669,6 +678,42 @@ std::unique_ptr<TreeT> ballSumFourier(const DoubleTree& splat, const BallStencil
             }
         return true;
     });
+}
+
+/// The sphere kernel's sum by FFT: the stencil's spectrum on its octant.
+template <typename TreeT>
+std::unique_ptr<TreeT> ballSumFourier(const DoubleTree& splat, const BallStencil& stencil, const FourierBox& box, double scale,
+                                      FourierWorkspace& workspace, NullInterrupter* interrupter) {
+    const double* spectrum = stencilSpectrum(stencil, box, workspace);
+    checkInterrupt(interrupter);
+    const std::size_t h1 = std::size_t(box.n[1]) / 2 + 1, h2 = std::size_t(box.n[2]) / 2 + 1;
+    auto spectrumRow = [&](std::size_t mi, std::size_t mj, double*) { return spectrum + (mi * h1 + mj) * h2; };
+    return sumFourier<TreeT>(splat, box, spectrumRow, scale, 0.0, workspace, interrupter);
+}
+
+/// The DFT of the even 1D kernel `w` (w[0] at 0, w[k] at +-k) wrapped onto length n, at
+/// frequencies 0..n/2: real, w[0] + 2 sum_k w[k] cos(2 pi k m / n).
+std::vector<double> evenKernelSpectrum(const std::vector<double>& w, int n) {
+    std::vector<double> spectrum(std::size_t(n / 2 + 1));
+    for (std::size_t m = 0; m < spectrum.size(); ++m) {
+        double sum = w[0];
+        for (std::size_t k = 1; k < w.size(); ++k) sum += 2.0 * w[k] * std::cos(2.0 * kPi * double(k * m % std::size_t(n)) / n);
+        spectrum[m] = sum;
+    }
+    return spectrum;
+}
+
+/// The separable kernel w x w x w by FFT: its spectrum is the product of the three 1D ones.
+template <typename TreeT>
+std::unique_ptr<TreeT> separableSumFourier(const DoubleTree& splat, const std::vector<double>& w, const FourierBox& box, double scale,
+                                           double pruneBelow, FourierWorkspace& workspace, NullInterrupter* interrupter) {
+    const std::vector<double> sx = evenKernelSpectrum(w, box.n[0]), sy = evenKernelSpectrum(w, box.n[1]), sz = evenKernelSpectrum(w, box.n[2]);
+    auto spectrumRow = [&](std::size_t mi, std::size_t mj, double* buffer) {
+        const double f = sx[mi] * sy[mj];
+        for (std::size_t m = 0; m < sz.size(); ++m) buffer[m] = f * sz[m];
+        return static_cast<const double*>(buffer);
+    };
+    return sumFourier<TreeT>(splat, box, spectrumRow, scale, pruneBelow, workspace, interrupter);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -941,10 +986,69 @@ DoubleGrid::Ptr projectArea(const SurfaceSamples& samples, double radius, double
 
 namespace {
 
+/// The Fourier box for a kernel of `reach` voxels when `method` (Automatic: the cost model against
+/// `directCost()`, ns) takes the Fourier route; none for the direct one. Fourier asked for on a box
+/// over kMaxFourierVoxels is an error; Automatic then goes direct.
+template <typename DirectCost>
+std::optional<FourierBox> chooseFourier(const DoubleGrid& splat, int reach, KernelSumMethod method, const DirectCost& directCost) {
+    if (method == KernelSumMethod::Direct || splat.tree().empty()) return std::nullopt;
+    CoordBBox bbox;
+    splat.tree().evalActiveVoxelBoundingBox(bbox);
+    const FourierBox box = fourierBox(bbox, reach);
+    if (box.voxels() > kMaxFourierVoxels) {
+        if (method == KernelSumMethod::Fourier)
+            throw std::invalid_argument("areaKernelSum: the box of a Fourier sum would hold " + std::to_string(box.voxels()) +
+                                        " voxels, more than the " + std::to_string(kMaxFourierVoxels) + " allowed");
+        return std::nullopt;
+    }
+    if (method == KernelSumMethod::Automatic && !(fourierSumCost(box) < directCost())) return std::nullopt;
+    return box;
+}
+
+/// The Gaussian's three passes, then the output leaves (values times `scale`, those above
+/// `pruneBelow` active).
+template <typename TreeT>
+std::unique_ptr<TreeT> gaussianPasses(const DoubleTree& splat, const std::vector<double>& w, double scale, double pruneBelow,
+                                      NullInterrupter* interrupter) {
+    std::unique_ptr<DoubleTree> pass = convolveAxis(splat, 0, w, interrupter);
+    pass = convolveAxis(*pass, 1, w, interrupter);
+    pass = convolveAxis(*pass, 2, w, interrupter);
+    const DoubleTree& last = *pass;
+    return buildLeaves<TreeT>(leafOrigins(last), scale, pruneBelow, interrupter, [&](const Coord& origin, double (&out)[512]) {
+        const auto* leaf = last.probeConstLeaf(origin);
+        for (int n = 0; n < 512; ++n) out[n] = leaf->isValueOn(openvdb::Index(n)) ? leaf->getValue(openvdb::Index(n)) : 0.0;
+        return true;
+    });
+}
+
+/// Cost (ns) of the Gaussian's passes: each voxel of a pass's output leaves gathers 2 reach + 1
+/// inputs; the outputs are the splat's leaves grown by the reach along x, then y, then z (counted
+/// here on leaf origins, as convolveAxis finds them).
+double passesSumCost(const DoubleTree& splat, int reach) {
+    const int steps = (reach + kLeafDim - 1) / kLeafDim;
+    std::vector<Coord> leaves = leafOrigins(splat);
+    double outputLeaves = 0;
+    for (int axis = 0; axis < 3; ++axis) {
+        std::vector<Coord> grown;
+        grown.reserve(leaves.size() * std::size_t(2 * steps + 1));
+        for (const Coord& o : leaves)
+            for (int s = -steps; s <= steps; ++s) {
+                Coord c = o;
+                c[axis] += s * kLeafDim;
+                grown.push_back(c);
+            }
+        std::sort(grown.begin(), grown.end(), [](const Coord& a, const Coord& b) { return a < b; });
+        grown.erase(std::unique(grown.begin(), grown.end()), grown.end());
+        leaves.swap(grown);
+        outputLeaves += double(leaves.size());
+    }
+    return kPassNsPerTap * 512.0 * outputLeaves * (2.0 * reach + 1.0);
+}
+
 /// areaKernelSum, with the Fourier route's buffers from `workspace`.
 template <typename GridT>
 typename GridT::Ptr kernelSum(const DoubleGrid& splat, ProjectionKernel kernel, double sigma, double scale, NullInterrupter* interrupter,
-                              double pruneBelow, SphereSumMethod method, FourierWorkspace& workspace) {
+                              double pruneBelow, KernelSumMethod method, FourierWorkspace& workspace) {
     using TreeT = typename GridT::TreeType;
     const double voxel = splat.voxelSize()[0];
     if (!(sigma > 0.0)) throw std::invalid_argument("areaKernelSum: sigma must be positive");
@@ -954,34 +1058,21 @@ typename GridT::Ptr kernelSum(const DoubleGrid& splat, ProjectionKernel kernel, 
     if (kernel == ProjectionKernel::Sphere) {
         const BallStencil stencil = makeBallStencil(rho);
         const PackedBall ball = packBall(stencil);
-        CoordBBox bbox;
-        splat.tree().evalActiveVoxelBoundingBox(bbox);
-        const FourierBox box = fourierBox(bbox, stencil.reach);
-        const bool empty = splat.tree().empty(), fits = box.voxels() <= kMaxFourierVoxels;
-        if (method == SphereSumMethod::Fourier && !empty && !fits)
-            throw std::invalid_argument("areaKernelSum: the box of a Fourier sum would hold " + std::to_string(box.voxels()) +
-                                        " voxels, more than the " + std::to_string(kMaxFourierVoxels) + " allowed");
-        const bool fourier = !empty && fits && (method == SphereSumMethod::Fourier ||
-                                                (method == SphereSumMethod::Automatic &&
-                                                 fourierSumCost(box) < directSumCost(splat.tree().activeVoxelCount(), ball)));
-        tree = fourier ? ballSumFourier<TreeT>(splat.tree(), stencil, box, scale, workspace, interrupter)
-                       : ballSum<TreeT>(splat.tree(), ball, scale, interrupter);
+        if (const auto box = chooseFourier(splat, stencil.reach, method,
+                                           [&] { return directSumCost(splat.tree().activeVoxelCount(), ball); }))
+            tree = ballSumFourier<TreeT>(splat.tree(), stencil, *box, scale, workspace, interrupter);
+        else
+            tree = ballSum<TreeT>(splat.tree(), ball, scale, interrupter);
     } else {
         // g = sqrt(2/pi) sigma: a line through the kernel centre then collects 2 sigma, as the ball's chord.
         const double g = std::sqrt(2.0 / kPi) * rho;
         const int reach = std::max(1, static_cast<int>(std::ceil(4.0 * g)));
         std::vector<double> w(std::size_t(reach) + 1);
         for (int k = 0; k <= reach; ++k) w[std::size_t(k)] = std::exp(-0.5 * k * k / (g * g));
-        std::unique_ptr<DoubleTree> pass = convolveAxis(splat.tree(), 0, w, interrupter);
-        pass = convolveAxis(*pass, 1, w, interrupter);
-        pass = convolveAxis(*pass, 2, w, interrupter);
-        std::vector<Coord> origins = leafOrigins(*pass);
-        const DoubleTree& last = *pass;
-        tree = buildLeaves<TreeT>(origins, scale, pruneBelow, interrupter, [&](const Coord& origin, double (&out)[512]) {
-            const auto* leaf = last.probeConstLeaf(origin);
-            for (int n = 0; n < 512; ++n) out[n] = leaf->isValueOn(openvdb::Index(n)) ? leaf->getValue(openvdb::Index(n)) : 0.0;
-            return true;
-        });
+        if (const auto box = chooseFourier(splat, reach, method, [&] { return passesSumCost(splat.tree(), reach); }))
+            tree = separableSumFourier<TreeT>(splat.tree(), w, *box, scale, pruneBelow, workspace, interrupter);
+        else
+            tree = gaussianPasses<TreeT>(splat.tree(), w, scale, pruneBelow, interrupter);
     }
     typename GridT::Ptr grid = GridT::create(openvdb::SharedPtr<TreeT>(tree.release()));
     grid->setTransform(splat.transform().copy());
@@ -992,7 +1083,7 @@ typename GridT::Ptr kernelSum(const DoubleGrid& splat, ProjectionKernel kernel, 
 
 template <typename GridT>
 typename GridT::Ptr areaKernelSum(const DoubleGrid& splat, ProjectionKernel kernel, double sigma, double scale,
-                                  NullInterrupter* interrupter, double pruneBelow, SphereSumMethod method) {
+                                  NullInterrupter* interrupter, double pruneBelow, KernelSumMethod method) {
     FourierWorkspace workspace;
     return kernelSum<GridT>(splat, kernel, sigma, scale, interrupter, pruneBelow, method, workspace);
 }
@@ -1007,7 +1098,7 @@ typename GridT::Ptr areaProjection(const SurfaceSamples& samples, double radius,
     checkInterrupt(interrupter, 30);
     const double scale = settings.normalize ? 1.0 / (4.0 * kPi * radius * radius) : 1.0;
     typename GridT::Ptr grid = areaKernelSum<GridT>(*splat, settings.kernel, settings.kernelScale * radius, scale, interrupter,
-                                                        gaussianPruneBelow(settings, radius), settings.sphereSum);
+                                                        gaussianPruneBelow(settings, radius), settings.sumMethod);
     grid->setName(scaleGridName(settings.normalize ? "mapt" : "apt", radius));
     describe(*grid, radius, settings);
     checkInterrupt(interrupter, 100);
@@ -1044,7 +1135,7 @@ MultiscaleAreaProjection<GridT> multiscaleAreaProjection(const SurfaceSamples& s
         DoubleGrid::Ptr splat = projectArea(samples, radius, settings.voxelSize, settings.side, interrupter);
         const double scale = settings.normalize ? 1.0 / (4.0 * kPi * radius * radius) : 1.0;
         typename GridT::Ptr mapt = kernelSum<GridT>(*splat, settings.kernel, settings.kernelScale * radius, scale, interrupter,
-                                                    gaussianPruneBelow(settings, radius), settings.sphereSum, workspace);
+                                                    gaussianPruneBelow(settings, radius), settings.sumMethod, workspace);
         splat.reset();
         if (i == 0) {
             result.jmapt->setTransform(mapt->transform().copy());
@@ -1162,7 +1253,7 @@ SymmetryScale estimateSymmetryScale(const std::vector<double>& radii, const std:
 
 #define SOMA_APT_INSTANTIATE(GridT)                                                                                   \
     template GridT::Ptr areaKernelSum<GridT>(const DoubleGrid&, ProjectionKernel, double, double, NullInterrupter*,   \
-                                             double, SphereSumMethod);                                                \
+                                             double, KernelSumMethod);                                                \
     template GridT::Ptr areaProjection<GridT>(const SurfaceSamples&, double, const AreaProjectionSettings&,          \
                                               NullInterrupter*);                                                      \
     template MultiscaleAreaProjection<GridT> multiscaleAreaProjection<GridT>(                                         \

@@ -59,10 +59,10 @@ enum class ProjectionKernel {
     Gaussian ///< exp(-d^2 / (2 g^2)), peak 1, g = sqrt(2/pi) sigma, so the cylinder value is c too
 };
 
-/// How the sphere kernel's sum is computed; both give the same values (to 1e-12 of the largest).
-enum class SphereSumMethod {
+/// How a kernel's sum is computed; both routes give the same values (to 1e-12 of the largest).
+enum class KernelSumMethod {
     Automatic, ///< whichever the cost model says is cheaper for the splat and the kernel width
-    Direct,    ///< a scatter of the stencil: O(N_splat r^2), the support exact
+    Direct,    ///< sphere: a scatter of the stencil, O(N_splat r^2); Gaussian: three sparse 1D passes, O(N_out r)
     Fourier    ///< a convolution by FFT over the box around the splat: O(N_box log N_box)
 };
 
@@ -117,7 +117,7 @@ struct AreaProjectionSettings {
     /// 0 keeps every positive voxel. docs/apt.md gives the sparsity and error per tolerance; the
     /// sphere kernel's support is exact already and ignores it.
     double gaussianTolerance = 0.0;
-    SphereSumMethod sphereSum = SphereSumMethod::Automatic; ///< sphere kernel only
+    KernelSumMethod sumMethod = KernelSumMethod::Automatic; ///< both kernels
 };
 
 /// The name of a per-scale grid, e.g. scaleGridName("mapt", 0.04) == "mapt_r0.040".
@@ -152,13 +152,16 @@ openvdb::DoubleGrid::Ptr projectArea(const SurfaceSamples& samples, double radiu
 /// sum's to rounding (about 1e-15 of the largest value); voxels below 1e-12 of the largest stay
 /// inactive, the level under which rounding could not be told from a kernel's outermost sliver.
 ///
-/// Gaussian kernel: separable, three 1D passes (x, y, z) over sparse grids, each output leaf
-/// gathering from the row of input leaves along the axis; truncated at 4 g; O(N_output r).
-/// Output voxels below `pruneBelow` (in output units, i.e. after `scale`) stay inactive.
+/// Gaussian kernel: separable, truncated at 4 g. Direct: three 1D passes (x, y, z) over sparse
+/// grids, each output leaf gathering from the row of input leaves along the axis, O(N_output r);
+/// Fourier: the FFT convolution above with the product of the three 1D spectra. Automatic picks
+/// by the same kind of cost model. The passes keep every positive voxel of the truncated support;
+/// the FFT leaves those below 1e-12 of the largest value inactive. Output voxels below
+/// `pruneBelow` (in output units, i.e. after `scale`) stay inactive on both routes.
 template <typename GridT = openvdb::FloatGrid>
 typename GridT::Ptr areaKernelSum(const openvdb::DoubleGrid& splat, ProjectionKernel kernel, double sigma, double scale,
                                   openvdb::util::NullInterrupter* interrupter = nullptr, double pruneBelow = 0.0,
-                                  SphereSumMethod method = SphereSumMethod::Automatic);
+                                  KernelSumMethod method = KernelSumMethod::Automatic);
 
 /// \brief The APT (settings.normalize false, m^2) or the MAPT at one radius (metres). The grid is
 /// named scaleGridName("mapt" or "apt", radius) and carries metadata soma_radius (m),
@@ -215,10 +218,10 @@ double cylinderJmaptPeakRatio(double kernelScale); ///< 1 / u
 
 extern template openvdb::FloatGrid::Ptr areaKernelSum<openvdb::FloatGrid>(const openvdb::DoubleGrid&, ProjectionKernel,
                                                                           double, double, openvdb::util::NullInterrupter*, double,
-                                                                          SphereSumMethod);
+                                                                          KernelSumMethod);
 extern template openvdb::DoubleGrid::Ptr areaKernelSum<openvdb::DoubleGrid>(const openvdb::DoubleGrid&, ProjectionKernel,
                                                                             double, double, openvdb::util::NullInterrupter*, double,
-                                                                            SphereSumMethod);
+                                                                            KernelSumMethod);
 extern template openvdb::FloatGrid::Ptr areaProjection<openvdb::FloatGrid>(const SurfaceSamples&, double,
                                                                            const AreaProjectionSettings&,
                                                                            openvdb::util::NullInterrupter*);

@@ -93,10 +93,10 @@ Prepared prepare(const ComputeContext& ctx) {
     out.settings.kernel = ctx.params().text("kernel") == "gaussian" ? vdb::ProjectionKernel::Gaussian : vdb::ProjectionKernel::Sphere;
     out.settings.side = sideParam(ctx);
     out.settings.gaussianTolerance = ctx.params().number("gaussian_tolerance");
-    const std::string sum = ctx.params().text("sphere_sum");
-    out.settings.sphereSum = sum == "direct"    ? vdb::SphereSumMethod::Direct
-                             : sum == "fourier" ? vdb::SphereSumMethod::Fourier
-                                                : vdb::SphereSumMethod::Automatic;
+    const std::string sum = ctx.params().text("kernel_sum");
+    out.settings.sumMethod = sum == "direct"    ? vdb::KernelSumMethod::Direct
+                             : sum == "fourier" ? vdb::KernelSumMethod::Fourier
+                                                : vdb::KernelSumMethod::Automatic;
     return out;
 }
 
@@ -106,8 +106,8 @@ void declareCommon(NodeBuilder& b) {
     b.number("kernel_scale", 0.5).range(0.05, 0.95).doc("c: the kernel radius is sigma = c R");
     b.choice("kernel", "sphere", {"sphere", "gaussian"}).doc("sphere: eq. (1); gaussian: the generalised kernel, same cylinder value");
     b.number("gaussian_tolerance", 0.0).range(0.0, 0.5).doc("gaussian kernel: MAPT values below this stay inactive (1e-2: as sparse as the sphere kernel)");
-    b.choice("sphere_sum", "auto", {"auto", "direct", "fourier"})
-        .doc("sphere kernel: the ball sum as a stencil scatter or an FFT convolution (same values); auto: the cheaper");
+    b.choice("kernel_sum", "auto", {"auto", "direct", "fourier"})
+        .doc("the kernel sum directly (sphere: stencil scatter; gaussian: three 1D passes) or as an FFT convolution (same values); auto: the cheaper");
     b.choice("side", "inward", {"inward", "outward", "both"}).doc("parallel surface(s) to project onto; both for unoriented scans");
     b.number("density", 4.0).range(0.25, 256.0).unit("samples/voxel^2").doc("area samples per voxel face area (triangle meshes)");
     b.boolean("vertex_normals", false).doc("project along interpolated vertex normals instead of face normals");
@@ -116,7 +116,7 @@ void declareCommon(NodeBuilder& b) {
 
 void declareSingle(NodeBuilder& b) {
     b.doc("Area Projection Transform at one radius (eqs. 1, 3): MAPT = 1 at the centre of a sphere of that radius.")
-        .version(2)
+        .version(3)
         .compute([](ComputeContext& ctx) {
             ctx.progress(0.0, "sampling");
             Prepared p = prepare(ctx);
@@ -141,7 +141,7 @@ void declareSingle(NodeBuilder& b) {
 
 void declareMultiscale(NodeBuilder& b) {
     b.doc("Multiscale APT (eqs. 3-4): MAPT per radius, JMAPT = max over radii, SMAPT = radius of that max.")
-        .version(2)
+        .version(3)
         .compute([](ComputeContext& ctx) {
             ctx.progress(0.0, "sampling");
             Prepared p = prepare(ctx);

@@ -9,7 +9,7 @@
 using namespace soma;
 using vdb::ProjectionKernel;
 using vdb::ProjectionSide;
-using vdb::SphereSumMethod;
+using vdb::KernelSumMethod;
 
 namespace {
 
@@ -39,7 +39,7 @@ Comparison compare(const openvdb::DoubleGrid& direct, const openvdb::DoubleGrid&
     return c;
 }
 
-openvdb::DoubleGrid::Ptr sum(const openvdb::DoubleGrid& splat, double sigma, SphereSumMethod method) {
+openvdb::DoubleGrid::Ptr sum(const openvdb::DoubleGrid& splat, double sigma, KernelSumMethod method) {
     return vdb::areaKernelSum<openvdb::DoubleGrid>(splat, ProjectionKernel::Sphere, sigma, 1.0, nullptr, 0.0, method);
 }
 
@@ -56,8 +56,8 @@ TEST(AptFourierSum, EqualsTheDirectSumVoxelForVoxel) {
         for (double radius : {0.01, 0.05, 0.13, 0.24}) {
             auto splat = vdb::projectArea(samples, radius, voxel, side);
             const double sigma = 0.5 * radius;
-            auto direct = sum(*splat, sigma, SphereSumMethod::Direct);
-            auto fourier = sum(*splat, sigma, SphereSumMethod::Fourier);
+            auto direct = sum(*splat, sigma, KernelSumMethod::Direct);
+            auto fourier = sum(*splat, sigma, KernelSumMethod::Fourier);
             const Comparison c = compare(*direct, *fourier);
             SCOPED_TRACE("R = " + std::to_string(radius) + (side == ProjectionSide::Both ? ", both sides" : ", inward"));
             ASSERT_GT(c.largest, 0.0);
@@ -76,8 +76,8 @@ TEST(AptFourierSum, AutomaticChoiceKeepsTheSphereCentreAtOne) {
     const double R = 0.2, voxel = R / 20;
     const io::Mesh mesh = hw::sphere(R, 5);
     auto s = test::settings(voxel);
-    for (SphereSumMethod method : {SphereSumMethod::Automatic, SphereSumMethod::Direct, SphereSumMethod::Fourier}) {
-        s.sphereSum = method;
+    for (KernelSumMethod method : {KernelSumMethod::Automatic, KernelSumMethod::Direct, KernelSumMethod::Fourier}) {
+        s.sumMethod = method;
         auto grid = vdb::areaProjection(test::samplesOf(mesh, voxel / 2), R, s);
         EXPECT_NEAR(test::valueAt(*grid, openvdb::Vec3d(0, 0, 0)), 1.0, 0.02) << int(method);
     }
@@ -91,12 +91,41 @@ TEST(AptFourierSum, ABoxTooLargeIsRefusedAndAutomaticFallsBackToDirect) {
     splat->tree().setValueOn(openvdb::Coord(0, 0, 0), 1e-4);
     splat->tree().setValueOn(openvdb::Coord(900, 900, 900), 1e-4);
     try {
-        sum(*splat, 0.2, SphereSumMethod::Fourier);
+        sum(*splat, 0.2, KernelSumMethod::Fourier);
         FAIL() << "expected an error";
     } catch (const std::invalid_argument& e) {
         EXPECT_NE(std::string(e.what()).find("more than the"), std::string::npos) << e.what();
     }
-    const Comparison c = compare(*sum(*splat, 0.2, SphereSumMethod::Direct), *sum(*splat, 0.2, SphereSumMethod::Automatic));
+    const Comparison c = compare(*sum(*splat, 0.2, KernelSumMethod::Direct), *sum(*splat, 0.2, KernelSumMethod::Automatic));
     EXPECT_EQ(c.worstDifference, 0.0);
     EXPECT_EQ(c.onlyDirect + c.onlyFourier, 0u);
+}
+
+// The Gaussian kernel's two routes: the three sparse 1D passes and the FFT with the product of
+// the 1D spectra. Unpruned, the passes keep every voxel of the truncated (4 g) support, down to
+// values of 1e-30 of the largest; the FFT leaves out those below 1e-12 of it. Pruned (MAPT
+// tolerance 1e-3), both keep the same voxels but for ties at the tolerance.
+TEST(AptFourierSum, GaussianEqualsTheThreePasses) {
+    const io::Mesh mesh = hw::ellipsoid(0.3, 0.2, 0.12, 4);
+    const double voxel = 0.01;
+    const vdb::SurfaceSamples samples = vdb::sampleTriangleMesh(mesh, voxel / 2);
+    for (double radius : {0.03, 0.13, 0.24})
+        for (double tolerance : {0.0, 1e-3}) {
+            auto splat = vdb::projectArea(samples, radius, voxel, ProjectionSide::Inward);
+            const double scale = 1.0 / (4.0 * M_PI * radius * radius);
+            auto gaussian = [&](KernelSumMethod method) {
+                return vdb::areaKernelSum<openvdb::DoubleGrid>(*splat, ProjectionKernel::Gaussian, 0.5 * radius, scale, nullptr, tolerance,
+                                                               method);
+            };
+            auto passes = gaussian(KernelSumMethod::Direct), fourier = gaussian(KernelSumMethod::Fourier);
+            const Comparison c = compare(*passes, *fourier);
+            SCOPED_TRACE("R = " + std::to_string(radius) + ", tolerance " + std::to_string(tolerance));
+            ASSERT_GT(c.largest, 0.0);
+            EXPECT_LE(c.worstDifference, 1.001e-12 * c.largest); // a voxel just under the FFT's cut-off, 1e-12 of its own largest
+            EXPECT_LE(c.largestOnlyDirect, std::max(2e-12 * c.largest, tolerance + 1e-12 * c.largest));
+            if (tolerance > 0) EXPECT_LE(c.onlyDirect + c.onlyFourier, passes->activeVoxelCount() / 100000);
+            else EXPECT_EQ(c.onlyFourier, 0u);
+            std::printf("Gaussian R = %.2f m, tolerance %g: %zu active, worst difference %.2e of the largest, %zu only by passes, %zu only by FFT\n",
+                        radius, tolerance, std::size_t(passes->activeVoxelCount()), c.worstDifference / c.largest, c.onlyDirect, c.onlyFourier);
+        }
 }

@@ -31,7 +31,9 @@ TEST(AptSphere, CentreIsOneAtItsOwnRadiusForEveryRadius) {
             EXPECT_NEAR(peak, centre, 1e-3) << "the centre is the maximum";
             // The sphere kernel is flat (all the area) wherever the ball holds the centre; the
             // Gaussian has a single peak there.
-            if (kernel == ProjectionKernel::Gaussian) EXPECT_LE(where.length(), voxel * 1.01);
+            if (kernel == ProjectionKernel::Gaussian) {
+                EXPECT_LE(where.length(), voxel * 1.01);
+            }
         }
     }
 }

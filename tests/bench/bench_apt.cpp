@@ -118,6 +118,7 @@ void report(benchmark::State& state, const Setup& su, const vdb::MultiscaleAreaP
 
 void BM_Mapt10Radii(benchmark::State& state) {
     Setup su = sphereSetup(int(state.range(0)), state.range(1) ? vdb::ProjectionKernel::Gaussian : vdb::ProjectionKernel::Sphere);
+    if (state.range(1) == 2) su.settings.sumMethod = vdb::KernelSumMethod::Direct; // the Gaussian's passes only: the baseline of /1
     double floor = floorSeconds(su);
     vdb::MultiscaleAreaProjection<openvdb::FloatGrid> result;
     double seconds = 0;
@@ -298,7 +299,7 @@ struct PerRadius {
 std::vector<PerRadius> perRadiusBreakdown(const Scene& scene) {
     std::vector<PerRadius> rows;
     const vdb::AreaProjectionSettings settings = bodySettings();
-    auto kernelSum = [&](const openvdb::DoubleGrid& splat, double radius, vdb::SphereSumMethod method, double& seconds) {
+    auto kernelSum = [&](const openvdb::DoubleGrid& splat, double radius, vdb::KernelSumMethod method, double& seconds) {
         auto start = std::chrono::steady_clock::now();
         auto grid = vdb::areaKernelSum<openvdb::FloatGrid>(splat, settings.kernel, settings.kernelScale * radius, 1.0, nullptr, 0.0, method);
         seconds = secondsSince(start);
@@ -311,9 +312,9 @@ std::vector<PerRadius> perRadiusBreakdown(const Scene& scene) {
         openvdb::DoubleGrid::Ptr splat = vdb::projectArea(scene.samples, radius, settings.voxelSize, settings.side);
         row.splatSeconds = secondsSince(start);
         row.splatVoxels = splat->activeVoxelCount();
-        row.activeVoxels = kernelSum(*splat, radius, vdb::SphereSumMethod::Automatic, row.sumSeconds);
-        kernelSum(*splat, radius, vdb::SphereSumMethod::Direct, row.directSeconds);
-        kernelSum(*splat, radius, vdb::SphereSumMethod::Fourier, row.fourierSeconds);
+        row.activeVoxels = kernelSum(*splat, radius, vdb::KernelSumMethod::Automatic, row.sumSeconds);
+        kernelSum(*splat, radius, vdb::KernelSumMethod::Direct, row.directSeconds);
+        kernelSum(*splat, radius, vdb::KernelSumMethod::Fourier, row.fourierSeconds);
         rows.push_back(row);
     }
     return rows;
@@ -359,7 +360,7 @@ void BM_BodyMapt(benchmark::State& state) {
     // Its scale grids are not kept (keeping them as well would hold both stacks, 1.8 GB, at once),
     // which spares it their memory and makes the ratio to the timed run a slight underestimate.
     vdb::AreaProjectionSettings direct = settings;
-    direct.sphereSum = vdb::SphereSumMethod::Direct;
+    direct.sumMethod = vdb::KernelSumMethod::Direct;
     auto start = std::chrono::steady_clock::now();
     benchmark::DoNotOptimize(vdb::multiscaleAreaProjection(scene.samples, radii, direct, false).jmapt);
     const double directSeconds = secondsSince(start);
@@ -429,6 +430,12 @@ void BM_BodyGaussianSparsity(benchmark::State& state) {
         state.counters[name] = double(grid->activeVoxelCount()) / sphereActive;
         if (tolerance == 0.0) state.counters["gauss_x_sphere_time"] = seconds / sphereSeconds;
     }
+    // The Gaussian's two routes, unpruned: the three sparse passes and the FFT.
+    for (auto [name, method] : {std::pair{"gauss_passes_s", vdb::KernelSumMethod::Direct}, std::pair{"gauss_fourier_s", vdb::KernelSumMethod::Fourier}}) {
+        auto start = std::chrono::steady_clock::now();
+        benchmark::DoNotOptimize(vdb::areaKernelSum<openvdb::FloatGrid>(*splat, vdb::ProjectionKernel::Gaussian, sigma, scale, nullptr, 0.0, method));
+        state.counters[name] = secondsSince(start);
+    }
 }
 
 void BM_BodyFloor(benchmark::State& state) {
@@ -471,10 +478,10 @@ int main(int argc, char** argv) {
         gStudy.radiusCount = 8;
         gStudy.bruteVoxels = 8;
     } else {
-        // Arguments: voxel = s / divisor; kernel (0 sphere, 1 Gaussian).
+        // Arguments: voxel = s / divisor; kernel (0 sphere, 1 Gaussian, 2 Gaussian by its passes only).
         benchmark::RegisterBenchmark("BM_SplatOnly10Radii", BM_SplatOnly10Radii)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond)->UseRealTime();
         benchmark::RegisterBenchmark("BM_Mapt10Radii", BM_Mapt10Radii)
-            ->Args({1, 0})->Args({4, 0})->Args({4, 1})->Unit(benchmark::kMillisecond)->UseRealTime();
+            ->Args({1, 0})->Args({4, 0})->Args({4, 1})->Args({4, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
         benchmark::RegisterBenchmark("BM_Mapt10RadiiOneThread", BM_Mapt10RadiiOneThread)->Args({4})->Unit(benchmark::kMillisecond)->UseRealTime();
     }
     benchmark::RegisterBenchmark("BM_BodyFloor", BM_BodyFloor)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
