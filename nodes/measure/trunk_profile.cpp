@@ -151,7 +151,15 @@ TrunkDescriptors trunkDescriptors(const TrunkProfile& profile, double trunkHeigh
     peakCurvature(sg, std::vector<double>(tape.begin(), tape.begin() + long(end)), iHip, window, &d.hipLevel);
     d.hipLevel = std::clamp(d.hipLevel, s.front(), s[half - 1]);
     d.hipGirth = tape[iHip];
+    // The waist's level between samples, from the parabola through the narrowest slice and its
+    // two neighbours: a flat waist's narrowest slice moves a whole step for a small change. Three
+    // points, not the curvature window: a waist is asymmetric (it narrows faster toward the chest),
+    // which moves a wide fit's vertex off the minimum.
     d.waistLevel = s[iWaist], d.waistGirth = circ[iWaist];
+    if (iWaist > iLow && iWaist < iChest) {
+        const double below = circ[iWaist - 1], above = circ[iWaist + 1], bend = below - 2 * circ[iWaist] + above;
+        if (bend > 0) d.waistLevel += std::clamp(0.5 * (below - above) / bend, -0.5, 0.5) * (s[iWaist + 1] - s[iWaist]);
+    }
     // Min/max ratios: the narrowest section from there up.
     d.circMinMaxRatio = *std::min_element(circ.begin() + long(iLow), circ.begin() + long(end)) / circ[iCirc];
     d.areaMinMaxRatio = *std::min_element(area.begin() + long(iLow), area.begin() + long(end)) / d.areaMax;

@@ -47,7 +47,9 @@ TEST(TrunkDescriptors, HipIsTheTapeAroundTrunkAndLegsAtTheLowestSliceWhenItWiden
     EXPECT_NEAR(d.hipGirth, femaleHips(0.0025), 1e-12);
     EXPECT_DOUBLE_EQ(d.hipLevel, 0.0025);
     EXPECT_NEAR(d.waistGirth, 0.70, 1e-4);
-    EXPECT_NEAR(d.waistLevel, 0.23, 0.0025 + 1e-12);
+    // Between the slices at 0.2275 and 0.2325 m: the vertex of the parabola through the narrowest
+    // three, 0.2295 m on this waist, whose two sides curve differently.
+    EXPECT_NEAR(d.waistLevel, 0.23, 0.001);
 }
 
 TEST(TrunkDescriptors, MinMaxRatiosTakeTheNarrowestSectionAboveTheHipsNotTheCrotchFork) {
