@@ -1,5 +1,6 @@
-// Trunk descriptors on profiles given in closed form: where the hip and the min/max ratios are
-// taken when the profile's lower end is the crotch's fork, not the trunk's shape.
+// Trunk descriptors on profiles given in closed form, and the hip tape on a labelled mesh: where
+// the hip, the waist and the min/max ratios are taken when the profile's lower end is the
+// crotch's fork, not the trunk's shape.
 #include "nodes/measure/trunk_profile.h"
 
 #include <gtest/gtest.h>
@@ -69,4 +70,74 @@ TEST(TrunkDescriptors, HipLevelOfAnInteriorMaximumIsTheParabolaVertex) {
     measure::TrunkDescriptors d = measure::trunkDescriptors(p, 0.6);
     EXPECT_NEAR(d.hipLevel, 0.0812, 1e-6);
     EXPECT_NEAR(d.hipGirth, 1.0, 1e-4);
+}
+
+namespace {
+
+/// A closed tube of `segments` sides around the vertical line through (cx, 0), rings every 1 cm
+/// from z0 to z1, capped; vertex labels from `label(x, z)`.
+void addTube(io::Mesh& mesh, double cx, double r, double z0, double z1, int segments,
+             const std::function<std::int32_t(double, double)>& label) {
+    constexpr double kPi = 3.14159265358979323846;
+    const int rings = int(std::lround((z1 - z0) / 0.01));
+    const std::uint32_t base = std::uint32_t(mesh.positions.size());
+    auto add = [&](double x, double y, double z) {
+        mesh.positions.push_back({float(x), float(y), float(z)});
+        mesh.labels.push_back(label(x, z));
+    };
+    for (int k = 0; k <= rings; ++k)
+        for (int j = 0; j < segments; ++j)
+            add(cx + r * std::cos(2 * kPi * j / segments), r * std::sin(2 * kPi * j / segments), z0 + (z1 - z0) * k / rings);
+    const std::uint32_t bottom = std::uint32_t(mesh.positions.size()), top = bottom + 1;
+    add(cx, 0, z0), add(cx, 0, z1);
+    auto at = [&](int k, int j) { return base + std::uint32_t(k * segments + (j % segments)); };
+    for (int j = 0; j < segments; ++j) {
+        for (int k = 0; k < rings; ++k) {
+            mesh.triangles.push_back({at(k, j), at(k, j + 1), at(k + 1, j + 1)});
+            mesh.triangles.push_back({at(k, j), at(k + 1, j + 1), at(k + 1, j)});
+        }
+        mesh.triangles.push_back({bottom, at(0, j + 1), at(0, j)});
+        mesh.triangles.push_back({top, at(rings, j), at(rings, j + 1)});
+    }
+}
+
+} // namespace
+
+// A trunk tube whose lower lateral side carries the leg's label (below the groin line), and a
+// separate tube beside it labelled leg (a hand a scan's labels gave the leg). The hip tape spans
+// the trunk loop's leg side but not the other loop: below the groin line it is the whole
+// polygon's perimeter; the trunk's own tape is the hull of its trunk points, cut by a chord.
+TEST(TrunkProfile, HipTapeSpansTheLegSidesOfTheTrunksLoopButNoLoopOfTheirOwn) {
+    constexpr double kPi = 3.14159265358979323846;
+    const double r = 0.15;
+    const int segments = 64;
+    io::Mesh mesh;
+    addTube(mesh, 0.0, r, 0.0, 0.6, segments, [&](double x, double z) { return z < 0.1 && x > 0.5 * r ? segment::kLegLeft : segment::kTrunk; });
+    addTube(mesh, 0.25, 0.04, 0.02, 0.22, 16, [](double, double) { return segment::kLegLeft; });
+    segment::TrunkFrame frame;
+    frame.origin = {0, 0, 0}, frame.axis = {0, 0, 1}, frame.left = {1, 0, 0}, frame.anterior = {0, -1, 0};
+    frame.crotch = 0, frame.axilla = 0.45, frame.shoulder = 0.6;
+    const measure::TrunkProfile profile = measure::trunkProfile(mesh, frame, 0.005);
+    ASSERT_EQ(profile.slices.size(), 120u);
+
+    const double edge = 2 * r * std::sin(kPi / segments), polygon = segments * edge;
+    // The trunk-labelled vertices at the groin: cos(theta) <= 1/2, one run of them; their hull is
+    // that run of polygon edges closed by the chord across the leg side. The section also crosses
+    // the quads' diagonals, whose points take the nearer vertex's label: the trunk's tape lies
+    // between that hull and the whole polygon, well short of the latter.
+    int first = -1, last = -1;
+    for (int j = 0; j < segments; ++j)
+        if (std::cos(2 * kPi * j / segments) <= 0.5) last = j, first = first < 0 ? j : first;
+    const double chord = 2 * r * std::sin(kPi * (segments - (last - first)) / segments);
+    const double trunkHull = (last - first) * edge + chord;
+    for (const measure::TrunkSlice& x : profile.slices) {
+        SCOPED_TRACE("slice at " + std::to_string(x.s) + " m");
+        EXPECT_NEAR(x.hipCircumference, polygon, 1e-5);
+        if (x.s < 0.095) {
+            EXPECT_GE(x.circumference, trunkHull - 1e-5);
+            EXPECT_LT(x.circumference, polygon - 0.01);
+        } else if (x.s > 0.105) {
+            EXPECT_NEAR(x.circumference, polygon, 1e-5);
+        }
+    }
 }
