@@ -65,7 +65,7 @@ void declareTrunkProfiles(graph::NodeBuilder& b) {
     b.doc("Trunk profile curves (AP, lateral and mean diameter, eccentricity, tape circumference, area) on slices "
           "perpendicular to the trunk axis, the thesis's Table 1 descriptors, waist and hip girths, WHR, WHtR, "
           "body and trunk volumes, ABSI (when weight is given), and an SVG plot of the profiles.")
-        .version(4) // 2: hip tape around the legs' sides, waist and min/max ratios above the fork; 4 (3 was an uncommitted experiment's): the waist level between slices
+        .version(5) // 2: hip tape around the legs' sides, waist and min/max ratios above the fork; 4 (3 was an uncommitted experiment's): the waist level between slices; 5: only between evenly spaced ones
         .compute([](ComputeContext& ctx) {
             const io::Mesh& body = ctx.input<MeshValue>("body")->mesh();
             const Table& frameTable = ctx.input<TableValue>("frame")->table();

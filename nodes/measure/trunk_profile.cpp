@@ -148,15 +148,16 @@ TrunkDescriptors trunkDescriptors(const TrunkProfile& profile, double trunkHeigh
     std::size_t iWaist = std::size_t(std::min_element(circ.begin() + long(iLow), circ.begin() + long(iChest) + 1) - circ.begin());
     // Where the tape still widens below the crotch the level is the lowest slice's: a vertex
     // extrapolated below it would lie where nothing was measured.
-    peakCurvature(sg, std::vector<double>(tape.begin(), tape.begin() + long(end)), iHip, window, &d.hipLevel);
+    peakCurvature(sg, head(tape), iHip, window, &d.hipLevel);
     d.hipLevel = std::clamp(d.hipLevel, s.front(), s[half - 1]);
     d.hipGirth = tape[iHip];
     // The waist's level between samples, from the parabola through the narrowest slice and its
     // two neighbours: a flat waist's narrowest slice moves a whole step for a small change. Three
     // points, not the curvature window: a waist is asymmetric (it narrows faster toward the chest),
-    // which moves a wide fit's vertex off the minimum.
+    // which moves a wide fit's vertex off the minimum. (An obese trunk with no narrowing: the
+    // least bulging level.) Evenly spaced neighbours only: a slice without a section leaves a gap.
     d.waistLevel = s[iWaist], d.waistGirth = circ[iWaist];
-    if (iWaist > iLow && iWaist < iChest) {
+    if (iWaist > iLow && iWaist < iChest && std::abs(s[iWaist + 1] - 2 * s[iWaist] + s[iWaist - 1]) < 1e-9) {
         const double below = circ[iWaist - 1], above = circ[iWaist + 1], bend = below - 2 * circ[iWaist] + above;
         if (bend > 0) d.waistLevel += std::clamp(0.5 * (below - above) / bend, -0.5, 0.5) * (s[iWaist + 1] - s[iWaist]);
     }
