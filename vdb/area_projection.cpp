@@ -720,19 +720,28 @@ std::unique_ptr<TreeT> separableSumFourier(const DoubleTree& splat, const std::v
 // The Gaussian kernel: three sparse 1D passes.
 
 /// One pass of a symmetric 1D kernel `w` (w[0] at offset 0, w[k] at +-k) along `axis`.
-std::unique_ptr<DoubleTree> convolveAxis(const DoubleTree& in, int axis, const std::vector<double>& w,
-                                         NullInterrupter* interrupter) {
-    const int reach = static_cast<int>(w.size()) - 1;
+/// Leaves a 1D pass of `reach` voxels along `axis` writes: the input leaves' origins grown by
+/// whole leaves to either side, sorted, each once.
+std::vector<Coord> passOrigins(const std::vector<Coord>& inputs, int axis, int reach) {
     const int steps = (reach + kLeafDim - 1) / kLeafDim;
     std::vector<Coord> origins;
-    for (auto it = in.cbeginLeaf(); it; ++it)
+    origins.reserve(inputs.size() * std::size_t(2 * steps + 1));
+    for (const Coord& input : inputs)
         for (int s = -steps; s <= steps; ++s) {
-            Coord o = it->origin();
+            Coord o = input;
             o[axis] += s * kLeafDim;
             origins.push_back(o);
         }
     std::sort(origins.begin(), origins.end(), [](const Coord& a, const Coord& b) { return a < b; });
     origins.erase(std::unique(origins.begin(), origins.end()), origins.end());
+    return origins;
+}
+
+std::unique_ptr<DoubleTree> convolveAxis(const DoubleTree& in, int axis, const std::vector<double>& w,
+                                         NullInterrupter* interrupter) {
+    const int reach = static_cast<int>(w.size()) - 1;
+    const int steps = (reach + kLeafDim - 1) / kLeafDim;
+    const std::vector<Coord> origins = passOrigins(leafOrigins(in), axis, reach);
     const int len = kLeafDim + 2 * steps * kLeafDim;
     auto fill = [&](const Coord& origin, double (&out)[512]) {
         // The strip of input leaves along the axis, copied into 64 lines of `len` values.
@@ -1022,24 +1031,12 @@ std::unique_ptr<TreeT> gaussianPasses(const DoubleTree& splat, const std::vector
 }
 
 /// Cost (ns) of the Gaussian's passes: each voxel of a pass's output leaves gathers 2 reach + 1
-/// inputs; the outputs are the splat's leaves grown by the reach along x, then y, then z (counted
-/// here on leaf origins, as convolveAxis finds them).
+/// inputs; the outputs are the leaves convolveAxis would write along x, then y, then z.
 double passesSumCost(const DoubleTree& splat, int reach) {
-    const int steps = (reach + kLeafDim - 1) / kLeafDim;
     std::vector<Coord> leaves = leafOrigins(splat);
     double outputLeaves = 0;
     for (int axis = 0; axis < 3; ++axis) {
-        std::vector<Coord> grown;
-        grown.reserve(leaves.size() * std::size_t(2 * steps + 1));
-        for (const Coord& o : leaves)
-            for (int s = -steps; s <= steps; ++s) {
-                Coord c = o;
-                c[axis] += s * kLeafDim;
-                grown.push_back(c);
-            }
-        std::sort(grown.begin(), grown.end(), [](const Coord& a, const Coord& b) { return a < b; });
-        grown.erase(std::unique(grown.begin(), grown.end()), grown.end());
-        leaves.swap(grown);
+        leaves = passOrigins(leaves, axis, reach);
         outputLeaves += double(leaves.size());
     }
     return kPassNsPerTap * 512.0 * outputLeaves * (2.0 * reach + 1.0);
