@@ -195,7 +195,7 @@ const Landmark* findLandmark(const std::vector<Landmark>& landmarks, const std::
 ///   obese belly out), against the outline within 3 cm above and below; only on meshes that
 ///   model the navel as a pit (MakeHuman's is 5 mm deep on its midline; SMPL's 6,890 vertices
 ///   have none there, and the deepest dents of its outline are the crease under the breasts
-///   and the groin);
+///   and the groin: its navel is a template vertex, see smplLandmarks);
 /// - cervicale: where the back outline leans forward most steeply (slope over 2 cm) between the
 ///   upper back's most posterior point (from axilla to acromion height) and the back of the
 ///   neck's most anterior point (within 0.1 of the stature above the acromion): the turn from
@@ -238,8 +238,8 @@ void addMidlineLandmarks(const io::Mesh& m, double stature, bool hasNavelPit, st
     add("glabella", true, extreme(o.front, o.z(nose) + 0.04, o.z(nose) + 0.07, false));
 }
 
-/// Stands the mesh on the floor and fills the truth. Without `landmarks` the vertex (the highest
-/// point) is the first; without labels they come from the geometric rule; the trunk landmarks
+/// Stands the mesh on the floor and fills the truth. Unless `landmarks` names it, the vertex is
+/// the highest point; without labels they come from the geometric rule; the trunk landmarks
 /// are added from the labels.
 Subject finish(io::Mesh mesh, std::string name, bool hasNavelPit, std::vector<NamedVertex> landmarks = {}) {
     standOnFloor(mesh);
@@ -250,7 +250,8 @@ Subject finish(io::Mesh mesh, std::string name, bool hasNavelPit, std::vector<Na
         if (mesh.positions[i][2] > mesh.positions[top][2]) top = i;
     s.stature = mesh.positions[top][2];
     if (mesh.labels.size() != mesh.vertexCount()) labelByGeometry(mesh, s.stature);
-    if (landmarks.empty()) landmarks.push_back({"vertex", top});
+    if (std::none_of(landmarks.begin(), landmarks.end(), [](const NamedVertex& l) { return l.name == "vertex"; }))
+        landmarks.insert(landmarks.begin(), {"vertex", top});
     addTrunkLandmarks(mesh, landmarks);
     for (const NamedVertex& l : landmarks) {
         const io::Vec3f& p = mesh.positions[l.vertex];
@@ -410,6 +411,21 @@ double solveIncreasing(F f, double lo, double hi, double target) {
     return hi;
 }
 
+/// Every SMPL body shares the template's topology (6,890 vertices in one order), so landmarks
+/// that its shape does not show (a man's nipples, a navel without a pit) are vertex indices:
+/// nipples, belly button and left wrist as published with SMPL-Anthropometry (Bojanic et al.);
+/// the right wrist is the vertex nearest the left one's mirror image (the published right wrist
+/// lies on the other face of the forearm), the same vertex on both bodies of the shared data.
+/// Elbows, knees and ankles are left out: the shared data has no joint regressor, and the
+/// published ankle vertices lie 0.057 of the stature high, 7 SD above ANSUR II's malleolus.
+std::vector<NamedVertex> smplLandmarks(const io::Mesh& mesh, const std::string& objPath) {
+    constexpr std::size_t kSmplVertices = 6890;
+    if (mesh.vertexCount() != kSmplVertices)
+        throw std::runtime_error(objPath + ": not an SMPL body: " + std::to_string(mesh.vertexCount()) + " vertices, expected " +
+                                 std::to_string(kSmplVertices) + " (the SMPL template's)");
+    return {{"nipple_l", 3042}, {"nipple_r", 6489}, {"navel", 3501}, {"wrist_l", 2241}, {"wrist_r", 5702}};
+}
+
 } // namespace
 
 MakeHumanBody loadMakeHumanBody(const std::string& dataDir, const MakeHumanBuild& build) {
@@ -542,7 +558,8 @@ Subject smplSubject(const std::string& objPath) {
     options.up = io::UpAxis::Y;
     io::Mesh mesh = io::readMesh(objPath, options);
     mesh.normals.clear();
-    return finish(std::move(mesh), "smpl " + fs::path(objPath).stem().string(), false);
+    std::vector<NamedVertex> landmarks = smplLandmarks(mesh, objPath);
+    return finish(std::move(mesh), "smpl " + fs::path(objPath).stem().string(), false, std::move(landmarks));
 }
 
 std::string findSharedData() {

@@ -53,7 +53,8 @@ double makeHumanArmClearance(const MakeHumanBody& body, const io::Mesh& posed, B
 /// Standing on the floor, centred on the z axis; labels from the rig; landmarks are skin
 /// vertices chosen on the rest body (vertex, elbows, wrists, knees, ankles), moved by the skinning.
 Subject makeHumanSubject(const std::string& dataDir, const MakeHumanBuild& build, const std::string& pose = "rest");
-/// An SMPL OBJ (metres, y up), e.g. dataDir + "/smpl/human_woman.obj".
+/// An SMPL OBJ (metres, y up, the template's 6,890 vertices), e.g. dataDir + "/smpl/human_woman.obj";
+/// nipples, navel and wrists are template vertices. Throws, naming the file, for another topology.
 Subject smplSubject(const std::string& objPath);
 
 /// The shared data folder: $SOMA_SHARED_DATA, else ../shared/data beside the working directory

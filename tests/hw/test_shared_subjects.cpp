@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 
 using namespace soma::hw;
@@ -106,10 +107,40 @@ TEST(MeshSubjectLandmarks, MakeHumanTrunkLandmarksHaveSurveyProportions) {
 
 TEST(MeshSubjectLandmarks, SmplTrunkLandmarksHaveSurveyProportions) {
     REQUIRE_SHARED_DATA();
+    // Their nipples are the template's vertices (the man's most anterior chest point is his
+    // lower chest, 0.683 of his stature: the geometric rule would miss them).
     expectSurveyProportions(smplSubject(data() + "/smpl/human_woman.obj"), false);
-    // The SMPL man's most anterior chest point is his lower chest (0.683 of stature against
-    // ANSUR's 0.735 +- 0.011 nipple height): the rule does not find his nipples.
-    expectSurveyProportions(smplSubject(data() + "/smpl/human_man.obj"), true, false);
+    expectSurveyProportions(smplSubject(data() + "/smpl/human_man.obj"), true);
+}
+
+// In the T-pose the wrists lie a span less two hands apart: ANSUR II's (span - 2 hand length)
+// over stature (mean +- SD, 1,986 women: 0.797 +- 0.025, 4,082 men: 0.813 +- 0.024), within
+// 4 SD; left and right mirror images within 1 cm.
+TEST(MeshSubjectLandmarks, SmplWristsAreASpanLessTwoHandsApartAndMirrored) {
+    REQUIRE_SHARED_DATA();
+    for (bool male : {false, true}) {
+        Subject s = smplSubject(data() + (male ? "/smpl/human_man.obj" : "/smpl/human_woman.obj"));
+        const Landmark *left = find(s, "wrist_l"), *right = find(s, "wrist_r");
+        ASSERT_TRUE(left && right) << s.name;
+        openvdb::Vec3d l = left->position, r = right->position;
+        double apart = (l - r).length() / s.stature, mean = male ? 0.8129 : 0.7970, sd = male ? 0.0237 : 0.0249;
+        std::cout << s.name << " wrist to wrist / stature " << apart << " (ANSUR " << mean << " +- " << sd << ")\n";
+        EXPECT_NEAR(apart, mean, 4 * sd) << s.name;
+        EXPECT_GT(l.x(), 0) << "left is +x";
+        EXPECT_LT((l - openvdb::Vec3d(-r.x(), r.y(), r.z())).length(), 0.01) << s.name;
+    }
+}
+
+TEST(SmplSubject, AMeshWithAnotherTopologyIsRefusedNamingTheFile) {
+    std::string path = ::testing::TempDir() + "/not_smpl.obj";
+    std::ofstream(path) << "v 0 0 0\nv 0.3 0 0\nv 0 0 0.3\nv 0 1.7 0\nf 1 3 2\nf 1 2 4\nf 2 3 4\nf 3 1 4\n";
+    try {
+        smplSubject(path);
+        FAIL() << "a tetrahedron was taken for an SMPL body";
+    } catch (const std::exception& e) {
+        EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("6890"), std::string::npos) << e.what();
+    }
 }
 
 namespace {
@@ -133,7 +164,8 @@ void expectMidlineLandmarks(const Subject& s, bool male, bool withNavel = true) 
         double ratio = l->position.z() / s.stature, mean = male ? r.maleMean : r.femaleMean, sd = male ? r.maleSd : r.femaleSd;
         std::cout << s.name << " " << r.name << " height/stature " << ratio << " (ANSUR " << mean << " +- " << sd << ")\n";
         EXPECT_NEAR(ratio, mean, 4 * sd) << s.name << " " << r.name;
-        EXPECT_NEAR(l->position.x(), 0, 0.003) << s.name << " " << r.name;
+        // SMPL's navel is a template vertex, 4-6 mm off the middle of the bounding box.
+        EXPECT_NEAR(l->position.x(), 0, std::string(r.name) == "navel" ? 0.01 : 0.003) << s.name << " " << r.name;
     }
     const Landmark *glabella = find(s, "glabella"), *vertex = find(s, "vertex");
     ASSERT_TRUE(glabella && vertex) << s.name;
@@ -153,7 +185,7 @@ TEST(MeshSubjectLandmarks, NavelCervicaleAndGlabellaOnTheMidline) {
     expectMidlineLandmarks(makeHumanSubject(data(), {1, 0.5, 0.5}), true);
     expectMidlineLandmarks(makeHumanSubject(data(), {0, 0.5, 1.0}, "arms-relaxed"), false);
     expectMidlineLandmarks(makeHumanSubject(data(), {1, 0.5, 1.0}, "hands-joined"), true);
-    // SMPL's mesh has no navel pit on its midline (see addMidlineLandmarks).
-    expectMidlineLandmarks(smplSubject(data() + "/smpl/human_woman.obj"), false, false);
-    expectMidlineLandmarks(smplSubject(data() + "/smpl/human_man.obj"), true, false);
+    // SMPL's navel is its template's belly-button vertex (the mesh has no pit on its midline).
+    expectMidlineLandmarks(smplSubject(data() + "/smpl/human_woman.obj"), false);
+    expectMidlineLandmarks(smplSubject(data() + "/smpl/human_man.obj"), true);
 }
