@@ -283,16 +283,32 @@ int loopContaining(const std::vector<SectionLoop>& loops, const Vec2& p) {
     return -1;
 }
 
+// Touching legs share one section loop: the leg centres move apart to the centroids of its two
+// sides of the parting plane (where the legs parted while their loops were separate), their
+// midpoint staying on that plane, which also gives the body's midline. Frozen where the loops
+// merged, the centres stayed up to 12 mm medial on scans, whose remesh joins touching thighs
+// lower than the source does, so the legs joined 11 mm high there.
+std::pair<Vec2, Vec2> spreadOverJoinedLoop(const SectionLoop& joined, const Vec2& parting, const Vec2& left, const Vec2& right) {
+    const Vec2 across = (left - right).normalized();
+    const double offset = parting.dot(across);
+    // clipHalfPlane keeps the side where p . normal <= offset.
+    std::vector<Vec2> l = clipHalfPlane(joined.points, -across, -offset), r = clipHalfPlane(joined.points, across, offset);
+    if (l.size() < 3 || r.size() < 3) return {left, right};
+    const Vec2 half = (polygonCentroid(l) - polygonCentroid(r)) / 2;
+    return {parting + half, parting - half};
+}
+
 // The thesis's refinement: move up from the knees until the AP thickness midway between the
 // leg centres is no lower than at the centres themselves. Separate legs give no thickness
 // midway; touching legs give a waist between two humps; both close at the crotch.
 void Segmenter::findCrotch() {
     const Vec2 apDir(0, 1);
-    Vec2 left = legLeft_, right = legRight_;
+    Vec2 left = legLeft_, right = legRight_, parting = (left + right) / 2;
     for (int k = sliceIndex(z0_ + 0.27 * height_); k <= sliceIndex(z0_ + 0.65 * height_); ++k) {
         const auto& loops = slices_[k];
         int li = loopContaining(loops, left), ri = loopContaining(loops, right);
-        if (li >= 0 && ri >= 0 && li != ri) left = loops[li].centroid(), right = loops[ri].centroid();
+        if (li >= 0 && ri >= 0 && li != ri) left = loops[li].centroid(), right = loops[ri].centroid(), parting = (left + right) / 2;
+        else if (li >= 0 && li == ri) std::tie(left, right) = spreadOverJoinedLoop(loops[li], parting, left, right);
         double tl = chordLength(loops, left, apDir), tr = chordLength(loops, right, apDir);
         Vec2 mid = (left + right) / 2, interval;
         double tm = chordLength(loops, mid, apDir, &interval);
