@@ -75,10 +75,9 @@ constexpr Proportion kAnsurHeights[] = {{"acromion", 0.8198, 0.0087, 0.8203, 0.0
 
 // A body's landmarks lie where a survey population has them: within 4 SD of the ANSUR II mean
 // height over stature, and left and right at the same height (within 2 cm) and mirrored in x.
-void expectSurveyProportions(const Subject& s, bool male, bool withNipples = true) {
+void expectSurveyProportions(const Subject& s, bool male) {
     for (const Proportion& p : kAnsurHeights)
         for (const char* side : {"_l", "_r"}) {
-            if (!withNipples && std::string(p.landmark) == "nipple") continue;
             std::string name = std::string(p.landmark) + (std::string(p.landmark) == "crotch" ? "" : side);
             const Landmark* l = find(s, name);
             ASSERT_NE(l, nullptr) << s.name << ": no " << name;
@@ -149,22 +148,18 @@ namespace {
 // height; mean and SD of the ratio, 1,986 women / 4,082 men); the glabella lies on the midline
 // of the face, 0.04-0.09 of the stature below the vertex (the tragion is 0.075-0.078 below it
 // in ANSUR II, and the brow sits above the ear canal).
-void expectMidlineLandmarks(const Subject& s, bool male, bool withNavel = true) {
+void expectMidlineLandmarks(const Subject& s, bool male) {
     struct Ratio {
         const char* name;
         double femaleMean, femaleSd, maleMean, maleSd;
     };
     for (const Ratio& r : {Ratio{"navel", 0.6017, 0.0135, 0.6014, 0.0129}, Ratio{"cervicale", 0.8570, 0.0068, 0.8639, 0.0066}}) {
         const Landmark* l = find(s, r.name);
-        if (!withNavel && std::string(r.name) == "navel") {
-            EXPECT_EQ(l, nullptr) << s.name << ": a navel where the mesh models none";
-            continue;
-        }
         ASSERT_NE(l, nullptr) << s.name << ": no " << r.name;
         double ratio = l->position.z() / s.stature, mean = male ? r.maleMean : r.femaleMean, sd = male ? r.maleSd : r.femaleSd;
         std::cout << s.name << " " << r.name << " height/stature " << ratio << " (ANSUR " << mean << " +- " << sd << ")\n";
         EXPECT_NEAR(ratio, mean, 4 * sd) << s.name << " " << r.name;
-        // SMPL's navel is a template vertex, 4-6 mm off the middle of the bounding box.
+        // SMPL's navel is a template vertex, 4.4 / 6.7 mm (woman / man) off the bounding box's middle.
         EXPECT_NEAR(l->position.x(), 0, std::string(r.name) == "navel" ? 0.01 : 0.003) << s.name << " " << r.name;
     }
     const Landmark *glabella = find(s, "glabella"), *vertex = find(s, "vertex");
@@ -174,7 +169,7 @@ void expectMidlineLandmarks(const Subject& s, bool male, bool withNavel = true) 
     EXPECT_GT(below, 0.04) << s.name;
     EXPECT_LT(below, 0.09) << s.name;
     EXPECT_LT(glabella->position.y(), find(s, "cervicale")->position.y()) << "the face is in front (-y)";
-    if (withNavel) EXPECT_LT(find(s, "navel")->position.y(), find(s, "cervicale")->position.y()) << "the navel is in front (-y)";
+    EXPECT_LT(find(s, "navel")->position.y(), find(s, "cervicale")->position.y()) << "the navel is in front (-y)";
 }
 
 } // namespace
