@@ -246,9 +246,9 @@ void Segmenter::findHorizontalFrame() {
         Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
         for (const Vec2& p : knee[0].points) cov += (p - c) * (p - c).transpose();
         Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
-        Vec2 major = eig.eigenvectors().col(1);
-        c1 = polygonCentroid(clipHalfPlane(knee[0].points, major, c.dot(major)));
-        c2 = polygonCentroid(clipHalfPlane(knee[0].points, -major, -c.dot(major)));
+        const auto sides = centroidsAcross(knee[0].points, c, eig.eigenvectors().col(1));
+        if (!sides) throw SegmentationError("the section at knee height could not be split into two legs");
+        c2 = sides->first, c1 = sides->second;
     }
     Vec2 lateral = (c2 - c1).normalized(), ap(-lateral.y(), lateral.x());
     // Area centroids of the sections through the feet and through the ankles.
@@ -289,12 +289,9 @@ int loopContaining(const std::vector<SectionLoop>& loops, const Vec2& p) {
 // merged, the centres stayed up to 12 mm medial on scans, whose remesh joins touching thighs
 // lower than the source does, so the legs joined 11 mm high there.
 std::pair<Vec2, Vec2> spreadOverJoinedLoop(const SectionLoop& joined, const Vec2& parting, const Vec2& left, const Vec2& right) {
-    const Vec2 across = (left - right).normalized();
-    const double offset = parting.dot(across);
-    // clipHalfPlane keeps the side where p . normal <= offset.
-    std::vector<Vec2> l = clipHalfPlane(joined.points, -across, -offset), r = clipHalfPlane(joined.points, across, offset);
-    if (l.size() < 3 || r.size() < 3) return {left, right};
-    const Vec2 half = (polygonCentroid(l) - polygonCentroid(r)) / 2;
+    const auto sides = centroidsAcross(joined.points, parting, (left - right).normalized());
+    if (!sides) return {left, right};
+    const Vec2 half = (sides->first - sides->second) / 2;
     return {parting + half, parting - half};
 }
 

@@ -261,4 +261,11 @@ std::vector<Vec2> clipHalfPlane(const std::vector<Vec2>& poly, const Vec2& norma
     return out;
 }
 
+std::optional<std::pair<Vec2, Vec2>> centroidsAcross(const std::vector<Vec2>& polygon, const Vec2& point, const Vec2& across) {
+    const double offset = point.dot(across);
+    const std::vector<Vec2> ahead = clipHalfPlane(polygon, -across, -offset), behind = clipHalfPlane(polygon, across, offset);
+    if (ahead.size() < 3 || behind.size() < 3) return std::nullopt;
+    return std::pair{polygonCentroid(ahead), polygonCentroid(behind)};
+}
+
 } // namespace soma::segment

@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <utility>
 #include <vector>
 
 namespace soma::segment {
@@ -79,5 +80,8 @@ double polygonArea(const std::vector<Vec2>& polygon); ///< |shoelace|
 Vec2 polygonCentroid(const std::vector<Vec2>& polygon);
 /// The part of `polygon` where dot(p, normal) <= offset (Sutherland-Hodgman).
 std::vector<Vec2> clipHalfPlane(const std::vector<Vec2>& polygon, const Vec2& normal, double offset);
+/// Area centroids of the two parts of `polygon` cut by the line through `point` perpendicular
+/// to `across`: {the part `across` points into, the other}; nullopt when either part is empty.
+std::optional<std::pair<Vec2, Vec2>> centroidsAcross(const std::vector<Vec2>& polygon, const Vec2& point, const Vec2& across);
 
 } // namespace soma::segment
