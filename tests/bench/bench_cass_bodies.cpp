@@ -9,8 +9,9 @@
 //   labels-scans  the built-in targets as the virtual scanner sees them (holes, noise, seams),
 //                 the template whole; labels-cleaned-scans: the same scans through clean.scan.
 //   repeatability the 15 strongest CASS points of the full mesh vs. after removing 50% of the
-//                 faces at random (5 seeds), and vs. its cleaned virtual scans (scanner seeds
-//                 1-5): share with a match within one scale radius.
+//                 faces at random (5 seeds; built-in and MakeHuman bodies, the armadillo), and
+//                 vs. its cleaned virtual scans (scanner seeds 1-5): share with a match within
+//                 one scale radius.
 //   centerline    lines.centerlines on a subject whose arms touch the trunk: mean distance of the
 //                 arm lines to the true arm axis, beside CGAL's mean-curvature skeleton.
 //   all           every experiment above.
@@ -21,6 +22,7 @@
 #include "hw/scanner/scanner.h"
 #include "hw/subjects/body.h"
 #include "hw/subjects/mesh_subjects.h"
+#include "io/mesh_io.h"
 #include "nodes/clean/scan_cleaning.h"
 #include "nodes/register.h"
 #include "nodes/segment/mcf_skeleton.h"
@@ -81,11 +83,11 @@ std::vector<double> gRadii = [] {
     return r;
 }();
 
-std::shared_ptr<nodes::GridStackValue> maptOf(const io::Mesh& mesh, double voxel) {
+std::shared_ptr<nodes::GridStackValue> maptOf(const io::Mesh& mesh, double voxel, const std::vector<double>& radii = gRadii) {
     vdb::AreaProjectionSettings s;
     s.voxelSize = voxel;
     const auto t0 = std::chrono::steady_clock::now();
-    auto r = vdb::multiscaleAreaProjection<openvdb::FloatGrid>(vdb::sampleTriangleMesh(mesh, voxel / 2), gRadii, s, true);
+    auto r = vdb::multiscaleAreaProjection<openvdb::FloatGrid>(vdb::sampleTriangleMesh(mesh, voxel / 2), radii, s, true);
     gTimes["apt.multiscale (library call)"] += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::vector<nodes::GridStackValue::Scale> scales;
     for (std::size_t i = 0; i < r.scales.size(); ++i) scales.push_back({r.radii[i], r.scales[i]});
@@ -98,9 +100,9 @@ struct Analysis {
     const nodes::SalientPoints& points() const { return graph::valueAs<nodes::PointsValue>(cass)->points(); }
 };
 
-Analysis analyse(const io::Mesh& mesh, double voxel, bool withGraph, double threshold = 0.2) {
+Analysis analyse(const io::Mesh& mesh, double voxel, bool withGraph, double threshold = 0.2, const std::vector<double>& radii = gRadii) {
     Analysis a;
-    a.stack = maptOf(mesh, voxel);
+    a.stack = maptOf(mesh, voxel, radii);
     a.cass = runNode("cass.extract", {{"mapt", a.stack}}, {{"max_points", std::int64_t(15)}, {"threshold", threshold}}).at("points");
     if (withGraph) a.rsg = runNode("rsg.build", {{"points", a.cass}, {"stack", a.stack}}).at("graph");
     return a;
@@ -298,28 +300,59 @@ double matchedShare(const nodes::SalientPoints& full, const nodes::SalientPoints
     return full.size() ? double(matched) / full.size() : 0.0;
 }
 
+/// A mesh of the face-removal experiment, with the radii its MAPT takes.
+struct RepeatabilityMesh {
+    std::string name;
+    io::Mesh mesh;
+    std::vector<double> radii;
+};
+
+std::vector<RepeatabilityMesh> repeatabilityMeshes() {
+    std::vector<RepeatabilityMesh> meshes;
+    for (const Body& b : std::vector<Body>{{"female-average", "standard"}, {"male-obese", "arms-relaxed"}})
+        meshes.push_back({b.preset + " " + b.pose, bodySubject(b.preset, b.pose).mesh, gRadii});
+    const std::string data = hw::findSharedData();
+    if (data.empty()) {
+        std::printf("(MakeHuman bodies and the armadillo skipped: ../shared/data not found)\n");
+        return meshes;
+    }
+    meshes.push_back({"makehuman female rest", hw::makeHumanSubject(data, {0, 0.5, 0.5}, "rest").mesh, gRadii});
+    meshes.push_back({"makehuman male obese arms-relaxed", hw::makeHumanSubject(data, {1, 0.5, 1}, "arms-relaxed").mesh, gRadii});
+    // The armadillo as read (model units, about 1 tall: its hands and feet are 2-4 cm wide,
+    // its trunk about 15 cm thick): radii 2-16 cm.
+    std::vector<double> radii;
+    for (int i = 2; i <= 16; ++i) radii.push_back(0.01 * i);
+    meshes.push_back({"armadillo", io::readMesh(data + "/armadillo/armadillo.obj"), radii});
+    return meshes;
+}
+
 void repeatabilityExperiment(double voxel) {
     std::printf("\n## repeatability: 15 strongest CASS points, 50%% of the faces removed, 5 seeds, voxel %.3f m\n", voxel);
-    std::printf("| subject | pose | faces | points | matched (threshold 0.2) | points | matched (threshold 0.1) |\n|---|---|---|---|---|---|---|\n");
-    for (const Body& b : std::vector<Body>{{"female-average", "standard"}, {"male-obese", "arms-relaxed"}}) {
-        hw::Subject s = bodySubject(b.preset, b.pose);
-        const Analysis full = analyse(s.mesh, voxel, false);
+    std::printf("| mesh | faces | full mesh's points | points | matched (threshold 0.2) | points | matched (threshold 0.1) |\n|---|---|---|---|---|---|---|\n");
+    for (const RepeatabilityMesh& m : repeatabilityMeshes()) {
+        const Analysis full = analyse(m.mesh, voxel, false, 0.2, m.radii);
         double share[2] = {0, 0}, points[2] = {0, 0};
         for (unsigned seed = 1; seed <= 5; ++seed) {
-            const io::Mesh holey = withoutFaces(s.mesh, 0.5, seed);
+            const io::Mesh holey = withoutFaces(m.mesh, 0.5, seed);
             for (int t = 0; t < 2; ++t) {
-                const Analysis h = analyse(holey, voxel, false, t == 0 ? 0.2 : 0.1);
+                const Analysis h = analyse(holey, voxel, false, t == 0 ? 0.2 : 0.1, m.radii);
                 share[t] += matchedShare(full.points(), h.points()) / 5;
                 points[t] += double(h.points().size()) / 5;
             }
         }
-        std::printf("| %s | %s | %zu | %.1f | %.0f%% | %.1f | %.0f%% |\n", b.preset.c_str(), b.pose.c_str(), s.mesh.triangles.size(), points[0],
+        std::printf("| %s | %zu | %zu | %.1f | %.0f%% | %.1f | %.0f%% |\n", m.name.c_str(), m.mesh.triangles.size(), full.points().size(), points[0],
                     100 * share[0], points[1], 100 * share[1]);
+        std::fflush(stdout);
     }
     std::printf("\n## repeatability under the virtual scanner: source mesh vs. its scan through clean.scan, scanner seeds 1-5, threshold 0.2\n");
     std::printf("| subject | pose | points | matched |\n|---|---|---|---|\n");
-    for (const Body& b : std::vector<Body>{{"female-average", "standard"}, {"male-obese", "arms-relaxed"}}) {
-        const LabelledBody source = builtinBody(b.preset, b.pose);
+    std::vector<LabelledBody> sources;
+    for (const Body& b : std::vector<Body>{{"female-average", "standard"}, {"male-obese", "arms-relaxed"}}) sources.push_back(builtinBody(b.preset, b.pose));
+    if (const std::string data = hw::findSharedData(); !data.empty()) {
+        sources.push_back(makeHumanBody(data, "female", {0, 0.5, 0.5}, "rest"));
+        sources.push_back(makeHumanBody(data, "male obese", {1, 0.5, 1}, "arms-relaxed"));
+    }
+    for (const LabelledBody& source : sources) {
         const Analysis full = analyse(source.subject.mesh, voxel, false);
         double share = 0, points = 0;
         for (std::uint64_t seed = 1; seed <= 5; ++seed) {
@@ -327,7 +360,7 @@ void repeatabilityExperiment(double voxel) {
             share += matchedShare(full.points(), h.points()) / 5;
             points += double(h.points().size()) / 5;
         }
-        std::printf("| %s | %s | %.1f | %.0f%% |\n", b.preset.c_str(), b.pose.c_str(), points, 100 * share);
+        std::printf("| %s | %s | %.1f | %.0f%% |\n", source.name.c_str(), source.pose.c_str(), points, 100 * share);
     }
 }
 
