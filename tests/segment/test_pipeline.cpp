@@ -190,15 +190,14 @@ TEST(TrunkPipeline, ScannedThighsKeepTheirSideWhereTheRemeshFusesThem) {
 }
 
 // The trunk measured on a virtual scan against the same tool on its source mesh (issue 7's
-// robustness criterion, one subject of pipelines/trunk_robustness.yaml): MakeHuman's average
-// male at rest, where the scan's remesh bridges the gluteal cleft. With segment.body 14 the legs
-// joined 30 mm lower on the scan: trunk height +30.1 mm, trunk volume +7.1%, hip girth +25.0 mm.
-// ISO 20685-1 allowances: 5 mm for a length, 9 mm for a large girth; 1% for a volume.
-TEST(TrunkPipeline, ScannedTrunkMatchesItsSourceWithinTheAllowances) {
+// robustness criterion, subjects of pipelines/trunk_robustness.yaml with their seeds in
+// scripts/trunk_robustness.py). ISO 20685-1 allowances: 5 mm for a length, 9 mm for a large
+// girth; 1% for a volume.
+static void expectScannedTrunkMatchesItsSource(const char* name, const std::string& subject) {
     if (test::sharedData("makehuman/base.obj").empty()) GTEST_SKIP() << "../shared/data/makehuman not found";
-    fs::path dir = workDir("robustness");
-    SomaRun run = runSoma(dir, std::string("run '") + SOMA_PIPELINES + "/trunk_robustness.yaml' --cache cache --quiet --set gender=1 "
-                                                                  "--set pose=rest --set seed=112 --set scan.data_dir='" SOMA_SHARED_DATA "'");
+    fs::path dir = workDir(name);
+    SomaRun run = runSoma(dir, std::string("run '") + SOMA_PIPELINES + "/trunk_robustness.yaml' --cache cache --quiet " + subject +
+                                   " --set scan.data_dir='" SOMA_SHARED_DATA "'");
     ASSERT_EQ(run.rc, 0) << run.output;
     auto summary = [&](const char* file) {
         std::ifstream in(dir / "results/trunk_robustness" / file);
@@ -215,11 +214,26 @@ TEST(TrunkPipeline, ScannedTrunkMatchesItsSourceWithinTheAllowances) {
     const double height = scan["trunk_height [m]"] - source["trunk_height [m]"];
     const double volume = scan["trunk_volume [m^3]"] / source["trunk_volume [m^3]"] - 1;
     const double hip = scan["hip_girth [m]"] - source["hip_girth [m]"], waist = scan["waist_girth [m]"] - source["waist_girth [m]"];
-    std::printf("  scan - source: trunk height %+.1f mm, trunk volume %+.2f%%, waist %+.1f mm, hip %+.1f mm\n", 1e3 * height, 100 * volume,
-                1e3 * waist, 1e3 * hip);
+    std::printf("  %s, scan - source: trunk height %+.1f mm, trunk volume %+.2f%%, waist %+.1f mm, hip %+.1f mm\n", name, 1e3 * height,
+                100 * volume, 1e3 * waist, 1e3 * hip);
     EXPECT_LT(std::abs(height), 0.005);
     EXPECT_LT(std::abs(volume), 0.01);
     EXPECT_LT(std::abs(waist), 0.009);
     EXPECT_LT(std::abs(hip), 0.009);
     fs::remove_all(dir);
+}
+
+// MakeHuman's average male at rest, where the scan's remesh bridges the gluteal cleft. With
+// segment.body 14 the legs joined 30 mm lower on the scan: trunk height +30.1 mm, trunk volume
+// +7.1%, hip girth +25.0 mm.
+TEST(TrunkPipeline, ScannedTrunkMatchesItsSourceWithinTheAllowances) {
+    expectScannedTrunkMatchesItsSource("robustness", "--set gender=1 --set pose=rest --set seed=112");
+}
+
+// MakeHuman's average female with her thighs touching: the scan's remesh joins them lower than
+// the source does. With segment.body 41 the leg centres stayed where the loops merged, 12 mm
+// more medial on the scan, and the legs joined 11 mm high there: trunk height -8.9 mm, trunk
+// volume -1.73% (segment.body 44: the centres spread over the shared loop).
+TEST(TrunkPipeline, ScannedTouchingThighsJoinWhereTheSourcesDo) {
+    expectScannedTrunkMatchesItsSource("robustness_legs", "--set gender=0 --set pose=legs-touching --set seed=107");
 }
