@@ -318,8 +318,8 @@ std::vector<RepeatabilityMesh> repeatabilityMeshes() {
     }
     meshes.push_back({"makehuman female rest", hw::makeHumanSubject(data, {0, 0.5, 0.5}, "rest").mesh, gRadii});
     meshes.push_back({"makehuman male obese arms-relaxed", hw::makeHumanSubject(data, {1, 0.5, 1}, "arms-relaxed").mesh, gRadii});
-    // The armadillo as read (model units, about 1 tall: its hands and feet are 2-4 cm wide,
-    // its trunk about 15 cm thick): radii 2-16 cm.
+    // The armadillo as read (model units; bounding box 0.84 x 1.00 x 0.75): radii 2-16 cm, the
+    // APT hole test's 4-16 cm (tests/apt/test_apt_holes.cpp) and two finer scales.
     std::vector<double> radii;
     for (int i = 2; i <= 16; ++i) radii.push_back(0.01 * i);
     meshes.push_back({"armadillo", io::readMesh(data + "/armadillo/armadillo.obj"), radii});
