@@ -414,10 +414,11 @@ double solveIncreasing(F f, double lo, double hi, double target) {
 /// Every SMPL body shares the template's topology (6,890 vertices in one order), so landmarks
 /// that its shape does not show (a man's nipples, a navel without a pit) are vertex indices:
 /// nipples, belly button and left wrist as published with SMPL-Anthropometry (Bojanic et al.);
-/// the right wrist is the vertex nearest the left one's mirror image (the published right wrist
-/// lies on the other face of the forearm), the same vertex on both bodies of the shared data.
-/// Elbows, knees and ankles are left out: the shared data has no joint regressor, and the
-/// published ankle vertices lie 0.057 of the stature high, 7 SD above ANSUR II's malleolus.
+/// the right wrist is the vertex nearest the left one's mirror image, the same vertex on both
+/// bodies of the shared data (the published right wrist lies 4.6 cm lower on the woman in her
+/// T-pose: on the other face of the forearm). Elbows, knees and ankles are left out: the shared
+/// data has no joint regressor, and the published ankle vertex lies 0.057 of the stature high,
+/// 7 SD above ANSUR II's lateral malleolus.
 std::vector<NamedVertex> smplLandmarks(const io::Mesh& mesh, const std::string& objPath) {
     constexpr std::size_t kSmplVertices = 6890;
     if (mesh.vertexCount() != kSmplVertices)
