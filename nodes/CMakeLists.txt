@@ -52,7 +52,7 @@ target_link_libraries(soma_nodes PUBLIC soma_anthro)
 # Salient points, fast marching and radial symmetry graphs (issue 6).
 target_sources(soma_nodes PRIVATE values/points_value.cpp cass/cass.cpp cass/cass_nodes.cpp fastmarch/fastmarch_nodes.cpp
   lines/lines_nodes.cpp)
-target_sources(soma_nodes PRIVATE fastmarch/rsg_label.cpp lines/centerlines.cpp)
+target_sources(soma_nodes PRIVATE fastmarch/rsg_label.cpp lines/centerlines.cpp segment/jmapt_skeleton.cpp)
 
 # soma validate (issue 8): the cohort harness needs the statistics library.
 if(TARGET soma_stats)

@@ -412,4 +412,22 @@ template MinimalPath minimalPath<openvdb::FloatGrid>(const openvdb::FloatGrid&, 
 template MinimalPath minimalPath<openvdb::DoubleGrid>(const openvdb::DoubleGrid&, const Vec3d&, const std::vector<Vec3d>&,
                                                       const MinimalPathSettings&);
 
+openvdb::FloatGrid::Ptr symmetrySpeed(const openvdb::FloatGrid& jmapt, double floor) {
+    float lo = 0.f, hi = 0.f;
+    bool first = true;
+    for (auto it = jmapt.cbeginValueOn(); it; ++it) {
+        lo = first ? *it : std::min(lo, *it);
+        hi = first ? *it : std::max(hi, *it);
+        first = false;
+    }
+    openvdb::FloatGrid::Ptr speed = jmapt.deepCopy();
+    const double range = hi > lo ? hi - lo : 1.0;
+    for (auto it = speed->beginValueOn(); it; ++it) {
+        const double m = floor + (1.0 - floor) * std::clamp((*it - lo) / range, 0.0, 1.0);
+        it.setValue(static_cast<float>(m * m));
+    }
+    speed->setName("rsg_speed");
+    return speed;
+}
+
 } // namespace soma::vdb

@@ -81,6 +81,11 @@ template <typename GridT>
 MinimalPath minimalPath(const GridT& arrival, const openvdb::Vec3d& target,
                         const std::vector<openvdb::Vec3d>& seedPoints, const MinimalPathSettings& settings = {});
 
+/// The speed of the thesis's radial symmetry graph: the JMAPT mapped linearly from its range of
+/// active values onto [floor, 1], squared, so minimal paths follow symmetry axes and fall back
+/// to straight lines elsewhere. Named "rsg_speed"; same topology as `jmapt`.
+openvdb::FloatGrid::Ptr symmetrySpeed(const openvdb::FloatGrid& jmapt, double floor);
+
 /// A polyline resampled at (about) `spacing` along its length, keeping both ends.
 std::vector<openvdb::Vec3d> resamplePolyline(const std::vector<openvdb::Vec3d>& points, double spacing);
 

@@ -11,6 +11,7 @@
 #include <tbb/parallel_reduce.h>
 
 #include <algorithm>
+#include <stdexcept>
 #include <cmath>
 
 namespace soma::vdb {
@@ -139,6 +140,29 @@ Vesselness<GridT> frangiVesselness(const GridT& grid, const VesselnessSettings& 
     result.direction->setName("direction");
     result.direction->setVectorType(openvdb::VEC_INVARIANT);
     return result;
+}
+
+Vesselness<openvdb::FloatGrid> multiscaleVesselness(const std::vector<openvdb::FloatGrid::ConstPtr>& grids,
+                                                    const VesselnessSettings& settings, openvdb::util::NullInterrupter* interrupter) {
+    if (grids.empty()) throw std::invalid_argument("vesselness: no grid given");
+    Vesselness<openvdb::FloatGrid> best;
+    for (std::size_t i = 0; i < grids.size(); ++i) {
+        if (interrupter && interrupter->wasInterrupted(int(100 * i / grids.size()))) throw Interrupted();
+        Vesselness<openvdb::FloatGrid> v = frangiVesselness(*grids[i], settings);
+        if (!best.vesselness) {
+            best = v;
+            continue;
+        }
+        auto bacc = best.vesselness->getAccessor();
+        auto dacc = best.direction->getAccessor();
+        auto vdir = v.direction->getConstAccessor();
+        for (auto it = v.vesselness->cbeginValueOn(); it; ++it) {
+            if (*it <= bacc.getValue(it.getCoord())) continue;
+            bacc.setValue(it.getCoord(), *it);
+            dacc.setValue(it.getCoord(), vdir.getValue(it.getCoord()));
+        }
+    }
+    return best;
 }
 
 template openvdb::math::Mat3d hessianAt<openvdb::FloatGrid>(const openvdb::FloatGrid&, const openvdb::Coord&);

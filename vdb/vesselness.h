@@ -17,6 +17,8 @@
 #include <openvdb/openvdb.h>
 #include <openvdb/util/NullInterrupter.h>
 
+#include <vector>
+
 namespace soma::vdb {
 
 struct VesselnessSettings {
@@ -38,6 +40,12 @@ struct Vesselness {
 template <typename GridT>
 Vesselness<GridT> frangiVesselness(const GridT& grid, const VesselnessSettings& settings = {},
                                    openvdb::util::NullInterrupter* interrupter = nullptr);
+
+/// Vesselness of several grids (the MAPT's scales), per voxel the most tube-like: the largest
+/// vesselness, with the direction at that grid. Throws std::invalid_argument for no grid.
+Vesselness<openvdb::FloatGrid> multiscaleVesselness(const std::vector<openvdb::FloatGrid::ConstPtr>& grids,
+                                                    const VesselnessSettings& settings = {},
+                                                    openvdb::util::NullInterrupter* interrupter = nullptr);
 
 extern template openvdb::math::Mat3d hessianAt<openvdb::FloatGrid>(const openvdb::FloatGrid&, const openvdb::Coord&);
 extern template Vesselness<openvdb::FloatGrid> frangiVesselness<openvdb::FloatGrid>(const openvdb::FloatGrid&, const VesselnessSettings&,

@@ -114,26 +114,6 @@ void declarePaths(NodeBuilder& b) {
     b.number("spacing", 0.0).min(0.0).unit("m").doc("resampling of the paths; 0: one voxel");
 }
 
-/// The speed of the thesis's radial symmetry graph: JMAPT mapped linearly from its range onto
-/// [floor, 1], squared, so paths follow symmetry axes and fall back to straight lines elsewhere.
-openvdb::FloatGrid::Ptr symmetrySpeed(const openvdb::FloatGrid& jmapt, double floor) {
-    float lo = 0.f, hi = 0.f;
-    bool first = true;
-    for (auto it = jmapt.cbeginValueOn(); it; ++it) {
-        lo = first ? *it : std::min(lo, *it);
-        hi = first ? *it : std::max(hi, *it);
-        first = false;
-    }
-    openvdb::FloatGrid::Ptr speed = jmapt.deepCopy();
-    const double range = hi > lo ? hi - lo : 1.0;
-    for (auto it = speed->beginValueOn(); it; ++it) {
-        const double m = floor + (1.0 - floor) * std::clamp((*it - lo) / range, 0.0, 1.0);
-        it.setValue(static_cast<float>(m * m));
-    }
-    speed->setName("rsg_speed");
-    return speed;
-}
-
 std::string cassName(std::size_t i) { return fmt::format("cass{}", i); }
 
 void declareBuild(NodeBuilder& b) {
@@ -145,7 +125,7 @@ void declareBuild(NodeBuilder& b) {
             if (!stack->jmapt()) throw NodeError("the stack has no jmapt grid");
             const SalientPoints& cass = ctx.input<PointsValue>("points")->points();
             const std::vector<Vec3d> pts = positionsOf(cass);
-            auto speed = symmetrySpeed(*stack->jmapt(), ctx.params().number("floor"));
+            auto speed = vdb::symmetrySpeed(*stack->jmapt(), ctx.params().number("floor"));
             const double spacing = ctx.params().number("spacing") > 0.0 ? ctx.params().number("spacing") : speed->voxelSize()[0];
             ShapeGraph graph;
             graph.nodeScalars["scale"];

@@ -34,26 +34,15 @@ void declareVesselness(NodeBuilder& b) {
             vdb::VesselnessSettings settings;
             settings.alpha = ctx.params().number("alpha");
             settings.beta = ctx.params().number("beta");
-            openvdb::FloatGrid::Ptr best;
-            openvdb::Vec3SGrid::Ptr direction;
-            for (std::size_t i = 0; i < grids.size(); ++i) {
-                ctx.progress(double(i) / grids.size(), "vesselness");
-                vdb::Vesselness<openvdb::FloatGrid> v = vdb::frangiVesselness(*grids[i], settings);
-                if (!best) {
-                    best = v.vesselness;
-                    direction = v.direction;
-                    continue;
-                }
-                // Per voxel, keep the scale where the tube is most tube-like.
-                auto bacc = best->getAccessor();
-                auto dacc = direction->getAccessor();
-                auto vdir = v.direction->getConstAccessor();
-                for (auto it = v.vesselness->cbeginValueOn(); it; ++it) {
-                    if (*it <= bacc.getValue(it.getCoord())) continue;
-                    bacc.setValue(it.getCoord(), *it);
-                    dacc.setValue(it.getCoord(), vdir.getValue(it.getCoord()));
-                }
+            ContextProgress progress(ctx, 0.0, 1.0, "vesselness");
+            vdb::Vesselness<openvdb::FloatGrid> v;
+            try {
+                v = vdb::multiscaleVesselness(grids, settings, &progress);
+            } catch (const vdb::Interrupted&) {
+                throw NodeError("cancelled");
             }
+            openvdb::FloatGrid::Ptr best = v.vesselness;
+            openvdb::Vec3SGrid::Ptr direction = v.direction;
             best->setName("vesselness");
             stampProvenance(*best, ctx);
             stampProvenance(*direction, ctx);

@@ -1,7 +1,9 @@
 // segment.skeleton and segment.body: curve skeleton, body parts, stick figure, trunk frame.
+#include "nodes/cass/context_interrupter.h"
 #include "nodes/register.h"
 #include "nodes/segment/body_segmentation.h"
 #include "nodes/segment/frame_table.h"
+#include "nodes/segment/jmapt_skeleton.h"
 #include "nodes/segment/mcf_skeleton.h"
 #include "nodes/values/graph_value.h"
 #include "nodes/values/landmarks_value.h"
@@ -9,6 +11,9 @@
 #include "nodes/values/table_value.h"
 
 #include "graph/node.h"
+#include "vdb/area_projection.h"
+
+#include <fmt/format.h>
 
 #include <cmath>
 
@@ -39,6 +44,42 @@ void declareMcfSkeleton(graph::NodeBuilder& b) {
     b.output("skeleton", "Graph").doc("curve skeleton: polylines between junctions and leaves");
     b.number("quality_speed_tradeoff", 0.1).range(0.01, 10).doc("CGAL w_H: larger is faster and less smooth");
     b.boolean("medially_centered", true).doc("pull the skeleton onto the medial axis (slower)");
+}
+
+void declareJmaptSkeleton(graph::NodeBuilder& b) {
+    b.doc("Curve skeleton from the area projection transform: centerlines of the MAPT's tubular parts (Frangi "
+          "vesselness over its scales) joined into one tree by minimal paths under (JMAPT mapped to [floor, 1])^2, "
+          "then TEASAR branches to what lies over two tube radii from it (head, hands, feet); node scalar `radius` (m).")
+        .version(1)
+        .interface("skeleton")
+        .compute([](ComputeContext& ctx) {
+            const io::Mesh& mesh = ctx.input<MeshValue>("mesh")->mesh();
+            segment::JmaptSkeletonOptions o;
+            o.voxel = ctx.params().number("voxel");
+            o.minRadius = ctx.params().number("min_radius"), o.maxRadius = ctx.params().number("max_radius");
+            o.radiusStep = ctx.params().number("radius_step");
+            o.speedFloor = ctx.params().number("floor");
+            o.lines.threshold = ctx.params().number("threshold");
+            ContextProgress progress(ctx, 0.0, 1.0, "jmapt skeleton");
+            segment::JmaptSkeleton s;
+            try {
+                s = segment::jmaptSkeleton(mesh, o, &progress);
+            } catch (const vdb::Interrupted&) {
+                throw graph::NodeError("cancelled");
+            } catch (const std::invalid_argument& e) {
+                throw graph::NodeError(e.what());
+            }
+            if (s.leftOut) ctx.warn(fmt::format("{} of {} centerlines could not be joined to the tree (left out)", s.leftOut, s.lines));
+            ctx.setOutput("skeleton", std::make_shared<GraphValue>(std::move(s.graph)));
+        });
+    b.input("mesh", "Mesh").doc("closed triangle mesh, metres, outward facing");
+    b.output("skeleton", "Graph").doc("curve skeleton: centerlines and the paths joining them, node scalar radius (m)");
+    b.number("voxel", 0.015).range(0.002, 0.1).unit("m").doc("the MAPT's voxel");
+    b.number("min_radius", 0.03).range(0.005, 1.0).unit("m").doc("the MAPT's smallest radius");
+    b.number("max_radius", 0.20).range(0.005, 2.0).unit("m").doc("the MAPT's largest radius");
+    b.number("radius_step", 0.01).range(0.001, 0.5).unit("m").doc("step between the MAPT's radii");
+    b.number("threshold", 0.2).range(0.0, 1.0).doc("centerline voxels have at least this fraction of the largest vesselness");
+    b.number("floor", 0.001).range(1e-6, 0.5).doc("the joins' lowest mapped JMAPT before squaring");
 }
 
 void declareBody(graph::NodeBuilder& b) {
@@ -87,6 +128,7 @@ void declareBody(graph::NodeBuilder& b) {
 
 void registerSegmentNodes(graph::Registries& r) {
     r.nodes.add("segment.skeleton", declareMcfSkeleton);
+    r.nodes.add("segment.jmapt_skeleton", declareJmaptSkeleton);
     r.nodes.add("segment.body", declareBody);
 }
 
