@@ -139,10 +139,13 @@ private:
             pipeline.name = root["pipeline"].Scalar();
         params_ = root["params"] ? root["params"] : YAML::Node(YAML::NodeType::Map);
         if (!params_.IsMap()) error(locOf(params_.Mark()), "'params' must be a map of name: value");
-        nodes_ = root["nodes"];
+        // A missing key gives an invalid node, and assigning one throws yaml-cpp's "invalid node":
+        // absence is an undefined node here, which tests false.
+        auto child = [&](const char* key) { return root[key] ? root[key] : YAML::Node(YAML::NodeType::Undefined); };
+        nodes_ = child("nodes");
         if (!nodes_ || !nodes_.IsMap() || nodes_.size() == 0)
             error(locOf(nodes_ ? nodes_.Mark() : root.Mark()), "'nodes' must be a non-empty map of id: {type, in, params}");
-        outputs_ = root["outputs"];
+        outputs_ = child("outputs");
         if (!outputs_ || !outputs_.IsSequence() || outputs_.size() == 0)
             error(locOf(outputs_ ? outputs_.Mark() : root.Mark()),
                   "'outputs' must be a non-empty list of node.port (or a sink node's id)");

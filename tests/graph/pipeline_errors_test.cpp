@@ -43,6 +43,14 @@ TEST_F(PipelineErrors, InvalidYamlReportsTheParserPosition) {
     expectError("pipeline: p\nnodes: {a: {type: test.const}\noutputs: [a.out]\n", "p.yaml:3:1", "invalid YAML");
 }
 
+TEST_F(PipelineErrors, AMissingOutputsOrNodesListIsNamed) {
+    expectError("pipeline: p\nnodes:\n  a: {type: test.const}\n", "p.yaml:1:1", "'outputs' must be a non-empty list");
+    std::vector<std::string> errors = errorsOf("pipeline: p\n");
+    ASSERT_EQ(errors.size(), 2u) << ::testing::PrintToString(errors);
+    EXPECT_NE(errors[0].find("'nodes' must be a non-empty map"), std::string::npos) << errors[0];
+    EXPECT_NE(errors[1].find("'outputs' must be a non-empty list"), std::string::npos) << errors[1];
+}
+
 TEST_F(PipelineErrors, UnknownNodeTypeSuggestsTheNearest) {
     expectError("pipeline: p\nnodes:\n  a: {type: test.cnst}\noutputs: [a.out]\n", "p.yaml:3:13",
                 "unknown node type 'test.cnst' (did you mean 'test.const'?)");
