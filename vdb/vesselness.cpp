@@ -11,8 +11,8 @@
 #include <tbb/parallel_reduce.h>
 
 #include <algorithm>
-#include <stdexcept>
 #include <cmath>
+#include <stdexcept>
 
 namespace soma::vdb {
 
