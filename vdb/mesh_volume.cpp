@@ -5,13 +5,16 @@
 #include <openvdb/tools/VolumeToMesh.h>
 
 #include <algorithm>
+#include <limits>
 #include <stdexcept>
 
 namespace soma::vdb {
 
-openvdb::FloatGrid::Ptr meshToSignedDistance(const TriangleSoup& mesh, double voxelSize, double halfWidthVoxels) {
+namespace {
+
+openvdb::FloatGrid::Ptr signedDistance(const TriangleSoup& mesh, double voxelSize, float exteriorVoxels, float interiorVoxels) {
     if (!(voxelSize > 0)) throw std::invalid_argument("voxel size must be positive");
-    if (!(halfWidthVoxels >= 1)) throw std::invalid_argument("narrow-band half width must be at least 1 voxel");
+    if (!(exteriorVoxels >= 1) || !(interiorVoxels >= 1)) throw std::invalid_argument("narrow-band half width must be at least 1 voxel");
     if (mesh.triangles.empty()) throw std::invalid_argument("mesh has no triangles");
     auto transform = openvdb::math::Transform::createLinearTransform(voxelSize);
     // MeshToVolume works in index space; the transform maps voxel centres to metres.
@@ -19,10 +22,20 @@ openvdb::FloatGrid::Ptr meshToSignedDistance(const TriangleSoup& mesh, double vo
     std::transform(mesh.points.begin(), mesh.points.end(), indexPoints.begin(),
                    [&](const openvdb::Vec3s& p) { return openvdb::Vec3s(transform->worldToIndex(p)); });
     openvdb::tools::QuadAndTriangleDataAdapter<openvdb::Vec3s, openvdb::Vec3I> adapter(indexPoints, mesh.triangles);
-    auto grid = openvdb::tools::meshToVolume<openvdb::FloatGrid>(adapter, *transform, static_cast<float>(halfWidthVoxels),
-                                                                 static_cast<float>(halfWidthVoxels));
+    auto grid = openvdb::tools::meshToVolume<openvdb::FloatGrid>(adapter, *transform, exteriorVoxels, interiorVoxels);
     grid->setGridClass(openvdb::GRID_LEVEL_SET);
     return grid;
+}
+
+} // namespace
+
+openvdb::FloatGrid::Ptr meshToSignedDistance(const TriangleSoup& mesh, double voxelSize, double halfWidthVoxels) {
+    return signedDistance(mesh, voxelSize, static_cast<float>(halfWidthVoxels), static_cast<float>(halfWidthVoxels));
+}
+
+openvdb::FloatGrid::Ptr meshToFilledSignedDistance(const TriangleSoup& mesh, double voxelSize, double exteriorVoxels) {
+    // MeshToVolume fills the whole interior when its interior band is the largest float.
+    return signedDistance(mesh, voxelSize, static_cast<float>(exteriorVoxels), std::numeric_limits<float>::max());
 }
 
 TriangleSoup signedDistanceToMesh(const openvdb::FloatGrid& grid, double isovalue, double adaptivity) {

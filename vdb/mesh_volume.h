@@ -19,6 +19,9 @@ struct TriangleSoup {
 /// `voxelSize` metres with cell-centred sampling. Throws std::invalid_argument on bad sizes.
 openvdb::FloatGrid::Ptr meshToSignedDistance(const TriangleSoup& mesh, double voxelSize, double halfWidthVoxels);
 
+/// The same with every voxel inside the closed mesh active (distance filled in to the deepest
+/// point) and a band of `exteriorVoxels` outside.
+openvdb::FloatGrid::Ptr meshToFilledSignedDistance(const TriangleSoup& mesh, double voxelSize, double exteriorVoxels);
 /// The `isovalue` surface of a scalar grid as triangles; quads are split along the shorter
 /// diagonal. `adaptivity` in [0, 1] merges flat regions (0 keeps every voxel face).
 TriangleSoup signedDistanceToMesh(const openvdb::FloatGrid& grid, double isovalue, double adaptivity);

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 
 namespace soma::segment {
@@ -61,6 +62,14 @@ private:
     std::vector<Vec3d> at_;
 };
 
+/// The minimal path from `target` down the arrival time `time` to the tree, a voxel apart;
+/// nullopt where the descent stalls.
+std::optional<std::vector<Vec3d>> pathToTree(const openvdb::FloatGrid& time, const Vec3d& target, const Tree& tree, double voxel) {
+    const vdb::MinimalPath path = vdb::minimalPath(time, target, tree.points());
+    if (!path.reachedSeed) return std::nullopt;
+    return vdb::resamplePolyline(path.points, voxel);
+}
+
 /// The tube radius the MAPT's profile across scales gives at a point (vdb::estimateSymmetryScale).
 class TubeRadius {
 public:
@@ -93,11 +102,7 @@ private:
 /// blobs, not tubes (the head, hands, feet), and a second limb of a region that gave only one line.
 std::size_t addBranches(Tree& tree, const vdb::TriangleSoup& soup, const openvdb::FloatGrid& speed, TubeRadius& radius,
                         const JmaptSkeletonOptions& options, openvdb::util::NullInterrupter* interrupter) {
-    // The band reaches the deepest interior: half the mesh's largest extent.
-    openvdb::BBoxd box;
-    for (const auto& p : soup.points) box.expand(openvdb::Vec3d(p));
-    const double reach = 0.5 * box.extents()[box.maxExtent()] / options.voxel + 2;
-    openvdb::FloatGrid::Ptr inside = vdb::meshToSignedDistance(soup, options.voxel, std::min(reach, 200.0));
+    openvdb::FloatGrid::Ptr inside = vdb::meshToFilledSignedDistance(soup, options.voxel, 1.0);
     for (auto it = inside->beginValueOn(); it; ++it) it.setValue(*it < 0.f ? 1.f : 0.f); // unit speed inside, walls outside
     std::vector<double> treeRadius;
     std::size_t added = 0;
@@ -125,10 +130,10 @@ std::size_t addBranches(Tree& tree, const vdb::TriangleSoup& soup, const openvdb
         vdb::FastMarchingSettings fm;
         fm.stopPoints = {far};
         const openvdb::FloatGrid::Ptr time = vdb::fastMarching(speed, seeds, fm, interrupter);
-        const vdb::MinimalPath path = vdb::minimalPath(*time, far, tree.points());
-        if (!path.reachedSeed) break;
+        const auto path = pathToTree(*time, far, tree, options.voxel);
+        if (!path) break;
         const std::size_t oldNodes = tree.points().size();
-        tree.addJoin(tree.add(far), vdb::resamplePolyline(path.points, options.voxel), oldNodes);
+        tree.addJoin(tree.add(far), *path, oldNodes);
     }
     return added;
 }
@@ -165,7 +170,7 @@ JmaptSkeleton jmaptSkeleton(const io::Mesh& mesh, const JmaptSkeletonOptions& op
     std::size_t joined = 1;
     std::vector<bool> done(lines.size(), false);
     done[0] = true;
-    for (std::size_t left = lines.size() - 1; left > 0;) {
+    while (std::find(done.begin(), done.end(), false) != done.end()) {
         vdb::FastMarchingSeeds seeds;
         seeds.points = tree.points();
         vdb::FastMarchingSettings fm;
@@ -180,12 +185,11 @@ JmaptSkeleton jmaptSkeleton(const io::Mesh& mesh, const JmaptSkeletonOptions& op
                 if (const float t = acc.getValue(time->transform().worldToIndexCellCentered(lines[l].points[i])); t < earliest)
                     earliest = t, line = l, at = i;
         if (!std::isfinite(earliest)) break; // the rest lies outside the front's reach
-        done[line] = true, --left;
-        const vdb::MinimalPath path = vdb::minimalPath(*time, lines[line].points[at], tree.points());
-        if (!path.reachedSeed) continue; // the descent stalled: the line stays out
+        done[line] = true;
+        const auto path = pathToTree(*time, lines[line].points[at], tree, options.voxel);
+        if (!path) continue; // the descent stalled: the line stays out
         const std::size_t oldNodes = tree.points().size();
-        const std::vector<std::uint32_t> nodes = tree.addLine(lines[line].points);
-        tree.addJoin(nodes[at], vdb::resamplePolyline(path.points, options.voxel), oldNodes);
+        tree.addJoin(tree.addLine(lines[line].points)[at], *path, oldNodes);
         ++joined;
     }
     out.leftOut = lines.size() - joined;
