@@ -10,6 +10,7 @@ target_link_libraries(soma_vdb PUBLIC OpenVDB::openvdb TBB::tbb)
 # FFTW: the Fourier route of the sphere kernel's sum (area_projection.cpp). Debian ships no
 # CMake target with the threads library, so both come from pkg-config and find_library.
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3 fftw3f)
 find_library(FFTW3_THREADS_LIBRARY fftw3_threads REQUIRED HINTS ${FFTW3_LIBRARY_DIRS})
-target_link_libraries(soma_vdb PRIVATE ${FFTW3_THREADS_LIBRARY} PkgConfig::FFTW3)
+find_library(FFTW3F_THREADS_LIBRARY fftw3f_threads REQUIRED HINTS ${FFTW3_LIBRARY_DIRS})
+target_link_libraries(soma_vdb PRIVATE ${FFTW3_THREADS_LIBRARY} ${FFTW3F_THREADS_LIBRARY} PkgConfig::FFTW3)

@@ -21,11 +21,12 @@
 #include <cstdint>
 #include <cstdio>
 #include <limits>
-#include <tuple>
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <set>
+#include <tuple>
+#include <type_traits>
 
 namespace soma::vdb {
 
@@ -469,26 +470,29 @@ std::size_t directUpdates(const PackedBall& ball) {
 /// Cost models in nanoseconds of one core, fitted to the body study (docs/apt.md: 5 mm voxels,
 /// radii 2-30 cm, where the routes cost the same at r = 6-8 voxels): the direct sum per stencil
 /// update; the Fourier sum per box voxel, its three transforms growing with log2 N, plus the
-/// passes that zero, fill, multiply and read the box.
+/// passes that zero, fill, multiply and read the box, in double precision; single precision (a
+/// FloatGrid's sum) at 0.6 of that, the ratio of the two routes' times on the body study at
+/// r = 6-10 voxels (apt.* 4).
 double directSumCost(std::size_t splatVoxels, const PackedBall& ball) { return 0.7 * double(splatVoxels) * double(directUpdates(ball)); }
-double fourierSumCost(const FourierBox& box) {
+double fourierSumCost(const FourierBox& box, bool single) {
     const double n = double(box.voxels());
-    return n * (std::log2(n) + 20.0);
+    return (single ? 0.6 : 1.0) * n * (std::log2(n) + 20.0);
 }
 /// The Gaussian's passes per tap (one multiply-add of a gathered input), ns, set so that the
 /// choice follows the routes' measured ratio on the unit sphere at s / 4 and on the body at
 /// R = 10 cm, 5 mm (docs/apt.md).
 constexpr double kPassNsPerTap = 1.0;
-/// Boxes above this many voxels go to the direct sum, to bound memory: a box is held in doubles,
-/// its spectrum in an eighth of that, 1.2 GB together at the limit.
+/// Boxes above this many voxels go to the direct sum, to bound memory: a box is held in doubles
+/// (singles for a FloatGrid), its spectrum in an eighth of that, 1.2 GB together at the limit.
 constexpr std::size_t kMaxFourierVoxels = std::size_t(1) << 27;
-/// Fourier values below this fraction of the largest are rounding, not kernel: left inactive.
-constexpr double kFourierRounding = 1e-12;
 
-/// FFTW keeps its planner in global state: plans are made and destroyed under one lock. Their
-/// parallel loops run on TBB (fftw_threads_set_callback) split into a fixed number of jobs, so a
-/// plan, and its rounding, do not depend on the machine's thread count.
-constexpr int kFftJobs = 8;
+/// FFTW keeps its planner in global state (one per precision, each its own library): plans are
+/// made and destroyed under one lock. Their parallel loops run on TBB (fftw_threads_set_callback)
+/// split into a fixed number of jobs, so a plan, and its rounding, do not depend on the machine's
+/// thread count. Four, not more: FFTW_ESTIMATE's plans for 8 jobs were up to 3 x slower on some
+/// box lengths of the body study (288 x 150 x 420: 0.13 s against 0.04 s a transform, on 2 cores);
+/// over its 21 Fourier radii the transforms took 2.6 s with 8 jobs, 2.3 s with 4 or 2.
+constexpr int kFftJobs = 4;
 void tbbParallelLoop(void* (*work)(char*), char* jobs, std::size_t jobSize, int count, void*) {
     tbb::parallel_for(0, count, [&](int i) { work(jobs + jobSize * std::size_t(i)); });
 }
@@ -498,25 +502,60 @@ std::mutex& fftwPlanner() {
     std::call_once(once, [] {
         fftw_init_threads();
         fftw_threads_set_callback(&tbbParallelLoop, nullptr);
+        fftwf_init_threads();
+        fftwf_threads_set_callback(&tbbParallelLoop, nullptr);
     });
     return mutex;
 }
 
-struct FftwFree {
-    void operator()(double* p) const { fftw_free(p); }
+/// FFTW's API in the precision of `Real`: the transforms of a sum run in the precision of the
+/// grid it fills (a FloatGrid's in single, twice the values per vector register and half the
+/// memory traffic of double).
+template <typename Real>
+struct Fftw;
+template <>
+struct Fftw<double> {
+    using Plan = fftw_plan;
+    using Complex = fftw_complex;
+    static constexpr auto planR2c = fftw_plan_dft_r2c_3d;
+    static constexpr auto planC2r = fftw_plan_dft_c2r_3d;
+    static constexpr auto execute = fftw_execute;
+    static constexpr auto destroy = fftw_destroy_plan;
+    static constexpr auto withThreads = fftw_plan_with_nthreads;
+    /// Values below this fraction of a sum's largest are rounding, not kernel: left inactive.
+    static constexpr double kRounding = 1e-12;
 };
-using FftwBuffer = std::unique_ptr<double[], FftwFree>;
+template <>
+struct Fftw<float> {
+    using Plan = fftwf_plan;
+    using Complex = fftwf_complex;
+    static constexpr auto planR2c = fftwf_plan_dft_r2c_3d;
+    static constexpr auto planC2r = fftwf_plan_dft_c2r_3d;
+    static constexpr auto execute = fftwf_execute;
+    static constexpr auto destroy = fftwf_destroy_plan;
+    static constexpr auto withThreads = fftwf_plan_with_nthreads;
+    /// Single precision's rounding reached 2.3e-7 of the largest value on the body study (radii
+    /// 10-30 cm at 5 mm, against the double route), so values under 1e-6 of the largest are left
+    /// inactive: they could be rounding.
+    static constexpr double kRounding = 1e-6;
+};
 
-/// An aligned buffer for FFTW. Large ones are backed by transparent huge pages where the kernel
-/// offers them on request (Linux, "madvise" mode): faulting in a few hundred MB of 4 kB pages
-/// costs about as much as the transforms that follow.
-FftwBuffer fftwBuffer(std::size_t count) {
-    FftwBuffer buffer(fftw_alloc_real(count));
+struct FftwFree {
+    void operator()(void* p) const { fftw_free(p); }
+};
+using FftwBuffer = std::unique_ptr<void, FftwFree>;
+
+/// An aligned buffer of `bytes` for FFTW (fftw_malloc's alignment serves both precisions). Large
+/// ones are backed by transparent huge pages where the kernel offers them on request (Linux,
+/// "madvise" mode): faulting in a few hundred MB of 4 kB pages costs about as much as the
+/// transforms that follow.
+FftwBuffer fftwBuffer(std::size_t bytes) {
+    FftwBuffer buffer(fftw_malloc(bytes));
     if (!buffer) throw std::bad_alloc();
 #ifdef MADV_HUGEPAGE
     constexpr std::uintptr_t kHuge = std::uintptr_t(1) << 21;
-    const std::uintptr_t begin = (reinterpret_cast<std::uintptr_t>(buffer.get()) + kHuge - 1) & ~(kHuge - 1);
-    const std::uintptr_t end = (reinterpret_cast<std::uintptr_t>(buffer.get() + count)) & ~(kHuge - 1);
+    const auto start = reinterpret_cast<std::uintptr_t>(buffer.get());
+    const std::uintptr_t begin = (start + kHuge - 1) & ~(kHuge - 1), end = (start + bytes) & ~(kHuge - 1);
     if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE); // advice only: failure is harmless
 #endif
     return buffer;
@@ -528,44 +567,46 @@ FftwBuffer fftwBuffer(std::size_t count) {
 /// boxes of ascending radii reallocate rarely.
 class FourierWorkspace {
 public:
-    double* data(std::size_t count) { return reserve(data_, dataCount_, count); }
-    double* spectrum(std::size_t count) { return reserve(spectrum_, spectrumCount_, count); }
+    template <typename Real>
+    Real* data(std::size_t count) { return static_cast<Real*>(reserve(data_, dataBytes_, count * sizeof(Real))); }
+    double* spectrum(std::size_t count) { return static_cast<double*>(reserve(spectrum_, spectrumBytes_, count * sizeof(double))); }
 
 private:
-    static double* reserve(FftwBuffer& buffer, std::size_t& have, std::size_t count) {
-        if (count > have) {
+    static void* reserve(FftwBuffer& buffer, std::size_t& have, std::size_t bytes) {
+        if (bytes > have) {
             buffer.reset();
-            have = count + count / 4;
+            have = bytes + bytes / 4;
             buffer = fftwBuffer(have);
         }
         return buffer.get();
     }
     FftwBuffer data_, spectrum_;
-    std::size_t dataCount_ = 0, spectrumCount_ = 0;
+    std::size_t dataBytes_ = 0, spectrumBytes_ = 0;
 };
 
-/// A plan, destroyed under the planner's lock.
+/// A plan of the precision of `Real`, destroyed under the planner's lock.
+template <typename Real = double>
 class FftwPlan {
 public:
     template <typename MakePlan>
     explicit FftwPlan(MakePlan make, int jobs = kFftJobs) {
         std::lock_guard<std::mutex> lock(fftwPlanner());
-        fftw_plan_with_nthreads(jobs);
+        Fftw<Real>::withThreads(jobs);
         plan_ = make();
         if (!plan_) throw std::runtime_error("area projection: FFTW could not plan a transform");
     }
     ~FftwPlan() {
         std::lock_guard<std::mutex> lock(fftwPlanner());
-        fftw_destroy_plan(plan_);
+        Fftw<Real>::destroy(plan_);
     }
     FftwPlan(const FftwPlan&) = delete;
     FftwPlan& operator=(const FftwPlan&) = delete;
-    void execute() const { fftw_execute(plan_); }
+    void execute() const { Fftw<Real>::execute(plan_); }
     /// On another array laid out as the planned one (new-array execute; the plan is FFTW_UNALIGNED).
     void execute(double* inOut) const { fftw_execute_r2r(plan_, inOut, inOut); }
 
 private:
-    fftw_plan plan_ = nullptr;
+    typename Fftw<Real>::Plan plan_ = nullptr;
 };
 
 /// The spectrum of the stencil placed at the origin of the box (wrapped): the stencil is even in
@@ -583,14 +624,14 @@ const double* stencilSpectrum(const BallStencil& stencil, const FourierBox& box,
     auto plan = [&](int length, int rows, std::size_t stride, std::size_t distance) {
         const int n[1] = {length};
         const fftw_r2r_kind kind[1] = {FFTW_REDFT00};
-        return FftwPlan([&] {
+        return FftwPlan<>([&] {
             return fftw_plan_many_r2r(1, n, rows, k, nullptr, int(stride), int(distance), k, nullptr, int(stride), int(distance), kind,
                                       FFTW_ESTIMATE | FFTW_UNALIGNED);
         }, 1);
     };
-    const FftwPlan alongZ = plan(h2, reach + 1, 1, strideY);       // slab x: rows y <= reach
-    const FftwPlan alongY = plan(h1, h2, strideY, 1);              // slab x: every z
-    const FftwPlan alongX = plan(h0, h2, strideX, 1);              // slab y: every z
+    const FftwPlan<> alongZ = plan(h2, reach + 1, 1, strideY);       // slab x: rows y <= reach
+    const FftwPlan<> alongY = plan(h1, h2, strideY, 1);              // slab x: every z
+    const FftwPlan<> alongX = plan(h0, h2, strideX, 1);              // slab y: every z
     tbb::parallel_for(0, h0, [&](int x) { std::fill(k + std::size_t(x) * strideX, k + std::size_t(x + 1) * strideX, 0.0); });
     for (int dy = 0; dy <= reach; ++dy)
         for (int dz = 0; dz <= reach; ++dz) {
@@ -608,26 +649,28 @@ const double* stencilSpectrum(const BallStencil& stencil, const FourierBox& box,
 
 /// A kernel sum as a convolution by FFT over `box`, for a kernel even in every axis, whose
 /// spectrum is real: `spectrumRow(mi, mj, buffer)` returns its n2 / 2 + 1 values at frequencies
-/// (mi, mj, 0..n2/2), mi <= n0 / 2, mj <= n1 / 2 (`buffer` has room for them). Values times
-/// `scale`; voxels above kFourierRounding of the largest value and above `pruneBelow` (output
-/// units) are active.
+/// (mi, mj, 0..n2/2), mi <= n0 / 2, mj <= n1 / 2 (`buffer` has room for them). Transforms in the
+/// precision of the output tree's values; values times `scale`; voxels above Fftw::kRounding of
+/// the largest value and above `pruneBelow` (output units) are active.
 template <typename TreeT, typename SpectrumRow>
 std::unique_ptr<TreeT> sumFourier(const DoubleTree& splat, const FourierBox& box, const SpectrumRow& spectrumRow, double scale,
                                   double pruneBelow, FourierWorkspace& workspace, NullInterrupter* interrupter) {
     using LeafT = typename TreeT::LeafNodeType;
+    using Real = typename TreeT::ValueType;
+    using Complex = typename Fftw<Real>::Complex;
     const int n0 = box.n[0], n1 = box.n[1], n2 = box.n[2];
     const std::size_t row = 2 * (std::size_t(n2) / 2 + 1); // real row length of FFTW's in-place layout
     const std::size_t h2 = std::size_t(n2) / 2 + 1;
     auto at = [&](int i, int j, int k) { return (std::size_t(i) * std::size_t(n1) + std::size_t(j)) * row + std::size_t(k); };
 
-    double* data = workspace.data(std::size_t(n0) * std::size_t(n1) * row);
-    auto* complex = reinterpret_cast<fftw_complex*>(data);
-    FftwPlan forward([&] { return fftw_plan_dft_r2c_3d(n0, n1, n2, data, complex, FFTW_ESTIMATE); });
-    FftwPlan inverse([&] { return fftw_plan_dft_c2r_3d(n0, n1, n2, complex, data, FFTW_ESTIMATE); });
-    tbb::parallel_for(0, n0, [&](int i) { std::fill(data + at(i, 0, 0), data + at(i + 1, 0, 0), 0.0); });
+    Real* data = workspace.data<Real>(std::size_t(n0) * std::size_t(n1) * row);
+    auto* complex = reinterpret_cast<Complex*>(data);
+    FftwPlan<Real> forward([&] { return Fftw<Real>::planR2c(n0, n1, n2, data, complex, FFTW_ESTIMATE); });
+    FftwPlan<Real> inverse([&] { return Fftw<Real>::planC2r(n0, n1, n2, complex, data, FFTW_ESTIMATE); });
+    tbb::parallel_for(0, n0, [&](int i) { std::fill(data + at(i, 0, 0), data + at(i + 1, 0, 0), Real(0)); });
     for (auto it = splat.cbeginValueOn(); it; ++it) {
         const Coord p = it.getCoord() - box.origin;
-        data[at(p.x(), p.y(), p.z())] = *it;
+        data[at(p.x(), p.y(), p.z())] = static_cast<Real>(*it);
     }
     forward.execute();
     checkInterrupt(interrupter);
@@ -638,10 +681,11 @@ std::unique_ptr<TreeT> sumFourier(const DoubleTree& splat, const FourierBox& box
         std::vector<double> buffer(h2);
         for (int j = 0; j < n1; ++j) {
             const double* k = spectrumRow(mi, std::size_t(std::min(j, n1 - j)), buffer.data());
-            fftw_complex* c = complex + (std::size_t(i) * std::size_t(n1) + std::size_t(j)) * h2;
+            Complex* c = complex + (std::size_t(i) * std::size_t(n1) + std::size_t(j)) * h2;
             for (std::size_t m = 0; m < h2; ++m) {
-                c[m][0] *= k[m] * norm;
-                c[m][1] *= k[m] * norm;
+                const Real f = static_cast<Real>(k[m] * norm);
+                c[m][0] *= f;
+                c[m][1] *= f;
             }
         }
     });
@@ -653,8 +697,8 @@ std::unique_ptr<TreeT> sumFourier(const DoubleTree& splat, const FourierBox& box
         [&](const tbb::blocked_range<int>& r, double m) {
             for (int i = r.begin(); i != r.end(); ++i)
                 for (int j = 0; j < n1; ++j) {
-                    const double* line = data + at(i, j, 0);
-                    m = std::max(m, *std::max_element(line, line + n2));
+                    const Real* line = data + at(i, j, 0);
+                    m = std::max(m, double(*std::max_element(line, line + n2)));
                 }
             return m;
         },
@@ -666,14 +710,14 @@ std::unique_ptr<TreeT> sumFourier(const DoubleTree& splat, const FourierBox& box
     for (int x = lo.x(); x <= region.max().x(); x += kLeafDim)
         for (int y = lo.y(); y <= region.max().y(); y += kLeafDim)
             for (int z = lo.z(); z <= region.max().z(); z += kLeafDim) origins.emplace_back(x, y, z);
-    const double threshold = std::max(kFourierRounding * largest * scale, pruneBelow);
+    const double threshold = std::max(Fftw<Real>::kRounding * largest * scale, pruneBelow);
     return buildLeaves<TreeT>(origins, scale, threshold, interrupter, [&](const Coord& origin, double (&out)[512]) {
         const Coord a = Coord::maxComponent(origin, region.min());
         const Coord b = Coord::minComponent(origin + Coord(kLeafDim - 1), region.max());
         std::fill(out, out + 512, 0.0);
         for (int x = a.x(); x <= b.x(); ++x)
             for (int y = a.y(); y <= b.y(); ++y) {
-                const double* line = data + at(x - box.origin.x(), y - box.origin.y(), 0);
+                const Real* line = data + at(x - box.origin.x(), y - box.origin.y(), 0);
                 for (int z = a.z(); z <= b.z(); ++z) out[LeafT::coordToOffset(Coord(x, y, z))] = line[z - box.origin.z()];
             }
         return true;
@@ -998,7 +1042,7 @@ namespace {
 /// The Fourier box for a kernel of `reach` voxels when `method` (Automatic: the cost model against
 /// `directCost()`, ns) takes the Fourier route; none for the direct one. Fourier asked for on a box
 /// over kMaxFourierVoxels is an error; Automatic then goes direct.
-template <typename DirectCost>
+template <typename Real, typename DirectCost>
 std::optional<FourierBox> chooseFourier(const DoubleGrid& splat, int reach, KernelSumMethod method, const DirectCost& directCost) {
     if (method == KernelSumMethod::Direct || splat.tree().empty()) return std::nullopt;
     CoordBBox bbox;
@@ -1010,7 +1054,7 @@ std::optional<FourierBox> chooseFourier(const DoubleGrid& splat, int reach, Kern
                                         " voxels, more than the " + std::to_string(kMaxFourierVoxels) + " allowed");
         return std::nullopt;
     }
-    if (method == KernelSumMethod::Automatic && !(fourierSumCost(box) < directCost())) return std::nullopt;
+    if (method == KernelSumMethod::Automatic && !(fourierSumCost(box, std::is_same_v<Real, float>) < directCost())) return std::nullopt;
     return box;
 }
 
@@ -1055,7 +1099,7 @@ typename GridT::Ptr kernelSum(const DoubleGrid& splat, ProjectionKernel kernel, 
     if (kernel == ProjectionKernel::Sphere) {
         const BallStencil stencil = makeBallStencil(rho);
         const PackedBall ball = packBall(stencil);
-        if (const auto box = chooseFourier(splat, stencil.reach, method,
+        if (const auto box = chooseFourier<typename TreeT::ValueType>(splat, stencil.reach, method,
                                            [&] { return directSumCost(splat.tree().activeVoxelCount(), ball); }))
             tree = ballSumFourier<TreeT>(splat.tree(), stencil, *box, scale, workspace, interrupter);
         else
@@ -1066,7 +1110,8 @@ typename GridT::Ptr kernelSum(const DoubleGrid& splat, ProjectionKernel kernel, 
         const int reach = std::max(1, static_cast<int>(std::ceil(4.0 * g)));
         std::vector<double> w(std::size_t(reach) + 1);
         for (int k = 0; k <= reach; ++k) w[std::size_t(k)] = std::exp(-0.5 * k * k / (g * g));
-        if (const auto box = chooseFourier(splat, reach, method, [&] { return passesSumCost(splat.tree(), reach); }))
+        if (const auto box = chooseFourier<typename TreeT::ValueType>(splat, reach, method,
+                                                                      [&] { return passesSumCost(splat.tree(), reach); }))
             tree = separableSumFourier<TreeT>(splat.tree(), w, *box, scale, pruneBelow, workspace, interrupter);
         else
             tree = gaussianPasses<TreeT>(splat.tree(), w, scale, pruneBelow, interrupter);
@@ -1143,18 +1188,16 @@ MultiscaleAreaProjection<GridT> multiscaleAreaProjection(const SurfaceSamples& s
         TreeT& stree = result.smapt->tree();
         jtree.topologyUnion(mapt->tree());
         stree.topologyUnion(mapt->tree());
-        const TreeT& mtree = mapt->tree();
-        openvdb::tree::LeafManager<TreeT> leaves(jtree);
+        openvdb::tree::LeafManager<const TreeT> leaves(mapt->tree());
         const ValueT r = static_cast<ValueT>(radius);
-        leaves.foreach([&](LeafT& jleaf, std::size_t) {
-            const LeafT* mleaf = mtree.probeConstLeaf(jleaf.origin());
-            if (!mleaf) return;
-            LeafT* sleaf = stree.probeLeaf(jleaf.origin());
-            for (auto it = mleaf->cbeginValueOn(); it; ++it) {
+        leaves.foreach([&](const LeafT& mleaf, std::size_t) {
+            LeafT& jleaf = *jtree.probeLeaf(mleaf.origin());
+            LeafT& sleaf = *stree.probeLeaf(mleaf.origin());
+            for (auto it = mleaf.cbeginValueOn(); it; ++it) {
                 const openvdb::Index n = it.pos();
                 if (*it > jleaf.getValue(n)) {
                     jleaf.setValueOnly(n, *it);
-                    sleaf->setValueOnly(n, r);
+                    sleaf.setValueOnly(n, r);
                 }
             }
         });

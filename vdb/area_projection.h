@@ -59,7 +59,8 @@ enum class ProjectionKernel {
     Gaussian ///< exp(-d^2 / (2 g^2)), peak 1, g = sqrt(2/pi) sigma, so the cylinder value is c too
 };
 
-/// How a kernel's sum is computed; both routes give the same values (to 1e-12 of the largest).
+/// How a kernel's sum is computed; both routes give the same values (to 1e-12 of the largest for
+/// a DoubleGrid, 1e-6 for a FloatGrid, whose transforms run in single precision).
 enum class KernelSumMethod {
     Automatic, ///< whichever the cost model says is cheaper for the splat and the kernel width
     Direct,    ///< sphere: a scatter of the stencil, O(N_splat r^2); Gaussian: three sparse 1D passes, O(N_out r)
@@ -148,15 +149,17 @@ openvdb::DoubleGrid::Ptr projectArea(const SurfaceSamples& samples, double radiu
 ///
 /// For wide kernels the same sum is cheaper as a convolution by FFT (FFTW) over the box that holds
 /// the splat and the kernel's reach, O(N_box log N_box) whatever r: `method` Automatic picks the
-/// cheaper by a cost model measured on the body study (docs/apt.md). Its values equal the direct
-/// sum's to rounding (about 1e-15 of the largest value); voxels below 1e-12 of the largest stay
-/// inactive, the level under which rounding could not be told from a kernel's outermost sliver.
+/// cheaper by a cost model measured on the body study (docs/apt.md). It transforms in the
+/// precision of GridT. Its values equal the direct sum's to rounding (double: about 1e-15 of the
+/// largest value; single: about 2e-7); voxels below 1e-12 (double) or 1e-6 (single) of the
+/// largest stay inactive, the level under which rounding could not be told from a kernel's
+/// outermost sliver.
 ///
 /// Gaussian kernel: separable, truncated at 4 g. Direct: three 1D passes (x, y, z) over sparse
 /// grids, each output leaf gathering from the row of input leaves along the axis, O(N_output r);
 /// Fourier: the FFT convolution above with the product of the three 1D spectra. Automatic picks
 /// by the same kind of cost model. The passes keep every positive voxel of the truncated support;
-/// the FFT leaves those below 1e-12 of the largest value inactive. Output voxels below
+/// the FFT leaves those below 1e-12 (single precision: 1e-6) of the largest value inactive. Output voxels below
 /// `pruneBelow` (in output units, i.e. after `scale`) stay inactive on both routes.
 template <typename GridT = openvdb::FloatGrid>
 typename GridT::Ptr areaKernelSum(const openvdb::DoubleGrid& splat, ProjectionKernel kernel, double sigma, double scale,

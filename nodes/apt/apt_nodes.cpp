@@ -107,7 +107,7 @@ void declareCommon(NodeBuilder& b) {
     b.choice("kernel", "sphere", {"sphere", "gaussian"}).doc("sphere: eq. (1); gaussian: the generalised kernel, same cylinder value");
     b.number("gaussian_tolerance", 0.0).range(0.0, 0.5).doc("gaussian kernel: MAPT values below this stay inactive (1e-2: as sparse as the sphere kernel)");
     b.choice("kernel_sum", "auto", {"auto", "direct", "fourier"})
-        .doc("the kernel sum directly (sphere: stencil scatter; gaussian: three 1D passes) or as an FFT convolution (same values); auto: the cheaper");
+        .doc("the kernel sum directly (sphere: stencil scatter; gaussian: three 1D passes) or as an FFT convolution in single precision (the same values to 1e-6 of the largest, those under it inactive); auto: the cheaper");
     b.choice("side", "inward", {"inward", "outward", "both"}).doc("parallel surface(s) to project onto; both for unoriented scans");
     b.number("density", 4.0).range(0.25, 256.0).unit("samples/voxel^2").doc("area samples per voxel face area (triangle meshes)");
     b.boolean("vertex_normals", false).doc("project along interpolated vertex normals instead of face normals");
@@ -116,7 +116,7 @@ void declareCommon(NodeBuilder& b) {
 
 void declareSingle(NodeBuilder& b) {
     b.doc("Area Projection Transform at one radius (eqs. 1, 3): MAPT = 1 at the centre of a sphere of that radius.")
-        .version(3)
+        .version(4) // 4: the Fourier route of a FloatGrid in single precision, values under 1e-6 of the largest inactive
         .compute([](ComputeContext& ctx) {
             ctx.progress(0.0, "sampling");
             Prepared p = prepare(ctx);
@@ -141,7 +141,7 @@ void declareSingle(NodeBuilder& b) {
 
 void declareMultiscale(NodeBuilder& b) {
     b.doc("Multiscale APT (eqs. 3-4): MAPT per radius, JMAPT = max over radii, SMAPT = radius of that max.")
-        .version(3)
+        .version(4)
         .compute([](ComputeContext& ctx) {
             ctx.progress(0.0, "sampling");
             Prepared p = prepare(ctx);

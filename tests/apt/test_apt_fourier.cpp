@@ -71,6 +71,32 @@ TEST(AptFourierSum, EqualsTheDirectSumVoxelForVoxel) {
         }
 }
 
+// A FloatGrid's Fourier route transforms in single precision: against the direct sum in double,
+// its values agree to its rounding (measured 2e-7 of the largest on the body study) and it leaves
+// out only voxels below the 1e-6 cut-off, never adding one the direct sum does not have.
+TEST(AptFourierSum, FloatGridRouteInSinglePrecisionIsWithinItsCutOff) {
+    const io::Mesh mesh = hw::ellipsoid(0.3, 0.2, 0.12, 4);
+    const double voxel = 0.01;
+    const vdb::SurfaceSamples samples = vdb::sampleTriangleMesh(mesh, voxel / 2);
+    for (double radius : {0.05, 0.24}) {
+        auto splat = vdb::projectArea(samples, radius, voxel, ProjectionSide::Inward);
+        auto direct = sum(*splat, 0.5 * radius, KernelSumMethod::Direct);
+        auto single = vdb::areaKernelSum<openvdb::FloatGrid>(*splat, ProjectionKernel::Sphere, 0.5 * radius, 1.0, nullptr, 0.0,
+                                                             KernelSumMethod::Fourier);
+        auto widened = openvdb::DoubleGrid::create(0.0);
+        for (auto it = single->cbeginValueOn(); it; ++it) widened->tree().setValueOn(it.getCoord(), double(*it));
+        const Comparison c = compare(*direct, *widened);
+        SCOPED_TRACE("R = " + std::to_string(radius));
+        ASSERT_GT(c.largest, 0.0);
+        EXPECT_LE(c.worstDifference, 1.05e-6 * c.largest); // a voxel just under the cut-off, 1e-6 of its own largest
+        EXPECT_EQ(c.onlyFourier, 0u);
+        EXPECT_LE(c.largestOnlyDirect, 1.05e-6 * c.largest);
+        EXPECT_LE(c.onlyDirect, direct->activeVoxelCount() / 20) << "voxels left out by the single-precision route";
+        std::printf("single precision, R = %.2f m: %zu active, worst difference %.2e of the largest, %zu only direct\n", radius,
+                    std::size_t(direct->activeVoxelCount()), c.worstDifference / c.largest, c.onlyDirect);
+    }
+}
+
 // The automatic choice gives one of the two routes' grids: the MAPT at the sphere's centre stays 1.
 TEST(AptFourierSum, AutomaticChoiceKeepsTheSphereCentreAtOne) {
     const double R = 0.2, voxel = R / 20;

@@ -356,6 +356,12 @@ void BM_BodyMapt(benchmark::State& state) {
         peak = memory.peak();
         before = memory.before();
     }
+    // The same call again: the process's first call pays for fresh pages (about 1 GB of output
+    // leaves, the splats, the Fourier box) that a later one finds in the heap.
+    result = {};
+    auto again = std::chrono::steady_clock::now();
+    result = vdb::multiscaleAreaProjection(scene.samples, radii, settings, true);
+    const double secondSeconds = secondsSince(again);
     // The baseline in the same process: every radius by the direct sum (the route before FFTs).
     // Its scale grids are not kept (keeping them as well would hold both stacks, 1.8 GB, at once),
     // which spares it their memory and makes the ratio to the timed run a slight underestimate.
@@ -385,6 +391,8 @@ void BM_BodyMapt(benchmark::State& state) {
     state.counters["radii"] = double(radii.size());
     state.counters["floor_s"] = floor;
     state.counters["x_floor"] = seconds / floor;
+    state.counters["second_s"] = secondSeconds;
+    state.counters["second_x_floor"] = secondSeconds / floor;
     state.counters["direct_s"] = directSeconds;
     state.counters["direct_x_floor"] = directSeconds / floor;
     state.counters["direct_over_auto"] = directSeconds / seconds;
