@@ -25,6 +25,7 @@
 #include "io/mesh_io.h"
 #include "nodes/clean/scan_cleaning.h"
 #include "nodes/register.h"
+#include "nodes/segment/jmapt_skeleton.h"
 #include "nodes/segment/mcf_skeleton.h"
 #include "nodes/values/graph_value.h"
 #include "nodes/values/grid_stack_value.h"
@@ -440,8 +441,11 @@ void centerlineExperiment(double voxel) {
         const auto t0 = std::chrono::steady_clock::now();
         nodes::ShapeGraph skeleton = getenv("NO_CGAL") ? nodes::ShapeGraph() : segment::meanCurvatureSkeleton(s.mesh);
         const double tSkeleton = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        std::printf("\n## centerline: %s %s, voxel %.3f m, %zu lines; mesh %zu faces, CGAL skeleton %.1f s\n", b.preset.c_str(), b.pose.c_str(),
-                    voxel, g.polylines.size(), s.mesh.triangles.size(), tSkeleton);
+        const auto t1 = std::chrono::steady_clock::now();
+        const nodes::ShapeGraph jmapt = segment::jmaptSkeleton(s.mesh).graph; // the same lines, joined and branched
+        const double tJmapt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+        std::printf("\n## centerline: %s %s, voxel %.3f m, %zu lines; mesh %zu faces, CGAL skeleton %.1f s, JMAPT skeleton %.1f s\n",
+                    b.preset.c_str(), b.pose.c_str(), voxel, g.polylines.size(), s.mesh.triangles.size(), tSkeleton, tJmapt);
         std::printf("| line | length (m) | nodes | part at its middle | mean vesselness |\n|---|---|---|---|---|\n");
         for (std::size_t k = 0; k < g.polylines.size(); ++k) {
             const auto& line = g.polylines[k];
@@ -459,9 +463,11 @@ void centerlineExperiment(double voxel) {
         std::printf("| arm | method | nodes on the arm | mean distance to the axis (cm) | axis covered within 2 cm |\n|---|---|---|---|---|\n");
         for (hw::BodyPart arm : {hw::BodyPart::ArmLeft, hw::BodyPart::ArmRight}) {
             const std::vector<Vec3d> axis = armAxis(body, arm, 0.005);
-            const AxisFit ours = fitToAxis(g, body, arm, axis), cgal = fitToAxis(skeleton, body, arm, axis);
+            const AxisFit ours = fitToAxis(g, body, arm, axis), cgal = fitToAxis(skeleton, body, arm, axis),
+                          tree = fitToAxis(jmapt, body, arm, axis);
             std::printf("| %s | lines.centerlines | %zu | %.2f | %.0f%% |\n", hw::bodyPartName(arm), ours.nodes, 100 * ours.meanDistance, 100 * ours.coverage);
             std::printf("| %s | CGAL mean-curvature skeleton | %zu | %.2f | %.0f%% |\n", hw::bodyPartName(arm), cgal.nodes, 100 * cgal.meanDistance, 100 * cgal.coverage);
+            std::printf("| %s | segment.jmapt_skeleton | %zu | %.2f | %.0f%% |\n", hw::bodyPartName(arm), tree.nodes, 100 * tree.meanDistance, 100 * tree.coverage);
         }
     }
 }
