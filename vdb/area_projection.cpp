@@ -1042,8 +1042,9 @@ namespace {
 /// The Fourier box for a kernel of `reach` voxels when `method` (Automatic: the cost model against
 /// `directCost()`, ns) takes the Fourier route; none for the direct one. Fourier asked for on a box
 /// over kMaxFourierVoxels is an error; Automatic then goes direct.
-template <typename Real, typename DirectCost>
-std::optional<FourierBox> chooseFourier(const DoubleGrid& splat, int reach, KernelSumMethod method, const DirectCost& directCost) {
+template <typename DirectCost>
+std::optional<FourierBox> chooseFourier(const DoubleGrid& splat, int reach, KernelSumMethod method, bool single,
+                                        const DirectCost& directCost) {
     if (method == KernelSumMethod::Direct || splat.tree().empty()) return std::nullopt;
     CoordBBox bbox;
     splat.tree().evalActiveVoxelBoundingBox(bbox);
@@ -1054,7 +1055,7 @@ std::optional<FourierBox> chooseFourier(const DoubleGrid& splat, int reach, Kern
                                         " voxels, more than the " + std::to_string(kMaxFourierVoxels) + " allowed");
         return std::nullopt;
     }
-    if (method == KernelSumMethod::Automatic && !(fourierSumCost(box, std::is_same_v<Real, float>) < directCost())) return std::nullopt;
+    if (method == KernelSumMethod::Automatic && !(fourierSumCost(box, single) < directCost())) return std::nullopt;
     return box;
 }
 
@@ -1095,11 +1096,12 @@ typename GridT::Ptr kernelSum(const DoubleGrid& splat, ProjectionKernel kernel, 
     if (!(sigma > 0.0)) throw std::invalid_argument("areaKernelSum: sigma must be positive");
     if (!(pruneBelow >= 0.0)) throw std::invalid_argument("areaKernelSum: the pruning tolerance must be >= 0");
     const double rho = sigma / voxel; // kernel radius in voxels
+    constexpr bool single = std::is_same_v<typename TreeT::ValueType, float>; // the Fourier route's precision
     std::unique_ptr<TreeT> tree;
     if (kernel == ProjectionKernel::Sphere) {
         const BallStencil stencil = makeBallStencil(rho);
         const PackedBall ball = packBall(stencil);
-        if (const auto box = chooseFourier<typename TreeT::ValueType>(splat, stencil.reach, method,
+        if (const auto box = chooseFourier(splat, stencil.reach, method, single,
                                            [&] { return directSumCost(splat.tree().activeVoxelCount(), ball); }))
             tree = ballSumFourier<TreeT>(splat.tree(), stencil, *box, scale, workspace, interrupter);
         else
@@ -1110,8 +1112,7 @@ typename GridT::Ptr kernelSum(const DoubleGrid& splat, ProjectionKernel kernel, 
         const int reach = std::max(1, static_cast<int>(std::ceil(4.0 * g)));
         std::vector<double> w(std::size_t(reach) + 1);
         for (int k = 0; k <= reach; ++k) w[std::size_t(k)] = std::exp(-0.5 * k * k / (g * g));
-        if (const auto box = chooseFourier<typename TreeT::ValueType>(splat, reach, method,
-                                                                      [&] { return passesSumCost(splat.tree(), reach); }))
+        if (const auto box = chooseFourier(splat, reach, method, single, [&] { return passesSumCost(splat.tree(), reach); }))
             tree = separableSumFourier<TreeT>(splat.tree(), w, *box, scale, pruneBelow, workspace, interrupter);
         else
             tree = gaussianPasses<TreeT>(splat.tree(), w, scale, pruneBelow, interrupter);

@@ -1,5 +1,6 @@
 #include "vdb/fast_marching.h"
 
+#include <openvdb/tools/Count.h>
 #include <openvdb/tools/Prune.h>
 #include <openvdb/tree/LeafManager.h>
 
@@ -413,13 +414,8 @@ template MinimalPath minimalPath<openvdb::DoubleGrid>(const openvdb::DoubleGrid&
                                                       const MinimalPathSettings&);
 
 openvdb::FloatGrid::Ptr symmetrySpeed(const openvdb::FloatGrid& jmapt, double floor) {
-    float lo = 0.f, hi = 0.f;
-    bool first = true;
-    for (auto it = jmapt.cbeginValueOn(); it; ++it) {
-        lo = first ? *it : std::min(lo, *it);
-        hi = first ? *it : std::max(hi, *it);
-        first = false;
-    }
+    const openvdb::math::MinMax<float> values = openvdb::tools::minMax(jmapt.tree()); // zeros for an empty grid
+    const float lo = values.min(), hi = values.max();
     openvdb::FloatGrid::Ptr speed = jmapt.deepCopy();
     const double range = hi > lo ? hi - lo : 1.0;
     for (auto it = speed->beginValueOn(); it; ++it) {
