@@ -161,6 +161,19 @@ io::Mesh contourSamples(const std::vector<Coord>& index, const std::vector<float
 
 } // namespace
 
+std::vector<bool> piecesAtLeast(const io::Mesh& mesh, const std::vector<std::uint32_t>& component, std::uint32_t count, double size) {
+    std::vector<io::Vec3f> lo(count, {1e30f, 1e30f, 1e30f}), hi(count, {-1e30f, -1e30f, -1e30f});
+    for (std::size_t v = 0; v < component.size(); ++v)
+        for (int k = 0; k < 3; ++k) {
+            lo[component[v]][k] = std::min(lo[component[v]][k], mesh.positions[v][k]);
+            hi[component[v]][k] = std::max(hi[component[v]][k], mesh.positions[v][k]);
+        }
+    std::vector<bool> large(count, false);
+    for (std::uint32_t c = 0; c < count; ++c)
+        for (int k = 0; k < 3; ++k) large[c] = large[c] || hi[c][k] - lo[c][k] >= size;
+    return large;
+}
+
 io::Mesh contourImplicit(const ImplicitFunction& f, const io::Vec3f& lo, const io::Vec3f& hi, const ContourOptions& o) {
     const int factor = std::max(1, o.coarseFactor);
     const double coarse = o.voxel * factor;
@@ -390,13 +403,17 @@ io::Mesh closeByLevelSet(const io::Mesh& scan, const ClosingOptions& o) {
     auto sdf = openvdb::tools::meshToVolume<openvdb::FloatGrid>(adapter, *transform, 3.0f, band);
     io::Mesh closed = dropUnused(fromSoup(vdb::signedDistanceToMesh(*sdf, -r, o.adaptivity)));
     // A hole wider than holeSize leaves a sheet: eroded, it vanishes or comes back two-sided.
-    double scanArea = scan.triangles.empty() ? 0 : meshArea(scan);
-    std::uint32_t pieces = 0;
-    if (!closed.triangles.empty()) clean::vertexComponents(closed, &pieces);
-    if (closed.triangles.empty() || pieces > 1 || (scanArea > 0 && meshArea(closed) > 1.8 * scanArea))
-        throw RemeshError(fmt::format("a hole wider than hole_size = {} m stays open (closing leaves a sheet or fragments, not one solid): "
-                                      "raise hole_size or use remesh.poisson",
-                                      o.holeSize));
+    // Pieces under two voxels across are contouring blobs (twelve triangles beside the soles of
+    // the peers' denser MakeHuman scan), not fragments of a sheet; finishSurface trims them.
+    const double scanArea = scan.triangles.empty() ? 0 : meshArea(scan), closedArea = meshArea(closed);
+    std::uint32_t count = 0;
+    const std::vector<std::uint32_t> component = clean::vertexComponents(closed, &count);
+    const std::vector<bool> resolved = piecesAtLeast(closed, component, count, 2 * o.voxel);
+    const auto pieces = std::count(resolved.begin(), resolved.end(), true);
+    if (pieces != 1 || (scanArea > 0 && closedArea > 1.8 * scanArea))
+        throw RemeshError(fmt::format("a hole wider than hole_size = {} m stays open (closing leaves {} pieces over two voxels across, "
+                                      "{:.3g} m^2 against the scan's {:.3g} m^2, not one solid): raise hole_size or use remesh.poisson",
+                                      o.holeSize, pieces, closedArea, scanArea));
     return closed;
 }
 

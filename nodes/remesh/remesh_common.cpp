@@ -102,24 +102,6 @@ OrientedPoints orientedScanPoints(const io::Mesh& scan, NormalSource source, int
     return out;
 }
 
-namespace {
-
-/// Per component, whether its bounding box reaches `size` m along some axis.
-std::vector<bool> piecesAtLeast(const io::Mesh& mesh, const std::vector<std::uint32_t>& component, std::uint32_t count, double size) {
-    std::vector<io::Vec3f> lo(count, {1e30f, 1e30f, 1e30f}), hi(count, {-1e30f, -1e30f, -1e30f});
-    for (std::size_t v = 0; v < component.size(); ++v)
-        for (int k = 0; k < 3; ++k) {
-            lo[component[v]][k] = std::min(lo[component[v]][k], mesh.positions[v][k]);
-            hi[component[v]][k] = std::max(hi[component[v]][k], mesh.positions[v][k]);
-        }
-    std::vector<bool> large(count, false);
-    for (std::uint32_t c = 0; c < count; ++c)
-        for (int k = 0; k < 3; ++k) large[c] = large[c] || hi[c][k] - lo[c][k] >= size;
-    return large;
-}
-
-} // namespace
-
 RemeshResult finishSurface(io::Mesh surface, const io::Mesh& scan, const FinishOptions& o, double voxel) {
     RemeshResult result;
     // Both failures below mean the same: the oriented points do not bound a volume.

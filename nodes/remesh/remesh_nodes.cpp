@@ -93,7 +93,7 @@ void declarePoisson(NodeBuilder& b) {
 void declareVdb(NodeBuilder& b) {
     b.doc("Watertight surface by morphological closing on OpenVDB: scan to distance field, dilate by hole_size/2, keep the "
           "outer boundary, erode back, volumeToMesh.")
-        .version(2) // 2: pieces under two voxels across trimmed
+        .version(3) // 2: pieces under two voxels across trimmed; 3: such blobs no longer taken for a hole left open (the peers' denser MakeHuman scan was refused)
         .compute([](ComputeContext& ctx) {
             const graph::Params& p = ctx.params();
             remesh::VdbRemeshOptions o;

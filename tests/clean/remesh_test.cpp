@@ -253,6 +253,21 @@ TEST(RemeshFinish, PiecesUnderTwoVoxelsAcrossAreTrimmedLargerOnesKept) {
     for (const io::Vec3f& p : r.mesh.positions) EXPECT_GT(std::abs(p[0] - 0.2f), 0.01f);
 }
 
+// Closing a scan with a speck beside it leaves a blob under two voxels across (as beside the
+// soles of the peers' denser MakeHuman scan: nine 12-triangle blobs). A blob is not a sheet left
+// by a hole wider than hole_size: remesh.vdb trims it, as finishSurface does, and keeps the body.
+TEST(RemeshVdb, SubVoxelBlobsBesideTheBodyAreTrimmedNotTakenForAnOpenHole) {
+    SyntheticScan s = makeScan(hw::sphere(0.15, 4), holesAndNoiseOnly());
+    remesh::VdbRemeshOptions o;
+    o.closing.closeBottom = false;
+    addOctahedron(s.scan, {0.352f, 0, 0}, 0.002f); // 4 mm across, centred on a voxel
+    const remesh::RemeshResult r = remesh::remeshVdb(s.scan, o);
+    const SurfaceAccuracy a = remesh::compareToTruth(r.mesh, s.truth);
+    expectWatertight(a);
+    EXPECT_EQ(r.droppedComponents, 1u); // the speck's blob, trimmed by finishSurface
+    EXPECT_LT(a.measuredToTruth.mean, 0.001);
+}
+
 double distanceFromOrigin(const io::Vec3f& p) { return std::sqrt(double(p[0]) * p[0] + double(p[1]) * p[1] + double(p[2]) * p[2]); }
 
 /// Largest | |p| - r | over the mesh's vertices, m.
