@@ -1,5 +1,6 @@
 #include "nodes/remesh/surface_quality.h"
 
+#include "nodes/clean/mesh_geometry.h"
 #include "nodes/clean/surface_distance.h"
 #include "nodes/remesh/remesh_common.h"
 #include "nodes/values/mesh_stats.h"
@@ -51,37 +52,67 @@ void triangleQuality(const io::Mesh& m, SurfaceAccuracy& a) {
 
 } // namespace
 
-DistanceStats summarizeDistances(std::vector<double> d) {
+DistanceStats summarizeDistances(std::vector<double> d, const std::vector<double>& weights) {
     DistanceStats s;
     s.count = d.size();
     if (d.empty()) return s;
-    std::sort(d.begin(), d.end());
+    std::vector<std::size_t> order(d.size());
+    std::iota(order.begin(), order.end(), std::size_t(0));
+    std::sort(order.begin(), order.end(), [&](std::size_t i, std::size_t j) { return d[i] < d[j]; });
     s.mean = std::accumulate(d.begin(), d.end(), 0.0) / double(d.size());
-    s.p95 = d[std::min(d.size() - 1, std::size_t(std::ceil(0.95 * double(d.size()))) - 1)];
-    s.max = d.back();
+    s.p95 = d[order[std::min(d.size() - 1, std::size_t(std::ceil(0.95 * double(d.size()))) - 1)]];
+    s.max = d[order.back()];
+    const double total = weights.empty() ? double(d.size()) : std::accumulate(weights.begin(), weights.end(), 0.0);
+    auto weight = [&](std::size_t i) { return weights.empty() ? 1.0 : weights[i]; };
+    double below = 0, sum = 0;
+    bool reached = false;
+    for (std::size_t i : order) {
+        sum += weight(i) * d[i];
+        below += weight(i);
+        if (!reached && below >= 0.95 * total) s.areaP95 = d[i], reached = true;
+    }
+    if (!reached) s.areaP95 = s.max; // rounding of the running sum
+    s.areaMean = total > 0 ? sum / total : s.mean;
     return s;
 }
+
+namespace {
+
+/// A third of the area of each vertex's triangles: the surface each vertex stands for.
+std::vector<double> vertexAreas(const io::Mesh& m) {
+    std::vector<double> area(m.vertexCount(), 0.0);
+    for (const io::Triangle& t : m.triangles)
+        for (std::uint32_t v : t) area[v] += clean::triangleArea(m, t) / 3;
+    return area;
+}
+
+} // namespace
 
 SurfaceAccuracy compareToTruth(const io::Mesh& result, const io::Mesh& truth) {
     SurfaceAccuracy a;
     clean::SurfaceDistance toTruth(truth, 12), toResult(result, 12);
-    std::vector<double> d = toTruth.distances(result.positions);
+    std::vector<double> d = toTruth.distances(result.positions), area = vertexAreas(result);
     const std::vector<float>* flag = io::vertexScalar(result, kMeasuredScalar);
-    std::vector<double> measured, filled;
+    std::vector<double> measured, filled, measuredArea, filledArea;
     for (std::size_t v = 0; v < d.size(); ++v) {
         bool isMeasured = !flag || (*flag)[v] > 0.5f;
         (isMeasured ? measured : filled).push_back(d[v]);
+        (isMeasured ? measuredArea : filledArea).push_back(area[v]);
     }
-    a.resultToTruth = summarizeDistances(d);
-    a.measuredToTruth = summarizeDistances(measured);
-    a.filledToTruth = summarizeDistances(filled);
+    a.resultToTruth = summarizeDistances(d, area);
+    a.measuredToTruth = summarizeDistances(measured, measuredArea);
+    a.filledToTruth = summarizeDistances(filled, filledArea);
+    // Vertices stand for half of the truth's area, centroids for the other half.
     std::vector<io::Vec3f> samples = truth.positions;
+    std::vector<double> sampleArea = vertexAreas(truth);
+    for (double& w : sampleArea) w /= 2;
     for (const io::Triangle& t : truth.triangles) {
         io::Vec3f c{};
         for (int k = 0; k < 3; ++k) c[k] = (truth.positions[t[0]][k] + truth.positions[t[1]][k] + truth.positions[t[2]][k]) / 3;
         samples.push_back(c);
+        sampleArea.push_back(clean::triangleArea(truth, t) / 2);
     }
-    a.truthToResult = summarizeDistances(toResult.distances(samples));
+    a.truthToResult = summarizeDistances(toResult.distances(samples), sampleArea);
     nodes::MeshStats rs = nodes::computeMeshStats(result), ts = nodes::computeMeshStats(truth);
     a.volume = rs.volume, a.truthVolume = ts.volume;
     a.volumeErrorPercent = ts.volume != 0 ? 100 * (rs.volume - ts.volume) / ts.volume : 0;
@@ -94,8 +125,8 @@ SurfaceAccuracy compareToTruth(const io::Mesh& result, const io::Mesh& truth) {
 
 std::string describeAccuracy(const SurfaceAccuracy& a) {
     auto line = [](const char* what, const DistanceStats& s) {
-        return fmt::format("  {:<18} mean {:.3f} mm, p95 {:.3f} mm, max {:.3f} mm ({} points)\n", what, 1e3 * s.mean, 1e3 * s.p95,
-                           1e3 * s.max, s.count);
+        return fmt::format("  {:<18} mean {:.3f} mm, p95 {:.3f} mm, max {:.3f} mm ({} points; by area: mean {:.3f} mm, p95 {:.3f} mm)\n",
+                           what, 1e3 * s.mean, 1e3 * s.p95, 1e3 * s.max, s.count, 1e3 * s.areaMean, 1e3 * s.areaP95);
     };
     return line("result->truth", a.resultToTruth) + line("  measured", a.measuredToTruth) + line("  filled", a.filledToTruth) +
            line("truth->result", a.truthToResult) +
@@ -107,8 +138,9 @@ std::string describeAccuracy(const SurfaceAccuracy& a) {
 
 std::string accuracyJson(const SurfaceAccuracy& a) {
     auto stats = [](const char* key, const DistanceStats& s) {
-        return fmt::format("\"{0}_mean_mm\": {1:.4f}, \"{0}_p95_mm\": {2:.4f}, \"{0}_max_mm\": {3:.4f}, \"{0}_count\": {4}", key,
-                           1e3 * s.mean, 1e3 * s.p95, 1e3 * s.max, s.count);
+        return fmt::format("\"{0}_mean_mm\": {1:.4f}, \"{0}_p95_mm\": {2:.4f}, \"{0}_max_mm\": {3:.4f}, \"{0}_count\": {4}, "
+                           "\"{0}_area_mean_mm\": {5:.4f}, \"{0}_area_p95_mm\": {6:.4f}",
+                           key, 1e3 * s.mean, 1e3 * s.p95, 1e3 * s.max, s.count, 1e3 * s.areaMean, 1e3 * s.areaP95);
     };
     return "{" + stats("result_to_truth", a.resultToTruth) + ", " + stats("measured_to_truth", a.measuredToTruth) + ", " +
            stats("filled_to_truth", a.filledToTruth) + ", " + stats("truth_to_result", a.truthToResult) +

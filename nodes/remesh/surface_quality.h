@@ -12,17 +12,22 @@
 namespace soma::remesh {
 
 struct DistanceStats {
-    double mean = 0, p95 = 0, max = 0; ///< m
+    double mean = 0, p95 = 0, max = 0; ///< m, every sample counted once
+    /// m, each sample weighted by the surface area it stands for (Metro's measure): a tool whose
+    /// tessellation is finer where it is more accurate (MeshLab's adaptive octree) does not gain
+    /// by it, and a truth meshed densely on its hands does not make the hands count more.
+    double areaMean = 0, areaP95 = 0;
     std::size_t count = 0;
 };
 
-DistanceStats summarizeDistances(std::vector<double> distances);
+/// `weights` (the area each distance stands for) may be empty: then every distance weighs the same.
+DistanceStats summarizeDistances(std::vector<double> distances, const std::vector<double>& weights = {});
 
 struct SurfaceAccuracy {
-    DistanceStats resultToTruth;         ///< every result vertex
+    DistanceStats resultToTruth;         ///< every result vertex (weights: a third of its triangles' area)
     DistanceStats measuredToTruth;       ///< result vertices with measured = 1 (all when no flag)
     DistanceStats filledToTruth;         ///< result vertices with measured = 0
-    DistanceStats truthToResult;         ///< truth vertices and triangle centroids
+    DistanceStats truthToResult;         ///< truth vertices and triangle centroids (weights: a sixth, a half of the area)
     double volume = 0, truthVolume = 0;  ///< m^3
     double volumeErrorPercent = 0;       ///< 100 (volume - truth) / truth
     std::size_t components = 0, boundaryEdges = 0, nonManifoldEdges = 0;

@@ -53,19 +53,25 @@ runs.append(("Open3D 0.16 Poisson (depth 10)", ["/usr/bin/python3", f"{work}/ope
 
 env = dict(os.environ, QT_QPA_PLATFORM="offscreen")
 os.environ.update(env)
-print("| tool | time s | peak MB | measured mean mm | p95 mm | max mm | truth->result mean mm | volume err % | components | genus | min angle deg |")
-print("|---|---|---|---|---|---|---|---|---|---|---|")
+# Skin = result vertices within 4 mm of the scan (the nodes' `measured`), for every tool alike.
+# "by area": each vertex weighted by the area it stands for (tessellation-independent); "by vertex":
+# every vertex once (favours a tool that puts more vertices where it is more accurate).
+print("| tool | time s | peak MB | skin by area: mean / p95 mm | skin by vertex: mean / p95 mm | skin max mm | filled mean mm (by area) | "
+      "truth->result by area: mean / p95 mm | truth->result by vertex: mean mm | volume err % | components | genus | min angle deg |")
+print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
 for name, cmd, out in runs:
     seconds, rss, err = timed(cmd)
     if seconds is None:
         lines = [l for l in err.splitlines() if l.strip() and not l.startswith("\t") and "Command" not in l]
         print(f"| {name} | failed: {lines[-1] if lines else '?'} |")
         continue
-    score = subprocess.run([tool, "compare", out, truth], capture_output=True, text=True)
+    score = subprocess.run([tool, "compare", out, truth, cleaned], capture_output=True, text=True)
     if score.returncode != 0:
         print(f"| {name} | {seconds:.1f} | {rss:.0f} | scoring failed: {score.stderr.strip()} |")
         continue
     a = json.loads(score.stdout)
-    print(f"| {name} | {seconds:.1f} | {rss:.0f} | {a['measured_to_truth_mean_mm']:.3f} | {a['measured_to_truth_p95_mm']:.3f} | "
-          f"{a['measured_to_truth_max_mm']:.2f} | {a['truth_to_result_mean_mm']:.3f} | {a['volume_error_percent']:+.2f} | "
-          f"{a['components']} | {a['genus']} | {a['min_angle_deg']:.1f} |", flush=True)
+    print(f"| {name} | {seconds:.1f} | {rss:.0f} | {a['measured_to_truth_area_mean_mm']:.3f} / {a['measured_to_truth_area_p95_mm']:.3f} | "
+          f"{a['measured_to_truth_mean_mm']:.3f} / {a['measured_to_truth_p95_mm']:.3f} | {a['measured_to_truth_max_mm']:.2f} | "
+          f"{a['filled_to_truth_area_mean_mm']:.2f} | {a['truth_to_result_area_mean_mm']:.3f} / {a['truth_to_result_area_p95_mm']:.3f} | "
+          f"{a['truth_to_result_mean_mm']:.3f} | {a['volume_error_percent']:+.2f} | {a['components']} | {a['genus']} | {a['min_angle_deg']:.1f} |",
+          flush=True)

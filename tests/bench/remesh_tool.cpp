@@ -4,12 +4,16 @@
 //   remesh_tool ours poisson|vdb IN OUT [VOXEL_M [ZERO_STEPS [RADIUS_EDGE_RATIO]]]  remesh IN into OUT
 //                                        (Poisson: contouring voxel, Newton steps onto the zero and the
 //                                        refinement's radius-edge bound, else the node's defaults)
-//   remesh_tool compare RESULT TRUTH     accuracy figures as JSON on stdout
+//   remesh_tool compare RESULT TRUTH [SCAN]  accuracy figures as JSON on stdout; with SCAN, "measured"
+//                                        is recomputed for any result as the nodes flag it (within
+//                                        support_distance, 4 mm, of the scan), so peers without the
+//                                        flag get the same measured/filled split as ours
 #include "../clean/synthetic_scan.h"
 
 #include "io/mesh_io.h"
 #include "nodes/clean/mesh_geometry.h"
 #include "nodes/clean/scan_cleaning.h"
+#include "nodes/clean/surface_distance.h"
 #include "nodes/remesh/remesh_common.h"
 #include "nodes/remesh/surface_quality.h"
 #include "vdb/grid_io.h"
@@ -50,12 +54,18 @@ int main(int argc, char** argv) {
             io::writeMesh(argv[4], r.mesh);
             return 0;
         }
-        if (command == "compare" && argc == 4) {
+        if (command == "compare" && (argc == 4 || argc == 5)) {
             io::Mesh result = io::readMesh(argv[2]), truth = io::readMesh(argv[3]);
+            if (argc == 5) {
+                const std::vector<double> toScan = clean::SurfaceDistance(io::readMesh(argv[4]), 12).distances(result.positions);
+                std::vector<float>& measured = result.scalars[remesh::kMeasuredScalar];
+                measured.resize(result.vertexCount());
+                for (std::size_t v = 0; v < toScan.size(); ++v) measured[v] = toScan[v] <= remesh::FinishOptions{}.supportDistance ? 1.0f : 0.0f;
+            }
             std::cout << remesh::accuracyJson(remesh::compareToTruth(result, truth)) << "\n";
             return 0;
         }
-        std::cerr << "usage: remesh_tool make-scan DIR | ours poisson|vdb IN OUT [VOXEL_M [ZERO_STEPS [RADIUS_EDGE_RATIO]]] | compare RESULT TRUTH\n";
+        std::cerr << "usage: remesh_tool make-scan DIR | ours poisson|vdb IN OUT [VOXEL_M [ZERO_STEPS [RADIUS_EDGE_RATIO]]] | compare RESULT TRUTH [SCAN]\n";
         return 2;
     } catch (const std::exception& e) {
         std::cerr << "remesh_tool: " << e.what() << "\n";

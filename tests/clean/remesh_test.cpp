@@ -339,6 +339,41 @@ TEST(RemeshContour, MovesThatWouldMakeTheSurfaceCrossItselfAreUndone) {
     EXPECT_GT(thickness, 0.0015f);
 }
 
+TEST(RemeshAccuracy, AreaWeightedFiguresMatchAHandComputation) {
+    const remesh::DistanceStats s = remesh::summarizeDistances({4, 1, 3, 2}, {5, 1, 1, 1});
+    EXPECT_DOUBLE_EQ(s.mean, 2.5);      // (1 + 2 + 3 + 4) / 4
+    EXPECT_DOUBLE_EQ(s.areaMean, 3.25); // (1 + 2 + 3 + 20) / 8
+    EXPECT_DOUBLE_EQ(s.areaP95, 4.0);   // the cumulative weights 1, 2, 3, 8 reach 0.95 x 8 at 4
+    EXPECT_DOUBLE_EQ(s.max, 4.0);
+    EXPECT_DOUBLE_EQ(remesh::summarizeDistances({4, 1, 3, 2}).areaMean, 2.5); // no weights: all alike
+}
+
+/// A w x 1 m rectangle at height z, split into n x n squares of two triangles each, wound up.
+void addRectangle(io::Mesh& m, float x0, float w, float z, int n) {
+    const auto base = std::uint32_t(m.positions.size());
+    for (int j = 0; j <= n; ++j)
+        for (int i = 0; i <= n; ++i) m.positions.push_back({x0 + w * float(i) / float(n), float(j) / float(n), z});
+    auto at = [&](int i, int j) { return base + std::uint32_t(j * (n + 1) + i); };
+    for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) {
+            m.triangles.push_back({at(i, j), at(i + 1, j), at(i + 1, j + 1)});
+            m.triangles.push_back({at(i, j), at(i + 1, j + 1), at(i, j + 1)});
+        }
+}
+
+// Half of a result 1 mm off the truth in 2 triangles, half 2 mm off in 800: by vertex the 2 mm
+// half counts 200 times more; by area both count alike, whatever the tessellation.
+TEST(RemeshAccuracy, AreaWeightedDistanceDoesNotDependOnTheTessellation) {
+    io::Mesh truth, result;
+    addRectangle(truth, 0, 2, 0, 1);
+    addRectangle(result, 0, 1, 0.001f, 1);
+    addRectangle(result, 1, 1, 0.002f, 20);
+    const SurfaceAccuracy a = remesh::compareToTruth(result, truth);
+    EXPECT_NEAR(a.resultToTruth.areaMean, 0.0015, 1e-7); // exact: half the area at each height
+    EXPECT_GT(a.resultToTruth.mean, 0.00198);            // 441 vertices at 2 mm, 4 at 1 mm
+    EXPECT_NEAR(a.resultToTruth.areaP95, 0.002, 1e-7);
+}
+
 TEST(RemeshInterface, BothTypesShareInterfaceAndPorts) {
     graph::Registries registries;
     nodes::registerAll(registries);
