@@ -30,8 +30,10 @@
 namespace soma::segment {
 
 struct JmaptSkeletonOptions {
-    double voxel = 0.015;      ///< m: the MAPT's voxel
-    double minRadius = 0.03;   ///< m: the MAPT's smallest radius (wrists, ankles)
+    /// m: the MAPT's voxel. 1 cm and radii from 2 cm (segment.jmapt_skeleton 3): at 1.5 cm and
+    /// from 3 cm the thinner arms of MakeHuman's average bodies gave no centerline (docs/cass.md).
+    double voxel = 0.01;
+    double minRadius = 0.02;   ///< m: the MAPT's smallest radius (wrists, ankles)
     double maxRadius = 0.20;   ///< m: its largest (the trunk)
     double radiusStep = 0.01;  ///< m
     double speedFloor = 0.001; ///< the joins' speed where the JMAPT is lowest (before squaring)

@@ -50,7 +50,7 @@ void declareJmaptSkeleton(graph::NodeBuilder& b) {
     b.doc("Curve skeleton from the area projection transform: centerlines of the MAPT's tubular parts (Frangi "
           "vesselness over its scales) joined into one tree by minimal paths under (JMAPT mapped to [floor, 1])^2, "
           "then TEASAR branches to what lies over two tube radii from it (head, hands, feet); node scalar `radius` (m).")
-        .version(2) // 2: its MAPT in single precision on the Fourier route (apt.* 4)
+        .version(3) // 2: its MAPT in single precision on the Fourier route (apt.* 4); 3: voxel 1 cm, radii from 2 cm (were 1.5 and 3 cm)
         .interface("skeleton")
         .compute([](ComputeContext& ctx) {
             const io::Mesh& mesh = ctx.input<MeshValue>("mesh")->mesh();
@@ -74,12 +74,13 @@ void declareJmaptSkeleton(graph::NodeBuilder& b) {
         });
     b.input("mesh", "Mesh").doc("closed triangle mesh, metres, outward facing");
     b.output("skeleton", "Graph").doc("curve skeleton: centerlines and the paths joining them, node scalar radius (m)");
-    b.number("voxel", 0.015).range(0.002, 0.1).unit("m").doc("the MAPT's voxel");
-    b.number("min_radius", 0.03).range(0.005, 1.0).unit("m").doc("the MAPT's smallest radius");
-    b.number("max_radius", 0.20).range(0.005, 2.0).unit("m").doc("the MAPT's largest radius");
-    b.number("radius_step", 0.01).range(0.001, 0.5).unit("m").doc("step between the MAPT's radii");
-    b.number("threshold", 0.2).range(0.0, 1.0).doc("centerline voxels have at least this fraction of the largest vesselness");
-    b.number("floor", 0.001).range(1e-6, 0.5).doc("the joins' lowest mapped JMAPT before squaring");
+    const segment::JmaptSkeletonOptions d;
+    b.number("voxel", d.voxel).range(0.002, 0.1).unit("m").doc("the MAPT's voxel");
+    b.number("min_radius", d.minRadius).range(0.005, 1.0).unit("m").doc("the MAPT's smallest radius");
+    b.number("max_radius", d.maxRadius).range(0.005, 2.0).unit("m").doc("the MAPT's largest radius");
+    b.number("radius_step", d.radiusStep).range(0.001, 0.5).unit("m").doc("step between the MAPT's radii");
+    b.number("threshold", d.lines.threshold).range(0.0, 1.0).doc("centerline voxels have at least this fraction of the largest vesselness");
+    b.number("floor", d.speedFloor).range(1e-6, 0.5).doc("the joins' lowest mapped JMAPT before squaring");
 }
 
 void declareBody(graph::NodeBuilder& b) {

@@ -14,10 +14,15 @@
 //                 one scale radius.
 //   centerline    lines.centerlines on a subject whose arms touch the trunk: mean distance of the
 //                 arm lines to the true arm axis, beside CGAL's mean-curvature skeleton.
+//   centerline-makehuman  the same on MakeHuman bodies with arms touching the trunk, posed by the
+//                 rig, against the rig's arm bones (shoulder joint -> elbow -> wrist; the hand to
+//                 the middle fingertip): both ways, the mean over the whole arm included.
 //   all           every experiment above.
-// Usage: bench_cass_bodies [labels|labels-holes|labels-makehuman|labels-scans|labels-cleaned-scans|repeatability|centerline|all] [voxel_m, default 0.015]
+// Usage: bench_cass_bodies [labels|labels-holes|labels-makehuman|labels-scans|labels-cleaned-scans|repeatability|centerline|centerline-makehuman|all] [voxel_m, default 0.015]
 //        [CASS threshold for labels-makehuman, default 0.2]
 // Environment (centerline): LINES_MAP=mapt|jmapt, LINES_ANGLE (deg), LINES_THRESHOLD, NO_CGAL=1.
+#include "../segment/arm_bones.h"
+
 #include "graph/registry.h"
 #include "hw/scanner/scanner.h"
 #include "hw/subjects/body.h"
@@ -387,18 +392,9 @@ std::vector<Vec3d> armAxis(const hw::BodyShape& body, hw::BodyPart arm, double s
     return axis;
 }
 
-double polylineDistance(const Vec3d& p, const std::vector<Vec3d>& line) {
-    double best = 1e300;
-    for (std::size_t i = 0; i + 1 < line.size(); ++i) {
-        const Vec3d ab = line[i + 1] - line[i];
-        const double t = std::clamp((p - line[i]).dot(ab) / std::max(1e-18, ab.lengthSqr()), 0.0, 1.0);
-        best = std::min(best, (p - (line[i] + t * ab)).length());
-    }
-    return best;
-}
-
 struct AxisFit {
     double meanDistance = 0, coverage = 0; ///< m; share of the axis within 2 cm of the lines
+    double axisToNodes = 0;                ///< m: the axis points' mean distance to the nearest node (the whole arm)
     std::size_t nodes = 0;
 };
 
@@ -410,7 +406,7 @@ AxisFit fitToAxis(const nodes::ShapeGraph& g, const hw::BodyShape& body, hw::Bod
         const Vec3d p(n[0], n[1], n[2]);
         if (body.part(p) != arm) continue;
         nodesOnArm.push_back(p);
-        f.meanDistance += polylineDistance(p, axis);
+        f.meanDistance += test::polylineDistance(p, axis);
     }
     f.nodes = nodesOnArm.size();
     if (f.nodes) f.meanDistance /= f.nodes;
@@ -419,33 +415,52 @@ AxisFit fitToAxis(const nodes::ShapeGraph& g, const hw::BodyShape& body, hw::Bod
         double d = 1e300;
         for (const Vec3d& p : nodesOnArm) d = std::min(d, (p - a).length());
         covered += d < 0.02;
+        f.axisToNodes += d / double(axis.size());
     }
     f.coverage = axis.empty() ? 0.0 : double(covered) / axis.size();
     return f;
+}
+
+/// The three centerline methods on one watertight mesh: lines.centerlines (vesselness of the MAPT
+/// at `voxel`), CGAL's mean-curvature skeleton and segment.jmapt_skeleton.
+struct Centerlines {
+    nodes::ShapeGraph lines, cgal, jmapt;
+    double cgalSeconds = 0, jmaptSeconds = 0;
+};
+
+Centerlines centerlinesOf(const io::Mesh& mesh, double voxel) {
+    Centerlines c;
+    auto stack = maptOf(mesh, voxel);
+    const std::string map = getenv("LINES_MAP") ? getenv("LINES_MAP") : "mapt";
+    const double angle = getenv("LINES_ANGLE") ? std::stod(getenv("LINES_ANGLE")) : 30.0;
+    const double threshold = getenv("LINES_THRESHOLD") ? std::stod(getenv("LINES_THRESHOLD")) : 0.2;
+    auto v = runNode("lines.vesselness", {{"mapt", stack}}, {{"map", map}});
+    auto lines = runNode("lines.centerlines", {{"vesselness", v.at("vesselness")}, {"direction", v.at("direction")}},
+                         {{"max_angle", angle}, {"threshold", threshold}})
+                     .at("lines");
+    std::printf("\nlines.vesselness map=%s; lines.centerlines max_angle=%.0f threshold=%.2f\n", map.c_str(), angle, threshold);
+    c.lines = graph::valueAs<nodes::GraphValue>(lines)->graph();
+    const auto t0 = std::chrono::steady_clock::now();
+    if (!getenv("NO_CGAL")) c.cgal = segment::meanCurvatureSkeleton(mesh);
+    c.cgalSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const auto t1 = std::chrono::steady_clock::now();
+    try {
+        c.jmapt = segment::jmaptSkeleton(mesh).graph; // the same lines, joined and branched
+    } catch (const std::exception& e) {
+        std::printf("segment.jmapt_skeleton failed: %s\n", e.what());
+    }
+    c.jmaptSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+    return c;
 }
 
 void centerlineExperiment(double voxel) {
     for (const Body& b : std::vector<Body>{{"female-obese", "arms-touching"}, {"female-average", "arms-touching"}}) {
         hw::Subject s = bodySubject(b.preset, b.pose);
         hw::BodyShape body(hw::bodyPreset(b.preset), hw::posePreset(b.pose));
-        auto stack = maptOf(s.mesh, voxel);
-        const std::string map = getenv("LINES_MAP") ? getenv("LINES_MAP") : "mapt";
-        const double angle = getenv("LINES_ANGLE") ? std::stod(getenv("LINES_ANGLE")) : 30.0;
-        const double threshold = getenv("LINES_THRESHOLD") ? std::stod(getenv("LINES_THRESHOLD")) : 0.2;
-        auto v = runNode("lines.vesselness", {{"mapt", stack}}, {{"map", map}});
-        auto lines = runNode("lines.centerlines", {{"vesselness", v.at("vesselness")}, {"direction", v.at("direction")}},
-                             {{"max_angle", angle}, {"threshold", threshold}})
-                         .at("lines");
-        std::printf("\nlines.vesselness map=%s; lines.centerlines max_angle=%.0f threshold=%.2f\n", map.c_str(), angle, threshold);
-        const nodes::ShapeGraph& g = graph::valueAs<nodes::GraphValue>(lines)->graph();
-        const auto t0 = std::chrono::steady_clock::now();
-        nodes::ShapeGraph skeleton = getenv("NO_CGAL") ? nodes::ShapeGraph() : segment::meanCurvatureSkeleton(s.mesh);
-        const double tSkeleton = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        const auto t1 = std::chrono::steady_clock::now();
-        const nodes::ShapeGraph jmapt = segment::jmaptSkeleton(s.mesh).graph; // the same lines, joined and branched
-        const double tJmapt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+        const Centerlines c = centerlinesOf(s.mesh, voxel);
+        const nodes::ShapeGraph &g = c.lines, &skeleton = c.cgal, &jmapt = c.jmapt;
         std::printf("\n## centerline: %s %s, voxel %.3f m, %zu lines; mesh %zu faces, CGAL skeleton %.1f s, JMAPT skeleton %.1f s\n",
-                    b.preset.c_str(), b.pose.c_str(), voxel, g.polylines.size(), s.mesh.triangles.size(), tSkeleton, tJmapt);
+                    b.preset.c_str(), b.pose.c_str(), voxel, g.polylines.size(), s.mesh.triangles.size(), c.cgalSeconds, c.jmaptSeconds);
         std::printf("| line | length (m) | nodes | part at its middle | mean vesselness |\n|---|---|---|---|---|\n");
         for (std::size_t k = 0; k < g.polylines.size(); ++k) {
             const auto& line = g.polylines[k];
@@ -460,14 +475,46 @@ void centerlineExperiment(double voxel) {
             const auto& mid = g.nodes[line[line.size() / 2]];
             std::printf("| %zu | %.3f | %zu | %s | %.3f |\n", k, length, line.size(), hw::bodyPartName(body.part(Vec3d(mid[0], mid[1], mid[2]))), v);
         }
-        std::printf("| arm | method | nodes on the arm | mean distance to the axis (cm) | axis covered within 2 cm |\n|---|---|---|---|---|\n");
+        std::printf("| arm | method | nodes on the arm | mean distance to the axis (cm) | axis covered within 2 cm | axis -> nodes mean (cm) |\n"
+                    "|---|---|---|---|---|---|\n");
         for (hw::BodyPart arm : {hw::BodyPart::ArmLeft, hw::BodyPart::ArmRight}) {
             const std::vector<Vec3d> axis = armAxis(body, arm, 0.005);
             const AxisFit ours = fitToAxis(g, body, arm, axis), cgal = fitToAxis(skeleton, body, arm, axis),
                           tree = fitToAxis(jmapt, body, arm, axis);
-            std::printf("| %s | lines.centerlines | %zu | %.2f | %.0f%% |\n", hw::bodyPartName(arm), ours.nodes, 100 * ours.meanDistance, 100 * ours.coverage);
-            std::printf("| %s | CGAL mean-curvature skeleton | %zu | %.2f | %.0f%% |\n", hw::bodyPartName(arm), cgal.nodes, 100 * cgal.meanDistance, 100 * cgal.coverage);
-            std::printf("| %s | segment.jmapt_skeleton | %zu | %.2f | %.0f%% |\n", hw::bodyPartName(arm), tree.nodes, 100 * tree.meanDistance, 100 * tree.coverage);
+            std::printf("| %s | lines.centerlines | %zu | %.2f | %.0f%% | %.2f |\n", hw::bodyPartName(arm), ours.nodes, 100 * ours.meanDistance, 100 * ours.coverage, 100 * ours.axisToNodes);
+            std::printf("| %s | CGAL mean-curvature skeleton | %zu | %.2f | %.0f%% | %.2f |\n", hw::bodyPartName(arm), cgal.nodes, 100 * cgal.meanDistance, 100 * cgal.coverage, 100 * cgal.axisToNodes);
+            std::printf("| %s | segment.jmapt_skeleton | %zu | %.2f | %.0f%% | %.2f |\n", hw::bodyPartName(arm), tree.nodes, 100 * tree.meanDistance, 100 * tree.coverage, 100 * tree.axisToNodes);
+        }
+    }
+}
+
+/// The issue's own setting: MakeHuman bodies whose arms touch the trunk, posed by the rig, with
+/// the rig's arm bones as the truth: shoulder joint (upperarm01's head) -> elbow -> wrist
+/// (lowerarm02's tail), and the hand on to the middle fingertip (finger3-3's tail).
+void makeHumanCenterlineExperiment(double voxel) {
+    const std::string data = hw::findSharedData();
+    if (data.empty()) {
+        std::printf("\n## centerline-makehuman: skipped, ../shared/data not found\n");
+        return;
+    }
+    const std::vector<std::pair<std::string, hw::MakeHumanBuild>> builds = {
+        {"female", {0, 0.5, 0.5}}, {"male", {1, 0.5, 0.5}}, {"female obese", {0, 0.5, 1}}, {"male obese", {1, 0.5, 1}}};
+    for (const auto& [name, build] : builds) {
+        const test::RiggedArms r = test::riggedArms(data, build, "arms-touching");
+        const Centerlines c = centerlinesOf(r.subject.mesh, voxel);
+        std::printf("\n## centerline-makehuman: %s arms-touching, lines.centerlines voxel %.3f m; mesh %zu faces, CGAL skeleton %.1f s, "
+                    "JMAPT skeleton %.1f s\n",
+                    name.c_str(), voxel, r.subject.mesh.triangles.size(), c.cgalSeconds, c.jmaptSeconds);
+        std::printf("| arm | method | nodes on the arm | nodes -> bones mean (cm) | bones -> line, whole arm: mean (cm) | worst (cm) | "
+                    "arm within 2 cm | hand -> line mean (cm) |\n|---|---|---|---|---|---|---|---|\n");
+        for (int side = 0; side < 2; ++side) {
+            const hw::BodyPart arm = side == 0 ? hw::BodyPart::ArmLeft : hw::BodyPart::ArmRight;
+            for (const auto& [method, g] : {std::pair<const char*, const nodes::ShapeGraph*>{"lines.centerlines", &c.lines},
+                                            {"CGAL mean-curvature skeleton", &c.cgal}, {"segment.jmapt_skeleton", &c.jmapt}}) {
+                const test::BoneFit f = test::fitToBones(test::armPart(*g, r.subject.mesh, arm), r.arm[side], r.hand[side]);
+                std::printf("| %s | %s | %zu | %.2f | %.2f | %.1f | %.0f%% | %.2f |\n", hw::bodyPartName(arm), method, f.nodes, 100 * f.nodesToBones,
+                            100 * f.bonesToLine, 100 * f.worst, 100 * f.covered, 100 * f.handToLine);
+            }
         }
     }
 }
@@ -486,6 +533,7 @@ int main(int argc, char** argv) {
     if (what == "labels-cleaned-scans" || what == "all") builtinLabelsExperiment(voxel, false, TargetMesh::CleanedScan);
     if (what == "repeatability" || what == "all") repeatabilityExperiment(voxel);
     if (what == "centerline" || what == "all") centerlineExperiment(voxel);
+    if (what == "centerline-makehuman" || what == "all") makeHumanCenterlineExperiment(voxel);
     std::printf("\n## time per node (s, summed over the calls above; %.0f s in all)\n", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     for (const auto& [type, s] : gTimes) std::printf("| %s | %.1f |\n", type.c_str(), s);
     return 0;

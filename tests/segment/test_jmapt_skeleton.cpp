@@ -1,4 +1,7 @@
 // segment.jmapt_skeleton's library call on shapes whose axes are known.
+#include "arm_bones.h"
+#include "support.h"
+
 #include "hw/phantoms.h"
 #include "hw/subjects/body.h"
 #include "nodes/segment/jmapt_skeleton.h"
@@ -82,5 +85,25 @@ TEST(JmaptSkeleton, BuiltinBodyIsOneTreeReachingHeadHandsAndFeet) {
         for (const auto& p : g.nodes) nearest = std::min(nearest, (openvdb::Vec3d(p[0], p[1], p[2]) - landmark->position).length());
         std::printf("  nearest node to %s: %.1f cm\n", name, 100 * nearest);
         EXPECT_LT(nearest, 0.10) << name;
+    }
+}
+
+// Issue 6: on a subject whose arms touch the trunk the arm centerline follows the rig's arm bones,
+// mean distance under 1.5 cm over the whole arm (the bones every 5 mm from the shoulder joint to
+// the wrist, each to the skeleton's arm nodes and segments). MakeHuman's average female: the
+// thinnest arms of the MakeHuman bodies; at the old 1.5 cm voxel and radii from 3 cm her left arm
+// was 1.95 cm off on average and her right one got 3 nodes (docs/cass.md).
+TEST(JmaptSkeleton, MakeHumanArmsTouchingTheTrunkFollowTheRigsArmBones) {
+    if (test::sharedData("makehuman/base.obj").empty()) GTEST_SKIP() << "../shared/data/makehuman not found";
+    const test::RiggedArms r = test::riggedArms(SOMA_SHARED_DATA, {0, 0.5, 0.5}, "arms-touching");
+    const segment::JmaptSkeleton s = segment::jmaptSkeleton(r.subject.mesh);
+    EXPECT_EQ(connectedToFirst(s.graph), s.graph.nodes.size());
+    for (int side = 0; side < 2; ++side) {
+        const hw::BodyPart arm = side == 0 ? hw::BodyPart::ArmLeft : hw::BodyPart::ArmRight;
+        const test::BoneFit f = test::fitToBones(test::armPart(s.graph, r.subject.mesh, arm), r.arm[side], r.hand[side]);
+        std::printf("  %s: %zu nodes, bones -> skeleton mean %.2f cm (worst %.1f cm, %.0f%% within 2 cm)\n", hw::bodyPartName(arm), f.nodes,
+                    100 * f.bonesToLine, 100 * f.worst, 100 * f.covered);
+        ASSERT_GT(f.nodes, 0u) << hw::bodyPartName(arm);
+        EXPECT_LT(f.bonesToLine, 0.015) << hw::bodyPartName(arm);
     }
 }
