@@ -28,6 +28,7 @@
 #include "hw/subjects/body.h"
 #include "hw/subjects/mesh_subjects.h"
 #include "io/mesh_io.h"
+#include "nodes/clean/mesh_geometry.h"
 #include "nodes/clean/scan_cleaning.h"
 #include "nodes/register.h"
 #include "nodes/segment/jmapt_skeleton.h"
@@ -147,37 +148,48 @@ struct Body {
 struct LabelledBody {
     std::string name, pose;
     hw::Subject subject;
-    std::function<hw::BodyPart(const Vec3d&)> part;
+    std::function<hw::BodyPart(const Vec3d&, double)> part; ///< of a CASS point at p with that scale (m)
     std::string thighMark; ///< the landmark that anchors "thigh" (sided, or the crotch)
 };
 
 LabelledBody builtinBody(const std::string& preset, const std::string& pose) {
     auto shape = std::make_shared<hw::BodyShape>(hw::bodyPreset(preset), hw::posePreset(pose));
-    return {preset, pose, bodySubject(preset, pose), [shape](const Vec3d& p) { return shape->part(p); }, "trochanterion"};
+    return {preset, pose, bodySubject(preset, pose), [shape](const Vec3d& p, double) { return shape->part(p); }, "trochanterion"};
 }
 
-/// A MakeHuman body posed by its rig; a point's part is the rig label of the nearest skin vertex.
-/// It has no trochanterion landmark, so the crotch anchors the thighs.
+/// A MakeHuman body posed by its rig. A CASS point's part is the rig label with the most skin area
+/// where the point's MAPT gathers it: at distance scale +- c scale (c = kernelScale, 0.5, the
+/// kernel of maptOf), i.e. the part whose surface makes the point's symmetry (the nearest skin vertex if no
+/// skin lies there). The nearest skin vertex alone (the rule until 2026-12-23) splits the balls
+/// of the shoulders at the rig's deltoid boundary: the same shoulder point was trunk on the
+/// template and arm on most targets (20 of 26 coarse "errors"). The body has no trochanterion
+/// landmark, so the crotch anchors the thighs.
 LabelledBody makeHumanBody(const std::string& data, const std::string& name, const hw::MakeHumanBuild& build, const std::string& pose) {
     auto subject = std::make_shared<hw::Subject>(hw::makeHumanSubject(data, build, pose));
-    auto part = [subject](const Vec3d& p) {
+    auto area = std::make_shared<std::vector<double>>(subject->mesh.vertexCount(), 0.0);
+    for (const io::Triangle& t : subject->mesh.triangles)
+        for (std::uint32_t v : t) (*area)[v] += clean::triangleArea(subject->mesh, t) / 3;
+    auto part = [subject, area](const Vec3d& p, double scale) {
         const io::Mesh& m = subject->mesh;
+        std::map<std::int32_t, double> support;
         std::size_t best = 0;
         double bestD = 1e300;
         for (std::size_t v = 0; v < m.vertexCount(); ++v) {
-            const double d = (Vec3d(m.positions[v][0], m.positions[v][1], m.positions[v][2]) - p).lengthSqr();
+            const double d = (Vec3d(m.positions[v][0], m.positions[v][1], m.positions[v][2]) - p).length();
             if (d < bestD) bestD = d, best = v;
+            if (std::abs(d - scale) <= vdb::AreaProjectionSettings{}.kernelScale * scale) support[m.labels[v]] += (*area)[v];
         }
-        return hw::BodyPart(m.labels[best]);
+        if (support.empty()) return hw::BodyPart(m.labels[best]);
+        return hw::BodyPart(std::max_element(support.begin(), support.end(), [](const auto& a, const auto& b) { return a.second < b.second; })->first);
     };
     return {"makehuman " + name, pose, *subject, part, "crotch"};
 }
 
 /// The label a point gets from the body's truth: its part, refined for limbs by the nearest
 /// joint landmark of that side and for the trunk by the navel height.
-std::string truthLabel(const LabelledBody& body, const Vec3d& p, bool fine) {
+std::string truthLabel(const LabelledBody& body, const Vec3d& p, double scale, bool fine) {
     const std::vector<hw::Landmark>& marks = body.subject.landmarks;
-    const hw::BodyPart part = body.part(p);
+    const hw::BodyPart part = body.part(p, scale);
     if (part == hw::BodyPart::Head) return "head";
     if (part == hw::BodyPart::Trunk) {
         if (!fine) return "trunk";
@@ -216,7 +228,10 @@ void labelsExperiment(const LabelledBody& templ, const std::vector<LabelledBody>
     for (bool fine : {false, true}) {
         nodes::SalientPoints labelled = ta.points();
         labelled.labels.clear();
-        for (const auto& p : labelled.positions) labelled.labels.push_back(truthLabel(templ, Vec3d(p[0], p[1], p[2]), fine));
+        for (std::size_t i = 0; i < labelled.size(); ++i) {
+            const auto& p = labelled.positions[i];
+            labelled.labels.push_back(truthLabel(templ, Vec3d(p[0], p[1], p[2]), (*labelled.column("scale"))[i], fine));
+        }
         std::printf("\n### %s labels; template:", fine ? "fine" : "coarse");
         for (const auto& l : labelled.labels) std::printf(" %s", l.c_str());
         std::printf("\n| subject | pose | points | correct | share |\n|---|---|---|---|---|\n");
@@ -229,7 +244,7 @@ void labelsExperiment(const LabelledBody& templ, const std::vector<LabelledBody>
             const nodes::SalientPoints& got = graph::valueAs<nodes::PointsValue>(out)->points();
             std::size_t correct = 0;
             for (std::size_t i = 0; i < got.size(); ++i)
-                correct += got.labels[i] == truthLabel(t, Vec3d(got.positions[i][0], got.positions[i][1], got.positions[i][2]), fine);
+                correct += got.labels[i] == truthLabel(t, Vec3d(got.positions[i][0], got.positions[i][1], got.positions[i][2]), (*got.column("scale"))[i], fine);
             allPoints += got.size(), allCorrect += correct;
             std::printf("| %s | %s | %zu | %zu | %.0f%% |\n", t.name.c_str(), t.pose.c_str(), got.size(), correct, 100.0 * correct / std::max<std::size_t>(1, got.size()));
         }
