@@ -160,10 +160,10 @@ LabelledBody builtinBody(const std::string& preset, const std::string& pose) {
 /// A MakeHuman body posed by its rig. A CASS point's part is the rig label with the most skin area
 /// where the point's MAPT gathers it: at distance scale +- c scale (c = kernelScale, 0.5, the
 /// kernel of maptOf), i.e. the part whose surface makes the point's symmetry (the nearest skin vertex if no
-/// skin lies there). The nearest skin vertex alone (the rule until 2026-12-23) splits the balls
-/// of the shoulders at the rig's deltoid boundary: the same shoulder point was trunk on the
-/// template and arm on most targets (20 of 26 coarse "errors"). The body has no trochanterion
-/// landmark, so the crotch anchors the thighs.
+/// skin lies there). The nearest skin vertex alone (the rule until 2026-12-23) made upper-trunk
+/// points arm wherever an arm's skin (the rig's deltoid, an arm against the chest) was nearest,
+/// while their template's shoulder pair was trunk: 20 of 26 coarse "errors" (docs/cass.md). The
+/// body has no trochanterion landmark, so the crotch anchors the thighs.
 LabelledBody makeHumanBody(const std::string& data, const std::string& name, const hw::MakeHumanBuild& build, const std::string& pose) {
     auto subject = std::make_shared<hw::Subject>(hw::makeHumanSubject(data, build, pose));
     auto area = std::make_shared<std::vector<double>>(subject->mesh.vertexCount(), 0.0);
