@@ -5,7 +5,8 @@
 //                 is nearest to the point, refined by the nearest joint landmark).
 //   labels-holes  the same with 50% of each target's faces removed (threshold 0.1).
 //   labels-makehuman  the same from a MakeHuman body in its A pose to other builds and postures
-//                 posed by its rig (truth: the rig's labels; needs ../shared/data).
+//                 posed by its rig (truth: the rig's labels; needs ../shared/data);
+//                 labels-makehuman-scans: those targets as cleaned virtual scans.
 //   labels-scans  the built-in targets as the virtual scanner sees them (holes, noise, seams),
 //                 the template whole; labels-cleaned-scans: the same scans through clean.scan.
 //   repeatability the 15 strongest CASS points of the full mesh vs. after removing 50% of the
@@ -18,7 +19,7 @@
 //                 rig, against the rig's arm bones (shoulder joint -> elbow -> wrist; the hand to
 //                 the middle fingertip): both ways, the mean over the whole arm included.
 //   all           every experiment above.
-// Usage: bench_cass_bodies [labels|labels-holes|labels-makehuman|labels-scans|labels-cleaned-scans|repeatability|centerline|centerline-makehuman|all] [voxel_m, default 0.015]
+// Usage: bench_cass_bodies [labels|labels-holes|labels-makehuman|labels-makehuman-scans|labels-scans|labels-cleaned-scans|repeatability|centerline|centerline-makehuman|all] [voxel_m, default 0.015]
 //        [CASS threshold for labels-makehuman, default 0.2]
 // Environment (centerline): LINES_MAP=mapt|jmapt, LINES_ANGLE (deg), LINES_THRESHOLD, NO_CGAL=1.
 #include "../segment/arm_bones.h"
@@ -287,7 +288,7 @@ void builtinLabelsExperiment(double voxel, bool holes, TargetMesh mesh = TargetM
 
 /// The issue's own setting: a MakeHuman body in its A pose as the template, other builds and
 /// postures posed by the rig as targets, truth from the rig's labels.
-void makeHumanLabelsExperiment(double voxel, double threshold) {
+void makeHumanLabelsExperiment(double voxel, double threshold, TargetMesh mesh = TargetMesh::Source) {
     const std::string data = hw::findSharedData();
     if (data.empty()) {
         std::printf("\n## labels-makehuman: skipped, ../shared/data not found\n");
@@ -301,6 +302,8 @@ void makeHumanLabelsExperiment(double voxel, double threshold) {
         makeHumanBody(data, "male", male, "rest"),                 makeHumanBody(data, "male", male, "standard"),
         makeHumanBody(data, "male", male, "legs-apart"),           makeHumanBody(data, "male muscular", maleMuscular, "rest"),
         makeHumanBody(data, "male obese", maleObese, "arms-relaxed")};
+    if (mesh != TargetMesh::Source)
+        for (LabelledBody& t : targets) t = scanned(std::move(t), mesh == TargetMesh::CleanedScan); // truth stays the source's rig
     labelsExperiment(makeHumanBody(data, "female", female, "rest"), targets, voxel, false, threshold);
 }
 
@@ -544,6 +547,8 @@ int main(int argc, char** argv) {
     if (what == "labels" || what == "all") builtinLabelsExperiment(voxel, false);
     if (what == "labels-holes" || what == "all") builtinLabelsExperiment(voxel, true);
     if (what == "labels-makehuman" || what == "all") makeHumanLabelsExperiment(voxel, argc > 3 ? std::stod(argv[3]) : 0.2);
+    if (what == "labels-makehuman-scans" || what == "all")
+        makeHumanLabelsExperiment(voxel, argc > 3 ? std::stod(argv[3]) : 0.2, TargetMesh::CleanedScan);
     if (what == "labels-scans" || what == "all") builtinLabelsExperiment(voxel, false, TargetMesh::Scan);
     if (what == "labels-cleaned-scans" || what == "all") builtinLabelsExperiment(voxel, false, TargetMesh::CleanedScan);
     if (what == "repeatability" || what == "all") repeatabilityExperiment(voxel);
