@@ -1,5 +1,6 @@
 #include "nodes/remesh/surface_quality.h"
 
+#include "hw/scanner/scanner.h" // vertexAreas
 #include "nodes/clean/mesh_geometry.h"
 #include "nodes/clean/surface_distance.h"
 #include "nodes/remesh/remesh_common.h"
@@ -76,22 +77,10 @@ DistanceStats summarizeDistances(std::vector<double> d, const std::vector<double
     return s;
 }
 
-namespace {
-
-/// A third of the area of each vertex's triangles: the surface each vertex stands for.
-std::vector<double> vertexAreas(const io::Mesh& m) {
-    std::vector<double> area(m.vertexCount(), 0.0);
-    for (const io::Triangle& t : m.triangles)
-        for (std::uint32_t v : t) area[v] += clean::triangleArea(m, t) / 3;
-    return area;
-}
-
-} // namespace
-
 SurfaceAccuracy compareToTruth(const io::Mesh& result, const io::Mesh& truth) {
     SurfaceAccuracy a;
     clean::SurfaceDistance toTruth(truth, 12), toResult(result, 12);
-    std::vector<double> d = toTruth.distances(result.positions), area = vertexAreas(result);
+    std::vector<double> d = toTruth.distances(result.positions), area = hw::vertexAreas(result); // a third of each vertex's triangles
     const std::vector<float>* flag = io::vertexScalar(result, kMeasuredScalar);
     std::vector<double> measured, filled, measuredArea, filledArea;
     for (std::size_t v = 0; v < d.size(); ++v) {
@@ -104,7 +93,7 @@ SurfaceAccuracy compareToTruth(const io::Mesh& result, const io::Mesh& truth) {
     a.filledToTruth = summarizeDistances(filled, filledArea);
     // Vertices stand for half of the truth's area, centroids for the other half.
     std::vector<io::Vec3f> samples = truth.positions;
-    std::vector<double> sampleArea = vertexAreas(truth);
+    std::vector<double> sampleArea = hw::vertexAreas(truth);
     for (double& w : sampleArea) w /= 2;
     for (const io::Triangle& t : truth.triangles) {
         io::Vec3f c{};

@@ -29,7 +29,6 @@
 #include "hw/subjects/body.h"
 #include "hw/subjects/mesh_subjects.h"
 #include "io/mesh_io.h"
-#include "nodes/clean/mesh_geometry.h"
 #include "nodes/clean/scan_cleaning.h"
 #include "nodes/register.h"
 #include "nodes/segment/jmapt_skeleton.h"
@@ -167,18 +166,17 @@ LabelledBody builtinBody(const std::string& preset, const std::string& pose) {
 /// body has no trochanterion landmark, so the crotch anchors the thighs.
 LabelledBody makeHumanBody(const std::string& data, const std::string& name, const hw::MakeHumanBuild& build, const std::string& pose) {
     auto subject = std::make_shared<hw::Subject>(hw::makeHumanSubject(data, build, pose));
-    auto area = std::make_shared<std::vector<double>>(subject->mesh.vertexCount(), 0.0);
-    for (const io::Triangle& t : subject->mesh.triangles)
-        for (std::uint32_t v : t) (*area)[v] += clean::triangleArea(subject->mesh, t) / 3;
+    auto area = std::make_shared<std::vector<double>>(hw::vertexAreas(subject->mesh));
     auto part = [subject, area](const Vec3d& p, double scale) {
         const io::Mesh& m = subject->mesh;
+        const double halfWidth = vdb::AreaProjectionSettings{}.kernelScale * scale;
         std::map<std::int32_t, double> support;
         std::size_t best = 0;
         double bestD = 1e300;
         for (std::size_t v = 0; v < m.vertexCount(); ++v) {
             const double d = (Vec3d(m.positions[v][0], m.positions[v][1], m.positions[v][2]) - p).length();
             if (d < bestD) bestD = d, best = v;
-            if (std::abs(d - scale) <= vdb::AreaProjectionSettings{}.kernelScale * scale) support[m.labels[v]] += (*area)[v];
+            if (std::abs(d - scale) <= halfWidth) support[m.labels[v]] += (*area)[v];
         }
         if (support.empty()) return hw::BodyPart(m.labels[best]);
         return hw::BodyPart(std::max_element(support.begin(), support.end(), [](const auto& a, const auto& b) { return a.second < b.second; })->first);
