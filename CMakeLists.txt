@@ -41,10 +41,20 @@ set_target_properties(xxhash::xxhash PROPERTIES IMPORTED_LOCATION ${XXHASH_LIBRA
                       INTERFACE_INCLUDE_DIRECTORIES ${XXHASH_INCLUDE_DIR})
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+option(SOMA_WERROR "Treat compiler warnings as errors" OFF)
+if(SOMA_WERROR)
+  add_compile_options(-Werror)
+endif()
+include(cmake/SomaPch.cmake)
 
+# The libraries with the slowest units come first: ninja 1.11 starts ready jobs in the order of
+# build.ninja, and on two cores a 45 s CGAL unit started last is the whole build's tail
+# (docs/building.md).
+add_subdirectory(nodes/remesh)
+add_subdirectory(nodes/segment)
+add_subdirectory(vdb)
 add_subdirectory(graph)
 add_subdirectory(io)
-add_subdirectory(vdb)
 add_subdirectory(hw)
 add_subdirectory(nodes)
 add_subdirectory(apps)

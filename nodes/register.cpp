@@ -50,10 +50,8 @@ void registerAll(graph::Registries& r) {
     registerLinesNodes(r);
     registerLandmarkNodes(r);
     registerStandardMeasureNodes(r);
-#ifdef SOMA_HAVE_STATS
     registerStatsNodes(r);
     registerValidateCommand(r);
-#endif
 }
 
 } // namespace soma::nodes

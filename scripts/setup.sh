@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs Somagraph's Debian packages (idempotent) and builds it.
-#   scripts/setup.sh [--tests] [--build-dir DIR] [--build-type Release|Debug] [--sanitize]
+#   scripts/setup.sh [--tests] [--build-dir DIR] [--build-type Release|Debug] [--sanitize] [--target T]...
 # --tests also installs what the test suite compares against (SciPy, R, clang, Chromium).
+# --target builds only T and what it needs (default: everything); cmake -D options pass through.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -9,19 +10,23 @@ build_dir=build/release
 build_type=Release
 sanitize=OFF
 tests=0
+targets=()
+cmake_options=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --tests) tests=1 ;;
     --build-dir) build_dir="$2"; shift ;;
     --build-type) build_type="$2"; shift ;;
     --sanitize) sanitize=ON ;;
+    --target) targets+=(--target "$2"); shift ;;
+    -D*) cmake_options+=("$1") ;;
     *) echo "setup.sh: unknown option '$1'" >&2; exit 2 ;;
   esac
   shift
 done
 
 packages=(
-  cmake ninja-build ccache g++ pkg-config
+  cmake ninja-build ccache clang g++ pkg-config
   libopenvdb-dev libopenvdb-tools libboost-iostreams-dev libtbb-dev libopenmesh-dev
   libeigen3-dev libcgal-dev libyaml-cpp-dev libgtest-dev libbenchmark-dev libspdlog-dev
   libcli11-dev nlohmann-json3-dev libxxhash-dev libboost-dev
@@ -43,5 +48,6 @@ if [ ${#missing[@]} -gt 0 ]; then
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
-cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE="$build_type" -DSOMA_SANITIZE="$sanitize"
-cmake --build "$build_dir" -j"$(nproc)"
+# clang compiles this tree in 60% of GCC's time (docs/building.md); CXX=g++ still works.
+CXX=${CXX:-clang++} cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE="$build_type" -DSOMA_SANITIZE="$sanitize" "${cmake_options[@]}"
+cmake --build "$build_dir" -j"$(nproc)" "${targets[@]}"

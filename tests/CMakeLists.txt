@@ -10,3 +10,12 @@ endforeach()
 if(SOMA_BENCH)
   add_subdirectory(bench)
 endif()
+
+# The suites and programs that include OpenVDB reuse the library's precompiled header.
+foreach(target apt_tests cass_tests clean_tests hw_tests hw_nodes_tests landmarks_tests validate_tests
+               nodes_tests segment_tests stats_node_tests bench_apt bench_pipeline bench_scan bench_remesh
+               bench_poisson_solve remesh_tool bench_fastmarch bench_filter bench_cass_bodies bench_geodesics)
+  if(TARGET ${target})
+    soma_use_pch(${target})
+  endif()
+endforeach()

@@ -40,7 +40,8 @@ struct PixelRandom {
     /// Standard normal by Box-Muller, redrawn beyond 3 SD (a scanner's stated accuracy bound).
     double truncatedNormal() {
         for (;;) {
-            double g = std::sqrt(-2 * std::log(uniform())) * std::cos(2 * kPi * uniform());
+            double radius = std::sqrt(-2 * std::log(uniform())); // drawn first: operand order is unspecified
+            double g = radius * std::cos(2 * kPi * uniform());
             if (std::abs(g) <= 3) return g;
         }
     }
@@ -59,14 +60,24 @@ struct Registration {
     Vec3 apply(const Vec3& p) const { return rotation * (p - centre) + centre + translation; }
 };
 
+/// Three standard normals, drawn z first: the order GCC evaluated Vec3's constructor arguments
+/// in before the draw was sequenced (the order of arguments is unspecified, and clang takes x
+/// first), so that every compiler gives the scans GCC gave.
+Vec3 engineNormal3(std::mt19937_64& engine) {
+    double z = engineNormal(engine);
+    double y = engineNormal(engine);
+    double x = engineNormal(engine);
+    return Vec3(x, y, z);
+}
+
 Registration drawRegistration(std::mt19937_64& engine, const ScannerParameters& sp, const Vec3& centre, double reach,
                               double& bound) {
-    Vec3 axis(engineNormal(engine), engineNormal(engine), engineNormal(engine));
+    Vec3 axis = engineNormal3(engine);
     double angle = sp.registrationRotationDeg * kPi / 180 * engineNormal(engine);
     Registration r;
     if (axis.length() > 1e-9) r.rotation = openvdb::math::rotation<openvdb::Mat3d>(axis.unit(), angle);
     r.centre = centre;
-    r.translation = Vec3(engineNormal(engine), engineNormal(engine), engineNormal(engine)) * sp.registrationTranslation;
+    r.translation = engineNormal3(engine) * sp.registrationTranslation;
     bound = r.translation.length() + std::abs(angle) * reach;
     return r;
 }

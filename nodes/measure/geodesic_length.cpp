@@ -300,7 +300,9 @@ Leg distanceMapLeg(const SurfaceGraph& g, const TriangleSoup& s, std::uint32_t f
         if (double c = d[u] + step; c < d[w]) d[w] = c, previous[w] = u, jumped[w] = jump, front.push({c, w});
     };
     while (!front.empty()) {
-        auto [du, u] = front.top();
+        // Not a structured binding: C++17 lambdas cannot capture one (clang refuses).
+        const double du = front.top().first;
+        const std::size_t u = front.top().second;
         front.pop();
         if (settled[u] || du > d[u]) continue;
         settled[u] = true;

@@ -119,8 +119,8 @@ TEST(Filter, BoxAndGaussianAreBitForBitOpenVdbsToolsFilter) {
     std::mt19937 rng(5);
     std::uniform_real_distribution<float> value(0.0f, 1.0f);
     std::uniform_int_distribution<int> at(-20, 27);
-    for (int n = 0; n < 3000; ++n) grid.tree().setValue(openvdb::Coord(at(rng), at(rng), at(rng)), value(rng));
-    for (int n = 0; n < 500; ++n) grid.tree().setValueOff(openvdb::Coord(at(rng), at(rng), at(rng)), value(rng));
+    for (int n = 0; n < 3000; ++n) grid.tree().setValue(openvdb::Coord{at(rng), at(rng), at(rng)}, value(rng));
+    for (int n = 0; n < 500; ++n) grid.tree().setValueOff(openvdb::Coord{at(rng), at(rng), at(rng)}, value(rng));
     grid.tree().addTile(1, openvdb::Coord(128, 0, 0), 0.25f, false);
     for (int x = 120; x < 128; ++x) grid.tree().setValue(openvdb::Coord(x, 3, 4), value(rng));
     for (vdb::FilterKind kind : {vdb::FilterKind::Mean, vdb::FilterKind::Gaussian})
