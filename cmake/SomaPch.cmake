@@ -16,6 +16,8 @@ if(SOMA_PCH)
     <algorithm> <array> <cmath> <functional> <map> <memory> <string> <unordered_map> <vector>)
   # A header that cannot be used (flags differ) is reported instead of silently parsed again.
   target_compile_options(soma_pch PUBLIC -Winvalid-pch)
+  # A header without a timestamp has the same bytes every build, so ccache can match it.
+  target_compile_options(soma_pch PRIVATE $<$<CXX_COMPILER_ID:Clang>:SHELL:-Xclang -fno-pch-timestamp>)
 endif()
 
 # soma_use_pch(TARGET): TARGET reuses soma_pch's precompiled header. Only for targets whose

@@ -1,6 +1,7 @@
 # The engine: knows no geometry.
 add_library(soma_graph STATIC
-  atomic_file.cpp cache.cpp cli.cpp evaluator.cpp hash.cpp keys.cpp node.cpp params.cpp pipeline.cpp value.cpp)
+  atomic_file.cpp cache.cpp cli.cpp evaluator.cpp hash.cpp keys.cpp node.cpp params.cpp pipeline.cpp
+  run_record.cpp value.cpp)
 target_include_directories(soma_graph PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(soma_graph PUBLIC TBB::tbb nlohmann_json::nlohmann_json
                       PRIVATE yaml-cpp CLI11::CLI11 xxhash::xxhash)

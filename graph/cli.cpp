@@ -2,6 +2,8 @@
 
 #include "graph/atomic_file.h"
 #include "graph/evaluator.h"
+#include "graph/hash.h"
+#include "graph/run_record.h"
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -11,7 +13,9 @@
 #include <atomic>
 #include <csignal>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
+#include <set>
 #include <sstream>
 
 namespace soma::graph {
@@ -133,26 +137,42 @@ std::vector<PortRef> parseTargets(const Pipeline& pipeline, const std::vector<st
 }
 
 // Each result file is written beside its final name and renamed, so a failure mid-way never
-// leaves a half-written result or destroys the previous one.
-std::vector<fs::path> writeResults(const RunResult& result, const Registries& registries, const fs::path& dir) {
+// leaves a half-written result or destroys the previous one. Files of an earlier run that this
+// run does not write again move to stale/ first (run_record.h). Returns file name -> output.
+std::map<std::string, std::string> writeResults(const RunResult& result, const Registries& registries,
+                                                const fs::path& dir, const std::string& runId) {
     fs::create_directories(dir);
     fs::path staging = uniqueTempName(dir, ".staging");
     fs::create_directories(staging);
-    std::vector<fs::path> written;
+    std::map<std::string, std::string> written;
     try {
         for (const auto& [name, value] : result.values) {
             const ValueType& type = *registries.values.find(value->typeName());
-            for (const std::string& file : type.save(*value, staging, name)) {
-                fs::rename(staging / file, dir / file);
-                written.push_back(dir / file);
-            }
+            for (const std::string& file : type.save(*value, staging, name)) written[file] = name;
         }
+        std::set<std::string> keep;
+        for (const auto& [file, output] : written) keep.insert(file);
+        keep.insert(staging.filename().string());
+        retireEarlierResults(dir, keep, runId);
+        for (const auto& [file, output] : written) fs::rename(staging / file, dir / file);
     } catch (...) {
         fs::remove_all(staging);
         throw;
     }
     fs::remove_all(staging);
     return written;
+}
+
+// run.json: what made the folder's files (run_record.h).
+json runRecord(const std::string& id, const Pipeline& pipeline, const CommonOptions& common, const std::string& started) {
+    json overrides = json::array();
+    for (const Override& o : common.overrides()) overrides.push_back(o.key + "=" + o.value);
+    return {{"id", id},
+            {"pipeline", {{"name", pipeline.name}, {"file", fs::absolute(pipeline.file).lexically_normal().string()},
+                          {"xxh3_128", hashFile(pipeline.file).hex()}}},
+            {"overrides", overrides},
+            {"started", started},
+            {"outputs", json::object()}};
 }
 
 int commandRun(const Registries& registries, const CommonOptions& common, const std::string& file,
@@ -171,24 +191,42 @@ int commandRun(const Registries& registries, const CommonOptions& common, const 
     options.onEvent = [&](const NodeEvent& e) { logger(e); };
     options.cancel = &gCancel;
     std::signal(SIGINT, onInterrupt);
+    const std::string runId = newRunId();
+    json record = runRecord(runId, pipeline, common, utcNow());
+    for (const std::string& t : targetTexts) record["targets"].push_back(t);
+    const fs::path dir = fs::path(resultsDir) / pipeline.name;
     auto start = std::chrono::steady_clock::now();
     RunResult result = evaluator.run(options);
     double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (!result.ok) {
         std::cerr << "error: " << result.error << "\n";
+        // Nothing of an earlier run may pass for this run's result.
+        if (auto stale = retireEarlierResults(dir, {}, runId))
+            std::cerr << "note: the earlier results in " << dir.string() << " moved to " << stale->string() << "\n";
+        record.update({{"finished", utcNow()}, {"status", "failed"}, {"error", result.error}});
+        writeRunRecord(dir, record);
         return kExitNodeFailed;
     }
-    std::vector<fs::path> written = writeResults(result, registries, fs::path(resultsDir) / pipeline.name);
+    std::map<std::string, std::string> written = writeResults(result, registries, dir, runId);
+    for (const auto& [name, output] : written) {
+        std::size_t dot = output.find('.');
+        const NodeKey& key = evaluator.keys().at(output.substr(0, dot));
+        auto hash = key.outputs.find(output.substr(dot + 1));
+        record["outputs"][name] = {{"output", output}, {"key", hash == key.outputs.end() ? "" : hash->second.hex()}};
+    }
+    record.update({{"finished", utcNow()}, {"status", "ok"}, {"seconds", seconds}});
+    writeRunRecord(dir, record);
     if (common.jsonLog) {
-        json summary = {{"pipeline", pipeline.name}, {"seconds", seconds}, {"results", json::array()}, {"nodes", json::object()}};
-        for (const fs::path& p : written) summary["results"].push_back(p.string());
+        json summary = {{"pipeline", pipeline.name}, {"run", runId}, {"seconds", seconds}, {"results", json::array()},
+                        {"nodes", json::object()}};
+        for (const auto& [name, output] : written) summary["results"].push_back((dir / name).string());
         for (const auto& [id, report] : result.nodes)
             summary["nodes"][id] = {{"state", nodeStateName(report.state)}, {"seconds", report.seconds}};
         std::cout << summary.dump(1) << "\n";
     } else if (!common.quiet) {
         std::printf("%s: %zu computed, %zu from cache, %.3f s\n", pipeline.name.c_str(), result.count(NodeState::Computed),
                     result.count(NodeState::DiskHit) + result.count(NodeState::MemoryHit), seconds);
-        for (const fs::path& p : written) std::printf("  %s\n", p.c_str());
+        for (const auto& [name, output] : written) std::printf("  %s\n", (dir / name).c_str());
     }
     return 0;
 }
@@ -250,8 +288,27 @@ void explainChanges(const json& now, const json& before, const Pipeline& pipelin
     }
 }
 
+// Which run wrote the node's outputs into the results folder, and whether they are this key's.
+void explainResults(const fs::path& dir, const std::string& id, const NodeKey& key) {
+    std::ifstream in(dir / "run.json");
+    json record = json::parse(in, nullptr, /*allow_exceptions=*/false);
+    if (!record.is_object()) return;
+    for (const auto& [name, output] : record.value("outputs", json::object()).items()) {
+        std::string ref = output.value("output", "");
+        if (ref.rfind(id + ".", 0) != 0) continue;
+        auto hash = key.outputs.find(ref.substr(id.size() + 1));
+        bool current = hash != key.outputs.end() && hash->second.hex() == output.value("key", "");
+        std::cout << "  result " << (dir / name).string() << ": run " << record.value("id", "?") << " ("
+                  << record.value("finished", "?") << "), " << (current ? "this key" : "another key: run again to update it")
+                  << "\n";
+    }
+    if (record.value("status", "") == "failed")
+        std::cout << "  the last run into " << dir.string() << " (" << record.value("id", "?") << ") failed: "
+                  << record.value("error", "") << "\n";
+}
+
 int commandExplain(const Registries& registries, const CommonOptions& common, const std::string& file,
-                   const std::string& id) {
+                   const std::string& id, const std::string& resultsDir) {
     Pipeline pipeline = loadPipeline(file, registries.nodes, common.overrides());
     const NodeInstance* node = pipeline.find(id);
     if (!node) {
@@ -270,6 +327,7 @@ int commandExplain(const Registries& registries, const CommonOptions& common, co
         std::cout << "  input " << port << " <- " << input["from"].get<std::string>() << " " << input["key"].get<std::string>() << "\n";
     for (const auto& [port, hash] : key.outputs)
         std::cout << "  output " << port << " " << hash.hex() << (disk.contains(hash) ? " cached" : " not cached") << "\n";
+    explainResults(fs::path(resultsDir) / pipeline.name, id, key);
     std::string state = cacheState(*node, key, disk);
     std::cout << "state: " << state << "\n";
     if (state == "cached" || state == "sink") return 0;
@@ -332,6 +390,23 @@ int commandCache(const CommonOptions& common, const std::string& action, const s
     return 0;
 }
 
+// "made by run ..." for a file a `soma run` wrote (its run.json lists it), or nothing.
+std::string madeBy(const fs::path& file) {
+    std::optional<json> record = runRecordFor(file);
+    if (!record) return "";
+    std::ostringstream out;
+    const json& output = (*record)["outputs"][file.filename().string()];
+    out << "made by run " << record->value("id", "?") << " of " << (*record)["pipeline"].value("file", "?") << " ("
+        << record->value("status", "?") << ", " << record->value("started", "?") << " to " << record->value("finished", "?")
+        << "), output " << output.value("output", "?") << ", cache key " << output.value("key", "?");
+    std::string overrides;
+    for (const json& o : record->value("overrides", json::array())) overrides += " --set " + o.get<std::string>();
+    out << (overrides.empty() ? "" : ", with" + overrides) << "\n";
+    if (file.parent_path().parent_path().filename() == "stale")
+        out << "stale: a later run of the same folder did not produce this file again\n";
+    return out.str();
+}
+
 int commandInspect(const Registries& registries, const std::string& file) {
     std::string ext = fs::path(file).extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
@@ -343,6 +418,7 @@ int commandInspect(const Registries& registries, const std::string& file) {
         return kExitUsage;
     }
     std::cout << it->second(file);
+    std::cout << madeBy(file);
     return 0;
 }
 
@@ -416,6 +492,7 @@ int runCli(int argc, char** argv, const Registries& registries) {
     CLI::App* explain = app.add_subcommand("explain", "show a node's key components and why it is stale");
     explain->add_option("pipeline", file, "pipeline YAML file")->required();
     explain->add_option("node", node, "node id")->required();
+    explain->add_option("--results", resultsDir, "the folder `soma run --results` wrote to (default results)");
     addCommon(explain, common, true);
 
     CLI::App* inspect = app.add_subcommand("inspect", "describe a .vdb grid file or a mesh");
@@ -443,7 +520,7 @@ int runCli(int argc, char** argv, const Registries& registries) {
     try {
         if (*run) return commandRun(registries, common, file, targets, jobs, memoryMb, resultsDir);
         if (*graph) return commandGraph(registries, common, file, dot);
-        if (*explain) return commandExplain(registries, common, file, node);
+        if (*explain) return commandExplain(registries, common, file, node, resultsDir);
         if (*inspect) return commandInspect(registries, file);
         if (*cache) return commandCache(common, action, maxSize);
         for (const auto& [name, sub] : extras)

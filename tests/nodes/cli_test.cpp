@@ -4,6 +4,7 @@
 #include "vdb/grid_io.h"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <fcntl.h>
 #include <signal.h>
@@ -13,6 +14,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <thread>
 
@@ -172,6 +174,67 @@ TEST_F(Cli, ExitCodesSayWhatWentWrong) {
     Output missing = soma("run missing.yaml --cache c");
     EXPECT_EQ(missing.rc, 2);
     EXPECT_NE(missing.err.find("missing.yaml:3:42: error: node 'm': cannot read file"), std::string::npos) << missing.err;
+}
+
+// Files in a results folder's top level: name -> content.
+std::map<std::string, std::string> topFiles(const fs::path& folder) {
+    std::map<std::string, std::string> files;
+    for (const auto& e : fs::directory_iterator(folder))
+        if (e.is_regular_file()) files[e.path().filename().string()] = slurp(e.path());
+    return files;
+}
+
+TEST_F(Cli, FailedRunMovesTheEarlierResultsToStaleAndRecordsItsError) {
+    ASSERT_EQ(soma("run p.yaml --cache c").rc, 0);
+    fs::copy_file(dir / "results/roundtrip/surface.mesh.ply", dir / "good.ply");
+    std::ofstream(dir / "broken.ply") << "ply\nformat binary_little_endian 1.0\nelement vertex 100\nproperty float x\n"
+                                         "property float y\nproperty float z\nend_header\n\x01\x02";
+    std::ofstream(dir / "q.yaml") << "pipeline: q\nparams: {path: good.ply}\nnodes:\n"
+                                     "  m: {type: io.read_mesh, params: {path: \"${path}\"}}\n"
+                                     "  sdf: {type: vdb.mesh_to_sdf, in: {mesh: m.mesh}, params: {voxel: 0.02}}\n"
+                                     "outputs: [m.mesh, sdf.sdf]\n";
+    ASSERT_EQ(soma("run q.yaml --cache c").rc, 0);
+    const fs::path results = dir / "results/q";
+    std::map<std::string, std::string> good = topFiles(results);
+    ASSERT_EQ(good.size(), 3u) << "two outputs and run.json";
+    nlohmann::json first = nlohmann::json::parse(good.at("run.json"));
+    EXPECT_EQ(first["status"], "ok");
+    EXPECT_EQ(first["overrides"].size(), 0u);
+    ASSERT_EQ(first["outputs"].size(), 2u);
+    for (const auto& [file, output] : first["outputs"].items()) {
+        EXPECT_TRUE(good.count(file)) << file;
+        EXPECT_EQ(output["key"].get<std::string>().size(), 32u) << file;
+    }
+
+    Output failed = soma("run q.yaml --cache c --set path=broken.ply");
+    ASSERT_EQ(failed.rc, 1) << failed.err;
+    std::map<std::string, std::string> after = topFiles(results);
+    ASSERT_EQ(after.size(), 1u) << "only the failed run's record is left beside stale/";
+    nlohmann::json record = nlohmann::json::parse(after.at("run.json"));
+    EXPECT_EQ(record["status"], "failed");
+    EXPECT_NE(record["error"].get<std::string>().find("broken.ply"), std::string::npos) << record.dump();
+    EXPECT_EQ(record["overrides"][0], "path=broken.ply");
+    EXPECT_NE(failed.err.find("moved to"), std::string::npos) << failed.err;
+    // Nothing is lost: the good run's files and record, byte for byte, in stale/<its id>/.
+    const fs::path stale = results / "stale" / first["id"].get<std::string>();
+    EXPECT_EQ(topFiles(stale), good);
+
+    Output inspect = soma("inspect '" + (stale / "m.mesh.ply").string() + "'");
+    EXPECT_EQ(inspect.rc, 0) << inspect.err;
+    EXPECT_NE(inspect.out.find("made by run " + first["id"].get<std::string>()), std::string::npos) << inspect.out;
+    EXPECT_NE(inspect.out.find("stale:"), std::string::npos) << inspect.out;
+    Output explain = soma("explain q.yaml m --cache c");
+    EXPECT_NE(explain.out.find("failed"), std::string::npos) << explain.out;
+
+    // A good run again: its own files, the failed run's record in stale/ too (nothing else was its).
+    ASSERT_EQ(soma("run q.yaml --cache c").rc, 0);
+    EXPECT_EQ(topFiles(results).size(), 3u);
+    EXPECT_TRUE(fs::exists(results / "stale" / record["id"].get<std::string>() / "run.json"));
+    Output current = soma("explain q.yaml m --cache c");
+    EXPECT_NE(current.out.find("m.mesh.ply: run "), std::string::npos) << current.out;
+    EXPECT_NE(current.out.find("this key"), std::string::npos) << current.out;
+    Output edited = soma("explain q.yaml sdf --cache c --set sdf.voxel=0.03");
+    EXPECT_NE(edited.out.find("another key"), std::string::npos) << edited.out;
 }
 
 TEST_F(Cli, TwoProcessesOnOneCacheBothSucceedWithIdenticalResults) {
