@@ -5,3 +5,4 @@ add_library(soma_graph STATIC
 target_include_directories(soma_graph PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(soma_graph PUBLIC TBB::tbb nlohmann_json::nlohmann_json
                       PRIVATE yaml-cpp CLI11::CLI11 xxhash::xxhash)
+target_compile_definitions(soma_graph PRIVATE SOMA_VERSION="${PROJECT_VERSION}")

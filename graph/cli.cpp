@@ -511,6 +511,19 @@ int runCli(int argc, char** argv, const Registries& registries) {
         extras[name] = sub;
     }
 
+    app.set_version_flag("--version", std::string("soma ") + SOMA_VERSION);
+    // An unknown first word is a mistyped command: say so, rather than CLI11's "A subcommand is required".
+    if (argc > 1 && argv[1][0] != '-') {
+        std::vector<std::string> names;
+        for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) names.push_back(sub->get_name());
+        if (std::find(names.begin(), names.end(), argv[1]) == names.end()) {
+            std::string near = nearestName(argv[1], names), known;
+            for (const std::string& n : names) known += (known.empty() ? "" : ", ") + n;
+            std::cerr << "error: unknown command '" << argv[1] << "'" << (near.empty() ? "" : " (did you mean '" + near + "'?)")
+                      << "; commands: " << known << "\n";
+            return kExitUsage;
+        }
+    }
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

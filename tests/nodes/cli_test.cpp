@@ -237,6 +237,16 @@ TEST_F(Cli, FailedRunMovesTheEarlierResultsToStaleAndRecordsItsError) {
     EXPECT_NE(edited.out.find("another key"), std::string::npos) << edited.out;
 }
 
+TEST_F(Cli, VersionAndAnUnknownCommandAreAnswered) {
+    Output version = soma("--version");
+    EXPECT_EQ(version.rc, 0);
+    EXPECT_EQ(version.out.rfind("soma ", 0), 0u) << version.out;
+    Output typo = soma("runn p.yaml");
+    EXPECT_EQ(typo.rc, 2);
+    EXPECT_NE(typo.err.find("unknown command 'runn' (did you mean 'run'?)"), std::string::npos) << typo.err;
+    EXPECT_NE(typo.err.find("inspect"), std::string::npos) << typo.err;
+}
+
 TEST_F(Cli, TwoProcessesOnOneCacheBothSucceedWithIdenticalResults) {
     pid_t a = spawn({"run", "p.yaml", "--cache", "shared", "--results", "ra", "--quiet"});
     pid_t b = spawn({"run", "p.yaml", "--cache", "shared", "--results", "rb", "--quiet"});
