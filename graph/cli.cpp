@@ -293,7 +293,8 @@ void explainResults(const fs::path& dir, const std::string& id, const NodeKey& k
     std::ifstream in(dir / "run.json");
     json record = json::parse(in, nullptr, /*allow_exceptions=*/false);
     if (!record.is_object()) return;
-    for (const auto& [name, output] : record.value("outputs", json::object()).items()) {
+    const json outputs = record.value("outputs", json::object());
+    for (const auto& [name, output] : outputs.items()) {
         std::string ref = output.value("output", "");
         if (ref.rfind(id + ".", 0) != 0) continue;
         auto hash = key.outputs.find(ref.substr(id.size() + 1));
@@ -400,7 +401,8 @@ std::string madeBy(const fs::path& file) {
         << record->value("status", "?") << ", " << record->value("started", "?") << " to " << record->value("finished", "?")
         << "), output " << output.value("output", "?") << ", cache key " << output.value("key", "?");
     std::string overrides;
-    for (const json& o : record->value("overrides", json::array())) overrides += " --set " + o.get<std::string>();
+    const json given = record->value("overrides", json::array());
+    for (const json& o : given) overrides += " --set " + o.get<std::string>();
     out << (overrides.empty() ? "" : ", with" + overrides) << "\n";
     if (file.parent_path().parent_path().filename() == "stale")
         out << "stale: a later run of the same folder did not produce this file again\n";

@@ -7,7 +7,9 @@ cd "$(dirname "$0")/.."
 scripts/setup.sh --tests --build-dir build/asan --build-type Debug --sanitize
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=0}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1}
-ctest --test-dir build/asan --output-on-failure --timeout 1200 -j"$(nproc)" "$@"
+# Every test but the long suite's (label long; its fixed sample, long_sample, runs here):
+# scripts/run-long-tests.sh runs the rest.
+ctest --test-dir build/asan --output-on-failure --timeout 1200 -j"$(nproc)" -LE '^long$' "$@"
 
 launcher=()
 command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)

@@ -5,4 +5,10 @@ target_link_libraries(segment_tests PRIVATE soma_nodes nlohmann_json::nlohmann_j
 target_compile_definitions(segment_tests PRIVATE SOMA_SHARED_DATA="${SOMA_SHARED_DATA}" SOMA_BINARY="$<TARGET_FILE:soma>"
                            SOMA_PIPELINES="${PROJECT_SOURCE_DIR}/pipelines")
 add_dependencies(segment_tests soma)
-gtest_discover_tests(segment_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+soma_discover_tests(segment_tests PROPERTIES TIMEOUT 300
+  LONG TrunkPipeline.ScannedTrunkMatchesItsSourceWithinTheAllowances
+       TrunkPipeline.ScannedThighsKeepTheirSideWhereTheRemeshFusesThem
+       TrunkPipeline.ScannedTouchingThighsJoinWhereTheSourcesDo
+       HumanoidPhantom.TrunkDescriptorsWithinOnePercentOfClosedForm
+  SAMPLE FilePipeline.AScanFileGivesTheDefaultJobsSummaryOfTheSameScan
+         JmaptSkeleton.MakeHumanArmsTouchingTheTrunkFollowTheRigsArmBones)
