@@ -350,7 +350,7 @@ std::string htmlTable(const ReportTable& t)
 {
     std::ostringstream s;
     s << "<section id='" << escapeHtml(t.id) << "'><h2>" << escapeHtml(t.title)
-      << "</h2>\n<table>\n<thead><tr>";
+      << "</h2>\n<div class='scroll'><table>\n<thead><tr>";
     for (const auto& h : t.header) s << "<th>" << escapeHtml(h) << "</th>";
     s << "</tr></thead>\n<tbody>\n";
     for (const auto& r : t.rows) {
@@ -358,7 +358,7 @@ std::string htmlTable(const ReportTable& t)
         for (const auto& c : r) s << "<td>" << escapeHtml(shortNumber(c)) << "</td>";
         s << "</tr>\n";
     }
-    s << "</tbody></table>\n";
+    s << "</tbody></table></div>\n";
     if (!t.note.empty()) s << "<p class='note'>" << escapeHtml(t.note) << "</p>\n";
     s << "<p class='note'>Full precision: " << escapeHtml(t.id) << ".csv</p></section>\n";
     return s.str();
@@ -366,7 +366,8 @@ std::string htmlTable(const ReportTable& t)
 
 const char* kStyle =
     "body{font-family:sans-serif;margin:2em;color:#222;max-width:70em}"
-    "table{border-collapse:collapse;margin:0.5em 0}"
+    // A table wider than the window scrolls inside its box; the page itself never does.
+    ".scroll{overflow-x:auto;max-width:100%}table{border-collapse:collapse;margin:0.5em 0}"
     "th,td{border:1px solid #bbb;padding:0.2em 0.5em;text-align:right}"
     "th{background:#eee}td:first-child{text-align:left}"
     ".note{color:#555;font-size:0.9em}svg.plot{margin:0.5em 1em 0.5em 0}"

@@ -73,30 +73,77 @@ TEST(Report, CsvTablesKeepFullPrecision)
     EXPECT_TRUE(std::regex_search(first, std::regex(",0\\.[0-9]{6,},")));
 }
 
-TEST(Report, LoadsInHeadlessChromium)
+std::string findBrowser()
 {
     const char* candidates[] = {"chromium", "chromium-browser", "google-chrome"};
-    std::string browser;
     for (const char* c : candidates)
-        if (std::system((std::string("command -v ") + c + " >/dev/null 2>&1").c_str()) == 0) {
-            browser = c;
-            break;
-        }
+        if (std::system((std::string("command -v ") + c + " >/dev/null 2>&1").c_str()) == 0) return c;
+    return "";
+}
+
+// The page's DOM after the browser's parser and scripts ran, in a window `width` pixels wide.
+std::string dumpDom(const std::string& browser, const std::string& dir, const std::string& page, int width)
+{
+    const std::string dom = dir + "/dom.html";
+    const std::string cmd = "timeout 120 " + browser +
+                            " --headless --no-sandbox --disable-gpu --disable-background-networking"
+                            " --disable-component-update --disable-sync --no-first-run --window-size=" +
+                            std::to_string(width) + ",800 --user-data-dir=" + dir + "/profile --dump-dom file://" + page +
+                            " > " + dom + " 2> " + dir + "/chromium.log";
+    EXPECT_EQ(std::system(cmd.c_str()), 0) << "chromium failed; see " << dir << "/chromium.log";
+    std::ifstream in(dom);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+TEST(Report, WideTablesScrollInsideTheirBoxNotThePageAt1000Pixels)
+{
+    const std::string browser = findBrowser();
+    if (browser.empty()) GTEST_SKIP() << "headless check skipped: chromium not installed (apt-get install chromium)";
+    Report report("Twenty-eight measurements");
+    ReportTable wide;
+    wide.id = "wide";
+    wide.title = "One row, 28 columns";
+    std::vector<std::string> row;
+    for (int c = 0; c < 28; ++c) {
+        wide.header.push_back("measurement number " + std::to_string(c) + " [mm]");
+        row.push_back(std::to_string(1000.125 + c));
+    }
+    wide.rows.push_back(row);
+    report.addTable(wide);
+    const std::string dir = t::tempDir() + "/report_wide";
+    const std::string page = dir + "/report.html";
+    report.writeHtml(page);
+    // The measurement: the page's and the table's widths, written into the DOM by a script.
+    std::string html;
+    {
+        std::ifstream in(page);
+        std::stringstream ss;
+        ss << in.rdbuf();
+        html = ss.str();
+    }
+    const std::string probe = "<script>document.body.setAttribute('data-widths', document.documentElement.scrollWidth + ' ' + "
+                              "window.innerWidth + ' ' + document.querySelector('table').scrollWidth);</script>";
+    html.insert(html.find("</body>"), probe);
+    std::ofstream(dir + "/probe.html") << html;
+    const std::string dom = dumpDom(browser, dir, dir + "/probe.html", 1000);
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(dom, m, std::regex("data-widths=\"(\\d+) (\\d+) (\\d+)\""))) << dom.substr(0, 400);
+    const int pageWidth = std::stoi(m[1]), window = std::stoi(m[2]), table = std::stoi(m[3]);
+    EXPECT_EQ(window, 1000);
+    EXPECT_GT(table, window) << "the table must be wider than the window for this test to mean anything";
+    EXPECT_LE(pageWidth, window) << "the page scrolls sideways";
+}
+
+TEST(Report, LoadsInHeadlessChromium)
+{
+    const std::string browser = findBrowser();
     if (browser.empty()) GTEST_SKIP() << "headless check skipped: chromium not installed (apt-get install chromium)";
     const std::string dir = t::tempDir() + "/report_html";
     const std::string page = dir + "/report.html";
     validationReport().writeHtml(page);
-    const std::string dom = dir + "/dom.html";
-    const std::string cmd = "timeout 120 " + browser +
-                            " --headless --no-sandbox --disable-gpu --disable-background-networking"
-                            " --disable-component-update --disable-sync --no-first-run"
-                            " --user-data-dir=" + dir + "/profile --dump-dom file://" + page + " > " + dom +
-                            " 2> " + dir + "/chromium.log";
-    ASSERT_EQ(std::system(cmd.c_str()), 0) << "chromium failed; see " << dir << "/chromium.log";
-    std::ifstream in(dom);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    const std::string parsed = ss.str();
+    const std::string parsed = dumpDom(browser, dir, page, 1000);
     // The DOM comes back from the browser's parser: the plots are there as SVG elements.
     EXPECT_NE(parsed.find("<title>Waist girth"), std::string::npos);
     EXPECT_EQ(count(parsed, "<svg"), 2U);
