@@ -226,6 +226,11 @@ int commandRun(const Registries& registries, const CommonOptions& common, const 
     } else if (!common.quiet) {
         std::printf("%s: %zu computed, %zu from cache, %.3f s\n", pipeline.name.c_str(), result.count(NodeState::Computed),
                     result.count(NodeState::DiskHit) + result.count(NodeState::MemoryHit), seconds);
+        // The measured values first (one-row tables: summaries, with every flag and reason).
+        for (const auto& [output, value] : result.values)
+            if (std::string report = value->report(); !report.empty())
+                std::printf("%s:\n%s", output.c_str(), report.c_str());
+        std::printf("files (run %s):\n", runId.c_str());
         for (const auto& [name, output] : written) std::printf("  %s\n", (dir / name).c_str());
     }
     return 0;

@@ -318,6 +318,18 @@ std::string TableValue::summary() const {
     return fmt::format("{} rows, {} columns, {} missing", table_.rowCount(), table_.columnCount(), missing);
 }
 
+std::string TableValue::report() const {
+    if (table_.rowCount() != 1) return {};
+    std::string text;
+    for (const TableColumn& c : table_.columns()) {
+        bool missing = !c.isText && std::isnan(c.numbers[0]);
+        std::string cell = c.isText ? (c.texts[0].empty() ? "(none)" : c.texts[0])
+                           : missing ? "missing" : fmt::format("{:.4g}", c.numbers[0]);
+        text += fmt::format("  {:<26} {}{}{}\n", c.name, cell, c.unit.empty() || missing ? "" : " ", missing ? "" : c.unit);
+    }
+    return text;
+}
+
 graph::ValueType tableValueType() {
     graph::ValueType type;
     type.name = TableValue::kTypeName;
