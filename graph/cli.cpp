@@ -13,7 +13,6 @@
 #include <atomic>
 #include <csignal>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <set>
 #include <sstream>
@@ -152,7 +151,6 @@ std::map<std::string, std::string> writeResults(const RunResult& result, const R
         }
         std::set<std::string> keep;
         for (const auto& [file, output] : written) keep.insert(file);
-        keep.insert(staging.filename().string());
         retireEarlierResults(dir, keep, runId);
         for (const auto& [file, output] : written) fs::rename(staging / file, dir / file);
     } catch (...) {
@@ -295,9 +293,9 @@ void explainChanges(const json& now, const json& before, const Pipeline& pipelin
 
 // Which run wrote the node's outputs into the results folder, and whether they are this key's.
 void explainResults(const fs::path& dir, const std::string& id, const NodeKey& key) {
-    std::ifstream in(dir / "run.json");
-    json record = json::parse(in, nullptr, /*allow_exceptions=*/false);
-    if (!record.is_object()) return;
+    std::optional<json> found = readRunRecord(dir);
+    if (!found) return;
+    const json& record = *found;
     const json outputs = record.value("outputs", json::object());
     for (const auto& [name, output] : outputs.items()) {
         std::string ref = output.value("output", "");

@@ -22,19 +22,19 @@ std::string utcStamp(const char* format) {
     return text;
 }
 
-std::optional<json> readRecord(const fs::path& path) {
-    std::ifstream in(path);
-    if (!in) return std::nullopt;
-    json record = json::parse(in, nullptr, /*allow_exceptions=*/false);
-    if (!record.is_object()) return std::nullopt;
-    return record;
-}
-
 } // namespace
 
 std::string newRunId() { return utcStamp("%Y%m%dT%H%M%SZ") + "-" + std::to_string(::getpid()); }
 
 std::string utcNow() { return utcStamp("%Y-%m-%dT%H:%M:%SZ"); }
+
+std::optional<json> readRunRecord(const fs::path& dir) {
+    std::ifstream in(dir / "run.json");
+    if (!in) return std::nullopt;
+    json record = json::parse(in, nullptr, /*allow_exceptions=*/false);
+    if (!record.is_object()) return std::nullopt;
+    return record;
+}
 
 std::optional<fs::path> retireEarlierResults(const fs::path& dir, const std::set<std::string>& keep,
                                              const std::string& before) {
@@ -43,13 +43,12 @@ std::optional<fs::path> retireEarlierResults(const fs::path& dir, const std::set
     for (const fs::directory_entry& e : fs::directory_iterator(dir))
         if (e.is_regular_file() && !keep.count(e.path().filename().string()) && e.path().filename() != "run.json")
             earlier.push_back(e.path());
-    std::optional<json> record = readRecord(dir / "run.json");
+    std::optional<json> record = readRunRecord(dir);
     // Only a good run's record left: every file it names is being replaced, the new record
     // replaces it too. A failed run's record is kept: it says why the results went.
     bool failedRecord = record && record->value("status", "") == "failed";
     if (earlier.empty() && !failedRecord) return std::nullopt;
     if (fs::exists(dir / "run.json")) earlier.push_back(dir / "run.json");
-    if (earlier.empty()) return std::nullopt;
     std::string id = record ? record->value("id", std::string()) : std::string();
     if (id.empty() || id.find_first_of("/\\.") != std::string::npos) id = "unrecorded-" + before;
     fs::path stale = dir / "stale" / id;
@@ -66,7 +65,7 @@ void writeRunRecord(const fs::path& dir, const json& record) {
 }
 
 std::optional<json> runRecordFor(const fs::path& file) {
-    std::optional<json> record = readRecord(file.parent_path() / "run.json");
+    std::optional<json> record = readRunRecord(file.parent_path());
     if (!record || !record->contains("outputs") || !(*record)["outputs"].is_object()) return std::nullopt;
     if (!(*record)["outputs"].contains(file.filename().string())) return std::nullopt;
     return record;

@@ -38,6 +38,9 @@ std::optional<std::filesystem::path> retireEarlierResults(const std::filesystem:
                                                           const std::set<std::string>& keep,
                                                           const std::string& before);
 
+/// The record in `dir/run.json`, or nothing when there is none or it is not a JSON object.
+std::optional<nlohmann::json> readRunRecord(const std::filesystem::path& dir);
+
 /// Writes `record` as `dir/run.json` (atomically: readers see the old record or the new one).
 void writeRunRecord(const std::filesystem::path& dir, const nlohmann::json& record);
 

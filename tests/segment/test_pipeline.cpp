@@ -11,7 +11,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <sys/wait.h>
 #include <unistd.h>
 #include <filesystem>
@@ -78,14 +77,12 @@ TEST(TrunkPipeline, MakeHumanRunsColdThenWarmAfterAStepChange) {
     EXPECT_GT(hip, 0.85);
     EXPECT_LT(hip, 1.0);
     // The run says what it measured: the summary's cells, as in the file (4 significant digits).
-    char waistLine[64];
-    std::snprintf(waistLine, sizeof waistLine, " %.4g m\n", waist);
+    char waistLine[80];
+    std::snprintf(waistLine, sizeof waistLine, "\n  %-26s %.4g m\n", "waist_girth", waist);
     std::size_t at = cold.output.find("trunk.summary:\n");
     ASSERT_NE(at, std::string::npos) << cold.output;
-    std::size_t row = cold.output.find("  waist_girth ", at);
-    ASSERT_NE(row, std::string::npos) << cold.output;
-    EXPECT_EQ(cold.output.find(waistLine, row), cold.output.find('\n', row) - std::strlen(waistLine) + 1) << cold.output;
-    EXPECT_NE(cold.output.find("  reliable                   1\n", at), std::string::npos) << cold.output;
+    EXPECT_NE(cold.output.find(waistLine, at), std::string::npos) << waistLine << cold.output;
+    EXPECT_NE(cold.output.find("\n  reliable                   1\n", at), std::string::npos) << cold.output;
 
     SomaRun warm = runSoma(dir, "run p.yaml --cache cache --set trunk.step=10");
     ASSERT_EQ(warm.rc, 0) << warm.output;
