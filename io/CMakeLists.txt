@@ -11,7 +11,8 @@ set(SOMA_IO_SOURCES
     ply_reader.cpp
     stl_reader.cpp
     xyz_reader.cpp
-    csv_records.cpp)
+    csv_records.cpp
+    body_frame.cpp)
 
 add_library(soma_io STATIC ${SOMA_IO_SOURCES})
 target_include_directories(soma_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)

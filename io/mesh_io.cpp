@@ -2,6 +2,7 @@
 // results, units and up axis.
 
 #include "io/mesh_io.h"
+#include "io/body_frame.h"
 #include "io/parse_util.h"
 
 #include <spdlog/fmt/fmt.h>
@@ -112,20 +113,39 @@ void handleNonFinite(detail::ParsedMesh& parsed, const std::string& path, bool d
                  path, bad, droppedTriangles);
 }
 
-/// Metres and z up: scale, then for a y-up file rotate by +90 degrees about x,
-/// (x, y, z) -> (x, -z, y), which takes the file's up (+y) to +z and keeps handedness.
-void toMetresZUp(Mesh& mesh, const ReadOptions& options) {
-    const double scale = metresPer(options.units);
-    const bool yUp = options.up == UpAxis::Y;
-    const auto rotate = [yUp](Vec3f& v) {
-        if (yUp) v = {v[0], -v[2], v[1]};
-    };
+/// The proper rotation (determinant +1, so handedness and winding stay) that takes the file's
+/// up direction to +z: +y by +90 degrees about x, (x, y, z) -> (x, -z, y); +x by the cyclic
+/// permutation (y, z, x); the negative axes likewise with one more half turn.
+Vec3f rotateUpToZ(const Vec3f& v, UpAxis up) {
+    switch (up) {
+    case UpAxis::Y: return {v[0], -v[2], v[1]};
+    case UpAxis::NegY: return {v[0], v[2], -v[1]};
+    case UpAxis::X: return {v[1], v[2], v[0]};
+    case UpAxis::NegX: return {v[1], -v[2], -v[0]};
+    case UpAxis::NegZ: return {v[0], -v[1], -v[2]};
+    default: return v;
+    }
+}
+
+/// Metres and z up.
+void toMetresZUp(Mesh& mesh, LengthUnit units, UpAxis up) {
+    const double scale = metresPer(units);
     for (Vec3f& p : mesh.positions) {
         if (scale != 1.0)
             for (float& c : p) c = static_cast<float>(c * scale);
-        rotate(p);
+        p = rotateUpToZ(p, up);
     }
-    for (Vec3f& n : mesh.normals) rotate(n);
+    for (Vec3f& n : mesh.normals) n = rotateUpToZ(n, up);
+}
+
+/// The declared frame, or the guesses for what is Auto.
+FileFrame resolveFrame(const Mesh& mesh, const ReadOptions& options, const std::string& path) {
+    FileFrame frame;
+    frame.up = options.up, frame.units = options.units;
+    if (frame.up == UpAxis::Auto) frame.up = guessUpAxis(mesh, &frame.upReason, &frame.confident);
+    if (frame.units == LengthUnit::Auto)
+        frame.units = guessLengthUnit(extentAlong(mesh, frame.up), path, &frame.unitsReason);
+    return frame;
 }
 
 detail::ParsedMesh parseByExtension(std::string_view bytes, const std::string& path, const ReadOptions& options) {
@@ -142,21 +162,23 @@ detail::ParsedMesh parseByExtension(std::string_view bytes, const std::string& p
 
 } // namespace
 
-Mesh readMeshFromMemory(std::string_view bytes, const std::string& path, const ReadOptions& options) {
+Mesh readMeshFromMemory(std::string_view bytes, const std::string& path, const ReadOptions& options, FileFrame* frameOut) {
     if (bytes.empty()) fail(path, "empty file");
     detail::ParsedMesh parsed = parseByExtension(bytes, path, options);
     handleNonFinite(parsed, path, options.dropNonFinite);
     if (parsed.mesh.positions.empty()) fail(path, "no vertices");
-    toMetresZUp(parsed.mesh, options);
+    const FileFrame frame = resolveFrame(parsed.mesh, options, path);
+    toMetresZUp(parsed.mesh, frame.units, frame.up);
+    if (frameOut) *frameOut = frame;
     return std::move(parsed.mesh);
 }
 
-Mesh readMesh(const std::string& path, const ReadOptions& options) {
+Mesh readMesh(const std::string& path, const ReadOptions& options, FileFrame* frame) {
     const std::string ext = extensionOf(path);
     if (ext != "ply" && ext != "obj" && ext != "off" && ext != "stl" && ext != "xyz")
         failUnknownExtension(path, ext, ".ply, .obj, .off, .stl or .xyz"); // before touching the disk
     const FileBytes file(path);
-    return readMeshFromMemory(file.bytes(), path, options);
+    return readMeshFromMemory(file.bytes(), path, options, frame);
 }
 
 namespace {
@@ -222,7 +244,8 @@ LengthUnit parseLengthUnit(const std::string& name) {
     if (name == "cm") return LengthUnit::Centimetre;
     if (name == "dm") return LengthUnit::Decimetre;
     if (name == "m") return LengthUnit::Metre;
-    throw MeshIoError(fmt::format("unknown length unit '{}' (expected mm, cm, dm or m)", name));
+    if (name == "auto") return LengthUnit::Auto;
+    throw MeshIoError(fmt::format("unknown length unit '{}' (expected mm, cm, dm, m or auto)", name));
 }
 
 const char* lengthUnitName(LengthUnit unit) {
@@ -230,6 +253,7 @@ const char* lengthUnitName(LengthUnit unit) {
     case LengthUnit::Millimetre: return "mm";
     case LengthUnit::Centimetre: return "cm";
     case LengthUnit::Decimetre: return "dm";
+    case LengthUnit::Auto: return "auto";
     default: return "m";
     }
 }
@@ -239,14 +263,33 @@ double metresPer(LengthUnit unit) {
     case LengthUnit::Millimetre: return 0.001;
     case LengthUnit::Centimetre: return 0.01;
     case LengthUnit::Decimetre: return 0.1;
+    case LengthUnit::Auto: throw MeshIoError("units 'auto' have no scale until they are guessed from a body");
     default: return 1.0;
     }
 }
 
 UpAxis parseUpAxis(const std::string& name) {
-    if (name == "y" || name == "Y") return UpAxis::Y;
-    if (name == "z" || name == "Z") return UpAxis::Z;
-    throw MeshIoError(fmt::format("unknown up axis '{}' (expected y or z)", name));
+    std::string n;
+    for (char c : name) n += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (n == "auto") return UpAxis::Auto;
+    const bool negative = !n.empty() && n[0] == '-';
+    if (!n.empty() && (n[0] == '-' || n[0] == '+')) n.erase(0, 1);
+    if (n == "x") return negative ? UpAxis::NegX : UpAxis::X;
+    if (n == "y") return negative ? UpAxis::NegY : UpAxis::Y;
+    if (n == "z") return negative ? UpAxis::NegZ : UpAxis::Z;
+    throw MeshIoError(fmt::format("unknown up axis '{}' (expected x, y or z, optionally signed as -y, or auto)", name));
+}
+
+const char* upAxisName(UpAxis up) {
+    switch (up) {
+    case UpAxis::X: return "x";
+    case UpAxis::Y: return "y";
+    case UpAxis::Z: return "z";
+    case UpAxis::NegX: return "-x";
+    case UpAxis::NegY: return "-y";
+    case UpAxis::NegZ: return "-z";
+    default: return "auto";
+    }
 }
 
 } // namespace soma::io

@@ -20,22 +20,35 @@ public:
     using std::runtime_error::runtime_error;
 };
 
-enum class LengthUnit { Millimetre, Centimetre, Decimetre, Metre };
-enum class UpAxis { Y, Z };
+/// Auto: guessed from the body's height (io/body_frame.h).
+enum class LengthUnit { Millimetre, Centimetre, Decimetre, Metre, Auto };
+/// The file axis that points up (Y, Z, X: the positive direction); Auto: guessed from the
+/// body's shape (io/body_frame.h).
+enum class UpAxis { Y, Z, X, NegX, NegY, NegZ, Auto };
 
 struct ReadOptions {
     LengthUnit units = LengthUnit::Metre;  ///< units of the file's coordinates
-    UpAxis up = UpAxis::Z;                 ///< the file's up axis; output is always z up
+    UpAxis up = UpAxis::Z;                 ///< the file's up axis; output is always z up, right-handed
     bool dropNonFinite = false;            ///< drop NaN/inf vertices (with a warning) instead of failing
     std::vector<std::string> objGroups;    ///< OBJ only: keep only faces of these groups (empty: all)
 };
 
-/// Reads .ply, .obj, .off, .stl or .xyz (chosen by extension, case-insensitive).
-Mesh readMesh(const std::string& path, const ReadOptions& options = {});
+/// The units and up axis a read used: the declared ones, or the guesses for Auto and why.
+struct FileFrame {
+    LengthUnit units = LengthUnit::Metre;
+    UpAxis up = UpAxis::Z;
+    std::string unitsReason = "declared", upReason = "declared";
+    bool confident = true; ///< false: a guess had thin margins (see upReason)
+};
+
+/// Reads .ply, .obj, .off, .stl or .xyz (chosen by extension, case-insensitive); `frame`, when
+/// not null, receives the units and up axis used.
+Mesh readMesh(const std::string& path, const ReadOptions& options = {}, FileFrame* frame = nullptr);
 
 /// Same as readMesh on bytes already in memory; `path` picks the format and names the data in
 /// messages (used by the fuzzers and by callers that hold the file already).
-Mesh readMeshFromMemory(std::string_view bytes, const std::string& path, const ReadOptions& options = {});
+Mesh readMeshFromMemory(std::string_view bytes, const std::string& path, const ReadOptions& options = {},
+                        FileFrame* frame = nullptr);
 
 /// Writes .ply (binary little endian, all attributes), .obj or .stl (binary).
 /// Throws MeshIoError for an inconsistent mesh (attribute sizes, indices) or an unknown extension.
@@ -49,9 +62,11 @@ std::string writeMeshToMemory(const std::string& path, const Mesh& mesh);
 /// Readers do not call this: non-body meshes are fine to read.
 void checkBodyExtent(const Mesh& mesh, LengthUnit declared, const std::string& path);
 
-LengthUnit parseLengthUnit(const std::string& name); ///< "mm", "cm", "dm", "m"; throws otherwise
-const char* lengthUnitName(LengthUnit unit);         ///< "mm", "cm", "dm", "m"
-double metresPer(LengthUnit unit);
-UpAxis parseUpAxis(const std::string& name);         ///< "y" or "z" (either case); throws otherwise
+LengthUnit parseLengthUnit(const std::string& name); ///< "mm", "cm", "dm", "m", "auto"; throws otherwise
+const char* lengthUnitName(LengthUnit unit);         ///< "mm", "cm", "dm", "m", "auto"
+double metresPer(LengthUnit unit);                   ///< throws for Auto
+/// "x", "y", "z", each with an optional sign ("-y", "+z"), or "auto" (any case); throws otherwise.
+UpAxis parseUpAxis(const std::string& name);
+const char* upAxisName(UpAxis up);                   ///< "x", "y", "z", "-x", "-y", "-z", "auto"
 
 } // namespace soma::io

@@ -1,15 +1,16 @@
-# The default job on a scan file of your own: a scanner's export (PLY, OBJ, OFF, STL or XYZ) with
-# its length unit and up axis, cleaned, remeshed watertight, segmented into head, trunk, arms and
-# legs, and measured along the trunk axis, as pipelines/anthropometry.yaml does for the built-in
+# The default job on a scan file of your own: a scanner's export (PLY, OBJ, OFF, STL or XYZ) in
+# its length unit and up axis (guessed from the body unless given), cleaned, remeshed watertight,
+# segmented into head, trunk, arms and legs, and measured along the trunk axis, as pipelines/anthropometry.yaml does for the built-in
 # virtual subject. The subject stands on the floor, facing anywhere; a floor patch may be there.
-#   soma run pipelines/anthropometry_file.yaml --set scan=my_scan.ply units=mm up=z
+#   soma run pipelines/anthropometry_file.yaml --set scan=my_scan.ply            # units and up guessed (scan.frame says how)
+#   soma run pipelines/anthropometry_file.yaml --set scan=my_scan.ply units=mm up=-y
 #   soma run pipelines/anthropometry_file.yaml --set scan=base.obj units=dm up=y groups=body   # MakeHuman
 pipeline: anthropometry_file
-params: {scan: scan.ply, units: mm, up: z, groups: "", voxel: 0.005, step: 5}
+params: {scan: scan.ply, units: auto, up: auto, groups: "", voxel: 0.005, step: 5}
 nodes:
   scan:   {type: acquire.file, params: {path: "${scan}", units: "${units}", up: "${up}", groups: "${groups}"}}
   clean:  {type: clean.scan, in: {mesh: scan.mesh}}
   remesh: {type: remesh.poisson, in: {mesh: clean.mesh}, params: {voxel: "${voxel}"}}
   body:   {type: segment.body, in: {mesh: remesh.mesh, floor: clean.report}}
   trunk:  {type: measure.trunk_profiles, in: {body: body.segments, frame: body.frame}, params: {step: "${step}"}}
-outputs: [trunk.summary, trunk.profile, trunk.plot, body.segments, body.stick, body.landmarks, body.frame]
+outputs: [scan.frame, trunk.summary, trunk.profile, trunk.plot, body.segments, body.stick, body.landmarks, body.frame]

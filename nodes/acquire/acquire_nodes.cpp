@@ -2,8 +2,10 @@
 #include "nodes/register.h"
 #include "nodes/values/landmarks_value.h"
 #include "nodes/values/mesh_value.h"
+#include "nodes/values/table_value.h"
 
 #include "hw/device.h"
+#include "io/mesh_io.h"
 #include "hw/subjects/ansur.h"
 #include "hw/subjects/body.h"
 #include "hw/subjects/mesh_subjects.h"
@@ -152,9 +154,20 @@ void declareVirtual(NodeBuilder& b) {
     b.integer("seed", 7).range(0, 1e15).doc("noise, outliers and registration errors follow from it");
 }
 
+/// One row: the frame the file was read in, declared or guessed, and the height it gives.
+Table frameTable(const io::FileFrame& frame, const io::Mesh& scan) {
+    float lo = INFINITY, hi = -INFINITY;
+    for (const io::Vec3f& p : scan.positions) lo = std::min(lo, p[2]), hi = std::max(hi, p[2]);
+    Table table;
+    table.addText("units", {io::lengthUnitName(frame.units)}).addText("up", {io::upAxisName(frame.up)});
+    table.addNumbers("height", "m", {double(hi) - double(lo)});
+    table.addText("units_reason", {frame.unitsReason}).addText("up_reason", {frame.upReason});
+    return table;
+}
+
 void declareFile(NodeBuilder& b) {
-    b.doc("Reads a scanner's export (PLY, OBJ, OFF, STL, XYZ) as a scan: declared units and up axis, optional OBJ groups.")
-        .version(1)
+    b.doc("Reads a scanner's export (PLY, OBJ, OFF, STL, XYZ) as a scan: units and up axis declared or guessed from the body.")
+        .version(2) // units and up guessed by default (docs/CHANGES.md)
         .compute([](ComputeContext& ctx) {
             io::ReadOptions options;
             options.units = io::parseLengthUnit(ctx.params().text("units"));
@@ -162,15 +175,20 @@ void declareFile(NodeBuilder& b) {
             std::stringstream groups(ctx.params().text("groups"));
             for (std::string g; std::getline(groups, g, ',');)
                 if (!g.empty()) options.objGroups.push_back(g);
-            hw::FileDevice device(ctx.path("path").string(), options);
-            hw::Acquisition a = device.acquire();
-            io::checkBodyExtent(a.scan, options.units, ctx.path("path").string());
-            ctx.setOutput("mesh", std::make_shared<MeshValue>(std::move(a.scan)));
+            const std::string path = ctx.path("path").string();
+            io::FileFrame frame;
+            io::Mesh scan = io::readMesh(path, options, &frame);
+            io::checkBodyExtent(scan, frame.units, path);
+            if (!frame.confident) ctx.warn(path + ": up axis " + frame.upReason);
+            ctx.setOutput("frame", std::make_shared<TableValue>(frameTable(frame, scan)));
+            ctx.setOutput("mesh", std::make_shared<MeshValue>(std::move(scan)));
         });
     b.output("mesh", "Mesh").doc("the scan, metres, z up");
+    b.output("frame", "Table").doc("one row: units, up (as used), height [m], units_reason, up_reason ('declared' or how it was guessed)");
     b.path("path").doc("scan file; its content enters the cache key");
-    b.choice("units", "mm", {"mm", "cm", "dm", "m"}).doc("length unit of the file (body scanners mostly write mm)");
-    b.choice("up", "z", {"y", "z"}).doc("the file's up axis");
+    b.choice("units", "auto", {"auto", "mm", "cm", "dm", "m"}).doc("length unit of the file; auto: the one that makes the body's height a stature");
+    b.choice("up", "auto", {"auto", "x", "y", "z", "-x", "-y", "-z"})
+        .doc("the file's up axis; auto: the axis the surface spreads most along, signed by where its centre lies");
     b.text("groups", "").doc("OBJ only: comma-separated groups to keep (e.g. body)");
 }
 

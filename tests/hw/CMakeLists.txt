@@ -7,7 +7,7 @@ target_compile_definitions(hw_tests PRIVATE SOMA_SHARED_DATA="${_soma_hw_shared}
 gtest_discover_tests(hw_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 # The acquire nodes and the Landmarks value need the node library; the scan defects test cleans with soma_clean.
-add_executable(hw_nodes_tests test_acquire_nodes.cpp test_scan_defects.cpp)
+add_executable(hw_nodes_tests test_acquire_nodes.cpp test_scan_defects.cpp test_file_frame.cpp)
 target_link_libraries(hw_nodes_tests PRIVATE soma_nodes GTest::gtest_main)
 target_compile_definitions(hw_nodes_tests PRIVATE SOMA_SHARED_DATA="${_soma_hw_shared}")
 gtest_discover_tests(hw_nodes_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

@@ -10,7 +10,8 @@ add_executable(io_tests
     test_off_stl_xyz.cpp
     test_ply.cpp
     test_shared_data.cpp
-    test_units.cpp)
+    test_units.cpp
+    test_body_frame.cpp)
 target_link_libraries(io_tests PRIVATE soma_io GTest::gtest_main)
 
 # The shared data sit beside the repository (../shared/data), never inside it.

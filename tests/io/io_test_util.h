@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
@@ -73,6 +74,36 @@ inline void expectSameMesh(const Mesh& a, const Mesh& b) {
     EXPECT_EQ(a.gray, b.gray);
     EXPECT_EQ(a.labels, b.labels);
     EXPECT_EQ(a.scalars, b.scalars);
+}
+
+} // namespace soma::io::test
+
+namespace soma::io::test {
+
+/// The real meshes of other people (SCAPE, SHREC'07; ../shared/data/real/README.md):
+/// $SOMA_REAL_DATA, else ~/.cache/somagraph/real; "" when neither holds them.
+inline std::string realDataDir() {
+    namespace fs = std::filesystem;
+    if (const char* env = std::getenv("SOMA_REAL_DATA"); env && fs::is_directory(fs::path(env) / "scape")) return env;
+    if (const char* home = std::getenv("HOME"); home && fs::is_directory(fs::path(home) / ".cache/somagraph/real/scape"))
+        return (fs::path(home) / ".cache/somagraph/real").string();
+    return {};
+}
+
+#define REQUIRE_REAL_DATA(var)                                                                     \
+    const std::string var = ::soma::io::test::realDataDir();                                       \
+    if (var.empty()) GTEST_SKIP() << "real meshes absent ($SOMA_REAL_DATA or ~/.cache/somagraph/real): see ../shared/data/real/README.md"
+
+/// `p` (metres, z up) in the file frame that `up` names: the inverse of the reader's rotation.
+inline Vec3f toFileFrame(const Vec3f& p, UpAxis up) {
+    switch (up) {
+    case UpAxis::Y: return {p[0], p[2], -p[1]};
+    case UpAxis::NegY: return {p[0], -p[2], p[1]};
+    case UpAxis::X: return {p[2], p[0], p[1]};
+    case UpAxis::NegX: return {-p[2], p[0], -p[1]};
+    case UpAxis::NegZ: return {p[0], -p[1], -p[2]};
+    default: return p;
+    }
 }
 
 } // namespace soma::io::test

@@ -28,7 +28,7 @@ TEST(UpAxis, YUpFileIsRotatedToZUpKeepingHandedness) {
     EXPECT_EQ(m.normals[0], (Vec3f{0, 0, 1})) << "the file's up becomes +z";
     EXPECT_EQ(m.normals[1], (Vec3f{0, -1, 0})) << "normals rotate, they are not scaled";
     EXPECT_EQ(parseUpAxis("y"), UpAxis::Y);
-    EXPECT_THROW(parseUpAxis("x"), MeshIoError);
+    EXPECT_THROW(parseUpAxis("q"), MeshIoError);
 }
 
 Mesh segment(float length) {
