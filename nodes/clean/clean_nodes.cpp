@@ -28,6 +28,7 @@ clean::CleanOptions cleanOptions(const graph::Params& p) {
     o.radiusNeighbours = std::size_t(p.integer("radius_neighbours"));
     o.layerDistance = p.number("layer_distance");
     o.minComponentFraction = p.number("min_component_fraction");
+    o.orient = p.boolean("orient");
     o.denoiseIterations = int(p.integer("denoise_iterations"));
     o.denoiseFeatureDeg = p.number("denoise_feature_angle");
     o.expectBody = p.boolean("expect_body");
@@ -50,7 +51,7 @@ Table removalTable(const std::vector<clean::CleanStep>& steps) {
 void declareCleanScan(NodeBuilder& b) {
     b.doc("Removes floor, outliers, fragments and doubled layers from a scan; repairs duplicate vertices, degenerate "
           "and needle triangles, non-manifold edges and vertices; reports every removal.")
-        .version(3) // 2: a vertex welds to the lowest-index vertex within tolerance; 3: a doubled layer keeps its uncovered rest
+        .version(4) // pieces wound inward are turned outward (docs/CHANGES.md)
         .compute([](ComputeContext& ctx) {
             const io::Mesh& scan = ctx.input<MeshValue>("mesh")->mesh();
             clean::CleanResult result;
@@ -78,6 +79,7 @@ void declareCleanScan(NodeBuilder& b) {
     b.integer("radius_neighbours", 3).range(0, 64).doc("fewer neighbours within outlier_radius: outlier (0: off)");
     b.number("layer_distance", 0.002).range(0.0, 0.05).unit("m").doc("a component this close to a larger one is a doubled layer");
     b.number("min_component_fraction", 0.01).range(0.0, 1.0).doc("components smaller than this share of the largest are removed");
+    b.boolean("orient", true).doc("re-wind triangles to agree within each piece and turn every piece outward (ray visibility)");
     b.integer("denoise_iterations", 0).range(0, 20).doc("bilateral denoising passes (0: off)");
     b.number("denoise_feature_angle", 30.0).range(0.0, 180.0).unit("deg").doc("neighbours whose normals differ more are not averaged");
     b.boolean("expect_body", true).doc("fail unless the scan is body sized (0.3-2.6 m): catches wrong units");

@@ -1,4 +1,5 @@
 #include "nodes/clean/scan_cleaning.h"
+#include "nodes/clean/orientation.h"
 
 #include "io/mesh_io.h"
 #include "io/mesh_topology.h"
@@ -7,6 +8,7 @@
 #include "nodes/clean/surface_distance.h"
 
 #include <Eigen/Eigenvalues>
+#include <fmt/format.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -488,6 +490,13 @@ io::Mesh dropIsolatedVertices(const io::Mesh& mesh, CleanStep& step) {
     return removeVertices(mesh, used, step);
 }
 
+void orient(io::Mesh& mesh, CleanStep& step) {
+    const OrientationReport r = orientOutward(mesh);
+    step.note = fmt::format("{} triangles re-wound to agree with their neighbours; {} of {} pieces turned outward ({} triangles)",
+                            r.rewoundTriangles, r.flippedPieces, r.pieces, r.flippedTriangles);
+    if (r.undecidedPieces) step.note += fmt::format("; {} pieces without a vote kept as they were", r.undecidedPieces);
+}
+
 CleanStep namedStep(const char* name) {
     CleanStep s;
     s.step = name;
@@ -552,6 +561,7 @@ CleanResult cleanScan(const io::Mesh& scan, const CleanOptions& o, const std::fu
         mesh = removeLayersAndFragments(mesh, o, result.steps[li], result.steps[li + 1]);
         mesh = dropIsolatedVertices(mesh, step("isolated vertices"));
         mesh = splitNonManifoldVertices(mesh, step("non-manifold vertices"));
+        if (o.orient) orient(mesh, step("orientation"));
         if (o.denoiseIterations > 0) mesh = denoise(mesh, o, step("denoising"));
     }
     report(1.0, "done");

@@ -21,7 +21,9 @@
 ///               its vertices within layer_distance go, its uncovered rest stays
 ///  8. small components (fewer vertices than min_component_fraction x the largest)
 ///  9. non-manifold vertices (several triangle fans meeting at a point) are split, one copy per fan
-/// 10. optional feature-preserving denoising (bilateral filter along vertex normals)
+/// 10. orientation: winding made to agree within each piece, then each piece turned outward by
+///               ray visibility (orientation.h)
+/// 11. optional feature-preserving denoising (bilateral filter along vertex normals)
 
 #include "io/mesh.h"
 
@@ -56,6 +58,7 @@ struct CleanOptions {
     double layerDistance = 0.002;        ///< m
     double layerFraction = 0.8;          ///< share of a component's vertices near another one
     double minComponentFraction = 0.01;  ///< of the largest component's vertex count
+    bool orient = true;                  ///< step 10
     int denoiseIterations = 0;           ///< 0: off
     double denoiseFeatureDeg = 30;       ///< normals differing more than this are not averaged across
     /// Checks that the mesh is body sized (0.3-2.6 m): catches wrong units before any work.

@@ -1,0 +1,115 @@
+#include "hw/scanner/scan_export.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <random>
+#include <vector>
+
+namespace soma::hw {
+namespace {
+
+using io::Vec3f;
+
+Vec3f centroid(const io::Mesh& m, const io::Triangle& t) {
+    const Vec3f &a = m.positions[t[0]], &b = m.positions[t[1]], &c = m.positions[t[2]];
+    return {(a[0] + b[0] + c[0]) / 3, (a[1] + b[1] + c[1]) / 3, (a[2] + b[2] + c[2]) / 3};
+}
+
+double area(const io::Mesh& m, const io::Triangle& t) {
+    const Vec3f &a = m.positions[t[0]], &b = m.positions[t[1]], &c = m.positions[t[2]];
+    const double u[3] = {double(b[0]) - a[0], double(b[1]) - a[1], double(b[2]) - a[2]};
+    const double v[3] = {double(c[0]) - a[0], double(c[1]) - a[1], double(c[2]) - a[2]};
+    const double x = u[1] * v[2] - u[2] * v[1], y = u[2] * v[0] - u[0] * v[2], z = u[0] * v[1] - u[1] * v[0];
+    return 0.5 * std::sqrt(x * x + y * y + z * z);
+}
+
+double distance2(const Vec3f& a, const Vec3f& b) {
+    const double x = double(a[0]) - b[0], y = double(a[1]) - b[1], z = double(a[2]) - b[2];
+    return x * x + y * y + z * z;
+}
+
+/// `n` surface points drawn by area (triangle centroids).
+std::vector<Vec3f> drawSurfacePoints(const io::Mesh& m, int n, std::mt19937_64& rng) {
+    std::vector<double> cumulative(m.triangles.size());
+    double total = 0;
+    for (std::size_t i = 0; i < m.triangles.size(); ++i) cumulative[i] = total += area(m, m.triangles[i]);
+    std::uniform_real_distribution<double> u(0, total);
+    std::vector<Vec3f> points;
+    for (int k = 0; k < n; ++k) {
+        const std::size_t i = std::lower_bound(cumulative.begin(), cumulative.end(), u(rng)) - cumulative.begin();
+        points.push_back(centroid(m, m.triangles[std::min(i, m.triangles.size() - 1)]));
+    }
+    return points;
+}
+
+} // namespace
+
+ExportedScan exportScan(const io::Mesh& surface, const ExportDefects& d, std::uint64_t seed) {
+    std::mt19937_64 rng(seed);
+    ExportedScan out;
+    const std::size_t nt = surface.triangles.size();
+    // Holes: triangles whose centroid lies within a hole's radius of its centre go.
+    std::vector<char> keep(nt, 1);
+    const std::vector<Vec3f> holeCentres = drawSurfacePoints(surface, d.holes, rng);
+    std::uniform_real_distribution<double> logRadius(std::log(d.holeRadiusMin), std::log(std::max(d.holeRadiusMin, d.holeRadiusMax)));
+    for (const Vec3f& c : holeCentres) {
+        const double r = std::exp(logRadius(rng));
+        out.largestHoleRadius = std::max(out.largestHoleRadius, r);
+        for (std::size_t i = 0; i < nt; ++i)
+            if (keep[i] && distance2(centroid(surface, surface.triangles[i]), c) <= r * r) keep[i] = 0;
+    }
+    // Patches: each kept triangle joins its nearest seed; every patch gets its own vertices.
+    const int patches = std::max(1, d.patches);
+    const std::vector<Vec3f> seeds = drawSurfacePoints(surface, patches, rng);
+    std::vector<int> patchOf(nt, 0);
+    for (std::size_t i = 0; i < nt; ++i) {
+        const Vec3f c = centroid(surface, surface.triangles[i]);
+        double best = INFINITY;
+        for (int p = 0; p < patches; ++p)
+            if (const double d2 = distance2(c, seeds[p]); d2 < best) best = d2, patchOf[i] = p;
+    }
+    std::vector<int> order(patches);
+    std::iota(order.begin(), order.end(), 0);
+    std::shuffle(order.begin(), order.end(), rng);
+    std::vector<char> flipped(patches, 0);
+    std::size_t flips = d.flippedShare > 0 ? std::max<std::size_t>(1, std::size_t(d.flippedShare * patches)) : 0;
+    for (std::size_t k = 0; k < std::min<std::size_t>(flips, order.size()); ++k) flipped[order[k]] = 1;
+    out.flippedPatches = std::min<std::size_t>(flips, order.size());
+
+    const bool normals = d.keepNormals && surface.normals.size() == surface.positions.size();
+    for (int p = 0; p < patches; ++p) {
+        std::vector<std::uint32_t> remap(surface.positions.size(), UINT32_MAX);
+        for (std::size_t i = 0; i < nt; ++i) {
+            if (!keep[i] || patchOf[i] != p) continue;
+            io::Triangle t = surface.triangles[i];
+            for (std::uint32_t& v : t) {
+                if (remap[v] == UINT32_MAX) {
+                    remap[v] = std::uint32_t(out.mesh.positions.size());
+                    out.mesh.positions.push_back(surface.positions[v]);
+                    if (normals) {
+                        Vec3f n = surface.normals[v];
+                        if (flipped[p]) n = {-n[0], -n[1], -n[2]};
+                        out.mesh.normals.push_back(n);
+                    }
+                }
+                v = remap[v];
+            }
+            if (flipped[p]) std::swap(t[1], t[2]);
+            out.mesh.triangles.push_back(t);
+        }
+    }
+    return out;
+}
+
+io::Mesh toFileFrame(io::Mesh mesh, io::UpAxis up, io::LengthUnit units) {
+    const double scale = 1.0 / io::metresPer(units);
+    for (Vec3f& p : mesh.positions) {
+        p = io::turnZToUp(p, up);
+        for (float& c : p) c = static_cast<float>(c * scale);
+    }
+    for (Vec3f& n : mesh.normals) n = io::turnZToUp(n, up);
+    return mesh;
+}
+
+} // namespace soma::hw
