@@ -113,29 +113,15 @@ void handleNonFinite(detail::ParsedMesh& parsed, const std::string& path, bool d
                  path, bad, droppedTriangles);
 }
 
-/// The proper rotation (determinant +1, so handedness and winding stay) that takes the file's
-/// up direction to +z: +y by +90 degrees about x, (x, y, z) -> (x, -z, y); +x by the cyclic
-/// permutation (y, z, x); the negative axes likewise with one more half turn.
-Vec3f rotateUpToZ(const Vec3f& v, UpAxis up) {
-    switch (up) {
-    case UpAxis::Y: return {v[0], -v[2], v[1]};
-    case UpAxis::NegY: return {v[0], v[2], -v[1]};
-    case UpAxis::X: return {v[1], v[2], v[0]};
-    case UpAxis::NegX: return {v[1], -v[2], -v[0]};
-    case UpAxis::NegZ: return {v[0], -v[1], -v[2]};
-    default: return v;
-    }
-}
-
 /// Metres and z up.
 void toMetresZUp(Mesh& mesh, LengthUnit units, UpAxis up) {
     const double scale = metresPer(units);
     for (Vec3f& p : mesh.positions) {
         if (scale != 1.0)
             for (float& c : p) c = static_cast<float>(c * scale);
-        p = rotateUpToZ(p, up);
+        p = turnUpToZ(p, up);
     }
-    for (Vec3f& n : mesh.normals) n = rotateUpToZ(n, up);
+    for (Vec3f& n : mesh.normals) n = turnUpToZ(n, up);
 }
 
 /// The declared frame, or the guesses for what is Auto.
@@ -237,6 +223,31 @@ void checkBodyExtent(const Mesh& mesh, LengthUnit declared, const std::string& p
                                 lengthUnitName(unit), metres);
     }
     fail(path, message + "; " + (fits.empty() ? std::string("no declared units would make it fit") : fits));
+}
+
+// Proper rotations (determinant +1, so handedness and winding stay): +y by +90 degrees about x,
+// (x, y, z) -> (x, -z, y); +x by the cyclic permutation (y, z, x); the negative axes likewise
+// with one more half turn.
+Vec3f turnUpToZ(const Vec3f& v, UpAxis up) {
+    switch (up) {
+    case UpAxis::Y: return {v[0], -v[2], v[1]};
+    case UpAxis::NegY: return {v[0], v[2], -v[1]};
+    case UpAxis::X: return {v[1], v[2], v[0]};
+    case UpAxis::NegX: return {v[1], -v[2], -v[0]};
+    case UpAxis::NegZ: return {v[0], -v[1], -v[2]};
+    default: return v;
+    }
+}
+
+Vec3f turnZToUp(const Vec3f& p, UpAxis up) {
+    switch (up) {
+    case UpAxis::Y: return {p[0], p[2], -p[1]};
+    case UpAxis::NegY: return {p[0], -p[2], p[1]};
+    case UpAxis::X: return {p[2], p[0], p[1]};
+    case UpAxis::NegX: return {-p[2], p[0], -p[1]};
+    case UpAxis::NegZ: return {p[0], -p[1], -p[2]};
+    default: return p;
+    }
 }
 
 LengthUnit parseLengthUnit(const std::string& name) {

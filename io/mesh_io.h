@@ -62,6 +62,11 @@ std::string writeMeshToMemory(const std::string& path, const Mesh& mesh);
 /// Readers do not call this: non-body meshes are fine to read.
 void checkBodyExtent(const Mesh& mesh, LengthUnit declared, const std::string& path);
 
+/// The readers' turn of a file's `up` direction to +z (a proper rotation: handedness and winding
+/// stay), and its inverse, which writes a z-up mesh in a file frame.
+Vec3f turnUpToZ(const Vec3f& v, UpAxis up);
+Vec3f turnZToUp(const Vec3f& v, UpAxis up);
+
 LengthUnit parseLengthUnit(const std::string& name); ///< "mm", "cm", "dm", "m", "auto"; throws otherwise
 const char* lengthUnitName(LengthUnit unit);         ///< "mm", "cm", "dm", "m", "auto"
 double metresPer(LengthUnit unit);                   ///< throws for Auto

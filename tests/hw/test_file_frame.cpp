@@ -1,6 +1,7 @@
 // acquire.file's default units and up axis: virtual scans (open, with the floor patch the
 // scanner sees around the feet) written in every axis and unit are read back as they were.
 #include "../io/io_test_util.h"
+#include "hw/scanner/scan_export.h"
 #include "hw/scanner/scanner.h"
 #include "hw/subjects/body.h"
 #include "io/body_frame.h"
@@ -22,15 +23,8 @@ TEST(FileFrame, VirtualScansWithTheirFloorAreGuessedInEveryAxisAndUnit) {
         const Mesh scan = smallScan(preset, pose).mesh;
         for (UpAxis up : {UpAxis::X, UpAxis::Y, UpAxis::Z, UpAxis::NegX, UpAxis::NegY, UpAxis::NegZ})
             for (LengthUnit units : {LengthUnit::Millimetre, LengthUnit::Centimetre, LengthUnit::Metre}) {
-                Mesh file;
-                file.triangles = scan.triangles;
-                for (const Vec3f& p : scan.positions) {
-                    Vec3f f = toFileFrame(p, up);
-                    for (float& c : f) c = static_cast<float>(c / metresPer(units));
-                    file.positions.push_back(f);
-                }
                 const std::string path = scratchPath("scan.ply");
-                writeMesh(path, file);
+                writeMesh(path, hw::toFileFrame(scan, up, units));
                 ReadOptions options;
                 options.up = UpAxis::Auto, options.units = LengthUnit::Auto;
                 FileFrame frame;

@@ -94,16 +94,4 @@ inline std::string realDataDir() {
     const std::string var = ::soma::io::test::realDataDir();                                       \
     if (var.empty()) GTEST_SKIP() << "real meshes absent ($SOMA_REAL_DATA or ~/.cache/somagraph/real): see ../shared/data/real/README.md"
 
-/// `p` (metres, z up) in the file frame that `up` names: the inverse of the reader's rotation.
-inline Vec3f toFileFrame(const Vec3f& p, UpAxis up) {
-    switch (up) {
-    case UpAxis::Y: return {p[0], p[2], -p[1]};
-    case UpAxis::NegY: return {p[0], -p[2], p[1]};
-    case UpAxis::X: return {p[2], p[0], p[1]};
-    case UpAxis::NegX: return {-p[2], p[0], -p[1]};
-    case UpAxis::NegZ: return {p[0], -p[1], -p[2]};
-    default: return p;
-    }
-}
-
 } // namespace soma::io::test

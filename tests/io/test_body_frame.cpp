@@ -21,7 +21,7 @@ void expectGuessedInEveryFrame(const Mesh& body, const std::string& name) {
         for (LengthUnit units : kUnits) {
             Mesh file = body;
             for (Vec3f& p : file.positions) {
-                p = toFileFrame(p, up);
+                p = turnZToUp(p, up);
                 for (float& c : p) c = static_cast<float>(c / metresPer(units));
             }
             file.normals.clear();
