@@ -13,4 +13,4 @@ nodes:
   remesh: {type: remesh.poisson, in: {mesh: clean.mesh}, params: {voxel: "${voxel}"}}
   body:   {type: segment.body, in: {mesh: remesh.mesh, floor: clean.report}}
   trunk:  {type: measure.trunk_profiles, in: {body: body.segments, frame: body.frame}, params: {step: "${step}"}}
-outputs: [scan.frame, trunk.summary, trunk.profile, trunk.plot, body.segments, body.stick, body.landmarks, body.frame]
+outputs: [scan.frame, remesh.quality, trunk.summary, trunk.profile, trunk.plot, body.segments, body.stick, body.landmarks, body.frame]

@@ -144,13 +144,4 @@ std::vector<bool> coveredVertices(const io::Mesh& truth, const io::Mesh& scan, d
     return covered;
 }
 
-std::vector<double> vertexAreas(const io::Mesh& mesh) {
-    std::vector<double> area(mesh.vertexCount(), 0.0);
-    for (const io::Triangle& t : mesh.triangles) {
-        double a = 0.5 * (at(mesh, t[1]) - at(mesh, t[0])).cross(at(mesh, t[2]) - at(mesh, t[0])).length() / 3;
-        for (std::uint32_t v : t) area[v] += a;
-    }
-    return area;
-}
-
 } // namespace soma::hw

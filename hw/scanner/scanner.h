@@ -96,7 +96,5 @@ private:
 /// Which source-surface vertices have a scan point within `radius` m (by area weights the
 /// uncovered part is the hole area).
 std::vector<bool> coveredVertices(const io::Mesh& truth, const io::Mesh& scan, double radius);
-/// Area (m^2) of each vertex's share (a third of its triangles).
-std::vector<double> vertexAreas(const io::Mesh& mesh);
 
 } // namespace soma::hw

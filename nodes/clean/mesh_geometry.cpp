@@ -65,6 +65,15 @@ std::vector<io::Vec3f> vertexNormals(const io::Mesh& mesh) {
     return normals;
 }
 
+std::vector<double> vertexAreas(const io::Mesh& mesh) {
+    std::vector<double> area(mesh.vertexCount(), 0.0);
+    for (const io::Triangle& t : mesh.triangles) {
+        const double a = triangleArea(mesh, t) / 3;
+        for (std::uint32_t v : t) area[v] += a;
+    }
+    return area;
+}
+
 double meanEdgeLength(const io::Mesh& mesh) {
     if (mesh.triangles.empty()) return 0;
     double total = 0;

@@ -14,6 +14,8 @@ double triangleArea(const io::Mesh& mesh, const io::Triangle& t); ///< m^2
 io::Vec3f triangleNormal(const io::Mesh& mesh, const io::Triangle& t); ///< unit (zero when degenerate)
 /// Area-weighted vertex normals from the triangles' winding; zero for unreferenced vertices.
 std::vector<io::Vec3f> vertexNormals(const io::Mesh& mesh);
+/// Area (m^2) of each vertex's share of its triangles (a third of each); 0 for unreferenced ones.
+std::vector<double> vertexAreas(const io::Mesh& mesh);
 /// Mean edge length (m), 0 without triangles.
 double meanEdgeLength(const io::Mesh& mesh);
 

@@ -119,7 +119,7 @@ RemeshResult finishSurface(io::Mesh surface, const io::Mesh& scan, const FinishO
     std::uint32_t count = 0;
     std::vector<std::uint32_t> component = clean::vertexComponents(surface, &count);
     std::vector<bool> supported(count, false);
-    for (std::size_t v = 0; v < distance.size(); ++v) supported[component[v]] = supported[component[v]] || distance[v] <= o.supportDistance;
+    for (std::size_t v = 0; v < distance.size(); ++v) supported[component[v]] = supported[component[v]] || distance[v] <= o.fidelity.supportDistance;
     const std::vector<bool> resolved = piecesAtLeast(surface, component, count, 2 * voxel);
     std::vector<bool> keep(surface.vertexCount());
     for (std::size_t v = 0; v < keep.size(); ++v) keep[v] = supported[component[v]] && resolved[component[v]];
@@ -128,12 +128,17 @@ RemeshResult finishSurface(io::Mesh surface, const io::Mesh& scan, const FinishO
     for (std::uint32_t c = 0; c < count; ++c) tinyPieces += supported[c] && !resolved[c];
     std::vector<float>& measured = surface.scalars[kMeasuredScalar];
     measured.resize(surface.vertexCount());
-    for (std::size_t v = 0; v < distance.size(); ++v) measured[v] = distance[v] <= o.supportDistance ? 1.0f : 0.0f;
+    for (std::size_t v = 0; v < distance.size(); ++v) measured[v] = distance[v] <= o.fidelity.supportDistance ? 1.0f : 0.0f;
     surface = clean::compactMesh(surface, keep, std::vector<bool>(surface.triangleCount(), true), true);
     if (surface.triangles.empty())
-        throw RemeshError(fmt::format("no closed part of the reconstructed surface lies within {} m of the scan: {}", o.supportDistance, why));
+        throw RemeshError(fmt::format("no closed part of the reconstructed surface lies within {} m of the scan: {}", o.fidelity.supportDistance, why));
     checkClosedManifold(surface);
     if (o.checkSelfIntersections && selfIntersects(surface)) throw RemeshError("the reconstructed surface intersects itself");
+    std::vector<double> kept;
+    for (std::size_t v = 0; v < keep.size(); ++v)
+        if (keep[v]) kept.push_back(distance[v]);
+    result.quality = assessFidelity(surface, kept, scan, o.fidelity);
+    result.quality.piecesRemoved = result.droppedComponents + tinyPieces;
     const std::vector<float>& flags = surface.scalars[kMeasuredScalar];
     result.measuredFraction = double(std::count(flags.begin(), flags.end(), 1.0f)) / double(flags.size());
     if (result.droppedComponents) result.warnings.push_back(fmt::format("{} unsupported closed pieces trimmed", result.droppedComponents));

@@ -10,6 +10,7 @@
 #include "io/mesh.h"
 #include "io/mesh_scalars.h"
 #include "nodes/remesh/cgal_tools.h"
+#include "nodes/remesh/fidelity.h"
 #include "nodes/remesh/level_set_remesh.h"
 
 #include <functional>
@@ -24,7 +25,7 @@ using io::kMeasuredScalar;
 enum class NormalSource { Auto, Scan, Estimate };
 
 struct FinishOptions {
-    double supportDistance = 0.004; ///< m: a vertex this close to the scan is measured
+    FidelityOptions fidelity;       ///< support distance (measured skin) and the reach of fills
     double isotropicEdge = 0;       ///< m; 0 keeps volumeToMesh's triangles
     int isotropicIterations = 3;
     bool checkSelfIntersections = true;
@@ -52,6 +53,7 @@ struct RemeshResult {
     std::vector<std::string> notes;    ///< how it went (normals used, solver iterations)
     std::size_t droppedComponents = 0; ///< closed pieces trimmed: no support in the scan, or under two voxels across
     double measuredFraction = 0;       ///< of the vertices
+    RemeshQuality quality;             ///< distances both ways, fill, holes (fidelity.h)
 };
 
 using Progress = std::function<void(double, const std::string&)>;
@@ -70,8 +72,8 @@ OrientedPoints orientedScanPoints(const io::Mesh& scan, NormalSource source, int
 OrientedPoints thinCloserThan(const OrientedPoints& input, double distance);
 
 /// Drops closed components with no vertex near the scan or under two `voxel`s across, flags
-/// `measured`, optionally remeshes isotropically, and checks the promises of the interface
-/// (throws RemeshError).
+/// `measured`, optionally remeshes isotropically, checks the promises of the interface and the
+/// fidelity to the scan (fidelity.h; throws RemeshError).
 RemeshResult finishSurface(io::Mesh surface, const io::Mesh& scan, const FinishOptions& options, double voxel);
 
 } // namespace soma::remesh

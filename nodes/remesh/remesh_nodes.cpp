@@ -2,6 +2,7 @@
 #include "nodes/register.h"
 #include "nodes/remesh/remesh_common.h"
 #include "nodes/values/mesh_value.h"
+#include "nodes/values/table_value.h"
 
 #include <fmt/format.h>
 
@@ -15,7 +16,9 @@ namespace {
 
 remesh::FinishOptions finishOptions(const graph::Params& p) {
     remesh::FinishOptions o;
-    o.supportDistance = p.number("support_distance");
+    o.fidelity.supportDistance = p.number("support_distance");
+    o.fidelity.fillReach = p.number("fill_reach");
+    o.fidelity.maxFillDistance = p.number("max_fill_distance");
     o.isotropicEdge = p.number("isotropic_edge");
     o.isotropicIterations = int(p.integer("isotropic_iterations"));
     o.checkSelfIntersections = p.boolean("check_self_intersections");
@@ -27,19 +30,38 @@ void declarePorts(NodeBuilder& b) {
     b.input("mesh", "Mesh").doc("cleaned scan (triangles or points), metres, z up");
     b.output("mesh", "Mesh").doc("closed, manifold, self-intersection-free triangle mesh wound outward, with per-vertex scalar "
                                  "'measured': 1 on measured skin, 0 on surface invented to fill holes");
+    b.output("quality", "Table").doc("one row: skin-to-surface and surface-to-skin distances (mean, p95, max), fill area and largest "
+                                     "fill patch, farthest fill, largest hole, holes, pieces removed");
 }
 
 // The parameters' defaults are the option structs' own, so the library and the node agree.
 void declareFinishParams(NodeBuilder& b) {
     const remesh::FinishOptions d;
-    b.number("support_distance", d.supportDistance).range(1e-5, 0.1).unit("m").doc("output vertices this close to the scan count as measured");
+    b.number("support_distance", d.fidelity.supportDistance).range(1e-5, 0.1).unit("m").doc("output vertices this close to the scan count as measured");
+    b.number("fill_reach", d.fidelity.fillReach).range(0.5, 10.0).doc("a fill may lie this many times its nearest hole's radius from the scan (farther fails: a balloon)");
+    b.number("max_fill_distance", d.fidelity.maxFillDistance).range(0.005, 1.0).unit("m").doc("no fill farther than this from the scan (farther fails)");
     b.number("isotropic_edge", d.isotropicEdge).range(0.0, 0.1).unit("m").doc("target edge of isotropic remeshing (0: off)");
     b.integer("isotropic_iterations", d.isotropicIterations).range(1, 20).doc("isotropic remeshing passes");
     b.boolean("check_self_intersections", d.checkSelfIntersections).doc("verify the result has no self-intersection (fails the node if it has)");
 }
 
+Table qualityTable(const remesh::RemeshQuality& q) {
+    Table t;
+    const auto stats = [&t](const char* name, const remesh::DistanceStats& s) {
+        t.addNumbers(std::string(name) + "_mean", "m", {s.areaMean}).addNumbers(std::string(name) + "_p95", "m", {s.areaP95});
+        t.addNumbers(std::string(name) + "_max", "m", {s.max});
+    };
+    stats("skin_to_surface", q.skinToSurface);
+    stats("surface_to_skin", q.surfaceToSkin);
+    t.addNumbers("fill_area", "m^2", {q.fillArea}).addNumbers("largest_fill", "m^2", {q.largestFillArea});
+    t.addNumbers("farthest_fill", "m", {q.maxFillDistance}).addNumbers("largest_hole", "m", {q.largestHoleDiameter});
+    t.addNumbers("holes", "count", {double(q.holes)}).addNumbers("pieces_removed", "count", {double(q.piecesRemoved)});
+    return t;
+}
+
 void publish(ComputeContext& ctx, remesh::RemeshResult result) {
     for (const std::string& w : result.warnings) ctx.warn(w);
+    ctx.setOutput("quality", std::make_shared<TableValue>(qualityTable(result.quality)));
     ctx.setOutput("mesh", std::make_shared<MeshValue>(std::move(result.mesh)));
 }
 
@@ -54,7 +76,7 @@ void runGuarded(Fn&& fn) {
 
 void declarePoisson(NodeBuilder& b) {
     b.doc("Watertight surface by Poisson reconstruction (CGAL), contoured on a sparse OpenVDB band; unsupported pieces trimmed.")
-        .version(9) // 2: conjugate gradients and contouring on all threads (another, fixed, summation order); 3: the contouring's split fixed (bit-reproducible); 4: pieces under two voxels across trimmed; 6 (5 was an uncommitted experiment's): vertices moved onto the zero level (zero_steps); 7: the Poisson system assembled on all threads (the same function up to rounding: the default job moves under 0.001 mm), radius_edge_ratio; 8: the contouring band grows around open edges until the surface closes (a thin gap between touching thighs left the band and the whole surface was dropped); 9: cells of equal quality refined in the order they were found, not in one set by their addresses (reproducible: the default job gave two surfaces micrometres apart)
+        .version(10) // 10: fills beyond their hole's reach fail (balloons), quality output (docs/CHANGES.md); 2: conjugate gradients and contouring on all threads (another, fixed, summation order); 3: the contouring's split fixed (bit-reproducible); 4: pieces under two voxels across trimmed; 6 (5 was an uncommitted experiment's): vertices moved onto the zero level (zero_steps); 7: the Poisson system assembled on all threads (the same function up to rounding: the default job moves under 0.001 mm), radius_edge_ratio; 8: the contouring band grows around open edges until the surface closes (a thin gap between touching thighs left the band and the whole surface was dropped); 9: cells of equal quality refined in the order they were found, not in one set by their addresses (reproducible: the default job gave two surfaces micrometres apart)
         .compute([](ComputeContext& ctx) {
             const graph::Params& p = ctx.params();
             remesh::PoissonRemeshOptions o;
@@ -93,7 +115,7 @@ void declarePoisson(NodeBuilder& b) {
 void declareVdb(NodeBuilder& b) {
     b.doc("Watertight surface by morphological closing on OpenVDB: scan to distance field, dilate by hole_size/2, keep the "
           "outer boundary, erode back, volumeToMesh.")
-        .version(3) // 2: pieces under two voxels across trimmed; 3: such blobs no longer taken for a hole left open (the peers' denser MakeHuman scan was refused)
+        .version(4) // 4: fills beyond their hole's reach fail, quality output (docs/CHANGES.md); 2: pieces under two voxels across trimmed; 3: such blobs no longer taken for a hole left open (the peers' denser MakeHuman scan was refused)
         .compute([](ComputeContext& ctx) {
             const graph::Params& p = ctx.params();
             remesh::VdbRemeshOptions o;

@@ -1,6 +1,5 @@
 #include "nodes/remesh/surface_quality.h"
 
-#include "hw/scanner/scanner.h" // vertexAreas
 #include "nodes/clean/mesh_geometry.h"
 #include "nodes/clean/surface_distance.h"
 #include "nodes/remesh/remesh_common.h"
@@ -53,34 +52,10 @@ void triangleQuality(const io::Mesh& m, SurfaceAccuracy& a) {
 
 } // namespace
 
-DistanceStats summarizeDistances(std::vector<double> d, const std::vector<double>& weights) {
-    DistanceStats s;
-    s.count = d.size();
-    if (d.empty()) return s;
-    std::vector<std::size_t> order(d.size());
-    std::iota(order.begin(), order.end(), std::size_t(0));
-    std::sort(order.begin(), order.end(), [&](std::size_t i, std::size_t j) { return d[i] < d[j]; });
-    s.mean = std::accumulate(d.begin(), d.end(), 0.0) / double(d.size());
-    s.p95 = d[order[std::min(d.size() - 1, std::size_t(std::ceil(0.95 * double(d.size()))) - 1)]];
-    s.max = d[order.back()];
-    const double total = weights.empty() ? double(d.size()) : std::accumulate(weights.begin(), weights.end(), 0.0);
-    auto weight = [&](std::size_t i) { return weights.empty() ? 1.0 : weights[i]; };
-    double below = 0, sum = 0;
-    bool reached = false;
-    for (std::size_t i : order) {
-        sum += weight(i) * d[i];
-        below += weight(i);
-        if (!reached && below >= 0.95 * total) s.areaP95 = d[i], reached = true;
-    }
-    if (!reached) s.areaP95 = s.max; // rounding of the running sum
-    s.areaMean = total > 0 ? sum / total : s.mean;
-    return s;
-}
-
 SurfaceAccuracy compareToTruth(const io::Mesh& result, const io::Mesh& truth) {
     SurfaceAccuracy a;
     clean::SurfaceDistance toTruth(truth, 12), toResult(result, 12);
-    std::vector<double> d = toTruth.distances(result.positions), area = hw::vertexAreas(result); // a third of each vertex's triangles
+    std::vector<double> d = toTruth.distances(result.positions), area = clean::vertexAreas(result); // a third of each vertex's triangles
     const std::vector<float>* flag = io::vertexScalar(result, kMeasuredScalar);
     std::vector<double> measured, filled, measuredArea, filledArea;
     for (std::size_t v = 0; v < d.size(); ++v) {
@@ -93,7 +68,7 @@ SurfaceAccuracy compareToTruth(const io::Mesh& result, const io::Mesh& truth) {
     a.filledToTruth = summarizeDistances(filled, filledArea);
     // Vertices stand for half of the truth's area, centroids for the other half.
     std::vector<io::Vec3f> samples = truth.positions;
-    std::vector<double> sampleArea = hw::vertexAreas(truth);
+    std::vector<double> sampleArea = clean::vertexAreas(truth);
     for (double& w : sampleArea) w /= 2;
     for (const io::Triangle& t : truth.triangles) {
         io::Vec3f c{};

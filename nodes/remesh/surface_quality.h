@@ -5,23 +5,12 @@
 /// the tests, the benchmark and the peer comparison (tests/bench/remesh_peers.sh).
 
 #include "io/mesh.h"
+#include "nodes/remesh/fidelity.h" // DistanceStats, summarizeDistances
 
 #include <string>
 #include <vector>
 
 namespace soma::remesh {
-
-struct DistanceStats {
-    double mean = 0, p95 = 0, max = 0; ///< m, every sample counted once
-    /// m, each sample weighted by the surface area it stands for (Metro's measure): a tool whose
-    /// tessellation is finer where it is more accurate (MeshLab's adaptive octree) does not gain
-    /// by it, and a truth meshed densely on its hands does not make the hands count more.
-    double areaMean = 0, areaP95 = 0;
-    std::size_t count = 0;
-};
-
-/// `weights` (the area each distance stands for) may be empty: then every distance weighs the same.
-DistanceStats summarizeDistances(std::vector<double> distances, const std::vector<double>& weights = {});
 
 struct SurfaceAccuracy {
     DistanceStats resultToTruth;         ///< every result vertex (weights: a third of its triangles' area)

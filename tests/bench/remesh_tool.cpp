@@ -60,7 +60,7 @@ int main(int argc, char** argv) {
                 const std::vector<double> toScan = clean::SurfaceDistance(io::readMesh(argv[4]), 12).distances(result.positions);
                 std::vector<float>& measured = result.scalars[remesh::kMeasuredScalar];
                 measured.resize(result.vertexCount());
-                for (std::size_t v = 0; v < toScan.size(); ++v) measured[v] = toScan[v] <= remesh::FinishOptions{}.supportDistance ? 1.0f : 0.0f;
+                for (std::size_t v = 0; v < toScan.size(); ++v) measured[v] = toScan[v] <= remesh::FinishOptions{}.fidelity.supportDistance ? 1.0f : 0.0f;
             }
             std::cout << remesh::accuracyJson(remesh::compareToTruth(result, truth)) << "\n";
             return 0;
