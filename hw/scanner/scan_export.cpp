@@ -69,6 +69,17 @@ ExportedScan exportScan(const io::Mesh& surface, const ExportDefects& d, std::ui
         for (int p = 0; p < patches; ++p)
             if (const double d2 = distance2(c, seeds[p]); d2 < best) best = d2, patchOf[i] = p;
     }
+    if (d.seamGaps) { // a triangle with a vertex that another patch's triangle uses lies on a seam
+        std::vector<int> owner(surface.positions.size(), -1);
+        std::vector<char> seam(surface.positions.size(), 0);
+        for (std::size_t i = 0; i < nt; ++i)
+            for (std::uint32_t v : surface.triangles[i]) {
+                if (owner[v] >= 0 && owner[v] != patchOf[i]) seam[v] = 1;
+                owner[v] = patchOf[i];
+            }
+        for (std::size_t i = 0; i < nt; ++i)
+            for (std::uint32_t v : surface.triangles[i]) keep[i] = keep[i] && !seam[v];
+    }
     std::vector<int> order(patches);
     std::iota(order.begin(), order.end(), 0);
     std::shuffle(order.begin(), order.end(), rng);

@@ -19,6 +19,7 @@ struct ExportDefects {
     double holeRadiusMax = 0.15;      ///< m (0.15: holes up to 30 cm across)
     int patches = 1;                  ///< unwelded patches (Voronoi cells of random surface seeds)
     double flippedShare = 0;          ///< share of the patches wound inward (rounded down, at least one if > 0)
+    bool seamGaps = false;            ///< drop the triangles along patch borders, so patches are apart (components)
     bool keepNormals = false;         ///< false: the export has no normals, as most OBJ/STL exports
 };
 

@@ -28,6 +28,8 @@ clean::CleanOptions cleanOptions(const graph::Params& p) {
     o.radiusNeighbours = std::size_t(p.integer("radius_neighbours"));
     o.layerDistance = p.number("layer_distance");
     o.minComponentFraction = p.number("min_component_fraction");
+    o.maxRemovedShare = p.number("max_removed_share");
+    o.maxFragmentShare = p.number("max_fragment_share");
     o.orient = p.boolean("orient");
     o.denoiseIterations = int(p.integer("denoise_iterations"));
     o.denoiseFeatureDeg = p.number("denoise_feature_angle");
@@ -51,7 +53,7 @@ Table removalTable(const std::vector<clean::CleanStep>& steps) {
 void declareCleanScan(NodeBuilder& b) {
     b.doc("Removes floor, outliers, fragments and doubled layers from a scan; repairs duplicate vertices, degenerate "
           "and needle triangles, non-manifold edges and vertices; reports every removal.")
-        .version(4) // pieces wound inward are turned outward (docs/CHANGES.md)
+        .version(5) // outlier radius from the scan's spacing; steps that would take a limb keep it (docs/CHANGES.md)
         .compute([](ComputeContext& ctx) {
             const io::Mesh& scan = ctx.input<MeshValue>("mesh")->mesh();
             clean::CleanResult result;
@@ -60,6 +62,7 @@ void declareCleanScan(NodeBuilder& b) {
             } catch (const clean::CleanError& e) {
                 throw NodeError(e.what());
             }
+            for (const std::string& w : result.warnings) ctx.warn(w);
             if (ctx.params().boolean("floor") && !result.floorFound) ctx.warn("no floor plane found under the feet: nothing removed as floor");
             ctx.setOutput("mesh", std::make_shared<MeshValue>(std::move(result.mesh)));
             ctx.setOutput("report", std::make_shared<TableValue>(removalTable(result.steps)));
@@ -75,9 +78,11 @@ void declareCleanScan(NodeBuilder& b) {
     b.number("floor_max_tilt", 15.0).range(0.0, 60.0).unit("deg").doc("floor normal within this angle of +z");
     b.integer("outlier_neighbours", 8).range(1, 64).doc("k of the statistical outlier test");
     b.number("outlier_sigma", 3.0).range(0.5, 100.0).doc("standard deviations above the mean k-NN distance");
-    b.number("outlier_radius", 0.01).range(0.0, 1.0).unit("m").doc("radius of the radius outlier test");
+    b.number("outlier_radius", 0).range(0.0, 1.0).unit("m").doc("radius of the radius outlier test (0: 3 x the scan's median spacing, at least 1 cm)");
     b.integer("radius_neighbours", 3).range(0, 64).doc("fewer neighbours within outlier_radius: outlier (0: off)");
     b.number("layer_distance", 0.002).range(0.0, 0.05).unit("m").doc("a component this close to a larger one is a doubled layer");
+    b.number("max_removed_share", 0.03).range(0.0, 1.0).doc("an outlier or fragment step that would remove more of the area (points) removes nothing and warns");
+    b.number("max_fragment_share", 0.005).range(0.0, 1.0).doc("fragments with more of the area are kept (detached hands, feet), with a warning");
     b.number("min_component_fraction", 0.01).range(0.0, 1.0).doc("components smaller than this share of the largest are removed");
     b.boolean("orient", true).doc("re-wind triangles to agree within each piece and turn every piece outward (ray visibility)");
     b.integer("denoise_iterations", 0).range(0, 20).doc("bilateral denoising passes (0: off)");

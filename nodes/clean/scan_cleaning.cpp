@@ -304,7 +304,45 @@ io::Mesh removeFloor(const io::Mesh& mesh, const CleanOptions& o, CleanStep& ste
 
 // --- 6. outliers ----------------------------------------------------------------------------
 
-io::Mesh removeOutliers(const io::Mesh& mesh, const CleanOptions& o, CleanStep& statistical, CleanStep& radius) {
+/// Median edge length of a mesh, or median nearest-point distance of a cloud (m).
+double medianSpacing(const io::Mesh& mesh) {
+    std::vector<float> d;
+    if (!mesh.triangles.empty()) {
+        for (const io::Triangle& t : mesh.triangles)
+            for (int k = 0; k < 3; ++k) d.push_back(float(length(mesh.positions[t[k]], mesh.positions[t[(k + 1) % 3]])));
+    } else if (mesh.vertexCount() > 1) {
+        PointIndex index(mesh.positions);
+        d.resize(mesh.vertexCount());
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, d.size(), 1024), [&](const tbb::blocked_range<std::size_t>& r) {
+            std::uint32_t ids[2];
+            float d2[2];
+            for (std::size_t v = r.begin(); v != r.end(); ++v)
+                d[v] = index.nearest(mesh.positions[v], 2, ids, d2) == 2 ? std::sqrt(d2[1]) : 0.f;
+        });
+    }
+    if (d.empty()) return 0;
+    std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
+    return d[d.size() / 2];
+}
+
+/// `after` if its step removed at most maxRemovedShare of `total` (area, or points of a cloud),
+/// else `before` with the step emptied, its note saying why, and a warning.
+io::Mesh guardRemoval(const io::Mesh& before, io::Mesh after, CleanStep& step, double total, const CleanOptions& o,
+                      std::vector<std::string>& warnings) {
+    const bool cloud = before.triangles.empty();
+    const double removed = cloud ? double(step.vertices) : step.area;
+    if (!(total > 0) || removed <= o.maxRemovedShare * total) return after;
+    const std::string what = cloud ? fmt::format("{} of {} points", step.vertices, std::size_t(total))
+                                   : fmt::format("{:.3g} m^2 of {:.3g} m^2", step.area, total);
+    step.note = fmt::format("would remove {} ({:.1f}%, over max_removed_share {:.0f}%): nothing removed; ({})", what,
+                            100 * removed / total, 100 * o.maxRemovedShare, step.note);
+    warnings.push_back(step.step + ": " + step.note);
+    step.vertices = step.triangles = 0, step.area = 0;
+    return before;
+}
+
+io::Mesh removeOutliers(const io::Mesh& mesh, const CleanOptions& o, double outlierRadius, CleanStep& statistical, CleanStep& radius,
+                        double total, std::vector<std::string>& warnings) {
     const std::size_t n = mesh.vertexCount();
     if (n < 2) return mesh;
     PointIndex index(mesh.positions);
@@ -321,39 +359,44 @@ io::Mesh removeOutliers(const io::Mesh& mesh, const CleanOptions& o, CleanStep& 
             for (std::size_t i = 1; i < kStat; ++i) sum += std::sqrt(d2[i]);
             meanDistance[v] = kStat > 1 ? sum / double(kStat - 1) : 0;
             std::size_t within = 0;
-            for (std::size_t i = 1; i < found; ++i) within += std::sqrt(d2[i]) <= o.outlierRadius;
+            for (std::size_t i = 1; i < found; ++i) within += std::sqrt(d2[i]) <= outlierRadius;
             lonely[v] = within < o.radiusNeighbours;
         }
     });
     double mean = std::accumulate(meanDistance.begin(), meanDistance.end(), 0.0) / double(n), var = 0;
     for (double d : meanDistance) var += (d - mean) * (d - mean);
     double limit = mean + o.outlierSigma * std::sqrt(var / double(n));
-    // In a triangle mesh the largest component is the body: its sparse parts (large triangles)
-    // are not outliers. The point tests are for stray points and fragments.
+    // In a triangle mesh the body's pieces (the largest component, and every component that is
+    // not a fragment by min_component_fraction: patches an export left apart) are surface, and
+    // their sparse parts (large triangles) are not outliers. The point tests are for stray
+    // points and fragments.
     std::vector<bool> exempt(n, false);
     if (!mesh.triangles.empty()) {
         std::uint32_t count = 0;
         std::vector<std::uint32_t> component = vertexComponents(mesh, &count);
         std::vector<std::size_t> size(count, 0);
         for (std::uint32_t c : component) ++size[c];
-        std::uint32_t largest = std::uint32_t(std::max_element(size.begin(), size.end()) - size.begin());
-        for (std::size_t v = 0; v < n; ++v) exempt[v] = component[v] == largest;
+        const double piece = o.minComponentFraction * double(*std::max_element(size.begin(), size.end()));
+        for (std::size_t v = 0; v < n; ++v) exempt[v] = double(size[component[v]]) >= piece;
     }
     std::vector<bool> dropStat(n), dropRadius(n);
     for (std::size_t v = 0; v < n; ++v)
         dropStat[v] = !exempt[v] && meanDistance[v] > limit, dropRadius[v] = !exempt[v] && !dropStat[v] && lonely[v];
     statistical.note = "mean distance to " + std::to_string(o.outlierNeighbours) + " neighbours above " + std::to_string(limit) + " m";
-    radius.note = "fewer than " + std::to_string(o.radiusNeighbours) + " neighbours within " + std::to_string(o.outlierRadius) + " m";
-    io::Mesh out = removeVertices(mesh, dropStat, statistical);
+    radius.note = fmt::format("fewer than {} neighbours within {:.4g} m{}", o.radiusNeighbours, outlierRadius,
+                              o.outlierRadius > 0 ? "" : fmt::format(" ({:g} x the median spacing, at least {:g} m)", o.radiusSpacings, o.minOutlierRadius));
+    io::Mesh out = guardRemoval(mesh, removeVertices(mesh, dropStat, statistical), statistical, total, o, warnings);
+    const bool statKept = statistical.vertices == 0;
     std::vector<bool> keptRadius;
     for (std::size_t v = 0; v < n; ++v)
-        if (!dropStat[v]) keptRadius.push_back(dropRadius[v]);
-    return removeVertices(out, keptRadius, radius);
+        if (statKept || !dropStat[v]) keptRadius.push_back(statKept ? !exempt[v] && lonely[v] : dropRadius[v]);
+    return guardRemoval(out, removeVertices(out, keptRadius, radius), radius, total, o, warnings);
 }
 
 // --- 7, 8. doubled layers and small components --------------------------------------------------
 
-io::Mesh removeLayersAndFragments(const io::Mesh& mesh, const CleanOptions& o, CleanStep& layers, CleanStep& fragments) {
+io::Mesh removeLayersAndFragments(const io::Mesh& mesh, const CleanOptions& o, CleanStep& layers, CleanStep& fragments, double total,
+                                  std::vector<std::string>& warnings) {
     std::uint32_t count = 0;
     std::vector<std::uint32_t> component = vertexComponents(mesh, &count);
     std::vector<std::size_t> size(count, 0);
@@ -362,6 +405,17 @@ io::Mesh removeLayersAndFragments(const io::Mesh& mesh, const CleanOptions& o, C
     std::vector<bool> isLayer(count, false), isFragment(count, false), covered(mesh.vertexCount(), false);
     const double minSize = o.minComponentFraction * double(size[largest]);
     for (std::uint32_t c = 0; c < count; ++c) isFragment[c] = c != largest && double(size[c]) < minSize;
+    // A fragment of a limb's size is a detached hand or foot (a sparse one has few vertices).
+    std::vector<double> area(count, 0);
+    for (const io::Triangle& t : mesh.triangles) area[component[t[0]]] += triangleArea(mesh, t);
+    std::size_t limbs = 0;
+    double largestLimb = 0;
+    for (std::uint32_t c = 0; c < count; ++c)
+        if (isFragment[c] && area[c] > o.maxFragmentShare * total) isFragment[c] = false, ++limbs, largestLimb = std::max(largestLimb, area[c]);
+    if (limbs)
+        warnings.push_back(fmt::format("small components: kept {} pieces of few vertices but more than {:g}% of the area each (up to "
+                                       "{:.3g} m^2): detached parts of the body?",
+                                       limbs, 100 * o.maxFragmentShare, largestLimb));
     std::vector<std::size_t> near(count, 0);
     if (!mesh.triangles.empty() && count > 1) {
         SurfaceDistance surface(mesh, 12);
@@ -401,7 +455,7 @@ io::Mesh removeLayersAndFragments(const io::Mesh& mesh, const CleanOptions& o, C
                   " m of a larger one (their doubling vertices)";
     fragments.note = std::to_string(fragmentCount) + " components below " + std::to_string(o.minComponentFraction) + " of the largest";
     io::Mesh out = removeVertices(mesh, dropLayer, layers);
-    return removeVertices(out, dropFragment, fragments);
+    return guardRemoval(out, removeVertices(out, dropFragment, fragments), fragments, total, o, warnings);
 }
 
 // --- 9. non-manifold vertices -------------------------------------------------------------------
@@ -534,6 +588,11 @@ CleanResult cleanScan(const io::Mesh& scan, const CleanOptions& o, const std::fu
         mesh = removeDuplicateTriangles(mesh, step("duplicate triangles"));
         mesh = removeNonManifoldEdges(mesh, step("non-manifold edges"));
     }
+    result.spacing = medianSpacing(mesh);
+    const double outlierRadius = o.outlierRadius > 0 ? o.outlierRadius : std::max(o.minOutlierRadius, o.radiusSpacings * result.spacing);
+    double total = 0; // what the guarded steps may take a share of: area, or points of a cloud
+    for (const io::Triangle& t : mesh.triangles) total += triangleArea(mesh, t);
+    if (!isMesh) total = double(mesh.vertexCount());
     report(0.3, "floor");
     // Each removal may take everything (a flat object is all floor): say which one did, before
     // a later step meets an empty mesh.
@@ -551,14 +610,14 @@ CleanResult cleanScan(const io::Mesh& scan, const CleanOptions& o, const std::fu
     std::size_t si = result.steps.size();
     result.steps.push_back(namedStep("statistical outliers"));
     result.steps.push_back(namedStep("radius outliers"));
-    mesh = removeOutliers(mesh, o, result.steps[si], result.steps[si + 1]);
+    mesh = removeOutliers(mesh, o, outlierRadius, result.steps[si], result.steps[si + 1], total, result.warnings);
     requireLeft("outliers", "check the units and outlier_radius");
     report(0.65, "components");
     if (isMesh) {
         std::size_t li = result.steps.size();
         result.steps.push_back(namedStep("doubled layers"));
         result.steps.push_back(namedStep("small components"));
-        mesh = removeLayersAndFragments(mesh, o, result.steps[li], result.steps[li + 1]);
+        mesh = removeLayersAndFragments(mesh, o, result.steps[li], result.steps[li + 1], total, result.warnings);
         mesh = dropIsolatedVertices(mesh, step("isolated vertices"));
         mesh = splitNonManifoldVertices(mesh, step("non-manifold vertices"));
         if (o.orient) orient(mesh, step("orientation"));

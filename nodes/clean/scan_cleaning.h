@@ -15,7 +15,8 @@
 ///  5. floor     plane fitted by RANSAC to upward-facing points in the bottom slab, then every
 ///               point on or under it (within floor_tolerance) that does not face down is removed
 ///  6. outliers  statistical (mean k-NN distance above mean + sigma x std) and radius based
-///               (fewer than radius_neighbours within outlier_radius)
+///               (fewer than radius_neighbours within outlier_radius, by default 3 x the scan's
+///               median spacing and at least 1 cm)
 ///  7. layers    a component whose vertices lie, for the most part, within layer_distance of a
 ///               larger component is a doubled layer (registration seams, overlapping patches):
 ///               its vertices within layer_distance go, its uncovered rest stays
@@ -24,6 +25,9 @@
 /// 10. orientation: winding made to agree within each piece, then each piece turned outward by
 ///               ray visibility (orientation.h)
 /// 11. optional feature-preserving denoising (bilateral filter along vertex normals)
+///
+/// Steps 6 and 8 never take more than max_removed_share of the area (they remove nothing and
+/// warn instead), and step 8 keeps fragments larger than max_fragment_share (a detached hand).
 
 #include "io/mesh.h"
 
@@ -53,11 +57,20 @@ struct CleanOptions {
     double floorMinArea = 0.05;          ///< m^2: inliers' horizontal bounding area needed to call it a floor
     std::size_t outlierNeighbours = 8;   ///< k for the statistical test
     double outlierSigma = 3.0;           ///< standard deviations above the mean k-NN distance
-    double outlierRadius = 0.01;         ///< m
+    double outlierRadius = 0;            ///< m; 0: radiusSpacings x the scan's median spacing, at least minOutlierRadius
+    double radiusSpacings = 3;           ///< the automatic outlier radius, in median spacings
+    double minOutlierRadius = 0.01;      ///< m
     std::size_t radiusNeighbours = 3;    ///< minimum neighbours within outlierRadius
     double layerDistance = 0.002;        ///< m
     double layerFraction = 0.8;          ///< share of a component's vertices near another one
     double minComponentFraction = 0.01;  ///< of the largest component's vertex count
+    /// An outlier or fragment step that would remove more than this share of the scan's area (of
+    /// its points, for a cloud) removes nothing and warns: outliers are few, a step that takes a
+    /// limb is set for another scan (a sparse export read with a dense scan's radius).
+    double maxRemovedShare = 0.03;
+    /// A fragment with more than this share of the scan's area (a detached hand is about 2%) is
+    /// kept, with a warning.
+    double maxFragmentShare = 0.005;
     bool orient = true;                  ///< step 10
     int denoiseIterations = 0;           ///< 0: off
     double denoiseFeatureDeg = 30;       ///< normals differing more than this are not averaged across
@@ -78,6 +91,8 @@ struct CleanStep {
 struct CleanResult {
     io::Mesh mesh;
     std::vector<CleanStep> steps;
+    std::vector<std::string> warnings;  ///< steps that kept what they would have removed, and why
+    double spacing = 0;                 ///< m: the scan's median edge (median nearest-point distance for a cloud)
     bool floorFound = false;
     std::array<double, 4> floorPlane{0, 0, 1, 0}; ///< n.x + d = 0, n up, metres
 };

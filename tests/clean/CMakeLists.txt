@@ -2,7 +2,7 @@
 # known truth (phantoms; MakeHuman from ../shared/data when present), and bad input.
 find_package(CGAL REQUIRED) # the reference of poisson_reference_test.cpp
 include(${CGAL_DIR}/CGAL_Eigen3_support.cmake)
-add_executable(clean_tests synthetic_scan.cpp clean_test.cpp orientation_test.cpp fidelity_test.cpp remesh_test.cpp poisson_reference_test.cpp)
+add_executable(clean_tests synthetic_scan.cpp clean_test.cpp orientation_test.cpp fidelity_test.cpp sparse_scan_test.cpp remesh_test.cpp poisson_reference_test.cpp)
 target_link_libraries(clean_tests PRIVATE soma_nodes GTest::gtest_main CGAL::CGAL CGAL::Eigen3_support)
 if(SOMA_SANITIZE)
   # CGAL's own Poisson function is the reference here: the -fsanitize=null exemption of

@@ -187,17 +187,20 @@ TEST(CleanBadInput, EmptyMeshIsAClearError) {
     }
 }
 
-TEST(CleanBadInput, AllOutliersLeavesNothingAndSaysSo) {
+// A scatter of points (about one per 2e-2 m^3) set against a dense scan's 1 cm radius: every
+// point but two is an outlier, and the guard keeps them all rather than empty the scan, saying why
+// (clean.scan 5: before, cleaning removed all and failed with "nothing is left").
+TEST(CleanBadInput, AScatterTheRadiusTestWouldEmptyIsKeptWithAWarning) {
     io::Mesh m;
     std::mt19937 rng(3);
     std::uniform_real_distribution<float> u(0.0f, 1.8f);
-    for (int i = 0; i < 300; ++i) m.positions.push_back({u(rng), u(rng), u(rng)}); // ~1 point per 2e-2 m^3
-    try {
-        clean::cleanScan(m, clean::CleanOptions{});
-        FAIL();
-    } catch (const clean::CleanError& e) {
-        EXPECT_NE(std::string(e.what()).find("nothing is left"), std::string::npos) << e.what();
-    }
+    for (int i = 0; i < 300; ++i) m.positions.push_back({u(rng), u(rng), u(rng)});
+    clean::CleanOptions o;
+    o.outlierRadius = 0.01;
+    const clean::CleanResult r = clean::cleanScan(m, o);
+    ASSERT_FALSE(r.warnings.empty());
+    EXPECT_NE(r.warnings.back().find("radius outliers: would remove"), std::string::npos) << r.warnings.back();
+    EXPECT_NE(r.warnings.back().find("of 300 points (9"), std::string::npos) << r.warnings.back();
 }
 
 TEST(CleanBadInput, AFlatObjectIsAllFloorAndSaysSo) {
