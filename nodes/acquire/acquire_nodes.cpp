@@ -5,6 +5,7 @@
 #include "nodes/values/table_value.h"
 
 #include "hw/device.h"
+#include "hw/scanner/scan_export.h"
 #include "io/mesh_io.h"
 #include "hw/subjects/ansur.h"
 #include "hw/subjects/body.h"
@@ -234,22 +235,77 @@ int scanCommand(const std::vector<std::string>& args) {
     return 0;
 }
 
+// soma export-scan IN OUT [--in-units U] [--in-up A] [--holes N] [--hole-min M] [--hole-max M] [--patches N]
+//                  [--flip SHARE] [--seam-gaps] [--normals] [--up A] [--units U] [--seed N]
+int exportScanCommand(const std::vector<std::string>& args) {
+    std::vector<std::string> files;
+    io::ReadOptions in;
+    hw::ExportDefects d;
+    io::UpAxis up = io::UpAxis::Z;
+    io::LengthUnit units = io::LengthUnit::Metre;
+    std::uint64_t seed = 1;
+    for (std::size_t i = 0; i < args.size(); ++i) {
+        auto value = [&]() -> std::string {
+            if (i + 1 >= args.size()) throw std::invalid_argument(args[i] + " needs a value");
+            return args[++i];
+        };
+        const std::string& a = args[i];
+        if (a == "--in-units") in.units = io::parseLengthUnit(value());
+        else if (a == "--in-up") in.up = io::parseUpAxis(value());
+        else if (a == "--holes") d.holes = std::stoi(value());
+        else if (a == "--hole-min") d.holeRadiusMin = std::stod(value()) / 2;
+        else if (a == "--hole-max") d.holeRadiusMax = std::stod(value()) / 2;
+        else if (a == "--patches") d.patches = std::stoi(value());
+        else if (a == "--flip") d.flippedShare = std::stod(value());
+        else if (a == "--seam-gaps") d.seamGaps = true;
+        else if (a == "--normals") d.keepNormals = true;
+        else if (a == "--up") up = io::parseUpAxis(value());
+        else if (a == "--units") units = io::parseLengthUnit(value());
+        else if (a == "--seed") seed = std::stoull(value());
+        else if (a == "-h" || a == "--help") {
+            std::cout << "soma export-scan IN OUT [--in-units U] [--in-up A] [--holes N] [--hole-min M] [--hole-max M]\n"
+                         "          [--patches N] [--flip SHARE] [--seam-gaps] [--normals] [--up A] [--units U] [--seed N]\n"
+                         "writes OUT: the closed mesh IN as scanner software exports it: N holes (diameters from --hole-min to\n"
+                         "--hole-max m, log-uniform), unwelded patches (with gaps along their seams), a share of them wound\n"
+                         "inward, no normals unless --normals, in units U with up axis A (metres and z by default)\n";
+            return 0;
+        } else if (!a.empty() && a[0] == '-') throw std::invalid_argument("unknown option '" + a + "' (try soma export-scan --help)");
+        else files.push_back(a);
+    }
+    if (files.size() != 2) throw std::invalid_argument("soma export-scan needs IN and OUT (try soma export-scan --help)");
+    if (up == io::UpAxis::Auto || units == io::LengthUnit::Auto) throw std::invalid_argument("--up and --units name the file's frame: not auto");
+    hw::ExportedScan e = hw::exportScan(io::readMesh(files[0], in), d, seed);
+    io::writeMesh(files[1], hw::toFileFrame(e.mesh, up, units));
+    std::cout << fmt::format("{}: {} vertices, {} triangles; largest hole {:.0f} mm across, {} patches inward; {} up, {}\n", files[1],
+                             e.mesh.vertexCount(), e.mesh.triangleCount(), 2e3 * e.largestHoleRadius, e.flippedPatches,
+                             io::upAxisName(up), io::lengthUnitName(units));
+    return 0;
+}
+
+/// A command that answers bad usage with exit 2 and a failure with exit 1, both on stderr.
+graph::Command guardedCommand(const char* name, const char* doc, int (*run)(const std::vector<std::string>&)) {
+    return {doc, [name, run](const std::vector<std::string>& args) {
+                try {
+                    return run(args);
+                } catch (const std::invalid_argument& e) {
+                    std::cerr << "soma " << name << ": " << e.what() << "\n";
+                    return 2;
+                } catch (const std::exception& e) {
+                    std::cerr << "soma " << name << ": " << e.what() << "\n";
+                    return 1;
+                }
+            }};
+}
+
 } // namespace
 
 void registerAcquireScanNodes(graph::Registries& r) {
     r.nodes.add("acquire.virtual", declareVirtual);
     r.nodes.add("acquire.file", declareFile);
-    r.commands["scan"] = {"write a virtual scan and its ground truth to files", [](const std::vector<std::string>& args) {
-                              try {
-                                  return scanCommand(args);
-                              } catch (const std::invalid_argument& e) {
-                                  std::cerr << "soma scan: " << e.what() << "\n";
-                                  return 2;
-                              } catch (const std::exception& e) {
-                                  std::cerr << "soma scan: " << e.what() << "\n";
-                                  return 1;
-                              }
-                          }};
+    r.commands["scan"] = guardedCommand("scan", "write a virtual scan and its ground truth to files", scanCommand);
+    r.commands["export-scan"] =
+        guardedCommand("export-scan", "write a closed mesh as scanner software exports it (holes, patches, inward winding, a frame)",
+                       exportScanCommand);
 }
 
 } // namespace soma::nodes

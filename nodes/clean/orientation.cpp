@@ -24,6 +24,8 @@ using Triangles = std::vector<K::Triangle_3>;
 using Primitive = CGAL::AABB_triangle_primitive<K, Triangles::const_iterator>;
 using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
 
+constexpr double kMaxDive = 0.5; ///< sine of the steepest downward ray that may escape (30 degrees below horizontal)
+
 /// Each triangle's piece (breadth-first over shared edges) after re-winding every triangle to
 /// run each shared edge the other way from its neighbour. Returns the number of pieces.
 std::size_t agreeWithinPieces(io::Mesh& mesh, std::vector<std::uint32_t>& piece, std::size_t& rewound) {
@@ -95,8 +97,10 @@ OrientationReport orientOutward(io::Mesh& mesh, std::size_t samples, double offs
             if (n[0] == 0 && n[1] == 0 && n[2] == 0) continue;
             const K::Point_3 c = CGAL::centroid(point(t[0]), point(t[1]), point(t[2]));
             const K::Vector_3 dir(n[0], n[1], n[2]);
-            const bool outEscapes = !tree.do_intersect(K::Ray_3(c + offset * dir, dir));
-            const bool inEscapes = !tree.do_intersect(K::Ray_3(c - offset * dir, -dir));
+            // A ray escapes toward a scanner only if it does not dive under the body: nothing is
+            // seen from below the floor, so a downward ray meeting nothing is no evidence.
+            const bool outEscapes = dir.z() > -kMaxDive && !tree.do_intersect(K::Ray_3(c + offset * dir, dir));
+            const bool inEscapes = -dir.z() > -kMaxDive && !tree.do_intersect(K::Ray_3(c - offset * dir, -dir));
             vote[i] = int(outEscapes) - int(inEscapes);
         }
     });

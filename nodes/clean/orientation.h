@@ -12,8 +12,10 @@
 ///  2. outward: a scanner only sees what can be seen from outside, so the outward side of every
 ///     measured triangle is the one from which a ray escapes. For up to `samples` triangles of each
 ///     piece, rays leave the centroid along +normal and -normal (CGAL AABB tree); a ray that
-///     escapes one way and is blocked the other way is a vote. A piece whose votes say inward is
-///     flipped as a whole; a piece without votes (a flat sheet seen from both sides) is left.
+///     escapes one way and is blocked the other way is a vote. Scanners look from the sides and
+///     from above, never from under the floor, so a ray diving more than 30 degrees below the
+///     horizontal (z up) does not count as escaping: a floor patch votes up, soles do not vote. A
+///     piece whose votes say inward is flipped as a whole; a piece without votes is left.
 
 #include "io/mesh.h"
 

@@ -244,7 +244,7 @@ double horizontalArea(const std::vector<io::Vec3f>& points, const std::vector<st
     return ids.empty() ? 0.0 : double(hi[0] - lo[0]) * (hi[1] - lo[1]);
 }
 
-/// RANSAC over upward-facing points of the bottom slab (all of its points without normals).
+/// RANSAC over the floor-facing points of the bottom slab (all of its points without normals).
 bool findFloor(const io::Mesh& mesh, const std::vector<io::Vec3f>& normals, const CleanOptions& o, Plane& floor) {
     std::vector<float> z;
     for (const io::Vec3f& p : mesh.positions) z.push_back(p[2]);
@@ -253,9 +253,25 @@ bool findFloor(const io::Mesh& mesh, const std::vector<io::Vec3f>& normals, cons
     std::nth_element(z.begin(), z.begin() + q, z.end());
     double zLow = z[q] - o.floorTolerance;
     double cosTilt = std::cos(o.floorMaxTiltDeg * kPi / 180);
+    // Up-facing points of the slab, and down-facing ones of pieces that lie in the slab entirely:
+    // an exported floor patch may be wound downward, but the soles of a closed body must not make
+    // a floor of themselves.
+    std::vector<char> inSlab;
+    std::vector<std::uint32_t> component;
+    if (!mesh.triangles.empty()) {
+        std::uint32_t count = 0;
+        component = vertexComponents(mesh, &count);
+        inSlab.assign(count, 1);
+        for (std::uint32_t v = 0; v < mesh.vertexCount(); ++v)
+            if (mesh.positions[v][2] > zLow + o.floorSearchHeight) inSlab[component[v]] = 0;
+    }
     std::vector<std::uint32_t> candidates;
-    for (std::uint32_t v = 0; v < mesh.vertexCount(); ++v)
-        if (mesh.positions[v][2] <= zLow + o.floorSearchHeight && (normals.empty() || normals[v][2] >= cosTilt)) candidates.push_back(v);
+    for (std::uint32_t v = 0; v < mesh.vertexCount(); ++v) {
+        if (mesh.positions[v][2] > zLow + o.floorSearchHeight) continue;
+        const bool facing = normals.empty() || normals[v][2] >= cosTilt ||
+                            (normals[v][2] <= -cosTilt && !component.empty() && inSlab[component[v]]);
+        if (facing) candidates.push_back(v);
+    }
     if (candidates.size() < std::max<std::size_t>(o.floorMinPoints, 3)) return false;
     std::mt19937 rng(o.seed);
     std::uniform_int_distribution<std::size_t> pick(0, candidates.size() - 1);
@@ -290,12 +306,23 @@ io::Mesh removeFloor(const io::Mesh& mesh, const CleanOptions& o, CleanStep& ste
     }
     result.floorFound = true;
     result.floorPlane = {floor.n.x(), floor.n.y(), floor.n.z(), floor.d};
+    // A piece that never rises off the floor plane is floor, whichever way it is wound; in a piece
+    // that does (the body, or a floor welded to it), soles touch the floor but face down: keep them.
+    std::vector<double> rise;
+    std::vector<std::uint32_t> component;
+    if (!mesh.triangles.empty()) {
+        std::uint32_t count = 0;
+        component = vertexComponents(mesh, &count);
+        rise.assign(count, -INFINITY);
+        for (std::uint32_t v = 0; v < mesh.vertexCount(); ++v)
+            rise[component[v]] = std::max(rise[component[v]], floor.signedDistance(mesh.positions[v]));
+    }
     std::vector<bool> drop(mesh.vertexCount(), false);
     for (std::uint32_t v = 0; v < mesh.vertexCount(); ++v) {
         double s = floor.signedDistance(mesh.positions[v]);
-        // Soles touch the floor but face down: keep them; anything under the floor goes.
+        const bool flatPiece = !component.empty() && rise[component[v]] <= 3 * o.floorTolerance;
         bool facesDown = !normals.empty() && normals[v][2] < -0.5;
-        drop[v] = s < -o.floorTolerance || (s <= o.floorTolerance && !facesDown);
+        drop[v] = s < -o.floorTolerance || (s <= o.floorTolerance && (flatPiece || !facesDown));
     }
     step.note = "plane z = " + std::to_string(-floor.d / floor.n.z()) + " m, tilt " +
                 std::to_string(std::acos(std::min(1.0, floor.n.z())) * 180 / kPi) + " deg";
@@ -587,6 +614,8 @@ CleanResult cleanScan(const io::Mesh& scan, const CleanOptions& o, const std::fu
         mesh = removeDegenerate(mesh, o, step("degenerate and needle triangles"));
         mesh = removeDuplicateTriangles(mesh, step("duplicate triangles"));
         mesh = removeNonManifoldEdges(mesh, step("non-manifold edges"));
+        // Before the floor: an export's patch may hold floor and feet wound inward together.
+        if (o.orient) orient(mesh, step("orientation"));
     }
     result.spacing = medianSpacing(mesh);
     const double outlierRadius = o.outlierRadius > 0 ? o.outlierRadius : std::max(o.minOutlierRadius, o.radiusSpacings * result.spacing);
@@ -620,7 +649,6 @@ CleanResult cleanScan(const io::Mesh& scan, const CleanOptions& o, const std::fu
         mesh = removeLayersAndFragments(mesh, o, result.steps[li], result.steps[li + 1], total, result.warnings);
         mesh = dropIsolatedVertices(mesh, step("isolated vertices"));
         mesh = splitNonManifoldVertices(mesh, step("non-manifold vertices"));
-        if (o.orient) orient(mesh, step("orientation"));
         if (o.denoiseIterations > 0) mesh = denoise(mesh, o, step("denoising"));
     }
     report(1.0, "done");

@@ -12,22 +12,25 @@
 ///  3. duplicate triangles (same three vertices)
 ///  4. non-manifold edges: on an edge of three or more triangles two are kept, those best
 ///               connected to the rest of the surface (then the larger)
-///  5. floor     plane fitted by RANSAC to upward-facing points in the bottom slab, then every
-///               point on or under it (within floor_tolerance) that does not face down is removed
-///  6. outliers  statistical (mean k-NN distance above mean + sigma x std) and radius based
+///  5. orientation: winding made to agree within each piece, then each piece turned outward by
+///               ray visibility (orientation.h); before the floor, whose patches an export may
+///               have wound inward together with the feet
+///  6. floor     plane fitted by RANSAC to upward-facing points in the bottom slab (and to
+///               down-facing ones of pieces lying in the slab entirely), then every point under
+///               it, and on it (within floor_tolerance) unless it faces down in a piece that rises
+///               off the floor (soles), is removed
+///  7. outliers  statistical (mean k-NN distance above mean + sigma x std) and radius based
 ///               (fewer than radius_neighbours within outlier_radius, by default 3 x the scan's
 ///               median spacing and at least 1 cm)
-///  7. layers    a component whose vertices lie, for the most part, within layer_distance of a
+///  8. layers    a component whose vertices lie, for the most part, within layer_distance of a
 ///               larger component is a doubled layer (registration seams, overlapping patches):
 ///               its vertices within layer_distance go, its uncovered rest stays
-///  8. small components (fewer vertices than min_component_fraction x the largest)
-///  9. non-manifold vertices (several triangle fans meeting at a point) are split, one copy per fan
-/// 10. orientation: winding made to agree within each piece, then each piece turned outward by
-///               ray visibility (orientation.h)
+///  9. small components (fewer vertices than min_component_fraction x the largest)
+/// 10. non-manifold vertices (several triangle fans meeting at a point) are split, one copy per fan
 /// 11. optional feature-preserving denoising (bilateral filter along vertex normals)
 ///
-/// Steps 6 and 8 never take more than max_removed_share of the area (they remove nothing and
-/// warn instead), and step 8 keeps fragments larger than max_fragment_share (a detached hand).
+/// Steps 7 and 9 never take more than max_removed_share of the area (they remove nothing and
+/// warn instead), and step 9 keeps fragments larger than max_fragment_share (a detached hand).
 
 #include "io/mesh.h"
 
@@ -71,7 +74,7 @@ struct CleanOptions {
     /// A fragment with more than this share of the scan's area (a detached hand is about 2%) is
     /// kept, with a warning.
     double maxFragmentShare = 0.005;
-    bool orient = true;                  ///< step 10
+    bool orient = true;                  ///< step 5
     int denoiseIterations = 0;           ///< 0: off
     double denoiseFeatureDeg = 30;       ///< normals differing more than this are not averaged across
     /// Checks that the mesh is body sized (0.3-2.6 m): catches wrong units before any work.

@@ -41,10 +41,39 @@ void checkClosedManifold(const io::Mesh& mesh) {
                                       open.nonManifold));
 }
 
+double edge(const io::Vec3f& a, const io::Vec3f& b) {
+    return std::sqrt(double(a[0] - b[0]) * (a[0] - b[0]) + double(a[1] - b[1]) * (a[1] - b[1]) + double(a[2] - b[2]) * (a[2] - b[2]));
+}
+
 std::vector<io::Vec3f> subsample(const std::vector<io::Vec3f>& v, std::size_t n) {
     std::vector<io::Vec3f> out;
     for (std::size_t i = 0; i < n; ++i) out.push_back(v[i * v.size() / n]);
     return out;
+}
+
+/// Points on a grid of `spacing` inside every triangle longer than two spacings, with the
+/// triangle's normal: a coarse mesh (SHREC's and SCAPE's 1.5-2 cm edges) gives Poisson too few
+/// points to keep apart surfaces closer than its edges (the thighs), and it webs them together.
+std::size_t sampleLargeTriangles(const io::Mesh& scan, double spacing, OrientedPoints& out) {
+    if (!(spacing > 0)) return 0;
+    const std::size_t before = out.points.size();
+    for (const io::Triangle& t : scan.triangles) {
+        const io::Vec3f &a = scan.positions[t[0]], &b = scan.positions[t[1]], &c = scan.positions[t[2]];
+        const double longest = std::max({edge(a, b), edge(b, c), edge(c, a)});
+        if (longest <= 2 * spacing) continue;
+        const io::Vec3f n = clean::triangleNormal(scan, t);
+        if (n[0] == 0 && n[1] == 0 && n[2] == 0) continue;
+        const int steps = int(std::ceil(longest / spacing));
+        for (int i = 0; i <= steps; ++i)
+            for (int j = 0; i + j <= steps; ++j) {
+                if ((i == 0 && j == 0) || i == steps || j == steps) continue; // the corners are the scan's vertices
+                const float u = float(i) / steps, w = float(j) / steps;
+                out.points.push_back({a[0] + u * (b[0] - a[0]) + w * (c[0] - a[0]), a[1] + u * (b[1] - a[1]) + w * (c[1] - a[1]),
+                                      a[2] + u * (b[2] - a[2]) + w * (c[2] - a[2])});
+                out.normals.push_back(n);
+            }
+    }
+    return out.points.size() - before;
 }
 
 } // namespace
@@ -79,7 +108,8 @@ OrientedPoints thinCloserThan(const OrientedPoints& input, double distance) {
     return out;
 }
 
-OrientedPoints orientedScanPoints(const io::Mesh& scan, NormalSource source, int neighbours, std::vector<std::string>& notes) {
+OrientedPoints orientedScanPoints(const io::Mesh& scan, NormalSource source, int neighbours, std::vector<std::string>& notes,
+                                  double sampleSpacing) {
     OrientedPoints out;
     if (source != NormalSource::Estimate && scan.normals.size() == scan.positions.size() && !scan.normals.empty()) {
         out.points = scan.positions, out.normals = scan.normals;
@@ -91,7 +121,10 @@ OrientedPoints orientedScanPoints(const io::Mesh& scan, NormalSource source, int
         for (std::size_t v = 0; v < normals.size(); ++v)
             if (normals[v][0] != 0 || normals[v][1] != 0 || normals[v][2] != 0)
                 out.points.push_back(scan.positions[v]), out.normals.push_back(normals[v]);
-        notes.push_back("normals: from the scan's triangle winding");
+        const std::size_t samples = sampleLargeTriangles(scan, sampleSpacing, out);
+        notes.push_back(samples ? fmt::format("normals: from the scan's triangle winding; {} points sampled inside triangles longer "
+                                              "than {:g} m", samples, 2 * sampleSpacing)
+                                : std::string("normals: from the scan's triangle winding"));
         return out;
     }
     if (source == NormalSource::Scan) throw RemeshError("normals: scan requested, but the scan has neither normals nor triangles");
@@ -155,7 +188,7 @@ RemeshResult remeshPoisson(const io::Mesh& scan, const PoissonRemeshOptions& o, 
     };
     std::vector<std::string> notes;
     report(0.0, "normals");
-    OrientedPoints input = orientedScanPoints(scan, o.normals, o.normalNeighbours, notes);
+    OrientedPoints input = orientedScanPoints(scan, o.normals, o.normalNeighbours, notes, o.contour.voxel);
     if (o.minPointDistance > 0) {
         std::size_t before = input.points.size();
         input = thinCloserThan(input, o.minPointDistance);

@@ -62,8 +62,10 @@ RemeshResult remeshPoisson(const io::Mesh& scan, const PoissonRemeshOptions& opt
 RemeshResult remeshVdb(const io::Mesh& scan, const VdbRemeshOptions& options, const Progress& progress = {});
 
 /// Oriented input points for Poisson: the scan's normals, its triangles' (area-weighted, from
-/// their winding) or estimated ones (jet + MST) when it has neither or `source` asks.
-OrientedPoints orientedScanPoints(const io::Mesh& scan, NormalSource source, int neighbours, std::vector<std::string>& notes);
+/// their winding, plus points on a `sampleSpacing` grid inside triangles longer than two of it;
+/// 0: none) or estimated ones (jet + MST) when it has neither or `source` asks.
+OrientedPoints orientedScanPoints(const io::Mesh& scan, NormalSource source, int neighbours, std::vector<std::string>& notes,
+                                  double sampleSpacing = 0);
 
 /// Greedy Poisson-disk thinning in scan order: a point is dropped when an earlier kept point lies
 /// within `distance` m (up to its 12 nearest). Near-coincident points (overlapping heads, doubled

@@ -75,12 +75,12 @@ TEST(Orientation, ScapePosesWoundInwardAreTurnedOutward) {
     }
 }
 
-TEST(Orientation, AClosedSphereWoundInwardIsTurnedAndAFlatSheetIsLeft) {
-    io::Mesh box; // a closed octahedron wound inward, and a far square sheet
+TEST(Orientation, AClosedSphereWoundInwardIsTurnedAndAnUprightSheetIsLeft) {
+    io::Mesh box; // a closed octahedron wound inward, and a far upright square sheet
     box.positions = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
     box.triangles = {{0, 4, 2}, {2, 4, 1}, {1, 4, 3}, {3, 4, 0}, {0, 2, 5}, {2, 1, 5}, {1, 3, 5}, {3, 0, 5}}; // inward
     const std::uint32_t b = 6;
-    box.positions.insert(box.positions.end(), {{5, 5, 0}, {6, 5, 0}, {6, 6, 0}, {5, 6, 0}});
+    box.positions.insert(box.positions.end(), {{5, 5, 0}, {6, 5, 0}, {6, 5, 1}, {5, 5, 1}}); // upright: seen from both sides
     box.triangles.push_back({b, b + 1, b + 2}), box.triangles.push_back({b, b + 2, b + 3});
     const clean::OrientationReport r = clean::orientOutward(box);
     EXPECT_EQ(r.pieces, 2u);
@@ -88,6 +88,17 @@ TEST(Orientation, AClosedSphereWoundInwardIsTurnedAndAFlatSheetIsLeft) {
     EXPECT_EQ(r.undecidedPieces, 1u) << "a sheet seen from both sides has no inside";
     const io::Vec3f n = clean::triangleNormal(box, box.triangles[0]);
     EXPECT_GT(n[0] + n[1] + n[2], 0) << "the octahedron's face on (1,0,0), (0,0,1), (0,1,0) faces out";
+}
+
+// Scanners look from the sides and above: a floor patch wound downward is turned up, even though
+// a ray down from it meets nothing either.
+TEST(Orientation, AFloorPatchWoundDownwardIsTurnedUp) {
+    io::Mesh floor;
+    floor.positions = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+    floor.triangles = {{0, 2, 1}, {0, 3, 2}}; // normals -z
+    const clean::OrientationReport r = clean::orientOutward(floor);
+    EXPECT_EQ(r.flippedPieces, 1u);
+    EXPECT_GT(clean::triangleNormal(floor, floor.triangles[0])[2], 0.99f);
 }
 
 } // namespace
