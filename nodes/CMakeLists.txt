@@ -34,7 +34,7 @@ add_library(soma_nodes STATIC
   io/io_nodes.cpp
   landmarks/landmarks_nodes.cpp
   lines/lines_nodes.cpp
-  measure/trunk_profile.cpp measure/measure_nodes.cpp measure/standard_nodes.cpp measure/validation.cpp
+  measure/trunk_profile.cpp measure/plausibility.cpp measure/measure_nodes.cpp measure/standard_nodes.cpp measure/validation.cpp
   remesh/remesh_nodes.cpp remesh/surface_quality.cpp
   segment/sections.cpp segment/frame_table.cpp segment/segment_nodes.cpp segment/jmapt_skeleton.cpp
   stats/stats_analyses.cpp stats/stats_nodes.cpp stats/stats_command.cpp

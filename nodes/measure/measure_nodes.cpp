@@ -1,4 +1,5 @@
 // measure.trunk_profiles: trunk profile curves and the thesis's Table 1 descriptors.
+#include "nodes/measure/plausibility.h"
 #include "nodes/measure/trunk_profile.h"
 #include "nodes/register.h"
 #include "nodes/segment/frame_table.h"
@@ -30,7 +31,7 @@ Table profileTable(const measure::TrunkProfile& profile) {
 }
 
 Table summaryTable(const measure::TrunkDescriptors& d, double bodyVolume, double stature, double weight,
-                   const Table& frame) {
+                   const Table& frame, const std::vector<measure::Implausible>& implausible) {
     Table t;
     auto add = [&](const char* name, const char* unit, double v) { t.addNumbers(name, unit, {v}); };
     add("ap_max", "m", d.apMax);
@@ -56,8 +57,15 @@ Table summaryTable(const measure::TrunkDescriptors& d, double bodyVolume, double
     add("trunk_body_volume_ratio", "", d.trunkVolume / bodyVolume);
     add("weight", "kg", weight > 0 ? weight : std::nan(""));
     add("absi", "m^(11/6)/kg^(2/3)", measure::bodyShapeIndex(d.waistGirth, weight, stature));
-    add("reliable", "", segment::frameReliable(frame) ? 1.0 : 0.0);
-    t.addText("issues", {segment::frameIssues(frame)});
+    // A subject with a value no adult has is never reliable, whatever the segmentation says.
+    std::string issues = segment::frameIssues(frame), names;
+    for (const measure::Implausible& x : implausible) {
+        issues += (issues.empty() ? "" : "; ") + x.reason;
+        if (names.find(x.measure) == std::string::npos) names += (names.empty() ? "" : " ") + x.measure;
+    }
+    add("reliable", "", segment::frameReliable(frame) && implausible.empty() ? 1.0 : 0.0);
+    t.addText("issues", {issues});
+    t.addText("implausible", {names});
     return t;
 }
 
@@ -65,7 +73,7 @@ void declareTrunkProfiles(graph::NodeBuilder& b) {
     b.doc("Trunk profile curves (AP, lateral and mean diameter, eccentricity, tape circumference, area) on slices "
           "perpendicular to the trunk axis, the thesis's Table 1 descriptors, waist and hip girths, WHR, WHtR, "
           "body and trunk volumes, ABSI (when weight is given), and an SVG plot of the profiles.")
-        .version(5) // 2: hip tape around the legs' sides, waist and min/max ratios above the fork; 4 (3 was an uncommitted experiment's): the waist level between slices; 5: only between evenly spaced ones
+        .version(6) // 6: values outside the adult range or inconsistent with each other are flagged, never reliable (docs/CHANGES.md); 2: hip tape around the legs' sides, waist and min/max ratios above the fork; 4 (3 was an uncommitted experiment's): the waist level between slices; 5: only between evenly spaced ones
         .compute([](ComputeContext& ctx) {
             const io::Mesh& body = ctx.input<MeshValue>("body")->mesh();
             const Table& frameTable = ctx.input<TableValue>("frame")->table();
@@ -85,15 +93,19 @@ void declareTrunkProfiles(graph::NodeBuilder& b) {
             MeshStats stats = computeMeshStats(body);
             if (!stats.closed()) ctx.warn("body mesh is not closed: body volume is approximate");
             if (!segment::frameReliable(frameTable)) ctx.warn("segmentation flagged unreliable: " + segment::frameIssues(frameTable));
+            const double volume = std::abs(stats.volume);
+            const std::vector<measure::Implausible> implausible = measure::implausibleValues(d, profile, frame.stature, volume);
+            for (const measure::Implausible& x : implausible) ctx.warn("implausible: " + x.reason);
             ctx.setOutput("profile", std::make_shared<TableValue>(profileTable(profile)));
             ctx.setOutput("summary", std::make_shared<TableValue>(
-                                         summaryTable(d, std::abs(stats.volume), frame.stature, p.number("weight"), frameTable)));
+                                         summaryTable(d, volume, frame.stature, p.number("weight"), frameTable, implausible)));
             ctx.setOutput("plot", std::make_shared<DocumentValue>("svg", measure::profilePlotSvg(profile, "Trunk profiles")));
         });
     b.input("body", "Mesh").doc("labelled body from segment.body (segments)");
     b.input("frame", "Table").doc("trunk frame from segment.body (frame)");
     b.output("profile", "Table").doc("one row per slice: height along the axis, diameters, eccentricity, circumference, area, hip tape (trunk and legs)");
-    b.output("summary", "Table").doc("one row: Table 1 descriptors, girths, indices, volumes, reliability");
+    b.output("summary", "Table").doc("one row: Table 1 descriptors, girths, indices, volumes, reliability (0 when segmentation "
+                                     "or a plausibility check fails), issues, implausible (the failing columns)");
     b.output("plot", "Document").doc("SVG plot of the profile curves (thesis Figure 9)");
     b.number("step", 5).range(1, 50).unit("mm").doc("spacing of the slices along the trunk axis");
     b.number("curvature_window", 40).range(5, 200).unit("mm").doc("half width of the parabola fit at each maximum");

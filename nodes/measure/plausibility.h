@@ -1,0 +1,31 @@
+#pragma once
+/// \file plausibility.h
+/// \brief Whether measure.trunk_profiles' values could be a human's: each against the adult range
+/// for the subject's stature, and against the body's other values. A wrong surface (a balloon, a
+/// fill across a gap, a misplaced trunk) gives numbers that look like numbers; these checks are
+/// what stands between them and `reliable = 1`.
+///
+/// Ranges: the 0.05th to 99.95th percentile of about 14,400 adults (ANSUR II and NHANES
+/// 2017-2020, both sexes), widened (scripts/plausibility_ranges.py derives them and counts the
+/// share of each survey they flag: at most 0.01%). Within the body: the waist above the hip and
+/// below the shoulders, and a tape that fits its own section's diameters (2 x the larger one at
+/// least, pi x the section's diagonal at most: true of every convex section).
+
+#include "nodes/measure/trunk_profile.h"
+
+#include <string>
+#include <vector>
+
+namespace soma::measure {
+
+struct Implausible {
+    std::string measure; ///< the summary column, e.g. "waist_girth"
+    std::string reason;  ///< with the value and the range it left
+};
+
+/// @brief Every check the values fail (empty: plausible).
+/// @param stature    m, floor to vertex
+/// @param bodyVolume m^3, of the closed body
+std::vector<Implausible> implausibleValues(const TrunkDescriptors& d, const TrunkProfile& profile, double stature, double bodyVolume);
+
+} // namespace soma::measure
