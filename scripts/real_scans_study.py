@@ -54,12 +54,13 @@ def read_one_row(path):
     return {h.split(" [")[0]: v for h, v in zip(rows[0], rows[1])}
 
 
-def run(soma, name, scan, out, env):
+def run(soma, name, scan, out, env, extra=()):
+    """One input through the file route (`extra`: more --set NAME=VALUE); its figures as a row."""
     work = os.path.join(out, "runs", name)
     os.makedirs(work, exist_ok=True)
     start = time.time()
-    p = subprocess.run([soma, "run", PIPELINE, "--cache", os.path.join(out, "cache"), "--set", "scan=" + os.path.abspath(scan)],
-                       cwd=work, capture_output=True, text=True, env=env)
+    p = subprocess.run([soma, "run", PIPELINE, "--cache", os.path.join(out, "cache"), "--set", "scan=" + os.path.abspath(scan)] +
+                       list(extra), cwd=work, capture_output=True, text=True, env=env)
     row = {"input": name, "seconds": round(time.time() - start, 2), "rc": p.returncode}
     errors = [l for l in p.stderr.splitlines() if l.startswith("error:")]
     row["error"] = errors[-1][len("error: "):] if errors and p.returncode else ""

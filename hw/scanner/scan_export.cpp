@@ -51,6 +51,14 @@ ExportedScan exportScan(const io::Mesh& surface, const ExportDefects& d, std::ui
     const std::size_t nt = surface.triangles.size();
     // Holes: triangles whose centroid lies within a hole's radius of its centre go.
     std::vector<char> keep(nt, 1);
+    if (d.keepFrom > 0 || d.keepTo < 1) {
+        float lo = INFINITY, hi = -INFINITY;
+        for (const Vec3f& p : surface.positions) lo = std::min(lo, p[2]), hi = std::max(hi, p[2]);
+        for (std::size_t i = 0; i < nt; ++i) {
+            const double f = (centroid(surface, surface.triangles[i])[2] - lo) / (hi - lo);
+            keep[i] = f >= d.keepFrom && f <= d.keepTo;
+        }
+    }
     const std::vector<Vec3f> holeCentres = drawSurfacePoints(surface, d.holes, rng);
     std::uniform_real_distribution<double> logRadius(std::log(d.holeRadiusMin), std::log(std::max(d.holeRadiusMin, d.holeRadiusMax)));
     for (const Vec3f& c : holeCentres) {

@@ -21,6 +21,9 @@ struct ExportDefects {
     double flippedShare = 0;          ///< share of the patches wound inward (rounded down, at least one if > 0)
     bool seamGaps = false;            ///< drop the triangles along patch borders, so patches are apart (components)
     bool keepNormals = false;         ///< false: the export has no normals, as most OBJ/STL exports
+    /// Only the triangles whose centroid lies within this band of the height (fractions from the
+    /// lowest point): {0.45, 1} keeps the upper body, {0, 0.5} the legs.
+    double keepFrom = 0, keepTo = 1;
 };
 
 struct ExportedScan {

@@ -6,6 +6,7 @@
 
 #include "hw/device.h"
 #include "hw/scanner/scan_export.h"
+#include "io/body_frame.h"
 #include "io/mesh_io.h"
 #include "hw/subjects/ansur.h"
 #include "hw/subjects/body.h"
@@ -181,6 +182,15 @@ void declareFile(NodeBuilder& b) {
             io::Mesh scan = io::readMesh(path, options, &frame);
             io::checkBodyExtent(scan, frame.units, path);
             if (!frame.confident) ctx.warn(path + ": up axis " + frame.upReason);
+            if (options.up != io::UpAxis::Auto) { // a declared axis the shape disagrees with is worth a word
+                std::string reason;
+                bool sure = false;
+                const io::UpAxis shape = io::guessUpAxis(scan, &reason, &sure);
+                if (sure && shape != io::UpAxis::Z)
+                    ctx.warn(fmt::format("{}: declared up {}, but read so the body's shape points up along {} ({}): is the "
+                                         "declared axis wrong, or the body not standing?",
+                                         path, io::upAxisName(options.up), io::upAxisName(shape), reason));
+            }
             ctx.setOutput("frame", std::make_shared<TableValue>(frameTable(frame, scan)));
             ctx.setOutput("mesh", std::make_shared<MeshValue>(std::move(scan)));
         });
@@ -236,7 +246,7 @@ int scanCommand(const std::vector<std::string>& args) {
 }
 
 // soma export-scan IN OUT [--in-units U] [--in-up A] [--holes N] [--hole-min M] [--hole-max M] [--patches N]
-//                  [--flip SHARE] [--seam-gaps] [--normals] [--up A] [--units U] [--seed N]
+//                  [--flip SHARE] [--seam-gaps] [--normals] [--keep-heights FROM TO] [--up A] [--units U] [--seed N]
 int exportScanCommand(const std::vector<std::string>& args) {
     std::vector<std::string> files;
     io::ReadOptions in;
@@ -259,15 +269,18 @@ int exportScanCommand(const std::vector<std::string>& args) {
         else if (a == "--flip") d.flippedShare = std::stod(value());
         else if (a == "--seam-gaps") d.seamGaps = true;
         else if (a == "--normals") d.keepNormals = true;
+        else if (a == "--keep-heights") d.keepFrom = std::stod(value()), d.keepTo = std::stod(value());
         else if (a == "--up") up = io::parseUpAxis(value());
         else if (a == "--units") units = io::parseLengthUnit(value());
         else if (a == "--seed") seed = std::stoull(value());
         else if (a == "-h" || a == "--help") {
             std::cout << "soma export-scan IN OUT [--in-units U] [--in-up A] [--holes N] [--hole-min M] [--hole-max M]\n"
-                         "          [--patches N] [--flip SHARE] [--seam-gaps] [--normals] [--up A] [--units U] [--seed N]\n"
+                         "          [--patches N] [--flip SHARE] [--seam-gaps] [--normals] [--keep-heights FROM TO]\n"
+                         "          [--up A] [--units U] [--seed N]\n"
                          "writes OUT: the closed mesh IN as scanner software exports it: N holes (diameters from --hole-min to\n"
                          "--hole-max m, log-uniform), unwelded patches (with gaps along their seams), a share of them wound\n"
-                         "inward, no normals unless --normals, in units U with up axis A (metres and z by default)\n";
+                         "inward, no normals unless --normals, only the band FROM-TO of the height (fractions),\n"
+                         "in units U with up axis A (metres and z by default)\n";
             return 0;
         } else if (!a.empty() && a[0] == '-') throw std::invalid_argument("unknown option '" + a + "' (try soma export-scan --help)");
         else files.push_back(a);

@@ -1,4 +1,5 @@
 #include "nodes/clean/orientation.h"
+#include "io/mesh_topology.h"
 #include "nodes/clean/mesh_geometry.h"
 
 #include <CGAL/AABB_traits.h>
@@ -11,7 +12,7 @@
 
 #include <algorithm>
 #include <cstdint>
-#include <map>
+#include <unordered_map>
 #include <queue>
 #include <utility>
 #include <vector>
@@ -31,12 +32,10 @@ constexpr double kMaxDive = 0.5; ///< sine of the steepest downward ray that may
 std::size_t agreeWithinPieces(io::Mesh& mesh, std::vector<std::uint32_t>& piece, std::size_t& rewound) {
     const std::size_t n = mesh.triangles.size();
     // Edge -> the (at most two) triangles on it.
-    std::map<std::pair<std::uint32_t, std::uint32_t>, std::vector<std::uint32_t>> edges;
+    std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> edges;
+    edges.reserve(2 * n);
     for (std::uint32_t t = 0; t < n; ++t)
-        for (int k = 0; k < 3; ++k) {
-            const std::uint32_t a = mesh.triangles[t][k], b = mesh.triangles[t][(k + 1) % 3];
-            edges[{std::min(a, b), std::max(a, b)}].push_back(t);
-        }
+        for (int k = 0; k < 3; ++k) edges[io::triangleEdgeKey(mesh.triangles[t], k)].push_back(t);
     const auto runs = [&](std::uint32_t t, std::uint32_t a, std::uint32_t b) { // does t run a -> b?
         for (int k = 0; k < 3; ++k)
             if (mesh.triangles[t][k] == a && mesh.triangles[t][(k + 1) % 3] == b) return true;
@@ -53,7 +52,7 @@ std::size_t agreeWithinPieces(io::Mesh& mesh, std::vector<std::uint32_t>& piece,
             open.pop();
             for (int k = 0; k < 3; ++k) {
                 const std::uint32_t a = mesh.triangles[t][k], b = mesh.triangles[t][(k + 1) % 3];
-                const auto& on = edges[{std::min(a, b), std::max(a, b)}];
+                const auto& on = edges[io::edgeKey(a, b)];
                 if (on.size() != 2) continue; // a border, or a non-manifold edge: no neighbour to agree with
                 const std::uint32_t u = on[0] == t ? on[1] : on[0];
                 if (piece[u] != UINT32_MAX) continue;
