@@ -50,6 +50,7 @@ Table summaryTable(const measure::TrunkDescriptors& d, double bodyVolume, double
     add("hip_girth", "m", d.hipGirth);
     add("waist_level", "m", d.waistLevel);
     add("hip_level", "m", d.hipLevel);
+    add("hip_fill", "", d.hipFill);
     add("waist_hip_ratio", "", d.waistGirth / d.hipGirth);
     add("waist_height_ratio", "", d.waistGirth / stature);
     add("stature", "m", stature);
@@ -73,7 +74,7 @@ void declareTrunkProfiles(graph::NodeBuilder& b) {
     b.doc("Trunk profile curves (AP, lateral and mean diameter, eccentricity, tape circumference, area) on slices "
           "perpendicular to the trunk axis, the thesis's Table 1 descriptors, waist and hip girths, WHR, WHtR, "
           "body and trunk volumes, ABSI (when weight is given), and an SVG plot of the profiles.")
-        .version(6) // 6: values outside the adult range or inconsistent with each other are flagged, never reliable (docs/CHANGES.md); 2: hip tape around the legs' sides, waist and min/max ratios above the fork; 4 (3 was an uncommitted experiment's): the waist level between slices; 5: only between evenly spaced ones
+        .version(7) // 7: hip_fill, a hip tape across legs apart flagged; 6: implausible values flagged, never reliable (docs/CHANGES.md); 2: hip tape around the legs' sides, waist and min/max ratios above the fork; 4 (3 was an uncommitted experiment's): the waist level between slices; 5: only between evenly spaced ones
         .compute([](ComputeContext& ctx) {
             const io::Mesh& body = ctx.input<MeshValue>("body")->mesh();
             const Table& frameTable = ctx.input<TableValue>("frame")->table();

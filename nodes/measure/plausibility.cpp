@@ -20,6 +20,8 @@ constexpr Range kWaistPerHip{"the adult waist / hip girth", 0.5617, 1.285};     
 constexpr Range kTrunkPerStature{"the adult trunk height / stature", 0.2483, 0.4487}; // 0.00%
 constexpr Range kVolumePerStature3{"the adult body volume / stature^3", 0.00752, 0.04276}; // 0.00%
 
+constexpr double kMinHipFill = 0.9; ///< section area / area inside the hip tape
+
 void inRange(std::vector<Implausible>& out, const char* measure, double value, double per, const Range& r, const char* unit) {
     const double ratio = value / per;
     if (std::isfinite(ratio) && ratio >= r.lo && ratio <= r.hi) return;
@@ -51,6 +53,12 @@ std::vector<Implausible> implausibleValues(const TrunkDescriptors& d, const Trun
     if (!(d.waistLevel > d.hipLevel)) out.push_back({"waist_level", fmt::format("waist at {:.3f} m, not above the hip at {:.3f} m", d.waistLevel, d.hipLevel)});
     if (!(d.waistLevel < d.trunkHeight))
         out.push_back({"waist_level", fmt::format("waist at {:.3f} m, not below the shoulders at {:.3f} m", d.waistLevel, d.trunkHeight)});
+    // A hip tape across legs set apart spans the gap between them (SCAPE's man: 1.26-1.33 m where
+    // the section fills 86-89% of the tape, 1.06-1.16 m where it fills 93-97%; our bodies 97-100%).
+    if (d.hipFill < kMinHipFill)
+        out.push_back({"hip_girth", fmt::format("the hip tape {:.4g} m spans a gap between the legs: the section fills {:.0f}% of it "
+                                                "(under {:.0f}%): legs apart, it is not the hip's girth",
+                                                d.hipGirth, 100 * d.hipFill, 100 * kMinHipFill)});
     // A convex tape around a section is at least twice its larger diameter (a segment's perimeter)
     // and at most pi times its diagonal (the widest a convex set of that box can be round).
     if (const TrunkSlice* w = sliceAt(profile, d.waistLevel)) {

@@ -8,7 +8,8 @@
 /// Ranges: the 0.05th to 99.95th percentile of about 14,400 adults (ANSUR II and NHANES
 /// 2017-2020, both sexes), widened (scripts/plausibility_ranges.py derives them and counts the
 /// share of each survey they flag: at most 0.01%). Within the body: the waist above the hip and
-/// below the shoulders, and a tape that fits its own section's diameters (2 x the larger one at
+/// below the shoulders, a hip tape that does not span a gap between legs set apart (the section
+/// fills at least 90% of it), and a tape that fits its own section's diameters (2 x the larger one at
 /// least, pi x the section's diagonal at most: true of every convex section).
 
 #include "nodes/measure/trunk_profile.h"

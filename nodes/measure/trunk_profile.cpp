@@ -26,6 +26,7 @@ constexpr double kPi = 3.14159265358979323846;
 bool measureSlice(const std::vector<segment::SectionLoop>& loops, const Vec2& axisPoint, TrunkSlice& slice) {
     std::vector<Vec2> all, hips;
     slice.area = 0;
+    double hipSectionArea = 0; // of the whole loops the hip tape goes around
     for (const auto& loop : loops) {
         std::vector<Vec2> own, legs;
         if (loop.labels.empty()) {
@@ -39,6 +40,7 @@ bool measureSlice(const std::vector<segment::SectionLoop>& loops, const Vec2& ax
         }
         if (own.size() < 3) continue;
         slice.area += segment::polygonArea(own);
+        hipSectionArea += loop.area();
         all.insert(all.end(), own.begin(), own.end());
         hips.insert(hips.end(), legs.begin(), legs.end());
     }
@@ -49,7 +51,9 @@ bool measureSlice(const std::vector<segment::SectionLoop>& loops, const Vec2& ax
     slice.ap = hi.y() - lo.y();
     slice.circumference = segment::closedPerimeter(segment::convexHull(all));
     hips.insert(hips.end(), all.begin(), all.end());
-    slice.hipCircumference = segment::closedPerimeter(segment::convexHull(hips));
+    const std::vector<Vec2> hull = segment::convexHull(hips);
+    slice.hipCircumference = segment::closedPerimeter(hull);
+    slice.hipFill = hipSectionArea / std::max(1e-12, segment::polygonArea(hull));
     return slice.ap > 0 && slice.lateral > 0;
 }
 
@@ -151,6 +155,7 @@ TrunkDescriptors trunkDescriptors(const TrunkProfile& profile, double trunkHeigh
     peakCurvature(sg, head(tape), iHip, window, &d.hipLevel);
     d.hipLevel = std::clamp(d.hipLevel, s.front(), s[half - 1]);
     d.hipGirth = tape[iHip];
+    d.hipFill = sl[iHip].hipFill;
     // The waist's level between samples, from the parabola through the narrowest slice and its
     // two neighbours: a flat waist's narrowest slice moves a whole step for a small change. Three
     // points, not the curvature window: a waist is asymmetric (it narrows faster toward the chest),

@@ -24,6 +24,7 @@ struct TrunkSlice {
     double circumference = 0; ///< m: perimeter of the convex hull (a tape)
     double area = 0;          ///< m^2: area of the trunk's own section polygon
     double hipCircumference = 0; ///< m: a tape around trunk and legs (arms excluded), where the hip girth is taken
+    double hipFill = 1;          ///< the section's area over the area inside that tape: low where the tape spans a gap between the legs
 };
 
 struct TrunkProfile {
@@ -44,6 +45,7 @@ struct TrunkDescriptors {
     double apCurvature = 0, mdCurvature = 0, circCurvature = 0; ///< 1/m, signed (negative at a peak)
     double hipLevel = 0, waistLevel = 0, apMaxLevel = 0; ///< m along the axis
     double hipGirth = 0, waistGirth = 0;        ///< m: hip = widest tape around trunk and legs in the lower half
+    double hipFill = 1;                         ///< TrunkSlice::hipFill where the hip girth is taken
 };
 
 /// `window`: half width (m) of the neighbourhood of the maximum where the curvature is taken:

@@ -59,6 +59,8 @@ TEST(Plausibility, EachKindOfWrongValueIsNamed) {
     EXPECT_NE(flags(s).find("stature 0.52 m is outside an adult stature"), std::string::npos) << flags(s);
     s = plausible(), s.volume = 0.3;
     EXPECT_NE(flags(s).find("body_volume"), std::string::npos) << flags(s);
+    s = plausible(), s.d.hipFill = 0.87, s.d.hipGirth = 1.3; // a tape around legs set apart
+    EXPECT_NE(flags(s).find("spans a gap between the legs: the section fills 87%"), std::string::npos) << flags(s);
     s = plausible(), s.d.waistLevel = 0.05;
     EXPECT_NE(flags(s).find("not above the hip"), std::string::npos) << flags(s);
     s = plausible(), s.profile = roundProfile(1.5, 0.58); // a tape of 1.5 m around a 0.25 m section
