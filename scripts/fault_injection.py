@@ -9,7 +9,10 @@ SHREC'07 (two of each of its 19 other classes), random blobs, an empty file, one
 A reliable result is right only where the input still is the whole standing body (flipped
 winding; scaled by 10 with the unit guessed) and then only within 3% of its source's figures.
 
-    scripts/fault_injection.py --soma build/release/soma --out study/faults [--quick]
+    scripts/fault_injection.py --soma build/release/soma --out study/faults [--quick] [--no-real]
+
+--quick (the test suite's FaultInjection.QuickSet): a coarser virtual scan, one cut of it, one
+blob, no lying body, one mesh of each SHREC'07 class; --no-real leaves SCAPE and SHREC'07 out even where they are unpacked.
 """
 
 import argparse
@@ -77,32 +80,35 @@ def main():
     p.add_argument("--out", required=True)
     p.add_argument("--real", default=None)
     p.add_argument("--quick", action="store_true")
+    p.add_argument("--no-real", action="store_true")
     a = p.parse_args()
     soma, out = os.path.abspath(a.soma), a.out
     made = os.path.join(out, "inputs")
     os.makedirs(made, exist_ok=True)
     rng = random.Random(27)
-    real = real_data_dir(a.real)
+    real = None if a.no_real else real_data_dir(a.real)
     env = dict(os.environ)
     cases = []  # (name, file, extra --set, source name whose figures a reliable result must match, or None: never reliable)
 
     # A standing body of our own, always available: the virtual scanner's female subject.
     vdir = os.path.join(made, "virtual")
     import subprocess
-    subprocess.run([soma, "scan", "--preset", "female-average", "--pose", "standard", "--seed", "5", "--out", vdir], check=True,
-                   capture_output=True)
+    subprocess.run([soma, "scan", "--preset", "female-average", "--pose", "standard", "--seed", "5", "--out", vdir] +
+                   (["--resolution", "200"] if a.quick else []), check=True, capture_output=True)
     vscan = os.path.join(vdir, "scan.ply")
     cases.append(("virtual_source", vscan, [], "self"))
     cases.append(("virtual_declared_mm", vscan, ["units=mm"], None))
     cases.append(("virtual_declared_up_y", vscan, ["up=y"], None))
-    cases.append(("virtual_declared_up_-z", vscan, ["up=-z"], None))
-    for name, band in [("upper_body", ("0.45", "1")), ("legs_only", ("0", "0.5")), ("head_and_chest", ("0.7", "1"))]:
+    if not a.quick:
+        cases.append(("virtual_declared_up_-z", vscan, ["up=-z"], None))
+    for name, band in [("upper_body", ("0.45", "1")), ("legs_only", ("0", "0.5")), ("head_and_chest", ("0.7", "1"))][: 1 if a.quick else 3]:
         f = os.path.join(made, "virtual_%s.ply" % name)
         export(soma, vscan, f, ["--keep-heights"] + list(band))
         cases.append(("virtual_" + name, f, [], None))
-    f = os.path.join(made, "virtual_lying.ply")
-    export(soma, vscan, f, ["--up", "y"])  # the body along the file's y ...
-    cases.append(("virtual_lying_declared_z", f, ["up=z"], None))  # ... declared z up: lying
+    if not a.quick:
+        f = os.path.join(made, "virtual_lying.ply")
+        export(soma, vscan, f, ["--up", "y"])  # the body along the file's y ...
+        cases.append(("virtual_lying_declared_z", f, ["up=z"], None))  # ... declared z up: lying
     f = os.path.join(made, "virtual_flipped.ply")
     export(soma, vscan, f, ["--patches", "1", "--flip", "1"])
     cases.append(("virtual_flipped_winding", f, [], "virtual_source"))
@@ -139,7 +145,7 @@ def main():
                 continue
             for i in classes[cls][: (1 if a.quick else 2)]:
                 cases.append(("shrec_%s_%d" % (cls, i), os.path.join(real, "shrec07", "meshes", "%d.off" % i), [], None))
-    for k in range(2 if a.quick else 4):
+    for k in range(1 if a.quick else 4):
         f = os.path.join(made, "blob%d.obj" % k)
         write_obj(f, [blob(rng, radius=rng.uniform(0.3, 0.8))])
         cases.append(("random_blob%d" % k, f, [], None))

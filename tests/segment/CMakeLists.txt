@@ -12,3 +12,14 @@ soma_discover_tests(segment_tests PROPERTIES TIMEOUT 300
        HumanoidPhantom.TrunkDescriptorsWithinOnePercentOfClosedForm
   SAMPLE FilePipeline.AScanFileGivesTheDefaultJobsSummaryOfTheSameScan
          JmaptSkeleton.MakeHumanArmsTouchingTheTrunkFollowTheRigsArmBones)
+
+# Bad and odd inputs through the file route, the CI sample (scripts/fault_injection.py --quick;
+# the full set with SCAPE and SHREC'07 runs by hand): fails on a wrong result marked reliable or
+# an error without a message.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME FaultInjection.QuickSet
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/fault_injection.py --soma $<TARGET_FILE:soma>
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/fault_injection --quick --no-real)
+  set_tests_properties(FaultInjection.QuickSet PROPERTIES TIMEOUT 1500 LABELS faults)
+endif()
