@@ -40,14 +40,7 @@ Samples samplesOf(const Mesh& mesh) {
         return s;
     }
     s.at.reserve(mesh.triangles.size()), s.weight.reserve(mesh.triangles.size());
-    for (const Triangle& t : mesh.triangles) {
-        const Vec3f &a = mesh.positions[t[0]], &b = mesh.positions[t[1]], &c = mesh.positions[t[2]];
-        const double u[3] = {double(b[0]) - a[0], double(b[1]) - a[1], double(b[2]) - a[2]};
-        const double v[3] = {double(c[0]) - a[0], double(c[1]) - a[1], double(c[2]) - a[2]};
-        const double cross[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
-        s.weight.push_back(0.5 * std::sqrt(cross[0] * cross[0] + cross[1] * cross[1] + cross[2] * cross[2]));
-        s.at.push_back({(a[0] + b[0] + c[0]) / 3, (a[1] + b[1] + c[1]) / 3, (a[2] + b[2] + c[2]) / 3});
-    }
+    for (const Triangle& t : mesh.triangles) s.weight.push_back(triangleArea(mesh, t)), s.at.push_back(triangleCentroid(mesh, t));
     return s;
 }
 

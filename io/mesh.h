@@ -4,6 +4,7 @@
 /// writer consumes: float positions in metres, z up, optional per-vertex attributes.
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <map>
 #include <string>
@@ -28,5 +29,20 @@ struct Mesh {
     std::size_t triangleCount() const { return triangles.size(); }
     bool isPointCloud() const { return triangles.empty(); }
 };
+
+/// Area of triangle `t` of `mesh` (m^2), in doubles.
+inline double triangleArea(const Mesh& mesh, const Triangle& t) {
+    const Vec3f &a = mesh.positions[t[0]], &b = mesh.positions[t[1]], &c = mesh.positions[t[2]];
+    const double u[3] = {double(b[0]) - a[0], double(b[1]) - a[1], double(b[2]) - a[2]};
+    const double v[3] = {double(c[0]) - a[0], double(c[1]) - a[1], double(c[2]) - a[2]};
+    const double x = u[1] * v[2] - u[2] * v[1], y = u[2] * v[0] - u[0] * v[2], z = u[0] * v[1] - u[1] * v[0];
+    return 0.5 * std::sqrt(x * x + y * y + z * z);
+}
+
+/// Centroid of triangle `t` of `mesh` (m).
+inline Vec3f triangleCentroid(const Mesh& mesh, const Triangle& t) {
+    const Vec3f &a = mesh.positions[t[0]], &b = mesh.positions[t[1]], &c = mesh.positions[t[2]];
+    return {(a[0] + b[0] + c[0]) / 3, (a[1] + b[1] + c[1]) / 3, (a[2] + b[2] + c[2]) / 3};
+}
 
 } // namespace soma::io

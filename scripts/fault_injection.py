@@ -20,6 +20,8 @@ import csv
 import math
 import os
 import random
+import shutil
+import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -83,6 +85,8 @@ def main():
     p.add_argument("--no-real", action="store_true")
     a = p.parse_args()
     soma, out = os.path.abspath(a.soma), a.out
+    for stale in ("cache", "runs"):  # every run computes afresh: a cached result would test an older build
+        shutil.rmtree(os.path.join(out, stale), ignore_errors=True)
     made = os.path.join(out, "inputs")
     os.makedirs(made, exist_ok=True)
     rng = random.Random(27)
@@ -92,7 +96,6 @@ def main():
 
     # A standing body of our own, always available: the virtual scanner's female subject.
     vdir = os.path.join(made, "virtual")
-    import subprocess
     subprocess.run([soma, "scan", "--preset", "female-average", "--pose", "standard", "--seed", "5", "--out", vdir] +
                    (["--resolution", "200"] if a.quick else []), check=True, capture_output=True)
     vscan = os.path.join(vdir, "scan.ply")

@@ -27,6 +27,7 @@ import csv
 import json
 import os
 import random
+import shutil
 import subprocess
 import sys
 import time
@@ -169,6 +170,8 @@ def main():
     if not real:
         print("real meshes absent: SCAPE and SHREC'07 left out (../shared/data/real/README.md)", file=sys.stderr)
     os.makedirs(a.out, exist_ok=True)
+    for stale in ("cache", "runs"):  # every run computes afresh: a cached result would measure an older build
+        shutil.rmtree(os.path.join(a.out, stale), ignore_errors=True)
     env = dict(os.environ, OMP_NUM_THREADS="1")
     inputs = build_inputs(soma, real, a.out, a.quick, a.seed)
     rows, by_name = [], {}

@@ -11,19 +11,6 @@ namespace {
 
 using io::Vec3f;
 
-Vec3f centroid(const io::Mesh& m, const io::Triangle& t) {
-    const Vec3f &a = m.positions[t[0]], &b = m.positions[t[1]], &c = m.positions[t[2]];
-    return {(a[0] + b[0] + c[0]) / 3, (a[1] + b[1] + c[1]) / 3, (a[2] + b[2] + c[2]) / 3};
-}
-
-double area(const io::Mesh& m, const io::Triangle& t) {
-    const Vec3f &a = m.positions[t[0]], &b = m.positions[t[1]], &c = m.positions[t[2]];
-    const double u[3] = {double(b[0]) - a[0], double(b[1]) - a[1], double(b[2]) - a[2]};
-    const double v[3] = {double(c[0]) - a[0], double(c[1]) - a[1], double(c[2]) - a[2]};
-    const double x = u[1] * v[2] - u[2] * v[1], y = u[2] * v[0] - u[0] * v[2], z = u[0] * v[1] - u[1] * v[0];
-    return 0.5 * std::sqrt(x * x + y * y + z * z);
-}
-
 double distance2(const Vec3f& a, const Vec3f& b) {
     const double x = double(a[0]) - b[0], y = double(a[1]) - b[1], z = double(a[2]) - b[2];
     return x * x + y * y + z * z;
@@ -33,12 +20,12 @@ double distance2(const Vec3f& a, const Vec3f& b) {
 std::vector<Vec3f> drawSurfacePoints(const io::Mesh& m, int n, std::mt19937_64& rng) {
     std::vector<double> cumulative(m.triangles.size());
     double total = 0;
-    for (std::size_t i = 0; i < m.triangles.size(); ++i) cumulative[i] = total += area(m, m.triangles[i]);
+    for (std::size_t i = 0; i < m.triangles.size(); ++i) cumulative[i] = total += io::triangleArea(m, m.triangles[i]);
     std::uniform_real_distribution<double> u(0, total);
     std::vector<Vec3f> points;
     for (int k = 0; k < n; ++k) {
         const std::size_t i = std::lower_bound(cumulative.begin(), cumulative.end(), u(rng)) - cumulative.begin();
-        points.push_back(centroid(m, m.triangles[std::min(i, m.triangles.size() - 1)]));
+        points.push_back(io::triangleCentroid(m, m.triangles[std::min(i, m.triangles.size() - 1)]));
     }
     return points;
 }
@@ -49,13 +36,15 @@ ExportedScan exportScan(const io::Mesh& surface, const ExportDefects& d, std::ui
     std::mt19937_64 rng(seed);
     ExportedScan out;
     const std::size_t nt = surface.triangles.size();
+    std::vector<Vec3f> centre(nt);
+    for (std::size_t i = 0; i < nt; ++i) centre[i] = io::triangleCentroid(surface, surface.triangles[i]);
     // Holes: triangles whose centroid lies within a hole's radius of its centre go.
     std::vector<char> keep(nt, 1);
     if (d.keepFrom > 0 || d.keepTo < 1) {
         float lo = INFINITY, hi = -INFINITY;
         for (const Vec3f& p : surface.positions) lo = std::min(lo, p[2]), hi = std::max(hi, p[2]);
         for (std::size_t i = 0; i < nt; ++i) {
-            const double f = (centroid(surface, surface.triangles[i])[2] - lo) / (hi - lo);
+            const double f = (centre[i][2] - lo) / (hi - lo);
             keep[i] = f >= d.keepFrom && f <= d.keepTo;
         }
     }
@@ -65,17 +54,16 @@ ExportedScan exportScan(const io::Mesh& surface, const ExportDefects& d, std::ui
         const double r = std::exp(logRadius(rng));
         out.largestHoleRadius = std::max(out.largestHoleRadius, r);
         for (std::size_t i = 0; i < nt; ++i)
-            if (keep[i] && distance2(centroid(surface, surface.triangles[i]), c) <= r * r) keep[i] = 0;
+            if (keep[i] && distance2(centre[i], c) <= r * r) keep[i] = 0;
     }
     // Patches: each kept triangle joins its nearest seed; every patch gets its own vertices.
     const int patches = std::max(1, d.patches);
     const std::vector<Vec3f> seeds = drawSurfacePoints(surface, patches, rng);
     std::vector<int> patchOf(nt, 0);
     for (std::size_t i = 0; i < nt; ++i) {
-        const Vec3f c = centroid(surface, surface.triangles[i]);
         double best = INFINITY;
         for (int p = 0; p < patches; ++p)
-            if (const double d2 = distance2(c, seeds[p]); d2 < best) best = d2, patchOf[i] = p;
+            if (const double d2 = distance2(centre[i], seeds[p]); d2 < best) best = d2, patchOf[i] = p;
     }
     if (d.seamGaps) { // a triangle with a vertex that another patch's triangle uses lies on a seam
         std::vector<int> owner(surface.positions.size(), -1);
@@ -97,13 +85,17 @@ ExportedScan exportScan(const io::Mesh& surface, const ExportDefects& d, std::ui
     out.flippedPatches = std::min<std::size_t>(flips, order.size());
 
     const bool normals = d.keepNormals && surface.normals.size() == surface.positions.size();
+    std::vector<std::vector<std::size_t>> members(patches);
+    for (std::size_t i = 0; i < nt; ++i)
+        if (keep[i]) members[patchOf[i]].push_back(i);
+    // Each patch its own copy of every vertex: a copy made before the patch began is another's.
+    std::vector<std::uint32_t> remap(surface.positions.size(), UINT32_MAX);
     for (int p = 0; p < patches; ++p) {
-        std::vector<std::uint32_t> remap(surface.positions.size(), UINT32_MAX);
-        for (std::size_t i = 0; i < nt; ++i) {
-            if (!keep[i] || patchOf[i] != p) continue;
+        const std::uint32_t first = std::uint32_t(out.mesh.positions.size());
+        for (std::size_t i : members[p]) {
             io::Triangle t = surface.triangles[i];
             for (std::uint32_t& v : t) {
-                if (remap[v] == UINT32_MAX) {
+                if (remap[v] == UINT32_MAX || remap[v] < first) {
                     remap[v] = std::uint32_t(out.mesh.positions.size());
                     out.mesh.positions.push_back(surface.positions[v]);
                     if (normals) {

@@ -36,11 +36,6 @@ void keepEntries(std::vector<T>& values, const std::vector<std::uint32_t>& newIn
 
 } // namespace
 
-double triangleArea(const io::Mesh& mesh, const io::Triangle& t) {
-    const auto& p = mesh.positions;
-    return 0.5 * norm(cross(sub(p[t[1]], p[t[0]]), sub(p[t[2]], p[t[0]])));
-}
-
 io::Vec3f triangleNormal(const io::Mesh& mesh, const io::Triangle& t) {
     const auto& p = mesh.positions;
     std::array<double, 3> n = cross(sub(p[t[1]], p[t[0]]), sub(p[t[2]], p[t[0]]));

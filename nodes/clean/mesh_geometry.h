@@ -10,7 +10,7 @@
 
 namespace soma::clean {
 
-double triangleArea(const io::Mesh& mesh, const io::Triangle& t); ///< m^2
+using io::triangleArea; ///< m^2 (io/mesh.h)
 io::Vec3f triangleNormal(const io::Mesh& mesh, const io::Triangle& t); ///< unit (zero when degenerate)
 /// Area-weighted vertex normals from the triangles' winding; zero for unreferenced vertices.
 std::vector<io::Vec3f> vertexNormals(const io::Mesh& mesh);

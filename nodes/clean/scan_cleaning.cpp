@@ -245,7 +245,9 @@ double horizontalArea(const std::vector<io::Vec3f>& points, const std::vector<st
 }
 
 /// RANSAC over the floor-facing points of the bottom slab (all of its points without normals).
-bool findFloor(const io::Mesh& mesh, const std::vector<io::Vec3f>& normals, const CleanOptions& o, Plane& floor) {
+/// `component`: vertexComponents of a triangle mesh (empty for a cloud), `count` of them.
+bool findFloor(const io::Mesh& mesh, const std::vector<io::Vec3f>& normals, const std::vector<std::uint32_t>& component,
+               std::uint32_t count, const CleanOptions& o, Plane& floor) {
     std::vector<float> z;
     for (const io::Vec3f& p : mesh.positions) z.push_back(p[2]);
     // A low quantile, not the minimum, so a few outliers under the floor do not move the slab.
@@ -256,15 +258,9 @@ bool findFloor(const io::Mesh& mesh, const std::vector<io::Vec3f>& normals, cons
     // Up-facing points of the slab, and down-facing ones of pieces that lie in the slab entirely:
     // an exported floor patch may be wound downward, but the soles of a closed body must not make
     // a floor of themselves.
-    std::vector<char> inSlab;
-    std::vector<std::uint32_t> component;
-    if (!mesh.triangles.empty()) {
-        std::uint32_t count = 0;
-        component = vertexComponents(mesh, &count);
-        inSlab.assign(count, 1);
-        for (std::uint32_t v = 0; v < mesh.vertexCount(); ++v)
-            if (mesh.positions[v][2] > zLow + o.floorSearchHeight) inSlab[component[v]] = 0;
-    }
+    std::vector<char> inSlab(count, 1);
+    for (std::uint32_t v = 0; v < component.size(); ++v)
+        if (mesh.positions[v][2] > zLow + o.floorSearchHeight) inSlab[component[v]] = 0;
     std::vector<std::uint32_t> candidates;
     for (std::uint32_t v = 0; v < mesh.vertexCount(); ++v) {
         if (mesh.positions[v][2] > zLow + o.floorSearchHeight) continue;
@@ -299,8 +295,10 @@ bool findFloor(const io::Mesh& mesh, const std::vector<io::Vec3f>& normals, cons
 
 io::Mesh removeFloor(const io::Mesh& mesh, const CleanOptions& o, CleanStep& step, CleanResult& result) {
     std::vector<io::Vec3f> normals = !mesh.triangles.empty() ? vertexNormals(mesh) : mesh.normals;
+    std::uint32_t count = 0;
+    const std::vector<std::uint32_t> component = !mesh.triangles.empty() ? vertexComponents(mesh, &count) : std::vector<std::uint32_t>{};
     Plane floor;
-    if (!findFloor(mesh, normals, o, floor)) {
+    if (!findFloor(mesh, normals, component, count, o, floor)) {
         step.note = "no floor found (nothing removed)";
         return mesh;
     }
@@ -308,15 +306,9 @@ io::Mesh removeFloor(const io::Mesh& mesh, const CleanOptions& o, CleanStep& ste
     result.floorPlane = {floor.n.x(), floor.n.y(), floor.n.z(), floor.d};
     // A piece that never rises off the floor plane is floor, whichever way it is wound; in a piece
     // that does (the body, or a floor welded to it), soles touch the floor but face down: keep them.
-    std::vector<double> rise;
-    std::vector<std::uint32_t> component;
-    if (!mesh.triangles.empty()) {
-        std::uint32_t count = 0;
-        component = vertexComponents(mesh, &count);
-        rise.assign(count, -INFINITY);
-        for (std::uint32_t v = 0; v < mesh.vertexCount(); ++v)
-            rise[component[v]] = std::max(rise[component[v]], floor.signedDistance(mesh.positions[v]));
-    }
+    std::vector<double> rise(count, -INFINITY);
+    for (std::uint32_t v = 0; v < component.size(); ++v)
+        rise[component[v]] = std::max(rise[component[v]], floor.signedDistance(mesh.positions[v]));
     std::vector<bool> drop(mesh.vertexCount(), false);
     for (std::uint32_t v = 0; v < mesh.vertexCount(); ++v) {
         double s = floor.signedDistance(mesh.positions[v]);

@@ -1,5 +1,6 @@
 // clean.scan's orientation step (nodes/clean/orientation.h): exports whose patches are wound
 // inward come out wound like their closed source, patch by patch or welded into one piece.
+#include "../io/io_test_util.h"
 #include "hw/scanner/scan_export.h"
 #include "hw/subjects/body.h"
 #include "io/mesh_io.h"
@@ -9,8 +10,6 @@
 
 #include <gtest/gtest.h>
 
-#include <cstdlib>
-#include <filesystem>
 #include <map>
 
 namespace soma::test {
@@ -63,11 +62,7 @@ TEST(Orientation, ExportedBodyPatchesWoundInwardAreTurnedOutward) {
 }
 
 TEST(Orientation, ScapePosesWoundInwardAreTurnedOutward) {
-    std::string real;
-    if (const char* env = std::getenv("SOMA_REAL_DATA")) real = env;
-    else if (const char* home = std::getenv("HOME")) real = std::string(home) + "/.cache/somagraph/real";
-    if (!std::filesystem::is_directory(real + "/scape/meshes"))
-        GTEST_SKIP() << "real meshes absent ($SOMA_REAL_DATA or ~/.cache/somagraph/real): see ../shared/data/real/README.md";
+    REQUIRE_REAL_DATA(real);
     for (const char* pose : {"000", "020", "040"}) {
         io::ReadOptions options;
         options.up = io::UpAxis::X;
