@@ -1,6 +1,7 @@
 #include "graph/cli.h"
 
 #include "graph/atomic_file.h"
+#include "graph/cli_help.h"
 #include "graph/evaluator.h"
 #include "graph/hash.h"
 #include "graph/run_record.h"
@@ -11,6 +12,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <iostream>
@@ -86,7 +88,11 @@ public:
         if (json_) {
             json line = {{"event", kindName(e.kind)}, {"node", e.node}};
             if (!e.message.empty()) line["message"] = e.message;
-            if (e.kind == NodeEvent::Progress) line["fraction"] = e.fraction;
+            if (e.kind == NodeEvent::Progress) {
+                line["fraction"] = e.fraction;
+                line["elapsed_s"] = e.elapsed;
+                if (e.remaining >= 0) line["remaining_s"] = e.remaining;
+            }
             if (e.kind == NodeEvent::Finished) line["state"] = nodeStateName(e.state), line["seconds"] = e.seconds;
             std::cerr << line.dump() << "\n";
             return;
@@ -97,7 +103,7 @@ public:
         }
         if (quiet_) return;
         if (e.kind == NodeEvent::Progress) {
-            if (tty_) std::fprintf(stderr, "\r  %-20s %3.0f%% %s\033[K", e.node.c_str(), 100 * e.fraction, e.message.c_str());
+            if (tty_) std::fprintf(stderr, "\r  %-20s %s\033[K", e.node.c_str(), progressBar(e).c_str());
             return;
         }
         if (e.kind == NodeEvent::Started && tty_) std::fprintf(stderr, "\r  %-20s running\033[K", e.node.c_str());
@@ -110,6 +116,23 @@ public:
     }
 
 private:
+    // "[######..............]  30%  Poisson solve, 12 s left"
+    static std::string progressBar(const NodeEvent& e) {
+        constexpr int width = 20;
+        int filled = static_cast<int>(e.fraction * width + 0.5);
+        std::string bar = "[" + std::string(filled, '#') + std::string(width - filled, '.') + "]";
+        char tail[64] = "";
+        if (e.remaining >= 1) std::snprintf(tail, sizeof tail, ", %s left", durationText(e.remaining).c_str());
+        char text[96];
+        std::snprintf(text, sizeof text, " %3.0f%%  ", 100 * e.fraction);
+        return bar + text + e.message + tail;
+    }
+    static std::string durationText(double seconds) {
+        char text[32];
+        if (seconds < 60) std::snprintf(text, sizeof text, "%.0f s", std::ceil(seconds));
+        else std::snprintf(text, sizeof text, "%d min %02d s", int(seconds) / 60, int(seconds) % 60);
+        return text;
+    }
     static const char* kindName(NodeEvent::Kind k) {
         return k == NodeEvent::Started ? "started" : k == NodeEvent::Progress ? "progress"
                                                  : k == NodeEvent::Finished ? "finished" : "warning";
@@ -124,7 +147,12 @@ std::vector<PortRef> parseTargets(const Pipeline& pipeline, const std::vector<st
         std::size_t dot = text.find('.');
         PortRef ref{text.substr(0, dot), dot == std::string::npos ? "" : text.substr(dot + 1), {"--target " + text, 0, 0}};
         const NodeInstance* node = pipeline.find(ref.node);
-        if (!node) problems.push_back({ref.where, "no node '" + ref.node + "'"});
+        if (!node) {
+            std::vector<std::string> ids;
+            for (const NodeInstance& n : pipeline.nodes) ids.push_back(n.id);
+            std::string near = nearestName(ref.node, ids);
+            problems.push_back({ref.where, "no node '" + ref.node + "'" + (near.empty() ? "" : " (did you mean '" + near + "'?)")});
+        }
         else if (ref.port.empty() && !node->type->isSink())
             for (const PortDecl& port : node->type->outputs) targets.push_back({ref.node, port.name, ref.where});
         else if (!ref.port.empty() && !node->type->output(ref.port))
@@ -224,12 +252,20 @@ int commandRun(const Registries& registries, const CommonOptions& common, const 
     } else if (!common.quiet) {
         std::printf("%s: %zu computed, %zu from cache, %.3f s\n", pipeline.name.c_str(), result.count(NodeState::Computed),
                     result.count(NodeState::DiskHit) + result.count(NodeState::MemoryHit), seconds);
-        // The measured values first (one-row tables: summaries, with every flag and reason).
-        for (const auto& [output, value] : result.values)
-            if (std::string report = value->report(); !report.empty())
+        // The measured values first: each output's declared summary fields, flags and reasons included.
+        for (const auto& [output, value] : result.values) {
+            std::size_t dot = output.find('.');
+            const PortDecl* port = pipeline.find(output.substr(0, dot))->type->output(output.substr(dot + 1));
+            if (std::string report = port ? value->report(port->summary) : ""; !report.empty())
                 std::printf("%s:\n%s", output.c_str(), report.c_str());
-        std::printf("files (run %s):\n", runId.c_str());
-        for (const auto& [name, output] : written) std::printf("  %s\n", (dir / name).c_str());
+        }
+        std::printf("%zu files in %s/ (run %s):\n", written.size(), dir.c_str(), runId.c_str());
+        std::string line = " ";
+        for (const auto& [name, output] : written) {
+            if (line.size() + name.size() > 100) std::printf("%s\n", line.c_str()), line = " ";
+            line += " " + name;
+        }
+        std::printf("%s\n", line.c_str());
     }
     return 0;
 }
@@ -412,7 +448,11 @@ std::string madeBy(const fs::path& file) {
     return out.str();
 }
 
-int commandInspect(const Registries& registries, const std::string& file) {
+int commandInspect(const Registries& registries, const std::string& file, const InspectOptions& options) {
+    if (!fs::is_regular_file(file)) {
+        std::cerr << "error: " << file << ": " << (fs::exists(file) ? "not a file" : "no such file") << "\n";
+        return kExitUsage;
+    }
     std::string ext = fs::path(file).extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
     auto it = registries.inspectors.find(ext);
@@ -422,9 +462,54 @@ int commandInspect(const Registries& registries, const std::string& file) {
         std::cerr << "error: " << file << ": cannot inspect '" << ext << "' files; known: " << known << "\n";
         return kExitUsage;
     }
-    std::cout << it->second(file);
+    std::cout << it->second(file, options);
     std::cout << madeBy(file);
     return 0;
+}
+
+// CLI11 says "The following arguments were not expected"; a user wants the word that was wrong,
+// the command it was given to, and the option it probably meant.
+std::string unexpectedArguments(CLI::App& app) {
+    CLI::App* command = &app;
+    for (CLI::App* sub : app.get_subcommands()) command = sub;
+    std::vector<std::string> options;
+    for (const CLI::Option* o : command->get_options())
+        for (const std::string& n : o->get_lnames())
+            if (n != "help") options.push_back("--" + n);
+    std::string text, name = command == &app ? "soma" : "soma " + command->get_name();
+    std::vector<std::string> extras = app.remaining(true);
+    // After an unknown option, its value takes a positional's place: the option is the mistake.
+    bool unknownOption = std::any_of(extras.begin(), extras.end(), [](const std::string& e) { return e.rfind("-", 0) == 0; });
+    for (const std::string& extra : extras) {
+        if (extra.rfind("-", 0) != 0) {
+            if (!unknownOption) text += (text.empty() ? "" : "; ") + name + ": unexpected argument '" + extra + "'";
+            continue;
+        }
+        if (!text.empty()) text += "; ";
+        std::string word = extra.substr(0, extra.find('='));
+        std::string near = nearestName(word, options);
+        text += name + ": unknown option '" + word + "'" + (near.empty() ? "" : " (did you mean '" + near + "'?)");
+    }
+    std::string known;
+    for (const std::string& o : options) known += (known.empty() ? "" : ", ") + o;
+    return text + (known.empty() ? "" : "; its options: " + known) + " (`" + name + " --help` says more)";
+}
+
+int commandHelp(CLI::App& app, const Registries& registries, const std::string& topic, bool man, const std::string& version) {
+    if (man) return std::cout << manPage(app, registries.nodes, version.substr(5, version.find('\n') - 5)), 0;
+    if (topic.empty()) return std::cout << app.get_formatter()->make_help(&app, "soma", CLI::AppFormatMode::Normal), 0;
+    if (auto extra = registries.commands.find(topic); extra != registries.commands.end()) return extra->second.run({"--help"});
+    std::vector<std::string> names;
+    for (CLI::App* sub : app.get_subcommands([](CLI::App* s) { return !s->get_group().empty(); })) {
+        if (sub->get_name() == topic) return std::cout << sub->help(), 0;
+        names.push_back(sub->get_name());
+    }
+    if (const NodeType* t = registries.nodes.find(topic)) return printNode(std::cout, *t), 0;
+    for (const NodeType* t : registries.nodes.all()) names.push_back(t->name);
+    std::string near = nearestName(topic, names);
+    std::cerr << "error: no help on '" << topic << "'" << (near.empty() ? "" : " (did you mean '" + near + "'?)")
+              << ": topics are the commands and the node types (`soma nodes` lists them)\n";
+    return kExitUsage;
 }
 
 void addCommon(CLI::App* app, CommonOptions& common, bool sets) {
@@ -466,7 +551,7 @@ std::string nodeReferenceMarkdown(const NodeRegistry& nodes) {
 }
 
 int runCli(int argc, char** argv, const Registries& registries) {
-    CLI::App app{"soma: dataflow graphs for 3D body-scan analysis"};
+    CLI::App app{"dataflow graphs for 3D body-scan analysis", "soma"};
     app.require_subcommand(1);
     CommonOptions common;
     std::string file, node, action, maxSize = "10G", resultsDir = "results";
@@ -500,13 +585,30 @@ int runCli(int argc, char** argv, const Registries& registries) {
     explain->add_option("--results", resultsDir, "the folder `soma run --results` wrote to (default results)");
     addCommon(explain, common, true);
 
-    CLI::App* inspect = app.add_subcommand("inspect", "describe a .vdb grid file or a mesh");
+    CLI::App* inspect = app.add_subcommand("inspect", "describe a .vdb grid file, a table or a mesh");
     inspect->add_option("file", file, "file to describe")->required();
+    InspectOptions inspectOptions;
+    inspect->add_option("--units", inspectOptions.units, "a mesh's length unit: mm, cm, dm, m or auto (default: guessed)")
+        ->check(CLI::IsMember({"mm", "cm", "dm", "m", "auto"}));
+    inspect->add_option("--up", inspectOptions.up, "a mesh's up axis: x, y, z, -x, -y, -z or auto (default: guessed)")
+        ->check(CLI::IsMember({"x", "y", "z", "-x", "-y", "-z", "auto"}));
 
     CLI::App* cache = app.add_subcommand("cache", "list, measure, collect or clear the disk cache");
     cache->add_option("action", action, "ls | du | gc | clear")->required()->check(CLI::IsMember({"ls", "du", "gc", "clear"}));
     cache->add_option("--max-size", maxSize, "gc: keep at most this much, least recently used first (default 10G)");
     addCommon(cache, common, false);
+
+    std::string topic, shell;
+    bool man = false;
+    CLI::App* help = app.add_subcommand("help", "help on a command or a node type, or the man page (--man)");
+    help->add_option("topic", topic, "a command or a node type (default: all commands)");
+    help->add_flag("--man", man, "write the man page (troff): every command, option and node type");
+    CLI::App* completion = app.add_subcommand("completion", "print the shell completion script: source <(soma completion bash)");
+    completion->add_option("shell", shell, "the shell")->required()->check(CLI::IsMember({"bash"}));
+    std::vector<std::string> words;
+    CLI::App* complete = app.add_subcommand("complete", "completion candidates for the last word (used by the script)");
+    complete->add_option("words", words, "the words after `soma`, the last one being completed");
+    complete->group(""); // hidden
 
     std::map<std::string, CLI::App*> extras;
     for (const auto& [name, command] : registries.commands) {
@@ -516,31 +618,57 @@ int runCli(int argc, char** argv, const Registries& registries) {
         extras[name] = sub;
     }
 
-    app.set_version_flag("--version", std::string("soma ") + SOMA_VERSION);
+    std::string version = versionText(registries.build);
+    app.set_version_flag("--version", version.substr(0, version.size() - 1)); // CLI11 adds the newline
     // An unknown first word is a mistyped command: say so, rather than CLI11's "A subcommand is required".
-    if (argc > 1 && argv[1][0] != '-') {
-        std::vector<std::string> names;
-        for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) names.push_back(sub->get_name());
-        if (std::find(names.begin(), names.end(), argv[1]) == names.end()) {
-            std::string near = nearestName(argv[1], names), known;
-            for (const std::string& n : names) known += (known.empty() ? "" : ", ") + n;
-            std::cerr << "error: unknown command '" << argv[1] << "'" << (near.empty() ? "" : " (did you mean '" + near + "'?)")
-                      << "; commands: " << known << "\n";
-            return kExitUsage;
-        }
+    std::vector<std::string> names, all;
+    for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
+        all.push_back(sub->get_name());
+        if (!sub->get_group().empty()) names.push_back(sub->get_name()); // not the hidden `complete`
+    }
+    std::string known;
+    for (const std::string& n : names) known += (known.empty() ? "" : ", ") + n;
+    if (argc == 1) {
+        std::cerr << app.help() << "`soma help TOPIC` helps on a command or a node type.\n";
+        return kExitUsage;
+    }
+    const std::string first = argv[1];
+    if (first[0] != '-' && std::find(all.begin(), all.end(), first) == all.end()) {
+        std::string near = nearestName(first, names);
+        std::cerr << "error: unknown command '" << first << "'" << (near.empty() ? "" : " (did you mean '" + near + "'?)")
+                  << "; commands: " << known << "\n";
+        return kExitUsage;
+    }
+    if (first[0] == '-' && first != "--help" && first != "-h" && first != "--version") {
+        std::cerr << "error: soma: unknown option '" << first << "': options follow the command, as in `soma run PIPELINE "
+                  << first << "`; commands: " << known << "\n";
+        return kExitUsage;
     }
     try {
         app.parse(argc, argv);
+    } catch (const CLI::ExtrasError& e) {
+        std::cerr << "error: " << unexpectedArguments(app) << "\n";
+        return kExitUsage;
     } catch (const CLI::ParseError& e) {
-        int rc = app.exit(e);
-        return rc == 0 ? 0 : kExitUsage;
+        if (e.get_exit_code() == 0) return app.exit(e); // --help, --version
+        std::string where = "soma";
+        for (CLI::App* sub : app.get_subcommands()) where += " " + sub->get_name();
+        std::cerr << "error: " << where << ": " << e.what() << " (`" << where << " --help` says more)\n";
+        return kExitUsage;
     }
     try {
         if (*run) return commandRun(registries, common, file, targets, jobs, memoryMb, resultsDir);
         if (*graph) return commandGraph(registries, common, file, dot);
         if (*explain) return commandExplain(registries, common, file, node, resultsDir);
-        if (*inspect) return commandInspect(registries, file);
+        if (*inspect) return commandInspect(registries, file, inspectOptions);
         if (*cache) return commandCache(common, action, maxSize);
+        if (*completion) return std::cout << bashCompletionScript(), 0;
+        if (*complete) {
+            if (words.empty()) words.push_back("");
+            for (const std::string& c : completions(app, registries.nodes, words)) std::cout << c << "\n";
+            return 0;
+        }
+        if (*help) return commandHelp(app, registries, topic, man, version);
         for (const auto& [name, sub] : extras)
             if (*sub) return registries.commands.at(name).run(sub->remaining());
         if (markdown) {

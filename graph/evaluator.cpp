@@ -125,13 +125,18 @@ struct Evaluator::State {
     void compute(const NodeInstance& node, NodeRun& run) {
         std::map<std::string, ValuePtr> inputs = pullInputs(node);
         emit({NodeEvent::Started, node.id, node.type->name});
+        auto start = std::chrono::steady_clock::now();
+        auto progress = [&](double fraction, const std::string& what) {
+            NodeEvent e{NodeEvent::Progress, node.id, what, fraction};
+            e.elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+            // A linear extrapolation: nodes report fractions of their work, not of their stages.
+            if (fraction >= 0.02) e.remaining = e.elapsed * (1 - fraction) / fraction;
+            emit(e);
+        };
         ComputeContext context(*node.type, node.id, self.keys_.at(node.id).node.hex(), node.params, std::move(inputs), self.pipeline_.baseDir,
-                               [&](double fraction, const std::string& what) {
-                                   emit({NodeEvent::Progress, node.id, what, fraction});
-                               },
+                               progress,
                                [&](const std::string& message) { emit({NodeEvent::Warning, node.id, message}); },
                                options.cancel);
-        auto start = std::chrono::steady_clock::now();
         try {
             // Isolation keeps this thread from picking up an unrelated node's task while it
             // waits inside the compute function's own parallel loops.

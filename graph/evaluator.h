@@ -29,6 +29,8 @@ struct NodeEvent {
     double fraction = 0;   ///< Progress only
     NodeState state = NodeState::NotNeeded; ///< Finished only
     double seconds = 0;    ///< Finished only
+    double elapsed = 0;    ///< Progress only: seconds since the node started
+    double remaining = -1; ///< Progress only: estimated seconds left (elapsed x (1 - f) / f), -1 until 2% done
 };
 
 struct RunOptions {

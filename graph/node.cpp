@@ -84,6 +84,11 @@ PortBuilder& PortBuilder::optional() {
     return *this;
 }
 
+PortBuilder& PortBuilder::summary(std::vector<std::string> fields) {
+    (*ports_)[index_].summary = std::move(fields);
+    return *this;
+}
+
 NodeBuilder& NodeBuilder::doc(std::string doc) {
     type_.doc = std::move(doc);
     return *this;

@@ -21,6 +21,8 @@ struct PortDecl {
     std::string type; ///< a ValueType name
     std::string doc;
     bool optional = false;
+    /// The fields of this output that `soma run` prints at the end (a summary table's key cells).
+    std::vector<std::string> summary;
 };
 
 struct ParamDecl {
@@ -124,6 +126,8 @@ public:
     PortBuilder(std::vector<PortDecl>& ports, std::size_t index) : ports_(&ports), index_(index) {}
     PortBuilder& doc(std::string doc);
     PortBuilder& optional();
+    /// The fields `soma run` prints when it made this output (the values a user ran it for).
+    PortBuilder& summary(std::vector<std::string> fields);
 
 private:
     std::vector<PortDecl>* ports_;

@@ -25,9 +25,9 @@ public:
     virtual std::size_t byteSize() const = 0;
     /// One line for logs and `soma graph`, e.g. "12,480 vertices, 24,956 triangles".
     virtual std::string summary() const { return {}; }
-    /// What a person reads at the end of `soma run`: the measured values themselves (a one-row
+    /// What a person reads at the end of `soma run`: the named fields of the value (a one-row
     /// table's cells, one per line, with units), or "" for a value that is not read on a terminal.
-    virtual std::string report() const { return {}; }
+    virtual std::string report(const std::vector<std::string>& fields) const { return {}; }
 };
 
 using ValuePtr = std::shared_ptr<const Value>;

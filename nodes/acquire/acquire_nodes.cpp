@@ -179,7 +179,9 @@ void declareFile(NodeBuilder& b) {
                 if (!g.empty()) options.objGroups.push_back(g);
             const std::string path = ctx.path("path").string();
             io::FileFrame frame;
+            ctx.progress(0.0, "reading");
             io::Mesh scan = io::readMesh(path, options, &frame);
+            ctx.progress(0.8, "checking the frame");
             io::checkBodyExtent(scan, frame.units, path);
             if (!frame.confident) ctx.warn(path + ": up axis " + frame.upReason);
             if (options.up != io::UpAxis::Auto) { // a declared axis the shape disagrees with is worth a word
@@ -195,7 +197,8 @@ void declareFile(NodeBuilder& b) {
             ctx.setOutput("mesh", std::make_shared<MeshValue>(std::move(scan)));
         });
     b.output("mesh", "Mesh").doc("the scan, metres, z up");
-    b.output("frame", "Table").doc("one row: units, up (as used), height [m], units_reason, up_reason ('declared' or how it was guessed)");
+    b.output("frame", "Table").doc("one row: units, up (as used), height [m], units_reason, up_reason ('declared' or how it was guessed)")
+        .summary({"units", "up", "height"});
     b.path("path").doc("scan file; its content enters the cache key");
     b.choice("units", "auto", {"auto", "mm", "cm", "dm", "m"}).doc("length unit of the file; auto: the one that makes the body's height a stature");
     b.choice("up", "auto", {"auto", "x", "y", "z", "-x", "-y", "-z"})

@@ -607,6 +607,7 @@ CleanResult cleanScan(const io::Mesh& scan, const CleanOptions& o, const std::fu
         mesh = removeDuplicateTriangles(mesh, step("duplicate triangles"));
         mesh = removeNonManifoldEdges(mesh, step("non-manifold edges"));
         // Before the floor: an export's patch may hold floor and feet wound inward together.
+        report(0.1, "orientation"); // the ray votes: half the time on a virtual scan
         if (o.orient) orient(mesh, step("orientation"));
     }
     result.spacing = medianSpacing(mesh);
@@ -614,7 +615,7 @@ CleanResult cleanScan(const io::Mesh& scan, const CleanOptions& o, const std::fu
     double total = 0; // what the guarded steps may take a share of: area, or points of a cloud
     for (const io::Triangle& t : mesh.triangles) total += triangleArea(mesh, t);
     if (!isMesh) total = double(mesh.vertexCount());
-    report(0.3, "floor");
+    report(0.6, "floor");
     // Each removal may take everything (a flat object is all floor): say which one did, before
     // a later step meets an empty mesh.
     auto requireLeft = [&](const char* after, const char* hint) {
@@ -627,13 +628,13 @@ CleanResult cleanScan(const io::Mesh& scan, const CleanOptions& o, const std::fu
         mesh = removeFloor(mesh, o, step("floor"), result);
         requireLeft("the floor", "all of it lies in its lowest plane: a flat object, or the wrong up axis? floor: false keeps it");
     }
-    report(0.45, "outliers");
+    report(0.65, "outliers");
     std::size_t si = result.steps.size();
     result.steps.push_back(namedStep("statistical outliers"));
     result.steps.push_back(namedStep("radius outliers"));
     mesh = removeOutliers(mesh, o, outlierRadius, result.steps[si], result.steps[si + 1], total, result.warnings);
     requireLeft("outliers", "check the units and outlier_radius");
-    report(0.65, "components");
+    report(0.77, "components");
     if (isMesh) {
         std::size_t li = result.steps.size();
         result.steps.push_back(namedStep("doubled layers"));

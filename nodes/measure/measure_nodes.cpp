@@ -87,13 +87,16 @@ void declareTrunkProfiles(graph::NodeBuilder& b) {
                 throw graph::NodeError(std::string("frame is not a segment.body frame table: ") + e.what());
             }
             const graph::Params& p = ctx.params();
+            ctx.progress(0.0, "sections");
             measure::TrunkProfile profile = measure::trunkProfile(body, frame, p.number("step") / 1000);
+            ctx.progress(0.6, "descriptors");
             if (profile.slices.size() < 5) throw graph::NodeError("fewer than 5 trunk slices: is the trunk labelled?");
             measure::TrunkDescriptors d =
                 measure::trunkDescriptors(profile, frame.shoulder - frame.crotch, p.number("curvature_window") / 1000);
             MeshStats stats = computeMeshStats(body);
             if (!stats.closed()) ctx.warn("body mesh is not closed: body volume is approximate");
             if (!segment::frameReliable(frameTable)) ctx.warn("segmentation flagged unreliable: " + segment::frameIssues(frameTable));
+            ctx.progress(0.8, "plausibility");
             const double volume = std::abs(stats.volume);
             const std::vector<measure::Implausible> implausible = measure::implausibleValues(d, profile, frame.stature, volume);
             for (const measure::Implausible& x : implausible) ctx.warn("implausible: " + x.reason);
@@ -105,7 +108,10 @@ void declareTrunkProfiles(graph::NodeBuilder& b) {
     b.input("body", "Mesh").doc("labelled body from segment.body (segments)");
     b.input("frame", "Table").doc("trunk frame from segment.body (frame)");
     b.output("profile", "Table").doc("one row per slice: height along the axis, diameters, eccentricity, circumference, area, hip tape (trunk and legs)");
-    b.output("summary", "Table").doc("one row: Table 1 descriptors, girths, indices, volumes, reliability (0 when segmentation "
+    b.output("summary", "Table")
+        .summary({"stature", "waist_girth", "hip_girth", "waist_hip_ratio", "waist_height_ratio", "trunk_volume", "body_volume",
+                  "reliable", "issues", "implausible"})
+        .doc("one row: Table 1 descriptors, girths, indices, volumes, reliability (0 when segmentation "
                                      "or a plausibility check fails), issues, implausible (the failing columns)");
     b.output("plot", "Document").doc("SVG plot of the profile curves (thesis Figure 9)");
     b.number("step", 5).range(1, 50).unit("mm").doc("spacing of the slices along the trunk axis");

@@ -83,7 +83,9 @@ void declareStandard(NodeBuilder& b) {
             std::vector<std::string> ids, names, groups, used, status, qc;
             std::vector<double> values, gaps, bridged, allowed, refit;
             nlohmann::json geometry = nlohmann::json::object();
-            for (const measure::Definition* d : selected(ctx.params().text("measurements"))) {
+            const std::vector<const measure::Definition*> wanted = selected(ctx.params().text("measurements"));
+            for (const measure::Definition* d : wanted) {
+                ctx.progress(double(ids.size()) / wanted.size(), d->id);
                 measure::Result r = measure::measure(*d, mesh, lm, frame, geodesic, holes);
                 row.addNumbers(d->id, "mm", {r.value * 1e3});
                 ids.push_back(d->id), names.push_back(d->table1), groups.push_back(d->group), used.push_back(joined(r.landmarksUsed));
@@ -106,7 +108,9 @@ void declareStandard(NodeBuilder& b) {
         });
     b.input("mesh", "Mesh").doc("watertight or scan mesh, m, z up, floor z = 0, per-vertex body-part labels (1 head .. 6 right leg)");
     b.input("landmarks", "Landmarks").doc("named landmarks (truth, landmarks.label or landmarks.file)");
-    b.output("table", "Table").doc("one row: subject, then one column per measurement in mm (empty when missing)");
+    std::vector<std::string> measured = {"subject"};
+    for (const measure::Definition& d : measure::table1Definitions()) measured.push_back(d.id);
+    b.output("table", "Table").doc("one row: subject, then one column per measurement in mm (empty when missing)").summary(measured);
     b.output("details", "Table").doc("one row per measurement: id, Table 1 name, value, landmarks used, status or reason, longest hull span, ISO 20685-1 allowable error, "
                                     "bridged length (section or path over hole filling or across holes), QC flag (ok, bridged) and refit shift (hole_model ellipse: "
                                     "the largest move of a filled section point onto the fitted ellipse)");

@@ -181,6 +181,7 @@ ValidateRun runValidation(const ValidateOptions& o, const graph::Registries& reg
     std::vector<double> seconds(cohort.size());
     std::vector<std::size_t> computed(cohort.size());
     std::mutex log;
+    std::size_t done = 0; // subjects finished, under `log`
     Clock::time_point start = Clock::now();
     // Subjects side by side (--parallel) keep both cores busy while one waits in single-threaded Poisson.
     tbb::task_arena lanes(std::max(1, o.parallel));
@@ -193,8 +194,13 @@ ValidateRun runValidation(const ValidateOptions& o, const graph::Registries& reg
             perSubject[i] = pairsOf(s.id, r);
             computed[i] = r.count(graph::NodeState::Computed);
             std::lock_guard<std::mutex> lock(log);
+            // The estimate: the subjects so far took this long each, the rest will too.
+            const std::size_t finished = ++done;
+            const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+            const double left = elapsed / double(finished) * double(cohort.size() - finished);
             if (!o.quiet)
-                std::cerr << fmt::format("{} {} {} seed {}: {} ({} computed, {} cached) {:.1f} s\n", s.id, s.preset, s.pose, s.seed,
+                std::cerr << fmt::format("[{}/{}, about {:.0f} s left] {} {} {} seed {}: {} ({} computed, {} cached) {:.1f} s\n",
+                                         finished, cohort.size(), left, s.id, s.preset, s.pose, s.seed,
                                          r.ok ? "ok" : "FAILED: " + r.error, r.count(graph::NodeState::Computed),
                                          r.count(graph::NodeState::DiskHit) + r.count(graph::NodeState::MemoryHit), seconds[i]);
         }, tbb::simple_partitioner());

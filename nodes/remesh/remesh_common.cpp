@@ -213,12 +213,12 @@ RemeshResult remeshPoisson(const io::Mesh& scan, const PoissonRemeshOptions& o, 
         throw RemeshError(fmt::format("a {:.3g} m scan would need about {:.3g} coarse samples at {} m, over the bound of {}: "
                                       "wrong units, or a larger voxel",
                                       extent, cells, coarse, double(o.contour.maxSamples)));
-    report(0.1, "Poisson solve");
+    report(0.03, "Poisson solve");
     PoissonFunction function(input, o.solver);
     notes.push_back(fmt::format("Poisson: {} points, {} Delaunay vertices, {} solver iterations", input.points.size(),
                                 function.delaunayVertices(), function.solverIterations()));
     bool bounded = function.solverIterations() >= std::size_t(o.solver.maxSolverIterations);
-    report(0.6, "contouring");
+    report(0.7, "contouring");
     // Margin: a hole fill may bulge past the scan's box (top of the head, soles).
     double margin = 0.05 * extent;
     for (int k = 0; k < 3; ++k) lo[k] -= float(margin), hi[k] += float(margin);

@@ -30,7 +30,7 @@ void declarePorts(NodeBuilder& b) {
     b.input("mesh", "Mesh").doc("cleaned scan (triangles or points), metres, z up");
     b.output("mesh", "Mesh").doc("closed, manifold, self-intersection-free triangle mesh wound outward, with per-vertex scalar "
                                  "'measured': 1 on measured skin, 0 on surface invented to fill holes");
-    b.output("quality", "Table").doc("one row: skin-to-surface and surface-to-skin distances (mean, p95, max), fill area and largest "
+    b.output("quality", "Table").summary({"skin_to_surface_p95", "surface_to_skin_p95", "largest_fill", "largest_hole"}).doc("one row: skin-to-surface and surface-to-skin distances (mean, p95, max), fill area and largest "
                                      "fill patch, farthest fill, largest hole, holes, pieces removed");
 }
 

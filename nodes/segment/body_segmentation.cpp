@@ -138,7 +138,8 @@ std::size_t boundaryEdgeCount(const io::Mesh& mesh) {
 
 class Segmenter {
 public:
-    Segmenter(const io::Mesh& mesh, const SegmentationOptions& options) : mesh_(mesh), step_(options.step), floor_(options.floorHeight) {}
+    Segmenter(const io::Mesh& mesh, const SegmentationOptions& options)
+        : mesh_(mesh), step_(options.step), floor_(options.floorHeight), progress_(options.progress) {}
     BodySegmentation run();
 
 private:
@@ -175,8 +176,13 @@ private:
     On onWhat(const Vec2& uv, int k) const;
     bool onLimbLoop(const Vec2& uv, double z) const;
 
+    void progress(double fraction, const char* next) const {
+        if (progress_) progress_(fraction, next);
+    }
+
     const io::Mesh& mesh_;
     double step_, floor_;
+    std::function<void(double, const std::string&)> progress_;
     BodySegmentation out_;
     double z0_ = 0, height_ = 0;
     Vec3 anterior_, left_;
@@ -1034,18 +1040,26 @@ void Segmenter::checkPlausibility() {
 }
 
 BodySegmentation Segmenter::run() {
+    // The fractions are the steps' shares of the time on a 100k-vertex remesh.
+    progress(0.0, "shape");
     checkShape();
     findHorizontalFrame();
+    progress(0.1, "sections");
     sliceBody();
+    progress(0.15, "crotch, neck, trunk");
     findCrotch();
     findNeck();
     findTrunkLoops();
+    progress(0.2, "lateral limits, shoulders");
     findLateralLimits();
     findShoulders();
+    progress(0.3, "labels");
     labelVertices();
+    progress(0.95, "trunk axis, stick figure");
     fitTrunkAxis();
     buildStickFigure();
     checkPlausibility();
+    progress(1.0, "done");
     return std::move(out_);
 }
 

@@ -19,6 +19,7 @@
 #include "nodes/segment/sections.h"
 #include "nodes/values/graph_value.h"
 
+#include <functional>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -42,6 +43,8 @@ struct SegmentationOptions {
     /// A watertight remesh closes the holes of the soles with a bulge below the floor, so the
     /// stature is measured from the floor when it is known, else from the lowest vertex.
     double floorHeight = std::numeric_limits<double>::quiet_NaN();
+    /// Called between the steps with the fraction done and the next step's name; may throw to cancel.
+    std::function<void(double, const std::string&)> progress;
 };
 
 /// The trunk's own frame: the axis fitted to the trunk sections' centroids.

@@ -92,6 +92,7 @@ void declareBody(graph::NodeBuilder& b) {
             const io::Mesh& mesh = ctx.input<MeshValue>("mesh")->mesh();
             segment::SegmentationOptions options;
             options.step = ctx.params().number("step") / 1000;
+            options.progress = [&](double f, const std::string& what) { ctx.progress(f, what); };
             if (ctx.hasInput("floor")) {
                 try {
                     options.floorHeight = segment::floorHeightFromCleanReport(ctx.input<TableValue>("floor")->table());
@@ -121,7 +122,7 @@ void declareBody(graph::NodeBuilder& b) {
     b.output("segments", "Mesh").doc("the mesh with per-vertex labels: 1 head, 2 trunk, 3/4 arm left/right, 5/6 leg left/right");
     b.output("stick", "Graph").doc("stick figure: spine, arms, legs");
     b.output("landmarks", "Landmarks").doc("crotch, axillae, shoulders, neck base, limb attachments, hands, feet (m)");
-    b.output("frame", "Table").doc("trunk axis, anterior and left directions, levels along the axis, reliability");
+    b.output("frame", "Table").doc("trunk axis, anterior and left directions, levels along the axis, reliability").summary({"reliable", "issues"});
     b.number("step", 5).range(1, 20).unit("mm").doc("spacing of the horizontal sections");
 }
 

@@ -370,7 +370,7 @@ const char* kStyle =
     ".scroll{overflow-x:auto;max-width:100%}table{border-collapse:collapse;margin:0.5em 0}"
     "th,td{border:1px solid #bbb;padding:0.2em 0.5em;text-align:right}"
     "th{background:#eee}td:first-child{text-align:left}"
-    ".note{color:#555;font-size:0.9em}svg.plot{margin:0.5em 1em 0.5em 0}"
+    ".note{color:#555;font-size:0.9em}svg.plot{margin:0.5em 1em 0.5em 0;max-width:100%;height:auto}"
     "svg text{font-family:sans-serif;font-size:12px}svg .tick{font-size:10px}"
     "svg .title{font-size:14px;font-weight:bold}svg .label{fill:#b22}";
 

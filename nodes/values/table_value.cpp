@@ -318,10 +318,13 @@ std::string TableValue::summary() const {
     return fmt::format("{} rows, {} columns, {} missing", table_.rowCount(), table_.columnCount(), missing);
 }
 
-std::string TableValue::report() const {
+std::string TableValue::report(const std::vector<std::string>& fields) const {
     if (table_.rowCount() != 1) return {};
     std::string text;
-    for (const TableColumn& c : table_.columns()) {
+    for (const std::string& field : fields) {
+        auto it = std::find_if(table_.columns().begin(), table_.columns().end(), [&](const TableColumn& c) { return c.name == field; });
+        if (it == table_.columns().end()) continue;
+        const TableColumn& c = *it;
         bool missing = !c.isText && std::isnan(c.numbers[0]);
         std::string cell = c.isText ? (c.texts[0].empty() ? "(none)" : c.texts[0])
                            : missing ? "missing" : fmt::format("{:.4g}", c.numbers[0]);

@@ -241,6 +241,8 @@ TEST_F(Cli, VersionAndAnUnknownCommandAreAnswered) {
     Output version = soma("--version");
     EXPECT_EQ(version.rc, 0);
     EXPECT_EQ(version.out.rfind("soma ", 0), 0u) << version.out;
+    for (const char* part : {"\ncommit ", "\nbuild ", "OpenVDB 1", "CGAL 5", "oneTBB 20", "Eigen 3"})
+        EXPECT_NE(version.out.find(part), std::string::npos) << part << " in " << version.out;
     Output typo = soma("runn p.yaml");
     EXPECT_EQ(typo.rc, 2);
     EXPECT_NE(typo.err.find("unknown command 'runn' (did you mean 'run'?)"), std::string::npos) << typo.err;
@@ -309,6 +311,90 @@ TEST_F(Cli, InspectAndVdbPrintReadTheCachedGrid) {
             ++printed;
         }
     EXPECT_EQ(printed, 2u);
+}
+
+// Each mistake on the command line gets exit code 2 and a message naming what was wrong (and,
+// for a near miss, the word that was meant).
+TEST_F(Cli, EveryCommandLineMistakeIsNamed) {
+    const std::vector<std::pair<std::string, std::string>> mistakes = {
+        {"runn p.yaml", "unknown command 'runn' (did you mean 'run'?)"},
+        {"run p.yaml --jbos 2", "soma run: unknown option '--jbos' (did you mean '--jobs'?)"},
+        {"run", "soma run: pipeline is required"},
+        {"run nowhere.yaml", "nowhere.yaml:1:1: error: cannot open pipeline file"},
+        {"run p.yaml --set voxel", "--set expects key=value (name, node.param or node.type), got 'voxel'"},
+        {"run p.yaml --set shap.radius=1", "no node 'shap' (did you mean 'shape'?)"},
+        {"run p.yaml --set shape.radus=0.1", "unknown parameter 'radus' for acquire.phantom (did you mean 'radius'?)"},
+        {"run p.yaml --set shape.radius=-5", "= -5 is out of range [0.001, 10] (m)"},
+        {"run p.yaml --jobs 0", "soma run: --jobs: Value 0 not in range 1 to 1024"},
+        {"run p.yaml --memory lots", "soma run: Could not convert: --memory = lots"},
+        {"run p.yaml --target shap.mesh", "--target shap.mesh: error: no node 'shap' (did you mean 'shape'?)"},
+        {"run p.yaml extra.yaml", "soma run: unexpected argument 'extra.yaml'"},
+        {"--verbose run p.yaml", "soma: unknown option '--verbose': options follow the command"},
+        {"nodes vdb.filtr", "unknown node type 'vdb.filtr' (did you mean 'vdb.filter'?)"},
+        {"inspect p.yaml", "p.yaml: cannot inspect '.yaml' files; known: .csv"},
+        {"inspect nowhere.ply", "nowhere.ply: no such file"},
+        {"inspect x.ply --up w", "soma inspect: --up: w not in {x,y,z,-x,-y,-z,auto}"},
+        {"cache prune", "soma cache: action: prune not in {ls,du,gc,clear}"},
+        {"help vdb.filtr", "no help on 'vdb.filtr' (did you mean 'vdb.filter'?)"},
+    };
+    for (const auto& [args, expected] : mistakes) {
+        Output r = soma(args);
+        EXPECT_EQ(r.rc, 2) << args << ": " << r.err;
+        EXPECT_NE(r.err.find(expected), std::string::npos) << "soma " << args << " said:\n" << r.err;
+    }
+}
+
+// `soma inspect` reads a mesh as the file route does: a frustum 170 cm tall with y up (feet
+// wider than the head) is shown in metres and z up, with the guesses and their reasons; given
+// units and axis are used as declared.
+TEST_F(Cli, InspectGuessesAMeshsUnitsAndUpAxis) {
+    std::ofstream obj(dir / "frustum.obj");
+    obj << "v -20 0 -15\nv 20 0 -15\nv 20 0 15\nv -20 0 15\nv -10 170 -7.5\nv 10 170 -7.5\nv 10 170 7.5\nv -10 170 7.5\n"
+           "f 1 2 3\nf 1 3 4\nf 5 7 6\nf 5 8 7\nf 1 6 2\nf 1 5 6\nf 2 7 3\nf 2 6 7\nf 3 8 4\nf 3 7 8\nf 4 5 1\nf 4 8 5\n";
+    obj.close();
+    Output guessed = soma("inspect frustum.obj");
+    ASSERT_EQ(guessed.rc, 0) << guessed.err;
+    EXPECT_NE(guessed.out.find("read as units cm (guessed"), std::string::npos) << guessed.out;
+    EXPECT_NE(guessed.out.find("up y (guessed"), std::string::npos) << guessed.out;
+    EXPECT_NE(guessed.out.find(" x 1.7000 m)"), std::string::npos) << guessed.out;
+    Output declared = soma("inspect frustum.obj --units mm --up z");
+    ASSERT_EQ(declared.rc, 0) << declared.err;
+    EXPECT_NE(declared.out.find("read as units mm (declared), up z (declared)"), std::string::npos) << declared.out;
+    EXPECT_NE(declared.out.find("(size 0.0400 x 0.1700 x 0.0300 m)"), std::string::npos) << declared.out;
+    std::ofstream(dir / "t.csv") << "a,b\n1,2\n";
+    Output table = soma("inspect t.csv --units cm");
+    EXPECT_EQ(table.rc, 2);
+    EXPECT_NE(table.err.find("t.csv: --units and --up are for meshes, not .csv files"), std::string::npos) << table.err;
+}
+
+// Help, the man page and completion are generated from the declarations `--help` prints.
+TEST_F(Cli, HelpManPageAndCompletionComeFromTheDeclarations) {
+    EXPECT_NE(soma("help run").out.find("--jobs"), std::string::npos);
+    EXPECT_NE(soma("help remesh.poisson").out.find("param voxel"), std::string::npos);
+    EXPECT_NE(soma("help").out.find("export-scan"), std::string::npos);
+    Output man = soma("help --man");
+    ASSERT_EQ(man.rc, 0) << man.err;
+    EXPECT_EQ(man.out.rfind(".TH SOMA 1", 0), 0u);
+    for (const char* part : {".SS run", ".B \\-\\-jobs", ".SS remesh.poisson (version", ".SS export\\-scan"})
+        EXPECT_NE(man.out.find(part), std::string::npos) << part;
+    if (std::system("command -v man >/dev/null 2>&1") == 0) {
+        std::ofstream(dir / "soma.1") << man.out;
+        std::string cmd = "cd '" + dir.string() + "' && MANWIDTH=100 man -l soma.1 > man.txt 2>&1";
+        EXPECT_EQ(std::system(cmd.c_str()), 0);
+        EXPECT_NE(slurp(dir / "man.txt").find("remesh.poisson (version"), std::string::npos);
+    }
+    EXPECT_EQ(soma("complete -- run p.yaml --set shape.ra").out, "shape.radius=\n");
+    EXPECT_EQ(soma("complete -- run p.yaml --set shape.shape=cy").out, "shape.shape=cylinder\n");
+    EXPECT_EQ(soma("complete -- inspect x.ply --units c").out, "cm\n");
+    // The bash script as bash runs it: the key after --set, without the part bash keeps (after '=').
+    std::ofstream(dir / "complete.sh") << "source <(soma completion bash)\n"
+                                          "COMP_LINE='soma run p.yaml --set shape.shape=sp'; COMP_POINT=${#COMP_LINE}\n"
+                                          "_soma; echo \"${COMPREPLY[*]}\"\n"
+                                          "COMP_LINE='soma ru'; COMP_POINT=${#COMP_LINE}; _soma; echo \"${COMPREPLY[*]}\"\n";
+    const std::string bin = fs::path(SOMA_BINARY).parent_path().string();
+    std::string cmd = "cd '" + dir.string() + "' && PATH='" + bin + "':$PATH bash complete.sh > completed.txt 2>&1";
+    EXPECT_EQ(std::system(cmd.c_str()), 0);
+    EXPECT_EQ(slurp(dir / "completed.txt"), "sphere\nrun\n");
 }
 
 TEST_F(Cli, NodesListsEveryTypeWithParameters) {

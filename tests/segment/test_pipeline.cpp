@@ -8,6 +8,7 @@
 #include "nodes/values/table_value.h"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <cstdio>
@@ -37,6 +38,37 @@ SomaRun runSoma(const fs::path& dir, const std::string& args) {
     int status = pclose(pipe);
     r.rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     return r;
+}
+
+// `soma run ... --json`: the events (stderr, JSON lines) apart from the summary (stdout).
+SomaRun runSomaJson(const fs::path& dir, const std::string& args, const std::string& events) {
+    SomaRun r = runSoma(dir, args + " --json 2>'" + events + "' >/dev/null; exit $?");
+    std::ifstream in(dir / events);
+    std::stringstream text;
+    text << in.rdbuf();
+    r.output += text.str();
+    return r;
+}
+
+// A node that runs over a second reports progress on the way, with an estimate of the time left
+// (issue 34): at least one report strictly between its start and its end. Returns the slow nodes.
+std::size_t expectProgressFromEverySlowNode(const fs::path& events) {
+    std::map<std::string, double> seconds;
+    std::map<std::string, int> reports;
+    std::ifstream in(events);
+    for (std::string line; std::getline(in, line);) {
+        nlohmann::json e = nlohmann::json::parse(line);
+        const std::string node = e.at("node");
+        if (e.at("event") == "finished") seconds[node] = e.at("seconds");
+        if (e.at("event") == "progress" && e.at("fraction") > 0 && e.at("fraction") < 1 && e.contains("remaining_s")) ++reports[node];
+    }
+    std::size_t slow = 0;
+    for (const auto& [node, s] : seconds)
+        if (s > 1) {
+            ++slow;
+            EXPECT_GE(reports[node], 1) << node << " ran " << s << " s without a progress report";
+        }
+    return slow;
 }
 
 fs::path workDir(const std::string& name) {
@@ -115,11 +147,14 @@ TEST(FilePipeline, AScanFileGivesTheDefaultJobsSummaryOfTheSameScan) {
     const std::string subject = "--preset female-average --pose standard --seed 3 --resolution 200";
     SomaRun scan = runSoma(dir, "scan " + subject + " --out scan");
     ASSERT_EQ(scan.rc, 0) << scan.output;
-    SomaRun file = runSoma(dir, "run '" SOMA_PIPELINES "/anthropometry_file.yaml' --cache cache --set scan=scan/scan.ply units=m up=z voxel=0.008");
+    SomaRun file = runSomaJson(dir, "run '" SOMA_PIPELINES "/anthropometry_file.yaml' --cache cache --set scan=scan/scan.ply units=m up=z voxel=0.008",
+                               "file.jsonl");
     ASSERT_EQ(file.rc, 0) << file.output;
-    SomaRun virt = runSoma(dir, "run '" SOMA_PIPELINES "/anthropometry.yaml' --cache cache --set scan.preset=female-average scan.pose=standard "
-                                "scan.seed=3 scan.resolution=200 voxel=0.008");
+    SomaRun virt = runSomaJson(dir, "run '" SOMA_PIPELINES "/anthropometry.yaml' --cache cache --set scan.preset=female-average scan.pose=standard "
+                                    "scan.seed=3 scan.resolution=200 voxel=0.008", "virtual.jsonl");
     ASSERT_EQ(virt.rc, 0) << virt.output;
+    // remesh at least (2 s in Release; everything is slower under the sanitizers)
+    EXPECT_GE(expectProgressFromEverySlowNode(dir / "file.jsonl") + expectProgressFromEverySlowNode(dir / "virtual.jsonl"), 1u);
     nodes::Table a = nodes::readTableCsv(dir / "results" / "anthropometry_file" / "trunk.summary.csv");
     nodes::Table b = nodes::readTableCsv(dir / "results" / "anthropometry" / "trunk.summary.csv");
     EXPECT_EQ(a.numbers("reliable").at(0), 1.0) << a.text("issues").at(0);

@@ -97,11 +97,24 @@ std::string dumpDom(const std::string& browser, const std::string& dir, const st
     return ss.str();
 }
 
-TEST(Report, WideTablesScrollInsideTheirBoxNotThePageAt1000Pixels)
+// Width of a PNG file from its IHDR chunk (bytes 16-19, big endian); 0 when not a PNG.
+int pngWidth(const std::string& path)
+{
+    std::ifstream in(path, std::ios::binary);
+    unsigned char header[24] = {};
+    in.read(reinterpret_cast<char*>(header), sizeof header);
+    if (!in || header[1] != 'P' || header[2] != 'N' || header[3] != 'G') return 0;
+    return (header[16] << 24) | (header[17] << 16) | (header[18] << 8) | header[19];
+}
+
+// A report with plots and a 28-column table, at the common window widths: the page never
+// scrolls sideways (the table scrolls inside its box, the plots shrink to fit), checked in the
+// DOM and kept as screenshots beside the page.
+TEST(Report, ReadsWellAt800And1400PixelsWideTablesScrollPlotsFit)
 {
     const std::string browser = findBrowser();
     if (browser.empty()) GTEST_SKIP() << "headless check skipped: chromium not installed (apt-get install chromium)";
-    Report report("Twenty-eight measurements");
+    Report report = validationReport();
     ReportTable wide;
     wide.id = "wide";
     wide.title = "One row, 28 columns";
@@ -112,10 +125,11 @@ TEST(Report, WideTablesScrollInsideTheirBoxNotThePageAt1000Pixels)
     }
     wide.rows.push_back(row);
     report.addTable(wide);
-    const std::string dir = t::tempDir() + "/report_wide";
+    const std::string dir = t::tempDir() + "/report_widths";
     const std::string page = dir + "/report.html";
     report.writeHtml(page);
-    // The measurement: the page's and the table's widths, written into the DOM by a script.
+    // The measurement: the page's, the widest table's and the widest plot's widths, written into
+    // the DOM by a script.
     std::string html;
     {
         std::ifstream in(page);
@@ -123,17 +137,32 @@ TEST(Report, WideTablesScrollInsideTheirBoxNotThePageAt1000Pixels)
         ss << in.rdbuf();
         html = ss.str();
     }
-    const std::string probe = "<script>document.body.setAttribute('data-widths', document.documentElement.scrollWidth + ' ' + "
-                              "window.innerWidth + ' ' + document.querySelector('table').scrollWidth);</script>";
+    const std::string probe =
+        "<script>let t = 0, p = 0;"
+        "document.querySelectorAll('table').forEach(e => t = Math.max(t, e.scrollWidth));"
+        "document.querySelectorAll('svg').forEach(e => p = Math.max(p, e.getBoundingClientRect().right));"
+        "document.body.setAttribute('data-widths', document.documentElement.scrollWidth + ' ' + window.innerWidth + ' ' + t + ' ' + "
+        "Math.ceil(p));</script>";
     html.insert(html.find("</body>"), probe);
     std::ofstream(dir + "/probe.html") << html;
-    const std::string dom = dumpDom(browser, dir, dir + "/probe.html", 1000);
-    std::smatch m;
-    ASSERT_TRUE(std::regex_search(dom, m, std::regex("data-widths=\"(\\d+) (\\d+) (\\d+)\""))) << dom.substr(0, 400);
-    const int pageWidth = std::stoi(m[1]), window = std::stoi(m[2]), table = std::stoi(m[3]);
-    EXPECT_EQ(window, 1000);
-    EXPECT_GT(table, window) << "the table must be wider than the window for this test to mean anything";
-    EXPECT_LE(pageWidth, window) << "the page scrolls sideways";
+    for (int width : {800, 1400}) {
+        const std::string dom = dumpDom(browser, dir, dir + "/probe.html", width);
+        std::smatch m;
+        ASSERT_TRUE(std::regex_search(dom, m, std::regex("data-widths=\"(\\d+) (\\d+) (\\d+) (\\d+)\""))) << dom.substr(0, 400);
+        const int pageWidth = std::stoi(m[1]), window = std::stoi(m[2]), table = std::stoi(m[3]), plot = std::stoi(m[4]);
+        EXPECT_EQ(window, width);
+        EXPECT_GT(table, window) << "the table must be wider than the window for this test to mean anything";
+        EXPECT_LE(pageWidth, window) << "the page scrolls sideways at " << width << " px";
+        EXPECT_LE(plot, window) << "a plot runs off the page at " << width << " px";
+        const std::string shot = dir + "/report_" + std::to_string(width) + ".png";
+        const std::string cmd = "timeout 120 " + browser + " --headless --no-sandbox --disable-gpu --hide-scrollbars --no-first-run"
+                                " --window-size=" + std::to_string(width) + ",1600 --user-data-dir=" + dir + "/profile --screenshot=" +
+                                shot + " file://" + page + " > " + dir + "/shot.log 2>&1";
+        EXPECT_EQ(std::system(cmd.c_str()), 0) << "see " << dir << "/shot.log";
+        EXPECT_EQ(pngWidth(shot), width) << shot;
+        std::printf("  %d px: page %d px wide, widest table %d px (scrolls in its box), plots end at %d px; screenshot %s\n", width,
+                    pageWidth, table, plot, shot.c_str());
+    }
 }
 
 TEST(Report, LoadsInHeadlessChromium)
