@@ -374,7 +374,10 @@ double meshArea(const io::Mesh& m) {
 
 } // namespace
 
-io::Mesh closeByLevelSet(const io::Mesh& scan, const ClosingOptions& o) {
+io::Mesh closeByLevelSet(const io::Mesh& scan, const ClosingOptions& o, const Progress& progress) {
+    auto report = [&](double f, const char* what) {
+        if (progress) progress(f, what);
+    };
     if (scan.positions.empty()) throw RemeshError("the scan is empty");
     if (!(o.voxel > 0) || !(o.holeSize > 2 * o.voxel))
         throw RemeshError(fmt::format("hole_size ({} m) must exceed two voxels ({} m)", o.holeSize, 2 * o.voxel));
@@ -390,11 +393,14 @@ io::Mesh closeByLevelSet(const io::Mesh& scan, const ClosingOptions& o) {
         throw RemeshError(fmt::format("the scan ({:.3g} x {:.3g} x {:.3g} m) would need about {:.3g} voxels at {} m, over the bound of {}: "
                                       "wrong units, or a larger voxel",
                                       hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2], estimate, o.voxel, double(o.maxVoxels)));
+    report(0.0, "dilation");
     openvdb::FloatGrid::Ptr shell = dilatedShell(scan, o.voxel, r, band);
     if (o.closeBottom) addBottomSlab(*shell, scan, o.voxel, r);
+    report(0.45, "outer surface");
     io::Mesh outer = outerSurfaces(fromSoup(vdb::signedDistanceToMesh(*shell, 0.0, 0.0)));
     if (outer.triangles.empty()) throw RemeshError("the dilated scan has no outer surface");
     // Erosion: the outer surface's signed distance, contoured r further in.
+    report(0.47, "erosion");
     vdb::TriangleSoup soup = toSoup(outer);
     auto transform = openvdb::math::Transform::createLinearTransform(o.voxel);
     std::vector<openvdb::Vec3s> indexPoints;
@@ -405,6 +411,7 @@ io::Mesh closeByLevelSet(const io::Mesh& scan, const ClosingOptions& o) {
     // A hole wider than holeSize leaves a sheet: eroded, it vanishes or comes back two-sided.
     // Pieces under two voxels across are contouring blobs (twelve triangles beside the soles of
     // the peers' denser MakeHuman scan), not fragments of a sheet; finishSurface trims them.
+    report(0.85, "checking the closing");
     const double scanArea = scan.triangles.empty() ? 0 : meshArea(scan), closedArea = meshArea(closed);
     std::uint32_t count = 0;
     const std::vector<std::uint32_t> component = clean::vertexComponents(closed, &count);

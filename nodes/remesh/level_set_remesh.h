@@ -8,9 +8,13 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <string>
 #include <vector>
 
 namespace soma::remesh {
+
+/// Reports the fraction done and the step under way; may throw to cancel.
+using Progress = std::function<void(double, const std::string&)>;
 
 /// Evaluates an implicit function (negative inside) at many points.
 using ImplicitFunction = std::function<void(const std::vector<io::Vec3f>&, std::vector<float>&)>;
@@ -53,6 +57,7 @@ struct ClosingOptions {
 /// Closed surface of a scan (triangles: unsigned distance to them; a point cloud: union of
 /// spheres) by morphological closing: dilate by holeSize/2, keep the outer boundary, erode back.
 /// Throws RemeshError when a hole wider than holeSize stays open or the grid would be too large.
-io::Mesh closeByLevelSet(const io::Mesh& scan, const ClosingOptions& options);
+/// `progress`, when set, hears of each step.
+io::Mesh closeByLevelSet(const io::Mesh& scan, const ClosingOptions& options, const Progress& progress = {});
 
 } // namespace soma::remesh

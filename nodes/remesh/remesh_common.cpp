@@ -236,8 +236,9 @@ RemeshResult remeshPoisson(const io::Mesh& scan, const PoissonRemeshOptions& o, 
 }
 
 RemeshResult remeshVdb(const io::Mesh& scan, const VdbRemeshOptions& o, const Progress& progress) {
-    if (progress) progress(0.0, "closing");
-    io::Mesh surface = closeByLevelSet(scan, o.closing);
+    io::Mesh surface = closeByLevelSet(scan, o.closing, [&](double f, const std::string& what) {
+        if (progress) progress(0.8 * f, what);
+    });
     if (progress) progress(0.8, "finishing");
     RemeshResult result = finishSurface(std::move(surface), scan, o.finish, o.closing.voxel);
     if (progress) progress(1.0, "done");

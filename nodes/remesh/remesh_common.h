@@ -56,7 +56,6 @@ struct RemeshResult {
     RemeshQuality quality;             ///< distances both ways, fill, holes (fidelity.h)
 };
 
-using Progress = std::function<void(double, const std::string&)>;
 
 RemeshResult remeshPoisson(const io::Mesh& scan, const PoissonRemeshOptions& options, const Progress& progress = {});
 RemeshResult remeshVdb(const io::Mesh& scan, const VdbRemeshOptions& options, const Progress& progress = {});
