@@ -34,7 +34,7 @@ add_library(soma_nodes STATIC
   io/io_nodes.cpp
   landmarks/landmarks_nodes.cpp
   lines/lines_nodes.cpp
-  measure/trunk_profile.cpp measure/plausibility.cpp measure/measure_nodes.cpp measure/standard_nodes.cpp measure/validation.cpp
+  measure/trunk_profile.cpp measure/plausibility.cpp measure/body_views.cpp measure/qc_page.cpp measure/measure_nodes.cpp measure/standard_nodes.cpp measure/validation.cpp
   remesh/remesh_nodes.cpp remesh/surface_quality.cpp
   segment/sections.cpp segment/frame_table.cpp segment/segment_nodes.cpp segment/jmapt_skeleton.cpp
   stats/stats_analyses.cpp stats/stats_nodes.cpp stats/stats_command.cpp
@@ -44,7 +44,7 @@ add_library(soma_nodes STATIC
 target_include_directories(soma_nodes PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(soma_nodes PUBLIC soma_graph soma_io soma_vdb soma_hw soma_clean soma_remesh
                       soma_segment_cgal soma_anthro soma_stats spdlog::spdlog CLI11::CLI11
-                      Eigen3::Eigen TBB::tbb)
+                      Eigen3::Eigen TBB::tbb PNG::PNG)
 soma_use_pch(soma_nodes)
 # soma validate runs the shipped pipelines.
 set_source_files_properties(measure/validate_command.cpp PROPERTIES

@@ -11,4 +11,6 @@ nodes:
   remesh: {type: remesh.poisson, in: {mesh: clean.mesh}, params: {voxel: "${voxel}"}}   # swap: remesh.vdb (fails on this scan: an armpit hole > hole_size)
   body:   {type: segment.body, in: {mesh: remesh.mesh, floor: clean.report}}
   trunk:  {type: measure.trunk_profiles, in: {body: body.segments, frame: body.frame}, params: {step: "${step}"}}
-outputs: [trunk.summary, trunk.profile, trunk.plot, body.segments, body.stick, body.landmarks, body.frame]
+  qc:     {type: measure.qc_page, in: {body: body.segments, frame: body.frame, summary: trunk.summary, quality: remesh.quality, plot: trunk.plot},
+           params: {title: "built-in subject (female-obese, arms relaxed, seed 7)"}}
+outputs: [trunk.summary, trunk.profile, trunk.plot, qc.page, body.segments, body.stick, body.landmarks, body.frame]

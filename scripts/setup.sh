@@ -30,7 +30,7 @@ packages=(
   libopenvdb-dev libopenvdb-tools libboost-iostreams-dev libtbb-dev libopenmesh-dev
   libeigen3-dev libcgal-dev libyaml-cpp-dev libgtest-dev libbenchmark-dev libspdlog-dev
   libcli11-dev nlohmann-json3-dev libxxhash-dev libboost-dev
-  libnanoflann-dev libfftw3-dev
+  libnanoflann-dev libfftw3-dev libpng-dev
 )
 test_packages=(python3 python3-scipy python3-numpy r-base-core r-cran-psych r-cran-nortest chromium clang libclang-rt-14-dev blender)
 

@@ -1,5 +1,6 @@
 // measure.trunk_profiles: trunk profile curves and the thesis's Table 1 descriptors.
 #include "nodes/measure/plausibility.h"
+#include "nodes/measure/qc_page.h"
 #include "nodes/measure/trunk_profile.h"
 #include "nodes/register.h"
 #include "nodes/segment/frame_table.h"
@@ -74,7 +75,7 @@ void declareTrunkProfiles(graph::NodeBuilder& b) {
     b.doc("Trunk profile curves (AP, lateral and mean diameter, eccentricity, tape circumference, area) on slices "
           "perpendicular to the trunk axis, the thesis's Table 1 descriptors, waist and hip girths, WHR, WHtR, "
           "body and trunk volumes, ABSI (when weight is given), and an SVG plot of the profiles.")
-        .version(7) // 7: hip_fill, a hip tape across legs apart flagged; 6: implausible values flagged, never reliable (docs/CHANGES.md); 2: hip tape around the legs' sides, waist and min/max ratios above the fork; 4 (3 was an uncommitted experiment's): the waist level between slices; 5: only between evenly spaced ones
+        .version(8) // history: docs/CHANGES.md
         .compute([](ComputeContext& ctx) {
             const io::Mesh& body = ctx.input<MeshValue>("body")->mesh();
             const Table& frameTable = ctx.input<TableValue>("frame")->table();
@@ -119,8 +120,44 @@ void declareTrunkProfiles(graph::NodeBuilder& b) {
     b.number("weight", 0).range(0, 400).unit("kg").doc("body mass for ABSI; 0 = unknown");
 }
 
+void declareQcPage(graph::NodeBuilder& b) {
+    b.doc("One subject's QC page (self-contained HTML): the verdict and every reason, the segmented body from the front and "
+          "the side with the trunk axis, its levels and the remesh's fill in its own colour, each measurement with its flag "
+          "and reason, the remesh's fidelity, Table 1 and the profile plot when connected.")
+        .version(1)
+        .compute([](ComputeContext& ctx) {
+            measure::QcInputs in;
+            in.title = ctx.params().text("title");
+            in.viewHeight = int(ctx.params().integer("view_height"));
+            in.body = &ctx.input<MeshValue>("body")->mesh();
+            in.frame = &ctx.input<TableValue>("frame")->table();
+            if (ctx.hasInput("summary")) in.summary = &ctx.input<TableValue>("summary")->table();
+            if (ctx.hasInput("quality")) in.quality = &ctx.input<TableValue>("quality")->table();
+            if (ctx.hasInput("details")) in.details = &ctx.input<TableValue>("details")->table();
+            if (ctx.hasInput("plot")) in.profileSvg = ctx.input<DocumentValue>("plot")->text();
+            ctx.progress(0.0, "drawing");
+            try {
+                ctx.setOutput("page", std::make_shared<DocumentValue>("html", measure::qcPageHtml(in)));
+            } catch (const std::invalid_argument& e) {
+                throw graph::NodeError(std::string("input 'frame' is not segment.body's frame: ") + e.what());
+            }
+        });
+    b.input("body", "Mesh").doc("segment.body's segments: labelled mesh, with the remesh's `measured` flag when it has one");
+    b.input("frame", "Table").doc("segment.body's frame: trunk axis, levels, reliability and issues");
+    b.input("summary", "Table").optional().doc("measure.trunk_profiles' summary: values, reliability, issues, implausible columns");
+    b.input("quality", "Table").optional().doc("remesh.*'s quality: distances both ways, fill, holes");
+    b.input("details", "Table").optional().doc("measure.standard's details: Table 1 values with status and QC flag");
+    b.input("plot", "Document").optional().doc("measure.trunk_profiles' profile plot (SVG)");
+    b.output("page", "Document").doc("the QC page (HTML, pictures inline as PNG, plots as SVG; no scripts, nothing fetched)");
+    b.text("title", "subject").doc("what the page is of, in its heading (subject id or scan file)");
+    b.integer("view_height", 560).range(100, 2000).unit("px").doc("height of each body picture");
+}
+
 } // namespace
 
-void registerMeasureNodes(graph::Registries& r) { r.nodes.add("measure.trunk_profiles", declareTrunkProfiles); }
+void registerMeasureNodes(graph::Registries& r) {
+    r.nodes.add("measure.trunk_profiles", declareTrunkProfiles);
+    r.nodes.add("measure.qc_page", declareQcPage);
+}
 
 } // namespace soma::nodes

@@ -50,13 +50,13 @@ std::vector<Implausible> implausibleValues(const TrunkDescriptors& d, const Trun
     // Levels in order along the trunk. (A hip on the lowest slice above the crotch is no sign of
     // a wrong value: MakeHuman's base mesh has its widest tape there, 96.6 cm against its README's
     // 97.4 cm loop.)
-    if (!(d.waistLevel > d.hipLevel)) out.push_back({"waist_level", fmt::format("waist at {:.3f} m, not above the hip at {:.3f} m", d.waistLevel, d.hipLevel)});
+    if (!(d.waistLevel > d.hipLevel)) out.push_back({"waist_level", fmt::format("waist_level: waist at {:.3f} m, not above the hip at {:.3f} m", d.waistLevel, d.hipLevel)});
     if (!(d.waistLevel < d.trunkHeight))
-        out.push_back({"waist_level", fmt::format("waist at {:.3f} m, not below the shoulders at {:.3f} m", d.waistLevel, d.trunkHeight)});
+        out.push_back({"waist_level", fmt::format("waist_level: waist at {:.3f} m, not below the shoulders at {:.3f} m", d.waistLevel, d.trunkHeight)});
     // A hip tape across legs set apart spans the gap between them (SCAPE's man: 1.26-1.33 m where
     // the section fills 86-89% of the tape, 1.06-1.16 m where it fills 93-97%; our bodies 97-100%).
     if (d.hipFill < kMinHipFill)
-        out.push_back({"hip_girth", fmt::format("the hip tape {:.4g} m spans a gap between the legs: the section fills {:.0f}% of it "
+        out.push_back({"hip_girth", fmt::format("hip_girth: the hip tape {:.4g} m spans a gap between the legs: the section fills {:.0f}% of it "
                                                 "(under {:.0f}%): legs apart, it is not the hip's girth",
                                                 d.hipGirth, 100 * d.hipFill, 100 * kMinHipFill)});
     // A convex tape around a section is at least twice its larger diameter (a segment's perimeter)
@@ -64,7 +64,7 @@ std::vector<Implausible> implausibleValues(const TrunkDescriptors& d, const Trun
     if (const TrunkSlice* w = sliceAt(profile, d.waistLevel)) {
         const double lo = 2 * std::max(w->ap, w->lateral), hi = M_PI * std::hypot(w->ap, w->lateral), tol = 0.005;
         if (w->circumference < lo - tol || w->circumference > hi + tol)
-            out.push_back({"waist_girth", fmt::format("the waist's section tape {:.4g} m does not fit its diameters {:.4g} x {:.4g} m "
+            out.push_back({"waist_girth", fmt::format("waist_girth: the waist's section tape {:.4g} m does not fit its diameters {:.4g} x {:.4g} m "
                                                       "(between {:.4g} and {:.4g} m)",
                                                       w->circumference, w->ap, w->lateral, lo, hi)});
     }

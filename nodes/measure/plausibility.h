@@ -21,7 +21,7 @@ namespace soma::measure {
 
 struct Implausible {
     std::string measure; ///< the summary column, e.g. "waist_girth"
-    std::string reason;  ///< with the value and the range it left
+    std::string reason;  ///< "measure ..." or "measure: ...": the column first, then the value and the range it left
 };
 
 /// @brief Every check the values fail (empty: plausible).

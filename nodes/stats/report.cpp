@@ -18,8 +18,6 @@ std::string formatNumber(double value, int digits)
     return buf;
 }
 
-namespace {
-
 std::string escapeHtml(const std::string& s)
 {
     std::string out;
@@ -35,6 +33,8 @@ std::string escapeHtml(const std::string& s)
     }
     return out;
 }
+
+namespace {
 
 std::string csvField(const std::string& s)
 {

@@ -39,6 +39,9 @@ struct BlandAltmanPlot {
 /// so that nothing is lost to rounding; HTML tables use 4.
 std::string formatNumber(double value, int digits);
 
+/// Text with & < > " ' escaped, for HTML text and attribute values.
+std::string escapeHtml(const std::string& text);
+
 ReportTable descriptivesTable(const std::string& id, const std::vector<std::string>& names,
                               const std::vector<Descriptives>& rows, int digits = 10);
 ReportTable iccTable(const std::string& id, const std::string& measurement, const IccResult& icc,

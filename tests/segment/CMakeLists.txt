@@ -1,7 +1,7 @@
 # segment_tests: body segmentation and trunk profiles against analytic phantoms, MakeHuman's
 # rig (truth labels from its skinning weights) and SMPL bodies from ../shared/data.
-add_executable(segment_tests support.cpp test_values.cpp test_phantom.cpp test_makehuman.cpp test_bad_input.cpp test_pipeline.cpp test_builtin.cpp test_sections.cpp test_trunk_descriptors.cpp test_plausibility.cpp test_jmapt_skeleton.cpp)
-target_link_libraries(segment_tests PRIVATE soma_nodes nlohmann_json::nlohmann_json GTest::gtest_main)
+add_executable(segment_tests support.cpp test_values.cpp test_phantom.cpp test_makehuman.cpp test_bad_input.cpp test_pipeline.cpp test_builtin.cpp test_sections.cpp test_trunk_descriptors.cpp test_plausibility.cpp test_qc_page.cpp test_jmapt_skeleton.cpp)
+target_link_libraries(segment_tests PRIVATE soma_nodes nlohmann_json::nlohmann_json PNG::PNG GTest::gtest_main)
 target_compile_definitions(segment_tests PRIVATE SOMA_SHARED_DATA="${SOMA_SHARED_DATA}" SOMA_BINARY="$<TARGET_FILE:soma>"
                            SOMA_PIPELINES="${PROJECT_SOURCE_DIR}/pipelines")
 add_dependencies(segment_tests soma)

@@ -1,0 +1,42 @@
+#pragma once
+/// \file qc_page.h
+/// \brief One subject's quality-control page: a self-contained HTML file (pictures inline as
+/// PNG, plots as SVG, no scripts, nothing fetched) with the verdict and every reason first, the
+/// segmented body from the front and the side with the trunk axis and its levels, the surface
+/// a remesh invented to fill holes in its own colour, each measurement with its flag and reason,
+/// the remesh's fidelity, Table 1 when measured, and the profile plot.
+
+#include "io/mesh.h"
+#include "nodes/values/table_value.h"
+
+#include <string>
+
+namespace soma::measure {
+
+struct QcInputs {
+    std::string title;                           ///< what the page is of (pipeline, scan)
+    const io::Mesh* body = nullptr;              ///< segment.body's labelled mesh (required)
+    const nodes::Table* frame = nullptr;         ///< segment.body's frame (required)
+    const nodes::Table* summary = nullptr;       ///< measure.trunk_profiles' summary, or null
+    const nodes::Table* quality = nullptr;       ///< remesh.*'s quality, or null
+    const nodes::Table* details = nullptr;       ///< measure.standard's details, or null
+    std::string profileSvg;                      ///< measure.trunk_profiles' plot, or empty
+    int viewHeight = 560;                        ///< pixels of each body picture
+};
+
+/// The rows of the measurements table: one per numeric summary column.
+struct QcMeasurement {
+    std::string name, unit, value; ///< value as printed ("missing" when NaN)
+    std::string flag;              ///< "ok", "implausible" or "missing"
+    std::string reason;            ///< the plausibility reasons of this column, "; "-joined
+};
+
+/// Each numeric column of `summary` with its flag and reason: a column named in `implausible`
+/// is flagged, and the `issues` entries that start with its name are its reasons.
+std::vector<QcMeasurement> qcMeasurements(const nodes::Table& summary);
+
+/// @brief The page's HTML.
+/// @throw std::invalid_argument without a body or frame, or for a frame table of another node
+std::string qcPageHtml(const QcInputs& inputs);
+
+} // namespace soma::measure
