@@ -12,5 +12,5 @@ nodes:
   body:   {type: segment.body, in: {mesh: remesh.mesh, floor: clean.report}}
   trunk:  {type: measure.trunk_profiles, in: {body: body.segments, frame: body.frame}, params: {step: "${step}"}}
   qc:     {type: measure.qc_page, in: {body: body.segments, frame: body.frame, summary: trunk.summary, quality: remesh.quality, plot: trunk.plot},
-           params: {title: "built-in subject (female-obese, arms relaxed, seed 7)"}}
+           params: {title: "virtual scan of the built-in subject"}}   # no preset or seed here: --set scan.preset=... would make it lie
 outputs: [trunk.summary, trunk.profile, trunk.plot, qc.page, body.segments, body.stick, body.landmarks, body.frame]

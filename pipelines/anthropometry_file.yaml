@@ -13,6 +13,6 @@ nodes:
   remesh: {type: remesh.poisson, in: {mesh: clean.mesh}, params: {voxel: "${voxel}"}}
   body:   {type: segment.body, in: {mesh: remesh.mesh, floor: clean.report}}
   trunk:  {type: measure.trunk_profiles, in: {body: body.segments, frame: body.frame}, params: {step: "${step}"}}
-  qc:     {type: measure.qc_page, in: {body: body.segments, frame: body.frame, summary: trunk.summary, quality: remesh.quality, plot: trunk.plot},
-           params: {title: "${scan}"}}
+  qc:     {type: measure.qc_page, in: {body: body.segments, frame: body.frame, summary: trunk.summary, quality: remesh.quality, plot: trunk.plot,
+                                       scan: scan.frame}, params: {title: "a scan file"}}
 outputs: [scan.frame, remesh.quality, trunk.summary, trunk.profile, trunk.plot, qc.page, body.segments, body.stick, body.landmarks, body.frame]

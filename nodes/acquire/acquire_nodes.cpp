@@ -157,10 +157,11 @@ void declareVirtual(NodeBuilder& b) {
 }
 
 /// One row: the frame the file was read in, declared or guessed, and the height it gives.
-Table frameTable(const io::FileFrame& frame, const io::Mesh& scan) {
+Table frameTable(const std::string& path, const io::FileFrame& frame, const io::Mesh& scan) {
     float lo = INFINITY, hi = -INFINITY;
     for (const io::Vec3f& p : scan.positions) lo = std::min(lo, p[2]), hi = std::max(hi, p[2]);
     Table table;
+    table.addText("file", {std::filesystem::path(path).filename().string()});
     table.addText("units", {io::lengthUnitName(frame.units)}).addText("up", {io::upAxisName(frame.up)});
     table.addNumbers("height", "m", {double(hi) - double(lo)});
     table.addText("units_reason", {frame.unitsReason}).addText("up_reason", {frame.upReason});
@@ -169,7 +170,7 @@ Table frameTable(const io::FileFrame& frame, const io::Mesh& scan) {
 
 void declareFile(NodeBuilder& b) {
     b.doc("Reads a scanner's export (PLY, OBJ, OFF, STL, XYZ) as a scan: units and up axis declared or guessed from the body.")
-        .version(2) // units and up guessed by default (docs/CHANGES.md)
+        .version(3) // history: docs/CHANGES.md
         .compute([](ComputeContext& ctx) {
             io::ReadOptions options;
             options.units = io::parseLengthUnit(ctx.params().text("units"));
@@ -193,12 +194,12 @@ void declareFile(NodeBuilder& b) {
                                          "declared axis wrong, or the body not standing?",
                                          path, io::upAxisName(options.up), io::upAxisName(shape), reason));
             }
-            ctx.setOutput("frame", std::make_shared<TableValue>(frameTable(frame, scan)));
+            ctx.setOutput("frame", std::make_shared<TableValue>(frameTable(path, frame, scan)));
             ctx.setOutput("mesh", std::make_shared<MeshValue>(std::move(scan)));
         });
     b.output("mesh", "Mesh").doc("the scan, metres, z up");
-    b.output("frame", "Table").doc("one row: units, up (as used), height [m], units_reason, up_reason ('declared' or how it was guessed)")
-        .summary({"units", "up", "height"});
+    b.output("frame", "Table").doc("one row: file (name), units, up (as used), height [m], units_reason, up_reason ('declared' or how it was guessed)")
+        .summary({"file", "units", "up", "height"});
     b.path("path").doc("scan file; its content enters the cache key");
     b.choice("units", "auto", {"auto", "mm", "cm", "dm", "m"}).doc("length unit of the file; auto: the one that makes the body's height a stature");
     b.choice("up", "auto", {"auto", "x", "y", "z", "-x", "-y", "-z"})

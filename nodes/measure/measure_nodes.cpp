@@ -134,6 +134,7 @@ void declareQcPage(graph::NodeBuilder& b) {
             if (ctx.hasInput("summary")) in.summary = &ctx.input<TableValue>("summary")->table();
             if (ctx.hasInput("quality")) in.quality = &ctx.input<TableValue>("quality")->table();
             if (ctx.hasInput("details")) in.details = &ctx.input<TableValue>("details")->table();
+            if (ctx.hasInput("scan")) in.scanFrame = &ctx.input<TableValue>("scan")->table();
             if (ctx.hasInput("plot")) in.profileSvg = ctx.input<DocumentValue>("plot")->text();
             ctx.progress(0.0, "drawing");
             try {
@@ -148,6 +149,7 @@ void declareQcPage(graph::NodeBuilder& b) {
     b.input("quality", "Table").optional().doc("remesh.*'s quality: distances both ways, fill, holes");
     b.input("details", "Table").optional().doc("measure.standard's details: Table 1 values with status and QC flag");
     b.input("plot", "Document").optional().doc("measure.trunk_profiles' profile plot (SVG)");
+    b.input("scan", "Table").optional().doc("acquire.file's frame: the file's name, and the units and up axis it was read in");
     b.output("page", "Document").doc("the QC page (HTML, pictures inline as PNG, plots as SVG; no scripts, nothing fetched)");
     b.text("title", "subject").doc("what the page is of, in its heading (subject id or scan file)");
     b.integer("view_height", 560).range(100, 2000).unit("px").doc("height of each body picture");

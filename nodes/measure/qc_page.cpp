@@ -132,6 +132,10 @@ std::string qcPageHtml(const QcInputs& in) {
     html << "<!DOCTYPE html>\n<html lang='en'><head><meta charset='utf-8'><meta name='viewport' content='width=device-width'>"
          << "<title>QC: " << escapeHtml(in.title) << "</title><style>" << kStyle << "</style></head><body>\n"
          << "<h1>Quality control: " << escapeHtml(in.title) << "</h1>\n";
+    if (const nodes::Table* s = in.scanFrame; s && s->has("file"))
+        html << "<p>Scan file " << escapeHtml(cell(*s, "file")) << ", read in " << escapeHtml(cell(*s, "units")) << " ("
+             << escapeHtml(cell(*s, "units_reason")) << ") with " << escapeHtml(cell(*s, "up")) << " up (" << escapeHtml(cell(*s, "up_reason"))
+             << "); " << escapeHtml(cell(*s, "height")) << " tall as read.</p>\n";
     html << "<p class='verdict " << (reliable ? "ok'>Reliable: every check passed." : "bad'>Not reliable:") << "</p>\n";
     if (!reasons.empty()) {
         html << "<ul class='reasons'>";

@@ -20,6 +20,7 @@ struct QcInputs {
     const nodes::Table* summary = nullptr;       ///< measure.trunk_profiles' summary, or null
     const nodes::Table* quality = nullptr;       ///< remesh.*'s quality, or null
     const nodes::Table* details = nullptr;       ///< measure.standard's details, or null
+    const nodes::Table* scanFrame = nullptr;     ///< acquire.file's frame (file, units, up and why), or null
     std::string profileSvg;                      ///< measure.trunk_profiles' plot, or empty
     int viewHeight = 560;                        ///< pixels of each body picture
 };
