@@ -9,8 +9,10 @@ pose by index. A pose stands when, with those labels: its height is at least 95%
 (no squat, lunge or bend), both legs reach within 3 cm of its lowest point (both feet down),
 each arm's highest vertex lies below the trunk's highest (arms below the shoulders), and the
 trunk's principal axis is within 15 degrees of vertical. On those poses the whole file route
-(pipelines/anthropometry_file.yaml) runs; every flag or error there is a false alarm when the
-route's values agree with mesh000's (waist, hip within 3%).
+(pipelines/anthropometry_file.yaml) runs. A flag or error there is a false alarm when the pose's
+segmentation agrees with the truth (95% of the vertices or more), a true alarm otherwise. The
+trunk's values have no truth across poses (the hip tape changes with the stance), so they are
+reported against mesh000's, not judged.
 
 Usage: scripts/scape_poses.py [--soma build/release/soma] [--out DIR] [--report docs/scape_poses.md]
 Needs the SCAPE meshes ($SOMA_REAL_DATA or ~/.cache/somagraph/real; ../shared/data/real/README.md).
@@ -127,7 +129,19 @@ def main():
         w.writerows(rows)
     segmented = [r for r in rows if r["agreement"]]
     standing = [r for r in rows if r["standing"] == "yes"]
-    alarms = [r for r in standing if r["route"] != "reliable"]
+    ref = next(r for r in rows if r["pose"] == "mesh000")
+
+    def right(r):
+        return bool(r["agreement"]) and float(r["agreement"]) >= 95
+
+    def change(r, key):
+        return f"{100 * (float(r[key]) / float(ref[key]) - 1):+.1f}%" if r[key] and ref[key] else ""
+
+    flagged = [r for r in standing if r["route"] != "reliable"]
+    alarms = [r for r in flagged if right(r)]
+    for r in flagged:
+        r["route"] += " (false alarm)" if right(r) else " (true alarm)"
+    wrong = [r for r in standing if r["route"] == "reliable" and not right(r)]
     agree = sorted(float(r["agreement"]) for r in segmented)
     lines = [
         "# SCAPE's poses: segmentation by vertex index, and false alarms on the standing ones", "",
@@ -139,8 +153,11 @@ def main():
         f" vertices labelled as mesh000's labels say: median {np.median(agree):.1f}%, worst {agree[0]:.1f}%,"
         f" {sum(x >= 95 for x in agree)} of {len(agree)} poses at 95% or more.",
         f"- Standing poses: {len(standing)} ({', '.join(r['pose'] for r in standing)}).",
-        f"- False alarms of the file route on them: **{len(alarms)} of {len(standing)}**"
-        f" ({100 * len(alarms) / max(1, len(standing)):.0f}%; goal under 2%).", "",
+        f"- The file route on them: {len(standing) - len(flagged)} reliable ({len(wrong)} of them with a segmentation under 95% right),"
+        f" {len(flagged)} flagged or failed, of which **{len(alarms)} false alarms** ({100 * len(alarms) / max(1, len(standing)):.0f}% of"
+        f" the standing poses; goal under 2%) and {len(flagged) - len(alarms)} true (segmentation under 95% right).",
+        "- Waist and hip against mesh000's: " + ", ".join(f"{r['pose']} {change(r, 'waist')} / {change(r, 'hip')}" for r in standing if r['waist'])
+        + ".", "",
         "| pose | segmented | labels agree [%] | standing | why not | route | waist [m] | hip [m] | issues |",
         "|---|---|---|---|---|---|---|---|---|",
     ]

@@ -1013,15 +1013,21 @@ void Segmenter::buildStickFigure() {
 }
 
 void Segmenter::checkPlausibility() {
+    // Limbs compared by their measured skin: a remesh's fill (`measured` 0) is surface nobody saw,
+    // and a web of it along one arm hanging by the trunk made that arm 1.73 times the other on a
+    // virtual scan whose trunk values were within a millimetre of its source's.
+    const std::vector<float>* measured = io::vertexScalar(mesh_, io::kMeasuredScalar);
     std::vector<double> area(7, 0.0);
     for (const auto& f : mesh_.triangles) {
+        if (measured && (*measured)[f[0]] + (*measured)[f[1]] + (*measured)[f[2]] < 1.5f) continue;
         Vec3 a = toVec3(mesh_.positions[f[0]]), b = toVec3(mesh_.positions[f[1]]), c = toVec3(mesh_.positions[f[2]]);
         double third = (b - a).cross(c - a).norm() / 6;
         for (auto v : f) area[std::clamp(out_.labels[v], 0, 6)] += third;
     }
     auto ratioCheck = [&](std::int32_t a, std::int32_t b, const char* what) {
         double r = area[a] / std::max(area[b], 1e-12);
-        if (!(r > 0.67 && r < 1.5)) issue(fmt::format("{} surfaces differ left to right (ratio {:.2f})", what, r));
+        if (!(r > 0.67 && r < 1.5))
+            issue(fmt::format("{} {}surfaces differ left to right (ratio {:.2f})", what, measured ? "measured " : "", r));
     };
     ratioCheck(kArmLeft, kArmRight, "arm");
     ratioCheck(kLegLeft, kLegRight, "leg");
