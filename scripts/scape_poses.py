@@ -146,7 +146,9 @@ def main():
     lines = [
         "# SCAPE's poses: segmentation by vertex index, and false alarms on the standing ones", "",
         f"`scripts/scape_poses.py` at commit {commit}. Truth: mesh000's segment.body labels carried to every pose by",
-        "vertex index (SCAPE's meshes share one vertex order). Standing: height at least 95% of mesh000's, both",
+        "vertex index (SCAPE's meshes share one vertex order). They are our own segmentation of the reference pose",
+        "(reliable, and right by eye on its QC page), so the agreement measures how far a pose's segmentation",
+        "departs from the reference's, not from an independent labelling. Standing: height at least 95% of mesh000's, both",
         "legs within 3 cm of the lowest point, both arms below the trunk's top, trunk axis within 15 degrees of",
         "vertical.", "",
         f"- Segmented (pipelines/segment_file.yaml on the closed mesh as it is): {len(segmented)} of {len(rows)} poses;"
