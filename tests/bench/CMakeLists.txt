@@ -35,3 +35,8 @@ target_link_libraries(bench_cass_bodies PRIVATE soma_nodes)
 # distance map on the built-in body and its raw scan; prints docs/anthropometry.md's figures.
 add_executable(bench_geodesics bench_geodesics.cpp)
 target_link_libraries(bench_geodesics PRIVATE soma_anthro soma_hw)
+# The whole file route on 55k- and 1M-vertex exports, cold (issue 26's speed goals), against
+# reading the file and, where installed, MeshLab's screened Poisson.
+add_executable(bench_file_route bench_file_route.cpp)
+target_link_libraries(bench_file_route PRIVATE soma_nodes benchmark::benchmark)
+target_compile_definitions(bench_file_route PRIVATE SOMA_PIPELINES="${PROJECT_SOURCE_DIR}/pipelines")
