@@ -58,6 +58,7 @@ include(cmake/SomaPch.cmake)
 # (docs/building.md).
 add_subdirectory(nodes/remesh)
 add_subdirectory(nodes/segment)
+add_subdirectory(geometry)
 add_subdirectory(vdb)
 add_subdirectory(graph)
 add_subdirectory(io)

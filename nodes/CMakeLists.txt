@@ -10,7 +10,7 @@ include(${CGAL_DIR}/CGAL_Eigen3_support.cmake)
 add_library(soma_anthro STATIC measure/standard_measures.cpp measure/geodesic_cgal.cpp
   landmarks/marker_detection.cpp landmarks/landmark_sets.cpp measure/geodesic_length.cpp)
 target_include_directories(soma_anthro PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(soma_anthro PUBLIC soma_io soma_vdb soma_graph
+target_link_libraries(soma_anthro PUBLIC soma_geometry soma_io soma_vdb soma_graph
                       PRIVATE nlohmann_json::nlohmann_json CGAL::CGAL CGAL::Eigen3_support)
 soma_use_pch(soma_anthro)
 if(SOMA_SANITIZE)

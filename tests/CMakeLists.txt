@@ -29,7 +29,7 @@ function(soma_discover_tests target)
 endfunction()
 
 set(SOMA_SKIP_SUITES "" CACHE STRING "test suites to leave out of this build (e.g. work in progress)")
-foreach(suite graph nodes io stats apt hw clean segment landmarks cass)
+foreach(suite graph nodes io geometry stats apt hw clean segment landmarks cass)
   if(NOT suite IN_LIST SOMA_SKIP_SUITES AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/CMakeLists.txt)
     add_subdirectory(${suite})
   endif()

@@ -4,7 +4,7 @@ add_library(soma_vdb STATIC area_projection.cpp vesselness.cpp fast_marching.cpp
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 target_link_libraries(soma_vdb PRIVATE Eigen3::Eigen)
 target_include_directories(soma_vdb PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(soma_vdb PUBLIC OpenVDB::openvdb TBB::tbb)
+target_link_libraries(soma_vdb PUBLIC soma_geometry OpenVDB::openvdb TBB::tbb)
 soma_use_pch(soma_vdb)
 # FFTW: the Fourier route of the sphere kernel's sum (area_projection.cpp). Debian ships no
 # CMake target with the threads library, so both come from pkg-config and find_library.

@@ -1,5 +1,5 @@
 #include "vdb/mesh_volume.h"
-#include "io/mesh_topology.h"
+#include "geometry/mesh_topology.h"
 
 #include <openvdb/tools/MeshToVolume.h>
 #include <openvdb/tools/VolumeToMesh.h>
@@ -62,7 +62,7 @@ TriangleSoup signedDistanceToMesh(const openvdb::FloatGrid& grid, double isovalu
 }
 
 std::size_t countBoundaryEdges(const std::vector<openvdb::Vec3I>& triangles) {
-    return io::countOpenEdges(io::countEdgeUses(triangles)).boundary;
+    return geometry::countOpenEdges(geometry::countEdgeUses(triangles)).boundary;
 }
 
 } // namespace soma::vdb

@@ -1,7 +1,7 @@
 // Scan statistics and distances to the source surface, for the docs and the tests.
 #include "hw/scanner/scanner.h"
-#include "io/mesh_topology.h"
-#include "vdb/proximity.h"
+#include "geometry/mesh_topology.h"
+#include "geometry/proximity.h"
 
 #include <algorithm>
 #include <cmath>
@@ -50,11 +50,11 @@ ScanStatistics scanStatistics(const io::Mesh& scan) {
     ScanStatistics s;
     s.points = scan.vertexCount();
     s.triangles = scan.triangleCount();
-    io::EdgeUses uses = io::countEdgeUses(scan.triangles); // repeated-index triangles count as degenerate only
-    io::OpenEdges open = io::countOpenEdges(uses);
+    geometry::EdgeUses uses = geometry::countEdgeUses(scan.triangles); // repeated-index triangles count as degenerate only
+    geometry::OpenEdges open = geometry::countOpenEdges(uses);
     s.boundaryEdges = open.boundary;
     s.nonManifoldEdges = open.nonManifold;
-    s.boundaryLoops = io::countBoundaryLoops(uses);
+    s.boundaryLoops = geometry::countBoundaryLoops(uses);
     s.degenerateTriangles = countDegenerateTriangles(scan);
     s.duplicateVertices = countDuplicateVertices(scan);
     return s;
@@ -93,7 +93,7 @@ double MeshDistance::nearest(const openvdb::Vec3d& p, openvdb::Vec3d& closest, s
                 if (x < 0 || y < 0 || z < 0 || x >= dims_.x() || y >= dims_.y() || z >= dims_.z()) continue;
                 for (std::uint32_t t : buckets_[(std::size_t(x) * dims_.y() + y) * dims_.z() + z]) {
                     const io::Triangle& tri = mesh_.triangles[t];
-                    Vec3 q = vdb::closestPointOnTriangle(p, at(mesh_, tri[0]), at(mesh_, tri[1]), at(mesh_, tri[2]));
+                    Vec3 q = geometry::closestPointOnTriangle(p, at(mesh_, tri[0]), at(mesh_, tri[1]), at(mesh_, tri[2]));
                     double d = (q - p).length();
                     if (d < best) best = d, closest = q, triangle = t;
                 }

@@ -1,7 +1,7 @@
 // The virtual structured-light scanner: ray casting on the subject's level set, per-head range
 // images, triangulation, registration errors, noise, outliers, markers and floor.
 #include "hw/scanner/scanner.h"
-#include "io/mesh_topology.h"
+#include "geometry/mesh_topology.h"
 
 #include <openvdb/math/Ray.h>
 #include <openvdb/tools/RayIntersector.h>
@@ -260,10 +260,10 @@ std::uint32_t appendVertexLike(io::Mesh& m, std::uint32_t like, const Vec3& p) {
 std::unordered_map<std::uint64_t, int> edgeUses(const io::Mesh& m, const std::vector<std::uint32_t>& candidates) {
     std::unordered_map<std::uint64_t, int> uses;
     for (std::uint32_t t : candidates)
-        for (int e = 0; e < 3; ++e) uses[io::triangleEdgeKey(m.triangles[t], e)] = 0;
+        for (int e = 0; e < 3; ++e) uses[geometry::triangleEdgeKey(m.triangles[t], e)] = 0;
     for (const io::Triangle& t : m.triangles)
         for (int e = 0; e < 3; ++e)
-            if (auto it = uses.find(io::triangleEdgeKey(t, e)); it != uses.end()) ++it->second;
+            if (auto it = uses.find(geometry::triangleEdgeKey(t, e)); it != uses.end()) ++it->second;
     return uses;
 }
 
@@ -344,7 +344,7 @@ void addMergeDefects(Scan& scan, const ScannerParameters& sp, std::uint64_t seed
     for (std::uint32_t t : badCandidates)
         for (int e = 0; e < 3 && scan.badTriangles < bad; ++e) {
             io::Triangle tri = m.triangles[t];
-            std::uint64_t k = io::triangleEdgeKey(tri, e);
+            std::uint64_t k = geometry::triangleEdgeKey(tri, e);
             // Within one head's patch (not across the floor's edge), so the new vertex's attributes hold.
             if (uses[k] != 1 || m.labels[tri[e]] != m.labels[tri[(e + 1) % 3]] || !changed.insert(k).second) continue;
             addBadTriangle(m, tri[e], tri[(e + 1) % 3], tri[(e + 2) % 3], scan.badTriangles++);
@@ -355,7 +355,7 @@ void addMergeDefects(Scan& scan, const ScannerParameters& sp, std::uint64_t seed
     OverlapFinder overlap(m, midpoints, 0.006);
     for (std::size_t i = 0; i < finCandidates.size() && scan.nonManifoldEdges < fins; ++i) {
         io::Triangle tri = m.triangles[finCandidates[i]];
-        std::uint64_t k = io::edgeKey(tri[0], tri[1]);
+        std::uint64_t k = geometry::edgeKey(tri[0], tri[1]);
         if (uses[k] != 2 || m.labels[tri[0]] < 0 || changed.count(k)) continue;
         std::int64_t other = overlap.nearestOtherHead(midpoints[i], m.labels[tri[0]]);
         if (other < 0) continue;

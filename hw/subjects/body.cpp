@@ -1,6 +1,8 @@
 // The built-in body's implicit shape: proportions, posture, girth calibration and landmarks.
 // Proportions are ANSUR II means divided by stature (scripts/ansur_stats.py prints the columns).
 #include "hw/subjects/body.h"
+
+#include "geometry/hull2d.h"
 #include "hw/subjects/sdf_primitives.h"
 
 #include <array>
@@ -404,7 +406,7 @@ struct BodyShape::Impl {
             std::optional<double> r = firstCrossing([&](const Vec3& p) { return noArms(p); }, c + u * 0.7, -u, 0.7);
             if (r) pts.push_back({c[0] + u[0] * (0.7 - *r), c[1] + u[1] * (0.7 - *r)});
         }
-        return convexHullPerimeter(pts);
+        return geometry::convexHullPerimeter(pts);
     }
 
     // Secant steps on each level's section size: where buttocks or thighs hide part of the
@@ -441,7 +443,7 @@ struct BodyShape::Impl {
             if (std::optional<double> r = firstCrossing(f, centre + u * reach, -u, reach))
                 pts.push_back({centre[0] + u[0] * (reach - *r), centre[1] + u[1] * (reach - *r)});
         }
-        return hw::convexHullPerimeter(std::move(pts));
+        return geometry::convexHullPerimeter(pts);
     }
 
     /// Point on a leg's axis at height z.
@@ -613,7 +615,6 @@ struct BodyShape::Impl {
         return std::nullopt;
     }
 
-    static double convexHullPerimeter(std::vector<std::array<double, 2>> pts);
     Vec3 axillaSearchStart(int s) const;
 
     // Landmarks found as the extreme of the surface along a direction (see landmarks()).
@@ -627,31 +628,6 @@ struct BodyShape::Impl {
 
     std::vector<Landmark> landmarks() const;
 };
-
-double BodyShape::Impl::convexHullPerimeter(std::vector<std::array<double, 2>> pts) {
-    return hw::convexHullPerimeter(std::move(pts));
-}
-
-double convexHullPerimeter(std::vector<std::array<double, 2>> pts) {
-    if (pts.size() < 3) return 0;
-    std::sort(pts.begin(), pts.end());
-    auto cross = [](const auto& o, const auto& a, const auto& b) {
-        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
-    };
-    std::vector<std::array<double, 2>> hull(2 * pts.size());
-    std::size_t k = 0;
-    for (std::size_t i = 0; i < pts.size(); ++i) {
-        while (k >= 2 && cross(hull[k - 2], hull[k - 1], pts[i]) <= 0) --k;
-        hull[k++] = pts[i];
-    }
-    for (std::size_t i = pts.size() - 1, lower = k + 1; i-- > 0;) {
-        while (k >= lower && cross(hull[k - 2], hull[k - 1], pts[i]) <= 0) --k;
-        hull[k++] = pts[i];
-    }
-    double perimeter = 0;
-    for (std::size_t i = 0; i + 1 < k; ++i) perimeter += std::hypot(hull[i + 1][0] - hull[i][0], hull[i + 1][1] - hull[i][1]);
-    return perimeter;
-}
 
 std::vector<Landmark> BodyShape::Impl::landmarks() const {
     std::vector<Landmark> out;

@@ -99,7 +99,5 @@ Subject makeBodySubject(const BodyParameters& parameters, const Pose& pose, cons
 /// empty). 0 when the plane misses.
 double sectionGirth(const io::Mesh& mesh, double height, const std::vector<BodyPart>& parts = {});
 
-/// Perimeter of the convex hull of 2D points (Andrew's monotone chain); 0 for fewer than 3.
-double convexHullPerimeter(std::vector<std::array<double, 2>> points);
 
 } // namespace soma::hw

@@ -2,6 +2,7 @@
 // The implicit function is sampled only in leaves near the surface (a coarse pass on leaf
 // centres culls the rest), then signs are flood-filled: no dense grid is ever allocated.
 #include "hw/subjects/body.h"
+#include "geometry/hull2d.h"
 
 #include "vdb/mesh_volume.h"
 
@@ -172,7 +173,7 @@ double sectionGirth(const io::Mesh& mesh, double height, const std::vector<BodyP
             double s = (height - pa[2]) / (static_cast<double>(pb[2]) - pa[2]);
             points.push_back({pa[0] + s * (pb[0] - pa[0]), pa[1] + s * (pb[1] - pa[1])});
         }
-    return convexHullPerimeter(std::move(points));
+    return geometry::convexHullPerimeter(points);
 }
 
 openvdb::FloatGrid::ConstPtr subjectLevelSet(Subject& subject, double voxel) {

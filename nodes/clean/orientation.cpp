@@ -1,6 +1,6 @@
 #include "nodes/clean/orientation.h"
-#include "io/mesh_topology.h"
-#include "nodes/clean/mesh_geometry.h"
+#include "geometry/mesh_topology.h"
+#include "geometry/mesh_geometry.h"
 
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
@@ -35,7 +35,7 @@ std::size_t agreeWithinPieces(io::Mesh& mesh, std::vector<std::uint32_t>& piece,
     std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> edges;
     edges.reserve(2 * n);
     for (std::uint32_t t = 0; t < n; ++t)
-        for (int k = 0; k < 3; ++k) edges[io::triangleEdgeKey(mesh.triangles[t], k)].push_back(t);
+        for (int k = 0; k < 3; ++k) edges[geometry::triangleEdgeKey(mesh.triangles[t], k)].push_back(t);
     const auto runs = [&](std::uint32_t t, std::uint32_t a, std::uint32_t b) { // does t run a -> b?
         for (int k = 0; k < 3; ++k)
             if (mesh.triangles[t][k] == a && mesh.triangles[t][(k + 1) % 3] == b) return true;
@@ -52,7 +52,7 @@ std::size_t agreeWithinPieces(io::Mesh& mesh, std::vector<std::uint32_t>& piece,
             open.pop();
             for (int k = 0; k < 3; ++k) {
                 const std::uint32_t a = mesh.triangles[t][k], b = mesh.triangles[t][(k + 1) % 3];
-                const auto& on = edges[io::edgeKey(a, b)];
+                const auto& on = edges[geometry::edgeKey(a, b)];
                 if (on.size() != 2) continue; // a border, or a non-manifold edge: no neighbour to agree with
                 const std::uint32_t u = on[0] == t ? on[1] : on[0];
                 if (piece[u] != UINT32_MAX) continue;
@@ -92,7 +92,7 @@ OrientationReport orientOutward(io::Mesh& mesh, std::size_t samples, double offs
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, voters.size(), 64), [&](const tbb::blocked_range<std::size_t>& r) {
         for (std::size_t i = r.begin(); i != r.end(); ++i) {
             const io::Triangle& t = mesh.triangles[voters[i]];
-            const io::Vec3f n = triangleNormal(mesh, t);
+            const io::Vec3f n = geometry::triangleNormal(mesh, t);
             if (n[0] == 0 && n[1] == 0 && n[2] == 0) continue;
             const K::Point_3 c = CGAL::centroid(point(t[0]), point(t[1]), point(t[2]));
             const K::Vector_3 dir(n[0], n[1], n[2]);

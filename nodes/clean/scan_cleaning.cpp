@@ -2,10 +2,10 @@
 #include "nodes/clean/orientation.h"
 
 #include "io/mesh_io.h"
-#include "io/mesh_topology.h"
-#include "nodes/clean/mesh_geometry.h"
-#include "nodes/clean/point_index.h"
-#include "nodes/clean/surface_distance.h"
+#include "geometry/mesh_topology.h"
+#include "geometry/mesh_geometry.h"
+#include "geometry/point_index.h"
+#include "geometry/surface_distance.h"
 
 #include <Eigen/Eigenvalues>
 #include <fmt/format.h>
@@ -41,7 +41,7 @@ io::Mesh removeMarked(const io::Mesh& mesh, const std::vector<bool>& dropVertex,
         keepT[t] = !dropTriangle[t] && keepV[tri[0]] && keepV[tri[1]] && keepV[tri[2]];
         if (!keepT[t]) ++step.triangles, step.area += triangleArea(mesh, tri);
     }
-    return compactMesh(mesh, keepV, keepT, false);
+    return geometry::compactMesh(mesh, keepV, keepT, false);
 }
 
 io::Mesh removeVertices(const io::Mesh& mesh, const std::vector<bool>& drop, CleanStep& step) {
@@ -59,7 +59,7 @@ io::Mesh mergeVertices(const io::Mesh& mesh, const std::vector<std::uint32_t>& r
         for (std::uint32_t& v : t) v = representative[v];
     std::vector<bool> keep(mesh.vertexCount());
     for (std::size_t v = 0; v < keep.size(); ++v) keep[v] = representative[v] == v;
-    return compactMesh(merged, keep, std::vector<bool>(mesh.triangleCount(), true), false);
+    return geometry::compactMesh(merged, keep, std::vector<bool>(mesh.triangleCount(), true), false);
 }
 
 // --- 1. weld ---------------------------------------------------------------------------------
@@ -170,16 +170,16 @@ io::Mesh removeDuplicateTriangles(const io::Mesh& mesh, CleanStep& step) {
 // --- 4. non-manifold edges --------------------------------------------------------------------
 
 io::Mesh removeNonManifoldEdges(const io::Mesh& mesh, CleanStep& step) {
-    io::EdgeUses uses = io::countEdgeUses(mesh.triangles);
+    geometry::EdgeUses uses = geometry::countEdgeUses(mesh.triangles);
     std::vector<std::uint32_t> suspects;
     for (std::uint32_t t = 0; t < mesh.triangleCount(); ++t)
         for (int i = 0; i < 3; ++i)
-            if (uses[io::triangleEdgeKey(mesh.triangles[t], i)] > 2) { suspects.push_back(t); break; }
+            if (uses[geometry::triangleEdgeKey(mesh.triangles[t], i)] > 2) { suspects.push_back(t); break; }
     // Skin triangles have manifold neighbours across their other edges, fins and flaps do not:
     // accept the best connected first, larger first among equals.
     auto connected = [&](std::uint32_t t) {
         int n = 0;
-        for (int i = 0; i < 3; ++i) n += uses[io::triangleEdgeKey(mesh.triangles[t], i)] == 2;
+        for (int i = 0; i < 3; ++i) n += uses[geometry::triangleEdgeKey(mesh.triangles[t], i)] == 2;
         return n;
     };
     std::sort(suspects.begin(), suspects.end(), [&](std::uint32_t a, std::uint32_t b) {
@@ -190,16 +190,16 @@ io::Mesh removeNonManifoldEdges(const io::Mesh& mesh, CleanStep& step) {
     step.note = "triangles beyond two on an edge (the least connected go)";
     if (suspects.empty()) return mesh;
     // The uses of the triangles that are not suspects: all uses less the suspects' own.
-    io::EdgeUses& accepted = uses;
+    geometry::EdgeUses& accepted = uses;
     for (std::uint32_t t : suspects)
-        for (int i = 0; i < 3; ++i) --accepted[io::triangleEdgeKey(mesh.triangles[t], i)];
+        for (int i = 0; i < 3; ++i) --accepted[geometry::triangleEdgeKey(mesh.triangles[t], i)];
     std::vector<bool> drop(mesh.triangleCount(), false);
     for (std::uint32_t t : suspects) {
         const io::Triangle& tri = mesh.triangles[t];
         bool fits = true;
-        for (int i = 0; i < 3; ++i) fits = fits && accepted[io::triangleEdgeKey(tri, i)] < 2;
+        for (int i = 0; i < 3; ++i) fits = fits && accepted[geometry::triangleEdgeKey(tri, i)] < 2;
         if (!fits) { drop[t] = true; continue; }
-        for (int i = 0; i < 3; ++i) ++accepted[io::triangleEdgeKey(tri, i)];
+        for (int i = 0; i < 3; ++i) ++accepted[geometry::triangleEdgeKey(tri, i)];
     }
     return removeTriangles(mesh, drop, step);
 }
@@ -294,9 +294,9 @@ bool findFloor(const io::Mesh& mesh, const std::vector<io::Vec3f>& normals, cons
 }
 
 io::Mesh removeFloor(const io::Mesh& mesh, const CleanOptions& o, CleanStep& step, CleanResult& result) {
-    std::vector<io::Vec3f> normals = !mesh.triangles.empty() ? vertexNormals(mesh) : mesh.normals;
+    std::vector<io::Vec3f> normals = !mesh.triangles.empty() ? geometry::vertexNormals(mesh) : mesh.normals;
     std::uint32_t count = 0;
-    const std::vector<std::uint32_t> component = !mesh.triangles.empty() ? vertexComponents(mesh, &count) : std::vector<std::uint32_t>{};
+    const std::vector<std::uint32_t> component = !mesh.triangles.empty() ? geometry::vertexComponents(mesh, &count) : std::vector<std::uint32_t>{};
     Plane floor;
     if (!findFloor(mesh, normals, component, count, o, floor)) {
         step.note = "no floor found (nothing removed)";
@@ -330,7 +330,7 @@ double medianSpacing(const io::Mesh& mesh) {
         for (const io::Triangle& t : mesh.triangles)
             for (int k = 0; k < 3; ++k) d.push_back(float(length(mesh.positions[t[k]], mesh.positions[t[(k + 1) % 3]])));
     } else if (mesh.vertexCount() > 1) {
-        PointIndex index(mesh.positions);
+        geometry::PointIndex index(mesh.positions);
         d.resize(mesh.vertexCount());
         tbb::parallel_for(tbb::blocked_range<std::size_t>(0, d.size(), 1024), [&](const tbb::blocked_range<std::size_t>& r) {
             std::uint32_t ids[2];
@@ -364,7 +364,7 @@ io::Mesh removeOutliers(const io::Mesh& mesh, const CleanOptions& o, double outl
                         double total, std::vector<std::string>& warnings) {
     const std::size_t n = mesh.vertexCount();
     if (n < 2) return mesh;
-    PointIndex index(mesh.positions);
+    geometry::PointIndex index(mesh.positions);
     const std::size_t k = std::min(n, std::max(o.outlierNeighbours, o.radiusNeighbours) + 1); // +1: the point itself
     std::vector<double> meanDistance(n);
     std::vector<bool> lonely(n, false);
@@ -392,7 +392,7 @@ io::Mesh removeOutliers(const io::Mesh& mesh, const CleanOptions& o, double outl
     std::vector<bool> exempt(n, false);
     if (!mesh.triangles.empty()) {
         std::uint32_t count = 0;
-        std::vector<std::uint32_t> component = vertexComponents(mesh, &count);
+        std::vector<std::uint32_t> component = geometry::vertexComponents(mesh, &count);
         std::vector<std::size_t> size(count, 0);
         for (std::uint32_t c : component) ++size[c];
         const double piece = o.minComponentFraction * double(*std::max_element(size.begin(), size.end()));
@@ -417,7 +417,7 @@ io::Mesh removeOutliers(const io::Mesh& mesh, const CleanOptions& o, double outl
 io::Mesh removeLayersAndFragments(const io::Mesh& mesh, const CleanOptions& o, CleanStep& layers, CleanStep& fragments, double total,
                                   std::vector<std::string>& warnings) {
     std::uint32_t count = 0;
-    std::vector<std::uint32_t> component = vertexComponents(mesh, &count);
+    std::vector<std::uint32_t> component = geometry::vertexComponents(mesh, &count);
     std::vector<std::size_t> size(count, 0);
     for (std::uint32_t c : component) ++size[c];
     std::uint32_t largest = std::uint32_t(std::max_element(size.begin(), size.end()) - size.begin());
@@ -437,7 +437,7 @@ io::Mesh removeLayersAndFragments(const io::Mesh& mesh, const CleanOptions& o, C
                                        limbs, 100 * o.maxFragmentShare, largestLimb));
     std::vector<std::size_t> near(count, 0);
     if (!mesh.triangles.empty() && count > 1) {
-        SurfaceDistance surface(mesh, 12);
+        geometry::SurfaceDistance surface(mesh, 12);
         std::vector<char> isCovered(mesh.vertexCount(), 0); // not vector<bool>: written by many threads
         tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, mesh.vertexCount()), [&](const tbb::blocked_range<std::uint32_t>& r) {
             for (std::uint32_t v = r.begin(); v != r.end(); ++v) {
@@ -502,7 +502,7 @@ io::Mesh splitNonManifoldVertices(const io::Mesh& mesh, CleanStep& step) {
         for (std::size_t i = 0; i < fan.size(); ++i) {
             std::size_t g = root(i);
             if (copyOf.empty()) copyOf[g] = v;
-            if (!copyOf.count(g)) copyOf[g] = duplicateVertex(out, v), ++step.vertices;
+            if (!copyOf.count(g)) copyOf[g] = geometry::duplicateVertex(out, v), ++step.vertices;
             for (std::uint32_t& u : out.triangles[fan[i]])
                 if (u == v) u = copyOf[g];
         }
@@ -520,11 +520,11 @@ io::Mesh denoise(const io::Mesh& mesh, const CleanOptions& o, CleanStep& step) {
     std::vector<std::vector<std::uint32_t>> ring(mesh.vertexCount());
     for (const io::Triangle& t : mesh.triangles)
         for (int i = 0; i < 3; ++i) ring[t[i]].push_back(t[(i + 1) % 3]), ring[t[i]].push_back(t[(i + 2) % 3]);
-    const double sigmaC = std::max(1e-6, meanEdgeLength(mesh));
+    const double sigmaC = std::max(1e-6, geometry::meanEdgeLength(mesh));
     const double cosFeature = std::cos(o.denoiseFeatureDeg * kPi / 180);
     double moved = 0;
     for (int iteration = 0; iteration < o.denoiseIterations; ++iteration) {
-        std::vector<io::Vec3f> normals = vertexNormals(out), next = out.positions;
+        std::vector<io::Vec3f> normals = geometry::vertexNormals(out), next = out.positions;
         tbb::parallel_for(std::size_t(0), out.vertexCount(), [&](std::size_t v) {
             const io::Vec3f& p = out.positions[v];
             const io::Vec3f& n = normals[v];

@@ -2,7 +2,7 @@
 // merging across scanner patches, projection on the surface.
 #include "nodes/landmarks/marker_detection.h"
 #include "io/mesh_scalars.h"
-#include "vdb/proximity.h"
+#include "geometry/proximity.h"
 
 #include <algorithm>
 #include <cmath>
@@ -179,7 +179,7 @@ P3 projectOnSurface(const io::Mesh& scan, const std::vector<const Observation*>&
     for (const Observation* o : group)
         for (std::uint32_t t : o->triangles) {
             const io::Triangle& tri = scan.triangles[t];
-            openvdb::Vec3d c = vdb::closestPointOnTriangle(vdbVec(p), vdbVec(scan.positions[tri[0]]), vdbVec(scan.positions[tri[1]]),
+            openvdb::Vec3d c = geometry::closestPointOnTriangle(vdbVec(p), vdbVec(scan.positions[tri[0]]), vdbVec(scan.positions[tri[1]]),
                                                            vdbVec(scan.positions[tri[2]]));
             P3 q = {c[0], c[1], c[2]};
             double d = norm(q - p);

@@ -1,5 +1,7 @@
 // Landmark-based measurement kinds and the thesis's Table 1 list.
 #include "nodes/measure/standard_measures.h"
+
+#include "geometry/hull2d.h"
 #include "io/mesh_scalars.h"
 
 #include <Eigen/Dense>
@@ -106,28 +108,6 @@ std::vector<std::size_t> clusterLabels(const std::vector<Point>& pts, double gap
     return labels;
 }
 
-/// Convex hull (Andrew's monotone chain) of points in a plane; indices in order.
-std::vector<std::size_t> planarHull(const std::vector<Point2>& q) {
-    std::vector<std::size_t> order(q.size());
-    std::iota(order.begin(), order.end(), std::size_t{0});
-    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return q[a] < q[b]; });
-    auto turn = [&](std::size_t o, std::size_t a, std::size_t b) {
-        return (q[a][0] - q[o][0]) * (q[b][1] - q[o][1]) - (q[a][1] - q[o][1]) * (q[b][0] - q[o][0]);
-    };
-    std::vector<std::size_t> hull(2 * order.size());
-    std::size_t k = 0;
-    for (std::size_t i : order) {
-        while (k >= 2 && turn(hull[k - 2], hull[k - 1], i) <= 0) --k;
-        hull[k++] = i;
-    }
-    for (std::size_t idx = order.size() - 1, lower = k + 1; idx-- > 0;) {
-        std::size_t i = order[idx];
-        while (k >= lower && turn(hull[k - 2], hull[k - 1], i) <= 0) --k;
-        hull[k++] = i;
-    }
-    hull.resize(k > 1 ? k - 1 : k);
-    return hull;
-}
 
 /// Where the measured skin of a section fits an ellipse, moves each filled point onto it along
 /// the ray from its centre; returns the largest move (0 when nothing moved). The fit is trusted
@@ -245,7 +225,7 @@ std::optional<Section> sectionThrough(const io::Mesh& mesh, const SectionPlane& 
         s.refitShift = refitFilledArcs(q, measured);
         for (std::size_t i = 0; i < q.size(); ++i) s.loop[i] = add(plane.point, add(scale(u, q[i][0]), scale(v, q[i][1])));
     }
-    std::vector<std::size_t> hull = planarHull(q);
+    std::vector<std::size_t> hull = geometry::convexHullIndices(q);
     if (hull.size() < 3) return std::nullopt;
     for (std::size_t k = 0; k < hull.size(); ++k) {
         const Point& a = s.loop[hull[k]];

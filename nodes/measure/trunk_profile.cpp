@@ -1,5 +1,7 @@
 #include "nodes/measure/trunk_profile.h"
 
+#include "geometry/hull2d.h"
+
 #include <Eigen/Dense>
 #include <fmt/format.h>
 #include <tbb/parallel_for.h>
@@ -49,9 +51,9 @@ bool measureSlice(const std::vector<segment::SectionLoop>& loops, const Vec2& ax
     for (const Vec2& p : all) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
     slice.lateral = hi.x() - lo.x();
     slice.ap = hi.y() - lo.y();
-    slice.circumference = segment::closedPerimeter(segment::convexHull(all));
+    slice.circumference = segment::closedPerimeter(geometry::convexHull(all));
     hips.insert(hips.end(), all.begin(), all.end());
-    const std::vector<Vec2> hull = segment::convexHull(hips);
+    const std::vector<Vec2> hull = geometry::convexHull(hips);
     slice.hipCircumference = segment::closedPerimeter(hull);
     slice.hipFill = hipSectionArea / std::max(1e-12, segment::polygonArea(hull));
     return slice.ap > 0 && slice.lateral > 0;

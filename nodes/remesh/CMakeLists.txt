@@ -4,7 +4,7 @@ find_package(CGAL REQUIRED)
 include(CGAL_Eigen3_support)
 add_library(soma_remesh STATIC cgal_tools.cpp level_set_remesh.cpp remesh_common.cpp fidelity.cpp)
 target_include_directories(soma_remesh PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(soma_remesh PUBLIC soma_clean soma_vdb soma_io TBB::tbb PRIVATE CGAL::CGAL CGAL::Eigen3_support)
+target_link_libraries(soma_remesh PUBLIC soma_geometry soma_clean soma_vdb soma_io TBB::tbb PRIVATE CGAL::CGAL CGAL::Eigen3_support)
 soma_use_pch(soma_remesh)
 if(SOMA_SANITIZE)
   # CGAL's Poisson_reconstruction_function::Cell_hint::get() binds a reference to a null cell

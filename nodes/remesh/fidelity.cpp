@@ -1,9 +1,9 @@
 #include "nodes/remesh/fidelity.h"
 
-#include "io/mesh_topology.h"
-#include "nodes/clean/mesh_geometry.h"
-#include "nodes/clean/point_index.h"
-#include "nodes/clean/surface_distance.h"
+#include "geometry/mesh_topology.h"
+#include "geometry/mesh_geometry.h"
+#include "geometry/point_index.h"
+#include "geometry/surface_distance.h"
 #include "nodes/remesh/cgal_tools.h"
 
 #include <fmt/format.h>
@@ -33,7 +33,7 @@ std::uint32_t findRoot(std::vector<std::uint32_t>& parent, std::uint32_t v) {
 Holes scanHoles(const io::Mesh& scan) {
     Holes holes;
     if (scan.triangles.empty()) return holes;
-    const io::EdgeUses uses = io::countEdgeUses(scan.triangles);
+    const geometry::EdgeUses uses = geometry::countEdgeUses(scan.triangles);
     std::vector<std::uint32_t> parent(scan.positions.size());
     std::iota(parent.begin(), parent.end(), 0u);
     std::vector<char> onRim(scan.positions.size(), 0);
@@ -111,7 +111,7 @@ RemeshQuality assessFidelity(const io::Mesh& surface, const std::vector<double>&
     for (const io::Triangle& t : surface.triangles)
         for (int k = 0; k < 3; ++k)
             if (isFill(t[k]) && isFill(t[(k + 1) % 3])) patch[findRoot(patch, t[k])] = findRoot(patch, t[(k + 1) % 3]);
-    const clean::PointIndex rimIndex(holes.rim);
+    const geometry::PointIndex rimIndex(holes.rim);
     std::vector<double> patchHoleRadius(n, 0);
     for (std::uint32_t v = 0; v < n; ++v) {
         q.maxFillDistance = std::max(q.maxFillDistance, surfaceToScan[v]);
@@ -145,20 +145,20 @@ RemeshQuality assessFidelity(const io::Mesh& surface, const std::vector<double>&
     }
 
     // Distances both ways, area-weighted like surface_quality.h.
-    const std::vector<double> surfaceArea = clean::vertexAreas(surface);
+    const std::vector<double> surfaceArea = geometry::vertexAreas(surface);
     std::vector<double> measured, measuredArea;
     for (std::size_t v = 0; v < surfaceToScan.size(); ++v)
         if (surfaceToScan[v] <= o.supportDistance) measured.push_back(surfaceToScan[v]), measuredArea.push_back(surfaceArea[v]);
     q.surfaceToSkin = summarizeDistances(measured, measuredArea);
-    const clean::SurfaceDistance toSurface(surface, 10);
+    const geometry::SurfaceDistance toSurface(surface, 10);
     q.skinToSurface = summarizeDistances(toSurface.distances(scan.positions),
-                                         scan.triangles.empty() ? std::vector<double>{} : clean::vertexAreas(scan));
+                                         scan.triangles.empty() ? std::vector<double>{} : geometry::vertexAreas(scan));
 
     // Fill area: triangles without a measured vertex, by patch.
     std::vector<double> patchArea(n, 0);
     for (const io::Triangle& t : surface.triangles) {
         if (!isFill(t[0]) || !isFill(t[1]) || !isFill(t[2])) continue;
-        const double a = clean::triangleArea(surface, t);
+        const double a = geometry::triangleArea(surface, t);
         q.fillArea += a, patchArea[findRoot(patch, t[0])] += a;
     }
     q.largestFillArea = patchArea.empty() ? 0 : *std::max_element(patchArea.begin(), patchArea.end());

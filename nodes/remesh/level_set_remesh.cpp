@@ -1,7 +1,7 @@
 #include "nodes/remesh/level_set_remesh.h"
 
-#include "io/mesh_topology.h"
-#include "nodes/clean/mesh_geometry.h"
+#include "geometry/mesh_topology.h"
+#include "geometry/mesh_geometry.h"
 #include "nodes/remesh/cgal_tools.h" // RemeshError, SelfIntersectionTest
 #include "vdb/mesh_volume.h"
 
@@ -39,7 +39,7 @@ vdb::TriangleSoup toSoup(const io::Mesh& mesh) {
 
 /// Removes unreferenced vertices (volumeToMesh leaves some after adaptivity).
 io::Mesh dropUnused(const io::Mesh& mesh) {
-    return clean::compactMesh(mesh, std::vector<bool>(mesh.vertexCount(), true), std::vector<bool>(mesh.triangleCount(), true), true);
+    return geometry::compactMesh(mesh, std::vector<bool>(mesh.vertexCount(), true), std::vector<bool>(mesh.triangleCount(), true), true);
 }
 
 double signedVolume(const io::Mesh& m, const std::vector<std::uint32_t>& triangles) {
@@ -71,17 +71,17 @@ std::size_t latticeSize(const Lattice& l) {
     return n;
 }
 
-/// `uses`: io::countEdgeUses(mesh.triangles).
-io::Mesh closedPiecesOnly(const io::Mesh& mesh, const io::EdgeUses& uses) {
+/// `uses`: geometry::countEdgeUses(mesh.triangles).
+io::Mesh closedPiecesOnly(const io::Mesh& mesh, const geometry::EdgeUses& uses) {
     std::uint32_t count = 0;
-    std::vector<std::uint32_t> component = clean::vertexComponents(mesh, &count);
+    std::vector<std::uint32_t> component = geometry::vertexComponents(mesh, &count);
     std::vector<bool> open(count, false);
     for (const io::Triangle& t : mesh.triangles)
         for (int i = 0; i < 3; ++i)
-            if (uses.at(io::triangleEdgeKey(t, i)) != 2) open[component[t[i]]] = true;
+            if (uses.at(geometry::triangleEdgeKey(t, i)) != 2) open[component[t[i]]] = true;
     std::vector<bool> keep(mesh.vertexCount());
     for (std::size_t v = 0; v < keep.size(); ++v) keep[v] = !open[component[v]];
-    return clean::compactMesh(mesh, keep, std::vector<bool>(mesh.triangleCount(), true), true);
+    return geometry::compactMesh(mesh, keep, std::vector<bool>(mesh.triangleCount(), true), true);
 }
 
 /// Moves every vertex onto the zero of f by `steps` Newton steps along the gradient (central
@@ -242,12 +242,12 @@ io::Mesh contourImplicit(const ImplicitFunction& f, const io::Vec3f& lo, const i
         f(added, addedValues);
         fineValues.insert(fineValues.end(), addedValues.begin(), addedValues.end());
         io::Mesh mesh = dropUnused(contourSamples(fineIndex, fineValues, o));
-        const io::EdgeUses uses = io::countEdgeUses(mesh.triangles);
+        const geometry::EdgeUses uses = geometry::countEdgeUses(mesh.triangles);
         cells.clear();
         if (round < kGrowthRounds) {
             for (const io::Triangle& t : mesh.triangles)
                 for (int i = 0; i < 3; ++i) {
-                    if (uses.at(io::triangleEdgeKey(t, i)) == 2) continue;
+                    if (uses.at(geometry::triangleEdgeKey(t, i)) == 2) continue;
                     const io::Vec3f& p = mesh.positions[t[i]];
                     Coord home(int(std::floor(p[0] / coarse)), int(std::floor(p[1] / coarse)), int(std::floor(p[2] / coarse)));
                     for (int dk = -1; dk <= 1; ++dk)
@@ -356,19 +356,19 @@ void addBottomSlab(openvdb::FloatGrid& shell, const io::Mesh& scan, double voxel
 /// The outward-wound closed components of a shell surface (its inner walls wind inward).
 io::Mesh outerSurfaces(const io::Mesh& shellSurface) {
     std::uint32_t count = 0;
-    std::vector<std::uint32_t> component = clean::vertexComponents(shellSurface, &count);
+    std::vector<std::uint32_t> component = geometry::vertexComponents(shellSurface, &count);
     std::vector<std::vector<std::uint32_t>> trianglesOf(count);
     for (std::uint32_t t = 0; t < shellSurface.triangleCount(); ++t) trianglesOf[component[shellSurface.triangles[t][0]]].push_back(t);
     std::vector<bool> keepT(shellSurface.triangleCount(), false);
     for (const auto& tris : trianglesOf)
         if (signedVolume(shellSurface, tris) > 0)
             for (std::uint32_t t : tris) keepT[t] = true;
-    return clean::compactMesh(shellSurface, std::vector<bool>(shellSurface.vertexCount(), true), keepT, true);
+    return geometry::compactMesh(shellSurface, std::vector<bool>(shellSurface.vertexCount(), true), keepT, true);
 }
 
 double meshArea(const io::Mesh& m) {
     double a = 0;
-    for (const io::Triangle& t : m.triangles) a += clean::triangleArea(m, t);
+    for (const io::Triangle& t : m.triangles) a += geometry::triangleArea(m, t);
     return a;
 }
 
@@ -414,7 +414,7 @@ io::Mesh closeByLevelSet(const io::Mesh& scan, const ClosingOptions& o, const Pr
     report(0.85, "checking the closing");
     const double scanArea = scan.triangles.empty() ? 0 : meshArea(scan), closedArea = meshArea(closed);
     std::uint32_t count = 0;
-    const std::vector<std::uint32_t> component = clean::vertexComponents(closed, &count);
+    const std::vector<std::uint32_t> component = geometry::vertexComponents(closed, &count);
     const std::vector<bool> resolved = piecesAtLeast(closed, component, count, 2 * o.voxel);
     const auto pieces = std::count(resolved.begin(), resolved.end(), true);
     if (pieces != 1 || (scanArea > 0 && closedArea > 1.8 * scanArea))

@@ -41,7 +41,7 @@ io::Mesh contourImplicit(const ImplicitFunction& f, const io::Vec3f& lo, const i
 /// moved (steps <= 0, or every vertex went back).
 bool moveOntoZero(const ImplicitFunction& f, io::Mesh& mesh, double voxel, int steps);
 
-/// Per component of `mesh` (`component`: clean::vertexComponents, `count` of them), whether
+/// Per component of `mesh` (`component`: geometry::vertexComponents, `count` of them), whether
 /// its bounding box reaches `size` m along some axis. Pieces under two voxels across are
 /// volumeToMesh's sub-voxel blobs: no contouring at that voxel resolves a shape that small.
 std::vector<bool> piecesAtLeast(const io::Mesh& mesh, const std::vector<std::uint32_t>& component, std::uint32_t count, double size);

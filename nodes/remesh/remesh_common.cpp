@@ -1,9 +1,9 @@
 #include "nodes/remesh/remesh_common.h"
 
-#include "io/mesh_topology.h"
-#include "nodes/clean/mesh_geometry.h"
-#include "nodes/clean/point_index.h"
-#include "nodes/clean/surface_distance.h"
+#include "geometry/mesh_topology.h"
+#include "geometry/mesh_geometry.h"
+#include "geometry/point_index.h"
+#include "geometry/surface_distance.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -35,7 +35,7 @@ double signedVolume(const io::Mesh& m) {
 }
 
 void checkClosedManifold(const io::Mesh& mesh) {
-    io::OpenEdges open = io::countOpenEdges(io::countEdgeUses(mesh.triangles));
+    geometry::OpenEdges open = geometry::countOpenEdges(geometry::countEdgeUses(mesh.triangles));
     if (open.boundary || open.nonManifold)
         throw RemeshError(fmt::format("the surface is not closed and manifold ({} boundary, {} non-manifold edges)", open.boundary,
                                       open.nonManifold));
@@ -61,7 +61,7 @@ std::size_t sampleLargeTriangles(const io::Mesh& scan, double spacing, OrientedP
         const io::Vec3f &a = scan.positions[t[0]], &b = scan.positions[t[1]], &c = scan.positions[t[2]];
         const double longest = std::max({edge(a, b), edge(b, c), edge(c, a)});
         if (longest <= 2 * spacing) continue;
-        const io::Vec3f n = clean::triangleNormal(scan, t);
+        const io::Vec3f n = geometry::triangleNormal(scan, t);
         if (n[0] == 0 && n[1] == 0 && n[2] == 0) continue;
         const int steps = int(std::ceil(longest / spacing));
         for (int i = 0; i <= steps; ++i)
@@ -84,7 +84,7 @@ OrientedPoints thinCloserThan(const OrientedPoints& input, double distance) {
     // Neighbours within `distance` of every point, on all threads; then one greedy pass in scan
     // order (a kept point drops its near neighbours), so the result does not depend on threads.
     constexpr std::size_t kNeighbours = 12;
-    clean::PointIndex index(input.points);
+    geometry::PointIndex index(input.points);
     const float limit = float(distance * distance);
     std::vector<std::array<std::uint32_t, kNeighbours>> near(n);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 2048), [&](const tbb::blocked_range<std::size_t>& r) {
@@ -117,7 +117,7 @@ OrientedPoints orientedScanPoints(const io::Mesh& scan, NormalSource source, int
         return out;
     }
     if (source != NormalSource::Estimate && !scan.triangles.empty()) {
-        std::vector<io::Vec3f> normals = clean::vertexNormals(scan);
+        std::vector<io::Vec3f> normals = geometry::vertexNormals(scan);
         for (std::size_t v = 0; v < normals.size(); ++v)
             if (normals[v][0] != 0 || normals[v][1] != 0 || normals[v][2] != 0)
                 out.points.push_back(scan.positions[v]), out.normals.push_back(normals[v]);
@@ -144,13 +144,13 @@ RemeshResult finishSurface(io::Mesh surface, const io::Mesh& scan, const FinishO
     if (signedVolume(surface) < 0)
         for (io::Triangle& t : surface.triangles) std::swap(t[1], t[2]);
     if (o.isotropicEdge > 0) surface = isotropicRemesh(surface, o.isotropicEdge, o.isotropicIterations);
-    clean::SurfaceDistance support(scan, 10);
+    geometry::SurfaceDistance support(scan, 10);
     std::vector<double> distance = support.distances(surface.positions);
     // Trimming: closed pieces that no scan point supports are artefacts of the solve, and so are
     // pieces under two voxels across (8-vertex blobs of 1 mm beside the face and the feet of a
     // synthetic MakeHuman scan): the contouring cannot resolve a shape that small. Drop both.
     std::uint32_t count = 0;
-    std::vector<std::uint32_t> component = clean::vertexComponents(surface, &count);
+    std::vector<std::uint32_t> component = geometry::vertexComponents(surface, &count);
     std::vector<bool> supported(count, false);
     for (std::size_t v = 0; v < distance.size(); ++v) supported[component[v]] = supported[component[v]] || distance[v] <= o.fidelity.supportDistance;
     const std::vector<bool> resolved = piecesAtLeast(surface, component, count, 2 * voxel);
@@ -162,7 +162,7 @@ RemeshResult finishSurface(io::Mesh surface, const io::Mesh& scan, const FinishO
     std::vector<float>& measured = surface.scalars[kMeasuredScalar];
     measured.resize(surface.vertexCount());
     for (std::size_t v = 0; v < distance.size(); ++v) measured[v] = distance[v] <= o.fidelity.supportDistance ? 1.0f : 0.0f;
-    surface = clean::compactMesh(surface, keep, std::vector<bool>(surface.triangleCount(), true), true);
+    surface = geometry::compactMesh(surface, keep, std::vector<bool>(surface.triangleCount(), true), true);
     if (surface.triangles.empty())
         throw RemeshError(fmt::format("no closed part of the reconstructed surface lies within {} m of the scan: {}", o.fidelity.supportDistance, why));
     checkClosedManifold(surface);

@@ -1,7 +1,7 @@
 #include "nodes/remesh/surface_quality.h"
 
-#include "nodes/clean/mesh_geometry.h"
-#include "nodes/clean/surface_distance.h"
+#include "geometry/mesh_geometry.h"
+#include "geometry/surface_distance.h"
 #include "nodes/remesh/remesh_common.h"
 #include "nodes/values/mesh_stats.h"
 
@@ -54,8 +54,8 @@ void triangleQuality(const io::Mesh& m, SurfaceAccuracy& a) {
 
 SurfaceAccuracy compareToTruth(const io::Mesh& result, const io::Mesh& truth) {
     SurfaceAccuracy a;
-    clean::SurfaceDistance toTruth(truth, 12), toResult(result, 12);
-    std::vector<double> d = toTruth.distances(result.positions), area = clean::vertexAreas(result); // a third of each vertex's triangles
+    geometry::SurfaceDistance toTruth(truth, 12), toResult(result, 12);
+    std::vector<double> d = toTruth.distances(result.positions), area = geometry::vertexAreas(result); // a third of each vertex's triangles
     const std::vector<float>* flag = io::vertexScalar(result, kMeasuredScalar);
     std::vector<double> measured, filled, measuredArea, filledArea;
     for (std::size_t v = 0; v < d.size(); ++v) {
@@ -68,13 +68,13 @@ SurfaceAccuracy compareToTruth(const io::Mesh& result, const io::Mesh& truth) {
     a.filledToTruth = summarizeDistances(filled, filledArea);
     // Vertices stand for half of the truth's area, centroids for the other half.
     std::vector<io::Vec3f> samples = truth.positions;
-    std::vector<double> sampleArea = clean::vertexAreas(truth);
+    std::vector<double> sampleArea = geometry::vertexAreas(truth);
     for (double& w : sampleArea) w /= 2;
     for (const io::Triangle& t : truth.triangles) {
         io::Vec3f c{};
         for (int k = 0; k < 3; ++k) c[k] = (truth.positions[t[0]][k] + truth.positions[t[1]][k] + truth.positions[t[2]][k]) / 3;
         samples.push_back(c);
-        sampleArea.push_back(clean::triangleArea(truth, t) / 2);
+        sampleArea.push_back(geometry::triangleArea(truth, t) / 2);
     }
     a.truthToResult = summarizeDistances(toResult.distances(samples), sampleArea);
     nodes::MeshStats rs = nodes::computeMeshStats(result), ts = nodes::computeMeshStats(truth);

@@ -1,6 +1,7 @@
 #include "nodes/segment/sections.h"
+
 #include "io/mesh_scalars.h"
-#include "io/mesh_topology.h"
+#include "geometry/mesh_topology.h"
 
 #include <algorithm>
 #include <cmath>
@@ -89,7 +90,7 @@ std::vector<SectionLoop> MeshSlicer::section(double h) const {
     const bool labelled = mesh_.labels.size() == mesh_.positions.size();
     const std::vector<float>* measured = io::vertexScalar(mesh_, io::kMeasuredScalar);
     auto crossingOf = [&](std::uint32_t a, std::uint32_t b) -> std::uint64_t {
-        std::uint64_t key = io::edgeKey(a, b);
+        std::uint64_t key = geometry::edgeKey(a, b);
         auto [it, fresh] = crossings.try_emplace(key);
         if (fresh) {
             double ha = heights_[a], hb = heights_[b], t = (h - ha) / (hb - ha);
@@ -228,26 +229,6 @@ std::vector<double> thicknessAcross(const std::vector<SectionLoop>& loops, doubl
         }
     }
     return thickness;
-}
-
-std::vector<Vec2> convexHull(std::vector<Vec2> pts) {
-    std::sort(pts.begin(), pts.end(), [](const Vec2& a, const Vec2& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
-    if (pts.size() < 3) return pts;
-    auto cross = [](const Vec2& o, const Vec2& a, const Vec2& b) {
-        return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
-    };
-    std::vector<Vec2> hull(2 * pts.size());
-    std::size_t k = 0;
-    for (const Vec2& p : pts) {
-        while (k >= 2 && cross(hull[k - 2], hull[k - 1], p) <= 0) --k;
-        hull[k++] = p;
-    }
-    for (std::size_t i = pts.size() - 1, lower = k + 1; i-- > 0;) {
-        while (k >= lower && cross(hull[k - 2], hull[k - 1], pts[i]) <= 0) --k;
-        hull[k++] = pts[i];
-    }
-    hull.resize(k - 1);
-    return hull;
 }
 
 std::vector<Vec2> clipHalfPlane(const std::vector<Vec2>& poly, const Vec2& normal, double offset) {

@@ -73,8 +73,7 @@ std::optional<ChordEnds> outerChord(const std::vector<SectionLoop>& loops, const
 /// section across u. Cost: proportional to the loops' points plus n.
 std::vector<double> thicknessAcross(const std::vector<SectionLoop>& loops, double u0, double du, int n);
 
-/// Convex hull (counter-clockwise) and its perimeter: what a tape around the section reads.
-std::vector<Vec2> convexHull(std::vector<Vec2> points);
+/// Length of a closed polygon: what a tape around geometry::convexHull's corners reads.
 double closedPerimeter(const std::vector<Vec2>& polygon);
 double polygonArea(const std::vector<Vec2>& polygon); ///< |shoelace|
 Vec2 polygonCentroid(const std::vector<Vec2>& polygon);

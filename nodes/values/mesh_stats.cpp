@@ -1,5 +1,5 @@
 #include "nodes/values/mesh_stats.h"
-#include "io/mesh_topology.h"
+#include "geometry/mesh_topology.h"
 
 #include <fmt/format.h>
 
@@ -47,11 +47,11 @@ MeshStats computeMeshStats(const io::Mesh& mesh) {
         vertexSets.unite(t[0], t[1]);
         vertexSets.unite(t[1], t[2]);
     }
-    io::EdgeUses edgeUses = io::countEdgeUses(mesh.triangles);
-    io::OpenEdges open = io::countOpenEdges(edgeUses);
+    geometry::EdgeUses edgeUses = geometry::countEdgeUses(mesh.triangles);
+    geometry::OpenEdges open = geometry::countOpenEdges(edgeUses);
     s.boundaryEdges = open.boundary;
     s.nonManifoldEdges = open.nonManifold;
-    s.boundaryLoops = io::countBoundaryLoops(edgeUses);
+    s.boundaryLoops = geometry::countBoundaryLoops(edgeUses);
     std::size_t used = 0;
     for (std::uint32_t v = 0; v < mesh.vertexCount(); ++v)
         if (referenced[v]) ++used, s.components += vertexSets.find(v) == v;

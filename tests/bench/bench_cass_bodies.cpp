@@ -29,7 +29,7 @@
 #include "hw/subjects/body.h"
 #include "hw/subjects/mesh_subjects.h"
 #include "io/mesh_io.h"
-#include "nodes/clean/mesh_geometry.h"
+#include "geometry/mesh_geometry.h"
 #include "nodes/clean/scan_cleaning.h"
 #include "nodes/register.h"
 #include "nodes/segment/jmapt_skeleton.h"
@@ -167,7 +167,7 @@ LabelledBody builtinBody(const std::string& preset, const std::string& pose) {
 /// body has no trochanterion landmark, so the crotch anchors the thighs.
 LabelledBody makeHumanBody(const std::string& data, const std::string& name, const hw::MakeHumanBuild& build, const std::string& pose) {
     auto subject = std::make_shared<hw::Subject>(hw::makeHumanSubject(data, build, pose));
-    auto area = std::make_shared<std::vector<double>>(soma::clean::vertexAreas(subject->mesh));
+    auto area = std::make_shared<std::vector<double>>(soma::geometry::vertexAreas(subject->mesh));
     auto part = [subject, area](const Vec3d& p, double scale) {
         const io::Mesh& m = subject->mesh;
         const double halfWidth = vdb::AreaProjectionSettings{}.kernelScale * scale;

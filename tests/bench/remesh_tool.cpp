@@ -11,9 +11,9 @@
 #include "../clean/synthetic_scan.h"
 
 #include "io/mesh_io.h"
-#include "nodes/clean/mesh_geometry.h"
+#include "geometry/mesh_geometry.h"
 #include "nodes/clean/scan_cleaning.h"
-#include "nodes/clean/surface_distance.h"
+#include "geometry/surface_distance.h"
 #include "nodes/remesh/remesh_common.h"
 #include "nodes/remesh/surface_quality.h"
 #include "vdb/grid_io.h"
@@ -35,7 +35,7 @@ int main(int argc, char** argv) {
             d.subdivisions = 2; // ~210k vertices: scanner density
             test::SyntheticScan s = test::makeScan(body, d);
             io::Mesh cleaned = clean::cleanScan(s.scan, clean::CleanOptions{}).mesh;
-            cleaned.normals = clean::vertexNormals(cleaned);
+            cleaned.normals = geometry::vertexNormals(cleaned);
             io::writeMesh(dir + "/truth.ply", s.truth);
             io::writeMesh(dir + "/scan.ply", s.scan);
             io::writeMesh(dir + "/cleaned.ply", cleaned);
@@ -57,7 +57,7 @@ int main(int argc, char** argv) {
         if (command == "compare" && (argc == 4 || argc == 5)) {
             io::Mesh result = io::readMesh(argv[2]), truth = io::readMesh(argv[3]);
             if (argc == 5) {
-                const std::vector<double> toScan = clean::SurfaceDistance(io::readMesh(argv[4]), 12).distances(result.positions);
+                const std::vector<double> toScan = geometry::SurfaceDistance(io::readMesh(argv[4]), 12).distances(result.positions);
                 std::vector<float>& measured = result.scalars[remesh::kMeasuredScalar];
                 measured.resize(result.vertexCount());
                 for (std::size_t v = 0; v < toScan.size(); ++v) measured[v] = toScan[v] <= remesh::FinishOptions{}.fidelity.supportDistance ? 1.0f : 0.0f;

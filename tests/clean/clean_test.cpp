@@ -4,9 +4,9 @@
 
 #include "graph/evaluator.h"
 #include "hw/phantoms.h"
-#include "nodes/clean/mesh_geometry.h"
+#include "geometry/mesh_geometry.h"
 #include "nodes/clean/scan_cleaning.h"
-#include "nodes/clean/surface_distance.h"
+#include "geometry/surface_distance.h"
 #include "nodes/register.h"
 #include "nodes/values/mesh_stats.h"
 #include "nodes/values/mesh_value.h"
@@ -29,18 +29,18 @@ clean::CleanOptions objectOptions() {
 // Distances to one right triangle in the z = 0 plane, with legs 1 along x and y: closed forms.
 TEST(SurfaceDistance, PointTriangleDistanceInEveryVoronoiRegion) {
     const io::Vec3f a{0, 0, 0}, b{1, 0, 0}, c{0, 1, 0};
-    EXPECT_NEAR(clean::pointTriangleDistanceSquared({0.25f, 0.25f, 2}, a, b, c), 4.0, 1e-9);  // face: height
-    EXPECT_NEAR(clean::pointTriangleDistanceSquared({-1, -1, 0}, a, b, c), 2.0, 1e-9);        // corner a
-    EXPECT_NEAR(clean::pointTriangleDistanceSquared({0.5f, -3, 0}, a, b, c), 9.0, 1e-9);      // edge ab
-    EXPECT_NEAR(clean::pointTriangleDistanceSquared({1, 1, 0}, a, b, c), 0.5, 1e-9);          // edge bc
+    EXPECT_NEAR(geometry::pointTriangleDistanceSquared({0.25f, 0.25f, 2}, a, b, c), 4.0, 1e-9);  // face: height
+    EXPECT_NEAR(geometry::pointTriangleDistanceSquared({-1, -1, 0}, a, b, c), 2.0, 1e-9);        // corner a
+    EXPECT_NEAR(geometry::pointTriangleDistanceSquared({0.5f, -3, 0}, a, b, c), 9.0, 1e-9);      // edge ab
+    EXPECT_NEAR(geometry::pointTriangleDistanceSquared({1, 1, 0}, a, b, c), 0.5, 1e-9);          // edge bc
 }
 
 TEST(SurfaceDistance, ZeroAreaTriangleIsItsLongestEdge) {
     // Collinear corners (a scan's sliver): the distance is that to segment [0, 2] on the x axis.
     const io::Vec3f a{0, 0, 0}, b{1, 0, 0}, c{2, 0, 0};
-    EXPECT_NEAR(clean::pointTriangleDistanceSquared({1.5f, 3, 4}, a, b, c), 25.0, 1e-9);
-    EXPECT_NEAR(clean::pointTriangleDistanceSquared({3, 0, 0}, a, b, c), 1.0, 1e-9);
-    EXPECT_NEAR(clean::pointTriangleDistanceSquared({1, 2, 0}, a, a, a), 5.0, 1e-9); // a point
+    EXPECT_NEAR(geometry::pointTriangleDistanceSquared({1.5f, 3, 4}, a, b, c), 25.0, 1e-9);
+    EXPECT_NEAR(geometry::pointTriangleDistanceSquared({3, 0, 0}, a, b, c), 1.0, 1e-9);
+    EXPECT_NEAR(geometry::pointTriangleDistanceSquared({1, 2, 0}, a, a, a), 5.0, 1e-9); // a point
 }
 
 const clean::CleanStep& stepNamed(const clean::CleanResult& r, const std::string& name) {
@@ -142,7 +142,7 @@ TEST(CleanScan, SyntheticBodyScanLosesEveryDefectAndKeepsTheSkin) {
     EXPECT_GT(stepNamed(r, "doubled layers").vertices, 10u);
     EXPECT_GT(stepNamed(r, "duplicate vertices").vertices, 10u);
     // Nothing but skin is left: every vertex within 2 mm of the truth (noise is 0.3 mm).
-    clean::SurfaceDistance truth(s.truth);
+    geometry::SurfaceDistance truth(s.truth);
     std::vector<double> d2 = truth.distances(r.mesh.positions);
     EXPECT_LT(*std::max_element(d2.begin(), d2.end()), 0.002);
     // And almost all the skin stays (the floor band takes the lowest 5 mm of the feet).
@@ -152,7 +152,7 @@ TEST(CleanScan, SyntheticBodyScanLosesEveryDefectAndKeepsTheSkin) {
     // The floor band (5 mm) and the random holes (2 cm, through fingers or toes) may cut off a few
     // small pieces; the body stays one piece holding nearly all vertices.
     std::uint32_t count = 0;
-    std::vector<std::uint32_t> component = clean::vertexComponents(r.mesh, &count);
+    std::vector<std::uint32_t> component = geometry::vertexComponents(r.mesh, &count);
     std::vector<std::size_t> size(count, 0);
     for (std::uint32_t c : component) ++size[c];
     EXPECT_GT(double(*std::max_element(size.begin(), size.end())), 0.97 * double(r.mesh.vertexCount()));

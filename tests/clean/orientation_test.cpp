@@ -4,7 +4,7 @@
 #include "hw/scanner/scan_export.h"
 #include "hw/subjects/body.h"
 #include "io/mesh_io.h"
-#include "nodes/clean/mesh_geometry.h"
+#include "geometry/mesh_geometry.h"
 #include "nodes/clean/orientation.h"
 #include "nodes/clean/scan_cleaning.h"
 
@@ -18,19 +18,19 @@ namespace {
 /// Share of `scan`'s area wound as `source` is (the truth's outward normals, looked up by the
 /// exact vertex positions the export kept).
 double shareWoundLikeSource(const io::Mesh& scan, const io::Mesh& source) {
-    const std::vector<io::Vec3f> normals = clean::vertexNormals(source);
+    const std::vector<io::Vec3f> normals = geometry::vertexNormals(source);
     std::map<std::array<float, 3>, io::Vec3f> outward;
     for (std::size_t v = 0; v < source.positions.size(); ++v) outward[source.positions[v]] = normals[v];
     double agree = 0, total = 0;
     for (const io::Triangle& t : scan.triangles) {
-        const io::Vec3f n = clean::triangleNormal(scan, t);
+        const io::Vec3f n = geometry::triangleNormal(scan, t);
         double dot = 0;
         for (std::uint32_t v : t) {
             const auto it = outward.find(scan.positions[v]);
             if (it == outward.end()) continue;
             for (int k = 0; k < 3; ++k) dot += n[k] * it->second[k];
         }
-        const double a = clean::triangleArea(scan, t);
+        const double a = geometry::triangleArea(scan, t);
         total += a, agree += dot > 0 ? a : 0;
     }
     return total > 0 ? agree / total : 0;
@@ -81,7 +81,7 @@ TEST(Orientation, AClosedSphereWoundInwardIsTurnedAndAnUprightSheetIsLeft) {
     EXPECT_EQ(r.pieces, 2u);
     EXPECT_EQ(r.flippedPieces, 1u);
     EXPECT_EQ(r.undecidedPieces, 1u) << "a sheet seen from both sides has no inside";
-    const io::Vec3f n = clean::triangleNormal(box, box.triangles[0]);
+    const io::Vec3f n = geometry::triangleNormal(box, box.triangles[0]);
     EXPECT_GT(n[0] + n[1] + n[2], 0) << "the octahedron's face on (1,0,0), (0,0,1), (0,1,0) faces out";
 }
 
@@ -93,7 +93,7 @@ TEST(Orientation, AFloorPatchWoundDownwardIsTurnedUp) {
     floor.triangles = {{0, 2, 1}, {0, 3, 2}}; // normals -z
     const clean::OrientationReport r = clean::orientOutward(floor);
     EXPECT_EQ(r.flippedPieces, 1u);
-    EXPECT_GT(clean::triangleNormal(floor, floor.triangles[0])[2], 0.99f);
+    EXPECT_GT(geometry::triangleNormal(floor, floor.triangles[0])[2], 0.99f);
 }
 
 } // namespace

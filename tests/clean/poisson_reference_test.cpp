@@ -2,7 +2,7 @@
 // The truth here is CGAL's own Poisson_reconstruction_function on the same oriented points: the
 // two implicit functions must agree up to rounding and the solver's tolerance.
 #include "hw/phantoms.h"
-#include "nodes/clean/mesh_geometry.h"
+#include "geometry/mesh_geometry.h"
 #include "nodes/remesh/cgal_tools.h"
 
 #include <CGAL/Eigen_solver_traits.h>
@@ -27,7 +27,7 @@ using PointNormal = std::pair<Kernel::Point_3, Kernel::Vector_3>;
 TEST(PoissonReference, SameFunctionAsCgalsPoissonReconstructionFunction) {
     // An ellipsoid (semi-axes 12, 8, 5 cm) with its exact vertex normals, ~10k points.
     const io::Mesh shape = hw::ellipsoid(0.12, 0.08, 0.05, 5);
-    const remesh::OrientedPoints input{shape.positions, clean::vertexNormals(shape)};
+    const remesh::OrientedPoints input{shape.positions, geometry::vertexNormals(shape)};
     remesh::PoissonOptions options; // CGAL's refinement bound (2.5), tolerance 1e-6
     const remesh::PoissonFunction ours(input, options);
 

@@ -4,7 +4,7 @@
 
 #include "graph/registry.h"
 #include "hw/phantoms.h"
-#include "nodes/clean/mesh_geometry.h"
+#include "geometry/mesh_geometry.h"
 #include "nodes/clean/scan_cleaning.h"
 #include "nodes/register.h"
 #include "nodes/remesh/cgal_tools.h"
@@ -70,7 +70,7 @@ TEST(RemeshPoisson, SphereScanWithHolesIsClosedAndAccurate) {
 
 TEST(RemeshPoisson, FunctionIsTheSameOnOneThreadAndOnAll) {
     const io::Mesh shape = hw::ellipsoid(0.12, 0.08, 0.05, 4);
-    const remesh::OrientedPoints input{shape.positions, clean::vertexNormals(shape)};
+    const remesh::OrientedPoints input{shape.positions, geometry::vertexNormals(shape)};
     std::vector<io::Vec3f> samples;
     for (int i = 0; i < 4000; ++i) samples.push_back({0.15f * std::sin(0.37f * i), 0.1f * std::cos(0.11f * i), 0.06f * std::sin(0.05f * i)});
     std::vector<float> all, one;
@@ -84,7 +84,7 @@ TEST(RemeshPoisson, FunctionIsTheSameOnOneThreadAndOnAll) {
 
 TEST(RemeshPoisson, LooserRefinementInsertsFewerVerticesAndKeepsTheSurface) {
     SyntheticScan s = makeScan(hw::sphere(0.15, 4), holesAndNoiseOnly());
-    const remesh::OrientedPoints input{s.scan.positions, clean::vertexNormals(s.scan)};
+    const remesh::OrientedPoints input{s.scan.positions, geometry::vertexNormals(s.scan)};
     remesh::PoissonOptions loose;
     loose.radiusEdgeRatio = 4;
     EXPECT_LT(remesh::PoissonFunction(input, loose).delaunayVertices(), remesh::PoissonFunction(input, remesh::PoissonOptions{}).delaunayVertices());
@@ -98,7 +98,7 @@ TEST(RemeshPoisson, LooserRefinementInsertsFewerVerticesAndKeepsTheSurface) {
 
 TEST(RemeshPoisson, GridThinningKeepsOnePointPerCellAndTheSurface) {
     SyntheticScan s = makeScan(hw::sphere(0.15, 4), holesAndNoiseOnly());
-    remesh::OrientedPoints all{s.scan.positions, clean::vertexNormals(s.scan)};
+    remesh::OrientedPoints all{s.scan.positions, geometry::vertexNormals(s.scan)};
     const double spacing = 0.01;
     remesh::OrientedPoints thin = remesh::thinOnGrid(all, spacing);
     // A sphere of radius r crosses about 4 pi r^2 / spacing^2 x (3/2) cells of a cubic grid

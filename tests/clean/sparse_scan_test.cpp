@@ -2,7 +2,7 @@
 // follow the scan's own spacing, and no outlier or fragment step takes a limb.
 #include "hw/scanner/scan_export.h"
 #include "hw/subjects/body.h"
-#include "nodes/clean/mesh_geometry.h"
+#include "geometry/mesh_geometry.h"
 #include "nodes/clean/scan_cleaning.h"
 
 #include <gtest/gtest.h>
@@ -12,7 +12,7 @@ namespace {
 
 double area(const io::Mesh& m) {
     double a = 0;
-    for (const io::Triangle& t : m.triangles) a += clean::triangleArea(m, t);
+    for (const io::Triangle& t : m.triangles) a += geometry::triangleArea(m, t);
     return a;
 }
 

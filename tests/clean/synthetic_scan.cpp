@@ -1,7 +1,7 @@
 #include "synthetic_scan.h"
 
 #include "io/mesh_io.h"
-#include "nodes/clean/mesh_geometry.h"
+#include "geometry/mesh_geometry.h"
 
 #include <algorithm>
 #include <filesystem>
@@ -70,7 +70,7 @@ SyntheticScan makeScan(const io::Mesh& source, const ScanDefects& d) {
     bounds(truth, lo, hi);
     // Skin: noisy copy, minus holes.
     io::Mesh scan = truth;
-    std::vector<io::Vec3f> normals = clean::vertexNormals(truth);
+    std::vector<io::Vec3f> normals = geometry::vertexNormals(truth);
     std::normal_distribution<float> noise(0.0f, float(d.noise));
     for (std::size_t v = 0; v < scan.positions.size(); ++v) {
         float e = d.noise > 0 ? noise(rng) : 0.0f;
@@ -85,12 +85,12 @@ SyntheticScan makeScan(const io::Mesh& source, const ScanDefects& d) {
         for (int k = 0; k < 3; ++k) c[k] = (truth.positions[t[0]][k] + truth.positions[t[1]][k] + truth.positions[t[2]][k]) / 3;
         bool cut = false;
         for (const io::Vec3f& h : centres) cut = cut || dist(c, h) < d.holeRadius;
-        if (d.cutSoles && c[2] < lo[2] + 0.01f && clean::triangleNormal(truth, t)[2] < -0.5f) cut = true;
+        if (d.cutSoles && c[2] < lo[2] + 0.01f && geometry::triangleNormal(truth, t)[2] < -0.5f) cut = true;
         if (d.topCut > 0 && c[2] > hi[2] - d.topCut) cut = true;
         if (!cut) kept.push_back(t);
     }
     scan.triangles.swap(kept);
-    scan = clean::compactMesh(scan, std::vector<bool>(scan.vertexCount(), true), std::vector<bool>(scan.triangleCount(), true), true);
+    scan = geometry::compactMesh(scan, std::vector<bool>(scan.vertexCount(), true), std::vector<bool>(scan.triangleCount(), true), true);
     out.skinVertices = scan.vertexCount();
     // Seams: vertices on a plane duplicated for the triangles on one side.
     if (d.seams) {
@@ -102,7 +102,7 @@ SyntheticScan makeScan(const io::Mesh& source, const ScanDefects& d) {
             for (std::uint32_t& v : t)
                 if (scan.positions[v][0] < cx + 0.004f && scan.positions[v][0] >= cx - 0.004f) {
                     auto it = copy.find(v);
-                    if (it == copy.end()) it = copy.emplace(v, clean::duplicateVertex(scan, v)).first;
+                    if (it == copy.end()) it = copy.emplace(v, geometry::duplicateVertex(scan, v)).first;
                     v = it->second;
                 }
         }
@@ -111,7 +111,7 @@ SyntheticScan makeScan(const io::Mesh& source, const ScanDefects& d) {
     if (d.layer) {
         io::Vec3f centre = truth.positions[anyVertex(rng)];
         std::map<std::uint32_t, std::uint32_t> copy;
-        std::vector<io::Vec3f> scanNormals = clean::vertexNormals(scan);
+        std::vector<io::Vec3f> scanNormals = geometry::vertexNormals(scan);
         std::size_t n = scan.triangles.size();
         for (std::size_t i = 0; i < n; ++i) {
             io::Triangle t = scan.triangles[i];
@@ -162,7 +162,7 @@ io::Mesh makeHumanBody() {
     options.up = io::UpAxis::Y;
     options.objGroups = {"body"};
     io::Mesh body = io::readMesh(file, options);
-    body = clean::compactMesh(body, std::vector<bool>(body.vertexCount(), true), std::vector<bool>(body.triangleCount(), true), true);
+    body = geometry::compactMesh(body, std::vector<bool>(body.vertexCount(), true), std::vector<bool>(body.triangleCount(), true), true);
     body.normals.clear(), body.gray.clear(), body.labels.clear(), body.scalars.clear();
     float zmin = INFINITY;
     for (const io::Vec3f& p : body.positions) zmin = std::min(zmin, p[2]);

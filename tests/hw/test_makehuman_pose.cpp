@@ -3,7 +3,7 @@
 #include "hw/scanner/scanner.h"
 #include "hw/subjects/body.h"
 #include "hw/subjects/mesh_subjects.h"
-#include "vdb/proximity.h"
+#include "geometry/proximity.h"
 
 #include <gtest/gtest.h>
 
@@ -209,7 +209,7 @@ TEST(MakeHumanPose, LandmarksMoveWithTheSkin) {
     for (const Landmark& l : posed.landmarks) { // on the skin of the posed mesh (within 1 um)
         double nearest = 1e9;
         for (const soma::io::Triangle& t : posed.mesh.triangles)
-            nearest = std::min(nearest, soma::vdb::pointTriangleDistanceSquared(l.position, at(t[0]), at(t[1]), at(t[2])));
+            nearest = std::min(nearest, soma::geometry::pointTriangleDistanceSquared(l.position, at(t[0]), at(t[1]), at(t[2])));
         EXPECT_LT(std::sqrt(nearest), 1e-6) << l.name;
     }
 }

@@ -3,7 +3,7 @@
 #include "hw/device.h"
 #include "hw/scanner/scanner.h"
 #include "hw/subjects/body.h"
-#include "nodes/clean/mesh_geometry.h"
+#include "geometry/mesh_geometry.h"
 
 #include <gtest/gtest.h>
 
@@ -54,7 +54,7 @@ TEST(VirtualScanner, ScanStatisticsOfTheReducedDefaultScan) {
     for (std::size_t i = 0; i < f.scan.mesh.vertexCount(); ++i)
         if (f.scan.mesh.scalars.at("floor")[i] == 0) body.positions.push_back(f.scan.mesh.positions[i]);
     std::vector<bool> covered = coveredVertices(f.subject.mesh, body, 0.008);
-    std::vector<double> area = soma::clean::vertexAreas(f.subject.mesh);
+    std::vector<double> area = soma::geometry::vertexAreas(f.subject.mesh);
     double total = 0, holes = 0, soles = 0, solesArea = 0;
     for (std::size_t v = 0; v < area.size(); ++v) {
         total += area[v];

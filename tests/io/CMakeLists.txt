@@ -5,7 +5,6 @@ include(GoogleTest)
 add_executable(io_tests
     test_csv_records.cpp
     test_errors.cpp
-    test_mesh_topology.cpp
     test_obj.cpp
     test_off_stl_xyz.cpp
     test_ply.cpp

@@ -6,7 +6,7 @@
 
 #include <limits>
 
-namespace soma::vdb {
+namespace soma::geometry {
 
 /// The point of triangle (a, b, c) closest to p. OpenVDB's Voronoi-region test (Ericson,
 /// Real-Time Collision Detection 5.1.5) divides by the triangle's area in the face region, so a
@@ -35,4 +35,4 @@ inline double pointTriangleDistanceSquared(const openvdb::Vec3d& p, const openvd
     return (closestPointOnTriangle(p, a, b, c) - p).lengthSqr();
 }
 
-} // namespace soma::vdb
+} // namespace soma::geometry

@@ -1,11 +1,11 @@
-#include "nodes/clean/mesh_geometry.h"
+#include "geometry/mesh_geometry.h"
 
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
 #include <string>
 
-namespace soma::clean {
+namespace soma::geometry {
 
 namespace {
 
@@ -136,4 +136,4 @@ std::uint32_t duplicateVertex(io::Mesh& mesh, std::uint32_t v) {
     return static_cast<std::uint32_t>(mesh.positions.size() - 1);
 }
 
-} // namespace soma::clean
+} // namespace soma::geometry

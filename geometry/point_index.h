@@ -11,7 +11,7 @@
 #include <memory>
 #include <vector>
 
-namespace soma::clean {
+namespace soma::geometry {
 
 class PointIndex {
 public:
@@ -40,4 +40,4 @@ private:
     std::unique_ptr<Tree> tree_;
 };
 
-} // namespace soma::clean
+} // namespace soma::geometry

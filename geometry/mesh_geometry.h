@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <vector>
 
-namespace soma::clean {
+namespace soma::geometry {
 
 using io::triangleArea; ///< m^2 (io/mesh.h)
 io::Vec3f triangleNormal(const io::Mesh& mesh, const io::Triangle& t); ///< unit (zero when degenerate)
@@ -32,4 +32,4 @@ io::Mesh compactMesh(const io::Mesh& mesh, const std::vector<bool>& keepVertex, 
 /// Appends a copy of vertex v's attributes (all arrays) and returns the new index.
 std::uint32_t duplicateVertex(io::Mesh& mesh, std::uint32_t v);
 
-} // namespace soma::clean
+} // namespace soma::geometry

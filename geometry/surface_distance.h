@@ -5,13 +5,13 @@
 /// remeshing (which output vertices lie on measured skin) and accuracy reports.
 
 #include "io/mesh.h"
-#include "nodes/clean/point_index.h"
+#include "geometry/point_index.h"
 
 #include <cstdint>
 #include <functional>
 #include <vector>
 
-namespace soma::clean {
+namespace soma::geometry {
 
 struct SurfacePoint {
     double distance = 0;              ///< m; +inf when nothing qualified
@@ -41,4 +41,4 @@ private:
 /// Squared distance from p to triangle (a, b, c), in doubles.
 double pointTriangleDistanceSquared(const io::Vec3f& p, const io::Vec3f& a, const io::Vec3f& b, const io::Vec3f& c);
 
-} // namespace soma::clean
+} // namespace soma::geometry

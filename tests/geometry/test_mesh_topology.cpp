@@ -1,5 +1,5 @@
 // Edge incidence on meshes whose boundary is known by construction.
-#include "io/mesh_topology.h"
+#include "geometry/mesh_topology.h"
 #include "io/mesh.h"
 
 #include <gtest/gtest.h>
@@ -15,36 +15,36 @@ std::vector<Triangle> octahedron() {
 }
 
 TEST(MeshTopology, EdgeKeyIgnoresDirection) {
-    EXPECT_EQ(soma::io::edgeKey(3, 7), soma::io::edgeKey(7, 3));
-    EXPECT_NE(soma::io::edgeKey(3, 7), soma::io::edgeKey(3, 8));
+    EXPECT_EQ(soma::geometry::edgeKey(3, 7), soma::geometry::edgeKey(7, 3));
+    EXPECT_NE(soma::geometry::edgeKey(3, 7), soma::geometry::edgeKey(3, 8));
 }
 
 TEST(MeshTopology, ClosedOctahedronHasNoOpenEdges) {
-    soma::io::EdgeUses uses = soma::io::countEdgeUses(octahedron());
+    soma::geometry::EdgeUses uses = soma::geometry::countEdgeUses(octahedron());
     EXPECT_EQ(uses.size(), 12u);
-    soma::io::OpenEdges open = soma::io::countOpenEdges(uses);
+    soma::geometry::OpenEdges open = soma::geometry::countOpenEdges(uses);
     EXPECT_EQ(open.boundary, 0u);
     EXPECT_EQ(open.nonManifold, 0u);
-    EXPECT_EQ(soma::io::countBoundaryLoops(uses), 0u);
+    EXPECT_EQ(soma::geometry::countBoundaryLoops(uses), 0u);
 }
 
 TEST(MeshTopology, TwoRemovedFacesThatShareNoVertexAreTwoHoles) {
     std::vector<Triangle> t = octahedron();
     t.erase(t.begin() + 6); // {3, 1, 5}
     t.erase(t.begin());     // {0, 2, 4}: shares no vertex with the first
-    soma::io::EdgeUses uses = soma::io::countEdgeUses(t);
-    EXPECT_EQ(soma::io::countOpenEdges(uses).boundary, 6u);
-    EXPECT_EQ(soma::io::countBoundaryLoops(uses), 2u);
+    soma::geometry::EdgeUses uses = soma::geometry::countEdgeUses(t);
+    EXPECT_EQ(soma::geometry::countOpenEdges(uses).boundary, 6u);
+    EXPECT_EQ(soma::geometry::countBoundaryLoops(uses), 2u);
 }
 
 TEST(MeshTopology, FinOnAnEdgeIsNonManifold) {
     std::vector<Triangle> t = octahedron();
     t.push_back({0, 2, 6}); // a third face on edge {0, 2}; its two other edges are boundary
-    soma::io::EdgeUses uses = soma::io::countEdgeUses(t);
-    soma::io::OpenEdges open = soma::io::countOpenEdges(uses);
+    soma::geometry::EdgeUses uses = soma::geometry::countEdgeUses(t);
+    soma::geometry::OpenEdges open = soma::geometry::countOpenEdges(uses);
     EXPECT_EQ(open.nonManifold, 1u);
     EXPECT_EQ(open.boundary, 2u);
-    EXPECT_EQ(soma::io::countBoundaryLoops(uses), 1u);
+    EXPECT_EQ(soma::geometry::countBoundaryLoops(uses), 1u);
 }
 
 } // namespace
@@ -52,7 +52,7 @@ TEST(MeshTopology, FinOnAnEdgeIsNonManifold) {
 TEST(MeshTopology, RepeatedIndexTriangleHasNoEdges) {
     std::vector<Triangle> t = octahedron();
     t.push_back({0, 2, 2}); // would otherwise make {0, 2} a third use and {2, 2} an edge
-    soma::io::EdgeUses uses = soma::io::countEdgeUses(t);
+    soma::geometry::EdgeUses uses = soma::geometry::countEdgeUses(t);
     EXPECT_EQ(uses.size(), 12u);
-    EXPECT_EQ(soma::io::countOpenEdges(uses).nonManifold, 0u);
+    EXPECT_EQ(soma::geometry::countOpenEdges(uses).nonManifold, 0u);
 }

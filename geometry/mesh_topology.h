@@ -13,7 +13,7 @@
 #include <unordered_map>
 #include <vector>
 
-namespace soma::io {
+namespace soma::geometry {
 
 /// The key of the undirected edge {a, b}: the same for (a, b) and (b, a).
 inline std::uint64_t edgeKey(std::uint32_t a, std::uint32_t b) {
@@ -76,4 +76,4 @@ inline std::size_t countBoundaryLoops(const EdgeUses& uses) {
     return loops;
 }
 
-} // namespace soma::io
+} // namespace soma::geometry

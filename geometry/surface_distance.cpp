@@ -1,12 +1,12 @@
-#include "nodes/clean/surface_distance.h"
-#include "vdb/proximity.h"
+#include "geometry/surface_distance.h"
+#include "geometry/proximity.h"
 
 #include <tbb/parallel_for.h>
 
 #include <cmath>
 #include <limits>
 
-namespace soma::clean {
+namespace soma::geometry {
 
 namespace {
 
@@ -15,7 +15,7 @@ openvdb::Vec3d vec(const io::Vec3f& a) { return openvdb::Vec3d(a[0], a[1], a[2])
 } // namespace
 
 double pointTriangleDistanceSquared(const io::Vec3f& p, const io::Vec3f& a, const io::Vec3f& b, const io::Vec3f& c) {
-    return vdb::pointTriangleDistanceSquared(vec(p), vec(a), vec(b), vec(c));
+    return geometry::pointTriangleDistanceSquared(vec(p), vec(a), vec(b), vec(c));
 }
 
 SurfaceDistance::SurfaceDistance(const io::Mesh& surface, std::size_t vertexCandidates)
@@ -64,4 +64,4 @@ std::vector<double> SurfaceDistance::distances(const std::vector<io::Vec3f>& poi
     return out;
 }
 
-} // namespace soma::clean
+} // namespace soma::geometry
