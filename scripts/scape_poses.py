@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """SCAPE's one man in 74 poses (issues 26 and 27): segment.body's labels against the reference
 pose's labels carried by vertex index, and the false alarms of the file route on the poses that
 stand as a scan needs (ISO 20685-1: upright, both feet down, arms below the shoulders).
@@ -15,7 +15,7 @@ trunk's values have no truth across poses (the hip tape changes with the stance)
 reported against mesh000's, not judged.
 
 Usage: scripts/scape_poses.py [--soma build/release/soma] [--out DIR] [--report docs/scape_poses.md]
-Needs the SCAPE meshes ($SOMA_REAL_DATA or ~/.cache/somagraph/real; ../shared/data/real/README.md).
+Needs numpy (Debian python3-numpy: hence /usr/bin/python3) and the SCAPE meshes ($SOMA_REAL_DATA or ~/.cache/somagraph/real; ../shared/data/real/README.md).
 """
 import argparse, csv, math, os, shutil, subprocess, sys
 import numpy as np
