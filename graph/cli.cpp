@@ -472,10 +472,7 @@ int commandInspect(const Registries& registries, const std::string& file, const 
 std::string unexpectedArguments(CLI::App& app) {
     CLI::App* command = &app;
     for (CLI::App* sub : app.get_subcommands()) command = sub;
-    std::vector<std::string> options;
-    for (const CLI::Option* o : command->get_options())
-        for (const std::string& n : o->get_lnames())
-            if (n != "help") options.push_back("--" + n);
+    const std::vector<std::string> options = longOptions(*command);
     std::string text, name = command == &app ? "soma" : "soma " + command->get_name();
     std::vector<std::string> extras = app.remaining(true);
     // After an unknown option, its value takes a positional's place: the option is the mistake.
@@ -500,7 +497,7 @@ int commandHelp(CLI::App& app, const Registries& registries, const std::string& 
     if (topic.empty()) return std::cout << app.get_formatter()->make_help(&app, "soma", CLI::AppFormatMode::Normal), 0;
     if (auto extra = registries.commands.find(topic); extra != registries.commands.end()) return extra->second.run({"--help"});
     std::vector<std::string> names;
-    for (CLI::App* sub : app.get_subcommands([](CLI::App* s) { return !s->get_group().empty(); })) {
+    for (CLI::App* sub : visibleCommands(app)) {
         if (sub->get_name() == topic) return std::cout << sub->help(), 0;
         names.push_back(sub->get_name());
     }
@@ -622,10 +619,8 @@ int runCli(int argc, char** argv, const Registries& registries) {
     app.set_version_flag("--version", version.substr(0, version.size() - 1)); // CLI11 adds the newline
     // An unknown first word is a mistyped command: say so, rather than CLI11's "A subcommand is required".
     std::vector<std::string> names, all;
-    for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
-        all.push_back(sub->get_name());
-        if (!sub->get_group().empty()) names.push_back(sub->get_name()); // not the hidden `complete`
-    }
+    for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) all.push_back(sub->get_name());
+    for (const CLI::App* sub : visibleCommands(app)) names.push_back(sub->get_name()); // not the hidden `complete`
     std::string known;
     for (const std::string& n : names) known += (known.empty() ? "" : ", ") + n;
     if (argc == 1) {

@@ -9,11 +9,19 @@
 
 namespace soma::graph {
 
-namespace {
-
-std::vector<CLI::App*> commandsOf(const CLI::App& app) {
+std::vector<CLI::App*> visibleCommands(const CLI::App& app) {
     return const_cast<CLI::App&>(app).get_subcommands([](CLI::App* sub) { return !sub->get_group().empty(); });
 }
+
+std::vector<std::string> longOptions(const CLI::App& command) {
+    std::vector<std::string> options;
+    for (const CLI::Option* o : command.get_options())
+        for (const std::string& name : o->get_lnames())
+            if (name != "help") options.push_back("--" + name);
+    return options;
+}
+
+namespace {
 
 // troff: a leading dot or quote would be read as a request, a backslash as an escape.
 std::string roff(std::string text) {
@@ -72,7 +80,7 @@ std::string manPage(const CLI::App& app, const NodeRegistry& nodes, const std::s
     std::ostringstream out;
     out << ".TH SOMA 1 \"\" \"soma " << roff(version) << "\" \"User Commands\"\n.SH NAME\nsoma \\- " << roff(app.get_description())
         << "\n.SH SYNOPSIS\n.B soma\n.I command\n[\\fIoptions\\fR]\n.SH COMMANDS\n";
-    for (CLI::App* sub : commandsOf(app)) {
+    for (CLI::App* sub : visibleCommands(app)) {
         out << ".SS " << roff(sub->get_name()) << "\n" << roff(sub->get_description()) << "\n";
         for (const CLI::Option* o : sub->get_options()) {
             if (o->get_name() == "--help" || o->get_name().empty()) continue;
@@ -100,10 +108,10 @@ std::string manPage(const CLI::App& app, const NodeRegistry& nodes, const std::s
 std::vector<std::string> completions(CLI::App& app, const NodeRegistry& nodes, const std::vector<std::string>& words) {
     const std::string current = words.empty() ? "" : words.back();
     std::vector<std::string> commandNames;
-    for (CLI::App* sub : commandsOf(app)) commandNames.push_back(sub->get_name());
+    for (CLI::App* sub : visibleCommands(app)) commandNames.push_back(sub->get_name());
     if (words.size() <= 1) return startingWith(commandNames, current);
     CLI::App* command = nullptr;
-    for (CLI::App* sub : commandsOf(app))
+    for (CLI::App* sub : visibleCommands(app))
         if (sub->get_name() == words[0]) command = sub;
     if (!command) return {};
     std::vector<std::string> typeNames;
@@ -126,12 +134,7 @@ std::vector<std::string> completions(CLI::App& app, const NodeRegistry& nodes, c
         if (!choices.empty()) return startingWith(choices, current);
         return {}; // a value: files, numbers
     }
-    if (current.rfind("-", 0) == 0) {
-        std::vector<std::string> options;
-        for (const CLI::Option* o : command->get_options())
-            for (const std::string& name : o->get_lnames()) options.push_back("--" + name);
-        return startingWith(options, current);
-    }
+    if (current.rfind("-", 0) == 0) return startingWith(longOptions(*command), current);
     if (words[0] == "nodes") return startingWith(typeNames, current);
     if (words[0] == "help") {
         commandNames.insert(commandNames.end(), typeNames.begin(), typeNames.end());

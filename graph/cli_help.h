@@ -16,6 +16,12 @@ class App;
 
 namespace soma::graph {
 
+/// The commands `soma --help` lists (not the hidden `complete`).
+std::vector<CLI::App*> visibleCommands(const CLI::App& app);
+
+/// A command's long options as typed ("--jobs"), without --help.
+std::vector<std::string> longOptions(const CLI::App& command);
+
 /// @brief A man page (troff, section 1): the commands with their options and arguments, then every
 /// node type with its ports and parameters.
 /// @param app     the parsed-from declarations of `soma`

@@ -103,12 +103,9 @@ def main():
                "route": "", "issues": "", "waist": "", "hip": ""}
         if same:
             row["agreement"] = f"{100 * np.mean(labels == truth):.1f}"
-        if p is not None and same:
+        if same:
             ok, why = stands(p, truth, height0)
             row["standing"], row["why"] = ("yes" if ok else "no"), why
-        elif p is None:
-            # Not segmented: carry the truth onto the raw file for the standing test.
-            pass
         rows.append(row)
     for row in rows:
         if row["standing"] != "yes":

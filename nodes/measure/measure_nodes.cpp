@@ -140,7 +140,7 @@ void declareQcPage(graph::NodeBuilder& b) {
             try {
                 ctx.setOutput("page", std::make_shared<DocumentValue>("html", measure::qcPageHtml(in)));
             } catch (const std::invalid_argument& e) {
-                throw graph::NodeError(std::string("input 'frame' is not segment.body's frame: ") + e.what());
+                throw graph::NodeError(std::string("cannot draw the QC page: ") + e.what()); // no triangles, or another node's frame
             }
         });
     b.input("body", "Mesh").doc("segment.body's segments: labelled mesh, with the remesh's `measured` flag when it has one");
