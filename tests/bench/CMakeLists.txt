@@ -40,3 +40,7 @@ target_link_libraries(bench_geodesics PRIVATE soma_anthro soma_hw)
 add_executable(bench_file_route bench_file_route.cpp)
 target_link_libraries(bench_file_route PRIVATE soma_nodes benchmark::benchmark)
 target_compile_definitions(bench_file_route PRIVATE SOMA_PIPELINES="${PROJECT_SOURCE_DIR}/pipelines")
+# Topology queries and decimation on a 400k-vertex scan (issue 37): our arrays, OpenMesh and
+# CGAL's edge collapse on the same input; docs/geometry_libraries.md quotes it.
+add_executable(bench_mesh_topology bench_mesh_topology.cpp)
+target_link_libraries(bench_mesh_topology PRIVATE soma_hw soma_geometry CGAL::CGAL benchmark::benchmark)
