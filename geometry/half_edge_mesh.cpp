@@ -2,6 +2,7 @@
 #include "geometry/half_edge_mesh.h"
 
 #include "geometry/mesh_geometry.h"
+#include "geometry/mesh_topology.h"
 
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 #include <OpenMesh/Tools/Decimater/DecimaterT.hh>
@@ -71,6 +72,9 @@ struct HalfEdgeMesh::Impl {
     TriMesh mesh;
     std::vector<std::uint32_t> refused, degenerate;
     std::vector<std::uint32_t> inputTriangle; ///< per face handle: its index in the input
+    /// Edge uses of the input's triangles, kept only when some were refused: a loop around a
+    /// refused triangle is no hole of the input (boundaryLoops leaves it out).
+    EdgeUses inputUses;
 
     explicit Impl(const io::Mesh& in) {
         mesh.reserve(in.vertexCount(), in.triangleCount() * 3 / 2, in.triangleCount());
@@ -87,6 +91,14 @@ struct HalfEdgeMesh::Impl {
             if (!canAdd(v) || !mesh.add_face(v[0], v[1], v[2]).is_valid()) refused.push_back(t);
             else inputTriangle.push_back(t);
         }
+        if (!refused.empty()) inputUses = countEdgeUses(in.triangles);
+    }
+
+    /// Whether h's edge is a boundary edge of the input too (always, when nothing was refused).
+    bool inputBoundary(TriMesh::HalfedgeHandle h) const {
+        if (refused.empty()) return true;
+        auto it = inputUses.find(edgeKey(std::uint32_t(mesh.from_vertex_handle(h).idx()), std::uint32_t(mesh.to_vertex_handle(h).idx())));
+        return it != inputUses.end() && it->second == 1;
     }
 
     /// PolyConnectivity::add_face's preconditions: every corner on the boundary (or isolated)
@@ -119,11 +131,14 @@ std::vector<BoundaryLoop> HalfEdgeMesh::boundaryLoops() const {
         if (seen[start.idx()] || !m.is_boundary(start) || m.is_isolated(m.from_vertex_handle(start))) continue;
         BoundaryLoop loop;
         std::vector<VH> walk;
+        bool hole = true;
         for (TriMesh::HalfedgeHandle h = start; !seen[h.idx()]; h = m.next_halfedge_handle(h)) {
             seen[h.idx()] = true;
             walk.push_back(m.from_vertex_handle(h));
             loop.perimeter += distance(m, m.from_vertex_handle(h), m.to_vertex_handle(h));
+            hole = hole && impl_->inputBoundary(h);
         }
+        if (!hole) continue;
         loop.span = loopSpan(m, walk);
         for (VH v : walk) loop.vertices.push_back(std::uint32_t(v.idx()));
         loops.push_back(std::move(loop));

@@ -46,7 +46,9 @@ public:
     std::size_t vertexCount() const;
     std::size_t triangleCount() const; ///< triangles held (input minus refused and degenerate)
 
-    /// Every boundary loop, longest perimeter first.
+    /// Every boundary loop, longest perimeter first. Where triangles were refused, a loop with
+    /// an edge that two input triangles share (it runs around a refused triangle) is no hole
+    /// of the input and is left out.
     std::vector<BoundaryLoop> boundaryLoops() const;
     /// The neighbours of v across an edge, in the fan's order (counter-clockwise seen from
     /// outside for consistently wound triangles); empty for an isolated vertex.

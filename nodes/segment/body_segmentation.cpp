@@ -1,5 +1,6 @@
 #include "nodes/segment/body_segmentation.h"
 #include "io/mesh_scalars.h"
+#include "geometry/mesh_topology.h"
 
 #include <Eigen/Eigenvalues>
 #include <fmt/format.h>
@@ -8,7 +9,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <map>
 #include <numeric>
 #include <queue>
 
@@ -127,15 +127,6 @@ Adjacency adjacencyOf(const io::Mesh& mesh) {
     return adj;
 }
 
-std::size_t boundaryEdgeCount(const io::Mesh& mesh) {
-    std::map<std::pair<std::uint32_t, std::uint32_t>, int> uses;
-    for (const auto& f : mesh.triangles)
-        for (int e = 0; e < 3; ++e) ++uses[std::minmax(f[e], f[(e + 1) % 3])];
-    std::size_t boundary = 0;
-    for (auto& [edge, n] : uses) boundary += n == 1;
-    return boundary;
-}
-
 class Segmenter {
 public:
     Segmenter(const io::Mesh& mesh, const SegmentationOptions& options)
@@ -219,7 +210,7 @@ void Segmenter::checkShape() {
     if (breadth > 1.3 * height_)
         throw SegmentationError(fmt::format("the body is {:.2f} m wide but {:.2f} m tall: a lying subject or wrong up axis?", breadth, height_));
     out_.frame.stature = statureAbove(hi.z());
-    if (std::size_t holes = boundaryEdgeCount(mesh_); holes > 0)
+    if (std::size_t holes = geometry::countOpenEdges(geometry::countEdgeUses(mesh_.triangles)).boundary; holes > 0)
         issue(fmt::format("mesh is not watertight ({} boundary edges): sections and volumes near holes are unreliable", holes));
 }
 

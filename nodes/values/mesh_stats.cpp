@@ -1,4 +1,6 @@
 #include "nodes/values/mesh_stats.h"
+#include "geometry/half_edge_mesh.h"
+#include "geometry/mesh_geometry.h"
 #include "geometry/mesh_topology.h"
 
 #include <fmt/format.h>
@@ -7,20 +9,6 @@
 #include <numeric>
 
 namespace soma::nodes {
-
-namespace {
-
-struct DisjointSets {
-    std::vector<std::uint32_t> parent;
-    explicit DisjointSets(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0u); }
-    std::uint32_t find(std::uint32_t x) {
-        while (parent[x] != x) x = parent[x] = parent[parent[x]];
-        return x;
-    }
-    void unite(std::uint32_t a, std::uint32_t b) { parent[find(a)] = find(b); }
-};
-
-} // namespace
 
 MeshStats computeMeshStats(const io::Mesh& mesh) {
     MeshStats s;
@@ -31,7 +19,6 @@ MeshStats computeMeshStats(const io::Mesh& mesh) {
         for (const io::Vec3f& p : mesh.positions)
             for (int k = 0; k < 3; ++k) s.min[k] = std::min(s.min[k], p[k]), s.max[k] = std::max(s.max[k], p[k]);
     }
-    DisjointSets vertexSets(mesh.vertexCount());
     std::vector<bool> referenced(mesh.vertexCount(), false);
     for (const io::Triangle& t : mesh.triangles) {
         const io::Vec3f &a = mesh.positions[t[0]], &b = mesh.positions[t[1]], &c = mesh.positions[t[2]];
@@ -44,21 +31,53 @@ MeshStats computeMeshStats(const io::Mesh& mesh) {
                      double(a[1]) * (double(b[0]) * c[2] - double(b[2]) * c[0]) +
                      double(a[2]) * (double(b[0]) * c[1] - double(b[1]) * c[0])) / 6.0;
         for (std::uint32_t v : t) referenced[v] = true;
-        vertexSets.unite(t[0], t[1]);
-        vertexSets.unite(t[1], t[2]);
     }
     geometry::EdgeUses edgeUses = geometry::countEdgeUses(mesh.triangles);
     geometry::OpenEdges open = geometry::countOpenEdges(edgeUses);
     s.boundaryEdges = open.boundary;
     s.nonManifoldEdges = open.nonManifold;
     s.boundaryLoops = geometry::countBoundaryLoops(edgeUses);
+    // Components of the referenced vertices only: an unreferenced vertex is no part of the surface.
+    std::uint32_t count = 0;
+    const std::vector<std::uint32_t> component = geometry::vertexComponents(mesh, &count);
+    std::vector<bool> counted(count, false);
     std::size_t used = 0;
-    for (std::uint32_t v = 0; v < mesh.vertexCount(); ++v)
-        if (referenced[v]) ++used, s.components += vertexSets.find(v) == v;
-    if (mesh.isPointCloud()) s.components = 0;
+    for (std::uint32_t v = 0; v < mesh.vertexCount(); ++v) {
+        if (!referenced[v]) continue;
+        ++used;
+        if (!counted[component[v]]) counted[component[v]] = true, ++s.components;
+    }
     s.eulerCharacteristic = static_cast<long>(used) - static_cast<long>(edgeUses.size()) + static_cast<long>(s.triangles);
     return s;
 }
+
+namespace {
+
+/// The hole sizes (each boundary loop's perimeter and span, longest first, at most 12) and what
+/// a half-edge mesh cannot hold, from the half-edge facility.
+std::string describeBoundaries(const io::Mesh& mesh) {
+    const geometry::HalfEdgeMesh halfEdges(mesh);
+    const std::vector<geometry::BoundaryLoop> loops = halfEdges.boundaryLoops();
+    std::string text;
+    if (!loops.empty()) {
+        constexpr std::size_t kListed = 12;
+        std::vector<std::string> sizes;
+        for (std::size_t i = 0; i < std::min(kListed, loops.size()); ++i)
+            sizes.push_back(fmt::format("{:.3f}/{:.3f}", loops[i].perimeter, loops[i].span));
+        text += fmt::format("  boundary loops, longest first (perimeter/span across, m): {}", fmt::join(sizes, ", "));
+        if (loops.size() > kListed)
+            text += fmt::format(" and {} more, each under {:.3f} m around", loops.size() - kListed, loops[kListed].perimeter);
+        text += "\n";
+    }
+    if (std::size_t n = halfEdges.nonManifoldVertices().size(); n > 0)
+        text += fmt::format("  {} non-manifold vertices (surfaces touching at a point)\n", n);
+    if (std::size_t n = halfEdges.refusedTriangles().size(); n > 0)
+        text += fmt::format("  {} triangles a half-edge mesh cannot hold (a third triangle on an edge, or a fan that cannot link): "
+                            "holes are measured on the rest\n", n);
+    return text;
+}
+
+} // namespace
 
 std::string describeMesh(const io::Mesh& mesh) {
     MeshStats s = computeMeshStats(mesh);
@@ -80,10 +99,11 @@ std::string describeMesh(const io::Mesh& mesh) {
     if (s.closed()) {
         text += fmt::format("  closed: volume {:.6f} m^3 ({:.3f} L), Euler characteristic {}", s.volume, s.volume * 1000,
                             s.eulerCharacteristic);
-        if (s.components == 1) text += fmt::format(", genus {}", (2 - s.eulerCharacteristic) / 2);
+        // An odd characteristic: surfaces pinched at a vertex, no genus.
+        if (s.components == 1 && s.eulerCharacteristic % 2 == 0) text += fmt::format(", genus {}", (2 - s.eulerCharacteristic) / 2);
         text += "\n";
     }
-    return text;
+    return text + describeBoundaries(mesh);
 }
 
 } // namespace soma::nodes

@@ -142,6 +142,18 @@ TEST(HalfEdgeMesh, ThirdTriangleOnAnEdgeIsRefusedAndListedAndABowTieVertexIsName
     EXPECT_EQ(he.nonManifoldVertices(), (std::vector<std::uint32_t>{0}));
 }
 
+TEST(HalfEdgeMesh, TwoClosedTetrahedraPinchedAtAVertexShowNoHole) {
+    // Closed surfaces touching at vertex 0: every edge used twice, so no hole; the second
+    // tetrahedron's triangles at vertex 0 cannot join the first's closed fan.
+    Mesh m;
+    m.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {-1, 0, 0}, {0, -1, 0}, {0, 0, -1}};
+    m.triangles = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}, {0, 5, 4}, {0, 4, 6}, {0, 6, 5}, {4, 5, 6}};
+    ASSERT_EQ(soma::geometry::countOpenEdges(soma::geometry::countEdgeUses(m.triangles)).boundary, 0u);
+    HalfEdgeMesh he(m);
+    EXPECT_EQ(he.refusedTriangles(), (std::vector<std::uint32_t>{4, 5, 6}));
+    EXPECT_TRUE(he.boundaryLoops().empty());
+}
+
 TEST(HalfEdgeMesh, DecimatedSphereKeepsItsVerticesOnTheSphereAndItsTrianglesNearIt) {
     const double r = 0.1;
     Mesh sphere = uvSphere(r, 100, 200); // 19,802 vertices

@@ -367,6 +367,26 @@ TEST_F(Cli, InspectGuessesAMeshsUnitsAndUpAxis) {
     EXPECT_NE(table.err.find("t.csv: --units and --up are for meshes, not .csv files"), std::string::npos) << table.err;
 }
 
+// The hole sizes: a 100 mm square sheet of 10 mm cells with a 40 mm square hole, in mm: the
+// outline is 400 mm around and 141 mm across its diagonal, the hole 160 mm and 57 mm.
+TEST_F(Cli, InspectReportsEachHolesPerimeterAndSpan) {
+    std::ofstream obj(dir / "sheet.obj");
+    for (int j = 0; j <= 10; ++j)
+        for (int i = 0; i <= 10; ++i) obj << "v " << 10 * i << " " << 10 * j << " 0\n";
+    for (int j = 0; j < 10; ++j)
+        for (int i = 0; i < 10; ++i) {
+            if (i >= 3 && i <= 6 && j >= 3 && j <= 6) continue;
+            const int a = j * 11 + i + 1; // OBJ counts from 1
+            obj << "f " << a << " " << a + 1 << " " << a + 12 << "\nf " << a << " " << a + 12 << " " << a + 11 << "\n";
+        }
+    obj.close();
+    Output inspect = soma("inspect sheet.obj --units mm --up z");
+    ASSERT_EQ(inspect.rc, 0) << inspect.err;
+    EXPECT_NE(inspect.out.find("2 boundary loops"), std::string::npos) << inspect.out;
+    EXPECT_NE(inspect.out.find("boundary loops, longest first (perimeter/span across, m): 0.400/0.141, 0.160/0.057\n"), std::string::npos)
+        << inspect.out;
+}
+
 // Help, the man page and completion are generated from the declarations `--help` prints.
 TEST_F(Cli, HelpManPageAndCompletionComeFromTheDeclarations) {
     EXPECT_NE(soma("help run").out.find("--jobs"), std::string::npos);
