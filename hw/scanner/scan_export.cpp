@@ -1,4 +1,5 @@
 #include "hw/scanner/scan_export.h"
+#include "geometry/half_edge_mesh.h"
 
 #include <algorithm>
 #include <cmath>
@@ -32,7 +33,14 @@ std::vector<Vec3f> drawSurfacePoints(const io::Mesh& m, int n, std::mt19937_64& 
 
 } // namespace
 
-ExportedScan exportScan(const io::Mesh& surface, const ExportDefects& d, std::uint64_t seed) {
+ExportedScan exportScan(const io::Mesh& source, const ExportDefects& d, std::uint64_t seed) {
+    io::Mesh decimated;
+    if (d.vertices > 0 && d.vertices < source.vertexCount()) {
+        geometry::DecimateOptions o;
+        o.targetVertices = d.vertices;
+        decimated = geometry::decimate(source, o);
+    }
+    const io::Mesh& surface = decimated.positions.empty() ? source : decimated;
     std::mt19937_64 rng(seed);
     ExportedScan out;
     const std::size_t nt = surface.triangles.size();

@@ -14,6 +14,9 @@
 namespace soma::hw {
 
 struct ExportDefects {
+    /// Decimate the surface to this many vertices before the rest, as scanner software's export
+    /// mode does (geometry::decimate: OpenMesh's quadric decimation); 0 keeps every vertex.
+    std::size_t vertices = 0;
     int holes = 0;                    ///< holes cut, centred on surface points drawn by area
     double holeRadiusMin = 0.005;     ///< m: each hole's radius is drawn log-uniformly in [min, max]
     double holeRadiusMax = 0.15;      ///< m (0.15: holes up to 30 cm across)

@@ -249,7 +249,7 @@ int scanCommand(const std::vector<std::string>& args) {
     return 0;
 }
 
-// soma export-scan IN OUT [--in-units U] [--in-up A] [--holes N] [--hole-min M] [--hole-max M] [--patches N]
+// soma export-scan IN OUT [--in-units U] [--in-up A] [--vertices N] [--holes N] [--hole-min M] [--hole-max M] [--patches N]
 //                  [--flip SHARE] [--seam-gaps] [--normals] [--keep-heights FROM TO] [--up A] [--units U] [--seed N]
 int exportScanCommand(const std::vector<std::string>& args) {
     std::vector<std::string> files;
@@ -266,6 +266,7 @@ int exportScanCommand(const std::vector<std::string>& args) {
         const std::string& a = args[i];
         if (a == "--in-units") in.units = io::parseLengthUnit(value());
         else if (a == "--in-up") in.up = io::parseUpAxis(value());
+        else if (a == "--vertices") d.vertices = std::stoull(value());
         else if (a == "--holes") d.holes = std::stoi(value());
         else if (a == "--hole-min") d.holeRadiusMin = std::stod(value()) / 2;
         else if (a == "--hole-max") d.holeRadiusMax = std::stod(value()) / 2;
@@ -278,10 +279,11 @@ int exportScanCommand(const std::vector<std::string>& args) {
         else if (a == "--units") units = io::parseLengthUnit(value());
         else if (a == "--seed") seed = std::stoull(value());
         else if (a == "-h" || a == "--help") {
-            std::cout << "soma export-scan IN OUT [--in-units U] [--in-up A] [--holes N] [--hole-min M] [--hole-max M]\n"
-                         "          [--patches N] [--flip SHARE] [--seam-gaps] [--normals] [--keep-heights FROM TO]\n"
+            std::cout << "soma export-scan IN OUT [--in-units U] [--in-up A] [--vertices N] [--holes N] [--hole-min M]\n"
+                         "          [--hole-max M] [--patches N] [--flip SHARE] [--seam-gaps] [--normals] [--keep-heights FROM TO]\n"
                          "          [--up A] [--units U] [--seed N]\n"
-                         "writes OUT: the closed mesh IN as scanner software exports it: N holes (diameters from --hole-min to\n"
+                         "writes OUT: the closed mesh IN as scanner software exports it: decimated to N vertices (quadric\n"
+                         "collapses; all by default), N holes (diameters from --hole-min to\n"
                          "--hole-max m, log-uniform), unwelded patches (with gaps along their seams), a share of them wound\n"
                          "inward, no normals unless --normals, only the band FROM-TO of the height (fractions),\n"
                          "in units U with up axis A (metres and z by default)\n";

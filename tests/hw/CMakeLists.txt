@@ -1,6 +1,7 @@
 # hw_tests: the built-in body, the virtual scanner and the devices; the MakeHuman and SMPL tests
 # read ../shared/data and skip when it is absent.
-add_executable(hw_tests test_body.cpp test_body_landmarks.cpp test_scanner.cpp test_shared_subjects.cpp test_makehuman_pose.cpp)
+add_executable(hw_tests test_body.cpp test_body_landmarks.cpp test_scanner.cpp test_shared_subjects.cpp test_makehuman_pose.cpp
+  test_scan_export.cpp)
 target_link_libraries(hw_tests PRIVATE soma_hw soma_clean GTest::gtest_main)
 get_filename_component(_soma_hw_shared "${PROJECT_SOURCE_DIR}/../shared/data" ABSOLUTE)
 target_compile_definitions(hw_tests PRIVATE SOMA_SHARED_DATA="${_soma_hw_shared}")
