@@ -44,3 +44,6 @@ target_compile_definitions(bench_file_route PRIVATE SOMA_PIPELINES="${PROJECT_SO
 # CGAL's edge collapse on the same input; docs/geometry_libraries.md quotes it.
 add_executable(bench_mesh_topology bench_mesh_topology.cpp)
 target_link_libraries(bench_mesh_topology PRIVATE soma_hw soma_geometry CGAL::CGAL benchmark::benchmark)
+# Hole sizes of cleaned body scans (virtual scanner; SCAPE exports): remesh.vdb's default hole size.
+add_executable(hole_sizes hole_sizes.cpp)
+target_link_libraries(hole_sizes PRIVATE soma_hw soma_clean soma_remesh soma_geometry)

@@ -1,0 +1,112 @@
+// The hole sizes of body scans, which remesh.vdb's default hole_size is chosen from (issue 37):
+// every boundary loop's span (the largest distance across it, geometry::HalfEdgeMesh) after
+// clean.scan, on (1) the virtual scanner's scans of the built-in body (5 presets x 3 postures,
+// its own occlusion holes: armpits, crotch, soles, crown) and (2) scanner-software exports of
+// SCAPE's poses (hw::exportScan: 8 holes of 1-30 cm, 4 patches; skipped without the real data).
+// Then, per scan, the smallest hole_size (of 5-35 cm) at which remesh.vdb's closing closes it.
+// A plain program (minutes; not in ctest); docs/geometry_libraries.md quotes its table.
+//   build/release/tests/bench/hole_sizes [SCAPE_MESHES_DIR]
+#include "geometry/half_edge_mesh.h"
+#include "hw/scanner/scan_export.h"
+#include "hw/scanner/scanner.h"
+#include "hw/subjects/body.h"
+#include "io/mesh_io.h"
+#include "nodes/clean/scan_cleaning.h"
+#include "nodes/remesh/level_set_remesh.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+using namespace soma;
+
+namespace {
+
+/// The smallest of the candidate hole sizes (m) at which remesh.vdb's closing closes `cleaned`
+/// (0 when none does).
+double smallestClosingSize(const io::Mesh& cleaned) {
+    for (double size : {0.05, 0.07, 0.09, 0.11, 0.13, 0.15, 0.20, 0.25, 0.30, 0.35}) {
+        remesh::ClosingOptions o;
+        o.holeSize = size;
+        try {
+            remesh::closeByLevelSet(cleaned, o);
+            return size;
+        } catch (const std::runtime_error&) { // RemeshError: "a hole wider than hole_size stays open"
+        }
+    }
+    return 0;
+}
+
+std::vector<double> closingSizes;
+
+/// Spans (m) of the loops of the cleaned scan, largest first; appends its closing size.
+std::vector<double> cleanedSpans(const io::Mesh& scan) {
+    const clean::CleanResult cleaned = clean::cleanScan(scan, clean::CleanOptions{});
+    closingSizes.push_back(smallestClosingSize(cleaned.mesh));
+    std::vector<double> spans;
+    for (const geometry::BoundaryLoop& loop : geometry::HalfEdgeMesh(cleaned.mesh).boundaryLoops()) spans.push_back(loop.span);
+    std::sort(spans.rbegin(), spans.rend());
+    return spans;
+}
+
+double quantile(std::vector<double> v, double q) {
+    if (v.empty()) return 0;
+    std::sort(v.begin(), v.end());
+    return v[std::min(v.size() - 1, std::size_t(q * double(v.size())))];
+}
+
+/// One row per source: loops per scan, spans' median / 90th / 99th percentile, the largest
+/// loop of each scan (median and worst over the scans), and the smallest hole_size that closes
+/// (median and worst), in mm. Takes the closing sizes recorded since the last row.
+void row(const char* source, const std::vector<std::vector<double>>& scans) {
+    static std::size_t used = 0;
+    std::vector<double> closing(closingSizes.begin() + long(used), closingSizes.end());
+    used = closingSizes.size();
+    std::vector<double> all, largest;
+    for (const auto& s : scans) {
+        all.insert(all.end(), s.begin(), s.end());
+        largest.push_back(s.empty() ? 0 : s.front());
+    }
+    std::printf("| %s | %zu | %.1f | %.0f | %.0f | %.0f | %.0f | %.0f | %.0f | %.0f |\n", source, scans.size(),
+                double(all.size()) / double(scans.size()), quantile(all, 0.5) * 1e3, quantile(all, 0.9) * 1e3, quantile(all, 0.99) * 1e3,
+                quantile(largest, 0.5) * 1e3, *std::max_element(largest.begin(), largest.end()) * 1e3, quantile(closing, 0.5) * 1e3,
+                *std::max_element(closing.begin(), closing.end()) * 1e3);
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    std::printf("| source | scans | loops per scan | span p50 (mm) | p90 | p99 | largest per scan, median | worst | "
+                "hole_size that closes, median (mm) | worst |\n|---|---|---|---|---|---|---|---|---|---|\n");
+    std::vector<std::vector<double>> virtualScans;
+    for (const char* preset : {"female-average", "male-average", "female-obese", "male-obese", "female-thin"})
+        for (const char* pose : {"standard", "arms-relaxed", "legs-apart"}) {
+            hw::Subject s = hw::makeBodySubject(hw::bodyPreset(preset), hw::posePreset(pose));
+            virtualScans.push_back(cleanedSpans(hw::scanSubject(s, hw::ScannerParameters{}, 1).mesh));
+            std::fprintf(stderr, "%s %s: %zu loops, largest %.0f mm, closes at %.0f mm\n", preset, pose, virtualScans.back().size(),
+                         virtualScans.back().empty() ? 0 : virtualScans.back().front() * 1e3, closingSizes.back() * 1e3);
+        }
+    row("virtual scanner, built-in body", virtualScans);
+
+    fs::path scape = argc > 1 ? fs::path(argv[1]) : fs::path(std::getenv("HOME") ? std::getenv("HOME") : "") / ".cache/somagraph/real/scape/meshes";
+    if (!fs::is_directory(scape)) {
+        std::printf("(SCAPE not found at %s: its row is skipped)\n", scape.c_str());
+        return 0;
+    }
+    std::vector<std::vector<double>> exports;
+    for (int k = 0; k < 70; k += 10) {
+        char name[32];
+        std::snprintf(name, sizeof name, "mesh%03d.off", k);
+        if (!fs::exists(scape / name)) continue;
+        io::ReadOptions read;
+        read.units = io::LengthUnit::Metre, read.up = io::UpAxis::Auto;
+        hw::ExportDefects d;
+        d.holes = 8, d.patches = 4, d.flippedShare = 0.3;
+        exports.push_back(cleanedSpans(hw::exportScan(io::readMesh((scape / name).string(), read), d, std::uint64_t(k + 1)).mesh));
+    }
+    row("SCAPE exports (8 holes of 1-30 cm, 4 patches)", exports);
+}
