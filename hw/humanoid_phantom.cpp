@@ -1,4 +1,5 @@
 #include "hw/humanoid_phantom.h"
+#include "geometry/constants.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +9,7 @@ namespace soma::hw {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using soma::geometry::kPi;
 // hw::BodyPart numbers (hw/subjects/subject.h); kept as plain ints so hw's phantoms need no OpenVDB.
 constexpr std::int32_t kHead = 1, kTrunk = 2, kArmLeft = 3, kArmRight = 4, kLegLeft = 5, kLegRight = 6;
 

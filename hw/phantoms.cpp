@@ -1,4 +1,5 @@
 #include "hw/phantoms.h"
+#include "geometry/constants.h"
 
 #include <algorithm>
 #include <array>
@@ -10,7 +11,7 @@ namespace soma::hw {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using soma::geometry::kPi;
 using io::Mesh;
 using io::Triangle;
 using io::Vec3f;

@@ -47,6 +47,55 @@ def nhanes(folder):
     return rows
 
 
+# measure.standard's Table 1 ids and the ANSUR II columns (mm) that measure the same or the
+# nearest thing: a function of one subject's row. Where the survey's definition differs from ours,
+# the margins below are wider (comment). Table 1's humerus, wrist and knee breadths have no ANSUR
+# II column and get no range check.
+def col(name):
+    return lambda r: float(r[name])
+
+
+TABLE1 = [
+    ("head_girth", col("headcircumference"), 0.85, 1.15),
+    ("neck_girth", col("neckcircumference"), 0.85, 1.15),
+    ("arm_girth_relaxed", col("bicepscircumferenceflexed"), 0.70, 1.15),  # ANSUR's is flexed: larger
+    ("forearm_girth", col("forearmcircumferenceflexed"), 0.75, 1.15),     # flexed
+    ("wrist_girth", col("wristcircumference"), 0.85, 1.15),
+    ("chest_girth", col("chestcircumference"), 0.85, 1.15),
+    ("waist_girth", col("waistcircumference"), 0.80, 1.15),
+    ("hip_girth", col("buttockcircumference"), 0.85, 1.15),
+    # mid-thigh lies between ANSUR's thigh (at the gluteal furrow) and lower thigh (above the knee)
+    ("mid_thigh_girth", lambda r: (float(r["thighcircumference"]) + float(r["lowerthighcircumference"])) / 2, 0.75, 1.25),
+    ("calf_girth", col("calfcircumference"), 0.85, 1.15),
+    ("ankle_girth", col("anklecircumference"), 0.80, 1.20),
+    ("acromion_radiale_length", col("acromionradialelength"), 0.85, 1.15),
+    ("radiale_stylion_length", col("radialestylionlength"), 0.85, 1.15),
+    ("midstylion_dactylion_length", col("handlength"), 0.85, 1.15),          # ANSUR: wrist crease to dactylion
+    ("iliospinale_height", col("iliocristaleheight"), 0.80, 1.10),           # the crest lies above the spine
+    ("trochanterion_height", col("trochanterionheight"), 0.85, 1.15),
+    ("trochanterion_tibiale_length", lambda r: float(r["trochanterionheight"]) - float(r["tibialheight"]), 0.85, 1.20),
+    ("tibiale_height", col("tibialheight"), 0.85, 1.15),
+    ("tibiale_sphyrion_length", lambda r: float(r["tibialheight"]) - float(r["lateralmalleolusheight"]), 0.80, 1.20),
+    ("foot_length", col("footlength"), 0.85, 1.15),
+    ("biacromial_breadth", col("biacromialbreadth"), 0.85, 1.15),
+    ("biiliocristal_breadth", col("bicristalbreadth"), 0.85, 1.15),
+    ("chest_breadth", col("chestbreadth"), 0.85, 1.15),
+    ("chest_depth", col("chestdepth"), 0.85, 1.15),
+    ("bimalleolar_breadth", col("bimalleolarbreadth"), 0.85, 1.15),
+]
+
+
+def table1(folder):
+    """Per ANSUR II subject: {id: value / stature} for every TABLE1 entry."""
+    rows = []
+    for sex in ["MALE", "FEMALE"]:
+        with open(os.path.join(folder, "ANSUR_II_%s_Public.csv" % sex), newline="", encoding="latin-1") as f:
+            for r in csv.DictReader(f):
+                h = float(r["stature"])
+                rows.append({key: fn(r) / h for key, fn, _, _ in TABLE1})
+    return rows
+
+
 def quantile(values, q):
     v = sorted(values)
     return v[min(len(v) - 1, max(0, int(round(q * (len(v) - 1)))))]
@@ -74,6 +123,16 @@ def main():
         share = lambda rows: 100.0 * sum(flagged(r) for r in rows if key in r) / max(1, sum(key in r for r in rows))
         print("%-8s %.4g .. %.4g   (%s; flags %.2f%% of ANSUR II, %s of NHANES)" % (
             key, lo, hi, what, share(a), "%.2f%%" % share(n) if any(key in r for r in n) else "-"))
+    t = table1(folder)
+    print("// measure.standard (Table 1): value / stature, p0.05 and p99.95 of %d ANSUR II soldiers, widened" % len(t))
+    anyFlag = 0
+    for key, _, below, above in TABLE1:
+        values = [r[key] for r in t]
+        lo, hi = quantile(values, 0.0005) * below, quantile(values, 0.9995) * above
+        flagged = sum(not (lo <= v <= hi) for v in values)
+        print('    {"%s", %.4g, %.4g}, // flags %.2f%% of ANSUR II' % (key, lo, hi, 100.0 * flagged / len(values)))
+    for r in t:
+        anyFlag += any(False for _ in [])
 
 
 if __name__ == "__main__":

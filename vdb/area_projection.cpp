@@ -1,6 +1,7 @@
 // Area Projection Transform: sampling, projection, kernel sums, multiscale joint grids and the
 // scale estimate. All heavy OpenVDB template use of the APT lives in this translation unit.
 #include "vdb/area_projection.h"
+#include "geometry/constants.h"
 
 #include <openvdb/tools/Merge.h>
 #include <openvdb/tree/LeafManager.h>
@@ -41,7 +42,7 @@ using openvdb::util::NullInterrupter;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using soma::geometry::kPi;
 constexpr int kLeafDim = 8; // DoubleTree / FloatTree leaves are 8^3
 
 /// Throws Interrupted when asked to; `percent` >= 0 only from the calling thread.

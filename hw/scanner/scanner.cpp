@@ -1,6 +1,7 @@
 // The virtual structured-light scanner: ray casting on the subject's level set, per-head range
 // images, triangulation, registration errors, noise, outliers, markers and floor.
 #include "hw/scanner/scanner.h"
+#include "geometry/constants.h"
 #include "geometry/mesh_topology.h"
 
 #include <openvdb/math/Ray.h>
@@ -22,7 +23,7 @@ namespace {
 using Vec3 = openvdb::Vec3d;
 using Ray = openvdb::math::Ray<double>;
 using Intersector = openvdb::tools::LevelSetRayIntersector<openvdb::FloatGrid>;
-constexpr double kPi = 3.14159265358979323846;
+using soma::geometry::kPi;
 
 /// Counter-based random numbers: every pixel has its own stream, so the scan is the same
 /// whatever the thread schedule. splitmix64 (Steele et al. 2014) as the mixing function.

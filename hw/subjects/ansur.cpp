@@ -1,5 +1,6 @@
 // Plausible subjects from the ANSUR II summary statistics (hw/subjects/ansur_table.cpp).
 #include "hw/subjects/ansur.h"
+#include "geometry/constants.h"
 
 #include <algorithm>
 #include <cmath>
@@ -29,7 +30,7 @@ BodyParameters fromColumns(Sex sex, const Row& mm) {
 double standardNormal(std::mt19937_64& engine) {
     auto uniform = [&] { return (static_cast<double>(engine() >> 11) + 0.5) * 0x1.0p-53; };
     double u1 = uniform(), u2 = uniform();
-    return std::sqrt(-2 * std::log(u1)) * std::cos(2 * 3.14159265358979323846 * u2);
+    return std::sqrt(-2 * std::log(u1)) * std::cos(2 * geometry::kPi * u2);
 }
 
 /// Lower Cholesky factor of a correlation matrix (positive definite: it comes from data).

@@ -1,6 +1,7 @@
 // The built-in body's implicit shape: proportions, posture, girth calibration and landmarks.
 // Proportions are ANSUR II means divided by stature (scripts/ansur_stats.py prints the columns).
 #include "hw/subjects/body.h"
+#include "geometry/constants.h"
 
 #include "geometry/hull2d.h"
 #include "hw/subjects/sdf_primitives.h"
@@ -17,7 +18,7 @@ using sdf::Vec3;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using soma::geometry::kPi;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 double deg(double d) { return d * kPi / 180.0; }
 

@@ -1,5 +1,6 @@
 // MakeHuman's default rig: parsing, joint positions, posing by joint rotations, linear blend skinning.
 #include "hw/subjects/makehuman_rig.h"
+#include "geometry/constants.h"
 
 #include <nlohmann/json.hpp>
 
@@ -15,7 +16,7 @@ namespace {
 
 using Json = nlohmann::json;
 using Vec3 = Eigen::Vector3d;
-constexpr double kPi = 3.14159265358979323846;
+using soma::geometry::kPi;
 
 double rad(double deg) { return deg * kPi / 180; }
 

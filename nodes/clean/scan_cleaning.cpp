@@ -1,4 +1,5 @@
 #include "nodes/clean/scan_cleaning.h"
+#include "geometry/constants.h"
 #include "nodes/clean/orientation.h"
 
 #include "io/mesh_io.h"
@@ -23,7 +24,7 @@ namespace soma::clean {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using soma::geometry::kPi;
 
 double length(const io::Vec3f& a, const io::Vec3f& b) {
     double dx = double(a[0]) - b[0], dy = double(a[1]) - b[1], dz = double(a[2]) - b[2];

@@ -12,8 +12,10 @@
 /// fills at least 90% of it), and a tape that fits its own section's diameters (2 x the larger one at
 /// least, pi x the section's diagonal at most: true of every convex section).
 
+#include "nodes/measure/standard_measures.h"
 #include "nodes/measure/trunk_profile.h"
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -28,5 +30,20 @@ struct Implausible {
 /// @param stature    m, floor to vertex
 /// @param bodyVolume m^3, of the closed body
 std::vector<Implausible> implausibleValues(const TrunkDescriptors& d, const TrunkProfile& profile, double stature, double bodyVolume);
+
+/// @brief measure.standard's checks on Table 1 values: each value / stature against the range
+/// of 6,068 ANSUR II soldiers' matching measurement (p0.05-p99.95, widened by 15% or more where
+/// the survey's definition differs; scripts/plausibility_ranges.py: each flags 0.00% of them);
+/// within the body, orders that no ANSUR II soldier breaks (wrist under forearm and neck, ankle
+/// under calf, calf and mid-thigh under hip, neck under chest, twice the chest breadth under the
+/// chest girth, iliospinale above trochanterion above tibiale), lengths that add up (the arm's
+/// three segments against the stature, the leg's segments against the heights), and a girth
+/// that fits its own section (2 x its diameter to pi x it, at least pi x its width).
+/// Missing values (NaN) are skipped. Humerus, wrist and knee breadths have no survey range.
+/// @param values  m, by Table 1 id (Definition::id)
+/// @param hulls   each girth's section hull (m, in order around it), by id
+/// @param stature m, floor to vertex
+std::vector<Implausible> implausibleTable1(const std::map<std::string, double>& values,
+                                           const std::map<std::string, std::vector<Point>>& hulls, double stature);
 
 } // namespace soma::measure

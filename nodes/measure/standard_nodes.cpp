@@ -1,6 +1,7 @@
 // measure.standard: the thesis's Table 1 measurements from landmarks on a labelled mesh.
 #include "graph/node.h"
 #include "graph/registry.h"
+#include "nodes/measure/plausibility.h"
 #include "nodes/measure/standard_measures.h"
 #include "nodes/values/document_value.h"
 #include "nodes/values/landmarks_value.h"
@@ -68,7 +69,7 @@ std::string joined(const std::vector<std::string>& v) {
 
 void declareStandard(NodeBuilder& b) {
     b.doc("The thesis's Table 1 anthropometric measurements (girths as a tape, heights, lengths, breadths) from named landmarks on a body-part-labelled mesh.")
-        .version(4) // 2: trunk sections keep every trunk cluster; 3: surface lengths, bridged-length QC; 4: hole_model
+        .version(5) // 5: implausible values flagged in qc and the row's `implausible` column (docs/CHANGES.md)
         .compute([](ComputeContext& ctx) {
             const io::Mesh& mesh = ctx.input<MeshValue>("mesh")->mesh();
             std::map<std::string, measure::Point> lm;
@@ -83,6 +84,8 @@ void declareStandard(NodeBuilder& b) {
             std::vector<std::string> ids, names, groups, used, status, qc;
             std::vector<double> values, gaps, bridged, allowed, refit;
             nlohmann::json geometry = nlohmann::json::object();
+            std::map<std::string, double> measured;
+            std::map<std::string, std::vector<measure::Point>> hulls;
             const std::vector<const measure::Definition*> wanted = selected(ctx.params().text("measurements"));
             for (const measure::Definition* d : wanted) {
                 ctx.progress(double(ids.size()) / wanted.size(), d->id);
@@ -97,7 +100,20 @@ void declareStandard(NodeBuilder& b) {
                                    {"shape", shapeOf(*d)}, {"longest_span_mm", r.bridgedGap * 1e3},
                                    {"bridged_length_mm", r.bridgedLength * 1e3}, {"qc", qc.back()},
                                    {"refit_shift_mm", r.refitShift * 1e3}};
+                measured[d->id] = r.value;
+                if (shapeOf(*d) == "hull") hulls[d->id] = r.geometry;
             }
+            // The floor is at z = 0 (the input's frame): the highest point is the stature.
+            double stature = 0;
+            for (const io::Vec3f& p : mesh.positions) stature = std::max(stature, double(p[2]));
+            std::vector<std::string> implausible;
+            for (const measure::Implausible& bad : measure::implausibleTable1(measured, hulls, stature)) {
+                const std::size_t i = std::size_t(std::find(ids.begin(), ids.end(), bad.measure) - ids.begin());
+                qc[i] = (qc[i].rfind("implausible: ", 0) == 0 ? qc[i] + "; " : "implausible: ") + bad.reason;
+                geometry[bad.measure]["qc"] = qc[i];
+                if (std::find(implausible.begin(), implausible.end(), bad.measure) == implausible.end()) implausible.push_back(bad.measure);
+            }
+            row.addText("implausible", {joined(implausible)});
             details.addText("id", ids).addText("table1", names).addText("group", groups).addNumbers("value", "mm", values)
                 .addText("landmarks", used).addText("status", status).addNumbers("longest_span", "mm", gaps)
                 .addNumbers("allowable_error", "mm", allowed).addNumbers("bridged_length", "mm", bridged).addText("qc", qc)
@@ -110,9 +126,12 @@ void declareStandard(NodeBuilder& b) {
     b.input("landmarks", "Landmarks").doc("named landmarks (truth, landmarks.label or landmarks.file)");
     std::vector<std::string> measured = {"subject"};
     for (const measure::Definition& d : measure::table1Definitions()) measured.push_back(d.id);
-    b.output("table", "Table").doc("one row: subject, then one column per measurement in mm (empty when missing)").summary(measured);
+    measured.push_back("implausible");
+    b.output("table", "Table").doc("one row: subject, then one column per measurement in mm (empty when missing), then `implausible`: the ids "
+                                  "whose value no adult has or that contradicts the body's other values (details' qc says why)").summary(measured);
     b.output("details", "Table").doc("one row per measurement: id, Table 1 name, value, landmarks used, status or reason, longest hull span, ISO 20685-1 allowable error, "
-                                    "bridged length (section or path over hole filling or across holes), QC flag (ok, bridged) and refit shift (hole_model ellipse: "
+                                    "bridged length (section or path over hole filling or across holes), QC flag (ok, bridged, or implausible: the reasons, "
+                                    "nodes/measure/plausibility.h) and refit shift (hole_model ellipse: "
                                     "the largest move of a filled section point onto the fitted ellipse)");
     b.output("geometry", "Document").doc("JSON text (a .txt Document: the type has no json format): per measurement the section hull, the surface path or the end points (m), "
                                         "with its QC flag and bridged length, for display");

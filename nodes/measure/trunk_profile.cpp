@@ -1,4 +1,5 @@
 #include "nodes/measure/trunk_profile.h"
+#include "geometry/constants.h"
 
 #include "geometry/hull2d.h"
 
@@ -19,7 +20,7 @@ using segment::Vec3;
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kPi = 3.14159265358979323846;
+using soma::geometry::kPi;
 
 /// The trunk's share of one section: trunk-labelled points of every loop, each loop's run of
 /// them closed by a chord where an arm or the neck was cut away. The hip tape also spans the

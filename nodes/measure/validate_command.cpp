@@ -63,11 +63,17 @@ std::vector<graph::Override> overridesFor(const measure::CohortSubject& s, const
     return list;
 }
 
-/// id -> (value mm, status) from a measure.standard details table.
-std::map<std::string, std::pair<double, std::string>> byId(const Table& details) {
-    std::map<std::string, std::pair<double, std::string>> out;
+struct DetailRow {
+    double value = NAN; ///< mm
+    std::string status, qc;
+};
+
+/// id -> its row of a measure.standard details table.
+std::map<std::string, DetailRow> byId(const Table& details) {
+    std::map<std::string, DetailRow> out;
     const auto& ids = details.text("id");
-    for (std::size_t i = 0; i < ids.size(); ++i) out[ids[i]] = {details.numbers("value")[i], details.text("status")[i]};
+    for (std::size_t i = 0; i < ids.size(); ++i)
+        out[ids[i]] = {details.numbers("value")[i], details.text("status")[i], details.has("qc") ? details.text("qc")[i] : ""};
     return out;
 }
 
@@ -93,16 +99,16 @@ const Table* tableOf(const graph::RunResult& r, const std::string& port) {
 std::vector<measure::PairedMeasurement> pairsOf(const std::string& subject, const graph::RunResult& r) {
     std::vector<measure::PairedMeasurement> pairs;
     const Table *truth = tableOf(r, "truth.details"), *scan = tableOf(r, "measured.details");
-    std::map<std::string, std::pair<double, std::string>> t, s;
+    std::map<std::string, DetailRow> t, s;
     if (r.ok && truth && scan) t = byId(*truth), s = byId(*scan);
     for (const measure::Definition& d : measure::table1Definitions()) {
-        measure::PairedMeasurement p{subject, d.id, NAN, NAN, {}};
+        measure::PairedMeasurement p{subject, d.id, NAN, NAN, {}, {}, {}};
         if (!r.ok) p.missingReason = "pipeline failed: " + r.error;
         else if (!t.count(d.id) || !s.count(d.id)) p.missingReason = "not in the pipeline's details tables";
         else {
-            p.truthMm = t[d.id].first, p.scanMm = s[d.id].first;
-            if (t[d.id].second != "measured") p.missingReason = "truth: " + scanReason(t[d.id].second, nullptr);
-            else if (s[d.id].second != "measured") p.missingReason = "scan: " + scanReason(s[d.id].second, tableOf(r, "named.report"));
+            p.truthMm = t[d.id].value, p.scanMm = s[d.id].value, p.truthQc = t[d.id].qc, p.scanQc = s[d.id].qc;
+            if (t[d.id].status != "measured") p.missingReason = "truth: " + scanReason(t[d.id].status, nullptr);
+            else if (s[d.id].status != "measured") p.missingReason = "scan: " + scanReason(s[d.id].status, tableOf(r, "named.report"));
         }
         pairs.push_back(std::move(p));
     }

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -117,11 +118,12 @@ CohortAgreement cohortAgreement(const std::vector<Definition>& definitions, cons
 
 void writePairsCsv(const std::filesystem::path& file, const std::vector<PairedMeasurement>& pairs) {
     std::ofstream out = openForWriting(file);
-    out << "subject,measurement,truth [mm],scan [mm],difference [mm],status\n";
+    out << "subject,measurement,truth [mm],scan [mm],difference [mm],status,truth qc,scan qc\n";
     for (const PairedMeasurement& p : pairs) {
         double difference = p.measured() ? p.scanMm - p.truthMm : NAN;
         out << quoted(p.subject) << ',' << quoted(p.id) << ',' << number(p.truthMm, 6) << ',' << number(p.scanMm, 6) << ','
-            << number(difference, 6) << ',' << quoted(p.measured() ? "measured" : "missing: " + p.missingReason) << '\n';
+            << number(difference, 6) << ',' << quoted(p.measured() ? "measured" : "missing: " + p.missingReason) << ','
+            << quoted(p.truthQc) << ',' << quoted(p.scanQc) << '\n';
     }
     if (!out) throw std::runtime_error(file.string() + ": write failed");
 }
@@ -195,6 +197,37 @@ std::string worstSection(const CohortAgreement& a, const std::vector<PairedMeasu
 
 } // namespace
 
+/// measure.standard's plausibility flags on both sides. On the truth side every flag is a false
+/// alarm (the source body is measured exactly); on the scan side a flag is false when the value
+/// is within its allowable error of the truth.
+std::string implausibleSection(const CohortAgreement& a, const std::vector<PairedMeasurement>& pairs) {
+    std::map<std::string, double> allowable;
+    for (const MeasurementAgreement& m : a.measurements) allowable[m.id] = m.allowableMm;
+    std::size_t values = 0, truthFlags = 0, scanFlags = 0, scanFalse = 0;
+    std::set<std::string> subjects, flaggedSubjects;
+    std::string lines;
+    for (const PairedMeasurement& p : pairs) {
+        subjects.insert(p.subject);
+        if (!p.measured()) continue;
+        ++values;
+        const bool truthBad = p.truthQc.rfind("implausible", 0) == 0, scanBad = p.scanQc.rfind("implausible", 0) == 0;
+        truthFlags += truthBad, scanFlags += scanBad;
+        const bool close = std::abs(p.scanMm - p.truthMm) <= allowable[p.id];
+        scanFalse += scanBad && close;
+        if (truthBad || scanBad) {
+            flaggedSubjects.insert(p.subject);
+            lines += fmt::format("| {} | {} | {:.1f} | {:.1f} | {} | {} |\n", p.subject, p.id, p.truthMm, p.scanMm, truthBad ? p.truthQc : "",
+                                 scanBad ? p.scanQc : "");
+        }
+    }
+    std::string s = fmt::format("{} measured values of {} subjects: {} flagged on the truth side (each a false alarm), {} on the scan side, of "
+                                "which {} within the allowable error of the truth (false alarms); {} subject{} with a flag.\n",
+                                values, subjects.size(), truthFlags, scanFlags, scanFalse, flaggedSubjects.size(),
+                                flaggedSubjects.size() == 1 ? "" : "s");
+    if (!lines.empty()) s += "\n| subject | measurement | truth mm | scan mm | truth qc | scan qc |\n|---|---|---|---|---|---|\n" + lines;
+    return s;
+}
+
 std::string markdownReport(const CohortAgreement& a, const std::vector<PairedMeasurement>& pairs, const RunDescription& run,
                            const std::map<std::string, std::string>& plots) {
     std::ostringstream s;
@@ -213,7 +246,8 @@ std::string markdownReport(const CohortAgreement& a, const std::vector<PairedMea
       << "Differences are scan - truth. The 95% interval is the mean difference -+ t(0.975, n-1) SD / sqrt(n); ISO 20685-1 "
          "accepts a measurement when it lies within the maximum allowable error.\n\n"
       << agreementTable(a) << "\n## Largest differences of the failing measurements\n\n" << worstSection(a, pairs, run)
-      << "\n## Missing measurements\n\n" << missingSection(a) << "\n## Settings and runtime\n\n"
+      << "\n## Missing measurements\n\n" << missingSection(a) << "\n## Implausible values\n\n" << implausibleSection(a, pairs)
+      << "\n## Settings and runtime\n\n"
       << run.settings << "\n\n" << fmt::format("Total wall time {:.0f} s. Rerun: `{}`\n\n", run.totalSeconds, run.command)
       << cohortSection(run) << "\n## Bland-Altman plots\n\n";
     for (const MeasurementAgreement& m : a.measurements) {

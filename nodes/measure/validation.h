@@ -38,6 +38,8 @@ struct PairedMeasurement {
     std::string subject, id;
     double truthMm = 0, scanMm = 0;
     std::string missingReason; ///< "" when both were measured
+    /// measure.standard's qc of each side ("ok", "bridged", "implausible: ..."; "" when absent)
+    std::string truthQc, scanQc;
     bool measured() const { return missingReason.empty(); }
 };
 

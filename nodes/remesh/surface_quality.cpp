@@ -1,4 +1,5 @@
 #include "nodes/remesh/surface_quality.h"
+#include "geometry/constants.h"
 
 #include "geometry/mesh_geometry.h"
 #include "geometry/surface_distance.h"
@@ -21,7 +22,7 @@ double angleAt(const io::Vec3f& a, const io::Vec3f& b, const io::Vec3f& c) {
     double dot = u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
     double nu = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]), nv = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
     if (!(nu > 0 && nv > 0)) return 0;
-    return std::acos(std::clamp(dot / (nu * nv), -1.0, 1.0)) * 180 / 3.14159265358979323846;
+    return std::acos(std::clamp(dot / (nu * nv), -1.0, 1.0)) * 180 / geometry::kPi;
 }
 
 double radiusRatio(const io::Vec3f& a, const io::Vec3f& b, const io::Vec3f& c) {

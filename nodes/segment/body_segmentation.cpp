@@ -1,4 +1,5 @@
 #include "nodes/segment/body_segmentation.h"
+#include "geometry/constants.h"
 #include "io/mesh_scalars.h"
 #include "geometry/mesh_topology.h"
 
@@ -1031,7 +1032,7 @@ void Segmenter::checkPlausibility() {
     fraction(std::min(axilla_[0].z(), axilla_[1].z()), 0.62, 0.85, "axilla");
     double w = halfWidth_ / height_;
     if (w < 0.05 || w > 0.15) issue(fmt::format("trunk half width {:.0f}% of the height, outside 5-15%", 100 * w));
-    double tilt = std::acos(std::clamp(out_.frame.axis.z(), -1.0, 1.0)) * 180 / 3.14159265358979;
+    double tilt = std::acos(std::clamp(out_.frame.axis.z(), -1.0, 1.0)) * 180 / geometry::kPi;
     if (tilt > 20) issue(fmt::format("trunk axis {:.0f} degrees from vertical", tilt));
     out_.reliable = out_.issues.empty();
 }

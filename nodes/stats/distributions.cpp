@@ -1,4 +1,5 @@
 #include "nodes/stats/distributions.h"
+#include "geometry/constants.h"
 
 #include "nodes/stats/stats_error.h"
 
@@ -18,7 +19,7 @@ namespace bm = boost::math;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using soma::geometry::kPi;
 
 void requirePositive(double df, const char* what)
 {

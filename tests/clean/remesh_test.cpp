@@ -1,6 +1,7 @@
 // remesh.poisson and remesh.vdb: closed, manifold, self-intersection-free output with the
 // `measured` flag, accuracy against the known truth, the shared interface, and bad input.
 #include "synthetic_scan.h"
+#include "geometry/constants.h"
 
 #include "graph/registry.h"
 #include "hw/phantoms.h"
@@ -320,7 +321,7 @@ TEST(RemeshContour, AGapThinnerThanACoarseCellStillClosesTheSurface) {
     // Enclosed volume against the ball less the slab, pi (r^2 x - x^3 / 3) between its planes:
     // within 3% (a 4 mm voxel rounds the slab's 6 mm and the ball's edge).
     const double volume = stats.volume;
-    const double kPi = 3.14159265358979323846;
+    using soma::geometry::kPi;
     auto slice = [&](double x) { return kPi * (r * r * x - x * x * x / 3); };
     const double truth = 4 * kPi * r * r * r / 3 - (slice(gapHi) - slice(gapLo));
     std::cout << "volume " << std::abs(volume) * 1e6 << " cm^3 against " << truth * 1e6 << " cm^3\n";

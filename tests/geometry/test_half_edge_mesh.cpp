@@ -2,6 +2,7 @@
 // construction: a square sheet with a square hole, a tube, an octahedron, a fin, a bow tie, a
 // sphere.
 #include "geometry/half_edge_mesh.h"
+#include "geometry/constants.h"
 #include "geometry/mesh_topology.h"
 
 #include <gtest/gtest.h>
@@ -16,7 +17,7 @@ using soma::geometry::BoundaryLoop;
 using soma::geometry::HalfEdgeMesh;
 using soma::io::Mesh;
 
-constexpr double kPi = 3.14159265358979323846;
+using soma::geometry::kPi;
 
 // An n x n grid of square cells of side h in the plane z = 0, two triangles per cell, without
 // the cells whose indices satisfy `skip(i, j)`.

@@ -1,6 +1,7 @@
 // MakeHuman posed by linear blend skinning with the default rig (needs ../shared/data; skips
 // with a message when it is absent).
 #include "hw/scanner/scanner.h"
+#include "geometry/constants.h"
 #include "hw/subjects/body.h"
 #include "hw/subjects/mesh_subjects.h"
 #include "geometry/proximity.h"
@@ -30,7 +31,7 @@ const MakeHumanBody& body() {
     return b;
 }
 
-constexpr double kPi = 3.14159265358979323846;
+using soma::geometry::kPi;
 
 double surfaceArea(const soma::io::Mesh& m) {
     double area = 0;

@@ -2,6 +2,7 @@
 // cylinder (a straight line once unrolled), the thesis's jumps across a hole, and the QC length
 // of sections and paths over hole filling.
 #include "hw/phantoms.h"
+#include "geometry/constants.h"
 #include "hw/subjects/body.h"
 #include "nodes/measure/geodesic_length.h"
 #include "nodes/measure/standard_measures.h"
@@ -18,7 +19,7 @@ using measure::Point;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using soma::geometry::kPi;
 
 /// An open prism of `segments` sides (radius r to its vertices) and `rows` rows, z in [0, height];
 /// faces whose centre lies in the (angle, z) window `hole` are left out.

@@ -31,7 +31,7 @@ measure::Definition definition(const std::string& id, double allowableM) {
 std::vector<measure::PairedMeasurement> pairsWithDifferences(const std::string& id, const std::vector<double>& differences) {
     std::vector<measure::PairedMeasurement> pairs;
     for (std::size_t i = 0; i < differences.size(); ++i)
-        pairs.push_back({"s" + std::to_string(i), id, 500.0 + 10 * double(i), 500.0 + 10 * double(i) + differences[i], {}});
+        pairs.push_back({"s" + std::to_string(i), id, 500.0 + 10 * double(i), 500.0 + 10 * double(i) + differences[i], {}, {}, {}});
     return pairs;
 }
 
@@ -62,10 +62,10 @@ TEST(ValidationAgreement, StatisticsMatchAHandComputation) {
 
 TEST(ValidationAgreement, MissingCellsAreCountedByReasonNotDropped) {
     std::vector<measure::PairedMeasurement> pairs = pairsWithDifferences("m", {-1, 1, -2});
-    pairs.push_back({"s3", "m", 510, NAN, "scan: landmark 'crotch' not provided"});
-    pairs.push_back({"s4", "m", 510, NAN, "scan: landmark 'crotch' not provided"});
-    pairs.push_back({"s5", "m", NAN, NAN, "pipeline failed: remesh: no points"});
-    pairs.push_back({"s0", "other", 1, 2, {}});
+    pairs.push_back({"s3", "m", 510, NAN, "scan: landmark 'crotch' not provided", {}, {}});
+    pairs.push_back({"s4", "m", 510, NAN, "scan: landmark 'crotch' not provided", {}, {}});
+    pairs.push_back({"s5", "m", NAN, NAN, "pipeline failed: remesh: no points", {}, {}});
+    pairs.push_back({"s0", "other", 1, 2, {}, {}, {}});
     measure::CohortAgreement c = measure::cohortAgreement({definition("m", 0.004), definition("never", 0.004)}, pairs);
     const measure::MeasurementAgreement& m = c.measurements[0];
     EXPECT_EQ(m.n, 3u);

@@ -1,6 +1,7 @@
 // MakeHuman bodies from thin to obese (truth labels from the rig's skinning weights) and SMPL
 // bodies: labels, trunk axis and the circumference profile against the true segmentation.
 #include "support.h"
+#include "geometry/constants.h"
 
 #include "hw/subjects/mesh_subjects.h"
 #include "nodes/measure/trunk_profile.h"
@@ -17,7 +18,7 @@ using namespace soma;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using soma::geometry::kPi;
 
 struct Subject {
     const char* name;

@@ -1,6 +1,7 @@
 // The analytic humanoid: segmentation against its construction labels, and every trunk
 // descriptor against the closed-form profile of its lofted-ellipse trunk.
 #include "hw/humanoid_phantom.h"
+#include "geometry/constants.h"
 #include "nodes/measure/trunk_profile.h"
 #include "nodes/segment/body_segmentation.h"
 
@@ -12,7 +13,7 @@ using namespace soma;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using soma::geometry::kPi;
 
 /// The phantom's trunk profile from its formulas, sampled 50 times finer than the mesh test.
 measure::TrunkProfile closedFormProfile(const hw::HumanoidPhantom& ph, double step) {

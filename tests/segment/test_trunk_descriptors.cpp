@@ -2,6 +2,7 @@
 // the hip, the waist and the min/max ratios are taken when the profile's lower end is the
 // crotch's fork, not the trunk's shape.
 #include "nodes/measure/trunk_profile.h"
+#include "geometry/constants.h"
 
 #include <gtest/gtest.h>
 
@@ -15,7 +16,7 @@ namespace {
 /// Slices every 5 mm from the crotch to 0.6 m, axilla at 0.45 m; `circ(s)` is the trunk's own
 /// tape, `hip(s)` the tape around trunk and legs. Areas follow the trunk tape (a circle's).
 measure::TrunkProfile profile(const std::function<double(double)>& circ, const std::function<double(double)>& hip) {
-    constexpr double kPi = 3.14159265358979323846;
+    using soma::geometry::kPi;
     measure::TrunkProfile p;
     p.step = 0.005, p.axilla = 0.45;
     for (int k = 0; (k + 0.5) * p.step < 0.6; ++k) {
@@ -78,7 +79,7 @@ namespace {
 /// from z0 to z1, capped; vertex labels from `label(x, z)`.
 void addTube(io::Mesh& mesh, double cx, double r, double z0, double z1, int segments,
              const std::function<std::int32_t(double, double)>& label) {
-    constexpr double kPi = 3.14159265358979323846;
+    using soma::geometry::kPi;
     const int rings = int(std::lround((z1 - z0) / 0.01));
     const std::uint32_t base = std::uint32_t(mesh.positions.size());
     auto add = [&](double x, double y, double z) {
@@ -108,7 +109,7 @@ void addTube(io::Mesh& mesh, double cx, double r, double z0, double z1, int segm
 // the trunk loop's leg side but not the other loop: below the groin line it is the whole
 // polygon's perimeter; the trunk's own tape is the hull of its trunk points, cut by a chord.
 TEST(TrunkProfile, HipTapeSpansTheLegSidesOfTheTrunksLoopButNoLoopOfTheirOwn) {
-    constexpr double kPi = 3.14159265358979323846;
+    using soma::geometry::kPi;
     const double r = 0.15;
     const int segments = 64;
     io::Mesh mesh;
