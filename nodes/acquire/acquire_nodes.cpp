@@ -100,7 +100,7 @@ VirtualScanRequest requestFrom(const graph::Params& p) {
 
 void declareVirtual(NodeBuilder& b) {
     b.doc("Scans a virtual subject with the virtual multi-head structured-light scanner; outputs the scan and the ground truth.")
-        .version(7) // 2: makehuman posed by its rig and labelled from its weights; scanner defects
+        .version(7) // history: docs/CHANGES.md
                     // 3: trunk landmarks (acromia, axillae, nipples, crotch) on makehuman/smpl; smpl arm labels above 0.65 H
                     // 4: navel, cervicale, glabella on makehuman/smpl; makehuman hands and legs overlap 2 mm at most
                     // 5: built-in body: glabella, dactylia, iliospinalia, iliocristalia, pternia, akropodia (painted too);

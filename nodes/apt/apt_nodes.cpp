@@ -116,7 +116,7 @@ void declareCommon(NodeBuilder& b) {
 
 void declareSingle(NodeBuilder& b) {
     b.doc("Area Projection Transform at one radius (eqs. 1, 3): MAPT = 1 at the centre of a sphere of that radius.")
-        .version(4) // 4: the Fourier route of a FloatGrid in single precision, values under 1e-6 of the largest inactive
+        .version(4) // 4: the Fourier route of a FloatGrid in single precision; history: docs/CHANGES.md
         .compute([](ComputeContext& ctx) {
             ctx.progress(0.0, "sampling");
             Prepared p = prepare(ctx);

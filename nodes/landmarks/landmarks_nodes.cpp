@@ -143,7 +143,7 @@ void declareLabel(NodeBuilder& b) {
     b.doc("Names markers by the nearest expected landmark position (truth or a template on the body), with a confidence; "
           "landmarks no marker gives may come from automatic ones (segment.body's crotch, axillae, head top as the vertex), "
           "and dactylia from the segmented body.")
-        .version(3) // 3: dactylia from the optional segmented body; the built-in body's new landmarks
+        .version(3) // 3: dactylia from the optional segmented body; history: docs/CHANGES.md
         .compute([](ComputeContext& ctx) {
             auto markers = ctx.input<LandmarksValue>("markers");
             std::vector<std::array<double, 3>> positions;

@@ -76,7 +76,7 @@ void runGuarded(Fn&& fn) {
 
 void declarePoisson(NodeBuilder& b) {
     b.doc("Watertight surface by Poisson reconstruction (CGAL), contoured on a sparse OpenVDB band; unsupported pieces trimmed.")
-        .version(10) // 10: fills beyond their hole's reach fail (balloons), quality output (docs/CHANGES.md); 2: conjugate gradients and contouring on all threads (another, fixed, summation order); 3: the contouring's split fixed (bit-reproducible); 4: pieces under two voxels across trimmed; 6 (5 was an uncommitted experiment's): vertices moved onto the zero level (zero_steps); 7: the Poisson system assembled on all threads (the same function up to rounding: the default job moves under 0.001 mm), radius_edge_ratio; 8: the contouring band grows around open edges until the surface closes (a thin gap between touching thighs left the band and the whole surface was dropped); 9: cells of equal quality refined in the order they were found, not in one set by their addresses (reproducible: the default job gave two surfaces micrometres apart)
+        .version(10) // 10: fills beyond their hole's reach fail (balloons), quality output; history: docs/CHANGES.md
         .compute([](ComputeContext& ctx) {
             const graph::Params& p = ctx.params();
             remesh::PoissonRemeshOptions o;
@@ -115,7 +115,7 @@ void declarePoisson(NodeBuilder& b) {
 void declareVdb(NodeBuilder& b) {
     b.doc("Watertight surface by morphological closing on OpenVDB: scan to distance field, dilate by hole_size/2, keep the "
           "outer boundary, erode back, volumeToMesh.")
-        .version(4) // 4: fills beyond their hole's reach fail, quality output (docs/CHANGES.md); 2: pieces under two voxels across trimmed; 3: such blobs no longer taken for a hole left open (the peers' denser MakeHuman scan was refused)
+        .version(4) // 4: fills beyond their hole's reach fail, quality output; history: docs/CHANGES.md
         .compute([](ComputeContext& ctx) {
             const graph::Params& p = ctx.params();
             remesh::VdbRemeshOptions o;

@@ -50,7 +50,7 @@ void declareJmaptSkeleton(graph::NodeBuilder& b) {
     b.doc("Curve skeleton from the area projection transform: centerlines of the MAPT's tubular parts (Frangi "
           "vesselness over its scales) joined into one tree by minimal paths under (JMAPT mapped to [floor, 1])^2, "
           "then TEASAR branches to what lies over two tube radii from it (head, hands, feet); node scalar `radius` (m).")
-        .version(3) // 2: its MAPT in single precision on the Fourier route (apt.* 4); 3: voxel 1 cm, radii from 2 cm (were 1.5 and 3 cm)
+        .version(3) // 3: voxel 1 cm, radii from 2 cm; history: docs/CHANGES.md
         .interface("skeleton")
         .compute([](ComputeContext& ctx) {
             const io::Mesh& mesh = ctx.input<MeshValue>("mesh")->mesh();
