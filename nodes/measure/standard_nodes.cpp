@@ -101,7 +101,8 @@ void declareStandard(NodeBuilder& b) {
                                    {"bridged_length_mm", r.bridgedLength * 1e3}, {"qc", qc.back()},
                                    {"refit_shift_mm", r.refitShift * 1e3}};
                 measured[d->id] = r.value;
-                if (shapeOf(*d) == "hull") hulls[d->id] = r.geometry;
+                if (d->kind == measure::Kind::Girth || d->kind == measure::Kind::MinGirth || d->kind == measure::Kind::MaxGirth)
+                    hulls[d->id] = r.geometry; // a section breadth's hull is no tape's
             }
             // The floor is at z = 0 (the input's frame): the highest point is the stature.
             double stature = 0;

@@ -166,6 +166,8 @@ TEST(ValidationHarness, ScanThatIsTheTruthAgreesExactly) {
         }
         ++measured;
         EXPECT_EQ(p.scanMm, p.truthMm) << p.subject << " " << p.id;
+        // A built-in body's own source surface is a plausible adult's (measure.standard's checks).
+        EXPECT_EQ(p.truthQc.find("implausible"), std::string::npos) << p.subject << " " << p.id << ": " << p.truthQc;
     }
     EXPECT_EQ(measured, 3 * measure::table1Definitions().size()); // the built-in body has every landmark Table 1 uses
     EXPECT_EQ(run.agreement.passing, measure::table1Definitions().size());
