@@ -1,5 +1,6 @@
 #include "hw/humanoid_phantom.h"
 #include "geometry/constants.h"
+#include "io/body_parts.h"
 
 #include <algorithm>
 #include <cmath>
@@ -10,8 +11,10 @@ namespace soma::hw {
 namespace {
 
 using soma::geometry::kPi;
-// hw::BodyPart numbers (hw/subjects/subject.h); kept as plain ints so hw's phantoms need no OpenVDB.
-constexpr std::int32_t kHead = 1, kTrunk = 2, kArmLeft = 3, kArmRight = 4, kLegLeft = 5, kLegRight = 6;
+// io/body_parts.h's numbers as the plain ints the label arrays hold.
+constexpr std::int32_t kHead = std::int32_t(io::BodyPart::Head), kTrunk = std::int32_t(io::BodyPart::Trunk),
+                       kArmLeft = std::int32_t(io::BodyPart::ArmLeft), kArmRight = std::int32_t(io::BodyPart::ArmRight),
+                       kLegLeft = std::int32_t(io::BodyPart::LegLeft), kLegRight = std::int32_t(io::BodyPart::LegRight);
 
 struct Ring {
     double cx, cy, z, a, b; ///< centre, height, semi-axes along x and y (m)

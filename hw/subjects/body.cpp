@@ -914,18 +914,6 @@ Pose posePreset(const std::string& name) {
     throw std::invalid_argument("unknown pose '" + name + "' (poses: " + known + ")");
 }
 
-const char* bodyPartName(BodyPart part) {
-    switch (part) {
-    case BodyPart::Head: return "head";
-    case BodyPart::Trunk: return "trunk";
-    case BodyPart::ArmLeft: return "arm_left";
-    case BodyPart::ArmRight: return "arm_right";
-    case BodyPart::LegLeft: return "leg_left";
-    case BodyPart::LegRight: return "leg_right";
-    default: return "unlabelled";
-    }
-}
-
 const Landmark* Subject::landmark(const std::string& name) const {
     for (const Landmark& l : landmarks)
         if (l.name == name) return &l;

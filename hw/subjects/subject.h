@@ -4,6 +4,7 @@
 /// body-part labels), named landmarks on its surface, its stature and exact measurements.
 
 #include "io/mesh.h"
+#include "io/body_parts.h"
 
 #include <openvdb/openvdb.h>
 
@@ -13,13 +14,10 @@
 
 namespace soma::hw {
 
-/// Per-vertex body-part labels, stored in io::Mesh::labels. Stable numbers: they go to files.
-/// The neck belongs to the head; hands to their arm, feet to their leg. Left and right are the
-/// subject's own: for the built-in body, which faces +y, left is -x; MakeHuman and SMPL bodies face -y,
-/// so their left is +x.
-enum class BodyPart : std::int32_t { Unlabelled = 0, Head = 1, Trunk = 2, ArmLeft = 3, ArmRight = 4, LegLeft = 5, LegRight = 6 };
-constexpr int kBodyPartCount = 7;
-const char* bodyPartName(BodyPart part); ///< "head", "trunk", "arm_left", ...
+/// Per-vertex body-part labels, stored in io::Mesh::labels (io/body_parts.h).
+using io::BodyPart;
+using io::bodyPartName;
+using io::kBodyPartCount;
 
 struct Landmark {
     std::string name;     ///< "vertex", "acromion_l", "crotch", ... (see docs/acquisition.md)

@@ -15,11 +15,6 @@
 
 namespace soma::segment {
 
-const char* partName(std::int32_t part) {
-    static const char* const names[] = {"unlabelled", "head", "trunk", "arm_left", "arm_right", "leg_left", "leg_right"};
-    return part >= 0 && part <= 6 ? names[part] : "unknown";
-}
-
 std::vector<double> labelAgreement(const std::vector<std::int32_t>& truth, const std::vector<std::int32_t>& labels) {
     std::vector<double> total(7, 0), right(7, 0), out(7, std::numeric_limits<double>::quiet_NaN());
     for (std::size_t i = 0; i < truth.size() && i < labels.size(); ++i)
@@ -976,7 +971,7 @@ void Segmenter::buildStickFigure() {
                 sum += toVec3(mesh_.positions[i]), ++count;
         end[l] = toVec3(mesh_.positions[farthest]);
         middle[l] = count ? Vec3(sum / count) : end[l];
-        if (far <= 0) issue(fmt::format("no {} found", partName(limbs[l])));
+        if (far <= 0) issue(fmt::format("no {} found", io::bodyPartName(limbs[l])));
     }
     const TrunkFrame& f = out_.frame;
     auto add = [&](const std::string& name, const Vec3& p) { return g.addNode(toVec3f(p), name); };

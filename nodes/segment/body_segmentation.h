@@ -16,6 +16,7 @@
 ///   the rest shared among arms and legs by geodesic distance from seeds at their roots.
 
 #include "io/mesh.h"
+#include "io/body_parts.h"
 #include "nodes/segment/sections.h"
 #include "nodes/values/graph_value.h"
 
@@ -28,9 +29,13 @@
 
 namespace soma::segment {
 
-/// hw::BodyPart numbers (hw/subjects/subject.h), repeated so this header needs no OpenVDB.
-enum Part : std::int32_t { kUnlabelled = 0, kHead = 1, kTrunk = 2, kArmLeft = 3, kArmRight = 4, kLegLeft = 5, kLegRight = 6 };
-const char* partName(std::int32_t part);
+/// io/body_parts.h's numbers as the plain ints the label arrays hold (names: io::bodyPartName).
+enum Part : std::int32_t {
+    kUnlabelled = std::int32_t(io::BodyPart::Unlabelled), kHead = std::int32_t(io::BodyPart::Head),
+    kTrunk = std::int32_t(io::BodyPart::Trunk), kArmLeft = std::int32_t(io::BodyPart::ArmLeft),
+    kArmRight = std::int32_t(io::BodyPart::ArmRight), kLegLeft = std::int32_t(io::BodyPart::LegLeft),
+    kLegRight = std::int32_t(io::BodyPart::LegRight)
+};
 
 class SegmentationError : public std::runtime_error {
 public:

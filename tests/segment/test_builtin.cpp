@@ -47,7 +47,7 @@ TEST_P(BuiltinPose, LimbsAndTrunkAgreeWithTheBodysParts) {
         if (l.name == "crotch") truth = l.position.z();
     EXPECT_NEAR(ours, truth, 0.015);
     EXPECT_GE(agree[segment::kTrunk], 0.90);
-    for (int p = segment::kArmLeft; p <= segment::kLegRight; ++p) EXPECT_GE(agree[p], 0.85) << segment::partName(p);
+    for (int p = segment::kArmLeft; p <= segment::kLegRight; ++p) EXPECT_GE(agree[p], 0.85) << io::bodyPartName(p);
 }
 
 INSTANTIATE_TEST_SUITE_P(Poses, BuiltinPose, ::testing::Values("arms-relaxed", "arms-touching", "legs-touching"),
@@ -101,7 +101,7 @@ TEST(JoinedHands, ForearmsAndHandsInFrontOfTheTrunkGoToTheArms) {
                     agree[5], agree[6], int(body.reliable));
         EXPECT_TRUE(body.reliable) << preset;
         EXPECT_GE(agree[segment::kTrunk], 0.90) << preset;
-        for (int p = segment::kArmLeft; p <= segment::kLegRight; ++p) EXPECT_GE(agree[p], 0.85) << preset << " " << segment::partName(p);
+        for (int p = segment::kArmLeft; p <= segment::kLegRight; ++p) EXPECT_GE(agree[p], 0.85) << preset << " " << io::bodyPartName(p);
     }
 }
 

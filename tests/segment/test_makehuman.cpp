@@ -90,10 +90,10 @@ TEST_P(MakeHumanSubject, LabelsAxisAndCircumferenceAgreeWithTheRig) {
         for (std::size_t i = 0; i < mesh.positions.size(); ++i)
             if (mesh.labels[i] == segment::kTrunk && body.labels[i] != segment::kTrunk)
                 ++misses[{body.labels[i], int(mesh.positions[i][2] / body.frame.stature * 20)}];
-        for (auto& [key, n] : misses) std::printf("    trunk->%s at %d%%: %d\n", segment::partName(key.first), key.second * 5, n);
+        for (auto& [key, n] : misses) std::printf("    trunk->%s at %d%%: %d\n", io::bodyPartName(key.first), key.second * 5, n);
     }
     EXPECT_GE(agree[segment::kTrunk], GetParam().trunkAgreement);
-    for (int p = segment::kArmLeft; p <= segment::kLegRight; ++p) EXPECT_GE(agree[p], 0.90) << segment::partName(p);
+    for (int p = segment::kArmLeft; p <= segment::kLegRight; ++p) EXPECT_GE(agree[p], 0.90) << io::bodyPartName(p);
 
     // Trunk axis: the same definition (centroid line of the trunk's horizontal sections) on the
     // rig's own trunk labels; the rig's spine line (hip joints to neck joint) for reference.
@@ -127,7 +127,7 @@ TEST_P(MakeHumanSubject, LabelsAxisAndCircumferenceAgreeWithTheRig) {
         double z = body.frame.origin.z() + worstAt;
         for (std::size_t i = 0; i < mesh.positions.size(); ++i)
             if (std::abs(mesh.positions[i][2] - z) < 0.01 && mesh.labels[i] != body.labels[i]) ++pairs[{mesh.labels[i], body.labels[i]}];
-        for (auto& [k, n] : pairs) std::printf("    near worst: truth %s ours %s: %d\n", segment::partName(k.first), segment::partName(k.second), n);
+        for (auto& [k, n] : pairs) std::printf("    near worst: truth %s ours %s: %d\n", io::bodyPartName(k.first), io::bodyPartName(k.second), n);
     }
     EXPECT_GT(compared, 40u);
     EXPECT_LT(worst, GetParam().circumferenceTolerance);
@@ -160,7 +160,7 @@ TEST(SmplBody, TPoseArmsArePartedBelowTheArmpitWeb) {
         EXPECT_LT(tilt, 3.0) << name;
         EXPECT_NEAR(body.frame.lateralHalfWidth, 0.105 * body.frame.stature, 0.02) << name;
         EXPECT_GE(agree[segment::kTrunk], 0.90) << name;
-        for (int p = segment::kArmLeft; p <= segment::kLegRight; ++p) EXPECT_GE(agree[p], 0.85) << name << " " << segment::partName(p);
+        for (int p = segment::kArmLeft; p <= segment::kLegRight; ++p) EXPECT_GE(agree[p], 0.85) << name << " " << io::bodyPartName(p);
     }
 }
 
@@ -192,7 +192,7 @@ TEST_P(PosedMakeHuman, LabelsAgreeWithTheRigInTheIssuesPostures) {
     std::printf("  %s %s: trunk %.3f arm L %.3f R %.3f leg L %.3f R %.3f\n", s.name, s.pose, agree[segment::kTrunk],
                 agree[segment::kArmLeft], agree[segment::kArmRight], agree[segment::kLegLeft], agree[segment::kLegRight]);
     EXPECT_GE(agree[segment::kTrunk], 0.95);
-    for (int p = segment::kArmLeft; p <= segment::kLegRight; ++p) EXPECT_GE(agree[p], 0.90) << segment::partName(p);
+    for (int p = segment::kArmLeft; p <= segment::kLegRight; ++p) EXPECT_GE(agree[p], 0.90) << io::bodyPartName(p);
 }
 
 INSTANTIATE_TEST_SUITE_P(Postures, PosedMakeHuman,

@@ -44,11 +44,11 @@ TEST(HumanoidPhantom, SegmentsIntoItsConstructionParts) {
     segment::BodySegmentation body = segment::segmentBody(ph.mesh);
     std::vector<double> agree = segment::labelAgreement(ph.mesh.labels, body.labels);
     for (int p = 1; p <= 6; ++p) {
-        std::printf("  %-10s %.4f\n", segment::partName(p), agree[p]);
+        std::printf("  %-10s %.4f\n", io::bodyPartName(p), agree[p]);
         // The phantom's whole neck is head; segment.body leaves its lower half to the trunk.
         // Its trunk widens to the top, and above the axillae what lies beyond the lateral limit
         // planes is shoulder (arm) by the thesis's definition.
-        EXPECT_GE(agree[p], p == segment::kHead ? 0.95 : p == segment::kTrunk ? 0.97 : 0.99) << segment::partName(p);
+        EXPECT_GE(agree[p], p == segment::kHead ? 0.95 : p == segment::kTrunk ? 0.97 : 0.99) << io::bodyPartName(p);
     }
     EXPECT_TRUE(body.reliable) << (body.issues.empty() ? "" : body.issues.front());
     EXPECT_NEAR(body.frame.axis.z(), 1.0, 1e-4);
