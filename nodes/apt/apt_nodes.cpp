@@ -1,6 +1,7 @@
 // apt.single, apt.multiscale (the Area Projection Transform of a mesh or point cloud) and
 // vdb.export (any Grid or GridStack to a .vdb file with provenance metadata).
 #include "nodes/register.h"
+#include "nodes/vdb/context_progress.h"
 #include "nodes/values/grid_stack_value.h"
 #include "nodes/values/grid_value.h"
 #include "nodes/values/mesh_value.h"
@@ -19,23 +20,6 @@ using graph::NodeBuilder;
 using graph::NodeError;
 
 namespace {
-
-/// Reports the tool's percentages as node progress in [from, to]; cancellation from workers.
-class ContextInterrupter : public openvdb::util::NullInterrupter {
-public:
-    ContextInterrupter(const ComputeContext& ctx, double from, double to, std::string what)
-        : ctx_(ctx), from_(from), to_(to), what_(std::move(what)) {}
-    bool wasInterrupted(int percent) override {
-        if (percent < 0) return ctx_.cancelled();  // a worker thread: no progress from there
-        ctx_.progress(from_ + (to_ - from_) * percent / 100.0, what_); // throws NodeError when cancelled
-        return false;
-    }
-
-private:
-    const ComputeContext& ctx_;
-    double from_, to_;
-    std::string what_;
-};
 
 vdb::ProjectionSide sideParam(const ComputeContext& ctx) {
     const std::string& side = ctx.params().text("side");
@@ -123,7 +107,7 @@ void declareSingle(NodeBuilder& b) {
             double radius = ctx.params().number("radius");
             if (radius <= 0.0) radius = p.referenceLength;
             p.settings.normalize = ctx.params().boolean("normalize");
-            ContextInterrupter interrupter(ctx, 0.05, 1.0, "area projection");
+            ContextProgress interrupter(ctx, 0.05, 1.0, "area projection");
             openvdb::FloatGrid::Ptr grid;
             try {
                 grid = vdb::areaProjection<openvdb::FloatGrid>(p.samples, radius, p.settings, &interrupter);
@@ -149,7 +133,7 @@ void declareMultiscale(NodeBuilder& b) {
             if (radii.empty()) radii = vdb::thesisRadii(p.referenceLength, static_cast<int>(ctx.params().integer("count")));
             for (double r : radii)
                 if (!(r > 0.0)) throw NodeError(fmt::format("radius {} is not positive", r));
-            ContextInterrupter interrupter(ctx, 0.05, 1.0, "multiscale area projection");
+            ContextProgress interrupter(ctx, 0.05, 1.0, "multiscale area projection");
             vdb::MultiscaleAreaProjection<openvdb::FloatGrid> result;
             try {
                 result = vdb::multiscaleAreaProjection<openvdb::FloatGrid>(p.samples, radii, p.settings,

@@ -1,6 +1,6 @@
 // cass.extract: centres of approximate spherical symmetry of a MAPT stack, as Points.
 #include "nodes/cass/cass.h"
-#include "nodes/cass/context_interrupter.h"
+#include "nodes/vdb/context_progress.h"
 #include "nodes/register.h"
 #include "nodes/values/grid_stack_value.h"
 #include "nodes/values/points_value.h"

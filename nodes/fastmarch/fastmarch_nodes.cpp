@@ -1,6 +1,6 @@
 // fastmarch.solve (arrival times under a speed map) and fastmarch.paths (minimal paths to targets);
 // rsg.build and rsg.clean (radial symmetry graphs joining CASS points along maximal symmetry).
-#include "nodes/cass/context_interrupter.h"
+#include "nodes/vdb/context_progress.h"
 #include "nodes/fastmarch/rsg_label.h"
 #include "nodes/register.h"
 #include "nodes/values/graph_value.h"

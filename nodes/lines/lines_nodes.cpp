@@ -1,5 +1,5 @@
 // lines.vesselness: Frangi vesselness of the MAPT at each scale (or of the JMAPT), max over scales.
-#include "nodes/cass/context_interrupter.h"
+#include "nodes/vdb/context_progress.h"
 #include "nodes/lines/centerlines.h"
 #include "nodes/register.h"
 #include "nodes/values/graph_value.h"

@@ -1,5 +1,5 @@
 // segment.skeleton and segment.body: curve skeleton, body parts, stick figure, trunk frame.
-#include "nodes/cass/context_interrupter.h"
+#include "nodes/vdb/context_progress.h"
 #include "nodes/register.h"
 #include "nodes/segment/body_segmentation.h"
 #include "nodes/segment/frame_table.h"

@@ -1,5 +1,6 @@
 #pragma once
-// Node progress and cancellation for vdb/ tools: the tool's percentages become node progress in
+// Node progress and cancellation for vdb/ tools (every family that runs one: apt, cass, fastmarch,
+// lines, segment): the tool's percentages become node progress in
 // [from, to] on the calling thread; worker threads (percent < 0) only ask for cancellation.
 #include "graph/node.h"
 
