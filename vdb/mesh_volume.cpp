@@ -10,6 +10,24 @@
 
 namespace soma::vdb {
 
+TriangleSoup toSoup(const io::Mesh& mesh) {
+    TriangleSoup soup;
+    soup.points.reserve(mesh.vertexCount());
+    for (const io::Vec3f& p : mesh.positions) soup.points.emplace_back(p[0], p[1], p[2]);
+    soup.triangles.reserve(mesh.triangleCount());
+    for (const io::Triangle& t : mesh.triangles) soup.triangles.emplace_back(t[0], t[1], t[2]);
+    return soup;
+}
+
+io::Mesh fromSoup(const TriangleSoup& soup) {
+    io::Mesh mesh;
+    mesh.positions.reserve(soup.points.size());
+    for (const openvdb::Vec3s& p : soup.points) mesh.positions.push_back({p[0], p[1], p[2]});
+    mesh.triangles.reserve(soup.triangles.size());
+    for (const openvdb::Vec3I& t : soup.triangles) mesh.triangles.push_back({t[0], t[1], t[2]});
+    return mesh;
+}
+
 namespace {
 
 openvdb::FloatGrid::Ptr signedDistance(const TriangleSoup& mesh, double voxelSize, float exteriorVoxels, float interiorVoxels) {

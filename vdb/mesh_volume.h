@@ -4,6 +4,8 @@
 /// VolumeToMesh, with the conventions Somagraph relies on: metres, negative inside, and
 /// output triangles wound counter-clockwise seen from outside.
 
+#include "io/mesh.h"
+
 #include <openvdb/openvdb.h>
 
 #include <vector>
@@ -14,6 +16,10 @@ struct TriangleSoup {
     std::vector<openvdb::Vec3s> points;      ///< metres
     std::vector<openvdb::Vec3I> triangles;   ///< counter-clockwise seen from outside
 };
+
+/// The same vertices and triangles in OpenVDB's types and back (other attributes are not carried).
+TriangleSoup toSoup(const io::Mesh& mesh);
+io::Mesh fromSoup(const TriangleSoup& soup);
 
 /// Signed distance (metres) in a band of `halfWidthVoxels` around a closed mesh, on a grid of
 /// `voxelSize` metres with cell-centred sampling. Throws std::invalid_argument on bad sizes.

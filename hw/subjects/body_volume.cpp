@@ -178,10 +178,7 @@ double sectionGirth(const io::Mesh& mesh, double height, const std::vector<BodyP
 
 openvdb::FloatGrid::ConstPtr subjectLevelSet(Subject& subject, double voxel) {
     if (subject.levelSet) return subject.levelSet;
-    vdb::TriangleSoup soup;
-    for (const io::Vec3f& p : subject.mesh.positions) soup.points.emplace_back(p[0], p[1], p[2]);
-    for (const io::Triangle& t : subject.mesh.triangles) soup.triangles.emplace_back(t[0], t[1], t[2]);
-    subject.levelSet = vdb::meshToSignedDistance(soup, voxel, 3.0);
+    subject.levelSet = vdb::meshToSignedDistance(vdb::toSoup(subject.mesh), voxel, 3.0);
     subject.levelSet->setGridClass(openvdb::GRID_LEVEL_SET);
     return subject.levelSet;
 }

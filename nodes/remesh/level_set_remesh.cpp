@@ -23,20 +23,6 @@ namespace {
 
 using openvdb::Coord;
 
-io::Mesh fromSoup(const vdb::TriangleSoup& soup) {
-    io::Mesh mesh;
-    for (const openvdb::Vec3s& p : soup.points) mesh.positions.push_back({p[0], p[1], p[2]});
-    for (const openvdb::Vec3I& t : soup.triangles) mesh.triangles.push_back({t[0], t[1], t[2]});
-    return mesh;
-}
-
-vdb::TriangleSoup toSoup(const io::Mesh& mesh) {
-    vdb::TriangleSoup soup;
-    for (const io::Vec3f& p : mesh.positions) soup.points.emplace_back(p[0], p[1], p[2]);
-    for (const io::Triangle& t : mesh.triangles) soup.triangles.emplace_back(t[0], t[1], t[2]);
-    return soup;
-}
-
 /// Removes unreferenced vertices (volumeToMesh leaves some after adaptivity).
 io::Mesh dropUnused(const io::Mesh& mesh) {
     return geometry::compactMesh(mesh, std::vector<bool>(mesh.vertexCount(), true), std::vector<bool>(mesh.triangleCount(), true), true);
@@ -156,7 +142,7 @@ io::Mesh contourSamples(const std::vector<Coord>& index, const std::vector<float
     auto acc = grid->getAccessor();
     for (std::size_t i = 0; i < index.size(); ++i) acc.setValue(index[i], values[i]);
     openvdb::tools::signedFloodFill(grid->tree());
-    return fromSoup(vdb::signedDistanceToMesh(*grid, 0.0, o.adaptivity));
+    return vdb::fromSoup(vdb::signedDistanceToMesh(*grid, 0.0, o.adaptivity));
 }
 
 } // namespace
@@ -397,17 +383,17 @@ io::Mesh closeByLevelSet(const io::Mesh& scan, const ClosingOptions& o, const Pr
     openvdb::FloatGrid::Ptr shell = dilatedShell(scan, o.voxel, r, band);
     if (o.closeBottom) addBottomSlab(*shell, scan, o.voxel, r);
     report(0.45, "outer surface");
-    io::Mesh outer = outerSurfaces(fromSoup(vdb::signedDistanceToMesh(*shell, 0.0, 0.0)));
+    io::Mesh outer = outerSurfaces(vdb::fromSoup(vdb::signedDistanceToMesh(*shell, 0.0, 0.0)));
     if (outer.triangles.empty()) throw RemeshError("the dilated scan has no outer surface");
     // Erosion: the outer surface's signed distance, contoured r further in.
     report(0.47, "erosion");
-    vdb::TriangleSoup soup = toSoup(outer);
+    vdb::TriangleSoup soup = vdb::toSoup(outer);
     auto transform = openvdb::math::Transform::createLinearTransform(o.voxel);
     std::vector<openvdb::Vec3s> indexPoints;
     for (const openvdb::Vec3s& p : soup.points) indexPoints.emplace_back(transform->worldToIndex(p));
     openvdb::tools::QuadAndTriangleDataAdapter<openvdb::Vec3s, openvdb::Vec3I> adapter(indexPoints, soup.triangles);
     auto sdf = openvdb::tools::meshToVolume<openvdb::FloatGrid>(adapter, *transform, 3.0f, band);
-    io::Mesh closed = dropUnused(fromSoup(vdb::signedDistanceToMesh(*sdf, -r, o.adaptivity)));
+    io::Mesh closed = dropUnused(vdb::fromSoup(vdb::signedDistanceToMesh(*sdf, -r, o.adaptivity)));
     // A hole wider than holeSize leaves a sheet: eroded, it vanishes or comes back two-sided.
     // Pieces under two voxels across are contouring blobs (twelve triangles beside the soles of
     // the peers' denser MakeHuman scan), not fragments of a sheet; finishSurface trims them.

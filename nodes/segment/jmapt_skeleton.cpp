@@ -142,9 +142,7 @@ std::size_t addBranches(Tree& tree, const vdb::TriangleSoup& soup, const openvdb
 
 JmaptSkeleton jmaptSkeleton(const io::Mesh& mesh, const JmaptSkeletonOptions& options, openvdb::util::NullInterrupter* interrupter) {
     if (mesh.triangles.empty()) throw std::invalid_argument("jmapt skeleton: the mesh has no triangles");
-    vdb::TriangleSoup soup;
-    for (const io::Vec3f& p : mesh.positions) soup.points.emplace_back(p[0], p[1], p[2]);
-    for (const io::Triangle& t : mesh.triangles) soup.triangles.emplace_back(t[0], t[1], t[2]);
+    const vdb::TriangleSoup soup = vdb::toSoup(mesh);
     if (const std::size_t open = vdb::countBoundaryEdges(soup.triangles); open > 0)
         throw std::invalid_argument("jmapt skeleton: the mesh is not closed (" + std::to_string(open) +
                                     " boundary edges): its branches are sought inside it");

@@ -16,31 +16,13 @@ using graph::NodeError;
 
 namespace {
 
-vdb::TriangleSoup toSoup(const io::Mesh& mesh) {
-    vdb::TriangleSoup soup;
-    soup.points.reserve(mesh.vertexCount());
-    for (const io::Vec3f& p : mesh.positions) soup.points.emplace_back(p[0], p[1], p[2]);
-    soup.triangles.reserve(mesh.triangleCount());
-    for (const io::Triangle& t : mesh.triangles) soup.triangles.emplace_back(t[0], t[1], t[2]);
-    return soup;
-}
-
-io::Mesh fromSoup(const vdb::TriangleSoup& soup) {
-    io::Mesh mesh;
-    mesh.positions.reserve(soup.points.size());
-    for (const openvdb::Vec3s& p : soup.points) mesh.positions.push_back({p[0], p[1], p[2]});
-    mesh.triangles.reserve(soup.triangles.size());
-    for (const openvdb::Vec3I& t : soup.triangles) mesh.triangles.push_back({t[0], t[1], t[2]});
-    return mesh;
-}
-
 void declareMeshToSdf(NodeBuilder& b) {
     b.doc("Narrow-band signed distance (m, negative inside) of a closed mesh: OpenVDB meshToVolume.")
         .version(1)
         .compute([](ComputeContext& ctx) {
             const io::Mesh& mesh = ctx.input<MeshValue>("mesh")->mesh();
             if (mesh.isPointCloud()) throw NodeError("input mesh has no triangles (a point cloud needs remeshing first)");
-            vdb::TriangleSoup soup = toSoup(mesh);
+            vdb::TriangleSoup soup = vdb::toSoup(mesh);
             if (std::size_t open = vdb::countBoundaryEdges(soup.triangles))
                 ctx.warn(fmt::format("mesh is not closed ({} boundary edges): the sign inside holes is unreliable", open));
             openvdb::FloatGrid::Ptr grid = vdb::meshToSignedDistance(soup, ctx.params().number("voxel"),
@@ -64,7 +46,7 @@ void declareSdfToMesh(NodeBuilder& b) {
                                                                ctx.params().number("adaptivity"));
             if (soup.triangles.empty())
                 throw NodeError(fmt::format("grid '{}' has no isosurface at {}", grid->getName(), ctx.params().number("isovalue")));
-            ctx.setOutput("mesh", std::make_shared<MeshValue>(fromSoup(soup)));
+            ctx.setOutput("mesh", std::make_shared<MeshValue>(vdb::fromSoup(soup)));
         });
     b.input("sdf", "Grid").doc("float grid, usually a signed distance level set");
     b.output("mesh", "Mesh").doc("the isosurface, triangles wound outward");

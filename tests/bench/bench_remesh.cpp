@@ -40,10 +40,7 @@ struct Inputs {
         }
     }
     void roundTrip() const {
-        vdb::TriangleSoup soup;
-        for (const io::Vec3f& p : scan.truth.positions) soup.points.emplace_back(p[0], p[1], p[2]);
-        for (const io::Triangle& t : scan.truth.triangles) soup.triangles.emplace_back(t[0], t[1], t[2]);
-        auto grid = vdb::meshToSignedDistance(soup, 0.004, 3);
+        auto grid = vdb::meshToSignedDistance(vdb::toSoup(scan.truth), 0.004, 3);
         benchmark::DoNotOptimize(vdb::signedDistanceToMesh(*grid, 0, 0));
     }
 };
