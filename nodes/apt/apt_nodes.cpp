@@ -7,7 +7,6 @@
 #include "nodes/values/mesh_value.h"
 
 #include "vdb/area_projection.h"
-#include "vdb/grid_io.h"
 
 #include <fmt/format.h>
 
@@ -157,46 +156,11 @@ void declareMultiscale(NodeBuilder& b) {
     b.boolean("keep_scales", true).doc("keep the MAPT grid of every radius (false: only jmapt and smapt)");
 }
 
-void declareExport(NodeBuilder& b) {
-    b.doc("Writes a Grid or a GridStack to a .vdb file with provenance metadata (Blender, vdb_print).")
-        .version(1)
-        .compute([](ComputeContext& ctx) {
-            const bool hasGrid = ctx.hasInput("grid"), hasStack = ctx.hasInput("stack");
-            if (hasGrid == hasStack) throw NodeError("connect exactly one of 'grid' and 'stack'");
-            std::filesystem::path path = ctx.path("path");
-            if (path.extension() != ".vdb") throw NodeError("path '" + path.string() + "' must end in .vdb");
-            std::error_code ec;
-            if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path(), ec);
-            std::map<std::string, std::string> meta = {{"soma_node", ctx.nodeId()},
-                                                       {"soma_node_type", ctx.type().name + " v" + std::to_string(ctx.type().version)},
-                                                       {"soma_params", ctx.paramsText()},
-                                                       {"soma_units", "m"}};
-            // Write next to the target and rename, so a reader never sees half a file.
-            std::filesystem::path partial = path;
-            partial += ".partial";
-            try {
-                if (hasGrid) {
-                    vdb::writeGrids(partial, {ctx.input<GridValue>("grid")->grid()}, meta);
-                } else {
-                    writeGridStack(partial, *ctx.input<GridStackValue>("stack"), meta);
-                }
-                std::filesystem::rename(partial, path);
-            } catch (const std::exception& e) {
-                std::filesystem::remove(partial, ec);
-                throw NodeError("cannot write '" + path.string() + "': " + e.what());
-            }
-        });
-    b.input("grid", "Grid").optional().doc("a grid to write (or connect 'stack')");
-    b.input("stack", "GridStack").optional().doc("a grid stack to write: every scale grid, jmapt, smapt");
-    b.text("path", "").doc("the .vdb file to write, relative to the pipeline file");
-}
-
 } // namespace
 
 void registerAptNodes(graph::Registries& r) {
     r.nodes.add("apt.single", declareSingle);
     r.nodes.add("apt.multiscale", declareMultiscale);
-    r.nodes.add("vdb.export", declareExport);
 }
 
 } // namespace soma::nodes

@@ -1,12 +1,17 @@
 // vdb.mesh_to_sdf, vdb.sdf_to_mesh and vdb.filter: the mesh <-> level-set round trip.
 #include "nodes/register.h"
+#include "nodes/values/grid_stack_value.h"
 #include "nodes/values/grid_value.h"
 #include "nodes/values/mesh_value.h"
 
 #include "vdb/filter.h"
+#include "vdb/grid_io.h"
 #include "vdb/mesh_volume.h"
 
 #include <fmt/format.h>
+
+#include <filesystem>
+#include <map>
 
 namespace soma::nodes {
 
@@ -75,12 +80,47 @@ void declareFilter(NodeBuilder& b) {
     b.integer("iterations", 1).range(1, 100).doc("number of passes");
 }
 
+void declareExport(NodeBuilder& b) {
+    b.doc("Writes a Grid or a GridStack to a .vdb file with provenance metadata (Blender, vdb_print).")
+        .version(1)
+        .compute([](ComputeContext& ctx) {
+            const bool hasGrid = ctx.hasInput("grid"), hasStack = ctx.hasInput("stack");
+            if (hasGrid == hasStack) throw NodeError("connect exactly one of 'grid' and 'stack'");
+            std::filesystem::path path = ctx.path("path");
+            if (path.extension() != ".vdb") throw NodeError("path '" + path.string() + "' must end in .vdb");
+            std::error_code ec;
+            if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path(), ec);
+            std::map<std::string, std::string> meta = {{"soma_node", ctx.nodeId()},
+                                                       {"soma_node_type", ctx.type().name + " v" + std::to_string(ctx.type().version)},
+                                                       {"soma_params", ctx.paramsText()},
+                                                       {"soma_units", "m"}};
+            // Write next to the target and rename, so a reader never sees half a file.
+            std::filesystem::path partial = path;
+            partial += ".partial";
+            try {
+                if (hasGrid) {
+                    vdb::writeGrids(partial, {ctx.input<GridValue>("grid")->grid()}, meta);
+                } else {
+                    writeGridStack(partial, *ctx.input<GridStackValue>("stack"), meta);
+                }
+                std::filesystem::rename(partial, path);
+            } catch (const std::exception& e) {
+                std::filesystem::remove(partial, ec);
+                throw NodeError("cannot write '" + path.string() + "': " + e.what());
+            }
+        });
+    b.input("grid", "Grid").optional().doc("a grid to write (or connect 'stack')");
+    b.input("stack", "GridStack").optional().doc("a grid stack to write: every scale grid, jmapt, smapt");
+    b.text("path", "").doc("the .vdb file to write, relative to the pipeline file");
+}
+
 } // namespace
 
 void registerVdbNodes(graph::Registries& r) {
     r.nodes.add("vdb.mesh_to_sdf", declareMeshToSdf);
     r.nodes.add("vdb.sdf_to_mesh", declareSdfToMesh);
     r.nodes.add("vdb.filter", declareFilter);
+    r.nodes.add("vdb.export", declareExport);
 }
 
 } // namespace soma::nodes
