@@ -25,6 +25,7 @@ struct Fixture : ::testing::Test {
     void SetUp() override {
         nodes::registerValueTypes(registries);
         nodes::registerAptNodes(registries);
+        nodes::registerVdbNodes(registries); // vdb.export
         dir = fs::temp_directory_path() / ("soma_apt_" + std::to_string(::getpid()) + "_" +
                                            ::testing::UnitTest::GetInstance()->current_test_info()->name());
         fs::create_directories(dir);
@@ -35,7 +36,10 @@ struct Fixture : ::testing::Test {
     std::map<std::string, graph::ValuePtr> run(const std::string& type, std::map<std::string, graph::ValuePtr> inputs,
                                                const std::map<std::string, graph::ParamValue>& set) {
         const graph::NodeType* node = registries.nodes.find(type);
-        EXPECT_NE(node, nullptr) << type;
+        if (!node) {
+            ADD_FAILURE() << "no node type " << type;
+            return {};
+        }
         graph::Params params;
         for (const graph::ParamDecl& p : node->params)
             if (p.defaultValue) params.set(p.name, *p.defaultValue);
