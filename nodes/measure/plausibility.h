@@ -32,8 +32,9 @@ struct Implausible {
 std::vector<Implausible> implausibleValues(const TrunkDescriptors& d, const TrunkProfile& profile, double stature, double bodyVolume);
 
 /// @brief measure.standard's checks on Table 1 values: each value / stature against the range
-/// of 6,068 ANSUR II soldiers' matching measurement (p0.05-p99.95, widened by 15% or more where
-/// the survey's definition differs; scripts/plausibility_ranges.py: each flags 0.00% of them);
+/// of 6,068 ANSUR II soldiers' matching measurement (p0.05-p99.95, widened by 15% each way for
+/// most, by 10-30% where the survey's definition differs; scripts/plausibility_ranges.py: each
+/// flags 0.00% of them);
 /// within the body, orders that no ANSUR II soldier breaks (wrist under forearm and neck, ankle
 /// under calf, calf and mid-thigh under hip, neck under chest, twice the chest breadth under the
 /// chest girth, iliospinale above trochanterion above tibiale), lengths that add up (the arm's
