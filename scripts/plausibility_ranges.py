@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Human ranges for measure.trunk_profiles' plausibility checks (nodes/measure/plausibility.cpp).
+"""Human ranges for measure.trunk_profiles' and measure.standard's plausibility checks
+(nodes/measure/plausibility.cpp).
 
 From the ANSUR II (US Army 2012: 4,082 men, 1,986 women, mm) and NHANES 2017-2020 (US adults:
 about 8,300, cm) tables in ../shared/data/population/ (not committed): for every ratio the checks
@@ -125,14 +126,11 @@ def main():
             key, lo, hi, what, share(a), "%.2f%%" % share(n) if any(key in r for r in n) else "-"))
     t = table1(folder)
     print("// measure.standard (Table 1): value / stature, p0.05 and p99.95 of %d ANSUR II soldiers, widened" % len(t))
-    anyFlag = 0
     for key, _, below, above in TABLE1:
         values = [r[key] for r in t]
         lo, hi = quantile(values, 0.0005) * below, quantile(values, 0.9995) * above
         flagged = sum(not (lo <= v <= hi) for v in values)
         print('    {"%s", %.4g, %.4g}, // flags %.2f%% of ANSUR II' % (key, lo, hi, 100.0 * flagged / len(values)))
-    for r in t:
-        anyFlag += any(False for _ in [])
 
 
 if __name__ == "__main__":
