@@ -81,6 +81,10 @@ struct HalfEdgeMesh::Impl {
         for (const io::Vec3f& p : in.positions) mesh.add_vertex(TriMesh::Point(p[0], p[1], p[2]));
         for (std::uint32_t t = 0; t < in.triangleCount(); ++t) {
             const io::Triangle& tri = in.triangles[t];
+            for (std::uint32_t v : tri)
+                if (v >= in.vertexCount())
+                    throw std::invalid_argument("triangle " + std::to_string(t) + " uses vertex " + std::to_string(v) + " of " +
+                                                std::to_string(in.vertexCount()));
             if (tri[0] == tri[1] || tri[1] == tri[2] || tri[2] == tri[0]) {
                 degenerate.push_back(t);
                 continue;

@@ -38,6 +38,7 @@ struct BoundaryLoop {
 /// with a repeated corner are left out too (listed in degenerateTriangles()).
 class HalfEdgeMesh {
 public:
+    /// @throws std::invalid_argument naming the triangle when one uses a vertex the mesh lacks
     explicit HalfEdgeMesh(const io::Mesh& mesh);
     ~HalfEdgeMesh();
     HalfEdgeMesh(HalfEdgeMesh&&) noexcept;
@@ -91,7 +92,7 @@ struct DecimateOptions {
 /// Kept vertices keep their positions and every per-vertex attribute (normals, gray, labels,
 /// scalars), so the output is a subset of the input's vertices. Refused and degenerate
 /// triangles (HalfEdgeMesh) are dropped. Unreferenced vertices are dropped.
-/// @throws std::invalid_argument when targetVertices is 0.
+/// @throws std::invalid_argument when targetVertices is 0, or as HalfEdgeMesh does.
 io::Mesh decimate(const io::Mesh& mesh, const DecimateOptions& options);
 
 } // namespace soma::geometry

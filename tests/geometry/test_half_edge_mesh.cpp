@@ -141,6 +141,13 @@ TEST(HalfEdgeMesh, ThirdTriangleOnAnEdgeIsRefusedAndListedAndABowTieVertexIsName
     EXPECT_EQ(he.degenerateTriangles(), (std::vector<std::uint32_t>{3}));
     EXPECT_EQ(he.triangleCount(), 3u);
     EXPECT_EQ(he.nonManifoldVertices(), (std::vector<std::uint32_t>{0}));
+    m.triangles.push_back({0, 1, 9});
+    try {
+        HalfEdgeMesh bad(m);
+        ADD_FAILURE() << "a triangle with vertex 9 of 8 was accepted";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_STREQ(e.what(), "triangle 5 uses vertex 9 of 8");
+    }
 }
 
 TEST(HalfEdgeMesh, TwoClosedTetrahedraPinchedAtAVertexShowNoHole) {
