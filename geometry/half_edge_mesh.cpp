@@ -71,7 +71,6 @@ template <class Decimater> void runDecimater(Decimater& decimater, const Decimat
 struct HalfEdgeMesh::Impl {
     TriMesh mesh;
     std::vector<std::uint32_t> refused, degenerate;
-    std::vector<std::uint32_t> inputTriangle; ///< per face handle: its index in the input
     /// Edge uses of the input's triangles, kept only when some were refused: a loop around a
     /// refused triangle is no hole of the input (boundaryLoops leaves it out).
     EdgeUses inputUses;
@@ -93,7 +92,6 @@ struct HalfEdgeMesh::Impl {
             // add_face's own refusals print to OpenMesh's error stream; the same conditions are
             // tested first so that a scan's thousand non-manifold triangles are listed, not printed.
             if (!canAdd(v) || !mesh.add_face(v[0], v[1], v[2]).is_valid()) refused.push_back(t);
-            else inputTriangle.push_back(t);
         }
         if (!refused.empty()) inputUses = countEdgeUses(in.triangles);
     }
