@@ -1,5 +1,6 @@
 #include "geometry/mesh_geometry.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
@@ -75,6 +76,26 @@ double meanEdgeLength(const io::Mesh& mesh) {
     for (const io::Triangle& t : mesh.triangles)
         for (int i = 0; i < 3; ++i) total += norm(sub(mesh.positions[t[i]], mesh.positions[t[(i + 1) % 3]]));
     return total / (3.0 * mesh.triangles.size());
+}
+
+VertexAdjacency vertexAdjacency(const io::Mesh& mesh) {
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> edges;
+    edges.reserve(mesh.triangles.size() * 6);
+    for (const io::Triangle& f : mesh.triangles)
+        for (int e = 0; e < 3; ++e) edges.emplace_back(f[e], f[(e + 1) % 3]), edges.emplace_back(f[(e + 1) % 3], f[e]);
+    std::sort(edges.begin(), edges.end());
+    edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+    VertexAdjacency adj;
+    adj.start.assign(mesh.positions.size() + 1, 0);
+    for (const auto& [a, b] : edges) ++adj.start[a + 1];
+    std::partial_sum(adj.start.begin(), adj.start.end(), adj.start.begin());
+    adj.next.reserve(edges.size());
+    adj.length.reserve(edges.size());
+    for (const auto& [a, b] : edges) {
+        adj.next.push_back(b);
+        adj.length.push_back(float(norm(sub(mesh.positions[a], mesh.positions[b]))));
+    }
+    return adj;
 }
 
 std::vector<std::uint32_t> vertexComponents(const io::Mesh& mesh, std::uint32_t* count) {

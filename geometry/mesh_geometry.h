@@ -19,6 +19,15 @@ std::vector<double> vertexAreas(const io::Mesh& mesh);
 /// Mean edge length (m), 0 without triangles.
 double meanEdgeLength(const io::Mesh& mesh);
 
+/// Each vertex's neighbours across a triangle edge as compressed rows: those of v are
+/// next[start[v]] .. next[start[v + 1] - 1], ascending, with the edge's length (m) beside each;
+/// for graph searches over the surface (a shortest-path pass needs no half-edge mesh).
+struct VertexAdjacency {
+    std::vector<std::uint32_t> start, next;
+    std::vector<float> length;
+};
+VertexAdjacency vertexAdjacency(const io::Mesh& mesh);
+
 /// Component id per vertex (vertices joined by triangle edges; an unreferenced vertex is its own
 /// component) and the number of components.
 std::vector<std::uint32_t> vertexComponents(const io::Mesh& mesh, std::uint32_t* count);

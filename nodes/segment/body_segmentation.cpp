@@ -1,6 +1,7 @@
 #include "nodes/segment/body_segmentation.h"
 #include "geometry/constants.h"
 #include "io/mesh_scalars.h"
+#include "geometry/mesh_geometry.h"
 #include "geometry/mesh_topology.h"
 
 #include <Eigen/Eigenvalues>
@@ -99,30 +100,6 @@ double signedDistance(const SectionLoop& loop, const Vec2& p) {
     return loop.contains(p) ? -std::sqrt(best) : std::sqrt(best);
 }
 
-/// Mesh adjacency as compressed rows, with edge lengths, for the geodesic competition.
-struct Adjacency {
-    std::vector<std::uint32_t> start, next;
-    std::vector<float> length;
-};
-
-Adjacency adjacencyOf(const io::Mesh& mesh) {
-    std::vector<std::pair<std::uint32_t, std::uint32_t>> edges;
-    edges.reserve(mesh.triangles.size() * 6);
-    for (const auto& f : mesh.triangles)
-        for (int e = 0; e < 3; ++e) edges.emplace_back(f[e], f[(e + 1) % 3]), edges.emplace_back(f[(e + 1) % 3], f[e]);
-    std::sort(edges.begin(), edges.end());
-    edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-    Adjacency adj;
-    adj.start.assign(mesh.positions.size() + 1, 0);
-    for (auto& [a, b] : edges) ++adj.start[a + 1];
-    std::partial_sum(adj.start.begin(), adj.start.end(), adj.start.begin());
-    for (auto& [a, b] : edges) {
-        adj.next.push_back(b);
-        adj.length.push_back(float((toVec3(mesh.positions[a]) - toVec3(mesh.positions[b])).norm()));
-    }
-    return adj;
-}
-
 class Segmenter {
 public:
     Segmenter(const io::Mesh& mesh, const SegmentationOptions& options)
@@ -143,7 +120,7 @@ private:
     void findShoulders();
     void labelVertices();
     void growPelvis();
-    void assignLooseFragments(const Adjacency& adj);
+    void assignLooseFragments(const geometry::VertexAdjacency& adj);
     void sideLegsBySection();
     void fitTrunkAxis();
     void buildStickFigure();
@@ -774,7 +751,7 @@ void Segmenter::labelVertices() {
         if (p.z() < zCrotch && p.z() > zSeedLow && onLegLoop(uv, p.z())) seed = uv.x() >= uMid ? kLegLeft : kLegRight;
         if (seed != kUnlabelled) owner[i] = seed, geodesic_[i] = 0, queue.emplace(0.0f, std::uint32_t(i));
     }
-    Adjacency adj = adjacencyOf(mesh_);
+    const geometry::VertexAdjacency adj = geometry::vertexAdjacency(mesh_); // for the geodesic competition
     while (!queue.empty()) {
         auto [d, v] = queue.top();
         queue.pop();
@@ -882,7 +859,7 @@ void Segmenter::growPelvis() {
 
 // A piece no seed reached (a separate fragment: a foot of a phantom, a scan island) takes the
 // label of the labelled vertex nearest to its centroid.
-void Segmenter::assignLooseFragments(const Adjacency& adj) {
+void Segmenter::assignLooseFragments(const geometry::VertexAdjacency& adj) {
     auto& labels = out_.labels;
     std::vector<std::uint32_t> labelled;
     for (std::uint32_t i = 0; i < labels.size(); ++i)

@@ -73,19 +73,13 @@ void BM_OpenMesh_LoopsWithSizes(benchmark::State& state) {
     geometry::HalfEdgeMesh he(scan());
     for (auto _ : state) benchmark::DoNotOptimize(he.boundaryLoops());
 }
-// The one-rings of every vertex: compressed rows built from the triangle list (as segment.body's
-// geodesic competition does) against OpenMesh's circulators on a built mesh.
+// The one-rings of every vertex: compressed rows built from the triangle list (what segment.body
+// builds for its geodesic competition) against OpenMesh's circulators on a built mesh.
 void BM_Arrays_AllOneRings(benchmark::State& state) {
-    const io::Mesh& m = scan();
     for (auto _ : state) {
-        std::vector<std::pair<std::uint32_t, std::uint32_t>> edges;
-        edges.reserve(m.triangles.size() * 6);
-        for (const auto& f : m.triangles)
-            for (int e = 0; e < 3; ++e) edges.emplace_back(f[e], f[(e + 1) % 3]), edges.emplace_back(f[(e + 1) % 3], f[e]);
-        std::sort(edges.begin(), edges.end());
-        edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+        const geometry::VertexAdjacency adj = geometry::vertexAdjacency(scan());
         std::uint64_t sum = 0;
-        for (auto& [a, b] : edges) sum += b;
+        for (std::uint32_t n : adj.next) sum += n;
         benchmark::DoNotOptimize(sum);
     }
 }
