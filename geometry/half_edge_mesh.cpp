@@ -183,20 +183,19 @@ io::Mesh decimate(const io::Mesh& input, const DecimateOptions& options) {
         runDecimater(decimater, options);
     }
 
-    // Survivors keep their input index (handles are not renumbered before garbage collection).
-    std::vector<bool> keepVertex(input.vertexCount(), false), keepTriangle(input.triangleCount(), false);
+    // Survivors keep their input index (handles are not renumbered before garbage collection), so
+    // the input's attributes stay with them; compaction drops the collapsed vertices, which no
+    // surviving triangle uses.
     io::Mesh out = input;
     out.triangles.clear();
-    for (TriMesh::FaceHandle f : m.faces()) {
-        if (m.status(f).deleted()) continue;
+    for (TriMesh::FaceHandle f : m.faces()) { // skips deleted faces
         io::Triangle t;
         int i = 0;
         for (VH v : m.fv_range(f)) t[i++] = std::uint32_t(v.idx());
         out.triangles.push_back(t);
     }
-    for (VH v : m.vertices()) keepVertex[v.idx()] = !m.status(v).deleted();
-    keepTriangle.assign(out.triangles.size(), true);
-    return compactMesh(out, keepVertex, keepTriangle, /*dropUnreferenced=*/true);
+    return compactMesh(out, std::vector<bool>(out.vertexCount(), true), std::vector<bool>(out.triangleCount(), true),
+                       /*dropUnreferenced=*/true);
 }
 
 } // namespace soma::geometry

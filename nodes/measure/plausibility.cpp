@@ -49,8 +49,6 @@ constexpr Table1Range kTable1[] = {
 /// (acromion-radiale + radiale-stylion + midstylion-dactylion) / stature: ANSUR II's 0.396-0.498, widened 10%.
 constexpr double kArmPerStature[2] = {0.357, 0.548};
 
-double distance(const Point& a, const Point& b) { return std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2])); }
-
 /// The convex polygon's diameter and width (m): the largest distance between two corners, and
 /// the smallest over its edges of the farthest corner from the edge's line (the width of a convex
 /// polygon is attained with one side flush with an edge).
@@ -59,10 +57,10 @@ std::pair<double, double> diameterAndWidth(const std::vector<Point>& hull) {
     for (std::size_t i = 0; i < hull.size(); ++i) {
         const Point& a = hull[i];
         const Point& b = hull[(i + 1) % hull.size()];
-        const double ab = distance(a, b);
+        const double ab = distanceBetween(a, b);
         double farthest = 0;
         for (const Point& p : hull) {
-            diameter = std::max(diameter, distance(a, p));
+            diameter = std::max(diameter, distanceBetween(a, p));
             if (ab > 0) {
                 // |(p - a) x (b - a)| / |b - a|: the distance from p to the edge's line.
                 const double u[3] = {p[0] - a[0], p[1] - a[1], p[2] - a[2]}, v[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
