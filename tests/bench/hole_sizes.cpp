@@ -41,16 +41,18 @@ double smallestClosingSize(const io::Mesh& cleaned) {
     return 0;
 }
 
-std::vector<double> closingSizes;
+struct ScanHoles {
+    std::vector<double> spans; ///< m, of the cleaned scan's loops, largest first
+    double closing = 0;        ///< m: smallestClosingSize
+};
 
-/// Spans (m) of the loops of the cleaned scan, largest first; appends its closing size.
-std::vector<double> cleanedSpans(const io::Mesh& scan) {
+ScanHoles holesOf(const io::Mesh& scan) {
     const clean::CleanResult cleaned = clean::cleanScan(scan, clean::CleanOptions{});
-    closingSizes.push_back(smallestClosingSize(cleaned.mesh));
-    std::vector<double> spans;
-    for (const geometry::BoundaryLoop& loop : geometry::HalfEdgeMesh(cleaned.mesh).boundaryLoops()) spans.push_back(loop.span);
-    std::sort(spans.rbegin(), spans.rend());
-    return spans;
+    ScanHoles h;
+    h.closing = smallestClosingSize(cleaned.mesh);
+    for (const geometry::BoundaryLoop& loop : geometry::HalfEdgeMesh(cleaned.mesh).boundaryLoops()) h.spans.push_back(loop.span);
+    std::sort(h.spans.rbegin(), h.spans.rend());
+    return h;
 }
 
 double quantile(std::vector<double> v, double q) {
@@ -61,15 +63,13 @@ double quantile(std::vector<double> v, double q) {
 
 /// One row per source: loops per scan, spans' median / 90th / 99th percentile, the largest
 /// loop of each scan (median and worst over the scans), and the smallest hole_size that closes
-/// (median and worst), in mm. Takes the closing sizes recorded since the last row.
-void row(const char* source, const std::vector<std::vector<double>>& scans) {
-    static std::size_t used = 0;
-    std::vector<double> closing(closingSizes.begin() + long(used), closingSizes.end());
-    used = closingSizes.size();
-    std::vector<double> all, largest;
-    for (const auto& s : scans) {
-        all.insert(all.end(), s.begin(), s.end());
-        largest.push_back(s.empty() ? 0 : s.front());
+/// (median and worst), in mm.
+void row(const char* source, const std::vector<ScanHoles>& scans) {
+    std::vector<double> all, largest, closing;
+    for (const ScanHoles& s : scans) {
+        all.insert(all.end(), s.spans.begin(), s.spans.end());
+        largest.push_back(s.spans.empty() ? 0 : s.spans.front());
+        closing.push_back(s.closing);
     }
     std::printf("| %s | %zu | %.1f | %.0f | %.0f | %.0f | %.0f | %.0f | %.0f | %.0f |\n", source, scans.size(),
                 double(all.size()) / double(scans.size()), quantile(all, 0.5) * 1e3, quantile(all, 0.9) * 1e3, quantile(all, 0.99) * 1e3,
@@ -82,13 +82,13 @@ void row(const char* source, const std::vector<std::vector<double>>& scans) {
 int main(int argc, char** argv) {
     std::printf("| source | scans | loops per scan | span p50 (mm) | p90 | p99 | largest per scan, median | worst | "
                 "hole_size that closes, median (mm) | worst |\n|---|---|---|---|---|---|---|---|---|---|\n");
-    std::vector<std::vector<double>> virtualScans;
+    std::vector<ScanHoles> virtualScans;
     for (const char* preset : {"female-average", "male-average", "female-obese", "male-obese", "female-thin"})
         for (const char* pose : {"standard", "arms-relaxed", "legs-apart"}) {
             hw::Subject s = hw::makeBodySubject(hw::bodyPreset(preset), hw::posePreset(pose));
-            virtualScans.push_back(cleanedSpans(hw::scanSubject(s, hw::ScannerParameters{}, 1).mesh));
-            std::fprintf(stderr, "%s %s: %zu loops, largest %.0f mm, closes at %.0f mm\n", preset, pose, virtualScans.back().size(),
-                         virtualScans.back().empty() ? 0 : virtualScans.back().front() * 1e3, closingSizes.back() * 1e3);
+            const ScanHoles& h = virtualScans.emplace_back(holesOf(hw::scanSubject(s, hw::ScannerParameters{}, 1).mesh));
+            std::fprintf(stderr, "%s %s: %zu loops, largest %.0f mm, closes at %.0f mm\n", preset, pose, h.spans.size(),
+                         h.spans.empty() ? 0 : h.spans.front() * 1e3, h.closing * 1e3);
         }
     row("virtual scanner, built-in body", virtualScans);
 
@@ -97,7 +97,7 @@ int main(int argc, char** argv) {
         std::printf("(SCAPE not found at %s: its row is skipped)\n", scape.c_str());
         return 0;
     }
-    std::vector<std::vector<double>> exports;
+    std::vector<ScanHoles> exports;
     for (int k = 0; k < 70; k += 10) {
         char name[32];
         std::snprintf(name, sizeof name, "mesh%03d.off", k);
@@ -106,7 +106,7 @@ int main(int argc, char** argv) {
         read.units = io::LengthUnit::Metre, read.up = io::UpAxis::Auto;
         hw::ExportDefects d;
         d.holes = 8, d.patches = 4, d.flippedShare = 0.3;
-        exports.push_back(cleanedSpans(hw::exportScan(io::readMesh((scape / name).string(), read), d, std::uint64_t(k + 1)).mesh));
+        exports.push_back(holesOf(hw::exportScan(io::readMesh((scape / name).string(), read), d, std::uint64_t(k + 1)).mesh));
     }
     row("SCAPE exports (8 holes of 1-30 cm, 4 patches)", exports);
 }
