@@ -2,6 +2,7 @@
 
 #include "geometry/mesh_topology.h"
 #include "geometry/mesh_geometry.h"
+#include "geometry/surface_distance.h"
 #include "nodes/remesh/cgal_tools.h" // RemeshError, SelfIntersectionTest
 #include "vdb/mesh_volume.h"
 
@@ -11,6 +12,8 @@
 #include <openvdb/tools/SignedFloodFill.h>
 
 #include <fmt/format.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
@@ -315,25 +318,26 @@ openvdb::FloatGrid::Ptr dilatedShell(const io::Mesh& scan, double voxel, double 
     return grid;
 }
 
-/// Seals the lowest openings: a slab [zmin - r, zmin] under the scan's footprint near the bottom.
-void addBottomSlab(openvdb::FloatGrid& shell, const io::Mesh& scan, double voxel, double r) {
+/// Seals the lowest openings (soles on a removed floor): a slab [zmin - thickness, zmin] under
+/// the columns within `reach` of a scan point less than `reach` above the lowest one.
+void addBottomSlab(openvdb::FloatGrid& shell, const io::Mesh& scan, double voxel, double reach, double thickness) {
     float zmin = INFINITY;
     for (const io::Vec3f& p : scan.positions) zmin = std::min(zmin, p[2]);
     std::set<std::pair<int, int>> columns;
-    const int reach = int(std::ceil(r / voxel));
+    const int cells = int(std::ceil(reach / voxel));
     for (const io::Vec3f& p : scan.positions) {
-        if (p[2] > zmin + r) continue;
+        if (p[2] > zmin + reach) continue;
         int i = int(std::floor(p[0] / voxel)), j = int(std::floor(p[1] / voxel));
-        for (int dj = -reach; dj <= reach; ++dj)
-            for (int di = -reach; di <= reach; ++di)
-                if (di * di + dj * dj <= reach * reach) columns.emplace(i + di, j + dj);
+        for (int dj = -cells; dj <= cells; ++dj)
+            for (int di = -cells; di <= cells; ++di)
+                if (di * di + dj * dj <= cells * cells) columns.emplace(i + di, j + dj);
     }
     auto acc = shell.getAccessor();
-    const int k0 = int(std::floor((zmin - r) / voxel)) - 3, k1 = int(std::ceil(zmin / voxel)) + 3;
+    const int k0 = int(std::floor((zmin - thickness) / voxel)) - 3, k1 = int(std::ceil(zmin / voxel)) + 3;
     for (const auto& [i, j] : columns)
         for (int k = k0; k <= k1; ++k) {
             double z = k * voxel;
-            float slab = float(std::max(z - zmin, (zmin - r) - z));
+            float slab = float(std::max(z - zmin, (zmin - thickness) - z));
             Coord ijk(i, j, k);
             if (slab < acc.getValue(ijk)) acc.setValue(ijk, slab);
         }
@@ -352,6 +356,114 @@ io::Mesh outerSurfaces(const io::Mesh& shellSurface) {
     return geometry::compactMesh(shellSurface, std::vector<bool>(shellSurface.vertexCount(), true), keepT, true);
 }
 
+/// The signed distance (m) to a closed mesh wound outward, `exterior` and `interior` voxels deep.
+openvdb::FloatGrid::Ptr signedDistance(const io::Mesh& closed, double voxel, float exterior, float interior) {
+    vdb::TriangleSoup soup = vdb::toSoup(closed);
+    auto transform = openvdb::math::Transform::createLinearTransform(voxel);
+    std::vector<openvdb::Vec3s> indexPoints;
+    for (const openvdb::Vec3s& p : soup.points) indexPoints.emplace_back(transform->worldToIndex(p));
+    openvdb::tools::QuadAndTriangleDataAdapter<openvdb::Vec3s, openvdb::Vec3I> adapter(indexPoints, soup.triangles);
+    return openvdb::tools::meshToVolume<openvdb::FloatGrid>(adapter, *transform, exterior, interior);
+}
+
+/// Points every `spacing` m (at most one per cell of that size) along the scan's exposed rims:
+/// boundary edges with nothing beside or beyond them. An edge is covered when another component
+/// of the scan lies within seam/2 of its midpoint (a rim of an overlapping patch lies on the
+/// patch beneath it), or when the scan lies within half the distance of a probe beyond the edge
+/// (in its triangle's plane, away from the triangle) at seam/4, seam/2 or seam (a slit the seam
+/// closing bridges). A hole's rim faces empty space.
+std::vector<io::Vec3f> exposedRims(const io::Mesh& scan, double seam, double spacing) {
+    struct Rim {
+        openvdb::Vec3d a, b, away; ///< m; `away` unit
+        std::uint32_t vertex;      ///< a's index
+    };
+    const geometry::EdgeUses uses = geometry::countEdgeUses(scan.triangles);
+    auto at = [&](std::uint32_t v) { return openvdb::Vec3d(scan.positions[v][0], scan.positions[v][1], scan.positions[v][2]); };
+    std::vector<Rim> open;
+    for (const io::Triangle& t : scan.triangles)
+        for (int i = 0; i < 3; ++i) {
+            auto found = uses.find(geometry::triangleEdgeKey(t, i));
+            if (found == uses.end() || found->second != 1) continue;
+            const openvdb::Vec3d a = at(t[i]), b = at(t[(i + 1) % 3]), ab = b - a;
+            const openvdb::Vec3d away = ab.cross(ab.cross(at(t[(i + 2) % 3]) - a)); // perpendicular to ab, away from the third corner
+            const double length = away.length(); // |ab|^2 times a distance: Vec3d::normalize's 1e-7 is too coarse
+            if (length > 0) open.push_back({a, b, away / length, t[i]});
+        }
+    // 32 nearest vertices: a patch 1 mm over the skin has its vertices among the rim's own.
+    const geometry::SurfaceDistance surface(scan, 32);
+    std::uint32_t count = 0;
+    const std::vector<std::uint32_t> component = geometry::vertexComponents(scan, &count);
+    std::vector<bool> onAnother(open.size(), false);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, open.size(), 256), [&](const tbb::blocked_range<std::size_t>& range) {
+        for (std::size_t i = range.begin(); i != range.end(); ++i) {
+            const openvdb::Vec3d m = 0.5 * (open[i].a + open[i].b);
+            const std::uint32_t own = component[open[i].vertex];
+            const auto other = [&](std::uint32_t t) { return component[scan.triangles[t][0]] != own; };
+            onAnother[i] = surface.nearest({float(m[0]), float(m[1]), float(m[2])}, other).distance < seam / 2;
+        }
+    });
+    std::vector<Rim> uncovered;
+    for (std::size_t i = 0; i < open.size(); ++i)
+        if (!onAnother[i]) uncovered.push_back(open[i]);
+    open.swap(uncovered);
+    for (double probe : {seam / 4, seam / 2, seam}) {
+        std::vector<io::Vec3f> beyond;
+        for (const Rim& r : open) {
+            const openvdb::Vec3d p = 0.5 * (r.a + r.b) + probe * r.away;
+            beyond.push_back({float(p[0]), float(p[1]), float(p[2])});
+        }
+        const std::vector<double> distance = surface.distances(beyond);
+        std::vector<Rim> still;
+        for (std::size_t i = 0; i < open.size(); ++i)
+            if (distance[i] > probe / 2) still.push_back(open[i]);
+        open.swap(still);
+    }
+    std::unordered_set<std::uint64_t> cells;
+    std::vector<io::Vec3f> rims;
+    for (const Rim& r : open) {
+        const int steps = std::max(1, int(std::ceil((r.b - r.a).length() / spacing)));
+        for (int k = 0; k <= steps; ++k) {
+            const openvdb::Vec3d p = r.a + (double(k) / steps) * (r.b - r.a);
+            const auto cell = [&](int axis) { return std::uint64_t(std::int64_t(std::floor(p[axis] / spacing)) & 0x1fffff); };
+            if (cells.insert(cell(0) | cell(1) << 21 | cell(2) << 42).second) rims.push_back({float(p[0]), float(p[1]), float(p[2])});
+        }
+    }
+    return rims;
+}
+
+/// The hole plugs: the part of the closed solid {closed < -depth} within `reach` m of a rim point,
+/// as a surface. Where the closing also bridged a gap far from every rim, no plug is made.
+io::Mesh holePlugs(const openvdb::FloatGrid& closed, double depth, const std::vector<io::Vec3f>& rims, double reach) {
+    const double voxel = closed.voxelSize()[0];
+    auto balls = openvdb::createLevelSet<openvdb::FloatGrid>(voxel, 3.0f);
+    openvdb::tools::ParticlesToLevelSet<openvdb::FloatGrid> raster(*balls);
+    raster.setRmin(1.0);
+    raster.rasterizeSpheres(ParticleList{&rims, reach});
+    raster.finalize();
+    openvdb::tools::signedFloodFill(balls->tree());
+    // Every voxel inside a ball is computed: there the closed grid's inactive values (beyond its
+    // narrow band) have the right sign, the balls' copied ones would not.
+    openvdb::FloatGrid::Ptr plug = balls->deepCopy();
+    plug->tree().topologyUnion(openvdb::tools::sdfInteriorMask(*balls)->tree());
+    plug->tree().topologyUnion(closed.tree());
+    auto ballsAt = balls->getConstAccessor();
+    auto closedAt = closed.getConstAccessor();
+    // The intersection of two level sets is the larger of their values.
+    for (auto it = plug->tree().beginValueOn(); it; ++it)
+        it.setValue(std::max(ballsAt.getValue(it.getCoord()), closedAt.getValue(it.getCoord()) + float(depth)));
+    return vdb::fromSoup(vdb::signedDistanceToMesh(*plug, 0.0, 0.0));
+}
+
+/// Closed surfaces of the shell's outside, eroded by `depth` m: the outer boundary of {shell < 0},
+/// its signed distance, contoured `depth` further in.
+io::Mesh erodedOuterSurface(const openvdb::FloatGrid& shell, double depth, double adaptivity, float exteriorBand) {
+    const double voxel = shell.voxelSize()[0];
+    io::Mesh outer = outerSurfaces(vdb::fromSoup(vdb::signedDistanceToMesh(shell, 0.0, 0.0)));
+    if (outer.triangles.empty()) throw RemeshError("the dilated scan has no outer surface");
+    auto sdf = signedDistance(outer, voxel, exteriorBand, float(depth / voxel + 3));
+    return dropUnused(vdb::fromSoup(vdb::signedDistanceToMesh(*sdf, -depth, adaptivity)));
+}
+
 double meshArea(const io::Mesh& m) {
     double a = 0;
     for (const io::Triangle& t : m.triangles) a += geometry::triangleArea(m, t);
@@ -367,6 +479,8 @@ io::Mesh closeByLevelSet(const io::Mesh& scan, const ClosingOptions& o, const Pr
     if (scan.positions.empty()) throw RemeshError("the scan is empty");
     if (!(o.voxel > 0) || !(o.holeSize > 2 * o.voxel))
         throw RemeshError(fmt::format("hole_size ({} m) must exceed two voxels ({} m)", o.holeSize, 2 * o.voxel));
+    if (o.seamSize != 0 && !(o.seamSize >= 2 * o.voxel))
+        throw RemeshError(fmt::format("seam_size ({} m) must be 0 or at least two voxels ({} m)", o.seamSize, 2 * o.voxel));
     io::Vec3f lo = scan.positions.front(), hi = lo;
     for (const io::Vec3f& p : scan.positions)
         for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
@@ -381,19 +495,36 @@ io::Mesh closeByLevelSet(const io::Mesh& scan, const ClosingOptions& o, const Pr
                                       hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2], estimate, o.voxel, double(o.maxVoxels)));
     report(0.0, "dilation");
     openvdb::FloatGrid::Ptr shell = dilatedShell(scan, o.voxel, r, band);
-    if (o.closeBottom) addBottomSlab(*shell, scan, o.voxel, r);
-    report(0.45, "outer surface");
+    if (o.closeBottom) addBottomSlab(*shell, scan, o.voxel, r, r);
+    report(0.3, "outer surface");
     io::Mesh outer = outerSurfaces(vdb::fromSoup(vdb::signedDistanceToMesh(*shell, 0.0, 0.0)));
     if (outer.triangles.empty()) throw RemeshError("the dilated scan has no outer surface");
     // Erosion: the outer surface's signed distance, contoured r further in.
-    report(0.47, "erosion");
-    vdb::TriangleSoup soup = vdb::toSoup(outer);
-    auto transform = openvdb::math::Transform::createLinearTransform(o.voxel);
-    std::vector<openvdb::Vec3s> indexPoints;
-    for (const openvdb::Vec3s& p : soup.points) indexPoints.emplace_back(transform->worldToIndex(p));
-    openvdb::tools::QuadAndTriangleDataAdapter<openvdb::Vec3s, openvdb::Vec3I> adapter(indexPoints, soup.triangles);
-    auto sdf = openvdb::tools::meshToVolume<openvdb::FloatGrid>(adapter, *transform, 3.0f, band);
-    io::Mesh closed = dropUnused(vdb::fromSoup(vdb::signedDistanceToMesh(*sdf, -r, o.adaptivity)));
+    report(0.35, "erosion");
+    openvdb::FloatGrid::Ptr sdf = signedDistance(outer, o.voxel, 3.0f, band);
+    io::Mesh closed;
+    if (scan.triangles.empty() || !(o.seamSize > 0)) {
+        closed = dropUnused(vdb::fromSoup(vdb::signedDistanceToMesh(*sdf, -r, o.adaptivity)));
+    } else {
+        // The closing bridged the gaps between arm and trunk and between the thighs too. Keep
+        // only its plugs in the holes (near exposed rims), add them to the scan, and close that
+        // again at the seam size, which bridges nothing wider.
+        report(0.5, "hole plugs");
+        const double s = o.seamSize / 2;
+        const std::vector<io::Vec3f> rims = exposedRims(scan, o.seamSize, std::max(o.voxel, r / 4));
+        io::Mesh sealed;
+        sealed.positions = scan.positions;
+        sealed.triangles = scan.triangles;
+        const io::Mesh plugs = rims.empty() ? io::Mesh{} : holePlugs(*sdf, r, rims, r + o.voxel);
+        const auto base = std::uint32_t(sealed.positions.size());
+        sealed.positions.insert(sealed.positions.end(), plugs.positions.begin(), plugs.positions.end());
+        for (const io::Triangle& t : plugs.triangles) sealed.triangles.push_back({base + t[0], base + t[1], base + t[2]});
+        report(0.6, "sealing");
+        const float sealBand = float(s / o.voxel + 3);
+        openvdb::FloatGrid::Ptr seal = dilatedShell(sealed, o.voxel, s, sealBand);
+        if (o.closeBottom) addBottomSlab(*seal, scan, o.voxel, r, s);
+        closed = erodedOuterSurface(*seal, s, o.adaptivity, 3.0f);
+    }
     // A hole wider than holeSize leaves a sheet: eroded, it vanishes or comes back two-sided.
     // Pieces under two voxels across are contouring blobs (twelve triangles beside the soles of
     // the peers' denser MakeHuman scan), not fragments of a sheet; finishSurface trims them.

@@ -48,14 +48,26 @@ std::vector<bool> piecesAtLeast(const io::Mesh& mesh, const std::vector<std::uin
 
 struct ClosingOptions {
     double voxel = 0.004;            ///< m
-    double holeSize = 0.05;          ///< m: holes up to this diameter close (and gaps this narrow bridge)
+    /// m: holes up to this width close. 9 cm closes the virtual scanner's armpits on 13 of 15
+    /// scans (7 cm on the other two; docs/geometry_libraries.md).
+    double holeSize = 0.09;
+    /// m: cracks and gaps up to this width are bridged everywhere (seams between a scan's
+    /// overlapping patches); a rim is a hole's only where the scan lies farther than half of it
+    /// beyond. 0: the closing at holeSize acts everywhere (gaps under holeSize bridge too).
+    double seamSize = 0.02;
     double adaptivity = 0.0;
     bool closeBottom = true;         ///< seal the lowest openings (soles on a removed floor) with a slab
     std::size_t maxVoxels = 60'000'000;
 };
 
-/// Closed surface of a scan (triangles: unsigned distance to them; a point cloud: union of
-/// spheres) by morphological closing: dilate by holeSize/2, keep the outer boundary, erode back.
+/// Closed surface of a scan that closes its holes and not the gaps between its parts.
+///
+/// A morphological closing at holeSize (dilate by holeSize/2, keep the outer boundary, erode
+/// back) closes every hole but also bridges arm and trunk and the thighs wherever they are
+/// closer than holeSize. So the closed solid is kept only within holeSize/2 of the scan's
+/// exposed rims (boundary edges with no surface beyond them; see seamSize) as plugs; the scan with
+/// its plugs is closed again at seamSize, which bridges only seams. A point cloud (no rims to
+/// tell holes from gaps) gets the closing at holeSize alone, spheres of holeSize/2 for the dilation.
 /// Throws RemeshError when a hole wider than holeSize stays open or the grid would be too large.
 /// `progress`, when set, hears of each step.
 io::Mesh closeByLevelSet(const io::Mesh& scan, const ClosingOptions& options, const Progress& progress = {});

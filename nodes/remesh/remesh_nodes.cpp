@@ -113,14 +113,15 @@ void declarePoisson(NodeBuilder& b) {
 }
 
 void declareVdb(NodeBuilder& b) {
-    b.doc("Watertight surface by morphological closing on OpenVDB: scan to distance field, dilate by hole_size/2, keep the "
-          "outer boundary, erode back, volumeToMesh.")
-        .version(4) // 4: fills beyond their hole's reach fail, quality output; history: docs/CHANGES.md
+    b.doc("Watertight surface on OpenVDB that closes holes, not gaps: a morphological closing at hole_size kept only as plugs "
+          "near the scan's open rims, then the scan and its plugs closed at seam_size.")
+        .version(5) // 5: closes holes only (plugs at open rims); history: docs/CHANGES.md
         .compute([](ComputeContext& ctx) {
             const graph::Params& p = ctx.params();
             remesh::VdbRemeshOptions o;
             o.closing.voxel = p.number("voxel");
             o.closing.holeSize = p.number("hole_size");
+            o.closing.seamSize = p.number("seam_size");
             o.closing.adaptivity = p.number("adaptivity");
             o.closing.closeBottom = p.boolean("close_bottom");
             o.closing.maxVoxels = std::size_t(p.integer("max_voxels"));
@@ -131,7 +132,8 @@ void declareVdb(NodeBuilder& b) {
     declarePorts(b);
     const remesh::ClosingOptions d;
     b.number("voxel", d.voxel).range(1e-4, 0.1).unit("m").doc("voxel edge");
-    b.number("hole_size", d.holeSize).range(0.001, 1.0).unit("m").doc("holes up to this width close; gaps narrower than it are bridged");
+    b.number("hole_size", d.holeSize).range(0.001, 1.0).unit("m").doc("holes up to this width close (9 cm: the virtual scanner's armpits, docs/geometry_libraries.md)");
+    b.number("seam_size", d.seamSize).range(0.0, 0.2).unit("m").doc("cracks and gaps up to this width are bridged everywhere; holes are told by their rims (0: hole_size bridges gaps too)");
     b.number("adaptivity", d.adaptivity).range(0.0, 1.0).doc("volumeToMesh adaptivity (0: uniform triangles)");
     b.boolean("close_bottom", d.closeBottom).doc("seal the lowest openings (soles left by floor removal) with a flat slab");
     b.integer("max_voxels", static_cast<std::int64_t>(d.maxVoxels)).range(1000, 1'000'000'000).doc("bound on active voxels (memory, time)");

@@ -46,4 +46,4 @@ add_executable(bench_mesh_topology bench_mesh_topology.cpp)
 target_link_libraries(bench_mesh_topology PRIVATE soma_hw soma_geometry CGAL::CGAL benchmark::benchmark)
 # Hole sizes of cleaned body scans (virtual scanner; SCAPE exports): remesh.vdb's default hole size.
 add_executable(hole_sizes hole_sizes.cpp)
-target_link_libraries(hole_sizes PRIVATE soma_hw soma_clean soma_remesh soma_geometry)
+target_link_libraries(hole_sizes PRIVATE soma_nodes soma_geometry) # surface_quality is in soma_nodes

@@ -456,6 +456,64 @@ TEST(RemeshBadInput, ThousandTimesTooLargeFailsFastNamingUnits) {
     }
 }
 
+/// A 30 x 20 x 30 cm block with a groove 5 cm wide and 15 cm deep down its top, through its
+/// depth (like the gap between arm and trunk), contoured at 4 mm; and the same with a hole 6 cm
+/// across in a side face, 10 cm from the groove, and an overlapping patch (10 x 10 cm, 1 mm
+/// above the top, its rim 5 mm from the groove's edge: another head's view of the skin).
+struct GroovedBlock {
+    io::Mesh truth, scan;
+    std::size_t holeTriangles = 0; ///< cut out of the truth
+    void addPatch() {
+        const auto base = std::uint32_t(scan.positions.size());
+        const int n = 20; // 5 mm cells
+        for (int j = 0; j <= n; ++j)
+            for (int i = 0; i <= n; ++i) scan.positions.push_back({0.03f + 0.1f * float(i) / n, -0.05f + 0.1f * float(j) / n, 0.301f});
+        for (int j = 0; j < n; ++j)
+            for (int i = 0; i < n; ++i) {
+                const std::uint32_t v = base + std::uint32_t(j * (n + 1) + i);
+                scan.triangles.push_back({v, v + 1, v + n + 2});
+                scan.triangles.push_back({v, v + n + 2, v + n + 1});
+            }
+    }
+    GroovedBlock() {
+        const remesh::ImplicitFunction f = implicitOf([](const io::Vec3f& p) {
+            const double box = std::max({std::abs(p[0]) - 0.15, std::abs(p[1]) - 0.1, std::abs(p[2] - 0.15) - 0.15});
+            const double groove = std::max(std::abs(p[0]) - 0.025, 0.15 - p[2]);
+            return std::max(box, -groove);
+        });
+        remesh::ContourOptions o;
+        truth = remesh::contourImplicit(f, {-0.2f, -0.15f, -0.05f}, {0.2f, 0.15f, 0.35f}, o);
+        std::vector<bool> keep(truth.triangleCount(), true);
+        for (std::size_t t = 0; t < keep.size(); ++t) {
+            const io::Vec3f c = io::triangleCentroid(truth, truth.triangles[t]);
+            keep[t] = !(c[0] > 0.14f && c[1] * c[1] + (c[2] - 0.1f) * (c[2] - 0.1f) < 0.03f * 0.03f);
+        }
+        holeTriangles = std::size_t(std::count(keep.begin(), keep.end(), false));
+        scan = geometry::compactMesh(truth, std::vector<bool>(truth.vertexCount(), true), keep, true);
+        addPatch();
+    }
+};
+
+// The closing at hole_size (9 cm) would fill the 5 cm groove too (its volume is 9% of the
+// block's); remesh.vdb closes the hole in the side and leaves the groove open, and the patch's
+// rim beside the groove, which lies on the top face, is no hole's.
+TEST(RemeshVdb, ClosesTheHoleAndLeavesAGapNarrowerThanHoleSizeOpen) {
+    const GroovedBlock block;
+    ASSERT_GT(block.holeTriangles, 100u);
+    remesh::RemeshResult r;
+    double t = timed([&] { r = remesh::remeshVdb(block.scan, remesh::VdbRemeshOptions{}); });
+    SurfaceAccuracy a = report("vdb_grooved_block", r.mesh, block.truth, t);
+    expectWatertight(a);
+    EXPECT_LT(std::abs(a.volumeErrorPercent), 1.0);
+    EXPECT_LT(a.resultToTruth.mean, 0.001);
+    EXPECT_GT(a.filledToTruth.count, 0u); // the hole is filled
+
+    remesh::VdbRemeshOptions everywhere;
+    everywhere.closing.seamSize = 0; // the closing at hole_size acts everywhere
+    SurfaceAccuracy bridged = report("vdb_grooved_block_closed_everywhere", remesh::remeshVdb(block.scan, everywhere).mesh, block.truth, 0);
+    EXPECT_GT(bridged.volumeErrorPercent, 5.0);
+}
+
 TEST(RemeshBadInput, HoleWiderThanHoleSizeIsAClearError) {
     ScanDefects d = holesAndNoiseOnly();
     d.holes = 0;
