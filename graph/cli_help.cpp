@@ -101,6 +101,8 @@ std::string manPage(const CLI::App& app, const NodeRegistry& nodes, const std::s
                 << (p.unit.empty() ? "" : " " + roff(p.unit)) << "\n" << roff(p.doc) << "\n";
     }
     out << ".SH ENVIRONMENT\n.TP\n.B SOMA_CACHE\nthe cache folder when \\-\\-cache is not given (default .soma\\-cache)\n"
+        << ".TP\n.B SOMA_CACHE_SALT\nTYPE=TEXT,... gives the nodes of TYPE (a bare TEXT: every node) new cache keys, for experiments "
+           "on a node's code without spending its version\n"
         << ".SH SEE ALSO\nThe README and docs/ of the source tree; docs/nodes.md is the node reference.\n";
     return out.str();
 }

@@ -4,7 +4,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cstdlib>
 #include <fstream>
+#include <sstream>
 
 namespace soma::graph {
 
@@ -53,13 +55,29 @@ void FileHashes::save() const {
     writeFileAtomically(store_, json.dump(1));
 }
 
+std::string cacheSalt(const std::string& salts, const std::string& type) {
+    std::string salt;
+    std::stringstream entries(salts);
+    for (std::string entry; std::getline(entries, entry, ',');) {
+        const auto equals = entry.find('=');
+        if (equals == std::string::npos) salt += "*=" + entry + ";";
+        else if (entry.compare(0, equals, type) == 0) salt += entry + ";";
+    }
+    return salt;
+}
+
 std::map<std::string, NodeKey> computeKeys(const Pipeline& pipeline, FileHashes& files) {
     std::map<std::string, NodeKey> keys;
+    const char* salts = std::getenv("SOMA_CACHE_SALT");
     std::vector<Diagnostic> problems;
     for (const NodeInstance& node : pipeline.nodes) { // topological: inputs first
         NodeKey key;
         Hasher hasher;
         hasher.field(kCacheFormatVersion).field(node.type->name).field(static_cast<std::uint64_t>(node.type->version));
+        if (salts && *salts) {
+            const std::string salt = cacheSalt(salts, node.type->name);
+            if (!salt.empty()) hasher.field("salt").field(salt); // unsalted keys stay as they were
+        }
         for (const auto& [name, value] : node.params.all()) {
             const ParamDecl* decl = node.type->param(name);
             if (decl->kind == ParamKind::Path) {

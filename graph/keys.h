@@ -45,7 +45,13 @@ private:
     mutable std::mutex mutex_;
 };
 
-/// Keys of every node; throws PipelineError when a file parameter cannot be read.
+/// The part of `salts` (SOMA_CACHE_SALT's syntax: comma-separated entries, `TYPE=TEXT` for the
+/// nodes of one type, a bare `TEXT` for every node) that applies to nodes of `type`; "" if none.
+std::string cacheSalt(const std::string& salts, const std::string& type);
+
+/// Keys of every node; throws PipelineError when a file parameter cannot be read. With
+/// SOMA_CACHE_SALT set, the salted nodes (and so everything downstream of them) get new keys:
+/// an experiment on a node's code caches apart without spending its version number.
 std::map<std::string, NodeKey> computeKeys(const Pipeline& pipeline, FileHashes& files);
 
 } // namespace soma::graph

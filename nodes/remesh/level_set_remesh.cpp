@@ -2,11 +2,13 @@
 
 #include "geometry/mesh_topology.h"
 #include "geometry/mesh_geometry.h"
+#include "geometry/point_index.h"
 #include "geometry/surface_distance.h"
 #include "nodes/remesh/cgal_tools.h" // RemeshError, SelfIntersectionTest
 #include "vdb/mesh_volume.h"
 
 #include <openvdb/tools/LevelSetUtil.h>
+#include <openvdb/tree/LeafManager.h>
 #include <openvdb/tools/MeshToVolume.h>
 #include <openvdb/tools/ParticlesToLevelSet.h>
 #include <openvdb/tools/SignedFloodFill.h>
@@ -150,7 +152,7 @@ io::Mesh contourSamples(const std::vector<Coord>& index, const std::vector<float
 
 } // namespace
 
-std::vector<bool> piecesAtLeast(const io::Mesh& mesh, const std::vector<std::uint32_t>& component, std::uint32_t count, double size) {
+std::vector<bool> piecesAtLeast(const io::Mesh& mesh, const std::vector<std::uint32_t>& component, std::uint32_t count, double size, int axes) {
     std::vector<io::Vec3f> lo(count, {1e30f, 1e30f, 1e30f}), hi(count, {-1e30f, -1e30f, -1e30f});
     for (std::size_t v = 0; v < component.size(); ++v)
         for (int k = 0; k < 3; ++k) {
@@ -158,8 +160,11 @@ std::vector<bool> piecesAtLeast(const io::Mesh& mesh, const std::vector<std::uin
             hi[component[v]][k] = std::max(hi[component[v]][k], mesh.positions[v][k]);
         }
     std::vector<bool> large(count, false);
-    for (std::uint32_t c = 0; c < count; ++c)
-        for (int k = 0; k < 3; ++k) large[c] = large[c] || hi[c][k] - lo[c][k] >= size;
+    for (std::uint32_t c = 0; c < count; ++c) {
+        int reached = 0;
+        for (int k = 0; k < 3; ++k) reached += hi[c][k] - lo[c][k] >= size;
+        large[c] = reached >= axes;
+    }
     return large;
 }
 
@@ -367,15 +372,15 @@ openvdb::FloatGrid::Ptr signedDistance(const io::Mesh& closed, double voxel, flo
 }
 
 /// Points every `spacing` m (at most one per cell of that size) along the scan's exposed rims:
-/// boundary edges with nothing beside or beyond them. An edge is covered when another component
-/// of the scan lies within seam/2 of its midpoint (a rim of an overlapping patch lies on the
-/// patch beneath it), or when the scan lies within half the distance of a probe beyond the edge
-/// (in its triangle's plane, away from the triangle) at seam/4, seam/2 or seam (a slit the seam
-/// closing bridges). A hole's rim faces empty space.
+/// boundary edges with no surface beyond them. An edge is covered when the scan lies within
+/// seam/8 of the point seam/4 beyond its midpoint (in its triangle's plane, away from the
+/// triangle): a rim of an overlapping patch lies on the patch beneath it, a slit is narrower than
+/// the seam closing bridges. A hole's rim faces empty space. (A test for another component beside
+/// the rim was tried and dropped: heads that see the same silhouette end their patches at the same
+/// place, and such rims, each beside the other's patch, border a hole.)
 std::vector<io::Vec3f> exposedRims(const io::Mesh& scan, double seam, double spacing) {
     struct Rim {
         openvdb::Vec3d a, b, away; ///< m; `away` unit
-        std::uint32_t vertex;      ///< a's index
     };
     const geometry::EdgeUses uses = geometry::countEdgeUses(scan.triangles);
     auto at = [&](std::uint32_t v) { return openvdb::Vec3d(scan.positions[v][0], scan.positions[v][1], scan.positions[v][2]); };
@@ -387,37 +392,20 @@ std::vector<io::Vec3f> exposedRims(const io::Mesh& scan, double seam, double spa
             const openvdb::Vec3d a = at(t[i]), b = at(t[(i + 1) % 3]), ab = b - a;
             const openvdb::Vec3d away = ab.cross(ab.cross(at(t[(i + 2) % 3]) - a)); // perpendicular to ab, away from the third corner
             const double length = away.length(); // |ab|^2 times a distance: Vec3d::normalize's 1e-7 is too coarse
-            if (length > 0) open.push_back({a, b, away / length, t[i]});
+            if (length > 0) open.push_back({a, b, away / length});
         }
     // 32 nearest vertices: a patch 1 mm over the skin has its vertices among the rim's own.
     const geometry::SurfaceDistance surface(scan, 32);
-    std::uint32_t count = 0;
-    const std::vector<std::uint32_t> component = geometry::vertexComponents(scan, &count);
-    std::vector<bool> onAnother(open.size(), false);
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, open.size(), 256), [&](const tbb::blocked_range<std::size_t>& range) {
-        for (std::size_t i = range.begin(); i != range.end(); ++i) {
-            const openvdb::Vec3d m = 0.5 * (open[i].a + open[i].b);
-            const std::uint32_t own = component[open[i].vertex];
-            const auto other = [&](std::uint32_t t) { return component[scan.triangles[t][0]] != own; };
-            onAnother[i] = surface.nearest({float(m[0]), float(m[1]), float(m[2])}, other).distance < seam / 2;
-        }
-    });
-    std::vector<Rim> uncovered;
-    for (std::size_t i = 0; i < open.size(); ++i)
-        if (!onAnother[i]) uncovered.push_back(open[i]);
-    open.swap(uncovered);
-    for (double probe : {seam / 4, seam / 2, seam}) {
-        std::vector<io::Vec3f> beyond;
-        for (const Rim& r : open) {
-            const openvdb::Vec3d p = 0.5 * (r.a + r.b) + probe * r.away;
-            beyond.push_back({float(p[0]), float(p[1]), float(p[2])});
-        }
-        const std::vector<double> distance = surface.distances(beyond);
-        std::vector<Rim> still;
-        for (std::size_t i = 0; i < open.size(); ++i)
-            if (distance[i] > probe / 2) still.push_back(open[i]);
-        open.swap(still);
+    std::vector<io::Vec3f> beyond;
+    for (const Rim& r : open) {
+        const openvdb::Vec3d p = 0.5 * (r.a + r.b) + (seam / 4) * r.away;
+        beyond.push_back({float(p[0]), float(p[1]), float(p[2])});
     }
+    const std::vector<double> distance = surface.distances(beyond);
+    std::vector<Rim> exposed;
+    for (std::size_t i = 0; i < open.size(); ++i)
+        if (distance[i] > seam / 8) exposed.push_back(open[i]);
+    open.swap(exposed);
     std::unordered_set<std::uint64_t> cells;
     std::vector<io::Vec3f> rims;
     for (const Rim& r : open) {
@@ -431,26 +419,39 @@ std::vector<io::Vec3f> exposedRims(const io::Mesh& scan, double seam, double spa
     return rims;
 }
 
-/// The hole plugs: the part of the closed solid {closed < -depth} within `reach` m of a rim point,
-/// as a surface. Where the closing also bridged a gap far from every rim, no plug is made.
-io::Mesh holePlugs(const openvdb::FloatGrid& closed, double depth, const std::vector<io::Vec3f>& rims, double reach) {
+/// The hole plugs, as a surface: the part of the closed solid {closed < -depth} within `reach` m
+/// of a rim point and at most `slack` m farther from the rims than from the scan (`shell`: the
+/// scan's unsigned distance minus `shellRadius`). A hole's opening is nearest to its own rim; a
+/// gap beside it, which the closing bridged too, is nearer to the skin across it and stays open.
+io::Mesh holePlugs(const openvdb::FloatGrid& closed, double depth, const openvdb::FloatGrid& shell, double shellRadius,
+                   const std::vector<io::Vec3f>& rims, double reach, double slack) {
     const double voxel = closed.voxelSize()[0];
+    // Every voxel within reach of a rim is evaluated: the balls' level set, its inside filled.
     auto balls = openvdb::createLevelSet<openvdb::FloatGrid>(voxel, 3.0f);
     openvdb::tools::ParticlesToLevelSet<openvdb::FloatGrid> raster(*balls);
     raster.setRmin(1.0);
     raster.rasterizeSpheres(ParticleList{&rims, reach});
     raster.finalize();
     openvdb::tools::signedFloodFill(balls->tree());
-    // Every voxel inside a ball is computed: there the closed grid's inactive values (beyond its
-    // narrow band) have the right sign, the balls' copied ones would not.
     openvdb::FloatGrid::Ptr plug = balls->deepCopy();
     plug->tree().topologyUnion(openvdb::tools::sdfInteriorMask(*balls)->tree());
-    plug->tree().topologyUnion(closed.tree());
-    auto ballsAt = balls->getConstAccessor();
-    auto closedAt = closed.getConstAccessor();
-    // The intersection of two level sets is the larger of their values.
-    for (auto it = plug->tree().beginValueOn(); it; ++it)
-        it.setValue(std::max(ballsAt.getValue(it.getCoord()), closedAt.getValue(it.getCoord()) + float(depth)));
+    plug->tree().voxelizeActiveTiles();
+    const geometry::PointIndex nearestRim(rims);
+    openvdb::tree::LeafManager<openvdb::FloatTree> leaves(plug->tree());
+    // The intersection of the three regions is the largest of their signed values.
+    leaves.foreach([&](openvdb::FloatTree::LeafNodeType& leaf, std::size_t) {
+        auto closedAt = closed.getConstAccessor();
+        auto shellAt = shell.getConstAccessor();
+        for (auto it = leaf.beginValueOn(); it; ++it) {
+            const openvdb::Coord ijk = it.getCoord();
+            const openvdb::Vec3d p = plug->indexToWorld(ijk);
+            std::uint32_t index = 0;
+            float squared = 0;
+            nearestRim.nearest({float(p[0]), float(p[1]), float(p[2])}, 1, &index, &squared);
+            const double toRim = std::sqrt(double(squared)), toScan = shellAt.getValue(ijk) + shellRadius;
+            it.setValue(float(std::max({toRim - reach, closedAt.getValue(ijk) + depth, toRim - toScan - slack})));
+        }
+    });
     return vdb::fromSoup(vdb::signedDistanceToMesh(*plug, 0.0, 0.0));
 }
 
@@ -511,11 +512,11 @@ io::Mesh closeByLevelSet(const io::Mesh& scan, const ClosingOptions& o, const Pr
         // again at the seam size, which bridges nothing wider.
         report(0.5, "hole plugs");
         const double s = o.seamSize / 2;
-        const std::vector<io::Vec3f> rims = exposedRims(scan, o.seamSize, std::max(o.voxel, r / 4));
+        const std::vector<io::Vec3f> rims = exposedRims(scan, o.seamSize, o.voxel);
         io::Mesh sealed;
         sealed.positions = scan.positions;
         sealed.triangles = scan.triangles;
-        const io::Mesh plugs = rims.empty() ? io::Mesh{} : holePlugs(*sdf, r, rims, r + o.voxel);
+        const io::Mesh plugs = rims.empty() ? io::Mesh{} : holePlugs(*sdf, r, *shell, r, rims, r + o.voxel, 2 * o.voxel);
         const auto base = std::uint32_t(sealed.positions.size());
         sealed.positions.insert(sealed.positions.end(), plugs.positions.begin(), plugs.positions.end());
         for (const io::Triangle& t : plugs.triangles) sealed.triangles.push_back({base + t[0], base + t[1], base + t[2]});
@@ -527,12 +528,14 @@ io::Mesh closeByLevelSet(const io::Mesh& scan, const ClosingOptions& o, const Pr
     }
     // A hole wider than holeSize leaves a sheet: eroded, it vanishes or comes back two-sided.
     // Pieces under two voxels across are contouring blobs (twelve triangles beside the soles of
-    // the peers' denser MakeHuman scan), not fragments of a sheet; finishSurface trims them.
+    // the peers' denser MakeHuman scan), not fragments of a sheet; finishSurface trims them. So
+    // are flat slivers two voxels long but not wide (12-38 vertices beside the fingertips of the
+    // virtual scanner's MakeHuman scan, where the scan lacks the hand's outer side).
     report(0.85, "checking the closing");
     const double scanArea = scan.triangles.empty() ? 0 : meshArea(scan), closedArea = meshArea(closed);
     std::uint32_t count = 0;
     const std::vector<std::uint32_t> component = geometry::vertexComponents(closed, &count);
-    const std::vector<bool> resolved = piecesAtLeast(closed, component, count, 2 * o.voxel);
+    const std::vector<bool> resolved = piecesAtLeast(closed, component, count, 2 * o.voxel, 2);
     const auto pieces = std::count(resolved.begin(), resolved.end(), true);
     if (pieces != 1 || (scanArea > 0 && closedArea > 1.8 * scanArea))
         throw RemeshError(fmt::format("a hole wider than hole_size = {} m stays open (closing leaves {} pieces over two voxels across, "

@@ -42,9 +42,10 @@ io::Mesh contourImplicit(const ImplicitFunction& f, const io::Vec3f& lo, const i
 bool moveOntoZero(const ImplicitFunction& f, io::Mesh& mesh, double voxel, int steps);
 
 /// Per component of `mesh` (`component`: geometry::vertexComponents, `count` of them), whether
-/// its bounding box reaches `size` m along some axis. Pieces under two voxels across are
-/// volumeToMesh's sub-voxel blobs: no contouring at that voxel resolves a shape that small.
-std::vector<bool> piecesAtLeast(const io::Mesh& mesh, const std::vector<std::uint32_t>& component, std::uint32_t count, double size);
+/// its bounding box reaches `size` m along at least `axes` axes. Pieces under two voxels across
+/// are volumeToMesh's sub-voxel blobs: no contouring at that voxel resolves a shape that small.
+std::vector<bool> piecesAtLeast(const io::Mesh& mesh, const std::vector<std::uint32_t>& component, std::uint32_t count, double size,
+                                int axes = 1);
 
 struct ClosingOptions {
     double voxel = 0.004;            ///< m

@@ -153,7 +153,7 @@ RemeshResult finishSurface(io::Mesh surface, const io::Mesh& scan, const FinishO
     std::vector<std::uint32_t> component = geometry::vertexComponents(surface, &count);
     std::vector<bool> supported(count, false);
     for (std::size_t v = 0; v < distance.size(); ++v) supported[component[v]] = supported[component[v]] || distance[v] <= o.fidelity.supportDistance;
-    const std::vector<bool> resolved = piecesAtLeast(surface, component, count, 2 * voxel);
+    const std::vector<bool> resolved = piecesAtLeast(surface, component, count, 2 * voxel, o.resolvedAxes);
     std::vector<bool> keep(surface.vertexCount());
     for (std::size_t v = 0; v < keep.size(); ++v) keep[v] = supported[component[v]] && resolved[component[v]];
     result.droppedComponents = std::size_t(std::count(supported.begin(), supported.end(), false));
@@ -240,7 +240,9 @@ RemeshResult remeshVdb(const io::Mesh& scan, const VdbRemeshOptions& o, const Pr
         if (progress) progress(0.8 * f, what);
     });
     if (progress) progress(0.8, "finishing");
-    RemeshResult result = finishSurface(std::move(surface), scan, o.finish, o.closing.voxel);
+    FinishOptions finish = o.finish;
+    finish.resolvedAxes = 2; // as closeByLevelSet counted the pieces
+    RemeshResult result = finishSurface(std::move(surface), scan, finish, o.closing.voxel);
     if (progress) progress(1.0, "done");
     return result;
 }

@@ -29,6 +29,9 @@ struct FinishOptions {
     double isotropicEdge = 0;       ///< m; 0 keeps volumeToMesh's triangles
     int isotropicIterations = 3;
     bool checkSelfIntersections = true;
+    /// A closed piece is kept when it is at least two voxels across along this many axes: 1 trims
+    /// sub-voxel blobs; 2 also flat slivers (remesh.vdb's seam closing leaves some beside fingertips).
+    int resolvedAxes = 1;
 };
 
 struct PoissonRemeshOptions {

@@ -459,7 +459,7 @@ TEST(RemeshBadInput, ThousandTimesTooLargeFailsFastNamingUnits) {
 /// A 30 x 20 x 30 cm block with a groove 5 cm wide and 15 cm deep down its top, through its
 /// depth (like the gap between arm and trunk), contoured at 4 mm; and the same with a hole 6 cm
 /// across in a side face, 10 cm from the groove, and an overlapping patch (10 x 10 cm, 1 mm
-/// above the top, its rim 5 mm from the groove's edge: another head's view of the skin).
+/// above the top, its rim 1 cm from the groove's edge: another head's view of the skin).
 struct GroovedBlock {
     io::Mesh truth, scan;
     std::size_t holeTriangles = 0; ///< cut out of the truth
@@ -467,7 +467,7 @@ struct GroovedBlock {
         const auto base = std::uint32_t(scan.positions.size());
         const int n = 20; // 5 mm cells
         for (int j = 0; j <= n; ++j)
-            for (int i = 0; i <= n; ++i) scan.positions.push_back({0.03f + 0.1f * float(i) / n, -0.05f + 0.1f * float(j) / n, 0.301f});
+            for (int i = 0; i <= n; ++i) scan.positions.push_back({0.035f + 0.1f * float(i) / n, -0.05f + 0.1f * float(j) / n, 0.301f});
         for (int j = 0; j < n; ++j)
             for (int i = 0; i < n; ++i) {
                 const std::uint32_t v = base + std::uint32_t(j * (n + 1) + i);

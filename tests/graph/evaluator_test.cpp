@@ -121,6 +121,29 @@ TEST_F(Evaluation, SwappingTypeKeepsUpstreamEntries) {
     EXPECT_EQ(log.total(), 0);
 }
 
+// SOMA_CACHE_SALT: an experiment on one node type's code recomputes that type's nodes and what
+// depends on them, and nothing else; without the variable the keys are the unsalted ones.
+TEST_F(Evaluation, ACacheSaltForOneNodeTypeRecomputesItsNodesAndTheirDescendantsOnly) {
+    EXPECT_EQ(graph::cacheSalt("test.scale=try2", "test.scale"), "test.scale=try2;");
+    EXPECT_EQ(graph::cacheSalt("test.scale=try2", "test.add"), "");
+    EXPECT_EQ(graph::cacheSalt("all,test.add=x", "test.add"), "*=all;test.add=x;");
+    ASSERT_TRUE(run(kPipeline).ok);
+    const auto unsalted = lastKeys;
+    log.clear();
+    ::setenv("SOMA_CACHE_SALT", "test.scale=try2", 1);
+    graph::RunResult r = run(kPipeline);
+    ::unsetenv("SOMA_CACHE_SALT");
+    ASSERT_TRUE(r.ok) << r.error;
+    EXPECT_EQ(log.count("s") + log.count("t"), 2);
+    EXPECT_EQ(log.total(), 2);
+    EXPECT_NE(lastKeys.at("s").node.hex(), unsalted.at("s").node.hex());
+    EXPECT_EQ(lastKeys.at("a").node.hex(), unsalted.at("a").node.hex());
+    log.clear();
+    ASSERT_TRUE(run(kPipeline).ok);
+    EXPECT_EQ(log.total(), 0);
+    EXPECT_EQ(lastKeys.at("s").node.hex(), unsalted.at("s").node.hex());
+}
+
 TEST_F(Evaluation, TruncatedPayloadIsRecomputedWithAWarning) {
     ASSERT_TRUE(run(kPipeline).ok);
     fs::path payload = entryOf("t", "sum") / "value.txt";
