@@ -1,5 +1,5 @@
 add_executable(nodes_tests vdb_nodes_test.cpp cli_test.cpp)
 target_link_libraries(nodes_tests PRIVATE soma_nodes GTest::gtest_main)
-target_compile_definitions(nodes_tests PRIVATE SOMA_BINARY="$<TARGET_FILE:soma>")
+target_compile_definitions(nodes_tests PRIVATE SOMA_BINARY="$<TARGET_FILE:soma>" SOMA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(nodes_tests soma)
 gtest_discover_tests(nodes_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

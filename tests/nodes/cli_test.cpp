@@ -427,5 +427,15 @@ TEST_F(Cli, NodesListsEveryTypeWithParameters) {
     EXPECT_NE(markdown.out.find("### `vdb.filter` (version 1)"), std::string::npos);
 }
 
+// docs/nodes.md is the reference a reader opens: it must be what `soma nodes --markdown` prints
+// (regenerate it with that command when a node changes).
+TEST_F(Cli, TheCommittedNodeReferenceIsWhatSomaNodesPrints) {
+    const fs::path committed = fs::path(SOMA_SOURCE_DIR) / "docs/nodes.md";
+    ASSERT_TRUE(fs::exists(committed)) << committed;
+    Output markdown = soma("nodes --markdown");
+    ASSERT_EQ(markdown.rc, 0);
+    EXPECT_TRUE(markdown.out == slurp(committed)) << "docs/nodes.md is stale: run soma nodes --markdown > docs/nodes.md";
+}
+
 } // namespace
 } // namespace soma::test
