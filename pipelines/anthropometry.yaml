@@ -8,7 +8,7 @@ params: {voxel: 0.005, step: 5}
 nodes:
   scan:   {type: acquire.virtual, params: {subject: builtin, preset: female-obese, pose: arms-relaxed, seed: 7}}
   clean:  {type: clean.scan, in: {mesh: scan.mesh}}
-  remesh: {type: remesh.poisson, in: {mesh: clean.mesh}, params: {voxel: "${voxel}"}}   # swap: remesh.vdb (fails on this scan: an armpit hole > hole_size)
+  remesh: {type: remesh.poisson, in: {mesh: clean.mesh}, params: {voxel: "${voxel}"}}   # swap: remesh.vdb (closes holes at their rims; docs/remesh.md)
   body:   {type: segment.body, in: {mesh: remesh.mesh, floor: clean.report}}
   trunk:  {type: measure.trunk_profiles, in: {body: body.segments, frame: body.frame}, params: {step: "${step}"}}
   qc:     {type: measure.qc_page, in: {body: body.segments, frame: body.frame, summary: trunk.summary, quality: remesh.quality, plot: trunk.plot},
