@@ -272,6 +272,14 @@ TEST(TrunkPipeline, ScannedTrunkMatchesItsSourceWithinTheAllowances) {
     expectScannedTrunkMatchesItsSource("robustness", "--set gender=1 --set pose=rest --set seed=112");
 }
 
+// The default job's built-in body with the closing remesh (remesh.vdb) instead of Poisson: its
+// plugs close the scanner's holes (armpits, crotch, crown, soles) and leave the gaps between arm
+// and trunk and between the thighs open, so the trunk agrees with its source within the same
+// allowances (measured: trunk height -3.5 mm, volume +0.68%, waist +5.8 mm, hip +1.8 mm).
+TEST(TrunkPipeline, TheClosingRemeshGivesTheBuiltInBodysTrunkWithinTheAllowances) {
+    expectScannedTrunkMatchesItsSource("robustness_vdb", "--set scan.subject=builtin --set pose=standard --set remesh.type=remesh.vdb");
+}
+
 // MakeHuman's average female with her thighs touching: the scan's remesh joins them lower than
 // the source does. With segment.body 41 the leg centres stayed where the loops merged, 12 mm
 // more medial on the scan, and the legs joined 11 mm high there: trunk height -8.9 mm, trunk
