@@ -19,6 +19,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <set>
 #include <unordered_set>
 
@@ -536,11 +537,19 @@ io::Mesh closeByLevelSet(const io::Mesh& scan, const ClosingOptions& o, const Pr
     std::uint32_t count = 0;
     const std::vector<std::uint32_t> component = geometry::vertexComponents(closed, &count);
     const std::vector<bool> resolved = piecesAtLeast(closed, component, count, 2 * o.voxel, 2);
+    std::vector<double> area(count, 0.0);
+    for (const io::Triangle& t : closed.triangles)
+        if (resolved[component[t[0]]]) area[component[t[0]]] += geometry::triangleArea(closed, t);
+    const double resolvedArea = std::accumulate(area.begin(), area.end(), 0.0);
+    const double largest = area.empty() ? 0.0 : *std::max_element(area.begin(), area.end());
     const auto pieces = std::count(resolved.begin(), resolved.end(), true);
-    if (pieces != 1 || (scanArea > 0 && closedArea > 1.8 * scanArea))
+    // A body with a fingertip or toe the closing cut off (a 42-vertex piece beside the hand of a
+    // virtual scan) is not a hole left open: the largest piece holds nearly all the area.
+    if (!(largest >= 0.98 * resolvedArea && largest > 0) || (scanArea > 0 && closedArea > 1.8 * scanArea))
         throw RemeshError(fmt::format("a hole wider than hole_size = {} m stays open (closing leaves {} pieces over two voxels across, "
-                                      "{:.3g} m^2 against the scan's {:.3g} m^2, not one solid): raise hole_size or use remesh.poisson",
-                                      o.holeSize, pieces, closedArea, scanArea));
+                                      "the largest {:.0f}% of their area; {:.3g} m^2 against the scan's {:.3g} m^2, not one solid): "
+                                      "raise hole_size or use remesh.poisson",
+                                      o.holeSize, pieces, resolvedArea > 0 ? 100 * largest / resolvedArea : 0.0, closedArea, scanArea));
     return closed;
 }
 
