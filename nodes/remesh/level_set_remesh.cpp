@@ -14,8 +14,6 @@
 #include <openvdb/tools/SignedFloodFill.h>
 
 #include <fmt/format.h>
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>

@@ -65,12 +65,15 @@ struct ClosingOptions {
 ///
 /// A morphological closing at holeSize (dilate by holeSize/2, keep the outer boundary, erode
 /// back) closes every hole but also bridges arm and trunk and the thighs wherever they are
-/// closer than holeSize. So the closed solid is kept only within holeSize/2 of the scan's
-/// exposed rims (boundary edges with no surface beyond them; see seamSize) as plugs; the scan with
-/// its plugs is closed again at seamSize, which bridges only seams. A point cloud (no rims to
-/// tell holes from gaps) gets the closing at holeSize alone, spheres of holeSize/2 for the dilation.
-/// Throws RemeshError when a hole wider than holeSize stays open or the grid would be too large.
-/// `progress`, when set, hears of each step.
+/// closer than holeSize. So the closed solid is kept only as plugs: within holeSize/2 of the
+/// scan's exposed rims (boundary edges with no surface just beyond them) and no farther from
+/// those rims than from the scan, as a hole's opening is and a gap beside it is not. The scan
+/// with its plugs is closed again at seamSize, which bridges only seams. A point cloud (no rims
+/// to tell holes from gaps) gets the closing at holeSize alone, on spheres of holeSize/2.
+/// Throws RemeshError when a hole wider than holeSize stays open (pieces beside the body that
+/// hold over 2% of the area, or an area over 1.8 times the scan's), when seamSize is neither 0
+/// nor two voxels or more, or when the grid would be too large. `progress`, when set, hears of
+/// each step.
 io::Mesh closeByLevelSet(const io::Mesh& scan, const ClosingOptions& options, const Progress& progress = {});
 
 } // namespace soma::remesh
