@@ -51,6 +51,10 @@ openvdb::FloatGrid::Ptr meshToSignedDistance(const TriangleSoup& mesh, double vo
     return signedDistance(mesh, voxelSize, static_cast<float>(halfWidthVoxels), static_cast<float>(halfWidthVoxels));
 }
 
+openvdb::FloatGrid::Ptr meshToSignedDistance(const TriangleSoup& mesh, double voxelSize, double exteriorVoxels, double interiorVoxels) {
+    return signedDistance(mesh, voxelSize, static_cast<float>(exteriorVoxels), static_cast<float>(interiorVoxels));
+}
+
 openvdb::FloatGrid::Ptr meshToFilledSignedDistance(const TriangleSoup& mesh, double voxelSize, double exteriorVoxels) {
     // MeshToVolume fills the whole interior when its interior band is the largest float.
     return signedDistance(mesh, voxelSize, static_cast<float>(exteriorVoxels), std::numeric_limits<float>::max());

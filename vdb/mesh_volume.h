@@ -24,6 +24,9 @@ io::Mesh fromSoup(const TriangleSoup& soup);
 /// Signed distance (metres) in a band of `halfWidthVoxels` around a closed mesh, on a grid of
 /// `voxelSize` metres with cell-centred sampling. Throws std::invalid_argument on bad sizes.
 openvdb::FloatGrid::Ptr meshToSignedDistance(const TriangleSoup& mesh, double voxelSize, double halfWidthVoxels);
+/// The same with bands of different widths outside and inside (e.g. an erosion by r needs r / voxel
+/// and a few more inside, and only the contouring's 3 outside).
+openvdb::FloatGrid::Ptr meshToSignedDistance(const TriangleSoup& mesh, double voxelSize, double exteriorVoxels, double interiorVoxels);
 
 /// The same with every voxel inside the closed mesh active (distance filled in to the deepest
 /// point) and a band of `exteriorVoxels` outside.

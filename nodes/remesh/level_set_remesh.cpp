@@ -360,16 +360,6 @@ io::Mesh outerSurfaces(const io::Mesh& shellSurface) {
     return geometry::compactMesh(shellSurface, std::vector<bool>(shellSurface.vertexCount(), true), keepT, true);
 }
 
-/// The signed distance (m) to a closed mesh wound outward, `exterior` and `interior` voxels deep.
-openvdb::FloatGrid::Ptr signedDistance(const io::Mesh& closed, double voxel, float exterior, float interior) {
-    vdb::TriangleSoup soup = vdb::toSoup(closed);
-    auto transform = openvdb::math::Transform::createLinearTransform(voxel);
-    std::vector<openvdb::Vec3s> indexPoints;
-    for (const openvdb::Vec3s& p : soup.points) indexPoints.emplace_back(transform->worldToIndex(p));
-    openvdb::tools::QuadAndTriangleDataAdapter<openvdb::Vec3s, openvdb::Vec3I> adapter(indexPoints, soup.triangles);
-    return openvdb::tools::meshToVolume<openvdb::FloatGrid>(adapter, *transform, exterior, interior);
-}
-
 /// Points every `spacing` m (at most one per cell of that size) along the scan's exposed rims:
 /// boundary edges with no surface beyond them. An edge is covered when the scan lies within
 /// seam/8 of the point seam/4 beyond its midpoint (in its triangle's plane, away from the
@@ -460,7 +450,7 @@ io::Mesh erodedOuterSurface(const openvdb::FloatGrid& shell, double depth, doubl
     const double voxel = shell.voxelSize()[0];
     io::Mesh outer = outerSurfaces(vdb::fromSoup(vdb::signedDistanceToMesh(shell, 0.0, 0.0)));
     if (outer.triangles.empty()) throw RemeshError("the dilated scan has no outer surface");
-    auto sdf = signedDistance(outer, voxel, exteriorBand, float(depth / voxel + 3));
+    auto sdf = vdb::meshToSignedDistance(vdb::toSoup(outer), voxel, exteriorBand, depth / voxel + 3);
     return dropUnused(vdb::fromSoup(vdb::signedDistanceToMesh(*sdf, -depth, adaptivity)));
 }
 
@@ -501,7 +491,7 @@ io::Mesh closeByLevelSet(const io::Mesh& scan, const ClosingOptions& o, const Pr
     if (outer.triangles.empty()) throw RemeshError("the dilated scan has no outer surface");
     // Erosion: the outer surface's signed distance, contoured r further in.
     report(0.35, "erosion");
-    openvdb::FloatGrid::Ptr sdf = signedDistance(outer, o.voxel, 3.0f, band);
+    openvdb::FloatGrid::Ptr sdf = vdb::meshToSignedDistance(vdb::toSoup(outer), o.voxel, 3.0, band);
     io::Mesh closed;
     if (scan.triangles.empty() || !(o.seamSize > 0)) {
         closed = dropUnused(vdb::fromSoup(vdb::signedDistanceToMesh(*sdf, -r, o.adaptivity)));
