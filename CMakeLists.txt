@@ -28,7 +28,7 @@ if(SOMA_SANITIZE)
 endif()
 option(SOMA_BENCH "Build the Google Benchmark programs" ON)
 
-# OpenVDB ships only a Find module (PLATFORM.md).
+# OpenVDB ships only a Find module (docs/platform.md).
 list(APPEND CMAKE_MODULE_PATH /usr/lib/x86_64-linux-gnu/cmake/OpenVDB)
 find_package(OpenVDB REQUIRED)
 find_package(TBB REQUIRED)

@@ -1,7 +1,7 @@
 // Wavefront OBJ reader: v (optionally with w or an r g b colour), f with v, v/vt, v/vt/vn and
 // v//vn corners, negative (relative) indices, polygons fan-triangulated, g/o groups. vt and vn
 // data are ignored (their indices are still checked). Our own parser: OpenMesh's OBJ reader
-// reports success on truncated files (PLATFORM.md).
+// reports success on truncated files (docs/platform.md).
 
 #include "io/parse_util.h"
 

@@ -1,6 +1,6 @@
 // OFF reader (OFF, COFF, NOFF, CNOFF, STOFF and combinations; ASCII only). Our own parser:
-// OpenMesh's OFF reader reports success on truncated files (PLATFORM.md), so every count in the
-// header is checked against what the file holds.
+// OpenMesh's OFF reader reports success on truncated files (docs/platform.md), so every count in
+// the header is checked against what the file holds.
 
 #include "io/parse_util.h"
 

@@ -1,6 +1,6 @@
 // PLY reader: ASCII and binary (both endians), any element order, unknown elements and list
 // properties skipped. Our own parser rather than OpenMesh's, so that every lie in a header and
-// every truncation is reported with the element it hit (PLATFORM.md).
+// every truncation is reported with the element it hit (docs/platform.md).
 
 #include "io/parse_util.h"
 

@@ -1,5 +1,5 @@
 // STL reader, ASCII and binary. Our own parser: OpenMesh's STL reader reports success on
-// truncated files (PLATFORM.md). STL stores three corners per triangle; identical corners
+// truncated files (docs/platform.md). STL stores three corners per triangle; identical corners
 // (bit for bit, with -0 taken as 0) are welded into one vertex so the mesh is indexed.
 
 #include "io/parse_util.h"

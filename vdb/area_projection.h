@@ -15,8 +15,8 @@
 ///     point, constant density);
 ///  2. projection ("splat"): each sample moves by R along its inward (-n), outward (+n) or both
 ///     normals and its area is added to the voxel that contains the moved point, in one sparse
-///     grid per thread, merged with tools::SumMergeOp (PLATFORM.md: concurrent writes into one tree
-///     are unsafe);
+///     grid per thread, merged with tools::SumMergeOp (docs/platform.md: concurrent writes into
+///     one tree are unsafe);
 ///  3. kernel sum: the area in each voxel is taken as spread uniformly over that voxel, and
 ///     summed over the ball of radius sigma = cR (sphere kernel: the definition; by a scatter of
 ///     the stencil or, for wide balls, by FFT: same values), or weighted by a Gaussian (the
