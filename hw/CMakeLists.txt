@@ -4,6 +4,6 @@ add_library(soma_hw STATIC subjects/makehuman_rig.cpp subjects/body_volume.cpp s
   scanner/scan_statistics.cpp scanner/scan_export.cpp)
 target_include_directories(soma_hw PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(soma_hw PUBLIC soma_geometry soma_io soma_vdb OpenVDB::openvdb TBB::tbb Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json)
-# Analytic humanoid with closed-form trunk profiles (segment/measure tests, issue 7).
+# Analytic humanoid with closed-form trunk profiles (segment/measure tests).
 target_sources(soma_hw PRIVATE humanoid_phantom.cpp)
 soma_use_pch(soma_hw)

@@ -17,23 +17,23 @@ void registerAcquireScanNodes(graph::Registries& registries); ///< acquire.virtu
 void registerCleanNodes(graph::Registries& registries);
 void registerRemeshNodes(graph::Registries& registries);
 void registerAptNodes(graph::Registries& registries);
-/// segment.skeleton, segment.body (issue 7).
+/// segment.skeleton, segment.body.
 void registerSegmentNodes(graph::Registries& registries);
-/// measure.trunk_profiles (issue 7).
+/// measure.trunk_profiles.
 void registerMeasureNodes(graph::Registries& registries);
-/// landmarks.markers, landmarks.label, landmarks.file (issue 8).
+/// landmarks.markers, landmarks.label, landmarks.file.
 void registerLandmarkNodes(graph::Registries& registries);
-/// measure.standard (issue 8).
+/// measure.standard (the thesis's Table 1 measurements).
 void registerStandardMeasureNodes(graph::Registries& registries);
-/// cass.extract (issue 6).
+/// cass.extract.
 void registerCassNodes(graph::Registries& registries);
-/// fastmarch.solve, fastmarch.paths, rsg.build, rsg.clean (issue 6).
+/// fastmarch.solve, fastmarch.paths, rsg.build, rsg.clean, rsg.label.
 void registerFastMarchingNodes(graph::Registries& registries);
-/// lines.vesselness (issue 6).
+/// lines.vesselness.
 void registerLinesNodes(graph::Registries& registries);
 /// stats.* nodes, io.read_table and the `soma stats` command (when nodes/stats is built).
 void registerStatsNodes(graph::Registries& registries);
-/// The `soma validate` command (issue 8; needs nodes/stats).
+/// The `soma validate` command (needs nodes/stats).
 void registerValidateCommand(graph::Registries& registries);
 
 } // namespace soma::nodes

@@ -1,4 +1,4 @@
-# The default job (issue 7): a virtual scan of the built-in body (holes, noise, floor, outliers),
+# The default job: a virtual scan of the built-in body (holes, noise, floor, outliers),
 # cleaned, remeshed watertight, segmented into head, trunk, arms and legs, and measured along the
 # trunk axis: profile curves, the thesis's Table 1 descriptors and health indices.
 #   soma run pipelines/anthropometry.yaml                      # cold, then warm from the cache

@@ -1,4 +1,4 @@
-# One subject of the trunk-descriptor robustness study (issue 7): the same body measured twice by
+# One subject of the trunk-descriptor robustness study: the same body measured twice by
 # the same tool, on its watertight source mesh and on a virtual scan of it (holes, noise, floor,
 # outliers) cleaned and remeshed. scripts/trunk-robustness.sh runs it over MakeHuman builds and
 # postures and reports how often a descriptor leaves its ISO 20685-1 allowance.

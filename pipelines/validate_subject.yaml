@@ -1,4 +1,4 @@
-# One subject of `soma validate` (issue 8): a virtual scan with skin markers, cleaned, remeshed
+# One subject of `soma validate`: a virtual scan with skin markers, cleaned, remeshed
 # watertight, segmented; the markers found in the scan's gray levels and named; Table 1
 # measured on the scan side, and the truth by the same definitions on the watertight source mesh
 # with the true landmarks.

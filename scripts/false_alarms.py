@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""False alarms of the trunk route (issue 27): how often a subject the route measures right is
+"""False alarms of the trunk route: how often a subject the route measures right is
 flagged unreliable. Runs pipelines/anthropometry.yaml (the default job) on the validation
 cohort's virtual subjects (`soma validate`'s presets, poses and seeds: s01-s06 the six built-in
 presets, then ANSUR II draws, poses standard / arms-relaxed / legs-apart in turn) and counts

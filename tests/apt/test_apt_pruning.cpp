@@ -1,4 +1,4 @@
-// Sparsity of the outputs (issue 5, performance): the Gaussian kernel's pruning tolerance, and the
+// Sparsity of the outputs (for performance): the Gaussian kernel's pruning tolerance, and the
 // sphere kernel's column sums being independent of the thread count.
 #include "apt_test_util.h"
 

@@ -2,7 +2,7 @@
 //
 //  1. A ~50k-triangle unit sphere at the thesis's 10 radii, against the floor (projection and
 //     splatting only, no kernel sum) and against one thread.
-//  2. The body study of issue 5 (BM_Body*): the default virtual scan (acquire.virtual: female-obese,
+//  2. The body study (BM_Body*): the default virtual scan (acquire.virtual: female-obese,
 //     arms-relaxed, seed 7; cleaned by clean.scan as in the pipeline), 28 radii from 2 to 30 cm at
 //     5 mm voxels, sphere kernel, inward side. It reports time, peak memory, active voxels per
 //     grid, the written .vdb's size and the dense grid of the same extent, against (a) the floor

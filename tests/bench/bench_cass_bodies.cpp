@@ -1,5 +1,6 @@
-// Issue 6 experiments on the built-in virtual body (hw/subjects/body.h) and on MakeHuman bodies,
-// printed as tables for docs/cass.md. Not a unit test (minutes, not seconds):
+// Salient-point, labelling and centerline experiments on the built-in virtual body
+// (hw/subjects/body.h) and on MakeHuman bodies, printed as tables for docs/cass.md. Not a unit
+// test (minutes, not seconds):
 //   labels        rsg.label from one labelled template (female-average, standard pose) to other
 //                 builds and poses; truth from the body's construction (the part whose primitive
 //                 is nearest to the point, refined by the nearest joint landmark).

@@ -1,6 +1,6 @@
 // The whole file route (pipelines/anthropometry_file.yaml: read, clean, Poisson remesh, segment,
 // measure, QC page) on scanner-like exports of the built-in body, cold (an empty cache each run),
-// at about 55k and 1M vertices: issue 26's speed goals are 10 s and 60 s on the 2-core machine.
+// at about 55k and 1M vertices; the speed goals are 10 s and 60 s on the 2-core machine.
 // The baseline in the same run is reading the same file (acquire.file alone), and, where
 // `meshlabserver` is installed (meshlab, xvfb), MeshLab's screened Poisson on the same file.
 // Run the Release build:  build/release/tests/bench/bench_file_route

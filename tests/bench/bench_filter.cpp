@@ -1,4 +1,4 @@
-// Grid smoothing (issue 6, cass.extract's first step): vdb::filterGrid's box passes against
+// Grid smoothing (cass.extract's first step): vdb::filterGrid's box passes against
 // OpenVDB's tools::Filter on the same MAPT grid, in one process. Both give the same values to the
 // bit (test Filter.BoxAndGaussianAreBitForBitOpenVdbsToolsFilter); the counter `ours_x_openvdb`
 // is our time over theirs.

@@ -1,4 +1,4 @@
-// Geodesic surface lengths (issue 8): a plain program printing docs/anthropometry.md's figures:
+// Geodesic surface lengths: a plain program printing docs/anthropometry.md's figures:
 // method errors on a sphere (great circle) by Steiner points per edge, and on the built-in body's
 // surface-length definitions heat vs exact (watertight truth mesh) and the thesis's hole-jumping
 // distance map on the raw virtual scan, with times. Release build; not in ctest.

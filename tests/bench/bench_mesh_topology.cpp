@@ -1,4 +1,4 @@
-// Issue 37's measured choice between OpenMesh, CGAL and our arrays on a 400k-vertex scan (the
+// The measured choice between OpenMesh, CGAL and our arrays on a 400k-vertex scan (the
 // built-in body at a 2.4 mm voxel, exported with 20 holes of 1-30 cm): topology queries (edge
 // counts, boundary loops, components, one-rings) and decimation to 50k vertices (OpenMesh's
 // quadric Decimater against CGAL's edge collapse with Garland-Heckbert costs, both keeping the

@@ -1,4 +1,4 @@
-// remesh.poisson's parallel conjugate-gradient solve (issue 4) against Eigen's serial
+// remesh.poisson's parallel conjugate-gradient solve against Eigen's serial
 // ConjugateGradient, the iteration CGAL's default Poisson solver runs, on the same system: the
 // built-in default subject's surface points with their normals. Both solvers get the same bounds
 // (1000 iterations, relative residual 1e-6); the time reported is the linear solve alone

@@ -1,4 +1,4 @@
-// The hole sizes of body scans, measured for remesh.vdb's default hole_size (issue 37):
+// The hole sizes of body scans, measured for remesh.vdb's default hole_size:
 // every boundary loop's span (the largest distance across it, geometry::HalfEdgeMesh) after
 // clean.scan, on (1) the virtual scanner's scans of the built-in body (5 presets x 3 postures,
 // its own occlusion holes: armpits, crotch, soles, crown) and (2) scanner-software exports of

@@ -1,5 +1,5 @@
 #!/bin/sh
-# Peer comparison for issue 4 (manual, not in ctest): MeshLab's screened Poisson (meshlabserver),
+# Peer comparison (manual, not in ctest): MeshLab's screened Poisson (meshlabserver),
 # Open3D's Poisson and ours on the same cleaned MakeHuman scan, each timed with /usr/bin/time -v
 # (wall time, peak RSS) and scored by remesh_tool against the truth. Prints a Markdown table.
 # meshlabserver 2020.09 needs an OpenGL context even for filters: it runs under xvfb-run (xvfb).

@@ -1,5 +1,5 @@
 // The scanner software's export mode: a closed body decimated to the vertex count of a typical
-// export keeps its surface (the issue 37 goal: within 1 mm mean of the source).
+// export keeps its surface (the goal: within 1 mm mean of the source).
 #include "geometry/mesh_topology.h"
 #include "geometry/surface_distance.h"
 #include "hw/scanner/scan_export.h"

@@ -1,5 +1,5 @@
 #pragma once
-// Truth for arm centerlines on MakeHuman bodies posed by their rig (issue 6: "the extracted arm
+// Truth for arm centerlines on MakeHuman bodies posed by their rig (the goal: "the extracted arm
 // centerline follows the rig's arm bones"): the posed joints in the subject's frame, and the fit
 // of a curve skeleton's arm to them. Shared by tests/segment/test_jmapt_skeleton.cpp and
 // tests/bench/bench_cass_bodies.cpp (centerline-makehuman). Header-only: test code.

@@ -88,7 +88,7 @@ TEST(JmaptSkeleton, BuiltinBodyIsOneTreeReachingHeadHandsAndFeet) {
     }
 }
 
-// Issue 6: on a subject whose arms touch the trunk the arm centerline follows the rig's arm bones,
+// On a subject whose arms touch the trunk the arm centerline follows the rig's arm bones,
 // mean distance under 1.5 cm over the whole arm (the bones every 5 mm from the shoulder joint to
 // the wrist, each to the skeleton's arm nodes and segments). MakeHuman's average female: the
 // thinnest arms of the MakeHuman bodies; at the old 1.5 cm voxel and radii from 3 cm her left arm

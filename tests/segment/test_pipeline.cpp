@@ -50,8 +50,8 @@ SomaRun runSomaJson(const fs::path& dir, const std::string& args, const std::str
     return r;
 }
 
-// A node that runs over a second reports progress on the way, with an estimate of the time left
-// (issue 34): at least one report strictly between its start and its end. Returns the slow nodes.
+// A node that runs over a second reports progress on the way, with an estimate of the time left:
+// at least one report strictly between its start and its end. Returns the slow nodes.
 std::size_t expectProgressFromEverySlowNode(const fs::path& events) {
     std::map<std::string, double> seconds;
     std::map<std::string, int> reports;
@@ -231,10 +231,10 @@ TEST(TrunkPipeline, ScannedThighsKeepTheirSideWhereTheRemeshFusesThem) {
     fs::remove_all(dir);
 }
 
-// The trunk measured on a virtual scan against the same tool on its source mesh (issue 7's
-// robustness criterion, subjects of pipelines/trunk_robustness.yaml with their seeds in
-// scripts/trunk_robustness.py). ISO 20685-1 allowances: 5 mm for a length, 9 mm for a large
-// girth; 1% for a volume.
+// The trunk measured on a virtual scan against the same tool on its source mesh (the robustness
+// criterion of docs/trunk_robustness.md; subjects of pipelines/trunk_robustness.yaml with their
+// seeds in scripts/trunk_robustness.py). ISO 20685-1 allowances: 5 mm for a length, 9 mm for a
+// large girth; 1% for a volume.
 static void expectScannedTrunkMatchesItsSource(const char* name, const std::string& subject) {
     if (test::sharedData("makehuman/base.obj").empty()) GTEST_SKIP() << "../shared/data/makehuman not found";
     fs::path dir = workDir(name);
