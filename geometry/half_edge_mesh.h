@@ -38,26 +38,36 @@ struct BoundaryLoop {
 /// with a repeated corner are left out too (listed in degenerateTriangles()).
 class HalfEdgeMesh {
 public:
-    /// @throws std::invalid_argument naming the triangle when one uses a vertex the mesh lacks
+    /// \brief Builds the half-edge form of `mesh` (positions only; attributes stay in the io::Mesh).
+    /// \param mesh triangles indexing its positions (metres); a point cloud gives isolated vertices
+    /// \throw std::invalid_argument naming the triangle when one uses a vertex the mesh lacks
     explicit HalfEdgeMesh(const io::Mesh& mesh);
     ~HalfEdgeMesh();
     HalfEdgeMesh(HalfEdgeMesh&&) noexcept;
     HalfEdgeMesh& operator=(HalfEdgeMesh&&) noexcept;
 
+    /// \brief Vertices held: all of the input's, referenced or not.
     std::size_t vertexCount() const;
     std::size_t triangleCount() const; ///< triangles held (input minus refused and degenerate)
 
-    /// Every boundary loop, longest perimeter first. Where triangles were refused, a loop with
-    /// an edge that two input triangles share (it runs around a refused triangle) is no hole
+    /// \brief Every boundary loop, longest perimeter first. Where triangles were refused, a loop
+    /// with an edge that two input triangles share (it runs around a refused triangle) is no hole
     /// of the input and is left out.
+    /// \return the loops with perimeters and spans in metres; empty for a closed mesh
     std::vector<BoundaryLoop> boundaryLoops() const;
-    /// The neighbours of v across an edge, in the fan's order (counter-clockwise seen from
-    /// outside for consistently wound triangles); empty for an isolated vertex.
+    /// \brief The neighbours of v across an edge, in the fan's order (counter-clockwise seen from
+    /// outside for consistently wound triangles).
+    /// \param v a vertex index of the input io::Mesh
+    /// \return neighbour indices; empty for an isolated vertex
+    /// \throw std::out_of_range when v is not below vertexCount()
     std::vector<std::uint32_t> oneRing(std::uint32_t v) const;
-    /// Vertices whose triangles form more than one fan (two surfaces touching at a point).
+    /// \brief Vertices whose triangles form more than one fan (two surfaces touching at a point),
+    /// ascending.
     std::vector<std::uint32_t> nonManifoldVertices() const;
-    /// Input triangle indices left out (see the class comment), ascending.
+    /// \brief Input triangle indices the half-edge structure refused (see the class comment),
+    /// ascending.
     const std::vector<std::uint32_t>& refusedTriangles() const;
+    /// \brief Input triangle indices with a repeated corner, left out, ascending.
     const std::vector<std::uint32_t>& degenerateTriangles() const;
 
     struct Impl;
@@ -86,13 +96,18 @@ struct DecimateOptions {
     unsigned samples = 8;
 };
 
-/// @brief `mesh` with fewer vertices by quadric-error halfedge collapses (OpenMesh Decimater,
+/// \brief `mesh` with fewer vertices by quadric-error halfedge collapses (OpenMesh Decimater,
 /// ModQuadricT, under the bounds of `options`).
 ///
 /// Kept vertices keep their positions and every per-vertex attribute (normals, gray, labels,
 /// scalars), so the output is a subset of the input's vertices. Refused and degenerate
 /// triangles (HalfEdgeMesh) are dropped. Unreferenced vertices are dropped.
-/// @throws std::invalid_argument when targetVertices is 0, or as HalfEdgeMesh does.
+/// \param mesh    the triangle mesh to decimate (metres); it is not changed
+/// \param options the target vertex count and the bounds on each collapse
+/// \return the decimated mesh: options.targetVertices vertices, or more where the bounds or
+///         locked boundary vertices stop the collapses first
+/// \throw std::invalid_argument when targetVertices is 0, or as HalfEdgeMesh does
+/// \throw std::logic_error when OpenMesh's Decimater does not initialize
 io::Mesh decimate(const io::Mesh& mesh, const DecimateOptions& options);
 
 } // namespace soma::geometry

@@ -14,9 +14,11 @@
 
 namespace soma::geometry {
 
-/// @brief Indices of the hull's corners, counter-clockwise from the lowest-x point, collinear
+/// \brief Indices of the hull's corners, counter-clockwise from the lowest-x point, collinear
 /// points left out; fewer than three points come back as they are (sorted by x, then y).
-/// @tparam P a 2D point with p[0] and p[1] (std::array<double, 2>, Eigen::Vector2d)
+/// \tparam P a 2D point with p[0] and p[1] (std::array<double, 2>, Eigen::Vector2d)
+/// \param points the points, in any unit; duplicates are allowed
+/// \return indices into `points`; empty for no points
 template <class P> std::vector<std::size_t> convexHullIndices(const std::vector<P>& points) {
     std::vector<std::size_t> order(points.size());
     std::iota(order.begin(), order.end(), std::size_t{0});
@@ -42,14 +44,17 @@ template <class P> std::vector<std::size_t> convexHullIndices(const std::vector<
     return hull;
 }
 
-/// The hull's corners themselves (see convexHullIndices).
+/// \brief The hull's corners themselves, in the order of convexHullIndices.
+/// \param points the points, in any unit
 template <class P> std::vector<P> convexHull(const std::vector<P>& points) {
     std::vector<P> hull;
     for (std::size_t i : convexHullIndices(points)) hull.push_back(points[i]);
     return hull;
 }
 
-/// Length of the closed hull, in the points' unit; 0 for fewer than three points.
+/// \brief Length of the closed hull (a tape's length around the points).
+/// \param points the points, in any unit (metres for a section's outline)
+/// \return the perimeter in the points' unit; 0 for fewer than three points
 template <class P> double convexHullPerimeter(const std::vector<P>& points) {
     if (points.size() < 3) return 0;
     const std::vector<std::size_t> hull = convexHullIndices(points);

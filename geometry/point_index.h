@@ -15,14 +15,22 @@ namespace soma::geometry {
 
 class PointIndex {
 public:
-    /// Indexes `points` (kept by reference: they must outlive the index).
+    /// \brief Builds the kd-tree over `points` (leaves of up to 16 points).
+    /// \param points positions in metres, kept by reference: they must outlive the index and not
+    ///        change while it is used
     explicit PointIndex(const std::vector<io::Vec3f>& points)
         : cloud_{&points}, tree_(std::make_unique<Tree>(3, cloud_, nanoflann::KDTreeSingleIndexAdaptorParams(16))) {
         tree_->buildIndex();
     }
+    /// \brief The number of points indexed.
     std::size_t size() const { return cloud_.points->size(); }
 
-    /// Up to k nearest points to `query`: indices and squared distances (m^2), nearest first.
+    /// \brief Up to k nearest points to `query`, nearest first.
+    /// \param query            a position in metres
+    /// \param k                how many neighbours to find; 0 finds none
+    /// \param indices          receives the indices into the points, room for k
+    /// \param squaredDistances receives the squared distances (m^2), room for k
+    /// \return how many were found: min(k, size())
     std::size_t nearest(const io::Vec3f& query, std::size_t k, std::uint32_t* indices, float* squaredDistances) const {
         if (size() == 0 || k == 0) return 0;
         return tree_->knnSearch(query.data(), k, indices, squaredDistances);

@@ -8,9 +8,14 @@
 
 namespace soma::geometry {
 
-/// The point of triangle (a, b, c) closest to p. OpenVDB's Voronoi-region test (Ericson,
+/// \brief The point of triangle (a, b, c) closest to p. OpenVDB's Voronoi-region test (Ericson,
 /// Real-Time Collision Detection 5.1.5) divides by the triangle's area in the face region, so a
 /// zero-area triangle falls back to the nearest point of its three edges.
+/// \param p the query point
+/// \param a first corner, in the same unit and frame as p
+/// \param b second corner
+/// \param c third corner
+/// \return the closest point; a when all three corners coincide
 inline openvdb::Vec3d closestPointOnTriangle(const openvdb::Vec3d& p, const openvdb::Vec3d& a, const openvdb::Vec3d& b,
                                              const openvdb::Vec3d& c) {
     if ((b - a).cross(c - a).lengthSqr() > 0) {
@@ -29,7 +34,12 @@ inline openvdb::Vec3d closestPointOnTriangle(const openvdb::Vec3d& p, const open
     return best;
 }
 
-/// Squared distance from p to triangle (a, b, c).
+/// \brief Squared distance from p to triangle (a, b, c), zero-area triangles included.
+/// \param p the query point
+/// \param a first corner, in the same unit as p
+/// \param b second corner
+/// \param c third corner
+/// \return the squared distance, in the square of the points' unit (m^2 for metres)
 inline double pointTriangleDistanceSquared(const openvdb::Vec3d& p, const openvdb::Vec3d& a, const openvdb::Vec3d& b,
                                            const openvdb::Vec3d& c) {
     return (closestPointOnTriangle(p, a, b, c) - p).lengthSqr();

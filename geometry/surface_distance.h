@@ -21,14 +21,25 @@ struct SurfacePoint {
 
 class SurfaceDistance {
 public:
-    /// Keeps a reference to `surface`. A surface without triangles is treated as a point cloud.
+    /// \brief Indexes `surface`'s vertices and each vertex's triangles.
+    /// \param surface          kept by reference (it must outlive this object); a surface without
+    ///                         triangles is treated as a point cloud
+    /// \param vertexCandidates how many nearest vertices to look around: their triangles are the
+    ///                         candidates (more is safer on coarse or uneven meshes, and slower)
     explicit SurfaceDistance(const io::Mesh& surface, std::size_t vertexCandidates = 10);
 
-    /// Nearest point on the surface. `accept(triangle)` (or, for a point cloud, `accept(vertex)`)
-    /// may exclude candidates, e.g. the query's own component.
+    /// \brief Nearest point on the surface among the triangles of the nearest vertices.
+    /// \param query  a position in metres
+    /// \param accept when set, `accept(triangle)` (or, for a point cloud, `accept(vertex)`) may
+    ///               exclude candidates, e.g. the query's own component; empty: accept all
+    /// \return distance (m), triangle and nearest vertex; distance +inf when no candidate qualified
     SurfacePoint nearest(const io::Vec3f& query, const std::function<bool(std::uint32_t)>& accept = {}) const;
+    /// \brief nearest(query).distance: metres, +inf for an empty surface.
+    /// \param query a position in metres
     double distance(const io::Vec3f& query) const { return nearest(query).distance; }
-    /// distance() for every point, on all threads.
+    /// \brief distance() for every point, on all threads (TBB).
+    /// \param points positions in metres
+    /// \return one distance per point, metres
     std::vector<double> distances(const std::vector<io::Vec3f>& points) const;
 
 private:
@@ -38,7 +49,12 @@ private:
     std::size_t candidates_;
 };
 
-/// Squared distance from p to triangle (a, b, c), in doubles.
+/// \brief Squared distance from p to triangle (a, b, c), in doubles (geometry/proximity.h's).
+/// \param p the query point (metres)
+/// \param a first corner
+/// \param b second corner
+/// \param c third corner
+/// \return m^2
 double pointTriangleDistanceSquared(const io::Vec3f& p, const io::Vec3f& a, const io::Vec3f& b, const io::Vec3f& c);
 
 } // namespace soma::geometry
