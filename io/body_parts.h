@@ -15,12 +15,16 @@ namespace soma::io {
 enum class BodyPart : std::int32_t { Unlabelled = 0, Head = 1, Trunk = 2, ArmLeft = 3, ArmRight = 4, LegLeft = 5, LegRight = 6 };
 inline constexpr int kBodyPartCount = 7;
 
-/// "unlabelled", "head", "trunk", "arm_left", "arm_right", "leg_left", "leg_right"; "unknown"
-/// outside 0-6.
+/// \brief The name of a label number, as files and reports write it.
+/// \param part a label from io::Mesh::labels
+/// \return "unlabelled", "head", "trunk", "arm_left", "arm_right", "leg_left", "leg_right";
+///         "unknown" outside 0-6
 inline const char* bodyPartName(std::int32_t part) {
     static const char* const names[] = {"unlabelled", "head", "trunk", "arm_left", "arm_right", "leg_left", "leg_right"};
     return part >= 0 && part < kBodyPartCount ? names[part] : "unknown";
 }
+/// \brief bodyPartName of the part's number.
+/// \param part a body part
 inline const char* bodyPartName(BodyPart part) { return bodyPartName(static_cast<std::int32_t>(part)); }
 
 } // namespace soma::io

@@ -24,7 +24,10 @@ struct CsvRecord {
 /// A malformed record. Callers wrap it into their own error with the file name.
 class CsvSyntaxError : public std::runtime_error {
 public:
+    /// \param line    1-based line of the error
+    /// \param message what is wrong (without the line)
     CsvSyntaxError(std::size_t line, const std::string& message) : std::runtime_error(message), line_(line) {}
+    /// \brief The 1-based line of the error.
     std::size_t line() const { return line_; }
 
 private:
@@ -36,10 +39,14 @@ private:
 /// delimiter may be another character than ','. A quoted field may span lines.
 class CsvRecordReader {
 public:
+    /// \param in        the text, read line by line; kept by reference
+    /// \param delimiter the field separator (',' for RFC 4180; ';' or '\t' for some labs)
     explicit CsvRecordReader(std::istream& in, char delimiter = ',') : in_(in), delimiter_(delimiter) {}
 
-    /// False at the end of the input; throws CsvSyntaxError for an unterminated quote or
-    /// text after a closing quote.
+    /// \brief Reads the next record (one line, or more where a quoted field spans lines).
+    /// \param record receives the fields and the line the record starts on
+    /// \return false at the end of the input (record then has no fields)
+    /// \throw CsvSyntaxError for an unterminated quote or text after a closing quote
     bool next(CsvRecord& record);
 
 private:
@@ -48,13 +55,17 @@ private:
     std::size_t lineNo_ = 0;
 };
 
-/// True for a record whose fields are all empty and unquoted (a blank line).
+/// \brief True for a record whose fields are all empty and unquoted (a blank line, or one of
+/// delimiters only).
+/// \param record a record from CsvRecordReader::next
 bool isBlank(const CsvRecord& record);
 
-/// `text` in quotes, inner quotes doubled.
+/// \brief `text` in quotes, inner quotes doubled (always quoted: "007" stays text).
+/// \param text the cell's text
 std::string quotedCsvCell(const std::string& text);
-/// `text` as a cell that reads back unchanged: quoted only when it is empty or holds a comma,
-/// a quote, a line break, or spaces at its ends.
+/// \brief `text` as a cell that reads back unchanged: quoted only when it is empty or holds a
+/// comma, a quote, a line break, or white space at its ends. Only ',' counts as a delimiter here.
+/// \param text the cell's text
 std::string csvCell(const std::string& text);
 
 } // namespace soma::io

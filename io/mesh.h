@@ -25,12 +25,18 @@ struct Mesh {
     std::vector<std::int32_t> labels;                  ///< optional per-vertex label
     std::map<std::string, std::vector<float>> scalars; ///< optional named per-vertex scalars
 
+    /// \brief positions.size()
     std::size_t vertexCount() const { return positions.size(); }
+    /// \brief triangles.size()
     std::size_t triangleCount() const { return triangles.size(); }
+    /// \brief True without triangles.
     bool isPointCloud() const { return triangles.empty(); }
 };
 
-/// Area of triangle `t` of `mesh` (m^2), in doubles.
+/// \brief Area of triangle `t` of `mesh`, in doubles.
+/// \param mesh the mesh whose positions `t` indexes (no bounds check)
+/// \param t    three vertex indices
+/// \return m^2; 0 for a degenerate triangle
 inline double triangleArea(const Mesh& mesh, const Triangle& t) {
     const Vec3f &a = mesh.positions[t[0]], &b = mesh.positions[t[1]], &c = mesh.positions[t[2]];
     const double u[3] = {double(b[0]) - a[0], double(b[1]) - a[1], double(b[2]) - a[2]};
@@ -39,7 +45,10 @@ inline double triangleArea(const Mesh& mesh, const Triangle& t) {
     return 0.5 * std::sqrt(x * x + y * y + z * z);
 }
 
-/// Centroid of triangle `t` of `mesh` (m).
+/// \brief Centroid of triangle `t` of `mesh`.
+/// \param mesh the mesh whose positions `t` indexes (no bounds check)
+/// \param t    three vertex indices
+/// \return the mean of the three corners, m
 inline Vec3f triangleCentroid(const Mesh& mesh, const Triangle& t) {
     const Vec3f &a = mesh.positions[t[0]], &b = mesh.positions[t[1]], &c = mesh.positions[t[2]];
     return {(a[0] + b[0] + c[0]) / 3, (a[1] + b[1] + c[1]) / 3, (a[2] + b[2] + c[2]) / 3};
