@@ -49,12 +49,21 @@ struct FastMarchingSettings {
     /// Voxels within this distance of a seed point (voxels) start at their exact distance /
     /// speed: the point source is the singularity where fast marching loses accuracy, so an
     /// exact start over a few voxels keeps the error low everywhere (docs/cass.md has figures).
+    /// Values below 1.75 count as 1.75, so that at least the 8 voxels around a point start.
     double seedRadiusVoxels = 3.0;
 };
 
 /// \brief Arrival times from `seeds` with speed `speed` (same transform, active where reached,
 /// background +infinity meaning "not reached"), named "arrival_time".
-/// Throws std::invalid_argument for a non-uniform voxel size or seeds that touch no domain voxel.
+/// \param speed       the domain and its speed: active voxels with a value > 0, in metres per
+///                    time unit; a linear transform with cubic voxels
+/// \param seeds       world points (metres) and/or an index-space region where T starts
+/// \param settings    order, the time and points at which to stop, the exact seed radius
+/// \param interrupter polled every few thousand accepted voxels (percent of the domain); null:
+///                    never interrupted
+/// \throw std::invalid_argument for a non-linear transform or non-cubic voxels, or seeds that
+///        touch no domain voxel
+/// \throw vdb::Interrupted when the interrupter asks
 template <typename GridT>
 typename GridT::Ptr fastMarching(const GridT& speed, const FastMarchingSeeds& seeds,
                                  const FastMarchingSettings& settings = {},
@@ -64,6 +73,7 @@ struct MinimalPath {
     std::vector<openvdb::Vec3d> points; ///< world, from the target to the seed
     double arrivalTime = 0.0;           ///< T at the target
     bool reachedSeed = false;           ///< false: the descent stalled (unreached target, a flat T)
+    /// \brief The polyline's length, metres.
     double length() const;
 };
 
@@ -76,17 +86,31 @@ struct MinimalPathSettings {
 /// \brief The minimal path from `target` back to the seeds by descent on the arrival time:
 /// x <- x - step * g / |g|, g the trilinear interpolation of the voxel gradients of T (central
 /// differences, one-sided next to unreached voxels), so the path is sub-voxel. Ends at the
-/// nearest seed point once within the tolerance, or where T is 0 (a region seed).
+/// nearest seed point once within the tolerance, or where T is 0 (a region seed). It also stops
+/// (reachedSeed false) where the gradient vanishes, after maxSteps, or when ten voxels of travel
+/// do not lower T.
+/// \param arrival    arrival times from fastMarching (+inf or inactive: unreached)
+/// \param target     where the path starts, world (metres)
+/// \param seedPoints the seed points of the march, world (metres); empty: stop only at T = 0
+/// \param settings   step, seed tolerance and step limit
+/// \return the path; only `target`, with reachedSeed false, when the target was not reached
 template <typename GridT>
 MinimalPath minimalPath(const GridT& arrival, const openvdb::Vec3d& target,
                         const std::vector<openvdb::Vec3d>& seedPoints, const MinimalPathSettings& settings = {});
 
-/// The speed of the thesis's radial symmetry graph: the JMAPT mapped linearly from its range of
-/// active values onto [floor, 1], squared, so minimal paths follow symmetry axes and fall back
-/// to straight lines elsewhere. Named "rsg_speed"; same topology as `jmapt`.
+/// \brief The speed of the thesis's radial symmetry graph: the JMAPT mapped linearly from its
+/// range of active values onto [floor, 1], squared, so minimal paths follow symmetry axes and fall
+/// back to straight lines elsewhere. Named "rsg_speed"; same topology as `jmapt`.
+/// \param jmapt the joint medial-axis point transform; a constant grid maps to floor^2 everywhere
+/// \param floor the speed's root at the lowest JMAPT value, in (0, 1]; 0 makes those voxels walls
 openvdb::FloatGrid::Ptr symmetrySpeed(const openvdb::FloatGrid& jmapt, double floor);
 
-/// A polyline resampled at (about) `spacing` along its length, keeping both ends.
+/// \brief A polyline resampled at `spacing` along its length, keeping both ends (the last
+/// interval may be up to 1.5 spacings: a point closer than half a spacing to the end is moved
+/// onto it).
+/// \param points the polyline, world (metres)
+/// \param spacing arc length between points, metres; not positive: the points come back as they
+///        are (also for fewer than two points)
 std::vector<openvdb::Vec3d> resamplePolyline(const std::vector<openvdb::Vec3d>& points, double spacing);
 
 extern template openvdb::FloatGrid::Ptr fastMarching<openvdb::FloatGrid>(const openvdb::FloatGrid&, const FastMarchingSeeds&,

@@ -12,7 +12,20 @@ namespace soma::vdb {
 
 enum class FilterKind { Gaussian, Mean, Median };
 
-/// Applies `iterations` passes of a (2 * widthVoxels + 1)^3 kernel to a copy of `grid`.
+/// \brief Applies `iterations` passes of a (2 * widthVoxels + 1)^3 kernel to a copy of `grid`.
+///
+/// A level set (GRID_LEVEL_SET) goes through tools::LevelSetFilter; any other grid's active set
+/// is first dilated by widthVoxels * iterations voxels (faces, edges and corners), then filtered:
+/// Mean and Gaussian by our separable box passes (Gaussian as four box passes), Median by
+/// tools::Filter.
+/// \param grid        the grid to smooth; it is not changed
+/// \param kind        Gaussian, Mean or Median
+/// \param widthVoxels the kernel's half width, voxels (at least 1)
+/// \param iterations  passes of the kernel (at least 1)
+/// \param interrupter polled between passes (and inside OpenVDB's filters); an interrupted call
+///        does not throw: it returns the copy with the passes done so far
+/// \return a new grid, same transform and name
+/// \throw std::invalid_argument when widthVoxels or iterations is below 1
 openvdb::FloatGrid::Ptr filterGrid(const openvdb::FloatGrid& grid, FilterKind kind, int widthVoxels, int iterations,
                                    openvdb::util::NullInterrupter* interrupter = nullptr);
 

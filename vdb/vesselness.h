@@ -27,7 +27,10 @@ struct VesselnessSettings {
     double structure = 0.0; ///< c, in the grid's value units per m^2; 0: half the largest |H|
 };
 
-/// The Hessian (world units: value / m^2) at a voxel, row-major 3 x 3.
+/// \brief The Hessian (world units: value / m^2) at a voxel, row-major 3 x 3, by second central
+/// differences (inactive neighbours read as their stored, usually background, values).
+/// \param grid a scalar grid with cubic voxels (only voxelSize()[0] is used)
+/// \param ijk  the voxel, index space
 template <typename GridT>
 openvdb::math::Mat3d hessianAt(const GridT& grid, const openvdb::Coord& ijk);
 
@@ -37,12 +40,28 @@ struct Vesselness {
     openvdb::Vec3SGrid::Ptr direction;  ///< unit tube direction where vesselness > 0, named "direction"
 };
 
+/// \brief Frangi's vesselness of bright tubes over the active voxels of `grid`, with the tube
+/// direction (see the file comment).
+/// \param grid        a scalar grid with cubic voxels (only voxelSize()[0] is used)
+/// \param settings    alpha, beta and c; c = 0 (the default) takes half the largest |H|_F over the
+///                    voxels whose whole 3^3 stencil is active
+/// \param interrupter polled once, between the pass that finds c and the pass that writes V
+/// \return vesselness with the input's topology (0 where the stencil leaves the active set or the
+///         tube test fails), direction active only where V > 0
+/// \throw vdb::Interrupted when the interrupter asks
 template <typename GridT>
 Vesselness<GridT> frangiVesselness(const GridT& grid, const VesselnessSettings& settings = {},
                                    openvdb::util::NullInterrupter* interrupter = nullptr);
 
-/// Vesselness of several grids (the MAPT's scales), per voxel the most tube-like: the largest
-/// vesselness, with the direction at that grid. Throws std::invalid_argument for no grid.
+/// \brief Vesselness of several grids (the MAPT's scales), per voxel the most tube-like: the
+/// largest vesselness, with the direction at that grid. Each grid gets its own c when
+/// settings.structure is 0.
+/// \param grids       the scales, each a scalar grid with cubic voxels, same transform
+/// \param settings    as for frangiVesselness, applied to every grid
+/// \param interrupter polled before each grid (percent: grids done)
+/// \return the first grid's topology, widened by the voxels later grids add
+/// \throw std::invalid_argument for no grid
+/// \throw vdb::Interrupted when the interrupter asks
 Vesselness<openvdb::FloatGrid> multiscaleVesselness(const std::vector<openvdb::FloatGrid::ConstPtr>& grids,
                                                     const VesselnessSettings& settings = {},
                                                     openvdb::util::NullInterrupter* interrupter = nullptr);
