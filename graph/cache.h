@@ -26,36 +26,62 @@ namespace soma::graph {
 
 class DiskCache {
 public:
+    /// \param root the cache folder; created when missing
     explicit DiskCache(std::filesystem::path root);
+    /// \brief The cache folder.
     const std::filesystem::path& root() const { return root_; }
 
     struct Loaded {
         ValuePtr value;      ///< null when absent or damaged
         std::string warning; ///< why a present entry was not trusted (then it was removed)
     };
-    /// Loads and verifies the entry for `key`, expecting a value of `type`.
+    /// \brief Loads and verifies the entry for `key`, expecting a value of `type`. A damaged
+    /// entry (sizes, hashes, value type, or a ValueLoadError) is removed and reported in warning.
+    /// \param key  the output key
+    /// \param type the value type expected
+    /// \return value null when the entry is absent or was not trusted
     Loaded load(const Hash128& key, const ValueType& type) const;
-    /// True when a complete entry exists (payload not verified).
+    /// \brief True when a complete entry exists (payload not verified).
+    /// \param key the output key
     bool contains(const Hash128& key) const;
-    /// Stores `value` under `key` with `manifest` (the engine's provenance fields); a no-op when
-    /// another writer got there first. Throws std::runtime_error on I/O failure.
+    /// \brief Stores `value` under `key` with `manifest` (the engine's provenance fields); a
+    /// no-op when another writer got there first. Written in tmp/ and renamed into objects/.
+    /// \param key      the output key
+    /// \param value    the value to store
+    /// \param type     its value type (its save writes the payload)
+    /// \param manifest provenance fields; the cache adds format, key, value type, hash and files
+    /// \throw std::runtime_error (std::filesystem::filesystem_error among them) on I/O failure,
+    ///        or what type.save throws; the temporary folder is removed
     void store(const Hash128& key, const Value& value, const ValueType& type, nlohmann::json manifest) const;
 
+    /// \brief The manifest of `key`'s entry, or nothing when absent or unreadable.
+    /// \param key the output key
     std::optional<nlohmann::json> manifest(const Hash128& key) const;
+    /// \brief Every entry's manifest plus "bytes" and "last_used" (damaged ones flagged).
     std::vector<nlohmann::json> list() const; ///< every entry's manifest plus "bytes"
+    /// \brief Bytes under the cache root, all folders included.
     std::uintmax_t diskUsage() const;
 
     struct GcReport {
         std::size_t removedEntries = 0, removedTemps = 0;
         std::uintmax_t freedBytes = 0, keptBytes = 0;
     };
-    /// Removes abandoned temporary folders, then least recently used entries until at most
-    /// `maxBytes` remain.
+    /// \brief Removes abandoned temporary folders, then least recently used entries (by their
+    /// manifest's modification time) until at most `maxBytes` remain.
+    /// \param maxBytes bytes of entries to keep; 0 removes every entry
     GcReport gc(std::uintmax_t maxBytes) const;
+    /// \brief Removes every entry and run record (objects/ and index/, renamed away first).
     void clear() const;
 
-    /// Remembers the key components of a node's latest run (for `soma explain`).
+    /// \brief Remembers the key components of a node's latest run (for `soma explain`).
+    /// \param pipeline   the pipeline's name
+    /// \param node       the node id
+    /// \param components keyComponents of the node
+    /// \throw std::runtime_error when the record cannot be written (writeFileAtomically)
     void recordRun(const std::string& pipeline, const std::string& node, const nlohmann::json& components) const;
+    /// \brief What recordRun stored last, or nothing.
+    /// \param pipeline the pipeline's name
+    /// \param node     the node id
     std::optional<nlohmann::json> lastRun(const std::string& pipeline, const std::string& node) const;
 
 private:
@@ -67,9 +93,17 @@ private:
 /// Thread-safe LRU of values, bounded by their byteSize().
 class MemoryCache {
 public:
+    /// \param budgetBytes the most bytes (Value::byteSize) held at once; 0 holds nothing
     explicit MemoryCache(std::size_t budgetBytes) : budget_(budgetBytes) {}
+    /// \brief The value under `key` (now the most recently used), or null.
+    /// \param key the output key
     ValuePtr get(const Hash128& key);
+    /// \brief Holds `value` under `key`, evicting the least recently used past the budget; a
+    /// value larger than the whole budget is not held.
+    /// \param key   the output key
+    /// \param value a non-null value
     void put(const Hash128& key, ValuePtr value);
+    /// \brief Bytes held now.
     std::size_t bytes() const;
 
 private:

@@ -20,6 +20,8 @@
 namespace soma::graph {
 
 enum class NodeState { NotNeeded, MemoryHit, DiskHit, Computed, Ran, Failed };
+/// \brief The state's name for logs and manifests.
+/// \param state any state
 const char* nodeStateName(NodeState state);
 
 struct NodeEvent {
@@ -50,16 +52,30 @@ struct RunResult {
     std::string error;                          ///< the first node failure, naming the node
     std::map<std::string, ValuePtr> values;     ///< "node.port" -> value, for each target
     std::map<std::string, NodeReport> nodes;    ///< every node of the pipeline
+    /// \brief How many nodes ended in `state`.
+    /// \param state the state to count
     std::size_t count(NodeState state) const;
 };
 
 class Evaluator {
 public:
-    /// `disk` and `memory` may be null (no caching at that level).
+    /// \brief Computes every node's key up front (so file parameters are hashed once).
+    /// \param pipeline a loaded pipeline, kept by reference
+    /// \param values   the value types, kept by reference
+    /// \param disk     the disk cache; null: no caching on disk
+    /// \param memory   the memory cache; null: no caching in memory
+    /// \param files    file content hashes, used while the keys are computed
+    /// \throw PipelineError when a file parameter cannot be read (computeKeys)
+    /// \throw std::logic_error when an output port's value type is not registered
     Evaluator(const Pipeline& pipeline, const ValueTypeRegistry& values, DiskCache* disk, MemoryCache* memory,
               FileHashes& files);
     ~Evaluator();
+    /// \brief Every node's key, by node id.
     const std::map<std::string, NodeKey>& keys() const { return keys_; }
+    /// \brief Pulls the targets, computing only what neither cache holds.
+    /// \param options targets, threads, event callback, cancellation flag
+    /// \return the targets' values and every node's state; a node failure (or cancellation) does
+    ///         not throw: it sets ok = false and error, naming the node
     RunResult run(const RunOptions& options);
 
 private:
@@ -71,7 +87,9 @@ private:
     std::map<std::string, NodeKey> keys_;
 };
 
-/// The components of a node's key as JSON (for manifests and `soma explain`).
+/// \brief The components of a node's key as JSON (for manifests and `soma explain`).
+/// \param node the node instance
+/// \param key  its key, from Evaluator::keys()
 nlohmann::json keyComponents(const NodeInstance& node, const NodeKey& key);
 
 } // namespace soma::graph

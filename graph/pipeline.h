@@ -17,19 +17,23 @@ struct SourceLoc {
     std::string file;  ///< the pipeline file, or "--set key=value" for a command-line override
     int line = 0;      ///< 1-based; 0 when the location is a command-line override
     int column = 0;    ///< 1-based
+    /// \brief "file:line:col"; "command line: --set ..." when line is 0.
     std::string str() const;
 };
 
 struct Diagnostic {
     SourceLoc where;
     std::string message;
+    /// \brief "file:line:col: error: message".
     std::string str() const { return where.str() + ": error: " + message; }
 };
 
 /// All problems found in a pipeline; what() lists them one per line.
 class PipelineError : public std::runtime_error {
 public:
+    /// \param diagnostics every problem found (at least one)
     explicit PipelineError(std::vector<Diagnostic> diagnostics);
+    /// \brief The problems, in the order found.
     const std::vector<Diagnostic>& diagnostics() const { return diagnostics_; }
 
 private:
@@ -40,6 +44,7 @@ private:
 struct PortRef {
     std::string node, port;
     SourceLoc where;
+    /// \brief "node.port", or "node" for a sink.
     std::string str() const { return port.empty() ? node : node + "." + port; }
 };
 
@@ -60,20 +65,38 @@ struct Pipeline {
     std::vector<NodeInstance> nodes;         ///< topological order: inputs before users
     std::vector<PortRef> outputs;            ///< what `soma run` produces
 
+    /// \brief The node with id `id`, or nullptr.
+    /// \param id a node id
     const NodeInstance* find(const std::string& id) const;
 };
 
 /// A --set override: `name=value` (pipeline parameter), `node.param=value`, `node.type=T`.
 struct Override {
     std::string key, value;
+    /// \brief Splits `text` at its first '='.
+    /// \param text "key=value", as given to --set
+    /// \throw std::invalid_argument when there is no '=' or the key is empty
     static Override parse(const std::string& text); ///< throws std::invalid_argument
+    /// \brief "--set key=value".
     std::string str() const { return "--set " + key + "=" + value; }
 };
 
+/// \brief Loads, substitutes, overrides and validates a pipeline file.
+/// \param file      the YAML file; its folder becomes Pipeline::baseDir
+/// \param nodes     the node types the pipeline may use
+/// \param overrides --set overrides, applied in order; empty: none
+/// \throw PipelineError listing every problem (file:line:col), or one for a file that cannot be
+///        opened
 Pipeline loadPipeline(const std::filesystem::path& file, const NodeRegistry& nodes,
                       const std::vector<Override>& overrides = {});
 
-/// As loadPipeline, from text already in memory (fileName is used in messages only).
+/// \brief As loadPipeline, from text already in memory.
+/// \param text      the YAML
+/// \param fileName  used in messages only
+/// \param baseDir   where relative paths in parameters resolve
+/// \param nodes     the node types the pipeline may use
+/// \param overrides --set overrides, applied in order; empty: none
+/// \throw PipelineError listing every problem
 Pipeline parsePipeline(const std::string& text, const std::string& fileName, const std::filesystem::path& baseDir,
                        const NodeRegistry& nodes, const std::vector<Override>& overrides = {});
 

@@ -20,13 +20,17 @@ namespace soma::graph {
 class Value {
 public:
     virtual ~Value() = default;
+    /// \brief The registered ValueType name of this value.
     virtual const std::string& typeName() const = 0;
+    /// \brief A hash of the value's content (equal values, equal hashes).
     virtual Hash128 contentHash() const = 0;
+    /// \brief Approximate bytes held in memory, for the MemoryCache's budget.
     virtual std::size_t byteSize() const = 0;
     /// One line for logs and `soma graph`, e.g. "12,480 vertices, 24,956 triangles".
     virtual std::string summary() const { return {}; }
     /// What a person reads at the end of `soma run`: the named fields of the value (a one-row
     /// table's cells, one per line, with units), or "" for a value that is not read on a terminal.
+    /// \param fields the field names (PortDecl::summary); unknown ones are left out
     virtual std::string report(const std::vector<std::string>& fields) const { return {}; }
 };
 
@@ -50,15 +54,24 @@ struct ValueType {
 
 class ValueTypeRegistry {
 public:
+    /// \brief Registers a value type.
+    /// \param type a named type with save and load
+    /// \throw std::logic_error without save or load, or for a name registered twice
     void add(ValueType type);
+    /// \brief The type named `name`, or nullptr.
+    /// \param name a ValueType name
     const ValueType* find(const std::string& name) const;
+    /// \brief Every registered name, sorted.
     std::vector<std::string> names() const;
 
 private:
     std::map<std::string, ValueType> types_;
 };
 
-/// Checked downcast of a port value, with an error naming both types.
+/// \brief Checked downcast of a port value, with an error naming both types.
+/// \tparam T a Value subclass with a static kTypeName
+/// \param value the port's value (may be null)
+/// \throw std::logic_error when value is null or not a T
 template <typename T>
 std::shared_ptr<const T> valueAs(const ValuePtr& value) {
     auto typed = std::dynamic_pointer_cast<const T>(value);
