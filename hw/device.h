@@ -22,15 +22,21 @@ struct Acquisition {
 class Device {
 public:
     virtual ~Device() = default;
+    /// \brief A one-line description of the device.
     virtual std::string name() const = 0;
+    /// \brief Takes one scan.
     virtual Acquisition acquire() = 0;
 };
 
 /// Reads a scanner's export file (PLY, OBJ, OFF, STL, XYZ) with declared units and up axis.
 class FileDevice : public Device {
 public:
+    /// \param path    the export file
+    /// \param options its units and up axis (declared or Auto)
     FileDevice(std::string path, io::ReadOptions options) : path_(std::move(path)), options_(std::move(options)) {}
     std::string name() const override { return "file " + path_; }
+    /// \brief Reads the file (io::readMesh); no truth.
+    /// \throw io::MeshIoError as io::readMesh does
     Acquisition acquire() override { return {io::readMesh(path_, options_), std::nullopt, name()}; }
 
 private:
@@ -41,6 +47,9 @@ private:
 /// The virtual structured-light scanner pointed at a virtual subject.
 class VirtualScannerDevice : public Device {
 public:
+    /// \param subject    the subject scanned (its mesh is the truth)
+    /// \param parameters the scanner's heads, images, noise and defects
+    /// \param seed       the noise and defect draw; the same seed gives the same scan
     VirtualScannerDevice(Subject subject, ScannerParameters parameters, std::uint64_t seed)
         : subject_(std::move(subject)), parameters_(std::move(parameters)), seed_(seed) {}
     std::string name() const override {

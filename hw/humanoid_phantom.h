@@ -29,8 +29,11 @@ struct HumanoidPhantomSpec {
 struct HumanoidPhantom {
     io::Mesh mesh; ///< closed components, outward wound, labels set
     HumanoidPhantomSpec spec;
-    /// Trunk semi-axes (m) at fraction u in [0, 1] of the trunk length, before tilt.
+    /// \brief Trunk semi-axes (m) at fraction u in [0, 1] of the trunk length, before tilt.
+    /// \param u fraction of the trunk length from its bottom
     double lateralSemiAxisAt(double u) const;
+    /// \brief The AP semi-axis (m) at u, as lateralSemiAxisAt.
+    /// \param u fraction of the trunk length from its bottom
     double apSemiAxisAt(double u) const;
     double armTop = 0;      ///< m: z of the arms' highest point (the axilla level), before tilt
     double lateralGap = 0;  ///< m: x of the arms' inner surface (|x|), before tilt
@@ -38,10 +41,18 @@ struct HumanoidPhantom {
     double stature = 0;     ///< m: top of the head, before tilt
 };
 
+/// \brief The phantom of `spec`: trunk, head and limbs as closed, labelled components.
+/// \param spec dimensions in metres (see HumanoidPhantomSpec)
+/// \throw std::invalid_argument for implausible trunk dimensions (bottom below 0.3 m, length below
+///        0.2 m, lateral wave not below the semi-axis, AP semi-axis not positive, fewer than 16
+///        segments, ring spacing not positive)
 HumanoidPhantom humanoidPhantom(const HumanoidPhantomSpec& spec = {});
 
 /// Perimeter of an ellipse with semi-axes a, b (Ramanujan's second approximation; relative
 /// error below 1e-9 for the eccentricities of a trunk).
+/// \param a one semi-axis (any length unit)
+/// \param b the other, same unit
+/// \return the perimeter in that unit
 double ellipsePerimeter(double a, double b);
 
 } // namespace soma::hw

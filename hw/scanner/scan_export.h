@@ -35,12 +35,19 @@ struct ExportedScan {
     std::size_t flippedPatches = 0;
 };
 
-/// @brief The damaged export of a closed `surface` (metres, z up).
-/// @param seed draws the holes, the patch seeds and which patches flip
+/// \brief The damaged export of a closed `surface` (metres, z up).
+/// \param surface the closed surface to damage
+/// \param defects what to do to it (all defaults: an undamaged copy without normals)
+/// \param seed draws the holes, the patch seeds and which patches flip
+/// \throw std::invalid_argument as geometry::decimate, when defects.vertices is set
 ExportedScan exportScan(const io::Mesh& surface, const ExportDefects& defects, std::uint64_t seed);
 
-/// @brief `mesh` (metres, z up) in a file's frame: divided by the unit's metres and turned so
+/// \brief `mesh` (metres, z up) in a file's frame: divided by the unit's metres and turned so
 /// that the body's up is the file's `up`, the inverse of what the readers undo.
+/// \param mesh  metres, z up (taken by value and returned changed)
+/// \param up    the file's up axis (Z, Auto: not turned)
+/// \param units the file's unit (mm, cm, dm or m)
+/// \throw io::MeshIoError for LengthUnit::Auto (io::metresPer)
 io::Mesh toFileFrame(io::Mesh mesh, io::UpAxis up, io::LengthUnit units);
 
 } // namespace soma::hw

@@ -32,10 +32,16 @@ struct Subject {
     std::map<std::string, double> measurements; ///< exact values on `mesh` ("chest_girth" m, ...)
     openvdb::FloatGrid::Ptr levelSet;        ///< narrow-band signed distance of the surface (m); may be null
 
+    /// \brief The landmark named `name`, or nullptr.
+    /// \param name a landmark name ("crotch", ...)
     const Landmark* landmark(const std::string& name) const;
 };
 
-/// The subject's level set, building one from `mesh` (meshToVolume at `voxel` m) when absent.
+/// \brief The subject's level set, building one from `mesh` (meshToVolume at `voxel` m, a band of
+/// 3 voxels each side) when absent; the built one is kept in subject.levelSet.
+/// \param subject the subject; its levelSet is filled in when null
+/// \param voxel   metres; unused when a level set exists already
+/// \throw std::invalid_argument as vdb::meshToSignedDistance (voxel not positive, no triangles)
 openvdb::FloatGrid::ConstPtr subjectLevelSet(Subject& subject, double voxel);
 
 } // namespace soma::hw
