@@ -24,7 +24,7 @@ add_subdirectory(stats)
 
 add_library(soma_nodes STATIC
   lines/centerlines.cpp fastmarch/fastmarch_nodes.cpp values/grid_stack_value.cpp
-  measure/validate_command.cpp segment/body_segmentation.cpp
+  measure/validate_command.cpp segment/body_segmentation.cpp segment/trunk_levels.cpp segment/vertex_labels.cpp
   register.cpp
   acquire/phantom_node.cpp acquire/acquire_nodes.cpp
   apt/apt_nodes.cpp
