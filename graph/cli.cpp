@@ -16,6 +16,8 @@
 #include <csignal>
 #include <cstdio>
 #include <iostream>
+#include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -547,77 +549,83 @@ std::string nodeReferenceMarkdown(const NodeRegistry& nodes) {
     return out.str();
 }
 
-int runCli(int argc, char** argv, const Registries& registries) {
-    CLI::App app{"dataflow graphs for 3D body-scan analysis", "soma"};
-    app.require_subcommand(1);
+namespace {
+
+/// The values of every command's options, and the subcommands, for runCli to dispatch on.
+struct Commands {
     CommonOptions common;
     std::string file, node, action, maxSize = "10G", resultsDir = "results";
     std::vector<std::string> targets;
     int jobs = 0;
     std::size_t memoryMb = 2048;
     bool markdown = false, dot = false;
-
-    CLI::App* run = app.add_subcommand("run", "evaluate a pipeline's outputs (or --target)");
-    run->add_option("pipeline", file, "pipeline YAML file")->required();
-    addCommon(run, common, true);
-    run->add_option("--target", targets, "node.port (or node) to produce instead of the pipeline's outputs");
-    run->add_option("--jobs", jobs, "worker threads (default: all cores)")->check(CLI::Range(1, 1024));
-    run->add_option("--memory", memoryMb, "memory cache budget in MiB (default 2048)");
-    run->add_option("--results", resultsDir, "folder for readable copies of the outputs (default results)");
-    run->add_flag("--quiet", common.quiet, "print warnings and errors only");
-    run->add_flag("--json", common.jsonLog, "log events as JSON lines on stderr and a JSON summary on stdout");
-
-    CLI::App* nodes = app.add_subcommand("nodes", "list node types with ports and parameters");
-    nodes->add_option("type", node, "one node type");
-    nodes->add_flag("--markdown", markdown, "write the node reference as Markdown");
-
-    CLI::App* graph = app.add_subcommand("graph", "print a pipeline's DAG with each node's cache state");
-    graph->add_option("pipeline", file, "pipeline YAML file")->required();
-    addCommon(graph, common, true);
-    graph->add_flag("--dot", dot, "Graphviz dot output");
-
-    CLI::App* explain = app.add_subcommand("explain", "show a node's key components and why it is stale");
-    explain->add_option("pipeline", file, "pipeline YAML file")->required();
-    explain->add_option("node", node, "node id")->required();
-    explain->add_option("--results", resultsDir, "the folder `soma run --results` wrote to (default results)");
-    addCommon(explain, common, true);
-
-    CLI::App* inspect = app.add_subcommand("inspect", "describe a .vdb grid file, a table or a mesh");
-    inspect->add_option("file", file, "file to describe")->required();
     InspectOptions inspectOptions;
-    inspect->add_option("--units", inspectOptions.units, "a mesh's length unit: mm, cm, dm, m or auto (default: guessed)")
-        ->check(CLI::IsMember({"mm", "cm", "dm", "m", "auto"}));
-    inspect->add_option("--up", inspectOptions.up, "a mesh's up axis: x, y, z, -x, -y, -z or auto (default: guessed)")
-        ->check(CLI::IsMember({"x", "y", "z", "-x", "-y", "-z", "auto"}));
-
-    CLI::App* cache = app.add_subcommand("cache", "list, measure, collect or clear the disk cache");
-    cache->add_option("action", action, "ls | du | gc | clear")->required()->check(CLI::IsMember({"ls", "du", "gc", "clear"}));
-    cache->add_option("--max-size", maxSize, "gc: keep at most this much, least recently used first (default 10G)");
-    addCommon(cache, common, false);
-
     std::string topic, shell;
     bool man = false;
-    CLI::App* help = app.add_subcommand("help", "help on a command or a node type, or the man page (--man)");
-    help->add_option("topic", topic, "a command or a node type (default: all commands)");
-    help->add_flag("--man", man, "write the man page (troff): every command, option and node type");
-    CLI::App* completion = app.add_subcommand("completion", "print the shell completion script: source <(soma completion bash)");
-    completion->add_option("shell", shell, "the shell")->required()->check(CLI::IsMember({"bash"}));
     std::vector<std::string> words;
-    CLI::App* complete = app.add_subcommand("complete", "completion candidates for the last word (used by the script)");
-    complete->add_option("words", words, "the words after `soma`, the last one being completed");
-    complete->group(""); // hidden
+    CLI::App *run = nullptr, *graph = nullptr, *explain = nullptr, *inspect = nullptr, *cache = nullptr, *help = nullptr,
+             *completion = nullptr, *complete = nullptr;
+    std::map<std::string, CLI::App*> extras; ///< commands registered by node families (soma validate, ...)
+};
 
-    std::map<std::string, CLI::App*> extras;
+void declareCommands(CLI::App& app, const Registries& registries, Commands& c) {
+    CLI::App* run = c.run = app.add_subcommand("run", "evaluate a pipeline's outputs (or --target)");
+    run->add_option("pipeline", c.file, "pipeline YAML file")->required();
+    addCommon(run, c.common, true);
+    run->add_option("--target", c.targets, "node.port (or node) to produce instead of the pipeline's outputs");
+    run->add_option("--jobs", c.jobs, "worker threads (default: all cores)")->check(CLI::Range(1, 1024));
+    run->add_option("--memory", c.memoryMb, "memory cache budget in MiB (default 2048)");
+    run->add_option("--results", c.resultsDir, "folder for readable copies of the outputs (default results)");
+    run->add_flag("--quiet", c.common.quiet, "print warnings and errors only");
+    run->add_flag("--json", c.common.jsonLog, "log events as JSON lines on stderr and a JSON summary on stdout");
+
+    CLI::App* nodes = app.add_subcommand("nodes", "list node types with ports and parameters");
+    nodes->add_option("type", c.node, "one node type");
+    nodes->add_flag("--markdown", c.markdown, "write the node reference as Markdown");
+
+    CLI::App* graph = c.graph = app.add_subcommand("graph", "print a pipeline's DAG with each node's cache state");
+    graph->add_option("pipeline", c.file, "pipeline YAML file")->required();
+    addCommon(graph, c.common, true);
+    graph->add_flag("--dot", c.dot, "Graphviz dot output");
+
+    CLI::App* explain = c.explain = app.add_subcommand("explain", "show a node's key components and why it is stale");
+    explain->add_option("pipeline", c.file, "pipeline YAML file")->required();
+    explain->add_option("node", c.node, "node id")->required();
+    explain->add_option("--results", c.resultsDir, "the folder `soma run --results` wrote to (default results)");
+    addCommon(explain, c.common, true);
+
+    CLI::App* inspect = c.inspect = app.add_subcommand("inspect", "describe a .vdb grid file, a table or a mesh");
+    inspect->add_option("file", c.file, "file to describe")->required();
+    inspect->add_option("--units", c.inspectOptions.units, "a mesh's length unit: mm, cm, dm, m or auto (default: guessed)")
+        ->check(CLI::IsMember({"mm", "cm", "dm", "m", "auto"}));
+    inspect->add_option("--up", c.inspectOptions.up, "a mesh's up axis: x, y, z, -x, -y, -z or auto (default: guessed)")
+        ->check(CLI::IsMember({"x", "y", "z", "-x", "-y", "-z", "auto"}));
+
+    CLI::App* cache = c.cache = app.add_subcommand("cache", "list, measure, collect or clear the disk cache");
+    cache->add_option("action", c.action, "ls | du | gc | clear")->required()->check(CLI::IsMember({"ls", "du", "gc", "clear"}));
+    cache->add_option("--max-size", c.maxSize, "gc: keep at most this much, least recently used first (default 10G)");
+    addCommon(cache, c.common, false);
+
+    c.help = app.add_subcommand("help", "help on a command or a node type, or the man page (--man)");
+    c.help->add_option("topic", c.topic, "a command or a node type (default: all commands)");
+    c.help->add_flag("--man", c.man, "write the man page (troff): every command, option and node type");
+    c.completion = app.add_subcommand("completion", "print the shell completion script: source <(soma completion bash)");
+    c.completion->add_option("shell", c.shell, "the shell")->required()->check(CLI::IsMember({"bash"}));
+    c.complete = app.add_subcommand("complete", "completion candidates for the last word (used by the script)");
+    c.complete->add_option("words", c.words, "the words after `soma`, the last one being completed");
+    c.complete->group(""); // hidden
+
     for (const auto& [name, command] : registries.commands) {
         CLI::App* sub = app.add_subcommand(name, command.doc);
         sub->prefix_command(); // everything after the name, --help included, belongs to the command
         sub->set_help_flag();
-        extras[name] = sub;
+        c.extras[name] = sub;
     }
+}
 
-    std::string version = versionText(registries.build);
-    app.set_version_flag("--version", version.substr(0, version.size() - 1)); // CLI11 adds the newline
-    // An unknown first word is a mistyped command: say so, rather than CLI11's "A subcommand is required".
+/// An unknown first word is a mistyped command: say so, rather than CLI11's "A subcommand is
+/// required". Returns the exit code when the command line cannot be a command.
+std::optional<int> checkFirstWord(CLI::App& app, int argc, char** argv) {
     std::vector<std::string> names, all;
     for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) all.push_back(sub->get_name());
     for (const CLI::App* sub : visibleCommands(app)) names.push_back(sub->get_name()); // not the hidden `complete`
@@ -639,6 +647,56 @@ int runCli(int argc, char** argv, const Registries& registries) {
                   << first << "`; commands: " << known << "\n";
         return kExitUsage;
     }
+    return std::nullopt;
+}
+
+/// soma nodes [TYPE] [--markdown].
+int commandNodes(const Registries& registries, const std::string& node, bool markdown) {
+    if (markdown) {
+        std::cout << nodeReferenceMarkdown(registries.nodes);
+    } else if (!node.empty()) {
+        const NodeType* t = registries.nodes.find(node);
+        if (!t) {
+            std::string near = registries.nodes.nearest(node);
+            std::cerr << "error: unknown node type '" << node << "'" << (near.empty() ? "" : " (did you mean '" + near + "'?)")
+                      << "\n";
+            return kExitUsage;
+        }
+        printNode(std::cout, *t);
+    } else {
+        for (const NodeType* t : registries.nodes.all()) printNode(std::cout, *t), std::cout << "\n";
+    }
+    return 0;
+}
+
+int dispatch(CLI::App& app, const Registries& registries, Commands& c, const std::string& version) {
+    if (*c.run) return commandRun(registries, c.common, c.file, c.targets, c.jobs, c.memoryMb, c.resultsDir);
+    if (*c.graph) return commandGraph(registries, c.common, c.file, c.dot);
+    if (*c.explain) return commandExplain(registries, c.common, c.file, c.node, c.resultsDir);
+    if (*c.inspect) return commandInspect(registries, c.file, c.inspectOptions);
+    if (*c.cache) return commandCache(c.common, c.action, c.maxSize);
+    if (*c.completion) return std::cout << bashCompletionScript(), 0;
+    if (*c.complete) {
+        if (c.words.empty()) c.words.push_back("");
+        for (const std::string& w : completions(app, registries.nodes, c.words)) std::cout << w << "\n";
+        return 0;
+    }
+    if (*c.help) return commandHelp(app, registries, c.topic, c.man, version);
+    for (const auto& [name, sub] : c.extras)
+        if (*sub) return registries.commands.at(name).run(sub->remaining());
+    return commandNodes(registries, c.node, c.markdown);
+}
+
+} // namespace
+
+int runCli(int argc, char** argv, const Registries& registries) {
+    CLI::App app{"dataflow graphs for 3D body-scan analysis", "soma"};
+    app.require_subcommand(1);
+    Commands commands;
+    declareCommands(app, registries, commands);
+    std::string version = versionText(registries.build);
+    app.set_version_flag("--version", version.substr(0, version.size() - 1)); // CLI11 adds the newline
+    if (std::optional<int> exit = checkFirstWord(app, argc, argv)) return *exit;
     try {
         app.parse(argc, argv);
     } catch (const CLI::ExtrasError& e) {
@@ -652,35 +710,7 @@ int runCli(int argc, char** argv, const Registries& registries) {
         return kExitUsage;
     }
     try {
-        if (*run) return commandRun(registries, common, file, targets, jobs, memoryMb, resultsDir);
-        if (*graph) return commandGraph(registries, common, file, dot);
-        if (*explain) return commandExplain(registries, common, file, node, resultsDir);
-        if (*inspect) return commandInspect(registries, file, inspectOptions);
-        if (*cache) return commandCache(common, action, maxSize);
-        if (*completion) return std::cout << bashCompletionScript(), 0;
-        if (*complete) {
-            if (words.empty()) words.push_back("");
-            for (const std::string& c : completions(app, registries.nodes, words)) std::cout << c << "\n";
-            return 0;
-        }
-        if (*help) return commandHelp(app, registries, topic, man, version);
-        for (const auto& [name, sub] : extras)
-            if (*sub) return registries.commands.at(name).run(sub->remaining());
-        if (markdown) {
-            std::cout << nodeReferenceMarkdown(registries.nodes);
-        } else if (!node.empty()) {
-            const NodeType* t = registries.nodes.find(node);
-            if (!t) {
-                std::string near = registries.nodes.nearest(node);
-                std::cerr << "error: unknown node type '" << node << "'" << (near.empty() ? "" : " (did you mean '" + near + "'?)")
-                          << "\n";
-                return kExitUsage;
-            }
-            printNode(std::cout, *t);
-        } else {
-            for (const NodeType* t : registries.nodes.all()) printNode(std::cout, *t), std::cout << "\n";
-        }
-        return 0;
+        return dispatch(app, registries, commands, version);
     } catch (const PipelineError& e) {
         std::cerr << e.what() << "\n";
         return kExitUsage;
