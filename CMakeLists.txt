@@ -52,12 +52,14 @@ if(SOMA_WERROR)
   add_compile_options(-Werror)
 endif()
 include(cmake/SomaPch.cmake)
+include(cmake/SomaNodeFamily.cmake)
 
 # The libraries with the slowest units come first: ninja 1.11 starts ready jobs in the order of
 # build.ninja, and on two cores a 45 s CGAL unit started last is the whole build's tail
 # (docs/building.md).
 add_subdirectory(nodes/remesh)
 add_subdirectory(nodes/segment)
+add_subdirectory(nodes/measure)
 add_subdirectory(geometry)
 add_subdirectory(vdb)
 add_subdirectory(graph)

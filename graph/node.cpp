@@ -102,11 +102,11 @@ NodeBuilder& NodeBuilder::interface(std::string name) {
     return *this;
 }
 PortBuilder NodeBuilder::input(std::string name, std::string valueType) {
-    type_.inputs.push_back({std::move(name), std::move(valueType), {}, false});
+    type_.inputs.push_back({std::move(name), std::move(valueType), {}, false, {}});
     return PortBuilder(type_.inputs, type_.inputs.size() - 1);
 }
 PortBuilder NodeBuilder::output(std::string name, std::string valueType) {
-    type_.outputs.push_back({std::move(name), std::move(valueType), {}, false});
+    type_.outputs.push_back({std::move(name), std::move(valueType), {}, false, {}});
     return PortBuilder(type_.outputs, type_.outputs.size() - 1);
 }
 ParamBuilder NodeBuilder::add(std::string name, ParamKind kind, std::optional<ParamValue> value) {

@@ -1,7 +1,7 @@
 # Google Benchmark programs; build in Release (-O2) before quoting their figures. Each reports
 # ratios against a baseline measured in the same process.
 add_executable(bench_apt bench_apt.cpp)
-target_link_libraries(bench_apt PRIVATE soma_vdb soma_hw soma_clean benchmark::benchmark)
+target_link_libraries(bench_apt PRIVATE soma_vdb soma_hw soma_nodes_clean benchmark::benchmark)
 
 add_executable(bench_pipeline bench_pipeline.cpp)
 target_link_libraries(bench_pipeline PRIVATE soma_nodes benchmark::benchmark)
@@ -34,7 +34,7 @@ target_link_libraries(bench_cass_bodies PRIVATE soma_nodes)
 # Geodesic surface lengths (issue 8): method errors on a sphere, heat vs exact vs the hole-jumping
 # distance map on the built-in body and its raw scan; prints docs/anthropometry.md's figures.
 add_executable(bench_geodesics bench_geodesics.cpp)
-target_link_libraries(bench_geodesics PRIVATE soma_anthro soma_hw)
+target_link_libraries(bench_geodesics PRIVATE soma_nodes_measure soma_nodes_landmarks soma_hw)
 # The whole file route on 55k- and 1M-vertex exports, cold (issue 26's speed goals), against
 # reading the file and, where installed, MeshLab's screened Poisson.
 add_executable(bench_file_route bench_file_route.cpp)

@@ -83,7 +83,10 @@ void coldRun(benchmark::State& state, bool readOnly) {
         state.ResumeTiming();
         benchmark::DoNotOptimize(run(pipeline, kWork / "cold"));
     }
-    state.counters["vertices"] = double(io::readMesh(file.string(), {io::LengthUnit::Millimetre, io::UpAxis::Y}).vertexCount());
+    io::ReadOptions read;
+    read.units = io::LengthUnit::Millimetre;
+    read.up = io::UpAxis::Y;
+    state.counters["vertices"] = double(io::readMesh(file.string(), read).vertexCount());
 }
 
 void BM_ReadExport(benchmark::State& state) { coldRun(state, true); }

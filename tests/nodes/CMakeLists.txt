@@ -3,3 +3,33 @@ target_link_libraries(nodes_tests PRIVATE soma_nodes GTest::gtest_main)
 target_compile_definitions(nodes_tests PRIVATE SOMA_BINARY="$<TARGET_FILE:soma>" SOMA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(nodes_tests soma)
 gtest_discover_tests(nodes_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+# Each node family links only what its CMakeLists.txt names (cmake/SomaNodeFamily.cmake): one
+# program per family calls the family's registration, which pulls in every node it declares, and
+# links that family's library alone, so a use of an undeclared family or library fails to link.
+set(_family_registrations
+  "acquire|acquire.|soma::nodes::registerAcquireNodes(r), soma::nodes::registerAcquireScanNodes(r)"
+  "apt|apt.|soma::nodes::registerAptNodes(r)"
+  "cass|cass.|soma::nodes::registerCassNodes(r)"
+  "clean|clean.|soma::nodes::registerCleanNodes(r)"
+  "fastmarch|fastmarch.|soma::nodes::registerFastMarchingNodes(r)"
+  "io|io.|soma::nodes::registerIoNodes(r)"
+  "landmarks|landmarks.|soma::nodes::registerLandmarkNodes(r)"
+  "lines|lines.|soma::nodes::registerLinesNodes(r)"
+  "measure|measure.|soma::nodes::registerMeasureNodes(r), soma::nodes::registerStandardMeasureNodes(r), soma::nodes::registerValidateCommand(r)"
+  "remesh|remesh.|soma::nodes::registerRemeshNodes(r)"
+  "segment|segment.|soma::nodes::registerSegmentNodes(r)"
+  "stats|stats.|soma::nodes::registerStatsNodes(r)"
+  "vdb|vdb.|soma::nodes::registerVdbNodes(r)")
+foreach(entry ${_family_registrations})
+  string(REPLACE "|" ";" parts "${entry}")
+  list(GET parts 0 family)
+  list(GET parts 1 prefix)
+  list(GET parts 2 calls)
+  # CMake passes no function-like macro on the command line: a generated unit defines both.
+  file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/link_check_${family}.cpp CONTENT
+       "#define SOMA_FAMILY_PREFIX \"${prefix}\"\n#define SOMA_FAMILY_REGISTER(r) (${calls})\n#include \"${CMAKE_CURRENT_SOURCE_DIR}/family_link_check.cpp\"\n")
+  add_executable(link_check_${family} ${CMAKE_CURRENT_BINARY_DIR}/link_check_${family}.cpp)
+  target_link_libraries(link_check_${family} PRIVATE soma_nodes_${family})
+  add_test(NAME NodeFamily.${family}LinksWithItsDeclaredDependenciesAlone COMMAND link_check_${family})
+endforeach()

@@ -13,7 +13,7 @@ add_executable(stats_tests
   test_table.cpp
   test_report.cpp
 )
-target_link_libraries(stats_tests PRIVATE soma_stats GTest::gtest_main)
+target_link_libraries(stats_tests PRIVATE soma_nodes_stats GTest::gtest_main)
 target_compile_definitions(stats_tests PRIVATE
   SOMA_SHARED_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../../shared/data"
   SOMA_STATS_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
