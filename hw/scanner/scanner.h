@@ -21,7 +21,7 @@
 namespace soma::hw {
 
 struct ScannerParameters {
-    int columns = 4;                          ///< around the subject, the first at 45 degrees
+    int columns = 4;                          ///< around the subject, the first at 180/columns degrees
     std::vector<double> headHeights = {0.55, 1.40}; ///< m: one head per height on each column
     double columnDistance = 1.25;             ///< m, from the subject's axis to the cameras
     double baseline = 0.20;                   ///< m, projector above the camera
@@ -60,7 +60,15 @@ struct Scan {
     std::size_t badTriangles = 0, nonManifoldEdges = 0, duplicateVertices = 0; ///< the defects added
 };
 
-/// Scans `subject` (its level set is built at 3 mm from its mesh when absent).
+/// \brief Scans `subject`: every head's range image ray-cast on the subject's level set (built at
+/// 3 mm from its mesh when absent), then noise, registration error, outliers and merge defects.
+/// \param subject    the subject; its levelSet is filled in when null
+/// \param parameters the scanner's layout (metres, degrees, pixels), noise and defect fractions
+/// \param seed       seeds every random draw: the same inputs and seed give the same scan
+/// \return the merged scan mesh (metres, z up), its heads and the counts of what was added
+/// \throw std::invalid_argument for no column or head height, an image side outside 2-8192 pixels,
+///        noise not 0 <= noiseMin <= noiseMax, columns 0.3 m or less from the axis, a defect
+///        fraction outside 0-0.1, or (from subjectLevelSet) a subject mesh without triangles
 Scan scanSubject(Subject& subject, const ScannerParameters& parameters, std::uint64_t seed);
 
 /// Counts on a scan mesh: for the docs and the tests. Edges are those of triangles with three
@@ -72,16 +80,27 @@ struct ScanStatistics {
     std::size_t degenerateTriangles = 0;
     std::size_t duplicateVertices = 0; ///< vertices at exactly the position of an earlier one
 };
+/// \brief Point, triangle, boundary, non-manifold, degenerate and duplicate counts of a scan mesh.
+/// \param scan any triangle mesh (metres for the 1e-12 m^2 area criterion); an empty one counts 0
 ScanStatistics scanStatistics(const io::Mesh& scan);
 
 /// Distance from points to a triangle mesh, with a uniform hash grid of its triangles; exact
 /// up to `reach` m, returns `reach` beyond it.
 class MeshDistance {
 public:
+    /// \brief Hashes the triangles of `mesh` in cells of `reach`.
+    /// \param mesh  the surface, metres; kept by reference, so it must outlive this object, and
+    ///              it needs at least one vertex
+    /// \param reach metres, > 0: the hash cell and the distance beyond which `reach` is returned
     MeshDistance(const io::Mesh& mesh, double reach);
+    /// \brief The unsigned distance from p to the nearest triangle, metres.
+    /// \param p world point, metres
+    /// \return the distance, or `reach` where no triangle lies within it
     double operator()(const openvdb::Vec3d& p) const;
-    /// The same distance, negative when p lies behind the nearest triangle (inside a closed
+    /// \brief The same distance, negative when p lies behind the nearest triangle (inside a closed
     /// surface wound counter-clockwise seen from outside).
+    /// \param p world point, metres
+    /// \return the signed distance; `reach` (positive) where no triangle lies within it
     double signedDistance(const openvdb::Vec3d& p) const;
 
 private:
@@ -93,8 +112,12 @@ private:
     openvdb::Coord lo_, dims_;
 };
 
-/// Which source-surface vertices have a scan point within `radius` m (by area weights the
+/// \brief Which source-surface vertices have a scan point within `radius` m (by area weights the
 /// uncovered part is the hole area).
+/// \param truth  the source surface, metres
+/// \param scan   the scan; only its points are used
+/// \param radius metres, > 0 (it is also the hash cell)
+/// \return one flag per vertex of `truth`, true where covered
 std::vector<bool> coveredVertices(const io::Mesh& truth, const io::Mesh& scan, double radius);
 
 } // namespace soma::hw

@@ -56,28 +56,52 @@ struct Pose {
     bool handsJoined = false;          ///< forearms bend so the hands meet in front of the belly (arms form a ring)
 };
 
+/// \brief The names bodyPreset knows, in table order.
 std::vector<std::string> bodyPresetNames();   ///< "female-average", "male-average", "female-obese", ...
+/// \brief The body parameters of a named preset.
+/// \param name a name of bodyPresetNames()
+/// \throw std::invalid_argument for any other name, listing the names
 BodyParameters bodyPreset(const std::string& name); ///< throws std::invalid_argument listing the names
+/// \brief The names posePreset knows, in table order.
 std::vector<std::string> poseNames();         ///< "standard", "arms-relaxed", "arms-touching", "hands-joined", "legs-apart", "legs-touching"
+/// \brief The posture of a named preset.
+/// \param name a name of poseNames()
+/// \throw std::invalid_argument for any other name, listing the names
 Pose posePreset(const std::string& name);     ///< throws std::invalid_argument listing the names
 
 /// The implicit body: signed distance estimate (m, negative inside) and which part is closest.
 /// Built once per (parameters, pose); evaluation is thread-safe.
 class BodyShape {
 public:
+    /// \brief Builds the shape: proportions, limbs, crotch and girth calibration, posed arms.
+    /// \param parameters the anthropometry, metres
+    /// \param pose       the posture (angles in degrees, gaps in metres)
+    /// \throw std::invalid_argument for a stature, chest, waist or hip girth not positive, a stature
+    ///        outside 0.8-2.4 m, an adiposity outside 0-1, or a crotch height outside 0.35-0.55 of
+    ///        the stature
     BodyShape(const BodyParameters& parameters, const Pose& pose);
     ~BodyShape();
     BodyShape(BodyShape&&) noexcept;
 
+    /// \brief The signed distance estimate at p, metres, negative inside.
+    /// \param p world point, metres
     double distance(const openvdb::Vec3d& p) const;
+    /// \brief The body part whose primitive is closest to p (head, trunk, an arm or a leg).
+    /// \param p world point, metres
     BodyPart part(const openvdb::Vec3d& p) const;
-    /// World bounding box of the surface, with a margin of `margin` m.
+    /// \brief World bounding box of the surface, with a margin of `margin` m (the box reaches
+    /// down to z = -margin at least).
+    /// \param margin metres added on every side
     openvdb::BBoxd bounds(double margin) const;
-    /// Named landmarks, projected onto the implicit surface.
+    /// \brief Named landmarks, projected onto the implicit surface (metres); a landmark whose ray
+    /// misses the surface is left out.
     std::vector<Landmark> landmarks() const;
-    /// Heights (m) at which the girths were calibrated: "chest", "waist", "hip", "thigh", "calf".
+    /// \brief Heights (m) at which the girths were calibrated or are measured: "chest", "waist",
+    /// "hip", "thigh", "calf" and "neck".
     std::map<std::string, double> levels() const;
+    /// \brief The parameters the shape was built from.
     const BodyParameters& parameters() const;
+    /// \brief The posture the shape was built with.
     const Pose& pose() const;
 
     struct Impl;
@@ -90,13 +114,22 @@ struct BodyMeshOptions {
     double halfWidth = 3;       ///< voxels of narrow band on each side
 };
 
-/// The built-in subject: level set, watertight labelled mesh, landmarks, stature, and the
+/// \brief The built-in subject: level set, watertight labelled mesh, landmarks, stature, and the
 /// girths measured on the mesh at the calibration levels.
+/// \param parameters the anthropometry, metres
+/// \param pose       the posture
+/// \param options    the level set's voxel (m) and half width (voxels)
+/// \throw std::invalid_argument for a voxel outside 0.5-50 mm, or as BodyShape for the parameters
 Subject makeBodySubject(const BodyParameters& parameters, const Pose& pose, const BodyMeshOptions& options = {});
 
-/// Horizontal girth as a tape measures it: perimeter of the convex hull of the mesh's section
+/// \brief Horizontal girth as a tape measures it: perimeter of the convex hull of the mesh's section
 /// by the plane z = height, using only edges whose both ends carry one of `parts` (all when
 /// empty). 0 when the plane misses.
+/// \param mesh   a triangle mesh, metres, z up; labels needed when `parts` is not empty
+/// \param height the plane's z, metres
+/// \param parts  the body parts kept; empty: every edge (a mesh without labels then keeps all,
+///               and with `parts` given keeps none)
+/// \return the hull's perimeter, metres; 0 for fewer than three crossing points
 double sectionGirth(const io::Mesh& mesh, double height, const std::vector<BodyPart>& parts = {});
 
 

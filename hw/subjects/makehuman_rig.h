@@ -37,16 +37,26 @@ struct MakeHumanRig {
     std::vector<std::vector<std::uint32_t>> jointVertices; ///< base.obj vertex indices per joint
     std::vector<VertexWeights> weights;              ///< one per skinned (body) vertex
 
+    /// \brief The index of the bone named `name` in `bones`.
+    /// \param name a bone name ("upperarm01.L", ...)
+    /// \throw std::runtime_error naming the bone when the rig has none of that name
     int bone(const std::string& name) const;         ///< index; throws naming the bone when absent
-    /// Joint positions: means of their vertex groups in `vertices` (all base.obj vertices).
+    /// \brief Joint positions: means of their vertex groups in `vertices` (all base.obj vertices).
+    /// \param vertices every base.obj vertex (helpers included), metres
+    /// \return one position per entry of jointNames
+    /// \throw std::runtime_error when a joint lists a vertex beyond `vertices`
     std::vector<Eigen::Vector3d> joints(const std::vector<io::Vec3f>& vertices) const;
 };
 
-/// Parses the skeleton and weights files. `objVertexCount` is the number of base.obj vertices
-/// (joint groups index them), `skinnedCount` the body vertices that get weights. Throws
-/// std::runtime_error naming the file and what was expected for a missing, unreadable or
-/// malformed file (bad JSON, a bone without head/tail, an unknown parent or joint, an index out of
-/// range, a body vertex without weights).
+/// \brief Parses the skeleton and weights files.
+/// \param skeletonPath   the rig's .mhskel (JSON: joints and bones)
+/// \param weightsPath    the rig's .mhw (JSON: per-bone [vertex, weight] lists)
+/// \param objVertexCount the number of base.obj vertices (joint groups index them)
+/// \param skinnedCount   the body vertices that get weights (the first ones of base.obj)
+/// \throw std::runtime_error naming the file and what was expected for a missing, unreadable or
+///        malformed file (bad JSON, a bone without head/tail, an unknown parent or joint, a cycle
+///        in the bones, a bone of the default skeleton missing, weights for an unknown bone, an
+///        index out of range, a body vertex without weights)
 MakeHumanRig loadMakeHumanRig(const std::string& skeletonPath, const std::string& weightsPath, std::size_t objVertexCount,
                               std::size_t skinnedCount);
 
@@ -66,22 +76,45 @@ struct SkeletonPose {
     Eigen::Vector3d apply(int bone, const Eigen::Vector3d& p) const { return this->bone[bone] * p; }
 };
 
+/// \brief The rest pose: the identity for every bone.
+/// \param rig the rig (only its bone count is used)
 SkeletonPose restPose(const MakeHumanRig& rig);
-/// Rotates upper arms (at upperarm01), forearms (at lowerarm01) and thighs (at upperleg01) so the
-/// posed skeleton has `angles`; the spine, shoulders and everything else keep their rest motion.
+/// \brief Rotates upper arms (at upperarm01), forearms (at lowerarm01) and thighs (at upperleg01) so
+/// the posed skeleton has `angles`; the spine, shoulders and everything else keep their rest motion.
+/// \param rig        the default rig
+/// \param restJoints rest joint positions (MakeHumanRig::joints), metres, one per joint
+/// \param angles     the posture's limb angles (degrees) or joined hands
+/// \throw std::runtime_error when the rig lacks one of the limb bones (MakeHumanRig::bone)
 SkeletonPose poseSkeleton(const MakeHumanRig& rig, const std::vector<Eigen::Vector3d>& restJoints, const LimbAngles& angles);
-/// Posed joint positions (each joint moved by a bone that has it as its head, else as its tail).
+/// \brief Posed joint positions (each joint moved by a bone that has it as its head, else as its
+/// tail; a joint of no bone stays).
+/// \param rig        the rig
+/// \param restJoints rest joint positions, metres, one per joint
+/// \param pose       the bone motions (restPose or poseSkeleton)
 std::vector<Eigen::Vector3d> posedJoints(const MakeHumanRig& rig, const std::vector<Eigen::Vector3d>& restJoints,
                                          const SkeletonPose& pose);
-/// Linear blend skinning of the first rig.weights.size() positions.
+/// \brief Linear blend skinning of the first rig.weights.size() positions.
+/// \param rig  the rig and its weights
+/// \param rest rest positions, metres; those beyond rig.weights.size() are copied unchanged
+/// \param pose the bone motions
+/// \return the posed positions, as many as `rest`
 std::vector<io::Vec3f> skinPositions(const MakeHumanRig& rig, const std::vector<io::Vec3f>& rest, const SkeletonPose& pose);
 
 /// Body parts from the weights: each vertex takes the part whose bones weigh most on it. Head:
 /// neck and above; arms: shoulder01 (the deltoid) and below (hand included); legs: upperleg01 and
 /// below (foot included); trunk: the rest (spine, pelvis, clavicles, breasts).
+/// \param rig the rig and its weights
+/// \return one BodyPart value per skinned vertex
 std::vector<std::int32_t> rigLabels(const MakeHumanRig& rig);
 
-/// The humerus's (or thigh's) abduction in the frontal plane from posed joints, degrees.
+/// \brief The humerus's (or thigh's) abduction in the frontal plane from posed joints, degrees
+/// from the downward vertical, positive away from the body.
+/// \param rig       the rig
+/// \param joints    joint positions (rest or posed), metres
+/// \param upperBone the bone whose head is the upper joint ("upperarm01.L"); a ".R" suffix flips
+///                  the side
+/// \param lowerBone the bone whose head is the lower joint ("lowerarm01.L")
+/// \throw std::runtime_error when the rig lacks either bone
 double limbAbductionDeg(const MakeHumanRig& rig, const std::vector<Eigen::Vector3d>& joints, const std::string& upperBone,
                         const std::string& lowerBone);
 

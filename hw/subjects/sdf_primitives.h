@@ -15,14 +15,24 @@ namespace soma::hw::sdf {
 using Vec3 = openvdb::Vec3d;
 using Mat3 = openvdb::Mat3d;
 
-/// Polynomial smooth minimum: blends two surfaces over a band of width `k` (m); k = 0 is min.
+/// \brief Polynomial smooth minimum: blends two surfaces over a band of width `k` (m); k = 0 is min.
+/// \param a the first signed distance, metres
+/// \param b the second signed distance, metres
+/// \param k the blend width, metres; zero or negative: the plain minimum
+/// \return min(a, b), lowered by up to k / 4 where |a - b| < k
 inline double smoothMin(double a, double b, double k) {
     if (k <= 0) return std::min(a, b);
     double h = std::max(k - std::abs(a - b), 0.0) / k;
     return std::min(a, b) - h * h * k * 0.25;
 }
 
-/// 2D ellipse with semi-axes a (x) and b (y), centred at the origin.
+/// \brief Estimated signed distance to the 2D ellipse with semi-axes a (x) and b (y), centred at
+/// the origin.
+/// \param x the point's x, metres
+/// \param y the point's y, metres
+/// \param a the semi-axis along x, metres, > 0
+/// \param b the semi-axis along y, metres, > 0
+/// \return the estimate, negative inside; -min(a, b) at the centre
 inline double ellipse(double x, double y, double a, double b) {
     double k0 = std::hypot(x / a, y / b);
     double k1 = std::hypot(x / (a * a), y / (b * b));
@@ -33,7 +43,9 @@ inline double ellipse(double x, double y, double a, double b) {
 struct Ellipsoid {
     Vec3 centre;
     Mat3 axes = Mat3::identity(); ///< columns: the local x, y, z axes in world space
-    Vec3 radii;
+    Vec3 radii;                   ///< m, the semi-axes along the local axes, each > 0
+    /// \brief The estimated signed distance of p, metres, negative inside (-min radius at the centre).
+    /// \param p world point, metres
     double operator()(const Vec3& p) const {
         Vec3 q = axes.transpose() * (p - centre);
         Vec3 s(q[0] / radii[0], q[1] / radii[1], q[2] / radii[2]);
@@ -48,6 +60,8 @@ struct Ellipsoid {
 struct RoundCone {
     Vec3 a, b;
     double ra = 0, rb = 0;
+    /// \brief The exact signed distance of p, metres, negative inside.
+    /// \param p world point, metres; a and b must differ
     double operator()(const Vec3& p) const {
         Vec3 ba = b - a;
         double l2 = ba.dot(ba);
@@ -66,16 +80,20 @@ struct RoundCone {
         if ((y > 0 ? 1 : y < 0 ? -1 : 0) * a2 * y2 < k) return std::sqrt(x2 + y2) * il2 - ra;
         return (std::sqrt(x2 * a2 * il2) + y * rr) * il2 - ra;
     }
-    /// Radius of the cone at parameter t in [0, 1] along a -> b (spheres' envelope, to first order).
+    /// \brief Radius of the cone at parameter t in [0, 1] along a -> b (spheres' envelope, to first
+    /// order).
+    /// \param t 0 at a, 1 at b
     double radiusAt(double t) const { return ra + (rb - ra) * t; }
 };
 
-/// Box of half extents `half` with edges rounded by `rounding` (exact).
+/// Box of half extents `half` (m, the rounding included) with edges rounded by `rounding` (exact).
 struct RoundBox {
     Vec3 centre;
     Mat3 axes = Mat3::identity();
     Vec3 half;
     double rounding = 0;
+    /// \brief The exact signed distance of p, metres, negative inside.
+    /// \param p world point, metres
     double operator()(const Vec3& p) const {
         Vec3 q = axes.transpose() * (p - centre);
         Vec3 d(std::abs(q[0]) - half[0] + rounding, std::abs(q[1]) - half[1] + rounding,
@@ -85,7 +103,12 @@ struct RoundBox {
     }
 };
 
-/// Rotation whose columns are an orthonormal frame with z along `axis` and x as close as possible to `hintX`.
+/// \brief Rotation whose columns are an orthonormal frame with z along `axis` and x as close as
+/// possible to `hintX`.
+/// \param axis  the frame's z direction, any length but zero
+/// \param hintX the wanted x direction; parallel to `axis` (or zero): world x, or world y when
+///              `axis` is near x
+/// \throw openvdb::ArithmeticError for a zero `axis`
 inline Mat3 frameAlong(const Vec3& axis, const Vec3& hintX) {
     Vec3 z = axis.unit();
     Vec3 x = hintX - z * hintX.dot(z);
