@@ -31,12 +31,16 @@ using openvdb::util::NullInterrupter;
 
 constexpr int kLeafDim = 8; // DoubleTree / FloatTree leaves are 8^3
 
-/// Throws Interrupted when asked to; `percent` >= 0 only from the calling thread.
+/// \brief Throws Interrupted when asked to; `percent` >= 0 only from the calling thread.
+/// \param interrupter the interrupter; null: never interrupted
+/// \param percent     progress in 0-100 from the calling thread; -1 (the default) from a worker
+/// \throw vdb::Interrupted when interrupter->wasInterrupted(percent) is true
 inline void checkInterrupt(NullInterrupter* interrupter, int percent = -1) {
     if (interrupter && interrupter->wasInterrupted(percent)) throw Interrupted();
 }
 
-/// Leaf origins of `tree`, in a vector (for parallel loops over leaves that do not exist yet).
+/// \brief Leaf origins of `tree`, in a vector (for parallel loops over leaves that do not exist yet).
+/// \param tree any tree; empty: no origins
 template <typename TreeT>
 std::vector<Coord> leafOrigins(const TreeT& tree) {
     std::vector<Coord> origins;
@@ -45,8 +49,16 @@ std::vector<Coord> leafOrigins(const TreeT& tree) {
     return origins;
 }
 
-/// Runs `fill(origin, values) -> bool` for every origin in parallel and adds the leaves that
-/// got something to a new tree; voxels whose value times `scale` exceeds `threshold` (>= 0) are active.
+/// \brief Runs `fill(origin, values) -> bool` for every origin in parallel and adds the leaves that
+/// got something to a new tree; voxels whose value is positive and whose value times `scale`
+/// exceeds `threshold` (>= 0) are active.
+/// \param origins     the leaf origins to fill (index space)
+/// \param scale       multiplies every value written
+/// \param threshold   output units; 0 keeps every positive value
+/// \param interrupter polled (no argument) once per task; null: never interrupted
+/// \param fill        writes the leaf's 512 values (x slowest, z fastest) and returns false when
+///                    it wrote nothing
+/// \throw vdb::Interrupted when the interrupter asks
 template <typename TreeT, typename Fill>
 std::unique_ptr<TreeT> buildLeaves(const std::vector<Coord>& origins, double scale, double threshold, NullInterrupter* interrupter,
                                    const Fill& fill) {
@@ -89,14 +101,19 @@ struct BallStencil {
     struct Row {
         int interior = -1;          ///< cells with |dx| <= interior have weight 1 (-1: none)
         std::vector<double> weight; ///< weight[|dx|] for |dx| in (interior, weight.size())
+        /// \brief True when the row has no weight (outside the ball).
         bool empty() const { return weight.empty(); }
     };
     int reach = 0; ///< no weight beyond |offset| = reach on any axis
     std::vector<Row> rows;
+    /// \brief The row at offsets (dy, dz), each in [-reach, reach].
+    /// \param dy the y offset, voxels
+    /// \param dz the z offset, voxels
     const Row& row(int dy, int dz) const { return rows[std::size_t((dy + reach) * (2 * reach + 1) + (dz + reach))]; }
 };
 
-/// The stencil of a ball of radius `rho` voxels.
+/// \brief The stencil of a ball of radius `rho` voxels, reach ceil(rho + 0.5).
+/// \param rho the ball's radius in voxels (sigma / voxel size), > 0
 BallStencil makeBallStencil(double rho);
 
 /// The stencil's rows packed for the inner loop: each row's partly covered cells as chunks of
@@ -109,18 +126,27 @@ struct PackedBall {
         int first = 0;          ///< |dx| of the first partly covered cell
         int chunks = 0;         ///< of kChunk weights each, for +dx then for -dx
         std::size_t offset = 0; ///< into `weights`
+        /// \brief True when the row has neither a full middle nor a partly covered cell.
         bool empty() const { return interior < 0 && chunks == 0; }
     };
     int reach = 0, span = 1;
     std::vector<Row> rows; ///< by (dy + reach) * span + (dz + reach)
     std::vector<double> weights;
-    /// The rows at offset dy, indexed by dz + reach.
+    /// \brief The rows at offset dy, indexed by dz + reach.
+    /// \param dy the y offset, voxels, in [-reach, reach]
     const Row* rowsAt(int dy) const { return &rows[std::size_t((dy + reach) * span)]; }
 };
 
+/// \brief The stencil's rows packed for the inner loop of ballSum.
+/// \param stencil from makeBallStencil
 PackedBall packBall(const BallStencil& stencil);
 
-/// The sphere kernel sum: one task per output column of leaves, no shared writes.
+/// \brief The sphere kernel sum: one task per output column of leaves, no shared writes.
+/// \param splatTree   projected area, m^2 per voxel
+/// \param ball        the packed stencil (packBall)
+/// \param scale       multiplies every sum
+/// \param interrupter polled once per task; null: never interrupted
+/// \throw vdb::Interrupted when the interrupter asks
 template <typename TreeT>
 std::unique_ptr<TreeT> ballSum(const DoubleTree& splatTree, const PackedBall& ball, double scale, NullInterrupter* interrupter);
 
@@ -133,9 +159,14 @@ struct FourierBox {
     Coord origin;             ///< index of the box's first voxel
     std::array<int, 3> n{};   ///< lengths, fftLength each
     CoordBBox output;         ///< where the kernel reaches: the splat's box grown by the reach
+    /// \brief The box's voxel count, n0 n1 n2.
     std::size_t voxels() const { return std::size_t(n[0]) * std::size_t(n[1]) * std::size_t(n[2]); }
 };
 
+/// \brief The Fourier box of a splat: lengths the smallest even 2-3-5-7-smooth numbers that hold
+/// the splat's box plus 2 reach + 1 voxels.
+/// \param splatBox the splat's active bounding box (index space)
+/// \param reach    the kernel's reach, voxels
 FourierBox fourierBox(const CoordBBox& splatBox, int reach);
 
 /// Boxes above this many voxels go to the direct sum, to bound memory: a box is held in doubles
@@ -148,12 +179,20 @@ constexpr std::size_t kMaxFourierVoxels = std::size_t(1) << 27;
 /// boxes of ascending radii reallocate rarely.
 class FourierWorkspace {
 public:
+    /// \brief The data buffer, grown to hold `count` values (its contents are not kept on growth).
+    /// \param count values of Real (float or double)
+    /// \throw std::bad_alloc when fftw_malloc fails
     template <typename Real>
     Real* data(std::size_t count) { return static_cast<Real*>(reserve(data_, dataBytes_, count * sizeof(Real))); }
+    /// \brief The spectrum buffer, grown to hold `count` doubles (contents not kept on growth).
+    /// \param count doubles
+    /// \throw std::bad_alloc when fftw_malloc fails
     double* spectrum(std::size_t count) { return static_cast<double*>(reserve(spectrum_, spectrumBytes_, count * sizeof(double))); }
 
     /// Frees a buffer of fftw_malloc.
     struct FftwFree {
+        /// \brief fftw_free(p).
+        /// \param p a buffer of fftw_malloc, or null
         void operator()(void* p) const;
     };
 
@@ -164,13 +203,31 @@ private:
     std::size_t dataBytes_ = 0, spectrumBytes_ = 0;
 };
 
-/// The sphere kernel's sum by FFT: the stencil's spectrum on its octant.
+/// \brief The sphere kernel's sum by FFT: the stencil's spectrum on its octant.
+/// \param splat       projected area, m^2 per voxel
+/// \param stencil     the ball (makeBallStencil)
+/// \param box         the splat's Fourier box (fourierBox with the stencil's reach)
+/// \param scale       multiplies every sum
+/// \param workspace   the buffers, reused across calls
+/// \param interrupter checked between the passes; null: never interrupted
+/// \throw std::runtime_error when FFTW cannot plan; std::bad_alloc when a buffer cannot be had
+/// \throw vdb::Interrupted when the interrupter asks
 template <typename TreeT>
 std::unique_ptr<TreeT> ballSumFourier(const DoubleTree& splat, const BallStencil& stencil, const FourierBox& box, double scale,
                                       FourierWorkspace& workspace, NullInterrupter* interrupter);
 
-/// The separable kernel w x w x w by FFT (w[0] at 0, w[k] at +-k): its spectrum is the product of
+/// \brief The separable kernel w x w x w by FFT (w[0] at 0, w[k] at +-k): its spectrum is the product of
 /// the three 1D ones; voxels above `pruneBelow` (output units) are active.
+/// \param splat       projected area, m^2 per voxel
+/// \param w           the 1D kernel's weights at offsets 0..reach
+/// \param box         the splat's Fourier box (fourierBox with reach w.size() - 1)
+/// \param scale       multiplies every sum
+/// \param pruneBelow  output units, >= 0 (values below 1e-12, single 1e-6, of the largest also stay
+///                    inactive)
+/// \param workspace   the buffers, reused across calls
+/// \param interrupter checked between the passes; null: never interrupted
+/// \throw std::runtime_error when FFTW cannot plan; std::bad_alloc when a buffer cannot be had
+/// \throw vdb::Interrupted when the interrupter asks
 template <typename TreeT>
 std::unique_ptr<TreeT> separableSumFourier(const DoubleTree& splat, const std::vector<double>& w, const FourierBox& box, double scale,
                                            double pruneBelow, FourierWorkspace& workspace, NullInterrupter* interrupter);
@@ -178,8 +235,14 @@ std::unique_ptr<TreeT> separableSumFourier(const DoubleTree& splat, const std::v
 // ---------------------------------------------------------------------------------------------
 // The Gaussian's passes (apt_gaussian_sum.cpp).
 
-/// The Gaussian's three passes of the 1D kernel `w` (w[0] at 0, w[k] at +-k), then the output
+/// \brief The Gaussian's three passes of the 1D kernel `w` (w[0] at 0, w[k] at +-k), then the output
 /// leaves (values times `scale`, those above `pruneBelow` active).
+/// \param splat       projected area, m^2 per voxel
+/// \param w           the 1D kernel's weights at offsets 0..reach
+/// \param scale       multiplies every sum
+/// \param pruneBelow  output units, >= 0; 0 keeps every positive voxel
+/// \param interrupter polled once per task; null: never interrupted
+/// \throw vdb::Interrupted when the interrupter asks
 template <typename TreeT>
 std::unique_ptr<TreeT> gaussianPasses(const DoubleTree& splat, const std::vector<double>& w, double scale, double pruneBelow,
                                       NullInterrupter* interrupter);
@@ -193,10 +256,19 @@ std::unique_ptr<TreeT> gaussianPasses(const DoubleTree& splat, const std::vector
 /// passes that zero, fill, multiply and read the box, in double precision; single precision (a
 /// FloatGrid's sum) at 0.6 of that, the ratio of the two routes' times on the body study at
 /// r = 6-10 voxels.
+///
+/// \brief The direct sum's cost, ns: 0.7 per stencil update, updates per splat voxel from `ball`.
+/// \param splatVoxels the splat's active voxel count
+/// \param ball        the packed stencil
 double directSumCost(std::size_t splatVoxels, const PackedBall& ball);
+/// \brief The Fourier sum's cost, ns: N (log2 N + 20) for a box of N voxels, 0.6 of it in single.
+/// \param box    the Fourier box
+/// \param single true for a FloatGrid output (single-precision transforms)
 double fourierSumCost(const FourierBox& box, bool single);
-/// The Gaussian's passes: each voxel of a pass's output leaves gathers 2 reach + 1 inputs; the
-/// outputs are the leaves the passes write along x, then y, then z.
+/// \brief The Gaussian's passes, ns: each voxel of a pass's output leaves gathers 2 reach + 1
+/// inputs; the outputs are the leaves the passes write along x, then y, then z.
+/// \param splat the splat tree
+/// \param reach the 1D kernel's reach, voxels
 double passesSumCost(const DoubleTree& splat, int reach);
 
 } // namespace soma::vdb::detail
