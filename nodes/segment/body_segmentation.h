@@ -72,11 +72,23 @@ struct BodySegmentation {
     std::vector<std::string> issues; ///< why it is not reliable, or other warnings
 };
 
-/// Throws SegmentationError when the mesh cannot be a standing human body (too flat or too
-/// tall, no legs, no neck); flags the result unreliable when a check fails but parts exist.
+/// \brief Labels the vertices of a standing body as head, trunk, arms and legs, with its trunk
+/// frame, landmarks and stick figure. Throws SegmentationError when the mesh cannot be a standing
+/// human body (too flat or too tall, no legs, no neck); flags the result unreliable when a check
+/// fails but parts exist.
+/// \param mesh    a triangle mesh, metres, z up; need not be watertight (holes are an issue)
+/// \param options section step, floor height (NaN: unknown) and progress callback
+/// \throw SegmentationError for a step outside 0.5-50 mm, a mesh without triangles, a vertical
+///        extent under 0.9 m or over 2.6 m, a breadth over 1.3 times the height, no closed section
+///        or two legs at knee height, no crotch (or one outside 30-62% of the height), no neck or
+///        no lateral trunk limits
+/// \throw whatever options.progress throws to cancel
 BodySegmentation segmentBody(const io::Mesh& mesh, const SegmentationOptions& options = {});
 
-/// Fraction of vertices of each truth part whose label agrees (NaN where the truth has none).
+/// \brief Fraction of vertices of each truth part whose label agrees (NaN where the truth has none).
+/// \param truth  per-vertex Part numbers; values outside 0-6 are not counted
+/// \param labels per-vertex Part numbers; only the first min(sizes) vertices are compared
+/// \return seven fractions, indexed by Part number
 std::vector<double> labelAgreement(const std::vector<std::int32_t>& truth, const std::vector<std::int32_t>& labels);
 
 } // namespace soma::segment

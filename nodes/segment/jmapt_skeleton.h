@@ -48,8 +48,17 @@ struct JmaptSkeleton {
     std::size_t branches = 0;  ///< TEASAR branches added
 };
 
+/// \brief The curve skeleton of a closed mesh from its MAPT (see the file's comment).
 /// Throws std::invalid_argument for a mesh that is not closed or has no tubular part;
 /// vdb::Interrupted when `interrupter` says so.
+/// \param mesh        a closed triangle mesh, metres
+/// \param options     MAPT voxel and radii (m), speed floor, centerline settings, branch limit
+/// \param interrupter polled by the MAPT, vesselness, centerlines and marches; null: never
+///                    interrupted
+/// \return the skeleton graph (node scalar `radius`, m) and its line and branch counts
+/// \throw std::invalid_argument for no triangles, a boundary edge, a voxel, radius or step not
+///        positive, a largest radius below the smallest, or no centerline longer than its radius
+/// \throw vdb::Interrupted when the interrupter asks
 JmaptSkeleton jmaptSkeleton(const io::Mesh& mesh, const JmaptSkeletonOptions& options = {},
                             openvdb::util::NullInterrupter* interrupter = nullptr);
 

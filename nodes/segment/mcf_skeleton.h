@@ -15,7 +15,13 @@ struct SkeletonOptions {
     double mediallyCenteredTradeoff = 0.2;  ///< CGAL w_M
 };
 
+/// \brief The mean-curvature-flow skeleton of `mesh` as polylines, node scalar `radius` (m; 0 for a
+/// node no surface vertex collapsed onto).
 /// Throws std::invalid_argument unless `mesh` is a closed triangle mesh.
+/// \param mesh    a closed, oriented 2-manifold triangle mesh, metres
+/// \param options CGAL's trade-offs
+/// \throw std::invalid_argument for a face CGAL cannot add (not an oriented 2-manifold) or a mesh
+///        that is not closed
 nodes::ShapeGraph meanCurvatureSkeleton(const io::Mesh& mesh, const SkeletonOptions& options = {});
 
 } // namespace soma::segment

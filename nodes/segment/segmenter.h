@@ -40,8 +40,14 @@ struct FusedSpan {
 
 class Segmenter {
 public:
+    /// \brief Holds the mesh (by reference: it must outlive the Segmenter) and the options.
+    /// \param mesh    the body, metres, z up
+    /// \param options section step (m), floor height, progress callback; the step is checked by
+    ///                segmentBody, not here
     Segmenter(const io::Mesh& mesh, const SegmentationOptions& options)
         : mesh_(mesh), step_(options.step), floor_(options.floorHeight), progress_(options.progress) {}
+    /// \brief Runs every stage once (segmentBody's work).
+    /// \throw SegmentationError as segmentBody, bar the step check
     BodySegmentation run();
 
 private:
