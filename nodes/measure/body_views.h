@@ -26,7 +26,9 @@ namespace soma::measure {
 /// orthogonal, right-handed (right x up = toward).
 struct ViewAxes {
     Eigen::Vector3d right, up, toward;
-    /// Looking at a body from `toward` (horizontal), z up: the front view's toward is the anterior.
+    /// \brief Looking at a body from `toward` (horizontal), z up: the front view's toward is the
+    /// anterior.
+    /// \param toward from the body to the viewer; its z is dropped, so it must not be vertical
     static ViewAxes looking(const Eigen::Vector3d& toward);
 };
 
@@ -38,11 +40,14 @@ struct BodyView {
     std::size_t bodyPixels = 0;     ///< pixels showing the surface
     std::size_t fillPixels = 0;     ///< of which the fill (measured = 0)
 
-    /// Pixel coordinates (x right, y down) of a world point.
+    /// \brief Pixel coordinates (x right, y down) of a world point.
+    /// \param p    world point, metres
+    /// \param axes the view the picture was drawn with
     Eigen::Vector2d toPixel(const Eigen::Vector3d& p, const ViewAxes& axes) const;
 };
 
-/// RGB of a body-part label (segment.body's numbers; others grey) and of the fill.
+/// \brief RGB of a body-part label (segment.body's numbers; others grey) and of the fill.
+/// \param label a Part number, 1-6; anything else (unlabelled included) is grey
 std::array<std::uint8_t, 3> partColour(std::int32_t label);
 inline constexpr std::array<std::uint8_t, 3> kFillColour = {236, 64, 160};
 inline constexpr std::array<std::uint8_t, 3> kBackground = {255, 255, 255};
@@ -56,11 +61,14 @@ inline constexpr std::array<std::uint8_t, 3> kBackground = {255, 255, 255};
 /// @throw std::invalid_argument for a mesh without triangles or a height under 16 pixels
 BodyView renderBodyView(const io::Mesh& mesh, const ViewAxes& axes, int height, double margin = 0.03);
 
-/// PNG file bytes of the view (8-bit RGB).
+/// \brief PNG file bytes of the view (8-bit RGB).
+/// \param view a rendered view (renderBodyView)
 /// @throw std::runtime_error when libpng fails
 std::string encodePng(const BodyView& view);
 
-/// RFC 4648 base64, for data: URLs (no packaged C++ library of ours has one).
+/// \brief RFC 4648 base64, for data: URLs (no packaged C++ library of ours has one).
+/// \param bytes any bytes
+/// \return the text, padded with '='
 std::string base64(std::string_view bytes);
 
 } // namespace soma::measure

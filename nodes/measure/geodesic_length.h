@@ -21,8 +21,13 @@ enum class GeodesicMethod {
     Exact,       ///< CGAL Surface_mesh_shortest_path (Chen-Han / MMP), exact on the polyhedron; slow
 };
 
+/// \brief The method a name stands for.
 /// "distance_map", "heat", "exact"; throws std::invalid_argument naming the accepted values.
+/// \param name "distance_map", "heat" or "exact" (case-sensitive)
+/// \throw std::invalid_argument for any other name
 GeodesicMethod geodesicMethodFromName(const std::string& name);
+/// \brief The method's name, as geodesicMethodFromName reads it.
+/// \param method any method
 std::string geodesicMethodName(GeodesicMethod method);
 
 struct GeodesicOptions {
@@ -50,16 +55,25 @@ struct SurfacePath {
     std::string error;              ///< "" when the path was found
 };
 
-/// The geodesic path from via[0] through via[1], ... to via.back() (at least two points; each
+/// \brief The geodesic path from via[0] through via[1], ... to via.back() (at least two points; each
 /// projected on the nearest surface point). The path of each leg is the shortest by `options.method`.
 /// Errors (a landmark off the surface, an unreachable leg, a non-triangle input) come back in
 /// `error`; nothing throws for bad data.
 /// `names` (one per via point, optional) name the points in errors.
+/// \param mesh    a triangle mesh, metres; its `measured` scalar, when present, marks hole filling
+/// \param via     the landmarks, metres, at least two
+/// \param options the method and its settings, the snap distances
+/// \param names   one per via point; missing ones are called "path point N"
+/// \return the path; error set (and no points) when it could not be found; CGAL's errors (a
+///         non-manifold mesh for Heat or Exact) are caught and come back there too
 SurfacePath geodesicPath(const io::Mesh& mesh, const std::vector<Point>& via, const GeodesicOptions& options = {},
                          const std::vector<std::string>& names = {});
 
-/// Length of a polyline over hole filling: the fraction of each segment where the linearly
+/// \brief Length of a polyline over hole filling: the fraction of each segment where the linearly
 /// interpolated `measured` is below 0.5, plus every off-surface segment in full. m.
+/// \param points     the polyline, metres
+/// \param measured   one value per point (1 skin, 0 filling)
+/// \param offSurface one flag per segment; a shorter vector leaves the rest on the surface
 double bridgedLengthOf(const std::vector<Point>& points, const std::vector<double>& measured, const std::vector<bool>& offSurface);
 
 } // namespace soma::measure

@@ -27,6 +27,8 @@ struct Implausible {
 };
 
 /// @brief Every check the values fail (empty: plausible).
+/// @param d          measure.trunk_profiles' descriptors (trunkDescriptors)
+/// @param profile    the profile they come from (its slices give the hip fill and the diameters)
 /// @param stature    m, floor to vertex
 /// @param bodyVolume m^3, of the closed body
 std::vector<Implausible> implausibleValues(const TrunkDescriptors& d, const TrunkProfile& profile, double stature, double bodyVolume);

@@ -32,12 +32,17 @@ struct QcMeasurement {
     std::string reason;            ///< the plausibility reasons of this column, "; "-joined
 };
 
-/// Each numeric column of `summary` with its flag and reason: a column named in `implausible`
-/// is flagged, and the `issues` entries that start with its name are its reasons.
+/// \brief Each numeric column of `summary` (bar `reliable`) with its flag and reason: a column named
+/// in `implausible` is flagged, and the `issues` entries that start with its name are its reasons.
+/// \param summary measure.trunk_profiles' one-row summary
+/// \throw std::out_of_range when a column has no row; std::invalid_argument when `issues` or
+///        `implausible` holds numbers
 std::vector<QcMeasurement> qcMeasurements(const nodes::Table& summary);
 
 /// @brief The page's HTML.
+/// @param inputs the body and frame (required), the optional tables and plot, the picture height
 /// @throw std::invalid_argument without a body or frame, or for a frame table of another node
+/// @throw std::out_of_range for a frame table without one of its columns (frameFromTable)
 std::string qcPageHtml(const QcInputs& inputs);
 
 } // namespace soma::measure

@@ -19,17 +19,28 @@ using Point = std::array<double, 3>;
 
 // ---- kinds -------------------------------------------------------------------------------
 
+/// \brief The height of p above the floor.
+/// \param p a point, metres
 double heightAboveFloor(const Point& p);                 ///< m: z, the floor being z = 0
+/// \brief The straight distance between a and b.
+/// \param a a point, metres
+/// \param b a point, metres
 double distanceBetween(const Point& a, const Point& b);  ///< m
-/// m: |(b - a) . axis| with axis normalised (a caliper's jaws held along `axis`).
+/// \brief m: |(b - a) . axis| with axis normalised (a caliper's jaws held along `axis`).
+/// \param a    the first jaw's point, metres
+/// \param b    the second jaw's point, metres
+/// \param axis the caliper's direction, any length but zero
 double projectedBreadth(const Point& a, const Point& b, const Point& axis);
 
 /// The plane of a tape: through `point`, normal `normal` (unit or not).
 struct SectionPlane {
     Point point{}, normal{0, 0, 1};
 };
-/// A floor-parallel normal tilted by `degrees` about `hinge` (e.g. the transverse axis tilts
-/// the front of the tape down for positive angles).
+/// \brief The normal of a floor-parallel plane (+z) tilted by `degrees` about `hinge` (e.g. the
+/// transverse axis tilts the front of the tape down for positive angles).
+/// \param hinge   the tilt axis; its z is dropped, so it must not be vertical
+/// \param degrees the tilt; 0 gives (0, 0, 1)
+/// \return a unit normal
 Point tiltedNormal(const Point& hinge, double degrees);
 
 struct Section {
@@ -49,12 +60,18 @@ enum class HoleModel {
     Ellipse, ///< filled points moved, along the ray from the centre, onto the ellipse fitted to the measured skin
 };
 
-/// Plane section of `mesh`, keeping only edges whose two ends carry one of `parts` (all when
+/// \brief Plane section of `mesh`, keeping only edges whose two ends carry one of `parts` (all when
 /// empty), clustered by single linkage at `gap` m (so holes in a raw scan do not split a
 /// loop but the two legs stay apart); the cluster nearest `plane.point` is taken unless
 /// `allClusters`, then the hull perimeter in the plane. nullopt when the plane misses.
 /// With HoleModel::Ellipse and a `measured` scalar, a single cluster's filled points are refitted
 /// when its measured skin fits an ellipse (see fitEllipse; the fill is kept otherwise).
+/// \param mesh        a triangle mesh, metres; labels needed when `parts` is not empty
+/// \param plane       the tape's plane
+/// \param parts       io::Mesh::labels values kept; empty: every edge
+/// \param allClusters take every cluster (the hip's two buttocks) instead of the nearest one
+/// \param gap         single-linkage distance of the clusters, metres
+/// \param holes       how a single cluster crosses filled surface
 std::optional<Section> sectionThrough(const io::Mesh& mesh, const SectionPlane& plane, const std::vector<int>& parts,
                                       bool allClusters = false, double gap = 0.02, HoleModel holes = HoleModel::Fill);
 
@@ -63,15 +80,19 @@ using Point2 = std::array<double, 2>;
 struct Ellipse {
     Point2 centre{};
     double a = 0, b = 0, angle = 0;
-    /// The point of the ellipse on the ray from the centre through `p`.
+    /// \brief The point of the ellipse on the ray from the centre through `p`.
+    /// \param p a plane point other than the centre
     Point2 alongRay(const Point2& p) const;
 };
-/// Direct least-squares ellipse fit (Fitzgibbon, Pilu and Fisher 1999, in Halir and Flusser's
+/// \brief Direct least-squares ellipse fit (Fitzgibbon, Pilu and Fisher 1999, in Halir and Flusser's
 /// numerically stable form: ellipse-specific, no iteration). nullopt for fewer than 6 points or
 /// points no ellipse fits (a line, a hyperbola's arms). Exact on points of an ellipse.
+/// \param points plane points, metres
 std::optional<Ellipse> fitEllipse(const std::vector<Point2>& points);
 
-/// Width of a section along `axis` (projected extent of its points), m.
+/// \brief Width of a section along `axis` (projected extent of its hull), m.
+/// \param section a section (sectionThrough); an empty hull gives 0
+/// \param axis    the direction, any length but zero
 double sectionExtent(const Section& section, const Point& axis);
 
 // ---- the Table 1 list ----------------------------------------------------------------------
@@ -102,11 +123,11 @@ struct Definition {
     double allowableError = 0.004; ///< m: ISO 20685-1 maximum allowable error for its class
 };
 
-/// The thesis's 28 Table 1 measurements on the right side, with landmarks of the built-in
+/// \brief The thesis's 28 Table 1 measurements on the right side, with landmarks of the built-in
 /// body standing in where it has no anatomical equivalent (see docs/anthropometry.md).
 const std::vector<Definition>& table1Definitions();
 
-/// Surface lengths (Kind::SurfaceLength) a tape laid on the skin takes through landmarks of the
+/// \brief Surface lengths (Kind::SurfaceLength) a tape laid on the skin takes through landmarks of the
 /// built-in body (ISO 8559-1 style: arm length over the elbow, bust point to bust point, ...).
 /// Not in Table 1 (whose items are all straight or planar); measure.standard takes them by id.
 const std::vector<Definition>& surfaceLengthDefinitions();
@@ -128,13 +149,22 @@ struct Result {
 struct BodyFrame {
     Point transverse{1, 0, 0}, ap{0, 1, 0}, up{0, 0, 1};
 };
-/// The frame from the acromia when both are given (their line projected on the floor), else x/y.
+/// \brief The frame from the acromia when both are given (their line projected on the floor), else
+/// x/y (also when the acromia lie within 5 cm of each other in plan).
+/// \param landmarks by name, metres; "acromion_l" and "acromion_r" are used
 BodyFrame bodyFrame(const std::map<std::string, Point>& landmarks);
 
-/// Measures one definition. A missing landmark, a plane that misses the body or an empty
+/// \brief Measures one definition. A missing landmark, a plane that misses the body or an empty
 /// section gives NaN with the reason; nothing throws for bad data.
 /// `geodesic` chooses how SurfaceLength paths are found; `holes` how a single-part section
 /// (limbs, head, neck; not the trunk's) crosses hole filling.
+/// \param definition the measurement (table1Definitions or surfaceLengthDefinitions)
+/// \param mesh       the body, metres, z up, floor at z = 0
+/// \param landmarks  by name, metres
+/// \param frame      the body's axes (bodyFrame)
+/// \param geodesic   how SurfaceLength paths are found
+/// \param holes      how single-part sections cross hole filling
+/// \return the value (m) or NaN with the reason
 Result measure(const Definition& definition, const io::Mesh& mesh, const std::map<std::string, Point>& landmarks, const BodyFrame& frame,
                const GeodesicOptions& geodesic = {}, HoleModel holes = HoleModel::Ellipse);
 

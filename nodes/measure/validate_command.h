@@ -38,13 +38,25 @@ struct ValidateRun {
     measure::RunDescription description;
 };
 
-/// Runs the cohort and writes the report files. A subject whose pipeline fails has all its
+/// \brief Runs the cohort and writes the report files. A subject whose pipeline fails has all its
 /// measurements missing with the node's error as the reason; the others go on. Throws
 /// std::runtime_error for an unreadable pipeline or unwritable output.
+/// \param options    the cohort, pipeline, cache, output and speed settings
+/// \param registries the node, value and command registries the pipeline is loaded with
+/// \throw graph::PipelineError (a std::runtime_error) for a pipeline that cannot be loaded
+/// \throw std::invalid_argument for a malformed override in options.sets
+/// \throw std::runtime_error (std::filesystem::filesystem_error among them) for an output file
+///        or folder that cannot be written
 ValidateRun runValidation(const ValidateOptions& options, const graph::Registries& registries);
 
+/// \brief `soma validate ARGS`: parses the options, runs runValidation and prints the summary line.
 /// Exit codes: 0 success, 1 the run or its report failed, 2 bad usage.
+/// \param args       the arguments after "validate", last first (the CLI's order)
+/// \param registries as for runValidation
+/// \return 0, 1 or 2 as said (0 also for --help); errors are printed, never thrown
 int runValidateCommand(const std::vector<std::string>& args, const graph::Registries& registries);
+/// \brief Adds "validate" to registries.commands.
+/// \param registries kept by address: it must outlive the command
 void registerValidateCommand(graph::Registries& registries);
 
 } // namespace soma::nodes

@@ -26,10 +26,13 @@ struct CohortSubject {
     std::uint64_t seed = 0;
 };
 
-/// `count` subjects: the six presets first (female/male, thin to obese), then ANSUR II draws of
+/// \brief `count` subjects: the six presets first (female/male, thin to obese), then ANSUR II draws of
 /// alternating sex; postures cycle through `poses` (empty: standard, arms-relaxed, legs-apart,
 /// ISO 20685-1's scanning posture and two common deviations); seeds follow from `seed` so that
 /// two cohorts with different seeds share no scan.
+/// \param count the cohort size; 0: none
+/// \param seed  the cohort seed (subject i gets seed * 1000 + i + 1)
+/// \param poses pose names (hw::poseNames), cycled; empty: the default three
 std::vector<CohortSubject> validationCohort(std::size_t count, std::uint64_t seed, const std::vector<std::string>& poses = {});
 
 /// One measurement of one subject. Values in mm, NaN when missing; the reason says which
@@ -40,10 +43,14 @@ struct PairedMeasurement {
     std::string missingReason; ///< "" when both were measured
     /// measure.standard's qc of each side ("ok", "bridged", "implausible: ..."; "" when absent)
     std::string truthQc, scanQc;
+    /// \brief True when both sides were measured.
     bool measured() const { return missingReason.empty(); }
 };
 
-/// The ISO 20685-1 check: [ciLower, ciUpper] inside [-allowable, +allowable] (bounds included).
+/// \brief The ISO 20685-1 check: [ciLower, ciUpper] inside [-allowable, +allowable] (bounds included).
+/// \param ciLowerMm   the interval's lower end, mm
+/// \param ciUpperMm   its upper end, mm
+/// \param allowableMm the maximum allowable error, mm
 bool withinAllowableError(double ciLowerMm, double ciUpperMm, double allowableMm);
 
 /// Agreement of one measurement over the cohort.
@@ -56,9 +63,15 @@ struct MeasurementAgreement {
     double ciLowerMm = 0, ciUpperMm = 0;            ///< mean -+ t_{n-1} SD / sqrt(n)
     std::string verdict;                            ///< "pass", "fail", or "n/a (...)" when n < 2
     std::vector<double> truthMm, scanMm;            ///< the measured pairs, for the plot
+    /// \brief Subjects missing this measurement, over every reason.
     std::size_t missingCount() const;
 };
 
+/// \brief The agreement of one measurement over the pairs that carry its id: mean difference,
+/// SD, MAE, the Student t interval and the verdict (NaN statistics and "n/a (...)" for n < 2).
+/// \param definition the measurement (its id, Table 1 name and allowable error, m)
+/// \param pairs      every pair of the cohort; other ids are ignored
+/// \param confidence the interval's level, in (0, 1)
 MeasurementAgreement agreementOf(const Definition& definition, const std::vector<PairedMeasurement>& pairs,
                                  double confidence = 0.95);
 
@@ -68,12 +81,24 @@ struct CohortAgreement {
     std::size_t pairs = 0, missing = 0, passing = 0, failing = 0, undecided = 0;
 };
 
+/// \brief agreementOf for every definition, with the cohort's totals.
+/// \param definitions the measurements, in report order
+/// \param pairs       every pair of the cohort
+/// \param confidence  the intervals' level, in (0, 1)
 CohortAgreement cohortAgreement(const std::vector<Definition>& definitions, const std::vector<PairedMeasurement>& pairs,
                                 double confidence = 0.95);
 
-/// Per subject and measurement: subject, measurement, truth, scan, difference (mm), status.
+/// \brief Per subject and measurement: subject, measurement, truth, scan, difference (mm), status
+/// (and each side's qc).
+/// \param file  the CSV file, replaced; its folder is created
+/// \param pairs the rows
+/// \throw std::runtime_error when the file cannot be opened or written (filesystem_error when its
+///        folder cannot be made)
 void writePairsCsv(const std::filesystem::path& file, const std::vector<PairedMeasurement>& pairs);
-/// Per measurement: the agreement table (what the Markdown shows, with full precision).
+/// \brief Per measurement: the agreement table (what the Markdown shows, with full precision).
+/// \param file      the CSV file, replaced; its folder is created
+/// \param agreement the rows
+/// \throw std::runtime_error as writePairsCsv
 void writeAgreementCsv(const std::filesystem::path& file, const CohortAgreement& agreement);
 
 /// What the report says about how it was made.
@@ -87,12 +112,17 @@ struct RunDescription {
     double totalSeconds = 0;
 };
 
-/// The Markdown report; `plots` maps a measurement id to its SVG path relative to the report.
+/// \brief The Markdown report; `plots` maps a measurement id to its SVG path relative to the report.
+/// \param agreement the cohort's agreement
+/// \param pairs     every pair (for the worst cases and the implausible values)
+/// \param run       how the run was made
+/// \param plots     id -> SVG path; ids without a plot get none
 std::string markdownReport(const CohortAgreement& agreement, const std::vector<PairedMeasurement>& pairs,
                            const RunDescription& run, const std::map<std::string, std::string>& plots);
 
-/// A Bland-Altman plot (difference scan - truth against the mean), or "" when the
+/// \brief A Bland-Altman plot (difference scan - truth against the mean), or "" when the
 /// differences have no spread to draw limits from (fewer than 3 pairs, or all equal).
+/// \param m one measurement's agreement, with its pairs
 std::string blandAltmanPlot(const MeasurementAgreement& m);
 
 } // namespace soma::measure
