@@ -33,8 +33,10 @@ struct OrientationReport {
 
 /// @brief Makes the winding of `mesh` (a triangle mesh, metres) agree within each piece and
 /// face outward, in place; vertex normals, when present, are flipped with their pieces.
+/// @param mesh    the scan, metres, z up; changed in place (only winding and normals)
 /// @param samples triangles per piece whose rays vote (evenly spread over the piece)
 /// @param offset  m: rays start this far off the surface, so they never hit their own triangle
+/// @return the counts of pieces and of re-wound and flipped triangles; a point cloud has none
 OrientationReport orientOutward(io::Mesh& mesh, std::size_t samples = 256, double offset = 1e-5);
 
 } // namespace soma::clean

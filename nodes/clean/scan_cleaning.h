@@ -100,9 +100,16 @@ struct CleanResult {
     std::array<double, 4> floorPlane{0, 0, 1, 0}; ///< n.x + d = 0, n up, metres
 };
 
-/// Cleans a scan (a triangle mesh, or a point cloud: then only floor and outliers apply).
+/// \brief Cleans a scan (a triangle mesh, or a point cloud: then only floor and outliers apply).
 /// `progress` gets fractions in [0, 1] and may throw to cancel. Throws CleanError for an empty
 /// input, a non body-sized one when expectBody, or when nothing is left.
+/// \param scan     the scan, metres, z up
+/// \param options  the steps' switches and thresholds (metres, degrees)
+/// \param progress called with the fraction done and the next step's name; empty: not called
+/// \return the cleaned mesh, one report line per step, warnings, spacing and floor plane
+/// \throw CleanError for a scan without vertices, one whose largest extent is outside 0.3-2.6 m
+///        (when expectBody), or a step after which no vertex (or, for a mesh, no triangle) is left
+/// \throw whatever `progress` throws to cancel
 CleanResult cleanScan(const io::Mesh& scan, const CleanOptions& options,
                       const std::function<void(double, const std::string&)>& progress = {});
 
