@@ -28,7 +28,10 @@ struct DistanceStats {
     std::size_t count = 0;
 };
 
+/// \brief Mean, 95th percentile and maximum of distances, plainly and weighted by area.
 /// `weights` (the area each distance stands for) may be empty: then every distance weighs the same.
+/// \param distances metres; empty: all zero
+/// \param weights   one per distance (m^2), or empty
 DistanceStats summarizeDistances(std::vector<double> distances, const std::vector<double>& weights = {});
 
 struct FidelityOptions {
@@ -55,6 +58,8 @@ struct RemeshQuality {
 /// @param surface       the closed output (metres)
 /// @param surfaceToScan distance of each output vertex to the scan (m), as finishSurface has it
 /// @param scan          the cleaned scan the surface was made from (triangles or points)
+/// @param options       support distance, fill reach and limit, slack (metres)
+/// @throw RemeshError when a fill vertex lies beyond its reach or beyond options.maxFillDistance
 RemeshQuality assessFidelity(const io::Mesh& surface, const std::vector<double>& surfaceToScan, const io::Mesh& scan,
                              const FidelityOptions& options);
 

@@ -29,21 +29,38 @@ struct ContourOptions {
     int zeroSteps = 2;
 };
 
-/// Zero level of `f` inside the box [lo, hi]: f is sampled on a coarse lattice, the cells where
+/// \brief Zero level of `f` inside the box [lo, hi]: f is sampled on a coarse lattice, the cells where
 /// it changes sign (and their neighbours) are resampled at `voxel`, and OpenVDB's volumeToMesh
 /// contours the sparse grid. Triangles wound outward. Throws RemeshError past maxSamples.
+/// \param f       the implicit function, negative inside
+/// \param lo      the box's lowest corner, metres
+/// \param hi      the box's highest corner, metres
+/// \param options voxel (m), coarse factor, adaptivity, sample bound
+/// \throw RemeshError when the coarse lattice or the band would need more than maxSamples
+///        samples, or when f has no zero crossing in the box
 io::Mesh contourImplicit(const ImplicitFunction& f, const io::Vec3f& lo, const io::Vec3f& hi, const ContourOptions& options);
 
-/// Moves a contoured mesh's vertices onto f = 0: `steps` Newton steps along f's gradient
+/// \brief Moves a contoured mesh's vertices onto f = 0: `steps` Newton steps along f's gradient
 /// (central differences at voxel / 8), at most half a voxel in all. Where the moves make the
 /// surface cross itself, those triangles and two rings around them go back (up to 3 rounds, then all).
 /// True when the result was checked free of self-intersections (CGAL PMP); false when nothing
 /// moved (steps <= 0, or every vertex went back).
+/// \param f     the implicit function the mesh was contoured from
+/// \param mesh  the contoured mesh, metres; its positions change in place
+/// \param voxel the contouring voxel, metres
+/// \param steps Newton steps; 0 or fewer: nothing moves
+/// \throw RemeshError when the mesh is not an oriented 2-manifold (SelfIntersectionTest)
 bool moveOntoZero(const ImplicitFunction& f, io::Mesh& mesh, double voxel, int steps);
 
-/// Per component of `mesh` (`component`: geometry::vertexComponents, `count` of them), whether
+/// \brief Per component of `mesh` (`component`: geometry::vertexComponents, `count` of them), whether
 /// its bounding box reaches `size` m along at least `axes` axes. Pieces under two voxels across
 /// are volumeToMesh's sub-voxel blobs: no contouring at that voxel resolves a shape that small.
+/// \param mesh      the mesh, metres
+/// \param component per vertex, its component index (< count)
+/// \param count     the number of components
+/// \param size      metres
+/// \param axes      how many of x, y, z the box must reach `size` along (1-3; 0: all pass)
+/// \return one flag per component
 std::vector<bool> piecesAtLeast(const io::Mesh& mesh, const std::vector<std::uint32_t>& component, std::uint32_t count, double size,
                                 int axes = 1);
 
@@ -61,7 +78,7 @@ struct ClosingOptions {
     std::size_t maxVoxels = 60'000'000;
 };
 
-/// Closed surface of a scan that closes its holes and not the gaps between its parts.
+/// \brief Closed surface of a scan that closes its holes and not the gaps between its parts.
 ///
 /// A morphological closing at holeSize (dilate by holeSize/2, keep the outer boundary, erode
 /// back) closes every hole but also bridges arm and trunk and the thighs wherever they are
@@ -74,6 +91,12 @@ struct ClosingOptions {
 /// hold over 2% of the area, or an area over 1.8 times the scan's), when seamSize is neither 0
 /// nor two voxels or more, or when the grid would be too large. `progress`, when set, hears of
 /// each step.
+/// \param scan     the cleaned scan (triangles or points), metres
+/// \param options  voxel, hole and seam sizes (metres), adaptivity, bottom seal, voxel bound
+/// \param progress hears of each step; empty: nobody does
+/// \throw RemeshError also for an empty scan, a voxel not positive or a holeSize of two voxels or
+///        less, or a dilated scan without an outer surface
+/// \throw whatever `progress` throws to cancel
 io::Mesh closeByLevelSet(const io::Mesh& scan, const ClosingOptions& options, const Progress& progress = {});
 
 } // namespace soma::remesh

@@ -27,11 +27,17 @@ struct SurfaceAccuracy {
     std::size_t triangles = 0;
 };
 
+/// \brief Distances both ways, topology, triangle quality and volumes of `result` against `truth`.
+/// \param result the reconstruction, metres; its `measured` scalar, when present, splits the
+///               distances
+/// \param truth  the known surface, metres
 SurfaceAccuracy compareToTruth(const io::Mesh& result, const io::Mesh& truth);
 
-/// One line per figure, millimetres and percent, for logs and the benchmark table.
+/// \brief One line per figure, millimetres and percent, for logs and the benchmark table.
+/// \param a the figures (compareToTruth)
 std::string describeAccuracy(const SurfaceAccuracy& a);
-/// The figures as a JSON object (metres converted to mm in keys ending _mm).
+/// \brief The figures as a JSON object (metres converted to mm in keys ending _mm).
+/// \param a the figures (compareToTruth)
 std::string accuracyJson(const SurfaceAccuracy& a);
 
 } // namespace soma::remesh
