@@ -5,8 +5,9 @@
 /// Lovato 2012), with their descriptors. Graph-free: the cass.extract node wraps it.
 ///
 /// Procedure: Gaussian smoothing of every scale grid (for detection only: intensity and the scale
-/// profile are read from the raw transform at the maximum's voxel); local maxima of the 4D MAPT (3 x 3 x 3 voxels
-/// times 3 neighbouring scales) or of the 3D JMAPT at or above the threshold; sorted by value,
+/// profile are read from the raw transform at the maximum's voxel); local maxima of the 4D MAPT
+/// (3 x 3 x 3 voxels times 3 neighbouring scales) or of the 3D JMAPT at or above the threshold;
+/// sorted by value,
 /// a maximum is dropped when a stronger one of similar scale lies within the stronger one's
 /// radius. Each point carries its intensity, its scale (the bias-corrected estimate
 /// vdb::estimateSymmetryScale of the MAPT profile at the point: the raw argmax scale is biased
@@ -43,6 +44,15 @@ struct CassPoint {
 /// \brief CASS of a MAPT stack (`scales[i]` is the MAPT at `radii[i]`, ascending) or, with
 /// settings.joint, of `jmapt` (scales may then be empty; the scale comes from `smapt`, or from the
 /// profile when scales are given). Sorted by decreasing response.
+/// \param radii       metres, ascending, one per scale grid (so empty when `scales` is)
+/// \param scales      the MAPT per radius; may be empty only with settings.joint
+/// \param jmapt       the JMAPT; needed with settings.joint, unused otherwise
+/// \param smapt       the SMAPT; gives the scale with settings.joint and no scales (null: scale 0)
+/// \param settings    threshold, smoothing, scale similarity, inertia ball, c, joint
+/// \param interrupter called with percent from the calling thread; null: never interrupted
+/// \throw std::invalid_argument when radii and scales differ in length, or for no scale grids
+///        (no jmapt with settings.joint)
+/// \throw vdb::Interrupted when the interrupter asks
 std::vector<CassPoint> extractCass(const std::vector<double>& radii, const std::vector<openvdb::FloatGrid::ConstPtr>& scales,
                                    const openvdb::FloatGrid::ConstPtr& jmapt, const openvdb::FloatGrid::ConstPtr& smapt,
                                    const CassSettings& settings = {}, openvdb::util::NullInterrupter* interrupter = nullptr);

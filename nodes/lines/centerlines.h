@@ -44,12 +44,21 @@ struct Centerline {
     std::vector<double> vesselness;     ///< at each point (nearest voxel)
     std::size_t regionVoxels = 0;       ///< size of the region the line joins the ends of
     bool complete = true;               ///< false: even the voxel descent ended short of the start end
+    /// \brief The polyline's length, metres (0 for fewer than two points).
     double length() const;
 };
 
-/// Centerlines of `vesselness` (values in [0, 1], as vdb::frangiVesselness gives) with tube
+/// \brief Centerlines of `vesselness` (values in [0, 1], as vdb::frangiVesselness gives) with tube
 /// directions `direction` (same index space), longest first. Throws std::invalid_argument for
 /// mismatched transforms or an empty vesselness map.
+/// \param vesselness  the tube measure per voxel
+/// \param direction   the tube axis per voxel (sign arbitrary), same transform
+/// \param settings    region, end, speed, trimming and length settings
+/// \param interrupter polled per region (percent of the regions) and by the marches; null: never
+///                    interrupted
+/// \return lines of at least two points and settings.minLength, longest first
+/// \throw std::invalid_argument for transforms that differ, or a vesselness with no positive value
+/// \throw vdb::Interrupted when the interrupter asks
 std::vector<Centerline> extractCenterlines(const openvdb::FloatGrid& vesselness, const openvdb::Vec3SGrid& direction,
                                            const CenterlineSettings& settings = {},
                                            openvdb::util::NullInterrupter* interrupter = nullptr);
