@@ -24,15 +24,23 @@ struct SymmetryPath {
     double length = 0.0;          ///< m, along the polyline
 };
 
-/// Equation (4): sum_i (s1(i) - s2(i))^2 / (s1(i) + s2(i)) + alpha (l1 - l2)^2 / (l1 + l2), in
+/// \brief Equation (4): sum_i (s1(i) - s2(i))^2 / (s1(i) + s2(i)) + alpha (l1 - l2)^2 / (l1 + l2), in
 /// metres; terms with a zero denominator count 0. `reversed` compares s1(i) with s2(N - 1 - i)
 /// (the second path walked from its other end). Throws std::invalid_argument for different N.
+/// \param a        the first path
+/// \param b        the second path, sampled at as many points as `a`
+/// \param alpha    the length term's weight
+/// \param reversed walk `b` from its other end
+/// \throw std::invalid_argument when the paths have different sample counts
 double pathDissimilarity(const SymmetryPath& a, const SymmetryPath& b, double alpha, bool reversed = false);
 
-/// The paths of an rsg.build / rsg.clean graph: polylines whose end nodes are named
+/// \brief The paths of an rsg.build / rsg.clean graph: polylines whose end nodes are named
 /// `cass<k>`, sampled at `samples` evenly spaced points (linear interpolation of the node
 /// scalar `scale`). Throws std::invalid_argument naming the polyline when an end is not a CASS
 /// node or the graph has no `scale` scalar.
+/// \param graph   an rsg.build / rsg.clean graph
+/// \param samples N, at least 1
+/// \throw std::invalid_argument also for samples below 1 or a polyline of fewer than 2 nodes
 std::vector<SymmetryPath> symmetryPaths(const nodes::ShapeGraph& graph, std::size_t samples);
 
 struct LabelSettings {
@@ -46,9 +54,17 @@ struct PointLabel {
     std::size_t votes = 0; ///< all votes the point received
 };
 
-/// Labels `pointCount` points joined by `paths` from the labelled `templatePaths`
+/// \brief Labels `pointCount` points joined by `paths` from the labelled `templatePaths`
 /// (`templateLabels[k]` for template point k, "" = unlabelled: casts no vote). Ties go to the
 /// label whose votes came from the nearer paths (smaller summed dissimilarity).
+/// \param templatePaths  the template graph's paths
+/// \param templateLabels a label per template point (missing or "": no vote)
+/// \param paths          the new graph's paths
+/// \param pointCount     the new graph's point count
+/// \param settings       N and alpha of equation (4)
+/// \return one label per point
+/// \throw std::invalid_argument when a path ends at a point index of pointCount or more, or as
+///        pathDissimilarity
 std::vector<PointLabel> labelByPathVoting(const std::vector<SymmetryPath>& templatePaths,
                                           const std::vector<std::string>& templateLabels,
                                           const std::vector<SymmetryPath>& paths, std::size_t pointCount,

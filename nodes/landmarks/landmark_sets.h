@@ -32,34 +32,50 @@ struct LabelledMarker {
 
 struct Labelling {
     std::vector<LabelledMarker> assigned;   ///< one per named marker
-    std::vector<std::string> missing;       ///< expected names with no marker within maxDistance
-    std::vector<std::size_t> unassigned;    ///< markers near no expected point (off the body, extra dots)
+    /// expected names that got no marker: none within maxDistance, or each one there went to a
+    /// nearer name (merged names are listed in `merged` instead)
+    std::vector<std::string> missing;
+    /// markers that got no name (off the body, extra dots, or beaten to their name by a nearer
+    /// marker); merged dots are never listed
+    std::vector<std::size_t> unassigned;
     std::vector<std::string> merged;        ///< expected names whose nearest marker is a merged dot: not trusted
 };
 
-/// Greedy global assignment by increasing distance (each marker and each name used once).
+/// \brief Names markers by their expected positions: greedy global assignment by increasing
+/// distance (each marker and each name used once).
 /// Confidence = exp(-d^2 / 2 sigma^2) x (d2 - d) / (d2 + d), d2 the distance from the expected
 /// point to the next-nearest marker: low when the marker is far, or when another is as near.
 /// `merged[m]` marks a dot too large for one marker (two touching, or a dark patch): its centre
 /// lies between the landmarks, so every name whose nearest marker it is goes to `merged`.
+/// \param markers    detected marker positions, metres
+/// \param expected   the names and where they are expected, metres
+/// \param parameters the largest distance and the confidence's scale (metres)
+/// \param merged     one flag per marker, or shorter (missing flags: not merged); empty: none
 Labelling labelMarkers(const std::vector<std::array<double, 3>>& markers, const std::vector<NamedPosition>& expected,
                        const LabelParameters& parameters = {}, const std::vector<bool>& merged = {});
 
-/// Stand-ins for landmarks no marker gave: the automatic landmark of the same name (segment.body's
+/// \brief Stand-ins for landmarks no marker gave: the automatic landmark of the same name (segment.body's
 /// crotch, axillae), the vertex from `head_top`. These lie in scanner holes (crotch, armpits, the
 /// top of the head), where a dot cannot be seen but the remeshed surface still has the point.
+/// \param missing   names no marker gave (Labelling::missing)
+/// \param automatic the automatic landmarks (segment.body's), metres
+/// \return one stand-in per missing name that has an automatic namesake; the others are left out
 std::vector<NamedPosition> automaticStandIns(const std::vector<std::string>& missing, const std::vector<NamedPosition>& automatic);
 
-/// Stand-ins from the segmented body for fingertips no marker gave. The fingertips face the floor,
+/// \brief Stand-ins from the segmented body for fingertips no marker gave. The fingertips face the floor,
 /// where a scanner's heads do not look, so their dots are often unseen; the dactylion is then the
 /// point of the arm (labels 3 left, 4 right: hw::BodyPart) farthest from the wrist beyond it
 /// (along elbow -> wrist), which needs `wrist_l/_r` and `elbow_l/_r` among `named`.
+/// \param missing names no marker gave; only dactylion_l and dactylion_r are looked at
+/// \param body    the labelled body, metres; without one label per vertex nothing is given
+/// \param named   the landmarks named so far, metres
+/// \return up to two stand-ins
 std::vector<NamedPosition> dactylionStandIns(const std::vector<std::string>& missing, const io::Mesh& body,
                                              const std::vector<NamedPosition>& named);
 
 // ---- landmark files ------------------------------------------------------------------------
 
-/// Names every module knows (the built-in body's and the ISO 7250-1 / ISAK landmarks used by
+/// \brief Names every module knows (the built-in body's and the ISO 7250-1 / ISAK landmarks used by
 /// measure.standard), for "unknown landmark" warnings with a nearest-name suggestion.
 const std::vector<std::string>& knownLandmarkNames();
 
@@ -68,13 +84,20 @@ struct LandmarkFile {
     std::vector<std::string> warnings;      ///< "file:line: unknown landmark 'x' (did you mean 'y'?)" ...
 };
 
-/// Reads by extension: `.csv` (header `name,x,y,z` with optional `[unit]` after each
-/// coordinate, which overrides `unit`), `.json` ({"units": "mm", "landmarks": [{"name",
-/// "position": [x, y, z]}]} or {"name": [x, y, z], ...}), `.lnd` (CAESAR: lines between
+/// \brief Reads a landmark file into metres, by extension: `.csv` (header `name,x,y,z` with
+/// optional `[unit]` after each coordinate, which overrides `unit`), `.json` ({"units": "mm",
+/// "landmarks": [{"name", "position": [x, y, z]}]} or {"name": [x, y, z], ...}), `.lnd` (CAESAR:
+/// lines between
 /// `AUX =` and `END =`, each `index quality visibility 0 x y z name`, millimetres).
 /// `unit` is "mm", "cm", "dm" or "m". Throws std::runtime_error "file:line: message" for an
 /// unreadable file, a bad number, a repeated name, or coordinates implausible for a body in the
 /// declared unit (e.g. millimetres declared as metres).
+/// \param path the file; its extension (.csv, .json, .lnd, any case) picks the reader
+/// \param unit "mm", "cm", "dm" or "m"; a .lnd is read as mm unless this says otherwise
+/// \return the points in metres, and a warning for each name knownLandmarkNames lacks
+/// \throw std::runtime_error "file[:line]: message" for a file that cannot be opened, an unknown
+///        extension or unit, a malformed header, row, JSON or .lnd section, an empty file, a bad
+///        number, a repeated name, or coordinates over 3 m or spanning too little in the unit
 LandmarkFile readLandmarkFile(const std::string& path, const std::string& unit);
 
 } // namespace soma::landmarks

@@ -46,7 +46,11 @@ struct MarkerDetection {
     std::size_t rejectedSmall = 0;    ///< observations below the minimum area (gray noise)
 };
 
+/// \brief The dark markers of a scan, each projected on the surface (see the file's comment).
 /// Throws std::invalid_argument when the mesh has no gray levels or no triangles.
+/// \param scan       a triangulated scan with gray levels, metres, z up
+/// \param parameters darkness ratio, annulus and dot sizes (metres), area fractions, floor height
+/// \throw std::invalid_argument when the mesh has no gray levels or no triangles
 MarkerDetection detectMarkers(const io::Mesh& scan, const MarkerParameters& parameters = {});
 
 } // namespace soma::landmarks
