@@ -27,10 +27,17 @@ struct BlandAltman {
     Sample means, differences;    ///< per subject, for the plot
 };
 
-/// Bland & Altman (1999, Stat. Methods Med. Res. 8:135), section 2.1-2.2: bias d, SD s,
+/// \brief Bland & Altman (1999, Stat. Methods Med. Res. 8:135), section 2.1-2.2: bias d, SD s,
 /// limits d -/+ z s; CI of the bias d -/+ t_{n-1} s / sqrt(n); CI of each limit
 /// +/- t_{n-1} SE with SE = s sqrt(1/n + z^2 / (2 (n - 1))) (the approximate variance of
 /// d + z s; B&A round it to sqrt(3 s^2 / n)). Differences are a - b.
+/// \param a          the first method's values, one per subject
+/// \param b          the second method's, same subjects in the same order
+/// \param confidence the level of the CIs, in (0, 1)
+/// \param coverage   the share of differences the limits should hold, in (0, 1)
+/// \throw StatsError for mismatched lengths, fewer than 3 subjects, a non-finite value, a level
+///        outside (0, 1), or differences that are all equal (the proportional-bias fit, where
+///        undefined, gives NaN instead)
 BlandAltman blandAltman(const Sample& a, const Sample& b, double confidence = 0.95,
                         double coverage = 0.95);
 
@@ -45,6 +52,12 @@ struct Iso20685Check {
     bool withinAllowableError = false;
 };
 
+/// \brief The ISO 20685-1 check of a scan method against a reference, by the paired t interval.
+/// \param scan           scan-derived values, one per subject
+/// \param reference      the traditional values, same subjects
+/// \param allowableError the maximum allowable error, in the values' unit, > 0
+/// \param confidence     1 - alpha, in (0, 1)
+/// \throw StatsError for an allowable error not positive, or as pairedTTest
 Iso20685Check iso20685Check(const Sample& scan, const Sample& reference, double allowableError,
                             double confidence = 0.95);
 

@@ -51,17 +51,23 @@ struct IccResult {
     IccAnova anova;
     double confidence = 0.95;
     std::array<IccEstimate, 6> estimates;
+    /// \brief The estimate of one form.
+    /// \param form any of the six
     const IccEstimate& operator[](IccForm form) const
     {
         return estimates[static_cast<std::size_t>(form)];
     }
 };
 
-/// All six ICCs with F tests and confidence intervals computed as psych::ICC (Revelle) does:
+/// \brief All six ICCs with F tests and confidence intervals computed as psych::ICC (Revelle) does:
 /// exact F-based limits for the one-way and consistency forms (Shrout & Fleiss 1979, eqs. 6,
 /// 8 and their k-rater versions; McGraw & Wong 1996, Table 7) and the Satterthwaite
 /// approximation for absolute agreement (Shrout & Fleiss eq. 7 / McGraw & Wong Case 2A).
 /// Needs >= 3 subjects, >= 2 raters, finite values and nonzero between-subject variance.
+/// \param ratings    subjects x raters, no missing value
+/// \param confidence the intervals' level, in (0, 1)
+/// \throw StatsError for fewer than 3 subjects or 2 raters, a non-finite value, a level outside
+///        (0, 1), zero between-subject variance, or zero residual variance (raters agree exactly)
 IccResult intraclassCorrelation(const Eigen::MatrixXd& ratings, double confidence = 0.95);
 
 /// Cronbach's alpha of the columns (items, trials or raters) of a subjects x items matrix.
@@ -72,6 +78,10 @@ struct CronbachAlpha {
     double meanInterItemR = 0;     ///< rbar
 };
 
+/// \brief Cronbach's raw and standardised alpha and the mean inter-item correlation.
+/// \param items subjects x items, no missing value
+/// \throw StatsError for fewer than 3 subjects or 2 items, a non-finite value, or an item with
+///        zero variance
 CronbachAlpha cronbachAlpha(const Eigen::MatrixXd& items);
 
 }  // namespace soma::stats

@@ -22,10 +22,16 @@ struct KolmogorovSmirnovResult {
     bool parametersEstimated = true;
 };
 
-/// Normality test against N(mean(x), sd(x)^2): report pLilliefors (the valid one).
+/// \brief Normality test against N(mean(x), sd(x)^2): report pLilliefors (the valid one).
+/// \param x the sample
+/// \throw StatsError for fewer than 3 values, a non-finite one, or values all equal
 KolmogorovSmirnovResult kolmogorovSmirnovNormality(const Sample& x);
 
-/// One-sample KS test against a fully specified N(mu, sigma^2): pKolmogorov is exact.
+/// \brief One-sample KS test against a fully specified N(mu, sigma^2): pKolmogorov is exact.
+/// \param x     the sample
+/// \param mu    the null's mean
+/// \param sigma the null's SD, > 0
+/// \throw StatsError for fewer than 3 values, a non-finite one, or sigma not positive
 KolmogorovSmirnovResult kolmogorovSmirnovNormal(const Sample& x, double mu, double sigma);
 
 }  // namespace soma::stats

@@ -17,13 +17,32 @@ struct TTest {
     double confidence = 0.95;
 };
 
-/// Paired t test on a - b (method A minus method B on the same subjects).
+/// \brief Paired t test on a - b (method A minus method B on the same subjects).
+/// \param a          method A, one value per subject
+/// \param b          method B, same subjects
+/// \param confidence the CI level, in (0, 1)
+/// \throw StatsError for mismatched lengths, fewer than 3 subjects, a non-finite value, a level
+///        outside (0, 1), or differences that are all equal
 TTest pairedTTest(const Sample& a, const Sample& b, double confidence = 0.95);
-/// Unpaired t test assuming equal variances.
+/// \brief Unpaired t test assuming equal variances.
+/// \param a          the first group
+/// \param b          the second group
+/// \param confidence the CI level, in (0, 1)
+/// \throw StatsError for a group of fewer than 3, a non-finite value, a level outside (0, 1), or
+///        zero variance in both groups
 TTest studentTTest(const Sample& a, const Sample& b, double confidence = 0.95);
-/// Unpaired t test without assuming equal variances; df by Welch-Satterthwaite.
+/// \brief Unpaired t test without assuming equal variances; df by Welch-Satterthwaite.
+/// \param a          the first group
+/// \param b          the second group
+/// \param confidence the CI level, in (0, 1)
+/// \throw StatsError as studentTTest
 TTest welchTTest(const Sample& a, const Sample& b, double confidence = 0.95);
-/// One-sample t test of mean(x) = mu0; meanDifference is mean(x) - mu0.
+/// \brief One-sample t test of mean(x) = mu0; meanDifference is mean(x) - mu0.
+/// \param x          the sample
+/// \param mu0        the mean under the null
+/// \param confidence the CI level, in (0, 1)
+/// \throw StatsError for fewer than 3 values, a non-finite one, a level outside (0, 1), or values
+///        all equal
 TTest oneSampleTTest(const Sample& x, double mu0, double confidence = 0.95);
 
 }  // namespace soma::stats
