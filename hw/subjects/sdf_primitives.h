@@ -43,7 +43,8 @@ inline double ellipse(double x, double y, double a, double b) {
 struct Ellipsoid {
     Vec3 centre;
     Mat3 axes = Mat3::identity(); ///< columns: the local x, y, z axes in world space
-    Vec3 radii;                   ///< m, the semi-axes along the local axes, each > 0
+    /// m, the semi-axes along the local axes, each > 0
+    Vec3 radii;
     /// \brief The estimated signed distance of p, metres, negative inside (-min radius at the centre).
     /// \param p world point, metres
     double operator()(const Vec3& p) const {

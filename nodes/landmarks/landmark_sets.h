@@ -32,12 +32,8 @@ struct LabelledMarker {
 
 struct Labelling {
     std::vector<LabelledMarker> assigned;   ///< one per named marker
-    /// expected names that got no marker: none within maxDistance, or each one there went to a
-    /// nearer name (merged names are listed in `merged` instead)
-    std::vector<std::string> missing;
-    /// markers that got no name (off the body, extra dots, or beaten to their name by a nearer
-    /// marker); merged dots are never listed
-    std::vector<std::size_t> unassigned;
+    std::vector<std::string> missing;       ///< expected names that got no marker (merged ones: `merged`)
+    std::vector<std::size_t> unassigned;    ///< markers given no name (off the body, extra dots; not merged)
     std::vector<std::string> merged;        ///< expected names whose nearest marker is a merged dot: not trusted
 };
 
