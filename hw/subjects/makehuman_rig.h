@@ -73,6 +73,9 @@ struct LimbAngles {
 /// World motions of every bone (rigid: rotation about joints), rest joints in, posed out.
 struct SkeletonPose {
     std::vector<Eigen::Isometry3d> bone;
+    /// \brief Moves a rest point by one bone's motion.
+    /// \param bone an index into the rig's bones (and `this->bone`)
+    /// \param p    a rest position, metres
     Eigen::Vector3d apply(int bone, const Eigen::Vector3d& p) const { return this->bone[bone] * p; }
 };
 

@@ -102,6 +102,10 @@ enum class Kind { Height, Distance, Breadth, Girth, MinGirth, MaxGirth, SectionB
 
 /// A point from landmarks: `a`, or a + t (b - a) when `b` is set (midpoints, levels between).
 struct PointSpec {
+    /// \brief The point `first`, or first + fraction (second - first) when `second` is set.
+    /// \param first    a landmark name
+    /// \param second   a second landmark name; empty: the point is `first` itself
+    /// \param fraction t, 0 at `first`, 1 at `second`
     PointSpec(std::string first = {}, std::string second = {}, double fraction = 0) : a(std::move(first)), b(std::move(second)), t(fraction) {}
     std::string a, b;
     double t = 0;
