@@ -12,7 +12,9 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace soma::graph {
@@ -36,6 +38,17 @@ public:
 
 using ValuePtr = std::shared_ptr<const Value>;
 
+/// \brief A Value whose typeName() is its class's kTypeName (the name its ValueType registers).
+/// \tparam Derived the concrete class (CRTP), with a static kTypeName
+template <typename Derived>
+class NamedValue : public Value {
+public:
+    const std::string& typeName() const override {
+        static const std::string name = Derived::kTypeName;
+        return name;
+    }
+};
+
 /// Thrown by a ValueType's load when a file on disk is not a valid value of that type.
 class ValueLoadError : public std::runtime_error {
 public:
@@ -51,6 +64,43 @@ struct ValueType {
     /// Reads back what save wrote; throws ValueLoadError on damaged or foreign files.
     std::function<ValuePtr(const std::filesystem::path& dir, const std::string& stem)> load;
 };
+
+/// \brief The ValueType of T, named T::kTypeName, whose save is handed the T itself.
+/// \tparam T a Value subclass with a static kTypeName
+/// \param doc the type's one-line description
+/// \param save writes a `const T&` into a folder under a stem; returns the file names
+/// \param load as ValueType::load
+template <typename T, typename Save>
+ValueType makeValueType(std::string doc, Save save, decltype(ValueType::load) load) {
+    ValueType type;
+    type.name = T::kTypeName;
+    type.doc = std::move(doc);
+    type.save = [save](const Value& value, const std::filesystem::path& dir, const std::string& stem) {
+        return save(static_cast<const T&>(value), dir, stem);
+    };
+    type.load = std::move(load);
+    return type;
+}
+
+/// \brief The ValueType of a T kept as one file, `<stem><extension>`.
+/// \tparam T a Value subclass with a static kTypeName
+/// \param doc the type's one-line description
+/// \param extension the file's ending, with its dot (".ply")
+/// \param write writes a `const T&` to a file path
+/// \param read reads a file path back into a value (a shared_ptr to T or a ValuePtr)
+template <typename T, typename Write, typename Read>
+ValueType oneFileValueType(std::string doc, const std::string& extension, Write write, Read read) {
+    return makeValueType<T>(
+        std::move(doc),
+        [extension, write](const T& value, const std::filesystem::path& dir, const std::string& stem) {
+            std::string name = stem + extension;
+            write(value, dir / name);
+            return std::vector<std::string>{name};
+        },
+        [extension, read](const std::filesystem::path& dir, const std::string& stem) -> ValuePtr {
+            return read(dir / (stem + extension));
+        });
+}
 
 class ValueTypeRegistry {
 public:

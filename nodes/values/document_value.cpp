@@ -21,11 +21,6 @@ DocumentValue::DocumentValue(std::string format, std::string text) : format_(std
     throw std::invalid_argument("Document: unknown format '" + format_ + "' (svg, md, txt, html)");
 }
 
-const std::string& DocumentValue::typeName() const {
-    static const std::string name = kTypeName;
-    return name;
-}
-
 graph::Hash128 DocumentValue::contentHash() const {
     graph::Hasher h;
     h.field(format_).field(text_);
@@ -35,30 +30,27 @@ graph::Hash128 DocumentValue::contentHash() const {
 std::string DocumentValue::summary() const { return fmt::format("{} document, {} bytes", format_, text_.size()); }
 
 graph::ValueType documentValueType() {
-    graph::ValueType type;
-    type.name = DocumentValue::kTypeName;
-    type.doc = "a document for people (SVG plot, Markdown report); one file, extension = format";
-    type.save = [](const graph::Value& value, const fs::path& dir, const std::string& stem) {
-        const auto& doc = static_cast<const DocumentValue&>(value);
-        std::string name = stem + "." + doc.format();
-        std::ofstream out(dir / name, std::ios::binary);
-        out << doc.text();
-        if (!out.flush()) throw std::runtime_error("cannot write " + (dir / name).string());
-        return std::vector<std::string>{name};
-    };
-    type.load = [](const fs::path& dir, const std::string& stem) -> graph::ValuePtr {
-        for (const char* format : kFormats) {
-            fs::path file = dir / (stem + "." + format);
-            if (!fs::exists(file)) continue;
-            std::ifstream in(file, std::ios::binary);
-            std::ostringstream text;
-            text << in.rdbuf();
-            if (!in.good() && !in.eof()) throw graph::ValueLoadError("cannot read " + file.string());
-            return std::make_shared<DocumentValue>(format, text.str());
-        }
-        throw graph::ValueLoadError("no document " + (dir / stem).string() + ".{svg,md,txt,html}");
-    };
-    return type;
+    return graph::makeValueType<DocumentValue>(
+        "a document for people (SVG plot, Markdown report); one file, extension = format",
+        [](const DocumentValue& doc, const fs::path& dir, const std::string& stem) {
+            std::string name = stem + "." + doc.format();
+            std::ofstream out(dir / name, std::ios::binary);
+            out << doc.text();
+            if (!out.flush()) throw std::runtime_error("cannot write " + (dir / name).string());
+            return std::vector<std::string>{name};
+        },
+        [](const fs::path& dir, const std::string& stem) -> graph::ValuePtr {
+            for (const char* format : kFormats) {
+                fs::path file = dir / (stem + "." + format);
+                if (!fs::exists(file)) continue;
+                std::ifstream in(file, std::ios::binary);
+                std::ostringstream text;
+                text << in.rdbuf();
+                if (!in.good() && !in.eof()) throw graph::ValueLoadError("cannot read " + file.string());
+                return std::make_shared<DocumentValue>(format, text.str());
+            }
+            throw graph::ValueLoadError("no document " + (dir / stem).string() + ".{svg,md,txt,html}");
+        });
 }
 
 } // namespace soma::nodes

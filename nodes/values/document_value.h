@@ -9,7 +9,7 @@
 
 namespace soma::nodes {
 
-class DocumentValue : public graph::Value {
+class DocumentValue : public graph::NamedValue<DocumentValue> {
 public:
     static constexpr const char* kTypeName = "Document";
     /// `format` is the file extension without the dot: "svg", "md", "txt", "html".
@@ -17,7 +17,6 @@ public:
     const std::string& format() const { return format_; }
     const std::string& text() const { return text_; }
 
-    const std::string& typeName() const override;
     graph::Hash128 contentHash() const override;
     std::size_t byteSize() const override { return sizeof(*this) + text_.size(); }
     std::string summary() const override;

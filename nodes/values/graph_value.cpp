@@ -164,11 +164,6 @@ ShapeGraph readGraphPly(const fs::path& file) {
 
 GraphValue::GraphValue(ShapeGraph graph) : graph_(std::move(graph)) { graph_.validate(); }
 
-const std::string& GraphValue::typeName() const {
-    static const std::string name = kTypeName;
-    return name;
-}
-
 graph::Hash128 GraphValue::contentHash() const {
     graph::Hasher h;
     h.field(std::uint64_t(graph_.nodes.size())).bytes(graph_.nodes.data(), graph_.nodes.size() * sizeof(io::Vec3f));
@@ -192,18 +187,10 @@ std::string GraphValue::summary() const {
 }
 
 graph::ValueType graphValueType() {
-    graph::ValueType type;
-    type.name = GraphValue::kTypeName;
-    type.doc = "nodes joined by polylines (skeleton, stick figure, symmetry graph), metres; ASCII PLY with edges";
-    type.save = [](const graph::Value& value, const fs::path& dir, const std::string& stem) {
-        std::string name = stem + ".ply";
-        writeGraphPly(dir / name, static_cast<const GraphValue&>(value).graph());
-        return std::vector<std::string>{name};
-    };
-    type.load = [](const fs::path& dir, const std::string& stem) -> graph::ValuePtr {
-        return std::make_shared<GraphValue>(readGraphPly(dir / (stem + ".ply")));
-    };
-    return type;
+    return graph::oneFileValueType<GraphValue>(
+        "nodes joined by polylines (skeleton, stick figure, symmetry graph), metres; ASCII PLY with edges", ".ply",
+        [](const GraphValue& value, const fs::path& file) { writeGraphPly(file, value.graph()); },
+        [](const fs::path& file) { return std::make_shared<GraphValue>(readGraphPly(file)); });
 }
 
 } // namespace soma::nodes

@@ -37,13 +37,12 @@ void writeGraphPly(const std::filesystem::path& file, const ShapeGraph& graph);
 /// Reads what writeGraphPly wrote; throws graph::ValueLoadError naming the file and line.
 ShapeGraph readGraphPly(const std::filesystem::path& file);
 
-class GraphValue : public graph::Value {
+class GraphValue : public graph::NamedValue<GraphValue> {
 public:
     static constexpr const char* kTypeName = "Graph";
     explicit GraphValue(ShapeGraph graph);
     const ShapeGraph& graph() const { return graph_; }
 
-    const std::string& typeName() const override;
     graph::Hash128 contentHash() const override;
     std::size_t byteSize() const override;
     std::string summary() const override;

@@ -101,11 +101,6 @@ std::vector<double> GridStackValue::profileAt(const openvdb::Vec3d& world) const
     return profile;
 }
 
-const std::string& GridStackValue::typeName() const {
-    static const std::string name = kTypeName;
-    return name;
-}
-
 graph::Hash128 GridStackValue::contentHash() const {
     graph::Hasher hasher;
     hasher.field(kTypeName);
@@ -189,18 +184,10 @@ std::shared_ptr<GridStackValue> readGridStack(const fs::path& path) {
 }
 
 graph::ValueType gridStackValueType() {
-    graph::ValueType type;
-    type.name = GridStackValue::kTypeName;
-    type.doc = "MAPT grids per radius (mapt_r0.040 ...) with jmapt and smapt; one .vdb";
-    type.save = [](const graph::Value& value, const fs::path& dir, const std::string& stem) {
-        std::string name = stem + ".vdb";
-        writeGridStack(dir / name, static_cast<const GridStackValue&>(value));
-        return std::vector<std::string>{name};
-    };
-    type.load = [](const fs::path& dir, const std::string& stem) -> graph::ValuePtr {
-        return readGridStack(dir / (stem + ".vdb"));
-    };
-    return type;
+    return graph::oneFileValueType<GridStackValue>(
+        "MAPT grids per radius (mapt_r0.040 ...) with jmapt and smapt; one .vdb", ".vdb",
+        [](const GridStackValue& value, const fs::path& file) { writeGridStack(file, value); },
+        [](const fs::path& file) { return readGridStack(file); });
 }
 
 } // namespace soma::nodes

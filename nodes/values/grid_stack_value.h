@@ -16,7 +16,7 @@
 
 namespace soma::nodes {
 
-class GridStackValue : public graph::Value {
+class GridStackValue : public graph::NamedValue<GridStackValue> {
 public:
     static constexpr const char* kTypeName = "GridStack";
     struct Scale {
@@ -37,7 +37,6 @@ public:
     /// The MAPT profile across scales at a world point (nearest voxel), for scale estimates.
     std::vector<double> profileAt(const openvdb::Vec3d& world) const;
 
-    const std::string& typeName() const override;
     graph::Hash128 contentHash() const override;
     std::size_t byteSize() const override;
     std::string summary() const override;

@@ -8,7 +8,7 @@
 
 namespace soma::nodes {
 
-class GridValue : public graph::Value {
+class GridValue : public graph::NamedValue<GridValue> {
 public:
     static constexpr const char* kTypeName = "Grid";
     explicit GridValue(openvdb::GridBase::ConstPtr grid);
@@ -16,7 +16,6 @@ public:
     /// The grid as a FloatGrid; throws NodeError naming the actual type otherwise.
     openvdb::FloatGrid::ConstPtr floatGrid() const;
 
-    const std::string& typeName() const override;
     graph::Hash128 contentHash() const override;
     std::size_t byteSize() const override;
     std::string summary() const override;

@@ -36,11 +36,6 @@ const NamedPoint* LandmarksValue::find(const std::string& name) const {
     return nullptr;
 }
 
-const std::string& LandmarksValue::typeName() const {
-    static const std::string name = kTypeName;
-    return name;
-}
-
 graph::Hash128 LandmarksValue::contentHash() const {
     graph::Hasher h;
     h.field(static_cast<std::uint64_t>(points_.size()));
@@ -108,19 +103,16 @@ std::vector<NamedPoint> readLandmarksCsv(const fs::path& file) {
 }
 
 graph::ValueType landmarksValueType() {
-    graph::ValueType type;
-    type.name = LandmarksValue::kTypeName;
-    type.doc = "named 3D points (m) with their source (marker, automatic, manual, truth); CSV + JSON";
-    type.save = [](const graph::Value& value, const fs::path& dir, const std::string& stem) {
-        const auto& points = static_cast<const LandmarksValue&>(value).points();
-        writeLandmarksCsv(dir / (stem + ".csv"), points);
-        std::ofstream(dir / (stem + ".json"), std::ios::binary) << landmarksJson(points);
-        return std::vector<std::string>{stem + ".csv", stem + ".json"};
-    };
-    type.load = [](const fs::path& dir, const std::string& stem) -> graph::ValuePtr {
-        return std::make_shared<LandmarksValue>(readLandmarksCsv(dir / (stem + ".csv")));
-    };
-    return type;
+    return graph::makeValueType<LandmarksValue>(
+        "named 3D points (m) with their source (marker, automatic, manual, truth); CSV + JSON",
+        [](const LandmarksValue& value, const fs::path& dir, const std::string& stem) {
+            writeLandmarksCsv(dir / (stem + ".csv"), value.points());
+            std::ofstream(dir / (stem + ".json"), std::ios::binary) << landmarksJson(value.points());
+            return std::vector<std::string>{stem + ".csv", stem + ".json"};
+        },
+        [](const fs::path& dir, const std::string& stem) -> graph::ValuePtr {
+            return std::make_shared<LandmarksValue>(readLandmarksCsv(dir / (stem + ".csv")));
+        });
 }
 
 } // namespace soma::nodes

@@ -23,14 +23,13 @@ struct NamedPoint {
     LandmarkSource source = LandmarkSource::Automatic;
 };
 
-class LandmarksValue : public graph::Value {
+class LandmarksValue : public graph::NamedValue<LandmarksValue> {
 public:
     static constexpr const char* kTypeName = "Landmarks";
     explicit LandmarksValue(std::vector<NamedPoint> points) : points_(std::move(points)) {}
     const std::vector<NamedPoint>& points() const { return points_; }
     const NamedPoint* find(const std::string& name) const;
 
-    const std::string& typeName() const override;
     graph::Hash128 contentHash() const override;
     std::size_t byteSize() const override;
     std::string summary() const override;

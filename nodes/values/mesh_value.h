@@ -7,13 +7,12 @@
 
 namespace soma::nodes {
 
-class MeshValue : public graph::Value {
+class MeshValue : public graph::NamedValue<MeshValue> {
 public:
     static constexpr const char* kTypeName = "Mesh";
     explicit MeshValue(io::Mesh mesh) : mesh_(std::move(mesh)) {}
     const io::Mesh& mesh() const { return mesh_; }
 
-    const std::string& typeName() const override;
     graph::Hash128 contentHash() const override;
     std::size_t byteSize() const override;
     std::string summary() const override;

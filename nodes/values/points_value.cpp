@@ -140,11 +140,6 @@ SalientPoints readPointsCsv(const fs::path& file) {
 
 PointsValue::PointsValue(SalientPoints points) : points_(std::move(points)) { points_.validate(); }
 
-const std::string& PointsValue::typeName() const {
-    static const std::string name = kTypeName;
-    return name;
-}
-
 graph::Hash128 PointsValue::contentHash() const {
     graph::Hasher h;
     h.field(static_cast<std::uint64_t>(points_.size())).bytes(points_.positions.data(), points_.positions.size() * sizeof(points_.positions[0]));
@@ -170,19 +165,16 @@ std::string PointsValue::summary() const {
 }
 
 graph::ValueType pointsValueType() {
-    graph::ValueType type;
-    type.name = PointsValue::kTypeName;
-    type.doc = "salient points (m) with descriptor columns and optional labels; PLY vertices + CSV";
-    type.save = [](const graph::Value& value, const fs::path& dir, const std::string& stem) {
-        const SalientPoints& points = static_cast<const PointsValue&>(value).points();
-        writePointsPly(dir / (stem + ".ply"), points);
-        writePointsCsv(dir / (stem + ".csv"), points);
-        return std::vector<std::string>{stem + ".ply", stem + ".csv"};
-    };
-    type.load = [](const fs::path& dir, const std::string& stem) -> graph::ValuePtr {
-        return std::make_shared<PointsValue>(readPointsCsv(dir / (stem + ".csv")));
-    };
-    return type;
+    return graph::makeValueType<PointsValue>(
+        "salient points (m) with descriptor columns and optional labels; PLY vertices + CSV",
+        [](const PointsValue& value, const fs::path& dir, const std::string& stem) {
+            writePointsPly(dir / (stem + ".ply"), value.points());
+            writePointsCsv(dir / (stem + ".csv"), value.points());
+            return std::vector<std::string>{stem + ".ply", stem + ".csv"};
+        },
+        [](const fs::path& dir, const std::string& stem) -> graph::ValuePtr {
+            return std::make_shared<PointsValue>(readPointsCsv(dir / (stem + ".csv")));
+        });
 }
 
 } // namespace soma::nodes

@@ -36,13 +36,12 @@ void writePointsPly(const std::filesystem::path& file, const SalientPoints& poin
 /// Reads what writePointsCsv wrote; throws graph::ValueLoadError naming the file and line.
 SalientPoints readPointsCsv(const std::filesystem::path& file);
 
-class PointsValue : public graph::Value {
+class PointsValue : public graph::NamedValue<PointsValue> {
 public:
     static constexpr const char* kTypeName = "Points";
     explicit PointsValue(SalientPoints points);
     const SalientPoints& points() const { return points_; }
 
-    const std::string& typeName() const override;
     graph::Hash128 contentHash() const override;
     std::size_t byteSize() const override;
     std::string summary() const override;

@@ -284,11 +284,6 @@ std::string describeTable(const Table& table) {
     return text;
 }
 
-const std::string& TableValue::typeName() const {
-    static const std::string name = kTypeName;
-    return name;
-}
-
 graph::Hash128 TableValue::contentHash() const {
     graph::Hasher h;
     h.field(static_cast<std::uint64_t>(table_.columnCount()));
@@ -334,21 +329,18 @@ std::string TableValue::report(const std::vector<std::string>& fields) const {
 }
 
 graph::ValueType tableValueType() {
-    graph::ValueType type;
-    type.name = TableValue::kTypeName;
-    type.doc = "rows of named, unit-carrying columns (numbers or text); CSV with `name [unit]` headers, plus JSON";
-    type.save = [](const graph::Value& value, const fs::path& dir, const std::string& stem) {
-        const Table& table = static_cast<const TableValue&>(value).table();
-        writeTableCsv(dir / (stem + ".csv"), table);
-        std::ofstream json(dir / (stem + ".json"), std::ios::binary);
-        json << tableJson(table);
-        if (!json.flush()) throw std::runtime_error((dir / (stem + ".json")).string() + ": cannot write table");
-        return std::vector<std::string>{stem + ".csv", stem + ".json"};
-    };
-    type.load = [](const fs::path& dir, const std::string& stem) -> graph::ValuePtr {
-        return std::make_shared<TableValue>(readTableCsv(dir / (stem + ".csv"), nullptr, true));
-    };
-    return type;
+    return graph::makeValueType<TableValue>(
+        "rows of named, unit-carrying columns (numbers or text); CSV with `name [unit]` headers, plus JSON",
+        [](const TableValue& value, const fs::path& dir, const std::string& stem) {
+            writeTableCsv(dir / (stem + ".csv"), value.table());
+            std::ofstream json(dir / (stem + ".json"), std::ios::binary);
+            json << tableJson(value.table());
+            if (!json.flush()) throw std::runtime_error((dir / (stem + ".json")).string() + ": cannot write table");
+            return std::vector<std::string>{stem + ".csv", stem + ".json"};
+        },
+        [](const fs::path& dir, const std::string& stem) -> graph::ValuePtr {
+            return std::make_shared<TableValue>(readTableCsv(dir / (stem + ".csv"), nullptr, true));
+        });
 }
 
 } // namespace soma::nodes

@@ -85,13 +85,12 @@ Table parseTableCsv(std::istream& in, const std::string& sourceName, CsvSource* 
 /// Rows, columns with units and kinds, missing counts: for `soma inspect` and logs.
 std::string describeTable(const Table& table);
 
-class TableValue : public graph::Value {
+class TableValue : public graph::NamedValue<TableValue> {
 public:
     static constexpr const char* kTypeName = "Table";
     explicit TableValue(Table table) : table_(std::move(table)) {}
     const Table& table() const { return table_; }
 
-    const std::string& typeName() const override;
     graph::Hash128 contentHash() const override;
     std::size_t byteSize() const override;
     std::string summary() const override;

@@ -21,11 +21,6 @@ static void hashArray(Hasher& h, const std::vector<T>& items) {
     h.field(static_cast<std::uint64_t>(items.size())).bytes(items.data(), items.size() * sizeof(T));
 }
 
-const std::string& MeshValue::typeName() const {
-    static const std::string name = kTypeName;
-    return name;
-}
-
 Hash128 MeshValue::contentHash() const {
     Hasher h;
     hashArray(h, mesh_.positions);
@@ -50,22 +45,16 @@ std::string MeshValue::summary() const {
 }
 
 graph::ValueType meshValueType() {
-    graph::ValueType type;
-    type.name = MeshValue::kTypeName;
-    type.doc = "triangle mesh or point cloud, metres, z up; binary PLY";
-    type.save = [](const graph::Value& value, const fs::path& dir, const std::string& stem) {
-        std::string name = stem + ".ply";
-        io::writeMesh((dir / name).string(), static_cast<const MeshValue&>(value).mesh());
-        return std::vector<std::string>{name};
-    };
-    type.load = [](const fs::path& dir, const std::string& stem) -> graph::ValuePtr {
-        try {
-            return std::make_shared<MeshValue>(io::readMesh((dir / (stem + ".ply")).string()));
-        } catch (const std::exception& e) {
-            throw graph::ValueLoadError(e.what());
-        }
-    };
-    return type;
+    return graph::oneFileValueType<MeshValue>(
+        "triangle mesh or point cloud, metres, z up; binary PLY", ".ply",
+        [](const MeshValue& value, const fs::path& file) { io::writeMesh(file.string(), value.mesh()); },
+        [](const fs::path& file) {
+            try {
+                return std::make_shared<MeshValue>(io::readMesh(file.string()));
+            } catch (const std::exception& e) {
+                throw graph::ValueLoadError(e.what());
+            }
+        });
 }
 
 GridValue::GridValue(openvdb::GridBase::ConstPtr grid) : grid_(std::move(grid)) {
@@ -76,11 +65,6 @@ openvdb::FloatGrid::ConstPtr GridValue::floatGrid() const {
     auto floats = openvdb::GridBase::constGrid<openvdb::FloatGrid>(grid_);
     if (!floats) throw graph::NodeError("expected a float grid, got '" + grid_->getName() + "' of type " + grid_->valueType());
     return floats;
-}
-
-const std::string& GridValue::typeName() const {
-    static const std::string name = kTypeName;
-    return name;
 }
 
 // Topology, voxel values, transform and metadata, written the way a .vdb file stores them
@@ -104,26 +88,20 @@ std::string GridValue::summary() const {
 }
 
 graph::ValueType gridValueType() {
-    graph::ValueType type;
-    type.name = GridValue::kTypeName;
-    type.doc = "one OpenVDB grid with name and provenance metadata; .vdb";
-    type.save = [](const graph::Value& value, const fs::path& dir, const std::string& stem) {
-        std::string name = stem + ".vdb";
-        vdb::writeGrids(dir / name, {static_cast<const GridValue&>(value).grid()});
-        return std::vector<std::string>{name};
-    };
-    type.load = [](const fs::path& dir, const std::string& stem) -> graph::ValuePtr {
-        try {
-            openvdb::GridPtrVec grids = vdb::readGrids(dir / (stem + ".vdb"));
-            if (grids.size() != 1) throw graph::ValueLoadError(fmt::format("expected 1 grid, found {}", grids.size()));
-            return std::make_shared<GridValue>(grids.front());
-        } catch (const graph::ValueLoadError&) {
-            throw;
-        } catch (const std::exception& e) {
-            throw graph::ValueLoadError(e.what());
-        }
-    };
-    return type;
+    return graph::oneFileValueType<GridValue>(
+        "one OpenVDB grid with name and provenance metadata; .vdb", ".vdb",
+        [](const GridValue& value, const fs::path& file) { vdb::writeGrids(file, {value.grid()}); },
+        [](const fs::path& file) {
+            try {
+                openvdb::GridPtrVec grids = vdb::readGrids(file);
+                if (grids.size() != 1) throw graph::ValueLoadError(fmt::format("expected 1 grid, found {}", grids.size()));
+                return std::make_shared<GridValue>(grids.front());
+            } catch (const graph::ValueLoadError&) {
+                throw;
+            } catch (const std::exception& e) {
+                throw graph::ValueLoadError(e.what());
+            }
+        });
 }
 
 void stampProvenance(openvdb::GridBase& grid, const graph::ComputeContext& context) {
