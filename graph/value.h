@@ -82,24 +82,38 @@ ValueType makeValueType(std::string doc, Save save, decltype(ValueType::load) lo
     return type;
 }
 
-/// \brief The ValueType of a T kept as one file, `<stem><extension>`.
+/// \brief One file of a value's disk form: its ending (with the dot) and what writes it.
+template <typename T>
+using ValueFile = std::pair<std::string, std::function<void(const T&, const std::filesystem::path&)>>;
+
+/// \brief The ValueType of a T kept as files `<stem><ending>`, written in the order given and read
+/// back from one of them.
 /// \tparam T a Value subclass with a static kTypeName
 /// \param doc the type's one-line description
-/// \param extension the file's ending, with its dot (".ply")
-/// \param write writes a `const T&` to a file path
+/// \param files each file's ending and writer; save returns their names in this order
+/// \param readExtension the ending of the file load reads
 /// \param read reads a file path back into a value (a shared_ptr to T or a ValuePtr)
-template <typename T, typename Write, typename Read>
-ValueType oneFileValueType(std::string doc, const std::string& extension, Write write, Read read) {
+template <typename T, typename Read>
+ValueType filesValueType(std::string doc, std::vector<ValueFile<T>> files, std::string readExtension, Read read) {
     return makeValueType<T>(
         std::move(doc),
-        [extension, write](const T& value, const std::filesystem::path& dir, const std::string& stem) {
-            std::string name = stem + extension;
-            write(value, dir / name);
-            return std::vector<std::string>{name};
+        [files](const T& value, const std::filesystem::path& dir, const std::string& stem) {
+            std::vector<std::string> names;
+            for (const auto& [extension, write] : files) {
+                names.push_back(stem + extension);
+                write(value, dir / names.back());
+            }
+            return names;
         },
-        [extension, read](const std::filesystem::path& dir, const std::string& stem) -> ValuePtr {
-            return read(dir / (stem + extension));
+        [readExtension, read](const std::filesystem::path& dir, const std::string& stem) -> ValuePtr {
+            return read(dir / (stem + readExtension));
         });
+}
+
+/// \brief The ValueType of a T kept as one file, `<stem><extension>`: filesValueType with one file.
+template <typename T, typename Write, typename Read>
+ValueType oneFileValueType(std::string doc, const std::string& extension, Write write, Read read) {
+    return filesValueType<T>(std::move(doc), {{extension, write}}, extension, read);
 }
 
 class ValueTypeRegistry {

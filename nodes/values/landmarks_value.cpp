@@ -103,16 +103,13 @@ std::vector<NamedPoint> readLandmarksCsv(const fs::path& file) {
 }
 
 graph::ValueType landmarksValueType() {
-    return graph::makeValueType<LandmarksValue>(
+    return graph::filesValueType<LandmarksValue>(
         "named 3D points (m) with their source (marker, automatic, manual, truth); CSV + JSON",
-        [](const LandmarksValue& value, const fs::path& dir, const std::string& stem) {
-            writeLandmarksCsv(dir / (stem + ".csv"), value.points());
-            std::ofstream(dir / (stem + ".json"), std::ios::binary) << landmarksJson(value.points());
-            return std::vector<std::string>{stem + ".csv", stem + ".json"};
-        },
-        [](const fs::path& dir, const std::string& stem) -> graph::ValuePtr {
-            return std::make_shared<LandmarksValue>(readLandmarksCsv(dir / (stem + ".csv")));
-        });
+        {{".csv", [](const LandmarksValue& value, const fs::path& file) { writeLandmarksCsv(file, value.points()); }},
+         {".json", [](const LandmarksValue& value, const fs::path& file) {
+              std::ofstream(file, std::ios::binary) << landmarksJson(value.points());
+          }}},
+        ".csv", [](const fs::path& file) { return std::make_shared<LandmarksValue>(readLandmarksCsv(file)); });
 }
 
 } // namespace soma::nodes

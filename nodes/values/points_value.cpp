@@ -23,6 +23,13 @@ bool usableName(const std::string& s, bool allowEmpty) {
     return std::none_of(s.begin(), s.end(), [](char c) { return c == ',' || c == '"' || std::isspace(static_cast<unsigned char>(c)); });
 }
 
+// Point i's x, y, z and column values in shortest exact form, `separator` between them.
+void writeNumbers(std::ostream& out, const SalientPoints& points, std::size_t i, char separator) {
+    out << formatExact(points.positions[i][0]) << separator << formatExact(points.positions[i][1]) << separator
+        << formatExact(points.positions[i][2]);
+    for (const auto& column : points.columns) out << separator << formatExact(column[i]);
+}
+
 } // namespace
 
 void SalientPoints::addColumn(const std::string& name, std::vector<double> values) {
@@ -60,9 +67,7 @@ void writePointsCsv(const fs::path& file, const SalientPoints& points) {
     if (!points.labels.empty()) out << ",label";
     out << '\n';
     for (std::size_t i = 0; i < points.size(); ++i) {
-        out << formatExact(points.positions[i][0]) << ',' << formatExact(points.positions[i][1]) << ','
-            << formatExact(points.positions[i][2]);
-        for (const auto& column : points.columns) out << ',' << formatExact(column[i]);
+        writeNumbers(out, points, i, ',');
         if (!points.labels.empty()) out << ',' << points.labels[i];
         out << '\n';
     }
@@ -84,9 +89,7 @@ void writePointsPly(const fs::path& file, const SalientPoints& points) {
     if (!points.labels.empty()) out << "property int label\n";
     out << "end_header\n";
     for (std::size_t i = 0; i < points.size(); ++i) {
-        out << formatExact(points.positions[i][0]) << ' ' << formatExact(points.positions[i][1]) << ' '
-            << formatExact(points.positions[i][2]);
-        for (const auto& column : points.columns) out << ' ' << formatExact(column[i]);
+        writeNumbers(out, points, i, ' ');
         if (!points.labels.empty()) out << ' ' << (points.labels[i].empty() ? -1 : labelIndex.at(points.labels[i]));
         out << '\n';
     }
@@ -165,16 +168,11 @@ std::string PointsValue::summary() const {
 }
 
 graph::ValueType pointsValueType() {
-    return graph::makeValueType<PointsValue>(
+    return graph::filesValueType<PointsValue>(
         "salient points (m) with descriptor columns and optional labels; PLY vertices + CSV",
-        [](const PointsValue& value, const fs::path& dir, const std::string& stem) {
-            writePointsPly(dir / (stem + ".ply"), value.points());
-            writePointsCsv(dir / (stem + ".csv"), value.points());
-            return std::vector<std::string>{stem + ".ply", stem + ".csv"};
-        },
-        [](const fs::path& dir, const std::string& stem) -> graph::ValuePtr {
-            return std::make_shared<PointsValue>(readPointsCsv(dir / (stem + ".csv")));
-        });
+        {{".ply", [](const PointsValue& value, const fs::path& file) { writePointsPly(file, value.points()); }},
+         {".csv", [](const PointsValue& value, const fs::path& file) { writePointsCsv(file, value.points()); }}},
+        ".csv", [](const fs::path& file) { return std::make_shared<PointsValue>(readPointsCsv(file)); });
 }
 
 } // namespace soma::nodes

@@ -329,18 +329,15 @@ std::string TableValue::report(const std::vector<std::string>& fields) const {
 }
 
 graph::ValueType tableValueType() {
-    return graph::makeValueType<TableValue>(
+    return graph::filesValueType<TableValue>(
         "rows of named, unit-carrying columns (numbers or text); CSV with `name [unit]` headers, plus JSON",
-        [](const TableValue& value, const fs::path& dir, const std::string& stem) {
-            writeTableCsv(dir / (stem + ".csv"), value.table());
-            std::ofstream json(dir / (stem + ".json"), std::ios::binary);
-            json << tableJson(value.table());
-            if (!json.flush()) throw std::runtime_error((dir / (stem + ".json")).string() + ": cannot write table");
-            return std::vector<std::string>{stem + ".csv", stem + ".json"};
-        },
-        [](const fs::path& dir, const std::string& stem) -> graph::ValuePtr {
-            return std::make_shared<TableValue>(readTableCsv(dir / (stem + ".csv"), nullptr, true));
-        });
+        {{".csv", [](const TableValue& value, const fs::path& file) { writeTableCsv(file, value.table()); }},
+         {".json", [](const TableValue& value, const fs::path& file) {
+              std::ofstream json(file, std::ios::binary);
+              json << tableJson(value.table());
+              if (!json.flush()) throw std::runtime_error(file.string() + ": cannot write table");
+          }}},
+        ".csv", [](const fs::path& file) { return std::make_shared<TableValue>(readTableCsv(file, nullptr, true)); });
 }
 
 } // namespace soma::nodes
