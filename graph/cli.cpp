@@ -28,9 +28,6 @@ using nlohmann::json;
 
 namespace {
 
-constexpr int kExitNodeFailed = 1;
-constexpr int kExitUsage = 2;
-
 // Ctrl-C asks running nodes to stop at their next progress report; a second one kills.
 std::atomic<bool> gCancel{false};
 extern "C" void onInterrupt(int) {
@@ -233,7 +230,7 @@ int commandRun(const Registries& registries, const CommonOptions& common, const 
             std::cerr << "note: the earlier results in " << dir.string() << " moved to " << stale->string() << "\n";
         record.update({{"finished", utcNow()}, {"status", "failed"}, {"error", result.error}});
         writeRunRecord(dir, record);
-        return kExitNodeFailed;
+        return kExitFailed;
     }
     std::map<std::string, std::string> written = writeResults(result, registries, dir, runId);
     for (const auto& [name, output] : written) {
@@ -709,18 +706,24 @@ int runCli(int argc, char** argv, const Registries& registries) {
         std::cerr << "error: " << where << ": " << e.what() << " (`" << where << " --help` says more)\n";
         return kExitUsage;
     }
+    return exitCodeOf<std::invalid_argument>([&] {
+        try {
+            return dispatch(app, registries, commands, version);
+        } catch (const PipelineError& e) { // its message names the file and line
+            std::cerr << e.what() << "\n";
+            return kExitUsage;
+        }
+    });
+}
+
+std::optional<int> parseCommandArguments(CLI::App& app, const std::vector<std::string>& args) {
     try {
-        return dispatch(app, registries, commands, version);
-    } catch (const PipelineError& e) {
-        std::cerr << e.what() << "\n";
-        return kExitUsage;
-    } catch (const std::invalid_argument& e) {
-        std::cerr << "error: " << e.what() << "\n";
-        return kExitUsage;
-    } catch (const std::exception& e) {
-        std::cerr << "error: " << e.what() << "\n";
-        return kExitNodeFailed;
+        std::vector<std::string> reversed(args.rbegin(), args.rend()); // CLI11 takes them last first
+        app.parse(reversed);
+    } catch (const CLI::ParseError& e) {
+        return app.exit(e) == 0 ? 0 : kExitUsage;
     }
+    return std::nullopt;
 }
 
 } // namespace soma::graph

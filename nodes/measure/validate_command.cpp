@@ -1,6 +1,7 @@
 // soma validate: the cohort through the per-subject pipeline, then the agreement report.
 #include "nodes/measure/validate_command.h"
 
+#include "graph/cli.h"
 #include "graph/cache.h"
 #include "graph/evaluator.h"
 #include "graph/pipeline.h"
@@ -29,9 +30,6 @@ namespace soma::nodes {
 namespace {
 
 namespace fs = std::filesystem;
-
-constexpr int kExitFailed = 1;
-constexpr int kExitUsage = 2;
 
 /// The working tree's copy first (so an edited pipeline is used), else the installed one.
 fs::path pipelineFile(const ValidateOptions& o) {
@@ -251,28 +249,15 @@ int runValidateCommand(const std::vector<std::string>& args, const graph::Regist
     app.add_flag("--quiet", o.quiet, "no per-subject lines on stderr");
     app.add_option("--set", o.sets, "KEY=VALUE override for every subject's pipeline (as soma run --set)");
     app.add_option("--note", o.note, "text added to the report under its introduction (e.g. what a cold run cost)");
-    try {
-        std::vector<std::string> reversed(args.rbegin(), args.rend()); // CLI11 takes them last first
-        app.parse(reversed);
-    } catch (const CLI::ParseError& e) {
-        return app.exit(e) == 0 ? 0 : kExitUsage;
-    }
-    try {
+    if (std::optional<int> ended = graph::parseCommandArguments(app, args)) return *ended;
+    // std::invalid_argument: a malformed --set
+    return graph::exitCodeOf<std::invalid_argument, graph::PipelineError>([&] {
         ValidateRun r = runValidation(o, registries);
         std::cout << fmt::format("{} of {} measurements pass ISO 20685-1, overall MAE {:.2f} mm; report in {}\n", r.agreement.passing,
                                  r.agreement.measurements.size(), r.agreement.overallMaeMm,
                                  (o.report.empty() ? o.out / "report.md" : o.report).generic_string());
         return 0;
-    } catch (const std::invalid_argument& e) { // a malformed --set
-        std::cerr << "error: " << e.what() << "\n";
-        return kExitUsage;
-    } catch (const graph::PipelineError& e) {
-        std::cerr << "error: " << e.what() << "\n";
-        return kExitUsage;
-    } catch (const std::exception& e) {
-        std::cerr << "error: " << e.what() << "\n";
-        return kExitFailed;
-    }
+    });
 }
 
 void registerValidateCommand(graph::Registries& registries) {

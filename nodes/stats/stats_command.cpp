@@ -1,5 +1,6 @@
 #include "nodes/stats/stats_command.h"
 
+#include "graph/cli.h"
 #include "nodes/stats/stats_analyses.h"
 #include "nodes/values/table_value.h"
 
@@ -15,9 +16,6 @@ namespace fs = std::filesystem;
 namespace sn = statsnodes;
 
 namespace {
-
-constexpr int kExitFailed = 1;
-constexpr int kExitUsage = 2;
 
 /// Bad usage found after parsing (wrong number of files for the analysis).
 struct UsageError : std::runtime_error {
@@ -165,27 +163,8 @@ int runStatsCommand(const std::vector<std::string>& args) {
     app.add_option("--subject", req.subject, "subject id column (default: the first column; long form: subject)");
     app.add_option("--columns", req.columns, "measurement columns to use (default: every numeric column)")->delimiter(',');
     app.add_option("--out", req.out, "folder for the CSV tables and report.html (default results/stats)");
-    try {
-        std::vector<std::string> reversed(args.rbegin(), args.rend()); // CLI11 takes them last first
-        app.parse(reversed);
-    } catch (const CLI::ParseError& e) {
-        return app.exit(e) == 0 ? 0 : kExitUsage;
-    }
-    try {
-        return run(req);
-    } catch (const UsageError& e) {
-        std::cerr << "error: " << e.what() << "\n";
-        return kExitUsage;
-    } catch (const stats::StatsError& e) {
-        std::cerr << "error: " << e.what() << "\n";
-        return kExitUsage;
-    } catch (const graph::ValueLoadError& e) {
-        std::cerr << "error: " << e.what() << "\n";
-        return kExitUsage;
-    } catch (const std::exception& e) {
-        std::cerr << "error: " << e.what() << "\n";
-        return kExitFailed;
-    }
+    if (std::optional<int> ended = graph::parseCommandArguments(app, args)) return *ended;
+    return graph::exitCodeOf<UsageError, stats::StatsError, graph::ValueLoadError>([&] { return run(req); });
 }
 
 void registerStatsCommand(graph::Registries& r) {
