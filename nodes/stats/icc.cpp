@@ -58,6 +58,18 @@ void setFTest(IccEstimate& e, double f, double df1, double df2)
     e.p = fisherFSf(f, df1, df2);
 }
 
+// Confidence limits of a single-rater form and its mean of k from the limits of its F test:
+// F_L = F / F_{tail}(df1, df2), F_U = F * F_{tail}(df2, df1) (Shrout & Fleiss 1979).
+void fLimits(IccEstimate& single, IccEstimate& average, double f, double tail, double df1, double df2, double k)
+{
+    const double fL = f / fisherFQuantile(tail, df1, df2);
+    const double fU = f * fisherFQuantile(tail, df2, df1);
+    single.lower = (fL - 1.0) / (fL + k - 1.0);
+    single.upper = (fU - 1.0) / (fU + k - 1.0);
+    average.lower = 1.0 - 1.0 / fL;
+    average.upper = 1.0 - 1.0 / fU;
+}
+
 // Confidence limits of ICC(2,1) (absolute agreement): Satterthwaite's df for the linear
 // combination of mean squares (Shrout & Fleiss 1979 eq. 7; McGraw & Wong 1996 Table 7).
 void absoluteAgreementLimits(const IccAnova& a, double icc2, double tail, IccEstimate& single,
@@ -129,19 +141,9 @@ IccResult intraclassCorrelation(const Eigen::MatrixXd& ratings, double confidenc
 
     const double tail = 1.0 - (1.0 - confidence) / 2.0;
     // One-way: F_L = F / F_{tail}(n-1, n(k-1)), F_U = F * F_{tail}(n(k-1), n-1).
-    const double f1L = fOneWay / fisherFQuantile(tail, dfSubjects, dfWithin);
-    const double f1U = fOneWay * fisherFQuantile(tail, dfWithin, dfSubjects);
-    e[0].lower = (f1L - 1.0) / (f1L + k - 1.0);
-    e[0].upper = (f1U - 1.0) / (f1U + k - 1.0);
-    e[3].lower = 1.0 - 1.0 / f1L;
-    e[3].upper = 1.0 - 1.0 / f1U;
+    fLimits(e[0], e[3], fOneWay, tail, dfSubjects, dfWithin, k);
     // Consistency: the same with the two-way residual.
-    const double f3L = fTwoWay / fisherFQuantile(tail, dfSubjects, dfResidual);
-    const double f3U = fTwoWay * fisherFQuantile(tail, dfResidual, dfSubjects);
-    e[2].lower = (f3L - 1.0) / (f3L + k - 1.0);
-    e[2].upper = (f3U - 1.0) / (f3U + k - 1.0);
-    e[5].lower = 1.0 - 1.0 / f3L;
-    e[5].upper = 1.0 - 1.0 / f3U;
+    fLimits(e[2], e[5], fTwoWay, tail, dfSubjects, dfResidual, k);
     absoluteAgreementLimits(a, e[1].value, tail, e[1], e[4]);
     return r;
 }

@@ -30,6 +30,26 @@ void checkGroup(const Sample& x, const std::string& what)
     requireFinite(x, what);
 }
 
+void checkGroups(const Sample& a, const Sample& b, double confidence, const std::string& what)
+{
+    checkGroup(a, what);
+    checkGroup(b, what);
+    checkConfidence(confidence, what);
+}
+
+// The test of mean(a) - mean(b) with the standard error and degrees of freedom of its kind.
+TTest twoSampleTTest(const Sample& a, const Sample& b, double confidence, double standardError, double df)
+{
+    TTest r;
+    r.n1 = a.size();
+    r.n2 = b.size();
+    r.confidence = confidence;
+    r.meanDifference = a.mean() - b.mean();
+    r.standardError = standardError;
+    r.df = df;
+    return finish(r);
+}
+
 }  // namespace
 
 TTest oneSampleTTest(const Sample& x, double mu0, double confidence)
@@ -51,9 +71,7 @@ TTest pairedTTest(const Sample& a, const Sample& b, double confidence)
 {
     const std::string what = "paired t test";
     requireSameLength(a, b, what);
-    checkGroup(a, what);
-    checkGroup(b, what);
-    checkConfidence(confidence, what);
+    checkGroups(a, b, confidence, what);
     const Sample d = a - b;
     requireVariance(d, what, "the paired differences");
     return oneSampleTTest(d, 0.0, confidence);
@@ -62,41 +80,24 @@ TTest pairedTTest(const Sample& a, const Sample& b, double confidence)
 TTest studentTTest(const Sample& a, const Sample& b, double confidence)
 {
     const std::string what = "Student t test";
-    checkGroup(a, what);
-    checkGroup(b, what);
-    checkConfidence(confidence, what);
+    checkGroups(a, b, confidence, what);
     const double na = static_cast<double>(a.size()), nb = static_cast<double>(b.size());
     const double pooled =
         ((na - 1.0) * sampleVariance(a) + (nb - 1.0) * sampleVariance(b)) / (na + nb - 2.0);
     if (pooled == 0.0) throw StatsError(what + ": zero variance in both groups");
-    TTest r;
-    r.n1 = a.size();
-    r.n2 = b.size();
-    r.confidence = confidence;
-    r.meanDifference = a.mean() - b.mean();
-    r.standardError = std::sqrt(pooled * (1.0 / na + 1.0 / nb));
-    r.df = na + nb - 2.0;
-    return finish(r);
+    return twoSampleTTest(a, b, confidence, std::sqrt(pooled * (1.0 / na + 1.0 / nb)), na + nb - 2.0);
 }
 
 TTest welchTTest(const Sample& a, const Sample& b, double confidence)
 {
     const std::string what = "Welch t test";
-    checkGroup(a, what);
-    checkGroup(b, what);
-    checkConfidence(confidence, what);
+    checkGroups(a, b, confidence, what);
     const double na = static_cast<double>(a.size()), nb = static_cast<double>(b.size());
     const double va = sampleVariance(a) / na, vb = sampleVariance(b) / nb;
     if (va + vb == 0.0) throw StatsError(what + ": zero variance in both groups");
-    TTest r;
-    r.n1 = a.size();
-    r.n2 = b.size();
-    r.confidence = confidence;
-    r.meanDifference = a.mean() - b.mean();
-    r.standardError = std::sqrt(va + vb);
     // Welch (1947) - Satterthwaite (1946) approximate degrees of freedom.
-    r.df = (va + vb) * (va + vb) / (va * va / (na - 1.0) + vb * vb / (nb - 1.0));
-    return finish(r);
+    const double df = (va + vb) * (va + vb) / (va * va / (na - 1.0) + vb * vb / (nb - 1.0));
+    return twoSampleTTest(a, b, confidence, std::sqrt(va + vb), df);
 }
 
 }  // namespace soma::stats
