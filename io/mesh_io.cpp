@@ -250,24 +250,37 @@ Vec3f turnZToUp(const Vec3f& p, UpAxis up) {
     }
 }
 
+namespace {
+
+template <typename Enum>
+struct EnumName {
+    Enum value;
+    const char* name;
+};
+
+constexpr EnumName<LengthUnit> kLengthUnitNames[] = {{LengthUnit::Millimetre, "mm"}, {LengthUnit::Centimetre, "cm"},
+                                                     {LengthUnit::Decimetre, "dm"},  {LengthUnit::Metre, "m"},
+                                                     {LengthUnit::Auto, "auto"}};
+constexpr EnumName<UpAxis> kUpAxisNames[] = {{UpAxis::X, "x"},     {UpAxis::Y, "y"},     {UpAxis::Z, "z"},
+                                             {UpAxis::NegX, "-x"}, {UpAxis::NegY, "-y"}, {UpAxis::NegZ, "-z"},
+                                             {UpAxis::Auto, "auto"}};
+
+template <typename Enum, std::size_t N>
+const char* nameOf(const EnumName<Enum> (&names)[N], Enum value, const char* otherwise) {
+    for (const EnumName<Enum>& n : names)
+        if (n.value == value) return n.name;
+    return otherwise;
+}
+
+} // namespace
+
 LengthUnit parseLengthUnit(const std::string& name) {
-    if (name == "mm") return LengthUnit::Millimetre;
-    if (name == "cm") return LengthUnit::Centimetre;
-    if (name == "dm") return LengthUnit::Decimetre;
-    if (name == "m") return LengthUnit::Metre;
-    if (name == "auto") return LengthUnit::Auto;
+    for (const EnumName<LengthUnit>& n : kLengthUnitNames)
+        if (name == n.name) return n.value;
     throw MeshIoError(fmt::format("unknown length unit '{}' (expected mm, cm, dm, m or auto)", name));
 }
 
-const char* lengthUnitName(LengthUnit unit) {
-    switch (unit) {
-    case LengthUnit::Millimetre: return "mm";
-    case LengthUnit::Centimetre: return "cm";
-    case LengthUnit::Decimetre: return "dm";
-    case LengthUnit::Auto: return "auto";
-    default: return "m";
-    }
-}
+const char* lengthUnitName(LengthUnit unit) { return nameOf(kLengthUnitNames, unit, "m"); }
 
 double metresPer(LengthUnit unit) {
     switch (unit) {
@@ -291,16 +304,6 @@ UpAxis parseUpAxis(const std::string& name) {
     throw MeshIoError(fmt::format("unknown up axis '{}' (expected x, y or z, optionally signed as -y, or auto)", name));
 }
 
-const char* upAxisName(UpAxis up) {
-    switch (up) {
-    case UpAxis::X: return "x";
-    case UpAxis::Y: return "y";
-    case UpAxis::Z: return "z";
-    case UpAxis::NegX: return "-x";
-    case UpAxis::NegY: return "-y";
-    case UpAxis::NegZ: return "-z";
-    default: return "auto";
-    }
-}
+const char* upAxisName(UpAxis up) { return nameOf(kUpAxisNames, up, "auto"); }
 
 } // namespace soma::io
