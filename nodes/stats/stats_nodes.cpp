@@ -54,20 +54,24 @@ sn::LongSpec longSpec(const ComputeContext& ctx) {
     return spec;
 }
 
-void warnAll(const ComputeContext& ctx, const std::vector<std::string>& notes) {
+// An analysis's notes as warnings, then its tables on the output ports of those names.
+void publish(ComputeContext& ctx, const std::vector<std::string>& notes,
+             std::initializer_list<std::pair<const char*, Table*>> tables) {
     for (const std::string& n : notes) ctx.warn(n);
+    for (const auto& [port, table] : tables) ctx.setOutput(port, std::make_shared<TableValue>(std::move(*table)));
 }
 
-// Bad data reads as a node error; the engine adds the node id.
-template <typename Fn>
-void guarded(Fn&& fn) {
-    try {
-        fn();
-    } catch (const stats::StatsError& e) {
-        throw graph::NodeError(e.what());
-    } catch (const std::invalid_argument& e) {
-        throw graph::NodeError(e.what());
-    }
+// A compute function in which bad data reads as a node error; the engine adds the node id.
+graph::ComputeFn guarded(graph::ComputeFn fn) {
+    return [fn](ComputeContext& ctx) {
+        try {
+            fn(ctx);
+        } catch (const stats::StatsError& e) {
+            throw graph::NodeError(e.what());
+        } catch (const std::invalid_argument& e) {
+            throw graph::NodeError(e.what());
+        }
+    };
 }
 
 void declareCommon(NodeBuilder& b) {
@@ -90,26 +94,21 @@ void declareReliability(NodeBuilder& b) {
     b.doc("Reliability of repeated or multi-rater measurements: the six Shrout-Fleiss ICCs with F tests and CIs, "
           "Cronbach's alpha, Pearson's r and the paired t test per pair of raters.")
         .version(1)
-        .compute([](ComputeContext& ctx) {
-            guarded([&] {
-                sn::TableInput in = tableInput(ctx, "table", "columns");
-                const std::string across = ctx.params().text("across");
-                std::vector<sn::RatedMeasurement> rated;
-                if (ctx.params().text("form") == "long")
-                    rated = sn::ratedFromLong(in, longSpec(ctx),
-                                              across == "raters" ? sn::Across::Raters
-                                              : across == "trials" ? sn::Across::Trials : sn::Across::Auto);
-                else {
-                    std::string name = ctx.params().text("measurement");
-                    rated.push_back(sn::ratedFromWide(in, name.empty() ? "ratings" : name));
-                }
-                sn::ReliabilityResult r = sn::reliability(rated, options(ctx));
-                warnAll(ctx, r.notes);
-                ctx.setOutput("summary", std::make_shared<TableValue>(std::move(r.summary)));
-                ctx.setOutput("icc", std::make_shared<TableValue>(std::move(r.icc)));
-                ctx.setOutput("pairs", std::make_shared<TableValue>(std::move(r.pairs)));
-            });
-        });
+        .compute(guarded([](ComputeContext& ctx) {
+            sn::TableInput in = tableInput(ctx, "table", "columns");
+            const std::string across = ctx.params().text("across");
+            std::vector<sn::RatedMeasurement> rated;
+            if (ctx.params().text("form") == "long")
+                rated = sn::ratedFromLong(in, longSpec(ctx),
+                                          across == "raters" ? sn::Across::Raters
+                                          : across == "trials" ? sn::Across::Trials : sn::Across::Auto);
+            else {
+                std::string name = ctx.params().text("measurement");
+                rated.push_back(sn::ratedFromWide(in, name.empty() ? "ratings" : name));
+            }
+            sn::ReliabilityResult r = sn::reliability(rated, options(ctx));
+            publish(ctx, r.notes, {{"summary", &r.summary}, {"icc", &r.icc}, {"pairs", &r.pairs}});
+        }));
     b.input("table", "Table").doc("wide: subject, then one column per rater or trial of one measurement; or long form");
     b.output("summary", "Table").doc("per measurement: n, raters, ICC1..ICC3k, alpha; r and paired t for two raters");
     b.output("icc", "Table").doc("per measurement and Shrout-Fleiss form: ICC, F, df, p, CI");
@@ -141,15 +140,12 @@ void declareAgreement(NodeBuilder& b) {
     b.doc("Agreement of two measurement methods (a - b): Bland-Altman bias and limits of agreement with CIs, ICC, "
           "paired t, Pearson r, and the ISO 20685-1 check of the bias CI against an allowable error.")
         .version(1)
-        .compute([](ComputeContext& ctx) {
-            guarded([&] {
-                sn::Options o = options(ctx);
-                o.allowableError = ctx.params().number("allowable_error");
-                sn::AgreementResult r = sn::agreement(methodPair(ctx), o);
-                warnAll(ctx, r.notes);
-                ctx.setOutput("agreement", std::make_shared<TableValue>(std::move(r.agreement)));
-            });
-        });
+        .compute(guarded([](ComputeContext& ctx) {
+            sn::Options o = options(ctx);
+            o.allowableError = ctx.params().number("allowable_error");
+            sn::AgreementResult r = sn::agreement(methodPair(ctx), o);
+            publish(ctx, r.notes, {{"agreement", &r.agreement}});
+        }));
     b.input("a", "Table").doc("method a (e.g. scan): subject, then measurement columns; or both methods as columns");
     b.input("b", "Table").optional().doc("method b (e.g. tape), with the same subjects and measurement columns");
     b.output("agreement", "Table").doc("per measurement: Bland-Altman, ICC2/ICC3, paired t, r, ISO 20685-1 verdict");
@@ -166,21 +162,16 @@ void declareCorrelate(NodeBuilder& b) {
     b.doc("Correlation of scan descriptors with reference variables (e.g. DXA trunk fat): r with p and CI, the "
           "descriptors x references matrix (the thesis's Table 2), and a simple regression per pair.")
         .version(1)
-        .compute([](ComputeContext& ctx) {
-            guarded([&] {
-                sn::Options o = options(ctx);
-                o.method = ctx.params().text("method") == "spearman" ? stats::CorrelationMethod::Spearman
-                                                                     : stats::CorrelationMethod::Pearson;
-                stats::WideTable d = sn::wideTable(tableInput(ctx, "descriptors", "descriptors"));
-                std::optional<stats::WideTable> ref;
-                if (ctx.hasInput("reference")) ref = sn::wideTable(tableInput(ctx, "reference", "references"));
-                sn::CorrelationResult r = sn::correlate(d, ref ? &*ref : nullptr, o);
-                warnAll(ctx, r.notes);
-                ctx.setOutput("correlations", std::make_shared<TableValue>(std::move(r.correlations)));
-                ctx.setOutput("matrix", std::make_shared<TableValue>(std::move(r.matrix)));
-                ctx.setOutput("regressions", std::make_shared<TableValue>(std::move(r.regressions)));
-            });
-        });
+        .compute(guarded([](ComputeContext& ctx) {
+            sn::Options o = options(ctx);
+            o.method = ctx.params().text("method") == "spearman" ? stats::CorrelationMethod::Spearman
+                                                                 : stats::CorrelationMethod::Pearson;
+            stats::WideTable d = sn::wideTable(tableInput(ctx, "descriptors", "descriptors"));
+            std::optional<stats::WideTable> ref;
+            if (ctx.hasInput("reference")) ref = sn::wideTable(tableInput(ctx, "reference", "references"));
+            sn::CorrelationResult r = sn::correlate(d, ref ? &*ref : nullptr, o);
+            publish(ctx, r.notes, {{"correlations", &r.correlations}, {"matrix", &r.matrix}, {"regressions", &r.regressions}});
+        }));
     b.input("descriptors", "Table").doc("subject, then one column per scan descriptor");
     b.input("reference", "Table").optional().doc("subject, then reference variables (absent: descriptors against each other)");
     b.output("correlations", "Table").doc("per descriptor and reference: n, r, p, CI");
