@@ -1,8 +1,8 @@
 // soma validate: the cohort through the per-subject pipeline, then the agreement report.
 #include "nodes/measure/validate_command.h"
 
-#include "graph/cli.h"
 #include "graph/cache.h"
+#include "graph/cli.h"
 #include "graph/evaluator.h"
 #include "graph/pipeline.h"
 #include "hw/subjects/body.h"
