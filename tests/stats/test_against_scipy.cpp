@@ -45,6 +45,18 @@ protected:
     Sample rater1, rater2, scan, tape;
 };
 
+// A statistic, its p value and its confidence interval against SciPy's keys `prefix` + `stat`,
+// "p", "ci_lower" and "ci_upper", labelled "<label> <stat>", "<label> p", "<label> CI lower" ...
+template <class Result>
+void expectStatisticPAndCi(const Result& ours, double statistic, const t::Reference& r, const std::string& stat,
+                           const std::string& label, const std::string& prefix = "")
+{
+    EXPECT_AGREES(statistic, t::at(r, prefix + stat), kEstimate, kEst, label + " " + stat);
+    EXPECT_AGREES(ours.p, t::at(r, prefix + "p"), kP, kPv, label + " p");
+    EXPECT_AGREES(ours.ciLower, t::at(r, prefix + "ci_lower"), kEstimate, kEst, label + " CI lower");
+    EXPECT_AGREES(ours.ciUpper, t::at(r, prefix + "ci_upper"), kEstimate, kEst, label + " CI upper");
+}
+
 std::string ansurFile() { return t::sharedDataDir() + "/population/ANSUR_II_FEMALE_Public.csv"; }
 
 }  // namespace
@@ -85,42 +97,27 @@ TEST_F(AgainstScipy, KolmogorovSmirnov)
 TEST_F(AgainstScipy, PearsonAndSpearman)
 {
     const Correlation p = pearson(scan, tape);
-    auto r = call("pearson", "scan tape");
-    EXPECT_AGREES(p.r, t::at(r, "r"), kEstimate, kEst, "Pearson r");
-    EXPECT_AGREES(p.p, t::at(r, "p"), kP, kPv, "Pearson p");
-    EXPECT_AGREES(p.ciLower, t::at(r, "ci_lower"), kEstimate, kEst, "Pearson CI lower");
-    EXPECT_AGREES(p.ciUpper, t::at(r, "ci_upper"), kEstimate, kEst, "Pearson CI upper");
+    expectStatisticPAndCi(p, p.r, call("pearson", "scan tape"), "r", "Pearson");
     const Correlation s = spearman(rater1, rater2);  // tape rounding gives ties
-    r = call("spearman", "rater1 rater2");
-    EXPECT_AGREES(s.r, t::at(r, "rho"), kEstimate, kEst, "Spearman rho");
-    EXPECT_AGREES(s.p, t::at(r, "p"), kP, kPv, "Spearman p");
-    EXPECT_AGREES(s.ciLower, t::at(r, "ci_lower"), kEstimate, kEst, "Spearman CI lower");
-    EXPECT_AGREES(s.ciUpper, t::at(r, "ci_upper"), kEstimate, kEst, "Spearman CI upper");
+    expectStatisticPAndCi(s, s.r, call("spearman", "rater1 rater2"), "rho", "Spearman");
 }
 
 TEST_F(AgainstScipy, TTests)
 {
     const TTest paired = pairedTTest(scan, tape);
-    auto r = call("ttest_rel", "scan tape");
-    EXPECT_AGREES(paired.t, t::at(r, "t"), kEstimate, kEst, "paired t");
-    EXPECT_AGREES(paired.p, t::at(r, "p"), kP, kPv, "paired p");
-    EXPECT_AGREES(paired.ciLower, t::at(r, "ci_lower"), kEstimate, kEst, "paired CI lower");
-    EXPECT_AGREES(paired.ciUpper, t::at(r, "ci_upper"), kEstimate, kEst, "paired CI upper");
+    expectStatisticPAndCi(paired, paired.t, call("ttest_rel", "scan tape"), "t", "paired");
     // Unpaired: two groups of different size and spread (NA pads the shorter column).
     const Sample women = t::normalSample(30, 78.0, 9.0, 11u);
     Sample men = Sample::Constant(30, std::nan(""));
     men.head(22) = t::normalSample(22, 88.0, 13.0, 12u);
     const std::string groups = t::writeCsv("groups.csv", {"women", "men"}, {women, men});
-    r = t::scipy(python, "ttest_ind " + groups + " women men");
+    const auto r = t::scipy(python, "ttest_ind " + groups + " women men");
     const TTest student = studentTTest(women, men.head(22));
     const TTest welch = welchTTest(women, men.head(22));
     for (const auto& [name, test] : {std::pair{"student", student}, std::pair{"welch", welch}}) {
         const std::string n = name;
-        EXPECT_AGREES(test.t, t::at(r, n + "_t"), kEstimate, kEst, n + " t");
+        expectStatisticPAndCi(test, test.t, r, "t", n, n + "_");
         EXPECT_AGREES(test.df, t::at(r, n + "_df"), kEstimate, kEst, n + " df");
-        EXPECT_AGREES(test.p, t::at(r, n + "_p"), kP, kPv, n + " p");
-        EXPECT_AGREES(test.ciLower, t::at(r, n + "_ci_lower"), kEstimate, kEst, n + " CI lower");
-        EXPECT_AGREES(test.ciUpper, t::at(r, n + "_ci_upper"), kEstimate, kEst, n + " CI upper");
     }
 }
 
