@@ -3,6 +3,8 @@
 #include "nodes/lines/centerlines.h"
 #include "vdb/vesselness.h"
 
+#include "cass_test_util.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -14,6 +16,7 @@ namespace {
 
 using openvdb::Coord;
 using openvdb::Vec3d;
+using cass::test::distanceToSegment;
 
 constexpr double kVoxel = 0.01; // m
 
@@ -30,12 +33,6 @@ openvdb::FloatGrid::Ptr tubeField(const Coord& size, double s, const std::functi
                 acc.setValue(Coord(i, j, k), static_cast<float>(std::exp(-d * d / (2 * s * s))));
             }
     return grid;
-}
-
-double segmentDistance(const Vec3d& p, const Vec3d& a, const Vec3d& b) {
-    const Vec3d ab = b - a;
-    const double t = std::clamp((p - a).dot(ab) / ab.lengthSqr(), 0.0, 1.0);
-    return (p - (a + t * ab)).length();
 }
 
 std::vector<Centerline> centerlinesOf(const openvdb::FloatGrid& field) {
@@ -55,7 +52,7 @@ double largestDistance(const Centerline& line, const std::function<double(const 
 TEST(Centerlines, StraightObliqueTubeGivesOneLineOnItsAxis) {
     const Vec3d a(0.06, 0.07, 0.06), b(0.30, 0.15, 0.13); // 26 voxels long, oblique to every axis
     const double s = 0.03;
-    auto axis = [&](const Vec3d& p) { return segmentDistance(p, a, b); };
+    auto axis = [&](const Vec3d& p) { return distanceToSegment(p, a, b); };
     // The rounded tips (one s from each end) are blobs, not tubes: the path wanders there (up to
     // 2.8 voxels off, seen), so the half-voxel bound holds on the tube part.
     auto onTubePart = [&](const Vec3d& p) {

@@ -1,6 +1,8 @@
 // Fast marching against Euclidean distance, and minimal paths against a tube's axis.
 #include "vdb/fast_marching.h"
 
+#include "cass_test_util.h"
+
 #include <gtest/gtest.h>
 
 #include <openvdb/openvdb.h>
@@ -13,21 +15,8 @@ namespace {
 
 using openvdb::Coord;
 using openvdb::Vec3d;
-
-/// A dense box of `n`^3 active voxels (voxel h, origin at the corner) with speed f(world).
-openvdb::FloatGrid::Ptr boxSpeed(int n, double h, const std::function<double(const Vec3d&)>& f) {
-    openvdb::initialize();
-    auto grid = openvdb::FloatGrid::create(0.0f);
-    grid->setTransform(openvdb::math::Transform::createLinearTransform(h));
-    auto acc = grid->getAccessor();
-    for (int i = 0; i < n; ++i)
-        for (int j = 0; j < n; ++j)
-            for (int k = 0; k < n; ++k) {
-                const Coord c(i, j, k);
-                acc.setValue(c, static_cast<float>(f(grid->transform().indexToWorld(c))));
-            }
-    return grid;
-}
+using cass::test::distanceToSegment;
+using cass::test::denseField; // speed f(world) on a dense box
 
 struct DistanceError {
     double max = 0.0, mean = 0.0; // voxels
@@ -56,7 +45,7 @@ DistanceError compareToEuclidean(const openvdb::FloatGrid& time, const Vec3d& se
 TEST(FastMarching, UnitSpeedMatchesEuclideanDistance) {
     const double h = 0.01;
     const int n = 40; // the far corner is 34 voxels from the seed
-    auto speed = boxSpeed(n, h, [](const Vec3d&) { return 1.0; });
+    auto speed = denseField(n, h, [](const Vec3d&) { return 1.0; });
     const Vec3d seed(0.2032, 0.1971, 0.2113); // near the middle, off the voxel centres on purpose
     FastMarchingSeeds seeds;
     seeds.points = {seed};
@@ -84,7 +73,7 @@ TEST(FastMarching, UnitSpeedMatchesEuclideanDistance) {
 
 TEST(FastMarching, SpeedScalesTimeAndWallsBlock) {
     const double h = 0.02;
-    auto speed = boxSpeed(24, h, [](const Vec3d& p) { return p.x() > 0.2 && p.x() < 0.26 && p.y() < 0.36 ? 0.0 : 2.0; });
+    auto speed = denseField(24, h, [](const Vec3d& p) { return p.x() > 0.2 && p.x() < 0.26 && p.y() < 0.36 ? 0.0 : 2.0; });
     FastMarchingSeeds seeds;
     seeds.points = {Vec3d(0.1, 0.1, 0.2)};
     auto time = fastMarching(*speed, seeds);
@@ -104,7 +93,7 @@ TEST(FastMarching, SpeedScalesTimeAndWallsBlock) {
 
 TEST(FastMarching, RegionSeedsAndStopPoints) {
     const double h = 0.01;
-    auto speed = boxSpeed(32, h, [](const Vec3d&) { return 1.0; });
+    auto speed = denseField(32, h, [](const Vec3d&) { return 1.0; });
     auto region = openvdb::MaskGrid::create();
     region->tree().setValueOn(Coord(0, 0, 0));
     for (int j = 0; j < 32; ++j)
@@ -128,7 +117,7 @@ TEST(FastMarching, InterrupterStops) {
     struct StopAtOnce : openvdb::util::NullInterrupter {
         bool wasInterrupted(int) override { return true; }
     } stopper;
-    auto speed = boxSpeed(40, 0.01, [](const Vec3d&) { return 1.0; });
+    auto speed = denseField(40, 0.01, [](const Vec3d&) { return 1.0; });
     FastMarchingSeeds seeds;
     seeds.points = {Vec3d(0.2, 0.2, 0.2)};
     EXPECT_THROW(fastMarching(*speed, seeds, {}, &stopper), Interrupted);
@@ -136,10 +125,21 @@ TEST(FastMarching, InterrupterStops) {
     EXPECT_THROW(fastMarching(*speed, seeds), std::invalid_argument);
 }
 
-double distanceToSegment(const Vec3d& p, const Vec3d& a, const Vec3d& b) {
-    const Vec3d ab = b - a;
-    const double t = std::clamp((p - a).dot(ab) / ab.lengthSqr(), 0.0, 1.0);
-    return (p - (a + t * ab)).length();
+struct TracedPath {
+    MinimalPath path;
+    double worstOffAxis = 0.0; ///< m: the farthest a path point lies from the axis
+};
+
+/// Marches from `start` over `speed`, traces the minimal path back from `end`, and measures it
+/// against the axis (`offAxis`: a point's distance from it).
+TracedPath traceAlongAxis(const openvdb::FloatGrid& speed, const Vec3d& start, const Vec3d& end,
+                          const std::function<double(const Vec3d&)>& offAxis) {
+    FastMarchingSeeds seeds;
+    seeds.points = {start};
+    auto time = fastMarching(speed, seeds);
+    TracedPath traced{minimalPath(*time, end, {start})};
+    for (const Vec3d& p : traced.path.points) traced.worstOffAxis = std::max(traced.worstOffAxis, offAxis(p));
+    return traced;
 }
 
 TEST(MinimalPath, StaysOnTubeAxis) {
@@ -147,14 +147,9 @@ TEST(MinimalPath, StaysOnTubeAxis) {
     const double h = 0.01;
     const Vec3d a(0.06, 0.07, 0.1), b(0.40, 0.33, 0.25);
     const double tube = 0.035;
-    auto speed = boxSpeed(48, h, [&](const Vec3d& p) { return distanceToSegment(p, a, b) < tube ? 1.0 : 0.001; });
-    FastMarchingSeeds seeds;
-    seeds.points = {a};
-    auto time = fastMarching(*speed, seeds);
-    MinimalPath path = minimalPath(*time, b, {a});
+    auto speed = denseField(48, h, [&](const Vec3d& p) { return distanceToSegment(p, a, b) < tube ? 1.0 : 0.001; });
+    const auto [path, worst] = traceAlongAxis(*speed, a, b, [&](const Vec3d& p) { return distanceToSegment(p, a, b); });
     ASSERT_TRUE(path.reachedSeed);
-    double worst = 0.0;
-    for (const Vec3d& p : path.points) worst = std::max(worst, distanceToSegment(p, a, b));
     std::printf("straight tube: %zu path points, off-axis at most %.3f voxels, length %.4f m (axis %.4f m)\n",
                 path.points.size(), worst / h, path.length(), (b - a).length());
     EXPECT_LT(worst, 0.5 * h);
@@ -170,18 +165,13 @@ TEST(MinimalPath, FollowsCurvedTubeWithPeakedSpeed) {
         const double rho = std::hypot(p.x(), p.y());
         return std::hypot(rho - R, p.z() - 0.12);
     };
-    auto speed = boxSpeed(30, h, [&](const Vec3d& p) {
+    auto speed = denseField(30, h, [&](const Vec3d& p) {
         const double u = std::max(0.0, 1.0 - offAxis(p) / tube);
         return std::max(0.001, u * u);
     });
     const Vec3d start(R, 0.0, 0.12), end(0.0, R, 0.12);
-    FastMarchingSeeds seeds;
-    seeds.points = {start};
-    auto time = fastMarching(*speed, seeds);
-    MinimalPath path = minimalPath(*time, end, {start});
+    const auto [path, worst] = traceAlongAxis(*speed, start, end, offAxis);
     ASSERT_TRUE(path.reachedSeed);
-    double worst = 0.0;
-    for (const Vec3d& p : path.points) worst = std::max(worst, offAxis(p));
     std::printf("curved tube: off-axis at most %.3f voxels, length %.4f m (arc %.4f m)\n", worst / h, path.length(),
                 0.5 * M_PI * R);
     EXPECT_LT(worst, 0.5 * h);

@@ -1,6 +1,8 @@
 // Hessian from second central differences and Frangi vesselness against analytic fields.
 #include "vdb/vesselness.h"
 
+#include "cass_test_util.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -12,20 +14,11 @@ namespace {
 using openvdb::Coord;
 using openvdb::Vec3d;
 
-openvdb::FloatGrid::Ptr field(int n, double h, const std::function<double(const Vec3d&)>& f) {
-    openvdb::initialize();
-    auto grid = openvdb::FloatGrid::create(0.f);
-    grid->setTransform(openvdb::math::Transform::createLinearTransform(h));
-    auto acc = grid->getAccessor();
-    for (int i = 0; i < n; ++i)
-        for (int j = 0; j < n; ++j)
-            for (int k = 0; k < n; ++k) acc.setValue(Coord(i, j, k), static_cast<float>(f(grid->transform().indexToWorld(Coord(i, j, k)))));
-    return grid;
-}
+using cass::test::denseField;
 
 TEST(Hessian, ExactOnAQuadratic) {
     // f = x^2 + 2 y^2 + 3 x y - z^2 (m): H = [[2, 3, 0], [3, 4, 0], [0, 0, -2]], exact for central differences.
-    auto grid = field(12, 0.1, [](const Vec3d& p) { return p.x() * p.x() + 2 * p.y() * p.y() + 3 * p.x() * p.y() - p.z() * p.z(); });
+    auto grid = denseField(12, 0.1, [](const Vec3d& p) { return p.x() * p.x() + 2 * p.y() * p.y() + 3 * p.x() * p.y() - p.z() * p.z(); });
     const auto H = hessianAt(*grid, Coord(5, 6, 4));
     const double expect[3][3] = {{2, 3, 0}, {3, 4, 0}, {0, 0, -2}};
     for (int i = 0; i < 3; ++i)
@@ -35,7 +28,7 @@ TEST(Hessian, ExactOnAQuadratic) {
 TEST(Vesselness, HighAlongATubeLowOnABlobWithTheTubeDirection) {
     const double h = 0.01, s = 0.03;
     const Vec3d a(0.05, 0.05, 0.2), d = Vec3d(1, 1, 0.3).unitSafe(), blob(0.3, 0.08, 0.1);
-    auto grid = field(40, h, [&](const Vec3d& p) {
+    auto grid = denseField(40, h, [&](const Vec3d& p) {
         const Vec3d q = p - a;
         const double r2 = (q - q.dot(d) * d).lengthSqr();
         return std::exp(-r2 / (2 * s * s)) + std::exp(-(p - blob).lengthSqr() / (2 * s * s));
@@ -63,7 +56,7 @@ TEST(Vesselness, ZeroWhereTheStencilLeavesTheActiveVoxels) {
     // and the direction inactive. (An erosion over the 6 face neighbours only fails: 229 voxels.)
     const double h = 0.01, s = 0.03;
     const Vec3d a(0.05, 0.05, 0.2), d = Vec3d(1, 1, 0.3).unitSafe();
-    auto grid = field(40, h, [&](const Vec3d& p) {
+    auto grid = denseField(40, h, [&](const Vec3d& p) {
         const Vec3d q = p - a;
         return std::exp(-(q - q.dot(d) * d).lengthSqr() / (2 * s * s));
     });
