@@ -78,34 +78,31 @@ Measured measurePhantom(const hw::HumanoidPhantom& ph, double step) {
     return m;
 }
 
+/// Each named descriptor of the mesh's trunk within 1% of the closed form's.
+void expectWithinOnePercent(const Measured& r,
+                            std::initializer_list<std::pair<double measure::TrunkDescriptors::*, const char*>> descriptors) {
+    for (const auto& [field, what] : descriptors) expectWithin(r.mesh.*field, r.closedForm.*field, 0.01, what);
+}
+
 TEST(HumanoidPhantom, TrunkDescriptorsWithinOnePercentOfClosedForm) {
     hw::HumanoidPhantom ph = hw::humanoidPhantom();
     const double step = 0.005;
     Measured r = measurePhantom(ph, step);
     const measure::TrunkProfile& profile = r.profile;
     ASSERT_EQ(profile.slices.size(), std::size_t(ph.spec.trunkLength / step));
-    const measure::TrunkDescriptors &m = r.mesh, &t = r.closedForm;
-    expectWithin(m.apMax, t.apMax, 0.01, "AP max");
-    expectWithin(m.mdMax, t.mdMax, 0.01, "MD max");
-    expectWithin(m.areaMax, t.areaMax, 0.01, "area max");
-    expectWithin(m.trunkHeight, t.trunkHeight, 0.01, "trunk height");
-    expectWithin(m.heightMdRatio, t.heightMdRatio, 0.01, "height/MD");
-    expectWithin(m.trunkVolume, t.trunkVolume, 0.01, "trunk volume");
-    expectWithin(m.abdomenVolume, t.abdomenVolume, 0.01, "abdomen sub-volume");
-    expectWithin(m.circMinMaxRatio, t.circMinMaxRatio, 0.01, "min/max circumference");
-    expectWithin(m.areaMinMaxRatio, t.areaMinMaxRatio, 0.01, "min/max area");
-    expectWithin(m.apCurvature, t.apCurvature, 0.01, "AP curvature");
-    expectWithin(m.waistGirth, t.waistGirth, 0.01, "waist girth");
-    expectWithin(m.hipGirth, t.hipGirth, 0.01, "hip girth");
+    using D = measure::TrunkDescriptors;
+    expectWithinOnePercent(r, {{&D::apMax, "AP max"}, {&D::mdMax, "MD max"}, {&D::areaMax, "area max"},
+                               {&D::trunkHeight, "trunk height"}, {&D::heightMdRatio, "height/MD"},
+                               {&D::trunkVolume, "trunk volume"}, {&D::abdomenVolume, "abdomen sub-volume"},
+                               {&D::circMinMaxRatio, "min/max circumference"}, {&D::areaMinMaxRatio, "min/max area"},
+                               {&D::apCurvature, "AP curvature"}, {&D::waistGirth, "waist girth"}, {&D::hipGirth, "hip girth"}});
     // On this trunk the MD and circumference maxima sit at the axilla end of the girth range,
     // where a curvature is no peak's; a bigger belly makes them interior.
     hw::HumanoidPhantomSpec bellySpec;
     bellySpec.bellyBulge = 0.06;
     Measured belly = measurePhantom(hw::humanoidPhantom(bellySpec), step);
-    expectWithin(belly.mesh.apCurvature, belly.closedForm.apCurvature, 0.01, "AP curvature (belly)");
-    expectWithin(belly.mesh.mdCurvature, belly.closedForm.mdCurvature, 0.01, "MD curvature (belly)");
-    expectWithin(belly.mesh.circCurvature, belly.closedForm.circCurvature, 0.01, "circ. curvature (belly)");
-    expectWithin(belly.mesh.mdMax, belly.closedForm.mdMax, 0.01, "MD max (belly)");
+    expectWithinOnePercent(belly, {{&D::apCurvature, "AP curvature (belly)"}, {&D::mdCurvature, "MD curvature (belly)"},
+                                   {&D::circCurvature, "circ. curvature (belly)"}, {&D::mdMax, "MD max (belly)"}});
     // The profile itself, slice by slice up to the axillae, against the ellipses.
     double worst = 0;
     for (const auto& s : profile.slices) {

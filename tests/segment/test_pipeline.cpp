@@ -17,6 +17,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <sstream>
 
 namespace fs = std::filesystem;
@@ -78,21 +79,26 @@ fs::path workDir(const std::string& name) {
     return dir;
 }
 
-void writePipeline(const fs::path& dir, const std::string& mesh, const std::string& extra) {
+/// A fresh work dir `name` holding p.yaml: segment.body and measure.trunk_profiles on the shared
+/// data file `relative`, read with the acquire.file parameters `extra`; nullopt without the file.
+std::optional<fs::path> trunkPipelineOn(const std::string& relative, const std::string& name, const std::string& extra) {
+    const std::string mesh = test::sharedData(relative);
+    if (mesh.empty()) return std::nullopt;
+    const fs::path dir = workDir(name);
     std::ofstream(dir / "p.yaml") << "pipeline: trunk\nnodes:\n"
                                   << "  mh:    {type: acquire.file, params: {path: '" << mesh << "', " << extra << "}}\n"
                                   << "  body:  {type: segment.body, in: {mesh: mh.mesh}}\n"
                                   << "  trunk: {type: measure.trunk_profiles, in: {body: body.segments, frame: body.frame}}\n"
                                   << "outputs: [trunk.summary, trunk.profile, trunk.plot, body.stick, body.landmarks, body.segments]\n";
+    return dir;
 }
 
 } // namespace
 
 TEST(TrunkPipeline, MakeHumanRunsColdThenWarmAfterAStepChange) {
-    std::string mesh = test::sharedData("makehuman/base.obj");
-    if (mesh.empty()) GTEST_SKIP() << "../shared/data/makehuman not found";
-    fs::path dir = workDir("pipeline");
-    writePipeline(dir, mesh, "units: dm, up: y, groups: body");
+    const std::optional<fs::path> made = trunkPipelineOn("makehuman/base.obj", "pipeline", "units: dm, up: y, groups: body");
+    if (!made) GTEST_SKIP() << "../shared/data/makehuman not found";
+    const fs::path dir = *made;
     SomaRun cold = runSoma(dir, "run p.yaml --cache cache");
     ASSERT_EQ(cold.rc, 0) << cold.output;
     fs::path results = dir / "results" / "trunk";
@@ -166,10 +172,9 @@ TEST(FilePipeline, AScanFileGivesTheDefaultJobsSummaryOfTheSameScan) {
 }
 
 TEST(TrunkPipeline, ArmadilloFailsTheRunOrIsFlaggedUnreliable) {
-    std::string mesh = test::sharedData("armadillo/armadillo.obj");
-    if (mesh.empty()) GTEST_SKIP() << "../shared/data/armadillo not found";
-    fs::path dir = workDir("sphere");
-    writePipeline(dir, mesh, "units: m, up: y");
+    const std::optional<fs::path> made = trunkPipelineOn("armadillo/armadillo.obj", "sphere", "units: m, up: y");
+    if (!made) GTEST_SKIP() << "../shared/data/armadillo not found";
+    const fs::path dir = *made;
     SomaRun r = runSoma(dir, "run p.yaml --cache cache");
     // The armadillo is either refused as a body (by extent or by segment.body), or measured with
     // the summary flagged unreliable.
