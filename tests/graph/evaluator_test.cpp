@@ -57,6 +57,20 @@ protected:
         return cacheDir / "objects" / hex.substr(0, 2) / hex.substr(2);
     }
 
+    // After a cache entry was damaged: a rerun recomputes `node` (once), gets `value` on `output`
+    // and warns once, with each of `says` in the warning.
+    void expectRecomputedWithOneWarning(const std::string& node, const std::string& output, double value,
+                                        std::initializer_list<const char*> says) {
+        log.clear();
+        std::vector<std::string> warnings;
+        graph::RunResult r = run(kPipeline, {}, &warnings);
+        ASSERT_TRUE(r.ok) << r.error;
+        EXPECT_EQ(num(r.values.at(output)), value);
+        EXPECT_EQ(log.count(node), 1);
+        ASSERT_EQ(warnings.size(), 1u);
+        for (const char* part : says) EXPECT_NE(warnings[0].find(part), std::string::npos) << warnings[0];
+    }
+
     fs::path cacheDir;
     graph::Registries registries;
     ComputeLog log;
@@ -148,18 +162,10 @@ TEST_F(Evaluation, TruncatedPayloadIsRecomputedWithAWarning) {
     ASSERT_TRUE(run(kPipeline).ok);
     fs::path payload = entryOf("t", "sum") / "value.txt";
     fs::resize_file(payload, fs::file_size(payload) / 2);
-    log.clear();
-    std::vector<std::string> warnings;
-    graph::RunResult r = run(kPipeline, {}, &warnings);
-    ASSERT_TRUE(r.ok) << r.error;
-    EXPECT_EQ(num(r.values.at("t.sum")), 16);
-    EXPECT_EQ(log.count("t"), 1);
-    ASSERT_EQ(warnings.size(), 1u);
-    EXPECT_NE(warnings[0].find("damaged"), std::string::npos) << warnings[0];
-    EXPECT_NE(warnings[0].find("value.txt has"), std::string::npos) << warnings[0];
+    ASSERT_NO_FATAL_FAILURE(expectRecomputedWithOneWarning("t", "t.sum", 16, {"damaged", "value.txt has"}));
     // The recomputed entry is good again.
     log.clear();
-    warnings.clear();
+    std::vector<std::string> warnings;
     ASSERT_TRUE(run(kPipeline, {}, &warnings).ok);
     EXPECT_EQ(log.total(), 0);
     EXPECT_TRUE(warnings.empty());
@@ -168,14 +174,7 @@ TEST_F(Evaluation, TruncatedPayloadIsRecomputedWithAWarning) {
 TEST_F(Evaluation, GarbledManifestIsRecomputedWithAWarning) {
     ASSERT_TRUE(run(kPipeline).ok);
     std::ofstream(entryOf("u", "sum") / "manifest.json") << "{\"format\": 1, \"key\": [garbage";
-    log.clear();
-    std::vector<std::string> warnings;
-    graph::RunResult r = run(kPipeline, {}, &warnings);
-    ASSERT_TRUE(r.ok) << r.error;
-    EXPECT_EQ(num(r.values.at("u.sum")), 11);
-    EXPECT_EQ(log.count("u"), 1);
-    ASSERT_EQ(warnings.size(), 1u);
-    EXPECT_NE(warnings[0].find("manifest"), std::string::npos) << warnings[0];
+    expectRecomputedWithOneWarning("u", "u.sum", 11, {"manifest"});
 }
 
 TEST_F(Evaluation, EntryOfTheWrongTypeIsNotTrusted) {
@@ -186,13 +185,7 @@ TEST_F(Evaluation, EntryOfTheWrongTypeIsNotTrusted) {
     std::string edited = text.str();
     edited.replace(edited.find("\"Number\""), 8, "\"Mesh\"");
     std::ofstream(manifest) << edited;
-    log.clear();
-    std::vector<std::string> warnings;
-    graph::RunResult r = run(kPipeline, {}, &warnings);
-    EXPECT_EQ(num(r.values.at("u.sum")), 11);
-    EXPECT_EQ(log.count("u"), 1);
-    ASSERT_EQ(warnings.size(), 1u);
-    EXPECT_NE(warnings[0].find("holds a Mesh, expected a Number"), std::string::npos) << warnings[0];
+    expectRecomputedWithOneWarning("u", "u.sum", 11, {"holds a Mesh, expected a Number"});
 }
 
 TEST_F(Evaluation, SameSizeCorruptionIsCaughtByTheChecksum) {
@@ -202,13 +195,7 @@ TEST_F(Evaluation, SameSizeCorruptionIsCaughtByTheChecksum) {
     std::getline(std::ifstream(payload), text);
     text[text.size() - 1] = text.back() == '0' ? '1' : '0';
     std::ofstream(payload) << text;
-    log.clear();
-    std::vector<std::string> warnings;
-    graph::RunResult r = run(kPipeline, {}, &warnings);
-    EXPECT_EQ(num(r.values.at("t.sum")), 16);
-    EXPECT_EQ(log.count("t"), 1);
-    ASSERT_EQ(warnings.size(), 1u);
-    EXPECT_NE(warnings[0].find("checksum"), std::string::npos) << warnings[0];
+    expectRecomputedWithOneWarning("t", "t.sum", 16, {"checksum"});
 }
 
 TEST_F(Evaluation, IndependentBranchesRunInParallel) {
