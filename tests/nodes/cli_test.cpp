@@ -30,6 +30,11 @@ struct Output {
     std::string out, err;
 };
 
+// Expects each of `parts` in `text` (what a command printed), showing the text where one is missing.
+void expectSays(const std::string& text, std::initializer_list<std::string> parts) {
+    for (const std::string& part : parts) EXPECT_NE(text.find(part), std::string::npos) << "no \"" << part << "\" in:\n" << text;
+}
+
 std::string slurp(const fs::path& p) {
     std::ifstream in(p, std::ios::binary);
     std::stringstream s;
@@ -111,20 +116,19 @@ protected:
 TEST_F(Cli, RunWritesResultsAndRerunComputesNothing) {
     Output first = soma("run p.yaml --cache c");
     ASSERT_EQ(first.rc, 0) << first.err;
-    EXPECT_NE(first.out.find("roundtrip: 4 computed, 0 from cache"), std::string::npos) << first.out;
+    expectSays(first.out, {"roundtrip: 4 computed, 0 from cache"});
     EXPECT_TRUE(fs::exists(dir / "results/roundtrip/smooth.grid.vdb"));
     EXPECT_TRUE(fs::exists(dir / "results/roundtrip/surface.mesh.ply"));
     Output second = soma("run p.yaml --cache c");
     ASSERT_EQ(second.rc, 0) << second.err;
-    EXPECT_NE(second.out.find("roundtrip: 0 computed, 2 from cache"), std::string::npos) << second.out;
+    expectSays(second.out, {"roundtrip: 0 computed, 2 from cache"});
     // One parameter edit recomputes the node and its descendants, not the phantom.
     Output edited = soma("run p.yaml --cache c --set smooth.width=2 --json");
     ASSERT_EQ(edited.rc, 0) << edited.err;
     EXPECT_NE(edited.out.find("\"smooth\": {\n   \"seconds\""), std::string::npos);
     EXPECT_NE(edited.out.find("\"state\": \"computed\""), std::string::npos);
     Output graph = soma("graph p.yaml --cache c --set smooth.width=3");
-    EXPECT_NE(graph.out.find("smooth  vdb.filter  [stale]"), std::string::npos) << graph.out;
-    EXPECT_NE(graph.out.find("sdf  vdb.mesh_to_sdf  [cached]"), std::string::npos) << graph.out;
+    expectSays(graph.out, {"smooth  vdb.filter  [stale]", "sdf  vdb.mesh_to_sdf  [cached]"});
 }
 
 TEST_F(Cli, SinkWritesItsFileOnEveryRunFromCachedInputs) {
@@ -137,19 +141,18 @@ TEST_F(Cli, SinkWritesItsFileOnEveryRunFromCachedInputs) {
     fs::remove(dir / "out/ball.obj");
     Output again = soma("run w.yaml --cache c");
     ASSERT_EQ(again.rc, 0) << again.err;
-    EXPECT_NE(again.out.find("0 computed, 1 from cache"), std::string::npos) << again.out;
+    expectSays(again.out, {"0 computed, 1 from cache"});
     Output inspect = soma("inspect out/ball.obj");
-    EXPECT_NE(inspect.out.find("162 vertices, 320 triangles"), std::string::npos) << inspect.out;
+    expectSays(inspect.out, {"162 vertices, 320 triangles"});
 }
 
 TEST_F(Cli, ExplainNamesTheChangedParameter) {
     ASSERT_EQ(soma("run p.yaml --cache c").rc, 0);
     Output explain = soma("explain p.yaml sdf --cache c --set voxel=0.02");
     ASSERT_EQ(explain.rc, 0) << explain.err;
-    EXPECT_NE(explain.out.find("state: stale"), std::string::npos) << explain.out;
-    EXPECT_NE(explain.out.find("parameter 'voxel' changed: \"0.01\" -> \"0.02\""), std::string::npos) << explain.out;
+    expectSays(explain.out, {"state: stale", "parameter 'voxel' changed: \"0.01\" -> \"0.02\""});
     Output down = soma("explain p.yaml smooth --cache c --set voxel=0.02");
-    EXPECT_NE(down.out.find("input 'grid' changed: upstream sdf.sdf is stale"), std::string::npos) << down.out;
+    expectSays(down.out, {"input 'grid' changed: upstream sdf.sdf is stale"});
 }
 
 TEST_F(Cli, ExitCodesSayWhatWentWrong) {
@@ -167,13 +170,12 @@ TEST_F(Cli, ExitCodesSayWhatWentWrong) {
                                         "outputs: [m.mesh]\n";
     Output failed = soma("run read.yaml --cache c");
     EXPECT_EQ(failed.rc, 1);
-    EXPECT_NE(failed.err.find("node 'm' (io.read_mesh) failed"), std::string::npos) << failed.err;
-    EXPECT_NE(failed.err.find("broken.ply"), std::string::npos) << failed.err;
+    expectSays(failed.err, {"node 'm' (io.read_mesh) failed", "broken.ply"});
     std::ofstream(dir / "missing.yaml") << "pipeline: m\nnodes:\n  m: {type: io.read_mesh, params: {path: nowhere.ply}}\n"
                                            "outputs: [m.mesh]\n";
     Output missing = soma("run missing.yaml --cache c");
     EXPECT_EQ(missing.rc, 2);
-    EXPECT_NE(missing.err.find("missing.yaml:3:42: error: node 'm': cannot read file"), std::string::npos) << missing.err;
+    expectSays(missing.err, {"missing.yaml:3:42: error: node 'm': cannot read file"});
 }
 
 // Files in a results folder's top level: name -> content.
@@ -214,7 +216,7 @@ TEST_F(Cli, FailedRunMovesTheEarlierResultsToStaleAndRecordsItsError) {
     EXPECT_EQ(record["status"], "failed");
     EXPECT_NE(record["error"].get<std::string>().find("broken.ply"), std::string::npos) << record.dump();
     EXPECT_EQ(record["overrides"][0], "path=broken.ply");
-    EXPECT_NE(failed.err.find("moved to"), std::string::npos) << failed.err;
+    expectSays(failed.err, {"moved to"});
     // Nothing is lost: the good run's files and record, byte for byte, in stale/<its id>/.
     const fs::path stale = results / "stale" / first["id"].get<std::string>();
     EXPECT_EQ(topFiles(stale), good);
@@ -222,19 +224,18 @@ TEST_F(Cli, FailedRunMovesTheEarlierResultsToStaleAndRecordsItsError) {
     Output inspect = soma("inspect '" + (stale / "m.mesh.ply").string() + "'");
     EXPECT_EQ(inspect.rc, 0) << inspect.err;
     EXPECT_NE(inspect.out.find("made by run " + first["id"].get<std::string>()), std::string::npos) << inspect.out;
-    EXPECT_NE(inspect.out.find("stale:"), std::string::npos) << inspect.out;
+    expectSays(inspect.out, {"stale:"});
     Output explain = soma("explain q.yaml m --cache c");
-    EXPECT_NE(explain.out.find("failed"), std::string::npos) << explain.out;
+    expectSays(explain.out, {"failed"});
 
     // A good run again: its own files, the failed run's record in stale/ too (nothing else was its).
     ASSERT_EQ(soma("run q.yaml --cache c").rc, 0);
     EXPECT_EQ(topFiles(results).size(), 3u);
     EXPECT_TRUE(fs::exists(results / "stale" / record["id"].get<std::string>() / "run.json"));
     Output current = soma("explain q.yaml m --cache c");
-    EXPECT_NE(current.out.find("m.mesh.ply: run "), std::string::npos) << current.out;
-    EXPECT_NE(current.out.find("this key"), std::string::npos) << current.out;
+    expectSays(current.out, {"m.mesh.ply: run ", "this key"});
     Output edited = soma("explain q.yaml sdf --cache c --set sdf.voxel=0.03");
-    EXPECT_NE(edited.out.find("another key"), std::string::npos) << edited.out;
+    expectSays(edited.out, {"another key"});
 }
 
 TEST_F(Cli, VersionAndAnUnknownCommandAreAnswered) {
@@ -245,8 +246,7 @@ TEST_F(Cli, VersionAndAnUnknownCommandAreAnswered) {
         EXPECT_NE(version.out.find(part), std::string::npos) << part << " in " << version.out;
     Output typo = soma("runn p.yaml");
     EXPECT_EQ(typo.rc, 2);
-    EXPECT_NE(typo.err.find("unknown command 'runn' (did you mean 'run'?)"), std::string::npos) << typo.err;
-    EXPECT_NE(typo.err.find("inspect"), std::string::npos) << typo.err;
+    expectSays(typo.err, {"unknown command 'runn' (did you mean 'run'?)", "inspect"});
 }
 
 TEST_F(Cli, TwoProcessesOnOneCacheBothSucceedWithIdenticalResults) {
@@ -264,7 +264,7 @@ TEST_F(Cli, TwoProcessesOnOneCacheBothSucceedWithIdenticalResults) {
     EXPECT_EQ(gridHash("ra"), gridHash("rb"));
     EXPECT_EQ(entries(dir / "shared"), 4u); // one entry per output port, none duplicated or torn
     Output again = soma("run p.yaml --cache shared");
-    EXPECT_NE(again.out.find("0 computed"), std::string::npos) << again.out;
+    expectSays(again.out, {"0 computed"});
 }
 
 TEST_F(Cli, KillDuringACacheWriteLeavesNothingTrusted) {
@@ -283,25 +283,22 @@ TEST_F(Cli, KillDuringACacheWriteLeavesNothingTrusted) {
     EXPECT_EQ(entries(dir / "k"), 0u); // the half-written entry never became visible
     Output rerun = soma("run p.yaml --cache k");
     ASSERT_EQ(rerun.rc, 0) << rerun.err;
-    EXPECT_NE(rerun.out.find("4 computed"), std::string::npos) << rerun.out;
+    expectSays(rerun.out, {"4 computed"});
     EXPECT_EQ(rerun.err.find("warning"), std::string::npos) << rerun.err;
     Output reference = soma("run p.yaml --cache fresh --results ref");
     EXPECT_EQ(slurp(dir / "results/roundtrip/surface.mesh.ply"), slurp(dir / "ref/roundtrip/surface.mesh.ply"));
     // gc removes the dead writer's temporary folder.
     Output gc = soma("cache gc --cache k");
-    EXPECT_NE(gc.out.find("1 abandoned writes"), std::string::npos) << gc.out;
+    expectSays(gc.out, {"1 abandoned writes"});
 }
 
 TEST_F(Cli, InspectAndVdbPrintReadTheCachedGrid) {
     ASSERT_EQ(soma("run p.yaml --cache c").rc, 0);
     Output inspect = soma("inspect results/roundtrip/smooth.grid.vdb");
     ASSERT_EQ(inspect.rc, 0) << inspect.err;
-    EXPECT_NE(inspect.out.find("class level set"), std::string::npos) << inspect.out;
-    EXPECT_NE(inspect.out.find("voxel 0.01 x 0.01 x 0.01 m"), std::string::npos) << inspect.out;
-    EXPECT_NE(inspect.out.find("soma_node = smooth"), std::string::npos) << inspect.out;
+    expectSays(inspect.out, {"class level set", "voxel 0.01 x 0.01 x 0.01 m", "soma_node = smooth"});
     Output mesh = soma("inspect results/roundtrip/surface.mesh.ply");
-    EXPECT_NE(mesh.out.find("1 component, 0 boundary loops"), std::string::npos) << mesh.out;
-    EXPECT_NE(mesh.out.find("genus 0"), std::string::npos) << mesh.out;
+    expectSays(mesh.out, {"1 component, 0 boundary loops", "genus 0"});
     if (!fs::exists("/usr/bin/vdb_print")) GTEST_SKIP() << "vdb_print not installed (Debian libopenvdb-tools)";
     std::size_t printed = 0;
     for (auto& e : fs::recursive_directory_iterator(dir / "c" / "objects"))
@@ -354,17 +351,14 @@ TEST_F(Cli, InspectGuessesAMeshsUnitsAndUpAxis) {
     obj.close();
     Output guessed = soma("inspect frustum.obj");
     ASSERT_EQ(guessed.rc, 0) << guessed.err;
-    EXPECT_NE(guessed.out.find("read as units cm (guessed"), std::string::npos) << guessed.out;
-    EXPECT_NE(guessed.out.find("up y (guessed"), std::string::npos) << guessed.out;
-    EXPECT_NE(guessed.out.find(" x 1.7000 m)"), std::string::npos) << guessed.out;
+    expectSays(guessed.out, {"read as units cm (guessed", "up y (guessed", " x 1.7000 m)"});
     Output declared = soma("inspect frustum.obj --units mm --up z");
     ASSERT_EQ(declared.rc, 0) << declared.err;
-    EXPECT_NE(declared.out.find("read as units mm (declared), up z (declared)"), std::string::npos) << declared.out;
-    EXPECT_NE(declared.out.find("(size 0.0400 x 0.1700 x 0.0300 m)"), std::string::npos) << declared.out;
+    expectSays(declared.out, {"read as units mm (declared), up z (declared)", "(size 0.0400 x 0.1700 x 0.0300 m)"});
     std::ofstream(dir / "t.csv") << "a,b\n1,2\n";
     Output table = soma("inspect t.csv --units cm");
     EXPECT_EQ(table.rc, 2);
-    EXPECT_NE(table.err.find("t.csv: --units and --up are for meshes, not .csv files"), std::string::npos) << table.err;
+    expectSays(table.err, {"t.csv: --units and --up are for meshes, not .csv files"});
 }
 
 // The hole sizes: a 100 mm square sheet of 10 mm cells with a 40 mm square hole, in mm: the
@@ -382,7 +376,7 @@ TEST_F(Cli, InspectReportsEachHolesPerimeterAndSpan) {
     obj.close();
     Output inspect = soma("inspect sheet.obj --units mm --up z");
     ASSERT_EQ(inspect.rc, 0) << inspect.err;
-    EXPECT_NE(inspect.out.find("2 boundary loops"), std::string::npos) << inspect.out;
+    expectSays(inspect.out, {"2 boundary loops"});
     EXPECT_NE(inspect.out.find("boundary loops, longest first (perimeter/span across, m): 0.400/0.141, 0.160/0.057\n"), std::string::npos)
         << inspect.out;
 }
