@@ -127,8 +127,7 @@ TEST_F(Cli, RunWritesResultsAndRerunComputesNothing) {
     ASSERT_EQ(edited.rc, 0) << edited.err;
     EXPECT_NE(edited.out.find("\"smooth\": {\n   \"seconds\""), std::string::npos);
     EXPECT_NE(edited.out.find("\"state\": \"computed\""), std::string::npos);
-    Output graph = soma("graph p.yaml --cache c --set smooth.width=3");
-    expectSays(graph.out, {"smooth  vdb.filter  [stale]", "sdf  vdb.mesh_to_sdf  [cached]"});
+    expectSays(soma("graph p.yaml --cache c --set smooth.width=3").out, {"smooth  vdb.filter  [stale]", "sdf  vdb.mesh_to_sdf  [cached]"});
 }
 
 TEST_F(Cli, SinkWritesItsFileOnEveryRunFromCachedInputs) {
@@ -142,8 +141,7 @@ TEST_F(Cli, SinkWritesItsFileOnEveryRunFromCachedInputs) {
     Output again = soma("run w.yaml --cache c");
     ASSERT_EQ(again.rc, 0) << again.err;
     expectSays(again.out, {"0 computed, 1 from cache"});
-    Output inspect = soma("inspect out/ball.obj");
-    expectSays(inspect.out, {"162 vertices, 320 triangles"});
+    expectSays(soma("inspect out/ball.obj").out, {"162 vertices, 320 triangles"});
 }
 
 TEST_F(Cli, ExplainNamesTheChangedParameter) {
@@ -151,8 +149,7 @@ TEST_F(Cli, ExplainNamesTheChangedParameter) {
     Output explain = soma("explain p.yaml sdf --cache c --set voxel=0.02");
     ASSERT_EQ(explain.rc, 0) << explain.err;
     expectSays(explain.out, {"state: stale", "parameter 'voxel' changed: \"0.01\" -> \"0.02\""});
-    Output down = soma("explain p.yaml smooth --cache c --set voxel=0.02");
-    expectSays(down.out, {"input 'grid' changed: upstream sdf.sdf is stale"});
+    expectSays(soma("explain p.yaml smooth --cache c --set voxel=0.02").out, {"input 'grid' changed: upstream sdf.sdf is stale"});
 }
 
 TEST_F(Cli, ExitCodesSayWhatWentWrong) {
@@ -232,10 +229,8 @@ TEST_F(Cli, FailedRunMovesTheEarlierResultsToStaleAndRecordsItsError) {
     ASSERT_EQ(soma("run q.yaml --cache c").rc, 0);
     EXPECT_EQ(topFiles(results).size(), 3u);
     EXPECT_TRUE(fs::exists(results / "stale" / record["id"].get<std::string>() / "run.json"));
-    Output current = soma("explain q.yaml m --cache c");
-    expectSays(current.out, {"m.mesh.ply: run ", "this key"});
-    Output edited = soma("explain q.yaml sdf --cache c --set sdf.voxel=0.03");
-    expectSays(edited.out, {"another key"});
+    expectSays(soma("explain q.yaml m --cache c").out, {"m.mesh.ply: run ", "this key"});
+    expectSays(soma("explain q.yaml sdf --cache c --set sdf.voxel=0.03").out, {"another key"});
 }
 
 TEST_F(Cli, VersionAndAnUnknownCommandAreAnswered) {
@@ -263,8 +258,7 @@ TEST_F(Cli, TwoProcessesOnOneCacheBothSucceedWithIdenticalResults) {
     };
     EXPECT_EQ(gridHash("ra"), gridHash("rb"));
     EXPECT_EQ(entries(dir / "shared"), 4u); // one entry per output port, none duplicated or torn
-    Output again = soma("run p.yaml --cache shared");
-    expectSays(again.out, {"0 computed"});
+    expectSays(soma("run p.yaml --cache shared").out, {"0 computed"});
 }
 
 TEST_F(Cli, KillDuringACacheWriteLeavesNothingTrusted) {
@@ -288,8 +282,7 @@ TEST_F(Cli, KillDuringACacheWriteLeavesNothingTrusted) {
     Output reference = soma("run p.yaml --cache fresh --results ref");
     EXPECT_EQ(slurp(dir / "results/roundtrip/surface.mesh.ply"), slurp(dir / "ref/roundtrip/surface.mesh.ply"));
     // gc removes the dead writer's temporary folder.
-    Output gc = soma("cache gc --cache k");
-    expectSays(gc.out, {"1 abandoned writes"});
+    expectSays(soma("cache gc --cache k").out, {"1 abandoned writes"});
 }
 
 TEST_F(Cli, InspectAndVdbPrintReadTheCachedGrid) {
@@ -297,8 +290,7 @@ TEST_F(Cli, InspectAndVdbPrintReadTheCachedGrid) {
     Output inspect = soma("inspect results/roundtrip/smooth.grid.vdb");
     ASSERT_EQ(inspect.rc, 0) << inspect.err;
     expectSays(inspect.out, {"class level set", "voxel 0.01 x 0.01 x 0.01 m", "soma_node = smooth"});
-    Output mesh = soma("inspect results/roundtrip/surface.mesh.ply");
-    expectSays(mesh.out, {"1 component, 0 boundary loops", "genus 0"});
+    expectSays(soma("inspect results/roundtrip/surface.mesh.ply").out, {"1 component, 0 boundary loops", "genus 0"});
     if (!fs::exists("/usr/bin/vdb_print")) GTEST_SKIP() << "vdb_print not installed (Debian libopenvdb-tools)";
     std::size_t printed = 0;
     for (auto& e : fs::recursive_directory_iterator(dir / "c" / "objects"))
