@@ -1,10 +1,12 @@
 #pragma once
-// Shared helpers for the hw suite: topology counts on meshes.
+// Shared helpers for the hw suite: topology counts on meshes, and finding ../shared/data.
 #include "io/mesh.h"
 
+#include <filesystem>
 #include <map>
 #include <numeric>
 #include <set>
+#include <string>
 #include <unordered_map>
 #include <vector>
 
@@ -34,4 +36,16 @@ inline std::size_t componentCount(const io::Mesh& m) {
     return roots.size();
 }
 
+#ifdef SOMA_SHARED_DATA
+/// The shared data folder (SOMA_SHARED_DATA) where it holds `folder` (e.g. "makehuman"), else "".
+inline std::string sharedDataWith(const std::string& folder) {
+    const std::string dir = SOMA_SHARED_DATA;
+    return std::filesystem::is_directory(dir + "/" + folder) ? dir : std::string();
+}
+#endif
+
 } // namespace soma::hw::test
+
+/// Skips the test, saying which `tests` ("MakeHuman") are skipped, where `dataDir` is "" (no shared data).
+#define SOMA_SKIP_WITHOUT_SHARED_DATA(dataDir, tests) \
+    if ((dataDir).empty()) GTEST_SKIP() << "shared data not found at " SOMA_SHARED_DATA " (" tests " tests skipped)"

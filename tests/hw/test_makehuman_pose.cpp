@@ -6,6 +6,8 @@
 #include "hw/subjects/mesh_subjects.h"
 #include "geometry/proximity.h"
 
+#include "hw_test_util.h"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
@@ -18,13 +20,8 @@ using namespace soma::hw;
 
 namespace {
 
-std::string data() {
-    std::string dir = SOMA_SHARED_DATA;
-    return std::filesystem::is_directory(dir + "/makehuman/rigs") ? dir : std::string();
-}
-
-#define REQUIRE_SHARED_DATA()                                                                                   \
-    if (data().empty()) GTEST_SKIP() << "shared data not found at " SOMA_SHARED_DATA " (MakeHuman tests skipped)"
+std::string data() { return test::sharedDataWith("makehuman/rigs"); }
+#define REQUIRE_SHARED_DATA() SOMA_SKIP_WITHOUT_SHARED_DATA(data(), "MakeHuman")
 
 const MakeHumanBody& body() {
     static MakeHumanBody b = loadMakeHumanBody(data(), {0, 0.5, 0.5});

@@ -3,6 +3,8 @@
 #include "hw/subjects/body.h"
 #include "hw/subjects/mesh_subjects.h"
 
+#include "hw_test_util.h"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -13,13 +15,18 @@ using namespace soma::hw;
 
 namespace {
 
-std::string data() {
-    std::string dir = SOMA_SHARED_DATA;
-    return std::filesystem::is_directory(dir + "/makehuman") ? dir : std::string();
-}
+std::string data() { return test::sharedDataWith("makehuman"); }
+#define REQUIRE_SHARED_DATA() SOMA_SKIP_WITHOUT_SHARED_DATA(data(), "MakeHuman/SMPL")
 
-#define REQUIRE_SHARED_DATA()                                                                                   \
-    if (data().empty()) GTEST_SKIP() << "shared data not found at " SOMA_SHARED_DATA " (MakeHuman/SMPL tests skipped)"
+/// The MakeHuman bodies whose landmarks are checked against ANSUR II, with their sex: the average
+/// woman and man at rest and the obese woman with her arms relaxed.
+struct MakeHumanCase {
+    MakeHumanBuild build;
+    const char* pose;
+    bool male;
+};
+const MakeHumanCase kMakeHumanBodies[] = {
+    {{0, 0.5, 0.5}, "rest", false}, {{1, 0.5, 0.5}, "rest", true}, {{0, 0.5, 1.0}, "arms-relaxed", false}};
 
 } // namespace
 
@@ -99,9 +106,7 @@ void expectSurveyProportions(const Subject& s, bool male) {
 
 TEST(MeshSubjectLandmarks, MakeHumanTrunkLandmarksHaveSurveyProportions) {
     REQUIRE_SHARED_DATA();
-    expectSurveyProportions(makeHumanSubject(data(), {0, 0.5, 0.5}), false);
-    expectSurveyProportions(makeHumanSubject(data(), {1, 0.5, 0.5}), true);
-    expectSurveyProportions(makeHumanSubject(data(), {0, 0.5, 1.0}, "arms-relaxed"), false);
+    for (const MakeHumanCase& c : kMakeHumanBodies) expectSurveyProportions(makeHumanSubject(data(), c.build, c.pose), c.male);
 }
 
 TEST(MeshSubjectLandmarks, SmplTrunkLandmarksHaveSurveyProportions) {
@@ -176,9 +181,7 @@ void expectMidlineLandmarks(const Subject& s, bool male) {
 
 TEST(MeshSubjectLandmarks, NavelCervicaleAndGlabellaOnTheMidline) {
     REQUIRE_SHARED_DATA();
-    expectMidlineLandmarks(makeHumanSubject(data(), {0, 0.5, 0.5}), false);
-    expectMidlineLandmarks(makeHumanSubject(data(), {1, 0.5, 0.5}), true);
-    expectMidlineLandmarks(makeHumanSubject(data(), {0, 0.5, 1.0}, "arms-relaxed"), false);
+    for (const MakeHumanCase& c : kMakeHumanBodies) expectMidlineLandmarks(makeHumanSubject(data(), c.build, c.pose), c.male);
     expectMidlineLandmarks(makeHumanSubject(data(), {1, 0.5, 1.0}, "hands-joined"), true);
     // SMPL's navel is its template's belly-button vertex (the mesh has no pit on its midline).
     expectMidlineLandmarks(smplSubject(data() + "/smpl/human_woman.obj"), false);
