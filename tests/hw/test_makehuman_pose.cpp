@@ -10,8 +10,6 @@
 
 #include <gtest/gtest.h>
 
-#include <Eigen/Eigenvalues>
-
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -54,12 +52,7 @@ double upperArmAxisAbductionDeg(const MakeHumanBody& b, const soma::io::Mesh& m)
         double along = (at(b.mesh, v) - shoulder).dot(elbow - shoulder) / length;
         if (b.mesh.labels[v] == int(BodyPart::ArmLeft) && along > 0.3 * length && along < 0.9 * length) points.push_back(at(m, v));
     }
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (const auto& p : points) mean += p;
-    mean /= double(points.size());
-    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-    for (const auto& p : points) cov += (p - mean) * (p - mean).transpose();
-    Eigen::Vector3d axis = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvectors().col(2);
+    Eigen::Vector3d axis = test::principalAxis(points);
     if (axis.z() > 0) axis = -axis;
     return std::atan2(std::abs(axis.x()), -axis.z()) * 180 / kPi;
 }

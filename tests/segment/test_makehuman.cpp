@@ -6,8 +6,8 @@
 #include "hw/subjects/mesh_subjects.h"
 #include "nodes/measure/trunk_profile.h"
 #include "nodes/segment/body_segmentation.h"
+#include "tests/hw/hw_test_util.h"
 
-#include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -62,12 +62,7 @@ segment::Vec3 trueTrunkAxis(const io::Mesh& mesh, const segment::TrunkFrame& fra
             centres.emplace_back(c.x(), c.y(), z);
         }
     }
-    segment::Vec3 mean = segment::Vec3::Zero();
-    for (const auto& c : centres) mean += c;
-    mean /= double(centres.size());
-    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-    for (const auto& c : centres) cov += (c - mean) * (c - mean).transpose();
-    segment::Vec3 axis = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvectors().col(2);
+    const segment::Vec3 axis = hw::test::principalAxis(centres);
     return axis.z() < 0 ? segment::Vec3(-axis) : axis;
 }
 
