@@ -563,6 +563,10 @@ Subject smplSubject(const std::string& objPath) {
     return finish(std::move(mesh), "smpl " + fs::path(objPath).stem().string(), false, std::move(landmarks));
 }
 
+void applyMakeHumanTarget(std::vector<io::Vec3f>& vertices, const std::string& file, double weight) {
+    applyTarget(vertices, file, weight);
+}
+
 std::string findSharedData() {
     if (const char* env = std::getenv("SOMA_SHARED_DATA"))
         if (fs::is_directory(env)) return env;

@@ -27,6 +27,14 @@ struct MakeHumanBody {
     std::vector<Eigen::Vector3d> joints; ///< rest joint positions
 };
 
+/// \brief Adds `weight` times the offsets of a MakeHuman target file to `vertices`.
+/// \param vertices base.obj's vertices, helpers included, in metres and z up
+/// \param file     a target file: lines "index dx dy dz", decimetres, y up
+/// \param weight   the target's weight (> 0; 0 or less applies nothing)
+/// \throw std::runtime_error naming the file where it is missing or malformed, or names a vertex
+///        beyond `vertices`
+void applyMakeHumanTarget(std::vector<io::Vec3f>& vertices, const std::string& file, double weight);
+
 /// \brief The MakeHuman base mesh's body group with the macro-detail targets of `build` applied,
 /// its default rig, rest joints and rig labels.
 /// \param dataDir the shared data folder, holding makehuman/ (base.obj, targets/, rigs/)

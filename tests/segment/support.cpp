@@ -1,5 +1,6 @@
 #include "support.h"
 
+#include "hw/subjects/mesh_subjects.h"
 #include "io/mesh_io.h"
 #include "nodes/segment/body_segmentation.h"
 
@@ -9,7 +10,6 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <sstream>
 
 namespace soma::test {
 
@@ -66,19 +66,8 @@ std::optional<MakeHumanBody> makeHuman(const std::vector<std::pair<std::string, 
     io::ReadOptions options;
     options.units = io::LengthUnit::Decimetre, options.up = io::UpAxis::Y; // all groups: the rig's joints are helper vertices
     io::Mesh mesh = io::readMesh(base, options);
-    for (const auto& [name, weight] : targets) {
-        std::ifstream in(sharedData("makehuman/targets/" + name + ".target"));
-        std::string line;
-        while (std::getline(in, line)) {
-            if (line.empty() || line[0] == '#') continue;
-            std::istringstream words(line);
-            std::size_t v;
-            double dx, dy, dz;
-            if (!(words >> v >> dx >> dy >> dz) || v >= mesh.positions.size()) continue;
-            auto& p = mesh.positions[v]; // dm, y up -> m, z up, as the reader converts
-            p[0] += float(0.1 * weight * dx), p[1] += float(-0.1 * weight * dz), p[2] += float(0.1 * weight * dy);
-        }
-    }
+    for (const auto& [name, weight] : targets) // dm, y up -> m, z up, as the reader converts
+        hw::applyMakeHumanTarget(mesh.positions, sharedData("makehuman/targets/" + name + ".target"), weight);
     constexpr std::size_t kBodyVertices = 13380; // README: the body group is the first 13,380 vertices
     std::ifstream skel(sharedData("makehuman/rigs/default.mhskel"));
     nlohmann::json joints = nlohmann::json::parse(skel).at("joints");
