@@ -3,6 +3,7 @@
 
 #include "graph/registry.h"
 #include "nodes/register.h"
+#include "tests/nodes/node_test_util.h"
 #include "nodes/values/grid_stack_value.h"
 #include "nodes/values/grid_value.h"
 #include "nodes/values/mesh_value.h"
@@ -19,18 +20,13 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Fixture : ::testing::Test {
-    graph::Registries registries;
-    fs::path dir;
+struct Fixture : test::NodeTest {
+    Fixture() : NodeTest("soma_apt_") {}
     void SetUp() override {
-        nodes::registerValueTypes(registries);
+        NodeTest::SetUp();
         nodes::registerAptNodes(registries);
         nodes::registerVdbNodes(registries); // vdb.export
-        dir = fs::temp_directory_path() / ("soma_apt_" + std::to_string(::getpid()) + "_" +
-                                           ::testing::UnitTest::GetInstance()->current_test_info()->name());
-        fs::create_directories(dir);
     }
-    void TearDown() override { fs::remove_all(dir); }
 
     /// Runs one node with its default parameters overridden by `set`; returns its outputs.
     std::map<std::string, graph::ValuePtr> run(const std::string& type, std::map<std::string, graph::ValuePtr> inputs,
@@ -40,18 +36,12 @@ struct Fixture : ::testing::Test {
             ADD_FAILURE() << "no node type " << type;
             return {};
         }
-        graph::Params params;
-        for (const graph::ParamDecl& p : node->params)
-            if (p.defaultValue) params.set(p.name, *p.defaultValue);
-        for (const auto& [name, value] : set) params.set(name, value);
         std::vector<double> progress;
-        graph::ComputeContext ctx(*node, "n1", "0123456789abcdef", params, std::move(inputs), dir,
-                                  [&](double f, const std::string&) { progress.push_back(f); }, nullptr, nullptr);
-        node->compute(ctx);
+        auto outputs = compute(*node, std::move(inputs), set, [&](double f, const std::string&) { progress.push_back(f); }, nullptr);
         if (!node->isSink()) {
             EXPECT_FALSE(progress.empty()) << "long nodes report progress";
         }
-        return ctx.outputs();
+        return outputs;
     }
 };
 

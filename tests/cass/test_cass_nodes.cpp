@@ -2,6 +2,7 @@
 #include "graph/registry.h"
 #include "hw/phantoms.h"
 #include "nodes/register.h"
+#include "tests/nodes/node_test_util.h"
 #include "nodes/values/graph_value.h"
 #include "nodes/values/grid_stack_value.h"
 #include "nodes/values/grid_value.h"
@@ -21,33 +22,21 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct CassNodes : ::testing::Test {
-    graph::Registries registries;
-    fs::path dir;
+struct CassNodes : test::NodeTest {
+    CassNodes() : NodeTest("soma_cass_") {}
     void SetUp() override {
-        nodes::registerValueTypes(registries);
+        NodeTest::SetUp();
         nodes::registerCassNodes(registries);
         nodes::registerFastMarchingNodes(registries);
         nodes::registerLinesNodes(registries);
-        dir = fs::temp_directory_path() / ("soma_cass_" + std::to_string(::getpid()) + "_" +
-                                           ::testing::UnitTest::GetInstance()->current_test_info()->name());
-        fs::create_directories(dir);
     }
-    void TearDown() override { fs::remove_all(dir); }
 
     std::map<std::string, graph::ValuePtr> run(const std::string& type, std::map<std::string, graph::ValuePtr> inputs,
                                                const std::map<std::string, graph::ParamValue>& set = {}) {
         const graph::NodeType* node = registries.nodes.find(type);
         EXPECT_NE(node, nullptr) << type;
-        graph::Params params;
-        for (const graph::ParamDecl& p : node->params)
-            if (p.defaultValue) params.set(p.name, *p.defaultValue);
-        for (const auto& [name, value] : set) params.set(name, value);
-        graph::ComputeContext ctx(*node, "n1", "0123456789abcdef", params, std::move(inputs), dir,
-                                  [](double, const std::string&) {}, [](const std::string& w) { std::printf("warning: %s\n", w.c_str()); },
-                                  nullptr);
-        node->compute(ctx);
-        return ctx.outputs();
+        return compute(*node, std::move(inputs), set, [](double, const std::string&) {},
+                       [](const std::string& w) { std::printf("warning: %s\n", w.c_str()); });
     }
 };
 

@@ -1,5 +1,6 @@
 // The evaluator and caches: lazy, incremental, parallel, and never trusting a damaged entry.
 #include "graph/evaluator.h"
+#include "per_test_dir.h"
 #include "test_nodes.h"
 
 #include <gtest/gtest.h>
@@ -28,8 +29,7 @@ outputs: [t.sum, u.sum]
 
 class Evaluation : public ::testing::Test {
 protected:
-    Evaluation() : cacheDir(fs::temp_directory_path() / ("soma-eval-" + std::to_string(::getpid()) + "-" +
-                                                          ::testing::UnitTest::GetInstance()->current_test_info()->name())) {
+    Evaluation() : cacheDir(perTestDir("soma-eval-")) {
         fs::remove_all(cacheDir);
         registerTestNodes(registries, log);
     }

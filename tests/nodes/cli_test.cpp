@@ -1,6 +1,7 @@
 // The `soma` executable as a user runs it: exit codes, results, concurrent runs on one cache,
 // and a process killed in the middle of a cache write.
 #include "nodes/values/grid_value.h"
+#include "tests/graph/per_test_dir.h"
 #include "vdb/grid_io.h"
 
 #include <gtest/gtest.h>
@@ -54,8 +55,7 @@ outputs: [smooth.grid, surface.mesh]
 
 class Cli : public ::testing::Test {
 protected:
-    Cli() : dir(fs::temp_directory_path() / ("soma-cli-" + std::to_string(::getpid()) + "-" +
-                                             ::testing::UnitTest::GetInstance()->current_test_info()->name())) {
+    Cli() : dir(perTestDir("soma-cli-")) {
         fs::remove_all(dir);
         fs::create_directories(dir);
         std::ofstream(dir / "p.yaml") << kPipeline;
