@@ -21,12 +21,7 @@ namespace fs = std::filesystem;
 namespace {
 
 struct Fixture : test::NodeTest {
-    Fixture() : NodeTest("soma_apt_") {}
-    void SetUp() override {
-        NodeTest::SetUp();
-        nodes::registerAptNodes(registries);
-        nodes::registerVdbNodes(registries); // vdb.export
-    }
+    Fixture() : NodeTest("soma_apt_", {nodes::registerAptNodes, nodes::registerVdbNodes /* vdb.export */}) {}
 
     /// Runs one node with its default parameters overridden by `set`; returns its outputs.
     std::map<std::string, graph::ValuePtr> run(const std::string& type, std::map<std::string, graph::ValuePtr> inputs,

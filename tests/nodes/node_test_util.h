@@ -10,19 +10,23 @@
 
 #include <filesystem>
 #include <functional>
+#include <initializer_list>
 #include <map>
 #include <string>
 #include <utility>
+#include <vector>
 
 namespace soma::test {
 
 class NodeTest : public ::testing::Test {
 protected:
-    /// `prefix` names the scratch folder (perTestDir).
-    explicit NodeTest(std::string prefix) : prefix_(std::move(prefix)) {}
+    using Register = void (*)(graph::Registries&);
+    /// `prefix` names the scratch folder (perTestDir); `nodeSets` register the node types used.
+    NodeTest(std::string prefix, std::initializer_list<Register> nodeSets) : prefix_(std::move(prefix)), nodeSets_(nodeSets) {}
 
     void SetUp() override {
         nodes::registerValueTypes(registries);
+        for (Register add : nodeSets_) add(registries);
         dir = perTestDir(prefix_);
         std::filesystem::create_directories(dir);
     }
@@ -48,6 +52,7 @@ protected:
 
 private:
     std::string prefix_;
+    std::vector<Register> nodeSets_;
 };
 
 } // namespace soma::test
