@@ -17,6 +17,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <sstream>
 
 namespace fs = std::filesystem;
 using namespace soma;
@@ -102,7 +103,13 @@ void BM_MeshLabScreenedPoisson(benchmark::State& state) {
     }
     const fs::path file = exportFile(state.range(0) * 1e-4, "export_" + std::to_string(state.range(0)));
     const fs::path script = kWork / "screened.mlx";
-    // Every parameter spelled out: meshlabserver 2020.09 asserts on a partial set.
+    std::ifstream filter(fs::path(SOMA_PIPELINES).parent_path() / "tests" / "bench" / "screened_poisson_filter.mlx");
+    if (!filter) {
+        state.SkipWithError("tests/bench/screened_poisson_filter.mlx not found beside the pipelines");
+        return;
+    }
+    std::stringstream poisson;
+    poisson << filter.rdbuf();
     std::ofstream(script) << R"(<!DOCTYPE FilterScript>
 <FilterScript>
  <filter name="Compute normals for point sets">
@@ -111,20 +118,7 @@ void BM_MeshLabScreenedPoisson(benchmark::State& state) {
   <Param type="RichBool" name="flipFlag" value="false"/>
   <Param type="RichPoint3f" name="viewPos" x="0" y="0" z="0"/>
  </filter>
- <filter name="Surface Reconstruction: Screened Poisson">
-  <Param type="RichBool" name="visibleLayer" value="false"/>
-  <Param type="RichInt" name="depth" value="10"/>
-  <Param type="RichInt" name="fullDepth" value="5"/>
-  <Param type="RichInt" name="cgDepth" value="0"/>
-  <Param type="RichFloat" name="scale" value="1.1"/>
-  <Param type="RichFloat" name="samplesPerNode" value="1.5"/>
-  <Param type="RichFloat" name="pointWeight" value="4"/>
-  <Param type="RichInt" name="iters" value="8"/>
-  <Param type="RichBool" name="confidence" value="false"/>
-  <Param type="RichBool" name="preClean" value="false"/>
- </filter>
-</FilterScript>
-)";
+)" << poisson.str() << "</FilterScript>\n";
     const std::string cmd = "xvfb-run -a meshlabserver -i '" + fs::path(file).replace_extension(".ply").string() + "' -o '" + (kWork / "meshlab.ply").string() +
                             "' -s '" + script.string() + "' >/dev/null 2>&1";
     for (auto _ : state)

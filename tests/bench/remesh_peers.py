@@ -4,22 +4,8 @@ import json, os, re, subprocess, sys
 tool, work = sys.argv[1], sys.argv[2]
 cleaned, truth = f"{work}/cleaned.ply", f"{work}/truth.ply"
 
-MLX = """<!DOCTYPE FilterScript>
-<FilterScript>
- <filter name="Surface Reconstruction: Screened Poisson">
-  <Param type="RichBool" name="visibleLayer" value="false"/>
-  <Param type="RichInt" name="depth" value="10"/>
-  <Param type="RichInt" name="fullDepth" value="5"/>
-  <Param type="RichInt" name="cgDepth" value="0"/>
-  <Param type="RichFloat" name="scale" value="1.1"/>
-  <Param type="RichFloat" name="samplesPerNode" value="1.5"/>
-  <Param type="RichFloat" name="pointWeight" value="4"/>
-  <Param type="RichInt" name="iters" value="8"/>
-  <Param type="RichBool" name="confidence" value="false"/>
-  <Param type="RichBool" name="preClean" value="false"/>
- </filter>
-</FilterScript>
-"""
+with open(os.path.join(os.path.dirname(os.path.abspath(__file__)), "screened_poisson_filter.mlx")) as f:
+    MLX = "<!DOCTYPE FilterScript>\n<FilterScript>\n" + f.read() + "</FilterScript>\n"
 OPEN3D = """
 import open3d as o3d, sys
 m = o3d.io.read_triangle_mesh(sys.argv[1])
