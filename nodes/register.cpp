@@ -93,6 +93,7 @@ void registerAll(graph::Registries& r) {
     registerMeasureNodes(r);
     registerCassNodes(r);
     registerFastMarchingNodes(r);
+    registerRsgNodes(r);
     registerLinesNodes(r);
     registerLandmarkNodes(r);
     registerStandardMeasureNodes(r);

@@ -10,6 +10,7 @@ void registerAll(graph::Registries& registries);
 
 // One per node family folder.
 void registerValueTypes(graph::Registries& registries);
+/// io.read_mesh, io.write_mesh, io.read_table.
 void registerIoNodes(graph::Registries& registries);
 void registerVdbNodes(graph::Registries& registries);
 void registerAcquireNodes(graph::Registries& registries);
@@ -27,11 +28,13 @@ void registerLandmarkNodes(graph::Registries& registries);
 void registerStandardMeasureNodes(graph::Registries& registries);
 /// cass.extract.
 void registerCassNodes(graph::Registries& registries);
-/// fastmarch.solve, fastmarch.paths, rsg.build, rsg.clean, rsg.label.
+/// fastmarch.solve, fastmarch.paths.
 void registerFastMarchingNodes(graph::Registries& registries);
+/// rsg.build, rsg.clean, rsg.label.
+void registerRsgNodes(graph::Registries& registries);
 /// lines.vesselness.
 void registerLinesNodes(graph::Registries& registries);
-/// stats.* nodes, io.read_table and the `soma stats` command (when nodes/stats is built).
+/// stats.* nodes and the `soma stats` command.
 void registerStatsNodes(graph::Registries& registries);
 /// The `soma validate` command (needs nodes/stats).
 void registerValidateCommand(graph::Registries& registries);

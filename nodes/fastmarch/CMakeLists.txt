@@ -1,2 +1,2 @@
-# fastmarch.* and rsg.*: arrival times and minimal paths; radial symmetry graphs.
-soma_node_family(fastmarch SOURCES fastmarch_nodes.cpp rsg_label.cpp LINK soma_vdb)
+# fastmarch.*: arrival times under a speed map and minimal paths to targets.
+soma_node_family(fastmarch SOURCES fastmarch_nodes.cpp LINK soma_vdb)

@@ -1,6 +1,8 @@
-// io.read_mesh and io.write_mesh: meshes in and out of the graph.
+// io.read_mesh and io.write_mesh: meshes in and out of the graph; io.read_table: CSV files into it,
+// so a study pipeline can start from spreadsheets.
 #include "nodes/register.h"
 #include "nodes/values/mesh_value.h"
+#include "nodes/values/table_value.h"
 
 #include "graph/atomic_file.h"
 #include "io/mesh_io.h"
@@ -55,11 +57,26 @@ void declareWriteMesh(NodeBuilder& b) {
     b.text("path", "mesh.ply").doc("output file, relative to the pipeline's folder; the extension picks the format");
 }
 
+void declareReadTable(NodeBuilder& b) {
+    b.doc("Reads a CSV table (header `name [unit]`; numbers, or text where a column holds any); missing: empty, NA, NaN.")
+        .version(1)
+        .compute([](ComputeContext& ctx) {
+            try {
+                ctx.setOutput("table", std::make_shared<TableValue>(readTableCsv(ctx.path("path"))));
+            } catch (const graph::ValueLoadError& e) {
+                throw graph::NodeError(e.what());
+            }
+        });
+    b.output("table", "Table").doc("the table, columns in file order");
+    b.path("path").doc("CSV file to read; its content enters the cache key");
+}
+
 } // namespace
 
 void registerIoNodes(graph::Registries& r) {
     r.nodes.add("io.read_mesh", declareReadMesh);
     r.nodes.add("io.write_mesh", declareWriteMesh);
+    r.nodes.add("io.read_table", declareReadTable);
 }
 
 } // namespace soma::nodes

@@ -1,5 +1,4 @@
-// stats.reliability, stats.agreement, stats.correlate: validation statistics on Table values;
-// io.read_table: CSV files into the graph, so a study pipeline can start from spreadsheets.
+// stats.reliability, stats.agreement, stats.correlate: validation statistics on Table values.
 #include "nodes/register.h"
 #include "nodes/stats/stats_analyses.h"
 #include "nodes/stats/stats_command.h"
@@ -183,24 +182,9 @@ void declareCorrelate(NodeBuilder& b) {
     b.choice("method", "pearson", {"pearson", "spearman"}).doc("correlation coefficient");
 }
 
-void declareReadTable(NodeBuilder& b) {
-    b.doc("Reads a CSV table (header `name [unit]`; numbers, or text where a column holds any); missing: empty, NA, NaN.")
-        .version(1)
-        .compute([](ComputeContext& ctx) {
-            try {
-                ctx.setOutput("table", std::make_shared<TableValue>(readTableCsv(ctx.path("path"))));
-            } catch (const graph::ValueLoadError& e) {
-                throw graph::NodeError(e.what());
-            }
-        });
-    b.output("table", "Table").doc("the table, columns in file order");
-    b.path("path").doc("CSV file to read; its content enters the cache key");
-}
-
 } // namespace
 
 void registerStatsNodes(graph::Registries& r) {
-    r.nodes.add("io.read_table", declareReadTable);
     r.nodes.add("stats.reliability", declareReliability);
     r.nodes.add("stats.agreement", declareAgreement);
     r.nodes.add("stats.correlate", declareCorrelate);

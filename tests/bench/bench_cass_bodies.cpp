@@ -62,6 +62,7 @@ graph::Registries& registries() {
         nodes::registerValueTypes(reg);
         nodes::registerCassNodes(reg);
         nodes::registerFastMarchingNodes(reg);
+        nodes::registerRsgNodes(reg);
         nodes::registerLinesNodes(reg);
         return reg;
     }();

@@ -23,7 +23,7 @@ namespace fs = std::filesystem;
 namespace {
 
 struct CassNodes : test::NodeTest {
-    CassNodes() : NodeTest("soma_cass_", {nodes::registerCassNodes, nodes::registerFastMarchingNodes, nodes::registerLinesNodes}) {}
+    CassNodes() : NodeTest("soma_cass_", {nodes::registerCassNodes, nodes::registerFastMarchingNodes, nodes::registerRsgNodes, nodes::registerLinesNodes}) {}
 
     std::map<std::string, graph::ValuePtr> run(const std::string& type, std::map<std::string, graph::ValuePtr> inputs,
                                                const std::map<std::string, graph::ParamValue>& set = {}) {

@@ -2,7 +2,7 @@
 // correspondence, and label transfer between two posed copies of an analytic shape.
 #include "graph/registry.h"
 #include "hw/phantoms.h"
-#include "nodes/fastmarch/rsg_label.h"
+#include "nodes/rsg/rsg_label.h"
 #include "nodes/register.h"
 #include "nodes/values/graph_value.h"
 #include "nodes/values/grid_stack_value.h"
@@ -134,6 +134,7 @@ struct LabelNodes : ::testing::Test {
         nodes::registerValueTypes(registries);
         nodes::registerCassNodes(registries);
         nodes::registerFastMarchingNodes(registries);
+        nodes::registerRsgNodes(registries);
     }
     std::map<std::string, graph::ValuePtr> run(const std::string& type, std::map<std::string, graph::ValuePtr> inputs) {
         const graph::NodeType* node = registries.nodes.find(type);

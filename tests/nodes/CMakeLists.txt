@@ -18,6 +18,7 @@ set(_family_registrations
   "lines|lines.|soma::nodes::registerLinesNodes(r)"
   "measure|measure.|soma::nodes::registerMeasureNodes(r), soma::nodes::registerStandardMeasureNodes(r), soma::nodes::registerValidateCommand(r)"
   "remesh|remesh.|soma::nodes::registerRemeshNodes(r)"
+  "rsg|rsg.|soma::nodes::registerRsgNodes(r)"
   "segment|segment.|soma::nodes::registerSegmentNodes(r)"
   "stats|stats.|soma::nodes::registerStatsNodes(r)"
   "vdb|vdb.|soma::nodes::registerVdbNodes(r)")

@@ -1,6 +1,7 @@
 // One node family's registration, linked with that family's library alone (tests/nodes/CMakeLists.txt):
 // it links only if the family's CMakeLists.txt names every family and library its nodes use. Run, it
-// checks that the family registered node types or commands under its own prefix.
+// checks that the family registered something, and node types under its own prefix only (the
+// prefix of a node type names its folder).
 #include "nodes/register.h"
 
 #include "graph/registry.h"
@@ -17,5 +18,5 @@ int main() {
         (type->name.rfind(prefix, 0) == 0 ? own : other) += 1;
     std::cout << own << " node types named " << prefix << "*, " << other << " others, " << registries.commands.size()
               << " commands\n";
-    return own + registries.commands.size() > 0 ? 0 : 1;
+    return own + registries.commands.size() > 0 && other == 0 ? 0 : 1;
 }

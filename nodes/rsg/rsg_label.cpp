@@ -1,4 +1,4 @@
-#include "nodes/fastmarch/rsg_label.h"
+#include "nodes/rsg/rsg_label.h"
 
 #include <fmt/format.h>
 
