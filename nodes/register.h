@@ -1,10 +1,17 @@
 #pragma once
 /// \file register.h
-/// \brief Registers every value type, node type and file inspector with the engine.
+/// \brief Registers every value type, node type and file inspector with the engine; each node
+/// family's declarations include it for their registration function and the builder's names.
 
+#include "graph/node.h"
 #include "graph/registry.h"
 
 namespace soma::nodes {
+
+// What every node declaration uses (graph/node.h).
+using graph::ComputeContext;
+using graph::NodeBuilder;
+using graph::NodeError;
 
 void registerAll(graph::Registries& registries);
 

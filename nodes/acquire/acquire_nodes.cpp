@@ -21,10 +21,6 @@
 
 namespace soma::nodes {
 
-using graph::ComputeContext;
-using graph::NodeBuilder;
-using graph::NodeError;
-
 namespace {
 
 /// Everything acquire.virtual and `soma scan` need, with the node's defaults.

@@ -6,8 +6,6 @@
 
 namespace soma::nodes {
 
-using graph::ComputeContext;
-
 namespace {
 
 void declarePhantom(graph::NodeBuilder& b) {

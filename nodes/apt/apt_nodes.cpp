@@ -14,10 +14,6 @@
 
 namespace soma::nodes {
 
-using graph::ComputeContext;
-using graph::NodeBuilder;
-using graph::NodeError;
-
 namespace {
 
 vdb::ProjectionSide sideParam(const ComputeContext& ctx) {

@@ -9,10 +9,6 @@
 
 namespace soma::nodes {
 
-using graph::ComputeContext;
-using graph::NodeBuilder;
-using graph::NodeError;
-
 SalientPoints cassToPoints(const std::vector<cass::CassPoint>& cass) {
     SalientPoints out;
     std::vector<double> cols[8];

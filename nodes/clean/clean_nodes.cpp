@@ -8,10 +8,6 @@
 
 namespace soma::nodes {
 
-using graph::ComputeContext;
-using graph::NodeBuilder;
-using graph::NodeError;
-
 namespace {
 
 clean::CleanOptions cleanOptions(const graph::Params& p) {

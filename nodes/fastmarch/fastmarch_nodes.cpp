@@ -16,9 +16,6 @@
 
 namespace soma::nodes {
 
-using graph::ComputeContext;
-using graph::NodeBuilder;
-using graph::NodeError;
 using openvdb::Vec3d;
 
 namespace {

@@ -11,9 +11,6 @@
 
 namespace soma::nodes {
 
-using graph::ComputeContext;
-using graph::NodeBuilder;
-
 namespace {
 
 void declareReadMesh(NodeBuilder& b) {

@@ -1,6 +1,5 @@
 // landmarks.markers, landmarks.label, landmarks.file: the graph side of nodes/landmarks.
-#include "graph/node.h"
-#include "graph/registry.h"
+#include "nodes/register.h"
 #include "nodes/landmarks/landmark_sets.h"
 #include "nodes/landmarks/marker_detection.h"
 #include "nodes/measure/standard_measures.h"
@@ -15,9 +14,6 @@
 namespace soma::nodes {
 namespace {
 
-using graph::ComputeContext;
-using graph::NodeBuilder;
-using graph::NodeError;
 
 /// A merged dot keeps a `_merged` suffix so that landmarks.label, which sees only names and
 /// positions, can refuse to name it.

@@ -12,10 +12,6 @@
 
 namespace soma::nodes {
 
-using graph::ComputeContext;
-using graph::NodeBuilder;
-using graph::NodeError;
-
 namespace {
 
 void declareVesselness(NodeBuilder& b) {

@@ -15,8 +15,6 @@
 
 namespace soma::nodes {
 
-using graph::ComputeContext;
-
 namespace {
 
 Table profileTable(const measure::TrunkProfile& profile) {

@@ -1,6 +1,5 @@
 // measure.standard: the thesis's Table 1 measurements from landmarks on a labelled mesh.
-#include "graph/node.h"
-#include "graph/registry.h"
+#include "nodes/register.h"
 #include "nodes/measure/plausibility.h"
 #include "nodes/measure/standard_measures.h"
 #include "nodes/values/document_value.h"
@@ -16,8 +15,6 @@
 namespace soma::nodes {
 namespace {
 
-using graph::ComputeContext;
-using graph::NodeBuilder;
 
 /// The definition named `id` in Table 1 or the surface lengths (static lists), or nullptr.
 const measure::Definition* findDefinition(const std::string& id) {

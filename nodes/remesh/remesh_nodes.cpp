@@ -8,10 +8,6 @@
 
 namespace soma::nodes {
 
-using graph::ComputeContext;
-using graph::NodeBuilder;
-using graph::NodeError;
-
 namespace {
 
 remesh::FinishOptions finishOptions(const graph::Params& p) {

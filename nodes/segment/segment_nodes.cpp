@@ -19,8 +19,6 @@
 
 namespace soma::nodes {
 
-using graph::ComputeContext;
-
 namespace {
 
 void declareMcfSkeleton(graph::NodeBuilder& b) {

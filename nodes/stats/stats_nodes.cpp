@@ -8,8 +8,6 @@
 
 namespace soma::nodes {
 
-using graph::ComputeContext;
-using graph::NodeBuilder;
 namespace sn = statsnodes;
 
 namespace {

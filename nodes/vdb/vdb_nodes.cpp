@@ -15,10 +15,6 @@
 
 namespace soma::nodes {
 
-using graph::ComputeContext;
-using graph::NodeBuilder;
-using graph::NodeError;
-
 namespace {
 
 void declareMeshToSdf(NodeBuilder& b) {
