@@ -28,8 +28,32 @@ function(soma_discover_tests target)
   endforeach()
 endfunction()
 
+# soma_test(TARGET SOURCES file... [LINK library...] [BINARY] [LONG ...] [SAMPLE ...] [PROPERTIES ...])
+# A GoogleTest program of one test folder: links LINK and GTest, finds the shared data
+# (SOMA_SHARED_DATA, SOMA_SHARED_DATA_DIR) and, with BINARY, the soma program (SOMA_BINARY) and
+# the shipped pipelines (SOMA_PIPELINES); tests get a 300 s timeout unless PROPERTIES say otherwise.
+function(soma_test target)
+  cmake_parse_arguments(arg "BINARY" "" "SOURCES;LINK;LONG;SAMPLE;PROPERTIES" ${ARGN})
+  add_executable(${target} ${arg_SOURCES})
+  target_link_libraries(${target} PRIVATE ${arg_LINK} GTest::gtest_main)
+  target_compile_definitions(${target} PRIVATE SOMA_SHARED_DATA="${SOMA_SHARED_DATA}"
+                             SOMA_SHARED_DATA_DIR="${SOMA_SHARED_DATA}")
+  if(arg_BINARY)
+    target_compile_definitions(${target} PRIVATE SOMA_BINARY="$<TARGET_FILE:soma>"
+                               SOMA_PIPELINES="${PROJECT_SOURCE_DIR}/pipelines" SOMA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    add_dependencies(${target} soma)
+  endif()
+  soma_use_pch(${target})
+  set(properties TIMEOUT 300)
+  if(arg_PROPERTIES)
+    set(properties ${arg_PROPERTIES})
+  endif()
+  soma_discover_tests(${target} LONG ${arg_LONG} SAMPLE ${arg_SAMPLE} PROPERTIES ${properties})
+endfunction()
+
+# One folder of tests per folder of the tree: tests/X tests X/, tests/nodes/F the node family nodes/F.
 set(SOMA_SKIP_SUITES "" CACHE STRING "test suites to leave out of this build (e.g. work in progress)")
-foreach(suite graph nodes io geometry stats apt hw clean segment landmarks cass)
+foreach(suite graph io geometry vdb hw nodes apps)
   if(NOT suite IN_LIST SOMA_SKIP_SUITES AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/CMakeLists.txt)
     add_subdirectory(${suite})
   endif()
@@ -38,10 +62,9 @@ if(SOMA_BENCH)
   add_subdirectory(bench)
 endif()
 
-# The suites and programs that include OpenVDB reuse the library's precompiled header.
-foreach(target apt_tests cass_tests clean_tests hw_tests hw_nodes_tests landmarks_tests validate_tests
-               nodes_tests segment_tests stats_node_tests bench_apt bench_pipeline bench_scan bench_remesh
-               bench_poisson_solve remesh_tool bench_fastmarch bench_filter bench_cass_bodies bench_geodesics)
+# The benchmark programs that include OpenVDB reuse the library's precompiled header.
+foreach(target bench_apt bench_pipeline bench_scan bench_remesh bench_poisson_solve remesh_tool bench_fastmarch
+               bench_filter bench_cass_bodies bench_geodesics)
   if(TARGET ${target})
     soma_use_pch(${target})
   endif()

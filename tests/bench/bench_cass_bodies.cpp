@@ -23,7 +23,7 @@
 // Usage: bench_cass_bodies [labels|labels-holes|labels-makehuman|labels-makehuman-scans|labels-scans|labels-cleaned-scans|repeatability|centerline|centerline-makehuman|all] [voxel_m, default 0.015]
 //        [CASS threshold for labels-makehuman, default 0.2]
 // Environment (centerline): LINES_MAP=mapt|jmapt, LINES_ANGLE (deg), LINES_THRESHOLD, NO_CGAL=1.
-#include "../segment/arm_bones.h"
+#include "tests/nodes/segment/arm_bones.h"
 
 #include "graph/registry.h"
 #include "hw/scanner/scanner.h"

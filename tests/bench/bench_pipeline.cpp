@@ -1,7 +1,7 @@
 // Cold versus warm runs of mesh -> level set -> mesh on a ~300k-triangle mesh, and the cost of
 // loading and keying a synthetic 1,000-node pipeline. Ratios are printed against the cold run
 // of the same process, since absolute times on a shared machine are noise.
-#include "../graph/test_nodes.h"
+#include "tests/graph/test_nodes.h"
 
 #include "graph/evaluator.h"
 #include "hw/phantoms.h"

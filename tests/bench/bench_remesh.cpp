@@ -1,7 +1,7 @@
 // clean.scan, remesh.poisson and remesh.vdb on one synthetic scan (MakeHuman body when
 // ../shared/data is present, else a 30 cm sphere), each as a ratio to a plain OpenVDB
 // mesh -> level set -> mesh round trip of the same truth at the same voxel, timed in this process.
-#include "../clean/synthetic_scan.h"
+#include "tests/nodes/clean/synthetic_scan.h"
 
 #include "hw/phantoms.h"
 #include "nodes/clean/scan_cleaning.h"

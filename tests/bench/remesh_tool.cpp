@@ -8,7 +8,7 @@
 //                                        is recomputed for any result as the nodes flag it (within
 //                                        support_distance, 4 mm, of the scan), so peers without the
 //                                        flag get the same measured/filled split as ours
-#include "../clean/synthetic_scan.h"
+#include "tests/nodes/clean/synthetic_scan.h"
 
 #include "io/mesh_io.h"
 #include "geometry/mesh_geometry.h"

@@ -1,3 +1,3 @@
-add_executable(graph_tests pipeline_errors_test.cpp evaluator_test.cpp)
+add_executable(graph_tests test_pipeline_errors.cpp test_evaluator.cpp)
 target_link_libraries(graph_tests PRIVATE soma_graph GTest::gtest_main)
 gtest_discover_tests(graph_tests DISCOVERY_TIMEOUT 60)

@@ -3,7 +3,7 @@
 #include "hw/scanner/scanner.h"
 #include "hw/subjects/ansur.h"
 #include "hw/subjects/body.h"
-#include "hw_test_util.h"
+#include "tests/hw/hw_test_util.h"
 
 #include <gtest/gtest.h>
 

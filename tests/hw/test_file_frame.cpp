@@ -1,6 +1,6 @@
 // acquire.file's default units and up axis: virtual scans (open, with the floor patch the
 // scanner sees around the feet) written in every axis and unit are read back as they were.
-#include "../io/io_test_util.h"
+#include "tests/io/io_test_util.h"
 #include "hw/scanner/scan_export.h"
 #include "hw/scanner/scanner.h"
 #include "hw/subjects/body.h"

@@ -6,7 +6,7 @@
 #include "hw/subjects/mesh_subjects.h"
 #include "geometry/proximity.h"
 
-#include "hw_test_util.h"
+#include "tests/hw/hw_test_util.h"
 
 #include <gtest/gtest.h>
 

@@ -3,7 +3,7 @@
 #include "hw/subjects/body.h"
 #include "hw/subjects/mesh_subjects.h"
 
-#include "hw_test_util.h"
+#include "tests/hw/hw_test_util.h"
 
 #include <gtest/gtest.h>
 

@@ -3,7 +3,7 @@
 // in decimetres and SMPL's man y up in metres (test_shared_data.cpp checks both).
 
 #include "io/body_frame.h"
-#include "io_test_util.h"
+#include "tests/io/io_test_util.h"
 
 #include <spdlog/fmt/fmt.h>
 

@@ -1,6 +1,6 @@
 // Errors common to every format: missing, empty and unknown files, non-finite handling, writers.
 
-#include "io_test_util.h"
+#include "tests/io/io_test_util.h"
 
 #include <spdlog/sinks/ostream_sink.h>
 #include <spdlog/spdlog.h>

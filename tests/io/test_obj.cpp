@@ -1,6 +1,6 @@
 // OBJ: corner forms, relative indices, polygons, groups, and errors with line numbers.
 
-#include "io_test_util.h"
+#include "tests/io/io_test_util.h"
 
 namespace soma::io::test {
 namespace {

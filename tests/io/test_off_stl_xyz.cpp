@@ -1,6 +1,6 @@
 // OFF (plain, COFF, NOFF), STL (ASCII, binary, welding) and XYZ point clouds.
 
-#include "io_test_util.h"
+#include "tests/io/io_test_util.h"
 
 #include <cmath>
 #include <cstring>

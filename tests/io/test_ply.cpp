@@ -1,6 +1,6 @@
 // PLY: ASCII and binary of both endians, attributes, polygons, unknown elements, round trips.
 
-#include "io_test_util.h"
+#include "tests/io/io_test_util.h"
 
 #include <cstring>
 #include <iterator>

@@ -1,7 +1,7 @@
 // Real body meshes from ../shared/data (MakeHuman, SMPL). Skipped with a message when the
 // shared data are absent, as in a user's fresh clone.
 
-#include "io_test_util.h"
+#include "tests/io/io_test_util.h"
 
 #include <algorithm>
 #include <map>

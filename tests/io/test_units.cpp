@@ -1,6 +1,6 @@
 // Units, up axis and the body-extent check.
 
-#include "io_test_util.h"
+#include "tests/io/io_test_util.h"
 
 namespace soma::io::test {
 namespace {

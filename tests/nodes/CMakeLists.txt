@@ -1,8 +1,7 @@
-add_executable(nodes_tests vdb_nodes_test.cpp cli_test.cpp)
-target_link_libraries(nodes_tests PRIVATE soma_nodes GTest::gtest_main)
-target_compile_definitions(nodes_tests PRIVATE SOMA_BINARY="$<TARGET_FILE:soma>" SOMA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(nodes_tests soma)
-gtest_discover_tests(nodes_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+# One folder of tests per node family (nodes/F is tested in tests/nodes/F).
+foreach(family acquire apt cass clean landmarks lines measure remesh rsg segment stats vdb)
+  add_subdirectory(${family})
+endforeach()
 
 # Each node family links only what its CMakeLists.txt names (cmake/SomaNodeFamily.cmake): one
 # program per family calls the family's registration, which pulls in every node it declares, and
