@@ -36,22 +36,27 @@ double distance(const TriMesh& m, VH a, VH b) { return (m.point(a) - m.point(b))
 double loopSpan(const TriMesh& m, const std::vector<VH>& loop) {
     constexpr std::size_t kExact = 2048;
     std::vector<VH> sample;
-    if (loop.size() <= kExact) sample = loop;
+    if (loop.size() <= kExact)
+        sample = loop;
     else
         for (std::size_t i = 0; i < kExact; ++i) sample.push_back(loop[i * loop.size() / kExact]);
     double best = 0;
     for (std::size_t i = 0; i < sample.size(); ++i)
-        for (std::size_t j = i + 1; j < sample.size(); ++j) best = std::max(best, (m.point(sample[i]) - m.point(sample[j])).sqrnorm());
+        for (std::size_t j = i + 1; j < sample.size(); ++j)
+            best = std::max(best, (m.point(sample[i]) - m.point(sample[j])).sqrnorm());
     return std::sqrt(best);
 }
 
 /// Adds the modules of `options` to `decimater` and collapses to the target.
-template <class Decimater> void runDecimater(Decimater& decimater, const DecimateOptions& options) {
+template <class Decimater>
+void runDecimater(Decimater& decimater, const DecimateOptions& options) {
     typename OpenMesh::Decimater::ModQuadricT<TriMesh>::Handle quadric;
     decimater.add(quadric);
     // ModQuadricT's error is the squared distance to the original planes (m^2).
-    if (options.maxError > 0) decimater.module(quadric).set_max_err(options.maxError * options.maxError, false);
-    else decimater.module(quadric).unset_max_err();
+    if (options.maxError > 0)
+        decimater.module(quadric).set_max_err(options.maxError * options.maxError, false);
+    else
+        decimater.module(quadric).unset_max_err();
     typename OpenMesh::Decimater::ModNormalFlippingT<TriMesh>::Handle normals;
     if (options.maxNormalDeviation > 0) {
         decimater.add(normals);
@@ -82,8 +87,8 @@ struct HalfEdgeMesh::Impl {
             const io::Triangle& tri = in.triangles[t];
             for (std::uint32_t v : tri)
                 if (v >= in.vertexCount())
-                    throw std::invalid_argument("triangle " + std::to_string(t) + " uses vertex " + std::to_string(v) + " of " +
-                                                std::to_string(in.vertexCount()));
+                    throw std::invalid_argument("triangle " + std::to_string(t) + " uses vertex " + std::to_string(v) +
+                                                " of " + std::to_string(in.vertexCount()));
             if (tri[0] == tri[1] || tri[1] == tri[2] || tri[2] == tri[0]) {
                 degenerate.push_back(t);
                 continue;
@@ -99,7 +104,8 @@ struct HalfEdgeMesh::Impl {
     /// Whether h's edge is a boundary edge of the input too (always, when nothing was refused).
     bool inputBoundary(TriMesh::HalfedgeHandle h) const {
         if (refused.empty()) return true;
-        auto it = inputUses.find(edgeKey(std::uint32_t(mesh.from_vertex_handle(h).idx()), std::uint32_t(mesh.to_vertex_handle(h).idx())));
+        auto it = inputUses.find(
+            edgeKey(std::uint32_t(mesh.from_vertex_handle(h).idx()), std::uint32_t(mesh.to_vertex_handle(h).idx())));
         return it != inputUses.end() && it->second == 1;
     }
 
@@ -145,13 +151,15 @@ std::vector<BoundaryLoop> HalfEdgeMesh::boundaryLoops() const {
         for (VH v : walk) loop.vertices.push_back(std::uint32_t(v.idx()));
         loops.push_back(std::move(loop));
     }
-    std::sort(loops.begin(), loops.end(), [](const BoundaryLoop& a, const BoundaryLoop& b) { return a.perimeter > b.perimeter; });
+    std::sort(loops.begin(), loops.end(),
+              [](const BoundaryLoop& a, const BoundaryLoop& b) { return a.perimeter > b.perimeter; });
     return loops;
 }
 
 std::vector<std::uint32_t> HalfEdgeMesh::oneRing(std::uint32_t v) const {
     const TriMesh& m = impl_->mesh;
-    if (v >= m.n_vertices()) throw std::out_of_range("vertex " + std::to_string(v) + " of " + std::to_string(m.n_vertices()));
+    if (v >= m.n_vertices())
+        throw std::out_of_range("vertex " + std::to_string(v) + " of " + std::to_string(m.n_vertices()));
     std::vector<std::uint32_t> ring;
     for (VH n : m.vv_range(VH(int(v)))) ring.push_back(std::uint32_t(n.idx()));
     return ring;

@@ -71,6 +71,7 @@ public:
     const std::vector<std::uint32_t>& degenerateTriangles() const;
 
     struct Impl;
+
 private:
     std::unique_ptr<Impl> impl_;
 };

@@ -19,7 +19,8 @@ namespace soma::geometry {
 /// \tparam P a 2D point with p[0] and p[1] (std::array<double, 2>, Eigen::Vector2d)
 /// \param points the points, in any unit; duplicates are allowed
 /// \return indices into `points`; empty for no points
-template <class P> std::vector<std::size_t> convexHullIndices(const std::vector<P>& points) {
+template <class P>
+std::vector<std::size_t> convexHullIndices(const std::vector<P>& points) {
     std::vector<std::size_t> order(points.size());
     std::iota(order.begin(), order.end(), std::size_t{0});
     std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
@@ -46,7 +47,8 @@ template <class P> std::vector<std::size_t> convexHullIndices(const std::vector<
 
 /// \brief The hull's corners themselves, in the order of convexHullIndices.
 /// \param points the points, in any unit
-template <class P> std::vector<P> convexHull(const std::vector<P>& points) {
+template <class P>
+std::vector<P> convexHull(const std::vector<P>& points) {
     std::vector<P> hull;
     for (std::size_t i : convexHullIndices(points)) hull.push_back(points[i]);
     return hull;
@@ -55,7 +57,8 @@ template <class P> std::vector<P> convexHull(const std::vector<P>& points) {
 /// \brief Length of the closed hull (a tape's length around the points).
 /// \param points the points, in any unit (metres for a section's outline)
 /// \return the perimeter in the points' unit; 0 for fewer than three points
-template <class P> double convexHullPerimeter(const std::vector<P>& points) {
+template <class P>
+double convexHullPerimeter(const std::vector<P>& points) {
     if (points.size() < 3) return 0;
     const std::vector<std::size_t> hull = convexHullIndices(points);
     double length = 0;

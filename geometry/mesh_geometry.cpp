@@ -10,7 +10,9 @@ namespace soma::geometry {
 
 namespace {
 
-std::array<double, 3> sub(const io::Vec3f& a, const io::Vec3f& b) { return {double(a[0]) - b[0], double(a[1]) - b[1], double(a[2]) - b[2]}; }
+std::array<double, 3> sub(const io::Vec3f& a, const io::Vec3f& b) {
+    return {double(a[0]) - b[0], double(a[1]) - b[1], double(a[2]) - b[2]};
+}
 
 std::array<double, 3> cross(const std::array<double, 3>& u, const std::array<double, 3>& v) {
     return {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
@@ -49,7 +51,8 @@ std::vector<io::Vec3f> vertexNormals(const io::Mesh& mesh) {
     std::vector<std::array<double, 3>> sum(mesh.vertexCount(), {0, 0, 0});
     for (const io::Triangle& t : mesh.triangles) {
         // The cross product's length is twice the area: area weighting for free.
-        std::array<double, 3> n = cross(sub(mesh.positions[t[1]], mesh.positions[t[0]]), sub(mesh.positions[t[2]], mesh.positions[t[0]]));
+        std::array<double, 3> n =
+            cross(sub(mesh.positions[t[1]], mesh.positions[t[0]]), sub(mesh.positions[t[2]], mesh.positions[t[0]]));
         for (std::uint32_t v : t)
             for (int k = 0; k < 3; ++k) sum[v][k] += n[k];
     }
@@ -150,10 +153,22 @@ std::uint32_t duplicateVertex(io::Mesh& mesh, std::uint32_t v) {
     // Copies first: push_back may reallocate the array the reference points into.
     const io::Vec3f position = mesh.positions[v];
     mesh.positions.push_back(position);
-    if (!mesh.normals.empty()) { const io::Vec3f n = mesh.normals[v]; mesh.normals.push_back(n); }
-    if (!mesh.gray.empty()) { const float g = mesh.gray[v]; mesh.gray.push_back(g); }
-    if (!mesh.labels.empty()) { const std::int32_t l = mesh.labels[v]; mesh.labels.push_back(l); }
-    for (auto& [name, values] : mesh.scalars) { const float x = values[v]; values.push_back(x); }
+    if (!mesh.normals.empty()) {
+        const io::Vec3f n = mesh.normals[v];
+        mesh.normals.push_back(n);
+    }
+    if (!mesh.gray.empty()) {
+        const float g = mesh.gray[v];
+        mesh.gray.push_back(g);
+    }
+    if (!mesh.labels.empty()) {
+        const std::int32_t l = mesh.labels[v];
+        mesh.labels.push_back(l);
+    }
+    for (auto& [name, values] : mesh.scalars) {
+        const float x = values[v];
+        values.push_back(x);
+    }
     return static_cast<std::uint32_t>(mesh.positions.size() - 1);
 }
 

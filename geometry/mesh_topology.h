@@ -26,7 +26,8 @@ inline std::uint64_t edgeKey(std::uint32_t a, std::uint32_t b) {
 /// \brief The key of edge i (from corner i to corner i + 1) of triangle t.
 /// \param t a triangle: t[0], t[1], t[2] are vertex indices (io::Triangle, openvdb::Vec3I)
 /// \param i the edge, 0, 1 or 2 (edge 2 runs from corner 2 to corner 0)
-template <class Tri> std::uint64_t triangleEdgeKey(const Tri& t, int i) {
+template <class Tri>
+std::uint64_t triangleEdgeKey(const Tri& t, int i) {
     return edgeKey(static_cast<std::uint32_t>(t[i]), static_cast<std::uint32_t>(t[(i + 1) % 3]));
 }
 
@@ -39,7 +40,8 @@ using EdgeUses = std::unordered_map<std::uint64_t, int>;
 /// elsewhere) and are left out: counting (a, a) or (a, b) twice would fake manifold edges.
 /// \param triangles the triangle list (indices are not checked against any vertex count)
 /// \return edgeKey -> use count, for every edge used at least once
-template <class Tri> EdgeUses countEdgeUses(const std::vector<Tri>& triangles) {
+template <class Tri>
+EdgeUses countEdgeUses(const std::vector<Tri>& triangles) {
     EdgeUses uses;
     uses.reserve(triangles.size() * 2);
     for (const Tri& t : triangles) {

@@ -41,9 +41,13 @@ private:
         const std::vector<io::Vec3f>* points;
         std::size_t kdtree_get_point_count() const { return points->size(); }
         float kdtree_get_pt(std::size_t i, std::size_t dim) const { return (*points)[i][dim]; }
-        template <class Box> bool kdtree_get_bbox(Box&) const { return false; }
+        template <class Box>
+        bool kdtree_get_bbox(Box&) const {
+            return false;
+        }
     };
-    using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, Cloud>, Cloud, 3, std::uint32_t>;
+    using Tree =
+        nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, Cloud>, Cloud, 3, std::uint32_t>;
     Cloud cloud_;
     std::unique_ptr<Tree> tree_;
 };

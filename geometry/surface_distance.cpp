@@ -58,7 +58,8 @@ SurfacePoint SurfaceDistance::nearest(const io::Vec3f& query, const std::functio
 
 std::vector<double> SurfaceDistance::distances(const std::vector<io::Vec3f>& points) const {
     std::vector<double> out(points.size());
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 1024), [&](const tbb::blocked_range<std::size_t>& r) {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 1024),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
         for (std::size_t i = r.begin(); i != r.end(); ++i) out[i] = distance(points[i]);
     });
     return out;

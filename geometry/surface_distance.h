@@ -14,7 +14,7 @@
 namespace soma::geometry {
 
 struct SurfacePoint {
-    double distance = 0;              ///< m; +inf when nothing qualified
+    double distance = 0;                 ///< m; +inf when nothing qualified
     std::uint32_t triangle = UINT32_MAX; ///< UINT32_MAX for a point cloud
     std::uint32_t vertex = UINT32_MAX;   ///< nearest vertex
 };

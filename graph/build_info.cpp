@@ -15,8 +15,9 @@ BuildInfo engineBuildInfo() {
         {"oneTBB", TBB_VERSION_STRING},
         {"yaml-cpp", SOMA_YAML_CPP},
         {"CLI11", CLI11_VERSION},
-        {"nlohmann-json", std::to_string(NLOHMANN_JSON_VERSION_MAJOR) + "." + std::to_string(NLOHMANN_JSON_VERSION_MINOR) +
-                              "." + std::to_string(NLOHMANN_JSON_VERSION_PATCH)},
+        {"nlohmann-json", std::to_string(NLOHMANN_JSON_VERSION_MAJOR) + "." +
+                              std::to_string(NLOHMANN_JSON_VERSION_MINOR) + "." +
+                              std::to_string(NLOHMANN_JSON_VERSION_PATCH)},
         {"xxHash", std::to_string(XXH_VERSION_MAJOR) + "." + std::to_string(XXH_VERSION_MINOR) + "." +
                        std::to_string(XXH_VERSION_RELEASE)},
     };
@@ -24,8 +25,8 @@ BuildInfo engineBuildInfo() {
 }
 
 std::string versionText(const BuildInfo& info) {
-    std::string text = "soma " + info.version + "\ncommit " + info.commit + "\nbuild " + info.buildType + ", " + info.compiler +
-                       "\nlibraries:";
+    std::string text = "soma " + info.version + "\ncommit " + info.commit + "\nbuild " + info.buildType + ", " +
+                       info.compiler + "\nlibraries:";
     for (const auto& [name, version] : info.libraries) text += " " + name + " " + version + ",";
     text.back() = '\n';
     return text;

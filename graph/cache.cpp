@@ -34,7 +34,8 @@ std::optional<json> readJson(const fs::path& file) {
 std::uintmax_t folderBytes(const fs::path& dir) {
     std::uintmax_t total = 0;
     std::error_code ec;
-    for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::recursive_directory_iterator(); it.increment(ec))
+    for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::recursive_directory_iterator();
+         it.increment(ec))
         if (it->is_regular_file(ec)) total += it->file_size(ec);
     return total;
 }
@@ -102,8 +103,8 @@ DiskCache::Loaded DiskCache::load(const Hash128& key, const ValueType& type) con
             std::uintmax_t size = fs::file_size(path, ec);
             if (ec) return damaged(file.at("name").get<std::string>() + " is missing");
             if (size != file.at("size").get<std::uintmax_t>())
-                return damaged(file.at("name").get<std::string>() + " has " + std::to_string(size) + " bytes, manifest says " +
-                               std::to_string(file.at("size").get<std::uintmax_t>()));
+                return damaged(file.at("name").get<std::string>() + " has " + std::to_string(size) +
+                               " bytes, manifest says " + std::to_string(file.at("size").get<std::uintmax_t>()));
             if (hashFile(path).hex() != file.at("hash").get<std::string>())
                 return damaged(file.at("name").get<std::string>() + " does not match its checksum");
         }
@@ -129,7 +130,8 @@ void DiskCache::store(const Hash128& key, const Value& value, const ValueType& t
         json files = json::array();
         for (const std::string& name : names) {
             syncToDisk(temp / name);
-            files.push_back({{"name", name}, {"size", fs::file_size(temp / name)}, {"hash", hashFile(temp / name).hex()}});
+            files.push_back(
+                {{"name", name}, {"size", fs::file_size(temp / name)}, {"hash", hashFile(temp / name).hex()}});
         }
         faultInjectionPause();
         manifest["format"] = kEntryFormat;
@@ -141,8 +143,10 @@ void DiskCache::store(const Hash128& key, const Value& value, const ValueType& t
         fs::create_directories(final.parent_path());
         std::error_code ec;
         fs::rename(temp, final, ec); // fails when another process published the same key first
-        if (ec) fs::remove_all(temp, ec);
-        else syncToDisk(final.parent_path());
+        if (ec)
+            fs::remove_all(temp, ec);
+        else
+            syncToDisk(final.parent_path());
     } catch (...) {
         std::error_code ec;
         fs::remove_all(temp, ec);
@@ -157,8 +161,10 @@ std::vector<json> DiskCache::list() const {
         for (auto& entry : fs::directory_iterator(shard.path(), ec)) {
             json manifest = readJson(entry.path() / kManifest).value_or(json{{"key", "?"}, {"damaged", true}});
             manifest["bytes"] = folderBytes(entry.path());
-            manifest["last_used"] = static_cast<std::int64_t>(std::chrono::duration_cast<std::chrono::seconds>(
-                fs::last_write_time(entry.path() / kManifest, ec).time_since_epoch()).count());
+            manifest["last_used"] =
+                static_cast<std::int64_t>(std::chrono::duration_cast<std::chrono::seconds>(
+                                              fs::last_write_time(entry.path() / kManifest, ec).time_since_epoch())
+                                              .count());
             entries.push_back(std::move(manifest));
         }
     return entries;
@@ -183,7 +189,8 @@ DiskCache::GcReport DiskCache::gc(std::uintmax_t maxBytes) const {
     std::vector<Entry> entries;
     for (auto& shard : fs::directory_iterator(root_ / "objects", ec))
         for (auto& entry : fs::directory_iterator(shard.path(), ec))
-            entries.push_back({entry.path(), fs::last_write_time(entry.path() / kManifest, ec), folderBytes(entry.path())});
+            entries.push_back(
+                {entry.path(), fs::last_write_time(entry.path() / kManifest, ec), folderBytes(entry.path())});
     std::sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) { return a.used > b.used; });
     for (const Entry& e : entries) {
         if (report.keptBytes + e.bytes <= maxBytes) {

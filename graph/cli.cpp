@@ -61,7 +61,8 @@ std::string describeParam(const ParamDecl& p) {
         text << "}";
     }
     if (p.min || p.max)
-        text << " in [" << (p.min ? displayText(*p.min) : "-inf") << ", " << (p.max ? displayText(*p.max) : "inf") << "]";
+        text << " in [" << (p.min ? displayText(*p.min) : "-inf") << ", " << (p.max ? displayText(*p.max) : "inf")
+             << "]";
     return text.str();
 }
 
@@ -107,8 +108,8 @@ public:
         }
         if (e.kind == NodeEvent::Started && tty_) std::fprintf(stderr, "\r  %-20s running\033[K", e.node.c_str());
         if (e.kind == NodeEvent::Finished)
-            std::fprintf(stderr, "%s  %-20s %s in %.3f s\n", tty_ ? "\r\033[K" : "", e.node.c_str(), nodeStateName(e.state),
-                         e.seconds);
+            std::fprintf(stderr, "%s  %-20s %s in %.3f s\n", tty_ ? "\r\033[K" : "", e.node.c_str(),
+                         nodeStateName(e.state), e.seconds);
     }
     void message(const std::string& text) const {
         if (!quiet_ && !json_) std::cerr << text << "\n";
@@ -128,13 +129,17 @@ private:
     }
     static std::string durationText(double seconds) {
         char text[32];
-        if (seconds < 60) std::snprintf(text, sizeof text, "%.0f s", std::ceil(seconds));
-        else std::snprintf(text, sizeof text, "%d min %02d s", int(seconds) / 60, int(seconds) % 60);
+        if (seconds < 60)
+            std::snprintf(text, sizeof text, "%.0f s", std::ceil(seconds));
+        else
+            std::snprintf(text, sizeof text, "%d min %02d s", int(seconds) / 60, int(seconds) % 60);
         return text;
     }
     static const char* kindName(NodeEvent::Kind k) {
-        return k == NodeEvent::Started ? "started" : k == NodeEvent::Progress ? "progress"
-                                                 : k == NodeEvent::Finished ? "finished" : "warning";
+        return k == NodeEvent::Started    ? "started"
+               : k == NodeEvent::Progress ? "progress"
+               : k == NodeEvent::Finished ? "finished"
+                                          : "warning";
     }
     bool quiet_, json_, tty_;
 };
@@ -144,19 +149,21 @@ std::vector<PortRef> parseTargets(const Pipeline& pipeline, const std::vector<st
     std::vector<Diagnostic> problems;
     for (const std::string& text : texts) {
         std::size_t dot = text.find('.');
-        PortRef ref{text.substr(0, dot), dot == std::string::npos ? "" : text.substr(dot + 1), {"--target " + text, 0, 0}};
+        PortRef ref{
+            text.substr(0, dot), dot == std::string::npos ? "" : text.substr(dot + 1), {"--target " + text, 0, 0}};
         const NodeInstance* node = pipeline.find(ref.node);
         if (!node) {
             std::vector<std::string> ids;
             for (const NodeInstance& n : pipeline.nodes) ids.push_back(n.id);
             std::string near = nearestName(ref.node, ids);
-            problems.push_back({ref.where, "no node '" + ref.node + "'" + (near.empty() ? "" : " (did you mean '" + near + "'?)")});
-        }
-        else if (ref.port.empty() && !node->type->isSink())
+            problems.push_back(
+                {ref.where, "no node '" + ref.node + "'" + (near.empty() ? "" : " (did you mean '" + near + "'?)")});
+        } else if (ref.port.empty() && !node->type->isSink())
             for (const PortDecl& port : node->type->outputs) targets.push_back({ref.node, port.name, ref.where});
         else if (!ref.port.empty() && !node->type->output(ref.port))
             problems.push_back({ref.where, "node '" + ref.node + "' has no output '" + ref.port + "'"});
-        else targets.push_back(ref);
+        else
+            targets.push_back(ref);
     }
     if (!problems.empty()) throw PipelineError(problems);
     return targets;
@@ -189,19 +196,23 @@ std::map<std::string, std::string> writeResults(const RunResult& result, const R
 }
 
 // run.json: what made the folder's files (run_record.h).
-json runRecord(const std::string& id, const Pipeline& pipeline, const CommonOptions& common, const std::string& started) {
+json runRecord(const std::string& id, const Pipeline& pipeline, const CommonOptions& common,
+               const std::string& started) {
     json overrides = json::array();
     for (const Override& o : common.overrides()) overrides.push_back(o.key + "=" + o.value);
     return {{"id", id},
-            {"pipeline", {{"name", pipeline.name}, {"file", fs::absolute(pipeline.file).lexically_normal().string()},
-                          {"xxh3_128", hashFile(pipeline.file).hex()}}},
+            {"pipeline",
+             {{"name", pipeline.name},
+              {"file", fs::absolute(pipeline.file).lexically_normal().string()},
+              {"xxh3_128", hashFile(pipeline.file).hex()}}},
             {"overrides", overrides},
             {"started", started},
             {"outputs", json::object()}};
 }
 
 int commandRun(const Registries& registries, const CommonOptions& common, const std::string& file,
-               const std::vector<std::string>& targetTexts, int jobs, std::size_t memoryMb, const std::string& resultsDir) {
+               const std::vector<std::string>& targetTexts, int jobs, std::size_t memoryMb,
+               const std::string& resultsDir) {
     Pipeline pipeline = loadPipeline(file, registries.nodes, common.overrides());
     std::vector<PortRef> targets = parseTargets(pipeline, targetTexts);
     DiskCache disk(common.cache());
@@ -242,14 +253,18 @@ int commandRun(const Registries& registries, const CommonOptions& common, const 
     record.update({{"finished", utcNow()}, {"status", "ok"}, {"seconds", seconds}});
     writeRunRecord(dir, record);
     if (common.jsonLog) {
-        json summary = {{"pipeline", pipeline.name}, {"run", runId}, {"seconds", seconds}, {"results", json::array()},
+        json summary = {{"pipeline", pipeline.name},
+                        {"run", runId},
+                        {"seconds", seconds},
+                        {"results", json::array()},
                         {"nodes", json::object()}};
         for (const auto& [name, output] : written) summary["results"].push_back((dir / name).string());
         for (const auto& [id, report] : result.nodes)
             summary["nodes"][id] = {{"state", nodeStateName(report.state)}, {"seconds", report.seconds}};
         std::cout << summary.dump(1) << "\n";
     } else if (!common.quiet) {
-        std::printf("%s: %zu computed, %zu from cache, %.3f s\n", pipeline.name.c_str(), result.count(NodeState::Computed),
+        std::printf("%s: %zu computed, %zu from cache, %.3f s\n", pipeline.name.c_str(),
+                    result.count(NodeState::Computed),
                     result.count(NodeState::DiskHit) + result.count(NodeState::MemoryHit), seconds);
         // The measured values first: each output's declared summary fields, flags and reasons included.
         for (const auto& [output, value] : result.values) {
@@ -286,8 +301,12 @@ int commandGraph(const Registries& registries, const CommonOptions& common, cons
         std::cout << "digraph \"" << pipeline.name << "\" {\n  rankdir=LR;\n  node [shape=box, style=filled];\n";
         for (const NodeInstance& node : pipeline.nodes) {
             std::string state = cacheState(node, keys.at(node.id), disk);
-            std::cout << "  \"" << node.id << "\" [label=\"" << node.id << "\\n" << node.type->name << "\\n" << state
-                      << "\", fillcolor=\"" << (state == "cached" ? "palegreen" : state == "sink" ? "lightblue" : "khaki")
+            std::cout << "  \"" << node.id << "\" [label=\"" << node.id << "\\n"
+                      << node.type->name << "\\n"
+                      << state << "\", fillcolor=\""
+                      << (state == "cached" ? "palegreen"
+                          : state == "sink" ? "lightblue"
+                                            : "khaki")
                       << "\"];\n";
             for (const auto& [port, ref] : node.inputs)
                 std::cout << "  \"" << ref.node << "\" -> \"" << node.id << "\" [label=\"" << ref.port << " -> " << port
@@ -298,7 +317,8 @@ int commandGraph(const Registries& registries, const CommonOptions& common, cons
     }
     std::cout << pipeline.name << " (" << pipeline.file.string() << ")\n";
     for (const NodeInstance& node : pipeline.nodes) {
-        std::cout << "  " << node.id << "  " << node.type->name << "  [" << cacheState(node, keys.at(node.id), disk) << "]\n";
+        std::cout << "  " << node.id << "  " << node.type->name << "  [" << cacheState(node, keys.at(node.id), disk)
+                  << "]\n";
         for (const auto& [port, ref] : node.inputs) std::cout << "      " << port << " <- " << ref.str() << "\n";
     }
     return 0;
@@ -306,15 +326,17 @@ int commandGraph(const Registries& registries, const CommonOptions& common, cons
 
 void explainChanges(const json& now, const json& before, const Pipeline& pipeline, const DiskCache& disk,
                     const std::map<std::string, NodeKey>& keys) {
-    if (now["type"] != before["type"]) std::cout << "  type changed: " << before["type"] << " -> " << now["type"] << "\n";
+    if (now["type"] != before["type"])
+        std::cout << "  type changed: " << before["type"] << " -> " << now["type"] << "\n";
     if (now["version"] != before["version"])
         std::cout << "  algorithm version changed: " << before["version"] << " -> " << now["version"] << "\n";
     for (const char* group : {"params", "files"})
         for (const auto& [name, value] : now[group].items()) {
-            if (!before[group].contains(name)) std::cout << "  " << group << " '" << name << "' is new: " << value << "\n";
+            if (!before[group].contains(name))
+                std::cout << "  " << group << " '" << name << "' is new: " << value << "\n";
             else if (before[group][name] != value)
-                std::cout << "  " << (std::string(group) == "files" ? "content of file parameter '" : "parameter '") << name
-                          << "' changed: " << before[group][name] << " -> " << value << "\n";
+                std::cout << "  " << (std::string(group) == "files" ? "content of file parameter '" : "parameter '")
+                          << name << "' changed: " << before[group][name] << " -> " << value << "\n";
         }
     for (const auto& [port, input] : now["inputs"].items()) {
         if (before["inputs"].contains(port) && before["inputs"][port]["key"] == input["key"]) continue;
@@ -338,12 +360,12 @@ void explainResults(const fs::path& dir, const std::string& id, const NodeKey& k
         auto hash = key.outputs.find(ref.substr(id.size() + 1));
         bool current = hash != key.outputs.end() && hash->second.hex() == output.value("key", "");
         std::cout << "  result " << (dir / name).string() << ": run " << record.value("id", "?") << " ("
-                  << record.value("finished", "?") << "), " << (current ? "this key" : "another key: run again to update it")
-                  << "\n";
+                  << record.value("finished", "?") << "), "
+                  << (current ? "this key" : "another key: run again to update it") << "\n";
     }
     if (record.value("status", "") == "failed")
-        std::cout << "  the last run into " << dir.string() << " (" << record.value("id", "?") << ") failed: "
-                  << record.value("error", "") << "\n";
+        std::cout << "  the last run into " << dir.string() << " (" << record.value("id", "?")
+                  << ") failed: " << record.value("error", "") << "\n";
 }
 
 int commandExplain(const Registries& registries, const CommonOptions& common, const std::string& file,
@@ -361,11 +383,14 @@ int commandExplain(const Registries& registries, const CommonOptions& common, co
     json now = keyComponents(*node, key);
     std::cout << id << " (" << node->type->name << " v" << node->type->version << ")\n  key " << key.node.hex() << "\n";
     for (const auto& [name, value] : now["params"].items()) std::cout << "  param " << name << " = " << value << "\n";
-    for (const auto& [name, value] : now["files"].items()) std::cout << "  file " << name << " content " << value << "\n";
+    for (const auto& [name, value] : now["files"].items())
+        std::cout << "  file " << name << " content " << value << "\n";
     for (const auto& [port, input] : now["inputs"].items())
-        std::cout << "  input " << port << " <- " << input["from"].get<std::string>() << " " << input["key"].get<std::string>() << "\n";
+        std::cout << "  input " << port << " <- " << input["from"].get<std::string>() << " "
+                  << input["key"].get<std::string>() << "\n";
     for (const auto& [port, hash] : key.outputs)
-        std::cout << "  output " << port << " " << hash.hex() << (disk.contains(hash) ? " cached" : " not cached") << "\n";
+        std::cout << "  output " << port << " " << hash.hex() << (disk.contains(hash) ? " cached" : " not cached")
+                  << "\n";
     explainResults(fs::path(resultsDir) / pipeline.name, id, key);
     std::string state = cacheState(*node, key, disk);
     std::cout << "state: " << state << "\n";
@@ -376,7 +401,8 @@ int commandExplain(const Registries& registries, const CommonOptions& common, co
         return 0;
     }
     if ((*before)["key"] == now["key"]) {
-        std::cout << "  the key is unchanged since the last run, but its cache entry is gone (cleared, collected or damaged)\n";
+        std::cout << "  the key is unchanged since the last run, but its cache entry is gone (cleared, collected or "
+                     "damaged)\n";
         return 0;
     }
     std::cout << "  since the last run:\n";
@@ -398,9 +424,14 @@ std::uintmax_t parseBytes(const std::string& text) {
     std::size_t end = 0;
     double value = std::stod(text, &end);
     std::string suffix = text.substr(end);
-    std::uintmax_t scale = suffix.empty() || suffix == "B" ? 1 : suffix == "K" ? 1ull << 10 : suffix == "M" ? 1ull << 20
-                         : suffix == "G" ? 1ull << 30 : suffix == "T" ? 1ull << 40 : 0;
-    if (scale == 0 || value < 0) throw std::invalid_argument("size '" + text + "': expected a number with K, M, G or T");
+    std::uintmax_t scale = suffix.empty() || suffix == "B" ? 1
+                           : suffix == "K"                 ? 1ull << 10
+                           : suffix == "M"                 ? 1ull << 20
+                           : suffix == "G"                 ? 1ull << 30
+                           : suffix == "T"                 ? 1ull << 40
+                                                           : 0;
+    if (scale == 0 || value < 0)
+        throw std::invalid_argument("size '" + text + "': expected a number with K, M, G or T");
     return static_cast<std::uintmax_t>(value * static_cast<double>(scale));
 }
 
@@ -408,20 +439,20 @@ int commandCache(const CommonOptions& common, const std::string& action, const s
     DiskCache disk(common.cache());
     if (action == "ls") {
         std::vector<json> entries = disk.list();
-        std::sort(entries.begin(), entries.end(), [](const json& a, const json& b) {
-            return a.value("last_used", 0) > b.value("last_used", 0);
-        });
+        std::sort(entries.begin(), entries.end(),
+                  [](const json& a, const json& b) { return a.value("last_used", 0) > b.value("last_used", 0); });
         for (const json& e : entries)
-            std::printf("%s  %10s  %-12s %s.%s (%s v%d)\n", e.value("key", "?").c_str(), humanBytes(e.value("bytes", 0)).c_str(),
-                        e.value("value_type", "?").c_str(), e.value("node", "?").c_str(), e.value("port", "?").c_str(),
-                        e.value("type", "?").c_str(), e.value("version", 0));
+            std::printf("%s  %10s  %-12s %s.%s (%s v%d)\n", e.value("key", "?").c_str(),
+                        humanBytes(e.value("bytes", 0)).c_str(), e.value("value_type", "?").c_str(),
+                        e.value("node", "?").c_str(), e.value("port", "?").c_str(), e.value("type", "?").c_str(),
+                        e.value("version", 0));
         std::printf("%zu entries in %s\n", entries.size(), disk.root().c_str());
     } else if (action == "du") {
         std::printf("%s  %s\n", humanBytes(disk.diskUsage()).c_str(), disk.root().c_str());
     } else if (action == "gc") {
         DiskCache::GcReport r = disk.gc(parseBytes(maxSize));
-        std::printf("removed %zu entries and %zu abandoned writes, freed %s, kept %s\n", r.removedEntries, r.removedTemps,
-                    humanBytes(r.freedBytes).c_str(), humanBytes(r.keptBytes).c_str());
+        std::printf("removed %zu entries and %zu abandoned writes, freed %s, kept %s\n", r.removedEntries,
+                    r.removedTemps, humanBytes(r.freedBytes).c_str(), humanBytes(r.keptBytes).c_str());
     } else {
         disk.clear();
         std::printf("cleared %s\n", disk.root().c_str());
@@ -436,8 +467,9 @@ std::string madeBy(const fs::path& file) {
     std::ostringstream out;
     const json& output = (*record)["outputs"][file.filename().string()];
     out << "made by run " << record->value("id", "?") << " of " << (*record)["pipeline"].value("file", "?") << " ("
-        << record->value("status", "?") << ", " << record->value("started", "?") << " to " << record->value("finished", "?")
-        << "), output " << output.value("output", "?") << ", cache key " << output.value("key", "?");
+        << record->value("status", "?") << ", " << record->value("started", "?") << " to "
+        << record->value("finished", "?") << "), output " << output.value("output", "?") << ", cache key "
+        << output.value("key", "?");
     std::string overrides;
     const json given = record->value("overrides", json::array());
     for (const json& o : given) overrides += " --set " + o.get<std::string>();
@@ -475,7 +507,8 @@ std::string unexpectedArguments(CLI::App& app) {
     std::string text, name = command == &app ? "soma" : "soma " + command->get_name();
     std::vector<std::string> extras = app.remaining(true);
     // After an unknown option, its value takes a positional's place: the option is the mistake.
-    bool unknownOption = std::any_of(extras.begin(), extras.end(), [](const std::string& e) { return e.rfind("-", 0) == 0; });
+    bool unknownOption =
+        std::any_of(extras.begin(), extras.end(), [](const std::string& e) { return e.rfind("-", 0) == 0; });
     for (const std::string& extra : extras) {
         if (extra.rfind("-", 0) != 0) {
             if (!unknownOption) text += (text.empty() ? "" : "; ") + name + ": unexpected argument '" + extra + "'";
@@ -491,10 +524,12 @@ std::string unexpectedArguments(CLI::App& app) {
     return text + (known.empty() ? "" : "; its options: " + known) + " (`" + name + " --help` says more)";
 }
 
-int commandHelp(CLI::App& app, const Registries& registries, const std::string& topic, bool man, const std::string& version) {
+int commandHelp(CLI::App& app, const Registries& registries, const std::string& topic, bool man,
+                const std::string& version) {
     if (man) return std::cout << manPage(app, registries.nodes, version.substr(5, version.find('\n') - 5)), 0;
     if (topic.empty()) return std::cout << app.get_formatter()->make_help(&app, "soma", CLI::AppFormatMode::Normal), 0;
-    if (auto extra = registries.commands.find(topic); extra != registries.commands.end()) return extra->second.run({"--help"});
+    if (auto extra = registries.commands.find(topic); extra != registries.commands.end())
+        return extra->second.run({"--help"});
     std::vector<std::string> names;
     for (CLI::App* sub : visibleCommands(app)) {
         if (sub->get_name() == topic) return std::cout << sub->help(), 0;
@@ -517,7 +552,8 @@ void addCommon(CLI::App* app, CommonOptions& common, bool sets) {
 
 namespace {
 std::string cell(std::string text) {
-    for (std::size_t at = text.find('|'); at != std::string::npos; at = text.find('|', at + 2)) text.replace(at, 1, "\\|");
+    for (std::size_t at = text.find('|'); at != std::string::npos; at = text.find('|', at + 2))
+        text.replace(at, 1, "\\|");
     return text;
 }
 } // namespace
@@ -529,18 +565,21 @@ std::string nodeReferenceMarkdown(const NodeRegistry& nodes) {
     for (const NodeType* t : nodes.all()) {
         if (t->family() != family) out << "\n## " << (family = t->family()) << "\n";
         out << "\n### `" << t->name << "` (version " << t->version << ")\n\n" << t->doc << "\n";
-        if (!t->interface.empty()) out << "\nInterface: `" << t->interface << "` (swappable with types of the same interface).\n";
+        if (!t->interface.empty())
+            out << "\nInterface: `" << t->interface << "` (swappable with types of the same interface).\n";
         if (!t->inputs.empty() || !t->outputs.empty()) {
             out << "\n| port | direction | type | doc |\n|---|---|---|---|\n";
             for (const PortDecl& p : t->inputs)
-                out << "| `" << p.name << "` | in" << (p.optional ? " (optional)" : "") << " | " << p.type << " | " << p.doc << " |\n";
-            for (const PortDecl& p : t->outputs) out << "| `" << p.name << "` | out | " << p.type << " | " << p.doc << " |\n";
+                out << "| `" << p.name << "` | in" << (p.optional ? " (optional)" : "") << " | " << p.type << " | "
+                    << p.doc << " |\n";
+            for (const PortDecl& p : t->outputs)
+                out << "| `" << p.name << "` | out | " << p.type << " | " << p.doc << " |\n";
         }
         if (!t->params.empty()) {
             out << "\n| parameter | type | default | unit | doc |\n|---|---|---|---|---|\n";
             for (const ParamDecl& p : t->params)
-                out << "| `" << p.name << "` | " << cell(describeParam(p)) << " | " << cell(defaultText(p)) << " | " << p.unit
-                    << " | " << cell(p.doc) << " |\n";
+                out << "| `" << p.name << "` | " << cell(describeParam(p)) << " | " << cell(defaultText(p)) << " | "
+                    << p.unit << " | " << cell(p.doc) << " |\n";
         }
     }
     return out.str();
@@ -560,8 +599,8 @@ struct Commands {
     std::string topic, shell;
     bool man = false;
     std::vector<std::string> words;
-    CLI::App *run = nullptr, *graph = nullptr, *explain = nullptr, *inspect = nullptr, *cache = nullptr, *help = nullptr,
-             *completion = nullptr, *complete = nullptr;
+    CLI::App *run = nullptr, *graph = nullptr, *explain = nullptr, *inspect = nullptr, *cache = nullptr,
+             *help = nullptr, *completion = nullptr, *complete = nullptr;
     std::map<std::string, CLI::App*> extras; ///< commands registered by node families (soma validate, ...)
 };
 
@@ -593,20 +632,25 @@ void declareCommands(CLI::App& app, const Registries& registries, Commands& c) {
 
     CLI::App* inspect = c.inspect = app.add_subcommand("inspect", "describe a .vdb grid file, a table or a mesh");
     inspect->add_option("file", c.file, "file to describe")->required();
-    inspect->add_option("--units", c.inspectOptions.units, "a mesh's length unit: mm, cm, dm, m or auto (default: guessed)")
+    inspect
+        ->add_option("--units", c.inspectOptions.units,
+                     "a mesh's length unit: mm, cm, dm, m or auto (default: guessed)")
         ->check(CLI::IsMember({"mm", "cm", "dm", "m", "auto"}));
     inspect->add_option("--up", c.inspectOptions.up, "a mesh's up axis: x, y, z, -x, -y, -z or auto (default: guessed)")
         ->check(CLI::IsMember({"x", "y", "z", "-x", "-y", "-z", "auto"}));
 
     CLI::App* cache = c.cache = app.add_subcommand("cache", "list, measure, collect or clear the disk cache");
-    cache->add_option("action", c.action, "ls | du | gc | clear")->required()->check(CLI::IsMember({"ls", "du", "gc", "clear"}));
+    cache->add_option("action", c.action, "ls | du | gc | clear")
+        ->required()
+        ->check(CLI::IsMember({"ls", "du", "gc", "clear"}));
     cache->add_option("--max-size", c.maxSize, "gc: keep at most this much, least recently used first (default 10G)");
     addCommon(cache, c.common, false);
 
     c.help = app.add_subcommand("help", "help on a command or a node type, or the man page (--man)");
     c.help->add_option("topic", c.topic, "a command or a node type (default: all commands)");
     c.help->add_flag("--man", c.man, "write the man page (troff): every command, option and node type");
-    c.completion = app.add_subcommand("completion", "print the shell completion script: source <(soma completion bash)");
+    c.completion =
+        app.add_subcommand("completion", "print the shell completion script: source <(soma completion bash)");
     c.completion->add_option("shell", c.shell, "the shell")->required()->check(CLI::IsMember({"bash"}));
     c.complete = app.add_subcommand("complete", "completion candidates for the last word (used by the script)");
     c.complete->add_option("words", c.words, "the words after `soma`, the last one being completed");
@@ -635,13 +679,14 @@ std::optional<int> checkFirstWord(CLI::App& app, int argc, char** argv) {
     const std::string first = argv[1];
     if (first[0] != '-' && std::find(all.begin(), all.end(), first) == all.end()) {
         std::string near = nearestName(first, names);
-        std::cerr << "error: unknown command '" << first << "'" << (near.empty() ? "" : " (did you mean '" + near + "'?)")
-                  << "; commands: " << known << "\n";
+        std::cerr << "error: unknown command '" << first << "'"
+                  << (near.empty() ? "" : " (did you mean '" + near + "'?)") << "; commands: " << known << "\n";
         return kExitUsage;
     }
     if (first[0] == '-' && first != "--help" && first != "-h" && first != "--version") {
-        std::cerr << "error: soma: unknown option '" << first << "': options follow the command, as in `soma run PIPELINE "
-                  << first << "`; commands: " << known << "\n";
+        std::cerr << "error: soma: unknown option '" << first
+                  << "': options follow the command, as in `soma run PIPELINE " << first << "`; commands: " << known
+                  << "\n";
         return kExitUsage;
     }
     return std::nullopt;
@@ -655,8 +700,8 @@ int commandNodes(const Registries& registries, const std::string& node, bool mar
         const NodeType* t = registries.nodes.find(node);
         if (!t) {
             std::string near = registries.nodes.nearest(node);
-            std::cerr << "error: unknown node type '" << node << "'" << (near.empty() ? "" : " (did you mean '" + near + "'?)")
-                      << "\n";
+            std::cerr << "error: unknown node type '" << node << "'"
+                      << (near.empty() ? "" : " (did you mean '" + near + "'?)") << "\n";
             return kExitUsage;
         }
         printNode(std::cout, *t);

@@ -51,7 +51,8 @@ std::vector<std::string> startingWith(const std::vector<std::string>& names, con
 
 // `--set` keys of the pipeline named on the command line: `name=`, `node.param=`, `node.type=`,
 // and `node.param=value` for an enum once its key is typed.
-std::vector<std::string> overrideKeys(const std::string& pipelineFile, const NodeRegistry& nodes, const std::string& prefix) {
+std::vector<std::string> overrideKeys(const std::string& pipelineFile, const NodeRegistry& nodes,
+                                      const std::string& prefix) {
     std::vector<std::string> keys;
     try {
         Pipeline pipeline = loadPipeline(pipelineFile, nodes);
@@ -78,8 +79,8 @@ std::vector<std::string> overrideKeys(const std::string& pipelineFile, const Nod
 
 std::string manPage(const CLI::App& app, const NodeRegistry& nodes, const std::string& version) {
     std::ostringstream out;
-    out << ".TH SOMA 1 \"\" \"soma " << roff(version) << "\" \"User Commands\"\n.SH NAME\nsoma \\- " << roff(app.get_description())
-        << "\n.SH SYNOPSIS\n.B soma\n.I command\n[\\fIoptions\\fR]\n.SH COMMANDS\n";
+    out << ".TH SOMA 1 \"\" \"soma " << roff(version) << "\" \"User Commands\"\n.SH NAME\nsoma \\- "
+        << roff(app.get_description()) << "\n.SH SYNOPSIS\n.B soma\n.I command\n[\\fIoptions\\fR]\n.SH COMMANDS\n";
     for (CLI::App* sub : visibleCommands(app)) {
         out << ".SS " << roff(sub->get_name()) << "\n" << roff(sub->get_description()) << "\n";
         for (const CLI::Option* o : sub->get_options()) {
@@ -94,14 +95,20 @@ std::string manPage(const CLI::App& app, const NodeRegistry& nodes, const std::s
     for (const NodeType* t : nodes.all()) {
         out << ".SS " << roff(t->name) << " (version " << t->version << ")\n" << roff(t->doc) << "\n";
         for (const PortDecl& p : t->inputs)
-            out << ".TP\n.B in " << roff(p.name) << "\n" << roff(p.type + (p.optional ? " (optional): " : ": ") + p.doc) << "\n";
-        for (const PortDecl& p : t->outputs) out << ".TP\n.B out " << roff(p.name) << "\n" << roff(p.type + ": " + p.doc) << "\n";
+            out << ".TP\n.B in " << roff(p.name) << "\n"
+                << roff(p.type + (p.optional ? " (optional): " : ": ") + p.doc) << "\n";
+        for (const PortDecl& p : t->outputs)
+            out << ".TP\n.B out " << roff(p.name) << "\n" << roff(p.type + ": " + p.doc) << "\n";
         for (const ParamDecl& p : t->params)
-            out << ".TP\n.B " << roff(p.name) << " = " << roff(p.defaultValue ? displayText(*p.defaultValue) : "(required)")
-                << (p.unit.empty() ? "" : " " + roff(p.unit)) << "\n" << roff(p.doc) << "\n";
+            out << ".TP\n.B " << roff(p.name) << " = "
+                << roff(p.defaultValue ? displayText(*p.defaultValue) : "(required)")
+                << (p.unit.empty() ? "" : " " + roff(p.unit)) << "\n"
+                << roff(p.doc) << "\n";
     }
-    out << ".SH ENVIRONMENT\n.TP\n.B SOMA_CACHE\nthe cache folder when \\-\\-cache is not given (default .soma\\-cache)\n"
-        << ".TP\n.B SOMA_CACHE_SALT\nTYPE=TEXT,... gives the nodes of TYPE (a bare TEXT: every node) new cache keys, for experiments "
+    out << ".SH ENVIRONMENT\n.TP\n.B SOMA_CACHE\nthe cache folder when \\-\\-cache is not given (default "
+           ".soma\\-cache)\n"
+        << ".TP\n.B SOMA_CACHE_SALT\nTYPE=TEXT,... gives the nodes of TYPE (a bare TEXT: every node) new cache keys, "
+           "for experiments "
            "on a node's code without spending its version\n"
         << ".SH SEE ALSO\nThe README and docs/ of the source tree; docs/nodes.md is the node reference.\n";
     return out.str();
@@ -144,7 +151,8 @@ std::vector<std::string> completions(CLI::App& app, const NodeRegistry& nodes, c
     }
     for (const CLI::Option* o : command->get_options())
         if (o->get_positional())
-            if (std::vector<std::string> choices = choicesOf(*o); !choices.empty()) return startingWith(choices, current);
+            if (std::vector<std::string> choices = choicesOf(*o); !choices.empty())
+                return startingWith(choices, current);
     return {};
 }
 

@@ -18,12 +18,18 @@ using nlohmann::json;
 
 const char* nodeStateName(NodeState state) {
     switch (state) {
-    case NodeState::NotNeeded: return "not needed";
-    case NodeState::MemoryHit: return "memory";
-    case NodeState::DiskHit: return "cached";
-    case NodeState::Computed: return "computed";
-    case NodeState::Ran: return "ran";
-    case NodeState::Failed: return "failed";
+    case NodeState::NotNeeded:
+        return "not needed";
+    case NodeState::MemoryHit:
+        return "memory";
+    case NodeState::DiskHit:
+        return "cached";
+    case NodeState::Computed:
+        return "computed";
+    case NodeState::Ran:
+        return "ran";
+    case NodeState::Failed:
+        return "failed";
     }
     return "?";
 }
@@ -38,9 +44,11 @@ json keyComponents(const NodeInstance& node, const NodeKey& key) {
     json params = json::object(), files = json::object(), inputs = json::object();
     for (const auto& [name, value] : node.params.all()) params[name] = displayText(value);
     for (const auto& [name, hash] : key.files) files[name] = hash.hex();
-    for (const auto& [port, hash] : key.inputs) inputs[port] = {{"from", node.inputs.at(port).str()}, {"key", hash.hex()}};
-    return {{"node", node.id}, {"type", node.type->name}, {"version", node.type->version}, {"key", key.node.hex()},
-            {"params", params}, {"files", files}, {"inputs", inputs}};
+    for (const auto& [port, hash] : key.inputs)
+        inputs[port] = {{"from", node.inputs.at(port).str()}, {"key", hash.hex()}};
+    return {{"node", node.id},       {"type", node.type->name}, {"version", node.type->version},
+            {"key", key.node.hex()}, {"params", params},        {"files", files},
+            {"inputs", inputs}};
 }
 
 /// The mutable state of one run.
@@ -114,9 +122,8 @@ struct Evaluator::State {
     std::map<std::string, ValuePtr> pullInputs(const NodeInstance& node) {
         std::vector<std::pair<std::string, PortRef>> wanted(node.inputs.begin(), node.inputs.end());
         std::vector<ValuePtr> values(wanted.size());
-        tbb::parallel_for(std::size_t(0), wanted.size(), [&](std::size_t i) {
-            values[i] = pull(wanted[i].second.node, wanted[i].second.port);
-        });
+        tbb::parallel_for(std::size_t(0), wanted.size(),
+                          [&](std::size_t i) { values[i] = pull(wanted[i].second.node, wanted[i].second.port); });
         std::map<std::string, ValuePtr> inputs;
         for (std::size_t i = 0; i < wanted.size(); ++i) inputs[wanted[i].first] = values[i];
         return inputs;
@@ -133,10 +140,13 @@ struct Evaluator::State {
             if (fraction >= 0.02) e.remaining = e.elapsed * (1 - fraction) / fraction;
             emit(e);
         };
-        ComputeContext context(*node.type, node.id, self.keys_.at(node.id).node.hex(), node.params, std::move(inputs), self.pipeline_.baseDir,
-                               progress,
-                               [&](const std::string& message) { emit({NodeEvent::Warning, node.id, message}); },
-                               options.cancel);
+        ComputeContext context(
+            *node.type, node.id, self.keys_.at(node.id).node.hex(), node.params, std::move(inputs),
+            self.pipeline_.baseDir, progress,
+            [&](const std::string& message) {
+            emit({NodeEvent::Warning, node.id, message});
+            },
+            options.cancel);
         try {
             // Isolation keeps this thread from picking up an unrelated node's task while it
             // waits inside the compute function's own parallel loops.
@@ -152,7 +162,11 @@ struct Evaluator::State {
         run.outputs = context.outputs();
         if (!node.type->isSink()) cache(node, run);
         raise(run, node.type->isSink() ? NodeState::Ran : NodeState::Computed);
-        emit({NodeEvent::Finished, node.id, {}, 1.0, node.type->isSink() ? NodeState::Ran : NodeState::Computed,
+        emit({NodeEvent::Finished,
+              node.id,
+              {},
+              1.0,
+              node.type->isSink() ? NodeState::Ran : NodeState::Computed,
               run.seconds});
     }
 
@@ -161,7 +175,8 @@ struct Evaluator::State {
     std::set<std::string> nodesToCompute(const std::vector<PortRef>& targets) {
         std::set<std::string> compute;
         std::set<std::pair<std::string, std::string>> seen;
-        std::function<void(const std::string&, const std::string&)> want = [&](const std::string& id, const std::string& port) {
+        std::function<void(const std::string&, const std::string&)> want =
+            [&](const std::string& id, const std::string& port) {
             if (compute.count(id) || !seen.emplace(id, port).second) return;
             if (!port.empty() && available(self.keys_.at(id).outputs.at(port))) return;
             compute.insert(id);
@@ -254,8 +269,10 @@ RunResult Evaluator::run(const RunOptions& options) {
             state.computeInOrder(state.nodesToCompute(targets));
             tbb::parallel_for(std::size_t(0), targets.size(), [&](std::size_t i) {
                 const PortRef& target = targets[i];
-                if (target.port.empty()) state.computeOnce(*pipeline_.find(target.node)); // a sink
-                else values[i] = state.pull(target.node, target.port);
+                if (target.port.empty())
+                    state.computeOnce(*pipeline_.find(target.node)); // a sink
+                else
+                    values[i] = state.pull(target.node, target.port);
             });
         });
     } catch (const std::exception& e) {

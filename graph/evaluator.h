@@ -27,17 +27,17 @@ const char* nodeStateName(NodeState state);
 struct NodeEvent {
     enum Kind { Started, Progress, Finished, Warning } kind;
     std::string node;
-    std::string message;   ///< warning text, progress note, or failure
-    double fraction = 0;   ///< Progress only
+    std::string message;                    ///< warning text, progress note, or failure
+    double fraction = 0;                    ///< Progress only
     NodeState state = NodeState::NotNeeded; ///< Finished only
-    double seconds = 0;    ///< Finished only
-    double elapsed = 0;    ///< Progress only: seconds since the node started
+    double seconds = 0;                     ///< Finished only
+    double elapsed = 0;                     ///< Progress only: seconds since the node started
     double remaining = -1; ///< Progress only: estimated seconds left (elapsed x (1 - f) / f), -1 until 2% done
 };
 
 struct RunOptions {
-    std::vector<PortRef> targets;   ///< empty: the pipeline's outputs
-    int jobs = 0;                   ///< worker threads; 0: all cores
+    std::vector<PortRef> targets;                  ///< empty: the pipeline's outputs
+    int jobs = 0;                                  ///< worker threads; 0: all cores
     std::function<void(const NodeEvent&)> onEvent; ///< called from worker threads, serialised
     const std::atomic<bool>* cancel = nullptr;
 };
@@ -49,9 +49,9 @@ struct NodeReport {
 
 struct RunResult {
     bool ok = true;
-    std::string error;                          ///< the first node failure, naming the node
-    std::map<std::string, ValuePtr> values;     ///< "node.port" -> value, for each target
-    std::map<std::string, NodeReport> nodes;    ///< every node of the pipeline
+    std::string error;                       ///< the first node failure, naming the node
+    std::map<std::string, ValuePtr> values;  ///< "node.port" -> value, for each target
+    std::map<std::string, NodeReport> nodes; ///< every node of the pipeline
     /// \brief How many nodes ended in `state`.
     /// \param state the state to count
     std::size_t count(NodeState state) const;

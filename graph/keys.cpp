@@ -60,8 +60,10 @@ std::string cacheSalt(const std::string& salts, const std::string& type) {
     std::stringstream entries(salts);
     for (std::string entry; std::getline(entries, entry, ',');) {
         const auto equals = entry.find('=');
-        if (equals == std::string::npos) salt += "*=" + entry + ";";
-        else if (entry.compare(0, equals, type) == 0) salt += entry + ";";
+        if (equals == std::string::npos)
+            salt += "*=" + entry + ";";
+        else if (entry.compare(0, equals, type) == 0)
+            salt += entry + ";";
     }
     return salt;
 }

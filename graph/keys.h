@@ -21,10 +21,10 @@ constexpr std::uint64_t kCacheFormatVersion = 1;
 
 struct NodeKey {
     Hash128 node;
-    std::map<std::string, Hash128> outputs;     ///< per output port
-    std::map<std::string, std::string> params;  ///< canonical text of every parameter
-    std::map<std::string, Hash128> files;       ///< path parameter -> content hash
-    std::map<std::string, Hash128> inputs;      ///< input port -> upstream output key
+    std::map<std::string, Hash128> outputs;    ///< per output port
+    std::map<std::string, std::string> params; ///< canonical text of every parameter
+    std::map<std::string, Hash128> files;      ///< path parameter -> content hash
+    std::map<std::string, Hash128> inputs;     ///< input port -> upstream output key
 };
 
 /// Content hashes of files, remembered by (path, size, mtime) so unchanged files are not reread.
@@ -36,10 +36,10 @@ public:
     /// \brief The file's content hash, reread only when its size or mtime changed. Thread-safe.
     /// \param file a path; symbolic links are resolved
     /// \throw std::runtime_error naming the file when it is missing or cannot be read
-    Hash128 hash(const std::filesystem::path& file);      ///< throws std::runtime_error naming the file
+    Hash128 hash(const std::filesystem::path& file); ///< throws std::runtime_error naming the file
     /// \brief Writes the hashes to the store, atomically; nothing without a store.
     /// \throw std::runtime_error when the store cannot be written
-    void save() const;                                     ///< atomically, when a store is set
+    void save() const; ///< atomically, when a store is set
 
 private:
     struct Entry {

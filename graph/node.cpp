@@ -23,8 +23,9 @@ ComputeContext::ComputeContext(const NodeType& type, std::string nodeId, std::st
                                std::map<std::string, ValuePtr> inputs, std::filesystem::path baseDir,
                                std::function<void(double, const std::string&)> progress,
                                std::function<void(const std::string&)> warn, const std::atomic<bool>* cancel)
-    : type_(type), nodeId_(std::move(nodeId)), cacheKey_(std::move(cacheKey)), params_(params), inputs_(std::move(inputs)),
-      baseDir_(std::move(baseDir)), progress_(std::move(progress)), warn_(std::move(warn)), cancel_(cancel) {}
+    : type_(type), nodeId_(std::move(nodeId)), cacheKey_(std::move(cacheKey)), params_(params),
+      inputs_(std::move(inputs)), baseDir_(std::move(baseDir)), progress_(std::move(progress)), warn_(std::move(warn)),
+      cancel_(cancel) {}
 
 std::string ComputeContext::paramsText() const {
     std::string text;
@@ -121,7 +122,9 @@ ParamBuilder NodeBuilder::boolean(std::string name, bool value) { return add(std
 ParamBuilder NodeBuilder::integer(std::string name, std::int64_t value) {
     return add(std::move(name), ParamKind::Int, value);
 }
-ParamBuilder NodeBuilder::number(std::string name, double value) { return add(std::move(name), ParamKind::Float, value); }
+ParamBuilder NodeBuilder::number(std::string name, double value) {
+    return add(std::move(name), ParamKind::Float, value);
+}
 ParamBuilder NodeBuilder::numbers(std::string name, std::vector<double> value) {
     return add(std::move(name), ParamKind::FloatList, std::move(value));
 }
@@ -192,7 +195,8 @@ std::size_t editDistance(const std::string& a, const std::string& b) {
     for (std::size_t i = 1; i <= a.size(); ++i)
         for (std::size_t j = 1; j <= b.size(); ++j) {
             d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] != b[j - 1])});
-            if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+            if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
+                d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
         }
     return d[a.size()][b.size()];
 }

@@ -39,7 +39,7 @@ class ComputeContext;
 using ComputeFn = std::function<void(ComputeContext&)>;
 
 struct NodeType {
-    std::string name;      ///< "family.kind", e.g. "vdb.filter"
+    std::string name; ///< "family.kind", e.g. "vdb.filter"
     std::string doc;
     std::string interface; ///< types with the same interface have the same ports and swap freely
     int version = 1;       ///< bump whenever results change
@@ -110,7 +110,9 @@ public:
     /// \throw NodeError when the port is not connected
     /// \throw std::logic_error when the value is not a T (valueAs)
     template <typename T>
-    std::shared_ptr<const T> input(const std::string& port) const { return valueAs<T>(input(port)); }
+    std::shared_ptr<const T> input(const std::string& port) const {
+        return valueAs<T>(input(port));
+    }
     /// \brief Sets output `port`; a second call replaces the first.
     /// \param port  a declared output port
     /// \param value a value of the port's declared type

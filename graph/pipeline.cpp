@@ -129,8 +129,8 @@ private:
             SourceLoc where = locOf(it->first.Mark());
             if (!seen.insert(key).second) error(where, "duplicate top-level key '" + key + "'");
             if (std::find(keys.begin(), keys.end(), key) == keys.end())
-                error(where, "unknown top-level key '" + key + "'" + didYouMean(key, keys) +
-                                 "; expected " + join(keys, ", "));
+                error(where,
+                      "unknown top-level key '" + key + "'" + didYouMean(key, keys) + "; expected " + join(keys, ", "));
         }
         if (!root["pipeline"] || !root["pipeline"].IsScalar() || !isIdentifier(root["pipeline"].Scalar()))
             error(locOf(root["pipeline"] ? root["pipeline"].Mark() : root.Mark()),
@@ -144,7 +144,8 @@ private:
         auto child = [&](const char* key) { return root[key] ? root[key] : YAML::Node(YAML::NodeType::Undefined); };
         nodes_ = child("nodes");
         if (!nodes_ || !nodes_.IsMap() || nodes_.size() == 0)
-            error(locOf(nodes_ ? nodes_.Mark() : root.Mark()), "'nodes' must be a non-empty map of id: {type, in, params}");
+            error(locOf(nodes_ ? nodes_.Mark() : root.Mark()),
+                  "'nodes' must be a non-empty map of id: {type, in, params}");
         outputs_ = child("outputs");
         if (!outputs_ || !outputs_.IsSequence() || outputs_.size() == 0)
             error(locOf(outputs_ ? outputs_.Mark() : root.Mark()),
@@ -211,7 +212,8 @@ private:
         if (!params_.IsMap()) return;
         for (auto it = params_.begin(); it != params_.end(); ++it) {
             std::string name = it->first.Scalar();
-            if (!isIdentifier(name)) error(locOf(it->first.Mark()), "parameter name '" + name + "' is not an identifier");
+            if (!isIdentifier(name))
+                error(locOf(it->first.Mark()), "parameter name '" + name + "' is not an identifier");
             YAML::Emitter out;
             out << YAML::Flow << it->second;
             pipeline.params[name] = out.c_str();
@@ -232,7 +234,8 @@ private:
     // A relative path typed on the command line means one relative to where the command runs,
     // not to the pipeline's folder (where paths written in the file resolve).
     static YAML::Node fromWorkingDirectory(const YAML::Node& value) {
-        if (!value.IsScalar() || value.Scalar().empty() || std::filesystem::path(value.Scalar()).is_absolute()) return value;
+        if (!value.IsScalar() || value.Scalar().empty() || std::filesystem::path(value.Scalar()).is_absolute())
+            return value;
         return YAML::Node(std::filesystem::absolute(value.Scalar()).lexically_normal().string());
     }
 
@@ -246,7 +249,8 @@ private:
         }
         if (value.IsMap()) {
             YAML::Node copy(YAML::NodeType::Map);
-            for (auto it = value.begin(); it != value.end(); ++it) copy[it->first.Scalar()] = substitute(it->second, where, ok);
+            for (auto it = value.begin(); it != value.end(); ++it)
+                copy[it->first.Scalar()] = substitute(it->second, where, ok);
             return copy;
         }
         if (!value.IsScalar() || value.Scalar().find("${") == std::string::npos) return value;
@@ -334,7 +338,8 @@ private:
             }
             return ParamValue(s);
         }
-        case ParamKind::FloatList: return convertList(decl, value, where, expected, inRange);
+        case ParamKind::FloatList:
+            return convertList(decl, value, where, expected, inRange);
         }
         return std::nullopt;
     }
@@ -360,8 +365,9 @@ private:
                 !parseDouble(value["step"].Scalar(), step))
                 return expected(kind);
             if (step <= 0 || to < from || (to - from) / step > 100000) {
-                error(where, "parameter '" + decl.name + "': {from, to, step} needs step > 0, to >= from "
-                             "and at most 100000 values");
+                error(where, "parameter '" + decl.name +
+                                 "': {from, to, step} needs step > 0, to >= from "
+                                 "and at most 100000 values");
                 return std::nullopt;
             }
             // Inclusive of `to` up to rounding: 0.03..0.30 step 0.01 has 28 values.
@@ -384,7 +390,8 @@ private:
                 error(where, "duplicate node id '" + id + "'");
                 continue;
             }
-            if (!isIdentifier(id)) error(where, "node id '" + id + "' is not an identifier (letters, digits, '_', '-')");
+            if (!isIdentifier(id))
+                error(where, "node id '" + id + "' is not an identifier (letters, digits, '_', '-')");
             readNode(id, it->second, where, pipeline);
         }
     }
@@ -398,8 +405,8 @@ private:
         for (auto it = body.begin(); it != body.end(); ++it) {
             std::string key = it->first.Scalar();
             if (std::find(keys.begin(), keys.end(), key) == keys.end())
-                error(locOf(it->first.Mark()), "unknown key '" + key + "' in node '" + id + "'" + didYouMean(key, keys) +
-                                                   "; expected type, in, params");
+                error(locOf(it->first.Mark()), "unknown key '" + key + "' in node '" + id + "'" +
+                                                   didYouMean(key, keys) + "; expected type, in, params");
         }
         YAML::Node typeNode = body["type"];
         if (!typeNode || !typeNode.IsScalar()) {
@@ -448,7 +455,8 @@ private:
                 bool ok = true;
                 YAML::Node value = substitute(it->second, where, ok);
                 if (!ok) continue;
-                if (decl->kind == ParamKind::Path && fromCommandLine(node.id + "/" + name, it->second)) value = fromWorkingDirectory(value);
+                if (decl->kind == ParamKind::Path && fromCommandLine(node.id + "/" + name, it->second))
+                    value = fromWorkingDirectory(value);
                 // A substituted value's problems are reported where the ${...} is used.
                 node.paramLocs[name] = where;
                 if (auto converted = convert(*decl, value, owner, where)) node.params.set(name, *converted);
@@ -476,7 +484,8 @@ private:
                 if (!type.input(port)) {
                     std::string ports = type.inputs.empty() ? "none" : join(namesOf(type.inputs), ", ");
                     error(locOf(it->first.Mark()), "unknown input port '" + port + "' on " + type.name +
-                                                       didYouMean(port, namesOf(type.inputs)) + "; its inputs: " + ports);
+                                                       didYouMean(port, namesOf(type.inputs)) +
+                                                       "; its inputs: " + ports);
                     continue;
                 }
                 if (node.inputs.count(port)) {
@@ -487,8 +496,8 @@ private:
                 std::string ref = it->second.IsScalar() ? it->second.Scalar() : "";
                 std::size_t dot = ref.find('.');
                 if (dot == std::string::npos || dot == 0 || dot + 1 == ref.size()) {
-                    error(where, "input '" + port + "' of node '" + node.id + "' must name an output as node.port, got '" +
-                                     ref + "'");
+                    error(where, "input '" + port + "' of node '" + node.id +
+                                     "' must name an output as node.port, got '" + ref + "'");
                     continue;
                 }
                 node.inputs[port] = PortRef{ref.substr(0, dot), ref.substr(dot + 1), where};
@@ -530,8 +539,8 @@ private:
                 const PortDecl* from = resolve(pipeline, ref);
                 const PortDecl* to = node.type->input(port);
                 if (from && to->type != from->type)
-                    error(ref.where, "input '" + port + "' of node '" + node.id + "' (" + node.type->name + ") expects " +
-                                         to->type + " but " + ref.str() + " is " + from->type);
+                    error(ref.where, "input '" + port + "' of node '" + node.id + "' (" + node.type->name +
+                                         ") expects " + to->type + " but " + ref.str() + " is " + from->type);
             }
     }
 

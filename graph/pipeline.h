@@ -14,9 +14,9 @@
 namespace soma::graph {
 
 struct SourceLoc {
-    std::string file;  ///< the pipeline file, or "--set key=value" for a command-line override
-    int line = 0;      ///< 1-based; 0 when the location is a command-line override
-    int column = 0;    ///< 1-based
+    std::string file; ///< the pipeline file, or "--set key=value" for a command-line override
+    int line = 0;     ///< 1-based; 0 when the location is a command-line override
+    int column = 0;   ///< 1-based
     /// \brief "file:line:col"; "command line: --set ..." when line is 0.
     std::string str() const;
 };
@@ -51,7 +51,7 @@ struct PortRef {
 struct NodeInstance {
     std::string id;
     const NodeType* type = nullptr;
-    Params params;                        ///< every declared parameter, resolved
+    Params params;                         ///< every declared parameter, resolved
     std::map<std::string, PortRef> inputs; ///< input port -> upstream output
     SourceLoc where;
     std::map<std::string, SourceLoc> paramLocs; ///< where each given parameter was written
@@ -60,10 +60,10 @@ struct NodeInstance {
 struct Pipeline {
     std::string name;
     std::filesystem::path file;
-    std::filesystem::path baseDir;           ///< relative paths in parameters resolve here
+    std::filesystem::path baseDir;             ///< relative paths in parameters resolve here
     std::map<std::string, std::string> params; ///< pipeline-level parameters, as written
-    std::vector<NodeInstance> nodes;         ///< topological order: inputs before users
-    std::vector<PortRef> outputs;            ///< what `soma run` produces
+    std::vector<NodeInstance> nodes;           ///< topological order: inputs before users
+    std::vector<PortRef> outputs;              ///< what `soma run` produces
 
     /// \brief The node with id `id`, or nullptr.
     /// \param id a node id

@@ -37,8 +37,7 @@ std::string utcNow();
 /// \return the folder the files went to, or nothing when there was nothing to move
 /// \throw std::filesystem::filesystem_error when a file cannot be moved
 std::optional<std::filesystem::path> retireEarlierResults(const std::filesystem::path& dir,
-                                                          const std::set<std::string>& keep,
-                                                          const std::string& before);
+                                                          const std::set<std::string>& keep, const std::string& before);
 
 /// \brief The record in `dir/run.json`, or nothing when there is none or it is not a JSON
 /// object (never throws for bad JSON).

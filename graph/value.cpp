@@ -7,7 +7,8 @@ namespace soma::graph {
 void ValueTypeRegistry::add(ValueType type) {
     if (!type.save || !type.load) throw std::logic_error("value type " + type.name + " needs save and load");
     std::string name = type.name;
-    if (!types_.emplace(name, std::move(type)).second) throw std::logic_error("value type " + name + " registered twice");
+    if (!types_.emplace(name, std::move(type)).second)
+        throw std::logic_error("value type " + name + " registered twice");
 }
 
 const ValueType* ValueTypeRegistry::find(const std::string& name) const {

@@ -59,8 +59,8 @@ struct ValueType {
     std::string name;
     std::string doc;
     /// Writes `value` as files named `<stem><extension>` inside `dir`; returns the file names.
-    std::function<std::vector<std::string>(const Value&, const std::filesystem::path& dir,
-                                           const std::string& stem)> save;
+    std::function<std::vector<std::string>(const Value&, const std::filesystem::path& dir, const std::string& stem)>
+        save;
     /// Reads back what save wrote; throws ValueLoadError on damaged or foreign files.
     std::function<ValuePtr(const std::filesystem::path& dir, const std::string& stem)> load;
 };
@@ -98,12 +98,12 @@ ValueType filesValueType(std::string doc, std::vector<ValueFile<T>> files, std::
     return makeValueType<T>(
         std::move(doc),
         [files](const T& value, const std::filesystem::path& dir, const std::string& stem) {
-            std::vector<std::string> names;
-            for (const auto& [extension, write] : files) {
-                names.push_back(stem + extension);
-                write(value, dir / names.back());
-            }
-            return names;
+        std::vector<std::string> names;
+        for (const auto& [extension, write] : files) {
+            names.push_back(stem + extension);
+            write(value, dir / names.back());
+        }
+        return names;
         },
         [readExtension, read](const std::filesystem::path& dir, const std::string& stem) -> ValuePtr {
             return read(dir / (stem + readExtension));

@@ -14,9 +14,9 @@
 namespace soma::hw {
 
 struct Acquisition {
-    io::Mesh scan;                 ///< metres, z up
-    std::optional<Subject> truth;  ///< only a virtual device knows it
-    std::string device;            ///< a one-line description of what produced the scan
+    io::Mesh scan;                ///< metres, z up
+    std::optional<Subject> truth; ///< only a virtual device knows it
+    std::string device;           ///< a one-line description of what produced the scan
 };
 
 class Device {
@@ -53,8 +53,8 @@ public:
     VirtualScannerDevice(Subject subject, ScannerParameters parameters, std::uint64_t seed)
         : subject_(std::move(subject)), parameters_(std::move(parameters)), seed_(seed) {}
     std::string name() const override {
-        return "virtual scanner (" + std::to_string(parameters_.columns * parameters_.headHeights.size()) + " heads, seed " +
-               std::to_string(seed_) + ") on " + subject_.name;
+        return "virtual scanner (" + std::to_string(parameters_.columns * parameters_.headHeights.size()) +
+               " heads, seed " + std::to_string(seed_) + ") on " + subject_.name;
     }
     Acquisition acquire() override {
         Scan scan = scanSubject(subject_, parameters_, seed_);

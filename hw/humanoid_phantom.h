@@ -15,15 +15,15 @@
 namespace soma::hw {
 
 struct HumanoidPhantomSpec {
-    double trunkBottom = 0.80;   ///< m: z of the trunk's flat bottom (the crotch level)
-    double trunkLength = 0.60;   ///< m: up to the trunk's flat top (the shoulder level)
-    double lateralSemiAxis = 0.15;   ///< m: a0, mean lateral semi-axis
-    double lateralWave = 0.02;       ///< m: a(u) = a0 + wave cos(2 pi (u - 0.2) / 0.8): hips 0.2, waist 0.6, chest 1.0
-    double apSemiAxis = 0.10;        ///< m: b0, AP semi-axis away from the belly
-    double bellyBulge = 0.04;        ///< m: b(u) = b0 + bulge exp(-((u - 0.55) / 0.18)^2)
-    double tiltDeg = 0;              ///< rotation of the whole phantom about the y axis (lateral lean)
-    int segments = 256;              ///< around each ellipse
-    double ringSpacing = 0.002;      ///< m between trunk rings
+    double trunkBottom = 0.80;     ///< m: z of the trunk's flat bottom (the crotch level)
+    double trunkLength = 0.60;     ///< m: up to the trunk's flat top (the shoulder level)
+    double lateralSemiAxis = 0.15; ///< m: a0, mean lateral semi-axis
+    double lateralWave = 0.02;     ///< m: a(u) = a0 + wave cos(2 pi (u - 0.2) / 0.8): hips 0.2, waist 0.6, chest 1.0
+    double apSemiAxis = 0.10;      ///< m: b0, AP semi-axis away from the belly
+    double bellyBulge = 0.04;      ///< m: b(u) = b0 + bulge exp(-((u - 0.55) / 0.18)^2)
+    double tiltDeg = 0;            ///< rotation of the whole phantom about the y axis (lateral lean)
+    int segments = 256;            ///< around each ellipse
+    double ringSpacing = 0.002;    ///< m between trunk rings
 };
 
 struct HumanoidPhantom {
@@ -35,10 +35,10 @@ struct HumanoidPhantom {
     /// \brief The AP semi-axis (m) at u, as lateralSemiAxisAt.
     /// \param u fraction of the trunk length from its bottom
     double apSemiAxisAt(double u) const;
-    double armTop = 0;      ///< m: z of the arms' highest point (the axilla level), before tilt
-    double lateralGap = 0;  ///< m: x of the arms' inner surface (|x|), before tilt
-    double bodyVolume = 0;  ///< m^3: closed-form volume of all parts together
-    double stature = 0;     ///< m: top of the head, before tilt
+    double armTop = 0;     ///< m: z of the arms' highest point (the axilla level), before tilt
+    double lateralGap = 0; ///< m: x of the arms' inner surface (|x|), before tilt
+    double bodyVolume = 0; ///< m^3: closed-form volume of all parts together
+    double stature = 0;    ///< m: top of the head, before tilt
 };
 
 /// \brief The phantom of `spec`: trunk, head and limbs as closed, labelled components.

@@ -11,10 +11,10 @@ namespace soma::hw {
 
 namespace {
 
-using soma::geometry::kPi;
 using io::Mesh;
 using io::Triangle;
 using io::Vec3f;
+using soma::geometry::kPi;
 
 void require(bool ok, const char* what) {
     if (!ok) throw std::invalid_argument(what);
@@ -29,12 +29,22 @@ Mesh unitIcosphere(int subdivisions) {
     require(subdivisions >= 0 && subdivisions <= 8, "sphere subdivisions must be in [0, 8]");
     const double t = (1 + std::sqrt(5.0)) / 2;
     Mesh mesh;
-    for (auto [x, y, z] : {std::array<double, 3>{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-                           {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}})
+    for (auto [x, y, z] : {std::array<double, 3>{-1, t, 0},
+                           {1, t, 0},
+                           {-1, -t, 0},
+                           {1, -t, 0},
+                           {0, -1, t},
+                           {0, 1, t},
+                           {0, -1, -t},
+                           {0, 1, -t},
+                           {t, 0, -1},
+                           {t, 0, 1},
+                           {-t, 0, -1},
+                           {-t, 0, 1}})
         mesh.positions.push_back(normalised(x, y, z));
-    mesh.triangles = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+    mesh.triangles = {{0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
                       {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
-                      {3, 8, 9},  {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
+                      {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
     for (int level = 0; level < subdivisions; ++level) {
         std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> midpoints;
         auto midpoint = [&](std::uint32_t a, std::uint32_t b) {
@@ -50,7 +60,8 @@ Mesh unitIcosphere(int subdivisions) {
         std::vector<Triangle> finer;
         for (const Triangle& f : mesh.triangles) {
             std::uint32_t ab = midpoint(f[0], f[1]), bc = midpoint(f[1], f[2]), ca = midpoint(f[2], f[0]);
-            for (Triangle child : {Triangle{f[0], ab, ca}, Triangle{f[1], bc, ab}, Triangle{f[2], ca, bc}, Triangle{ab, bc, ca}})
+            for (Triangle child :
+                 {Triangle{f[0], ab, ca}, Triangle{f[1], bc, ab}, Triangle{f[2], ca, bc}, Triangle{ab, bc, ca}})
                 finer.push_back(child);
         }
         mesh.triangles = std::move(finer);
@@ -70,8 +81,8 @@ Mesh revolve(Profile profile, int rings, int segments) {
         auto [r, z] = profile(double(i) / rings);
         for (int j = 0; j < segments; ++j) {
             double phi = 2 * kPi * j / segments;
-            mesh.positions.push_back({static_cast<float>(r * std::cos(phi)), static_cast<float>(r * std::sin(phi)),
-                                      static_cast<float>(z)});
+            mesh.positions.push_back(
+                {static_cast<float>(r * std::cos(phi)), static_cast<float>(r * std::sin(phi)), static_cast<float>(z)});
         }
     }
     auto top = static_cast<std::uint32_t>(mesh.positions.size());
@@ -110,10 +121,10 @@ Mesh cylinder(double radius, double height, int segments) {
     int rings = side + 2;
     return revolve(
         [&](double t) {
-            int i = static_cast<int>(std::round(t * rings));
-            if (i == 0) return std::array<double, 2>{0, -height / 2};
-            if (i == rings) return std::array<double, 2>{0, height / 2};
-            return std::array<double, 2>{radius, -height / 2 + height * (i - 1) / side};
+        int i = static_cast<int>(std::round(t * rings));
+        if (i == 0) return std::array<double, 2>{0, -height / 2};
+        if (i == rings) return std::array<double, 2>{0, height / 2};
+        return std::array<double, 2>{radius, -height / 2 + height * (i - 1) / side};
         },
         rings, segments);
 }
@@ -124,16 +135,16 @@ Mesh capsule(double radius, double length, int segments) {
     int rings = 2 * cap + side;
     return revolve(
         [&](double t) {
-            int i = static_cast<int>(std::round(t * rings));
-            if (i <= cap) {
-                double theta = kPi / 2 * (1 - double(i) / cap); // polar angle below the equator
-                return std::array<double, 2>{radius * std::cos(theta), -length / 2 - radius * std::sin(theta)};
-            }
-            if (i >= cap + side) {
-                double theta = kPi / 2 * double(i - cap - side) / cap;
-                return std::array<double, 2>{radius * std::cos(theta), length / 2 + radius * std::sin(theta)};
-            }
-            return std::array<double, 2>{radius, -length / 2 + length * (i - cap) / side};
+        int i = static_cast<int>(std::round(t * rings));
+        if (i <= cap) {
+            double theta = kPi / 2 * (1 - double(i) / cap); // polar angle below the equator
+            return std::array<double, 2>{radius * std::cos(theta), -length / 2 - radius * std::sin(theta)};
+        }
+        if (i >= cap + side) {
+            double theta = kPi / 2 * double(i - cap - side) / cap;
+            return std::array<double, 2>{radius * std::cos(theta), length / 2 + radius * std::sin(theta)};
+        }
+        return std::array<double, 2>{radius, -length / 2 + length * (i - cap) / side};
         },
         rings, segments);
 }

@@ -11,18 +11,23 @@
 namespace soma::io {
 namespace {
 
-constexpr double kFootSlab = 0.015;      ///< of the extent: the end slabs whose footprints are compared
-constexpr double kFootRatio = 1.5;       ///< one footprint this many times the other decides the sign
-constexpr double kEndSlab = 0.04;        ///< of the extent, left out of the centroid at each end
-constexpr double kAxisMargin = 1.15;     ///< best spread over the next below this: not confident
-constexpr double kCentroidMargin = 0.01; ///< centroid this close to mid-height: not confident
+constexpr double kFootSlab = 0.015;                    ///< of the extent: the end slabs whose footprints are compared
+constexpr double kFootRatio = 1.5;                     ///< one footprint this many times the other decides the sign
+constexpr double kEndSlab = 0.04;                      ///< of the extent, left out of the centroid at each end
+constexpr double kAxisMargin = 1.15;                   ///< best spread over the next below this: not confident
+constexpr double kCentroidMargin = 0.01;               ///< centroid this close to mid-height: not confident
 constexpr double kMinStature = 0.3, kMaxStature = 2.6; ///< m, as checkBodyExtent
 
 int axisIndex(UpAxis up) {
     switch (up) {
-    case UpAxis::X: case UpAxis::NegX: return 0;
-    case UpAxis::Y: case UpAxis::NegY: return 1;
-    default: return 2;
+    case UpAxis::X:
+    case UpAxis::NegX:
+        return 0;
+    case UpAxis::Y:
+    case UpAxis::NegY:
+        return 1;
+    default:
+        return 2;
     }
 }
 
@@ -40,7 +45,8 @@ Samples samplesOf(const Mesh& mesh) {
         return s;
     }
     s.at.reserve(mesh.triangles.size()), s.weight.reserve(mesh.triangles.size());
-    for (const Triangle& t : mesh.triangles) s.weight.push_back(triangleArea(mesh, t)), s.at.push_back(triangleCentroid(mesh, t));
+    for (const Triangle& t : mesh.triangles)
+        s.weight.push_back(triangleArea(mesh, t)), s.at.push_back(triangleCentroid(mesh, t));
     return s;
 }
 
@@ -104,7 +110,8 @@ UpAxis guessUpAxis(const Mesh& mesh, std::string* reason, bool* confident) {
     double total = 0;
     for (std::size_t i = 0; i < s.at.size(); ++i) {
         total += s.weight[i];
-        for (int a = 0; a < 3; ++a) sum[a] += s.weight[i] * s.at[i][a], sumSq[a] += s.weight[i] * s.at[i][a] * s.at[i][a];
+        for (int a = 0; a < 3; ++a)
+            sum[a] += s.weight[i] * s.at[i][a], sumSq[a] += s.weight[i] * s.at[i][a] * s.at[i][a];
     }
     if (!(total > 0)) throw MeshIoError("the surface has no area, so no up axis to guess");
     std::array<double, 3> sd{};
@@ -128,7 +135,8 @@ UpAxis guessUpAxis(const Mesh& mesh, std::string* reason, bool* confident) {
     const auto [lowFoot, highFoot] = endFootprints(mesh, axis, lo, hi);
     const bool byFeet = lowFoot >= kFootRatio * highFoot || highFoot >= kFootRatio * lowFoot;
     const bool positive = byFeet ? lowFoot > highFoot : centre >= 0.5;
-    static constexpr UpAxis kPositive[3] = {UpAxis::X, UpAxis::Y, UpAxis::Z}, kNegative[3] = {UpAxis::NegX, UpAxis::NegY, UpAxis::NegZ};
+    static constexpr UpAxis kPositive[3] = {UpAxis::X, UpAxis::Y, UpAxis::Z},
+                            kNegative[3] = {UpAxis::NegX, UpAxis::NegY, UpAxis::NegZ};
     const UpAxis up = positive ? kPositive[axis] : kNegative[axis];
     const bool byCentre = std::abs(centre - 0.5) >= kCentroidMargin;
     const bool cuesDisagree = byFeet && byCentre && (lowFoot > highFoot) != (centre >= 0.5);
@@ -137,16 +145,18 @@ UpAxis guessUpAxis(const Mesh& mesh, std::string* reason, bool* confident) {
     if (reason) {
         static constexpr const char* kNames[3] = {"x", "y", "z"};
         const double feetRatio = std::max(lowFoot, highFoot) / std::max(1e-30, std::min(lowFoot, highFoot));
-        *reason = fmt::format("guessed {}: the surface spreads most along {} (area-weighted SD {:.3g}, {:.2f}x that along {}); {}{}",
-                              upAxisName(up), kNames[axis], sd[axis], spreadRatio, kNames[order[1]],
-                              byFeet ? fmt::format("the feet's end: its footprint is {:.1f}x the other end's{}", feetRatio,
-                                                   cuesDisagree ? fmt::format(", though the surface's centre lies {:.1f}% of the way "
-                                                                              "up from there", 100 * (positive ? centre : 1 - centre))
-                                                                : std::string())
-                                     : fmt::format("the ends' footprints are alike ({:.2f}x), and the surface's centre lies {:.1f}% "
-                                                   "of the way up from the feet",
-                                                   feetRatio, 100 * (positive ? centre : 1 - centre)),
-                              sure ? "" : "; thin margins: declare up if the body is not standing");
+        *reason = fmt::format(
+            "guessed {}: the surface spreads most along {} (area-weighted SD {:.3g}, {:.2f}x that along {}); {}{}",
+            upAxisName(up), kNames[axis], sd[axis], spreadRatio, kNames[order[1]],
+            byFeet ? fmt::format("the feet's end: its footprint is {:.1f}x the other end's{}", feetRatio,
+                                 cuesDisagree ? fmt::format(", though the surface's centre lies {:.1f}% of the way "
+                                                            "up from there",
+                                                            100 * (positive ? centre : 1 - centre))
+                                              : std::string())
+                   : fmt::format("the ends' footprints are alike ({:.2f}x), and the surface's centre lies {:.1f}% "
+                                 "of the way up from the feet",
+                                 feetRatio, 100 * (positive ? centre : 1 - centre)),
+            sure ? "" : "; thin margins: declare up if the body is not standing");
     }
     return up;
 }
@@ -156,14 +166,17 @@ LengthUnit guessLengthUnit(double extent, const std::string& path, std::string* 
     for (LengthUnit unit : {LengthUnit::Millimetre, LengthUnit::Centimetre, LengthUnit::Decimetre, LengthUnit::Metre}) {
         const double stature = extent * metresPer(unit);
         if (stature >= kMinStature && stature <= kMaxStature) {
-            if (reason) *reason = fmt::format("guessed: the body is {:.4g} file units tall, {:.3g} m in {}", extent, stature, lengthUnitName(unit));
+            if (reason)
+                *reason = fmt::format("guessed: the body is {:.4g} file units tall, {:.3g} m in {}", extent, stature,
+                                      lengthUnitName(unit));
             return unit;
         }
         tried += fmt::format("{}{:.3g} m in {}", tried.empty() ? "" : ", ", stature, lengthUnitName(unit));
     }
-    throw MeshIoError(fmt::format("{}: cannot guess the length unit: the body is {:.4g} file units tall ({}), none a stature of "
-                                  "{}-{} m; declare units",
-                                  path, extent, tried, kMinStature, kMaxStature));
+    throw MeshIoError(
+        fmt::format("{}: cannot guess the length unit: the body is {:.4g} file units tall ({}), none a stature of "
+                    "{}-{} m; declare units",
+                    path, extent, tried, kMinStature, kMaxStature));
 }
 
 } // namespace soma::io

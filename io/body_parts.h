@@ -12,7 +12,15 @@
 
 namespace soma::io {
 
-enum class BodyPart : std::int32_t { Unlabelled = 0, Head = 1, Trunk = 2, ArmLeft = 3, ArmRight = 4, LegLeft = 5, LegRight = 6 };
+enum class BodyPart : std::int32_t {
+    Unlabelled = 0,
+    Head = 1,
+    Trunk = 2,
+    ArmLeft = 3,
+    ArmRight = 4,
+    LegLeft = 5,
+    LegRight = 6
+};
 inline constexpr int kBodyPartCount = 7;
 
 /// \brief The name of a label number, as files and reports write it.
@@ -20,7 +28,8 @@ inline constexpr int kBodyPartCount = 7;
 /// \return "unlabelled", "head", "trunk", "arm_left", "arm_right", "leg_left", "leg_right";
 ///         "unknown" outside 0-6
 inline const char* bodyPartName(std::int32_t part) {
-    static const char* const names[] = {"unlabelled", "head", "trunk", "arm_left", "arm_right", "leg_left", "leg_right"};
+    static const char* const names[] = {"unlabelled", "head",     "trunk",    "arm_left",
+                                        "arm_right",  "leg_left", "leg_right"};
     return part >= 0 && part < kBodyPartCount ? names[part] : "unknown";
 }
 /// \brief bodyPartName of the part's number.

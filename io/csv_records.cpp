@@ -46,15 +46,19 @@ bool CsvRecordReader::next(CsvRecord& record) {
         }
         char c = line[i];
         if (b.inQuotes) {
-            if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') b.field.text += '"', ++i;
-            else if (c == '"') b.inQuotes = false, b.closed = true;
-            else b.field.text += c;
+            if (c == '"' && i + 1 < line.size() && line[i + 1] == '"')
+                b.field.text += '"', ++i;
+            else if (c == '"')
+                b.inQuotes = false, b.closed = true;
+            else
+                b.field.text += c;
         } else if (c == delimiter_) {
             b.finish(record);
         } else if (c == '"' && trimmed(b.raw).empty() && !b.closed) {
             b.inQuotes = true, b.field.quoted = true;
         } else if (b.closed && c != ' ' && c != '\t' && c != '\r') {
-            throw CsvSyntaxError(lineNo_, "text after a closing quote in field " + std::to_string(record.fields.size() + 1));
+            throw CsvSyntaxError(lineNo_,
+                                 "text after a closing quote in field " + std::to_string(record.fields.size() + 1));
         } else {
             b.raw += c;
         }
@@ -64,7 +68,8 @@ bool CsvRecordReader::next(CsvRecord& record) {
 }
 
 bool isBlank(const CsvRecord& record) {
-    return std::all_of(record.fields.begin(), record.fields.end(), [](const CsvField& f) { return f.text.empty() && !f.quoted; });
+    return std::all_of(record.fields.begin(), record.fields.end(),
+                       [](const CsvField& f) { return f.text.empty() && !f.quoted; });
 }
 
 std::string quotedCsvCell(const std::string& text) {
@@ -75,7 +80,8 @@ std::string quotedCsvCell(const std::string& text) {
 
 std::string csvCell(const std::string& text) {
     bool plain = !text.empty() && text.find_first_of(",\"\r\n") == std::string::npos &&
-                 !std::isspace(static_cast<unsigned char>(text.front())) && !std::isspace(static_cast<unsigned char>(text.back()));
+                 !std::isspace(static_cast<unsigned char>(text.front())) &&
+                 !std::isspace(static_cast<unsigned char>(text.back()));
     return plain ? text : quotedCsvCell(text);
 }
 

@@ -34,8 +34,7 @@ std::string extensionOf(const std::string& path) {
     return ext;
 }
 
-[[noreturn]] void failUnknownExtension(const std::string& path, const std::string& ext,
-                                       const char* expected) {
+[[noreturn]] void failUnknownExtension(const std::string& path, const std::string& ext, const char* expected) {
     fail(path, fmt::format("unknown mesh file extension '{}' (expected {})", ext, expected));
 }
 
@@ -51,8 +50,8 @@ public:
         if (fd_ < 0) fail(path, fmt::format("cannot open for reading ({})", std::strerror(errno)));
         struct stat st {};
         if (::fstat(fd_, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0) {
-            void* map = ::mmap(nullptr, static_cast<std::size_t>(st.st_size), PROT_READ,
-                               MAP_PRIVATE | MAP_POPULATE, fd_, 0);
+            void* map =
+                ::mmap(nullptr, static_cast<std::size_t>(st.st_size), PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd_, 0);
             if (map != MAP_FAILED) {
                 map_ = map;
                 size_ = static_cast<std::size_t>(st.st_size);
@@ -109,8 +108,8 @@ void handleNonFinite(detail::ParsedMesh& parsed, const std::string& path, bool d
     }
     if (bad == 0) return;
     const std::size_t droppedTriangles = detail::keepVertices(mesh, keep);
-    spdlog::warn("{}: dropped {} vertices with non-finite coordinates and {} triangles using them",
-                 path, bad, droppedTriangles);
+    spdlog::warn("{}: dropped {} vertices with non-finite coordinates and {} triangles using them", path, bad,
+                 droppedTriangles);
 }
 
 /// Metres and z up.
@@ -136,8 +135,7 @@ FileFrame resolveFrame(const Mesh& mesh, const ReadOptions& options, const std::
 
 detail::ParsedMesh parseByExtension(std::string_view bytes, const std::string& path, const ReadOptions& options) {
     const std::string ext = extensionOf(path);
-    if (!options.objGroups.empty() && ext != "obj")
-        fail(path, "groups were requested, but only OBJ files have groups");
+    if (!options.objGroups.empty() && ext != "obj") fail(path, "groups were requested, but only OBJ files have groups");
     if (ext == "ply") return detail::readPly(bytes, path);
     if (ext == "obj") return detail::readObj(bytes, path, options.objGroups);
     if (ext == "off") return detail::readOff(bytes, path);
@@ -148,7 +146,8 @@ detail::ParsedMesh parseByExtension(std::string_view bytes, const std::string& p
 
 } // namespace
 
-Mesh readMeshFromMemory(std::string_view bytes, const std::string& path, const ReadOptions& options, FileFrame* frameOut) {
+Mesh readMeshFromMemory(std::string_view bytes, const std::string& path, const ReadOptions& options,
+                        FileFrame* frameOut) {
     if (bytes.empty()) fail(path, "empty file");
     detail::ParsedMesh parsed = parseByExtension(bytes, path, options);
     handleNonFinite(parsed, path, options.dropNonFinite);
@@ -212,15 +211,15 @@ void checkBodyExtent(const Mesh& mesh, LengthUnit declared, const std::string& p
         extent = std::max(extent, double((*hi)[axis]) - double((*lo)[axis]));
     }
     if (extent >= minBody && extent <= maxBody) return;
-    std::string message = fmt::format("extent {:.4g} m with units {} is outside the body range {}-{} m",
-                                      extent, lengthUnitName(declared), minBody, maxBody);
+    std::string message = fmt::format("extent {:.4g} m with units {} is outside the body range {}-{} m", extent,
+                                      lengthUnitName(declared), minBody, maxBody);
     const double fileValue = extent / metresPer(declared); // the extent in the file's numbers
     std::string fits;
     for (LengthUnit unit : {LengthUnit::Millimetre, LengthUnit::Centimetre, LengthUnit::Decimetre, LengthUnit::Metre}) {
         const double metres = fileValue * metresPer(unit);
         if (unit != declared && metres >= minBody && metres <= maxBody)
-            fits += fmt::format("{}with units {} it would be {:.4g} m", fits.empty() ? "" : "; ",
-                                lengthUnitName(unit), metres);
+            fits += fmt::format("{}with units {} it would be {:.4g} m", fits.empty() ? "" : "; ", lengthUnitName(unit),
+                                metres);
     }
     fail(path, message + "; " + (fits.empty() ? std::string("no declared units would make it fit") : fits));
 }
@@ -230,23 +229,35 @@ void checkBodyExtent(const Mesh& mesh, LengthUnit declared, const std::string& p
 // with one more half turn.
 Vec3f turnUpToZ(const Vec3f& v, UpAxis up) {
     switch (up) {
-    case UpAxis::Y: return {v[0], -v[2], v[1]};
-    case UpAxis::NegY: return {v[0], v[2], -v[1]};
-    case UpAxis::X: return {v[1], v[2], v[0]};
-    case UpAxis::NegX: return {v[1], -v[2], -v[0]};
-    case UpAxis::NegZ: return {v[0], -v[1], -v[2]};
-    default: return v;
+    case UpAxis::Y:
+        return {v[0], -v[2], v[1]};
+    case UpAxis::NegY:
+        return {v[0], v[2], -v[1]};
+    case UpAxis::X:
+        return {v[1], v[2], v[0]};
+    case UpAxis::NegX:
+        return {v[1], -v[2], -v[0]};
+    case UpAxis::NegZ:
+        return {v[0], -v[1], -v[2]};
+    default:
+        return v;
     }
 }
 
 Vec3f turnZToUp(const Vec3f& p, UpAxis up) {
     switch (up) {
-    case UpAxis::Y: return {p[0], p[2], -p[1]};
-    case UpAxis::NegY: return {p[0], -p[2], p[1]};
-    case UpAxis::X: return {p[2], p[0], p[1]};
-    case UpAxis::NegX: return {-p[2], p[0], -p[1]};
-    case UpAxis::NegZ: return {p[0], -p[1], -p[2]};
-    default: return p;
+    case UpAxis::Y:
+        return {p[0], p[2], -p[1]};
+    case UpAxis::NegY:
+        return {p[0], -p[2], p[1]};
+    case UpAxis::X:
+        return {p[2], p[0], p[1]};
+    case UpAxis::NegX:
+        return {-p[2], p[0], -p[1]};
+    case UpAxis::NegZ:
+        return {p[0], -p[1], -p[2]};
+    default:
+        return p;
     }
 }
 
@@ -258,11 +269,13 @@ struct EnumName {
     const char* name;
 };
 
-constexpr EnumName<LengthUnit> kLengthUnitNames[] = {{LengthUnit::Millimetre, "mm"}, {LengthUnit::Centimetre, "cm"},
-                                                     {LengthUnit::Decimetre, "dm"},  {LengthUnit::Metre, "m"},
+constexpr EnumName<LengthUnit> kLengthUnitNames[] = {{LengthUnit::Millimetre, "mm"},
+                                                     {LengthUnit::Centimetre, "cm"},
+                                                     {LengthUnit::Decimetre, "dm"},
+                                                     {LengthUnit::Metre, "m"},
                                                      {LengthUnit::Auto, "auto"}};
-constexpr EnumName<UpAxis> kUpAxisNames[] = {{UpAxis::X, "x"},     {UpAxis::Y, "y"},     {UpAxis::Z, "z"},
-                                             {UpAxis::NegX, "-x"}, {UpAxis::NegY, "-y"}, {UpAxis::NegZ, "-z"},
+constexpr EnumName<UpAxis> kUpAxisNames[] = {{UpAxis::X, "x"},      {UpAxis::Y, "y"},     {UpAxis::Z, "z"},
+                                             {UpAxis::NegX, "-x"},  {UpAxis::NegY, "-y"}, {UpAxis::NegZ, "-z"},
                                              {UpAxis::Auto, "auto"}};
 
 template <typename Enum, std::size_t N>
@@ -284,11 +297,16 @@ const char* lengthUnitName(LengthUnit unit) { return nameOf(kLengthUnitNames, un
 
 double metresPer(LengthUnit unit) {
     switch (unit) {
-    case LengthUnit::Millimetre: return 0.001;
-    case LengthUnit::Centimetre: return 0.01;
-    case LengthUnit::Decimetre: return 0.1;
-    case LengthUnit::Auto: throw MeshIoError("units 'auto' have no scale until they are guessed from a body");
-    default: return 1.0;
+    case LengthUnit::Millimetre:
+        return 0.001;
+    case LengthUnit::Centimetre:
+        return 0.01;
+    case LengthUnit::Decimetre:
+        return 0.1;
+    case LengthUnit::Auto:
+        throw MeshIoError("units 'auto' have no scale until they are guessed from a body");
+    default:
+        return 1.0;
     }
 }
 

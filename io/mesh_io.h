@@ -27,10 +27,10 @@ enum class LengthUnit { Millimetre, Centimetre, Decimetre, Metre, Auto };
 enum class UpAxis { Y, Z, X, NegX, NegY, NegZ, Auto };
 
 struct ReadOptions {
-    LengthUnit units = LengthUnit::Metre;  ///< units of the file's coordinates
-    UpAxis up = UpAxis::Z;                 ///< the file's up axis; output is always z up, right-handed
-    bool dropNonFinite = false;            ///< drop NaN/inf vertices (with a warning) instead of failing
-    std::vector<std::string> objGroups;    ///< OBJ only: keep only faces of these groups (empty: all)
+    LengthUnit units = LengthUnit::Metre; ///< units of the file's coordinates
+    UpAxis up = UpAxis::Z;                ///< the file's up axis; output is always z up, right-handed
+    bool dropNonFinite = false;           ///< drop NaN/inf vertices (with a warning) instead of failing
+    std::vector<std::string> objGroups;   ///< OBJ only: keep only faces of these groups (empty: all)
 };
 
 /// The units and up axis a read used: the declared ones, or the guesses for Auto and why.
@@ -103,17 +103,17 @@ Vec3f turnZToUp(const Vec3f& v, UpAxis up);
 LengthUnit parseLengthUnit(const std::string& name); ///< "mm", "cm", "dm", "m", "auto"; throws otherwise
 /// \brief The unit's short name, as parseLengthUnit reads it.
 /// \param unit any unit
-const char* lengthUnitName(LengthUnit unit);         ///< "mm", "cm", "dm", "m", "auto"
+const char* lengthUnitName(LengthUnit unit); ///< "mm", "cm", "dm", "m", "auto"
 /// \brief Metres in one of `unit` (0.001 for mm).
 /// \param unit mm, cm, dm or m
 /// \throw MeshIoError for LengthUnit::Auto
-double metresPer(LengthUnit unit);                   ///< throws for Auto
+double metresPer(LengthUnit unit); ///< throws for Auto
 /// \brief The up axis a name stands for.
 /// \param name "x", "y", "z", each with an optional sign ("-y", "+z"), or "auto" (any case)
 /// \throw MeshIoError for any other name
 UpAxis parseUpAxis(const std::string& name);
 /// \brief The axis's name, as parseUpAxis reads it.
 /// \param up any axis
-const char* upAxisName(UpAxis up);                   ///< "x", "y", "z", "-x", "-y", "-z", "auto"
+const char* upAxisName(UpAxis up); ///< "x", "y", "z", "-x", "-y", "-z", "auto"
 
 } // namespace soma::io

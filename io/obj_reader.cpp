@@ -15,8 +15,7 @@ namespace {
 
 struct ObjState {
     ObjState(const std::string& p, const std::vector<std::string>& w)
-        : path(p), wanted(w),
-          currentGroupWanted(w.empty() || std::count(w.begin(), w.end(), "default")) {}
+        : path(p), wanted(w), currentGroupWanted(w.empty() || std::count(w.begin(), w.end(), "default")) {}
 
     const std::string& path;
     const std::vector<std::string>& wanted; ///< groups to keep; empty keeps every face
@@ -34,14 +33,17 @@ struct ObjState {
 void readVertex(ObjState& s, std::size_t line) {
     const std::size_t numbers = s.tokens.size() - 1;
     if (numbers != 3 && numbers != 4 && numbers != 6)
-        failAt(s.path, line, fmt::format("vertex {}: expected 3 coordinates (optionally w or r g b), "
-                                         "found {} values", s.parsed.mesh.positions.size() + 1, numbers));
+        failAt(s.path, line,
+               fmt::format("vertex {}: expected 3 coordinates (optionally w or r g b), "
+                           "found {} values",
+                           s.parsed.mesh.positions.size() + 1, numbers));
     double v[6] = {0, 0, 0, 0, 0, 0};
     for (std::size_t i = 0; i < numbers; ++i) {
         const auto value = parseDouble(s.tokens[i + 1]);
         if (!value)
-            failAt(s.path, line, fmt::format("vertex {}: expected a number, found {}",
-                                             s.parsed.mesh.positions.size() + 1, describeToken(s.tokens[i + 1])));
+            failAt(s.path, line,
+                   fmt::format("vertex {}: expected a number, found {}", s.parsed.mesh.positions.size() + 1,
+                               describeToken(s.tokens[i + 1])));
         v[i] = *value;
     }
     s.parsed.mesh.positions.push_back({static_cast<float>(v[0]), static_cast<float>(v[1]), static_cast<float>(v[2])});
@@ -51,16 +53,16 @@ void readVertex(ObjState& s, std::size_t line) {
 }
 
 /// Turns a 1-based or negative (relative to the end so far) OBJ index into a 0-based one.
-std::int64_t resolveIndex(std::string_view token, std::int64_t defined, const char* what,
-                          const char* plural, const ObjState& s, std::size_t line) {
+std::int64_t resolveIndex(std::string_view token, std::int64_t defined, const char* what, const char* plural,
+                          const ObjState& s, std::size_t line) {
     const auto index = parseInteger(token);
-    if (!index)
-        failAt(s.path, line, fmt::format("face: expected a {} index, found {}", what, describeToken(token)));
+    if (!index) failAt(s.path, line, fmt::format("face: expected a {} index, found {}", what, describeToken(token)));
     if (*index == 0) failAt(s.path, line, fmt::format("face {} index 0 is invalid (OBJ counts from 1)", what));
     const std::int64_t resolved = *index > 0 ? *index - 1 : defined + *index;
     if (resolved < 0 || resolved >= defined)
-        failAt(s.path, line, fmt::format("face {} index {} out of range ({} {} defined before this line)",
-                                         what, *index, defined, plural));
+        failAt(s.path, line,
+               fmt::format("face {} index {} out of range ({} {} defined before this line)", what, *index, defined,
+                           plural));
     return resolved;
 }
 
@@ -75,9 +77,10 @@ std::uint32_t readCorner(std::string_view token, const ObjState& s, std::size_t 
         if (slash == std::string_view::npos) break;
         token.remove_prefix(slash + 1);
     }
-    const auto vertex = resolveIndex(parts[0], static_cast<std::int64_t>(s.parsed.mesh.positions.size()),
-                                     "vertex", "vertices", s, line);
-    if (count > 1 && !parts[1].empty()) (void)resolveIndex(parts[1], s.texCoords, "texture", "texture coordinates", s, line);
+    const auto vertex = resolveIndex(parts[0], static_cast<std::int64_t>(s.parsed.mesh.positions.size()), "vertex",
+                                     "vertices", s, line);
+    if (count > 1 && !parts[1].empty())
+        (void)resolveIndex(parts[1], s.texCoords, "texture", "texture coordinates", s, line);
     if (count > 2) (void)resolveIndex(parts[2], s.normals, "normal", "normals", s, line);
     return static_cast<std::uint32_t>(vertex);
 }
@@ -110,8 +113,7 @@ void keepWantedGroups(ObjState& s) {
         if (s.groupsSeen.count(name)) continue;
         std::string known;
         for (const std::string& g : s.groupsSeen) known += (known.empty() ? "" : ", ") + g;
-        fail(s.path, fmt::format("no group '{}' (groups in the file: {})", name,
-                                 known.empty() ? "none" : known));
+        fail(s.path, fmt::format("no group '{}' (groups in the file: {})", name, known.empty() ? "none" : known));
     }
     Mesh& mesh = s.parsed.mesh;
     std::vector<bool> referenced(mesh.positions.size(), false);
@@ -133,11 +135,16 @@ ParsedMesh readObj(std::string_view bytes, const std::string& path, const std::v
         splitTokens(text->substr(0, text->find('#')), s.tokens);
         if (s.tokens.empty()) continue;
         const std::string_view keyword = s.tokens[0];
-        if (keyword == "v") readVertex(s, line);
-        else if (keyword == "vt") ++s.texCoords;
-        else if (keyword == "vn") ++s.normals;
-        else if (keyword == "f") readFace(s, line);
-        else if (keyword == "g" || keyword == "o") readGroup(s);
+        if (keyword == "v")
+            readVertex(s, line);
+        else if (keyword == "vt")
+            ++s.texCoords;
+        else if (keyword == "vn")
+            ++s.normals;
+        else if (keyword == "f")
+            readFace(s, line);
+        else if (keyword == "g" || keyword == "o")
+            readGroup(s);
         // Anything else (usemtl, mtllib, s, l, p, ...) carries nothing a Mesh holds.
     }
     // Colours are kept only when every vertex has one: a partial gray channel would be invented data.

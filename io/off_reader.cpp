@@ -40,15 +40,14 @@ OffLayout parseKeyword(std::string_view keyword, const std::string& path, std::s
     OffLayout layout;
     const std::size_t suffix = keyword.size() >= 3 ? keyword.size() - 3 : 0;
     if (keyword.size() < 3 || keyword.substr(suffix) != "OFF")
-        failAt(path, line, fmt::format("not an OFF file (expected OFF, COFF or NOFF, found {})",
-                                       describeToken(keyword)));
+        failAt(path, line,
+               fmt::format("not an OFF file (expected OFF, COFF or NOFF, found {})", describeToken(keyword)));
     std::string_view prefix = keyword.substr(0, suffix);
     if (prefix.substr(0, 2) == "ST") layout.textures = true, prefix.remove_prefix(2);
     if (!prefix.empty() && prefix[0] == 'C') layout.colours = true, prefix.remove_prefix(1);
     if (!prefix.empty() && prefix[0] == 'N') layout.normals = true, prefix.remove_prefix(1);
     if (!prefix.empty() && prefix[0] == 'C' && !layout.colours) layout.colours = true, prefix.remove_prefix(1);
-    if (!prefix.empty())
-        failAt(path, line, fmt::format("unsupported OFF variant {}", describeToken(keyword)));
+    if (!prefix.empty()) failAt(path, line, fmt::format("unsupported OFF variant {}", describeToken(keyword)));
     return layout;
 }
 
@@ -67,20 +66,20 @@ struct OffReader {
     std::vector<std::array<double, 3>> rgb;
 
     void readVertex(std::int64_t index, const OffLayout& layout) {
-        if (!lines.next(tokens))
-            fail(path, fmt::format("vertex {}: expected 3 coordinates, found end of file", index));
+        if (!lines.next(tokens)) fail(path, fmt::format("vertex {}: expected 3 coordinates, found end of file", index));
         const std::size_t fixed = 3 + (layout.normals ? 3 : 0) + (layout.textures ? 2 : 0);
         const std::size_t colourValues = tokens.size() >= fixed ? tokens.size() - fixed : 0;
         const bool colourOk = layout.colours ? colourValues == 3 || colourValues == 4 : colourValues == 0;
         if (tokens.size() < fixed || !colourOk)
-            failAt(path, lines.line(), fmt::format("vertex {}: expected {} values, found {}", index,
-                                                   fixed + (layout.colours ? 3 : 0), tokens.size()));
+            failAt(path, lines.line(),
+                   fmt::format("vertex {}: expected {} values, found {}", index, fixed + (layout.colours ? 3 : 0),
+                               tokens.size()));
         double v[12];
         for (std::size_t i = 0; i < tokens.size(); ++i) {
             const auto value = parseDouble(tokens[i]);
             if (!value)
-                failAt(path, lines.line(), fmt::format("vertex {}: expected a number, found {}", index,
-                                                       describeToken(tokens[i])));
+                failAt(path, lines.line(),
+                       fmt::format("vertex {}: expected a number, found {}", index, describeToken(tokens[i])));
             v[i] = *value;
         }
         Mesh& mesh = parsed.mesh;
@@ -96,17 +95,22 @@ struct OffReader {
             fail(path, fmt::format("face {}: expected a vertex count and indices, found end of file", index));
         const auto corners = parseInteger(tokens[0]);
         if (!corners || *corners < 3 || static_cast<std::size_t>(*corners) > tokens.size() - 1)
-            failAt(path, lines.line(), fmt::format("face {}: expected at least 3 vertex indices after "
-                                                   "the count {}", index, describeToken(tokens[0])));
+            failAt(path, lines.line(),
+                   fmt::format("face {}: expected at least 3 vertex indices after "
+                               "the count {}",
+                               index, describeToken(tokens[0])));
         std::uint32_t first = 0, previous = 0;
         for (std::int64_t k = 0; k < *corners; ++k) {
             const auto vertex = parseInteger(tokens[k + 1]);
             if (!vertex || *vertex < 0 || *vertex >= vertexCount)
-                failAt(path, lines.line(), fmt::format("face {}: index {} out of range (file has {} vertices)",
-                                                       index, describeToken(tokens[k + 1]), vertexCount));
+                failAt(path, lines.line(),
+                       fmt::format("face {}: index {} out of range (file has {} vertices)", index,
+                                   describeToken(tokens[k + 1]), vertexCount));
             const auto v = static_cast<std::uint32_t>(*vertex);
-            if (k == 0) first = v;
-            else if (k >= 2) parsed.mesh.triangles.push_back({first, previous, v}); // fan
+            if (k == 0)
+                first = v;
+            else if (k >= 2)
+                parsed.mesh.triangles.push_back({first, previous, v}); // fan
             previous = v;
         }
         // Values after the indices are a face colour, which a Mesh does not hold.
@@ -146,9 +150,10 @@ ParsedMesh readOff(std::string_view bytes, const std::string& path) {
     for (std::int64_t i = 0; i < vertexCount; ++i) reader.readVertex(i, layout);
     for (std::int64_t i = 0; i < faceCount; ++i) reader.readFace(i, vertexCount);
     if (reader.lines.next(reader.tokens))
-        failAt(path, reader.lines.line(), fmt::format("unexpected {} after the last face (the header "
-                                                      "declares {} vertices and {} faces)",
-                                                      describeToken(reader.tokens[0]), vertexCount, faceCount));
+        failAt(path, reader.lines.line(),
+               fmt::format("unexpected {} after the last face (the header "
+                           "declares {} vertices and {} faces)",
+                           describeToken(reader.tokens[0]), vertexCount, faceCount));
     reader.colourToGray();
     return std::move(reader.parsed);
 }

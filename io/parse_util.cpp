@@ -6,9 +6,7 @@
 
 namespace soma::io::detail {
 
-void fail(const std::string& path, const std::string& what) {
-    throw MeshIoError(path + ": " + what);
-}
+void fail(const std::string& path, const std::string& what) { throw MeshIoError(path + ": " + what); }
 
 void failAt(const std::string& path, std::size_t line, const std::string& what) {
     throw MeshIoError(fmt::format("{}:{}: {}", path, line, what));
@@ -88,7 +86,8 @@ std::optional<std::string_view> TextCursor::line() {
     return result;
 }
 
-template <class T> static void compact(std::vector<T>& values, const std::vector<bool>& keep) {
+template <class T>
+static void compact(std::vector<T>& values, const std::vector<bool>& keep) {
     if (values.empty()) return;
     std::size_t out = 0;
     for (std::size_t i = 0; i < values.size(); ++i)
@@ -96,8 +95,7 @@ template <class T> static void compact(std::vector<T>& values, const std::vector
     values.resize(out);
 }
 
-std::size_t keepVertices(Mesh& mesh, const std::vector<bool>& keep,
-                         std::vector<std::uint32_t>* vertexLines) {
+std::size_t keepVertices(Mesh& mesh, const std::vector<bool>& keep, std::vector<std::uint32_t>* vertexLines) {
     constexpr auto removed = static_cast<std::uint32_t>(-1);
     std::vector<std::uint32_t> newIndex(mesh.positions.size(), removed);
     std::uint32_t next = 0;
@@ -107,8 +105,7 @@ std::size_t keepVertices(Mesh& mesh, const std::vector<bool>& keep,
     std::size_t out = 0;
     for (const Triangle& t : mesh.triangles) {
         const Triangle mapped{newIndex[t[0]], newIndex[t[1]], newIndex[t[2]]};
-        if (mapped[0] != removed && mapped[1] != removed && mapped[2] != removed)
-            mesh.triangles[out++] = mapped;
+        if (mapped[0] != removed && mapped[1] != removed && mapped[2] != removed) mesh.triangles[out++] = mapped;
     }
     const std::size_t dropped = mesh.triangles.size() - out;
     mesh.triangles.resize(out);

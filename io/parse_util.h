@@ -60,8 +60,7 @@ class TextCursor {
 public:
     /// \param text    the whole text; kept by view, so it must outlive the cursor
     /// \param comment the character that starts a comment; '\0': no comments
-    explicit TextCursor(std::string_view text, char comment = '\0')
-        : text_(text), comment_(comment) {}
+    explicit TextCursor(std::string_view text, char comment = '\0') : text_(text), comment_(comment) {}
 
     /// \brief The next whitespace-separated token, or nothing at end of text.
     std::optional<std::string_view> token();
@@ -70,7 +69,10 @@ public:
     /// Skips the remainder of the current line.
     void skipLine() { (void)line(); }
     /// \brief True when only white space (and comments) is left; skips it.
-    bool atEnd() { skipSpace(); return pos_ >= text_.size(); }
+    bool atEnd() {
+        skipSpace();
+        return pos_ >= text_.size();
+    }
     /// \brief The 1-based line the cursor is on.
     std::size_t lineNumber() const { return line_; }
     /// \brief Bytes read so far.
@@ -98,7 +100,8 @@ public:
 
     /// \brief The next sizeof(T) bytes as a T, swapped to the host's byte order.
     /// \throw EndOfData when fewer bytes are left
-    template <class T> T get() {
+    template <class T>
+    T get() {
         if (bytes_.size() - pos_ < sizeof(T)) throw EndOfData{};
         unsigned char raw[sizeof(T)];
         std::memcpy(raw, bytes_.data() + pos_, sizeof(T));
@@ -134,7 +137,8 @@ private:
 /// \brief Appends little-endian bytes of a value (the writers' counterpart of ByteReader).
 /// \param out   the buffer to grow
 /// \param value a trivially copyable value
-template <class T> void putLittleEndian(std::string& out, T value) {
+template <class T>
+void putLittleEndian(std::string& out, T value) {
     unsigned char raw[sizeof(T)];
     std::memcpy(raw, &value, sizeof(T));
     const std::uint16_t one = 1;
@@ -151,8 +155,7 @@ template <class T> void putLittleEndian(std::string& out, T value) {
 /// \param remainingBytes  bytes left in the file
 /// \param minBytesPerItem the fewest bytes one item takes; 0 counts as 1
 /// \return min(declared, remainingBytes / minBytesPerItem)
-inline std::size_t cappedReserve(std::uint64_t declared, std::size_t remainingBytes,
-                                 std::size_t minBytesPerItem) {
+inline std::size_t cappedReserve(std::uint64_t declared, std::size_t remainingBytes, std::size_t minBytesPerItem) {
     const std::uint64_t possible = remainingBytes / (minBytesPerItem ? minBytesPerItem : 1);
     return static_cast<std::size_t>(declared < possible ? declared : possible);
 }
@@ -163,8 +166,7 @@ inline std::size_t cappedReserve(std::uint64_t declared, std::size_t remainingBy
 /// \param keep        one flag per vertex
 /// \param vertexLines compacted alike when not null (a text reader's vertex lines)
 /// \return the number of triangles dropped
-std::size_t keepVertices(Mesh& mesh, const std::vector<bool>& keep,
-                         std::vector<std::uint32_t>* vertexLines = nullptr);
+std::size_t keepVertices(Mesh& mesh, const std::vector<bool>& keep, std::vector<std::uint32_t>* vertexLines = nullptr);
 
 /// \brief Gray level from 8-bit-style RGB (weights of ITU-R BT.601, as most scanner software
 /// uses).
@@ -177,8 +179,7 @@ inline double grayFromRgb(double r, double g, double b) { return 0.299 * r + 0.5
 // MeshIoError (through fail or failAt) for a malformed file; readObj keeps only the faces of
 // `groups` (empty: all).
 ParsedMesh readPly(std::string_view bytes, const std::string& path);
-ParsedMesh readObj(std::string_view bytes, const std::string& path,
-                   const std::vector<std::string>& groups);
+ParsedMesh readObj(std::string_view bytes, const std::string& path, const std::vector<std::string>& groups);
 ParsedMesh readOff(std::string_view bytes, const std::string& path);
 ParsedMesh readStl(std::string_view bytes, const std::string& path);
 ParsedMesh readXyz(std::string_view bytes, const std::string& path);

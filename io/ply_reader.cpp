@@ -40,11 +40,11 @@ struct PlyHeader {
 
 std::optional<PlyType> parseType(std::string_view name) {
     static const std::pair<std::string_view, PlyType> names[] = {
-        {"char", PlyType::Int8},     {"int8", PlyType::Int8},       {"uchar", PlyType::UInt8},
-        {"uint8", PlyType::UInt8},   {"short", PlyType::Int16},     {"int16", PlyType::Int16},
-        {"ushort", PlyType::UInt16}, {"uint16", PlyType::UInt16},   {"int", PlyType::Int32},
-        {"int32", PlyType::Int32},   {"uint", PlyType::UInt32},     {"uint32", PlyType::UInt32},
-        {"float", PlyType::Float32}, {"float32", PlyType::Float32}, {"double", PlyType::Float64},
+        {"char", PlyType::Int8},      {"int8", PlyType::Int8},       {"uchar", PlyType::UInt8},
+        {"uint8", PlyType::UInt8},    {"short", PlyType::Int16},     {"int16", PlyType::Int16},
+        {"ushort", PlyType::UInt16},  {"uint16", PlyType::UInt16},   {"int", PlyType::Int32},
+        {"int32", PlyType::Int32},    {"uint", PlyType::UInt32},     {"uint32", PlyType::UInt32},
+        {"float", PlyType::Float32},  {"float32", PlyType::Float32}, {"double", PlyType::Float64},
         {"float64", PlyType::Float64}};
     for (const auto& [n, t] : names)
         if (n == name) return t;
@@ -68,24 +68,28 @@ bool isFloatType(PlyType t) { return t == PlyType::Float32 || t == PlyType::Floa
 double grayFullScale(PlyType t) {
     switch (t) {
     case PlyType::Int16:
-    case PlyType::UInt16: return 65535.0;
+    case PlyType::UInt16:
+        return 65535.0;
     case PlyType::Float32:
-    case PlyType::Float64: return 1.0;
-    default: return 255.0;
+    case PlyType::Float64:
+        return 1.0;
+    default:
+        return 255.0;
     }
 }
 
 // ---------------------------------------------------------------------------------------------
 // Header
 
-void parseProperty(const std::vector<std::string_view>& tokens, PlyHeader& header,
-                   const std::string& path, std::size_t line) {
+void parseProperty(const std::vector<std::string_view>& tokens, PlyHeader& header, const std::string& path,
+                   std::size_t line) {
     if (header.elements.empty()) failAt(path, line, "property before any element");
     PlyProperty property;
     const bool isList = tokens.size() >= 2 && tokens[1] == "list";
     if (tokens.size() != (isList ? 5u : 3u))
-        failAt(path, line, "malformed property line (expected 'property TYPE NAME' or "
-                           "'property list COUNT_TYPE ITEM_TYPE NAME')");
+        failAt(path, line,
+               "malformed property line (expected 'property TYPE NAME' or "
+               "'property list COUNT_TYPE ITEM_TYPE NAME')");
     const auto typeToken = tokens[isList ? 3 : 1];
     const auto type = parseType(typeToken);
     if (!type) failAt(path, line, fmt::format("unknown property type {}", describeToken(typeToken)));
@@ -104,11 +108,10 @@ void parseProperty(const std::vector<std::string_view>& tokens, PlyHeader& heade
     element.properties.push_back(property);
 }
 
-void parseElement(const std::vector<std::string_view>& tokens, PlyHeader& header,
-                  const std::string& path, std::size_t line) {
+void parseElement(const std::vector<std::string_view>& tokens, PlyHeader& header, const std::string& path,
+                  std::size_t line) {
     const auto count = tokens.size() == 3 ? parseInteger(tokens[2]) : std::nullopt;
-    if (!count || *count < 0)
-        failAt(path, line, "malformed element line (expected 'element NAME COUNT')");
+    if (!count || *count < 0) failAt(path, line, "malformed element line (expected 'element NAME COUNT')");
     const std::string name(tokens[1]);
     if (!header.elementNames.insert(name).second) failAt(path, line, fmt::format("duplicate element '{}'", name));
     PlyElement element;
@@ -117,8 +120,7 @@ void parseElement(const std::vector<std::string_view>& tokens, PlyHeader& header
     header.elements.push_back(std::move(element));
 }
 
-PlyFormat parseFormat(const std::vector<std::string_view>& tokens, const std::string& path,
-                      std::size_t line) {
+PlyFormat parseFormat(const std::vector<std::string_view>& tokens, const std::string& path, std::size_t line) {
     if (tokens.size() != 3 || tokens[2] != "1.0")
         failAt(path, line, "malformed format line (expected 'format KIND 1.0')");
     if (tokens[1] == "ascii") return PlyFormat::Ascii;
@@ -170,19 +172,24 @@ bool fitsType(double v, PlyType t) {
     if (isFloatType(t)) return true;
     if (v != std::floor(v)) return false;
     switch (t) {
-    case PlyType::Int8: return v >= -128 && v <= 127;
-    case PlyType::UInt8: return v >= 0 && v <= 255;
-    case PlyType::Int16: return v >= -32768 && v <= 32767;
-    case PlyType::UInt16: return v >= 0 && v <= 65535;
-    case PlyType::Int32: return v >= -2147483648.0 && v <= 2147483647.0;
-    default: return v >= 0 && v <= 4294967295.0;
+    case PlyType::Int8:
+        return v >= -128 && v <= 127;
+    case PlyType::UInt8:
+        return v >= 0 && v <= 255;
+    case PlyType::Int16:
+        return v >= -32768 && v <= 32767;
+    case PlyType::UInt16:
+        return v >= 0 && v <= 65535;
+    case PlyType::Int32:
+        return v >= -2147483648.0 && v <= 2147483647.0;
+    default:
+        return v >= 0 && v <= 4294967295.0;
     }
 }
 
 class AsciiSource {
 public:
-    AsciiSource(std::string_view text, std::size_t firstLine)
-        : cursor_(text), lineOffset_(firstLine - 1) {}
+    AsciiSource(std::string_view text, std::size_t firstLine) : cursor_(text), lineOffset_(firstLine - 1) {}
     double next(PlyType type) {
         const auto token = cursor_.token();
         const auto value = token ? parseDouble(*token) : std::nullopt;
@@ -193,9 +200,7 @@ public:
         for (std::uint64_t i = 0; i < n; ++i) (void)next(type);
     }
     std::size_t line() const { return cursor_.lineNumber() + lineOffset_; }
-    std::optional<std::string_view> leftover() {
-        return cursor_.atEnd() ? std::nullopt : cursor_.token();
-    }
+    std::optional<std::string_view> leftover() { return cursor_.atEnd() ? std::nullopt : cursor_.token(); }
 
 private:
     TextCursor cursor_;
@@ -222,14 +227,22 @@ public:
 private:
     double read(PlyType type) {
         switch (type) {
-        case PlyType::Int8: return reader_.get<std::int8_t>();
-        case PlyType::UInt8: return reader_.get<std::uint8_t>();
-        case PlyType::Int16: return reader_.get<std::int16_t>();
-        case PlyType::UInt16: return reader_.get<std::uint16_t>();
-        case PlyType::Int32: return reader_.get<std::int32_t>();
-        case PlyType::UInt32: return reader_.get<std::uint32_t>();
-        case PlyType::Float32: return reader_.get<float>();
-        default: return reader_.get<double>();
+        case PlyType::Int8:
+            return reader_.get<std::int8_t>();
+        case PlyType::UInt8:
+            return reader_.get<std::uint8_t>();
+        case PlyType::Int16:
+            return reader_.get<std::int16_t>();
+        case PlyType::UInt16:
+            return reader_.get<std::uint16_t>();
+        case PlyType::Int32:
+            return reader_.get<std::int32_t>();
+        case PlyType::UInt32:
+            return reader_.get<std::uint32_t>();
+        case PlyType::Float32:
+            return reader_.get<float>();
+        default:
+            return reader_.get<double>();
         }
     }
     ByteReader reader_;
@@ -251,8 +264,7 @@ struct VertexLayout {
 VertexLayout planVertexLayout(const PlyElement& vertex, Mesh& mesh, const std::string& path) {
     const auto find = [&](std::string_view name) -> int {
         for (std::size_t i = 0; i < vertex.properties.size(); ++i)
-            if (vertex.properties[i].name == name && !vertex.properties[i].isList)
-                return static_cast<int>(i);
+            if (vertex.properties[i].name == name && !vertex.properties[i].isList) return static_cast<int>(i);
         return -1;
     };
     VertexLayout layout;
@@ -282,8 +294,8 @@ VertexLayout planVertexLayout(const PlyElement& vertex, Mesh& mesh, const std::s
     }
     layout.hasLabels = assign("label", Role::Label);
     // Reserved names never become scalars, so that a written mesh reads back identically.
-    static const std::string_view reserved[] = {"x", "y", "z", "nx", "ny", "nz", "gray", "label",
-                                                "red", "green", "blue", "alpha"};
+    static const std::string_view reserved[] = {"x",    "y",     "z",   "nx",    "ny",   "nz",
+                                                "gray", "label", "red", "green", "blue", "alpha"};
     for (std::size_t i = 0; i < vertex.properties.size(); ++i) {
         const PlyProperty& p = vertex.properties[i];
         bool isReserved = false;
@@ -297,15 +309,16 @@ VertexLayout planVertexLayout(const PlyElement& vertex, Mesh& mesh, const std::s
 }
 
 /// Reads one list property's count, checking it is a usable length.
-template <class Source> std::uint64_t readListCount(Source& source, const PlyProperty& p) {
+template <class Source>
+std::uint64_t readListCount(Source& source, const PlyProperty& p) {
     const double count = source.next(p.countType);
     if (count < 0) throw ValueError{fmt::format("negative list length {}", count)};
     return static_cast<std::uint64_t>(count);
 }
 
 /// Formats the context of a failure inside an element instance and throws.
-[[noreturn]] void failInElement(const std::string& path, std::size_t line, const PlyElement& e,
-                                std::uint64_t index, const std::string& what) {
+[[noreturn]] void failInElement(const std::string& path, std::size_t line, const PlyElement& e, std::uint64_t index,
+                                const std::string& what) {
     const std::string message = fmt::format("{} {}: {}", e.name, index, what);
     if (line > 0) failAt(path, line, message);
     fail(path, message);
@@ -323,8 +336,10 @@ void readVertices(Source& source, const PlyElement& element, Mesh& mesh, std::si
         for (; i < element.count; ++i) {
             for (p = 0; p < element.properties.size(); ++p) {
                 const PlyProperty& property = element.properties[p];
-                if (property.isList) source.skip(property.type, readListCount(source, property));
-                else values[p] = source.next(property.type);
+                if (property.isList)
+                    source.skip(property.type, readListCount(source, property));
+                else
+                    values[p] = source.next(property.type);
             }
             // ASCII: the line of the vertex's last value, which is its line in any usual file.
             if (const std::size_t line = source.line(); line > 0)
@@ -334,36 +349,58 @@ void readVertices(Source& source, const PlyElement& element, Mesh& mesh, std::si
             for (p = 0; p < element.properties.size(); ++p) {
                 const auto v = values[p];
                 switch (layout.roles[p]) {
-                case Role::X: position[0] = static_cast<float>(v); break;
-                case Role::Y: position[1] = static_cast<float>(v); break;
-                case Role::Z: position[2] = static_cast<float>(v); break;
-                case Role::NX: normal[0] = static_cast<float>(v); break;
-                case Role::NY: normal[1] = static_cast<float>(v); break;
-                case Role::NZ: normal[2] = static_cast<float>(v); break;
-                case Role::Gray: mesh.gray.push_back(static_cast<float>(v / layout.grayScale)); break;
-                case Role::Red: rgb[0] = v; break;
-                case Role::Green: rgb[1] = v; break;
-                case Role::Blue: rgb[2] = v; break;
+                case Role::X:
+                    position[0] = static_cast<float>(v);
+                    break;
+                case Role::Y:
+                    position[1] = static_cast<float>(v);
+                    break;
+                case Role::Z:
+                    position[2] = static_cast<float>(v);
+                    break;
+                case Role::NX:
+                    normal[0] = static_cast<float>(v);
+                    break;
+                case Role::NY:
+                    normal[1] = static_cast<float>(v);
+                    break;
+                case Role::NZ:
+                    normal[2] = static_cast<float>(v);
+                    break;
+                case Role::Gray:
+                    mesh.gray.push_back(static_cast<float>(v / layout.grayScale));
+                    break;
+                case Role::Red:
+                    rgb[0] = v;
+                    break;
+                case Role::Green:
+                    rgb[1] = v;
+                    break;
+                case Role::Blue:
+                    rgb[2] = v;
+                    break;
                 case Role::Label:
                     if (!fitsType(v, PlyType::Int32))
                         throw ValueError{fmt::format("label {} that is not a 32-bit integer", v)};
                     mesh.labels.push_back(static_cast<std::int32_t>(v));
                     break;
-                case Role::Scalar: layout.scalarTargets[p]->push_back(static_cast<float>(v)); break;
-                case Role::Ignore: break;
+                case Role::Scalar:
+                    layout.scalarTargets[p]->push_back(static_cast<float>(v));
+                    break;
+                case Role::Ignore:
+                    break;
                 }
             }
             mesh.positions.push_back(position);
             if (layout.hasNormals) mesh.normals.push_back(normal);
             if (layout.grayFromRgb)
-                mesh.gray.push_back(static_cast<float>(grayFromRgb(rgb[0], rgb[1], rgb[2]) /
-                                                       layout.rgbFullScale));
+                mesh.gray.push_back(static_cast<float>(grayFromRgb(rgb[0], rgb[1], rgb[2]) / layout.rgbFullScale));
         }
     } catch (const ValueError& e) {
         const PlyProperty& property = element.properties[std::min(p, element.properties.size() - 1)];
-        failInElement(path, source.line(), element, i,
-                      fmt::format("property '{}': expected {}, found {}", property.name,
-                                  typeName(property.type), e.found));
+        failInElement(
+            path, source.line(), element, i,
+            fmt::format("property '{}': expected {}, found {}", property.name, typeName(property.type), e.found));
     }
 }
 
@@ -376,8 +413,8 @@ int findFaceIndexList(const PlyElement& face, const std::string& path) {
 }
 
 template <class Source>
-void readFaces(Source& source, const PlyElement& element, std::uint64_t vertexCount, Mesh& mesh,
-               std::size_t reserve, const std::string& path) {
+void readFaces(Source& source, const PlyElement& element, std::uint64_t vertexCount, Mesh& mesh, std::size_t reserve,
+               const std::string& path) {
     const int indexList = findFaceIndexList(element, path);
     mesh.triangles.reserve(reserve);
     std::vector<std::uint32_t> corners;
@@ -398,10 +435,9 @@ void readFaces(Source& source, const PlyElement& element, std::uint64_t vertexCo
                 corners.clear();
                 for (std::uint64_t k = 0; k < count; ++k) {
                     const double index = source.next(property.type);
-                    if (!(index >= 0 && index < static_cast<double>(vertexCount)) ||
-                        index != std::floor(index))
-                        throw ValueError{fmt::format("index {} out of range (file has {} vertices)",
-                                                     index, vertexCount)};
+                    if (!(index >= 0 && index < static_cast<double>(vertexCount)) || index != std::floor(index))
+                        throw ValueError{
+                            fmt::format("index {} out of range (file has {} vertices)", index, vertexCount)};
                     corners.push_back(static_cast<std::uint32_t>(index));
                 }
                 if (corners.size() < 3)
@@ -423,8 +459,10 @@ void skipElement(Source& source, const PlyElement& element, const std::string& p
     try {
         for (; i < element.count; ++i)
             for (const PlyProperty& property : element.properties) {
-                if (property.isList) source.skip(property.type, readListCount(source, property));
-                else (void)source.next(property.type);
+                if (property.isList)
+                    source.skip(property.type, readListCount(source, property));
+                else
+                    (void)source.next(property.type);
             }
     } catch (const ValueError& e) {
         failInElement(path, source.line(), element, i, "truncated or malformed, found " + e.found);
@@ -458,8 +496,7 @@ const PlyElement* findElement(const PlyHeader& header, std::string_view name) {
 }
 
 template <class Source>
-ParsedMesh readBody(Source& source, const PlyHeader& header, std::size_t dataBytes,
-                    const std::string& path) {
+ParsedMesh readBody(Source& source, const PlyHeader& header, std::size_t dataBytes, const std::string& path) {
     const PlyElement* vertex = findElement(header, "vertex");
     if (!vertex) fail(path, "header declares no vertex element");
     if (vertex->count > std::numeric_limits<std::uint32_t>::max())
@@ -468,9 +505,12 @@ ParsedMesh readBody(Source& source, const PlyHeader& header, std::size_t dataByt
     for (const PlyElement& element : header.elements) {
         const std::size_t perItem = std::max<std::size_t>(minimumBinarySize(element), 1);
         const std::size_t reserve = cappedReserve(element.count, dataBytes, perItem);
-        if (&element == vertex) readVertices(source, element, parsed.mesh, reserve, parsed.vertexLines, path);
-        else if (element.name == "face") readFaces(source, element, vertex->count, parsed.mesh, reserve, path);
-        else skipElement(source, element, path);
+        if (&element == vertex)
+            readVertices(source, element, parsed.mesh, reserve, parsed.vertexLines, path);
+        else if (element.name == "face")
+            readFaces(source, element, vertex->count, parsed.mesh, reserve, path);
+        else
+            skipElement(source, element, path);
     }
     return parsed;
 }
@@ -484,17 +524,16 @@ ParsedMesh readPly(std::string_view bytes, const std::string& path) {
         AsciiSource source(data, header.dataLine);
         ParsedMesh parsed = readBody(source, header, data.size(), path);
         if (const auto extra = source.leftover())
-            failAt(path, source.line(),
-                   fmt::format("unexpected {} after the last element (do the header counts lie?)",
-                               describeToken(extra)));
+            failAt(
+                path, source.line(),
+                fmt::format("unexpected {} after the last element (do the header counts lie?)", describeToken(extra)));
         return parsed;
     }
     checkDeclaredSizes(header, data.size(), path);
     BinarySource source(data, header.format == PlyFormat::BinaryBigEndian);
     ParsedMesh parsed = readBody(source, header, data.size(), path);
     if (source.remaining() > 0)
-        fail(path, fmt::format("{} bytes after the last element (do the header counts lie?)",
-                               source.remaining()));
+        fail(path, fmt::format("{} bytes after the last element (do the header counts lie?)", source.remaining()));
     return parsed;
 }
 

@@ -53,8 +53,8 @@ ParsedMesh readBinaryStl(std::string_view bytes, const std::string& path) {
     const std::uint64_t triangles = reader.get<std::uint32_t>();
     const std::uint64_t expected = binaryHeaderBytes + binaryTriangleBytes * triangles;
     if (expected != bytes.size())
-        fail(path, fmt::format("binary STL declares {} triangles ({} bytes) but file has {} bytes",
-                               triangles, expected, bytes.size()));
+        fail(path, fmt::format("binary STL declares {} triangles ({} bytes) but file has {} bytes", triangles, expected,
+                               bytes.size()));
     ParsedMesh parsed;
     Welder welder(parsed.mesh);
     welder.reserve(static_cast<std::size_t>(triangles));
@@ -81,15 +81,15 @@ struct AsciiStl {
     void expect(std::string_view keyword) {
         const auto token = cursor.token();
         if (!token || *token != keyword)
-            failAt(path, cursor.lineNumber(), fmt::format("facet {}: expected '{}', found {}", facet,
-                                                          keyword, describeToken(token)));
+            failAt(path, cursor.lineNumber(),
+                   fmt::format("facet {}: expected '{}', found {}", facet, keyword, describeToken(token)));
     }
     double number(const char* what) {
         const auto token = cursor.token();
         const auto value = token ? parseDouble(*token) : std::nullopt;
         if (!value)
-            failAt(path, cursor.lineNumber(), fmt::format("facet {}: expected 3 {} coordinates, found {}",
-                                                          facet, what, describeToken(token)));
+            failAt(path, cursor.lineNumber(),
+                   fmt::format("facet {}: expected 3 {} coordinates, found {}", facet, what, describeToken(token)));
         return *value;
     }
     void readFacet() {
@@ -118,8 +118,10 @@ struct AsciiStl {
                 const auto keyword = cursor.token();
                 if (keyword && *keyword == "endsolid") break;
                 if (!keyword || *keyword != "facet")
-                    failAt(path, cursor.lineNumber(), fmt::format("facet {}: expected 'facet' or 'endsolid', "
-                                                                  "found {}", facet, describeToken(keyword)));
+                    failAt(path, cursor.lineNumber(),
+                           fmt::format("facet {}: expected 'facet' or 'endsolid', "
+                                       "found {}",
+                                       facet, describeToken(keyword)));
                 readFacet();
             }
             cursor.skipLine();

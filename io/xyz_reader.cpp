@@ -25,14 +25,14 @@ ParsedMesh readXyz(std::string_view bytes, const std::string& path) {
         const std::size_t point = mesh.positions.size();
         if (valuesPerPoint == 0 && (tokens.size() == 3 || tokens.size() == 6)) valuesPerPoint = tokens.size();
         if (tokens.size() != valuesPerPoint)
-            failAt(path, line, fmt::format("point {}: expected {} values, found {}", point,
-                                           valuesPerPoint ? std::to_string(valuesPerPoint) : "3 or 6",
-                                           tokens.size()));
+            failAt(path, line,
+                   fmt::format("point {}: expected {} values, found {}", point,
+                               valuesPerPoint ? std::to_string(valuesPerPoint) : "3 or 6", tokens.size()));
         for (std::size_t i = 0; i < tokens.size(); ++i) {
             const auto value = parseDouble(tokens[i]);
             if (!value)
-                failAt(path, line, fmt::format("point {}: expected a number, found {}", point,
-                                               describeToken(tokens[i])));
+                failAt(path, line,
+                       fmt::format("point {}: expected a number, found {}", point, describeToken(tokens[i])));
             v[i] = *value;
         }
         mesh.positions.push_back({float(v[0]), float(v[1]), float(v[2])});

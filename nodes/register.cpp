@@ -37,11 +37,12 @@ std::string inspectMesh(const std::filesystem::path& file, const graph::InspectO
         if (read.units != io::LengthUnit::Auto) throw;
         read.units = io::LengthUnit::Metre;
         mesh = io::readMesh(file.string(), read, &frame); // a damaged file throws here, naming the element
-        frame.unitsReason = std::string("no unit makes it a standing body, so the file's numbers are shown as metres (") +
-                            e.what() + ")";
+        frame.unitsReason =
+            std::string("no unit makes it a standing body, so the file's numbers are shown as metres (") + e.what() +
+            ")";
     }
-    note = fmt::format("  read as units {} ({}), up {} ({}); shown in metres, z up{}\n", io::lengthUnitName(frame.units),
-                       frame.unitsReason, io::upAxisName(frame.up), frame.upReason,
+    note = fmt::format("  read as units {} ({}), up {} ({}); shown in metres, z up{}\n",
+                       io::lengthUnitName(frame.units), frame.unitsReason, io::upAxisName(frame.up), frame.upReason,
                        frame.confident ? "" : "; the guess has thin margins: give --units and --up");
     return file.string() + ":\n" + note + describeMesh(mesh);
 }
@@ -60,7 +61,8 @@ void registerValueTypes(graph::Registries& r) {
     r.values.add(pointsValueType());
     auto noFrame = [](const std::filesystem::path& file, const graph::InspectOptions& o) {
         if (!o.units.empty() || !o.up.empty())
-            throw std::invalid_argument(file.string() + ": --units and --up are for meshes, not " + file.extension().string() + " files");
+            throw std::invalid_argument(file.string() + ": --units and --up are for meshes, not " +
+                                        file.extension().string() + " files");
     };
     r.inspectors[".csv"] = [noFrame](const std::filesystem::path& file, const graph::InspectOptions& o) {
         noFrame(file, o);
@@ -74,13 +76,15 @@ void registerValueTypes(graph::Registries& r) {
 }
 
 void registerAll(graph::Registries& r) {
-    r.build.libraries.insert(r.build.libraries.begin(), {
-        {"OpenVDB", OPENVDB_LIBRARY_VERSION_STRING},
-        {"CGAL", CGAL_VERSION_STR},
-        {"Eigen", std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) + "." +
-                      std::to_string(EIGEN_MINOR_VERSION)},
-        {"FFTW", fftw_version}, // "fftw-3.3.10-sse2-avx": the one linked, not compiled against
-    });
+    r.build.libraries.insert(
+        r.build.libraries.begin(),
+        {
+            {"OpenVDB", OPENVDB_LIBRARY_VERSION_STRING},
+            {"CGAL", CGAL_VERSION_STR},
+            {"Eigen", std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) + "." +
+                          std::to_string(EIGEN_MINOR_VERSION)},
+            {"FFTW", fftw_version}, // "fftw-3.3.10-sse2-avx": the one linked, not compiled against
+        });
     registerValueTypes(r);
     registerIoNodes(r);
     registerVdbNodes(r);

@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # Quick start 2: install (with the reference tools the tests compare against), build the
-# Debug + ASan/UBSan configuration, run the whole test suite, then a short libFuzzer run of
-# every mesh reader (scripts/fuzz.sh does long runs).
+# Debug + ASan/UBSan configuration with warnings as errors, run the whole test suite, then a
+# short libFuzzer run of every mesh reader (scripts/fuzz.sh does long runs).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-scripts/setup.sh --tests --build-dir build/asan --build-type Debug --sanitize
+scripts/setup.sh --tests --build-dir build/asan --build-type Debug --sanitize -DSOMA_WERROR=ON
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=0}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1}
 # Every test but the long suite's (label long; its fixed sample, long_sample, runs here):

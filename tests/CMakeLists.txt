@@ -62,6 +62,11 @@ if(SOMA_BENCH)
   add_subdirectory(bench)
 endif()
 
+# Every C++ file is laid out as .clang-format says (scripts/format.sh rewrites them): the test
+# names the files that differ; skipped without clang-format 14.
+add_test(NAME Style.EveryCppFileIsLaidOutByClangFormat COMMAND ${PROJECT_SOURCE_DIR}/scripts/format.sh --check)
+set_tests_properties(Style.EveryCppFileIsLaidOutByClangFormat PROPERTIES SKIP_RETURN_CODE 77)
+
 # The benchmark programs that include OpenVDB reuse the library's precompiled header.
 foreach(target bench_apt bench_pipeline bench_scan bench_remesh bench_poisson_solve remesh_tool bench_fastmarch
                bench_filter bench_cass_bodies bench_geodesics)

@@ -41,7 +41,8 @@ double cylinderJmaptPeak(double c) {
 double cylinderJmaptPeakRatio(double c) { return 1 / cylinderPeakU(c); }
 
 SymmetryScale estimateSymmetryScale(const std::vector<double>& radii, const std::vector<double>& profile, double c) {
-    if (radii.size() != profile.size()) throw std::invalid_argument("estimateSymmetryScale: one value per radius expected");
+    if (radii.size() != profile.size())
+        throw std::invalid_argument("estimateSymmetryScale: one value per radius expected");
     SymmetryScale out;
     const std::size_t n = radii.size();
     if (n == 0) return out;
@@ -51,7 +52,9 @@ SymmetryScale estimateSymmetryScale(const std::vector<double>& radii, const std:
     for (std::size_t i = 0; i < n; ++i) {
         double m = std::max(0.0, profile[i]);
         if (m > profile[peak]) peak = i;
-        double dr = n == 1 ? 1.0 : (radii[std::min(n - 1, i + 1)] - radii[i == 0 ? 0 : i - 1]) / (i == 0 || i == n - 1 ? 1.0 : 2.0);
+        double dr =
+            n == 1 ? 1.0
+                   : (radii[std::min(n - 1, i + 1)] - radii[i == 0 ? 0 : i - 1]) / (i == 0 || i == n - 1 ? 1.0 : 2.0);
         double w = m / std::sqrt(radii[i]) * dr;
         sw += w;
         swu += w / radii[i];
@@ -66,7 +69,8 @@ SymmetryScale estimateSymmetryScale(const std::vector<double>& radii, const std:
         // Only a rounded peak: at the sphere's step edge a parabola would move it half a step.
         if (curvature < 0 && a >= 0.5 * b && d >= 0.5 * b) {
             double delta = std::clamp(0.5 * (a - d) / curvature, -0.5, 0.5);
-            out.peakRadius = radii[peak] + delta * (delta > 0 ? radii[peak + 1] - radii[peak] : radii[peak] - radii[peak - 1]);
+            out.peakRadius =
+                radii[peak] + delta * (delta > 0 ? radii[peak + 1] - radii[peak] : radii[peak] - radii[peak - 1]);
         }
     }
     // Bias of the mean, E[u] under density A(u) sqrt(u) on [1 - c, 1 + c]: sphere A = 1,

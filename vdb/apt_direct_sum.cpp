@@ -84,16 +84,20 @@ struct SplatColumns {
         double mass;        ///< m^2
         std::int64_t fixed; ///< mass * fixedScale, rounded
     };
-    std::vector<Voxel> voxels;                       ///< grouped by column, in `columns` order
-    std::vector<std::pair<std::int64_t, std::size_t>> columns; ///< (column key, first voxel), sorted; one past-the-end entry
-    double fixedScale = 1.0;                         ///< fixed-point units per m^2
+    std::vector<Voxel> voxels; ///< grouped by column, in `columns` order
+    std::vector<std::pair<std::int64_t, std::size_t>>
+        columns;             ///< (column key, first voxel), sorted; one past-the-end entry
+    double fixedScale = 1.0; ///< fixed-point units per m^2
 
     /// Increasing in (leafY, leafZ), as the columns are sorted (multiplied: no shift of negatives).
-    static std::int64_t key(int leafY, int leafZ) { return std::int64_t(leafY) * (std::int64_t(1) << 32) + (std::int64_t(leafZ) + (std::int64_t(1) << 31)); }
+    static std::int64_t key(int leafY, int leafZ) {
+        return std::int64_t(leafY) * (std::int64_t(1) << 32) + (std::int64_t(leafZ) + (std::int64_t(1) << 31));
+    }
     /// Voxels of the column with leaf origin (., leafY, leafZ): [first, last) in `voxels`.
     std::pair<std::size_t, std::size_t> range(int leafY, int leafZ) const {
-        auto it = std::lower_bound(columns.begin(), columns.end() - 1, std::make_pair(key(leafY, leafZ), std::size_t(0)),
-                                   [](const auto& a, const auto& b) { return a.first < b.first; });
+        auto it =
+            std::lower_bound(columns.begin(), columns.end() - 1, std::make_pair(key(leafY, leafZ), std::size_t(0)),
+                             [](const auto& a, const auto& b) { return a.first < b.first; });
         if (it == columns.end() - 1 || it->first != key(leafY, leafZ)) return {0, 0};
         return {it->second, (it + 1)->second};
     }
@@ -114,7 +118,8 @@ SplatColumns splatColumns(const DoubleTree& splat) {
         for (auto it = leaf->cbeginValueOn(); it; ++it)
             if (*it != 0.0) {
                 // A column starts with its first non-zero voxel: no column is empty.
-                if (out.columns.empty() || out.columns.back().first != key) out.columns.emplace_back(key, out.voxels.size());
+                if (out.columns.empty() || out.columns.back().first != key)
+                    out.columns.emplace_back(key, out.voxels.size());
                 out.voxels.push_back({it.getCoord(), *it, 0});
                 total += std::abs(*it);
             }
@@ -263,13 +268,15 @@ void ballSumColumn(const SplatColumns& splat, const PackedBall& ball, int origin
 } // namespace
 
 template <typename TreeT>
-std::unique_ptr<TreeT> ballSum(const DoubleTree& splatTree, const PackedBall& ball, double scale, NullInterrupter* interrupter) {
+std::unique_ptr<TreeT> ballSum(const DoubleTree& splatTree, const PackedBall& ball, double scale,
+                               NullInterrupter* interrupter) {
     using LeafT = typename TreeT::LeafNodeType;
     const SplatColumns splat = splatColumns(splatTree);
     const std::vector<std::pair<int, int>> columns = outputColumns(splat, ball.reach);
     std::vector<std::vector<LeafT*>> leaves(columns.size());
     std::atomic<bool> stop{false};
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, columns.size(), 1), [&](const tbb::blocked_range<std::size_t>& r) {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, columns.size(), 1),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
         if (stop || (interrupter && interrupter->wasInterrupted())) {
             stop = true;
             return;
@@ -290,15 +297,20 @@ namespace {
 /// and every (padded) partly covered cell.
 std::size_t directUpdates(const PackedBall& ball) {
     std::size_t updates = 0;
-    for (const PackedBall::Row& row : ball.rows) updates += (row.interior >= 0 ? 2 : 0) + 2 * std::size_t(row.chunks) * PackedBall::kChunk;
+    for (const PackedBall::Row& row : ball.rows)
+        updates += (row.interior >= 0 ? 2 : 0) + 2 * std::size_t(row.chunks) * PackedBall::kChunk;
     return updates;
 }
 
 } // namespace
 
-double directSumCost(std::size_t splatVoxels, const PackedBall& ball) { return 0.7 * double(splatVoxels) * double(directUpdates(ball)); }
+double directSumCost(std::size_t splatVoxels, const PackedBall& ball) {
+    return 0.7 * double(splatVoxels) * double(directUpdates(ball));
+}
 
-template std::unique_ptr<openvdb::FloatTree> ballSum<openvdb::FloatTree>(const DoubleTree&, const PackedBall&, double, NullInterrupter*);
-template std::unique_ptr<DoubleTree> ballSum<DoubleTree>(const DoubleTree&, const PackedBall&, double, NullInterrupter*);
+template std::unique_ptr<openvdb::FloatTree> ballSum<openvdb::FloatTree>(const DoubleTree&, const PackedBall&, double,
+                                                                         NullInterrupter*);
+template std::unique_ptr<DoubleTree> ballSum<DoubleTree>(const DoubleTree&, const PackedBall&, double,
+                                                         NullInterrupter*);
 
 } // namespace soma::vdb::detail

@@ -120,7 +120,8 @@ FftwBuffer fftwBuffer(std::size_t bytes) {
     constexpr std::uintptr_t kHuge = std::uintptr_t(1) << 21;
     const auto start = reinterpret_cast<std::uintptr_t>(buffer.get());
     const std::uintptr_t begin = (start + kHuge - 1) & ~(kHuge - 1), end = (start + bytes) & ~(kHuge - 1);
-    if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE); // advice only: failure is harmless
+    if (end > begin)
+        madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE); // advice only: failure is harmless
 #endif
     return buffer;
 }
@@ -180,19 +181,23 @@ const double* stencilSpectrum(const BallStencil& stencil, const FourierBox& box,
     auto plan = [&](int length, int rows, std::size_t stride, std::size_t distance) {
         const int n[1] = {length};
         const fftw_r2r_kind kind[1] = {FFTW_REDFT00};
-        return FftwPlan<>([&] {
-            return fftw_plan_many_r2r(1, n, rows, k, nullptr, int(stride), int(distance), k, nullptr, int(stride), int(distance), kind,
-                                      FFTW_ESTIMATE | FFTW_UNALIGNED);
-        }, 1);
+        return FftwPlan<>(
+            [&] {
+            return fftw_plan_many_r2r(1, n, rows, k, nullptr, int(stride), int(distance), k, nullptr, int(stride),
+                                      int(distance), kind, FFTW_ESTIMATE | FFTW_UNALIGNED);
+            },
+            1);
     };
-    const FftwPlan<> alongZ = plan(h2, reach + 1, 1, strideY);       // slab x: rows y <= reach
-    const FftwPlan<> alongY = plan(h1, h2, strideY, 1);              // slab x: every z
-    const FftwPlan<> alongX = plan(h0, h2, strideX, 1);              // slab y: every z
-    tbb::parallel_for(0, h0, [&](int x) { std::fill(k + std::size_t(x) * strideX, k + std::size_t(x + 1) * strideX, 0.0); });
+    const FftwPlan<> alongZ = plan(h2, reach + 1, 1, strideY); // slab x: rows y <= reach
+    const FftwPlan<> alongY = plan(h1, h2, strideY, 1);        // slab x: every z
+    const FftwPlan<> alongX = plan(h0, h2, strideX, 1);        // slab y: every z
+    tbb::parallel_for(0, h0,
+                      [&](int x) { std::fill(k + std::size_t(x) * strideX, k + std::size_t(x + 1) * strideX, 0.0); });
     for (int dy = 0; dy <= reach; ++dy)
         for (int dz = 0; dz <= reach; ++dz) {
             const BallStencil::Row& row = stencil.row(dy, dz);
-            for (std::size_t dx = 0; dx < row.weight.size(); ++dx) k[dx * strideX + std::size_t(dy) * strideY + std::size_t(dz)] = row.weight[dx];
+            for (std::size_t dx = 0; dx < row.weight.size(); ++dx)
+                k[dx * strideX + std::size_t(dy) * strideY + std::size_t(dz)] = row.weight[dx];
         }
     tbb::parallel_for(0, reach + 1, [&](int x) {
         double* slab = k + std::size_t(x) * strideX;
@@ -209,15 +214,18 @@ const double* stencilSpectrum(const BallStencil& stencil, const FourierBox& box,
 /// precision of the output tree's values; values times `scale`; voxels above Fftw::kRounding of
 /// the largest value and above `pruneBelow` (output units) are active.
 template <typename TreeT, typename SpectrumRow>
-std::unique_ptr<TreeT> sumFourier(const DoubleTree& splat, const FourierBox& box, const SpectrumRow& spectrumRow, double scale,
-                                  double pruneBelow, FourierWorkspace& workspace, NullInterrupter* interrupter) {
+std::unique_ptr<TreeT> sumFourier(const DoubleTree& splat, const FourierBox& box, const SpectrumRow& spectrumRow,
+                                  double scale, double pruneBelow, FourierWorkspace& workspace,
+                                  NullInterrupter* interrupter) {
     using LeafT = typename TreeT::LeafNodeType;
     using Real = typename TreeT::ValueType;
     using Complex = typename Fftw<Real>::Complex;
     const int n0 = box.n[0], n1 = box.n[1], n2 = box.n[2];
     const std::size_t row = 2 * (std::size_t(n2) / 2 + 1); // real row length of FFTW's in-place layout
     const std::size_t h2 = std::size_t(n2) / 2 + 1;
-    auto at = [&](int i, int j, int k) { return (std::size_t(i) * std::size_t(n1) + std::size_t(j)) * row + std::size_t(k); };
+    auto at = [&](int i, int j, int k) {
+        return (std::size_t(i) * std::size_t(n1) + std::size_t(j)) * row + std::size_t(k);
+    };
 
     Real* data = workspace.data<Real>(std::size_t(n0) * std::size_t(n1) * row);
     auto* complex = reinterpret_cast<Complex*>(data);
@@ -251,12 +259,12 @@ std::unique_ptr<TreeT> sumFourier(const DoubleTree& splat, const FourierBox& box
     const double largest = tbb::parallel_reduce(
         tbb::blocked_range<int>(0, n0), 0.0,
         [&](const tbb::blocked_range<int>& r, double m) {
-            for (int i = r.begin(); i != r.end(); ++i)
-                for (int j = 0; j < n1; ++j) {
-                    const Real* line = data + at(i, j, 0);
-                    m = std::max(m, double(*std::max_element(line, line + n2)));
-                }
-            return m;
+        for (int i = r.begin(); i != r.end(); ++i)
+            for (int j = 0; j < n1; ++j) {
+                const Real* line = data + at(i, j, 0);
+                m = std::max(m, double(*std::max_element(line, line + n2)));
+            }
+        return m;
         },
         [](double a, double b) { return std::max(a, b); });
     // Leaves of the output region (the box's padding holds no kernel), aligned to the leaf grid.
@@ -267,26 +275,26 @@ std::unique_ptr<TreeT> sumFourier(const DoubleTree& splat, const FourierBox& box
         for (int y = lo.y(); y <= region.max().y(); y += kLeafDim)
             for (int z = lo.z(); z <= region.max().z(); z += kLeafDim) origins.emplace_back(x, y, z);
     const double threshold = std::max(Fftw<Real>::kRounding * largest * scale, pruneBelow);
-    return buildLeaves<TreeT>(origins, scale, threshold, interrupter, [&](const Coord& origin, double (&out)[512]) {
+    return buildLeaves<TreeT>(origins, scale, threshold, interrupter, [&](const Coord& origin, double(&out)[512]) {
         const Coord a = Coord::maxComponent(origin, region.min());
         const Coord b = Coord::minComponent(origin + Coord(kLeafDim - 1), region.max());
         std::fill(out, out + 512, 0.0);
         for (int x = a.x(); x <= b.x(); ++x)
             for (int y = a.y(); y <= b.y(); ++y) {
                 const Real* line = data + at(x - box.origin.x(), y - box.origin.y(), 0);
-                for (int z = a.z(); z <= b.z(); ++z) out[LeafT::coordToOffset(Coord(x, y, z))] = line[z - box.origin.z()];
+                for (int z = a.z(); z <= b.z(); ++z)
+                    out[LeafT::coordToOffset(Coord(x, y, z))] = line[z - box.origin.z()];
             }
         return true;
     });
 }
 
-
 } // namespace
 
 /// The sphere kernel's sum by FFT: the stencil's spectrum on its octant.
 template <typename TreeT>
-std::unique_ptr<TreeT> ballSumFourier(const DoubleTree& splat, const BallStencil& stencil, const FourierBox& box, double scale,
-                                      FourierWorkspace& workspace, NullInterrupter* interrupter) {
+std::unique_ptr<TreeT> ballSumFourier(const DoubleTree& splat, const BallStencil& stencil, const FourierBox& box,
+                                      double scale, FourierWorkspace& workspace, NullInterrupter* interrupter) {
     const double* spectrum = stencilSpectrum(stencil, box, workspace);
     checkInterrupt(interrupter);
     const std::size_t h1 = std::size_t(box.n[1]) / 2 + 1, h2 = std::size_t(box.n[2]) / 2 + 1;
@@ -302,7 +310,8 @@ std::vector<double> evenKernelSpectrum(const std::vector<double>& w, int n) {
     std::vector<double> spectrum(std::size_t(n / 2 + 1));
     for (std::size_t m = 0; m < spectrum.size(); ++m) {
         double sum = w[0];
-        for (std::size_t k = 1; k < w.size(); ++k) sum += 2.0 * w[k] * std::cos(2.0 * kPi * double(k * m % std::size_t(n)) / n);
+        for (std::size_t k = 1; k < w.size(); ++k)
+            sum += 2.0 * w[k] * std::cos(2.0 * kPi * double(k * m % std::size_t(n)) / n);
         spectrum[m] = sum;
     }
     return spectrum;
@@ -310,12 +319,13 @@ std::vector<double> evenKernelSpectrum(const std::vector<double>& w, int n) {
 
 } // namespace
 
-
 /// The separable kernel w x w x w by FFT: its spectrum is the product of the three 1D ones.
 template <typename TreeT>
-std::unique_ptr<TreeT> separableSumFourier(const DoubleTree& splat, const std::vector<double>& w, const FourierBox& box, double scale,
-                                           double pruneBelow, FourierWorkspace& workspace, NullInterrupter* interrupter) {
-    const std::vector<double> sx = evenKernelSpectrum(w, box.n[0]), sy = evenKernelSpectrum(w, box.n[1]), sz = evenKernelSpectrum(w, box.n[2]);
+std::unique_ptr<TreeT> separableSumFourier(const DoubleTree& splat, const std::vector<double>& w, const FourierBox& box,
+                                           double scale, double pruneBelow, FourierWorkspace& workspace,
+                                           NullInterrupter* interrupter) {
+    const std::vector<double> sx = evenKernelSpectrum(w, box.n[0]), sy = evenKernelSpectrum(w, box.n[1]),
+                              sz = evenKernelSpectrum(w, box.n[2]);
     auto spectrumRow = [&](std::size_t mi, std::size_t mj, double* buffer) {
         const double f = sx[mi] * sy[mj];
         for (std::size_t m = 0; m < sz.size(); ++m) buffer[m] = f * sz[m];
@@ -324,11 +334,11 @@ std::unique_ptr<TreeT> separableSumFourier(const DoubleTree& splat, const std::v
     return sumFourier<TreeT>(splat, box, spectrumRow, scale, pruneBelow, workspace, interrupter);
 }
 
-#define SOMA_FOURIER_INSTANTIATE(TreeT)                                                                              \
-    template std::unique_ptr<TreeT> ballSumFourier<TreeT>(const DoubleTree&, const BallStencil&, const FourierBox&,  \
-                                                          double, FourierWorkspace&, NullInterrupter*);              \
-    template std::unique_ptr<TreeT> separableSumFourier<TreeT>(const DoubleTree&, const std::vector<double>&,        \
-                                                               const FourierBox&, double, double, FourierWorkspace&, \
+#define SOMA_FOURIER_INSTANTIATE(TreeT)                                                                                \
+    template std::unique_ptr<TreeT> ballSumFourier<TreeT>(const DoubleTree&, const BallStencil&, const FourierBox&,    \
+                                                          double, FourierWorkspace&, NullInterrupter*);                \
+    template std::unique_ptr<TreeT> separableSumFourier<TreeT>(const DoubleTree&, const std::vector<double>&,          \
+                                                               const FourierBox&, double, double, FourierWorkspace&,   \
                                                                NullInterrupter*);
 SOMA_FOURIER_INSTANTIATE(openvdb::FloatTree)
 SOMA_FOURIER_INSTANTIATE(openvdb::DoubleTree)

@@ -34,7 +34,7 @@ std::unique_ptr<DoubleTree> convolveAxis(const DoubleTree& in, int axis, const s
     const int steps = (reach + kLeafDim - 1) / kLeafDim;
     const std::vector<Coord> origins = passOrigins(leafOrigins(in), axis, reach);
     const int len = kLeafDim + 2 * steps * kLeafDim;
-    auto fill = [&](const Coord& origin, double (&out)[512]) {
+    auto fill = [&](const Coord& origin, double(&out)[512]) {
         // The strip of input leaves along the axis, copied into 64 lines of `len` values.
         std::vector<double> strip(std::size_t(64) * len, 0.0);
         bool any = false;
@@ -72,15 +72,17 @@ std::unique_ptr<DoubleTree> convolveAxis(const DoubleTree& in, int axis, const s
 /// The Gaussian's three passes, then the output leaves (values times `scale`, those above
 /// `pruneBelow` active).
 template <typename TreeT>
-std::unique_ptr<TreeT> gaussianPasses(const DoubleTree& splat, const std::vector<double>& w, double scale, double pruneBelow,
-                                      NullInterrupter* interrupter) {
+std::unique_ptr<TreeT> gaussianPasses(const DoubleTree& splat, const std::vector<double>& w, double scale,
+                                      double pruneBelow, NullInterrupter* interrupter) {
     std::unique_ptr<DoubleTree> pass = convolveAxis(splat, 0, w, interrupter);
     pass = convolveAxis(*pass, 1, w, interrupter);
     pass = convolveAxis(*pass, 2, w, interrupter);
     const DoubleTree& last = *pass;
-    return buildLeaves<TreeT>(leafOrigins(last), scale, pruneBelow, interrupter, [&](const Coord& origin, double (&out)[512]) {
+    return buildLeaves<TreeT>(leafOrigins(last), scale, pruneBelow, interrupter,
+                              [&](const Coord& origin, double(&out)[512]) {
         const auto* leaf = last.probeConstLeaf(origin);
-        for (int n = 0; n < 512; ++n) out[n] = leaf->isValueOn(openvdb::Index(n)) ? leaf->getValue(openvdb::Index(n)) : 0.0;
+        for (int n = 0; n < 512; ++n)
+            out[n] = leaf->isValueOn(openvdb::Index(n)) ? leaf->getValue(openvdb::Index(n)) : 0.0;
         return true;
     });
 }
@@ -95,9 +97,9 @@ double passesSumCost(const DoubleTree& splat, int reach) {
     return kPassNsPerTap * 512.0 * outputLeaves * (2.0 * reach + 1.0);
 }
 
-template std::unique_ptr<openvdb::FloatTree> gaussianPasses<openvdb::FloatTree>(const DoubleTree&, const std::vector<double>&, double,
-                                                                                 double, NullInterrupter*);
-template std::unique_ptr<DoubleTree> gaussianPasses<DoubleTree>(const DoubleTree&, const std::vector<double>&, double, double,
-                                                                NullInterrupter*);
+template std::unique_ptr<openvdb::FloatTree>
+gaussianPasses<openvdb::FloatTree>(const DoubleTree&, const std::vector<double>&, double, double, NullInterrupter*);
+template std::unique_ptr<DoubleTree> gaussianPasses<DoubleTree>(const DoubleTree&, const std::vector<double>&, double,
+                                                                double, NullInterrupter*);
 
 } // namespace soma::vdb::detail

@@ -71,11 +71,15 @@ std::unique_ptr<TreeT> mergeTrees(std::vector<std::unique_ptr<TreeT>> trees) {
 template <typename GridT>
 void describe(GridT& grid, double radius, const AreaProjectionSettings& settings) {
     grid.insertMeta("soma_radius", openvdb::DoubleMetadata(radius));
-    grid.insertMeta("soma_kernel", openvdb::StringMetadata(settings.kernel == ProjectionKernel::Sphere ? "sphere" : "gaussian"));
+    grid.insertMeta("soma_kernel",
+                    openvdb::StringMetadata(settings.kernel == ProjectionKernel::Sphere ? "sphere" : "gaussian"));
     grid.insertMeta("soma_kernel_scale", openvdb::DoubleMetadata(settings.kernelScale));
-    const char* side = settings.side == ProjectionSide::Inward ? "inward" : settings.side == ProjectionSide::Outward ? "outward" : "both";
+    const char* side = settings.side == ProjectionSide::Inward    ? "inward"
+                       : settings.side == ProjectionSide::Outward ? "outward"
+                                                                  : "both";
     grid.insertMeta("soma_side", openvdb::StringMetadata(side));
-    grid.insertMeta("soma_quantity", openvdb::StringMetadata(settings.normalize ? "MAPT (area / 4 pi R^2)" : "APT (m^2)"));
+    grid.insertMeta("soma_quantity",
+                    openvdb::StringMetadata(settings.normalize ? "MAPT (area / 4 pi R^2)" : "APT (m^2)"));
 }
 
 /// settings.gaussianTolerance (MAPT units) in the output's units at `radius`.
@@ -84,9 +88,11 @@ double gaussianPruneBelow(const AreaProjectionSettings& s, double radius) {
 }
 
 void checkSettings(const AreaProjectionSettings& s) {
-    if (!(s.gaussianTolerance >= 0.0)) throw std::invalid_argument("area projection: the Gaussian tolerance must be >= 0");
+    if (!(s.gaussianTolerance >= 0.0))
+        throw std::invalid_argument("area projection: the Gaussian tolerance must be >= 0");
     if (!(s.voxelSize > 0.0)) throw std::invalid_argument("area projection: voxel size must be positive");
-    if (!(s.kernelScale > 0.0 && s.kernelScale < 1.0)) throw std::invalid_argument("area projection: kernel scale c must be in (0, 1)");
+    if (!(s.kernelScale > 0.0 && s.kernelScale < 1.0))
+        throw std::invalid_argument("area projection: kernel scale c must be in (0, 1)");
 }
 
 } // namespace
@@ -116,7 +122,8 @@ DoubleGrid::Ptr projectArea(const SurfaceSamples& samples, double radius, double
     using Trees = tbb::enumerable_thread_specific<std::unique_ptr<DoubleTree>>;
     Trees perThread([] { return std::make_unique<DoubleTree>(0.0); });
     std::atomic<bool> stop{false};
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, samples.size(), 8192), [&](const tbb::blocked_range<std::size_t>& r) {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, samples.size(), 8192),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
         if (stop || (interrupter && interrupter->wasInterrupted())) {
             stop = true;
             return;
@@ -155,24 +162,25 @@ std::optional<FourierBox> chooseFourier(const DoubleGrid& splat, int reach, Kern
     const FourierBox box = fourierBox(bbox, reach);
     if (box.voxels() > kMaxFourierVoxels) {
         if (method == KernelSumMethod::Fourier)
-            throw std::invalid_argument("areaKernelSum: the box of a Fourier sum would hold " + std::to_string(box.voxels()) +
-                                        " voxels, more than the " + std::to_string(kMaxFourierVoxels) + " allowed");
+            throw std::invalid_argument("areaKernelSum: the box of a Fourier sum would hold " +
+                                        std::to_string(box.voxels()) + " voxels, more than the " +
+                                        std::to_string(kMaxFourierVoxels) + " allowed");
         return std::nullopt;
     }
     if (method == KernelSumMethod::Automatic && !(fourierSumCost(box, single) < directCost())) return std::nullopt;
     return box;
 }
 
-
 /// areaKernelSum, with the Fourier route's buffers from `workspace`.
 template <typename GridT>
-typename GridT::Ptr kernelSum(const DoubleGrid& splat, ProjectionKernel kernel, double sigma, double scale, NullInterrupter* interrupter,
-                              double pruneBelow, KernelSumMethod method, FourierWorkspace& workspace) {
+typename GridT::Ptr kernelSum(const DoubleGrid& splat, ProjectionKernel kernel, double sigma, double scale,
+                              NullInterrupter* interrupter, double pruneBelow, KernelSumMethod method,
+                              FourierWorkspace& workspace) {
     using TreeT = typename GridT::TreeType;
     const double voxel = splat.voxelSize()[0];
     if (!(sigma > 0.0)) throw std::invalid_argument("areaKernelSum: sigma must be positive");
     if (!(pruneBelow >= 0.0)) throw std::invalid_argument("areaKernelSum: the pruning tolerance must be >= 0");
-    const double rho = sigma / voxel; // kernel radius in voxels
+    const double rho = sigma / voxel;                                         // kernel radius in voxels
     constexpr bool single = std::is_same_v<typename TreeT::ValueType, float>; // the Fourier route's precision
     std::unique_ptr<TreeT> tree;
     if (kernel == ProjectionKernel::Sphere) {
@@ -189,7 +197,8 @@ typename GridT::Ptr kernelSum(const DoubleGrid& splat, ProjectionKernel kernel, 
         const int reach = std::max(1, static_cast<int>(std::ceil(4.0 * g)));
         std::vector<double> w(std::size_t(reach) + 1);
         for (int k = 0; k <= reach; ++k) w[std::size_t(k)] = std::exp(-0.5 * k * k / (g * g));
-        if (const auto box = chooseFourier(splat, reach, method, single, [&] { return passesSumCost(splat.tree(), reach); }))
+        if (const auto box =
+                chooseFourier(splat, reach, method, single, [&] { return passesSumCost(splat.tree(), reach); }))
             tree = separableSumFourier<TreeT>(splat.tree(), w, *box, scale, pruneBelow, workspace, interrupter);
         else
             tree = gaussianPasses<TreeT>(splat.tree(), w, scale, pruneBelow, interrupter);
@@ -217,8 +226,9 @@ typename GridT::Ptr areaProjection(const SurfaceSamples& samples, double radius,
     DoubleGrid::Ptr splat = projectArea(samples, radius, settings.voxelSize, settings.side, interrupter);
     checkInterrupt(interrupter, 30);
     const double scale = settings.normalize ? 1.0 / (4.0 * kPi * radius * radius) : 1.0;
-    typename GridT::Ptr grid = areaKernelSum<GridT>(*splat, settings.kernel, settings.kernelScale * radius, scale, interrupter,
-                                                        gaussianPruneBelow(settings, radius), settings.sumMethod);
+    typename GridT::Ptr grid =
+        areaKernelSum<GridT>(*splat, settings.kernel, settings.kernelScale * radius, scale, interrupter,
+                             gaussianPruneBelow(settings, radius), settings.sumMethod);
     grid->setName(scaleGridName(settings.normalize ? "mapt" : "apt", radius));
     describe(*grid, radius, settings);
     checkInterrupt(interrupter, 100);
@@ -235,7 +245,8 @@ MultiscaleAreaProjection<GridT> multiscaleAreaProjection(const SurfaceSamples& s
     checkSettings(settings);
     std::sort(radii.begin(), radii.end());
     radii.erase(std::unique(radii.begin(), radii.end()), radii.end());
-    if (radii.empty() || !(radii.front() > 0.0)) throw std::invalid_argument("multiscale area projection: radii must be positive");
+    if (radii.empty() || !(radii.front() > 0.0))
+        throw std::invalid_argument("multiscale area projection: radii must be positive");
     // The fewest decimals (at least 3, i.e. millimetres) that keep every scale grid's name unique.
     int decimals = 3;
     for (; decimals < 9; ++decimals) {
@@ -254,8 +265,9 @@ MultiscaleAreaProjection<GridT> multiscaleAreaProjection(const SurfaceSamples& s
         const double radius = radii[i];
         DoubleGrid::Ptr splat = projectArea(samples, radius, settings.voxelSize, settings.side, interrupter);
         const double scale = settings.normalize ? 1.0 / (4.0 * kPi * radius * radius) : 1.0;
-        typename GridT::Ptr mapt = kernelSum<GridT>(*splat, settings.kernel, settings.kernelScale * radius, scale, interrupter,
-                                                    gaussianPruneBelow(settings, radius), settings.sumMethod, workspace);
+        typename GridT::Ptr mapt =
+            kernelSum<GridT>(*splat, settings.kernel, settings.kernelScale * radius, scale, interrupter,
+                             gaussianPruneBelow(settings, radius), settings.sumMethod, workspace);
         splat.reset();
         if (i == 0) {
             result.jmapt->setTransform(mapt->transform().copy());
@@ -268,7 +280,7 @@ MultiscaleAreaProjection<GridT> multiscaleAreaProjection(const SurfaceSamples& s
         stree.topologyUnion(mapt->tree());
         openvdb::tree::LeafManager<const TreeT> leaves(mapt->tree());
         const ValueT r = static_cast<ValueT>(radius);
-        leaves.foreach([&](const LeafT& mleaf, std::size_t) {
+        leaves.foreach ([&](const LeafT& mleaf, std::size_t) {
             LeafT& jleaf = *jtree.probeLeaf(mleaf.origin());
             LeafT& sleaf = *stree.probeLeaf(mleaf.origin());
             for (auto it = mleaf.cbeginValueOn(); it; ++it) {
@@ -301,12 +313,12 @@ MultiscaleAreaProjection<GridT> multiscaleAreaProjection(const SurfaceSamples& s
 
 // ---------------------------------------------------------------------------------------------
 
-#define SOMA_APT_INSTANTIATE(GridT)                                                                                   \
-    template GridT::Ptr areaKernelSum<GridT>(const DoubleGrid&, ProjectionKernel, double, double, NullInterrupter*,   \
-                                             double, KernelSumMethod);                                                \
-    template GridT::Ptr areaProjection<GridT>(const SurfaceSamples&, double, const AreaProjectionSettings&,          \
-                                              NullInterrupter*);                                                      \
-    template MultiscaleAreaProjection<GridT> multiscaleAreaProjection<GridT>(                                         \
+#define SOMA_APT_INSTANTIATE(GridT)                                                                                    \
+    template GridT::Ptr areaKernelSum<GridT>(const DoubleGrid&, ProjectionKernel, double, double, NullInterrupter*,    \
+                                             double, KernelSumMethod);                                                 \
+    template GridT::Ptr areaProjection<GridT>(const SurfaceSamples&, double, const AreaProjectionSettings&,            \
+                                              NullInterrupter*);                                                       \
+    template MultiscaleAreaProjection<GridT> multiscaleAreaProjection<GridT>(                                          \
         const SurfaceSamples&, std::vector<double>, const AreaProjectionSettings&, bool, NullInterrupter*);
 SOMA_APT_INSTANTIATE(openvdb::FloatGrid)
 SOMA_APT_INSTANTIATE(openvdb::DoubleGrid)

@@ -140,7 +140,7 @@ struct AreaProjectionSettings {
     double kernelScale = 0.5; ///< c in sigma = c R, in (0, 1)
     ProjectionKernel kernel = ProjectionKernel::Sphere;
     ProjectionSide side = ProjectionSide::Inward;
-    bool normalize = true;    ///< divide by 4 pi R^2 (MAPT, eq. 3); false leaves the APT in m^2 (eq. 1)
+    bool normalize = true; ///< divide by 4 pi R^2 (MAPT, eq. 3); false leaves the APT in m^2 (eq. 1)
     /// Gaussian kernel only: voxels whose MAPT value (area / 4 pi R^2, also when normalize is
     /// false) is below this stay inactive, so the output is not the whole truncated (4 g) box.
     /// 0 keeps every positive voxel. docs/apt.md gives the sparsity and error per tolerance; the
@@ -274,11 +274,11 @@ MultiscaleAreaProjection<GridT> multiscaleAreaProjection(const SurfaceSamples& s
 /// known bias of the mean (docs/apt.md has the derivation). Amplitude-free, so holes that remove
 /// area evenly do not bias it. Returns 0 when the profile is all zero.
 struct SymmetryScale {
-    double radius = 0.0;      ///< the estimate of the true radius (m)
-    double meanRadius = 0.0;  ///< R0, before the shape correction
-    double peakRadius = 0.0;  ///< argmax of the profile, refined by a parabola (m)
-    double peakValue = 0.0;   ///< the profile's maximum (the JMAPT there)
-    double sphericity = 0.0;  ///< 1 for the sphere closed form, 0 for the cylinder one (clamped)
+    double radius = 0.0;     ///< the estimate of the true radius (m)
+    double meanRadius = 0.0; ///< R0, before the shape correction
+    double peakRadius = 0.0; ///< argmax of the profile, refined by a parabola (m)
+    double peakValue = 0.0;  ///< the profile's maximum (the JMAPT there)
+    double sphericity = 0.0; ///< 1 for the sphere closed form, 0 for the cylinder one (clamped)
 };
 /// \brief The symmetry radius of one point from its MAPT profile (see SymmetryScale).
 /// \param radii       ascending, metres
@@ -305,22 +305,24 @@ double sphereCentreMapt(double trueRadius, double radius, double kernelScale);
 double cylinderAxisMapt(double trueRadius, double radius, double kernelScale);
 /// \brief The sphere's JMAPT peak value.
 /// \param kernelScale c
-double sphereJmaptPeak(double kernelScale);        ///< (1 + c)^2
+double sphereJmaptPeak(double kernelScale); ///< (1 + c)^2
 /// \brief R'/R at the sphere's peak.
 /// \param kernelScale c
-double sphereJmaptPeakRatio(double kernelScale);   ///< 1 / (1 + c)
+double sphereJmaptPeakRatio(double kernelScale); ///< 1 / (1 + c)
 /// \brief The cylinder's JMAPT peak value.
 /// \param kernelScale c
-double cylinderJmaptPeak(double kernelScale);      ///< u sqrt(c^2 - (u - 1)^2), u = (3 + sqrt(1 + 8c^2)) / 4
+double cylinderJmaptPeak(double kernelScale); ///< u sqrt(c^2 - (u - 1)^2), u = (3 + sqrt(1 + 8c^2)) / 4
 /// \brief R'/R at the cylinder's peak.
 /// \param kernelScale c
 double cylinderJmaptPeakRatio(double kernelScale); ///< 1 / u
 
 extern template openvdb::FloatGrid::Ptr areaKernelSum<openvdb::FloatGrid>(const openvdb::DoubleGrid&, ProjectionKernel,
-                                                                          double, double, openvdb::util::NullInterrupter*, double,
+                                                                          double, double,
+                                                                          openvdb::util::NullInterrupter*, double,
                                                                           KernelSumMethod);
-extern template openvdb::DoubleGrid::Ptr areaKernelSum<openvdb::DoubleGrid>(const openvdb::DoubleGrid&, ProjectionKernel,
-                                                                            double, double, openvdb::util::NullInterrupter*, double,
+extern template openvdb::DoubleGrid::Ptr areaKernelSum<openvdb::DoubleGrid>(const openvdb::DoubleGrid&,
+                                                                            ProjectionKernel, double, double,
+                                                                            openvdb::util::NullInterrupter*, double,
                                                                             KernelSumMethod);
 extern template openvdb::FloatGrid::Ptr areaProjection<openvdb::FloatGrid>(const SurfaceSamples&, double,
                                                                            const AreaProjectionSettings&,
@@ -329,10 +331,10 @@ extern template openvdb::DoubleGrid::Ptr areaProjection<openvdb::DoubleGrid>(con
                                                                              const AreaProjectionSettings&,
                                                                              openvdb::util::NullInterrupter*);
 extern template MultiscaleAreaProjection<openvdb::FloatGrid>
-multiscaleAreaProjection<openvdb::FloatGrid>(const SurfaceSamples&, std::vector<double>, const AreaProjectionSettings&, bool,
-                                             openvdb::util::NullInterrupter*);
+multiscaleAreaProjection<openvdb::FloatGrid>(const SurfaceSamples&, std::vector<double>, const AreaProjectionSettings&,
+                                             bool, openvdb::util::NullInterrupter*);
 extern template MultiscaleAreaProjection<openvdb::DoubleGrid>
-multiscaleAreaProjection<openvdb::DoubleGrid>(const SurfaceSamples&, std::vector<double>, const AreaProjectionSettings&, bool,
-                                              openvdb::util::NullInterrupter*);
+multiscaleAreaProjection<openvdb::DoubleGrid>(const SurfaceSamples&, std::vector<double>, const AreaProjectionSettings&,
+                                              bool, openvdb::util::NullInterrupter*);
 
 } // namespace soma::vdb

@@ -115,7 +115,8 @@ struct Term {
 double solveUpwind(Term* terms, int count, double rhs) {
     std::sort(terms, terms + count, [](const Term& a, const Term& b) { return a.value < b.value; });
     double t = terms[0].value + std::sqrt(rhs / terms[0].weight);
-    double A = terms[0].weight, B = terms[0].weight * terms[0].value, C = terms[0].weight * terms[0].value * terms[0].value;
+    double A = terms[0].weight, B = terms[0].weight * terms[0].value,
+           C = terms[0].weight * terms[0].value * terms[0].value;
     for (int k = 1; k < count && t > terms[k].value; ++k) {
         A += terms[k].weight;
         B += terms[k].weight * terms[k].value;
@@ -184,7 +185,8 @@ private:
                 if (!second) continue;
                 const VoxelId m2 = d_.neighbour(m, axis, dir);
                 // (3T - 4T1 + T2) / 2h needs a monotone pair of known upwind values.
-                if (m2 >= 0 && d_.state[m2] == Known && time[m2] <= time[m]) best = {(4.0 * time[m] - time[m2]) / 3.0, 9.0 / 4.0};
+                if (m2 >= 0 && d_.state[m2] == Known && time[m2] <= time[m])
+                    best = {(4.0 * time[m] - time[m2]) / 3.0, 9.0 / 4.0};
             }
             if (best.value < kInf) terms[count++] = best;
         }
@@ -203,9 +205,7 @@ public:
 };
 
 /// Whether an index-space point converts to a Coord without overflowing int (undefined behaviour).
-bool inIndexRange(const Vec3d& p) {
-    return std::abs(p[0]) < 1e9 && std::abs(p[1]) < 1e9 && std::abs(p[2]) < 1e9;
-}
+bool inIndexRange(const Vec3d& p) { return std::abs(p[0]) < 1e9 && std::abs(p[1]) < 1e9 && std::abs(p[2]) < 1e9; }
 
 double uniformVoxelSize(const openvdb::math::Transform& xform) {
     const Vec3d v = xform.voxelSize();
@@ -217,8 +217,8 @@ double uniformVoxelSize(const openvdb::math::Transform& xform) {
 } // namespace
 
 template <typename GridT>
-typename GridT::Ptr fastMarching(const GridT& speed, const FastMarchingSeeds& seeds, const FastMarchingSettings& settings,
-                                 openvdb::util::NullInterrupter* interrupter) {
+typename GridT::Ptr fastMarching(const GridT& speed, const FastMarchingSeeds& seeds,
+                                 const FastMarchingSettings& settings, openvdb::util::NullInterrupter* interrupter) {
     using TreeT = typename GridT::TreeType;
     using ValueT = typename GridT::ValueType;
     const double h = uniformVoxelSize(speed.transform());
@@ -274,7 +274,8 @@ typename GridT::Ptr fastMarching(const GridT& speed, const FastMarchingSeeds& se
         return true;
     };
     auto progress = [&](std::size_t accepted) {
-        if (interrupter && interrupter->wasInterrupted(static_cast<int>(100.0 * accepted / std::max<std::size_t>(domainSize, 1))))
+        if (interrupter &&
+            interrupter->wasInterrupted(static_cast<int>(100.0 * accepted / std::max<std::size_t>(domainSize, 1))))
             throw Interrupted();
     };
     marcher.run(settings.maxTime, stop, progress);
@@ -282,13 +283,16 @@ typename GridT::Ptr fastMarching(const GridT& speed, const FastMarchingSeeds& se
     // Unreached voxels become inactive at the +inf background; accepted ones carry T.
     const ValueT inf = std::numeric_limits<ValueT>::infinity();
     tree->root().setBackground(inf, true);
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, domain.leafCount()), [&](const tbb::blocked_range<std::size_t>& r) {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, domain.leafCount()),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
         for (std::size_t i = r.begin(); i != r.end(); ++i) {
             auto& leaf = domain.leaf(i);
             for (openvdb::Index o = 0; o < TreeT::LeafNodeType::SIZE; ++o) {
                 const std::size_t id = i * TreeT::LeafNodeType::SIZE + o;
-                if (domain.state[id] == Known) leaf.setValueOn(o, static_cast<ValueT>(marcher.time[id]));
-                else leaf.setValueOff(o, inf);
+                if (domain.state[id] == Known)
+                    leaf.setValueOn(o, static_cast<ValueT>(marcher.time[id]));
+                else
+                    leaf.setValueOff(o, inf);
             }
         }
     });
@@ -398,20 +402,25 @@ std::vector<Vec3d> resamplePolyline(const std::vector<Vec3d>& points, double spa
         carried = len - (at - spacing);
     }
     if ((out.back() - points.back()).length() > 1e-3 * spacing) {
-        if ((out.back() - points.back()).length() < 0.5 * spacing && out.size() > 1) out.back() = points.back();
-        else out.push_back(points.back());
+        if ((out.back() - points.back()).length() < 0.5 * spacing && out.size() > 1)
+            out.back() = points.back();
+        else
+            out.push_back(points.back());
     }
     return out;
 }
 
 template openvdb::FloatGrid::Ptr fastMarching<openvdb::FloatGrid>(const openvdb::FloatGrid&, const FastMarchingSeeds&,
-                                                                  const FastMarchingSettings&, openvdb::util::NullInterrupter*);
-template openvdb::DoubleGrid::Ptr fastMarching<openvdb::DoubleGrid>(const openvdb::DoubleGrid&, const FastMarchingSeeds&,
-                                                                    const FastMarchingSettings&, openvdb::util::NullInterrupter*);
+                                                                  const FastMarchingSettings&,
+                                                                  openvdb::util::NullInterrupter*);
+template openvdb::DoubleGrid::Ptr fastMarching<openvdb::DoubleGrid>(const openvdb::DoubleGrid&,
+                                                                    const FastMarchingSeeds&,
+                                                                    const FastMarchingSettings&,
+                                                                    openvdb::util::NullInterrupter*);
 template MinimalPath minimalPath<openvdb::FloatGrid>(const openvdb::FloatGrid&, const Vec3d&, const std::vector<Vec3d>&,
                                                      const MinimalPathSettings&);
-template MinimalPath minimalPath<openvdb::DoubleGrid>(const openvdb::DoubleGrid&, const Vec3d&, const std::vector<Vec3d>&,
-                                                      const MinimalPathSettings&);
+template MinimalPath minimalPath<openvdb::DoubleGrid>(const openvdb::DoubleGrid&, const Vec3d&,
+                                                      const std::vector<Vec3d>&, const MinimalPathSettings&);
 
 openvdb::FloatGrid::Ptr symmetrySpeed(const openvdb::FloatGrid& jmapt, double floor) {
     const openvdb::math::MinMax<float> values = openvdb::tools::minMax(jmapt.tree()); // zeros for an empty grid

@@ -78,7 +78,7 @@ struct MinimalPath {
 };
 
 struct MinimalPathSettings {
-    double stepVoxels = 0.25;     ///< descent step, in voxels
+    double stepVoxels = 0.25;         ///< descent step, in voxels
     double seedToleranceVoxels = 1.0; ///< stop this close to a seed point (or at T = 0 voxels)
     int maxSteps = 200000;
 };
@@ -113,15 +113,19 @@ openvdb::FloatGrid::Ptr symmetrySpeed(const openvdb::FloatGrid& jmapt, double fl
 ///        are (also for fewer than two points)
 std::vector<openvdb::Vec3d> resamplePolyline(const std::vector<openvdb::Vec3d>& points, double spacing);
 
-extern template openvdb::FloatGrid::Ptr fastMarching<openvdb::FloatGrid>(const openvdb::FloatGrid&, const FastMarchingSeeds&,
+extern template openvdb::FloatGrid::Ptr fastMarching<openvdb::FloatGrid>(const openvdb::FloatGrid&,
+                                                                         const FastMarchingSeeds&,
                                                                          const FastMarchingSettings&,
                                                                          openvdb::util::NullInterrupter*);
-extern template openvdb::DoubleGrid::Ptr fastMarching<openvdb::DoubleGrid>(const openvdb::DoubleGrid&, const FastMarchingSeeds&,
+extern template openvdb::DoubleGrid::Ptr fastMarching<openvdb::DoubleGrid>(const openvdb::DoubleGrid&,
+                                                                           const FastMarchingSeeds&,
                                                                            const FastMarchingSettings&,
                                                                            openvdb::util::NullInterrupter*);
 extern template MinimalPath minimalPath<openvdb::FloatGrid>(const openvdb::FloatGrid&, const openvdb::Vec3d&,
-                                                            const std::vector<openvdb::Vec3d>&, const MinimalPathSettings&);
+                                                            const std::vector<openvdb::Vec3d>&,
+                                                            const MinimalPathSettings&);
 extern template MinimalPath minimalPath<openvdb::DoubleGrid>(const openvdb::DoubleGrid&, const openvdb::Vec3d&,
-                                                             const std::vector<openvdb::Vec3d>&, const MinimalPathSettings&);
+                                                             const std::vector<openvdb::Vec3d>&,
+                                                             const MinimalPathSettings&);
 
 } // namespace soma::vdb

@@ -20,9 +20,15 @@ constexpr int kDim = int(FloatLeaf::DIM);
 template <typename Filter>
 void apply(Filter& filter, FilterKind kind, int width) {
     switch (kind) {
-    case FilterKind::Gaussian: filter.gaussian(width); break;
-    case FilterKind::Mean: filter.mean(width); break;
-    case FilterKind::Median: filter.median(width); break;
+    case FilterKind::Gaussian:
+        filter.gaussian(width);
+        break;
+    case FilterKind::Mean:
+        filter.mean(width);
+        break;
+    case FilterKind::Median:
+        filter.median(width);
+        break;
     }
 }
 
@@ -36,7 +42,7 @@ void boxPass(openvdb::tree::LeafManager<FloatTree>& leaves, const FloatTree& tre
     const int steps = (w + kDim - 1) / kDim, pad = steps * kDim, length = kDim + 2 * pad;
     const int a = (axis + 1) % 3, b = (axis + 2) % 3;
     const openvdb::Index stride = openvdb::Index(1) << (3 * (2 - axis)); // along x: 64, y: 8, z: 1
-    leaves.foreach([&](FloatLeaf& leaf, std::size_t index) {
+    leaves.foreach ([&](FloatLeaf& leaf, std::size_t index) {
         openvdb::tree::ValueAccessor<const FloatTree> acc(tree);
         // The strip of leaves along the axis: where a neighbour is not a leaf (a tile, or
         // nothing), its values come from the accessor as tools::Filter reads them.
@@ -94,7 +100,8 @@ void boxFilter(openvdb::FloatGrid& grid, FilterKind kind, int w) {
 
 openvdb::FloatGrid::Ptr filterGrid(const openvdb::FloatGrid& grid, FilterKind kind, int widthVoxels, int iterations,
                                    openvdb::util::NullInterrupter* interrupter) {
-    if (widthVoxels < 1 || iterations < 1) throw std::invalid_argument("filter width and iterations must be at least 1");
+    if (widthVoxels < 1 || iterations < 1)
+        throw std::invalid_argument("filter width and iterations must be at least 1");
     openvdb::FloatGrid::Ptr result = grid.deepCopy();
     if (grid.getGridClass() == openvdb::GRID_LEVEL_SET) {
         openvdb::tools::LevelSetFilter<openvdb::FloatGrid> filter(*result, interrupter);

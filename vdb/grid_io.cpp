@@ -43,8 +43,8 @@ std::string describeGrids(const std::filesystem::path& path) {
     for (const openvdb::GridBase::Ptr& grid : grids) {
         openvdb::Vec3d voxel = grid->voxelSize();
         out << "  " << grid->getName() << "  " << grid->valueType() << "  class "
-            << openvdb::GridBase::gridClassToString(grid->getGridClass()) << "\n    voxel " << voxel[0] << " x " << voxel[1]
-            << " x " << voxel[2] << " m, " << grid->activeVoxelCount() << " active voxels";
+            << openvdb::GridBase::gridClassToString(grid->getGridClass()) << "\n    voxel " << voxel[0] << " x "
+            << voxel[1] << " x " << voxel[2] << " m, " << grid->activeVoxelCount() << " active voxels";
         openvdb::CoordBBox box = grid->evalActiveVoxelBoundingBox();
         if (!box.empty()) {
             openvdb::BBoxd world = grid->transform().indexToWorld(box);

@@ -30,9 +30,11 @@ io::Mesh fromSoup(const TriangleSoup& soup) {
 
 namespace {
 
-openvdb::FloatGrid::Ptr signedDistance(const TriangleSoup& mesh, double voxelSize, float exteriorVoxels, float interiorVoxels) {
+openvdb::FloatGrid::Ptr signedDistance(const TriangleSoup& mesh, double voxelSize, float exteriorVoxels,
+                                       float interiorVoxels) {
     if (!(voxelSize > 0)) throw std::invalid_argument("voxel size must be positive");
-    if (!(exteriorVoxels >= 1) || !(interiorVoxels >= 1)) throw std::invalid_argument("narrow-band half width must be at least 1 voxel");
+    if (!(exteriorVoxels >= 1) || !(interiorVoxels >= 1))
+        throw std::invalid_argument("narrow-band half width must be at least 1 voxel");
     if (mesh.triangles.empty()) throw std::invalid_argument("mesh has no triangles");
     auto transform = openvdb::math::Transform::createLinearTransform(voxelSize);
     // MeshToVolume works in index space; the transform maps voxel centres to metres.
@@ -51,7 +53,8 @@ openvdb::FloatGrid::Ptr meshToSignedDistance(const TriangleSoup& mesh, double vo
     return signedDistance(mesh, voxelSize, static_cast<float>(halfWidthVoxels), static_cast<float>(halfWidthVoxels));
 }
 
-openvdb::FloatGrid::Ptr meshToSignedDistance(const TriangleSoup& mesh, double voxelSize, double exteriorVoxels, double interiorVoxels) {
+openvdb::FloatGrid::Ptr meshToSignedDistance(const TriangleSoup& mesh, double voxelSize, double exteriorVoxels,
+                                             double interiorVoxels) {
     return signedDistance(mesh, voxelSize, static_cast<float>(exteriorVoxels), static_cast<float>(interiorVoxels));
 }
 

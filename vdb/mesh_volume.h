@@ -13,8 +13,8 @@
 namespace soma::vdb {
 
 struct TriangleSoup {
-    std::vector<openvdb::Vec3s> points;      ///< metres
-    std::vector<openvdb::Vec3I> triangles;   ///< counter-clockwise seen from outside
+    std::vector<openvdb::Vec3s> points;    ///< metres
+    std::vector<openvdb::Vec3I> triangles; ///< counter-clockwise seen from outside
 };
 
 /// \brief The same vertices and triangles in OpenVDB's types (other attributes are not carried).
@@ -40,7 +40,8 @@ openvdb::FloatGrid::Ptr meshToSignedDistance(const TriangleSoup& mesh, double vo
 /// \param exteriorVoxels the band outside the surface, voxels (at least 1)
 /// \param interiorVoxels the band inside the surface, voxels (at least 1)
 /// \throw std::invalid_argument as the overload above
-openvdb::FloatGrid::Ptr meshToSignedDistance(const TriangleSoup& mesh, double voxelSize, double exteriorVoxels, double interiorVoxels);
+openvdb::FloatGrid::Ptr meshToSignedDistance(const TriangleSoup& mesh, double voxelSize, double exteriorVoxels,
+                                             double interiorVoxels);
 
 /// \brief The same with every voxel inside the closed mesh active (distance filled in to the
 /// deepest point) and a band of `exteriorVoxels` outside.

@@ -60,7 +60,8 @@ SurfaceSamples sampleTriangleMesh(const std::vector<Vec3s>& points, const std::v
     samples.positions.resize(first.back());
     samples.normals.resize(first.back());
     samples.areas.resize(first.back());
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, triangles.size(), 1024), [&](const tbb::blocked_range<std::size_t>& r) {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, triangles.size(), 1024),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
         for (std::size_t t = r.begin(); t != r.end(); ++t) {
             std::size_t count = first[t + 1] - first[t];
             if (count == 0) continue;
@@ -90,7 +91,7 @@ SurfaceSamples sampleTriangleMesh(const std::vector<Vec3s>& points, const std::v
             if (k * k == count) {
                 for (std::size_t i = 0; i < k; ++i)
                     for (std::size_t j = 0; i + j < k; ++j) {
-                        emit((i + 1.0 / 3) / k, (j + 1.0 / 3) / k);                 // "upward" sub-triangle
+                        emit((i + 1.0 / 3) / k, (j + 1.0 / 3) / k);                    // "upward" sub-triangle
                         if (i + j + 1 < k) emit((i + 2.0 / 3) / k, (j + 2.0 / 3) / k); // "downward" one
                     }
             } else {
@@ -117,7 +118,8 @@ SurfaceSamples sampleTriangleMesh(const io::Mesh& mesh, double spacing) {
     return sampleTriangleMesh(points, triangles, spacing);
 }
 
-SurfaceSamples samplePointCloud(const std::vector<Vec3s>& points, const std::vector<Vec3s>& normals, double areaPerPoint) {
+SurfaceSamples samplePointCloud(const std::vector<Vec3s>& points, const std::vector<Vec3s>& normals,
+                                double areaPerPoint) {
     if (normals.size() != points.size()) throw std::invalid_argument("samplePointCloud: one normal per point expected");
     if (!(areaPerPoint > 0.0)) throw std::invalid_argument("samplePointCloud: area per point must be positive");
     SurfaceSamples samples;

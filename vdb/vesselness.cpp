@@ -40,8 +40,8 @@ openvdb::MaskTree stencilInterior(const TreeT& tree) {
 }
 
 struct Eigen3 {
-    double l[3];           ///< sorted by |l|, ascending
-    openvdb::Vec3d along;  ///< eigenvector of l[0]
+    double l[3];          ///< sorted by |l|, ascending
+    openvdb::Vec3d along; ///< eigenvector of l[0]
 };
 
 Eigen3 eigen(const openvdb::math::Mat3d& h) {
@@ -70,14 +70,16 @@ openvdb::math::Mat3d hessianAt(const GridT& grid, const openvdb::Coord& ijk) {
 }
 
 template <typename GridT>
-Vesselness<GridT> frangiVesselness(const GridT& grid, const VesselnessSettings& settings, openvdb::util::NullInterrupter* interrupter) {
+Vesselness<GridT> frangiVesselness(const GridT& grid, const VesselnessSettings& settings,
+                                   openvdb::util::NullInterrupter* interrupter) {
     using TreeT = typename GridT::TreeType;
     using ValueT = typename GridT::ValueType;
     const double h = grid.voxelSize()[0], invH2 = 1.0 / (h * h);
     typename TreeT::Ptr out = std::make_shared<TreeT>(grid.tree(), ValueT(0), openvdb::TopologyCopy());
     out->voxelizeActiveTiles();
     openvdb::tree::LeafManager<TreeT> leaves(*out);
-    openvdb::Vec3STree::Ptr dir = std::make_shared<openvdb::Vec3STree>(*out, openvdb::Vec3s(0.f), openvdb::TopologyCopy());
+    openvdb::Vec3STree::Ptr dir =
+        std::make_shared<openvdb::Vec3STree>(*out, openvdb::Vec3s(0.f), openvdb::TopologyCopy());
     openvdb::tree::LeafManager<openvdb::Vec3STree> dirLeaves(*dir);
 
     const openvdb::MaskTree interior = stencilInterior(grid.tree());
@@ -88,19 +90,19 @@ Vesselness<GridT> frangiVesselness(const GridT& grid, const VesselnessSettings& 
         const double maxNorm = tbb::parallel_reduce(
             tbb::blocked_range<std::size_t>(0, leaves.leafCount()), 0.0,
             [&](const tbb::blocked_range<std::size_t>& r, double best) {
-                auto acc = grid.getConstAccessor();
-                for (std::size_t i = r.begin(); i != r.end(); ++i) {
-                    const openvdb::MaskTree::LeafNodeType* in = interior.probeConstLeaf(leaves.leaf(i).origin());
-                    if (!in) continue;
-                    for (auto it = in->cbeginValueOn(); it; ++it) {
-                        const auto H = hessian(acc, it.getCoord(), invH2);
-                        double s = 0.0;
-                        for (int a = 0; a < 3; ++a)
-                            for (int b = 0; b < 3; ++b) s += H(a, b) * H(a, b);
-                        best = std::max(best, std::sqrt(s));
-                    }
+            auto acc = grid.getConstAccessor();
+            for (std::size_t i = r.begin(); i != r.end(); ++i) {
+                const openvdb::MaskTree::LeafNodeType* in = interior.probeConstLeaf(leaves.leaf(i).origin());
+                if (!in) continue;
+                for (auto it = in->cbeginValueOn(); it; ++it) {
+                    const auto H = hessian(acc, it.getCoord(), invH2);
+                    double s = 0.0;
+                    for (int a = 0; a < 3; ++a)
+                        for (int b = 0; b < 3; ++b) s += H(a, b) * H(a, b);
+                    best = std::max(best, std::sqrt(s));
                 }
-                return best;
+            }
+            return best;
             },
             [](double a, double b) { return std::max(a, b); });
         c = 0.5 * maxNorm;
@@ -109,7 +111,8 @@ Vesselness<GridT> frangiVesselness(const GridT& grid, const VesselnessSettings& 
     const double a2 = 2 * settings.alpha * settings.alpha, b2 = 2 * settings.beta * settings.beta, c2 = 2 * c * c;
 
     // Output leaves are written one per task: values only, no topology change, no shared writes.
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, leaves.leafCount()), [&](const tbb::blocked_range<std::size_t>& r) {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, leaves.leafCount()),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
         auto acc = grid.getConstAccessor();
         for (std::size_t i = r.begin(); i != r.end(); ++i) {
             auto& leaf = leaves.leaf(i);
@@ -117,7 +120,8 @@ Vesselness<GridT> frangiVesselness(const GridT& grid, const VesselnessSettings& 
             const openvdb::MaskTree::LeafNodeType* in = interior.probeConstLeaf(leaf.origin());
             for (auto it = leaf.beginValueOn(); it; ++it) {
                 const bool whole = in && in->isValueOn(it.pos());
-                const Eigen3 e = whole ? eigen(hessian(acc, it.getCoord(), invH2)) : Eigen3{{0.0, 0.0, 0.0}, openvdb::Vec3d(0.0)};
+                const Eigen3 e =
+                    whole ? eigen(hessian(acc, it.getCoord(), invH2)) : Eigen3{{0.0, 0.0, 0.0}, openvdb::Vec3d(0.0)};
                 double v = 0.0;
                 if (whole && e.l[1] < 0.0 && e.l[2] < 0.0 && c2 > 0.0) {
                     const double ra = std::abs(e.l[1]) / std::abs(e.l[2]);
@@ -126,8 +130,10 @@ Vesselness<GridT> frangiVesselness(const GridT& grid, const VesselnessSettings& 
                     v = (1 - std::exp(-ra * ra / a2)) * std::exp(-rb * rb / b2) * (1 - std::exp(-s2 / c2));
                 }
                 it.setValue(static_cast<ValueT>(v));
-                if (dleaf && v > 0.0) dleaf->setValueOn(it.pos(), openvdb::Vec3s(e.along));
-                else if (dleaf) dleaf->setValueOff(it.pos(), openvdb::Vec3s(0.f));
+                if (dleaf && v > 0.0)
+                    dleaf->setValueOn(it.pos(), openvdb::Vec3s(e.along));
+                else if (dleaf)
+                    dleaf->setValueOff(it.pos(), openvdb::Vec3s(0.f));
             }
         }
     });
@@ -143,7 +149,8 @@ Vesselness<GridT> frangiVesselness(const GridT& grid, const VesselnessSettings& 
 }
 
 Vesselness<openvdb::FloatGrid> multiscaleVesselness(const std::vector<openvdb::FloatGrid::ConstPtr>& grids,
-                                                    const VesselnessSettings& settings, openvdb::util::NullInterrupter* interrupter) {
+                                                    const VesselnessSettings& settings,
+                                                    openvdb::util::NullInterrupter* interrupter) {
     if (grids.empty()) throw std::invalid_argument("vesselness: no grid given");
     Vesselness<openvdb::FloatGrid> best;
     for (std::size_t i = 0; i < grids.size(); ++i) {
@@ -166,7 +173,8 @@ Vesselness<openvdb::FloatGrid> multiscaleVesselness(const std::vector<openvdb::F
 }
 
 template openvdb::math::Mat3d hessianAt<openvdb::FloatGrid>(const openvdb::FloatGrid&, const openvdb::Coord&);
-template Vesselness<openvdb::FloatGrid> frangiVesselness<openvdb::FloatGrid>(const openvdb::FloatGrid&, const VesselnessSettings&,
+template Vesselness<openvdb::FloatGrid> frangiVesselness<openvdb::FloatGrid>(const openvdb::FloatGrid&,
+                                                                             const VesselnessSettings&,
                                                                              openvdb::util::NullInterrupter*);
 
 } // namespace soma::vdb

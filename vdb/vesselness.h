@@ -22,8 +22,8 @@
 namespace soma::vdb {
 
 struct VesselnessSettings {
-    double alpha = 0.5;    ///< sensitivity to Ra (plate vs line)
-    double beta = 0.5;     ///< sensitivity to Rb (blob vs line)
+    double alpha = 0.5;     ///< sensitivity to Ra (plate vs line)
+    double beta = 0.5;      ///< sensitivity to Rb (blob vs line)
     double structure = 0.0; ///< c, in the grid's value units per m^2; 0: half the largest |H|
 };
 
@@ -36,8 +36,8 @@ openvdb::math::Mat3d hessianAt(const GridT& grid, const openvdb::Coord& ijk);
 
 template <typename GridT>
 struct Vesselness {
-    typename GridT::Ptr vesselness;     ///< in [0, 1], named "vesselness"
-    openvdb::Vec3SGrid::Ptr direction;  ///< unit tube direction where vesselness > 0, named "direction"
+    typename GridT::Ptr vesselness;    ///< in [0, 1], named "vesselness"
+    openvdb::Vec3SGrid::Ptr direction; ///< unit tube direction where vesselness > 0, named "direction"
 };
 
 /// \brief Frangi's vesselness of bright tubes over the active voxels of `grid`, with the tube
@@ -67,7 +67,8 @@ Vesselness<openvdb::FloatGrid> multiscaleVesselness(const std::vector<openvdb::F
                                                     openvdb::util::NullInterrupter* interrupter = nullptr);
 
 extern template openvdb::math::Mat3d hessianAt<openvdb::FloatGrid>(const openvdb::FloatGrid&, const openvdb::Coord&);
-extern template Vesselness<openvdb::FloatGrid> frangiVesselness<openvdb::FloatGrid>(const openvdb::FloatGrid&, const VesselnessSettings&,
+extern template Vesselness<openvdb::FloatGrid> frangiVesselness<openvdb::FloatGrid>(const openvdb::FloatGrid&,
+                                                                                    const VesselnessSettings&,
                                                                                     openvdb::util::NullInterrupter*);
 
 } // namespace soma::vdb

@@ -57,7 +57,8 @@ ExportedScan exportScan(const io::Mesh& source, const ExportDefects& d, std::uin
         }
     }
     const std::vector<Vec3f> holeCentres = drawSurfacePoints(surface, d.holes, rng);
-    std::uniform_real_distribution<double> logRadius(std::log(d.holeRadiusMin), std::log(std::max(d.holeRadiusMin, d.holeRadiusMax)));
+    std::uniform_real_distribution<double> logRadius(std::log(d.holeRadiusMin),
+                                                     std::log(std::max(d.holeRadiusMin, d.holeRadiusMax)));
     for (const Vec3f& c : holeCentres) {
         const double r = std::exp(logRadius(rng));
         out.largestHoleRadius = std::max(out.largestHoleRadius, r);

@@ -17,21 +17,21 @@ struct ExportDefects {
     /// Decimate the surface to this many vertices before the rest, as scanner software's export
     /// mode does (geometry::decimate: OpenMesh's quadric decimation); 0 keeps every vertex.
     std::size_t vertices = 0;
-    int holes = 0;                    ///< holes cut, centred on surface points drawn by area
-    double holeRadiusMin = 0.005;     ///< m: each hole's radius is drawn log-uniformly in [min, max]
-    double holeRadiusMax = 0.15;      ///< m (0.15: holes up to 30 cm across)
-    int patches = 1;                  ///< unwelded patches (Voronoi cells of random surface seeds)
-    double flippedShare = 0;          ///< share of the patches wound inward (rounded down, at least one if > 0)
-    bool seamGaps = false;            ///< drop the triangles along patch borders, so patches are apart (components)
-    bool keepNormals = false;         ///< false: the export has no normals, as most OBJ/STL exports
+    int holes = 0;                ///< holes cut, centred on surface points drawn by area
+    double holeRadiusMin = 0.005; ///< m: each hole's radius is drawn log-uniformly in [min, max]
+    double holeRadiusMax = 0.15;  ///< m (0.15: holes up to 30 cm across)
+    int patches = 1;              ///< unwelded patches (Voronoi cells of random surface seeds)
+    double flippedShare = 0;      ///< share of the patches wound inward (rounded down, at least one if > 0)
+    bool seamGaps = false;        ///< drop the triangles along patch borders, so patches are apart (components)
+    bool keepNormals = false;     ///< false: the export has no normals, as most OBJ/STL exports
     /// Only the triangles whose centroid lies within this band of the height (fractions from the
     /// lowest point): {0.45, 1} keeps the upper body, {0, 0.5} the legs.
     double keepFrom = 0, keepTo = 1;
 };
 
 struct ExportedScan {
-    io::Mesh mesh;                    ///< metres, z up
-    double largestHoleRadius = 0;     ///< m, of the holes cut
+    io::Mesh mesh;                ///< metres, z up
+    double largestHoleRadius = 0; ///< m, of the holes cut
     std::size_t flippedPatches = 0;
 };
 

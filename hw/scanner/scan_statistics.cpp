@@ -19,7 +19,10 @@ Vec3 at(const io::Mesh& m, std::uint32_t i) { return Vec3(m.positions[i][0], m.p
 std::size_t countDegenerateTriangles(const io::Mesh& m) {
     std::size_t n = 0;
     for (const io::Triangle& t : m.triangles) {
-        if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) { ++n; continue; }
+        if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) {
+            ++n;
+            continue;
+        }
         Vec3 a = at(m, t[0]), b = at(m, t[1]), c = at(m, t[2]);
         double area = 0.5 * (b - a).cross(c - a).length();
         double longest = std::max({(b - a).length(), (c - b).length(), (a - c).length()});
@@ -33,8 +36,8 @@ std::size_t countDuplicateVertices(const io::Mesh& m) {
     std::size_t n = 0;
     for (std::uint32_t v = 0; v < m.vertexCount(); ++v) {
         const io::Vec3f& p = m.positions[v];
-        std::uint64_t h = std::hash<float>()(p[0]) * 0x9E3779B97F4A7C15ull ^ std::hash<float>()(p[1]) * 0xBF58476D1CE4E5B9ull ^
-                          std::hash<float>()(p[2]);
+        std::uint64_t h = std::hash<float>()(p[0]) * 0x9E3779B97F4A7C15ull ^
+                          std::hash<float>()(p[1]) * 0xBF58476D1CE4E5B9ull ^ std::hash<float>()(p[2]);
         std::vector<std::uint32_t>& same = seen[h];
         bool duplicate = false;
         for (std::uint32_t u : same) duplicate = duplicate || m.positions[u] == p;
@@ -50,7 +53,8 @@ ScanStatistics scanStatistics(const io::Mesh& scan) {
     ScanStatistics s;
     s.points = scan.vertexCount();
     s.triangles = scan.triangleCount();
-    geometry::EdgeUses uses = geometry::countEdgeUses(scan.triangles); // repeated-index triangles count as degenerate only
+    geometry::EdgeUses uses =
+        geometry::countEdgeUses(scan.triangles); // repeated-index triangles count as degenerate only
     geometry::OpenEdges open = geometry::countOpenEdges(uses);
     s.boundaryEdges = open.boundary;
     s.nonManifoldEdges = open.nonManifold;
@@ -79,7 +83,8 @@ MeshDistance::MeshDistance(const io::Mesh& mesh, double reach) : mesh_(mesh), ce
         }
         for (int x = a.x(); x <= b.x(); ++x)
             for (int y = a.y(); y <= b.y(); ++y)
-                for (int z = a.z(); z <= b.z(); ++z) buckets_[(std::size_t(x) * dims_.y() + y) * dims_.z() + z].push_back(t);
+                for (int z = a.z(); z <= b.z(); ++z)
+                    buckets_[(std::size_t(x) * dims_.y() + y) * dims_.z() + z].push_back(t);
     }
 }
 
@@ -93,7 +98,8 @@ double MeshDistance::nearest(const openvdb::Vec3d& p, openvdb::Vec3d& closest, s
                 if (x < 0 || y < 0 || z < 0 || x >= dims_.x() || y >= dims_.y() || z >= dims_.z()) continue;
                 for (std::uint32_t t : buckets_[(std::size_t(x) * dims_.y() + y) * dims_.z() + z]) {
                     const io::Triangle& tri = mesh_.triangles[t];
-                    Vec3 q = geometry::closestPointOnTriangle(p, at(mesh_, tri[0]), at(mesh_, tri[1]), at(mesh_, tri[2]));
+                    Vec3 q =
+                        geometry::closestPointOnTriangle(p, at(mesh_, tri[0]), at(mesh_, tri[1]), at(mesh_, tri[2]));
                     double d = (q - p).length();
                     if (d < best) best = d, closest = q, triangle = t;
                 }
@@ -121,7 +127,8 @@ std::vector<bool> coveredVertices(const io::Mesh& truth, const io::Mesh& scan, d
     // Hash the scan points by cell; a truth vertex is covered when a point lies within radius.
     std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells;
     auto key = [&](const openvdb::Coord& c) {
-        return (std::uint64_t(c.x() + (1 << 20)) << 42) | (std::uint64_t(c.y() + (1 << 20)) << 21) | std::uint64_t(c.z() + (1 << 20));
+        return (std::uint64_t(c.x() + (1 << 20)) << 42) | (std::uint64_t(c.y() + (1 << 20)) << 21) |
+               std::uint64_t(c.z() + (1 << 20));
     };
     for (std::uint32_t i = 0; i < scan.positions.size(); ++i)
         cells[key(openvdb::Coord::floor(at(scan, i) / radius))].push_back(i);

@@ -112,8 +112,10 @@ public:
         double tFloor = sp_.floor && dir[2] < 0 ? -f_.camera[2] / dir[2] : 1e30;
         Vec3 floorHit = f_.camera + dir * tFloor;
         bool floor = tFloor < 1e29 && (!body || tFloor < t) && std::hypot(floorHit[0], floorHit[1]) < sp_.floorRadius;
-        if (floor) hit = floorHit, normal = Vec3(0, 0, 1), t = tFloor;
-        else if (!body) return px;
+        if (floor)
+            hit = floorHit, normal = Vec3(0, 0, 1), t = tFloor;
+        else if (!body)
+            return px;
         normal.normalize();
         double cosCamera = -dir.dot(normal);
         if (cosCamera < cosLimit_) return px;
@@ -121,7 +123,8 @@ public:
         px.valid = true, px.floor = floor, px.normal = normal;
         double grazing = (1 - cosCamera) / (1 - cosLimit_);
         double range = std::clamp((t - 0.8) / 1.2, 0.0, 1.0);
-        px.sd = static_cast<float>(sp_.noiseMin + (sp_.noiseMax - sp_.noiseMin) * std::clamp(0.65 * grazing + 0.35 * range, 0.0, 1.0));
+        px.sd = static_cast<float>(sp_.noiseMin +
+                                   (sp_.noiseMax - sp_.noiseMin) * std::clamp(0.65 * grazing + 0.35 * range, 0.0, 1.0));
         px.point = hit + dir * (px.sd * rnd.truncatedNormal());
         if (rnd.uniform() < sp_.outlierFraction) {
             double jump = 0.02 + 0.13 * rnd.uniform();
@@ -137,7 +140,8 @@ private:
     Vec3 rayDirection(int row, int col) const {
         double tanV = std::tan(0.5 * sp_.fieldOfViewDeg * kPi / 180);
         double tanH = tanV * sp_.imageWidth / sp_.imageHeight;
-        double x = (2.0 * (col + 0.5) / sp_.imageWidth - 1) * tanH, y = (1 - 2.0 * (row + 0.5) / sp_.imageHeight) * tanV;
+        double x = (2.0 * (col + 0.5) / sp_.imageWidth - 1) * tanH,
+               y = (1 - 2.0 * (row + 0.5) / sp_.imageHeight) * tanV;
         return (f_.forward + f_.right * x + f_.up * y).unit();
     }
 
@@ -191,13 +195,17 @@ std::vector<HeadFrame> headFrames(const ScannerParameters& sp, double subjectHei
 }
 
 void validate(const ScannerParameters& sp) {
-    if (sp.columns < 1 || sp.headHeights.empty()) throw std::invalid_argument("scanner needs at least one column and one head");
+    if (sp.columns < 1 || sp.headHeights.empty())
+        throw std::invalid_argument("scanner needs at least one column and one head");
     if (sp.imageWidth < 2 || sp.imageHeight < 2 || sp.imageWidth > 8192 || sp.imageHeight > 8192)
         throw std::invalid_argument("scanner image size must be within 2-8192 pixels");
-    if (!(sp.noiseMin >= 0 && sp.noiseMax >= sp.noiseMin)) throw std::invalid_argument("scanner noise: need 0 <= min <= max");
-    if (!(sp.columnDistance > 0.3)) throw std::invalid_argument("scanner columns must stand more than 0.3 m from the subject");
+    if (!(sp.noiseMin >= 0 && sp.noiseMax >= sp.noiseMin))
+        throw std::invalid_argument("scanner noise: need 0 <= min <= max");
+    if (!(sp.columnDistance > 0.3))
+        throw std::invalid_argument("scanner columns must stand more than 0.3 m from the subject");
     for (double f : {sp.badTriangleFraction, sp.nonManifoldFraction, sp.duplicateVertexFraction})
-        if (!(f >= 0 && f <= 0.1)) throw std::invalid_argument("scanner defect fractions must be within 0-0.1 of the triangles");
+        if (!(f >= 0 && f <= 0.1))
+            throw std::invalid_argument("scanner defect fractions must be within 0-0.1 of the triangles");
 }
 
 /// Appends one head's range image as vertices and grid triangles.
@@ -237,15 +245,20 @@ void appendRangeImage(const std::vector<Pixel>& image, const ScannerParameters& 
     };
     for (int r = 0; r + 1 < h; ++r)
         for (int c = 0; c + 1 < w; ++c) {
-            std::int64_t i00 = index[r * w + c], i01 = index[r * w + c + 1], i10 = index[(r + 1) * w + c], i11 = index[(r + 1) * w + c + 1];
-            if (i00 >= 0 && i11 >= 0) add(i00, i10, i11), add(i00, i11, i01);
-            else if (i01 >= 0 && i10 >= 0) add(i00, i10, i01), add(i01, i10, i11);
+            std::int64_t i00 = index[r * w + c], i01 = index[r * w + c + 1], i10 = index[(r + 1) * w + c],
+                         i11 = index[(r + 1) * w + c + 1];
+            if (i00 >= 0 && i11 >= 0)
+                add(i00, i10, i11), add(i00, i11, i01);
+            else if (i01 >= 0 && i10 >= 0)
+                add(i00, i10, i01), add(i01, i10, i11);
         }
 }
 
 // --- merge defects -------------------------------------------------------------------------
 
-Vec3 vertexAt(const io::Mesh& m, std::uint32_t v) { return Vec3(m.positions[v][0], m.positions[v][1], m.positions[v][2]); }
+Vec3 vertexAt(const io::Mesh& m, std::uint32_t v) {
+    return Vec3(m.positions[v][0], m.positions[v][1], m.positions[v][2]);
+}
 
 /// A new vertex at `p` with the attributes of vertex `like`.
 std::uint32_t appendVertexLike(io::Mesh& m, std::uint32_t like, const Vec3& p) {
@@ -291,9 +304,11 @@ public:
         for (const Vec3& q : queries)
             for (int dx = -1; dx <= 1; ++dx)
                 for (int dy = -1; dy <= 1; ++dy)
-                    for (int dz = -1; dz <= 1; ++dz) cells_[key(openvdb::Coord::floor(q / radius) + openvdb::Coord(dx, dy, dz))];
+                    for (int dz = -1; dz <= 1; ++dz)
+                        cells_[key(openvdb::Coord::floor(q / radius) + openvdb::Coord(dx, dy, dz))];
         for (std::uint32_t v = 0; v < m.vertexCount(); ++v)
-            if (auto it = cells_.find(key(openvdb::Coord::floor(vertexAt(m, v) / radius))); it != cells_.end()) it->second.push_back(v);
+            if (auto it = cells_.find(key(openvdb::Coord::floor(vertexAt(m, v) / radius))); it != cells_.end())
+                it->second.push_back(v);
     }
     std::int64_t nearestOtherHead(const Vec3& p, std::int32_t head) const {
         std::int64_t best = -1;
@@ -315,7 +330,8 @@ public:
 
 private:
     static std::uint64_t key(const openvdb::Coord& c) {
-        return (std::uint64_t(c.x() + (1 << 20)) << 42) | (std::uint64_t(c.y() + (1 << 20)) << 21) | std::uint64_t(c.z() + (1 << 20));
+        return (std::uint64_t(c.x() + (1 << 20)) << 42) | (std::uint64_t(c.y() + (1 << 20)) << 21) |
+               std::uint64_t(c.z() + (1 << 20));
     }
     const io::Mesh& m_;
     double radius_;
@@ -328,8 +344,11 @@ void addMergeDefects(Scan& scan, const ScannerParameters& sp, std::uint64_t seed
     io::Mesh& m = scan.mesh;
     const std::size_t triangles = m.triangleCount();
     if (triangles == 0) return;
-    auto wanted = [&](double fraction) { return static_cast<std::size_t>(std::llround(std::max(0.0, fraction) * triangles)); };
-    const std::size_t bad = wanted(sp.badTriangleFraction), fins = wanted(sp.nonManifoldFraction), doubles = wanted(sp.duplicateVertexFraction);
+    auto wanted = [&](double fraction) {
+        return static_cast<std::size_t>(std::llround(std::max(0.0, fraction) * triangles));
+    };
+    const std::size_t bad = wanted(sp.badTriangleFraction), fins = wanted(sp.nonManifoldFraction),
+                      doubles = wanted(sp.duplicateVertexFraction);
     std::mt19937_64 engine(seed ^ 0xD1B54A32D192ED03ull); // its own stream: the scan itself does not change
     auto draw = [&](std::size_t n) {
         std::vector<std::uint32_t> t(n);
@@ -337,7 +356,8 @@ void addMergeDefects(Scan& scan, const ScannerParameters& sp, std::uint64_t seed
         return t;
     };
     // Most triangles are interior and a border is a few percent of them: draw plenty.
-    std::vector<std::uint32_t> badCandidates = draw(40 * bad), finCandidates = draw(8 * fins), doubleCandidates = draw(doubles);
+    std::vector<std::uint32_t> badCandidates = draw(40 * bad), finCandidates = draw(8 * fins),
+                               doubleCandidates = draw(doubles);
     std::vector<std::uint32_t> all(badCandidates);
     all.insert(all.end(), finCandidates.begin(), finCandidates.end());
     std::unordered_map<std::uint64_t, int> uses = edgeUses(m, all);
@@ -352,7 +372,8 @@ void addMergeDefects(Scan& scan, const ScannerParameters& sp, std::uint64_t seed
             break;
         }
     std::vector<Vec3> midpoints;
-    for (std::uint32_t t : finCandidates) midpoints.push_back(0.5 * (vertexAt(m, m.triangles[t][0]) + vertexAt(m, m.triangles[t][1])));
+    for (std::uint32_t t : finCandidates)
+        midpoints.push_back(0.5 * (vertexAt(m, m.triangles[t][0]) + vertexAt(m, m.triangles[t][1])));
     OverlapFinder overlap(m, midpoints, 0.006);
     for (std::size_t i = 0; i < finCandidates.size() && scan.nonManifoldEdges < fins; ++i) {
         io::Triangle tri = m.triangles[finCandidates[i]];
@@ -392,7 +413,8 @@ Scan scanSubject(Subject& subject, const ScannerParameters& sp, std::uint64_t se
         tbb::parallel_for(tbb::blocked_range<int>(0, sp.imageHeight, 8), [&](const tbb::blocked_range<int>& rows) {
             HeadCamera camera(*grid, sp, frames[h], subject.landmarks, seed, h);
             for (int r = rows.begin(); r != rows.end(); ++r)
-                for (int c = 0; c < sp.imageWidth; ++c) image[std::size_t(r) * sp.imageWidth + c] = camera.measure(r, c);
+                for (int c = 0; c < sp.imageWidth; ++c)
+                    image[std::size_t(r) * sp.imageWidth + c] = camera.measure(r, c);
         });
         appendRangeImage(image, sp, reg, static_cast<int>(h), frames[h].camera, scan);
     }

@@ -21,27 +21,27 @@
 namespace soma::hw {
 
 struct ScannerParameters {
-    int columns = 4;                          ///< around the subject, the first at 180/columns degrees
+    int columns = 4;                                ///< around the subject, the first at 180/columns degrees
     std::vector<double> headHeights = {0.55, 1.40}; ///< m: one head per height on each column
-    double columnDistance = 1.25;             ///< m, from the subject's axis to the cameras
-    double baseline = 0.20;                   ///< m, projector above the camera
-    int imageWidth = 280, imageHeight = 520;  ///< pixels per range image
-    double fieldOfViewDeg = 62;               ///< vertical; horizontal follows the aspect
-    double noiseMin = 0.2e-3, noiseMax = 1.4e-3; ///< m, SD along the ray
-    double grazingLimitDeg = 76;              ///< no point beyond this angle of incidence
-    double registrationTranslation = 0.25e-3; ///< m, SD per axis of each head's offset
-    double registrationRotationDeg = 0.02;    ///< SD of each head's rotation about the subject
-    double outlierFraction = 4e-4;            ///< of measured points
-    double maxEdge = 0.012;                   ///< m: longer triangles are depth jumps, not surface
-    bool floor = true;                        ///< a floor disc under the subject
-    double floorRadius = 0.55;                ///< m
+    double columnDistance = 1.25;                   ///< m, from the subject's axis to the cameras
+    double baseline = 0.20;                         ///< m, projector above the camera
+    int imageWidth = 280, imageHeight = 520;        ///< pixels per range image
+    double fieldOfViewDeg = 62;                     ///< vertical; horizontal follows the aspect
+    double noiseMin = 0.2e-3, noiseMax = 1.4e-3;    ///< m, SD along the ray
+    double grazingLimitDeg = 76;                    ///< no point beyond this angle of incidence
+    double registrationTranslation = 0.25e-3;       ///< m, SD per axis of each head's offset
+    double registrationRotationDeg = 0.02;          ///< SD of each head's rotation about the subject
+    double outlierFraction = 4e-4;                  ///< of measured points
+    double maxEdge = 0.012;                         ///< m: longer triangles are depth jumps, not surface
+    bool floor = true;                              ///< a floor disc under the subject
+    double floorRadius = 0.55;                      ///< m
     double skinGray = 0.62, markerGray = 0.12, floorGray = 0.35;
-    double markerDiameter = 0.01;             ///< m, dermographic-pen dots at the landmarks
+    double markerDiameter = 0.01; ///< m, dermographic-pen dots at the landmarks
     /// Merge defects, each a fraction of the merged scan's triangle count (0 turns one off); a
     /// seeded draw picks where. Defaults give a few hundred of each on the default scan.
-    double badTriangleFraction = 3e-4;        ///< slivers, zero-area and repeated-index triangles on patch borders
-    double nonManifoldFraction = 2e-4;        ///< a third triangle on an edge, reaching a point of an overlapping head
-    double duplicateVertexFraction = 2e-4;    ///< a vertex doubled in place, one of its triangles moved onto the copy
+    double badTriangleFraction = 3e-4;     ///< slivers, zero-area and repeated-index triangles on patch borders
+    double nonManifoldFraction = 2e-4;     ///< a third triangle on an edge, reaching a point of an overlapping head
+    double duplicateVertexFraction = 2e-4; ///< a vertex doubled in place, one of its triangles moved onto the copy
 };
 
 struct ScanHead {

@@ -27,7 +27,8 @@ double body_model::pchip(const std::vector<double>& x, const std::vector<double>
     return h00 * y[i] + h10 * h * slope(i) + h01 * y[i + 1] + h11 * h * slope(i + 1);
 }
 
-BodyShape::Impl::Impl(const BodyParameters& p, const Pose& q) : bp(p), pose(q), pr(Proportions::of(p.sex)), H(p.stature) {
+BodyShape::Impl::Impl(const BodyParameters& p, const Pose& q)
+    : bp(p), pose(q), pr(Proportions::of(p.sex)), H(p.stature) {
     validate();
     buildLegs();
     initialSections();
@@ -45,8 +46,8 @@ void BodyShape::Impl::computeBounds() {
     addCone(headBound, head.neck);
     const Loft& l = trunk.loft;
     for (std::size_t i = 0; i < l.z.size(); ++i) trunkBound.add(Vec3(0, l.yc[i], l.z[i]), std::max(l.a[i], l.b[i]));
-    for (const sdf::Ellipsoid* e : {&trunk.pelvis, &trunk.girdle, &trunk.breastL, &trunk.breastR, &trunk.belly,
-                                    &trunk.buttockL, &trunk.buttockR})
+    for (const sdf::Ellipsoid* e :
+         {&trunk.pelvis, &trunk.girdle, &trunk.breastL, &trunk.breastR, &trunk.belly, &trunk.buttockL, &trunk.buttockR})
         trunkBound.add(e->centre, maxRadius(*e));
     addCone(trunkBound, trunk.shoulderL), addCone(trunkBound, trunk.shoulderR);
     for (int s = 0; s < 2; ++s) {
@@ -65,8 +66,8 @@ void BodyShape::Impl::computeBounds() {
 }
 
 double BodyShape::Impl::crotchNow() const {
-    std::optional<double> t = firstCrossing([&](const Vec3& p) { return noArms(p); }, Vec3(0, trunk.pelvis.centre[1], zBottom),
-                                            Vec3(0, 0, -1), 0.5);
+    std::optional<double> t = firstCrossing([&](const Vec3& p) { return noArms(p); },
+                                            Vec3(0, trunk.pelvis.centre[1], zBottom), Vec3(0, 0, -1), 0.5);
     return t ? zBottom - *t : zBottom;
 }
 
@@ -170,8 +171,8 @@ void BodyShape::Impl::buildTrunk() {
     trunk.girdle = {Vec3(0, ycTop, zTop), sdf::Mat3::identity(), Vec3(0.9 * aTop, 0.9 * bTop, 0.035 * H)};
     double zAcromion = Z(pr.acromion), halfB = bp.shoulderBreadth / 2;
     for (int s = 0; s < 2; ++s) {
-        sdf::RoundCone c{Vec3(side(s) * 0.05, ycTop - 0.005, zAcromion - 0.01), Vec3(side(s) * (halfB - 0.035), ycTop, zAcromion - 0.035),
-                         0.045, 0.035};
+        sdf::RoundCone c{Vec3(side(s) * 0.05, ycTop - 0.005, zAcromion - 0.01),
+                         Vec3(side(s) * (halfB - 0.035), ycTop, zAcromion - 0.035), 0.045, 0.035};
         (s == 0 ? trunk.shoulderL : trunk.shoulderR) = c;
     }
     buildBreasts(aC, bC);
@@ -204,7 +205,8 @@ void BodyShape::Impl::buildHead() {
     double top = H - drop, ch = pr.headHeight * H / 2;
     double ah = pr.headBreadth * H / 2, bh = pr.headLength * H / 2;
     head.skull = {Vec3(0, 0.005, top - ch), sdf::Mat3::identity(), Vec3(ah, bh, ch)};
-    head.jaw = {Vec3(0, 0.005 + 0.35 * bh, top - 1.45 * ch), sdf::Mat3::identity(), Vec3(0.75 * ah, 0.62 * bh, 0.55 * ch)};
+    head.jaw = {Vec3(0, 0.005 + 0.35 * bh, top - 1.45 * ch), sdf::Mat3::identity(),
+                Vec3(0.75 * ah, 0.62 * bh, 0.55 * ch)};
     // The nose's root (sellion) lies 1 cm below the glabella, the skull's most anterior level.
     head.nose = {Vec3(0, 0.005 + 0.92 * bh, top - 1.1 * ch - 0.035), sdf::Mat3::identity(), Vec3(0.012, 0.02, 0.025)};
     double rNeck = bp.neckGirth / (2 * kPi);
@@ -273,7 +275,8 @@ void BodyShape::Impl::calibrateLimbs() {
         const Leg& g = legs[0];
         double thigh = starGirth([&](const Vec3& p) { return g(p); }, legAxisAt(g, lv["thigh"]), 0.3);
         double calf = starGirth([&](const Vec3& p) { return g(p); }, legAxisAt(g, lv["calf"]), 0.3);
-        Vec3 neckAt = head.neck.a + (head.neck.b - head.neck.a) * ((lv["neck"] - head.neck.a[2]) / (head.neck.b[2] - head.neck.a[2]));
+        Vec3 neckAt = head.neck.a +
+                      (head.neck.b - head.neck.a) * ((lv["neck"] - head.neck.a[2]) / (head.neck.b[2] - head.neck.a[2]));
         double neck = starGirth([&](const Vec3& p) { return head(p); }, neckAt, 0.3);
         thighScale *= bp.thighGirth / thigh, calfScale *= bp.calfGirth / calf, neckScale *= bp.neckGirth / neck;
         buildLegs();
@@ -284,12 +287,15 @@ void BodyShape::Impl::calibrateLimbs() {
 std::map<std::string, double> BodyShape::Impl::levelsNow() const {
     const Leg& g = legs[0];
     double calf = g.ankle[2] + 0.62 * (g.knee[2] - g.ankle[2]);
-    return {{"chest", zChest}, {"waist", zWaist}, {"hip", zHip}, {"thigh", bp.crotchHeight - drop - 0.03}, {"calf", calf},
-            {"neck", 0.5 * (head.neck.a[2] + head.neck.b[2])}};
+    return {{"chest", zChest}, {"waist", zWaist},
+            {"hip", zHip},     {"thigh", bp.crotchHeight - drop - 0.03},
+            {"calf", calf},    {"neck", 0.5 * (head.neck.a[2] + head.neck.b[2])}};
 }
 
 Vec3 BodyShape::Impl::limbDirection(double s, double abduction, double flexion) {
-    return Vec3(s * std::sin(abduction) * std::cos(flexion), std::sin(flexion), -std::cos(abduction) * std::cos(flexion)).unit();
+    return Vec3(s * std::sin(abduction) * std::cos(flexion), std::sin(flexion),
+                -std::cos(abduction) * std::cos(flexion))
+        .unit();
 }
 
 Arm BodyShape::Impl::makeArm(int s, const Vec3& upperDir, const Vec3& foreDir, const Vec3& handDir) const {
@@ -352,7 +358,8 @@ double BodyShape::Impl::solveAbduction(int s) const {
 
 Arm BodyShape::Impl::handsJoinedArm(int s) const {
     double zWrist = Z(0.56);
-    std::optional<double> front = firstCrossing([&](const Vec3& p) { return noArms(p); }, Vec3(0, 0.8, zWrist), Vec3(0, -1, 0), 0.8);
+    std::optional<double> front =
+        firstCrossing([&](const Vec3& p) { return noArms(p); }, Vec3(0, 0.8, zWrist), Vec3(0, -1, 0), 0.8);
     double yFront = front ? 0.8 - *front : 0.2;
     double rWrist = 0.58 * 0.97 * bp.forearmGirth / (2 * kPi);
     Vec3 shoulder(side(s) * (bp.shoulderBreadth / 2 - 0.025), 0.0, Z(pr.acromion) - 0.045);
@@ -389,8 +396,8 @@ double BodyShape::Impl::distance(const Vec3& p) const {
 }
 
 BodyPart BodyShape::Impl::part(const Vec3& p) const {
-    static constexpr BodyPart parts[6] = {BodyPart::Head, BodyPart::Trunk, BodyPart::ArmLeft, BodyPart::ArmRight,
-                                          BodyPart::LegLeft, BodyPart::LegRight};
+    static constexpr BodyPart parts[6] = {BodyPart::Head,     BodyPart::Trunk,   BodyPart::ArmLeft,
+                                          BodyPart::ArmRight, BodyPart::LegLeft, BodyPart::LegRight};
     const Bound* bounds[6] = {&headBound, &trunkBound, &armBound[0], &armBound[1], &legBound[0], &legBound[1]};
     double best = 1e9;
     int bestPart = 1;
@@ -402,7 +409,8 @@ BodyPart BodyShape::Impl::part(const Vec3& p) const {
     return parts[bestPart];
 }
 
-BodyShape::BodyShape(const BodyParameters& parameters, const Pose& pose) : impl_(std::make_unique<Impl>(parameters, pose)) {}
+BodyShape::BodyShape(const BodyParameters& parameters, const Pose& pose)
+    : impl_(std::make_unique<Impl>(parameters, pose)) {}
 BodyShape::~BodyShape() = default;
 BodyShape::BodyShape(BodyShape&&) noexcept = default;
 double BodyShape::distance(const openvdb::Vec3d& p) const { return impl_->distance(p); }

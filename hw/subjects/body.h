@@ -25,19 +25,19 @@ enum class Sex { Female, Male };
 struct BodyParameters {
     Sex sex = Sex::Female;
     double stature = 1.628;
-    double chestGirth = 0.947;       ///< at the bust point level (ANSUR chest circumference)
-    double waistGirth = 0.861;       ///< at the omphalion (navel) level
-    double hipGirth = 1.021;         ///< at the buttock level (ANSUR buttock circumference)
-    double shoulderBreadth = 0.365;  ///< biacromial
-    double upperArmLength = 0.311;   ///< acromion-radiale
-    double forearmLength = 0.241;    ///< radiale-stylion
+    double chestGirth = 0.947;      ///< at the bust point level (ANSUR chest circumference)
+    double waistGirth = 0.861;      ///< at the omphalion (navel) level
+    double hipGirth = 1.021;        ///< at the buttock level (ANSUR buttock circumference)
+    double shoulderBreadth = 0.365; ///< biacromial
+    double upperArmLength = 0.311;  ///< acromion-radiale
+    double forearmLength = 0.241;   ///< radiale-stylion
     double crotchHeight = 0.782;
-    double thighGirth = 0.616;       ///< 3 cm below the crotch
-    double calfGirth = 0.373;        ///< at the calf's widest level
-    double upperArmGirth = 0.306;    ///< at mid upper arm
-    double forearmGirth = 0.264;     ///< at the forearm's widest level, below the elbow
-    double neckGirth = 0.330;        ///< at mid neck
-    double adiposity = 0.4;          ///< 0 thin (lean, flat belly) .. 1 obese (belly, large blend radii)
+    double thighGirth = 0.616;    ///< 3 cm below the crotch
+    double calfGirth = 0.373;     ///< at the calf's widest level
+    double upperArmGirth = 0.306; ///< at mid upper arm
+    double forearmGirth = 0.264;  ///< at the forearm's widest level, below the elbow
+    double neckGirth = 0.330;     ///< at mid neck
+    double adiposity = 0.4;       ///< 0 thin (lean, flat belly) .. 1 obese (belly, large blend radii)
 };
 
 /// Posture. Symmetric: both arms and both legs take the same angles.
@@ -47,27 +47,28 @@ struct Pose {
     /// trunk and legs is this clearance (negative: the arm presses into the trunk).
     double armClearance = 0.06;
     double minShoulderAbductionDeg = 15; ///< lower bound on the solved abduction
-    double shoulderAbductionDeg = 20;  ///< used when armClearance is NaN
-    double shoulderFlexionDeg = 0;     ///< forward
+    double shoulderAbductionDeg = 20;    ///< used when armClearance is NaN
+    double shoulderFlexionDeg = 0;       ///< forward
     double elbowFlexionDeg = 5;
     /// m. When finite, hip abduction is solved from the gap between the knees (negative: they press).
     double kneeGap = 0.08;
-    double hipAbductionDeg = 4;        ///< used when kneeGap is NaN
-    bool handsJoined = false;          ///< forearms bend so the hands meet in front of the belly (arms form a ring)
+    double hipAbductionDeg = 4; ///< used when kneeGap is NaN
+    bool handsJoined = false;   ///< forearms bend so the hands meet in front of the belly (arms form a ring)
 };
 
 /// \brief The names bodyPreset knows, in table order.
-std::vector<std::string> bodyPresetNames();   ///< "female-average", "male-average", "female-obese", ...
+std::vector<std::string> bodyPresetNames(); ///< "female-average", "male-average", "female-obese", ...
 /// \brief The body parameters of a named preset.
 /// \param name a name of bodyPresetNames()
 /// \throw std::invalid_argument for any other name, listing the names
 BodyParameters bodyPreset(const std::string& name); ///< throws std::invalid_argument listing the names
 /// \brief The names posePreset knows, in table order.
-std::vector<std::string> poseNames();         ///< "standard", "arms-relaxed", "arms-touching", "hands-joined", "legs-apart", "legs-touching"
+std::vector<std::string>
+poseNames(); ///< "standard", "arms-relaxed", "arms-touching", "hands-joined", "legs-apart", "legs-touching"
 /// \brief The posture of a named preset.
 /// \param name a name of poseNames()
 /// \throw std::invalid_argument for any other name, listing the names
-Pose posePreset(const std::string& name);     ///< throws std::invalid_argument listing the names
+Pose posePreset(const std::string& name); ///< throws std::invalid_argument listing the names
 
 /// The implicit body: signed distance estimate (m, negative inside) and which part is closest.
 /// Built once per (parameters, pose); evaluation is thread-safe.
@@ -105,13 +106,14 @@ public:
     const Pose& pose() const;
 
     struct Impl;
+
 private:
     std::unique_ptr<Impl> impl_;
 };
 
 struct BodyMeshOptions {
-    double voxel = 0.004;       ///< m: level-set voxel; the mesh has vertices about this far apart
-    double halfWidth = 3;       ///< voxels of narrow band on each side
+    double voxel = 0.004; ///< m: level-set voxel; the mesh has vertices about this far apart
+    double halfWidth = 3; ///< voxels of narrow band on each side
 };
 
 /// \brief The built-in subject: level set, watertight labelled mesh, landmarks, stature, and the
@@ -131,6 +133,5 @@ Subject makeBodySubject(const BodyParameters& parameters, const Pose& pose, cons
 ///               and with `parts` given keeps none)
 /// \return the hull's perimeter, metres; 0 for fewer than three crossing points
 double sectionGirth(const io::Mesh& mesh, double height, const std::vector<BodyPart>& parts = {});
-
 
 } // namespace soma::hw

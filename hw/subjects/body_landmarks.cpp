@@ -8,7 +8,8 @@ std::vector<Landmark> BodyShape::Impl::landmarks() const {
     std::vector<Landmark> out;
     auto f = [&](const Vec3& p) { return distance(p); };
     auto project = [&](const std::string& name, const Vec3& origin, const Vec3& dir, double maxT = 1.0) {
-        if (std::optional<double> t = firstCrossing(f, origin, dir.unit(), maxT)) out.push_back({name, origin + dir.unit() * *t});
+        if (std::optional<double> t = firstCrossing(f, origin, dir.unit(), maxT))
+            out.push_back({name, origin + dir.unit() * *t});
     };
     const char* sfx[2] = {"_l", "_r"};
     project("vertex", head.skull.centre + Vec3(0, 0, 0.3), Vec3(0, 0, -1));
@@ -18,7 +19,8 @@ std::vector<Landmark> BodyShape::Impl::landmarks() const {
     for (int s = 0; s < 2; ++s) {
         std::string x = sfx[s];
         double sd = side(s);
-        project("acromion" + x, Vec3(sd * (bp.shoulderBreadth / 2 - 0.01), -0.01, Z(pr.acromion) + 0.3), Vec3(0, 0, -1));
+        project("acromion" + x, Vec3(sd * (bp.shoulderBreadth / 2 - 0.01), -0.01, Z(pr.acromion) + 0.3),
+                Vec3(0, 0, -1));
         const sdf::Ellipsoid& breast = s == 0 ? trunk.breastL : trunk.breastR;
         project("nipple" + x, Vec3(breast.centre[0], 0.8, zChest), Vec3(0, -1, 0));
         Vec3 start = axillaSearchStart(s);
@@ -51,10 +53,12 @@ std::vector<Landmark> BodyShape::Impl::landmarks() const {
 /// Of parallel rays (origins, unit `dir`), the first surface crossing that lies farthest against
 /// `dir` (the most prominent point seen from the rays' side). On a flat face several tie within
 /// 0.1 mm: the middle one of those is taken, so the point sits mid-face and does not jitter.
-std::optional<Vec3> BodyShape::Impl::extremeAlong(const std::vector<Vec3>& origins, const Vec3& dir, double maxT) const {
+std::optional<Vec3> BodyShape::Impl::extremeAlong(const std::vector<Vec3>& origins, const Vec3& dir,
+                                                  double maxT) const {
     std::vector<Vec3> hits;
     for (const Vec3& o : origins)
-        if (std::optional<double> t = firstCrossing([&](const Vec3& p) { return distance(p); }, o, dir, maxT)) hits.push_back(o + dir * *t);
+        if (std::optional<double> t = firstCrossing([&](const Vec3& p) { return distance(p); }, o, dir, maxT))
+            hits.push_back(o + dir * *t);
     if (hits.empty()) return std::nullopt;
     double best = 1e9;
     for (const Vec3& h : hits) best = std::min(best, h.dot(dir));
@@ -92,7 +96,8 @@ std::optional<Vec3> BodyShape::Impl::crotch() const {
 std::optional<Vec3> BodyShape::Impl::glabella() const {
     const sdf::Ellipsoid& skull = head.skull;
     std::vector<Vec3> origins;
-    for (double dz = 0; dz <= 0.03; dz += 0.0005) origins.push_back(Vec3(0, skull.centre[1] + 0.5, skull.centre[2] + dz));
+    for (double dz = 0; dz <= 0.03; dz += 0.0005)
+        origins.push_back(Vec3(0, skull.centre[1] + 0.5, skull.centre[2] + dz));
     return extremeAlong(origins, Vec3(0, -1, 0), 0.6);
 }
 

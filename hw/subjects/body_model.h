@@ -136,9 +136,9 @@ struct Proportions {
     double iliocristale, iliospinale, spinaleHalfBreadth;
     static Proportions of(Sex sex) {
         if (sex == Sex::Female)
-            return {0.512, 0.602, 0.660, 0.719, 0.761, 0.820, 0.857, 0.276, 0.039, 0.519,
+            return {0.512, 0.602, 0.660, 0.719, 0.761, 0.820, 0.857, 0.276,  0.039, 0.519,
                     0.130, 0.091, 0.117, 0.151, 0.057, 0.111, 0.048, 0.6113, 0.553, 0.5 * 0.88 * 0.1679};
-        return {0.506, 0.602, 0.665, 0.735, 0.757, 0.820, 0.864, 0.278, 0.042, 0.513,
+        return {0.506, 0.602, 0.665, 0.735, 0.757, 0.820, 0.864, 0.278,  0.042, 0.513,
                 0.128, 0.088, 0.114, 0.154, 0.058, 0.110, 0.050, 0.6044, 0.553, 0.5 * 0.88 * 0.1569};
     }
 };
@@ -151,21 +151,21 @@ struct BodyShape::Impl {
     BodyParameters bp;
     Pose pose;
     Proportions pr;
-    double H = 0;          ///< stature in the neutral posture
-    double drop = 0;       ///< pelvis drop from leg abduction
+    double H = 0;    ///< stature in the neutral posture
+    double drop = 0; ///< pelvis drop from leg abduction
     double hipAbduction = 0, shoulderAbduction = 0;
     // Trunk sections: calibration scales the chest, waist and hip levels.
     double zBottom = 0, zHip = 0, zWaist = 0, zUnderbust = 0, zChest = 0, zAxilla = 0, zTop = 0;
     std::array<double, 3> halfBreadth{}, aspect{}; ///< chest, waist, hip
     Trunk trunk;
     Head head;
-    Leg legs[2];  ///< left (-x), right (+x)
+    Leg legs[2]; ///< left (-x), right (+x)
     Arm arms[2];
     double legBlend = 0.02;
     bool legsPosed = false;
     double thighScale = 1, calfScale = 1, neckScale = 1; ///< girth calibration of limb radii
-    double crotchLift = 0;  ///< raises the pelvis so the crotch lands at the requested height
-    bool culling = false;   ///< bounds are valid (set once the shape is final)
+    double crotchLift = 0; ///< raises the pelvis so the crotch lands at the requested height
+    bool culling = false;  ///< bounds are valid (set once the shape is final)
     Bound headBound, trunkBound, armBound[2], legBound[2];
 
     Impl(const BodyParameters& p, const Pose& q);

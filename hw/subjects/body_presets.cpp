@@ -20,7 +20,8 @@ BodyParameters female(double stature, double chest, double waist, double hip, do
     BodyParameters p;
     double k = stature / 1.628;
     p.sex = Sex::Female, p.stature = stature, p.chestGirth = chest, p.waistGirth = waist, p.hipGirth = hip;
-    p.shoulderBreadth = 0.365 * k, p.upperArmLength = 0.311 * k, p.forearmLength = 0.241 * k, p.crotchHeight = 0.782 * k;
+    p.shoulderBreadth = 0.365 * k, p.upperArmLength = 0.311 * k, p.forearmLength = 0.241 * k,
+    p.crotchHeight = 0.782 * k;
     p.thighGirth = thigh, p.calfGirth = calf, p.upperArmGirth = arm, p.forearmGirth = fore, p.neckGirth = neck;
     p.adiposity = adiposity;
     return p;
@@ -58,12 +59,10 @@ struct NamedPose {
 
 // Arm and leg gaps rather than angles, so each posture means the same on every build.
 const NamedPose kPoses[] = {
-    {"standard", 0.015, 20, 0.10, false},     // ISO 20685 scanning posture: arms out 20 deg or more, feet apart
+    {"standard", 0.015, 20, 0.10, false},      // ISO 20685 scanning posture: arms out 20 deg or more, feet apart
     {"arms-relaxed", 0.006, -10, 0.05, false}, // arms hang close to the trunk, not touching
-    {"arms-touching", -0.008, -10, 0.05, false},
-    {"hands-joined", kNaN, 0, 0.05, true},
-    {"legs-apart", 0.015, 20, 0.25, false},
-    {"legs-touching", 0.015, 20, -0.006, false},
+    {"arms-touching", -0.008, -10, 0.05, false}, {"hands-joined", kNaN, 0, 0.05, true},
+    {"legs-apart", 0.015, 20, 0.25, false},      {"legs-touching", 0.015, 20, -0.006, false},
 };
 
 } // namespace

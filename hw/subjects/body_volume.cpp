@@ -40,8 +40,7 @@ openvdb::FloatGrid::Ptr sampleLevelSet(const BodyShape& body, double voxel, doub
     const double halfDiagonal = 0.5 * std::sqrt(3.0) * kLeafDim * voxel;
     for (int x = lo.x() & ~(kLeafDim - 1); x <= hi.x(); x += kLeafDim)
         for (int y = lo.y() & ~(kLeafDim - 1); y <= hi.y(); y += kLeafDim)
-            for (int z = lo.z() & ~(kLeafDim - 1); z <= hi.z(); z += kLeafDim)
-                candidates.emplace_back(x, y, z);
+            for (int z = lo.z() & ~(kLeafDim - 1); z <= hi.z(); z += kLeafDim) candidates.emplace_back(x, y, z);
     std::vector<char> keep(candidates.size(), 0);
     tbb::parallel_for(std::size_t(0), candidates.size(), [&](std::size_t i) {
         openvdb::Vec3d centre = (candidates[i].asVec3d() + openvdb::Vec3d(0.5 * (kLeafDim - 1))) * voxel;
@@ -75,8 +74,10 @@ openvdb::FloatGrid::Ptr sampleLevelSet(const BodyShape& body, double voxel, doub
         if (std::none_of(v.begin(), v.end(), [&](float d) { return std::abs(d) < background; })) continue;
         LeafT* leaf = tree.touchLeaf(leaves[i]);
         for (openvdb::Index n = 0; n < LeafT::SIZE; ++n) {
-            if (std::abs(v[n]) < background) leaf->setValueOn(n, v[n]);
-            else leaf->setValueOff(n, v[n] < 0 ? -background : background);
+            if (std::abs(v[n]) < background)
+                leaf->setValueOn(n, v[n]);
+            else
+                leaf->setValueOff(n, v[n] < 0 ? -background : background);
         }
     }
     openvdb::tools::signedFloodFill(tree);
@@ -92,16 +93,19 @@ io::Mesh meshOf(const openvdb::FloatGrid& grid, const BodyShape& body, double vo
     mesh.labels.resize(mesh.positions.size());
     mesh.normals.resize(mesh.positions.size());
     // Normals from the level set's gradient: cheaper than the implicit function, same surface.
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.positions.size()), [&](const tbb::blocked_range<std::size_t>& r) {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.positions.size()),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
         openvdb::FloatGrid::ConstAccessor accessor = grid.getConstAccessor(); // the sampler keeps a reference
-        openvdb::tools::GridSampler<openvdb::FloatGrid::ConstAccessor, openvdb::tools::BoxSampler> sampler(accessor, grid.transform());
+        openvdb::tools::GridSampler<openvdb::FloatGrid::ConstAccessor, openvdb::tools::BoxSampler> sampler(
+            accessor, grid.transform());
         const double h = 0.5 * voxel;
         for (std::size_t i = r.begin(); i != r.end(); ++i) {
             openvdb::Vec3d p(mesh.positions[i][0], mesh.positions[i][1], mesh.positions[i][2]);
             mesh.labels[i] = static_cast<std::int32_t>(body.part(p));
-            openvdb::Vec3d g(sampler.wsSample(p + openvdb::Vec3d(h, 0, 0)) - sampler.wsSample(p - openvdb::Vec3d(h, 0, 0)),
-                             sampler.wsSample(p + openvdb::Vec3d(0, h, 0)) - sampler.wsSample(p - openvdb::Vec3d(0, h, 0)),
-                             sampler.wsSample(p + openvdb::Vec3d(0, 0, h)) - sampler.wsSample(p - openvdb::Vec3d(0, 0, h)));
+            openvdb::Vec3d g(
+                sampler.wsSample(p + openvdb::Vec3d(h, 0, 0)) - sampler.wsSample(p - openvdb::Vec3d(h, 0, 0)),
+                sampler.wsSample(p + openvdb::Vec3d(0, h, 0)) - sampler.wsSample(p - openvdb::Vec3d(0, h, 0)),
+                sampler.wsSample(p + openvdb::Vec3d(0, 0, h)) - sampler.wsSample(p - openvdb::Vec3d(0, 0, h)));
             g.normalize();
             mesh.normals[i] = {static_cast<float>(g[0]), static_cast<float>(g[1]), static_cast<float>(g[2])};
         }
@@ -135,7 +139,8 @@ void measure(Subject& s, const BodyShape& body) {
 } // namespace
 
 Subject makeBodySubject(const BodyParameters& parameters, const Pose& pose, const BodyMeshOptions& options) {
-    if (!(options.voxel >= 5e-4 && options.voxel <= 0.05)) throw std::invalid_argument("body voxel must be within 0.5-50 mm");
+    if (!(options.voxel >= 5e-4 && options.voxel <= 0.05))
+        throw std::invalid_argument("body voxel must be within 0.5-50 mm");
     auto t0 = std::chrono::steady_clock::now();
     auto lap = [&](const char* what) {
         if (!std::getenv("SOMA_BODY_DEBUG")) return;

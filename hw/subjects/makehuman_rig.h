@@ -21,8 +21,8 @@
 namespace soma::hw {
 
 struct RigBone {
-    std::string name;   ///< "upperarm01.L", ...
-    int parent = -1;    ///< index into MakeHumanRig::bones, -1 for the root
+    std::string name;         ///< "upperarm01.L", ...
+    int parent = -1;          ///< index into MakeHumanRig::bones, -1 for the root
     int head = -1, tail = -1; ///< indices into MakeHumanRig::jointNames
 };
 
@@ -32,15 +32,15 @@ struct VertexWeights {
 };
 
 struct MakeHumanRig {
-    std::vector<RigBone> bones;                      ///< parents before children
+    std::vector<RigBone> bones; ///< parents before children
     std::vector<std::string> jointNames;
     std::vector<std::vector<std::uint32_t>> jointVertices; ///< base.obj vertex indices per joint
-    std::vector<VertexWeights> weights;              ///< one per skinned (body) vertex
+    std::vector<VertexWeights> weights;                    ///< one per skinned (body) vertex
 
     /// \brief The index of the bone named `name` in `bones`.
     /// \param name a bone name ("upperarm01.L", ...)
     /// \throw std::runtime_error naming the bone when the rig has none of that name
-    int bone(const std::string& name) const;         ///< index; throws naming the bone when absent
+    int bone(const std::string& name) const; ///< index; throws naming the bone when absent
     /// \brief Joint positions: means of their vertex groups in `vertices` (all base.obj vertices).
     /// \param vertices every base.obj vertex (helpers included), metres
     /// \return one position per entry of jointNames
@@ -57,8 +57,8 @@ struct MakeHumanRig {
 ///        malformed file (bad JSON, a bone without head/tail, an unknown parent or joint, a cycle
 ///        in the bones, a bone of the default skeleton missing, weights for an unknown bone, an
 ///        index out of range, a body vertex without weights)
-MakeHumanRig loadMakeHumanRig(const std::string& skeletonPath, const std::string& weightsPath, std::size_t objVertexCount,
-                              std::size_t skinnedCount);
+MakeHumanRig loadMakeHumanRig(const std::string& skeletonPath, const std::string& weightsPath,
+                              std::size_t objVertexCount, std::size_t skinnedCount);
 
 /// Limb angles of a posture, both sides alike. Abductions are measured in the frontal plane from
 /// the vertical: the humerus from the shoulder joint to the elbow joint, the thigh from the hip
@@ -67,7 +67,7 @@ struct LimbAngles {
     double armAbductionDeg = 20, elbowFlexionDeg = 5, hipAbductionDeg = 6;
     bool handsJoined = false; ///< arms reach so the wrists meet at `handsAt` (overrides the arm angles)
     Eigen::Vector3d handsAt = Eigen::Vector3d::Zero(); ///< m: midway between the wrist joints
-    double wristGap = 0.08;   ///< m between the wrist joints when the hands are joined
+    double wristGap = 0.08;                            ///< m between the wrist joints when the hands are joined
 };
 
 /// World motions of every bone (rigid: rotation about joints), rest joints in, posed out.
@@ -88,7 +88,8 @@ SkeletonPose restPose(const MakeHumanRig& rig);
 /// \param restJoints rest joint positions (MakeHumanRig::joints), metres, one per joint
 /// \param angles     the posture's limb angles (degrees) or joined hands
 /// \throw std::runtime_error when the rig lacks one of the limb bones (MakeHumanRig::bone)
-SkeletonPose poseSkeleton(const MakeHumanRig& rig, const std::vector<Eigen::Vector3d>& restJoints, const LimbAngles& angles);
+SkeletonPose poseSkeleton(const MakeHumanRig& rig, const std::vector<Eigen::Vector3d>& restJoints,
+                          const LimbAngles& angles);
 /// \brief Posed joint positions (each joint moved by a bone that has it as its head, else as its
 /// tail; a joint of no bone stays).
 /// \param rig        the rig
@@ -101,7 +102,8 @@ std::vector<Eigen::Vector3d> posedJoints(const MakeHumanRig& rig, const std::vec
 /// \param rest rest positions, metres; those beyond rig.weights.size() are copied unchanged
 /// \param pose the bone motions
 /// \return the posed positions, as many as `rest`
-std::vector<io::Vec3f> skinPositions(const MakeHumanRig& rig, const std::vector<io::Vec3f>& rest, const SkeletonPose& pose);
+std::vector<io::Vec3f> skinPositions(const MakeHumanRig& rig, const std::vector<io::Vec3f>& rest,
+                                     const SkeletonPose& pose);
 
 /// Body parts from the weights: each vertex takes the part whose bones weigh most on it. Head:
 /// neck and above; arms: shoulder01 (the deltoid) and below (hand included); legs: upperleg01 and
@@ -118,7 +120,7 @@ std::vector<std::int32_t> rigLabels(const MakeHumanRig& rig);
 ///                  the side
 /// \param lowerBone the bone whose head is the lower joint ("lowerarm01.L")
 /// \throw std::runtime_error when the rig lacks either bone
-double limbAbductionDeg(const MakeHumanRig& rig, const std::vector<Eigen::Vector3d>& joints, const std::string& upperBone,
-                        const std::string& lowerBone);
+double limbAbductionDeg(const MakeHumanRig& rig, const std::vector<Eigen::Vector3d>& joints,
+                        const std::string& upperBone, const std::string& lowerBone);
 
 } // namespace soma::hw

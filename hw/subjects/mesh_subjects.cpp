@@ -40,9 +40,12 @@ void labelByGeometry(io::Mesh& m, double stature) {
         const io::Vec3f& p = m.positions[i];
         double z = p[2] / stature, x = p[0];
         BodyPart part = BodyPart::Trunk;
-        if (std::abs(x) > trunkHalf && z > 0.65) part = x > 0 ? BodyPart::ArmLeft : BodyPart::ArmRight;
-        else if (z > 0.845) part = BodyPart::Head;
-        else if (z < 0.47) part = x > 0 ? BodyPart::LegLeft : BodyPart::LegRight;
+        if (std::abs(x) > trunkHalf && z > 0.65)
+            part = x > 0 ? BodyPart::ArmLeft : BodyPart::ArmRight;
+        else if (z > 0.845)
+            part = BodyPart::Head;
+        else if (z < 0.47)
+            part = x > 0 ? BodyPart::LegLeft : BodyPart::LegRight;
         m.labels[i] = static_cast<std::int32_t>(part);
     }
 }
@@ -52,7 +55,9 @@ struct NamedVertex {
     std::size_t vertex;
 };
 
-bool isArmLabel(std::int32_t l) { return l == std::int32_t(BodyPart::ArmLeft) || l == std::int32_t(BodyPart::ArmRight); }
+bool isArmLabel(std::int32_t l) {
+    return l == std::int32_t(BodyPart::ArmLeft) || l == std::int32_t(BodyPart::ArmRight);
+}
 
 /// Trunk landmarks of a standing body that faces -y with its left at +x (MakeHuman, SMPL),
 /// found from its part labels and its shape, so posed and unposed meshes get them alike:
@@ -98,16 +103,19 @@ void addTrunkLandmarks(const io::Mesh& m, std::vector<NamedVertex>& landmarks) {
         std::size_t acromion = SIZE_MAX, nipple = SIZE_MAX;
         for (std::size_t v = 0; v < m.vertexCount(); ++v) {
             double dx = P[v][0] - a[0], dy = P[v][1] - a[1], dz = P[v][2] - a[2];
-            if (part(v) == arms[s] && dx * dx + dy * dy + dz * dz < 0.13 * 0.13 && (acromion == SIZE_MAX || P[v][2] > P[acromion][2]))
+            if (part(v) == arms[s] && dx * dx + dy * dy + dz * dz < 0.13 * 0.13 &&
+                (acromion == SIZE_MAX || P[v][2] > P[acromion][2]))
                 acromion = v;
-            bool chest = part(v) == BodyPart::Trunk && dz > -0.12 && dz < 0.03 && side * P[v][0] > 0.03 && side * dx < 0;
+            bool chest =
+                part(v) == BodyPart::Trunk && dz > -0.12 && dz < 0.03 && side * P[v][0] > 0.03 && side * dx < 0;
             if (chest && (nipple == SIZE_MAX || P[v][1] < P[nipple][1])) nipple = v;
         }
         add(std::string("axilla") + suffix[s], axilla);
         add(std::string("acromion") + suffix[s], acromion);
         add(std::string("nipple") + suffix[s], nipple);
     }
-    std::vector<bool> groin = border(BodyPart::Trunk, [](BodyPart p) { return p == BodyPart::LegLeft || p == BodyPart::LegRight; });
+    std::vector<bool> groin =
+        border(BodyPart::Trunk, [](BodyPart p) { return p == BodyPart::LegLeft || p == BodyPart::LegRight; });
     add("crotch", lowest(groin, [&](std::size_t v) { return std::abs(P[v][0]) < 0.025; }));
 }
 
@@ -140,7 +148,8 @@ MidlineOutline midlineOutline(const io::Mesh& m, double stature) {
         std::vector<std::array<double, 2>> ends; // (y, z)
         for (int e = 0; e < 3; ++e) {
             const io::Vec3f &p = m.positions[t[e]], &q = m.positions[t[(e + 1) % 3]];
-            if (p[0] == 0) ends.push_back({p[1], p[2]});
+            if (p[0] == 0)
+                ends.push_back({p[1], p[2]});
             else if (q[0] != 0 && (p[0] < 0) != (q[0] < 0)) {
                 double f = p[0] / (p[0] - q[0]);
                 ends.push_back({p[1] + f * (q[1] - p[1]), p[2] + f * (q[2] - p[2])});
@@ -158,7 +167,8 @@ MidlineOutline midlineOutline(const io::Mesh& m, double stature) {
 
 /// The bin of `outline` in [zLo, zHi] with the least y, or the greatest with `posterior`;
 /// SIZE_MAX when the band holds no section point.
-std::size_t extremeBin(const MidlineOutline& o, const std::vector<double>& outline, double zLo, double zHi, bool posterior) {
+std::size_t extremeBin(const MidlineOutline& o, const std::vector<double>& outline, double zLo, double zHi,
+                       bool posterior) {
     std::size_t best = SIZE_MAX;
     for (std::size_t i = o.bin(zLo); i <= o.bin(zHi); ++i) {
         if (std::isnan(outline[i]) || o.z(i) < zLo || o.z(i) > zHi) continue;
@@ -207,7 +217,8 @@ void addMidlineLandmarks(const io::Mesh& m, double stature, bool hasNavelPit, st
     const MidlineOutline o = midlineOutline(m, stature);
     auto add = [&](const std::string& name, bool front, std::size_t i) {
         if (i != SIZE_MAX && !findLandmark(landmarks, name))
-            landmarks.push_back({name, front ? openvdb::Vec3d(0, o.front[i], o.frontZ[i]) : openvdb::Vec3d(0, o.back[i], o.backZ[i])});
+            landmarks.push_back(
+                {name, front ? openvdb::Vec3d(0, o.front[i], o.frontZ[i]) : openvdb::Vec3d(0, o.back[i], o.backZ[i])});
     };
     auto extreme = [&](const std::vector<double>& outline, double zLo, double zHi, bool posterior) {
         return extremeBin(o, outline, zLo, zHi, posterior);
@@ -221,8 +232,8 @@ void addMidlineLandmarks(const io::Mesh& m, double stature, bool hasNavelPit, st
         std::size_t upperBack = extreme(o.back, axilla->position.z(), zAcromion, true);
         std::size_t nape = extreme(o.back, zAcromion, zAcromion + 0.1 * stature, false);
         std::size_t steepest = SIZE_MAX;
-        double leastSlope = 0; // dy/dz: negative where the outline leans forward going up
-        const std::size_t half = 2;  // bins either side: a 2 cm baseline
+        double leastSlope = 0;      // dy/dz: negative where the outline leans forward going up
+        const std::size_t half = 2; // bins either side: a 2 cm baseline
         for (std::size_t i = upperBack + half; upperBack != SIZE_MAX && nape != SIZE_MAX && i + half <= nape; ++i) {
             double slope = (o.back[i + half] - o.back[i - half]) / (2 * half * MidlineOutline::kBin);
             if (slope < leastSlope) leastSlope = slope, steepest = i;
@@ -275,7 +286,8 @@ std::vector<io::Vec3f> readObjVertices(const fs::path& file) {
         std::istringstream fields(line.substr(2));
         double x, y, z;
         if (!(fields >> x >> y >> z) || !std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z))
-            throw std::runtime_error(file.string() + ":" + std::to_string(number) + ": expected 'v x y z' with three finite numbers");
+            throw std::runtime_error(file.string() + ":" + std::to_string(number) +
+                                     ": expected 'v x y z' with three finite numbers");
         vertices.push_back({float(0.1 * x), float(-0.1 * z), float(0.1 * y)});
     }
     return vertices;
@@ -293,7 +305,8 @@ void applyTarget(std::vector<io::Vec3f>& vertices, const fs::path& file, double 
         std::istringstream fields(line);
         std::size_t index;
         double dx, dy, dz;
-        if (!(fields >> index >> dx >> dy >> dz)) throw std::runtime_error(file.string() + ": malformed line '" + line + "'");
+        if (!(fields >> index >> dx >> dy >> dz))
+            throw std::runtime_error(file.string() + ": malformed line '" + line + "'");
         if (index >= vertices.size())
             throw std::runtime_error(file.string() + ": vertex " + std::to_string(index) + " beyond base.obj's " +
                                      std::to_string(vertices.size()) + " vertices");
@@ -320,8 +333,8 @@ void applyBuild(std::vector<io::Vec3f>& vertices, const fs::path& macro, const M
         for (int m = 0; m < 3; ++m)
             for (int w = 0; w < 3; ++w) {
                 double weight = wg * levelWeight(build.muscle, m) * levelWeight(build.weight, w);
-                std::string name = std::string("universal-") + (g == 0 ? "female" : "male") + "-young-" + levels[m] + "muscle-" +
-                                   levels[w] + "weight.target";
+                std::string name = std::string("universal-") + (g == 0 ? "female" : "male") + "-young-" + levels[m] +
+                                   "muscle-" + levels[w] + "weight.target";
                 applyTarget(vertices, macro / name, weight);
             }
     }
@@ -329,12 +342,15 @@ void applyBuild(std::vector<io::Vec3f>& vertices, const fs::path& macro, const M
 
 using Vec3 = Eigen::Vector3d;
 
-Vec3 position(const io::Mesh& m, std::size_t v) { return Vec3(m.positions[v][0], m.positions[v][1], m.positions[v][2]); }
+Vec3 position(const io::Mesh& m, std::size_t v) {
+    return Vec3(m.positions[v][0], m.positions[v][1], m.positions[v][2]);
+}
 Vec3 joint(const MakeHumanBody& b, const std::string& bone) { return b.joints[b.rig.bones[b.rig.bone(bone)].head]; }
 
 /// The skin vertex of `part` in the slice through `centre` across `axis` (3 cm thick) that
 /// lies farthest along `outward`.
-std::size_t extremeInSlice(const io::Mesh& m, BodyPart part, const Vec3& centre, const Vec3& axis, const Vec3& outward) {
+std::size_t extremeInSlice(const io::Mesh& m, BodyPart part, const Vec3& centre, const Vec3& axis,
+                           const Vec3& outward) {
     std::size_t best = 0;
     double bestReach = -1e9;
     for (std::size_t v = 0; v < m.vertexCount(); ++v) {
@@ -363,7 +379,8 @@ std::vector<NamedVertex> makeHumanLandmarks(const MakeHumanBody& b) {
     for (int s = 0; s < 2; ++s) {
         double side = s == 0 ? 1 : -1;
         std::string x = bones[s], n = names[s];
-        BodyPart arm = s == 0 ? BodyPart::ArmLeft : BodyPart::ArmRight, leg = s == 0 ? BodyPart::LegLeft : BodyPart::LegRight;
+        BodyPart arm = s == 0 ? BodyPart::ArmLeft : BodyPart::ArmRight,
+                 leg = s == 0 ? BodyPart::LegLeft : BodyPart::LegRight;
         Vec3 shoulder = joint(b, "upperarm01" + x), elbow = joint(b, "lowerarm01" + x), wrist = joint(b, "wrist" + x);
         Vec3 hip = joint(b, "upperleg01" + x), knee = joint(b, "lowerleg01" + x), ankle = joint(b, "foot" + x);
         Vec3 humerus = (elbow - shoulder).normalized(), forearm = (wrist - elbow).normalized();
@@ -422,8 +439,8 @@ double solveIncreasing(F f, double lo, double hi, double target) {
 std::vector<NamedVertex> smplLandmarks(const io::Mesh& mesh, const std::string& objPath) {
     constexpr std::size_t kSmplVertices = 6890;
     if (mesh.vertexCount() != kSmplVertices)
-        throw std::runtime_error(objPath + ": not an SMPL body: " + std::to_string(mesh.vertexCount()) + " vertices, expected " +
-                                 std::to_string(kSmplVertices) + " (the SMPL template's)");
+        throw std::runtime_error(objPath + ": not an SMPL body: " + std::to_string(mesh.vertexCount()) +
+                                 " vertices, expected " + std::to_string(kSmplVertices) + " (the SMPL template's)");
     return {{"nipple_l", 3042}, {"nipple_r", 6489}, {"navel", 3501}, {"wrist_l", 2241}, {"wrist_r", 5702}};
 }
 
@@ -442,12 +459,14 @@ MakeHumanBody loadMakeHumanBody(const std::string& dataDir, const MakeHumanBuild
     for (std::size_t v = 0; v < b.mesh.vertexCount(); ++v)
         for (int k = 0; k < 3; ++k)
             if (v >= b.objVertices.size() || std::abs(b.objVertices[v][k] - b.mesh.positions[v][k]) > 1e-6f)
-                throw std::runtime_error((root / "base.obj").string() + ": the body group is not the first vertices of the file (vertex " +
+                throw std::runtime_error((root / "base.obj").string() +
+                                         ": the body group is not the first vertices of the file (vertex " +
                                          std::to_string(v) + ")");
     applyBuild(b.objVertices, root / "targets" / "macrodetails", build);
     std::copy(b.objVertices.begin(), b.objVertices.begin() + b.mesh.vertexCount(), b.mesh.positions.begin());
-    b.rig = loadMakeHumanRig((root / "rigs" / "default.mhskel").string(), (root / "rigs" / "default_weights.mhw").string(),
-                             b.objVertices.size(), b.mesh.vertexCount());
+    b.rig =
+        loadMakeHumanRig((root / "rigs" / "default.mhskel").string(), (root / "rigs" / "default_weights.mhw").string(),
+                         b.objVertices.size(), b.mesh.vertexCount());
     b.joints = b.rig.joints(b.objVertices);
     b.mesh.labels = rigLabels(b.rig);
     return b;
@@ -470,14 +489,16 @@ double makeHumanArmClearance(const MakeHumanBody& b, const io::Mesh& posed, Body
     obstacles.positions = posed.positions;
     for (const io::Triangle& t : posed.triangles) {
         bool keep = true;
-        for (std::uint32_t v : t) keep = keep && !isArmLabel(posed.labels[v]) && posed.labels[v] != std::int32_t(BodyPart::Head);
+        for (std::uint32_t v : t)
+            keep = keep && !isArmLabel(posed.labels[v]) && posed.labels[v] != std::int32_t(BodyPart::Head);
         if (keep) obstacles.triangles.push_back(t);
     }
     const double reach = 0.05;
     MeshDistance distance(obstacles, reach);
     double clearance = reach;
     for (std::size_t v = 0; v < posed.vertexCount(); ++v) {
-        if (posed.labels[v] != std::int32_t(side) || (position(b.mesh, v) - shoulder).dot(humerus) < upperThird) continue;
+        if (posed.labels[v] != std::int32_t(side) || (position(b.mesh, v) - shoulder).dot(humerus) < upperThird)
+            continue;
         const io::Vec3f& p = posed.positions[v];
         clearance = std::min(clearance, distance.signedDistance(openvdb::Vec3d(p[0], p[1], p[2])));
     }
@@ -494,7 +515,9 @@ double handClearance(const MakeHumanBody& b, const io::Mesh& posed) {
     io::Mesh rightHand;
     rightHand.positions = posed.positions;
     for (const io::Triangle& t : posed.triangles)
-        if (std::all_of(t.begin(), t.end(), [&](std::uint32_t v) { return posed.labels[v] == std::int32_t(BodyPart::ArmRight) && beyondWrist(v, ".R"); }))
+        if (std::all_of(t.begin(), t.end(), [&](std::uint32_t v) {
+                return posed.labels[v] == std::int32_t(BodyPart::ArmRight) && beyondWrist(v, ".R");
+            }))
             rightHand.triangles.push_back(t);
     const double reach = 0.05;
     MeshDistance distance(rightHand, reach);
@@ -513,35 +536,43 @@ LimbAngles makeHumanPostureAngles(const MakeHumanBody& b, const std::string& nam
     LimbAngles a;
     a.elbowFlexionDeg = pose.elbowFlexionDeg;
     if (std::isfinite(pose.kneeGap))
-        a.hipAbductionDeg = solveIncreasing([&](double deg) {
+        a.hipAbductionDeg = solveIncreasing(
+            [&](double deg) {
             LimbAngles t = a;
             t.hipAbductionDeg = deg;
             return legGap(b, poseMakeHumanMesh(b, t));
-        }, -15, 45, std::max(pose.kneeGap, deepest));
-    else a.hipAbductionDeg = pose.hipAbductionDeg;
+            },
+            -15, 45, std::max(pose.kneeGap, deepest));
+    else
+        a.hipAbductionDeg = pose.hipAbductionDeg;
     if (pose.handsJoined) {
         double z = joint(b, "lowerarm01.L").z(), front = 1e9;
         for (std::size_t v = 0; v < b.mesh.vertexCount(); ++v)
             if (b.mesh.labels[v] == std::int32_t(BodyPart::Trunk) && std::abs(b.mesh.positions[v][2] - z) < 0.02)
                 front = std::min(front, double(b.mesh.positions[v][1]));
         a.handsJoined = true, a.handsAt = Vec3(0, front - 0.06, z);
-        a.wristGap = solveIncreasing([&](double gap) {
+        a.wristGap = solveIncreasing(
+            [&](double gap) {
             LimbAngles t = a;
             t.wristGap = gap;
             return handClearance(b, poseMakeHumanMesh(b, t));
-        }, 0.0, 0.4, deepest);
+            },
+            0.0, 0.4, deepest);
         return a;
     }
     if (!std::isfinite(pose.armClearance)) {
         a.armAbductionDeg = pose.shoulderAbductionDeg;
         return a;
     }
-    a.armAbductionDeg = solveIncreasing([&](double deg) {
+    a.armAbductionDeg = solveIncreasing(
+        [&](double deg) {
         LimbAngles t = a;
         t.armAbductionDeg = deg;
         io::Mesh posed = poseMakeHumanMesh(b, t);
-        return std::min(makeHumanArmClearance(b, posed, BodyPart::ArmLeft), makeHumanArmClearance(b, posed, BodyPart::ArmRight));
-    }, std::max(pose.minShoulderAbductionDeg, -10.0), 80, std::max(pose.armClearance, deepest));
+        return std::min(makeHumanArmClearance(b, posed, BodyPart::ArmLeft),
+                        makeHumanArmClearance(b, posed, BodyPart::ArmRight));
+        },
+        std::max(pose.minShoulderAbductionDeg, -10.0), 80, std::max(pose.armClearance, deepest));
     return a;
 }
 
@@ -549,8 +580,9 @@ Subject makeHumanSubject(const std::string& dataDir, const MakeHumanBuild& build
     MakeHumanBody body = loadMakeHumanBody(dataDir, build);
     std::vector<NamedVertex> landmarks = makeHumanLandmarks(body);
     io::Mesh mesh = pose == "rest" ? body.mesh : poseMakeHumanMesh(body, makeHumanPostureAngles(body, pose));
-    return finish(std::move(mesh), "makehuman gender " + std::to_string(build.gender) + " muscle " + std::to_string(build.muscle) +
-                                       " weight " + std::to_string(build.weight) + " " + pose,
+    return finish(std::move(mesh),
+                  "makehuman gender " + std::to_string(build.gender) + " muscle " + std::to_string(build.muscle) +
+                      " weight " + std::to_string(build.weight) + " " + pose,
                   true, std::move(landmarks));
 }
 

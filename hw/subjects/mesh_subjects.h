@@ -21,8 +21,8 @@ struct MakeHumanBuild {
 /// The morphed MakeHuman body with its rig, before posing: metres, z up, as in base.obj's frame
 /// (not yet standing on the floor).
 struct MakeHumanBody {
-    io::Mesh mesh;                       ///< the `body` group after the targets; labels from the rig
-    std::vector<io::Vec3f> objVertices;  ///< every base.obj vertex after the targets (the joints need the helpers)
+    io::Mesh mesh;                      ///< the `body` group after the targets; labels from the rig
+    std::vector<io::Vec3f> objVertices; ///< every base.obj vertex after the targets (the joints need the helpers)
     MakeHumanRig rig;
     std::vector<Eigen::Vector3d> joints; ///< rest joint positions
 };

@@ -20,17 +20,17 @@ using io::bodyPartName;
 using io::kBodyPartCount;
 
 struct Landmark {
-    std::string name;     ///< "vertex", "acromion_l", "crotch", ... (see docs/acquisition.md)
+    std::string name;        ///< "vertex", "acromion_l", "crotch", ... (see docs/acquisition.md)
     openvdb::Vec3d position; ///< metres, on the source surface
 };
 
 struct Subject {
-    std::string name;                        ///< e.g. "builtin female-obese arms-relaxed"
-    io::Mesh mesh;                           ///< watertight source surface, metres, z up, floor at z = 0; labels set
+    std::string name; ///< e.g. "builtin female-obese arms-relaxed"
+    io::Mesh mesh;    ///< watertight source surface, metres, z up, floor at z = 0; labels set
     std::vector<Landmark> landmarks;
-    double stature = 0;                      ///< m: highest surface point above the floor
+    double stature = 0;                         ///< m: highest surface point above the floor
     std::map<std::string, double> measurements; ///< exact values on `mesh` ("chest_girth" m, ...)
-    openvdb::FloatGrid::Ptr levelSet;        ///< narrow-band signed distance of the surface (m); may be null
+    openvdb::FloatGrid::Ptr levelSet;           ///< narrow-band signed distance of the surface (m); may be null
 
     /// \brief The landmark named `name`, or nullptr.
     /// \param name a landmark name ("crotch", ...)

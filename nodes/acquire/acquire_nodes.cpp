@@ -35,10 +35,12 @@ struct VirtualScanRequest {
 
 hw::BodyParameters bodyFor(const VirtualScanRequest& r) {
     hw::BodyParameters p = r.preset == "ansur-female" ? hw::drawAnsurBody(hw::Sex::Female, r.seed)
-                         : r.preset == "ansur-male"   ? hw::drawAnsurBody(hw::Sex::Male, r.seed)
+                           : r.preset == "ansur-male" ? hw::drawAnsurBody(hw::Sex::Male, r.seed)
                                                       : hw::bodyPreset(r.preset);
-    std::map<std::string, double*> fields = {{"stature", &p.stature},       {"chest_girth", &p.chestGirth},
-                                             {"waist_girth", &p.waistGirth}, {"hip_girth", &p.hipGirth},
+    std::map<std::string, double*> fields = {{"stature", &p.stature},
+                                             {"chest_girth", &p.chestGirth},
+                                             {"waist_girth", &p.waistGirth},
+                                             {"hip_girth", &p.hipGirth},
                                              {"adiposity", &p.adiposity}};
     for (const auto& [name, value] : r.overrides)
         if (value > 0 && fields.count(name)) *fields[name] = value;
@@ -48,7 +50,8 @@ hw::BodyParameters bodyFor(const VirtualScanRequest& r) {
 std::string sharedData(const VirtualScanRequest& r) {
     std::string dir = r.dataDir.empty() ? hw::findSharedData() : r.dataDir;
     if (dir.empty() || !std::filesystem::is_directory(dir))
-        throw NodeError("subject '" + r.subject + "' needs the shared data folder (../shared/data or $SOMA_SHARED_DATA); none found");
+        throw NodeError("subject '" + r.subject +
+                        "' needs the shared data folder (../shared/data or $SOMA_SHARED_DATA); none found");
     return dir;
 }
 
@@ -70,14 +73,15 @@ VirtualScanRequest requestFrom(const graph::Params& p) {
     VirtualScanRequest r;
     r.subject = p.text("subject"), r.preset = p.text("preset"), r.pose = p.text("pose");
     r.smplBody = p.text("smpl_body"), r.dataDir = p.text("data_dir");
-    for (const char* name : {"stature", "chest_girth", "waist_girth", "hip_girth", "adiposity"}) r.overrides[name] = p.number(name);
+    for (const char* name : {"stature", "chest_girth", "waist_girth", "hip_girth", "adiposity"})
+        r.overrides[name] = p.number(name);
     r.voxel = p.number("voxel");
     r.makehuman = {p.number("mh_gender"), p.number("mh_muscle"), p.number("mh_weight")};
     hw::ScannerParameters& s = r.scanner;
     s.columns = static_cast<int>(p.integer("columns"));
-    s.headHeights = p.integer("heads_per_column") == 1 ? std::vector<double>{0.95}
-                  : p.integer("heads_per_column") == 2 ? std::vector<double>{0.55, 1.40}
-                                                       : std::vector<double>{0.40, 0.95, 1.50};
+    s.headHeights = p.integer("heads_per_column") == 1   ? std::vector<double>{0.95}
+                    : p.integer("heads_per_column") == 2 ? std::vector<double>{0.55, 1.40}
+                                                         : std::vector<double>{0.40, 0.95, 1.50};
     s.imageHeight = static_cast<int>(p.integer("resolution"));
     s.imageWidth = std::max(2, static_cast<int>(std::lround(0.54 * s.imageHeight)));
     s.noiseMin = p.number("noise_min_mm") * 1e-3, s.noiseMax = p.number("noise_max_mm") * 1e-3;
@@ -95,36 +99,44 @@ VirtualScanRequest requestFrom(const graph::Params& p) {
 }
 
 void declareVirtual(NodeBuilder& b) {
-    b.doc("Scans a virtual subject with the virtual multi-head structured-light scanner; outputs the scan and the ground truth.")
-        .version(7) // history: docs/CHANGES.md
-                    // 3: trunk landmarks (acromia, axillae, nipples, crotch) on makehuman/smpl; smpl arm labels above 0.65 H
-                    // 4: navel, cervicale, glabella on makehuman/smpl; makehuman hands and legs overlap 2 mm at most
-                    // 5: built-in body: glabella, dactylia, iliospinalia, iliocristalia, pternia, akropodia (painted too);
-                    //    rounder fingertips, nose root below the glabella, toes turned out
-                    // 6: built-in body: the crotch of touching legs where the midline passes from the trunk into the legs (was the floor)
-                    // 7: smpl nipples, navel and wrists from the template's vertex indices (the man's nipples were his lower chest)
+    b.doc("Scans a virtual subject with the virtual multi-head structured-light scanner; outputs the scan and the "
+          "ground truth.")
+        .version(
+            7) // history: docs/CHANGES.md
+               // 3: trunk landmarks (acromia, axillae, nipples, crotch) on makehuman/smpl; smpl arm labels above 0.65 H
+               // 4: navel, cervicale, glabella on makehuman/smpl; makehuman hands and legs overlap 2 mm at most
+               // 5: built-in body: glabella, dactylia, iliospinalia, iliocristalia, pternia, akropodia (painted too);
+               //    rounder fingertips, nose root below the glabella, toes turned out
+               // 6: built-in body: the crotch of touching legs where the midline passes from the trunk into the legs
+               // (was the floor) 7: smpl nipples, navel and wrists from the template's vertex indices (the man's
+               // nipples were his lower chest)
         .compute([](ComputeContext& ctx) {
             VirtualScanRequest r = requestFrom(ctx.params());
             ctx.progress(0.05, "subject");
             hw::Subject subject = subjectFor(r);
             ctx.progress(0.4, "scanning");
             hw::Scan scan = hw::scanSubject(subject, r.scanner, r.seed);
-            if (scan.mesh.vertexCount() == 0) throw NodeError("the scanner saw nothing: check the head layout and resolution");
+            if (scan.mesh.vertexCount() == 0)
+                throw NodeError("the scanner saw nothing: check the head layout and resolution");
             ctx.setOutput("mesh", std::make_shared<MeshValue>(std::move(scan.mesh)));
             ctx.setOutput("landmarks", std::make_shared<LandmarksValue>(truthLandmarks(subject)));
             ctx.setOutput("truth", std::make_shared<MeshValue>(std::move(subject.mesh)));
         });
-    b.output("mesh", "Mesh").doc("the scan: range-image patches with gray, per-head labels, noise_sd/outlier/floor scalars; m, z up");
+    b.output("mesh", "Mesh")
+        .doc("the scan: range-image patches with gray, per-head labels, noise_sd/outlier/floor scalars; m, z up");
     b.output("truth", "Mesh").doc("the watertight source surface with body-part labels (1 head .. 6 right leg)");
     b.output("landmarks", "Landmarks").doc("the subject's landmarks on the source surface (source: truth)");
-    b.choice("subject", "builtin", {"builtin", "makehuman", "smpl"}).doc("built-in parametric body, or a mesh from the shared data");
+    b.choice("subject", "builtin", {"builtin", "makehuman", "smpl"})
+        .doc("built-in parametric body, or a mesh from the shared data");
     std::vector<std::string> presets = hw::bodyPresetNames();
     presets.push_back("ansur-female"), presets.push_back("ansur-male");
-    b.choice("preset", "female-average", presets).doc("built-in body; ansur-* draws one from ANSUR II statistics with the seed");
+    b.choice("preset", "female-average", presets)
+        .doc("built-in body; ansur-* draws one from ANSUR II statistics with the seed");
     std::vector<std::string> poses = hw::poseNames();
     poses.push_back("rest");
     b.choice("pose", "standard", poses)
-        .doc("posture; makehuman is posed by linear blend skinning with its default rig, 'rest' (makehuman only) keeps its A pose");
+        .doc("posture; makehuman is posed by linear blend skinning with its default rig, 'rest' (makehuman only) keeps "
+             "its A pose");
     b.number("stature", 0).range(0, 2.4).unit("m").doc("override the preset (0 keeps it)");
     b.number("chest_girth", 0).range(0, 2).unit("m").doc("override the preset (0 keeps it)");
     b.number("waist_girth", 0).range(0, 2).unit("m").doc("override the preset (0 keeps it)");
@@ -144,9 +156,15 @@ void declareVirtual(NodeBuilder& b) {
     b.number("outliers", 4e-4).range(0, 0.1).doc("fraction of points thrown along their ray by 2-15 cm");
     b.number("registration_mm", 0.25).range(0, 20).unit("mm").doc("SD of each head's registration offset");
     b.number("registration_deg", 0.02).range(0, 5).unit("deg").doc("SD of each head's registration rotation");
-    b.number("bad_triangles", 3e-4).range(0, 0.1).doc("merge defects: slivers, zero-area and repeated-index border triangles, per triangle");
-    b.number("non_manifold", 2e-4).range(0, 0.1).doc("merge defects: third triangles on edges where patches overlap, per triangle");
-    b.number("duplicate_vertices", 2e-4).range(0, 0.1).doc("merge defects: vertices doubled in place (unwelded seams), per triangle");
+    b.number("bad_triangles", 3e-4)
+        .range(0, 0.1)
+        .doc("merge defects: slivers, zero-area and repeated-index border triangles, per triangle");
+    b.number("non_manifold", 2e-4)
+        .range(0, 0.1)
+        .doc("merge defects: third triangles on edges where patches overlap, per triangle");
+    b.number("duplicate_vertices", 2e-4)
+        .range(0, 0.1)
+        .doc("merge defects: vertices doubled in place (unwelded seams), per triangle");
     b.boolean("floor", true).doc("scan the floor around the feet");
     b.boolean("markers", true).doc("dark 1 cm skin markers at the landmarks");
     b.integer("seed", 7).range(0, 1e15).doc("noise, outliers and registration errors follow from it");
@@ -165,39 +183,44 @@ Table frameTable(const std::string& path, const io::FileFrame& frame, const io::
 }
 
 void declareFile(NodeBuilder& b) {
-    b.doc("Reads a scanner's export (PLY, OBJ, OFF, STL, XYZ) as a scan: units and up axis declared or guessed from the body.")
+    b.doc("Reads a scanner's export (PLY, OBJ, OFF, STL, XYZ) as a scan: units and up axis declared or guessed from "
+          "the body.")
         .version(3) // history: docs/CHANGES.md
-        .compute([](ComputeContext& ctx) {
-            io::ReadOptions options;
-            options.units = io::parseLengthUnit(ctx.params().text("units"));
-            options.up = io::parseUpAxis(ctx.params().text("up"));
-            std::stringstream groups(ctx.params().text("groups"));
-            for (std::string g; std::getline(groups, g, ',');)
-                if (!g.empty()) options.objGroups.push_back(g);
-            const std::string path = ctx.path("path").string();
-            io::FileFrame frame;
-            ctx.progress(0.0, "reading");
-            io::Mesh scan = io::readMesh(path, options, &frame);
-            ctx.progress(0.8, "checking the frame");
-            io::checkBodyExtent(scan, frame.units, path);
-            if (!frame.confident) ctx.warn(path + ": up axis " + frame.upReason);
-            if (options.up != io::UpAxis::Auto) { // a declared axis the shape disagrees with is worth a word
-                std::string reason;
-                bool sure = false;
-                const io::UpAxis shape = io::guessUpAxis(scan, &reason, &sure);
-                if (sure && shape != io::UpAxis::Z)
-                    ctx.warn(fmt::format("{}: declared up {}, but read so the body's shape points up along {} ({}): is the "
-                                         "declared axis wrong, or the body not standing?",
-                                         path, io::upAxisName(options.up), io::upAxisName(shape), reason));
-            }
-            ctx.setOutput("frame", std::make_shared<TableValue>(frameTable(path, frame, scan)));
-            ctx.setOutput("mesh", std::make_shared<MeshValue>(std::move(scan)));
+        .compute(
+            [](ComputeContext& ctx) {
+        io::ReadOptions options;
+        options.units = io::parseLengthUnit(ctx.params().text("units"));
+        options.up = io::parseUpAxis(ctx.params().text("up"));
+        std::stringstream groups(ctx.params().text("groups"));
+        for (std::string g; std::getline(groups, g, ',');)
+            if (!g.empty()) options.objGroups.push_back(g);
+        const std::string path = ctx.path("path").string();
+        io::FileFrame frame;
+        ctx.progress(0.0, "reading");
+        io::Mesh scan = io::readMesh(path, options, &frame);
+        ctx.progress(0.8, "checking the frame");
+        io::checkBodyExtent(scan, frame.units, path);
+        if (!frame.confident) ctx.warn(path + ": up axis " + frame.upReason);
+        if (options.up != io::UpAxis::Auto) { // a declared axis the shape disagrees with is worth a word
+            std::string reason;
+            bool sure = false;
+            const io::UpAxis shape = io::guessUpAxis(scan, &reason, &sure);
+            if (sure && shape != io::UpAxis::Z)
+                ctx.warn(fmt::format("{}: declared up {}, but read so the body's shape points up along {} ({}): is the "
+                                     "declared axis wrong, or the body not standing?",
+                                     path, io::upAxisName(options.up), io::upAxisName(shape), reason));
+        }
+        ctx.setOutput("frame", std::make_shared<TableValue>(frameTable(path, frame, scan)));
+        ctx.setOutput("mesh", std::make_shared<MeshValue>(std::move(scan)));
         });
     b.output("mesh", "Mesh").doc("the scan, metres, z up");
-    b.output("frame", "Table").doc("one row: file (name), units, up (as used), height [m], units_reason, up_reason ('declared' or how it was guessed)")
+    b.output("frame", "Table")
+        .doc("one row: file (name), units, up (as used), height [m], units_reason, up_reason ('declared' or how it was "
+             "guessed)")
         .summary({"file", "units", "up", "height"});
     b.path("path").doc("scan file; its content enters the cache key");
-    b.choice("units", "auto", {"auto", "mm", "cm", "dm", "m"}).doc("length unit of the file; auto: the one that makes the body's height a stature");
+    b.choice("units", "auto", {"auto", "mm", "cm", "dm", "m"})
+        .doc("length unit of the file; auto: the one that makes the body's height a stature");
     b.choice("up", "auto", {"auto", "x", "y", "z", "-x", "-y", "-z"})
         .doc("the file's up axis; auto: the axis the surface spreads most along, signed by where its centre lies");
     b.text("groups", "").doc("OBJ only: comma-separated groups to keep (e.g. body)");
@@ -214,19 +237,27 @@ int scanCommand(const std::vector<std::string>& args) {
             return args[++i];
         };
         const std::string& a = args[i];
-        if (a == "--preset") r.preset = value();
-        else if (a == "--pose") r.pose = value();
-        else if (a == "--seed") r.seed = std::stoull(value());
-        else if (a == "--subject") r.subject = value();
-        else if (a == "--voxel") r.voxel = std::stod(value());
-        else if (a == "--resolution") r.scanner.imageHeight = std::stoi(value()), r.scanner.imageWidth = int(0.54 * r.scanner.imageHeight);
-        else if (a == "--out") out = value();
+        if (a == "--preset")
+            r.preset = value();
+        else if (a == "--pose")
+            r.pose = value();
+        else if (a == "--seed")
+            r.seed = std::stoull(value());
+        else if (a == "--subject")
+            r.subject = value();
+        else if (a == "--voxel")
+            r.voxel = std::stod(value());
+        else if (a == "--resolution")
+            r.scanner.imageHeight = std::stoi(value()), r.scanner.imageWidth = int(0.54 * r.scanner.imageHeight);
+        else if (a == "--out")
+            out = value();
         else if (a == "-h" || a == "--help") {
             std::cout << "soma scan [--subject builtin|makehuman|smpl] [--preset NAME] [--pose NAME|rest] [--seed N]\n"
                          "          [--voxel M] [--resolution ROWS] --out DIR\n"
                          "writes DIR/scan.ply, DIR/truth.ply, DIR/landmarks.csv|json, DIR/truth.json\n";
             return 0;
-        } else throw std::invalid_argument("unknown option '" + a + "' (try soma scan --help)");
+        } else
+            throw std::invalid_argument("unknown option '" + a + "' (try soma scan --help)");
     }
     if (out.empty()) throw std::invalid_argument("soma scan needs --out DIR");
     hw::Subject subject = subjectFor(r);
@@ -237,15 +268,20 @@ int scanCommand(const std::vector<std::string>& args) {
     std::vector<NamedPoint> points = truthLandmarks(subject);
     writeLandmarksCsv(out + "/landmarks.csv", points);
     std::ofstream(out + "/landmarks.json") << landmarksJson(points);
-    nlohmann::json truth = {{"subject", subject.name}, {"units", "m"}, {"measurements", subject.measurements},
-                            {"scan_points", scan.mesh.vertexCount()}, {"outliers", scan.outliers}, {"seed", r.seed}};
+    nlohmann::json truth = {{"subject", subject.name},
+                            {"units", "m"},
+                            {"measurements", subject.measurements},
+                            {"scan_points", scan.mesh.vertexCount()},
+                            {"outliers", scan.outliers},
+                            {"seed", r.seed}};
     std::ofstream(out + "/truth.json") << truth.dump(2) << "\n";
-    std::cout << fmt::format("{}: {} scan points, {} triangles; truth {} vertices -> {}/\n", subject.name, scan.mesh.vertexCount(),
-                             scan.mesh.triangleCount(), subject.mesh.vertexCount(), out);
+    std::cout << fmt::format("{}: {} scan points, {} triangles; truth {} vertices -> {}/\n", subject.name,
+                             scan.mesh.vertexCount(), scan.mesh.triangleCount(), subject.mesh.vertexCount(), out);
     return 0;
 }
 
-// soma export-scan IN OUT [--in-units U] [--in-up A] [--vertices N] [--holes N] [--hole-min M] [--hole-max M] [--patches N]
+// soma export-scan IN OUT [--in-units U] [--in-up A] [--vertices N] [--holes N] [--hole-min M] [--hole-max M]
+// [--patches N]
 //                  [--flip SHARE] [--seam-gaps] [--normals] [--keep-heights FROM TO] [--up A] [--units U] [--seed N]
 int exportScanCommand(const std::vector<std::string>& args) {
     std::vector<std::string> files;
@@ -260,40 +296,61 @@ int exportScanCommand(const std::vector<std::string>& args) {
             return args[++i];
         };
         const std::string& a = args[i];
-        if (a == "--in-units") in.units = io::parseLengthUnit(value());
-        else if (a == "--in-up") in.up = io::parseUpAxis(value());
-        else if (a == "--vertices") d.vertices = std::stoull(value());
-        else if (a == "--holes") d.holes = std::stoi(value());
-        else if (a == "--hole-min") d.holeRadiusMin = std::stod(value()) / 2;
-        else if (a == "--hole-max") d.holeRadiusMax = std::stod(value()) / 2;
-        else if (a == "--patches") d.patches = std::stoi(value());
-        else if (a == "--flip") d.flippedShare = std::stod(value());
-        else if (a == "--seam-gaps") d.seamGaps = true;
-        else if (a == "--normals") d.keepNormals = true;
-        else if (a == "--keep-heights") d.keepFrom = std::stod(value()), d.keepTo = std::stod(value());
-        else if (a == "--up") up = io::parseUpAxis(value());
-        else if (a == "--units") units = io::parseLengthUnit(value());
-        else if (a == "--seed") seed = std::stoull(value());
+        if (a == "--in-units")
+            in.units = io::parseLengthUnit(value());
+        else if (a == "--in-up")
+            in.up = io::parseUpAxis(value());
+        else if (a == "--vertices")
+            d.vertices = std::stoull(value());
+        else if (a == "--holes")
+            d.holes = std::stoi(value());
+        else if (a == "--hole-min")
+            d.holeRadiusMin = std::stod(value()) / 2;
+        else if (a == "--hole-max")
+            d.holeRadiusMax = std::stod(value()) / 2;
+        else if (a == "--patches")
+            d.patches = std::stoi(value());
+        else if (a == "--flip")
+            d.flippedShare = std::stod(value());
+        else if (a == "--seam-gaps")
+            d.seamGaps = true;
+        else if (a == "--normals")
+            d.keepNormals = true;
+        else if (a == "--keep-heights")
+            d.keepFrom = std::stod(value()), d.keepTo = std::stod(value());
+        else if (a == "--up")
+            up = io::parseUpAxis(value());
+        else if (a == "--units")
+            units = io::parseLengthUnit(value());
+        else if (a == "--seed")
+            seed = std::stoull(value());
         else if (a == "-h" || a == "--help") {
-            std::cout << "soma export-scan IN OUT [--in-units U] [--in-up A] [--vertices N] [--holes N] [--hole-min M]\n"
-                         "          [--hole-max M] [--patches N] [--flip SHARE] [--seam-gaps] [--normals] [--keep-heights FROM TO]\n"
-                         "          [--up A] [--units U] [--seed N]\n"
-                         "writes OUT: the closed mesh IN as scanner software exports it: decimated to N vertices (quadric\n"
-                         "collapses; all by default), N holes (diameters from --hole-min to\n"
-                         "--hole-max m, log-uniform), unwelded patches (with gaps along their seams), a share of them wound\n"
-                         "inward, no normals unless --normals, only the band FROM-TO of the height (fractions),\n"
-                         "in units U with up axis A (metres and z by default)\n";
+            std::cout
+                << "soma export-scan IN OUT [--in-units U] [--in-up A] [--vertices N] [--holes N] [--hole-min M]\n"
+                   "          [--hole-max M] [--patches N] [--flip SHARE] [--seam-gaps] [--normals] [--keep-heights "
+                   "FROM TO]\n"
+                   "          [--up A] [--units U] [--seed N]\n"
+                   "writes OUT: the closed mesh IN as scanner software exports it: decimated to N vertices (quadric\n"
+                   "collapses; all by default), N holes (diameters from --hole-min to\n"
+                   "--hole-max m, log-uniform), unwelded patches (with gaps along their seams), a share of them wound\n"
+                   "inward, no normals unless --normals, only the band FROM-TO of the height (fractions),\n"
+                   "in units U with up axis A (metres and z by default)\n";
             return 0;
-        } else if (!a.empty() && a[0] == '-') throw std::invalid_argument("unknown option '" + a + "' (try soma export-scan --help)");
-        else files.push_back(a);
+        } else if (!a.empty() && a[0] == '-')
+            throw std::invalid_argument("unknown option '" + a + "' (try soma export-scan --help)");
+        else
+            files.push_back(a);
     }
-    if (files.size() != 2) throw std::invalid_argument("soma export-scan needs IN and OUT (try soma export-scan --help)");
-    if (up == io::UpAxis::Auto || units == io::LengthUnit::Auto) throw std::invalid_argument("--up and --units name the file's frame: not auto");
+    if (files.size() != 2)
+        throw std::invalid_argument("soma export-scan needs IN and OUT (try soma export-scan --help)");
+    if (up == io::UpAxis::Auto || units == io::LengthUnit::Auto)
+        throw std::invalid_argument("--up and --units name the file's frame: not auto");
     hw::ExportedScan e = hw::exportScan(io::readMesh(files[0], in), d, seed);
     io::writeMesh(files[1], hw::toFileFrame(e.mesh, up, units));
-    std::cout << fmt::format("{}: {} vertices, {} triangles; largest hole {:.0f} mm across, {} patches inward; {} up, {}\n", files[1],
-                             e.mesh.vertexCount(), e.mesh.triangleCount(), 2e3 * e.largestHoleRadius, e.flippedPatches,
-                             io::upAxisName(up), io::lengthUnitName(units));
+    std::cout << fmt::format(
+        "{}: {} vertices, {} triangles; largest hole {:.0f} mm across, {} patches inward; {} up, {}\n", files[1],
+        e.mesh.vertexCount(), e.mesh.triangleCount(), 2e3 * e.largestHoleRadius, e.flippedPatches, io::upAxisName(up),
+        io::lengthUnitName(units));
     return 0;
 }
 
@@ -318,9 +375,9 @@ void registerAcquireScanNodes(graph::Registries& r) {
     r.nodes.add("acquire.virtual", declareVirtual);
     r.nodes.add("acquire.file", declareFile);
     r.commands["scan"] = guardedCommand("scan", "write a virtual scan and its ground truth to files", scanCommand);
-    r.commands["export-scan"] =
-        guardedCommand("export-scan", "write a closed mesh as scanner software exports it (holes, patches, inward winding, a frame)",
-                       exportScanCommand);
+    r.commands["export-scan"] = guardedCommand(
+        "export-scan", "write a closed mesh as scanner software exports it (holes, patches, inward winding, a frame)",
+        exportScanCommand);
 }
 
 } // namespace soma::nodes

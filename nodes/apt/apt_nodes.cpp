@@ -18,7 +18,9 @@ namespace {
 
 vdb::ProjectionSide sideParam(const ComputeContext& ctx) {
     const std::string& side = ctx.params().text("side");
-    return side == "inward" ? vdb::ProjectionSide::Inward : side == "outward" ? vdb::ProjectionSide::Outward : vdb::ProjectionSide::Both;
+    return side == "inward"    ? vdb::ProjectionSide::Inward
+           : side == "outward" ? vdb::ProjectionSide::Outward
+                               : vdb::ProjectionSide::Both;
 }
 
 /// Samples of the input and the scales the parameters ask for (0 means the thesis's s).
@@ -69,7 +71,8 @@ Prepared prepare(const ComputeContext& ctx) {
     }
     out.settings.voxelSize = voxel;
     out.settings.kernelScale = ctx.params().number("kernel_scale");
-    out.settings.kernel = ctx.params().text("kernel") == "gaussian" ? vdb::ProjectionKernel::Gaussian : vdb::ProjectionKernel::Sphere;
+    out.settings.kernel =
+        ctx.params().text("kernel") == "gaussian" ? vdb::ProjectionKernel::Gaussian : vdb::ProjectionKernel::Sphere;
     out.settings.side = sideParam(ctx);
     out.settings.gaussianTolerance = ctx.params().number("gaussian_tolerance");
     const std::string sum = ctx.params().text("kernel_sum");
@@ -83,14 +86,25 @@ void declareCommon(NodeBuilder& b) {
     b.input("mesh", "Mesh").doc("triangle mesh (oriented outward for side=inward), or a point cloud with normals");
     b.number("voxel", 0.0).range(0.0, 10.0).unit("m").doc("voxel edge; 0: the thesis's s = sqrt(A / (80 pi))");
     b.number("kernel_scale", 0.5).range(0.05, 0.95).doc("c: the kernel radius is sigma = c R");
-    b.choice("kernel", "sphere", {"sphere", "gaussian"}).doc("sphere: eq. (1); gaussian: the generalised kernel, same cylinder value");
-    b.number("gaussian_tolerance", 0.0).range(0.0, 0.5).doc("gaussian kernel: MAPT values below this stay inactive (1e-2: as sparse as the sphere kernel)");
+    b.choice("kernel", "sphere", {"sphere", "gaussian"})
+        .doc("sphere: eq. (1); gaussian: the generalised kernel, same cylinder value");
+    b.number("gaussian_tolerance", 0.0)
+        .range(0.0, 0.5)
+        .doc("gaussian kernel: MAPT values below this stay inactive (1e-2: as sparse as the sphere kernel)");
     b.choice("kernel_sum", "auto", {"auto", "direct", "fourier"})
-        .doc("the kernel sum directly (sphere: stencil scatter; gaussian: three 1D passes) or as an FFT convolution in single precision (the same values to 1e-6 of the largest, those under it inactive); auto: the cheaper");
-    b.choice("side", "inward", {"inward", "outward", "both"}).doc("parallel surface(s) to project onto; both for unoriented scans");
-    b.number("density", 4.0).range(0.25, 256.0).unit("samples/voxel^2").doc("area samples per voxel face area (triangle meshes)");
+        .doc("the kernel sum directly (sphere: stencil scatter; gaussian: three 1D passes) or as an FFT convolution in "
+             "single precision (the same values to 1e-6 of the largest, those under it inactive); auto: the cheaper");
+    b.choice("side", "inward", {"inward", "outward", "both"})
+        .doc("parallel surface(s) to project onto; both for unoriented scans");
+    b.number("density", 4.0)
+        .range(0.25, 256.0)
+        .unit("samples/voxel^2")
+        .doc("area samples per voxel face area (triangle meshes)");
     b.boolean("vertex_normals", false).doc("project along interpolated vertex normals instead of face normals");
-    b.number("area_per_point", 0.0).range(0.0, 1.0).unit("m^2").doc("point clouds: area each point stands for; 0 estimates it");
+    b.number("area_per_point", 0.0)
+        .range(0.0, 1.0)
+        .unit("m^2")
+        .doc("point clouds: area each point stands for; 0 estimates it");
 }
 
 void declareSingle(NodeBuilder& b) {
@@ -125,14 +139,15 @@ void declareMultiscale(NodeBuilder& b) {
             ctx.progress(0.0, "sampling");
             Prepared p = prepare(ctx);
             std::vector<double> radii = ctx.params().numbers("radii");
-            if (radii.empty()) radii = vdb::thesisRadii(p.referenceLength, static_cast<int>(ctx.params().integer("count")));
+            if (radii.empty())
+                radii = vdb::thesisRadii(p.referenceLength, static_cast<int>(ctx.params().integer("count")));
             for (double r : radii)
                 if (!(r > 0.0)) throw NodeError(fmt::format("radius {} is not positive", r));
             ContextProgress interrupter(ctx, 0.05, 1.0, "multiscale area projection");
             vdb::MultiscaleAreaProjection<openvdb::FloatGrid> result;
             try {
-                result = vdb::multiscaleAreaProjection<openvdb::FloatGrid>(p.samples, radii, p.settings,
-                                                                           ctx.params().boolean("keep_scales"), &interrupter);
+                result = vdb::multiscaleAreaProjection<openvdb::FloatGrid>(
+                    p.samples, radii, p.settings, ctx.params().boolean("keep_scales"), &interrupter);
             } catch (const vdb::Interrupted&) {
                 throw NodeError("cancelled");
             }

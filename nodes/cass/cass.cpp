@@ -33,10 +33,12 @@ FloatGrid::ConstPtr smoothed(const FloatGrid::ConstPtr& grid, int width) {
 /// Local maxima of grids[s] at or above the threshold over 3^3 voxels and, for a stack, the
 /// neighbouring scales too. Ties are broken by order (strict against earlier neighbours), so a
 /// flat top gives one maximum, not a plateau of them.
-std::vector<Candidate> maximaAt(const std::vector<FloatGrid::ConstPtr>& grids, int s, double threshold, bool acrossScales) {
+std::vector<Candidate> maximaAt(const std::vector<FloatGrid::ConstPtr>& grids, int s, double threshold,
+                                bool acrossScales) {
     std::vector<Candidate> out;
     std::vector<FloatGrid::ConstAccessor> acc;
-    const int lo = acrossScales ? std::max(0, s - 1) : s, hi = acrossScales ? std::min<int>(grids.size() - 1, s + 1) : s;
+    const int lo = acrossScales ? std::max(0, s - 1) : s,
+              hi = acrossScales ? std::min<int>(grids.size() - 1, s + 1) : s;
     for (int t = lo; t <= hi; ++t) acc.push_back(grids[t]->getConstAccessor());
     for (auto it = grids[s]->cbeginValueOn(); it; ++it) {
         const double v = *it;
@@ -49,7 +51,8 @@ std::vector<Candidate> maximaAt(const std::vector<FloatGrid::ConstPtr>& grids, i
                     for (int dz = -1; dz <= 1 && isMax; ++dz) {
                         if (t == s && dx == 0 && dy == 0 && dz == 0) continue;
                         const double n = acc[t - lo].getValue(c.offsetBy(dx, dy, dz));
-                        const bool earlier = t < s || (t == s && (dx < 0 || (dx == 0 && (dy < 0 || (dy == 0 && dz < 0)))));
+                        const bool earlier =
+                            t < s || (t == s && (dx < 0 || (dx == 0 && (dy < 0 || (dy == 0 && dz < 0)))));
                         if (n > v || (earlier && n == v)) isMax = false;
                     }
         if (isMax) out.push_back({c, s, v});
@@ -116,14 +119,17 @@ std::vector<CassPoint> extractCass(const std::vector<double>& radii, const std::
                                    const FloatGrid::ConstPtr& jmapt, const FloatGrid::ConstPtr& smapt,
                                    const CassSettings& settings, openvdb::util::NullInterrupter* interrupter) {
     if (radii.size() != scales.size()) throw std::invalid_argument("one radius per scale grid");
-    if (settings.joint ? !jmapt : scales.empty()) throw std::invalid_argument(settings.joint ? "CASS on the JMAPT needs the jmapt grid" : "CASS needs the MAPT scale grids");
+    if (settings.joint ? !jmapt : scales.empty())
+        throw std::invalid_argument(settings.joint ? "CASS on the JMAPT needs the jmapt grid"
+                                                   : "CASS needs the MAPT scale grids");
     auto check = [&](int percent) {
         if (interrupter && interrupter->wasInterrupted(percent)) throw vdb::Interrupted();
     };
 
     // 1. Smoothing: the maxima of a discretised, noisy transform are otherwise voxel noise.
     std::vector<FloatGrid::ConstPtr> smooth(scales.size());
-    tbb::parallel_for(std::size_t(0), scales.size(), [&](std::size_t i) { smooth[i] = smoothed(scales[i], settings.smoothingVoxels); });
+    tbb::parallel_for(std::size_t(0), scales.size(),
+                      [&](std::size_t i) { smooth[i] = smoothed(scales[i], settings.smoothingVoxels); });
     const FloatGrid::ConstPtr smoothJoint = settings.joint ? smoothed(jmapt, settings.smoothingVoxels) : nullptr;
     check(30);
 
@@ -170,12 +176,14 @@ std::vector<CassPoint> extractCass(const std::vector<double>& radii, const std::
     // 4. A stronger maximum of similar scale claims everything within its radius.
     std::vector<std::size_t> order(points.size());
     for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return points[a].response > points[b].response; });
+    std::sort(order.begin(), order.end(),
+              [&](std::size_t a, std::size_t b) { return points[a].response > points[b].response; });
     std::vector<std::size_t> kept;
     for (std::size_t i : order) {
         bool claimed = false;
         for (std::size_t k : kept) {
-            const double lo = std::min(points[i].scale, points[k].scale), hi = std::max(points[i].scale, points[k].scale);
+            const double lo = std::min(points[i].scale, points[k].scale),
+                         hi = std::max(points[i].scale, points[k].scale);
             const bool similar = lo > 0.0 && hi / lo <= 1.0 + settings.similarScale;
             if (similar && (points[i].position - points[k].position).length() < points[k].scale) {
                 claimed = true;

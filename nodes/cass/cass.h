@@ -23,21 +23,21 @@
 namespace soma::cass {
 
 struct CassSettings {
-    double threshold = 0.2;          ///< minimum (smoothed) MAPT value of a salient point
-    int smoothingVoxels = 1;         ///< Gaussian half-width in voxels; 0: no smoothing
-    double similarScale = 0.5;       ///< two scales are similar when their ratio is at most 1 + this
-    double neighbourhood = 1.0;      ///< inertia ball radius as a fraction of the scale
-    double kernelScale = 0.5;        ///< c of the transform, for the scale estimate
-    bool joint = false;              ///< maxima of the 3D JMAPT instead of the 4D MAPT
+    double threshold = 0.2;     ///< minimum (smoothed) MAPT value of a salient point
+    int smoothingVoxels = 1;    ///< Gaussian half-width in voxels; 0: no smoothing
+    double similarScale = 0.5;  ///< two scales are similar when their ratio is at most 1 + this
+    double neighbourhood = 1.0; ///< inertia ball radius as a fraction of the scale
+    double kernelScale = 0.5;   ///< c of the transform, for the scale estimate
+    bool joint = false;         ///< maxima of the 3D JMAPT instead of the 4D MAPT
 };
 
 struct CassPoint {
-    openvdb::Vec3d position;         ///< metres, refined to sub-voxel by a parabola per axis
-    double intensity = 0.0;          ///< the (raw) transform value at the maximum's voxel and scale
-    double response = 0.0;           ///< the smoothed value there: what the threshold and ranking use
-    double scale = 0.0;              ///< estimated radius of the symmetry (m)
-    double peakScale = 0.0;          ///< radius R' of the maximum (the raw, biased scale; m)
-    double profileSphericity = 0.0;  ///< 1 sphere-like, 0 cylinder-like, from the profile across scales
+    openvdb::Vec3d position;        ///< metres, refined to sub-voxel by a parabola per axis
+    double intensity = 0.0;         ///< the (raw) transform value at the maximum's voxel and scale
+    double response = 0.0;          ///< the smoothed value there: what the threshold and ranking use
+    double scale = 0.0;             ///< estimated radius of the symmetry (m)
+    double peakScale = 0.0;         ///< radius R' of the maximum (the raw, biased scale; m)
+    double profileSphericity = 0.0; ///< 1 sphere-like, 0 cylinder-like, from the profile across scales
     double sphericity = 0.0, elongation = 0.0, flatness = 0.0; ///< from the inertia eigenvalues
 };
 
@@ -53,8 +53,10 @@ struct CassPoint {
 /// \throw std::invalid_argument when radii and scales differ in length, or for no scale grids
 ///        (no jmapt with settings.joint)
 /// \throw vdb::Interrupted when the interrupter asks
-std::vector<CassPoint> extractCass(const std::vector<double>& radii, const std::vector<openvdb::FloatGrid::ConstPtr>& scales,
+std::vector<CassPoint> extractCass(const std::vector<double>& radii,
+                                   const std::vector<openvdb::FloatGrid::ConstPtr>& scales,
                                    const openvdb::FloatGrid::ConstPtr& jmapt, const openvdb::FloatGrid::ConstPtr& smapt,
-                                   const CassSettings& settings = {}, openvdb::util::NullInterrupter* interrupter = nullptr);
+                                   const CassSettings& settings = {},
+                                   openvdb::util::NullInterrupter* interrupter = nullptr);
 
 } // namespace soma::cass

@@ -14,10 +14,12 @@ SalientPoints cassToPoints(const std::vector<cass::CassPoint>& cass) {
     std::vector<double> cols[8];
     for (const cass::CassPoint& p : cass) {
         out.positions.push_back({p.position[0], p.position[1], p.position[2]});
-        const double values[8] = {p.intensity, p.response, p.scale, p.peakScale, p.sphericity, p.elongation, p.flatness, p.profileSphericity};
+        const double values[8] = {p.intensity,  p.response,   p.scale,    p.peakScale,
+                                  p.sphericity, p.elongation, p.flatness, p.profileSphericity};
         for (int c = 0; c < 8; ++c) cols[c].push_back(values[c]);
     }
-    const char* names[8] = {"intensity", "response", "scale", "peak_scale", "sphericity", "elongation", "flatness", "profile_sphericity"};
+    const char* names[8] = {"intensity",  "response",   "scale",    "peak_scale",
+                            "sphericity", "elongation", "flatness", "profile_sphericity"};
     for (int c = 0; c < 8; ++c) out.addColumn(names[c], std::move(cols[c]));
     return out;
 }
@@ -43,7 +45,8 @@ void declareExtract(NodeBuilder& b) {
                 radii.push_back(scale.radius);
                 grids.push_back(scale.grid);
             }
-            if (!s.joint && grids.empty()) throw NodeError("the stack keeps no scale grids: set keep_scales on apt.multiscale or map=jmapt");
+            if (!s.joint && grids.empty())
+                throw NodeError("the stack keeps no scale grids: set keep_scales on apt.multiscale or map=jmapt");
             if (s.joint && !stack->jmapt()) throw NodeError("the stack has no jmapt grid");
             ContextProgress progress(ctx, 0.0, 1.0, "salient points");
             std::vector<cass::CassPoint> points;
@@ -58,11 +61,15 @@ void declareExtract(NodeBuilder& b) {
             ctx.setOutput("points", std::make_shared<PointsValue>(cassToPoints(points)));
         });
     b.input("mapt", "GridStack").doc("apt.multiscale's stack (scale grids for map=mapt)");
-    b.output("points", "Points").doc("by decreasing response; columns intensity, response (smoothed), scale (m), peak_scale (m), sphericity, elongation, flatness, profile_sphericity");
+    b.output("points", "Points")
+        .doc("by decreasing response; columns intensity, response (smoothed), scale (m), peak_scale (m), sphericity, "
+             "elongation, flatness, profile_sphericity");
     b.choice("map", "mapt", {"mapt", "jmapt"}).doc("maxima of the 4D MAPT (space and scale) or of the 3D JMAPT");
     b.number("threshold", 0.2).range(0.0, 10.0).doc("minimum smoothed transform value (1 = a whole sphere)");
     b.integer("smoothing", 1).range(0, 8).unit("voxels").doc("Gaussian half-width before the maxima; 0: none");
-    b.number("similar_scale", 0.5).range(0.0, 10.0).doc("a stronger point claims weaker ones within its radius when scales differ by at most this ratio - 1");
+    b.number("similar_scale", 0.5)
+        .range(0.0, 10.0)
+        .doc("a stronger point claims weaker ones within its radius when scales differ by at most this ratio - 1");
     b.number("neighbourhood", 1.0).range(0.05, 4.0).doc("inertia ball radius as a fraction of the scale");
     b.number("kernel_scale", 0.5).range(0.05, 0.95).doc("c of the transform (sigma = c R), for the scale estimate");
     b.integer("max_points", 0).range(0, 100000).doc("keep only the strongest; 0: all");

@@ -75,7 +75,9 @@ OrientationReport orientOutward(io::Mesh& mesh, std::size_t samples, double offs
 
     Triangles triangles;
     triangles.reserve(mesh.triangles.size());
-    const auto point = [&](std::uint32_t v) { return K::Point_3(mesh.positions[v][0], mesh.positions[v][1], mesh.positions[v][2]); };
+    const auto point = [&](std::uint32_t v) {
+        return K::Point_3(mesh.positions[v][0], mesh.positions[v][1], mesh.positions[v][2]);
+    };
     for (const io::Triangle& t : mesh.triangles) triangles.emplace_back(point(t[0]), point(t[1]), point(t[2]));
     Tree tree(triangles.begin(), triangles.end());
     tree.build();
@@ -89,7 +91,8 @@ OrientationReport orientOutward(io::Mesh& mesh, std::size_t samples, double offs
         for (std::size_t i = 0; i < take; ++i) voters.push_back(members[p][i * m / take]), voterPiece.push_back(p);
     }
     std::vector<int> vote(voters.size(), 0);
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, voters.size(), 64), [&](const tbb::blocked_range<std::size_t>& r) {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, voters.size(), 64),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
         for (std::size_t i = r.begin(); i != r.end(); ++i) {
             const io::Triangle& t = mesh.triangles[voters[i]];
             const io::Vec3f n = geometry::triangleNormal(mesh, t);
@@ -104,7 +107,8 @@ OrientationReport orientOutward(io::Mesh& mesh, std::size_t samples, double offs
         }
     });
     std::vector<long> total(report.pieces, 0), votes(report.pieces, 0);
-    for (std::size_t i = 0; i < voters.size(); ++i) total[voterPiece[i]] += vote[i], votes[voterPiece[i]] += vote[i] != 0;
+    for (std::size_t i = 0; i < voters.size(); ++i)
+        total[voterPiece[i]] += vote[i], votes[voterPiece[i]] += vote[i] != 0;
 
     std::vector<char> flip(report.pieces, 0);
     for (std::size_t p = 0; p < report.pieces; ++p) {

@@ -24,11 +24,11 @@
 namespace soma::clean {
 
 struct OrientationReport {
-    std::size_t pieces = 0;             ///< edge-connected pieces of the mesh
-    std::size_t rewoundTriangles = 0;   ///< pass 1: re-wound to agree with their neighbours
-    std::size_t flippedPieces = 0;      ///< pass 2: turned outward as a whole
-    std::size_t flippedTriangles = 0;   ///< in those pieces
-    std::size_t undecidedPieces = 0;    ///< no ray voted
+    std::size_t pieces = 0;           ///< edge-connected pieces of the mesh
+    std::size_t rewoundTriangles = 0; ///< pass 1: re-wound to agree with their neighbours
+    std::size_t flippedPieces = 0;    ///< pass 2: turned outward as a whole
+    std::size_t flippedTriangles = 0; ///< in those pieces
+    std::size_t undecidedPieces = 0;  ///< no ray voted
 };
 
 /// @brief Makes the winding of `mesh` (a triangle mesh, metres) agree within each piece and

@@ -31,7 +31,6 @@ double length(const io::Vec3f& a, const io::Vec3f& b) {
     return std::sqrt(dx * dx + dy * dy + dz * dz);
 }
 
-
 /// Removes the marked vertices (and their triangles) and the marked triangles; records the step.
 io::Mesh removeMarked(const io::Mesh& mesh, const std::vector<bool>& dropVertex, const std::vector<bool>& dropTriangle,
                       CleanStep& step) {
@@ -86,7 +85,8 @@ io::Mesh weldVertices(const io::Mesh& mesh, double tolerance, CleanStep& step) {
         }
         representative[v] = v; // the lowest-index representative within tolerance, if any
         for (int corner = 0; corner < 8; ++corner) {
-            auto it = firstInCell.find(key(c[0] + (corner & 1) * side[0], c[1] + (corner >> 1 & 1) * side[1], c[2] + (corner >> 2) * side[2]));
+            auto it = firstInCell.find(
+                key(c[0] + (corner & 1) * side[0], c[1] + (corner >> 1 & 1) * side[1], c[2] + (corner >> 2) * side[2]));
             if (it == firstInCell.end()) continue;
             for (std::uint32_t u = it->second; u != UINT32_MAX && u < representative[v]; u = nextInCell[u])
                 if (length(p, mesh.positions[u]) <= tolerance) representative[v] = u;
@@ -141,16 +141,21 @@ io::Mesh removeDegenerate(const io::Mesh& mesh, const CleanOptions& o, CleanStep
     std::size_t caps = 0;
     for (std::size_t t = 0; t < out.triangleCount(); ++t) {
         const io::Triangle& tri = out.triangles[t];
-        if (isDegenerate(out, tri, o.minTriangleArea)) { drop[t] = true; continue; }
+        if (isDegenerate(out, tri, o.minTriangleArea)) {
+            drop[t] = true;
+            continue;
+        }
         double longest = 0;
-        for (int i = 0; i < 3; ++i) longest = std::max(longest, length(out.positions[tri[i]], out.positions[tri[(i + 1) % 3]]));
+        for (int i = 0; i < 3; ++i)
+            longest = std::max(longest, length(out.positions[tri[i]], out.positions[tri[(i + 1) % 3]]));
         // A cap has no short edge but a vanishing height over its longest one.
         if (2 * triangleArea(out, tri) / longest < o.needleRatio * longest) drop[t] = true, ++caps;
     }
     CleanStep removed;
     out = removeTriangles(out, drop, removed);
     step.triangles = removed.triangles, step.area = removed.area;
-    step.note = std::to_string(collapsed) + " needle edges collapsed (vertices merged), " + std::to_string(caps) + " caps removed";
+    step.note = std::to_string(collapsed) + " needle edges collapsed (vertices merged), " + std::to_string(caps) +
+                " caps removed";
     return out;
 }
 
@@ -175,7 +180,10 @@ io::Mesh removeNonManifoldEdges(const io::Mesh& mesh, CleanStep& step) {
     std::vector<std::uint32_t> suspects;
     for (std::uint32_t t = 0; t < mesh.triangleCount(); ++t)
         for (int i = 0; i < 3; ++i)
-            if (uses[geometry::triangleEdgeKey(mesh.triangles[t], i)] > 2) { suspects.push_back(t); break; }
+            if (uses[geometry::triangleEdgeKey(mesh.triangles[t], i)] > 2) {
+                suspects.push_back(t);
+                break;
+            }
     // Skin triangles have manifold neighbours across their other edges, fins and flaps do not:
     // accept the best connected first, larger first among equals.
     auto connected = [&](std::uint32_t t) {
@@ -199,7 +207,10 @@ io::Mesh removeNonManifoldEdges(const io::Mesh& mesh, CleanStep& step) {
         const io::Triangle& tri = mesh.triangles[t];
         bool fits = true;
         for (int i = 0; i < 3; ++i) fits = fits && accepted[geometry::triangleEdgeKey(tri, i)] < 2;
-        if (!fits) { drop[t] = true; continue; }
+        if (!fits) {
+            drop[t] = true;
+            continue;
+        }
         for (int i = 0; i < 3; ++i) ++accepted[geometry::triangleEdgeKey(tri, i)];
     }
     return removeTriangles(mesh, drop, step);
@@ -230,8 +241,9 @@ Plane fitPlane(const std::vector<io::Vec3f>& points, const std::vector<std::uint
     return plane;
 }
 
-std::vector<std::uint32_t> planeInliers(const std::vector<io::Vec3f>& points, const std::vector<std::uint32_t>& candidates,
-                                        const Plane& plane, double tolerance) {
+std::vector<std::uint32_t> planeInliers(const std::vector<io::Vec3f>& points,
+                                        const std::vector<std::uint32_t>& candidates, const Plane& plane,
+                                        double tolerance) {
     std::vector<std::uint32_t> inliers;
     for (std::uint32_t i : candidates)
         if (std::abs(plane.signedDistance(points[i])) <= tolerance) inliers.push_back(i);
@@ -276,8 +288,8 @@ bool findFloor(const io::Mesh& mesh, const std::vector<io::Vec3f>& normals, cons
     for (int iteration = 0; iteration < 256; ++iteration) {
         std::vector<std::uint32_t> sample = {candidates[pick(rng)], candidates[pick(rng)], candidates[pick(rng)]};
         const auto& p = mesh.positions;
-        Eigen::Vector3d a(p[sample[0]][0], p[sample[0]][1], p[sample[0]][2]), b(p[sample[1]][0], p[sample[1]][1], p[sample[1]][2]),
-            c(p[sample[2]][0], p[sample[2]][1], p[sample[2]][2]);
+        Eigen::Vector3d a(p[sample[0]][0], p[sample[0]][1], p[sample[0]][2]),
+            b(p[sample[1]][0], p[sample[1]][1], p[sample[1]][2]), c(p[sample[2]][0], p[sample[2]][1], p[sample[2]][2]);
         Eigen::Vector3d n = (b - a).cross(c - a);
         if (!(n.norm() > 1e-12)) continue;
         n.normalize();
@@ -297,7 +309,8 @@ bool findFloor(const io::Mesh& mesh, const std::vector<io::Vec3f>& normals, cons
 io::Mesh removeFloor(const io::Mesh& mesh, const CleanOptions& o, CleanStep& step, CleanResult& result) {
     std::vector<io::Vec3f> normals = !mesh.triangles.empty() ? geometry::vertexNormals(mesh) : mesh.normals;
     std::uint32_t count = 0;
-    const std::vector<std::uint32_t> component = !mesh.triangles.empty() ? geometry::vertexComponents(mesh, &count) : std::vector<std::uint32_t>{};
+    const std::vector<std::uint32_t> component =
+        !mesh.triangles.empty() ? geometry::vertexComponents(mesh, &count) : std::vector<std::uint32_t>{};
     Plane floor;
     if (!findFloor(mesh, normals, component, count, o, floor)) {
         step.note = "no floor found (nothing removed)";
@@ -329,11 +342,13 @@ double medianSpacing(const io::Mesh& mesh) {
     std::vector<float> d;
     if (!mesh.triangles.empty()) {
         for (const io::Triangle& t : mesh.triangles)
-            for (int k = 0; k < 3; ++k) d.push_back(float(length(mesh.positions[t[k]], mesh.positions[t[(k + 1) % 3]])));
+            for (int k = 0; k < 3; ++k)
+                d.push_back(float(length(mesh.positions[t[k]], mesh.positions[t[(k + 1) % 3]])));
     } else if (mesh.vertexCount() > 1) {
         geometry::PointIndex index(mesh.positions);
         d.resize(mesh.vertexCount());
-        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, d.size(), 1024), [&](const tbb::blocked_range<std::size_t>& r) {
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, d.size(), 1024),
+                          [&](const tbb::blocked_range<std::size_t>& r) {
             std::uint32_t ids[2];
             float d2[2];
             for (std::size_t v = r.begin(); v != r.end(); ++v)
@@ -361,8 +376,8 @@ io::Mesh guardRemoval(const io::Mesh& before, io::Mesh after, CleanStep& step, d
     return before;
 }
 
-io::Mesh removeOutliers(const io::Mesh& mesh, const CleanOptions& o, double outlierRadius, CleanStep& statistical, CleanStep& radius,
-                        double total, std::vector<std::string>& warnings) {
+io::Mesh removeOutliers(const io::Mesh& mesh, const CleanOptions& o, double outlierRadius, CleanStep& statistical,
+                        CleanStep& radius, double total, std::vector<std::string>& warnings) {
     const std::size_t n = mesh.vertexCount();
     if (n < 2) return mesh;
     geometry::PointIndex index(mesh.positions);
@@ -402,9 +417,12 @@ io::Mesh removeOutliers(const io::Mesh& mesh, const CleanOptions& o, double outl
     std::vector<bool> dropStat(n), dropRadius(n);
     for (std::size_t v = 0; v < n; ++v)
         dropStat[v] = !exempt[v] && meanDistance[v] > limit, dropRadius[v] = !exempt[v] && !dropStat[v] && lonely[v];
-    statistical.note = "mean distance to " + std::to_string(o.outlierNeighbours) + " neighbours above " + std::to_string(limit) + " m";
+    statistical.note =
+        "mean distance to " + std::to_string(o.outlierNeighbours) + " neighbours above " + std::to_string(limit) + " m";
     radius.note = fmt::format("fewer than {} neighbours within {:.4g} m{}", o.radiusNeighbours, outlierRadius,
-                              o.outlierRadius > 0 ? "" : fmt::format(" ({:g} x the median spacing, at least {:g} m)", o.radiusSpacings, o.minOutlierRadius));
+                              o.outlierRadius > 0 ? ""
+                                                  : fmt::format(" ({:g} x the median spacing, at least {:g} m)",
+                                                                o.radiusSpacings, o.minOutlierRadius));
     io::Mesh out = guardRemoval(mesh, removeVertices(mesh, dropStat, statistical), statistical, total, o, warnings);
     const bool statKept = statistical.vertices == 0;
     std::vector<bool> keptRadius;
@@ -415,8 +433,8 @@ io::Mesh removeOutliers(const io::Mesh& mesh, const CleanOptions& o, double outl
 
 // --- 7, 8. doubled layers and small components --------------------------------------------------
 
-io::Mesh removeLayersAndFragments(const io::Mesh& mesh, const CleanOptions& o, CleanStep& layers, CleanStep& fragments, double total,
-                                  std::vector<std::string>& warnings) {
+io::Mesh removeLayersAndFragments(const io::Mesh& mesh, const CleanOptions& o, CleanStep& layers, CleanStep& fragments,
+                                  double total, std::vector<std::string>& warnings) {
     std::uint32_t count = 0;
     std::vector<std::uint32_t> component = geometry::vertexComponents(mesh, &count);
     std::vector<std::size_t> size(count, 0);
@@ -431,16 +449,19 @@ io::Mesh removeLayersAndFragments(const io::Mesh& mesh, const CleanOptions& o, C
     std::size_t limbs = 0;
     double largestLimb = 0;
     for (std::uint32_t c = 0; c < count; ++c)
-        if (isFragment[c] && area[c] > o.maxFragmentShare * total) isFragment[c] = false, ++limbs, largestLimb = std::max(largestLimb, area[c]);
+        if (isFragment[c] && area[c] > o.maxFragmentShare * total)
+            isFragment[c] = false, ++limbs, largestLimb = std::max(largestLimb, area[c]);
     if (limbs)
-        warnings.push_back(fmt::format("small components: kept {} pieces of few vertices but more than {:g}% of the area each (up to "
-                                       "{:.3g} m^2): detached parts of the body?",
-                                       limbs, 100 * o.maxFragmentShare, largestLimb));
+        warnings.push_back(
+            fmt::format("small components: kept {} pieces of few vertices but more than {:g}% of the area each (up to "
+                        "{:.3g} m^2): detached parts of the body?",
+                        limbs, 100 * o.maxFragmentShare, largestLimb));
     std::vector<std::size_t> near(count, 0);
     if (!mesh.triangles.empty() && count > 1) {
         geometry::SurfaceDistance surface(mesh, 12);
         std::vector<char> isCovered(mesh.vertexCount(), 0); // not vector<bool>: written by many threads
-        tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, mesh.vertexCount()), [&](const tbb::blocked_range<std::uint32_t>& r) {
+        tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, mesh.vertexCount()),
+                          [&](const tbb::blocked_range<std::uint32_t>& r) {
             for (std::uint32_t v = r.begin(); v != r.end(); ++v) {
                 std::uint32_t c = component[v];
                 if (c == largest || size[c] < 3) continue;
@@ -452,7 +473,8 @@ io::Mesh removeLayersAndFragments(const io::Mesh& mesh, const CleanOptions& o, C
                 isCovered[v] = surface.nearest(mesh.positions[v], larger).distance <= o.layerDistance;
             }
         });
-        for (std::uint32_t v = 0; v < mesh.vertexCount(); ++v) covered[v] = isCovered[v], near[component[v]] += isCovered[v];
+        for (std::uint32_t v = 0; v < mesh.vertexCount(); ++v)
+            covered[v] = isCovered[v], near[component[v]] += isCovered[v];
         for (std::uint32_t c = 0; c < count; ++c) isLayer[c] = c != largest && near[c] >= o.layerFraction * size[c];
     }
     // A layer loses the vertices that double a larger component, not its uncovered rest: scanner
@@ -473,7 +495,8 @@ io::Mesh removeLayersAndFragments(const io::Mesh& mesh, const CleanOptions& o, C
         if (!dropLayer[v]) dropFragment.push_back(isFragment[component[v]]);
     layers.note = std::to_string(layerCount) + " components within " + std::to_string(o.layerDistance) +
                   " m of a larger one (their doubling vertices)";
-    fragments.note = std::to_string(fragmentCount) + " components below " + std::to_string(o.minComponentFraction) + " of the largest";
+    fragments.note = std::to_string(fragmentCount) + " components below " + std::to_string(o.minComponentFraction) +
+                     " of the largest";
     io::Mesh out = removeVertices(mesh, dropLayer, layers);
     return guardRemoval(out, removeVertices(out, dropFragment, fragments), fragments, total, o, warnings);
 }
@@ -491,7 +514,9 @@ io::Mesh splitNonManifoldVertices(const io::Mesh& mesh, CleanStep& step) {
         // Triangles around v are one fan when joined through edges (v, w).
         std::vector<std::size_t> group(fan.size());
         std::iota(group.begin(), group.end(), 0);
-        std::function<std::size_t(std::size_t)> root = [&](std::size_t i) { return group[i] == i ? i : group[i] = root(group[i]); };
+        std::function<std::size_t(std::size_t)> root = [&](std::size_t i) {
+            return group[i] == i ? i : group[i] = root(group[i]);
+        };
         for (std::size_t i = 0; i < fan.size(); ++i)
             for (std::size_t j = i + 1; j < fan.size(); ++j) {
                 int shared = 0;
@@ -532,7 +557,8 @@ io::Mesh denoise(const io::Mesh& mesh, const CleanOptions& o, CleanStep& step) {
             std::vector<double> offsets;
             for (std::uint32_t q : ring[v])
                 if (normals[q][0] * n[0] + normals[q][1] * n[1] + normals[q][2] * n[2] >= cosFeature)
-                    offsets.push_back(n[0] * (out.positions[q][0] - p[0]) + n[1] * (out.positions[q][1] - p[1]) + n[2] * (out.positions[q][2] - p[2]));
+                    offsets.push_back(n[0] * (out.positions[q][0] - p[0]) + n[1] * (out.positions[q][1] - p[1]) +
+                                      n[2] * (out.positions[q][2] - p[2]));
             if (offsets.size() < 2) return;
             double mean = std::accumulate(offsets.begin(), offsets.end(), 0.0) / offsets.size(), var = 0;
             for (double h : offsets) var += (h - mean) * (h - mean);
@@ -551,7 +577,8 @@ io::Mesh denoise(const io::Mesh& mesh, const CleanOptions& o, CleanStep& step) {
         for (std::size_t v = 0; v < next.size(); ++v) moved = std::max(moved, length(next[v], out.positions[v]));
         out.positions.swap(next);
     }
-    step.note = std::to_string(o.denoiseIterations) + " bilateral iterations, largest move " + std::to_string(moved) + " m";
+    step.note =
+        std::to_string(o.denoiseIterations) + " bilateral iterations, largest move " + std::to_string(moved) + " m";
     return out;
 }
 
@@ -566,8 +593,9 @@ io::Mesh dropIsolatedVertices(const io::Mesh& mesh, CleanStep& step) {
 
 void orient(io::Mesh& mesh, CleanStep& step) {
     const OrientationReport r = orientOutward(mesh);
-    step.note = fmt::format("{} triangles re-wound to agree with their neighbours; {} of {} pieces turned outward ({} triangles)",
-                            r.rewoundTriangles, r.flippedPieces, r.pieces, r.flippedTriangles);
+    step.note = fmt::format(
+        "{} triangles re-wound to agree with their neighbours; {} of {} pieces turned outward ({} triangles)",
+        r.rewoundTriangles, r.flippedPieces, r.pieces, r.flippedTriangles);
     if (r.undecidedPieces) step.note += fmt::format("; {} pieces without a vote kept as they were", r.undecidedPieces);
 }
 
@@ -589,7 +617,8 @@ void checkInput(const io::Mesh& scan, const CleanOptions& o) {
 
 } // namespace
 
-CleanResult cleanScan(const io::Mesh& scan, const CleanOptions& o, const std::function<void(double, const std::string&)>& progress) {
+CleanResult cleanScan(const io::Mesh& scan, const CleanOptions& o,
+                      const std::function<void(double, const std::string&)>& progress) {
     checkInput(scan, o);
     auto report = [&](double f, const char* what) {
         if (progress) progress(f, what);
@@ -612,7 +641,8 @@ CleanResult cleanScan(const io::Mesh& scan, const CleanOptions& o, const std::fu
         if (o.orient) orient(mesh, step("orientation"));
     }
     result.spacing = medianSpacing(mesh);
-    const double outlierRadius = o.outlierRadius > 0 ? o.outlierRadius : std::max(o.minOutlierRadius, o.radiusSpacings * result.spacing);
+    const double outlierRadius =
+        o.outlierRadius > 0 ? o.outlierRadius : std::max(o.minOutlierRadius, o.radiusSpacings * result.spacing);
     double total = 0; // what the guarded steps may take a share of: area, or points of a cloud
     for (const io::Triangle& t : mesh.triangles) total += triangleArea(mesh, t);
     if (!isMesh) total = double(mesh.vertexCount());
@@ -621,13 +651,14 @@ CleanResult cleanScan(const io::Mesh& scan, const CleanOptions& o, const std::fu
     // a later step meets an empty mesh.
     auto requireLeft = [&](const char* after, const char* hint) {
         if (mesh.positions.empty() || (isMesh && mesh.triangles.empty()))
-            throw CleanError("nothing is left of the scan's " + std::to_string(scan.vertexCount()) + " vertices after removing " +
-                             after + " (" + hint + ")");
+            throw CleanError("nothing is left of the scan's " + std::to_string(scan.vertexCount()) +
+                             " vertices after removing " + after + " (" + hint + ")");
     };
     if (isMesh) requireLeft("degenerate triangles", "every triangle is degenerate or a needle: check needle_ratio");
     if (o.removeFloor) {
         mesh = removeFloor(mesh, o, step("floor"), result);
-        requireLeft("the floor", "all of it lies in its lowest plane: a flat object, or the wrong up axis? floor: false keeps it");
+        requireLeft("the floor",
+                    "all of it lies in its lowest plane: a flat object, or the wrong up axis? floor: false keeps it");
     }
     report(0.65, "outliers");
     std::size_t si = result.steps.size();

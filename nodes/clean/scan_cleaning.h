@@ -49,24 +49,24 @@ public:
 };
 
 struct CleanOptions {
-    double weldTolerance = 1e-5;         ///< m
-    double needleRatio = 0.02;           ///< shortest / longest edge below this: a needle
-    double minTriangleArea = 1e-12;      ///< m^2; below: degenerate
+    double weldTolerance = 1e-5;    ///< m
+    double needleRatio = 0.02;      ///< shortest / longest edge below this: a needle
+    double minTriangleArea = 1e-12; ///< m^2; below: degenerate
     bool removeFloor = true;
-    double floorSearchHeight = 0.15;     ///< m above the lowest point where the floor is looked for
-    double floorTolerance = 0.005;       ///< m: plane inlier distance
-    double floorMaxTiltDeg = 15;         ///< floor normal within this angle of +z
-    std::size_t floorMinPoints = 50;     ///< fewer inliers: no floor
-    double floorMinArea = 0.05;          ///< m^2: inliers' horizontal bounding area needed to call it a floor
-    std::size_t outlierNeighbours = 8;   ///< k for the statistical test
-    double outlierSigma = 3.0;           ///< standard deviations above the mean k-NN distance
-    double outlierRadius = 0;            ///< m; 0: radiusSpacings x the scan's median spacing, at least minOutlierRadius
-    double radiusSpacings = 3;           ///< the automatic outlier radius, in median spacings
-    double minOutlierRadius = 0.01;      ///< m
-    std::size_t radiusNeighbours = 3;    ///< minimum neighbours within outlierRadius
-    double layerDistance = 0.002;        ///< m
-    double layerFraction = 0.8;          ///< share of a component's vertices near another one
-    double minComponentFraction = 0.01;  ///< of the largest component's vertex count
+    double floorSearchHeight = 0.15;    ///< m above the lowest point where the floor is looked for
+    double floorTolerance = 0.005;      ///< m: plane inlier distance
+    double floorMaxTiltDeg = 15;        ///< floor normal within this angle of +z
+    std::size_t floorMinPoints = 50;    ///< fewer inliers: no floor
+    double floorMinArea = 0.05;         ///< m^2: inliers' horizontal bounding area needed to call it a floor
+    std::size_t outlierNeighbours = 8;  ///< k for the statistical test
+    double outlierSigma = 3.0;          ///< standard deviations above the mean k-NN distance
+    double outlierRadius = 0;           ///< m; 0: radiusSpacings x the scan's median spacing, at least minOutlierRadius
+    double radiusSpacings = 3;          ///< the automatic outlier radius, in median spacings
+    double minOutlierRadius = 0.01;     ///< m
+    std::size_t radiusNeighbours = 3;   ///< minimum neighbours within outlierRadius
+    double layerDistance = 0.002;       ///< m
+    double layerFraction = 0.8;         ///< share of a component's vertices near another one
+    double minComponentFraction = 0.01; ///< of the largest component's vertex count
     /// An outlier or fragment step that would remove more than this share of the scan's area (of
     /// its points, for a cloud) removes nothing and warns: outliers are few, a step that takes a
     /// limb is set for another scan (a sparse export read with a dense scan's radius).
@@ -74,12 +74,12 @@ struct CleanOptions {
     /// A fragment with more than this share of the scan's area (a detached hand is about 2%) is
     /// kept, with a warning.
     double maxFragmentShare = 0.005;
-    bool orient = true;                  ///< step 5
-    int denoiseIterations = 0;           ///< 0: off
-    double denoiseFeatureDeg = 30;       ///< normals differing more than this are not averaged across
+    bool orient = true;            ///< step 5
+    int denoiseIterations = 0;     ///< 0: off
+    double denoiseFeatureDeg = 30; ///< normals differing more than this are not averaged across
     /// Checks that the mesh is body sized (0.3-2.6 m): catches wrong units before any work.
     bool expectBody = true;
-    unsigned seed = 1;                   ///< RANSAC
+    unsigned seed = 1; ///< RANSAC
 };
 
 /// One line of the report: what a step removed (or changed).
@@ -94,8 +94,8 @@ struct CleanStep {
 struct CleanResult {
     io::Mesh mesh;
     std::vector<CleanStep> steps;
-    std::vector<std::string> warnings;  ///< steps that kept what they would have removed, and why
-    double spacing = 0;                 ///< m: the scan's median edge (median nearest-point distance for a cloud)
+    std::vector<std::string> warnings; ///< steps that kept what they would have removed, and why
+    double spacing = 0;                ///< m: the scan's median edge (median nearest-point distance for a cloud)
     bool floorFound = false;
     std::array<double, 4> floorPlane{0, 0, 1, 0}; ///< n.x + d = 0, n up, metres
 };

@@ -21,7 +21,8 @@ using openvdb::Vec3d;
 namespace {
 
 void declareSolve(NodeBuilder& b) {
-    b.doc("Arrival time of a front from seeds with a speed map (eikonal |grad T| = 1/F), fast marching on the sparse grid.")
+    b.doc("Arrival time of a front from seeds with a speed map (eikonal |grad T| = 1/F), fast marching on the sparse "
+          "grid.")
         .version(1)
         .compute([](ComputeContext& ctx) {
             auto speed = ctx.input<GridValue>("speed")->floatGrid();
@@ -56,7 +57,10 @@ void declareSolve(NodeBuilder& b) {
     b.output("time", "Grid").doc("'arrival_time', active where reached, background +inf");
     b.choice("order", "second", {"first", "second"}).doc("finite-difference order of the upwind scheme");
     b.number("max_time", 0.0).min(0.0).doc("stop beyond this arrival time; 0: march over the whole domain");
-    b.number("seed_radius", 3.0).range(0.0, 16.0).unit("voxels").doc("voxels this close to a seed point start at their exact time");
+    b.number("seed_radius", 3.0)
+        .range(0.0, 16.0)
+        .unit("voxels")
+        .doc("voxels this close to a seed point start at their exact time");
 }
 
 void declarePaths(NodeBuilder& b) {

@@ -29,13 +29,16 @@ void declareReadMesh(NodeBuilder& b) {
             }
             io::FileFrame frame;
             io::Mesh mesh = io::readMesh(ctx.path("path").string(), options, &frame);
-            if (ctx.params().boolean("check_body_extent")) io::checkBodyExtent(mesh, frame.units, ctx.path("path").string());
+            if (ctx.params().boolean("check_body_extent"))
+                io::checkBodyExtent(mesh, frame.units, ctx.path("path").string());
             ctx.setOutput("mesh", std::make_shared<MeshValue>(std::move(mesh)));
         });
     b.output("mesh", "Mesh").doc("the mesh or point cloud, metres, z up");
     b.path("path").doc("file to read; its content enters the cache key");
-    b.choice("units", "m", {"mm", "cm", "dm", "m", "auto"}).doc("length unit of the file's coordinates; auto: guessed from a body's height");
-    b.choice("up", "z", {"x", "y", "z", "-x", "-y", "-z", "auto"}).doc("the file's up axis (converted to z up); auto: guessed from a standing body's shape");
+    b.choice("units", "m", {"mm", "cm", "dm", "m", "auto"})
+        .doc("length unit of the file's coordinates; auto: guessed from a body's height");
+    b.choice("up", "z", {"x", "y", "z", "-x", "-y", "-z", "auto"})
+        .doc("the file's up axis (converted to z up); auto: guessed from a standing body's shape");
     b.text("groups", "").doc("OBJ only: comma-separated groups to keep, e.g. body (empty keeps all)");
     b.boolean("drop_non_finite", false).doc("drop NaN/inf vertices with a warning instead of failing");
     b.boolean("check_body_extent", false).doc("fail unless the extent is 0.3-2.6 m, naming units that would fit");
@@ -55,7 +58,8 @@ void declareWriteMesh(NodeBuilder& b) {
 }
 
 void declareReadTable(NodeBuilder& b) {
-    b.doc("Reads a CSV table (header `name [unit]`; numbers, or text where a column holds any); missing: empty, NA, NaN.")
+    b.doc("Reads a CSV table (header `name [unit]`; numbers, or text where a column holds any); missing: empty, NA, "
+          "NaN.")
         .version(1)
         .compute([](ComputeContext& ctx) {
             try {

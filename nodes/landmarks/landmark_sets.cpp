@@ -34,7 +34,8 @@ double parseNumber(const std::string& text, const std::string& path, std::size_t
     } catch (const std::exception&) {
         used = 0;
     }
-    if (used == 0 || used != text.size() || !std::isfinite(value)) throw fileError(path, line, "'" + text + "' is not a number");
+    if (used == 0 || used != text.size() || !std::isfinite(value))
+        throw fileError(path, line, "'" + text + "' is not a number");
     return value;
 }
 
@@ -54,7 +55,8 @@ std::vector<std::string> splitCsv(const std::string& line) {
 /// "x [mm]" -> "mm"; "" when the header names no unit.
 std::string headerUnit(const std::string& cell) {
     std::size_t a = cell.find('['), b = cell.find(']');
-    return a != std::string::npos && b != std::string::npos && b > a ? trim(cell.substr(a + 1, b - a - 1)) : std::string();
+    return a != std::string::npos && b != std::string::npos && b > a ? trim(cell.substr(a + 1, b - a - 1))
+                                                                     : std::string();
 }
 
 struct Row {
@@ -75,11 +77,13 @@ std::vector<Row> readCsv(const std::string& path, std::string& unit) {
         if (header) {
             header = false;
             if (cells.size() < 4 || cells[0].rfind("name", 0) != 0)
-                throw fileError(path, number, "expected a header 'name,x,y,z' (optionally 'x [mm]'), got '" + trim(line) + "'");
+                throw fileError(path, number,
+                                "expected a header 'name,x,y,z' (optionally 'x [mm]'), got '" + trim(line) + "'");
             if (std::string u = headerUnit(cells[1]); !u.empty()) unit = u;
             continue;
         }
-        if (cells.size() < 4) throw fileError(path, number, "expected name,x,y,z: " + std::to_string(cells.size()) + " fields");
+        if (cells.size() < 4)
+            throw fileError(path, number, "expected name,x,y,z: " + std::to_string(cells.size()) + " fields");
         Row r{{cells[0], {}}, number};
         if (r.point.name.empty()) throw fileError(path, number, "empty landmark name");
         for (int k = 0; k < 3; ++k) r.point.position[k] = parseNumber(cells[k + 1], path, number);
@@ -107,7 +111,8 @@ std::vector<Row> readJson(const std::string& path, std::string& unit) {
     };
     if (j.contains("landmarks")) {
         for (const nlohmann::json& l : j["landmarks"]) {
-            if (!l.contains("name") || !l.contains("position")) throw fileError(path, 0, "each landmark needs 'name' and 'position'");
+            if (!l.contains("name") || !l.contains("position"))
+                throw fileError(path, 0, "each landmark needs 'name' and 'position'");
             add(l["name"].get<std::string>(), l["position"]);
         }
     } else {
@@ -128,7 +133,10 @@ std::vector<Row> readLnd(const std::string& path, std::string& unit) {
     while (std::getline(in, line)) {
         ++number;
         std::string t = trim(line);
-        if (t.rfind("AUX", 0) == 0) { inside = true; continue; }
+        if (t.rfind("AUX", 0) == 0) {
+            inside = true;
+            continue;
+        }
         if (t.rfind("END", 0) == 0) break;
         if (!inside || t.empty()) continue;
         std::stringstream ss(t);
@@ -153,16 +161,24 @@ void checkPlausible(const std::vector<Row>& rows, const std::string& path, const
         for (double c : a.point.position) far = std::max(far, std::abs(c));
         for (const Row& b : rows) extent = std::max(extent, distance(a.point.position, b.point.position));
     }
-    if (far > 3.0) throw fileError(path, 0, "coordinates reach " + std::to_string(far) + " m in the declared unit '" + unit + "': wrong units?");
+    if (far > 3.0)
+        throw fileError(path, 0,
+                        "coordinates reach " + std::to_string(far) + " m in the declared unit '" + unit +
+                            "': wrong units?");
     if (rows.size() >= 3 && extent < 0.02)
-        throw fileError(path, 0, "landmarks span only " + std::to_string(extent * 1000) + " mm in the declared unit '" + unit + "': wrong units?");
+        throw fileError(path, 0,
+                        "landmarks span only " + std::to_string(extent * 1000) + " mm in the declared unit '" + unit +
+                            "': wrong units?");
 }
 
 } // namespace
 
 Labelling labelMarkers(const std::vector<std::array<double, 3>>& markers, const std::vector<NamedPosition>& expected,
                        const LabelParameters& lp, const std::vector<bool>& merged) {
-    struct Pair { double d; std::size_t name, marker; };
+    struct Pair {
+        double d;
+        std::size_t name, marker;
+    };
     std::vector<Pair> pairs;
     std::vector<bool> nameUsed(expected.size(), false), markerUsed(markers.size(), false);
     Labelling out;
@@ -173,7 +189,8 @@ Labelling labelMarkers(const std::vector<std::array<double, 3>>& markers, const 
             if (d <= lp.maxDistance) pairs.push_back({d, n, m});
             if (d <= nearest.d) nearest = {d, n, m};
         }
-        if (nearest.marker < merged.size() && merged[nearest.marker]) nameUsed[n] = true, out.merged.push_back(expected[n].name);
+        if (nearest.marker < merged.size() && merged[nearest.marker])
+            nameUsed[n] = true, out.merged.push_back(expected[n].name);
     }
     for (std::size_t m = 0; m < std::min(merged.size(), markers.size()); ++m) markerUsed[m] = merged[m];
     std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) { return a.d < b.d; });
@@ -194,7 +211,8 @@ Labelling labelMarkers(const std::vector<std::array<double, 3>>& markers, const 
     return out;
 }
 
-std::vector<NamedPosition> automaticStandIns(const std::vector<std::string>& missing, const std::vector<NamedPosition>& automatic) {
+std::vector<NamedPosition> automaticStandIns(const std::vector<std::string>& missing,
+                                             const std::vector<NamedPosition>& automatic) {
     const std::map<std::string, std::string> alias = {{"vertex", "head_top"}};
     std::vector<NamedPosition> out;
     for (const std::string& name : missing) {
@@ -223,7 +241,9 @@ std::vector<NamedPosition> dactylionStandIns(const std::vector<std::string>& mis
     for (const auto& [sfx, arm] : sides) {
         std::string name = std::string("dactylion") + sfx;
         const NamedPosition *wrist = find(std::string("wrist") + sfx), *elbow = find(std::string("elbow") + sfx);
-        if (std::find(missing.begin(), missing.end(), name) == missing.end() || !wrist || !elbow || labels.size() != positions.size()) continue;
+        if (std::find(missing.begin(), missing.end(), name) == missing.end() || !wrist || !elbow ||
+            labels.size() != positions.size())
+            continue;
         std::array<double, 3> axis{};
         for (int k = 0; k < 3; ++k) axis[k] = wrist->position[k] - elbow->position[k];
         double farthest = 0;
@@ -243,12 +263,31 @@ std::vector<NamedPosition> dactylionStandIns(const std::vector<std::string>& mis
 
 const std::vector<std::string>& knownLandmarkNames() {
     static const std::vector<std::string> names = [] {
-        std::vector<std::string> n = {"vertex", "cervicale", "navel", "crotch", "glabella", "opisthocranion", "sellion"};
+        std::vector<std::string> n = {"vertex",   "cervicale",      "navel",  "crotch",
+                                      "glabella", "opisthocranion", "sellion"};
         for (const char* side : {"_l", "_r"})
-            for (const char* base : {"acromion", "nipple", "axilla", "elbow", "wrist", "knee", "ankle", "trochanterion", "radiale",
-                                     "stylion", "dactylion", "iliocristale", "iliospinale", "tibiale_laterale", "tibiale_mediale",
-                                     "sphyrion", "malleolus_lateral", "malleolus_medial", "epicondyle_lateral", "epicondyle_medial",
-                                     "akropodion", "pternion"})
+            for (const char* base : {"acromion",
+                                     "nipple",
+                                     "axilla",
+                                     "elbow",
+                                     "wrist",
+                                     "knee",
+                                     "ankle",
+                                     "trochanterion",
+                                     "radiale",
+                                     "stylion",
+                                     "dactylion",
+                                     "iliocristale",
+                                     "iliospinale",
+                                     "tibiale_laterale",
+                                     "tibiale_mediale",
+                                     "sphyrion",
+                                     "malleolus_lateral",
+                                     "malleolus_medial",
+                                     "epicondyle_lateral",
+                                     "epicondyle_medial",
+                                     "akropodion",
+                                     "pternion"})
                 n.push_back(std::string(base) + side);
         return n;
     }();
@@ -257,11 +296,17 @@ const std::vector<std::string>& knownLandmarkNames() {
 
 LandmarkFile readLandmarkFile(const std::string& path, const std::string& unitName) {
     if (!std::ifstream(path)) throw fileError(path, 0, "cannot open landmark file");
-    std::string ext = path.size() >= 4 ? path.substr(path.rfind('.') == std::string::npos ? path.size() : path.rfind('.')) : "";
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    std::string ext =
+        path.size() >= 4 ? path.substr(path.rfind('.') == std::string::npos ? path.size() : path.rfind('.')) : "";
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
     std::string unit = ext == ".lnd" ? std::string() : unitName;
-    std::vector<Row> rows = ext == ".csv" ? readCsv(path, unit) : ext == ".json" ? readJson(path, unit) : ext == ".lnd" ? readLnd(path, unit)
-        : throw fileError(path, 0, "unknown landmark file type '" + ext + "' (expected .csv, .json or .lnd)");
+    std::vector<Row> rows =
+        ext == ".csv"    ? readCsv(path, unit)
+        : ext == ".json" ? readJson(path, unit)
+        : ext == ".lnd"
+            ? readLnd(path, unit)
+            : throw fileError(path, 0, "unknown landmark file type '" + ext + "' (expected .csv, .json or .lnd)");
     if (ext == ".lnd" && unitName != "mm") unit = unitName; // a user who says otherwise knows their file
     double scale = 0;
     try {
@@ -273,12 +318,13 @@ LandmarkFile readLandmarkFile(const std::string& path, const std::string& unitNa
     std::set<std::string> seen;
     const std::vector<std::string>& known = knownLandmarkNames();
     for (Row& r : rows) {
-        if (!seen.insert(r.point.name).second) throw fileError(path, r.line, "landmark '" + r.point.name + "' appears twice");
+        if (!seen.insert(r.point.name).second)
+            throw fileError(path, r.line, "landmark '" + r.point.name + "' appears twice");
         for (double& c : r.point.position) c *= scale;
         if (std::find(known.begin(), known.end(), r.point.name) == known.end()) {
             std::string near = graph::nearestName(r.point.name, known);
-            out.warnings.push_back((r.line ? path + ":" + std::to_string(r.line) : path) + ": unknown landmark '" + r.point.name + "'" +
-                                   (near.empty() ? "" : " (did you mean '" + near + "'?)"));
+            out.warnings.push_back((r.line ? path + ":" + std::to_string(r.line) : path) + ": unknown landmark '" +
+                                   r.point.name + "'" + (near.empty() ? "" : " (did you mean '" + near + "'?)"));
         }
     }
     checkPlausible(rows, path, unit);

@@ -24,17 +24,17 @@ struct LabelParameters {
 };
 
 struct LabelledMarker {
-    std::string name;          ///< the expected landmark, "" when unassigned
-    std::size_t marker = 0;    ///< index into the markers
-    double distance = 0;       ///< m, to the expected position
-    double confidence = 0;     ///< in [0, 1]
+    std::string name;       ///< the expected landmark, "" when unassigned
+    std::size_t marker = 0; ///< index into the markers
+    double distance = 0;    ///< m, to the expected position
+    double confidence = 0;  ///< in [0, 1]
 };
 
 struct Labelling {
-    std::vector<LabelledMarker> assigned;   ///< one per named marker
-    std::vector<std::string> missing;       ///< expected names that got no marker (merged ones: `merged`)
-    std::vector<std::size_t> unassigned;    ///< markers given no name (off the body, extra dots; not merged)
-    std::vector<std::string> merged;        ///< expected names whose nearest marker is a merged dot: not trusted
+    std::vector<LabelledMarker> assigned; ///< one per named marker
+    std::vector<std::string> missing;     ///< expected names that got no marker (merged ones: `merged`)
+    std::vector<std::size_t> unassigned;  ///< markers given no name (off the body, extra dots; not merged)
+    std::vector<std::string> merged;      ///< expected names whose nearest marker is a merged dot: not trusted
 };
 
 /// \brief Names markers by their expected positions: greedy global assignment by increasing
@@ -56,7 +56,8 @@ Labelling labelMarkers(const std::vector<std::array<double, 3>>& markers, const 
 /// \param missing   names no marker gave (Labelling::missing)
 /// \param automatic the automatic landmarks (segment.body's), metres
 /// \return one stand-in per missing name that has an automatic namesake; the others are left out
-std::vector<NamedPosition> automaticStandIns(const std::vector<std::string>& missing, const std::vector<NamedPosition>& automatic);
+std::vector<NamedPosition> automaticStandIns(const std::vector<std::string>& missing,
+                                             const std::vector<NamedPosition>& automatic);
 
 /// \brief Stand-ins from the segmented body for fingertips no marker gave. The fingertips face the floor,
 /// where a scanner's heads do not look, so their dots are often unseen; the dactylion is then the
@@ -76,8 +77,8 @@ std::vector<NamedPosition> dactylionStandIns(const std::vector<std::string>& mis
 const std::vector<std::string>& knownLandmarkNames();
 
 struct LandmarkFile {
-    std::vector<NamedPosition> points;      ///< metres
-    std::vector<std::string> warnings;      ///< "file:line: unknown landmark 'x' (did you mean 'y'?)" ...
+    std::vector<NamedPosition> points; ///< metres
+    std::vector<std::string> warnings; ///< "file:line: unknown landmark 'x' (did you mean 'y'?)" ...
 };
 
 /// \brief Reads a landmark file into metres, by extension: `.csv` (header `name,x,y,z` with

@@ -14,7 +14,6 @@
 namespace soma::nodes {
 namespace {
 
-
 /// A merged dot keeps a `_merged` suffix so that landmarks.label, which sees only names and
 /// positions, can refuse to name it.
 constexpr const char* kMergedSuffix = "_merged";
@@ -31,7 +30,8 @@ bool isMergedMarker(const std::string& name) {
 }
 
 void declareMarkers(NodeBuilder& b) {
-    b.doc("Finds the dark skin markers in a scan's gray levels: one surface point per marker (sub-millimetre area-weighted centroid).")
+    b.doc("Finds the dark skin markers in a scan's gray levels: one surface point per marker (sub-millimetre "
+          "area-weighted centroid).")
         .version(2)
         .compute([](ComputeContext& ctx) {
             landmarks::MarkerParameters mp;
@@ -53,16 +53,21 @@ void declareMarkers(NodeBuilder& b) {
                 points.push_back({markerName(i, m.merged), m.position, LandmarkSource::Marker});
                 names.push_back(markerName(i, m.merged)), area.push_back(m.area * 1e6), contrast.push_back(m.contrast);
                 views.push_back(double(m.views)), merged.push_back(m.merged ? 1 : 0);
-                if (m.merged) ctx.warn(markerName(i, true) + " is larger than one dot: two markers touching, or a dark patch");
+                if (m.merged)
+                    ctx.warn(markerName(i, true) + " is larger than one dot: two markers touching, or a dark patch");
             }
             Table t;
-            t.addText("marker", names).addNumbers("area", "mm2", area).addNumbers("contrast", "", contrast).addNumbers("views", "", views)
+            t.addText("marker", names)
+                .addNumbers("area", "mm2", area)
+                .addNumbers("contrast", "", contrast)
+                .addNumbers("views", "", views)
                 .addNumbers("merged", "", merged);
             ctx.setOutput("markers", std::make_shared<LandmarksValue>(std::move(points)));
             ctx.setOutput("report", std::make_shared<TableValue>(std::move(t)));
         });
     b.input("mesh", "Mesh").doc("a scan with gray levels (floor points, scalar 'floor', are skipped)");
-    b.output("markers", "Landmarks").doc("marker_000 ... top to bottom, source: marker; a dot too large for one is marker_NNN_merged");
+    b.output("markers", "Landmarks")
+        .doc("marker_000 ... top to bottom, source: marker; a dot too large for one is marker_NNN_merged");
     b.output("report", "Table").doc("per marker: area (mm2), contrast, views merged, merged flag");
     b.number("dark_ratio", 0.5).range(0.05, 0.95).doc("dark: gray below this times the local skin tone");
     b.number("marker_diameter", 0.01).range(0.002, 0.05).unit("m").doc("expected dot diameter");
@@ -83,19 +88,24 @@ struct LabelReport {
     }
     Table table() const {
         Table t;
-        t.addText("landmark", names).addText("status", status).addNumbers("distance", "mm", distance).addNumbers("confidence", "", confidence);
+        t.addText("landmark", names)
+            .addText("status", status)
+            .addNumbers("distance", "mm", distance)
+            .addNumbers("confidence", "", confidence);
         return t;
     }
 };
 
 /// Names still missing after the markers: stand-ins from the optional `automatic` input.
-std::vector<std::string> fillFromAutomatic(ComputeContext& ctx, const std::vector<std::string>& missing, std::vector<NamedPoint>& out,
-                                           LabelReport& report) {
+std::vector<std::string> fillFromAutomatic(ComputeContext& ctx, const std::vector<std::string>& missing,
+                                           std::vector<NamedPoint>& out, LabelReport& report) {
     if (!ctx.hasInput("automatic")) return missing;
-    std::vector<landmarks::NamedPosition> standIns = landmarks::automaticStandIns(missing, named(*ctx.input<LandmarksValue>("automatic")));
+    std::vector<landmarks::NamedPosition> standIns =
+        landmarks::automaticStandIns(missing, named(*ctx.input<LandmarksValue>("automatic")));
     std::vector<std::string> still;
     for (const std::string& n : missing) {
-        auto it = std::find_if(standIns.begin(), standIns.end(), [&](const landmarks::NamedPosition& p) { return p.name == n; });
+        auto it = std::find_if(standIns.begin(), standIns.end(),
+                               [&](const landmarks::NamedPosition& p) { return p.name == n; });
         if (it == standIns.end()) {
             still.push_back(n);
             continue;
@@ -109,16 +119,20 @@ std::vector<std::string> fillFromAutomatic(ComputeContext& ctx, const std::vecto
 /// Fingertips no marker gave (their dots face the floor): the arm's farthest point from the named
 /// wrist on the optional segmented `body`; confidence from the distance to the expected point, as
 /// for a marker.
-std::vector<std::string> fillFromBody(ComputeContext& ctx, const std::vector<std::string>& missing, std::vector<NamedPoint>& out,
-                                      LabelReport& report, const landmarks::LabelParameters& lp) {
+std::vector<std::string> fillFromBody(ComputeContext& ctx, const std::vector<std::string>& missing,
+                                      std::vector<NamedPoint>& out, LabelReport& report,
+                                      const landmarks::LabelParameters& lp) {
     if (!ctx.hasInput("body")) return missing;
     std::vector<landmarks::NamedPosition> have, expected = named(*ctx.input<LandmarksValue>("expected"));
     for (const NamedPoint& p : out) have.push_back({p.name, p.position});
-    std::vector<landmarks::NamedPosition> standIns = landmarks::dactylionStandIns(missing, ctx.input<MeshValue>("body")->mesh(), have);
+    std::vector<landmarks::NamedPosition> standIns =
+        landmarks::dactylionStandIns(missing, ctx.input<MeshValue>("body")->mesh(), have);
     std::vector<std::string> still;
     for (const std::string& n : missing) {
-        auto it = std::find_if(standIns.begin(), standIns.end(), [&](const landmarks::NamedPosition& p) { return p.name == n; });
-        auto want = std::find_if(expected.begin(), expected.end(), [&](const landmarks::NamedPosition& p) { return p.name == n; });
+        auto it = std::find_if(standIns.begin(), standIns.end(),
+                               [&](const landmarks::NamedPosition& p) { return p.name == n; });
+        auto want = std::find_if(expected.begin(), expected.end(),
+                                 [&](const landmarks::NamedPosition& p) { return p.name == n; });
         if (it == standIns.end() || want == expected.end()) {
             still.push_back(n);
             continue;
@@ -136,19 +150,23 @@ std::vector<std::string> fillFromBody(ComputeContext& ctx, const std::vector<std
 }
 
 void declareLabel(NodeBuilder& b) {
-    b.doc("Names markers by the nearest expected landmark position (truth or a template on the body), with a confidence; "
-          "landmarks no marker gives may come from automatic ones (segment.body's crotch, axillae, head top as the vertex), "
+    b.doc("Names markers by the nearest expected landmark position (truth or a template on the body), with a "
+          "confidence; "
+          "landmarks no marker gives may come from automatic ones (segment.body's crotch, axillae, head top as the "
+          "vertex), "
           "and dactylia from the segmented body.")
         .version(3) // 3: dactylia from the optional segmented body; history: docs/CHANGES.md
         .compute([](ComputeContext& ctx) {
             auto markers = ctx.input<LandmarksValue>("markers");
             std::vector<std::array<double, 3>> positions;
             std::vector<bool> merged;
-            for (const NamedPoint& p : markers->points()) positions.push_back(p.position), merged.push_back(isMergedMarker(p.name));
+            for (const NamedPoint& p : markers->points())
+                positions.push_back(p.position), merged.push_back(isMergedMarker(p.name));
             landmarks::LabelParameters lp;
             lp.maxDistance = ctx.params().number("max_distance");
             lp.sigma = ctx.params().number("sigma");
-            landmarks::Labelling l = landmarks::labelMarkers(positions, named(*ctx.input<LandmarksValue>("expected")), lp, merged);
+            landmarks::Labelling l =
+                landmarks::labelMarkers(positions, named(*ctx.input<LandmarksValue>("expected")), lp, merged);
             std::vector<NamedPoint> out;
             LabelReport report;
             for (const landmarks::LabelledMarker& m : l.assigned) {
@@ -159,18 +177,26 @@ void declareLabel(NodeBuilder& b) {
                 report.add(n, "missing: its marker merged with another dot (position not trusted)", NAN, 0);
                 ctx.warn("landmark '" + n + "': its marker is merged with another dot; not used");
             }
-            for (const std::string& n : fillFromBody(ctx, fillFromAutomatic(ctx, l.missing, out, report), out, report, lp)) {
+            for (const std::string& n :
+                 fillFromBody(ctx, fillFromAutomatic(ctx, l.missing, out, report), out, report, lp)) {
                 report.add(n, "missing: no marker within max_distance", NAN, 0);
                 ctx.warn("no marker found for landmark '" + n + "'");
             }
-            for (std::size_t m : l.unassigned) report.add(markers->points()[m].name, "unassigned: near no expected landmark", NAN, 0);
+            for (std::size_t m : l.unassigned)
+                report.add(markers->points()[m].name, "unassigned: near no expected landmark", NAN, 0);
             ctx.setOutput("landmarks", std::make_shared<LandmarksValue>(std::move(out)));
             ctx.setOutput("report", std::make_shared<TableValue>(report.table()));
         });
     b.input("markers", "Landmarks").doc("unnamed markers (landmarks.markers); names ending in _merged are never used");
-    b.input("expected", "Landmarks").doc("expected positions by name (acquire.virtual's truth, or a template placed on the body)");
-    b.input("automatic", "Landmarks").optional().doc("stand-ins for names no marker gives (segment.body's landmarks; vertex <- head_top)");
-    b.input("body", "Mesh").optional().doc("segmented body (segment.body's segments): dactylia no marker gives, the arm's farthest point from the wrist");
+    b.input("expected", "Landmarks")
+        .doc("expected positions by name (acquire.virtual's truth, or a template placed on the body)");
+    b.input("automatic", "Landmarks")
+        .optional()
+        .doc("stand-ins for names no marker gives (segment.body's landmarks; vertex <- head_top)");
+    b.input("body", "Mesh")
+        .optional()
+        .doc("segmented body (segment.body's segments): dactylia no marker gives, the arm's farthest point from the "
+             "wrist");
     b.output("landmarks", "Landmarks").doc("named markers, then automatic stand-ins");
     b.output("report", "Table").doc("per landmark: found/automatic/missing/unassigned, distance (mm), confidence");
     b.number("max_distance", 0.05).range(0.001, 0.5).unit("m").doc("farther markers stay unnamed");
@@ -178,7 +204,8 @@ void declareLabel(NodeBuilder& b) {
 }
 
 void declareFile(NodeBuilder& b) {
-    b.doc("Reads landmarks a user placed: CSV (name,x,y,z), JSON, or CAESAR .lnd; unknown names are kept with a warning.")
+    b.doc("Reads landmarks a user placed: CSV (name,x,y,z), JSON, or CAESAR .lnd; unknown names are kept with a "
+          "warning.")
         .version(1)
         .compute([](ComputeContext& ctx) {
             landmarks::LandmarkFile f;
@@ -189,12 +216,14 @@ void declareFile(NodeBuilder& b) {
             }
             for (const std::string& w : f.warnings) ctx.warn(w);
             std::vector<NamedPoint> out;
-            for (const landmarks::NamedPosition& p : f.points) out.push_back({p.name, p.position, LandmarkSource::Manual});
+            for (const landmarks::NamedPosition& p : f.points)
+                out.push_back({p.name, p.position, LandmarkSource::Manual});
             ctx.setOutput("landmarks", std::make_shared<LandmarksValue>(std::move(out)));
         });
     b.output("landmarks", "Landmarks").doc("metres, source: manual");
     b.path("path").doc(".csv, .json or .lnd; its content enters the cache key");
-    b.choice("units", "mm", {"mm", "cm", "dm", "m"}).doc("coordinate unit (a CSV header 'x [cm]' or JSON 'units' overrides; .lnd is mm)");
+    b.choice("units", "mm", {"mm", "cm", "dm", "m"})
+        .doc("coordinate unit (a CSV header 'x [cm]' or JSON 'units' overrides; .lnd is mm)");
 }
 
 } // namespace

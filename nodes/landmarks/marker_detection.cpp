@@ -19,7 +19,9 @@ P3 operator-(const P3& a, const P3& b) { return {a[0] - b[0], a[1] - b[1], a[2] 
 P3 operator+(const P3& a, const P3& b) { return {a[0] + b[0], a[1] + b[1], a[2] + b[2]}; }
 P3 operator*(const P3& a, double s) { return {a[0] * s, a[1] * s, a[2] * s}; }
 double dot(const P3& a, const P3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-P3 cross(const P3& a, const P3& b) { return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}; }
+P3 cross(const P3& a, const P3& b) {
+    return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
 double norm(const P3& a) { return std::sqrt(dot(a, a)); }
 P3 toP3(const io::Vec3f& v) { return {v[0], v[1], v[2]}; }
 openvdb::Vec3d vdbVec(const P3& v) { return {v[0], v[1], v[2]}; }
@@ -44,7 +46,8 @@ public:
     }
     template <typename F>
     void forEachWithin(const P3& p, double radius, F&& f) const {
-        std::array<long long, 3> lo = cellOf(p - P3{radius, radius, radius}), hi = cellOf(p + P3{radius, radius, radius});
+        std::array<long long, 3> lo = cellOf(p - P3{radius, radius, radius}),
+                                 hi = cellOf(p + P3{radius, radius, radius});
         for (long long i = lo[0]; i <= hi[0]; ++i)
             for (long long j = lo[1]; j <= hi[1]; ++j)
                 for (long long k = lo[2]; k <= hi[2]; ++k) {
@@ -91,8 +94,9 @@ std::vector<bool> bodyVertices(const io::Mesh& scan, const MarkerParameters& mp)
 }
 
 /// Skin tone around each candidate: median gray in the annulus, leaving candidates out.
-std::vector<double> localTones(const io::Mesh& scan, const std::vector<std::uint32_t>& candidates, const std::vector<bool>& isCandidate,
-                               const VertexGrid& grid, const MarkerParameters& mp) {
+std::vector<double> localTones(const io::Mesh& scan, const std::vector<std::uint32_t>& candidates,
+                               const std::vector<bool>& isCandidate, const VertexGrid& grid,
+                               const MarkerParameters& mp) {
     std::vector<double> tones(candidates.size(), 0);
     for (std::size_t i = 0; i < candidates.size(); ++i) {
         std::vector<double> ring;
@@ -130,7 +134,8 @@ void clippedMoment(const std::array<P3, 3>& x, const std::array<double, 3>& g, d
     }
 }
 
-std::vector<Observation> observations(const io::Mesh& scan, const std::vector<std::uint32_t>& dark, const std::vector<double>& tones) {
+std::vector<Observation> observations(const io::Mesh& scan, const std::vector<std::uint32_t>& dark,
+                                      const std::vector<double>& tones) {
     std::vector<std::int64_t> slot(scan.vertexCount(), -1);
     for (std::size_t i = 0; i < dark.size(); ++i) slot[dark[i]] = static_cast<std::int64_t>(i);
     UnionFind uf(dark.size());
@@ -167,7 +172,8 @@ void measureObservation(const io::Mesh& scan, Observation& o) {
     P3 moment{};
     for (std::uint32_t t : o.triangles) {
         const io::Triangle& tri = scan.triangles[t];
-        std::array<P3, 3> x = {toP3(scan.positions[tri[0]]), toP3(scan.positions[tri[1]]), toP3(scan.positions[tri[2]])};
+        std::array<P3, 3> x = {toP3(scan.positions[tri[0]]), toP3(scan.positions[tri[1]]),
+                               toP3(scan.positions[tri[2]])};
         clippedMoment(x, {scan.gray[tri[0]], scan.gray[tri[1]], scan.gray[tri[2]]}, iso, o.area, moment);
     }
     o.centre = o.area > 0 ? moment * (1.0 / o.area) : toP3(scan.positions[o.vertices.front()]);
@@ -179,8 +185,9 @@ P3 projectOnSurface(const io::Mesh& scan, const std::vector<const Observation*>&
     for (const Observation* o : group)
         for (std::uint32_t t : o->triangles) {
             const io::Triangle& tri = scan.triangles[t];
-            openvdb::Vec3d c = geometry::closestPointOnTriangle(vdbVec(p), vdbVec(scan.positions[tri[0]]), vdbVec(scan.positions[tri[1]]),
-                                                           vdbVec(scan.positions[tri[2]]));
+            openvdb::Vec3d c =
+                geometry::closestPointOnTriangle(vdbVec(p), vdbVec(scan.positions[tri[0]]),
+                                                 vdbVec(scan.positions[tri[1]]), vdbVec(scan.positions[tri[2]]));
             P3 q = {c[0], c[1], c[2]};
             double d = norm(q - p);
             if (d < bestDistance) bestDistance = d, best = q;
@@ -188,7 +195,8 @@ P3 projectOnSurface(const io::Mesh& scan, const std::vector<const Observation*>&
     return best;
 }
 
-std::vector<Marker> mergeObservations(const io::Mesh& scan, const std::vector<Observation>& obs, const MarkerParameters& mp) {
+std::vector<Marker> mergeObservations(const io::Mesh& scan, const std::vector<Observation>& obs,
+                                      const MarkerParameters& mp) {
     UnionFind uf(obs.size());
     for (std::size_t i = 0; i < obs.size(); ++i)
         for (std::size_t j = i + 1; j < obs.size(); ++j)
@@ -224,7 +232,8 @@ std::vector<Marker> mergeObservations(const io::Mesh& scan, const std::vector<Ob
 MarkerDetection detectMarkers(const io::Mesh& scan, const MarkerParameters& mp) {
     if (scan.gray.size() != scan.vertexCount() || scan.vertexCount() == 0)
         throw std::invalid_argument("marker detection needs a scan with gray levels (this mesh has none)");
-    if (scan.triangles.empty()) throw std::invalid_argument("marker detection needs a triangulated scan, not a point cloud");
+    if (scan.triangles.empty())
+        throw std::invalid_argument("marker detection needs a triangulated scan, not a point cloud");
     std::vector<bool> body = bodyVertices(scan, mp);
     // Cheap prefilter against the brightest skin; the local test below decides.
     std::vector<double> grays;
@@ -241,15 +250,18 @@ MarkerDetection detectMarkers(const io::Mesh& scan, const MarkerParameters& mp) 
     std::vector<std::uint32_t> dark;
     std::vector<double> darkTones;
     for (std::size_t i = 0; i < candidates.size(); ++i)
-        if (tones[i] > 0 && scan.gray[candidates[i]] < mp.darkRatio * tones[i]) dark.push_back(candidates[i]), darkTones.push_back(tones[i]);
+        if (tones[i] > 0 && scan.gray[candidates[i]] < mp.darkRatio * tones[i])
+            dark.push_back(candidates[i]), darkTones.push_back(tones[i]);
     std::vector<Observation> obs = observations(scan, dark, darkTones);
     MarkerDetection result;
     double dotArea = M_PI * 0.25 * mp.markerDiameter * mp.markerDiameter;
     std::vector<Observation> kept;
     for (Observation& o : obs) {
         measureObservation(scan, o);
-        if (o.area < mp.minAreaFraction * dotArea) ++result.rejectedSmall;
-        else kept.push_back(std::move(o));
+        if (o.area < mp.minAreaFraction * dotArea)
+            ++result.rejectedSmall;
+        else
+            kept.push_back(std::move(o));
     }
     result.markers = mergeObservations(scan, kept, mp);
     return result;

@@ -22,14 +22,14 @@
 namespace soma::landmarks {
 
 struct MarkerParameters {
-    double darkRatio = 0.5;          ///< dark: gray < darkRatio x local skin tone
-    double toneInner = 0.012;        ///< m: the skin-tone annulus starts beyond the marker ...
-    double toneOuter = 0.030;        ///< m: ... and ends here
-    double markerDiameter = 0.010;   ///< m: expected dot size, for the area checks
-    double mergeDistance = 0.0075;   ///< m: observations closer than this are one marker
-    double minAreaFraction = 0.15;   ///< of the expected dot area: smaller is noise
-    double maxAreaFraction = 3.0;    ///< of the expected dot area: larger is flagged "merged"
-    double floorHeight = 0.005;      ///< m: vertices below (and the scan's "floor" scalar) are never markers
+    double darkRatio = 0.5;        ///< dark: gray < darkRatio x local skin tone
+    double toneInner = 0.012;      ///< m: the skin-tone annulus starts beyond the marker ...
+    double toneOuter = 0.030;      ///< m: ... and ends here
+    double markerDiameter = 0.010; ///< m: expected dot size, for the area checks
+    double mergeDistance = 0.0075; ///< m: observations closer than this are one marker
+    double minAreaFraction = 0.15; ///< of the expected dot area: smaller is noise
+    double maxAreaFraction = 3.0;  ///< of the expected dot area: larger is flagged "merged"
+    double floorHeight = 0.005;    ///< m: vertices below (and the scan's "floor" scalar) are never markers
 };
 
 struct Marker {
@@ -43,7 +43,7 @@ struct Marker {
 
 struct MarkerDetection {
     std::vector<Marker> markers;
-    std::size_t rejectedSmall = 0;    ///< observations below the minimum area (gray noise)
+    std::size_t rejectedSmall = 0; ///< observations below the minimum area (gray noise)
 };
 
 /// \brief The dark markers of a scan, each projected on the surface (see the file's comment).

@@ -28,8 +28,9 @@ float largestValue(const openvdb::FloatGrid& grid) {
 }
 
 /// Connected regions of candidate voxels with continuous direction (flood fill, 26 neighbours).
-std::vector<std::vector<Coord>> directionRegions(const openvdb::FloatGrid& vesselness, const openvdb::Vec3SGrid& direction,
-                                                 float minVesselness, double minCos) {
+std::vector<std::vector<Coord>> directionRegions(const openvdb::FloatGrid& vesselness,
+                                                 const openvdb::Vec3SGrid& direction, float minVesselness,
+                                                 double minCos) {
     auto vacc = vesselness.getConstAccessor();
     auto dacc = direction.getConstAccessor();
     openvdb::BoolGrid visited(false);
@@ -50,7 +51,8 @@ std::vector<std::vector<Coord>> directionRegions(const openvdb::FloatGrid& vesse
                     for (int dz = -1; dz <= 1; ++dz) {
                         const Coord n = c.offsetBy(dx, dy, dz);
                         if (visit.getValue(n) || !vacc.isValueOn(n) || vacc.getValue(n) < minVesselness) continue;
-                        if (std::abs(double(dc.dot(dacc.getValue(n)))) < minCos) continue; // direction breaks: another tube
+                        if (std::abs(double(dc.dot(dacc.getValue(n)))) < minCos)
+                            continue; // direction breaks: another tube
                         visit.setValue(n, true);
                         queue.push_back(n);
                     }
@@ -70,8 +72,9 @@ openvdb::FloatGrid::Ptr regionDomain(const std::vector<Coord>& region, const ope
 }
 
 /// The region voxel farthest (geodesically) from `from`, and the arrival times of that march.
-std::pair<Coord, openvdb::FloatGrid::Ptr> farthestVoxel(const openvdb::FloatGrid& domain, const std::vector<Coord>& region, const Coord& from,
-                                                         openvdb::util::NullInterrupter* interrupter) {
+std::pair<Coord, openvdb::FloatGrid::Ptr> farthestVoxel(const openvdb::FloatGrid& domain,
+                                                        const std::vector<Coord>& region, const Coord& from,
+                                                        openvdb::util::NullInterrupter* interrupter) {
     vdb::FastMarchingSeeds seeds;
     seeds.points = {domain.transform().indexToWorld(from)};
     vdb::FastMarchingSettings s;
@@ -107,8 +110,8 @@ Vec3d refineAcrossTube(const openvdb::FloatGrid& vesselness, const openvdb::Vec3
 }
 
 /// The most tube-like voxel of the slab of the region within `slab` (m of arrival time) of its far end.
-Coord endOfSlab(const std::vector<Coord>& region, const openvdb::FloatGrid& timeFromOtherEnd, const openvdb::FloatGrid& vesselness,
-                double slab) {
+Coord endOfSlab(const std::vector<Coord>& region, const openvdb::FloatGrid& timeFromOtherEnd,
+                const openvdb::FloatGrid& vesselness, double slab) {
     auto tacc = timeFromOtherEnd.getConstAccessor();
     auto vacc = vesselness.getConstAccessor();
     float farTime = 0.f;
@@ -131,8 +134,9 @@ struct RegionEnds {
 };
 
 /// Step 3 of the procedure: the ends of the region's geodesic diameter, moved onto its ridge.
-RegionEnds regionEnds(const std::vector<Coord>& region, const openvdb::FloatGrid& vesselness, const openvdb::Vec3SGrid& direction,
-                      const CenterlineSettings& settings, openvdb::util::NullInterrupter* interrupter) {
+RegionEnds regionEnds(const std::vector<Coord>& region, const openvdb::FloatGrid& vesselness,
+                      const openvdb::Vec3SGrid& direction, const CenterlineSettings& settings,
+                      openvdb::util::NullInterrupter* interrupter) {
     auto domain = regionDomain(region, vesselness.transform());
     const Coord first = farthestVoxel(*domain, region, region.front(), interrupter).first;
     auto [second, fromFirst] = farthestVoxel(*domain, region, first, interrupter);
@@ -198,7 +202,8 @@ Centerline traceLine(const openvdb::FloatGrid& speed, const openvdb::FloatGrid& 
     line.points = vdb::resamplePolyline(path.points, speed.voxelSize()[0]);
     std::reverse(line.points.begin(), line.points.end());
     auto vacc = vesselness.getConstAccessor();
-    for (const Vec3d& p : line.points) line.vesselness.push_back(vacc.getValue(vesselness.transform().worldToIndexCellCentered(p)));
+    for (const Vec3d& p : line.points)
+        line.vesselness.push_back(vacc.getValue(vesselness.transform().worldToIndexCellCentered(p)));
     return line;
 }
 
@@ -219,13 +224,15 @@ void trimTips(Centerline& line, double fraction) {
 } // namespace
 
 std::vector<Centerline> extractCenterlines(const openvdb::FloatGrid& vesselness, const openvdb::Vec3SGrid& direction,
-                                           const CenterlineSettings& settings, openvdb::util::NullInterrupter* interrupter) {
+                                           const CenterlineSettings& settings,
+                                           openvdb::util::NullInterrupter* interrupter) {
     if (vesselness.transform() != direction.transform())
         throw std::invalid_argument("centerlines: the vesselness and direction grids have different transforms");
     const float top = largestValue(vesselness);
     if (!(top > 0.f)) throw std::invalid_argument("centerlines: the vesselness map is 0 everywhere: no tube to follow");
     const double minCos = std::cos(settings.maxAngleDeg * M_PI / 180.0);
-    std::vector<std::vector<Coord>> regions = directionRegions(vesselness, direction, float(settings.threshold * top), minCos);
+    std::vector<std::vector<Coord>> regions =
+        directionRegions(vesselness, direction, float(settings.threshold * top), minCos);
     openvdb::FloatGrid::Ptr speed = centerlineSpeed(vesselness, top, settings);
     std::vector<Centerline> lines;
     for (std::size_t r = 0; r < regions.size(); ++r) {
@@ -237,7 +244,8 @@ std::vector<Centerline> extractCenterlines(const openvdb::FloatGrid& vesselness,
         trimTips(line, settings.tipFraction);
         if (line.points.size() >= 2 && line.length() >= settings.minLength) lines.push_back(std::move(line));
     }
-    std::sort(lines.begin(), lines.end(), [](const Centerline& x, const Centerline& y) { return x.length() > y.length(); });
+    std::sort(lines.begin(), lines.end(),
+              [](const Centerline& x, const Centerline& y) { return x.length() > y.length(); });
     return lines;
 }
 

@@ -15,7 +15,8 @@ namespace soma::nodes {
 namespace {
 
 void declareVesselness(NodeBuilder& b) {
-    b.doc("Frangi vesselness (bright tubes) from the Hessian of the MAPT at each scale, max over scales, with the tube direction.")
+    b.doc("Frangi vesselness (bright tubes) from the Hessian of the MAPT at each scale, max over scales, with the tube "
+          "direction.")
         .version(1)
         .compute([](ComputeContext& ctx) {
             auto stack = ctx.input<GridStackValue>("mapt");
@@ -25,7 +26,8 @@ void declareVesselness(NodeBuilder& b) {
                 grids.push_back(stack->jmapt());
             } else {
                 for (const auto& s : stack->scales()) grids.push_back(s.grid);
-                if (grids.empty()) throw NodeError("the stack keeps no scale grids: set keep_scales on apt.multiscale or map=jmapt");
+                if (grids.empty())
+                    throw NodeError("the stack keeps no scale grids: set keep_scales on apt.multiscale or map=jmapt");
             }
             vdb::VesselnessSettings settings;
             settings.alpha = ctx.params().number("alpha");
@@ -97,13 +99,21 @@ void declareCenterlines(NodeBuilder& b) {
         });
     b.input("vesselness", "Grid").doc("lines.vesselness's vesselness (values in [0, 1])");
     b.input("direction", "Grid").doc("lines.vesselness's direction (Vec3s)");
-    b.output("lines", "Graph").doc("one polyline line<k> per region, longest first, nodes one voxel apart; node scalar vesselness");
-    b.number("threshold", 0.2).range(0.0, 1.0).doc("region voxels have at least this fraction of the largest vesselness");
-    b.number("max_angle", 30.0).range(0.0, 90.0).unit("deg").doc("largest direction change between neighbouring voxels of one region");
+    b.output("lines", "Graph")
+        .doc("one polyline line<k> per region, longest first, nodes one voxel apart; node scalar vesselness");
+    b.number("threshold", 0.2)
+        .range(0.0, 1.0)
+        .doc("region voxels have at least this fraction of the largest vesselness");
+    b.number("max_angle", 30.0)
+        .range(0.0, 90.0)
+        .unit("deg")
+        .doc("largest direction change between neighbouring voxels of one region");
     b.integer("min_region", 8).range(1, 1000000).unit("voxels").doc("smaller regions are dropped as noise");
     b.number("floor", 0.001).range(1e-6, 0.5).doc("speed where the vesselness is 0");
     b.number("power", 2.0).range(0.5, 8.0).doc("speed grows as (V / Vmax)^power");
-    b.number("tip_fraction", 0.5).range(0.0, 1.0).doc("trim line ends whose vesselness is below this fraction of the line's median (blob-like tips)");
+    b.number("tip_fraction", 0.5)
+        .range(0.0, 1.0)
+        .doc("trim line ends whose vesselness is below this fraction of the line's median (blob-like tips)");
     b.number("min_length", 0.0).min(0.0).unit("m").doc("shorter lines are dropped");
 }
 

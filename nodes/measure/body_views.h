@@ -33,12 +33,12 @@ struct ViewAxes {
 };
 
 struct BodyView {
-    int width = 0, height = 0;      ///< pixels
-    double scale = 0;               ///< pixels per metre
-    double left = 0, top = 0;       ///< world coordinates along right and up at the picture's left and top edges (m)
-    std::vector<std::uint8_t> rgb;  ///< row-major, 3 bytes per pixel, top row first
-    std::size_t bodyPixels = 0;     ///< pixels showing the surface
-    std::size_t fillPixels = 0;     ///< of which the fill (measured = 0)
+    int width = 0, height = 0;     ///< pixels
+    double scale = 0;              ///< pixels per metre
+    double left = 0, top = 0;      ///< world coordinates along right and up at the picture's left and top edges (m)
+    std::vector<std::uint8_t> rgb; ///< row-major, 3 bytes per pixel, top row first
+    std::size_t bodyPixels = 0;    ///< pixels showing the surface
+    std::size_t fillPixels = 0;    ///< of which the fill (measured = 0)
 
     /// \brief Pixel coordinates (x right, y down) of a world point.
     /// \param p    world point, metres

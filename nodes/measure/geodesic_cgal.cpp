@@ -24,7 +24,9 @@ SurfaceMesh toSurfaceMesh(const TriangleSoup& soup) {
     for (std::size_t f = 0; f < soup.triangles.size(); ++f) {
         const io::Triangle& t = soup.triangles[f];
         if (sm.add_face(VertexIndex(t[0]), VertexIndex(t[1]), VertexIndex(t[2])) == SurfaceMesh::null_face())
-            throw std::runtime_error("triangle " + std::to_string(f) + " makes the mesh non-manifold (CGAL needs a manifold, consistently oriented mesh)");
+            throw std::runtime_error(
+                "triangle " + std::to_string(f) +
+                " makes the mesh non-manifold (CGAL needs a manifold, consistently oriented mesh)");
     }
     return sm;
 }
@@ -35,7 +37,8 @@ std::vector<std::vector<double>> heatDistances(const TriangleSoup& soup, const s
     SurfaceMesh sm = toSurfaceMesh(soup);
     // Intrinsic Delaunay: the landmark splits leave thin triangles, whose cotangent weights the
     // direct Laplacian would get wrong.
-    CGAL::Heat_method_3::Surface_mesh_geodesic_distances_3<SurfaceMesh, CGAL::Heat_method_3::Intrinsic_Delaunay> heat(sm);
+    CGAL::Heat_method_3::Surface_mesh_geodesic_distances_3<SurfaceMesh, CGAL::Heat_method_3::Intrinsic_Delaunay> heat(
+        sm);
     auto field = sm.add_property_map<VertexIndex, double>("v:heat_distance", 0).first;
     std::vector<std::vector<double>> out;
     for (std::uint32_t s : sources) {
@@ -70,7 +73,8 @@ std::vector<ExactLeg> exactShortestPaths(const TriangleSoup& soup, const std::ve
         void operator()(SurfaceMesh::Face_index f, const Traits::Barycentric_coordinates& w) {
             // CGAL's order (triangle_from_face): source(h), target(h), target(next(h)), h = halfedge(f).
             SurfaceMesh::Halfedge_index h = sm.halfedge(f);
-            const std::array<std::uint32_t, 3> corner{sm.source(h).idx(), sm.target(h).idx(), sm.target(sm.next(h)).idx()};
+            const std::array<std::uint32_t, 3> corner{sm.source(h).idx(), sm.target(h).idx(),
+                                                      sm.target(sm.next(h)).idx()};
             Point p{0, 0, 0};
             double m = 0;
             for (int i = 0; i < 3; ++i) {

@@ -35,7 +35,9 @@ namespace {
 using detail::TriangleSoup;
 
 Point sub(const Point& a, const Point& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-Point lerp(const Point& a, const Point& b, double t) { return {a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), a[2] + t * (b[2] - a[2])}; }
+Point lerp(const Point& a, const Point& b, double t) {
+    return {a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), a[2] + t * (b[2] - a[2])};
+}
 double dot(const Point& a, const Point& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 double dist(const Point& a, const Point& b) { return std::sqrt(dot(sub(a, b), sub(a, b))); }
 
@@ -53,7 +55,8 @@ TriangleSoup soupOf(const io::Mesh& mesh) {
 /// Closest point of triangle abc to p as barycentric weights of a, b, c (OpenVDB's Ericson
 /// Voronoi-region test); nullopt for a zero-area triangle, which that test divides by and whose
 /// points its neighbours hold.
-std::optional<std::array<double, 3>> closestBarycentric(const Point& p, const Point& a, const Point& b, const Point& c) {
+std::optional<std::array<double, 3>> closestBarycentric(const Point& p, const Point& a, const Point& b,
+                                                        const Point& c) {
     const openvdb::Vec3d va(a.data()), vb(b.data()), vc(c.data());
     if ((vb - va).cross(vc - va).lengthSqr() == 0) return std::nullopt;
     openvdb::Vec3d uvw;
@@ -95,10 +98,12 @@ Site insertSite(TriangleSoup& s, const Point& p) {
     std::array<double, 3> w{};
     for (std::size_t f = 0; f < s.triangles.size(); ++f) {
         const io::Triangle& t = s.triangles[f];
-        std::optional<std::array<double, 3>> b = closestBarycentric(p, s.positions[t[0]], s.positions[t[1]], s.positions[t[2]]);
+        std::optional<std::array<double, 3>> b =
+            closestBarycentric(p, s.positions[t[0]], s.positions[t[1]], s.positions[t[2]]);
         if (!b) continue;
         Point q{};
-        for (int c = 0; c < 3; ++c) q[c] = (*b)[0] * s.positions[t[0]][c] + (*b)[1] * s.positions[t[1]][c] + (*b)[2] * s.positions[t[2]][c];
+        for (int c = 0; c < 3; ++c)
+            q[c] = (*b)[0] * s.positions[t[0]][c] + (*b)[1] * s.positions[t[1]][c] + (*b)[2] * s.positions[t[2]][c];
         if (double d = dist(p, q); d < best) best = d, face = f, w = *b;
     }
     if (!std::isfinite(best)) return {0, best}; // every triangle has zero area
@@ -110,7 +115,8 @@ Site insertSite(TriangleSoup& s, const Point& p) {
     if (w[low] < kNear) {
         std::uint32_t a = t[(low + 1) % 3], b = t[(low + 2) % 3];
         double u = w[(low + 2) % 3] / (w[(low + 1) % 3] + w[(low + 2) % 3]);
-        std::uint32_t v = addVertex(s, lerp(s.positions[a], s.positions[b], u), (1 - u) * s.measured[a] + u * s.measured[b]);
+        std::uint32_t v =
+            addVertex(s, lerp(s.positions[a], s.positions[b], u), (1 - u) * s.measured[a] + u * s.measured[b]);
         splitEdge(s, a, b, v);
         return {v, dist(p, s.positions[v])};
     }
@@ -151,7 +157,8 @@ public:
         return (1 - t) * perVertex[edges_[e][0]] + t * perVertex[edges_[e][1]];
     }
     /// Calls f(neighbour) for every node sharing a triangle with n (n itself excluded).
-    template <class F> void forNeighbours(std::size_t n, F&& f) const {
+    template <class F>
+    void forNeighbours(std::size_t n, F&& f) const {
         auto visitFace = [&](std::uint32_t face) {
             for (int c = 0; c < 3; ++c)
                 if (soup_.triangles[face][c] != n) f(std::size_t{soup_.triangles[face][c]});
@@ -173,7 +180,8 @@ public:
     }
 
     /// Calls f(w) for each border vertex w of another contour within seamGap of border vertex n.
-    template <class F> void forSeamNeighbours(std::size_t n, F&& f) const {
+    template <class F>
+    void forSeamNeighbours(std::size_t n, F&& f) const {
         if (seamGap_ <= 0 || n >= contourId_.size() || contourId_[n] < 0) return;
         const Point& p = soup_.positions[n];
         for (long long dx = -1; dx <= 1; ++dx)
@@ -182,7 +190,8 @@ public:
                     auto it = borderGrid_.find(cellKey(cell(p[0]) + dx, cell(p[1]) + dy, cell(p[2]) + dz));
                     if (it == borderGrid_.end()) continue;
                     for (std::uint32_t w : it->second)
-                        if (contourId_[w] != contourId_[n] && dist(p, soup_.positions[w]) <= seamGap_) f(std::size_t{w});
+                        if (contourId_[w] != contourId_[n] && dist(p, soup_.positions[w]) <= seamGap_)
+                            f(std::size_t{w});
                 }
     }
 
@@ -203,14 +212,17 @@ private:
         std::size_t i = n - soup_.positions.size();
         return {i / k_, static_cast<int>(i % k_)};
     }
-    std::size_t steinerNode(std::uint32_t edge, int i) const { return soup_.positions.size() + std::size_t{edge} * k_ + i; }
+    std::size_t steinerNode(std::uint32_t edge, int i) const {
+        return soup_.positions.size() + std::size_t{edge} * k_ + i;
+    }
 
     void buildEdges() {
         std::vector<std::pair<std::uint64_t, std::uint32_t>> halfedges; // (edge key, face * 3 + corner)
         for (std::size_t f = 0; f < soup_.triangles.size(); ++f)
             for (int c = 0; c < 3; ++c) {
                 std::uint64_t a = soup_.triangles[f][c], b = soup_.triangles[f][(c + 1) % 3];
-                halfedges.push_back({std::min(a, b) * soup_.positions.size() + std::max(a, b), static_cast<std::uint32_t>(f * 3 + c)});
+                halfedges.push_back(
+                    {std::min(a, b) * soup_.positions.size() + std::max(a, b), static_cast<std::uint32_t>(f * 3 + c)});
             }
         std::sort(halfedges.begin(), halfedges.end());
         faceEdges_.assign(soup_.triangles.size(), {});
@@ -219,7 +231,8 @@ private:
             std::size_t j = i;
             std::uint64_t key = halfedges[i].first;
             auto id = static_cast<std::uint32_t>(edges_.size());
-            edges_.push_back({static_cast<std::uint32_t>(key / soup_.positions.size()), static_cast<std::uint32_t>(key % soup_.positions.size())});
+            edges_.push_back({static_cast<std::uint32_t>(key / soup_.positions.size()),
+                              static_cast<std::uint32_t>(key % soup_.positions.size())});
             for (; j < halfedges.size() && halfedges[j].first == key; ++j) {
                 faceEdges_[halfedges[j].second / 3][halfedges[j].second % 3] = id;
                 edgeFaces_.push_back(halfedges[j].second / 3);
@@ -287,7 +300,8 @@ struct Leg {
 constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
 
 /// Dijkstra with hole jumps from `from` until `to` is settled.
-Leg distanceMapLeg(const SurfaceGraph& g, const TriangleSoup& s, std::uint32_t from, std::uint32_t to, const GeodesicOptions& o) {
+Leg distanceMapLeg(const SurfaceGraph& g, const TriangleSoup& s, std::uint32_t from, std::uint32_t to,
+                   const GeodesicOptions& o) {
     std::vector<double> d(g.nodeCount(), std::numeric_limits<double>::infinity());
     std::vector<std::size_t> previous(g.nodeCount(), kNone);
     std::vector<bool> jumped(g.nodeCount(), false), settled(g.nodeCount(), false);
@@ -328,7 +342,8 @@ Leg distanceMapLeg(const SurfaceGraph& g, const TriangleSoup& s, std::uint32_t f
 
 /// The path down a distance field (the heat method's, from `from`): from `to`, step to the node
 /// of the surrounding triangles that minimises field + step length, while the field decreases.
-Leg descendField(const SurfaceGraph& g, const TriangleSoup& s, const std::vector<double>& field, std::uint32_t from, std::uint32_t to) {
+Leg descendField(const SurfaceGraph& g, const TriangleSoup& s, const std::vector<double>& field, std::uint32_t from,
+                 std::uint32_t to) {
     Leg leg;
     leg.length = field[to];
     std::size_t n = to;
@@ -354,7 +369,8 @@ Leg descendField(const SurfaceGraph& g, const TriangleSoup& s, const std::vector
 
 /// Joins the legs (each from its site's vertex to the next), with straight off-surface steps out
 /// to, and back from, the landmarks that lie in holes (farther than holeSnapDistance from the mesh).
-SurfacePath joinLegs(const std::vector<Leg>& legs, const std::vector<Point>& via, const std::vector<Site>& sites, const GeodesicOptions& o) {
+SurfacePath joinLegs(const std::vector<Leg>& legs, const std::vector<Point>& via, const std::vector<Site>& sites,
+                     const GeodesicOptions& o) {
     SurfacePath path;
     auto push = [&](const Point& p, double measured, bool offSurface) {
         if (!path.points.empty()) path.offSurface.push_back(offSurface);
@@ -387,14 +403,18 @@ GeodesicMethod geodesicMethodFromName(const std::string& name) {
 
 std::string geodesicMethodName(GeodesicMethod m) {
     switch (m) {
-    case GeodesicMethod::DistanceMap: return "distance_map";
-    case GeodesicMethod::Heat: return "heat";
-    case GeodesicMethod::Exact: return "exact";
+    case GeodesicMethod::DistanceMap:
+        return "distance_map";
+    case GeodesicMethod::Heat:
+        return "heat";
+    case GeodesicMethod::Exact:
+        return "exact";
     }
     return "distance_map";
 }
 
-double bridgedLengthOf(const std::vector<Point>& points, const std::vector<double>& measured, const std::vector<bool>& offSurface) {
+double bridgedLengthOf(const std::vector<Point>& points, const std::vector<double>& measured,
+                       const std::vector<bool>& offSurface) {
     double bridged = 0;
     for (std::size_t i = 0; i + 1 < points.size(); ++i) {
         double length = dist(points[i], points[i + 1]);
@@ -403,29 +423,38 @@ double bridgedLengthOf(const std::vector<Point>& points, const std::vector<doubl
             continue;
         }
         double lo = std::min(measured[i], measured[i + 1]), hi = std::max(measured[i], measured[i + 1]);
-        if (hi < 0.5) bridged += length;
-        else if (lo < 0.5) bridged += length * (0.5 - lo) / (hi - lo); // measured is linear along the segment
+        if (hi < 0.5)
+            bridged += length;
+        else if (lo < 0.5)
+            bridged += length * (0.5 - lo) / (hi - lo); // measured is linear along the segment
     }
     return bridged;
 }
 
-SurfacePath geodesicPath(const io::Mesh& mesh, const std::vector<Point>& via, const GeodesicOptions& o, const std::vector<std::string>& names) {
+SurfacePath geodesicPath(const io::Mesh& mesh, const std::vector<Point>& via, const GeodesicOptions& o,
+                         const std::vector<std::string>& names) {
     SurfacePath failed;
-    auto name = [&](std::size_t i) { return i < names.size() ? "landmark '" + names[i] + "'" : "path point " + std::to_string(i + 1); };
+    auto name = [&](std::size_t i) {
+        return i < names.size() ? "landmark '" + names[i] + "'" : "path point " + std::to_string(i + 1);
+    };
     if (via.size() < 2) return failed.error = "a surface path needs at least two landmarks", failed;
     if (mesh.triangles.empty()) return failed.error = "the mesh has no triangles", failed;
     for (std::size_t f = 0; f < mesh.triangles.size(); ++f)
         for (std::uint32_t v : mesh.triangles[f])
             if (v >= mesh.vertexCount())
-                return failed.error = "triangle " + std::to_string(f) + " names vertex " + std::to_string(v) + " of " + std::to_string(mesh.vertexCount()), failed;
+                return failed.error = "triangle " + std::to_string(f) + " names vertex " + std::to_string(v) + " of " +
+                                      std::to_string(mesh.vertexCount()),
+                       failed;
     TriangleSoup soup = soupOf(mesh);
     std::vector<Site> sites;
     for (std::size_t i = 0; i < via.size(); ++i) {
         sites.push_back(insertSite(soup, via[i]));
-        if (!std::isfinite(sites.back().snap)) return failed.error = "the mesh has no triangle of non-zero area", failed;
+        if (!std::isfinite(sites.back().snap))
+            return failed.error = "the mesh has no triangle of non-zero area", failed;
         if (sites.back().snap > o.maxSnapDistance)
             return failed.error = name(i) + " is " + std::to_string(int(std::lround(sites.back().snap * 1e3))) +
-                                  " mm from the surface (at most " + std::to_string(int(std::lround(o.maxSnapDistance * 1e3))) + " mm)",
+                                  " mm from the surface (at most " +
+                                  std::to_string(int(std::lround(o.maxSnapDistance * 1e3))) + " mm)",
                    failed;
     }
     std::vector<std::uint32_t> vertices;
@@ -435,12 +464,15 @@ SurfacePath geodesicPath(const io::Mesh& mesh, const std::vector<Point>& via, co
     std::vector<Leg> legs;
     try {
         std::vector<std::vector<double>> fields;
-        if (method == GeodesicMethod::Heat) fields = detail::heatDistances(soup, {vertices.begin(), vertices.end() - 1});
+        if (method == GeodesicMethod::Heat)
+            fields = detail::heatDistances(soup, {vertices.begin(), vertices.end() - 1});
         std::vector<detail::ExactLeg> exact;
         if (method == GeodesicMethod::Exact) exact = detail::exactShortestPaths(soup, vertices);
         for (std::size_t i = 0; i + 1 < vertices.size(); ++i) {
-            if (method == GeodesicMethod::DistanceMap) legs.push_back(distanceMapLeg(graph, soup, vertices[i], vertices[i + 1], o));
-            else if (method == GeodesicMethod::Heat) legs.push_back(descendField(graph, soup, fields[i], vertices[i], vertices[i + 1]));
+            if (method == GeodesicMethod::DistanceMap)
+                legs.push_back(distanceMapLeg(graph, soup, vertices[i], vertices[i + 1], o));
+            else if (method == GeodesicMethod::Heat)
+                legs.push_back(descendField(graph, soup, fields[i], vertices[i], vertices[i + 1]));
             else {
                 Leg leg;
                 leg.found = exact[i].length >= 0, leg.length = exact[i].length;

@@ -32,13 +32,13 @@ std::string geodesicMethodName(GeodesicMethod method);
 
 struct GeodesicOptions {
     GeodesicMethod method = GeodesicMethod::DistanceMap; ///< the most accurate per second (docs/anthropometry.md)
-    int steinerPoints = 5;          ///< DistanceMap: extra nodes per edge (0: the edge graph, ~6% long; 5: ~0.2%)
-    bool jumpHoles = true;          ///< DistanceMap: border points jump straight across their contour
-    double maxJump = 0.15;          ///< m: DistanceMap: longest jump across a contour (a scanner hole,
-                                    ///< not a patch outline whose chord would cut through the body)
-    double seamGap = 0.012;         ///< m: DistanceMap: border points also step to other contours this
-                                    ///< close (cracks between scanner patches; not bridged); 0: never
-    double maxSnapDistance = 0.10;  ///< m: a landmark farther than this from the surface is refused
+    int steinerPoints = 5;           ///< DistanceMap: extra nodes per edge (0: the edge graph, ~6% long; 5: ~0.2%)
+    bool jumpHoles = true;           ///< DistanceMap: border points jump straight across their contour
+    double maxJump = 0.15;           ///< m: DistanceMap: longest jump across a contour (a scanner hole,
+                                     ///< not a patch outline whose chord would cut through the body)
+    double seamGap = 0.012;          ///< m: DistanceMap: border points also step to other contours this
+                                     ///< close (cracks between scanner patches; not bridged); 0: never
+    double maxSnapDistance = 0.10;   ///< m: a landmark farther than this from the surface is refused
     double holeSnapDistance = 0.005; ///< m: a landmark farther than this lies in a hole: its snap is bridged
                                      ///< (above remeshing offsets and marker errors, ~1 mm)
 };
@@ -49,10 +49,10 @@ struct GeodesicOptions {
 struct SurfacePath {
     std::vector<Point> points;
     std::vector<double> measured;
-    std::vector<bool> offSurface;   ///< points.size() - 1 entries
-    double length = 0;              ///< m: the method's distance (Heat: the field, not the polyline)
-    double bridgedLength = 0;       ///< m: off-surface segments + the parts over filled surface
-    std::string error;              ///< "" when the path was found
+    std::vector<bool> offSurface; ///< points.size() - 1 entries
+    double length = 0;            ///< m: the method's distance (Heat: the field, not the polyline)
+    double bridgedLength = 0;     ///< m: off-surface segments + the parts over filled surface
+    std::string error;            ///< "" when the path was found
 };
 
 /// \brief The geodesic path from via[0] through via[1], ... to via.back() (at least two points; each
@@ -74,6 +74,7 @@ SurfacePath geodesicPath(const io::Mesh& mesh, const std::vector<Point>& via, co
 /// \param points     the polyline, metres
 /// \param measured   one value per point (1 skin, 0 filling)
 /// \param offSurface one flag per segment; a shorter vector leaves the rest on the surface
-double bridgedLengthOf(const std::vector<Point>& points, const std::vector<double>& measured, const std::vector<bool>& offSurface);
+double bridgedLengthOf(const std::vector<Point>& points, const std::vector<double>& measured,
+                       const std::vector<bool>& offSurface);
 
 } // namespace soma::measure

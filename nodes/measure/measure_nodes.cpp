@@ -21,7 +21,8 @@ Table profileTable(const measure::TrunkProfile& profile) {
     std::vector<double> s, ap, ll, md, ecc, circ, area, hip;
     for (const auto& x : profile.slices)
         s.push_back(x.s), ap.push_back(x.ap), ll.push_back(x.lateral), md.push_back(x.mean()),
-            ecc.push_back(x.eccentricity()), circ.push_back(x.circumference), area.push_back(x.area), hip.push_back(x.hipCircumference);
+            ecc.push_back(x.eccentricity()), circ.push_back(x.circumference), area.push_back(x.area),
+            hip.push_back(x.hipCircumference);
     Table t;
     t.addNumbers("height", "m", s).addNumbers("ap_diameter", "m", ap).addNumbers("lateral_diameter", "m", ll);
     t.addNumbers("mean_diameter", "m", md).addNumbers("eccentricity", "", ecc);
@@ -94,24 +95,29 @@ void declareTrunkProfiles(graph::NodeBuilder& b) {
                 measure::trunkDescriptors(profile, frame.shoulder - frame.crotch, p.number("curvature_window") / 1000);
             MeshStats stats = computeMeshStats(body);
             if (!stats.closed()) ctx.warn("body mesh is not closed: body volume is approximate");
-            if (!segment::frameReliable(frameTable)) ctx.warn("segmentation flagged unreliable: " + segment::frameIssues(frameTable));
+            if (!segment::frameReliable(frameTable))
+                ctx.warn("segmentation flagged unreliable: " + segment::frameIssues(frameTable));
             ctx.progress(0.8, "plausibility");
             const double volume = std::abs(stats.volume);
-            const std::vector<measure::Implausible> implausible = measure::implausibleValues(d, profile, frame.stature, volume);
+            const std::vector<measure::Implausible> implausible =
+                measure::implausibleValues(d, profile, frame.stature, volume);
             for (const measure::Implausible& x : implausible) ctx.warn("implausible: " + x.reason);
             ctx.setOutput("profile", std::make_shared<TableValue>(profileTable(profile)));
-            ctx.setOutput("summary", std::make_shared<TableValue>(
-                                         summaryTable(d, volume, frame.stature, p.number("weight"), frameTable, implausible)));
-            ctx.setOutput("plot", std::make_shared<DocumentValue>("svg", measure::profilePlotSvg(profile, "Trunk profiles")));
+            ctx.setOutput("summary", std::make_shared<TableValue>(summaryTable(
+                                         d, volume, frame.stature, p.number("weight"), frameTable, implausible)));
+            ctx.setOutput("plot",
+                          std::make_shared<DocumentValue>("svg", measure::profilePlotSvg(profile, "Trunk profiles")));
         });
     b.input("body", "Mesh").doc("labelled body from segment.body (segments)");
     b.input("frame", "Table").doc("trunk frame from segment.body (frame)");
-    b.output("profile", "Table").doc("one row per slice: height along the axis, diameters, eccentricity, circumference, area, hip tape (trunk and legs)");
+    b.output("profile", "Table")
+        .doc("one row per slice: height along the axis, diameters, eccentricity, circumference, area, hip tape (trunk "
+             "and legs)");
     b.output("summary", "Table")
-        .summary({"stature", "waist_girth", "hip_girth", "waist_hip_ratio", "waist_height_ratio", "trunk_volume", "body_volume",
-                  "reliable", "issues", "implausible"})
+        .summary({"stature", "waist_girth", "hip_girth", "waist_hip_ratio", "waist_height_ratio", "trunk_volume",
+                  "body_volume", "reliable", "issues", "implausible"})
         .doc("one row: Table 1 descriptors, girths, indices, volumes, reliability (0 when segmentation "
-                                     "or a plausibility check fails), issues, implausible (the failing columns)");
+             "or a plausibility check fails), issues, implausible (the failing columns)");
     b.output("plot", "Document").doc("SVG plot of the profile curves (thesis Figure 9)");
     b.number("step", 5).range(1, 50).unit("mm").doc("spacing of the slices along the trunk axis");
     b.number("curvature_window", 40).range(5, 200).unit("mm").doc("half width of the parabola fit at each maximum");
@@ -119,8 +125,10 @@ void declareTrunkProfiles(graph::NodeBuilder& b) {
 }
 
 void declareQcPage(graph::NodeBuilder& b) {
-    b.doc("One subject's QC page (self-contained HTML): the verdict and every reason, the segmented body from the front and "
-          "the side with the trunk axis, its levels and the remesh's fill in its own colour, each measurement with its flag "
+    b.doc("One subject's QC page (self-contained HTML): the verdict and every reason, the segmented body from the "
+          "front and "
+          "the side with the trunk axis, its levels and the remesh's fill in its own colour, each measurement with its "
+          "flag "
           "and reason, the remesh's fidelity, Table 1 and the profile plot when connected.")
         .version(1)
         .compute([](ComputeContext& ctx) {
@@ -138,17 +146,24 @@ void declareQcPage(graph::NodeBuilder& b) {
             try {
                 ctx.setOutput("page", std::make_shared<DocumentValue>("html", measure::qcPageHtml(in)));
             } catch (const std::invalid_argument& e) {
-                throw graph::NodeError(std::string("cannot draw the QC page: ") + e.what()); // no triangles, or another node's frame
+                throw graph::NodeError(std::string("cannot draw the QC page: ") +
+                                       e.what()); // no triangles, or another node's frame
             }
         });
-    b.input("body", "Mesh").doc("segment.body's segments: labelled mesh, with the remesh's `measured` flag when it has one");
+    b.input("body", "Mesh")
+        .doc("segment.body's segments: labelled mesh, with the remesh's `measured` flag when it has one");
     b.input("frame", "Table").doc("segment.body's frame: trunk axis, levels, reliability and issues");
-    b.input("summary", "Table").optional().doc("measure.trunk_profiles' summary: values, reliability, issues, implausible columns");
+    b.input("summary", "Table")
+        .optional()
+        .doc("measure.trunk_profiles' summary: values, reliability, issues, implausible columns");
     b.input("quality", "Table").optional().doc("remesh.*'s quality: distances both ways, fill, holes");
     b.input("details", "Table").optional().doc("measure.standard's details: Table 1 values with status and QC flag");
     b.input("plot", "Document").optional().doc("measure.trunk_profiles' profile plot (SVG)");
-    b.input("scan", "Table").optional().doc("acquire.file's frame: the file's name, and the units and up axis it was read in");
-    b.output("page", "Document").doc("the QC page (HTML, pictures inline as PNG, plots as SVG; no scripts, nothing fetched)");
+    b.input("scan", "Table")
+        .optional()
+        .doc("acquire.file's frame: the file's name, and the units and up axis it was read in");
+    b.output("page", "Document")
+        .doc("the QC page (HTML, pictures inline as PNG, plots as SVG; no scripts, nothing fetched)");
     b.text("title", "subject").doc("what the page is of, in its heading (subject id or scan file)");
     b.integer("view_height", 560).range(100, 2000).unit("px").doc("height of each body picture");
 }

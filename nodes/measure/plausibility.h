@@ -31,7 +31,8 @@ struct Implausible {
 /// @param profile    the profile they come from (its slices give the hip fill and the diameters)
 /// @param stature    m, floor to vertex
 /// @param bodyVolume m^3, of the closed body
-std::vector<Implausible> implausibleValues(const TrunkDescriptors& d, const TrunkProfile& profile, double stature, double bodyVolume);
+std::vector<Implausible> implausibleValues(const TrunkDescriptors& d, const TrunkProfile& profile, double stature,
+                                           double bodyVolume);
 
 /// @brief measure.standard's checks on Table 1 values: each value / stature against the range
 /// of 6,068 ANSUR II soldiers' matching measurement (p0.05-p99.95, widened by 15% each way for

@@ -14,15 +14,15 @@
 namespace soma::measure {
 
 struct QcInputs {
-    std::string title;                           ///< what the page is of (pipeline, scan)
-    const io::Mesh* body = nullptr;              ///< segment.body's labelled mesh (required)
-    const nodes::Table* frame = nullptr;         ///< segment.body's frame (required)
-    const nodes::Table* summary = nullptr;       ///< measure.trunk_profiles' summary, or null
-    const nodes::Table* quality = nullptr;       ///< remesh.*'s quality, or null
-    const nodes::Table* details = nullptr;       ///< measure.standard's details, or null
-    const nodes::Table* scanFrame = nullptr;     ///< acquire.file's frame (file, units, up and why), or null
-    std::string profileSvg;                      ///< measure.trunk_profiles' plot, or empty
-    int viewHeight = 560;                        ///< pixels of each body picture
+    std::string title;                       ///< what the page is of (pipeline, scan)
+    const io::Mesh* body = nullptr;          ///< segment.body's labelled mesh (required)
+    const nodes::Table* frame = nullptr;     ///< segment.body's frame (required)
+    const nodes::Table* summary = nullptr;   ///< measure.trunk_profiles' summary, or null
+    const nodes::Table* quality = nullptr;   ///< remesh.*'s quality, or null
+    const nodes::Table* details = nullptr;   ///< measure.standard's details, or null
+    const nodes::Table* scanFrame = nullptr; ///< acquire.file's frame (file, units, up and why), or null
+    std::string profileSvg;                  ///< measure.trunk_profiles' plot, or empty
+    int viewHeight = 560;                    ///< pixels of each body picture
 };
 
 /// The rows of the measurements table: one per numeric summary column.

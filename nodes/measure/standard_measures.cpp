@@ -18,7 +18,9 @@ Point sub(const Point& a, const Point& b) { return {a[0] - b[0], a[1] - b[1], a[
 Point add(const Point& a, const Point& b) { return {a[0] + b[0], a[1] + b[1], a[2] + b[2]}; }
 Point scale(const Point& a, double s) { return {a[0] * s, a[1] * s, a[2] * s}; }
 double dot(const Point& a, const Point& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-Point cross(const Point& a, const Point& b) { return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}; }
+Point cross(const Point& a, const Point& b) {
+    return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
 double norm(const Point& a) { return std::sqrt(dot(a, a)); }
 Point unit(const Point& a) {
     double n = norm(a);
@@ -30,7 +32,7 @@ Point toPoint(const io::Vec3f& v) { return {v[0], v[1], v[2]}; }
 /// crossing's edge (key lo * n + hi) and `measured` value (remesh's scalar, linear along the edge).
 struct Crossings {
     std::vector<Point> points;
-    std::vector<double> measured;                           ///< empty when the mesh has no `measured`
+    std::vector<double> measured;                          ///< empty when the mesh has no `measured`
     std::unordered_map<std::uint64_t, std::size_t> ofEdge; ///< edge key -> index in points
 };
 
@@ -41,7 +43,8 @@ std::uint64_t edgeKey(const io::Mesh& mesh, std::uint32_t i, std::uint32_t j) {
 Crossings crossings(const io::Mesh& mesh, const SectionPlane& plane, const std::vector<int>& parts) {
     Point n = unit(plane.normal);
     auto allowed = [&](std::uint32_t v) {
-        return parts.empty() || mesh.labels.empty() || std::find(parts.begin(), parts.end(), mesh.labels[v]) != parts.end();
+        return parts.empty() || mesh.labels.empty() ||
+               std::find(parts.begin(), parts.end(), mesh.labels[v]) != parts.end();
     };
     const std::vector<float>* measured = io::vertexScalar(mesh, io::kMeasuredScalar);
     Crossings out;
@@ -70,9 +73,12 @@ double filledLoopLength(const io::Mesh& mesh, const Crossings& c, const std::vec
     for (const io::Triangle& t : mesh.triangles) {
         std::vector<std::size_t> ends;
         for (int e = 0; e < 3; ++e)
-            if (auto it = c.ofEdge.find(edgeKey(mesh, t[e], t[(e + 1) % 3])); it != c.ofEdge.end() && inLoop[it->second]) ends.push_back(it->second);
+            if (auto it = c.ofEdge.find(edgeKey(mesh, t[e], t[(e + 1) % 3]));
+                it != c.ofEdge.end() && inLoop[it->second])
+                ends.push_back(it->second);
         if (ends.size() != 2) continue;
-        filled += bridgedLengthOf({c.points[ends[0]], c.points[ends[1]]}, {c.measured[ends[0]], c.measured[ends[1]]}, {false});
+        filled += bridgedLengthOf({c.points[ends[0]], c.points[ends[1]]}, {c.measured[ends[0]], c.measured[ends[1]]},
+                                  {false});
     }
     return filled;
 }
@@ -91,7 +97,8 @@ std::vector<std::size_t> clusterLabels(const std::vector<Point>& pts, double gap
         return u(x) * (std::uint64_t{1} << 42) + u(y) * (std::uint64_t{1} << 21) + u(z);
     };
     std::unordered_map<std::uint64_t, std::vector<std::size_t>> grid;
-    for (std::size_t i = 0; i < pts.size(); ++i) grid[key(cell(pts[i][0]), cell(pts[i][1]), cell(pts[i][2]))].push_back(i);
+    for (std::size_t i = 0; i < pts.size(); ++i)
+        grid[key(cell(pts[i][0]), cell(pts[i][1]), cell(pts[i][2]))].push_back(i);
     for (std::size_t i = 0; i < pts.size(); ++i) {
         long long cx = cell(pts[i][0]), cy = cell(pts[i][1]), cz = cell(pts[i][2]);
         for (long long dx = -1; dx <= 1; ++dx)
@@ -107,7 +114,6 @@ std::vector<std::size_t> clusterLabels(const std::vector<Point>& pts, double gap
     for (std::size_t i = 0; i < pts.size(); ++i) labels[i] = find(i);
     return labels;
 }
-
 
 /// Where the measured skin of a section fits an ellipse, moves each filled point onto it along
 /// the ray from its centre; returns the largest move (0 when nothing moved). The fit is trusted
@@ -125,7 +131,9 @@ double refitFilledArcs(std::vector<Point2>& q, const std::vector<double>& measur
     std::vector<double> angles;
     for (const Point2& p : skin) {
         Point2 on = e->alongRay(p);
-        squared += std::pow(std::hypot(p[0] - e->centre[0], p[1] - e->centre[1]) - std::hypot(on[0] - e->centre[0], on[1] - e->centre[1]), 2);
+        squared += std::pow(std::hypot(p[0] - e->centre[0], p[1] - e->centre[1]) -
+                                std::hypot(on[0] - e->centre[0], on[1] - e->centre[1]),
+                            2);
         angles.push_back(std::atan2(p[1] - e->centre[1], p[0] - e->centre[0]));
     }
     std::sort(angles.begin(), angles.end());
@@ -142,7 +150,8 @@ double refitFilledArcs(std::vector<Point2>& q, const std::vector<double>& measur
     return shift;
 }
 
-bool resolve(const PointSpec& spec, const std::map<std::string, Point>& lm, Point& out, std::vector<std::string>& used, std::string& reason) {
+bool resolve(const PointSpec& spec, const std::map<std::string, Point>& lm, Point& out, std::vector<std::string>& used,
+             std::string& reason) {
     auto get = [&](const std::string& name, Point& p) {
         auto it = lm.find(name);
         if (it == lm.end()) {
@@ -161,12 +170,15 @@ bool resolve(const PointSpec& spec, const std::map<std::string, Point>& lm, Poin
     return true;
 }
 
-Point axisOf(const std::string& name, const BodyFrame& f) { return name == "ap" ? f.ap : name == "up" ? f.up : f.transverse; }
+Point axisOf(const std::string& name, const BodyFrame& f) {
+    return name == "ap" ? f.ap : name == "up" ? f.up : f.transverse;
+}
 
 double girthOf(const Section& s) { return s.girth; }
 
 /// The geodesic path at -> via... -> to; a landmark the surface cannot reach is named in the reason.
-Result surfaceLength(const Definition& d, const io::Mesh& mesh, const std::map<std::string, Point>& lm, const GeodesicOptions& o, Result r) {
+Result surfaceLength(const Definition& d, const io::Mesh& mesh, const std::map<std::string, Point>& lm,
+                     const GeodesicOptions& o, Result r) {
     std::vector<PointSpec> specs{d.at};
     specs.insert(specs.end(), d.via.begin(), d.via.end());
     specs.push_back(d.to);
@@ -189,7 +201,9 @@ Result surfaceLength(const Definition& d, const io::Mesh& mesh, const std::map<s
 
 double heightAboveFloor(const Point& p) { return p[2]; }
 double distanceBetween(const Point& a, const Point& b) { return norm(sub(a, b)); }
-double projectedBreadth(const Point& a, const Point& b, const Point& axis) { return std::abs(dot(sub(b, a), unit(axis))); }
+double projectedBreadth(const Point& a, const Point& b, const Point& axis) {
+    return std::abs(dot(sub(b, a), unit(axis)));
+}
 
 Point tiltedNormal(const Point& hinge, double degrees) {
     Point h = unit(Point{hinge[0], hinge[1], 0});
@@ -198,8 +212,8 @@ Point tiltedNormal(const Point& hinge, double degrees) {
     return add(scale(Point{0, 0, 1}, std::cos(r)), scale(forward, std::sin(r)));
 }
 
-std::optional<Section> sectionThrough(const io::Mesh& mesh, const SectionPlane& plane, const std::vector<int>& parts, bool allClusters,
-                                      double gap, HoleModel holes) {
+std::optional<Section> sectionThrough(const io::Mesh& mesh, const SectionPlane& plane, const std::vector<int>& parts,
+                                      bool allClusters, double gap, HoleModel holes) {
     Crossings cut = crossings(mesh, plane, parts);
     const std::vector<Point>& pts = cut.points;
     if (pts.size() < 3) return std::nullopt;
@@ -220,10 +234,12 @@ std::optional<Section> sectionThrough(const io::Mesh& mesh, const SectionPlane& 
     Point n = unit(plane.normal);
     Point u = unit(cross(n, std::abs(n[2]) < 0.9 ? Point{0, 0, 1} : Point{1, 0, 0})), v = cross(n, u);
     std::vector<Point2> q(s.loop.size());
-    for (std::size_t i = 0; i < q.size(); ++i) q[i] = {dot(sub(s.loop[i], plane.point), u), dot(sub(s.loop[i], plane.point), v)};
+    for (std::size_t i = 0; i < q.size(); ++i)
+        q[i] = {dot(sub(s.loop[i], plane.point), u), dot(sub(s.loop[i], plane.point), v)};
     if (holes == HoleModel::Ellipse && !allClusters && s.filledLength > 0) {
         s.refitShift = refitFilledArcs(q, measured);
-        for (std::size_t i = 0; i < q.size(); ++i) s.loop[i] = add(plane.point, add(scale(u, q[i][0]), scale(v, q[i][1])));
+        for (std::size_t i = 0; i < q.size(); ++i)
+            s.loop[i] = add(plane.point, add(scale(u, q[i][0]), scale(v, q[i][1])));
     }
     std::vector<std::size_t> hull = geometry::convexHullIndices(q);
     if (hull.size() < 3) return std::nullopt;
@@ -253,7 +269,8 @@ std::optional<Ellipse> fitEllipse(const std::vector<Point2>& points) {
     Point2 mean{0, 0};
     for (const Point2& p : points) mean[0] += p[0] / points.size(), mean[1] += p[1] / points.size();
     double spread = 0;
-    for (const Point2& p : points) spread += (std::pow(p[0] - mean[0], 2) + std::pow(p[1] - mean[1], 2)) / points.size();
+    for (const Point2& p : points)
+        spread += (std::pow(p[0] - mean[0], 2) + std::pow(p[1] - mean[1], 2)) / points.size();
     spread = std::sqrt(spread);
     if (!(spread > 0)) return std::nullopt;
     Eigen::MatrixXd quadratic(points.size(), 3), linear(points.size(), 3);
@@ -262,7 +279,8 @@ std::optional<Ellipse> fitEllipse(const std::vector<Point2>& points) {
         quadratic.row(i) << x * x, x * y, y * y;
         linear.row(i) << x, y, 1;
     }
-    Eigen::Matrix3d s1 = quadratic.transpose() * quadratic, s2 = quadratic.transpose() * linear, s3 = linear.transpose() * linear;
+    Eigen::Matrix3d s1 = quadratic.transpose() * quadratic, s2 = quadratic.transpose() * linear,
+                    s3 = linear.transpose() * linear;
     Eigen::FullPivLU<Eigen::Matrix3d> s3lu(s3);
     if (!s3lu.isInvertible()) return std::nullopt;
     Eigen::Matrix3d t = -s3lu.solve(s2.transpose());
@@ -279,7 +297,8 @@ std::optional<Ellipse> fitEllipse(const std::vector<Point2>& points) {
         Eigen::Matrix2d form;
         form << A, B / 2, B / 2, C;
         Eigen::Vector2d centre = form.ldlt().solve(Eigen::Vector2d(-D / 2, -E / 2));
-        double atCentre = A * centre[0] * centre[0] + B * centre[0] * centre[1] + C * centre[1] * centre[1] + D * centre[0] + E * centre[1] + F;
+        double atCentre = A * centre[0] * centre[0] + B * centre[0] * centre[1] + C * centre[1] * centre[1] +
+                          D * centre[0] + E * centre[1] + F;
         Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> axes(form);
         Eigen::Vector2d lambda = axes.eigenvalues();
         double r0 = -atCentre / lambda[0], r1 = -atCentre / lambda[1]; // squared semi-axes
@@ -314,28 +333,37 @@ BodyFrame bodyFrame(const std::map<std::string, Point>& lm) {
     return f;
 }
 
-Result measure(const Definition& d, const io::Mesh& mesh, const std::map<std::string, Point>& lm, const BodyFrame& frame,
-               const GeodesicOptions& geodesic, HoleModel holes) {
+Result measure(const Definition& d, const io::Mesh& mesh, const std::map<std::string, Point>& lm,
+               const BodyFrame& frame, const GeodesicOptions& geodesic, HoleModel holes) {
     Result r;
     r.id = d.id;
     r.value = NAN;
     if (d.kind == Kind::SurfaceLength) return surfaceLength(d, mesh, lm, geodesic, std::move(r));
     Point at{}, to{};
     if (!resolve(d.at, lm, at, r.landmarksUsed, r.missingReason)) return r;
-    bool needsTo = d.kind == Kind::Distance || d.kind == Kind::Breadth || d.kind == Kind::MinGirth || d.kind == Kind::MaxGirth;
+    bool needsTo =
+        d.kind == Kind::Distance || d.kind == Kind::Breadth || d.kind == Kind::MinGirth || d.kind == Kind::MaxGirth;
     if (needsTo && !resolve(d.to, lm, to, r.landmarksUsed, r.missingReason)) return r;
     Point normal = frame.up;
     if (d.normal == "line") {
         Point a{}, b{};
-        if (!resolve({d.line[0]}, lm, a, r.landmarksUsed, r.missingReason) || !resolve({d.line[1]}, lm, b, r.landmarksUsed, r.missingReason))
+        if (!resolve({d.line[0]}, lm, a, r.landmarksUsed, r.missingReason) ||
+            !resolve({d.line[1]}, lm, b, r.landmarksUsed, r.missingReason))
             return r;
         normal = unit(sub(b, a));
     }
     switch (d.kind) {
-    case Kind::Height: r.value = heightAboveFloor(at), r.geometry = {at, {at[0], at[1], 0}}; return r;
-    case Kind::Distance: r.value = distanceBetween(at, to), r.geometry = {at, to}; return r;
-    case Kind::Breadth: r.value = projectedBreadth(at, to, axisOf(d.axis, frame)), r.geometry = {at, to}; return r;
-    default: break;
+    case Kind::Height:
+        r.value = heightAboveFloor(at), r.geometry = {at, {at[0], at[1], 0}};
+        return r;
+    case Kind::Distance:
+        r.value = distanceBetween(at, to), r.geometry = {at, to};
+        return r;
+    case Kind::Breadth:
+        r.value = projectedBreadth(at, to, axisOf(d.axis, frame)), r.geometry = {at, to};
+        return r;
+    default:
+        break;
     }
     std::optional<Section> best;
     int steps = d.kind == Kind::MinGirth || d.kind == Kind::MaxGirth ? std::max(2, d.searchSteps) : 1;
@@ -363,7 +391,8 @@ const std::vector<Definition>& table1Definitions() {
     const std::vector<int> head{1}, trunk{2}, arm{4}, leg{6}, hips{2, 5, 6};
     auto girth = [](std::string id, std::string t1, PointSpec at, std::vector<int> parts, double err) {
         Definition d;
-        d.id = std::move(id), d.table1 = std::move(t1), d.kind = Kind::Girth, d.group = "circumference", d.at = std::move(at);
+        d.id = std::move(id), d.table1 = std::move(t1), d.kind = Kind::Girth, d.group = "circumference",
+        d.at = std::move(at);
         d.normal = "floor", d.parts = std::move(parts), d.allowableError = err;
         return d;
     };
@@ -377,13 +406,16 @@ const std::vector<Definition>& table1Definitions() {
     };
     auto length = [](std::string id, std::string t1, Kind k, PointSpec a, PointSpec b) {
         Definition d;
-        d.id = std::move(id), d.table1 = std::move(t1), d.kind = k, d.group = "length", d.at = std::move(a), d.to = std::move(b);
+        d.id = std::move(id), d.table1 = std::move(t1), d.kind = k, d.group = "length", d.at = std::move(a),
+        d.to = std::move(b);
         d.allowableError = k == Kind::Height ? 0.004 : 0.005;
         return d;
     };
-    auto width = [](std::string id, std::string t1, Kind k, PointSpec a, PointSpec b, std::string axis, std::vector<int> parts, double err) {
+    auto width = [](std::string id, std::string t1, Kind k, PointSpec a, PointSpec b, std::string axis,
+                    std::vector<int> parts, double err) {
         Definition d;
-        d.id = std::move(id), d.table1 = std::move(t1), d.kind = k, d.group = "width", d.at = std::move(a), d.to = std::move(b);
+        d.id = std::move(id), d.table1 = std::move(t1), d.kind = k, d.group = "width", d.at = std::move(a),
+        d.to = std::move(b);
         d.axis = std::move(axis), d.normal = "floor";
         d.parts = std::move(parts), d.allowableError = err;
         return d;
@@ -401,36 +433,51 @@ const std::vector<Definition>& table1Definitions() {
         };
         v.push_back(girth("head_girth", "Head", {"glabella"}, head, 0.004));
         v.push_back(girth("neck_girth", "Neck", {"cervicale", "vertex", 0.12}, head, 0.004));
-        v.push_back(along(girth("arm_girth_relaxed", "Arm (relaxed)", {"acromion_r", "elbow_r", 0.5}, arm, 0.004), "acromion_r", "elbow_r"));
-        v.push_back(along(search(girth("forearm_girth", "Forearm", {"elbow_r", "wrist_r", 0.1}, arm, 0.004), Kind::MaxGirth,
-                                 {"elbow_r", "wrist_r", 0.5}, 9), "elbow_r", "wrist_r"));
+        v.push_back(along(girth("arm_girth_relaxed", "Arm (relaxed)", {"acromion_r", "elbow_r", 0.5}, arm, 0.004),
+                          "acromion_r", "elbow_r"));
+        v.push_back(along(search(girth("forearm_girth", "Forearm", {"elbow_r", "wrist_r", 0.1}, arm, 0.004),
+                                 Kind::MaxGirth, {"elbow_r", "wrist_r", 0.5}, 9),
+                          "elbow_r", "wrist_r"));
         v.push_back(along(girth("wrist_girth", "Wrist", {"wrist_r"}, arm, 0.004), "elbow_r", "wrist_r"));
         v.push_back(wholeTrunk(girth("chest_girth", "Chest", chest, trunk, 0.009)));
         v.push_back(wholeTrunk(girth("waist_girth", "Waist", {"navel"}, trunk, 0.009)));
-        Definition hip = search(girth("hip_girth", "Gluteal (hip)", {"crotch", "navel", 0.0}, hips, 0.009), Kind::MaxGirth, {"crotch", "navel", 0.6}, 13);
+        Definition hip = search(girth("hip_girth", "Gluteal (hip)", {"crotch", "navel", 0.0}, hips, 0.009),
+                                Kind::MaxGirth, {"crotch", "navel", 0.6}, 13);
         hip.allClusters = true;
         v.push_back(hip);
         v.push_back(girth("mid_thigh_girth", "Mid-thigh", {"trochanterion_r", "knee_r", 0.5}, leg, 0.004));
-        v.push_back(search(girth("calf_girth", "Calf", {"knee_r", "ankle_r", 0.2}, leg, 0.004), Kind::MaxGirth, {"knee_r", "ankle_r", 0.6}, 13));
-        v.push_back(search(girth("ankle_girth", "Ankle", {"ankle_r", "knee_r", 0.05}, leg, 0.004), Kind::MinGirth, {"ankle_r", "knee_r", 0.35}, 11));
+        v.push_back(search(girth("calf_girth", "Calf", {"knee_r", "ankle_r", 0.2}, leg, 0.004), Kind::MaxGirth,
+                           {"knee_r", "ankle_r", 0.6}, 13));
+        v.push_back(search(girth("ankle_girth", "Ankle", {"ankle_r", "knee_r", 0.05}, leg, 0.004), Kind::MinGirth,
+                           {"ankle_r", "knee_r", 0.35}, 11));
         v.push_back(length("acromion_radiale_length", "Shoulder-Elbow", Kind::Distance, {"acromion_r"}, {"elbow_r"}));
         v.push_back(length("radiale_stylion_length", "Radiale-stylion", Kind::Distance, {"elbow_r"}, {"wrist_r"}));
-        v.push_back(length("midstylion_dactylion_length", "Midstylion-dactylion", Kind::Distance, {"wrist_r"}, {"dactylion_r"}));
+        v.push_back(length("midstylion_dactylion_length", "Midstylion-dactylion", Kind::Distance, {"wrist_r"},
+                           {"dactylion_r"}));
         v.push_back(length("iliospinale_height", "Iliospinale to floor", Kind::Height, {"iliospinale_r"}, {}));
         v.push_back(length("trochanterion_height", "Trochanterion", Kind::Height, {"trochanterion_r"}, {}));
-        v.push_back(length("trochanterion_tibiale_length", "Trochanterion-tibiale laterale", Kind::Distance, {"trochanterion_r"}, {"knee_r"}));
+        v.push_back(length("trochanterion_tibiale_length", "Trochanterion-tibiale laterale", Kind::Distance,
+                           {"trochanterion_r"}, {"knee_r"}));
         v.push_back(length("tibiale_height", "Tibiale laterale", Kind::Height, {"knee_r"}, {}));
-        v.push_back(length("tibiale_sphyrion_length", "Tibiale-sphyrion tibiale", Kind::Distance, {"knee_r"}, {"ankle_r"}));
+        v.push_back(
+            length("tibiale_sphyrion_length", "Tibiale-sphyrion tibiale", Kind::Distance, {"knee_r"}, {"ankle_r"}));
         v.push_back(length("foot_length", "Foot", Kind::Distance, {"pternion_r"}, {"akropodion_r"}));
-        v.push_back(width("biacromial_breadth", "Bi-acromial", Kind::Breadth, {"acromion_l"}, {"acromion_r"}, "transverse", {}, 0.004));
-        v.push_back(width("biiliocristal_breadth", "Bi-iliocrestal", Kind::Breadth, {"iliocristale_l"}, {"iliocristale_r"}, "transverse", {}, 0.004));
-        v.push_back(wholeTrunk(width("chest_breadth", "Chest (transverse)", Kind::SectionBreadth, chest, {}, "transverse", trunk, 0.004)));
-        v.push_back(wholeTrunk(width("chest_depth", "Chest (A-P)", Kind::SectionBreadth, chest, {}, "ap", trunk, 0.005)));
-        Definition humerus = width("humerus_breadth", "Bi-epicondylar (humerus)", Kind::SectionBreadth, {"elbow_r"}, {}, "transverse", arm, 0.004);
+        v.push_back(width("biacromial_breadth", "Bi-acromial", Kind::Breadth, {"acromion_l"}, {"acromion_r"},
+                          "transverse", {}, 0.004));
+        v.push_back(width("biiliocristal_breadth", "Bi-iliocrestal", Kind::Breadth, {"iliocristale_l"},
+                          {"iliocristale_r"}, "transverse", {}, 0.004));
+        v.push_back(wholeTrunk(
+            width("chest_breadth", "Chest (transverse)", Kind::SectionBreadth, chest, {}, "transverse", trunk, 0.004)));
+        v.push_back(
+            wholeTrunk(width("chest_depth", "Chest (A-P)", Kind::SectionBreadth, chest, {}, "ap", trunk, 0.005)));
+        Definition humerus = width("humerus_breadth", "Bi-epicondylar (humerus)", Kind::SectionBreadth, {"elbow_r"}, {},
+                                   "transverse", arm, 0.004);
         v.push_back(along(humerus, "acromion_r", "elbow_r"));
-        v.push_back(along(width("wrist_breadth", "Wrist", Kind::SectionBreadth, {"wrist_r"}, {}, "ap", arm, 0.004), "elbow_r", "wrist_r"));
+        v.push_back(along(width("wrist_breadth", "Wrist", Kind::SectionBreadth, {"wrist_r"}, {}, "ap", arm, 0.004),
+                          "elbow_r", "wrist_r"));
         v.push_back(width("knee_breadth", "Knee", Kind::SectionBreadth, {"knee_r"}, {}, "transverse", leg, 0.004));
-        v.push_back(width("bimalleolar_breadth", "Bi-malleolar", Kind::SectionBreadth, {"ankle_r"}, {}, "transverse", leg, 0.004));
+        v.push_back(width("bimalleolar_breadth", "Bi-malleolar", Kind::SectionBreadth, {"ankle_r"}, {}, "transverse",
+                          leg, 0.004));
         return v;
     }();
     return list;
@@ -450,7 +497,8 @@ const std::vector<Definition>& surfaceLengthDefinitions() {
         // ISO 8559-1 bust point to bust point, along the skin (a tape laid on the chest).
         path("bust_point_to_bust_point_surface", "Bust point to bust point (surface)", "nipple_r", {}, "nipple_l"),
         // Across the back over the cervicale, acromion to acromion (the back shoulder line).
-        path("shoulder_back_surface", "Acromion-cervicale-acromion across the back (surface)", "acromion_r", {{"cervicale"}}, "acromion_l"),
+        path("shoulder_back_surface", "Acromion-cervicale-acromion across the back (surface)", "acromion_r",
+             {{"cervicale"}}, "acromion_l"),
         // The front rise: navel down the belly to the crotch, which lies in a scanner hole on raw scans.
         path("front_rise_surface", "Navel to crotch over the front (surface)", "navel", {}, "crotch"),
     };

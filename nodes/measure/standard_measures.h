@@ -21,11 +21,11 @@ using Point = std::array<double, 3>;
 
 /// \brief The height of p above the floor.
 /// \param p a point, metres
-double heightAboveFloor(const Point& p);                 ///< m: z, the floor being z = 0
+double heightAboveFloor(const Point& p); ///< m: z, the floor being z = 0
 /// \brief The straight distance between a and b.
 /// \param a a point, metres
 /// \param b a point, metres
-double distanceBetween(const Point& a, const Point& b);  ///< m
+double distanceBetween(const Point& a, const Point& b); ///< m
 /// \brief m: |(b - a) . axis| with axis normalised (a caliper's jaws held along `axis`).
 /// \param a    the first jaw's point, metres
 /// \param b    the second jaw's point, metres
@@ -44,12 +44,12 @@ struct SectionPlane {
 Point tiltedNormal(const Point& hinge, double degrees);
 
 struct Section {
-    std::vector<Point> loop;  ///< the chosen cluster's points (m), in the plane
-    std::vector<Point> hull;  ///< its convex hull, closed polygon order (m)
-    double girth = 0;         ///< m: hull perimeter, what a tape reads
-    double largestGap = 0;    ///< m: longest hull edge with no section point near it (a bridged hole)
-    double filledLength = 0;  ///< m: length of the section loop over hole filling (`measured` < 0.5)
-    double refitShift = 0;    ///< m: HoleModel::Ellipse: the largest move of a filled point onto the ellipse
+    std::vector<Point> loop; ///< the chosen cluster's points (m), in the plane
+    std::vector<Point> hull; ///< its convex hull, closed polygon order (m)
+    double girth = 0;        ///< m: hull perimeter, what a tape reads
+    double largestGap = 0;   ///< m: longest hull edge with no section point near it (a bridged hole)
+    double filledLength = 0; ///< m: length of the section loop over hole filling (`measured` < 0.5)
+    double refitShift = 0;   ///< m: HoleModel::Ellipse: the largest move of a filled point onto the ellipse
 };
 
 /// How a single-part section crosses a hole the remesh filled. A scanner does not see the skin of
@@ -97,8 +97,16 @@ double sectionExtent(const Section& section, const Point& axis);
 
 // ---- the Table 1 list ----------------------------------------------------------------------
 
-enum class Kind { Height, Distance, Breadth, Girth, MinGirth, MaxGirth, SectionBreadth,
-                  SurfaceLength }; ///< SurfaceLength: geodesic path over the skin at -> via... -> to
+enum class Kind {
+    Height,
+    Distance,
+    Breadth,
+    Girth,
+    MinGirth,
+    MaxGirth,
+    SectionBreadth,
+    SurfaceLength
+}; ///< SurfaceLength: geodesic path over the skin at -> via... -> to
 
 /// A point from landmarks: `a`, or a + t (b - a) when `b` is set (midpoints, levels between).
 struct PointSpec {
@@ -106,25 +114,26 @@ struct PointSpec {
     /// \param first    a landmark name
     /// \param second   a second landmark name; empty: the point is `first` itself
     /// \param fraction t, 0 at `first`, 1 at `second`
-    PointSpec(std::string first = {}, std::string second = {}, double fraction = 0) : a(std::move(first)), b(std::move(second)), t(fraction) {}
+    PointSpec(std::string first = {}, std::string second = {}, double fraction = 0)
+        : a(std::move(first)), b(std::move(second)), t(fraction) {}
     std::string a, b;
     double t = 0;
 };
 
 struct Definition {
-    std::string id;            ///< e.g. "arm_girth_relaxed"
-    std::string table1;        ///< the thesis's Table 1 name
+    std::string id;     ///< e.g. "arm_girth_relaxed"
+    std::string table1; ///< the thesis's Table 1 name
     Kind kind = Kind::Distance;
-    std::string group;         ///< "circumference", "length", "width"
-    PointSpec at, to;          ///< at: the point (or first end), to: the second end
-    std::string axis;          ///< Breadth/SectionBreadth: "transverse", "ap", "up"
-    std::string normal;        ///< sections: "floor", or "line": perpendicular to the skeletal line `line`
+    std::string group;               ///< "circumference", "length", "width"
+    PointSpec at, to;                ///< at: the point (or first end), to: the second end
+    std::string axis;                ///< Breadth/SectionBreadth: "transverse", "ap", "up"
+    std::string normal;              ///< sections: "floor", or "line": perpendicular to the skeletal line `line`
     std::array<std::string, 2> line; ///< two landmarks along a limb (acromion -> elbow ...)
-    std::vector<int> parts;    ///< io::Mesh::labels values (hw::BodyPart) the section may use
-    bool allClusters = false;  ///< hip: the tape spans both buttocks
-    int searchSteps = 0;       ///< Min/MaxGirth: planes along at -> to
-    std::vector<PointSpec> via; ///< SurfaceLength: landmarks the path passes between at and to
-    double allowableError = 0.004; ///< m: ISO 20685-1 maximum allowable error for its class
+    std::vector<int> parts;          ///< io::Mesh::labels values (hw::BodyPart) the section may use
+    bool allClusters = false;        ///< hip: the tape spans both buttocks
+    int searchSteps = 0;             ///< Min/MaxGirth: planes along at -> to
+    std::vector<PointSpec> via;      ///< SurfaceLength: landmarks the path passes between at and to
+    double allowableError = 0.004;   ///< m: ISO 20685-1 maximum allowable error for its class
 };
 
 /// \brief The thesis's 28 Table 1 measurements on the right side, with landmarks of the built-in
@@ -138,15 +147,15 @@ const std::vector<Definition>& surfaceLengthDefinitions();
 
 struct Result {
     std::string id;
-    double value = 0;              ///< m; NaN when missing
-    std::string missingReason;     ///< "" when measured
+    double value = 0;          ///< m; NaN when missing
+    std::string missingReason; ///< "" when measured
     std::vector<std::string> landmarksUsed;
-    std::vector<Point> geometry;   ///< the hull, or the two ends, for display
-    double bridgedGap = 0;         ///< m: a girth's longest unsupported hull edge (QC)
+    std::vector<Point> geometry; ///< the hull, or the two ends, for display
+    double bridgedGap = 0;       ///< m: a girth's longest unsupported hull edge (QC)
     /// m: the section loop's or surface path's length over hole filling (remesh's `measured`
     /// scalar < 0.5) plus a path's straight jumps across holes; > 0 sets the QC flag "bridged".
     double bridgedLength = 0;
-    double refitShift = 0;         ///< m: HoleModel::Ellipse: the largest move of a filled point (Section::refitShift)
+    double refitShift = 0; ///< m: HoleModel::Ellipse: the largest move of a filled point (Section::refitShift)
 };
 
 /// Body frame: transverse (subject's left), antero-posterior (front), up.
@@ -169,7 +178,7 @@ BodyFrame bodyFrame(const std::map<std::string, Point>& landmarks);
 /// \param geodesic   how SurfaceLength paths are found
 /// \param holes      how single-part sections cross hole filling
 /// \return the value (m) or NaN with the reason
-Result measure(const Definition& definition, const io::Mesh& mesh, const std::map<std::string, Point>& landmarks, const BodyFrame& frame,
-               const GeodesicOptions& geodesic = {}, HoleModel holes = HoleModel::Ellipse);
+Result measure(const Definition& definition, const io::Mesh& mesh, const std::map<std::string, Point>& landmarks,
+               const BodyFrame& frame, const GeodesicOptions& geodesic = {}, HoleModel holes = HoleModel::Ellipse);
 
 } // namespace soma::measure

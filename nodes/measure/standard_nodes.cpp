@@ -15,7 +15,6 @@
 namespace soma::nodes {
 namespace {
 
-
 /// The definition named `id` in Table 1 or the surface lengths (static lists), or nullptr.
 const measure::Definition* findDefinition(const std::string& id) {
     for (const auto* list : {&measure::table1Definitions(), &measure::surfaceLengthDefinitions()})
@@ -38,7 +37,8 @@ std::vector<const measure::Definition*> selected(const std::string& ids) {
             for (const auto* list : {&measure::table1Definitions(), &measure::surfaceLengthDefinitions()})
                 for (const measure::Definition& d : *list) names.push_back(d.id);
             std::string near = graph::nearestName(id, names);
-            throw graph::NodeError("unknown measurement '" + id + "'" + (near.empty() ? "" : " (did you mean '" + near + "'?)"));
+            throw graph::NodeError("unknown measurement '" + id + "'" +
+                                   (near.empty() ? "" : " (did you mean '" + near + "'?)"));
         }
         out.push_back(findDefinition(id));
     }
@@ -52,9 +52,12 @@ std::string shapeOf(const measure::Definition& d) {
     switch (d.kind) {
     case measure::Kind::Height:
     case measure::Kind::Distance:
-    case measure::Kind::Breadth: return "ends";
-    case measure::Kind::SurfaceLength: return "path";
-    default: return "hull";
+    case measure::Kind::Breadth:
+        return "ends";
+    case measure::Kind::SurfaceLength:
+        return "path";
+    default:
+        return "hull";
     }
 }
 
@@ -65,17 +68,20 @@ std::string joined(const std::vector<std::string>& v) {
 }
 
 void declareStandard(NodeBuilder& b) {
-    b.doc("The thesis's Table 1 anthropometric measurements (girths as a tape, heights, lengths, breadths) from named landmarks on a body-part-labelled mesh.")
+    b.doc("The thesis's Table 1 anthropometric measurements (girths as a tape, heights, lengths, breadths) from named "
+          "landmarks on a body-part-labelled mesh.")
         .version(5) // 5: implausible values flagged in qc and the row's `implausible` column (docs/CHANGES.md)
         .compute([](ComputeContext& ctx) {
             const io::Mesh& mesh = ctx.input<MeshValue>("mesh")->mesh();
             std::map<std::string, measure::Point> lm;
             for (const NamedPoint& p : ctx.input<LandmarksValue>("landmarks")->points()) lm[p.name] = p.position;
-            if (mesh.labels.size() != mesh.vertexCount()) ctx.warn("mesh has no body-part labels: sections may include other parts");
+            if (mesh.labels.size() != mesh.vertexCount())
+                ctx.warn("mesh has no body-part labels: sections may include other parts");
             measure::BodyFrame frame = measure::bodyFrame(lm);
             measure::GeodesicOptions geodesic;
             geodesic.method = measure::geodesicMethodFromName(ctx.params().text("geodesic"));
-            measure::HoleModel holes = ctx.params().text("hole_model") == "ellipse" ? measure::HoleModel::Ellipse : measure::HoleModel::Fill;
+            measure::HoleModel holes =
+                ctx.params().text("hole_model") == "ellipse" ? measure::HoleModel::Ellipse : measure::HoleModel::Fill;
             Table row, details;
             row.addText("subject", {ctx.params().text("subject")});
             std::vector<std::string> ids, names, groups, used, status, qc;
@@ -88,17 +94,24 @@ void declareStandard(NodeBuilder& b) {
                 ctx.progress(double(ids.size()) / wanted.size(), d->id);
                 measure::Result r = measure::measure(*d, mesh, lm, frame, geodesic, holes);
                 row.addNumbers(d->id, "mm", {r.value * 1e3});
-                ids.push_back(d->id), names.push_back(d->table1), groups.push_back(d->group), used.push_back(joined(r.landmarksUsed));
+                ids.push_back(d->id), names.push_back(d->table1), groups.push_back(d->group),
+                    used.push_back(joined(r.landmarksUsed));
                 status.push_back(r.missingReason.empty() ? "measured" : "missing: " + r.missingReason);
-                values.push_back(r.value * 1e3), gaps.push_back(r.bridgedGap * 1e3), allowed.push_back(d->allowableError * 1e3);
+                values.push_back(r.value * 1e3), gaps.push_back(r.bridgedGap * 1e3),
+                    allowed.push_back(d->allowableError * 1e3);
                 bridged.push_back(r.bridgedLength * 1e3), qc.push_back(qcFlag(r)), refit.push_back(r.refitShift * 1e3);
                 geometry[d->id] = {{"value_mm", std::isnan(r.value) ? nlohmann::json() : nlohmann::json(r.value * 1e3)},
-                                   {"landmarks", r.landmarksUsed}, {"points_m", r.geometry}, {"status", status.back()},
-                                   {"shape", shapeOf(*d)}, {"longest_span_mm", r.bridgedGap * 1e3},
-                                   {"bridged_length_mm", r.bridgedLength * 1e3}, {"qc", qc.back()},
+                                   {"landmarks", r.landmarksUsed},
+                                   {"points_m", r.geometry},
+                                   {"status", status.back()},
+                                   {"shape", shapeOf(*d)},
+                                   {"longest_span_mm", r.bridgedGap * 1e3},
+                                   {"bridged_length_mm", r.bridgedLength * 1e3},
+                                   {"qc", qc.back()},
                                    {"refit_shift_mm", r.refitShift * 1e3}};
                 measured[d->id] = r.value;
-                if (d->kind == measure::Kind::Girth || d->kind == measure::Kind::MinGirth || d->kind == measure::Kind::MaxGirth)
+                if (d->kind == measure::Kind::Girth || d->kind == measure::Kind::MinGirth ||
+                    d->kind == measure::Kind::MaxGirth)
                     hulls[d->id] = r.geometry; // a section breadth's hull is no tape's
             }
             // The floor is at z = 0 (the input's frame): the highest point is the stature.
@@ -109,39 +122,60 @@ void declareStandard(NodeBuilder& b) {
                 const std::size_t i = std::size_t(std::find(ids.begin(), ids.end(), bad.measure) - ids.begin());
                 qc[i] = (qc[i].rfind("implausible: ", 0) == 0 ? qc[i] + "; " : "implausible: ") + bad.reason;
                 geometry[bad.measure]["qc"] = qc[i];
-                if (std::find(implausible.begin(), implausible.end(), bad.measure) == implausible.end()) implausible.push_back(bad.measure);
+                if (std::find(implausible.begin(), implausible.end(), bad.measure) == implausible.end())
+                    implausible.push_back(bad.measure);
             }
             row.addText("implausible", {joined(implausible)});
-            details.addText("id", ids).addText("table1", names).addText("group", groups).addNumbers("value", "mm", values)
-                .addText("landmarks", used).addText("status", status).addNumbers("longest_span", "mm", gaps)
-                .addNumbers("allowable_error", "mm", allowed).addNumbers("bridged_length", "mm", bridged).addText("qc", qc)
+            details.addText("id", ids)
+                .addText("table1", names)
+                .addText("group", groups)
+                .addNumbers("value", "mm", values)
+                .addText("landmarks", used)
+                .addText("status", status)
+                .addNumbers("longest_span", "mm", gaps)
+                .addNumbers("allowable_error", "mm", allowed)
+                .addNumbers("bridged_length", "mm", bridged)
+                .addText("qc", qc)
                 .addNumbers("refit_shift", "mm", refit);
             ctx.setOutput("table", std::make_shared<TableValue>(std::move(row)));
             ctx.setOutput("details", std::make_shared<TableValue>(std::move(details)));
             ctx.setOutput("geometry", std::make_shared<DocumentValue>("txt", geometry.dump(1)));
         });
-    b.input("mesh", "Mesh").doc("watertight or scan mesh, m, z up, floor z = 0, per-vertex body-part labels (1 head .. 6 right leg)");
+    b.input("mesh", "Mesh")
+        .doc("watertight or scan mesh, m, z up, floor z = 0, per-vertex body-part labels (1 head .. 6 right leg)");
     b.input("landmarks", "Landmarks").doc("named landmarks (truth, landmarks.label or landmarks.file)");
     std::vector<std::string> measured = {"subject"};
     for (const measure::Definition& d : measure::table1Definitions()) measured.push_back(d.id);
     measured.push_back("implausible");
-    b.output("table", "Table").doc("one row: subject, then one column per measurement in mm (empty when missing), then `implausible`: the ids "
-                                  "whose value no adult has or that contradicts the body's other values (details' qc says why)").summary(measured);
-    b.output("details", "Table").doc("one row per measurement: id, Table 1 name, value, landmarks used, status or reason, longest hull span, ISO 20685-1 allowable error, "
-                                    "bridged length (section or path over hole filling or across holes), QC flag (ok, bridged, or implausible: the reasons, "
-                                    "nodes/measure/plausibility.h) and refit shift (hole_model ellipse: "
-                                    "the largest move of a filled section point onto the fitted ellipse)");
-    b.output("geometry", "Document").doc("JSON text (a .txt Document: the type has no json format): per measurement the section hull, the surface path or the end points (m), "
-                                        "with its QC flag and bridged length, for display");
+    b.output("table", "Table")
+        .doc(
+            "one row: subject, then one column per measurement in mm (empty when missing), then `implausible`: the ids "
+            "whose value no adult has or that contradicts the body's other values (details' qc says why)")
+        .summary(measured);
+    b.output("details", "Table")
+        .doc("one row per measurement: id, Table 1 name, value, landmarks used, status or reason, longest hull span, "
+             "ISO 20685-1 allowable error, "
+             "bridged length (section or path over hole filling or across holes), QC flag (ok, bridged, or "
+             "implausible: the reasons, "
+             "nodes/measure/plausibility.h) and refit shift (hole_model ellipse: "
+             "the largest move of a filled section point onto the fitted ellipse)");
+    b.output("geometry", "Document")
+        .doc("JSON text (a .txt Document: the type has no json format): per measurement the section hull, the surface "
+             "path or the end points (m), "
+             "with its QC flag and bridged length, for display");
     b.text("subject", "subject").doc("the row's subject id");
-    b.text("measurements", "").doc("comma-separated ids of Table 1 or surface lengths (arm_length_surface, bust_point_to_bust_point_surface, "
-                                   "shoulder_back_surface, front_rise_surface); empty: the 28 of Table 1");
+    b.text("measurements", "")
+        .doc("comma-separated ids of Table 1 or surface lengths (arm_length_surface, bust_point_to_bust_point_surface, "
+             "shoulder_back_surface, front_rise_surface); empty: the 28 of Table 1");
     b.choice("geodesic", "distance_map", {"distance_map", "heat", "exact"})
-        .doc("surface lengths: distance_map (thesis: Dijkstra over 5 points per edge, jumps across holes; any mesh, ~0.2% long), "
+        .doc("surface lengths: distance_map (thesis: Dijkstra over 5 points per edge, jumps across holes; any mesh, "
+             "~0.2% long), "
              "heat (CGAL heat method, closed meshes, ~1-2% short), exact (CGAL shortest paths, minutes on a body)");
     b.choice("hole_model", "ellipse", {"ellipse", "fill"})
-        .doc("limb, head and neck sections over hole filling (`measured` < 0.5): ellipse (filled points moved onto the ellipse fitted to the "
-             "section's measured skin, when it fits) or fill (the remesh's fill as it is; flatter than a limb where the scanner did not see)");
+        .doc("limb, head and neck sections over hole filling (`measured` < 0.5): ellipse (filled points moved onto the "
+             "ellipse fitted to the "
+             "section's measured skin, when it fits) or fill (the remesh's fill as it is; flatter than a limb where "
+             "the scanner did not see)");
 }
 
 } // namespace

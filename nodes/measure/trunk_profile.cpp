@@ -73,7 +73,8 @@ TrunkProfile trunkProfile(const io::Mesh& mesh, const segment::TrunkFrame& frame
     segment::MeshSlicer slicer(mesh, frame.axis, frame.left, frame.anterior);
     const double base = frame.origin.dot(frame.axis);
     const Vec2 axisPoint = slicer.project(frame.origin);
-    int n = int(std::ceil((frame.shoulder - frame.crotch) / step - 0.5)); // slices whose centre lies below the shoulders
+    int n =
+        int(std::ceil((frame.shoulder - frame.crotch) / step - 0.5)); // slices whose centre lies below the shoulders
     std::vector<TrunkSlice> slices(std::size_t(std::max(n, 0)));
     std::vector<char> valid(slices.size(), 0);
     tbb::parallel_for(0, n, [&](int k) {
@@ -117,7 +118,9 @@ TrunkDescriptors trunkDescriptors(const TrunkProfile& profile, double trunkHeigh
     const auto& sl = profile.slices;
     if (sl.size() < 5) return d;
     std::vector<double> s, ap, md, circ, area;
-    for (const auto& x : sl) s.push_back(x.s), ap.push_back(x.ap), md.push_back(x.mean()), circ.push_back(x.circumference), area.push_back(x.area);
+    for (const auto& x : sl)
+        s.push_back(x.s), ap.push_back(x.ap), md.push_back(x.mean()), circ.push_back(x.circumference),
+            area.push_back(x.area);
     // Girth range: crotch to axilla; above it the section is the shoulder girdle, not a girth.
     std::size_t end = 0;
     while (end < sl.size() && s[end] <= profile.axilla) ++end;
@@ -145,14 +148,16 @@ TrunkDescriptors trunkDescriptors(const TrunkProfile& profile, double trunkHeigh
     while (half < end && s[half] <= profile.axilla / 2) ++half;
     half = std::clamp<std::size_t>(half, 1, end - 1);
     std::size_t iHip = argMax(tape, half);
-    std::size_t iChest = half + std::size_t(std::max_element(circ.begin() + long(half), circ.begin() + long(end)) - circ.begin() - long(half));
+    std::size_t iChest = half + std::size_t(std::max_element(circ.begin() + long(half), circ.begin() + long(end)) -
+                                            circ.begin() - long(half));
     // Above the hips the waist and the min/max ratios also skip the fork, the slices whose loop
     // the legs still share (the hip tape wider than the trunk's own): there the trunk's section
     // closes in on the crotch as the groin line, not the body, decides. At most up to the chest,
     // should the legs' labels run that high.
     std::size_t iLow = iHip;
     while (iLow < iChest && tape[iLow] > circ[iLow] + 1e-6) ++iLow;
-    std::size_t iWaist = std::size_t(std::min_element(circ.begin() + long(iLow), circ.begin() + long(iChest) + 1) - circ.begin());
+    std::size_t iWaist =
+        std::size_t(std::min_element(circ.begin() + long(iLow), circ.begin() + long(iChest) + 1) - circ.begin());
     // Where the tape still widens below the crotch the level is the lowest slice's: a vertex
     // extrapolated below it would lie where nothing was measured.
     peakCurvature(sg, head(tape), iHip, window, &d.hipLevel);
@@ -189,21 +194,36 @@ std::string profilePlotSvg(const TrunkProfile& profile, const std::string& title
     const double W = 760, H = 440, left = 70, right = 170, top = 40, bottom = 50;
     const auto& sl = profile.slices;
     double sMax = sl.empty() ? 1 : sl.back().s * 1000, yMax = 1;
-    for (const auto& x : sl) yMax = std::max({yMax, x.ap * 1000, x.lateral * 1000, x.circumference * 1000 / kPi, x.eccentricity() * 100});
+    for (const auto& x : sl)
+        yMax = std::max({yMax, x.ap * 1000, x.lateral * 1000, x.circumference * 1000 / kPi, x.eccentricity() * 100});
     yMax = std::ceil(yMax / 50) * 50, sMax = std::ceil(sMax / 50) * 50;
     auto px = [&](double s) { return left + (W - left - right) * s / sMax; };
     auto py = [&](double y) { return H - bottom - (H - top - bottom) * y / yMax; };
     std::ostringstream svg;
-    svg << fmt::format("<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{}\" height=\"{}\" font-family=\"sans-serif\" font-size=\"12\">\n", W, H);
-    svg << fmt::format("<rect width=\"{}\" height=\"{}\" fill=\"white\"/>\n<text x=\"{}\" y=\"22\" font-size=\"15\">{}</text>\n", W, H, left, title);
+    svg << fmt::format("<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{}\" height=\"{}\" "
+                       "font-family=\"sans-serif\" font-size=\"12\">\n",
+                       W, H);
+    svg << fmt::format(
+        "<rect width=\"{}\" height=\"{}\" fill=\"white\"/>\n<text x=\"{}\" y=\"22\" font-size=\"15\">{}</text>\n", W, H,
+        left, title);
     for (double y = 0; y <= yMax; y += 50)
-        svg << fmt::format("<line x1=\"{:.1f}\" y1=\"{:.1f}\" x2=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"#ddd\"/><text x=\"{:.1f}\" y=\"{:.1f}\" text-anchor=\"end\">{:.0f}</text>\n",
+        svg << fmt::format("<line x1=\"{:.1f}\" y1=\"{:.1f}\" x2=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"#ddd\"/><text "
+                           "x=\"{:.1f}\" y=\"{:.1f}\" text-anchor=\"end\">{:.0f}</text>\n",
                            left, py(y), W - right, py(y), left - 6, py(y) + 4, y);
     for (double s = 0; s <= sMax; s += 100)
-        svg << fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" text-anchor=\"middle\">{:.0f}</text>\n", px(s), H - bottom + 18, s);
-    svg << fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" text-anchor=\"middle\">height along the trunk axis from the crotch (mm)</text>\n", (left + W - right) / 2, H - 12);
-    svg << fmt::format("<text transform=\"translate(18,{:.1f}) rotate(-90)\" text-anchor=\"middle\">mm</text>\n", (top + H - bottom) / 2);
-    struct Curve { const char* name; const char* colour; const char* dash; double (*value)(const TrunkSlice&); };
+        svg << fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" text-anchor=\"middle\">{:.0f}</text>\n", px(s),
+                           H - bottom + 18, s);
+    svg << fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" text-anchor=\"middle\">height along the trunk axis from the "
+                       "crotch (mm)</text>\n",
+                       (left + W - right) / 2, H - 12);
+    svg << fmt::format("<text transform=\"translate(18,{:.1f}) rotate(-90)\" text-anchor=\"middle\">mm</text>\n",
+                       (top + H - bottom) / 2);
+    struct Curve {
+        const char* name;
+        const char* colour;
+        const char* dash;
+        double (*value)(const TrunkSlice&);
+    };
     const Curve curves[] = {
         {"antero-posterior", "#d62728", "", [](const TrunkSlice& x) { return x.ap * 1000; }},
         {"latero-lateral", "#1f77b4", "", [](const TrunkSlice& x) { return x.lateral * 1000; }},
@@ -219,10 +239,13 @@ std::string profilePlotSvg(const TrunkProfile& profile, const std::string& title
         for (const auto& x : sl) svg << fmt::format("{:.1f},{:.1f} ", px(x.s * 1000), py(c.value(x)));
         svg << "\"/>\n";
         double ly = top + 20 + 20 * row++;
-        svg << fmt::format("<line x1=\"{:.1f}\" y1=\"{:.1f}\" x2=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"{}\" stroke-width=\"2\"/><text x=\"{:.1f}\" y=\"{:.1f}\">{}</text>\n",
+        svg << fmt::format("<line x1=\"{:.1f}\" y1=\"{:.1f}\" x2=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"{}\" "
+                           "stroke-width=\"2\"/><text x=\"{:.1f}\" y=\"{:.1f}\">{}</text>\n",
                            W - right + 12, ly, W - right + 36, ly, c.colour, W - right + 42, ly + 4, c.name);
     }
-    svg << fmt::format("<line x1=\"{0:.1f}\" y1=\"{1:.1f}\" x2=\"{0:.1f}\" y2=\"{2:.1f}\" stroke=\"#999\" stroke-dasharray=\"2,3\"/><text x=\"{0:.1f}\" y=\"{3:.1f}\" text-anchor=\"middle\" fill=\"#666\">axilla</text>\n",
+    svg << fmt::format("<line x1=\"{0:.1f}\" y1=\"{1:.1f}\" x2=\"{0:.1f}\" y2=\"{2:.1f}\" stroke=\"#999\" "
+                       "stroke-dasharray=\"2,3\"/><text x=\"{0:.1f}\" y=\"{3:.1f}\" text-anchor=\"middle\" "
+                       "fill=\"#666\">axilla</text>\n",
                        px(profile.axilla * 1000), py(0), py(yMax), top - 4);
     svg << "</svg>\n";
     return svg.str();

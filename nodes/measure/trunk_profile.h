@@ -16,22 +16,23 @@
 namespace soma::measure {
 
 struct TrunkSlice {
-    double s = 0;          ///< m along the axis from the crotch
-    double ap = 0;         ///< m: antero-posterior diameter (extent along the AP direction)
-    double lateral = 0;    ///< m: latero-lateral diameter
+    double s = 0;       ///< m along the axis from the crotch
+    double ap = 0;      ///< m: antero-posterior diameter (extent along the AP direction)
+    double lateral = 0; ///< m: latero-lateral diameter
     /// \brief The mean diameter, m.
     double mean() const { return (ap + lateral) / 2; }
     /// \brief The larger diameter over the smaller (infinite when one is 0, NaN when both are).
     double eccentricity() const { return std::max(ap, lateral) / std::min(ap, lateral); }
-    double circumference = 0; ///< m: perimeter of the convex hull (a tape)
-    double area = 0;          ///< m^2: area of the trunk's own section polygon
+    double circumference = 0;    ///< m: perimeter of the convex hull (a tape)
+    double area = 0;             ///< m^2: area of the trunk's own section polygon
     double hipCircumference = 0; ///< m: a tape around trunk and legs (arms excluded), where the hip girth is taken
-    double hipFill = 1;          ///< the section's area over the area inside that tape: low where the tape spans a gap between the legs
+    double hipFill =
+        1; ///< the section's area over the area inside that tape: low where the tape spans a gap between the legs
 };
 
 struct TrunkProfile {
-    double step = 0;   ///< m
-    double axilla = 0; ///< m along the axis: top of the girth range
+    double step = 0;                ///< m
+    double axilla = 0;              ///< m along the axis: top of the girth range
     std::vector<TrunkSlice> slices; ///< from the crotch up to the shoulders
 };
 
@@ -44,14 +45,15 @@ struct TrunkProfile {
 TrunkProfile trunkProfile(const io::Mesh& mesh, const segment::TrunkFrame& frame, double step);
 
 struct TrunkDescriptors {
-    double apMax = 0, mdMax = 0, areaMax = 0;   ///< m, m, m^2
-    double trunkHeight = 0, heightMdRatio = 0;  ///< m (crotch to shoulders along the axis), -
-    double trunkVolume = 0, abdomenVolume = 0;  ///< m^3: sum of slice areas x step; hips to max AP
-    double circMinMaxRatio = 0, areaMinMaxRatio = 0; ///< narrowest above the hips and the crotch's fork, over the widest to the axilla
+    double apMax = 0, mdMax = 0, areaMax = 0;  ///< m, m, m^2
+    double trunkHeight = 0, heightMdRatio = 0; ///< m (crotch to shoulders along the axis), -
+    double trunkVolume = 0, abdomenVolume = 0; ///< m^3: sum of slice areas x step; hips to max AP
+    double circMinMaxRatio = 0,
+           areaMinMaxRatio = 0; ///< narrowest above the hips and the crotch's fork, over the widest to the axilla
     double apCurvature = 0, mdCurvature = 0, circCurvature = 0; ///< 1/m, signed (negative at a peak)
-    double hipLevel = 0, waistLevel = 0, apMaxLevel = 0; ///< m along the axis
-    double hipGirth = 0, waistGirth = 0;        ///< m: hip = widest tape around trunk and legs in the lower half
-    double hipFill = 1;                         ///< TrunkSlice::hipFill where the hip girth is taken
+    double hipLevel = 0, waistLevel = 0, apMaxLevel = 0;        ///< m along the axis
+    double hipGirth = 0, waistGirth = 0; ///< m: hip = widest tape around trunk and legs in the lower half
+    double hipFill = 1;                  ///< TrunkSlice::hipFill where the hip girth is taken
 };
 
 /// \brief The thesis's Table 1 trunk descriptors of a profile; all zero (hipFill 1) for fewer than

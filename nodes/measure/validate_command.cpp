@@ -53,9 +53,10 @@ double bodyVoxel(const ValidateOptions& o) { return o.quick ? 0.008 : 0.004; }
 std::vector<graph::Override> overridesFor(const measure::CohortSubject& s, const ValidateOptions& o,
                                           const std::map<std::string, std::string>& declared) {
     std::vector<graph::Override> list;
-    for (const std::string& kv : {"subject=" + s.id, "preset=" + s.preset, "pose=" + s.pose, "seed=" + std::to_string(s.seed),
-                                  "resolution=" + std::to_string(resolution(o)), fmt::format("body_voxel={}", bodyVoxel(o)),
-                                  fmt::format("remesh_voxel={}", remeshVoxel(o))})
+    for (const std::string& kv :
+         {"subject=" + s.id, "preset=" + s.preset, "pose=" + s.pose, "seed=" + std::to_string(s.seed),
+          "resolution=" + std::to_string(resolution(o)), fmt::format("body_voxel={}", bodyVoxel(o)),
+          fmt::format("remesh_voxel={}", remeshVoxel(o))})
         if (declared.count(kv.substr(0, kv.find('=')))) list.push_back(graph::Override::parse(kv));
     for (const std::string& kv : o.sets) list.push_back(graph::Override::parse(kv));
     return list;
@@ -71,7 +72,8 @@ std::map<std::string, DetailRow> byId(const Table& details) {
     std::map<std::string, DetailRow> out;
     const auto& ids = details.text("id");
     for (std::size_t i = 0; i < ids.size(); ++i)
-        out[ids[i]] = {details.numbers("value")[i], details.text("status")[i], details.has("qc") ? details.text("qc")[i] : ""};
+        out[ids[i]] = {details.numbers("value")[i], details.text("status")[i],
+                       details.has("qc") ? details.text("qc")[i] : ""};
     return out;
 }
 
@@ -101,12 +103,16 @@ std::vector<measure::PairedMeasurement> pairsOf(const std::string& subject, cons
     if (r.ok && truth && scan) t = byId(*truth), s = byId(*scan);
     for (const measure::Definition& d : measure::table1Definitions()) {
         measure::PairedMeasurement p{subject, d.id, NAN, NAN, {}, {}, {}};
-        if (!r.ok) p.missingReason = "pipeline failed: " + r.error;
-        else if (!t.count(d.id) || !s.count(d.id)) p.missingReason = "not in the pipeline's details tables";
+        if (!r.ok)
+            p.missingReason = "pipeline failed: " + r.error;
+        else if (!t.count(d.id) || !s.count(d.id))
+            p.missingReason = "not in the pipeline's details tables";
         else {
             p.truthMm = t[d.id].value, p.scanMm = s[d.id].value, p.truthQc = t[d.id].qc, p.scanQc = s[d.id].qc;
-            if (t[d.id].status != "measured") p.missingReason = "truth: " + scanReason(t[d.id].status, nullptr);
-            else if (s[d.id].status != "measured") p.missingReason = "scan: " + scanReason(s[d.id].status, tableOf(r, "named.report"));
+            if (t[d.id].status != "measured")
+                p.missingReason = "truth: " + scanReason(t[d.id].status, nullptr);
+            else if (s[d.id].status != "measured")
+                p.missingReason = "scan: " + scanReason(s[d.id].status, tableOf(r, "named.report"));
         }
         pairs.push_back(std::move(p));
     }
@@ -114,7 +120,8 @@ std::vector<measure::PairedMeasurement> pairsOf(const std::string& subject, cons
 }
 
 /// One subject through the pipeline, with caches of its own so that subjects can run side by side.
-graph::RunResult runSubject(const measure::CohortSubject& s, const ValidateOptions& o, const graph::Registries& registries) {
+graph::RunResult runSubject(const measure::CohortSubject& s, const ValidateOptions& o,
+                            const graph::Registries& registries) {
     const std::map<std::string, std::string> declared = graph::loadPipeline(pipelineFile(o), registries.nodes).params;
     graph::Pipeline pipeline = graph::loadPipeline(pipelineFile(o), registries.nodes, overridesFor(s, o, declared));
     graph::DiskCache disk(cacheDir(o));
@@ -143,7 +150,8 @@ void writeText(const fs::path& file, const std::string& text) {
 }
 
 /// One SVG per measurement under out/ba/; returns id -> path relative to the report.
-std::map<std::string, std::string> writePlots(const measure::CohortAgreement& a, const fs::path& out, const fs::path& report) {
+std::map<std::string, std::string> writePlots(const measure::CohortAgreement& a, const fs::path& out,
+                                              const fs::path& report) {
     std::map<std::string, std::string> plots;
     for (const measure::MeasurementAgreement& m : a.measurements) {
         std::string svg = measure::blandAltmanPlot(m);
@@ -156,10 +164,11 @@ std::map<std::string, std::string> writePlots(const measure::CohortAgreement& a,
 }
 
 std::string settingsLine(const ValidateOptions& o) {
-    return fmt::format("Pipeline `{}`: scanner 8 heads at {} x {} pixels, source body voxel {} mm, remesh.poisson voxel {} mm, "
-                       "cohort seed {}.",
-                       pipelineFile(o).generic_string(), resolution(o), std::lround(0.54 * resolution(o)), bodyVoxel(o) * 1e3,
-                       remeshVoxel(o) * 1e3, o.seed);
+    return fmt::format(
+        "Pipeline `{}`: scanner 8 heads at {} x {} pixels, source body voxel {} mm, remesh.poisson voxel {} mm, "
+        "cohort seed {}.",
+        pipelineFile(o).generic_string(), resolution(o), std::lround(0.54 * resolution(o)), bodyVoxel(o) * 1e3,
+        remeshVoxel(o) * 1e3, o.seed);
 }
 
 std::string rerunCommand(const ValidateOptions& o) {
@@ -180,7 +189,8 @@ std::string rerunCommand(const ValidateOptions& o) {
 ValidateRun runValidation(const ValidateOptions& o, const graph::Registries& registries) {
     using Clock = std::chrono::steady_clock;
     ValidateRun result;
-    const std::vector<measure::CohortSubject>& cohort = result.description.subjects = measure::validationCohort(o.subjects, o.seed, o.poses);
+    const std::vector<measure::CohortSubject>& cohort = result.description.subjects =
+        measure::validationCohort(o.subjects, o.seed, o.poses);
     std::vector<std::vector<measure::PairedMeasurement>> perSubject(cohort.size());
     std::vector<double> seconds(cohort.size());
     std::vector<std::size_t> computed(cohort.size());
@@ -190,7 +200,9 @@ ValidateRun runValidation(const ValidateOptions& o, const graph::Registries& reg
     // Subjects side by side (--parallel) keep both cores busy while one waits in single-threaded Poisson.
     tbb::task_arena lanes(std::max(1, o.parallel));
     lanes.execute([&] {
-        tbb::parallel_for(std::size_t(0), cohort.size(), [&](std::size_t i) {
+        tbb::parallel_for(
+            std::size_t(0), cohort.size(),
+            [&](std::size_t i) {
             const measure::CohortSubject& s = cohort[i];
             Clock::time_point t0 = Clock::now();
             graph::RunResult r = runSubject(s, o, registries);
@@ -203,11 +215,13 @@ ValidateRun runValidation(const ValidateOptions& o, const graph::Registries& reg
             const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
             const double left = elapsed / double(finished) * double(cohort.size() - finished);
             if (!o.quiet)
-                std::cerr << fmt::format("[{}/{}, about {:.0f} s left] {} {} {} seed {}: {} ({} computed, {} cached) {:.1f} s\n",
-                                         finished, cohort.size(), left, s.id, s.preset, s.pose, s.seed,
-                                         r.ok ? "ok" : "FAILED: " + r.error, r.count(graph::NodeState::Computed),
-                                         r.count(graph::NodeState::DiskHit) + r.count(graph::NodeState::MemoryHit), seconds[i]);
-        }, tbb::simple_partitioner());
+                std::cerr << fmt::format(
+                    "[{}/{}, about {:.0f} s left] {} {} {} seed {}: {} ({} computed, {} cached) {:.1f} s\n", finished,
+                    cohort.size(), left, s.id, s.preset, s.pose, s.seed, r.ok ? "ok" : "FAILED: " + r.error,
+                    r.count(graph::NodeState::Computed),
+                    r.count(graph::NodeState::DiskHit) + r.count(graph::NodeState::MemoryHit), seconds[i]);
+            },
+            tbb::simple_partitioner());
     });
     for (std::size_t i = 0; i < cohort.size(); ++i) {
         result.description.subjectSeconds[cohort[i].id] = seconds[i];
@@ -233,19 +247,25 @@ int runValidateCommand(const std::vector<std::string>& args, const graph::Regist
     ValidateOptions o;
     app.add_option("--subjects", o.subjects, "cohort size (default 30)")->check(CLI::Range(1, 1000));
     app.add_option("--seed", o.seed, "cohort seed: scanner noise and ANSUR draws (default 1)");
-    app.add_option("--out", o.out, "folder for measurements.csv, agreement.csv, report.md, ba/*.svg (default results/validate)");
+    app.add_option("--out", o.out,
+                   "folder for measurements.csv, agreement.csv, report.md, ba/*.svg (default results/validate)");
     app.add_option("--report", o.report, "Markdown report path (default OUT/report.md)");
-    app.add_option("--pipeline", o.pipeline, "per-subject pipeline (default pipelines/validate_subject.yaml)")->check(CLI::ExistingFile);
+    app.add_option("--pipeline", o.pipeline, "per-subject pipeline (default pipelines/validate_subject.yaml)")
+        ->check(CLI::ExistingFile);
     app.add_option("--cache", o.cache, "cache folder (default $SOMA_CACHE or .soma-cache)");
     const std::vector<std::string> poses = hw::poseNames();
-    app.add_option("--poses", o.poses, "postures cycled over the subjects, comma-separated (default standard,arms-relaxed,legs-apart)")
+    app.add_option("--poses", o.poses,
+                   "postures cycled over the subjects, comma-separated (default standard,arms-relaxed,legs-apart)")
         ->delimiter(',')
         ->check(CLI::IsMember(poses));
     app.add_flag("--quick", o.quick, "coarse scanner (200 rows) and voxels (body 8 mm, remesh 12 mm), for CI");
     app.add_option("--resolution", o.resolution, "scanner rows per head (default 520)")->check(CLI::Range(16, 4096));
-    app.add_option("--remesh-voxel", o.remeshVoxel, "remesh.poisson voxel in m (default 0.006)")->check(CLI::Range(0.001, 0.05));
-    app.add_option("--threads", o.threads, "evaluator worker threads per subject (default: all cores)")->check(CLI::Range(0, 256));
-    app.add_option("--parallel", o.parallel, "subjects run side by side, one thread each (default 1)")->check(CLI::Range(1, 64));
+    app.add_option("--remesh-voxel", o.remeshVoxel, "remesh.poisson voxel in m (default 0.006)")
+        ->check(CLI::Range(0.001, 0.05));
+    app.add_option("--threads", o.threads, "evaluator worker threads per subject (default: all cores)")
+        ->check(CLI::Range(0, 256));
+    app.add_option("--parallel", o.parallel, "subjects run side by side, one thread each (default 1)")
+        ->check(CLI::Range(1, 64));
     app.add_flag("--quiet", o.quiet, "no per-subject lines on stderr");
     app.add_option("--set", o.sets, "KEY=VALUE override for every subject's pipeline (as soma run --set)");
     app.add_option("--note", o.note, "text added to the report under its introduction (e.g. what a cold run cost)");
@@ -253,8 +273,8 @@ int runValidateCommand(const std::vector<std::string>& args, const graph::Regist
     // std::invalid_argument: a malformed --set
     return graph::exitCodeOf<std::invalid_argument, graph::PipelineError>([&] {
         ValidateRun r = runValidation(o, registries);
-        std::cout << fmt::format("{} of {} measurements pass ISO 20685-1, overall MAE {:.2f} mm; report in {}\n", r.agreement.passing,
-                                 r.agreement.measurements.size(), r.agreement.overallMaeMm,
+        std::cout << fmt::format("{} of {} measurements pass ISO 20685-1, overall MAE {:.2f} mm; report in {}\n",
+                                 r.agreement.passing, r.agreement.measurements.size(), r.agreement.overallMaeMm,
                                  (o.report.empty() ? o.out / "report.md" : o.report).generic_string());
         return 0;
     });
@@ -262,8 +282,9 @@ int runValidateCommand(const std::vector<std::string>& args, const graph::Regist
 
 void registerValidateCommand(graph::Registries& registries) {
     const graph::Registries* r = &registries; // lives as long as the CLI that runs the command
-    registries.commands["validate"] = {"run a virtual cohort through scan -> pipeline and report ISO 20685-1 agreement (--help)",
-                                       [r](const std::vector<std::string>& args) { return runValidateCommand(args, *r); }};
+    registries.commands["validate"] = {
+        "run a virtual cohort through scan -> pipeline and report ISO 20685-1 agreement (--help)",
+        [r](const std::vector<std::string>& args) { return runValidateCommand(args, *r); }};
 }
 
 } // namespace soma::nodes

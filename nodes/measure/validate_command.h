@@ -17,18 +17,18 @@ namespace soma::nodes {
 struct ValidateOptions {
     std::size_t subjects = 30;
     std::uint64_t seed = 1;
-    std::vector<std::string> poses; ///< postures cycled over the subjects; empty: the default three
+    std::vector<std::string> poses;                 ///< postures cycled over the subjects; empty: the default three
     std::filesystem::path out = "results/validate"; ///< measurements.csv, agreement.csv, report.md, ba/*.svg
     std::filesystem::path report;                   ///< the Markdown report; empty: out/report.md
     std::filesystem::path pipeline;                 ///< per-subject pipeline; empty: pipelines/validate_subject.yaml
     std::filesystem::path cache;                    ///< empty: $SOMA_CACHE or .soma-cache
-    bool quick = false;        ///< coarse scanner and voxels, for CI
-    int resolution = 0;        ///< scanner rows per head; 0: 520 (quick: 200)
-    double remeshVoxel = 0;    ///< m; 0: 0.006 (quick: 0.012)
-    int threads = 0;           ///< evaluator workers; 0: all cores
-    int parallel = 1;          ///< subjects evaluated side by side (each with one worker)
+    bool quick = false;                             ///< coarse scanner and voxels, for CI
+    int resolution = 0;                             ///< scanner rows per head; 0: 520 (quick: 200)
+    double remeshVoxel = 0;                         ///< m; 0: 0.006 (quick: 0.012)
+    int threads = 0;                                ///< evaluator workers; 0: all cores
+    int parallel = 1;                               ///< subjects evaluated side by side (each with one worker)
     bool quiet = false;
-    std::string note;          ///< added to the report under its introduction
+    std::string note;              ///< added to the report under its introduction
     std::vector<std::string> sets; ///< extra KEY=VALUE overrides for every subject's pipeline
 };
 

@@ -19,8 +19,8 @@ namespace soma::measure {
 namespace {
 
 /// Bodies from thin to obese for both sexes, before the ANSUR II draws.
-const std::vector<std::string> kPresets = {"female-thin", "female-average", "female-obese",
-                                           "male-athletic", "male-average", "male-obese"};
+const std::vector<std::string> kPresets = {"female-thin",   "female-average", "female-obese",
+                                           "male-athletic", "male-average",   "male-obese"};
 /// ISO 20685-1's scanning posture and two common deviations from it.
 const std::vector<std::string> kPoses = {"standard", "arms-relaxed", "legs-apart"};
 
@@ -37,11 +37,14 @@ std::string quoted(const std::string& s) {
     return q + "\"";
 }
 
-std::string number(double v, int decimals) { return std::isnan(v) ? std::string() : fmt::format("{:.{}f}", v, decimals); }
+std::string number(double v, int decimals) {
+    return std::isnan(v) ? std::string() : fmt::format("{:.{}f}", v, decimals);
+}
 
 } // namespace
 
-std::vector<CohortSubject> validationCohort(std::size_t count, std::uint64_t seed, const std::vector<std::string>& poses) {
+std::vector<CohortSubject> validationCohort(std::size_t count, std::uint64_t seed,
+                                            const std::vector<std::string>& poses) {
     const std::vector<std::string>& cycle = poses.empty() ? kPoses : poses;
     std::vector<CohortSubject> cohort;
     for (std::size_t i = 0; i < count; ++i) {
@@ -65,7 +68,8 @@ std::size_t MeasurementAgreement::missingCount() const {
     return total;
 }
 
-MeasurementAgreement agreementOf(const Definition& definition, const std::vector<PairedMeasurement>& pairs, double confidence) {
+MeasurementAgreement agreementOf(const Definition& definition, const std::vector<PairedMeasurement>& pairs,
+                                 double confidence) {
     MeasurementAgreement m;
     m.id = definition.id, m.table1 = definition.table1, m.allowableMm = definition.allowableError * 1e3;
     double sum = 0, sumAbs = 0;
@@ -121,20 +125,21 @@ void writePairsCsv(const std::filesystem::path& file, const std::vector<PairedMe
     out << "subject,measurement,truth [mm],scan [mm],difference [mm],status,truth qc,scan qc\n";
     for (const PairedMeasurement& p : pairs) {
         double difference = p.measured() ? p.scanMm - p.truthMm : NAN;
-        out << quoted(p.subject) << ',' << quoted(p.id) << ',' << number(p.truthMm, 6) << ',' << number(p.scanMm, 6) << ','
-            << number(difference, 6) << ',' << quoted(p.measured() ? "measured" : "missing: " + p.missingReason) << ','
-            << quoted(p.truthQc) << ',' << quoted(p.scanQc) << '\n';
+        out << quoted(p.subject) << ',' << quoted(p.id) << ',' << number(p.truthMm, 6) << ',' << number(p.scanMm, 6)
+            << ',' << number(difference, 6) << ',' << quoted(p.measured() ? "measured" : "missing: " + p.missingReason)
+            << ',' << quoted(p.truthQc) << ',' << quoted(p.scanQc) << '\n';
     }
     if (!out) throw std::runtime_error(file.string() + ": write failed");
 }
 
 void writeAgreementCsv(const std::filesystem::path& file, const CohortAgreement& agreement) {
     std::ofstream out = openForWriting(file);
-    out << "measurement,n,missing,mean difference [mm],SD [mm],MAE [mm],CI lower [mm],CI upper [mm],allowable error [mm],verdict\n";
+    out << "measurement,n,missing,mean difference [mm],SD [mm],MAE [mm],CI lower [mm],CI upper [mm],allowable error "
+           "[mm],verdict\n";
     for (const MeasurementAgreement& m : agreement.measurements)
         out << quoted(m.id) << ',' << m.n << ',' << m.missingCount() << ',' << number(m.meanDifferenceMm, 6) << ','
-            << number(m.sdMm, 6) << ',' << number(m.maeMm, 6) << ',' << number(m.ciLowerMm, 6) << ',' << number(m.ciUpperMm, 6)
-            << ',' << number(m.allowableMm, 1) << ',' << quoted(m.verdict) << '\n';
+            << number(m.sdMm, 6) << ',' << number(m.maeMm, 6) << ',' << number(m.ciLowerMm, 6) << ','
+            << number(m.ciUpperMm, 6) << ',' << number(m.allowableMm, 1) << ',' << quoted(m.verdict) << '\n';
     if (!out) throw std::runtime_error(file.string() + ": write failed");
 }
 
@@ -158,10 +163,11 @@ std::string agreementTable(const CohortAgreement& a) {
     s << "| measurement | Table 1 | n | missing | mean diff (mm) | SD (mm) | MAE (mm) | 95% CI of mean diff (mm) | "
          "allowable (mm) | ISO 20685-1 |\n|---|---|---|---|---|---|---|---|---|---|\n";
     for (const MeasurementAgreement& m : a.measurements) {
-        std::string ci = std::isnan(m.ciLowerMm) ? "-" : "[" + number(m.ciLowerMm, 2) + ", " + number(m.ciUpperMm, 2) + "]";
+        std::string ci =
+            std::isnan(m.ciLowerMm) ? "-" : "[" + number(m.ciLowerMm, 2) + ", " + number(m.ciUpperMm, 2) + "]";
         s << "| " << m.id << " | " << m.table1 << " | " << m.n << " | " << m.missingCount() << " | "
-          << number(m.meanDifferenceMm, 2) << " | " << number(m.sdMm, 2) << " | " << number(m.maeMm, 2) << " | " << ci << " | +-"
-          << number(m.allowableMm, 0) << " | " << (m.verdict == "pass" ? "**pass**" : m.verdict) << " |\n";
+          << number(m.meanDifferenceMm, 2) << " | " << number(m.sdMm, 2) << " | " << number(m.maeMm, 2) << " | " << ci
+          << " | +-" << number(m.allowableMm, 0) << " | " << (m.verdict == "pass" ? "**pass**" : m.verdict) << " |\n";
     }
     return s.str();
 }
@@ -174,7 +180,8 @@ std::string missingSection(const CohortAgreement& a) {
 }
 
 /// For each failing measurement, the subjects with the largest differences: where to look for why.
-std::string worstSection(const CohortAgreement& a, const std::vector<PairedMeasurement>& pairs, const RunDescription& run) {
+std::string worstSection(const CohortAgreement& a, const std::vector<PairedMeasurement>& pairs,
+                         const RunDescription& run) {
     std::map<std::string, const CohortSubject*> subjects;
     for (const CohortSubject& c : run.subjects) subjects[c.id] = &c;
     std::ostringstream s;
@@ -183,11 +190,13 @@ std::string worstSection(const CohortAgreement& a, const std::vector<PairedMeasu
         std::vector<const PairedMeasurement*> mine;
         for (const PairedMeasurement& p : pairs)
             if (p.id == m.id && p.measured()) mine.push_back(&p);
-        std::sort(mine.begin(), mine.end(), [](auto* x, auto* y) { return std::abs(x->scanMm - x->truthMm) > std::abs(y->scanMm - y->truthMm); });
+        std::sort(mine.begin(), mine.end(),
+                  [](auto* x, auto* y) { return std::abs(x->scanMm - x->truthMm) > std::abs(y->scanMm - y->truthMm); });
         s << "- " << m.id << ":";
         for (std::size_t i = 0; i < std::min<std::size_t>(3, mine.size()); ++i) {
             const CohortSubject* c = subjects.count(mine[i]->subject) ? subjects[mine[i]->subject] : nullptr;
-            s << (i ? "," : "") << " " << mine[i]->subject << (c ? " (" + c->preset + ", " + c->pose + ")" : std::string()) << " "
+            s << (i ? "," : "") << " " << mine[i]->subject
+              << (c ? " (" + c->preset + ", " + c->pose + ")" : std::string()) << " "
               << fmt::format("{:+.1f} mm", mine[i]->scanMm - mine[i]->truthMm);
         }
         s << "\n";
@@ -216,40 +225,48 @@ std::string implausibleSection(const CohortAgreement& a, const std::vector<Paire
         scanFalse += scanBad && close;
         if (truthBad || scanBad) {
             flaggedSubjects.insert(p.subject);
-            lines += fmt::format("| {} | {} | {:.1f} | {:.1f} | {} | {} |\n", p.subject, p.id, p.truthMm, p.scanMm, truthBad ? p.truthQc : "",
-                                 scanBad ? p.scanQc : "");
+            lines += fmt::format("| {} | {} | {:.1f} | {:.1f} | {} | {} |\n", p.subject, p.id, p.truthMm, p.scanMm,
+                                 truthBad ? p.truthQc : "", scanBad ? p.scanQc : "");
         }
     }
-    std::string s = fmt::format("{} measured values of {} subjects: {} flagged on the truth side (each a false alarm), {} on the scan side, of "
-                                "which {} within the allowable error of the truth (false alarms); {} subject{} with a flag.\n",
-                                values, subjects.size(), truthFlags, scanFlags, scanFalse, flaggedSubjects.size(),
-                                flaggedSubjects.size() == 1 ? "" : "s");
-    if (!lines.empty()) s += "\n| subject | measurement | truth mm | scan mm | truth qc | scan qc |\n|---|---|---|---|---|---|\n" + lines;
+    std::string s = fmt::format(
+        "{} measured values of {} subjects: {} flagged on the truth side (each a false alarm), {} on the scan side, of "
+        "which {} within the allowable error of the truth (false alarms); {} subject{} with a flag.\n",
+        values, subjects.size(), truthFlags, scanFlags, scanFalse, flaggedSubjects.size(),
+        flaggedSubjects.size() == 1 ? "" : "s");
+    if (!lines.empty())
+        s += "\n| subject | measurement | truth mm | scan mm | truth qc | scan qc |\n|---|---|---|---|---|---|\n" +
+             lines;
     return s;
 }
 
-std::string markdownReport(const CohortAgreement& a, const std::vector<PairedMeasurement>& pairs, const RunDescription& run,
-                           const std::map<std::string, std::string>& plots) {
+std::string markdownReport(const CohortAgreement& a, const std::vector<PairedMeasurement>& pairs,
+                           const RunDescription& run, const std::map<std::string, std::string>& plots) {
     std::ostringstream s;
     s << "Generated by `soma validate`. Each virtual subject is scanned with skin markers at its landmarks, then "
          "cleaned, remeshed watertight, segmented; the markers are found in the scan's gray levels and named, and the "
-         "thesis's Table 1 is measured on the remeshed scan (measure.standard). The truth is the same definitions on the "
+         "thesis's Table 1 is measured on the remeshed scan (measure.standard). The truth is the same definitions on "
+         "the "
          "watertight source mesh with the true landmarks. Rerun: `"
       << run.command << "` (the disk cache makes a rerun with unchanged settings take seconds).\n\n";
     if (!run.note.empty()) s << run.note << "\n\n";
     s << "## Result\n\n"
-      << fmt::format("{} subjects, {} measurements: **{} pass** ISO 20685-1, {} fail, {} undecided (never measured or one "
-                     "subject). Overall mean absolute error {} mm over {} scan/truth pairs; {} subject x measurement cells "
-                     "missing (reasons below).\n\n",
-                     run.subjects.size(), a.measurements.size(), a.passing, a.failing, a.undecided, number(a.overallMaeMm, 2),
-                     a.pairs, a.missing)
-      << "Differences are scan - truth. The 95% interval is the mean difference -+ t(0.975, n-1) SD / sqrt(n); ISO 20685-1 "
+      << fmt::format(
+             "{} subjects, {} measurements: **{} pass** ISO 20685-1, {} fail, {} undecided (never measured or one "
+             "subject). Overall mean absolute error {} mm over {} scan/truth pairs; {} subject x measurement cells "
+             "missing (reasons below).\n\n",
+             run.subjects.size(), a.measurements.size(), a.passing, a.failing, a.undecided, number(a.overallMaeMm, 2),
+             a.pairs, a.missing)
+      << "Differences are scan - truth. The 95% interval is the mean difference -+ t(0.975, n-1) SD / sqrt(n); ISO "
+         "20685-1 "
          "accepts a measurement when it lies within the maximum allowable error.\n\n"
-      << agreementTable(a) << "\n## Largest differences of the failing measurements\n\n" << worstSection(a, pairs, run)
-      << "\n## Missing measurements\n\n" << missingSection(a) << "\n## Implausible values\n\n" << implausibleSection(a, pairs)
-      << "\n## Settings and runtime\n\n"
-      << run.settings << "\n\n" << fmt::format("Total wall time {:.0f} s. Rerun: `{}`\n\n", run.totalSeconds, run.command)
-      << cohortSection(run) << "\n## Bland-Altman plots\n\n";
+      << agreementTable(a) << "\n## Largest differences of the failing measurements\n\n"
+      << worstSection(a, pairs, run) << "\n## Missing measurements\n\n"
+      << missingSection(a) << "\n## Implausible values\n\n"
+      << implausibleSection(a, pairs) << "\n## Settings and runtime\n\n"
+      << run.settings << "\n\n"
+      << fmt::format("Total wall time {:.0f} s. Rerun: `{}`\n\n", run.totalSeconds, run.command) << cohortSection(run)
+      << "\n## Bland-Altman plots\n\n";
     for (const MeasurementAgreement& m : a.measurements) {
         auto p = plots.find(m.id);
         if (p != plots.end()) s << "![" << m.id << "](" << p->second << ")\n";

@@ -33,7 +33,8 @@ struct CohortSubject {
 /// \param count the cohort size; 0: none
 /// \param seed  the cohort seed (subject i gets seed * 1000 + i + 1)
 /// \param poses pose names (hw::poseNames), cycled; empty: the default three
-std::vector<CohortSubject> validationCohort(std::size_t count, std::uint64_t seed, const std::vector<std::string>& poses = {});
+std::vector<CohortSubject> validationCohort(std::size_t count, std::uint64_t seed,
+                                            const std::vector<std::string>& poses = {});
 
 /// One measurement of one subject. Values in mm, NaN when missing; the reason says which
 /// side (truth or scan) could not take it and why.
@@ -57,12 +58,12 @@ bool withinAllowableError(double ciLowerMm, double ciUpperMm, double allowableMm
 struct MeasurementAgreement {
     std::string id, table1;
     double allowableMm = 0;
-    std::size_t n = 0;                              ///< subjects with both values
-    std::map<std::string, std::size_t> missing;     ///< reason -> subjects
+    std::size_t n = 0;                                ///< subjects with both values
+    std::map<std::string, std::size_t> missing;       ///< reason -> subjects
     double meanDifferenceMm = 0, sdMm = 0, maeMm = 0; ///< SD with n - 1
-    double ciLowerMm = 0, ciUpperMm = 0;            ///< mean -+ t_{n-1} SD / sqrt(n)
-    std::string verdict;                            ///< "pass", "fail", or "n/a (...)" when n < 2
-    std::vector<double> truthMm, scanMm;            ///< the measured pairs, for the plot
+    double ciLowerMm = 0, ciUpperMm = 0;              ///< mean -+ t_{n-1} SD / sqrt(n)
+    std::string verdict;                              ///< "pass", "fail", or "n/a (...)" when n < 2
+    std::vector<double> truthMm, scanMm;              ///< the measured pairs, for the plot
     /// \brief Subjects missing this measurement, over every reason.
     std::size_t missingCount() const;
 };
@@ -77,7 +78,7 @@ MeasurementAgreement agreementOf(const Definition& definition, const std::vector
 
 struct CohortAgreement {
     std::vector<MeasurementAgreement> measurements; ///< Table 1 order
-    double overallMaeMm = 0;  ///< mean |scan - truth| over every measured pair of every measurement
+    double overallMaeMm = 0; ///< mean |scan - truth| over every measured pair of every measurement
     std::size_t pairs = 0, missing = 0, passing = 0, failing = 0, undecided = 0;
 };
 
@@ -104,11 +105,11 @@ void writeAgreementCsv(const std::filesystem::path& file, const CohortAgreement&
 /// What the report says about how it was made.
 struct RunDescription {
     std::vector<CohortSubject> subjects;
-    std::map<std::string, double> subjectSeconds; ///< wall time per subject (cached nodes are fast)
+    std::map<std::string, double> subjectSeconds;       ///< wall time per subject (cached nodes are fast)
     std::map<std::string, std::size_t> subjectComputed; ///< nodes computed per subject (0: all from the cache)
-    std::string note;      ///< free text under the introduction (e.g. the cost of a cold run)
-    std::string settings;  ///< one line: scanner resolution, voxels ...
-    std::string command;   ///< how to rerun
+    std::string note;     ///< free text under the introduction (e.g. the cost of a cold run)
+    std::string settings; ///< one line: scanner resolution, voxels ...
+    std::string command;  ///< how to rerun
     double totalSeconds = 0;
 };
 

@@ -55,8 +55,8 @@ double deterministicSum(Eigen::Index n, const Term& term) {
     return tbb::parallel_deterministic_reduce(
         Range(0, n, kSolverGrain), 0.0,
         [&](const Range& r, double sum) {
-            for (Eigen::Index i = r.begin(); i != r.end(); ++i) sum += term(i);
-            return sum;
+        for (Eigen::Index i = r.begin(); i != r.end(); ++i) sum += term(i);
+        return sum;
         },
         std::plus<double>());
 }
@@ -65,7 +65,8 @@ double deterministicSum(Eigen::Index n, const Term& term) {
 /// ConjugateGradient with its DiagonalPreconditioner, with the matrix-vector product and the
 /// dot products on all threads (Eigen's own product of a half-stored matrix is serial). Returns
 /// the iterations used; x starts at 0.
-int conjugateGradient(const SparseRows& a, const Eigen::VectorXd& b, Eigen::VectorXd& x, int maxIterations, double tolerance) {
+int conjugateGradient(const SparseRows& a, const Eigen::VectorXd& b, Eigen::VectorXd& x, int maxIterations,
+                      double tolerance) {
     const Eigen::Index n = b.size();
     Eigen::VectorXd inverseDiagonal(n), residual = b, z(n), p(n), ap(n);
     for (Eigen::Index i = 0; i < n; ++i) inverseDiagonal[i] = a.coeff(i, i) != 0 ? 1 / a.coeff(i, i) : 1;
@@ -128,7 +129,8 @@ SurfaceMesh toSurfaceMesh(const io::Mesh& mesh) {
     faces.reserve(mesh.triangleCount());
     for (const io::Triangle& t : mesh.triangles) faces.push_back({t[0], t[1], t[2]});
     SurfaceMesh out;
-    if (!PMP::is_polygon_soup_a_polygon_mesh(faces)) throw RemeshError("mesh is not an oriented 2-manifold: cannot build a halfedge mesh");
+    if (!PMP::is_polygon_soup_a_polygon_mesh(faces))
+        throw RemeshError("mesh is not an oriented 2-manifold: cannot build a halfedge mesh");
     PMP::polygon_soup_to_polygon_mesh(points, faces, out);
     return out;
 }
@@ -178,12 +180,14 @@ OrientedPoints thinOnGrid(const OrientedPoints& input, double spacing) {
     indexed.reserve(input.points.size());
     for (std::size_t i = 0; i < input.points.size(); ++i) indexed.emplace_back(toPoint(input.points[i]), i);
     auto removed = CGAL::grid_simplify_point_set(
-        indexed, spacing, CGAL::parameters::point_map(CGAL::First_of_pair_property_map<std::pair<Point, std::size_t>>()));
+        indexed, spacing,
+        CGAL::parameters::point_map(CGAL::First_of_pair_property_map<std::pair<Point, std::size_t>>()));
     indexed.erase(removed, indexed.end());
     std::sort(indexed.begin(), indexed.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
     OrientedPoints out;
     out.points.reserve(indexed.size()), out.normals.reserve(indexed.size());
-    for (const auto& [point, i] : indexed) out.points.push_back(input.points[i]), out.normals.push_back(input.normals[i]);
+    for (const auto& [point, i] : indexed)
+        out.points.push_back(input.points[i]), out.normals.push_back(input.normals[i]);
     return out;
 }
 
@@ -239,7 +243,8 @@ using RefinerLevel = CGAL::Mesher_level<Delaunay, class Refiner, Cell, CGAL::Nul
 /// CGAL's Poisson_mesher_level (what poisson_refine_triangulation runs) over CellQueue.
 class Refiner : public RefinerBase, public RefinerLevel {
 public:
-    Refiner(Delaunay& tr, CellCriteria criteria, RefinementBall& ball, BallOracle& oracle, CGAL::Null_mesher_level& none)
+    Refiner(Delaunay& tr, CellCriteria criteria, RefinementBall& ball, BallOracle& oracle,
+            CGAL::Null_mesher_level& none)
         : RefinerBase(tr, criteria, 10'000'000u, ball, oracle), RefinerLevel(none) {}
 };
 
@@ -261,7 +266,8 @@ public:
     void refine(double radiusEdgeRatio) {
         CGAL::Poisson_visitor visitor;
         const double radius = std::sqrt(tr_.bounding_sphere().squared_radius());
-        const CellCriteria criteria(radiusEdgeRatio * radiusEdgeRatio, SizingField(CGAL::square(radius / 5)), SizingField());
+        const CellCriteria criteria(radiusEdgeRatio * radiusEdgeRatio, SizingField(CGAL::square(radius / 5)),
+                                    SizingField());
         RefinementBall ball(tr_.bounding_sphere().center(), tr_.bounding_sphere().squared_radius() * 1.5 * 1.5);
         BallOracle oracle;
         CGAL::Null_mesher_level none;
@@ -291,7 +297,8 @@ public:
         CGAL::spatial_sort(vertices.begin(), vertices.end(), CGAL::Spatial_sort_traits_adapter_3<Kernel, ByPoint>());
         std::vector<std::vector<std::pair<int, double>>> lower(vertices.size()); // (column <= row, value)
         b.resize(n);
-        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, vertices.size(), 256), [&](const tbb::blocked_range<std::size_t>& r) {
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, vertices.size(), 256),
+                          [&](const tbb::blocked_range<std::size_t>& r) {
             Star star;
             for (std::size_t k = r.begin(); k != r.end(); ++k) {
                 const Vertex v = vertices[k].second;
@@ -318,7 +325,8 @@ public:
         for (auto v = tr_.finite_vertices_begin(); v != tr_.finite_vertices_end(); ++v) v->f() -= median;
         std::vector<Vertex> hull;
         tr_.adjacent_vertices(tr_.infinite_vertex(), std::back_inserter(hull));
-        const std::size_t negative = std::size_t(std::count_if(hull.begin(), hull.end(), [](Vertex v) { return v->f() < 0; }));
+        const std::size_t negative =
+            std::size_t(std::count_if(hull.begin(), hull.end(), [](Vertex v) { return v->f() < 0; }));
         if (negative > hull.size() / 2)
             for (auto v = tr_.finite_vertices_begin(); v != tr_.finite_vertices_end(); ++v) v->f() = -v->f();
     }
@@ -331,7 +339,8 @@ private:
         std::vector<Cell> cells;
         cells.reserve(std::size_t(i));
         for (auto c = tr_.finite_cells_begin(); c != tr_.finite_cells_end(); ++c) cells.push_back(c);
-        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cells.size(), 4096), [&](const tbb::blocked_range<std::size_t>& r) {
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cells.size(), 4096),
+                          [&](const tbb::blocked_range<std::size_t>& r) {
             for (std::size_t k = r.begin(); k != r.end(); ++k) dual_[k] = tr_.dual(cells[k]);
         });
     }
@@ -354,7 +363,8 @@ private:
                 for (int i = 0; i < 4; ++i) {
                     const Vertex u = c->vertex(i);
                     if (u == v) continue;
-                    if (std::none_of(neighbours.begin(), neighbours.end(), [&](const auto& n) { return n.first == u; })) neighbours.emplace_back(u, c);
+                    if (std::none_of(neighbours.begin(), neighbours.end(), [&](const auto& n) { return n.first == u; }))
+                        neighbours.emplace_back(u, c);
                     const Cell next = c->neighbor(i);
                     if (std::find(cells.begin(), cells.end(), next) == cells.end()) cells.push_back(next);
                 }
@@ -371,7 +381,8 @@ private:
             const Point& b = cell->vertex(Triangulation::vertex_triple_index(index, 1))->point();
             const Point& c = cell->vertex(Triangulation::vertex_triple_index(index, 2))->point();
             div += CGAL::cross_product(b - a, c - a) *
-                   (cell->vertex((index + 1) % 4)->normal() + cell->vertex((index + 2) % 4)->normal() + cell->vertex((index + 3) % 4)->normal());
+                   (cell->vertex((index + 1) % 4)->normal() + cell->vertex((index + 2) % 4)->normal() +
+                    cell->vertex((index + 3) % 4)->normal());
         }
         return div;
     }
@@ -404,7 +415,8 @@ private:
     /// diagonal entry last, still without the weights of the rows below).
     static void symmetricRows(std::vector<std::vector<std::pair<int, double>>>& lower, SparseRows& a) {
         for (std::size_t i = 0; i < lower.size(); ++i)
-            for (std::size_t k = 0; k + 1 < lower[i].size(); ++k) lower[std::size_t(lower[i][k].first)].back().second -= lower[i][k].second;
+            for (std::size_t k = 0; k + 1 < lower[i].size(); ++k)
+                lower[std::size_t(lower[i][k].first)].back().second -= lower[i][k].second;
         const Eigen::Index n = Eigen::Index(lower.size());
         std::vector<int> start(lower.size() + 1, 0);
         for (std::size_t i = 0; i < lower.size(); ++i)
@@ -424,14 +436,17 @@ private:
                 if (j != int(i)) put(j, int(i), value);
             }
         // Columns in order within each row (Eigen's triangular views expect it).
-        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, lower.size(), 4096), [&](const tbb::blocked_range<std::size_t>& r) {
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, lower.size(), 4096),
+                          [&](const tbb::blocked_range<std::size_t>& r) {
             std::vector<std::pair<int, double>> entries;
             for (std::size_t i = r.begin(); i != r.end(); ++i) {
                 entries.clear();
-                for (int k = start[i]; k < start[i + 1]; ++k) entries.emplace_back(a.innerIndexPtr()[k], a.valuePtr()[k]);
+                for (int k = start[i]; k < start[i + 1]; ++k)
+                    entries.emplace_back(a.innerIndexPtr()[k], a.valuePtr()[k]);
                 std::sort(entries.begin(), entries.end());
                 for (int k = start[i]; k < start[i + 1]; ++k)
-                    a.innerIndexPtr()[k] = entries[std::size_t(k - start[i])].first, a.valuePtr()[k] = entries[std::size_t(k - start[i])].second;
+                    a.innerIndexPtr()[k] = entries[std::size_t(k - start[i])].first,
+                    a.valuePtr()[k] = entries[std::size_t(k - start[i])].second;
             }
         });
     }
@@ -447,13 +462,16 @@ private:
             if (tr_.is_infinite(circulator)) return hullVoronoiFaceArea(edge);
             const Point& centre = dual_[std::size_t(circulator->info())];
             if (count == few.size()) many.assign(few.begin(), few.end());
-            if (count < few.size()) few[count] = centre;
-            else many.push_back(centre);
+            if (count < few.size())
+                few[count] = centre;
+            else
+                many.push_back(centre);
             ++count;
         } while (++circulator != done);
         const Point* around = many.empty() ? few.data() : many.data();
         double area = 0;
-        for (std::size_t i = 1; i + 1 < count; ++i) area += std::sqrt(CGAL::squared_area(around[0], around[i], around[i + 1]));
+        for (std::size_t i = 1; i + 1 < count; ++i)
+            area += std::sqrt(CGAL::squared_area(around[0], around[i], around[i + 1]));
         return area;
     }
 
@@ -494,20 +512,22 @@ struct PoissonFunction::Impl {
     double solverSeconds = 0;
 };
 
-PoissonFunction::PoissonFunction(const OrientedPoints& input, const PoissonOptions& options) : impl_(std::make_unique<Impl>()) {
+PoissonFunction::PoissonFunction(const OrientedPoints& input, const PoissonOptions& options)
+    : impl_(std::make_unique<Impl>()) {
     if (input.points.size() < 10) throw RemeshError("Poisson reconstruction needs at least 10 oriented points");
     std::vector<PointNormal> cloud;
     cloud.reserve(input.points.size());
     for (std::size_t i = 0; i < input.points.size(); ++i)
-        cloud.emplace_back(toPoint(input.points[i]), Vector(input.normals[i][0], input.normals[i][1], input.normals[i][2]));
+        cloud.emplace_back(toPoint(input.points[i]),
+                           Vector(input.normals[i][0], input.normals[i][1], input.normals[i][2]));
     impl_->tr.insert(cloud.begin(), cloud.end(), PointMap(), NormalMap(), CGAL::Poisson_visitor());
     // CGAL inserts a first fraction of the points; if that fraction is flat, take more before
     // deciding that the input is (refinement and the solve need a 3D triangulation).
-    while (impl_->tr.dimension() < 3 && impl_->tr.insert_fraction(CGAL::Poisson_visitor())) {
-    }
+    while (impl_->tr.dimension() < 3 && impl_->tr.insert_fraction(CGAL::Poisson_visitor())) {}
     if (impl_->tr.dimension() < 3)
-        throw RemeshError(fmt::format("the {} oriented points are {}: Poisson reconstruction needs points that span a volume",
-                                      input.points.size(), impl_->tr.dimension() == 2 ? "coplanar" : "collinear"));
+        throw RemeshError(
+            fmt::format("the {} oriented points are {}: Poisson reconstruction needs points that span a volume",
+                        input.points.size(), impl_->tr.dimension() == 2 ? "coplanar" : "collinear"));
     PoissonSystem system(impl_->tr);
     system.refine(options.radiusEdgeRatio);
     SparseRows a;
@@ -518,7 +538,8 @@ PoissonFunction::PoissonFunction(const OrientedPoints& input, const PoissonOptio
     // nearly converged indicator function still contours well.
     const auto start = std::chrono::steady_clock::now();
     if (options.parallelSolve) {
-        impl_->iterations = std::size_t(conjugateGradient(a, b, x, options.maxSolverIterations, options.solverTolerance));
+        impl_->iterations =
+            std::size_t(conjugateGradient(a, b, x, options.maxSolverIterations, options.solverTolerance));
     } else {
         // Eigen's ConjugateGradient over the lower triangle: the iteration of CGAL's default solver.
         Eigen::ConjugateGradient<SparseRows, Eigen::Lower> cg;
@@ -539,11 +560,12 @@ namespace {
 /// coordinates from the inverse of the cell's edge matrix), so the values are the same.
 double interpolate(const Triangulation& tr, Cell c, const Point& p) {
     if (tr.is_infinite(c)) return c->vertex((c->index(tr.infinite_vertex()) + 1) & 3)->f();
-    const Point &pa = c->vertex(0)->point(), &pb = c->vertex(1)->point(), &pc = c->vertex(2)->point(), &pd = c->vertex(3)->point();
+    const Point &pa = c->vertex(0)->point(), &pb = c->vertex(1)->point(), &pc = c->vertex(2)->point(),
+                &pd = c->vertex(3)->point();
     Vector va = pa - pd, vb = pb - pd, vc = pc - pd, vp = p - pd;
     std::array<double, 9> i{};
-    CGAL::internal::invert(va.x(), va.y(), va.z(), vb.x(), vb.y(), vb.z(), vc.x(), vc.y(), vc.z(), i[0], i[1], i[2], i[3], i[4], i[5],
-                           i[6], i[7], i[8]);
+    CGAL::internal::invert(va.x(), va.y(), va.z(), vb.x(), vb.y(), vb.z(), vc.x(), vc.y(), vc.z(), i[0], i[1], i[2],
+                           i[3], i[4], i[5], i[6], i[7], i[8]);
     double a = i[0] * vp.x() + i[3] * vp.y() + i[6] * vp.z();
     double b = i[1] * vp.x() + i[4] * vp.y() + i[7] * vp.z();
     double d = i[2] * vp.x() + i[5] * vp.y() + i[8] * vp.z();
@@ -563,14 +585,17 @@ void PoissonFunction::evaluate(const std::vector<io::Vec3f>& points, std::vector
     // same way on every run, so the surface is bit-reproducible (the default partitioner made
     // remeshes of one validation scan differ by up to 0.07 mm, 24,425 of 65,858 vertices).
     const Triangulation& tr = impl_->tr;
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 4096), [&](const tbb::blocked_range<std::size_t>& r) {
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, points.size(), 4096),
+        [&](const tbb::blocked_range<std::size_t>& r) {
         Cell hint;
         for (std::size_t k = r.begin(); k != r.end(); ++k) {
             Point p = toPoint(points[k]);
             hint = tr.locate(p, hint);
             values[k] = static_cast<float>(interpolate(tr, hint, p));
         }
-    }, tbb::simple_partitioner());
+        },
+        tbb::simple_partitioner());
 }
 
 std::size_t PoissonFunction::solverIterations() const { return impl_->iterations; }
@@ -588,10 +613,14 @@ struct SelfIntersectionTest::Impl {
     SurfaceMesh mesh;
 };
 
-SelfIntersectionTest::SelfIntersectionTest(const io::Mesh& mesh) : impl_(std::make_unique<Impl>()) { impl_->mesh = toSurfaceMesh(mesh); }
+SelfIntersectionTest::SelfIntersectionTest(const io::Mesh& mesh) : impl_(std::make_unique<Impl>()) {
+    impl_->mesh = toSurfaceMesh(mesh);
+}
 SelfIntersectionTest::~SelfIntersectionTest() = default;
 
-void SelfIntersectionTest::move(std::uint32_t vertex, const io::Vec3f& p) { impl_->mesh.point(SurfaceMesh::Vertex_index(vertex)) = toPoint(p); }
+void SelfIntersectionTest::move(std::uint32_t vertex, const io::Vec3f& p) {
+    impl_->mesh.point(SurfaceMesh::Vertex_index(vertex)) = toPoint(p);
+}
 
 std::vector<std::uint32_t> SelfIntersectionTest::crossingVertices(const std::vector<std::uint32_t>* triangles) const {
     const SurfaceMesh& sm = impl_->mesh;
@@ -607,7 +636,8 @@ std::vector<std::uint32_t> SelfIntersectionTest::crossingVertices(const std::vec
     std::vector<std::uint32_t> out;
     for (const auto& [f, g] : pairs)
         for (SurfaceMesh::Face_index face : {f, g})
-            for (SurfaceMesh::Vertex_index v : CGAL::vertices_around_face(sm.halfedge(face), sm)) out.push_back(std::uint32_t(v)); // points kept their order
+            for (SurfaceMesh::Vertex_index v : CGAL::vertices_around_face(sm.halfedge(face), sm))
+                out.push_back(std::uint32_t(v)); // points kept their order
     std::sort(out.begin(), out.end());
     out.erase(std::unique(out.begin(), out.end()), out.end());
     return out;

@@ -76,7 +76,7 @@ public:
     /// \brief The conjugate-gradient iterations the solve took.
     std::size_t solverIterations() const; ///< used by the solve
     /// \brief Seconds of the linear solve.
-    double solverSeconds() const;         ///< wall time of the linear solve alone
+    double solverSeconds() const; ///< wall time of the linear solve alone
     /// \brief Vertices of the refined Delaunay triangulation (input and Steiner points).
     std::size_t delaunayVertices() const;
 

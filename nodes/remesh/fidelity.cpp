@@ -19,8 +19,8 @@ namespace {
 /// The scan's boundary loops: their vertices, and each one's radius (largest distance of its
 /// vertices from their centroid).
 struct Holes {
-    std::vector<io::Vec3f> rim;     ///< boundary vertices
-    std::vector<double> radiusOf;   ///< per rim vertex: its loop's radius, m
+    std::vector<io::Vec3f> rim;   ///< boundary vertices
+    std::vector<double> radiusOf; ///< per rim vertex: its loop's radius, m
     std::size_t loops = 0;
     double largestRadius = 0;
 };
@@ -130,25 +130,30 @@ RemeshQuality assessFidelity(const io::Mesh& surface, const std::vector<double>&
         const double reach = std::min(o.maxFillDistance, o.fillReach * holeRadius + o.slack);
         if (surfaceToScan[v] > reach) {
             ++beyond;
-            if (surfaceToScan[v] - reach > worstExcess) worstExcess = surfaceToScan[v] - reach, worst = v, worstReach = reach, worstHole = 2 * holeRadius;
+            if (surfaceToScan[v] - reach > worstExcess)
+                worstExcess = surfaceToScan[v] - reach, worst = v, worstReach = reach, worstHole = 2 * holeRadius;
         }
     }
     if (beyond) {
         const io::Vec3f& p = surface.positions[worst];
-        throw RemeshError(fmt::format(
-            "{} vertices of the surface lie beyond the reach of any hole of the scan, up to {:.0f} mm from it at ({:.3f}, {:.3f}, "
-            "{:.3f}) m, where {} and a fill may reach {:.0f} mm: surface the scan does not hold (a balloon from normals that "
-            "disagree, or a blob in a gap); see clean.report's orientation step, or try remesh.vdb",
-            beyond, 1e3 * surfaceToScan[worst], p[0], p[1], p[2],
-            worstHole > 0 ? fmt::format("the nearest hole is {:.0f} mm across", 1e3 * worstHole) : std::string("the scan has no hole"),
-            1e3 * worstReach));
+        throw RemeshError(
+            fmt::format("{} vertices of the surface lie beyond the reach of any hole of the scan, up to {:.0f} mm from "
+                        "it at ({:.3f}, {:.3f}, "
+                        "{:.3f}) m, where {} and a fill may reach {:.0f} mm: surface the scan does not hold (a balloon "
+                        "from normals that "
+                        "disagree, or a blob in a gap); see clean.report's orientation step, or try remesh.vdb",
+                        beyond, 1e3 * surfaceToScan[worst], p[0], p[1], p[2],
+                        worstHole > 0 ? fmt::format("the nearest hole is {:.0f} mm across", 1e3 * worstHole)
+                                      : std::string("the scan has no hole"),
+                        1e3 * worstReach));
     }
 
     // Distances both ways, area-weighted like surface_quality.h.
     const std::vector<double> surfaceArea = geometry::vertexAreas(surface);
     std::vector<double> measured, measuredArea;
     for (std::size_t v = 0; v < surfaceToScan.size(); ++v)
-        if (surfaceToScan[v] <= o.supportDistance) measured.push_back(surfaceToScan[v]), measuredArea.push_back(surfaceArea[v]);
+        if (surfaceToScan[v] <= o.supportDistance)
+            measured.push_back(surfaceToScan[v]), measuredArea.push_back(surfaceArea[v]);
     q.surfaceToSkin = summarizeDistances(measured, measuredArea);
     const geometry::SurfaceDistance toSurface(surface, 10);
     q.skinToSurface = summarizeDistances(toSurface.distances(scan.positions),

@@ -43,14 +43,14 @@ struct FidelityOptions {
 
 /// The node's `quality` table.
 struct RemeshQuality {
-    DistanceStats skinToSurface;        ///< every scan vertex to the output surface
-    DistanceStats surfaceToSkin;        ///< measured output vertices to the scan
-    double fillArea = 0;                ///< m^2: output triangles with no measured vertex
-    double largestFillArea = 0;         ///< m^2: the largest connected patch of them
-    double maxFillDistance = 0;         ///< m: the output vertex farthest from the scan
-    double largestHoleDiameter = 0;     ///< m: twice the largest boundary loop's radius (0: closed, or points)
-    std::size_t holes = 0;              ///< boundary loops of the scan
-    std::size_t piecesRemoved = 0;      ///< closed pieces trimmed (set by the caller)
+    DistanceStats skinToSurface;    ///< every scan vertex to the output surface
+    DistanceStats surfaceToSkin;    ///< measured output vertices to the scan
+    double fillArea = 0;            ///< m^2: output triangles with no measured vertex
+    double largestFillArea = 0;     ///< m^2: the largest connected patch of them
+    double maxFillDistance = 0;     ///< m: the output vertex farthest from the scan
+    double largestHoleDiameter = 0; ///< m: twice the largest boundary loop's radius (0: closed, or points)
+    std::size_t holes = 0;          ///< boundary loops of the scan
+    std::size_t piecesRemoved = 0;  ///< closed pieces trimmed (set by the caller)
 };
 
 /// @brief Distances both ways and the fill's extent; throws RemeshError when a fill vertex lies

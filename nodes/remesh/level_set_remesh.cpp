@@ -29,15 +29,19 @@ using openvdb::Coord;
 
 /// Removes unreferenced vertices (volumeToMesh leaves some after adaptivity).
 io::Mesh dropUnused(const io::Mesh& mesh) {
-    return geometry::compactMesh(mesh, std::vector<bool>(mesh.vertexCount(), true), std::vector<bool>(mesh.triangleCount(), true), true);
+    return geometry::compactMesh(mesh, std::vector<bool>(mesh.vertexCount(), true),
+                                 std::vector<bool>(mesh.triangleCount(), true), true);
 }
 
 double signedVolume(const io::Mesh& m, const std::vector<std::uint32_t>& triangles) {
     double v = 0;
     for (std::uint32_t t : triangles) {
-        const io::Vec3f &a = m.positions[m.triangles[t][0]], &b = m.positions[m.triangles[t][1]], &c = m.positions[m.triangles[t][2]];
-        v += (double(a[0]) * (double(b[1]) * c[2] - double(b[2]) * c[1]) - double(a[1]) * (double(b[0]) * c[2] - double(b[2]) * c[0]) +
-              double(a[2]) * (double(b[0]) * c[1] - double(b[1]) * c[0])) / 6.0;
+        const io::Vec3f &a = m.positions[m.triangles[t][0]], &b = m.positions[m.triangles[t][1]],
+                        &c = m.positions[m.triangles[t][2]];
+        v += (double(a[0]) * (double(b[1]) * c[2] - double(b[2]) * c[1]) -
+              double(a[1]) * (double(b[0]) * c[2] - double(b[2]) * c[0]) +
+              double(a[2]) * (double(b[0]) * c[1] - double(b[1]) * c[0])) /
+             6.0;
     }
     return v;
 }
@@ -79,7 +83,8 @@ io::Mesh closedPiecesOnly(const io::Mesh& mesh, const geometry::EdgeUses& uses) 
 /// The total move from `start` (the contoured positions) is clamped to half a voxel:
 /// volumeToMesh's vertex lies within its cell's crossing edge, so the zero it stands for is no
 /// farther away.
-void newtonTowardZero(const ImplicitFunction& f, const std::vector<io::Vec3f>& start, io::Mesh& mesh, double voxel, int steps) {
+void newtonTowardZero(const ImplicitFunction& f, const std::vector<io::Vec3f>& start, io::Mesh& mesh, double voxel,
+                      int steps) {
     const float h = float(voxel / 8), limit = float(voxel / 2);
     std::vector<io::Vec3f> probes(mesh.vertexCount() * 7);
     std::vector<float> values;
@@ -123,12 +128,15 @@ std::vector<std::uint32_t> trianglesNear(const io::Mesh& mesh, const std::vector
         for (std::int64_t x = lo[0]; x <= hi[0]; ++x)
             for (std::int64_t y = lo[1]; y <= hi[1]; ++y)
                 for (std::int64_t z = lo[2]; z <= hi[2]; ++z)
-                    if (visit(std::uint64_t(x & 0x1fffff) << 42 | std::uint64_t(y & 0x1fffff) << 21 | std::uint64_t(z & 0x1fffff))) return true;
+                    if (visit(std::uint64_t(x & 0x1fffff) << 42 | std::uint64_t(y & 0x1fffff) << 21 |
+                              std::uint64_t(z & 0x1fffff)))
+                        return true;
         return false;
     };
     std::unordered_set<std::uint64_t> marked;
     for (const io::Triangle& t : mesh.triangles)
-        if (moved[t[0]] || moved[t[1]] || moved[t[2]]) cellsOf(t, [&](std::uint64_t key) { return marked.insert(key), false; });
+        if (moved[t[0]] || moved[t[1]] || moved[t[2]])
+            cellsOf(t, [&](std::uint64_t key) { return marked.insert(key), false; });
     std::vector<std::uint32_t> out;
     for (std::uint32_t t = 0; t < mesh.triangleCount(); ++t)
         if (cellsOf(mesh.triangles[t], [&](std::uint64_t key) { return marked.count(key) > 0; })) out.push_back(t);
@@ -151,7 +159,8 @@ io::Mesh contourSamples(const std::vector<Coord>& index, const std::vector<float
 
 } // namespace
 
-std::vector<bool> piecesAtLeast(const io::Mesh& mesh, const std::vector<std::uint32_t>& component, std::uint32_t count, double size, int axes) {
+std::vector<bool> piecesAtLeast(const io::Mesh& mesh, const std::vector<std::uint32_t>& component, std::uint32_t count,
+                                double size, int axes) {
     std::vector<io::Vec3f> lo(count, {1e30f, 1e30f, 1e30f}), hi(count, {-1e30f, -1e30f, -1e30f});
     for (std::size_t v = 0; v < component.size(); ++v)
         for (int k = 0; k < 3; ++k) {
@@ -173,16 +182,18 @@ io::Mesh contourImplicit(const ImplicitFunction& f, const io::Vec3f& lo, const i
     Lattice c = latticeOver(lo, hi, coarse, 2);
     const std::size_t coarseCount = latticeSize(c);
     if (coarseCount > o.maxSamples)
-        throw RemeshError(fmt::format("the bounding box ({:.3g} x {:.3g} x {:.3g} m) needs {} coarse samples at {} m, over the "
-                                      "bound of {}: wrong units, or a larger voxel",
-                                      hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2], coarseCount, coarse, o.maxSamples));
+        throw RemeshError(
+            fmt::format("the bounding box ({:.3g} x {:.3g} x {:.3g} m) needs {} coarse samples at {} m, over the "
+                        "bound of {}: wrong units, or a larger voxel",
+                        hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2], coarseCount, coarse, o.maxSamples));
     const int nx = c.hi[0] - c.lo[0] + 1, ny = c.hi[1] - c.lo[1] + 1, nz = c.hi[2] - c.lo[2] + 1;
     auto at = [&](int i, int j, int k) { return (std::size_t(k) * ny + j) * nx + i; };
     std::vector<io::Vec3f> points(coarseCount);
     for (int k = 0; k < nz; ++k)
         for (int j = 0; j < ny; ++j)
             for (int i = 0; i < nx; ++i)
-                points[at(i, j, k)] = {float((c.lo[0] + i) * coarse), float((c.lo[1] + j) * coarse), float((c.lo[2] + k) * coarse)};
+                points[at(i, j, k)] = {float((c.lo[0] + i) * coarse), float((c.lo[1] + j) * coarse),
+                                       float((c.lo[2] + k) * coarse)};
     std::vector<float> values;
     f(points, values);
     // Cells whose corners change sign, and their neighbours, so thin crossings are not missed.
@@ -191,7 +202,8 @@ io::Mesh contourImplicit(const ImplicitFunction& f, const io::Vec3f& lo, const i
         for (int j = 0; j + 1 < ny; ++j)
             for (int i = 0; i + 1 < nx; ++i) {
                 bool neg = false, pos = false;
-                for (int d = 0; d < 8; ++d) (values[at(i + (d & 1), j + (d >> 1 & 1), k + (d >> 2))] < 0 ? neg : pos) = true;
+                for (int d = 0; d < 8; ++d)
+                    (values[at(i + (d & 1), j + (d >> 1 & 1), k + (d >> 2))] < 0 ? neg : pos) = true;
                 if (neg && pos) crossing[at(i, j, k)] = 1;
             }
     std::vector<Coord> cells;
@@ -220,8 +232,9 @@ io::Mesh contourImplicit(const ImplicitFunction& f, const io::Vec3f& lo, const i
     for (int round = 0;; ++round) {
         const std::size_t fineCount = fineIndex.size() + cells.size() * std::size_t(factor) * factor * factor;
         if (fineCount > o.maxSamples)
-            throw RemeshError(fmt::format("the surface band needs {} samples at {} m, over the bound of {}: wrong units, or a larger voxel",
-                                          fineCount, o.voxel, o.maxSamples));
+            throw RemeshError(fmt::format(
+                "the surface band needs {} samples at {} m, over the bound of {}: wrong units, or a larger voxel",
+                fineCount, o.voxel, o.maxSamples));
         std::vector<io::Vec3f> added;
         for (const Coord& cell : cells)
             for (int dk = 0; dk < factor; ++dk)
@@ -242,11 +255,13 @@ io::Mesh contourImplicit(const ImplicitFunction& f, const io::Vec3f& lo, const i
                 for (int i = 0; i < 3; ++i) {
                     if (uses.at(geometry::triangleEdgeKey(t, i)) == 2) continue;
                     const io::Vec3f& p = mesh.positions[t[i]];
-                    Coord home(int(std::floor(p[0] / coarse)), int(std::floor(p[1] / coarse)), int(std::floor(p[2] / coarse)));
+                    Coord home(int(std::floor(p[0] / coarse)), int(std::floor(p[1] / coarse)),
+                               int(std::floor(p[2] / coarse)));
                     for (int dk = -1; dk <= 1; ++dk)
                         for (int dj = -1; dj <= 1; ++dj)
                             for (int di = -1; di <= 1; ++di)
-                                if (Coord next = home.offsetBy(di, dj, dk); band.insert(next).second) cells.push_back(next);
+                                if (Coord next = home.offsetBy(di, dj, dk); band.insert(next).second)
+                                    cells.push_back(next);
                 }
         }
         // Open sheets can remain where the flood-filled sign disagrees with f far from the
@@ -293,7 +308,9 @@ struct ParticleList {
     double radius;
     using PosType = openvdb::Vec3R;
     std::size_t size() const { return points->size(); }
-    void getPos(std::size_t i, openvdb::Vec3R& p) const { p = openvdb::Vec3R((*points)[i][0], (*points)[i][1], (*points)[i][2]); }
+    void getPos(std::size_t i, openvdb::Vec3R& p) const {
+        p = openvdb::Vec3R((*points)[i][0], (*points)[i][1], (*points)[i][2]);
+    }
     void getPosRad(std::size_t i, openvdb::Vec3R& p, openvdb::Real& r) const { getPos(i, p), r = radius; }
 };
 
@@ -309,7 +326,8 @@ openvdb::FloatGrid::Ptr dilatedShell(const io::Mesh& scan, double voxel, double 
         return grid;
     }
     std::vector<openvdb::Vec3s> indexPoints;
-    for (const io::Vec3f& p : scan.positions) indexPoints.emplace_back(transform->worldToIndex(openvdb::Vec3d(p[0], p[1], p[2])));
+    for (const io::Vec3f& p : scan.positions)
+        indexPoints.emplace_back(transform->worldToIndex(openvdb::Vec3d(p[0], p[1], p[2])));
     std::vector<openvdb::Vec3I> triangles;
     for (const io::Triangle& t : scan.triangles) triangles.emplace_back(t[0], t[1], t[2]);
     openvdb::tools::QuadAndTriangleDataAdapter<openvdb::Vec3s, openvdb::Vec3I> adapter(indexPoints, triangles);
@@ -352,7 +370,8 @@ io::Mesh outerSurfaces(const io::Mesh& shellSurface) {
     std::uint32_t count = 0;
     std::vector<std::uint32_t> component = geometry::vertexComponents(shellSurface, &count);
     std::vector<std::vector<std::uint32_t>> trianglesOf(count);
-    for (std::uint32_t t = 0; t < shellSurface.triangleCount(); ++t) trianglesOf[component[shellSurface.triangles[t][0]]].push_back(t);
+    for (std::uint32_t t = 0; t < shellSurface.triangleCount(); ++t)
+        trianglesOf[component[shellSurface.triangles[t][0]]].push_back(t);
     std::vector<bool> keepT(shellSurface.triangleCount(), false);
     for (const auto& tris : trianglesOf)
         if (signedVolume(shellSurface, tris) > 0)
@@ -372,14 +391,17 @@ std::vector<io::Vec3f> exposedRims(const io::Mesh& scan, double seam, double spa
         openvdb::Vec3d a, b, away; ///< m; `away` unit
     };
     const geometry::EdgeUses uses = geometry::countEdgeUses(scan.triangles);
-    auto at = [&](std::uint32_t v) { return openvdb::Vec3d(scan.positions[v][0], scan.positions[v][1], scan.positions[v][2]); };
+    auto at = [&](std::uint32_t v) {
+        return openvdb::Vec3d(scan.positions[v][0], scan.positions[v][1], scan.positions[v][2]);
+    };
     std::vector<Rim> open;
     for (const io::Triangle& t : scan.triangles)
         for (int i = 0; i < 3; ++i) {
             auto found = uses.find(geometry::triangleEdgeKey(t, i));
             if (found == uses.end() || found->second != 1) continue;
             const openvdb::Vec3d a = at(t[i]), b = at(t[(i + 1) % 3]), ab = b - a;
-            const openvdb::Vec3d away = ab.cross(ab.cross(at(t[(i + 2) % 3]) - a)); // perpendicular to ab, away from the third corner
+            const openvdb::Vec3d away =
+                ab.cross(ab.cross(at(t[(i + 2) % 3]) - a)); // perpendicular to ab, away from the third corner
             const double length = away.length(); // |ab|^2 times a distance: Vec3d::normalize's 1e-7 is too coarse
             if (length > 0) open.push_back({a, b, away / length});
         }
@@ -401,8 +423,11 @@ std::vector<io::Vec3f> exposedRims(const io::Mesh& scan, double seam, double spa
         const int steps = std::max(1, int(std::ceil((r.b - r.a).length() / spacing)));
         for (int k = 0; k <= steps; ++k) {
             const openvdb::Vec3d p = r.a + (double(k) / steps) * (r.b - r.a);
-            const auto cell = [&](int axis) { return std::uint64_t(std::int64_t(std::floor(p[axis] / spacing)) & 0x1fffff); };
-            if (cells.insert(cell(0) | cell(1) << 21 | cell(2) << 42).second) rims.push_back({float(p[0]), float(p[1]), float(p[2])});
+            const auto cell = [&](int axis) {
+                return std::uint64_t(std::int64_t(std::floor(p[axis] / spacing)) & 0x1fffff);
+            };
+            if (cells.insert(cell(0) | cell(1) << 21 | cell(2) << 42).second)
+                rims.push_back({float(p[0]), float(p[1]), float(p[2])});
         }
     }
     return rims;
@@ -428,7 +453,7 @@ io::Mesh holePlugs(const openvdb::FloatGrid& closed, double depth, const openvdb
     const geometry::PointIndex nearestRim(rims);
     openvdb::tree::LeafManager<openvdb::FloatTree> leaves(plug->tree());
     // The intersection of the three regions is the largest of their signed values.
-    leaves.foreach([&](openvdb::FloatTree::LeafNodeType& leaf, std::size_t) {
+    leaves.foreach ([&](openvdb::FloatTree::LeafNodeType& leaf, std::size_t) {
         auto closedAt = closed.getConstAccessor();
         auto shellAt = shell.getConstAccessor();
         for (auto it = leaf.beginValueOn(); it; ++it) {
@@ -470,7 +495,8 @@ io::Mesh closeByLevelSet(const io::Mesh& scan, const ClosingOptions& o, const Pr
     if (!(o.voxel > 0) || !(o.holeSize > 2 * o.voxel))
         throw RemeshError(fmt::format("hole_size ({} m) must exceed two voxels ({} m)", o.holeSize, 2 * o.voxel));
     if (o.seamSize != 0 && !(o.seamSize >= 2 * o.voxel))
-        throw RemeshError(fmt::format("seam_size ({} m) must be 0 or at least two voxels ({} m)", o.seamSize, 2 * o.voxel));
+        throw RemeshError(
+            fmt::format("seam_size ({} m) must be 0 or at least two voxels ({} m)", o.seamSize, 2 * o.voxel));
     io::Vec3f lo = scan.positions.front(), hi = lo;
     for (const io::Vec3f& p : scan.positions)
         for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
@@ -480,9 +506,10 @@ io::Mesh closeByLevelSet(const io::Mesh& scan, const ClosingOptions& o, const Pr
     double ex = hi[0] - lo[0] + 2 * r, ey = hi[1] - lo[1] + 2 * r, ez = hi[2] - lo[2] + 2 * r;
     double estimate = 2 * (ex * ey + ey * ez + ez * ex) / (o.voxel * o.voxel) * 2 * band;
     if (estimate > double(o.maxVoxels))
-        throw RemeshError(fmt::format("the scan ({:.3g} x {:.3g} x {:.3g} m) would need about {:.3g} voxels at {} m, over the bound of {}: "
-                                      "wrong units, or a larger voxel",
-                                      hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2], estimate, o.voxel, double(o.maxVoxels)));
+        throw RemeshError(fmt::format(
+            "the scan ({:.3g} x {:.3g} x {:.3g} m) would need about {:.3g} voxels at {} m, over the bound of {}: "
+            "wrong units, or a larger voxel",
+            hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2], estimate, o.voxel, double(o.maxVoxels)));
     report(0.0, "dilation");
     openvdb::FloatGrid::Ptr shell = dilatedShell(scan, o.voxel, r, band);
     if (o.closeBottom) addBottomSlab(*shell, scan, o.voxel, r, r);
@@ -505,10 +532,12 @@ io::Mesh closeByLevelSet(const io::Mesh& scan, const ClosingOptions& o, const Pr
         io::Mesh sealed;
         sealed.positions = scan.positions;
         sealed.triangles = scan.triangles;
-        const io::Mesh plugs = rims.empty() ? io::Mesh{} : holePlugs(*sdf, r, *shell, r, rims, r + o.voxel, 2 * o.voxel);
+        const io::Mesh plugs =
+            rims.empty() ? io::Mesh{} : holePlugs(*sdf, r, *shell, r, rims, r + o.voxel, 2 * o.voxel);
         const auto base = std::uint32_t(sealed.positions.size());
         sealed.positions.insert(sealed.positions.end(), plugs.positions.begin(), plugs.positions.end());
-        for (const io::Triangle& t : plugs.triangles) sealed.triangles.push_back({base + t[0], base + t[1], base + t[2]});
+        for (const io::Triangle& t : plugs.triangles)
+            sealed.triangles.push_back({base + t[0], base + t[1], base + t[2]});
         report(0.6, "sealing");
         const float sealBand = float(s / o.voxel + 3);
         openvdb::FloatGrid::Ptr seal = dilatedShell(sealed, o.voxel, s, sealBand);
@@ -534,10 +563,11 @@ io::Mesh closeByLevelSet(const io::Mesh& scan, const ClosingOptions& o, const Pr
     // A body with a fingertip or toe the closing cut off (a 42-vertex piece beside the hand of a
     // virtual scan) is not a hole left open: the largest piece holds nearly all the area.
     if (!(largest >= 0.98 * resolvedArea && largest > 0) || (scanArea > 0 && closedArea > 1.8 * scanArea))
-        throw RemeshError(fmt::format("a hole wider than hole_size = {} m stays open (closing leaves {} pieces over two voxels across, "
-                                      "the largest {:.0f}% of their area; {:.3g} m^2 against the scan's {:.3g} m^2, not one solid): "
-                                      "raise hole_size or use remesh.poisson",
-                                      o.holeSize, pieces, resolvedArea > 0 ? 100 * largest / resolvedArea : 0.0, closedArea, scanArea));
+        throw RemeshError(fmt::format(
+            "a hole wider than hole_size = {} m stays open (closing leaves {} pieces over two voxels across, "
+            "the largest {:.0f}% of their area; {:.3g} m^2 against the scan's {:.3g} m^2, not one solid): "
+            "raise hole_size or use remesh.poisson",
+            o.holeSize, pieces, resolvedArea > 0 ? 100 * largest / resolvedArea : 0.0, closedArea, scanArea));
     return closed;
 }
 

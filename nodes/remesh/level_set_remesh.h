@@ -20,9 +20,9 @@ using Progress = std::function<void(double, const std::string&)>;
 using ImplicitFunction = std::function<void(const std::vector<io::Vec3f>&, std::vector<float>&)>;
 
 struct ContourOptions {
-    double voxel = 0.004;            ///< m, final sampling step
-    int coarseFactor = 4;            ///< the band is found on a grid this many times coarser
-    double adaptivity = 0.0;         ///< volumeToMesh adaptivity in [0, 1]
+    double voxel = 0.004;                ///< m, final sampling step
+    int coarseFactor = 4;                ///< the band is found on a grid this many times coarser
+    double adaptivity = 0.0;             ///< volumeToMesh adaptivity in [0, 1]
     std::size_t maxSamples = 40'000'000; ///< bound on evaluations (memory and time)
     /// moveOntoZero's Newton steps after contouring (0: volumeToMesh's positions, which
     /// interpolate f linearly between samples and so miss the zero of a steep, curved f).
@@ -38,7 +38,8 @@ struct ContourOptions {
 /// \param options voxel (m), coarse factor, adaptivity, sample bound
 /// \throw RemeshError when the coarse lattice or the band would need more than maxSamples
 ///        samples, or when f has no zero crossing in the box
-io::Mesh contourImplicit(const ImplicitFunction& f, const io::Vec3f& lo, const io::Vec3f& hi, const ContourOptions& options);
+io::Mesh contourImplicit(const ImplicitFunction& f, const io::Vec3f& lo, const io::Vec3f& hi,
+                         const ContourOptions& options);
 
 /// \brief Moves a contoured mesh's vertices onto f = 0: `steps` Newton steps along f's gradient
 /// (central differences at voxel / 8), at most half a voxel in all. Where the moves make the
@@ -61,11 +62,11 @@ bool moveOntoZero(const ImplicitFunction& f, io::Mesh& mesh, double voxel, int s
 /// \param size      metres
 /// \param axes      how many of x, y, z the box must reach `size` along (1-3; 0: all pass)
 /// \return one flag per component
-std::vector<bool> piecesAtLeast(const io::Mesh& mesh, const std::vector<std::uint32_t>& component, std::uint32_t count, double size,
-                                int axes = 1);
+std::vector<bool> piecesAtLeast(const io::Mesh& mesh, const std::vector<std::uint32_t>& component, std::uint32_t count,
+                                double size, int axes = 1);
 
 struct ClosingOptions {
-    double voxel = 0.004;            ///< m
+    double voxel = 0.004; ///< m
     /// m: holes up to this width close. 9 cm closes the virtual scanner's armpits on 13 of 15
     /// scans (7 cm on the other two; docs/geometry_libraries.md).
     double holeSize = 0.09;
@@ -74,7 +75,7 @@ struct ClosingOptions {
     /// beyond. 0: the closing at holeSize acts everywhere (gaps under holeSize bridge too).
     double seamSize = 0.02;
     double adaptivity = 0.0;
-    bool closeBottom = true;         ///< seal the lowest openings (soles on a removed floor) with a slab
+    bool closeBottom = true; ///< seal the lowest openings (soles on a removed floor) with a slab
     std::size_t maxVoxels = 60'000'000;
 };
 

@@ -28,8 +28,10 @@ double signedVolume(const io::Mesh& m) {
     double v = 0;
     for (const io::Triangle& t : m.triangles) {
         const io::Vec3f &a = m.positions[t[0]], &b = m.positions[t[1]], &c = m.positions[t[2]];
-        v += (double(a[0]) * (double(b[1]) * c[2] - double(b[2]) * c[1]) - double(a[1]) * (double(b[0]) * c[2] - double(b[2]) * c[0]) +
-              double(a[2]) * (double(b[0]) * c[1] - double(b[1]) * c[0])) / 6.0;
+        v += (double(a[0]) * (double(b[1]) * c[2] - double(b[2]) * c[1]) -
+              double(a[1]) * (double(b[0]) * c[2] - double(b[2]) * c[0]) +
+              double(a[2]) * (double(b[0]) * c[1] - double(b[1]) * c[0])) /
+             6.0;
     }
     return v;
 }
@@ -37,12 +39,13 @@ double signedVolume(const io::Mesh& m) {
 void checkClosedManifold(const io::Mesh& mesh) {
     geometry::OpenEdges open = geometry::countOpenEdges(geometry::countEdgeUses(mesh.triangles));
     if (open.boundary || open.nonManifold)
-        throw RemeshError(fmt::format("the surface is not closed and manifold ({} boundary, {} non-manifold edges)", open.boundary,
-                                      open.nonManifold));
+        throw RemeshError(fmt::format("the surface is not closed and manifold ({} boundary, {} non-manifold edges)",
+                                      open.boundary, open.nonManifold));
 }
 
 double edge(const io::Vec3f& a, const io::Vec3f& b) {
-    return std::sqrt(double(a[0] - b[0]) * (a[0] - b[0]) + double(a[1] - b[1]) * (a[1] - b[1]) + double(a[2] - b[2]) * (a[2] - b[2]));
+    return std::sqrt(double(a[0] - b[0]) * (a[0] - b[0]) + double(a[1] - b[1]) * (a[1] - b[1]) +
+                     double(a[2] - b[2]) * (a[2] - b[2]));
 }
 
 std::vector<io::Vec3f> subsample(const std::vector<io::Vec3f>& v, std::size_t n) {
@@ -68,7 +71,8 @@ std::size_t sampleLargeTriangles(const io::Mesh& scan, double spacing, OrientedP
             for (int j = 0; i + j <= steps; ++j) {
                 if ((i == 0 && j == 0) || i == steps || j == steps) continue; // the corners are the scan's vertices
                 const float u = float(i) / steps, w = float(j) / steps;
-                out.points.push_back({a[0] + u * (b[0] - a[0]) + w * (c[0] - a[0]), a[1] + u * (b[1] - a[1]) + w * (c[1] - a[1]),
+                out.points.push_back({a[0] + u * (b[0] - a[0]) + w * (c[0] - a[0]),
+                                      a[1] + u * (b[1] - a[1]) + w * (c[1] - a[1]),
                                       a[2] + u * (b[2] - a[2]) + w * (c[2] - a[2])});
                 out.normals.push_back(n);
             }
@@ -108,8 +112,8 @@ OrientedPoints thinCloserThan(const OrientedPoints& input, double distance) {
     return out;
 }
 
-OrientedPoints orientedScanPoints(const io::Mesh& scan, NormalSource source, int neighbours, std::vector<std::string>& notes,
-                                  double sampleSpacing) {
+OrientedPoints orientedScanPoints(const io::Mesh& scan, NormalSource source, int neighbours,
+                                  std::vector<std::string>& notes, double sampleSpacing) {
     OrientedPoints out;
     if (source != NormalSource::Estimate && scan.normals.size() == scan.positions.size() && !scan.normals.empty()) {
         out.points = scan.positions, out.normals = scan.normals;
@@ -122,16 +126,21 @@ OrientedPoints orientedScanPoints(const io::Mesh& scan, NormalSource source, int
             if (normals[v][0] != 0 || normals[v][1] != 0 || normals[v][2] != 0)
                 out.points.push_back(scan.positions[v]), out.normals.push_back(normals[v]);
         const std::size_t samples = sampleLargeTriangles(scan, sampleSpacing, out);
-        notes.push_back(samples ? fmt::format("normals: from the scan's triangle winding; {} points sampled inside triangles longer "
-                                              "than {:g} m", samples, 2 * sampleSpacing)
-                                : std::string("normals: from the scan's triangle winding"));
+        notes.push_back(
+            samples
+                ? fmt::format("normals: from the scan's triangle winding; {} points sampled inside triangles longer "
+                              "than {:g} m",
+                              samples, 2 * sampleSpacing)
+                : std::string("normals: from the scan's triangle winding"));
         return out;
     }
-    if (source == NormalSource::Scan) throw RemeshError("normals: scan requested, but the scan has neither normals nor triangles");
+    if (source == NormalSource::Scan)
+        throw RemeshError("normals: scan requested, but the scan has neither normals nor triangles");
     std::size_t dropped = 0;
     out = estimateNormals(scan.positions, neighbours, &dropped);
-    notes.push_back(fmt::format("normals: estimated (jet fitting, MST orientation over {} neighbours; {} points unoriented and dropped)",
-                                neighbours, dropped));
+    notes.push_back(fmt::format(
+        "normals: estimated (jet fitting, MST orientation over {} neighbours; {} points unoriented and dropped)",
+        neighbours, dropped));
     return out;
 }
 
@@ -152,7 +161,8 @@ RemeshResult finishSurface(io::Mesh surface, const io::Mesh& scan, const FinishO
     std::uint32_t count = 0;
     std::vector<std::uint32_t> component = geometry::vertexComponents(surface, &count);
     std::vector<bool> supported(count, false);
-    for (std::size_t v = 0; v < distance.size(); ++v) supported[component[v]] = supported[component[v]] || distance[v] <= o.fidelity.supportDistance;
+    for (std::size_t v = 0; v < distance.size(); ++v)
+        supported[component[v]] = supported[component[v]] || distance[v] <= o.fidelity.supportDistance;
     const std::vector<bool> resolved = piecesAtLeast(surface, component, count, 2 * voxel, o.resolvedAxes);
     std::vector<bool> keep(surface.vertexCount());
     for (std::size_t v = 0; v < keep.size(); ++v) keep[v] = supported[component[v]] && resolved[component[v]];
@@ -161,12 +171,15 @@ RemeshResult finishSurface(io::Mesh surface, const io::Mesh& scan, const FinishO
     for (std::uint32_t c = 0; c < count; ++c) tinyPieces += supported[c] && !resolved[c];
     std::vector<float>& measured = surface.scalars[kMeasuredScalar];
     measured.resize(surface.vertexCount());
-    for (std::size_t v = 0; v < distance.size(); ++v) measured[v] = distance[v] <= o.fidelity.supportDistance ? 1.0f : 0.0f;
+    for (std::size_t v = 0; v < distance.size(); ++v)
+        measured[v] = distance[v] <= o.fidelity.supportDistance ? 1.0f : 0.0f;
     surface = geometry::compactMesh(surface, keep, std::vector<bool>(surface.triangleCount(), true), true);
     if (surface.triangles.empty())
-        throw RemeshError(fmt::format("no closed part of the reconstructed surface lies within {} m of the scan: {}", o.fidelity.supportDistance, why));
+        throw RemeshError(fmt::format("no closed part of the reconstructed surface lies within {} m of the scan: {}",
+                                      o.fidelity.supportDistance, why));
     checkClosedManifold(surface);
-    if (o.checkSelfIntersections && selfIntersects(surface)) throw RemeshError("the reconstructed surface intersects itself");
+    if (o.checkSelfIntersections && selfIntersects(surface))
+        throw RemeshError("the reconstructed surface intersects itself");
     std::vector<double> kept;
     for (std::size_t v = 0; v < keep.size(); ++v)
         if (keep[v]) kept.push_back(distance[v]);
@@ -174,8 +187,10 @@ RemeshResult finishSurface(io::Mesh surface, const io::Mesh& scan, const FinishO
     result.quality.piecesRemoved = result.droppedComponents + tinyPieces;
     const std::vector<float>& flags = surface.scalars[kMeasuredScalar];
     result.measuredFraction = double(std::count(flags.begin(), flags.end(), 1.0f)) / double(flags.size());
-    if (result.droppedComponents) result.warnings.push_back(fmt::format("{} unsupported closed pieces trimmed", result.droppedComponents));
-    if (tinyPieces) result.notes.push_back(fmt::format("{} closed pieces under {:.0f} mm across trimmed", tinyPieces, 2e3 * voxel));
+    if (result.droppedComponents)
+        result.warnings.push_back(fmt::format("{} unsupported closed pieces trimmed", result.droppedComponents));
+    if (tinyPieces)
+        result.notes.push_back(fmt::format("{} closed pieces under {:.0f} mm across trimmed", tinyPieces, 2e3 * voxel));
     result.droppedComponents += tinyPieces;
     result.mesh = std::move(surface);
     return result;
@@ -192,12 +207,14 @@ RemeshResult remeshPoisson(const io::Mesh& scan, const PoissonRemeshOptions& o, 
     if (o.minPointDistance > 0) {
         std::size_t before = input.points.size();
         input = thinCloserThan(input, o.minPointDistance);
-        notes.push_back(fmt::format("{} points thinned to {} at least {} m apart", before, input.points.size(), o.minPointDistance));
+        notes.push_back(fmt::format("{} points thinned to {} at least {} m apart", before, input.points.size(),
+                                    o.minPointDistance));
     }
     if (o.pointSpacing > 0) {
         std::size_t before = input.points.size();
         input = thinOnGrid(input, o.pointSpacing);
-        notes.push_back(fmt::format("{} points thinned to {} on a {} m grid", before, input.points.size(), o.pointSpacing));
+        notes.push_back(
+            fmt::format("{} points thinned to {} on a {} m grid", before, input.points.size(), o.pointSpacing));
     }
     if (input.points.size() > o.maxPoints) {
         notes.push_back(fmt::format("{} points subsampled evenly to {}", input.points.size(), o.maxPoints));
@@ -210,9 +227,10 @@ RemeshResult remeshPoisson(const io::Mesh& scan, const PoissonRemeshOptions& o, 
     double coarse = o.contour.voxel * o.contour.coarseFactor;
     double cells = std::pow(extent / coarse + 5, 3);
     if (cells > double(o.contour.maxSamples))
-        throw RemeshError(fmt::format("a {:.3g} m scan would need about {:.3g} coarse samples at {} m, over the bound of {}: "
-                                      "wrong units, or a larger voxel",
-                                      extent, cells, coarse, double(o.contour.maxSamples)));
+        throw RemeshError(
+            fmt::format("a {:.3g} m scan would need about {:.3g} coarse samples at {} m, over the bound of {}: "
+                        "wrong units, or a larger voxel",
+                        extent, cells, coarse, double(o.contour.maxSamples)));
     report(0.03, "Poisson solve");
     PoissonFunction function(input, o.solver);
     notes.push_back(fmt::format("Poisson: {} points, {} Delaunay vertices, {} solver iterations", input.points.size(),
@@ -226,7 +244,8 @@ RemeshResult remeshPoisson(const io::Mesh& scan, const PoissonRemeshOptions& o, 
     io::Mesh surface = contourImplicit(f, lo, hi, o.contour);
     FinishOptions finish = o.finish;
     // A surface moveOntoZero checked needs no second self-intersection test unless remeshed again.
-    if (moveOntoZero(f, surface, o.contour.voxel, o.contour.zeroSteps) && finish.isotropicEdge <= 0) finish.checkSelfIntersections = false;
+    if (moveOntoZero(f, surface, o.contour.voxel, o.contour.zeroSteps) && finish.isotropicEdge <= 0)
+        finish.checkSelfIntersections = false;
     report(0.85, "finishing");
     RemeshResult result = finishSurface(std::move(surface), scan, finish, o.contour.voxel);
     result.notes.insert(result.notes.begin(), notes.begin(), notes.end());

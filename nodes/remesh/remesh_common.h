@@ -25,8 +25,8 @@ using io::kMeasuredScalar;
 enum class NormalSource { Auto, Scan, Estimate };
 
 struct FinishOptions {
-    FidelityOptions fidelity;       ///< support distance (measured skin) and the reach of fills
-    double isotropicEdge = 0;       ///< m; 0 keeps volumeToMesh's triangles
+    FidelityOptions fidelity; ///< support distance (measured skin) and the reach of fills
+    double isotropicEdge = 0; ///< m; 0 keeps volumeToMesh's triangles
     int isotropicIterations = 3;
     bool checkSelfIntersections = true;
     /// A closed piece is kept when it is at least two voxels across along this many axes: 1 trims
@@ -36,11 +36,12 @@ struct FinishOptions {
 
 struct PoissonRemeshOptions {
     NormalSource normals = NormalSource::Auto;
-    int normalNeighbours = 18;      ///< k for jet fitting and MST orientation
+    int normalNeighbours = 18; ///< k for jet fitting and MST orientation
     PoissonOptions solver;
     ContourOptions contour;
-    double minPointDistance = 0.0015; ///< m: drop points closer than this to a kept one (0: keep all; 1.5 mm halves the time, docs/remesh.md)
-    double pointSpacing = 0;         ///< m: thin the oriented points to one per cell this size (0: keep all)
+    double minPointDistance =
+        0.0015; ///< m: drop points closer than this to a kept one (0: keep all; 1.5 mm halves the time, docs/remesh.md)
+    double pointSpacing = 0;           ///< m: thin the oriented points to one per cell this size (0: keep all)
     std::size_t maxPoints = 2'000'000; ///< beyond: evenly subsampled (documented fallback)
     FinishOptions finish;
 };
@@ -58,7 +59,6 @@ struct RemeshResult {
     double measuredFraction = 0;       ///< of the vertices
     RemeshQuality quality;             ///< distances both ways, fill, holes (fidelity.h)
 };
-
 
 /// \brief remesh.poisson: oriented points (orientedScanPoints), thinned, the Poisson function
 /// contoured on a sparse band, moved onto its zero, then finishSurface.
@@ -87,8 +87,8 @@ RemeshResult remeshVdb(const io::Mesh& scan, const VdbRemeshOptions& options, co
 /// \param notes         receives one line on which normals were used
 /// \param sampleSpacing metres; 0: no points inside triangles
 /// \throw RemeshError for Scan on a scan with neither normals nor triangles, or as estimateNormals
-OrientedPoints orientedScanPoints(const io::Mesh& scan, NormalSource source, int neighbours, std::vector<std::string>& notes,
-                                  double sampleSpacing = 0);
+OrientedPoints orientedScanPoints(const io::Mesh& scan, NormalSource source, int neighbours,
+                                  std::vector<std::string>& notes, double sampleSpacing = 0);
 
 /// \brief Greedy Poisson-disk thinning in scan order: a point is dropped when an earlier kept point lies
 /// within `distance` m (up to its 12 nearest). Near-coincident points (overlapping heads, doubled

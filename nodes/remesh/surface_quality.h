@@ -13,17 +13,17 @@
 namespace soma::remesh {
 
 struct SurfaceAccuracy {
-    DistanceStats resultToTruth;         ///< every result vertex (weights: a third of its triangles' area)
-    DistanceStats measuredToTruth;       ///< result vertices with measured = 1 (all when no flag)
-    DistanceStats filledToTruth;         ///< result vertices with measured = 0
-    DistanceStats truthToResult;         ///< truth vertices and triangle centroids (weights: a sixth, a half of the area)
-    double volume = 0, truthVolume = 0;  ///< m^3
-    double volumeErrorPercent = 0;       ///< 100 (volume - truth) / truth
+    DistanceStats resultToTruth;   ///< every result vertex (weights: a third of its triangles' area)
+    DistanceStats measuredToTruth; ///< result vertices with measured = 1 (all when no flag)
+    DistanceStats filledToTruth;   ///< result vertices with measured = 0
+    DistanceStats truthToResult;   ///< truth vertices and triangle centroids (weights: a sixth, a half of the area)
+    double volume = 0, truthVolume = 0; ///< m^3
+    double volumeErrorPercent = 0;      ///< 100 (volume - truth) / truth
     std::size_t components = 0, boundaryEdges = 0, nonManifoldEdges = 0;
-    long genus = -1;                     ///< for one closed component, else -1
-    double minAngleDeg = 0;              ///< smallest triangle angle
-    double angleP5Deg = 0;               ///< 5th percentile of the triangles' smallest angle
-    double meanRadiusRatio = 0;          ///< 2 r_in / r_circ, 1 for equilateral
+    long genus = -1;            ///< for one closed component, else -1
+    double minAngleDeg = 0;     ///< smallest triangle angle
+    double angleP5Deg = 0;      ///< 5th percentile of the triangles' smallest angle
+    double meanRadiusRatio = 0; ///< 2 r_in / r_circ, 1 for equilateral
     std::size_t triangles = 0;
 };
 

@@ -52,7 +52,8 @@ std::vector<double> sampleAlong(const std::vector<double>& arc, const std::vecto
 
 double pathDissimilarity(const SymmetryPath& a, const SymmetryPath& b, double alpha, bool reversed) {
     if (a.scale.size() != b.scale.size())
-        throw std::invalid_argument(fmt::format("paths sampled at {} and {} points cannot be compared", a.scale.size(), b.scale.size()));
+        throw std::invalid_argument(
+            fmt::format("paths sampled at {} and {} points cannot be compared", a.scale.size(), b.scale.size()));
     const std::size_t n = a.scale.size();
     double d = 0.0;
     for (std::size_t i = 0; i < n; ++i) d += ratioTerm(a.scale[i], b.scale[reversed ? n - 1 - i : i]);
@@ -70,7 +71,8 @@ std::vector<SymmetryPath> symmetryPaths(const nodes::ShapeGraph& g, std::size_t 
         const std::string name = p < g.polylineNames.size() ? g.polylineNames[p] : fmt::format("#{}", p);
         if (line.size() < 2) throw std::invalid_argument(fmt::format("polyline {} has fewer than 2 nodes", name));
         const long from = cassIndex(g, line.front()), to = cassIndex(g, line.back());
-        if (from < 0 || to < 0) throw std::invalid_argument(fmt::format("polyline {} does not start and end at nodes named cass<k>", name));
+        if (from < 0 || to < 0)
+            throw std::invalid_argument(fmt::format("polyline {} does not start and end at nodes named cass<k>", name));
         std::vector<double> arc{0.0}, scale{scales->second[line[0]]};
         for (std::size_t k = 1; k < line.size(); ++k) {
             arc.push_back(arc.back() + distance(g.nodes[line[k - 1]], g.nodes[line[k]]));
@@ -93,7 +95,9 @@ std::vector<PointLabel> labelByPathVoting(const std::vector<SymmetryPath>& templ
     auto labelOf = [&](std::size_t k) { return k < templateLabels.size() ? templateLabels[k] : std::string(); };
     auto vote = [&](std::size_t point, const std::string& label, double d) {
         if (label.empty()) return;
-        if (point >= pointCount) throw std::invalid_argument(fmt::format("a path ends at point {}, but there are {} points", point, pointCount));
+        if (point >= pointCount)
+            throw std::invalid_argument(
+                fmt::format("a path ends at point {}, but there are {} points", point, pointCount));
         Tally& t = counters[point][label];
         ++t.votes;
         t.dissimilarity += d;
@@ -117,7 +121,8 @@ std::vector<PointLabel> labelByPathVoting(const std::vector<SymmetryPath>& templ
         const Tally* top = nullptr;
         for (const auto& [label, tally] : counters[i]) {
             out[i].votes += tally.votes;
-            if (!top || tally.votes > top->votes || (tally.votes == top->votes && tally.dissimilarity < top->dissimilarity)) {
+            if (!top || tally.votes > top->votes ||
+                (tally.votes == top->votes && tally.dissimilarity < top->dissimilarity)) {
                 top = &tally;
                 out[i].label = label;
             }

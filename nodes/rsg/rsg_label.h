@@ -44,7 +44,7 @@ double pathDissimilarity(const SymmetryPath& a, const SymmetryPath& b, double al
 std::vector<SymmetryPath> symmetryPaths(const nodes::ShapeGraph& graph, std::size_t samples);
 
 struct LabelSettings {
-    std::size_t samples = 10; ///< N of equation (4)
+    std::size_t samples = 10;  ///< N of equation (4)
     double lengthWeight = 1.0; ///< alpha of equation (4)
 };
 

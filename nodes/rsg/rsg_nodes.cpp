@@ -34,13 +34,15 @@ void declareBuild(NodeBuilder& b) {
             const SalientPoints& cass = ctx.input<PointsValue>("points")->points();
             const std::vector<Vec3d> pts = positionsOf(cass);
             auto speed = vdb::symmetrySpeed(*stack->jmapt(), ctx.params().number("floor"));
-            const double spacing = ctx.params().number("spacing") > 0.0 ? ctx.params().number("spacing") : speed->voxelSize()[0];
+            const double spacing =
+                ctx.params().number("spacing") > 0.0 ? ctx.params().number("spacing") : speed->voxelSize()[0];
             ShapeGraph graph;
             graph.nodeScalars["scale"];
             graph.nodeScalars["jmapt"];
             auto jacc = stack->jmapt()->getConstAccessor();
             std::unique_ptr<openvdb::FloatGrid::ConstAccessor> sacc;
-            if (stack->smapt()) sacc = std::make_unique<openvdb::FloatGrid::ConstAccessor>(stack->smapt()->getConstAccessor());
+            if (stack->smapt())
+                sacc = std::make_unique<openvdb::FloatGrid::ConstAccessor>(stack->smapt()->getConstAccessor());
             auto addNode = [&](const Vec3d& p, const std::string& name) {
                 const std::uint32_t n = graph.addNode(toVec3f(p), name);
                 const openvdb::Coord c = speed->transform().worldToIndexCellCentered(p);
@@ -57,7 +59,8 @@ void declareBuild(NodeBuilder& b) {
                 vdb::FastMarchingSeeds seeds;
                 seeds.points = {pts[i]};
                 fm.stopPoints.assign(pts.begin() + i + 1, pts.end()); // no need to march past the last target
-                ContextProgress progress(ctx, double(i) / pts.size(), double(i + 1) / pts.size(), "radial symmetry graph");
+                ContextProgress progress(ctx, double(i) / pts.size(), double(i + 1) / pts.size(),
+                                         "radial symmetry graph");
                 openvdb::FloatGrid::Ptr time;
                 try {
                     time = vdb::fastMarching(*speed, seeds, fm, &progress);
@@ -81,12 +84,14 @@ void declareBuild(NodeBuilder& b) {
                     graph.addPolyline(std::move(nodes), cassName(i) + "-" + cassName(j));
                 }
             }
-            if (failed) ctx.warn(fmt::format("{} pairs of points could not be joined (outside the JMAPT support)", failed));
+            if (failed)
+                ctx.warn(fmt::format("{} pairs of points could not be joined (outside the JMAPT support)", failed));
             ctx.setOutput("graph", std::make_shared<GraphValue>(std::move(graph)));
         });
     b.input("points", "Points").doc("cass.extract's points (the graph's nodes)");
     b.input("stack", "GridStack").doc("the MAPT stack: its jmapt gives the speed, its smapt the scale along paths");
-    b.output("graph", "Graph").doc("nodes cass<i> then path nodes; one polyline cass<i>-cass<j> per pair; scalars scale (m), jmapt");
+    b.output("graph", "Graph")
+        .doc("nodes cass<i> then path nodes; one polyline cass<i>-cass<j> per pair; scalars scale (m), jmapt");
     b.number("floor", 0.001).range(1e-6, 0.5).doc("lowest mapped JMAPT (the thesis: 0.001) before squaring");
     b.choice("order", "second", {"first", "second"}).doc("fast marching order");
     b.number("spacing", 0.0).min(0.0).unit("m").doc("path node spacing; 0: one voxel");
@@ -166,7 +171,8 @@ void declareLabel(NodeBuilder& b) {
         .version(1)
         .compute([](ComputeContext& ctx) {
             const SalientPoints& templatePoints = ctx.input<PointsValue>("template_points")->points();
-            if (templatePoints.labels.empty()) throw NodeError("template_points has no label column: label the template first");
+            if (templatePoints.labels.empty())
+                throw NodeError("template_points has no label column: label the template first");
             SalientPoints points = ctx.input<PointsValue>("points")->points();
             rsg::LabelSettings s;
             s.samples = static_cast<std::size_t>(ctx.params().integer("samples"));
@@ -179,7 +185,8 @@ void declareLabel(NodeBuilder& b) {
                 throw NodeError(e.what());
             }
             if (templatePaths.empty()) throw NodeError("template_graph has no paths");
-            const std::vector<rsg::PointLabel> labels = rsg::labelByPathVoting(templatePaths, templatePoints.labels, paths, points.size(), s);
+            const std::vector<rsg::PointLabel> labels =
+                rsg::labelByPathVoting(templatePaths, templatePoints.labels, paths, points.size(), s);
             std::vector<double> confidence, votes;
             points.labels.clear();
             for (const char* name : {"label_confidence", "label_votes"}) { // relabelling replaces the old columns
@@ -197,16 +204,21 @@ void declareLabel(NodeBuilder& b) {
             }
             points.addColumn("label_confidence", std::move(confidence));
             points.addColumn("label_votes", std::move(votes));
-            if (unlabelled) ctx.warn(fmt::format("{} of {} points got no vote (no path ends there)", unlabelled, points.size()));
+            if (unlabelled)
+                ctx.warn(fmt::format("{} of {} points got no vote (no path ends there)", unlabelled, points.size()));
             ctx.setOutput("points", std::make_shared<PointsValue>(std::move(points)));
         });
-    b.input("template_points", "Points").doc("the template's CASS points with a label per point (non-unique: 'arm' on both arms)");
+    b.input("template_points", "Points")
+        .doc("the template's CASS points with a label per point (non-unique: 'arm' on both arms)");
     b.input("template_graph", "Graph").doc("the template's radial symmetry graph (rsg.build on template_points)");
     b.input("points", "Points").doc("the new shape's CASS points");
     b.input("graph", "Graph").doc("the new shape's radial symmetry graph (rsg.build on points)");
-    b.output("points", "Points").doc("the new points with labels and columns label_confidence (top votes / all votes) and label_votes");
+    b.output("points", "Points")
+        .doc("the new points with labels and columns label_confidence (top votes / all votes) and label_votes");
     b.integer("samples", 10).range(1, 1000).doc("N of equation (4): evenly spaced scale samples along each path");
-    b.number("length_weight", 1.0).range(0.0, 1000.0).doc("alpha of equation (4): weight of the path-length difference");
+    b.number("length_weight", 1.0)
+        .range(0.0, 1000.0)
+        .doc("alpha of equation (4): weight of the path-length difference");
 }
 
 } // namespace

@@ -33,13 +33,17 @@ void Segmenter::checkShape() {
     double breadth = std::max(hi.x() - lo.x(), hi.y() - lo.y());
     if (height_ < 0.9)
         throw SegmentationError(fmt::format("vertical extent {:.2f} m is too small for a standing adult body "
-                                            "(a lying subject, a partial scan, or wrong units or up axis?)", height_));
-    if (height_ > 2.6) throw SegmentationError(fmt::format("vertical extent {:.2f} m is too tall for a body (wrong units?)", height_));
+                                            "(a lying subject, a partial scan, or wrong units or up axis?)",
+                                            height_));
+    if (height_ > 2.6)
+        throw SegmentationError(fmt::format("vertical extent {:.2f} m is too tall for a body (wrong units?)", height_));
     if (breadth > 1.3 * height_)
-        throw SegmentationError(fmt::format("the body is {:.2f} m wide but {:.2f} m tall: a lying subject or wrong up axis?", breadth, height_));
+        throw SegmentationError(fmt::format(
+            "the body is {:.2f} m wide but {:.2f} m tall: a lying subject or wrong up axis?", breadth, height_));
     out_.frame.stature = statureAbove(hi.z());
     if (std::size_t holes = geometry::countOpenEdges(geometry::countEdgeUses(mesh_.triangles)).boundary; holes > 0)
-        issue(fmt::format("mesh is not watertight ({} boundary edges): sections and volumes near holes are unreliable", holes));
+        issue(fmt::format("mesh is not watertight ({} boundary edges): sections and volumes near holes are unreliable",
+                          holes));
 }
 
 // The floor is the stature's origin when it is known and plausible: a floor the feet sink
@@ -48,8 +52,10 @@ double Segmenter::statureAbove(double zTop) {
     constexpr double kFloorReach = 0.03; // m: a remesh's bulge under the soles is about 1 cm
     if (std::isnan(floor_)) return zTop - z0_;
     if (std::abs(floor_ - z0_) > kFloorReach) {
-        issue(fmt::format("floor at z = {:.3f} m is {:.0f} mm from the body's lowest point (within {:.0f} mm expected): "
-                          "stature taken from the lowest point", floor_, 1000 * (floor_ - z0_), 1000 * kFloorReach));
+        issue(
+            fmt::format("floor at z = {:.3f} m is {:.0f} mm from the body's lowest point (within {:.0f} mm expected): "
+                        "stature taken from the lowest point",
+                        floor_, 1000 * (floor_ - z0_), 1000 * kFloorReach));
         return zTop - z0_;
     }
     return zTop - floor_;
@@ -99,7 +105,8 @@ void Segmenter::findHorizontalFrame() {
 void Segmenter::sliceBody() {
     slicer_ = std::make_unique<MeshSlicer>(mesh_, kUp, left_, anterior_);
     slices_.resize(std::size_t(std::max(1.0, std::floor(height_ / step_))));
-    tbb::parallel_for(std::size_t(0), slices_.size(), [&](std::size_t k) { slices_[k] = slicer_->section(sliceHeight(int(k))); });
+    tbb::parallel_for(std::size_t(0), slices_.size(),
+                      [&](std::size_t k) { slices_[k] = slicer_->section(sliceHeight(int(k))); });
 }
 
 // The trunk axis: a line through the centroids of the trunk's own sections (arms clipped off
@@ -156,7 +163,8 @@ void Segmenter::buildStickFigure() {
         float far = 0;
         std::size_t farthest = 0;
         for (std::size_t i = 0; i < out_.labels.size(); ++i)
-            if (out_.labels[i] == limbs[l] && std::isfinite(geodesic_[i]) && geodesic_[i] > far) far = geodesic_[i], farthest = i;
+            if (out_.labels[i] == limbs[l] && std::isfinite(geodesic_[i]) && geodesic_[i] > far)
+                far = geodesic_[i], farthest = i;
         Vec3 sum = Vec3::Zero();
         int count = 0;
         for (std::size_t i = 0; i < out_.labels.size(); ++i)
@@ -207,13 +215,16 @@ void Segmenter::checkPlausibility() {
     auto ratioCheck = [&](std::int32_t a, std::int32_t b, const char* what) {
         double r = area[a] / std::max(area[b], 1e-12);
         if (!(r > 0.67 && r < 1.5))
-            issue(fmt::format("{} {}surfaces differ left to right (ratio {:.2f})", what, measured ? "measured " : "", r));
+            issue(
+                fmt::format("{} {}surfaces differ left to right (ratio {:.2f})", what, measured ? "measured " : "", r));
     };
     ratioCheck(kArmLeft, kArmRight, "arm");
     ratioCheck(kLegLeft, kLegRight, "leg");
     auto fraction = [&](double z, double lo, double hi, const char* what) {
         double r = (z - z0_) / height_;
-        if (r < lo || r > hi) issue(fmt::format("{} at {:.0f}% of the height, outside {:.0f}-{:.0f}%", what, 100 * r, 100 * lo, 100 * hi));
+        if (r < lo || r > hi)
+            issue(
+                fmt::format("{} at {:.0f}% of the height, outside {:.0f}-{:.0f}%", what, 100 * r, 100 * lo, 100 * hi));
     };
     fraction(crotch_.z(), 0.38, 0.56, "crotch");
     fraction(sliceHeight(kNeck_), 0.78, 0.92, "neck");

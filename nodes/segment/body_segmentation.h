@@ -31,9 +31,12 @@ namespace soma::segment {
 
 /// io/body_parts.h's numbers as the plain ints the label arrays hold (names: io::bodyPartName).
 enum Part : std::int32_t {
-    kUnlabelled = std::int32_t(io::BodyPart::Unlabelled), kHead = std::int32_t(io::BodyPart::Head),
-    kTrunk = std::int32_t(io::BodyPart::Trunk), kArmLeft = std::int32_t(io::BodyPart::ArmLeft),
-    kArmRight = std::int32_t(io::BodyPart::ArmRight), kLegLeft = std::int32_t(io::BodyPart::LegLeft),
+    kUnlabelled = std::int32_t(io::BodyPart::Unlabelled),
+    kHead = std::int32_t(io::BodyPart::Head),
+    kTrunk = std::int32_t(io::BodyPart::Trunk),
+    kArmLeft = std::int32_t(io::BodyPart::ArmLeft),
+    kArmRight = std::int32_t(io::BodyPart::ArmRight),
+    kLegLeft = std::int32_t(io::BodyPart::LegLeft),
     kLegRight = std::int32_t(io::BodyPart::LegRight)
 };
 
@@ -54,13 +57,13 @@ struct SegmentationOptions {
 
 /// The trunk's own frame: the axis fitted to the trunk sections' centroids.
 struct TrunkFrame {
-    Vec3 origin;   ///< on the axis, at the crotch level (m)
-    Vec3 axis;     ///< unit, upward
-    Vec3 anterior; ///< unit, perpendicular to axis, toward the front
-    Vec3 left;     ///< unit, axis x anterior: the subject's left
+    Vec3 origin;                                           ///< on the axis, at the crotch level (m)
+    Vec3 axis;                                             ///< unit, upward
+    Vec3 anterior;                                         ///< unit, perpendicular to axis, toward the front
+    Vec3 left;                                             ///< unit, axis x anterior: the subject's left
     double crotch = 0, axilla = 0, shoulder = 0, neck = 0; ///< m along the axis from origin
-    double lateralHalfWidth = 0; ///< m: the symmetrised lateral trunk limit
-    double stature = 0;          ///< m: top of the head above the floor (or the lowest vertex when no floor is known)
+    double lateralHalfWidth = 0;                           ///< m: the symmetrised lateral trunk limit
+    double stature = 0; ///< m: top of the head above the floor (or the lowest vertex when no floor is known)
 };
 
 struct BodySegmentation {

@@ -11,7 +11,9 @@ namespace soma::segment {
 namespace {
 
 void addVector(nodes::Table& t, const std::string& name, const Vec3& v, const std::string& unit) {
-    t.addNumbers(name + "_x", unit, {v.x()}).addNumbers(name + "_y", unit, {v.y()}).addNumbers(name + "_z", unit, {v.z()});
+    t.addNumbers(name + "_x", unit, {v.x()})
+        .addNumbers(name + "_y", unit, {v.y()})
+        .addNumbers(name + "_z", unit, {v.z()});
 }
 
 Vec3 vectorOf(const nodes::Table& t, const std::string& name) {
@@ -65,8 +67,8 @@ double floorHeightFromCleanReport(const nodes::Table& report) {
         std::istringstream in(note.substr(note.rfind(prefix, 0) == 0 ? prefix.size() : 0));
         in.imbue(std::locale::classic());
         if (note.rfind(prefix, 0) != 0 || !(in >> z) || !std::isfinite(z))
-            throw std::invalid_argument("clean.scan report row " + std::to_string(row + 1) + " (floor): expected a note \"plane z = Z m, ...\", got \"" +
-                                        note + "\"");
+            throw std::invalid_argument("clean.scan report row " + std::to_string(row + 1) +
+                                        " (floor): expected a note \"plane z = Z m, ...\", got \"" + note + "\"");
         return z;
     }
     return std::numeric_limits<double>::quiet_NaN();

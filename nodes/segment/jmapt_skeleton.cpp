@@ -19,7 +19,8 @@ using openvdb::Vec3d;
 
 std::vector<double> radiiOf(const JmaptSkeletonOptions& o) {
     if (!(o.minRadius > 0) || !(o.maxRadius >= o.minRadius) || !(o.radiusStep > 0) || !(o.voxel > 0))
-        throw std::invalid_argument("jmapt skeleton: voxel, radii and step must be positive, the largest radius no smaller than the smallest");
+        throw std::invalid_argument(
+            "jmapt skeleton: voxel, radii and step must be positive, the largest radius no smaller than the smallest");
     std::vector<double> radii;
     const int steps = int(std::floor((o.maxRadius - o.minRadius) / o.radiusStep + 1e-9));
     for (int i = 0; i <= steps; ++i) radii.push_back(o.minRadius + i * o.radiusStep);
@@ -64,7 +65,8 @@ private:
 
 /// The minimal path from `target` down the arrival time `time` to the tree, a voxel apart;
 /// nullopt where the descent stalls.
-std::optional<std::vector<Vec3d>> pathToTree(const openvdb::FloatGrid& time, const Vec3d& target, const Tree& tree, double voxel) {
+std::optional<std::vector<Vec3d>> pathToTree(const openvdb::FloatGrid& time, const Vec3d& target, const Tree& tree,
+                                             double voxel) {
     const vdb::MinimalPath path = vdb::minimalPath(time, target, tree.points());
     if (!path.reachedSeed) return std::nullopt;
     return vdb::resamplePolyline(path.points, voxel);
@@ -73,7 +75,8 @@ std::optional<std::vector<Vec3d>> pathToTree(const openvdb::FloatGrid& time, con
 /// The tube radius the MAPT's profile across scales gives at a point (vdb::estimateSymmetryScale).
 class TubeRadius {
 public:
-    explicit TubeRadius(const vdb::MultiscaleAreaProjection<openvdb::FloatGrid>& mapt) : mapt_(mapt), profile_(mapt.scales.size()) {
+    explicit TubeRadius(const vdb::MultiscaleAreaProjection<openvdb::FloatGrid>& mapt)
+        : mapt_(mapt), profile_(mapt.scales.size()) {
         for (const auto& grid : mapt.scales) scales_.push_back(grid->getConstAccessor());
     }
     double at(const Vec3d& p) {
@@ -103,11 +106,13 @@ private:
 std::size_t addBranches(Tree& tree, const vdb::TriangleSoup& soup, const openvdb::FloatGrid& speed, TubeRadius& radius,
                         const JmaptSkeletonOptions& options, openvdb::util::NullInterrupter* interrupter) {
     openvdb::FloatGrid::Ptr inside = vdb::meshToFilledSignedDistance(soup, options.voxel, 1.0);
-    for (auto it = inside->beginValueOn(); it; ++it) it.setValue(*it < 0.f ? 1.f : 0.f); // unit speed inside, walls outside
+    for (auto it = inside->beginValueOn(); it; ++it)
+        it.setValue(*it < 0.f ? 1.f : 0.f); // unit speed inside, walls outside
     std::vector<double> treeRadius;
     std::size_t added = 0;
     for (; added < options.maxBranches; ++added) {
-        while (treeRadius.size() < tree.points().size()) treeRadius.push_back(radius.at(tree.points()[treeRadius.size()]));
+        while (treeRadius.size() < tree.points().size())
+            treeRadius.push_back(radius.at(tree.points()[treeRadius.size()]));
         vdb::FastMarchingSeeds seeds;
         seeds.points = tree.points();
         openvdb::FloatGrid::Ptr distance;
@@ -140,7 +145,8 @@ std::size_t addBranches(Tree& tree, const vdb::TriangleSoup& soup, const openvdb
 
 } // namespace
 
-JmaptSkeleton jmaptSkeleton(const io::Mesh& mesh, const JmaptSkeletonOptions& options, openvdb::util::NullInterrupter* interrupter) {
+JmaptSkeleton jmaptSkeleton(const io::Mesh& mesh, const JmaptSkeletonOptions& options,
+                            openvdb::util::NullInterrupter* interrupter) {
     if (mesh.triangles.empty()) throw std::invalid_argument("jmapt skeleton: the mesh has no triangles");
     const vdb::TriangleSoup soup = vdb::toSoup(mesh);
     if (const std::size_t open = vdb::countBoundaryEdges(soup.triangles); open > 0)
@@ -148,17 +154,21 @@ JmaptSkeleton jmaptSkeleton(const io::Mesh& mesh, const JmaptSkeletonOptions& op
                                     " boundary edges): its branches are sought inside it");
     vdb::AreaProjectionSettings settings;
     settings.voxelSize = options.voxel;
-    const auto mapt = vdb::multiscaleAreaProjection<openvdb::FloatGrid>(vdb::sampleTriangleMesh(mesh, options.voxel / 2), radiiOf(options),
-                                                                        settings, true, interrupter);
+    const auto mapt = vdb::multiscaleAreaProjection<openvdb::FloatGrid>(
+        vdb::sampleTriangleMesh(mesh, options.voxel / 2), radiiOf(options), settings, true, interrupter);
     const std::vector<openvdb::FloatGrid::ConstPtr> scales(mapt.scales.begin(), mapt.scales.end());
     const vdb::Vesselness<openvdb::FloatGrid> tubes = vdb::multiscaleVesselness(scales, {}, interrupter);
     TubeRadius radius(mapt);
     // A tube is longer than its radius: shorter lines lie across a tube where its shape changes
     // (a capsule's caps give lines 4 cm long across its 10 cm wide ends), not along one.
-    std::vector<lines::Centerline> lines = lines::extractCenterlines(*tubes.vesselness, *tubes.direction, options.lines, interrupter);
-    lines.erase(std::remove_if(lines.begin(), lines.end(), [&](const lines::Centerline& l) { return l.length() < radius.median(l.points); }),
+    std::vector<lines::Centerline> lines =
+        lines::extractCenterlines(*tubes.vesselness, *tubes.direction, options.lines, interrupter);
+    lines.erase(std::remove_if(lines.begin(), lines.end(),
+                               [&](const lines::Centerline& l) { return l.length() < radius.median(l.points); }),
                 lines.end());
-    if (lines.empty()) throw std::invalid_argument("jmapt skeleton: no tubular part found (no centerline longer than its tube's radius)");
+    if (lines.empty())
+        throw std::invalid_argument(
+            "jmapt skeleton: no tubular part found (no centerline longer than its tube's radius)");
 
     JmaptSkeleton out;
     out.lines = lines.size();
@@ -180,7 +190,8 @@ JmaptSkeleton jmaptSkeleton(const io::Mesh& mesh, const JmaptSkeletonOptions& op
         float earliest = std::numeric_limits<float>::infinity();
         for (std::size_t l = 0; l < lines.size(); ++l)
             for (std::size_t i = 0; !done[l] && i < lines[l].points.size(); ++i)
-                if (const float t = acc.getValue(time->transform().worldToIndexCellCentered(lines[l].points[i])); t < earliest)
+                if (const float t = acc.getValue(time->transform().worldToIndexCellCentered(lines[l].points[i]));
+                    t < earliest)
                     earliest = t, line = l, at = i;
         if (!std::isfinite(earliest)) break; // the rest lies outside the front's reach
         done[line] = true;

@@ -33,19 +33,19 @@ struct JmaptSkeletonOptions {
     /// m: the MAPT's voxel. 1 cm and radii from 2 cm (segment.jmapt_skeleton 3): at 1.5 cm and
     /// from 3 cm the thinner arms of MakeHuman's average bodies gave no centerline (docs/cass.md).
     double voxel = 0.01;
-    double minRadius = 0.02;   ///< m: the MAPT's smallest radius (wrists, ankles)
-    double maxRadius = 0.20;   ///< m: its largest (the trunk)
-    double radiusStep = 0.01;  ///< m
-    double speedFloor = 0.001; ///< the joins' speed where the JMAPT is lowest (before squaring)
+    double minRadius = 0.02;         ///< m: the MAPT's smallest radius (wrists, ankles)
+    double maxRadius = 0.20;         ///< m: its largest (the trunk)
+    double radiusStep = 0.01;        ///< m
+    double speedFloor = 0.001;       ///< the joins' speed where the JMAPT is lowest (before squaring)
     lines::CenterlineSettings lines; ///< the centerlines of the tubular parts
     std::size_t maxBranches = 32;    ///< at most this many TEASAR branches
 };
 
 struct JmaptSkeleton {
     nodes::ShapeGraph graph;
-    std::size_t lines = 0;     ///< centerlines found
-    std::size_t leftOut = 0;   ///< of those, not joined to the tree
-    std::size_t branches = 0;  ///< TEASAR branches added
+    std::size_t lines = 0;    ///< centerlines found
+    std::size_t leftOut = 0;  ///< of those, not joined to the tree
+    std::size_t branches = 0; ///< TEASAR branches added
 };
 
 /// \brief The curve skeleton of a closed mesh from its MAPT (see the file's comment).

@@ -10,9 +10,9 @@
 namespace soma::segment {
 
 struct SkeletonOptions {
-    double qualitySpeedTradeoff = 0.1;      ///< CGAL w_H: larger converges faster, less smooth
-    bool mediallyCentered = true;           ///< pull the skeleton onto the medial axis
-    double mediallyCenteredTradeoff = 0.2;  ///< CGAL w_M
+    double qualitySpeedTradeoff = 0.1;     ///< CGAL w_H: larger converges faster, less smooth
+    bool mediallyCentered = true;          ///< pull the skeleton onto the medial axis
+    double mediallyCenteredTradeoff = 0.2; ///< CGAL w_M
 };
 
 /// \brief The mean-curvature-flow skeleton of `mesh` as polylines, node scalar `radius` (m; 0 for a

@@ -71,7 +71,8 @@ MeshSlicer::MeshSlicer(const io::Mesh& mesh, const Vec3& normal, const Vec3& u, 
         const auto& f = mesh.triangles[t];
         double lo = std::min({heights_[f[0]], heights_[f[1]], heights_[f[2]]});
         double hi = std::max({heights_[f[0]], heights_[f[1]], heights_[f[2]]});
-        for (auto b = std::size_t((lo - min_) / bucket_); b <= std::size_t((hi - min_) / bucket_); ++b) buckets_[b].push_back(t);
+        for (auto b = std::size_t((lo - min_) / bucket_); b <= std::size_t((hi - min_) / bucket_); ++b)
+            buckets_[b].push_back(t);
     }
 }
 
@@ -160,7 +161,8 @@ namespace {
 /// Calls visit(along, i, t) for every edge (i, i + 1) of a closed loop that the line through p
 /// along unit dir crosses: `along` is the crossing's offset from p along dir, t its place on the
 /// edge from point i.
-template <class Visit> void forEachCrossing(const SectionLoop& loop, const Vec2& p, const Vec2& dir, Visit&& visit) {
+template <class Visit>
+void forEachCrossing(const SectionLoop& loop, const Vec2& p, const Vec2& dir, Visit&& visit) {
     const Vec2 normal(-dir.y(), dir.x());
     for (std::size_t i = 0, n = loop.points.size(); i < n; ++i) {
         Vec2 a = loop.points[i] - p, b = loop.points[(i + 1) % n] - p;
@@ -214,7 +216,8 @@ std::vector<double> thicknessAcross(const std::vector<SectionLoop>& loops, doubl
         for (std::size_t i = 0, m = loop.points.size(); i < m; ++i) {
             const Vec2 &a = loop.points[i], &b = loop.points[(i + 1) % m];
             double lo = std::min(a.x(), b.x()), hi = std::max(a.x(), b.x());
-            long k0 = std::max(0L, long(std::ceil((lo - u0) / du)) - 1), k1 = std::min(long(n) - 1, long(std::floor((hi - u0) / du)) + 1);
+            long k0 = std::max(0L, long(std::ceil((lo - u0) / du)) - 1),
+                 k1 = std::min(long(n) - 1, long(std::floor((hi - u0) / du)) + 1);
             for (long k = k0; k <= k1; ++k) {
                 double x = u0 + k * du;
                 if (x < lo || x >= hi) continue; // half-open, so a vertex on the line counts once
@@ -242,9 +245,11 @@ std::vector<Vec2> clipHalfPlane(const std::vector<Vec2>& poly, const Vec2& norma
     return out;
 }
 
-std::optional<std::pair<Vec2, Vec2>> centroidsAcross(const std::vector<Vec2>& polygon, const Vec2& point, const Vec2& across) {
+std::optional<std::pair<Vec2, Vec2>> centroidsAcross(const std::vector<Vec2>& polygon, const Vec2& point,
+                                                     const Vec2& across) {
     const double offset = point.dot(across);
-    const std::vector<Vec2> ahead = clipHalfPlane(polygon, -across, -offset), behind = clipHalfPlane(polygon, across, offset);
+    const std::vector<Vec2> ahead = clipHalfPlane(polygon, -across, -offset),
+                            behind = clipHalfPlane(polygon, across, offset);
     if (ahead.size() < 3 || behind.size() < 3) return std::nullopt;
     return std::pair{polygonCentroid(ahead), polygonCentroid(behind)};
 }

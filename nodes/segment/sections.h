@@ -29,15 +29,16 @@ inline io::Vec3f toVec3f(const Vec3& p) { return {float(p.x()), float(p.y()), fl
 struct SectionLoop {
     std::vector<Vec2> points;
     std::vector<std::int32_t> labels; ///< per point: the label of the crossed edge's nearer end (empty if unlabelled)
-    std::vector<float> measured;      ///< per point: the mesh's "measured" scalar along the edge (remesh: 1 skin, 0 fill; empty if none)
-    bool closed = true;               ///< false where the mesh has a hole the plane passes through
+    std::vector<float>
+        measured; ///< per point: the mesh's "measured" scalar along the edge (remesh: 1 skin, 0 fill; empty if none)
+    bool closed = true; ///< false where the mesh has a hole the plane passes through
 
     /// \brief The enclosed area.
-    double area() const;      ///< |shoelace|, m^2; 0 for an open loop
+    double area() const; ///< |shoelace|, m^2; 0 for an open loop
     /// \brief The length; an open loop's gap between its ends is not counted.
     double perimeter() const; ///< m, along the loop
     /// \brief The area centroid, plane coordinates (m).
-    Vec2 centroid() const;    ///< area centroid (point mean when degenerate)
+    Vec2 centroid() const; ///< area centroid (point mean when degenerate)
     /// \brief Whether p lies inside the loop.
     /// \param p plane coordinates, m
     bool contains(const Vec2& p) const; ///< even-odd test
@@ -135,6 +136,7 @@ std::vector<Vec2> clipHalfPlane(const std::vector<Vec2>& polygon, const Vec2& no
 /// \param polygon the corners, in order
 /// \param point   a point on the cutting line
 /// \param across  the line's normal
-std::optional<std::pair<Vec2, Vec2>> centroidsAcross(const std::vector<Vec2>& polygon, const Vec2& point, const Vec2& across);
+std::optional<std::pair<Vec2, Vec2>> centroidsAcross(const std::vector<Vec2>& polygon, const Vec2& point,
+                                                     const Vec2& across);
 
 } // namespace soma::segment

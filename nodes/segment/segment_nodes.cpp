@@ -45,9 +45,10 @@ void declareMcfSkeleton(graph::NodeBuilder& b) {
 }
 
 void declareJmaptSkeleton(graph::NodeBuilder& b) {
-    b.doc("Curve skeleton from the area projection transform: centerlines of the MAPT's tubular parts (Frangi "
-          "vesselness over its scales) joined into one tree by minimal paths under (JMAPT mapped to [floor, 1])^2, "
-          "then TEASAR branches to what lies over two tube radii from it (head, hands, feet); node scalar `radius` (m).")
+    b.doc(
+         "Curve skeleton from the area projection transform: centerlines of the MAPT's tubular parts (Frangi "
+         "vesselness over its scales) joined into one tree by minimal paths under (JMAPT mapped to [floor, 1])^2, "
+         "then TEASAR branches to what lies over two tube radii from it (head, hands, feet); node scalar `radius` (m).")
         .version(3) // 3: voxel 1 cm, radii from 2 cm; history: docs/CHANGES.md
         .interface("skeleton")
         .compute([](ComputeContext& ctx) {
@@ -67,7 +68,9 @@ void declareJmaptSkeleton(graph::NodeBuilder& b) {
             } catch (const std::invalid_argument& e) {
                 throw graph::NodeError(e.what());
             }
-            if (s.leftOut) ctx.warn(fmt::format("{} of {} centerlines could not be joined to the tree (left out)", s.leftOut, s.lines));
+            if (s.leftOut)
+                ctx.warn(
+                    fmt::format("{} of {} centerlines could not be joined to the tree (left out)", s.leftOut, s.lines));
             ctx.setOutput("skeleton", std::make_shared<GraphValue>(std::move(s.graph)));
         });
     b.input("mesh", "Mesh").doc("closed triangle mesh, metres, outward facing");
@@ -77,7 +80,9 @@ void declareJmaptSkeleton(graph::NodeBuilder& b) {
     b.number("min_radius", d.minRadius).range(0.005, 1.0).unit("m").doc("the MAPT's smallest radius");
     b.number("max_radius", d.maxRadius).range(0.005, 2.0).unit("m").doc("the MAPT's largest radius");
     b.number("radius_step", d.radiusStep).range(0.001, 0.5).unit("m").doc("step between the MAPT's radii");
-    b.number("threshold", d.lines.threshold).range(0.0, 1.0).doc("centerline voxels have at least this fraction of the largest vesselness");
+    b.number("threshold", d.lines.threshold)
+        .range(0.0, 1.0)
+        .doc("centerline voxels have at least this fraction of the largest vesselness");
     b.number("floor", d.speedFloor).range(1e-6, 0.5).doc("the joins' lowest mapped JMAPT before squaring");
 }
 
@@ -97,7 +102,8 @@ void declareBody(graph::NodeBuilder& b) {
                 } catch (const std::invalid_argument& e) {
                     throw graph::NodeError(std::string("input 'floor': ") + e.what());
                 }
-                if (std::isnan(options.floorHeight)) ctx.warn("clean.scan found no floor: stature from the body's lowest point");
+                if (std::isnan(options.floorHeight))
+                    ctx.warn("clean.scan found no floor: stature from the body's lowest point");
             }
             segment::BodySegmentation body;
             try {
@@ -111,16 +117,22 @@ void declareBody(graph::NodeBuilder& b) {
             ctx.setOutput("segments", std::make_shared<MeshValue>(std::move(labelled)));
             ctx.setOutput("stick", std::make_shared<GraphValue>(body.stickFigure));
             std::vector<NamedPoint> points;
-            for (const auto& [name, p] : body.landmarks) points.push_back({name, {p.x(), p.y(), p.z()}, LandmarkSource::Automatic});
+            for (const auto& [name, p] : body.landmarks)
+                points.push_back({name, {p.x(), p.y(), p.z()}, LandmarkSource::Automatic});
             ctx.setOutput("landmarks", std::make_shared<LandmarksValue>(std::move(points)));
             ctx.setOutput("frame", std::make_shared<TableValue>(segment::frameTable(body)));
         });
     b.input("mesh", "Mesh").doc("watertight body, metres, z up, standing");
-    b.input("floor", "Table").optional().doc("clean.scan's report: its floor plane is the stature's origin (absent: the lowest vertex)");
-    b.output("segments", "Mesh").doc("the mesh with per-vertex labels: 1 head, 2 trunk, 3/4 arm left/right, 5/6 leg left/right");
+    b.input("floor", "Table")
+        .optional()
+        .doc("clean.scan's report: its floor plane is the stature's origin (absent: the lowest vertex)");
+    b.output("segments", "Mesh")
+        .doc("the mesh with per-vertex labels: 1 head, 2 trunk, 3/4 arm left/right, 5/6 leg left/right");
     b.output("stick", "Graph").doc("stick figure: spine, arms, legs");
     b.output("landmarks", "Landmarks").doc("crotch, axillae, shoulders, neck base, limb attachments, hands, feet (m)");
-    b.output("frame", "Table").doc("trunk axis, anterior and left directions, levels along the axis, reliability").summary({"reliable", "issues"});
+    b.output("frame", "Table")
+        .doc("trunk axis, anterior and left directions, levels along the axis, reliability")
+        .summary({"reliable", "issues"});
     b.number("step", 5).range(1, 20).unit("mm").doc("spacing of the horizontal sections");
 }
 

@@ -70,10 +70,14 @@ private:
     void buildStickFigure();
     void checkPlausibility();
 
-    int sliceIndex(double z) const { return std::clamp(int(std::floor((z - z0_) / step_)), 0, int(slices_.size()) - 1); }
+    int sliceIndex(double z) const {
+        return std::clamp(int(std::floor((z - z0_) / step_)), 0, int(slices_.size()) - 1);
+    }
     double sliceHeight(int k) const { return z0_ + (k + 0.5) * step_; }
     double midline(double z) const; ///< u of the body midline at height z
-    double legMidline() const { return (legLeft_.x() + legRight_.x()) / 2; } ///< u midway between the leg centres at the crotch
+    double legMidline() const {
+        return (legLeft_.x() + legRight_.x()) / 2;
+    } ///< u midway between the leg centres at the crotch
     SideLimit sideLimit(const std::vector<double>& trunk, const std::vector<double>& all, int centre, int side) const;
     void issue(std::string what) { out_.issues.push_back(std::move(what)); }
     void landmark(const std::string& name, const Vec3& p) { out_.landmarks.emplace_back(name, p); }
@@ -97,15 +101,15 @@ private:
     std::unique_ptr<MeshSlicer> slicer_;
     std::vector<std::vector<SectionLoop>> slices_;
     Vec2 legLeft_, legRight_; ///< (u, v) leg centres at the crotch
-    double planeSlack_ = 0;   ///< labelling slack at the limit planes: 0 when both come from valleys (see labelVertices)
-    Vec3 crotch_;          ///< where the legs join (the trunk's start)
-    Vec3 crotchBottom_;    ///< the crotch landmark: the top of the gap between the legs, at or below crotch_
+    double planeSlack_ = 0; ///< labelling slack at the limit planes: 0 when both come from valleys (see labelVertices)
+    Vec3 crotch_;           ///< where the legs join (the trunk's start)
+    Vec3 crotchBottom_;     ///< the crotch landmark: the top of the gap between the legs, at or below crotch_
     int kCrotch_ = 0, kNeck_ = 0, kNeckBase_ = 0;
     Vec2 neckCentre_;
     double neckU_ = 0;
     std::vector<SideLimit> limits_[2]; ///< per slice, [0] left, [1] right
-    std::vector<FusedSpan> fused_; ///< per slice
-    std::vector<int> trunkLoop_; ///< per slice from the crotch to the neck: the trunk's own loop (-1 elsewhere)
+    std::vector<FusedSpan> fused_;     ///< per slice
+    std::vector<int> trunkLoop_;       ///< per slice from the crotch to the neck: the trunk's own loop (-1 elsewhere)
     int kAxilla_[2] = {-1, -1};
     double halfWidth_ = 0;
     Vec3 shoulder_[2], axilla_[2], armRoot_[2];

@@ -42,7 +42,9 @@ std::vector<std::pair<int, int>> jumpSpans(const std::vector<double>& out, int f
     int before = -1; // the last section with an extent of its own
     for (int k = from; k < to; ++k) {
         if (std::isnan(out[std::size_t(k)])) continue;
-        auto own = [&](int j) { return !std::isnan(out[std::size_t(j)]) && out[std::size_t(j)] <= out[std::size_t(before)] + jump; };
+        auto own = [&](int j) {
+            return !std::isnan(out[std::size_t(j)]) && out[std::size_t(j)] <= out[std::size_t(before)] + jump;
+        };
         if (before < 0 || own(k)) {
             before = k;
             continue;
@@ -68,7 +70,8 @@ double segmentDistanceSquared(const Vec2& p, const Vec2& a, const Vec2& b) {
 /// Distance from p to a closed polygon's outline, negative inside.
 double signedDistance(const SectionLoop& loop, const Vec2& p) {
     double best = 1e300;
-    for (std::size_t a = 0, m = loop.points.size(); a < m; ++a) best = std::min(best, segmentDistanceSquared(p, loop.points[a], loop.points[(a + 1) % m]));
+    for (std::size_t a = 0, m = loop.points.size(); a < m; ++a)
+        best = std::min(best, segmentDistanceSquared(p, loop.points[a], loop.points[(a + 1) % m]));
     return loop.contains(p) ? -std::sqrt(best) : std::sqrt(best);
 }
 
@@ -83,7 +86,8 @@ int loopContaining(const std::vector<SectionLoop>& loops, const Vec2& p) {
 // midpoint staying on that plane, which also gives the body's midline. Frozen where the loops
 // merged, the centres stayed up to 12 mm medial on scans, whose remesh joins touching thighs
 // lower than the source does, so the legs joined 11 mm high there.
-std::pair<Vec2, Vec2> spreadOverJoinedLoop(const SectionLoop& joined, const Vec2& parting, const Vec2& left, const Vec2& right) {
+std::pair<Vec2, Vec2> spreadOverJoinedLoop(const SectionLoop& joined, const Vec2& parting, const Vec2& left,
+                                           const Vec2& right) {
     const auto sides = centroidsAcross(joined.points, parting, (left - right).normalized());
     if (!sides) return {left, right};
     const Vec2 half = (sides->first - sides->second) / 2;
@@ -101,8 +105,10 @@ void Segmenter::findCrotch() {
     for (int k = sliceIndex(z0_ + 0.27 * height_); k <= sliceIndex(z0_ + 0.65 * height_); ++k) {
         const auto& loops = slices_[k];
         int li = loopContaining(loops, left), ri = loopContaining(loops, right);
-        if (li >= 0 && ri >= 0 && li != ri) left = loops[li].centroid(), right = loops[ri].centroid(), parting = (left + right) / 2;
-        else if (li >= 0 && li == ri) std::tie(left, right) = spreadOverJoinedLoop(loops[li], parting, left, right);
+        if (li >= 0 && ri >= 0 && li != ri)
+            left = loops[li].centroid(), right = loops[ri].centroid(), parting = (left + right) / 2;
+        else if (li >= 0 && li == ri)
+            std::tie(left, right) = spreadOverJoinedLoop(loops[li], parting, left, right);
         double tl = chordLength(loops, left, apDir), tr = chordLength(loops, right, apDir);
         Vec2 mid = (left + right) / 2, interval;
         double tm = chordLength(loops, mid, apDir, &interval);
@@ -120,7 +126,8 @@ void Segmenter::findCrotch() {
             double ratio = (crotch_.z() - z0_) / height_;
             if (ratio < 0.3 || ratio > 0.62)
                 throw SegmentationError(fmt::format("the legs join at {:.0f}% of the height, outside 30-62%: "
-                                                    "not a whole standing body (partial scan or not a human?)", 100 * ratio));
+                                                    "not a whole standing body (partial scan or not a human?)",
+                                                    100 * ratio));
             crotchBottom_ = crotchInHole(mid, k, crotch_);
             landmark("crotch", crotchBottom_);
             return;
@@ -270,7 +277,8 @@ SideLimit Segmenter::sideLimit(const std::vector<double>& t, const std::vector<d
         peakBefore = std::max(peakBefore, t[i]);
         if (!(t[i] < t[i - side] && t[i] <= t[i + side])) continue;
         double after = 0;
-        for (int j = i; j > 0 && j < n && t[j] > 1e-6 && std::abs(j - i) * du < 0.15; j += side) after = std::max(after, t[j]);
+        for (int j = i; j > 0 && j < n && t[j] > 1e-6 && std::abs(j - i) * du < 0.15; j += side)
+            after = std::max(after, t[j]);
         double depth = std::min(after, peakBefore) - t[i];
         if (after >= 0.03 && depth >= std::max(0.25 * after, 0.012)) {
             limit.edge = std::abs(i - c) * du, limit.arm = true, limit.valley = true;
@@ -293,7 +301,8 @@ void Segmenter::findTrunkLoops() {
     for (int k = kCrotch_ + 1; k <= kTop; ++k) {
         const auto& loops = slices_[std::size_t(k)];
         for (std::size_t l = 0; l < loops.size(); ++l)
-            if (loops[l].closed && (trunkLoop_[std::size_t(k)] < 0 || loops[l].area() > loops[std::size_t(trunkLoop_[std::size_t(k)])].area()))
+            if (loops[l].closed && (trunkLoop_[std::size_t(k)] < 0 ||
+                                    loops[l].area() > loops[std::size_t(trunkLoop_[std::size_t(k)])].area()))
                 trunkLoop_[std::size_t(k)] = int(l);
     }
 }
@@ -305,7 +314,8 @@ std::optional<std::size_t> Segmenter::nearestLoop(const Vec2& uv, int k) const {
     double best = step_ * step_;
     for (std::size_t l = 0; l < loops.size(); ++l)
         for (std::size_t a = 0, m = loops[l].points.size(); a + (loops[l].closed ? 0 : 1) < m; ++a)
-            if (double d = segmentDistanceSquared(uv, loops[l].points[a], loops[l].points[(a + 1) % m]); d < best) best = d, nearest = l;
+            if (double d = segmentDistanceSquared(uv, loops[l].points[a], loops[l].points[(a + 1) % m]); d < best)
+                best = d, nearest = l;
     return nearest;
 }
 
@@ -333,7 +343,8 @@ bool Segmenter::onLimbLoop(const Vec2& uv, double z) const {
     const int below = int(std::floor((z - z0_) / step_ - 0.5)), reach = std::max(1, int(std::lround(0.015 / step_)));
     bool limbs = false;
     for (int k = below - reach; k <= below + 1 + reach && !limbs; ++k)
-        limbs = k >= 0 && k < int(slices_.size()) && trunkLoop_[std::size_t(k)] >= 0 && slices_[std::size_t(k)].size() > 1;
+        limbs =
+            k >= 0 && k < int(slices_.size()) && trunkLoop_[std::size_t(k)] >= 0 && slices_[std::size_t(k)].size() > 1;
     if (!limbs) return false;
     On a = onWhat(uv, below), b = onWhat(uv, below + 1);
     if (a != On::Trunk && b != On::Trunk) return a == On::Limb || b == On::Limb;
@@ -367,7 +378,8 @@ void Segmenter::bridgeFusedSpans() {
             for (int k = below + 1; k < above; ++k) {
                 double t = double(k - below) / (above - below);
                 SideLimit& l = limits_[s][std::size_t(k)];
-                l.edge = (1 - t) * limits_[s][std::size_t(below)].edge + t * limits_[s][std::size_t(above)].edge, l.valley = false;
+                l.edge = (1 - t) * limits_[s][std::size_t(below)].edge + t * limits_[s][std::size_t(above)].edge,
+                l.valley = false;
             }
         mark(spans);
     }
@@ -375,7 +387,8 @@ void Segmenter::bridgeFusedSpans() {
     for (int k = kCrotch_ + 1; k < top; ++k) {
         if (trunkLoop_[std::size_t(k)] < 0) continue;
         double lo = 1e300, hi = -1e300;
-        for (const Vec2& q : slices_[std::size_t(k)][std::size_t(trunkLoop_[std::size_t(k)])].points) lo = std::min(lo, q.y()), hi = std::max(hi, q.y());
+        for (const Vec2& q : slices_[std::size_t(k)][std::size_t(trunkLoop_[std::size_t(k)])].points)
+            lo = std::min(lo, q.y()), hi = std::max(hi, q.y());
         front[std::size_t(k)] = hi, back[std::size_t(k)] = -lo;
     }
     mark(jumpSpans(front, kCrotch_ + 1, top, kJump, maxSpan));
@@ -392,7 +405,8 @@ void Segmenter::findLateralLimits() {
     fused_.assign(slices_.size(), FusedSpan{});
     tbb::parallel_for(kCrotch_ + 1, kNeckBase_ + 1, [&](int k) {
         double x0 = midline(sliceHeight(k));
-        const std::vector<SectionLoop> trunk = trunkLoop_[std::size_t(k)] < 0 ? slices_[k] : std::vector{slices_[k][std::size_t(trunkLoop_[k])]};
+        const std::vector<SectionLoop> trunk =
+            trunkLoop_[std::size_t(k)] < 0 ? slices_[k] : std::vector{slices_[k][std::size_t(trunkLoop_[k])]};
         std::vector<double> raw = thicknessAcross(trunk, x0 - reach, du, samples), t(raw.size());
         const std::vector<double> all = thicknessAcross(slices_[k], x0 - reach, du, samples);
         for (int i = 0; i < samples; ++i) // 3-tap smoothing against scan noise; keeps zeros (gaps) exact
@@ -414,7 +428,8 @@ void Segmenter::findLateralLimits() {
         const auto& lim = limits_[s];
         // Start below the shoulder line: the neck-to-deltoid dip above it is not an axilla.
         for (int k = kNeckBase_ - 1 - int(0.04 * height_ / step_); k > kCrotch_ + 1; --k) {
-            bool jump = !std::isnan(lim[k + 1].edge) && !std::isnan(lim[k].edge) && lim[k + 1].edge - lim[k].edge > 0.08;
+            bool jump =
+                !std::isnan(lim[k + 1].edge) && !std::isnan(lim[k].edge) && lim[k + 1].edge - lim[k].edge > 0.08;
             if (lim[k].arm || jump) {
                 // Arms raised to the side (T-pose: the reach just above is over 0.4 m, or beyond the
                 // profile): below the jump the armpit's web still widens the sections, by more than
@@ -422,7 +437,9 @@ void Segmenter::findLateralLimits() {
                 bool raised = false;
                 for (int j = k + 1; j <= k + 4 && j < int(lim.size()); ++j) raised |= !(lim[j].edge <= 0.4);
                 if (jump && raised)
-                    while (k - 1 > kCrotch_ + 1 && !std::isnan(lim[k - 1].edge) && lim[k].edge - lim[k - 1].edge > 0.5 * step_) --k;
+                    while (k - 1 > kCrotch_ + 1 && !std::isnan(lim[k - 1].edge) &&
+                           lim[k].edge - lim[k - 1].edge > 0.5 * step_)
+                        --k;
                 kAxilla_[s] = k;
                 std::vector<double> near;
                 for (int j = k; j > k - 3 && j > kCrotch_; --j)
@@ -449,7 +466,8 @@ void Segmenter::findLateralLimits() {
     planeSlack_ = valleys[0] && valleys[1] ? 0 : step_ / 2;
     if (!(halfWidth_ > 0)) throw SegmentationError("no lateral trunk limits found");
     if (std::abs(edges[0] - edges[1]) > 0.25 * halfWidth_)
-        issue(fmt::format("lateral trunk limits are asymmetric ({:.0f} and {:.0f} mm)", 1000 * edges[0], 1000 * edges[1]));
+        issue(fmt::format("lateral trunk limits are asymmetric ({:.0f} and {:.0f} mm)", 1000 * edges[0],
+                          1000 * edges[1]));
     for (int s = 0; s < 2; ++s) {
         double z = sliceHeight(kAxilla_[s]), sign = s == 0 ? 1 : -1, u = midline(z) + sign * halfWidth_;
         double v = (legLeft_.y() + legRight_.y()) / 2;
@@ -492,8 +510,9 @@ bool Segmenter::outsideFusedOutline(const Vec3& p) const {
         if (k < 0 || k >= int(fused_.size()) || fused_[std::size_t(k)].below < 0) continue;
         const FusedSpan& f = fused_[std::size_t(k)];
         double t = (p.z() - sliceHeight(f.below)) / (sliceHeight(f.above) - sliceHeight(f.below));
-        double d = (1 - t) * signedDistance(slices_[std::size_t(f.below)][std::size_t(trunkLoop_[std::size_t(f.below)])], uv) +
-                   t * signedDistance(slices_[std::size_t(f.above)][std::size_t(trunkLoop_[std::size_t(f.above)])], uv);
+        double d =
+            (1 - t) * signedDistance(slices_[std::size_t(f.below)][std::size_t(trunkLoop_[std::size_t(f.below)])], uv) +
+            t * signedDistance(slices_[std::size_t(f.above)][std::size_t(trunkLoop_[std::size_t(f.above)])], uv);
         if (d > step_) return true;
     }
     return false;

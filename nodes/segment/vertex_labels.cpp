@@ -18,7 +18,8 @@ void Segmenter::labelVertices() {
     const std::size_t n = mesh_.positions.size();
     auto& labels = out_.labels;
     labels.assign(n, kUnlabelled);
-    const double zCrotch = crotch_.z(), zNeck = sliceHeight(kNeck_) + 0.05; // trunk may reach above the neck base beside it
+    const double zCrotch = crotch_.z(),
+                 zNeck = sliceHeight(kNeck_) + 0.05; // trunk may reach above the neck base beside it
     for (std::size_t i = 0; i < n; ++i) {
         Vec3 p = toVec3(mesh_.positions[i]);
         if (head_[i]) {
@@ -163,7 +164,8 @@ void Segmenter::sideLegsBySection() {
             for (const Vec2& q : loops[l].points)
                 if (double d = (q - uv).squaredNorm(); d < best) best = d, nearest = int(l);
         double u = uv.x();
-        if (nearest >= 0 && !sides[k][std::size_t(nearest)].spans(mid[std::size_t(k)])) u = sides[k][std::size_t(nearest)].centroid;
+        if (nearest >= 0 && !sides[k][std::size_t(nearest)].spans(mid[std::size_t(k)]))
+            u = sides[k][std::size_t(nearest)].centroid;
         labels[i] = u >= mid[std::size_t(k)] ? kLegLeft : kLegRight;
     });
 }
@@ -182,7 +184,8 @@ void Segmenter::growPelvis() {
         Vec3 p = toVec3(mesh_.positions[i]);
         if (labels[i] != kUnlabelled || p.z() >= zCrotch) return false;
         bool buttock = p.z() > zCrotch - 0.04 * height_ && p.dot(anterior_) < vCrotch;
-        bool pubic = p.z() > zBottom && std::abs(p.dot(left_) - uMid) < halfSpan * (p.z() - zBottom) / (zCrotch - zBottom);
+        bool pubic =
+            p.z() > zBottom && std::abs(p.dot(left_) - uMid) < halfSpan * (p.z() - zBottom) / (zCrotch - zBottom);
         return buttock || pubic;
     };
     std::vector<std::vector<std::uint32_t>> around(mesh_.positions.size());
@@ -217,7 +220,8 @@ void Segmenter::assignLooseFragments(const geometry::VertexAdjacency& adj) {
             std::uint32_t v = piece[q];
             centre += toVec3(mesh_.positions[v]);
             for (std::uint32_t e = adj.start[v]; e < adj.start[v + 1]; ++e)
-                if (std::uint32_t w = adj.next[e]; labels[w] == kUnlabelled && !seen[w]) seen[w] = 1, piece.push_back(w);
+                if (std::uint32_t w = adj.next[e]; labels[w] == kUnlabelled && !seen[w])
+                    seen[w] = 1, piece.push_back(w);
         }
         centre /= double(piece.size());
         std::uint32_t nearest = labelled.front();

@@ -9,15 +9,13 @@ namespace soma::stats {
 
 namespace {
 
-void checkLevel(double level, const std::string& what)
-{
+void checkLevel(double level, const std::string& what) {
     if (!(level > 0.0 && level < 1.0)) throw StatsError(what + ": level must lie in (0, 1)");
 }
 
-}  // namespace
+} // namespace
 
-BlandAltman blandAltman(const Sample& a, const Sample& b, double confidence, double coverage)
-{
+BlandAltman blandAltman(const Sample& a, const Sample& b, double confidence, double coverage) {
     const std::string what = "Bland-Altman analysis";
     requireSameLength(a, b, what);
     requireSubjects(static_cast<std::size_t>(a.size()), 3, what);
@@ -56,11 +54,8 @@ BlandAltman blandAltman(const Sample& a, const Sample& b, double confidence, dou
     return ba;
 }
 
-Iso20685Check iso20685Check(const Sample& scan, const Sample& reference, double allowableError,
-                            double confidence)
-{
-    if (!(allowableError > 0.0))
-        throw StatsError("ISO 20685-1 check: the allowable error must be positive");
+Iso20685Check iso20685Check(const Sample& scan, const Sample& reference, double allowableError, double confidence) {
+    if (!(allowableError > 0.0)) throw StatsError("ISO 20685-1 check: the allowable error must be positive");
     const TTest paired = pairedTTest(scan, reference, confidence);
     Iso20685Check c;
     c.n = paired.n1;
@@ -73,4 +68,4 @@ Iso20685Check iso20685Check(const Sample& scan, const Sample& reference, double 
     return c;
 }
 
-}  // namespace soma::stats
+} // namespace soma::stats

@@ -15,16 +15,16 @@ struct Interval {
 
 struct BlandAltman {
     std::size_t n = 0;
-    double confidence = 0.95;     ///< level of the CIs
-    double coverage = 0.95;       ///< share of differences the limits should contain
-    double multiplier = 0;        ///< z_{(1+coverage)/2}, 1.96 for 95 %
-    Interval bias;                ///< mean difference a - b, t-based CI
+    double confidence = 0.95; ///< level of the CIs
+    double coverage = 0.95;   ///< share of differences the limits should contain
+    double multiplier = 0;    ///< z_{(1+coverage)/2}, 1.96 for 95 %
+    Interval bias;            ///< mean difference a - b, t-based CI
     double sdDifference = 0;
-    Interval lowerLimit, upperLimit;  ///< limits of agreement with their CIs
+    Interval lowerLimit, upperLimit; ///< limits of agreement with their CIs
     /// Difference regressed on the mean: a slope far from 0 is proportional bias
     /// (Bland & Altman 1999, section 3.2).
     double proportionalBiasSlope = 0, proportionalBiasP = 0;
-    Sample means, differences;    ///< per subject, for the plot
+    Sample means, differences; ///< per subject, for the plot
 };
 
 /// \brief Bland & Altman (1999, Stat. Methods Med. Res. 8:135), section 2.1-2.2: bias d, SD s,
@@ -38,8 +38,7 @@ struct BlandAltman {
 /// \throw StatsError for mismatched lengths, fewer than 3 subjects, a non-finite value, a level
 ///        outside (0, 1), or differences that are all equal (the proportional-bias fit, where
 ///        undefined, gives NaN instead)
-BlandAltman blandAltman(const Sample& a, const Sample& b, double confidence = 0.95,
-                        double coverage = 0.95);
+BlandAltman blandAltman(const Sample& a, const Sample& b, double confidence = 0.95, double coverage = 0.95);
 
 /// ISO 20685-1:2018 validation: the 1 - alpha confidence interval of the mean difference
 /// between the scan-derived and the traditional measurement must lie inside
@@ -61,4 +60,4 @@ struct Iso20685Check {
 Iso20685Check iso20685Check(const Sample& scan, const Sample& reference, double allowableError,
                             double confidence = 0.95);
 
-}  // namespace soma::stats
+} // namespace soma::stats

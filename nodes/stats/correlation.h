@@ -15,10 +15,10 @@ namespace soma::stats {
 struct Correlation {
     std::size_t n = 0;
     double r = 0;
-    double t = 0;      ///< r sqrt(n-2) / sqrt(1-r^2)
-    double df = 0;     ///< n - 2
-    double p = 0;      ///< two-sided, from Student t with n - 2 df
-    double ciLower = 0, ciUpper = 0;  ///< Fisher-z interval; NaN when n <= 3
+    double t = 0;                    ///< r sqrt(n-2) / sqrt(1-r^2)
+    double df = 0;                   ///< n - 2
+    double p = 0;                    ///< two-sided, from Student t with n - 2 df
+    double ciLower = 0, ciUpper = 0; ///< Fisher-z interval; NaN when n <= 3
     double confidence = 0.95;
 };
 
@@ -60,9 +60,7 @@ struct CorrelationMatrix {
 /// \param confidence the CIs' level, in (0, 1)
 /// \throw StatsError for a name count other than the column count, or as pearson for a pair
 ///        (naming both columns)
-CorrelationMatrix correlationMatrix(const Eigen::MatrixXd& data,
-                                    const std::vector<std::string>& names,
-                                    CorrelationMethod method = CorrelationMethod::Pearson,
-                                    double confidence = 0.95);
+CorrelationMatrix correlationMatrix(const Eigen::MatrixXd& data, const std::vector<std::string>& names,
+                                    CorrelationMethod method = CorrelationMethod::Pearson, double confidence = 0.95);
 
-}  // namespace soma::stats
+} // namespace soma::stats

@@ -39,7 +39,7 @@ double mean(const Sample& x);
 /// \brief The unbiased variance.
 /// \param x the sample
 /// \throw StatsError for fewer than 2 values
-double sampleVariance(const Sample& x);  ///< n - 1 denominator
+double sampleVariance(const Sample& x); ///< n - 1 denominator
 /// \brief Quantile by linear interpolation (type 7); p in [0, 1].
 /// \param x the sample (taken by value: it is sorted)
 /// \param p the probability, in [0, 1]
@@ -75,4 +75,4 @@ void requireFinite(const Sample& x, const std::string& what);
 /// \throw StatsError when every value equals the first
 void requireVariance(const Sample& x, const std::string& what, const std::string& name = "");
 
-}  // namespace soma::stats
+} // namespace soma::stats

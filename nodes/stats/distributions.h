@@ -21,11 +21,11 @@ namespace soma::stats {
 double normalCdf(double z);
 /// \brief The standard normal survival function.
 /// \param z any value
-double normalSf(double z);                 ///< 1 - Phi(z), accurate in the upper tail
+double normalSf(double z); ///< 1 - Phi(z), accurate in the upper tail
 /// \brief The standard normal quantile.
 /// \param p the probability, in (0, 1)
 /// \throw StatsError for p outside (0, 1)
-double normalQuantile(double p);           ///< Phi^{-1}(p)
+double normalQuantile(double p); ///< Phi^{-1}(p)
 
 /// \brief Student's t CDF P(T <= t).
 /// \param t  any value
@@ -41,7 +41,7 @@ double studentTSf(double t, double df);
 /// \param t  any value
 /// \param df degrees of freedom, positive and finite
 /// \throw StatsError for df not positive and finite
-double studentTTwoSidedP(double t, double df);  ///< P(|T| >= |t|)
+double studentTTwoSidedP(double t, double df); ///< P(|T| >= |t|)
 /// \brief Student's t quantile.
 /// \param p  the probability, in (0, 1)
 /// \param df degrees of freedom, positive and finite
@@ -59,7 +59,7 @@ double fisherFCdf(double f, double df1, double df2);
 /// \param df1 numerator degrees of freedom, positive and finite
 /// \param df2 denominator degrees of freedom, positive and finite
 /// \throw StatsError for a df not positive and finite
-double fisherFSf(double f, double df1, double df2);  ///< P(F >= f), the F-test p value
+double fisherFSf(double f, double df1, double df2); ///< P(F >= f), the F-test p value
 /// \brief Fisher's F quantile.
 /// \param p   the probability, in (0, 1)
 /// \param df1 numerator degrees of freedom, positive and finite
@@ -101,4 +101,4 @@ double kolmogorovSmirnovP(std::size_t n, double d);
 /// \throw StatsError for n < 5
 double lillieforsP(std::size_t n, double d);
 
-}  // namespace soma::stats
+} // namespace soma::stats

@@ -9,18 +9,13 @@ namespace soma::stats {
 
 namespace {
 
-void checkRatings(const Eigen::MatrixXd& x, const std::string& what, const char* columns)
-{
+void checkRatings(const Eigen::MatrixXd& x, const std::string& what, const char* columns) {
     requireSubjects(static_cast<std::size_t>(x.rows()), 3, what);
-    if (x.cols() < 2)
-        throw StatsError(what + ": needs at least 2 " + columns + ", got " +
-                         std::to_string(x.cols()));
-    if (!x.allFinite())
-        throw StatsError(what + ": missing or non-finite value (use listwise deletion first)");
+    if (x.cols() < 2) throw StatsError(what + ": needs at least 2 " + columns + ", got " + std::to_string(x.cols()));
+    if (!x.allFinite()) throw StatsError(what + ": missing or non-finite value (use listwise deletion first)");
 }
 
-IccAnova twoWayAnova(const Eigen::MatrixXd& x)
-{
+IccAnova twoWayAnova(const Eigen::MatrixXd& x) {
     IccAnova a;
     a.subjects = static_cast<std::size_t>(x.rows());
     a.raters = static_cast<std::size_t>(x.cols());
@@ -37,9 +32,7 @@ IccAnova twoWayAnova(const Eigen::MatrixXd& x)
     return a;
 }
 
-IccEstimate named(IccForm form, const char* sf, const char* mw, const char* psych,
-                  const char* model, double value)
-{
+IccEstimate named(IccForm form, const char* sf, const char* mw, const char* psych, const char* model, double value) {
     IccEstimate e;
     e.form = form;
     e.shroutFleissName = sf;
@@ -50,8 +43,7 @@ IccEstimate named(IccForm form, const char* sf, const char* mw, const char* psyc
     return e;
 }
 
-void setFTest(IccEstimate& e, double f, double df1, double df2)
-{
+void setFTest(IccEstimate& e, double f, double df1, double df2) {
     e.f = f;
     e.df1 = df1;
     e.df2 = df2;
@@ -60,8 +52,7 @@ void setFTest(IccEstimate& e, double f, double df1, double df2)
 
 // Confidence limits of a single-rater form and its mean of k from the limits of its F test:
 // F_L = F / F_{tail}(df1, df2), F_U = F * F_{tail}(df2, df1) (Shrout & Fleiss 1979).
-void fLimits(IccEstimate& single, IccEstimate& average, double f, double tail, double df1, double df2, double k)
-{
+void fLimits(IccEstimate& single, IccEstimate& average, double f, double tail, double df1, double df2, double k) {
     const double fL = f / fisherFQuantile(tail, df1, df2);
     const double fU = f * fisherFQuantile(tail, df2, df1);
     single.lower = (fL - 1.0) / (fL + k - 1.0);
@@ -72,9 +63,7 @@ void fLimits(IccEstimate& single, IccEstimate& average, double f, double tail, d
 
 // Confidence limits of ICC(2,1) (absolute agreement): Satterthwaite's df for the linear
 // combination of mean squares (Shrout & Fleiss 1979 eq. 7; McGraw & Wong 1996 Table 7).
-void absoluteAgreementLimits(const IccAnova& a, double icc2, double tail, IccEstimate& single,
-                             IccEstimate& average)
-{
+void absoluteAgreementLimits(const IccAnova& a, double icc2, double tail, IccEstimate& single, IccEstimate& average) {
     const double n = static_cast<double>(a.subjects), k = static_cast<double>(a.raters);
     const double bms = a.msBetweenSubjects, jms = a.msBetweenRaters, ems = a.msResidual;
     const double fj = jms / ems;
@@ -93,14 +82,12 @@ void absoluteAgreementLimits(const IccAnova& a, double icc2, double tail, IccEst
     average.upper = stepUp(single.upper);
 }
 
-}  // namespace
+} // namespace
 
-IccResult intraclassCorrelation(const Eigen::MatrixXd& ratings, double confidence)
-{
+IccResult intraclassCorrelation(const Eigen::MatrixXd& ratings, double confidence) {
     const std::string what = "intraclass correlation";
     checkRatings(ratings, what, "raters");
-    if (!(confidence > 0.0 && confidence < 1.0))
-        throw StatsError(what + ": confidence level must lie in (0, 1)");
+    if (!(confidence > 0.0 && confidence < 1.0)) throw StatsError(what + ": confidence level must lie in (0, 1)");
     IccResult r;
     r.confidence = confidence;
     r.anova = twoWayAnova(ratings);
@@ -109,25 +96,21 @@ IccResult intraclassCorrelation(const Eigen::MatrixXd& ratings, double confidenc
     const double bms = a.msBetweenSubjects, wms = a.msWithinSubjects;
     const double jms = a.msBetweenRaters, ems = a.msResidual;
     if (bms == 0.0) throw StatsError(what + ": zero variance between subjects");
-    if (wms == 0.0 || ems == 0.0)
-        throw StatsError(what + ": zero residual variance (all raters agree exactly)");
+    if (wms == 0.0 || ems == 0.0) throw StatsError(what + ": zero residual variance (all raters agree exactly)");
 
     // Shrout & Fleiss (1979), Table 2 / equations 2-4 and their k-rater forms.
     r.estimates = {
-        named(IccForm::Icc1_1, "ICC(1,1)", "ICC(1)", "ICC1",
-              "one-way random, single rater", (bms - wms) / (bms + (k - 1.0) * wms)),
-        named(IccForm::Icc2_1, "ICC(2,1)", "ICC(A,1)", "ICC2",
-              "two-way random, absolute agreement, single rater",
+        named(IccForm::Icc1_1, "ICC(1,1)", "ICC(1)", "ICC1", "one-way random, single rater",
+              (bms - wms) / (bms + (k - 1.0) * wms)),
+        named(IccForm::Icc2_1, "ICC(2,1)", "ICC(A,1)", "ICC2", "two-way random, absolute agreement, single rater",
               (bms - ems) / (bms + (k - 1.0) * ems + k * (jms - ems) / n)),
-        named(IccForm::Icc3_1, "ICC(3,1)", "ICC(C,1)", "ICC3",
-              "two-way mixed, consistency, single rater", (bms - ems) / (bms + (k - 1.0) * ems)),
-        named(IccForm::Icc1_k, "ICC(1,k)", "ICC(k)", "ICC1k",
-              "one-way random, mean of k raters", (bms - wms) / bms),
-        named(IccForm::Icc2_k, "ICC(2,k)", "ICC(A,k)", "ICC2k",
-              "two-way random, absolute agreement, mean of k raters",
+        named(IccForm::Icc3_1, "ICC(3,1)", "ICC(C,1)", "ICC3", "two-way mixed, consistency, single rater",
+              (bms - ems) / (bms + (k - 1.0) * ems)),
+        named(IccForm::Icc1_k, "ICC(1,k)", "ICC(k)", "ICC1k", "one-way random, mean of k raters", (bms - wms) / bms),
+        named(IccForm::Icc2_k, "ICC(2,k)", "ICC(A,k)", "ICC2k", "two-way random, absolute agreement, mean of k raters",
               (bms - ems) / (bms + (jms - ems) / n)),
-        named(IccForm::Icc3_k, "ICC(3,k)", "ICC(C,k)", "ICC3k",
-              "two-way mixed, consistency, mean of k raters", (bms - ems) / bms),
+        named(IccForm::Icc3_k, "ICC(3,k)", "ICC(C,k)", "ICC3k", "two-way mixed, consistency, mean of k raters",
+              (bms - ems) / bms),
     };
 
     const double dfSubjects = n - 1.0, dfWithin = n * (k - 1.0);
@@ -148,8 +131,7 @@ IccResult intraclassCorrelation(const Eigen::MatrixXd& ratings, double confidenc
     return r;
 }
 
-CronbachAlpha cronbachAlpha(const Eigen::MatrixXd& items)
-{
+CronbachAlpha cronbachAlpha(const Eigen::MatrixXd& items) {
     const std::string what = "Cronbach's alpha";
     checkRatings(items, what, "items");
     CronbachAlpha c;
@@ -157,13 +139,11 @@ CronbachAlpha cronbachAlpha(const Eigen::MatrixXd& items)
     c.items = static_cast<std::size_t>(items.cols());
     const double k = static_cast<double>(c.items);
     const Eigen::MatrixXd centred = items.rowwise() - items.colwise().mean();
-    const Eigen::MatrixXd cov =
-        centred.transpose() * centred / (static_cast<double>(items.rows()) - 1.0);
+    const Eigen::MatrixXd cov = centred.transpose() * centred / (static_cast<double>(items.rows()) - 1.0);
     const Eigen::VectorXd var = cov.diagonal();
     for (Eigen::Index j = 0; j < var.size(); ++j)
-        if (var(j) == 0.0)
-            throw StatsError(what + ": zero variance in item " + std::to_string(j + 1));
-    const double totalVariance = cov.sum();  // var(row sums) = sum of all covariances
+        if (var(j) == 0.0) throw StatsError(what + ": zero variance in item " + std::to_string(j + 1));
+    const double totalVariance = cov.sum(); // var(row sums) = sum of all covariances
     c.alpha = k / (k - 1.0) * (1.0 - var.sum() / totalVariance);
     const Eigen::VectorXd inverseSd = var.cwiseSqrt().cwiseInverse();
     const Eigen::MatrixXd corr = inverseSd.asDiagonal() * cov * inverseSd.asDiagonal();
@@ -172,4 +152,4 @@ CronbachAlpha cronbachAlpha(const Eigen::MatrixXd& items)
     return c;
 }
 
-}  // namespace soma::stats
+} // namespace soma::stats

@@ -19,32 +19,32 @@ namespace soma::stats {
 
 /// Shrout & Fleiss (1979) forms, in the order of their Table 4 and of psych::ICC.
 enum class IccForm {
-    Icc1_1,  ///< one-way random, single rater          McGraw-Wong ICC(1)
-    Icc2_1,  ///< two-way random, absolute agreement   McGraw-Wong ICC(A,1)
-    Icc3_1,  ///< two-way mixed, consistency            McGraw-Wong ICC(C,1)
-    Icc1_k,  ///< one-way random, mean of k raters      McGraw-Wong ICC(k)
-    Icc2_k,  ///< two-way random, absolute, mean of k   McGraw-Wong ICC(A,k)
-    Icc3_k,  ///< two-way mixed, consistency, mean of k McGraw-Wong ICC(C,k)
+    Icc1_1, ///< one-way random, single rater          McGraw-Wong ICC(1)
+    Icc2_1, ///< two-way random, absolute agreement   McGraw-Wong ICC(A,1)
+    Icc3_1, ///< two-way mixed, consistency            McGraw-Wong ICC(C,1)
+    Icc1_k, ///< one-way random, mean of k raters      McGraw-Wong ICC(k)
+    Icc2_k, ///< two-way random, absolute, mean of k   McGraw-Wong ICC(A,k)
+    Icc3_k, ///< two-way mixed, consistency, mean of k McGraw-Wong ICC(C,k)
 };
 
 struct IccEstimate {
     IccForm form = IccForm::Icc1_1;
-    std::string shroutFleissName;  ///< "ICC(2,1)"
-    std::string mcGrawWongName;    ///< "ICC(A,1)"
-    std::string psychName;         ///< "ICC2", as psych::ICC labels it
-    std::string model;             ///< "two-way random, absolute agreement, single rater"
+    std::string shroutFleissName; ///< "ICC(2,1)"
+    std::string mcGrawWongName;   ///< "ICC(A,1)"
+    std::string psychName;        ///< "ICC2", as psych::ICC labels it
+    std::string model;            ///< "two-way random, absolute agreement, single rater"
     double value = 0;
-    double f = 0, df1 = 0, df2 = 0, p = 0;  ///< F test of H0: ICC = 0
-    double lower = 0, upper = 0;            ///< confidence interval
+    double f = 0, df1 = 0, df2 = 0, p = 0; ///< F test of H0: ICC = 0
+    double lower = 0, upper = 0;           ///< confidence interval
 };
 
 /// Two-way ANOVA without replication (Shrout & Fleiss's notation in comments).
 struct IccAnova {
     std::size_t subjects = 0, raters = 0;
-    double msBetweenSubjects = 0;  ///< BMS, df n - 1
-    double msWithinSubjects = 0;   ///< WMS, df n (k - 1), the one-way residual
-    double msBetweenRaters = 0;    ///< JMS, df k - 1
-    double msResidual = 0;         ///< EMS, df (n - 1)(k - 1)
+    double msBetweenSubjects = 0; ///< BMS, df n - 1
+    double msWithinSubjects = 0;  ///< WMS, df n (k - 1), the one-way residual
+    double msBetweenRaters = 0;   ///< JMS, df k - 1
+    double msResidual = 0;        ///< EMS, df (n - 1)(k - 1)
 };
 
 struct IccResult {
@@ -53,10 +53,7 @@ struct IccResult {
     std::array<IccEstimate, 6> estimates;
     /// \brief The estimate of one form.
     /// \param form any of the six
-    const IccEstimate& operator[](IccForm form) const
-    {
-        return estimates[static_cast<std::size_t>(form)];
-    }
+    const IccEstimate& operator[](IccForm form) const { return estimates[static_cast<std::size_t>(form)]; }
 };
 
 /// \brief All six ICCs with F tests and confidence intervals computed as psych::ICC (Revelle) does:
@@ -73,9 +70,9 @@ IccResult intraclassCorrelation(const Eigen::MatrixXd& ratings, double confidenc
 /// Cronbach's alpha of the columns (items, trials or raters) of a subjects x items matrix.
 struct CronbachAlpha {
     std::size_t subjects = 0, items = 0;
-    double alpha = 0;              ///< k/(k-1) (1 - sum var_j / var(total)), "raw_alpha"
-    double standardizedAlpha = 0;  ///< k rbar / (1 + (k-1) rbar), "std.alpha"
-    double meanInterItemR = 0;     ///< rbar
+    double alpha = 0;             ///< k/(k-1) (1 - sum var_j / var(total)), "raw_alpha"
+    double standardizedAlpha = 0; ///< k rbar / (1 + (k-1) rbar), "std.alpha"
+    double meanInterItemR = 0;    ///< rbar
 };
 
 /// \brief Cronbach's raw and standardised alpha and the mean inter-item correlation.
@@ -84,4 +81,4 @@ struct CronbachAlpha {
 ///        zero variance
 CronbachAlpha cronbachAlpha(const Eigen::MatrixXd& items);
 
-}  // namespace soma::stats
+} // namespace soma::stats

@@ -10,8 +10,7 @@ namespace soma::stats {
 
 namespace {
 
-KolmogorovSmirnovResult ksStatistic(Sample x, double mu, double sigma)
-{
+KolmogorovSmirnovResult ksStatistic(Sample x, double mu, double sigma) {
     std::sort(x.data(), x.data() + x.size());
     KolmogorovSmirnovResult r;
     r.n = static_cast<std::size_t>(x.size());
@@ -28,10 +27,9 @@ KolmogorovSmirnovResult ksStatistic(Sample x, double mu, double sigma)
     return r;
 }
 
-}  // namespace
+} // namespace
 
-KolmogorovSmirnovResult kolmogorovSmirnovNormality(const Sample& x)
-{
+KolmogorovSmirnovResult kolmogorovSmirnovNormality(const Sample& x) {
     const std::string what = "Kolmogorov-Smirnov normality test";
     requireSubjects(static_cast<std::size_t>(x.size()), 3, what);
     requireFinite(x, what);
@@ -42,8 +40,7 @@ KolmogorovSmirnovResult kolmogorovSmirnovNormality(const Sample& x)
     return r;
 }
 
-KolmogorovSmirnovResult kolmogorovSmirnovNormal(const Sample& x, double mu, double sigma)
-{
+KolmogorovSmirnovResult kolmogorovSmirnovNormal(const Sample& x, double mu, double sigma) {
     const std::string what = "Kolmogorov-Smirnov test";
     requireSubjects(static_cast<std::size_t>(x.size()), 3, what);
     requireFinite(x, what);
@@ -54,4 +51,4 @@ KolmogorovSmirnovResult kolmogorovSmirnovNormal(const Sample& x, double mu, doub
     return r;
 }
 
-}  // namespace soma::stats
+} // namespace soma::stats

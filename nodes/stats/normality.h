@@ -8,10 +8,10 @@ namespace soma::stats {
 
 struct KolmogorovSmirnovResult {
     std::size_t n = 0;
-    double d = 0;       ///< sup |F_n - F|
-    double dPlus = 0;   ///< sup (F_n - F)
-    double dMinus = 0;  ///< sup (F - F_n)
-    double mean = 0, sd = 0;  ///< the normal the sample was compared with
+    double d = 0;            ///< sup |F_n - F|
+    double dPlus = 0;        ///< sup (F_n - F)
+    double dMinus = 0;       ///< sup (F - F_n)
+    double mean = 0, sd = 0; ///< the normal the sample was compared with
     /// P(D_n >= d) from the exact KS distribution, treating mean and SD as known. With
     /// estimated parameters this is conservative (too large); it is what scipy.stats.kstest
     /// with args=(mean, sd) reports and what older papers call "the K-S test".
@@ -34,4 +34,4 @@ KolmogorovSmirnovResult kolmogorovSmirnovNormality(const Sample& x);
 /// \throw StatsError for fewer than 3 values, a non-finite one, or sigma not positive
 KolmogorovSmirnovResult kolmogorovSmirnovNormal(const Sample& x, double mu, double sigma);
 
-}  // namespace soma::stats
+} // namespace soma::stats

@@ -10,15 +10,14 @@ namespace soma::stats {
 
 namespace {
 
-void checkDesign(const Sample& y, const Eigen::MatrixXd& x, const std::vector<std::string>& names)
-{
+void checkDesign(const Sample& y, const Eigen::MatrixXd& x, const std::vector<std::string>& names) {
     const std::string what = "linear regression";
     if (x.rows() != y.size())
-        throw StatsError(what + ": mismatched lengths (" + std::to_string(y.size()) +
-                         " responses, " + std::to_string(x.rows()) + " predictor rows)");
+        throw StatsError(what + ": mismatched lengths (" + std::to_string(y.size()) + " responses, " +
+                         std::to_string(x.rows()) + " predictor rows)");
     if (static_cast<std::size_t>(x.cols()) != names.size())
-        throw StatsError(what + ": " + std::to_string(names.size()) + " names for " +
-                         std::to_string(x.cols()) + " predictors");
+        throw StatsError(what + ": " + std::to_string(names.size()) + " names for " + std::to_string(x.cols()) +
+                         " predictors");
     if (x.cols() < 1) throw StatsError(what + ": needs at least one predictor");
     const auto needed = std::max<std::size_t>(3, static_cast<std::size_t>(x.cols()) + 2);
     requireSubjects(static_cast<std::size_t>(y.size()), needed, what);
@@ -29,21 +28,18 @@ void checkDesign(const Sample& y, const Eigen::MatrixXd& x, const std::vector<st
 }
 
 // (X'X)^{-1} from the pivoted QR factors: X P = Q R, so (X'X)^{-1} = P R^{-1} R^{-T} P'.
-Eigen::MatrixXd unscaledCovariance(const Eigen::ColPivHouseholderQR<Eigen::MatrixXd>& qr)
-{
+Eigen::MatrixXd unscaledCovariance(const Eigen::ColPivHouseholderQR<Eigen::MatrixXd>& qr) {
     const auto p = qr.cols();
     const Eigen::MatrixXd r = qr.matrixR().topLeftCorner(p, p).triangularView<Eigen::Upper>();
-    const Eigen::MatrixXd rInverse =
-        r.triangularView<Eigen::Upper>().solve(Eigen::MatrixXd::Identity(p, p));
+    const Eigen::MatrixXd rInverse = r.triangularView<Eigen::Upper>().solve(Eigen::MatrixXd::Identity(p, p));
     const Eigen::MatrixXd pivoted = rInverse * rInverse.transpose();
     return qr.colsPermutation() * pivoted * qr.colsPermutation().transpose();
 }
 
-}  // namespace
+} // namespace
 
 LinearRegression linearRegression(const Sample& y, const Eigen::MatrixXd& predictors,
-                                  const std::vector<std::string>& names, double confidence)
-{
+                                  const std::vector<std::string>& names, double confidence) {
     checkDesign(y, predictors, names);
     if (!(confidence > 0.0 && confidence < 1.0))
         throw StatsError("linear regression: confidence level must lie in (0, 1)");
@@ -55,8 +51,8 @@ LinearRegression linearRegression(const Sample& y, const Eigen::MatrixXd& predic
 
     const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(design);
     if (qr.rank() < design.cols())
-        throw StatsError("linear regression: predictors are collinear (design rank " +
-                         std::to_string(qr.rank()) + " < " + std::to_string(design.cols()) + ")");
+        throw StatsError("linear regression: predictors are collinear (design rank " + std::to_string(qr.rank()) +
+                         " < " + std::to_string(design.cols()) + ")");
     const Eigen::VectorXd beta = qr.solve(y);
 
     LinearRegression r;
@@ -93,11 +89,9 @@ LinearRegression linearRegression(const Sample& y, const Eigen::MatrixXd& predic
     return r;
 }
 
-LinearRegression simpleRegression(const Sample& x, const Sample& y, const std::string& xName,
-                                  double confidence)
-{
+LinearRegression simpleRegression(const Sample& x, const Sample& y, const std::string& xName, double confidence) {
     requireSameLength(x, y, "simple linear regression");
     return linearRegression(y, Eigen::MatrixXd(x), {xName}, confidence);
 }
 
-}  // namespace soma::stats
+} // namespace soma::stats

@@ -17,7 +17,7 @@
 namespace soma::stats {
 
 struct ReportTable {
-    std::string id;     ///< file stem of its CSV, and the HTML anchor
+    std::string id; ///< file stem of its CSV, and the HTML anchor
     std::string title;
     std::vector<std::string> header;
     std::vector<std::vector<std::string>> rows;
@@ -27,7 +27,7 @@ struct ReportTable {
 struct ScatterPlot {
     std::string id, title, xLabel, yLabel;
     Sample x, y;
-    bool regressionLine = true;  ///< least-squares line, with r and n in the legend
+    bool regressionLine = true; ///< least-squares line, with r and n in the legend
 };
 
 struct BlandAltmanPlot {
@@ -57,8 +57,7 @@ ReportTable descriptivesTable(const std::string& id, const std::vector<std::stri
 /// \param measurement named in the title
 /// \param icc         intraclassCorrelation's result
 /// \param digits      significant digits of the numbers (10 for CSV, as every caller but the HTML)
-ReportTable iccTable(const std::string& id, const std::string& measurement, const IccResult& icc,
-                     int digits = 10);
+ReportTable iccTable(const std::string& id, const std::string& measurement, const IccResult& icc, int digits = 10);
 /// \brief A correlation matrix as a table: one row per variable, each cell "r (p P, n N)".
 /// \param id     the table's CSV stem and anchor
 /// \param m      correlationMatrix's result
@@ -69,8 +68,8 @@ ReportTable correlationTable(const std::string& id, const CorrelationMatrix& m, 
 /// \param response named in the title
 /// \param fit      linearRegression's result
 /// \param digits   significant digits of the numbers (10 for CSV, as every caller but the HTML)
-ReportTable regressionTable(const std::string& id, const std::string& response,
-                            const LinearRegression& fit, int digits = 10);
+ReportTable regressionTable(const std::string& id, const std::string& response, const LinearRegression& fit,
+                            int digits = 10);
 /// \brief One row of Bland-Altman results per measurement.
 /// \param id     the table's CSV stem and anchor
 /// \param names  one per row
@@ -133,4 +132,4 @@ private:
     std::vector<Block> order_;
 };
 
-}  // namespace soma::stats
+} // namespace soma::stats

@@ -74,8 +74,8 @@ std::vector<std::string> subjectIds(const TableInput& in, const TableColumn& sub
         if (id.empty()) throw StatsError(in.source.where(r) + ": column '" + subject.name + "': missing subject id");
         auto [it, inserted] = first.emplace(id, r);
         if (!inserted)
-            throw StatsError(in.source.where(r) + ": column '" + subject.name + "': subject '" + id + "' repeated (first at " +
-                             in.source.where(it->second) + ")");
+            throw StatsError(in.source.where(r) + ": column '" + subject.name + "': subject '" + id +
+                             "' repeated (first at " + in.source.where(it->second) + ")");
         ids.push_back(std::move(id));
     }
     return ids;
@@ -130,7 +130,8 @@ WideTable withoutSubjects(const WideTable& t, const std::set<std::string>& drop)
     out.columns = t.columns;
     std::vector<Eigen::Index> keep;
     for (std::size_t i = 0; i < t.subjects.size(); ++i)
-        if (!drop.count(t.subjects[i])) keep.push_back(static_cast<Eigen::Index>(i)), out.subjects.push_back(t.subjects[i]);
+        if (!drop.count(t.subjects[i]))
+            keep.push_back(static_cast<Eigen::Index>(i)), out.subjects.push_back(t.subjects[i]);
     out.values.resize(static_cast<Eigen::Index>(keep.size()), t.values.cols());
     for (std::size_t r = 0; r < keep.size(); ++r) out.values.row(static_cast<Eigen::Index>(r)) = t.values.row(keep[r]);
     for (const stats::MissingValue& m : t.missing)
@@ -143,7 +144,8 @@ std::string missingNote(const std::string& what, const std::vector<stats::Missin
     for (const stats::MissingValue& m : missing)
         where.push_back(m.line ? fmt::format("{} {} at {}:{}", m.subject, m.column, m.file, m.line)
                                : fmt::format("{} {} (no row in {})", m.subject, m.column, m.file));
-    return fmt::format("{}: {} missing value{}: {}", what, missing.size(), missing.size() == 1 ? "" : "s", joined(where));
+    return fmt::format("{}: {} missing value{}: {}", what, missing.size(), missing.size() == 1 ? "" : "s",
+                       joined(where));
 }
 
 /// Builds a Table column by column from rows of numbers, so each analysis lists its columns once.
@@ -156,7 +158,8 @@ public:
         for (std::size_t i = 0; i < values_.size(); ++i) values_[i].push_back(row.at(i));
     }
     void appendTo(Table& table) {
-        for (std::size_t i = 0; i < names_.size(); ++i) table.addNumbers(names_[i].first, names_[i].second, std::move(values_[i]));
+        for (std::size_t i = 0; i < names_.size(); ++i)
+            table.addNumbers(names_[i].first, names_[i].second, std::move(values_[i]));
     }
 
 private:
@@ -172,7 +175,8 @@ std::pair<stats::Sample, stats::Sample> presentPairs(const stats::Sample& x, con
     for (Eigen::Index i = 0; i < x.size(); ++i)
         if (!std::isnan(x[i]) && !std::isnan(y[i])) keep.push_back(i);
     stats::Sample a(static_cast<Eigen::Index>(keep.size())), b(a.size());
-    for (std::size_t i = 0; i < keep.size(); ++i) a[static_cast<Eigen::Index>(i)] = x[keep[i]], b[static_cast<Eigen::Index>(i)] = y[keep[i]];
+    for (std::size_t i = 0; i < keep.size(); ++i)
+        a[static_cast<Eigen::Index>(i)] = x[keep[i]], b[static_cast<Eigen::Index>(i)] = y[keep[i]];
     return {a, b};
 }
 
@@ -196,8 +200,8 @@ WideTable wideTable(const TableInput& in) {
             double v = columns[j]->numbers[r];
             w.values(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(j)) = v;
             if (std::isnan(v))
-                w.missing.push_back({w.source, r < in.source.rowLines.size() ? in.source.rowLines[r] : 0, columns[j]->name,
-                                     w.subjects[r]});
+                w.missing.push_back({w.source, r < in.source.rowLines.size() ? in.source.rowLines[r] : 0,
+                                     columns[j]->name, w.subjects[r]});
         }
     }
     return w;
@@ -224,14 +228,16 @@ stats::LongTable longTable(const TableInput& in, const LongSpec& spec) {
         rec.line = r < in.source.rowLines.size() ? in.source.rowLines[r] : 0;
         rec.subject = subject->cellText(r), rec.measurement = measurement->cellText(r), rec.rater = rater->cellText(r);
         rec.trial = trial ? trial->cellText(r) : "1";
-        for (auto [field, column] : {std::pair{&rec.subject, subject}, {&rec.measurement, measurement}, {&rec.rater, rater}})
+        for (auto [field, column] :
+             {std::pair{&rec.subject, subject}, {&rec.measurement, measurement}, {&rec.rater, rater}})
             if (field->empty()) throw StatsError(in.source.where(r) + ": column '" + column->name + "': empty");
         if (rec.trial.empty()) throw StatsError(in.source.where(r) + ": column '" + trial->name + "': empty");
         std::string key = rec.subject + '\x1f' + rec.measurement + '\x1f' + rec.rater + '\x1f' + rec.trial;
         auto [it, inserted] = first.emplace(key, r);
         if (!inserted)
-            throw StatsError(in.source.where(r) + ": repeated observation (subject '" + rec.subject + "', " + rec.measurement +
-                             ", rater '" + rec.rater + "', trial '" + rec.trial + "'; first at " + in.source.where(it->second) + ")");
+            throw StatsError(in.source.where(r) + ": repeated observation (subject '" + rec.subject + "', " +
+                             rec.measurement + ", rater '" + rec.rater + "', trial '" + rec.trial + "'; first at " +
+                             in.source.where(it->second) + ")");
         rec.value = value.numbers[r];
         if (std::isnan(rec.value)) lt.missing.push_back({lt.source, rec.line, value.name, rec.subject});
         lt.records.push_back(std::move(rec));
@@ -256,7 +262,8 @@ RatedMeasurement ratedFromWide(const TableInput& in, const std::string& measurem
 std::vector<RatedMeasurement> ratedFromFiles(const std::vector<TableInput>& raters) {
     std::vector<WideTable> tables;
     for (const TableInput& in : raters) tables.push_back(wideTable(in));
-    for (std::size_t f = 1; f < tables.size(); ++f) tables[f] = stats::alignSubjects(tables[0], tables[f], stats::SubjectMatching::Strict).second;
+    for (std::size_t f = 1; f < tables.size(); ++f)
+        tables[f] = stats::alignSubjects(tables[0], tables[f], stats::SubjectMatching::Strict).second;
     std::vector<std::string> names;
     for (const TableInput& in : raters) names.push_back(stem(label(in.source)));
     if (std::set<std::string>(names.begin(), names.end()).size() != names.size())
@@ -273,11 +280,13 @@ std::vector<RatedMeasurement> ratedFromFiles(const std::vector<TableInput>& rate
         m.ratings.source = tables[0].source;
         m.ratings.subjects = tables[0].subjects;
         m.ratings.columns = names;
-        m.ratings.values.resize(static_cast<Eigen::Index>(m.ratings.subjects.size()), static_cast<Eigen::Index>(tables.size()));
+        m.ratings.values.resize(static_cast<Eigen::Index>(m.ratings.subjects.size()),
+                                static_cast<Eigen::Index>(tables.size()));
         for (std::size_t f = 0; f < tables.size(); ++f) {
             if (unitOf(*raters[f].table, column) != m.unit)
-                throw StatsError(label(raters[f].source) + ": column '" + column + "' is in '" + unitOf(*raters[f].table, column) +
-                                 "' but in '" + m.unit + "' in " + label(raters[0].source));
+                throw StatsError(label(raters[f].source) + ": column '" + column + "' is in '" +
+                                 unitOf(*raters[f].table, column) + "' but in '" + m.unit + "' in " +
+                                 label(raters[0].source));
             m.ratings.values.col(static_cast<Eigen::Index>(f)) = tables[f].column(column);
             for (const stats::MissingValue& mv : tables[f].missing)
                 if (mv.column == column) m.ratings.missing.push_back(mv);
@@ -302,8 +311,9 @@ std::vector<RatedMeasurement> ratedFromLong(const TableInput& in, const LongSpec
             if (!any) continue;
             RatedMeasurement m;
             m.ratings = across == Across::Raters ? lt.byRater(measurement, group) : lt.byTrial(measurement, group);
-            m.name = groups.size() == 1 ? measurement
-                                        : measurement + (across == Across::Raters ? " (trial " : " (rater ") + group + ")";
+            m.name = groups.size() == 1
+                         ? measurement
+                         : measurement + (across == Across::Raters ? " (trial " : " (rater ") + group + ")";
             m.unit = unitOf(*in.table, spec.value);
             if (m.ratings.columns.size() < 2)
                 throw StatsError(label(in.source) + ": measurement '" + m.name + "' has only one " +
@@ -324,12 +334,34 @@ ReliabilityResult reliability(const std::vector<RatedMeasurement>& measurements,
     const std::string unit = commonUnit(units);
 
     std::vector<std::string> names, unitCells, iccNames, forms, mcgraw, models, pairNames, raterA, raterB;
-    ResultColumns summary({{"n", ""}, {"raters", ""}, {"excluded", ""}, {"ICC1", ""}, {"ICC2", ""}, {"ICC3", ""},
-                           {"ICC1k", ""}, {"ICC2k", ""}, {"ICC3k", ""}, {"alpha", ""}, {"standardized_alpha", ""},
-                           {"r", ""}, {"r_p", ""}, {"mean_difference", unit}, {"t", ""}, {"df", ""}, {"t_p", ""}});
-    ResultColumns icc({{"icc", ""}, {"F", ""}, {"df1", ""}, {"df2", ""}, {"p", ""}, {"ci_lower", ""}, {"ci_upper", ""}});
-    ResultColumns pairs({{"n", ""}, {"r", ""}, {"r_p", ""}, {"r_ci_lower", ""}, {"r_ci_upper", ""},
-                         {"mean_difference", unit}, {"t", ""}, {"df", ""}, {"t_p", ""}});
+    ResultColumns summary({{"n", ""},
+                           {"raters", ""},
+                           {"excluded", ""},
+                           {"ICC1", ""},
+                           {"ICC2", ""},
+                           {"ICC3", ""},
+                           {"ICC1k", ""},
+                           {"ICC2k", ""},
+                           {"ICC3k", ""},
+                           {"alpha", ""},
+                           {"standardized_alpha", ""},
+                           {"r", ""},
+                           {"r_p", ""},
+                           {"mean_difference", unit},
+                           {"t", ""},
+                           {"df", ""},
+                           {"t_p", ""}});
+    ResultColumns icc(
+        {{"icc", ""}, {"F", ""}, {"df1", ""}, {"df2", ""}, {"p", ""}, {"ci_lower", ""}, {"ci_upper", ""}});
+    ResultColumns pairs({{"n", ""},
+                         {"r", ""},
+                         {"r_p", ""},
+                         {"r_ci_lower", ""},
+                         {"r_ci_upper", ""},
+                         {"mean_difference", unit},
+                         {"t", ""},
+                         {"df", ""},
+                         {"t_p", ""}});
     for (const RatedMeasurement& measured : measurements) {
         const std::string where = measured.ratings.source + ": measurement '" + measured.name + "'";
         RatedMeasurement m = measured;
@@ -349,7 +381,8 @@ ReliabilityResult reliability(const std::vector<RatedMeasurement>& measurements,
                                                      column(m.ratings, static_cast<Eigen::Index>(b)));
                     stats::Correlation c = stats::pearson(x, y, options.confidence);
                     stats::TTest t = stats::pairedTTest(x, y, options.confidence);
-                    pairNames.push_back(m.name), raterA.push_back(m.ratings.columns[a]), raterB.push_back(m.ratings.columns[b]);
+                    pairNames.push_back(m.name), raterA.push_back(m.ratings.columns[a]),
+                        raterB.push_back(m.ratings.columns[b]);
                     pairs.add({double(c.n), c.r, c.p, c.ciLower, c.ciUpper, t.meanDifference, t.t, t.df, t.p});
                     if (m.ratings.columns.size() == 2) pairRow = {c.r, c.p, t.meanDifference, t.t, t.df, t.p};
                 }
@@ -367,10 +400,12 @@ ReliabilityResult reliability(const std::vector<RatedMeasurement>& measurements,
             names.push_back(m.name), unitCells.push_back(m.unit);
             std::vector<std::string> excluded = complete.excludedSubjects;
             excluded.insert(excluded.end(), dropped.begin(), dropped.end());
-            if (!measured.ratings.missing.empty()) result.notes.push_back(missingNote(m.name, measured.ratings.missing));
+            if (!measured.ratings.missing.empty())
+                result.notes.push_back(missingNote(m.name, measured.ratings.missing));
             if (!excluded.empty())
-                result.notes.push_back(m.name + ": ICC and alpha exclude " + joined(excluded) +
-                                       (dropped.empty() ? " (incomplete)" : " (incomplete here, or listwise elsewhere)"));
+                result.notes.push_back(
+                    m.name + ": ICC and alpha exclude " + joined(excluded) +
+                    (dropped.empty() ? " (incomplete)" : " (incomplete here, or listwise elsewhere)"));
         } catch (const StatsError& e) {
             throw inContext(where, e);
         }
@@ -378,7 +413,10 @@ ReliabilityResult reliability(const std::vector<RatedMeasurement>& measurements,
     }
     result.summary.addText("measurement", names).addText("unit", unitCells);
     summary.appendTo(result.summary);
-    result.icc.addText("measurement", iccNames).addText("form", forms).addText("mcgraw_wong", mcgraw).addText("model", models);
+    result.icc.addText("measurement", iccNames)
+        .addText("form", forms)
+        .addText("mcgraw_wong", mcgraw)
+        .addText("model", models);
     icc.appendTo(result.icc);
     result.pairs.addText("measurement", pairNames).addText("rater_a", raterA).addText("rater_b", raterB);
     pairs.appendTo(result.pairs);
@@ -397,7 +435,8 @@ MethodPair methodsFromTables(const TableInput& a, const TableInput& b) {
         if (it == wb.columns.end()) continue;
         const std::string &name = wa.columns[j], ua = unitOf(*a.table, name), ub = unitOf(*b.table, name);
         if (ua != ub)
-            throw StatsError(fmt::format("column '{}' is in '{}' in {} but in '{}' in {}", name, ua, wa.source, ub, wb.source));
+            throw StatsError(
+                fmt::format("column '{}' is in '{}' in {} but in '{}' in {}", name, ua, wa.source, ub, wb.source));
         ia.push_back(static_cast<Eigen::Index>(j)), ib.push_back(it - wb.columns.begin());
         pair.units.push_back(ua);
     }
@@ -406,8 +445,9 @@ MethodPair methodsFromTables(const TableInput& a, const TableInput& b) {
         WideTable out = w;
         out.columns.clear();
         out.values.resize(w.values.rows(), static_cast<Eigen::Index>(idx.size()));
-        for (std::size_t j = 0; j < idx.size(); ++j) out.columns.push_back(w.columns[static_cast<std::size_t>(idx[j])]),
-                                                     out.values.col(static_cast<Eigen::Index>(j)) = w.values.col(idx[j]);
+        for (std::size_t j = 0; j < idx.size(); ++j)
+            out.columns.push_back(w.columns[static_cast<std::size_t>(idx[j])]),
+                out.values.col(static_cast<Eigen::Index>(j)) = w.values.col(idx[j]);
         return out;
     };
     pair.a = pick(wa, ia), pair.b = pick(wb, ib);
@@ -419,7 +459,9 @@ MethodPair methodsFromColumns(const TableInput& in, const std::string& aColumn, 
     both.columns = {aColumn, bColumn};
     WideTable w = wideTable(both);
     std::string ua = unitOf(*in.table, aColumn), ub = unitOf(*in.table, bColumn);
-    if (ua != ub) throw StatsError(fmt::format("{}: column '{}' is in '{}' but '{}' is in '{}'", w.source, aColumn, ua, bColumn, ub));
+    if (ua != ub)
+        throw StatsError(
+            fmt::format("{}: column '{}' is in '{}' but '{}' is in '{}'", w.source, aColumn, ua, bColumn, ub));
     MethodPair pair;
     pair.aName = aColumn, pair.bName = bColumn, pair.units = {ua};
     pair.a = w, pair.b = w;
@@ -436,21 +478,24 @@ MethodPair methodsFromLong(const TableInput& in, const LongSpec& spec) {
     pair.a.source = pair.b.source = label(in.source);
     for (const RatedMeasurement& m : rated)
         for (const std::string& s : m.ratings.subjects)
-            if (std::find(pair.a.subjects.begin(), pair.a.subjects.end(), s) == pair.a.subjects.end()) pair.a.subjects.push_back(s);
+            if (std::find(pair.a.subjects.begin(), pair.a.subjects.end(), s) == pair.a.subjects.end())
+                pair.a.subjects.push_back(s);
     pair.b.subjects = pair.a.subjects;
     const auto n = static_cast<Eigen::Index>(pair.a.subjects.size()), k = static_cast<Eigen::Index>(rated.size());
     pair.a.values = pair.b.values = Eigen::MatrixXd::Constant(n, k, kNaN);
     for (Eigen::Index j = 0; j < k; ++j) {
         const RatedMeasurement& m = rated[static_cast<std::size_t>(j)];
         if (m.ratings.columns.size() != 2)
-            throw StatsError(fmt::format("{}: measurement '{}': agreement needs exactly two methods, found {} ({})", pair.a.source,
-                                         m.name, m.ratings.columns.size(), joined(m.ratings.columns)));
-        if (j == 0) pair.aName = m.ratings.columns[0], pair.bName = m.ratings.columns[1];
+            throw StatsError(fmt::format("{}: measurement '{}': agreement needs exactly two methods, found {} ({})",
+                                         pair.a.source, m.name, m.ratings.columns.size(), joined(m.ratings.columns)));
+        if (j == 0)
+            pair.aName = m.ratings.columns[0], pair.bName = m.ratings.columns[1];
         else if (m.ratings.columns[0] != pair.aName || m.ratings.columns[1] != pair.bName)
-            throw StatsError(fmt::format("{}: measurement '{}': methods {} and {} differ from {} and {}", pair.a.source, m.name,
-                                         m.ratings.columns[0], m.ratings.columns[1], pair.aName, pair.bName));
+            throw StatsError(fmt::format("{}: measurement '{}': methods {} and {} differ from {} and {}", pair.a.source,
+                                         m.name, m.ratings.columns[0], m.ratings.columns[1], pair.aName, pair.bName));
         for (std::size_t i = 0; i < m.ratings.subjects.size(); ++i) {
-            auto row = std::find(pair.a.subjects.begin(), pair.a.subjects.end(), m.ratings.subjects[i]) - pair.a.subjects.begin();
+            auto row = std::find(pair.a.subjects.begin(), pair.a.subjects.end(), m.ratings.subjects[i]) -
+                       pair.a.subjects.begin();
             pair.a.values(row, j) = m.ratings.values(static_cast<Eigen::Index>(i), 0);
             pair.b.values(row, j) = m.ratings.values(static_cast<Eigen::Index>(i), 1);
         }
@@ -473,16 +518,34 @@ AgreementResult agreement(const MethodPair& methods, const Options& options) {
     const WideTable &a = result.methods.a, &b = result.methods.b;
     const std::string unit = commonUnit(methods.units);
     std::vector<std::string> names, verdicts;
-    ResultColumns cols({{"n", ""}, {"excluded", ""}, {"mean_a", unit}, {"mean_b", unit}, {"bias", unit},
-                        {"bias_ci_lower", unit}, {"bias_ci_upper", unit}, {"sd_difference", unit}, {"loa_lower", unit},
-                        {"loa_lower_ci_lower", unit}, {"loa_lower_ci_upper", unit}, {"loa_upper", unit},
-                        {"loa_upper_ci_lower", unit}, {"loa_upper_ci_upper", unit}, {"proportional_bias_slope", ""},
-                        {"proportional_bias_p", ""}, {"r", ""}, {"t", ""}, {"df", ""}, {"t_p", ""}, {"ICC2", ""},
-                        {"ICC3", ""}, {"allowable_error", unit}});
+    ResultColumns cols({{"n", ""},
+                        {"excluded", ""},
+                        {"mean_a", unit},
+                        {"mean_b", unit},
+                        {"bias", unit},
+                        {"bias_ci_lower", unit},
+                        {"bias_ci_upper", unit},
+                        {"sd_difference", unit},
+                        {"loa_lower", unit},
+                        {"loa_lower_ci_lower", unit},
+                        {"loa_lower_ci_upper", unit},
+                        {"loa_upper", unit},
+                        {"loa_upper_ci_lower", unit},
+                        {"loa_upper_ci_upper", unit},
+                        {"proportional_bias_slope", ""},
+                        {"proportional_bias_p", ""},
+                        {"r", ""},
+                        {"t", ""},
+                        {"df", ""},
+                        {"t_p", ""},
+                        {"ICC2", ""},
+                        {"ICC3", ""},
+                        {"allowable_error", unit}});
     for (std::size_t j = 0; j < a.columns.size(); ++j) {
         const std::string& name = a.columns[j];
         try {
-            auto [x, y] = presentPairs(column(a, static_cast<Eigen::Index>(j)), column(b, static_cast<Eigen::Index>(j)));
+            auto [x, y] =
+                presentPairs(column(a, static_cast<Eigen::Index>(j)), column(b, static_cast<Eigen::Index>(j)));
             stats::BlandAltman ba = stats::blandAltman(x, y, options.confidence);
             stats::TTest t = stats::pairedTTest(x, y, options.confidence);
             stats::Correlation r = stats::pearson(x, y, options.confidence);
@@ -491,12 +554,32 @@ AgreementResult agreement(const MethodPair& methods, const Options& options) {
             stats::IccResult icc = stats::intraclassCorrelation(both, options.confidence);
             std::string verdict = "not checked";
             if (options.allowableError > 0)
-                verdict = stats::iso20685Check(x, y, options.allowableError, options.confidence).withinAllowableError ? "pass" : "fail";
-            cols.add({double(ba.n), double(methods.a.subjects.size() - ba.n), stats::mean(x), stats::mean(y), ba.bias.value,
-                      ba.bias.lower, ba.bias.upper, ba.sdDifference, ba.lowerLimit.value, ba.lowerLimit.lower,
-                      ba.lowerLimit.upper, ba.upperLimit.value, ba.upperLimit.lower, ba.upperLimit.upper,
-                      ba.proportionalBiasSlope, ba.proportionalBiasP, r.r, t.t, t.df, t.p, icc[stats::IccForm::Icc2_1].value,
-                      icc[stats::IccForm::Icc3_1].value, options.allowableError > 0 ? options.allowableError : kNaN});
+                verdict = stats::iso20685Check(x, y, options.allowableError, options.confidence).withinAllowableError
+                              ? "pass"
+                              : "fail";
+            cols.add({double(ba.n),
+                      double(methods.a.subjects.size() - ba.n),
+                      stats::mean(x),
+                      stats::mean(y),
+                      ba.bias.value,
+                      ba.bias.lower,
+                      ba.bias.upper,
+                      ba.sdDifference,
+                      ba.lowerLimit.value,
+                      ba.lowerLimit.lower,
+                      ba.lowerLimit.upper,
+                      ba.upperLimit.value,
+                      ba.upperLimit.lower,
+                      ba.upperLimit.upper,
+                      ba.proportionalBiasSlope,
+                      ba.proportionalBiasP,
+                      r.r,
+                      t.t,
+                      t.df,
+                      t.p,
+                      icc[stats::IccForm::Icc2_1].value,
+                      icc[stats::IccForm::Icc3_1].value,
+                      options.allowableError > 0 ? options.allowableError : kNaN});
             names.push_back(name), verdicts.push_back(verdict);
             result.blandAltman.push_back(std::move(ba));
         } catch (const StatsError& e) {
@@ -508,7 +591,8 @@ AgreementResult agreement(const MethodPair& methods, const Options& options) {
                 if (m.column == name || methods.a.columns.size() == 1) missing.push_back(m);
         if (!missing.empty()) result.notes.push_back(missingNote(name, missing));
     }
-    if (!dropped.empty()) result.notes.push_back("listwise deletion excluded " + joined({dropped.begin(), dropped.end()}));
+    if (!dropped.empty())
+        result.notes.push_back("listwise deletion excluded " + joined({dropped.begin(), dropped.end()}));
     result.agreement.addText("measurement", names).addText("unit", methods.units);
     cols.appendTo(result.agreement);
     result.agreement.addText("iso_20685", verdicts);
@@ -519,21 +603,35 @@ CorrelationResult correlate(const WideTable& descriptorsIn, const WideTable* ref
     // One file correlates its columns pairwise; a single column has no pair (its matrix would be a lone 1).
     if (!referencesIn && descriptorsIn.columns.size() < 2)
         throw StatsError(descriptorsIn.source + ": correlate needs at least 2 measurement columns, got " +
-                         std::to_string(descriptorsIn.columns.size()) + " (or a second file of reference measurements)");
+                         std::to_string(descriptorsIn.columns.size()) +
+                         " (or a second file of reference measurements)");
     CorrelationResult result;
     WideTable descriptors = descriptorsIn, references = referencesIn ? *referencesIn : descriptorsIn;
-    if (referencesIn) std::tie(descriptors, references) = stats::alignSubjects(descriptorsIn, *referencesIn, stats::SubjectMatching::Strict);
+    if (referencesIn)
+        std::tie(descriptors, references) =
+            stats::alignSubjects(descriptorsIn, *referencesIn, stats::SubjectMatching::Strict);
     if (options.missing == stats::MissingPolicy::Listwise) {
         std::set<std::string> dropped = incompleteSubjects({&descriptors, &references});
         descriptors = withoutSubjects(descriptors, dropped), references = withoutSubjects(references, dropped);
-        if (!dropped.empty()) result.notes.push_back("listwise deletion excluded " + joined({dropped.begin(), dropped.end()}));
+        if (!dropped.empty())
+            result.notes.push_back("listwise deletion excluded " + joined({dropped.begin(), dropped.end()}));
     }
     std::vector<std::string> cd, cr, rd, rr, md;
     ResultColumns corr({{"n", ""}, {"r", ""}, {"p", ""}, {"ci_lower", ""}, {"ci_upper", ""}});
-    ResultColumns reg({{"n", ""}, {"intercept", ""}, {"intercept_se", ""}, {"slope", ""}, {"slope_se", ""}, {"slope_t", ""},
-                       {"slope_p", ""}, {"slope_ci_lower", ""}, {"slope_ci_upper", ""}, {"r_squared", ""},
-                       {"adjusted_r_squared", ""}, {"residual_se", ""}});
-    std::vector<std::vector<double>> matrix(references.columns.size(), std::vector<double>(descriptors.columns.size(), kNaN));
+    ResultColumns reg({{"n", ""},
+                       {"intercept", ""},
+                       {"intercept_se", ""},
+                       {"slope", ""},
+                       {"slope_se", ""},
+                       {"slope_t", ""},
+                       {"slope_p", ""},
+                       {"slope_ci_lower", ""},
+                       {"slope_ci_upper", ""},
+                       {"r_squared", ""},
+                       {"adjusted_r_squared", ""},
+                       {"residual_se", ""}});
+    std::vector<std::vector<double>> matrix(references.columns.size(),
+                                            std::vector<double>(descriptors.columns.size(), kNaN));
     for (std::size_t i = 0; i < descriptors.columns.size(); ++i)
         for (std::size_t k = 0; k < references.columns.size(); ++k) {
             const std::string &x = descriptors.columns[i], &y = references.columns[k];
@@ -541,14 +639,15 @@ CorrelationResult correlate(const WideTable& descriptorsIn, const WideTable* ref
             try {
                 auto [xs, ys] = presentPairs(column(descriptors, static_cast<Eigen::Index>(i)),
                                              column(references, static_cast<Eigen::Index>(k)));
-                stats::Correlation c = options.method == stats::CorrelationMethod::Pearson ? stats::pearson(xs, ys, options.confidence)
-                                                                                           : stats::spearman(xs, ys, options.confidence);
+                stats::Correlation c = options.method == stats::CorrelationMethod::Pearson
+                                           ? stats::pearson(xs, ys, options.confidence)
+                                           : stats::spearman(xs, ys, options.confidence);
                 stats::LinearRegression fit = stats::simpleRegression(xs, ys, x, options.confidence);
                 const stats::RegressionCoefficient &a0 = fit.coefficients[0], &b1 = fit.coefficients[1];
                 cd.push_back(x), cr.push_back(y), rd.push_back(x), rr.push_back(y);
                 corr.add({double(c.n), c.r, c.p, c.ciLower, c.ciUpper});
-                reg.add({double(fit.n), a0.estimate, a0.standardError, b1.estimate, b1.standardError, b1.t, b1.p, b1.ciLower,
-                         b1.ciUpper, fit.rSquared, fit.adjustedRSquared, fit.residualStandardError});
+                reg.add({double(fit.n), a0.estimate, a0.standardError, b1.estimate, b1.standardError, b1.t, b1.p,
+                         b1.ciLower, b1.ciUpper, fit.rSquared, fit.adjustedRSquared, fit.residualStandardError});
                 matrix[k][i] = c.r;
                 if (!referencesIn) matrix[i][k] = c.r;
             } catch (const StatsError& e) {
@@ -567,15 +666,18 @@ CorrelationResult correlate(const WideTable& descriptorsIn, const WideTable* ref
         for (std::size_t i = 0; i < descriptors.columns.size(); ++i) matrix[i][i] = 1;
     result.matrix.addText("descriptor", descriptors.columns);
     for (std::size_t k = 0; k < references.columns.size(); ++k)
-        result.matrix.addNumbers(result.matrix.has(references.columns[k]) ? "r " + references.columns[k] : references.columns[k], "",
-                                 matrix[k]);
+        result.matrix.addNumbers(result.matrix.has(references.columns[k]) ? "r " + references.columns[k]
+                                                                          : references.columns[k],
+                                 "", matrix[k]);
     result.descriptors = std::move(descriptors), result.references = std::move(references);
     return result;
 }
 
-stats::ReportTable reportTable(const std::string& id, const std::string& title, const Table& table, const std::string& note) {
+stats::ReportTable reportTable(const std::string& id, const std::string& title, const Table& table,
+                               const std::string& note) {
     stats::ReportTable t{id, title, {}, {}, note};
-    for (const TableColumn& c : table.columns()) t.header.push_back(c.unit.empty() ? c.name : c.name + " [" + c.unit + "]");
+    for (const TableColumn& c : table.columns())
+        t.header.push_back(c.unit.empty() ? c.name : c.name + " [" + c.unit + "]");
     for (std::size_t r = 0; r < table.rowCount(); ++r) {
         t.rows.emplace_back();
         for (const TableColumn& c : table.columns())
@@ -600,10 +702,12 @@ void addToReport(stats::Report& report, const ReliabilityResult& result) {
     report.addParagraph("Reliability of repeated or multi-rater measurements: intraclass correlations (Shrout & Fleiss "
                         "1979), Cronbach's alpha, and Pearson's r with the paired t test for each pair of raters.");
     addNotes(report, result.notes);
-    report.addTable(reportTable("reliability", "Reliability per measurement", result.summary,
-                                "r, mean_difference and t are given when there are exactly two raters or trials; see the pairs table."));
+    report.addTable(reportTable(
+        "reliability", "Reliability per measurement", result.summary,
+        "r, mean_difference and t are given when there are exactly two raters or trials; see the pairs table."));
     report.addTable(reportTable("icc", "Intraclass correlations with F tests and confidence intervals", result.icc));
-    report.addTable(reportTable("pairs", "Pearson r and paired t per pair of raters (differences a - b)", result.pairs));
+    report.addTable(
+        reportTable("pairs", "Pearson r and paired t per pair of raters (differences a - b)", result.pairs));
     std::size_t plots = 0;
     for (std::size_t m = 0; m < result.measurements.size() && plots < kMaxPlots; ++m, ++plots) {
         const RatedMeasurement& rm = result.measurements[m];
@@ -612,17 +716,18 @@ void addToReport(stats::Report& report, const ReliabilityResult& result) {
         const std::string& b = rm.ratings.columns[1];
         report.addScatter({fmt::format("scatter_{}", m), rm.name + ": " + b + " vs " + a, withUnit(a, rm.unit),
                            withUnit(b, rm.unit), x, y, true});
-        report.addBlandAltman({fmt::format("ba_{}", m), rm.name + ": " + a + " - " + b, rm.unit, stats::blandAltman(x, y)});
+        report.addBlandAltman(
+            {fmt::format("ba_{}", m), rm.name + ": " + a + " - " + b, rm.unit, stats::blandAltman(x, y)});
     }
 }
 
 void addToReport(stats::Report& report, const AgreementResult& result, const Options& options) {
-    report.addParagraph(fmt::format("Agreement of {} (a) with {} (b): Bland-Altman analysis of a - b, ICC, paired t test{}.",
-                                    result.methods.aName, result.methods.bName,
-                                    options.allowableError > 0
-                                        ? fmt::format("; ISO 20685-1: the {:g} % CI of the bias within +/- {:g}",
-                                                      100 * options.confidence, options.allowableError)
-                                        : std::string()));
+    report.addParagraph(
+        fmt::format("Agreement of {} (a) with {} (b): Bland-Altman analysis of a - b, ICC, paired t test{}.",
+                    result.methods.aName, result.methods.bName,
+                    options.allowableError > 0 ? fmt::format("; ISO 20685-1: the {:g} % CI of the bias within +/- {:g}",
+                                                             100 * options.confidence, options.allowableError)
+                                               : std::string()));
     addNotes(report, result.notes);
     report.addTable(reportTable("agreement", "Agreement per measurement", result.agreement));
     const std::vector<std::string>& names = result.methods.a.columns;
@@ -630,7 +735,8 @@ void addToReport(stats::Report& report, const AgreementResult& result, const Opt
         auto [x, y] = presentPairs(result.methods.a.values.col(static_cast<Eigen::Index>(j)),
                                    result.methods.b.values.col(static_cast<Eigen::Index>(j)));
         const std::string& unit = result.methods.units[j];
-        report.addScatter({fmt::format("scatter_{}", j), names[j] + ": " + result.methods.bName + " vs " + result.methods.aName,
+        report.addScatter({fmt::format("scatter_{}", j),
+                           names[j] + ": " + result.methods.bName + " vs " + result.methods.aName,
                            withUnit(result.methods.aName, unit), withUnit(result.methods.bName, unit), x, y, true});
         report.addBlandAltman({fmt::format("ba_{}", j), "Bland-Altman: " + names[j], unit, result.blandAltman[j]});
     }
@@ -641,7 +747,8 @@ void addToReport(stats::Report& report, const CorrelationResult& result) {
                         "intercept + slope x descriptor for each pair.");
     addNotes(report, result.notes);
     report.addTable(reportTable("matrix", "Correlation matrix (r): descriptors x references", result.matrix));
-    report.addTable(reportTable("correlations", "Correlations with p values and Fisher-z intervals", result.correlations));
+    report.addTable(
+        reportTable("correlations", "Correlations with p values and Fisher-z intervals", result.correlations));
     report.addTable(reportTable("regressions", "Simple linear regressions", result.regressions));
     const Table& c = result.correlations;
     for (std::size_t row = 0; row < c.rowCount() && row < kMaxPlots; ++row) {

@@ -21,8 +21,8 @@ namespace soma::nodes::statsnodes {
 /// A Table with where it came from (for messages) and how to read it.
 struct TableInput {
     const Table* table = nullptr;
-    CsvSource source;         ///< file and row lines when read from CSV; else a label
-    std::string subject;      ///< subject column; empty: the first column
+    CsvSource source;                 ///< file and row lines when read from CSV; else a label
+    std::string subject;              ///< subject column; empty: the first column
     std::vector<std::string> columns; ///< measurement columns; empty: every numeric column but the subject
 };
 
@@ -83,9 +83,9 @@ struct Options {
 };
 
 struct ReliabilityResult {
-    Table summary; ///< per measurement: n, k, the six ICCs, alpha, and r / paired t when k = 2
-    Table icc;     ///< per measurement and form: ICC, F test, confidence interval
-    Table pairs;   ///< per measurement and pair of raters: Pearson r, paired t
+    Table summary;                  ///< per measurement: n, k, the six ICCs, alpha, and r / paired t when k = 2
+    Table icc;                      ///< per measurement and form: ICC, F test, confidence interval
+    Table pairs;                    ///< per measurement and pair of raters: Pearson r, paired t
     std::vector<std::string> notes; ///< excluded subjects and missing values
     std::vector<RatedMeasurement> measurements;
 };
@@ -150,7 +150,8 @@ struct CorrelationResult {
 /// \param options     missing-value policy, confidence level, Pearson or Spearman
 /// \throw StatsError for fewer than 2 columns without references, subjects that differ, or naming
 ///        the pair when a statistic cannot be computed
-CorrelationResult correlate(const stats::WideTable& descriptors, const stats::WideTable* references, const Options& options);
+CorrelationResult correlate(const stats::WideTable& descriptors, const stats::WideTable* references,
+                            const Options& options);
 
 /// \brief Adds the reliability tables and notes to `report`, and for each measurement (up to a
 /// limit) a scatter and a Bland-Altman plot of its first two raters.

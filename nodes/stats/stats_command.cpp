@@ -112,10 +112,13 @@ std::vector<std::pair<std::string, Table>> runCorrelate(const Request& req, cons
     if (in.list.size() == 2) references = sn::wideTable(in.list[1]);
     sn::CorrelationResult r = sn::correlate(descriptors, references ? &*references : nullptr, options(req));
     sn::addToReport(report, r);
-    return {{"correlations", std::move(r.correlations)}, {"matrix", std::move(r.matrix)}, {"regressions", std::move(r.regressions)}};
+    return {{"correlations", std::move(r.correlations)},
+            {"matrix", std::move(r.matrix)},
+            {"regressions", std::move(r.regressions)}};
 }
 
-int writeResults(const Request& req, const std::vector<std::pair<std::string, Table>>& tables, const stats::Report& report) {
+int writeResults(const Request& req, const std::vector<std::pair<std::string, Table>>& tables,
+                 const stats::Report& report) {
     fs::create_directories(req.out);
     for (const auto& [name, table] : tables) {
         fs::path file = fs::path(req.out) / (name + ".csv");
@@ -145,7 +148,8 @@ int run(const Request& req) {
 
 int runStatsCommand(const std::vector<std::string>& args) {
     CLI::App app{"validation statistics on CSV files: reliability (ICC, alpha, r, paired t), agreement "
-                 "(Bland-Altman, ISO 20685-1), correlate (r matrix, regressions)", "soma stats"};
+                 "(Bland-Altman, ISO 20685-1), correlate (r matrix, regressions)",
+                 "soma stats"};
     Request req;
     app.add_option("analysis", req.analysis, "reliability | agreement | correlate")
         ->required()
@@ -158,17 +162,21 @@ int runStatsCommand(const std::vector<std::string>& args) {
         ->check(CLI::IsMember({"pairwise", "listwise"}));
     app.add_option("--allowable-error", req.allowableError, "agreement: ISO 20685-1 maximum allowable error, data unit")
         ->check(CLI::PositiveNumber);
-    app.add_option("--confidence", req.confidence, "level of the confidence intervals (default 0.95)")->check(CLI::Range(0.5, 0.999));
-    app.add_option("--method", req.method, "correlate: pearson (default) or spearman")->check(CLI::IsMember({"pearson", "spearman"}));
+    app.add_option("--confidence", req.confidence, "level of the confidence intervals (default 0.95)")
+        ->check(CLI::Range(0.5, 0.999));
+    app.add_option("--method", req.method, "correlate: pearson (default) or spearman")
+        ->check(CLI::IsMember({"pearson", "spearman"}));
     app.add_option("--subject", req.subject, "subject id column (default: the first column; long form: subject)");
-    app.add_option("--columns", req.columns, "measurement columns to use (default: every numeric column)")->delimiter(',');
+    app.add_option("--columns", req.columns, "measurement columns to use (default: every numeric column)")
+        ->delimiter(',');
     app.add_option("--out", req.out, "folder for the CSV tables and report.html (default results/stats)");
     if (std::optional<int> ended = graph::parseCommandArguments(app, args)) return *ended;
     return graph::exitCodeOf<UsageError, stats::StatsError, graph::ValueLoadError>([&] { return run(req); });
 }
 
 void registerStatsCommand(graph::Registries& r) {
-    r.commands["stats"] = {"validation statistics on CSV files: reliability|agreement|correlate FILE... (options: soma stats reliability --help)",
+    r.commands["stats"] = {"validation statistics on CSV files: reliability|agreement|correlate FILE... (options: soma "
+                           "stats reliability --help)",
                            runStatsCommand};
 }
 

@@ -36,7 +36,8 @@ sn::TableInput tableInput(const ComputeContext& ctx, const std::string& port, co
 
 sn::Options options(const ComputeContext& ctx) {
     sn::Options o;
-    o.missing = ctx.params().text("missing") == "listwise" ? stats::MissingPolicy::Listwise : stats::MissingPolicy::Pairwise;
+    o.missing =
+        ctx.params().text("missing") == "listwise" ? stats::MissingPolicy::Listwise : stats::MissingPolicy::Pairwise;
     o.confidence = ctx.params().number("confidence");
     return o;
 }
@@ -97,8 +98,9 @@ void declareReliability(NodeBuilder& b) {
             std::vector<sn::RatedMeasurement> rated;
             if (ctx.params().text("form") == "long")
                 rated = sn::ratedFromLong(in, longSpec(ctx),
-                                          across == "raters" ? sn::Across::Raters
-                                          : across == "trials" ? sn::Across::Trials : sn::Across::Auto);
+                                          across == "raters"   ? sn::Across::Raters
+                                          : across == "trials" ? sn::Across::Trials
+                                                               : sn::Across::Auto);
             else {
                 std::string name = ctx.params().text("measurement");
                 rated.push_back(sn::ratedFromWide(in, name.empty() ? "ratings" : name));
@@ -147,10 +149,13 @@ void declareAgreement(NodeBuilder& b) {
     b.input("b", "Table").optional().doc("method b (e.g. tape), with the same subjects and measurement columns");
     b.output("agreement", "Table").doc("per measurement: Bland-Altman, ICC2/ICC3, paired t, r, ISO 20685-1 verdict");
     declareCommon(b);
-    b.text("columns", "").doc("measurement columns to compare, comma-separated (empty: every numeric column in common)");
+    b.text("columns", "")
+        .doc("measurement columns to compare, comma-separated (empty: every numeric column in common)");
     b.text("a_column", "").doc("one table: the column of method a (empty: the first of exactly two numeric columns)");
     b.text("b_column", "").doc("one table: the column of method b");
-    b.number("allowable_error", 0).min(0).unit("data unit")
+    b.number("allowable_error", 0)
+        .min(0)
+        .unit("data unit")
         .doc("ISO 20685-1 maximum allowable error, in the data's unit (0: not checked)");
     declareLongColumns(b);
 }
@@ -167,10 +172,13 @@ void declareCorrelate(NodeBuilder& b) {
             std::optional<stats::WideTable> ref;
             if (ctx.hasInput("reference")) ref = sn::wideTable(tableInput(ctx, "reference", "references"));
             sn::CorrelationResult r = sn::correlate(d, ref ? &*ref : nullptr, o);
-            publish(ctx, r.notes, {{"correlations", &r.correlations}, {"matrix", &r.matrix}, {"regressions", &r.regressions}});
+            publish(ctx, r.notes,
+                    {{"correlations", &r.correlations}, {"matrix", &r.matrix}, {"regressions", &r.regressions}});
         }));
     b.input("descriptors", "Table").doc("subject, then one column per scan descriptor");
-    b.input("reference", "Table").optional().doc("subject, then reference variables (absent: descriptors against each other)");
+    b.input("reference", "Table")
+        .optional()
+        .doc("subject, then reference variables (absent: descriptors against each other)");
     b.output("correlations", "Table").doc("per descriptor and reference: n, r, p, CI");
     b.output("matrix", "Table").doc("r, descriptors in rows and references in columns");
     b.output("regressions", "Table").doc("reference = intercept + slope x descriptor: coefficients, SE, t, p, R^2");

@@ -14,13 +14,10 @@
 
 namespace soma::stats {
 
-TableError::TableError(std::string file, std::size_t line, std::string column,
-                       const std::string& message)
+TableError::TableError(std::string file, std::size_t line, std::string column, const std::string& message)
     : StatsError(file + ":" + std::to_string(line) + ": " +
                  (column.empty() ? std::string() : "column '" + column + "': ") + message),
-      file_(std::move(file)), line_(line), column_(std::move(column))
-{
-}
+      file_(std::move(file)), line_(line), column_(std::move(column)) {}
 
 namespace {
 
@@ -28,20 +25,17 @@ constexpr double kMissing = std::numeric_limits<double>::quiet_NaN();
 
 struct CsvRecord {
     std::vector<std::string> fields;
-    std::size_t line = 0;  ///< line the record starts on, 1-based
+    std::size_t line = 0; ///< line the record starts on, 1-based
 };
 
-std::string lower(std::string s)
-{
-    std::transform(s.begin(), s.end(), s.begin(),
-                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+std::string lower(std::string s) {
+    std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
     return s;
 }
 
 // One record as plain strings (quoting matters only to the Table value's type inference);
 // a syntax error becomes a TableError naming the file and line.
-bool readRecord(io::CsvRecordReader& reader, CsvRecord& record, const std::string& source)
-{
+bool readRecord(io::CsvRecordReader& reader, CsvRecord& record, const std::string& source) {
     io::CsvRecord raw;
     try {
         if (!reader.next(raw)) return false;
@@ -54,21 +48,17 @@ bool readRecord(io::CsvRecordReader& reader, CsvRecord& record, const std::strin
     return true;
 }
 
-bool blank(const CsvRecord& r)
-{
+bool blank(const CsvRecord& r) {
     return std::all_of(r.fields.begin(), r.fields.end(), [](const auto& f) { return f.empty(); });
 }
 
-bool isMissingToken(const std::string& field)
-{
+bool isMissingToken(const std::string& field) {
     const std::string f = lower(field);
     return f.empty() || f == "na" || f == "n/a" || f == "nan";
 }
 
 // Locale-independent: a lab PC set to a comma-decimal locale must not change the parse.
-double parseNumber(const std::string& field, const std::string& source, std::size_t line,
-                   const std::string& column)
-{
+double parseNumber(const std::string& field, const std::string& source, std::size_t line, const std::string& column) {
     const char* begin = field.data();
     const char* end = field.data() + field.size();
     if (begin != end && *begin == '+') ++begin;
@@ -79,26 +69,21 @@ double parseNumber(const std::string& field, const std::string& source, std::siz
     return value;
 }
 
-std::ifstream openOrThrow(const std::string& path)
-{
+std::ifstream openOrThrow(const std::string& path) {
     std::ifstream in(path);
     if (!in) throw StatsError(path + ": cannot open file");
     return in;
 }
 
-std::size_t findColumn(const std::vector<std::string>& header, const std::string& name,
-                       const std::string& source)
-{
+std::size_t findColumn(const std::vector<std::string>& header, const std::string& name, const std::string& source) {
     for (std::size_t i = 0; i < header.size(); ++i)
         if (header[i] == name) return i;
     throw TableError(source, 1, name, "no such column in the header");
 }
 
-CsvRecord readHeader(io::CsvRecordReader& reader, const std::string& source)
-{
+CsvRecord readHeader(io::CsvRecordReader& reader, const std::string& source) {
     CsvRecord header;
-    if (!readRecord(reader, header, source))
-        throw TableError(source, 1, "", "empty file (no header)");
+    if (!readRecord(reader, header, source)) throw TableError(source, 1, "", "empty file (no header)");
     std::set<std::string> seen;
     for (const auto& name : header.fields)
         if (!name.empty() && !seen.insert(name).second)
@@ -106,18 +91,15 @@ CsvRecord readHeader(io::CsvRecordReader& reader, const std::string& source)
     return header;
 }
 
-void checkFieldCount(const CsvRecord& r, std::size_t expected, const std::string& source)
-{
+void checkFieldCount(const CsvRecord& r, std::size_t expected, const std::string& source) {
     if (r.fields.size() != expected)
         throw TableError(source, r.line, "",
-                         "expected " + std::to_string(expected) + " fields, got " +
-                             std::to_string(r.fields.size()));
+                         "expected " + std::to_string(expected) + " fields, got " + std::to_string(r.fields.size()));
 }
 
-}  // namespace
+} // namespace
 
-Eigen::Index WideTable::columnIndex(const std::string& name) const
-{
+Eigen::Index WideTable::columnIndex(const std::string& name) const {
     const auto it = std::find(columns.begin(), columns.end(), name);
     if (it == columns.end()) throw StatsError(source + ": no measurement column '" + name + "'");
     return static_cast<Eigen::Index>(it - columns.begin());
@@ -125,8 +107,7 @@ Eigen::Index WideTable::columnIndex(const std::string& name) const
 
 Sample WideTable::column(const std::string& name) const { return values.col(columnIndex(name)); }
 
-WideTable parseWideCsv(std::istream& in, const std::string& source, const CsvOptions& options)
-{
+WideTable parseWideCsv(std::istream& in, const std::string& source, const CsvOptions& options) {
     io::CsvRecordReader reader(in, options.delimiter);
     const CsvRecord header = readHeader(reader, source);
     const std::size_t subjectIndex =
@@ -157,8 +138,7 @@ WideTable parseWideCsv(std::istream& in, const std::string& source, const CsvOpt
         const auto [it, inserted] = firstLine.emplace(subject, r.line);
         if (!inserted)
             throw TableError(source, r.line, subjectName,
-                             "subject '" + subject + "' repeated (first on line " +
-                                 std::to_string(it->second) + ")");
+                             "subject '" + subject + "' repeated (first on line " + std::to_string(it->second) + ")");
         std::vector<double> row;
         for (std::size_t c = 0; c < wanted.size(); ++c) {
             const std::string& field = r.fields[wanted[c]];
@@ -179,8 +159,7 @@ WideTable parseWideCsv(std::istream& in, const std::string& source, const CsvOpt
     return t;
 }
 
-WideTable readWideCsv(const std::string& path, const CsvOptions& options)
-{
+WideTable readWideCsv(const std::string& path, const CsvOptions& options) {
     std::ifstream in = openOrThrow(path);
     return parseWideCsv(in, path, options);
 }
@@ -189,11 +168,10 @@ namespace {
 
 struct LongColumns {
     std::size_t subject, measurement, rater, value;
-    std::ptrdiff_t trial = -1;  ///< optional
+    std::ptrdiff_t trial = -1; ///< optional
 };
 
-LongColumns locateLongColumns(const CsvRecord& header, const std::string& source)
-{
+LongColumns locateLongColumns(const CsvRecord& header, const std::string& source) {
     std::map<std::string, std::size_t> byName;
     for (std::size_t i = 0; i < header.fields.size(); ++i) byName[lower(header.fields[i])] = i;
     auto need = [&](std::initializer_list<const char*> names) {
@@ -209,8 +187,7 @@ LongColumns locateLongColumns(const CsvRecord& header, const std::string& source
 }
 
 template <class Key>
-std::vector<std::string> distinct(const std::vector<LongRecord>& records, Key key)
-{
+std::vector<std::string> distinct(const std::vector<LongRecord>& records, Key key) {
     std::vector<std::string> out;
     std::set<std::string> seen;
     for (const auto& r : records)
@@ -218,10 +195,9 @@ std::vector<std::string> distinct(const std::vector<LongRecord>& records, Key ke
     return out;
 }
 
-}  // namespace
+} // namespace
 
-LongTable parseLongCsv(std::istream& in, const std::string& source, char delimiter)
-{
+LongTable parseLongCsv(std::istream& in, const std::string& source, char delimiter) {
     io::CsvRecordReader reader(in, delimiter);
     const CsvRecord header = readHeader(reader, source);
     const LongColumns col = locateLongColumns(header, source);
@@ -239,15 +215,16 @@ LongTable parseLongCsv(std::istream& in, const std::string& source, char delimit
         rec.rater = r.fields[col.rater];
         rec.trial = col.trial >= 0 ? r.fields[static_cast<std::size_t>(col.trial)] : "1";
         if (rec.subject.empty()) throw TableError(source, r.line, header.fields[col.subject], "missing subject id");
-        if (rec.measurement.empty()) throw TableError(source, r.line, header.fields[col.measurement], "missing measurement name");
+        if (rec.measurement.empty())
+            throw TableError(source, r.line, header.fields[col.measurement], "missing measurement name");
         if (rec.rater.empty()) throw TableError(source, r.line, header.fields[col.rater], "missing rater or method");
         if (rec.trial.empty()) throw TableError(source, r.line, "trial", "missing trial");
         const std::string key = rec.subject + '\x1f' + rec.measurement + '\x1f' + rec.rater + '\x1f' + rec.trial;
         const auto [it, inserted] = firstLine.emplace(key, r.line);
         if (!inserted)
             throw TableError(source, r.line, "",
-                             "repeated observation (subject '" + rec.subject + "', " + rec.measurement +
-                                 ", rater '" + rec.rater + "', trial '" + rec.trial + "'; first on line " +
+                             "repeated observation (subject '" + rec.subject + "', " + rec.measurement + ", rater '" +
+                                 rec.rater + "', trial '" + rec.trial + "'; first on line " +
                                  std::to_string(it->second) + ")");
         const std::string& field = r.fields[col.value];
         if (isMissingToken(field)) {
@@ -261,22 +238,18 @@ LongTable parseLongCsv(std::istream& in, const std::string& source, char delimit
     return t;
 }
 
-LongTable readLongCsv(const std::string& path, char delimiter)
-{
+LongTable readLongCsv(const std::string& path, char delimiter) {
     std::ifstream in = openOrThrow(path);
     return parseLongCsv(in, path, delimiter);
 }
 
-std::vector<std::string> LongTable::measurements() const
-{
+std::vector<std::string> LongTable::measurements() const {
     return distinct(records, [](const LongRecord& r) { return r.measurement; });
 }
-std::vector<std::string> LongTable::raters() const
-{
+std::vector<std::string> LongTable::raters() const {
     return distinct(records, [](const LongRecord& r) { return r.rater; });
 }
-std::vector<std::string> LongTable::trials() const
-{
+std::vector<std::string> LongTable::trials() const {
     return distinct(records, [](const LongRecord& r) { return r.trial; });
 }
 
@@ -285,8 +258,7 @@ namespace {
 // Pivot the records passing `keep` into subjects x columnOf(record); combinations with no
 // row at all are missing too, and are reported with line 0.
 template <class Keep, class ColumnOf>
-WideTable pivot(const LongTable& t, const std::string& label, Keep keep, ColumnOf columnOf)
-{
+WideTable pivot(const LongTable& t, const std::string& label, Keep keep, ColumnOf columnOf) {
     std::vector<LongRecord> chosen;
     for (const auto& r : t.records)
         if (keep(r)) chosen.push_back(r);
@@ -305,44 +277,42 @@ WideTable pivot(const LongTable& t, const std::string& label, Keep keep, ColumnO
         const Eigen::Index i = indexOf(w.subjects, r.subject), j = indexOf(w.columns, columnOf(r));
         w.values(i, j) = r.value;
         present(i, j) = 1;
-        if (std::isnan(r.value)) w.missing.push_back({t.source, r.line, w.columns[static_cast<std::size_t>(j)], r.subject});
+        if (std::isnan(r.value))
+            w.missing.push_back({t.source, r.line, w.columns[static_cast<std::size_t>(j)], r.subject});
     }
     for (Eigen::Index i = 0; i < present.rows(); ++i)
         for (Eigen::Index j = 0; j < present.cols(); ++j)
             if (!present(i, j))
-                w.missing.push_back({t.source, 0, w.columns[static_cast<std::size_t>(j)],
-                                     w.subjects[static_cast<std::size_t>(i)]});
+                w.missing.push_back(
+                    {t.source, 0, w.columns[static_cast<std::size_t>(j)], w.subjects[static_cast<std::size_t>(i)]});
     return w;
 }
 
-}  // namespace
+} // namespace
 
-WideTable LongTable::byRater(const std::string& measurement, const std::string& trial) const
-{
+WideTable LongTable::byRater(const std::string& measurement, const std::string& trial) const {
     return pivot(
         *this, measurement + ", trial " + trial,
         [&](const LongRecord& r) { return r.measurement == measurement && r.trial == trial; },
         [](const LongRecord& r) { return r.rater; });
 }
 
-WideTable LongTable::byTrial(const std::string& measurement, const std::string& rater) const
-{
+WideTable LongTable::byTrial(const std::string& measurement, const std::string& rater) const {
     return pivot(
         *this, measurement + ", rater " + rater,
         [&](const LongRecord& r) { return r.measurement == measurement && r.rater == rater; },
         [](const LongRecord& r) { return r.trial; });
 }
 
-CompleteCases listwiseComplete(const WideTable& table, const std::vector<std::string>& columns)
-{
+CompleteCases listwiseComplete(const WideTable& table, const std::vector<std::string>& columns) {
     CompleteCases c;
     c.columns = columns.empty() ? table.columns : columns;
     std::vector<Eigen::Index> idx;
     for (const auto& name : c.columns) idx.push_back(table.columnIndex(name));
     std::vector<Eigen::Index> keep;
     for (Eigen::Index i = 0; i < table.values.rows(); ++i) {
-        const bool complete = std::none_of(idx.begin(), idx.end(),
-                                           [&](Eigen::Index j) { return std::isnan(table.values(i, j)); });
+        const bool complete =
+            std::none_of(idx.begin(), idx.end(), [&](Eigen::Index j) { return std::isnan(table.values(i, j)); });
         (complete ? c.subjects : c.excludedSubjects).push_back(table.subjects[static_cast<std::size_t>(i)]);
         if (complete) keep.push_back(i);
     }
@@ -353,9 +323,7 @@ CompleteCases listwiseComplete(const WideTable& table, const std::vector<std::st
     return c;
 }
 
-PairedSample pairwiseComplete(const WideTable& table, const std::string& xColumn,
-                              const std::string& yColumn)
-{
+PairedSample pairwiseComplete(const WideTable& table, const std::string& xColumn, const std::string& yColumn) {
     const CompleteCases c = listwiseComplete(table, {xColumn, yColumn});
     PairedSample p;
     p.x = c.values.col(0);
@@ -365,8 +333,7 @@ PairedSample pairwiseComplete(const WideTable& table, const std::string& xColumn
     return p;
 }
 
-SubjectMismatch compareSubjects(const WideTable& first, const WideTable& second)
-{
+SubjectMismatch compareSubjects(const WideTable& first, const WideTable& second) {
     const std::set<std::string> a(first.subjects.begin(), first.subjects.end());
     const std::set<std::string> b(second.subjects.begin(), second.subjects.end());
     SubjectMismatch m;
@@ -377,21 +344,19 @@ SubjectMismatch compareSubjects(const WideTable& first, const WideTable& second)
     return m;
 }
 
-std::string SubjectMismatch::describe(const std::string& first, const std::string& second) const
-{
+std::string SubjectMismatch::describe(const std::string& first, const std::string& second) const {
     auto list = [](const std::vector<std::string>& v) {
         std::string s;
         for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
         return s.empty() ? std::string("none") : s;
     };
-    return "subjects differ between " + first + " and " + second + ": only in " + first + ": " +
-           list(onlyInFirst) + "; only in " + second + ": " + list(onlyInSecond);
+    return "subjects differ between " + first + " and " + second + ": only in " + first + ": " + list(onlyInFirst) +
+           "; only in " + second + ": " + list(onlyInSecond);
 }
 
 namespace {
 
-WideTable restrictTo(const WideTable& t, const std::vector<std::string>& subjects)
-{
+WideTable restrictTo(const WideTable& t, const std::vector<std::string>& subjects) {
     WideTable out;
     out.source = t.source;
     out.columns = t.columns;
@@ -407,15 +372,13 @@ WideTable restrictTo(const WideTable& t, const std::vector<std::string>& subject
     return out;
 }
 
-}  // namespace
+} // namespace
 
-std::pair<WideTable, WideTable> alignSubjects(const WideTable& first, const WideTable& second,
-                                              SubjectMatching matching, SubjectMismatch* mismatch)
-{
+std::pair<WideTable, WideTable> alignSubjects(const WideTable& first, const WideTable& second, SubjectMatching matching,
+                                              SubjectMismatch* mismatch) {
     const SubjectMismatch m = compareSubjects(first, second);
     if (mismatch) *mismatch = m;
-    if (!m.empty() && matching == SubjectMatching::Strict)
-        throw StatsError(m.describe(first.source, second.source));
+    if (!m.empty() && matching == SubjectMatching::Strict) throw StatsError(m.describe(first.source, second.source));
     std::vector<std::string> common;
     const std::set<std::string> b(second.subjects.begin(), second.subjects.end());
     for (const auto& s : first.subjects)
@@ -423,4 +386,4 @@ std::pair<WideTable, WideTable> alignSubjects(const WideTable& first, const Wide
     return {restrictTo(first, common), restrictTo(second, common)};
 }
 
-}  // namespace soma::stats
+} // namespace soma::stats

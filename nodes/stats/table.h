@@ -43,7 +43,7 @@ private:
 
 struct MissingValue {
     std::string file;
-    std::size_t line = 0;  ///< 0 when no row exists at all (long form, absent combination)
+    std::size_t line = 0; ///< 0 when no row exists at all (long form, absent combination)
     std::string column;
     std::string subject;
 };
@@ -59,11 +59,11 @@ struct WideTable {
     /// \brief The index of the column named `name`.
     /// \param name a measurement column
     /// \throw StatsError naming the source when there is no such column
-    Eigen::Index columnIndex(const std::string& name) const;  ///< throws StatsError
+    Eigen::Index columnIndex(const std::string& name) const; ///< throws StatsError
     /// \brief The values of one column, one per subject.
     /// \param name a measurement column
     /// \throw StatsError when there is no such column
-    Sample column(const std::string& name) const;            ///< NaN where missing
+    Sample column(const std::string& name) const; ///< NaN where missing
 };
 
 struct CsvOptions {
@@ -93,7 +93,7 @@ WideTable parseWideCsv(std::istream& in, const std::string& source, const CsvOpt
 
 struct LongRecord {
     std::string subject, measurement, rater, trial;
-    double value = 0;  ///< NaN when missing
+    double value = 0; ///< NaN when missing
     std::size_t line = 0;
 };
 
@@ -105,7 +105,7 @@ struct LongTable {
     std::vector<MissingValue> missing;
 
     /// \brief The distinct measurement names.
-    std::vector<std::string> measurements() const;  ///< in order of first appearance
+    std::vector<std::string> measurements() const; ///< in order of first appearance
     /// \brief The distinct raters, in order of first appearance.
     std::vector<std::string> raters() const;
     /// \brief The distinct trials, in order of first appearance.
@@ -163,8 +163,7 @@ struct PairedSample {
 /// \param xColumn the first column
 /// \param yColumn the second column
 /// \throw StatsError for a column the table lacks
-PairedSample pairwiseComplete(const WideTable& table, const std::string& xColumn,
-                              const std::string& yColumn);
+PairedSample pairwiseComplete(const WideTable& table, const std::string& xColumn, const std::string& yColumn);
 
 enum class MissingPolicy { Listwise, Pairwise };
 
@@ -185,8 +184,8 @@ struct SubjectMismatch {
 SubjectMismatch compareSubjects(const WideTable& first, const WideTable& second);
 
 enum class SubjectMatching {
-    Strict,     ///< any mismatch throws StatsError listing the subjects
-    Intersect,  ///< keep common subjects (in the first file's order); report the rest
+    Strict,    ///< any mismatch throws StatsError listing the subjects
+    Intersect, ///< keep common subjects (in the first file's order); report the rest
 };
 /// \brief Both tables restricted to common subjects, rows in the same order (the first's).
 /// \param first    the first table
@@ -194,8 +193,7 @@ enum class SubjectMatching {
 /// \param matching Strict (any mismatch throws) or Intersect
 /// \param mismatch receives the mismatch when not null (also when Strict throws)
 /// \throw StatsError listing the subjects when matching is Strict and the subjects differ
-std::pair<WideTable, WideTable> alignSubjects(const WideTable& first, const WideTable& second,
-                                              SubjectMatching matching,
+std::pair<WideTable, WideTable> alignSubjects(const WideTable& first, const WideTable& second, SubjectMatching matching,
                                               SubjectMismatch* mismatch = nullptr);
 
-}  // namespace soma::stats
+} // namespace soma::stats

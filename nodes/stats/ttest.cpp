@@ -8,8 +8,7 @@ namespace soma::stats {
 
 namespace {
 
-TTest finish(TTest r)
-{
+TTest finish(TTest r) {
     r.t = r.meanDifference / r.standardError;
     r.p = studentTTwoSidedP(r.t, r.df);
     const double half = studentTQuantile(0.5 + r.confidence / 2.0, r.df) * r.standardError;
@@ -18,28 +17,23 @@ TTest finish(TTest r)
     return r;
 }
 
-void checkConfidence(double confidence, const std::string& what)
-{
-    if (!(confidence > 0.0 && confidence < 1.0))
-        throw StatsError(what + ": confidence level must lie in (0, 1)");
+void checkConfidence(double confidence, const std::string& what) {
+    if (!(confidence > 0.0 && confidence < 1.0)) throw StatsError(what + ": confidence level must lie in (0, 1)");
 }
 
-void checkGroup(const Sample& x, const std::string& what)
-{
+void checkGroup(const Sample& x, const std::string& what) {
     requireSubjects(static_cast<std::size_t>(x.size()), 3, what);
     requireFinite(x, what);
 }
 
-void checkGroups(const Sample& a, const Sample& b, double confidence, const std::string& what)
-{
+void checkGroups(const Sample& a, const Sample& b, double confidence, const std::string& what) {
     checkGroup(a, what);
     checkGroup(b, what);
     checkConfidence(confidence, what);
 }
 
 // The test of mean(a) - mean(b) with the standard error and degrees of freedom of its kind.
-TTest twoSampleTTest(const Sample& a, const Sample& b, double confidence, double standardError, double df)
-{
+TTest twoSampleTTest(const Sample& a, const Sample& b, double confidence, double standardError, double df) {
     TTest r;
     r.n1 = a.size();
     r.n2 = b.size();
@@ -50,10 +44,9 @@ TTest twoSampleTTest(const Sample& a, const Sample& b, double confidence, double
     return finish(r);
 }
 
-}  // namespace
+} // namespace
 
-TTest oneSampleTTest(const Sample& x, double mu0, double confidence)
-{
+TTest oneSampleTTest(const Sample& x, double mu0, double confidence) {
     const std::string what = "one-sample t test";
     checkGroup(x, what);
     checkConfidence(confidence, what);
@@ -67,8 +60,7 @@ TTest oneSampleTTest(const Sample& x, double mu0, double confidence)
     return finish(r);
 }
 
-TTest pairedTTest(const Sample& a, const Sample& b, double confidence)
-{
+TTest pairedTTest(const Sample& a, const Sample& b, double confidence) {
     const std::string what = "paired t test";
     requireSameLength(a, b, what);
     checkGroups(a, b, confidence, what);
@@ -77,19 +69,16 @@ TTest pairedTTest(const Sample& a, const Sample& b, double confidence)
     return oneSampleTTest(d, 0.0, confidence);
 }
 
-TTest studentTTest(const Sample& a, const Sample& b, double confidence)
-{
+TTest studentTTest(const Sample& a, const Sample& b, double confidence) {
     const std::string what = "Student t test";
     checkGroups(a, b, confidence, what);
     const double na = static_cast<double>(a.size()), nb = static_cast<double>(b.size());
-    const double pooled =
-        ((na - 1.0) * sampleVariance(a) + (nb - 1.0) * sampleVariance(b)) / (na + nb - 2.0);
+    const double pooled = ((na - 1.0) * sampleVariance(a) + (nb - 1.0) * sampleVariance(b)) / (na + nb - 2.0);
     if (pooled == 0.0) throw StatsError(what + ": zero variance in both groups");
     return twoSampleTTest(a, b, confidence, std::sqrt(pooled * (1.0 / na + 1.0 / nb)), na + nb - 2.0);
 }
 
-TTest welchTTest(const Sample& a, const Sample& b, double confidence)
-{
+TTest welchTTest(const Sample& a, const Sample& b, double confidence) {
     const std::string what = "Welch t test";
     checkGroups(a, b, confidence, what);
     const double na = static_cast<double>(a.size()), nb = static_cast<double>(b.size());
@@ -100,4 +89,4 @@ TTest welchTTest(const Sample& a, const Sample& b, double confidence)
     return twoSampleTTest(a, b, confidence, std::sqrt(va + vb), df);
 }
 
-}  // namespace soma::stats
+} // namespace soma::stats

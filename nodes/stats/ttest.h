@@ -8,12 +8,12 @@
 namespace soma::stats {
 
 struct TTest {
-    std::size_t n1 = 0, n2 = 0;     ///< n2 == n1 for the paired test
-    double meanDifference = 0;      ///< mean(a) - mean(b)
+    std::size_t n1 = 0, n2 = 0; ///< n2 == n1 for the paired test
+    double meanDifference = 0;  ///< mean(a) - mean(b)
     double standardError = 0;
     double t = 0, df = 0;
-    double p = 0;                   ///< two-tailed
-    double ciLower = 0, ciUpper = 0;  ///< CI of the mean difference
+    double p = 0;                    ///< two-tailed
+    double ciLower = 0, ciUpper = 0; ///< CI of the mean difference
     double confidence = 0.95;
 };
 
@@ -45,4 +45,4 @@ TTest welchTTest(const Sample& a, const Sample& b, double confidence = 0.95);
 ///        all equal
 TTest oneSampleTTest(const Sample& x, double mu0, double confidence = 0.95);
 
-}  // namespace soma::stats
+} // namespace soma::stats

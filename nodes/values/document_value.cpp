@@ -15,7 +15,8 @@ namespace fs = std::filesystem;
 
 static const char* const kFormats[] = {"svg", "md", "txt", "html"};
 
-DocumentValue::DocumentValue(std::string format, std::string text) : format_(std::move(format)), text_(std::move(text)) {
+DocumentValue::DocumentValue(std::string format, std::string text)
+    : format_(std::move(format)), text_(std::move(text)) {
     for (const char* f : kFormats)
         if (format_ == f) return;
     throw std::invalid_argument("Document: unknown format '" + format_ + "' (svg, md, txt, html)");
@@ -33,11 +34,11 @@ graph::ValueType documentValueType() {
     return graph::makeValueType<DocumentValue>(
         "a document for people (SVG plot, Markdown report); one file, extension = format",
         [](const DocumentValue& doc, const fs::path& dir, const std::string& stem) {
-            std::string name = stem + "." + doc.format();
-            std::ofstream out(dir / name, std::ios::binary);
-            out << doc.text();
-            if (!out.flush()) throw std::runtime_error("cannot write " + (dir / name).string());
-            return std::vector<std::string>{name};
+        std::string name = stem + "." + doc.format();
+        std::ofstream out(dir / name, std::ios::binary);
+        out << doc.text();
+        if (!out.flush()) throw std::runtime_error("cannot write " + (dir / name).string());
+        return std::vector<std::string>{name};
         },
         [](const fs::path& dir, const std::string& stem) -> graph::ValuePtr {
             for (const char* format : kFormats) {

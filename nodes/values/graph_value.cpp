@@ -45,8 +45,10 @@ void ShapeGraph::validate() const {
     auto fail = [](const std::string& what) { throw std::invalid_argument("Graph: " + what); };
     if (!nodeNames.empty() && nodeNames.size() != nodes.size()) fail("one name per node expected");
     if (!polylineNames.empty() && polylineNames.size() != polylines.size()) fail("one name per polyline expected");
-    for (const auto& name : nodeNames) if (hasSpace(name)) fail("node name '" + name + "' holds whitespace");
-    for (const auto& name : polylineNames) if (hasSpace(name)) fail("polyline name '" + name + "' holds whitespace");
+    for (const auto& name : nodeNames)
+        if (hasSpace(name)) fail("node name '" + name + "' holds whitespace");
+    for (const auto& name : polylineNames)
+        if (hasSpace(name)) fail("polyline name '" + name + "' holds whitespace");
     for (const auto& [name, values] : nodeScalars)
         if (values.size() != nodes.size() || name.empty() || hasSpace(name)) fail("bad node scalar '" + name + "'");
     for (std::size_t p = 0; p < polylines.size(); ++p) {
@@ -66,7 +68,8 @@ void writeGraphPly(const fs::path& file, const ShapeGraph& g) {
         if (!g.polylineNames[i].empty()) out << "comment polyline_name " << i << ' ' << g.polylineNames[i] << '\n';
     out << "element vertex " << g.nodes.size() << "\nproperty float x\nproperty float y\nproperty float z\n";
     for (const auto& [name, values] : g.nodeScalars) out << "property float " << name << '\n';
-    out << "element edge " << g.edgeCount() << "\nproperty int vertex1\nproperty int vertex2\nproperty int polyline\nend_header\n";
+    out << "element edge " << g.edgeCount()
+        << "\nproperty int vertex1\nproperty int vertex2\nproperty int polyline\nend_header\n";
     for (std::size_t i = 0; i < g.nodes.size(); ++i) {
         out << fmt::format("{} {} {}", g.nodes[i][0], g.nodes[i][1], g.nodes[i][2]);
         for (const auto& [name, values] : g.nodeScalars) out << ' ' << fmt::format("{}", values[i]);
@@ -117,9 +120,12 @@ ShapeGraph readGraphPly(const fs::path& file) {
         } else if (key == "element") {
             words >> element;
             (element == "vertex" ? vertexCount : edgeCount) = 0;
-            if (element == "vertex") words >> vertexCount;
-            else if (element == "edge") words >> edgeCount;
-            else fail("unexpected element '" + element + "'");
+            if (element == "vertex")
+                words >> vertexCount;
+            else if (element == "edge")
+                words >> edgeCount;
+            else
+                fail("unexpected element '" + element + "'");
         } else if (key == "property" && element == "vertex") {
             std::string type, name;
             words >> type >> name;
@@ -151,9 +157,11 @@ ShapeGraph readGraphPly(const fs::path& file) {
         g.polylines.back().push_back(std::uint32_t(b));
     }
     if (!nodeNames.empty()) g.nodeNames.resize(g.nodes.size());
-    for (auto& [i, name] : nodeNames) if (i < g.nodeNames.size()) g.nodeNames[i] = name;
+    for (auto& [i, name] : nodeNames)
+        if (i < g.nodeNames.size()) g.nodeNames[i] = name;
     if (!lineNames.empty()) g.polylineNames.resize(g.polylines.size());
-    for (auto& [i, name] : lineNames) if (i < g.polylineNames.size()) g.polylineNames[i] = name;
+    for (auto& [i, name] : lineNames)
+        if (i < g.polylineNames.size()) g.polylineNames[i] = name;
     try {
         g.validate();
     } catch (const std::exception& e) {
@@ -183,7 +191,8 @@ std::size_t GraphValue::byteSize() const {
 }
 
 std::string GraphValue::summary() const {
-    return fmt::format("{} nodes, {} polylines, {} edges", graph_.nodes.size(), graph_.polylines.size(), graph_.edgeCount());
+    return fmt::format("{} nodes, {} polylines, {} edges", graph_.nodes.size(), graph_.polylines.size(),
+                       graph_.edgeCount());
 }
 
 graph::ValueType graphValueType() {

@@ -130,13 +130,16 @@ std::string GridStackValue::summary() const {
     std::size_t active = 0;
     for (const Scale& s : scales_) active += s.grid->activeVoxelCount();
     std::string text = fmt::format("{} scales", scales_.size());
-    if (!scales_.empty()) text += fmt::format(" ({:.3f} .. {:.3f} m, {} active voxels)", scales_.front().radius, scales_.back().radius, active);
+    if (!scales_.empty())
+        text += fmt::format(" ({:.3f} .. {:.3f} m, {} active voxels)", scales_.front().radius, scales_.back().radius,
+                            active);
     if (jmapt_) text += fmt::format(", jmapt {} active voxels", jmapt_->activeVoxelCount());
     if (smapt_) text += ", smapt";
     return text;
 }
 
-void writeGridStack(const fs::path& path, const GridStackValue& stack, const std::map<std::string, std::string>& fileMeta) {
+void writeGridStack(const fs::path& path, const GridStackValue& stack,
+                    const std::map<std::string, std::string>& fileMeta) {
     openvdb::GridCPtrVec grids;
     std::string radii;
     for (const GridStackValue::Scale& s : stack.scales()) {
@@ -171,10 +174,15 @@ std::shared_ptr<GridStackValue> readGridStack(const fs::path& path) {
         std::string r = role(*grid);
         if (r.empty()) continue;
         FloatGrid::Ptr floats = openvdb::GridBase::grid<FloatGrid>(grid);
-        if (!floats) throw graph::ValueLoadError(fmt::format("{}: grid '{}' is not a float grid", path.string(), grid->getName()));
-        if (r == "jmapt") jmapt = floats;
-        else if (r == "smapt") smapt = floats;
-        else scales.push_back({radiusOf(*floats), floats});
+        if (!floats)
+            throw graph::ValueLoadError(
+                fmt::format("{}: grid '{}' is not a float grid", path.string(), grid->getName()));
+        if (r == "jmapt")
+            jmapt = floats;
+        else if (r == "smapt")
+            smapt = floats;
+        else
+            scales.push_back({radiusOf(*floats), floats});
     }
     try {
         return std::make_shared<GridStackValue>(std::move(scales), jmapt, smapt);

@@ -16,16 +16,21 @@ namespace fs = std::filesystem;
 
 const char* landmarkSourceName(LandmarkSource source) {
     switch (source) {
-    case LandmarkSource::Marker: return "marker";
-    case LandmarkSource::Automatic: return "automatic";
-    case LandmarkSource::Manual: return "manual";
-    case LandmarkSource::Truth: return "truth";
+    case LandmarkSource::Marker:
+        return "marker";
+    case LandmarkSource::Automatic:
+        return "automatic";
+    case LandmarkSource::Manual:
+        return "manual";
+    case LandmarkSource::Truth:
+        return "truth";
     }
     return "automatic";
 }
 
 LandmarkSource parseLandmarkSource(const std::string& name) {
-    for (LandmarkSource s : {LandmarkSource::Marker, LandmarkSource::Automatic, LandmarkSource::Manual, LandmarkSource::Truth})
+    for (LandmarkSource s :
+         {LandmarkSource::Marker, LandmarkSource::Automatic, LandmarkSource::Manual, LandmarkSource::Truth})
         if (name == landmarkSourceName(s)) return s;
     throw std::invalid_argument("unknown landmark source '" + name + "' (expected marker, automatic, manual or truth)");
 }
@@ -83,7 +88,9 @@ std::vector<NamedPoint> readLandmarksCsv(const fs::path& file) {
         std::vector<std::string> f;
         std::stringstream fields(line);
         for (std::string cell; std::getline(fields, cell, ',');) f.push_back(cell);
-        auto fail = [&](const std::string& what) { return graph::ValueLoadError(fmt::format("{}:{}: {}", file.string(), lineNo, what)); };
+        auto fail = [&](const std::string& what) {
+            return graph::ValueLoadError(fmt::format("{}:{}: {}", file.string(), lineNo, what));
+        };
         if (f.size() != 5) throw fail(fmt::format("expected 5 fields, found {}", f.size()));
         NamedPoint p;
         p.name = f[0];
@@ -106,8 +113,9 @@ graph::ValueType landmarksValueType() {
     return graph::filesValueType<LandmarksValue>(
         "named 3D points (m) with their source (marker, automatic, manual, truth); CSV + JSON",
         {{".csv", [](const LandmarksValue& value, const fs::path& file) { writeLandmarksCsv(file, value.points()); }},
-         {".json", [](const LandmarksValue& value, const fs::path& file) {
-              std::ofstream(file, std::ios::binary) << landmarksJson(value.points());
+         {".json",
+          [](const LandmarksValue& value, const fs::path& file) {
+        std::ofstream(file, std::ios::binary) << landmarksJson(value.points());
           }}},
         ".csv", [](const fs::path& file) { return std::make_shared<LandmarksValue>(readLandmarksCsv(file)); });
 }

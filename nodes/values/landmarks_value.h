@@ -14,7 +14,7 @@
 namespace soma::nodes {
 
 enum class LandmarkSource { Marker, Automatic, Manual, Truth };
-const char* landmarkSourceName(LandmarkSource source); ///< "marker", "automatic", "manual", "truth"
+const char* landmarkSourceName(LandmarkSource source);       ///< "marker", "automatic", "manual", "truth"
 LandmarkSource parseLandmarkSource(const std::string& name); ///< throws std::invalid_argument
 
 struct NamedPoint {

@@ -29,7 +29,8 @@ MeshStats computeMeshStats(const io::Mesh& mesh) {
         // Divergence theorem: sum of signed tetrahedra against the origin.
         s.volume += (double(a[0]) * (double(b[1]) * c[2] - double(b[2]) * c[1]) -
                      double(a[1]) * (double(b[0]) * c[2] - double(b[2]) * c[0]) +
-                     double(a[2]) * (double(b[0]) * c[1] - double(b[1]) * c[0])) / 6.0;
+                     double(a[2]) * (double(b[0]) * c[1] - double(b[1]) * c[0])) /
+                    6.0;
         for (std::uint32_t v : t) referenced[v] = true;
     }
     geometry::EdgeUses edgeUses = geometry::countEdgeUses(mesh.triangles);
@@ -47,7 +48,8 @@ MeshStats computeMeshStats(const io::Mesh& mesh) {
         ++used;
         if (!counted[component[v]]) counted[component[v]] = true, ++s.components;
     }
-    s.eulerCharacteristic = static_cast<long>(used) - static_cast<long>(edgeUses.size()) + static_cast<long>(s.triangles);
+    s.eulerCharacteristic =
+        static_cast<long>(used) - static_cast<long>(edgeUses.size()) + static_cast<long>(s.triangles);
     return s;
 }
 
@@ -66,14 +68,17 @@ std::string describeBoundaries(const io::Mesh& mesh) {
             sizes.push_back(fmt::format("{:.3f}/{:.3f}", loops[i].perimeter, loops[i].span));
         text += fmt::format("  boundary loops, longest first (perimeter/span across, m): {}", fmt::join(sizes, ", "));
         if (loops.size() > kListed)
-            text += fmt::format(" and {} more, each under {:.3f} m around", loops.size() - kListed, loops[kListed].perimeter);
+            text += fmt::format(" and {} more, each under {:.3f} m around", loops.size() - kListed,
+                                loops[kListed].perimeter);
         text += "\n";
     }
     if (std::size_t n = halfEdges.nonManifoldVertices().size(); n > 0)
         text += fmt::format("  {} non-manifold vertices (surfaces touching at a point)\n", n);
     if (std::size_t n = halfEdges.refusedTriangles().size(); n > 0)
-        text += fmt::format("  {} triangles a half-edge mesh cannot hold (a third triangle on an edge, or a fan that cannot link): "
-                            "holes are measured on the rest\n", n);
+        text += fmt::format(
+            "  {} triangles a half-edge mesh cannot hold (a third triangle on an edge, or a fan that cannot link): "
+            "holes are measured on the rest\n",
+            n);
     return text;
 }
 
@@ -81,11 +86,11 @@ std::string describeBoundaries(const io::Mesh& mesh) {
 
 std::string describeMesh(const io::Mesh& mesh) {
     MeshStats s = computeMeshStats(mesh);
-    std::string text = fmt::format("  {} vertices, {} triangles{}\n  bounds [{:.4f}, {:.4f}, {:.4f}] .. [{:.4f}, {:.4f}, {:.4f}] m "
-                                   "(size {:.4f} x {:.4f} x {:.4f} m)\n",
-                                   s.vertices, s.triangles, mesh.isPointCloud() ? " (point cloud)" : "", s.min[0], s.min[1],
-                                   s.min[2], s.max[0], s.max[1], s.max[2], s.max[0] - s.min[0], s.max[1] - s.min[1],
-                                   s.max[2] - s.min[2]);
+    std::string text =
+        fmt::format("  {} vertices, {} triangles{}\n  bounds [{:.4f}, {:.4f}, {:.4f}] .. [{:.4f}, {:.4f}, {:.4f}] m "
+                    "(size {:.4f} x {:.4f} x {:.4f} m)\n",
+                    s.vertices, s.triangles, mesh.isPointCloud() ? " (point cloud)" : "", s.min[0], s.min[1], s.min[2],
+                    s.max[0], s.max[1], s.max[2], s.max[0] - s.min[0], s.max[1] - s.min[1], s.max[2] - s.min[2]);
     std::vector<std::string> attributes;
     if (!mesh.normals.empty()) attributes.push_back("normals");
     if (!mesh.gray.empty()) attributes.push_back("gray");
@@ -93,14 +98,16 @@ std::string describeMesh(const io::Mesh& mesh) {
     for (const auto& [name, values] : mesh.scalars) attributes.push_back(name);
     if (!attributes.empty()) text += fmt::format("  attributes: {}\n", fmt::join(attributes, ", "));
     if (mesh.isPointCloud()) return text;
-    text += fmt::format("  area {:.6f} m^2, {} component{}, {} boundary loop{} ({} boundary edges), {} non-manifold edges\n",
-                        s.area, s.components, s.components == 1 ? "" : "s", s.boundaryLoops, s.boundaryLoops == 1 ? "" : "s",
-                        s.boundaryEdges, s.nonManifoldEdges);
+    text += fmt::format(
+        "  area {:.6f} m^2, {} component{}, {} boundary loop{} ({} boundary edges), {} non-manifold edges\n", s.area,
+        s.components, s.components == 1 ? "" : "s", s.boundaryLoops, s.boundaryLoops == 1 ? "" : "s", s.boundaryEdges,
+        s.nonManifoldEdges);
     if (s.closed()) {
-        text += fmt::format("  closed: volume {:.6f} m^3 ({:.3f} L), Euler characteristic {}", s.volume, s.volume * 1000,
-                            s.eulerCharacteristic);
+        text += fmt::format("  closed: volume {:.6f} m^3 ({:.3f} L), Euler characteristic {}", s.volume,
+                            s.volume * 1000, s.eulerCharacteristic);
         // An odd characteristic: surfaces pinched at a vertex, no genus.
-        if (s.components == 1 && s.eulerCharacteristic % 2 == 0) text += fmt::format(", genus {}", (2 - s.eulerCharacteristic) / 2);
+        if (s.components == 1 && s.eulerCharacteristic % 2 == 0)
+            text += fmt::format(", genus {}", (2 - s.eulerCharacteristic) / 2);
         text += "\n";
     }
     return text + describeBoundaries(mesh);

@@ -20,7 +20,8 @@ namespace {
 
 bool usableName(const std::string& s, bool allowEmpty) {
     if (s.empty()) return allowEmpty;
-    return std::none_of(s.begin(), s.end(), [](char c) { return c == ',' || c == '"' || std::isspace(static_cast<unsigned char>(c)); });
+    return std::none_of(s.begin(), s.end(),
+                        [](char c) { return c == ',' || c == '"' || std::isspace(static_cast<unsigned char>(c)); });
 }
 
 // Point i's x, y, z and column values in shortest exact form, `separator` between them.
@@ -33,9 +34,12 @@ void writeNumbers(std::ostream& out, const SalientPoints& points, std::size_t i,
 } // namespace
 
 void SalientPoints::addColumn(const std::string& name, std::vector<double> values) {
-    if (!usableName(name, false)) throw std::invalid_argument("column name '" + name + "' is empty or has whitespace or commas");
+    if (!usableName(name, false))
+        throw std::invalid_argument("column name '" + name + "' is empty or has whitespace or commas");
     if (column(name)) throw std::invalid_argument("duplicate column '" + name + "'");
-    if (values.size() != positions.size()) throw std::invalid_argument(fmt::format("column '{}' has {} values for {} points", name, values.size(), positions.size()));
+    if (values.size() != positions.size())
+        throw std::invalid_argument(
+            fmt::format("column '{}' has {} values for {} points", name, values.size(), positions.size()));
     columnNames.push_back(name);
     columns.push_back(std::move(values));
 }
@@ -52,9 +56,11 @@ void SalientPoints::validate() const {
     for (std::size_t c = 0; c < columns.size(); ++c) {
         if (!usableName(columnNames[c], false) || !seen.insert(columnNames[c]).second || columnNames[c] == "label")
             throw std::invalid_argument("bad or duplicate column name '" + columnNames[c] + "'");
-        if (columns[c].size() != positions.size()) throw std::invalid_argument("column '" + columnNames[c] + "' has the wrong length");
+        if (columns[c].size() != positions.size())
+            throw std::invalid_argument("column '" + columnNames[c] + "' has the wrong length");
     }
-    if (!labels.empty() && labels.size() != positions.size()) throw std::invalid_argument("labels must be absent or one per point");
+    if (!labels.empty() && labels.size() != positions.size())
+        throw std::invalid_argument("labels must be absent or one per point");
     for (const std::string& l : labels)
         if (!usableName(l, true)) throw std::invalid_argument("label '" + l + "' has whitespace or commas");
 }
@@ -121,7 +127,9 @@ SalientPoints readPointsCsv(const fs::path& file) {
         ++lineNo;
         if (line.empty() || line == "\r") continue;
         std::vector<std::string> f = split(line);
-        auto fail = [&](const std::string& what) { return graph::ValueLoadError(fmt::format("{}:{}: {}", file.string(), lineNo, what)); };
+        auto fail = [&](const std::string& what) {
+            return graph::ValueLoadError(fmt::format("{}:{}: {}", file.string(), lineNo, what));
+        };
         if (f.size() != header.size()) throw fail(fmt::format("expected {} fields, found {}", header.size(), f.size()));
         auto number = [&](const std::string& s) {
             double v = 0.0;
@@ -145,7 +153,8 @@ PointsValue::PointsValue(SalientPoints points) : points_(std::move(points)) { po
 
 graph::Hash128 PointsValue::contentHash() const {
     graph::Hasher h;
-    h.field(static_cast<std::uint64_t>(points_.size())).bytes(points_.positions.data(), points_.positions.size() * sizeof(points_.positions[0]));
+    h.field(static_cast<std::uint64_t>(points_.size()))
+        .bytes(points_.positions.data(), points_.positions.size() * sizeof(points_.positions[0]));
     h.field(static_cast<std::uint64_t>(points_.columns.size()));
     for (std::size_t c = 0; c < points_.columns.size(); ++c)
         h.field(points_.columnNames[c]).bytes(points_.columns[c].data(), points_.columns[c].size() * sizeof(double));

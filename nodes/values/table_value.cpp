@@ -103,9 +103,12 @@ void fillColumn(TableColumn& column, const std::vector<Field>& cells) {
     for (const Field& f : cells) {
         double v = 0;
         if (f.quoted) break;
-        if (isMissingToken(f.text)) numbers.push_back(kMissing);
-        else if (parseNumber(f.text, v)) numbers.push_back(v);
-        else break;
+        if (isMissingToken(f.text))
+            numbers.push_back(kMissing);
+        else if (parseNumber(f.text, v))
+            numbers.push_back(v);
+        else
+            break;
     }
     column.isText = numbers.size() != cells.size();
     if (!column.isText) {
@@ -126,17 +129,22 @@ std::string formatExact(double value) {
 
 std::size_t TableColumn::missingCount() const {
     if (isText) return static_cast<std::size_t>(std::count(texts.begin(), texts.end(), std::string()));
-    return static_cast<std::size_t>(std::count_if(numbers.begin(), numbers.end(), [](double v) { return std::isnan(v); }));
+    return static_cast<std::size_t>(
+        std::count_if(numbers.begin(), numbers.end(), [](double v) { return std::isnan(v); }));
 }
 
-std::string TableColumn::cellText(std::size_t row) const { return isText ? texts.at(row) : formatExact(numbers.at(row)); }
+std::string TableColumn::cellText(std::size_t row) const {
+    return isText ? texts.at(row) : formatExact(numbers.at(row));
+}
 
 void Table::checkNewColumn(const std::string& name, const std::string& unit, std::size_t size) const {
     if (name.empty()) throw std::invalid_argument("table column needs a name");
-    if (name.find_first_of("\r\n") != std::string::npos) throw std::invalid_argument("table column name holds a line break");
+    if (name.find_first_of("\r\n") != std::string::npos)
+        throw std::invalid_argument("table column name holds a line break");
     if (has(name)) throw std::invalid_argument("table already has a column '" + name + "'");
     if (unit.find_first_of("[]\r\n") != std::string::npos)
-        throw std::invalid_argument("unit '" + unit + "' of column '" + name + "' may not hold brackets or line breaks");
+        throw std::invalid_argument("unit '" + unit + "' of column '" + name +
+                                    "' may not hold brackets or line breaks");
     if (!columns_.empty() && size != rowCount())
         throw std::invalid_argument(fmt::format("column '{}' has {} rows, the table has {}", name, size, rowCount()));
 }
@@ -197,7 +205,8 @@ bool Table::operator==(const Table& other) const {
 }
 
 std::string CsvSource::where(std::size_t row) const {
-    return row < rowLines.size() ? file + ":" + std::to_string(rowLines[row]) : file + ": row " + std::to_string(row + 1);
+    return row < rowLines.size() ? file + ":" + std::to_string(rowLines[row])
+                                 : file + ": row " + std::to_string(row + 1);
 }
 
 void writeTableCsv(std::ostream& out, const Table& table) {
@@ -206,7 +215,8 @@ void writeTableCsv(std::ostream& out, const Table& table) {
     out << "\n";
     for (std::size_t r = 0; r < table.rowCount(); ++r) {
         for (std::size_t c = 0; c < columns.size(); ++c)
-            out << (c ? "," : "") << (columns[c].isText ? io::quotedCsvCell(columns[c].texts[r]) : formatExact(columns[c].numbers[r]));
+            out << (c ? "," : "")
+                << (columns[c].isText ? io::quotedCsvCell(columns[c].texts[r]) : formatExact(columns[c].numbers[r]));
         out << "\n";
     }
 }
@@ -223,11 +233,15 @@ std::string tableJson(const Table& table) {
     for (const TableColumn& c : table.columns()) {
         nlohmann::json values = nlohmann::json::array();
         for (std::size_t r = 0; r < c.size(); ++r) {
-            if (c.isText) values.push_back(c.texts[r]);
-            else if (std::isfinite(c.numbers[r])) values.push_back(c.numbers[r]);
-            else values.push_back(nullptr); // JSON has no NaN or infinity
+            if (c.isText)
+                values.push_back(c.texts[r]);
+            else if (std::isfinite(c.numbers[r]))
+                values.push_back(c.numbers[r]);
+            else
+                values.push_back(nullptr); // JSON has no NaN or infinity
         }
-        columns.push_back({{"name", c.name}, {"unit", c.unit}, {"kind", c.isText ? "text" : "number"}, {"values", values}});
+        columns.push_back(
+            {{"name", c.name}, {"unit", c.unit}, {"kind", c.isText ? "text" : "number"}, {"values", values}});
     }
     return nlohmann::json{{"rows", table.rowCount()}, {"columns", columns}}.dump(1) + "\n";
 }
@@ -237,8 +251,7 @@ Table parseTableCsv(std::istream& in, const std::string& sourceName, CsvSource* 
     Record header;
     if (!nextRecord(reader, header, sourceName)) throw loadError(sourceName, 1, "empty file (no header)");
     std::vector<TableColumn> columns;
-    if (!(header.fields.size() == 1 && io::isBlank(header)))
-        columns = parseHeader(header, sourceName);
+    if (!(header.fields.size() == 1 && io::isBlank(header))) columns = parseHeader(header, sourceName);
     std::vector<std::vector<Field>> cells(columns.size());
     std::vector<std::size_t> rowLines;
     Record r;
@@ -250,15 +263,18 @@ Table parseTableCsv(std::istream& in, const std::string& sourceName, CsvSource* 
             continue;
         }
         if (r.fields.size() != columns.size())
-            throw loadError(sourceName, r.line, fmt::format("expected {} fields, got {}", columns.size(), r.fields.size()));
+            throw loadError(sourceName, r.line,
+                            fmt::format("expected {} fields, got {}", columns.size(), r.fields.size()));
         for (std::size_t c = 0; c < columns.size(); ++c) cells[c].push_back(std::move(r.fields[c]));
         rowLines.push_back(r.line);
     }
     Table table;
     for (std::size_t c = 0; c < columns.size(); ++c) {
         fillColumn(columns[c], cells[c]);
-        if (columns[c].isText) table.addText(columns[c].name, std::move(columns[c].texts), columns[c].unit);
-        else table.addNumbers(columns[c].name, columns[c].unit, std::move(columns[c].numbers));
+        if (columns[c].isText)
+            table.addText(columns[c].name, std::move(columns[c].texts), columns[c].unit);
+        else
+            table.addNumbers(columns[c].name, columns[c].unit, std::move(columns[c].numbers));
     }
     if (source) *source = CsvSource{sourceName, std::move(rowLines)};
     return table;
@@ -288,7 +304,10 @@ graph::Hash128 TableValue::contentHash() const {
     graph::Hasher h;
     h.field(static_cast<std::uint64_t>(table_.columnCount()));
     for (const TableColumn& c : table_.columns()) {
-        h.field(c.name).field(c.unit).field(static_cast<std::uint64_t>(c.isText)).field(static_cast<std::uint64_t>(c.size()));
+        h.field(c.name)
+            .field(c.unit)
+            .field(static_cast<std::uint64_t>(c.isText))
+            .field(static_cast<std::uint64_t>(c.size()));
         for (const std::string& t : c.texts) h.field(t);
         for (double v : c.numbers) {
             double canonical = std::isnan(v) ? kMissing : v; // every NaN is the same "missing"
@@ -317,13 +336,16 @@ std::string TableValue::report(const std::vector<std::string>& fields) const {
     if (table_.rowCount() != 1) return {};
     std::string text;
     for (const std::string& field : fields) {
-        auto it = std::find_if(table_.columns().begin(), table_.columns().end(), [&](const TableColumn& c) { return c.name == field; });
+        auto it = std::find_if(table_.columns().begin(), table_.columns().end(),
+                               [&](const TableColumn& c) { return c.name == field; });
         if (it == table_.columns().end()) continue;
         const TableColumn& c = *it;
         bool missing = !c.isText && std::isnan(c.numbers[0]);
-        std::string cell = c.isText ? (c.texts[0].empty() ? "(none)" : c.texts[0])
-                           : missing ? "missing" : fmt::format("{:.4g}", c.numbers[0]);
-        text += fmt::format("  {:<26} {}{}{}\n", c.name, cell, c.unit.empty() || missing ? "" : " ", missing ? "" : c.unit);
+        std::string cell = c.isText  ? (c.texts[0].empty() ? "(none)" : c.texts[0])
+                           : missing ? "missing"
+                                     : fmt::format("{:.4g}", c.numbers[0]);
+        text +=
+            fmt::format("  {:<26} {}{}{}\n", c.name, cell, c.unit.empty() || missing ? "" : " ", missing ? "" : c.unit);
     }
     return text;
 }
@@ -332,10 +354,11 @@ graph::ValueType tableValueType() {
     return graph::filesValueType<TableValue>(
         "rows of named, unit-carrying columns (numbers or text); CSV with `name [unit]` headers, plus JSON",
         {{".csv", [](const TableValue& value, const fs::path& file) { writeTableCsv(file, value.table()); }},
-         {".json", [](const TableValue& value, const fs::path& file) {
-              std::ofstream json(file, std::ios::binary);
-              json << tableJson(value.table());
-              if (!json.flush()) throw std::runtime_error(file.string() + ": cannot write table");
+         {".json",
+          [](const TableValue& value, const fs::path& file) {
+        std::ofstream json(file, std::ios::binary);
+        json << tableJson(value.table());
+        if (!json.flush()) throw std::runtime_error(file.string() + ": cannot write table");
           }}},
         ".csv", [](const fs::path& file) { return std::make_shared<TableValue>(readTableCsv(file, nullptr, true)); });
 }

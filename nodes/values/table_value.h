@@ -94,7 +94,8 @@ public:
     graph::Hash128 contentHash() const override;
     std::size_t byteSize() const override;
     std::string summary() const override;
-    std::string report(const std::vector<std::string>& fields) const override; ///< a one-row table's cells; "" for other tables
+    std::string
+    report(const std::vector<std::string>& fields) const override; ///< a one-row table's cells; "" for other tables
 
 private:
     Table table_;

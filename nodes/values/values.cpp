@@ -5,7 +5,6 @@
 #include "io/mesh_io.h"
 #include "vdb/grid_io.h"
 
-
 #include <fmt/format.h>
 
 #include <sstream>
@@ -49,11 +48,11 @@ graph::ValueType meshValueType() {
         "triangle mesh or point cloud, metres, z up; binary PLY", ".ply",
         [](const MeshValue& value, const fs::path& file) { io::writeMesh(file.string(), value.mesh()); },
         [](const fs::path& file) {
-            try {
-                return std::make_shared<MeshValue>(io::readMesh(file.string()));
-            } catch (const std::exception& e) {
-                throw graph::ValueLoadError(e.what());
-            }
+        try {
+            return std::make_shared<MeshValue>(io::readMesh(file.string()));
+        } catch (const std::exception& e) {
+            throw graph::ValueLoadError(e.what());
+        }
         });
 }
 
@@ -63,7 +62,8 @@ GridValue::GridValue(openvdb::GridBase::ConstPtr grid) : grid_(std::move(grid)) 
 
 openvdb::FloatGrid::ConstPtr GridValue::floatGrid() const {
     auto floats = openvdb::GridBase::constGrid<openvdb::FloatGrid>(grid_);
-    if (!floats) throw graph::NodeError("expected a float grid, got '" + grid_->getName() + "' of type " + grid_->valueType());
+    if (!floats)
+        throw graph::NodeError("expected a float grid, got '" + grid_->getName() + "' of type " + grid_->valueType());
     return floats;
 }
 
@@ -83,8 +83,8 @@ Hash128 GridValue::contentHash() const {
 std::size_t GridValue::byteSize() const { return static_cast<std::size_t>(grid_->memUsage()); }
 
 std::string GridValue::summary() const {
-    return fmt::format("{} '{}', {} active voxels of {} m", grid_->valueType(), grid_->getName(), grid_->activeVoxelCount(),
-                       grid_->voxelSize()[0]);
+    return fmt::format("{} '{}', {} active voxels of {} m", grid_->valueType(), grid_->getName(),
+                       grid_->activeVoxelCount(), grid_->voxelSize()[0]);
 }
 
 graph::ValueType gridValueType() {
@@ -92,15 +92,15 @@ graph::ValueType gridValueType() {
         "one OpenVDB grid with name and provenance metadata; .vdb", ".vdb",
         [](const GridValue& value, const fs::path& file) { vdb::writeGrids(file, {value.grid()}); },
         [](const fs::path& file) {
-            try {
-                openvdb::GridPtrVec grids = vdb::readGrids(file);
-                if (grids.size() != 1) throw graph::ValueLoadError(fmt::format("expected 1 grid, found {}", grids.size()));
-                return std::make_shared<GridValue>(grids.front());
-            } catch (const graph::ValueLoadError&) {
-                throw;
-            } catch (const std::exception& e) {
-                throw graph::ValueLoadError(e.what());
-            }
+        try {
+            openvdb::GridPtrVec grids = vdb::readGrids(file);
+            if (grids.size() != 1) throw graph::ValueLoadError(fmt::format("expected 1 grid, found {}", grids.size()));
+            return std::make_shared<GridValue>(grids.front());
+        } catch (const graph::ValueLoadError&) {
+            throw;
+        } catch (const std::exception& e) {
+            throw graph::ValueLoadError(e.what());
+        }
         });
 }
 

@@ -20,22 +20,26 @@ namespace {
 void declareMeshToSdf(NodeBuilder& b) {
     b.doc("Narrow-band signed distance (m, negative inside) of a closed mesh: OpenVDB meshToVolume.")
         .version(1)
-        .compute([](ComputeContext& ctx) {
-            const io::Mesh& mesh = ctx.input<MeshValue>("mesh")->mesh();
-            if (mesh.isPointCloud()) throw NodeError("input mesh has no triangles (a point cloud needs remeshing first)");
-            vdb::TriangleSoup soup = vdb::toSoup(mesh);
-            if (std::size_t open = vdb::countBoundaryEdges(soup.triangles))
-                ctx.warn(fmt::format("mesh is not closed ({} boundary edges): the sign inside holes is unreliable", open));
-            openvdb::FloatGrid::Ptr grid = vdb::meshToSignedDistance(soup, ctx.params().number("voxel"),
-                                                                     ctx.params().number("half_width"));
-            grid->setName("sdf");
-            stampProvenance(*grid, ctx);
-            ctx.setOutput("sdf", std::make_shared<GridValue>(grid));
+        .compute(
+            [](ComputeContext& ctx) {
+        const io::Mesh& mesh = ctx.input<MeshValue>("mesh")->mesh();
+        if (mesh.isPointCloud()) throw NodeError("input mesh has no triangles (a point cloud needs remeshing first)");
+        vdb::TriangleSoup soup = vdb::toSoup(mesh);
+        if (std::size_t open = vdb::countBoundaryEdges(soup.triangles))
+            ctx.warn(fmt::format("mesh is not closed ({} boundary edges): the sign inside holes is unreliable", open));
+        openvdb::FloatGrid::Ptr grid =
+            vdb::meshToSignedDistance(soup, ctx.params().number("voxel"), ctx.params().number("half_width"));
+        grid->setName("sdf");
+        stampProvenance(*grid, ctx);
+        ctx.setOutput("sdf", std::make_shared<GridValue>(grid));
         });
     b.input("mesh", "Mesh").doc("closed triangle mesh, metres");
     b.output("sdf", "Grid").doc("level set 'sdf', metres, background = half width");
     b.number("voxel", 0.005).range(1e-4, 1.0).unit("m").doc("voxel edge length");
-    b.number("half_width", 3.0).range(1.0, 64.0).unit("voxels").doc("narrow band half width on each side of the surface");
+    b.number("half_width", 3.0)
+        .range(1.0, 64.0)
+        .unit("voxels")
+        .doc("narrow band half width on each side of the surface");
 }
 
 void declareSdfToMesh(NodeBuilder& b) {
@@ -43,10 +47,11 @@ void declareSdfToMesh(NodeBuilder& b) {
         .version(1)
         .compute([](ComputeContext& ctx) {
             openvdb::FloatGrid::ConstPtr grid = ctx.input<GridValue>("sdf")->floatGrid();
-            vdb::TriangleSoup soup = vdb::signedDistanceToMesh(*grid, ctx.params().number("isovalue"),
-                                                               ctx.params().number("adaptivity"));
+            vdb::TriangleSoup soup =
+                vdb::signedDistanceToMesh(*grid, ctx.params().number("isovalue"), ctx.params().number("adaptivity"));
             if (soup.triangles.empty())
-                throw NodeError(fmt::format("grid '{}' has no isosurface at {}", grid->getName(), ctx.params().number("isovalue")));
+                throw NodeError(
+                    fmt::format("grid '{}' has no isosurface at {}", grid->getName(), ctx.params().number("isovalue")));
             ctx.setOutput("mesh", std::make_shared<MeshValue>(vdb::fromSoup(soup)));
         });
     b.input("sdf", "Grid").doc("float grid, usually a signed distance level set");
@@ -62,10 +67,11 @@ void declareFilter(NodeBuilder& b) {
             openvdb::FloatGrid::ConstPtr grid = ctx.input<GridValue>("grid")->floatGrid();
             const std::string& op = ctx.params().text("op");
             vdb::FilterKind kind = op == "gaussian" ? vdb::FilterKind::Gaussian
-                                 : op == "mean"     ? vdb::FilterKind::Mean
+                                   : op == "mean"   ? vdb::FilterKind::Mean
                                                     : vdb::FilterKind::Median;
-            openvdb::FloatGrid::Ptr result = vdb::filterGrid(*grid, kind, static_cast<int>(ctx.params().integer("width")),
-                                                             static_cast<int>(ctx.params().integer("iterations")));
+            openvdb::FloatGrid::Ptr result =
+                vdb::filterGrid(*grid, kind, static_cast<int>(ctx.params().integer("width")),
+                                static_cast<int>(ctx.params().integer("iterations")));
             stampProvenance(*result, ctx);
             ctx.setOutput("grid", std::make_shared<GridValue>(result));
         });
@@ -86,10 +92,11 @@ void declareExport(NodeBuilder& b) {
             if (path.extension() != ".vdb") throw NodeError("path '" + path.string() + "' must end in .vdb");
             std::error_code ec;
             if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path(), ec);
-            std::map<std::string, std::string> meta = {{"soma_node", ctx.nodeId()},
-                                                       {"soma_node_type", ctx.type().name + " v" + std::to_string(ctx.type().version)},
-                                                       {"soma_params", ctx.paramsText()},
-                                                       {"soma_units", "m"}};
+            std::map<std::string, std::string> meta = {
+                {"soma_node", ctx.nodeId()},
+                {"soma_node_type", ctx.type().name + " v" + std::to_string(ctx.type().version)},
+                {"soma_params", ctx.paramsText()},
+                {"soma_units", "m"}};
             // Write next to the target and rename, so a reader never sees half a file.
             std::filesystem::path partial = path;
             partial += ".partial";

@@ -33,7 +33,8 @@ struct Output {
 
 // Expects each of `parts` in `text` (what a command printed), showing the text where one is missing.
 void expectSays(const std::string& text, std::initializer_list<std::string> parts) {
-    for (const std::string& part : parts) EXPECT_NE(text.find(part), std::string::npos) << "no \"" << part << "\" in:\n" << text;
+    for (const std::string& part : parts)
+        EXPECT_NE(text.find(part), std::string::npos) << "no \"" << part << "\" in:\n" << text;
 }
 
 std::string slurp(const fs::path& p) {
@@ -127,7 +128,8 @@ TEST_F(Cli, RunWritesResultsAndRerunComputesNothing) {
     ASSERT_EQ(edited.rc, 0) << edited.err;
     EXPECT_NE(edited.out.find("\"smooth\": {\n   \"seconds\""), std::string::npos);
     EXPECT_NE(edited.out.find("\"state\": \"computed\""), std::string::npos);
-    expectSays(soma("graph p.yaml --cache c --set smooth.width=3").out, {"smooth  vdb.filter  [stale]", "sdf  vdb.mesh_to_sdf  [cached]"});
+    expectSays(soma("graph p.yaml --cache c --set smooth.width=3").out,
+               {"smooth  vdb.filter  [stale]", "sdf  vdb.mesh_to_sdf  [cached]"});
 }
 
 TEST_F(Cli, SinkWritesItsFileOnEveryRunFromCachedInputs) {
@@ -149,7 +151,8 @@ TEST_F(Cli, ExplainNamesTheChangedParameter) {
     Output explain = soma("explain p.yaml sdf --cache c --set voxel=0.02");
     ASSERT_EQ(explain.rc, 0) << explain.err;
     expectSays(explain.out, {"state: stale", "parameter 'voxel' changed: \"0.01\" -> \"0.02\""});
-    expectSays(soma("explain p.yaml smooth --cache c --set voxel=0.02").out, {"input 'grid' changed: upstream sdf.sdf is stale"});
+    expectSays(soma("explain p.yaml smooth --cache c --set voxel=0.02").out,
+               {"input 'grid' changed: upstream sdf.sdf is stale"});
 }
 
 TEST_F(Cli, ExitCodesSayWhatWentWrong) {
@@ -157,19 +160,22 @@ TEST_F(Cli, ExitCodesSayWhatWentWrong) {
     Output invalid = soma("run bad.yaml --cache c");
     EXPECT_EQ(invalid.rc, 2);
     EXPECT_NE(invalid.err.find("bad.yaml:3:13: error: unknown node type 'vdb.filtr' (did you mean 'vdb.filter'?)"),
-              std::string::npos) << invalid.err;
+              std::string::npos)
+        << invalid.err;
     EXPECT_EQ(soma("run --no-such-flag p.yaml").rc, 2);
     EXPECT_EQ(soma("run p.yaml --target nowhere.mesh --cache c").rc, 2);
     // A truncated input file fails its node: exit 1, naming the node and the file.
     std::ofstream(dir / "broken.ply") << "ply\nformat binary_little_endian 1.0\nelement vertex 100\nproperty float x\n"
                                          "property float y\nproperty float z\nend_header\n\x01\x02";
-    std::ofstream(dir / "read.yaml") << "pipeline: read\nnodes:\n  m: {type: io.read_mesh, params: {path: broken.ply}}\n"
-                                        "outputs: [m.mesh]\n";
+    std::ofstream(dir / "read.yaml")
+        << "pipeline: read\nnodes:\n  m: {type: io.read_mesh, params: {path: broken.ply}}\n"
+           "outputs: [m.mesh]\n";
     Output failed = soma("run read.yaml --cache c");
     EXPECT_EQ(failed.rc, 1);
     expectSays(failed.err, {"node 'm' (io.read_mesh) failed", "broken.ply"});
-    std::ofstream(dir / "missing.yaml") << "pipeline: m\nnodes:\n  m: {type: io.read_mesh, params: {path: nowhere.ply}}\n"
-                                           "outputs: [m.mesh]\n";
+    std::ofstream(dir / "missing.yaml")
+        << "pipeline: m\nnodes:\n  m: {type: io.read_mesh, params: {path: nowhere.ply}}\n"
+           "outputs: [m.mesh]\n";
     Output missing = soma("run missing.yaml --cache c");
     EXPECT_EQ(missing.rc, 2);
     expectSays(missing.err, {"missing.yaml:3:42: error: node 'm': cannot read file"});
@@ -338,8 +344,10 @@ TEST_F(Cli, EveryCommandLineMistakeIsNamed) {
 // units and axis are used as declared.
 TEST_F(Cli, InspectGuessesAMeshsUnitsAndUpAxis) {
     std::ofstream obj(dir / "frustum.obj");
-    obj << "v -20 0 -15\nv 20 0 -15\nv 20 0 15\nv -20 0 15\nv -10 170 -7.5\nv 10 170 -7.5\nv 10 170 7.5\nv -10 170 7.5\n"
-           "f 1 2 3\nf 1 3 4\nf 5 7 6\nf 5 8 7\nf 1 6 2\nf 1 5 6\nf 2 7 3\nf 2 6 7\nf 3 8 4\nf 3 7 8\nf 4 5 1\nf 4 8 5\n";
+    obj << "v -20 0 -15\nv 20 0 -15\nv 20 0 15\nv -20 0 15\nv -10 170 -7.5\nv 10 170 -7.5\nv 10 170 7.5\nv -10 170 "
+           "7.5\n"
+           "f 1 2 3\nf 1 3 4\nf 5 7 6\nf 5 8 7\nf 1 6 2\nf 1 5 6\nf 2 7 3\nf 2 6 7\nf 3 8 4\nf 3 7 8\nf 4 5 1\nf 4 8 "
+           "5\n";
     obj.close();
     Output guessed = soma("inspect frustum.obj");
     ASSERT_EQ(guessed.rc, 0) << guessed.err;
@@ -369,7 +377,8 @@ TEST_F(Cli, InspectReportsEachHolesPerimeterAndSpan) {
     Output inspect = soma("inspect sheet.obj --units mm --up z");
     ASSERT_EQ(inspect.rc, 0) << inspect.err;
     expectSays(inspect.out, {"2 boundary loops"});
-    EXPECT_NE(inspect.out.find("boundary loops, longest first (perimeter/span across, m): 0.400/0.141, 0.160/0.057\n"), std::string::npos)
+    EXPECT_NE(inspect.out.find("boundary loops, longest first (perimeter/span across, m): 0.400/0.141, 0.160/0.057\n"),
+              std::string::npos)
         << inspect.out;
 }
 
@@ -393,10 +402,11 @@ TEST_F(Cli, HelpManPageAndCompletionComeFromTheDeclarations) {
     EXPECT_EQ(soma("complete -- run p.yaml --set shape.shape=cy").out, "shape.shape=cylinder\n");
     EXPECT_EQ(soma("complete -- inspect x.ply --units c").out, "cm\n");
     // The bash script as bash runs it: the key after --set, without the part bash keeps (after '=').
-    std::ofstream(dir / "complete.sh") << "source <(soma completion bash)\n"
-                                          "COMP_LINE='soma run p.yaml --set shape.shape=sp'; COMP_POINT=${#COMP_LINE}\n"
-                                          "_soma; echo \"${COMPREPLY[*]}\"\n"
-                                          "COMP_LINE='soma ru'; COMP_POINT=${#COMP_LINE}; _soma; echo \"${COMPREPLY[*]}\"\n";
+    std::ofstream(dir / "complete.sh")
+        << "source <(soma completion bash)\n"
+           "COMP_LINE='soma run p.yaml --set shape.shape=sp'; COMP_POINT=${#COMP_LINE}\n"
+           "_soma; echo \"${COMPREPLY[*]}\"\n"
+           "COMP_LINE='soma ru'; COMP_POINT=${#COMP_LINE}; _soma; echo \"${COMPREPLY[*]}\"\n";
     const std::string bin = fs::path(SOMA_BINARY).parent_path().string();
     std::string cmd = "cd '" + dir.string() + "' && PATH='" + bin + "':$PATH bash complete.sh > completed.txt 2>&1";
     EXPECT_EQ(std::system(cmd.c_str()), 0);
@@ -420,7 +430,8 @@ TEST_F(Cli, TheCommittedNodeReferenceIsWhatSomaNodesPrints) {
     ASSERT_TRUE(fs::exists(committed)) << committed;
     Output markdown = soma("nodes --markdown");
     ASSERT_EQ(markdown.rc, 0);
-    EXPECT_TRUE(markdown.out == slurp(committed)) << "docs/nodes.md is stale: run soma nodes --markdown > docs/nodes.md";
+    EXPECT_TRUE(markdown.out == slurp(committed))
+        << "docs/nodes.md is stale: run soma nodes --markdown > docs/nodes.md";
 }
 
 } // namespace

@@ -101,7 +101,8 @@ Setup sphereSetup(int divisor, vdb::ProjectionKernel kernel = vdb::ProjectionKer
 
 double floorSeconds(const Setup& su) {
     auto start = std::chrono::steady_clock::now();
-    for (double r : su.radii) benchmark::DoNotOptimize(vdb::projectArea(su.scene->samples, r, su.settings.voxelSize, su.settings.side));
+    for (double r : su.radii)
+        benchmark::DoNotOptimize(vdb::projectArea(su.scene->samples, r, su.settings.voxelSize, su.settings.side));
     return secondsSince(start);
 }
 
@@ -117,8 +118,10 @@ void report(benchmark::State& state, const Setup& su, const vdb::MultiscaleAreaP
 }
 
 void BM_Mapt10Radii(benchmark::State& state) {
-    Setup su = sphereSetup(int(state.range(0)), state.range(1) ? vdb::ProjectionKernel::Gaussian : vdb::ProjectionKernel::Sphere);
-    if (state.range(1) == 2) su.settings.sumMethod = vdb::KernelSumMethod::Direct; // the Gaussian's passes only: the baseline of /1
+    Setup su = sphereSetup(int(state.range(0)),
+                           state.range(1) ? vdb::ProjectionKernel::Gaussian : vdb::ProjectionKernel::Sphere);
+    if (state.range(1) == 2)
+        su.settings.sumMethod = vdb::KernelSumMethod::Direct; // the Gaussian's passes only: the baseline of /1
     double floor = floorSeconds(su);
     vdb::MultiscaleAreaProjection<openvdb::FloatGrid> result;
     double seconds = 0;
@@ -148,7 +151,8 @@ void BM_Mapt10RadiiOneThread(benchmark::State& state) {
 void BM_SplatOnly10Radii(benchmark::State& state) {
     Setup su = sphereSetup(int(state.range(0)));
     for (auto _ : state)
-        for (double r : su.radii) benchmark::DoNotOptimize(vdb::projectArea(su.scene->samples, r, su.settings.voxelSize, su.settings.side));
+        for (double r : su.radii)
+            benchmark::DoNotOptimize(vdb::projectArea(su.scene->samples, r, su.settings.voxelSize, su.settings.side));
     state.counters["samples"] = double(su.scene->samples.size());
 }
 
@@ -156,9 +160,9 @@ void BM_SplatOnly10Radii(benchmark::State& state) {
 // 2. The body study.
 
 struct BodyStudy {
-    double voxel = 0.005;    ///< m
-    int radiusCount = 28;    ///< from 2 to 30 cm, evenly spaced
-    int bruteVoxels = 24;    ///< voxels per probed radius for the brute-force estimate
+    double voxel = 0.005; ///< m
+    int radiusCount = 28; ///< from 2 to 30 cm, evenly spaced
+    int bruteVoxels = 24; ///< voxels per probed radius for the brute-force estimate
     std::vector<double> radii() const {
         std::vector<double> r;
         for (int i = 0; i < radiusCount; ++i) r.push_back(0.02 + (0.30 - 0.02) * i / (radiusCount - 1));
@@ -180,7 +184,8 @@ const Scene& bodyScene(double voxel) {
     io::Mesh clean = clean::cleanScan(scan, {}).mesh;
     Scene sc;
     sc.triangles = clean.triangles.size();
-    std::fprintf(stderr, "body scan: %zu triangles raw, %zu after cleaning\n", scan.triangles.size(), clean.triangles.size());
+    std::fprintf(stderr, "body scan: %zu triangles raw, %zu after cleaning\n", scan.triangles.size(),
+                 clean.triangles.size());
     sc.samples = vdb::sampleTriangleMesh(pointsOf(clean), trianglesOf(clean), voxel / 2);
     return scenes.emplace(voxel, std::move(sc)).first->second;
 }
@@ -204,12 +209,13 @@ double residentBytes() {
 /// and frees (ru_maxrss only gives the process's high-water mark, scene construction included).
 class PeakMemory {
 public:
-    PeakMemory() : before_(residentBytes()), peak_(before_), thread_([this] {
-        while (!done_) {
-            peak_ = std::max(peak_.load(), residentBytes());
-            std::this_thread::sleep_for(std::chrono::milliseconds(1));
-        }
-    }) {}
+    PeakMemory()
+        : before_(residentBytes()), peak_(before_), thread_([this] {
+              while (!done_) {
+                  peak_ = std::max(peak_.load(), residentBytes());
+                  std::this_thread::sleep_for(std::chrono::milliseconds(1));
+              }
+          }) {}
     ~PeakMemory() { stop(); }
     void stop() {
         done_ = true;
@@ -232,7 +238,8 @@ std::vector<double> bruteForceApt(const vdb::SurfaceSamples& samples, double rad
                                   const std::vector<openvdb::Vec3d>& centres) {
     std::vector<double> apt(centres.size(), 0.0);
     const double sigma2 = sigma * sigma;
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, centres.size(), 1), [&](const tbb::blocked_range<std::size_t>& r) {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, centres.size(), 1),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
         for (std::size_t v = r.begin(); v != r.end(); ++v) {
             double sum = 0.0;
             for (std::size_t i = 0; i < samples.size(); ++i) {
@@ -246,7 +253,7 @@ std::vector<double> bruteForceApt(const vdb::SurfaceSamples& samples, double rad
 }
 
 struct BruteForceEstimate {
-    double secondsPerVoxel = 0; ///< one voxel at one radius, all threads
+    double secondsPerVoxel = 0;                     ///< one voxel at one radius, all threads
     double medianDifference = 0, maxDifference = 0; ///< |literal - fast| / the grid's maximum
 };
 
@@ -299,9 +306,11 @@ struct PerRadius {
 std::vector<PerRadius> perRadiusBreakdown(const Scene& scene) {
     std::vector<PerRadius> rows;
     const vdb::AreaProjectionSettings settings = bodySettings();
-    auto kernelSum = [&](const openvdb::DoubleGrid& splat, double radius, vdb::KernelSumMethod method, double& seconds) {
+    auto kernelSum =
+        [&](const openvdb::DoubleGrid& splat, double radius, vdb::KernelSumMethod method, double& seconds) {
         auto start = std::chrono::steady_clock::now();
-        auto grid = vdb::areaKernelSum<openvdb::FloatGrid>(splat, settings.kernel, settings.kernelScale * radius, 1.0, nullptr, 0.0, method);
+        auto grid = vdb::areaKernelSum<openvdb::FloatGrid>(splat, settings.kernel, settings.kernelScale * radius, 1.0,
+                                                           nullptr, 0.0, method);
         seconds = secondsSince(start);
         return grid->activeVoxelCount();
     };
@@ -323,7 +332,8 @@ std::vector<PerRadius> perRadiusBreakdown(const Scene& scene) {
 double bodyFloorSeconds(const Scene& scene) {
     const vdb::AreaProjectionSettings settings = bodySettings();
     auto start = std::chrono::steady_clock::now();
-    for (double r : gStudy.radii()) benchmark::DoNotOptimize(vdb::projectArea(scene.samples, r, settings.voxelSize, settings.side));
+    for (double r : gStudy.radii())
+        benchmark::DoNotOptimize(vdb::projectArea(scene.samples, r, settings.voxelSize, settings.side));
     return secondsSince(start);
 }
 
@@ -332,7 +342,8 @@ double writtenBytes(const vdb::MultiscaleAreaProjection<openvdb::FloatGrid>& res
     openvdb::GridCPtrVec grids(result.scales.begin(), result.scales.end());
     grids.push_back(result.jmapt);
     grids.push_back(result.smapt);
-    const std::filesystem::path path = std::filesystem::temp_directory_path() / ("soma_bench_apt_" + std::to_string(getpid()) + ".vdb");
+    const std::filesystem::path path =
+        std::filesystem::temp_directory_path() / ("soma_bench_apt_" + std::to_string(getpid()) + ".vdb");
     vdb::writeGrids(path, grids);
     double bytes = double(std::filesystem::file_size(path));
     std::filesystem::remove(path);
@@ -425,13 +436,16 @@ void BM_BodyGaussianSparsity(benchmark::State& state) {
     double sphereActive = 0, sphereSeconds = 0;
     for (auto _ : state) {
         auto start = std::chrono::steady_clock::now();
-        sphereActive = double(vdb::areaKernelSum<openvdb::FloatGrid>(*splat, vdb::ProjectionKernel::Sphere, sigma, scale)->activeVoxelCount());
+        sphereActive =
+            double(vdb::areaKernelSum<openvdb::FloatGrid>(*splat, vdb::ProjectionKernel::Sphere, sigma, scale)
+                       ->activeVoxelCount());
         sphereSeconds = secondsSince(start);
     }
     state.counters["sphere_active"] = sphereActive;
     for (double tolerance : {0.0, 1e-4, 1e-3, 1e-2}) {
         auto start = std::chrono::steady_clock::now();
-        auto grid = vdb::areaKernelSum<openvdb::FloatGrid>(*splat, vdb::ProjectionKernel::Gaussian, sigma, scale, nullptr, tolerance);
+        auto grid = vdb::areaKernelSum<openvdb::FloatGrid>(*splat, vdb::ProjectionKernel::Gaussian, sigma, scale,
+                                                           nullptr, tolerance);
         const double seconds = secondsSince(start);
         char name[64];
         std::snprintf(name, sizeof name, "gauss_t%.0e_x_sphere_active", tolerance);
@@ -439,9 +453,11 @@ void BM_BodyGaussianSparsity(benchmark::State& state) {
         if (tolerance == 0.0) state.counters["gauss_x_sphere_time"] = seconds / sphereSeconds;
     }
     // The Gaussian's two routes, unpruned: the three sparse passes and the FFT.
-    for (auto [name, method] : {std::pair{"gauss_passes_s", vdb::KernelSumMethod::Direct}, std::pair{"gauss_fourier_s", vdb::KernelSumMethod::Fourier}}) {
+    for (auto [name, method] : {std::pair{"gauss_passes_s", vdb::KernelSumMethod::Direct},
+                                std::pair{"gauss_fourier_s", vdb::KernelSumMethod::Fourier}}) {
         auto start = std::chrono::steady_clock::now();
-        benchmark::DoNotOptimize(vdb::areaKernelSum<openvdb::FloatGrid>(*splat, vdb::ProjectionKernel::Gaussian, sigma, scale, nullptr, 0.0, method));
+        benchmark::DoNotOptimize(vdb::areaKernelSum<openvdb::FloatGrid>(*splat, vdb::ProjectionKernel::Gaussian, sigma,
+                                                                        scale, nullptr, 0.0, method));
         state.counters[name] = secondsSince(start);
     }
 }
@@ -456,19 +472,20 @@ void printPerRadius() {
     if (!gBodyStudyRan) return;
     const Scene& scene = bodyScene(gStudy.voxel);
     std::printf("\nbody study per radius (voxel %.3f m, sphere kernel, c = 0.5, inward)\n", gStudy.voxel);
-    std::printf("%8s %8s %12s %12s %10s %10s %10s %10s\n", "R_m", "sigma_vx", "splat_vox", "active_vox", "splat_s", "sum_s",
-                "direct_s", "fourier_s");
+    std::printf("%8s %8s %12s %12s %10s %10s %10s %10s\n", "R_m", "sigma_vx", "splat_vox", "active_vox", "splat_s",
+                "sum_s", "direct_s", "fourier_s");
     double splat = 0, sum = 0, direct = 0, fourier = 0;
     for (const PerRadius& row : perRadiusBreakdown(scene)) {
-        std::printf("%8.4f %8.2f %12zu %12zu %10.4f %10.4f %10.4f %10.4f\n", row.radius, 0.5 * row.radius / gStudy.voxel,
-                    row.splatVoxels, row.activeVoxels, row.splatSeconds, row.sumSeconds, row.directSeconds, row.fourierSeconds);
+        std::printf("%8.4f %8.2f %12zu %12zu %10.4f %10.4f %10.4f %10.4f\n", row.radius,
+                    0.5 * row.radius / gStudy.voxel, row.splatVoxels, row.activeVoxels, row.splatSeconds,
+                    row.sumSeconds, row.directSeconds, row.fourierSeconds);
         splat += row.splatSeconds;
         sum += row.sumSeconds;
         direct += row.directSeconds;
         fourier += row.fourierSeconds;
     }
-    std::printf("total: splat %.3f s, kernel sum %.3f s (automatic), %.3f s (direct only), %.3f s (Fourier only)\n", splat, sum,
-                direct, fourier);
+    std::printf("total: splat %.3f s, kernel sum %.3f s (automatic), %.3f s (direct only), %.3f s (Fourier only)\n",
+                splat, sum, direct, fourier);
 }
 
 } // namespace
@@ -477,8 +494,10 @@ int main(int argc, char** argv) {
     bool shortMode = false;
     std::vector<char*> args;
     for (int i = 0; i < argc; ++i) {
-        if (std::strcmp(argv[i], "--short") == 0) shortMode = true;
-        else args.push_back(argv[i]);
+        if (std::strcmp(argv[i], "--short") == 0)
+            shortMode = true;
+        else
+            args.push_back(argv[i]);
     }
     int count = int(args.size());
     if (shortMode) {
@@ -487,14 +506,35 @@ int main(int argc, char** argv) {
         gStudy.bruteVoxels = 8;
     } else {
         // Arguments: voxel = s / divisor; kernel (0 sphere, 1 Gaussian, 2 Gaussian by its passes only).
-        benchmark::RegisterBenchmark("BM_SplatOnly10Radii", BM_SplatOnly10Radii)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond)->UseRealTime();
+        benchmark::RegisterBenchmark("BM_SplatOnly10Radii", BM_SplatOnly10Radii)
+            ->Arg(1)
+            ->Arg(4)
+            ->Unit(benchmark::kMillisecond)
+            ->UseRealTime();
         benchmark::RegisterBenchmark("BM_Mapt10Radii", BM_Mapt10Radii)
-            ->Args({1, 0})->Args({4, 0})->Args({4, 1})->Args({4, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
-        benchmark::RegisterBenchmark("BM_Mapt10RadiiOneThread", BM_Mapt10RadiiOneThread)->Args({4})->Unit(benchmark::kMillisecond)->UseRealTime();
+            ->Args({1, 0})
+            ->Args({4, 0})
+            ->Args({4, 1})
+            ->Args({4, 2})
+            ->Unit(benchmark::kMillisecond)
+            ->UseRealTime();
+        benchmark::RegisterBenchmark("BM_Mapt10RadiiOneThread", BM_Mapt10RadiiOneThread)
+            ->Args({4})
+            ->Unit(benchmark::kMillisecond)
+            ->UseRealTime();
     }
-    benchmark::RegisterBenchmark("BM_BodyFloor", BM_BodyFloor)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
-    benchmark::RegisterBenchmark("BM_BodyMapt", BM_BodyMapt)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
-    benchmark::RegisterBenchmark("BM_BodyGaussianSparsity", BM_BodyGaussianSparsity)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+    benchmark::RegisterBenchmark("BM_BodyFloor", BM_BodyFloor)
+        ->Iterations(1)
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
+    benchmark::RegisterBenchmark("BM_BodyMapt", BM_BodyMapt)
+        ->Iterations(1)
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
+    benchmark::RegisterBenchmark("BM_BodyGaussianSparsity", BM_BodyGaussianSparsity)
+        ->Iterations(1)
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
     benchmark::Initialize(&count, args.data());
     if (benchmark::ReportUnrecognizedArguments(count, args.data())) return 1;
     benchmark::RunSpecifiedBenchmarks();

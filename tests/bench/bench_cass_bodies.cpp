@@ -20,7 +20,9 @@
 //                 rig, against the rig's arm bones (shoulder joint -> elbow -> wrist; the hand to
 //                 the middle fingertip): both ways, the mean over the whole arm included.
 //   all           every experiment above.
-// Usage: bench_cass_bodies [labels|labels-holes|labels-makehuman|labels-makehuman-scans|labels-scans|labels-cleaned-scans|repeatability|centerline|centerline-makehuman|all] [voxel_m, default 0.015]
+// Usage: bench_cass_bodies
+// [labels|labels-holes|labels-makehuman|labels-makehuman-scans|labels-scans|labels-cleaned-scans|repeatability|centerline|centerline-makehuman|all]
+// [voxel_m, default 0.015]
 //        [CASS threshold for labels-makehuman, default 0.2]
 // Environment (centerline): LINES_MAP=mapt|jmapt, LINES_ANGLE (deg), LINES_THRESHOLD, NO_CGAL=1.
 #include "tests/nodes/segment/arm_bones.h"
@@ -78,9 +80,10 @@ std::map<std::string, graph::ValuePtr> runNode(const std::string& type, std::map
     for (const graph::ParamDecl& p : node->params)
         if (p.defaultValue) params.set(p.name, *p.defaultValue);
     for (const auto& [name, value] : set) params.set(name, value);
-    graph::ComputeContext ctx(*node, "bench", "0123456789abcdef", params, std::move(inputs), std::filesystem::temp_directory_path(),
-                              [](double, const std::string&) {}, [&](const std::string& w) { std::fprintf(stderr, "  %s: %s\n", type.c_str(), w.c_str()); },
-                              nullptr);
+    graph::ComputeContext ctx(
+        *node, "bench", "0123456789abcdef", params, std::move(inputs), std::filesystem::temp_directory_path(),
+        [](double, const std::string&) {},
+        [&](const std::string& w) { std::fprintf(stderr, "  %s: %s\n", type.c_str(), w.c_str()); }, nullptr);
     const auto t0 = std::chrono::steady_clock::now();
     node->compute(ctx);
     gTimes[type] += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -93,12 +96,15 @@ std::vector<double> gRadii = [] {
     return r;
 }();
 
-std::shared_ptr<nodes::GridStackValue> maptOf(const io::Mesh& mesh, double voxel, const std::vector<double>& radii = gRadii) {
+std::shared_ptr<nodes::GridStackValue> maptOf(const io::Mesh& mesh, double voxel,
+                                              const std::vector<double>& radii = gRadii) {
     vdb::AreaProjectionSettings s;
     s.voxelSize = voxel;
     const auto t0 = std::chrono::steady_clock::now();
-    auto r = vdb::multiscaleAreaProjection<openvdb::FloatGrid>(vdb::sampleTriangleMesh(mesh, voxel / 2), radii, s, true);
-    gTimes["apt.multiscale (library call)"] += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    auto r =
+        vdb::multiscaleAreaProjection<openvdb::FloatGrid>(vdb::sampleTriangleMesh(mesh, voxel / 2), radii, s, true);
+    gTimes["apt.multiscale (library call)"] +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::vector<nodes::GridStackValue::Scale> scales;
     for (std::size_t i = 0; i < r.scales.size(); ++i) scales.push_back({r.radii[i], r.scales[i]});
     return std::make_shared<nodes::GridStackValue>(scales, r.jmapt, r.smapt);
@@ -110,10 +116,12 @@ struct Analysis {
     const nodes::SalientPoints& points() const { return graph::valueAs<nodes::PointsValue>(cass)->points(); }
 };
 
-Analysis analyse(const io::Mesh& mesh, double voxel, bool withGraph, double threshold = 0.2, const std::vector<double>& radii = gRadii) {
+Analysis analyse(const io::Mesh& mesh, double voxel, bool withGraph, double threshold = 0.2,
+                 const std::vector<double>& radii = gRadii) {
     Analysis a;
     a.stack = maptOf(mesh, voxel, radii);
-    a.cass = runNode("cass.extract", {{"mapt", a.stack}}, {{"max_points", std::int64_t(15)}, {"threshold", threshold}}).at("points");
+    a.cass = runNode("cass.extract", {{"mapt", a.stack}}, {{"max_points", std::int64_t(15)}, {"threshold", threshold}})
+                 .at("points");
     if (withGraph) a.rsg = runNode("rsg.build", {{"points", a.cass}, {"stack", a.stack}}).at("graph");
     return a;
 }
@@ -157,7 +165,8 @@ struct LabelledBody {
 
 LabelledBody builtinBody(const std::string& preset, const std::string& pose) {
     auto shape = std::make_shared<hw::BodyShape>(hw::bodyPreset(preset), hw::posePreset(pose));
-    return {preset, pose, bodySubject(preset, pose), [shape](const Vec3d& p, double) { return shape->part(p); }, "trochanterion"};
+    return {preset, pose, bodySubject(preset, pose), [shape](const Vec3d& p, double) { return shape->part(p); },
+            "trochanterion"};
 }
 
 /// A MakeHuman body posed by its rig. A CASS point's part is the rig label with the most skin area
@@ -167,7 +176,8 @@ LabelledBody builtinBody(const std::string& preset, const std::string& pose) {
 /// points arm wherever an arm's skin (the rig's deltoid, an arm against the chest) was nearest,
 /// while their template's shoulder pair was trunk: 20 of 26 coarse "errors" (docs/cass.md). The
 /// body has no trochanterion landmark, so the crotch anchors the thighs.
-LabelledBody makeHumanBody(const std::string& data, const std::string& name, const hw::MakeHumanBuild& build, const std::string& pose) {
+LabelledBody makeHumanBody(const std::string& data, const std::string& name, const hw::MakeHumanBuild& build,
+                           const std::string& pose) {
     auto subject = std::make_shared<hw::Subject>(hw::makeHumanSubject(data, build, pose));
     auto area = std::make_shared<std::vector<double>>(soma::geometry::vertexAreas(subject->mesh));
     auto part = [subject, area](const Vec3d& p, double scale) {
@@ -182,7 +192,9 @@ LabelledBody makeHumanBody(const std::string& data, const std::string& name, con
             if (std::abs(d - scale) <= halfWidth) support[m.labels[v]] += (*area)[v];
         }
         if (support.empty()) return hw::BodyPart(m.labels[best]);
-        return hw::BodyPart(std::max_element(support.begin(), support.end(), [](const auto& a, const auto& b) { return a.second < b.second; })->first);
+        return hw::BodyPart(std::max_element(support.begin(), support.end(), [](const auto& a, const auto& b) {
+                                return a.second < b.second;
+                            })->first);
     };
     return {"makehuman " + name, pose, *subject, part, "crotch"};
 }
@@ -202,8 +214,11 @@ std::string truthLabel(const LabelledBody& body, const Vec3d& p, double scale, b
     if (!fine) return arm ? "arm" : "leg";
     const std::string side = (part == hw::BodyPart::ArmLeft || part == hw::BodyPart::LegLeft) ? "_l" : "_r";
     const std::vector<std::pair<std::string, std::string>> joints =
-        arm ? std::vector<std::pair<std::string, std::string>>{{"acromion", "shoulder"}, {"elbow", "elbow"}, {"wrist", "hand"}}
-            : std::vector<std::pair<std::string, std::string>>{{body.thighMark, "thigh"}, {"knee", "knee"}, {"ankle", "foot"}};
+        arm ? std::vector<std::pair<std::string, std::string>>{{"acromion", "shoulder"},
+                                                               {"elbow", "elbow"},
+                                                               {"wrist", "hand"}}
+            : std::vector<std::pair<std::string, std::string>>{
+                  {body.thighMark, "thigh"}, {"knee", "knee"}, {"ankle", "foot"}};
     std::string best = arm ? "arm" : "leg";
     double bestD = 1e300;
     for (const auto& [mark, label] : joints) {
@@ -221,12 +236,13 @@ std::string truthLabel(const LabelledBody& body, const Vec3d& p, double scale, b
 void labelsExperiment(const LabelledBody& templ, const std::vector<LabelledBody>& targets, double voxel, bool holes,
                       double threshold = 0.2) {
     Analysis ta = analyse(templ.subject.mesh, voxel, true, threshold);
-    std::printf("\n## labels: template %s %s, voxel %.3f m, threshold %.2f, %zu CASS points%s\n", templ.name.c_str(), templ.pose.c_str(), voxel,
-                threshold, ta.points().size(),
+    std::printf("\n## labels: template %s %s, voxel %.3f m, threshold %.2f, %zu CASS points%s\n", templ.name.c_str(),
+                templ.pose.c_str(), voxel, threshold, ta.points().size(),
                 holes ? "; targets with 50% of their faces removed, threshold 0.1" : "");
     std::vector<Analysis> analyses;
     for (const LabelledBody& t : targets)
-        analyses.push_back(holes ? analyse(withoutFaces(t.subject.mesh, 0.5, 1), voxel, true, 0.1) : analyse(t.subject.mesh, voxel, true, threshold));
+        analyses.push_back(holes ? analyse(withoutFaces(t.subject.mesh, 0.5, 1), voxel, true, 0.1)
+                                 : analyse(t.subject.mesh, voxel, true, threshold));
     for (bool fine : {false, true}) {
         nodes::SalientPoints labelled = ta.points();
         labelled.labels.clear();
@@ -240,17 +256,23 @@ void labelsExperiment(const LabelledBody& templ, const std::vector<LabelledBody>
         std::size_t allPoints = 0, allCorrect = 0;
         for (std::size_t k = 0; k < targets.size(); ++k) {
             const LabelledBody& t = targets[k];
-            auto out = runNode("rsg.label", {{"template_points", std::make_shared<nodes::PointsValue>(labelled)}, {"template_graph", ta.rsg},
-                                             {"points", analyses[k].cass}, {"graph", analyses[k].rsg}})
+            auto out = runNode("rsg.label", {{"template_points", std::make_shared<nodes::PointsValue>(labelled)},
+                                             {"template_graph", ta.rsg},
+                                             {"points", analyses[k].cass},
+                                             {"graph", analyses[k].rsg}})
                            .at("points");
             const nodes::SalientPoints& got = graph::valueAs<nodes::PointsValue>(out)->points();
             std::size_t correct = 0;
             for (std::size_t i = 0; i < got.size(); ++i)
-                correct += got.labels[i] == truthLabel(t, Vec3d(got.positions[i][0], got.positions[i][1], got.positions[i][2]), (*got.column("scale"))[i], fine);
+                correct +=
+                    got.labels[i] == truthLabel(t, Vec3d(got.positions[i][0], got.positions[i][1], got.positions[i][2]),
+                                                (*got.column("scale"))[i], fine);
             allPoints += got.size(), allCorrect += correct;
-            std::printf("| %s | %s | %zu | %zu | %.0f%% |\n", t.name.c_str(), t.pose.c_str(), got.size(), correct, 100.0 * correct / std::max<std::size_t>(1, got.size()));
+            std::printf("| %s | %s | %zu | %zu | %.0f%% |\n", t.name.c_str(), t.pose.c_str(), got.size(), correct,
+                        100.0 * correct / std::max<std::size_t>(1, got.size()));
         }
-        std::printf("| all | | %zu | %zu | %.1f%% |\n", allPoints, allCorrect, 100.0 * allCorrect / std::max<std::size_t>(1, allPoints));
+        std::printf("| all | | %zu | %zu | %.1f%% |\n", allPoints, allCorrect,
+                    100.0 * allCorrect / std::max<std::size_t>(1, allPoints));
     }
 }
 
@@ -278,12 +300,21 @@ enum class TargetMesh { Source, Scan, CleanedScan };
 
 void builtinLabelsExperiment(double voxel, bool holes, TargetMesh mesh = TargetMesh::Source) {
     std::vector<LabelledBody> targets;
-    for (const auto& [preset, pose] : std::vector<std::pair<std::string, std::string>>{
-             {"female-average", "arms-relaxed"}, {"female-average", "legs-apart"}, {"female-average", "arms-touching"},
-             {"female-thin", "standard"},        {"female-obese", "standard"},     {"female-obese", "arms-relaxed"},
-             {"male-average", "standard"},       {"male-average", "legs-apart"},   {"male-athletic", "standard"},
-             {"male-obese", "arms-relaxed"},     {"male-average", "hands-joined"}})
-        targets.push_back(mesh == TargetMesh::Source ? builtinBody(preset, pose) : scanned(builtinBody(preset, pose), mesh == TargetMesh::CleanedScan));
+    for (const auto& [preset, pose] :
+         std::vector<std::pair<std::string, std::string>>{{"female-average", "arms-relaxed"},
+                                                          {"female-average", "legs-apart"},
+                                                          {"female-average", "arms-touching"},
+                                                          {"female-thin", "standard"},
+                                                          {"female-obese", "standard"},
+                                                          {"female-obese", "arms-relaxed"},
+                                                          {"male-average", "standard"},
+                                                          {"male-average", "legs-apart"},
+                                                          {"male-athletic", "standard"},
+                                                          {"male-obese", "arms-relaxed"},
+                                                          {"male-average", "hands-joined"}})
+        targets.push_back(mesh == TargetMesh::Source
+                              ? builtinBody(preset, pose)
+                              : scanned(builtinBody(preset, pose), mesh == TargetMesh::CleanedScan));
     labelsExperiment(builtinBody("female-average", "standard"), targets, voxel, holes);
 }
 
@@ -295,16 +326,22 @@ void makeHumanLabelsExperiment(double voxel, double threshold, TargetMesh mesh =
         std::printf("\n## labels-makehuman: skipped, ../shared/data not found\n");
         return;
     }
-    const hw::MakeHumanBuild female{0, 0.5, 0.5}, male{1, 0.5, 0.5}, femaleObese{0, 0.5, 1}, maleObese{1, 0.5, 1}, maleMuscular{1, 1, 0.5};
-    std::vector<LabelledBody> targets = {
-        makeHumanBody(data, "female", female, "standard"),         makeHumanBody(data, "female", female, "arms-relaxed"),
-        makeHumanBody(data, "female", female, "arms-touching"),    makeHumanBody(data, "female", female, "legs-apart"),
-        makeHumanBody(data, "female obese", femaleObese, "rest"),  makeHumanBody(data, "female obese", femaleObese, "arms-relaxed"),
-        makeHumanBody(data, "male", male, "rest"),                 makeHumanBody(data, "male", male, "standard"),
-        makeHumanBody(data, "male", male, "legs-apart"),           makeHumanBody(data, "male muscular", maleMuscular, "rest"),
-        makeHumanBody(data, "male obese", maleObese, "arms-relaxed")};
+    const hw::MakeHumanBuild female{0, 0.5, 0.5}, male{1, 0.5, 0.5}, femaleObese{0, 0.5, 1}, maleObese{1, 0.5, 1},
+        maleMuscular{1, 1, 0.5};
+    std::vector<LabelledBody> targets = {makeHumanBody(data, "female", female, "standard"),
+                                         makeHumanBody(data, "female", female, "arms-relaxed"),
+                                         makeHumanBody(data, "female", female, "arms-touching"),
+                                         makeHumanBody(data, "female", female, "legs-apart"),
+                                         makeHumanBody(data, "female obese", femaleObese, "rest"),
+                                         makeHumanBody(data, "female obese", femaleObese, "arms-relaxed"),
+                                         makeHumanBody(data, "male", male, "rest"),
+                                         makeHumanBody(data, "male", male, "standard"),
+                                         makeHumanBody(data, "male", male, "legs-apart"),
+                                         makeHumanBody(data, "male muscular", maleMuscular, "rest"),
+                                         makeHumanBody(data, "male obese", maleObese, "arms-relaxed")};
     if (mesh != TargetMesh::Source)
-        for (LabelledBody& t : targets) t = scanned(std::move(t), mesh == TargetMesh::CleanedScan); // truth stays the source's rig
+        for (LabelledBody& t : targets)
+            t = scanned(std::move(t), mesh == TargetMesh::CleanedScan); // truth stays the source's rig
     labelsExperiment(makeHumanBody(data, "female", female, "rest"), targets, voxel, false, threshold);
 }
 
@@ -342,9 +379,10 @@ std::vector<RepeatabilityMesh> repeatabilityMeshes() {
         return meshes;
     }
     meshes.push_back({"makehuman female rest", hw::makeHumanSubject(data, {0, 0.5, 0.5}, "rest").mesh, gRadii});
-    meshes.push_back({"makehuman male obese arms-relaxed", hw::makeHumanSubject(data, {1, 0.5, 1}, "arms-relaxed").mesh, gRadii});
+    meshes.push_back(
+        {"makehuman male obese arms-relaxed", hw::makeHumanSubject(data, {1, 0.5, 1}, "arms-relaxed").mesh, gRadii});
     // The armadillo as read (model units; bounding box 0.84 x 1.00 x 0.75): radii 2-16 cm, the
-    // APT hole test's 4-16 cm (tests/apt/test_apt_holes.cpp) and two finer scales.
+    // APT hole test's 4-16 cm (tests/vdb/test_apt_holes.cpp) and two finer scales.
     std::vector<double> radii;
     for (int i = 2; i <= 16; ++i) radii.push_back(0.01 * i);
     meshes.push_back({"armadillo", io::readMesh(data + "/armadillo/armadillo.obj"), radii});
@@ -352,8 +390,10 @@ std::vector<RepeatabilityMesh> repeatabilityMeshes() {
 }
 
 void repeatabilityExperiment(double voxel) {
-    std::printf("\n## repeatability: 15 strongest CASS points, 50%% of the faces removed, 5 seeds, voxel %.3f m\n", voxel);
-    std::printf("| mesh | faces | full mesh's points | points | matched (threshold 0.2) | points | matched (threshold 0.1) |\n|---|---|---|---|---|---|---|\n");
+    std::printf("\n## repeatability: 15 strongest CASS points, 50%% of the faces removed, 5 seeds, voxel %.3f m\n",
+                voxel);
+    std::printf("| mesh | faces | full mesh's points | points | matched (threshold 0.2) | points | matched (threshold "
+                "0.1) |\n|---|---|---|---|---|---|---|\n");
     for (const RepeatabilityMesh& m : repeatabilityMeshes()) {
         const Analysis full = analyse(m.mesh, voxel, false, 0.2, m.radii);
         double share[2] = {0, 0}, points[2] = {0, 0};
@@ -365,14 +405,16 @@ void repeatabilityExperiment(double voxel) {
                 points[t] += double(h.points().size()) / 5;
             }
         }
-        std::printf("| %s | %zu | %zu | %.1f | %.0f%% | %.1f | %.0f%% |\n", m.name.c_str(), m.mesh.triangles.size(), full.points().size(), points[0],
-                    100 * share[0], points[1], 100 * share[1]);
+        std::printf("| %s | %zu | %zu | %.1f | %.0f%% | %.1f | %.0f%% |\n", m.name.c_str(), m.mesh.triangles.size(),
+                    full.points().size(), points[0], 100 * share[0], points[1], 100 * share[1]);
         std::fflush(stdout);
     }
-    std::printf("\n## repeatability under the virtual scanner: source mesh vs. its scan through clean.scan, scanner seeds 1-5, threshold 0.2\n");
+    std::printf("\n## repeatability under the virtual scanner: source mesh vs. its scan through clean.scan, scanner "
+                "seeds 1-5, threshold 0.2\n");
     std::printf("| subject | pose | points | matched |\n|---|---|---|---|\n");
     std::vector<LabelledBody> sources;
-    for (const Body& b : std::vector<Body>{{"female-average", "standard"}, {"male-obese", "arms-relaxed"}}) sources.push_back(builtinBody(b.preset, b.pose));
+    for (const Body& b : std::vector<Body>{{"female-average", "standard"}, {"male-obese", "arms-relaxed"}})
+        sources.push_back(builtinBody(b.preset, b.pose));
     if (const std::string data = hw::findSharedData(); !data.empty()) {
         sources.push_back(makeHumanBody(data, "female", {0, 0.5, 0.5}, "rest"));
         sources.push_back(makeHumanBody(data, "male obese", {1, 0.5, 1}, "arms-relaxed"));
@@ -418,7 +460,8 @@ struct AxisFit {
 };
 
 /// The graph's nodes the body assigns to `arm`, against the true axis of that arm.
-AxisFit fitToAxis(const nodes::ShapeGraph& g, const hw::BodyShape& body, hw::BodyPart arm, const std::vector<Vec3d>& axis) {
+AxisFit fitToAxis(const nodes::ShapeGraph& g, const hw::BodyShape& body, hw::BodyPart arm,
+                  const std::vector<Vec3d>& axis) {
     AxisFit f;
     std::vector<Vec3d> nodesOnArm;
     for (const auto& n : g.nodes) {
@@ -457,7 +500,8 @@ Centerlines centerlinesOf(const io::Mesh& mesh, double voxel) {
     auto lines = runNode("lines.centerlines", {{"vesselness", v.at("vesselness")}, {"direction", v.at("direction")}},
                          {{"max_angle", angle}, {"threshold", threshold}})
                      .at("lines");
-    std::printf("\nlines.vesselness map=%s; lines.centerlines max_angle=%.0f threshold=%.2f\n", map.c_str(), angle, threshold);
+    std::printf("\nlines.vesselness map=%s; lines.centerlines max_angle=%.0f threshold=%.2f\n", map.c_str(), angle,
+                threshold);
     c.lines = graph::valueAs<nodes::GraphValue>(lines)->graph();
     const auto t0 = std::chrono::steady_clock::now();
     if (!getenv("NO_CGAL")) c.cgal = segment::meanCurvatureSkeleton(mesh);
@@ -478,8 +522,10 @@ void centerlineExperiment(double voxel) {
         hw::BodyShape body(hw::bodyPreset(b.preset), hw::posePreset(b.pose));
         const Centerlines c = centerlinesOf(s.mesh, voxel);
         const nodes::ShapeGraph &g = c.lines, &skeleton = c.cgal, &jmapt = c.jmapt;
-        std::printf("\n## centerline: %s %s, voxel %.3f m, %zu lines; mesh %zu faces, CGAL skeleton %.1f s, JMAPT skeleton %.1f s\n",
-                    b.preset.c_str(), b.pose.c_str(), voxel, g.polylines.size(), s.mesh.triangles.size(), c.cgalSeconds, c.jmaptSeconds);
+        std::printf("\n## centerline: %s %s, voxel %.3f m, %zu lines; mesh %zu faces, CGAL skeleton %.1f s, JMAPT "
+                    "skeleton %.1f s\n",
+                    b.preset.c_str(), b.pose.c_str(), voxel, g.polylines.size(), s.mesh.triangles.size(), c.cgalSeconds,
+                    c.jmaptSeconds);
         std::printf("| line | length (m) | nodes | part at its middle | mean vesselness |\n|---|---|---|---|---|\n");
         for (std::size_t k = 0; k < g.polylines.size(); ++k) {
             const auto& line = g.polylines[k];
@@ -488,21 +534,27 @@ void centerlineExperiment(double voxel) {
                 v += g.nodeScalars.at("vesselness")[line[i]] / line.size();
                 if (i) {
                     const auto &p = g.nodes[line[i - 1]], &q = g.nodes[line[i]];
-                    length += std::sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2]));
+                    length += std::sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
+                                        (p[2] - q[2]) * (p[2] - q[2]));
                 }
             }
             const auto& mid = g.nodes[line[line.size() / 2]];
-            std::printf("| %zu | %.3f | %zu | %s | %.3f |\n", k, length, line.size(), hw::bodyPartName(body.part(Vec3d(mid[0], mid[1], mid[2]))), v);
+            std::printf("| %zu | %.3f | %zu | %s | %.3f |\n", k, length, line.size(),
+                        hw::bodyPartName(body.part(Vec3d(mid[0], mid[1], mid[2]))), v);
         }
-        std::printf("| arm | method | nodes on the arm | mean distance to the axis (cm) | axis covered within 2 cm | axis -> nodes mean (cm) |\n"
+        std::printf("| arm | method | nodes on the arm | mean distance to the axis (cm) | axis covered within 2 cm | "
+                    "axis -> nodes mean (cm) |\n"
                     "|---|---|---|---|---|---|\n");
         for (hw::BodyPart arm : {hw::BodyPart::ArmLeft, hw::BodyPart::ArmRight}) {
             const std::vector<Vec3d> axis = armAxis(body, arm, 0.005);
             const AxisFit ours = fitToAxis(g, body, arm, axis), cgal = fitToAxis(skeleton, body, arm, axis),
                           tree = fitToAxis(jmapt, body, arm, axis);
-            std::printf("| %s | lines.centerlines | %zu | %.2f | %.0f%% | %.2f |\n", hw::bodyPartName(arm), ours.nodes, 100 * ours.meanDistance, 100 * ours.coverage, 100 * ours.axisToNodes);
-            std::printf("| %s | CGAL mean-curvature skeleton | %zu | %.2f | %.0f%% | %.2f |\n", hw::bodyPartName(arm), cgal.nodes, 100 * cgal.meanDistance, 100 * cgal.coverage, 100 * cgal.axisToNodes);
-            std::printf("| %s | segment.jmapt_skeleton | %zu | %.2f | %.0f%% | %.2f |\n", hw::bodyPartName(arm), tree.nodes, 100 * tree.meanDistance, 100 * tree.coverage, 100 * tree.axisToNodes);
+            std::printf("| %s | lines.centerlines | %zu | %.2f | %.0f%% | %.2f |\n", hw::bodyPartName(arm), ours.nodes,
+                        100 * ours.meanDistance, 100 * ours.coverage, 100 * ours.axisToNodes);
+            std::printf("| %s | CGAL mean-curvature skeleton | %zu | %.2f | %.0f%% | %.2f |\n", hw::bodyPartName(arm),
+                        cgal.nodes, 100 * cgal.meanDistance, 100 * cgal.coverage, 100 * cgal.axisToNodes);
+            std::printf("| %s | segment.jmapt_skeleton | %zu | %.2f | %.0f%% | %.2f |\n", hw::bodyPartName(arm),
+                        tree.nodes, 100 * tree.meanDistance, 100 * tree.coverage, 100 * tree.axisToNodes);
         }
     }
 }
@@ -521,18 +573,24 @@ void makeHumanCenterlineExperiment(double voxel) {
     for (const auto& [name, build] : builds) {
         const test::RiggedArms r = test::riggedArms(data, build, "arms-touching");
         const Centerlines c = centerlinesOf(r.subject.mesh, voxel);
-        std::printf("\n## centerline-makehuman: %s arms-touching, lines.centerlines voxel %.3f m; mesh %zu faces, CGAL skeleton %.1f s, "
+        std::printf("\n## centerline-makehuman: %s arms-touching, lines.centerlines voxel %.3f m; mesh %zu faces, CGAL "
+                    "skeleton %.1f s, "
                     "JMAPT skeleton %.1f s\n",
                     name.c_str(), voxel, r.subject.mesh.triangles.size(), c.cgalSeconds, c.jmaptSeconds);
-        std::printf("| arm | method | nodes on the arm | nodes -> bones mean (cm) | bones -> line, whole arm: mean (cm) | worst (cm) | "
+        std::printf("| arm | method | nodes on the arm | nodes -> bones mean (cm) | bones -> line, whole arm: mean "
+                    "(cm) | worst (cm) | "
                     "arm within 2 cm | hand -> line mean (cm) |\n|---|---|---|---|---|---|---|---|\n");
         for (int side = 0; side < 2; ++side) {
             const hw::BodyPart arm = side == 0 ? hw::BodyPart::ArmLeft : hw::BodyPart::ArmRight;
-            for (const auto& [method, g] : {std::pair<const char*, const nodes::ShapeGraph*>{"lines.centerlines", &c.lines},
-                                            {"CGAL mean-curvature skeleton", &c.cgal}, {"segment.jmapt_skeleton", &c.jmapt}}) {
-                const test::BoneFit f = test::fitToBones(test::armPart(*g, r.subject.mesh, arm), r.arm[side], r.hand[side]);
-                std::printf("| %s | %s | %zu | %.2f | %.2f | %.1f | %.0f%% | %.2f |\n", hw::bodyPartName(arm), method, f.nodes, 100 * f.nodesToBones,
-                            100 * f.bonesToLine, 100 * f.worst, 100 * f.covered, 100 * f.handToLine);
+            for (const auto& [method, g] :
+                 {std::pair<const char*, const nodes::ShapeGraph*>{"lines.centerlines", &c.lines},
+                  {"CGAL mean-curvature skeleton", &c.cgal},
+                  {"segment.jmapt_skeleton", &c.jmapt}}) {
+                const test::BoneFit f =
+                    test::fitToBones(test::armPart(*g, r.subject.mesh, arm), r.arm[side], r.hand[side]);
+                std::printf("| %s | %s | %zu | %.2f | %.2f | %.1f | %.0f%% | %.2f |\n", hw::bodyPartName(arm), method,
+                            f.nodes, 100 * f.nodesToBones, 100 * f.bonesToLine, 100 * f.worst, 100 * f.covered,
+                            100 * f.handToLine);
             }
         }
     }
@@ -547,7 +605,8 @@ int main(int argc, char** argv) {
     const auto t0 = std::chrono::steady_clock::now();
     if (what == "labels" || what == "all") builtinLabelsExperiment(voxel, false);
     if (what == "labels-holes" || what == "all") builtinLabelsExperiment(voxel, true);
-    if (what == "labels-makehuman" || what == "all") makeHumanLabelsExperiment(voxel, argc > 3 ? std::stod(argv[3]) : 0.2);
+    if (what == "labels-makehuman" || what == "all")
+        makeHumanLabelsExperiment(voxel, argc > 3 ? std::stod(argv[3]) : 0.2);
     if (what == "labels-makehuman-scans" || what == "all")
         makeHumanLabelsExperiment(voxel, argc > 3 ? std::stod(argv[3]) : 0.2, TargetMesh::CleanedScan);
     if (what == "labels-scans" || what == "all") builtinLabelsExperiment(voxel, false, TargetMesh::Scan);
@@ -555,7 +614,8 @@ int main(int argc, char** argv) {
     if (what == "repeatability" || what == "all") repeatabilityExperiment(voxel);
     if (what == "centerline" || what == "all") centerlineExperiment(voxel);
     if (what == "centerline-makehuman" || what == "all") makeHumanCenterlineExperiment(voxel);
-    std::printf("\n## time per node (s, summed over the calls above; %.0f s in all)\n", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    std::printf("\n## time per node (s, summed over the calls above; %.0f s in all)\n",
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     for (const auto& [type, s] : gTimes) std::printf("| %s | %.1f |\n", type.c_str(), s);
     return 0;
 }

@@ -16,7 +16,8 @@ using namespace soma;
 /// A sphere level set of radius 0.5 m with a wide band (both sides), voxel `h`.
 openvdb::FloatGrid::Ptr band(double h, float halfWidthVoxels) {
     openvdb::initialize();
-    return openvdb::tools::createLevelSetSphere<openvdb::FloatGrid>(0.5f, openvdb::Vec3f(0.f), static_cast<float>(h), halfWidthVoxels);
+    return openvdb::tools::createLevelSetSphere<openvdb::FloatGrid>(0.5f, openvdb::Vec3f(0.f), static_cast<float>(h),
+                                                                    halfWidthVoxels);
 }
 
 struct Problem {
@@ -48,9 +49,13 @@ void BM_FastMarching(benchmark::State& state) {
         benchmark::DoNotOptimize(time);
     }
     state.counters["voxels"] = static_cast<double>(p.speed->activeVoxelCount());
-    state.counters["voxels/s"] = benchmark::Counter(static_cast<double>(p.speed->activeVoxelCount()), benchmark::Counter::kIsIterationInvariantRate);
+    state.counters["voxels/s"] = benchmark::Counter(static_cast<double>(p.speed->activeVoxelCount()),
+                                                    benchmark::Counter::kIsIterationInvariantRate);
 }
-BENCHMARK(BM_FastMarching)->ArgsProduct({{50, 100}, {1, 2}})->ArgNames({"voxels_per_radius", "order"})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FastMarching)
+    ->ArgsProduct({{50, 100}, {1, 2}})
+    ->ArgNames({"voxels_per_radius", "order"})
+    ->Unit(benchmark::kMillisecond);
 
 void BM_FastSweepingSdfToSdf(benchmark::State& state) {
     const double h = 0.5 / state.range(0);
@@ -60,7 +65,8 @@ void BM_FastSweepingSdfToSdf(benchmark::State& state) {
         benchmark::DoNotOptimize(out);
     }
     state.counters["voxels"] = static_cast<double>(sdf->activeVoxelCount());
-    state.counters["voxels/s"] = benchmark::Counter(static_cast<double>(sdf->activeVoxelCount()), benchmark::Counter::kIsIterationInvariantRate);
+    state.counters["voxels/s"] =
+        benchmark::Counter(static_cast<double>(sdf->activeVoxelCount()), benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_FastSweepingSdfToSdf)->Arg(50)->Arg(100)->ArgName("voxels_per_radius")->Unit(benchmark::kMillisecond);
 

@@ -51,24 +51,29 @@ fs::path exportFile(double voxel, const std::string& name) {
     const fs::path file = kWork / (name + ".obj");
     if (fs::exists(file)) return file;
     fs::create_directories(kWork);
-    graph::Pipeline source = graph::parsePipeline("pipeline: source\nnodes:\n  scan: {type: acquire.virtual, params: {voxel: " +
-                                                      std::to_string(voxel) + ", resolution: 120}}\noutputs: [scan.truth]\n",
-                                                  "source.yaml", kWork, registries().nodes);
+    graph::Pipeline source = graph::parsePipeline(
+        "pipeline: source\nnodes:\n  scan: {type: acquire.virtual, params: {voxel: " + std::to_string(voxel) +
+            ", resolution: 120}}\noutputs: [scan.truth]\n",
+        "source.yaml", kWork, registries().nodes);
     graph::RunResult made = run(source, kWork / ("source-cache-" + name));
     const io::Mesh& truth = static_cast<const nodes::MeshValue&>(*made.values.at("scan.truth")).mesh();
     hw::ExportDefects defects;
-    defects.holes = 8, defects.holeRadiusMax = 0.08, defects.patches = 8, defects.flippedShare = 0.3, defects.seamGaps = true;
+    defects.holes = 8, defects.holeRadiusMax = 0.08, defects.patches = 8, defects.flippedShare = 0.3,
+    defects.seamGaps = true;
     io::Mesh exported = hw::exportScan(truth, defects, 5).mesh;
-    std::printf("%s: %zu vertices, %zu triangles\n", file.filename().c_str(), exported.vertexCount(), exported.triangleCount());
+    std::printf("%s: %zu vertices, %zu triangles\n", file.filename().c_str(), exported.vertexCount(),
+                exported.triangleCount());
     io::Mesh written = hw::toFileFrame(std::move(exported), io::UpAxis::Y, io::LengthUnit::Millimetre);
     io::writeMesh(file.string(), written);
-    io::writeMesh(fs::path(file).replace_extension(".ply").string(), written); // MeshLab 2020.09's OBJ reader asserts on it
+    io::writeMesh(fs::path(file).replace_extension(".ply").string(),
+                  written); // MeshLab 2020.09's OBJ reader asserts on it
     return file;
 }
 
 graph::Pipeline fileRoute(const fs::path& file, bool readOnly) {
     std::vector<graph::Override> sets = {graph::Override::parse("scan=" + file.string())};
-    graph::Pipeline p = graph::loadPipeline(fs::path(SOMA_PIPELINES) / "anthropometry_file.yaml", registries().nodes, sets);
+    graph::Pipeline p =
+        graph::loadPipeline(fs::path(SOMA_PIPELINES) / "anthropometry_file.yaml", registries().nodes, sets);
     if (readOnly) p.outputs = {{"scan", "mesh", {}}};
     return p;
 }
@@ -119,8 +124,9 @@ void BM_MeshLabScreenedPoisson(benchmark::State& state) {
   <Param type="RichPoint3f" name="viewPos" x="0" y="0" z="0"/>
  </filter>
 )" << poisson.str() << "</FilterScript>\n";
-    const std::string cmd = "xvfb-run -a meshlabserver -i '" + fs::path(file).replace_extension(".ply").string() + "' -o '" + (kWork / "meshlab.ply").string() +
-                            "' -s '" + script.string() + "' >/dev/null 2>&1";
+    const std::string cmd = "xvfb-run -a meshlabserver -i '" + fs::path(file).replace_extension(".ply").string() +
+                            "' -o '" + (kWork / "meshlab.ply").string() + "' -s '" + script.string() +
+                            "' >/dev/null 2>&1";
     for (auto _ : state)
         if (std::system(cmd.c_str()) != 0) state.SkipWithError("meshlabserver failed");
 }
@@ -154,7 +160,8 @@ int main(int argc, char** argv) {
             std::printf("voxel %s (0.1 mm): the whole route takes %.1f x reading its file", arg,
                         reporter.seconds[route] / reporter.seconds[read]);
         if (reporter.seconds.count(route) && reporter.seconds.count(meshlab) && reporter.seconds[meshlab] > 0)
-            std::printf(", %.2f x MeshLab's screened Poisson alone", reporter.seconds[route] / reporter.seconds[meshlab]);
+            std::printf(", %.2f x MeshLab's screened Poisson alone",
+                        reporter.seconds[route] / reporter.seconds[meshlab]);
         std::printf("\n");
     }
     benchmark::Shutdown();

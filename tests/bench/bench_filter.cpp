@@ -43,7 +43,8 @@ void BM_BodyMaptSmoothing(benchmark::State& state) {
     // What filterGrid does before its passes: a copy, dilated by the width.
     auto dilatedCopy = [&] {
         openvdb::FloatGrid::Ptr copy = mapt.deepCopy();
-        openvdb::tools::dilateActiveValues(copy->tree(), 1, openvdb::tools::NN_FACE_EDGE_VERTEX, openvdb::tools::EXPAND_TILES);
+        openvdb::tools::dilateActiveValues(copy->tree(), 1, openvdb::tools::NN_FACE_EDGE_VERTEX,
+                                           openvdb::tools::EXPAND_TILES);
         return copy;
     };
     double ours = 0, theirs = 0, dilation = 0;

@@ -62,20 +62,26 @@ void bodyComparison() {
     std::map<std::string, Point> lm = landmarksOf(subject);
     measure::BodyFrame frame = measure::bodyFrame(lm);
     hw::Scan scan = hw::scanSubject(subject, hw::ScannerParameters{}, 11);
-    std::printf("female-average standard, truth mesh %zu faces, raw scan %zu faces\n", subject.mesh.triangleCount(), scan.mesh.triangleCount());
-    std::printf("%-34s %10s %10s %10s %10s %8s %10s %8s\n", "id", "exact mm", "heat mm", "map mm", "scan map", "bridged", "heat-ex %", "");
+    std::printf("female-average standard, truth mesh %zu faces, raw scan %zu faces\n", subject.mesh.triangleCount(),
+                scan.mesh.triangleCount());
+    std::printf("%-34s %10s %10s %10s %10s %8s %10s %8s\n", "id", "exact mm", "heat mm", "map mm", "scan map",
+                "bridged", "heat-ex %", "");
     for (const measure::Definition& d : measure::surfaceLengthDefinitions()) {
         double t[4];
         measure::Result r[4];
-        const measure::GeodesicOptions o[3] = {options(GeodesicMethod::Exact), options(GeodesicMethod::Heat), options(GeodesicMethod::DistanceMap)};
+        const measure::GeodesicOptions o[3] = {options(GeodesicMethod::Exact), options(GeodesicMethod::Heat),
+                                               options(GeodesicMethod::DistanceMap)};
         for (int i = 0; i < 4; ++i) {
             auto t0 = std::chrono::steady_clock::now();
-            r[i] = measure::measure(d, i < 3 ? subject.mesh : scan.mesh, lm, frame, i < 3 ? o[i] : options(GeodesicMethod::DistanceMap));
+            r[i] = measure::measure(d, i < 3 ? subject.mesh : scan.mesh, lm, frame,
+                                    i < 3 ? o[i] : options(GeodesicMethod::DistanceMap));
             t[i] = seconds(t0);
         }
-        std::printf("%-34s %10.1f %10.1f %10.1f %10.1f %8.1f %+10.2f   times exact %.2fs heat %.2fs map %.2fs scan %.2fs %s\n", d.id.c_str(),
-                    r[0].value * 1e3, r[1].value * 1e3, r[2].value * 1e3, r[3].value * 1e3, r[3].bridgedLength * 1e3,
-                    (r[1].value / r[0].value - 1) * 100, t[0], t[1], t[2], t[3], r[3].missingReason.c_str());
+        std::printf(
+            "%-34s %10.1f %10.1f %10.1f %10.1f %8.1f %+10.2f   times exact %.2fs heat %.2fs map %.2fs scan %.2fs %s\n",
+            d.id.c_str(), r[0].value * 1e3, r[1].value * 1e3, r[2].value * 1e3, r[3].value * 1e3,
+            r[3].bridgedLength * 1e3, (r[1].value / r[0].value - 1) * 100, t[0], t[1], t[2], t[3],
+            r[3].missingReason.c_str());
     }
 }
 

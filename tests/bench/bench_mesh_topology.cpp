@@ -117,9 +117,13 @@ void reportDistance(benchmark::State& state, const io::Mesh& out) {
     Distances toOut = summarize(geometry::SurfaceDistance(out, 64).distances(in.positions));
     std::vector<io::Vec3f> samples;
     for (const io::Triangle& t : out.triangles)
-        for (const auto& w : {std::array<float, 3>{1 / 3.f, 1 / 3.f, 1 / 3.f}, {0.6f, 0.2f, 0.2f}, {0.2f, 0.6f, 0.2f}, {0.2f, 0.2f, 0.6f}}) {
+        for (const auto& w : {std::array<float, 3>{1 / 3.f, 1 / 3.f, 1 / 3.f},
+                              {0.6f, 0.2f, 0.2f},
+                              {0.2f, 0.6f, 0.2f},
+                              {0.2f, 0.2f, 0.6f}}) {
             io::Vec3f p{};
-            for (int k = 0; k < 3; ++k) p[k] = w[0] * out.positions[t[0]][k] + w[1] * out.positions[t[1]][k] + w[2] * out.positions[t[2]][k];
+            for (int k = 0; k < 3; ++k)
+                p[k] = w[0] * out.positions[t[0]][k] + w[1] * out.positions[t[1]][k] + w[2] * out.positions[t[2]][k];
             samples.push_back(p);
         }
     Distances toIn = summarize(geometry::SurfaceDistance(in).distances(samples));
@@ -129,7 +133,8 @@ void reportDistance(benchmark::State& state, const io::Mesh& out) {
     state.counters["out_to_in_mean_mm"] = toIn.mean * 1e3, state.counters["out_to_in_p95_mm"] = toIn.p95 * 1e3;
     state.counters["out_to_in_max_mm"] = toIn.max * 1e3;
     geometry::OpenEdges open = geometry::countOpenEdges(geometry::countEdgeUses(out.triangles));
-    state.counters["boundary_edges_out"] = double(open.boundary), state.counters["non_manifold_out"] = double(open.nonManifold);
+    state.counters["boundary_edges_out"] = double(open.boundary),
+    state.counters["non_manifold_out"] = double(open.nonManifold);
 }
 
 // state.range(0): OpenMesh's normal-deviation bound in degrees (0: none); range(1): 1 for the
@@ -168,13 +173,18 @@ void BM_CGAL_EdgeCollapseGarlandHeckbert(benchmark::State& state) {
         SurfaceMesh sm;
         for (const auto& p : in.positions) sm.add_vertex(Kernel::Point_3(p[0], p[1], p[2]));
         for (const auto& t : in.triangles)
-            sm.add_face(SurfaceMesh::Vertex_index(t[0]), SurfaceMesh::Vertex_index(t[1]), SurfaceMesh::Vertex_index(t[2]));
+            sm.add_face(SurfaceMesh::Vertex_index(t[0]), SurfaceMesh::Vertex_index(t[1]),
+                        SurfaceMesh::Vertex_index(t[2]));
         // Count_stop_predicate counts edges: a surface of V vertices and few holes has about 3V.
         SMS::Count_stop_predicate<SurfaceMesh> stop(3 * kTarget);
         SMS::GarlandHeckbert_plane_policies<SurfaceMesh, Kernel> policies(sm);
         BorderIsConstrained constrained{&sm};
-        SMS::Constrained_placement<std::decay_t<decltype(policies.get_placement())>, BorderIsConstrained> placement(constrained, policies.get_placement());
-        SMS::edge_collapse(sm, stop, CGAL::parameters::get_cost(policies.get_cost()).get_placement(placement).edge_is_constrained_map(constrained));
+        SMS::Constrained_placement<std::decay_t<decltype(policies.get_placement())>, BorderIsConstrained> placement(
+            constrained, policies.get_placement());
+        SMS::edge_collapse(sm, stop,
+                           CGAL::parameters::get_cost(policies.get_cost())
+                               .get_placement(placement)
+                               .edge_is_constrained_map(constrained));
         sm.collect_garbage();
         out = io::Mesh{};
         for (auto v : sm.vertices()) {
@@ -198,14 +208,24 @@ BENCHMARK(BM_OpenMesh_BuildAndLoopsWithSizes)->Unit(benchmark::kMillisecond)->Us
 BENCHMARK(BM_OpenMesh_LoopsWithSizes)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1);
 BENCHMARK(BM_Arrays_AllOneRings)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1);
 BENCHMARK(BM_OpenMesh_AllOneRings)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1);
-BENCHMARK(BM_OpenMesh_Decimate)->Args({0, 0, 0})->Args({30, 0, 0})->Args({0, 1, 0})->Args({30, 1, 0})->Args({45, 1, 0})->Args({0, 1, 10})->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+BENCHMARK(BM_OpenMesh_Decimate)
+    ->Args({0, 0, 0})
+    ->Args({30, 0, 0})
+    ->Args({0, 1, 0})
+    ->Args({30, 1, 0})
+    ->Args({45, 1, 0})
+    ->Args({0, 1, 10})
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime()
+    ->Iterations(1);
 BENCHMARK(BM_CGAL_EdgeCollapseGarlandHeckbert)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 
 /// Collects real times so main can print each as a ratio to the arrays' edge count.
 class RatioReporter : public benchmark::ConsoleReporter {
 public:
     void ReportRuns(const std::vector<Run>& runs) override {
-        for (const Run& r : runs) seconds[r.benchmark_name()] = r.GetAdjustedRealTime() * (r.time_unit == benchmark::kSecond ? 1 : 1e-3);
+        for (const Run& r : runs)
+            seconds[r.benchmark_name()] = r.GetAdjustedRealTime() * (r.time_unit == benchmark::kSecond ? 1 : 1e-3);
         ConsoleReporter::ReportRuns(runs);
     }
     std::map<std::string, double> seconds;
@@ -220,6 +240,7 @@ int main(int argc, char** argv) {
     benchmark::RunSpecifiedBenchmarks(&reporter);
     const auto base = reporter.seconds.find("BM_Arrays_EdgeCountsAndLoops/min_time:1.000/real_time");
     if (base != reporter.seconds.end())
-        for (const auto& [name, s] : reporter.seconds) std::printf("%-70s %8.2fx the arrays' edge count\n", name.c_str(), s / base->second);
+        for (const auto& [name, s] : reporter.seconds)
+            std::printf("%-70s %8.2fx the arrays' edge count\n", name.c_str(), s / base->second);
     benchmark::Shutdown();
 }

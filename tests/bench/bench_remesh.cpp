@@ -36,7 +36,8 @@ struct Inputs {
         for (int i = 0; i < 3; ++i) {
             auto t0 = std::chrono::steady_clock::now();
             roundTrip();
-            baselineSeconds = std::min(baselineSeconds, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+            baselineSeconds =
+                std::min(baselineSeconds, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
         }
     }
     void roundTrip() const {
@@ -65,14 +66,17 @@ void run(benchmark::State& state, Fn&& fn) {
     ratio(state, total);
 }
 
-void BM_BaselineRoundTrip(benchmark::State& state) { run(state, [] { inputs().roundTrip(); }); }
+void BM_BaselineRoundTrip(benchmark::State& state) {
+    run(state, [] { inputs().roundTrip(); });
+}
 void BM_CleanScan(benchmark::State& state) {
     clean::CleanOptions o;
     o.expectBody = false;
     run(state, [&] { benchmark::DoNotOptimize(clean::cleanScan(inputs().scan.scan, o)); });
 }
 void BM_RemeshPoisson(benchmark::State& state) {
-    run(state, [] { benchmark::DoNotOptimize(remesh::remeshPoisson(inputs().cleaned, remesh::PoissonRemeshOptions{})); });
+    run(state,
+        [] { benchmark::DoNotOptimize(remesh::remeshPoisson(inputs().cleaned, remesh::PoissonRemeshOptions{})); });
 }
 void BM_RemeshVdb(benchmark::State& state) {
     run(state, [] { benchmark::DoNotOptimize(remesh::remeshVdb(inputs().cleaned, remesh::VdbRemeshOptions{})); });

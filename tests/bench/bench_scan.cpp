@@ -31,7 +31,8 @@ const std::string& scanFile() {
 double fileMegabytes() { return std::filesystem::file_size(scanFile()) / 1e6; }
 
 void BM_BuiltinSubject(benchmark::State& state) {
-    for (auto _ : state) benchmark::DoNotOptimize(hw::makeBodySubject(hw::bodyPreset("female-obese"), hw::posePreset("arms-relaxed")));
+    for (auto _ : state)
+        benchmark::DoNotOptimize(hw::makeBodySubject(hw::bodyPreset("female-obese"), hw::posePreset("arms-relaxed")));
 }
 
 void BM_VirtualScanDefault(benchmark::State& state) {

@@ -53,10 +53,12 @@ struct ScanHoles {
 /// "watertight | skin mean | surface mean | p95 | volume error" of remesh.vdb at its defaults.
 std::string remeshAgainstTruth(const io::Mesh& cleaned, const io::Mesh& truth) {
     try {
-        const remesh::SurfaceAccuracy a = remesh::compareToTruth(remesh::remeshVdb(cleaned, remesh::VdbRemeshOptions{}).mesh, truth);
+        const remesh::SurfaceAccuracy a =
+            remesh::compareToTruth(remesh::remeshVdb(cleaned, remesh::VdbRemeshOptions{}).mesh, truth);
         char text[160];
-        std::snprintf(text, sizeof text, "%s | %.2f | %.2f | %.2f | %+.2f%%", a.boundaryEdges == 0 && a.nonManifoldEdges == 0 ? "yes" : "no",
-                      a.measuredToTruth.mean * 1e3, a.resultToTruth.mean * 1e3, a.resultToTruth.p95 * 1e3, a.volumeErrorPercent);
+        std::snprintf(text, sizeof text, "%s | %.2f | %.2f | %.2f | %+.2f%%",
+                      a.boundaryEdges == 0 && a.nonManifoldEdges == 0 ? "yes" : "no", a.measuredToTruth.mean * 1e3,
+                      a.resultToTruth.mean * 1e3, a.resultToTruth.p95 * 1e3, a.volumeErrorPercent);
         return text;
     } catch (const std::runtime_error& e) {
         return std::string("fails: ") + e.what();
@@ -68,7 +70,8 @@ ScanHoles holesOf(const io::Mesh& scan, const io::Mesh& truth) {
     ScanHoles h;
     h.closing = smallestClosingSize(cleaned.mesh);
     h.remesh = remeshAgainstTruth(cleaned.mesh, truth);
-    for (const geometry::BoundaryLoop& loop : geometry::HalfEdgeMesh(cleaned.mesh).boundaryLoops()) h.spans.push_back(loop.span);
+    for (const geometry::BoundaryLoop& loop : geometry::HalfEdgeMesh(cleaned.mesh).boundaryLoops())
+        h.spans.push_back(loop.span);
     std::sort(h.spans.rbegin(), h.spans.rend());
     return h;
 }
@@ -90,8 +93,9 @@ void row(const char* source, const std::vector<ScanHoles>& scans) {
         closing.push_back(s.closing);
     }
     std::printf("| %s | %zu | %.1f | %.0f | %.0f | %.0f | %.0f | %.0f | %.0f | %.0f |\n", source, scans.size(),
-                double(all.size()) / double(scans.size()), quantile(all, 0.5) * 1e3, quantile(all, 0.9) * 1e3, quantile(all, 0.99) * 1e3,
-                quantile(largest, 0.5) * 1e3, *std::max_element(largest.begin(), largest.end()) * 1e3, quantile(closing, 0.5) * 1e3,
+                double(all.size()) / double(scans.size()), quantile(all, 0.5) * 1e3, quantile(all, 0.9) * 1e3,
+                quantile(all, 0.99) * 1e3, quantile(largest, 0.5) * 1e3,
+                *std::max_element(largest.begin(), largest.end()) * 1e3, quantile(closing, 0.5) * 1e3,
                 *std::max_element(closing.begin(), closing.end()) * 1e3);
 }
 
@@ -103,21 +107,25 @@ int main(int argc, char** argv) {
     std::vector<ScanHoles> virtualScans;
     std::vector<std::string> remeshRows;
     auto printRemeshRows = [&] {
-        std::printf("\nremesh.vdb at its defaults against the truth (mm):\n\n| scan | watertight | skin mean | surface mean | "
-                    "surface p95 | volume error |\n|---|---|---|---|---|---|\n");
+        std::printf(
+            "\nremesh.vdb at its defaults against the truth (mm):\n\n| scan | watertight | skin mean | surface mean | "
+            "surface p95 | volume error |\n|---|---|---|---|---|---|\n");
         for (const std::string& r : remeshRows) std::printf("%s\n", r.c_str());
     };
     for (const char* preset : {"female-average", "male-average", "female-obese", "male-obese", "female-thin"})
         for (const char* pose : {"standard", "arms-relaxed", "legs-apart"}) {
             hw::Subject s = hw::makeBodySubject(hw::bodyPreset(preset), hw::posePreset(pose));
-            const ScanHoles& h = virtualScans.emplace_back(holesOf(hw::scanSubject(s, hw::ScannerParameters{}, 1).mesh, s.mesh));
+            const ScanHoles& h =
+                virtualScans.emplace_back(holesOf(hw::scanSubject(s, hw::ScannerParameters{}, 1).mesh, s.mesh));
             std::fprintf(stderr, "%s %s: %zu loops, largest %.0f mm, closes at %.0f mm\n", preset, pose, h.spans.size(),
                          h.spans.empty() ? 0 : h.spans.front() * 1e3, h.closing * 1e3);
             remeshRows.push_back(std::string("| ") + preset + " " + pose + " | " + h.remesh + " |");
         }
     row("virtual scanner, built-in body", virtualScans);
 
-    fs::path scape = argc > 1 ? fs::path(argv[1]) : fs::path(std::getenv("HOME") ? std::getenv("HOME") : "") / ".cache/somagraph/real/scape/meshes";
+    fs::path scape =
+        argc > 1 ? fs::path(argv[1])
+                 : fs::path(std::getenv("HOME") ? std::getenv("HOME") : "") / ".cache/somagraph/real/scape/meshes";
     if (!fs::is_directory(scape)) {
         std::printf("(SCAPE not found at %s: its row is skipped)\n", scape.c_str());
         printRemeshRows();

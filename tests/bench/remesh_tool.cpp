@@ -50,22 +50,26 @@ int main(int argc, char** argv) {
             if (argc >= 6) poisson.contour.voxel = std::stod(argv[5]);
             if (argc >= 7) poisson.contour.zeroSteps = std::stoi(argv[6]);
             if (argc == 8) poisson.solver.radiusEdgeRatio = std::stod(argv[7]);
-            remesh::RemeshResult r = kind == "poisson" ? remesh::remeshPoisson(scan, poisson) : remesh::remeshVdb(scan, remesh::VdbRemeshOptions{});
+            remesh::RemeshResult r = kind == "poisson" ? remesh::remeshPoisson(scan, poisson)
+                                                       : remesh::remeshVdb(scan, remesh::VdbRemeshOptions{});
             io::writeMesh(argv[4], r.mesh);
             return 0;
         }
         if (command == "compare" && (argc == 4 || argc == 5)) {
             io::Mesh result = io::readMesh(argv[2]), truth = io::readMesh(argv[3]);
             if (argc == 5) {
-                const std::vector<double> toScan = geometry::SurfaceDistance(io::readMesh(argv[4]), 12).distances(result.positions);
+                const std::vector<double> toScan =
+                    geometry::SurfaceDistance(io::readMesh(argv[4]), 12).distances(result.positions);
                 std::vector<float>& measured = result.scalars[remesh::kMeasuredScalar];
                 measured.resize(result.vertexCount());
-                for (std::size_t v = 0; v < toScan.size(); ++v) measured[v] = toScan[v] <= remesh::FinishOptions{}.fidelity.supportDistance ? 1.0f : 0.0f;
+                for (std::size_t v = 0; v < toScan.size(); ++v)
+                    measured[v] = toScan[v] <= remesh::FinishOptions{}.fidelity.supportDistance ? 1.0f : 0.0f;
             }
             std::cout << remesh::accuracyJson(remesh::compareToTruth(result, truth)) << "\n";
             return 0;
         }
-        std::cerr << "usage: remesh_tool make-scan DIR | ours poisson|vdb IN OUT [VOXEL_M [ZERO_STEPS [RADIUS_EDGE_RATIO]]] | compare RESULT TRUTH [SCAN]\n";
+        std::cerr << "usage: remesh_tool make-scan DIR | ours poisson|vdb IN OUT [VOXEL_M [ZERO_STEPS "
+                     "[RADIUS_EDGE_RATIO]]] | compare RESULT TRUTH [SCAN]\n";
         return 2;
     } catch (const std::exception& e) {
         std::cerr << "remesh_tool: " << e.what() << "\n";

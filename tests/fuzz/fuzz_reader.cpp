@@ -30,7 +30,8 @@ ReadOptions optionsFrom(std::uint8_t flags) {
     return options;
 }
 
-template <class T> bool sameBits(const std::vector<T>& a, const std::vector<T>& b) {
+template <class T>
+bool sameBits(const std::vector<T>& a, const std::vector<T>& b) {
     return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
 }
 
@@ -49,8 +50,8 @@ void checkConsistent(const Mesh& m) {
 
 void checkPlyRoundTrip(const Mesh& m) {
     const Mesh back = readMeshFromMemory(writeMeshToMemory("rt.ply", m), "rt.ply");
-    if (!sameBits(back.positions, m.positions) || back.triangles != m.triangles ||
-        !sameBits(back.normals, m.normals) || !sameBits(back.gray, m.gray) || back.labels != m.labels)
+    if (!sameBits(back.positions, m.positions) || back.triangles != m.triangles || !sameBits(back.normals, m.normals) ||
+        !sameBits(back.gray, m.gray) || back.labels != m.labels)
         violated("PLY round trip changed the mesh");
     if (back.scalars.size() != m.scalars.size()) violated("PLY round trip changed the scalar set");
     for (const auto& [name, values] : m.scalars)

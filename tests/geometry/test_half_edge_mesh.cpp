@@ -21,7 +21,8 @@ using soma::geometry::kPi;
 
 // An n x n grid of square cells of side h in the plane z = 0, two triangles per cell, without
 // the cells whose indices satisfy `skip(i, j)`.
-template <class Skip> Mesh grid(int n, double h, Skip skip) {
+template <class Skip>
+Mesh grid(int n, double h, Skip skip) {
     Mesh m;
     for (int j = 0; j <= n; ++j)
         for (int i = 0; i <= n; ++i) m.positions.push_back({float(i * h), float(j * h), 0.f});
@@ -46,7 +47,8 @@ Mesh uvSphere(double r, int rings, int segments) {
     for (int a = 1; a < rings; ++a)
         for (int b = 0; b < segments; ++b) {
             const double t = kPi * a / rings, p = 2 * kPi * b / segments;
-            m.positions.push_back({float(r * std::sin(t) * std::cos(p)), float(r * std::sin(t) * std::sin(p)), float(r * std::cos(t))});
+            m.positions.push_back(
+                {float(r * std::sin(t) * std::cos(p)), float(r * std::sin(t) * std::sin(p)), float(r * std::cos(t))});
         }
     m.positions.push_back({0, 0, float(-r)});
     const std::uint32_t south = std::uint32_t(m.positions.size() - 1);
@@ -87,8 +89,11 @@ TEST(HalfEdgeMesh, SheetWithAHoleHasItsOutlineAndTheHolesWithPerimeterAndSpan) {
 TEST(HalfEdgeMesh, LoopCountAgreesWithTheEdgeCountOnAManifoldScan) {
     // Three holes, one touching the outline's corner cell row: the triangle-list count
     // (mesh_topology.h) and the half-edge walk must agree where both apply.
-    Mesh m = grid(20, 0.01, [](int i, int j) { return (i == 5 && j == 5) || (i >= 10 && i <= 12 && j == 8) || (j == 15 && i == 3); });
-    EXPECT_EQ(HalfEdgeMesh(m).boundaryLoops().size(), soma::geometry::countBoundaryLoops(soma::geometry::countEdgeUses(m.triangles)));
+    Mesh m = grid(20, 0.01, [](int i, int j) {
+        return (i == 5 && j == 5) || (i >= 10 && i <= 12 && j == 8) || (j == 15 && i == 3);
+    });
+    EXPECT_EQ(HalfEdgeMesh(m).boundaryLoops().size(),
+              soma::geometry::countBoundaryLoops(soma::geometry::countEdgeUses(m.triangles)));
     EXPECT_EQ(HalfEdgeMesh(m).boundaryLoops().size(), 4u);
 }
 
@@ -97,7 +102,9 @@ TEST(HalfEdgeMesh, OpenTubeHasTwoRimsOfTheCirclesPolygonPerimeterAndDiameterSpan
     const double r = 0.05;
     Mesh m;
     for (int k = 0; k < 2; ++k)
-        for (int i = 0; i < n; ++i) m.positions.push_back({float(r * std::cos(2 * kPi * i / n)), float(r * std::sin(2 * kPi * i / n)), float(0.2 * k)});
+        for (int i = 0; i < n; ++i)
+            m.positions.push_back(
+                {float(r * std::cos(2 * kPi * i / n)), float(r * std::sin(2 * kPi * i / n)), float(0.2 * k)});
     for (std::uint32_t i = 0; i < std::uint32_t(n); ++i) {
         const std::uint32_t j = (i + 1) % n;
         m.triangles.push_back({i, j, j + n});
@@ -123,9 +130,13 @@ TEST(HalfEdgeMesh, OctahedronApexRingIsItsFourNeighboursAndHasNoLoop) {
     // Fan order: consecutive ring vertices share a triangle with the apex.
     for (std::size_t i = 0; i < ring.size(); ++i) {
         const std::uint32_t a = ring[i], b = ring[(i + 1) % ring.size()];
-        EXPECT_TRUE(std::any_of(m.triangles.begin(), m.triangles.end(), [&](const auto& t) {
-            return std::count(t.begin(), t.end(), 4u) && std::count(t.begin(), t.end(), a) && std::count(t.begin(), t.end(), b);
-        })) << a << " " << b;
+        EXPECT_TRUE(std::any_of(
+            m.triangles.begin(), m.triangles.end(),
+            [&](const auto& t) {
+            return std::count(t.begin(), t.end(), 4u) && std::count(t.begin(), t.end(), a) &&
+                   std::count(t.begin(), t.end(), b);
+            }))
+            << a << " " << b;
     }
     EXPECT_THROW(he.oneRing(6), std::out_of_range);
 }
@@ -173,7 +184,8 @@ TEST(HalfEdgeMesh, DecimatedSphereKeepsItsVerticesOnTheSphereAndItsTrianglesNear
     EXPECT_LE(out.vertexCount(), 2000u);
     EXPECT_GE(out.vertexCount(), 1900u);
     // A subset of the input's vertices, each with its own attributes.
-    for (std::size_t v = 0; v < out.vertexCount(); ++v) EXPECT_EQ(out.positions[v], sphere.positions[std::size_t(out.labels[v])]);
+    for (std::size_t v = 0; v < out.vertexCount(); ++v)
+        EXPECT_EQ(out.positions[v], sphere.positions[std::size_t(out.labels[v])]);
     // Closed still (no hole opened, no edge used three times), and the triangles near the
     // sphere: ~2,000 vertices on 0.126 m^2 leave equilateral triangles of edge e = 8.5 mm, whose
     // centroids sag e^2 / (6 r) = 0.12 mm. Random candidates leave the triangles less even: the

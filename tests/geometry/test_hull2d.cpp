@@ -15,7 +15,8 @@ using soma::geometry::convexHullIndices;
 using soma::geometry::convexHullPerimeter;
 
 TEST(ConvexHull, SquareKeepsItsFourCornersCounterClockwiseAndDropsTheRest) {
-    std::vector<std::array<double, 2>> points = {{0.5, 0.5}, {1, 1}, {0, 0}, {1, 0}, {0.5, 0}, {0, 1}, {0.2, 0.7}, {1, 0.5}};
+    std::vector<std::array<double, 2>> points = {{0.5, 0.5}, {1, 1}, {0, 0},     {1, 0},
+                                                 {0.5, 0},   {0, 1}, {0.2, 0.7}, {1, 0.5}};
     const std::vector<std::size_t> hull = convexHullIndices(points);
     ASSERT_EQ(hull.size(), 4u); // edge midpoints are collinear: left out
     const std::vector<std::array<double, 2>> expected = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};

@@ -12,8 +12,8 @@ namespace soma::test {
 
 /// temp/<prefix><pid>-<test name>; neither created nor removed here.
 inline std::filesystem::path perTestDir(const std::string& prefix) {
-    return std::filesystem::temp_directory_path() /
-           (prefix + std::to_string(::getpid()) + "-" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    return std::filesystem::temp_directory_path() / (prefix + std::to_string(::getpid()) + "-" +
+                                                     ::testing::UnitTest::GetInstance()->current_test_info()->name());
 }
 
 } // namespace soma::test

@@ -266,12 +266,14 @@ TEST_F(Evaluation, FileContentNotNameEntersTheKey) {
 }
 
 TEST_F(Evaluation, MissingFileIsAPipelineErrorBeforeAnyWork) {
-    const char* yaml = "pipeline: f\nnodes:\n  f: {type: test.needs_file, params: {path: nowhere.txt}}\noutputs: [f.out]\n";
+    const char* yaml =
+        "pipeline: f\nnodes:\n  f: {type: test.needs_file, params: {path: nowhere.txt}}\noutputs: [f.out]\n";
     try {
         run(yaml);
         FAIL() << "expected an error";
     } catch (const graph::PipelineError& e) {
-        EXPECT_NE(std::string(e.what()).find("p.yaml:3:45: error: node 'f': cannot read file"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("p.yaml:3:45: error: node 'f': cannot read file"), std::string::npos)
+            << e.what();
     }
     EXPECT_EQ(log.total(), 0);
 }
@@ -285,18 +287,22 @@ TEST(CacheKeys, AnyComponentChangesTheKeyAndNothingElseDoes) {
         graph::FileHashes files;
         return graph::computeKeys(p, files).at("s").outputs.at("out");
     };
-    std::string base = "pipeline: p\nnodes:\n  a: {type: test.const}\n  s: {type: test.scale, in: {in: a.out}}\noutputs: [s.out]\n";
+    std::string base =
+        "pipeline: p\nnodes:\n  a: {type: test.const}\n  s: {type: test.scale, in: {in: a.out}}\noutputs: [s.out]\n";
     graph::Hash128 k = keyOf(base);
     EXPECT_EQ(keyOf(base), k);
     // Whitespace, explicit defaults and pipeline name do not matter: resolved values do.
     EXPECT_EQ(keyOf("pipeline: q\nnodes:\n  a:   {type: test.const, params: {value: 1.0}}\n  s: {type: test.scale, in: "
                     "{in: a.out}, params: {factor: 2}}\noutputs: [s.out]\n"),
               k);
-    EXPECT_NE(keyOf("pipeline: p\nnodes:\n  a: {type: test.const, params: {value: 1.0000001}}\n  s: {type: test.scale, in: "
-                    "{in: a.out}}\noutputs: [s.out]\n"),
-              k);
-    EXPECT_NE(keyOf("pipeline: p\nnodes:\n  a: {type: test.const}\n  s: {type: test.mul, in: {in: a.out}}\noutputs: [s.out]\n"),
-              k);
+    EXPECT_NE(
+        keyOf("pipeline: p\nnodes:\n  a: {type: test.const, params: {value: 1.0000001}}\n  s: {type: test.scale, in: "
+              "{in: a.out}}\noutputs: [s.out]\n"),
+        k);
+    EXPECT_NE(
+        keyOf(
+            "pipeline: p\nnodes:\n  a: {type: test.const}\n  s: {type: test.mul, in: {in: a.out}}\noutputs: [s.out]\n"),
+        k);
 }
 
 TEST(MemoryCache, EvictsLeastRecentlyUsedByBytes) {

@@ -62,8 +62,8 @@ TEST_F(PipelineErrors, UnknownParameterSuggestsTheNearest) {
 }
 
 TEST_F(PipelineErrors, MistypedParameterNamesTheExpectedType) {
-    expectError("pipeline: p\nnodes:\n  a: {type: test.const, params: {value: tall}}\noutputs: [a.out]\n", "p.yaml:3:41",
-                "parameter 'value' of a (test.const) expects a finite number (m), got 'tall'");
+    expectError("pipeline: p\nnodes:\n  a: {type: test.const, params: {value: tall}}\noutputs: [a.out]\n",
+                "p.yaml:3:41", "parameter 'value' of a (test.const) expects a finite number (m), got 'tall'");
 }
 
 TEST_F(PipelineErrors, IntegerParameterRejectsFractions) {
@@ -72,8 +72,8 @@ TEST_F(PipelineErrors, IntegerParameterRejectsFractions) {
 }
 
 TEST_F(PipelineErrors, OutOfRangeValueShowsTheRangeAndUnit) {
-    expectError("pipeline: p\nnodes:\n  a: {type: test.const, params: {value: 5000}}\noutputs: [a.out]\n", "p.yaml:3:41",
-                "parameter 'value' of a (test.const) = 5000 is out of range [-1000, 1000] (m)");
+    expectError("pipeline: p\nnodes:\n  a: {type: test.const, params: {value: 5000}}\noutputs: [a.out]\n",
+                "p.yaml:3:41", "parameter 'value' of a (test.const) = 5000 is out of range [-1000, 1000] (m)");
 }
 
 TEST_F(PipelineErrors, OutOfRangeListElementIsReported) {
@@ -83,8 +83,8 @@ TEST_F(PipelineErrors, OutOfRangeListElementIsReported) {
 }
 
 TEST_F(PipelineErrors, EnumValueSuggestsTheNearestChoice) {
-    expectError("pipeline: p\nnodes:\n  a: {type: test.options, params: {mode: exakt}}\noutputs: [a.out]\n", "p.yaml:3:42",
-                "expects one of fast|exact, got 'exakt' (did you mean 'exact'?)");
+    expectError("pipeline: p\nnodes:\n  a: {type: test.options, params: {mode: exakt}}\noutputs: [a.out]\n",
+                "p.yaml:3:42", "expects one of fast|exact, got 'exakt' (did you mean 'exact'?)");
 }
 
 TEST_F(PipelineErrors, UnknownInputPortListsTheNodesInputs) {
@@ -94,8 +94,9 @@ TEST_F(PipelineErrors, UnknownInputPortListsTheNodesInputs) {
 }
 
 TEST_F(PipelineErrors, UnknownOutputPortOfUpstreamNode) {
-    expectError("pipeline: p\nnodes:\n  a: {type: test.const}\n  b: {type: test.add, in: {a: a.sum}}\noutputs: [b.sum]\n",
-                "p.yaml:4:31", "node 'a' (test.const) has no output 'sum'; its outputs: out");
+    expectError(
+        "pipeline: p\nnodes:\n  a: {type: test.const}\n  b: {type: test.add, in: {a: a.sum}}\noutputs: [b.sum]\n",
+        "p.yaml:4:31", "node 'a' (test.const) has no output 'sum'; its outputs: out");
 }
 
 TEST_F(PipelineErrors, UnknownUpstreamNodeSuggestsTheNearest) {
@@ -111,8 +112,9 @@ TEST_F(PipelineErrors, PortTypeMismatchNamesBothTypes) {
         b.doc("text").compute([](graph::ComputeContext&) {});
         b.output("out", "Text").doc("text");
     });
-    expectError("pipeline: p\nnodes:\n  t: {type: test.text}\n  b: {type: test.add, in: {a: t.out}}\noutputs: [b.sum]\n",
-                "p.yaml:4:31", "input 'a' of node 'b' (test.add) expects Number but t.out is Text");
+    expectError(
+        "pipeline: p\nnodes:\n  t: {type: test.text}\n  b: {type: test.add, in: {a: t.out}}\noutputs: [b.sum]\n",
+        "p.yaml:4:31", "input 'a' of node 'b' (test.add) expects Number but t.out is Text");
 }
 
 TEST_F(PipelineErrors, MissingInputIsReportedAtTheNode) {
@@ -126,8 +128,8 @@ TEST_F(PipelineErrors, MissingRequiredParameterIsReportedAtTheNode) {
 }
 
 TEST_F(PipelineErrors, DuplicateNodeId) {
-    expectError("pipeline: p\nnodes:\n  a: {type: test.const}\n  a: {type: test.const}\noutputs: [a.out]\n", "p.yaml:4:3",
-                "duplicate node id 'a'");
+    expectError("pipeline: p\nnodes:\n  a: {type: test.const}\n  a: {type: test.const}\noutputs: [a.out]\n",
+                "p.yaml:4:3", "duplicate node id 'a'");
 }
 
 TEST_F(PipelineErrors, CyclePrintsTheWholeCycle) {
@@ -143,8 +145,8 @@ TEST_F(PipelineErrors, UnknownPipelineParameterInSubstitution) {
 }
 
 TEST_F(PipelineErrors, UnknownOutputAndUnknownTopLevelKey) {
-    std::vector<std::string> errors =
-        errorsOf("pipeline: p\nnode:\n  a: {type: test.const}\nnodes:\n  a: {type: test.const}\noutputs: [a.out, z.out]\n");
+    std::vector<std::string> errors = errorsOf(
+        "pipeline: p\nnode:\n  a: {type: test.const}\nnodes:\n  a: {type: test.const}\noutputs: [a.out, z.out]\n");
     ASSERT_EQ(errors.size(), 2u) << ::testing::PrintToString(errors);
     EXPECT_EQ(errors[0], "p.yaml:2:1: error: unknown top-level key 'node' (did you mean 'nodes'?); expected pipeline, "
                          "params, nodes, outputs");
@@ -167,20 +169,26 @@ TEST_F(PipelineErrors, BadOverrideIsReportedAsTheCommandLine) {
                  "outputs: [a.out]\n",
                  {{"a.value", "9999"}, {"voxle", "1"}, {"zz.value", "1"}});
     ASSERT_EQ(errors.size(), 3u) << ::testing::PrintToString(errors);
-    EXPECT_NE(errors[0].find("command line: --set voxle=1: error: the pipeline has no parameter 'voxle' (did you mean 'voxel'?)"),
-              std::string::npos) << errors[0];
+    EXPECT_NE(errors[0].find(
+                  "command line: --set voxle=1: error: the pipeline has no parameter 'voxle' (did you mean 'voxel'?)"),
+              std::string::npos)
+        << errors[0];
     EXPECT_NE(errors[1].find("command line: --set zz.value=1: error: no node 'zz'"), std::string::npos) << errors[1];
-    EXPECT_NE(errors[2].find("command line: --set a.value=9999: error: parameter 'value' of a (test.const) = 9999 is out of range"),
-              std::string::npos) << errors[2];
+    EXPECT_NE(
+        errors[2].find(
+            "command line: --set a.value=9999: error: parameter 'value' of a (test.const) = 9999 is out of range"),
+        std::string::npos)
+        << errors[2];
 }
 
 TEST_F(PipelineErrors, ValidPipelineResolvesSubstitutionsOverridesAndRanges) {
-    graph::Pipeline p = graph::parsePipeline(
-        "pipeline: p\nparams: {r: 0.2, label: x}\nnodes:\n"
-        "  o: {type: test.options, params: {radii: {from: 0.03, to: 0.30, step: 0.01}, label: 'pre_${label}', count: 4}}\n"
-        "  a: {type: test.const, params: {value: '${r}'}}\n"
-        "  s: {type: test.scale, in: {in: a.out}}\noutputs: [o.out, s]\n",
-        "p.yaml", ".", registries.nodes, {{"r", "0.5"}, {"s.type", "test.mul"}, {"o.flag", "true"}});
+    graph::Pipeline p = graph::parsePipeline("pipeline: p\nparams: {r: 0.2, label: x}\nnodes:\n"
+                                             "  o: {type: test.options, params: {radii: {from: 0.03, to: 0.30, step: "
+                                             "0.01}, label: 'pre_${label}', count: 4}}\n"
+                                             "  a: {type: test.const, params: {value: '${r}'}}\n"
+                                             "  s: {type: test.scale, in: {in: a.out}}\noutputs: [o.out, s]\n",
+                                             "p.yaml", ".", registries.nodes,
+                                             {{"r", "0.5"}, {"s.type", "test.mul"}, {"o.flag", "true"}});
     EXPECT_EQ(p.find("o")->params.numbers("radii").size(), 28u); // the thesis's 0.03..0.30 by 0.01
     EXPECT_NEAR(p.find("o")->params.numbers("radii").back(), 0.30, 1e-12);
     EXPECT_EQ(p.find("o")->params.text("label"), "pre_x");
@@ -208,10 +216,12 @@ TEST_F(PipelineErrors, PathsFromTheCommandLineAreRelativeToTheWorkingDirectory) 
     const std::string here = std::filesystem::current_path().lexically_normal().string();
     graph::Pipeline inFile = graph::parsePipeline(yaml, "p.yaml", "/pipelines", registries.nodes);
     EXPECT_EQ(inFile.find("a")->params.text("path"), "in.txt");
-    graph::Pipeline set = graph::parsePipeline(yaml, "p.yaml", "/pipelines", registries.nodes, {{"scan", "scans/s1.txt"}, {"b.path", "b.txt"}});
+    graph::Pipeline set = graph::parsePipeline(yaml, "p.yaml", "/pipelines", registries.nodes,
+                                               {{"scan", "scans/s1.txt"}, {"b.path", "b.txt"}});
     EXPECT_EQ(set.find("a")->params.text("path"), (std::filesystem::path(here) / "scans/s1.txt").string());
     EXPECT_EQ(set.find("b")->params.text("path"), (std::filesystem::path(here) / "b.txt").string());
-    graph::Pipeline absolute = graph::parsePipeline(yaml, "p.yaml", "/pipelines", registries.nodes, {{"scan", "/data/s1.txt"}});
+    graph::Pipeline absolute =
+        graph::parsePipeline(yaml, "p.yaml", "/pipelines", registries.nodes, {{"scan", "/data/s1.txt"}});
     EXPECT_EQ(absolute.find("a")->params.text("path"), "/data/s1.txt");
 }
 

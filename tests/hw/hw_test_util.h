@@ -61,5 +61,5 @@ inline std::string sharedDataWith(const std::string& folder) {
 } // namespace soma::hw::test
 
 /// Skips the test, saying which `tests` ("MakeHuman") are skipped, where `dataDir` is "" (no shared data).
-#define SOMA_SKIP_WITHOUT_SHARED_DATA(dataDir, tests) \
+#define SOMA_SKIP_WITHOUT_SHARED_DATA(dataDir, tests)                                                                  \
     if ((dataDir).empty()) GTEST_SKIP() << "shared data not found at " SOMA_SHARED_DATA " (" tests " tests skipped)"

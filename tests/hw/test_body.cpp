@@ -58,20 +58,22 @@ TEST(BuiltinBody, StatureAndGirthsMatchTheRequest) {
         EXPECT_NEAR(m.at("neck_girth") / p.neckGirth, 1.0, 0.03) << preset;
         // Thighs blended into the pelvis fill the top of the gap: the crotch sits 1-3 cm low.
         EXPECT_NEAR(m.at("crotch_height"), p.crotchHeight - 0.015, 0.015) << preset;
-        std::printf("%-15s stature %+.1f mm, girth errors chest %+.2f%% waist %+.2f%% hip %+.2f%% thigh %+.2f%% calf %+.2f%% "
-                    "neck %+.2f%%, crotch %+.1f mm\n",
-                    preset, 1e3 * (s.stature - p.stature), 100 * (m.at("chest_girth") / p.chestGirth - 1),
-                    100 * (m.at("waist_girth") / p.waistGirth - 1), 100 * (m.at("hip_girth") / p.hipGirth - 1),
-                    100 * (m.at("thigh_girth") / p.thighGirth - 1), 100 * (m.at("calf_girth") / p.calfGirth - 1),
-                    100 * (m.at("neck_girth") / p.neckGirth - 1), 1e3 * (m.at("crotch_height") - p.crotchHeight));
+        std::printf(
+            "%-15s stature %+.1f mm, girth errors chest %+.2f%% waist %+.2f%% hip %+.2f%% thigh %+.2f%% calf %+.2f%% "
+            "neck %+.2f%%, crotch %+.1f mm\n",
+            preset, 1e3 * (s.stature - p.stature), 100 * (m.at("chest_girth") / p.chestGirth - 1),
+            100 * (m.at("waist_girth") / p.waistGirth - 1), 100 * (m.at("hip_girth") / p.hipGirth - 1),
+            100 * (m.at("thigh_girth") / p.thighGirth - 1), 100 * (m.at("calf_girth") / p.calfGirth - 1),
+            100 * (m.at("neck_girth") / p.neckGirth - 1), 1e3 * (m.at("crotch_height") - p.crotchHeight));
     }
 }
 
 TEST(BuiltinBody, LandmarksLieOnTheSurface) {
     Subject s = body("female-average", "standard");
-    const char* expected[] = {"vertex", "cervicale", "navel", "crotch", "acromion_l", "acromion_r", "axilla_l", "axilla_r",
-                              "elbow_l", "elbow_r", "wrist_l", "wrist_r", "knee_l", "knee_r", "ankle_l", "ankle_r",
-                              "nipple_l", "nipple_r", "trochanterion_l", "trochanterion_r"};
+    const char* expected[] = {"vertex",     "cervicale", "navel",    "crotch",          "acromion_l",
+                              "acromion_r", "axilla_l",  "axilla_r", "elbow_l",         "elbow_r",
+                              "wrist_l",    "wrist_r",   "knee_l",   "knee_r",          "ankle_l",
+                              "ankle_r",    "nipple_l",  "nipple_r", "trochanterion_l", "trochanterion_r"};
     for (const char* name : expected) EXPECT_NE(s.landmark(name), nullptr) << name;
     MeshDistance distance(s.mesh, 0.02);
     // On the implicit surface; the mesh cuts creases (crotch, axillae) by up to half a voxel.
@@ -104,8 +106,10 @@ TEST(BuiltinBody, PosturesMoveTheLimbs) {
     Subject together = body("female-average", "legs-touching");
     // The subject's left is -x: widths are right minus left.
     EXPECT_GT(landmarkX(touching, "wrist_l"), landmarkX(standard, "wrist_l") + 0.03);
-    EXPECT_GT(landmarkX(apart, "ankle_r") - landmarkX(apart, "ankle_l"), landmarkX(standard, "ankle_r") - landmarkX(standard, "ankle_l") + 0.1);
-    EXPECT_LT(landmarkX(together, "knee_r") - landmarkX(together, "knee_l"), landmarkX(standard, "knee_r") - landmarkX(standard, "knee_l"));
+    EXPECT_GT(landmarkX(apart, "ankle_r") - landmarkX(apart, "ankle_l"),
+              landmarkX(standard, "ankle_r") - landmarkX(standard, "ankle_l") + 0.1);
+    EXPECT_LT(landmarkX(together, "knee_r") - landmarkX(together, "knee_l"),
+              landmarkX(standard, "knee_r") - landmarkX(standard, "knee_l"));
     // Touching arms join the trunk: each arm adds a handle.
     EXPECT_LT(test::eulerCharacteristic(touching.mesh), 2);
 }
@@ -129,11 +133,13 @@ TEST(AnsurBodies, DrawsAreDeterministicAndFollowTheSurvey) {
     for (int i = 0; i < n; ++i) {
         BodyParameters p = drawAnsurBody(Sex::Female, 1000 + i);
         sum += p.stature, sumWaist += p.waistGirth, sumChest += p.chestGirth;
-        sumChest2 += p.chestGirth * p.chestGirth, sumWaist2 += p.waistGirth * p.waistGirth, sumChestWaist += p.chestGirth * p.waistGirth;
+        sumChest2 += p.chestGirth * p.chestGirth, sumWaist2 += p.waistGirth * p.waistGirth,
+            sumChestWaist += p.chestGirth * p.waistGirth;
     }
     EXPECT_NEAR(sum / n * 1000, st.mean[0], 4 * st.sd[0] / std::sqrt(n));
     double cov = sumChestWaist / n - sumChest / n * sumWaist / n;
-    double r = cov / std::sqrt((sumChest2 / n - sumChest * sumChest / n / n) * (sumWaist2 / n - sumWaist * sumWaist / n / n));
+    double r =
+        cov / std::sqrt((sumChest2 / n - sumChest * sumChest / n / n) * (sumWaist2 / n - sumWaist * sumWaist / n / n));
     EXPECT_NEAR(r, st.correlation[1][2], 0.05) << "chest-waist correlation survives the draw";
     Subject s = makeBodySubject(drawAnsurBody(Sex::Female, 3), posePreset("arms-relaxed"), {0.008, 3});
     EXPECT_EQ(scanStatistics(s.mesh).boundaryEdges, 0u);

@@ -25,9 +25,9 @@ constexpr Ratio kIliospinaleRatio{94.11 / 170.18, 4.71 / 170.18};
 // ANSUR II footlength / stature: the body's foot is built from these (female 0.1513, male 0.1544).
 double footRatio(Sex sex) { return sex == Sex::Female ? 0.151 : 0.154; }
 
-const char* const kNewLandmarks[] = {"glabella",      "dactylion_l",    "dactylion_r",    "iliospinale_l", "iliospinale_r",
-                                     "iliocristale_l", "iliocristale_r", "pternion_l",     "pternion_r",    "akropodion_l",
-                                     "akropodion_r"};
+const char* const kNewLandmarks[] = {"glabella",      "dactylion_l",    "dactylion_r",    "iliospinale_l",
+                                     "iliospinale_r", "iliocristale_l", "iliocristale_r", "pternion_l",
+                                     "pternion_r",    "akropodion_l",   "akropodion_r"};
 
 openvdb::Vec3d at(const std::vector<Landmark>& lm, const std::string& name) {
     for (const Landmark& l : lm)
@@ -64,7 +64,8 @@ TEST(BodyLandmarks, PelvicHeightsFollowTheSurveyRatiosInEveryPreset) {
         double h = stature(lm);
         Ratio crest = iliocristaleRatio(b.parameters().sex);
         for (const char* sfx : {"_l", "_r"}) {
-            openvdb::Vec3d spine = at(lm, std::string("iliospinale") + sfx), crestPoint = at(lm, std::string("iliocristale") + sfx);
+            openvdb::Vec3d spine = at(lm, std::string("iliospinale") + sfx),
+                           crestPoint = at(lm, std::string("iliocristale") + sfx);
             EXPECT_NEAR(spine[2] / h, kIliospinaleRatio.mean, 4 * kIliospinaleRatio.sd) << preset << sfx;
             EXPECT_NEAR(crestPoint[2] / h, crest.mean, 4 * crest.sd) << preset << sfx;
             // The spine is on the front of the pelvis, the crest point on its side (mid-axillary line).
@@ -72,8 +73,8 @@ TEST(BodyLandmarks, PelvicHeightsFollowTheSurveyRatiosInEveryPreset) {
             EXPECT_LT(std::abs(crestPoint[1] - spine[1]), 0.2) << preset << sfx;
             EXPECT_GT(std::abs(crestPoint[0]), std::abs(spine[0])) << preset << sfx;
         }
-        std::printf("%-15s iliospinale/stature %.4f, iliocristale/stature %.4f\n", preset.c_str(), at(lm, "iliospinale_r")[2] / h,
-                    at(lm, "iliocristale_r")[2] / h);
+        std::printf("%-15s iliospinale/stature %.4f, iliocristale/stature %.4f\n", preset.c_str(),
+                    at(lm, "iliospinale_r")[2] / h, at(lm, "iliocristale_r")[2] / h);
         // Left is -x: the pair is mirror-symmetric about the mid-sagittal plane.
         EXPECT_NEAR(at(lm, "iliocristale_l")[0], -at(lm, "iliocristale_r")[0], 1e-4) << preset;
     }
@@ -88,7 +89,8 @@ TEST(BodyLandmarks, PelvicLandmarksAreTheFrontAndSideExtremesOfTheirSection) {
     double widest = 0;
     for (double y = crest[1] - 0.08; y <= crest[1] + 0.08; y += 0.002)
         for (double x = 0.05; x < 0.4; x += 0.0005)
-            if (b.part({x, y, crest[2]}) == BodyPart::Trunk && b.distance({x, y, crest[2]}) < 0) widest = std::max(widest, x);
+            if (b.part({x, y, crest[2]}) == BodyPart::Trunk && b.distance({x, y, crest[2]}) < 0)
+                widest = std::max(widest, x);
     EXPECT_NEAR(crest[0], widest, 0.002) << "iliocristale is the side of the trunk at its level";
     openvdb::Vec3d spine = at(lm, "iliospinale_r");
     double front = -1;
@@ -106,7 +108,8 @@ TEST(BodyLandmarks, DactylionIsTheHandPointFarthestFromTheWrist) {
         for (const char* sfx : {"_l", "_r"}) {
             BodyPart arm = std::string(sfx) == "_l" ? BodyPart::ArmLeft : BodyPart::ArmRight;
             openvdb::Vec3d tip = at(lm, std::string("dactylion") + sfx), wrist = at(lm, std::string("wrist") + sfx);
-            openvdb::Vec3d axis = (wrist - at(lm, std::string("elbow") + sfx)).unit(); // the hanging hand continues the forearm
+            openvdb::Vec3d axis =
+                (wrist - at(lm, std::string("elbow") + sfx)).unit(); // the hanging hand continues the forearm
             openvdb::Vec3d u = axis.cross(openvdb::Vec3d(0, 1, 0)).unit(), v = axis.cross(u);
             double farthest = -1e9;
             for (double a = -0.024; a <= 0.024; a += 0.002)
@@ -116,7 +119,8 @@ TEST(BodyLandmarks, DactylionIsTheHandPointFarthestFromTheWrist) {
                     while (t < 0.08 && b.distance(from - axis * t) >= 0) t += 0.001;
                     if (t >= 0.08) continue;
                     double lo = t - 0.001, hi = t; // outside at lo, inside at hi
-                    for (int i = 0; i < 12; ++i) (b.distance(from - axis * (0.5 * (lo + hi))) >= 0 ? lo : hi) = 0.5 * (lo + hi);
+                    for (int i = 0; i < 12; ++i)
+                        (b.distance(from - axis * (0.5 * (lo + hi))) >= 0 ? lo : hi) = 0.5 * (lo + hi);
                     openvdb::Vec3d p = from - axis * hi;
                     if (b.part(p) == arm) farthest = std::max(farthest, (p - wrist).dot(axis));
                 }
@@ -137,7 +141,8 @@ TEST(BodyLandmarks, DactylionFollowsTheJoinedHands) {
     // the belly, as far from the wrist as in the hanging hand (the hand is rigid).
     EXPECT_LT(at(a, "dactylion_r")[2], at(a, "wrist_r")[2] - 0.15);
     EXPECT_GT(at(b, "dactylion_r")[1], at(b, "navel")[1] + 0.05);
-    EXPECT_NEAR((at(b, "dactylion_r") - at(b, "wrist_r")).length(), (at(a, "dactylion_r") - at(a, "wrist_r")).length(), 0.02);
+    EXPECT_NEAR((at(b, "dactylion_r") - at(b, "wrist_r")).length(), (at(a, "dactylion_r") - at(a, "wrist_r")).length(),
+                0.02);
 }
 
 TEST(BodyLandmarks, GlabellaIsTheMostAnteriorMidSagittalPointOfTheForehead) {
@@ -147,7 +152,8 @@ TEST(BodyLandmarks, GlabellaIsTheMostAnteriorMidSagittalPointOfTheForehead) {
     double front = -1;
     for (std::size_t i = 0; i < s.mesh.vertexCount(); ++i) {
         const auto& v = s.mesh.positions[i];
-        if (s.mesh.labels[i] == int(BodyPart::Head) && std::abs(v[0]) < 0.01 && std::abs(v[2] - g[2]) < 0.005) front = std::max(front, double(v[1]));
+        if (s.mesh.labels[i] == int(BodyPart::Head) && std::abs(v[0]) < 0.01 && std::abs(v[2] - g[2]) < 0.005)
+            front = std::max(front, double(v[1]));
     }
     EXPECT_NEAR(g[1], front, 1e-3) << "the most anterior head point within 5 mm of its level";
     // Between the brows: about 10 cm under the vertex (half the ANSUR II head height, 0.13 of stature).
@@ -161,7 +167,8 @@ TEST(BodyLandmarks, PternionToAkropodionIsTheFootLength) {
             std::vector<Landmark> lm = b.landmarks();
             double footLength = footRatio(b.parameters().sex) * b.parameters().stature;
             for (const char* sfx : {"_l", "_r"}) {
-                openvdb::Vec3d heel = at(lm, std::string("pternion") + sfx), toe = at(lm, std::string("akropodion") + sfx);
+                openvdb::Vec3d heel = at(lm, std::string("pternion") + sfx),
+                               toe = at(lm, std::string("akropodion") + sfx);
                 EXPECT_NEAR((toe - heel).length(), footLength, 0.003) << preset << " " << pose << sfx;
                 std::printf("%-15s %-10s %s foot length %+.2f mm from the model's\n", preset.c_str(), pose, sfx,
                             1e3 * ((toe - heel).length() - footLength));
@@ -181,7 +188,8 @@ TEST(BodyLandmarks, PternionToAkropodionIsTheFootLength) {
 // back of the contact; the thighs meet above the apex of the gap they leave apart).
 TEST(BodyLandmarks, CrotchOfTouchingLegsIsAtTheTopOfTheirContact) {
     for (const char* preset : {"female-obese", "male-obese", "male-average"}) {
-        BodyShape apart(bodyPreset(preset), posePreset("standard")), touching(bodyPreset(preset), posePreset("legs-touching"));
+        BodyShape apart(bodyPreset(preset), posePreset("standard")),
+            touching(bodyPreset(preset), posePreset("legs-touching"));
         const std::vector<Landmark> a = apart.landmarks(), t = touching.landmarks();
         ASSERT_TRUE(has(a, "crotch") && has(t, "crotch")) << preset;
         double za = at(a, "crotch")[2], zt = at(t, "crotch")[2];

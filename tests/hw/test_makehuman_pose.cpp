@@ -39,7 +39,9 @@ double surfaceArea(const soma::io::Mesh& m) {
     return area;
 }
 
-Eigen::Vector3d at(const soma::io::Mesh& m, std::size_t v) { return {m.positions[v][0], m.positions[v][1], m.positions[v][2]}; }
+Eigen::Vector3d at(const soma::io::Mesh& m, std::size_t v) {
+    return {m.positions[v][0], m.positions[v][1], m.positions[v][2]};
+}
 
 /// Abduction (deg, frontal plane, from straight down) of the principal axis of the upper arm's
 /// skin (left-arm vertices between 30% and 90% of the rest humerus): from the skin, not the joints.
@@ -50,7 +52,8 @@ double upperArmAxisAbductionDeg(const MakeHumanBody& b, const soma::io::Mesh& m)
     std::vector<Eigen::Vector3d> points;
     for (std::size_t v = 0; v < b.mesh.vertexCount(); ++v) {
         double along = (at(b.mesh, v) - shoulder).dot(elbow - shoulder) / length;
-        if (b.mesh.labels[v] == int(BodyPart::ArmLeft) && along > 0.3 * length && along < 0.9 * length) points.push_back(at(m, v));
+        if (b.mesh.labels[v] == int(BodyPart::ArmLeft) && along > 0.3 * length && along < 0.9 * length)
+            points.push_back(at(m, v));
     }
     Eigen::Vector3d axis = test::principalAxis(points);
     if (axis.z() > 0) axis = -axis;
@@ -75,7 +78,8 @@ TEST(MakeHumanPose, PosingPreservesBoneLengths) {
     std::vector<Eigen::Vector3d> posed = posedJoints(b.rig, b.joints, poseSkeleton(b.rig, b.joints, angles));
     double worst = 0;
     for (const RigBone& bone : b.rig.bones) {
-        double before = (b.joints[bone.tail] - b.joints[bone.head]).norm(), after = (posed[bone.tail] - posed[bone.head]).norm();
+        double before = (b.joints[bone.tail] - b.joints[bone.head]).norm(),
+               after = (posed[bone.tail] - posed[bone.head]).norm();
         worst = std::max(worst, std::abs(after - before));
     }
     std::printf("largest bone length change over %zu bones: %.2e m\n", b.rig.bones.size(), worst);
@@ -101,7 +105,8 @@ TEST(MakeHumanPose, PosedArmAndThighAnglesMatchTheRequest) {
         double thigh = limbAbductionDeg(b.rig, joints, "upperleg01.L", "lowerleg01.L");
         // The upper arm's skin turns with the humerus: its principal axis moves by the same angle.
         double axisTurn = upperArmAxisAbductionDeg(b, posed) - restAxis;
-        std::printf("requested %.0f deg (rest %.1f): joints %.2f / %.2f deg, thigh %.2f deg; skin axis turned %.2f deg (expected %.2f)\n",
+        std::printf("requested %.0f deg (rest %.1f): joints %.2f / %.2f deg, thigh %.2f deg; skin axis turned %.2f deg "
+                    "(expected %.2f)\n",
                     request, restArm, armL, armR, thigh, axisTurn, request - restArm);
         EXPECT_NEAR(armL, request, 2.0);
         EXPECT_NEAR(armR, request, 2.0);
@@ -136,7 +141,8 @@ TEST(MakeHumanPose, ArmsTouchingTouchesTheTrunkWithoutDeepInterpenetration) {
         nearest = std::min(nearest, best);
         if (best < 0.02) deepest = std::max(deepest, -(at(posed, v) - at(posed, q)).dot(normal[q].normalized()));
     }
-    std::printf("arms-touching: abduction %.2f deg, signed clearance %.2f mm; nearest trunk/leg vertex %.2f mm, deepest arm vertex "
+    std::printf("arms-touching: abduction %.2f deg, signed clearance %.2f mm; nearest trunk/leg vertex %.2f mm, "
+                "deepest arm vertex "
                 "behind the trunk's vertex normal %.2f mm\n",
                 angles.armAbductionDeg, clearance * 1e3, nearest * 1e3, deepest * 1e3);
     EXPECT_LT(std::abs(clearance), 0.003) << "the arm touches the trunk";
@@ -151,9 +157,9 @@ TEST(MakeHumanPose, NamedPosturesChangeTheSkinAreaLittle) {
     for (const std::string& name : poseNames()) {
         LimbAngles a = makeHumanPostureAngles(b, name);
         double area = surfaceArea(poseMakeHumanMesh(b, a));
-        std::printf("%-14s arm %6.2f deg, elbow %4.1f deg, hip %6.2f deg%s: area %.4f m^2 (rest %.4f), %+.2f%%\n", name.c_str(),
-                    a.armAbductionDeg, a.elbowFlexionDeg, a.hipAbductionDeg, a.handsJoined ? " (hands joined)" : "", area, rest,
-                    100 * (area / rest - 1));
+        std::printf("%-14s arm %6.2f deg, elbow %4.1f deg, hip %6.2f deg%s: area %.4f m^2 (rest %.4f), %+.2f%%\n",
+                    name.c_str(), a.armAbductionDeg, a.elbowFlexionDeg, a.hipAbductionDeg,
+                    a.handsJoined ? " (hands joined)" : "", area, rest, 100 * (area / rest - 1));
         EXPECT_LT(std::abs(area / rest - 1), 0.02) << name << ": linear blend skinning stretches or folds the skin";
     }
 }
@@ -171,12 +177,13 @@ TEST(MakeHumanPose, PosedLabelsAreTheRestLabelsAndFollowTheGeometry) {
     for (std::size_t v = 0; v < geometric.vertexCount(); ++v) {
         double x = geometric.positions[v][0], z = geometric.positions[v][2] / rest.stature;
         BodyPart part = std::abs(x) > trunkHalf && z > 0.45 ? (x > 0 ? BodyPart::ArmLeft : BodyPart::ArmRight)
-                      : z > 0.845                        ? BodyPart::Head
-                      : z < 0.47                         ? (x > 0 ? BodyPart::LegLeft : BodyPart::LegRight)
-                                                         : BodyPart::Trunk;
+                        : z > 0.845                         ? BodyPart::Head
+                        : z < 0.47                          ? (x > 0 ? BodyPart::LegLeft : BodyPart::LegRight)
+                                                            : BodyPart::Trunk;
         agree += rest.mesh.labels[v] == int(part);
     }
-    std::printf("rig labels agree with the geometric rule on %.1f%% of the vertices\n", 100.0 * agree / geometric.vertexCount());
+    std::printf("rig labels agree with the geometric rule on %.1f%% of the vertices\n",
+                100.0 * agree / geometric.vertexCount());
     EXPECT_GT(double(agree) / geometric.vertexCount(), 0.8);
 }
 
@@ -185,11 +192,13 @@ TEST(MakeHumanPose, LandmarksMoveWithTheSkin) {
     Subject rest = makeHumanSubject(data(), {0, 0.5, 0.5}, "rest");
     Subject posed = makeHumanSubject(data(), {0, 0.5, 0.5}, "standard");
     ASSERT_EQ(posed.landmarks.size(), rest.landmarks.size());
-    for (const char* name : {"vertex", "elbow_l", "wrist_r", "knee_l", "ankle_r"}) ASSERT_NE(posed.landmark(name), nullptr) << name;
+    for (const char* name : {"vertex", "elbow_l", "wrist_r", "knee_l", "ankle_r"})
+        ASSERT_NE(posed.landmark(name), nullptr) << name;
     // The elbow and the wrist stay one forearm apart, the wrist moves when the arm comes down.
     double restForearm = (rest.landmark("wrist_l")->position - rest.landmark("elbow_l")->position).length();
     double posedForearm = (posed.landmark("wrist_l")->position - posed.landmark("elbow_l")->position).length();
-    std::printf("elbow_l-wrist_l: rest %.1f mm, standard %.1f mm; wrist_l moved %.0f mm\n", restForearm * 1e3, posedForearm * 1e3,
+    std::printf("elbow_l-wrist_l: rest %.1f mm, standard %.1f mm; wrist_l moved %.0f mm\n", restForearm * 1e3,
+                posedForearm * 1e3,
                 (posed.landmark("wrist_l")->position - rest.landmark("wrist_l")->position).length() * 1e3);
     EXPECT_NEAR(posedForearm, restForearm, 0.02);
     EXPECT_GT((posed.landmark("wrist_l")->position - rest.landmark("wrist_l")->position).length(), 0.05);
@@ -200,7 +209,8 @@ TEST(MakeHumanPose, LandmarksMoveWithTheSkin) {
     for (const Landmark& l : posed.landmarks) { // on the skin of the posed mesh (within 1 um)
         double nearest = 1e9;
         for (const soma::io::Triangle& t : posed.mesh.triangles)
-            nearest = std::min(nearest, soma::geometry::pointTriangleDistanceSquared(l.position, at(t[0]), at(t[1]), at(t[2])));
+            nearest = std::min(nearest,
+                               soma::geometry::pointTriangleDistanceSquared(l.position, at(t[0]), at(t[1]), at(t[2])));
         EXPECT_LT(std::sqrt(nearest), 1e-6) << l.name;
     }
 }
@@ -256,7 +266,8 @@ double deepestInside(const soma::io::Mesh& m, BodyPart a, BodyPart b, double max
     soma::io::Mesh part;
     part.positions = m.positions;
     for (const soma::io::Triangle& t : m.triangles)
-        if (m.labels[t[0]] == int(b) && m.labels[t[1]] == int(b) && m.labels[t[2]] == int(b)) part.triangles.push_back(t);
+        if (m.labels[t[0]] == int(b) && m.labels[t[1]] == int(b) && m.labels[t[2]] == int(b))
+            part.triangles.push_back(t);
     const double reach = 0.02;
     soma::hw::MeshDistance distance(part, reach);
     double deepest = 0;
@@ -281,12 +292,14 @@ TEST(MakeHumanPose, HandsJoinedAndLegsTouchingBringTheLimbsTogether) {
     double handGap = closestVertices(hands, BodyPart::ArmLeft, BodyPart::ArmRight, wristZ, b.mesh);
     double legGap = closestVertices(legs, BodyPart::LegLeft, BodyPart::LegRight, midThighZ, b.mesh);
     double standardLegGap = closestVertices(standard, BodyPart::LegLeft, BodyPart::LegRight, midThighZ, b.mesh);
-    std::printf("hands-joined: closest hand vertices %.1f mm; legs-touching: closest leg vertices below mid-thigh %.1f mm (standard %.1f mm)\n",
+    std::printf("hands-joined: closest hand vertices %.1f mm; legs-touching: closest leg vertices below mid-thigh %.1f "
+                "mm (standard %.1f mm)\n",
                 handGap * 1e3, legGap * 1e3, standardLegGap * 1e3);
     double handDepth = deepestInside(hands, BodyPart::ArmLeft, BodyPart::ArmRight, wristZ, b.mesh);
     double legDepth = deepestInside(legs, BodyPart::LegLeft, BodyPart::LegRight, midThighZ, b.mesh);
-    std::printf("deepest left-hand vertex inside the right hand %.1f mm; left-leg vertex inside the right leg %.1f mm\n",
-                handDepth * 1e3, legDepth * 1e3);
+    std::printf(
+        "deepest left-hand vertex inside the right hand %.1f mm; left-leg vertex inside the right leg %.1f mm\n",
+        handDepth * 1e3, legDepth * 1e3);
     EXPECT_LT(handDepth, 0.005) << "the hands touch without passing through each other";
     EXPECT_LT(legDepth, 0.005) << "the knees touch without passing through each other";
     EXPECT_LT(handGap, 0.02) << "the hands meet";

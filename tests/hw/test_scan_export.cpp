@@ -31,6 +31,6 @@ TEST(ScanExport, ExportModeDecimatesToTheVertexCountWithinAMillimetreOfTheSource
     std::sort(d2.begin(), d2.end());
     EXPECT_LT(mean, 0.001);
     EXPECT_LT(d2[d2.size() * 95 / 100], 0.002);
-    std::printf("export mode: %zu -> %zu vertices, source to export mean %.3f mm, p95 %.3f mm, max %.3f mm\n", s.mesh.vertexCount(),
-                out.vertexCount(), mean * 1e3, d2[d2.size() * 95 / 100] * 1e3, d2.back() * 1e3);
+    std::printf("export mode: %zu -> %zu vertices, source to export mean %.3f mm, p95 %.3f mm, max %.3f mm\n",
+                s.mesh.vertexCount(), out.vertexCount(), mean * 1e3, d2[d2.size() * 95 / 100] * 1e3, d2.back() * 1e3);
 }

@@ -32,7 +32,9 @@ const Fixture& fixture() {
     return f;
 }
 
-openvdb::Vec3d at(const soma::io::Mesh& m, std::size_t i) { return {m.positions[i][0], m.positions[i][1], m.positions[i][2]}; }
+openvdb::Vec3d at(const soma::io::Mesh& m, std::size_t i) {
+    return {m.positions[i][0], m.positions[i][1], m.positions[i][2]};
+}
 
 } // namespace
 
@@ -59,7 +61,8 @@ TEST(VirtualScanner, ScanStatisticsOfTheReducedDefaultScan) {
     for (std::size_t v = 0; v < area.size(); ++v) {
         total += area[v];
         if (!covered[v]) holes += area[v];
-        if (f.subject.mesh.positions[v][2] < 0.004 && f.subject.mesh.normals[v][2] < -0.8) solesArea += area[v], soles += covered[v] ? 0 : area[v];
+        if (f.subject.mesh.positions[v][2] < 0.004 && f.subject.mesh.normals[v][2] < -0.8)
+            solesArea += area[v], soles += covered[v] ? 0 : area[v];
     }
     auto uncoveredNear = [&](const char* name, double radius) {
         openvdb::Vec3d c = f.subject.landmark(name)->position;
@@ -69,9 +72,11 @@ TEST(VirtualScanner, ScanStatisticsOfTheReducedDefaultScan) {
         return h / a;
     };
     double holeFraction = holes / total;
-    std::printf("scan: %zu points, %zu triangles, %zu boundary loops, %zu boundary edges, %zu outliers, %zu floor points\n",
-                st.points, st.triangles, st.boundaryLoops, st.boundaryEdges, f.scan.outliers, f.scan.floorPoints);
-    std::printf("holes: %.1f%% of the source area; uncovered near axilla_l %.0f%%, crotch %.0f%%, vertex %.0f%%, soles %.0f%%\n",
+    std::printf(
+        "scan: %zu points, %zu triangles, %zu boundary loops, %zu boundary edges, %zu outliers, %zu floor points\n",
+        st.points, st.triangles, st.boundaryLoops, st.boundaryEdges, f.scan.outliers, f.scan.floorPoints);
+    std::printf("holes: %.1f%% of the source area; uncovered near axilla_l %.0f%%, crotch %.0f%%, vertex %.0f%%, soles "
+                "%.0f%%\n",
                 100 * holeFraction, 100 * uncoveredNear("axilla_l", 0.04), 100 * uncoveredNear("crotch", 0.04),
                 100 * uncoveredNear("vertex", 0.04), 100 * soles / solesArea);
     EXPECT_GT(st.points, 50000u);
@@ -107,8 +112,8 @@ TEST(VirtualScanner, EveryPointIsWithinThreeNoiseSdOfTheSourceExceptOutliers) {
         }
         ++checked, beyond += d > bound;
     }
-    std::printf("%zu points checked, %zu beyond 3 SD (worst by %.2f mm); %zu outliers, %zu of them off the surface\n", checked, beyond,
-                worst * 1e3, outliers, outliersOff);
+    std::printf("%zu points checked, %zu beyond 3 SD (worst by %.2f mm); %zu outliers, %zu of them off the surface\n",
+                checked, beyond, worst * 1e3, outliers, outliersOff);
     EXPECT_EQ(beyond, 0u);
     EXPECT_GT(outliers, 5u);
     EXPECT_GE(outliersOff, outliers * 9 / 10) << "outliers are thrown 2-15 cm along the ray";
@@ -124,8 +129,10 @@ TEST(VirtualScanner, MarkersAreDarkerThanSkin) {
         if (m.scalars.at("floor")[i] > 0 || m.scalars.at("outlier")[i] > 0) continue;
         double nearest = 1;
         for (const Landmark& l : f.subject.landmarks) nearest = std::min(nearest, (at(m, i) - l.position).length());
-        if (nearest < 0.003) marker += m.gray[i], ++nMarker;
-        else if (nearest > 0.02) skin += m.gray[i], ++nSkin;
+        if (nearest < 0.003)
+            marker += m.gray[i], ++nMarker;
+        else if (nearest > 0.02)
+            skin += m.gray[i], ++nSkin;
     }
     ASSERT_GT(nMarker, 10u);
     EXPECT_LT(marker / nMarker, 0.5 * skin / nSkin);
@@ -142,7 +149,8 @@ TEST(VirtualScanner, FloorPatchAroundTheFeet) {
 TEST(Devices, VirtualScannerDeviceGivesTruthBesideTheScan) {
     ScannerParameters sp;
     sp.imageHeight = 80, sp.imageWidth = 44, sp.maxEdge = 0.06;
-    VirtualScannerDevice device(makeBodySubject(bodyPreset("male-athletic"), posePreset("legs-apart"), {0.012, 3}), sp, 1);
+    VirtualScannerDevice device(makeBodySubject(bodyPreset("male-athletic"), posePreset("legs-apart"), {0.012, 3}), sp,
+                                1);
     Acquisition a = device.acquire();
     EXPECT_GT(a.scan.vertexCount(), 1000u);
     ASSERT_TRUE(a.truth.has_value());

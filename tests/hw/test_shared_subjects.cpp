@@ -88,8 +88,10 @@ void expectSurveyProportions(const Subject& s, bool male) {
             std::string name = std::string(p.landmark) + (std::string(p.landmark) == "crotch" ? "" : side);
             const Landmark* l = find(s, name);
             ASSERT_NE(l, nullptr) << s.name << ": no " << name;
-            double ratio = l->position.z() / s.stature, mean = male ? p.maleMean : p.femaleMean, sd = male ? p.maleSd : p.femaleSd;
-            std::cout << s.name << " " << name << " height/stature " << ratio << " (ANSUR " << mean << " +- " << sd << ")\n";
+            double ratio = l->position.z() / s.stature, mean = male ? p.maleMean : p.femaleMean,
+                   sd = male ? p.maleSd : p.femaleSd;
+            std::cout << s.name << " " << name << " height/stature " << ratio << " (ANSUR " << mean << " +- " << sd
+                      << ")\n";
             EXPECT_NEAR(ratio, mean, 4 * sd) << s.name << " " << name;
         }
     for (const char* name : {"acromion", "axilla", "nipple"}) {
@@ -106,7 +108,8 @@ void expectSurveyProportions(const Subject& s, bool male) {
 
 TEST(MeshSubjectLandmarks, MakeHumanTrunkLandmarksHaveSurveyProportions) {
     REQUIRE_SHARED_DATA();
-    for (const MakeHumanCase& c : kMakeHumanBodies) expectSurveyProportions(makeHumanSubject(data(), c.build, c.pose), c.male);
+    for (const MakeHumanCase& c : kMakeHumanBodies)
+        expectSurveyProportions(makeHumanSubject(data(), c.build, c.pose), c.male);
 }
 
 TEST(MeshSubjectLandmarks, SmplTrunkLandmarksHaveSurveyProportions) {
@@ -158,11 +161,14 @@ void expectMidlineLandmarks(const Subject& s, bool male) {
         const char* name;
         double femaleMean, femaleSd, maleMean, maleSd;
     };
-    for (const Ratio& r : {Ratio{"navel", 0.6017, 0.0135, 0.6014, 0.0129}, Ratio{"cervicale", 0.8570, 0.0068, 0.8639, 0.0066}}) {
+    for (const Ratio& r :
+         {Ratio{"navel", 0.6017, 0.0135, 0.6014, 0.0129}, Ratio{"cervicale", 0.8570, 0.0068, 0.8639, 0.0066}}) {
         const Landmark* l = find(s, r.name);
         ASSERT_NE(l, nullptr) << s.name << ": no " << r.name;
-        double ratio = l->position.z() / s.stature, mean = male ? r.maleMean : r.femaleMean, sd = male ? r.maleSd : r.femaleSd;
-        std::cout << s.name << " " << r.name << " height/stature " << ratio << " (ANSUR " << mean << " +- " << sd << ")\n";
+        double ratio = l->position.z() / s.stature, mean = male ? r.maleMean : r.femaleMean,
+               sd = male ? r.maleSd : r.femaleSd;
+        std::cout << s.name << " " << r.name << " height/stature " << ratio << " (ANSUR " << mean << " +- " << sd
+                  << ")\n";
         EXPECT_NEAR(ratio, mean, 4 * sd) << s.name << " " << r.name;
         // SMPL's navel is a template vertex, 4.4 / 6.7 mm (woman / man) off the bounding box's middle.
         EXPECT_NEAR(l->position.x(), 0, std::string(r.name) == "navel" ? 0.01 : 0.003) << s.name << " " << r.name;
@@ -181,7 +187,8 @@ void expectMidlineLandmarks(const Subject& s, bool male) {
 
 TEST(MeshSubjectLandmarks, NavelCervicaleAndGlabellaOnTheMidline) {
     REQUIRE_SHARED_DATA();
-    for (const MakeHumanCase& c : kMakeHumanBodies) expectMidlineLandmarks(makeHumanSubject(data(), c.build, c.pose), c.male);
+    for (const MakeHumanCase& c : kMakeHumanBodies)
+        expectMidlineLandmarks(makeHumanSubject(data(), c.build, c.pose), c.male);
     expectMidlineLandmarks(makeHumanSubject(data(), {1, 0.5, 1.0}, "hands-joined"), true);
     // SMPL's navel is its template's belly-button vertex (the mesh has no pit on its midline).
     expectMidlineLandmarks(smplSubject(data() + "/smpl/human_woman.obj"), false);

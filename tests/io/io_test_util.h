@@ -85,13 +85,16 @@ namespace soma::io::test {
 inline std::string realDataDir() {
     namespace fs = std::filesystem;
     if (const char* env = std::getenv("SOMA_REAL_DATA"); env && fs::is_directory(fs::path(env) / "scape")) return env;
-    if (const char* home = std::getenv("HOME"); home && fs::is_directory(fs::path(home) / ".cache/somagraph/real/scape"))
+    if (const char* home = std::getenv("HOME");
+        home && fs::is_directory(fs::path(home) / ".cache/somagraph/real/scape"))
         return (fs::path(home) / ".cache/somagraph/real").string();
     return {};
 }
 
-#define REQUIRE_REAL_DATA(var)                                                                     \
-    const std::string var = ::soma::io::test::realDataDir();                                       \
-    if (var.empty()) GTEST_SKIP() << "real meshes absent ($SOMA_REAL_DATA or ~/.cache/somagraph/real): see ../shared/data/real/README.md"
+#define REQUIRE_REAL_DATA(var)                                                                                         \
+    const std::string var = ::soma::io::test::realDataDir();                                                           \
+    if (var.empty())                                                                                                   \
+    GTEST_SKIP() << "real meshes absent ($SOMA_REAL_DATA or ~/.cache/somagraph/real): see "                            \
+                    "../shared/data/real/README.md"
 
 } // namespace soma::io::test

@@ -13,7 +13,8 @@ namespace soma::io::test {
 namespace {
 
 constexpr UpAxis kAxes[] = {UpAxis::X, UpAxis::Y, UpAxis::Z, UpAxis::NegX, UpAxis::NegY, UpAxis::NegZ};
-constexpr LengthUnit kUnits[] = {LengthUnit::Millimetre, LengthUnit::Centimetre, LengthUnit::Decimetre, LengthUnit::Metre};
+constexpr LengthUnit kUnits[] = {LengthUnit::Millimetre, LengthUnit::Centimetre, LengthUnit::Decimetre,
+                                 LengthUnit::Metre};
 
 /// `body` (metres, z up) as a file in `units` with `up`, read back with both guessed.
 void expectGuessedInEveryFrame(const Mesh& body, const std::string& name) {
@@ -31,13 +32,14 @@ void expectGuessedInEveryFrame(const Mesh& body, const std::string& name) {
             options.up = UpAxis::Auto, options.units = LengthUnit::Auto;
             FileFrame frame;
             const Mesh back = readMesh(path, options, &frame);
-            const std::string where = fmt::format("{} written {} up in {}: {}; {}", name, upAxisName(up), lengthUnitName(units),
-                                                  frame.upReason, frame.unitsReason);
+            const std::string where = fmt::format("{} written {} up in {}: {}; {}", name, upAxisName(up),
+                                                  lengthUnitName(units), frame.upReason, frame.unitsReason);
             EXPECT_EQ(frame.up, up) << where;
             EXPECT_EQ(frame.units, units) << where;
             float worst = 0;
             for (std::size_t i = 0; i < body.positions.size(); ++i)
-                for (int a = 0; a < 3; ++a) worst = std::max(worst, std::abs(back.positions[i][a] - body.positions[i][a]));
+                for (int a = 0; a < 3; ++a)
+                    worst = std::max(worst, std::abs(back.positions[i][a] - body.positions[i][a]));
             EXPECT_LT(worst, 2e-6f) << where << ": the reader's rotation does not undo the frame";
         }
 }
@@ -83,7 +85,8 @@ TEST(BodyFrame, UnitsThatNoStatureFitsAreRefusedNamingWhatEachWouldGive) {
     ReadOptions options;
     options.units = LengthUnit::Auto;
     const std::string message = readError(path, options);
-    EXPECT_NE(message.find("cannot guess the length unit: the body is 0.1 file units tall (0.0001 m in mm"), std::string::npos)
+    EXPECT_NE(message.find("cannot guess the length unit: the body is 0.1 file units tall (0.0001 m in mm"),
+              std::string::npos)
         << message;
     EXPECT_NE(message.find("declare units"), std::string::npos) << message;
 }

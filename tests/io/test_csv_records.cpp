@@ -29,7 +29,8 @@ std::size_t syntaxErrorLine(const std::string& text) {
 }
 
 TEST(CsvRecords, QuotedFieldsKeepDelimitersQuotesAndSpaces) {
-    std::vector<CsvRecord> r = readAll("\xEF\xBB\xBF" "name , \"a, \"\"b\"\"\" ,\" x \"\r\n");
+    std::vector<CsvRecord> r = readAll("\xEF\xBB\xBF"
+                                       "name , \"a, \"\"b\"\"\" ,\" x \"\r\n");
     ASSERT_EQ(r.size(), 1u);
     ASSERT_EQ(r[0].fields.size(), 3u);
     EXPECT_EQ(r[0].fields[0].text, "name"); // BOM and spaces around an unquoted field dropped
@@ -56,8 +57,8 @@ TEST(CsvRecords, BlankLineIsOneEmptyUnquotedField) {
 }
 
 TEST(CsvRecords, MalformedQuotesNameTheLine) {
-    EXPECT_EQ(syntaxErrorLine("a,b\n1,\"2\n"), 2u);       // unterminated, reported where it opened
-    EXPECT_EQ(syntaxErrorLine("a,b\n\n1,\"2\"x\n"), 3u);  // text after the closing quote
+    EXPECT_EQ(syntaxErrorLine("a,b\n1,\"2\n"), 2u);      // unterminated, reported where it opened
+    EXPECT_EQ(syntaxErrorLine("a,b\n\n1,\"2\"x\n"), 3u); // text after the closing quote
 }
 
 } // namespace

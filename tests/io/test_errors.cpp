@@ -20,8 +20,7 @@ class RemoveScratchDir : public ::testing::Environment {
 const auto* const removeScratchDir = ::testing::AddGlobalTestEnvironment(new RemoveScratchDir);
 
 TEST(MeshIoErrors, EmptyFileOfEveryFormatIsRejected) {
-    for (const char* name : {"e.ply", "e.obj", "e.off", "e.stl", "e.xyz"})
-        expectReadError(name, "", {"empty file"});
+    for (const char* name : {"e.ply", "e.obj", "e.off", "e.stl", "e.xyz"}) expectReadError(name, "", {"empty file"});
 }
 
 TEST(MeshIoErrors, UnknownExtensionAndMissingFileAreNamed) {
@@ -82,7 +81,8 @@ TEST(NonFiniteVertices, AreDroppedWithTheirFacesAndAWarningWhenAsked) {
     EXPECT_EQ(m.positions, (std::vector<Vec3f>{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}));
     EXPECT_EQ(m.triangles, (std::vector<Triangle>{{0, 1, 2}}));
     EXPECT_NE(log.str().find("nan.obj: dropped 2 vertices with non-finite coordinates and 2 triangles"),
-              std::string::npos) << log.str();
+              std::string::npos)
+        << log.str();
 }
 
 TEST(NonFiniteVertices, FailWithTheLineByDefault) {

@@ -18,7 +18,7 @@ TEST(OffReader, ReadsPlainOffAndTriangulatesQuads) {
 
 TEST(OffReader, ReadsCoffColoursAsGrayAndNoffNormals) {
     const Mesh c = readMesh(writeFile("c.off", "COFF 3 1 0\n0 0 0 255 255 255 255\n1 0 0 0 0 0 255\n"
-                                                "0 1 0 255 0 0 255\n3 0 1 2 10 20 30\n"));
+                                               "0 1 0 255 0 0 255\n3 0 1 2 10 20 30\n"));
     ASSERT_EQ(c.gray.size(), 3u);
     EXPECT_NEAR(c.gray[0], 1.0f, 1e-6);
     EXPECT_NEAR(c.gray[2], 0.299f, 1e-6);
@@ -36,7 +36,8 @@ TEST(OffReaderErrors, HeaderCountsThatLieAreCaught) {
 TEST(OffReaderErrors, BadFacesAndHeadersAreNamed) {
     expectReadError("range.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n",
                     {"range.off:6: ", "face 0: index '3' out of range (file has 3 vertices)"});
-    expectReadError("short.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n4 0 1 2\n", {"short.off:6: ", "face 0: expected at least 3 vertex indices"});
+    expectReadError("short.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n4 0 1 2\n",
+                    {"short.off:6: ", "face 0: expected at least 3 vertex indices"});
     expectReadError("magic.off", "PLY\n", {"not an OFF file"});
     expectReadError("counts.off", "OFF\nthree 1 0\n", {"counts.off:2: ", "vertex count"});
     expectReadError("nan.off", "OFF\n3 1 0\n0 0 0\nnan 0 0\n0 1 0\n3 0 1 2\n", {"nan.off:4: ", "non-finite"});

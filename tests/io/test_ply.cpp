@@ -10,7 +10,8 @@ namespace soma::io::test {
 namespace {
 
 /// Appends a value in big-endian byte order, the order a SPARC-era scanner would write.
-template <class T> void putBigEndian(std::string& out, T value) {
+template <class T>
+void putBigEndian(std::string& out, T value) {
     unsigned char raw[sizeof(T)];
     std::memcpy(raw, &value, sizeof(T));
     for (std::size_t i = sizeof(T); i-- > 0;) out.push_back(static_cast<char>(raw[i]));
@@ -149,8 +150,9 @@ TEST(PlyWriter, RefusesScalarNamesThatWouldReadBackAsSomethingElse) {
     EXPECT_THROW(writeMesh(scratchPath("quality.ply"), noGray), MeshIoError);
 }
 
-const std::string asciiHeader3 = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
-                                 "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
+const std::string asciiHeader3 =
+    "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+    "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
 
 TEST(PlyReaderErrors, TruncatedAsciiVertexNamesVertexAndProperty) {
     expectReadError("trunc.ply", asciiHeader3 + "0 0 0\n1 0 0\n0 1",

@@ -15,8 +15,8 @@ std::string sharedFile(const std::string& relative) {
     return std::filesystem::exists(path) ? path : "";
 }
 
-#define REQUIRE_SHARED(var, relative)                                                              \
-    const std::string var = sharedFile(relative);                                                  \
+#define REQUIRE_SHARED(var, relative)                                                                                  \
+    const std::string var = sharedFile(relative);                                                                      \
     if (var.empty()) GTEST_SKIP() << "shared data absent: " << SOMA_SHARED_DATA << "/" << relative
 
 /// Closed = every undirected edge is shared by exactly two triangles.

@@ -22,7 +22,8 @@ class NodeTest : public ::testing::Test {
 protected:
     using Register = void (*)(graph::Registries&);
     /// `prefix` names the scratch folder (perTestDir); `nodeSets` register the node types used.
-    NodeTest(std::string prefix, std::initializer_list<Register> nodeSets) : prefix_(std::move(prefix)), nodeSets_(nodeSets) {}
+    NodeTest(std::string prefix, std::initializer_list<Register> nodeSets)
+        : prefix_(std::move(prefix)), nodeSets_(nodeSets) {}
 
     void SetUp() override {
         nodes::registerValueTypes(registries);
@@ -33,7 +34,8 @@ protected:
     void TearDown() override { std::filesystem::remove_all(dir); }
 
     /// Computes `node` in `dir` with its default parameters, `set` over them; returns its outputs.
-    std::map<std::string, graph::ValuePtr> compute(const graph::NodeType& node, std::map<std::string, graph::ValuePtr> inputs,
+    std::map<std::string, graph::ValuePtr> compute(const graph::NodeType& node,
+                                                   std::map<std::string, graph::ValuePtr> inputs,
                                                    const std::map<std::string, graph::ParamValue>& set,
                                                    std::function<void(double, const std::string&)> progress,
                                                    std::function<void(const std::string&)> warn) {

@@ -79,7 +79,8 @@ std::vector<LocalMaximum> localMaxima(const GridT& grid, double threshold) {
                     if ((dx || dy || dz) && acc.getValue(it.getCoord().offsetBy(dx, dy, dz)) > v) isMax = false;
         if (isMax) maxima.push_back({it.getCoord(), v});
     }
-    std::sort(maxima.begin(), maxima.end(), [](const LocalMaximum& a, const LocalMaximum& b) { return a.value > b.value; });
+    std::sort(maxima.begin(), maxima.end(),
+              [](const LocalMaximum& a, const LocalMaximum& b) { return a.value > b.value; });
     return maxima;
 }
 

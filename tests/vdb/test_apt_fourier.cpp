@@ -7,9 +7,9 @@
 #include <cmath>
 
 using namespace soma;
+using vdb::KernelSumMethod;
 using vdb::ProjectionKernel;
 using vdb::ProjectionSide;
-using vdb::KernelSumMethod;
 
 namespace {
 
@@ -59,7 +59,8 @@ TEST(AptFourierSum, EqualsTheDirectSumVoxelForVoxel) {
             auto direct = sum(*splat, sigma, KernelSumMethod::Direct);
             auto fourier = sum(*splat, sigma, KernelSumMethod::Fourier);
             const Comparison c = compare(*direct, *fourier);
-            SCOPED_TRACE("R = " + std::to_string(radius) + (side == ProjectionSide::Both ? ", both sides" : ", inward"));
+            SCOPED_TRACE("R = " + std::to_string(radius) +
+                         (side == ProjectionSide::Both ? ", both sides" : ", inward"));
             ASSERT_GT(c.largest, 0.0);
             EXPECT_LE(c.worstDifference, 1e-12 * c.largest);
             EXPECT_EQ(c.onlyFourier, 0u);
@@ -81,8 +82,8 @@ TEST(AptFourierSum, FloatGridRouteInSinglePrecisionIsWithinItsCutOff) {
     for (double radius : {0.05, 0.24}) {
         auto splat = vdb::projectArea(samples, radius, voxel, ProjectionSide::Inward);
         auto direct = sum(*splat, 0.5 * radius, KernelSumMethod::Direct);
-        auto single = vdb::areaKernelSum<openvdb::FloatGrid>(*splat, ProjectionKernel::Sphere, 0.5 * radius, 1.0, nullptr, 0.0,
-                                                             KernelSumMethod::Fourier);
+        auto single = vdb::areaKernelSum<openvdb::FloatGrid>(*splat, ProjectionKernel::Sphere, 0.5 * radius, 1.0,
+                                                             nullptr, 0.0, KernelSumMethod::Fourier);
         auto widened = openvdb::DoubleGrid::create(0.0);
         for (auto it = single->cbeginValueOn(); it; ++it) widened->tree().setValueOn(it.getCoord(), double(*it));
         const Comparison c = compare(*direct, *widened);
@@ -92,8 +93,8 @@ TEST(AptFourierSum, FloatGridRouteInSinglePrecisionIsWithinItsCutOff) {
         EXPECT_EQ(c.onlyFourier, 0u);
         EXPECT_LE(c.largestOnlyDirect, 1.05e-6 * c.largest);
         EXPECT_LE(c.onlyDirect, direct->activeVoxelCount() / 20) << "voxels left out by the single-precision route";
-        std::printf("single precision, R = %.2f m: %zu active, worst difference %.2e of the largest, %zu only direct\n", radius,
-                    std::size_t(direct->activeVoxelCount()), c.worstDifference / c.largest, c.onlyDirect);
+        std::printf("single precision, R = %.2f m: %zu active, worst difference %.2e of the largest, %zu only direct\n",
+                    radius, std::size_t(direct->activeVoxelCount()), c.worstDifference / c.largest, c.onlyDirect);
     }
 }
 
@@ -122,7 +123,8 @@ TEST(AptFourierSum, ABoxTooLargeIsRefusedAndAutomaticFallsBackToDirect) {
     } catch (const std::invalid_argument& e) {
         EXPECT_NE(std::string(e.what()).find("more than the"), std::string::npos) << e.what();
     }
-    const Comparison c = compare(*sum(*splat, 0.2, KernelSumMethod::Direct), *sum(*splat, 0.2, KernelSumMethod::Automatic));
+    const Comparison c =
+        compare(*sum(*splat, 0.2, KernelSumMethod::Direct), *sum(*splat, 0.2, KernelSumMethod::Automatic));
     EXPECT_EQ(c.worstDifference, 0.0);
     EXPECT_EQ(c.onlyDirect + c.onlyFourier, 0u);
 }
@@ -140,18 +142,23 @@ TEST(AptFourierSum, GaussianEqualsTheThreePasses) {
             auto splat = vdb::projectArea(samples, radius, voxel, ProjectionSide::Inward);
             const double scale = 1.0 / (4.0 * M_PI * radius * radius);
             auto gaussian = [&](KernelSumMethod method) {
-                return vdb::areaKernelSum<openvdb::DoubleGrid>(*splat, ProjectionKernel::Gaussian, 0.5 * radius, scale, nullptr, tolerance,
-                                                               method);
+                return vdb::areaKernelSum<openvdb::DoubleGrid>(*splat, ProjectionKernel::Gaussian, 0.5 * radius, scale,
+                                                               nullptr, tolerance, method);
             };
             auto passes = gaussian(KernelSumMethod::Direct), fourier = gaussian(KernelSumMethod::Fourier);
             const Comparison c = compare(*passes, *fourier);
             SCOPED_TRACE("R = " + std::to_string(radius) + ", tolerance " + std::to_string(tolerance));
             ASSERT_GT(c.largest, 0.0);
-            EXPECT_LE(c.worstDifference, 1.001e-12 * c.largest); // a voxel just under the FFT's cut-off, 1e-12 of its own largest
+            EXPECT_LE(c.worstDifference,
+                      1.001e-12 * c.largest); // a voxel just under the FFT's cut-off, 1e-12 of its own largest
             EXPECT_LE(c.largestOnlyDirect, std::max(2e-12 * c.largest, tolerance + 1e-12 * c.largest));
-            if (tolerance > 0) EXPECT_LE(c.onlyDirect + c.onlyFourier, passes->activeVoxelCount() / 100000);
-            else EXPECT_EQ(c.onlyFourier, 0u);
-            std::printf("Gaussian R = %.2f m, tolerance %g: %zu active, worst difference %.2e of the largest, %zu only by passes, %zu only by FFT\n",
-                        radius, tolerance, std::size_t(passes->activeVoxelCount()), c.worstDifference / c.largest, c.onlyDirect, c.onlyFourier);
+            if (tolerance > 0)
+                EXPECT_LE(c.onlyDirect + c.onlyFourier, passes->activeVoxelCount() / 100000);
+            else
+                EXPECT_EQ(c.onlyFourier, 0u);
+            std::printf("Gaussian R = %.2f m, tolerance %g: %zu active, worst difference %.2e of the largest, %zu only "
+                        "by passes, %zu only by FFT\n",
+                        radius, tolerance, std::size_t(passes->activeVoxelCount()), c.worstDifference / c.largest,
+                        c.onlyDirect, c.onlyFourier);
         }
 }

@@ -40,7 +40,9 @@ double signedVolume(const io::Mesh& mesh) {
         const auto& a = mesh.positions[t[0]];
         const auto& b = mesh.positions[t[1]];
         const auto& c = mesh.positions[t[2]];
-        volume += (a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) + a[2] * (b[0] * c[1] - b[1] * c[0])) / 6;
+        volume += (a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) +
+                   a[2] * (b[0] * c[1] - b[1] * c[0])) /
+                  6;
     }
     return volume;
 }
@@ -84,13 +86,15 @@ void expectMaximaStay(const char* what, const io::Mesh& mesh, double voxel, cons
     for (unsigned seed : {1u, 2u}) {
         const auto holed = jmaptOf(withHalfTheFacesRemoved(mesh, seed), voxel, radii);
         const MaximaShift s = shiftOfMaxima(*intact, *holed, count, 3.0);
-        std::printf("%s, half the faces removed (seed %u): %zu of %zu maxima within one voxel, shift mean %.2f, worst %.2f "
-                    "voxels; peak %.3f -> %.3f\n",
-                    what, seed, s.withinOneVoxel, s.compared, s.meanShift, s.worstShift, test::maximum(*intact).first,
-                    test::maximum(*holed).first);
+        std::printf(
+            "%s, half the faces removed (seed %u): %zu of %zu maxima within one voxel, shift mean %.2f, worst %.2f "
+            "voxels; peak %.3f -> %.3f\n",
+            what, seed, s.withinOneVoxel, s.compared, s.meanShift, s.worstShift, test::maximum(*intact).first,
+            test::maximum(*holed).first);
         EXPECT_EQ(s.compared, count) << what;
         EXPECT_GE(s.withinOneVoxel, count - 1) << what << " seed " << seed;
-        EXPECT_LE(s.worstShift, 2.5) << what << " seed " << seed << ": a maximum moved along a ridge by more than 2 voxels";
+        EXPECT_LE(s.worstShift, 2.5) << what << " seed " << seed
+                                     << ": a maximum moved along a ridge by more than 2 voxels";
     }
 }
 

@@ -43,15 +43,17 @@ vdb::TriangleSoup meshOf(const BumpedCylinder& shape, double voxel) {
     sdf->setGridClass(openvdb::GRID_LEVEL_SET);
     auto acc = sdf->getAccessor();
     const openvdb::Vec3d lo(-0.13, -0.13, -0.28), hi(0.19, 0.13, 0.28);
-    const openvdb::Coord a = sdf->transform().worldToIndexCellCentered(lo), b = sdf->transform().worldToIndexCellCentered(hi);
+    const openvdb::Coord a = sdf->transform().worldToIndexCellCentered(lo),
+                         b = sdf->transform().worldToIndexCellCentered(hi);
     for (int i = a.x(); i <= b.x(); ++i)
         for (int j = a.y(); j <= b.y(); ++j)
             for (int k = a.z(); k <= b.z(); ++k) {
                 const openvdb::Coord ijk(i, j, k);
                 const double d = shape.distance(sdf->transform().indexToWorld(ijk));
-                if (std::abs(d) < 3 * voxel) acc.setValue(ijk, static_cast<float>(d));
-                else if (d < 0) acc.setValueOff(ijk, -sdf->background()); // inside, as a level set's interior
-
+                if (std::abs(d) < 3 * voxel)
+                    acc.setValue(ijk, static_cast<float>(d));
+                else if (d < 0)
+                    acc.setValueOff(ijk, -sdf->background()); // inside, as a level set's interior
             }
     return vdb::signedDistanceToMesh(*sdf, 0.0, 0.0);
 }
@@ -71,7 +73,8 @@ double nearSurfaceMaximum(const openvdb::FloatGrid& jmapt, const BumpedCylinder&
 /// has its extra branch), sampled every voxel.
 double minimumFromAxisToBump(const openvdb::FloatGrid& jmapt, const BumpedCylinder& shape, double voxel) {
     double smallest = 1e9;
-    for (double x = 0; x <= shape.bumpCentre.x() + 1e-9; x += voxel) smallest = std::min(smallest, test::valueAt(jmapt, {x, 0, 0}));
+    for (double x = 0; x <= shape.bumpCentre.x() + 1e-9; x += voxel)
+        smallest = std::min(smallest, test::valueAt(jmapt, {x, 0, 0}));
     return smallest;
 }
 
@@ -106,7 +109,8 @@ TEST(AptMedialAxis, JmaptOfACylinderWithABumpIsHighOnlyOnTheAxisAndAtTheBumpCent
         const double off = std::min(shape.distanceToAxis(p), (p - shape.bumpCentre).length()) / voxel;
         farthest = std::max(farthest, off);
         nearestToBump = std::min(nearestToBump, (p - shape.bumpCentre).length() / voxel);
-        EXPECT_LE(off, 2.0) << "maximum " << m.value << " at " << p << " is " << off << " voxels from the axis and the bump centre";
+        EXPECT_LE(off, 2.0) << "maximum " << m.value << " at " << p << " is " << off
+                            << " voxels from the axis and the bump centre";
     }
     EXPECT_LE(nearestToBump, 1.5) << "a maximum marks the bump's centre";
     const double bumpValue = test::valueAt(jmapt, shape.bumpCentre);
@@ -117,9 +121,10 @@ TEST(AptMedialAxis, JmaptOfACylinderWithABumpIsHighOnlyOnTheAxisAndAtTheBumpCent
     const double nearSurface = nearSurfaceMaximum(jmapt, shape), dip = minimumFromAxisToBump(jmapt, shape, voxel);
     EXPECT_LT(nearSurface, 0.5 * axisPeak);
     EXPECT_LT(dip, 0.35 * axisPeak);
-    std::printf("bumped cylinder: %zu maxima above %.3f, farthest %.2f voxels off the axis or bump centre; bump centre %.3f "
-                "(nearest maximum %.2f voxels); axis at z 0.1 m %.3f (closed form %.3f); near the surface at most %.3f "
-                "(%.0f%% of it); dip between axis and bump %.3f (%.0f%%)\n",
-                maxima.size(), threshold, farthest, bumpValue, nearestToBump, test::valueAt(jmapt, {0, 0, 0.1}), axisPeak,
-                nearSurface, 100 * nearSurface / axisPeak, dip, 100 * dip / axisPeak);
+    std::printf(
+        "bumped cylinder: %zu maxima above %.3f, farthest %.2f voxels off the axis or bump centre; bump centre %.3f "
+        "(nearest maximum %.2f voxels); axis at z 0.1 m %.3f (closed form %.3f); near the surface at most %.3f "
+        "(%.0f%% of it); dip between axis and bump %.3f (%.0f%%)\n",
+        maxima.size(), threshold, farthest, bumpValue, nearestToBump, test::valueAt(jmapt, {0, 0, 0.1}), axisPeak,
+        nearSurface, 100 * nearSurface / axisPeak, dip, 100 * dip / axisPeak);
 }

@@ -46,7 +46,8 @@ TEST(AptClosedForms, SphereAcrossScales) {
     for (std::size_t i = 0; i < radii.size(); ++i) {
         double margin = std::abs(c * radii[i] - std::abs(R - radii[i])); // shell to ball surface
         if (margin < 1.5 * voxel) continue; // the antialiased ball's edge: a ramp, not a step
-        EXPECT_NEAR(profile[i], vdb::sphereCentreMapt(R, radii[i], c), 0.02 * vdb::sphereJmaptPeak(c)) << "R' " << radii[i];
+        EXPECT_NEAR(profile[i], vdb::sphereCentreMapt(R, radii[i], c), 0.02 * vdb::sphereJmaptPeak(c))
+            << "R' " << radii[i];
     }
     double jmapt = valueAt(*stack.jmapt, {0, 0, 0}), smapt = valueAt(*stack.smapt, {0, 0, 0});
     std::printf("sphere R %.3f: JMAPT %.4f (closed form %.4f) at R' %.4f (closed form %.4f)\n", R, jmapt,
@@ -62,7 +63,8 @@ TEST(AptClosedForms, SphereAcrossScales) {
 TEST(AptClosedForms, CylinderAcrossScales) {
     const double R = 0.1, voxel = 0.01, c = 0.5;
     auto radii = range(0.064, 0.14, 0.004);
-    auto stack = vdb::multiscaleAreaProjection(samplesOf(hw::cylinder(R, 1.0, 96), voxel / 2), radii, settings(voxel), true);
+    auto stack =
+        vdb::multiscaleAreaProjection(samplesOf(hw::cylinder(R, 1.0, 96), voxel / 2), radii, settings(voxel), true);
     auto profile = profileAt(stack, {0, 0, 0});
     for (std::size_t i = 0; i < radii.size(); ++i) {
         double expected = vdb::cylinderAxisMapt(R, radii[i], c);
@@ -91,8 +93,9 @@ TEST(AptScaleEstimate, RecoversTheRadiusFromClosedFormProfiles) {
                 }
                 auto s = vdb::estimateSymmetryScale(radii, sphere, c);
                 auto y = vdb::estimateSymmetryScale(radii, cylinder, c);
-                std::printf("c %.1f step %.2f R: sphere %+.2f%% (sphericity %.2f), cylinder %+.2f%% (%.2f)\n", c, relativeStep,
-                            100 * (s.radius / R - 1), s.sphericity, 100 * (y.radius / R - 1), y.sphericity);
+                std::printf("c %.1f step %.2f R: sphere %+.2f%% (sphericity %.2f), cylinder %+.2f%% (%.2f)\n", c,
+                            relativeStep, 100 * (s.radius / R - 1), s.sphericity, 100 * (y.radius / R - 1),
+                            y.sphericity);
                 double tol = relativeStep < 0.05 ? 0.02 : 0.06;
                 EXPECT_NEAR(s.radius, R, tol * R) << "sphere c " << c << " step " << step << " R " << R;
                 EXPECT_NEAR(y.radius, R, tol * R) << "cylinder c " << c << " step " << step << " R " << R;
@@ -114,14 +117,16 @@ TEST(AptScaleEstimate, RecoversTheRadiusOfMeshedSpheresAndCylinders) {
         double R;
         io::Mesh mesh;
     };
-    for (Shape shape : {Shape{"sphere", 0.15, hw::sphere(0.15, 4)}, Shape{"sphere", 0.25, hw::sphere(0.25, 3)},
-                        Shape{"cylinder", 0.08, hw::cylinder(0.08, 0.8, 96)}, Shape{"cylinder", 0.12, hw::cylinder(0.12, 0.8, 96)}}) {
+    for (Shape shape :
+         {Shape{"sphere", 0.15, hw::sphere(0.15, 4)}, Shape{"sphere", 0.25, hw::sphere(0.25, 3)},
+          Shape{"cylinder", 0.08, hw::cylinder(0.08, 0.8, 96)}, Shape{"cylinder", 0.12, hw::cylinder(0.12, 0.8, 96)}}) {
         auto radii = range(0.5 * shape.R, 2.1 * shape.R, 0.1 * shape.R);
         auto stack = vdb::multiscaleAreaProjection(samplesOf(shape.mesh, voxel / 2), radii, settings(voxel), true);
         auto estimate = vdb::estimateSymmetryScale(radii, profileAt(stack, {0, 0, 0}), c);
         double smapt = valueAt(*stack.smapt, {0, 0, 0});
-        std::printf("%s R %.3f: SMAPT %.4f (%.1f%% low), estimate %.4f (%+.1f%%), sphericity %.2f\n", shape.name, shape.R, smapt,
-                    100 * (1 - smapt / shape.R), estimate.radius, 100 * (estimate.radius / shape.R - 1), estimate.sphericity);
+        std::printf("%s R %.3f: SMAPT %.4f (%.1f%% low), estimate %.4f (%+.1f%%), sphericity %.2f\n", shape.name,
+                    shape.R, smapt, 100 * (1 - smapt / shape.R), estimate.radius, 100 * (estimate.radius / shape.R - 1),
+                    estimate.sphericity);
         EXPECT_NEAR(estimate.radius, shape.R, 0.05 * shape.R) << shape.name;
     }
 }

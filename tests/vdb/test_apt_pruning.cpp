@@ -39,7 +39,8 @@ TEST(AptGaussianPruning, DropsExactlyTheVoxelsBelowTheToleranceAndKeepsTheOthers
             ++dropped;
         }
     }
-    for (auto it = pruned->cbeginValueOn(); it; ++it) ASSERT_TRUE(full->tree().isValueOn(it.getCoord())) << it.getCoord();
+    for (auto it = pruned->cbeginValueOn(); it; ++it)
+        ASSERT_TRUE(full->tree().isValueOn(it.getCoord())) << it.getCoord();
     EXPECT_EQ(pruned->activeVoxelCount() + dropped, full->activeVoxelCount());
     std::printf("Gaussian active voxels: %llu unpruned, %llu at tolerance %.0e; sphere kernel %llu\n",
                 (unsigned long long)full->activeVoxelCount(), (unsigned long long)pruned->activeVoxelCount(), tolerance,
@@ -85,12 +86,14 @@ TEST(AptSphereKernel, OneVoxelsAreaSumsToTheBallVolumeAndZeroVoxelsAreIgnored) {
     splat->setTransform(openvdb::math::Transform::createLinearTransform(voxel));
     splat->tree().setValueOn(openvdb::Coord(-3, 5, -9), mass);
     auto withZeros = splat->deepCopy();
-    for (int i = 0; i < 8; ++i) withZeros->tree().setValueOn(openvdb::Coord(40 + i, 40, 41), 0.0); // a leaf of zeros, last
+    for (int i = 0; i < 8; ++i)
+        withZeros->tree().setValueOn(openvdb::Coord(40 + i, 40, 41), 0.0); // a leaf of zeros, last
     auto grid = vdb::areaKernelSum<openvdb::DoubleGrid>(*splat, ProjectionKernel::Sphere, rho * voxel, 1.0);
     auto same = vdb::areaKernelSum<openvdb::DoubleGrid>(*withZeros, ProjectionKernel::Sphere, rho * voxel, 1.0);
     double total = 0;
     for (auto it = grid->cbeginValueOn(); it; ++it) total += *it;
     EXPECT_NEAR(total / (mass * 4.0 / 3 * M_PI * rho * rho * rho), 1.0, 5e-3);
     ASSERT_EQ(same->activeVoxelCount(), grid->activeVoxelCount());
-    for (auto it = grid->cbeginValueOn(); it; ++it) ASSERT_EQ(same->tree().getValue(it.getCoord()), *it) << it.getCoord();
+    for (auto it = grid->cbeginValueOn(); it; ++it)
+        ASSERT_EQ(same->tree().getValue(it.getCoord()), *it) << it.getCoord();
 }

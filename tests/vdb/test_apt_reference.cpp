@@ -28,7 +28,8 @@ double cellInBall(const openvdb::Coord& o, double rho) {
     for (int a = 0; a < n; ++a)
         for (int b = 0; b < n; ++b)
             for (int c = 0; c < n; ++c) {
-                double x = o.x() - 0.5 + (a + 0.5) / n, y = o.y() - 0.5 + (b + 0.5) / n, z = o.z() - 0.5 + (c + 0.5) / n;
+                double x = o.x() - 0.5 + (a + 0.5) / n, y = o.y() - 0.5 + (b + 0.5) / n,
+                       z = o.z() - 0.5 + (c + 0.5) / n;
                 inside += x * x + y * y + z * z <= rho * rho;
             }
     return double(inside) / (n * n * n);
@@ -51,8 +52,10 @@ TEST(AptReference, BruteForceOfTheDiscretisedDefinitionMatches) {
     std::map<openvdb::Coord, double> cellWeight; // by offset, divided by min(1, ball volume) as the tool does
     const int reach = int(std::ceil(rho + 0.5));
     const double norm = 1.0 / std::min(1.0, 4.0 / 3 * M_PI * rho * rho * rho);
-    for (auto kase : {Case{ProjectionKernel::Sphere, ProjectionSide::Inward}, Case{ProjectionKernel::Sphere, ProjectionSide::Both},
-                      Case{ProjectionKernel::Gaussian, ProjectionSide::Outward}, Case{ProjectionKernel::Gaussian, ProjectionSide::Both}}) {
+    for (auto kase :
+         {Case{ProjectionKernel::Sphere, ProjectionSide::Inward}, Case{ProjectionKernel::Sphere, ProjectionSide::Both},
+          Case{ProjectionKernel::Gaussian, ProjectionSide::Outward},
+          Case{ProjectionKernel::Gaussian, ProjectionSide::Both}}) {
         SCOPED_TRACE(::testing::Message() << "kernel " << int(kase.kernel) << " side " << int(kase.side));
         auto grid = vdb::areaProjection(samples, R, test::settings(voxel, kase.kernel, kase.side, c));
         std::map<openvdb::Coord, double> bins;
@@ -97,7 +100,8 @@ TEST(AptReference, LiteralEquationOneAgreesInTheLarge) {
     const double voxel = 0.005, R = 0.04, c = 0.5, sigma = c * R;
     io::Mesh mesh = hw::ellipsoid(0.05, 0.04, 0.035, 2);
     auto samples = test::samplesOf(mesh, voxel);
-    auto grid = vdb::areaProjection(samples, R, test::settings(voxel, ProjectionKernel::Sphere, ProjectionSide::Inward, c));
+    auto grid =
+        vdb::areaProjection(samples, R, test::settings(voxel, ProjectionKernel::Sphere, ProjectionSide::Inward, c));
     std::vector<openvdb::Vec3d> q;
     for (std::size_t i = 0; i < samples.size(); ++i) q.push_back(projections(samples, i, R, ProjectionSide::Inward)[0]);
     openvdb::CoordBBox box;
@@ -118,5 +122,6 @@ TEST(AptReference, LiteralEquationOneAgreesInTheLarge) {
     }
     EXPECT_LT(l1 / norm1, 0.05);
     EXPECT_NEAR(gotPeak, refPeak, 0.03 * refPeak);
-    std::printf("literal eq. (1): L1 relative difference %.4f, peaks %.4f (tool) vs %.4f\n", l1 / norm1, gotPeak, refPeak);
+    std::printf("literal eq. (1): L1 relative difference %.4f, peaks %.4f (tool) vs %.4f\n", l1 / norm1, gotPeak,
+                refPeak);
 }

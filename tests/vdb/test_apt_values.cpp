@@ -63,7 +63,8 @@ TEST(AptScaling, ScalingTheMeshByKMovesTheMaximumToKRWithTheSameValue) {
     for (double r : radii) scaledRadii.push_back(k * r);
     auto a = vdb::multiscaleAreaProjection(samplesOf(mesh, voxel / 2), radii, settings(voxel), true);
     // The grid scales with the mesh (k voxel): the discrete transform is then scale-invariant too.
-    auto b = vdb::multiscaleAreaProjection(samplesOf(test::scaled(mesh, k), k * voxel / 2), scaledRadii, settings(k * voxel), true);
+    auto b = vdb::multiscaleAreaProjection(samplesOf(test::scaled(mesh, k), k * voxel / 2), scaledRadii,
+                                           settings(k * voxel), true);
     std::size_t bestA = 0, bestB = 0;
     std::vector<double> peakA, peakB;
     for (std::size_t i = 0; i < radii.size(); ++i) {
@@ -77,7 +78,8 @@ TEST(AptScaling, ScalingTheMeshByKMovesTheMaximumToKRWithTheSameValue) {
     EXPECT_NEAR(peakB[bestB], peakA[bestA], 0.02 * peakA[bestA]);
     EXPECT_NEAR(maximum(*b.jmapt).first, maximum(*a.jmapt).first, 0.02 * maximum(*a.jmapt).first);
     // On the same voxels as the original, the grid's alignment changes where the sup is sampled.
-    auto fixed = vdb::multiscaleAreaProjection(samplesOf(test::scaled(mesh, k), voxel / 2), scaledRadii, settings(voxel), false);
+    auto fixed =
+        vdb::multiscaleAreaProjection(samplesOf(test::scaled(mesh, k), voxel / 2), scaledRadii, settings(voxel), false);
     EXPECT_NEAR(maximum(*fixed.jmapt).first, maximum(*a.jmapt).first, 0.03 * maximum(*a.jmapt).first);
     EXPECT_NEAR(maximum(*fixed.smapt).first, k * maximum(*a.smapt).first, 0.011);
 }
@@ -97,8 +99,8 @@ TEST(AptSparsity, ActiveVoxelsAreFarBelowTheDenseBox) {
         double shell = std::abs(R - radii[i]), reach = 0.5 * radii[i] + 0.87 * voxel;
         double support = 4.0 / 3 * M_PI * (std::pow(shell + reach, 3) - std::pow(std::max(0.0, shell - reach), 3)) /
                          std::pow(voxel, 3);
-        std::printf("R' %.2f: %.0f active voxels, support bound %.0f, dense %.0f (%.1f%%)\n", radii[i], active, support, dense,
-                    100 * active / dense);
+        std::printf("R' %.2f: %.0f active voxels, support bound %.0f, dense %.0f (%.1f%%)\n", radii[i], active, support,
+                    dense, 100 * active / dense);
         EXPECT_GT(active, 0.5 * support);
         EXPECT_LT(active, 1.25 * support) << "radius " << radii[i];
         EXPECT_LT(active, 0.25 * dense) << "radius " << radii[i];

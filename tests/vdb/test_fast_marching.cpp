@@ -13,10 +13,10 @@
 namespace soma::vdb {
 namespace {
 
+using cass::test::denseField; // speed f(world) on a dense box
+using cass::test::distanceToSegment;
 using openvdb::Coord;
 using openvdb::Vec3d;
-using cass::test::distanceToSegment;
-using cass::test::denseField; // speed f(world) on a dense box
 
 struct DistanceError {
     double max = 0.0, mean = 0.0; // voxels
@@ -73,7 +73,8 @@ TEST(FastMarching, UnitSpeedMatchesEuclideanDistance) {
 
 TEST(FastMarching, SpeedScalesTimeAndWallsBlock) {
     const double h = 0.02;
-    auto speed = denseField(24, h, [](const Vec3d& p) { return p.x() > 0.2 && p.x() < 0.26 && p.y() < 0.36 ? 0.0 : 2.0; });
+    auto speed =
+        denseField(24, h, [](const Vec3d& p) { return p.x() > 0.2 && p.x() < 0.26 && p.y() < 0.36 ? 0.0 : 2.0; });
     FastMarchingSeeds seeds;
     seeds.points = {Vec3d(0.1, 0.1, 0.2)};
     auto time = fastMarching(*speed, seeds);
@@ -82,7 +83,8 @@ TEST(FastMarching, SpeedScalesTimeAndWallsBlock) {
     EXPECT_NEAR(time->tree().getValue(Coord(5, 15, 10)), 0.5 * (near - seeds.points[0]).length(), 0.05 * h);
     // Behind the wall (x in 0.2..0.26, y < 0.36) the front goes around it, over y = 0.36.
     const Vec3d behind(0.34, 0.1, 0.2);
-    const double around = (Vec3d(0.2, 0.37, 0.2) - seeds.points[0]).length() + 0.06 + (behind - Vec3d(0.26, 0.37, 0.2)).length();
+    const double around =
+        (Vec3d(0.2, 0.37, 0.2) - seeds.points[0]).length() + 0.06 + (behind - Vec3d(0.26, 0.37, 0.2)).length();
     const double t = time->tree().getValue(Coord(17, 5, 10));
     EXPECT_GT(t, 0.5 * (behind - seeds.points[0]).length() * 1.5);
     EXPECT_NEAR(t, 0.5 * around, 0.5 * 2 * h);

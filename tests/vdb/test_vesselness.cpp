@@ -18,7 +18,8 @@ using cass::test::denseField;
 
 TEST(Hessian, ExactOnAQuadratic) {
     // f = x^2 + 2 y^2 + 3 x y - z^2 (m): H = [[2, 3, 0], [3, 4, 0], [0, 0, -2]], exact for central differences.
-    auto grid = denseField(12, 0.1, [](const Vec3d& p) { return p.x() * p.x() + 2 * p.y() * p.y() + 3 * p.x() * p.y() - p.z() * p.z(); });
+    auto grid = denseField(
+        12, 0.1, [](const Vec3d& p) { return p.x() * p.x() + 2 * p.y() * p.y() + 3 * p.x() * p.y() - p.z() * p.z(); });
     const auto H = hessianAt(*grid, Coord(5, 6, 4));
     const double expect[3][3] = {{2, 3, 0}, {3, 4, 0}, {0, 0, -2}};
     for (int i = 0; i < 3; ++i)
@@ -39,7 +40,8 @@ TEST(Vesselness, HighAlongATubeLowOnABlobWithTheTubeDirection) {
     const double tube = v.vesselness->tree().getValue(c);
     const double atBlob = v.vesselness->tree().getValue(v.vesselness->transform().worldToIndexCellCentered(blob));
     const Vec3d dir(v.direction->tree().getValue(c));
-    std::printf("vesselness on the tube axis %.3f, at the blob centre %.3f, |cos| to the axis %.4f\n", tube, atBlob, std::abs(dir.dot(d)));
+    std::printf("vesselness on the tube axis %.3f, at the blob centre %.3f, |cos| to the axis %.4f\n", tube, atBlob,
+                std::abs(dir.dot(d)));
     // Closed forms with a = b = 0.5 and c = half the blob's |H| = sqrt(3) / s^2 / 2: on the tube's axis
     // Ra = 1, Rb = 0, S = sqrt(2) / s^2; at the blob's centre Ra = Rb = 1, S = 2c.
     const double tubeExact = (1 - std::exp(-2.0)) * (1 - std::exp(-4.0 / 3.0));
@@ -60,7 +62,8 @@ TEST(Vesselness, ZeroWhereTheStencilLeavesTheActiveVoxels) {
         const Vec3d q = p - a;
         return std::exp(-(q - q.dot(d) * d).lengthSqr() / (2 * s * s));
     });
-    for (int n = 0; n < 20; ++n) grid->tree().setValueOff(grid->transform().worldToIndexCellCentered(a + 0.015 * n * d)); // on the axis
+    for (int n = 0; n < 20; ++n)
+        grid->tree().setValueOff(grid->transform().worldToIndexCellCentered(a + 0.015 * n * d)); // on the axis
     auto v = frangiVesselness(*grid);
     auto acc = grid->getConstAccessor();
     std::size_t interior = 0, positive = 0, wrong = 0;

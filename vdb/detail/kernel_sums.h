@@ -60,13 +60,14 @@ std::vector<Coord> leafOrigins(const TreeT& tree) {
 ///                    it wrote nothing
 /// \throw vdb::Interrupted when the interrupter asks
 template <typename TreeT, typename Fill>
-std::unique_ptr<TreeT> buildLeaves(const std::vector<Coord>& origins, double scale, double threshold, NullInterrupter* interrupter,
-                                   const Fill& fill) {
+std::unique_ptr<TreeT> buildLeaves(const std::vector<Coord>& origins, double scale, double threshold,
+                                   NullInterrupter* interrupter, const Fill& fill) {
     using LeafT = typename TreeT::LeafNodeType;
     using ValueT = typename TreeT::ValueType;
     std::vector<LeafT*> leaves(origins.size(), nullptr);
     std::atomic<bool> stop{false};
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, origins.size(), 8), [&](const tbb::blocked_range<std::size_t>& r) {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, origins.size(), 8),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
         if (stop || (interrupter && interrupter->wasInterrupted())) {
             stop = true;
             return;
@@ -148,7 +149,8 @@ PackedBall packBall(const BallStencil& stencil);
 /// \param interrupter polled once per task; null: never interrupted
 /// \throw vdb::Interrupted when the interrupter asks
 template <typename TreeT>
-std::unique_ptr<TreeT> ballSum(const DoubleTree& splatTree, const PackedBall& ball, double scale, NullInterrupter* interrupter);
+std::unique_ptr<TreeT> ballSum(const DoubleTree& splatTree, const PackedBall& ball, double scale,
+                               NullInterrupter* interrupter);
 
 // ---------------------------------------------------------------------------------------------
 // The Fourier route (apt_fourier_sum.cpp).
@@ -156,9 +158,9 @@ std::unique_ptr<TreeT> ballSum(const DoubleTree& splatTree, const PackedBall& ba
 /// The dense box of a Fourier sum: the splat's bounding box grown by the reach on every side, then
 /// by at least one voxel more, so that the circular convolution wraps nothing onto the output.
 struct FourierBox {
-    Coord origin;             ///< index of the box's first voxel
-    std::array<int, 3> n{};   ///< lengths, fftLength each
-    CoordBBox output;         ///< where the kernel reaches: the splat's box grown by the reach
+    Coord origin;           ///< index of the box's first voxel
+    std::array<int, 3> n{}; ///< lengths, fftLength each
+    CoordBBox output;       ///< where the kernel reaches: the splat's box grown by the reach
     /// \brief The box's voxel count, n0 n1 n2.
     std::size_t voxels() const { return std::size_t(n[0]) * std::size_t(n[1]) * std::size_t(n[2]); }
 };
@@ -183,11 +185,15 @@ public:
     /// \param count values of Real (float or double)
     /// \throw std::bad_alloc when fftw_malloc fails
     template <typename Real>
-    Real* data(std::size_t count) { return static_cast<Real*>(reserve(data_, dataBytes_, count * sizeof(Real))); }
+    Real* data(std::size_t count) {
+        return static_cast<Real*>(reserve(data_, dataBytes_, count * sizeof(Real)));
+    }
     /// \brief The spectrum buffer, grown to hold `count` doubles (contents not kept on growth).
     /// \param count doubles
     /// \throw std::bad_alloc when fftw_malloc fails
-    double* spectrum(std::size_t count) { return static_cast<double*>(reserve(spectrum_, spectrumBytes_, count * sizeof(double))); }
+    double* spectrum(std::size_t count) {
+        return static_cast<double*>(reserve(spectrum_, spectrumBytes_, count * sizeof(double)));
+    }
 
     /// Frees a buffer of fftw_malloc.
     struct FftwFree {
@@ -213,8 +219,8 @@ private:
 /// \throw std::runtime_error when FFTW cannot plan; std::bad_alloc when a buffer cannot be had
 /// \throw vdb::Interrupted when the interrupter asks
 template <typename TreeT>
-std::unique_ptr<TreeT> ballSumFourier(const DoubleTree& splat, const BallStencil& stencil, const FourierBox& box, double scale,
-                                      FourierWorkspace& workspace, NullInterrupter* interrupter);
+std::unique_ptr<TreeT> ballSumFourier(const DoubleTree& splat, const BallStencil& stencil, const FourierBox& box,
+                                      double scale, FourierWorkspace& workspace, NullInterrupter* interrupter);
 
 /// \brief The separable kernel w x w x w by FFT (w[0] at 0, w[k] at +-k): its spectrum is the product of
 /// the three 1D ones; voxels above `pruneBelow` (output units) are active.
@@ -229,8 +235,9 @@ std::unique_ptr<TreeT> ballSumFourier(const DoubleTree& splat, const BallStencil
 /// \throw std::runtime_error when FFTW cannot plan; std::bad_alloc when a buffer cannot be had
 /// \throw vdb::Interrupted when the interrupter asks
 template <typename TreeT>
-std::unique_ptr<TreeT> separableSumFourier(const DoubleTree& splat, const std::vector<double>& w, const FourierBox& box, double scale,
-                                           double pruneBelow, FourierWorkspace& workspace, NullInterrupter* interrupter);
+std::unique_ptr<TreeT> separableSumFourier(const DoubleTree& splat, const std::vector<double>& w, const FourierBox& box,
+                                           double scale, double pruneBelow, FourierWorkspace& workspace,
+                                           NullInterrupter* interrupter);
 
 // ---------------------------------------------------------------------------------------------
 // The Gaussian's passes (apt_gaussian_sum.cpp).
@@ -244,8 +251,8 @@ std::unique_ptr<TreeT> separableSumFourier(const DoubleTree& splat, const std::v
 /// \param interrupter polled once per task; null: never interrupted
 /// \throw vdb::Interrupted when the interrupter asks
 template <typename TreeT>
-std::unique_ptr<TreeT> gaussianPasses(const DoubleTree& splat, const std::vector<double>& w, double scale, double pruneBelow,
-                                      NullInterrupter* interrupter);
+std::unique_ptr<TreeT> gaussianPasses(const DoubleTree& splat, const std::vector<double>& w, double scale,
+                                      double pruneBelow, NullInterrupter* interrupter);
 
 // ---------------------------------------------------------------------------------------------
 // The cost models, by which area_projection.cpp chooses a route.

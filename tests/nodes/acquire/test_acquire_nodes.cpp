@@ -44,8 +44,8 @@ TEST(AcquireNodes, ScanCommandWritesScanAndTruth) {
     graph::Registries r;
     nodes::registerAll(r);
     std::string out = ::testing::TempDir() + "/soma_scan_test";
-    int rc = r.commands.at("scan").run({"--preset", "male-athletic", "--pose", "legs-apart", "--voxel", "0.012", "--resolution",
-                                        "60", "--seed", "3", "--out", out});
+    int rc = r.commands.at("scan").run({"--preset", "male-athletic", "--pose", "legs-apart", "--voxel", "0.012",
+                                        "--resolution", "60", "--seed", "3", "--out", out});
     ASSERT_EQ(rc, 0);
     for (const char* f : {"scan.ply", "truth.ply", "landmarks.csv", "landmarks.json", "truth.json"})
         EXPECT_TRUE(std::filesystem::exists(out + "/" + f)) << f;
@@ -61,7 +61,9 @@ TEST(AcquireNodes, ScanCommandPosesMakeHumanAndRefusesRestForTheBuiltinBody) {
     if (!std::filesystem::is_directory(std::string(SOMA_SHARED_DATA) + "/makehuman/rigs"))
         GTEST_SKIP() << "shared data not found at " SOMA_SHARED_DATA " (MakeHuman scan skipped)";
     setenv("SOMA_SHARED_DATA", SOMA_SHARED_DATA, 0);
-    ASSERT_EQ(r.commands.at("scan").run({"--subject", "makehuman", "--pose", "hands-joined", "--resolution", "60", "--out", out}), 0);
+    ASSERT_EQ(r.commands.at("scan").run(
+                  {"--subject", "makehuman", "--pose", "hands-joined", "--resolution", "60", "--out", out}),
+              0);
     io::Mesh truth = io::readMesh(out + "/truth.ply");
     ASSERT_EQ(truth.labels.size(), 13380u);
     std::size_t arm = 0;

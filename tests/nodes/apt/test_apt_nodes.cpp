@@ -32,7 +32,8 @@ struct Fixture : test::NodeTest {
             return {};
         }
         std::vector<double> progress;
-        auto outputs = compute(*node, std::move(inputs), set, [&](double f, const std::string&) { progress.push_back(f); }, nullptr);
+        auto outputs = compute(
+            *node, std::move(inputs), set, [&](double f, const std::string&) { progress.push_back(f); }, nullptr);
         if (!node->isSink()) {
             EXPECT_FALSE(progress.empty()) << "long nodes report progress";
         }
@@ -95,8 +96,9 @@ TEST_F(Fixture, SingleNodeGivesOneAtTheCentreOfASphere) {
 
 TEST_F(Fixture, GaussianToleranceLeavesOnlyValuesAboveItActive) {
     auto grid = [&](double tolerance) {
-        auto out = run("apt.single", {{"mesh", sphereMesh(0.1)}},
-                       {{"radius", 0.1}, {"voxel", 0.01}, {"kernel", std::string("gaussian")}, {"gaussian_tolerance", tolerance}});
+        auto out = run(
+            "apt.single", {{"mesh", sphereMesh(0.1)}},
+            {{"radius", 0.1}, {"voxel", 0.01}, {"kernel", std::string("gaussian")}, {"gaussian_tolerance", tolerance}});
         return graph::valueAs<nodes::GridValue>(out.at("grid"))->floatGrid();
     };
     auto all = grid(0.0), pruned = grid(1e-2);

@@ -14,7 +14,8 @@ namespace {
 
 using openvdb::Vec3d;
 
-std::vector<CassPoint> cassOf(const io::Mesh& mesh, double voxel, std::vector<double> radii, const CassSettings& s = {}) {
+std::vector<CassPoint> cassOf(const io::Mesh& mesh, double voxel, std::vector<double> radii,
+                              const CassSettings& s = {}) {
     openvdb::initialize();
     vdb::AreaProjectionSettings aps;
     aps.voxelSize = voxel;
@@ -32,9 +33,9 @@ std::vector<double> radiiFrom(double from, double to, double step) {
 
 void print(const char* what, const std::vector<CassPoint>& pts, std::size_t n = 4) {
     for (std::size_t i = 0; i < std::min(n, pts.size()); ++i)
-        std::printf("%s %zu/%zu: (%.4f %.4f %.4f) intensity %.3f scale %.4f (peak %.4f) sph %.3f elo %.3f flat %.3f\n", what, i,
-                    pts.size(), pts[i].position[0], pts[i].position[1], pts[i].position[2], pts[i].intensity, pts[i].scale,
-                    pts[i].peakScale, pts[i].sphericity, pts[i].elongation, pts[i].flatness);
+        std::printf("%s %zu/%zu: (%.4f %.4f %.4f) intensity %.3f scale %.4f (peak %.4f) sph %.3f elo %.3f flat %.3f\n",
+                    what, i, pts.size(), pts[i].position[0], pts[i].position[1], pts[i].position[2], pts[i].intensity,
+                    pts[i].scale, pts[i].peakScale, pts[i].sphericity, pts[i].elongation, pts[i].flatness);
 }
 
 TEST(Cass, SphereGivesOnePointAtItsCentreWithItsRadius) {
@@ -58,7 +59,8 @@ TEST(Cass, CapsuleGivesPointsAtItsCapCentres) {
     ASSERT_GE(pts.size(), 2u);
     const Vec3d top(0, 0, L / 2), bottom(0, 0, -L / 2);
     const Vec3d a = pts[0].position, b = pts[1].position;
-    const double err = std::min(std::max((a - top).length(), (b - bottom).length()), std::max((a - bottom).length(), (b - top).length()));
+    const double err = std::min(std::max((a - top).length(), (b - bottom).length()),
+                                std::max((a - bottom).length(), (b - top).length()));
     std::printf("capsule: the two strongest points are within %.4f m (%.2f R) of the cap centres\n", err, err / R);
     EXPECT_LT(err, 0.25 * R);
     EXPECT_NEAR(pts[0].scale, R, 0.1 * R);

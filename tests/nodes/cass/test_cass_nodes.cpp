@@ -23,14 +23,17 @@ namespace fs = std::filesystem;
 namespace {
 
 struct CassNodes : test::NodeTest {
-    CassNodes() : NodeTest("soma_cass_", {nodes::registerCassNodes, nodes::registerFastMarchingNodes, nodes::registerRsgNodes, nodes::registerLinesNodes}) {}
+    CassNodes()
+        : NodeTest("soma_cass_", {nodes::registerCassNodes, nodes::registerFastMarchingNodes, nodes::registerRsgNodes,
+                                  nodes::registerLinesNodes}) {}
 
     std::map<std::string, graph::ValuePtr> run(const std::string& type, std::map<std::string, graph::ValuePtr> inputs,
                                                const std::map<std::string, graph::ParamValue>& set = {}) {
         const graph::NodeType* node = registries.nodes.find(type);
         EXPECT_NE(node, nullptr) << type;
-        return compute(*node, std::move(inputs), set, [](double, const std::string&) {},
-                       [](const std::string& w) { std::printf("warning: %s\n", w.c_str()); });
+        return compute(
+            *node, std::move(inputs), set, [](double, const std::string&) {},
+            [](const std::string& w) { std::printf("warning: %s\n", w.c_str()); });
     }
 };
 
@@ -85,7 +88,9 @@ TEST_F(CassNodes, FastMarchNodesSolveAndTracePaths) {
     auto solved = run("fastmarch.solve", {{"speed", std::make_shared<nodes::GridValue>(speed)}, {"seeds", seeds}});
     auto time = graph::valueAs<nodes::GridValue>(solved.at("time"))->floatGrid();
     EXPECT_EQ(time->activeVoxelCount(), 30u * 30u * 30u);
-    auto paths = run("fastmarch.paths", {{"time", solved.at("time")}, {"targets", std::make_shared<nodes::PointsValue>(target)}, {"seeds", seeds}});
+    auto paths =
+        run("fastmarch.paths",
+            {{"time", solved.at("time")}, {"targets", std::make_shared<nodes::PointsValue>(target)}, {"seeds", seeds}});
     const nodes::ShapeGraph& g = graph::valueAs<nodes::GraphValue>(paths.at("paths"))->graph();
     ASSERT_EQ(g.polylines.size(), 1u);
     const auto& line = g.polylines[0];
@@ -96,7 +101,8 @@ TEST_F(CassNodes, FastMarchNodesSolveAndTracePaths) {
     double length = 0.0;
     for (std::size_t i = 1; i < line.size(); ++i) {
         const io::Vec3f p = g.nodes[line[i - 1]], q = g.nodes[line[i]];
-        length += std::sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2]));
+        length +=
+            std::sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2]));
     }
     EXPECT_NEAR(length, straight, 0.005);
 }
@@ -113,8 +119,10 @@ TEST_F(CassNodes, CapsuleGraphJoinsCapsAlongTheAxisAndCleaningDropsTheDetour) {
     // Every path runs along the capsule's axis.
     double offAxis = 0.0;
     for (const auto& line : g.polylines)
-        for (std::uint32_t n : line) offAxis = std::max(offAxis, std::hypot(double(g.nodes[n][0]), double(g.nodes[n][1])));
-    std::printf("capsule graph: %zu nodes, %zu polylines, off-axis at most %.4f m\n", g.nodes.size(), g.polylines.size(), offAxis);
+        for (std::uint32_t n : line)
+            offAxis = std::max(offAxis, std::hypot(double(g.nodes[n][0]), double(g.nodes[n][1])));
+    std::printf("capsule graph: %zu nodes, %zu polylines, off-axis at most %.4f m\n", g.nodes.size(),
+                g.polylines.size(), offAxis);
     EXPECT_LT(offAxis, 0.01);
     ASSERT_TRUE(g.nodeScalars.count("scale"));
     // The cap-to-cap path passes through the middle point: cleaning removes it.
@@ -137,8 +145,10 @@ TEST_F(CassNodes, VesselnessIsHigherOnTheCylinderPartThanAtTheCaps) {
     const auto& xf = v->transform();
     const double middle = v->tree().getValue(xf.worldToIndexCellCentered(openvdb::Vec3d(0, 0, 0)));
     const double cap = v->tree().getValue(xf.worldToIndexCellCentered(openvdb::Vec3d(0, 0, L / 2 + 0.5 * R)));
-    const openvdb::Vec3s d = openvdb::gridConstPtrCast<openvdb::Vec3SGrid>(dir)->tree().getValue(xf.worldToIndexCellCentered(openvdb::Vec3d(0, 0, 0)));
-    std::printf("capsule vesselness: middle of the axis %.3f, inside the cap %.3f, direction (%.3f %.3f %.3f)\n", middle, cap, d[0], d[1], d[2]);
+    const openvdb::Vec3s d = openvdb::gridConstPtrCast<openvdb::Vec3SGrid>(dir)->tree().getValue(
+        xf.worldToIndexCellCentered(openvdb::Vec3d(0, 0, 0)));
+    std::printf("capsule vesselness: middle of the axis %.3f, inside the cap %.3f, direction (%.3f %.3f %.3f)\n",
+                middle, cap, d[0], d[1], d[2]);
     EXPECT_GT(middle, 0.3);
     EXPECT_GT(middle, 2 * cap);
     EXPECT_GT(std::abs(d[2]), 0.95); // along the capsule's axis
@@ -183,7 +193,8 @@ TEST_F(CassNodes, TouchingCapsulesGetOneCenterlineEach) {
             if (side < 2) worst = std::max(worst, std::hypot(p[0] - axisX[side], double(p[1])));
             if (i) {
                 const io::Vec3f& q = g.nodes[line[i - 1]];
-                len += std::sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2]));
+                len += std::sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
+                                 (p[2] - q[2]) * (p[2] - q[2]));
             }
         }
         if (side == 2) {
@@ -192,7 +203,8 @@ TEST_F(CassNodes, TouchingCapsulesGetOneCenterlineEach) {
         }
         if (len > longest[side]) longest[side] = len, off[side] = worst;
     }
-    std::printf("touching capsules: %zu lines, %zu crossing between the capsules; longest on the thick one %.3f m (%.2f voxel off its axis), "
+    std::printf("touching capsules: %zu lines, %zu crossing between the capsules; longest on the thick one %.3f m "
+                "(%.2f voxel off its axis), "
                 "on the thin one %.3f m (%.2f voxel off)\n",
                 g.polylines.size(), mixed, longest[0], off[0] / voxel, longest[1], off[1] / voxel);
     EXPECT_EQ(mixed, 0u);

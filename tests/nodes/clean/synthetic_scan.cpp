@@ -35,7 +35,8 @@ io::Mesh subdivide(const io::Mesh& mesh, int levels) {
         std::vector<io::Triangle> out;
         for (const io::Triangle& t : m.triangles) {
             std::uint32_t ab = midpoint(t[0], t[1]), bc = midpoint(t[1], t[2]), ca = midpoint(t[2], t[0]);
-            out.push_back({t[0], ab, ca}), out.push_back({ab, t[1], bc}), out.push_back({ca, bc, t[2]}), out.push_back({ab, bc, ca});
+            out.push_back({t[0], ab, ca}), out.push_back({ab, t[1], bc}), out.push_back({ca, bc, t[2]}),
+                out.push_back({ab, bc, ca});
         }
         m.triangles.swap(out);
     }
@@ -82,7 +83,8 @@ SyntheticScan makeScan(const io::Mesh& source, const ScanDefects& d) {
     std::vector<io::Triangle> kept;
     for (const io::Triangle& t : scan.triangles) {
         io::Vec3f c{};
-        for (int k = 0; k < 3; ++k) c[k] = (truth.positions[t[0]][k] + truth.positions[t[1]][k] + truth.positions[t[2]][k]) / 3;
+        for (int k = 0; k < 3; ++k)
+            c[k] = (truth.positions[t[0]][k] + truth.positions[t[1]][k] + truth.positions[t[2]][k]) / 3;
         bool cut = false;
         for (const io::Vec3f& h : centres) cut = cut || dist(c, h) < d.holeRadius;
         if (d.cutSoles && c[2] < lo[2] + 0.01f && geometry::triangleNormal(truth, t)[2] < -0.5f) cut = true;
@@ -90,7 +92,8 @@ SyntheticScan makeScan(const io::Mesh& source, const ScanDefects& d) {
         if (!cut) kept.push_back(t);
     }
     scan.triangles.swap(kept);
-    scan = geometry::compactMesh(scan, std::vector<bool>(scan.vertexCount(), true), std::vector<bool>(scan.triangleCount(), true), true);
+    scan = geometry::compactMesh(scan, std::vector<bool>(scan.vertexCount(), true),
+                                 std::vector<bool>(scan.triangleCount(), true), true);
     out.skinVertices = scan.vertexCount();
     // Seams: vertices on a plane duplicated for the triangles on one side.
     if (d.seams) {
@@ -136,18 +139,21 @@ SyntheticScan makeScan(const io::Mesh& source, const ScanDefects& d) {
         std::uint32_t first = std::uint32_t(scan.positions.size());
         std::normal_distribution<float> floorNoise(0.0f, 0.0005f);
         for (int j = 0; j <= n; ++j)
-            for (int i = 0; i <= n; ++i) addVertex(scan, {cx - half + i * step, cy - half + j * step, lo[2] + floorNoise(rng)});
+            for (int i = 0; i <= n; ++i)
+                addVertex(scan, {cx - half + i * step, cy - half + j * step, lo[2] + floorNoise(rng)});
         for (int j = 0; j < n; ++j)
             for (int i = 0; i < n; ++i) {
                 std::uint32_t a = first + j * (n + 1) + i, b = a + 1, c = a + n + 1, e = c + 1;
                 scan.triangles.push_back({a, b, e}), scan.triangles.push_back({a, e, c});
             }
     }
-    std::uniform_real_distribution<float> ux(lo[0] - 0.2f, hi[0] + 0.2f), uy(lo[1] - 0.2f, hi[1] + 0.2f), uz(lo[2] + 0.05f, hi[2] + 0.2f);
+    std::uniform_real_distribution<float> ux(lo[0] - 0.2f, hi[0] + 0.2f), uy(lo[1] - 0.2f, hi[1] + 0.2f),
+        uz(lo[2] + 0.05f, hi[2] + 0.2f);
     for (std::size_t i = 0; i < d.outliers; ++i) addVertex(scan, {ux(rng), uy(rng), uz(rng)});
     for (std::size_t i = 0; i < d.fragments; ++i) {
         io::Vec3f p{ux(rng), uy(rng), uz(rng)};
-        std::uint32_t a = addVertex(scan, p), b = addVertex(scan, {p[0] + 0.004f, p[1], p[2]}), c = addVertex(scan, {p[0], p[1] + 0.004f, p[2]});
+        std::uint32_t a = addVertex(scan, p), b = addVertex(scan, {p[0] + 0.004f, p[1], p[2]}),
+                      c = addVertex(scan, {p[0], p[1] + 0.004f, p[2]});
         scan.triangles.push_back({a, b, c});
     }
     out.scan = std::move(scan);
@@ -162,7 +168,8 @@ io::Mesh makeHumanBody() {
     options.up = io::UpAxis::Y;
     options.objGroups = {"body"};
     io::Mesh body = io::readMesh(file, options);
-    body = geometry::compactMesh(body, std::vector<bool>(body.vertexCount(), true), std::vector<bool>(body.triangleCount(), true), true);
+    body = geometry::compactMesh(body, std::vector<bool>(body.vertexCount(), true),
+                                 std::vector<bool>(body.triangleCount(), true), true);
     body.normals.clear(), body.gray.clear(), body.labels.clear(), body.scalars.clear();
     float zmin = INFINITY;
     for (const io::Vec3f& p : body.positions) zmin = std::min(zmin, p[2]);

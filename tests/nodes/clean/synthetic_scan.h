@@ -8,17 +8,17 @@
 namespace soma::test {
 
 struct ScanDefects {
-    int subdivisions = 1;          ///< midpoint subdivisions of the truth (scanner density)
-    double noise = 0.0003;         ///< m, Gaussian along the normal
-    int holes = 4;                 ///< round holes at random vertices
-    double holeRadius = 0.02;      ///< m
-    bool cutSoles = true;          ///< remove downward triangles at the bottom (feet on a floor)
-    double topCut = 0.0;           ///< m: remove triangles this close to the top (0: none)
-    bool floor = true;             ///< a 1 m x 1 m floor grid at the truth's lowest z
-    std::size_t outliers = 300;    ///< isolated points in the enlarged bounding box
-    std::size_t fragments = 10;    ///< floating single triangles
-    bool layer = true;             ///< a doubled patch 0.5 mm off the surface
-    bool seams = true;             ///< split vertices along a plane (welding must join them)
+    int subdivisions = 1;       ///< midpoint subdivisions of the truth (scanner density)
+    double noise = 0.0003;      ///< m, Gaussian along the normal
+    int holes = 4;              ///< round holes at random vertices
+    double holeRadius = 0.02;   ///< m
+    bool cutSoles = true;       ///< remove downward triangles at the bottom (feet on a floor)
+    double topCut = 0.0;        ///< m: remove triangles this close to the top (0: none)
+    bool floor = true;          ///< a 1 m x 1 m floor grid at the truth's lowest z
+    std::size_t outliers = 300; ///< isolated points in the enlarged bounding box
+    std::size_t fragments = 10; ///< floating single triangles
+    bool layer = true;          ///< a doubled patch 0.5 mm off the surface
+    bool seams = true;          ///< split vertices along a plane (welding must join them)
     unsigned seed = 7;
 };
 

@@ -29,10 +29,10 @@ clean::CleanOptions objectOptions() {
 // Distances to one right triangle in the z = 0 plane, with legs 1 along x and y: closed forms.
 TEST(SurfaceDistance, PointTriangleDistanceInEveryVoronoiRegion) {
     const io::Vec3f a{0, 0, 0}, b{1, 0, 0}, c{0, 1, 0};
-    EXPECT_NEAR(geometry::pointTriangleDistanceSquared({0.25f, 0.25f, 2}, a, b, c), 4.0, 1e-9);  // face: height
-    EXPECT_NEAR(geometry::pointTriangleDistanceSquared({-1, -1, 0}, a, b, c), 2.0, 1e-9);        // corner a
-    EXPECT_NEAR(geometry::pointTriangleDistanceSquared({0.5f, -3, 0}, a, b, c), 9.0, 1e-9);      // edge ab
-    EXPECT_NEAR(geometry::pointTriangleDistanceSquared({1, 1, 0}, a, b, c), 0.5, 1e-9);          // edge bc
+    EXPECT_NEAR(geometry::pointTriangleDistanceSquared({0.25f, 0.25f, 2}, a, b, c), 4.0, 1e-9); // face: height
+    EXPECT_NEAR(geometry::pointTriangleDistanceSquared({-1, -1, 0}, a, b, c), 2.0, 1e-9);       // corner a
+    EXPECT_NEAR(geometry::pointTriangleDistanceSquared({0.5f, -3, 0}, a, b, c), 9.0, 1e-9);     // edge ab
+    EXPECT_NEAR(geometry::pointTriangleDistanceSquared({1, 1, 0}, a, b, c), 0.5, 1e-9);         // edge bc
 }
 
 TEST(SurfaceDistance, ZeroAreaTriangleIsItsLongestEdge) {
@@ -123,8 +123,8 @@ TEST(CleanRepairs, NeedleIsCollapsedAndZeroAreaTriangleRemoved) {
     o.removeFloor = false, o.radiusNeighbours = 0, o.outlierSigma = 100, o.minComponentFraction = 0;
     clean::CleanResult r = clean::cleanScan(m, o);
     const clean::CleanStep& s = stepNamed(r, "degenerate and needle triangles");
-    EXPECT_EQ(s.vertices, 1u);   // one needle edge collapsed
-    EXPECT_GE(s.triangles, 2u);  // the needle's two triangles and the collinear one
+    EXPECT_EQ(s.vertices, 1u);  // one needle edge collapsed
+    EXPECT_GE(s.triangles, 2u); // the needle's two triangles and the collinear one
     for (const io::Triangle& t : r.mesh.triangles) EXPECT_TRUE(t[0] != t[1] && t[1] != t[2] && t[0] != t[2]);
 }
 
@@ -134,11 +134,12 @@ TEST(CleanScan, SyntheticBodyScanLosesEveryDefectAndKeepsTheSkin) {
     SyntheticScan s = makeScan(body, d);
     clean::CleanResult r = clean::cleanScan(s.scan, clean::CleanOptions{});
     for (const clean::CleanStep& st : r.steps)
-        std::cout << "  " << st.step << ": " << st.vertices << " vertices, " << st.triangles << " triangles, " << st.area << " m^2; " << st.note << "\n";
+        std::cout << "  " << st.step << ": " << st.vertices << " vertices, " << st.triangles << " triangles, "
+                  << st.area << " m^2; " << st.note << "\n";
     EXPECT_TRUE(r.floorFound);
     EXPECT_NEAR(-r.floorPlane[3] / r.floorPlane[2], 0.0, 0.002); // the floor is at z = 0
     EXPECT_GT(stepNamed(r, "floor").vertices, 2000u);
-    EXPECT_GT(stepNamed(r, "floor").area, 0.9);                  // 1 m^2 of floor
+    EXPECT_GT(stepNamed(r, "floor").area, 0.9); // 1 m^2 of floor
     EXPECT_GT(stepNamed(r, "doubled layers").vertices, 10u);
     EXPECT_GT(stepNamed(r, "duplicate vertices").vertices, 10u);
     // Nothing but skin is left: every vertex within 2 mm of the truth (noise is 0.3 mm).
@@ -168,8 +169,9 @@ TEST(CleanScan, NodeOutputsMeshAndRemovalTable) {
     graph::Params params;
     for (const graph::ParamDecl& p : type->params) params.set(p.name, *p.defaultValue);
     std::vector<std::string> warnings;
-    graph::ComputeContext ctx(*type, "clean", "key", params, {{"mesh", std::make_shared<nodes::MeshValue>(s.scan)}}, ".",
-                              nullptr, [&](const std::string& w) { warnings.push_back(w); }, nullptr);
+    graph::ComputeContext ctx(
+        *type, "clean", "key", params, {{"mesh", std::make_shared<nodes::MeshValue>(s.scan)}}, ".", nullptr,
+        [&](const std::string& w) { warnings.push_back(w); }, nullptr);
     type->compute(ctx);
     auto table = graph::valueAs<nodes::TableValue>(ctx.outputs().at("report"))->table();
     EXPECT_EQ(table.column("area").unit, "m^2");
@@ -219,7 +221,8 @@ TEST(CleanBadInput, AFlatObjectIsAllFloorAndSaysSo) {
         clean::cleanScan(m, clean::CleanOptions{});
         FAIL();
     } catch (const clean::CleanError& e) {
-        EXPECT_NE(std::string(e.what()).find("nothing is left of the scan's 3600 vertices after removing the floor"), std::string::npos)
+        EXPECT_NE(std::string(e.what()).find("nothing is left of the scan's 3600 vertices after removing the floor"),
+                  std::string::npos)
             << e.what();
     }
     clean::CleanOptions keepFloor;
@@ -228,7 +231,11 @@ TEST(CleanBadInput, AFlatObjectIsAllFloorAndSaysSo) {
 }
 
 TEST(CleanBadInput, NoFloorIsAFallbackNotAnError) {
-    SyntheticScan s = makeScan(bodyOrCapsule(), [] { ScanDefects d; d.floor = false; return d; }());
+    SyntheticScan s = makeScan(bodyOrCapsule(), [] {
+        ScanDefects d;
+        d.floor = false;
+        return d;
+    }());
     clean::CleanResult r = clean::cleanScan(s.scan, clean::CleanOptions{});
     EXPECT_FALSE(r.floorFound);
     EXPECT_EQ(stepNamed(r, "floor").vertices, 0u);

@@ -41,7 +41,8 @@ void expectTurnedOutward(const io::Mesh& source, const std::string& name) {
     d.holes = 8, d.patches = 30, d.flippedShare = 0.4;
     const hw::ExportedScan exported = hw::exportScan(source, d, 5);
     ASSERT_GE(exported.flippedPatches, 12u);
-    EXPECT_LT(shareWoundLikeSource(exported.mesh, source), 0.8) << name << ": the export is not scrambled enough to test";
+    EXPECT_LT(shareWoundLikeSource(exported.mesh, source), 0.8)
+        << name << ": the export is not scrambled enough to test";
     for (double weld : {0.0, 1e-5}) { // 0: the patches stay apart and vote alone; 1e-5: welded into one piece
         clean::CleanOptions o;
         o.weldTolerance = weld, o.removeFloor = false;
@@ -66,7 +67,8 @@ TEST(Orientation, ScapePosesWoundInwardAreTurnedOutward) {
     for (const char* pose : {"000", "020", "040"}) {
         io::ReadOptions options;
         options.up = io::UpAxis::X;
-        expectTurnedOutward(io::readMesh(real + "/scape/meshes/mesh" + pose + ".off", options), std::string("SCAPE ") + pose);
+        expectTurnedOutward(io::readMesh(real + "/scape/meshes/mesh" + pose + ".off", options),
+                            std::string("SCAPE ") + pose);
     }
 }
 
@@ -75,7 +77,8 @@ TEST(Orientation, AClosedSphereWoundInwardIsTurnedAndAnUprightSheetIsLeft) {
     box.positions = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
     box.triangles = {{0, 4, 2}, {2, 4, 1}, {1, 4, 3}, {3, 4, 0}, {0, 2, 5}, {2, 1, 5}, {1, 3, 5}, {3, 0, 5}}; // inward
     const std::uint32_t b = 6;
-    box.positions.insert(box.positions.end(), {{5, 5, 0}, {6, 5, 0}, {6, 5, 1}, {5, 5, 1}}); // upright: seen from both sides
+    box.positions.insert(box.positions.end(),
+                         {{5, 5, 0}, {6, 5, 0}, {6, 5, 1}, {5, 5, 1}}); // upright: seen from both sides
     box.triangles.push_back({b, b + 1, b + 2}), box.triangles.push_back({b, b + 2, b + 3});
     const clean::OrientationReport r = clean::orientOutward(box);
     EXPECT_EQ(r.pieces, 2u);

@@ -40,12 +40,15 @@ TEST(ScanDefects, StatisticsCountTheDefectsAndCleaningRemovesThemAll) {
     Scan clean = scanSubject(subject(), off, 7);
     Scan flawed = scanSubject(subject(), smallScanner(), 7);
     ScanStatistics before = scanStatistics(clean.mesh), after = scanStatistics(flawed.mesh);
-    std::printf("without defects: %zu triangles, %zu degenerate, %zu non-manifold edges, %zu duplicate vertices, %zu boundary edges\n",
-                before.triangles, before.degenerateTriangles, before.nonManifoldEdges, before.duplicateVertices, before.boundaryEdges);
-    std::printf("with the defaults: added %zu bad triangles, %zu fins, %zu doubled vertices; counted %zu degenerate, %zu non-manifold "
+    std::printf("without defects: %zu triangles, %zu degenerate, %zu non-manifold edges, %zu duplicate vertices, %zu "
+                "boundary edges\n",
+                before.triangles, before.degenerateTriangles, before.nonManifoldEdges, before.duplicateVertices,
+                before.boundaryEdges);
+    std::printf("with the defaults: added %zu bad triangles, %zu fins, %zu doubled vertices; counted %zu degenerate, "
+                "%zu non-manifold "
                 "edges, %zu duplicate vertices, %zu boundary edges\n",
-                flawed.badTriangles, flawed.nonManifoldEdges, flawed.duplicateVertices, after.degenerateTriangles, after.nonManifoldEdges,
-                after.duplicateVertices, after.boundaryEdges);
+                flawed.badTriangles, flawed.nonManifoldEdges, flawed.duplicateVertices, after.degenerateTriangles,
+                after.nonManifoldEdges, after.duplicateVertices, after.boundaryEdges);
     EXPECT_EQ(before.nonManifoldEdges, 0u) << "range images merged without defects are manifold";
     EXPECT_EQ(before.duplicateVertices, 0u);
     // The defect fractions of the triangle count, less what the draw could not place.
@@ -60,9 +63,11 @@ TEST(ScanDefects, StatisticsCountTheDefectsAndCleaningRemovesThemAll) {
 
     std::size_t splitCopies = 0;
     ScanStatistics cleaned = cleanedStatistics(flawed, splitCopies);
-    std::printf("after clean.scan: %zu triangles, %zu degenerate, %zu non-manifold edges, %zu duplicate vertices (%zu copies from "
+    std::printf("after clean.scan: %zu triangles, %zu degenerate, %zu non-manifold edges, %zu duplicate vertices (%zu "
+                "copies from "
                 "splitting non-manifold vertices)\n",
-                cleaned.triangles, cleaned.degenerateTriangles, cleaned.nonManifoldEdges, cleaned.duplicateVertices, splitCopies);
+                cleaned.triangles, cleaned.degenerateTriangles, cleaned.nonManifoldEdges, cleaned.duplicateVertices,
+                splitCopies);
     EXPECT_EQ(cleaned.nonManifoldEdges, 0u);
     EXPECT_EQ(cleaned.degenerateTriangles, 0u);
     EXPECT_EQ(cleaned.duplicateVertices, splitCopies) << "the scanner's doubled vertices are welded";

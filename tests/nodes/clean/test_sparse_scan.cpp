@@ -20,7 +20,8 @@ double area(const io::Mesh& m) {
 // their seams: with the old fixed 1 cm radius, SCAPE's patches lost 75% of their area.
 const io::Mesh& sparseExport() {
     static const io::Mesh mesh = [] {
-        const io::Mesh body = hw::makeBodySubject(hw::bodyPreset("female-average"), hw::posePreset("standard"), {0.015, 3}).mesh;
+        const io::Mesh body =
+            hw::makeBodySubject(hw::bodyPreset("female-average"), hw::posePreset("standard"), {0.015, 3}).mesh;
         hw::ExportDefects d;
         d.patches = 10, d.seamGaps = true;
         return hw::exportScan(body, d, 3).mesh;

@@ -38,7 +38,9 @@ TEST(LandmarkFiles, CsvWithUnitsInTheHeader) {
 }
 
 TEST(LandmarkFiles, JsonBothForms) {
-    std::string p = write("a.json", R"({"units": "m", "landmarks": [{"name": "vertex", "position": [0, 0.01, 1.63]}, {"name": "navel", "position": [0, 0.12, 1.0]}]})");
+    std::string p = write(
+        "a.json",
+        R"({"units": "m", "landmarks": [{"name": "vertex", "position": [0, 0.01, 1.63]}, {"name": "navel", "position": [0, 0.12, 1.0]}]})");
     EXPECT_NEAR(landmarks::readLandmarkFile(p, "mm").points[0].position[2], 1.63, 1e-12);
     p = write("b.json", R"({"vertex": [0, 10, 1630], "crotch": [0, 0, 780]})");
     landmarks::LandmarkFile f = landmarks::readLandmarkFile(p, "mm"); // object keys come back sorted
@@ -48,7 +50,8 @@ TEST(LandmarkFiles, JsonBothForms) {
 }
 
 TEST(LandmarkFiles, CaesarLnd) {
-    std::string p = write("a.lnd", "ORIGIN = 0 0 0\nAUX =\n  1  0  1  0   12.5  -80.0  1602.0 Sellion\n  2  0  1  0  190.0  0.0  1400.0 Rt. Acromion\nEND =\n");
+    std::string p = write("a.lnd", "ORIGIN = 0 0 0\nAUX =\n  1  0  1  0   12.5  -80.0  1602.0 Sellion\n  2  0  1  0  "
+                                   "190.0  0.0  1400.0 Rt. Acromion\nEND =\n");
     landmarks::LandmarkFile f = landmarks::readLandmarkFile(p, "mm");
     ASSERT_EQ(f.points.size(), 2u);
     EXPECT_EQ(f.points[1].name, "Rt. Acromion");
@@ -60,7 +63,8 @@ TEST(LandmarkFiles, UnknownNamesWarnWithASuggestion) {
     std::string p = write("u.csv", "name,x,y,z\nacromion_lft,180,0,1400\nvertex,0,0,1630\n");
     landmarks::LandmarkFile f = landmarks::readLandmarkFile(p, "mm");
     ASSERT_EQ(f.warnings.size(), 1u);
-    EXPECT_NE(f.warnings[0].find(":2: unknown landmark 'acromion_lft' (did you mean 'acromion_l'?)"), std::string::npos) << f.warnings[0];
+    EXPECT_NE(f.warnings[0].find(":2: unknown landmark 'acromion_lft' (did you mean 'acromion_l'?)"), std::string::npos)
+        << f.warnings[0];
 }
 
 TEST(LandmarkFiles, WrongUnitsAndMalformedFilesGiveFileLineErrors) {

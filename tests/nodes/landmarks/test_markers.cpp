@@ -21,7 +21,8 @@ struct ScannedSubject {
 
 const ScannedSubject& scanned() {
     static const ScannedSubject s = [] {
-        ScannedSubject out{hw::makeBodySubject(hw::bodyPreset("female-average"), hw::posePreset("standard"), {0.006, 3}), {}};
+        ScannedSubject out{
+            hw::makeBodySubject(hw::bodyPreset("female-average"), hw::posePreset("standard"), {0.006, 3}), {}};
         hw::ScannerParameters sp; // full resolution: 520 x 280 pixels, ~3 mm apart on the body
         out.scan = hw::scanSubject(out.subject, sp, 11);
         return out;
@@ -41,7 +42,8 @@ TEST(Markers, FoundWithinTwoMillimetresOfTheTruth) {
     std::vector<std::array<double, 3>> positions;
     for (const landmarks::Marker& m : found.markers) positions.push_back(m.position);
     std::vector<landmarks::NamedPosition> expected;
-    for (const hw::Landmark& l : s.subject.landmarks) expected.push_back({l.name, {l.position[0], l.position[1], l.position[2]}});
+    for (const hw::Landmark& l : s.subject.landmarks)
+        expected.push_back({l.name, {l.position[0], l.position[1], l.position[2]}});
     landmarks::Labelling named = landmarks::labelMarkers(positions, expected);
     double worst = 0, sum = 0;
     for (const landmarks::LabelledMarker& m : named.assigned) {
@@ -52,10 +54,11 @@ TEST(Markers, FoundWithinTwoMillimetresOfTheTruth) {
         EXPECT_LT(d, m.name.rfind("dactylion", 0) == 0 ? 0.005 : 0.002) << m.name;
         EXPECT_GT(m.confidence, 0.5) << m.name;
     }
-    std::printf("markers %zu, named %zu of %zu, missing:", found.markers.size(), named.assigned.size(), expected.size());
+    std::printf("markers %zu, named %zu of %zu, missing:", found.markers.size(), named.assigned.size(),
+                expected.size());
     for (const std::string& n : named.missing) std::printf(" %s", n.c_str());
-    std::printf("; mean error %.2f mm, worst %.2f mm, noise rejects %zu\n", 1e3 * sum / std::max<std::size_t>(1, named.assigned.size()),
-                1e3 * worst, found.rejectedSmall);
+    std::printf("; mean error %.2f mm, worst %.2f mm, noise rejects %zu\n",
+                1e3 * sum / std::max<std::size_t>(1, named.assigned.size()), 1e3 * worst, found.rejectedSmall);
     // Markers in scanner holes (crotch, armpits) cannot be seen; every other one must be.
     EXPECT_GE(named.assigned.size(), expected.size() - 5);
     EXPECT_TRUE(named.unassigned.empty());
@@ -70,12 +73,14 @@ TEST(Markers, PelvicExtremityAndFaceLandmarksAreNamedOnAScan) {
     std::vector<std::array<double, 3>> positions;
     for (const landmarks::Marker& m : landmarks::detectMarkers(scan.mesh).markers) positions.push_back(m.position);
     std::vector<landmarks::NamedPosition> expected, found;
-    for (const hw::Landmark& l : subject.landmarks) expected.push_back({l.name, {l.position[0], l.position[1], l.position[2]}});
+    for (const hw::Landmark& l : subject.landmarks)
+        expected.push_back({l.name, {l.position[0], l.position[1], l.position[2]}});
     landmarks::Labelling named = landmarks::labelMarkers(positions, expected);
     for (const landmarks::LabelledMarker& m : named.assigned) found.push_back({m.name, positions[m.marker]});
-    for (const char* name : {"glabella", "iliospinale_l", "iliospinale_r", "iliocristale_l", "iliocristale_r", "pternion_l", "pternion_r",
-                             "akropodion_l", "akropodion_r"}) {
-        auto it = std::find_if(named.assigned.begin(), named.assigned.end(), [&](const landmarks::LabelledMarker& m) { return m.name == name; });
+    for (const char* name : {"glabella", "iliospinale_l", "iliospinale_r", "iliocristale_l", "iliocristale_r",
+                             "pternion_l", "pternion_r", "akropodion_l", "akropodion_r"}) {
+        auto it = std::find_if(named.assigned.begin(), named.assigned.end(),
+                               [&](const landmarks::LabelledMarker& m) { return m.name == name; });
         if (it == named.assigned.end()) {
             ADD_FAILURE() << name << " not named";
             continue;
@@ -87,7 +92,8 @@ TEST(Markers, PelvicExtremityAndFaceLandmarksAreNamedOnAScan) {
     }
     // The fingertip dots face the floor and are often unseen (always at coarser resolutions); the
     // dactylia then come from the labelled body: the arm's farthest point from the named wrist.
-    std::vector<landmarks::NamedPosition> tips = landmarks::dactylionStandIns({"dactylion_l", "dactylion_r"}, subject.mesh, found);
+    std::vector<landmarks::NamedPosition> tips =
+        landmarks::dactylionStandIns({"dactylion_l", "dactylion_r"}, subject.mesh, found);
     ASSERT_EQ(tips.size(), 2u);
     for (const landmarks::NamedPosition& t : tips) {
         double d = distance(t.position, subject.landmark(t.name)->position);
@@ -99,7 +105,8 @@ TEST(Markers, PelvicExtremityAndFaceLandmarksAreNamedOnAScan) {
 TEST(Markers, NoMarkersWhenThePenWasNotUsed) {
     const ScannedSubject& s = scanned();
     io::Mesh plain = s.scan.mesh;
-    for (float& g : plain.gray) g = std::max(g, 0.5f); // skin-ish: a 0.3 dot on fully lit skin (0.62) is still below half the tone
+    for (float& g : plain.gray)
+        g = std::max(g, 0.5f); // skin-ish: a 0.3 dot on fully lit skin (0.62) is still below half the tone
     EXPECT_TRUE(landmarks::detectMarkers(plain).markers.empty());
 }
 

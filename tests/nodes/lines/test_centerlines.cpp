@@ -14,14 +14,15 @@
 namespace soma::lines {
 namespace {
 
+using cass::test::distanceToSegment;
 using openvdb::Coord;
 using openvdb::Vec3d;
-using cass::test::distanceToSegment;
 
 constexpr double kVoxel = 0.01; // m
 
 /// A bright tube exp(-d^2 / 2 s^2) around an axis given by its distance function, on a dense box.
-openvdb::FloatGrid::Ptr tubeField(const Coord& size, double s, const std::function<double(const Vec3d&)>& axisDistance) {
+openvdb::FloatGrid::Ptr tubeField(const Coord& size, double s,
+                                  const std::function<double(const Vec3d&)>& axisDistance) {
     openvdb::initialize();
     auto grid = openvdb::FloatGrid::create(0.f);
     grid->setTransform(openvdb::math::Transform::createLinearTransform(kVoxel));
@@ -63,14 +64,15 @@ TEST(Centerlines, StraightObliqueTubeGivesOneLineOnItsAxis) {
     ASSERT_GE(lines.size(), 1u);
     const Centerline& line = lines.front();
     const double off = largestDistance(line, axis, onTubePart) / kVoxel;
-    std::printf("straight tube: %zu lines, the first %.3f m long (axis %.3f m), at most %.3f voxel off the axis\n", lines.size(),
-                line.length(), (b - a).length(), off);
+    std::printf("straight tube: %zu lines, the first %.3f m long (axis %.3f m), at most %.3f voxel off the axis\n",
+                lines.size(), line.length(), (b - a).length(), off);
     EXPECT_TRUE(line.complete);
     EXPECT_LT(off, 0.5);
     // The line spans the axis and ends in the tips, within about 2 s beyond each end.
     EXPECT_GT(line.length(), (b - a).length());
     EXPECT_LT(line.length(), (b - a).length() + 4 * s);
-    for (std::size_t k = 1; k < lines.size(); ++k) EXPECT_LT(lines[k].length(), 0.25 * line.length()) << "a second long line";
+    for (std::size_t k = 1; k < lines.size(); ++k)
+        EXPECT_LT(lines[k].length(), 0.25 * line.length()) << "a second long line";
 }
 
 TEST(Centerlines, QuarterTorusLineFollowsTheBentAxis) {
@@ -90,8 +92,8 @@ TEST(Centerlines, QuarterTorusLineFollowsTheBentAxis) {
     const Centerline& line = lines.front();
     const double off = largestDistance(line, axis, onTubePart) / kVoxel;
     const double arc = major * M_PI / 2;
-    std::printf("quarter torus: %zu lines, the first %.3f m long (arc %.3f m), at most %.3f voxel off the axis\n", lines.size(),
-                line.length(), arc, off);
+    std::printf("quarter torus: %zu lines, the first %.3f m long (arc %.3f m), at most %.3f voxel off the axis\n",
+                lines.size(), line.length(), arc, off);
     EXPECT_TRUE(line.complete);
     EXPECT_LT(off, 0.5);
     EXPECT_GT(line.length(), arc - 2 * s);

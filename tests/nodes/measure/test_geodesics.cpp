@@ -48,7 +48,9 @@ io::Mesh openPrism(double r, double height, int segments, int rows, const Window
 Point onCylinder(double r, double angle, double z) { return {r * std::cos(angle), r * std::sin(angle), z}; }
 
 /// Length along the prism's polygon between two vertex angles (the unrolled abscissa), m.
-double polygonArc(double r, int segments, double angle) { return angle / (2 * kPi / segments) * 2 * r * std::sin(kPi / segments); }
+double polygonArc(double r, int segments, double angle) {
+    return angle / (2 * kPi / segments) * 2 * r * std::sin(kPi / segments);
+}
 
 measure::GeodesicOptions with(GeodesicMethod m) {
     measure::GeodesicOptions o;
@@ -83,8 +85,8 @@ TEST(GeodesicLength, GreatCircleArcOnASphere) {
     ASSERT_EQ(exact.error, "");
     ASSERT_EQ(heat.error, "");
     ASSERT_EQ(map.error, "");
-    std::printf("great circle %.2f mm: exact %+.3f%%, heat %+.3f%%, distance map %+.3f%%\n", truth * 1e3, (exact.length / truth - 1) * 100,
-                (heat.length / truth - 1) * 100, (map.length / truth - 1) * 100);
+    std::printf("great circle %.2f mm: exact %+.3f%%, heat %+.3f%%, distance map %+.3f%%\n", truth * 1e3,
+                (exact.length / truth - 1) * 100, (heat.length / truth - 1) * 100, (map.length / truth - 1) * 100);
     EXPECT_NEAR(exact.length / truth, 1, 0.005); // measured -0.25%
     EXPECT_NEAR(map.length / truth, 1, 0.005);   // +0.06%
     EXPECT_NEAR(heat.length / truth, 1, 0.02);   // -1.2%
@@ -108,8 +110,8 @@ TEST(GeodesicLength, HelixOnACylinderIsTheUnrolledStraightLine) {
     measure::SurfacePath heat = measure::geodesicPath(prism, {a, b}, with(GeodesicMethod::Heat));
     measure::SurfacePath map = measure::geodesicPath(prism, {a, b}, with(GeodesicMethod::DistanceMap));
     ASSERT_EQ(exact.error + heat.error + map.error, "");
-    std::printf("helix %.2f mm: exact %+.4f%%, heat %+.3f%%, distance map %+.3f%%\n", truth * 1e3, (exact.length / truth - 1) * 100,
-                (heat.length / truth - 1) * 100, (map.length / truth - 1) * 100);
+    std::printf("helix %.2f mm: exact %+.4f%%, heat %+.3f%%, distance map %+.3f%%\n", truth * 1e3,
+                (exact.length / truth - 1) * 100, (heat.length / truth - 1) * 100, (map.length / truth - 1) * 100);
     EXPECT_NEAR(exact.length / truth, 1, 1e-4);
     EXPECT_NEAR(map.length / truth, 1, 0.005);
     EXPECT_NEAR(heat.length / truth, 1, 0.03);
@@ -148,8 +150,9 @@ TEST(GeodesicLength, DistanceMapJumpsStraightAcrossAHole) {
     measure::SurfacePath detour = measure::geodesicPath(holed, {a, b}, around);
     double u0 = polygonArc(r, sides, reach), ua = polygonArc(r, sides, alpha);
     double detourTruth = 2 * std::hypot(u0 - ua, holeHalfHeight) + 2 * ua;
-    std::printf("hole: intact %.3f mm, jumping %.3f mm (truth %.3f), detour %.3f mm (truth %.3f, %+.3f%%)\n", whole.length * 1e3,
-                jumping.length * 1e3, jumpTruth * 1e3, detour.length * 1e3, detourTruth * 1e3, (detour.length / detourTruth - 1) * 100);
+    std::printf("hole: intact %.3f mm, jumping %.3f mm (truth %.3f), detour %.3f mm (truth %.3f, %+.3f%%)\n",
+                whole.length * 1e3, jumping.length * 1e3, jumpTruth * 1e3, detour.length * 1e3, detourTruth * 1e3,
+                (detour.length / detourTruth - 1) * 100);
     EXPECT_NEAR(detour.length / detourTruth, 1, 0.005);
 }
 
@@ -182,7 +185,8 @@ TEST(GeodesicLength, SurfacePathOverHoleFillingReportsItsBridgedPart) {
     const int sides = 36;
     io::Mesh prism = openPrism(r, 0.3, sides, 17);
     markFilledBand(prism, turn / 2, halfWidth, 3 * 2 * kPi / sides);
-    measure::SurfacePath exact = measure::geodesicPath(prism, {onCylinder(r, 0, 0.1), onCylinder(r, turn, 0.1 + rise)}, with(GeodesicMethod::Exact));
+    measure::SurfacePath exact = measure::geodesicPath(prism, {onCylinder(r, 0, 0.1), onCylinder(r, turn, 0.1 + rise)},
+                                                       with(GeodesicMethod::Exact));
     ASSERT_EQ(exact.error, "");
     double share = 2 * halfWidth / turn;
     EXPECT_NEAR(exact.bridgedLength / (share * exact.length), 1, 0.002);
@@ -214,7 +218,8 @@ TEST(GeodesicLength, BadInputIsReportedNotThrown) {
     io::Mesh two = sphere;
     for (const io::Vec3f& p : sphere.positions) two.positions.push_back({p[0] + 1.0f, p[1], p[2]});
     for (io::Triangle t : sphere.triangles) two.triangles.push_back({t[0] + 162, t[1] + 162, t[2] + 162});
-    std::string unreachable = measure::geodesicPath(two, {{0.2, 0, 0}, {1.2, 0, 0}}, with(GeodesicMethod::DistanceMap)).error;
+    std::string unreachable =
+        measure::geodesicPath(two, {{0.2, 0, 0}, {1.2, 0, 0}}, with(GeodesicMethod::DistanceMap)).error;
     EXPECT_EQ(unreachable, "path point 2 cannot be reached on the surface from path point 1");
     // Only zero-area triangles: no surface point to put a landmark on.
     io::Mesh flat;
@@ -237,7 +242,8 @@ TEST(StandardMeasures, SurfaceLengthsOnTheVirtualSubject) {
         measure::Result r = measure::measure(d, s.mesh, lm, frame);
         ASSERT_EQ(r.missingReason, "") << d.id;
         double chords = 0;
-        for (std::size_t i = 0; i + 1 < r.landmarksUsed.size(); ++i) chords += measure::distanceBetween(lm[r.landmarksUsed[i]], lm[r.landmarksUsed[i + 1]]);
+        for (std::size_t i = 0; i + 1 < r.landmarksUsed.size(); ++i)
+            chords += measure::distanceBetween(lm[r.landmarksUsed[i]], lm[r.landmarksUsed[i + 1]]);
         std::printf("%-34s %7.1f mm (straight %7.1f mm)\n", d.id.c_str(), r.value * 1e3, chords * 1e3);
         EXPECT_GE(r.value, chords) << d.id;
         EXPECT_EQ(r.bridgedLength, 0) << d.id;
@@ -247,7 +253,8 @@ TEST(StandardMeasures, SurfaceLengthsOnTheVirtualSubject) {
     const measure::Definition& arm = measure::surfaceLengthDefinitions().front();
     measure::GeodesicOptions heat;
     heat.method = GeodesicMethod::Heat;
-    double byHeat = measure::measure(arm, s.mesh, lm, frame, heat).value, byMap = measure::measure(arm, s.mesh, lm, frame).value;
+    double byHeat = measure::measure(arm, s.mesh, lm, frame, heat).value,
+           byMap = measure::measure(arm, s.mesh, lm, frame).value;
     EXPECT_NEAR(byHeat / byMap, 1, 0.03);
     // A landmark missing from the set is named, as for every other kind.
     lm.erase("elbow_r");

@@ -89,7 +89,8 @@ TEST(EllipseFit, RecoversAnEllipseFromAThreeQuarterArc) {
     for (int i = 0; i < 60; ++i) {
         double t = 1.5 * M_PI * i / 59; // 270 degrees
         double x = a * std::cos(t), y = b * std::sin(t);
-        arc.push_back({0.03 + x * std::cos(angle) - y * std::sin(angle), -0.02 + x * std::sin(angle) + y * std::cos(angle)});
+        arc.push_back(
+            {0.03 + x * std::cos(angle) - y * std::sin(angle), -0.02 + x * std::sin(angle) + y * std::cos(angle)});
     }
     std::optional<measure::Ellipse> e = measure::fitEllipse(arc);
     ASSERT_TRUE(e);
@@ -118,7 +119,8 @@ io::Mesh cylinderWithFlatFill(double r, double flatAt) {
     std::vector<float> measured(m.vertexCount(), 1.0f);
     for (std::size_t i = 0; i < m.vertexCount(); ++i) {
         m.positions[i][0] *= 1.3f;
-        if (m.positions[i][0] > flatAt * 1.3 * r) m.positions[i][0] = static_cast<float>(flatAt * 1.3 * r), measured[i] = 0;
+        if (m.positions[i][0] > flatAt * 1.3 * r)
+            m.positions[i][0] = static_cast<float>(flatAt * 1.3 * r), measured[i] = 0;
     }
     m.scalars[io::kMeasuredScalar] = measured;
     return m;
@@ -194,7 +196,8 @@ TEST(StandardMeasures, Table1OnTheVirtualSubjectMatchesItsTruth) {
     EXPECT_NEAR(v["waist_girth"], s.measurements.at("waist_girth"), 0.01);
     EXPECT_NEAR(v["biacromial_breadth"], s.measurements.at("biacromial_breadth"), 0.02);
     EXPECT_NEAR(v["hip_girth"], s.measurements.at("hip_girth"), 0.03);
-    for (const char* id : {"arm_girth_relaxed", "forearm_girth", "wrist_girth", "calf_girth", "ankle_girth", "mid_thigh_girth", "neck_girth"})
+    for (const char* id : {"arm_girth_relaxed", "forearm_girth", "wrist_girth", "calf_girth", "ankle_girth",
+                           "mid_thigh_girth", "neck_girth"})
         EXPECT_TRUE(v[id] > 0.1 && v[id] < 0.7) << id << " " << v[id];
 }
 
@@ -207,7 +210,8 @@ TEST(StandardMeasures, ChestGirthSpansTheWholeTrunkWhereTheArmsJoinIt) {
     std::map<std::string, Point> lm;
     for (const hw::Landmark& l : s.landmarks) lm[l.name] = {l.position[0], l.position[1], l.position[2]};
     const auto& defs = measure::table1Definitions();
-    auto chest = std::find_if(defs.begin(), defs.end(), [](const measure::Definition& d) { return d.id == "chest_girth"; });
+    auto chest =
+        std::find_if(defs.begin(), defs.end(), [](const measure::Definition& d) { return d.id == "chest_girth"; });
     ASSERT_NE(chest, defs.end());
     measure::Result r = measure::measure(*chest, s.mesh, lm, measure::bodyFrame(lm));
     EXPECT_NEAR(r.value / p.chestGirth, 1, 0.015) << r.value;

@@ -46,7 +46,8 @@ Subject plausible() {
 
 std::string flags(const Subject& s) {
     std::string out;
-    for (const measure::Implausible& x : measure::implausibleValues(s.d, s.profile, s.stature, s.volume)) out += x.measure + ": " + x.reason + "\n";
+    for (const measure::Implausible& x : measure::implausibleValues(s.d, s.profile, s.stature, s.volume))
+        out += x.measure + ": " + x.reason + "\n";
     return out;
 }
 
@@ -55,7 +56,8 @@ TEST(Plausibility, AnOrdinaryWomanPasses) { EXPECT_EQ(flags(plausible()), ""); }
 TEST(Plausibility, EachKindOfWrongValueIsNamed) {
     Subject s = plausible();
     s.d.waistGirth = 0.022; // the 22 mm waist a ballooned scan gave
-    EXPECT_NE(flags(s).find("waist_girth: waist_girth 0.022 m is 0.0133 x the stature's measure"), std::string::npos) << flags(s);
+    EXPECT_NE(flags(s).find("waist_girth: waist_girth 0.022 m is 0.0133 x the stature's measure"), std::string::npos)
+        << flags(s);
     s = plausible(), s.stature = 0.52;
     EXPECT_NE(flags(s).find("stature 0.52 m is outside an adult stature"), std::string::npos) << flags(s);
     s = plausible(), s.volume = 0.3;
@@ -113,18 +115,31 @@ TEST(Plausibility, FlagsNoMoreThanATenthOfAPercentOfAnsurII) {
 /// ones, mid-thigh between thigh and lower thigh, the iliac spine from the crest).
 std::map<std::string, double> ansurTable1(const std::map<std::string, double>& r) {
     auto mm = [&](const char* c) { return r.at(c) / 1000; };
-    return {{"head_girth", mm("headcircumference")}, {"neck_girth", mm("neckcircumference")},
-            {"arm_girth_relaxed", mm("bicepscircumferenceflexed")}, {"forearm_girth", mm("forearmcircumferenceflexed")},
-            {"wrist_girth", mm("wristcircumference")}, {"chest_girth", mm("chestcircumference")},
-            {"waist_girth", mm("waistcircumference")}, {"hip_girth", mm("buttockcircumference")},
-            {"mid_thigh_girth", (mm("thighcircumference") + mm("lowerthighcircumference")) / 2}, {"calf_girth", mm("calfcircumference")},
-            {"ankle_girth", mm("anklecircumference")}, {"acromion_radiale_length", mm("acromionradialelength")},
-            {"radiale_stylion_length", mm("radialestylionlength")}, {"midstylion_dactylion_length", mm("handlength")},
-            {"iliospinale_height", mm("iliocristaleheight")}, {"trochanterion_height", mm("trochanterionheight")},
-            {"trochanterion_tibiale_length", mm("trochanterionheight") - mm("tibialheight")}, {"tibiale_height", mm("tibialheight")},
-            {"tibiale_sphyrion_length", mm("tibialheight") - mm("lateralmalleolusheight")}, {"foot_length", mm("footlength")},
-            {"biacromial_breadth", mm("biacromialbreadth")}, {"biiliocristal_breadth", mm("bicristalbreadth")},
-            {"chest_breadth", mm("chestbreadth")}, {"chest_depth", mm("chestdepth")}, {"bimalleolar_breadth", mm("bimalleolarbreadth")}};
+    return {{"head_girth", mm("headcircumference")},
+            {"neck_girth", mm("neckcircumference")},
+            {"arm_girth_relaxed", mm("bicepscircumferenceflexed")},
+            {"forearm_girth", mm("forearmcircumferenceflexed")},
+            {"wrist_girth", mm("wristcircumference")},
+            {"chest_girth", mm("chestcircumference")},
+            {"waist_girth", mm("waistcircumference")},
+            {"hip_girth", mm("buttockcircumference")},
+            {"mid_thigh_girth", (mm("thighcircumference") + mm("lowerthighcircumference")) / 2},
+            {"calf_girth", mm("calfcircumference")},
+            {"ankle_girth", mm("anklecircumference")},
+            {"acromion_radiale_length", mm("acromionradialelength")},
+            {"radiale_stylion_length", mm("radialestylionlength")},
+            {"midstylion_dactylion_length", mm("handlength")},
+            {"iliospinale_height", mm("iliocristaleheight")},
+            {"trochanterion_height", mm("trochanterionheight")},
+            {"trochanterion_tibiale_length", mm("trochanterionheight") - mm("tibialheight")},
+            {"tibiale_height", mm("tibialheight")},
+            {"tibiale_sphyrion_length", mm("tibialheight") - mm("lateralmalleolusheight")},
+            {"foot_length", mm("footlength")},
+            {"biacromial_breadth", mm("biacromialbreadth")},
+            {"biiliocristal_breadth", mm("bicristalbreadth")},
+            {"chest_breadth", mm("chestbreadth")},
+            {"chest_depth", mm("chestdepth")},
+            {"bimalleolar_breadth", mm("bimalleolarbreadth")}};
 }
 
 TEST(Plausibility, Table1ChecksFlagNoAnsurIISoldier) {
@@ -146,20 +161,32 @@ TEST(Plausibility, Table1ChecksFlagNoAnsurIISoldier) {
 std::map<std::string, double> middleBody() {
     std::map<std::string, double> v;
     const double stature = 1.7;
-    const std::map<std::string, std::pair<double, double>> ranges = {
-        {"head_girth", {0.2458, 0.4505}}, {"neck_girth", {0.149, 0.3294}}, {"arm_girth_relaxed", {0.09928, 0.3101}},
-        {"forearm_girth", {0.101, 0.2526}}, {"wrist_girth", {0.07126, 0.1349}}, {"chest_girth", {0.3901, 0.8789}},
-        {"waist_girth", {0.3075, 0.8619}}, {"hip_girth", {0.3978, 0.8884}}, {"mid_thigh_girth", {0.1701, 0.5087}},
-        {"calf_girth", {0.1474, 0.3279}}, {"ankle_girth", {0.08593, 0.1979}}, {"acromion_radiale_length", {0.146, 0.2429}},
-        {"radiale_stylion_length", {0.1108, 0.2022}}, {"midstylion_dactylion_length", {0.08273, 0.1467}},
-        {"iliospinale_height", {0.4516, 0.7193}}, {"trochanterion_height", {0.397, 0.6528}},
-        {"trochanterion_tibiale_length", {0.1781, 0.3492}}, {"tibiale_height", {0.2038, 0.3415}},
-        {"tibiale_sphyrion_length", {0.1597, 0.3116}}, {"foot_length", {0.1156, 0.2001}}};
+    const std::map<std::string, std::pair<double, double>> ranges = {{"head_girth", {0.2458, 0.4505}},
+                                                                     {"neck_girth", {0.149, 0.3294}},
+                                                                     {"arm_girth_relaxed", {0.09928, 0.3101}},
+                                                                     {"forearm_girth", {0.101, 0.2526}},
+                                                                     {"wrist_girth", {0.07126, 0.1349}},
+                                                                     {"chest_girth", {0.3901, 0.8789}},
+                                                                     {"waist_girth", {0.3075, 0.8619}},
+                                                                     {"hip_girth", {0.3978, 0.8884}},
+                                                                     {"mid_thigh_girth", {0.1701, 0.5087}},
+                                                                     {"calf_girth", {0.1474, 0.3279}},
+                                                                     {"ankle_girth", {0.08593, 0.1979}},
+                                                                     {"acromion_radiale_length", {0.146, 0.2429}},
+                                                                     {"radiale_stylion_length", {0.1108, 0.2022}},
+                                                                     {"midstylion_dactylion_length", {0.08273, 0.1467}},
+                                                                     {"iliospinale_height", {0.4516, 0.7193}},
+                                                                     {"trochanterion_height", {0.397, 0.6528}},
+                                                                     {"trochanterion_tibiale_length", {0.1781, 0.3492}},
+                                                                     {"tibiale_height", {0.2038, 0.3415}},
+                                                                     {"tibiale_sphyrion_length", {0.1597, 0.3116}},
+                                                                     {"foot_length", {0.1156, 0.2001}}};
     for (const auto& [id, r] : ranges) v[id] = stature * (r.first + r.second) / 2;
     return v;
 }
 
-std::string table1Flags(const std::map<std::string, double>& v, const std::map<std::string, std::vector<measure::Point>>& hulls = {}) {
+std::string table1Flags(const std::map<std::string, double>& v,
+                        const std::map<std::string, std::vector<measure::Point>>& hulls = {}) {
     std::string all;
     for (const auto& f : measure::implausibleTable1(v, hulls, 1.7)) all += f.reason + "\n";
     return all;
@@ -169,10 +196,13 @@ TEST(Plausibility, Table1ValueNoAdultHasOrThatContradictsTheBodyIsNamed) {
     EXPECT_EQ(table1Flags(middleBody()), "");
     auto v = middleBody();
     v["waist_girth"] = 0.022; // the real scan's 22 mm waist
-    EXPECT_NE(table1Flags(v).find("waist_girth 22.0 mm is 0.0129 x the stature (1.700 m), outside the adult 0.3075-0.8619"), std::string::npos)
+    EXPECT_NE(
+        table1Flags(v).find("waist_girth 22.0 mm is 0.0129 x the stature (1.700 m), outside the adult 0.3075-0.8619"),
+        std::string::npos)
         << table1Flags(v);
     v = middleBody(), v["wrist_girth"] = 0.2, v["forearm_girth"] = 0.18; // both in range, the wrist thicker
-    EXPECT_NE(table1Flags(v).find("wrist_girth 200.0 mm is not under forearm_girth 180.0 mm"), std::string::npos) << table1Flags(v);
+    EXPECT_NE(table1Flags(v).find("wrist_girth 200.0 mm is not under forearm_girth 180.0 mm"), std::string::npos)
+        << table1Flags(v);
     v = middleBody(), v["trochanterion_tibiale_length"] = 0.6; // over twice the heights' difference
     EXPECT_NE(table1Flags(v).find("does not fit the heights' difference"), std::string::npos) << table1Flags(v);
     v = middleBody(), v["midstylion_dactylion_length"] = NAN; // missing: skipped, no sum
@@ -180,11 +210,13 @@ TEST(Plausibility, Table1ValueNoAdultHasOrThatContradictsTheBodyIsNamed) {
     // A 64-gon of radius 6 cm: a tape of 2 pi r fits it; 0.3 m (in the calf's range) cannot go
     // around a section 12 cm wide (pi x 12 cm = 0.377 m at least).
     std::vector<measure::Point> circle;
-    for (int i = 0; i < 64; ++i) circle.push_back({0.06 * std::cos(2 * kPi * i / 64), 0.06 * std::sin(2 * kPi * i / 64), 0.4});
+    for (int i = 0; i < 64; ++i)
+        circle.push_back({0.06 * std::cos(2 * kPi * i / 64), 0.06 * std::sin(2 * kPi * i / 64), 0.4});
     v = middleBody(), v["calf_girth"] = 2 * kPi * 0.06;
     EXPECT_EQ(table1Flags(v, {{"calf_girth", circle}}), "");
     v["calf_girth"] = 0.3;
-    EXPECT_NE(table1Flags(v, {{"calf_girth", circle}}).find("calf_girth 300.0 mm does not fit its section (120.0 mm across at most"),
+    EXPECT_NE(table1Flags(v, {{"calf_girth", circle}})
+                  .find("calf_girth 300.0 mm does not fit its section (120.0 mm across at most"),
               std::string::npos)
         << table1Flags(v, {{"calf_girth", circle}});
 }

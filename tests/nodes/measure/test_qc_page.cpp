@@ -43,7 +43,8 @@ std::size_t countColour(const measure::BodyView& v, const std::array<std::uint8_
             const std::uint8_t* p = &v.rgb[3 * (std::size_t(y) * v.width + x)];
             // Shaded: a multiple (0.35-1) of the base colour, the same for the three channels.
             const double k = double(p[0]) / base[0];
-            if (k >= 0.3 && k <= 1.01 && std::abs(p[1] - k * base[1]) <= 1.5 && std::abs(p[2] - k * base[2]) <= 1.5) ++n;
+            if (k >= 0.3 && k <= 1.01 && std::abs(p[1] - k * base[1]) <= 1.5 && std::abs(p[2] - k * base[2]) <= 1.5)
+                ++n;
         }
     }
     return n;
@@ -88,8 +89,13 @@ TEST(BodyViews, PngDecodesToTheSamePixelsWithLibpng) {
 }
 
 TEST(BodyViews, Base64MatchesRfc4648) {
-    const std::pair<const char*, const char*> vectors[] = {{"", ""}, {"f", "Zg=="}, {"fo", "Zm8="}, {"foo", "Zm9v"},
-                                                            {"foob", "Zm9vYg=="}, {"fooba", "Zm9vYmE="}, {"foobar", "Zm9vYmFy"}};
+    const std::pair<const char*, const char*> vectors[] = {{"", ""},
+                                                           {"f", "Zg=="},
+                                                           {"fo", "Zm8="},
+                                                           {"foo", "Zm9v"},
+                                                           {"foob", "Zm9vYg=="},
+                                                           {"fooba", "Zm9vYmE="},
+                                                           {"foobar", "Zm9vYmFy"}};
     for (const auto& [in, out] : vectors) EXPECT_EQ(measure::base64(in), out) << in;
     EXPECT_EQ(measure::base64(std::string("\xff\x00\x80", 3)), "/wCA");
 }
@@ -98,10 +104,15 @@ TEST(BodyViews, Base64MatchesRfc4648) {
 // flagged values carries its own reason, the others none.
 TEST(QcPage, EachPlausibilityReasonStandsBesideItsValue) {
     nodes::Table summary;
-    summary.addNumbers("waist_girth", "m", {0.85}).addNumbers("hip_girth", "m", {1.31}).addNumbers("waist_level", "m", {0.02});
-    summary.addNumbers("hip_level", "m", {0.05}).addNumbers("weight", "kg", {std::nan("")}).addNumbers("reliable", "", {0});
-    summary.addText("issues", {"arm surfaces differ left to right (ratio 0.22); hip_girth: the hip tape 1.31 m spans a gap between "
-                               "the legs; waist_level: waist at 0.020 m, not above the hip at 0.050 m"});
+    summary.addNumbers("waist_girth", "m", {0.85})
+        .addNumbers("hip_girth", "m", {1.31})
+        .addNumbers("waist_level", "m", {0.02});
+    summary.addNumbers("hip_level", "m", {0.05})
+        .addNumbers("weight", "kg", {std::nan("")})
+        .addNumbers("reliable", "", {0});
+    summary.addText(
+        "issues", {"arm surfaces differ left to right (ratio 0.22); hip_girth: the hip tape 1.31 m spans a gap between "
+                   "the legs; waist_level: waist at 0.020 m, not above the hip at 0.050 m"});
     summary.addText("implausible", {"hip_girth waist_level"});
     const std::vector<measure::QcMeasurement> rows = measure::qcMeasurements(summary);
     ASSERT_EQ(rows.size(), 5u); // reliable is the verdict, not a measurement
@@ -136,16 +147,19 @@ TEST(QcPage, TheDefaultJobsPageLoadsInChromiumWithItsPicturesVerdictAndValues) {
     const fs::path dir = fs::temp_directory_path() / ("soma_qc_page_" + std::to_string(::getpid()));
     fs::remove_all(dir);
     fs::create_directories(dir);
-    const std::string run = "cd '" + dir.string() + "' && '" SOMA_BINARY "' run '" SOMA_PIPELINES "/anthropometry.yaml' --cache cache "
-                            "--set scan.preset=female-average scan.pose=standard scan.seed=3 scan.resolution=200 voxel=0.008 "
-                            "--quiet > run.log 2>&1";
+    const std::string run =
+        "cd '" + dir.string() +
+        "' && '" SOMA_BINARY "' run '" SOMA_PIPELINES "/anthropometry.yaml' --cache cache "
+        "--set scan.preset=female-average scan.pose=standard scan.seed=3 scan.resolution=200 voxel=0.008 "
+        "--quiet > run.log 2>&1";
     ASSERT_EQ(std::system(run.c_str()), 0) << slurp(dir / "run.log");
     const fs::path results = dir / "results" / "anthropometry";
     const nodes::Table summary = nodes::readTableCsv(results / "trunk.summary.csv");
     std::string html = slurp(results / "qc.page.html");
     ASSERT_FALSE(html.empty());
     EXPECT_EQ(html.find("<script"), std::string::npos) << "the page runs no scripts";
-    EXPECT_FALSE(std::regex_search(html, std::regex("(src|href)=['\"]?https?:|url\\(|@import"))) << "the page fetches nothing";
+    EXPECT_FALSE(std::regex_search(html, std::regex("(src|href)=['\"]?https?:|url\\(|@import")))
+        << "the page fetches nothing";
     char waist[64];
     std::snprintf(waist, sizeof waist, "<td>waist_girth</td><td>%.4g m</td>", summary.numbers("waist_girth").at(0));
     EXPECT_NE(html.find(waist), std::string::npos) << waist;
@@ -153,19 +167,23 @@ TEST(QcPage, TheDefaultJobsPageLoadsInChromiumWithItsPicturesVerdictAndValues) {
     EXPECT_NE(html.find(reliable ? "Reliable: every check passed." : "Not reliable:"), std::string::npos);
     // The probe writes what the browser laid out into the DOM.
     const std::string probe =
-        "<script>let ok = 0; document.querySelectorAll('img').forEach(i => ok += i.complete && i.naturalWidth == i.width && "
+        "<script>let ok = 0; document.querySelectorAll('img').forEach(i => ok += i.complete && i.naturalWidth == "
+        "i.width && "
         "i.naturalHeight == i.height && i.width > 50);"
         "document.body.setAttribute('data-probe', document.querySelectorAll('img').length + ' ' + ok + ' ' + "
         "document.documentElement.scrollWidth + ' ' + window.innerWidth);</script>";
     html.insert(html.find("</body>"), probe);
     std::ofstream(dir / "probe.html") << html;
-    const std::string cmd = "timeout 120 " + browser + " --headless --no-sandbox --disable-gpu --no-first-run --window-size=800,900 "
-                            "--user-data-dir='" + (dir / "profile").string() + "' --dump-dom 'file://" + (dir / "probe.html").string() +
+    const std::string cmd = "timeout 120 " + browser +
+                            " --headless --no-sandbox --disable-gpu --no-first-run --window-size=800,900 "
+                            "--user-data-dir='" +
+                            (dir / "profile").string() + "' --dump-dom 'file://" + (dir / "probe.html").string() +
                             "' > '" + (dir / "dom.html").string() + "' 2> '" + (dir / "chromium.log").string() + "'";
     ASSERT_EQ(std::system(cmd.c_str()), 0) << slurp(dir / "chromium.log");
     const std::string dom = slurp(dir / "dom.html");
     std::smatch m;
-    ASSERT_TRUE(std::regex_search(dom, m, std::regex("data-probe=\"(\\d+) (\\d+) (\\d+) (\\d+)\""))) << dom.substr(0, 300);
+    ASSERT_TRUE(std::regex_search(dom, m, std::regex("data-probe=\"(\\d+) (\\d+) (\\d+) (\\d+)\"")))
+        << dom.substr(0, 300);
     EXPECT_EQ(m[1], "2");
     EXPECT_EQ(m[2], "2") << "a picture did not decode at its size";
     EXPECT_LE(std::stoi(m[3]), std::stoi(m[4])) << "the page scrolls sideways at 800 px";

@@ -34,7 +34,9 @@ measure::TrunkProfile profile(const std::function<double(double)>& circ, const s
 /// trunk's own tape narrows toward the crotch over its lowest 30 mm (the legs take the sides of
 /// the hips there), while the tape around trunk and legs keeps widening down to the crotch.
 double femaleTrunk(double s) {
-    double base = s < 0.23 ? 0.70 + 0.25 * std::pow((0.23 - s) / 0.23, 2) : s < 0.38 ? 0.70 + 0.20 * std::pow((s - 0.23) / 0.15, 2) : 0.90;
+    double base = s < 0.23   ? 0.70 + 0.25 * std::pow((0.23 - s) / 0.23, 2)
+                  : s < 0.38 ? 0.70 + 0.20 * std::pow((s - 0.23) / 0.15, 2)
+                             : 0.90;
     return s < 0.03 ? base - 12.0 * (0.03 - s) : base;
 }
 double femaleHips(double s) { return s < 0.23 ? 0.70 + 0.25 * std::pow((0.23 - s) / 0.23, 2) : femaleTrunk(s); }
@@ -88,7 +90,8 @@ void addTube(io::Mesh& mesh, double cx, double r, double z0, double z1, int segm
     };
     for (int k = 0; k <= rings; ++k)
         for (int j = 0; j < segments; ++j)
-            add(cx + r * std::cos(2 * kPi * j / segments), r * std::sin(2 * kPi * j / segments), z0 + (z1 - z0) * k / rings);
+            add(cx + r * std::cos(2 * kPi * j / segments), r * std::sin(2 * kPi * j / segments),
+                z0 + (z1 - z0) * k / rings);
     const std::uint32_t bottom = std::uint32_t(mesh.positions.size()), top = bottom + 1;
     add(cx, 0, z0), add(cx, 0, z1);
     auto at = [&](int k, int j) { return base + std::uint32_t(k * segments + (j % segments)); };
@@ -113,7 +116,8 @@ TEST(TrunkProfile, HipTapeSpansTheLegSidesOfTheTrunksLoopButNoLoopOfTheirOwn) {
     const double r = 0.15;
     const int segments = 64;
     io::Mesh mesh;
-    addTube(mesh, 0.0, r, 0.0, 0.6, segments, [&](double x, double z) { return z < 0.1 && x > 0.5 * r ? segment::kLegLeft : segment::kTrunk; });
+    addTube(mesh, 0.0, r, 0.0, 0.6, segments,
+            [&](double x, double z) { return z < 0.1 && x > 0.5 * r ? segment::kLegLeft : segment::kTrunk; });
     addTube(mesh, 0.25, 0.04, 0.02, 0.22, 16, [](double, double) { return segment::kLegLeft; });
     segment::TrunkFrame frame;
     frame.origin = {0, 0, 0}, frame.axis = {0, 0, 1}, frame.left = {1, 0, 0}, frame.anterior = {0, -1, 0};

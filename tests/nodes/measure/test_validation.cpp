@@ -28,10 +28,12 @@ measure::Definition definition(const std::string& id, double allowableM) {
     return d;
 }
 
-std::vector<measure::PairedMeasurement> pairsWithDifferences(const std::string& id, const std::vector<double>& differences) {
+std::vector<measure::PairedMeasurement> pairsWithDifferences(const std::string& id,
+                                                             const std::vector<double>& differences) {
     std::vector<measure::PairedMeasurement> pairs;
     for (std::size_t i = 0; i < differences.size(); ++i)
-        pairs.push_back({"s" + std::to_string(i), id, 500.0 + 10 * double(i), 500.0 + 10 * double(i) + differences[i], {}, {}, {}});
+        pairs.push_back(
+            {"s" + std::to_string(i), id, 500.0 + 10 * double(i), 500.0 + 10 * double(i) + differences[i], {}, {}, {}});
     return pairs;
 }
 
@@ -56,7 +58,7 @@ TEST(ValidationAgreement, StatisticsMatchAHandComputation) {
     EXPECT_NEAR(a.maeMm, 2.5, 1e-12);
     EXPECT_NEAR(a.ciLowerMm, 0.445739, 1e-5);
     EXPECT_NEAR(a.ciUpperMm, 4.554261, 1e-5);
-    EXPECT_EQ(a.verdict, "pass"); // within +-5 mm
+    EXPECT_EQ(a.verdict, "pass");                                                   // within +-5 mm
     EXPECT_EQ(measure::agreementOf(definition("m", 0.004), pairs).verdict, "fail"); // 4.55 > 4 mm
 }
 
@@ -93,7 +95,8 @@ TEST(ValidationCohort, CoversBothSexesThinToObeseSeveralPosturesAndDistinctSeeds
 
 TEST(ValidationCohort, CyclesTheGivenPosturesWithTheSameBodiesAndSeeds) {
     const std::vector<std::string> poses{"arms-touching", "hands-joined", "legs-touching"};
-    std::vector<measure::CohortSubject> standard = measure::validationCohort(7, 1), other = measure::validationCohort(7, 1, poses);
+    std::vector<measure::CohortSubject> standard = measure::validationCohort(7, 1),
+                                        other = measure::validationCohort(7, 1, poses);
     ASSERT_EQ(other.size(), 7u);
     for (std::size_t i = 0; i < other.size(); ++i) {
         EXPECT_EQ(other[i].pose, poses[i % 3]) << i;
@@ -130,9 +133,12 @@ std::vector<std::string> csvFields(const std::string& line) {
     std::string cell;
     bool quoted = false;
     for (char c : line) {
-        if (c == '"') quoted = !quoted;
-        else if (c == ',' && !quoted) out.push_back(cell), cell.clear();
-        else cell += c;
+        if (c == '"')
+            quoted = !quoted;
+        else if (c == ',' && !quoted)
+            out.push_back(cell), cell.clear();
+        else
+            cell += c;
     }
     out.push_back(cell);
     return out;
@@ -219,8 +225,10 @@ struct TruthSubject {
 
 const TruthSubject& truthSubject() {
     static const TruthSubject t = [] {
-        TruthSubject out{hw::makeBodySubject(hw::bodyPreset("male-average"), hw::posePreset("standard"), {0.008, 3}), {}, {}};
-        for (const hw::Landmark& l : out.subject.landmarks) out.landmarks[l.name] = {l.position[0], l.position[1], l.position[2]};
+        TruthSubject out{
+            hw::makeBodySubject(hw::bodyPreset("male-average"), hw::posePreset("standard"), {0.008, 3}), {}, {}};
+        for (const hw::Landmark& l : out.subject.landmarks)
+            out.landmarks[l.name] = {l.position[0], l.position[1], l.position[2]};
         measure::BodyFrame f = measure::bodyFrame(out.landmarks);
         for (const measure::Definition& d : measure::table1Definitions())
             out.values[d.id] = measure::measure(d, out.subject.mesh, out.landmarks, f).value;
@@ -233,7 +241,8 @@ const TruthSubject& truthSubject() {
 std::map<std::string, measure::Result> measureAll(const std::map<std::string, measure::Point>& landmarks) {
     std::map<std::string, measure::Result> out;
     measure::BodyFrame f = measure::bodyFrame(landmarks);
-    for (const measure::Definition& d : measure::table1Definitions()) out[d.id] = measure::measure(d, truthSubject().subject.mesh, landmarks, f);
+    for (const measure::Definition& d : measure::table1Definitions())
+        out[d.id] = measure::measure(d, truthSubject().subject.mesh, landmarks, f);
     return out;
 }
 
@@ -244,7 +253,8 @@ bool uses(const measure::Definition& d, const std::string& landmark) {
 }
 
 /// Names markers placed at the given positions against the true landmarks, as the pipeline does.
-std::map<std::string, measure::Point> named(const std::vector<std::array<double, 3>>& markers, const std::vector<bool>& merged = {}) {
+std::map<std::string, measure::Point> named(const std::vector<std::array<double, 3>>& markers,
+                                            const std::vector<bool>& merged = {}) {
     std::vector<landmarks::NamedPosition> expected;
     for (const auto& [name, p] : truthSubject().landmarks) expected.push_back({name, p});
     landmarks::Labelling l = landmarks::labelMarkers(markers, expected, {}, merged);
@@ -311,19 +321,23 @@ TEST(ValidationBadInput, UnknownNameInALandmarkFileLosesOnlyThatLandmarksMeasure
         std::ofstream out(file);
         out << "name,x [mm],y [mm],z [mm]\n" << std::setprecision(12);
         for (const auto& [name, p] : truthSubject().landmarks)
-            out << (name == "nipple_r" ? "nipple_right" : name) << "," << p[0] * 1e3 << "," << p[1] * 1e3 << "," << p[2] * 1e3 << "\n";
+            out << (name == "nipple_r" ? "nipple_right" : name) << "," << p[0] * 1e3 << "," << p[1] * 1e3 << ","
+                << p[2] * 1e3 << "\n";
     }
     landmarks::LandmarkFile f = landmarks::readLandmarkFile(file.string(), "mm");
     ASSERT_EQ(f.warnings.size(), 1u);
-    EXPECT_NE(f.warnings[0].find("unknown landmark 'nipple_right' (did you mean 'nipple_r'?)"), std::string::npos) << f.warnings[0];
+    EXPECT_NE(f.warnings[0].find("unknown landmark 'nipple_right' (did you mean 'nipple_r'?)"), std::string::npos)
+        << f.warnings[0];
     std::map<std::string, measure::Point> lm;
     for (const landmarks::NamedPosition& p : f.points) lm[p.name] = p.position;
     std::map<std::string, measure::Result> got = measureAll(lm);
     for (const measure::Definition& d : measure::table1Definitions()) {
         double truth = truthSubject().values.at(d.id);
         if (std::isnan(truth)) continue;
-        if (uses(d, "nipple_r")) EXPECT_NE(got.at(d.id).missingReason.find("'nipple_r'"), std::string::npos) << d.id;
-        else EXPECT_NEAR(got.at(d.id).value, truth, 1e-9) << d.id;
+        if (uses(d, "nipple_r"))
+            EXPECT_NE(got.at(d.id).missingReason.find("'nipple_r'"), std::string::npos) << d.id;
+        else
+            EXPECT_NEAR(got.at(d.id).value, truth, 1e-9) << d.id;
     }
 }
 
@@ -332,7 +346,8 @@ TEST(ValidationBadInput, LandmarksInTheWrongUnitsAreRefusedNamingTheFile) {
     {
         std::ofstream out(file);
         out << "name,x,y,z\n";
-        for (const auto& [name, p] : truthSubject().landmarks) out << name << "," << p[0] * 1e3 << "," << p[1] * 1e3 << "," << p[2] * 1e3 << "\n";
+        for (const auto& [name, p] : truthSubject().landmarks)
+            out << name << "," << p[0] * 1e3 << "," << p[1] * 1e3 << "," << p[2] * 1e3 << "\n";
     }
     try {
         landmarks::readLandmarkFile(file.string(), "cm"); // millimetres declared as centimetres: a 17 m body
@@ -344,8 +359,10 @@ TEST(ValidationBadInput, LandmarksInTheWrongUnitsAreRefusedNamingTheFile) {
 }
 
 TEST(ValidationBadInput, LandmarksNoMarkerGivesComeFromTheAutomaticOnes) {
-    std::vector<landmarks::NamedPosition> automatic = {{"crotch", {0, 0, 0.8}}, {"head_top", {0, 0, 1.75}}, {"neck_base", {0, 0, 1.5}}};
-    std::vector<landmarks::NamedPosition> s = landmarks::automaticStandIns({"vertex", "crotch", "cervicale"}, automatic);
+    std::vector<landmarks::NamedPosition> automatic = {
+        {"crotch", {0, 0, 0.8}}, {"head_top", {0, 0, 1.75}}, {"neck_base", {0, 0, 1.5}}};
+    std::vector<landmarks::NamedPosition> s =
+        landmarks::automaticStandIns({"vertex", "crotch", "cervicale"}, automatic);
     ASSERT_EQ(s.size(), 2u); // no automatic cervicale: stays missing
     EXPECT_EQ(s[0].name, "vertex");
     EXPECT_EQ(s[0].position[2], 1.75);

@@ -18,7 +18,8 @@ const io::Mesh& source() {
     return mesh;
 }
 
-io::Mesh cleanedExport(int holes, bool orient, hw::ExportedScan* exported = nullptr, double flipped = 0.4, std::uint64_t seed = 11) {
+io::Mesh cleanedExport(int holes, bool orient, hw::ExportedScan* exported = nullptr, double flipped = 0.4,
+                       std::uint64_t seed = 11) {
     hw::ExportDefects d;
     d.holes = holes, d.holeRadiusMin = 0.01, d.holeRadiusMax = 0.06, d.patches = 24, d.flippedShare = flipped;
     hw::ExportedScan e = hw::exportScan(source(), d, seed);

@@ -35,7 +35,8 @@ TEST(PoissonReference, SameFunctionAsCgalsPoissonReconstructionFunction) {
     for (std::size_t i = 0; i < input.points.size(); ++i)
         cloud.emplace_back(Kernel::Point_3(input.points[i][0], input.points[i][1], input.points[i][2]),
                            Kernel::Vector_3(input.normals[i][0], input.normals[i][1], input.normals[i][2]));
-    CGAL::Poisson_reconstruction_function<Kernel> cgal(cloud.begin(), cloud.end(), CGAL::First_of_pair_property_map<PointNormal>(),
+    CGAL::Poisson_reconstruction_function<Kernel> cgal(cloud.begin(), cloud.end(),
+                                                       CGAL::First_of_pair_property_map<PointNormal>(),
                                                        CGAL::Second_of_pair_property_map<PointNormal>());
     using Solver = Eigen::ConjugateGradient<CGAL::Eigen_sparse_symmetric_matrix<double>::EigenType, Eigen::Lower>;
     CGAL::Eigen_solver_traits<Solver> solver;
@@ -49,7 +50,8 @@ TEST(PoissonReference, SameFunctionAsCgalsPoissonReconstructionFunction) {
     for (int i = 0; i < 24; ++i)
         for (int j = 0; j < 24; ++j)
             for (int k = 0; k < 24; ++k)
-                samples.push_back({float(1.3 * 0.12 * (i / 11.5 - 1)), float(1.3 * 0.08 * (j / 11.5 - 1)), float(1.3 * 0.05 * (k / 11.5 - 1))});
+                samples.push_back({float(1.3 * 0.12 * (i / 11.5 - 1)), float(1.3 * 0.08 * (j / 11.5 - 1)),
+                                   float(1.3 * 0.05 * (k / 11.5 - 1))});
     std::vector<float> values;
     ours.evaluate(samples, values);
     double range = 0, worst = 0;

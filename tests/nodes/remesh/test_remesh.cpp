@@ -73,7 +73,8 @@ TEST(RemeshPoisson, FunctionIsTheSameOnOneThreadAndOnAll) {
     const io::Mesh shape = hw::ellipsoid(0.12, 0.08, 0.05, 4);
     const remesh::OrientedPoints input{shape.positions, geometry::vertexNormals(shape)};
     std::vector<io::Vec3f> samples;
-    for (int i = 0; i < 4000; ++i) samples.push_back({0.15f * std::sin(0.37f * i), 0.1f * std::cos(0.11f * i), 0.06f * std::sin(0.05f * i)});
+    for (int i = 0; i < 4000; ++i)
+        samples.push_back({0.15f * std::sin(0.37f * i), 0.1f * std::cos(0.11f * i), 0.06f * std::sin(0.05f * i)});
     std::vector<float> all, one;
     remesh::PoissonFunction(input, remesh::PoissonOptions{}).evaluate(samples, all);
     {
@@ -88,7 +89,8 @@ TEST(RemeshPoisson, LooserRefinementInsertsFewerVerticesAndKeepsTheSurface) {
     const remesh::OrientedPoints input{s.scan.positions, geometry::vertexNormals(s.scan)};
     remesh::PoissonOptions loose;
     loose.radiusEdgeRatio = 4;
-    EXPECT_LT(remesh::PoissonFunction(input, loose).delaunayVertices(), remesh::PoissonFunction(input, remesh::PoissonOptions{}).delaunayVertices());
+    EXPECT_LT(remesh::PoissonFunction(input, loose).delaunayVertices(),
+              remesh::PoissonFunction(input, remesh::PoissonOptions{}).delaunayVertices());
     remesh::PoissonRemeshOptions o;
     o.solver = loose;
     SurfaceAccuracy a = report("poisson_sphere_loose_refinement", remesh::remeshPoisson(s.scan, o).mesh, s.truth, 0);
@@ -135,7 +137,8 @@ TEST(RemeshPoisson, CloseThinningKeepsOnePointOfEachNearCoincidentPair) {
         EXPECT_EQ(thin.points[i], pairs.points[2 * i]); // the first of each pair, order kept
         for (std::size_t j = 0; j < i; ++j) {
             const io::Vec3f &a = thin.points[i], &b = thin.points[j];
-            double d = std::sqrt(double(a[0] - b[0]) * (a[0] - b[0]) + double(a[1] - b[1]) * (a[1] - b[1]) + double(a[2] - b[2]) * (a[2] - b[2]));
+            double d = std::sqrt(double(a[0] - b[0]) * (a[0] - b[0]) + double(a[1] - b[1]) * (a[1] - b[1]) +
+                                 double(a[2] - b[2]) * (a[2] - b[2]));
             EXPECT_GE(d, distance) << i << " " << j;
         }
     }
@@ -175,15 +178,16 @@ TEST(RemeshVdb, IsotropicRemeshingGivesTargetEdgesAndKeepsTheSurface) {
     for (const io::Triangle& t : r.mesh.triangles)
         for (int k = 0; k < 3; ++k) {
             const io::Vec3f &p = r.mesh.positions[t[k]], &q = r.mesh.positions[t[(k + 1) % 3]];
-            double len = std::sqrt(double((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2])));
+            double len = std::sqrt(
+                double((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2])));
             sum += len, ++edges, shortest = std::min(shortest, len), longest = std::max(longest, len);
             inRange += len >= 0.7 * target && len <= 1.4 * target;
         }
     const double mean = sum / double(edges), fraction = double(inRange) / double(edges);
     SurfaceAccuracy before = remesh::compareToTruth(plain.mesh, s.truth);
-    std::cout << "isotropic 12 mm: mean edge " << mean * 1e3 << " mm (" << shortest * 1e3 << "-" << longest * 1e3 << "), "
-              << 100 * fraction << "% within 0.7-1.4 of the target; 5th-percentile smallest angle " << a.angleP5Deg
-              << " deg (volumeToMesh " << before.angleP5Deg << ")\n";
+    std::cout << "isotropic 12 mm: mean edge " << mean * 1e3 << " mm (" << shortest * 1e3 << "-" << longest * 1e3
+              << "), " << 100 * fraction << "% within 0.7-1.4 of the target; 5th-percentile smallest angle "
+              << a.angleP5Deg << " deg (volumeToMesh " << before.angleP5Deg << ")\n";
     EXPECT_NEAR(mean, target, 0.2 * target);
     EXPECT_GT(fraction, 0.9); // 3 passes leave a few edges outside CGAL's [4/5, 4/3] band
     EXPECT_GT(a.angleP5Deg, before.angleP5Deg) << "more regular triangles than volumeToMesh's";
@@ -238,16 +242,17 @@ void addOctahedron(io::Mesh& m, io::Vec3f c, float r) {
             m.positions.push_back(p);
         }
     // Vertices: 0 +x, 1 -x, 2 +y, 3 -y, 4 +z, 5 -z.
-    const std::uint32_t faces[8][3] = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}, {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
+    const std::uint32_t faces[8][3] = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4},
+                                       {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
     for (const auto& f : faces) m.triangles.push_back({base + f[0], base + f[1], base + f[2]});
 }
 
 TEST(RemeshFinish, PiecesUnderTwoVoxelsAcrossAreTrimmedLargerOnesKept) {
     io::Mesh surface;
-    addOctahedron(surface, {0, 0, 0}, 0.05f);        // the body
-    addOctahedron(surface, {0.2f, 0, 0}, 0.0005f);   // 1 mm across: below a 4 mm voxel's resolution
-    addOctahedron(surface, {0, 0.2f, 0}, 0.005f);    // 10 mm across: kept
-    const io::Mesh scan = surface;                    // every piece is supported
+    addOctahedron(surface, {0, 0, 0}, 0.05f);      // the body
+    addOctahedron(surface, {0.2f, 0, 0}, 0.0005f); // 1 mm across: below a 4 mm voxel's resolution
+    addOctahedron(surface, {0, 0.2f, 0}, 0.005f);  // 10 mm across: kept
+    const io::Mesh scan = surface;                 // every piece is supported
     remesh::RemeshResult r = remesh::finishSurface(surface, scan, remesh::FinishOptions{}, 0.004);
     EXPECT_EQ(r.mesh.vertexCount(), 12u);
     EXPECT_EQ(r.droppedComponents, 1u);
@@ -269,7 +274,9 @@ TEST(RemeshVdb, SubVoxelBlobsBesideTheBodyAreTrimmedNotTakenForAnOpenHole) {
     EXPECT_LT(a.measuredToTruth.mean, 0.001);
 }
 
-double distanceFromOrigin(const io::Vec3f& p) { return std::sqrt(double(p[0]) * p[0] + double(p[1]) * p[1] + double(p[2]) * p[2]); }
+double distanceFromOrigin(const io::Vec3f& p) {
+    return std::sqrt(double(p[0]) * p[0] + double(p[1]) * p[1] + double(p[2]) * p[2]);
+}
 
 /// Largest | |p| - r | over the mesh's vertices, m.
 double radialError(const io::Mesh& m, double r) {
@@ -290,7 +297,8 @@ TEST(RemeshContour, VerticesMoveOntoTheZeroOfASteepFunction) {
     // A smoothed step across a sphere (2 mm wide, like a Poisson indicator), sampled every 4 mm:
     // linear interpolation between samples misses its zero, two Newton steps find it.
     const double r = 0.05, width = 0.002, voxel = 0.004;
-    const remesh::ImplicitFunction step = implicitOf([&](const io::Vec3f& p) { return std::tanh((distanceFromOrigin(p) - r) / width); });
+    const remesh::ImplicitFunction step =
+        implicitOf([&](const io::Vec3f& p) { return std::tanh((distanceFromOrigin(p) - r) / width); });
     remesh::ContourOptions o;
     o.voxel = voxel;
     io::Mesh m = remesh::contourImplicit(step, {-0.06f, -0.06f, -0.06f}, {0.06f, 0.06f, 0.06f}, o);
@@ -388,7 +396,8 @@ TEST(RemeshInterface, BothTypesShareInterfaceAndPorts) {
     for (std::size_t i = 0; i < poisson->inputs.size(); ++i)
         EXPECT_TRUE(poisson->inputs[i].name == vdb->inputs[i].name && poisson->inputs[i].type == vdb->inputs[i].type);
     for (std::size_t i = 0; i < poisson->outputs.size(); ++i)
-        EXPECT_TRUE(poisson->outputs[i].name == vdb->outputs[i].name && poisson->outputs[i].type == vdb->outputs[i].type);
+        EXPECT_TRUE(poisson->outputs[i].name == vdb->outputs[i].name &&
+                    poisson->outputs[i].type == vdb->outputs[i].type);
 }
 
 TEST(RemeshBadInput, PointCloudWithoutNormalsGetsEstimatedOutwardNormals) {
@@ -408,7 +417,8 @@ TEST(RemeshBadInput, CoplanarPointsAreAClearError) {
     // A flat patch spans no volume: the Delaunay triangulation is 2D and there is no indicator function.
     remesh::OrientedPoints flat;
     for (int i = 0; i < 30; ++i)
-        for (int j = 0; j < 30; ++j) flat.points.push_back({0.01f * i, 0.01f * j, 0.0f}), flat.normals.push_back({0, 0, 1});
+        for (int j = 0; j < 30; ++j)
+            flat.points.push_back({0.01f * i, 0.01f * j, 0.0f}), flat.normals.push_back({0, 0, 1});
     EXPECT_THROW(remesh::PoissonFunction(flat, remesh::PoissonOptions{}), remesh::RemeshError);
 }
 
@@ -446,8 +456,10 @@ TEST(RemeshBadInput, ThousandTimesTooLargeFailsFastNamingUnits) {
     for (auto run : {0, 1}) {
         auto t0 = std::chrono::steady_clock::now();
         try {
-            if (run == 0) remesh::remeshPoisson(big, remesh::PoissonRemeshOptions{});
-            else remesh::remeshVdb(big, remesh::VdbRemeshOptions{});
+            if (run == 0)
+                remesh::remeshPoisson(big, remesh::PoissonRemeshOptions{});
+            else
+                remesh::remeshVdb(big, remesh::VdbRemeshOptions{});
             FAIL();
         } catch (const remesh::RemeshError& e) {
             EXPECT_NE(std::string(e.what()).find("units"), std::string::npos) << e.what();
@@ -467,7 +479,8 @@ struct GroovedBlock {
         const auto base = std::uint32_t(scan.positions.size());
         const int n = 20; // 5 mm cells
         for (int j = 0; j <= n; ++j)
-            for (int i = 0; i <= n; ++i) scan.positions.push_back({0.035f + 0.1f * float(i) / n, -0.05f + 0.1f * float(j) / n, 0.301f});
+            for (int i = 0; i <= n; ++i)
+                scan.positions.push_back({0.035f + 0.1f * float(i) / n, -0.05f + 0.1f * float(j) / n, 0.301f});
         for (int j = 0; j < n; ++j)
             for (int i = 0; i < n; ++i) {
                 const std::uint32_t v = base + std::uint32_t(j * (n + 1) + i);
@@ -510,7 +523,8 @@ TEST(RemeshVdb, ClosesTheHoleAndLeavesAGapNarrowerThanHoleSizeOpen) {
 
     remesh::VdbRemeshOptions everywhere;
     everywhere.closing.seamSize = 0; // the closing at hole_size acts everywhere
-    SurfaceAccuracy bridged = report("vdb_grooved_block_closed_everywhere", remesh::remeshVdb(block.scan, everywhere).mesh, block.truth, 0);
+    SurfaceAccuracy bridged =
+        report("vdb_grooved_block_closed_everywhere", remesh::remeshVdb(block.scan, everywhere).mesh, block.truth, 0);
     EXPECT_GT(bridged.volumeErrorPercent, 5.0);
 }
 

@@ -113,12 +113,18 @@ io::Mesh elbowShape(double bendDeg, double k) {
 /// Where the salient points of the shape are by construction, named.
 std::vector<std::pair<std::string, openvdb::Vec3d>> elbowFeatures(double bendDeg, double k) {
     const double c = std::cos(bendDeg * M_PI / 180), s = std::sin(bendDeg * M_PI / 180);
-    auto thinAxis = [&](double t) { return openvdb::Vec3d(k * s * t, 0, k * (0.15 + c * t)); }; // t along the thin axis from the pivot
-    return {{"thick_end", {0, 0, -k * 0.15}}, {"thick_middle", {0, 0, 0}}, {"elbow", {0, 0, k * 0.15}},
-            {"thin_middle", thinAxis(0.05 + 0.15)}, {"thin_end", thinAxis(0.05 + 0.3 + 0.05)}};
+    auto thinAxis = [&](double t) {
+        return openvdb::Vec3d(k * s * t, 0, k * (0.15 + c * t));
+    }; // t along the thin axis from the pivot
+    return {{"thick_end", {0, 0, -k * 0.15}},
+            {"thick_middle", {0, 0, 0}},
+            {"elbow", {0, 0, k * 0.15}},
+            {"thin_middle", thinAxis(0.05 + 0.15)},
+            {"thin_end", thinAxis(0.05 + 0.3 + 0.05)}};
 }
 
-std::string nearestFeature(const std::array<double, 3>& p, const std::vector<std::pair<std::string, openvdb::Vec3d>>& features) {
+std::string nearestFeature(const std::array<double, 3>& p,
+                           const std::vector<std::pair<std::string, openvdb::Vec3d>>& features) {
     std::string best;
     double bestD = 1e300;
     for (const auto& [name, q] : features) {
@@ -142,18 +148,21 @@ struct LabelNodes : ::testing::Test {
         graph::Params params;
         for (const graph::ParamDecl& p : node->params)
             if (p.defaultValue) params.set(p.name, *p.defaultValue);
-        graph::ComputeContext ctx(*node, "n1", "0123456789abcdef", params, std::move(inputs), std::filesystem::temp_directory_path(),
-                                  [](double, const std::string&) {}, [](const std::string& w) { std::printf("warning: %s\n", w.c_str()); },
-                                  nullptr);
+        graph::ComputeContext ctx(
+            *node, "n1", "0123456789abcdef", params, std::move(inputs), std::filesystem::temp_directory_path(),
+            [](double, const std::string&) {}, [](const std::string& w) { std::printf("warning: %s\n", w.c_str()); },
+            nullptr);
         node->compute(ctx);
         return ctx.outputs();
     }
     std::shared_ptr<nodes::GridStackValue> stackOf(const io::Mesh& mesh) {
         vdb::AreaProjectionSettings s;
-        s.voxelSize = 0.01; // 5 voxels across the thin capsule's radius (at 0.015 m its points fall below the threshold)
+        s.voxelSize =
+            0.01; // 5 voxels across the thin capsule's radius (at 0.015 m its points fall below the threshold)
         std::vector<double> radii;
         for (int i = 3; i <= 16; ++i) radii.push_back(0.01 * i);
-        auto r = vdb::multiscaleAreaProjection<openvdb::FloatGrid>(vdb::sampleTriangleMesh(mesh, s.voxelSize / 2), radii, s);
+        auto r =
+            vdb::multiscaleAreaProjection<openvdb::FloatGrid>(vdb::sampleTriangleMesh(mesh, s.voxelSize / 2), radii, s);
         std::vector<nodes::GridStackValue::Scale> scales;
         for (std::size_t i = 0; i < r.scales.size(); ++i) scales.push_back({r.radii[i], r.scales[i]});
         return std::make_shared<nodes::GridStackValue>(scales, r.jmapt, r.smapt);
@@ -176,8 +185,8 @@ TEST_F(LabelNodes, LabelsTransferToAScaledRebentCopy) {
     labelled.labels.clear();
     for (const auto& p : labelled.positions) labelled.labels.push_back(nearestFeature(p, templFeatures));
     for (std::size_t i = 0; i < labelled.size(); ++i)
-        std::printf("template point %zu: %s (%.3f %.3f %.3f)\n", i, labelled.labels[i].c_str(), labelled.positions[i][0],
-                    labelled.positions[i][1], labelled.positions[i][2]);
+        std::printf("template point %zu: %s (%.3f %.3f %.3f)\n", i, labelled.labels[i].c_str(),
+                    labelled.positions[i][0], labelled.positions[i][1], labelled.positions[i][2]);
     ASSERT_GE(labelled.size(), 4u);
 
     const double bend = 60, k = 1.1;
@@ -195,7 +204,8 @@ TEST_F(LabelNodes, LabelsTransferToAScaledRebentCopy) {
     for (std::size_t i = 0; i < got.size(); ++i) {
         const std::string truth = nearestFeature(got.positions[i], features);
         correct += got.labels[i] == truth;
-        std::printf("point %zu: %s (truth %s), confidence %.2f\n", i, got.labels[i].c_str(), truth.c_str(), (*got.column("label_confidence"))[i]);
+        std::printf("point %zu: %s (truth %s), confidence %.2f\n", i, got.labels[i].c_str(), truth.c_str(),
+                    (*got.column("label_confidence"))[i]);
     }
     EXPECT_EQ(correct, got.size());
 }
@@ -207,7 +217,8 @@ TEST_F(LabelNodes, TemplateWithoutLabelsIsAnError) {
     auto points = std::make_shared<nodes::PointsValue>(p);
     auto graphValue = std::make_shared<nodes::GraphValue>(g);
     try {
-        run("rsg.label", {{"template_points", points}, {"template_graph", graphValue}, {"points", points}, {"graph", graphValue}});
+        run("rsg.label",
+            {{"template_points", points}, {"template_graph", graphValue}, {"points", points}, {"graph", graphValue}});
         FAIL() << "no error";
     } catch (const graph::NodeError& e) {
         EXPECT_NE(std::string(e.what()).find("label"), std::string::npos) << e.what();

@@ -1,7 +1,7 @@
 #pragma once
 // Truth for arm centerlines on MakeHuman bodies posed by their rig (the goal: "the extracted arm
 // centerline follows the rig's arm bones"): the posed joints in the subject's frame, and the fit
-// of a curve skeleton's arm to them. Shared by tests/segment/test_jmapt_skeleton.cpp and
+// of a curve skeleton's arm to them. Shared by tests/nodes/segment/test_jmapt_skeleton.cpp and
 // tests/bench/bench_cass_bodies.cpp (centerline-makehuman). Header-only: test code.
 #include "hw/subjects/makehuman_rig.h"
 #include "hw/subjects/mesh_subjects.h"
@@ -44,9 +44,10 @@ inline RiggedArms riggedArms(const std::string& dataDir, const hw::MakeHumanBuil
     };
     for (int s = 0; s < 2; ++s) {
         const std::string side = s == 0 ? ".L" : ".R";
-        r.arm[s] = {joint("upperarm01" + side, false), joint("lowerarm01" + side, false), joint("lowerarm02" + side, true)};
-        r.hand[s] = {joint("lowerarm02" + side, true), joint("metacarpal3" + side, true), joint("finger3-1" + side, true),
-                     joint("finger3-2" + side, true), joint("finger3-3" + side, true)};
+        r.arm[s] = {joint("upperarm01" + side, false), joint("lowerarm01" + side, false),
+                    joint("lowerarm02" + side, true)};
+        r.hand[s] = {joint("lowerarm02" + side, true), joint("metacarpal3" + side, true),
+                     joint("finger3-1" + side, true), joint("finger3-2" + side, true), joint("finger3-3" + side, true)};
     }
     return r;
 }
@@ -95,7 +96,8 @@ inline ArmPart armPart(const nodes::ShapeGraph& g, const io::Mesh& skin, hw::Bod
         std::size_t best = 0;
         double bestD = 1e300;
         for (std::size_t v = 0; v < skin.vertexCount(); ++v) {
-            const double d = (Vec3d(skin.positions[v][0], skin.positions[v][1], skin.positions[v][2]) - at(n)).lengthSqr();
+            const double d =
+                (Vec3d(skin.positions[v][0], skin.positions[v][1], skin.positions[v][2]) - at(n)).lengthSqr();
             if (d < bestD) bestD = d, best = v;
         }
         if (hw::BodyPart(skin.labels[best]) == arm) on[n] = 1, a.nodes.push_back(at(n));

@@ -23,7 +23,8 @@ namespace {
 std::int32_t partOfBone(const std::string& bone, const nlohmann::json& bones) {
     using namespace soma::segment;
     for (std::string b = bone; !b.empty();) {
-        bool left = b.size() > 2 && b.substr(b.size() - 2) == ".L", right = b.size() > 2 && b.substr(b.size() - 2) == ".R";
+        bool left = b.size() > 2 && b.substr(b.size() - 2) == ".L",
+             right = b.size() > 2 && b.substr(b.size() - 2) == ".R";
         auto starts = [&](const char* prefix) { return b.rfind(prefix, 0) == 0; };
         if ((left || right) && (starts("shoulder01") || starts("upperarm") || starts("lowerarm") || starts("wrist") ||
                                 starts("finger") || starts("metacarpal")))
@@ -39,7 +40,8 @@ std::int32_t partOfBone(const std::string& bone, const nlohmann::json& bones) {
 }
 
 std::vector<std::int32_t> rigLabels(std::size_t vertices) {
-    std::ifstream skel(sharedData("makehuman/rigs/default.mhskel")), weights(sharedData("makehuman/rigs/default_weights.mhw"));
+    std::ifstream skel(sharedData("makehuman/rigs/default.mhskel")),
+        weights(sharedData("makehuman/rigs/default_weights.mhw"));
     nlohmann::json s = nlohmann::json::parse(skel), w = nlohmann::json::parse(weights);
     std::vector<std::map<std::int32_t, double>> votes(vertices);
     for (const auto& [bone, pairs] : w.at("weights").items()) {
@@ -64,7 +66,8 @@ std::optional<MakeHumanBody> makeHuman(const std::vector<std::pair<std::string, 
     std::string base = sharedData("makehuman/base.obj");
     if (base.empty() || sharedData("makehuman/rigs/default_weights.mhw").empty()) return std::nullopt;
     io::ReadOptions options;
-    options.units = io::LengthUnit::Decimetre, options.up = io::UpAxis::Y; // all groups: the rig's joints are helper vertices
+    options.units = io::LengthUnit::Decimetre,
+    options.up = io::UpAxis::Y; // all groups: the rig's joints are helper vertices
     io::Mesh mesh = io::readMesh(base, options);
     for (const auto& [name, weight] : targets) // dm, y up -> m, z up, as the reader converts
         hw::applyMakeHumanTarget(mesh.positions, sharedData("makehuman/targets/" + name + ".target"), weight);
@@ -81,7 +84,8 @@ std::optional<MakeHumanBody> makeHuman(const std::vector<std::pair<std::string, 
         double n = double(ids.size());
         return io::Vec3f{float(x / n), float(y / n), float(z / n)};
     };
-    io::Vec3f hipL = joint("upperleg01.L____head"), hipR = joint("upperleg01.R____head"), neck = joint("neck01____head");
+    io::Vec3f hipL = joint("upperleg01.L____head"), hipR = joint("upperleg01.R____head"),
+              neck = joint("neck01____head");
     MakeHumanBody body;
     body.mesh.positions.assign(mesh.positions.begin(), mesh.positions.begin() + kBodyVertices);
     for (const auto& t : mesh.triangles)

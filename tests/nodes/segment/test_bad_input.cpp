@@ -63,7 +63,8 @@ TEST(BadInput, UpperBodyOnlyScanIsRejected) {
     float zCut = 0.9f; // m: just below the hips of a 1.67 m body
     std::vector<std::uint32_t> index(upper.positions.size(), UINT32_MAX);
     for (std::size_t i = 0; i < upper.positions.size(); ++i)
-        if (upper.positions[i][2] >= zCut) index[i] = std::uint32_t(cut.positions.size()), cut.positions.push_back(upper.positions[i]);
+        if (upper.positions[i][2] >= zCut)
+            index[i] = std::uint32_t(cut.positions.size()), cut.positions.push_back(upper.positions[i]);
     for (const auto& t : upper.triangles)
         if (index[t[0]] != UINT32_MAX && index[t[1]] != UINT32_MAX && index[t[2]] != UINT32_MAX)
             cut.triangles.push_back({index[t[0]], index[t[1]], index[t[2]]});

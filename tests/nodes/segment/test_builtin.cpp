@@ -26,15 +26,17 @@ TEST_P(BuiltinPose, LimbsAndTrunkAgreeWithTheBodysParts) {
     double meshing = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     segment::BodySegmentation body = segment::segmentBody(subject.mesh);
     std::vector<double> agree = segment::labelAgreement(subject.mesh.labels, body.labels);
-    std::printf("  female-obese %s (%zu vertices, meshed in %.1f s): trunk %.3f arm L %.3f R %.3f leg L %.3f R %.3f head %.3f reliable %d\n",
-                GetParam(), subject.mesh.vertexCount(), meshing, agree[2], agree[3], agree[4], agree[5], agree[6], agree[1],
-                int(body.reliable));
+    std::printf("  female-obese %s (%zu vertices, meshed in %.1f s): trunk %.3f arm L %.3f R %.3f leg L %.3f R %.3f "
+                "head %.3f reliable %d\n",
+                GetParam(), subject.mesh.vertexCount(), meshing, agree[2], agree[3], agree[4], agree[5], agree[6],
+                agree[1], int(body.reliable));
     for (const auto& issue : body.issues) std::printf("    issue: %s\n", issue.c_str());
     for (const auto& [name, p] : body.landmarks)
         if (name == "crotch" || name.rfind("leg_attachment", 0) == 0 || name.rfind("axilla", 0) == 0)
             std::printf("    %s at (%.3f, %.3f, %.3f)\n", name.c_str(), p.x(), p.y(), p.z());
     for (const auto& l : subject.landmarks)
-        if (l.name == "crotch") std::printf("    truth crotch at (%.3f, %.3f, %.3f)\n", l.position.x(), l.position.y(), l.position.z());
+        if (l.name == "crotch")
+            std::printf("    truth crotch at (%.3f, %.3f, %.3f)\n", l.position.x(), l.position.y(), l.position.z());
     // The crotch landmark is the top of the gap between the legs (the body's own: where its
     // midline leaves the skin, or where it passes from trunk to legs when they touch). Measured
     // with segment.body 13: -12 mm arms relaxed and touching, +9 mm legs touching (+4 mm with
@@ -52,10 +54,11 @@ TEST_P(BuiltinPose, LimbsAndTrunkAgreeWithTheBodysParts) {
 
 INSTANTIATE_TEST_SUITE_P(Poses, BuiltinPose, ::testing::Values("arms-relaxed", "arms-touching", "legs-touching"),
                          [](const auto& info) {
-                             std::string name = info.param;
-                             for (char& c : name) if (c == '-') c = '_';
-                             return name;
-                         });
+    std::string name = info.param;
+    for (char& c : name)
+        if (c == '-') c = '_';
+    return name;
+});
 
 // Where the thighs touch, one section loop holds both legs and the mesh runs across the contact,
 // so a geodesic front from one leg's root could take part of the other thigh (subject s22 of
@@ -65,7 +68,9 @@ INSTANTIATE_TEST_SUITE_P(Poses, BuiltinPose, ::testing::Values("arms-relaxed", "
 // segment.body 13: 0.941-0.943 arms relaxed, the pubic V giving the trunk the thighs' tops beside the gap;
 // segment.body 18: 0.911 / 0.912 obese female legs touching, 0.934 / 0.943 average female / male arms relaxed).
 TEST(TouchingThighs, EachLegKeepsItsOwnVertices) {
-    for (auto [preset, pose] : {std::pair{"female-obese", "legs-touching"}, {"male-obese", "legs-touching"}, {"female-average", "arms-relaxed"},
+    for (auto [preset, pose] : {std::pair{"female-obese", "legs-touching"},
+                                {"male-obese", "legs-touching"},
+                                {"female-average", "arms-relaxed"},
                                 {"male-average", "arms-relaxed"}}) {
         hw::BodyMeshOptions options;
         options.voxel = 0.006;
@@ -75,9 +80,10 @@ TEST(TouchingThighs, EachLegKeepsItsOwnVertices) {
         double crossed[2] = {0, 0}, total[2] = {0, 0};
         for (std::size_t i = 0; i < body.labels.size(); ++i)
             for (int s = 0; s < 2; ++s)
-                if (subject.mesh.labels[i] == segment::kLegLeft + s) total[s] += 1, crossed[s] += body.labels[i] == segment::kLegRight - s;
-        std::printf("  %s %s: leg L %.3f R %.3f, given to the other leg: L %.4f R %.4f\n", preset, pose, agree[segment::kLegLeft],
-                    agree[segment::kLegRight], crossed[0] / total[0], crossed[1] / total[1]);
+                if (subject.mesh.labels[i] == segment::kLegLeft + s)
+                    total[s] += 1, crossed[s] += body.labels[i] == segment::kLegRight - s;
+        std::printf("  %s %s: leg L %.3f R %.3f, given to the other leg: L %.4f R %.4f\n", preset, pose,
+                    agree[segment::kLegLeft], agree[segment::kLegRight], crossed[0] / total[0], crossed[1] / total[1]);
         EXPECT_GE(agree[segment::kLegLeft], 0.90) << preset;
         EXPECT_GE(agree[segment::kLegRight], 0.90) << preset;
         for (int s = 0; s < 2; ++s) EXPECT_LE(crossed[s] / total[s], 0.01) << preset << (s ? " right" : " left");
@@ -97,11 +103,12 @@ TEST(JoinedHands, ForearmsAndHandsInFrontOfTheTrunkGoToTheArms) {
         hw::Subject subject = hw::makeBodySubject(hw::bodyPreset(preset), hw::posePreset("hands-joined"), options);
         segment::BodySegmentation body = segment::segmentBody(subject.mesh);
         std::vector<double> agree = segment::labelAgreement(subject.mesh.labels, body.labels);
-        std::printf("  %s hands-joined: trunk %.3f arm L %.3f R %.3f leg L %.3f R %.3f reliable %d\n", preset, agree[2], agree[3], agree[4],
-                    agree[5], agree[6], int(body.reliable));
+        std::printf("  %s hands-joined: trunk %.3f arm L %.3f R %.3f leg L %.3f R %.3f reliable %d\n", preset, agree[2],
+                    agree[3], agree[4], agree[5], agree[6], int(body.reliable));
         EXPECT_TRUE(body.reliable) << preset;
         EXPECT_GE(agree[segment::kTrunk], 0.90) << preset;
-        for (int p = segment::kArmLeft; p <= segment::kLegRight; ++p) EXPECT_GE(agree[p], 0.85) << preset << " " << io::bodyPartName(p);
+        for (int p = segment::kArmLeft; p <= segment::kLegRight; ++p)
+            EXPECT_GE(agree[p], 0.85) << preset << " " << io::bodyPartName(p);
     }
 }
 
@@ -117,7 +124,8 @@ TEST(Stature, IsTakenFromTheFloorNotFromASoleBulge) {
         if (p[2] < 0.004f) p[2] -= bulge;
     segment::SegmentationOptions fromFloor;
     fromFloor.floorHeight = 0;
-    EXPECT_NEAR(segment::segmentBody(subject.mesh).frame.stature, truth + bulge, 0.002) << "no floor: from the lowest vertex";
+    EXPECT_NEAR(segment::segmentBody(subject.mesh).frame.stature, truth + bulge, 0.002)
+        << "no floor: from the lowest vertex";
     EXPECT_NEAR(segment::segmentBody(subject.mesh, fromFloor).frame.stature, truth, 0.002);
     // A floor far from the feet is a wrong input: flagged, and the lowest vertex is used.
     fromFloor.floorHeight = -0.2;
@@ -129,7 +137,8 @@ TEST(Stature, IsTakenFromTheFloorNotFromASoleBulge) {
 
 TEST(Stature, FloorHeightIsReadFromCleanScansReport) {
     nodes::Table report;
-    report.addText("step", {"duplicate vertices", "floor"}).addText("note", {"merged", "plane z = -0.012000 m, tilt 0.4 deg"});
+    report.addText("step", {"duplicate vertices", "floor"})
+        .addText("note", {"merged", "plane z = -0.012000 m, tilt 0.4 deg"});
     EXPECT_DOUBLE_EQ(segment::floorHeightFromCleanReport(report), -0.012);
     nodes::Table none;
     none.addText("step", {"floor"}).addText("note", {"no floor found (nothing removed)"});
@@ -164,7 +173,8 @@ TEST(TouchingArms, FillAtTheSeamGoesToTheArm) {
     for (const io::Triangle& t : mesh.triangles)
         for (int e = 0; e < 3; ++e) {
             std::uint32_t a = t[e], b = t[(e + 1) % 3];
-            if (plain.labels[a] == segment::kTrunk && isArm(plain.labels[b]) && mesh.positions[a][2] > zLow && mesh.positions[a][2] < zHigh)
+            if (plain.labels[a] == segment::kTrunk && isArm(plain.labels[b]) && mesh.positions[a][2] > zLow &&
+                mesh.positions[a][2] < zHigh)
                 seam[a] = 1;
         }
     std::vector<io::Vec3f> seamPoints;
@@ -175,7 +185,8 @@ TEST(TouchingArms, FillAtTheSeamGoesToTheArm) {
     for (std::size_t i = 0; i < measured.size(); ++i)
         for (const io::Vec3f& q : seamPoints) {
             const io::Vec3f& p = mesh.positions[i];
-            if ((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2]) < 0.008 * 0.008) {
+            if ((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2]) <
+                0.008 * 0.008) {
                 measured[i] = 0;
                 break;
             }
@@ -184,11 +195,15 @@ TEST(TouchingArms, FillAtTheSeamGoesToTheArm) {
     segment::BodySegmentation marked = segment::segmentBody(mesh);
     std::size_t fillTrunk = 0, fillToArm = 0, skinTrunk = 0, skinKept = 0;
     for (std::size_t i = 0; i < mesh.vertexCount(); ++i) {
-        if (plain.labels[i] != segment::kTrunk || mesh.positions[i][2] <= zLow || mesh.positions[i][2] >= zHigh) continue;
-        if (measured[i] == 0) fillTrunk += 1, fillToArm += isArm(marked.labels[i]);
-        else skinTrunk += 1, skinKept += marked.labels[i] == segment::kTrunk;
+        if (plain.labels[i] != segment::kTrunk || mesh.positions[i][2] <= zLow || mesh.positions[i][2] >= zHigh)
+            continue;
+        if (measured[i] == 0)
+            fillTrunk += 1, fillToArm += isArm(marked.labels[i]);
+        else
+            skinTrunk += 1, skinKept += marked.labels[i] == segment::kTrunk;
     }
-    std::printf("  fill once trunk: %zu, now arm: %zu; measured trunk skin: %zu, still trunk: %zu\n", fillTrunk, fillToArm, skinTrunk, skinKept);
+    std::printf("  fill once trunk: %zu, now arm: %zu; measured trunk skin: %zu, still trunk: %zu\n", fillTrunk,
+                fillToArm, skinTrunk, skinKept);
     ASSERT_GT(fillTrunk, 100u);
     EXPECT_GE(double(fillToArm) / double(fillTrunk), 0.5);
     EXPECT_GE(double(skinKept) / double(skinTrunk), 0.995);

@@ -53,7 +53,8 @@ TEST(JmaptSkeleton, CapsuleLiesOnItsAxisWithItsRadius) {
         zLo = std::min(zLo, double(p[2])), zHi = std::max(zHi, double(p[2]));
         if (std::abs(p[2]) < 0.1) radiusSum += g.nodeScalars.at("radius")[n], ++mid;
     }
-    std::printf("  capsule: %zu lines (%zu left out), %zu nodes, %.1f mm off axis at worst along the cylinder, z %.3f..%.3f m, radius %.1f mm (true 50)\n",
+    std::printf("  capsule: %zu lines (%zu left out), %zu nodes, %.1f mm off axis at worst along the cylinder, z "
+                "%.3f..%.3f m, radius %.1f mm (true 50)\n",
                 s.lines, s.leftOut, g.nodes.size(), 1e3 * worst, zLo, zHi, mid ? 1e3 * radiusSum / mid : 0.0);
     EXPECT_LT(worst, o.voxel);
     EXPECT_LT(zLo, -0.15);
@@ -63,7 +64,8 @@ TEST(JmaptSkeleton, CapsuleLiesOnItsAxisWithItsRadius) {
     EXPECT_EQ(connectedToFirst(g), g.nodes.size());
     io::Mesh open = capsule;
     open.triangles.pop_back();
-    EXPECT_THROW(segment::jmaptSkeleton(open, o), std::invalid_argument) << "its branches are sought inside: a closed mesh only";
+    EXPECT_THROW(segment::jmaptSkeleton(open, o), std::invalid_argument)
+        << "its branches are sought inside: a closed mesh only";
 }
 
 // The built-in body in the standard pose: one tree that reaches the head and each hand and foot
@@ -75,14 +77,17 @@ TEST(JmaptSkeleton, BuiltinBodyIsOneTreeReachingHeadHandsAndFeet) {
     const hw::Subject body = hw::makeBodySubject(hw::bodyPreset("female-average"), hw::posePreset("standard"), mesh);
     const segment::JmaptSkeleton s = segment::jmaptSkeleton(body.mesh);
     const nodes::ShapeGraph& g = s.graph;
-    std::printf("  body: %zu lines (%zu left out), %zu branches, %zu nodes, %zu polylines, %zu nodes connected to the first\n", s.lines, s.leftOut, s.branches,
-                g.nodes.size(), g.polylines.size(), connectedToFirst(g));
+    std::printf(
+        "  body: %zu lines (%zu left out), %zu branches, %zu nodes, %zu polylines, %zu nodes connected to the first\n",
+        s.lines, s.leftOut, s.branches, g.nodes.size(), g.polylines.size(), connectedToFirst(g));
     EXPECT_EQ(connectedToFirst(g), g.nodes.size());
     for (const char* name : {"vertex", "wrist_l", "wrist_r", "ankle_l", "ankle_r"}) {
-        const auto landmark = std::find_if(body.landmarks.begin(), body.landmarks.end(), [&](const hw::Landmark& l) { return l.name == name; });
+        const auto landmark = std::find_if(body.landmarks.begin(), body.landmarks.end(),
+                                           [&](const hw::Landmark& l) { return l.name == name; });
         ASSERT_NE(landmark, body.landmarks.end()) << name;
         double nearest = 1e9;
-        for (const auto& p : g.nodes) nearest = std::min(nearest, (openvdb::Vec3d(p[0], p[1], p[2]) - landmark->position).length());
+        for (const auto& p : g.nodes)
+            nearest = std::min(nearest, (openvdb::Vec3d(p[0], p[1], p[2]) - landmark->position).length());
         std::printf("  nearest node to %s: %.1f cm\n", name, 100 * nearest);
         EXPECT_LT(nearest, 0.10) << name;
     }
@@ -100,9 +105,10 @@ TEST(JmaptSkeleton, MakeHumanArmsTouchingTheTrunkFollowTheRigsArmBones) {
     EXPECT_EQ(connectedToFirst(s.graph), s.graph.nodes.size());
     for (int side = 0; side < 2; ++side) {
         const hw::BodyPart arm = side == 0 ? hw::BodyPart::ArmLeft : hw::BodyPart::ArmRight;
-        const test::BoneFit f = test::fitToBones(test::armPart(s.graph, r.subject.mesh, arm), r.arm[side], r.hand[side]);
-        std::printf("  %s: %zu nodes, bones -> skeleton mean %.2f cm (worst %.1f cm, %.0f%% within 2 cm)\n", hw::bodyPartName(arm), f.nodes,
-                    100 * f.bonesToLine, 100 * f.worst, 100 * f.covered);
+        const test::BoneFit f =
+            test::fitToBones(test::armPart(s.graph, r.subject.mesh, arm), r.arm[side], r.hand[side]);
+        std::printf("  %s: %zu nodes, bones -> skeleton mean %.2f cm (worst %.1f cm, %.0f%% within 2 cm)\n",
+                    hw::bodyPartName(arm), f.nodes, 100 * f.bonesToLine, 100 * f.worst, 100 * f.covered);
         ASSERT_GT(f.nodes, 0u) << hw::bodyPartName(arm);
         EXPECT_LT(f.bonesToLine, 0.015) << hw::bodyPartName(arm);
     }

@@ -32,9 +32,14 @@ struct Subject {
 const std::vector<Subject>& subjects() {
     static const std::vector<Subject> all = {
         {"base", {}},
-        {"female-thin", {{"macrodetails/caucasian-female-young", 1}, {"macrodetails/universal-female-young-averagemuscle-minweight", 1}}},
-        {"female-obese", {{"macrodetails/caucasian-female-young", 1}, {"macrodetails/universal-female-young-averagemuscle-maxweight", 1}}},
-        {"male-obese", {{"macrodetails/caucasian-male-young", 1}, {"macrodetails/universal-male-young-minmuscle-maxweight", 1}}},
+        {"female-thin",
+         {{"macrodetails/caucasian-female-young", 1},
+          {"macrodetails/universal-female-young-averagemuscle-minweight", 1}}},
+        {"female-obese",
+         {{"macrodetails/caucasian-female-young", 1},
+          {"macrodetails/universal-female-young-averagemuscle-maxweight", 1}}},
+        {"male-obese",
+         {{"macrodetails/caucasian-male-young", 1}, {"macrodetails/universal-male-young-minmuscle-maxweight", 1}}},
     };
     return all;
 }
@@ -85,7 +90,8 @@ TEST_P(MakeHumanSubject, LabelsAxisAndCircumferenceAgreeWithTheRig) {
         for (std::size_t i = 0; i < mesh.positions.size(); ++i)
             if (mesh.labels[i] == segment::kTrunk && body.labels[i] != segment::kTrunk)
                 ++misses[{body.labels[i], int(mesh.positions[i][2] / body.frame.stature * 20)}];
-        for (auto& [key, n] : misses) std::printf("    trunk->%s at %d%%: %d\n", io::bodyPartName(key.first), key.second * 5, n);
+        for (auto& [key, n] : misses)
+            std::printf("    trunk->%s at %d%%: %d\n", io::bodyPartName(key.first), key.second * 5, n);
     }
     EXPECT_GE(agree[segment::kTrunk], GetParam().trunkAgreement);
     for (int p = segment::kArmLeft; p <= segment::kLegRight; ++p) EXPECT_GE(agree[p], 0.90) << io::bodyPartName(p);
@@ -95,14 +101,15 @@ TEST_P(MakeHumanSubject, LabelsAxisAndCircumferenceAgreeWithTheRig) {
     segment::Vec3 truthAxis = trueTrunkAxis(mesh, body.frame);
     double axisError = degreesBetween(body.frame.axis, truthAxis);
     segment::Vec3 spine = segment::toVec3(subject->neckJoint) - segment::toVec3(subject->hipJoints);
-    std::printf("    trunk axis %.2f deg from the true-segmentation axis, %.2f deg from the rig's spine line\n", axisError,
-                degreesBetween(body.frame.axis, spine));
+    std::printf("    trunk axis %.2f deg from the true-segmentation axis, %.2f deg from the rig's spine line\n",
+                axisError, degreesBetween(body.frame.axis, spine));
     EXPECT_LT(axisError, 3.0);
 
     // Circumference profile in the same frame: our labels against the rig's.
     io::Mesh ours = mesh, truth = mesh;
     ours.labels = body.labels;
-    measure::TrunkProfile a = measure::trunkProfile(ours, body.frame, 0.005), b = measure::trunkProfile(truth, body.frame, 0.005);
+    measure::TrunkProfile a = measure::trunkProfile(ours, body.frame, 0.005),
+                          b = measure::trunkProfile(truth, body.frame, 0.005);
     // From the hip level (or 15% of crotch..axilla, whichever is higher) up: below it the rig
     // weights the sides of the hips to the thighs along an oblique line that no section plane
     // follows (a definitional, not a segmentation, difference: up to 100 mm there).
@@ -113,27 +120,32 @@ TEST_P(MakeHumanSubject, LabelsAxisAndCircumferenceAgreeWithTheRig) {
         for (const auto& sb : b.slices)
             if (std::abs(sa.s - sb.s) < 1e-9 && sa.s >= from && sa.s <= 0.95 * a.axilla) {
                 ++compared;
-                if (std::abs(sa.circumference - sb.circumference) > worst) worst = std::abs(sa.circumference - sb.circumference), worstAt = sa.s;
+                if (std::abs(sa.circumference - sb.circumference) > worst)
+                    worst = std::abs(sa.circumference - sb.circumference), worstAt = sa.s;
             }
-    std::printf("    circumference profile: %zu slices from the hip level (%.0f mm), worst difference %.1f mm at %.0f mm above the crotch\n",
+    std::printf("    circumference profile: %zu slices from the hip level (%.0f mm), worst difference %.1f mm at %.0f "
+                "mm above the crotch\n",
                 compared, 1000 * from, 1000 * worst, 1000 * worstAt);
     if (std::getenv("SOMA_SEGMENT_DEBUG")) { // label pairs around the worst slice
         std::map<std::pair<int, int>, int> pairs;
         double z = body.frame.origin.z() + worstAt;
         for (std::size_t i = 0; i < mesh.positions.size(); ++i)
-            if (std::abs(mesh.positions[i][2] - z) < 0.01 && mesh.labels[i] != body.labels[i]) ++pairs[{mesh.labels[i], body.labels[i]}];
-        for (auto& [k, n] : pairs) std::printf("    near worst: truth %s ours %s: %d\n", io::bodyPartName(k.first), io::bodyPartName(k.second), n);
+            if (std::abs(mesh.positions[i][2] - z) < 0.01 && mesh.labels[i] != body.labels[i])
+                ++pairs[{mesh.labels[i], body.labels[i]}];
+        for (auto& [k, n] : pairs)
+            std::printf("    near worst: truth %s ours %s: %d\n", io::bodyPartName(k.first), io::bodyPartName(k.second),
+                        n);
     }
     EXPECT_GT(compared, 40u);
     EXPECT_LT(worst, GetParam().circumferenceTolerance);
 }
 
-INSTANTIATE_TEST_SUITE_P(Bodies, MakeHumanSubject, ::testing::ValuesIn(subjects()),
-                         [](const auto& info) {
-                             std::string name = info.param.name;
-                             for (char& c : name) if (c == '-') c = '_';
-                             return name;
-                         });
+INSTANTIATE_TEST_SUITE_P(Bodies, MakeHumanSubject, ::testing::ValuesIn(subjects()), [](const auto& info) {
+    std::string name = info.param.name;
+    for (char& c : name)
+        if (c == '-') c = '_';
+    return name;
+});
 
 // T-pose arms run level with the shoulders, where a section cannot part arm from trunk; below
 // them the armpit's web widens the sections into the arms. segment.body 41 takes the lateral
@@ -148,14 +160,17 @@ TEST(SmplBody, TPoseArmsArePartedBelowTheArmpitWeb) {
         segment::BodySegmentation body = segment::segmentBody(subject.mesh);
         std::vector<double> agree = segment::labelAgreement(subject.mesh.labels, body.labels);
         double tilt = degreesBetween(body.frame.axis, segment::Vec3::UnitZ());
-        std::printf("  %s: axis %.2f deg from vertical, reliable %d, half width %.0f mm; trunk %.3f arm L %.3f R %.3f leg L %.3f R %.3f\n",
-                    name, tilt, int(body.reliable), 1000 * body.frame.lateralHalfWidth, agree[2], agree[3], agree[4], agree[5], agree[6]);
+        std::printf("  %s: axis %.2f deg from vertical, reliable %d, half width %.0f mm; trunk %.3f arm L %.3f R %.3f "
+                    "leg L %.3f R %.3f\n",
+                    name, tilt, int(body.reliable), 1000 * body.frame.lateralHalfWidth, agree[2], agree[3], agree[4],
+                    agree[5], agree[6]);
         for (const auto& issue : body.issues) std::printf("    issue: %s\n", issue.c_str());
         EXPECT_TRUE(body.reliable) << name;
         EXPECT_LT(tilt, 3.0) << name;
         EXPECT_NEAR(body.frame.lateralHalfWidth, 0.105 * body.frame.stature, 0.02) << name;
         EXPECT_GE(agree[segment::kTrunk], 0.90) << name;
-        for (int p = segment::kArmLeft; p <= segment::kLegRight; ++p) EXPECT_GE(agree[p], 0.85) << name << " " << io::bodyPartName(p);
+        for (int p = segment::kArmLeft; p <= segment::kLegRight; ++p)
+            EXPECT_GE(agree[p], 0.85) << name << " " << io::bodyPartName(p);
     }
 }
 
@@ -185,7 +200,8 @@ TEST_P(PosedMakeHuman, LabelsAgreeWithTheRigInTheIssuesPostures) {
     segment::BodySegmentation body = segment::segmentBody(subject.mesh);
     std::vector<double> agree = segment::labelAgreement(subject.mesh.labels, body.labels);
     std::printf("  %s %s: trunk %.3f arm L %.3f R %.3f leg L %.3f R %.3f\n", s.name, s.pose, agree[segment::kTrunk],
-                agree[segment::kArmLeft], agree[segment::kArmRight], agree[segment::kLegLeft], agree[segment::kLegRight]);
+                agree[segment::kArmLeft], agree[segment::kArmRight], agree[segment::kLegLeft],
+                agree[segment::kLegRight]);
     EXPECT_GE(agree[segment::kTrunk], 0.95);
     for (int p = segment::kArmLeft; p <= segment::kLegRight; ++p) EXPECT_GE(agree[p], 0.90) << io::bodyPartName(p);
 }
@@ -196,7 +212,8 @@ INSTANTIATE_TEST_SUITE_P(Postures, PosedMakeHuman,
                                            PosedSubject{"male_obese", {1, 0, 1}, "legs-touching"},
                                            PosedSubject{"male_obese", {1, 0, 1}, "arms-relaxed"}),
                          [](const auto& info) {
-                             std::string name = std::string(info.param.name) + "_" + info.param.pose;
-                             for (char& c : name) if (c == '-') c = '_';
-                             return name;
-                         });
+    std::string name = std::string(info.param.name) + "_" + info.param.pose;
+    for (char& c : name)
+        if (c == '-') c = '_';
+    return name;
+});

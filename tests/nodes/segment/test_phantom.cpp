@@ -33,8 +33,10 @@ measure::TrunkProfile closedFormProfile(const hw::HumanoidPhantom& ph, double st
 }
 
 void expectWithin(double measured, double truth, double relative, const char* what) {
-    EXPECT_NEAR(measured, truth, std::abs(truth) * relative) << what << ": measured " << measured << ", closed form " << truth;
-    std::printf("  %-22s measured %12.6g  closed form %12.6g  error %+.3f%%\n", what, measured, truth, 100 * (measured / truth - 1));
+    EXPECT_NEAR(measured, truth, std::abs(truth) * relative)
+        << what << ": measured " << measured << ", closed form " << truth;
+    std::printf("  %-22s measured %12.6g  closed form %12.6g  error %+.3f%%\n", what, measured, truth,
+                100 * (measured / truth - 1));
 }
 
 } // namespace
@@ -79,8 +81,8 @@ Measured measurePhantom(const hw::HumanoidPhantom& ph, double step) {
 }
 
 /// Each named descriptor of the mesh's trunk within 1% of the closed form's.
-void expectWithinOnePercent(const Measured& r,
-                            std::initializer_list<std::pair<double measure::TrunkDescriptors::*, const char*>> descriptors) {
+void expectWithinOnePercent(
+    const Measured& r, std::initializer_list<std::pair<double measure::TrunkDescriptors::*, const char*>> descriptors) {
     for (const auto& [field, what] : descriptors) expectWithin(r.mesh.*field, r.closedForm.*field, 0.01, what);
 }
 
@@ -91,24 +93,34 @@ TEST(HumanoidPhantom, TrunkDescriptorsWithinOnePercentOfClosedForm) {
     const measure::TrunkProfile& profile = r.profile;
     ASSERT_EQ(profile.slices.size(), std::size_t(ph.spec.trunkLength / step));
     using D = measure::TrunkDescriptors;
-    expectWithinOnePercent(r, {{&D::apMax, "AP max"}, {&D::mdMax, "MD max"}, {&D::areaMax, "area max"},
-                               {&D::trunkHeight, "trunk height"}, {&D::heightMdRatio, "height/MD"},
-                               {&D::trunkVolume, "trunk volume"}, {&D::abdomenVolume, "abdomen sub-volume"},
-                               {&D::circMinMaxRatio, "min/max circumference"}, {&D::areaMinMaxRatio, "min/max area"},
-                               {&D::apCurvature, "AP curvature"}, {&D::waistGirth, "waist girth"}, {&D::hipGirth, "hip girth"}});
+    expectWithinOnePercent(r, {{&D::apMax, "AP max"},
+                               {&D::mdMax, "MD max"},
+                               {&D::areaMax, "area max"},
+                               {&D::trunkHeight, "trunk height"},
+                               {&D::heightMdRatio, "height/MD"},
+                               {&D::trunkVolume, "trunk volume"},
+                               {&D::abdomenVolume, "abdomen sub-volume"},
+                               {&D::circMinMaxRatio, "min/max circumference"},
+                               {&D::areaMinMaxRatio, "min/max area"},
+                               {&D::apCurvature, "AP curvature"},
+                               {&D::waistGirth, "waist girth"},
+                               {&D::hipGirth, "hip girth"}});
     // On this trunk the MD and circumference maxima sit at the axilla end of the girth range,
     // where a curvature is no peak's; a bigger belly makes them interior.
     hw::HumanoidPhantomSpec bellySpec;
     bellySpec.bellyBulge = 0.06;
     Measured belly = measurePhantom(hw::humanoidPhantom(bellySpec), step);
-    expectWithinOnePercent(belly, {{&D::apCurvature, "AP curvature (belly)"}, {&D::mdCurvature, "MD curvature (belly)"},
-                                   {&D::circCurvature, "circ. curvature (belly)"}, {&D::mdMax, "MD max (belly)"}});
+    expectWithinOnePercent(belly, {{&D::apCurvature, "AP curvature (belly)"},
+                                   {&D::mdCurvature, "MD curvature (belly)"},
+                                   {&D::circCurvature, "circ. curvature (belly)"},
+                                   {&D::mdMax, "MD max (belly)"}});
     // The profile itself, slice by slice up to the axillae, against the ellipses.
     double worst = 0;
     for (const auto& s : profile.slices) {
         if (s.s > profile.axilla) break;
         double u = s.s / ph.spec.trunkLength;
-        worst = std::max(worst, std::abs(s.circumference - hw::ellipsePerimeter(ph.lateralSemiAxisAt(u), ph.apSemiAxisAt(u))));
+        worst = std::max(worst,
+                         std::abs(s.circumference - hw::ellipsePerimeter(ph.lateralSemiAxisAt(u), ph.apSemiAxisAt(u))));
     }
     std::printf("  worst slice circumference error below the axilla %.3f mm\n", 1000 * worst);
     EXPECT_LT(worst, 0.001);
@@ -125,7 +137,8 @@ TEST(HumanoidPhantom, TiltedBodyKeepsItsAxisWithinThreeDegreesAndEachLegOnItsSid
     std::printf("  tilted 8 deg: axis error %.2f deg\n", error);
     EXPECT_LT(error, 3.0);
     std::vector<double> agree = segment::labelAgreement(ph.mesh.labels, body.labels);
-    std::printf("  tilted 8 deg: trunk %.3f arm L %.3f R %.3f leg L %.3f R %.3f\n", agree[2], agree[3], agree[4], agree[5], agree[6]);
+    std::printf("  tilted 8 deg: trunk %.3f arm L %.3f R %.3f leg L %.3f R %.3f\n", agree[2], agree[3], agree[4],
+                agree[5], agree[6]);
     EXPECT_GE(agree[segment::kTrunk], 0.95);
     // Each leg keeps its side down to the foot (a fixed vertical plane through the crotch gave
     // 0.771 / 0.776). What the right leg still misses is its top, which the lean lifts above the

@@ -61,7 +61,8 @@ std::size_t expectProgressFromEverySlowNode(const fs::path& events) {
         nlohmann::json e = nlohmann::json::parse(line);
         const std::string node = e.at("node");
         if (e.at("event") == "finished") seconds[node] = e.at("seconds");
-        if (e.at("event") == "progress" && e.at("fraction") > 0 && e.at("fraction") < 1 && e.contains("remaining_s")) ++reports[node];
+        if (e.at("event") == "progress" && e.at("fraction") > 0 && e.at("fraction") < 1 && e.contains("remaining_s"))
+            ++reports[node];
     }
     std::size_t slow = 0;
     for (const auto& [node, s] : seconds)
@@ -81,35 +82,40 @@ fs::path workDir(const std::string& name) {
 
 /// A fresh work dir `name` holding p.yaml: segment.body and measure.trunk_profiles on the shared
 /// data file `relative`, read with the acquire.file parameters `extra`; nullopt without the file.
-std::optional<fs::path> trunkPipelineOn(const std::string& relative, const std::string& name, const std::string& extra) {
+std::optional<fs::path> trunkPipelineOn(const std::string& relative, const std::string& name,
+                                        const std::string& extra) {
     const std::string mesh = test::sharedData(relative);
     if (mesh.empty()) return std::nullopt;
     const fs::path dir = workDir(name);
-    std::ofstream(dir / "p.yaml") << "pipeline: trunk\nnodes:\n"
-                                  << "  mh:    {type: acquire.file, params: {path: '" << mesh << "', " << extra << "}}\n"
-                                  << "  body:  {type: segment.body, in: {mesh: mh.mesh}}\n"
-                                  << "  trunk: {type: measure.trunk_profiles, in: {body: body.segments, frame: body.frame}}\n"
-                                  << "outputs: [trunk.summary, trunk.profile, trunk.plot, body.stick, body.landmarks, body.segments]\n";
+    std::ofstream(dir / "p.yaml")
+        << "pipeline: trunk\nnodes:\n"
+        << "  mh:    {type: acquire.file, params: {path: '" << mesh << "', " << extra << "}}\n"
+        << "  body:  {type: segment.body, in: {mesh: mh.mesh}}\n"
+        << "  trunk: {type: measure.trunk_profiles, in: {body: body.segments, frame: body.frame}}\n"
+        << "outputs: [trunk.summary, trunk.profile, trunk.plot, body.stick, body.landmarks, body.segments]\n";
     return dir;
 }
 
 } // namespace
 
 TEST(TrunkPipeline, MakeHumanRunsColdThenWarmAfterAStepChange) {
-    const std::optional<fs::path> made = trunkPipelineOn("makehuman/base.obj", "pipeline", "units: dm, up: y, groups: body");
+    const std::optional<fs::path> made =
+        trunkPipelineOn("makehuman/base.obj", "pipeline", "units: dm, up: y, groups: body");
     if (!made) GTEST_SKIP() << "../shared/data/makehuman not found";
     const fs::path dir = *made;
     SomaRun cold = runSoma(dir, "run p.yaml --cache cache");
     ASSERT_EQ(cold.rc, 0) << cold.output;
     fs::path results = dir / "results" / "trunk";
-    for (const char* f : {"trunk.summary.csv", "trunk.profile.csv", "trunk.plot.svg", "body.stick.ply", "body.landmarks.csv", "body.segments.ply"})
+    for (const char* f : {"trunk.summary.csv", "trunk.profile.csv", "trunk.plot.svg", "body.stick.ply",
+                          "body.landmarks.csv", "body.segments.ply"})
         EXPECT_TRUE(fs::exists(results / f)) << f << "\n" << cold.output;
     nodes::Table summary = nodes::readTableCsv(results / "trunk.summary.csv");
     EXPECT_EQ(summary.rowCount(), 1u);
     EXPECT_EQ(summary.column("waist_girth").unit, "m");
     EXPECT_EQ(summary.numbers("reliable").at(0), 1.0);
     double waist = summary.numbers("waist_girth").at(0), hip = summary.numbers("hip_girth").at(0);
-    std::printf("  MakeHuman base: waist %.1f cm, hip %.1f cm (README loops: 75.1, 97.4; loops read above a tape)\n", 100 * waist, 100 * hip);
+    std::printf("  MakeHuman base: waist %.1f cm, hip %.1f cm (README loops: 75.1, 97.4; loops read above a tape)\n",
+                100 * waist, 100 * hip);
     EXPECT_GT(waist, 0.6);
     EXPECT_LT(waist, 0.80);
     EXPECT_GT(hip, 0.85);
@@ -138,7 +144,8 @@ TEST(CommittedPipelines, EveryOneLoadsWithItsNodesAndPortsConnected) {
         std::istringstream lines(r.output);
         std::size_t errors = 0, missingInputs = 0;
         for (std::string line; std::getline(lines, line);)
-            if (line.find("error:") != std::string::npos) ++errors, missingInputs += line.find("cannot read file") != std::string::npos;
+            if (line.find("error:") != std::string::npos)
+                ++errors, missingInputs += line.find("cannot read file") != std::string::npos;
         EXPECT_TRUE(r.rc == 0 || (errors > 0 && errors == missingInputs)) << entry.path() << ":\n" << r.output;
         ++checked;
     }
@@ -153,14 +160,22 @@ TEST(FilePipeline, AScanFileGivesTheDefaultJobsSummaryOfTheSameScan) {
     const std::string subject = "--preset female-average --pose standard --seed 3 --resolution 200";
     SomaRun scan = runSoma(dir, "scan " + subject + " --out scan");
     ASSERT_EQ(scan.rc, 0) << scan.output;
-    SomaRun file = runSomaJson(dir, "run '" SOMA_PIPELINES "/anthropometry_file.yaml' --cache cache --set scan=scan/scan.ply units=m up=z voxel=0.008",
-                               "file.jsonl");
+    SomaRun file =
+        runSomaJson(dir,
+                    "run '" SOMA_PIPELINES
+                    "/anthropometry_file.yaml' --cache cache --set scan=scan/scan.ply units=m up=z voxel=0.008",
+                    "file.jsonl");
     ASSERT_EQ(file.rc, 0) << file.output;
-    SomaRun virt = runSomaJson(dir, "run '" SOMA_PIPELINES "/anthropometry.yaml' --cache cache --set scan.preset=female-average scan.pose=standard "
-                                    "scan.seed=3 scan.resolution=200 voxel=0.008", "virtual.jsonl");
+    SomaRun virt = runSomaJson(dir,
+                               "run '" SOMA_PIPELINES
+                               "/anthropometry.yaml' --cache cache --set scan.preset=female-average scan.pose=standard "
+                               "scan.seed=3 scan.resolution=200 voxel=0.008",
+                               "virtual.jsonl");
     ASSERT_EQ(virt.rc, 0) << virt.output;
     // remesh at least (2 s in Release; everything is slower under the sanitizers)
-    EXPECT_GE(expectProgressFromEverySlowNode(dir / "file.jsonl") + expectProgressFromEverySlowNode(dir / "virtual.jsonl"), 1u);
+    EXPECT_GE(expectProgressFromEverySlowNode(dir / "file.jsonl") +
+                  expectProgressFromEverySlowNode(dir / "virtual.jsonl"),
+              1u);
     nodes::Table a = nodes::readTableCsv(dir / "results" / "anthropometry_file" / "trunk.summary.csv");
     nodes::Table b = nodes::readTableCsv(dir / "results" / "anthropometry" / "trunk.summary.csv");
     EXPECT_EQ(a.numbers("reliable").at(0), 1.0) << a.text("issues").at(0);
@@ -199,13 +214,14 @@ TEST(TrunkPipeline, ArmadilloFailsTheRunOrIsFlaggedUnreliable) {
 // above, the level where the legs have joined; 9: 13 mm).
 TEST(TrunkPipeline, ScannedThighsKeepTheirSideWhereTheRemeshFusesThem) {
     fs::path dir = workDir("thighs");
-    std::ofstream(dir / "p.yaml") << "pipeline: thighs\nnodes:\n"
-                                  << "  scan:   {type: acquire.virtual, params: {preset: female-average, pose: arms-relaxed, seed: 1002, "
-                                     "resolution: 520, voxel: 0.004}}\n"
-                                  << "  clean:  {type: clean.scan, in: {mesh: scan.mesh}}\n"
-                                  << "  remesh: {type: remesh.poisson, in: {mesh: clean.mesh}, params: {voxel: 0.006}}\n"
-                                  << "  body:   {type: segment.body, in: {mesh: remesh.mesh, floor: clean.report}}\n"
-                                  << "outputs: [body.segments, body.landmarks, scan.landmarks]\n";
+    std::ofstream(dir / "p.yaml")
+        << "pipeline: thighs\nnodes:\n"
+        << "  scan:   {type: acquire.virtual, params: {preset: female-average, pose: arms-relaxed, seed: 1002, "
+           "resolution: 520, voxel: 0.004}}\n"
+        << "  clean:  {type: clean.scan, in: {mesh: scan.mesh}}\n"
+        << "  remesh: {type: remesh.poisson, in: {mesh: clean.mesh}, params: {voxel: 0.006}}\n"
+        << "  body:   {type: segment.body, in: {mesh: remesh.mesh, floor: clean.report}}\n"
+        << "outputs: [body.segments, body.landmarks, scan.landmarks]\n";
     SomaRun run = runSoma(dir, "run p.yaml --cache cache --quiet");
     ASSERT_EQ(run.rc, 0) << run.output;
     io::Mesh body = io::readMesh((dir / "results/thighs/body.segments.ply").string());
@@ -243,8 +259,9 @@ TEST(TrunkPipeline, ScannedThighsKeepTheirSideWhereTheRemeshFusesThem) {
 static void expectScannedTrunkMatchesItsSource(const char* name, const std::string& subject) {
     if (test::sharedData("makehuman/base.obj").empty()) GTEST_SKIP() << "../shared/data/makehuman not found";
     fs::path dir = workDir(name);
-    SomaRun run = runSoma(dir, std::string("run '") + SOMA_PIPELINES + "/trunk_robustness.yaml' --cache cache --quiet " + subject +
-                                   " --set scan.data_dir='" SOMA_SHARED_DATA "'");
+    SomaRun run =
+        runSoma(dir, std::string("run '") + SOMA_PIPELINES + "/trunk_robustness.yaml' --cache cache --quiet " +
+                         subject + " --set scan.data_dir='" SOMA_SHARED_DATA "'");
     ASSERT_EQ(run.rc, 0) << run.output;
     auto summary = [&](const char* file) {
         std::ifstream in(dir / "results/trunk_robustness" / file);
@@ -260,9 +277,10 @@ static void expectScannedTrunkMatchesItsSource(const char* name, const std::stri
     ASSERT_TRUE(scan.count("trunk_height [m]") && source.count("trunk_height [m]")) << run.output;
     const double height = scan["trunk_height [m]"] - source["trunk_height [m]"];
     const double volume = scan["trunk_volume [m^3]"] / source["trunk_volume [m^3]"] - 1;
-    const double hip = scan["hip_girth [m]"] - source["hip_girth [m]"], waist = scan["waist_girth [m]"] - source["waist_girth [m]"];
-    std::printf("  %s, scan - source: trunk height %+.1f mm, trunk volume %+.2f%%, waist %+.1f mm, hip %+.1f mm\n", name, 1e3 * height,
-                100 * volume, 1e3 * waist, 1e3 * hip);
+    const double hip = scan["hip_girth [m]"] - source["hip_girth [m]"],
+                 waist = scan["waist_girth [m]"] - source["waist_girth [m]"];
+    std::printf("  %s, scan - source: trunk height %+.1f mm, trunk volume %+.2f%%, waist %+.1f mm, hip %+.1f mm\n",
+                name, 1e3 * height, 100 * volume, 1e3 * waist, 1e3 * hip);
     EXPECT_LT(std::abs(height), 0.005);
     EXPECT_LT(std::abs(volume), 0.01);
     EXPECT_LT(std::abs(waist), 0.009);
@@ -282,7 +300,8 @@ TEST(TrunkPipeline, ScannedTrunkMatchesItsSourceWithinTheAllowances) {
 // and trunk and between the thighs open, so the trunk agrees with its source within the same
 // allowances (measured: trunk height -3.5 mm, volume +0.68%, waist +5.8 mm, hip +1.8 mm).
 TEST(TrunkPipeline, TheClosingRemeshGivesTheBuiltInBodysTrunkWithinTheAllowances) {
-    expectScannedTrunkMatchesItsSource("robustness_vdb", "--set scan.subject=builtin --set pose=standard --set remesh.type=remesh.vdb");
+    expectScannedTrunkMatchesItsSource("robustness_vdb",
+                                       "--set scan.subject=builtin --set pose=standard --set remesh.type=remesh.vdb");
 }
 
 // MakeHuman's average female with her thighs touching: the scan's remesh joins them lower than

@@ -21,7 +21,8 @@ TEST(SectionSides, CentroidsAcrossARectanglesCutAreItsTwoPartsCentres) {
     ASSERT_TRUE(sides.has_value());
     EXPECT_NEAR((sides->first - Vec2(1.25, 0.5)).norm(), 0, 1e-12);
     EXPECT_NEAR((sides->second - Vec2(0.25, 0.5)).norm(), 0, 1e-12);
-    EXPECT_FALSE(centroidsAcross({{0, 0}, {2, 0}, {2, 1}, {0, 1}}, Vec2(3, 0), Vec2(1, 0)).has_value()) << "nothing ahead of x = 3";
+    EXPECT_FALSE(centroidsAcross({{0, 0}, {2, 0}, {2, 1}, {0, 1}}, Vec2(3, 0), Vec2(1, 0)).has_value())
+        << "nothing ahead of x = 3";
 }
 
 TEST(SectionSides, TouchingLegsLoopSplitsIntoEachDiscLessItsCap) {

@@ -20,7 +20,8 @@ fs::path scratch(const std::string& name) {
 
 nodes::ShapeGraph stick() {
     nodes::ShapeGraph g;
-    auto a = g.addNode({0, 0, 0.9f}, "pelvis"), b = g.addNode({0, 0, 1.4f}, "neck_base"), c = g.addNode({0.2f, 0, 1.3f}, "shoulder_l");
+    auto a = g.addNode({0, 0, 0.9f}, "pelvis"), b = g.addNode({0, 0, 1.4f}, "neck_base"),
+         c = g.addNode({0.2f, 0, 1.3f}, "shoulder_l");
     auto d = g.addNode({0.25f, 0.01f, 1.0f});
     g.nodeScalars["radius"] = {0.1f, 0.05f, 0.04f, 0.03f};
     g.addPolyline({a, b}, "spine");
@@ -95,8 +96,9 @@ TEST(McfSkeleton, CapsuleCollapsesOntoItsAxisWithItsRadius) {
         worstOffAxis = std::max(worstOffAxis, std::hypot(double(p[0]), double(p[1])));
         if (std::abs(p[2]) < 0.2) radiusSum += g.nodeScalars.at("radius")[i], ++mid;
     }
-    std::printf("  capsule skeleton: %zu nodes, %zu branches, %.1f mm off axis at worst, mean radius %.1f mm (true 100)\n",
-                g.nodes.size(), g.polylines.size(), 1000 * worstOffAxis, mid ? 1000 * radiusSum / mid : 0.0);
+    std::printf(
+        "  capsule skeleton: %zu nodes, %zu branches, %.1f mm off axis at worst, mean radius %.1f mm (true 100)\n",
+        g.nodes.size(), g.polylines.size(), 1000 * worstOffAxis, mid ? 1000 * radiusSum / mid : 0.0);
     EXPECT_LT(worstOffAxis, 0.01);
     ASSERT_GT(mid, 0);
     EXPECT_NEAR(radiusSum / mid, 0.1, 0.015);

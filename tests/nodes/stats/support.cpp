@@ -22,41 +22,33 @@ namespace {
 
 struct TempDir {
     std::filesystem::path path;
-    TempDir()
-    {
+    TempDir() {
         std::string pattern = (std::filesystem::temp_directory_path() / "soma_stats_XXXXXX").string();
         if (!mkdtemp(pattern.data())) throw std::runtime_error("mkdtemp failed");
         path = pattern;
     }
-    ~TempDir()
-    {
+    ~TempDir() {
         std::error_code ec;
         std::filesystem::remove_all(path, ec);
     }
 };
 
-std::map<std::string, double>& worst()
-{
+std::map<std::string, double>& worst() {
     static std::map<std::string, double> w;
     return w;
 }
 
-bool commandSucceeds(const std::string& command)
-{
-    return std::system((command + " >/dev/null 2>&1").c_str()) == 0;
-}
+bool commandSucceeds(const std::string& command) { return std::system((command + " >/dev/null 2>&1").c_str()) == 0; }
 
-}  // namespace
+} // namespace
 
-std::string tempDir()
-{
+std::string tempDir() {
     static TempDir dir;
     return dir.path.string();
 }
 
 std::string writeCsv(const std::string& name, const std::vector<std::string>& header,
-                     const std::vector<Sample>& columns)
-{
+                     const std::vector<Sample>& columns) {
     const std::string path = (std::filesystem::path(tempDir()) / name).string();
     std::ofstream out(path);
     for (std::size_t j = 0; j < header.size(); ++j) out << (j ? "," : "") << header[j];
@@ -64,30 +56,29 @@ std::string writeCsv(const std::string& name, const std::vector<std::string>& he
     for (Eigen::Index i = 0; i < columns.at(0).size(); ++i) {
         for (std::size_t j = 0; j < columns.size(); ++j) {
             out << (j ? "," : "");
-            if (std::isnan(columns[j](i))) out << "NA";
-            else out << columns[j](i);
+            if (std::isnan(columns[j](i)))
+                out << "NA";
+            else
+                out << columns[j](i);
         }
         out << '\n';
     }
     return path;
 }
 
-std::optional<std::string> pythonWithScipy()
-{
+std::optional<std::string> pythonWithScipy() {
     for (const char* candidate : {"/usr/bin/python3", "python3"})
         if (commandSucceeds(std::string(candidate) + " -c 'import scipy.stats'")) return std::string(candidate);
     return std::nullopt;
 }
 
-std::optional<std::string> rscriptWithPsych(bool nortest)
-{
+std::optional<std::string> rscriptWithPsych(bool nortest) {
     const std::string libs = nortest ? "library(psych); library(nortest)" : "library(psych)";
     if (commandSucceeds("Rscript -e 'suppressMessages({" + libs + "})'")) return std::string("Rscript");
     return std::nullopt;
 }
 
-Reference runReference(const std::string& command)
-{
+Reference runReference(const std::string& command) {
     FILE* pipe = popen((command + " 2>&1").c_str(), "r");
     if (!pipe) throw std::runtime_error("cannot run: " + command);
     std::string output;
@@ -104,32 +95,30 @@ Reference runReference(const std::string& command)
         std::string key, value, extra;
         if (!(fields >> key >> value) || (fields >> extra)) continue;
         char* end = nullptr;
-        const double v = std::strtod(value.c_str(), &end);  // also reads inf, nan
-        if (value == "NA") ref[key] = std::nan("");
-        else if (end == value.c_str() + value.size()) ref[key] = v;
+        const double v = std::strtod(value.c_str(), &end); // also reads inf, nan
+        if (value == "NA")
+            ref[key] = std::nan("");
+        else if (end == value.c_str() + value.size())
+            ref[key] = v;
     }
     return ref;
 }
 
-Reference scipy(const std::string& python, const std::string& args)
-{
+Reference scipy(const std::string& python, const std::string& args) {
     return runReference(python + " " + testSourceDir() + "/scipy_reference.py " + args);
 }
 
-Reference rPsych(const std::string& rscript, const std::string& args)
-{
+Reference rPsych(const std::string& rscript, const std::string& args) {
     return runReference(rscript + " " + testSourceDir() + "/psych_reference.R " + args);
 }
 
-double at(const Reference& ref, const std::string& key)
-{
+double at(const Reference& ref, const std::string& key) {
     const auto it = ref.find(key);
     if (it == ref.end()) throw std::runtime_error("reference output lacks '" + key + "'");
     return it->second;
 }
 
-double relativeDifference(double ours, double reference)
-{
+double relativeDifference(double ours, double reference) {
     if (std::isnan(ours) && std::isnan(reference)) return 0.0;
     // Both underflowed to (near) zero: a p value of 1e-300 vs 0 is agreement.
     if (std::fabs(ours) < 1e-290 && std::fabs(reference) < 1e-290) return 0.0;
@@ -137,19 +126,17 @@ double relativeDifference(double ours, double reference)
     return reference == 0.0 ? diff : diff / std::fabs(reference);
 }
 
-void record(const std::string& category, double relDiff)
-{
+void record(const std::string& category, double relDiff) {
     double& w = worst()[category];
-    if (!(relDiff <= w)) w = relDiff;  // also keeps NaN visible
+    if (!(relDiff <= w)) w = relDiff; // also keeps NaN visible
 }
 
-void printAgreementSummary()
-{
+void printAgreementSummary() {
     if (worst().empty()) return;
     std::cout << "\nAgreement with the reference tools (max relative difference):\n";
     for (const auto& [category, value] : worst())
-        std::cout << "  " << std::left << std::setw(34) << category << std::scientific
-                  << std::setprecision(2) << value << '\n';
+        std::cout << "  " << std::left << std::setw(34) << category << std::scientific << std::setprecision(2) << value
+                  << '\n';
 }
 
 namespace {
@@ -158,14 +145,12 @@ class SummaryPrinter : public ::testing::Environment {
 public:
     void TearDown() override { printAgreementSummary(); }
 };
-[[maybe_unused]] ::testing::Environment* const kSummary =
-    ::testing::AddGlobalTestEnvironment(new SummaryPrinter);
+[[maybe_unused]] ::testing::Environment* const kSummary = ::testing::AddGlobalTestEnvironment(new SummaryPrinter);
 
 class Normal {
 public:
     explicit Normal(unsigned seed) : engine_(seed) {}
-    double operator()()
-    {
+    double operator()() {
         // Box-Muller on 32-bit draws, so the sequence is the same with any standard library.
         const double u1 = (static_cast<double>(engine_()) + 0.5) / 4294967296.0;
         const double u2 = (static_cast<double>(engine_()) + 0.5) / 4294967296.0;
@@ -178,24 +163,22 @@ private:
 
 double roundToTape(double cm) { return std::round(cm * 10.0) / 10.0; }
 
-}  // namespace
+} // namespace
 
-Eigen::MatrixXd waistGirths(int subjects, int raters, unsigned seed)
-{
+Eigen::MatrixXd waistGirths(int subjects, int raters, unsigned seed) {
     Normal normal(seed);
     Eigen::MatrixXd m(subjects, raters);
     for (int i = 0; i < subjects; ++i) {
         const double truth = 82.0 + 11.0 * normal();
         for (int j = 0; j < raters; ++j) {
-            const double raterOffset = 0.5 * (j - 1);  // raters read -0.5, 0, +0.5 cm off
+            const double raterOffset = 0.5 * (j - 1); // raters read -0.5, 0, +0.5 cm off
             m(i, j) = roundToTape(truth + raterOffset + 0.7 * normal());
         }
     }
     return m;
 }
 
-std::pair<Sample, Sample> scanVsTape(int subjects, unsigned seed)
-{
+std::pair<Sample, Sample> scanVsTape(int subjects, unsigned seed) {
     Normal normal(seed);
     Sample scan(subjects), tape(subjects);
     for (int i = 0; i < subjects; ++i) {
@@ -207,12 +190,11 @@ std::pair<Sample, Sample> scanVsTape(int subjects, unsigned seed)
     return {scan, tape};
 }
 
-Sample normalSample(int n, double mean, double sd, unsigned seed)
-{
+Sample normalSample(int n, double mean, double sd, unsigned seed) {
     Normal normal(seed);
     Sample x(n);
     for (int i = 0; i < n; ++i) x(i) = mean + sd * normal();
     return x;
 }
 
-}  // namespace soma::stats::test
+} // namespace soma::stats::test

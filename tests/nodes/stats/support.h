@@ -49,13 +49,13 @@ Eigen::MatrixXd waistGirths(int subjects, int raters, unsigned seed);
 std::pair<Sample, Sample> scanVsTape(int subjects, unsigned seed);
 Sample normalSample(int n, double mean, double sd, unsigned seed);
 
-}  // namespace soma::stats::test
+} // namespace soma::stats::test
 
 // Expect `ours` within `rel` relative of `ref`, and record the difference under `category`.
-#define EXPECT_AGREES(ours, ref, rel, category, label)                                        \
-    do {                                                                                       \
-        const double soma_o_ = (ours), soma_r_ = (ref);                                       \
-        const double soma_d_ = ::soma::stats::test::relativeDifference(soma_o_, soma_r_);     \
-        ::soma::stats::test::record(category, soma_d_);                                        \
-        EXPECT_LE(soma_d_, rel) << (label) << ": ours " << soma_o_ << " reference " << soma_r_; \
+#define EXPECT_AGREES(ours, ref, rel, category, label)                                                                 \
+    do {                                                                                                               \
+        const double soma_o_ = (ours), soma_r_ = (ref);                                                                \
+        const double soma_d_ = ::soma::stats::test::relativeDifference(soma_o_, soma_r_);                              \
+        ::soma::stats::test::record(category, soma_d_);                                                                \
+        EXPECT_LE(soma_d_, rel) << (label) << ": ours " << soma_o_ << " reference " << soma_r_;                        \
     } while (0)

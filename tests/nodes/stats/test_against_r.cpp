@@ -19,8 +19,7 @@ namespace {
 constexpr double kEstimate = 1e-6;
 constexpr double kP = 1e-4;
 
-std::vector<Sample> columnsOf(const Eigen::MatrixXd& m)
-{
+std::vector<Sample> columnsOf(const Eigen::MatrixXd& m) {
     std::vector<Sample> cols;
     for (Eigen::Index j = 0; j < m.cols(); ++j) cols.push_back(m.col(j));
     return cols;
@@ -28,10 +27,9 @@ std::vector<Sample> columnsOf(const Eigen::MatrixXd& m)
 
 std::string ansurFile() { return t::sharedDataDir() + "/population/ANSUR_II_FEMALE_Public.csv"; }
 
-}  // namespace
+} // namespace
 
-TEST(AgainstR, IccAllSixFormsOnWaistGirths)
-{
+TEST(AgainstR, IccAllSixFormsOnWaistGirths) {
     const auto rscript = t::rscriptWithPsych();
     if (!rscript) GTEST_SKIP() << "Rscript with psych not found (apt-get install r-base-core r-cran-psych)";
     for (unsigned seed : {3u, 20240917u}) {
@@ -51,20 +49,19 @@ TEST(AgainstR, IccAllSixFormsOnWaistGirths)
     }
 }
 
-TEST(AgainstR, CronbachAlpha)
-{
+TEST(AgainstR, CronbachAlpha) {
     const auto rscript = t::rscriptWithPsych();
     if (!rscript) GTEST_SKIP() << "Rscript with psych not found (apt-get install r-base-core r-cran-psych)";
     const Eigen::MatrixXd trials = t::waistGirths(30, 4, 99u);
     const CronbachAlpha a = cronbachAlpha(trials);
-    const auto ref = t::rPsych(*rscript, "alpha " + t::writeCsv("alpha.csv", {"t1", "t2", "t3", "t4"}, columnsOf(trials)));
+    const auto ref =
+        t::rPsych(*rscript, "alpha " + t::writeCsv("alpha.csv", {"t1", "t2", "t3", "t4"}, columnsOf(trials)));
     EXPECT_AGREES(a.alpha, t::at(ref, "raw_alpha"), kEstimate, "alpha vs R psych", "raw alpha");
     EXPECT_AGREES(a.standardizedAlpha, t::at(ref, "std_alpha"), kEstimate, "alpha vs R psych", "standardized alpha");
     EXPECT_AGREES(a.meanInterItemR, t::at(ref, "average_r"), kEstimate, "alpha vs R psych", "average r");
 }
 
-TEST(AgainstR, MultipleRegressionOnAnsur)
-{
+TEST(AgainstR, MultipleRegressionOnAnsur) {
     const auto rscript = t::rscriptWithPsych();
     if (!rscript) GTEST_SKIP() << "Rscript with psych not found (apt-get install r-base-core r-cran-psych)";
     if (!std::filesystem::exists(ansurFile())) GTEST_SKIP() << "ANSUR II file not found at " << ansurFile();
@@ -76,7 +73,8 @@ TEST(AgainstR, MultipleRegressionOnAnsur)
     // The first 60 women: a lab-sized study, where p values are not all underflowed.
     const Eigen::MatrixXd study = ansur.values.topRows(60);
     const LinearRegression fit = linearRegression(study.col(0), study.rightCols(3), {cols[1], cols[2], cols[3]});
-    const auto ref = t::rPsych(*rscript, "lm " + t::writeCsv("lm.csv", cols, columnsOf(study)) + " weightkg waistcircumference stature hipbreadth");
+    const auto ref = t::rPsych(*rscript, "lm " + t::writeCsv("lm.csv", cols, columnsOf(study)) +
+                                             " weightkg waistcircumference stature hipbreadth");
     for (std::size_t j = 0; j < fit.coefficients.size(); ++j) {
         const std::string k = std::to_string(j);
         const RegressionCoefficient& c = fit.coefficients[j];
@@ -95,10 +93,10 @@ TEST(AgainstR, MultipleRegressionOnAnsur)
     EXPECT_AGREES(fit.fP, t::at(ref, "F_p"), kP, "regression p vs R lm", "F p");
 }
 
-TEST(AgainstR, LillieforsMatchesNortest)
-{
+TEST(AgainstR, LillieforsMatchesNortest) {
     const auto rscript = t::rscriptWithPsych(true);
-    if (!rscript) GTEST_SKIP() << "Rscript with psych and nortest not found (apt-get install r-cran-psych r-cran-nortest)";
+    if (!rscript)
+        GTEST_SKIP() << "Rscript with psych and nortest not found (apt-get install r-cran-psych r-cran-nortest)";
     // n = 30 (Dallal-Wilkinson branch or Stephens' branch, whichever the data fall in), a
     // skewed sample that rejects, and n > 100 (the D-W rescaling).
     Sample skewed = t::normalSample(40, 0.0, 1.0, 5u);
@@ -110,7 +108,8 @@ TEST(AgainstR, LillieforsMatchesNortest)
     a.head(40) = skewed;
     b.head(30) = ordinary;
     const std::string csv = t::writeCsv("lillie.csv", {"skewed", "ordinary", "large"}, {a, b, large});
-    for (const auto& [name, x] : {std::pair{"skewed", skewed}, std::pair{"ordinary", ordinary}, std::pair{"large", large}}) {
+    for (const auto& [name, x] :
+         {std::pair{"skewed", skewed}, std::pair{"ordinary", ordinary}, std::pair{"large", large}}) {
         const KolmogorovSmirnovResult ks = kolmogorovSmirnovNormality(x);
         const auto ref = t::rPsych(*rscript, std::string("lillie ") + csv + " " + name);
         EXPECT_AGREES(ks.d, t::at(ref, "d"), kEstimate, "Lilliefors D vs R nortest", name);

@@ -26,8 +26,7 @@ const char* const kPv = "p value vs SciPy";
 
 class AgainstScipy : public ::testing::Test {
 protected:
-    void SetUp() override
-    {
+    void SetUp() override {
         const auto p = t::pythonWithScipy();
         if (!p) GTEST_SKIP() << "python3 with scipy not found (apt-get install python3-scipy)";
         python = *p;
@@ -37,8 +36,7 @@ protected:
         std::tie(scan, tape) = t::scanVsTape(30, 7u);
         csv = t::writeCsv("scipy.csv", {"rater1", "rater2", "scan", "tape"}, {rater1, rater2, scan, tape});
     }
-    t::Reference call(const std::string& task, const std::string& args)
-    {
+    t::Reference call(const std::string& task, const std::string& args) {
         return t::scipy(python, task + " " + csv + " " + args);
     }
     std::string python, csv;
@@ -49,8 +47,7 @@ protected:
 // "p", "ci_lower" and "ci_upper", labelled "<label> <stat>", "<label> p", "<label> CI lower" ...
 template <class Result>
 void expectStatisticPAndCi(const Result& ours, double statistic, const t::Reference& r, const std::string& stat,
-                           const std::string& label, const std::string& prefix = "")
-{
+                           const std::string& label, const std::string& prefix = "") {
     EXPECT_AGREES(statistic, t::at(r, prefix + stat), kEstimate, kEst, label + " " + stat);
     EXPECT_AGREES(ours.p, t::at(r, prefix + "p"), kP, kPv, label + " p");
     EXPECT_AGREES(ours.ciLower, t::at(r, prefix + "ci_lower"), kEstimate, kEst, label + " CI lower");
@@ -59,10 +56,9 @@ void expectStatisticPAndCi(const Result& ours, double statistic, const t::Refere
 
 std::string ansurFile() { return t::sharedDataDir() + "/population/ANSUR_II_FEMALE_Public.csv"; }
 
-}  // namespace
+} // namespace
 
-TEST_F(AgainstScipy, Descriptives)
-{
+TEST_F(AgainstScipy, Descriptives) {
     for (const auto& [name, x] : {std::pair{"rater1", rater1}, std::pair{"scan", scan}}) {
         const Descriptives d = describe(x);
         const auto r = call("describe", name);
@@ -80,8 +76,7 @@ TEST_F(AgainstScipy, Descriptives)
     }
 }
 
-TEST_F(AgainstScipy, KolmogorovSmirnov)
-{
+TEST_F(AgainstScipy, KolmogorovSmirnov) {
     // Estimated parameters: D and the (conservative) Kolmogorov p that kstest reports.
     const KolmogorovSmirnovResult ks = kolmogorovSmirnovNormality(scan);
     auto r = call("ks", "scan");
@@ -94,16 +89,14 @@ TEST_F(AgainstScipy, KolmogorovSmirnov)
     EXPECT_AGREES(known.pKolmogorov, t::at(r, "p"), kP, kPv, "KS p (known)");
 }
 
-TEST_F(AgainstScipy, PearsonAndSpearman)
-{
+TEST_F(AgainstScipy, PearsonAndSpearman) {
     const Correlation p = pearson(scan, tape);
     expectStatisticPAndCi(p, p.r, call("pearson", "scan tape"), "r", "Pearson");
-    const Correlation s = spearman(rater1, rater2);  // tape rounding gives ties
+    const Correlation s = spearman(rater1, rater2); // tape rounding gives ties
     expectStatisticPAndCi(s, s.r, call("spearman", "rater1 rater2"), "rho", "Spearman");
 }
 
-TEST_F(AgainstScipy, TTests)
-{
+TEST_F(AgainstScipy, TTests) {
     const TTest paired = pairedTTest(scan, tape);
     expectStatisticPAndCi(paired, paired.t, call("ttest_rel", "scan tape"), "t", "paired");
     // Unpaired: two groups of different size and spread (NA pads the shorter column).
@@ -121,8 +114,7 @@ TEST_F(AgainstScipy, TTests)
     }
 }
 
-TEST_F(AgainstScipy, BlandAltmanAndIso20685)
-{
+TEST_F(AgainstScipy, BlandAltmanAndIso20685) {
     const BlandAltman ba = blandAltman(scan, tape);
     const auto r = call("bland_altman", "scan tape");
     EXPECT_AGREES(ba.bias.value, t::at(r, "bias"), kEstimate, kEst, "bias");
@@ -150,18 +142,21 @@ TEST_F(AgainstScipy, BlandAltmanAndIso20685)
     EXPECT_FALSE(fail.withinAllowableError);
 }
 
-TEST_F(AgainstScipy, SimpleRegressionAndCorrelationMatrixOnAnsur)
-{
+TEST_F(AgainstScipy, SimpleRegressionAndCorrelationMatrixOnAnsur) {
     if (!std::filesystem::exists(ansurFile())) GTEST_SKIP() << "ANSUR II file not found at " << ansurFile();
-    const std::vector<std::string> cols = {"waistcircumference", "weightkg", "stature", "buttockcircumference", "chestcircumference"};
+    const std::vector<std::string> cols = {"waistcircumference", "weightkg", "stature", "buttockcircumference",
+                                           "chestcircumference"};
     CsvOptions options;
     options.subjectColumn = "SubjectId";
     options.columns = cols;
     const WideTable ansur = readWideCsv(ansurFile(), options);
     ASSERT_GT(ansur.subjects.size(), 1000U);
-    const std::string csvPath = t::writeCsv("ansur.csv", cols, {ansur.column(cols[0]), ansur.column(cols[1]), ansur.column(cols[2]), ansur.column(cols[3]), ansur.column(cols[4])});
+    const std::string csvPath = t::writeCsv("ansur.csv", cols,
+                                            {ansur.column(cols[0]), ansur.column(cols[1]), ansur.column(cols[2]),
+                                             ansur.column(cols[3]), ansur.column(cols[4])});
 
-    const LinearRegression fit = simpleRegression(ansur.column("waistcircumference"), ansur.column("weightkg"), "waist");
+    const LinearRegression fit =
+        simpleRegression(ansur.column("waistcircumference"), ansur.column("weightkg"), "waist");
     auto r = t::scipy(python, "linregress " + csvPath + " waistcircumference weightkg");
     EXPECT_AGREES(fit.coefficients[1].estimate, t::at(r, "slope"), kEstimate, kEst, "slope");
     EXPECT_AGREES(fit.coefficients[0].estimate, t::at(r, "intercept"), kEstimate, kEst, "intercept");

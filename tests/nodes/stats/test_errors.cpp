@@ -13,8 +13,7 @@ using namespace soma::stats;
 namespace {
 
 template <class F>
-std::string messageOf(F f)
-{
+std::string messageOf(F f) {
     try {
         f();
     } catch (const StatsError& e) {
@@ -23,18 +22,16 @@ std::string messageOf(F f)
     return "(no StatsError)";
 }
 
-Sample values(std::initializer_list<double> v)
-{
+Sample values(std::initializer_list<double> v) {
     Sample s(static_cast<Eigen::Index>(v.size()));
     Eigen::Index i = 0;
     for (double x : v) s(i++) = x;
     return s;
 }
 
-}  // namespace
+} // namespace
 
-TEST(StatsErrors, FewerThanThreeSubjects)
-{
+TEST(StatsErrors, FewerThanThreeSubjects) {
     const Sample two = values({80.1, 82.3});
     EXPECT_NE(messageOf([&] { pearson(two, two); }).find("needs at least 3 subjects, got 2"), std::string::npos);
     EXPECT_THROW(pairedTTest(two, two), StatsError);
@@ -44,13 +41,12 @@ TEST(StatsErrors, FewerThanThreeSubjects)
     EXPECT_THROW(kolmogorovSmirnovNormality(two), StatsError);
 }
 
-TEST(StatsErrors, ZeroVariance)
-{
+TEST(StatsErrors, ZeroVariance) {
     const Sample constant = values({80, 80, 80, 80});
     const Sample varied = values({79, 81, 80, 83});
     EXPECT_NE(messageOf([&] { pearson(constant, varied); }).find("zero variance"), std::string::npos);
     EXPECT_THROW(spearman(varied, constant), StatsError);
-    EXPECT_THROW(pairedTTest(varied, varied), StatsError);  // differences all zero
+    EXPECT_THROW(pairedTTest(varied, varied), StatsError); // differences all zero
     EXPECT_THROW(kolmogorovSmirnovNormality(constant), StatsError);
     EXPECT_THROW(simpleRegression(constant, varied), StatsError);
     Eigen::MatrixXd same = Eigen::MatrixXd::Constant(5, 3, 70.0);
@@ -58,8 +54,7 @@ TEST(StatsErrors, ZeroVariance)
     EXPECT_THROW(cronbachAlpha(same), StatsError);
 }
 
-TEST(StatsErrors, MismatchedLengths)
-{
+TEST(StatsErrors, MismatchedLengths) {
     const Sample a = values({1, 2, 3, 4}), b = values({1, 2, 4});
     EXPECT_NE(messageOf([&] { pairedTTest(a, b); }).find("mismatched lengths (4 vs 3)"), std::string::npos);
     EXPECT_THROW(pearson(a, b), StatsError);
@@ -68,20 +63,20 @@ TEST(StatsErrors, MismatchedLengths)
     EXPECT_THROW(linearRegression(a, Eigen::MatrixXd::Random(3, 1), {"x"}), StatsError);
 }
 
-TEST(StatsErrors, MissingValuesAndCollinearity)
-{
+TEST(StatsErrors, MissingValuesAndCollinearity) {
     Sample a = values({1, 2, 3, 4, 5});
     Sample b = a;
     b(2) = std::nan("");
     EXPECT_NE(messageOf([&] { pearson(a, b); }).find("non-finite"), std::string::npos);
     Eigen::MatrixXd x(6, 2);
     x << 1, 2, 2, 4, 3, 6, 4, 8, 5, 10, 6, 12;
-    EXPECT_NE(messageOf([&] { linearRegression(values({1, 3, 2, 5, 4, 6}), x, {"a", "b"}); }).find("collinear"),
+    EXPECT_NE(messageOf([&] {
+                  linearRegression(values({1, 3, 2, 5, 4, 6}), x, {"a", "b"});
+              }).find("collinear"),
               std::string::npos);
 }
 
-TEST(StatsErrors, PerfectAgreementIsReportedNotDividedByZero)
-{
+TEST(StatsErrors, PerfectAgreementIsReportedNotDividedByZero) {
     Eigen::MatrixXd ratings(4, 2);
     ratings << 70, 70, 75, 75, 80, 80, 90, 90;
     EXPECT_NE(messageOf([&] { intraclassCorrelation(ratings); }).find("zero residual variance"), std::string::npos);

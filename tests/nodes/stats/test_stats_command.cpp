@@ -62,7 +62,7 @@ TEST(SomaStats, ReliabilityWritesTablesAndReport) {
     ASSERT_EQ(r.exitCode, 0) << r.output;
     nodes::Table summary = nodes::readTableCsv(out / "reliability.csv");
     EXPECT_EQ(summary.text("measurement")[0], "shrout_fleiss_1979");
-    const std::pair<const char*, double> published[] = {{"ICC1", 0.17}, {"ICC2", 0.29}, {"ICC3", 0.71},
+    const std::pair<const char*, double> published[] = {{"ICC1", 0.17},  {"ICC2", 0.29},  {"ICC3", 0.71},
                                                         {"ICC1k", 0.44}, {"ICC2k", 0.62}, {"ICC3k", 0.91}};
     for (const auto& [form, value] : published)
         EXPECT_NEAR(std::round(summary.numbers(form)[0] * 100) / 100, value, 1e-12) << form;
@@ -78,7 +78,8 @@ TEST(SomaStats, ReliabilityWritesTablesAndReport) {
 TEST(SomaStats, AgreementChecksIso20685AndCorrelateWritesTheMatrix) {
     if (!fs::exists(exampleFile())) GTEST_SKIP() << "Shrout-Fleiss example not found";
     fs::path out = outDir("agreement");
-    Outcome r = somaStats("agreement '" + exampleFile() + "' --columns judge2,judge4 --allowable-error 10 --out '" + out.string() + "'");
+    Outcome r = somaStats("agreement '" + exampleFile() + "' --columns judge2,judge4 --allowable-error 10 --out '" +
+                          out.string() + "'");
     ASSERT_EQ(r.exitCode, 0) << r.output;
     nodes::Table a = nodes::readTableCsv(out / "agreement.csv");
     EXPECT_EQ(a.text("measurement")[0], "judge2 - judge4");
@@ -106,7 +107,8 @@ TEST(SomaStats, LongFormAndSeveralRaterFilesGiveTheSameIccs) {
     }
     fs::path ann = writeFile("ann.csv", fa), bob = writeFile("bob.csv", fb), lf = writeFile("long.csv", longForm);
     fs::path o1 = outDir("files"), o2 = outDir("long");
-    ASSERT_EQ(somaStats("reliability '" + ann.string() + "' '" + bob.string() + "' --out '" + o1.string() + "'").exitCode, 0);
+    ASSERT_EQ(
+        somaStats("reliability '" + ann.string() + "' '" + bob.string() + "' --out '" + o1.string() + "'").exitCode, 0);
     Outcome r = somaStats("reliability '" + lf.string() + "' --long --out '" + o2.string() + "'");
     ASSERT_EQ(r.exitCode, 0) << r.output;
     nodes::Table t1 = nodes::readTableCsv(o1 / "reliability.csv"), t2 = nodes::readTableCsv(o2 / "reliability.csv");
@@ -126,9 +128,11 @@ TEST(SomaStats, BadInputExitsTwoNamingTheFile) {
 
     fs::path scan = writeFile("scan.csv", "subject,waist\n1,80\n2,90\n3,70\n4,85\n");
     fs::path tape = writeFile("tape.csv", "subject,waist\n1,81\n2,91\n3,71\n5,86\n");
-    r = somaStats("agreement '" + scan.string() + "' '" + tape.string() + "' --out '" + outDir("mismatch").string() + "'");
+    r = somaStats("agreement '" + scan.string() + "' '" + tape.string() + "' --out '" + outDir("mismatch").string() +
+                  "'");
     EXPECT_EQ(r.exitCode, 2);
-    EXPECT_NE(r.output.find("subjects differ between " + scan.string() + " and " + tape.string()), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("subjects differ between " + scan.string() + " and " + tape.string()), std::string::npos)
+        << r.output;
     EXPECT_NE(r.output.find("only in " + tape.string() + ": 5"), std::string::npos) << r.output;
 
     fs::path typo = writeFile("typo.csv", "subject,a,b\n1,3,4\n2,5,7x\n3,6,6\n");
@@ -139,10 +143,12 @@ TEST(SomaStats, BadInputExitsTwoNamingTheFile) {
     fs::path lone = writeFile("lone.csv", "subject,waist\n");
     r = somaStats("correlate '" + lone.string() + "' --out '" + outDir("lone").string() + "'");
     EXPECT_EQ(r.exitCode, 2);
-    EXPECT_NE(r.output.find(lone.string() + ": correlate needs at least 2 measurement columns, got 1"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find(lone.string() + ": correlate needs at least 2 measurement columns, got 1"),
+              std::string::npos)
+        << r.output;
 
-    EXPECT_EQ(somaStats("reliability").exitCode, 2);                          // no file
-    EXPECT_EQ(somaStats("variance '" + few.string() + "'").exitCode, 2);      // unknown analysis
+    EXPECT_EQ(somaStats("reliability").exitCode, 2);                     // no file
+    EXPECT_EQ(somaStats("variance '" + few.string() + "'").exitCode, 2); // unknown analysis
     EXPECT_EQ(somaStats("reliability /no/such/file.csv").exitCode, 2);
     EXPECT_EQ(somaStats("--help").exitCode, 0);
 }

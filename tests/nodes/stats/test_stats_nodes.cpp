@@ -72,7 +72,8 @@ std::map<std::string, double> iccFromAnova() {
     double grand = 0;
     std::vector<double> rowMean(6, 0), colMean(4, 0);
     for (int i = 0; i < 6; ++i)
-        for (int j = 0; j < 4; ++j) grand += kRatings[i][j] / 24, rowMean[i] += kRatings[i][j] / k, colMean[j] += kRatings[i][j] / n;
+        for (int j = 0; j < 4; ++j)
+            grand += kRatings[i][j] / 24, rowMean[i] += kRatings[i][j] / k, colMean[j] += kRatings[i][j] / n;
     double ssRows = 0, ssCols = 0, ssTotal = 0;
     for (int i = 0; i < 6; ++i) ssRows += k * (rowMean[i] - grand) * (rowMean[i] - grand);
     for (int j = 0; j < 4; ++j) ssCols += n * (colMean[j] - grand) * (colMean[j] - grand);
@@ -92,8 +93,9 @@ std::map<std::string, double> iccFromAnova() {
 
 TEST_F(StatsNodes, ReliabilityGivesThePublishedIccs) {
     if (!fs::exists(exampleFile())) GTEST_SKIP() << "Shrout-Fleiss example not found at " << exampleFile();
-    graph::RunResult r = run(pipeline("  rel: {type: stats.reliability, in: {table: data.table}, params: {measurement: rating}}\n"
-                                      "outputs: [rel.summary, rel.icc, rel.pairs]\n"));
+    graph::RunResult r =
+        run(pipeline("  rel: {type: stats.reliability, in: {table: data.table}, params: {measurement: rating}}\n"
+                     "outputs: [rel.summary, rel.icc, rel.pairs]\n"));
     ASSERT_TRUE(r.ok) << r.error;
     const nodes::Table& s = table(r, "rel.summary");
     ASSERT_EQ(s.rowCount(), 1u);
@@ -101,7 +103,7 @@ TEST_F(StatsNodes, ReliabilityGivesThePublishedIccs) {
     EXPECT_EQ(s.numbers("n")[0], 6);
     EXPECT_EQ(s.numbers("raters")[0], 4);
     // Shrout & Fleiss (1979), Table 4, to their two decimals; and to 1e-12 of the ANOVA formulas.
-    const std::map<std::string, double> published = {{"ICC1", 0.17}, {"ICC2", 0.29}, {"ICC3", 0.71},
+    const std::map<std::string, double> published = {{"ICC1", 0.17},  {"ICC2", 0.29},  {"ICC3", 0.71},
                                                      {"ICC1k", 0.44}, {"ICC2k", 0.62}, {"ICC3k", 0.91}};
     const std::map<std::string, double> exact = iccFromAnova();
     for (const auto& [form, value] : published) {
@@ -121,7 +123,8 @@ TEST_F(StatsNodes, ReliabilityGivesThePublishedIccs) {
 
 TEST_F(StatsNodes, ResultsComeBackExactlyFromTheDiskCache) {
     if (!fs::exists(exampleFile())) GTEST_SKIP() << "Shrout-Fleiss example not found";
-    const std::string yaml = pipeline("  rel: {type: stats.reliability, in: {table: data.table}}\noutputs: [rel.icc]\n");
+    const std::string yaml =
+        pipeline("  rel: {type: stats.reliability, in: {table: data.table}}\noutputs: [rel.icc]\n");
     graph::RunResult first = run(yaml);
     ASSERT_TRUE(first.ok) << first.error;
     graph::RunResult second = run(yaml);
@@ -157,9 +160,10 @@ TEST_F(StatsNodes, AgreementOfTwoJudges) {
 
 TEST_F(StatsNodes, CorrelateDescriptorsWithReferences) {
     if (!fs::exists(exampleFile())) GTEST_SKIP() << "Shrout-Fleiss example not found";
-    graph::RunResult r = run(pipeline("  corr: {type: stats.correlate, in: {descriptors: data.table, reference: data.table},\n"
-                                      "         params: {descriptors: 'judge1, judge2', references: 'judge3,judge4'}}\n"
-                                      "outputs: [corr.correlations, corr.matrix, corr.regressions]\n"));
+    graph::RunResult r =
+        run(pipeline("  corr: {type: stats.correlate, in: {descriptors: data.table, reference: data.table},\n"
+                     "         params: {descriptors: 'judge1, judge2', references: 'judge3,judge4'}}\n"
+                     "outputs: [corr.correlations, corr.matrix, corr.regressions]\n"));
     ASSERT_TRUE(r.ok) << r.error;
     const nodes::Table& c = table(r, "corr.correlations");
     ASSERT_EQ(c.rowCount(), 4u);
@@ -181,8 +185,9 @@ TEST_F(StatsNodes, CorrelateDescriptorsWithReferences) {
 TEST_F(StatsNodes, TooFewSubjectsFailsTheNodeWithAClearMessage) {
     fs::path csv = fs::path(stats::test::tempDir()) / "two_subjects.csv";
     std::ofstream(csv) << "subject,a,b\n1,3,4\n2,5,7\n";
-    graph::RunResult r = run("pipeline: few\nnodes:\n  data: {type: io.read_table, params: {path: '" + csv.string() +
-                             "'}}\n  rel: {type: stats.reliability, in: {table: data.table}}\noutputs: [rel.summary]\n");
+    graph::RunResult r =
+        run("pipeline: few\nnodes:\n  data: {type: io.read_table, params: {path: '" + csv.string() +
+            "'}}\n  rel: {type: stats.reliability, in: {table: data.table}}\noutputs: [rel.summary]\n");
     ASSERT_FALSE(r.ok);
     EXPECT_NE(r.error.find("rel"), std::string::npos) << r.error;
     EXPECT_NE(r.error.find("needs at least 3 subjects, got 2"), std::string::npos) << r.error;

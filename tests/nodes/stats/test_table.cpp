@@ -12,35 +12,33 @@ namespace t = soma::stats::test;
 
 namespace {
 
-std::string writeText(const std::string& name, const std::string& text)
-{
+std::string writeText(const std::string& name, const std::string& text) {
     const std::string path = t::tempDir() + "/" + name;
     std::ofstream(path) << text;
     return path;
 }
 
-std::string errorOf(const std::string& path, bool wide = true)
-{
+std::string errorOf(const std::string& path, bool wide = true) {
     try {
-        if (wide) readWideCsv(path);
-        else readLongCsv(path);
+        if (wide)
+            readWideCsv(path);
+        else
+            readLongCsv(path);
     } catch (const StatsError& e) {
         return e.what();
     }
     return "(no error)";
 }
 
-}  // namespace
+} // namespace
 
-TEST(WideCsv, ReadsValuesAndReportsMissing)
-{
-    const std::string path = writeText("wide.csv",
-                                       "subject,waist_cm,hip_cm\n"
-                                       "S1,80.5,98.0\n"
-                                       "S2,,101.2\n"
-                                       "\"S,3\",NA,99.9\n"
-                                       "S4,77.0,n/a\r\n"
-                                       "S5,90.25,104\n");
+TEST(WideCsv, ReadsValuesAndReportsMissing) {
+    const std::string path = writeText("wide.csv", "subject,waist_cm,hip_cm\n"
+                                                   "S1,80.5,98.0\n"
+                                                   "S2,,101.2\n"
+                                                   "\"S,3\",NA,99.9\n"
+                                                   "S4,77.0,n/a\r\n"
+                                                   "S5,90.25,104\n");
     const WideTable w = readWideCsv(path);
     ASSERT_EQ(w.subjects.size(), 5U);
     EXPECT_EQ(w.subjects[2], "S,3");
@@ -60,8 +58,7 @@ TEST(WideCsv, ReadsValuesAndReportsMissing)
     EXPECT_EQ(pairwise.x.size(), 4);
 }
 
-TEST(WideCsv, ErrorsNameFileLineAndColumn)
-{
+TEST(WideCsv, ErrorsNameFileLineAndColumn) {
     const std::string bad = writeText("bad.csv", "subject,waist_cm\nS1,80\nS2,8O.5\n");
     EXPECT_EQ(errorOf(bad), bad + ":3: column 'waist_cm': not a number: '8O.5'");
     const std::string ragged = writeText("ragged.csv", "subject,a,b\nS1,1,2\nS2,1\n");
@@ -80,8 +77,7 @@ TEST(WideCsv, ErrorsNameFileLineAndColumn)
     EXPECT_NE(errorOf(t::tempDir() + "/absent.csv").find("cannot open"), std::string::npos);
 }
 
-TEST(LongCsv, PivotsByRaterAndTrial)
-{
+TEST(LongCsv, PivotsByRaterAndTrial) {
     std::string text = "Subject,Measurement,Rater,Trial,Value\n";
     for (int s = 1; s <= 4; ++s)
         for (const char* r : {"A", "B"})
@@ -106,18 +102,17 @@ TEST(LongCsv, PivotsByRaterAndTrial)
     EXPECT_NEAR(byTrial.values(0, 1), 81.7, 1e-12);
 }
 
-TEST(LongCsv, ErrorsNameFileLineAndColumn)
-{
+TEST(LongCsv, ErrorsNameFileLineAndColumn) {
     const std::string noRater = writeText("norater.csv", "subject,measurement,value\nS1,waist,80\n");
     EXPECT_NE(errorOf(noRater, false).find(noRater + ":1: column 'rater'"), std::string::npos);
-    const std::string dup = writeText("dup.csv", "subject,measurement,method,value\nS1,waist,scan,80\nS1,waist,scan,81\n");
+    const std::string dup =
+        writeText("dup.csv", "subject,measurement,method,value\nS1,waist,scan,80\nS1,waist,scan,81\n");
     EXPECT_NE(errorOf(dup, false).find(dup + ":3: repeated observation"), std::string::npos);
     const std::string bad = writeText("badlong.csv", "subject,measurement,method,value\nS1,waist,scan,eighty\n");
     EXPECT_EQ(errorOf(bad, false), bad + ":2: column 'value': not a number: 'eighty'");
 }
 
-TEST(Subjects, MismatchBetweenFilesIsReported)
-{
+TEST(Subjects, MismatchBetweenFilesIsReported) {
     const WideTable scan = readWideCsv(writeText("scan.csv", "subject,waist\nS1,80\nS2,81\nS3,82\nS4,90\n"));
     const WideTable tape = readWideCsv(writeText("tape.csv", "subject,waist\nS2,80.5\nS1,79.6\nS4,89\nS9,70\n"));
     try {
@@ -133,5 +128,5 @@ TEST(Subjects, MismatchBetweenFilesIsReported)
     EXPECT_EQ(m.onlyInSecond, std::vector<std::string>{"S9"});
     EXPECT_EQ(a.subjects, (std::vector<std::string>{"S1", "S2", "S4"}));
     EXPECT_EQ(b.subjects, a.subjects);
-    EXPECT_DOUBLE_EQ(b.values(0, 0), 79.6);  // rows re-ordered to match
+    EXPECT_DOUBLE_EQ(b.values(0, 0), 79.6); // rows re-ordered to match
 }

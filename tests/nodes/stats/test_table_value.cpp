@@ -25,8 +25,9 @@ Table awkwardTable() {
     t.addText("subject", {"007", "S, 2", "say \"hi\"", "two\nlines", "", "NA"});
     t.addNumbers("waist", "cm", {0.1, 1.0 / 3.0, -0.0, 1e-310, nan, 82.299999999999997});
     t.addNumbers("count", "", {1, 2, 3, 4, 5, 1e17});
-    t.addNumbers("extremes", "kg/m^2", {std::numeric_limits<double>::max(), -std::numeric_limits<double>::infinity(),
-                                        std::numeric_limits<double>::denorm_min(), nan, 6.02214076e23, -1e-5});
+    t.addNumbers("extremes", "kg/m^2",
+                 {std::numeric_limits<double>::max(), -std::numeric_limits<double>::infinity(),
+                  std::numeric_limits<double>::denorm_min(), nan, 6.02214076e23, -1e-5});
     t.addNumbers("ratio [x]", "", {1, 2, 3, 4, 5, 6}); // a unitless name that looks like it has a unit
     t.addText(" padded ", {" a", "b ", "c", "d", "e", "f"});
     return t;
@@ -95,7 +96,7 @@ TEST(TableValue, HashSeesEveryCellAndUnit) {
 }
 
 TEST(TableValue, DamagedCsvIsRejectedNamingFileAndLine) {
-    expectRejected("a,b\n1,2\n3,4", "truncated");              // a write cut short
+    expectRejected("a,b\n1,2\n3,4", "truncated"); // a write cut short
     expectRejected("a,b\n1,2\n3\n", "t.csv:3: expected 2 fields, got 1");
     expectRejected("a,b\n1,\"2\n", "t.csv:2: unterminated quoted field");
     expectRejected("a,a\n1,2\n", "t.csv:1: column name 'a' repeated");

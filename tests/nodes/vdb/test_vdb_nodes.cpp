@@ -54,7 +54,8 @@ outputs: [m.mesh, sdf.sdf]
     EXPECT_NEAR(stats.volume, hw::sphereVolume(radius), 0.01 * hw::sphereVolume(radius));
     double worst = 0;
     for (const io::Vec3f& p : mesh.positions)
-        worst = std::max(worst, std::abs(std::sqrt(double(p[0]) * p[0] + double(p[1]) * p[1] + double(p[2]) * p[2]) - radius));
+        worst = std::max(worst,
+                         std::abs(std::sqrt(double(p[0]) * p[0] + double(p[1]) * p[1] + double(p[2]) * p[2]) - radius));
     EXPECT_LT(worst, 0.5 * voxel);
     auto grid = graph::valueAs<GridValue>(r.values.at("sdf.sdf"))->floatGrid();
     EXPECT_EQ(grid->getGridClass(), openvdb::GRID_LEVEL_SET);
@@ -128,13 +129,15 @@ TEST(Filter, BoxAndGaussianAreBitForBitOpenVdbsToolsFilter) {
             openvdb::FloatGrid::Ptr ours = vdb::filterGrid(grid, kind, width, 2);
             // The reference: the same dilation, then tools::Filter.
             openvdb::FloatGrid::Ptr theirs = grid.deepCopy();
-            openvdb::tools::dilateActiveValues(theirs->tree(), width * 2, openvdb::tools::NN_FACE_EDGE_VERTEX, openvdb::tools::EXPAND_TILES);
+            openvdb::tools::dilateActiveValues(theirs->tree(), width * 2, openvdb::tools::NN_FACE_EDGE_VERTEX,
+                                               openvdb::tools::EXPAND_TILES);
             openvdb::tools::Filter<openvdb::FloatGrid> filter(*theirs);
             for (int i = 0; i < 2; ++i) kind == vdb::FilterKind::Mean ? filter.mean(width) : filter.gaussian(width);
             ASSERT_EQ(ours->activeVoxelCount(), theirs->activeVoxelCount());
             auto acc = theirs->getConstAccessor();
             std::size_t differ = 0;
-            for (auto it = ours->cbeginValueOn(); it; ++it) differ += *it != acc.getValue(it.getCoord()) || !acc.isValueOn(it.getCoord());
+            for (auto it = ours->cbeginValueOn(); it; ++it)
+                differ += *it != acc.getValue(it.getCoord()) || !acc.isValueOn(it.getCoord());
             EXPECT_EQ(differ, 0u) << (kind == vdb::FilterKind::Mean ? "mean" : "gaussian") << " width " << width;
         }
 }
