@@ -1,7 +1,7 @@
 # apt.* nodes end to end, and the Blender round trip (docs/blender.md): soma writes a MAPT stack of
 # the built-in body, headless Blender lists its grids and renders the JMAPT over the body. The
 # round trip fails, saying so, without blender.
-soma_test(nodes_apt_tests SOURCES test_apt_nodes.cpp LINK soma_nodes_apt soma_nodes_vdb soma_hw)
+soma_test(nodes_apt_tests SOURCES test_apt_nodes.cpp LINK soma_nodes)
 add_test(NAME apt_blender_round_trip
          COMMAND ${CMAKE_COMMAND} -DSOMA=$<TARGET_FILE:soma>
                  -DSCRIPT=${PROJECT_SOURCE_DIR}/tools/blender/soma_blender.py
