@@ -1,5 +1,6 @@
 #include "geometry/surface_distance.h"
 #include "geometry/proximity.h"
+#include "geometry/vec3.h"
 
 #include <tbb/parallel_for.h>
 
@@ -8,14 +9,8 @@
 
 namespace soma::geometry {
 
-namespace {
-
-openvdb::Vec3d vec(const io::Vec3f& a) { return openvdb::Vec3d(a[0], a[1], a[2]); }
-
-} // namespace
-
 double pointTriangleDistanceSquared(const io::Vec3f& p, const io::Vec3f& a, const io::Vec3f& b, const io::Vec3f& c) {
-    return geometry::pointTriangleDistanceSquared(vec(p), vec(a), vec(b), vec(c));
+    return geometry::pointTriangleDistanceSquared(toVec3d(p), toVec3d(a), toVec3d(b), toVec3d(c));
 }
 
 SurfaceDistance::SurfaceDistance(const io::Mesh& surface, std::size_t vertexCandidates)
