@@ -11,7 +11,7 @@
 #include "io/mesh.h"
 
 #include <Eigen/Core>
-#include <openvdb/math/Vec3.h>
+#include <openvdb/Types.h>
 
 namespace soma::geometry {
 

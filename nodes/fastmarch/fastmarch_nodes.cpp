@@ -1,5 +1,6 @@
 // fastmarch.solve (arrival times under a speed map) and fastmarch.paths (minimal paths to targets).
 #include "nodes/vdb/context_progress.h"
+#include "geometry/vec3.h"
 #include "nodes/fastmarch/fastmarch_params.h"
 #include "nodes/register.h"
 #include "nodes/values/graph_value.h"
@@ -87,7 +88,7 @@ void declarePaths(NodeBuilder& b) {
                 }
                 std::vector<std::uint32_t> line;
                 for (const Vec3d& p : vdb::resamplePolyline(path.points, spacing)) {
-                    line.push_back(graph.addNode(toVec3f(p)));
+                    line.push_back(graph.addNode(geometry::toVec3f(p)));
                     graph.nodeScalars["time"].back() = acc.getValue(time->transform().worldToIndexCellCentered(p));
                 }
                 if (line.size() >= 2) graph.addPolyline(std::move(line), fmt::format("path{}", t));

@@ -1,10 +1,9 @@
 #pragma once
 /// \file fastmarch_params.h
 /// \brief What the fastmarch.* and rsg.* nodes share: points as fast marching's seeds and targets,
-/// graph nodes from its paths, and its `order` parameter.
+/// and its `order` parameter (a path point becomes a graph node by geometry::toVec3f).
 
 #include "graph/node.h"
-#include "io/mesh.h"
 #include "nodes/values/points_value.h"
 #include "vdb/fast_marching.h"
 
@@ -19,11 +18,6 @@ inline std::vector<openvdb::Vec3d> positionsOf(const SalientPoints& points) {
     std::vector<openvdb::Vec3d> out;
     for (const auto& p : points.positions) out.emplace_back(p[0], p[1], p[2]);
     return out;
-}
-
-/// \brief A path point (m) as a graph node's position.
-inline io::Vec3f toVec3f(const openvdb::Vec3d& p) {
-    return {static_cast<float>(p[0]), static_cast<float>(p[1]), static_cast<float>(p[2])};
 }
 
 /// \brief The node's `order` choice ("first" or "second") as fast marching's order.

@@ -1,5 +1,6 @@
 // rsg.build (radial symmetry graphs joining CASS points along maximal symmetry), rsg.clean (the
 // graph's longest, least symmetric paths pruned) and rsg.label (labels carried from a template).
+#include "geometry/vec3.h"
 #include "nodes/fastmarch/fastmarch_params.h"
 #include "nodes/register.h"
 #include "nodes/rsg/rsg_label.h"
@@ -44,7 +45,7 @@ void declareBuild(NodeBuilder& b) {
             if (stack->smapt())
                 sacc = std::make_unique<openvdb::FloatGrid::ConstAccessor>(stack->smapt()->getConstAccessor());
             auto addNode = [&](const Vec3d& p, const std::string& name) {
-                const std::uint32_t n = graph.addNode(toVec3f(p), name);
+                const std::uint32_t n = graph.addNode(geometry::toVec3f(p), name);
                 const openvdb::Coord c = speed->transform().worldToIndexCellCentered(p);
                 graph.nodeScalars["jmapt"][n] = jacc.getValue(c);
                 graph.nodeScalars["scale"][n] = sacc ? sacc->getValue(c) : 0.f;
@@ -131,7 +132,7 @@ void declareClean(NodeBuilder& b) {
                 std::size_t best = 0;
                 double bestD = std::numeric_limits<double>::infinity();
                 for (std::size_t i = 0; i < pts.size(); ++i) {
-                    const double d = (pts[i] - Vec3d(q[0], q[1], q[2])).length();
+                    const double d = (pts[i] - geometry::toVec3d(q)).length();
                     if (d < bestD) bestD = d, best = i;
                 }
                 return best;
@@ -146,7 +147,7 @@ void declareClean(NodeBuilder& b) {
                     const double radius = std::max(minRadius, factor * (scale ? (*scale)[k] : 0.0));
                     for (std::uint32_t n : line) {
                         const io::Vec3f& q = g.nodes[n];
-                        if ((pts[k] - Vec3d(q[0], q[1], q[2])).length() < radius) {
+                        if ((pts[k] - geometry::toVec3d(q)).length() < radius) {
                             near = true;
                             break;
                         }
