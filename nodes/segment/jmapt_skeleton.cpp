@@ -1,6 +1,7 @@
 // A curve skeleton from the JMAPT's centerlines, joined into one tree (see jmapt_skeleton.h).
 #include "nodes/segment/jmapt_skeleton.h"
 
+#include "geometry/vec3.h"
 #include "vdb/area_projection.h"
 #include "vdb/fast_marching.h"
 #include "vdb/mesh_volume.h"
@@ -27,14 +28,12 @@ std::vector<double> radiiOf(const JmaptSkeletonOptions& o) {
     return radii;
 }
 
-io::Vec3f toVec3f(const Vec3d& p) { return {float(p[0]), float(p[1]), float(p[2])}; }
-
 /// The tree as it grows: the graph and its nodes' world positions.
 class Tree {
 public:
     std::uint32_t add(const Vec3d& p) {
         at_.push_back(p);
-        return graph_.addNode(toVec3f(p));
+        return graph_.addNode(geometry::toVec3f(p));
     }
     /// The line's nodes as one polyline; their indices.
     std::vector<std::uint32_t> addLine(const std::vector<Vec3d>& points) {

@@ -4,6 +4,7 @@
 /// segmentation and the trunk profiles measure them with (chords, hulls, clipping).
 /// Shared by nodes/segment and nodes/measure.
 
+#include "geometry/vec3.h"
 #include "io/mesh.h"
 
 #include <Eigen/Core>
@@ -18,12 +19,10 @@ namespace soma::segment {
 using Vec2 = Eigen::Vector2d;
 using Vec3 = Eigen::Vector3d;
 
-/// \brief A mesh position in double precision.
+/// \brief A mesh position in double precision (geometry::toEigen).
 /// \param p a position
-inline Vec3 toVec3(const io::Vec3f& p) { return {p[0], p[1], p[2]}; }
-/// \brief A point in the mesh's single precision.
-/// \param p a point
-inline io::Vec3f toVec3f(const Vec3& p) { return {float(p.x()), float(p.y()), float(p.z())}; }
+inline Vec3 toVec3(const io::Vec3f& p) { return geometry::toEigen(p); }
+using geometry::toVec3f; ///< a point in the mesh's single precision (geometry/vec3.h)
 
 /// One connected curve of a section, in the plane's (u, v) coordinates (m).
 struct SectionLoop {
