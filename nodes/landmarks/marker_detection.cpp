@@ -3,6 +3,7 @@
 #include "nodes/landmarks/marker_detection.h"
 #include "io/mesh_scalars.h"
 #include "geometry/proximity.h"
+#include "geometry/vec3.h"
 
 #include <algorithm>
 #include <cmath>
@@ -25,7 +26,6 @@ P3 cross(const P3& a, const P3& b) {
 double norm(const P3& a) { return std::sqrt(dot(a, a)); }
 P3 toP3(const io::Vec3f& v) { return {v[0], v[1], v[2]}; }
 openvdb::Vec3d vdbVec(const P3& v) { return {v[0], v[1], v[2]}; }
-openvdb::Vec3d vdbVec(const io::Vec3f& v) { return {v[0], v[1], v[2]}; }
 
 struct UnionFind {
     std::vector<std::size_t> parent;
@@ -185,9 +185,9 @@ P3 projectOnSurface(const io::Mesh& scan, const std::vector<const Observation*>&
     for (const Observation* o : group)
         for (std::uint32_t t : o->triangles) {
             const io::Triangle& tri = scan.triangles[t];
-            openvdb::Vec3d c =
-                geometry::closestPointOnTriangle(vdbVec(p), vdbVec(scan.positions[tri[0]]),
-                                                 vdbVec(scan.positions[tri[1]]), vdbVec(scan.positions[tri[2]]));
+            openvdb::Vec3d c = geometry::closestPointOnTriangle(vdbVec(p), geometry::toVec3d(scan.positions[tri[0]]),
+                                                                geometry::toVec3d(scan.positions[tri[1]]),
+                                                                geometry::toVec3d(scan.positions[tri[2]]));
             P3 q = {c[0], c[1], c[2]};
             double d = norm(q - p);
             if (d < bestDistance) bestDistance = d, best = q;
