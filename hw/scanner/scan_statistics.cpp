@@ -2,6 +2,7 @@
 #include "hw/scanner/scanner.h"
 #include "geometry/mesh_topology.h"
 #include "geometry/proximity.h"
+#include "geometry/vec3.h"
 
 #include <algorithm>
 #include <cmath>
@@ -14,7 +15,7 @@ namespace {
 
 using Vec3 = openvdb::Vec3d;
 
-Vec3 at(const io::Mesh& m, std::uint32_t i) { return Vec3(m.positions[i][0], m.positions[i][1], m.positions[i][2]); }
+Vec3 at(const io::Mesh& m, std::uint32_t i) { return geometry::toVec3d(m.positions[i]); }
 
 std::size_t countDegenerateTriangles(const io::Mesh& m) {
     std::size_t n = 0;
@@ -68,7 +69,7 @@ MeshDistance::MeshDistance(const io::Mesh& mesh, double reach) : mesh_(mesh), ce
     openvdb::Coord hi(std::numeric_limits<int>::min());
     lo_ = openvdb::Coord(std::numeric_limits<int>::max());
     for (const io::Vec3f& p : mesh.positions) {
-        openvdb::Coord c = openvdb::Coord::floor(Vec3(p[0], p[1], p[2]) / cell_);
+        openvdb::Coord c = openvdb::Coord::floor(geometry::toVec3d(p) / cell_);
         lo_.minComponent(c), hi.maxComponent(c);
     }
     lo_ -= openvdb::Coord(1), hi += openvdb::Coord(1);

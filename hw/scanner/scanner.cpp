@@ -3,6 +3,7 @@
 #include "hw/scanner/scanner.h"
 #include "geometry/constants.h"
 #include "geometry/mesh_topology.h"
+#include "geometry/vec3.h"
 
 #include <openvdb/math/Ray.h>
 #include <openvdb/tools/RayIntersector.h>
@@ -219,8 +220,8 @@ void appendRangeImage(const std::vector<Pixel>& image, const ScannerParameters& 
         if (!px.valid) continue;
         index[i] = static_cast<std::int64_t>(m.positions.size());
         Vec3 p = reg.apply(px.point), n = reg.rotation * px.normal;
-        m.positions.push_back({float(p[0]), float(p[1]), float(p[2])});
-        m.normals.push_back({float(n[0]), float(n[1]), float(n[2])});
+        m.positions.push_back(geometry::toVec3f(p));
+        m.normals.push_back(geometry::toVec3f(n));
         m.gray.push_back(px.gray);
         m.labels.push_back(px.floor ? -1 : head);
         m.scalars["noise_sd"].push_back(px.sd);
@@ -239,7 +240,7 @@ void appendRangeImage(const std::vector<Pixel>& image, const ScannerParameters& 
         if (a < 0 || b < 0 || c < 0 || !edgeOk(a, b) || !edgeOk(b, c) || !edgeOk(c, a)) return;
         // Wind counter-clockwise as seen from the camera (the outside of the surface).
         const io::Vec3f &pa = m.positions[a], &pb = m.positions[b], &pc = m.positions[c];
-        Vec3 A(pa[0], pa[1], pa[2]), B(pb[0], pb[1], pb[2]), C(pc[0], pc[1], pc[2]);
+        Vec3 A = geometry::toVec3d(pa), B = geometry::toVec3d(pb), C = geometry::toVec3d(pc);
         if ((B - A).cross(C - A).dot(camera - A) < 0) std::swap(b, c);
         m.triangles.push_back({std::uint32_t(a), std::uint32_t(b), std::uint32_t(c)});
     };
@@ -256,13 +257,11 @@ void appendRangeImage(const std::vector<Pixel>& image, const ScannerParameters& 
 
 // --- merge defects -------------------------------------------------------------------------
 
-Vec3 vertexAt(const io::Mesh& m, std::uint32_t v) {
-    return Vec3(m.positions[v][0], m.positions[v][1], m.positions[v][2]);
-}
+Vec3 vertexAt(const io::Mesh& m, std::uint32_t v) { return geometry::toVec3d(m.positions[v]); }
 
 /// A new vertex at `p` with the attributes of vertex `like`.
 std::uint32_t appendVertexLike(io::Mesh& m, std::uint32_t like, const Vec3& p) {
-    m.positions.push_back({float(p[0]), float(p[1]), float(p[2])});
+    m.positions.push_back(geometry::toVec3f(p));
     m.normals.push_back(m.normals[like]);
     m.gray.push_back(m.gray[like]);
     m.labels.push_back(m.labels[like]);

@@ -3,6 +3,7 @@
 // centres culls the rest), then signs are flood-filled: no dense grid is ever allocated.
 #include "hw/subjects/body.h"
 #include "geometry/hull2d.h"
+#include "geometry/vec3.h"
 
 #include "vdb/mesh_volume.h"
 
@@ -88,7 +89,7 @@ io::Mesh meshOf(const openvdb::FloatGrid& grid, const BodyShape& body, double vo
     vdb::TriangleSoup soup = vdb::signedDistanceToMesh(grid, 0.0, 0.0);
     io::Mesh mesh;
     mesh.positions.reserve(soup.points.size());
-    for (const openvdb::Vec3s& p : soup.points) mesh.positions.push_back({p[0], p[1], p[2]});
+    for (const openvdb::Vec3s& p : soup.points) mesh.positions.push_back(geometry::toVec3f(p));
     for (const openvdb::Vec3I& t : soup.triangles) mesh.triangles.push_back({t[0], t[1], t[2]});
     mesh.labels.resize(mesh.positions.size());
     mesh.normals.resize(mesh.positions.size());
@@ -100,14 +101,14 @@ io::Mesh meshOf(const openvdb::FloatGrid& grid, const BodyShape& body, double vo
             accessor, grid.transform());
         const double h = 0.5 * voxel;
         for (std::size_t i = r.begin(); i != r.end(); ++i) {
-            openvdb::Vec3d p(mesh.positions[i][0], mesh.positions[i][1], mesh.positions[i][2]);
+            openvdb::Vec3d p = geometry::toVec3d(mesh.positions[i]);
             mesh.labels[i] = static_cast<std::int32_t>(body.part(p));
             openvdb::Vec3d g(
                 sampler.wsSample(p + openvdb::Vec3d(h, 0, 0)) - sampler.wsSample(p - openvdb::Vec3d(h, 0, 0)),
                 sampler.wsSample(p + openvdb::Vec3d(0, h, 0)) - sampler.wsSample(p - openvdb::Vec3d(0, h, 0)),
                 sampler.wsSample(p + openvdb::Vec3d(0, 0, h)) - sampler.wsSample(p - openvdb::Vec3d(0, 0, h)));
             g.normalize();
-            mesh.normals[i] = {static_cast<float>(g[0]), static_cast<float>(g[1]), static_cast<float>(g[2])};
+            mesh.normals[i] = geometry::toVec3f(g);
         }
     });
     return mesh;
