@@ -1,6 +1,7 @@
 // MakeHuman's default rig: parsing, joint positions, posing by joint rotations, linear blend skinning.
 #include "hw/subjects/makehuman_rig.h"
 #include "geometry/constants.h"
+#include "geometry/vec3.h"
 
 #include <nlohmann/json.hpp>
 
@@ -200,7 +201,7 @@ std::vector<Eigen::Vector3d> MakeHumanRig::joints(const std::vector<io::Vec3f>& 
         for (std::uint32_t v : group) {
             if (v >= vertices.size())
                 throw std::runtime_error("MakeHuman joint vertex " + std::to_string(v) + " beyond the mesh");
-            sum += Vec3(vertices[v][0], vertices[v][1], vertices[v][2]);
+            sum += geometry::toEigen(vertices[v]);
         }
         out.push_back(sum / double(group.size()));
     }
@@ -271,7 +272,7 @@ std::vector<io::Vec3f> skinPositions(const MakeHumanRig& rig, const std::vector<
                                      const SkeletonPose& pose) {
     std::vector<io::Vec3f> out(rest);
     for (std::size_t v = 0; v < rig.weights.size() && v < rest.size(); ++v) {
-        Vec3 p(rest[v][0], rest[v][1], rest[v][2]), offset = Vec3::Zero();
+        Vec3 p = geometry::toEigen(rest[v]), offset = Vec3::Zero();
         for (const auto& [bone, w] : rig.weights[v].bones) offset += double(w) * (pose.bone[bone] * p - p);
         // Adding the blended offset (not blending positions) keeps a rest vertex bit for bit.
         out[v] = {float(p.x() + offset.x()), float(p.y() + offset.y()), float(p.z() + offset.z())};

@@ -1,6 +1,7 @@
 // MakeHuman and SMPL bodies as subjects with ground truth.
 #include "hw/subjects/mesh_subjects.h"
 
+#include "geometry/vec3.h"
 #include "hw/scanner/scanner.h"
 #include "hw/subjects/body.h"
 #include "io/mesh_io.h"
@@ -266,7 +267,7 @@ Subject finish(io::Mesh mesh, std::string name, bool hasNavelPit, std::vector<Na
     addTrunkLandmarks(mesh, landmarks);
     for (const NamedVertex& l : landmarks) {
         const io::Vec3f& p = mesh.positions[l.vertex];
-        s.landmarks.push_back({l.name, openvdb::Vec3d(p[0], p[1], p[2])});
+        s.landmarks.push_back({l.name, geometry::toVec3d(p)});
     }
     addMidlineLandmarks(mesh, s.stature, hasNavelPit, s.landmarks);
     s.measurements["stature"] = s.stature;
@@ -342,9 +343,7 @@ void applyBuild(std::vector<io::Vec3f>& vertices, const fs::path& macro, const M
 
 using Vec3 = Eigen::Vector3d;
 
-Vec3 position(const io::Mesh& m, std::size_t v) {
-    return Vec3(m.positions[v][0], m.positions[v][1], m.positions[v][2]);
-}
+Vec3 position(const io::Mesh& m, std::size_t v) { return geometry::toEigen(m.positions[v]); }
 Vec3 joint(const MakeHumanBody& b, const std::string& bone) { return b.joints[b.rig.bones[b.rig.bone(bone)].head]; }
 
 /// The skin vertex of `part` in the slice through `centre` across `axis` (3 cm thick) that
@@ -500,7 +499,7 @@ double makeHumanArmClearance(const MakeHumanBody& b, const io::Mesh& posed, Body
         if (posed.labels[v] != std::int32_t(side) || (position(b.mesh, v) - shoulder).dot(humerus) < upperThird)
             continue;
         const io::Vec3f& p = posed.positions[v];
-        clearance = std::min(clearance, distance.signedDistance(openvdb::Vec3d(p[0], p[1], p[2])));
+        clearance = std::min(clearance, distance.signedDistance(geometry::toVec3d(p)));
     }
     return clearance;
 }
@@ -525,7 +524,7 @@ double handClearance(const MakeHumanBody& b, const io::Mesh& posed) {
     for (std::size_t v = 0; v < posed.vertexCount(); ++v) {
         if (posed.labels[v] != std::int32_t(BodyPart::ArmLeft) || !beyondWrist(v, ".L")) continue;
         const io::Vec3f& p = posed.positions[v];
-        clearance = std::min(clearance, distance.signedDistance(openvdb::Vec3d(p[0], p[1], p[2])));
+        clearance = std::min(clearance, distance.signedDistance(geometry::toVec3d(p)));
     }
     return clearance;
 }
