@@ -1,5 +1,6 @@
 #include "nodes/cass/cass.h"
 
+#include "geometry/vec3.h"
 #include "vdb/area_projection.h"
 #include "vdb/filter.h"
 
@@ -97,7 +98,7 @@ void inertiaShape(const FloatGrid& grid, const Vec3d& centre, double radius, Cas
                 if (d.length() > radius) continue;
                 const double v = acc.getValue(c);
                 if (!(v > 0.0)) continue;
-                const Eigen::Vector3d x(d[0], d[1], d[2]);
+                const Eigen::Vector3d x = geometry::toEigen(d);
                 w += v;
                 m1 += v * x;
                 m2 += v * x * x.transpose();

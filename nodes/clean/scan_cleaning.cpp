@@ -7,6 +7,7 @@
 #include "geometry/mesh_geometry.h"
 #include "geometry/point_index.h"
 #include "geometry/surface_distance.h"
+#include "geometry/vec3.h"
 
 #include <Eigen/Eigenvalues>
 #include <fmt/format.h>
@@ -226,11 +227,11 @@ struct Plane {
 
 Plane fitPlane(const std::vector<io::Vec3f>& points, const std::vector<std::uint32_t>& ids) {
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (std::uint32_t i : ids) mean += Eigen::Vector3d(points[i][0], points[i][1], points[i][2]);
+    for (std::uint32_t i : ids) mean += geometry::toEigen(points[i]);
     mean /= double(ids.size());
     Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
     for (std::uint32_t i : ids) {
-        Eigen::Vector3d q = Eigen::Vector3d(points[i][0], points[i][1], points[i][2]) - mean;
+        Eigen::Vector3d q = geometry::toEigen(points[i]) - mean;
         cov += q * q.transpose();
     }
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
@@ -288,8 +289,8 @@ bool findFloor(const io::Mesh& mesh, const std::vector<io::Vec3f>& normals, cons
     for (int iteration = 0; iteration < 256; ++iteration) {
         std::vector<std::uint32_t> sample = {candidates[pick(rng)], candidates[pick(rng)], candidates[pick(rng)]};
         const auto& p = mesh.positions;
-        Eigen::Vector3d a(p[sample[0]][0], p[sample[0]][1], p[sample[0]][2]),
-            b(p[sample[1]][0], p[sample[1]][1], p[sample[1]][2]), c(p[sample[2]][0], p[sample[2]][1], p[sample[2]][2]);
+        Eigen::Vector3d a = geometry::toEigen(p[sample[0]]), b = geometry::toEigen(p[sample[1]]),
+                        c = geometry::toEigen(p[sample[2]]);
         Eigen::Vector3d n = (b - a).cross(c - a);
         if (!(n.norm() > 1e-12)) continue;
         n.normalize();

@@ -4,6 +4,7 @@
 #include "geometry/mesh_geometry.h"
 #include "geometry/point_index.h"
 #include "geometry/surface_distance.h"
+#include "geometry/vec3.h"
 #include "nodes/remesh/cgal_tools.h" // RemeshError, SelfIntersectionTest
 #include "vdb/mesh_volume.h"
 
@@ -326,8 +327,7 @@ openvdb::FloatGrid::Ptr dilatedShell(const io::Mesh& scan, double voxel, double 
         return grid;
     }
     std::vector<openvdb::Vec3s> indexPoints;
-    for (const io::Vec3f& p : scan.positions)
-        indexPoints.emplace_back(transform->worldToIndex(openvdb::Vec3d(p[0], p[1], p[2])));
+    for (const io::Vec3f& p : scan.positions) indexPoints.emplace_back(transform->worldToIndex(geometry::toVec3d(p)));
     std::vector<openvdb::Vec3I> triangles;
     for (const io::Triangle& t : scan.triangles) triangles.emplace_back(t[0], t[1], t[2]);
     openvdb::tools::QuadAndTriangleDataAdapter<openvdb::Vec3s, openvdb::Vec3I> adapter(indexPoints, triangles);
@@ -391,9 +391,7 @@ std::vector<io::Vec3f> exposedRims(const io::Mesh& scan, double seam, double spa
         openvdb::Vec3d a, b, away; ///< m; `away` unit
     };
     const geometry::EdgeUses uses = geometry::countEdgeUses(scan.triangles);
-    auto at = [&](std::uint32_t v) {
-        return openvdb::Vec3d(scan.positions[v][0], scan.positions[v][1], scan.positions[v][2]);
-    };
+    auto at = [&](std::uint32_t v) { return geometry::toVec3d(scan.positions[v]); };
     std::vector<Rim> open;
     for (const io::Triangle& t : scan.triangles)
         for (int i = 0; i < 3; ++i) {
@@ -410,7 +408,7 @@ std::vector<io::Vec3f> exposedRims(const io::Mesh& scan, double seam, double spa
     std::vector<io::Vec3f> beyond;
     for (const Rim& r : open) {
         const openvdb::Vec3d p = 0.5 * (r.a + r.b) + (seam / 4) * r.away;
-        beyond.push_back({float(p[0]), float(p[1]), float(p[2])});
+        beyond.push_back(geometry::toVec3f(p));
     }
     const std::vector<double> distance = surface.distances(beyond);
     std::vector<Rim> exposed;
@@ -426,8 +424,7 @@ std::vector<io::Vec3f> exposedRims(const io::Mesh& scan, double seam, double spa
             const auto cell = [&](int axis) {
                 return std::uint64_t(std::int64_t(std::floor(p[axis] / spacing)) & 0x1fffff);
             };
-            if (cells.insert(cell(0) | cell(1) << 21 | cell(2) << 42).second)
-                rims.push_back({float(p[0]), float(p[1]), float(p[2])});
+            if (cells.insert(cell(0) | cell(1) << 21 | cell(2) << 42).second) rims.push_back(geometry::toVec3f(p));
         }
     }
     return rims;
@@ -461,7 +458,7 @@ io::Mesh holePlugs(const openvdb::FloatGrid& closed, double depth, const openvdb
             const openvdb::Vec3d p = plug->indexToWorld(ijk);
             std::uint32_t index = 0;
             float squared = 0;
-            nearestRim.nearest({float(p[0]), float(p[1]), float(p[2])}, 1, &index, &squared);
+            nearestRim.nearest(geometry::toVec3f(p), 1, &index, &squared);
             const double toRim = std::sqrt(double(squared)), toScan = shellAt.getValue(ijk) + shellRadius;
             it.setValue(float(std::max({toRim - reach, closedAt.getValue(ijk) + depth, toRim - toScan - slack})));
         }
