@@ -1,5 +1,6 @@
 #include "vdb/mesh_volume.h"
 #include "geometry/mesh_topology.h"
+#include "geometry/vec3.h"
 
 #include <openvdb/tools/MeshToVolume.h>
 #include <openvdb/tools/VolumeToMesh.h>
@@ -13,7 +14,7 @@ namespace soma::vdb {
 TriangleSoup toSoup(const io::Mesh& mesh) {
     TriangleSoup soup;
     soup.points.reserve(mesh.vertexCount());
-    for (const io::Vec3f& p : mesh.positions) soup.points.emplace_back(p[0], p[1], p[2]);
+    for (const io::Vec3f& p : mesh.positions) soup.points.push_back(geometry::toVec3s(p));
     soup.triangles.reserve(mesh.triangleCount());
     for (const io::Triangle& t : mesh.triangles) soup.triangles.emplace_back(t[0], t[1], t[2]);
     return soup;
@@ -22,7 +23,7 @@ TriangleSoup toSoup(const io::Mesh& mesh) {
 io::Mesh fromSoup(const TriangleSoup& soup) {
     io::Mesh mesh;
     mesh.positions.reserve(soup.points.size());
-    for (const openvdb::Vec3s& p : soup.points) mesh.positions.push_back({p[0], p[1], p[2]});
+    for (const openvdb::Vec3s& p : soup.points) mesh.positions.push_back(geometry::toVec3f(p));
     mesh.triangles.reserve(soup.triangles.size());
     for (const openvdb::Vec3I& t : soup.triangles) mesh.triangles.push_back({t[0], t[1], t[2]});
     return mesh;

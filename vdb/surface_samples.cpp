@@ -2,6 +2,7 @@
 // no wider than the spacing, or a point cloud with an area per point.
 #include "vdb/area_projection.h"
 #include "geometry/constants.h"
+#include "geometry/vec3.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -111,7 +112,7 @@ SurfaceSamples sampleTriangleMesh(const std::vector<Vec3s>& points, const std::v
 SurfaceSamples sampleTriangleMesh(const io::Mesh& mesh, double spacing) {
     std::vector<Vec3s> points;
     points.reserve(mesh.vertexCount());
-    for (const io::Vec3f& p : mesh.positions) points.emplace_back(p[0], p[1], p[2]);
+    for (const io::Vec3f& p : mesh.positions) points.push_back(geometry::toVec3s(p));
     std::vector<Vec3I> triangles;
     triangles.reserve(mesh.triangleCount());
     for (const io::Triangle& t : mesh.triangles) triangles.emplace_back(t[0], t[1], t[2]);

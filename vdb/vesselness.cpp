@@ -1,4 +1,5 @@
 #include "vdb/vesselness.h"
+#include "geometry/vec3.h"
 
 #include <openvdb/math/FiniteDifference.h>
 #include <openvdb/tools/Morphology.h>
@@ -56,7 +57,7 @@ Eigen3 eigen(const openvdb::math::Mat3d& h) {
     Eigen3 out;
     for (int i = 0; i < 3; ++i) out.l[i] = ev[order[i]];
     const auto v = solver.eigenvectors().col(order[0]);
-    out.along = openvdb::Vec3d(v[0], v[1], v[2]);
+    out.along = geometry::toVec3d(v);
     return out;
 }
 

@@ -5,6 +5,7 @@
 #include "nodes/values/grid_stack_value.h"
 #include "nodes/values/grid_value.h"
 #include "nodes/values/mesh_value.h"
+#include "geometry/vec3.h"
 
 #include "vdb/area_projection.h"
 
@@ -35,9 +36,9 @@ Prepared prepare(const ComputeContext& ctx) {
     if (mesh.positions.empty()) throw NodeError("input mesh is empty");
     std::vector<openvdb::Vec3s> points;
     points.reserve(mesh.vertexCount());
-    for (const io::Vec3f& p : mesh.positions) points.emplace_back(p[0], p[1], p[2]);
+    for (const io::Vec3f& p : mesh.positions) points.push_back(geometry::toVec3s(p));
     std::vector<openvdb::Vec3s> normals;
-    for (const io::Vec3f& n : mesh.normals) normals.emplace_back(n[0], n[1], n[2]);
+    for (const io::Vec3f& n : mesh.normals) normals.push_back(geometry::toVec3s(n));
 
     Prepared out;
     const double density = ctx.params().number("density");

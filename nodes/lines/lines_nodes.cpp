@@ -1,6 +1,7 @@
 // lines.vesselness: Frangi vesselness of the MAPT at each scale (or of the JMAPT), max over scales.
 #include "nodes/vdb/context_progress.h"
 #include "nodes/lines/centerlines.h"
+#include "geometry/vec3.h"
 #include "nodes/register.h"
 #include "nodes/values/graph_value.h"
 #include "nodes/values/grid_stack_value.h"
@@ -88,7 +89,7 @@ void declareCenterlines(NodeBuilder& b) {
                 std::vector<std::uint32_t> line;
                 for (std::size_t i = 0; i < found[k].points.size(); ++i) {
                     const auto& p = found[k].points[i];
-                    line.push_back(graph.addNode({float(p[0]), float(p[1]), float(p[2])}));
+                    line.push_back(graph.addNode(geometry::toVec3f(p)));
                     graph.nodeScalars["vesselness"].back() = float(found[k].vesselness[i]);
                 }
                 graph.addPolyline(std::move(line), fmt::format("line{}", k));

@@ -1,6 +1,7 @@
 #include "nodes/measure/body_views.h"
 
 #include "io/mesh_scalars.h"
+#include "geometry/vec3.h"
 
 #include <png.h>
 
@@ -65,7 +66,7 @@ BodyView renderBodyView(const io::Mesh& mesh, const ViewAxes& axes, int height, 
     double hi[2] = {-lo[0], -lo[1]};
     for (std::size_t v = 0; v < world.size(); ++v) {
         const io::Vec3f& q = mesh.positions[v];
-        world[v] = {q[0], q[1], q[2]};
+        world[v] = geometry::toEigen(q);
         const double r = world[v].dot(axes.right), u = world[v].dot(axes.up);
         lo[0] = std::min(lo[0], r), hi[0] = std::max(hi[0], r), lo[1] = std::min(lo[1], u), hi[1] = std::max(hi[1], u);
     }
