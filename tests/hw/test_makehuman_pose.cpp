@@ -5,6 +5,7 @@
 #include "hw/subjects/body.h"
 #include "hw/subjects/mesh_subjects.h"
 #include "geometry/proximity.h"
+#include "geometry/vec3.h"
 
 #include "tests/hw/hw_test_util.h"
 
@@ -31,17 +32,15 @@ using soma::geometry::kPi;
 double surfaceArea(const soma::io::Mesh& m) {
     double area = 0;
     for (const soma::io::Triangle& t : m.triangles) {
-        Eigen::Vector3d a(m.positions[t[0]][0], m.positions[t[0]][1], m.positions[t[0]][2]);
-        Eigen::Vector3d b(m.positions[t[1]][0], m.positions[t[1]][1], m.positions[t[1]][2]);
-        Eigen::Vector3d c(m.positions[t[2]][0], m.positions[t[2]][1], m.positions[t[2]][2]);
+        Eigen::Vector3d a = soma::geometry::toEigen(m.positions[t[0]]);
+        Eigen::Vector3d b = soma::geometry::toEigen(m.positions[t[1]]);
+        Eigen::Vector3d c = soma::geometry::toEigen(m.positions[t[2]]);
         area += 0.5 * (b - a).cross(c - a).norm();
     }
     return area;
 }
 
-Eigen::Vector3d at(const soma::io::Mesh& m, std::size_t v) {
-    return {m.positions[v][0], m.positions[v][1], m.positions[v][2]};
-}
+Eigen::Vector3d at(const soma::io::Mesh& m, std::size_t v) { return soma::geometry::toEigen(m.positions[v]); }
 
 /// Abduction (deg, frontal plane, from straight down) of the principal axis of the upper arm's
 /// skin (left-arm vertices between 30% and 90% of the rest humerus): from the skin, not the joints.
@@ -204,7 +203,7 @@ TEST(MakeHumanPose, LandmarksMoveWithTheSkin) {
     EXPECT_GT((posed.landmark("wrist_l")->position - rest.landmark("wrist_l")->position).length(), 0.05);
     auto at = [&](std::uint32_t v) {
         const soma::io::Vec3f& p = posed.mesh.positions[v];
-        return openvdb::Vec3d(p[0], p[1], p[2]);
+        return soma::geometry::toVec3d(p);
     };
     for (const Landmark& l : posed.landmarks) { // on the skin of the posed mesh (within 1 um)
         double nearest = 1e9;
@@ -273,7 +272,7 @@ double deepestInside(const soma::io::Mesh& m, BodyPart a, BodyPart b, double max
     double deepest = 0;
     for (std::size_t u = 0; u < m.vertexCount(); ++u)
         if (m.labels[u] == int(a) && rest.positions[u][2] <= maxRestZ) {
-            double d = distance.signedDistance(openvdb::Vec3d(m.positions[u][0], m.positions[u][1], m.positions[u][2]));
+            double d = distance.signedDistance(soma::geometry::toVec3d(m.positions[u]));
             if (d > -reach) deepest = std::max(deepest, -d);
         }
     return deepest;

@@ -2,6 +2,7 @@
 // Shared helpers for the APT tests: phantoms to samples, values at world points.
 
 #include "hw/phantoms.h"
+#include "geometry/vec3.h"
 #include "io/mesh.h"
 #include "vdb/area_projection.h"
 
@@ -15,7 +16,7 @@ namespace soma::test {
 
 inline std::vector<openvdb::Vec3s> pointsOf(const io::Mesh& mesh) {
     std::vector<openvdb::Vec3s> points;
-    for (const io::Vec3f& p : mesh.positions) points.emplace_back(p[0], p[1], p[2]);
+    for (const io::Vec3f& p : mesh.positions) points.push_back(geometry::toVec3s(p));
     return points;
 }
 

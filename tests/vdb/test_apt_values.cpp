@@ -1,6 +1,7 @@
 // The transform's values against the closed forms of the thesis: 1 at the centre of a sphere,
 // c on the axis of a cylinder, invariance under scaling, sparsity, unoriented meshes.
 #include "tests/vdb/apt_test_util.h"
+#include "geometry/vec3.h"
 
 #include <gtest/gtest.h>
 
@@ -125,7 +126,7 @@ TEST(AptPointCloud, ConstantDensityPointsWithNormalsGiveOneAtTheCentre) {
     const double R = 0.2, voxel = 0.01;
     io::Mesh mesh = hw::sphere(R, 5); // vertices nearly uniform on the sphere, normals radial
     std::vector<openvdb::Vec3s> normals;
-    for (const io::Vec3f& n : mesh.normals) normals.emplace_back(n[0], n[1], n[2]);
+    for (const io::Vec3f& n : mesh.normals) normals.push_back(geometry::toVec3s(n));
     auto points = test::pointsOf(mesh);
     double area = vdb::estimateAreaPerPoint(points);
     EXPECT_NEAR(area * points.size(), 4 * M_PI * R * R, 0.1 * 4 * M_PI * R * R);

@@ -4,6 +4,7 @@
 
 #include "hw/phantoms.h"
 #include "hw/subjects/body.h"
+#include "geometry/vec3.h"
 #include "nodes/segment/jmapt_skeleton.h"
 
 #include <gtest/gtest.h>
@@ -86,8 +87,7 @@ TEST(JmaptSkeleton, BuiltinBodyIsOneTreeReachingHeadHandsAndFeet) {
                                            [&](const hw::Landmark& l) { return l.name == name; });
         ASSERT_NE(landmark, body.landmarks.end()) << name;
         double nearest = 1e9;
-        for (const auto& p : g.nodes)
-            nearest = std::min(nearest, (openvdb::Vec3d(p[0], p[1], p[2]) - landmark->position).length());
+        for (const auto& p : g.nodes) nearest = std::min(nearest, (geometry::toVec3d(p) - landmark->position).length());
         std::printf("  nearest node to %s: %.1f cm\n", name, 100 * nearest);
         EXPECT_LT(nearest, 0.10) << name;
     }
