@@ -18,18 +18,12 @@ using nlohmann::json;
 
 const char* nodeStateName(NodeState state) {
     switch (state) {
-    case NodeState::NotNeeded:
-        return "not needed";
-    case NodeState::MemoryHit:
-        return "memory";
-    case NodeState::DiskHit:
-        return "cached";
-    case NodeState::Computed:
-        return "computed";
-    case NodeState::Ran:
-        return "ran";
-    case NodeState::Failed:
-        return "failed";
+    case NodeState::NotNeeded: return "not needed";
+    case NodeState::MemoryHit: return "memory";
+    case NodeState::DiskHit: return "cached";
+    case NodeState::Computed: return "computed";
+    case NodeState::Ran: return "ran";
+    case NodeState::Failed: return "failed";
     }
     return "?";
 }

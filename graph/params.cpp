@@ -7,20 +7,13 @@ namespace soma::graph {
 
 const char* paramKindName(ParamKind kind) {
     switch (kind) {
-    case ParamKind::Bool:
-        return "bool";
-    case ParamKind::Int:
-        return "int";
-    case ParamKind::Float:
-        return "float";
-    case ParamKind::String:
-        return "string";
-    case ParamKind::Enum:
-        return "enum";
-    case ParamKind::FloatList:
-        return "float list";
-    case ParamKind::Path:
-        return "path";
+    case ParamKind::Bool: return "bool";
+    case ParamKind::Int: return "int";
+    case ParamKind::Float: return "float";
+    case ParamKind::String: return "string";
+    case ParamKind::Enum: return "enum";
+    case ParamKind::FloatList: return "float list";
+    case ParamKind::Path: return "path";
     }
     return "?";
 }

@@ -338,8 +338,7 @@ private:
             }
             return ParamValue(s);
         }
-        case ParamKind::FloatList:
-            return convertList(decl, value, where, expected, inRange);
+        case ParamKind::FloatList: return convertList(decl, value, where, expected, inRange);
         }
         return std::nullopt;
     }

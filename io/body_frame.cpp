@@ -21,13 +21,10 @@ constexpr double kMinStature = 0.3, kMaxStature = 2.6; ///< m, as checkBodyExten
 int axisIndex(UpAxis up) {
     switch (up) {
     case UpAxis::X:
-    case UpAxis::NegX:
-        return 0;
+    case UpAxis::NegX: return 0;
     case UpAxis::Y:
-    case UpAxis::NegY:
-        return 1;
-    default:
-        return 2;
+    case UpAxis::NegY: return 1;
+    default: return 2;
     }
 }
 

@@ -229,35 +229,23 @@ void checkBodyExtent(const Mesh& mesh, LengthUnit declared, const std::string& p
 // with one more half turn.
 Vec3f turnUpToZ(const Vec3f& v, UpAxis up) {
     switch (up) {
-    case UpAxis::Y:
-        return {v[0], -v[2], v[1]};
-    case UpAxis::NegY:
-        return {v[0], v[2], -v[1]};
-    case UpAxis::X:
-        return {v[1], v[2], v[0]};
-    case UpAxis::NegX:
-        return {v[1], -v[2], -v[0]};
-    case UpAxis::NegZ:
-        return {v[0], -v[1], -v[2]};
-    default:
-        return v;
+    case UpAxis::Y: return {v[0], -v[2], v[1]};
+    case UpAxis::NegY: return {v[0], v[2], -v[1]};
+    case UpAxis::X: return {v[1], v[2], v[0]};
+    case UpAxis::NegX: return {v[1], -v[2], -v[0]};
+    case UpAxis::NegZ: return {v[0], -v[1], -v[2]};
+    default: return v;
     }
 }
 
 Vec3f turnZToUp(const Vec3f& p, UpAxis up) {
     switch (up) {
-    case UpAxis::Y:
-        return {p[0], p[2], -p[1]};
-    case UpAxis::NegY:
-        return {p[0], -p[2], p[1]};
-    case UpAxis::X:
-        return {p[2], p[0], p[1]};
-    case UpAxis::NegX:
-        return {-p[2], p[0], -p[1]};
-    case UpAxis::NegZ:
-        return {p[0], -p[1], -p[2]};
-    default:
-        return p;
+    case UpAxis::Y: return {p[0], p[2], -p[1]};
+    case UpAxis::NegY: return {p[0], -p[2], p[1]};
+    case UpAxis::X: return {p[2], p[0], p[1]};
+    case UpAxis::NegX: return {-p[2], p[0], -p[1]};
+    case UpAxis::NegZ: return {p[0], -p[1], -p[2]};
+    default: return p;
     }
 }
 
@@ -297,16 +285,11 @@ const char* lengthUnitName(LengthUnit unit) { return nameOf(kLengthUnitNames, un
 
 double metresPer(LengthUnit unit) {
     switch (unit) {
-    case LengthUnit::Millimetre:
-        return 0.001;
-    case LengthUnit::Centimetre:
-        return 0.01;
-    case LengthUnit::Decimetre:
-        return 0.1;
-    case LengthUnit::Auto:
-        throw MeshIoError("units 'auto' have no scale until they are guessed from a body");
-    default:
-        return 1.0;
+    case LengthUnit::Millimetre: return 0.001;
+    case LengthUnit::Centimetre: return 0.01;
+    case LengthUnit::Decimetre: return 0.1;
+    case LengthUnit::Auto: throw MeshIoError("units 'auto' have no scale until they are guessed from a body");
+    default: return 1.0;
     }
 }
 

@@ -68,13 +68,10 @@ bool isFloatType(PlyType t) { return t == PlyType::Float32 || t == PlyType::Floa
 double grayFullScale(PlyType t) {
     switch (t) {
     case PlyType::Int16:
-    case PlyType::UInt16:
-        return 65535.0;
+    case PlyType::UInt16: return 65535.0;
     case PlyType::Float32:
-    case PlyType::Float64:
-        return 1.0;
-    default:
-        return 255.0;
+    case PlyType::Float64: return 1.0;
+    default: return 255.0;
     }
 }
 
@@ -172,18 +169,12 @@ bool fitsType(double v, PlyType t) {
     if (isFloatType(t)) return true;
     if (v != std::floor(v)) return false;
     switch (t) {
-    case PlyType::Int8:
-        return v >= -128 && v <= 127;
-    case PlyType::UInt8:
-        return v >= 0 && v <= 255;
-    case PlyType::Int16:
-        return v >= -32768 && v <= 32767;
-    case PlyType::UInt16:
-        return v >= 0 && v <= 65535;
-    case PlyType::Int32:
-        return v >= -2147483648.0 && v <= 2147483647.0;
-    default:
-        return v >= 0 && v <= 4294967295.0;
+    case PlyType::Int8: return v >= -128 && v <= 127;
+    case PlyType::UInt8: return v >= 0 && v <= 255;
+    case PlyType::Int16: return v >= -32768 && v <= 32767;
+    case PlyType::UInt16: return v >= 0 && v <= 65535;
+    case PlyType::Int32: return v >= -2147483648.0 && v <= 2147483647.0;
+    default: return v >= 0 && v <= 4294967295.0;
     }
 }
 
@@ -227,22 +218,14 @@ public:
 private:
     double read(PlyType type) {
         switch (type) {
-        case PlyType::Int8:
-            return reader_.get<std::int8_t>();
-        case PlyType::UInt8:
-            return reader_.get<std::uint8_t>();
-        case PlyType::Int16:
-            return reader_.get<std::int16_t>();
-        case PlyType::UInt16:
-            return reader_.get<std::uint16_t>();
-        case PlyType::Int32:
-            return reader_.get<std::int32_t>();
-        case PlyType::UInt32:
-            return reader_.get<std::uint32_t>();
-        case PlyType::Float32:
-            return reader_.get<float>();
-        default:
-            return reader_.get<double>();
+        case PlyType::Int8: return reader_.get<std::int8_t>();
+        case PlyType::UInt8: return reader_.get<std::uint8_t>();
+        case PlyType::Int16: return reader_.get<std::int16_t>();
+        case PlyType::UInt16: return reader_.get<std::uint16_t>();
+        case PlyType::Int32: return reader_.get<std::int32_t>();
+        case PlyType::UInt32: return reader_.get<std::uint32_t>();
+        case PlyType::Float32: return reader_.get<float>();
+        default: return reader_.get<double>();
         }
     }
     ByteReader reader_;
@@ -349,46 +332,23 @@ void readVertices(Source& source, const PlyElement& element, Mesh& mesh, std::si
             for (p = 0; p < element.properties.size(); ++p) {
                 const auto v = values[p];
                 switch (layout.roles[p]) {
-                case Role::X:
-                    position[0] = static_cast<float>(v);
-                    break;
-                case Role::Y:
-                    position[1] = static_cast<float>(v);
-                    break;
-                case Role::Z:
-                    position[2] = static_cast<float>(v);
-                    break;
-                case Role::NX:
-                    normal[0] = static_cast<float>(v);
-                    break;
-                case Role::NY:
-                    normal[1] = static_cast<float>(v);
-                    break;
-                case Role::NZ:
-                    normal[2] = static_cast<float>(v);
-                    break;
-                case Role::Gray:
-                    mesh.gray.push_back(static_cast<float>(v / layout.grayScale));
-                    break;
-                case Role::Red:
-                    rgb[0] = v;
-                    break;
-                case Role::Green:
-                    rgb[1] = v;
-                    break;
-                case Role::Blue:
-                    rgb[2] = v;
-                    break;
+                case Role::X: position[0] = static_cast<float>(v); break;
+                case Role::Y: position[1] = static_cast<float>(v); break;
+                case Role::Z: position[2] = static_cast<float>(v); break;
+                case Role::NX: normal[0] = static_cast<float>(v); break;
+                case Role::NY: normal[1] = static_cast<float>(v); break;
+                case Role::NZ: normal[2] = static_cast<float>(v); break;
+                case Role::Gray: mesh.gray.push_back(static_cast<float>(v / layout.grayScale)); break;
+                case Role::Red: rgb[0] = v; break;
+                case Role::Green: rgb[1] = v; break;
+                case Role::Blue: rgb[2] = v; break;
                 case Role::Label:
                     if (!fitsType(v, PlyType::Int32))
                         throw ValueError{fmt::format("label {} that is not a 32-bit integer", v)};
                     mesh.labels.push_back(static_cast<std::int32_t>(v));
                     break;
-                case Role::Scalar:
-                    layout.scalarTargets[p]->push_back(static_cast<float>(v));
-                    break;
-                case Role::Ignore:
-                    break;
+                case Role::Scalar: layout.scalarTargets[p]->push_back(static_cast<float>(v)); break;
+                case Role::Ignore: break;
                 }
             }
             mesh.positions.push_back(position);

@@ -277,10 +277,7 @@ std::unique_ptr<TreeT> ballSum(const DoubleTree& splatTree, const PackedBall& ba
     std::atomic<bool> stop{false};
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, columns.size(), 1),
                       [&](const tbb::blocked_range<std::size_t>& r) {
-        if (stop || (interrupter && interrupter->wasInterrupted())) {
-            stop = true;
-            return;
-        }
+        if (stopRequested(stop, interrupter)) return;
         for (std::size_t c = r.begin(); c != r.end(); ++c)
             ballSumColumn<LeafT>(splat, ball, columns[c].first, columns[c].second, scale, leaves[c]);
     });

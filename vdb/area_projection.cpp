@@ -124,10 +124,7 @@ DoubleGrid::Ptr projectArea(const SurfaceSamples& samples, double radius, double
     std::atomic<bool> stop{false};
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, samples.size(), 8192),
                       [&](const tbb::blocked_range<std::size_t>& r) {
-        if (stop || (interrupter && interrupter->wasInterrupted())) {
-            stop = true;
-            return;
-        }
+        if (stopRequested(stop, interrupter)) return;
         openvdb::tree::ValueAccessor<DoubleTree> acc(*perThread.local());
         auto add = [&](const Vec3d& q, double area) {
             acc.modifyValue(Coord::round(q * inv), [area](double& v) { v += area; });

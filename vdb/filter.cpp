@@ -20,15 +20,9 @@ constexpr int kDim = int(FloatLeaf::DIM);
 template <typename Filter>
 void apply(Filter& filter, FilterKind kind, int width) {
     switch (kind) {
-    case FilterKind::Gaussian:
-        filter.gaussian(width);
-        break;
-    case FilterKind::Mean:
-        filter.mean(width);
-        break;
-    case FilterKind::Median:
-        filter.median(width);
-        break;
+    case FilterKind::Gaussian: filter.gaussian(width); break;
+    case FilterKind::Mean: filter.mean(width); break;
+    case FilterKind::Median: filter.median(width); break;
     }
 }
 

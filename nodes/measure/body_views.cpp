@@ -26,20 +26,13 @@ Eigen::Vector2d BodyView::toPixel(const Eigen::Vector3d& p, const ViewAxes& axes
 
 std::array<std::uint8_t, 3> partColour(std::int32_t label) {
     switch (label) {
-    case 1:
-        return {222, 170, 110}; // head
-    case 2:
-        return {90, 140, 210}; // trunk
-    case 3:
-        return {240, 150, 60}; // left arm
-    case 4:
-        return {150, 110, 200}; // right arm
-    case 5:
-        return {80, 170, 100}; // left leg
-    case 6:
-        return {200, 185, 60}; // right leg
-    default:
-        return {160, 160, 160};
+    case 1: return {222, 170, 110}; // head
+    case 2: return {90, 140, 210};  // trunk
+    case 3: return {240, 150, 60};  // left arm
+    case 4: return {150, 110, 200}; // right arm
+    case 5: return {80, 170, 100};  // left leg
+    case 6: return {200, 185, 60};  // right leg
+    default: return {160, 160, 160};
     }
 }
 

@@ -403,12 +403,9 @@ GeodesicMethod geodesicMethodFromName(const std::string& name) {
 
 std::string geodesicMethodName(GeodesicMethod m) {
     switch (m) {
-    case GeodesicMethod::DistanceMap:
-        return "distance_map";
-    case GeodesicMethod::Heat:
-        return "heat";
-    case GeodesicMethod::Exact:
-        return "exact";
+    case GeodesicMethod::DistanceMap: return "distance_map";
+    case GeodesicMethod::Heat: return "heat";
+    case GeodesicMethod::Exact: return "exact";
     }
     return "distance_map";
 }

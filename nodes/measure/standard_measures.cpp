@@ -353,17 +353,10 @@ Result measure(const Definition& d, const io::Mesh& mesh, const std::map<std::st
         normal = unit(sub(b, a));
     }
     switch (d.kind) {
-    case Kind::Height:
-        r.value = heightAboveFloor(at), r.geometry = {at, {at[0], at[1], 0}};
-        return r;
-    case Kind::Distance:
-        r.value = distanceBetween(at, to), r.geometry = {at, to};
-        return r;
-    case Kind::Breadth:
-        r.value = projectedBreadth(at, to, axisOf(d.axis, frame)), r.geometry = {at, to};
-        return r;
-    default:
-        break;
+    case Kind::Height: r.value = heightAboveFloor(at), r.geometry = {at, {at[0], at[1], 0}}; return r;
+    case Kind::Distance: r.value = distanceBetween(at, to), r.geometry = {at, to}; return r;
+    case Kind::Breadth: r.value = projectedBreadth(at, to, axisOf(d.axis, frame)), r.geometry = {at, to}; return r;
+    default: break;
     }
     std::optional<Section> best;
     int steps = d.kind == Kind::MinGirth || d.kind == Kind::MaxGirth ? std::max(2, d.searchSteps) : 1;

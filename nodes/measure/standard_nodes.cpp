@@ -52,12 +52,9 @@ std::string shapeOf(const measure::Definition& d) {
     switch (d.kind) {
     case measure::Kind::Height:
     case measure::Kind::Distance:
-    case measure::Kind::Breadth:
-        return "ends";
-    case measure::Kind::SurfaceLength:
-        return "path";
-    default:
-        return "hull";
+    case measure::Kind::Breadth: return "ends";
+    case measure::Kind::SurfaceLength: return "path";
+    default: return "hull";
     }
 }
 

@@ -21,23 +21,12 @@ std::string escapeHtml(const std::string& s) {
     std::string out;
     for (char c : s) {
         switch (c) {
-        case '&':
-            out += "&amp;";
-            break;
-        case '<':
-            out += "&lt;";
-            break;
-        case '>':
-            out += "&gt;";
-            break;
-        case '"':
-            out += "&quot;";
-            break;
-        case '\'':
-            out += "&#39;";
-            break;
-        default:
-            out += c;
+        case '&': out += "&amp;"; break;
+        case '<': out += "&lt;"; break;
+        case '>': out += "&gt;"; break;
+        case '"': out += "&quot;"; break;
+        case '\'': out += "&#39;"; break;
+        default: out += c;
         }
     }
     return out;
@@ -361,18 +350,10 @@ std::string Report::html() const {
       << "</title>\n<style>" << kStyle << "</style>\n</head>\n<body>\n<h1>" << escapeHtml(title_) << "</h1>\n";
     for (const Block& b : order_) {
         switch (b.kind) {
-        case Block::Paragraph:
-            s << "<p>" << escapeHtml(paragraphs_[b.index]) << "</p>\n";
-            break;
-        case Block::Table:
-            s << htmlTable(tables_[b.index]);
-            break;
-        case Block::Scatter:
-            s << "<figure>" << scatterSvg(scatters_[b.index]) << "</figure>\n";
-            break;
-        case Block::Agreement:
-            s << "<figure>" << blandAltmanSvg(agreements_[b.index]) << "</figure>\n";
-            break;
+        case Block::Paragraph: s << "<p>" << escapeHtml(paragraphs_[b.index]) << "</p>\n"; break;
+        case Block::Table: s << htmlTable(tables_[b.index]); break;
+        case Block::Scatter: s << "<figure>" << scatterSvg(scatters_[b.index]) << "</figure>\n"; break;
+        case Block::Agreement: s << "<figure>" << blandAltmanSvg(agreements_[b.index]) << "</figure>\n"; break;
         }
     }
     s << "</body>\n</html>\n";

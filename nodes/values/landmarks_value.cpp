@@ -16,14 +16,10 @@ namespace fs = std::filesystem;
 
 const char* landmarkSourceName(LandmarkSource source) {
     switch (source) {
-    case LandmarkSource::Marker:
-        return "marker";
-    case LandmarkSource::Automatic:
-        return "automatic";
-    case LandmarkSource::Manual:
-        return "manual";
-    case LandmarkSource::Truth:
-        return "truth";
+    case LandmarkSource::Marker: return "marker";
+    case LandmarkSource::Automatic: return "automatic";
+    case LandmarkSource::Manual: return "manual";
+    case LandmarkSource::Truth: return "truth";
     }
     return "automatic";
 }

@@ -39,6 +39,16 @@ inline void checkInterrupt(NullInterrupter* interrupter, int percent = -1) {
     if (interrupter && interrupter->wasInterrupted(percent)) throw Interrupted();
 }
 
+/// \brief For a task of a parallel loop: true once an earlier task stopped or the interrupter
+/// asks to; then `stop` is set, so the other tasks return at once and the caller throws
+/// Interrupted.
+/// \param stop        shared by the loop's tasks
+/// \param interrupter the interrupter; null: never interrupted
+inline bool stopRequested(std::atomic<bool>& stop, NullInterrupter* interrupter) {
+    if (stop || (interrupter && interrupter->wasInterrupted())) stop = true;
+    return stop;
+}
+
 /// \brief Leaf origins of `tree`, in a vector (for parallel loops over leaves that do not exist yet).
 /// \param tree any tree; empty: no origins
 template <typename TreeT>
@@ -68,10 +78,7 @@ std::unique_ptr<TreeT> buildLeaves(const std::vector<Coord>& origins, double sca
     std::atomic<bool> stop{false};
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, origins.size(), 8),
                       [&](const tbb::blocked_range<std::size_t>& r) {
-        if (stop || (interrupter && interrupter->wasInterrupted())) {
-            stop = true;
-            return;
-        }
+        if (stopRequested(stop, interrupter)) return;
         double values[512];
         for (std::size_t i = r.begin(); i != r.end(); ++i) {
             if (!fill(origins[i], values)) continue;
