@@ -1,6 +1,6 @@
 # The sparse-volume toolkit: usable without the graph. Heavy OpenVDB tools stay in these few
 # translation units (the slowest first). Fast marching, minimal paths, Hessian and vesselness.
-add_library(soma_vdb STATIC apt_fourier_sum.cpp apt_direct_sum.cpp area_projection.cpp apt_gaussian_sum.cpp surface_samples.cpp apt_closed_forms.cpp vesselness.cpp fast_marching.cpp filter.cpp grid_io.cpp mesh_volume.cpp)
+add_library(soma_vdb STATIC apt_fourier_sum.cpp apt_direct_sum.cpp area_projection.cpp surface_samples.cpp apt_closed_forms.cpp vesselness.cpp fast_marching.cpp filter.cpp grid_io.cpp mesh_volume.cpp)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 target_link_libraries(soma_vdb PRIVATE Eigen3::Eigen)
 target_include_directories(soma_vdb PUBLIC ${PROJECT_SOURCE_DIR})

@@ -1,6 +1,7 @@
 // Area Projection Transform: the splat of projected area, the kernel sum by the cheapest route
 // (vdb/detail/kernel_sums.h has the routes), and the multiscale joint grids.
 #include "vdb/area_projection.h"
+#include "vdb/detail/gaussian_passes.h"
 #include "vdb/detail/kernel_sums.h"
 #include "geometry/constants.h"
 

@@ -2,9 +2,10 @@
 /// \file kernel_sums.h
 /// \brief The kernel sums of the area projection transform, by route: the sphere kernel's direct
 /// stencil sum, sums by FFT (FFTW) for wide kernels, and the Gaussian's three sparse 1D passes.
-/// Internal to vdb/area_projection.cpp, which picks a route by the cost models below; each route
-/// lives in its own translation unit (apt_direct_sum.cpp, apt_fourier_sum.cpp,
-/// apt_gaussian_sum.cpp) and is instantiated for FloatTree and DoubleTree outputs.
+/// Internal to vdb/area_projection.cpp, which picks a route by the cost models below. The direct
+/// and Fourier routes live in their own translation units (apt_direct_sum.cpp,
+/// apt_fourier_sum.cpp), instantiated for FloatTree and DoubleTree outputs; the Gaussian's
+/// passes are in gaussian_passes.h, compiled in area_projection.cpp's unit.
 ///
 /// Every sum reads a splat (a DoubleTree of projected area, m^2 per voxel), writes a new tree of
 /// the output's value type with the values times `scale`, and checks the interrupter between
@@ -247,21 +248,6 @@ std::unique_ptr<TreeT> separableSumFourier(const DoubleTree& splat, const std::v
                                            NullInterrupter* interrupter);
 
 // ---------------------------------------------------------------------------------------------
-// The Gaussian's passes (apt_gaussian_sum.cpp).
-
-/// \brief The Gaussian's three passes of the 1D kernel `w` (w[0] at 0, w[k] at +-k), then the output
-/// leaves (values times `scale`, those above `pruneBelow` active).
-/// \param splat       projected area, m^2 per voxel
-/// \param w           the 1D kernel's weights at offsets 0..reach
-/// \param scale       multiplies every sum
-/// \param pruneBelow  output units, >= 0; 0 keeps every positive voxel
-/// \param interrupter polled once per task; null: never interrupted
-/// \throw vdb::Interrupted when the interrupter asks
-template <typename TreeT>
-std::unique_ptr<TreeT> gaussianPasses(const DoubleTree& splat, const std::vector<double>& w, double scale,
-                                      double pruneBelow, NullInterrupter* interrupter);
-
-// ---------------------------------------------------------------------------------------------
 // The cost models, by which area_projection.cpp chooses a route.
 
 /// Cost models in nanoseconds of one core, fitted to the body study (docs/apt.md: 5 mm voxels,
@@ -279,10 +265,5 @@ double directSumCost(std::size_t splatVoxels, const PackedBall& ball);
 /// \param box    the Fourier box
 /// \param single true for a FloatGrid output (single-precision transforms)
 double fourierSumCost(const FourierBox& box, bool single);
-/// \brief The Gaussian's passes, ns: each voxel of a pass's output leaves gathers 2 reach + 1
-/// inputs; the outputs are the leaves the passes write along x, then y, then z.
-/// \param splat the splat tree
-/// \param reach the 1D kernel's reach, voxels
-double passesSumCost(const DoubleTree& splat, int reach);
 
 } // namespace soma::vdb::detail
