@@ -2,7 +2,7 @@
 # scripts/validate_export.sh wrote from an earlier run of validate_subject.yaml (truth mesh and
 # landmarks, segmented remesh, named markers), so a change to measure.standard is validated on
 # the same scans without scanning and remeshing again:
-#   scripts/validate_export.sh docs/validation.md /tmp/validate-export
+#   scripts/validate_export.sh docs/studies/validation.md /tmp/validate-export
 #   soma validate --pipeline pipelines/validate_replay.yaml --set dir=/tmp/validate-export
 pipeline: validate_replay
 params: {subject: s01, dir: validate-export}

@@ -4,11 +4,11 @@ flagged unreliable. Runs pipelines/anthropometry.yaml (the default job) on the v
 cohort's virtual subjects (`soma validate`'s presets, poses and seeds: s01-s06 the six built-in
 presets, then ANSUR II draws, poses standard / arms-relaxed / legs-apart in turn) and counts
 `reliable = 0` with its reasons. A virtual subject is a standing adult whose scan the route
-measures within the ISO 20685-1 allowances (docs/validation.md, docs/trunk_robustness.md), so a
+measures within the ISO 20685-1 allowances (docs/studies/validation.md, docs/studies/trunk_robustness.md), so a
 flag on it is a false alarm.
 
 Usage: scripts/false_alarms.py [--soma build/release/soma] [--subjects 30] [--seed 1] [--out DIR]
-       [--report docs/false_alarms.md]
+       [--report docs/studies/false_alarms.md]
 Cold: about 15 s per subject on 2 cores.
 """
 import argparse, csv, os, shutil, subprocess, sys, time
@@ -31,7 +31,7 @@ def main():
     ap.add_argument("--subjects", type=int, default=30)
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--out", default="false_alarms")
-    ap.add_argument("--report", default=os.path.join(ROOT, "docs", "false_alarms.md"))
+    ap.add_argument("--report", default=os.path.join(ROOT, "docs", "studies", "false_alarms.md"))
     a = ap.parse_args()
     commit = subprocess.run(["git", "-C", ROOT, "describe", "--always", "--dirty"], capture_output=True, text=True).stdout.strip()
     cache = os.path.join(a.out, "cache")
@@ -63,7 +63,7 @@ def main():
         f"`scripts/false_alarms.py --subjects {a.subjects} --seed {a.seed}` at commit {commit}: the default job",
         "(pipelines/anthropometry.yaml) on the validation cohort's subjects: standing adults in ISO 20685-1's",
         "posture or a common deviation from it, scans the route measures within the allowances",
-        "(docs/trunk_robustness.md, docs/validation.md). A flag or error on one is a false alarm unless its",
+        "(docs/studies/trunk_robustness.md, docs/studies/validation.md). A flag or error on one is a false alarm unless its",
         "values are wrong; the flagged are checked against their source by hand.",
         "",
         f"**{len(flagged)} of {len(rows)} flagged or failed ({100 * len(flagged) / max(1, len(rows)):.1f}%; goal under 2%).**",

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The file route on scans that look like the real world: issue "Real scans in", docs/real_scans.md.
+"""The file route on scans that look like the real world: issue "Real scans in", docs/studies/real_scans.md.
 
 Every input goes through `soma run pipelines/anthropometry_file.yaml --set scan=FILE` with the
 units and up axis left to be guessed. Inputs, by kind:

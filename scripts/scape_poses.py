@@ -14,7 +14,7 @@ segmentation agrees with the truth (95% of the vertices or more), a true alarm o
 trunk's values have no truth across poses (the hip tape changes with the stance), so they are
 reported against mesh000's, not judged.
 
-Usage: scripts/scape_poses.py [--soma build/release/soma] [--out DIR] [--report docs/scape_poses.md]
+Usage: scripts/scape_poses.py [--soma build/release/soma] [--out DIR] [--report docs/studies/scape_poses.md]
 Needs numpy (Debian python3-numpy: hence /usr/bin/python3) and the SCAPE meshes ($SOMA_REAL_DATA or ~/.cache/somagraph/real; ../shared/data/real/README.md).
 """
 import argparse, csv, math, os, shutil, subprocess, sys
@@ -68,7 +68,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--soma", default=os.path.join(ROOT, "build", "release", "soma"))
     ap.add_argument("--out", default="scape_poses")
-    ap.add_argument("--report", default=os.path.join(ROOT, "docs", "scape_poses.md"))
+    ap.add_argument("--report", default=os.path.join(ROOT, "docs", "studies", "scape_poses.md"))
     a = ap.parse_args()
     real = os.environ.get("SOMA_REAL_DATA", os.path.expanduser("~/.cache/somagraph/real"))
     meshes = os.path.join(real, "scape", "meshes")

@@ -4,7 +4,7 @@ measured by measure.trunk_profiles twice, on its watertight source mesh and on a
 it (holes, noise, floor, outliers; cleaned, remeshed, segmented), by pipelines/trunk_robustness.yaml.
 The report counts how often the scan's value leaves the ISO 20685-1 allowance around the source's.
 
-Usage: scripts/trunk_robustness.py [--soma build/release/soma] [--cache DIR] [--report docs/trunk_robustness.md]
+Usage: scripts/trunk_robustness.py [--soma build/release/soma] [--cache DIR] [--report docs/studies/trunk_robustness.md]
        [--quick]   (2 subjects instead of 20)   [--note TEXT]   (added under the introduction)
 Needs ../shared/data/makehuman (or $SOMA_SHARED_DATA). Cold: about 16 s per subject on 2 cores.
 """
@@ -56,11 +56,11 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--soma", default=os.path.join(ROOT, "build", "release", "soma"), help="the soma binary (scripts/setup.sh builds build/release)")
     ap.add_argument("--cache", default=os.environ.get("SOMA_CACHE", ".soma-cache"))
-    ap.add_argument("--report", help="default docs/trunk_robustness.md; with --quick, trunk_robustness_quick.md (the full report stays)")
+    ap.add_argument("--report", help="default docs/studies/trunk_robustness.md; with --quick, trunk_robustness_quick.md (the full report stays)")
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--note", default="", help="text added to the report under its introduction")
     a = ap.parse_args()
-    a.report = a.report or ("trunk_robustness_quick.md" if a.quick else "docs/trunk_robustness.md")
+    a.report = a.report or ("trunk_robustness_quick.md" if a.quick else "docs/studies/trunk_robustness.md")
     if not os.access(a.soma, os.X_OK):
         print(f"{a.soma}: no soma binary there (build it with scripts/setup.sh, or pass --soma)", file=sys.stderr)
         return 2

@@ -115,7 +115,7 @@ void Segmenter::findCrotch() {
         // The thickness midway is taken just beside the midline, on both sides: on the midline a
         // gluteal cleft shortens the chord on a source mesh, while a scan's remesh bridges it
         // (the scanner does not see into it), and the legs joined 13 mm lower on the scans
-        // (docs/trunk_robustness.md; segment.body 18).
+        // (docs/studies/trunk_robustness.md; segment.body 18).
         const Vec2 beside(0.1 * (left.x() - right.x()), 0);
         double tBeside = std::min(chordLength(loops, mid + beside, apDir), chordLength(loops, mid - beside, apDir));
         if (tm > 0 && tBeside >= 0.98 * std::min(tl, tr)) {

@@ -62,7 +62,7 @@ INSTANTIATE_TEST_SUITE_P(Poses, BuiltinPose, ::testing::Values("arms-relaxed", "
 
 // Where the thighs touch, one section loop holds both legs and the mesh runs across the contact,
 // so a geodesic front from one leg's root could take part of the other thigh (subject s22 of
-// docs/validation.md). Each leg must keep at least 90% of its own vertices and give at most 1%
+// docs/studies/validation.md). Each leg must keep at least 90% of its own vertices and give at most 1%
 // to the other leg (measured with segment.body 3: 0.917 / 0.918 and 0.16% for the obese female,
 // 0.930 / 0.932 and 0.15% for the obese male legs touching, 0.952-0.956 and 0 arms relaxed, at 6 mm;
 // segment.body 13: 0.941-0.943 arms relaxed, the pubic V giving the trunk the thighs' tops beside the gap;

@@ -253,7 +253,7 @@ TEST(TrunkPipeline, ScannedThighsKeepTheirSideWhereTheRemeshFusesThem) {
 }
 
 // The trunk measured on a virtual scan against the same tool on its source mesh (the robustness
-// criterion of docs/trunk_robustness.md; subjects of pipelines/trunk_robustness.yaml with their
+// criterion of docs/studies/trunk_robustness.md; subjects of pipelines/trunk_robustness.yaml with their
 // seeds in scripts/trunk_robustness.py). ISO 20685-1 allowances: 5 mm for a length, 9 mm for a
 // large girth; 1% for a volume.
 static void expectScannedTrunkMatchesItsSource(const char* name, const std::string& subject) {
