@@ -36,7 +36,7 @@ inline std::vector<Coord> passOrigins(const std::vector<Coord>& inputs, int axis
 }
 
 inline std::unique_ptr<DoubleTree> convolveAxis(const DoubleTree& in, int axis, const std::vector<double>& w,
-                                         NullInterrupter* interrupter) {
+                                                NullInterrupter* interrupter) {
     const int reach = static_cast<int>(w.size()) - 1;
     const int steps = (reach + kLeafDim - 1) / kLeafDim;
     const std::vector<Coord> origins = passOrigins(leafOrigins(in), axis, reach);
