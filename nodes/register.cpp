@@ -103,6 +103,7 @@ void registerAll(graph::Registries& r) {
     registerStandardMeasureNodes(r);
     registerStatsNodes(r);
     registerValidateCommand(r);
+    registerCohortCommand(r);
 }
 
 } // namespace soma::nodes

@@ -45,5 +45,7 @@ void registerLinesNodes(graph::Registries& registries);
 void registerStatsNodes(graph::Registries& registries);
 /// The `soma validate` command (needs nodes/stats).
 void registerValidateCommand(graph::Registries& registries);
+/// The `soma cohort` command (nodes/cohort).
+void registerCohortCommand(graph::Registries& registries);
 
 } // namespace soma::nodes

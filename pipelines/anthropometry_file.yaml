@@ -5,14 +5,16 @@
 #   soma run pipelines/anthropometry_file.yaml --set scan=my_scan.ply            # units and up guessed (scan.frame says how)
 #   soma run pipelines/anthropometry_file.yaml --set scan=my_scan.ply units=mm up=-y
 #   soma run pipelines/anthropometry_file.yaml --set scan=base.obj units=dm up=y groups=body   # MakeHuman
+#   soma run pipelines/anthropometry_file.yaml --set scan=my_scan.ply subject=s01 weight=72  # id in the tables, ABSI
+# soma cohort runs it on every scan of a manifest (docs/cohort.md).
 pipeline: anthropometry_file
-params: {scan: scan.ply, units: auto, up: auto, groups: "", voxel: 0.005, step: 5}
+params: {scan: scan.ply, units: auto, up: auto, groups: "", voxel: 0.005, step: 5, subject: "", weight: 0}
 nodes:
   scan:   {type: acquire.file, params: {path: "${scan}", units: "${units}", up: "${up}", groups: "${groups}"}}
   clean:  {type: clean.scan, in: {mesh: scan.mesh}}
   remesh: {type: remesh.poisson, in: {mesh: clean.mesh}, params: {voxel: "${voxel}"}}
   body:   {type: segment.body, in: {mesh: remesh.mesh, floor: clean.report}}
-  trunk:  {type: measure.trunk_profiles, in: {body: body.segments, frame: body.frame}, params: {step: "${step}"}}
+  trunk:  {type: measure.trunk_profiles, in: {body: body.segments, frame: body.frame}, params: {step: "${step}", subject: "${subject}", weight: "${weight}"}}
   qc:     {type: measure.qc_page, in: {body: body.segments, frame: body.frame, summary: trunk.summary, quality: remesh.quality, plot: trunk.plot,
                                        scan: scan.frame}, params: {title: "a scan file"}}
 outputs: [scan.frame, remesh.quality, trunk.summary, trunk.profile, trunk.plot, qc.page, body.segments, body.stick, body.landmarks, body.frame]

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs Somagraph's Debian packages (idempotent) and builds it.
 #   scripts/setup.sh [--tests] [--build-dir DIR] [--build-type Release|Debug] [--sanitize] [--target T]...
-# --tests also installs what the test suite compares against (SciPy, R, clang, Chromium) and
+# --tests also installs what the test suite compares against (SciPy, R, clang, Chromium), Snakemake and
 # clang-format, which checks the layout.
 # --target builds only T and what it needs (default: everything); cmake -D options pass through.
 set -euo pipefail
@@ -33,7 +33,7 @@ packages=(
   libcli11-dev nlohmann-json3-dev libxxhash-dev libboost-dev
   libnanoflann-dev libfftw3-dev libpng-dev
 )
-test_packages=(python3 python3-scipy python3-numpy r-base-core r-cran-psych r-cran-nortest chromium clang clang-format libclang-rt-14-dev blender)
+test_packages=(python3 python3-scipy python3-numpy r-base-core r-cran-psych r-cran-nortest chromium clang clang-format libclang-rt-14-dev blender snakemake)
 
 missing=()
 want=("${packages[@]}")

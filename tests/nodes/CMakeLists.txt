@@ -1,5 +1,5 @@
 # One folder of tests per node family (nodes/F is tested in tests/nodes/F).
-foreach(family acquire apt cass clean landmarks lines measure remesh rsg segment stats vdb)
+foreach(family acquire apt cass clean cohort landmarks lines measure remesh rsg segment stats vdb)
   add_subdirectory(${family})
 endforeach()
 
@@ -11,6 +11,7 @@ set(_family_registrations
   "apt|apt.|soma::nodes::registerAptNodes(r)"
   "cass|cass.|soma::nodes::registerCassNodes(r)"
   "clean|clean.|soma::nodes::registerCleanNodes(r)"
+  "cohort|cohort.|soma::nodes::registerCohortCommand(r)"
   "fastmarch|fastmarch.|soma::nodes::registerFastMarchingNodes(r)"
   "io|io.|soma::nodes::registerIoNodes(r)"
   "landmarks|landmarks.|soma::nodes::registerLandmarkNodes(r)"
