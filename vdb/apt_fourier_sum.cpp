@@ -53,6 +53,39 @@ double fourierSumCost(const FourierBox& box, bool single) {
 
 namespace {
 
+/// FFTW's API in the precision of `Real`: the transforms of a sum run in the precision of the
+/// grid it fills (a FloatGrid's in single, twice the values per vector register and half the
+/// memory traffic of double).
+template <typename Real>
+struct Fftw;
+/// The specialisation for one precision: `X` is fftw3.h's name mangler of that precision
+/// (FFTW_MANGLE_DOUBLE: fftw_name, FFTW_MANGLE_FLOAT: fftwf_name), as fftw3.h declares its API.
+#define SOMA_FFTW_API(X, R)                                                                                            \
+    template <>                                                                                                        \
+    struct Fftw<R> {                                                                                                   \
+        using Plan = X(plan);                                                                                          \
+        using Complex = X(complex);                                                                                    \
+        static constexpr auto planR2c = X(plan_dft_r2c_3d);                                                            \
+        static constexpr auto planC2r = X(plan_dft_c2r_3d);                                                            \
+        static constexpr auto execute = X(execute);                                                                    \
+        static constexpr auto destroy = X(destroy_plan);                                                               \
+        static constexpr auto withThreads = X(plan_with_nthreads);                                                     \
+        static constexpr auto initThreads = X(init_threads);                                                           \
+        static constexpr auto setThreadsCallback = X(threads_set_callback);                                            \
+    };
+SOMA_FFTW_API(FFTW_MANGLE_DOUBLE, double)
+SOMA_FFTW_API(FFTW_MANGLE_FLOAT, float)
+#undef SOMA_FFTW_API
+
+/// Values below this fraction of a sum's largest are rounding, not kernel: left inactive.
+template <typename Real>
+constexpr double kRounding = 1e-12;
+/// Single precision's rounding reached 2.3e-7 of the largest value on the body study (radii
+/// 10-30 cm at 5 mm, against the double route), so values under 1e-6 of the largest are left
+/// inactive: they could be rounding.
+template <>
+constexpr double kRounding<float> = 1e-6;
+
 /// FFTW keeps its planner in global state (one per precision, each its own library): plans are
 /// made and destroyed under one lock. Their parallel loops run on TBB (fftw_threads_set_callback)
 /// split into a fixed number of jobs, so a plan, and its rounding, do not depend on the machine's
@@ -63,49 +96,21 @@ constexpr int kFftJobs = 4;
 void tbbParallelLoop(void* (*work)(char*), char* jobs, std::size_t jobSize, int count, void*) {
     tbb::parallel_for(0, count, [&](int i) { work(jobs + jobSize * std::size_t(i)); });
 }
+/// FFTW's threads in the precision of `Real`, run on TBB.
+template <typename Real>
+void initFftwThreads() {
+    Fftw<Real>::initThreads();
+    Fftw<Real>::setThreadsCallback(&tbbParallelLoop, nullptr);
+}
 std::mutex& fftwPlanner() {
     static std::mutex mutex;
     static std::once_flag once;
     std::call_once(once, [] {
-        fftw_init_threads();
-        fftw_threads_set_callback(&tbbParallelLoop, nullptr);
-        fftwf_init_threads();
-        fftwf_threads_set_callback(&tbbParallelLoop, nullptr);
+        initFftwThreads<double>();
+        initFftwThreads<float>();
     });
     return mutex;
 }
-
-/// FFTW's API in the precision of `Real`: the transforms of a sum run in the precision of the
-/// grid it fills (a FloatGrid's in single, twice the values per vector register and half the
-/// memory traffic of double).
-template <typename Real>
-struct Fftw;
-template <>
-struct Fftw<double> {
-    using Plan = fftw_plan;
-    using Complex = fftw_complex;
-    static constexpr auto planR2c = fftw_plan_dft_r2c_3d;
-    static constexpr auto planC2r = fftw_plan_dft_c2r_3d;
-    static constexpr auto execute = fftw_execute;
-    static constexpr auto destroy = fftw_destroy_plan;
-    static constexpr auto withThreads = fftw_plan_with_nthreads;
-    /// Values below this fraction of a sum's largest are rounding, not kernel: left inactive.
-    static constexpr double kRounding = 1e-12;
-};
-template <>
-struct Fftw<float> {
-    using Plan = fftwf_plan;
-    using Complex = fftwf_complex;
-    static constexpr auto planR2c = fftwf_plan_dft_r2c_3d;
-    static constexpr auto planC2r = fftwf_plan_dft_c2r_3d;
-    static constexpr auto execute = fftwf_execute;
-    static constexpr auto destroy = fftwf_destroy_plan;
-    static constexpr auto withThreads = fftwf_plan_with_nthreads;
-    /// Single precision's rounding reached 2.3e-7 of the largest value on the body study (radii
-    /// 10-30 cm at 5 mm, against the double route), so values under 1e-6 of the largest are left
-    /// inactive: they could be rounding.
-    static constexpr double kRounding = 1e-6;
-};
 
 using FftwBuffer = std::unique_ptr<void, FourierWorkspace::FftwFree>;
 
@@ -211,7 +216,7 @@ const double* stencilSpectrum(const BallStencil& stencil, const FourierBox& box,
 /// A kernel sum as a convolution by FFT over `box`, for a kernel even in every axis, whose
 /// spectrum is real: `spectrumRow(mi, mj, buffer)` returns its n2 / 2 + 1 values at frequencies
 /// (mi, mj, 0..n2/2), mi <= n0 / 2, mj <= n1 / 2 (`buffer` has room for them). Transforms in the
-/// precision of the output tree's values; values times `scale`; voxels above Fftw::kRounding of
+/// precision of the output tree's values; values times `scale`; voxels above kRounding of
 /// the largest value and above `pruneBelow` (output units) are active.
 template <typename TreeT, typename SpectrumRow>
 std::unique_ptr<TreeT> sumFourier(const DoubleTree& splat, const FourierBox& box, const SpectrumRow& spectrumRow,
@@ -274,7 +279,7 @@ std::unique_ptr<TreeT> sumFourier(const DoubleTree& splat, const FourierBox& box
     for (int x = lo.x(); x <= region.max().x(); x += kLeafDim)
         for (int y = lo.y(); y <= region.max().y(); y += kLeafDim)
             for (int z = lo.z(); z <= region.max().z(); z += kLeafDim) origins.emplace_back(x, y, z);
-    const double threshold = std::max(Fftw<Real>::kRounding * largest * scale, pruneBelow);
+    const double threshold = std::max(kRounding<Real> * largest * scale, pruneBelow);
     return buildLeaves<TreeT>(origins, scale, threshold, interrupter, [&](const Coord& origin, double(&out)[512]) {
         const Coord a = Coord::maxComponent(origin, region.min());
         const Coord b = Coord::minComponent(origin + Coord(kLeafDim - 1), region.max());
