@@ -52,13 +52,6 @@ sn::LongSpec longSpec(const ComputeContext& ctx) {
     return spec;
 }
 
-// An analysis's notes as warnings, then its tables on the output ports of those names.
-void publish(ComputeContext& ctx, const std::vector<std::string>& notes,
-             std::initializer_list<std::pair<const char*, Table*>> tables) {
-    for (const std::string& n : notes) ctx.warn(n);
-    for (const auto& [port, table] : tables) ctx.setOutput(port, std::make_shared<TableValue>(std::move(*table)));
-}
-
 // A compute function in which bad data reads as a node error; the engine adds the node id.
 graph::ComputeFn guarded(graph::ComputeFn fn) {
     return [fn](ComputeContext& ctx) {
@@ -88,31 +81,59 @@ void declareLongColumns(NodeBuilder& b) {
     b.text("value_column", "value").doc("long form: the value column (its unit is the measurement unit)");
 }
 
-void declareReliability(NodeBuilder& b) {
-    b.doc("Reliability of repeated or multi-rater measurements: the six Shrout-Fleiss ICCs with F tests and CIs, "
-          "Cronbach's alpha, Pearson's r and the paired t test per pair of raters.")
-        .version(1)
-        .compute(guarded([](ComputeContext& ctx) {
-            sn::TableInput in = tableInput(ctx, "table", "columns");
-            const std::string across = ctx.params().text("across");
-            std::vector<sn::RatedMeasurement> rated;
-            if (ctx.params().text("form") == "long")
-                rated = sn::ratedFromLong(in, longSpec(ctx),
-                                          across == "raters"   ? sn::Across::Raters
-                                          : across == "trials" ? sn::Across::Trials
-                                                               : sn::Across::Auto);
-            else {
-                std::string name = ctx.params().text("measurement");
-                rated.push_back(sn::ratedFromWide(in, name.empty() ? "ratings" : name));
-            }
-            sn::ReliabilityResult r = sn::reliability(rated, options(ctx));
-            publish(ctx, r.notes, {{"summary", &r.summary}, {"icc", &r.icc}, {"pairs", &r.pairs}});
-        }));
-    b.input("table", "Table").doc("wide: subject, then one column per rater or trial of one measurement; or long form");
-    b.output("summary", "Table").doc("per measurement: n, raters, ICC1..ICC3k, alpha; r and paired t for two raters");
-    b.output("icc", "Table").doc("per measurement and Shrout-Fleiss form: ICC, F, df, p, CI");
-    b.output("pairs", "Table").doc("per measurement and pair of raters: Pearson r with CI, paired t test (a - b)");
+/// An output port that carries one of an analysis's tables: the port, the result's member, the
+/// port's doc.
+template <typename Result>
+struct TableOutput {
+    const char* port;
+    Table Result::*table;
+    const char* doc;
+};
+
+/// What the three stats nodes share: `doc`, version 1, a compute that runs `analyse` (bad data as
+/// node errors), warns its notes and sets its tables on `outputs`; those outputs, and the common
+/// parameters. The node declares its inputs and its own parameters after.
+template <typename Result>
+void declareAnalysis(NodeBuilder& b, std::string doc, Result (*analyse)(const ComputeContext&),
+                     std::vector<TableOutput<Result>> outputs) {
+    b.doc(std::move(doc)).version(1).compute(guarded([analyse, outputs](ComputeContext& ctx) {
+        Result r = analyse(ctx);
+        for (const std::string& n : r.notes) ctx.warn(n);
+        for (const TableOutput<Result>& o : outputs)
+            ctx.setOutput(o.port, std::make_shared<TableValue>(std::move(r.*o.table)));
+    }));
+    for (const TableOutput<Result>& o : outputs) b.output(o.port, "Table").doc(o.doc);
     declareCommon(b);
+}
+
+sn::ReliabilityResult reliabilityOf(const ComputeContext& ctx) {
+    sn::TableInput in = tableInput(ctx, "table", "columns");
+    const std::string across = ctx.params().text("across");
+    std::vector<sn::RatedMeasurement> rated;
+    if (ctx.params().text("form") == "long")
+        rated = sn::ratedFromLong(in, longSpec(ctx),
+                                  across == "raters"   ? sn::Across::Raters
+                                  : across == "trials" ? sn::Across::Trials
+                                                       : sn::Across::Auto);
+    else {
+        std::string name = ctx.params().text("measurement");
+        rated.push_back(sn::ratedFromWide(in, name.empty() ? "ratings" : name));
+    }
+    return sn::reliability(rated, options(ctx));
+}
+
+void declareReliability(NodeBuilder& b) {
+    declareAnalysis<sn::ReliabilityResult>(
+        b,
+        "Reliability of repeated or multi-rater measurements: the six Shrout-Fleiss ICCs with F tests and CIs, "
+        "Cronbach's alpha, Pearson's r and the paired t test per pair of raters.",
+        reliabilityOf,
+        {{"summary", &sn::ReliabilityResult::summary,
+          "per measurement: n, raters, ICC1..ICC3k, alpha; r and paired t for two raters"},
+         {"icc", &sn::ReliabilityResult::icc, "per measurement and Shrout-Fleiss form: ICC, F, df, p, CI"},
+         {"pairs", &sn::ReliabilityResult::pairs,
+          "per measurement and pair of raters: Pearson r with CI, paired t test (a - b)"}});
+    b.input("table", "Table").doc("wide: subject, then one column per rater or trial of one measurement; or long form");
     b.text("columns", "").doc("wide form: the rater or trial columns, comma-separated (empty: every numeric column)");
     b.text("measurement", "").doc("wide form: the measurement's name in the results (empty: 'ratings')");
     declareLongColumns(b);
@@ -135,20 +156,22 @@ sn::MethodPair methodPair(const ComputeContext& ctx) {
     return sn::methodsFromColumns(a, ca, cb);
 }
 
+sn::AgreementResult agreementOf(const ComputeContext& ctx) {
+    sn::Options o = options(ctx);
+    o.allowableError = ctx.params().number("allowable_error");
+    return sn::agreement(methodPair(ctx), o);
+}
+
 void declareAgreement(NodeBuilder& b) {
-    b.doc("Agreement of two measurement methods (a - b): Bland-Altman bias and limits of agreement with CIs, ICC, "
-          "paired t, Pearson r, and the ISO 20685-1 check of the bias CI against an allowable error.")
-        .version(1)
-        .compute(guarded([](ComputeContext& ctx) {
-            sn::Options o = options(ctx);
-            o.allowableError = ctx.params().number("allowable_error");
-            sn::AgreementResult r = sn::agreement(methodPair(ctx), o);
-            publish(ctx, r.notes, {{"agreement", &r.agreement}});
-        }));
+    declareAnalysis<sn::AgreementResult>(
+        b,
+        "Agreement of two measurement methods (a - b): Bland-Altman bias and limits of agreement with CIs, ICC, "
+        "paired t, Pearson r, and the ISO 20685-1 check of the bias CI against an allowable error.",
+        agreementOf,
+        {{"agreement", &sn::AgreementResult::agreement,
+          "per measurement: Bland-Altman, ICC2/ICC3, paired t, r, ISO 20685-1 verdict"}});
     b.input("a", "Table").doc("method a (e.g. scan): subject, then measurement columns; or both methods as columns");
     b.input("b", "Table").optional().doc("method b (e.g. tape), with the same subjects and measurement columns");
-    b.output("agreement", "Table").doc("per measurement: Bland-Altman, ICC2/ICC3, paired t, r, ISO 20685-1 verdict");
-    declareCommon(b);
     b.text("columns", "")
         .doc("measurement columns to compare, comma-separated (empty: every numeric column in common)");
     b.text("a_column", "").doc("one table: the column of method a (empty: the first of exactly two numeric columns)");
@@ -160,29 +183,30 @@ void declareAgreement(NodeBuilder& b) {
     declareLongColumns(b);
 }
 
+sn::CorrelationResult correlationOf(const ComputeContext& ctx) {
+    sn::Options o = options(ctx);
+    o.method = ctx.params().text("method") == "spearman" ? stats::CorrelationMethod::Spearman
+                                                         : stats::CorrelationMethod::Pearson;
+    stats::WideTable d = sn::wideTable(tableInput(ctx, "descriptors", "descriptors"));
+    std::optional<stats::WideTable> ref;
+    if (ctx.hasInput("reference")) ref = sn::wideTable(tableInput(ctx, "reference", "references"));
+    return sn::correlate(d, ref ? &*ref : nullptr, o);
+}
+
 void declareCorrelate(NodeBuilder& b) {
-    b.doc("Correlation of scan descriptors with reference variables (e.g. DXA trunk fat): r with p and CI, the "
-          "descriptors x references matrix (the thesis's Table 2), and a simple regression per pair.")
-        .version(1)
-        .compute(guarded([](ComputeContext& ctx) {
-            sn::Options o = options(ctx);
-            o.method = ctx.params().text("method") == "spearman" ? stats::CorrelationMethod::Spearman
-                                                                 : stats::CorrelationMethod::Pearson;
-            stats::WideTable d = sn::wideTable(tableInput(ctx, "descriptors", "descriptors"));
-            std::optional<stats::WideTable> ref;
-            if (ctx.hasInput("reference")) ref = sn::wideTable(tableInput(ctx, "reference", "references"));
-            sn::CorrelationResult r = sn::correlate(d, ref ? &*ref : nullptr, o);
-            publish(ctx, r.notes,
-                    {{"correlations", &r.correlations}, {"matrix", &r.matrix}, {"regressions", &r.regressions}});
-        }));
+    declareAnalysis<sn::CorrelationResult>(
+        b,
+        "Correlation of scan descriptors with reference variables (e.g. DXA trunk fat): r with p and CI, the "
+        "descriptors x references matrix (the thesis's Table 2), and a simple regression per pair.",
+        correlationOf,
+        {{"correlations", &sn::CorrelationResult::correlations, "per descriptor and reference: n, r, p, CI"},
+         {"matrix", &sn::CorrelationResult::matrix, "r, descriptors in rows and references in columns"},
+         {"regressions", &sn::CorrelationResult::regressions,
+          "reference = intercept + slope x descriptor: coefficients, SE, t, p, R^2"}});
     b.input("descriptors", "Table").doc("subject, then one column per scan descriptor");
     b.input("reference", "Table")
         .optional()
         .doc("subject, then reference variables (absent: descriptors against each other)");
-    b.output("correlations", "Table").doc("per descriptor and reference: n, r, p, CI");
-    b.output("matrix", "Table").doc("r, descriptors in rows and references in columns");
-    b.output("regressions", "Table").doc("reference = intercept + slope x descriptor: coefficients, SE, t, p, R^2");
-    declareCommon(b);
     b.text("descriptors", "").doc("descriptor columns, comma-separated (empty: every numeric column)");
     b.text("references", "").doc("reference columns, comma-separated (empty: every numeric column)");
     b.choice("method", "pearson", {"pearson", "spearman"}).doc("correlation coefficient");
