@@ -1,5 +1,6 @@
 // acquire.file, acquire.virtual and the `soma scan` command.
 #include "nodes/register.h"
+#include "nodes/io/mesh_file_params.h"
 #include "nodes/values/landmarks_value.h"
 #include "nodes/values/mesh_value.h"
 #include "nodes/values/table_value.h"
@@ -188,12 +189,7 @@ void declareFile(NodeBuilder& b) {
         .version(3) // history: docs/CHANGES.md
         .compute(
             [](ComputeContext& ctx) {
-        io::ReadOptions options;
-        options.units = io::parseLengthUnit(ctx.params().text("units"));
-        options.up = io::parseUpAxis(ctx.params().text("up"));
-        std::stringstream groups(ctx.params().text("groups"));
-        for (std::string g; std::getline(groups, g, ',');)
-            if (!g.empty()) options.objGroups.push_back(g);
+        const io::ReadOptions options = meshReadOptions(ctx.params());
         const std::string path = ctx.path("path").string();
         io::FileFrame frame;
         ctx.progress(0.0, "reading");
@@ -218,12 +214,12 @@ void declareFile(NodeBuilder& b) {
         .doc("one row: file (name), units, up (as used), height [m], units_reason, up_reason ('declared' or how it was "
              "guessed)")
         .summary({"file", "units", "up", "height"});
-    b.path("path").doc("scan file; its content enters the cache key");
-    b.choice("units", "auto", {"auto", "mm", "cm", "dm", "m"})
-        .doc("length unit of the file; auto: the one that makes the body's height a stature");
-    b.choice("up", "auto", {"auto", "x", "y", "z", "-x", "-y", "-z"})
-        .doc("the file's up axis; auto: the axis the surface spreads most along, signed by where its centre lies");
-    b.text("groups", "").doc("OBJ only: comma-separated groups to keep (e.g. body)");
+    declareMeshFileParams(
+        b, FrameDefault::Guessed,
+        {"scan file; its content enters the cache key",
+         "length unit of the file; auto: the one that makes the body's height a stature",
+         "the file's up axis; auto: the axis the surface spreads most along, signed by where its centre lies",
+         "OBJ only: comma-separated groups to keep (e.g. body)"});
 }
 
 // soma scan [--preset P] [--pose Q] [--seed N] [--subject S] [--voxel V] [--resolution R] --out DIR

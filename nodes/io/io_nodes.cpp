@@ -1,13 +1,12 @@
 // io.read_mesh and io.write_mesh: meshes in and out of the graph; io.read_table: CSV files into it,
 // so a study pipeline can start from spreadsheets.
 #include "nodes/register.h"
+#include "nodes/io/mesh_file_params.h"
 #include "nodes/values/mesh_value.h"
 #include "nodes/values/table_value.h"
 
 #include "graph/atomic_file.h"
 #include "io/mesh_io.h"
-
-#include <algorithm>
 
 namespace soma::nodes {
 
@@ -17,16 +16,8 @@ void declareReadMesh(NodeBuilder& b) {
     b.doc("Reads a scanner mesh or point cloud (PLY, OBJ, OFF, STL, XYZ) into metres, z up.")
         .version(1)
         .compute([](ComputeContext& ctx) {
-            io::ReadOptions options;
-            options.units = io::parseLengthUnit(ctx.params().text("units"));
-            options.up = io::parseUpAxis(ctx.params().text("up"));
+            io::ReadOptions options = meshReadOptions(ctx.params());
             options.dropNonFinite = ctx.params().boolean("drop_non_finite");
-            const std::string& groups = ctx.params().text("groups");
-            for (std::size_t start = 0; start < groups.size();) {
-                std::size_t end = std::min(groups.find(',', start), groups.size());
-                if (end > start) options.objGroups.push_back(groups.substr(start, end - start));
-                start = end + 1;
-            }
             io::FileFrame frame;
             io::Mesh mesh = io::readMesh(ctx.path("path").string(), options, &frame);
             if (ctx.params().boolean("check_body_extent"))
@@ -34,12 +25,11 @@ void declareReadMesh(NodeBuilder& b) {
             ctx.setOutput("mesh", std::make_shared<MeshValue>(std::move(mesh)));
         });
     b.output("mesh", "Mesh").doc("the mesh or point cloud, metres, z up");
-    b.path("path").doc("file to read; its content enters the cache key");
-    b.choice("units", "m", {"mm", "cm", "dm", "m", "auto"})
-        .doc("length unit of the file's coordinates; auto: guessed from a body's height");
-    b.choice("up", "z", {"x", "y", "z", "-x", "-y", "-z", "auto"})
-        .doc("the file's up axis (converted to z up); auto: guessed from a standing body's shape");
-    b.text("groups", "").doc("OBJ only: comma-separated groups to keep, e.g. body (empty keeps all)");
+    declareMeshFileParams(b, FrameDefault::Declared,
+                          {"file to read; its content enters the cache key",
+                           "length unit of the file's coordinates; auto: guessed from a body's height",
+                           "the file's up axis (converted to z up); auto: guessed from a standing body's shape",
+                           "OBJ only: comma-separated groups to keep, e.g. body (empty keeps all)"});
     b.boolean("drop_non_finite", false).doc("drop NaN/inf vertices with a warning instead of failing");
     b.boolean("check_body_extent", false).doc("fail unless the extent is 0.3-2.6 m, naming units that would fit");
 }
