@@ -222,31 +222,38 @@ void declareFile(NodeBuilder& b) {
          "OBJ only: comma-separated groups to keep (e.g. body)"});
 }
 
+/// A command's words read in order: `at` is the option at hand, `value()` takes the word after it.
+struct CommandArgs {
+    const std::vector<std::string>& args;
+    std::size_t at = 0;
+    /// \throw std::invalid_argument when the option is the last word
+    std::string value() {
+        if (at + 1 >= args.size()) throw std::invalid_argument(args[at] + " needs a value");
+        return args[++at];
+    }
+};
+
 // soma scan [--preset P] [--pose Q] [--seed N] [--subject S] [--voxel V] [--resolution R] --out DIR
 int scanCommand(const std::vector<std::string>& args) {
     VirtualScanRequest r;
     std::string out;
     r.scanner.imageWidth = 280;
-    for (std::size_t i = 0; i < args.size(); ++i) {
-        auto value = [&]() -> std::string {
-            if (i + 1 >= args.size()) throw std::invalid_argument(args[i] + " needs a value");
-            return args[++i];
-        };
-        const std::string& a = args[i];
+    for (CommandArgs c{args}; c.at < args.size(); ++c.at) {
+        const std::string& a = args[c.at];
         if (a == "--preset")
-            r.preset = value();
+            r.preset = c.value();
         else if (a == "--pose")
-            r.pose = value();
+            r.pose = c.value();
         else if (a == "--seed")
-            r.seed = std::stoull(value());
+            r.seed = std::stoull(c.value());
         else if (a == "--subject")
-            r.subject = value();
+            r.subject = c.value();
         else if (a == "--voxel")
-            r.voxel = std::stod(value());
+            r.voxel = std::stod(c.value());
         else if (a == "--resolution")
-            r.scanner.imageHeight = std::stoi(value()), r.scanner.imageWidth = int(0.54 * r.scanner.imageHeight);
+            r.scanner.imageHeight = std::stoi(c.value()), r.scanner.imageWidth = int(0.54 * r.scanner.imageHeight);
         else if (a == "--out")
-            out = value();
+            out = c.value();
         else if (a == "-h" || a == "--help") {
             std::cout << "soma scan [--subject builtin|makehuman|smpl] [--preset NAME] [--pose NAME|rest] [--seed N]\n"
                          "          [--voxel M] [--resolution ROWS] --out DIR\n"
@@ -286,40 +293,36 @@ int exportScanCommand(const std::vector<std::string>& args) {
     io::UpAxis up = io::UpAxis::Z;
     io::LengthUnit units = io::LengthUnit::Metre;
     std::uint64_t seed = 1;
-    for (std::size_t i = 0; i < args.size(); ++i) {
-        auto value = [&]() -> std::string {
-            if (i + 1 >= args.size()) throw std::invalid_argument(args[i] + " needs a value");
-            return args[++i];
-        };
-        const std::string& a = args[i];
+    for (CommandArgs c{args}; c.at < args.size(); ++c.at) {
+        const std::string& a = args[c.at];
         if (a == "--in-units")
-            in.units = io::parseLengthUnit(value());
+            in.units = io::parseLengthUnit(c.value());
         else if (a == "--in-up")
-            in.up = io::parseUpAxis(value());
+            in.up = io::parseUpAxis(c.value());
         else if (a == "--vertices")
-            d.vertices = std::stoull(value());
+            d.vertices = std::stoull(c.value());
         else if (a == "--holes")
-            d.holes = std::stoi(value());
+            d.holes = std::stoi(c.value());
         else if (a == "--hole-min")
-            d.holeRadiusMin = std::stod(value()) / 2;
+            d.holeRadiusMin = std::stod(c.value()) / 2;
         else if (a == "--hole-max")
-            d.holeRadiusMax = std::stod(value()) / 2;
+            d.holeRadiusMax = std::stod(c.value()) / 2;
         else if (a == "--patches")
-            d.patches = std::stoi(value());
+            d.patches = std::stoi(c.value());
         else if (a == "--flip")
-            d.flippedShare = std::stod(value());
+            d.flippedShare = std::stod(c.value());
         else if (a == "--seam-gaps")
             d.seamGaps = true;
         else if (a == "--normals")
             d.keepNormals = true;
         else if (a == "--keep-heights")
-            d.keepFrom = std::stod(value()), d.keepTo = std::stod(value());
+            d.keepFrom = std::stod(c.value()), d.keepTo = std::stod(c.value());
         else if (a == "--up")
-            up = io::parseUpAxis(value());
+            up = io::parseUpAxis(c.value());
         else if (a == "--units")
-            units = io::parseLengthUnit(value());
+            units = io::parseLengthUnit(c.value());
         else if (a == "--seed")
-            seed = std::stoull(value());
+            seed = std::stoull(c.value());
         else if (a == "-h" || a == "--help") {
             std::cout
                 << "soma export-scan IN OUT [--in-units U] [--in-up A] [--vertices N] [--holes N] [--hole-min M]\n"
