@@ -523,18 +523,10 @@ int main(int argc, char** argv) {
             ->Unit(benchmark::kMillisecond)
             ->UseRealTime();
     }
-    benchmark::RegisterBenchmark("BM_BodyFloor", BM_BodyFloor)
-        ->Iterations(1)
-        ->Unit(benchmark::kMillisecond)
-        ->UseRealTime();
-    benchmark::RegisterBenchmark("BM_BodyMapt", BM_BodyMapt)
-        ->Iterations(1)
-        ->Unit(benchmark::kMillisecond)
-        ->UseRealTime();
-    benchmark::RegisterBenchmark("BM_BodyGaussianSparsity", BM_BodyGaussianSparsity)
-        ->Iterations(1)
-        ->Unit(benchmark::kMillisecond)
-        ->UseRealTime();
+    using Body = std::pair<const char*, void (*)(benchmark::State&)>;
+    for (const auto& [name, run] : {Body{"BM_BodyFloor", BM_BodyFloor}, Body{"BM_BodyMapt", BM_BodyMapt},
+                                    Body{"BM_BodyGaussianSparsity", BM_BodyGaussianSparsity}})
+        benchmark::RegisterBenchmark(name, run)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
     benchmark::Initialize(&count, args.data());
     if (benchmark::ReportUnrecognizedArguments(count, args.data())) return 1;
     benchmark::RunSpecifiedBenchmarks();
