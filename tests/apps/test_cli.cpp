@@ -54,14 +54,12 @@ nodes:
 outputs: [smooth.grid, surface.mesh]
 )";
 
-class Cli : public ::testing::Test {
+class Cli : public ScratchDirTest {
 protected:
-    Cli() : dir(perTestDir("soma-cli-")) {
-        fs::remove_all(dir);
+    Cli() : ScratchDirTest("soma-cli-") {
         fs::create_directories(dir);
         std::ofstream(dir / "p.yaml") << kPipeline;
     }
-    ~Cli() override { fs::remove_all(dir); }
 
     // Runs soma in `dir` with the given arguments (a shell fragment).
     Output soma(const std::string& args, const std::string& env = "") {
@@ -110,8 +108,6 @@ protected:
             for (auto& e : fs::directory_iterator(shard.path())) n += fs::exists(e.path() / "manifest.json");
         return n;
     }
-
-    fs::path dir;
 };
 
 TEST_F(Cli, RunWritesResultsAndRerunComputesNothing) {

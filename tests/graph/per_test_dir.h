@@ -16,4 +16,15 @@ inline std::filesystem::path perTestDir(const std::string& prefix) {
                                                      ::testing::UnitTest::GetInstance()->current_test_info()->name());
 }
 
+/// A fixture whose every test has a scratch folder, `dir` (perTestDir(prefix)): what an earlier,
+/// killed run left there is removed when the fixture is made, and the folder when it is destroyed.
+/// Not created here.
+class ScratchDirTest : public ::testing::Test {
+protected:
+    explicit ScratchDirTest(const std::string& prefix) : dir(perTestDir(prefix)) { std::filesystem::remove_all(dir); }
+    ~ScratchDirTest() override { std::filesystem::remove_all(dir); }
+
+    const std::filesystem::path dir;
+};
+
 } // namespace soma::test

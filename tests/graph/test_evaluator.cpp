@@ -27,13 +27,9 @@ nodes:
 outputs: [t.sum, u.sum]
 )";
 
-class Evaluation : public ::testing::Test {
+class Evaluation : public ScratchDirTest {
 protected:
-    Evaluation() : cacheDir(perTestDir("soma-eval-")) {
-        fs::remove_all(cacheDir);
-        registerTestNodes(registries, log);
-    }
-    ~Evaluation() override { fs::remove_all(cacheDir); }
+    Evaluation() : ScratchDirTest("soma-eval-") { registerTestNodes(registries, log); }
 
     // A fresh process's view: new memory cache, same disk cache.
     graph::RunResult run(const std::string& yaml, const std::vector<graph::Override>& overrides = {},
@@ -71,7 +67,7 @@ protected:
         for (const char* part : says) EXPECT_NE(warnings[0].find(part), std::string::npos) << warnings[0];
     }
 
-    fs::path cacheDir;
+    const fs::path& cacheDir = dir; ///< the disk cache's folder
     graph::Registries registries;
     ComputeLog log;
     std::map<std::string, graph::NodeKey> lastKeys;
