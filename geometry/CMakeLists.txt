@@ -1,8 +1,8 @@
 # soma_geometry: the one geometry layer every family looks in before writing geometry: mesh
 # measures and repairs (normals, areas, components, compaction), edge and boundary-loop topology,
-# point and surface distance queries, closest points on triangles, 2D convex hulls. Below vdb/,
-# hw/ and nodes/, above io/; graph-free. Neighbour queries use nanoflann (Debian libnanoflann-dev,
-# header only); closest points use OpenVDB's math (libopenvdb).
+# point and surface distance queries, closest points on triangles, 2D convex hulls, principal axes
+# of point sets. Below vdb/, hw/ and nodes/, above io/; graph-free. Neighbour queries use nanoflann
+# (Debian libnanoflann-dev, header only); closest points use OpenVDB's math (libopenvdb).
 # Half-edge topology (ordered boundary loops, one-rings) and decimation use OpenMesh
 # (libopenmesh-dev), in half_edge_mesh.cpp only.
 find_path(NANOFLANN_INCLUDE_DIR nanoflann.hpp REQUIRED)

@@ -3,6 +3,7 @@
 #include "nodes/segment/segmenter.h"
 #include "geometry/constants.h"
 #include "geometry/mesh_geometry.h"
+#include "geometry/principal_axis.h"
 #include "io/mesh_scalars.h"
 
 #include <Eigen/Eigenvalues>
@@ -132,12 +133,7 @@ void Segmenter::fitTrunkAxis() {
     TrunkFrame& f = out_.frame;
     Vec3 mean = crotch_, axis = kUp;
     if (centres.size() >= 5) {
-        mean = Vec3::Zero();
-        for (const Vec3& c : centres) mean += c;
-        mean /= double(centres.size());
-        Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-        for (const Vec3& c : centres) cov += (c - mean) * (c - mean).transpose();
-        axis = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvectors().col(2);
+        axis = geometry::principalAxis(centres, &mean);
         if (axis.z() < 0) axis = -axis;
     } else {
         issue("too few trunk sections to fit the trunk axis: vertical assumed");

@@ -1,10 +1,6 @@
 #pragma once
-// Shared helpers for the hw suite (the segment suite uses them too): topology counts on meshes,
-// the principal axis of a point set, and finding ../shared/data.
+// Shared helpers for the hw suite: topology counts on meshes, and finding ../shared/data.
 #include "io/mesh.h"
-
-#include <Eigen/Core>
-#include <Eigen/Eigenvalues>
 
 #include <filesystem>
 #include <map>
@@ -38,16 +34,6 @@ inline std::size_t componentCount(const io::Mesh& m) {
     std::set<std::uint32_t> roots;
     for (std::uint32_t v = 0; v < m.vertexCount(); ++v) roots.insert(find(v));
     return roots.size();
-}
-
-/// The unit direction of largest spread of `points` about their mean (sign arbitrary).
-inline Eigen::Vector3d principalAxis(const std::vector<Eigen::Vector3d>& points) {
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (const Eigen::Vector3d& p : points) mean += p;
-    mean /= double(points.size());
-    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-    for (const Eigen::Vector3d& p : points) cov += (p - mean) * (p - mean).transpose();
-    return Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvectors().col(2);
 }
 
 #ifdef SOMA_SHARED_DATA

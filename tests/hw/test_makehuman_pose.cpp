@@ -5,6 +5,7 @@
 #include "hw/subjects/body.h"
 #include "hw/subjects/mesh_subjects.h"
 #include "geometry/proximity.h"
+#include "geometry/principal_axis.h"
 #include "geometry/vec3.h"
 
 #include "tests/hw/hw_test_util.h"
@@ -54,7 +55,7 @@ double upperArmAxisAbductionDeg(const MakeHumanBody& b, const soma::io::Mesh& m)
         if (b.mesh.labels[v] == int(BodyPart::ArmLeft) && along > 0.3 * length && along < 0.9 * length)
             points.push_back(at(m, v));
     }
-    Eigen::Vector3d axis = test::principalAxis(points);
+    Eigen::Vector3d axis = soma::geometry::principalAxis(points);
     if (axis.z() > 0) axis = -axis;
     return std::atan2(std::abs(axis.x()), -axis.z()) * 180 / kPi;
 }

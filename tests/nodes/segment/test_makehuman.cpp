@@ -2,11 +2,11 @@
 // bodies: labels, trunk axis and the circumference profile against the true segmentation.
 #include "tests/nodes/segment/support.h"
 #include "geometry/constants.h"
+#include "geometry/principal_axis.h"
 
 #include "hw/subjects/mesh_subjects.h"
 #include "nodes/measure/trunk_profile.h"
 #include "nodes/segment/body_segmentation.h"
-#include "tests/hw/hw_test_util.h"
 
 #include <gtest/gtest.h>
 
@@ -67,7 +67,7 @@ segment::Vec3 trueTrunkAxis(const io::Mesh& mesh, const segment::TrunkFrame& fra
             centres.emplace_back(c.x(), c.y(), z);
         }
     }
-    const segment::Vec3 axis = hw::test::principalAxis(centres);
+    const segment::Vec3 axis = geometry::principalAxis(centres);
     return axis.z() < 0 ? segment::Vec3(-axis) : axis;
 }
 
