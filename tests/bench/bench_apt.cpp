@@ -19,6 +19,7 @@
 #include "hw/phantoms.h"
 #include "hw/scanner/scanner.h"
 #include "hw/subjects/body.h"
+#include "geometry/vec3.h"
 #include "nodes/clean/scan_cleaning.h"
 #include "vdb/area_projection.h"
 #include "vdb/grid_io.h"
@@ -51,7 +52,7 @@ double secondsSince(std::chrono::steady_clock::time_point start) {
 
 std::vector<openvdb::Vec3s> pointsOf(const io::Mesh& mesh) {
     std::vector<openvdb::Vec3s> points;
-    for (const auto& p : mesh.positions) points.emplace_back(p[0], p[1], p[2]);
+    for (const auto& p : mesh.positions) points.push_back(geometry::toVec3s(p));
     return points;
 }
 

@@ -33,6 +33,7 @@
 #include "hw/subjects/mesh_subjects.h"
 #include "io/mesh_io.h"
 #include "geometry/mesh_geometry.h"
+#include "geometry/vec3.h"
 #include "nodes/clean/scan_cleaning.h"
 #include "nodes/register.h"
 #include "nodes/segment/jmapt_skeleton.h"
@@ -187,7 +188,7 @@ LabelledBody makeHumanBody(const std::string& data, const std::string& name, con
         std::size_t best = 0;
         double bestD = 1e300;
         for (std::size_t v = 0; v < m.vertexCount(); ++v) {
-            const double d = (Vec3d(m.positions[v][0], m.positions[v][1], m.positions[v][2]) - p).length();
+            const double d = (geometry::toVec3d(m.positions[v]) - p).length();
             if (d < bestD) bestD = d, best = v;
             if (std::abs(d - scale) <= halfWidth) support[m.labels[v]] += (*area)[v];
         }
@@ -465,7 +466,7 @@ AxisFit fitToAxis(const nodes::ShapeGraph& g, const hw::BodyShape& body, hw::Bod
     AxisFit f;
     std::vector<Vec3d> nodesOnArm;
     for (const auto& n : g.nodes) {
-        const Vec3d p(n[0], n[1], n[2]);
+        const Vec3d p = geometry::toVec3d(n);
         if (body.part(p) != arm) continue;
         nodesOnArm.push_back(p);
         f.meanDistance += test::polylineDistance(p, axis);
@@ -540,7 +541,7 @@ void centerlineExperiment(double voxel) {
             }
             const auto& mid = g.nodes[line[line.size() / 2]];
             std::printf("| %zu | %.3f | %zu | %s | %.3f |\n", k, length, line.size(),
-                        hw::bodyPartName(body.part(Vec3d(mid[0], mid[1], mid[2]))), v);
+                        hw::bodyPartName(body.part(geometry::toVec3d(mid))), v);
         }
         std::printf("| arm | method | nodes on the arm | mean distance to the axis (cm) | axis covered within 2 cm | "
                     "axis -> nodes mean (cm) |\n"

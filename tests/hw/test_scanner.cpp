@@ -4,6 +4,7 @@
 #include "hw/scanner/scanner.h"
 #include "hw/subjects/body.h"
 #include "geometry/mesh_geometry.h"
+#include "geometry/vec3.h"
 
 #include <gtest/gtest.h>
 
@@ -32,9 +33,7 @@ const Fixture& fixture() {
     return f;
 }
 
-openvdb::Vec3d at(const soma::io::Mesh& m, std::size_t i) {
-    return {m.positions[i][0], m.positions[i][1], m.positions[i][2]};
-}
+openvdb::Vec3d at(const soma::io::Mesh& m, std::size_t i) { return soma::geometry::toVec3d(m.positions[i]); }
 
 } // namespace
 

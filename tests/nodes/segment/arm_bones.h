@@ -4,6 +4,7 @@
 // of a curve skeleton's arm to them. Shared by tests/nodes/segment/test_jmapt_skeleton.cpp and
 // tests/bench/bench_cass_bodies.cpp (centerline-makehuman). Header-only: test code.
 #include "hw/subjects/makehuman_rig.h"
+#include "geometry/vec3.h"
 #include "hw/subjects/mesh_subjects.h"
 #include "nodes/values/graph_value.h"
 
@@ -40,7 +41,7 @@ inline RiggedArms riggedArms(const std::string& dataDir, const hw::MakeHumanBuil
     auto joint = [&](const std::string& bone, bool tail) {
         const hw::RigBone& rb = body.rig.bones[std::size_t(body.rig.bone(bone))];
         const Eigen::Vector3d& j = joints[std::size_t(tail ? rb.tail : rb.head)];
-        return Vec3d(j.x(), j.y(), j.z()) + shift;
+        return geometry::toVec3d(j) + shift;
     };
     for (int s = 0; s < 2; ++s) {
         const std::string side = s == 0 ? ".L" : ".R";
@@ -89,15 +90,14 @@ struct ArmPart {
 };
 
 inline ArmPart armPart(const nodes::ShapeGraph& g, const io::Mesh& skin, hw::BodyPart arm) {
-    auto at = [&](std::uint32_t n) { return Vec3d(g.nodes[n][0], g.nodes[n][1], g.nodes[n][2]); };
+    auto at = [&](std::uint32_t n) { return geometry::toVec3d(g.nodes[n]); };
     std::vector<char> on(g.nodes.size(), 0);
     ArmPart a;
     for (std::uint32_t n = 0; n < g.nodes.size(); ++n) {
         std::size_t best = 0;
         double bestD = 1e300;
         for (std::size_t v = 0; v < skin.vertexCount(); ++v) {
-            const double d =
-                (Vec3d(skin.positions[v][0], skin.positions[v][1], skin.positions[v][2]) - at(n)).lengthSqr();
+            const double d = (geometry::toVec3d(skin.positions[v]) - at(n)).lengthSqr();
             if (d < bestD) bestD = d, best = v;
         }
         if (hw::BodyPart(skin.labels[best]) == arm) on[n] = 1, a.nodes.push_back(at(n));
