@@ -68,6 +68,20 @@ public:
     using std::runtime_error::runtime_error;
 };
 
+/// \brief Calls `fn`, rethrowing an `Error` it throws (a library's report of bad input) as a
+/// NodeError with the same message.
+/// \tparam Error the exception type to rethrow (derived types included)
+/// \param fn     the call
+/// \return what `fn` returns
+template <typename Error, typename Fn>
+auto asNodeError(Fn&& fn) -> decltype(fn()) {
+    try {
+        return fn();
+    } catch (const Error& e) {
+        throw NodeError(e.what());
+    }
+}
+
 /// What a compute function sees: its resolved parameters, its inputs, its outputs.
 class ComputeContext {
 public:

@@ -9,6 +9,7 @@
 namespace soma::nodes {
 
 // What every node declaration uses (graph/node.h).
+using graph::asNodeError;
 using graph::ComputeContext;
 using graph::NodeBuilder;
 using graph::NodeError;

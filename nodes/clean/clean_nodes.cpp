@@ -52,13 +52,10 @@ void declareCleanScan(NodeBuilder& b) {
         .version(5) // outlier radius from the scan's spacing; steps that would take a limb keep it (docs/CHANGES.md)
         .compute([](ComputeContext& ctx) {
             const io::Mesh& scan = ctx.input<MeshValue>("mesh")->mesh();
-            clean::CleanResult result;
-            try {
-                result = clean::cleanScan(scan, cleanOptions(ctx.params()),
-                                          [&](double f, const std::string& what) { ctx.progress(f, what); });
-            } catch (const clean::CleanError& e) {
-                throw NodeError(e.what());
-            }
+            clean::CleanResult result = asNodeError<clean::CleanError>([&] {
+                return clean::cleanScan(scan, cleanOptions(ctx.params()),
+                                        [&](double f, const std::string& what) { ctx.progress(f, what); });
+            });
             for (const std::string& w : result.warnings) ctx.warn(w);
             if (ctx.params().boolean("floor") && !result.floorFound)
                 ctx.warn("no floor plane found under the feet: nothing removed as floor");

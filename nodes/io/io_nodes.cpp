@@ -52,11 +52,8 @@ void declareReadTable(NodeBuilder& b) {
           "NaN.")
         .version(1)
         .compute([](ComputeContext& ctx) {
-            try {
-                ctx.setOutput("table", std::make_shared<TableValue>(readTableCsv(ctx.path("path"))));
-            } catch (const graph::ValueLoadError& e) {
-                throw graph::NodeError(e.what());
-            }
+            asNodeError<graph::ValueLoadError>(
+                [&] { ctx.setOutput("table", std::make_shared<TableValue>(readTableCsv(ctx.path("path")))); });
         });
     b.output("table", "Table").doc("the table, columns in file order");
     b.path("path").doc("CSV file to read; its content enters the cache key");

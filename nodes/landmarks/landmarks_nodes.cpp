@@ -39,12 +39,8 @@ void declareMarkers(NodeBuilder& b) {
             mp.markerDiameter = ctx.params().number("marker_diameter");
             mp.mergeDistance = 0.75 * mp.markerDiameter;
             mp.toneInner = 1.2 * mp.markerDiameter, mp.toneOuter = 3 * mp.markerDiameter;
-            landmarks::MarkerDetection found;
-            try {
-                found = landmarks::detectMarkers(ctx.input<MeshValue>("mesh")->mesh(), mp);
-            } catch (const std::invalid_argument& e) {
-                throw NodeError(e.what());
-            }
+            const landmarks::MarkerDetection found = asNodeError<std::invalid_argument>(
+                [&] { return landmarks::detectMarkers(ctx.input<MeshValue>("mesh")->mesh(), mp); });
             std::vector<NamedPoint> points;
             std::vector<std::string> names;
             std::vector<double> area, contrast, views, merged;
@@ -208,12 +204,8 @@ void declareFile(NodeBuilder& b) {
           "warning.")
         .version(1)
         .compute([](ComputeContext& ctx) {
-            landmarks::LandmarkFile f;
-            try {
-                f = landmarks::readLandmarkFile(ctx.path("path").string(), ctx.params().text("units"));
-            } catch (const std::runtime_error& e) {
-                throw NodeError(e.what());
-            }
+            const landmarks::LandmarkFile f = asNodeError<std::runtime_error>(
+                [&] { return landmarks::readLandmarkFile(ctx.path("path").string(), ctx.params().text("units")); });
             for (const std::string& w : f.warnings) ctx.warn(w);
             std::vector<NamedPoint> out;
             for (const landmarks::NamedPosition& p : f.points)

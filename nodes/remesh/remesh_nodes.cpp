@@ -77,15 +77,6 @@ void publish(ComputeContext& ctx, remesh::RemeshResult result) {
     ctx.setOutput("mesh", std::make_shared<MeshValue>(std::move(result.mesh)));
 }
 
-template <typename Fn>
-void runGuarded(Fn&& fn) {
-    try {
-        fn();
-    } catch (const remesh::RemeshError& e) {
-        throw NodeError(e.what());
-    }
-}
-
 void declarePoisson(NodeBuilder& b) {
     b.doc("Watertight surface by Poisson reconstruction (CGAL), contoured on a sparse OpenVDB band; unsupported pieces "
           "trimmed.")
@@ -108,7 +99,7 @@ void declarePoisson(NodeBuilder& b) {
             o.contour.zeroSteps = int(p.integer("zero_steps"));
             o.finish = finishOptions(p);
             const io::Mesh& scan = ctx.input<MeshValue>("mesh")->mesh();
-            runGuarded([&] {
+            asNodeError<remesh::RemeshError>([&] {
                 publish(ctx,
                         remesh::remeshPoisson(scan, o, [&](double f, const std::string& w) { ctx.progress(f, w); }));
             });
@@ -164,7 +155,7 @@ void declareVdb(NodeBuilder& b) {
             o.closing.maxVoxels = std::size_t(p.integer("max_voxels"));
             o.finish = finishOptions(p);
             const io::Mesh& scan = ctx.input<MeshValue>("mesh")->mesh();
-            runGuarded([&] {
+            asNodeError<remesh::RemeshError>([&] {
                 publish(ctx, remesh::remeshVdb(scan, o, [&](double f, const std::string& w) { ctx.progress(f, w); }));
             });
         });

@@ -179,12 +179,10 @@ void declareLabel(NodeBuilder& b) {
             s.samples = static_cast<std::size_t>(ctx.params().integer("samples"));
             s.lengthWeight = ctx.params().number("length_weight");
             std::vector<rsg::SymmetryPath> templatePaths, paths;
-            try {
+            asNodeError<std::invalid_argument>([&] {
                 templatePaths = rsg::symmetryPaths(ctx.input<GraphValue>("template_graph")->graph(), s.samples);
                 paths = rsg::symmetryPaths(ctx.input<GraphValue>("graph")->graph(), s.samples);
-            } catch (const std::invalid_argument& e) {
-                throw NodeError(e.what());
-            }
+            });
             if (templatePaths.empty()) throw NodeError("template_graph has no paths");
             const std::vector<rsg::PointLabel> labels =
                 rsg::labelByPathVoting(templatePaths, templatePoints.labels, paths, points.size(), s);

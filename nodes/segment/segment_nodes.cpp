@@ -32,11 +32,9 @@ void declareMcfSkeleton(graph::NodeBuilder& b) {
             options.qualitySpeedTradeoff = ctx.params().number("quality_speed_tradeoff");
             options.mediallyCentered = ctx.params().boolean("medially_centered");
             ctx.progress(0.0, "mean curvature flow");
-            try {
+            asNodeError<std::invalid_argument>([&] {
                 ctx.setOutput("skeleton", std::make_shared<GraphValue>(segment::meanCurvatureSkeleton(mesh, options)));
-            } catch (const std::invalid_argument& e) {
-                throw graph::NodeError(e.what());
-            }
+            });
         });
     b.input("mesh", "Mesh").doc("closed triangle mesh, metres");
     b.output("skeleton", "Graph").doc("curve skeleton: polylines between junctions and leaves");
