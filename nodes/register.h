@@ -6,6 +6,9 @@
 #include "graph/node.h"
 #include "graph/registry.h"
 
+#include <initializer_list>
+#include <string>
+
 namespace soma::nodes {
 
 // What every node declaration uses (graph/node.h).
@@ -15,6 +18,22 @@ using graph::NodeBuilder;
 using graph::NodeError;
 
 void registerAll(graph::Registries& registries);
+
+/// One node type of a family: the name after the family's prefix, and its declaration.
+struct NodeKind {
+    const char* kind;
+    graph::NodeRegistry::Declare declare;
+};
+
+/// \brief Registers a family's node types as "family.kind". The family (its folder's name) is
+/// written once, so no type of the family can be filed under another prefix.
+/// \param nodes  the registry
+/// \param family the family's folder name ("io")
+/// \param kinds  its node types
+/// \throw std::logic_error as graph::NodeRegistry::add
+inline void addFamily(graph::NodeRegistry& nodes, const std::string& family, std::initializer_list<NodeKind> kinds) {
+    for (const NodeKind& k : kinds) nodes.add(family + "." + k.kind, k.declare);
+}
 
 // One per node family folder.
 void registerValueTypes(graph::Registries& registries);

@@ -371,8 +371,7 @@ graph::Command guardedCommand(const char* name, const char* doc, int (*run)(cons
 } // namespace
 
 void registerAcquireScanNodes(graph::Registries& r) {
-    r.nodes.add("acquire.virtual", declareVirtual);
-    r.nodes.add("acquire.file", declareFile);
+    addFamily(r.nodes, "acquire", {{"virtual", declareVirtual}, {"file", declareFile}});
     r.commands["scan"] = guardedCommand("scan", "write a virtual scan and its ground truth to files", scanCommand);
     r.commands["export-scan"] = guardedCommand(
         "export-scan", "write a closed mesh as scanner software exports it (holes, patches, inward winding, a frame)",

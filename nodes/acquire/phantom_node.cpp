@@ -40,6 +40,6 @@ void declarePhantom(graph::NodeBuilder& b) {
 
 } // namespace
 
-void registerAcquireNodes(graph::Registries& r) { r.nodes.add("acquire.phantom", declarePhantom); }
+void registerAcquireNodes(graph::Registries& r) { addFamily(r.nodes, "acquire", {{"phantom", declarePhantom}}); }
 
 } // namespace soma::nodes

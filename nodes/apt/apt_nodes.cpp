@@ -171,8 +171,7 @@ void declareMultiscale(NodeBuilder& b) {
 } // namespace
 
 void registerAptNodes(graph::Registries& r) {
-    r.nodes.add("apt.single", declareSingle);
-    r.nodes.add("apt.multiscale", declareMultiscale);
+    addFamily(r.nodes, "apt", {{"single", declareSingle}, {"multiscale", declareMultiscale}});
 }
 
 } // namespace soma::nodes

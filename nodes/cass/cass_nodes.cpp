@@ -77,6 +77,6 @@ void declareExtract(NodeBuilder& b) {
 
 } // namespace
 
-void registerCassNodes(graph::Registries& r) { r.nodes.add("cass.extract", declareExtract); }
+void registerCassNodes(graph::Registries& r) { addFamily(r.nodes, "cass", {{"extract", declareExtract}}); }
 
 } // namespace soma::nodes

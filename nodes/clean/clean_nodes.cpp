@@ -108,6 +108,6 @@ void declareCleanScan(NodeBuilder& b) {
 
 } // namespace
 
-void registerCleanNodes(graph::Registries& r) { r.nodes.add("clean.scan", declareCleanScan); }
+void registerCleanNodes(graph::Registries& r) { addFamily(r.nodes, "clean", {{"scan", declareCleanScan}}); }
 
 } // namespace soma::nodes

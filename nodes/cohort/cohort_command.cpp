@@ -32,9 +32,8 @@ struct CommandOptions {
 void printSummary(const Table& t, const fs::path& out) {
     std::size_t ok = 0, failed = 0;
     for (const std::string& s : t.text("status")) ok += s == "ok", failed += s == "failed";
-    std::cout << fmt::format("cohort: {} subjects, {} ok, {} failed, {} not run; {} and {}\n", t.rowCount(), ok,
-                             failed, t.rowCount() - ok - failed, (out / "cohort.csv").string(),
-                             (out / "report.html").string());
+    std::cout << fmt::format("cohort: {} subjects, {} ok, {} failed, {} not run; {} and {}\n", t.rowCount(), ok, failed,
+                             t.rowCount() - ok - failed, (out / "cohort.csv").string(), (out / "report.html").string());
 }
 
 /// cohort.csv, cohort.json and report.html from the subjects' results; prints the summary line.
@@ -91,8 +90,9 @@ int runCohortCommand(const std::vector<std::string>& args, const graph::Registri
     CLI::App app{"run every scan of a manifest through a pipeline; one table, one report", "soma cohort"};
     CommandOptions c;
     CohortOptions& o = c.cohort;
-    app.add_option("manifest", o.manifest, "CSV: subject, file, [units, up, sex, weight [kg], stature [m], "
-                                           "landmarks, any other column]")
+    app.add_option("manifest", o.manifest,
+                   "CSV: subject, file, [units, up, sex, weight [kg], stature [m], "
+                   "landmarks, any other column]")
         ->required()
         ->check(CLI::ExistingFile);
     app.add_option("--pipeline", o.pipeline, "per-subject pipeline (default pipelines/anthropometry_file.yaml)")
@@ -104,8 +104,10 @@ int runCohortCommand(const std::vector<std::string>& args, const graph::Registri
         ->check(CLI::Range(0, 256));
     app.add_option("--set", o.sets, "KEY=VALUE override for every subject's pipeline (as soma run --set)");
     app.add_option("--subject", o.only, "run this subject only (repeatable)");
-    app.add_option("--table", o.tables, "output to merge, e.g. trunk.summary (repeatable; default: every one-row table)");
-    app.add_flag("--no-merge", [&](std::int64_t) { o.merge = false; }, "run the subjects, write no cohort table");
+    app.add_option("--table", o.tables,
+                   "output to merge, e.g. trunk.summary (repeatable; default: every one-row table)");
+    app.add_flag(
+        "--no-merge", [&](std::int64_t) { o.merge = false; }, "run the subjects, write no cohort table");
     app.add_flag("--merge-only", c.mergeOnly, "run nothing: merge the subjects' results as they are");
     app.add_option("--engine", c.engine, "local (default) or snakemake (writes OUT/Snakefile and runs it)")
         ->check(CLI::IsMember({"local", "snakemake"}));
@@ -122,9 +124,10 @@ int runCohortCommand(const std::vector<std::string>& args, const graph::Registri
 
 void registerCohortCommand(graph::Registries& registries) {
     const graph::Registries* r = &registries; // lives as long as the CLI that runs the command
-    registries.commands["cohort"] = {
-        "run a manifest of scan files through a pipeline: one table, one report (--help)",
-        [r](const std::vector<std::string>& args) { return cohort::runCohortCommand(args, *r); }};
+    registries.commands["cohort"] = {"run a manifest of scan files through a pipeline: one table, one report (--help)",
+                                     [r](const std::vector<std::string>& args) {
+        return cohort::runCohortCommand(args, *r);
+                                     }};
 }
 
 } // namespace soma::nodes

@@ -30,7 +30,8 @@ std::vector<std::size_t> okRows(const Table& t) {
 ReportTable notOkTable(const Table& t) {
     ReportTable table{"not_ok", "Subjects without results", {"subject", "status", "error"}, {}, ""};
     for (std::size_t r = 0; r < t.rowCount(); ++r)
-        if (t.text("status")[r] != "ok") table.rows.push_back({t.text("subject")[r], t.text("status")[r], t.text("error")[r]});
+        if (t.text("status")[r] != "ok")
+            table.rows.push_back({t.text("subject")[r], t.text("status")[r], t.text("error")[r]});
     return table;
 }
 
@@ -43,8 +44,9 @@ ReportTable flaggedTable(const Table& t, const std::vector<std::size_t>& ok) {
             const std::string& n = c.name;
             if (!c.isText && (n == "reliable" || endsWith(n, ".reliable")) && c.numbers[r] == 0)
                 reasons += (reasons.empty() ? "" : "; ") + n + " = 0";
-            if (c.isText && (n == "issues" || n == "implausible" || endsWith(n, ".issues") ||
-                             endsWith(n, ".implausible")) && !c.texts[r].empty())
+            if (c.isText &&
+                (n == "issues" || n == "implausible" || endsWith(n, ".issues") || endsWith(n, ".implausible")) &&
+                !c.texts[r].empty())
                 reasons += (reasons.empty() ? "" : "; ") + n + ": " + c.texts[r];
         }
         if (!reasons.empty()) table.rows.push_back({t.text("subject")[r], reasons});
@@ -71,8 +73,8 @@ void writeCohortReport(const Table& t, const std::vector<std::string>& carried, 
     const std::set<std::string> references(carried.begin(), carried.end());
     const std::vector<std::size_t> ok = okRows(t);
     stats::Report report("Cohort: " + title);
-    report.addParagraph(fmt::format("{} subjects: {} with results, {} without.", t.rowCount(), ok.size(),
-                                    t.rowCount() - ok.size()));
+    report.addParagraph(
+        fmt::format("{} subjects: {} with results, {} without.", t.rowCount(), ok.size(), t.rowCount() - ok.size()));
     if (ok.size() < t.rowCount()) report.addTable(notOkTable(t));
     report.addTable(flaggedTable(t, ok));
     std::vector<const TableColumn*> measures, refs;
@@ -91,7 +93,8 @@ void writeCohortReport(const Table& t, const std::vector<std::string>& carried, 
     d.title = "Distribution of each measurement (subjects with results)";
     d.note = "Measurements with fewer than 3 values are left out.";
     report.addTable(std::move(d));
-    ReportTable corr{"correlations", "Pearson's r with the manifest's columns", {"measurement", "reference", "n", "r", "p"}, {}, ""};
+    ReportTable corr{
+        "correlations", "Pearson's r with the manifest's columns", {"measurement", "reference", "n", "r", "p"}, {}, ""};
     const TableColumn* bmi = t.find("bmi");
     for (const TableColumn* ref : refs)
         for (const TableColumn* c : measures) {
@@ -100,8 +103,8 @@ void writeCohortReport(const Table& t, const std::vector<std::string>& carried, 
                 stats::Correlation r = stats::pearson(x, y);
                 corr.rows.push_back({label(*c), label(*ref), std::to_string(r.n), stats::formatNumber(r.r, 4),
                                      stats::formatNumber(r.p, 4)});
-                if (ref == bmi && (c->name.find("circumference") != std::string::npos ||
-                                   c->name.find("volume") != std::string::npos))
+                if (ref == bmi &&
+                    (c->name.find("circumference") != std::string::npos || c->name.find("volume") != std::string::npos))
                     report.addScatter({"bmi_" + c->name, c->name + " against BMI", label(*ref), label(*c), y, x});
             } catch (const stats::StatsError&) { // fewer than 3 pairs, or a constant column: no r
             }

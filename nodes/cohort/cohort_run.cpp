@@ -93,7 +93,8 @@ SubjectStatus finish(const ManifestRow& row, const fs::path& results, int waitSt
     SubjectStatus s{row.subject, "failed", "", seconds, results};
     std::ifstream in(results / "run.json");
     json record = json::parse(in, nullptr, false);
-    if (WIFEXITED(waitStatus) && WEXITSTATUS(waitStatus) == 0 && record.is_object() && record.value("status", "") == "ok")
+    if (WIFEXITED(waitStatus) && WEXITSTATUS(waitStatus) == 0 && record.is_object() &&
+        record.value("status", "") == "ok")
         s.status = "ok";
     else if (WIFSIGNALED(waitStatus))
         s.error = fmt::format("killed by signal {} ({})", WTERMSIG(waitStatus), strsignal(WTERMSIG(waitStatus)));
@@ -188,8 +189,7 @@ SubjectStatus readSubjectStatus(const fs::path& out, const std::string& subject)
     return s;
 }
 
-std::vector<SubjectStatus> runSubjects(const Manifest& m, const CohortOptions& o,
-                                       const graph::Registries& registries) {
+std::vector<SubjectStatus> runSubjects(const Manifest& m, const CohortOptions& o, const graph::Registries& registries) {
     std::set<std::string> only(o.only.begin(), o.only.end());
     std::vector<std::size_t> queue;
     for (std::size_t i = 0; i < m.rows.size(); ++i)

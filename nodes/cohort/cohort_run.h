@@ -23,16 +23,16 @@ namespace soma::nodes::cohort {
 
 struct CohortOptions {
     std::filesystem::path manifest;
-    std::filesystem::path pipeline;             ///< empty: pipelines/anthropometry_file.yaml
+    std::filesystem::path pipeline; ///< empty: pipelines/anthropometry_file.yaml
     std::filesystem::path out = "results/cohort";
-    std::filesystem::path cache;                ///< empty: $SOMA_CACHE or .soma-cache
-    std::filesystem::path soma;                 ///< the soma program; empty: this process's own
-    int jobs = 1;                               ///< subjects at once
-    int threads = 0;                            ///< worker threads per subject; 0: the cores / jobs
-    std::vector<std::string> sets;              ///< KEY=VALUE overrides for every subject
-    std::vector<std::string> only;              ///< run these subjects only; empty: all
-    std::vector<std::string> tables;            ///< outputs to merge; empty: every one-row table
-    bool merge = true;                          ///< write the cohort table and report afterwards
+    std::filesystem::path cache;     ///< empty: $SOMA_CACHE or .soma-cache
+    std::filesystem::path soma;      ///< the soma program; empty: this process's own
+    int jobs = 1;                    ///< subjects at once
+    int threads = 0;                 ///< worker threads per subject; 0: the cores / jobs
+    std::vector<std::string> sets;   ///< KEY=VALUE overrides for every subject
+    std::vector<std::string> only;   ///< run these subjects only; empty: all
+    std::vector<std::string> tables; ///< outputs to merge; empty: every one-row table
+    bool merge = true;               ///< write the cohort table and report afterwards
     bool quiet = false;
 };
 

@@ -66,7 +66,8 @@ void addColumn(Table& t, const TableColumn& c) {
 /// Subject, status and error columns, the carried ones and BMI.
 Table subjectColumns(const Manifest& m, const std::vector<SubjectStatus>& statuses) {
     std::vector<std::string> ids, status, error;
-    for (const SubjectStatus& s : statuses) ids.push_back(s.subject), status.push_back(s.status), error.push_back(s.error);
+    for (const SubjectStatus& s : statuses)
+        ids.push_back(s.subject), status.push_back(s.status), error.push_back(s.error);
     Table t;
     t.addText("subject", ids).addText("status", status).addText("error", error);
     for (const TableColumn& c : m.carried.columns()) addColumn(t, c);
@@ -116,7 +117,8 @@ Table mergeCohort(const Manifest& m, const fs::path& out, const std::vector<std:
                 if (fresh) {
                     std::string name = iso7250Name(c.name);
                     if (!used.insert(name).second) used.insert(name = output + "." + c.name);
-                    merged.push_back({name, c.unit, c.isText, std::vector<std::string>(n), std::vector<double>(n, NAN)});
+                    merged.push_back(
+                        {name, c.unit, c.isText, std::vector<std::string>(n), std::vector<double>(n, NAN)});
                 }
                 MergedColumn& mc = merged[it->second];
                 if (mc.unit != c.unit)

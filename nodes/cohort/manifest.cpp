@@ -53,7 +53,8 @@ fs::path existingFile(const std::string& text, const fs::path& base, const std::
     if (text.empty()) throw CohortError(fmt::format("{}: {} is empty", where, what));
     fs::path p = fs::path(text).is_absolute() ? fs::path(text) : base / text;
     if (!fs::is_regular_file(p))
-        throw CohortError(fmt::format("{}: {} '{}' does not exist ({})", where, what, text, p.lexically_normal().string()));
+        throw CohortError(
+            fmt::format("{}: {} '{}' does not exist ({})", where, what, text, p.lexically_normal().string()));
     return fs::absolute(p).lexically_normal();
 }
 
@@ -133,9 +134,8 @@ Table carriedColumns(const Table& t, const std::vector<ManifestRow>& rows) {
 
 bool isSafeSubjectId(const std::string& id) {
     if (id.empty() || id.size() > 100 || id[0] == '.') return false;
-    return std::all_of(id.begin(), id.end(), [](unsigned char c) {
-        return std::isalnum(c) || c == '.' || c == '_' || c == '-';
-    });
+    return std::all_of(id.begin(), id.end(),
+                       [](unsigned char c) { return std::isalnum(c) || c == '.' || c == '_' || c == '-'; });
 }
 
 Manifest readManifest(const fs::path& file) {
@@ -151,12 +151,12 @@ Manifest readManifest(const fs::path& file) {
     }
     for (const char* required : {"subject", "file"})
         if (!t.has(required))
-            throw CohortError(fmt::format("{}:1: no '{}' column (a manifest needs subject and file; it has {})", name,
-                                          required, [&] {
-                                              std::vector<std::string> names;
-                                              for (const TableColumn& c : t.columns()) names.push_back(c.name);
-                                              return joined(names);
-                                          }()));
+            throw CohortError(
+                fmt::format("{}:1: no '{}' column (a manifest needs subject and file; it has {})", name, required, [&] {
+                    std::vector<std::string> names;
+                    for (const TableColumn& c : t.columns()) names.push_back(c.name);
+                    return joined(names);
+                }()));
     if (t.rowCount() == 0) throw CohortError(name + ":2: no subjects");
     const fs::path base = fs::absolute(file).parent_path();
     std::map<std::string, std::size_t> seen; // id -> line

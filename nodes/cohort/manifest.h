@@ -26,15 +26,15 @@ struct CohortError : std::runtime_error {
 
 /// One scan of the cohort.
 struct ManifestRow {
-    std::string subject;              ///< the id: letters, digits, '.', '_', '-'; the folder's name
-    std::filesystem::path file;       ///< the scan, absolute
-    std::string units = "auto";       ///< as acquire.file's `units`
-    std::string up = "auto";          ///< as acquire.file's `up`
-    std::string sex;                  ///< "m", "f" or "" (not given)
-    double weightKg = 0;              ///< 0: not given
-    double statureM = 0;              ///< 0: not given
-    std::filesystem::path landmarks;  ///< absolute; empty: not given
-    std::size_t line = 0;             ///< the row's line in the manifest (1-based)
+    std::string subject;             ///< the id: letters, digits, '.', '_', '-'; the folder's name
+    std::filesystem::path file;      ///< the scan, absolute
+    std::string units = "auto";      ///< as acquire.file's `units`
+    std::string up = "auto";         ///< as acquire.file's `up`
+    std::string sex;                 ///< "m", "f" or "" (not given)
+    double weightKg = 0;             ///< 0: not given
+    double statureM = 0;             ///< 0: not given
+    std::filesystem::path landmarks; ///< absolute; empty: not given
+    std::size_t line = 0;            ///< the row's line in the manifest (1-based)
 };
 
 struct Manifest {

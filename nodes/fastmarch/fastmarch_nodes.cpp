@@ -106,8 +106,7 @@ void declarePaths(NodeBuilder& b) {
 } // namespace
 
 void registerFastMarchingNodes(graph::Registries& r) {
-    r.nodes.add("fastmarch.solve", declareSolve);
-    r.nodes.add("fastmarch.paths", declarePaths);
+    addFamily(r.nodes, "fastmarch", {{"solve", declareSolve}, {"paths", declarePaths}});
 }
 
 } // namespace soma::nodes

@@ -62,9 +62,8 @@ void declareReadTable(NodeBuilder& b) {
 } // namespace
 
 void registerIoNodes(graph::Registries& r) {
-    r.nodes.add("io.read_mesh", declareReadMesh);
-    r.nodes.add("io.write_mesh", declareWriteMesh);
-    r.nodes.add("io.read_table", declareReadTable);
+    addFamily(r.nodes, "io",
+              {{"read_mesh", declareReadMesh}, {"write_mesh", declareWriteMesh}, {"read_table", declareReadTable}});
 }
 
 } // namespace soma::nodes

@@ -221,9 +221,7 @@ void declareFile(NodeBuilder& b) {
 } // namespace
 
 void registerLandmarkNodes(graph::Registries& r) {
-    r.nodes.add("landmarks.markers", declareMarkers);
-    r.nodes.add("landmarks.label", declareLabel);
-    r.nodes.add("landmarks.file", declareFile);
+    addFamily(r.nodes, "landmarks", {{"markers", declareMarkers}, {"label", declareLabel}, {"file", declareFile}});
 }
 
 } // namespace soma::nodes

@@ -121,8 +121,7 @@ void declareCenterlines(NodeBuilder& b) {
 } // namespace
 
 void registerLinesNodes(graph::Registries& r) {
-    r.nodes.add("lines.vesselness", declareVesselness);
-    r.nodes.add("lines.centerlines", declareCenterlines);
+    addFamily(r.nodes, "lines", {{"vesselness", declareVesselness}, {"centerlines", declareCenterlines}});
 }
 
 } // namespace soma::nodes

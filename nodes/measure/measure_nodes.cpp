@@ -174,8 +174,7 @@ void declareQcPage(graph::NodeBuilder& b) {
 } // namespace
 
 void registerMeasureNodes(graph::Registries& r) {
-    r.nodes.add("measure.trunk_profiles", declareTrunkProfiles);
-    r.nodes.add("measure.qc_page", declareQcPage);
+    addFamily(r.nodes, "measure", {{"trunk_profiles", declareTrunkProfiles}, {"qc_page", declareQcPage}});
 }
 
 } // namespace soma::nodes

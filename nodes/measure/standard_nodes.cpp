@@ -177,6 +177,8 @@ void declareStandard(NodeBuilder& b) {
 
 } // namespace
 
-void registerStandardMeasureNodes(graph::Registries& r) { r.nodes.add("measure.standard", declareStandard); }
+void registerStandardMeasureNodes(graph::Registries& r) {
+    addFamily(r.nodes, "measure", {{"standard", declareStandard}});
+}
 
 } // namespace soma::nodes

@@ -183,8 +183,7 @@ void declareVdb(NodeBuilder& b) {
 } // namespace
 
 void registerRemeshNodes(graph::Registries& r) {
-    r.nodes.add("remesh.poisson", declarePoisson);
-    r.nodes.add("remesh.vdb", declareVdb);
+    addFamily(r.nodes, "remesh", {{"poisson", declarePoisson}, {"vdb", declareVdb}});
 }
 
 } // namespace soma::nodes

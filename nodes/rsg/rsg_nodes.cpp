@@ -223,9 +223,7 @@ void declareLabel(NodeBuilder& b) {
 } // namespace
 
 void registerRsgNodes(graph::Registries& r) {
-    r.nodes.add("rsg.build", declareBuild);
-    r.nodes.add("rsg.clean", declareClean);
-    r.nodes.add("rsg.label", declareLabel);
+    addFamily(r.nodes, "rsg", {{"build", declareBuild}, {"clean", declareClean}, {"label", declareLabel}});
 }
 
 } // namespace soma::nodes

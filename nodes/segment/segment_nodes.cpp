@@ -137,9 +137,8 @@ void declareBody(graph::NodeBuilder& b) {
 } // namespace
 
 void registerSegmentNodes(graph::Registries& r) {
-    r.nodes.add("segment.skeleton", declareMcfSkeleton);
-    r.nodes.add("segment.jmapt_skeleton", declareJmaptSkeleton);
-    r.nodes.add("segment.body", declareBody);
+    addFamily(r.nodes, "segment",
+              {{"skeleton", declareMcfSkeleton}, {"jmapt_skeleton", declareJmaptSkeleton}, {"body", declareBody}});
 }
 
 } // namespace soma::nodes

@@ -215,9 +215,8 @@ void declareCorrelate(NodeBuilder& b) {
 } // namespace
 
 void registerStatsNodes(graph::Registries& r) {
-    r.nodes.add("stats.reliability", declareReliability);
-    r.nodes.add("stats.agreement", declareAgreement);
-    r.nodes.add("stats.correlate", declareCorrelate);
+    addFamily(r.nodes, "stats",
+              {{"reliability", declareReliability}, {"agreement", declareAgreement}, {"correlate", declareCorrelate}});
     registerStatsCommand(r);
 }
 

@@ -120,10 +120,11 @@ void declareExport(NodeBuilder& b) {
 } // namespace
 
 void registerVdbNodes(graph::Registries& r) {
-    r.nodes.add("vdb.mesh_to_sdf", declareMeshToSdf);
-    r.nodes.add("vdb.sdf_to_mesh", declareSdfToMesh);
-    r.nodes.add("vdb.filter", declareFilter);
-    r.nodes.add("vdb.export", declareExport);
+    addFamily(r.nodes, "vdb",
+              {{"mesh_to_sdf", declareMeshToSdf},
+               {"sdf_to_mesh", declareSdfToMesh},
+               {"filter", declareFilter},
+               {"export", declareExport}});
 }
 
 } // namespace soma::nodes

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 
 namespace soma::nodes::cohort {
@@ -24,14 +25,15 @@ protected:
         std::ofstream(dir_ / "manifest.csv") << text;
         return dir_ / "manifest.csv";
     }
-    /// The message readManifest throws for `text`.
-    std::string refusal(const std::string& text) {
+    /// Whether readManifest refuses `text` with a message that holds `expected`.
+    ::testing::AssertionResult refused(const std::string& text, const std::string& expected) {
         try {
             readManifest(write(text));
         } catch (const CohortError& e) {
-            return e.what();
+            if (std::string(e.what()).find(expected) != std::string::npos) return ::testing::AssertionSuccess();
+            return ::testing::AssertionFailure() << "refused, but with: " << e.what();
         }
-        return "(accepted)";
+        return ::testing::AssertionFailure() << "accepted:\n" << text;
     }
     fs::path dir_;
 };
@@ -75,51 +77,44 @@ TEST_F(ManifestTest, NumericSubjectIdsStayIds) {
 }
 
 TEST_F(ManifestTest, RefusesAMissingScanFileNamingItsLine) {
-    std::string e = refusal("subject,file\ns01,scans/a.ply\ns02,scans/missing.ply\n");
-    EXPECT_NE(e.find("manifest.csv:3: file 'scans/missing.ply' does not exist"), std::string::npos) << e;
+    EXPECT_TRUE(refused("subject,file\ns01,scans/a.ply\ns02,scans/missing.ply\n",
+                        "manifest.csv:3: file 'scans/missing.ply' does not exist"));
 }
 
 TEST_F(ManifestTest, RefusesAnUnknownUnitNamingItsLineAndTheUnitsThereAre) {
-    std::string e = refusal("subject,file,units\ns01,scans/a.ply,inch\n");
-    EXPECT_NE(e.find("manifest.csv:2: units 'inch' is not one of auto, mm, cm, dm, m"), std::string::npos) << e;
+    EXPECT_TRUE(refused("subject,file,units\ns01,scans/a.ply,inch\n",
+                        "manifest.csv:2: units 'inch' is not one of auto, mm, cm, dm, m"));
 }
 
 TEST_F(ManifestTest, RefusesAnUnknownUpAxis) {
-    std::string e = refusal("subject,file,up\ns01,scans/a.ply,w\n");
-    EXPECT_NE(e.find("manifest.csv:2: up 'w' is not one of"), std::string::npos) << e;
+    EXPECT_TRUE(refused("subject,file,up\ns01,scans/a.ply,w\n", "manifest.csv:2: up 'w' is not one of"));
 }
 
 TEST_F(ManifestTest, RefusesARepeatedSubjectNamingBothLines) {
-    std::string e = refusal("subject,file\ns01,scans/a.ply\ns02,scans/b.obj\ns01,scans/b.obj\n");
-    EXPECT_NE(e.find("manifest.csv:4: subject 's01' is already on line 2"), std::string::npos) << e;
+    EXPECT_TRUE(refused("subject,file\ns01,scans/a.ply\ns02,scans/b.obj\ns01,scans/b.obj\n",
+                        "manifest.csv:4: subject 's01' is already on line 2"));
 }
 
 TEST_F(ManifestTest, RefusesASubjectIdThatCannotNameAFolder) {
-    for (const char* id : {"../x", "a b", ".hidden", "\"\""}) {
-        std::string e = refusal(std::string("subject,file\n") + id + ",scans/a.ply\n");
-        EXPECT_NE(e.find("manifest.csv:2: subject id"), std::string::npos) << id << ": " << e;
-    }
+    for (const char* id : {"../x", "a b", ".hidden", "\"\""})
+        EXPECT_TRUE(refused(std::string("subject,file\n") + id + ",scans/a.ply\n", "manifest.csv:2: subject id"));
 }
 
 TEST_F(ManifestTest, RefusesAManifestWithoutAFileColumnListingItsColumns) {
-    std::string e = refusal("subject,scan\ns01,scans/a.ply\n");
-    EXPECT_NE(e.find("manifest.csv:1: no 'file' column"), std::string::npos) << e;
-    EXPECT_NE(e.find("subject, scan"), std::string::npos) << e;
+    EXPECT_TRUE(refused("subject,scan\ns01,scans/a.ply\n", "manifest.csv:1: no 'file' column (a manifest needs "
+                                                           "subject and file; it has subject, scan)"));
 }
 
 TEST_F(ManifestTest, RefusesAStatureOrWeightNoAdultHas) {
-    EXPECT_NE(refusal("subject,file,stature [m]\ns01,scans/a.ply,165\n").find("manifest.csv:2: stature [m] 165"),
-              std::string::npos); // cm written as m
-    EXPECT_NE(refusal("subject,file,weight [kg]\ns01,scans/a.ply,0.5\n").find("manifest.csv:2: weight [kg] 0.5"),
-              std::string::npos);
-    EXPECT_NE(refusal("subject,file,weight [lb]\ns01,scans/a.ply,150\n").find("weight unit 'lb' is not kg"),
-              std::string::npos);
+    // 165 cm written as metres; a weight in grams' range; pounds.
+    EXPECT_TRUE(refused("subject,file,stature [m]\ns01,scans/a.ply,165\n", "manifest.csv:2: stature [m] 165"));
+    EXPECT_TRUE(refused("subject,file,weight [kg]\ns01,scans/a.ply,0.5\n", "manifest.csv:2: weight [kg] 0.5"));
+    EXPECT_TRUE(refused("subject,file,weight [lb]\ns01,scans/a.ply,150\n", "weight unit 'lb' is not kg"));
 }
 
 TEST_F(ManifestTest, RefusesAnEmptyManifestAndABrokenRow) {
-    EXPECT_NE(refusal("subject,file\n").find("manifest.csv:2: no subjects"), std::string::npos);
-    std::string e = refusal("subject,file\ns01,scans/a.ply,extra\n");
-    EXPECT_NE(e.find("manifest.csv:2"), std::string::npos) << e;
+    EXPECT_TRUE(refused("subject,file\n", "manifest.csv:2: no subjects"));
+    EXPECT_TRUE(refused("subject,file\ns01,scans/a.ply,extra\n", "manifest.csv:2"));
 }
 
 } // namespace
