@@ -74,8 +74,8 @@ cd "$work"
 start=$(date +%s)
 "$soma" cohort manifest.csv --engine snakemake --profile "$here/docs/cohort/slurm" --jobs 2 --threads 1 \
   --cache cache --out slurm --set voxel=0.01
-echo "Slurm route: $(( $(date +%s) - start )) s; jobs seen by Slurm:"
-sacct > /dev/null 2>&1 || ls slurm/subjects/*/slurm-*.txt
+echo "Slurm route: $(( $(date +%s) - start )) s; the jobs' Slurm logs: $(cd slurm && ls slurm-*.txt | tr '\n' ' ')"
+[ "$(ls slurm/slurm-*.txt | wc -l)" = 3 ] || { echo "cohort_slurm_check: expected 3 Slurm jobs" >&2; exit 1; }
 "$soma" cohort manifest.csv --jobs 2 --threads 1 --cache cache --out local --set voxel=0.01 --quiet
 cmp slurm/cohort.csv local/cohort.csv
 echo "cohort_slurm_check: the Slurm route's table equals the local one ($(wc -l < local/cohort.csv) lines)"
