@@ -2,8 +2,9 @@
 # The Slurm route of `soma cohort` on a one-node Slurm cluster started here (slurmctld and slurmd
 # on this machine, munge for authentication): two virtual scans and a file that is no scan go
 # through `soma cohort --engine snakemake --profile docs/cohort/slurm`, and the table must equal
-# the local engine's byte for byte. Needs root (it installs slurm-wlm and munge when missing and
-# starts their daemons, which it stops at the end).
+# the local engine's byte for byte. Needs root (it starts the daemons, and stops them at the end)
+# and the Debian packages slurm-wlm, munge and snakemake (scripts/setup.sh --tests installs them);
+# without them it says so and exits 77 (a skip to ctest).
 #   scripts/cohort_slurm_check.sh [--soma PATH] [--work DIR]
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
@@ -16,11 +17,14 @@ while [ $# -gt 0 ]; do
   esac
   shift
 done
-[ "$(id -u)" = 0 ] || { echo "cohort_slurm_check.sh: needs root (it starts slurmctld, slurmd and munged)" >&2; exit 2; }
+[ "$(id -u)" = 0 ] || { echo "cohort_slurm_check.sh: skipped: needs root (it starts slurmctld, slurmd and munged)" >&2; exit 77; }
 for p in slurm-wlm munge snakemake; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" ||
-    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends slurm-wlm munge snakemake
+    { echo "cohort_slurm_check.sh: skipped: package $p is not installed (scripts/setup.sh --tests)" >&2; exit 77; }
 done
+if pgrep -x slurmctld > /dev/null || pgrep -x slurmd > /dev/null; then
+  echo "cohort_slurm_check.sh: skipped: a Slurm daemon already runs on this machine; this check starts its own" >&2; exit 77
+fi
 rm -rf "$work" && mkdir -p "$work/state" "$work/spool"
 
 # munge: one key, the daemon run as root (--force) for this check only.

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Installs Somagraph's Debian packages (idempotent) and builds it.
 #   scripts/setup.sh [--tests] [--build-dir DIR] [--build-type Release|Debug] [--sanitize] [--target T]...
-# --tests also installs what the test suite compares against (SciPy, R, clang, Chromium), Snakemake and
-# clang-format, which checks the layout.
+# --tests also installs what the test suite compares against (SciPy, R, clang, Chromium), Snakemake
+# and Slurm (soma cohort's engines) and clang-format, which checks the layout.
 # --target builds only T and what it needs (default: everything); cmake -D options pass through.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -33,7 +33,7 @@ packages=(
   libcli11-dev nlohmann-json3-dev libxxhash-dev libboost-dev
   libnanoflann-dev libfftw3-dev libpng-dev
 )
-test_packages=(python3 python3-scipy python3-numpy r-base-core r-cran-psych r-cran-nortest chromium clang clang-format libclang-rt-14-dev blender snakemake)
+test_packages=(python3 python3-scipy python3-numpy r-base-core r-cran-psych r-cran-nortest chromium clang clang-format libclang-rt-14-dev blender snakemake slurm-wlm munge)
 
 missing=()
 want=("${packages[@]}")
