@@ -12,7 +12,7 @@ for tape duplicates, digital duplicates, scan duplicates, between raters, and ta
 digital, written beside the thesis's own ranges.
 
   scripts/experiment1.py [--soma build/release/soma] [--work DIR] [--report docs/studies/experiment1.md]
-  scripts/experiment1.py --subjects 2 --resolution 300      # a short run (CI's size)
+  scripts/experiment1.py --subjects 4 --resolution 300      # a short run (ICCs need 3 subjects at least)
 """
 import argparse, csv, json, math, os, subprocess, sys
 import numpy as np
@@ -157,23 +157,25 @@ def reliability(soma, rows, name, work):
         w.writerows(rows)
     out = os.path.join(work, 'stats', name)
     run([soma, 'stats', 'reliability', path, '--long', '--out', out])
-    with open(os.path.join(out, 'summary.csv')) as f:
+    with open(os.path.join(out, 'reliability.csv')) as f:
         return list(csv.DictReader(f))
 
 
+def number(text):
+    return float(text) if text not in ('', 'NA', 'nan') else None
+
+
 def ranges(summary, icc):
+    """The comparison's row: ranges of r, ICC and alpha over the measurements, the lowest ICC's
+    measurement, and how many paired t tests find a difference."""
     def col(key):
-        vals = []
-        for row in summary:
-            for k, v in row.items():
-                if k.split(' [')[0] == key and v not in ('', 'NA', 'nan'):
-                    vals.append(float(v))
-        return vals
+        return [(number(row[key]), row['measurement']) for row in summary if number(row.get(key, '')) is not None]
     def rng(vals):
-        return f'{min(vals):.3f}-{max(vals):.3f}' if vals else 'n/a'
-    r, a, t = col('r'), col('alpha'), col('t_p')
-    significant = sum(p < 0.05 for p in t)
-    return rng(r), rng(col(icc)), rng(a), (f'{significant} of {len(t)}' if t else 'n/a'), len(summary)
+        return f'{min(vals)[0]:.3f}-{max(vals)[0]:.3f}' if vals else 'n/a'
+    r, i, a, t = col('r'), col(icc), col('alpha'), col('t_p')
+    significant = sum(p < 0.05 for p, _ in t)
+    lowest = min(i)[1] if i else ''
+    return rng(r), rng(i), lowest, rng(a), (f'{significant} of {len(t)}' if t else 'n/a'), len(summary)
 
 
 def main():
@@ -221,13 +223,27 @@ def main():
              f'landmarks of the source body, measured there, plus a reading error of SD {TAPE_READING_MM} mm. '
              'Statistics by `soma stats reliability --long` over the 28 measurements (ICC: Shrout-Fleiss (3,1), '
              'two-way mixed, consistency; t: paired, two-sided, p < 0.05 counted).', '',
-             '| comparison | measurements | r | ICC(3,1) | Cronbach\'s alpha | paired t, p < 0.05 | thesis |',
-             '|---|---|---|---|---|---|---|']
+             '| comparison | measurements | r | ICC(3,1) | lowest ICC | Cronbach\'s alpha | paired t, p < 0.05 | thesis |',
+             '|---|---|---|---|---|---|---|---|']
+    per = {}  # comparison -> measurement -> ICC(3,1)
     for title, name, pick, icc in comparisons:
-        r, i, al, t, n = ranges(reliability(a.soma, rows(pick), name, a.work), icc)
+        summary = reliability(a.soma, rows(pick), name, a.work)
+        per[title] = {row['measurement']: number(row[icc]) for row in summary}
+        r, i, low, al, t, n = ranges(summary, icc)
         thesis = next((v for k, v in THESIS.items() if title.startswith(k)), '')
-        lines.append(f'| {title} | {n} | {r} | {i} | {al} | {t} | {thesis} |')
-    lines += ['', 'Per-measurement tables: the `summary.csv`, `icc.csv` and `pairs.csv` that `soma stats` wrote under '
+        lines.append(f'| {title} | {n} | {r} | {i} | {low} | {al} | {t} | {thesis} |')
+    lines += ['', '## ICC(3,1) per measurement', '',
+              '| measurement | ' + ' | '.join(per) + ' |', '|---|' + '---|' * len(per)]
+    for m in next(iter(per.values())):
+        lines.append(f'| {m} | ' + ' | '.join('' if v.get(m) is None else f'{v[m]:.3f}' for v in per.values()) + ' |')
+    # Where the ICC falls below the thesis's lowest, the between-subject spread is what it lacks.
+    low = {m: v for m, v in per['tape against digital (expert)'].items() if v is not None and v < 0.855}
+    spread = lambda m: np.std([data[s['id'], 1]['tape_1'][m] for s in cohort if m in data[s['id'], 1]['tape_1']], ddof=1)
+    lines += ['', 'Below the thesis\'s lowest tape-against-digital ICC (0.855): '
+              + (', '.join(f'{m} ({v:.3f}; between-subject SD {spread(m):.1f} mm)' for m, v in sorted(low.items())) or 'none')
+              + '. An ICC is the share of the variance that lies between subjects: a measurement the virtual bodies '
+              'barely vary by has a low ICC from the same landmark error that leaves a girth\'s ICC near 1.']
+    lines += ['', 'Per-measurement tables: the `reliability.csv`, `icc.csv` and `pairs.csv` that `soma stats` wrote under '
               f'WORK/stats/ (here {os.path.basename(a.work)}/stats).', '']
     os.makedirs(os.path.dirname(a.report), exist_ok=True)
     open(a.report, 'w').write('\n'.join(lines))
