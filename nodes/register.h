@@ -19,6 +19,13 @@ using graph::NodeError;
 
 void registerAll(graph::Registries& registries);
 
+/// \brief Declares `subject`, the id a node that writes tables for one subject puts in their first
+/// column (Table's withSubject); empty by default.
+/// \param b the node's builder
+inline void declareSubject(NodeBuilder& b) {
+    b.text("subject", "").doc("the subject id, the first column of each table it writes");
+}
+
 /// One node type of a family: the name after the family's prefix, and its declaration.
 struct NodeKind {
     const char* kind;

@@ -10,10 +10,10 @@
 pipeline: anthropometry_file
 params: {scan: scan.ply, units: auto, up: auto, groups: "", voxel: 0.005, step: 5, subject: "", weight: 0}
 nodes:
-  scan:   {type: acquire.file, params: {path: "${scan}", units: "${units}", up: "${up}", groups: "${groups}"}}
-  clean:  {type: clean.scan, in: {mesh: scan.mesh}}
-  remesh: {type: remesh.poisson, in: {mesh: clean.mesh}, params: {voxel: "${voxel}"}}
-  body:   {type: segment.body, in: {mesh: remesh.mesh, floor: clean.report}}
+  scan:   {type: acquire.file, params: {path: "${scan}", units: "${units}", up: "${up}", groups: "${groups}", subject: "${subject}"}}
+  clean:  {type: clean.scan, in: {mesh: scan.mesh}, params: {subject: "${subject}"}}
+  remesh: {type: remesh.poisson, in: {mesh: clean.mesh}, params: {voxel: "${voxel}", subject: "${subject}"}}
+  body:   {type: segment.body, in: {mesh: remesh.mesh, floor: clean.report}, params: {subject: "${subject}"}}
   trunk:  {type: measure.trunk_profiles, in: {body: body.segments, frame: body.frame}, params: {step: "${step}", subject: "${subject}", weight: "${weight}"}}
   qc:     {type: measure.qc_page, in: {body: body.segments, frame: body.frame, summary: trunk.summary, quality: remesh.quality, plot: trunk.plot,
                                        scan: scan.frame}, params: {title: "a scan file"}}

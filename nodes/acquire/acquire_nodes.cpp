@@ -186,7 +186,7 @@ Table frameTable(const std::string& path, const io::FileFrame& frame, const io::
 void declareFile(NodeBuilder& b) {
     b.doc("Reads a scanner's export (PLY, OBJ, OFF, STL, XYZ) as a scan: units and up axis declared or guessed from "
           "the body.")
-        .version(3) // history: docs/CHANGES.md
+        .version(4) // 4: the frame's first column is the subject id; history: docs/CHANGES.md
         .compute(
             [](ComputeContext& ctx) {
         const io::ReadOptions options = meshReadOptions(ctx.params());
@@ -206,7 +206,8 @@ void declareFile(NodeBuilder& b) {
                                      "declared axis wrong, or the body not standing?",
                                      path, io::upAxisName(options.up), io::upAxisName(shape), reason));
         }
-        ctx.setOutput("frame", std::make_shared<TableValue>(frameTable(path, frame, scan)));
+        ctx.setOutput("frame", std::make_shared<TableValue>(
+                                   withSubject(ctx.params().text("subject"), frameTable(path, frame, scan))));
         ctx.setOutput("mesh", std::make_shared<MeshValue>(std::move(scan)));
         });
     b.output("mesh", "Mesh").doc("the scan, metres, z up");
@@ -220,6 +221,7 @@ void declareFile(NodeBuilder& b) {
          "length unit of the file; auto: the one that makes the body's height a stature",
          "the file's up axis; auto: the axis the surface spreads most along, signed by where its centre lies",
          "OBJ only: comma-separated groups to keep (e.g. body)"});
+    declareSubject(b);
 }
 
 /// A command's words read in order: `at` is the option at hand, `value()` takes the word after it.

@@ -49,7 +49,7 @@ Table removalTable(const std::vector<clean::CleanStep>& steps) {
 void declareCleanScan(NodeBuilder& b) {
     b.doc("Removes floor, outliers, fragments and doubled layers from a scan; repairs duplicate vertices, degenerate "
           "and needle triangles, non-manifold edges and vertices; reports every removal.")
-        .version(5) // outlier radius from the scan's spacing; steps that would take a limb keep it (docs/CHANGES.md)
+        .version(6) // 6: the report's first column is the subject id; history: docs/CHANGES.md
         .compute([](ComputeContext& ctx) {
             const io::Mesh& scan = ctx.input<MeshValue>("mesh")->mesh();
             clean::CleanResult result = asNodeError<clean::CleanError>([&] {
@@ -60,7 +60,8 @@ void declareCleanScan(NodeBuilder& b) {
             if (ctx.params().boolean("floor") && !result.floorFound)
                 ctx.warn("no floor plane found under the feet: nothing removed as floor");
             ctx.setOutput("mesh", std::make_shared<MeshValue>(std::move(result.mesh)));
-            ctx.setOutput("report", std::make_shared<TableValue>(removalTable(result.steps)));
+            ctx.setOutput("report", std::make_shared<TableValue>(
+                                        withSubject(ctx.params().text("subject"), removalTable(result.steps))));
         });
     b.input("mesh", "Mesh").doc("raw scan (triangle mesh or point cloud), metres, z up");
     b.output("mesh", "Mesh").doc("the cleaned scan; attributes kept");
@@ -104,6 +105,7 @@ void declareCleanScan(NodeBuilder& b) {
         .unit("deg")
         .doc("neighbours whose normals differ more are not averaged");
     b.boolean("expect_body", true).doc("fail unless the scan is body sized (0.3-2.6 m): catches wrong units");
+    declareSubject(b);
 }
 
 } // namespace

@@ -32,7 +32,7 @@ bool isMergedMarker(const std::string& name) {
 void declareMarkers(NodeBuilder& b) {
     b.doc("Finds the dark skin markers in a scan's gray levels: one surface point per marker (sub-millimetre "
           "area-weighted centroid).")
-        .version(2)
+        .version(3) // 3: the report's first column is the subject id; history: docs/CHANGES.md
         .compute([](ComputeContext& ctx) {
             landmarks::MarkerParameters mp;
             mp.darkRatio = ctx.params().number("dark_ratio");
@@ -59,7 +59,7 @@ void declareMarkers(NodeBuilder& b) {
                 .addNumbers("views", "", views)
                 .addNumbers("merged", "", merged);
             ctx.setOutput("markers", std::make_shared<LandmarksValue>(std::move(points)));
-            ctx.setOutput("report", std::make_shared<TableValue>(std::move(t)));
+            ctx.setOutput("report", std::make_shared<TableValue>(withSubject(ctx.params().text("subject"), t)));
         });
     b.input("mesh", "Mesh").doc("a scan with gray levels (floor points, scalar 'floor', are skipped)");
     b.output("markers", "Landmarks")
@@ -67,6 +67,7 @@ void declareMarkers(NodeBuilder& b) {
     b.output("report", "Table").doc("per marker: area (mm2), contrast, views merged, merged flag");
     b.number("dark_ratio", 0.5).range(0.05, 0.95).doc("dark: gray below this times the local skin tone");
     b.number("marker_diameter", 0.01).range(0.002, 0.05).unit("m").doc("expected dot diameter");
+    declareSubject(b);
 }
 
 std::vector<landmarks::NamedPosition> named(const LandmarksValue& v) {
@@ -151,7 +152,7 @@ void declareLabel(NodeBuilder& b) {
           "landmarks no marker gives may come from automatic ones (segment.body's crotch, axillae, head top as the "
           "vertex), "
           "and dactylia from the segmented body.")
-        .version(3) // 3: dactylia from the optional segmented body; history: docs/CHANGES.md
+        .version(4) // 4: the report's first column is the subject id; history: docs/CHANGES.md
         .compute([](ComputeContext& ctx) {
             auto markers = ctx.input<LandmarksValue>("markers");
             std::vector<std::array<double, 3>> positions;
@@ -181,7 +182,8 @@ void declareLabel(NodeBuilder& b) {
             for (std::size_t m : l.unassigned)
                 report.add(markers->points()[m].name, "unassigned: near no expected landmark", NAN, 0);
             ctx.setOutput("landmarks", std::make_shared<LandmarksValue>(std::move(out)));
-            ctx.setOutput("report", std::make_shared<TableValue>(report.table()));
+            ctx.setOutput("report",
+                          std::make_shared<TableValue>(withSubject(ctx.params().text("subject"), report.table())));
         });
     b.input("markers", "Landmarks").doc("unnamed markers (landmarks.markers); names ending in _merged are never used");
     b.input("expected", "Landmarks")
@@ -197,6 +199,7 @@ void declareLabel(NodeBuilder& b) {
     b.output("report", "Table").doc("per landmark: found/automatic/missing/unassigned, distance (mm), confidence");
     b.number("max_distance", 0.05).range(0.001, 0.5).unit("m").doc("farther markers stay unnamed");
     b.number("sigma", 0.02).range(0.001, 0.5).unit("m").doc("distance scale of the confidence");
+    declareSubject(b);
 }
 
 void declareFile(NodeBuilder& b) {

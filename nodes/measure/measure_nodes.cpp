@@ -30,10 +30,9 @@ Table profileTable(const measure::TrunkProfile& profile) {
     return t;
 }
 
-Table summaryTable(const std::string& subject, const measure::TrunkDescriptors& d, double bodyVolume, double stature,
-                   double weight, const Table& frame, const std::vector<measure::Implausible>& implausible) {
+Table summaryTable(const measure::TrunkDescriptors& d, double bodyVolume, double stature, double weight,
+                   const Table& frame, const std::vector<measure::Implausible>& implausible) {
     Table t;
-    t.addText("subject", {subject});
     auto add = [&](const char* name, const char* unit, double v) { t.addNumbers(name, unit, {v}); };
     add("ap_max", "m", d.apMax);
     add("md_max", "m", d.mdMax);
@@ -75,7 +74,7 @@ void declareTrunkProfiles(graph::NodeBuilder& b) {
     b.doc("Trunk profile curves (AP, lateral and mean diameter, eccentricity, tape circumference, area) on slices "
           "perpendicular to the trunk axis, the thesis's Table 1 descriptors, waist and hip girths, WHR, WHtR, "
           "body and trunk volumes, ABSI (when weight is given), and an SVG plot of the profiles.")
-        .version(9) // 9: the summary's first column is the subject id; history: docs/CHANGES.md
+        .version(9) // 9: the summary's and the profile's first column is the subject id; history: docs/CHANGES.md
         .compute([](ComputeContext& ctx) {
             const io::Mesh& body = ctx.input<MeshValue>("body")->mesh();
             const Table& frameTable = ctx.input<TableValue>("frame")->table();
@@ -103,10 +102,11 @@ void declareTrunkProfiles(graph::NodeBuilder& b) {
             const std::vector<measure::Implausible> implausible =
                 measure::implausibleValues(d, profile, frame.stature, volume);
             for (const measure::Implausible& x : implausible) ctx.warn("implausible: " + x.reason);
-            ctx.setOutput("profile", std::make_shared<TableValue>(profileTable(profile)));
-            ctx.setOutput("summary",
-                          std::make_shared<TableValue>(summaryTable(p.text("subject"), d, volume, frame.stature,
-                                                                    p.number("weight"), frameTable, implausible)));
+            ctx.setOutput("profile",
+                          std::make_shared<TableValue>(withSubject(p.text("subject"), profileTable(profile))));
+            ctx.setOutput("summary", std::make_shared<TableValue>(withSubject(
+                                         p.text("subject"), summaryTable(d, volume, frame.stature, p.number("weight"),
+                                                                         frameTable, implausible))));
             ctx.setOutput("plot",
                           std::make_shared<DocumentValue>("svg", measure::profilePlotSvg(profile, "Trunk profiles")));
         });
@@ -124,7 +124,7 @@ void declareTrunkProfiles(graph::NodeBuilder& b) {
     b.number("step", 5).range(1, 50).unit("mm").doc("spacing of the slices along the trunk axis");
     b.number("curvature_window", 40).range(5, 200).unit("mm").doc("half width of the parabola fit at each maximum");
     b.number("weight", 0).range(0, 400).unit("kg").doc("body mass for ABSI; 0 = unknown");
-    b.text("subject", "").doc("the subject id, written in the summary's first column");
+    declareSubject(b);
 }
 
 void declareQcPage(graph::NodeBuilder& b) {

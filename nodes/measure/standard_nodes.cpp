@@ -67,7 +67,7 @@ std::string joined(const std::vector<std::string>& v) {
 void declareStandard(NodeBuilder& b) {
     b.doc("The thesis's Table 1 anthropometric measurements (girths as a tape, heights, lengths, breadths) from named "
           "landmarks on a body-part-labelled mesh.")
-        .version(5) // 5: implausible values flagged in qc and the row's `implausible` column (docs/CHANGES.md)
+        .version(6) // 6: the details' first column is the subject id; history: docs/CHANGES.md
         .compute([](ComputeContext& ctx) {
             const io::Mesh& mesh = ctx.input<MeshValue>("mesh")->mesh();
             std::map<std::string, measure::Point> lm;
@@ -135,7 +135,7 @@ void declareStandard(NodeBuilder& b) {
                 .addText("qc", qc)
                 .addNumbers("refit_shift", "mm", refit);
             ctx.setOutput("table", std::make_shared<TableValue>(std::move(row)));
-            ctx.setOutput("details", std::make_shared<TableValue>(std::move(details)));
+            ctx.setOutput("details", std::make_shared<TableValue>(withSubject(ctx.params().text("subject"), details)));
             ctx.setOutput("geometry", std::make_shared<DocumentValue>("txt", geometry.dump(1)));
         });
     b.input("mesh", "Mesh")

@@ -54,6 +54,7 @@ void declareFinishParams(NodeBuilder& b) {
     b.integer("isotropic_iterations", d.isotropicIterations).range(1, 20).doc("isotropic remeshing passes");
     b.boolean("check_self_intersections", d.checkSelfIntersections)
         .doc("verify the result has no self-intersection (fails the node if it has)");
+    declareSubject(b);
 }
 
 Table qualityTable(const remesh::RemeshQuality& q) {
@@ -73,14 +74,15 @@ Table qualityTable(const remesh::RemeshQuality& q) {
 
 void publish(ComputeContext& ctx, remesh::RemeshResult result) {
     for (const std::string& w : result.warnings) ctx.warn(w);
-    ctx.setOutput("quality", std::make_shared<TableValue>(qualityTable(result.quality)));
+    ctx.setOutput("quality", std::make_shared<TableValue>(
+                                 withSubject(ctx.params().text("subject"), qualityTable(result.quality))));
     ctx.setOutput("mesh", std::make_shared<MeshValue>(std::move(result.mesh)));
 }
 
 void declarePoisson(NodeBuilder& b) {
     b.doc("Watertight surface by Poisson reconstruction (CGAL), contoured on a sparse OpenVDB band; unsupported pieces "
           "trimmed.")
-        .version(10) // 10: fills beyond their hole's reach fail (balloons), quality output; history: docs/CHANGES.md
+        .version(11) // 11: the quality table's first column is the subject id; history: docs/CHANGES.md
         .compute([](ComputeContext& ctx) {
             const graph::Params& p = ctx.params();
             remesh::PoissonRemeshOptions o;
@@ -143,7 +145,7 @@ void declareVdb(NodeBuilder& b) {
     b.doc("Watertight surface on OpenVDB that closes holes, not gaps: a morphological closing at hole_size kept only "
           "as plugs "
           "near the scan's open rims, then the scan and its plugs closed at seam_size.")
-        .version(5) // 5: closes holes only (plugs at open rims); history: docs/CHANGES.md
+        .version(6) // 6: the quality table's first column is the subject id; history: docs/CHANGES.md
         .compute([](ComputeContext& ctx) {
             const graph::Params& p = ctx.params();
             remesh::VdbRemeshOptions o;

@@ -88,7 +88,7 @@ void declareBody(graph::NodeBuilder& b) {
     b.doc("Head, trunk, arms and legs of a standing body from its horizontal sections (robust to touching "
           "arms and legs), the stick figure, landmarks and the trunk axis with AP and transverse directions. "
           "Fails on non-bodies; flags doubtful results (frame.reliable = 0) with reasons.")
-        .version(45) // history: docs/CHANGES.md
+        .version(46) // 46: the frame's first column is the subject id; history: docs/CHANGES.md
         .compute([](ComputeContext& ctx) {
             const io::Mesh& mesh = ctx.input<MeshValue>("mesh")->mesh();
             segment::SegmentationOptions options;
@@ -118,7 +118,8 @@ void declareBody(graph::NodeBuilder& b) {
             for (const auto& [name, p] : body.landmarks)
                 points.push_back({name, {p.x(), p.y(), p.z()}, LandmarkSource::Automatic});
             ctx.setOutput("landmarks", std::make_shared<LandmarksValue>(std::move(points)));
-            ctx.setOutput("frame", std::make_shared<TableValue>(segment::frameTable(body)));
+            ctx.setOutput("frame", std::make_shared<TableValue>(
+                                       withSubject(ctx.params().text("subject"), segment::frameTable(body))));
         });
     b.input("mesh", "Mesh").doc("watertight body, metres, z up, standing");
     b.input("floor", "Table")
@@ -132,6 +133,7 @@ void declareBody(graph::NodeBuilder& b) {
         .doc("trunk axis, anterior and left directions, levels along the axis, reliability")
         .summary({"reliable", "issues"});
     b.number("step", 5).range(1, 20).unit("mm").doc("spacing of the horizontal sections");
+    declareSubject(b);
 }
 
 } // namespace

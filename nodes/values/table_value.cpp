@@ -204,6 +204,19 @@ bool Table::operator==(const Table& other) const {
     return true;
 }
 
+Table withSubject(const std::string& subject, const Table& table) {
+    if (table.has("subject")) return table;
+    Table out;
+    out.addText("subject", std::vector<std::string>(table.rowCount(), subject));
+    for (const TableColumn& c : table.columns()) {
+        if (c.isText)
+            out.addText(c.name, c.texts, c.unit);
+        else
+            out.addNumbers(c.name, c.unit, c.numbers);
+    }
+    return out;
+}
+
 std::string CsvSource::where(std::size_t row) const {
     return row < rowLines.size() ? file + ":" + std::to_string(rowLines[row])
                                  : file + ": row " + std::to_string(row + 1);

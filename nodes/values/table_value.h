@@ -82,6 +82,13 @@ std::string tableJson(const Table& table);
 Table readTableCsv(const std::filesystem::path& file, CsvSource* source = nullptr, bool strict = false);
 Table parseTableCsv(std::istream& in, const std::string& sourceName, CsvSource* source = nullptr, bool strict = false);
 
+/// \brief The table with a first text column `subject` holding `subject` in every row, so a
+/// table written for one subject says whose it is; a table that has a subject column is returned
+/// as it is.
+/// \param subject the subject id ("" when none was given)
+/// \param table   a node's table
+Table withSubject(const std::string& subject, const Table& table);
+
 /// Rows, columns with units and kinds, missing counts: for `soma inspect` and logs.
 std::string describeTable(const Table& table);
 
