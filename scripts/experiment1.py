@@ -24,6 +24,9 @@ HERE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 # for untrained markers. Tape: the reading error of a tape (SD, mm).
 RATERS = {'expert': 1.5, 'naive1': 4.0, 'naive2': 5.0}
 TAPE_READING_MM = 1.0
+# Weight, reported only, from the source body's volume: a whole-body density of 1.03 kg/l (between
+# lean, 1.06-1.07, and obese, about 1.0).
+WHOLE_BODY_DENSITY = 1.03
 THESIS = {  # the thesis's ranges (its Results section)
     'tape duplicates': 'r 0.975-0.999, ICC 0.955-0.998',
     'digital duplicates': 'r 0.975-0.999, ICC 0.759-0.999, alpha 0.863-0.999',
@@ -89,6 +92,11 @@ def read_landmarks(path):
     with open(path) as f:
         r = csv.DictReader(f)
         return [(row['name'], np.array([float(row['x [m]']), float(row['y [m]']), float(row['z [m]'])])) for row in r]
+
+
+def volume_litres(path):
+    v, tri = read_ply(path)
+    return abs(np.einsum('ij,ij->i', v[tri[:, 0]], np.cross(v[tri[:, 1]], v[tri[:, 2]])).sum()) / 6 * 1e3
 
 
 def placed(marks, surface, sd_mm, rng):
@@ -195,6 +203,7 @@ def main():
     for s in cohort:
         for scan in (1, 2):
             folder = scan_subject(a.soma, s, scan, a.work, a.resolution, cache)
+            s['weight'] = volume_litres(os.path.join(folder, 'scan.truth.ply')) * WHOLE_BODY_DENSITY
             data[s['id'], scan] = measure_scan(a.soma, s, scan, folder, cache, rng)
             print(f"{s['id']} scan {scan}: measured", file=sys.stderr)
     def rows(pick):
@@ -215,7 +224,11 @@ def main():
              f'Regenerate: `scripts/experiment1.py --subjects {a.subjects} --resolution {a.resolution} --seed {a.seed}`. '
              f'{len(cohort)} subjects ({sum(s["sex"] == "male" for s in cohort)} men), statures '
              f'{min(s["stature"] for s in cohort):.3f}-{max(s["stature"] for s in cohort):.3f} m (ANSUR II draws kept '
-             'in the thesis\'s 1.59-1.84 m), each scanned twice by the virtual scanner (two seeds, the same body).', '',
+             'in the thesis\'s 1.59-1.84 m), each scanned twice by the virtual scanner (two seeds, the same body: '
+             'the draw\'s stature and girths pinned on the sex\'s average preset). Weights from the source body\'s '
+             f'volume at {WHOLE_BODY_DENSITY} kg/l: {min(s["weight"] for s in cohort):.1f}-'
+             f'{max(s["weight"] for s in cohort):.1f} kg, heavier than the thesis\'s 53-70 kg: ANSUR II (soldiers) '
+             'is, and weight is no parameter of the virtual body, so the draw does not select on it.', '',
              'Raters are landmark placement errors: an isotropic Gaussian offset of SD '
              + ', '.join(f'{sd} mm ({r})' for r, sd in RATERS.items())
              + ' on each named landmark, put back on the skin along the remesh\'s normal; measure.standard takes '
