@@ -12,6 +12,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
 #include <cstdlib>
 #include <cstring>
@@ -215,6 +216,7 @@ std::vector<SubjectStatus> runSubjects(const Manifest& m, const CohortOptions& o
         int status = 0;
         pid_t pid = waitpid(-1, &status, 0);
         auto it = running.find(pid);
+        if (pid < 0 && errno == ECHILD) throw CohortError("the subjects' processes were lost (no child to wait for)");
         if (pid < 0 || it == running.end()) continue; // EINTR, or a process not ours
         const ManifestRow& row = m.rows[it->second.row];
         const fs::path dir = subjectDir(o.out, row.subject);
