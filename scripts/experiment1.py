@@ -1,8 +1,8 @@
 #!/usr/bin/python3
 """The thesis's Experiment 1 on virtual subjects: docs/studies/experiment1.md from one command.
 
-Twelve subjects (six men, six women: ANSUR II draws kept when their stature lies in the thesis's
-range, 159-184 cm), each scanned twice (two scanner seeds of the same body). Three raters (one
+Twelve subjects (six men, six women: ANSUR II records drawn among those in the thesis's ranges,
+159-184 cm and 53-70 kg), each scanned twice (two scanner seeds of the same body). Three raters (one
 expert, two naive) measure every scan twice: each places every landmark with an error of its
 size (an isotropic Gaussian offset, put back on the skin along the surface normal), and
 measure.standard takes Table 1 from those landmarks. The tape is the manual reference: the
@@ -103,22 +103,20 @@ def placed(marks, surface, sd_mm, rng):
     return [(name, surface.onto(p + rng.normal(0, sd_mm * 1e-3, 3))) for name, p in marks]
 
 
-def draw_cohort(soma, work, n_per_sex, resolution):
-    """ANSUR II draws whose stature is in 1.59-1.84 m; each body's girths pinned so two scans share it."""
-    subjects, seed = [], 100
+def draw_cohort(population, n_per_sex, rng):
+    """ANSUR II subjects (real records) in the thesis's ranges, 1.59-1.84 m and 53-70 kg, drawn at
+    random; their stature and chest, waist and hip (buttock) circumferences are pinned on the
+    sex's average virtual body, so that two scanner seeds scan the same body."""
+    subjects = []
     for sex in ('female', 'male'):
-        kept = 0
-        while kept < n_per_sex:
-            seed += 1
-            out = os.path.join(work, 'draws', f'{sex}{seed}')
-            if not os.path.exists(os.path.join(out, 'truth.json')):
-                run([soma, 'scan', '--preset', f'ansur-{sex}', '--seed', str(seed), '--resolution', '16', '--out', out])
-            m = json.load(open(os.path.join(out, 'truth.json')))['measurements']
-            if 1.59 <= m['stature'] <= 1.84:
-                kept += 1
-                subjects.append({'id': f's{len(subjects) + 1:02d}', 'sex': sex, 'ansur_seed': seed,
-                                 'stature': m['stature'], 'chest': m['chest_girth'], 'waist': m['waist_girth'],
-                                 'hip': m['hip_girth']})
+        with open(os.path.join(population, f'ANSUR_II_{sex.upper()}_Public.csv'), encoding='latin-1') as f:
+            rows = [r for r in csv.DictReader(f) if 1590 <= int(r['stature']) <= 1840 and 530 <= int(r['weightkg']) <= 700]
+        for r in rng.choice(len(rows), n_per_sex, replace=False):
+            r = rows[r]
+            subjects.append({'id': f's{len(subjects) + 1:02d}', 'sex': sex, 'ansur_id': r['SubjectId'],
+                             'stature': int(r['stature']) / 1e3, 'weight': int(r['weightkg']) / 10,
+                             'chest': int(r['chestcircumference']) / 1e3, 'waist': int(r['waistcircumference']) / 1e3,
+                             'hip': int(r['buttockcircumference']) / 1e3})
     return subjects
 
 
@@ -191,6 +189,8 @@ def main():
     ap.add_argument('--soma', default=os.path.join(HERE, 'build/release/soma'))
     ap.add_argument('--work', default=os.path.join(os.environ.get('TMPDIR', '/tmp'), 'soma-experiment1'))
     ap.add_argument('--report', default=os.path.join(HERE, 'docs/studies/experiment1.md'))
+    shared = os.environ.get('SOMA_SHARED_DATA', os.path.join(os.path.dirname(HERE), 'shared', 'data'))
+    ap.add_argument('--population', default=os.path.join(shared, 'population'), help='the ANSUR II CSV files')
     ap.add_argument('--subjects', type=int, default=12, help='cohort size, half of each sex (default 12)')
     ap.add_argument('--resolution', type=int, default=520, help='scanner rows per head (default 520)')
     ap.add_argument('--seed', type=int, default=1, help='raters and tape errors (default 1)')
@@ -198,12 +198,12 @@ def main():
     os.makedirs(a.work, exist_ok=True)
     cache = os.path.join(a.work, 'cache')
     rng = np.random.default_rng(a.seed)
-    cohort = draw_cohort(a.soma, a.work, a.subjects // 2, a.resolution)
+    cohort = draw_cohort(a.population, a.subjects // 2, np.random.default_rng(a.seed + 1000))
     data = {}  # (subject, scan) -> name -> measurement -> mm
     for s in cohort:
         for scan in (1, 2):
             folder = scan_subject(a.soma, s, scan, a.work, a.resolution, cache)
-            s['weight'] = volume_litres(os.path.join(folder, 'scan.truth.ply')) * WHOLE_BODY_DENSITY
+            s['volume_weight'] = volume_litres(os.path.join(folder, 'scan.truth.ply')) * WHOLE_BODY_DENSITY
             data[s['id'], scan] = measure_scan(a.soma, s, scan, folder, cache, rng)
             print(f"{s['id']} scan {scan}: measured", file=sys.stderr)
     def rows(pick):
@@ -222,13 +222,14 @@ def main():
     ]
     lines = ['# Experiment 1 on virtual subjects: tape and digital anthropometry, duplicates and raters', '',
              f'Regenerate: `scripts/experiment1.py --subjects {a.subjects} --resolution {a.resolution} --seed {a.seed}`. '
-             f'{len(cohort)} subjects ({sum(s["sex"] == "male" for s in cohort)} men), statures '
-             f'{min(s["stature"] for s in cohort):.3f}-{max(s["stature"] for s in cohort):.3f} m (ANSUR II draws kept '
-             'in the thesis\'s 1.59-1.84 m), each scanned twice by the virtual scanner (two seeds, the same body: '
-             'the draw\'s stature and girths pinned on the sex\'s average preset). Weights from the source body\'s '
-             f'volume at {WHOLE_BODY_DENSITY} kg/l: {min(s["weight"] for s in cohort):.1f}-'
-             f'{max(s["weight"] for s in cohort):.1f} kg, heavier than the thesis\'s 53-70 kg: ANSUR II (soldiers) '
-             'is, and weight is no parameter of the virtual body, so the draw does not select on it.', '',
+             f'{len(cohort)} subjects ({sum(s["sex"] == "male" for s in cohort)} men): ANSUR II records drawn at random '
+             f'among those in the thesis\'s ranges (statures {min(s["stature"] for s in cohort):.3f}-'
+             f'{max(s["stature"] for s in cohort):.3f} m, weights {min(s["weight"] for s in cohort):.1f}-'
+             f'{max(s["weight"] for s in cohort):.1f} kg; thesis 1.59-1.84 m, 53-70 kg), their stature, chest, waist and '
+             'hip circumferences pinned on the sex\'s average virtual body, each scanned twice by the virtual scanner '
+             '(two seeds, the same body). The virtual bodies weigh more than their records (source volume at '
+             f'{WHOLE_BODY_DENSITY} kg/l: {min(s["volume_weight"] for s in cohort):.1f}-'
+             f'{max(s["volume_weight"] for s in cohort):.1f} kg): the body model holds the girths, not the mass.', '',
              'Raters are landmark placement errors: an isotropic Gaussian offset of SD '
              + ', '.join(f'{sd} mm ({r})' for r, sd in RATERS.items())
              + ' on each named landmark, put back on the skin along the remesh\'s normal; measure.standard takes '
