@@ -13,6 +13,8 @@ add_custom_target(soma_build_commit
   BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/build_commit.h
   COMMENT "" VERBATIM)
 add_dependencies(soma_graph soma_build_commit)
+# shippedPipeline: the installed pipelines, where no working folder holds its own.
+set_source_files_properties(pipeline.cpp PROPERTIES COMPILE_DEFINITIONS SOMA_PIPELINE_DIR="${PROJECT_SOURCE_DIR}/pipelines")
 target_include_directories(soma_graph PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 set(soma_build "${CMAKE_BUILD_TYPE}")
 if(SOMA_SANITIZE)

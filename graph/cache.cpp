@@ -14,6 +14,11 @@
 
 namespace soma::graph {
 
+std::filesystem::path defaultCacheDir() {
+    if (const char* env = std::getenv("SOMA_CACHE")) return env;
+    return ".soma-cache";
+}
+
 namespace fs = std::filesystem;
 using nlohmann::json;
 

@@ -24,6 +24,10 @@
 
 namespace soma::graph {
 
+/// \brief The disk cache folder a command uses when none is given: $SOMA_CACHE, else
+/// ".soma-cache" in the working folder.
+std::filesystem::path defaultCacheDir();
+
 class DiskCache {
 public:
     /// \param root the cache folder; created when missing

@@ -40,11 +40,7 @@ struct CommonOptions {
     std::vector<std::string> sets;
     bool quiet = false, jsonLog = false;
 
-    fs::path cache() const {
-        if (!cacheDir.empty()) return cacheDir;
-        if (const char* env = std::getenv("SOMA_CACHE")) return env;
-        return ".soma-cache";
-    }
+    fs::path cache() const { return cacheDir.empty() ? defaultCacheDir() : fs::path(cacheDir); }
     std::vector<Override> overrides() const {
         std::vector<Override> list;
         for (const std::string& s : sets) list.push_back(Override::parse(s));

@@ -14,7 +14,16 @@
 #include <set>
 #include <sstream>
 
+#ifndef SOMA_PIPELINE_DIR
+#define SOMA_PIPELINE_DIR "pipelines"
+#endif
+
 namespace soma::graph {
+
+std::filesystem::path shippedPipeline(const std::string& file) {
+    std::filesystem::path local = std::filesystem::path("pipelines") / file;
+    return std::filesystem::exists(local) ? local : std::filesystem::path(SOMA_PIPELINE_DIR) / file;
+}
 
 std::string SourceLoc::str() const {
     if (line == 0) return "command line: " + file;

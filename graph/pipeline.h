@@ -81,6 +81,11 @@ struct Override {
     std::string str() const { return "--set " + key + "=" + value; }
 };
 
+/// \brief A pipeline shipped in pipelines/: the working folder's copy first (so an edited pipeline
+/// is used), else the installed one.
+/// \param file its file name ("validate_subject.yaml")
+std::filesystem::path shippedPipeline(const std::string& file);
+
 /// \brief Loads, substitutes, overrides and validates a pipeline file.
 /// \param file      the YAML file; its folder becomes Pipeline::baseDir
 /// \param nodes     the node types the pipeline may use

@@ -5,6 +5,3 @@ soma_node_family(cohort
   FAMILIES stats
   LINK soma_graph
   PRIVATE nlohmann_json::nlohmann_json CLI11::CLI11)
-# The file route it runs by default is a shipped pipeline.
-set_source_files_properties(cohort_run.cpp PROPERTIES
-  COMPILE_DEFINITIONS SOMA_PIPELINE_DIR="${PROJECT_SOURCE_DIR}/pipelines")

@@ -2,6 +2,7 @@
 #include "nodes/cohort/cohort_run.h"
 
 #include "graph/atomic_file.h"
+#include "graph/cache.h"
 #include "graph/pipeline.h"
 
 #include <fmt/format.h>
@@ -14,7 +15,6 @@
 
 #include <cerrno>
 #include <chrono>
-#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <iostream>
@@ -22,10 +22,6 @@
 #include <set>
 #include <sstream>
 #include <thread>
-
-#ifndef SOMA_PIPELINE_DIR
-#define SOMA_PIPELINE_DIR "pipelines"
-#endif
 
 extern char** environ;
 
@@ -36,11 +32,8 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using Clock = std::chrono::steady_clock;
 
-fs::path cacheDir(const CohortOptions& o) {
-    if (!o.cache.empty()) return fs::absolute(o.cache);
-    if (const char* env = std::getenv("SOMA_CACHE")) return fs::absolute(env);
-    return fs::absolute(".soma-cache");
-}
+/// Absolute: the subjects' processes, Snakemake's jobs among them, run in other folders.
+fs::path cacheDir(const CohortOptions& o) { return fs::absolute(o.cache.empty() ? graph::defaultCacheDir() : o.cache); }
 
 fs::path somaProgram(const CohortOptions& o) {
     if (!o.soma.empty()) return fs::absolute(o.soma);
@@ -136,26 +129,9 @@ std::string commonArguments(const CohortOptions& o) {
     return a;
 }
 
-} // namespace
-
-int threadsPerSubject(const CohortOptions& o) {
-    if (o.threads > 0) return o.threads;
-    return std::max(1, int(std::thread::hardware_concurrency()) / std::max(1, o.jobs));
-}
-
-fs::path pipelineFile(const CohortOptions& o) {
-    if (!o.pipeline.empty()) return o.pipeline;
-    fs::path local = "pipelines/anthropometry_file.yaml";
-    return fs::exists(local) ? local : fs::path(SOMA_PIPELINE_DIR) / "anthropometry_file.yaml";
-}
-
+/// The `soma run` command line of one subject (runSubjects says what it sets), the program first.
 std::vector<std::string> subjectCommand(const ManifestRow& row, const CohortOptions& o,
-                                        const graph::Registries& registries) {
-    const graph::Pipeline pipeline = graph::loadPipeline(pipelineFile(o), registries.nodes);
-    if (!pipeline.params.count("scan"))
-        throw CohortError(fmt::format("{}: the pipeline declares no 'scan' parameter (a cohort sets scan, units "
-                                      "and up for each subject)",
-                                      pipelineFile(o).string()));
+                                        const graph::Pipeline& pipeline) {
     std::vector<std::string> argv = {somaProgram(o).string(),
                                      "run",
                                      fs::absolute(pipelineFile(o)).string(),
@@ -178,6 +154,17 @@ std::vector<std::string> subjectCommand(const ManifestRow& row, const CohortOpti
     return argv;
 }
 
+} // namespace
+
+int threadsPerSubject(const CohortOptions& o) {
+    if (o.threads > 0) return o.threads;
+    return std::max(1, int(std::thread::hardware_concurrency()) / std::max(1, o.jobs));
+}
+
+fs::path pipelineFile(const CohortOptions& o) {
+    return o.pipeline.empty() ? graph::shippedPipeline("anthropometry_file.yaml") : o.pipeline;
+}
+
 SubjectStatus readSubjectStatus(const fs::path& out, const std::string& subject) {
     SubjectStatus s{subject, "not run", "", 0, {}};
     std::ifstream in(subjectDir(out, subject) / "subject.json");
@@ -190,15 +177,17 @@ SubjectStatus readSubjectStatus(const fs::path& out, const std::string& subject)
     return s;
 }
 
-std::vector<SubjectStatus> runSubjects(const Manifest& m, const CohortOptions& o, const graph::Registries& registries) {
+void runSubjects(const Manifest& m, const CohortOptions& o, const graph::Registries& registries) {
     std::set<std::string> only(o.only.begin(), o.only.end());
     std::vector<std::size_t> queue;
     for (std::size_t i = 0; i < m.rows.size(); ++i)
         if (only.empty() || only.erase(m.rows[i].subject)) queue.push_back(i);
     if (!only.empty()) throw CohortError(fmt::format("{}: no subject '{}'", m.file.string(), *only.begin()));
-    const std::string pipelineName = graph::loadPipeline(pipelineFile(o), registries.nodes).name;
-    std::vector<SubjectStatus> done(m.rows.size());
-    for (std::size_t i = 0; i < m.rows.size(); ++i) done[i] = readSubjectStatus(o.out, m.rows[i].subject);
+    const graph::Pipeline pipeline = graph::loadPipeline(pipelineFile(o), registries.nodes);
+    if (!pipeline.params.count("scan"))
+        throw CohortError(fmt::format("{}: the pipeline declares no 'scan' parameter (a cohort sets scan, units "
+                                      "and up for each subject)",
+                                      pipelineFile(o).string()));
     std::map<pid_t, Running> running;
     std::map<std::size_t, std::vector<std::string>> commands;
     const Clock::time_point start = Clock::now();
@@ -209,7 +198,7 @@ std::vector<SubjectStatus> runSubjects(const Manifest& m, const CohortOptions& o
             const fs::path dir = subjectDir(o.out, row.subject);
             fs::create_directories(dir);
             fs::remove(dir / "subject.json"); // until this run ends, nothing says the subject is done
-            commands[queue[next]] = subjectCommand(row, o, registries);
+            commands[queue[next]] = subjectCommand(row, o, pipeline);
             pid_t pid = spawn(commands[queue[next]], dir / "log.txt");
             running[pid] = {queue[next++], pid, Clock::now()};
         }
@@ -221,15 +210,13 @@ std::vector<SubjectStatus> runSubjects(const Manifest& m, const CohortOptions& o
         const ManifestRow& row = m.rows[it->second.row];
         const fs::path dir = subjectDir(o.out, row.subject);
         const double seconds = std::chrono::duration<double>(Clock::now() - it->second.start).count();
-        SubjectStatus s = finish(row, fs::absolute(dir / pipelineName), status, seconds, dir / "log.txt");
+        SubjectStatus s = finish(row, fs::absolute(dir / pipeline.name), status, seconds, dir / "log.txt");
         writeSubjectStatus(o.out, s, commands[it->second.row]);
-        done[it->second.row] = s;
         running.erase(it);
         if (!o.quiet)
             std::cerr << progressLine(++finished, queue.size(),
                                       std::chrono::duration<double>(Clock::now() - start).count(), s);
     }
-    return done;
 }
 
 fs::path writeSnakefile(const Manifest& m, const CohortOptions& o) {

@@ -54,28 +54,19 @@ std::filesystem::path pipelineFile(const CohortOptions& options);
 /// \param options the cohort's options
 int threadsPerSubject(const CohortOptions& options);
 
-/// \brief The `soma run` command line of one subject: the pipeline with scan, units and up set
-/// from the row, and subject, weight, stature, sex and landmarks where the pipeline declares
-/// them, then the options' own overrides.
-/// \param row        the subject's manifest row
-/// \param options    the cohort's options
-/// \param registries the node registry the pipeline is loaded with (for its parameters)
-/// \return argv, the program first
-/// \throw CohortError when the pipeline declares no `scan` parameter
-/// \throw graph::PipelineError for a pipeline that cannot be loaded
-std::vector<std::string> subjectCommand(const ManifestRow& row, const CohortOptions& options,
-                                        const graph::Registries& registries);
-
 /// \brief Runs the subjects (all, or options.only), options.jobs at once, each as its own
-/// process; a failed subject is reported and the others go on. Prints one progress line a
-/// subject on stderr (done, failed, estimate of the time left) unless quiet.
+/// `soma run` process: the pipeline with scan, units and up set from the subject's row, and
+/// subject, weight, stature, sex and landmarks where the pipeline declares them, then the
+/// options' own overrides. A failed subject is reported and the others go on; each one's status
+/// is in its subjects/ID/subject.json (readSubjectStatus). Prints one progress line a subject on
+/// stderr (done, failed, estimate of the time left) unless quiet.
 /// \param manifest   the checked manifest
 /// \param options    as above
-/// \param registries as for subjectCommand
-/// \return each subject's status, in manifest order
-/// \throw CohortError for an unknown subject in options.only, or a process that cannot start
-std::vector<SubjectStatus> runSubjects(const Manifest& manifest, const CohortOptions& options,
-                                       const graph::Registries& registries);
+/// \param registries the node registry the pipeline is loaded with (for its parameters)
+/// \throw CohortError for an unknown subject in options.only, a pipeline that declares no `scan`
+///        parameter, or a process that cannot start
+/// \throw graph::PipelineError for a pipeline that cannot be loaded
+void runSubjects(const Manifest& manifest, const CohortOptions& options, const graph::Registries& registries);
 
 /// \brief Reads subjects/ID/subject.json under `out` ("not run" when it is missing or unreadable).
 /// \param out     the cohort's output folder

@@ -14,6 +14,3 @@ if(SOMA_SANITIZE)
   # (a load of an indeterminate bool): not ours to fix, so that one check is off in this file.
   set_source_files_properties(geodesic_cgal.cpp PROPERTIES COMPILE_OPTIONS -fno-sanitize=bool)
 endif()
-# soma validate runs the shipped pipelines.
-set_source_files_properties(validate_command.cpp PROPERTIES
-  COMPILE_DEFINITIONS SOMA_PIPELINE_DIR="${PROJECT_SOURCE_DIR}/pipelines")

@@ -16,33 +16,21 @@
 
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <mutex>
 #include <optional>
-
-#ifndef SOMA_PIPELINE_DIR
-#define SOMA_PIPELINE_DIR "pipelines"
-#endif
 
 namespace soma::nodes {
 namespace {
 
 namespace fs = std::filesystem;
 
-/// The working tree's copy first (so an edited pipeline is used), else the installed one.
 fs::path pipelineFile(const ValidateOptions& o) {
-    if (!o.pipeline.empty()) return o.pipeline;
-    fs::path local = "pipelines/validate_subject.yaml";
-    return fs::exists(local) ? local : fs::path(SOMA_PIPELINE_DIR) / "validate_subject.yaml";
+    return o.pipeline.empty() ? graph::shippedPipeline("validate_subject.yaml") : o.pipeline;
 }
 
-fs::path cacheDir(const ValidateOptions& o) {
-    if (!o.cache.empty()) return o.cache;
-    if (const char* env = std::getenv("SOMA_CACHE")) return env;
-    return ".soma-cache";
-}
+fs::path cacheDir(const ValidateOptions& o) { return o.cache.empty() ? graph::defaultCacheDir() : o.cache; }
 
 int resolution(const ValidateOptions& o) { return o.resolution > 0 ? o.resolution : o.quick ? 200 : 520; }
 double remeshVoxel(const ValidateOptions& o) { return o.remeshVoxel > 0 ? o.remeshVoxel : o.quick ? 0.012 : 0.006; }
