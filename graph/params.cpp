@@ -3,6 +3,8 @@
 #include <charconv>
 #include <cstdio>
 
+#include <algorithm>
+
 namespace soma::graph {
 
 const char* paramKindName(ParamKind kind) {
@@ -64,6 +66,20 @@ std::string displayText(const ParamValue& value) {
         }
     };
     return std::visit(Visitor{}, value);
+}
+
+std::vector<std::string> Params::list(const std::string& name) const {
+    const std::string& text = this->text(name);
+    std::vector<std::string> items;
+    for (std::size_t start = 0; start <= text.size();) {
+        std::size_t end = std::min(text.find(',', start), text.size());
+        std::string item = text.substr(start, end - start);
+        item.erase(0, item.find_first_not_of(' '));
+        item.erase(item.find_last_not_of(' ') + 1);
+        if (!item.empty()) items.push_back(item);
+        start = end + 1;
+    }
+    return items;
 }
 
 const ParamValue& Params::get(const std::string& name) const {

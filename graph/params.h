@@ -49,6 +49,9 @@ public:
     std::int64_t integer(const std::string& name) const { return std::get<std::int64_t>(get(name)); }
     double number(const std::string& name) const { return std::get<double>(get(name)); }
     const std::string& text(const std::string& name) const { return std::get<std::string>(get(name)); }
+    /// \brief A text parameter read as a comma-separated list ("a, b,,c" -> a, b, c): items
+    /// trimmed of spaces, empty ones left out.
+    std::vector<std::string> list(const std::string& name) const;
     const std::vector<double>& numbers(const std::string& name) const {
         return std::get<std::vector<double>>(get(name));
     }

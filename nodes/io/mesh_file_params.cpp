@@ -1,8 +1,6 @@
 // The parameters of the nodes that read a mesh file (mesh_file_params.h).
 #include "nodes/io/mesh_file_params.h"
 
-#include <algorithm>
-
 namespace soma::nodes {
 
 namespace {
@@ -27,12 +25,7 @@ io::ReadOptions meshReadOptions(const graph::Params& params) {
     io::ReadOptions options;
     options.units = io::parseLengthUnit(params.text("units"));
     options.up = io::parseUpAxis(params.text("up"));
-    const std::string& groups = params.text("groups");
-    for (std::size_t start = 0; start < groups.size();) {
-        std::size_t end = std::min(groups.find(',', start), groups.size());
-        if (end > start) options.objGroups.push_back(groups.substr(start, end - start));
-        start = end + 1;
-    }
+    options.objGroups = params.list("groups");
     return options;
 }
 

@@ -10,7 +10,6 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
-#include <sstream>
 
 namespace soma::nodes {
 namespace {
@@ -24,14 +23,13 @@ const measure::Definition* findDefinition(const std::string& id) {
 }
 
 /// Empty: the Table 1 list; else the named ids, from Table 1 or the surface lengths.
-std::vector<const measure::Definition*> selected(const std::string& ids) {
+std::vector<const measure::Definition*> selected(const std::vector<std::string>& ids) {
     std::vector<const measure::Definition*> out;
     if (ids.empty()) {
         for (const measure::Definition& d : measure::table1Definitions()) out.push_back(&d);
         return out;
     }
-    std::stringstream ss(ids);
-    for (std::string id; std::getline(ss, id, ',');) {
+    for (const std::string& id : ids) {
         if (!findDefinition(id)) {
             std::vector<std::string> names;
             for (const auto* list : {&measure::table1Definitions(), &measure::surfaceLengthDefinitions()})
@@ -86,7 +84,7 @@ void declareStandard(NodeBuilder& b) {
             nlohmann::json geometry = nlohmann::json::object();
             std::map<std::string, double> measured;
             std::map<std::string, std::vector<measure::Point>> hulls;
-            const std::vector<const measure::Definition*> wanted = selected(ctx.params().text("measurements"));
+            const std::vector<const measure::Definition*> wanted = selected(ctx.params().list("measurements"));
             for (const measure::Definition* d : wanted) {
                 ctx.progress(double(ids.size()) / wanted.size(), d->id);
                 measure::Result r = measure::measure(*d, mesh, lm, frame, geodesic, holes);

@@ -12,25 +12,12 @@ namespace sn = statsnodes;
 
 namespace {
 
-std::vector<std::string> commaList(const std::string& text) {
-    std::vector<std::string> items;
-    for (std::size_t start = 0; start <= text.size();) {
-        std::size_t end = std::min(text.find(',', start), text.size());
-        std::string item = text.substr(start, end - start);
-        item.erase(0, item.find_first_not_of(' '));
-        item.erase(item.find_last_not_of(' ') + 1);
-        if (!item.empty()) items.push_back(item);
-        start = end + 1;
-    }
-    return items;
-}
-
 sn::TableInput tableInput(const ComputeContext& ctx, const std::string& port, const std::string& columnsParam) {
     sn::TableInput in;
     in.table = &ctx.input<TableValue>(port)->table();
     in.source.file = "input '" + port + "'";
     in.subject = ctx.params().text("subject");
-    in.columns = commaList(ctx.params().text(columnsParam));
+    in.columns = ctx.params().list(columnsParam);
     return in;
 }
 
