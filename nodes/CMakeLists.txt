@@ -2,7 +2,7 @@
 # and measure come from the top level, first, for their slow CGAL units. soma_nodes registers
 # every family (register.cpp) for the soma binary.
 find_package(CGAL REQUIRED) # register.cpp reports CGAL's version
-foreach(family values acquire apt cass clean cohort fastmarch io landmarks lines retrieve rsg serve stats vdb)
+foreach(family values acquire apt cass clean cohort fastmarch fit io landmarks lines retrieve rsg serve stats vdb)
   add_subdirectory(${family})
 endforeach()
 

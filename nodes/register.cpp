@@ -100,6 +100,7 @@ void registerAll(graph::Registries& r) {
     registerRsgNodes(r);
     registerLinesNodes(r);
     registerLandmarkNodes(r);
+    registerFitNodes(r);
     registerStandardMeasureNodes(r);
     registerStatsNodes(r);
     registerValidateCommand(r);

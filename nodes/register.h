@@ -58,6 +58,8 @@ void registerSegmentNodes(graph::Registries& registries);
 void registerMeasureNodes(graph::Registries& registries);
 /// landmarks.markers, landmarks.label, landmarks.file.
 void registerLandmarkNodes(graph::Registries& registries);
+/// fit.body (the parametric body fitted to a segmented scan).
+void registerFitNodes(graph::Registries& registries);
 /// measure.standard (the thesis's Table 1 measurements).
 void registerStandardMeasureNodes(graph::Registries& registries);
 /// cass.extract.

@@ -415,6 +415,18 @@ BodyShape::~BodyShape() = default;
 BodyShape::BodyShape(BodyShape&&) noexcept = default;
 double BodyShape::distance(const openvdb::Vec3d& p) const { return impl_->distance(p); }
 BodyPart BodyShape::part(const openvdb::Vec3d& p) const { return impl_->part(p); }
+double BodyShape::partDistance(const openvdb::Vec3d& p, BodyPart part) const {
+    const Impl& m = *impl_;
+    switch (part) {
+    case BodyPart::Head: return m.head(p);
+    case BodyPart::Trunk: return m.trunk(p);
+    case BodyPart::ArmLeft: return m.arms[0](p);
+    case BodyPart::ArmRight: return m.arms[1](p);
+    case BodyPart::LegLeft: return m.legs[0](p);
+    case BodyPart::LegRight: return m.legs[1](p);
+    default: return m.distance(p);
+    }
+}
 std::vector<Landmark> BodyShape::landmarks() const { return impl_->landmarks(); }
 const BodyParameters& BodyShape::parameters() const { return impl_->bp; }
 const Pose& BodyShape::pose() const { return impl_->pose; }

@@ -90,6 +90,11 @@ public:
     /// \brief The body part whose primitive is closest to p (head, trunk, an arm or a leg).
     /// \param p world point, metres
     BodyPart part(const openvdb::Vec3d& p) const;
+    /// \brief The signed distance estimate (m) to one part's primitives alone, as if the body
+    /// had no other part: a template fit pulls a scan's arm points to the template's arm with it.
+    /// \param p    world point, metres
+    /// \param part BodyPart::Head .. BodyPart::LegRight; any other value gives distance(p)
+    double partDistance(const openvdb::Vec3d& p, BodyPart part) const;
     /// \brief World bounding box of the surface, with a margin of `margin` m (the box reaches
     /// down to z = -margin at least).
     /// \param margin metres added on every side

@@ -87,7 +87,7 @@ struct LandmarkFile {
 
 /// \brief Reads a landmark file into metres, by extension: `.csv` (header `name,x,y,z` with
 /// optional `[unit]` after each coordinate, which overrides `unit`, and an optional fifth column
-/// `source`: marker, automatic, manual or truth), `.json` ({"units": "mm",
+/// `source`: marker, automatic, manual, truth or fitted), `.json` ({"units": "mm",
 /// "landmarks": [{"name", "position": [x, y, z]}]} or {"name": [x, y, z], ...}), `.lnd` (CAESAR:
 /// lines between
 /// `AUX =` and `END =`, each `index quality visibility 0 x y z name`, millimetres).

@@ -113,6 +113,26 @@ std::vector<std::string> fillFromAutomatic(ComputeContext& ctx, const std::vecto
     return still;
 }
 
+/// Names still missing after the markers and the stand-ins of the scan's own geometry: a fitted
+/// template's landmarks (the optional `fitted` input, fit.body's), kept with their source.
+std::vector<std::string> fillFromFitted(ComputeContext& ctx, const std::vector<std::string>& missing,
+                                        std::vector<NamedPoint>& out, LabelReport& report) {
+    if (!ctx.hasInput("fitted")) return missing;
+    auto fitted = ctx.input<LandmarksValue>("fitted");
+    std::vector<std::string> still;
+    for (const std::string& n : missing) {
+        const NamedPoint* p = fitted->find(n);
+        if (!p) {
+            still.push_back(n);
+            continue;
+        }
+        out.push_back({n, p->position, p->source});
+        report.add(n, std::string(landmarkSourceName(p->source)) + ": no marker, taken from the fitted template", NAN,
+                   0);
+    }
+    return still;
+}
+
 /// Fingertips no marker gave (their dots face the floor): the arm's farthest point from the named
 /// wrist on the optional segmented `body`; confidence from the distance to the expected point, as
 /// for a marker.
@@ -151,7 +171,7 @@ void declareLabel(NodeBuilder& b) {
           "confidence; "
           "landmarks no marker gives may come from automatic ones (segment.body's crotch, axillae, head top as the "
           "vertex), "
-          "and dactylia from the segmented body.")
+          "dactylia from the segmented body, and the rest from a fitted template (fit.body).")
         .version(4) // 4: the report's first column is the subject id; history: docs/CHANGES.md
         .compute([](ComputeContext& ctx) {
             auto markers = ctx.input<LandmarksValue>("markers");
@@ -175,7 +195,8 @@ void declareLabel(NodeBuilder& b) {
                 ctx.warn("landmark '" + n + "': its marker is merged with another dot; not used");
             }
             for (const std::string& n :
-                 fillFromBody(ctx, fillFromAutomatic(ctx, l.missing, out, report), out, report, lp)) {
+                 fillFromFitted(ctx, fillFromBody(ctx, fillFromAutomatic(ctx, l.missing, out, report), out, report, lp),
+                                out, report)) {
                 report.add(n, "missing: no marker within max_distance", NAN, 0);
                 ctx.warn("no marker found for landmark '" + n + "'");
             }
@@ -195,7 +216,10 @@ void declareLabel(NodeBuilder& b) {
         .optional()
         .doc("segmented body (segment.body's segments): dactylia no marker gives, the arm's farthest point from the "
              "wrist");
-    b.output("landmarks", "Landmarks").doc("named markers, then automatic stand-ins");
+    b.input("fitted", "Landmarks")
+        .optional()
+        .doc("last stand-ins for names no marker, automatic landmark or the body gives (fit.body's landmarks)");
+    b.output("landmarks", "Landmarks").doc("named markers, then automatic, body and fitted stand-ins");
     b.output("report", "Table").doc("per landmark: found/automatic/missing/unassigned, distance (mm), confidence");
     b.number("max_distance", 0.05).range(0.001, 0.5).unit("m").doc("farther markers stay unnamed");
     b.number("sigma", 0.02).range(0.001, 0.5).unit("m").doc("distance scale of the confidence");

@@ -6,6 +6,7 @@
 #include "graph/evaluator.h"
 #include "graph/pipeline.h"
 #include "hw/subjects/body.h"
+#include "nodes/values/landmarks_value.h"
 #include "nodes/values/table_value.h"
 
 #include <CLI/CLI.hpp>
@@ -14,6 +15,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -26,8 +28,94 @@ namespace {
 
 namespace fs = std::filesystem;
 
+void writeText(const fs::path& file, const std::string& text) {
+    if (file.has_parent_path()) fs::create_directories(file.parent_path());
+    std::ofstream out(file);
+    out << text;
+    if (!out) throw std::runtime_error(file.string() + ": cannot write");
+}
+
+/// --landmarks -> the shipped per-subject pipeline of that route.
+const std::map<std::string, std::string> kRoutes = {{"markers-truth", "validate_subject.yaml"},
+                                                    {"markers-fit", "validate_subject_markers_fit.yaml"},
+                                                    {"fit", "validate_subject_fit.yaml"}};
+
 fs::path pipelineFile(const ValidateOptions& o) {
-    return o.pipeline.empty() ? graph::shippedPipeline("validate_subject.yaml") : o.pipeline;
+    return o.pipeline.empty() ? graph::shippedPipeline(kRoutes.at(o.landmarks)) : o.pipeline;
+}
+
+/// The output that feeds `measured`'s landmarks (named.landmarks, fit.landmarks, ...), or none.
+std::optional<graph::PortRef> landmarkSource(const graph::Pipeline& pipeline) {
+    const graph::NodeInstance* measured = pipeline.find("measured");
+    if (!measured) return std::nullopt;
+    auto it = measured->inputs.find("landmarks");
+    return it == measured->inputs.end() ? std::nullopt : std::optional<graph::PortRef>(it->second);
+}
+
+const LandmarksValue* landmarksOf(const graph::RunResult& r, const std::string& port) {
+    auto it = r.values.find(port);
+    return it == r.values.end() ? nullptr : dynamic_cast<const LandmarksValue*>(it->second.get());
+}
+
+/// Every true landmark (scan.landmarks) against the scan's landmark of the same name.
+std::vector<LandmarkError> landmarkErrorsOf(const std::string& subject, const graph::RunResult& r,
+                                            const std::optional<graph::PortRef>& source) {
+    std::vector<LandmarkError> out;
+    const LandmarksValue* truth = landmarksOf(r, "scan.landmarks");
+    if (!truth) return out;
+    const LandmarksValue* scan = source ? landmarksOf(r, source->str()) : nullptr;
+    for (const NamedPoint& t : truth->points()) {
+        const NamedPoint* p = scan ? scan->find(t.name) : nullptr;
+        double e = NAN;
+        if (p) {
+            const double dx = p->position[0] - t.position[0], dy = p->position[1] - t.position[1],
+                         dz = p->position[2] - t.position[2];
+            e = std::sqrt(dx * dx + dy * dy + dz * dz) * 1e3;
+        }
+        out.push_back({subject, t.name, p ? landmarkSourceName(p->source) : "", e});
+    }
+    return out;
+}
+
+void writeLandmarkErrorsCsv(const fs::path& file, const std::vector<LandmarkError>& errors) {
+    std::string text = "subject,landmark,source,error [mm]\n";
+    for (const LandmarkError& e : errors)
+        text += fmt::format("{},{},{},{}\n", e.subject, e.landmark, e.source,
+                            std::isnan(e.errorMm) ? std::string("missing") : fmt::format("{:.2f}", e.errorMm));
+    writeText(file, text);
+}
+
+double quantile(std::vector<double> v, double q) {
+    if (v.empty()) return NAN;
+    std::sort(v.begin(), v.end());
+    return v[std::min(v.size() - 1, std::size_t(q * double(v.size() - 1) + 0.5))];
+}
+
+/// The report's landmark section: median, 90th percentile and maximum error per landmark and over all.
+std::string landmarkSection(const std::vector<LandmarkError>& errors, const std::string& route) {
+    if (errors.empty()) return "";
+    std::map<std::string, std::vector<double>> by;
+    std::map<std::string, std::size_t> missing;
+    std::vector<double> all;
+    for (const LandmarkError& e : errors) {
+        if (std::isnan(e.errorMm)) {
+            ++missing[e.landmark];
+            continue;
+        }
+        by[e.landmark].push_back(e.errorMm), all.push_back(e.errorMm);
+        missing[e.landmark] += 0;
+    }
+    std::string s = fmt::format(
+        "\n## Landmarks ({})\n\nDistance from each scan landmark to the true one (landmark_errors.csv). Over all: "
+        "median {:.1f} mm, 90th percentile {:.1f} mm, n {}.\n\n| landmark | n | missing | median [mm] | p90 [mm] | "
+        "max [mm] |\n|---|---|---|---|---|---|\n",
+        route, quantile(all, 0.5), quantile(all, 0.9), all.size());
+    for (const auto& [name, m] : missing) {
+        const std::vector<double>& v = by[name];
+        s += fmt::format("| {} | {} | {} | {:.1f} | {:.1f} | {:.1f} |\n", name, v.size(), m, quantile(v, 0.5),
+                         quantile(v, 0.9), v.empty() ? NAN : *std::max_element(v.begin(), v.end()));
+    }
+    return s;
 }
 
 fs::path cacheDir(const ValidateOptions& o) { return o.cache.empty() ? graph::defaultCacheDir() : o.cache; }
@@ -126,15 +214,11 @@ graph::RunResult runSubject(const measure::CohortSubject& s, const ValidateOptio
     graph::RunOptions run;
     run.targets = {{"measured", "details", {}}, {"truth", "details", {}}};
     if (pipeline.find("named")) run.targets.push_back({"named", "report", {}}); // why a landmark is missing
+    if (pipeline.find("scan") && pipeline.find("scan")->type->output("landmarks"))
+        run.targets.push_back({"scan", "landmarks", {}});
+    if (std::optional<graph::PortRef> source = landmarkSource(pipeline)) run.targets.push_back(*source);
     run.jobs = o.parallel > 1 ? 1 : o.threads;
     return evaluator->run(run);
-}
-
-void writeText(const fs::path& file, const std::string& text) {
-    if (file.has_parent_path()) fs::create_directories(file.parent_path());
-    std::ofstream out(file);
-    out << text;
-    if (!out) throw std::runtime_error(file.string() + ": cannot write");
 }
 
 /// One SVG per measurement under out/ba/; returns id -> path relative to the report.
@@ -166,6 +250,7 @@ std::string rerunCommand(const ValidateOptions& o) {
     if (o.resolution > 0) c += fmt::format(" --resolution {}", o.resolution);
     if (o.remeshVoxel > 0) c += fmt::format(" --remesh-voxel {}", o.remeshVoxel);
     if (o.parallel > 1) c += fmt::format(" --parallel {}", o.parallel);
+    if (o.landmarks != "markers-truth") c += " --landmarks " + o.landmarks;
     if (!o.pipeline.empty()) c += " --pipeline " + o.pipeline.generic_string();
     for (const std::string& kv : o.sets) c += " --set " + kv;
     c += " --out " + o.out.generic_string();
@@ -180,6 +265,8 @@ ValidateRun runValidation(const ValidateOptions& o, const graph::Registries& reg
     const std::vector<measure::CohortSubject>& cohort = result.description.subjects =
         measure::validationCohort(o.subjects, o.seed, o.poses);
     std::vector<std::vector<measure::PairedMeasurement>> perSubject(cohort.size());
+    std::vector<std::vector<LandmarkError>> landmarkErrors(cohort.size());
+    const std::optional<graph::PortRef> source = landmarkSource(graph::loadPipeline(pipelineFile(o), registries.nodes));
     std::vector<double> seconds(cohort.size());
     std::vector<std::size_t> computed(cohort.size());
     std::mutex log;
@@ -196,6 +283,7 @@ ValidateRun runValidation(const ValidateOptions& o, const graph::Registries& reg
             graph::RunResult r = runSubject(s, o, registries);
             seconds[i] = std::chrono::duration<double>(Clock::now() - t0).count();
             perSubject[i] = pairsOf(s.id, r);
+            landmarkErrors[i] = landmarkErrorsOf(s.id, r, source);
             computed[i] = r.count(graph::NodeState::Computed);
             std::lock_guard<std::mutex> lock(log);
             // The estimate: the subjects so far took this long each, the rest will too.
@@ -215,6 +303,7 @@ ValidateRun runValidation(const ValidateOptions& o, const graph::Registries& reg
         result.description.subjectSeconds[cohort[i].id] = seconds[i];
         result.description.subjectComputed[cohort[i].id] = computed[i];
         result.pairs.insert(result.pairs.end(), perSubject[i].begin(), perSubject[i].end());
+        result.landmarkErrors.insert(result.landmarkErrors.end(), landmarkErrors[i].begin(), landmarkErrors[i].end());
     }
     result.description.totalSeconds = std::chrono::duration<double>(Clock::now() - start).count();
     result.description.settings = settingsLine(o);
@@ -224,9 +313,11 @@ ValidateRun runValidation(const ValidateOptions& o, const graph::Registries& reg
     fs::path report = o.report.empty() ? o.out / "report.md" : o.report;
     measure::writePairsCsv(o.out / "measurements.csv", result.pairs);
     measure::writeAgreementCsv(o.out / "agreement.csv", result.agreement);
+    writeLandmarkErrorsCsv(o.out / "landmark_errors.csv", result.landmarkErrors);
     writeText(report, "# Validation: Table 1 on virtual scans against truth (ISO 20685-1)\n\n" +
                           measure::markdownReport(result.agreement, result.pairs, result.description,
-                                                  writePlots(result.agreement, o.out, report)));
+                                                  writePlots(result.agreement, o.out, report)) +
+                          landmarkSection(result.landmarkErrors, o.pipeline.empty() ? o.landmarks : "--pipeline"));
     return result;
 }
 
@@ -238,7 +329,13 @@ int runValidateCommand(const std::vector<std::string>& args, const graph::Regist
     app.add_option("--out", o.out,
                    "folder for measurements.csv, agreement.csv, report.md, ba/*.svg (default results/validate)");
     app.add_option("--report", o.report, "Markdown report path (default OUT/report.md)");
-    app.add_option("--pipeline", o.pipeline, "per-subject pipeline (default pipelines/validate_subject.yaml)")
+    app.add_option("--landmarks", o.landmarks,
+                   "where the scan's landmarks come from: markers-truth (markers named by the true landmarks, the "
+                   "default), markers-fit (named by a fitted body template) or fit (the fitted template's landmarks, "
+                   "no truth)")
+        ->check(CLI::IsMember({"markers-truth", "markers-fit", "fit"}));
+    app.add_option("--pipeline", o.pipeline,
+                   "per-subject pipeline (default: the --landmarks route's, pipelines/validate_subject*.yaml)")
         ->check(CLI::ExistingFile);
     app.add_option("--cache", o.cache, "cache folder (default $SOMA_CACHE or .soma-cache)");
     const std::vector<std::string> poses = hw::poseNames();

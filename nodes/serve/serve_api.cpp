@@ -87,8 +87,8 @@ Landmarks parseLandmarks(const json& j) {
             try {
                 if (s != "file") source = parseLandmarkSource(s); // "file": read from a file that said none
             } catch (const std::invalid_argument&) {
-                throw ApiError(400,
-                               "landmark '" + name + "': source '" + s + "': marker, automatic, manual, truth or file");
+                throw ApiError(400, "landmark '" + name + "': source '" + s +
+                                        "': marker, automatic, manual, truth, fitted or file");
             }
         }
         const bool goodName = !name.empty() && name.size() <= 64 && std::all_of(name.begin(), name.end(), [](char c) {

@@ -20,15 +20,17 @@ const char* landmarkSourceName(LandmarkSource source) {
     case LandmarkSource::Automatic: return "automatic";
     case LandmarkSource::Manual: return "manual";
     case LandmarkSource::Truth: return "truth";
+    case LandmarkSource::Fitted: return "fitted";
     }
     return "automatic";
 }
 
 LandmarkSource parseLandmarkSource(const std::string& name) {
-    for (LandmarkSource s :
-         {LandmarkSource::Marker, LandmarkSource::Automatic, LandmarkSource::Manual, LandmarkSource::Truth})
+    for (LandmarkSource s : {LandmarkSource::Marker, LandmarkSource::Automatic, LandmarkSource::Manual,
+                             LandmarkSource::Truth, LandmarkSource::Fitted})
         if (name == landmarkSourceName(s)) return s;
-    throw std::invalid_argument("unknown landmark source '" + name + "' (expected marker, automatic, manual or truth)");
+    throw std::invalid_argument("unknown landmark source '" + name +
+                                "' (expected marker, automatic, manual, truth or fitted)");
 }
 
 const NamedPoint* LandmarksValue::find(const std::string& name) const {

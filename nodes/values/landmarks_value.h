@@ -13,8 +13,9 @@
 
 namespace soma::nodes {
 
-enum class LandmarkSource { Marker, Automatic, Manual, Truth };
-const char* landmarkSourceName(LandmarkSource source);       ///< "marker", "automatic", "manual", "truth"
+/// Fitted: carried from a body template fitted to the scan (fit.body).
+enum class LandmarkSource { Marker, Automatic, Manual, Truth, Fitted };
+const char* landmarkSourceName(LandmarkSource source);       ///< "marker", "automatic", "manual", "truth", "fitted"
 LandmarkSource parseLandmarkSource(const std::string& name); ///< throws std::invalid_argument
 
 struct NamedPoint {

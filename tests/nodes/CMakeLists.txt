@@ -1,5 +1,5 @@
 # One folder of tests per node family (nodes/F is tested in tests/nodes/F).
-foreach(family acquire apt cass clean cohort io landmarks lines measure remesh retrieve rsg segment serve stats vdb)
+foreach(family acquire apt cass clean cohort fit io landmarks lines measure remesh retrieve rsg segment serve stats vdb)
   add_subdirectory(${family})
 endforeach()
 
@@ -13,6 +13,7 @@ set(_family_registrations
   "clean|clean.|soma::nodes::registerCleanNodes(r)"
   "cohort|cohort.|soma::nodes::registerCohortCommand(r)"
   "fastmarch|fastmarch.|soma::nodes::registerFastMarchingNodes(r)"
+  "fit|fit.|soma::nodes::registerFitNodes(r)"
   "io|io.|soma::nodes::registerIoNodes(r)"
   "landmarks|landmarks.|soma::nodes::registerLandmarkNodes(r)"
   "lines|lines.|soma::nodes::registerLinesNodes(r)"
