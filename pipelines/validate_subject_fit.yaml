@@ -9,7 +9,7 @@ nodes:
   clean:    {type: clean.scan, in: {mesh: scan.mesh}}
   remesh:   {type: remesh.poisson, in: {mesh: clean.mesh}, params: {voxel: "${remesh_voxel}"}}
   body:     {type: segment.body, in: {mesh: remesh.mesh, floor: clean.report}}
-  fit:      {type: fit.body, in: {mesh: body.segments, frame: body.frame}}
+  fit:      {type: fit.body, in: {mesh: body.segments, frame: body.frame, automatic: body.landmarks}}
   measured: {type: measure.standard, in: {mesh: body.segments, landmarks: fit.landmarks}}
   truth:    {type: measure.standard, in: {mesh: scan.truth, landmarks: scan.landmarks}}
 outputs: [measured.details, truth.details, fit.report, fit.quality, fit.parameters]

@@ -10,7 +10,7 @@ nodes:
   clean:    {type: clean.scan, in: {mesh: scan.mesh}}
   remesh:   {type: remesh.poisson, in: {mesh: clean.mesh}, params: {voxel: "${remesh_voxel}"}}
   body:     {type: segment.body, in: {mesh: remesh.mesh, floor: clean.report}}
-  fit:      {type: fit.body, in: {mesh: body.segments, frame: body.frame}}
+  fit:      {type: fit.body, in: {mesh: body.segments, frame: body.frame, automatic: body.landmarks}}
   markers:  {type: landmarks.markers, in: {mesh: scan.mesh}}
   named:    {type: landmarks.label, in: {markers: markers.markers, expected: fit.landmarks, automatic: body.landmarks, body: body.segments, fitted: fit.landmarks}}
   measured: {type: measure.standard, in: {mesh: body.segments, landmarks: named.landmarks}}

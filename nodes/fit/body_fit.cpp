@@ -220,6 +220,41 @@ std::vector<Sample> sampleSkin(const io::Mesh& scan, int count, std::uint64_t se
     return samples;
 }
 
+/// A start nearer the scan than the population means, from segment.body's landmarks where given:
+/// the crotch height, and the arms scaled so that the template's fingertips reach as far from its
+/// acromia as the scan's hands from its shoulders, abducted as the scan's shoulder-hand line is
+/// (a start far off lets the solver settle with a hand fitted into the thigh).
+void startFromScanLandmarks(Problem& pb, const ScanFrame& f) {
+    auto at = [&](const char* name) -> std::optional<Vec3> {
+        auto it = f.automatic.find(name);
+        if (it == f.automatic.end()) return std::nullopt;
+        return Vec3(pb.toScanRotation.transpose() * (it->second - pb.floorOrigin)); // template axes, floor 0
+    };
+    auto set = [&](int k, double v) { pb.start[k] = std::clamp(v, pb.range[k].lo, pb.range[k].hi); };
+    if (std::optional<Vec3> crotch = at("crotch")) set(kCrotch, crotch->z());
+    const Candidate c = decode(pb, Eigen::VectorXd::Zero(kUnknowns));
+    std::map<std::string, Vec3> t;
+    for (const hw::Landmark& l : hw::BodyShape(c.parameters, c.pose).landmarks())
+        t[l.name] = Vec3(l.position[0], l.position[1], l.position[2]);
+    double scanReach = 0, templateReach = 0, abduction = 0;
+    int sides = 0;
+    for (const char* side : {"_l", "_r"}) {
+        std::optional<Vec3> shoulder = at((std::string("shoulder") + side).c_str()),
+                            hand = at((std::string("hand") + side).c_str());
+        auto acromion = t.find(std::string("acromion") + side), tip = t.find(std::string("dactylion") + side);
+        if (!shoulder || !hand || acromion == t.end() || tip == t.end()) continue;
+        const Vec3 d = *hand - *shoulder;
+        scanReach += d.norm(), templateReach += (tip->second - acromion->second).norm();
+        abduction += std::atan2(std::abs(d.x()), -d.z()) * 180 / kPi, ++sides;
+    }
+    if (sides == 0 || templateReach <= 0) return;
+    const double k = std::clamp(scanReach / templateReach, 0.8, 1.25);
+    const double upper = pb.start[kUpperArm] * k, fore = pb.start[kForearm] * k;
+    pb.range[kUpperArm] = Range{0.003, 0.75 * upper, 1.3 * upper},
+    pb.range[kForearm] = Range{0.003, 0.75 * fore, 1.3 * fore};
+    set(kUpperArm, upper), set(kForearm, fore), set(kAbduction, abduction / sides);
+}
+
 Problem problemFor(hw::Sex sex, const ScanFrame& f, const io::Mesh& scan) {
     Problem pb;
     pb.sex = sex, pb.stature = f.stature;
@@ -279,6 +314,7 @@ Problem problemFor(hw::Sex sex, const ScanFrame& f, const io::Mesh& scan) {
                 Range{0.002, -0.15, 0.15},
                 Range{0.002, -0.05, 0.05},
                 Range{1, -30, 30}};
+    startFromScanLandmarks(pb, f);
     // The template's trunk axis at the crotch: its crotch landmark's y, so a zero translation puts
     // the template's axis on the scan's.
     pb.pivot = Vec3::Zero();
@@ -358,13 +394,17 @@ BodyFit fitBody(const io::Mesh& scan, const ScanFrame& frame, const BodyFitOptio
 
     const hw::BodyShape shape(c.parameters, c.pose);
     const geometry::SurfaceDistance surface(scan);
+    const std::vector<float>* measured = io::vertexScalar(scan, io::kMeasuredScalar);
     for (const hw::Landmark& l : shape.landmarks()) {
         const Vec3 t = c.toScan * Vec3(l.position[0], l.position[1], l.position[2]);
         const io::Vec3f q{float(t.x()), float(t.y()), float(t.z())};
         const geometry::SurfacePoint sp = surface.nearest(q);
         Vec3 on = t;
+        bool onSkin = true;
         if (sp.triangle != UINT32_MAX) {
             const io::Triangle& tri = scan.triangles[sp.triangle];
+            if (measured)
+                onSkin = (*measured)[tri[0]] >= 0.5 && (*measured)[tri[1]] >= 0.5 && (*measured)[tri[2]] >= 0.5;
             auto P = [&](int j) {
                 return openvdb::Vec3d(scan.positions[tri[j]][0], scan.positions[tri[j]][1], scan.positions[tri[j]][2]);
             };
@@ -379,6 +419,7 @@ BodyFit fitBody(const io::Mesh& scan, const ScanFrame& frame, const BodyFitOptio
         FittedLandmark f{l.name, on, (on - t).norm(), near ? std::sqrt(sum / near) : kNaN, 0};
         const double local = near ? f.localRms : rms;
         f.confidence = fit.accepted ? std::exp(-local * local / (2 * o.landmarkSigma * o.landmarkSigma)) : 0;
+        f.withheld = f.confidence < o.minConfidence || (onSkin && f.gap > o.maxSkinGap);
         fit.landmarks.push_back(f);
     }
     fit.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();

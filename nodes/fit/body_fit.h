@@ -20,7 +20,8 @@
 /// scanner noise do not pull the fit, plus, for samples on a limb or the head, the distance to
 /// the template's primitives of that part alone (segment.body's labels as correspondences, so an
 /// arm is fitted to the arm). The start: the trunk frame of segment.body (axis, anterior, left,
-/// stature) and ANSUR II means scaled by the stature; both sexes are fitted and the closer kept.
+/// stature) and ANSUR II means scaled by the stature, the arms' length and abduction and the crotch
+/// height from segment.body's landmarks; both sexes are fitted and the closer kept.
 /// A landmark is carried by the fitted placement and moved to the nearest point of the scan's
 /// surface; its confidence follows the residuals of the skin around it.
 ///
@@ -32,6 +33,7 @@
 #include <Eigen/Geometry>
 
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -46,8 +48,16 @@ struct BodyFitOptions {
     /// within about 2 mm; MakeHuman's and SMPL's bodies at 11-16 mm, where the landmarks lie
     /// 3-7 cm off (tests/nodes/fit), which no Table 1 allowance takes.
     double maxRms = 0.006;
-    double landmarkSigma = 0.006; ///< m: local residual at which a landmark's confidence is exp(-1/2)
-    std::uint64_t seed = 1;       ///< the sampling of the skin
+    double landmarkSigma = 0.008; ///< m: local residual at which a landmark's confidence is exp(-1/2)
+    /// A landmark of lower confidence is withheld (0.5: local residual RMS above 9.4 mm): where the
+    /// template does not follow the skin its landmark would be centimetres off. On the virtual
+    /// cohort the local RMS of every landmark stays below 9 mm but one head top's (11.6 mm).
+    double minConfidence = 0.5;
+    /// m: a landmark whose template point lies farther than this from measured skin (not hole fill)
+    /// is withheld too: the template reaches where the scan has no body (a hand fitted past the
+    /// scan's; 128 mm on one subject of the virtual cohort before the arms started from the scan).
+    double maxSkinGap = 0.02;
+    std::uint64_t seed = 1; ///< the sampling of the skin
     /// Called between iterations with the fraction done and what comes next; may throw to cancel.
     std::function<void(double, const std::string&)> progress;
 };
@@ -59,6 +69,9 @@ struct ScanFrame {
     Eigen::Vector3d anterior; ///< unit, toward the front
     Eigen::Vector3d left;     ///< unit, the subject's left
     double stature = 0;       ///< m: top of the head above the floor
+    /// segment.body's landmarks by name (m, scan frame), optional: the fit starts its arms from
+    /// shoulder_l/_r and hand_l/_r (reach and abduction) and its crotch height from crotch.
+    std::map<std::string, Eigen::Vector3d> automatic;
 };
 
 struct FittedLandmark {
@@ -67,6 +80,7 @@ struct FittedLandmark {
     double gap = 0;           ///< m: from the template's landmark to the scan's surface
     double localRms = 0;      ///< m: skin residuals within 5 cm of it (NaN when no skin sample is that near)
     double confidence = 0;    ///< exp(-localRms^2 / (2 sigma^2)); 0 when the fit is refused
+    bool withheld = false;    ///< below minConfidence, beyond maxSkinGap from skin, or the fit refused
 };
 
 struct RegionResidual {

@@ -6,6 +6,8 @@
 #include "nodes/values/mesh_value.h"
 #include "nodes/values/table_value.h"
 
+#include <fmt/format.h>
+
 #include <cmath>
 
 namespace soma::nodes {
@@ -77,41 +79,63 @@ void declareBody(NodeBuilder& b) {
           "segmented scan's measured skin and carries its Table 1 landmarks onto the scan, each with a confidence. "
           "Refuses a scan the template does not fit, naming the residual.")
         .version(1)
-        .compute([](ComputeContext& ctx) {
-            const io::Mesh& mesh = ctx.input<MeshValue>("mesh")->mesh();
-            const fit::ScanFrame frame = scanFrame(ctx.input<TableValue>("frame")->table());
-            fit::BodyFitOptions o;
-            o.samples = int(ctx.params().integer("samples"));
-            o.iterations = int(ctx.params().integer("iterations"));
-            o.maxRms = ctx.params().number("max_rms") / 1e3;
-            o.progress = [&](double f, const std::string& what) { ctx.progress(f, what); };
-            const fit::BodyFit f = asNodeError<std::invalid_argument>([&] { return fit::fitBody(mesh, frame, o); });
-            if (!f.accepted) throw graph::NodeError(f.issues.front() + "; no landmark is given");
-            std::vector<NamedPoint> points;
-            std::vector<std::string> names;
-            std::vector<double> gap, local, confidence;
-            for (const fit::FittedLandmark& l : f.landmarks) {
+        .compute(
+            [](ComputeContext& ctx) {
+        const io::Mesh& mesh = ctx.input<MeshValue>("mesh")->mesh();
+        fit::ScanFrame frame = scanFrame(ctx.input<TableValue>("frame")->table());
+        if (ctx.hasInput("automatic"))
+            for (const NamedPoint& p : ctx.input<LandmarksValue>("automatic")->points())
+                frame.automatic[p.name] = Eigen::Vector3d(p.position[0], p.position[1], p.position[2]);
+        fit::BodyFitOptions o;
+        o.samples = int(ctx.params().integer("samples"));
+        o.iterations = int(ctx.params().integer("iterations"));
+        o.maxRms = ctx.params().number("max_rms") / 1e3;
+        o.minConfidence = ctx.params().number("min_confidence");
+        o.maxSkinGap = ctx.params().number("max_skin_gap") / 1e3;
+        o.progress = [&](double f, const std::string& what) { ctx.progress(f, what); };
+        const fit::BodyFit f = asNodeError<std::invalid_argument>([&] { return fit::fitBody(mesh, frame, o); });
+        if (!f.accepted) throw graph::NodeError(f.issues.front() + "; no landmark is given");
+        std::vector<NamedPoint> points;
+        std::vector<std::string> names, status;
+        std::vector<double> gap, local, confidence;
+        for (const fit::FittedLandmark& l : f.landmarks) {
+            if (l.withheld)
+                ctx.warn(fmt::format("landmark '{}' withheld: the template does not follow the skin there "
+                                     "(residual {:.1f} mm within 5 cm, {:.0f} mm from the scan)",
+                                     l.name, l.localRms * 1e3, l.gap * 1e3));
+            else
                 points.push_back({l.name, {l.position.x(), l.position.y(), l.position.z()}, LandmarkSource::Fitted});
-                names.push_back(l.name), gap.push_back(l.gap * 1e3), local.push_back(l.localRms * 1e3),
-                    confidence.push_back(l.confidence);
-            }
-            Table report;
-            report.addText("landmark", names)
-                .addNumbers("template_gap", "mm", gap)
-                .addNumbers("local_rms", "mm", local)
-                .addNumbers("confidence", "", confidence);
-            const std::string subject = ctx.params().text("subject");
-            ctx.setOutput("landmarks", std::make_shared<LandmarksValue>(std::move(points)));
-            ctx.setOutput("report", std::make_shared<TableValue>(withSubject(subject, report)));
-            ctx.setOutput("quality", std::make_shared<TableValue>(withSubject(subject, qualityTable(f))));
-            ctx.setOutput("parameters", std::make_shared<TableValue>(withSubject(subject, parameterTable(f))));
+            names.push_back(l.name), gap.push_back(l.gap * 1e3), local.push_back(l.localRms * 1e3),
+                confidence.push_back(l.confidence);
+            status.push_back(!l.withheld ? "given"
+                             : l.confidence < o.minConfidence
+                                 ? fmt::format("withheld: confidence below {}", o.minConfidence)
+                                 : fmt::format("withheld: {:.0f} mm from measured skin (at "
+                                               "most {:.0f})",
+                                               l.gap * 1e3, o.maxSkinGap * 1e3));
+        }
+        Table report;
+        report.addText("landmark", names)
+            .addText("status", status)
+            .addNumbers("template_gap", "mm", gap)
+            .addNumbers("local_rms", "mm", local)
+            .addNumbers("confidence", "", confidence);
+        const std::string subject = ctx.params().text("subject");
+        ctx.setOutput("landmarks", std::make_shared<LandmarksValue>(std::move(points)));
+        ctx.setOutput("report", std::make_shared<TableValue>(withSubject(subject, report)));
+        ctx.setOutput("quality", std::make_shared<TableValue>(withSubject(subject, qualityTable(f))));
+        ctx.setOutput("parameters", std::make_shared<TableValue>(withSubject(subject, parameterTable(f))));
         });
     b.input("mesh", "Mesh")
         .doc("segment.body's labelled mesh, metres; a per-vertex scalar 'measured' (0: hole fill) is honoured");
     b.input("frame", "Table").doc("segment.body's frame: trunk axis, anterior, left, stature");
+    b.input("automatic", "Landmarks")
+        .optional()
+        .doc("segment.body's landmarks: the start's arm reach and abduction (shoulders, hands) and crotch height");
     b.output("landmarks", "Landmarks").doc("the template's Table 1 landmarks on the scan's surface, source fitted");
     b.output("report", "Table")
-        .doc("per landmark: gap from the template to the scan (mm), skin residual RMS within 5 cm (mm), confidence");
+        .doc("per landmark: given or withheld, gap from the template to the scan (mm), skin residual RMS within 5 cm "
+             "(mm), confidence");
     b.output("quality", "Table").doc("skin residuals (mm): mean, p95, max, all and per body part");
     b.output("parameters", "Table")
         .doc("the fitted sex, anthropometry (mm), adiposity, limb angles (deg), iterations, seconds")
@@ -119,6 +143,13 @@ void declareBody(NodeBuilder& b) {
     b.integer("samples", 1500).range(200, 20000).doc("measured skin points the residuals are taken at");
     b.integer("iterations", 30).range(1, 200).doc("Levenberg-Marquardt iterations at most, per sex");
     b.number("max_rms", 6).range(1, 100).unit("mm").doc("skin residual RMS beyond which the fit is refused");
+    b.number("min_confidence", 0.5)
+        .range(0, 1)
+        .doc("landmarks of lower confidence (exp(-r^2 / (2 x 8 mm)^2), r: skin residual RMS within 5 cm) are withheld");
+    b.number("max_skin_gap", 20)
+        .range(1, 500)
+        .unit("mm")
+        .doc("landmarks whose template point lies farther from measured skin are withheld");
     declareSubject(b);
 }
 

@@ -95,11 +95,20 @@ std::string joined(const std::vector<std::string>& v) {
 void declareStandard(NodeBuilder& b) {
     b.doc("The thesis's Table 1 anthropometric measurements (girths as a tape, heights, lengths, breadths) from named "
           "landmarks on a body-part-labelled mesh.")
-        .version(6) // 6: the details' first column is the subject id; history: docs/CHANGES.md
+        .version(7) // 7: details name each landmark's source; history: docs/CHANGES.md
         .compute([](ComputeContext& ctx) {
             const io::Mesh& mesh = ctx.input<MeshValue>("mesh")->mesh();
             std::map<std::string, measure::Point> lm;
-            for (const NamedPoint& p : ctx.input<LandmarksValue>("landmarks")->points()) lm[p.name] = p.position;
+            std::map<std::string, LandmarkSource> sourceOf;
+            for (const NamedPoint& p : ctx.input<LandmarksValue>("landmarks")->points())
+                lm[p.name] = p.position, sourceOf[p.name] = p.source;
+            // "acromion_r fitted, elbow_r marker": where each landmark a value rests on came from.
+            auto sources = [&](const std::vector<std::string>& names) {
+                std::string s;
+                for (const std::string& n : names)
+                    if (sourceOf.count(n)) s += (s.empty() ? "" : ", ") + n + " " + landmarkSourceName(sourceOf[n]);
+                return s;
+            };
             if (mesh.labels.size() != mesh.vertexCount())
                 ctx.warn("mesh has no body-part labels: sections may include other parts");
             measure::BodyFrame frame = measure::bodyFrame(lm);
@@ -109,7 +118,7 @@ void declareStandard(NodeBuilder& b) {
                 ctx.params().text("hole_model") == "ellipse" ? measure::HoleModel::Ellipse : measure::HoleModel::Fill;
             Table row, details;
             row.addText("subject", {ctx.params().text("subject")});
-            std::vector<std::string> ids, names, groups, used, status, qc;
+            std::vector<std::string> ids, names, groups, used, usedSources, status, qc;
             std::vector<double> values, gaps, bridged, allowed, refit;
             nlohmann::json geometry = nlohmann::json::object();
             std::map<std::string, double> measured;
@@ -123,7 +132,7 @@ void declareStandard(NodeBuilder& b) {
                                                      tilt == tilts.end() ? measure::PlaneTilt{} : tilt->second);
                 row.addNumbers(d->id, "mm", {r.value * 1e3});
                 ids.push_back(d->id), names.push_back(d->table1), groups.push_back(d->group),
-                    used.push_back(joined(r.landmarksUsed));
+                    used.push_back(joined(r.landmarksUsed)), usedSources.push_back(sources(r.landmarksUsed));
                 status.push_back(r.missingReason.empty() ? "measured" : "missing: " + r.missingReason);
                 values.push_back(r.value * 1e3), gaps.push_back(r.bridgedGap * 1e3),
                     allowed.push_back(d->allowableError * 1e3);
@@ -159,6 +168,7 @@ void declareStandard(NodeBuilder& b) {
                 .addText("group", groups)
                 .addNumbers("value", "mm", values)
                 .addText("landmarks", used)
+                .addText("sources", usedSources)
                 .addText("status", status)
                 .addNumbers("longest_span", "mm", gaps)
                 .addNumbers("allowable_error", "mm", allowed)
@@ -181,7 +191,8 @@ void declareStandard(NodeBuilder& b) {
             "whose value no adult has or that contradicts the body's other values (details' qc says why)")
         .summary(measured);
     b.output("details", "Table")
-        .doc("one row per measurement: id, Table 1 name, value, landmarks used, status or reason, longest hull span, "
+        .doc("one row per measurement: id, Table 1 name, value, landmarks used and where each came from (marker, "
+             "automatic, fitted, manual, truth), status or reason, longest hull span, "
              "ISO 20685-1 allowable error, "
              "bridged length (section or path over hole filling or across holes), QC flag (ok, bridged, or "
              "implausible: the reasons, "

@@ -1,3 +1,4 @@
-# fit.body: the template fitted to built-in, MakeHuman and SMPL bodies (landmarks against their
-# truth), refusals and bad input.
-soma_test(nodes_fit_tests SOURCES test_body_fit.cpp LINK soma_nodes_fit soma_hw PROPERTIES TIMEOUT 900)
+# fit.body: the template fitted to built-in and MakeHuman bodies (landmarks against their truth),
+# refusals and bad input; pipelines/table1_file.yaml on a virtual scan file against its truth.
+soma_test(nodes_fit_tests BINARY SOURCES test_body_fit.cpp test_table1_file.cpp
+  LINK soma_nodes_fit soma_hw PROPERTIES TIMEOUT 900)

@@ -7,9 +7,14 @@
 #include "nodes/measure/validate_command.h"
 #include "nodes/measure/validation.h"
 #include "nodes/register.h"
+#include "nodes/values/landmarks_value.h"
+#include "graph/cache.h"
+#include "graph/evaluator.h"
+#include "graph/pipeline.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -179,6 +184,33 @@ TEST(ValidationHarness, ScanThatIsTheTruthAgreesExactly) {
     EXPECT_EQ(run.agreement.passing, measure::table1Definitions().size());
     EXPECT_EQ(run.agreement.overallMaeMm, 0.0);
     EXPECT_TRUE(fs::exists(o.out / "report.md"));
+    // The true landmarks are the markers: every landmark error is 0, from a marker, in the CSV too.
+    ASSERT_FALSE(run.landmarkErrors.empty());
+    for (const nodes::LandmarkError& e : run.landmarkErrors) {
+        EXPECT_EQ(e.errorMm, 0.0) << e.subject << " " << e.landmark;
+        EXPECT_EQ(e.source, "marker") << e.subject << " " << e.landmark;
+    }
+    auto rows = csvRows(o.out / "landmark_errors.csv", 1);
+    EXPECT_EQ(rows.at("acromion_r").size(), 3u);
+    EXPECT_EQ(rows.at("acromion_r").at(0).at(3), "0.00");
+}
+
+// --landmarks fit: no truth places or names a landmark; on the template's own family (the virtual
+// cohort) the fitted landmarks lie within millimetres of the truth. Measured on the quick scan:
+// median 2.3 mm.
+TEST(ValidationHarness, FitRouteTakesEveryLandmarkFromTheFittedTemplate) {
+    nodes::ValidateOptions o = cheapRun("", "fit");
+    o.pipeline.clear(), o.landmarks = "fit", o.subjects = 1, o.resolution = 0;
+    nodes::ValidateRun run = nodes::runValidation(o, registries());
+    std::vector<double> errors;
+    for (const nodes::LandmarkError& e : run.landmarkErrors) {
+        EXPECT_EQ(e.source, "fitted") << e.landmark;
+        errors.push_back(e.errorMm);
+    }
+    ASSERT_GT(errors.size(), 20u);
+    std::sort(errors.begin(), errors.end());
+    EXPECT_LT(errors[errors.size() / 2], 6);
+    for (const measure::PairedMeasurement& p : run.pairs) EXPECT_TRUE(p.measured()) << p.id << ": " << p.missingReason;
 }
 
 TEST(ValidationHarness, ReportedStatisticsMatchAnIndependentComputationFromItsCsv) {
@@ -368,4 +400,55 @@ TEST(ValidationBadInput, LandmarksNoMarkerGivesComeFromTheAutomaticOnes) {
     EXPECT_EQ(s[0].position[2], 1.75);
     EXPECT_EQ(s[1].name, "crotch");
     EXPECT_EQ(s[1].position[2], 0.8);
+}
+
+// landmarks.label's stand-ins come in order: a marker, then segment.body's automatic landmark, then
+// the fitted template's, which keeps its source ("fitted") so that measure.standard can say so.
+TEST(ValidationBadInput, NamesNoMarkerGivesComeFromTheAutomaticOnesThenTheFittedTemplate) {
+    const fs::path dir = fs::temp_directory_path() / "soma_label_fitted";
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    auto write = [&](const char* name, const std::string& text) {
+        std::ofstream(dir / name) << text;
+        return (dir / name).string();
+    };
+    const std::string header = "name,x [m],y [m],z [m]\n";
+    const std::string markers = write("markers.csv", header + "marker_001,0,0,1.701\n");
+    const std::string expected =
+        write("expected.csv", header + "vertex,0,0,1.7\ncrotch,0,0,0.8\nacromion_r,0.18,0,1.35\n");
+    const std::string automatic = write("automatic.csv", header + "crotch,0,0,0.79\n");
+    const std::string fitted =
+        write("fitted.csv", "name,x [m],y [m],z [m],source\ncrotch,0,0,0.81,fitted\nacromion_r,0.185,0,1.36,fitted\n");
+    const std::string yaml = "pipeline: p\nnodes:\n"
+                             "  m: {type: landmarks.file, params: {path: '" +
+                             markers +
+                             "', units: m}}\n"
+                             "  e: {type: landmarks.file, params: {path: '" +
+                             expected +
+                             "', units: m}}\n"
+                             "  a: {type: landmarks.file, params: {path: '" +
+                             automatic +
+                             "', units: m}}\n"
+                             "  f: {type: landmarks.file, params: {path: '" +
+                             fitted +
+                             "', units: m}}\n"
+                             "  named: {type: landmarks.label, in: {markers: m.landmarks, expected: e.landmarks, "
+                             "automatic: a.landmarks, fitted: f.landmarks}}\n"
+                             "outputs: [named.landmarks, named.report]\n";
+    graph::Pipeline p = graph::parsePipeline(yaml, "p.yaml", dir, registries().nodes);
+    graph::DiskCache disk(dir / "cache");
+    graph::MemoryCache memory(1 << 20);
+    graph::FileHashes files;
+    graph::Evaluator evaluator(p, registries().values, &disk, &memory, files);
+    graph::RunResult r = evaluator.run({});
+    ASSERT_TRUE(r.ok) << r.error;
+    const auto named = graph::valueAs<nodes::LandmarksValue>(r.values.at("named.landmarks"));
+    ASSERT_NE(named->find("vertex"), nullptr);
+    EXPECT_EQ(named->find("vertex")->source, nodes::LandmarkSource::Marker);
+    ASSERT_NE(named->find("crotch"), nullptr);
+    EXPECT_EQ(named->find("crotch")->source, nodes::LandmarkSource::Automatic);
+    EXPECT_EQ(named->find("crotch")->position[2], 0.79);
+    ASSERT_NE(named->find("acromion_r"), nullptr);
+    EXPECT_EQ(named->find("acromion_r")->source, nodes::LandmarkSource::Fitted);
+    EXPECT_EQ(named->find("acromion_r")->position[0], 0.185);
 }
