@@ -31,6 +31,7 @@ double deg(double d) { return d * kPi / 180; }
 
 /// The unknowns, each in units of its finite-difference step (so the normal equations are scaled).
 enum Unknown {
+    kStature,
     kChest,
     kWaist,
     kHip,
@@ -68,7 +69,6 @@ struct Sample {
 /// What stays fixed during one sex's fit: the start, the ranges, the scan frame.
 struct Problem {
     hw::Sex sex;
-    double stature;
     std::array<double, kUnknowns> start; ///< natural units (m, degrees, adiposity)
     std::array<Range, kUnknowns> range;
     Eigen::Matrix3d toScanRotation; ///< template axes in scan coordinates (columns)
@@ -85,7 +85,9 @@ struct Candidate {
 Candidate decode(const Problem& pb, const Eigen::VectorXd& x) {
     auto v = [&](int i) { return std::clamp(pb.start[i] + x[i] * pb.range[i].step, pb.range[i].lo, pb.range[i].hi); };
     hw::BodyParameters b = hw::ansurMeanBody(pb.sex);
-    b.sex = pb.sex, b.stature = pb.stature;
+    // The template's stature is its neutral posture's: legs apart lower the head by the pelvis drop,
+    // so it is fitted, not taken from the scan's standing height.
+    b.sex = pb.sex, b.stature = v(kStature);
     b.chestGirth = v(kChest), b.waistGirth = v(kWaist), b.hipGirth = v(kHip), b.shoulderBreadth = v(kShoulder);
     b.upperArmLength = v(kUpperArm), b.forearmLength = v(kForearm), b.crotchHeight = v(kCrotch);
     b.thighGirth = v(kThigh), b.calfGirth = v(kCalf), b.upperArmGirth = v(kArmGirth);
@@ -178,7 +180,7 @@ Solution solve(const Problem& pb, const std::vector<Sample>& samples, const Body
                 const double gain = (s.cost - cost) / s.cost;
                 s.x = x, s.r = r, s.cost = cost, lambda = std::max(lambda / 3, 1e-6);
                 s.iterations = it + 1;
-                if (gain < 1e-4) return s;
+                if (gain < 1e-6) return s;
             } else
                 lambda *= 4;
         }
@@ -257,7 +259,7 @@ void startFromScanLandmarks(Problem& pb, const ScanFrame& f) {
 
 Problem problemFor(hw::Sex sex, const ScanFrame& f, const io::Mesh& scan) {
     Problem pb;
-    pb.sex = sex, pb.stature = f.stature;
+    pb.sex = sex;
     // The template stands upright on a level floor: its up is the scan's z (segment.body's input is z
     // up), not the trunk axis, which leans a few degrees on a standing body (2.7 on the built-in one).
     const Vec3 z = Vec3::UnitZ();
@@ -270,7 +272,8 @@ Problem problemFor(hw::Sex sex, const ScanFrame& f, const io::Mesh& scan) {
     // ANSUR II means, lengths and girths scaled by the stature, as the template's proportions are.
     const hw::BodyParameters m = hw::ansurMeanBody(sex);
     const double s = f.stature / m.stature;
-    pb.start = {m.chestGirth * s,
+    pb.start = {f.stature,
+                m.chestGirth * s,
                 m.waistGirth * s,
                 m.hipGirth * s,
                 m.shoulderBreadth * s,
@@ -293,7 +296,8 @@ Problem problemFor(hw::Sex sex, const ScanFrame& f, const io::Mesh& scan) {
                 0};
     auto girth = [&](double v) { return Range{0.005, 0.55 * v, 1.9 * v}; };
     auto length = [&](double v) { return Range{0.003, 0.75 * v, 1.3 * v}; };
-    pb.range = {girth(pb.start[kChest]),
+    pb.range = {Range{0.002, 0.98 * f.stature, 1.05 * f.stature},
+                girth(pb.start[kChest]),
                 girth(pb.start[kWaist]),
                 girth(pb.start[kHip]),
                 length(pb.start[kShoulder]),
