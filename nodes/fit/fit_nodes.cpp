@@ -21,7 +21,7 @@ fit::ScanFrame scanFrame(const Table& table) {
         throw graph::NodeError(std::string("input 'frame': expected segment.body's frame table: ") + e.what());
     }
     auto v = [](const auto& a) { return Eigen::Vector3d(a.x(), a.y(), a.z()); };
-    return {v(f.origin), v(f.axis), v(f.anterior), v(f.left), f.stature};
+    return {v(f.origin), v(f.axis), v(f.anterior), v(f.left), f.stature, {}};
 }
 
 Table qualityTable(const fit::BodyFit& f) {

@@ -27,8 +27,8 @@ Fitted fitSubject(const hw::Subject& subject, const BodyFitOptions& options = {}
     const segment::BodySegmentation body = segment::segmentBody(mesh);
     mesh.labels = body.labels;
     auto v = [](const segment::Vec3& a) { return Eigen::Vector3d(a.x(), a.y(), a.z()); };
-    const ScanFrame frame{v(body.frame.origin), v(body.frame.axis), v(body.frame.anterior), v(body.frame.left),
-                          body.frame.stature};
+    const ScanFrame frame{v(body.frame.origin), v(body.frame.axis), v(body.frame.anterior),
+                          v(body.frame.left),   body.frame.stature, {}};
     Fitted f{fitBody(mesh, frame, options), {}};
     for (const hw::Landmark& t : subject.landmarks)
         for (const FittedLandmark& l : f.fit.landmarks)
@@ -108,7 +108,7 @@ TEST(BodyFit, RefusesAShapeTheTemplateCannotFollow) {
             cylinder.triangles.push_back({a, b, a + around}), cylinder.triangles.push_back({b, b + around, a + around});
         }
     const ScanFrame frame{
-        {0, 0, 0.8}, Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitY(), -Eigen::Vector3d::UnitX(), 1.7};
+        {0, 0, 0.8}, Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitY(), -Eigen::Vector3d::UnitX(), 1.7, {}};
     BodyFitOptions o;
     o.iterations = 5;
     const BodyFit f = fitBody(cylinder, frame, o);
@@ -121,7 +121,7 @@ TEST(BodyFit, RefusesAShapeTheTemplateCannotFollow) {
 
 TEST(BodyFit, BadInputIsNamed) {
     const ScanFrame frame{
-        {0, 0, 0.8}, Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitY(), -Eigen::Vector3d::UnitX(), 1.7};
+        {0, 0, 0.8}, Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitY(), -Eigen::Vector3d::UnitX(), 1.7, {}};
     io::Mesh empty;
     EXPECT_THROW(fitBody(empty, frame), std::invalid_argument);
     io::Mesh unlabelled;
