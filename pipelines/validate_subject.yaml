@@ -13,7 +13,7 @@ nodes:
   remesh:   {type: remesh.poisson, in: {mesh: clean.mesh}, params: {voxel: "${remesh_voxel}"}}
   body:     {type: segment.body, in: {mesh: remesh.mesh, floor: clean.report}}
   markers:  {type: landmarks.markers, in: {mesh: scan.mesh}}     # the raw scan: clean.scan loses the dots on the shoulders
-  fit:      {type: fit.body, in: {mesh: body.segments, frame: body.frame, automatic: body.landmarks}}
+  fit:      {type: fit.body, in: {mesh: body.segments, frame: body.frame, automatic: body.landmarks}, params: {refused: empty}}
   # Names by the nearest true landmark (5 cm at most); what no marker gives (crotch, armpits and the top
   # of the head lie in scanner holes) comes from segment.body's automatic landmarks; fingertip dots the
   # heads miss (they face the floor) from the segmented body; the rest (an acromion dot on a flat

@@ -74,58 +74,62 @@ Table parameterTable(const fit::BodyFit& f) {
     return t;
 }
 
+/// fit.body's compute: the fit, then its landmarks (withheld ones left out), report, quality and parameters.
+void computeBody(ComputeContext& ctx) {
+    const io::Mesh& mesh = ctx.input<MeshValue>("mesh")->mesh();
+    fit::ScanFrame frame = scanFrame(ctx.input<TableValue>("frame")->table());
+    if (ctx.hasInput("automatic"))
+        for (const NamedPoint& p : ctx.input<LandmarksValue>("automatic")->points())
+            frame.automatic[p.name] = Eigen::Vector3d(p.position[0], p.position[1], p.position[2]);
+    fit::BodyFitOptions o;
+    o.samples = int(ctx.params().integer("samples"));
+    o.iterations = int(ctx.params().integer("iterations"));
+    o.maxRms = ctx.params().number("max_rms") / 1e3;
+    o.minConfidence = ctx.params().number("min_confidence");
+    o.maxSkinGap = ctx.params().number("max_skin_gap") / 1e3;
+    o.progress = [&](double f, const std::string& what) { ctx.progress(f, what); };
+    const fit::BodyFit f = asNodeError<std::invalid_argument>([&] { return fit::fitBody(mesh, frame, o); });
+    if (!f.accepted && ctx.params().text("refused") == "fail")
+        throw graph::NodeError(f.issues.front() + "; no landmark is given");
+    if (!f.accepted) ctx.warn(f.issues.front() + "; no landmark is given");
+    std::vector<NamedPoint> points;
+    std::vector<std::string> names, status;
+    std::vector<double> gap, local, confidence;
+    for (const fit::FittedLandmark& l : f.landmarks) {
+        if (!l.withheld)
+            points.push_back({l.name, {l.position.x(), l.position.y(), l.position.z()}, LandmarkSource::Fitted});
+        else if (f.accepted) // a refused fit said why once, above
+            ctx.warn(fmt::format("landmark '{}' withheld: the template does not follow the skin there "
+                                 "(residual {:.1f} mm within 5 cm, {:.0f} mm from the scan)",
+                                 l.name, l.localRms * 1e3, l.gap * 1e3));
+        names.push_back(l.name), gap.push_back(l.gap * 1e3), local.push_back(l.localRms * 1e3),
+            confidence.push_back(l.confidence);
+        status.push_back(!l.withheld   ? std::string("given")
+                         : !f.accepted ? std::string("withheld: the fit is refused")
+                         : l.confidence < o.minConfidence
+                             ? fmt::format("withheld: confidence below {}", o.minConfidence)
+                             : fmt::format("withheld: {:.0f} mm from measured skin (at most {:.0f})", l.gap * 1e3,
+                                           o.maxSkinGap * 1e3));
+    }
+    Table report;
+    report.addText("landmark", names)
+        .addText("status", status)
+        .addNumbers("template_gap", "mm", gap)
+        .addNumbers("local_rms", "mm", local)
+        .addNumbers("confidence", "", confidence);
+    const std::string subject = ctx.params().text("subject");
+    ctx.setOutput("landmarks", std::make_shared<LandmarksValue>(std::move(points)));
+    ctx.setOutput("report", std::make_shared<TableValue>(withSubject(subject, report)));
+    ctx.setOutput("quality", std::make_shared<TableValue>(withSubject(subject, qualityTable(f))));
+    ctx.setOutput("parameters", std::make_shared<TableValue>(withSubject(subject, parameterTable(f))));
+}
+
 void declareBody(NodeBuilder& b) {
     b.doc("Fits the built-in parametric body (girths, breadths, lengths, adiposity, limb angles, placement) to a "
           "segmented scan's measured skin and carries its Table 1 landmarks onto the scan, each with a confidence. "
           "Refuses a scan the template does not fit, naming the residual.")
         .version(1)
-        .compute(
-            [](ComputeContext& ctx) {
-        const io::Mesh& mesh = ctx.input<MeshValue>("mesh")->mesh();
-        fit::ScanFrame frame = scanFrame(ctx.input<TableValue>("frame")->table());
-        if (ctx.hasInput("automatic"))
-            for (const NamedPoint& p : ctx.input<LandmarksValue>("automatic")->points())
-                frame.automatic[p.name] = Eigen::Vector3d(p.position[0], p.position[1], p.position[2]);
-        fit::BodyFitOptions o;
-        o.samples = int(ctx.params().integer("samples"));
-        o.iterations = int(ctx.params().integer("iterations"));
-        o.maxRms = ctx.params().number("max_rms") / 1e3;
-        o.minConfidence = ctx.params().number("min_confidence");
-        o.maxSkinGap = ctx.params().number("max_skin_gap") / 1e3;
-        o.progress = [&](double f, const std::string& what) { ctx.progress(f, what); };
-        const fit::BodyFit f = asNodeError<std::invalid_argument>([&] { return fit::fitBody(mesh, frame, o); });
-        if (!f.accepted) throw graph::NodeError(f.issues.front() + "; no landmark is given");
-        std::vector<NamedPoint> points;
-        std::vector<std::string> names, status;
-        std::vector<double> gap, local, confidence;
-        for (const fit::FittedLandmark& l : f.landmarks) {
-            if (l.withheld)
-                ctx.warn(fmt::format("landmark '{}' withheld: the template does not follow the skin there "
-                                     "(residual {:.1f} mm within 5 cm, {:.0f} mm from the scan)",
-                                     l.name, l.localRms * 1e3, l.gap * 1e3));
-            else
-                points.push_back({l.name, {l.position.x(), l.position.y(), l.position.z()}, LandmarkSource::Fitted});
-            names.push_back(l.name), gap.push_back(l.gap * 1e3), local.push_back(l.localRms * 1e3),
-                confidence.push_back(l.confidence);
-            status.push_back(!l.withheld ? "given"
-                             : l.confidence < o.minConfidence
-                                 ? fmt::format("withheld: confidence below {}", o.minConfidence)
-                                 : fmt::format("withheld: {:.0f} mm from measured skin (at "
-                                               "most {:.0f})",
-                                               l.gap * 1e3, o.maxSkinGap * 1e3));
-        }
-        Table report;
-        report.addText("landmark", names)
-            .addText("status", status)
-            .addNumbers("template_gap", "mm", gap)
-            .addNumbers("local_rms", "mm", local)
-            .addNumbers("confidence", "", confidence);
-        const std::string subject = ctx.params().text("subject");
-        ctx.setOutput("landmarks", std::make_shared<LandmarksValue>(std::move(points)));
-        ctx.setOutput("report", std::make_shared<TableValue>(withSubject(subject, report)));
-        ctx.setOutput("quality", std::make_shared<TableValue>(withSubject(subject, qualityTable(f))));
-        ctx.setOutput("parameters", std::make_shared<TableValue>(withSubject(subject, parameterTable(f))));
-        });
+        .compute(computeBody);
     b.input("mesh", "Mesh")
         .doc("segment.body's labelled mesh, metres; a per-vertex scalar 'measured' (0: hole fill) is honoured");
     b.input("frame", "Table").doc("segment.body's frame: trunk axis, anterior, left, stature");
@@ -143,6 +147,9 @@ void declareBody(NodeBuilder& b) {
     b.integer("samples", 1500).range(200, 20000).doc("measured skin points the residuals are taken at");
     b.integer("iterations", 30).range(1, 200).doc("Levenberg-Marquardt iterations at most, per sex");
     b.number("max_rms", 6).range(1, 100).unit("mm").doc("skin residual RMS beyond which the fit is refused");
+    b.choice("refused", "fail", {"fail", "empty"})
+        .doc("a template that does not fit: fail (naming the residual), or give no landmarks with a warning (where "
+             "they are only stand-ins, as in landmarks.label's fitted input)");
     b.number("min_confidence", 0.5)
         .range(0, 1)
         .doc("landmarks of lower confidence (exp(-r^2 / (2 x 8 mm)^2), r: skin residual RMS within 5 cm) are withheld");

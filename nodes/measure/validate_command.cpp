@@ -103,7 +103,7 @@ std::string landmarkSection(const std::vector<LandmarkError>& errors, const std:
             continue;
         }
         by[e.landmark].push_back(e.errorMm), all.push_back(e.errorMm);
-        missing[e.landmark] += 0;
+        missing.try_emplace(e.landmark, 0); // every landmark gets a row, missing or not
     }
     std::string s = fmt::format(
         "\n## Landmarks ({})\n\nDistance from each scan landmark to the true one (landmark_errors.csv). Over all: "

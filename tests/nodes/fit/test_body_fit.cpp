@@ -5,16 +5,26 @@
 
 #include "hw/subjects/body.h"
 #include "hw/subjects/mesh_subjects.h"
+#include "graph/cache.h"
+#include "graph/evaluator.h"
+#include "graph/pipeline.h"
+#include "io/mesh_io.h"
+#include "nodes/register.h"
 #include "nodes/segment/body_segmentation.h"
+#include "nodes/values/landmarks_value.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <map>
 
 namespace soma::fit {
 namespace {
+
+namespace fs = std::filesystem;
 
 struct Fitted {
     BodyFit fit;
@@ -92,8 +102,8 @@ TEST(BodyFit, RefusesMakeHumanBodiesItCannotFollowAndSaysWhy) {
     EXPECT_LT(quantile(f.errorMm, 0.5), 35) << listed(f.errorMm);
 }
 
-// A standing cylinder is no body: the template cannot follow it, and the fit says by how much.
-TEST(BodyFit, RefusesAShapeTheTemplateCannotFollow) {
+/// A standing cylinder, 1.7 m tall, labelled head, trunk and legs by height: no body.
+io::Mesh labelledCylinder() {
     io::Mesh cylinder;
     const int rings = 60, around = 48;
     for (int i = 0; i <= rings; ++i)
@@ -107,21 +117,70 @@ TEST(BodyFit, RefusesAShapeTheTemplateCannotFollow) {
             const std::uint32_t a = i * around + j, b = i * around + (j + 1) % around;
             cylinder.triangles.push_back({a, b, a + around}), cylinder.triangles.push_back({b, b + around, a + around});
         }
-    const ScanFrame frame{
-        {0, 0, 0.8}, Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitY(), -Eigen::Vector3d::UnitX(), 1.7, {}};
+    return cylinder;
+}
+
+const ScanFrame kUpright{
+    {0, 0, 0.8}, Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitY(), -Eigen::Vector3d::UnitX(), 1.7, {}};
+
+// A standing cylinder is no body: the template cannot follow it, and the fit says by how much.
+TEST(BodyFit, RefusesAShapeTheTemplateCannotFollow) {
     BodyFitOptions o;
     o.iterations = 5;
-    const BodyFit f = fitBody(cylinder, frame, o);
+    const BodyFit f = fitBody(labelledCylinder(), kUpright, o);
     EXPECT_FALSE(f.accepted);
     ASSERT_FALSE(f.issues.empty());
     EXPECT_NE(f.issues.front().find("does not fit"), std::string::npos) << f.issues.front();
     EXPECT_GT(f.rms, o.maxRms);
-    for (const FittedLandmark& l : f.landmarks) EXPECT_EQ(l.confidence, 0) << l.name;
+    for (const FittedLandmark& l : f.landmarks) {
+        EXPECT_EQ(l.confidence, 0) << l.name;
+        EXPECT_TRUE(l.withheld) << l.name;
+    }
+}
+
+// Through the graph: fit.body fails naming the residual (refused: fail, the default), or gives no
+// landmark with a warning (refused: empty, where its landmarks are only stand-ins).
+TEST(BodyFitNode, ARefusedFitFailsOrGivesNoLandmarkAsAsked) {
+    const fs::path dir = fs::temp_directory_path() / "soma_fit_node";
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    io::writeMesh((dir / "cylinder.ply").string(), labelledCylinder());
+    std::ofstream(dir / "frame.csv")
+        << "origin_x [m],origin_y [m],origin_z [m],axis_x,axis_y,axis_z,anterior_x,anterior_y,"
+           "anterior_z,left_x,left_y,left_z,crotch [m],axilla [m],shoulder [m],neck [m],"
+           "lateral_half_width [m],stature [m],reliable\n"
+           "0,0,0.8,0,0,1,0,1,0,-1,0,0,0,0.45,0.55,0.6,0.2,1.7,1\n";
+    graph::Registries registries;
+    nodes::registerAll(registries);
+    auto run = [&](const std::string& refused) {
+        const std::string yaml =
+            "pipeline: p\nnodes:\n"
+            "  mesh: {type: io.read_mesh, params: {path: '" +
+            (dir / "cylinder.ply").string() +
+            "', units: m, up: z}}\n"
+            "  frame: {type: io.read_table, params: {path: '" +
+            (dir / "frame.csv").string() +
+            "'}}\n"
+            "  fit: {type: fit.body, in: {mesh: mesh.mesh, frame: frame.table}, params: {iterations: 3, "
+            "refused: " +
+            refused + "}}\noutputs: [fit.landmarks, fit.report]\n";
+        graph::Pipeline p = graph::parsePipeline(yaml, "p.yaml", dir, registries.nodes);
+        graph::DiskCache disk(dir / ("cache-" + refused));
+        graph::MemoryCache memory(1 << 20);
+        graph::FileHashes files;
+        graph::Evaluator evaluator(p, registries.values, &disk, &memory, files);
+        return evaluator.run({});
+    };
+    const graph::RunResult failed = run("fail");
+    EXPECT_FALSE(failed.ok);
+    EXPECT_NE(failed.error.find("skin residual RMS"), std::string::npos) << failed.error;
+    const graph::RunResult empty = run("empty");
+    ASSERT_TRUE(empty.ok) << empty.error;
+    EXPECT_TRUE(graph::valueAs<nodes::LandmarksValue>(empty.values.at("fit.landmarks"))->points().empty());
 }
 
 TEST(BodyFit, BadInputIsNamed) {
-    const ScanFrame frame{
-        {0, 0, 0.8}, Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitY(), -Eigen::Vector3d::UnitX(), 1.7, {}};
+    const ScanFrame frame = kUpright;
     io::Mesh empty;
     EXPECT_THROW(fitBody(empty, frame), std::invalid_argument);
     io::Mesh unlabelled;
