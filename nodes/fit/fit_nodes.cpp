@@ -152,7 +152,8 @@ void declareBody(NodeBuilder& b) {
              "they are only stand-ins, as in landmarks.label's fitted input)");
     b.number("min_confidence", 0.5)
         .range(0, 1)
-        .doc("landmarks of lower confidence (exp(-r^2 / (2 x 8 mm)^2), r: skin residual RMS within 5 cm) are withheld");
+        .doc("landmarks of lower confidence (exp(-r^2 / (2 x (8 mm)^2)), r: skin residual RMS within 5 cm) are "
+             "withheld");
     b.number("max_skin_gap", 20)
         .range(1, 500)
         .unit("mm")
