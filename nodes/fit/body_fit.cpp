@@ -226,10 +226,10 @@ std::vector<Sample> sampleSkin(const io::Mesh& scan, int count, std::uint64_t se
 /// the crotch height, and the arms scaled so that the template's fingertips reach as far from its
 /// acromia as the scan's hands from its shoulders, abducted as the scan's shoulder-hand line is
 /// (a start far off lets the solver settle with a hand fitted into the thigh).
-void startFromScanLandmarks(Problem& pb, const ScanFrame& f) {
+void startFromScanLandmarks(Problem& pb, const ScanLandmarks& automatic) {
     auto at = [&](const char* name) -> std::optional<Vec3> {
-        auto it = f.automatic.find(name);
-        if (it == f.automatic.end()) return std::nullopt;
+        auto it = automatic.find(name);
+        if (it == automatic.end()) return std::nullopt;
         return Vec3(pb.toScanRotation.transpose() * (it->second - pb.floorOrigin)); // template axes, floor 0
     };
     auto set = [&](int k, double v) { pb.start[k] = std::clamp(v, pb.range[k].lo, pb.range[k].hi); };
@@ -257,7 +257,7 @@ void startFromScanLandmarks(Problem& pb, const ScanFrame& f) {
     set(kUpperArm, upper), set(kForearm, fore), set(kAbduction, abduction / sides);
 }
 
-Problem problemFor(hw::Sex sex, const ScanFrame& f, const io::Mesh& scan) {
+Problem problemFor(hw::Sex sex, const segment::TrunkFrame& f, const ScanLandmarks& automatic, const io::Mesh& scan) {
     Problem pb;
     pb.sex = sex;
     // The template stands upright on a level floor: its up is the scan's z (segment.body's input is z
@@ -318,7 +318,7 @@ Problem problemFor(hw::Sex sex, const ScanFrame& f, const io::Mesh& scan) {
                 Range{0.002, -0.15, 0.15},
                 Range{0.002, -0.05, 0.05},
                 Range{1, -30, 30}};
-    startFromScanLandmarks(pb, f);
+    startFromScanLandmarks(pb, automatic);
     // The template's trunk axis at the crotch: its crotch landmark's y, so a zero translation puts
     // the template's axis on the scan's.
     pb.pivot = Vec3::Zero();
@@ -352,7 +352,8 @@ RegionResidual regionResidual(const std::string& name, std::vector<double> a) {
 
 } // namespace
 
-BodyFit fitBody(const io::Mesh& scan, const ScanFrame& frame, const BodyFitOptions& o) {
+BodyFit fitBody(const io::Mesh& scan, const segment::TrunkFrame& frame, const ScanLandmarks& automatic,
+                const BodyFitOptions& o) {
     const auto began = std::chrono::steady_clock::now();
     if (scan.triangles.empty()) throw std::invalid_argument("fit.body: the mesh has no triangles");
     if (scan.labels.size() != scan.vertexCount())
@@ -364,7 +365,8 @@ BodyFit fitBody(const io::Mesh& scan, const ScanFrame& frame, const BodyFitOptio
             fmt::format("fit.body: stature {:.3f} m is outside the template's 0.8-2.4 m", frame.stature));
     const std::vector<Sample> samples = sampleSkin(scan, o.samples, o.seed);
 
-    const Problem problems[2] = {problemFor(hw::Sex::Female, frame, scan), problemFor(hw::Sex::Male, frame, scan)};
+    const Problem problems[2] = {problemFor(hw::Sex::Female, frame, automatic, scan),
+                                 problemFor(hw::Sex::Male, frame, automatic, scan)};
     Solution solutions[2];
     int ticks[2] = {0, 0};
     auto tick = [&](int sex, int it) {

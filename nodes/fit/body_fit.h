@@ -28,6 +28,7 @@
 /// Interruption: `progress` is called between iterations and may throw to cancel.
 
 #include "hw/subjects/body.h"
+#include "nodes/segment/body_segmentation.h"
 #include "io/mesh.h"
 
 #include <Eigen/Geometry>
@@ -62,17 +63,9 @@ struct BodyFitOptions {
     std::function<void(double, const std::string&)> progress;
 };
 
-/// Where the segmented scan stands: its trunk frame (segment.body's frame table).
-struct ScanFrame {
-    Eigen::Vector3d origin;   ///< m, on the trunk axis
-    Eigen::Vector3d axis;     ///< unit, up
-    Eigen::Vector3d anterior; ///< unit, toward the front
-    Eigen::Vector3d left;     ///< unit, the subject's left
-    double stature = 0;       ///< m: top of the head above the floor
-    /// segment.body's landmarks by name (m, scan frame), optional: the fit starts its arms from
-    /// shoulder_l/_r and hand_l/_r (reach and abduction) and its crotch height from crotch.
-    std::map<std::string, Eigen::Vector3d> automatic;
-};
+/// segment.body's landmarks by name (m, scan frame): the fit starts its arms from shoulder_l/_r
+/// and hand_l/_r (reach and abduction) and its crotch height from crotch; empty: ANSUR means.
+using ScanLandmarks = std::map<std::string, Eigen::Vector3d>;
 
 struct FittedLandmark {
     std::string name;
@@ -105,12 +98,14 @@ struct BodyFit {
 /// \brief Fits the built-in body to a segmented scan.
 /// \param scan    segment.body's labelled mesh, metres (labels 1 head .. 6 right leg; a per-vertex
 ///                scalar "measured" marks measured skin, 1, against hole fill, 0: fill is ignored)
-/// \param frame   the scan's trunk frame
+/// \param frame   the scan's trunk frame (segment.body's: origin, anterior, stature are used)
+/// \param automatic segment.body's landmarks for the start, or none
 /// \param options sampling, iterations, robustness, acceptance
 /// \return the fitted template, its landmarks on the scan and the residuals; accepted = false
 ///         (with the residual in `issues`) when the template does not fit
 /// \throw std::invalid_argument for a mesh without triangles, without labels on every vertex, with
 ///        fewer than 100 measured skin triangles, or a frame whose stature is outside 0.8-2.4 m
-BodyFit fitBody(const io::Mesh& scan, const ScanFrame& frame, const BodyFitOptions& options = {});
+BodyFit fitBody(const io::Mesh& scan, const segment::TrunkFrame& frame, const ScanLandmarks& automatic = {},
+                const BodyFitOptions& options = {});
 
 } // namespace soma::fit

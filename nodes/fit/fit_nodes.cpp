@@ -13,15 +13,12 @@
 namespace soma::nodes {
 namespace {
 
-fit::ScanFrame scanFrame(const Table& table) {
-    segment::TrunkFrame f;
+segment::TrunkFrame trunkFrame(const Table& table) {
     try {
-        f = segment::frameFromTable(table);
+        return segment::frameFromTable(table);
     } catch (const std::exception& e) {
         throw graph::NodeError(std::string("input 'frame': expected segment.body's frame table: ") + e.what());
     }
-    auto v = [](const auto& a) { return Eigen::Vector3d(a.x(), a.y(), a.z()); };
-    return {v(f.origin), v(f.axis), v(f.anterior), v(f.left), f.stature, {}};
 }
 
 Table qualityTable(const fit::BodyFit& f) {
@@ -77,10 +74,11 @@ Table parameterTable(const fit::BodyFit& f) {
 /// fit.body's compute: the fit, then its landmarks (withheld ones left out), report, quality and parameters.
 void computeBody(ComputeContext& ctx) {
     const io::Mesh& mesh = ctx.input<MeshValue>("mesh")->mesh();
-    fit::ScanFrame frame = scanFrame(ctx.input<TableValue>("frame")->table());
+    const segment::TrunkFrame frame = trunkFrame(ctx.input<TableValue>("frame")->table());
+    fit::ScanLandmarks automatic;
     if (ctx.hasInput("automatic"))
         for (const NamedPoint& p : ctx.input<LandmarksValue>("automatic")->points())
-            frame.automatic[p.name] = Eigen::Vector3d(p.position[0], p.position[1], p.position[2]);
+            automatic[p.name] = Eigen::Vector3d(p.position[0], p.position[1], p.position[2]);
     fit::BodyFitOptions o;
     o.samples = int(ctx.params().integer("samples"));
     o.iterations = int(ctx.params().integer("iterations"));
@@ -88,7 +86,7 @@ void computeBody(ComputeContext& ctx) {
     o.minConfidence = ctx.params().number("min_confidence");
     o.maxSkinGap = ctx.params().number("max_skin_gap") / 1e3;
     o.progress = [&](double f, const std::string& what) { ctx.progress(f, what); };
-    const fit::BodyFit f = asNodeError<std::invalid_argument>([&] { return fit::fitBody(mesh, frame, o); });
+    const fit::BodyFit f = asNodeError<std::invalid_argument>([&] { return fit::fitBody(mesh, frame, automatic, o); });
     if (!f.accepted && ctx.params().text("refused") == "fail")
         throw graph::NodeError(f.issues.front() + "; no landmark is given");
     if (!f.accepted) ctx.warn(f.issues.front() + "; no landmark is given");

@@ -6,6 +6,8 @@
 #include "graph/evaluator.h"
 #include "graph/pipeline.h"
 #include "hw/subjects/body.h"
+#include "nodes/measure/standard_measures.h"
+#include "nodes/stats/descriptive.h"
 #include "nodes/values/landmarks_value.h"
 #include "nodes/values/table_value.h"
 
@@ -66,13 +68,8 @@ std::vector<LandmarkError> landmarkErrorsOf(const std::string& subject, const gr
     const LandmarksValue* scan = source ? landmarksOf(r, source->str()) : nullptr;
     for (const NamedPoint& t : truth->points()) {
         const NamedPoint* p = scan ? scan->find(t.name) : nullptr;
-        double e = NAN;
-        if (p) {
-            const double dx = p->position[0] - t.position[0], dy = p->position[1] - t.position[1],
-                         dz = p->position[2] - t.position[2];
-            e = std::sqrt(dx * dx + dy * dy + dz * dz) * 1e3;
-        }
-        out.push_back({subject, t.name, p ? landmarkSourceName(p->source) : "", e});
+        out.push_back({subject, t.name, p ? landmarkSourceName(p->source) : "",
+                       p ? measure::distanceBetween(p->position, t.position) * 1e3 : NAN});
     }
     return out;
 }
@@ -85,10 +82,9 @@ void writeLandmarkErrorsCsv(const fs::path& file, const std::vector<LandmarkErro
     writeText(file, text);
 }
 
-double quantile(std::vector<double> v, double q) {
-    if (v.empty()) return NAN;
-    std::sort(v.begin(), v.end());
-    return v[std::min(v.size() - 1, std::size_t(q * double(v.size() - 1) + 0.5))];
+/// stats::quantile (linear interpolation) of a list, NaN for none.
+double quantile(const std::vector<double>& v, double q) {
+    return v.empty() ? NAN : stats::quantile(Eigen::Map<const stats::Sample>(v.data(), Eigen::Index(v.size())), q);
 }
 
 /// The report's landmark section: median, 90th percentile and maximum error per landmark and over all.

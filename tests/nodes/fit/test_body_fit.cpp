@@ -11,6 +11,7 @@
 #include "io/mesh_io.h"
 #include "nodes/register.h"
 #include "nodes/segment/body_segmentation.h"
+#include "nodes/stats/descriptive.h"
 #include "nodes/values/landmarks_value.h"
 
 #include <gtest/gtest.h>
@@ -36,10 +37,7 @@ Fitted fitSubject(const hw::Subject& subject, const BodyFitOptions& options = {}
     io::Mesh mesh = subject.mesh;
     const segment::BodySegmentation body = segment::segmentBody(mesh);
     mesh.labels = body.labels;
-    auto v = [](const segment::Vec3& a) { return Eigen::Vector3d(a.x(), a.y(), a.z()); };
-    const ScanFrame frame{v(body.frame.origin), v(body.frame.axis), v(body.frame.anterior),
-                          v(body.frame.left),   body.frame.stature, {}};
-    Fitted f{fitBody(mesh, frame, options), {}};
+    Fitted f{fitBody(mesh, body.frame, {}, options), {}};
     for (const hw::Landmark& t : subject.landmarks)
         for (const FittedLandmark& l : f.fit.landmarks)
             if (l.name == t.name)
@@ -49,10 +47,10 @@ Fitted fitSubject(const hw::Subject& subject, const BodyFitOptions& options = {}
 }
 
 double quantile(const std::map<std::string, double>& errors, double q) {
-    std::vector<double> v;
-    for (const auto& [name, e] : errors) v.push_back(e);
-    std::sort(v.begin(), v.end());
-    return v.empty() ? NAN : v[std::size_t(q * double(v.size() - 1) + 0.5)];
+    stats::Sample v(Eigen::Index(errors.size()));
+    Eigen::Index i = 0;
+    for (const auto& [name, e] : errors) v[i++] = e;
+    return stats::quantile(v, q);
 }
 
 std::string listed(const std::map<std::string, double>& errors) {
@@ -120,14 +118,19 @@ io::Mesh labelledCylinder() {
     return cylinder;
 }
 
-const ScanFrame kUpright{
-    {0, 0, 0.8}, Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitY(), -Eigen::Vector3d::UnitX(), 1.7, {}};
+/// Upright at the origin, facing +y, 1.7 m tall.
+segment::TrunkFrame upright() {
+    segment::TrunkFrame f;
+    f.origin = {0, 0, 0.8}, f.axis = Eigen::Vector3d::UnitZ(), f.anterior = Eigen::Vector3d::UnitY();
+    f.left = -Eigen::Vector3d::UnitX(), f.stature = 1.7;
+    return f;
+}
 
 // A standing cylinder is no body: the template cannot follow it, and the fit says by how much.
 TEST(BodyFit, RefusesAShapeTheTemplateCannotFollow) {
     BodyFitOptions o;
     o.iterations = 5;
-    const BodyFit f = fitBody(labelledCylinder(), kUpright, o);
+    const BodyFit f = fitBody(labelledCylinder(), upright(), {}, o);
     EXPECT_FALSE(f.accepted);
     ASSERT_FALSE(f.issues.empty());
     EXPECT_NE(f.issues.front().find("does not fit"), std::string::npos) << f.issues.front();
@@ -180,7 +183,7 @@ TEST(BodyFitNode, ARefusedFitFailsOrGivesNoLandmarkAsAsked) {
 }
 
 TEST(BodyFit, BadInputIsNamed) {
-    const ScanFrame frame = kUpright;
+    const segment::TrunkFrame frame = upright();
     io::Mesh empty;
     EXPECT_THROW(fitBody(empty, frame), std::invalid_argument);
     io::Mesh unlabelled;
@@ -199,7 +202,7 @@ TEST(BodyFit, BadInputIsNamed) {
     } catch (const std::invalid_argument& e) {
         EXPECT_NE(std::string(e.what()).find("at least 100"), std::string::npos) << e.what();
     }
-    ScanFrame tiny = frame;
+    segment::TrunkFrame tiny = frame;
     tiny.stature = 0.3;
     EXPECT_THROW(fitBody(unlabelled, tiny), std::invalid_argument);
 }

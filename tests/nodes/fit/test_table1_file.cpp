@@ -1,5 +1,6 @@
 // pipelines/table1_file.yaml end to end: a virtual scan written as a file (soma scan), measured with
 // no landmark file; the landmarks it used against the scan's true landmarks (soma scan writes them).
+#include "nodes/values/landmarks_value.h"
 #include "tests/graph/run_command.h"
 
 #include <gtest/gtest.h>
@@ -9,23 +10,14 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <sstream>
 
 namespace fs = std::filesystem;
 
 namespace {
 
 std::map<std::string, std::array<double, 3>> readLandmarks(const fs::path& csv) {
-    std::ifstream in(csv);
-    std::string line;
-    std::getline(in, line);
     std::map<std::string, std::array<double, 3>> out;
-    while (std::getline(in, line)) {
-        std::stringstream s(line);
-        std::string name, x, y, z;
-        std::getline(s, name, ','), std::getline(s, x, ','), std::getline(s, y, ','), std::getline(s, z, ',');
-        out[name] = {std::stod(x), std::stod(y), std::stod(z)};
-    }
+    for (const soma::nodes::NamedPoint& p : soma::nodes::readLandmarksCsv(csv)) out[p.name] = p.position;
     return out;
 }
 
