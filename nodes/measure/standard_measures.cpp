@@ -4,6 +4,7 @@
 #include "geometry/constants.h"
 #include "geometry/hull2d.h"
 #include "io/mesh_scalars.h"
+#include "nodes/segment/sections.h"
 
 #include <Eigen/Dense>
 
@@ -27,61 +28,93 @@ Point unit(const Point& a) {
     double n = norm(a);
     return n > 0 ? scale(a, 1 / n) : a;
 }
-Point toPoint(const io::Vec3f& v) { return {v[0], v[1], v[2]}; }
 
-/// Points where the plane crosses mesh edges whose two ends carry an allowed label, with each
-/// crossing's edge (key lo * n + hi) and `measured` value (remesh's scalar, linear along the edge).
-struct Crossings {
-    std::vector<Point> points;
-    std::vector<double> measured;                          ///< empty when the mesh has no `measured`
-    std::unordered_map<std::uint64_t, std::size_t> ofEdge; ///< edge key -> index in points
-};
+segment::Vec3 toVec(const Point& p) { return {p[0], p[1], p[2]}; }
+Point fromVec(const segment::Vec3& p) { return {p.x(), p.y(), p.z()}; }
 
-std::uint64_t edgeKey(const io::Mesh& mesh, std::uint32_t i, std::uint32_t j) {
-    return std::uint64_t{std::min(i, j)} * mesh.vertexCount() + std::max(i, j);
-}
+// Where one body part meets another in a section, its run of crossings ends at the labels'
+// boundary, which a segmentation draws a few mm off the skin's crease (a remesh's labels ended
+// 3 mm short of the crease on both sides of an arm fused to the trunk: its girth 5.8 mm short).
+// The tape lies in the crease, so each run end moves to the sharpest concave turn of the loop
+// within reach. The constants are lengths on a body: a crease turns by far more than 30 degrees
+// over 6 mm either side; a convex limb or trunk turns the other way. Written here: CGAL's
+// detect_sharp_edges reads one edge's dihedral angle, and a remesh rounds a crease over several.
+constexpr double kCreaseReach = 0.025;                   ///< m along the loop, either side of a run's end
+constexpr double kCreaseWindow = 0.006;                  ///< m along the loop, either side of a candidate
+constexpr double kCreaseTurn = 30 * geometry::kPi / 180; ///< radians of concave turn, at least
+constexpr double kMergedGap = 0.010;                     ///< m: runs closer than this along the loop are one
+constexpr double kUncreasedGap = 0.080; ///< m: a gap without creases up to this long is the run's own skin
 
-Crossings crossings(const io::Mesh& mesh, const SectionPlane& plane, const std::vector<int>& parts) {
-    Point n = unit(plane.normal);
-    auto allowed = [&](std::uint32_t v) {
-        return parts.empty() || mesh.labels.empty() ||
-               std::find(parts.begin(), parts.end(), mesh.labels[v]) != parts.end();
-    };
-    const std::vector<float>* measured = io::vertexScalar(mesh, io::kMeasuredScalar);
-    Crossings out;
-    for (const io::Triangle& t : mesh.triangles)
-        for (int e = 0; e < 3; ++e) {
-            std::uint32_t i = t[e], j = t[(e + 1) % 3];
-            if (i > j) continue; // each edge once per triangle side; duplicates across triangles are harmless
-            Point a = toPoint(mesh.positions[i]), b = toPoint(mesh.positions[j]);
-            double da = dot(sub(a, plane.point), n), db = dot(sub(b, plane.point), n);
-            if ((da < 0) == (db < 0) || !allowed(i) || !allowed(j)) continue;
-            double f = da / (da - db);
-            out.ofEdge.emplace(edgeKey(mesh, i, j), out.points.size());
-            out.points.push_back(add(a, scale(sub(b, a), f)));
-            if (measured) out.measured.push_back((*measured)[i] + f * ((*measured)[j] - (*measured)[i]));
+/// \brief `kept` (one flag per point of the closed loop `p`) with each run's ends moved to the
+/// nearest crease on measured skin; runs without a crease in reach, and a loop kept whole or not at
+/// all, unchanged. A remesh's fill between an arm and the trunk is a web whose deepest turns are
+/// invented, so the search stops where the fill begins (`measured` < 0.5; empty: all skin).
+std::vector<bool> endsAtCreases(const std::vector<segment::Vec2>& p, const std::vector<float>& measured,
+                                std::vector<bool> kept) {
+    const std::size_t m = p.size();
+    const std::size_t count = std::size_t(std::count(kept.begin(), kept.end(), true));
+    if (m < 8 || count == 0 || count == m) return kept;
+    auto next = [m](std::size_t i, int dir) { return dir > 0 ? (i + 1) % m : (i + m - 1) % m; };
+    auto gapAt = [&](std::size_t i) { return (p[next(i, 1)] - p[i]).norm(); }; // segment i -> i + 1
+    auto filled = [&](std::size_t i) { return !measured.empty() && measured[i] < 0.5f; };
+    // Walks from i in `dir` until `length` m lie behind; stops after m steps.
+    auto walk = [&](std::size_t i, int dir, double length) {
+        double done = 0;
+        for (std::size_t k = 0; k < m && done < length; ++k) {
+            const std::size_t j = next(i, dir);
+            done += gapAt(dir > 0 ? i : j), i = j;
         }
-    return out;
-}
-
-/// Length of the loop's segments (one per triangle the plane cuts) over hole filling: the part of
-/// each segment where the linearly interpolated `measured` is below 0.5. 0 without the scalar.
-double filledLoopLength(const io::Mesh& mesh, const Crossings& c, const std::vector<bool>& inLoop) {
-    if (c.measured.empty()) return 0;
-    std::vector<Point> segment;
-    std::vector<double> m;
-    double filled = 0;
-    for (const io::Triangle& t : mesh.triangles) {
-        std::vector<std::size_t> ends;
-        for (int e = 0; e < 3; ++e)
-            if (auto it = c.ofEdge.find(edgeKey(mesh, t[e], t[(e + 1) % 3]));
-                it != c.ofEdge.end() && inLoop[it->second])
-                ends.push_back(it->second);
-        if (ends.size() != 2) continue;
-        filled += bridgedLengthOf({c.points[ends[0]], c.points[ends[1]]}, {c.measured[ends[0]], c.measured[ends[1]]},
-                                  {false});
+        return i;
+    };
+    double area = 0;
+    for (std::size_t i = 0; i < m; ++i) area += p[i].x() * p[next(i, 1)].y() - p[next(i, 1)].x() * p[i].y();
+    const double outward = area > 0 ? 1 : -1; // a counter-clockwise loop turns left at convex corners
+    auto concaveTurn = [&](std::size_t i) {
+        const segment::Vec2 in = p[i] - p[walk(i, -1, kCreaseWindow)], out = p[walk(i, 1, kCreaseWindow)] - p[i];
+        return -outward * std::atan2(in.x() * out.y() - in.y() * out.x(), in.dot(out));
+    };
+    // The sharpest concave turn on skin within reach of `end`, if one turns by kCreaseTurn.
+    auto crease = [&](std::size_t end) -> std::optional<std::size_t> {
+        std::optional<std::size_t> best;
+        double sharpest = kCreaseTurn;
+        for (int dir : {-1, 1}) {
+            double done = 0;
+            for (std::size_t i = end, k = 0; k < m && done <= kCreaseReach && !filled(i); ++k) {
+                if (double turn = concaveTurn(i); turn > sharpest) sharpest = turn, best = i;
+                const std::size_t j = next(i, dir);
+                done += gapAt(dir > 0 ? i : j), i = j;
+            }
+        }
+        return best;
+    };
+    // Gaps between runs closed first: a short one (a stray label), and one no crease bounds on
+    // either side (skin the segmentation gave the other part: the chest's side beside a free arm).
+    for (std::size_t i = 0; i < m; ++i) {
+        if (kept[i] || !kept[next(i, -1)]) continue; // not a gap's first point
+        std::size_t j = i;
+        double length = gapAt(next(i, -1));
+        while (!kept[j]) length += gapAt(j), j = next(j, 1);
+        const bool uncreased = length <= kUncreasedGap && !crease(next(i, -1)) && !crease(j);
+        if (length < kMergedGap || uncreased)
+            for (std::size_t g = i; g != j; g = next(g, 1)) kept[g] = true;
     }
-    return filled;
+    if (std::find(kept.begin(), kept.end(), false) == kept.end()) return kept; // one run round the loop
+    std::vector<bool> moved(m, false);
+    for (std::size_t start = 0; start < m; ++start) {
+        if (!kept[start] || kept[next(start, -1)]) continue;
+        std::size_t end = start;
+        double length = 0;
+        while (kept[next(end, 1)]) length += gapAt(end), end = next(end, 1);
+        std::size_t a = crease(start).value_or(start), b = crease(end).value_or(end);
+        double snapped = 0;
+        for (std::size_t i = a; i != b && snapped <= length + 3 * kCreaseReach; i = next(i, 1)) snapped += gapAt(i);
+        if (snapped > length + 2 * kCreaseReach + 1e-9) a = start, b = end; // the creases crossed over: keep the run
+        for (std::size_t i = a;; i = next(i, 1)) {
+            moved[i] = true;
+            if (i == b) break;
+        }
+    }
+    return moved;
 }
 
 /// Single-linkage clusters at `gap` (hash grid with cells of `gap`).
@@ -215,25 +248,53 @@ Point tiltedNormal(const Point& hinge, double degrees) {
 
 std::optional<Section> sectionThrough(const io::Mesh& mesh, const SectionPlane& plane, const std::vector<int>& parts,
                                       bool allClusters, double gap, HoleModel holes) {
-    Crossings cut = crossings(mesh, plane, parts);
-    const std::vector<Point>& pts = cut.points;
+    const Point n = unit(plane.normal);
+    const Point u = unit(cross(n, std::abs(n[2]) < 0.9 ? Point{0, 0, 1} : Point{1, 0, 0})), v = cross(n, u);
+    const segment::MeshSlicer slicer(mesh, toVec(n), toVec(u), toVec(v));
+    const double height = dot(plane.point, n);
+    const std::vector<segment::SectionLoop> loops = slicer.section(height);
+    // Every crossing of every loop, in loop order; `allowed` where the crossed edge's nearer end
+    // carries one of `parts`.
+    struct At {
+        std::size_t loop, index;
+    };
+    std::vector<At> at;
+    std::vector<Point> pts;
+    for (std::size_t l = 0; l < loops.size(); ++l)
+        for (std::size_t i = 0; i < loops[l].points.size(); ++i) {
+            const std::vector<std::int32_t>& labels = loops[l].labels;
+            if (!parts.empty() && !labels.empty() && std::find(parts.begin(), parts.end(), labels[i]) == parts.end())
+                continue;
+            at.push_back({l, i});
+            pts.push_back(fromVec(slicer.point(loops[l].points[i], height)));
+        }
     if (pts.size() < 3) return std::nullopt;
-    Section s;
-    std::vector<bool> inLoop(pts.size(), allClusters);
-    if (!allClusters) {
-        std::vector<std::size_t> labels = clusterLabels(pts, gap);
-        std::size_t nearest = 0;
-        double best = INFINITY;
-        for (std::size_t i = 0; i < pts.size(); ++i)
-            if (double d = norm(sub(pts[i], plane.point)); d < best) best = d, nearest = labels[i];
-        for (std::size_t i = 0; i < pts.size(); ++i) inLoop[i] = labels[i] == nearest;
-    }
-    std::vector<double> measured;
+    std::vector<std::vector<bool>> kept(loops.size());
+    for (std::size_t l = 0; l < loops.size(); ++l) kept[l].assign(loops[l].points.size(), false);
+    std::vector<std::size_t> labels = clusterLabels(pts, gap);
+    std::size_t nearest = 0;
+    double best = INFINITY;
     for (std::size_t i = 0; i < pts.size(); ++i)
-        if (inLoop[i]) s.loop.push_back(pts[i]), measured.push_back(cut.measured.empty() ? 1.0 : cut.measured[i]);
-    s.filledLength = filledLoopLength(mesh, cut, inLoop);
-    Point n = unit(plane.normal);
-    Point u = unit(cross(n, std::abs(n[2]) < 0.9 ? Point{0, 0, 1} : Point{1, 0, 0})), v = cross(n, u);
+        if (double d = norm(sub(pts[i], plane.point)); d < best) best = d, nearest = labels[i];
+    for (std::size_t i = 0; i < pts.size(); ++i)
+        if (allClusters || labels[i] == nearest) kept[at[i].loop][at[i].index] = true;
+    Section s;
+    std::vector<double> measured;
+    for (std::size_t l = 0; l < loops.size(); ++l) {
+        const segment::SectionLoop& loop = loops[l];
+        if (loop.closed && !parts.empty()) kept[l] = endsAtCreases(loop.points, loop.measured, kept[l]);
+        const std::size_t m = loop.points.size();
+        for (std::size_t i = 0; i < m; ++i) {
+            if (!kept[l][i]) continue;
+            s.loop.push_back(fromVec(slicer.point(loop.points[i], height)));
+            measured.push_back(loop.measured.empty() ? 1.0 : loop.measured[i]);
+            const std::size_t j = (i + 1) % m;
+            if (loop.measured.empty() || !kept[l][j] || (j == 0 && !loop.closed)) continue;
+            s.filledLength += bridgedLengthOf({s.loop.back(), fromVec(slicer.point(loop.points[j], height))},
+                                              {loop.measured[i], loop.measured[j]}, {false});
+        }
+    }
+    if (s.loop.size() < 3) return std::nullopt;
     std::vector<Point2> q(s.loop.size());
     for (std::size_t i = 0; i < q.size(); ++i)
         q[i] = {dot(sub(s.loop[i], plane.point), u), dot(sub(s.loop[i], plane.point), v)};

@@ -60,10 +60,13 @@ enum class HoleModel {
     Ellipse, ///< filled points moved, along the ray from the centre, onto the ellipse fitted to the measured skin
 };
 
-/// \brief Plane section of `mesh`, keeping only edges whose two ends carry one of `parts` (all when
-/// empty), clustered by single linkage at `gap` m (so holes in a raw scan do not split a
-/// loop but the two legs stay apart); the cluster nearest `plane.point` is taken unless
+/// \brief Plane section of `mesh`, keeping only crossings whose edge's nearer end carries one of
+/// `parts` (all when empty), clustered by single linkage at `gap` m (so holes in a raw scan do not
+/// split a loop but the two legs stay apart); the cluster nearest `plane.point` is taken unless
 /// `allClusters`, then the hull perimeter in the plane. nullopt when the plane misses.
+/// On a closed loop that several parts share, each end of a part's run moves to the skin's crease
+/// (the sharpest concave turn within 25 mm along the loop, when it turns by over 30 degrees), and
+/// gaps between its runs under 1 cm, or up to 8 cm with no crease at either end, are its own.
 /// With HoleModel::Ellipse and a `measured` scalar, a single cluster's filled points are refitted
 /// when its measured skin fits an ellipse (see fitEllipse; the fill is kept otherwise).
 /// \param mesh        a triangle mesh, metres; labels needed when `parts` is not empty

@@ -134,6 +134,55 @@ TEST(EllipseFit, PointsOnALineOrTooFewFitNoEllipse) {
 
 namespace {
 
+/// An open tube 10 cm tall over the closed contour `xy` (m, counter-clockwise), each vertex
+/// labelled as its contour point.
+io::Mesh prism(const std::vector<std::array<double, 2>>& xy, const std::vector<std::int32_t>& labels) {
+    io::Mesh m;
+    const auto n = static_cast<std::uint32_t>(xy.size());
+    for (float z : {-0.05f, 0.05f})
+        for (std::uint32_t i = 0; i < n; ++i)
+            m.positions.push_back({float(xy[i][0]), float(xy[i][1]), z}), m.labels.push_back(labels[i]);
+    for (std::uint32_t i = 0; i < n; ++i) {
+        const std::uint32_t j = (i + 1) % n;
+        m.triangles.push_back({i, j, n + j}), m.triangles.push_back({i, n + j, n + i});
+    }
+    return m;
+}
+
+/// The outline of a trunk (radius R at the origin) with an arm (radius r at (d, 0)) fused to it,
+/// at about 1 mm spacing, and the arm's part of it: the arc outside the trunk, whose ends are
+/// the creases at x = (d^2 - r^2 + R^2) / (2 d).
+struct FusedArm {
+    double R = 0.15, r = 0.05, d = 0.19;
+    std::vector<std::array<double, 2>> outline;
+    std::vector<double> alongArm; ///< per point: m along the outline from the nearer crease, < 0 on the trunk
+    double creaseX() const { return (d * d - r * r + R * R) / (2 * d); }
+    double creaseY() const { return std::sqrt(R * R - creaseX() * creaseX()); }
+    double armAngle() const { return std::atan2(creaseY(), creaseX() - d); } ///< the crease seen from the arm's centre
+    double girth() const { return 2 * r * armAngle() + 2 * creaseY(); }      ///< the arc outside plus the chord
+    FusedArm() {
+        const double trunkAngle = std::atan2(creaseY(), creaseX());
+        for (int i = 0;; ++i) { // the trunk, from the upper crease round to the lower one
+            const double a = trunkAngle + i * 0.001 / R;
+            if (a > 2 * M_PI - trunkAngle) break;
+            outline.push_back({R * std::cos(a), R * std::sin(a)});
+            alongArm.push_back(-std::min(a - trunkAngle, 2 * M_PI - trunkAngle - a) * R);
+        }
+        for (int i = 0;; ++i) { // the arm, from the lower crease round to the upper one
+            const double a = -armAngle() + i * 0.001 / r;
+            if (a > armAngle()) break;
+            outline.push_back({d + r * std::cos(a), r * std::sin(a)});
+            alongArm.push_back(std::min(a + armAngle(), armAngle() - a) * r);
+        }
+    }
+    /// Labels 4 (arm) from `offset` m along the outline beyond each crease (negative: onto the trunk).
+    std::vector<std::int32_t> labels(double offset) const {
+        std::vector<std::int32_t> out;
+        for (double s : alongArm) out.push_back(s >= offset ? 4 : 2);
+        return out;
+    }
+};
+
 /// An elliptic cylinder (semi-axes 1.3 r along x and r along y) whose side beyond x = `flatAt` a
 /// was not seen: flattened onto the plane x = flatAt a, as a remesh's fill, and marked unmeasured.
 io::Mesh cylinderWithFlatFill(double r, double flatAt) {
@@ -149,6 +198,51 @@ io::Mesh cylinderWithFlatFill(double r, double flatAt) {
 }
 
 } // namespace
+
+// A segmentation draws the arm's boundary a few mm off the crease where the arm is fused to the
+// trunk; the tape lies in the crease either way: the arc outside the trunk plus the chord across.
+TEST(MeasureKinds, AFusedArmsGirthEndsAtTheCreaseWhereverItsLabelsEnd) {
+    const FusedArm body;
+    for (double offset : {0.0, 0.006, 0.012, -0.006, -0.012}) {
+        io::Mesh m = prism(body.outline, body.labels(offset));
+        auto s = measure::sectionThrough(m, {{body.d + body.r, 0, 0}, {0, 0, 1}}, {4});
+        ASSERT_TRUE(s);
+        EXPECT_NEAR(s->girth, body.girth(), 0.001) << "arm labels " << offset * 1e3 << " mm beyond the creases";
+        EXPECT_NEAR(s->largestGap, 2 * body.creaseY(), 0.002);
+    }
+}
+
+// Skin the segmentation gave the arm with no crease at either end (the chest's side beside a free
+// arm) still belongs to the trunk's section; an arm fused by creases does not.
+TEST(MeasureKinds, ATrunkSectionKeepsItsOwnSkinWhateverItsLabelsSay) {
+    const double R = 0.15;
+    std::vector<std::array<double, 2>> circle;
+    std::vector<std::int32_t> labels;
+    for (int i = 0; i < 942; ++i) {
+        const double a = 2 * M_PI * i / 942;
+        circle.push_back({R * std::cos(a), R * std::sin(a)});
+        labels.push_back(std::abs(R * std::remainder(a, 2 * M_PI)) < 0.02 ? 4 : 2); // 4 cm labelled arm at +x
+    }
+    auto trunk = measure::sectionThrough(prism(circle, labels), {{-R, 0, 0}, {0, 0, 1}}, {2}, true);
+    ASSERT_TRUE(trunk);
+    EXPECT_NEAR(trunk->girth / (2 * M_PI * R), 1, 0.001);
+    EXPECT_NEAR(measure::sectionExtent(*trunk, {1, 0, 0}), 2 * R, 1e-4);
+
+    const FusedArm body;
+    auto fused = measure::sectionThrough(prism(body.outline, body.labels(0.004)), {{-R, 0, 0}, {0, 0, 1}}, {2}, true);
+    ASSERT_TRUE(fused);
+    EXPECT_NEAR(measure::sectionExtent(*fused, {1, 0, 0}), R + body.creaseX(), 1e-3) << "the trunk ends at the creases";
+
+    // Where the crease lies in a remesh's fill its shape is invented: the labels' end stands.
+    io::Mesh webbed = prism(body.outline, body.labels(0.008));
+    std::vector<float>& measured = webbed.scalars[io::kMeasuredScalar];
+    for (int ring = 0; ring < 2; ++ring)
+        for (double along : body.alongArm) measured.push_back(std::abs(along) < 0.015 ? 0.0f : 1.0f);
+    auto inFill = measure::sectionThrough(webbed, {{-R, 0, 0}, {0, 0, 1}}, {2}, true);
+    ASSERT_TRUE(inFill);
+    const double labelsEnd = body.d + body.r * std::cos(body.armAngle() - 0.008 / body.r); // 8 mm onto the arm
+    EXPECT_NEAR(measure::sectionExtent(*inFill, {1, 0, 0}), R + labelsEnd, 5e-4);
+}
 
 TEST(MeasureKinds, EllipseHoleModelRestoresAGirthAcrossAFlatFill) {
     const double r = 0.045, truth = hw::ellipsePerimeter(1.3 * r, r);
