@@ -46,11 +46,14 @@ constexpr double kMergedGap = 0.010;                     ///< m: runs closer tha
 constexpr double kUncreasedGap = 0.080; ///< m: a gap without creases up to this long is the run's own skin
 
 /// \brief `kept` (one flag per point of the closed loop `p`) with each run's ends moved to the
-/// nearest crease on measured skin; runs without a crease in reach, and a loop kept whole or not at
-/// all, unchanged. A remesh's fill between an arm and the trunk is a web whose deepest turns are
-/// invented, so the search stops where the fill begins (`measured` < 0.5; empty: all skin).
+/// sharpest crease on measured skin within reach; runs without one, and a loop kept whole or not
+/// at all, unchanged. A remesh's fill between an arm and the trunk is a web whose turns are
+/// invented: no point of fill is a crease (`measured` < 0.5; empty: all skin), and the search stops
+/// at fill beyond a run's end (where a web leads to another part) but passes over the run's own.
+/// With `overFill`, each run then takes the fill beyond its ends, up to kCreaseReach (a crease the
+/// scanner did not see into; the caller's ellipse refit puts it on the limb's oval).
 std::vector<bool> endsAtCreases(const std::vector<segment::Vec2>& p, const std::vector<float>& measured,
-                                std::vector<bool> kept) {
+                                std::vector<bool> kept, bool overFill) {
     const std::size_t m = p.size();
     const std::size_t count = std::size_t(std::count(kept.begin(), kept.end(), true));
     if (m < 8 || count == 0 || count == m) return kept;
@@ -73,14 +76,16 @@ std::vector<bool> endsAtCreases(const std::vector<segment::Vec2>& p, const std::
         const segment::Vec2 in = p[i] - p[walk(i, -1, kCreaseWindow)], out = p[walk(i, 1, kCreaseWindow)] - p[i];
         return -outward * std::atan2(in.x() * out.y() - in.y() * out.x(), in.dot(out));
     };
-    // The sharpest concave turn on skin within reach of `end`, if one turns by kCreaseTurn.
-    auto crease = [&](std::size_t end) -> std::optional<std::size_t> {
+    // The sharpest concave turn on skin within reach of a run's `end`, if one turns by kCreaseTurn.
+    // Toward `outward` (-1 before the run, +1 after it) the search stops at fill beyond the end.
+    auto crease = [&](std::size_t end, int outward) -> std::optional<std::size_t> {
         std::optional<std::size_t> best;
         double sharpest = kCreaseTurn;
         for (int dir : {-1, 1}) {
             double done = 0;
-            for (std::size_t i = end, k = 0; k < m && done <= kCreaseReach && !filled(i); ++k) {
-                if (double turn = concaveTurn(i); turn > sharpest) sharpest = turn, best = i;
+            for (std::size_t i = end, k = 0; k < m && done <= kCreaseReach; ++k) {
+                if (filled(i) && dir == outward && i != end) break;
+                if (double turn = filled(i) ? 0 : concaveTurn(i); turn > sharpest) sharpest = turn, best = i;
                 const std::size_t j = next(i, dir);
                 done += gapAt(dir > 0 ? i : j), i = j;
             }
@@ -94,7 +99,7 @@ std::vector<bool> endsAtCreases(const std::vector<segment::Vec2>& p, const std::
         std::size_t j = i;
         double length = gapAt(next(i, -1));
         while (!kept[j]) length += gapAt(j), j = next(j, 1);
-        const bool uncreased = length <= kUncreasedGap && !crease(next(i, -1)) && !crease(j);
+        const bool uncreased = length <= kUncreasedGap && !crease(next(i, -1), 1) && !crease(j, -1);
         if (length < kMergedGap || uncreased)
             for (std::size_t g = i; g != j; g = next(g, 1)) kept[g] = true;
     }
@@ -105,10 +110,14 @@ std::vector<bool> endsAtCreases(const std::vector<segment::Vec2>& p, const std::
         std::size_t end = start;
         double length = 0;
         while (kept[next(end, 1)]) length += gapAt(end), end = next(end, 1);
-        std::size_t a = crease(start).value_or(start), b = crease(end).value_or(end);
+        std::size_t a = crease(start, -1).value_or(start), b = crease(end, 1).value_or(end);
         double snapped = 0;
         for (std::size_t i = a; i != b && snapped <= length + 3 * kCreaseReach; i = next(i, 1)) snapped += gapAt(i);
         if (snapped > length + 2 * kCreaseReach + 1e-9) a = start, b = end; // the creases crossed over: keep the run
+        for (double grown = 0; overFill && filled(next(a, -1)) && grown < kCreaseReach && next(a, -1) != b;)
+            grown += gapAt(next(a, -1)), a = next(a, -1);
+        for (double grown = 0; overFill && filled(next(b, 1)) && grown < kCreaseReach && next(b, 1) != a;)
+            grown += gapAt(b), b = next(b, 1);
         for (std::size_t i = a;; i = next(i, 1)) {
             moved[i] = true;
             if (i == b) break;
@@ -153,14 +162,15 @@ std::vector<std::size_t> clusterLabels(const std::vector<Point>& pts, double gap
 /// the ray from its centre; returns the largest move (0 when nothing moved). The fit is trusted
 /// only when it explains the skin: radial RMS residual under 5% of the mean radius, axis ratio
 /// under 3, and skin on every side of the centre (no angular gap over 150 degrees), so a loop
-/// that is mostly fill, or a part that is no limb-like oval, keeps the remesh's fill.
-double refitFilledArcs(std::vector<Point2>& q, const std::vector<double>& measured) {
+/// that is mostly fill, or a part that is no limb-like oval, keeps the remesh's fill (nullopt).
+std::optional<double> refitFilledArcs(std::vector<Point2>& q, const std::vector<double>& measured) {
     std::vector<Point2> skin;
     for (std::size_t i = 0; i < q.size(); ++i)
         if (measured[i] >= 0.5) skin.push_back(q[i]);
-    if (skin.size() == q.size() || skin.size() < 12) return 0;
+    if (skin.size() == q.size()) return 0;
+    if (skin.size() < 12) return std::nullopt;
     std::optional<Ellipse> e = fitEllipse(skin);
-    if (!e || e->a > 3 * e->b) return 0;
+    if (!e || e->a > 3 * e->b) return std::nullopt;
     double squared = 0, radius = std::sqrt(e->a * e->b);
     std::vector<double> angles;
     for (const Point2& p : skin) {
@@ -173,7 +183,7 @@ double refitFilledArcs(std::vector<Point2>& q, const std::vector<double>& measur
     std::sort(angles.begin(), angles.end());
     double widest = angles.front() + 2 * M_PI - angles.back();
     for (std::size_t i = 1; i < angles.size(); ++i) widest = std::max(widest, angles[i] - angles[i - 1]);
-    if (std::sqrt(squared / skin.size()) > 0.05 * radius || widest > 150 * M_PI / 180) return 0;
+    if (std::sqrt(squared / skin.size()) > 0.05 * radius || widest > 150 * M_PI / 180) return std::nullopt;
     double shift = 0;
     for (std::size_t i = 0; i < q.size(); ++i) {
         if (measured[i] >= 0.5) continue;
@@ -246,6 +256,52 @@ Point tiltedNormal(const Point& hinge, double degrees) {
     return add(scale(Point{0, 0, 1}, std::cos(r)), scale(forward, std::sin(r)));
 }
 
+/// The section of the `kept` points of `loops` (each run's ends at its creases when `parts` is set),
+/// its fill refitted when `refitFill`. nullopt when fewer than 3 points or hull corners remain, or
+/// when `refitFill` and the ellipse refit is not trusted.
+std::optional<Section> sectionOfKept(const segment::MeshSlicer& slicer, const std::vector<segment::SectionLoop>& loops,
+                                     double height, const SectionPlane& plane, const Point& u, const Point& v,
+                                     const std::vector<int>* parts, std::vector<std::vector<bool>> kept,
+                                     bool refitFill) {
+    Section s;
+    std::vector<double> measured;
+    for (std::size_t l = 0; l < loops.size(); ++l) {
+        const segment::SectionLoop& loop = loops[l];
+        if (loop.closed && parts) kept[l] = endsAtCreases(loop.points, loop.measured, kept[l], refitFill);
+        const std::size_t m = loop.points.size();
+        for (std::size_t i = 0; i < m; ++i) {
+            if (!kept[l][i]) continue;
+            s.loop.push_back(fromVec(slicer.point(loop.points[i], height)));
+            measured.push_back(loop.measured.empty() ? 1.0 : loop.measured[i]);
+            const std::size_t j = (i + 1) % m;
+            if (loop.measured.empty() || !kept[l][j] || (j == 0 && !loop.closed)) continue;
+            s.filledLength += bridgedLengthOf({s.loop.back(), fromVec(slicer.point(loop.points[j], height))},
+                                              {loop.measured[i], loop.measured[j]}, {false});
+        }
+    }
+    if (s.loop.size() < 3) return std::nullopt;
+    std::vector<Point2> q(s.loop.size());
+    for (std::size_t i = 0; i < q.size(); ++i)
+        q[i] = {dot(sub(s.loop[i], plane.point), u), dot(sub(s.loop[i], plane.point), v)};
+    if (refitFill && s.filledLength > 0) {
+        std::optional<double> shift = refitFilledArcs(q, measured);
+        if (!shift) return std::nullopt;
+        s.refitShift = *shift;
+        for (std::size_t i = 0; i < q.size(); ++i)
+            s.loop[i] = add(plane.point, add(scale(u, q[i][0]), scale(v, q[i][1])));
+    }
+    std::vector<std::size_t> hull = geometry::convexHullIndices(q);
+    if (hull.size() < 3) return std::nullopt;
+    for (std::size_t k = 0; k < hull.size(); ++k) {
+        const Point& a = s.loop[hull[k]];
+        const Point& b = s.loop[hull[(k + 1) % hull.size()]];
+        s.hull.push_back(a);
+        s.girth += norm(sub(b, a));
+        s.largestGap = std::max(s.largestGap, norm(sub(b, a)));
+    }
+    return s;
+}
+
 std::optional<Section> sectionThrough(const io::Mesh& mesh, const SectionPlane& plane, const std::vector<int>& parts,
                                       bool allClusters, double gap, HoleModel holes) {
     const Point n = unit(plane.normal);
@@ -278,41 +334,15 @@ std::optional<Section> sectionThrough(const io::Mesh& mesh, const SectionPlane& 
         if (double d = norm(sub(pts[i], plane.point)); d < best) best = d, nearest = labels[i];
     for (std::size_t i = 0; i < pts.size(); ++i)
         if (allClusters || labels[i] == nearest) kept[at[i].loop][at[i].index] = true;
-    Section s;
-    std::vector<double> measured;
-    for (std::size_t l = 0; l < loops.size(); ++l) {
-        const segment::SectionLoop& loop = loops[l];
-        if (loop.closed && !parts.empty()) kept[l] = endsAtCreases(loop.points, loop.measured, kept[l]);
-        const std::size_t m = loop.points.size();
-        for (std::size_t i = 0; i < m; ++i) {
-            if (!kept[l][i]) continue;
-            s.loop.push_back(fromVec(slicer.point(loop.points[i], height)));
-            measured.push_back(loop.measured.empty() ? 1.0 : loop.measured[i]);
-            const std::size_t j = (i + 1) % m;
-            if (loop.measured.empty() || !kept[l][j] || (j == 0 && !loop.closed)) continue;
-            s.filledLength += bridgedLengthOf({s.loop.back(), fromVec(slicer.point(loop.points[j], height))},
-                                              {loop.measured[i], loop.measured[j]}, {false});
-        }
-    }
-    if (s.loop.size() < 3) return std::nullopt;
-    std::vector<Point2> q(s.loop.size());
-    for (std::size_t i = 0; i < q.size(); ++i)
-        q[i] = {dot(sub(s.loop[i], plane.point), u), dot(sub(s.loop[i], plane.point), v)};
-    if (holes == HoleModel::Ellipse && !allClusters && s.filledLength > 0) {
-        s.refitShift = refitFilledArcs(q, measured);
-        for (std::size_t i = 0; i < q.size(); ++i)
-            s.loop[i] = add(plane.point, add(scale(u, q[i][0]), scale(v, q[i][1])));
-    }
-    std::vector<std::size_t> hull = geometry::convexHullIndices(q);
-    if (hull.size() < 3) return std::nullopt;
-    for (std::size_t k = 0; k < hull.size(); ++k) {
-        const Point& a = s.loop[hull[k]];
-        const Point& b = s.loop[hull[(k + 1) % hull.size()]];
-        s.hull.push_back(a);
-        s.girth += norm(sub(b, a));
-        s.largestGap = std::max(s.largestGap, norm(sub(b, a)));
-    }
-    return s;
+    // A limb's run that ends in fill takes the fill on to the skin beyond (a crease the scanner
+    // did not see into, or a bridge to another part) when the ellipse refit then puts that fill on
+    // the limb's own oval; where the refit is not trusted, the run ends where its labels do.
+    const bool refit = holes == HoleModel::Ellipse && !allClusters;
+    if (std::optional<Section> s =
+            sectionOfKept(slicer, loops, height, plane, u, v, parts.empty() ? nullptr : &parts, kept, refit))
+        return s;
+    return refit ? sectionOfKept(slicer, loops, height, plane, u, v, parts.empty() ? nullptr : &parts, kept, false)
+                 : std::nullopt;
 }
 
 Point2 Ellipse::alongRay(const Point2& p) const {

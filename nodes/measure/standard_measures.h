@@ -65,8 +65,9 @@ enum class HoleModel {
 /// split a loop but the two legs stay apart); the cluster nearest `plane.point` is taken unless
 /// `allClusters`, then the hull perimeter in the plane. nullopt when the plane misses.
 /// On a closed loop that several parts share, each end of a part's run moves to the skin's crease
-/// (the sharpest concave turn within 25 mm along the loop, when it turns by over 30 degrees), and
-/// gaps between its runs under 1 cm, or up to 8 cm with no crease at either end, are its own.
+/// (the sharpest concave turn on measured skin within 25 mm along the loop, when it turns by over
+/// 30 degrees), and gaps between its runs under 1 cm, or up to 8 cm with no crease at either end,
+/// are its own; with HoleModel::Ellipse a single cluster also takes the fill beyond its ends.
 /// With HoleModel::Ellipse and a `measured` scalar, a single cluster's filled points are refitted
 /// when its measured skin fits an ellipse (see fitEllipse; the fill is kept otherwise).
 /// \param mesh        a triangle mesh, metres; labels needed when `parts` is not empty

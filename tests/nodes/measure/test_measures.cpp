@@ -210,6 +210,16 @@ TEST(MeasureKinds, AFusedArmsGirthEndsAtTheCreaseWhereverItsLabelsEnd) {
         EXPECT_NEAR(s->girth, body.girth(), 0.001) << "arm labels " << offset * 1e3 << " mm beyond the creases";
         EXPECT_NEAR(s->largestGap, 2 * body.creaseY(), 0.002);
     }
+    // The scanner did not see into the crease: the arm's last 12 mm are fill, its labels end 8 mm
+    // short. The crease beyond the arm's own fill is still found, the fill refitted onto the arm.
+    io::Mesh unseen = prism(body.outline, body.labels(0.008));
+    std::vector<float>& measured = unseen.scalars[io::kMeasuredScalar];
+    for (int ring = 0; ring < 2; ++ring)
+        for (double along : body.alongArm) measured.push_back(along >= 0 && along < 0.012 ? 0.0f : 1.0f);
+    auto s = measure::sectionThrough(unseen, {{body.d + body.r, 0, 0}, {0, 0, 1}}, {4}, false, 0.02,
+                                     measure::HoleModel::Ellipse);
+    ASSERT_TRUE(s);
+    EXPECT_NEAR(s->girth, body.girth(), 0.001);
 }
 
 // Skin the segmentation gave the arm with no crease at either end (the chest's side beside a free
