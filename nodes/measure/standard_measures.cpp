@@ -309,8 +309,8 @@ std::optional<Section> sectionThrough(const io::Mesh& mesh, const SectionPlane& 
     const segment::MeshSlicer slicer(mesh, toVec(n), toVec(u), toVec(v));
     const double height = dot(plane.point, n);
     const std::vector<segment::SectionLoop> loops = slicer.section(height);
-    // Every crossing of every loop, in loop order; `allowed` where the crossed edge's nearer end
-    // carries one of `parts`.
+    // The crossings that carry one of `parts` (their edge's nearer end's label), with their loop
+    // and place in it.
     struct At {
         std::size_t loop, index;
     };
@@ -334,9 +334,9 @@ std::optional<Section> sectionThrough(const io::Mesh& mesh, const SectionPlane& 
         if (double d = norm(sub(pts[i], plane.point)); d < best) best = d, nearest = labels[i];
     for (std::size_t i = 0; i < pts.size(); ++i)
         if (allClusters || labels[i] == nearest) kept[at[i].loop][at[i].index] = true;
-    // A limb's run that ends in fill takes the fill on to the skin beyond (a crease the scanner
-    // did not see into, or a bridge to another part) when the ellipse refit then puts that fill on
-    // the limb's own oval; where the refit is not trusted, the run ends where its labels do.
+    // A limb's run takes the fill beyond its ends (a crease the scanner did not see into, or a
+    // bridge to another part) when the ellipse refit then puts that fill on the limb's own oval;
+    // where the refit is not trusted, the run ends where its labels or creases end it.
     const bool refit = holes == HoleModel::Ellipse && !allClusters;
     if (std::optional<Section> s =
             sectionOfKept(slicer, loops, height, plane, u, v, parts.empty() ? nullptr : &parts, kept, refit))
