@@ -120,10 +120,13 @@ std::optional<Vec3> BodyShape::Impl::dactylion(int s) const {
 // Iliospinale (anterior superior iliac spine): the body has no pelvis bone, so the point is the
 // skin in front of where the spine lies in an adult: at the Phantom height fraction, the
 // interspinous half breadth from the mid-sagittal plane (Proportions). Projected from inside the
-// trunk forward, so joined hands in front of the belly do not catch the ray.
+// trunk forward, so joined hands in front of the belly do not catch the ray. Where that point lies
+// outside a trunk narrower than the survey's pelvis (an ANSUR draw's, 0.12 m wide either side at
+// 0.966 m, gave no landmark), the ray starts at the same 0.88 of the trunk's own half breadth.
 std::optional<Vec3> BodyShape::Impl::iliospinale(int s) const {
     double z = Z(pr.iliospinale);
     Vec3 inside(side(s) * pr.spinaleHalfBreadth * H, pchip(trunk.loft.z, trunk.loft.yc, z), z);
+    if (distance(inside) >= 0) inside[0] = side(s) * 0.88 * pchip(trunk.loft.z, trunk.loft.a, z);
     std::optional<double> t = firstCrossing([&](const Vec3& p) { return distance(p); }, inside, Vec3(0, 1, 0), 0.6);
     if (!t) return std::nullopt;
     return inside + Vec3(0, *t, 0);

@@ -102,15 +102,7 @@ VirtualScanRequest requestFrom(const graph::Params& p) {
 void declareVirtual(NodeBuilder& b) {
     b.doc("Scans a virtual subject with the virtual multi-head structured-light scanner; outputs the scan and the "
           "ground truth.")
-        .version(
-            7) // history: docs/CHANGES.md
-               // 3: trunk landmarks (acromia, axillae, nipples, crotch) on makehuman/smpl; smpl arm labels above 0.65 H
-               // 4: navel, cervicale, glabella on makehuman/smpl; makehuman hands and legs overlap 2 mm at most
-               // 5: built-in body: glabella, dactylia, iliospinalia, iliocristalia, pternia, akropodia (painted too);
-               //    rounder fingertips, nose root below the glabella, toes turned out
-               // 6: built-in body: the crotch of touching legs where the midline passes from the trunk into the legs
-               // (was the floor) 7: smpl nipples, navel and wrists from the template's vertex indices (the man's
-               // nipples were his lower chest)
+        .version(8) // 8: the iliospinalia of a trunk narrower than the survey's pelvis; history: docs/CHANGES.md
         .compute([](ComputeContext& ctx) {
             VirtualScanRequest r = requestFrom(ctx.params());
             ctx.progress(0.05, "subject");

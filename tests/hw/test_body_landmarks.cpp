@@ -1,6 +1,7 @@
 // The built-in body's bony and extremity landmarks (glabella, dactylion, iliospinale, iliocristale,
 // pternion, akropodion): on the surface, and where anatomy and the ANSUR II survey put them.
 #include "hw/scanner/scanner.h"
+#include "hw/subjects/ansur.h"
 #include "hw/subjects/body.h"
 
 #include <gtest/gtest.h>
@@ -196,5 +197,23 @@ TEST(BodyLandmarks, CrotchOfTouchingLegsIsAtTheTopOfTheirContact) {
         std::printf("  %s: crotch %.3f m with the legs touching, %.3f m standard\n", preset, zt, za);
         EXPECT_NEAR(zt, za, 0.03) << preset;
         EXPECT_LT(std::abs(touching.distance(at(t, "crotch"))), 1e-3) << preset; // m: on the skin
+    }
+}
+
+// An ANSUR draw whose trunk is narrower at the iliospinale height than the survey's pelvis (0.12 m
+// either side at 0.966 m) still has both spines: on the skin, at the Phantom's height fraction, in
+// front of the crest points and medial to them, as in every preset. Legs apart: the pose that lost them.
+TEST(BodyLandmarks, ANarrowTrunkStillHasItsIliospinalia) {
+    const BodyShape shape(drawAnsurBody(Sex::Male, 2012), posePreset("legs-apart"));
+    const std::vector<Landmark> lm = shape.landmarks();
+    const double h = stature(lm);
+    for (const char* sfx : {"_l", "_r"}) {
+        ASSERT_TRUE(has(lm, std::string("iliospinale") + sfx)) << sfx;
+        const openvdb::Vec3d spine = at(lm, std::string("iliospinale") + sfx),
+                             crestPoint = at(lm, std::string("iliocristale") + sfx);
+        EXPECT_LT(std::abs(shape.distance(spine)), 1e-3) << sfx; // m
+        EXPECT_NEAR(spine[2] / h, kIliospinaleRatio.mean, 4 * kIliospinaleRatio.sd) << sfx;
+        EXPECT_GT(spine[1], crestPoint[1] + 0.03) << sfx;
+        EXPECT_GT(std::abs(crestPoint[0]), std::abs(spine[0])) << sfx;
     }
 }
