@@ -256,30 +256,44 @@ Point tiltedNormal(const Point& hinge, double degrees) {
     return add(scale(Point{0, 0, 1}, std::cos(r)), scale(forward, std::sin(r)));
 }
 
-/// The section of the `kept` points of `loops` (each run's ends at its creases when `parts` is set),
-/// its fill refitted when `refitFill`. nullopt when fewer than 3 points or hull corners remain, or
-/// when `refitFill` and the ellipse refit is not trusted.
-std::optional<Section> sectionOfKept(const segment::MeshSlicer& slicer, const std::vector<segment::SectionLoop>& loops,
-                                     double height, const SectionPlane& plane, const Point& u, const Point& v,
-                                     const std::vector<int>* parts, std::vector<std::vector<bool>> kept,
-                                     bool refitFill) {
+namespace {
+
+/// A mesh sliced across one normal, with the plane's axes (u, v, normal right-handed): a girth
+/// search takes its sections along one normal from it, bucketing the triangles once.
+struct PlaneSlicer {
+    Point n, u, v;
+    segment::MeshSlicer slicer;
+    PlaneSlicer(const io::Mesh& mesh, const Point& normal)
+        : n(unit(normal)), u(unit(cross(n, std::abs(n[2]) < 0.9 ? Point{0, 0, 1} : Point{1, 0, 0}))), v(cross(n, u)),
+          slicer(mesh, toVec(n), toVec(u), toVec(v)) {}
+    Point at(const segment::Vec2& uv, double height) const { return fromVec(slicer.point(uv, height)); }
+};
+
+/// The section of the `kept` points of `loops` at `plane` (each run's ends at its creases when
+/// `parts` is not empty), its fill refitted when `refitFill`. nullopt when fewer than 3 points or
+/// hull corners remain, or when `refitFill` and the ellipse refit is not trusted.
+std::optional<Section> sectionOfKept(const PlaneSlicer& cut, const std::vector<segment::SectionLoop>& loops,
+                                     const SectionPlane& plane, const std::vector<int>& parts,
+                                     std::vector<std::vector<bool>> kept, bool refitFill) {
+    const double height = dot(plane.point, cut.n);
     Section s;
     std::vector<double> measured;
     for (std::size_t l = 0; l < loops.size(); ++l) {
         const segment::SectionLoop& loop = loops[l];
-        if (loop.closed && parts) kept[l] = endsAtCreases(loop.points, loop.measured, kept[l], refitFill);
+        if (loop.closed && !parts.empty()) kept[l] = endsAtCreases(loop.points, loop.measured, kept[l], refitFill);
         const std::size_t m = loop.points.size();
         for (std::size_t i = 0; i < m; ++i) {
             if (!kept[l][i]) continue;
-            s.loop.push_back(fromVec(slicer.point(loop.points[i], height)));
+            s.loop.push_back(cut.at(loop.points[i], height));
             measured.push_back(loop.measured.empty() ? 1.0 : loop.measured[i]);
             const std::size_t j = (i + 1) % m;
             if (loop.measured.empty() || !kept[l][j] || (j == 0 && !loop.closed)) continue;
-            s.filledLength += bridgedLengthOf({s.loop.back(), fromVec(slicer.point(loop.points[j], height))},
+            s.filledLength += bridgedLengthOf({s.loop.back(), cut.at(loop.points[j], height)},
                                               {loop.measured[i], loop.measured[j]}, {false});
         }
     }
     if (s.loop.size() < 3) return std::nullopt;
+    const Point &u = cut.u, &v = cut.v;
     std::vector<Point2> q(s.loop.size());
     for (std::size_t i = 0; i < q.size(); ++i)
         q[i] = {dot(sub(s.loop[i], plane.point), u), dot(sub(s.loop[i], plane.point), v)};
@@ -302,13 +316,11 @@ std::optional<Section> sectionOfKept(const segment::MeshSlicer& slicer, const st
     return s;
 }
 
-std::optional<Section> sectionThrough(const io::Mesh& mesh, const SectionPlane& plane, const std::vector<int>& parts,
-                                      bool allClusters, double gap, HoleModel holes) {
-    const Point n = unit(plane.normal);
-    const Point u = unit(cross(n, std::abs(n[2]) < 0.9 ? Point{0, 0, 1} : Point{1, 0, 0})), v = cross(n, u);
-    const segment::MeshSlicer slicer(mesh, toVec(n), toVec(u), toVec(v));
-    const double height = dot(plane.point, n);
-    const std::vector<segment::SectionLoop> loops = slicer.section(height);
+/// sectionThrough on a mesh already sliced across the plane's normal.
+std::optional<Section> sectionOn(const PlaneSlicer& cut, const Point& point, const std::vector<int>& parts,
+                                 bool allClusters, double gap, HoleModel holes) {
+    const double height = dot(point, cut.n);
+    const std::vector<segment::SectionLoop> loops = cut.slicer.section(height);
     // The crossings that carry one of `parts` (their edge's nearer end's label), with their loop
     // and place in it.
     struct At {
@@ -322,7 +334,7 @@ std::optional<Section> sectionThrough(const io::Mesh& mesh, const SectionPlane& 
             if (!parts.empty() && !labels.empty() && std::find(parts.begin(), parts.end(), labels[i]) == parts.end())
                 continue;
             at.push_back({l, i});
-            pts.push_back(fromVec(slicer.point(loops[l].points[i], height)));
+            pts.push_back(cut.at(loops[l].points[i], height));
         }
     if (pts.size() < 3) return std::nullopt;
     std::vector<std::vector<bool>> kept(loops.size());
@@ -331,18 +343,23 @@ std::optional<Section> sectionThrough(const io::Mesh& mesh, const SectionPlane& 
     std::size_t nearest = 0;
     double best = INFINITY;
     for (std::size_t i = 0; i < pts.size(); ++i)
-        if (double d = norm(sub(pts[i], plane.point)); d < best) best = d, nearest = labels[i];
+        if (double d = norm(sub(pts[i], point)); d < best) best = d, nearest = labels[i];
     for (std::size_t i = 0; i < pts.size(); ++i)
         if (allClusters || labels[i] == nearest) kept[at[i].loop][at[i].index] = true;
     // A limb's run takes the fill beyond its ends (a crease the scanner did not see into, or a
     // bridge to another part) when the ellipse refit then puts that fill on the limb's own oval;
     // where the refit is not trusted, the run ends where its labels or creases end it.
     const bool refit = holes == HoleModel::Ellipse && !allClusters;
-    if (std::optional<Section> s =
-            sectionOfKept(slicer, loops, height, plane, u, v, parts.empty() ? nullptr : &parts, kept, refit))
-        return s;
-    return refit ? sectionOfKept(slicer, loops, height, plane, u, v, parts.empty() ? nullptr : &parts, kept, false)
-                 : std::nullopt;
+    const SectionPlane plane{point, cut.n};
+    if (std::optional<Section> s = sectionOfKept(cut, loops, plane, parts, kept, refit)) return s;
+    return refit ? sectionOfKept(cut, loops, plane, parts, kept, false) : std::nullopt;
+}
+
+} // namespace
+
+std::optional<Section> sectionThrough(const io::Mesh& mesh, const SectionPlane& plane, const std::vector<int>& parts,
+                                      bool allClusters, double gap, HoleModel holes) {
+    return sectionOn(PlaneSlicer(mesh, plane.normal), plane.point, parts, allClusters, gap, holes);
 }
 
 Point2 Ellipse::alongRay(const Point2& p) const {
@@ -460,9 +477,10 @@ Result measure(const Definition& d, const io::Mesh& mesh, const std::map<std::st
     }
     std::optional<Section> best;
     int steps = d.kind == Kind::MinGirth || d.kind == Kind::MaxGirth ? std::max(2, d.searchSteps) : 1;
+    const PlaneSlicer cut(mesh, normal);
     for (int i = 0; i < steps; ++i) {
         Point p = steps == 1 ? at : add(at, scale(sub(to, at), double(i) / (steps - 1)));
-        std::optional<Section> s = sectionThrough(mesh, {p, normal}, d.parts, d.allClusters, 0.02, holes);
+        std::optional<Section> s = sectionOn(cut, p, d.parts, d.allClusters, 0.02, holes);
         if (!s) continue;
         bool better = !best || (d.kind == Kind::MinGirth ? s->girth < best->girth : s->girth > best->girth);
         if (better) best = std::move(s);
