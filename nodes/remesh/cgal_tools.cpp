@@ -2,6 +2,7 @@
 #include "nodes/remesh/cgal_tools.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Monge_via_jet_fitting.h>
 #include <CGAL/Poisson_reconstruction_function.h>
 #include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
 #include <CGAL/Polygon_mesh_processing/remesh.h>
@@ -172,6 +173,38 @@ OrientedPoints estimateNormals(const std::vector<io::Vec3f>& points, int neighbo
     if (out.points.empty()) throw RemeshError("no point could be given an oriented normal");
     orientOutward(out);
     return out;
+}
+
+double MongePatch::heightAbove(const io::Vec3f& p) const {
+    double u = 0, v = 0, w = 0;
+    for (int k = 0; k < 3; ++k) {
+        const double d = double(p[k]) - origin[k];
+        u += d * d1[k], v += d * d2[k], w += d * normal[k];
+    }
+    return w - 0.5 * (k1 * u * u + k2 * v * v);
+}
+
+std::optional<MongePatch> fitMongePatch(const std::vector<io::Vec3f>& points, const io::Vec3f& outward) {
+    using Fitting = CGAL::Monge_via_jet_fitting<Kernel>;
+    if (points.size() < 6) return std::nullopt; // a degree-2 jet has 6 coefficients
+    std::vector<Point> in;
+    in.reserve(points.size());
+    for (const io::Vec3f& p : points) in.push_back(toPoint(p));
+    Fitting fitting;
+    Fitting::Monge_form form = fitting(in.begin(), in.end(), 2, 2);
+    // The PCA's smallest spread must be the normal: points along a curve give no plane.
+    if (!(fitting.pca_basis(1).first > 4 * fitting.pca_basis(2).first)) return std::nullopt;
+    form.comply_wrt_given_normal(Vector(outward[0], outward[1], outward[2]));
+    auto toVec = [](const Vector& v) { return io::Vec3f{float(v.x()), float(v.y()), float(v.z())}; };
+    MongePatch patch;
+    const Point o = form.origin();
+    patch.origin = {float(o.x()), float(o.y()), float(o.z())};
+    patch.d1 = toVec(form.maximal_principal_direction());
+    patch.d2 = toVec(form.minimal_principal_direction());
+    patch.normal = toVec(form.normal_direction());
+    patch.k1 = form.principal_curvatures(0), patch.k2 = form.principal_curvatures(1);
+    if (!std::isfinite(patch.k1) || !std::isfinite(patch.k2)) return std::nullopt;
+    return patch;
 }
 
 OrientedPoints thinOnGrid(const OrientedPoints& input, double spacing) {

@@ -9,6 +9,7 @@
 
 #include <cstddef>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <vector>
 
@@ -32,6 +33,24 @@ struct OrientedPoints {
 /// \param dropped    receives the number of points dropped when not null
 /// \throw RemeshError for no more than `neighbours` points, or when no point could be oriented
 OrientedPoints estimateNormals(const std::vector<io::Vec3f>& points, int neighbours, std::size_t* dropped = nullptr);
+
+/// A surface's second-order Monge form at a point: over its tangent plane at `origin` the
+/// surface lies at the height (k1 u^2 + k2 v^2) / 2 along `normal`, u along d1 and v along d2.
+struct MongePatch {
+    io::Vec3f origin;         ///< m, on the fitted surface
+    io::Vec3f d1, d2, normal; ///< unit, a direct frame
+    double k1 = 0, k2 = 0;    ///< principal curvatures, 1/m; negative where the surface bends away from `normal`
+    /// \brief The patch's signed height under `p`: p's offset along the normal minus the surface's
+    ///        height over p's projection on the tangent plane (m; negative below the surface).
+    double heightAbove(const io::Vec3f& p) const;
+};
+
+/// \brief The Monge form at `points[0]` of a degree-2 jet fitted to `points` (CGAL's
+/// Monge_via_jet_fitting, Cazals and Pouget 2005), its normal turned toward `outward`.
+/// \param points  metres; the fit is made at the first, which need not be a sample of the surface
+/// \param outward any vector on the side the normal must face
+/// \return nullopt for fewer than 6 points or a degenerate fit (points along a curve)
+std::optional<MongePatch> fitMongePatch(const std::vector<io::Vec3f>& points, const io::Vec3f& outward);
 
 /// \brief One point per cell of a `spacing` grid (CGAL's grid_simplify_point_set): the input of a
 /// Poisson solve needs no more points than its contouring step resolves, and the Delaunay

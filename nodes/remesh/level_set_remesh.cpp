@@ -14,9 +14,12 @@
 #include <openvdb/tools/ParticlesToLevelSet.h>
 #include <openvdb/tools/SignedFloodFill.h>
 
+#include <tbb/parallel_for.h>
+
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numeric>
 #include <set>
@@ -386,9 +389,14 @@ io::Mesh outerSurfaces(const io::Mesh& shellSurface) {
 /// the seam closing bridges. A hole's rim faces empty space. (A test for another component beside
 /// the rim was tried and dropped: heads that see the same silhouette end their patches at the same
 /// place, and such rims, each beside the other's patch, border a hole.)
-std::vector<io::Vec3f> exposedRims(const io::Mesh& scan, double seam, double spacing) {
+struct RimPoints {
+    std::vector<io::Vec3f> positions; ///< m
+    std::vector<io::Vec3f> outward;   ///< unit: the rim triangle's normal (the scan is wound outward)
+};
+
+RimPoints exposedRims(const io::Mesh& scan, double seam, double spacing) {
     struct Rim {
-        openvdb::Vec3d a, b, away; ///< m; `away` unit
+        openvdb::Vec3d a, b, away, normal; ///< m; `away` and `normal` unit
     };
     const geometry::EdgeUses uses = geometry::countEdgeUses(scan.triangles);
     auto at = [&](std::uint32_t v) { return geometry::toVec3d(scan.positions[v]); };
@@ -401,7 +409,8 @@ std::vector<io::Vec3f> exposedRims(const io::Mesh& scan, double seam, double spa
             const openvdb::Vec3d away =
                 ab.cross(ab.cross(at(t[(i + 2) % 3]) - a)); // perpendicular to ab, away from the third corner
             const double length = away.length(); // |ab|^2 times a distance: Vec3d::normalize's 1e-7 is too coarse
-            if (length > 0) open.push_back({a, b, away / length});
+            const openvdb::Vec3d normal = ab.cross(at(t[(i + 2) % 3]) - a);
+            if (length > 0) open.push_back({a, b, away / length, normal / std::max(normal.length(), 1e-30)});
         }
     // 32 nearest vertices: a patch 1 mm over the skin has its vertices among the rim's own.
     const geometry::SurfaceDistance surface(scan, 32);
@@ -416,7 +425,7 @@ std::vector<io::Vec3f> exposedRims(const io::Mesh& scan, double seam, double spa
         if (distance[i] > seam / 8) exposed.push_back(open[i]);
     open.swap(exposed);
     std::unordered_set<std::uint64_t> cells;
-    std::vector<io::Vec3f> rims;
+    RimPoints rims;
     for (const Rim& r : open) {
         const int steps = std::max(1, int(std::ceil((r.b - r.a).length() / spacing)));
         for (int k = 0; k <= steps; ++k) {
@@ -424,18 +433,59 @@ std::vector<io::Vec3f> exposedRims(const io::Mesh& scan, double seam, double spa
             const auto cell = [&](int axis) {
                 return std::uint64_t(std::int64_t(std::floor(p[axis] / spacing)) & 0x1fffff);
             };
-            if (cells.insert(cell(0) | cell(1) << 21 | cell(2) << 42).second) rims.push_back(geometry::toVec3f(p));
+            if (cells.insert(cell(0) | cell(1) << 21 | cell(2) << 42).second) {
+                rims.positions.push_back(geometry::toVec3f(p));
+                rims.outward.push_back(geometry::toVec3f(r.normal));
+            }
         }
     }
     return rims;
 }
 
+/// The skin's shape at each rim point, to continue it across the hole: a Monge patch fitted to
+/// the scan's vertices (thinned to one per `spacing` cell) nearest the rim point that face its
+/// way (within 60 degrees: a limb across a gap faces the other way). Where no patch fits, the rim
+/// triangle's plane.
+std::vector<MongePatch> rimPatches(const io::Mesh& scan, const RimPoints& rims, double spacing) {
+    const std::vector<io::Vec3f> normals = geometry::vertexNormals(scan);
+    const OrientedPoints thinned = thinOnGrid(OrientedPoints{scan.positions, normals}, spacing);
+    const geometry::PointIndex index(thinned.points);
+    constexpr std::size_t candidates = 96, used = 48; // about 2.5 cm of skin on one side at 4 mm
+    std::vector<MongePatch> patches(rims.positions.size());
+    tbb::parallel_for(std::size_t(0), patches.size(), [&](std::size_t i) {
+        const io::Vec3f& at = rims.positions[i];
+        const io::Vec3f& outward = rims.outward[i];
+        std::array<std::uint32_t, candidates> near{};
+        std::array<float, candidates> squared{};
+        const std::size_t found = index.nearest(at, candidates, near.data(), squared.data());
+        std::vector<io::Vec3f> points{at};
+        for (std::size_t k = 0; k < found && points.size() <= used; ++k)
+            if (geometry::toVec3d(thinned.normals[near[k]]).dot(geometry::toVec3d(outward)) > 0.5)
+                points.push_back(thinned.points[near[k]]);
+        if (auto fitted = fitMongePatch(points, outward)) {
+            patches[i] = *fitted;
+            return;
+        }
+        const openvdb::Vec3d n = geometry::toVec3d(outward);
+        openvdb::Vec3d d1 = n.cross(std::abs(n[0]) < 0.9 ? openvdb::Vec3d(1, 0, 0) : openvdb::Vec3d(0, 1, 0));
+        d1.normalize();
+        MongePatch plane;
+        plane.origin = at, plane.normal = outward;
+        plane.d1 = geometry::toVec3f(d1), plane.d2 = geometry::toVec3f(n.cross(d1));
+        patches[i] = plane;
+    });
+    return patches;
+}
+
 /// The hole plugs, as a surface: the part of the closed solid {closed < -depth} within `reach` m
-/// of a rim point and at most `slack` m farther from the rims than from the scan (`shell`: the
-/// scan's unsigned distance minus `shellRadius`). A hole's opening is nearest to its own rim; a
-/// gap beside it, which the closing bridged too, is nearer to the skin across it and stays open.
+/// of a rim point, at most `slack` m farther from the rims than from the scan (`shell`: the
+/// scan's unsigned distance minus `shellRadius`), and under the skin's continuation across the
+/// hole (the nearest rim point's patch, plus one voxel). A hole's opening is nearest to its own
+/// rim; a gap beside it, which the closing bridged too, is nearer to the skin across it and lies
+/// beyond the rim's skin continued, so it stays open.
 io::Mesh holePlugs(const openvdb::FloatGrid& closed, double depth, const openvdb::FloatGrid& shell, double shellRadius,
-                   const std::vector<io::Vec3f>& rims, double reach, double slack) {
+                   const std::vector<io::Vec3f>& rims, const std::vector<MongePatch>& patches, double reach,
+                   double slack) {
     const double voxel = closed.voxelSize()[0];
     // Every voxel within reach of a rim is evaluated: the balls' level set, its inside filled.
     auto balls = openvdb::createLevelSet<openvdb::FloatGrid>(voxel, 3.0f);
@@ -460,7 +510,9 @@ io::Mesh holePlugs(const openvdb::FloatGrid& closed, double depth, const openvdb
             float squared = 0;
             nearestRim.nearest(geometry::toVec3f(p), 1, &index, &squared);
             const double toRim = std::sqrt(double(squared)), toScan = shellAt.getValue(ijk) + shellRadius;
-            it.setValue(float(std::max({toRim - reach, closedAt.getValue(ijk) + depth, toRim - toScan - slack})));
+            const double underSkin = patches[index].heightAbove(geometry::toVec3f(p));
+            it.setValue(float(
+                std::max({toRim - reach, closedAt.getValue(ijk) + depth, toRim - toScan - slack, underSkin})));
         }
     });
     return vdb::fromSoup(vdb::signedDistanceToMesh(*plug, 0.0, 0.0));
@@ -525,12 +577,14 @@ io::Mesh closeByLevelSet(const io::Mesh& scan, const ClosingOptions& o, const Pr
         // again at the seam size, which bridges nothing wider.
         report(0.5, "hole plugs");
         const double s = o.seamSize / 2;
-        const std::vector<io::Vec3f> rims = exposedRims(scan, o.seamSize, o.voxel);
+        const RimPoints rims = exposedRims(scan, o.seamSize, o.voxel);
         io::Mesh sealed;
         sealed.positions = scan.positions;
         sealed.triangles = scan.triangles;
         const io::Mesh plugs =
-            rims.empty() ? io::Mesh{} : holePlugs(*sdf, r, *shell, r, rims, r + o.voxel, 2 * o.voxel);
+            rims.positions.empty() ? io::Mesh{}
+                                   : holePlugs(*sdf, r, *shell, r, rims.positions, rimPatches(scan, rims, o.voxel),
+                                               r + o.voxel, 2 * o.voxel);
         const auto base = std::uint32_t(sealed.positions.size());
         sealed.positions.insert(sealed.positions.end(), plugs.positions.begin(), plugs.positions.end());
         for (const io::Triangle& t : plugs.triangles)

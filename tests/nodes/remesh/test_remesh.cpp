@@ -5,6 +5,7 @@
 
 #include "graph/registry.h"
 #include "hw/phantoms.h"
+#include "io/mesh_io.h"
 #include "geometry/mesh_geometry.h"
 #include "nodes/clean/scan_cleaning.h"
 #include "nodes/register.h"
@@ -471,7 +472,9 @@ TEST(RemeshBadInput, ThousandTimesTooLargeFailsFastNamingUnits) {
 /// A 30 x 20 x 30 cm block with a groove 5 cm wide and 15 cm deep down its top, through its
 /// depth (like the gap between arm and trunk), contoured at 4 mm; and the same with a hole 6 cm
 /// across in a side face, 10 cm from the groove, and an overlapping patch (10 x 10 cm, 1 mm
-/// above the top, its rim 1 cm from the groove's edge: another head's view of the skin).
+/// above the top, its rim 1 cm from the groove's edge: another head's view of the skin). With
+/// `holeInGroove`, the hole is 4 cm across in the groove's wall instead (the unseen side of a
+/// trunk facing the arm).
 struct GroovedBlock {
     io::Mesh truth, scan;
     std::size_t holeTriangles = 0; ///< cut out of the truth
@@ -488,7 +491,7 @@ struct GroovedBlock {
                 scan.triangles.push_back({v, v + n + 2, v + n + 1});
             }
     }
-    GroovedBlock() {
+    explicit GroovedBlock(bool holeInGroove = false) {
         const remesh::ImplicitFunction f = implicitOf([](const io::Vec3f& p) {
             const double box = std::max({std::abs(p[0]) - 0.15, std::abs(p[1]) - 0.1, std::abs(p[2] - 0.15) - 0.15});
             const double groove = std::max(std::abs(p[0]) - 0.025, 0.15 - p[2]);
@@ -499,7 +502,9 @@ struct GroovedBlock {
         std::vector<bool> keep(truth.triangleCount(), true);
         for (std::size_t t = 0; t < keep.size(); ++t) {
             const io::Vec3f c = io::triangleCentroid(truth, truth.triangles[t]);
-            keep[t] = !(c[0] > 0.14f && c[1] * c[1] + (c[2] - 0.1f) * (c[2] - 0.1f) < 0.03f * 0.03f);
+            const float y = c[1], z = c[2] - (holeInGroove ? 0.22f : 0.1f), r = holeInGroove ? 0.02f : 0.03f;
+            const bool inFace = holeInGroove ? std::abs(c[0] - 0.025f) < 0.002f : c[0] > 0.14f;
+            keep[t] = !(inFace && y * y + z * z < r * r);
         }
         holeTriangles = std::size_t(std::count(keep.begin(), keep.end(), false));
         scan = geometry::compactMesh(truth, std::vector<bool>(truth.vertexCount(), true), keep, true);
@@ -526,6 +531,31 @@ TEST(RemeshVdb, ClosesTheHoleAndLeavesAGapNarrowerThanHoleSizeOpen) {
     SurfaceAccuracy bridged =
         report("vdb_grooved_block_closed_everywhere", remesh::remeshVdb(block.scan, everywhere).mesh, block.truth, 0);
     EXPECT_GT(bridged.volumeErrorPercent, 5.0);
+}
+
+// A hole in the groove's wall borders the gap, and its opening is nearer its rim than the wall
+// across: the closing's solid there is kept only under the wall's own surface continued (a
+// plane), so the plug closes the hole flush and the groove stays open.
+TEST(RemeshVdb, AHoleInAGapsWallIsClosedFlushAndTheGapStaysOpen) {
+    const GroovedBlock block(true);
+    ASSERT_GT(block.holeTriangles, 50u);
+    remesh::RemeshResult r;
+    double t = timed([&] { r = remesh::remeshVdb(block.scan, remesh::VdbRemeshOptions{}); });
+    SurfaceAccuracy a = report("vdb_grooved_block_hole_in_groove", r.mesh, block.truth, t);
+    expectWatertight(a);
+    EXPECT_LT(std::abs(a.volumeErrorPercent), 0.2);
+    // Across the hole (2 cm around its centre), the surface lies on the wall's plane x = 2.5 cm;
+    // nothing lies in the groove (|x| < 2.5 cm) at the hole's height.
+    std::size_t inHole = 0, inGroove = 0;
+    double farthest = 0;
+    for (const io::Vec3f& p : r.mesh.positions) {
+        if (std::abs(p[1]) > 0.02f || std::abs(p[2] - 0.22f) > 0.02f) continue;
+        if (std::abs(p[0]) < 0.02f) ++inGroove;
+        if (std::abs(p[0] - 0.025f) < 0.01f) ++inHole, farthest = std::max(farthest, std::abs(p[0] - 0.025));
+    }
+    EXPECT_GT(inHole, 50u);
+    EXPECT_EQ(inGroove, 0u);
+    EXPECT_LT(farthest, 0.001) << "m from the wall's plane";
 }
 
 TEST(RemeshBadInput, HoleWiderThanHoleSizeIsAClearError) {
