@@ -73,7 +73,9 @@ struct ClosingOptions {
     /// m: cracks and gaps up to this width are bridged everywhere (seams between a scan's
     /// overlapping patches); a rim is a hole's only where the scan lies farther than half of it
     /// beyond. 0: the closing at holeSize acts everywhere (gaps under holeSize bridge too).
-    double seamSize = 0.02;
+    /// 1.2 cm, two of the validation's 6 mm voxels: a narrower seam bridges fewer of the gaps
+    /// between arm and trunk (docs/remesh.md).
+    double seamSize = 0.012;
     double adaptivity = 0.0;
     bool closeBottom = true; ///< seal the lowest openings (soles on a removed floor) with a slab
     std::size_t maxVoxels = 60'000'000;
@@ -84,9 +86,11 @@ struct ClosingOptions {
 /// A morphological closing at holeSize (dilate by holeSize/2, keep the outer boundary, erode
 /// back) closes every hole but also bridges arm and trunk and the thighs wherever they are
 /// closer than holeSize. So the closed solid is kept only as plugs: within holeSize/2 of the
-/// scan's exposed rims (boundary edges with no surface just beyond them) and no farther from
-/// those rims than from the scan, as a hole's opening is and a gap beside it is not. The scan
-/// with its plugs is closed again at seamSize, which bridges only seams. A point cloud (no rims
+/// scan's exposed rims (boundary edges with no surface just beyond them), no farther from
+/// those rims than from the scan, as a hole's opening is, and under the skin at the nearest rim
+/// continued across the hole (a second-order Monge patch fitted there), which a gap beside the
+/// hole is not, even where the hole's side faces the gap. The scan with its plugs is closed
+/// again at seamSize, which bridges only seams (and gaps narrower than it). A point cloud (no rims
 /// to tell holes from gaps) gets the closing at holeSize alone, on spheres of holeSize/2.
 /// Throws RemeshError when a hole wider than holeSize stays open (pieces beside the body that
 /// hold over 2% of the area, or an area over 1.8 times the scan's), when seamSize is neither 0

@@ -289,7 +289,8 @@ TEST(TrunkPipeline, ScannedTrunkMatchesItsSourceWithinTheAllowances) {
 // The default job's built-in body with the closing remesh (remesh.vdb) instead of Poisson: its
 // plugs close the scanner's holes (armpits, crotch, crown, soles) and leave the gaps between arm
 // and trunk and between the thighs open, so the trunk agrees with its source within the same
-// allowances (measured: trunk height -3.5 mm, volume +0.68%, waist +5.8 mm, hip +1.8 mm).
+// allowances (measured with remesh.vdb 7: trunk height -3.9 mm, volume +0.02%, waist +2.5 mm,
+// hip +2.1 mm; version 6: -3.5 mm, +0.68%, +5.8 mm, +1.8 mm).
 TEST(TrunkPipeline, TheClosingRemeshGivesTheBuiltInBodysTrunkWithinTheAllowances) {
     expectScannedTrunkMatchesItsSource("robustness_vdb",
                                        "--set scan.subject=builtin --set pose=standard --set remesh.type=remesh.vdb");
