@@ -158,36 +158,95 @@ std::vector<std::size_t> clusterLabels(const std::vector<Point>& pts, double gap
     return labels;
 }
 
+/// How well an ellipse explains skin points: radial residuals (m, signed) and the widest angle
+/// around its centre with no skin (radians).
+struct EllipseFit {
+    Ellipse ellipse;
+    std::vector<double> residual;
+    double rms = 0, radius = 0, widestGap = 0;
+};
+
+std::optional<EllipseFit> fitSkin(const std::vector<Point2>& skin) {
+    std::optional<Ellipse> e = fitEllipse(skin);
+    if (!e || e->a > 3 * e->b) return std::nullopt;
+    EllipseFit f{*e, {}, 0, std::sqrt(e->a * e->b), 0};
+    std::vector<double> angles;
+    double squared = 0;
+    for (const Point2& p : skin) {
+        const Point2 on = e->alongRay(p);
+        f.residual.push_back(std::hypot(p[0] - e->centre[0], p[1] - e->centre[1]) -
+                             std::hypot(on[0] - e->centre[0], on[1] - e->centre[1]));
+        squared += f.residual.back() * f.residual.back();
+        angles.push_back(std::atan2(p[1] - e->centre[1], p[0] - e->centre[0]));
+    }
+    f.rms = std::sqrt(squared / skin.size());
+    std::sort(angles.begin(), angles.end());
+    f.widestGap = angles.front() + 2 * M_PI - angles.back();
+    for (std::size_t i = 1; i < angles.size(); ++i) f.widestGap = std::max(f.widestGap, angles[i] - angles[i - 1]);
+    return f;
+}
+
+/// The fit again without the skin it does not explain: skin beyond 2.5 RMS residuals set aside
+/// and the rest fitted again, until nothing more is set aside (a web pulls the first fit toward
+/// itself). nullopt when under 12 points remain or a fit fails.
+std::optional<EllipseFit> trimmedFit(const EllipseFit& first, const std::vector<Point2>& skin, std::size_t& kept) {
+    std::vector<Point2> inliers = skin;
+    EllipseFit fit = first;
+    for (int round = 0; round < 8; ++round) {
+        const double limit = std::max(2.5 * fit.rms, 0.01 * fit.radius);
+        std::vector<Point2> within;
+        for (std::size_t k = 0; k < inliers.size(); ++k)
+            if (std::abs(fit.residual[k]) <= limit) within.push_back(inliers[k]);
+        if (within.size() == inliers.size()) break;
+        if (within.size() < 12) return std::nullopt;
+        std::optional<EllipseFit> again = fitSkin(within);
+        if (!again) return std::nullopt;
+        inliers.swap(within), fit = *again;
+    }
+    kept = inliers.size();
+    return fit;
+}
+
 /// Where the measured skin of a section fits an ellipse, moves each filled point onto it along
 /// the ray from its centre; returns the largest move (0 when nothing moved). The fit is trusted
 /// only when it explains the skin: radial RMS residual under 5% of the mean radius, axis ratio
 /// under 3, and skin on every side of the centre (no angular gap over 150 degrees), so a loop
 /// that is mostly fill, or a part that is no limb-like oval, keeps the remesh's fill (nullopt).
+/// Skin the oval does not explain moves too: where the fit trimmed of it (trimmedFit) keeps 80%
+/// of the skin and explains that within 2% of the radius, skin farther than 5% of the radius
+/// (and three RMS residuals) from its oval, a web across a narrow gap to the trunk that lies
+/// within the remesh's `measured` distance of the scan or another part's skin, goes onto that
+/// oval with the fill. Without such skin the first fit is used, as it is.
 std::optional<double> refitFilledArcs(std::vector<Point2>& q, const std::vector<double>& measured) {
     std::vector<Point2> skin;
     for (std::size_t i = 0; i < q.size(); ++i)
         if (measured[i] >= 0.5) skin.push_back(q[i]);
     if (skin.size() == q.size()) return 0;
     if (skin.size() < 12) return std::nullopt;
-    std::optional<Ellipse> e = fitEllipse(skin);
-    if (!e || e->a > 3 * e->b) return std::nullopt;
-    double squared = 0, radius = std::sqrt(e->a * e->b);
-    std::vector<double> angles;
-    for (const Point2& p : skin) {
-        Point2 on = e->alongRay(p);
-        squared += std::pow(std::hypot(p[0] - e->centre[0], p[1] - e->centre[1]) -
-                                std::hypot(on[0] - e->centre[0], on[1] - e->centre[1]),
-                            2);
-        angles.push_back(std::atan2(p[1] - e->centre[1], p[0] - e->centre[0]));
-    }
-    std::sort(angles.begin(), angles.end());
-    double widest = angles.front() + 2 * M_PI - angles.back();
-    for (std::size_t i = 1; i < angles.size(); ++i) widest = std::max(widest, angles[i] - angles[i - 1]);
-    if (std::sqrt(squared / skin.size()) > 0.05 * radius || widest > 150 * M_PI / 180) return std::nullopt;
+    constexpr double sideless = 150 * M_PI / 180;
+    const std::optional<EllipseFit> first = fitSkin(skin);
+    if (!first) return std::nullopt;
+    const bool firstTrusted = first->rms <= 0.05 * first->radius && first->widestGap <= sideless;
+    std::size_t kept = 0;
+    std::optional<EllipseFit> trimmed = trimmedFit(*first, skin, kept);
+    if (trimmed && (kept < 0.8 * skin.size() || trimmed->rms > 0.02 * trimmed->radius || trimmed->widestGap > sideless))
+        trimmed.reset();
+    std::vector<bool> stray(q.size(), false); // skin off the trimmed oval
+    bool anyStray = false;
+    if (trimmed)
+        for (std::size_t i = 0; i < q.size(); ++i) {
+            if (measured[i] < 0.5) continue;
+            const Point2 on = trimmed->ellipse.alongRay(q[i]);
+            const double off = std::hypot(on[0] - q[i][0], on[1] - q[i][1]);
+            stray[i] = off > std::max(0.05 * trimmed->radius, 3 * trimmed->rms);
+            anyStray = anyStray || stray[i];
+        }
+    const EllipseFit* fit = trimmed && (anyStray || !firstTrusted) ? &*trimmed : firstTrusted ? &*first : nullptr;
+    if (!fit) return std::nullopt;
     double shift = 0;
     for (std::size_t i = 0; i < q.size(); ++i) {
-        if (measured[i] >= 0.5) continue;
-        Point2 on = e->alongRay(q[i]);
+        if (measured[i] >= 0.5 && !(fit == &*trimmed && stray[i])) continue;
+        const Point2 on = fit->ellipse.alongRay(q[i]);
         shift = std::max(shift, std::hypot(on[0] - q[i][0], on[1] - q[i][1]));
         q[i] = on;
     }
