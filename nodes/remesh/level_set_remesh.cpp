@@ -480,11 +480,11 @@ std::vector<MongePatch> rimPatches(const io::Mesh& scan, const RimPoints& rims, 
 /// The hole plugs, as a surface: the part of the closed solid {closed < -depth} within `reach` m
 /// of a rim point, at most `slack` m farther from the rims than from the scan (`shell`: the
 /// scan's unsigned distance minus `shellRadius`), and under the skin's continuation across the
-/// hole (the nearest rim point's patch, plus one voxel). A hole's opening is nearest to its own
-/// rim; a gap beside it, which the closing bridged too, is nearer to the skin across it and lies
-/// beyond the rim's skin continued, so it stays open.
+/// hole (the nearest rim point's patch, when `patches` is given). A hole's opening is nearest to
+/// its own rim; a gap beside it, which the closing bridged too, is nearer to the skin across it or
+/// lies beyond the rim's skin continued, so it stays open.
 io::Mesh holePlugs(const openvdb::FloatGrid& closed, double depth, const openvdb::FloatGrid& shell, double shellRadius,
-                   const std::vector<io::Vec3f>& rims, const std::vector<MongePatch>& patches, double reach,
+                   const std::vector<io::Vec3f>& rims, const std::vector<MongePatch>* patches, double reach,
                    double slack) {
     const double voxel = closed.voxelSize()[0];
     // Every voxel within reach of a rim is evaluated: the balls' level set, its inside filled.
@@ -510,7 +510,7 @@ io::Mesh holePlugs(const openvdb::FloatGrid& closed, double depth, const openvdb
             float squared = 0;
             nearestRim.nearest(geometry::toVec3f(p), 1, &index, &squared);
             const double toRim = std::sqrt(double(squared)), toScan = shellAt.getValue(ijk) + shellRadius;
-            const double underSkin = patches[index].heightAbove(geometry::toVec3f(p));
+            const double underSkin = patches ? (*patches)[index].heightAbove(geometry::toVec3f(p)) : -INFINITY;
             it.setValue(float(
                 std::max({toRim - reach, closedAt.getValue(ijk) + depth, toRim - toScan - slack, underSkin})));
         }
@@ -534,9 +534,38 @@ double meshArea(const io::Mesh& m) {
     return a;
 }
 
+/// Why `closed` is no closing of `scan` (a hole wider than holeSize left open), or empty.
+std::string openHoleProblem(const io::Mesh& closed, const io::Mesh& scan, const ClosingOptions& o) {
+    // A hole wider than holeSize leaves a sheet: eroded, it vanishes or comes back two-sided.
+    // Pieces under two voxels across are contouring blobs (twelve triangles beside the soles of
+    // the peers' denser MakeHuman scan), not fragments of a sheet; finishSurface trims them. So
+    // are flat slivers two voxels long but not wide (12-38 vertices beside the fingertips of the
+    // virtual scanner's MakeHuman scan, where the scan lacks the hand's outer side).
+    const double scanArea = scan.triangles.empty() ? 0 : meshArea(scan), closedArea = meshArea(closed);
+    std::uint32_t count = 0;
+    const std::vector<std::uint32_t> component = geometry::vertexComponents(closed, &count);
+    const std::vector<bool> resolved = piecesAtLeast(closed, component, count, 2 * o.voxel, 2);
+    std::vector<double> area(count, 0.0);
+    for (const io::Triangle& t : closed.triangles)
+        if (resolved[component[t[0]]]) area[component[t[0]]] += geometry::triangleArea(closed, t);
+    const double resolvedArea = std::accumulate(area.begin(), area.end(), 0.0);
+    const double largest = area.empty() ? 0.0 : *std::max_element(area.begin(), area.end());
+    const auto pieces = std::count(resolved.begin(), resolved.end(), true);
+    // A body with a fingertip or toe the closing cut off (a 42-vertex piece beside the hand of a
+    // virtual scan) is not a hole left open: the largest piece holds nearly all the area.
+    if (!(largest >= 0.98 * resolvedArea && largest > 0) || (scanArea > 0 && closedArea > 1.8 * scanArea))
+        return fmt::format(
+            "a hole wider than hole_size = {} m stays open (closing leaves {} pieces over two voxels across, "
+            "the largest {:.0f}% of their area; {:.3g} m^2 against the scan's {:.3g} m^2, not one solid): "
+            "raise hole_size or use remesh.poisson",
+            o.holeSize, pieces, resolvedArea > 0 ? 100 * largest / resolvedArea : 0.0, closedArea, scanArea);
+    return {};
+}
+
 } // namespace
 
-io::Mesh closeByLevelSet(const io::Mesh& scan, const ClosingOptions& o, const Progress& progress) {
+io::Mesh closeByLevelSet(const io::Mesh& scan, const ClosingOptions& o, const Progress& progress,
+                         SealingReport* sealing) {
     auto report = [&](double f, const char* what) {
         if (progress) progress(f, what);
     };
@@ -576,49 +605,45 @@ io::Mesh closeByLevelSet(const io::Mesh& scan, const ClosingOptions& o, const Pr
         // only its plugs in the holes (near exposed rims), add them to the scan, and close that
         // again at the seam size, which bridges nothing wider.
         report(0.5, "hole plugs");
-        const double s = o.seamSize / 2;
         const RimPoints rims = exposedRims(scan, o.seamSize, o.voxel);
-        io::Mesh sealed;
-        sealed.positions = scan.positions;
-        sealed.triangles = scan.triangles;
-        const io::Mesh plugs =
-            rims.positions.empty() ? io::Mesh{}
-                                   : holePlugs(*sdf, r, *shell, r, rims.positions, rimPatches(scan, rims, o.voxel),
-                                               r + o.voxel, 2 * o.voxel);
-        const auto base = std::uint32_t(sealed.positions.size());
-        sealed.positions.insert(sealed.positions.end(), plugs.positions.begin(), plugs.positions.end());
-        for (const io::Triangle& t : plugs.triangles)
-            sealed.triangles.push_back({base + t[0], base + t[1], base + t[2]});
-        report(0.6, "sealing");
-        const float sealBand = float(s / o.voxel + 3);
-        openvdb::FloatGrid::Ptr seal = dilatedShell(sealed, o.voxel, s, sealBand);
-        if (o.closeBottom) addBottomSlab(*seal, scan, o.voxel, r, s);
-        closed = erodedOuterSurface(*seal, s, o.adaptivity, 3.0f);
+        const std::vector<MongePatch> patches = rimPatches(scan, rims, o.voxel);
+        // Where a plug cut off at the skin's continuation leaves a crack wider than the seam, the
+        // sealing leaks and the body comes back hollow. The plugs are then the closing's whole
+        // solid near the rims (remesh.vdb 6: they may bridge a gap beside a hole), and where that
+        // leaks too (patches that meet edge to edge), the seam widens by half each time up to the
+        // hole size. Plugs cut at the skin are not sealed wider: a wider seam hides their leak
+        // (the body holds, its skin eroded to fragments).
+        std::string firstProblem;
+        for (const std::vector<MongePatch>* along : {&patches, static_cast<const std::vector<MongePatch>*>(nullptr)}) {
+            io::Mesh sealed;
+            sealed.positions = scan.positions;
+            sealed.triangles = scan.triangles;
+            const io::Mesh plugs = rims.positions.empty()
+                                       ? io::Mesh{}
+                                       : holePlugs(*sdf, r, *shell, r, rims.positions, along, r + o.voxel, 2 * o.voxel);
+            const auto base = std::uint32_t(sealed.positions.size());
+            sealed.positions.insert(sealed.positions.end(), plugs.positions.begin(), plugs.positions.end());
+            for (const io::Triangle& t : plugs.triangles)
+                sealed.triangles.push_back({base + t[0], base + t[1], base + t[2]});
+            for (double seam = o.seamSize;; seam = std::min(1.5 * seam, o.holeSize)) {
+                report(0.6, "sealing");
+                const double sr = seam / 2;
+                openvdb::FloatGrid::Ptr seal = dilatedShell(sealed, o.voxel, sr, float(sr / o.voxel + 3));
+                if (o.closeBottom) addBottomSlab(*seal, scan, o.voxel, r, sr);
+                closed = erodedOuterSurface(*seal, sr, o.adaptivity, 3.0f);
+                const std::string problem = openHoleProblem(closed, scan, o);
+                if (problem.empty()) {
+                    if (sealing) *sealing = {seam, along != nullptr};
+                    return closed;
+                }
+                if (firstProblem.empty()) firstProblem = problem;
+                if (along || seam >= o.holeSize) break;
+            }
+        }
+        throw RemeshError(firstProblem);
     }
-    // A hole wider than holeSize leaves a sheet: eroded, it vanishes or comes back two-sided.
-    // Pieces under two voxels across are contouring blobs (twelve triangles beside the soles of
-    // the peers' denser MakeHuman scan), not fragments of a sheet; finishSurface trims them. So
-    // are flat slivers two voxels long but not wide (12-38 vertices beside the fingertips of the
-    // virtual scanner's MakeHuman scan, where the scan lacks the hand's outer side).
     report(0.85, "checking the closing");
-    const double scanArea = scan.triangles.empty() ? 0 : meshArea(scan), closedArea = meshArea(closed);
-    std::uint32_t count = 0;
-    const std::vector<std::uint32_t> component = geometry::vertexComponents(closed, &count);
-    const std::vector<bool> resolved = piecesAtLeast(closed, component, count, 2 * o.voxel, 2);
-    std::vector<double> area(count, 0.0);
-    for (const io::Triangle& t : closed.triangles)
-        if (resolved[component[t[0]]]) area[component[t[0]]] += geometry::triangleArea(closed, t);
-    const double resolvedArea = std::accumulate(area.begin(), area.end(), 0.0);
-    const double largest = area.empty() ? 0.0 : *std::max_element(area.begin(), area.end());
-    const auto pieces = std::count(resolved.begin(), resolved.end(), true);
-    // A body with a fingertip or toe the closing cut off (a 42-vertex piece beside the hand of a
-    // virtual scan) is not a hole left open: the largest piece holds nearly all the area.
-    if (!(largest >= 0.98 * resolvedArea && largest > 0) || (scanArea > 0 && closedArea > 1.8 * scanArea))
-        throw RemeshError(fmt::format(
-            "a hole wider than hole_size = {} m stays open (closing leaves {} pieces over two voxels across, "
-            "the largest {:.0f}% of their area; {:.3g} m^2 against the scan's {:.3g} m^2, not one solid): "
-            "raise hole_size or use remesh.poisson",
-            o.holeSize, pieces, resolvedArea > 0 ? 100 * largest / resolvedArea : 0.0, closedArea, scanArea));
+    if (const std::string problem = openHoleProblem(closed, scan, o); !problem.empty()) throw RemeshError(problem);
     return closed;
 }
 

@@ -81,6 +81,12 @@ struct ClosingOptions {
     std::size_t maxVoxels = 60'000'000;
 };
 
+/// How closeByLevelSet's sealing held.
+struct SealingReport {
+    double seam = 0;        ///< m: the seam closing that held
+    bool followsSkin = true; ///< the plugs stayed under the skin continued across their holes
+};
+
 /// \brief Closed surface of a scan that closes its holes and not the gaps between its parts.
 ///
 /// A morphological closing at holeSize (dilate by holeSize/2, keep the outer boundary, erode
@@ -99,9 +105,14 @@ struct ClosingOptions {
 /// \param scan     the cleaned scan (triangles or points), metres
 /// \param options  voxel, hole and seam sizes (metres), adaptivity, bottom seal, voxel bound
 /// \param progress hears of each step; empty: nobody does
+/// \param sealing  receives how the sealing held: whether the plugs followed the skin (where
+///        they leak, the closing's whole solid near the rims is the plug) and its seam (seamSize,
+///        or 1.5 times wider per try up to holeSize where those leaked too); untouched without a
+///        sealing (seamSize 0, a point cloud)
 /// \throw RemeshError also for an empty scan, a voxel not positive or a holeSize of two voxels or
 ///        less, or a dilated scan without an outer surface
 /// \throw whatever `progress` throws to cancel
-io::Mesh closeByLevelSet(const io::Mesh& scan, const ClosingOptions& options, const Progress& progress = {});
+io::Mesh closeByLevelSet(const io::Mesh& scan, const ClosingOptions& options, const Progress& progress = {},
+                         SealingReport* sealing = nullptr);
 
 } // namespace soma::remesh

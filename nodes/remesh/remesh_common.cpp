@@ -255,13 +255,22 @@ RemeshResult remeshPoisson(const io::Mesh& scan, const PoissonRemeshOptions& o, 
 }
 
 RemeshResult remeshVdb(const io::Mesh& scan, const VdbRemeshOptions& o, const Progress& progress) {
-    io::Mesh surface = closeByLevelSet(scan, o.closing, [&](double f, const std::string& what) {
-        if (progress) progress(0.8 * f, what);
-    });
+    SealingReport sealing{o.closing.seamSize, true};
+    io::Mesh surface = closeByLevelSet(
+        scan, o.closing,
+        [&](double f, const std::string& what) {
+            if (progress) progress(0.8 * f, what);
+        },
+        &sealing);
     if (progress) progress(0.8, "finishing");
     FinishOptions finish = o.finish;
     finish.resolvedAxes = 2; // as closeByLevelSet counted the pieces
     RemeshResult result = finishSurface(std::move(surface), scan, finish, o.closing.voxel);
+    if (!sealing.followsSkin)
+        result.warnings.push_back(fmt::format(
+            "plugs under the skin continued across their holes leaked at seam_size = {} m: sealed with the closing's "
+            "whole solid near the rims (it may bridge a gap beside a hole) at a {:.3g} m seam",
+            o.closing.seamSize, sealing.seam));
     if (progress) progress(1.0, "done");
     return result;
 }

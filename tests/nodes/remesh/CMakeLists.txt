@@ -2,7 +2,7 @@
 # the Poisson solve against CGAL's own Poisson function.
 find_package(CGAL REQUIRED) # the reference of test_poisson_reference.cpp
 include(${CGAL_DIR}/CGAL_Eigen3_support.cmake)
-soma_test(nodes_remesh_tests
+soma_test(nodes_remesh_tests BINARY
   SOURCES ../clean/synthetic_scan.cpp test_fidelity.cpp test_remesh.cpp test_poisson_reference.cpp
   LINK soma_nodes CGAL::CGAL CGAL::Eigen3_support)
 if(SOMA_SANITIZE)

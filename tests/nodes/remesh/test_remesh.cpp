@@ -1,11 +1,11 @@
 // remesh.poisson and remesh.vdb: closed, manifold, self-intersection-free output with the
 // `measured` flag, accuracy against the known truth, the shared interface, and bad input.
 #include "tests/nodes/clean/synthetic_scan.h"
+#include "tests/graph/run_command.h"
 #include "geometry/constants.h"
 
 #include "graph/registry.h"
 #include "hw/phantoms.h"
-#include "io/mesh_io.h"
 #include "geometry/mesh_geometry.h"
 #include "nodes/clean/scan_cleaning.h"
 #include "nodes/register.h"
@@ -19,6 +19,10 @@
 #include <tbb/global_control.h>
 
 #include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
 #include <cmath>
 #include <functional>
 #include <iostream>
@@ -556,6 +560,35 @@ TEST(RemeshVdb, AHoleInAGapsWallIsClosedFlushAndTheGapStaysOpen) {
     EXPECT_GT(inHole, 50u);
     EXPECT_EQ(inGroove, 0u);
     EXPECT_LT(farthest, 0.001) << "m from the wall's plane";
+}
+
+// A virtual scan (ANSUR female, legs apart, seed 1027 of the validation cohort) whose plugs cut
+// at the skin's continuation leave a crack the 1.2 cm seam does not bridge: sealed, the body came
+// back hollow (9 pieces). The closing's whole plugs seal it at the same seam, with a warning, and
+// the surface keeps the scan's skin (measured: skin to surface mean 0.90 mm, p95 2.1 mm; plugs
+// cut at the skin and sealed at a 1.8 cm seam held as one piece but with its skin eroded away,
+// p95 14.8 mm).
+TEST(RemeshVdb, WherePlugsCutAtTheSkinLeakTheClosingsWholePlugsSealTheScan) {
+    const std::filesystem::path dir = std::filesystem::temp_directory_path() / "soma_remesh_vdb_leak";
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    const test::CommandOutcome run = test::runCommand(
+        "cd '" + dir.string() + "' && '" SOMA_BINARY "' run '" SOMA_PIPELINES
+        "/validate_subject.yaml' --cache cache --quiet --set preset=ansur-female --set pose=legs-apart "
+        "--set seed=1027 --set remesh.type=remesh.vdb --target remesh.quality 2>&1");
+    ASSERT_EQ(run.status, 0) << run.output;
+    EXPECT_NE(run.output.find("sealed with the closing's whole solid near the rims"), std::string::npos) << run.output;
+    std::ifstream in(dir / "results/validate_subject/remesh.quality.csv");
+    std::string header, row;
+    std::getline(in, header), std::getline(in, row);
+    std::map<std::string, double> quality;
+    std::stringstream h(header), r(row);
+    for (std::string name, cell; std::getline(h, name, ',') && std::getline(r, cell, ',');)
+        if (!cell.empty() && cell.front() != '"') quality[name] = std::stod(cell);
+    ASSERT_TRUE(quality.count("skin_to_surface_p95 [m]")) << header;
+    EXPECT_LT(quality["skin_to_surface_mean [m]"], 0.001);
+    EXPECT_LT(quality["skin_to_surface_p95 [m]"], 0.003);
+    std::filesystem::remove_all(dir);
 }
 
 TEST(RemeshBadInput, HoleWiderThanHoleSizeIsAClearError) {
