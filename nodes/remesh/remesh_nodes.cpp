@@ -143,8 +143,8 @@ void declarePoisson(NodeBuilder& b) {
 
 void declareVdb(NodeBuilder& b) {
     b.doc("Watertight surface on OpenVDB that closes holes, not gaps: a morphological closing at hole_size kept only "
-          "as plugs "
-          "near the scan's open rims, then the scan and its plugs closed at seam_size.")
+          "as plugs near the scan's open rims and under the skin continued across each hole, then the scan and its "
+          "plugs closed at seam_size.")
         .version(7) // 7: plugs stay under the rim skin continued across the hole, seam_size 1.2 cm; history: docs/CHANGES.md
         .compute([](ComputeContext& ctx) {
             const graph::Params& p = ctx.params();
