@@ -212,11 +212,12 @@ std::optional<EllipseFit> trimmedFit(const EllipseFit& first, const std::vector<
 /// only when it explains the skin: radial RMS residual under 5% of the mean radius, axis ratio
 /// under 3, and skin on every side of the centre (no angular gap over 150 degrees), so a loop
 /// that is mostly fill, or a part that is no limb-like oval, keeps the remesh's fill (nullopt).
-/// Skin the oval does not explain moves too: where the fit trimmed of it (trimmedFit) keeps 80%
-/// of the skin and explains that within 2% of the radius, skin farther than 5% of the radius
-/// (and three RMS residuals) from its oval, a web across a narrow gap to the trunk that lies
-/// within the remesh's `measured` distance of the scan or another part's skin, goes onto that
-/// oval with the fill. Without such skin the first fit is used, as it is.
+/// Where that fit is not trusted, the fit trimmed of the skin it does not explain (trimmedFit)
+/// is, when it keeps 80% of the skin and explains that within 2% of the radius: then skin farther
+/// than 5% of the radius (and three RMS residuals) from its oval, a web across a narrow gap to
+/// the trunk that lies within the remesh's `measured` distance of the scan, goes onto that oval
+/// with the fill. (Trimming every fit also moved the armpit's own skin beside a crease onto the
+/// oval: on the Poisson route 7 of 30 arm girths fell by 1.6-7.8 mm.)
 std::optional<double> refitFilledArcs(std::vector<Point2>& q, const std::vector<double>& measured) {
     std::vector<Point2> skin;
     for (std::size_t i = 0; i < q.size(); ++i)
@@ -228,20 +229,18 @@ std::optional<double> refitFilledArcs(std::vector<Point2>& q, const std::vector<
     if (!first) return std::nullopt;
     const bool firstTrusted = first->rms <= 0.05 * first->radius && first->widestGap <= sideless;
     std::size_t kept = 0;
-    std::optional<EllipseFit> trimmed = trimmedFit(*first, skin, kept);
+    std::optional<EllipseFit> trimmed;
+    if (!firstTrusted) trimmed = trimmedFit(*first, skin, kept);
     if (trimmed && (kept < 0.8 * skin.size() || trimmed->rms > 0.02 * trimmed->radius || trimmed->widestGap > sideless))
         trimmed.reset();
     std::vector<bool> stray(q.size(), false); // skin off the trimmed oval
-    bool anyStray = false;
     if (trimmed)
         for (std::size_t i = 0; i < q.size(); ++i) {
             if (measured[i] < 0.5) continue;
             const Point2 on = trimmed->ellipse.alongRay(q[i]);
-            const double off = std::hypot(on[0] - q[i][0], on[1] - q[i][1]);
-            stray[i] = off > std::max(0.05 * trimmed->radius, 3 * trimmed->rms);
-            anyStray = anyStray || stray[i];
+            stray[i] = std::hypot(on[0] - q[i][0], on[1] - q[i][1]) > std::max(0.05 * trimmed->radius, 3 * trimmed->rms);
         }
-    const EllipseFit* fit = trimmed && (anyStray || !firstTrusted) ? &*trimmed : firstTrusted ? &*first : nullptr;
+    const EllipseFit* fit = firstTrusted ? &*first : trimmed ? &*trimmed : nullptr;
     if (!fit) return std::nullopt;
     double shift = 0;
     for (std::size_t i = 0; i < q.size(); ++i) {

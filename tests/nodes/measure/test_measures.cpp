@@ -267,23 +267,24 @@ TEST(MeasureKinds, EllipseHoleModelRestoresAGirthAcrossAFlatFill) {
 }
 
 // Across a narrow gap, a remesh's web to the trunk lies within its `measured` distance of the
-// scan, so the arm's section carries skin off its oval: a stub 8 mm beyond the fill, 12 mm wide.
-// The fit trimmed of that stub puts it on the oval with the fill; measure.standard 8 left skin
-// where it was, and the convex hull around the stub read 3.4% long.
+// scan, so the arm's section carries skin off its oval: a stub 25 mm beyond the fill, 24 mm wide,
+// which the first fit does not explain. The fit trimmed of that stub puts it on the oval with the
+// fill; measure.standard 8 kept the fill (the fit not trusted), and the girth around the stub read
+// long.
 TEST(MeasureKinds, EllipseHoleModelPutsAWebFlaggedAsSkinOntoTheLimbsOval) {
     const double r = 0.045, truth = hw::ellipsePerimeter(1.3 * r, r);
     io::Mesh m = cylinderWithFlatFill(r, 0.7);
     std::vector<float>& measured = m.scalars[io::kMeasuredScalar];
     std::size_t stub = 0;
     for (std::size_t i = 0; i < m.vertexCount(); ++i)
-        if (measured[i] == 0 && std::abs(m.positions[i][1]) < 0.006f) {
-            m.positions[i][0] = float(1.3 * r + 0.008), measured[i] = 1, ++stub;
+        if (measured[i] == 0 && std::abs(m.positions[i][1]) < 0.012f) {
+            m.positions[i][0] = float(1.3 * r + 0.025), measured[i] = 1, ++stub;
         }
     ASSERT_GT(stub, 0u);
     auto ellipse = measure::sectionThrough(m, {{0, 0, 0}, {0, 0, 1}}, {}, false, 0.02, measure::HoleModel::Ellipse);
     ASSERT_TRUE(ellipse);
     EXPECT_NEAR(ellipse->girth / truth, 1, 0.004);
-    EXPECT_GT(ellipse->refitShift, 0.008); // the stub's tip, 8 mm beyond the oval, moved most
+    EXPECT_GT(ellipse->refitShift, 0.01); // the stub moved onto the oval
 }
 
 TEST(MeasureKinds, EllipseHoleModelKeepsAFillThatCoversMostOfTheLoop) {
