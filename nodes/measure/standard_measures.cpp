@@ -207,17 +207,60 @@ std::optional<EllipseFit> trimmedFit(const EllipseFit& first, const std::vector<
     return fit;
 }
 
+/// The skin of an ordered section that lies off `fit`'s oval (more than 15% of its radius and three
+/// RMS residuals: the trunk's skin across a web lay 23-44% of the radius off on four virtual scans,
+/// an arm's own skin beyond a little fill beside the armpit up to 12%) and that fill parts from
+/// the skin the oval explains: walking along the section
+/// from it, fill comes before explained skin on one side and explained skin does not come without
+/// fill on the other (a jump of four median steps, a run's end, stops a walk). That is skin
+/// reached across a web (the trunk's, beyond the fill of a narrow gap); skin off the oval next to
+/// skin on it is the limb's own (beside an armpit's crease) and stays.
+std::vector<bool> skinAcrossFill(const std::vector<Point2>& q, const std::vector<double>& measured,
+                                 const EllipseFit& fit) {
+    const std::size_t n = q.size();
+    std::vector<bool> off(n, false), across(n, false);
+    std::vector<double> step(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        const Point2& b = q[(i + 1) % n];
+        step[i] = std::hypot(b[0] - q[i][0], b[1] - q[i][1]);
+        if (measured[i] < 0.5) continue;
+        const Point2 on = fit.ellipse.alongRay(q[i]);
+        off[i] = std::hypot(on[0] - q[i][0], on[1] - q[i][1]) > std::max(0.15 * fit.radius, 3 * fit.rms);
+    }
+    std::vector<double> sorted = step;
+    std::nth_element(sorted.begin(), sorted.begin() + n / 2, sorted.end());
+    const double jump = 4 * sorted[n / 2];
+    enum class Side { None, Across, Beside };
+    auto walk = [&](std::size_t i, bool forward) {
+        bool fill = false;
+        for (std::size_t k = 1; k < n; ++k) {
+            const std::size_t from = forward ? (i + k - 1) % n : (i + n - k + 1) % n;
+            const std::size_t j = forward ? (i + k) % n : (i + n - k) % n;
+            if (step[forward ? from : j] > jump) return Side::None;
+            if (measured[j] < 0.5) fill = true;
+            else if (!off[j]) return fill ? Side::Across : Side::Beside;
+        }
+        return Side::None;
+    };
+    for (std::size_t i = 0; i < n; ++i) {
+        if (!off[i]) continue;
+        const Side ahead = walk(i, true), behind = walk(i, false);
+        across[i] = (ahead == Side::Across || behind == Side::Across) && ahead != Side::Beside && behind != Side::Beside;
+    }
+    return across;
+}
+
 /// Where the measured skin of a section fits an ellipse, moves each filled point onto it along
 /// the ray from its centre; returns the largest move (0 when nothing moved). The fit is trusted
 /// only when it explains the skin: radial RMS residual under 5% of the mean radius, axis ratio
 /// under 3, and skin on every side of the centre (no angular gap over 150 degrees), so a loop
 /// that is mostly fill, or a part that is no limb-like oval, keeps the remesh's fill (nullopt).
-/// Where that fit is not trusted, the fit trimmed of the skin it does not explain (trimmedFit)
-/// is, when it keeps 80% of the skin and explains that within 2% of the radius: then skin farther
-/// than 5% of the radius (and three RMS residuals) from its oval, a web across a narrow gap to
-/// the trunk that lies within the remesh's `measured` distance of the scan, goes onto that oval
-/// with the fill. (Trimming every fit also moved the armpit's own skin beside a crease onto the
-/// oval: on the Poisson route 7 of 30 arm girths fell by 1.6-7.8 mm.)
+/// Skin reached across fill (skinAcrossFill of the fit trimmed of the skin it does not explain,
+/// trimmedFit, when that keeps 80% of the skin and explains it within 2% of the radius) goes onto
+/// the trimmed oval with the fill: a web across a narrow gap lies within the remesh's `measured`
+/// distance of the scan, and so does the trunk's skin beyond it. (Moving all skin off the trimmed
+/// oval also moved the armpit's own skin beside a crease: on the Poisson route 7 of 30 arm girths
+/// fell by 1.6-7.8 mm.)
 std::optional<double> refitFilledArcs(std::vector<Point2>& q, const std::vector<double>& measured) {
     std::vector<Point2> skin;
     for (std::size_t i = 0; i < q.size(); ++i)
@@ -229,22 +272,16 @@ std::optional<double> refitFilledArcs(std::vector<Point2>& q, const std::vector<
     if (!first) return std::nullopt;
     const bool firstTrusted = first->rms <= 0.05 * first->radius && first->widestGap <= sideless;
     std::size_t kept = 0;
-    std::optional<EllipseFit> trimmed;
-    if (!firstTrusted) trimmed = trimmedFit(*first, skin, kept);
+    std::optional<EllipseFit> trimmed = trimmedFit(*first, skin, kept);
     if (trimmed && (kept < 0.8 * skin.size() || trimmed->rms > 0.02 * trimmed->radius || trimmed->widestGap > sideless))
         trimmed.reset();
-    std::vector<bool> stray(q.size(), false); // skin off the trimmed oval
-    if (trimmed)
-        for (std::size_t i = 0; i < q.size(); ++i) {
-            if (measured[i] < 0.5) continue;
-            const Point2 on = trimmed->ellipse.alongRay(q[i]);
-            stray[i] = std::hypot(on[0] - q[i][0], on[1] - q[i][1]) > std::max(0.05 * trimmed->radius, 3 * trimmed->rms);
-        }
-    const EllipseFit* fit = firstTrusted ? &*first : trimmed ? &*trimmed : nullptr;
+    const std::vector<bool> across = trimmed ? skinAcrossFill(q, measured, *trimmed) : std::vector<bool>(q.size());
+    const bool reached = std::find(across.begin(), across.end(), true) != across.end();
+    const EllipseFit* fit = trimmed && (reached || !firstTrusted) ? &*trimmed : firstTrusted ? &*first : nullptr;
     if (!fit) return std::nullopt;
     double shift = 0;
     for (std::size_t i = 0; i < q.size(); ++i) {
-        if (measured[i] >= 0.5 && !(fit == &*trimmed && stray[i])) continue;
+        if (measured[i] >= 0.5 && !across[i]) continue;
         const Point2 on = fit->ellipse.alongRay(q[i]);
         shift = std::max(shift, std::hypot(on[0] - q[i][0], on[1] - q[i][1]));
         q[i] = on;
