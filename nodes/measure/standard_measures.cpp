@@ -237,15 +237,18 @@ std::vector<bool> skinAcrossFill(const std::vector<Point2>& q, const std::vector
             const std::size_t from = forward ? (i + k - 1) % n : (i + n - k + 1) % n;
             const std::size_t j = forward ? (i + k) % n : (i + n - k) % n;
             if (step[forward ? from : j] > jump) return Side::None;
-            if (measured[j] < 0.5) fill = true;
-            else if (!off[j]) return fill ? Side::Across : Side::Beside;
+            if (measured[j] < 0.5)
+                fill = true;
+            else if (!off[j])
+                return fill ? Side::Across : Side::Beside;
         }
         return Side::None;
     };
     for (std::size_t i = 0; i < n; ++i) {
         if (!off[i]) continue;
         const Side ahead = walk(i, true), behind = walk(i, false);
-        across[i] = (ahead == Side::Across || behind == Side::Across) && ahead != Side::Beside && behind != Side::Beside;
+        across[i] =
+            (ahead == Side::Across || behind == Side::Across) && ahead != Side::Beside && behind != Side::Beside;
     }
     return across;
 }

@@ -511,8 +511,8 @@ io::Mesh holePlugs(const openvdb::FloatGrid& closed, double depth, const openvdb
             nearestRim.nearest(geometry::toVec3f(p), 1, &index, &squared);
             const double toRim = std::sqrt(double(squared)), toScan = shellAt.getValue(ijk) + shellRadius;
             const double underSkin = patches ? (*patches)[index].heightAbove(geometry::toVec3f(p)) : -INFINITY;
-            it.setValue(float(
-                std::max({toRim - reach, closedAt.getValue(ijk) + depth, toRim - toScan - slack, underSkin})));
+            it.setValue(
+                float(std::max({toRim - reach, closedAt.getValue(ijk) + depth, toRim - toScan - slack, underSkin})));
         }
     });
     return vdb::fromSoup(vdb::signedDistanceToMesh(*plug, 0.0, 0.0));

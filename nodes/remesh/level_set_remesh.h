@@ -83,7 +83,7 @@ struct ClosingOptions {
 
 /// How closeByLevelSet's sealing held.
 struct SealingReport {
-    double seam = 0;        ///< m: the seam closing that held
+    double seam = 0;         ///< m: the seam closing that held
     bool followsSkin = true; ///< the plugs stayed under the skin continued across their holes
 };
 

@@ -259,7 +259,7 @@ RemeshResult remeshVdb(const io::Mesh& scan, const VdbRemeshOptions& o, const Pr
     io::Mesh surface = closeByLevelSet(
         scan, o.closing,
         [&](double f, const std::string& what) {
-            if (progress) progress(0.8 * f, what);
+        if (progress) progress(0.8 * f, what);
         },
         &sealing);
     if (progress) progress(0.8, "finishing");

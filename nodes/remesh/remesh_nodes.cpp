@@ -145,7 +145,7 @@ void declareVdb(NodeBuilder& b) {
     b.doc("Watertight surface on OpenVDB that closes holes, not gaps: a morphological closing at hole_size kept only "
           "as plugs near the scan's open rims and under the skin continued across each hole, then the scan and its "
           "plugs closed at seam_size.")
-        .version(7) // 7: plugs stay under the rim skin continued across the hole, seam_size 1.2 cm; history: docs/CHANGES.md
+        .version(7) // 7: plugs under the skin continued, 1.2 cm seam; history: docs/CHANGES.md
         .compute([](ComputeContext& ctx) {
             const graph::Params& p = ctx.params();
             remesh::VdbRemeshOptions o;

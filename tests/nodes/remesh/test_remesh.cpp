@@ -573,7 +573,8 @@ TEST(RemeshVdb, WherePlugsCutAtTheSkinLeakTheClosingsWholePlugsSealTheScan) {
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
     const test::CommandOutcome run = test::runCommand(
-        "cd '" + dir.string() + "' && '" SOMA_BINARY "' run '" SOMA_PIPELINES
+        "cd '" + dir.string() +
+        "' && '" SOMA_BINARY "' run '" SOMA_PIPELINES
         "/validate_subject.yaml' --cache cache --quiet --set preset=ansur-female --set pose=legs-apart "
         "--set seed=1027 --set remesh.type=remesh.vdb --target remesh.quality 2>&1");
     ASSERT_EQ(run.status, 0) << run.output;
