@@ -14,15 +14,13 @@
 #include "nodes/remesh/remesh_common.h"
 #include "nodes/remesh/surface_quality.h"
 #include "nodes/values/mesh_stats.h"
+#include "nodes/values/table_value.h"
 
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
 #include <chrono>
 #include <filesystem>
-#include <fstream>
-#include <map>
-#include <sstream>
 #include <cmath>
 #include <functional>
 #include <iostream>
@@ -516,6 +514,12 @@ struct GroovedBlock {
     }
 };
 
+/// remesh.vdb at its defaults on the block, timed and reported as `what`.
+SurfaceAccuracy vdbOnBlock(const GroovedBlock& block, const std::string& what, remesh::RemeshResult& r) {
+    double t = timed([&] { r = remesh::remeshVdb(block.scan, remesh::VdbRemeshOptions{}); });
+    return report(what, r.mesh, block.truth, t);
+}
+
 // The closing at hole_size (9 cm) would fill the 5 cm groove too (its volume is 9% of the
 // block's); remesh.vdb closes the hole in the side and leaves the groove open, and the patch's
 // rim beside the groove, which lies on the top face, is no hole's.
@@ -523,8 +527,7 @@ TEST(RemeshVdb, ClosesTheHoleAndLeavesAGapNarrowerThanHoleSizeOpen) {
     const GroovedBlock block;
     ASSERT_GT(block.holeTriangles, 100u);
     remesh::RemeshResult r;
-    double t = timed([&] { r = remesh::remeshVdb(block.scan, remesh::VdbRemeshOptions{}); });
-    SurfaceAccuracy a = report("vdb_grooved_block", r.mesh, block.truth, t);
+    SurfaceAccuracy a = vdbOnBlock(block, "vdb_grooved_block", r);
     expectWatertight(a);
     EXPECT_LT(std::abs(a.volumeErrorPercent), 1.0);
     EXPECT_LT(a.resultToTruth.mean, 0.001);
@@ -544,8 +547,7 @@ TEST(RemeshVdb, AHoleInAGapsWallIsClosedFlushAndTheGapStaysOpen) {
     const GroovedBlock block(true);
     ASSERT_GT(block.holeTriangles, 50u);
     remesh::RemeshResult r;
-    double t = timed([&] { r = remesh::remeshVdb(block.scan, remesh::VdbRemeshOptions{}); });
-    SurfaceAccuracy a = report("vdb_grooved_block_hole_in_groove", r.mesh, block.truth, t);
+    SurfaceAccuracy a = vdbOnBlock(block, "vdb_grooved_block_hole_in_groove", r);
     expectWatertight(a);
     EXPECT_LT(std::abs(a.volumeErrorPercent), 0.2);
     // Across the hole (2 cm around its centre), the surface lies on the wall's plane x = 2.5 cm;
@@ -579,16 +581,10 @@ TEST(RemeshVdb, WherePlugsCutAtTheSkinLeakTheClosingsWholePlugsSealTheScan) {
         "--set seed=1027 --set remesh.type=remesh.vdb --target remesh.quality 2>&1");
     ASSERT_EQ(run.status, 0) << run.output;
     EXPECT_NE(run.output.find("sealed with the closing's whole solid near the rims"), std::string::npos) << run.output;
-    std::ifstream in(dir / "results/validate_subject/remesh.quality.csv");
-    std::string header, row;
-    std::getline(in, header), std::getline(in, row);
-    std::map<std::string, double> quality;
-    std::stringstream h(header), r(row);
-    for (std::string name, cell; std::getline(h, name, ',') && std::getline(r, cell, ',');)
-        if (!cell.empty() && cell.front() != '"') quality[name] = std::stod(cell);
-    ASSERT_TRUE(quality.count("skin_to_surface_p95 [m]")) << header;
-    EXPECT_LT(quality["skin_to_surface_mean [m]"], 0.001);
-    EXPECT_LT(quality["skin_to_surface_p95 [m]"], 0.003);
+    const nodes::Table quality = nodes::readTableCsv(dir / "results/validate_subject/remesh.quality.csv");
+    ASSERT_EQ(quality.rowCount(), 1u);
+    EXPECT_LT(quality.numbers("skin_to_surface_mean")[0], 0.001); // m
+    EXPECT_LT(quality.numbers("skin_to_surface_p95")[0], 0.003);
     std::filesystem::remove_all(dir);
 }
 
