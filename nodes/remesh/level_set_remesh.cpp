@@ -615,6 +615,7 @@ io::Mesh closeByLevelSet(const io::Mesh& scan, const ClosingOptions& o, const Pr
         // (the body holds, its skin eroded to fragments).
         std::string firstProblem;
         for (const std::vector<MongePatch>* along : {&patches, static_cast<const std::vector<MongePatch>*>(nullptr)}) {
+            if (along && rims.positions.empty()) continue; // no plug to cut: the same sealing twice
             io::Mesh sealed;
             sealed.positions = scan.positions;
             sealed.triangles = scan.triangles;
