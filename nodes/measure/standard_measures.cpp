@@ -44,6 +44,7 @@ constexpr double kCreaseWindow = 0.006;                  ///< m along the loop, 
 constexpr double kCreaseTurn = 30 * geometry::kPi / 180; ///< radians of concave turn, at least
 constexpr double kMergedGap = 0.010;                     ///< m: runs closer than this along the loop are one
 constexpr double kUncreasedGap = 0.080; ///< m: a gap without creases up to this long is the run's own skin
+constexpr double kEvidentSkin = 0.010;  ///< m of skin along a run, at least, for it to be its part's
 
 /// \brief `kept` (one flag per point of the closed loop `p`) with each run's ends moved to the
 /// sharpest crease on measured skin within reach; runs without one, and a loop kept whole or not
@@ -124,6 +125,47 @@ std::vector<bool> endsAtCreases(const std::vector<segment::Vec2>& p, const std::
         }
     }
     return moved;
+}
+
+/// `kept` of every loop without the runs that have under kEvidentSkin of skin along them (a
+/// crossing on an edge from fill to skin reads half measured), unless no other run is left. A web
+/// takes the labels of the parts it joins, so the arm's own loop, capped with fill where the arm
+/// nearly touches the chest, carries trunk labels on its cap; the cap is no trunk skin (measured:
+/// trunk-labelled cap points 7 and 10 mm beyond the truth's trunk on either side of one subject).
+std::vector<std::vector<bool>> withoutRunsOfFill(const std::vector<segment::SectionLoop>& loops,
+                                                 std::vector<std::vector<bool>> kept) {
+    std::vector<std::vector<bool>> dropped = kept;
+    bool skinLeft = false;
+    for (std::size_t l = 0; l < loops.size(); ++l) {
+        const std::vector<float>& measured = loops[l].measured;
+        const std::vector<segment::Vec2>& points = loops[l].points;
+        const std::size_t m = kept[l].size();
+        if (measured.empty()) {
+            skinLeft = skinLeft || std::find(kept[l].begin(), kept[l].end(), true) != kept[l].end();
+            continue;
+        }
+        // Walked from a point not kept, a closed loop's runs do not wrap past the start.
+        std::size_t origin = 0;
+        if (loops[l].closed)
+            while (origin + 1 < m && kept[l][origin]) ++origin;
+        for (std::size_t k = 0; k < m;) {
+            if (!kept[l][(origin + k) % m]) {
+                ++k;
+                continue;
+            }
+            std::size_t end = k + 1;
+            double skinLength = 0;
+            for (; end < m && kept[l][(origin + end) % m]; ++end) {
+                const std::size_t i = (origin + end - 1) % m, j = (origin + end) % m;
+                if (measured[i] >= 0.5f && measured[j] >= 0.5f) skinLength += (points[j] - points[i]).norm();
+            }
+            const bool skin = skinLength >= kEvidentSkin;
+            for (std::size_t i = k; i < end && !skin; ++i) dropped[l][(origin + i) % m] = false;
+            skinLeft = skinLeft || skin;
+            k = end;
+        }
+    }
+    return skinLeft ? dropped : kept;
 }
 
 /// Single-linkage clusters at `gap` (hash grid with cells of `gap`).
@@ -379,6 +421,10 @@ std::optional<Section> sectionOfKept(const PlaneSlicer& cut, const std::vector<s
     for (std::size_t l = 0; l < loops.size(); ++l) {
         const segment::SectionLoop& loop = loops[l];
         if (loop.closed && !parts.empty()) kept[l] = endsAtCreases(loop.points, loop.measured, kept[l], refitFill);
+    }
+    if (!parts.empty()) kept = withoutRunsOfFill(loops, std::move(kept));
+    for (std::size_t l = 0; l < loops.size(); ++l) {
+        const segment::SectionLoop& loop = loops[l];
         const std::size_t m = loop.points.size();
         for (std::size_t i = 0; i < m; ++i) {
             if (!kept[l][i]) continue;

@@ -95,7 +95,7 @@ std::string joined(const std::vector<std::string>& v) {
 void declareStandard(NodeBuilder& b) {
     b.doc("The thesis's Table 1 anthropometric measurements (girths as a tape, heights, lengths, breadths) from named "
           "landmarks on a body-part-labelled mesh.")
-        .version(9) // 9: skin across a web goes onto the limb's oval; history: docs/CHANGES.md
+        .version(10) // 10: a part's run wholly on fill is not that part's; history: docs/CHANGES.md
         .compute([](ComputeContext& ctx) {
             const io::Mesh& mesh = ctx.input<MeshValue>("mesh")->mesh();
             std::map<std::string, measure::Point> lm;

@@ -254,6 +254,32 @@ TEST(MeasureKinds, ATrunkSectionKeepsItsOwnSkinWhateverItsLabelsSay) {
     EXPECT_NEAR(measure::sectionExtent(*inFill, {1, 0, 0}), R + labelsEnd, 5e-4);
 }
 
+// Where an arm nearly touches the chest, a remesh caps the arm's own loop with fill whose labels
+// are the trunk's (a web takes the labels of the parts it joins). That cap is no trunk skin: the
+// trunk's section and its breadth end at the trunk's skin, 1 cm short of the cap.
+TEST(MeasureKinds, ATrunkSectionLeavesTheTrunkLabelledFillOfAnotherLoop) {
+    const double R = 0.15, r = 0.05, d = 0.21;
+    std::vector<std::array<double, 2>> trunk, arm;
+    std::vector<std::int32_t> trunkLabels, armLabels;
+    std::vector<float> armMeasured;
+    for (int i = 0; i < 942; ++i)
+        trunk.push_back({R * std::cos(2 * M_PI * i / 942), R * std::sin(2 * M_PI * i / 942)}), trunkLabels.push_back(2);
+    for (int i = 0; i < 314; ++i) {
+        const double a = 2 * M_PI * i / 314;
+        const bool cap = std::cos(a) < -0.7; // the quarter of the arm facing the trunk
+        arm.push_back({d + r * std::cos(a), r * std::sin(a)});
+        armLabels.push_back(cap ? 2 : 4), armMeasured.push_back(cap ? 0.0f : 1.0f);
+    }
+    io::Mesh m = joined(prism(trunk, trunkLabels), prism(arm, armLabels));
+    std::vector<float> measured(2 * trunk.size(), 1.0f);
+    for (int ring = 0; ring < 2; ++ring) measured.insert(measured.end(), armMeasured.begin(), armMeasured.end());
+    m.scalars[io::kMeasuredScalar] = measured;
+    auto s = measure::sectionThrough(m, {{-R, 0, 0}, {0, 0, 1}}, {2}, true);
+    ASSERT_TRUE(s);
+    EXPECT_NEAR(measure::sectionExtent(*s, {1, 0, 0}), 2 * R, 1e-4) << "not the arm's cap at x = d - r";
+    EXPECT_NEAR(s->girth / (2 * M_PI * R), 1, 0.001);
+}
+
 TEST(MeasureKinds, EllipseHoleModelRestoresAGirthAcrossAFlatFill) {
     const double r = 0.045, truth = hw::ellipsePerimeter(1.3 * r, r);
     io::Mesh m = cylinderWithFlatFill(r, 0.7); // about 90 degrees of fill, as on an arm's medial face
