@@ -22,6 +22,7 @@
 #include <array>
 #include <cmath>
 #include <numeric>
+#include <optional>
 #include <set>
 #include <unordered_set>
 
@@ -562,6 +563,21 @@ std::string openHoleProblem(const io::Mesh& closed, const io::Mesh& scan, const 
     return {};
 }
 
+/// How far the scan's skin lies from a sealed surface: the 95th percentile of its vertices'
+/// distances (thinned to one per voxel), m. A seam closing that leaks into the body leaves the
+/// skin behind: the dilated skin's inner wall joins the outer one through the crack, the shell
+/// erodes to its own middle, and pockets of it open under the skin (the default virtual scan at a
+/// 1.2 cm seam: p95 6.1 mm, 45% of the surface fill; held seals of the validation scans 1.1-1.3 mm).
+double skinP95(const io::Mesh& closed, const io::Mesh& scan, double voxel) {
+    const OrientedPoints thinned =
+        thinOnGrid(OrientedPoints{scan.positions, std::vector<io::Vec3f>(scan.positions.size())}, voxel);
+    std::vector<double> distance = geometry::SurfaceDistance(closed).distances(thinned.points);
+    if (distance.empty()) return 0;
+    const auto at = distance.begin() + std::ptrdiff_t(0.95 * double(distance.size() - 1));
+    std::nth_element(distance.begin(), at, distance.end());
+    return *at;
+}
+
 } // namespace
 
 io::Mesh closeByLevelSet(const io::Mesh& scan, const ClosingOptions& o, const Progress& progress,
@@ -609,37 +625,56 @@ io::Mesh closeByLevelSet(const io::Mesh& scan, const ClosingOptions& o, const Pr
         const std::vector<MongePatch> patches = rimPatches(scan, rims, o.voxel);
         // Where a plug cut off at the skin's continuation leaves a crack wider than the seam, the
         // sealing leaks and the body comes back hollow. The plugs are then the closing's whole
-        // solid near the rims (remesh.vdb 6: they may bridge a gap beside a hole), and where that
-        // leaks too (patches that meet edge to edge), the seam widens by half each time up to the
-        // hole size. Plugs cut at the skin are not sealed wider: a wider seam hides their leak
-        // (the body holds, its skin eroded to fragments).
+        // solid near the rims (remesh.vdb 6: they may bridge a gap beside a hole). Where both
+        // leak, the seam widens by half each time up to the hole size, the cut plugs tried first
+        // at each. A seal leaks too where it closes the holes but leaves the skin behind (skinP95
+        // over half a voxel): a wider seam can hide a leak (s27's cut plugs held at 1.8 cm with
+        // their skin eroded to fragments, p95 14.8 mm). Where every seal leaves the skin behind,
+        // the one nearest it stands, reported as such.
+        std::optional<io::Mesh> sealedWith[2]; // scan and plugs: [0] cut at the skin, [1] whole
+        auto sealedScan = [&](int whole) -> const io::Mesh& {
+            if (!sealedWith[whole]) {
+                io::Mesh sealed;
+                sealed.positions = scan.positions;
+                sealed.triangles = scan.triangles;
+                const io::Mesh plugs = rims.positions.empty()
+                                           ? io::Mesh{}
+                                           : holePlugs(*sdf, r, *shell, r, rims.positions, whole ? nullptr : &patches,
+                                                       r + o.voxel, 2 * o.voxel);
+                const auto base = std::uint32_t(sealed.positions.size());
+                sealed.positions.insert(sealed.positions.end(), plugs.positions.begin(), plugs.positions.end());
+                for (const io::Triangle& t : plugs.triangles)
+                    sealed.triangles.push_back({base + t[0], base + t[1], base + t[2]});
+                sealedWith[whole] = std::move(sealed);
+            }
+            return *sealedWith[whole];
+        };
         std::string firstProblem;
-        for (const std::vector<MongePatch>* along : {&patches, static_cast<const std::vector<MongePatch>*>(nullptr)}) {
-            if (along && rims.positions.empty()) continue; // no plug to cut: the same sealing twice
-            io::Mesh sealed;
-            sealed.positions = scan.positions;
-            sealed.triangles = scan.triangles;
-            const io::Mesh plugs = rims.positions.empty()
-                                       ? io::Mesh{}
-                                       : holePlugs(*sdf, r, *shell, r, rims.positions, along, r + o.voxel, 2 * o.voxel);
-            const auto base = std::uint32_t(sealed.positions.size());
-            sealed.positions.insert(sealed.positions.end(), plugs.positions.begin(), plugs.positions.end());
-            for (const io::Triangle& t : plugs.triangles)
-                sealed.triangles.push_back({base + t[0], base + t[1], base + t[2]});
-            for (double seam = o.seamSize;; seam = std::min(1.5 * seam, o.holeSize)) {
+        std::optional<std::pair<io::Mesh, SealingReport>> nearest;
+        for (double seam = o.seamSize;; seam = std::min(1.5 * seam, o.holeSize)) {
+            for (int whole : {0, 1}) {
+                if (!whole && rims.positions.empty()) continue; // no plug to cut: the same sealing twice
                 report(0.6, "sealing");
                 const double sr = seam / 2;
-                openvdb::FloatGrid::Ptr seal = dilatedShell(sealed, o.voxel, sr, float(sr / o.voxel + 3));
+                openvdb::FloatGrid::Ptr seal = dilatedShell(sealedScan(whole), o.voxel, sr, float(sr / o.voxel + 3));
                 if (o.closeBottom) addBottomSlab(*seal, scan, o.voxel, r, sr);
                 closed = erodedOuterSurface(*seal, sr, o.adaptivity, 3.0f);
-                const std::string problem = openHoleProblem(closed, scan, o);
-                if (problem.empty()) {
-                    if (sealing) *sealing = {seam, along != nullptr};
+                if (std::string problem = openHoleProblem(closed, scan, o); !problem.empty()) {
+                    if (firstProblem.empty()) firstProblem = std::move(problem);
+                    continue;
+                }
+                const SealingReport held{seam, !whole || rims.positions.empty(), skinP95(closed, scan, o.voxel)};
+                if (held.skinP95 <= o.voxel / 2) {
+                    if (sealing) *sealing = held;
                     return closed;
                 }
-                if (firstProblem.empty()) firstProblem = problem;
-                if (along || seam >= o.holeSize) break;
+                if (!nearest || held.skinP95 < nearest->second.skinP95) nearest.emplace(std::move(closed), held);
             }
+            if (seam >= o.holeSize) break;
+        }
+        if (nearest) {
+            if (sealing) *sealing = nearest->second;
+            return std::move(nearest->first);
         }
         throw RemeshError(firstProblem);
     }

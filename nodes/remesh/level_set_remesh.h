@@ -85,6 +85,7 @@ struct ClosingOptions {
 struct SealingReport {
     double seam = 0;         ///< m: the seam closing that held
     bool followsSkin = true; ///< the plugs stayed under the skin continued across their holes
+    double skinP95 = 0;      ///< m: 95th percentile of the scan's distance to the seal (over half a voxel: it leaked)
 };
 
 /// \brief Closed surface of a scan that closes its holes and not the gaps between its parts.
@@ -96,8 +97,11 @@ struct SealingReport {
 /// those rims than from the scan, as a hole's opening is, and under the skin at the nearest rim
 /// continued across the hole (a second-order Monge patch fitted there), which a gap beside the
 /// hole is not, even where the hole's side faces the gap. The scan with its plugs is closed
-/// again at seamSize, which bridges only seams (and gaps narrower than it). A point cloud (no rims
-/// to tell holes from gaps) gets the closing at holeSize alone, on spheres of holeSize/2.
+/// again at seamSize, which bridges only seams (and gaps narrower than it). A seal leaks where it is
+/// not one body or leaves the skin behind (5% of the scan over half a voxel from it); then the
+/// closing's whole solid near the rims is the plug, then both at seams 1.5 times wider, up to
+/// holeSize. A point cloud (no rims to tell holes from gaps) gets the closing at holeSize alone, on
+/// spheres of holeSize/2.
 /// Throws RemeshError when a hole wider than holeSize stays open (pieces beside the body that
 /// hold over 2% of the area, or an area over 1.8 times the scan's), when seamSize is neither 0
 /// nor two voxels or more, or when the grid would be too large. `progress`, when set, hears of
@@ -105,10 +109,10 @@ struct SealingReport {
 /// \param scan     the cleaned scan (triangles or points), metres
 /// \param options  voxel, hole and seam sizes (metres), adaptivity, bottom seal, voxel bound
 /// \param progress hears of each step; empty: nobody does
-/// \param sealing  receives how the sealing held: whether the plugs followed the skin (where
-///        they leak, the closing's whole solid near the rims is the plug) and its seam (seamSize,
-///        or 1.5 times wider per try up to holeSize where those leaked too); untouched without a
-///        sealing (seamSize 0, a point cloud)
+/// \param sealing  receives how the sealing held: whether the plugs followed the skin, its seam
+///        (seamSize, or 1.5 times wider per try up to holeSize) and the scan's distance to it
+///        (skinP95 over half a voxel: every seal left the skin behind, this one least); untouched
+///        without a sealing (seamSize 0, a point cloud)
 /// \throw RemeshError also for an empty scan, a voxel not positive or a holeSize of two voxels or
 ///        less, or a dilated scan without an outer surface
 /// \throw whatever `progress` throws to cancel

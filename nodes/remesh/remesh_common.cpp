@@ -271,6 +271,15 @@ RemeshResult remeshVdb(const io::Mesh& scan, const VdbRemeshOptions& o, const Pr
             "plugs under the skin continued across their holes leaked at seam_size = {} m: sealed with the closing's "
             "whole solid near the rims (it may bridge a gap beside a hole) at a {:.3g} m seam",
             o.closing.seamSize, sealing.seam));
+    else if (sealing.seam > o.closing.seamSize)
+        result.warnings.push_back(fmt::format("the seal leaked at seam_size = {} m and held at a {:.3g} m seam: gaps "
+                                              "narrower than that (an arm close to the trunk) are webbed",
+                                              o.closing.seamSize, sealing.seam));
+    if (sealing.skinP95 > o.closing.voxel / 2)
+        result.warnings.push_back(fmt::format(
+            "every seal up to hole_size = {} m left the skin behind (5% of the scan over {:.1f} mm from the best, at a "
+            "{:.3g} m seam): the closing leaked into the body; remesh.poisson may follow this scan",
+            o.closing.holeSize, 1e3 * sealing.skinP95, sealing.seam));
     if (progress) progress(1.0, "done");
     return result;
 }

@@ -145,7 +145,7 @@ void declareVdb(NodeBuilder& b) {
     b.doc("Watertight surface on OpenVDB that closes holes, not gaps: a morphological closing at hole_size kept only "
           "as plugs near the scan's open rims and under the skin continued across each hole, then the scan and its "
           "plugs closed at seam_size.")
-        .version(7) // 7: plugs under the skin continued, 1.2 cm seam; history: docs/CHANGES.md
+        .version(8) // 8: a seal that leaves the skin behind counts as leaked; history: docs/CHANGES.md
         .compute([](ComputeContext& ctx) {
             const graph::Params& p = ctx.params();
             remesh::VdbRemeshOptions o;
@@ -171,8 +171,8 @@ void declareVdb(NodeBuilder& b) {
     b.number("seam_size", d.seamSize)
         .range(0.0, 0.2)
         .unit("m")
-        .doc("cracks and gaps up to this width are bridged everywhere; holes are told by their rims (0: hole_size "
-             "bridges gaps too)");
+        .doc("cracks and gaps up to this width are bridged everywhere, wider (x1.5 per try) where a seal leaks; holes "
+             "are told by their rims (0: hole_size bridges gaps too)");
     b.number("adaptivity", d.adaptivity).range(0.0, 1.0).doc("volumeToMesh adaptivity (0: uniform triangles)");
     b.boolean("close_bottom", d.closeBottom)
         .doc("seal the lowest openings (soles left by floor removal) with a flat slab");

@@ -6,6 +6,7 @@
 
 #include "graph/registry.h"
 #include "hw/phantoms.h"
+#include "io/mesh_io.h"
 #include "geometry/mesh_geometry.h"
 #include "nodes/clean/scan_cleaning.h"
 #include "nodes/register.h"
@@ -585,6 +586,35 @@ TEST(RemeshVdb, WherePlugsCutAtTheSkinLeakTheClosingsWholePlugsSealTheScan) {
     ASSERT_EQ(quality.rowCount(), 1u);
     EXPECT_LT(quality.numbers("skin_to_surface_mean")[0], 0.001); // m
     EXPECT_LT(quality.numbers("skin_to_surface_p95")[0], 0.003);
+    std::filesystem::remove_all(dir);
+}
+
+// The default job's virtual scan (holes, noise, outliers) at the 1.2 cm seam: the seal leaks into
+// the body through cracks, the skin's shell erodes to its middle and pockets open under it (45%
+// of the surface fill, volume -7.9%, skin to surface p95 6.1 mm with remesh.vdb 7). The skin check
+// counts that seal as leaked and the seam widens; the surface is the truth's within the issue's
+// 2 mm (measured: 0.53 mm by area, volume +0.32%, one piece).
+TEST(RemeshVdb, ASealThatLeavesTheSkinBehindCountsAsLeakedAndTheSeamWidens) {
+    const std::filesystem::path dir = std::filesystem::temp_directory_path() / "soma_remesh_vdb_skin";
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    const test::CommandOutcome run =
+        test::runCommand("cd '" + dir.string() +
+                         "' && '" SOMA_BINARY "' run '" SOMA_PIPELINES
+                         "/anthropometry.yaml' --cache cache --quiet --set remesh.type=remesh.vdb --target remesh.mesh "
+                         "remesh.quality scan.truth 2>&1");
+    ASSERT_EQ(run.status, 0) << run.output;
+    EXPECT_NE(run.output.find("held at a 0.018 m seam"), std::string::npos) << run.output;
+    const std::filesystem::path results = dir / "results/anthropometry";
+    const nodes::Table quality = nodes::readTableCsv(results / "remesh.quality.csv");
+    ASSERT_EQ(quality.rowCount(), 1u);
+    EXPECT_LT(quality.numbers("skin_to_surface_mean")[0], 0.001); // m
+    EXPECT_LT(quality.numbers("skin_to_surface_p95")[0], 0.003);
+    const remesh::SurfaceAccuracy a = remesh::compareToTruth(io::readMesh((results / "remesh.mesh.ply").string()),
+                                                             io::readMesh((results / "scan.truth.ply").string()));
+    EXPECT_LT(a.resultToTruth.areaMean, 0.002) << remesh::describeAccuracy(a);
+    EXPECT_LT(std::abs(a.volumeErrorPercent), 1.0);
+    EXPECT_EQ(a.components, 1u);
     std::filesystem::remove_all(dir);
 }
 
