@@ -422,7 +422,9 @@ std::optional<Section> sectionOfKept(const PlaneSlicer& cut, const std::vector<s
         const segment::SectionLoop& loop = loops[l];
         if (loop.closed && !parts.empty()) kept[l] = endsAtCreases(loop.points, loop.measured, kept[l], refitFill);
     }
-    if (!parts.empty()) kept = withoutRunsOfFill(loops, std::move(kept));
+    // A refitted limb's fill goes onto its oval, runs of it too (dropping them cost three arm girths
+    // on the remesh.vdb cohort up to 3.5 mm).
+    if (!parts.empty() && !refitFill) kept = withoutRunsOfFill(loops, std::move(kept));
     for (std::size_t l = 0; l < loops.size(); ++l) {
         const segment::SectionLoop& loop = loops[l];
         const std::size_t m = loop.points.size();
