@@ -6,6 +6,7 @@
 #include "geometry/surface_distance.h"
 #include "geometry/vec3.h"
 #include "nodes/remesh/cgal_tools.h" // RemeshError, SelfIntersectionTest
+#include "nodes/remesh/fidelity.h"   // summarizeDistances
 #include "vdb/mesh_volume.h"
 
 #include <openvdb/tools/LevelSetUtil.h>
@@ -444,12 +445,10 @@ RimPoints exposedRims(const io::Mesh& scan, double seam, double spacing) {
 }
 
 /// The skin's shape at each rim point, to continue it across the hole: a Monge patch fitted to
-/// the scan's vertices (thinned to one per `spacing` cell) nearest the rim point that face its
-/// way (within 60 degrees: a limb across a gap faces the other way). Where no patch fits, the rim
-/// triangle's plane.
-std::vector<MongePatch> rimPatches(const io::Mesh& scan, const RimPoints& rims, double spacing) {
-    const std::vector<io::Vec3f> normals = geometry::vertexNormals(scan);
-    const OrientedPoints thinned = thinOnGrid(OrientedPoints{scan.positions, normals}, spacing);
+/// the scan's vertices (`thinned`: one per voxel, with their normals) nearest the rim point that
+/// face its way (within 60 degrees: a limb across a gap faces the other way). Where no patch fits,
+/// the rim triangle's plane.
+std::vector<MongePatch> rimPatches(const OrientedPoints& thinned, const RimPoints& rims) {
     const geometry::PointIndex index(thinned.points);
     constexpr std::size_t candidates = 96, used = 48; // about 2.5 cm of skin on one side at 4 mm
     std::vector<MongePatch> patches(rims.positions.size());
@@ -563,19 +562,13 @@ std::string openHoleProblem(const io::Mesh& closed, const io::Mesh& scan, const 
     return {};
 }
 
-/// How far the scan's skin lies from a sealed surface: the 95th percentile of its vertices'
-/// distances (thinned to one per voxel), m. A seam closing that leaks into the body leaves the
-/// skin behind: the dilated skin's inner wall joins the outer one through the crack, the shell
-/// erodes to its own middle, and pockets of it open under the skin (the default virtual scan at a
-/// 1.2 cm seam: p95 6.1 mm, 45% of the surface fill; held seals of the validation scans 1.1-1.3 mm).
-double skinP95(const io::Mesh& closed, const io::Mesh& scan, double voxel) {
-    const OrientedPoints thinned =
-        thinOnGrid(OrientedPoints{scan.positions, std::vector<io::Vec3f>(scan.positions.size())}, voxel);
-    std::vector<double> distance = geometry::SurfaceDistance(closed).distances(thinned.points);
-    if (distance.empty()) return 0;
-    const auto at = distance.begin() + std::ptrdiff_t(0.95 * double(distance.size() - 1));
-    std::nth_element(distance.begin(), at, distance.end());
-    return *at;
+/// How far the scan's skin (its vertices thinned to one per voxel) lies from a sealed surface: the
+/// 95th percentile of their distances, m. A seam closing that leaks into the body leaves the skin
+/// behind: the dilated skin's inner wall joins the outer one through the crack, the shell erodes
+/// to its own middle, and pockets of it open under the skin (the default virtual scan at a 1.2 cm
+/// seam: p95 6.1 mm, 45% of the surface fill; held seals of the validation scans 1.1-1.3 mm).
+double skinP95(const io::Mesh& closed, const std::vector<io::Vec3f>& skin) {
+    return summarizeDistances(geometry::SurfaceDistance(closed).distances(skin)).p95;
 }
 
 } // namespace
@@ -622,7 +615,9 @@ io::Mesh closeByLevelSet(const io::Mesh& scan, const ClosingOptions& o, const Pr
         // again at the seam size, which bridges nothing wider.
         report(0.5, "hole plugs");
         const RimPoints rims = exposedRims(scan, o.seamSize, o.voxel);
-        const std::vector<MongePatch> patches = rimPatches(scan, rims, o.voxel);
+        const OrientedPoints thinned =
+            thinOnGrid(OrientedPoints{scan.positions, geometry::vertexNormals(scan)}, o.voxel);
+        const std::vector<MongePatch> patches = rimPatches(thinned, rims);
         // Where a plug cut off at the skin's continuation leaves a crack wider than the seam, the
         // sealing leaks and the body comes back hollow. The plugs are then the closing's whole
         // solid near the rims (remesh.vdb 6: they may bridge a gap beside a hole). Where both
@@ -663,7 +658,7 @@ io::Mesh closeByLevelSet(const io::Mesh& scan, const ClosingOptions& o, const Pr
                     if (firstProblem.empty()) firstProblem = std::move(problem);
                     continue;
                 }
-                const SealingReport held{seam, !whole || rims.positions.empty(), skinP95(closed, scan, o.voxel)};
+                const SealingReport held{seam, !whole || rims.positions.empty(), skinP95(closed, thinned.points)};
                 if (held.skinP95 <= o.voxel / 2) {
                     if (sealing) *sealing = held;
                     return closed;
