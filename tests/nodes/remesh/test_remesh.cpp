@@ -565,6 +565,21 @@ TEST(RemeshVdb, AHoleInAGapsWallIsClosedFlushAndTheGapStaysOpen) {
     EXPECT_LT(farthest, 0.001) << "m from the wall's plane";
 }
 
+/// An empty folder `name` under the temp directory.
+std::filesystem::path freshFolder(const std::string& name) {
+    const std::filesystem::path dir = std::filesystem::temp_directory_path() / name;
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    return dir;
+}
+
+/// `soma run pipelines/PIPELINE ARGS` in `dir`, with its own cache there; stdout and stderr together.
+test::CommandOutcome runPipeline(const std::filesystem::path& dir, const std::string& pipeline,
+                                 const std::string& args) {
+    return test::runCommand("cd '" + dir.string() + "' && '" SOMA_BINARY "' run '" SOMA_PIPELINES "/" + pipeline +
+                            "' --cache cache --quiet " + args + " 2>&1");
+}
+
 // A virtual scan (ANSUR female, legs apart, seed 1027 of the validation cohort) whose plugs cut
 // at the skin's continuation leave a crack the 1.2 cm seam does not bridge: sealed, the body came
 // back hollow (9 pieces). The closing's whole plugs seal it at the same seam, with a warning, and
@@ -572,14 +587,10 @@ TEST(RemeshVdb, AHoleInAGapsWallIsClosedFlushAndTheGapStaysOpen) {
 // cut at the skin and sealed at a 1.8 cm seam held as one piece but with its skin eroded away,
 // p95 14.8 mm).
 TEST(RemeshVdb, WherePlugsCutAtTheSkinLeakTheClosingsWholePlugsSealTheScan) {
-    const std::filesystem::path dir = std::filesystem::temp_directory_path() / "soma_remesh_vdb_leak";
-    std::filesystem::remove_all(dir);
-    std::filesystem::create_directories(dir);
-    const test::CommandOutcome run = test::runCommand(
-        "cd '" + dir.string() +
-        "' && '" SOMA_BINARY "' run '" SOMA_PIPELINES
-        "/validate_subject.yaml' --cache cache --quiet --set preset=ansur-female --set pose=legs-apart "
-        "--set seed=1027 --set remesh.type=remesh.vdb --target remesh.quality 2>&1");
+    const std::filesystem::path dir = freshFolder("soma_remesh_vdb_leak");
+    const test::CommandOutcome run = runPipeline(dir, "validate_subject.yaml",
+                                                 "--set preset=ansur-female --set pose=legs-apart --set seed=1027 "
+                                                 "--set remesh.type=remesh.vdb --target remesh.quality");
     ASSERT_EQ(run.status, 0) << run.output;
     EXPECT_NE(run.output.find("sealed with the closing's whole solid near the rims"), std::string::npos) << run.output;
     const nodes::Table quality = nodes::readTableCsv(dir / "results/validate_subject/remesh.quality.csv");
@@ -595,14 +606,9 @@ TEST(RemeshVdb, WherePlugsCutAtTheSkinLeakTheClosingsWholePlugsSealTheScan) {
 // counts that seal as leaked and the seam widens; the surface is the truth's within the issue's
 // 2 mm (measured: 0.53 mm by area, volume +0.32%, one piece).
 TEST(RemeshVdb, ASealThatLeavesTheSkinBehindCountsAsLeakedAndTheSeamWidens) {
-    const std::filesystem::path dir = std::filesystem::temp_directory_path() / "soma_remesh_vdb_skin";
-    std::filesystem::remove_all(dir);
-    std::filesystem::create_directories(dir);
-    const test::CommandOutcome run =
-        test::runCommand("cd '" + dir.string() +
-                         "' && '" SOMA_BINARY "' run '" SOMA_PIPELINES
-                         "/anthropometry.yaml' --cache cache --quiet --set remesh.type=remesh.vdb --target remesh.mesh "
-                         "remesh.quality scan.truth 2>&1");
+    const std::filesystem::path dir = freshFolder("soma_remesh_vdb_skin");
+    const test::CommandOutcome run = runPipeline(
+        dir, "anthropometry.yaml", "--set remesh.type=remesh.vdb --target remesh.mesh remesh.quality scan.truth");
     ASSERT_EQ(run.status, 0) << run.output;
     EXPECT_NE(run.output.find("held at a 0.018 m seam"), std::string::npos) << run.output;
     const std::filesystem::path results = dir / "results/anthropometry";
