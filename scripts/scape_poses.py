@@ -10,7 +10,7 @@ pose by index. A pose stands when, with those labels: its height is at least 95%
 each arm's highest vertex lies below the trunk's highest (arms below the shoulders), and the
 trunk's principal axis is within 15 degrees of vertical. On those poses the whole file route
 (pipelines/anthropometry_file.yaml) runs. A flag or error there is a false alarm when the pose's
-segmentation agrees with the truth (95% of the vertices or more), a true alarm otherwise. The
+segmentation agrees with the truth (95% of the area or more), a true alarm otherwise. The
 trunk's values have no truth across poses (the hip tape changes with the stance), so they are
 reported against mesh000's, not judged.
 
@@ -25,19 +25,27 @@ PARTS = {1: "head", 2: "trunk", 3: "arm_left", 4: "arm_right", 5: "leg_left", 6:
 
 
 def read_ply(path):
-    """Vertices (n x 3) and labels of a binary little-endian PLY that soma wrote."""
+    """Vertices (n x 3), labels and vertex areas (a third of each adjacent triangle's, m^2) of a
+    binary little-endian PLY that soma wrote (triangles as uchar-int lists)."""
     kinds = {"float": "<f4", "int": "<i4", "uchar": "u1", "double": "<f8"}
-    props, element, count = [], None, 0
+    props, element, count, faces = [], None, 0, 0
     with open(path, "rb") as f:
         while (line := f.readline().decode().strip()) != "end_header":
             words = line.split()
             if words[0] == "element":
                 element = words[1]
                 count = int(words[2]) if element == "vertex" else count
+                faces = int(words[2]) if element == "face" else faces
             elif words[0] == "property" and element == "vertex":
                 props.append((words[2], kinds[words[1]]))
         data = np.frombuffer(f.read(count * np.dtype(props).itemsize), dtype=props, count=count)
-    return np.stack([data["x"], data["y"], data["z"]], axis=1).astype(float), data["label"].copy()
+        tri = np.frombuffer(f.read(faces * 13), dtype=[("n", "u1"), ("i", "<i4", 3)], count=faces)["i"]
+    p = np.stack([data["x"], data["y"], data["z"]], axis=1).astype(float)
+    area = np.linalg.norm(np.cross(p[tri[:, 1]] - p[tri[:, 0]], p[tri[:, 2]] - p[tri[:, 0]]), axis=1) / 2
+    vertex_area = np.zeros(len(p))
+    for k in range(3):
+        np.add.at(vertex_area, tri[:, k], area / 3)
+    return p, data["label"].copy(), vertex_area
 
 
 def run(cmd):
@@ -85,24 +93,24 @@ def main():
                     "--quiet", "--set", f"scan={os.path.join(meshes, pose + '.off')}"])
         folder = os.path.join(res, "segment_file")
         if done.returncode != 0:
-            seg[pose] = (None, None, last_line(done))
+            seg[pose] = (None, None, last_line(done), None)
             continue
         with open(os.path.join(folder, "body.frame.csv"), newline="") as f:
             frame = next(csv.DictReader(f))
-        p, labels = read_ply(os.path.join(folder, "body.segments.ply"))
-        seg[pose] = (p, labels, frame)
-    p0, truth, frame0 = seg["mesh000"]
+        p, labels, area = read_ply(os.path.join(folder, "body.segments.ply"))
+        seg[pose] = (p, labels, frame, area)
+    p0, truth, frame0, _ = seg["mesh000"]
     if p0 is None or frame0["reliable"] != "1":
         sys.exit("the reference pose mesh000 is not segmented reliably: no truth to carry")
     height0 = p0[:, 2].max() - p0[:, 2].min()
     rows = []
     for pose in poses:
-        p, labels, frame = seg[pose]
+        p, labels, frame, area = seg[pose]
         same = p is not None and len(p) == len(truth)
         row = {"pose": pose, "segmented": "yes" if p is not None else "no: " + frame, "agreement": "", "standing": "", "why": "",
-               "route": "", "issues": "", "waist": "", "hip": ""}
+               "route": "", "issues": "", "waist": "", "hip": "", "volume": "", "ap": "", "md": ""}
         if same:
-            row["agreement"] = f"{100 * np.mean(labels == truth):.1f}"
+            row["agreement"] = f"{100 * area[labels == truth].sum() / area.sum():.1f}"
         if same:
             ok, why = stands(p, truth, height0)
             row["standing"], row["why"] = ("yes" if ok else "no"), why
@@ -120,6 +128,7 @@ def main():
             s = next(csv.DictReader(f))
         row["route"] = "reliable" if s["reliable"] == "1" else "flagged"
         row["issues"], row["waist"], row["hip"] = s["issues"], s["waist_girth [m]"], s["hip_girth [m]"]
+        row["volume"], row["ap"], row["md"] = s["trunk_volume [m^3]"], s["ap_max [m]"], s["md_max [m]"]
     with open(os.path.join(a.out, "scape_poses.csv"), "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(rows[0]))
         w.writeheader()
@@ -131,14 +140,19 @@ def main():
     def right(r):
         return bool(r["agreement"]) and float(r["agreement"]) >= 95
 
+    # One man: his trunk's largest AP and mean diameters cannot change by a tenth between standing
+    # poses. A flag that withholds diameters that far off the reference's is a true alarm too.
+    def diameters_right(r):
+        return all(r[k] and abs(float(r[k]) / float(ref[k]) - 1) <= 0.1 for k in ("ap", "md"))
+
     def change(r, key):
         return f"{100 * (float(r[key]) / float(ref[key]) - 1):+.1f}%" if r[key] and ref[key] else ""
 
     flagged = [r for r in standing if r["route"] != "reliable"]
-    alarms = [r for r in flagged if right(r)]
+    alarms = [r for r in flagged if right(r) and diameters_right(r)]
     for r in flagged:
-        r["route"] += " (false alarm)" if right(r) else " (true alarm)"
-    wrong = [r for r in standing if r["route"] == "reliable" and not right(r)]
+        r["route"] += " (false alarm)" if r in alarms else " (true alarm)"
+    wrong = [r for r in standing if r["route"] == "reliable" and not (right(r) and diameters_right(r))]
     agree = sorted(float(r["agreement"]) for r in segmented)
     lines = [
         "# SCAPE's poses: segmentation by vertex index, and false alarms on the standing ones", "",
@@ -149,19 +163,22 @@ def main():
         "legs within 3 cm of the lowest point, both arms below the trunk's top, trunk axis within 15 degrees of",
         "vertical.", "",
         f"- Segmented (pipelines/segment_file.yaml on the closed mesh as it is): {len(segmented)} of {len(rows)} poses;"
-        f" vertices labelled as mesh000's labels say: median {np.median(agree):.1f}%, worst {agree[0]:.1f}%,"
+        f" area labelled as mesh000's labels say: median {np.median(agree):.1f}%, worst {agree[0]:.1f}%,"
         f" {sum(x >= 95 for x in agree)} of {len(agree)} poses at 95% or more.",
         f"- Standing poses: {len(standing)} ({', '.join(r['pose'] for r in standing)}).",
-        f"- The file route on them: {len(standing) - len(flagged)} reliable ({len(wrong)} of them with a segmentation under 95% right),"
+        f"- The file route on them: {len(standing) - len(flagged)} reliable ({len(wrong)} of them with a segmentation under 95% right"
+        " or an AP or mean diameter more than 10% off mesh000's),"
         f" {len(flagged)} flagged or failed, of which **{len(alarms)} false alarms** ({100 * len(alarms) / max(1, len(standing)):.0f}% of"
-        f" the standing poses; goal under 2%) and {len(flagged) - len(alarms)} true (segmentation under 95% right).",
-        "- Waist and hip against mesh000's: " + ", ".join(f"{r['pose']} {change(r, 'waist')} / {change(r, 'hip')}" for r in standing if r['waist'])
+        f" the standing poses; goal under 2%) and {len(flagged) - len(alarms)} true (segmentation under 95% right, or diameters"
+        " more than 10% off).",
+        "- Waist, hip and trunk volume against mesh000's: "
+        + ", ".join(f"{r['pose']} {change(r, 'waist')} / {change(r, 'hip')} / {change(r, 'volume')}" for r in standing if r['waist'])
         + ".", "",
-        "| pose | segmented | labels agree [%] | standing | why not | route | waist [m] | hip [m] | issues |",
-        "|---|---|---|---|---|---|---|---|---|",
+        "| pose | segmented | labels agree [% of area] | standing | why not | route | AP max [m] | mean diameter max [m] | waist [m] | hip [m] | trunk volume [m^3] | issues |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     lines += [f"| {r['pose']} | {r['segmented'][:60]} | {r['agreement']} | {r['standing']} | {r['why']} | {r['route']} | "
-              f"{r['waist'][:6]} | {r['hip'][:6]} | {r['issues'][:160].replace('|', '/')} |" for r in rows]
+              f"{r['ap'][:5]} | {r['md'][:5]} | {r['waist'][:6]} | {r['hip'][:6]} | {r['volume'][:7]} | {r['issues'][:160].replace('|', '/')} |" for r in rows]
     with open(a.report, "w") as f:
         f.write("\n".join(lines) + "\n")
     print("\n".join(lines[6:10]), file=sys.stderr)

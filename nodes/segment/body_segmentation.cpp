@@ -66,8 +66,8 @@ double Segmenter::statureAbove(double zTop) {
 // axis) and the feet the anterior one (toes point forward), so no assumption about the file's
 // facing is needed.
 void Segmenter::findHorizontalFrame() {
-    // A stride's second run slices across the pelvis's own transverse direction.
-    const Vec3 across = stride_ ? stride_->lateral : Vec3::UnitX();
+    // A second run slices across its turned direction (a stride's pelvis, a turned trunk's shoulders).
+    const Vec3 across = turned_ ? turned_->lateral : Vec3::UnitX();
     MeshSlicer flat(mesh_, kUp, across, kUp.cross(across));
     std::vector<SectionLoop> knee = flat.section(z0_ + 0.27 * height_);
     knee.erase(std::remove_if(knee.begin(), knee.end(), [](const SectionLoop& l) { return !l.closed; }), knee.end());
@@ -85,17 +85,27 @@ void Segmenter::findHorizontalFrame() {
         if (!sides) throw SegmentationError("the section at knee height could not be split into two legs");
         c2 = sides->first, c1 = sides->second;
     }
-    Vec2 lateral = stride_ ? Vec2(1, 0) : Vec2((c2 - c1).normalized()), ap(-lateral.y(), lateral.x());
-    // Area centroids of the sections through the feet and through the ankles.
-    auto centroidAt = [&](double z) {
-        Vec2 sum(0, 0);
-        double area = 0;
-        for (const auto& loop : flat.section(z))
-            if (loop.closed) sum += loop.centroid() * loop.area(), area += loop.area();
-        return area > 0 ? Vec2(sum / area) : Vec2(kNaN, kNaN);
+    Vec2 lateral = turned_ ? Vec2(1, 0) : Vec2((c2 - c1).normalized()), ap(-lateral.y(), lateral.x());
+    // Each foot's section centroid ahead of its own ankle's, weighted by the foot's area: the
+    // centroids of all feet together mix in how far apart the feet stand, front to back in a
+    // stride, wherever one foot's section is larger (a heel raised).
+    auto closedAt = [&](double z) {
+        std::vector<SectionLoop> loops = flat.section(z);
+        loops.erase(std::remove_if(loops.begin(), loops.end(), [](const SectionLoop& l) { return !l.closed; }),
+                    loops.end());
+        return loops;
     };
-    double forward = (centroidAt(z0_ + 0.015 * height_) - centroidAt(z0_ + 0.07 * height_)).dot(ap);
-    if (std::isnan(forward)) forward = 0;
+    const std::vector<SectionLoop> feet = closedAt(z0_ + 0.015 * height_), ankles = closedAt(z0_ + 0.07 * height_);
+    Vec2 ahead(0, 0);
+    double footArea = 0;
+    for (const SectionLoop& foot : feet) {
+        const SectionLoop* ankle = nullptr;
+        for (const SectionLoop& a : ankles)
+            if (!ankle || (a.centroid() - foot.centroid()).norm() < (ankle->centroid() - foot.centroid()).norm())
+                ankle = &a;
+        if (ankle) ahead += foot.area() * (foot.centroid() - ankle->centroid()), footArea += foot.area();
+    }
+    double forward = footArea > 0 ? ahead.dot(ap) / footArea : 0;
     if (std::abs(forward) < 0.01) issue("front and back are undetermined: the feet do not point forward");
     if (forward < 0) ap = -ap;
     anterior_ = flat.point(ap, 0);
@@ -235,6 +245,19 @@ void Segmenter::checkPlausibility() {
     out_.reliable = out_.issues.empty();
 }
 
+LegsJoin Segmenter::legsJoin() const {
+    return {sliceHeight(kCrotch_), crotch_, crotchBottom_, slicer_->point(legLeft_, crotch_.z()),
+            slicer_->point(legRight_, crotch_.z())};
+}
+
+void Segmenter::takeLegsJoin() {
+    const LegsJoin& join = *turned_->join;
+    kCrotch_ = sliceIndex(join.joinedHeight);
+    crotch_ = join.crotch, crotchBottom_ = join.crotchBottom;
+    legLeft_ = slicer_->project(join.legLeft), legRight_ = slicer_->project(join.legRight);
+    landmark("crotch", crotchBottom_);
+}
+
 BodySegmentation Segmenter::run() {
     // The fractions are the steps' shares of the time on a 100k-vertex remesh.
     progress(0.0, "shape");
@@ -243,7 +266,10 @@ BodySegmentation Segmenter::run() {
     progress(0.1, "sections");
     sliceBody();
     progress(0.15, "crotch, neck, trunk");
-    findCrotch();
+    if (turned_ && turned_->join)
+        takeLegsJoin();
+    else
+        findCrotch();
     findNeck();
     findTrunkLoops();
     progress(0.2, "lateral limits, shoulders");
@@ -251,7 +277,7 @@ BodySegmentation Segmenter::run() {
     findShoulders();
     progress(0.3, "labels");
     labelVertices();
-    if (stride_) takeStrideLegs();
+    if (turned_) takeFirstRunsLegs();
     progress(0.95, "trunk axis, stick figure");
     fitTrunkAxis();
     buildStickFigure();
@@ -282,33 +308,106 @@ std::optional<Vec3> strideLateral(const io::Mesh& mesh, const BodySegmentation& 
     return axis;
 }
 
+std::optional<Vec3> shoulderLateral(const io::Mesh& mesh, const BodySegmentation& body) {
+    double zCrotch = kNaN, zNeck = kNaN;
+    for (const auto& [name, p] : body.landmarks) {
+        if (name == "crotch") zCrotch = p.z();
+        if (name == "neck_base") zNeck = p.z();
+    }
+    if (!(zNeck > zCrotch)) return std::nullopt;
+    MeshSlicer flat(mesh, kUp, Vec3::UnitX(), Vec3::UnitY());
+    const std::vector<SectionLoop> loops = flat.section(zNeck - 0.1 * (zNeck - zCrotch));
+    const SectionLoop* girdle = nullptr;
+    for (const SectionLoop& l : loops)
+        if (l.closed && (!girdle || l.area() > girdle->area())) girdle = &l;
+    if (!girdle || girdle->points.size() < 8) return std::nullopt;
+    // The outline's second moments by arc length: a section's points lie where it crosses edges,
+    // densest where the mesh is finest, not evenly along it.
+    const auto& q = girdle->points;
+    const std::size_t n = q.size();
+    auto mid = [&](std::size_t i) { return Vec2((q[i] + q[(i + 1) % n]) / 2); };
+    auto length = [&](std::size_t i) { return (q[(i + 1) % n] - q[i]).norm(); };
+    Vec2 c = Vec2::Zero();
+    double total = 0;
+    for (std::size_t i = 0; i < n; ++i) c += length(i) * mid(i), total += length(i);
+    c /= total;
+    Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+    for (std::size_t i = 0; i < n; ++i) cov += length(i) * (mid(i) - c) * (mid(i) - c).transpose();
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
+    const double minor = eig.eigenvalues()(0), major = eig.eigenvalues()(1);
+    if (!(minor > 0) || std::sqrt(major / minor) < 1.4) return std::nullopt;
+    return Vec3(eig.eigenvectors()(0, 1), eig.eigenvectors()(1, 1), 0).normalized();
+}
+
 } // namespace detail
 
-BodySegmentation segmentBody(const io::Mesh& mesh, const SegmentationOptions& options) {
-    if (!(options.step > 0.0005 && options.step < 0.05)) throw SegmentationError("section step must be 0.5-50 mm");
-    BodySegmentation first = detail::Segmenter(mesh, options).run();
-    // A stride (legs apart front to back) turns the legs' frame by up to 90 degrees: the arms and
-    // the trunk's limits are then found across the pelvis instead, the legs kept from this run.
+namespace {
+
+/// Degrees between two transverse directions, sign and vertical part ignored: 0-90.
+double degreesBetween(const Vec3& a, const Vec3& b) {
+    const Vec3 p = Vec3(a.x(), a.y(), 0).normalized(), q = Vec3(b.x(), b.y(), 0).normalized();
+    return std::acos(std::min(1.0, std::abs(p.dot(q)))) * 180 / geometry::kPi;
+}
+
+// A stride (legs apart front to back) turns the legs' frame by up to 90 degrees: the arms and
+// the trunk's limits are then found across the pelvis instead, the legs kept from the first run.
+// The pelvis's frame is kept only where it answers its own checks better: a pelvis turned by a
+// twisting or bending pose, not by a stride, is no better guide than the knees. Nullopt: no stride.
+std::optional<BodySegmentation> acrossAStride(const io::Mesh& mesh, const SegmentationOptions& options,
+                                              const BodySegmentation& first) {
     const std::optional<Vec3> lateral = detail::strideLateral(mesh, first);
-    if (!lateral) return first;
-    // The pelvis's frame is kept only where it answers its own checks better: a pelvis turned by a
-    // twisting or bending pose, not by a stride, is no better guide than the knees.
-    const detail::StrideFrame stride{*lateral, first.labels};
+    if (!lateral) return std::nullopt;
+    const detail::TurnedFrame stride{*lateral, first.labels, std::nullopt};
     try {
         BodySegmentation across = detail::Segmenter(mesh, options, &stride).run();
-        if (across.issues.size() < first.issues.size()) {
-            // Better labels, but a frame no trunk measurement was validated in (SCAPE's mesh035: an
-            // arm raised forward stays partly in the trunk): flagged.
-            const Vec3 knees = Vec3(first.frame.left.x(), first.frame.left.y(), 0).normalized();
-            across.issues.push_back(fmt::format(
-                "the legs stand in a stride (the line between the knees {:.0f} degrees off the pelvis's axis): "
-                "segmented across the pelvis, a frame the trunk measurements are not validated in",
-                std::acos(std::min(1.0, std::abs(knees.dot(*lateral)))) * 180 / geometry::kPi));
-            across.reliable = false;
-            return across;
+        if (across.issues.size() >= first.issues.size()) return std::nullopt;
+        // Better labels, but a frame no trunk measurement was validated in (SCAPE's mesh035): flagged.
+        across.issues.push_back(
+            fmt::format("the legs stand in a stride (the line between the knees {:.0f} degrees off the pelvis's axis): "
+                        "segmented across the pelvis, a frame the trunk measurements are not validated in",
+                        degreesBetween(first.frame.left, *lateral)));
+        across.reliable = false;
+        return across;
+    } catch (const SegmentationError&) {
+        return std::nullopt;
+    }
+}
+
+} // namespace
+
+// The lateral limits are planes across one transverse direction, but a trunk can twist above its
+// legs: on SCAPE's standing poses the shoulder girdle turned 19-60 degrees from the line between
+// the knees, and planes across the knees' direction cut the shoulders obliquely (one deltoid and
+// the arm raised forward in the trunk: AP diameter 0.41 m against the reference pose's 0.29).
+// Such a trunk is segmented again across its shoulders, with the legs and their join from the
+// first run; that run stands where it raises no more issues. A twist beyond 30 degrees leaves the
+// pelvis read far off its own axes: flagged.
+BodySegmentation segmentBody(const io::Mesh& mesh, const SegmentationOptions& options) {
+    constexpr double kTwist = 12, kTwistFlagged = 30; // degrees; straight trunks: 2-5 (SCAPE)
+    if (!(options.step > 0.0005 && options.step < 0.05)) throw SegmentationError("section step must be 0.5-50 mm");
+    detail::Segmenter legsRun(mesh, options);
+    BodySegmentation first = legsRun.run();
+    std::optional<BodySegmentation> stride = acrossAStride(mesh, options, first);
+    const BodySegmentation& best = stride ? *stride : first;
+    const std::optional<Vec3> shoulders = detail::shoulderLateral(mesh, best);
+    const double twist = shoulders ? degreesBetween(best.frame.left, *shoulders) : 0;
+    if (twist < kTwist) return stride ? std::move(*stride) : std::move(first);
+    const detail::TurnedFrame frame{*shoulders, first.labels, legsRun.legsJoin()};
+    try {
+        BodySegmentation twisted = detail::Segmenter(mesh, options, &frame).run();
+        if (twisted.issues.size() + (stride ? 1 : 0) <= best.issues.size()) {
+            if (stride) twisted.issues.push_back(stride->issues.back()), twisted.reliable = false;
+            twisted.issues.push_back(fmt::format("the shoulders are turned {:.0f} degrees from the {}: segmented "
+                                                 "across the shoulders",
+                                                 twist, stride ? "pelvis" : "line between the knees"));
+            if (twist > kTwistFlagged) {
+                twisted.issues.back() += ", a frame the trunk measurements are not validated in";
+                twisted.reliable = false;
+            }
+            return twisted;
         }
     } catch (const SegmentationError&) {}
-    return first;
+    return stride ? std::move(*stride) : std::move(first);
 }
 
 } // namespace soma::segment

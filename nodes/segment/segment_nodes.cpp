@@ -88,7 +88,7 @@ void declareBody(graph::NodeBuilder& b) {
     b.doc("Head, trunk, arms and legs of a standing body from its horizontal sections (robust to touching "
           "arms and legs), the stick figure, landmarks and the trunk axis with AP and transverse directions. "
           "Fails on non-bodies; flags doubtful results (frame.reliable = 0) with reasons.")
-        .version(49) // 49: arms held out level in loose sleeves part below the web; history: docs/CHANGES.md
+        .version(50) // 50: a trunk twisted above its legs is segmented across its shoulders; history: docs/CHANGES.md
         .compute([](ComputeContext& ctx) {
             const io::Mesh& mesh = ctx.input<MeshValue>("mesh")->mesh();
             segment::SegmentationOptions options;

@@ -39,12 +39,22 @@ struct FusedSpan {
     int below = -1, above = -1;
 };
 
-/// A body standing in a stride: its legs are apart front to back, so the line between the knees is
-/// no transverse direction. A second run takes the pelvis's (`lateral`, horizontal, unit) and the
-/// legs of the first run, whose leg analysis holds in the legs' own frame (`legLabels`).
-struct StrideFrame {
+/// Where a run found the legs joining the trunk.
+struct LegsJoin {
+    double joinedHeight = 0;   ///< m: the section where the legs join (the trunk's start)
+    Vec3 crotch, crotchBottom; ///< m: that level's point, and the crotch landmark below it
+    Vec3 legLeft, legRight;    ///< m: the leg centres at that level
+};
+
+/// A second run's transverse direction (`lateral`, horizontal, unit), turned from the first run's
+/// line between the knees: the pelvis's in a stride (legs apart front to back), the shoulders' on
+/// a trunk twisted above the legs. The legs are the first run's (`legLabels`), whose leg analysis
+/// holds in the legs' own frame; so is where they join (`join`) when given, since a search across
+/// the turned direction would look across legs it does not see side by side.
+struct TurnedFrame {
     Vec3 lateral;
     std::vector<std::int32_t> legLabels;
+    std::optional<LegsJoin> join; ///< none: the run finds the crotch itself
 };
 
 class Segmenter {
@@ -53,12 +63,14 @@ public:
     /// \param mesh    the body, metres, z up
     /// \param options section step (m), floor height, progress callback; the step is checked by
     ///                segmentBody, not here
-    /// \param stride  a stride's pelvis frame and the first run's legs; null: the legs' frame
-    Segmenter(const io::Mesh& mesh, const SegmentationOptions& options, const StrideFrame* stride = nullptr)
-        : mesh_(mesh), step_(options.step), floor_(options.floorHeight), progress_(options.progress), stride_(stride) {}
+    /// \param turned  a second run's direction and the first run's legs; null: the legs' frame
+    Segmenter(const io::Mesh& mesh, const SegmentationOptions& options, const TurnedFrame* turned = nullptr)
+        : mesh_(mesh), step_(options.step), floor_(options.floorHeight), progress_(options.progress), turned_(turned) {}
     /// \brief Runs every stage once (segmentBody's work).
     /// \throw SegmentationError as segmentBody, bar the step check
     BodySegmentation run();
+    /// \brief Where run() found the legs joining.
+    LegsJoin legsJoin() const;
 
 private:
     void checkShape();
@@ -66,6 +78,7 @@ private:
     void findHorizontalFrame();
     void sliceBody();
     void findCrotch();
+    void takeLegsJoin();
     void findNeck();
     void findTrunkLoops();
     void findLateralLimits();
@@ -76,7 +89,7 @@ private:
     void growPelvis();
     void assignLooseFragments(const geometry::VertexAdjacency& adj);
     void sideLegsBySection();
-    void takeStrideLegs();
+    void takeFirstRunsLegs();
     void fitTrunkAxis();
     void buildStickFigure();
     void checkPlausibility();
@@ -106,7 +119,7 @@ private:
     const io::Mesh& mesh_;
     double step_, floor_;
     std::function<void(double, const std::string&)> progress_;
-    const StrideFrame* stride_;
+    const TurnedFrame* turned_;
     BodySegmentation out_;
     double z0_ = 0, height_ = 0;
     Vec3 anterior_, left_;
@@ -137,5 +150,11 @@ private:
 /// \param mesh  the body, metres, z up
 /// \param first the run in the legs' frame
 std::optional<Vec3> strideLateral(const io::Mesh& mesh, const BodySegmentation& first);
+/// \brief The shoulders' transverse direction: the major axis (by arc length) of the trunk's
+/// section a tenth of the way down from the neck base to the crotch, the shoulder girdle, when
+/// that section is elongated (axes over 1.4 apart); nullopt otherwise.
+/// \param mesh the body, metres, z up
+/// \param body a run's result (its crotch and neck_base landmarks)
+std::optional<Vec3> shoulderLateral(const io::Mesh& mesh, const BodySegmentation& body);
 
 } // namespace soma::segment::detail

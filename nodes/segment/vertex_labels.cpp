@@ -170,13 +170,13 @@ void Segmenter::sideLegsBySection() {
     });
 }
 
-// A stride's second run: the legs are the first run's, which found them in their own frame, and
-// named here by the side their thighs lie on just below the crotch (the hips are side by side in
-// any stride). Head, trunk and arms stay this run's; what this run gave the legs and the first
-// did not goes to the trunk. The leg centres follow the legs.
-void Segmenter::takeStrideLegs() {
+// A turned second run (a stride's, a twisted trunk's): the legs are the first run's, which found
+// them in their own frame, named here by the side their thighs lie on just below the crotch (the
+// hips are side by side in any stride). Head, trunk and arms stay this run's; what this run gave
+// the legs and the first did not goes to the trunk. The leg centres follow the legs.
+void Segmenter::takeFirstRunsLegs() {
     auto& labels = out_.labels;
-    const auto& legs = stride_->legLabels;
+    const auto& legs = turned_->legLabels;
     const double zCrotch = crotch_.z();
     Vec2 sum[2] = {Vec2::Zero(), Vec2::Zero()};
     int count[2] = {0, 0};

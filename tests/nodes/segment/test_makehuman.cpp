@@ -217,3 +217,74 @@ INSTANTIATE_TEST_SUITE_P(Postures, PosedMakeHuman,
         if (c == '-') c = '_';
     return name;
 });
+
+namespace {
+
+/// `mesh` with its upper body turned by `degrees` about the vertical through the trunk's centre:
+/// the turn grows smoothly from none at `from` to all of it at `to` (m above the floor), and the
+/// arms and head turn with the shoulders, the legs not at all.
+io::Mesh twistedAboveTheLegs(io::Mesh mesh, double degrees, double from, double to) {
+    Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+    int n = 0;
+    for (std::size_t i = 0; i < mesh.positions.size(); ++i)
+        if (mesh.labels[i] == segment::kTrunk && std::abs(mesh.positions[i][2] - to) < 0.02)
+            centre += Eigen::Vector2d(mesh.positions[i][0], mesh.positions[i][1]), ++n;
+    centre /= n;
+    for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
+        auto& p = mesh.positions[i];
+        const std::int32_t part = mesh.labels[i];
+        const double t = part == segment::kLegLeft || part == segment::kLegRight ? 0
+                         : part == segment::kTrunk ? std::clamp((p[2] - from) / (to - from), 0.0, 1.0)
+                                                   : 1.0;
+        const double a = degrees * kPi / 180 * t * t * (3 - 2 * t); // smoothstep: no crease at either end
+        const Eigen::Vector2d d = Eigen::Vector2d(p[0], p[1]) - centre;
+        p[0] = float(centre.x() + std::cos(a) * d.x() - std::sin(a) * d.y());
+        p[1] = float(centre.y() + std::sin(a) * d.x() + std::cos(a) * d.y());
+    }
+    return mesh;
+}
+
+} // namespace
+
+// A trunk twisted above its legs: SCAPE's standing poses turn the shoulder girdle 19-60 degrees
+// from the line between the knees, and lateral planes across the knees' direction cut the
+// shoulders obliquely (mesh026: one deltoid in the trunk, AP diameter 0.41 m against the
+// reference pose's 0.29). segment.body 50 segments such a trunk again across its shoulders.
+// Here MakeHuman's average man turned 25 degrees from the crotch (0.47 of the stature) to the
+// axillae (0.72); truth: the rig's labels, carried by the turn. Measured on the shoulders (0.72-0.84
+// of the stature, trunk and arm vertices): 0.941 right, against 0.944 untwisted and 0.883 across
+// the knees (segment.body 49); every part 0.965 or more.
+TEST(TwistedTrunk, IsSegmentedAcrossItsShoulders) {
+    const std::string data = hw::findSharedData();
+    if (data.empty()) GTEST_SKIP() << "../shared/data not found";
+    hw::Subject subject = hw::makeHumanSubject(data, {1, 0.5, 0.5}, "standard");
+    const io::Mesh twisted = twistedAboveTheLegs(subject.mesh, 25, 0.47 * subject.stature, 0.72 * subject.stature);
+    const segment::BodySegmentation body = segment::segmentBody(twisted);
+    const std::vector<double> agree = segment::labelAgreement(twisted.labels, body.labels);
+    std::printf("  trunk %.3f arm L %.3f R %.3f leg L %.3f R %.3f; reliable %d\n", agree[segment::kTrunk],
+                agree[segment::kArmLeft], agree[segment::kArmRight], agree[segment::kLegLeft],
+                agree[segment::kLegRight], int(body.reliable));
+    for (const auto& issue : body.issues) std::printf("    issue: %s\n", issue.c_str());
+    // The shoulders, where the planes part arm from trunk: above the axillae, below the neck.
+    int shoulder = 0, right = 0;
+    for (std::size_t i = 0; i < twisted.positions.size(); ++i) {
+        const double h = twisted.positions[i][2] / subject.stature;
+        const std::int32_t part = twisted.labels[i];
+        if (h < 0.72 || h > 0.84 ||
+            (part != segment::kTrunk && part != segment::kArmLeft && part != segment::kArmRight))
+            continue;
+        ++shoulder, right += body.labels[i] == part;
+    }
+    std::printf("  shoulders: %.3f of %d vertices\n", double(right) / shoulder, shoulder);
+    EXPECT_GE(double(right) / shoulder, 0.92);
+    EXPECT_GE(agree[segment::kTrunk], 0.95);
+    for (int p = segment::kArmLeft; p <= segment::kLegRight; ++p) EXPECT_GE(agree[p], 0.90) << io::bodyPartName(p);
+    ASSERT_FALSE(body.issues.empty());
+    EXPECT_NE(body.issues.back().find("the shoulders are turned"), std::string::npos) << body.issues.back();
+    // Beyond 30 degrees the pelvis is read far off its own axes: flagged.
+    const segment::BodySegmentation far =
+        segment::segmentBody(twistedAboveTheLegs(subject.mesh, 40, 0.47 * subject.stature, 0.72 * subject.stature));
+    EXPECT_FALSE(far.reliable);
+    ASSERT_FALSE(far.issues.empty());
+    EXPECT_NE(far.issues.back().find("not validated"), std::string::npos) << far.issues.back();
+}

@@ -1,7 +1,8 @@
 // segment.body on other people's meshes (../shared/data/real/; skipped without them): SCAPE's
-// one man in a stride against his reference pose's labels carried by vertex index (the poses share
-// one vertex order), and SHREC'07's clothed men in a T-pose.
+// one man in a stride and with his trunk turned, against his reference pose's labels carried by
+// vertex index (the poses share one vertex order), and SHREC'07's clothed men in a T-pose.
 #include "io/mesh_io.h"
+#include "nodes/measure/trunk_profile.h"
 #include "nodes/segment/body_segmentation.h"
 #include "tests/io/io_test_util.h"
 
@@ -23,18 +24,41 @@ io::Mesh scapePose(const std::string& real, const std::string& pose) {
 
 // mesh035 stands in a stride (one foot 45 cm ahead) with its left arm raised forward: the line
 // between the knees runs front to back, and until segment.body 47 the arms took each other's
-// labels (agreement 0 on both). Measured: arms 0.89 and 0.75, legs 0.95 and 0.90.
+// labels (agreement 0 on both). Its shoulders are turned 60 degrees from the pelvis besides, and
+// across the pelvis the arms read 0.89 and 0.75 (segment.body 47-49). Across the shoulders
+// (segment.body 50): arms 0.972 and 0.997, legs 0.952 and 0.901, head 0.951, trunk 0.987.
 TEST(ScapeStride, ArmsAndLegsKeepTheirSidesWhenTheLegsStandFrontToBack) {
     REQUIRE_REAL_DATA(real);
     const BodySegmentation reference = segmentBody(scapePose(real, "mesh000"));
     ASSERT_TRUE(reference.reliable);
     const BodySegmentation stride = segmentBody(scapePose(real, "mesh035"));
     const std::vector<double> agree = labelAgreement(reference.labels, stride.labels);
-    EXPECT_GT(agree[kArmLeft], 0.8);
-    EXPECT_GT(agree[kArmRight], 0.65);
+    EXPECT_GT(agree[kArmLeft], 0.93);
+    EXPECT_GT(agree[kArmRight], 0.93);
     EXPECT_GT(agree[kLegLeft], 0.85);
     EXPECT_GT(agree[kLegRight], 0.85);
     EXPECT_GT(agree[kHead], 0.9);
+}
+
+double apMax(const io::Mesh& pose, const BodySegmentation& body) {
+    io::Mesh labelled = pose;
+    labelled.labels = body.labels;
+    const measure::TrunkProfile profile = measure::trunkProfile(labelled, body.frame, 0.005);
+    return measure::trunkDescriptors(profile, body.frame.shoulder - body.frame.crotch).apMax;
+}
+
+// mesh026 stands with its shoulders turned 19 degrees from the line between its knees (one arm
+// forward, the head turned). Across the knees, one deltoid went to the trunk, whose AP diameter
+// read 0.414 m against the reference pose's 0.287, reliable (segment.body 49). Across the
+// shoulders (segment.body 50): 0.308 m, labels 96.9% as the reference's (by vertex).
+TEST(ScapeTwist, AnArmRaisedForwardOnATurnedTrunkStaysOutOfTheTrunksDiameters) {
+    REQUIRE_REAL_DATA(real);
+    const io::Mesh mesh000 = scapePose(real, "mesh000"), mesh026 = scapePose(real, "mesh026");
+    const BodySegmentation reference = segmentBody(mesh000), turned = segmentBody(mesh026);
+    ASSERT_TRUE(reference.reliable);
+    const std::vector<double> agree = labelAgreement(reference.labels, turned.labels);
+    for (int p = kHead; p <= kLegRight; ++p) EXPECT_GT(agree[p], 0.9) << io::bodyPartName(p);
+    EXPECT_NEAR(apMax(mesh026, turned), apMax(mesh000, reference), 0.1 * apMax(mesh000, reference));
 }
 
 // SHREC'07 humans 11 and 12 hold their arms out level in loose sleeves, whose web under the arm
