@@ -50,7 +50,7 @@ double apMax(const io::Mesh& pose, const BodySegmentation& body) {
 // mesh026 stands with its shoulders turned 19 degrees from the line between its knees (one arm
 // forward, the head turned). Across the knees, one deltoid went to the trunk, whose AP diameter
 // read 0.414 m against the reference pose's 0.287, reliable (segment.body 49). Across the
-// shoulders (segment.body 50): 0.308 m, labels 96.9% as the reference's (by vertex).
+// shoulders (segment.body 50): 0.308 m, labels 96.2% as the reference's by vertex (96.9% before).
 TEST(ScapeTwist, AnArmRaisedForwardOnATurnedTrunkStaysOutOfTheTrunksDiameters) {
     REQUIRE_REAL_DATA(real);
     const io::Mesh mesh000 = scapePose(real, "mesh000"), mesh026 = scapePose(real, "mesh026");
