@@ -53,7 +53,10 @@ def run(cmd):
 
 
 def last_line(done):
-    return done.stderr.strip().splitlines()[-1] if done.stderr.strip() else f"exit {done.returncode}"
+    """The run's error line (not a note that earlier results were moved aside), else its last."""
+    lines = done.stderr.strip().splitlines()
+    errors = [line for line in lines if line.startswith("error")]
+    return errors[-1] if errors else lines[-1] if lines else f"exit {done.returncode}"
 
 
 def stands(p, labels, height0):

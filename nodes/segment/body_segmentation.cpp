@@ -255,6 +255,9 @@ void Segmenter::takeLegsJoin() {
     kCrotch_ = sliceIndex(join.joinedHeight);
     crotch_ = join.crotch, crotchBottom_ = join.crotchBottom;
     legLeft_ = slicer_->project(join.legLeft), legRight_ = slicer_->project(join.legRight);
+    // The stages below take the left centre to lie left in this run's frame (the pelvis's span);
+    // the legs are named by this frame's sides again once labelled (takeFirstRunsLegs).
+    if (legLeft_.x() < legRight_.x()) std::swap(legLeft_, legRight_);
     landmark("crotch", crotchBottom_);
 }
 
