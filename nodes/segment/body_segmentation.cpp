@@ -289,25 +289,37 @@ BodySegmentation Segmenter::run() {
     return std::move(out_);
 }
 
-std::optional<Vec3> strideLateral(const io::Mesh& mesh, const BodySegmentation& first) {
-    const TrunkFrame& f = first.frame;
-    MeshSlicer flat(mesh, kUp, Vec3::UnitX(), Vec3::UnitY());
-    const std::vector<SectionLoop> loops = flat.section(f.origin.z() + 0.06 * f.stature);
-    const SectionLoop* pelvis = nullptr;
+namespace {
+
+/// The major axis (horizontal, unit) of the largest closed loop of `mesh`'s horizontal section at
+/// height `z` (m), by its points' second moments, when the loop's axes lie more than `elongation`
+/// apart; nullopt for no such loop or a rounder one.
+std::optional<Vec3> majorAxisAt(const io::Mesh& mesh, double z, double elongation) {
+    const std::vector<SectionLoop> loops = MeshSlicer(mesh, kUp, Vec3::UnitX(), Vec3::UnitY()).section(z);
+    const SectionLoop* largest = nullptr;
     for (const SectionLoop& l : loops)
-        if (l.closed && (!pelvis || l.area() > pelvis->area())) pelvis = &l;
-    if (!pelvis || pelvis->points.size() < 8) return std::nullopt;
-    const Vec2 c = pelvis->centroid();
+        if (l.closed && (!largest || l.area() > largest->area())) largest = &l;
+    if (!largest || largest->points.size() < 8) return std::nullopt;
+    const Vec2 c = largest->centroid();
     Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
-    for (const Vec2& p : pelvis->points) cov += (p - c) * (p - c).transpose();
+    for (const Vec2& p : largest->points) cov += (p - c) * (p - c).transpose();
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
     const double minor = eig.eigenvalues()(0), major = eig.eigenvalues()(1);
-    if (!(minor > 0) || std::sqrt(major / minor) < 1.15) return std::nullopt; // a round pelvis says nothing
-    const Vec3 axis = Vec3(eig.eigenvectors()(0, 1), eig.eigenvectors()(1, 1), 0).normalized();
+    if (!(minor > 0) || std::sqrt(major / minor) < elongation) return std::nullopt;
+    return Vec3(eig.eigenvectors()(0, 1), eig.eigenvectors()(1, 1), 0).normalized();
+}
+
+} // namespace
+
+std::optional<Vec3> strideLateral(const io::Mesh& mesh, const BodySegmentation& first) {
+    const TrunkFrame& f = first.frame;
+    // A round pelvis says nothing.
+    const std::optional<Vec3> axis = majorAxisAt(mesh, f.origin.z() + 0.06 * f.stature, 1.15);
+    if (!axis) return std::nullopt;
     const Vec3 legs = Vec3(f.left.x(), f.left.y(), 0).normalized();
     // A standing body's knees lie a few degrees off its pelvis's axis (SCAPE's standing poses: 4);
     // a stride turns the line between them by tens of degrees.
-    if (std::abs(axis.dot(legs)) > std::cos(25.0 * geometry::kPi / 180)) return std::nullopt;
+    if (std::abs(axis->dot(legs)) > std::cos(25.0 * geometry::kPi / 180)) return std::nullopt;
     return axis;
 }
 
@@ -318,28 +330,7 @@ std::optional<Vec3> shoulderLateral(const io::Mesh& mesh, const BodySegmentation
         if (name == "neck_base") zNeck = p.z();
     }
     if (!(zNeck > zCrotch)) return std::nullopt;
-    MeshSlicer flat(mesh, kUp, Vec3::UnitX(), Vec3::UnitY());
-    const std::vector<SectionLoop> loops = flat.section(zNeck - 0.1 * (zNeck - zCrotch));
-    const SectionLoop* girdle = nullptr;
-    for (const SectionLoop& l : loops)
-        if (l.closed && (!girdle || l.area() > girdle->area())) girdle = &l;
-    if (!girdle || girdle->points.size() < 8) return std::nullopt;
-    // The outline's second moments by arc length: a section's points lie where it crosses edges,
-    // densest where the mesh is finest, not evenly along it.
-    const auto& q = girdle->points;
-    const std::size_t n = q.size();
-    auto mid = [&](std::size_t i) { return Vec2((q[i] + q[(i + 1) % n]) / 2); };
-    auto length = [&](std::size_t i) { return (q[(i + 1) % n] - q[i]).norm(); };
-    Vec2 c = Vec2::Zero();
-    double total = 0;
-    for (std::size_t i = 0; i < n; ++i) c += length(i) * mid(i), total += length(i);
-    c /= total;
-    Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
-    for (std::size_t i = 0; i < n; ++i) cov += length(i) * (mid(i) - c) * (mid(i) - c).transpose();
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
-    const double minor = eig.eigenvalues()(0), major = eig.eigenvalues()(1);
-    if (!(minor > 0) || std::sqrt(major / minor) < 1.4) return std::nullopt;
-    return Vec3(eig.eigenvectors()(0, 1), eig.eigenvectors()(1, 1), 0).normalized();
+    return majorAxisAt(mesh, zNeck - 0.1 * (zNeck - zCrotch), 1.4);
 }
 
 } // namespace detail

@@ -150,7 +150,7 @@ private:
 /// \param mesh  the body, metres, z up
 /// \param first the run in the legs' frame
 std::optional<Vec3> strideLateral(const io::Mesh& mesh, const BodySegmentation& first);
-/// \brief The shoulders' transverse direction: the major axis (by arc length) of the trunk's
+/// \brief The shoulders' transverse direction: the major axis of the trunk's
 /// section a tenth of the way down from the neck base to the crotch, the shoulder girdle, when
 /// that section is elongated (axes over 1.4 apart); nullopt otherwise.
 /// \param mesh the body, metres, z up
